@@ -1,0 +1,95 @@
+// cli.hpp - the small pieces every example tool shares: strict flag values, mesh loading
+// with the build report on stderr, and one error line on failure.
+
+#ifndef BILATERAL_MAP_EXAMPLES_CLI_HPP_INCLUDED
+#define BILATERAL_MAP_EXAMPLES_CLI_HPP_INCLUDED
+
+#include <bilateral_map/bilateral_map.hpp>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "mesh_io.hpp"
+#include "shapes.hpp"
+
+namespace cli {
+
+using MeshD = bilateral_map::Mesh<double, std::uint32_t>;
+
+inline bool parse_size(const std::string& text, std::size_t& out) {
+  long long v = 0;
+  std::string why;
+  if (!mesh_io::detail::parse_integer(text, v, why) || v < 0) return false;
+  out = static_cast<std::size_t>(v);
+  return true;
+}
+
+inline bool parse_number(const std::string& text, double& out) {
+  std::string why;
+  return mesh_io::detail::parse_double(text, out, why);
+}
+
+// "3,17,42" -> {3, 17, 42}
+inline bool parse_list(const std::string& text, std::vector<std::uint32_t>& out) {
+  out.clear();
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    std::size_t v = 0;
+    if (!parse_size(text.substr(start, comma - start), v) || v > 0xfffffffeu) return false;
+    out.push_back(static_cast<std::uint32_t>(v));
+    start = comma + 1;
+  }
+  return !out.empty();
+}
+
+// Reads a mesh file (or makes the built-in shape when path is empty) and builds it. With
+// repair, non-manifold faces are dropped and coincident vertices welded; what the build
+// changed goes to stderr either way.
+inline bool load_mesh(const std::string& path, bool repair, const char* tool, MeshD& mesh,
+                      mesh_io::MeshData* data_out = nullptr) {
+  mesh_io::MeshData data;
+  if (path.empty()) {
+    data = shapes::blob();
+  } else {
+    mesh_io::ReadResult read = mesh_io::read_mesh(path);
+    if (!read.ok) {
+      std::fprintf(stderr, "%s: %s\n", tool, read.error.c_str());
+      return false;
+    }
+    data = std::move(read.mesh);
+    if (data.polygons_triangulated > 0) {
+      std::fprintf(stderr, "%s: %s: %zu polygons were split into triangles\n", tool, path.c_str(), data.polygons_triangulated);
+    }
+  }
+  bilateral_map::BuildOptions options;
+  if (repair) {
+    options.non_manifold = bilateral_map::NonManifoldPolicy::drop_faces;
+    options.weld = true;
+  }
+  auto built = MeshD::build_strided(data.positions.data(), data.vertex_count(), 3 * sizeof(double),
+                                    data.triangles.data(), data.triangles.size(), options);
+  const std::string name = path.empty() ? std::string("built-in shape") : path;
+  if (!built) {
+    std::fprintf(stderr, "%s: %s: %s%s\n", tool, name.c_str(), built.status().message().c_str(),
+                 built.status().code() == bilateral_map::Error::non_manifold_edge ? " (--repair drops such faces)" : "");
+    return false;
+  }
+  const auto& r = built->report();
+  auto note = [&](std::size_t count, const char* what) {
+    if (count > 0) std::fprintf(stderr, "%s: %s: %zu %s\n", tool, name.c_str(), count, what);
+  };
+  note(r.degenerate_faces_dropped, "faces listing a vertex twice were dropped");
+  note(r.duplicate_faces_dropped, "duplicate faces were dropped");
+  note(r.non_manifold_faces_dropped, "faces on non-manifold edges were dropped (--repair)");
+  note(r.vertices_welded, "coincident vertices were welded (--repair)");
+  note(r.faces_reoriented, "faces were reoriented to agree with their neighbours");
+  mesh = std::move(*built);
+  if (data_out) *data_out = std::move(data);
+  return true;
+}
+
+}  // namespace cli
+
+#endif  // BILATERAL_MAP_EXAMPLES_CLI_HPP_INCLUDED

@@ -1,0 +1,1927 @@
+// bilateral_map.hpp - bilateral maps for partial shape matching, in one header.
+//
+// Implements the descriptor of O. van Kaick, H. Zhang, G. Hamarneh, "Bilateral Maps for
+// Partial Matching", Computer Graphics Forum 2013: a histogram of face areas over the region
+// of interest (ROI) that lies between two surface points p and q, binned by geodesic
+// distance from p. Also the paper's applications: correspondence by voting (Section 4.1)
+// and shape retrieval (Section 4.2), and its single-point baseline (the geodesic map).
+//
+// MIT License. Copyright (c) 2026 the bilateral_map developers. See LICENSE.
+//
+// Usage: #include "bilateral_map.hpp" (C++17, standard library only, no exceptions needed).
+//
+//   auto mesh = bilateral_map::Mesh<double, std::uint32_t>::build(vertices, nv, indices, ni);
+//   if (!mesh) { std::puts(mesh.status().message().c_str()); return 1; }
+//   auto fields = bilateral_map::farthest_point_fields(*mesh, 50);
+//   auto maps = bilateral_map::bilateral_maps(*mesh, *fields);
+//
+// Macros the user may define before including:
+//   BILATERAL_MAP_ASSERT(condition)  checks programmer errors (a Result read while it holds
+//                                    an error, ...). Default: assert(condition).
+//
+// Contents, in the order data flows:
+//   1. configuration and version        5. geodesics (indexed binary heap, Dijkstra)
+//   2. errors as values                 6. sampling (farthest points, distance fields)
+//   3. vertex and index adaptation      7. descriptor (bilateral map, geodesic map)
+//   4. mesh (validation, half-edges)    8. batch (all pairs, threads)
+//   9. matching (voting)               10. retrieval (set distance, ranking)
+
+#ifndef BILATERAL_MAP_HPP_INCLUDED
+#define BILATERAL_MAP_HPP_INCLUDED
+
+// ============================================================================================
+// 1. Configuration and version
+// ============================================================================================
+
+#define BILATERAL_MAP_VERSION_MAJOR 0
+#define BILATERAL_MAP_VERSION_MINOR 1
+#define BILATERAL_MAP_VERSION_PATCH 0
+#define BILATERAL_MAP_VERSION                                                                 \
+  (BILATERAL_MAP_VERSION_MAJOR * 10000 + BILATERAL_MAP_VERSION_MINOR * 100 +                 \
+   BILATERAL_MAP_VERSION_PATCH)
+
+#ifndef BILATERAL_MAP_ASSERT
+#include <cassert>
+#define BILATERAL_MAP_ASSERT(condition) assert(condition)
+#endif
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <limits>
+#include <numeric>
+#include <string>
+#include <thread>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+namespace bilateral_map {
+inline namespace v0_1 {
+
+// ============================================================================================
+// 2. Errors as values
+// ============================================================================================
+// Nothing in this header throws. Every function that can fail on the caller's data returns a
+// Status or a Result<T> whose message names the offending element (vertex, face, edge,
+// option) in the caller's own numbering.
+
+enum class Error : std::uint8_t {
+  none = 0,
+  empty_mesh,             // no vertices or no triangles left
+  bad_index_count,        // the index count is not a multiple of 3
+  index_out_of_range,     // a face or a query names a vertex that does not exist
+  non_finite_coordinate,  // a vertex coordinate is NaN or infinite
+  too_large,              // more elements than the index type (or 32-bit internal ids) can hold
+  non_manifold_edge,      // an edge shared by more than two faces (NonManifoldPolicy::reject)
+  non_orientable,         // no consistent orientation exists (a Moebius strip, ...)
+  invalid_argument,       // an option or a value outside its domain
+  cancelled,              // a progress callback asked to stop
+};
+
+inline const char* error_name(Error code) noexcept {
+  switch (code) {
+    case Error::none: return "none";
+    case Error::empty_mesh: return "empty_mesh";
+    case Error::bad_index_count: return "bad_index_count";
+    case Error::index_out_of_range: return "index_out_of_range";
+    case Error::non_finite_coordinate: return "non_finite_coordinate";
+    case Error::too_large: return "too_large";
+    case Error::non_manifold_edge: return "non_manifold_edge";
+    case Error::non_orientable: return "non_orientable";
+    case Error::invalid_argument: return "invalid_argument";
+    case Error::cancelled: return "cancelled";
+  }
+  return "unknown";
+}
+
+class [[nodiscard]] Status {
+ public:
+  Status() = default;
+  Status(Error code, std::string message) : code_(code), message_(std::move(message)) {}
+  bool ok() const noexcept { return code_ == Error::none; }
+  explicit operator bool() const noexcept { return ok(); }
+  Error code() const noexcept { return code_; }
+  const std::string& message() const noexcept { return message_; }
+
+ private:
+  Error code_ = Error::none;
+  std::string message_;
+};
+
+template <class T>
+class [[nodiscard]] Result {
+ public:
+  Result(T value) : value_(std::move(value)) {}  // NOLINT: implicit on purpose
+  Result(Status status) : status_(std::move(status)) {  // NOLINT
+    BILATERAL_MAP_ASSERT(!status_.ok() && "a Result is built from a failed Status only");
+  }
+  bool ok() const noexcept { return status_.ok(); }
+  explicit operator bool() const noexcept { return ok(); }
+  const Status& status() const noexcept { return status_; }
+  const T& value() const& { BILATERAL_MAP_ASSERT(ok()); return value_; }
+  T& value() & { BILATERAL_MAP_ASSERT(ok()); return value_; }
+  T&& value() && { BILATERAL_MAP_ASSERT(ok()); return std::move(value_); }
+  const T& operator*() const& { return value(); }
+  T& operator*() & { return value(); }
+  const T* operator->() const { return &value(); }
+  T* operator->() { return &value(); }
+
+ private:
+  T value_{};
+  Status status_;
+};
+
+namespace detail {
+
+inline void append_part(std::string& out, const char* part) { out += part; }
+inline void append_part(std::string& out, const std::string& part) { out += part; }
+inline void append_part(std::string& out, char part) { out += part; }
+template <class T>
+void append_part(std::string& out, const T& part) {
+  static_assert(std::is_arithmetic<T>::value, "message parts are strings or numbers");
+  if constexpr (std::is_floating_point<T>::value) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.9g", static_cast<double>(part));
+    out += buffer;
+  } else if constexpr (std::is_signed<T>::value) {
+    out += std::to_string(static_cast<long long>(part));
+  } else {
+    out += std::to_string(static_cast<unsigned long long>(part));
+  }
+}
+
+template <class... Parts>
+Status failure(Error code, const Parts&... parts) {
+  std::string message;
+  (append_part(message, parts), ...);
+  return Status(code, std::move(message));
+}
+
+}  // namespace detail
+
+// ============================================================================================
+// 3. Vertex and index adaptation
+// ============================================================================================
+// The caller's vertex type is read once, at build time, through coordinate(): a struct with
+// x, y, z members (glm, most engines), or anything with operator[] (float[3], std::array,
+// Eigen vectors). Interleaved buffers go through Mesh::build_strided. After the build the
+// library works on its own structure-of-arrays storage, so the hot loops never see user types.
+
+namespace detail {
+
+template <class V, class = void>
+struct has_xyz_members : std::false_type {};
+template <class V>
+struct has_xyz_members<V, std::void_t<decltype(std::declval<const V&>().x),
+                                      decltype(std::declval<const V&>().y),
+                                      decltype(std::declval<const V&>().z)>> : std::true_type {};
+
+// The argument type of operator[]: size_type for standard containers, int otherwise (raw
+// arrays, Eigen's signed Index), so that no sign conversion warns in the caller's build.
+template <class V, class = void>
+struct subscript_argument { using type = int; };
+template <class V>
+struct subscript_argument<V, std::void_t<typename V::size_type>> { using type = typename V::size_type; };
+
+template <class V, class = void>
+struct has_subscript : std::false_type {};
+template <class V>
+struct has_subscript<V, std::void_t<decltype(std::declval<const V&>()[0])>> : std::true_type {};
+
+// Internal vertex, edge, half-edge and face ids. 32 bits hold 1.4 billion triangles; the
+// build refuses anything larger instead of wrapping.
+using id = std::uint32_t;
+constexpr id no_id = std::numeric_limits<id>::max();
+
+template <class T>
+constexpr T infinity() noexcept {
+  return std::numeric_limits<T>::infinity();
+}
+
+// The largest vertex index a caller's index type can express.
+template <class Index>
+constexpr unsigned long long index_capacity() noexcept {
+  return static_cast<unsigned long long>(std::numeric_limits<Index>::max());
+}
+
+}  // namespace detail
+
+// One coordinate (axis 0, 1, 2) of a caller's vertex, as double.
+template <class Vertex>
+double coordinate(const Vertex& vertex, int axis) {
+  if constexpr (detail::has_xyz_members<Vertex>::value) {
+    return static_cast<double>(axis == 0 ? vertex.x : axis == 1 ? vertex.y : vertex.z);
+  } else {
+    static_assert(detail::has_subscript<Vertex>::value,
+                  "a vertex type needs x, y, z members or operator[] (or use build_strided)");
+    return static_cast<double>(vertex[static_cast<typename detail::subscript_argument<Vertex>::type>(axis)]);
+  }
+}
+
+// ============================================================================================
+// 4. Mesh: validation, repair, half-edge graph
+// ============================================================================================
+// Mesh<Scalar, Index> is built once from the caller's buffers and then shared, read-only, by
+// every query (it is safe to use from several threads at once). Scalar (float or double) is
+// the type of all lengths, areas and distances; Index is the caller's index type, in which
+// every result speaks. Internally faces are numbered 0..face_count()-1 in the caller's order,
+// minus the faces the build dropped (input_face() maps back).
+//
+// Vertex ids are the caller's. With welding, a vertex merged into another keeps its id but
+// leaves the graph: every query on it is answered for its canonical_vertex() instead.
+
+enum class NonManifoldPolicy : std::uint8_t {
+  reject,      // an edge with more than two faces is an error naming the edge and its faces
+  drop_faces,  // keep the first two faces (in input order) on such an edge, drop the rest
+};
+
+struct BuildOptions {
+  NonManifoldPolicy non_manifold = NonManifoldPolicy::reject;
+  // Merge vertices closer than weld_distance (0: exactly coincident), as game meshes split
+  // along UV seams; without it a seam cuts the surface and the geodesics around it.
+  bool weld = false;
+  double weld_distance = 0.0;
+};
+
+// What the build changed or found; every count is of the caller's elements.
+struct BuildReport {
+  std::size_t input_vertices = 0;
+  std::size_t input_faces = 0;
+  std::size_t degenerate_faces_dropped = 0;   // a face listing a vertex twice
+  std::size_t duplicate_faces_dropped = 0;    // same three vertices as an earlier face
+  std::size_t non_manifold_faces_dropped = 0;
+  std::size_t faces_reoriented = 0;           // flipped to agree with their neighbours
+  std::size_t vertices_welded = 0;            // merged into another vertex
+  std::size_t isolated_vertices = 0;          // in no face (after welding)
+  std::size_t boundary_edges = 0;
+  std::size_t components = 0;                 // connected components of the faces
+};
+
+template <class Scalar = double, class Index = std::uint32_t>
+class Mesh {
+  static_assert(std::is_same<Scalar, float>::value || std::is_same<Scalar, double>::value,
+                "Scalar must be float or double");
+  static_assert(std::is_integral<Index>::value && !std::is_same<Index, bool>::value,
+                "Index must be an integer type");
+
+ public:
+  using scalar_type = Scalar;
+  using index_type = Index;
+
+  // An array of the caller's vertices (see coordinate()) and of 3 indices per triangle.
+  template <class Vertex>
+  static Result<Mesh> build(const Vertex* vertices, std::size_t vertex_count,
+                            const Index* triangle_indices, std::size_t index_count,
+                            const BuildOptions& options = {});
+  // Coordinates x, y, z at `coordinates + i * stride_bytes` (interleaved vertex buffers).
+  template <class CoordinateScalar>
+  static Result<Mesh> build_strided(const CoordinateScalar* coordinates,
+                                    std::size_t vertex_count, std::size_t stride_bytes,
+                                    const Index* triangle_indices, std::size_t index_count,
+                                    const BuildOptions& options = {});
+  // position(i) returns anything coordinate() reads. The other two builds call this one.
+  template <class PositionFn>
+  static Result<Mesh> build_from_accessor(std::size_t vertex_count, PositionFn&& position,
+                                          const Index* triangle_indices,
+                                          std::size_t index_count,
+                                          const BuildOptions& options = {});
+
+  // Sizes and the build report.
+  std::size_t vertex_count() const noexcept { return vertex_count_; }
+  std::size_t face_count() const noexcept { return face_source_.size(); }
+  std::size_t edge_count() const noexcept { return edge_length_.size(); }
+  std::size_t half_edge_count() const noexcept { return half_edge_origin_.size(); }
+  std::size_t component_count() const noexcept { return report_.components; }
+  const BuildReport& report() const noexcept { return report_; }
+
+  // Geometry, in the caller's vertex ids and the mesh's face ids.
+  std::array<Scalar, 3> position(Index vertex) const;
+  std::array<Index, 3> face_vertices(std::size_t face) const;
+  std::size_t input_face(std::size_t face) const { return face_source_[face]; }
+  Scalar face_area(std::size_t face) const { return face_area_[face]; }
+  const std::vector<Scalar>& face_areas() const noexcept { return face_area_; }
+  Scalar total_area() const noexcept { return total_area_; }
+  Scalar longest_edge() const noexcept { return longest_edge_; }
+  bool contains(Index vertex) const noexcept;
+  Index canonical_vertex(Index vertex) const;
+  // The component of a vertex's faces, or component_count() for a vertex in no face.
+  std::size_t component_of(Index vertex) const;
+
+  // The half-edge graph. Half-edge 3f+k runs from corner k of face f to corner k+1.
+  detail::id origin(detail::id half_edge) const { return half_edge_origin_[half_edge]; }
+  detail::id twin(detail::id half_edge) const { return half_edge_twin_[half_edge]; }  // no_id on a boundary
+  static detail::id next(detail::id half_edge) { return half_edge - half_edge % 3 + (half_edge + 1) % 3; }
+  static detail::id face_of(detail::id half_edge) { return half_edge / 3; }
+  detail::id edge_of(detail::id half_edge) const { return half_edge_edge_[half_edge]; }
+  Scalar edge_length(detail::id edge) const { return edge_length_[edge]; }
+
+  // The vertex star, derived from the half-edges and laid out for Dijkstra: each arc is a
+  // neighbour and the Euclidean length of the edge to it.
+  struct Arc {
+    detail::id to;
+    Scalar length;
+  };
+  const Arc* arcs_begin(detail::id vertex) const { return arcs_.data() + arc_offset_[vertex]; }
+  const Arc* arcs_end(detail::id vertex) const { return arcs_.data() + arc_offset_[vertex + 1]; }
+  const detail::id* faces_begin(detail::id vertex) const { return vertex_faces_.data() + face_offset_[vertex]; }
+  const detail::id* faces_end(detail::id vertex) const { return vertex_faces_.data() + face_offset_[vertex + 1]; }
+  detail::id corner(std::size_t face, int k) const { return half_edge_origin_[3 * face + static_cast<std::size_t>(k)]; }
+  // Vertices merged away by welding, with the vertex that stands for each.
+  const std::vector<std::pair<detail::id, detail::id>>& welded() const noexcept { return welded_; }
+
+ private:
+  struct Builder;
+
+  std::size_t vertex_count_ = 0;
+  std::vector<Scalar> position_;             // 3 per caller vertex
+  std::vector<detail::id> canonical_;        // per caller vertex; empty when nothing was welded
+  std::vector<std::pair<detail::id, detail::id>> welded_;
+  std::vector<std::size_t> face_source_;     // caller's face index of each kept face
+  std::vector<detail::id> half_edge_origin_;
+  std::vector<detail::id> half_edge_twin_;
+  std::vector<detail::id> half_edge_edge_;
+  std::vector<Scalar> edge_length_;
+  std::vector<Scalar> face_area_;
+  std::vector<detail::id> arc_offset_;
+  std::vector<Arc> arcs_;
+  std::vector<detail::id> face_offset_;
+  std::vector<detail::id> vertex_faces_;
+  std::vector<detail::id> vertex_component_;
+  Scalar total_area_ = 0;
+  Scalar longest_edge_ = 0;
+  BuildReport report_;
+};
+
+// ============================================================================================
+// 5. Geodesics: indexed binary heap and Dijkstra
+// ============================================================================================
+// Geodesic distance here is the shortest-path distance on the vertex-edge graph with
+// Euclidean edge lengths, as the paper computes it (Section 3, "Complexity"). Unreachable
+// vertices (another component, or beyond a search bound) are at +infinity.
+
+namespace detail {
+
+// A binary min-heap of (distance, vertex) with decrease-key: every vertex sits in the heap
+// at most once, so the heap never holds more than the frontier.
+template <class Scalar>
+class IndexedHeap {
+ public:
+  struct Entry {
+    Scalar key;
+    id vertex;
+  };
+  void resize(std::size_t vertex_count) { slot_.assign(vertex_count, no_id); entries_.clear(); }
+  std::size_t capacity() const noexcept { return slot_.size(); }
+  bool empty() const noexcept { return entries_.empty(); }
+  // Inserts the vertex, or lowers its key if it is already in.
+  void push_or_decrease(id vertex, Scalar key);
+  Entry pop();
+  // Empties the heap, touching only what is still in it.
+  void clear();
+
+ private:
+  void sift_up(std::size_t slot);
+  void sift_down(std::size_t slot);
+  void place(std::size_t slot, const Entry& entry) {
+    entries_[slot] = entry;
+    slot_[entry.vertex] = static_cast<id>(slot);
+  }
+  std::vector<Entry> entries_;
+  std::vector<id> slot_;  // per vertex: position in entries_, or no_id
+};
+
+}  // namespace detail
+
+// A reusable Dijkstra solver over one mesh: warm runs allocate nothing, and resetting costs
+// only what the previous run touched (generation stamps). One per thread; the mesh is shared.
+template <class Scalar, class Index>
+class GeodesicSolver {
+ public:
+  explicit GeodesicSolver(const Mesh<Scalar, Index>& mesh);
+
+  // Distances from the nearest of the sources. With a bound, the search stops once the
+  // frontier passes it: vertices farther than `bound` read as +infinity.
+  Status run(const Index* sources, std::size_t source_count,
+             Scalar bound = detail::infinity<Scalar>());
+  Status run(Index source, Scalar bound = detail::infinity<Scalar>()) { return run(&source, 1, bound); }
+
+  Scalar distance(Index vertex) const;
+  // The shortest path from the nearest source to `target`, source first; empty if unreachable.
+  std::vector<Index> path_to(Index target) const;
+
+  // Unchecked interface on internal ids, for the library's own loops.
+  void run_ids(const detail::id* sources, std::size_t source_count, Scalar bound);
+  Scalar distance_id(detail::id vertex) const {
+    return stamp_[vertex] == generation_ ? distance_[vertex] : detail::infinity<Scalar>();
+  }
+  detail::id predecessor_id(detail::id vertex) const {
+    return stamp_[vertex] == generation_ ? predecessor_[vertex] : detail::no_id;
+  }
+  // Vertices whose distance is final, in the order Dijkstra settled them (non-decreasing).
+  const std::vector<detail::id>& settled() const noexcept { return settled_; }
+  // Marks a face as seen in the current pass; true the first time. Passes are per run.
+  bool mark_face(detail::id face) {
+    if (face_stamp_[face] == generation_) return false;
+    face_stamp_[face] = generation_;
+    return true;
+  }
+  const Mesh<Scalar, Index>& mesh() const noexcept { return *mesh_; }
+
+ private:
+  void next_generation();
+
+  const Mesh<Scalar, Index>* mesh_;
+  std::vector<Scalar> distance_;
+  std::vector<detail::id> predecessor_;
+  std::vector<std::uint32_t> stamp_;
+  std::vector<std::uint32_t> face_stamp_;
+  std::uint32_t generation_ = 0;
+  detail::IndexedHeap<Scalar> heap_;
+  std::vector<detail::id> settled_;
+};
+
+// One-shot distances from the nearest of the sources to every vertex (+inf: unreachable).
+template <class Scalar, class Index>
+Result<std::vector<Scalar>> geodesic_distances(const Mesh<Scalar, Index>& mesh,
+                                               const std::vector<Index>& sources,
+                                               Scalar bound = detail::infinity<Scalar>());
+// The shortest path from source to target (both included); empty if unreachable.
+template <class Scalar, class Index>
+Result<std::vector<Index>> shortest_path(const Mesh<Scalar, Index>& mesh, Index source,
+                                         Index target);
+// A face's value of a vertex field: the mean of its three vertex values (+inf if any is).
+template <class Scalar, class Index>
+std::vector<Scalar> face_values(const Mesh<Scalar, Index>& mesh,
+                                const std::vector<Scalar>& vertex_values);
+
+// ============================================================================================
+// 6. Sampling: feature points and their distance fields
+// ============================================================================================
+// Every descriptor of a point set needs each point's full distance field, its shortest-path
+// tree (to recover paths) and its face distances. GeodesicFields holds them, n x V, once.
+
+struct BatchOptions {
+  // Worker threads for the batch functions (0: one per hardware thread). Results are
+  // bit-identical for every count: work is split by source or by row, never by reduction.
+  unsigned threads = 1;
+  // Called from the calling thread with (done, total); returning false cancels the work,
+  // which then returns Error::cancelled.
+  std::function<bool(std::size_t done, std::size_t total)> progress;
+};
+
+template <class Scalar, class Index>
+struct GeodesicFields {
+  std::vector<Index> sources;          // the feature points, caller's vertex ids
+  std::size_t vertex_count = 0;
+  std::size_t face_count = 0;
+  std::vector<Scalar> vertex_distance; // sources.size() x vertex_count
+  std::vector<detail::id> predecessor; // shortest-path tree of each source
+  std::vector<Scalar> face_distance;   // sources.size() x face_count, mean of the 3 corners
+  // Faces reachable from each source, ordered by their nearest corner's distance, so the
+  // faces within a radius r of a source are a prefix of its list (found by binary search).
+  std::vector<detail::id> face_order;  // sources.size() x face_count
+  std::vector<std::size_t> face_order_size;
+
+  std::size_t size() const noexcept { return sources.size(); }
+  const Scalar* distances(std::size_t i) const { return vertex_distance.data() + i * vertex_count; }
+  const Scalar* face_distances(std::size_t i) const { return face_distance.data() + i * face_count; }
+  // The largest finite distance in any field: the "longest geodesic path on the shape" of
+  // the paper's geodesic-map baseline (Section 4.1) as seen from these sources.
+  Scalar largest_distance() const;
+  // The path from source i to target in source i's shortest-path tree, source first.
+  std::vector<Index> path(std::size_t i, Index target) const;
+};
+
+struct SamplingOptions {
+  // The first sample. Default (-1): the lowest-numbered vertex of the component with the
+  // largest area. Samples are taken on the first sample's connected component.
+  long long seed = -1;
+  BatchOptions batch;
+};
+
+// Deterministic geodesic farthest-point sampling: each next sample is the vertex farthest
+// from those chosen (ties: lowest id). The distance fields it computes are kept and returned.
+template <class Scalar, class Index>
+Result<GeodesicFields<Scalar, Index>> farthest_point_fields(const Mesh<Scalar, Index>& mesh,
+                                                            std::size_t count,
+                                                            const SamplingOptions& options = {});
+// The fields of the caller's own points (validated; welded duplicates map to their canonical
+// vertex). One Dijkstra per point, spread over options.threads.
+template <class Scalar, class Index>
+Result<GeodesicFields<Scalar, Index>> geodesic_fields(const Mesh<Scalar, Index>& mesh,
+                                                      const std::vector<Index>& points,
+                                                      const BatchOptions& options = {});
+
+// ============================================================================================
+// 7. Descriptor: the bilateral map (paper Section 3) and the geodesic map (Section 4.1)
+// ============================================================================================
+// Conventions (the paper leaves these open; fixed so results can be reproduced):
+//   d_p, d_q: graph distances from p and q; delta = d_p(q). Face values are corner means.
+//   path region: faces whose distance to the shortest p-q path (p's shortest-path tree) is
+//     <= theta * delta (Figure 2); fuzzy region: |d_p + d_q - delta| / delta < tau (eq. 1).
+//   filter: d_p <= delta and d_q <= delta (Figure 6b); ROI = region and filter (Figure 6c).
+//   bins: `bins` equal intervals of d_p over [0, delta], d_p = delta in the last; each sums
+//     its faces' areas (or the caller's property) and the vector is divided by its sum.
+
+enum class Region : std::uint8_t { path, fuzzy };
+
+struct DescriptorOptions {
+  std::size_t bins = 20;
+  double theta = 0.30;  // path region width, relative to delta
+  Region region = Region::path;
+  double tau = 0.30;    // fuzzy region threshold, relative to delta
+};
+
+// Why a map has no value. Undefined maps are reported, never returned as NaN.
+enum class MapState : std::uint8_t {
+  defined = 0,
+  same_point,    // p = q, or p and q at zero distance
+  unreachable,   // q is not on p's component
+  empty_region,  // the ROI is empty, or its property sums to zero
+};
+
+inline const char* map_state_name(MapState state) noexcept {
+  switch (state) {
+    case MapState::defined: return "defined";
+    case MapState::same_point: return "same_point";
+    case MapState::unreachable: return "unreachable";
+    case MapState::empty_region: return "empty_region";
+  }
+  return "unknown";
+}
+
+template <class Scalar>
+struct Descriptor {
+  MapState state = MapState::empty_region;
+  std::vector<Scalar> bins;  // sums to 1 when defined, all zero otherwise
+};
+
+// The ROI of one ordered pair: its faces (mesh face ids) with the bin of each, and the path.
+template <class Scalar, class Index>
+struct RegionOfInterest {
+  MapState state = MapState::empty_region;
+  Scalar delta = 0;
+  std::vector<Index> path;          // p ... q
+  std::vector<detail::id> faces;    // in the order the region was collected
+  std::vector<std::uint32_t> face_bins;
+};
+
+// A property to sum instead of face area, resolved to one value per mesh face.
+template <class Scalar, class Index>
+Result<std::vector<Scalar>> face_property_from_faces(const Mesh<Scalar, Index>& mesh,
+                                                     const Scalar* per_input_face,
+                                                     std::size_t count);
+template <class Scalar, class Index>
+Result<std::vector<Scalar>> face_property_from_vertices(const Mesh<Scalar, Index>& mesh,
+                                                        const Scalar* per_vertex,
+                                                        std::size_t count);
+
+// One map of the ordered pair (p, q): two Dijkstra runs plus the region. For many pairs use
+// bilateral_maps(), which shares the distance fields.
+template <class Scalar, class Index>
+Result<Descriptor<Scalar>> bilateral_map(const Mesh<Scalar, Index>& mesh, Index p, Index q,
+                                         const DescriptorOptions& options = {},
+                                         const std::vector<Scalar>* face_property = nullptr);
+template <class Scalar, class Index>
+Result<RegionOfInterest<Scalar, Index>> bilateral_region(const Mesh<Scalar, Index>& mesh,
+                                                         Index p, Index q,
+                                                         const DescriptorOptions& options = {});
+
+// A set of descriptors in one contiguous block (row-major, `bins` values each), laid out for
+// the nearest-neighbour loops of matching and retrieval.
+template <class Scalar, class Index>
+struct MapSet {
+  std::vector<Index> points;
+  std::size_t bins = 0;
+  std::vector<Scalar> values;     // descriptor_count() x bins
+  std::vector<MapState> states;   // descriptor_count()
+  // Bilateral maps: all ordered pairs (i, j), i != j, row by row. Geodesic maps: one per point.
+  bool pairwise = true;
+
+  std::size_t descriptor_count() const noexcept { return states.size(); }
+  std::size_t pair_index(std::size_t i, std::size_t j) const {
+    BILATERAL_MAP_ASSERT(pairwise && i != j);
+    return i * (points.size() - 1) + (j < i ? j : j - 1);
+  }
+  // The two feature indices of descriptor k (pairwise sets).
+  std::pair<std::size_t, std::size_t> pair_of(std::size_t k) const {
+    const std::size_t i = k / (points.size() - 1), r = k % (points.size() - 1);
+    return {i, r < i ? r : r + 1};
+  }
+  const Scalar* descriptor(std::size_t k) const { return values.data() + k * bins; }
+};
+
+// ============================================================================================
+// 8. Batch: all pairs from shared fields
+// ============================================================================================
+
+// The n(n-1) maps of the fields' sources: n Dijkstra runs in total (the fields), then per
+// pair only the region it looks at: a bounded search around the path, or a prefix of the
+// faces nearest p or q.
+template <class Scalar, class Index>
+Result<MapSet<Scalar, Index>> bilateral_maps(const Mesh<Scalar, Index>& mesh,
+                                             const GeodesicFields<Scalar, Index>& fields,
+                                             const DescriptorOptions& options = {},
+                                             const BatchOptions& batch = {},
+                                             const std::vector<Scalar>* face_property = nullptr);
+
+// The paper's single-point baseline: for each source, `bins` concentric bins of d_p out to
+// radius = scale * radius_reference (default reference: fields.largest_distance()).
+template <class Scalar, class Index>
+Result<MapSet<Scalar, Index>> geodesic_maps(const Mesh<Scalar, Index>& mesh,
+                                            const GeodesicFields<Scalar, Index>& fields,
+                                            double scale, std::size_t bins = 20,
+                                            Scalar radius_reference = 0,
+                                            const std::vector<Scalar>* face_property = nullptr);
+
+// ============================================================================================
+// Definitions
+// ============================================================================================
+
+// ---------------------------------------------------------------------------- mesh build ---
+
+template <class Scalar, class Index>
+struct Mesh<Scalar, Index>::Builder {
+  using id = detail::id;
+  Mesh mesh;
+  const BuildOptions& options;
+  std::vector<double> xyz;                   // caller's positions, as read
+  std::vector<std::array<id, 3>> faces;      // kept faces, canonical vertex ids
+  std::vector<std::size_t> sources;          // caller face of each kept face
+
+  explicit Builder(const BuildOptions& build_options) : options(build_options) {}
+
+  template <class PositionFn>
+  Status read_positions(std::size_t vertex_count, PositionFn& position);
+  Status read_faces(const Index* indices, std::size_t index_count);
+  Status weld();
+  void drop_degenerate_and_duplicate_faces();
+  Status resolve_non_manifold_edges();
+  Status orient_and_link();
+  void compute_geometry_and_stars();
+};
+
+template <class Scalar, class Index>
+template <class PositionFn>
+Status Mesh<Scalar, Index>::Builder::read_positions(std::size_t vertex_count,
+                                                    PositionFn& position) {
+  xyz.resize(3 * vertex_count);
+  for (std::size_t v = 0; v < vertex_count; ++v) {
+    const auto& p = position(v);
+    for (int axis = 0; axis < 3; ++axis) {
+      const double c = coordinate(p, axis);
+      if (!std::isfinite(c)) {
+        return detail::failure(Error::non_finite_coordinate, "vertex ", v, " has ",
+                               std::isnan(c) ? "a NaN" : "an infinite", " ", "xyz"[axis],
+                               " coordinate");
+      }
+      // Coordinates must also fit the mesh's scalar type.
+      if (std::fabs(c) > static_cast<double>(std::numeric_limits<Scalar>::max()) / 4) {
+        return detail::failure(Error::non_finite_coordinate, "vertex ", v, " coordinate ",
+                               "xyz"[axis], " = ", c, " overflows the scalar type");
+      }
+      xyz[3 * v + static_cast<std::size_t>(axis)] = c;
+    }
+  }
+  return {};
+}
+
+template <class Scalar, class Index>
+Status Mesh<Scalar, Index>::Builder::read_faces(const Index* indices, std::size_t index_count) {
+  const std::size_t vertex_count = xyz.size() / 3;
+  const std::size_t face_count = index_count / 3;
+  faces.resize(face_count);
+  sources.resize(face_count);
+  for (std::size_t f = 0; f < face_count; ++f) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      const Index raw = indices[3 * f + k];
+      bool in_range;
+      if constexpr (std::is_signed<Index>::value) {
+        in_range = raw >= 0 && static_cast<unsigned long long>(raw) < vertex_count;
+      } else {
+        in_range = static_cast<unsigned long long>(raw) < vertex_count;
+      }
+      if (!in_range) {
+        return detail::failure(Error::index_out_of_range, "face ", f, " corner ", k,
+                               " refers to vertex ", raw, ", but the mesh has ", vertex_count,
+                               " vertices");
+      }
+      faces[f][k] = static_cast<id>(raw);
+    }
+    sources[f] = f;
+  }
+  return {};
+}
+
+// Union of vertices closer than weld_distance, found through a grid of that cell size; each
+// group is represented by its lowest id so results stay in the caller's numbering.
+template <class Scalar, class Index>
+Status Mesh<Scalar, Index>::Builder::weld() {
+  const std::size_t n = xyz.size() / 3;
+  const double radius = options.weld_distance;
+  if (!(radius >= 0) || !std::isfinite(radius)) {
+    return detail::failure(Error::invalid_argument, "weld_distance must be finite and >= 0, got ",
+                           radius);
+  }
+  std::vector<id> parent(n);
+  std::iota(parent.begin(), parent.end(), id{0});
+  auto find = [&](id v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  auto unite = [&](id a, id b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  };
+  using Cell = std::array<long long, 3>;
+  auto cell_of = [&](std::size_t v) {
+    Cell c{};
+    for (std::size_t k = 0; k < 3; ++k) {
+      c[k] = radius > 0 ? static_cast<long long>(std::floor(xyz[3 * v + k] / radius)) : 0;
+    }
+    return c;
+  };
+  if (radius > 0) {
+    for (std::size_t v = 0; v < n; ++v) {
+      for (std::size_t k = 0; k < 3; ++k) {
+        if (std::fabs(xyz[3 * v + k] / radius) > 4e18) {
+          return detail::failure(Error::invalid_argument, "weld_distance ", radius,
+                                 " is too small for vertex ", v, "'s coordinates");
+        }
+      }
+    }
+  }
+  // Sort by cell (radius > 0) or by exact position (radius = 0), then compare neighbours.
+  std::vector<id> order(n);
+  std::iota(order.begin(), order.end(), id{0});
+  std::vector<Cell> cells(n);
+  for (std::size_t v = 0; v < n; ++v) cells[v] = cell_of(v);
+  auto position_less = [&](id a, id b) {
+    if (cells[a] != cells[b]) return cells[a] < cells[b];
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (xyz[3 * a + k] != xyz[3 * b + k]) return xyz[3 * a + k] < xyz[3 * b + k];
+    }
+    return a < b;
+  };
+  std::sort(order.begin(), order.end(), position_less);
+  if (radius == 0) {
+    for (std::size_t i = 1; i < n; ++i) {
+      const id a = order[i - 1], b = order[i];
+      if (xyz[3 * a] == xyz[3 * b] && xyz[3 * a + 1] == xyz[3 * b + 1] &&
+          xyz[3 * a + 2] == xyz[3 * b + 2]) {
+        unite(a, b);
+      }
+    }
+  } else {
+    const double radius2 = radius * radius;
+    auto cell_less = [&](id a, const Cell& c) { return cells[a] < c; };
+    for (std::size_t v = 0; v < n; ++v) {
+      const Cell c = cells[v];
+      for (long long dx = -1; dx <= 1; ++dx)
+        for (long long dy = -1; dy <= 1; ++dy)
+          for (long long dz = -1; dz <= 1; ++dz) {
+            const Cell neighbour{c[0] + dx, c[1] + dy, c[2] + dz};
+            auto it = std::lower_bound(order.begin(), order.end(), neighbour, cell_less);
+            for (; it != order.end() && cells[*it] == neighbour; ++it) {
+              const std::size_t u = *it;
+              double d2 = 0;
+              for (std::size_t k = 0; k < 3; ++k) {
+                const double d = xyz[3 * u + k] - xyz[3 * v + k];
+                d2 += d * d;
+              }
+              if (u != v && d2 <= radius2) unite(static_cast<id>(u), static_cast<id>(v));
+            }
+          }
+    }
+  }
+  mesh.canonical_.resize(n);
+  for (std::size_t v = 0; v < n; ++v) {
+    mesh.canonical_[v] = find(static_cast<id>(v));
+    if (mesh.canonical_[v] != v) mesh.welded_.push_back({static_cast<id>(v), mesh.canonical_[v]});
+  }
+  mesh.report_.vertices_welded = mesh.welded_.size();
+  if (mesh.welded_.empty()) {
+    mesh.canonical_.clear();
+    return {};
+  }
+  for (auto& face : faces) {
+    for (auto& v : face) v = mesh.canonical_[v];
+  }
+  return {};
+}
+
+template <class Scalar, class Index>
+void Mesh<Scalar, Index>::Builder::drop_degenerate_and_duplicate_faces() {
+  std::size_t kept = 0;
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    const auto& t = faces[f];
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
+      ++mesh.report_.degenerate_faces_dropped;
+      continue;
+    }
+    faces[kept] = t;
+    sources[kept] = sources[f];
+    ++kept;
+  }
+  faces.resize(kept);
+  sources.resize(kept);
+  // A duplicate (same vertex set, any order) would count its area twice.
+  std::vector<std::pair<std::array<id, 3>, std::size_t>> keyed(faces.size());
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    auto key = faces[f];
+    std::sort(key.begin(), key.end());
+    keyed[f] = {key, f};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<char> drop(faces.size(), 0);
+  for (std::size_t i = 1; i < keyed.size(); ++i) {
+    if (keyed[i].first == keyed[i - 1].first) drop[keyed[i].second] = 1;
+  }
+  kept = 0;
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    if (drop[f]) {
+      ++mesh.report_.duplicate_faces_dropped;
+      continue;
+    }
+    faces[kept] = faces[f];
+    sources[kept] = sources[f];
+    ++kept;
+  }
+  faces.resize(kept);
+  sources.resize(kept);
+}
+
+namespace detail {
+
+inline std::uint64_t edge_key(id a, id b) {
+  return a < b ? (std::uint64_t{a} << 32 | b) : (std::uint64_t{b} << 32 | a);
+}
+
+// Half-edges 3f+k of the faces, sorted by undirected edge: each run of equal keys is one edge.
+inline std::vector<std::pair<std::uint64_t, id>> half_edges_by_edge(
+    const std::vector<std::array<id, 3>>& faces) {
+  std::vector<std::pair<std::uint64_t, id>> keyed(3 * faces.size());
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      keyed[3 * f + k] = {edge_key(faces[f][k], faces[f][(k + 1) % 3]), static_cast<id>(3 * f + k)};
+    }
+  }
+  std::sort(keyed.begin(), keyed.end());
+  return keyed;
+}
+
+}  // namespace detail
+
+template <class Scalar, class Index>
+Status Mesh<Scalar, Index>::Builder::resolve_non_manifold_edges() {
+  const auto keyed = detail::half_edges_by_edge(faces);
+  std::vector<id> edge_of(keyed.size());
+  std::size_t edge_count = 0;
+  bool any_non_manifold = false;
+  for (std::size_t i = 0; i < keyed.size();) {
+    std::size_t j = i;
+    while (j < keyed.size() && keyed[j].first == keyed[i].first) edge_of[keyed[j++].second] = static_cast<id>(edge_count);
+    if (j - i > 2) {
+      any_non_manifold = true;
+      if (options.non_manifold == NonManifoldPolicy::reject) {
+        std::string list;
+        for (std::size_t k = i; k < j; ++k) {
+          list += (k == i ? "" : ", ") + std::to_string(sources[keyed[k].second / 3]);
+        }
+        return detail::failure(Error::non_manifold_edge, "edge (", keyed[i].first >> 32, ", ",
+                               keyed[i].first & 0xffffffffu, ") is shared by ", j - i,
+                               " faces (", list, "); at most two are allowed");
+      }
+    }
+    ++edge_count;
+    i = j;
+  }
+  if (!any_non_manifold) return {};
+  // Greedy in input order: a face is kept when none of its edges already has two faces.
+  std::vector<std::uint8_t> faces_on_edge(edge_count, 0);
+  std::size_t kept = 0;
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    const id e0 = edge_of[3 * f], e1 = edge_of[3 * f + 1], e2 = edge_of[3 * f + 2];
+    if (faces_on_edge[e0] >= 2 || faces_on_edge[e1] >= 2 || faces_on_edge[e2] >= 2) {
+      ++mesh.report_.non_manifold_faces_dropped;
+      continue;
+    }
+    ++faces_on_edge[e0];
+    ++faces_on_edge[e1];
+    ++faces_on_edge[e2];
+    faces[kept] = faces[f];
+    sources[kept] = sources[f];
+    ++kept;
+  }
+  faces.resize(kept);
+  sources.resize(kept);
+  return {};
+}
+
+// Every edge now has one or two faces. Two faces must traverse their shared edge in opposite
+// directions; a breadth-first walk over each component flips the faces that disagree with
+// the first face of the component, and fails if a face would need both orientations.
+template <class Scalar, class Index>
+Status Mesh<Scalar, Index>::Builder::orient_and_link() {
+  const std::size_t face_count = faces.size();
+  auto keyed = detail::half_edges_by_edge(faces);
+  std::vector<id> twin(3 * face_count, detail::no_id);
+  for (std::size_t i = 0; i + 1 < keyed.size(); ++i) {
+    if (keyed[i].first == keyed[i + 1].first) {
+      twin[keyed[i].second] = keyed[i + 1].second;
+      twin[keyed[i + 1].second] = keyed[i].second;
+      ++i;
+    }
+  }
+  std::vector<std::int8_t> flip(face_count, -1);
+  std::vector<id> component(face_count, detail::no_id);
+  std::vector<id> queue;
+  id component_count = 0;
+  for (std::size_t start = 0; start < face_count; ++start) {
+    if (flip[start] >= 0) continue;
+    flip[start] = 0;
+    component[start] = component_count;
+    queue.assign(1, static_cast<id>(start));
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const id f = queue[head];
+      for (id k = 0; k < 3; ++k) {
+        const id h = 3 * f + k, t = twin[h];
+        if (t == detail::no_id) continue;
+        const id g = t / 3;
+        // Same direction in the input means the two faces need opposite flips.
+        const bool same_direction = faces[f][k] == faces[g][t % 3];
+        const std::int8_t wanted = static_cast<std::int8_t>(flip[f] ^ (same_direction ? 1 : 0));
+        if (flip[g] < 0) {
+          flip[g] = wanted;
+          component[g] = component_count;
+          queue.push_back(g);
+        } else if (flip[g] != wanted) {
+          const id a = faces[f][k], b = faces[f][(k + 1) % 3];
+          return detail::failure(Error::non_orientable, "the surface is not orientable: faces ",
+                                 sources[f], " and ", sources[g], " disagree across edge (",
+                                 std::min(a, b), ", ", std::max(a, b),
+                                 ") whichever way they are turned");
+        }
+      }
+    }
+    ++component_count;
+  }
+  for (std::size_t f = 0; f < face_count; ++f) {
+    if (flip[f] == 1) {
+      std::swap(faces[f][1], faces[f][2]);
+      ++mesh.report_.faces_reoriented;
+    }
+  }
+  // Flipping renumbered half-edges inside faces; pair them again, now consistently.
+  keyed = detail::half_edges_by_edge(faces);
+  Mesh& m = mesh;
+  m.half_edge_origin_.resize(3 * face_count);
+  m.half_edge_twin_.assign(3 * face_count, detail::no_id);
+  m.half_edge_edge_.resize(3 * face_count);
+  for (std::size_t f = 0; f < face_count; ++f) {
+    for (std::size_t k = 0; k < 3; ++k) m.half_edge_origin_[3 * f + k] = faces[f][k];
+  }
+  id edge = 0;
+  for (std::size_t i = 0; i < keyed.size(); ++edge) {
+    const id h = keyed[i].second;
+    m.half_edge_edge_[h] = edge;
+    if (i + 1 < keyed.size() && keyed[i + 1].first == keyed[i].first) {
+      const id t = keyed[i + 1].second;
+      m.half_edge_edge_[t] = edge;
+      m.half_edge_twin_[h] = t;
+      m.half_edge_twin_[t] = h;
+      i += 2;
+    } else {
+      ++m.report_.boundary_edges;
+      i += 1;
+    }
+  }
+  m.edge_length_.resize(edge);
+  m.report_.components = component_count;
+  m.vertex_component_.assign(xyz.size() / 3, component_count);
+  for (std::size_t f = 0; f < face_count; ++f) {
+    for (id v : faces[f]) m.vertex_component_[v] = component[f];
+  }
+  m.face_source_ = sources;
+  return {};
+}
+
+template <class Scalar, class Index>
+void Mesh<Scalar, Index>::Builder::compute_geometry_and_stars() {
+  Mesh& m = mesh;
+  const std::size_t vertex_count = xyz.size() / 3;
+  const std::size_t face_count = faces.size();
+  m.position_.resize(xyz.size());
+  for (std::size_t i = 0; i < xyz.size(); ++i) m.position_[i] = static_cast<Scalar>(xyz[i]);
+  auto delta = [&](id a, id b, std::size_t k) { return xyz[3 * std::size_t{b} + k] - xyz[3 * std::size_t{a} + k]; };
+  // Lengths and areas in double from the caller's coordinates, then stored as Scalar.
+  std::vector<id> edge_a(m.edge_length_.size()), edge_b(m.edge_length_.size());
+  for (std::size_t h = 0; h < 3 * face_count; ++h) {
+    const id a = m.half_edge_origin_[h], b = m.half_edge_origin_[next(static_cast<id>(h))];
+    const id e = m.half_edge_edge_[h];
+    const double dx = delta(a, b, 0), dy = delta(a, b, 1), dz = delta(a, b, 2);
+    m.edge_length_[e] = static_cast<Scalar>(std::sqrt(dx * dx + dy * dy + dz * dz));
+    edge_a[e] = std::min(a, b);
+    edge_b[e] = std::max(a, b);
+  }
+  m.longest_edge_ = m.edge_length_.empty() ? Scalar(0) : *std::max_element(m.edge_length_.begin(), m.edge_length_.end());
+  m.face_area_.resize(face_count);
+  double total = 0;
+  for (std::size_t f = 0; f < face_count; ++f) {
+    const id a = faces[f][0], b = faces[f][1], c = faces[f][2];
+    const double ux = delta(a, b, 0), uy = delta(a, b, 1), uz = delta(a, b, 2);
+    const double vx = delta(a, c, 0), vy = delta(a, c, 1), vz = delta(a, c, 2);
+    const double cx = uy * vz - uz * vy, cy = uz * vx - ux * vz, cz = ux * vy - uy * vx;
+    const double area = 0.5 * std::sqrt(cx * cx + cy * cy + cz * cz);
+    m.face_area_[f] = static_cast<Scalar>(area);
+    total += area;
+  }
+  m.total_area_ = static_cast<Scalar>(total);
+  // Vertex stars as compressed rows: arcs (both directions of every edge), then faces.
+  m.arc_offset_.assign(vertex_count + 1, 0);
+  for (std::size_t e = 0; e < edge_a.size(); ++e) {
+    ++m.arc_offset_[edge_a[e] + 1];
+    ++m.arc_offset_[edge_b[e] + 1];
+  }
+  for (std::size_t v = 0; v < vertex_count; ++v) m.arc_offset_[v + 1] += m.arc_offset_[v];
+  m.arcs_.resize(2 * edge_a.size());
+  std::vector<id> fill(m.arc_offset_.begin(), m.arc_offset_.end() - 1);
+  for (std::size_t e = 0; e < edge_a.size(); ++e) {
+    m.arcs_[fill[edge_a[e]]++] = Arc{edge_b[e], m.edge_length_[e]};
+    m.arcs_[fill[edge_b[e]]++] = Arc{edge_a[e], m.edge_length_[e]};
+  }
+  m.face_offset_.assign(vertex_count + 1, 0);
+  for (const auto& t : faces) {
+    for (id v : t) ++m.face_offset_[v + 1];
+  }
+  for (std::size_t v = 0; v < vertex_count; ++v) m.face_offset_[v + 1] += m.face_offset_[v];
+  m.vertex_faces_.resize(3 * face_count);
+  fill.assign(m.face_offset_.begin(), m.face_offset_.end() - 1);
+  for (std::size_t f = 0; f < face_count; ++f) {
+    for (id v : faces[f]) m.vertex_faces_[fill[v]++] = static_cast<id>(f);
+  }
+  std::size_t isolated = 0;
+  for (std::size_t v = 0; v < vertex_count; ++v) {
+    if (m.face_offset_[v] == m.face_offset_[v + 1]) ++isolated;
+  }
+  m.report_.isolated_vertices = isolated;
+}
+
+template <class Scalar, class Index>
+template <class PositionFn>
+Result<Mesh<Scalar, Index>> Mesh<Scalar, Index>::build_from_accessor(
+    std::size_t vertex_count, PositionFn&& position, const Index* triangle_indices,
+    std::size_t index_count, const BuildOptions& options) {
+  if (vertex_count == 0) return detail::failure(Error::empty_mesh, "the mesh has no vertices");
+  if (index_count == 0) return detail::failure(Error::empty_mesh, "the mesh has no triangles");
+  if (triangle_indices == nullptr) {
+    return detail::failure(Error::invalid_argument, "the triangle index pointer is null");
+  }
+  if (index_count % 3 != 0) {
+    return detail::failure(Error::bad_index_count, "the index count ", index_count,
+                           " is not a multiple of 3 (", index_count % 3, " left over)");
+  }
+  if (vertex_count - 1 > detail::index_capacity<Index>()) {
+    return detail::failure(Error::too_large, "the mesh has ", vertex_count,
+                           " vertices, more than its index type can number (largest index ",
+                           detail::index_capacity<Index>(), ")");
+  }
+  if (vertex_count >= detail::no_id || index_count >= detail::no_id) {
+    return detail::failure(Error::too_large, "the mesh has ", vertex_count, " vertices and ",
+                           index_count / 3, " faces; at most 2^32-2 vertices and half-edges are supported");
+  }
+  Builder builder(options);
+  builder.mesh.vertex_count_ = vertex_count;
+  builder.mesh.report_.input_vertices = vertex_count;
+  builder.mesh.report_.input_faces = index_count / 3;
+  Status status = builder.read_positions(vertex_count, position);
+  if (status) status = builder.read_faces(triangle_indices, index_count);
+  if (status && options.weld) status = builder.weld();
+  if (status) builder.drop_degenerate_and_duplicate_faces();
+  if (status) status = builder.resolve_non_manifold_edges();
+  if (status && builder.faces.empty()) {
+    status = detail::failure(Error::empty_mesh, "no triangle is left: all ",
+                             index_count / 3, " faces were degenerate, duplicate or dropped");
+  }
+  if (status) status = builder.orient_and_link();
+  if (!status) return status;
+  builder.compute_geometry_and_stars();
+  return std::move(builder.mesh);
+}
+
+template <class Scalar, class Index>
+template <class Vertex>
+Result<Mesh<Scalar, Index>> Mesh<Scalar, Index>::build(const Vertex* vertices,
+                                                       std::size_t vertex_count,
+                                                       const Index* triangle_indices,
+                                                       std::size_t index_count,
+                                                       const BuildOptions& options) {
+  if (vertices == nullptr && vertex_count != 0) {
+    return detail::failure(Error::invalid_argument, "the vertex pointer is null");
+  }
+  auto position = [vertices](std::size_t i) -> const Vertex& { return vertices[i]; };
+  return build_from_accessor(vertex_count, position, triangle_indices, index_count, options);
+}
+
+template <class Scalar, class Index>
+template <class CoordinateScalar>
+Result<Mesh<Scalar, Index>> Mesh<Scalar, Index>::build_strided(
+    const CoordinateScalar* coordinates, std::size_t vertex_count, std::size_t stride_bytes,
+    const Index* triangle_indices, std::size_t index_count, const BuildOptions& options) {
+  static_assert(std::is_floating_point<CoordinateScalar>::value,
+                "strided coordinates are float or double");
+  if (coordinates == nullptr && vertex_count != 0) {
+    return detail::failure(Error::invalid_argument, "the coordinate pointer is null");
+  }
+  if (stride_bytes < 3 * sizeof(CoordinateScalar)) {
+    return detail::failure(Error::invalid_argument, "stride_bytes ", stride_bytes,
+                           " is smaller than three coordinates (", 3 * sizeof(CoordinateScalar), ")");
+  }
+  const auto* base = reinterpret_cast<const unsigned char*>(coordinates);
+  auto position = [base, stride_bytes](std::size_t i) {
+    std::array<CoordinateScalar, 3> p{};
+    std::memcpy(p.data(), base + i * stride_bytes, sizeof p);  // no alignment assumed
+    return p;
+  };
+  return build_from_accessor(vertex_count, position, triangle_indices, index_count, options);
+}
+
+template <class Scalar, class Index>
+std::array<Scalar, 3> Mesh<Scalar, Index>::position(Index vertex) const {
+  const std::size_t v = static_cast<std::size_t>(vertex);
+  return {position_[3 * v], position_[3 * v + 1], position_[3 * v + 2]};
+}
+
+template <class Scalar, class Index>
+std::array<Index, 3> Mesh<Scalar, Index>::face_vertices(std::size_t face) const {
+  return {static_cast<Index>(corner(face, 0)), static_cast<Index>(corner(face, 1)),
+          static_cast<Index>(corner(face, 2))};
+}
+
+template <class Scalar, class Index>
+bool Mesh<Scalar, Index>::contains(Index vertex) const noexcept {
+  if constexpr (std::is_signed<Index>::value) {
+    if (vertex < 0) return false;
+  }
+  return static_cast<unsigned long long>(vertex) < vertex_count_;
+}
+
+template <class Scalar, class Index>
+Index Mesh<Scalar, Index>::canonical_vertex(Index vertex) const {
+  BILATERAL_MAP_ASSERT(contains(vertex));
+  return canonical_.empty() ? vertex : static_cast<Index>(canonical_[static_cast<std::size_t>(vertex)]);
+}
+
+template <class Scalar, class Index>
+std::size_t Mesh<Scalar, Index>::component_of(Index vertex) const {
+  return vertex_component_[static_cast<std::size_t>(canonical_vertex(vertex))];
+}
+
+// ---------------------------------------------------------------------------- geodesics ----
+
+namespace detail {
+
+template <class Scalar>
+void IndexedHeap<Scalar>::push_or_decrease(id vertex, Scalar key) {
+  const id slot = slot_[vertex];
+  if (slot == no_id) {
+    entries_.push_back(Entry{key, vertex});
+    slot_[vertex] = static_cast<id>(entries_.size() - 1);
+    sift_up(entries_.size() - 1);
+  } else if (key < entries_[slot].key) {
+    entries_[slot].key = key;
+    sift_up(slot);
+  }
+}
+
+template <class Scalar>
+typename IndexedHeap<Scalar>::Entry IndexedHeap<Scalar>::pop() {
+  const Entry top = entries_.front();
+  slot_[top.vertex] = no_id;
+  const Entry last = entries_.back();
+  entries_.pop_back();
+  if (!entries_.empty()) {
+    place(0, last);
+    sift_down(0);
+  }
+  return top;
+}
+
+template <class Scalar>
+void IndexedHeap<Scalar>::clear() {
+  for (const Entry& entry : entries_) slot_[entry.vertex] = no_id;
+  entries_.clear();
+}
+
+// Ties on the key are broken by vertex id, so the settle order (and with it every path and
+// every sum) is the same whatever happened before.
+template <class Scalar>
+inline bool heap_less(const typename IndexedHeap<Scalar>::Entry& a,
+                      const typename IndexedHeap<Scalar>::Entry& b) {
+  return a.key < b.key || (a.key == b.key && a.vertex < b.vertex);
+}
+
+template <class Scalar>
+void IndexedHeap<Scalar>::sift_up(std::size_t slot) {
+  const Entry entry = entries_[slot];
+  while (slot > 0) {
+    const std::size_t parent = (slot - 1) / 2;
+    if (!heap_less<Scalar>(entry, entries_[parent])) break;
+    place(slot, entries_[parent]);
+    slot = parent;
+  }
+  place(slot, entry);
+}
+
+template <class Scalar>
+void IndexedHeap<Scalar>::sift_down(std::size_t slot) {
+  const Entry entry = entries_[slot];
+  const std::size_t size = entries_.size();
+  for (;;) {
+    std::size_t child = 2 * slot + 1;
+    if (child >= size) break;
+    if (child + 1 < size && heap_less<Scalar>(entries_[child + 1], entries_[child])) ++child;
+    if (!heap_less<Scalar>(entries_[child], entry)) break;
+    place(slot, entries_[child]);
+    slot = child;
+  }
+  place(slot, entry);
+}
+
+template <class Scalar>
+inline Scalar face_mean(Scalar a, Scalar b, Scalar c) {
+  return (a + b + c) / Scalar(3);
+}
+
+// Validates a caller's vertex and returns its internal id (the canonical vertex).
+template <class Scalar, class Index>
+Status checked_vertex(const Mesh<Scalar, Index>& mesh, Index vertex, const char* role, id& out) {
+  if (!mesh.contains(vertex)) {
+    return failure(Error::index_out_of_range, role, " vertex ", vertex,
+                   " is out of range: the mesh has ", mesh.vertex_count(), " vertices");
+  }
+  out = static_cast<id>(mesh.canonical_vertex(vertex));
+  return {};
+}
+
+}  // namespace detail
+
+template <class Scalar, class Index>
+GeodesicSolver<Scalar, Index>::GeodesicSolver(const Mesh<Scalar, Index>& mesh)
+    : mesh_(&mesh),
+      distance_(mesh.vertex_count()),
+      predecessor_(mesh.vertex_count()),
+      stamp_(mesh.vertex_count(), 0),
+      face_stamp_(mesh.face_count(), 0) {
+  heap_.resize(mesh.vertex_count());
+  settled_.reserve(mesh.vertex_count());
+}
+
+template <class Scalar, class Index>
+void GeodesicSolver<Scalar, Index>::next_generation() {
+  if (++generation_ == 0) {  // the stamps wrapped: clear them once every 2^32 runs
+    std::fill(stamp_.begin(), stamp_.end(), 0u);
+    std::fill(face_stamp_.begin(), face_stamp_.end(), 0u);
+    generation_ = 1;
+  }
+}
+
+template <class Scalar, class Index>
+void GeodesicSolver<Scalar, Index>::run_ids(const detail::id* sources, std::size_t source_count,
+                                            Scalar bound) {
+  next_generation();
+  settled_.clear();
+  const Mesh<Scalar, Index>& mesh = *mesh_;
+  for (std::size_t i = 0; i < source_count; ++i) {
+    const detail::id s = sources[i];
+    if (stamp_[s] == generation_) continue;
+    stamp_[s] = generation_;
+    distance_[s] = 0;
+    predecessor_[s] = detail::no_id;
+    heap_.push_or_decrease(s, 0);
+  }
+  while (!heap_.empty()) {
+    const auto top = heap_.pop();
+    if (top.key > bound) {
+      // Beyond the bound: forget the tentative distances so they read as infinity.
+      stamp_[top.vertex] = generation_ - 1;
+      while (!heap_.empty()) stamp_[heap_.pop().vertex] = generation_ - 1;
+      break;
+    }
+    settled_.push_back(top.vertex);
+    for (const auto* arc = mesh.arcs_begin(top.vertex), *end = mesh.arcs_end(top.vertex); arc != end; ++arc) {
+      const Scalar candidate = top.key + arc->length;
+      const detail::id u = arc->to;
+      if (stamp_[u] != generation_) {
+        stamp_[u] = generation_;
+      } else if (!(candidate < distance_[u])) {
+        continue;
+      }
+      distance_[u] = candidate;
+      predecessor_[u] = top.vertex;
+      heap_.push_or_decrease(u, candidate);
+    }
+  }
+}
+
+template <class Scalar, class Index>
+Status GeodesicSolver<Scalar, Index>::run(const Index* sources, std::size_t source_count,
+                                          Scalar bound) {
+  if (source_count == 0 || sources == nullptr) {
+    return detail::failure(Error::invalid_argument, "a geodesic search needs at least one source");
+  }
+  if (std::isnan(bound) || bound < 0) {
+    return detail::failure(Error::invalid_argument, "the distance bound must be >= 0, got ", bound);
+  }
+  std::vector<detail::id> ids(source_count);
+  for (std::size_t i = 0; i < source_count; ++i) {
+    Status status = detail::checked_vertex(*mesh_, sources[i], "source", ids[i]);
+    if (!status) return status;
+  }
+  run_ids(ids.data(), ids.size(), bound);
+  return {};
+}
+
+template <class Scalar, class Index>
+Scalar GeodesicSolver<Scalar, Index>::distance(Index vertex) const {
+  BILATERAL_MAP_ASSERT(mesh_->contains(vertex));
+  return distance_id(static_cast<detail::id>(mesh_->canonical_vertex(vertex)));
+}
+
+template <class Scalar, class Index>
+std::vector<Index> GeodesicSolver<Scalar, Index>::path_to(Index target) const {
+  std::vector<Index> path;
+  detail::id v = static_cast<detail::id>(mesh_->canonical_vertex(target));
+  if (!(distance_id(v) < detail::infinity<Scalar>())) return path;
+  for (; v != detail::no_id; v = predecessor_id(v)) path.push_back(static_cast<Index>(v));
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+namespace detail {
+
+// Welded-away vertices are not in the graph; they take their canonical vertex's value.
+template <class Scalar, class Index, class T>
+void copy_to_welded(const Mesh<Scalar, Index>& mesh, T* per_vertex) {
+  for (const auto& [vertex, canonical] : mesh.welded()) per_vertex[vertex] = per_vertex[canonical];
+}
+
+}  // namespace detail
+
+template <class Scalar, class Index>
+Result<std::vector<Scalar>> geodesic_distances(const Mesh<Scalar, Index>& mesh,
+                                               const std::vector<Index>& sources, Scalar bound) {
+  GeodesicSolver<Scalar, Index> solver(mesh);
+  Status status = solver.run(sources.data(), sources.size(), bound);
+  if (!status) return status;
+  std::vector<Scalar> out(mesh.vertex_count());
+  for (std::size_t v = 0; v < out.size(); ++v) out[v] = solver.distance_id(static_cast<detail::id>(v));
+  detail::copy_to_welded(mesh, out.data());
+  return out;
+}
+
+template <class Scalar, class Index>
+Result<std::vector<Index>> shortest_path(const Mesh<Scalar, Index>& mesh, Index source,
+                                         Index target) {
+  detail::id t = 0;
+  Status status = detail::checked_vertex(mesh, target, "target", t);
+  if (!status) return status;
+  GeodesicSolver<Scalar, Index> solver(mesh);
+  status = solver.run(source);
+  if (!status) return status;
+  return solver.path_to(target);
+}
+
+template <class Scalar, class Index>
+std::vector<Scalar> face_values(const Mesh<Scalar, Index>& mesh,
+                                const std::vector<Scalar>& vertex_values) {
+  BILATERAL_MAP_ASSERT(vertex_values.size() == mesh.vertex_count());
+  std::vector<Scalar> out(mesh.face_count());
+  for (std::size_t f = 0; f < out.size(); ++f) {
+    out[f] = detail::face_mean(vertex_values[mesh.corner(f, 0)], vertex_values[mesh.corner(f, 1)],
+                               vertex_values[mesh.corner(f, 2)]);
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------- sampling -----
+
+namespace detail {
+
+// Runs `work(worker, item)` for items 0..count-1 on `threads` workers (the caller's thread
+// is worker 0). Items are handed out one at a time; each item's result depends only on the
+// item, so the split never changes a bit. Progress is reported from the caller's thread.
+inline unsigned worker_count(const BatchOptions& options, std::size_t items) {
+  const unsigned threads = options.threads == 0
+                               ? std::max(1u, std::thread::hardware_concurrency())
+                               : options.threads;
+  return static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(items, 1)));
+}
+
+template <class Work>
+Status parallel_for(std::size_t count, const BatchOptions& options, Work&& work) {
+  const unsigned threads = worker_count(options, count);
+  std::atomic<std::size_t> next{0}, done{0};
+  std::atomic<bool> cancelled{false};
+  auto worker = [&](unsigned w) {
+    for (std::size_t item; !cancelled.load(std::memory_order_relaxed) &&
+                           (item = next.fetch_add(1, std::memory_order_relaxed)) < count;) {
+      work(w, item);
+      done.fetch_add(1, std::memory_order_release);
+      if (w == 0 && options.progress && !options.progress(done.load(std::memory_order_acquire), count)) {
+        cancelled.store(true);
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  pool.reserve(threads - 1);
+  for (unsigned w = 1; w < threads; ++w) pool.emplace_back(worker, w);
+  worker(0);
+  for (auto& t : pool) t.join();
+  if (cancelled.load()) return failure(Error::cancelled, "cancelled by the progress callback");
+  if (options.progress && !options.progress(count, count)) {
+    return failure(Error::cancelled, "cancelled by the progress callback");
+  }
+  return {};
+}
+
+// Fills row i of the fields from a finished full run of the solver.
+template <class Scalar, class Index>
+void store_field(GeodesicSolver<Scalar, Index>& solver, GeodesicFields<Scalar, Index>& fields,
+                 std::size_t i) {
+  const Mesh<Scalar, Index>& mesh = solver.mesh();
+  const std::size_t nv = fields.vertex_count, nf = fields.face_count;
+  Scalar* dist = fields.vertex_distance.data() + i * nv;
+  id* pred = fields.predecessor.data() + i * nv;
+  for (std::size_t v = 0; v < nv; ++v) {
+    dist[v] = solver.distance_id(static_cast<id>(v));
+    pred[v] = solver.predecessor_id(static_cast<id>(v));
+  }
+  copy_to_welded(mesh, dist);
+  copy_to_welded(mesh, pred);
+  Scalar* face = fields.face_distance.data() + i * nf;
+  for (std::size_t f = 0; f < nf; ++f) {
+    face[f] = face_mean(dist[mesh.corner(f, 0)], dist[mesh.corner(f, 1)], dist[mesh.corner(f, 2)]);
+  }
+  // A face enters the order when its first corner settles: the order is by nearest corner.
+  id* order = fields.face_order.data() + i * nf;
+  std::size_t size = 0;
+  for (const id v : solver.settled()) {
+    for (const id* f = mesh.faces_begin(v); f != mesh.faces_end(v); ++f) {
+      if (solver.mark_face(*f)) order[size++] = *f;
+    }
+  }
+  fields.face_order_size[i] = size;
+}
+
+template <class Scalar, class Index>
+GeodesicFields<Scalar, Index> empty_fields(const Mesh<Scalar, Index>& mesh, std::size_t count) {
+  GeodesicFields<Scalar, Index> fields;
+  fields.vertex_count = mesh.vertex_count();
+  fields.face_count = mesh.face_count();
+  fields.sources.resize(count);
+  fields.vertex_distance.resize(count * fields.vertex_count);
+  fields.predecessor.resize(count * fields.vertex_count);
+  fields.face_distance.resize(count * fields.face_count);
+  fields.face_order.resize(count * fields.face_count);
+  fields.face_order_size.resize(count);
+  return fields;
+}
+
+template <class Scalar, class Index>
+Status check_field_memory(const Mesh<Scalar, Index>& mesh, std::size_t count) {
+  const double bytes = static_cast<double>(count) *
+                       (static_cast<double>(mesh.vertex_count()) * (sizeof(Scalar) + sizeof(id)) +
+                        static_cast<double>(mesh.face_count()) * (sizeof(Scalar) + sizeof(id)));
+  if (bytes > static_cast<double>(std::numeric_limits<std::size_t>::max()) / 2) {
+    return failure(Error::too_large, count, " distance fields on ", mesh.vertex_count(),
+                   " vertices do not fit in memory");
+  }
+  return {};
+}
+
+}  // namespace detail
+
+template <class Scalar, class Index>
+Scalar GeodesicFields<Scalar, Index>::largest_distance() const {
+  Scalar largest = 0;
+  for (const Scalar d : vertex_distance) {
+    if (d < detail::infinity<Scalar>() && d > largest) largest = d;
+  }
+  return largest;
+}
+
+template <class Scalar, class Index>
+std::vector<Index> GeodesicFields<Scalar, Index>::path(std::size_t i, Index target) const {
+  std::vector<Index> out;
+  detail::id v = static_cast<detail::id>(target);
+  if (!(distances(i)[v] < detail::infinity<Scalar>())) return out;
+  const detail::id* pred = predecessor.data() + i * vertex_count;
+  for (; v != detail::no_id; v = pred[v]) out.push_back(static_cast<Index>(v));
+  std::reverse(out.begin(), out.end());
+  return out;
+}
+
+template <class Scalar, class Index>
+Result<GeodesicFields<Scalar, Index>> geodesic_fields(const Mesh<Scalar, Index>& mesh,
+                                                      const std::vector<Index>& points,
+                                                      const BatchOptions& options) {
+  if (points.empty()) return detail::failure(Error::invalid_argument, "no points were given");
+  Status status = detail::check_field_memory(mesh, points.size());
+  if (!status) return status;
+  auto fields = detail::empty_fields(mesh, points.size());
+  std::vector<detail::id> ids(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    status = detail::checked_vertex(mesh, points[i], ("point " + std::to_string(i) + ":").c_str(), ids[i]);
+    if (!status) return status;
+    fields.sources[i] = static_cast<Index>(ids[i]);
+  }
+  std::vector<GeodesicSolver<Scalar, Index>> solvers(detail::worker_count(options, points.size()),
+                                                     GeodesicSolver<Scalar, Index>(mesh));
+  status = detail::parallel_for(points.size(), options, [&](unsigned w, std::size_t i) {
+    solvers[w].run_ids(&ids[i], 1, detail::infinity<Scalar>());
+    detail::store_field(solvers[w], fields, i);
+  });
+  if (!status) return status;
+  return fields;
+}
+
+template <class Scalar, class Index>
+Result<GeodesicFields<Scalar, Index>> farthest_point_fields(const Mesh<Scalar, Index>& mesh,
+                                                            std::size_t count,
+                                                            const SamplingOptions& options) {
+  if (count == 0) return detail::failure(Error::invalid_argument, "asked for 0 samples");
+  detail::id seed = 0;
+  if (options.seed >= 0) {
+    if (static_cast<unsigned long long>(options.seed) >= mesh.vertex_count()) {
+      return detail::failure(Error::index_out_of_range, "seed vertex ", options.seed,
+                             " is out of range: the mesh has ", mesh.vertex_count(), " vertices");
+    }
+    seed = static_cast<detail::id>(mesh.canonical_vertex(static_cast<Index>(options.seed)));
+    if (mesh.faces_begin(seed) == mesh.faces_end(seed)) {
+      return detail::failure(Error::invalid_argument, "seed vertex ", options.seed, " is in no face");
+    }
+  } else {
+    // The lowest vertex of the component with the most area.
+    std::vector<double> area(mesh.component_count(), 0.0);
+    std::vector<detail::id> lowest(mesh.component_count(), detail::no_id);
+    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+      area[mesh.component_of(static_cast<Index>(mesh.corner(f, 0)))] += static_cast<double>(mesh.face_area(f));
+    }
+    for (std::size_t v = mesh.vertex_count(); v-- > 0;) {
+      const std::size_t c = mesh.component_of(static_cast<Index>(v));
+      if (c < lowest.size() && mesh.faces_begin(static_cast<detail::id>(v)) != mesh.faces_end(static_cast<detail::id>(v))) lowest[c] = static_cast<detail::id>(v);
+    }
+    const std::size_t best = static_cast<std::size_t>(std::max_element(area.begin(), area.end()) - area.begin());
+    seed = lowest[best];
+  }
+  Status status = detail::check_field_memory(mesh, count);
+  if (!status) return status;
+  auto fields = detail::empty_fields(mesh, count);
+  GeodesicSolver<Scalar, Index> solver(mesh);
+  std::vector<Scalar> nearest(mesh.vertex_count(), detail::infinity<Scalar>());
+  detail::id sample = seed;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (options.batch.progress && !options.batch.progress(i, count)) {
+      return detail::failure(Error::cancelled, "cancelled by the progress callback");
+    }
+    fields.sources[i] = static_cast<Index>(sample);
+    solver.run_ids(&sample, 1, detail::infinity<Scalar>());
+    detail::store_field(solver, fields, i);
+    // Next: the vertex of the seed's component farthest from every sample so far.
+    const Scalar* dist = fields.distances(i);
+    Scalar farthest = -1;
+    detail::id next = detail::no_id;
+    for (const detail::id v : solver.settled()) {
+      nearest[v] = std::min(nearest[v], dist[v]);
+      if (nearest[v] > farthest || (nearest[v] == farthest && v < next)) {
+        farthest = nearest[v];
+        next = v;
+      }
+    }
+    if (i + 1 < count && !(farthest > 0)) {
+      return detail::failure(Error::invalid_argument, "asked for ", count,
+                             " samples, but the sampled component has only ", i + 1,
+                             " distinct vertices");
+    }
+    sample = next;
+  }
+  if (options.batch.progress && !options.batch.progress(count, count)) {
+    return detail::failure(Error::cancelled, "cancelled by the progress callback");
+  }
+  return fields;
+}
+
+// ---------------------------------------------------------------------------- descriptor ---
+
+namespace detail {
+
+inline Status check_descriptor_options(const DescriptorOptions& options) {
+  if (options.bins == 0 || options.bins > (1u << 20)) {
+    return failure(Error::invalid_argument, "bins must be between 1 and 1048576, got ", options.bins);
+  }
+  if (!(options.theta > 0) || !std::isfinite(options.theta)) {
+    return failure(Error::invalid_argument, "theta must be finite and > 0, got ", options.theta);
+  }
+  if (!(options.tau > 0) || !std::isfinite(options.tau)) {
+    return failure(Error::invalid_argument, "tau must be finite and > 0, got ", options.tau);
+  }
+  return {};
+}
+
+template <class Scalar, class Index>
+Status check_face_property(const Mesh<Scalar, Index>& mesh, const std::vector<Scalar>* property) {
+  if (property == nullptr) return {};
+  if (property->size() != mesh.face_count()) {
+    return failure(Error::invalid_argument, "the face property has ", property->size(),
+                   " values for ", mesh.face_count(), " faces (use face_property_from_faces)");
+  }
+  return {};
+}
+
+// The faces within `radius` of source i: a prefix of its face order.
+template <class Scalar, class Index>
+std::size_t faces_within(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields,
+                         std::size_t i, Scalar radius) {
+  const id* order = fields.face_order.data() + i * fields.face_count;
+  const Scalar* dist = fields.distances(i);
+  auto nearest_corner = [&](id f) {
+    return std::min({dist[mesh.corner(f, 0)], dist[mesh.corner(f, 1)], dist[mesh.corner(f, 2)]});
+  };
+  const id* end = std::partition_point(order, order + fields.face_order_size[i],
+                                       [&](id f) { return nearest_corner(f) <= radius; });
+  return static_cast<std::size_t>(end - order);
+}
+
+// Calls visit(face, bin) for every face of the ROI of the ordered pair (sources i, j) and
+// returns the state of the map (defined here means "has a region"; its sum decides later).
+// This is the one place where the paper's ROI (Section 3, Figures 2, 3 and 6) is computed.
+template <class Scalar, class Index, class Visit>
+MapState for_each_roi_face(const Mesh<Scalar, Index>& mesh,
+                           const GeodesicFields<Scalar, Index>& fields, std::size_t i,
+                           std::size_t j, const DescriptorOptions& options,
+                           GeodesicSolver<Scalar, Index>& solver, std::vector<id>& path,
+                           Visit&& visit) {
+  const id p = static_cast<id>(fields.sources[i]), q = static_cast<id>(fields.sources[j]);
+  if (p == q) return MapState::same_point;
+  const Scalar delta = fields.distances(i)[q];
+  if (!(delta < infinity<Scalar>())) return MapState::unreachable;
+  if (!(delta > 0)) return MapState::same_point;
+  const Scalar* dp = fields.face_distances(i);
+  const Scalar* dq = fields.face_distances(j);
+  const Scalar bins = static_cast<Scalar>(options.bins);
+  const std::size_t last_bin = options.bins - 1;
+  auto bin_of = [&](Scalar d) {
+    return static_cast<std::uint32_t>(std::min(static_cast<std::size_t>(d / delta * bins), last_bin));
+  };
+  auto in_filter = [&](id f) { return dp[f] <= delta && dq[f] <= delta; };  // Figure 6 (b)
+
+  if (options.region == Region::path) {
+    // Figure 2: distance to the shortest path, by a multi-source search from its vertices.
+    path.clear();
+    const id* pred = fields.predecessor.data() + i * fields.vertex_count;
+    for (id v = q; v != no_id; v = pred[v]) path.push_back(v);
+    // A face with corner mean <= w has its nearest corner within w, and its farthest within
+    // w plus one edge (distances change by at most an edge length along an edge): searching
+    // to w + longest edge gives every corner that can matter its exact distance.
+    const Scalar width = static_cast<Scalar>(options.theta) * delta;
+    solver.run_ids(path.data(), path.size(), width + mesh.longest_edge());
+    for (const id v : solver.settled()) {
+      for (const id* f = mesh.faces_begin(v); f != mesh.faces_end(v); ++f) {
+        if (!solver.mark_face(*f)) continue;
+        const Scalar to_path = face_mean(solver.distance_id(mesh.corner(*f, 0)),
+                                         solver.distance_id(mesh.corner(*f, 1)),
+                                         solver.distance_id(mesh.corner(*f, 2)));
+        if (to_path <= width && in_filter(*f)) visit(*f, bin_of(dp[*f]));
+      }
+    }
+  } else {
+    // Figure 3 and eq. (1). The filtered region lies within delta of both p and q, so the
+    // shorter of the two face prefixes holds every candidate.
+    const std::size_t near_p = faces_within(mesh, fields, i, delta);
+    const std::size_t near_q = faces_within(mesh, fields, j, delta);
+    const std::size_t from = near_p <= near_q ? i : j;
+    const id* order = fields.face_order.data() + from * fields.face_count;
+    const std::size_t count = std::min(near_p, near_q);
+    const Scalar tau = static_cast<Scalar>(options.tau);
+    for (std::size_t k = 0; k < count; ++k) {
+      const id f = order[k];
+      if (in_filter(f) && std::abs(dp[f] + dq[f] - delta) / delta < tau) visit(f, bin_of(dp[f]));
+    }
+  }
+  return MapState::defined;
+}
+
+// Sums the property into bins and divides by the total (paper Section 3, "normalization").
+template <class Scalar>
+MapState normalize(Scalar* bins, std::size_t count, MapState state) {
+  if (state != MapState::defined) {
+    std::fill(bins, bins + count, Scalar(0));
+    return state;
+  }
+  Scalar total = 0;
+  for (std::size_t k = 0; k < count; ++k) total += bins[k];
+  if (!(total != 0) || !std::isfinite(total)) {
+    std::fill(bins, bins + count, Scalar(0));
+    return MapState::empty_region;
+  }
+  for (std::size_t k = 0; k < count; ++k) bins[k] /= total;
+  return MapState::defined;
+}
+
+template <class Scalar, class Index>
+MapState bilateral_histogram(const Mesh<Scalar, Index>& mesh,
+                             const GeodesicFields<Scalar, Index>& fields, std::size_t i,
+                             std::size_t j, const DescriptorOptions& options,
+                             const std::vector<Scalar>& property,
+                             GeodesicSolver<Scalar, Index>& solver, std::vector<id>& path,
+                             Scalar* bins) {
+  std::fill(bins, bins + options.bins, Scalar(0));
+  const MapState state = for_each_roi_face(mesh, fields, i, j, options, solver, path,
+                                           [&](id f, std::uint32_t bin) { bins[bin] += property[f]; });
+  return normalize(bins, options.bins, state);
+}
+
+template <class Scalar, class Index>
+Result<GeodesicFields<Scalar, Index>> pair_fields(const Mesh<Scalar, Index>& mesh, Index p,
+                                                  Index q) {
+  id checked = 0;
+  Status status = checked_vertex(mesh, p, "p", checked);
+  if (status) status = checked_vertex(mesh, q, "q", checked);
+  if (!status) return status;
+  return geodesic_fields(mesh, std::vector<Index>{p, q});
+}
+
+}  // namespace detail
+
+template <class Scalar, class Index>
+Result<std::vector<Scalar>> face_property_from_faces(const Mesh<Scalar, Index>& mesh,
+                                                     const Scalar* per_input_face,
+                                                     std::size_t count) {
+  if (count != mesh.report().input_faces || per_input_face == nullptr) {
+    return detail::failure(Error::invalid_argument, "the face property has ", count,
+                           " values, but the mesh was built from ", mesh.report().input_faces, " faces");
+  }
+  std::vector<Scalar> out(mesh.face_count());
+  for (std::size_t f = 0; f < out.size(); ++f) {
+    out[f] = per_input_face[mesh.input_face(f)];
+    if (!std::isfinite(out[f])) {
+      return detail::failure(Error::invalid_argument, "the face property of face ",
+                             mesh.input_face(f), " is not finite");
+    }
+  }
+  return out;
+}
+
+template <class Scalar, class Index>
+Result<std::vector<Scalar>> face_property_from_vertices(const Mesh<Scalar, Index>& mesh,
+                                                        const Scalar* per_vertex,
+                                                        std::size_t count) {
+  if (count != mesh.vertex_count() || per_vertex == nullptr) {
+    return detail::failure(Error::invalid_argument, "the vertex property has ", count,
+                           " values, but the mesh has ", mesh.vertex_count(), " vertices");
+  }
+  for (std::size_t v = 0; v < count; ++v) {
+    if (!std::isfinite(per_vertex[v])) {
+      return detail::failure(Error::invalid_argument, "the vertex property of vertex ", v, " is not finite");
+    }
+  }
+  return face_values(mesh, std::vector<Scalar>(per_vertex, per_vertex + count));
+}
+
+template <class Scalar, class Index>
+Result<Descriptor<Scalar>> bilateral_map(const Mesh<Scalar, Index>& mesh, Index p, Index q,
+                                         const DescriptorOptions& options,
+                                         const std::vector<Scalar>* face_property) {
+  Status status = detail::check_descriptor_options(options);
+  if (status) status = detail::check_face_property(mesh, face_property);
+  if (!status) return status;
+  auto fields = detail::pair_fields(mesh, p, q);
+  if (!fields) return fields.status();
+  GeodesicSolver<Scalar, Index> solver(mesh);
+  std::vector<detail::id> path;
+  Descriptor<Scalar> out;
+  out.bins.resize(options.bins);
+  out.state = detail::bilateral_histogram(mesh, *fields, 0, 1, options,
+                                          face_property ? *face_property : mesh.face_areas(),
+                                          solver, path, out.bins.data());
+  return out;
+}
+
+template <class Scalar, class Index>
+Result<RegionOfInterest<Scalar, Index>> bilateral_region(const Mesh<Scalar, Index>& mesh,
+                                                         Index p, Index q,
+                                                         const DescriptorOptions& options) {
+  Status status = detail::check_descriptor_options(options);
+  if (!status) return status;
+  auto fields = detail::pair_fields(mesh, p, q);
+  if (!fields) return fields.status();
+  GeodesicSolver<Scalar, Index> solver(mesh);
+  std::vector<detail::id> path;
+  RegionOfInterest<Scalar, Index> roi;
+  roi.state = detail::for_each_roi_face(mesh, *fields, 0, 1, options, solver, path,
+                                        [&](detail::id f, std::uint32_t bin) {
+                                          roi.faces.push_back(f);
+                                          roi.face_bins.push_back(bin);
+                                        });
+  if (roi.state == MapState::defined && roi.faces.empty()) roi.state = MapState::empty_region;
+  roi.delta = fields->distances(0)[static_cast<std::size_t>(fields->sources[1])];
+  if (roi.state != MapState::unreachable) roi.path = fields->path(0, fields->sources[1]);
+  return roi;
+}
+
+// ---------------------------------------------------------------------------- batch --------
+
+template <class Scalar, class Index>
+Result<MapSet<Scalar, Index>> bilateral_maps(const Mesh<Scalar, Index>& mesh,
+                                             const GeodesicFields<Scalar, Index>& fields,
+                                             const DescriptorOptions& options,
+                                             const BatchOptions& batch,
+                                             const std::vector<Scalar>* face_property) {
+  Status status = detail::check_descriptor_options(options);
+  if (status) status = detail::check_face_property(mesh, face_property);
+  if (!status) return status;
+  if (fields.vertex_count != mesh.vertex_count() || fields.face_count != mesh.face_count()) {
+    return detail::failure(Error::invalid_argument, "the fields were computed on another mesh (",
+                           fields.vertex_count, " vertices, ", fields.face_count, " faces)");
+  }
+  const std::size_t n = fields.size();
+  if (n < 2) return detail::failure(Error::invalid_argument, "bilateral maps need at least 2 points, got ", n);
+  MapSet<Scalar, Index> maps;
+  maps.points = fields.sources;
+  maps.bins = options.bins;
+  maps.values.assign(n * (n - 1) * options.bins, Scalar(0));
+  maps.states.assign(n * (n - 1), MapState::empty_region);
+  const std::vector<Scalar>& property = face_property ? *face_property : mesh.face_areas();
+  const unsigned workers = detail::worker_count(batch, n);
+  std::vector<GeodesicSolver<Scalar, Index>> solvers(workers, GeodesicSolver<Scalar, Index>(mesh));
+  std::vector<std::vector<detail::id>> paths(workers);
+  // One row (all pairs (i, *)) per work item.
+  status = detail::parallel_for(n, batch, [&](unsigned w, std::size_t i) {
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j == i) continue;
+      const std::size_t k = maps.pair_index(i, j);
+      maps.states[k] = detail::bilateral_histogram(mesh, fields, i, j, options, property, solvers[w],
+                                                   paths[w], maps.values.data() + k * options.bins);
+    }
+  });
+  if (!status) return status;
+  return maps;
+}
+
+template <class Scalar, class Index>
+Result<MapSet<Scalar, Index>> geodesic_maps(const Mesh<Scalar, Index>& mesh,
+                                            const GeodesicFields<Scalar, Index>& fields,
+                                            double scale, std::size_t bins,
+                                            Scalar radius_reference,
+                                            const std::vector<Scalar>* face_property) {
+  if (!(scale > 0) || !std::isfinite(scale)) {
+    return detail::failure(Error::invalid_argument, "scale must be finite and > 0, got ", scale);
+  }
+  if (bins == 0 || bins > (1u << 20)) {
+    return detail::failure(Error::invalid_argument, "bins must be between 1 and 1048576, got ", bins);
+  }
+  Status status = detail::check_face_property(mesh, face_property);
+  if (!status) return status;
+  if (!(radius_reference >= 0) || !std::isfinite(radius_reference)) {
+    return detail::failure(Error::invalid_argument, "radius_reference must be finite and >= 0");
+  }
+  const Scalar reference = radius_reference > 0 ? radius_reference : fields.largest_distance();
+  const Scalar radius = static_cast<Scalar>(scale) * reference;
+  const std::vector<Scalar>& property = face_property ? *face_property : mesh.face_areas();
+  MapSet<Scalar, Index> maps;
+  maps.points = fields.sources;
+  maps.bins = bins;
+  maps.pairwise = false;
+  maps.values.assign(fields.size() * bins, Scalar(0));
+  maps.states.assign(fields.size(), MapState::empty_region);
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    Scalar* out = maps.values.data() + i * bins;
+    if (radius > 0) {
+      const detail::id* order = fields.face_order.data() + i * fields.face_count;
+      const Scalar* dp = fields.face_distances(i);
+      const std::size_t count = detail::faces_within(mesh, fields, i, radius);
+      for (std::size_t k = 0; k < count; ++k) {
+        const detail::id f = order[k];
+        if (!(dp[f] <= radius)) continue;
+        const std::size_t bin = std::min(static_cast<std::size_t>(dp[f] / radius * static_cast<Scalar>(bins)), bins - 1);
+        out[bin] += property[f];
+      }
+    }
+    maps.states[i] = detail::normalize(out, bins, MapState::defined);
+  }
+  return maps;
+}
+
+}  // namespace v0_1
+}  // namespace bilateral_map
+
+#endif  // BILATERAL_MAP_HPP_INCLUDED

@@ -1,0 +1,29 @@
+include(doctest)
+
+add_executable(bilateral_map_tests
+  main.cpp test_mesh.cpp test_geodesics.cpp test_descriptor.cpp test_types.cpp test_io.cpp
+  test_single_include.cpp second_unit.cpp)
+target_link_libraries(bilateral_map_tests PRIVATE bilateral_map::bilateral_map bilateral_map_warnings doctest::doctest)
+target_compile_definitions(bilateral_map_tests PRIVATE BILATERAL_MAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+doctest_discover_tests(bilateral_map_tests)
+
+add_executable(bilateral_map_tests_no_exceptions no_exceptions.cpp)
+target_link_libraries(bilateral_map_tests_no_exceptions PRIVATE bilateral_map::bilateral_map bilateral_map_warnings doctest::doctest)
+target_compile_options(bilateral_map_tests_no_exceptions PRIVATE -fno-exceptions -fno-rtti)
+add_test(NAME no_exceptions COMMAND bilateral_map_tests_no_exceptions)
+
+# The header compiles alone under the strict flags, with and without exceptions.
+foreach(flavour strict no_exceptions)
+  add_library(header_alone_${flavour} OBJECT header_alone.cpp)
+  target_link_libraries(header_alone_${flavour} PRIVATE bilateral_map::bilateral_map bilateral_map_warnings)
+endforeach()
+target_compile_options(header_alone_no_exceptions PRIVATE -fno-exceptions -fno-rtti)
+
+# Consumers: through add_subdirectory, and through install + find_package.
+add_test(NAME consumer_add_subdirectory
+  COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumers
+          -DMODE=add_subdirectory -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
+add_test(NAME consumer_find_package
+  COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumers
+          -DMODE=find_package -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
+add_test(NAME single_include_in_sync COMMAND ${PROJECT_SOURCE_DIR}/scripts/sync_single_include.sh --check)

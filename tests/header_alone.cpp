@@ -1,0 +1,1 @@
+#include <bilateral_map/bilateral_map.hpp>

@@ -27,3 +27,14 @@ add_test(NAME consumer_find_package
   COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumers
           -DMODE=find_package -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
 add_test(NAME single_include_in_sync COMMAND ${PROJECT_SOURCE_DIR}/scripts/sync_single_include.sh --check)
+
+# On real meshes, when the shared dataset sits beside the checkout (as on CI machines).
+add_executable(reference_check reference_check.cpp)
+target_link_libraries(reference_check PRIVATE bilateral_map::bilateral_map bilateral_map_warnings)
+set(_bm_tosca "${PROJECT_SOURCE_DIR}/../shared/data/tosca5k")
+if(EXISTS "${_bm_tosca}/cat0.off")
+  foreach(region path fuzzy)
+    add_test(NAME tosca_reference_${region}
+      COMMAND reference_check ${_bm_tosca}/cat0.off ${_bm_tosca}/david0.off ${_bm_tosca}/horse5.off --features 12 --region ${region})
+  endforeach()
+endif()

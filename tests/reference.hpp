@@ -33,20 +33,20 @@ inline Graph make_graph(const std::vector<double>& xyz, const std::vector<std::u
   std::map<std::pair<std::uint32_t, std::uint32_t>, double> edges;
   auto length = [&](std::uint32_t a, std::uint32_t b) {
     double s = 0;
-    for (int k = 0; k < 3; ++k) s += (xyz[3 * b + k] - xyz[3 * a + k]) * (xyz[3 * b + k] - xyz[3 * a + k]);
+    for (std::size_t k = 0; k < 3; ++k) s += (xyz[3 * std::size_t{b} + k] - xyz[3 * std::size_t{a} + k]) * (xyz[3 * std::size_t{b} + k] - xyz[3 * std::size_t{a} + k]);
     return std::sqrt(s);
   };
   for (std::size_t f = 0; f + 2 < tris.size(); f += 3) {
     const std::array<std::uint32_t, 3> t = {tris[f], tris[f + 1], tris[f + 2]};
     g.faces.push_back(t);
     double u[3], v[3];
-    for (int k = 0; k < 3; ++k) {
-      u[k] = xyz[3 * t[1] + k] - xyz[3 * t[0] + k];
-      v[k] = xyz[3 * t[2] + k] - xyz[3 * t[0] + k];
+    for (std::size_t k = 0; k < 3; ++k) {
+      u[k] = xyz[3 * std::size_t{t[1]} + k] - xyz[3 * std::size_t{t[0]} + k];
+      v[k] = xyz[3 * std::size_t{t[2]} + k] - xyz[3 * std::size_t{t[0]} + k];
     }
     const double cx = u[1] * v[2] - u[2] * v[1], cy = u[2] * v[0] - u[0] * v[2], cz = u[0] * v[1] - u[1] * v[0];
     g.area.push_back(0.5 * std::sqrt(cx * cx + cy * cy + cz * cz));
-    for (int k = 0; k < 3; ++k) {
+    for (std::size_t k = 0; k < 3; ++k) {
       const std::uint32_t a = std::min(t[k], t[(k + 1) % 3]), b = std::max(t[k], t[(k + 1) % 3]);
       edges[{a, b}] = length(a, b);
     }

@@ -642,6 +642,77 @@ Result<MapSet<Scalar, Index>> geodesic_maps(const Mesh<Scalar, Index>& mesh,
                                             const std::vector<Scalar>* face_property = nullptr);
 
 // ============================================================================================
+// 9. Matching: correspondence by voting (paper Section 4.1)
+// ============================================================================================
+// Each bilateral map (p, q) of shape A votes for the point matches p->r and q->s implied by
+// its nearest map (r, s) of shape B under the L1 norm. Each feature of A takes the feature of
+// B with most votes; then each feature of B keeps only the A feature with most votes for it
+// (one-to-one). Matches are ranked by votes; ties go to the lower A feature index.
+
+template <class Scalar, class Index>
+struct Match {
+  Index a = 0;               // vertex of shape A
+  Index b = 0;               // vertex of shape B
+  std::size_t votes = 0;     // voting: the votes for this match; nearest matching: 0
+  Scalar distance = 0;       // nearest matching: L1 distance of the two descriptors; voting: 0
+  std::size_t feature_a = 0; // index of a in A's feature points
+  std::size_t feature_b = 0;
+};
+
+// The nearest descriptor of a set to a query under L1, exactly as a brute-force scan finds it
+// (smallest distance, then lowest index), but pruned: candidates are visited in order of a
+// one-dimensional key whose difference bounds the L1 distance from below, and each distance
+// stops accumulating once it exceeds the best so far.
+template <class Scalar>
+class NearestDescriptor {
+ public:
+  NearestDescriptor() = default;
+  template <class Index>
+  explicit NearestDescriptor(const MapSet<Scalar, Index>& set);
+  // (descriptor index in the set, L1 distance); (size_t(-1), +inf) if the set has no defined map.
+  std::pair<std::size_t, Scalar> nearest(const Scalar* query) const;
+  std::size_t size() const noexcept { return ids_.size(); }
+
+ private:
+  Scalar key_of(const Scalar* descriptor) const;
+  std::size_t bins_ = 0;
+  std::vector<Scalar> values_;   // defined descriptors, sorted by key, contiguous
+  std::vector<Scalar> keys_;
+  std::vector<std::size_t> ids_;
+};
+
+template <class Scalar, class Index>
+Result<std::vector<Match<Scalar, Index>>> vote_correspondence(const MapSet<Scalar, Index>& a,
+                                                              const MapSet<Scalar, Index>& b,
+                                                              const BatchOptions& batch = {});
+// The paper's single-point baseline: each feature of A takes the feature of B with the
+// nearest descriptor (geodesic maps); ranked by distance, ties by A feature index.
+template <class Scalar, class Index>
+Result<std::vector<Match<Scalar, Index>>> nearest_correspondence(const MapSet<Scalar, Index>& a,
+                                                                 const MapSet<Scalar, Index>& b);
+
+// ============================================================================================
+// 10. Retrieval: set-to-set distance (paper Section 4.2, eq. 5)
+// ============================================================================================
+
+// The signature of a shape: the bilateral maps of its `points` farthest-point samples.
+template <class Scalar, class Index>
+Result<MapSet<Scalar, Index>> retrieval_signature(const Mesh<Scalar, Index>& mesh,
+                                                  std::size_t points = 20,
+                                                  const DescriptorOptions& options = {},
+                                                  const BatchOptions& batch = {});
+// Eq. (5): sum over F1 of the distance to the nearest map of F2, plus the same from F2 to F1.
+// Undefined maps take no part; +inf when either set has no defined map.
+template <class Scalar, class Index>
+Result<Scalar> set_distance(const MapSet<Scalar, Index>& f1, const MapSet<Scalar, Index>& f2);
+
+// The collection ordered by increasing set distance to the query (ties: lower index).
+template <class Scalar, class Index>
+Result<std::vector<std::pair<std::size_t, Scalar>>> rank_collection(
+    const MapSet<Scalar, Index>& query, const std::vector<MapSet<Scalar, Index>>& collection,
+    const BatchOptions& batch = {});
+
+// ============================================================================================
 // Definitions
 // ============================================================================================
 
@@ -1919,6 +1990,233 @@ Result<MapSet<Scalar, Index>> geodesic_maps(const Mesh<Scalar, Index>& mesh,
     maps.states[i] = detail::normalize(out, bins, MapState::defined);
   }
   return maps;
+}
+
+// ---------------------------------------------------------------------------- matching -----
+
+namespace detail {
+
+template <class Scalar, class Index>
+Status check_comparable(const MapSet<Scalar, Index>& a, const MapSet<Scalar, Index>& b, bool pairwise) {
+  if (a.pairwise != pairwise || b.pairwise != pairwise) {
+    return failure(Error::invalid_argument, pairwise ? "voting needs bilateral (pairwise) map sets"
+                                                     : "nearest matching needs single-point map sets");
+  }
+  if (a.bins != b.bins) {
+    return failure(Error::invalid_argument, "the map sets have different bin counts (", a.bins, " and ", b.bins, ")");
+  }
+  return {};
+}
+
+}  // namespace detail
+
+// The key is the mass of the first half of the bins: |key(x) - key(y)| <= |x - y|_1.
+template <class Scalar>
+Scalar NearestDescriptor<Scalar>::key_of(const Scalar* descriptor) const {
+  Scalar key = 0;
+  for (std::size_t k = 0; k < bins_ / 2; ++k) key += descriptor[k];
+  return key;
+}
+
+template <class Scalar>
+template <class Index>
+NearestDescriptor<Scalar>::NearestDescriptor(const MapSet<Scalar, Index>& set) : bins_(set.bins) {
+  std::vector<std::pair<Scalar, std::size_t>> keyed;
+  for (std::size_t k = 0; k < set.descriptor_count(); ++k) {
+    if (set.states[k] == MapState::defined) keyed.push_back({key_of(set.descriptor(k)), k});
+  }
+  std::sort(keyed.begin(), keyed.end());
+  values_.resize(keyed.size() * bins_);
+  for (std::size_t r = 0; r < keyed.size(); ++r) {
+    keys_.push_back(keyed[r].first);
+    ids_.push_back(keyed[r].second);
+    std::copy(set.descriptor(keyed[r].second), set.descriptor(keyed[r].second) + bins_, values_.begin() + static_cast<std::ptrdiff_t>(r * bins_));
+  }
+}
+
+template <class Scalar>
+std::pair<std::size_t, Scalar> NearestDescriptor<Scalar>::nearest(const Scalar* query) const {
+  std::size_t best_id = static_cast<std::size_t>(-1);
+  Scalar best = detail::infinity<Scalar>();
+  if (ids_.empty()) return {best_id, best};
+  // Rounding can make the computed key gap exceed the computed L1 distance by a few ulps of
+  // the total mass (1): stop only past that slack, so pruning never drops the brute-force answer.
+  const Scalar slack = Scalar(64) * static_cast<Scalar>(bins_) * std::numeric_limits<Scalar>::epsilon();
+  const Scalar key = key_of(query);
+  auto distance_below = [&](std::size_t r, Scalar limit) {
+    const Scalar* x = values_.data() + r * bins_;
+    Scalar sum = 0;
+    std::size_t k = 0;
+    for (; k + 4 <= bins_; k += 4) {
+      sum += std::abs(query[k] - x[k]);
+      sum += std::abs(query[k + 1] - x[k + 1]);
+      sum += std::abs(query[k + 2] - x[k + 2]);
+      sum += std::abs(query[k + 3] - x[k + 3]);
+      if (sum > limit) return sum;  // partial sums only grow: it cannot win
+    }
+    for (; k < bins_; ++k) sum += std::abs(query[k] - x[k]);
+    return sum;
+  };
+  auto consider = [&](std::size_t r) {
+    const Scalar d = distance_below(r, best);
+    if (d < best || (d == best && ids_[r] < best_id)) {
+      best = d;
+      best_id = ids_[r];
+    }
+  };
+  // Walk outwards from the query's key, nearest key first, until both sides are out of reach.
+  std::size_t right = static_cast<std::size_t>(std::lower_bound(keys_.begin(), keys_.end(), key) - keys_.begin());
+  std::size_t left = right;  // candidates [left-1] and [right]
+  for (;;) {
+    const bool has_left = left > 0 && key - keys_[left - 1] <= best + slack;
+    const bool has_right = right < keys_.size() && keys_[right] - key <= best + slack;
+    if (!has_left && !has_right) break;
+    if (has_left && (!has_right || key - keys_[left - 1] <= keys_[right] - key)) {
+      consider(--left);
+    } else {
+      consider(right++);
+    }
+  }
+  return {best_id, best};
+}
+
+template <class Scalar, class Index>
+Result<std::vector<Match<Scalar, Index>>> vote_correspondence(const MapSet<Scalar, Index>& a,
+                                                              const MapSet<Scalar, Index>& b,
+                                                              const BatchOptions& batch) {
+  Status status = detail::check_comparable(a, b, true);
+  if (!status) return status;
+  const NearestDescriptor<Scalar> index(b);
+  const std::size_t na = a.points.size(), nb = b.points.size();
+  std::vector<std::size_t> nearest(a.descriptor_count(), static_cast<std::size_t>(-1));
+  // The nearest-map search is the hot loop; rows of A are independent.
+  status = detail::parallel_for(na, batch, [&](unsigned, std::size_t i) {
+    for (std::size_t k = i * (na - 1); k < (i + 1) * (na - 1); ++k) {
+      if (a.states[k] == MapState::defined) nearest[k] = index.nearest(a.descriptor(k)).first;
+    }
+  });
+  if (!status) return status;
+  std::vector<std::size_t> votes(na * nb, 0);
+  for (std::size_t k = 0; k < nearest.size(); ++k) {
+    if (nearest[k] == static_cast<std::size_t>(-1)) continue;
+    const auto [p, q] = a.pair_of(k);
+    const auto [r, s] = b.pair_of(nearest[k]);
+    ++votes[p * nb + r];
+    ++votes[q * nb + s];
+  }
+  // Each A feature's best B feature (ties: lower B index) ...
+  std::vector<std::size_t> choice(na, nb);
+  for (std::size_t i = 0; i < na; ++i) {
+    std::size_t best = 0;
+    for (std::size_t r = 0; r < nb; ++r) {
+      if (votes[i * nb + r] > best) {
+        best = votes[i * nb + r];
+        choice[i] = r;
+      }
+    }
+  }
+  // ... then, for each B feature, the A feature with most votes for it (ties: lower A index).
+  std::vector<std::size_t> owner(nb, na);
+  for (std::size_t i = 0; i < na; ++i) {
+    const std::size_t r = choice[i];
+    if (r == nb) continue;
+    if (owner[r] == na || votes[i * nb + r] > votes[owner[r] * nb + r]) owner[r] = i;
+  }
+  std::vector<Match<Scalar, Index>> matches;
+  for (std::size_t r = 0; r < nb; ++r) {
+    if (owner[r] == na) continue;
+    const std::size_t i = owner[r];
+    matches.push_back({a.points[i], b.points[r], votes[i * nb + r], Scalar(0), i, r});
+  }
+  std::sort(matches.begin(), matches.end(), [](const auto& x, const auto& y) {
+    return x.votes != y.votes ? x.votes > y.votes : x.feature_a < y.feature_a;
+  });
+  return matches;
+}
+
+template <class Scalar, class Index>
+Result<std::vector<Match<Scalar, Index>>> nearest_correspondence(const MapSet<Scalar, Index>& a,
+                                                                 const MapSet<Scalar, Index>& b) {
+  Status status = detail::check_comparable(a, b, false);
+  if (!status) return status;
+  const NearestDescriptor<Scalar> index(b);
+  std::vector<Match<Scalar, Index>> matches;
+  for (std::size_t i = 0; i < a.descriptor_count(); ++i) {
+    if (a.states[i] != MapState::defined) continue;
+    const auto [r, d] = index.nearest(a.descriptor(i));
+    if (r == static_cast<std::size_t>(-1)) continue;
+    matches.push_back({a.points[i], b.points[r], 0, d, i, r});
+  }
+  std::sort(matches.begin(), matches.end(), [](const auto& x, const auto& y) {
+    return x.distance != y.distance ? x.distance < y.distance : x.feature_a < y.feature_a;
+  });
+  return matches;
+}
+
+// ---------------------------------------------------------------------------- retrieval ----
+
+template <class Scalar, class Index>
+Result<MapSet<Scalar, Index>> retrieval_signature(const Mesh<Scalar, Index>& mesh,
+                                                  std::size_t points,
+                                                  const DescriptorOptions& options,
+                                                  const BatchOptions& batch) {
+  SamplingOptions sampling;
+  sampling.batch = batch;
+  auto fields = farthest_point_fields(mesh, points, sampling);
+  if (!fields) return fields.status();
+  return bilateral_maps(mesh, *fields, options, batch);
+}
+
+namespace detail {
+
+// One direction of eq. (5): the sum over `from` of the distance to the nearest map of `to`.
+template <class Scalar, class Index>
+Scalar directed_set_distance(const MapSet<Scalar, Index>& from, const NearestDescriptor<Scalar>& to) {
+  Scalar sum = 0;
+  for (std::size_t k = 0; k < from.descriptor_count(); ++k) {
+    if (from.states[k] == MapState::defined) sum += to.nearest(from.descriptor(k)).second;
+  }
+  return sum;
+}
+
+template <class Scalar, class Index>
+Scalar set_distance_indexed(const MapSet<Scalar, Index>& f1, const NearestDescriptor<Scalar>& index1,
+                            const MapSet<Scalar, Index>& f2, const NearestDescriptor<Scalar>& index2) {
+  if (index1.size() == 0 || index2.size() == 0) return infinity<Scalar>();
+  return directed_set_distance(f1, index2) + directed_set_distance(f2, index1);
+}
+
+}  // namespace detail
+
+template <class Scalar, class Index>
+Result<Scalar> set_distance(const MapSet<Scalar, Index>& f1, const MapSet<Scalar, Index>& f2) {
+  if (f1.bins != f2.bins) {
+    return detail::failure(Error::invalid_argument, "the signatures have different bin counts (", f1.bins, " and ", f2.bins, ")");
+  }
+  return detail::set_distance_indexed(f1, NearestDescriptor<Scalar>(f1), f2, NearestDescriptor<Scalar>(f2));
+}
+
+template <class Scalar, class Index>
+Result<std::vector<std::pair<std::size_t, Scalar>>> rank_collection(
+    const MapSet<Scalar, Index>& query, const std::vector<MapSet<Scalar, Index>>& collection,
+    const BatchOptions& batch) {
+  for (std::size_t c = 0; c < collection.size(); ++c) {
+    if (collection[c].bins != query.bins) {
+      return detail::failure(Error::invalid_argument, "signature ", c, " has ", collection[c].bins,
+                             " bins, the query ", query.bins);
+    }
+  }
+  const NearestDescriptor<Scalar> query_index(query);
+  std::vector<std::pair<std::size_t, Scalar>> ranked(collection.size());
+  Status status = detail::parallel_for(collection.size(), batch, [&](unsigned, std::size_t c) {
+    const NearestDescriptor<Scalar> index(collection[c]);
+    ranked[c] = {c, detail::set_distance_indexed(query, query_index, collection[c], index)};
+  });
+  if (!status) return status;
+  std::sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) {
+    return x.second != y.second ? x.second < y.second : x.first < y.first;
+  });
+  return ranked;
 }
 
 }  // namespace v0_1

@@ -1,0 +1,171 @@
+// Matching and retrieval: the pruned nearest-map search equals brute force; voting recovers
+// known correspondences; the set distance of eq. (5) behaves as a distance.
+
+#include <random>
+
+#include "helpers.hpp"
+
+namespace {
+
+template <class Scalar>
+bm::MapSet<Scalar, std::uint32_t> random_set(std::size_t points, std::size_t bins, unsigned seed, bool with_duplicates) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  bm::MapSet<Scalar, std::uint32_t> set;
+  for (std::size_t i = 0; i < points; ++i) set.points.push_back(static_cast<std::uint32_t>(i));
+  set.bins = bins;
+  const std::size_t count = points * (points - 1);
+  set.states.assign(count, bm::MapState::defined);
+  set.values.resize(count * bins);
+  for (std::size_t k = 0; k < count; ++k) {
+    Scalar* h = set.values.data() + k * bins;
+    if (with_duplicates && k % 7 == 3) {
+      std::copy(h - 3 * bins, h - 2 * bins, h);  // an exact copy of an earlier map: a tie
+      continue;
+    }
+    Scalar sum = 0;
+    for (std::size_t b = 0; b < bins; ++b) sum += h[b] = static_cast<Scalar>(u(rng) * u(rng));
+    for (std::size_t b = 0; b < bins; ++b) h[b] /= sum;
+    if (k % 11 == 5) set.states[k] = bm::MapState::empty_region;
+  }
+  return set;
+}
+
+template <class Scalar>
+std::pair<std::size_t, Scalar> brute_force(const bm::MapSet<Scalar, std::uint32_t>& set, const Scalar* q) {
+  std::size_t best_id = static_cast<std::size_t>(-1);
+  Scalar best = std::numeric_limits<Scalar>::infinity();
+  for (std::size_t k = 0; k < set.descriptor_count(); ++k) {
+    if (set.states[k] != bm::MapState::defined) continue;
+    Scalar d = 0;
+    for (std::size_t b = 0; b < set.bins; ++b) d += std::abs(q[b] - set.descriptor(k)[b]);
+    if (d < best) {
+      best = d;
+      best_id = k;
+    }
+  }
+  return {best_id, best};
+}
+
+mesh_io::MeshData test_blob() { return shapes::jittered(shapes::blob(3), 0.004, 11); }
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("the pruned nearest-map search returns exactly the brute-force answer", Scalar, float, double) {
+  for (std::size_t bins : {1u, 7u, 20u, 30u}) {
+    const auto a = random_set<Scalar>(12, bins, 1, false);
+    const auto b = random_set<Scalar>(15, bins, 2, true);
+    const bm::NearestDescriptor<Scalar> index(b);
+    for (std::size_t k = 0; k < a.descriptor_count(); ++k) {
+      const auto expected = brute_force(b, a.descriptor(k));
+      const auto got = index.nearest(a.descriptor(k));
+      CHECK(got.first == expected.first);
+      CHECK(got.second == expected.second);
+    }
+    // Queries equal to members (distance 0, with ties among duplicates).
+    for (std::size_t k = 0; k < b.descriptor_count(); k += 5) {
+      CHECK(index.nearest(b.descriptor(k)).first == brute_force(b, b.descriptor(k)).first);
+    }
+  }
+  const bm::NearestDescriptor<Scalar> empty{bm::MapSet<Scalar, std::uint32_t>{}};
+  Scalar q[1] = {1};
+  CHECK(std::isinf(empty.nearest(q).second));
+}
+
+TEST_CASE("voting matches a shape to itself and to a renumbered, moved copy") {
+  const mesh_io::MeshData data = test_blob();
+  const MeshD mesh = build_ok(data);
+  auto fields = bm::farthest_point_fields(mesh, 12);
+  auto maps = bm::bilateral_maps(mesh, *fields);
+  auto self = bm::vote_correspondence(*maps, *maps);
+  REQUIRE(self.ok());
+  REQUIRE(self->size() == 12);
+  for (const auto& m : *self) {
+    CHECK(m.a == m.b);
+    CHECK(m.votes == 2 * 11);
+  }
+  // Renumber the vertices (reverse order) and move the copy rigidly.
+  mesh_io::MeshData copy = data;
+  const std::size_t n = data.vertex_count();
+  for (std::size_t v = 0; v < n; ++v) {
+    const double* p = &data.positions[3 * v];
+    double* q = &copy.positions[3 * (n - 1 - v)];
+    q[0] = -p[1] + 4;
+    q[1] = p[0];
+    q[2] = p[2] - 1;
+  }
+  for (auto& v : copy.triangles) v = static_cast<std::uint32_t>(n - 1 - v);
+  const MeshD other = build_ok(copy);
+  std::vector<std::uint32_t> mapped;
+  for (auto s : fields->sources) mapped.push_back(static_cast<std::uint32_t>(n - 1 - s));
+  std::reverse(mapped.begin(), mapped.end());  // and list the features in another order
+  auto other_maps = bm::bilateral_maps(other, *bm::geodesic_fields(other, mapped));
+  auto matches = bm::vote_correspondence(*maps, *other_maps);
+  REQUIRE(matches->size() == 12);
+  for (const auto& m : *matches) CHECK(m.b == n - 1 - m.a);
+  // Ranked by votes.
+  for (std::size_t k = 1; k < matches->size(); ++k) CHECK((*matches)[k - 1].votes >= (*matches)[k].votes);
+}
+
+TEST_CASE("voting is one-to-one and identical for every thread count") {
+  const MeshD a = build_ok(test_blob());
+  const MeshD b = build_ok(shapes::jittered(shapes::blob(3), 0.02, 3));
+  auto ma = bm::bilateral_maps(a, *bm::farthest_point_fields(a, 15));
+  auto mb = bm::bilateral_maps(b, *bm::farthest_point_fields(b, 15));
+  auto one = bm::vote_correspondence(*ma, *mb);
+  bm::BatchOptions two;
+  two.threads = 2;
+  auto other = bm::vote_correspondence(*ma, *mb, two);
+  REQUIRE(one->size() == other->size());
+  std::vector<int> used_a(15, 0), used_b(15, 0);
+  for (std::size_t k = 0; k < one->size(); ++k) {
+    CHECK((*one)[k].a == (*other)[k].a);
+    CHECK((*one)[k].b == (*other)[k].b);
+    CHECK(++used_a[(*one)[k].feature_a] == 1);
+    CHECK(++used_b[(*one)[k].feature_b] == 1);
+  }
+}
+
+TEST_CASE("nearest matching of geodesic maps") {
+  const MeshD mesh = build_ok(test_blob());
+  auto fields = bm::farthest_point_fields(mesh, 10);
+  auto maps = bm::geodesic_maps(mesh, *fields, 0.6);
+  auto matches = bm::nearest_correspondence(*maps, *maps);
+  REQUIRE(matches->size() == 10);
+  for (const auto& m : *matches) {
+    CHECK(m.a == m.b);
+    CHECK(m.distance == 0);
+  }
+  auto bilateral = bm::bilateral_maps(mesh, *fields);
+  CHECK(bm::nearest_correspondence(*bilateral, *maps).status().code() == bm::Error::invalid_argument);
+  CHECK(bm::vote_correspondence(*maps, *maps).status().code() == bm::Error::invalid_argument);
+}
+
+TEST_CASE("set distance (eq. 5) and ranking") {
+  const MeshD a = build_ok(test_blob());
+  const MeshD b = build_ok(shapes::jittered(shapes::blob(3), 0.01, 4));
+  const MeshD c = build_ok(shapes::jittered(shapes::icosphere(3), 0.004, 4));
+  std::vector<bm::MapSet<double, std::uint32_t>> collection;
+  for (const MeshD* m : {&a, &b, &c}) {
+    auto sig = bm::retrieval_signature(*m, 8);
+    REQUIRE(sig.ok());
+    collection.push_back(std::move(*sig));
+  }
+  CHECK(*bm::set_distance(collection[0], collection[0]) == 0);
+  const double ab = *bm::set_distance(collection[0], collection[1]);
+  CHECK(ab == doctest::Approx(*bm::set_distance(collection[1], collection[0])));
+  CHECK(ab > 0);
+  // Brute force eq. (5).
+  double expected = 0;
+  for (int dir = 0; dir < 2; ++dir) {
+    const auto& from = collection[dir == 0 ? 0 : 1];
+    const auto& to = collection[dir == 0 ? 1 : 0];
+    for (std::size_t k = 0; k < from.descriptor_count(); ++k) expected += brute_force(to, from.descriptor(k)).second;
+  }
+  CHECK(ab == doctest::Approx(expected).epsilon(1e-12));
+  auto ranked = bm::rank_collection(collection[0], collection);
+  REQUIRE(ranked->size() == 3);
+  CHECK((*ranked)[0].first == 0);
+  CHECK((*ranked)[1].first == 1);  // the other blob is nearer than the sphere
+  CHECK((*ranked)[1].second < (*ranked)[2].second);
+}

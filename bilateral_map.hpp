@@ -380,6 +380,8 @@ class IndexedHeap {
   void resize(std::size_t vertex_count) { slot_.assign(vertex_count, no_id); entries_.clear(); }
   std::size_t capacity() const noexcept { return slot_.size(); }
   bool empty() const noexcept { return entries_.empty(); }
+  bool contains(id vertex) const noexcept { return slot_[vertex] != no_id; }
+  Scalar top_key() const noexcept { return entries_.front().key; }
   // Inserts the vertex, or lowers its key if it is already in.
   void push_or_decrease(id vertex, Scalar key);
   Entry pop();
@@ -416,13 +418,18 @@ class GeodesicSolver {
   // The shortest path from the nearest source to `target`, source first; empty if unreachable.
   std::vector<Index> path_to(Index target) const;
 
-  // Unchecked interface on internal ids, for the library's own loops.
+  // Unchecked interface on internal ids, for the library's own loops. A bounded run keeps
+  // its frontier, so extend() can settle further without starting again.
   void run_ids(const detail::id* sources, std::size_t source_count, Scalar bound);
+  void extend(Scalar bound);
+  bool is_settled(detail::id vertex) const {
+    return nodes_[vertex].stamp == generation_ && !heap_.contains(vertex);
+  }
   Scalar distance_id(detail::id vertex) const {
-    return stamp_[vertex] == generation_ ? distance_[vertex] : detail::infinity<Scalar>();
+    return is_settled(vertex) ? nodes_[vertex].distance : detail::infinity<Scalar>();
   }
   detail::id predecessor_id(detail::id vertex) const {
-    return stamp_[vertex] == generation_ ? predecessor_[vertex] : detail::no_id;
+    return is_settled(vertex) ? nodes_[vertex].predecessor : detail::no_id;
   }
   // Vertices whose distance is final, in the order Dijkstra settled them (non-decreasing).
   const std::vector<detail::id>& settled() const noexcept { return settled_; }
@@ -438,9 +445,14 @@ class GeodesicSolver {
   void next_generation();
 
   const Mesh<Scalar, Index>* mesh_;
-  std::vector<Scalar> distance_;
-  std::vector<detail::id> predecessor_;
-  std::vector<std::uint32_t> stamp_;
+  // Per vertex, together so that a relaxation touches one cache line; `stamp` says which run
+  // wrote the other two (older values read as unreached).
+  struct Node {
+    Scalar distance;
+    detail::id predecessor;
+    std::uint32_t stamp;
+  };
+  std::vector<Node> nodes_;
   std::vector<std::uint32_t> face_stamp_;
   std::uint32_t generation_ = 0;
   detail::IndexedHeap<Scalar> heap_;
@@ -1348,9 +1360,7 @@ Status checked_vertex(const Mesh<Scalar, Index>& mesh, Index vertex, const char*
 template <class Scalar, class Index>
 GeodesicSolver<Scalar, Index>::GeodesicSolver(const Mesh<Scalar, Index>& mesh)
     : mesh_(&mesh),
-      distance_(mesh.vertex_count()),
-      predecessor_(mesh.vertex_count()),
-      stamp_(mesh.vertex_count(), 0),
+      nodes_(mesh.vertex_count(), Node{Scalar(0), detail::no_id, 0u}),
       face_stamp_(mesh.face_count(), 0) {
   heap_.resize(mesh.vertex_count());
   settled_.reserve(mesh.vertex_count());
@@ -1359,7 +1369,7 @@ GeodesicSolver<Scalar, Index>::GeodesicSolver(const Mesh<Scalar, Index>& mesh)
 template <class Scalar, class Index>
 void GeodesicSolver<Scalar, Index>::next_generation() {
   if (++generation_ == 0) {  // the stamps wrapped: clear them once every 2^32 runs
-    std::fill(stamp_.begin(), stamp_.end(), 0u);
+    for (Node& node : nodes_) node.stamp = 0;
     std::fill(face_stamp_.begin(), face_stamp_.end(), 0u);
     generation_ = 1;
   }
@@ -1369,35 +1379,31 @@ template <class Scalar, class Index>
 void GeodesicSolver<Scalar, Index>::run_ids(const detail::id* sources, std::size_t source_count,
                                             Scalar bound) {
   next_generation();
+  heap_.clear();
   settled_.clear();
-  const Mesh<Scalar, Index>& mesh = *mesh_;
   for (std::size_t i = 0; i < source_count; ++i) {
     const detail::id s = sources[i];
-    if (stamp_[s] == generation_) continue;
-    stamp_[s] = generation_;
-    distance_[s] = 0;
-    predecessor_[s] = detail::no_id;
+    if (nodes_[s].stamp == generation_) continue;
+    nodes_[s] = Node{Scalar(0), detail::no_id, generation_};
     heap_.push_or_decrease(s, 0);
   }
-  while (!heap_.empty()) {
+  extend(bound);
+}
+
+// Settles every vertex within `bound`, in order of distance (ties: lower id). What is beyond
+// stays in the heap with a tentative distance, which distance_id() does not show.
+template <class Scalar, class Index>
+void GeodesicSolver<Scalar, Index>::extend(Scalar bound) {
+  const Mesh<Scalar, Index>& mesh = *mesh_;
+  while (!heap_.empty() && !(heap_.top_key() > bound)) {
     const auto top = heap_.pop();
-    if (top.key > bound) {
-      // Beyond the bound: forget the tentative distances so they read as infinity.
-      stamp_[top.vertex] = generation_ - 1;
-      while (!heap_.empty()) stamp_[heap_.pop().vertex] = generation_ - 1;
-      break;
-    }
     settled_.push_back(top.vertex);
     for (const auto* arc = mesh.arcs_begin(top.vertex), *end = mesh.arcs_end(top.vertex); arc != end; ++arc) {
       const Scalar candidate = top.key + arc->length;
       const detail::id u = arc->to;
-      if (stamp_[u] != generation_) {
-        stamp_[u] = generation_;
-      } else if (!(candidate < distance_[u])) {
-        continue;
-      }
-      distance_[u] = candidate;
-      predecessor_[u] = top.vertex;
+      Node& node = nodes_[u];
+      if (node.stamp == generation_ && !(candidate < node.distance)) continue;
+      node = Node{candidate, top.vertex, generation_};
       heap_.push_or_decrease(u, candidate);
     }
   }
@@ -1732,63 +1738,31 @@ std::size_t faces_within(const Mesh<Scalar, Index>& mesh, const GeodesicFields<S
   return static_cast<std::size_t>(end - order);
 }
 
-// Calls visit(face, bin) for every face of the ROI of the ordered pair (sources i, j) and
-// returns the state of the map (defined here means "has a region"; its sum decides later).
-// This is the one place where the paper's ROI (Section 3, Figures 2, 3 and 6) is computed.
-template <class Scalar, class Index, class Visit>
-MapState for_each_roi_face(const Mesh<Scalar, Index>& mesh,
-                           const GeodesicFields<Scalar, Index>& fields, std::size_t i,
-                           std::size_t j, const DescriptorOptions& options,
-                           GeodesicSolver<Scalar, Index>& solver, std::vector<id>& path,
-                           Visit&& visit) {
-  const id p = static_cast<id>(fields.sources[i]), q = static_cast<id>(fields.sources[j]);
-  if (p == q) return MapState::same_point;
-  const Scalar delta = fields.distances(i)[q];
-  if (!(delta < infinity<Scalar>())) return MapState::unreachable;
-  if (!(delta > 0)) return MapState::same_point;
-  const Scalar* dp = fields.face_distances(i);
-  const Scalar* dq = fields.face_distances(j);
-  const Scalar bins = static_cast<Scalar>(options.bins);
-  const std::size_t last_bin = options.bins - 1;
-  auto bin_of = [&](Scalar d) {
-    return static_cast<std::uint32_t>(std::min(static_cast<std::size_t>(d / delta * bins), last_bin));
-  };
-  auto in_filter = [&](id f) { return dp[f] <= delta && dq[f] <= delta; };  // Figure 6 (b)
+// The vertices of the path from q back to source i in i's shortest-path tree.
+template <class Scalar, class Index>
+void path_from_tree(const GeodesicFields<Scalar, Index>& fields, std::size_t i, id q, std::vector<id>& path) {
+  path.clear();
+  const id* pred = fields.predecessor.data() + i * fields.vertex_count;
+  for (id v = q; v != no_id; v = pred[v]) path.push_back(v);
+}
 
-  if (options.region == Region::path) {
-    // Figure 2: distance to the shortest path, by a multi-source search from its vertices.
-    path.clear();
-    const id* pred = fields.predecessor.data() + i * fields.vertex_count;
-    for (id v = q; v != no_id; v = pred[v]) path.push_back(v);
-    // A face with corner mean <= w has its nearest corner within w, and its farthest within
-    // w plus one edge (distances change by at most an edge length along an edge): searching
-    // to w + longest edge gives every corner that can matter its exact distance.
-    const Scalar width = static_cast<Scalar>(options.theta) * delta;
-    solver.run_ids(path.data(), path.size(), width + mesh.longest_edge());
-    for (const id v : solver.settled()) {
-      for (const id* f = mesh.faces_begin(v); f != mesh.faces_end(v); ++f) {
-        if (!solver.mark_face(*f)) continue;
-        const Scalar to_path = face_mean(solver.distance_id(mesh.corner(*f, 0)),
-                                         solver.distance_id(mesh.corner(*f, 1)),
-                                         solver.distance_id(mesh.corner(*f, 2)));
-        if (to_path <= width && in_filter(*f)) visit(*f, bin_of(dp[*f]));
-      }
-    }
-  } else {
-    // Figure 3 and eq. (1). The filtered region lies within delta of both p and q, so the
-    // shorter of the two face prefixes holds every candidate.
-    const std::size_t near_p = faces_within(mesh, fields, i, delta);
-    const std::size_t near_q = faces_within(mesh, fields, j, delta);
-    const std::size_t from = near_p <= near_q ? i : j;
-    const id* order = fields.face_order.data() + from * fields.face_count;
-    const std::size_t count = std::min(near_p, near_q);
-    const Scalar tau = static_cast<Scalar>(options.tau);
-    for (std::size_t k = 0; k < count; ++k) {
-      const id f = order[k];
-      if (in_filter(f) && std::abs(dp[f] + dq[f] - delta) / delta < tau) visit(f, bin_of(dp[f]));
-    }
-  }
-  return MapState::defined;
+// True when the ROI of (j, i) is the ROI of (i, j): the same delta bit for bit, and (for the
+// path region) the same path, read from either end.
+template <class Scalar, class Index>
+bool same_region(const GeodesicFields<Scalar, Index>& fields, std::size_t i, std::size_t j,
+                 const DescriptorOptions& options, std::vector<id>& path_ij, std::vector<id>& path_ji) {
+  const id p = static_cast<id>(fields.sources[i]), q = static_cast<id>(fields.sources[j]);
+  if (fields.distances(i)[q] != fields.distances(j)[p]) return false;
+  if (options.region == Region::fuzzy) return true;
+  path_from_tree(fields, i, q, path_ij);
+  path_from_tree(fields, j, p, path_ji);
+  return path_ij.size() == path_ji.size() && std::equal(path_ij.begin(), path_ij.end(), path_ji.rbegin());
+}
+
+// bins equal intervals of d over [0, delta]; d = delta falls in the last.
+template <class Scalar>
+std::size_t bin_of(Scalar d, Scalar delta, std::size_t bins) {
+  return std::min(static_cast<std::size_t>(d / delta * static_cast<Scalar>(bins)), bins - 1);
 }
 
 // Sums the property into bins and divides by the total (paper Section 3, "normalization").
@@ -1808,17 +1782,130 @@ MapState normalize(Scalar* bins, std::size_t count, MapState state) {
   return MapState::defined;
 }
 
+// Calls visit(face) for every face of the ROI of the ordered pair (sources i, j) and returns
+// the state of the map (defined here means "has a region"; its sum decides later). This is
+// the one place where the paper's ROI (Section 3, Figures 2, 3 and 6) is computed. The ROI
+// depends on p and q only through delta and the path, so the caller may reuse it for (q, p)
+// when those agree bit for bit (see same_region()).
+template <class Scalar, class Index, class Visit>
+MapState for_each_roi_face(const Mesh<Scalar, Index>& mesh,
+                           const GeodesicFields<Scalar, Index>& fields, std::size_t i,
+                           std::size_t j, const DescriptorOptions& options,
+                           GeodesicSolver<Scalar, Index>& solver, std::vector<id>& path,
+                           std::vector<id>& candidates, Visit&& visit) {
+  const id p = static_cast<id>(fields.sources[i]), q = static_cast<id>(fields.sources[j]);
+  if (p == q) return MapState::same_point;
+  const Scalar delta = fields.distances(i)[q];
+  if (!(delta < infinity<Scalar>())) return MapState::unreachable;
+  if (!(delta > 0)) return MapState::same_point;
+  const Scalar* dp = fields.face_distances(i);
+  const Scalar* dq = fields.face_distances(j);
+  auto in_filter = [&](id f) { return dp[f] <= delta && dq[f] <= delta; };  // Figure 6 (b)
+
+  if (options.region == Region::fuzzy) {
+    // Figure 3 and eq. (1). The filtered region lies within delta of both p and q, so the
+    // shorter of the two face prefixes holds every candidate (ties: the lower source, so that
+    // (p, q) and (q, p) visit the same faces in the same order).
+    const std::size_t near_p = faces_within(mesh, fields, i, delta);
+    const std::size_t near_q = faces_within(mesh, fields, j, delta);
+    const std::size_t from = near_p < near_q || (near_p == near_q && i < j) ? i : j;
+    const id* order = fields.face_order.data() + from * fields.face_count;
+    const std::size_t count = std::min(near_p, near_q);
+    const Scalar tau = static_cast<Scalar>(options.tau);
+    for (std::size_t k = 0; k < count; ++k) {
+      const id f = order[k];
+      if (in_filter(f) && std::abs(dp[f] + dq[f] - delta) / delta < tau) visit(f);
+    }
+    return MapState::defined;
+  }
+
+  // Figure 2: distance to the shortest path, by a multi-source search from its vertices,
+  // settled first out to the region width w. A face with corner mean <= w has a corner within
+  // w, so the faces around settled vertices are the only candidates.
+  path_from_tree(fields, i, q, path);
+  const Scalar width = static_cast<Scalar>(options.theta) * delta;
+  solver.run_ids(path.data(), path.size(), width);
+  auto to_path = [&](id f) {
+    return face_mean(solver.distance_id(mesh.corner(f, 0)), solver.distance_id(mesh.corner(f, 1)),
+                     solver.distance_id(mesh.corner(f, 2)));
+  };
+  // Faces whose corners are all settled are final now; the others wait in `candidates`.
+  // Such a face's unsettled corner c (distance > w) matters only if the face could still
+  // have mean <= w: then d(c) <= 3w - (the other corners), and d(c) <= d(x) + |xc| for each
+  // settled corner x. Settling out to the largest such need makes every corner that can
+  // matter exact, so the search bound never changes the result.
+  candidates.clear();
+  Scalar reach = width;
+  for (const id v : solver.settled()) {
+    for (const id* face = mesh.faces_begin(v); face != mesh.faces_end(v); ++face) {
+      const id f = *face;
+      if (!solver.mark_face(f) || !in_filter(f)) continue;
+      Scalar known = 0, unsettled = 0;
+      for (int k = 0; k < 3; ++k) {
+        const Scalar d = solver.distance_id(mesh.corner(f, k));
+        if (d < infinity<Scalar>()) known += d; else unsettled += 1;
+      }
+      if (unsettled == 0) {
+        if (to_path(f) <= width) visit(f);
+        continue;
+      }
+      candidates.push_back(f);
+      for (int k = 0; k < 3; ++k) {
+        const id c = mesh.corner(f, k);
+        if (solver.is_settled(c)) continue;
+        Scalar need = Scalar(3) * width - known - (unsettled - Scalar(1)) * width;
+        // The face's two edges at corner k: half-edges 3f+k (k -> k+1) and 3f+k-1 (k-1 -> k).
+        const id out = static_cast<id>(3 * std::size_t{f} + static_cast<std::size_t>(k));
+        const id in = static_cast<id>(3 * std::size_t{f} + static_cast<std::size_t>((k + 2) % 3));
+        const id after = mesh.corner(f, (k + 1) % 3), before = mesh.corner(f, (k + 2) % 3);
+        if (solver.is_settled(after)) need = std::min(need, solver.distance_id(after) + mesh.edge_length(mesh.edge_of(out)));
+        if (solver.is_settled(before)) need = std::min(need, solver.distance_id(before) + mesh.edge_length(mesh.edge_of(in)));
+        reach = std::max(reach, need);
+      }
+    }
+  }
+  if (reach > width) solver.extend(reach);
+  for (const id f : candidates) {
+    if (to_path(f) <= width) visit(f);
+  }
+  return MapState::defined;
+}
+
+// Per-thread scratch for the pair loop: the solver and buffers that warm pairs reuse.
 template <class Scalar, class Index>
-MapState bilateral_histogram(const Mesh<Scalar, Index>& mesh,
-                             const GeodesicFields<Scalar, Index>& fields, std::size_t i,
-                             std::size_t j, const DescriptorOptions& options,
-                             const std::vector<Scalar>& property,
-                             GeodesicSolver<Scalar, Index>& solver, std::vector<id>& path,
-                             Scalar* bins) {
-  std::fill(bins, bins + options.bins, Scalar(0));
-  const MapState state = for_each_roi_face(mesh, fields, i, j, options, solver, path,
-                                           [&](id f, std::uint32_t bin) { bins[bin] += property[f]; });
-  return normalize(bins, options.bins, state);
+struct PairWorkspace {
+  explicit PairWorkspace(const Mesh<Scalar, Index>& mesh) : solver(mesh) {}
+  GeodesicSolver<Scalar, Index> solver;
+  std::vector<id> path, reverse_path, candidates;
+};
+
+// The maps of (i, j) into out_ij and, when given, of (j, i) into out_ji. The second comes from
+// the same ROI when same_region() holds, and from its own otherwise.
+template <class Scalar, class Index>
+void bilateral_histograms(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields,
+                          std::size_t i, std::size_t j, const DescriptorOptions& options,
+                          const std::vector<Scalar>& property, PairWorkspace<Scalar, Index>& work,
+                          Scalar* out_ij, MapState& state_ij, Scalar* out_ji, MapState* state_ji) {
+  const std::size_t bins = options.bins;
+  const Scalar* dp = fields.face_distances(i);
+  const Scalar* dq = fields.face_distances(j);
+  const Scalar delta_ij = fields.distances(i)[static_cast<std::size_t>(fields.sources[j])];
+  const Scalar delta_ji = fields.distances(j)[static_cast<std::size_t>(fields.sources[i])];
+  std::fill(out_ij, out_ij + bins, Scalar(0));
+  const bool shared = out_ji != nullptr && same_region(fields, i, j, options, work.path, work.reverse_path);
+  if (out_ji != nullptr) std::fill(out_ji, out_ji + bins, Scalar(0));
+  MapState state = for_each_roi_face(mesh, fields, i, j, options, work.solver, work.path, work.candidates, [&](id f) {
+    out_ij[bin_of(dp[f], delta_ij, bins)] += property[f];
+    if (shared) out_ji[bin_of(dq[f], delta_ji, bins)] += property[f];
+  });
+  state_ij = normalize(out_ij, bins, state);
+  if (out_ji == nullptr) return;
+  if (!shared) {
+    state = for_each_roi_face(mesh, fields, j, i, options, work.solver, work.path, work.candidates, [&](id f) {
+      out_ji[bin_of(dq[f], delta_ji, bins)] += property[f];
+    });
+  }
+  *state_ji = normalize(out_ji, bins, state);
 }
 
 template <class Scalar, class Index>
@@ -1877,13 +1964,12 @@ Result<Descriptor<Scalar>> bilateral_map(const Mesh<Scalar, Index>& mesh, Index 
   if (!status) return status;
   auto fields = detail::pair_fields(mesh, p, q);
   if (!fields) return fields.status();
-  GeodesicSolver<Scalar, Index> solver(mesh);
-  std::vector<detail::id> path;
+  detail::PairWorkspace<Scalar, Index> work(mesh);
   Descriptor<Scalar> out;
   out.bins.resize(options.bins);
-  out.state = detail::bilateral_histogram(mesh, *fields, 0, 1, options,
-                                          face_property ? *face_property : mesh.face_areas(),
-                                          solver, path, out.bins.data());
+  detail::bilateral_histograms(mesh, *fields, 0, 1, options,
+                               face_property ? *face_property : mesh.face_areas(), work,
+                               out.bins.data(), out.state, static_cast<Scalar*>(nullptr), nullptr);
   return out;
 }
 
@@ -1895,16 +1981,17 @@ Result<RegionOfInterest<Scalar, Index>> bilateral_region(const Mesh<Scalar, Inde
   if (!status) return status;
   auto fields = detail::pair_fields(mesh, p, q);
   if (!fields) return fields.status();
-  GeodesicSolver<Scalar, Index> solver(mesh);
-  std::vector<detail::id> path;
+  detail::PairWorkspace<Scalar, Index> work(mesh);
   RegionOfInterest<Scalar, Index> roi;
-  roi.state = detail::for_each_roi_face(mesh, *fields, 0, 1, options, solver, path,
-                                        [&](detail::id f, std::uint32_t bin) {
+  roi.delta = fields->distances(0)[static_cast<std::size_t>(fields->sources[1])];
+  const Scalar* dp = fields->face_distances(0);
+  roi.state = detail::for_each_roi_face(mesh, *fields, 0, 1, options, work.solver, work.path,
+                                        work.candidates, [&](detail::id f) {
                                           roi.faces.push_back(f);
-                                          roi.face_bins.push_back(bin);
+                                          roi.face_bins.push_back(static_cast<std::uint32_t>(
+                                              detail::bin_of(dp[f], roi.delta, options.bins)));
                                         });
   if (roi.state == MapState::defined && roi.faces.empty()) roi.state = MapState::empty_region;
-  roi.delta = fields->distances(0)[static_cast<std::size_t>(fields->sources[1])];
   if (roi.state != MapState::unreachable) roi.path = fields->path(0, fields->sources[1]);
   return roi;
 }
@@ -1933,16 +2020,20 @@ Result<MapSet<Scalar, Index>> bilateral_maps(const Mesh<Scalar, Index>& mesh,
   maps.states.assign(n * (n - 1), MapState::empty_region);
   const std::vector<Scalar>& property = face_property ? *face_property : mesh.face_areas();
   const unsigned workers = detail::worker_count(batch, n);
-  std::vector<GeodesicSolver<Scalar, Index>> solvers(workers, GeodesicSolver<Scalar, Index>(mesh));
-  std::vector<std::vector<detail::id>> paths(workers);
-  // One row (all pairs (i, *)) per work item.
-  status = detail::parallel_for(n, batch, [&](unsigned w, std::size_t i) {
-    for (std::size_t j = 0; j < n; ++j) {
-      if (j == i) continue;
-      const std::size_t k = maps.pair_index(i, j);
-      maps.states[k] = detail::bilateral_histogram(mesh, fields, i, j, options, property, solvers[w],
-                                                   paths[w], maps.values.data() + k * options.bins);
-    }
+  std::vector<detail::PairWorkspace<Scalar, Index>> work(workers, detail::PairWorkspace<Scalar, Index>(mesh));
+  // One unordered pair {i, j}, i < j, per work item: both directions share one ROI.
+  const std::size_t pairs = n * (n - 1) / 2;
+  std::vector<std::pair<std::size_t, std::size_t>> unordered;
+  unordered.reserve(pairs);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) unordered.push_back({i, j});
+  }
+  status = detail::parallel_for(pairs, batch, [&](unsigned w, std::size_t item) {
+    const auto [i, j] = unordered[item];
+    const std::size_t ij = maps.pair_index(i, j), ji = maps.pair_index(j, i);
+    detail::bilateral_histograms(mesh, fields, i, j, options, property, work[w],
+                                 maps.values.data() + ij * options.bins, maps.states[ij],
+                                 maps.values.data() + ji * options.bins, &maps.states[ji]);
   });
   if (!status) return status;
   return maps;

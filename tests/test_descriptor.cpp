@@ -229,12 +229,12 @@ TEST_CASE("progress is reported and can cancel") {
   batch.progress = [&](std::size_t done, std::size_t total) {
     ++calls;
     last = done;
-    CHECK(total == 6);
+    CHECK(total == 15);  // unordered pairs of 6 points
     return true;
   };
   CHECK(bm::bilateral_maps(mesh, *fields, {}, batch).ok());
   CHECK(calls > 0);
-  CHECK(last == 6);
+  CHECK(last == 15);
   batch.progress = [](std::size_t done, std::size_t) { return done < 2; };
   CHECK(bm::bilateral_maps(mesh, *fields, {}, batch).status().code() == bm::Error::cancelled);
 }

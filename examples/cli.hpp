@@ -6,6 +6,7 @@
 
 #include <bilateral_map/bilateral_map.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -88,6 +89,35 @@ inline bool load_mesh(const std::string& path, bool repair, const char* tool, Me
   mesh = std::move(*built);
   if (data_out) *data_out = std::move(data);
   return true;
+}
+
+// How a tool describes the feature points of a shape: bilateral maps (path or fuzzy
+// region) or the single-point geodesic maps of the paper's baseline at one scale.
+struct Method {
+  bool geodesic = false;
+  double scale = 0.6;
+  bilateral_map::DescriptorOptions options;
+};
+
+using Maps = bilateral_map::MapSet<double, std::uint32_t>;
+using Fields = bilateral_map::GeodesicFields<double, std::uint32_t>;
+
+inline bilateral_map::Result<Maps> describe(const MeshD& mesh, const Fields& fields, const Method& method,
+                                            const bilateral_map::BatchOptions& batch) {
+  if (method.geodesic) return bilateral_map::geodesic_maps(mesh, fields, method.scale, method.options.bins);
+  return bilateral_map::bilateral_maps(mesh, fields, method.options, batch);
+}
+
+// Matches of A to B, best first: voting for bilateral maps, nearest descriptor for geodesic maps.
+inline bilateral_map::Result<std::vector<bilateral_map::Match<double, std::uint32_t>>> correspond(
+    const Maps& a, const Maps& b, const Method& method, const bilateral_map::BatchOptions& batch) {
+  if (method.geodesic) return bilateral_map::nearest_correspondence(a, b);
+  return bilateral_map::vote_correspondence(a, b, batch);
+}
+
+// The first ceil(fraction * n) matches.
+inline std::size_t top_count(std::size_t n, double fraction) {
+  return std::min(n, static_cast<std::size_t>(std::ceil(fraction * static_cast<double>(n) - 1e-9)));
 }
 
 }  // namespace cli

@@ -2,7 +2,7 @@ include(doctest)
 
 add_executable(bilateral_map_tests
   main.cpp test_mesh.cpp test_geodesics.cpp test_descriptor.cpp test_types.cpp test_io.cpp
-  test_matching.cpp test_single_include.cpp second_unit.cpp)
+  test_matching.cpp test_partial.cpp test_single_include.cpp second_unit.cpp)
 target_link_libraries(bilateral_map_tests PRIVATE bilateral_map::bilateral_map bilateral_map_warnings doctest::doctest)
 target_compile_definitions(bilateral_map_tests PRIVATE BILATERAL_MAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 doctest_discover_tests(bilateral_map_tests)
@@ -38,3 +38,5 @@ if(EXISTS "${_bm_tosca}/cat0.off")
       COMMAND reference_check ${_bm_tosca}/cat0.off ${_bm_tosca}/david0.off ${_bm_tosca}/horse5.off --features 12 --region ${region})
   endforeach()
 endif()
+
+add_test(NAME command_line_contract COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${PROJECT_BINARY_DIR}/examples)

@@ -1,0 +1,465 @@
+// bilateral_eval: the paper's Section 4 experiments on a dataset with ground truth.
+//
+//   bilateral_eval [--data ../shared/data/tosca5k] [--output results] [--features 50]
+//                  [--top 0.5] [--study-every 8] [--threads 2] [--pairs N]
+//
+// 1. Correspondence error (Figure 11): every test pair (A, B), A complete, cut by a plane
+//    (20%, 40%, 60% of the area removed) or with holes; bilateral maps (path, fuzzy) against
+//    geodesic maps at 20..100% scale. Error of a match = geodesic distance on B from the
+//    matched vertex to the ground truth, / sqrt(area B); with and without symmetric flips.
+// 2. theta x bins study (Figure 13) on the 40% cuts, over every k-th test pair.
+// 3. Retrieval hit rates (Table 1): complete and partial queries against the complete shapes.
+//
+// Writes OUTPUT/curves.csv, OUTPUT/study.csv, OUTPUT/retrieval.csv and OUTPUT/summary.md.
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli.hpp"
+#include "partial.hpp"
+
+namespace bm = bilateral_map;
+
+namespace {
+
+const char* const usage =
+    "usage: bilateral_eval [--data DIR] [--output DIR] [--features N] [--top F] [--study-every K]\n"
+    "                      [--threads N] [--pairs N]\n"
+    "\n"
+    "Runs the correspondence, theta x bins and retrieval experiments of the paper on a\n"
+    "dataset laid out as ../shared/data/tosca5k (NAME.off, corres/NAME.vts, corres/NAME.sym.vts,\n"
+    "test_pairs.txt) and writes curves.csv, study.csv, retrieval.csv and summary.md to the\n"
+    "output directory (default: results).\n"
+    "\n"
+    "  --features N     feature points per shape (default 50)\n"
+    "  --top F          fraction of the matches evaluated, best first (default 0.5)\n"
+    "  --study-every K  theta x bins study on every K-th test pair (default 8; 0: skip)\n"
+    "  --pairs N        only the first N test pairs (default: all)\n"
+    "  --threads N      worker threads (default 2)\n";
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+bool read_indices(const std::string& path, std::vector<std::uint32_t>& out, std::size_t vertex_count) {
+  std::ifstream in(path);
+  if (!in) return false;
+  long long v = 0;
+  while (in >> v) {
+    if (v < 1 || static_cast<std::size_t>(v) > vertex_count) return false;
+    out.push_back(static_cast<std::uint32_t>(v - 1));
+  }
+  return !out.empty();
+}
+
+struct Shape {
+  std::string name, category;
+  mesh_io::MeshData data;
+  cli::MeshD mesh;
+  std::vector<std::uint32_t> vts, sym;
+  std::vector<std::uint32_t> nearest_sample;  // per vertex: index into vts of the nearest listed vertex
+  double sqrt_area = 0;
+};
+
+// For every vertex, the ground-truth sample nearest to it (geodesically): a multi-source
+// search from the listed vertices, labels carried down the shortest-path tree.
+std::vector<std::uint32_t> nearest_samples(const cli::MeshD& mesh, const std::vector<std::uint32_t>& vts) {
+  std::vector<std::uint32_t> first(mesh.vertex_count(), 0xffffffffu);
+  for (std::size_t i = vts.size(); i-- > 0;) first[mesh.canonical_vertex(vts[i])] = static_cast<std::uint32_t>(i);
+  std::vector<std::uint32_t> sources;
+  for (std::size_t v = 0; v < first.size(); ++v)
+    if (first[v] != 0xffffffffu) sources.push_back(static_cast<std::uint32_t>(v));
+  bm::GeodesicSolver<double, std::uint32_t> solver(mesh);
+  std::vector<std::uint32_t> label(mesh.vertex_count(), 0);
+  if (!solver.run(sources.data(), sources.size()).ok()) return label;
+  for (const auto v : solver.settled()) {
+    const auto pred = solver.predecessor_id(v);
+    label[v] = pred == bm::detail::no_id ? first[v] : label[pred];
+  }
+  for (std::size_t v = 0; v < label.size(); ++v) label[v] = label[mesh.canonical_vertex(static_cast<std::uint32_t>(v))];
+  return label;
+}
+
+struct NamedMethod {
+  std::string name;
+  cli::Method method;
+};
+
+std::vector<NamedMethod> methods_of_figure_11() {
+  std::vector<NamedMethod> out;
+  cli::Method path, fuzzy;
+  fuzzy.options.region = bm::Region::fuzzy;
+  out.push_back({"bilateral-path", path});
+  out.push_back({"bilateral-fuzzy", fuzzy});
+  for (int s : {20, 40, 60, 80, 100}) {
+    cli::Method g;
+    g.geodesic = true;
+    g.scale = s / 100.0;
+    out.push_back({"geodesic-" + std::to_string(s), g});
+  }
+  return out;
+}
+
+// A shape (or a partial version of it) described for matching.
+struct Described {
+  cli::MeshD mesh;
+  std::vector<std::uint32_t> original;  // vertex of the described mesh -> vertex of the shape
+  cli::Fields fields;
+  std::vector<cli::Maps> maps;          // one per method
+};
+
+bool describe(const mesh_io::MeshData& data, std::vector<std::uint32_t> original, std::size_t features,
+              const std::vector<NamedMethod>& methods, const bm::BatchOptions& batch, Described& out, const std::string& name) {
+  auto mesh = cli::MeshD::build_strided(data.positions.data(), data.vertex_count(), 24, data.triangles.data(), data.triangles.size(),
+                                        bm::BuildOptions{bm::NonManifoldPolicy::drop_faces, false, 0.0});
+  if (!mesh) {
+    std::fprintf(stderr, "bilateral_eval: %s: %s\n", name.c_str(), mesh.status().message().c_str());
+    return false;
+  }
+  out.mesh = std::move(*mesh);
+  out.original = std::move(original);
+  auto fields = bm::farthest_point_fields(out.mesh, features, bm::SamplingOptions{-1, batch});
+  if (!fields) {
+    std::fprintf(stderr, "bilateral_eval: %s: %s\n", name.c_str(), fields.status().message().c_str());
+    return false;
+  }
+  out.fields = std::move(*fields);
+  out.maps.clear();
+  for (const auto& m : methods) {
+    auto maps = cli::describe(out.mesh, out.fields, m.method, batch);
+    if (!maps) {
+      std::fprintf(stderr, "bilateral_eval: %s: %s\n", name.c_str(), maps.status().message().c_str());
+      return false;
+    }
+    out.maps.push_back(std::move(*maps));
+  }
+  return true;
+}
+
+// Errors of the top matches of A (described) to B (complete, described), normalised by sqrt(area B).
+void match_errors(const Shape& a, const Described& da, const Shape& b, const Described& db, std::size_t method,
+                  const cli::Method& m, double top, const bm::BatchOptions& batch, std::vector<double>& plain,
+                  std::vector<double>& flipped) {
+  auto matches = cli::correspond(da.maps[method], db.maps[method], m, batch);
+  if (!matches) return;
+  const std::size_t count = cli::top_count(matches->size(), top);
+  for (std::size_t k = 0; k < count; ++k) {
+    const auto& match = (*matches)[k];
+    const std::uint32_t original = da.original.empty() ? match.a : da.original[match.a];
+    const std::uint32_t sample = a.nearest_sample[original];
+    const double* from_b = db.fields.distances(match.feature_b);
+    const double d = from_b[b.vts[sample]] / b.sqrt_area;
+    const double ds = from_b[b.sym[sample]] / b.sqrt_area;
+    plain.push_back(d);
+    flipped.push_back(std::min(d, ds));
+  }
+}
+
+double fraction_below(const std::vector<double>& errors, double threshold) {
+  if (errors.empty()) return 0;
+  std::size_t n = 0;
+  for (double e : errors) n += e <= threshold;
+  return static_cast<double>(n) / static_cast<double>(errors.size());
+}
+
+std::string percent(double x) {
+  char buffer[16];
+  std::snprintf(buffer, sizeof buffer, "%.1f%%", 100 * x);
+  return buffer;
+}
+
+struct Variant {
+  std::string name;
+  int kind;  // 0 complete, 1 plane cut, 2 holes
+  double fraction;
+};
+
+partial::Partial make_variant(const Shape& shape, const Variant& v) {
+  if (v.kind == 1) return partial::cut_by_plane(shape.data, v.fraction);
+  return partial::punch_holes(shape.data, 5, v.fraction);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string data_dir = "../shared/data/tosca5k", output = "results";
+  std::size_t features = 50, study_every = 8, max_pairs = 0;
+  double top = 0.5;
+  bm::BatchOptions batch;
+  batch.threads = 2;
+  auto bad = [](const std::string& message) {
+    std::fprintf(stderr, "bilateral_eval: %s (see --help)\n", message.c_str());
+    return 2;
+  };
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    std::string v;
+    auto value = [&]() {
+      if (a + 1 >= argc) return false;
+      v = argv[++a];
+      return true;
+    };
+    std::size_t t = 0;
+    if (arg == "-h" || arg == "--help") {
+      std::fputs(usage, stdout);
+      return 0;
+    } else if (arg == "--data") {
+      if (!value()) return bad("--data needs a directory");
+      data_dir = v;
+    } else if (arg == "--output" || arg == "-o") {
+      if (!value()) return bad("--output needs a directory");
+      output = v;
+    } else if (arg == "--features") {
+      if (!value() || !cli::parse_size(v, features) || features < 2) return bad("--features needs an integer >= 2");
+    } else if (arg == "--top") {
+      if (!value() || !cli::parse_number(v, top) || !(top > 0 && top <= 1)) return bad("--top needs a fraction in (0, 1]");
+    } else if (arg == "--study-every") {
+      if (!value() || !cli::parse_size(v, study_every)) return bad("--study-every needs an integer >= 0");
+    } else if (arg == "--pairs") {
+      if (!value() || !cli::parse_size(v, max_pairs)) return bad("--pairs needs an integer");
+    } else if (arg == "--threads") {
+      if (!value() || !cli::parse_size(v, t) || t > 1024) return bad("--threads needs an integer from 0 to 1024");
+      batch.threads = static_cast<unsigned>(t);
+    } else {
+      return bad("unknown argument " + arg);
+    }
+  }
+  const auto start = std::chrono::steady_clock::now();
+
+  // ---- the dataset
+  std::vector<std::pair<std::string, std::string>> pairs;
+  {
+    std::ifstream in(data_dir + "/test_pairs.txt");
+    if (!in) {
+      std::fprintf(stderr, "bilateral_eval: %s/test_pairs.txt: cannot open file\n", data_dir.c_str());
+      return 1;
+    }
+    std::string a, b;
+    while (in >> a >> b) pairs.push_back({a, b});
+    if (max_pairs > 0 && pairs.size() > max_pairs) pairs.resize(max_pairs);
+  }
+  std::set<std::string> names;
+  for (const auto& [a, b] : pairs) names.insert({a, b});
+  std::map<std::string, Shape> shapes;
+  for (const auto& name : names) {
+    Shape s;
+    s.name = name;
+    s.category = name.substr(0, name.find_first_of("0123456789"));
+    if (!cli::load_mesh(data_dir + "/" + name + ".off", true, "bilateral_eval", s.mesh, &s.data)) return 1;
+    if (!read_indices(data_dir + "/corres/" + name + ".vts", s.vts, s.mesh.vertex_count()) ||
+        !read_indices(data_dir + "/corres/" + name + ".sym.vts", s.sym, s.mesh.vertex_count()) || s.vts.size() != s.sym.size()) {
+      std::fprintf(stderr, "bilateral_eval: %s: missing or bad ground truth in corres/\n", name.c_str());
+      return 1;
+    }
+    s.nearest_sample = nearest_samples(s.mesh, s.vts);
+    s.sqrt_area = std::sqrt(static_cast<double>(s.mesh.total_area()));
+    shapes.emplace(name, std::move(s));
+  }
+  std::fprintf(stderr, "bilateral_eval: %zu shapes, %zu test pairs (%.0f s)\n", shapes.size(), pairs.size(), seconds_since(start));
+
+  // ---- 1. correspondence (Figure 11)
+  const auto methods = methods_of_figure_11();
+  std::map<std::string, Described> complete;
+  for (const auto& [name, s] : shapes) {
+    if (!describe(s.data, {}, features, methods, batch, complete[name], name)) return 1;
+  }
+  std::fprintf(stderr, "bilateral_eval: described %zu complete shapes (%.0f s)\n", complete.size(), seconds_since(start));
+  const std::vector<Variant> variants = {{"complete", 0, 0}, {"cut20", 1, 0.2}, {"cut40", 1, 0.4}, {"cut60", 1, 0.6}, {"holes", 2, 0.2}};
+  // errors[variant][method] = (plain, with flips)
+  std::vector<std::vector<std::pair<std::vector<double>, std::vector<double>>>> errors(
+      variants.size(), std::vector<std::pair<std::vector<double>, std::vector<double>>>(methods.size()));
+  std::map<std::string, double> removed;  // mean removed area per variant
+  for (std::size_t vi = 0; vi < variants.size(); ++vi) {
+    const Variant& variant = variants[vi];
+    std::map<std::string, Described> partials;
+    double removed_sum = 0;
+    for (const auto& [a, b] : pairs) {
+      if (variant.kind == 0 || partials.count(a)) continue;
+      partial::Partial p = make_variant(shapes.at(a), variant);
+      removed_sum += p.removed_area_fraction;
+      if (!describe(p.mesh, p.original_vertex, features, methods, batch, partials[a], a + "-" + variant.name)) return 1;
+    }
+    if (!partials.empty()) removed[variant.name] = removed_sum / static_cast<double>(partials.size());
+    for (const auto& [a, b] : pairs) {
+      const Described& da = variant.kind == 0 ? complete.at(a) : partials.at(a);
+      for (std::size_t m = 0; m < methods.size(); ++m) {
+        match_errors(shapes.at(a), da, shapes.at(b), complete.at(b), m, methods[m].method, top, batch, errors[vi][m].first,
+                     errors[vi][m].second);
+      }
+    }
+    std::fprintf(stderr, "bilateral_eval: correspondence on %s pairs done (%.0f s)\n", variant.name.c_str(), seconds_since(start));
+  }
+
+  // ---- 2. theta x bins (Figure 13), on the 40% cuts of every k-th pair
+  const std::vector<double> thetas = {0.1, 0.2, 0.3, 0.4, 0.5};
+  const std::vector<std::size_t> bin_counts = {10, 20, 30};
+  std::vector<std::vector<std::pair<std::vector<double>, std::vector<double>>>> study(
+      thetas.size(), std::vector<std::pair<std::vector<double>, std::vector<double>>>(bin_counts.size()));
+  std::size_t study_pairs = 0;
+  if (study_every > 0) {
+    std::vector<std::pair<std::string, std::string>> sample;
+    for (std::size_t k = 0; k < pairs.size(); k += study_every) sample.push_back(pairs[k]);
+    study_pairs = sample.size();
+    std::map<std::string, partial::Partial> cuts;
+    for (const auto& [a, b] : sample) {
+      if (!cuts.count(a)) cuts[a] = partial::cut_by_plane(shapes.at(a).data, 0.4);
+    }
+    for (std::size_t t = 0; t < thetas.size(); ++t) {
+      for (std::size_t n = 0; n < bin_counts.size(); ++n) {
+        NamedMethod method{"path", cli::Method{}};
+        method.method.options.theta = thetas[t];
+        method.method.options.bins = bin_counts[n];
+        std::map<std::string, Described> da, db;
+        for (const auto& [a, b] : sample) {
+          if (!da.count(a) && !describe(cuts.at(a).mesh, cuts.at(a).original_vertex, features, {method}, batch, da[a], a)) return 1;
+          if (!db.count(b) && !describe(shapes.at(b).data, {}, features, {method}, batch, db[b], b)) return 1;
+          match_errors(shapes.at(a), da.at(a), shapes.at(b), db.at(b), 0, method.method, top, batch, study[t][n].first,
+                       study[t][n].second);
+        }
+      }
+      std::fprintf(stderr, "bilateral_eval: study theta %.1f done (%.0f s)\n", thetas[t], seconds_since(start));
+    }
+  }
+
+  // ---- 3. retrieval (Table 1): 20-point signatures, complete collection
+  std::vector<std::string> collection(names.begin(), names.end());
+  std::vector<cli::Maps> signatures;
+  for (const auto& name : collection) {
+    auto sig = bm::retrieval_signature(shapes.at(name).mesh, 20, {}, batch);
+    if (!sig) {
+      std::fprintf(stderr, "bilateral_eval: %s: %s\n", name.c_str(), sig.status().message().c_str());
+      return 1;
+    }
+    signatures.push_back(std::move(*sig));
+  }
+  struct QuerySet {
+    std::string name;
+    int hits3 = 0, hits5 = 0, queries = 0;
+  };
+  std::vector<QuerySet> query_sets = {{"complete"}, {"cut40"}, {"holes"}};
+  for (auto& qs : query_sets) {
+    for (std::size_t q = 0; q < collection.size(); ++q) {
+      const Shape& shape = shapes.at(collection[q]);
+      cli::Maps query;
+      if (qs.name == "complete") {
+        query = signatures[q];
+      } else {
+        partial::Partial p = qs.name == "cut40" ? partial::cut_by_plane(shape.data, 0.4) : partial::punch_holes(shape.data, 5, 0.2);
+        auto mesh = cli::MeshD::build_strided(p.mesh.positions.data(), p.mesh.vertex_count(), 24, p.mesh.triangles.data(),
+                                              p.mesh.triangles.size(), bm::BuildOptions{bm::NonManifoldPolicy::drop_faces, false, 0.0});
+        auto sig = mesh ? bm::retrieval_signature(*mesh, 20, {}, batch) : bm::Result<cli::Maps>(mesh.status());
+        if (!sig) return 1;
+        query = std::move(*sig);
+      }
+      auto ranked = bm::rank_collection(query, signatures, batch);
+      if (!ranked) return 1;
+      int position = 0;
+      bool hit3 = false, hit5 = false;
+      for (const auto& [c, d] : *ranked) {
+        if (c == q) continue;  // the query itself (or, for a partial query, its complete original)
+        ++position;
+        if (shapes.at(collection[c]).category == shape.category) {
+          hit3 = hit3 || position <= 3;
+          hit5 = hit5 || position <= 5;
+        }
+        if (position >= 5) break;
+      }
+      qs.hits3 += hit3;
+      qs.hits5 += hit5;
+      ++qs.queries;
+    }
+    std::fprintf(stderr, "bilateral_eval: retrieval with %s queries done (%.0f s)\n", qs.name.c_str(), seconds_since(start));
+  }
+
+  // ---- outputs
+  if (std::system(("mkdir -p '" + output + "'").c_str()) != 0) {
+    std::fprintf(stderr, "bilateral_eval: cannot create %s\n", output.c_str());
+    return 1;
+  }
+  std::ofstream curves(output + "/curves.csv");
+  curves << "variant,method,error,fraction,fraction_flips_accepted\n";
+  for (std::size_t vi = 0; vi < variants.size(); ++vi)
+    for (std::size_t m = 0; m < methods.size(); ++m)
+      for (int step = 0; step <= 25; ++step) {
+        const double e = step / 100.0;
+        curves << variants[vi].name << ',' << methods[m].name << ',' << e << ',' << fraction_below(errors[vi][m].first, e) << ','
+               << fraction_below(errors[vi][m].second, e) << '\n';
+      }
+  std::ofstream study_csv(output + "/study.csv");
+  study_csv << "theta,bins,error,fraction,fraction_flips_accepted\n";
+  for (std::size_t t = 0; t < thetas.size(); ++t)
+    for (std::size_t n = 0; n < bin_counts.size(); ++n)
+      for (int step = 0; step <= 25; ++step) {
+        const double e = step / 100.0;
+        study_csv << thetas[t] << ',' << bin_counts[n] << ',' << e << ',' << fraction_below(study[t][n].first, e) << ','
+                  << fraction_below(study[t][n].second, e) << '\n';
+      }
+  std::ofstream retrieval_csv(output + "/retrieval.csv");
+  retrieval_csv << "queries,count,top3,top5\n";
+  for (const auto& qs : query_sets) {
+    retrieval_csv << qs.name << ',' << qs.queries << ',' << static_cast<double>(qs.hits3) / qs.queries << ','
+                  << static_cast<double>(qs.hits5) / qs.queries << '\n';
+  }
+
+  std::ostringstream md;
+  md << "# bilateral_eval results\n\n";
+  md << "Dataset `" << data_dir << "`: " << pairs.size() << " test pairs, " << shapes.size() << " shapes, " << features
+     << " farthest-point features per shape, top " << percent(top) << " of the matches of each pair.\n\n";
+  md << "## Correspondence: share of matches with error <= 0.10 (Figure 11)\n\n";
+  md << "Error = geodesic distance on B from the matched vertex to the ground truth / sqrt(area B). "
+        "Shape A is complete, cut by a plane along its principal axis (the share of area removed, after keeping the "
+        "largest piece, is given), or has 5 geodesic holes. Cells: plain / symmetric flips accepted.\n\n";
+  md << "| method |";
+  for (const auto& v : variants) md << ' ' << v.name << (removed.count(v.name) ? " (" + percent(removed[v.name]) + " removed)" : "") << " |";
+  md << "\n|---|";
+  for (std::size_t vi = 0; vi < variants.size(); ++vi) md << "---|";
+  md << '\n';
+  std::vector<std::size_t> best_geodesic(variants.size(), 2);
+  for (std::size_t vi = 0; vi < variants.size(); ++vi)
+    for (std::size_t m = 2; m < methods.size(); ++m)
+      if (fraction_below(errors[vi][m].second, 0.10) > fraction_below(errors[vi][best_geodesic[vi]].second, 0.10)) best_geodesic[vi] = m;
+  for (std::size_t m = 0; m <= methods.size(); ++m) {
+    md << "| " << (m == methods.size() ? std::string("geodesic, best scale") : methods[m].name) << " |";
+    for (std::size_t vi = 0; vi < variants.size(); ++vi) {
+      const std::size_t mm = m == methods.size() ? best_geodesic[vi] : m;
+      md << ' ' << percent(fraction_below(errors[vi][mm].first, 0.10)) << " / " << percent(fraction_below(errors[vi][mm].second, 0.10));
+      if (m == methods.size()) md << " (" << methods[mm].name.substr(9) << "%)";
+      md << " |";
+    }
+    md << '\n';
+  }
+  md << "\nMatches evaluated per cell: " << errors[0][0].first.size() << " (bilateral, complete) and "
+     << errors[0][2].first.size() << " (geodesic, complete).\n\n";
+  if (study_every > 0) {
+    md << "## theta x bins (Figure 13): share of matches with error <= 0.10, flips accepted\n\n";
+    md << "40% plane cuts, path region, every " << study_every << "th test pair (" << study_pairs << " pairs).\n\n| theta |";
+    for (std::size_t n : bin_counts) md << ' ' << n << " bins |";
+    md << "\n|---|";
+    for (std::size_t n = 0; n < bin_counts.size(); ++n) md << "---|";
+    md << '\n';
+    for (std::size_t t = 0; t < thetas.size(); ++t) {
+      md << "| " << thetas[t] << " |";
+      for (std::size_t n = 0; n < bin_counts.size(); ++n) md << ' ' << percent(fraction_below(study[t][n].second, 0.10)) << " |";
+      md << '\n';
+    }
+    md << '\n';
+  }
+  md << "## Retrieval (Table 1): top-3 / top-5 hit rates\n\n";
+  md << "Signatures: bilateral maps of 20 farthest-point samples (380 maps), eq. (5). Collection: the " << collection.size()
+     << " complete shapes. A hit: a shape of the query's class among the first k, the query itself (or, for a partial "
+        "query, its complete original) excluded.\n\n| queries | count | top-3 | top-5 |\n|---|---|---|---|\n";
+  for (const auto& qs : query_sets) {
+    md << "| " << qs.name << " | " << qs.queries << " | " << percent(static_cast<double>(qs.hits3) / qs.queries) << " | "
+       << percent(static_cast<double>(qs.hits5) / qs.queries) << " |\n";
+  }
+  md << "\nTotal time " << static_cast<long>(seconds_since(start)) << " s with " << batch.threads << " threads.\n";
+  std::ofstream(output + "/summary.md") << md.str();
+  std::fputs(md.str().c_str(), stdout);
+  return 0;
+}

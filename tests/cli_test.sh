@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# The command-line contract of the example tools: output format, exit codes, error lines.
+# usage: cli_test.sh BUILD_EXAMPLES_DIR
+set -uo pipefail
+bin="$1"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+check() {  # check NAME CONDITION...
+  local name="$1"; shift
+  if "$@"; then echo "ok: $name"; else echo "FAILED: $name"; fail=1; fi
+}
+
+# A 4x4 grid as OFF, with vertex 0 at a corner.
+{
+  echo OFF; echo "25 32 0"
+  for j in 0 1 2 3 4; do for i in 0 1 2 3 4; do echo "$i $j 0"; done; done
+  for j in 0 1 2 3; do for i in 0 1 2 3; do
+    a=$((j*5+i)); b=$((a+1)); c=$((a+6)); d=$((a+5))
+    echo "3 $a $b $c"; echo "3 $a $c $d"
+  done; done
+} > "$tmp/grid.off"
+
+out=$("$bin/bilateral_descriptors" "$tmp/grid.off" --points 0,24,4 --bins 5)
+check "one line per ordered pair" test "$(printf '%s\n' "$out" | wc -l)" -eq 6
+check "lines are 'p q h1..h5'" test "$(printf '%s\n' "$out" | awk 'NF!=7' | wc -l)" -eq 0
+check "pairs in row order" test "$(printf '%s\n' "$out" | awk '{print $1" "$2}' | tr '\n' ',')" = "0 24,0 4,24 0,24 4,4 0,4 24,"
+check "bins sum to 1" test "$(printf '%s\n' "$out" | awk '{s=0; for(i=3;i<=NF;i++) s+=$i; if (s<0.999999||s>1.000001) bad++} END{print bad+0}')" -eq 0
+out=$("$bin/bilateral_descriptors" "$tmp/grid.off" --points 3,3)
+check "undefined map prints 'p q' alone" test "$out" = "$(printf '3 3\n3 3')"
+check "built-in shape, default 50 features" test "$("$bin/bilateral_descriptors" --features 5 | wc -l)" -eq 20
+
+"$bin/bilateral_descriptors" "$tmp/grid.off" --points 0,99 > "$tmp/out" 2> "$tmp/err"
+check "out-of-range point exits non-zero" test $? -ne 0
+check "error names the point" grep -q "vertex 99 is out of range" "$tmp/err"
+check "nothing on stdout after an error" test ! -s "$tmp/out"
+
+printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 5\n' > "$tmp/bad.off"
+"$bin/bilateral_descriptors" "$tmp/bad.off" 2> "$tmp/err" > /dev/null
+check "bad file exits non-zero" test $? -ne 0
+check "bad file: one line naming file and line" test "$(cat "$tmp/err")" = "bilateral_descriptors: $tmp/bad.off:6: face 0 refers to vertex 5, but there are 3 vertices"
+
+# Three faces on one edge: an error without --repair, dropped with it.
+printf 'OFF\n5 3 0\n0 0 0\n1 0 0\n0.5 1 0\n0.5 -1 0\n0.5 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n' > "$tmp/fin.off"
+"$bin/bilateral_descriptors" "$tmp/fin.off" --points 2,3 2> "$tmp/err" > /dev/null
+check "non-manifold edge is an error" test $? -ne 0
+check "error suggests --repair" grep -q "edge (0, 1) is shared by 3 faces (0, 1, 2); at most two are allowed (--repair drops such faces)" "$tmp/err"
+"$bin/bilateral_descriptors" "$tmp/fin.off" --points 2,3 --repair 2> "$tmp/err" > "$tmp/out"
+check "--repair succeeds" test $? -eq 0
+check "--repair reports what it dropped" grep -q "1 faces on non-manifold edges were dropped" "$tmp/err"
+"$bin/bilateral_descriptors" --bogus 2> /dev/null; check "unknown flag exits 2" test $? -eq 2
+check "--help on stdout" bash -c "'$bin/bilateral_descriptors' --help | grep -q usage"
+
+out=$("$bin/bilateral_match" "$tmp/grid.off" "$tmp/grid.off" --features 6 --top 1)
+check "match: 'va vb votes' lines" test "$(printf '%s\n' "$out" | awk 'NF!=3' | wc -l)" -eq 0
+check "match: a shape matches itself" test "$(printf '%s\n' "$out" | awk '$1!=$2' | wc -l)" -eq 0
+check "match: --help" bash -c "'$bin/bilateral_match' --help | grep -q usage"
+"$bin/bilateral_match" "$tmp/grid.off" 2> /dev/null; check "match: one mesh is a usage error" test $? -eq 2
+sed "s/^\([0-9]\) \([0-9]\) 0$/\1 \2 0.5/" "$tmp/grid.off" > "$tmp/bent.off"
+out=$("$bin/bilateral_retrieve" --points 5 "$tmp/grid.off" "$tmp/bent.off" "$tmp/grid.off")
+check "retrieve: one line per mesh with all the others" test "$(printf '%s\n' "$out" | awk 'NF!=3' | wc -l)" -eq 0
+exit $fail

@@ -20,6 +20,8 @@ option(BILATERAL_MAP_BUILD_TESTS "Build the doctest suite" ${_bm_top_level})
 option(BILATERAL_MAP_BUILD_EXAMPLES "Build the example tools" ${_bm_top_level})
 option(BILATERAL_MAP_BUILD_BENCHMARKS "Build the benchmark suite (needs libbenchmark-dev)" OFF)
 option(BILATERAL_MAP_INSTALL "Generate the install target" ${_bm_top_level})
+option(BILATERAL_MAP_NO_EXCEPTIONS "Build tests and examples with -fno-exceptions -fno-rtti" OFF)
+option(BILATERAL_MAP_BUILD_FUZZERS "Build the libFuzzer targets (clang)" OFF)
 
 include(GNUInstallDirs)
 find_package(Threads REQUIRED)
@@ -39,6 +41,10 @@ if(BILATERAL_MAP_BUILD_TESTS OR BILATERAL_MAP_BUILD_EXAMPLES OR BILATERAL_MAP_BU
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     target_compile_options(bilateral_map_warnings INTERFACE
       -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Werror)
+    if(BILATERAL_MAP_NO_EXCEPTIONS)
+      target_compile_options(bilateral_map_warnings INTERFACE -fno-exceptions -fno-rtti)
+      target_compile_definitions(bilateral_map_warnings INTERFACE DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS)
+    endif()
   endif()
 endif()
 
@@ -58,6 +64,10 @@ endif()
 
 if(BILATERAL_MAP_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+if(BILATERAL_MAP_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 if(BILATERAL_MAP_INSTALL)

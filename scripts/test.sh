@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
-# Installs what the tests need (Debian) and runs every test: the doctest suite, the
-# no-exception build, the header-alone builds and the CMake consumers, with g++ and clang++.
+# Installs what the tests need (Debian) and runs every test:
+#   1-2. the suite with g++ and clang++ (doctest, no-exception TU, header-alone builds, CMake
+#        consumers, command-line contract, and the TOSCA reference check when the data is there)
+#   3.   the suite under clang's AddressSanitizer + UndefinedBehaviorSanitizer
+#   4.   tests and examples built with -fno-exceptions -fno-rtti (g++)
+#   5.   each libFuzzer target for a short smoke time (FUZZ_SECONDS, default 10)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 need=()
-for pkg in cmake g++ clang doctest-dev; do
+for pkg in cmake g++ clang libclang-rt-14-dev doctest-dev; do
   dpkg -s "$pkg" >/dev/null 2>&1 || need+=("$pkg")
 done
 if [ ${#need[@]} -gt 0 ]; then
@@ -18,11 +22,21 @@ fi
 scripts/sync_single_include.sh --check
 
 jobs=$(nproc 2>/dev/null || echo 2)
-for cxx in g++ clang++; do
-  dir="build-test-$cxx"
-  echo "== $cxx: configure, build, test"
-  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$cxx" \
-        -DBILATERAL_MAP_BUILD_TESTS=ON -DBILATERAL_MAP_BUILD_EXAMPLES=ON >/dev/null
-  cmake --build "$dir" -j "$jobs"
-  ctest --test-dir "$dir" --output-on-failure --no-tests=error -j "$jobs"
-done
+suite() {  # suite NAME CXX [cmake args...]
+  local name="$1" cxx="$2"
+  shift 2
+  echo "== $name"
+  cmake -S . -B "build-test-$name" -DCMAKE_CXX_COMPILER="$cxx" -DBILATERAL_MAP_BUILD_TESTS=ON \
+        -DBILATERAL_MAP_BUILD_EXAMPLES=ON "$@" >/dev/null
+  cmake --build "build-test-$name" -j "$jobs"
+  ctest --test-dir "build-test-$name" --output-on-failure --no-tests=error -j "$jobs"
+}
+
+suite gcc g++ -DCMAKE_BUILD_TYPE=RelWithDebInfo
+suite clang clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo
+sanitize="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
+suite sanitizers clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS="$sanitize" \
+      -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined"
+suite no-exceptions g++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBILATERAL_MAP_NO_EXCEPTIONS=ON
+echo "== fuzz smoke"
+scripts/fuzz.sh "${FUZZ_SECONDS:-10}"

@@ -1,6 +1,8 @@
 // Built with -fno-exceptions -fno-rtti, as game codebases are: the whole pipeline runs and
 // reports errors as values.
+#ifndef DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS
 #define DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS
+#endif
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include "helpers.hpp"
 

@@ -1,0 +1,73 @@
+// The library pipeline on a small mesh, with invariants that must hold for every input:
+// a build either fails with a message or gives a mesh; defined maps are finite and sum to 1;
+// undefined maps are all zero; matching and retrieval stay finite.
+
+#ifndef BILATERAL_MAP_FUZZ_PIPELINE_HPP_INCLUDED
+#define BILATERAL_MAP_FUZZ_PIPELINE_HPP_INCLUDED
+
+#include <bilateral_map/bilateral_map.hpp>
+
+#include <cmath>
+#include <vector>
+
+namespace fuzz {
+
+inline void require(bool condition) {
+  if (!condition) __builtin_trap();
+}
+
+template <class Scalar>
+void check_maps(const bilateral_map::MapSet<Scalar, std::uint32_t>& maps) {
+  for (std::size_t k = 0; k < maps.descriptor_count(); ++k) {
+    Scalar sum = 0;
+    for (std::size_t b = 0; b < maps.bins; ++b) {
+      const Scalar x = maps.descriptor(k)[b];
+      require(std::isfinite(x));
+      if (maps.states[k] != bilateral_map::MapState::defined) require(x == 0);
+      sum += x;
+    }
+    if (maps.states[k] == bilateral_map::MapState::defined) require(std::abs(sum - Scalar(1)) < Scalar(1e-3));
+  }
+}
+
+inline void run_pipeline(const std::vector<double>& positions, const std::vector<std::uint32_t>& triangles, std::uint8_t flags) {
+  namespace bm = bilateral_map;
+  bm::BuildOptions options;
+  options.non_manifold = (flags & 1) ? bm::NonManifoldPolicy::drop_faces : bm::NonManifoldPolicy::reject;
+  options.weld = (flags & 2) != 0;
+  options.weld_distance = (flags & 4) ? 1e-3 : 0.0;
+  auto mesh = bm::Mesh<double, std::uint32_t>::build_strided(positions.data(), positions.size() / 3, 24, triangles.data(),
+                                                             triangles.size(), options);
+  if (!mesh) {
+    require(!mesh.status().message().empty());
+    return;
+  }
+  const std::size_t count = std::min<std::size_t>(4, mesh->vertex_count());
+  auto fields = bm::farthest_point_fields(*mesh, count);
+  if (!fields) {
+    require(!fields.status().message().empty());
+    return;
+  }
+  for (bm::Region region : {bm::Region::path, bm::Region::fuzzy}) {
+    bm::DescriptorOptions descriptor;
+    descriptor.region = region;
+    descriptor.bins = 1 + (flags >> 4);
+    if (fields->size() < 2) break;
+    auto maps = bm::bilateral_maps(*mesh, *fields, descriptor);
+    require(maps.ok());
+    check_maps(*maps);
+    auto matches = bm::vote_correspondence(*maps, *maps);
+    require(matches.ok());
+    auto distance = bm::set_distance(*maps, *maps);
+    require(distance.ok() && (*distance == 0 || std::isinf(*distance)));
+  }
+  auto geodesic = bm::geodesic_maps(*mesh, *fields, 0.5);
+  require(geodesic.ok());
+  check_maps(*geodesic);
+  auto roi = bm::bilateral_region(*mesh, fields->sources.front(), fields->sources.back());
+  require(roi.ok());
+}
+
+}  // namespace fuzz
+
+#endif  // BILATERAL_MAP_FUZZ_PIPELINE_HPP_INCLUDED

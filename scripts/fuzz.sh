@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets with clang and runs each for SECONDS (default 60).
+#   scripts/fuzz.sh [SECONDS] [TARGET...]     targets: fuzz_off fuzz_obj fuzz_ply fuzz_mesh
+# Crash inputs land in build-fuzz/artifacts/; copy each into fuzz/regressions/<format>/ (the
+# test suite replays them) once fixed. Prints each target's execution count.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${1:-60}
+shift || true
+targets=("$@")
+[ ${#targets[@]} -gt 0 ] || targets=(fuzz_off fuzz_obj fuzz_ply fuzz_mesh)
+for pkg in clang libclang-rt-14-dev; do
+  if ! dpkg -s "$pkg" >/dev/null 2>&1; then
+    if [ "$(id -u)" -eq 0 ]; then sudo=""; else sudo="sudo"; fi
+    $sudo apt-get update -qq && DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq clang libclang-rt-14-dev >/dev/null
+    break
+  fi
+done
+cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBILATERAL_MAP_BUILD_FUZZERS=ON \
+      -DBILATERAL_MAP_BUILD_TESTS=OFF -DBILATERAL_MAP_BUILD_EXAMPLES=OFF >/dev/null
+cmake --build build-fuzz -j "$(nproc)" --target make_corpus "${targets[@]}" >/dev/null
+rm -rf build-fuzz/corpus && build-fuzz/fuzz/make_corpus build-fuzz/corpus
+mkdir -p build-fuzz/artifacts
+status=0
+for target in "${targets[@]}"; do
+  format=${target#fuzz_}
+  mkdir -p "build-fuzz/live/$format"
+  log="build-fuzz/$target.log"
+  if build-fuzz/fuzz/"$target" "build-fuzz/live/$format" "build-fuzz/corpus/$format" "fuzz/regressions/$format" \
+       -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+       -artifact_prefix="build-fuzz/artifacts/$target-" > "$log" 2>&1; then
+    runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
+    echo "$target: ${seconds} s, $runs executions, no crash"
+  else
+    echo "$target: FAILED (see $log and build-fuzz/artifacts/)"
+    tail -30 "$log"
+    status=1
+  fi
+done
+exit $status

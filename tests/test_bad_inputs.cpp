@@ -1,0 +1,185 @@
+// The catalogue of bad inputs: each case asserts the exact error (code and a message naming
+// the element), or, for input that is valid but odd, what was dropped or repaired and counted.
+
+#include <string>
+
+#include "../examples/mesh_io.hpp"
+#include "helpers.hpp"
+
+namespace {
+
+struct FileCase {
+  const char* what;
+  const char* name;
+  std::string text;
+  const char* error;  // exact message
+};
+
+mesh_io::ReadResult read_any(const std::string& name, const std::string& text) {
+  if (name.size() > 4 && name.compare(name.size() - 4, 4, ".off") == 0) return mesh_io::read_off(text, name);
+  if (name.size() > 4 && name.compare(name.size() - 4, 4, ".obj") == 0) return mesh_io::read_obj(text, name);
+  return mesh_io::read_ply(text, name);
+}
+
+const std::string ply_header = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                               "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+
+std::string binary_triangle_ply(const std::string& extra) {
+  std::string s = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                  "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  s.append(reinterpret_cast<const char*>(xyz), sizeof xyz);
+  s.push_back(3);
+  const std::int32_t idx[3] = {0, 1, 2};
+  s.append(reinterpret_cast<const char*>(idx), sizeof idx);
+  return s + extra;
+}
+
+mesh_io::MeshData mesh_of(std::vector<double> xyz, std::vector<std::uint32_t> tris) {
+  mesh_io::MeshData m;
+  m.positions = std::move(xyz);
+  m.triangles = std::move(tris);
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("file catalogue: every broken file gets its own one-line error") {
+  const std::string garbage("\x89PNG\r\n\x1a\n\0\0\0\rIHDR\xff\xfe", 18);
+  const FileCase cases[] = {
+      {"empty OFF", "e.off", "", "e.off: empty file (expected 'OFF')"},
+      {"empty OBJ", "e.obj", "", "e.obj: no vertices or faces (empty or not an OBJ file)"},
+      {"empty PLY", "e.ply", "", "e.ply: not a PLY file (expected 'ply' on the first line)"},
+      {"wrong magic OFF", "m.off", "COFF\n3 1 0\n", "m.off:1: expected 'OFF' on the first line"},
+      {"wrong magic PLY", "m.ply", "plx\nformat ascii 1.0\nend_header\n", "m.ply: not a PLY file (expected 'ply' on the first line)"},
+      {"binary garbage as OFF", "g.off", garbage, "g.off:1: expected 'OFF' on the first line"},
+      {"binary garbage as OBJ", "g.obj", garbage, "g.obj:1: unknown OBJ statement '\x89PNG'"},
+      {"missing counts", "c.off", "OFF\n", "c.off:1: file ends before the vertex and face counts"},
+      {"negative count", "n.off", "OFF\n-3 1 0\n", "n.off:2: negative vertex or face count"},
+      {"count too large to allocate", "h.off", "OFF\n3000000000 1 0\n0 0 0\n",
+       "h.off:2: declares 3000000000 vertices and 1 faces, but only 6 bytes follow"},
+      {"count beyond 2^32", "h2.off", "OFF\n99999999999 1 0\n", "h2.off:2: vertex count 99999999999 exceeds 2^32-2"},
+      {"truncated vertices", "t.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n# padding comment\n", "t.off:5: file ends after 2 of 3 vertices"},
+      {"truncated faces", "t2.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n   \n", "t2.off:7: file ends after 1 of 2 faces"},
+      {"more data than declared", "x.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 2\n",
+       "x.off:7: unexpected data after the 1 declared faces"},
+      {"negative index OFF", "i.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n", "i.off:6: face 0 refers to vertex -1, but there are 3 vertices"},
+      {"face with 2 corners OFF", "f.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n", "f.off:6: face 0 has 2 corners (at least 3 needed)"},
+      {"corner count disagrees", "k.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4 0 1 2\n", "k.off:6: face 0 declares 4 corners but lists 3"},
+      {"hexadecimal number", "x2.off", "OFF\n3 1 0\n0 0 0\n0x10 0 0\n0 1 0\n3 0 1 2\n", "x2.off:4: vertex 1: '0x10' is not a decimal number"},
+      {"NaN", "nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "nan.obj:2: 'nan' is not finite"},
+      {"infinity", "inf.obj", "v 0 0 0\nv 1 inf 0\nv 0 1 0\nf 1 2 3\n", "inf.obj:2: 'inf' is not finite"},
+      {"overflowing number", "o.obj", "v 0 0 1e999\n", "o.obj:1: number '1e999' is out of range"},
+      {"overlong number", "l.obj", "v 0 0 " + std::string(80, '1') + "\n", "l.obj:1: number is too long (80 characters)"},
+      {"OBJ index 0", "z.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", "z.obj:4: face refers to vertex 0, but 3 vertices are defined so far"},
+      {"OBJ relative index too far back", "r.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -4\n",
+       "r.obj:4: face refers to vertex -4, but 3 vertices are defined so far"},
+      {"OBJ face with 2 corners", "f.obj", "v 0 0 0\nv 1 0 0\nf 1 2\n", "f.obj:3: a face has 2 corners (at least 3 needed)"},
+      {"OBJ vertex with 2 coordinates", "v.obj", "v 0 0\n", "v.obj:1: a vertex needs 3 coordinates"},
+      {"PLY without end_header", "n.ply", "ply\nformat ascii 1.0\nelement vertex 1\n", "n.ply: PLY header has no 'end_header'"},
+      {"PLY big endian", "b.ply", "ply\nformat binary_big_endian 1.0\nend_header\n",
+       "b.ply:2: binary_big_endian PLY is not supported (convert to little endian or ASCII)"},
+      {"PLY without x", "x.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float y\nproperty float z\nend_header\n0 0\n",
+       "x.ply: PLY vertex element lacks x, y or z"},
+      {"PLY face index out of range", "i.ply", ply_header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n",
+       "i.ply:4: face refers to vertex 3, but there are 3 vertices"},
+      {"PLY face with 2 corners", "c.ply", ply_header + "0 0 0\n1 0 0\n0 1 0\n2 0 1\n", "c.ply:4: face has 2 corners (at least 3 needed)"},
+      {"PLY hexadecimal", "h.ply", ply_header + "0 0 0\n0x1 0 0\n0 1 0\n3 0 1 2\n", "h.ply:2: '0x1' is not a decimal number"},
+      {"PLY huge count", "huge.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 99999999999\nproperty float x\nend_header\n",
+       "huge.ply: the header declares at least 399999999996 bytes of data, but the file has 0"},
+      {"binary PLY too short", "s.ply", binary_triangle_ply("").substr(0, binary_triangle_ply("").size() - 2),
+       "s.ply: element 'face' 0 (byte 205): data ends inside the list"},
+      {"binary PLY too long", "l.ply", binary_triangle_ply("xyz"), "l.ply: 3 bytes follow the last element (the counts disagree with the data)"},
+  };
+  for (const auto& c : cases) {
+    const auto r = read_any(c.name, c.text);
+    INFO(c.what);
+    CHECK_FALSE(r.ok);
+    CHECK(r.error == c.error);
+    CHECK(r.error.find('\n') == std::string::npos);
+  }
+}
+
+TEST_CASE("polygons are triangulated as fans, in every format, and counted") {
+  const auto off = mesh_io::read_off("OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n", "q.off");
+  const auto obj = mesh_io::read_obj("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n", "q.obj");
+  const auto ply = mesh_io::read_ply("ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+                                     "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n",
+                                     "q.ply");
+  for (const auto* r : {&off, &obj, &ply}) {
+    REQUIRE_MESSAGE(r->ok, r->error);
+    CHECK(r->mesh.triangles == std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3});
+    CHECK(r->mesh.polygons_triangulated == 1);
+  }
+}
+
+TEST_CASE("mesh catalogue: odd but valid input is kept, dropped or repaired, and counted") {
+  SUBCASE("a single triangle") {
+    const MeshD m = build_ok(mesh_of({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 2}));
+    CHECK(m.face_count() == 1);
+    CHECK(m.report().boundary_edges == 3);
+    // The face's corner mean distance to the path (edge 0-1) is 1/3 of delta: outside the
+    // default region (theta 0.3), inside a wider one.
+    CHECK(bm::bilateral_map(m, 0u, 1u)->state == bm::MapState::empty_region);
+    bm::DescriptorOptions wide;
+    wide.theta = 0.5;
+    auto map = bm::bilateral_map(m, 0u, 1u, wide);
+    REQUIRE(map.ok());
+    CHECK(map->state == bm::MapState::defined);
+    CHECK(map->bins[10] + map->bins[11] + map->bins[12] + map->bins[13] > 0);
+  }
+  SUBCASE("zero-area faces are kept and weigh nothing") {
+    const MeshD m = build_ok(mesh_of({0, 0, 0, 1, 0, 0, 2, 0, 0, 1, 1, 0}, {0, 1, 3, 1, 2, 3, 0, 2, 1}));
+    CHECK(m.face_count() == 3);
+    CHECK(m.face_area(2) == 0);
+  }
+  SUBCASE("isolated vertices are counted and unreachable") {
+    const MeshD m = build_ok(mesh_of({0, 0, 0, 1, 0, 0, 0, 1, 0, 5, 5, 5}, {0, 1, 2}));
+    CHECK(m.report().isolated_vertices == 1);
+    auto d = bm::geodesic_distances(m, std::vector<std::uint32_t>{0});
+    CHECK(std::isinf((*d)[3]));
+    CHECK(bm::bilateral_map(m, 0u, 3u)->state == bm::MapState::unreachable);
+    bm::SamplingOptions seed;
+    seed.seed = 3;
+    CHECK(bm::farthest_point_fields(m, 2, seed).status().message() == "seed vertex 3 is in no face");
+  }
+  SUBCASE("duplicate faces, also reversed") {
+    const MeshD m = build_ok(mesh_of({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 2, 2, 1, 0, 1, 2, 0}));
+    CHECK(m.face_count() == 1);
+    CHECK(m.report().duplicate_faces_dropped == 2);
+  }
+  SUBCASE("several components") {
+    const MeshD m = build_ok(mesh_of({0, 0, 0, 1, 0, 0, 0, 1, 0, 5, 0, 0, 6, 0, 0, 5, 1, 0}, {0, 1, 2, 3, 4, 5}));
+    CHECK(m.component_count() == 2);
+    CHECK(m.component_of(4u) == 1);
+  }
+  SUBCASE("an index beyond what the index type can number") {
+    const double xyz[] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    const std::uint16_t idx[] = {0, 1, 65535};
+    auto m = bm::Mesh<double, std::uint16_t>::build_strided(xyz, 3, 24, idx, 3);
+    CHECK(m.status().code() == bm::Error::index_out_of_range);
+    CHECK(m.status().message() == "face 0 corner 2 refers to vertex 65535, but the mesh has 3 vertices");
+    const std::vector<double> many(3 * 70000, 0.0);
+    auto big = bm::Mesh<double, std::uint16_t>::build_strided(many.data(), 70000, 24, idx, 3);
+    CHECK(big.status().code() == bm::Error::too_large);
+    CHECK(big.status().message() == "the mesh has 70000 vertices, more than its index type can number (largest index 65535)");
+  }
+  SUBCASE("a coordinate that overflows float") {
+    auto m = build<float>(mesh_of({0, 0, 0, 1e300, 0, 0, 0, 1, 0}, {0, 1, 2}));
+    CHECK(m.status().code() == bm::Error::non_finite_coordinate);
+    CHECK(m.status().message() == "vertex 1 coordinate x = 1e+300 overflows the scalar type");
+  }
+  SUBCASE("null pointers") {
+    const std::uint32_t idx[] = {0, 1, 2};
+    CHECK(MeshD::build_strided(static_cast<const double*>(nullptr), 3, 24, idx, 3).status().message() == "the coordinate pointer is null");
+    const double xyz[] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    CHECK(MeshD::build_strided(xyz, 3, 24, static_cast<const std::uint32_t*>(nullptr), 3).status().message() ==
+          "the triangle index pointer is null");
+  }
+  SUBCASE("a bad weld distance") {
+    bm::BuildOptions o;
+    o.weld = true;
+    o.weld_distance = -1;
+    CHECK(build(mesh_of({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 2}), o).status().message() == "weld_distance must be finite and >= 0, got -1");
+  }
+}

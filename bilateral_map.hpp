@@ -390,7 +390,6 @@ class IndexedHeap {
 
  private:
   void sift_up(std::size_t slot);
-  void sift_down(std::size_t slot);
   void place(std::size_t slot, const Entry& entry) {
     entries_[slot] = entry;
     slot_[entry.vertex] = static_cast<id>(slot);
@@ -423,7 +422,7 @@ class GeodesicSolver {
   void run_ids(const detail::id* sources, std::size_t source_count, Scalar bound);
   void extend(Scalar bound);
   bool is_settled(detail::id vertex) const {
-    return nodes_[vertex].stamp == generation_ && !heap_.contains(vertex);
+    return nodes_[vertex].settled == generation_;
   }
   Scalar distance_id(detail::id vertex) const {
     return is_settled(vertex) ? nodes_[vertex].distance : detail::infinity<Scalar>();
@@ -450,7 +449,8 @@ class GeodesicSolver {
   struct Node {
     Scalar distance;
     detail::id predecessor;
-    std::uint32_t stamp;
+    std::uint32_t stamp;    // the run that reached it
+    std::uint32_t settled;  // the run that settled it
   };
   std::vector<Node> nodes_;
   std::vector<std::uint32_t> face_stamp_;
@@ -1272,6 +1272,14 @@ std::size_t Mesh<Scalar, Index>::component_of(Index vertex) const {
 
 namespace detail {
 
+// Ties on the key are broken by vertex id, so the settle order (and with it every path and
+// every sum) is the same whatever happened before.
+template <class Scalar>
+inline bool heap_less(const typename IndexedHeap<Scalar>::Entry& a,
+                      const typename IndexedHeap<Scalar>::Entry& b) {
+  return a.key < b.key || (a.key == b.key && a.vertex < b.vertex);
+}
+
 template <class Scalar>
 void IndexedHeap<Scalar>::push_or_decrease(id vertex, Scalar key) {
   const id slot = slot_[vertex];
@@ -1292,8 +1300,17 @@ typename IndexedHeap<Scalar>::Entry IndexedHeap<Scalar>::pop() {
   const Entry last = entries_.back();
   entries_.pop_back();
   if (!entries_.empty()) {
-    place(0, last);
-    sift_down(0);
+    // Bottom-up: walk the hole down to a leaf along the smaller children (one comparison per
+    // level), then let the last entry rise from there; it rarely rises far.
+    std::size_t hole = 0;
+    const std::size_t size = entries_.size();
+    for (std::size_t child = 1; child < size; child = 2 * hole + 1) {
+      if (child + 1 < size && heap_less<Scalar>(entries_[child + 1], entries_[child])) ++child;
+      place(hole, entries_[child]);
+      hole = child;
+    }
+    place(hole, last);
+    sift_up(hole);
   }
   return top;
 }
@@ -1304,14 +1321,6 @@ void IndexedHeap<Scalar>::clear() {
   entries_.clear();
 }
 
-// Ties on the key are broken by vertex id, so the settle order (and with it every path and
-// every sum) is the same whatever happened before.
-template <class Scalar>
-inline bool heap_less(const typename IndexedHeap<Scalar>::Entry& a,
-                      const typename IndexedHeap<Scalar>::Entry& b) {
-  return a.key < b.key || (a.key == b.key && a.vertex < b.vertex);
-}
-
 template <class Scalar>
 void IndexedHeap<Scalar>::sift_up(std::size_t slot) {
   const Entry entry = entries_[slot];
@@ -1320,21 +1329,6 @@ void IndexedHeap<Scalar>::sift_up(std::size_t slot) {
     if (!heap_less<Scalar>(entry, entries_[parent])) break;
     place(slot, entries_[parent]);
     slot = parent;
-  }
-  place(slot, entry);
-}
-
-template <class Scalar>
-void IndexedHeap<Scalar>::sift_down(std::size_t slot) {
-  const Entry entry = entries_[slot];
-  const std::size_t size = entries_.size();
-  for (;;) {
-    std::size_t child = 2 * slot + 1;
-    if (child >= size) break;
-    if (child + 1 < size && heap_less<Scalar>(entries_[child + 1], entries_[child])) ++child;
-    if (!heap_less<Scalar>(entries_[child], entry)) break;
-    place(slot, entries_[child]);
-    slot = child;
   }
   place(slot, entry);
 }
@@ -1360,7 +1354,7 @@ Status checked_vertex(const Mesh<Scalar, Index>& mesh, Index vertex, const char*
 template <class Scalar, class Index>
 GeodesicSolver<Scalar, Index>::GeodesicSolver(const Mesh<Scalar, Index>& mesh)
     : mesh_(&mesh),
-      nodes_(mesh.vertex_count(), Node{Scalar(0), detail::no_id, 0u}),
+      nodes_(mesh.vertex_count(), Node{Scalar(0), detail::no_id, 0u, 0u}),
       face_stamp_(mesh.face_count(), 0) {
   heap_.resize(mesh.vertex_count());
   settled_.reserve(mesh.vertex_count());
@@ -1369,7 +1363,7 @@ GeodesicSolver<Scalar, Index>::GeodesicSolver(const Mesh<Scalar, Index>& mesh)
 template <class Scalar, class Index>
 void GeodesicSolver<Scalar, Index>::next_generation() {
   if (++generation_ == 0) {  // the stamps wrapped: clear them once every 2^32 runs
-    for (Node& node : nodes_) node.stamp = 0;
+    for (Node& node : nodes_) node.stamp = node.settled = 0;
     std::fill(face_stamp_.begin(), face_stamp_.end(), 0u);
     generation_ = 1;
   }
@@ -1384,7 +1378,7 @@ void GeodesicSolver<Scalar, Index>::run_ids(const detail::id* sources, std::size
   for (std::size_t i = 0; i < source_count; ++i) {
     const detail::id s = sources[i];
     if (nodes_[s].stamp == generation_) continue;
-    nodes_[s] = Node{Scalar(0), detail::no_id, generation_};
+    nodes_[s] = Node{Scalar(0), detail::no_id, generation_, 0u};
     heap_.push_or_decrease(s, 0);
   }
   extend(bound);
@@ -1397,13 +1391,14 @@ void GeodesicSolver<Scalar, Index>::extend(Scalar bound) {
   const Mesh<Scalar, Index>& mesh = *mesh_;
   while (!heap_.empty() && !(heap_.top_key() > bound)) {
     const auto top = heap_.pop();
+    nodes_[top.vertex].settled = generation_;
     settled_.push_back(top.vertex);
     for (const auto* arc = mesh.arcs_begin(top.vertex), *end = mesh.arcs_end(top.vertex); arc != end; ++arc) {
       const Scalar candidate = top.key + arc->length;
       const detail::id u = arc->to;
       Node& node = nodes_[u];
       if (node.stamp == generation_ && !(candidate < node.distance)) continue;
-      node = Node{candidate, top.vertex, generation_};
+      node = Node{candidate, top.vertex, generation_, 0u};
       heap_.push_or_decrease(u, candidate);
     }
   }
@@ -1840,14 +1835,16 @@ MapState for_each_roi_face(const Mesh<Scalar, Index>& mesh,
     for (const id* face = mesh.faces_begin(v); face != mesh.faces_end(v); ++face) {
       const id f = *face;
       if (!solver.mark_face(f) || !in_filter(f)) continue;
-      Scalar known = 0, unsettled = 0;
-      for (int k = 0; k < 3; ++k) {
-        const Scalar d = solver.distance_id(mesh.corner(f, k));
-        if (d < infinity<Scalar>()) known += d; else unsettled += 1;
-      }
-      if (unsettled == 0) {
-        if (to_path(f) <= width) visit(f);
+      const Scalar d0 = solver.distance_id(mesh.corner(f, 0)), d1 = solver.distance_id(mesh.corner(f, 1)),
+                   d2 = solver.distance_id(mesh.corner(f, 2));
+      const Scalar mean = face_mean(d0, d1, d2);
+      if (mean < infinity<Scalar>()) {  // every corner settled: final
+        if (mean <= width) visit(f);
         continue;
+      }
+      Scalar known = 0, unsettled = 0;
+      for (const Scalar d : {d0, d1, d2}) {
+        if (d < infinity<Scalar>()) known += d; else unsettled += 1;
       }
       candidates.push_back(f);
       for (int k = 0; k < 3; ++k) {

@@ -1,0 +1,319 @@
+// bench: the performance figures of the README. Medians over repetitions; every ratio
+// compares two measurements taken in the same run, because these machines are noisy.
+//
+//   bench [--data ../shared/data] [--reps 5] [--max-faces 640000] [--skip-memory]
+//
+// 1. single-source Dijkstra, ours against Boost Graph's dijkstra_shortest_paths on the same
+//    graph and weights (adjacency_list and compressed_sparse_row_graph);
+// 2. all 2,450 maps of 50 farthest-point samples (sampling included), path and fuzzy regions,
+//    on TOSCA cat0 subdivided 1->4 up to --max-faces and on SCAPE mesh000 (25K faces), with
+//    the fitted exponent of time against faces, the naive whole-mesh-per-pair baseline
+//    (tests/reference.hpp) and the speed-up of 2 threads;
+// 3. voting for 2,450 x 2,450 maps and one retrieval distance (380 x 380 maps);
+// 4. peak memory of 100 features on the largest mesh, in a child process.
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <boost/graph/adjacency_list.hpp>
+#include <boost/graph/compressed_sparse_row_graph.hpp>
+#include <boost/graph/dijkstra_shortest_paths.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "../examples/cli.hpp"
+#include "../tests/reference.hpp"
+
+namespace bm = bilateral_map;
+
+namespace {
+
+double median_ms(int reps, const std::function<void()>& work) {
+  std::vector<double> times;
+  for (int r = 0; r < reps; ++r) {
+    const auto start = std::chrono::steady_clock::now();
+    work();
+    times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::sort(times.begin(), times.end());
+  return times[times.size() / 2];
+}
+
+// Each triangle into four, new vertices at edge midpoints.
+mesh_io::MeshData subdivide(const mesh_io::MeshData& m) {
+  mesh_io::MeshData out;
+  out.positions = m.positions;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> middle;
+  auto mid = [&](std::uint32_t a, std::uint32_t b) {
+    const auto key = std::make_pair(std::min(a, b), std::max(a, b));
+    auto it = middle.find(key);
+    if (it != middle.end()) return it->second;
+    const std::uint32_t id = static_cast<std::uint32_t>(out.positions.size() / 3);
+    for (std::size_t k = 0; k < 3; ++k) out.positions.push_back((m.positions[3 * std::size_t{a} + k] + m.positions[3 * std::size_t{b} + k]) / 2);
+    middle[key] = id;
+    return id;
+  };
+  for (std::size_t f = 0; f < m.triangles.size(); f += 3) {
+    const std::uint32_t a = m.triangles[f], b = m.triangles[f + 1], c = m.triangles[f + 2];
+    const std::uint32_t ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
+    out.triangles.insert(out.triangles.end(), {a, ab, ca, b, bc, ab, c, ca, bc, ab, bc, ca});
+  }
+  return out;
+}
+
+cli::MeshD build(const mesh_io::MeshData& d) {
+  auto m = cli::MeshD::build_strided(d.positions.data(), d.vertex_count(), 24, d.triangles.data(), d.triangles.size(),
+                                     bm::BuildOptions{bm::NonManifoldPolicy::drop_faces, false, 0.0});
+  if (!m) {
+    std::fprintf(stderr, "bench: %s\n", m.status().message().c_str());
+    std::exit(1);
+  }
+  return std::move(*m);
+}
+
+struct Sized {
+  std::string name;
+  mesh_io::MeshData data;
+  cli::MeshD mesh;
+};
+
+void dijkstra_vs_boost(const Sized& s, int reps) {
+  using Weight = boost::property<boost::edge_weight_t, double>;
+  using List = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS, boost::no_property, Weight>;
+  using Csr = boost::compressed_sparse_row_graph<boost::directedS, boost::no_property, Weight>;
+  const cli::MeshD& mesh = s.mesh;
+  const std::size_t n = mesh.vertex_count();
+  List list(n);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> arcs;
+  std::vector<double> arc_weights;
+  for (std::uint32_t v = 0; v < n; ++v) {
+    for (auto* a = mesh.arcs_begin(v); a != mesh.arcs_end(v); ++a) {
+      if (v < a->to) boost::add_edge(v, a->to, a->length, list);
+      arcs.push_back({v, a->to});
+      arc_weights.push_back(a->length);
+    }
+  }
+  Csr csr(boost::edges_are_sorted, arcs.begin(), arcs.end(), arc_weights.begin(), n);
+  std::vector<double> dist(n);
+  std::vector<std::size_t> pred(n);
+  const std::uint32_t sources[] = {0, static_cast<std::uint32_t>(n / 3), static_cast<std::uint32_t>(2 * n / 3)};
+  bm::GeodesicSolver<double, std::uint32_t> solver(mesh);
+  std::size_t round = 0;
+  auto ours = [&] { solver.run_ids(&sources[round++ % 3], 1, bm::detail::infinity<double>()); };
+  auto with_list = [&] {
+    boost::dijkstra_shortest_paths(list, sources[round++ % 3],
+                                   boost::predecessor_map(pred.data()).distance_map(dist.data()));
+  };
+  auto with_csr = [&] {
+    boost::dijkstra_shortest_paths(csr, sources[round++ % 3], boost::predecessor_map(pred.data()).distance_map(dist.data()));
+  };
+  // Interleaved, so that both see the same machine state.
+  std::vector<double> t_ours, t_list, t_csr;
+  for (int r = 0; r < reps; ++r) {
+    t_ours.push_back(median_ms(3, ours));
+    t_list.push_back(median_ms(3, with_list));
+    t_csr.push_back(median_ms(3, with_csr));
+  }
+  for (auto* t : {&t_ours, &t_list, &t_csr}) std::sort(t->begin(), t->end());
+  const double a = t_ours[t_ours.size() / 2], b = t_list[t_list.size() / 2], c = t_csr[t_csr.size() / 2];
+  // Same distances?
+  solver.run_ids(&sources[0], 1, bm::detail::infinity<double>());
+  boost::dijkstra_shortest_paths(csr, sources[0], boost::predecessor_map(pred.data()).distance_map(dist.data()));
+  double worst = 0;
+  for (std::uint32_t v = 0; v < n; ++v) worst = std::max(worst, std::abs(solver.distance_id(v) - dist[v]));
+  std::printf("| %s | %zu | %.2f | %.2f | %.2f | %.2f | %.2f | %.1g |\n", s.name.c_str(), mesh.face_count(), a, b, c, a / b, a / c, worst);
+}
+
+struct MapTiming {
+  double path = 0, fuzzy = 0;
+};
+
+MapTiming all_pairs(const cli::MeshD& mesh, int reps, unsigned threads = 1) {
+  bm::BatchOptions batch;
+  batch.threads = threads;
+  MapTiming t;
+  for (bm::Region region : {bm::Region::path, bm::Region::fuzzy}) {
+    bm::DescriptorOptions options;
+    options.region = region;
+    const double ms = median_ms(reps, [&] {
+      auto fields = bm::farthest_point_fields(mesh, 50, bm::SamplingOptions{-1, batch});
+      auto maps = bm::bilateral_maps(mesh, *fields, options, batch);
+      if (!maps) std::exit(1);
+    });
+    (region == bm::Region::path ? t.path : t.fuzzy) = ms;
+  }
+  return t;
+}
+
+// The straightforward implementation: for every pair, a full multi-source Dijkstra from the
+// path (path region) and a sweep over every face. Sampling is the library's, as above.
+MapTiming naive_all_pairs(const Sized& s, int reps) {
+  const reference::Graph graph = reference::make_graph(s.data.positions, s.data.triangles);
+  MapTiming t;
+  for (bool fuzzy : {false, true}) {
+    const double ms = median_ms(reps, [&] {
+      auto fields = bm::farthest_point_fields(s.mesh, 50);
+      std::vector<reference::Field> f;
+      for (auto src : fields->sources) {
+        reference::Field field;
+        field.distance.assign(fields->distances(f.size()), fields->distances(f.size()) + s.mesh.vertex_count());
+        field.predecessor.assign(fields->predecessor.begin() + static_cast<std::ptrdiff_t>(f.size() * s.mesh.vertex_count()),
+                                 fields->predecessor.begin() + static_cast<std::ptrdiff_t>((f.size() + 1) * s.mesh.vertex_count()));
+        (void)src;
+        f.push_back(std::move(field));
+      }
+      double sink = 0;
+      for (std::size_t i = 0; i < f.size(); ++i)
+        for (std::size_t j = 0; j < f.size(); ++j) {
+          if (i == j) continue;
+          const auto h = reference::bilateral_map(graph, f[i], f[j], fields->sources[i], fields->sources[j], 20, 0.3, fuzzy, 0.3);
+          if (!h.empty()) sink += h[0];
+        }
+      if (sink < 0) std::exit(1);
+    });
+    (fuzzy ? t.fuzzy : t.path) = ms;
+  }
+  return t;
+}
+
+double fitted_exponent(const std::vector<double>& faces, const std::vector<double>& ms) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double n = static_cast<double>(faces.size());
+  for (std::size_t k = 0; k < faces.size(); ++k) {
+    const double x = std::log(faces[k]), y = std::log(ms[k]);
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+long peak_rss_kb_of_child(const std::function<void()>& work) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    work();
+    _exit(0);
+  }
+  int status = 0;
+  struct rusage usage {};
+  wait4(pid, &status, 0, &usage);
+  return usage.ru_maxrss;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string data = "../shared/data";
+  int reps = 5;
+  std::size_t max_faces = 640000;
+  bool memory = true;
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    std::size_t v = 0;
+    if (arg == "--data" && a + 1 < argc) data = argv[++a];
+    else if (arg == "--reps" && a + 1 < argc && cli::parse_size(argv[++a], v) && v > 0) reps = static_cast<int>(v);
+    else if (arg == "--max-faces" && a + 1 < argc && cli::parse_size(argv[++a], v)) max_faces = v;
+    else if (arg == "--skip-memory") memory = false;
+    else {
+      std::fprintf(stderr, "usage: bench [--data DIR] [--reps N] [--max-faces N] [--skip-memory]\n");
+      return 2;
+    }
+  }
+  std::vector<Sized> sizes;
+  {
+    auto read = mesh_io::read_mesh(data + "/tosca5k/cat0.off");
+    if (!read.ok) {
+      std::fprintf(stderr, "bench: %s\n", read.error.c_str());
+      return 1;
+    }
+    mesh_io::MeshData d = read.mesh;
+    while (d.triangles.size() / 3 <= max_faces) {
+      sizes.push_back({"cat0 x" + std::to_string(d.triangles.size() / 3 / 9996), d, build(d)});
+      d = subdivide(d);
+    }
+  }
+  auto scape = mesh_io::read_mesh(data + "/scape/mesh000.off");
+  auto scape1 = mesh_io::read_mesh(data + "/scape/mesh001.off");
+  if (!scape.ok || !scape1.ok) {
+    std::fprintf(stderr, "bench: SCAPE meshes not found under %s/scape\n", data.c_str());
+    return 1;
+  }
+  const Sized twenty_k{"SCAPE mesh000", scape.mesh, build(scape.mesh)};
+
+  std::printf("## Single-source Dijkstra (ms, median of %d x 3 runs)\n\n", reps);
+  std::printf("| mesh | faces | ours | Boost adjacency_list | Boost CSR graph | ours / list | ours / CSR | max |distance difference| |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  dijkstra_vs_boost(twenty_k, reps);
+  for (const auto& s : sizes) dijkstra_vs_boost(s, s.mesh.face_count() > 200000 ? 3 : reps);
+
+  std::printf("\n## All 2,450 maps of 50 farthest-point samples, sampling included (ms, median of %d)\n\n", reps);
+  std::printf("| mesh | faces | path | fuzzy |\n|---|---|---|---|\n");
+  const MapTiming t20 = all_pairs(twenty_k.mesh, reps);
+  std::printf("| %s | %zu | %.0f | %.0f |\n", twenty_k.name.c_str(), twenty_k.mesh.face_count(), t20.path, t20.fuzzy);
+  std::vector<double> faces, path_ms, fuzzy_ms;
+  for (const auto& s : sizes) {
+    const MapTiming t = all_pairs(s.mesh, s.mesh.face_count() > 200000 ? 3 : reps);
+    std::printf("| %s | %zu | %.0f | %.0f |\n", s.name.c_str(), s.mesh.face_count(), t.path, t.fuzzy);
+    faces.push_back(static_cast<double>(s.mesh.face_count()));
+    path_ms.push_back(t.path);
+    fuzzy_ms.push_back(t.fuzzy);
+  }
+  std::printf("\nFitted exponent of time against faces, %zu to %zu faces: path %.2f, fuzzy %.2f\n",
+              sizes.front().mesh.face_count(), sizes.back().mesh.face_count(), fitted_exponent(faces, path_ms),
+              fitted_exponent(faces, fuzzy_ms));
+
+  std::printf("\n## Against the naive whole-mesh sweep per pair (tests/reference.hpp), same run\n\n");
+  std::printf("| mesh | faces | naive path | ours path | ratio | naive fuzzy | ours fuzzy | ratio |\n|---|---|---|---|---|---|---|---|\n");
+  for (const Sized* s : {&sizes.front(), &twenty_k}) {
+    const int r = std::max(1, reps / 2);
+    const MapTiming naive = naive_all_pairs(*s, r);
+    const MapTiming ours = all_pairs(s->mesh, r);
+    std::printf("| %s | %zu | %.0f | %.0f | %.1fx | %.0f | %.0f | %.1fx |\n", s->name.c_str(), s->mesh.face_count(), naive.path, ours.path,
+                naive.path / ours.path, naive.fuzzy, ours.fuzzy, naive.fuzzy / ours.fuzzy);
+  }
+
+  std::printf("\n## Threads (all pairs on %s)\n\n| threads | path ms | fuzzy ms |\n|---|---|---|\n", twenty_k.name.c_str());
+  const MapTiming one = all_pairs(twenty_k.mesh, reps, 1), two = all_pairs(twenty_k.mesh, reps, 2);
+  std::printf("| 1 | %.0f | %.0f |\n| 2 | %.0f | %.0f |\n\nSpeed-up with 2 threads: path %.2fx, fuzzy %.2fx\n", one.path, one.fuzzy,
+              two.path, two.fuzzy, one.path / two.path, one.fuzzy / two.fuzzy);
+
+  std::printf("\n## Matching and retrieval (ms, median of %d)\n\n", reps);
+  {
+    const cli::MeshD other = build(scape1.mesh);
+    auto fa = bm::farthest_point_fields(twenty_k.mesh, 50);
+    auto fb = bm::farthest_point_fields(other, 50);
+    auto ma = bm::bilateral_maps(twenty_k.mesh, *fa);
+    auto mb = bm::bilateral_maps(other, *fb);
+    const double vote = median_ms(reps, [&] { (void)bm::vote_correspondence(*ma, *mb); });
+    auto sa = bm::retrieval_signature(twenty_k.mesh, 20);
+    auto sb = bm::retrieval_signature(other, 20);
+    const double retrieval = median_ms(reps * 4, [&] { (void)bm::set_distance(*sa, *sb); });
+    std::printf("| what | ms |\n|---|---|\n| voting, 2,450 x 2,450 maps (SCAPE mesh000 vs mesh001) | %.1f |\n"
+                "| retrieval distance, 380 x 380 maps | %.2f |\n", vote, retrieval);
+  }
+
+  if (memory) {
+    const Sized& largest = sizes.back();
+    const long base = peak_rss_kb_of_child([&] { (void)build(largest.data); });
+    const long peak = peak_rss_kb_of_child([&] {
+      const cli::MeshD mesh = build(largest.data);
+      auto fields = bm::farthest_point_fields(mesh, 100);
+      auto maps = bm::bilateral_maps(mesh, *fields, {}, bm::BatchOptions{2, {}});
+      if (!maps) _exit(1);
+    });
+    const double n = 100, v = static_cast<double>(largest.mesh.vertex_count()), f = static_cast<double>(largest.mesh.face_count());
+    std::printf("\n## Peak memory, 100 features on %s (%zu faces)\n\nmesh alone: %.0f MB; with fields and 9,900 maps: %.0f MB;"
+                " fields by formula n x (12 V + 12 F): %.0f MB\n",
+                largest.name.c_str(), largest.mesh.face_count(), static_cast<double>(base) / 1024, static_cast<double>(peak) / 1024,
+                n * (12 * v + 12 * f) / 1e6);
+  }
+  return 0;
+}

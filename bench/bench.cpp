@@ -20,6 +20,7 @@
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/compressed_sparse_row_graph.hpp>
 #include <boost/graph/dijkstra_shortest_paths.hpp>
+#include <boost/property_map/property_map.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -107,12 +108,15 @@ void dijkstra_vs_boost(const Sized& s, int reps) {
   bm::GeodesicSolver<double, std::uint32_t> solver(mesh);
   std::size_t round = 0;
   auto ours = [&] { solver.run_ids(&sources[round++ % 3], 1, bm::detail::infinity<double>()); };
+  auto list_dist = boost::make_iterator_property_map(dist.begin(), boost::get(boost::vertex_index, list));
+  auto list_pred = boost::make_iterator_property_map(pred.begin(), boost::get(boost::vertex_index, list));
+  auto csr_dist = boost::make_iterator_property_map(dist.begin(), boost::get(boost::vertex_index, csr));
+  auto csr_pred = boost::make_iterator_property_map(pred.begin(), boost::get(boost::vertex_index, csr));
   auto with_list = [&] {
-    boost::dijkstra_shortest_paths(list, sources[round++ % 3],
-                                   boost::predecessor_map(pred.data()).distance_map(dist.data()));
+    boost::dijkstra_shortest_paths(list, sources[round++ % 3], boost::predecessor_map(list_pred).distance_map(list_dist));
   };
   auto with_csr = [&] {
-    boost::dijkstra_shortest_paths(csr, sources[round++ % 3], boost::predecessor_map(pred.data()).distance_map(dist.data()));
+    boost::dijkstra_shortest_paths(csr, sources[round++ % 3], boost::predecessor_map(csr_pred).distance_map(csr_dist));
   };
   // Interleaved, so that both see the same machine state.
   std::vector<double> t_ours, t_list, t_csr;
@@ -125,7 +129,7 @@ void dijkstra_vs_boost(const Sized& s, int reps) {
   const double a = t_ours[t_ours.size() / 2], b = t_list[t_list.size() / 2], c = t_csr[t_csr.size() / 2];
   // Same distances?
   solver.run_ids(&sources[0], 1, bm::detail::infinity<double>());
-  boost::dijkstra_shortest_paths(csr, sources[0], boost::predecessor_map(pred.data()).distance_map(dist.data()));
+  boost::dijkstra_shortest_paths(csr, sources[0], boost::predecessor_map(csr_pred).distance_map(csr_dist));
   double worst = 0;
   for (std::uint32_t v = 0; v < n; ++v) worst = std::max(worst, std::abs(solver.distance_id(v) - dist[v]));
   std::printf("| %s | %zu | %.2f | %.2f | %.2f | %.2f | %.2f | %.1g |\n", s.name.c_str(), mesh.face_count(), a, b, c, a / b, a / c, worst);
@@ -272,7 +276,7 @@ int main(int argc, char** argv) {
 
   std::printf("\n## Against the naive whole-mesh sweep per pair (tests/reference.hpp), same run\n\n");
   std::printf("| mesh | faces | naive path | ours path | ratio | naive fuzzy | ours fuzzy | ratio |\n|---|---|---|---|---|---|---|---|\n");
-  for (const Sized* s : {&sizes.front(), &twenty_k}) {
+  for (const Sized* s : std::vector<const Sized*>{&sizes.front(), &twenty_k}) {
     const int r = std::max(1, reps / 2);
     const MapTiming naive = naive_all_pairs(*s, r);
     const MapTiming ours = all_pairs(s->mesh, r);

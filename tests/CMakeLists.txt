@@ -2,7 +2,7 @@ include(doctest)
 
 add_executable(bilateral_map_tests
   main.cpp test_mesh.cpp test_geodesics.cpp test_descriptor.cpp test_types.cpp test_io.cpp
-  test_matching.cpp test_partial.cpp test_fuzz_regressions.cpp test_bad_inputs.cpp test_single_include.cpp second_unit.cpp)
+  test_matching.cpp test_partial.cpp test_fuzz_regressions.cpp test_bad_inputs.cpp test_reproducible.cpp test_single_include.cpp second_unit.cpp)
 target_link_libraries(bilateral_map_tests PRIVATE bilateral_map::bilateral_map bilateral_map_warnings doctest::doctest)
 target_compile_definitions(bilateral_map_tests PRIVATE BILATERAL_MAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 doctest_discover_tests(bilateral_map_tests)
@@ -40,3 +40,11 @@ if(EXISTS "${_bm_tosca}/cat0.off")
 endif()
 
 add_test(NAME command_line_contract COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${PROJECT_BINARY_DIR}/examples)
+
+# The root header and single_include/ give the same bytes of output.
+add_executable(root_header_descriptors root_header_descriptors.cpp)
+target_link_libraries(root_header_descriptors PRIVATE bilateral_map_warnings Threads::Threads)
+target_compile_features(root_header_descriptors PRIVATE cxx_std_17)
+add_test(NAME root_header_matches_single_include
+  COMMAND ${CMAKE_COMMAND} -DA=$<TARGET_FILE:root_header_descriptors> -DB=$<TARGET_FILE:bilateral_descriptors>
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_outputs.cmake)

@@ -1,0 +1,11 @@
+# Runs A and `B --features 8` (B on its built-in shape) and fails unless they print the same bytes.
+execute_process(COMMAND ${A} OUTPUT_VARIABLE a RESULT_VARIABLE ra)
+execute_process(COMMAND ${B} --features 8 OUTPUT_VARIABLE b RESULT_VARIABLE rb)
+if(NOT ra EQUAL 0 OR NOT rb EQUAL 0)
+  message(FATAL_ERROR "a program failed (${ra}, ${rb})")
+endif()
+if(NOT a STREQUAL b)
+  message(FATAL_ERROR "the root header and single_include/ printed different descriptors")
+endif()
+string(LENGTH "${a}" n)
+message(STATUS "identical output, ${n} bytes")

@@ -30,7 +30,8 @@ static const char* const usage =
     "  --region R       path (default) or fuzzy\n"
     "  --tau T          fuzzy region threshold relative to d(p,q) (default 0.3)\n"
     "  --threads N      worker threads (default 1; 0: all hardware threads)\n"
-    "  --repair         drop faces on non-manifold edges and weld coincident vertices\n";
+    "  --repair         drop faces on non-manifold edges and weld coincident vertices\n"
+    "  -o, --output F   write the maps to F instead of standard output\n";
 
 int main(int argc, char** argv) {
   std::string path;
@@ -39,6 +40,7 @@ int main(int argc, char** argv) {
   bm::DescriptorOptions options;
   bm::BatchOptions batch;
   bool repair = false;
+  std::string output;
   auto bad = [](const std::string& message) {
     std::fprintf(stderr, "bilateral_descriptors: %s (see --help)\n", message.c_str());
     return 2;
@@ -73,6 +75,8 @@ int main(int argc, char** argv) {
       batch.threads = static_cast<unsigned>(t);
     } else if (arg == "--repair") {
       repair = true;
+    } else if (arg == "-o" || arg == "--output") {
+      if (!value(output)) return bad("-o needs a file name");
     } else if (!arg.empty() && arg[0] == '-') {
       return bad("unknown option " + arg);
     } else if (path.empty()) {
@@ -91,11 +95,14 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (points.empty()) points = fields->sources;
+  batch.progress = cli::progress_line("bilateral_descriptors: maps");
   auto maps = bm::bilateral_maps(mesh, *fields, options, batch);
   if (!maps) {
     std::fprintf(stderr, "bilateral_descriptors: %s\n", maps.status().message().c_str());
     return 1;
   }
+  std::FILE* out = cli::open_output(output, "bilateral_descriptors");
+  if (!out) return 1;
   std::string line;
   char number[32];
   for (std::size_t k = 0; k < maps->descriptor_count(); ++k) {
@@ -108,7 +115,9 @@ int main(int argc, char** argv) {
       }
     }
     line += '\n';
-    std::fputs(line.c_str(), stdout);
+    std::fputs(line.c_str(), out);
   }
-  return std::fflush(stdout) == 0 ? 0 : 1;
+  const bool written = std::fflush(out) == 0 && (out == stdout || std::fclose(out) == 0);
+  if (!written) std::fprintf(stderr, "bilateral_descriptors: writing the maps failed\n");
+  return written ? 0 : 1;
 }

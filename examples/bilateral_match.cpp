@@ -29,7 +29,8 @@ static const char* const usage =
     "  --scale S      geodesic map radius as a fraction of the largest distance (default 0.6)\n"
     "  --bins B --theta T --tau T   descriptor parameters (defaults 20, 0.3, 0.3)\n"
     "  --threads N    worker threads (default 1; 0: all)\n"
-    "  --repair       drop faces on non-manifold edges and weld coincident vertices\n";
+    "  --repair       drop faces on non-manifold edges and weld coincident vertices\n"
+    "  -o, --output F write the matches to F instead of standard output\n";
 
 int main(int argc, char** argv) {
   std::vector<std::string> meshes;
@@ -38,6 +39,7 @@ int main(int argc, char** argv) {
   cli::Method method;
   bm::BatchOptions batch;
   bool repair = false;
+  std::string output;
   auto bad = [](const std::string& message) {
     std::fprintf(stderr, "bilateral_match: %s (see --help)\n", message.c_str());
     return 2;
@@ -77,6 +79,9 @@ int main(int argc, char** argv) {
       batch.threads = static_cast<unsigned>(t);
     } else if (arg == "--repair") {
       repair = true;
+    } else if (arg == "-o" || arg == "--output") {
+      if (!value()) return bad("-o needs a file name");
+      output = v;
     } else if (!arg.empty() && arg[0] == '-') {
       return bad("unknown option " + arg);
     } else {
@@ -93,7 +98,9 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "bilateral_match: %s: %s\n", meshes[static_cast<std::size_t>(s)].c_str(), fields.status().message().c_str());
       return 1;
     }
-    auto described = cli::describe(mesh[s], *fields, method, batch);
+    bm::BatchOptions with_progress = batch;
+    with_progress.progress = cli::progress_line("bilateral_match: maps of " + meshes[static_cast<std::size_t>(s)]);
+    auto described = cli::describe(mesh[s], *fields, method, with_progress);
     if (!described) {
       std::fprintf(stderr, "bilateral_match: %s\n", described.status().message().c_str());
       return 1;
@@ -105,14 +112,18 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bilateral_match: %s\n", matches.status().message().c_str());
     return 1;
   }
+  std::FILE* out = cli::open_output(output, "bilateral_match");
+  if (!out) return 1;
   const std::size_t count = cli::top_count(matches->size(), top);
   for (std::size_t k = 0; k < count; ++k) {
     const auto& m = (*matches)[k];
     if (method.geodesic) {
-      std::printf("%u %u %.9g\n", m.a, m.b, m.distance);
+      std::fprintf(out, "%u %u %.9g\n", m.a, m.b, m.distance);
     } else {
-      std::printf("%u %u %zu\n", m.a, m.b, m.votes);
+      std::fprintf(out, "%u %u %zu\n", m.a, m.b, m.votes);
     }
   }
-  return std::fflush(stdout) == 0 ? 0 : 1;
+  const bool written = std::fflush(out) == 0 && (out == stdout || std::fclose(out) == 0);
+  if (!written) std::fprintf(stderr, "bilateral_match: writing the matches failed\n");
+  return written ? 0 : 1;
 }

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "cli.hpp"
+#include "svg.hpp"
 
 namespace bm = bilateral_map;
 
@@ -18,7 +19,12 @@ static const char* const usage =
     "Prints, for each mesh given, one line: the mesh's path followed by all the other paths in\n"
     "increasing distance. A shape's signature is the set of bilateral maps of its N farthest-\n"
     "point samples (default 20, so 380 maps); two signatures are compared by eq. (5) of the\n"
-    "paper (sum of nearest-map L1 distances, both ways).\n";
+    "paper (sum of nearest-map L1 distances, both ways).\n"
+    "\n"
+    "  -o, --output F   write the rankings to F instead of standard output\n"
+    "  --svg F          also draw the first --svg-rows queries (default 6) with their first five\n"
+    "                   results; a green frame marks a result of the query's class (the letters\n"
+    "                   of a file name before its first digit)\n";
 
 int main(int argc, char** argv) {
   std::vector<std::string> paths;
@@ -26,6 +32,8 @@ int main(int argc, char** argv) {
   bm::DescriptorOptions options;
   bm::BatchOptions batch;
   bool repair = false;
+  std::string output, picture;
+  std::size_t rows = 6;
   auto bad = [](const std::string& message) {
     std::fprintf(stderr, "bilateral_retrieve: %s (see --help)\n", message.c_str());
     return 2;
@@ -52,6 +60,14 @@ int main(int argc, char** argv) {
       batch.threads = static_cast<unsigned>(t);
     } else if (arg == "--repair") {
       repair = true;
+    } else if (arg == "-o" || arg == "--output") {
+      if (!value()) return bad("-o needs a file name");
+      output = v;
+    } else if (arg == "--svg") {
+      if (!value()) return bad("--svg needs a file name");
+      picture = v;
+    } else if (arg == "--svg-rows") {
+      if (!value() || !cli::parse_size(v, rows) || rows < 1) return bad("--svg-rows needs an integer >= 1");
     } else if (!arg.empty() && arg[0] == '-') {
       return bad("unknown option " + arg);
     } else {
@@ -60,9 +76,12 @@ int main(int argc, char** argv) {
   }
   if (paths.size() < 2) return bad("give at least two meshes");
   std::vector<cli::Maps> signatures;
+  std::vector<mesh_io::MeshData> thumbnails;
   for (const auto& path : paths) {
     cli::MeshD mesh;
-    if (!cli::load_mesh(path, repair, "bilateral_retrieve", mesh)) return 1;
+    mesh_io::MeshData data;
+    if (!cli::load_mesh(path, repair, "bilateral_retrieve", mesh, &data)) return 1;
+    if (!picture.empty()) thumbnails.push_back(svg::simplify(data, 28));
     auto signature = bm::retrieval_signature(mesh, points, options, batch);
     if (!signature) {
       std::fprintf(stderr, "bilateral_retrieve: %s: %s\n", path.c_str(), signature.status().message().c_str());
@@ -70,6 +89,16 @@ int main(int argc, char** argv) {
     }
     signatures.push_back(std::move(*signature));
   }
+  std::FILE* out = cli::open_output(output, "bilateral_retrieve");
+  if (!out) return 1;
+  auto class_of = [](const std::string& path) {
+    const std::string name = path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
+    return name.substr(0, name.find_first_of("0123456789."));
+  };
+  auto base_name = [](const std::string& path) { return path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1); };
+  const std::size_t drawn = std::min(rows, paths.size());
+  svg::Canvas canvas(6 * 150 + 40, 40 + 170 * static_cast<double>(drawn));
+  canvas.text(470, 24, "Retrieval by eq. (5) over 380 bilateral maps: each query, then its first five results", 15, "middle", true);
   for (std::size_t q = 0; q < paths.size(); ++q) {
     auto ranked = bm::rank_collection(signatures[q], signatures, batch);
     if (!ranked) {
@@ -77,10 +106,29 @@ int main(int argc, char** argv) {
       return 1;
     }
     std::string line = paths[q];
+    std::vector<std::size_t> results;
     for (const auto& [c, d] : *ranked) {
-      if (c != q) line += " " + paths[c];
+      if (c != q) {
+        line += " " + paths[c];
+        results.push_back(c);
+      }
     }
-    std::printf("%s\n", line.c_str());
+    std::fprintf(out, "%s\n", line.c_str());
+    if (picture.empty() || q >= drawn) continue;
+    const double y = 40 + 170 * static_cast<double>(q);
+    for (std::size_t k = 0; k < 6 && k <= results.size(); ++k) {
+      const std::size_t shape = k == 0 ? q : results[k - 1];
+      const double x = 20 + 150 * static_cast<double>(k) + (k > 0 ? 20 : 0);
+      if (k > 0) canvas.rect(x, y, 140, 150, {-1, -1, -1}, class_of(paths[shape]) == class_of(paths[q]) ? svg::Color{0.1, 0.7, 0.2} : svg::Color{0.85, 0.2, 0.2});
+      canvas.mesh(thumbnails[shape], {}, svg::View(thumbnails[shape], x + 5, y + 5, 130, 125, 0.6, -1.35), true);
+      canvas.text(x + 70, y + 146, (k == 0 ? "query: " : std::to_string(k) + ". ") + base_name(paths[shape]), 11, "middle", k == 0);
+    }
   }
-  return std::fflush(stdout) == 0 ? 0 : 1;
+  if (!picture.empty() && !canvas.save(picture)) {
+    std::fprintf(stderr, "bilateral_retrieve: %s: cannot write the picture\n", picture.c_str());
+    return 1;
+  }
+  const bool written = std::fflush(out) == 0 && (out == stdout || std::fclose(out) == 0);
+  if (!written) std::fprintf(stderr, "bilateral_retrieve: writing the rankings failed\n");
+  return written ? 0 : 1;
 }

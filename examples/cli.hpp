@@ -6,8 +6,11 @@
 
 #include <bilateral_map/bilateral_map.hpp>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -89,6 +92,28 @@ inline bool load_mesh(const std::string& path, bool repair, const char* tool, Me
   mesh = std::move(*built);
   if (data_out) *data_out = std::move(data);
   return true;
+}
+
+// A progress line on stderr ("label: 42%"), only when stderr is a terminal; the batch
+// functions call it from the caller's thread. Returns true: never cancels.
+inline std::function<bool(std::size_t, std::size_t)> progress_line(const std::string& label) {
+  if (!isatty(2)) return {};
+  return [label, last = -1](std::size_t done, std::size_t total) mutable {
+    const int percent = total ? static_cast<int>(100 * done / total) : 100;
+    if (percent != last) {
+      std::fprintf(stderr, "\r%s: %3d%%%s", label.c_str(), percent, done == total ? "\n" : "");
+      last = percent;
+    }
+    return true;
+  };
+}
+
+// Standard output, or the file named by -o/--output.
+inline std::FILE* open_output(const std::string& path, const char* tool) {
+  if (path.empty()) return stdout;
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) std::fprintf(stderr, "%s: %s: cannot open for writing\n", tool, path.c_str());
+  return f;
 }
 
 // How a tool describes the feature points of a shape: bilateral maps (path or fuzzy

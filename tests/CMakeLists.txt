@@ -48,3 +48,11 @@ target_compile_features(root_header_descriptors PRIVATE cxx_std_17)
 add_test(NAME root_header_matches_single_include
   COMMAND ${CMAKE_COMMAND} -DA=$<TARGET_FILE:root_header_descriptors> -DB=$<TARGET_FILE:bilateral_descriptors>
           -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_outputs.cmake)
+
+# The examples run: drop-ins, the demo (pictures into the build tree), the plots of results/.
+foreach(example dropin_glm dropin_array dropin_interleaved)
+  add_test(NAME example_${example} COMMAND ${example})
+endforeach()
+add_test(NAME example_demo COMMAND bilateral_demo -o ${CMAKE_CURRENT_BINARY_DIR}/demo_out --features 20)
+set_tests_properties(example_demo PROPERTIES PASS_REGULAR_EXPRESSION "pictures: .*map.svg")
+add_test(NAME example_plot COMMAND bilateral_plot ${PROJECT_SOURCE_DIR}/results -o ${CMAKE_CURRENT_BINARY_DIR})

@@ -1,0 +1,253 @@
+// bilateral_demo: the library's main job on shapes it makes itself, with pictures.
+//
+//   bilateral_demo [-o demo_out] [--features 50] [--threads 1]
+//
+// Makes an articulated figure, a second pose of it (joints bent: same connectivity, so the
+// ground truth is exact) and a partial copy (an arm and part of the torso cut away), matches
+// both to the original with bilateral maps, prints the matches' errors and the time of each
+// step, and writes SVG pictures (and a coloured PLY) into the output folder.
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+#include "cli.hpp"
+#include "figure.hpp"
+#include "partial.hpp"
+#include "svg.hpp"
+
+namespace bm = bilateral_map;
+
+namespace {
+
+const char* const usage =
+    "usage: bilateral_demo [-o DIR] [--features N] [--threads N]\n"
+    "\n"
+    "Makes an articulated figure, a re-posed copy and a partial copy, matches both copies to\n"
+    "the original with bilateral maps, prints a report, and writes into DIR (default demo_out):\n"
+    "  map.svg       one bilateral map (p, q) and its reverse (q, p): ROI by bin, path, histograms\n"
+    "  map.ply       the same region as a coloured mesh for MeshLab or Blender\n"
+    "  matches.svg   correspondences original -> posed and original -> partial\n";
+
+struct Timer {
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+  double ms() const { return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count(); }
+};
+
+struct Shape {
+  std::string name;
+  mesh_io::MeshData data;
+  std::vector<std::uint32_t> original;  // vertex -> vertex of the rest pose (empty: identity)
+  cli::MeshD mesh;
+  cli::Fields fields;
+  cli::Maps maps;
+};
+
+std::uint32_t nearest_vertex(const mesh_io::MeshData& m, figure::Vec p) {
+  using figure::operator-;
+  std::uint32_t best = 0;
+  double best_d = 1e300;
+  for (std::size_t v = 0; v < m.vertex_count(); ++v) {
+    const figure::Vec q = {m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]};
+    const double d = figure::dot(q - p, q - p);
+    if (d < best_d) {
+      best_d = d;
+      best = static_cast<std::uint32_t>(v);
+    }
+  }
+  return best;
+}
+
+// The face colours of a ROI: bin colours in the region, grey elsewhere.
+std::vector<svg::Color> roi_colors(const cli::MeshD& mesh, const bm::RegionOfInterest<double, std::uint32_t>& roi, std::size_t bins) {
+  std::vector<svg::Color> colors(mesh.report().input_faces, svg::grey());
+  for (std::size_t k = 0; k < roi.faces.size(); ++k) colors[mesh.input_face(roi.faces[k])] = svg::bin_color(roi.face_bins[k], bins);
+  return colors;
+}
+
+std::vector<double> histogram_of(const cli::MeshD& mesh, const bm::RegionOfInterest<double, std::uint32_t>& roi, std::size_t bins) {
+  std::vector<double> h(bins, 0.0);
+  for (std::size_t k = 0; k < roi.faces.size(); ++k) h[roi.face_bins[k]] += mesh.face_area(roi.faces[k]);
+  double total = 0;
+  for (double x : h) total += x;
+  for (double& x : h) x /= total > 0 ? total : 1;
+  return h;
+}
+
+const double* point_of(const mesh_io::MeshData& m, std::uint32_t v) { return &m.positions[3 * std::size_t{v}]; }
+
+bool draw_map(const Shape& rest, std::uint32_t p, std::uint32_t q, const std::string& dir) {
+  bm::DescriptorOptions options;
+  svg::Canvas canvas(1000, 560);
+  canvas.text(500, 26, "A bilateral map is directional: the region between p and q, binned by distance from the first point", 15, "middle", true);
+  std::vector<svg::Color> first_colors;
+  for (int side = 0; side < 2; ++side) {
+    const std::uint32_t a = side == 0 ? p : q, b = side == 0 ? q : p;
+    auto roi = bm::bilateral_region(rest.mesh, a, b, options);
+    if (!roi) return false;
+    const double x0 = side * 500.0;
+    const svg::View view(rest.data, x0 + 10, 40, 300, 500, 0.35, 0.1);
+    const auto colors = roi_colors(rest.mesh, *roi, options.bins);
+    if (side == 0) first_colors = colors;
+    canvas.mesh(rest.data, colors, view, true);
+    std::vector<std::array<double, 2>> path;
+    for (auto v : roi->path) {
+      const auto s = view.project(point_of(rest.data, v));
+      path.push_back({s[0], s[1]});
+    }
+    canvas.polyline(path, {0.85, 0.05, 0.05}, 2.5);
+    for (auto [v, label] : {std::pair<std::uint32_t, const char*>{a, side == 0 ? "p" : "q"}, {b, side == 0 ? "q" : "p"}}) {
+      const auto s = view.project(point_of(rest.data, v));
+      canvas.circle(s[0], s[1], 6, {1, 1, 1});
+      canvas.text(s[0] + 9, s[1] - 6, label, 15, "start", true);
+    }
+    canvas.histogram(x0 + 320, 200, 165, 150, histogram_of(rest.mesh, *roi, options.bins), side == 0 ? "map (p, q)" : "map (q, p)");
+    canvas.text(x0 + 402, 390, side == 0 ? "bins by distance from p" : "bins by distance from q", 11, "middle");
+    canvas.text(x0 + 402, 420, std::to_string(roi->faces.size()) + " faces in the region", 11, "middle");
+  }
+  canvas.text(500, 548, "grey: outside the region of interest; red: the shortest path; theta = 0.3, 20 bins", 12, "middle");
+  return canvas.save(dir + "/map.svg") && svg::write_colored_ply(dir + "/map.ply", rest.data, first_colors);
+}
+
+bool draw_matches(const Shape& rest, const Shape& posed, const std::vector<bm::Match<double, std::uint32_t>>& posed_matches,
+                  const Shape& part, const std::vector<bm::Match<double, std::uint32_t>>& part_matches, const std::string& dir) {
+  svg::Canvas canvas(1200, 620);
+  canvas.text(600, 26, "Matches by voting over bilateral maps (top half): the same colour is the same rest-pose feature", 15, "middle", true);
+  // All three at the original's scale, turned a little to show relief.
+  const svg::View v_posed(rest.data, 10, 50, 380, 520, 0.3), v_rest(rest.data, 410, 50, 380, 520, 0.3), v_part(rest.data, 810, 50, 380, 520, 0.3);
+  canvas.mesh(posed.data, {}, v_posed, true);
+  canvas.mesh(rest.data, {}, v_rest, true);
+  canvas.mesh(part.data, {}, v_part, true);
+  canvas.text(200, 600, "re-posed copy", 13, "middle");
+  canvas.text(600, 600, "original", 13, "middle");
+  canvas.text(1000, 600, "partial copy (arm and shoulder cut away)", 13, "middle");
+  const std::size_t n = rest.fields.size();
+  for (int side = 0; side < 2; ++side) {
+    const auto& matches = side == 0 ? posed_matches : part_matches;
+    const Shape& other = side == 0 ? posed : part;
+    const svg::View& view = side == 0 ? v_posed : v_part;
+    const std::size_t count = cli::top_count(matches.size(), 0.5);
+    for (std::size_t k = 0; k < count; ++k) {
+      const auto& m = matches[k];
+      const svg::Color c = svg::palette(m.feature_b, n);
+      const auto a = view.project(point_of(other.data, m.a));
+      const auto b = v_rest.project(point_of(rest.data, m.b));
+      if (k < 12) canvas.line(a[0], a[1], b[0], b[1], {0.2, 0.35, 0.85}, 1.2, 0.55);
+      canvas.circle(a[0], a[1], 5, c);
+      canvas.circle(b[0], b[1], 5, c);
+    }
+  }
+  return canvas.save(dir + "/matches.svg");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string dir = "demo_out";
+  std::size_t features = 50;
+  bm::BatchOptions batch;
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    std::size_t v = 0;
+    if (arg == "-h" || arg == "--help") {
+      std::fputs(usage, stdout);
+      return 0;
+    } else if ((arg == "-o" || arg == "--output") && a + 1 < argc) {
+      dir = argv[++a];
+    } else if (arg == "--features" && a + 1 < argc && cli::parse_size(argv[++a], v) && v >= 4) {
+      features = v;
+    } else if (arg == "--threads" && a + 1 < argc && cli::parse_size(argv[++a], v) && v <= 1024) {
+      batch.threads = static_cast<unsigned>(v);
+    } else {
+      std::fprintf(stderr, "bilateral_demo: bad argument %s (see --help)\n", arg.c_str());
+      return 2;
+    }
+  }
+  if (std::system(("mkdir -p '" + dir + "'").c_str()) != 0) {
+    std::fprintf(stderr, "bilateral_demo: cannot create %s\n", dir.c_str());
+    return 1;
+  }
+  Timer total;
+  Timer t;
+  Shape rest{"original", figure::make(), {}, {}, {}, {}};
+  Shape posed{"re-posed", figure::pose(rest.data, {-0.9, 0.6, 0.45, -0.35}), {}, {}, {}, {}};
+  // The partial copy: the right arm (x < -0.3) and the upper right of the torso removed.
+  std::vector<char> keep(rest.data.triangles.size() / 3, 1);
+  for (std::size_t f = 0; f < keep.size(); ++f) {
+    const auto c = partial::detail::face_centroid(rest.data, f);
+    if (c[0] < -0.3 || (c[0] < -0.05 && c[1] > 1.2 && c[1] < 1.55)) keep[f] = 0;
+  }
+  partial::Partial cut = partial::keep_faces(rest.data, keep);
+  Shape part{"partial", cut.mesh, cut.original_vertex, {}, {}, {}};
+  const double make_ms = t.ms();
+  std::printf("bilateral_demo: figure of %zu faces, re-posed copy, partial copy with %.0f%% of the area removed (%.0f ms)\n",
+              rest.data.triangles.size() / 3, 100 * cut.removed_area_fraction, make_ms);
+
+  for (Shape* s : {&rest, &posed, &part}) {
+    Timer step;
+    auto mesh = cli::MeshD::build_strided(s->data.positions.data(), s->data.vertex_count(), 24, s->data.triangles.data(), s->data.triangles.size());
+    if (!mesh) {
+      std::fprintf(stderr, "bilateral_demo: %s: %s\n", s->name.c_str(), mesh.status().message().c_str());
+      return 1;
+    }
+    s->mesh = std::move(*mesh);
+    auto fields = bm::farthest_point_fields(s->mesh, features, bm::SamplingOptions{-1, batch});
+    if (!fields) return 1;
+    s->fields = std::move(*fields);
+    const double sample_ms = step.ms();
+    auto maps = bm::bilateral_maps(s->mesh, s->fields, {}, batch);
+    if (!maps) return 1;
+    s->maps = std::move(*maps);
+    std::printf("  %-9s %5zu faces: %zu samples %6.0f ms, %zu bilateral maps %6.0f ms\n", s->name.c_str(), s->mesh.face_count(), features,
+                sample_ms, s->maps.descriptor_count(), step.ms() - sample_ms);
+  }
+
+  // Error of a match: geodesic distance on the original from the matched vertex to the true
+  // one, over sqrt(area). The figure is left-right symmetric, so flips are shown apart.
+  const double sqrt_area = std::sqrt(static_cast<double>(rest.mesh.total_area()));
+  std::vector<bm::Match<double, std::uint32_t>> results[2];
+  for (int side = 0; side < 2; ++side) {
+    const Shape& s = side == 0 ? posed : part;
+    Timer step;
+    auto matches = bm::vote_correspondence(s.maps, rest.maps, batch);
+    if (!matches) return 1;
+    results[side] = *matches;
+    const std::size_t count = cli::top_count(matches->size(), 0.5);
+    std::size_t within5 = 0, within10 = 0, flipped = 0;
+    double sum = 0;
+    for (std::size_t k = 0; k < count; ++k) {
+      const auto& m = (*matches)[k];
+      const std::uint32_t truth = s.original.empty() ? m.a : s.original[m.a];
+      const double error = rest.fields.distances(m.feature_b)[truth] / sqrt_area;
+      const double* p = point_of(rest.data, truth);
+      const std::uint32_t mirror = nearest_vertex(rest.data, {-p[0], p[1], p[2]});
+      const double mirror_error = rest.fields.distances(m.feature_b)[mirror] / sqrt_area;
+      sum += error;
+      within5 += error <= 0.05;
+      within10 += error <= 0.10;
+      flipped += error > 0.10 && mirror_error <= 0.10;
+    }
+    std::printf("  %-9s -> original: %zu matches, top %zu evaluated: %zu within error 0.05, %zu within 0.10, %zu more are left-right flips;"
+                " mean error %.3f (%.0f ms)\n",
+                s.name.c_str(), matches->size(), count, within5, within10, flipped, count ? sum / static_cast<double>(count) : 0.0, step.ms());
+  }
+
+  Timer drawing;
+  // One map between the left hand and the head, in both directions.
+  std::size_t hand = 0, head = 0;
+  for (std::size_t i = 0; i < rest.fields.size(); ++i) {
+    const double* p = point_of(rest.data, rest.fields.sources[i]);
+    const double* h = point_of(rest.data, rest.fields.sources[hand]);
+    const double* t2 = point_of(rest.data, rest.fields.sources[head]);
+    if (p[0] > h[0]) hand = i;
+    if (p[1] > t2[1]) head = i;
+  }
+  if (!draw_map(rest, rest.fields.sources[hand], rest.fields.sources[head], dir) ||
+      !draw_matches(rest, posed, results[0], part, results[1], dir)) {
+    std::fprintf(stderr, "bilateral_demo: cannot write the pictures into %s\n", dir.c_str());
+    return 1;
+  }
+  std::printf("  pictures: %s/map.svg, %s/map.ply, %s/matches.svg (%.0f ms)\n", dir.c_str(), dir.c_str(), dir.c_str(), drawing.ms());
+  std::printf("bilateral_demo: done in %.1f s\n", total.ms() / 1000);
+  return 0;
+}

@@ -672,9 +672,10 @@ struct Match {
 };
 
 // The nearest descriptor of a set to a query under L1, exactly as a brute-force scan finds it
-// (smallest distance, then lowest index), but pruned: candidates are visited in order of a
-// one-dimensional key whose difference bounds the L1 distance from below, and each distance
-// stops accumulating once it exceeds the best so far.
+// (smallest distance, then lowest index), but pruned by three lower bounds on the L1 distance
+// |x - y|_1: candidates are visited in order of a one-dimensional key whose gap bounds it; a
+// candidate whose block sums (8 runs of bins) differ by more than the best so far is skipped;
+// and each remaining distance stops accumulating once it passes the best.
 template <class Scalar>
 class NearestDescriptor {
  public:
@@ -686,10 +687,13 @@ class NearestDescriptor {
   std::size_t size() const noexcept { return ids_.size(); }
 
  private:
+  static constexpr std::size_t blocks = 8;
   Scalar key_of(const Scalar* descriptor) const;
+  std::array<Scalar, blocks> block_sums(const Scalar* descriptor) const;
   std::size_t bins_ = 0;
   std::vector<Scalar> values_;   // defined descriptors, sorted by key, contiguous
   std::vector<Scalar> keys_;
+  std::vector<std::array<Scalar, blocks>> block_sums_;
   std::vector<std::size_t> ids_;
 };
 
@@ -2106,6 +2110,14 @@ Scalar NearestDescriptor<Scalar>::key_of(const Scalar* descriptor) const {
   return key;
 }
 
+// The sums of 8 consecutive runs of bins: the sum of their gaps is <= |x - y|_1.
+template <class Scalar>
+std::array<Scalar, NearestDescriptor<Scalar>::blocks> NearestDescriptor<Scalar>::block_sums(const Scalar* descriptor) const {
+  std::array<Scalar, blocks> sums{};
+  for (std::size_t k = 0; k < bins_; ++k) sums[k * blocks / bins_] += descriptor[k];
+  return sums;
+}
+
 template <class Scalar>
 template <class Index>
 NearestDescriptor<Scalar>::NearestDescriptor(const MapSet<Scalar, Index>& set) : bins_(set.bins) {
@@ -2118,6 +2130,7 @@ NearestDescriptor<Scalar>::NearestDescriptor(const MapSet<Scalar, Index>& set) :
   for (std::size_t r = 0; r < keyed.size(); ++r) {
     keys_.push_back(keyed[r].first);
     ids_.push_back(keyed[r].second);
+    block_sums_.push_back(block_sums(set.descriptor(keyed[r].second)));
     std::copy(set.descriptor(keyed[r].second), set.descriptor(keyed[r].second) + bins_, values_.begin() + static_cast<std::ptrdiff_t>(r * bins_));
   }
 }
@@ -2145,7 +2158,11 @@ std::pair<std::size_t, Scalar> NearestDescriptor<Scalar>::nearest(const Scalar* 
     for (; k < bins_; ++k) sum += std::abs(query[k] - x[k]);
     return sum;
   };
+  const auto query_blocks = block_sums(query);
   auto consider = [&](std::size_t r) {
+    Scalar bound = 0;
+    for (std::size_t b = 0; b < blocks; ++b) bound += std::abs(query_blocks[b] - block_sums_[r][b]);
+    if (bound > best + slack) return;
     const Scalar d = distance_below(r, best);
     if (d < best || (d == best && ids_[r] < best_id)) {
       best = d;

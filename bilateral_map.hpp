@@ -1745,18 +1745,39 @@ void path_from_tree(const GeodesicFields<Scalar, Index>& fields, std::size_t i, 
   for (id v = q; v != no_id; v = pred[v]) path.push_back(v);
 }
 
-// True when the ROI of (j, i) is the ROI of (i, j): the same delta bit for bit, and (for the
-// path region) the same path, read from either end.
+// True when (i, j) and (j, i) search around the same path (p's tree and q's tree agree),
+// so one search serves both directions.
 template <class Scalar, class Index>
-bool same_region(const GeodesicFields<Scalar, Index>& fields, std::size_t i, std::size_t j,
-                 const DescriptorOptions& options, std::vector<id>& path_ij, std::vector<id>& path_ji) {
-  const id p = static_cast<id>(fields.sources[i]), q = static_cast<id>(fields.sources[j]);
-  if (fields.distances(i)[q] != fields.distances(j)[p]) return false;
-  if (options.region == Region::fuzzy) return true;
-  path_from_tree(fields, i, q, path_ij);
-  path_from_tree(fields, j, p, path_ji);
+bool same_path(const GeodesicFields<Scalar, Index>& fields, std::size_t i, std::size_t j, std::vector<id>& path_ij,
+               std::vector<id>& path_ji) {
+  path_from_tree(fields, i, static_cast<id>(fields.sources[j]), path_ij);
+  path_from_tree(fields, j, static_cast<id>(fields.sources[i]), path_ji);
   return path_ij.size() == path_ji.size() && std::equal(path_ij.begin(), path_ij.end(), path_ji.rbegin());
 }
+
+// Whether the map of an ordered pair is defined, from p, q and delta = d_p(q).
+inline MapState pair_state(id p, id q, double delta) {
+  if (p == q) return MapState::same_point;
+  if (!(delta < infinity<double>())) return MapState::unreachable;
+  if (!(delta > 0)) return MapState::same_point;
+  return MapState::defined;
+}
+
+// The faces one ordered pair keeps, by its own delta: the filter (Figure 6 b) and the region,
+// within theta * delta of the path (Figure 2) or with |d_p + d_q - delta| / delta < tau
+// (Figure 3, eq. 1). d_p is the distance from the pair's first point.
+template <class Scalar>
+struct RoiTest {
+  RoiTest(Scalar pair_delta, const DescriptorOptions& options)
+      : delta(pair_delta), width(static_cast<Scalar>(options.theta) * pair_delta), tau(static_cast<Scalar>(options.tau)),
+        fuzzy(options.region == Region::fuzzy) {}
+  bool accepts(Scalar dp, Scalar dq, Scalar to_path) const {
+    if (!(dp <= delta && dq <= delta)) return false;
+    return fuzzy ? std::abs(dp + dq - delta) / delta < tau : to_path <= width;
+  }
+  Scalar delta, width, tau;
+  bool fuzzy;
+};
 
 // bins equal intervals of d over [0, delta]; d = delta falls in the last.
 template <class Scalar>
@@ -1781,53 +1802,44 @@ MapState normalize(Scalar* bins, std::size_t count, MapState state) {
   return MapState::defined;
 }
 
-// Calls visit(face) for every face of the ROI of the ordered pair (sources i, j) and returns
-// the state of the map (defined here means "has a region"; its sum decides later). This is
-// the one place where the paper's ROI (Section 3, Figures 2, 3 and 6) is computed. The ROI
-// depends on p and q only through delta and the path, so the caller may reuse it for (q, p)
-// when those agree bit for bit (see same_region()).
+// Calls visit(face, distance to the path) for every face that can be in the ROI of a pair
+// around sources i and j whose delta is at most `delta` - a superset, which each direction
+// then tests with its own delta (RoiTest). This is the one place where the paper's region
+// (Section 3, Figures 2, 3 and 6) is searched. One search serves (p, q) and (q, p) when they
+// share a path: the distances to the path do not depend on delta, and searching to the larger
+// delta's width settles everything the smaller one needs.
 template <class Scalar, class Index, class Visit>
-MapState for_each_roi_face(const Mesh<Scalar, Index>& mesh,
-                           const GeodesicFields<Scalar, Index>& fields, std::size_t i,
-                           std::size_t j, const DescriptorOptions& options,
-                           GeodesicSolver<Scalar, Index>& solver, std::vector<id>& path,
-                           std::vector<id>& candidates, Visit&& visit) {
-  const id p = static_cast<id>(fields.sources[i]), q = static_cast<id>(fields.sources[j]);
-  if (p == q) return MapState::same_point;
-  const Scalar delta = fields.distances(i)[q];
-  if (!(delta < infinity<Scalar>())) return MapState::unreachable;
-  if (!(delta > 0)) return MapState::same_point;
+void for_each_region_face(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields, std::size_t i,
+                          std::size_t j, const DescriptorOptions& options, Scalar delta, GeodesicSolver<Scalar, Index>& solver,
+                          std::vector<id>& path, std::vector<id>& candidates, Visit&& visit) {
   const Scalar* dp = fields.face_distances(i);
   const Scalar* dq = fields.face_distances(j);
   auto in_filter = [&](id f) { return dp[f] <= delta && dq[f] <= delta; };  // Figure 6 (b)
 
   if (options.region == Region::fuzzy) {
-    // Figure 3 and eq. (1). The filtered region lies within delta of both p and q, so the
-    // shorter of the two face prefixes holds every candidate (ties: the lower source, so that
-    // (p, q) and (q, p) visit the same faces in the same order).
+    // The filtered region lies within delta of both p and q, so the shorter of the two face
+    // prefixes holds every candidate (ties: the lower source).
     const std::size_t near_p = faces_within(mesh, fields, i, delta);
     const std::size_t near_q = faces_within(mesh, fields, j, delta);
     const std::size_t from = near_p < near_q || (near_p == near_q && i < j) ? i : j;
     const id* order = fields.face_order.data() + from * fields.face_count;
     const std::size_t count = std::min(near_p, near_q);
-    const Scalar tau = static_cast<Scalar>(options.tau);
+    // A face of either direction's region has d_p + d_q < (1 + tau) delta; the slack covers
+    // rounding, so this only drops faces no direction keeps.
+    const Scalar sum_bound = (Scalar(1) + static_cast<Scalar>(options.tau)) * delta * (Scalar(1) + Scalar(1e-6));
     for (std::size_t k = 0; k < count; ++k) {
       const id f = order[k];
-      if (in_filter(f) && std::abs(dp[f] + dq[f] - delta) / delta < tau) visit(f);
+      if (in_filter(f) && dp[f] + dq[f] < sum_bound) visit(f, Scalar(0));
     }
-    return MapState::defined;
+    return;
   }
 
   // Figure 2: distance to the shortest path, by a multi-source search from its vertices,
   // settled first out to the region width w. A face with corner mean <= w has a corner within
   // w, so the faces around settled vertices are the only candidates.
-  path_from_tree(fields, i, q, path);
+  path_from_tree(fields, i, static_cast<id>(fields.sources[j]), path);
   const Scalar width = static_cast<Scalar>(options.theta) * delta;
   solver.run_ids(path.data(), path.size(), width);
-  auto to_path = [&](id f) {
-    return face_mean(solver.distance_id(mesh.corner(f, 0)), solver.distance_id(mesh.corner(f, 1)),
-                     solver.distance_id(mesh.corner(f, 2)));
-  };
   // Faces whose corners are all settled are final now; the others wait in `candidates`.
   // Such a face's unsettled corner c (distance > w) matters only if the face could still
   // have mean <= w: then d(c) <= 3w - (the other corners), and d(c) <= d(x) + |xc| for each
@@ -1843,7 +1855,7 @@ MapState for_each_roi_face(const Mesh<Scalar, Index>& mesh,
                    d2 = solver.distance_id(mesh.corner(f, 2));
       const Scalar mean = face_mean(d0, d1, d2);
       if (mean < infinity<Scalar>()) {  // every corner settled: final
-        if (mean <= width) visit(f);
+        if (mean <= width) visit(f, mean);
         continue;
       }
       Scalar known = 0, unsettled = 0;
@@ -1867,9 +1879,10 @@ MapState for_each_roi_face(const Mesh<Scalar, Index>& mesh,
   }
   if (reach > width) solver.extend(reach);
   for (const id f : candidates) {
-    if (to_path(f) <= width) visit(f);
+    const Scalar mean = face_mean(solver.distance_id(mesh.corner(f, 0)), solver.distance_id(mesh.corner(f, 1)),
+                                  solver.distance_id(mesh.corner(f, 2)));
+    if (mean <= width) visit(f, mean);
   }
-  return MapState::defined;
 }
 
 // Per-thread scratch for the pair loop: the solver and buffers that warm pairs reuse.
@@ -1880,33 +1893,43 @@ struct PairWorkspace {
   std::vector<id> path, reverse_path, candidates;
 };
 
-// The maps of (i, j) into out_ij and, when given, of (j, i) into out_ji. The second comes from
-// the same ROI when same_region() holds, and from its own otherwise.
+// The maps of (i, j) into out_ij and, when given, of (j, i) into out_ji: from one region
+// search when the two share a path (always, for the fuzzy region), else from one each.
 template <class Scalar, class Index>
 void bilateral_histograms(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields,
                           std::size_t i, std::size_t j, const DescriptorOptions& options,
                           const std::vector<Scalar>& property, PairWorkspace<Scalar, Index>& work,
                           Scalar* out_ij, MapState& state_ij, Scalar* out_ji, MapState* state_ji) {
   const std::size_t bins = options.bins;
-  const Scalar* dp = fields.face_distances(i);
-  const Scalar* dq = fields.face_distances(j);
-  const Scalar delta_ij = fields.distances(i)[static_cast<std::size_t>(fields.sources[j])];
-  const Scalar delta_ji = fields.distances(j)[static_cast<std::size_t>(fields.sources[i])];
+  const Scalar* di = fields.face_distances(i);
+  const Scalar* dj = fields.face_distances(j);
+  const id p = static_cast<id>(fields.sources[i]), q = static_cast<id>(fields.sources[j]);
+  const Scalar delta_ij = fields.distances(i)[q], delta_ji = fields.distances(j)[p];
+  const RoiTest<Scalar> test_ij(delta_ij, options), test_ji(delta_ji, options);
   std::fill(out_ij, out_ij + bins, Scalar(0));
-  const bool shared = out_ji != nullptr && same_region(fields, i, j, options, work.path, work.reverse_path);
   if (out_ji != nullptr) std::fill(out_ji, out_ji + bins, Scalar(0));
-  MapState state = for_each_roi_face(mesh, fields, i, j, options, work.solver, work.path, work.candidates, [&](id f) {
-    out_ij[bin_of(dp[f], delta_ij, bins)] += property[f];
-    if (shared) out_ji[bin_of(dq[f], delta_ji, bins)] += property[f];
-  });
-  state_ij = normalize(out_ij, bins, state);
+  state_ij = pair_state(p, q, static_cast<double>(delta_ij));
+  MapState reverse = out_ji ? pair_state(q, p, static_cast<double>(delta_ji)) : MapState::defined;
+  const bool shared = out_ji != nullptr && state_ij == MapState::defined && reverse == MapState::defined &&
+                      (options.region == Region::fuzzy || same_path(fields, i, j, work.path, work.reverse_path));
+  if (state_ij == MapState::defined) {
+    for_each_region_face(mesh, fields, i, j, options, shared ? std::max(delta_ij, delta_ji) : delta_ij, work.solver, work.path,
+                         work.candidates, [&](id f, Scalar to_path) {
+                           // The test is symmetric in p and q: with equal deltas one answer serves both.
+                           const bool in_ij = test_ij.accepts(di[f], dj[f], to_path);
+                           const bool in_ji = shared && (delta_ij == delta_ji ? in_ij : test_ji.accepts(dj[f], di[f], to_path));
+                           if (in_ij) out_ij[bin_of(di[f], delta_ij, bins)] += property[f];
+                           if (in_ji) out_ji[bin_of(dj[f], delta_ji, bins)] += property[f];
+                         });
+  }
+  state_ij = normalize(out_ij, bins, state_ij);
   if (out_ji == nullptr) return;
-  if (!shared) {
-    state = for_each_roi_face(mesh, fields, j, i, options, work.solver, work.path, work.candidates, [&](id f) {
-      out_ji[bin_of(dq[f], delta_ji, bins)] += property[f];
+  if (!shared && reverse == MapState::defined) {
+    for_each_region_face(mesh, fields, j, i, options, delta_ji, work.solver, work.path, work.candidates, [&](id f, Scalar to_path) {
+      if (test_ji.accepts(dj[f], di[f], to_path)) out_ji[bin_of(dj[f], delta_ji, bins)] += property[f];
     });
   }
-  *state_ji = normalize(out_ji, bins, state);
+  *state_ji = normalize(out_ji, bins, reverse);
 }
 
 template <class Scalar, class Index>
@@ -1986,12 +2009,18 @@ Result<RegionOfInterest<Scalar, Index>> bilateral_region(const Mesh<Scalar, Inde
   RegionOfInterest<Scalar, Index> roi;
   roi.delta = fields->distances(0)[static_cast<std::size_t>(fields->sources[1])];
   const Scalar* dp = fields->face_distances(0);
-  roi.state = detail::for_each_roi_face(mesh, *fields, 0, 1, options, work.solver, work.path,
-                                        work.candidates, [&](detail::id f) {
-                                          roi.faces.push_back(f);
-                                          roi.face_bins.push_back(static_cast<std::uint32_t>(
-                                              detail::bin_of(dp[f], roi.delta, options.bins)));
-                                        });
+  const Scalar* dq = fields->face_distances(1);
+  roi.state = detail::pair_state(static_cast<detail::id>(fields->sources[0]), static_cast<detail::id>(fields->sources[1]),
+                                 static_cast<double>(roi.delta));
+  const detail::RoiTest<Scalar> test(roi.delta, options);
+  if (roi.state == MapState::defined) {
+    detail::for_each_region_face(mesh, *fields, 0, 1, options, roi.delta, work.solver, work.path, work.candidates,
+                                 [&](detail::id f, Scalar to_path) {
+                                   if (!test.accepts(dp[f], dq[f], to_path)) return;
+                                   roi.faces.push_back(f);
+                                   roi.face_bins.push_back(static_cast<std::uint32_t>(detail::bin_of(dp[f], roi.delta, options.bins)));
+                                 });
+  }
   if (roi.state == MapState::defined && roi.faces.empty()) roi.state = MapState::empty_region;
   if (roi.state != MapState::unreachable) roi.path = fields->path(0, fields->sources[1]);
   return roi;

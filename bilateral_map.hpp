@@ -311,8 +311,10 @@ class Mesh {
   Scalar longest_edge() const noexcept { return longest_edge_; }
   bool contains(Index vertex) const noexcept;
   Index canonical_vertex(Index vertex) const;
-  // The component of a vertex's faces, or component_count() for a vertex in no face.
+  // Connected components of the faces through shared edges. A vertex where several of them
+  // meet (a bow-tie) belongs to the lowest; a vertex in no face to component_count().
   std::size_t component_of(Index vertex) const;
+  std::size_t face_component(std::size_t face) const { return face_component_[face]; }
 
   // The half-edge graph. Half-edge 3f+k runs from corner k of face f to corner k+1.
   detail::id origin(detail::id half_edge) const { return half_edge_origin_[half_edge]; }
@@ -354,6 +356,7 @@ class Mesh {
   std::vector<detail::id> face_offset_;
   std::vector<detail::id> vertex_faces_;
   std::vector<detail::id> vertex_component_;
+  std::vector<detail::id> face_component_;
   Scalar total_area_ = 0;
   Scalar longest_edge_ = 0;
   BuildReport report_;
@@ -1095,8 +1098,9 @@ Status Mesh<Scalar, Index>::Builder::orient_and_link() {
   m.report_.components = component_count;
   m.vertex_component_.assign(xyz.size() / 3, component_count);
   for (std::size_t f = 0; f < face_count; ++f) {
-    for (id v : faces[f]) m.vertex_component_[v] = component[f];
+    for (id v : faces[f]) m.vertex_component_[v] = std::min(m.vertex_component_[v], component[f]);
   }
+  m.face_component_ = std::move(component);
   m.face_source_ = sources;
   return {};
 }
@@ -1646,15 +1650,13 @@ Result<GeodesicFields<Scalar, Index>> farthest_point_fields(const Mesh<Scalar, I
       return detail::failure(Error::invalid_argument, "seed vertex ", options.seed, " is in no face");
     }
   } else {
-    // The lowest vertex of the component with the most area.
+    // The lowest vertex of the faces of the component with the most area.
     std::vector<double> area(mesh.component_count(), 0.0);
     std::vector<detail::id> lowest(mesh.component_count(), detail::no_id);
     for (std::size_t f = 0; f < mesh.face_count(); ++f) {
-      area[mesh.component_of(static_cast<Index>(mesh.corner(f, 0)))] += static_cast<double>(mesh.face_area(f));
-    }
-    for (std::size_t v = mesh.vertex_count(); v-- > 0;) {
-      const std::size_t c = mesh.component_of(static_cast<Index>(v));
-      if (c < lowest.size() && mesh.faces_begin(static_cast<detail::id>(v)) != mesh.faces_end(static_cast<detail::id>(v))) lowest[c] = static_cast<detail::id>(v);
+      const std::size_t c = mesh.face_component(f);
+      area[c] += static_cast<double>(mesh.face_area(f));
+      lowest[c] = std::min({lowest[c], mesh.corner(f, 0), mesh.corner(f, 1), mesh.corner(f, 2)});
     }
     const std::size_t best = static_cast<std::size_t>(std::max_element(area.begin(), area.end()) - area.begin());
     seed = lowest[best];

@@ -354,6 +354,8 @@ inline ReadResult read_ply(std::string_view text, const std::string& name) {
   // fixed bytes (binary) or two characters per property (ASCII).
   unsigned long long need = 0;
   for (const auto& e : elements) {
+    // Items of no size would let any count through the size check below.
+    if (e.count > 0 && e.properties.empty()) return fail(name + ": element '" + e.name + "' has " + std::to_string(e.count) + " items but no properties");
     unsigned long long per = 0;
     for (const auto& p : e.properties) per += binary ? static_cast<unsigned long long>(p.is_list ? p.count_size : p.size) : 2;
     if (per > 0 && e.count > (std::numeric_limits<unsigned long long>::max() - need) / per) return fail(name + ": element '" + e.name + "' count is absurdly large");
@@ -400,32 +402,34 @@ inline ReadResult read_ply(std::string_view text, const std::string& name) {
         out = static_cast<double>(i);
         return true;
       };
-      const std::string where_item = binary ? where_element + std::to_string(item) + " (byte " + std::to_string(body + at) + "): "
-                                            : data_lines.where();
+      const std::size_t item_at = at;  // the location is formatted only for an error
+      auto where_item = [&]() {
+        return binary ? where_element + std::to_string(item) + " (byte " + std::to_string(body + item_at) + "): " : data_lines.where();
+      };
       double xyz[3] = {0, 0, 0};
       for (std::size_t k = 0; k < e.properties.size(); ++k) {
         const auto& p = e.properties[k];
         double value = 0;
         if (!p.is_list) {
-          if (!next_value(p.size, p.kind, value)) return fail(where_item + (why.empty() ? "data ends inside the element" : why));
-          if (p.kind == 'f' && !std::isfinite(value)) return fail(where_item + "property '" + p.name + "' is not finite");
+          if (!next_value(p.size, p.kind, value)) return fail(where_item() + (why.empty() ? "data ends inside the element" : why));
+          if (p.kind == 'f' && !std::isfinite(value)) return fail(where_item() + "property '" + p.name + "' is not finite");
           if (static_cast<int>(k) == x) xyz[0] = value;
           if (static_cast<int>(k) == y) xyz[1] = value;
           if (static_cast<int>(k) == z) xyz[2] = value;
           continue;
         }
         double count = 0;
-        if (!next_value(p.count_size, p.count_kind, count)) return fail(where_item + (why.empty() ? "data ends inside the element" : why));
-        if (count < 0 || count > 1e6) return fail(where_item + "list '" + p.name + "' has " + std::to_string(static_cast<long long>(count)) + " items");
+        if (!next_value(p.count_size, p.count_kind, count)) return fail(where_item() + (why.empty() ? "data ends inside the element" : why));
+        if (count < 0 || count > 1e6) return fail(where_item() + "list '" + p.name + "' has " + std::to_string(static_cast<long long>(count)) + " items");
         if (static_cast<int>(k) == indices) {
-          if (count < 3) return fail(where_item + "face has " + std::to_string(static_cast<long long>(count)) + " corners (at least 3 needed)");
+          if (count < 3) return fail(where_item() + "face has " + std::to_string(static_cast<long long>(count)) + " corners (at least 3 needed)");
           corners.clear();
         }
         for (long long c = 0; c < static_cast<long long>(count); ++c) {
-          if (!next_value(p.size, p.kind, value)) return fail(where_item + (why.empty() ? "data ends inside the list" : why));
+          if (!next_value(p.size, p.kind, value)) return fail(where_item() + (why.empty() ? "data ends inside the list" : why));
           if (static_cast<int>(k) == indices) {
             if (!(value >= 0) || value >= static_cast<double>(r.mesh.vertex_count()) || value != std::floor(value)) {
-              return fail(where_item + "face refers to vertex " + std::to_string(static_cast<long long>(value)) + ", but there are " +
+              return fail(where_item() + "face refers to vertex " + std::to_string(static_cast<long long>(value)) + ", but there are " +
                           std::to_string(r.mesh.vertex_count()) + " vertices");
             }
             corners.push_back(static_cast<std::uint32_t>(value));

@@ -90,13 +90,13 @@ inline Partial keep_faces(const mesh_io::MeshData& original, const std::vector<c
                                                                            sub.triangles.data(), sub.triangles.size(), options);
   if (!mesh) return out;
   std::vector<double> area(mesh->component_count(), 0.0);
-  for (std::size_t f = 0; f < mesh->face_count(); ++f) area[mesh->component_of(mesh->face_vertices(f)[0])] += mesh->face_area(f);
+  for (std::size_t f = 0; f < mesh->face_count(); ++f) area[mesh->face_component(f)] += mesh->face_area(f);
   const std::size_t best = static_cast<std::size_t>(std::max_element(area.begin(), area.end()) - area.begin());
   std::vector<std::uint32_t> renumber(original.vertex_count(), 0xffffffffu);
   double kept_area = 0;
   for (std::size_t f = 0; f < mesh->face_count(); ++f) {
     const auto t = mesh->face_vertices(f);
-    if (mesh->component_of(t[0]) != best) continue;
+    if (mesh->face_component(f) != best) continue;
     kept_area += mesh->face_area(f);
     for (std::uint32_t v : t) {
       if (renumber[v] == 0xffffffffu) {

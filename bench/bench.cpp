@@ -1,7 +1,7 @@
 // bench: the performance figures of the README. Medians over repetitions; every ratio
 // compares two measurements taken in the same run, because these machines are noisy.
 //
-//   bench [--data ../shared/data] [--reps 5] [--max-faces 640000] [--skip-memory]
+//   bench [--data ../shared/data] [--reps 5] [--max-faces 640000] [--skip-memory] [--skip-threads]
 //
 // 1. single-source Dijkstra, ours against Boost Graph's dijkstra_shortest_paths on the same
 //    graph and weights (adjacency_list and compressed_sparse_row_graph);
@@ -218,7 +218,7 @@ int main(int argc, char** argv) {
   std::string data = "../shared/data";
   int reps = 5;
   std::size_t max_faces = 640000;
-  bool memory = true;
+  bool memory = true, threads = true, only_threads_memory = false;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     std::size_t v = 0;
@@ -226,8 +226,10 @@ int main(int argc, char** argv) {
     else if (arg == "--reps" && a + 1 < argc && cli::parse_size(argv[++a], v) && v > 0) reps = static_cast<int>(v);
     else if (arg == "--max-faces" && a + 1 < argc && cli::parse_size(argv[++a], v)) max_faces = v;
     else if (arg == "--skip-memory") memory = false;
+    else if (arg == "--skip-threads") threads = false;
+    else if (arg == "--only-threads-memory") only_threads_memory = true;
     else {
-      std::fprintf(stderr, "usage: bench [--data DIR] [--reps N] [--max-faces N] [--skip-memory]\n");
+      std::fprintf(stderr, "usage: bench [--data DIR] [--reps N] [--max-faces N] [--skip-memory] [--skip-threads] [--only-threads-memory]\n");
       return 2;
     }
   }
@@ -252,6 +254,7 @@ int main(int argc, char** argv) {
   }
   const Sized twenty_k{"SCAPE mesh000", scape.mesh, build(scape.mesh)};
 
+  if (!only_threads_memory) {
   std::printf("## Single-source Dijkstra (ms, median of %d x 3 runs)\n\n", reps);
   std::printf("| mesh | faces | ours | Boost adjacency_list | Boost CSR graph | ours / list | ours / CSR | max |distance difference| |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
@@ -284,10 +287,14 @@ int main(int argc, char** argv) {
                 naive.path / ours.path, naive.fuzzy, ours.fuzzy, naive.fuzzy / ours.fuzzy);
   }
 
-  std::printf("\n## Threads (all pairs on %s)\n\n| threads | path ms | fuzzy ms |\n|---|---|---|\n", twenty_k.name.c_str());
-  const MapTiming one = all_pairs(twenty_k.mesh, reps, 1), two = all_pairs(twenty_k.mesh, reps, 2);
-  std::printf("| 1 | %.0f | %.0f |\n| 2 | %.0f | %.0f |\n\nSpeed-up with 2 threads: path %.2fx, fuzzy %.2fx\n", one.path, one.fuzzy,
-              two.path, two.fuzzy, one.path / two.path, one.fuzzy / two.fuzzy);
+  }
+  if (threads) {
+    std::printf("\n## Threads (all pairs on %s)\n\n| threads | path ms | fuzzy ms |\n|---|---|---|\n", twenty_k.name.c_str());
+    const MapTiming one = all_pairs(twenty_k.mesh, reps, 1), two = all_pairs(twenty_k.mesh, reps, 2);
+    std::printf("| 1 | %.0f | %.0f |\n| 2 | %.0f | %.0f |\n\nSpeed-up with 2 threads: path %.2fx, fuzzy %.2fx\n", one.path, one.fuzzy,
+                two.path, two.fuzzy, one.path / two.path, one.fuzzy / two.fuzzy);
+  }
+  if (!only_threads_memory) {
 
   std::printf("\n## Matching and retrieval (ms, median of %d)\n\n", reps);
   {
@@ -303,6 +310,7 @@ int main(int argc, char** argv) {
     std::printf("| what | ms |\n|---|---|\n| voting, 2,450 x 2,450 maps (SCAPE mesh000 vs mesh001) | %.1f |\n"
                 "| retrieval distance, 380 x 380 maps | %.2f |\n", vote, retrieval);
   }
+  }
 
   if (memory) {
     const Sized& largest = sizes.back();
@@ -310,11 +318,13 @@ int main(int argc, char** argv) {
     const long peak = peak_rss_kb_of_child([&] {
       const cli::MeshD mesh = build(largest.data);
       auto fields = bm::farthest_point_fields(mesh, 100);
-      auto maps = bm::bilateral_maps(mesh, *fields, {}, bm::BatchOptions{2, {}});
+      bm::DescriptorOptions fuzzy;  // the fields dominate memory; the fuzzy region keeps the run short
+      fuzzy.region = bm::Region::fuzzy;
+      auto maps = bm::bilateral_maps(mesh, *fields, fuzzy, bm::BatchOptions{2, {}});
       if (!maps) _exit(1);
     });
     const double n = 100, v = static_cast<double>(largest.mesh.vertex_count()), f = static_cast<double>(largest.mesh.face_count());
-    std::printf("\n## Peak memory, 100 features on %s (%zu faces)\n\nmesh alone: %.0f MB; with fields and 9,900 maps: %.0f MB;"
+    std::printf("\n## Peak memory, 100 features on %s (%zu faces, fuzzy region)\n\nmesh alone: %.0f MB; with fields and 9,900 maps: %.0f MB;"
                 " fields by formula n x (12 V + 12 F): %.0f MB\n",
                 largest.name.c_str(), largest.mesh.face_count(), static_cast<double>(base) / 1024, static_cast<double>(peak) / 1024,
                 n * (12 * v + 12 * f) / 1e6);

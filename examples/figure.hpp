@@ -83,7 +83,7 @@ inline mesh_io::MeshData make(double h = 0.055) {
   const int nx = static_cast<int>((high[0] - low[0]) / h) + 2, ny = static_cast<int>((high[1] - low[1]) / h) + 2,
             nz = static_cast<int>((high[2] - low[2]) / h) + 2;
   auto index = [&](int i, int j, int k) { return (static_cast<std::int64_t>(k) * ny + j) * nx + i; };
-  std::vector<double> value(static_cast<std::size_t>(nx) * ny * nz);
+  std::vector<double> value(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz));
   auto point = [&](std::int64_t g) {
     const int i = static_cast<int>(g % nx), j = static_cast<int>((g / nx) % ny), k = static_cast<int>(g / (static_cast<std::int64_t>(nx) * ny));
     return Vec{low[0] + i * h, low[1] + j * h, low[2] + k * h};

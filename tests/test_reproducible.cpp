@@ -59,7 +59,8 @@ TEST_CASE("the same normalised descriptors at 1e-4 and 1e4 scale and far from th
   for (bm::Region region : {bm::Region::path, bm::Region::fuzzy}) {
     const auto expected = reference_maps(data, region);
     // The shape is about 3 units across: "far" is a thousand shape sizes away.
-    for (auto [scale, offset] : {std::pair<double, double>{1e-4, 0}, {1e4, 0}, {1.0, 3000}, {1e-4, 0.3}, {1e4, 3e7}}) {
+    for (const auto& placement : {std::pair<double, double>{1e-4, 0}, {1e4, 0}, {1.0, 3000}, {1e-4, 0.3}, {1e4, 3e7}}) {
+      const double scale = placement.first, offset = placement.second;  // not bindings: the checks capture them
       mesh_io::MeshData moved = data;
       for (std::size_t i = 0; i < moved.positions.size(); ++i) moved.positions[i] = moved.positions[i] * scale + offset;
       const auto maps = reference_maps(moved, region);

@@ -381,9 +381,7 @@ class IndexedHeap {
     id vertex;
   };
   void resize(std::size_t vertex_count) { slot_.assign(vertex_count, no_id); entries_.clear(); }
-  std::size_t capacity() const noexcept { return slot_.size(); }
   bool empty() const noexcept { return entries_.empty(); }
-  bool contains(id vertex) const noexcept { return slot_[vertex] != no_id; }
   Scalar top_key() const noexcept { return entries_.front().key; }
   // Inserts the vertex, or lowers its key if it is already in.
   void push_or_decrease(id vertex, Scalar key);

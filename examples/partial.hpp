@@ -111,6 +111,20 @@ inline Partial keep_faces(const mesh_io::MeshData& original, const std::vector<c
   return out;
 }
 
+// Removes faces in the given order (face ids, first removed first) until `fraction` of
+// `total_area` is gone, then keeps the largest piece.
+inline Partial remove_in_order(const mesh_io::MeshData& m, const std::vector<std::pair<double, std::size_t>>& order,
+                               double fraction, double total_area) {
+  std::vector<char> keep(m.triangles.size() / 3, 1);
+  double removed = 0;
+  for (const auto& entry : order) {
+    if (removed >= fraction * total_area) break;
+    keep[entry.second] = 0;
+    removed += detail::face_area(m, entry.second);
+  }
+  return keep_faces(m, keep);
+}
+
 // Removes the end of the shape along its principal axis: the faces whose centroids lie
 // beyond the plane that leaves `fraction` of the area on the far side.
 inline Partial cut_by_plane(const mesh_io::MeshData& m, double fraction) {
@@ -124,14 +138,7 @@ inline Partial cut_by_plane(const mesh_io::MeshData& m, double fraction) {
     total += detail::face_area(m, f);
   }
   std::sort(height.rbegin(), height.rend());
-  std::vector<char> keep(nf, 1);
-  double removed = 0;
-  for (const auto& [h, f] : height) {
-    if (removed >= fraction * total) break;
-    keep[f] = 0;
-    removed += detail::face_area(m, f);
-  }
-  return keep_faces(m, keep);
+  return remove_in_order(m, height, fraction, total);
 }
 
 // Removes `holes` geodesic balls centred at farthest-point samples 1..holes (sample 0 is the
@@ -153,14 +160,7 @@ inline Partial punch_holes(const mesh_io::MeshData& m, std::size_t holes, double
     total += mesh->face_area(f);
   }
   std::sort(order.begin(), order.end());
-  std::vector<char> keep(m.triangles.size() / 3, 1);
-  double removed = 0;
-  for (const auto& [d, f] : order) {
-    if (removed >= fraction * total) break;
-    keep[f] = 0;
-    removed += detail::face_area(m, f);
-  }
-  return keep_faces(m, keep);
+  return remove_in_order(m, order, fraction, total);
 }
 
 }  // namespace partial

@@ -41,48 +41,29 @@ int main(int argc, char** argv) {
   bm::BatchOptions batch;
   bool repair = false;
   std::string output;
-  auto bad = [](const std::string& message) {
-    std::fprintf(stderr, "bilateral_descriptors: %s (see --help)\n", message.c_str());
-    return 2;
-  };
-  for (int a = 1; a < argc; ++a) {
-    const std::string arg = argv[a];
-    auto value = [&](std::string& out) {
-      if (a + 1 >= argc) return false;
-      out = argv[++a];
-      return true;
-    };
+  cli::Arguments args(argc, argv, "bilateral_descriptors");
+  while (args.next()) {
+    cli::Flag flag = args.descriptor(options);
+    if (flag == cli::Flag::other) flag = args.threads(batch);
+    if (flag == cli::Flag::other) flag = args.output(output);
+    if (flag == cli::Flag::bad) return 2;
+    if (flag == cli::Flag::taken) continue;
     std::string v;
-    if (arg == "-h" || arg == "--help") {
+    if (args.is("-h") || args.is("--help")) {
       std::fputs(usage, stdout);
       return 0;
-    } else if (arg == "--points") {
-      if (!value(v) || !cli::parse_list(v, points)) return bad("--points needs a list like 3,17,42");
-    } else if (arg == "--features") {
-      if (!value(v) || !cli::parse_size(v, features) || features < 2) return bad("--features needs an integer >= 2");
-    } else if (arg == "--bins") {
-      if (!value(v) || !cli::parse_size(v, options.bins) || options.bins < 1) return bad("--bins needs an integer >= 1");
-    } else if (arg == "--theta") {
-      if (!value(v) || !cli::parse_number(v, options.theta) || !(options.theta > 0)) return bad("--theta needs a number > 0");
-    } else if (arg == "--tau") {
-      if (!value(v) || !cli::parse_number(v, options.tau) || !(options.tau > 0)) return bad("--tau needs a number > 0");
-    } else if (arg == "--region") {
-      if (!value(v) || (v != "path" && v != "fuzzy")) return bad("--region is path or fuzzy");
-      options.region = v == "path" ? bm::Region::path : bm::Region::fuzzy;
-    } else if (arg == "--threads") {
-      std::size_t t = 0;
-      if (!value(v) || !cli::parse_size(v, t) || t > 1024) return bad("--threads needs an integer from 0 to 1024");
-      batch.threads = static_cast<unsigned>(t);
-    } else if (arg == "--repair") {
+    } else if (args.is("--points")) {
+      if (!args.value(v) || !cli::parse_list(v, points)) return args.usage_error("--points needs a list like 3,17,42");
+    } else if (args.is("--features")) {
+      if (!args.size_value(features) || features < 2) return args.usage_error("--features needs an integer >= 2");
+    } else if (args.is("--repair")) {
       repair = true;
-    } else if (arg == "-o" || arg == "--output") {
-      if (!value(output)) return bad("-o needs a file name");
-    } else if (!arg.empty() && arg[0] == '-') {
-      return bad("unknown option " + arg);
+    } else if (args.is_option()) {
+      return args.usage_error("unknown option " + args.current());
     } else if (path.empty()) {
-      path = arg;
+      path = args.current();
     } else {
-      return bad("more than one mesh given");
+      return args.usage_error("more than one mesh given");
     }
   }
   cli::MeshD mesh;

@@ -193,41 +193,28 @@ int main(int argc, char** argv) {
   double top = 0.5;
   bm::BatchOptions batch;
   batch.threads = 2;
-  auto bad = [](const std::string& message) {
-    std::fprintf(stderr, "bilateral_eval: %s (see --help)\n", message.c_str());
-    return 2;
-  };
-  for (int a = 1; a < argc; ++a) {
-    const std::string arg = argv[a];
-    std::string v;
-    auto value = [&]() {
-      if (a + 1 >= argc) return false;
-      v = argv[++a];
-      return true;
-    };
-    std::size_t t = 0;
-    if (arg == "-h" || arg == "--help") {
+  cli::Arguments args(argc, argv, "bilateral_eval");
+  while (args.next()) {
+    const cli::Flag flag = args.threads(batch);
+    if (flag == cli::Flag::bad) return 2;
+    if (flag == cli::Flag::taken) continue;
+    if (args.is("-h") || args.is("--help")) {
       std::fputs(usage, stdout);
       return 0;
-    } else if (arg == "--data") {
-      if (!value()) return bad("--data needs a directory");
-      data_dir = v;
-    } else if (arg == "--output" || arg == "-o") {
-      if (!value()) return bad("--output needs a directory");
-      output = v;
-    } else if (arg == "--features") {
-      if (!value() || !cli::parse_size(v, features) || features < 2) return bad("--features needs an integer >= 2");
-    } else if (arg == "--top") {
-      if (!value() || !cli::parse_number(v, top) || !(top > 0 && top <= 1)) return bad("--top needs a fraction in (0, 1]");
-    } else if (arg == "--study-every") {
-      if (!value() || !cli::parse_size(v, study_every)) return bad("--study-every needs an integer >= 0");
-    } else if (arg == "--pairs") {
-      if (!value() || !cli::parse_size(v, max_pairs)) return bad("--pairs needs an integer");
-    } else if (arg == "--threads") {
-      if (!value() || !cli::parse_size(v, t) || t > 1024) return bad("--threads needs an integer from 0 to 1024");
-      batch.threads = static_cast<unsigned>(t);
+    } else if (args.is("--data")) {
+      if (!args.value(data_dir)) return args.usage_error("--data needs a directory");
+    } else if (args.is("--output") || args.is("-o")) {  // a directory here, hence not args.output()
+      if (!args.value(output)) return args.usage_error("--output needs a directory");
+    } else if (args.is("--features")) {
+      if (!args.size_value(features) || features < 2) return args.usage_error("--features needs an integer >= 2");
+    } else if (args.is("--top")) {
+      if (!args.number_value(top) || !(top > 0 && top <= 1)) return args.usage_error("--top needs a fraction in (0, 1]");
+    } else if (args.is("--study-every")) {
+      if (!args.size_value(study_every)) return args.usage_error("--study-every needs an integer >= 0");
+    } else if (args.is("--pairs")) {
+      if (!args.size_value(max_pairs)) return args.usage_error("--pairs needs an integer");
     } else {
-      return bad("unknown argument " + arg);
+      return args.usage_error("unknown argument " + args.current());
     }
   }
   const auto start = std::chrono::steady_clock::now();

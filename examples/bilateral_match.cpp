@@ -40,55 +40,35 @@ int main(int argc, char** argv) {
   bm::BatchOptions batch;
   bool repair = false;
   std::string output;
-  auto bad = [](const std::string& message) {
-    std::fprintf(stderr, "bilateral_match: %s (see --help)\n", message.c_str());
-    return 2;
-  };
-  for (int a = 1; a < argc; ++a) {
-    const std::string arg = argv[a];
+  cli::Arguments args(argc, argv, "bilateral_match");
+  while (args.next()) {
+    cli::Flag flag = args.descriptor(method.options);
+    if (flag == cli::Flag::other) flag = args.threads(batch);
+    if (flag == cli::Flag::other) flag = args.output(output);
+    if (flag == cli::Flag::bad) return 2;
+    if (flag == cli::Flag::taken) continue;
     std::string v;
-    auto value = [&]() {
-      if (a + 1 >= argc) return false;
-      v = argv[++a];
-      return true;
-    };
-    if (arg == "-h" || arg == "--help") {
+    if (args.is("-h") || args.is("--help")) {
       std::fputs(usage, stdout);
       return 0;
-    } else if (arg == "--features") {
-      if (!value() || !cli::parse_size(v, features) || features < 2) return bad("--features needs an integer >= 2");
-    } else if (arg == "--top") {
-      if (!value() || !cli::parse_number(v, top) || !(top > 0 && top <= 1)) return bad("--top needs a fraction in (0, 1]");
-    } else if (arg == "--region") {
-      if (!value() || (v != "path" && v != "fuzzy")) return bad("--region is path or fuzzy");
-      method.options.region = v == "path" ? bm::Region::path : bm::Region::fuzzy;
-    } else if (arg == "--method") {
-      if (!value() || (v != "bilateral" && v != "geodesic")) return bad("--method is bilateral or geodesic");
+    } else if (args.is("--features")) {
+      if (!args.size_value(features) || features < 2) return args.usage_error("--features needs an integer >= 2");
+    } else if (args.is("--top")) {
+      if (!args.number_value(top) || !(top > 0 && top <= 1)) return args.usage_error("--top needs a fraction in (0, 1]");
+    } else if (args.is("--method")) {
+      if (!args.value(v) || (v != "bilateral" && v != "geodesic")) return args.usage_error("--method is bilateral or geodesic");
       method.geodesic = v == "geodesic";
-    } else if (arg == "--scale") {
-      if (!value() || !cli::parse_number(v, method.scale) || !(method.scale > 0)) return bad("--scale needs a number > 0");
-    } else if (arg == "--bins") {
-      if (!value() || !cli::parse_size(v, method.options.bins) || method.options.bins < 1) return bad("--bins needs an integer >= 1");
-    } else if (arg == "--theta") {
-      if (!value() || !cli::parse_number(v, method.options.theta) || !(method.options.theta > 0)) return bad("--theta needs a number > 0");
-    } else if (arg == "--tau") {
-      if (!value() || !cli::parse_number(v, method.options.tau) || !(method.options.tau > 0)) return bad("--tau needs a number > 0");
-    } else if (arg == "--threads") {
-      std::size_t t = 0;
-      if (!value() || !cli::parse_size(v, t) || t > 1024) return bad("--threads needs an integer from 0 to 1024");
-      batch.threads = static_cast<unsigned>(t);
-    } else if (arg == "--repair") {
+    } else if (args.is("--scale")) {
+      if (!args.number_value(method.scale) || !(method.scale > 0)) return args.usage_error("--scale needs a number > 0");
+    } else if (args.is("--repair")) {
       repair = true;
-    } else if (arg == "-o" || arg == "--output") {
-      if (!value()) return bad("-o needs a file name");
-      output = v;
-    } else if (!arg.empty() && arg[0] == '-') {
-      return bad("unknown option " + arg);
+    } else if (args.is_option()) {
+      return args.usage_error("unknown option " + args.current());
     } else {
-      meshes.push_back(arg);
+      meshes.push_back(args.current());
     }
   }
-  if (meshes.size() != 2) return bad("give exactly two meshes, A and B");
+  if (meshes.size() != 2) return args.usage_error("give exactly two meshes, A and B");
   cli::MeshD mesh[2];
   cli::Maps maps[2];
   for (int s = 0; s < 2; ++s) {

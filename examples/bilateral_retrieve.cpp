@@ -34,47 +34,31 @@ int main(int argc, char** argv) {
   bool repair = false;
   std::string output, picture;
   std::size_t rows = 6;
-  auto bad = [](const std::string& message) {
-    std::fprintf(stderr, "bilateral_retrieve: %s (see --help)\n", message.c_str());
-    return 2;
-  };
-  for (int a = 1; a < argc; ++a) {
-    const std::string arg = argv[a];
-    std::string v;
-    auto value = [&]() {
-      if (a + 1 >= argc) return false;
-      v = argv[++a];
-      return true;
-    };
-    if (arg == "-h" || arg == "--help") {
+  cli::Arguments args(argc, argv, "bilateral_retrieve");
+  while (args.next()) {
+    cli::Flag flag = args.region(options);
+    if (flag == cli::Flag::other) flag = args.threads(batch);
+    if (flag == cli::Flag::other) flag = args.output(output);
+    if (flag == cli::Flag::bad) return 2;
+    if (flag == cli::Flag::taken) continue;
+    if (args.is("-h") || args.is("--help")) {
       std::fputs(usage, stdout);
       return 0;
-    } else if (arg == "--points") {
-      if (!value() || !cli::parse_size(v, points) || points < 2) return bad("--points needs an integer >= 2");
-    } else if (arg == "--region") {
-      if (!value() || (v != "path" && v != "fuzzy")) return bad("--region is path or fuzzy");
-      options.region = v == "path" ? bm::Region::path : bm::Region::fuzzy;
-    } else if (arg == "--threads") {
-      std::size_t t = 0;
-      if (!value() || !cli::parse_size(v, t) || t > 1024) return bad("--threads needs an integer from 0 to 1024");
-      batch.threads = static_cast<unsigned>(t);
-    } else if (arg == "--repair") {
+    } else if (args.is("--points")) {
+      if (!args.size_value(points) || points < 2) return args.usage_error("--points needs an integer >= 2");
+    } else if (args.is("--repair")) {
       repair = true;
-    } else if (arg == "-o" || arg == "--output") {
-      if (!value()) return bad("-o needs a file name");
-      output = v;
-    } else if (arg == "--svg") {
-      if (!value()) return bad("--svg needs a file name");
-      picture = v;
-    } else if (arg == "--svg-rows") {
-      if (!value() || !cli::parse_size(v, rows) || rows < 1) return bad("--svg-rows needs an integer >= 1");
-    } else if (!arg.empty() && arg[0] == '-') {
-      return bad("unknown option " + arg);
+    } else if (args.is("--svg")) {
+      if (!args.value(picture)) return args.usage_error("--svg needs a file name");
+    } else if (args.is("--svg-rows")) {
+      if (!args.size_value(rows) || rows < 1) return args.usage_error("--svg-rows needs an integer >= 1");
+    } else if (args.is_option()) {
+      return args.usage_error("unknown option " + args.current());
     } else {
-      paths.push_back(arg);
+      paths.push_back(args.current());
     }
   }
-  if (paths.size() < 2) return bad("give at least two meshes");
+  if (paths.size() < 2) return args.usage_error("give at least two meshes");
   std::vector<cli::Maps> signatures;
   std::vector<mesh_io::MeshData> thumbnails;
   for (const auto& path : paths) {

@@ -48,6 +48,85 @@ inline bool parse_list(const std::string& text, std::vector<std::uint32_t>& out)
   return !out.empty();
 }
 
+// A tool's command line, read one argument at a time. The flags several tools share are
+// spelled and checked in one place:
+//   cli::Arguments args(argc, argv, "tool");
+//   while (args.next()) {
+//     cli::Flag f = args.threads(batch);
+//     if (f == cli::Flag::other) f = args.output(path);
+//     if (f == cli::Flag::bad) return 2;
+//     if (f == cli::Flag::taken) continue;
+//     ... the tool's own flags, with args.size_value() and args.number_value() ...
+//   }
+enum class Flag { other, taken, bad };
+
+class Arguments {
+ public:
+  Arguments(int argc, char** argv, const char* tool) : argc_(argc), argv_(argv), tool_(tool) {}
+  bool next() { return ++at_ < argc_; }
+  std::string current() const { return argv_[at_]; }
+  bool is(const char* name) const { return current() == name; }
+  bool is_option() const { return argv_[at_][0] == '-'; }
+  // The argument after the current flag; false when the command line ends there.
+  bool value(std::string& out) {
+    if (at_ + 1 >= argc_) return false;
+    out = argv_[++at_];
+    return true;
+  }
+  bool size_value(std::size_t& out) {
+    std::string v;
+    return value(v) && parse_size(v, out);
+  }
+  bool number_value(double& out) {
+    std::string v;
+    return value(v) && parse_number(v, out);
+  }
+  // Prints "tool: message (see --help)" on stderr; returns the usage exit code, 2.
+  int usage_error(const std::string& message) const {
+    std::fprintf(stderr, "%s: %s (see --help)\n", tool_, message.c_str());
+    return 2;
+  }
+
+  // --threads N (0: all hardware threads).
+  Flag threads(bilateral_map::BatchOptions& batch) {
+    if (!is("--threads")) return Flag::other;
+    std::size_t t = 0;
+    if (!size_value(t) || t > 1024) return bad("--threads needs an integer from 0 to 1024");
+    batch.threads = static_cast<unsigned>(t);
+    return Flag::taken;
+  }
+  // -o/--output FILE.
+  Flag output(std::string& path) {
+    if (!is("-o") && !is("--output")) return Flag::other;
+    return value(path) ? Flag::taken : bad("-o needs a file name");
+  }
+  // --region path|fuzzy.
+  Flag region(bilateral_map::DescriptorOptions& options) {
+    if (!is("--region")) return Flag::other;
+    std::string v;
+    if (!value(v) || (v != "path" && v != "fuzzy")) return bad("--region is path or fuzzy");
+    options.region = v == "path" ? bilateral_map::Region::path : bilateral_map::Region::fuzzy;
+    return Flag::taken;
+  }
+  // --bins B, --theta T, --tau T, --region R.
+  Flag descriptor(bilateral_map::DescriptorOptions& options) {
+    if (is("--bins")) return size_value(options.bins) && options.bins >= 1 ? Flag::taken : bad("--bins needs an integer >= 1");
+    if (is("--theta")) return number_value(options.theta) && options.theta > 0 ? Flag::taken : bad("--theta needs a number > 0");
+    if (is("--tau")) return number_value(options.tau) && options.tau > 0 ? Flag::taken : bad("--tau needs a number > 0");
+    return region(options);
+  }
+
+ private:
+  Flag bad(const std::string& message) const {
+    usage_error(message);
+    return Flag::bad;
+  }
+  int argc_;
+  char** argv_;
+  const char* tool_;
+  int at_ = 0;
+};
+
 // Reads a mesh file (or makes the built-in shape when path is empty) and builds it. With
 // repair, non-manifold faces are dropped and coincident vertices welded; what the build
 // changed goes to stderr either way.

@@ -325,9 +325,9 @@ int main(int argc, char** argv) {
     });
     const double n = 100, v = static_cast<double>(largest.mesh.vertex_count()), f = static_cast<double>(largest.mesh.face_count());
     std::printf("\n## Peak memory, 100 features on %s (%zu faces, fuzzy region)\n\nmesh alone: %.0f MB; with fields and 9,900 maps: %.0f MB;"
-                " fields by formula n x (12 V + 12 F): %.0f MB\n",
+                " fields by formula n x (12 V + 8 F): %.0f MB\n",
                 largest.name.c_str(), largest.mesh.face_count(), static_cast<double>(base) / 1024, static_cast<double>(peak) / 1024,
-                n * (12 * v + 12 * f) / 1e6);
+                n * (12 * v + 8 * f) / 1e6);
   }
   return 0;
 }

@@ -209,7 +209,8 @@ TEST_CASE("batch results are bit-identical for every thread count") {
     batch.threads = threads;
     auto fields = bm::geodesic_fields(mesh, fields1->sources, batch);
     CHECK(fields->vertex_distance == fields1->vertex_distance);
-    CHECK(fields->face_order == fields1->face_order);
+    CHECK(fields->predecessor == fields1->predecessor);
+    CHECK(fields->face_distance == fields1->face_distance);
     for (bm::Region region : {bm::Region::path, bm::Region::fuzzy}) {
       bm::DescriptorOptions options;
       options.region = region;

@@ -433,12 +433,6 @@ class GeodesicSolver {
   }
   // Vertices whose distance is final, in the order Dijkstra settled them (non-decreasing).
   const std::vector<detail::id>& settled() const noexcept { return settled_; }
-  // Marks a face as seen in the current pass; true the first time. Passes are per run.
-  bool mark_face(detail::id face) {
-    if (face_stamp_[face] == generation_) return false;
-    face_stamp_[face] = generation_;
-    return true;
-  }
   const Mesh<Scalar, Index>& mesh() const noexcept { return *mesh_; }
 
  private:
@@ -454,7 +448,6 @@ class GeodesicSolver {
     std::uint32_t settled;  // the run that settled it
   };
   std::vector<Node> nodes_;
-  std::vector<std::uint32_t> face_stamp_;
   std::uint32_t generation_ = 0;
   detail::IndexedHeap<Scalar> heap_;
   std::vector<detail::id> settled_;
@@ -497,10 +490,6 @@ struct GeodesicFields {
   std::vector<Scalar> vertex_distance; // sources.size() x vertex_count
   std::vector<detail::id> predecessor; // shortest-path tree of each source
   std::vector<Scalar> face_distance;   // sources.size() x face_count, mean of the 3 corners
-  // Faces reachable from each source, ordered by their nearest corner's distance, so the
-  // faces within a radius r of a source are a prefix of its list (found by binary search).
-  std::vector<detail::id> face_order;  // sources.size() x face_count
-  std::vector<std::size_t> face_order_size;
 
   std::size_t size() const noexcept { return sources.size(); }
   const Scalar* distances(std::size_t i) const { return vertex_distance.data() + i * vertex_count; }
@@ -1360,8 +1349,7 @@ Status checked_vertex(const Mesh<Scalar, Index>& mesh, Index vertex, const char*
 template <class Scalar, class Index>
 GeodesicSolver<Scalar, Index>::GeodesicSolver(const Mesh<Scalar, Index>& mesh)
     : mesh_(&mesh),
-      nodes_(mesh.vertex_count(), Node{Scalar(0), detail::no_id, 0u, 0u}),
-      face_stamp_(mesh.face_count(), 0) {
+      nodes_(mesh.vertex_count(), Node{Scalar(0), detail::no_id, 0u, 0u}) {
   heap_.resize(mesh.vertex_count());
   settled_.reserve(mesh.vertex_count());
 }
@@ -1370,7 +1358,6 @@ template <class Scalar, class Index>
 void GeodesicSolver<Scalar, Index>::next_generation() {
   if (++generation_ == 0) {  // the stamps wrapped: clear them once every 2^32 runs
     for (Node& node : nodes_) node.stamp = node.settled = 0;
-    std::fill(face_stamp_.begin(), face_stamp_.end(), 0u);
     generation_ = 1;
   }
 }
@@ -1549,15 +1536,6 @@ void store_field(GeodesicSolver<Scalar, Index>& solver, GeodesicFields<Scalar, I
   for (std::size_t f = 0; f < nf; ++f) {
     face[f] = face_mean(dist[mesh.corner(f, 0)], dist[mesh.corner(f, 1)], dist[mesh.corner(f, 2)]);
   }
-  // A face enters the order when its first corner settles: the order is by nearest corner.
-  id* order = fields.face_order.data() + i * nf;
-  std::size_t size = 0;
-  for (const id v : solver.settled()) {
-    for (const id* f = mesh.faces_begin(v); f != mesh.faces_end(v); ++f) {
-      if (solver.mark_face(*f)) order[size++] = *f;
-    }
-  }
-  fields.face_order_size[i] = size;
 }
 
 template <class Scalar, class Index>
@@ -1569,8 +1547,6 @@ GeodesicFields<Scalar, Index> empty_fields(const Mesh<Scalar, Index>& mesh, std:
   fields.vertex_distance.resize(count * fields.vertex_count);
   fields.predecessor.resize(count * fields.vertex_count);
   fields.face_distance.resize(count * fields.face_count);
-  fields.face_order.resize(count * fields.face_count);
-  fields.face_order_size.resize(count);
   return fields;
 }
 
@@ -1578,7 +1554,7 @@ template <class Scalar, class Index>
 Status check_field_memory(const Mesh<Scalar, Index>& mesh, std::size_t count) {
   const double bytes = static_cast<double>(count) *
                        (static_cast<double>(mesh.vertex_count()) * (sizeof(Scalar) + sizeof(id)) +
-                        static_cast<double>(mesh.face_count()) * (sizeof(Scalar) + sizeof(id)));
+                        static_cast<double>(mesh.face_count()) * sizeof(Scalar));
   if (bytes > static_cast<double>(std::numeric_limits<std::size_t>::max()) / 2) {
     return failure(Error::too_large, count, " distance fields on ", mesh.vertex_count(),
                    " vertices do not fit in memory");
@@ -1721,20 +1697,6 @@ Status check_face_property(const Mesh<Scalar, Index>& mesh, const std::vector<Sc
                    " values for ", mesh.face_count(), " faces (use face_property_from_faces)");
   }
   return {};
-}
-
-// The faces within `radius` of source i: a prefix of its face order.
-template <class Scalar, class Index>
-std::size_t faces_within(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields,
-                         std::size_t i, Scalar radius) {
-  const id* order = fields.face_order.data() + i * fields.face_count;
-  const Scalar* dist = fields.distances(i);
-  auto nearest_corner = [&](id f) {
-    return std::min({dist[mesh.corner(f, 0)], dist[mesh.corner(f, 1)], dist[mesh.corner(f, 2)]});
-  };
-  const id* end = std::partition_point(order, order + fields.face_order_size[i],
-                                       [&](id f) { return nearest_corner(f) <= radius; });
-  return static_cast<std::size_t>(end - order);
 }
 
 // The vertices of the path from q back to source i in i's shortest-path tree.
@@ -2094,11 +2056,8 @@ Result<MapSet<Scalar, Index>> geodesic_maps(const Mesh<Scalar, Index>& mesh,
   for (std::size_t i = 0; i < fields.size(); ++i) {
     Scalar* out = maps.values.data() + i * bins;
     if (radius > 0) {
-      const detail::id* order = fields.face_order.data() + i * fields.face_count;
       const Scalar* dp = fields.face_distances(i);
-      const std::size_t count = detail::faces_within(mesh, fields, i, radius);
-      for (std::size_t k = 0; k < count; ++k) {
-        const detail::id f = order[k];
+      for (std::size_t f = 0; f < fields.face_count; ++f) {
         if (!(dp[f] <= radius)) continue;
         const std::size_t bin = std::min(static_cast<std::size_t>(dp[f] / radius * static_cast<Scalar>(bins)), bins - 1);
         out[bin] += property[f];

@@ -1764,6 +1764,28 @@ MapState normalize(Scalar* bins, std::size_t count, MapState state) {
   return MapState::defined;
 }
 
+// Per-thread scratch for the pair loop: the solver and buffers that warm pairs reuse.
+template <class Scalar, class Index>
+struct PairWorkspace {
+  explicit PairWorkspace(const Mesh<Scalar, Index>& mesh) : solver(mesh) {}
+  GeodesicSolver<Scalar, Index> solver;
+  std::vector<id> path, reverse_path, faces, candidates;
+};
+
+// The faces that pass `keep`, in storage order, into the front of `out`; returns how many.
+// One sequential sweep, and no branch per face: a branch mispredicts along the ragged edge
+// of a region (measured 1.18x on the fuzzy maps).
+template <class Keep>
+std::size_t select_faces(std::size_t face_count, std::vector<id>& out, Keep&& keep) {
+  out.resize(face_count);
+  std::size_t count = 0;
+  for (std::size_t f = 0; f < face_count; ++f) {
+    out[count] = static_cast<id>(f);
+    count += static_cast<std::size_t>(keep(f));
+  }
+  return count;
+}
+
 // Calls visit(face, distance to the path) for every face that can be in the ROI of a pair
 // around sources i and j whose delta is at most `delta` - a superset, which each direction
 // then tests with its own delta (RoiTest). This is the one place where the paper's region
@@ -1772,43 +1794,47 @@ MapState normalize(Scalar* bins, std::size_t count, MapState state) {
 // delta's width settles everything the smaller one needs.
 template <class Scalar, class Index, class Visit>
 void for_each_region_face(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields, std::size_t i,
-                          std::size_t j, const DescriptorOptions& options, Scalar delta, GeodesicSolver<Scalar, Index>& solver,
-                          std::vector<id>& path, std::vector<id>& candidates, Visit&& visit) {
+                          std::size_t j, const DescriptorOptions& options, Scalar delta, PairWorkspace<Scalar, Index>& work,
+                          Visit&& visit) {
   const Scalar* dp = fields.face_distances(i);
   const Scalar* dq = fields.face_distances(j);
-  auto in_filter = [&](id f) { return dp[f] <= delta && dq[f] <= delta; };  // Figure 6 (b)
+  std::vector<id>& faces = work.faces;
 
   if (options.region == Region::fuzzy) {
     // A face of either direction's region has d_p + d_q < (1 + tau) delta; the slack covers
-    // rounding, so this only drops faces no direction keeps. One sequential sweep over the
-    // face arrays, with a test that does not branch, beats walking the shorter of the two
-    // nearest-first face orders: that walk reads d_p and d_q out of order (measured 1.8x).
+    // rounding, so this only drops faces no direction keeps. Sweeping the face arrays in
+    // storage order beats walking a nearest-first face order, which reads d_p and d_q out of
+    // order (measured 1.8x).
     const Scalar sum_bound = (Scalar(1) + static_cast<Scalar>(options.tau)) * delta * (Scalar(1) + Scalar(1e-6));
-    for (std::size_t f = 0; f < fields.face_count; ++f) {
-      const bool candidate = (dp[f] <= delta) & (dq[f] <= delta) & (dp[f] + dq[f] < sum_bound);
-      if (candidate) visit(static_cast<id>(f), Scalar(0));
-    }
+    const std::size_t count = select_faces(fields.face_count, faces, [&](std::size_t f) {
+      return (dp[f] <= delta) & (dq[f] <= delta) & (dp[f] + dq[f] < sum_bound);  // & : no branch
+    });
+    for (std::size_t k = 0; k < count; ++k) visit(faces[k], Scalar(0));
     return;
   }
 
   // Figure 2: distance to the shortest path, by a multi-source search from its vertices,
   // settled first out to the region width w. A face with corner mean <= w has a corner within
   // w, so faces with a settled corner are the only candidates.
-  path_from_tree(fields, i, static_cast<id>(fields.sources[j]), path);
+  GeodesicSolver<Scalar, Index>& solver = work.solver;
+  path_from_tree(fields, i, static_cast<id>(fields.sources[j]), work.path);
   const Scalar width = static_cast<Scalar>(options.theta) * delta;
-  solver.run_ids(path.data(), path.size(), width);
+  solver.run_ids(work.path.data(), work.path.size(), width);
   // Faces whose corners are all settled are final now; the others wait in `candidates`.
   // Such a face's unsettled corner c (distance > w) matters only if the face could still
   // have mean <= w: then d(c) <= 3w - (the other corners), and d(c) <= d(x) + |xc| for each
   // settled corner x. Settling out to the largest such need makes every corner that can
   // matter exact, so the search bound never changes the result.
-  // The faces are swept in storage order, filter first: sequential reads of d_p and d_q cost
-  // less than walking the stars of the settled vertices (measured 1.35x on all pairs).
+  // The faces are swept in storage order, filter (Figure 6 b) first: sequential reads of d_p
+  // and d_q cost less than walking the stars of the settled vertices (measured 1.35x).
+  const std::size_t count = select_faces(fields.face_count, faces, [&](std::size_t f) {
+    return (dp[f] <= delta) & (dq[f] <= delta);
+  });
+  std::vector<id>& candidates = work.candidates;
   candidates.clear();
   Scalar reach = width;
-  for (std::size_t face = 0; face < fields.face_count; ++face) {
-    const id f = static_cast<id>(face);
-    if (!in_filter(f)) continue;
+  for (std::size_t n = 0; n < count; ++n) {
+    const id f = faces[n];
     const id c0 = mesh.corner(f, 0), c1 = mesh.corner(f, 1), c2 = mesh.corner(f, 2);
     if (!solver.is_settled(c0) && !solver.is_settled(c1) && !solver.is_settled(c2)) continue;
     const Scalar d0 = solver.distance_id(c0), d1 = solver.distance_id(c1), d2 = solver.distance_id(c2);
@@ -1843,14 +1869,6 @@ void for_each_region_face(const Mesh<Scalar, Index>& mesh, const GeodesicFields<
   }
 }
 
-// Per-thread scratch for the pair loop: the solver and buffers that warm pairs reuse.
-template <class Scalar, class Index>
-struct PairWorkspace {
-  explicit PairWorkspace(const Mesh<Scalar, Index>& mesh) : solver(mesh) {}
-  GeodesicSolver<Scalar, Index> solver;
-  std::vector<id> path, reverse_path, candidates;
-};
-
 // The maps of (i, j) into out_ij and, when given, of (j, i) into out_ji: from one region
 // search when the two share a path (always, for the fuzzy region), else from one each.
 template <class Scalar, class Index>
@@ -1871,8 +1889,7 @@ void bilateral_histograms(const Mesh<Scalar, Index>& mesh, const GeodesicFields<
   const bool shared = out_ji != nullptr && state_ij == MapState::defined && reverse == MapState::defined &&
                       (options.region == Region::fuzzy || same_path(fields, i, j, work.path, work.reverse_path));
   if (state_ij == MapState::defined) {
-    for_each_region_face(mesh, fields, i, j, options, shared ? std::max(delta_ij, delta_ji) : delta_ij, work.solver, work.path,
-                         work.candidates, [&](id f, Scalar to_path) {
+    for_each_region_face(mesh, fields, i, j, options, shared ? std::max(delta_ij, delta_ji) : delta_ij, work, [&](id f, Scalar to_path) {
                            // The test is symmetric in p and q: with equal deltas one answer serves both.
                            const bool in_ij = test_ij.accepts(di[f], dj[f], to_path);
                            const bool in_ji = shared && (delta_ij == delta_ji ? in_ij : test_ji.accepts(dj[f], di[f], to_path));
@@ -1883,7 +1900,7 @@ void bilateral_histograms(const Mesh<Scalar, Index>& mesh, const GeodesicFields<
   state_ij = normalize(out_ij, bins, state_ij);
   if (out_ji == nullptr) return;
   if (!shared && reverse == MapState::defined) {
-    for_each_region_face(mesh, fields, j, i, options, delta_ji, work.solver, work.path, work.candidates, [&](id f, Scalar to_path) {
+    for_each_region_face(mesh, fields, j, i, options, delta_ji, work, [&](id f, Scalar to_path) {
       if (test_ji.accepts(dj[f], di[f], to_path)) out_ji[bin_of(dj[f], delta_ji, bins)] += property[f];
     });
   }
@@ -1972,7 +1989,7 @@ Result<RegionOfInterest<Scalar, Index>> bilateral_region(const Mesh<Scalar, Inde
                                  static_cast<double>(roi.delta));
   const detail::RoiTest<Scalar> test(roi.delta, options);
   if (roi.state == MapState::defined) {
-    detail::for_each_region_face(mesh, *fields, 0, 1, options, roi.delta, work.solver, work.path, work.candidates,
+    detail::for_each_region_face(mesh, *fields, 0, 1, options, roi.delta, work,
                                  [&](detail::id f, Scalar to_path) {
                                    if (!test.accepts(dp[f], dq[f], to_path)) return;
                                    roi.faces.push_back(f);

@@ -163,6 +163,23 @@ TEST_CASE("set distance (eq. 5) and ranking") {
     for (std::size_t k = 0; k < from.descriptor_count(); ++k) expected += brute_force(to, from.descriptor(k)).second;
   }
   CHECK(ab == doctest::Approx(expected).epsilon(1e-12));
+  // Undefined maps take no part on either side; with none defined on a side, +infinity.
+  auto holed_a = collection[0], holed_b = collection[1];
+  for (std::size_t k = 0; k < holed_a.descriptor_count(); k += 3) holed_a.states[k] = bm::MapState::empty_region;
+  for (std::size_t k = 1; k < holed_b.descriptor_count(); k += 4) holed_b.states[k] = bm::MapState::unreachable;
+  double holed = 0;
+  for (int dir = 0; dir < 2; ++dir) {
+    const auto& from = dir == 0 ? holed_a : holed_b;
+    const auto& to = dir == 0 ? holed_b : holed_a;
+    for (std::size_t k = 0; k < from.descriptor_count(); ++k) {
+      if (from.states[k] == bm::MapState::defined) holed += brute_force(to, from.descriptor(k)).second;
+    }
+  }
+  CHECK(*bm::set_distance(holed_a, holed_b) == doctest::Approx(holed).epsilon(1e-12));
+  CHECK(*bm::set_distance(holed_b, holed_a) == doctest::Approx(holed).epsilon(1e-12));
+  for (auto& state : holed_b.states) state = bm::MapState::empty_region;
+  CHECK(*bm::set_distance(holed_a, holed_b) == std::numeric_limits<double>::infinity());
+  CHECK(*bm::set_distance(holed_b, holed_a) == std::numeric_limits<double>::infinity());
   auto ranked = bm::rank_collection(collection[0], collection);
   REQUIRE(ranked->size() == 3);
   CHECK((*ranked)[0].first == 0);

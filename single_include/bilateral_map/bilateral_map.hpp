@@ -423,7 +423,7 @@ class GeodesicSolver {
   void run_ids(const detail::id* sources, std::size_t source_count, Scalar bound);
   void extend(Scalar bound);
   bool is_settled(detail::id vertex) const {
-    return nodes_[vertex].settled == generation_;
+    return nodes_[vertex].stamp == settled_mark();
   }
   Scalar distance_id(detail::id vertex) const {
     return is_settled(vertex) ? nodes_[vertex].distance : detail::infinity<Scalar>();
@@ -439,16 +439,18 @@ class GeodesicSolver {
   void next_generation();
 
   const Mesh<Scalar, Index>* mesh_;
-  // Per vertex, together so that a relaxation touches one cache line; `stamp` says which run
-  // wrote the other two (older values read as unreached).
+  // Per vertex, together so that a relaxation touches one cache line (16 bytes for double).
+  // `stamp` says whether the current run reached (run_) or settled (run_ + 1) the vertex;
+  // anything older reads as unreached, so a new run needs no clearing.
   struct Node {
     Scalar distance;
     detail::id predecessor;
-    std::uint32_t stamp;    // the run that reached it
-    std::uint32_t settled;  // the run that settled it
+    std::uint32_t stamp;
   };
+  bool reached(const Node& node) const { return node.stamp >= run_; }
+  std::uint32_t settled_mark() const { return run_ + 1; }
   std::vector<Node> nodes_;
-  std::uint32_t generation_ = 0;
+  std::uint32_t run_ = 0;  // even; advances by 2 per run
   detail::IndexedHeap<Scalar> heap_;
   std::vector<detail::id> settled_;
 };
@@ -1349,16 +1351,17 @@ Status checked_vertex(const Mesh<Scalar, Index>& mesh, Index vertex, const char*
 template <class Scalar, class Index>
 GeodesicSolver<Scalar, Index>::GeodesicSolver(const Mesh<Scalar, Index>& mesh)
     : mesh_(&mesh),
-      nodes_(mesh.vertex_count(), Node{Scalar(0), detail::no_id, 0u, 0u}) {
+      nodes_(mesh.vertex_count(), Node{Scalar(0), detail::no_id, 0u}) {
   heap_.resize(mesh.vertex_count());
   settled_.reserve(mesh.vertex_count());
 }
 
 template <class Scalar, class Index>
 void GeodesicSolver<Scalar, Index>::next_generation() {
-  if (++generation_ == 0) {  // the stamps wrapped: clear them once every 2^32 runs
-    for (Node& node : nodes_) node.stamp = node.settled = 0;
-    generation_ = 1;
+  run_ += 2;
+  if (run_ == 0) {  // the stamps wrapped: clear them once every 2^31 runs
+    for (Node& node : nodes_) node.stamp = 0;
+    run_ = 2;
   }
 }
 
@@ -1370,8 +1373,8 @@ void GeodesicSolver<Scalar, Index>::run_ids(const detail::id* sources, std::size
   settled_.clear();
   for (std::size_t i = 0; i < source_count; ++i) {
     const detail::id s = sources[i];
-    if (nodes_[s].stamp == generation_) continue;
-    nodes_[s] = Node{Scalar(0), detail::no_id, generation_, 0u};
+    if (reached(nodes_[s])) continue;
+    nodes_[s] = Node{Scalar(0), detail::no_id, run_};
     heap_.push_or_decrease(s, 0);
   }
   extend(bound);
@@ -1384,14 +1387,14 @@ void GeodesicSolver<Scalar, Index>::extend(Scalar bound) {
   const Mesh<Scalar, Index>& mesh = *mesh_;
   while (!heap_.empty() && !(heap_.top_key() > bound)) {
     const auto top = heap_.pop();
-    nodes_[top.vertex].settled = generation_;
+    nodes_[top.vertex].stamp = settled_mark();
     settled_.push_back(top.vertex);
     for (const auto* arc = mesh.arcs_begin(top.vertex), *end = mesh.arcs_end(top.vertex); arc != end; ++arc) {
       const Scalar candidate = top.key + arc->length;
       const detail::id u = arc->to;
       Node& node = nodes_[u];
-      if (node.stamp == generation_ && !(candidate < node.distance)) continue;
-      node = Node{candidate, top.vertex, generation_, 0u};
+      if (reached(node) && !(candidate < node.distance)) continue;  // settled ones never improve
+      node = Node{candidate, top.vertex, run_};
       heap_.push_or_decrease(u, candidate);
     }
   }

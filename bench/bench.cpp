@@ -8,7 +8,7 @@
 // 2. all 2,450 maps of 50 farthest-point samples (sampling included), path and fuzzy regions,
 //    on TOSCA cat0 subdivided 1->4 up to --max-faces and on SCAPE mesh000 (25K faces), with
 //    the fitted exponent of time against faces, the naive whole-mesh-per-pair baseline
-//    (tests/reference.hpp) and the speed-up of 2 threads;
+//    (tests/reference.hpp), sampling and maps timed apart, and the speed-up of 2 threads;
 // 3. voting for 2,450 x 2,450 maps and one retrieval distance (380 x 380 maps);
 // 4. peak memory of 100 features on the largest mesh, in a child process.
 
@@ -156,6 +156,31 @@ MapTiming all_pairs(const cli::MeshD& mesh, int reps, unsigned threads = 1) {
   return t;
 }
 
+// The two stages apart: sampling (50 farthest-point fields, sequential by nature: each sample
+// needs the previous fields) and the maps of all pairs from fixed fields.
+struct StageTiming {
+  double sampling = 0, path_maps = 0, fuzzy_maps = 0;
+};
+
+StageTiming stages(const cli::MeshD& mesh, int reps, unsigned threads = 1) {
+  bm::BatchOptions batch;
+  batch.threads = threads;
+  StageTiming t;
+  t.sampling = median_ms(reps, [&] {
+    if (!bm::farthest_point_fields(mesh, 50, bm::SamplingOptions{-1, batch})) std::exit(1);
+  });
+  const auto fields = bm::farthest_point_fields(mesh, 50);
+  for (bm::Region region : {bm::Region::path, bm::Region::fuzzy}) {
+    bm::DescriptorOptions options;
+    options.region = region;
+    const double ms = median_ms(reps, [&] {
+      if (!bm::bilateral_maps(mesh, *fields, options, batch)) std::exit(1);
+    });
+    (region == bm::Region::path ? t.path_maps : t.fuzzy_maps) = ms;
+  }
+  return t;
+}
+
 // The straightforward implementation: for every pair, a full multi-source Dijkstra from the
 // path (path region) and a sweep over every face. Sampling is the library's, as above.
 MapTiming naive_all_pairs(const Sized& s, int reps) {
@@ -265,6 +290,7 @@ int main(int argc, char** argv) {
   std::printf("| mesh | faces | path | fuzzy |\n|---|---|---|---|\n");
   const MapTiming t20 = all_pairs(twenty_k.mesh, reps);
   std::printf("| %s | %zu | %.0f | %.0f |\n", twenty_k.name.c_str(), twenty_k.mesh.face_count(), t20.path, t20.fuzzy);
+  const StageTiming s20 = stages(twenty_k.mesh, reps);
   std::vector<double> faces, path_ms, fuzzy_ms;
   for (const auto& s : sizes) {
     const MapTiming t = all_pairs(s.mesh, s.mesh.face_count() > 200000 ? 3 : reps);
@@ -276,6 +302,8 @@ int main(int argc, char** argv) {
   std::printf("\nFitted exponent of time against faces, %zu to %zu faces: path %.2f, fuzzy %.2f\n",
               sizes.front().mesh.face_count(), sizes.back().mesh.face_count(), fitted_exponent(faces, path_ms),
               fitted_exponent(faces, fuzzy_ms));
+  std::printf("\nStages on %s (ms, median of %d): sampling %.0f, path maps %.0f, fuzzy maps %.0f\n", twenty_k.name.c_str(), reps,
+              s20.sampling, s20.path_maps, s20.fuzzy_maps);
 
   std::printf("\n## Against the naive whole-mesh sweep per pair (tests/reference.hpp), same run\n\n");
   std::printf("| mesh | faces | naive path | ours path | ratio | naive fuzzy | ours fuzzy | ratio |\n|---|---|---|---|---|---|---|---|\n");
@@ -289,10 +317,14 @@ int main(int argc, char** argv) {
 
   }
   if (threads) {
-    std::printf("\n## Threads (all pairs on %s)\n\n| threads | path ms | fuzzy ms |\n|---|---|---|\n", twenty_k.name.c_str());
+    std::printf("\n## Threads (all pairs on %s, ms)\n\n| threads | path, sampling included | fuzzy, sampling included | sampling | path maps | fuzzy maps |\n"
+                "|---|---|---|---|---|---|\n", twenty_k.name.c_str());
     const MapTiming one = all_pairs(twenty_k.mesh, reps, 1), two = all_pairs(twenty_k.mesh, reps, 2);
-    std::printf("| 1 | %.0f | %.0f |\n| 2 | %.0f | %.0f |\n\nSpeed-up with 2 threads: path %.2fx, fuzzy %.2fx\n", one.path, one.fuzzy,
-                two.path, two.fuzzy, one.path / two.path, one.fuzzy / two.fuzzy);
+    const StageTiming s1 = stages(twenty_k.mesh, reps, 1), s2 = stages(twenty_k.mesh, reps, 2);
+    std::printf("| 1 | %.0f | %.0f | %.0f | %.0f | %.0f |\n| 2 | %.0f | %.0f | %.0f | %.0f | %.0f |\n\n", one.path, one.fuzzy, s1.sampling,
+                s1.path_maps, s1.fuzzy_maps, two.path, two.fuzzy, s2.sampling, s2.path_maps, s2.fuzzy_maps);
+    std::printf("Speed-up with 2 threads: path %.2fx, fuzzy %.2fx with sampling; the maps alone: path %.2fx, fuzzy %.2fx\n",
+                one.path / two.path, one.fuzzy / two.fuzzy, s1.path_maps / s2.path_maps, s1.fuzzy_maps / s2.fuzzy_maps);
   }
   if (!only_threads_memory) {
 

@@ -1,5 +1,6 @@
 // bench: the performance figures of the README. Medians over repetitions; every ratio
-// compares two measurements taken in the same run, because these machines are noisy.
+// compares measurements interleaved rep by rep in the same run, because these machines are
+// noisy.
 //
 //   bench [--data ../shared/data] [--reps 5] [--max-faces 640000] [--skip-memory] [--skip-threads]
 //
@@ -135,81 +136,79 @@ void dijkstra_vs_boost(const Sized& s, int reps) {
   std::printf("| %s | %zu | %.2f | %.2f | %.2f | %.2f | %.2f | %.1g |\n", s.name.c_str(), mesh.face_count(), a, b, c, a / b, a / c, worst);
 }
 
-struct MapTiming {
-  double path = 0, fuzzy = 0;
-};
+using Job = std::function<void()>;
 
-MapTiming all_pairs(const cli::MeshD& mesh, int reps, unsigned threads = 1) {
-  bm::BatchOptions batch;
-  batch.threads = threads;
-  MapTiming t;
-  for (bm::Region region : {bm::Region::path, bm::Region::fuzzy}) {
-    bm::DescriptorOptions options;
-    options.region = region;
-    const double ms = median_ms(reps, [&] {
-      auto fields = bm::farthest_point_fields(mesh, 50, bm::SamplingOptions{-1, batch});
-      auto maps = bm::bilateral_maps(mesh, *fields, options, batch);
-      if (!maps) std::exit(1);
-    });
-    (region == bm::Region::path ? t.path : t.fuzzy) = ms;
+// Runs the jobs in turn, rep by rep (a, b, c, a, b, c, ...), and returns each one's median.
+// The speed of these shared machines drifts by a quarter within minutes; interleaving lets
+// the drift slow every job alike, so ratios between them stay fair.
+std::vector<double> interleaved_medians(int reps, const std::vector<Job>& jobs) {
+  std::vector<std::vector<double>> times(jobs.size());
+  for (int r = 0; r < reps; ++r) {
+    for (std::size_t k = 0; k < jobs.size(); ++k) {
+      const auto start = std::chrono::steady_clock::now();
+      jobs[k]();
+      times[k].push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    }
   }
-  return t;
+  std::vector<double> medians;
+  for (auto& t : times) {
+    std::sort(t.begin(), t.end());
+    medians.push_back(t[t.size() / 2]);
+  }
+  return medians;
 }
 
-// The two stages apart: sampling (50 farthest-point fields, sequential by nature: each sample
-// needs the previous fields) and the maps of all pairs from fixed fields.
-struct StageTiming {
-  double sampling = 0, path_maps = 0, fuzzy_maps = 0;
-};
-
-StageTiming stages(const cli::MeshD& mesh, int reps, unsigned threads = 1) {
-  bm::BatchOptions batch;
-  batch.threads = threads;
-  StageTiming t;
-  t.sampling = median_ms(reps, [&] {
-    if (!bm::farthest_point_fields(mesh, 50, bm::SamplingOptions{-1, batch})) std::exit(1);
-  });
-  const auto fields = bm::farthest_point_fields(mesh, 50);
-  for (bm::Region region : {bm::Region::path, bm::Region::fuzzy}) {
-    bm::DescriptorOptions options;
-    options.region = region;
-    const double ms = median_ms(reps, [&] {
-      if (!bm::bilateral_maps(mesh, *fields, options, batch)) std::exit(1);
-    });
-    (region == bm::Region::path ? t.path_maps : t.fuzzy_maps) = ms;
-  }
-  return t;
+bm::DescriptorOptions region_options(bm::Region region) {
+  bm::DescriptorOptions options;
+  options.region = region;
+  return options;
 }
 
-// The straightforward implementation: for every pair, a full multi-source Dijkstra from the
-// path (path region) and a sweep over every face. Sampling is the library's, as above.
-MapTiming naive_all_pairs(const Sized& s, int reps) {
-  const reference::Graph graph = reference::make_graph(s.data.positions, s.data.triangles);
-  MapTiming t;
-  for (bool fuzzy : {false, true}) {
-    const double ms = median_ms(reps, [&] {
-      auto fields = bm::farthest_point_fields(s.mesh, 50);
-      std::vector<reference::Field> f;
-      for (auto src : fields->sources) {
-        reference::Field field;
-        field.distance.assign(fields->distances(f.size()), fields->distances(f.size()) + s.mesh.vertex_count());
-        field.predecessor.assign(fields->predecessor.begin() + static_cast<std::ptrdiff_t>(f.size() * s.mesh.vertex_count()),
-                                 fields->predecessor.begin() + static_cast<std::ptrdiff_t>((f.size() + 1) * s.mesh.vertex_count()));
-        (void)src;
-        f.push_back(std::move(field));
+// The whole job: 50 farthest-point samples with their fields, then all 2,450 maps.
+Job all_pairs(const cli::MeshD& mesh, bm::Region region, unsigned threads = 1) {
+  return [&mesh, region, threads] {
+    const bm::BatchOptions batch{threads, {}};
+    auto fields = bm::farthest_point_fields(mesh, 50, bm::SamplingOptions{-1, batch});
+    if (!fields || !bm::bilateral_maps(mesh, *fields, region_options(region), batch)) std::exit(1);
+  };
+}
+
+// The two stages apart. Sampling is sequential by nature: each sample needs the previous
+// fields; the maps of all pairs run from fixed fields.
+Job sampling(const cli::MeshD& mesh) {
+  return [&mesh] {
+    if (!bm::farthest_point_fields(mesh, 50)) std::exit(1);
+  };
+}
+
+Job maps_only(const cli::MeshD& mesh, const cli::Fields& fields, bm::Region region, unsigned threads = 1) {
+  return [&mesh, &fields, region, threads] {
+    if (!bm::bilateral_maps(mesh, fields, region_options(region), bm::BatchOptions{threads, {}})) std::exit(1);
+  };
+}
+
+// The straightforward implementation: for every ordered pair, a full multi-source Dijkstra
+// from the path (path region) and a sweep over every face. Sampling is the library's.
+Job naive_all_pairs(const Sized& s, const reference::Graph& graph, bm::Region region) {
+  return [&s, &graph, region] {
+    const bool fuzzy = region == bm::Region::fuzzy;
+    auto fields = bm::farthest_point_fields(s.mesh, 50);
+    std::vector<reference::Field> f(fields->size());
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const std::size_t nv = s.mesh.vertex_count();
+      f[i].distance.assign(fields->distances(i), fields->distances(i) + nv);
+      f[i].predecessor.assign(fields->predecessor.begin() + static_cast<std::ptrdiff_t>(i * nv),
+                              fields->predecessor.begin() + static_cast<std::ptrdiff_t>((i + 1) * nv));
+    }
+    double sink = 0;
+    for (std::size_t i = 0; i < f.size(); ++i)
+      for (std::size_t j = 0; j < f.size(); ++j) {
+        if (i == j) continue;
+        const auto h = reference::bilateral_map(graph, f[i], f[j], fields->sources[i], fields->sources[j], 20, 0.3, fuzzy, 0.3);
+        if (!h.empty()) sink += h[0];
       }
-      double sink = 0;
-      for (std::size_t i = 0; i < f.size(); ++i)
-        for (std::size_t j = 0; j < f.size(); ++j) {
-          if (i == j) continue;
-          const auto h = reference::bilateral_map(graph, f[i], f[j], fields->sources[i], fields->sources[j], 20, 0.3, fuzzy, 0.3);
-          if (!h.empty()) sink += h[0];
-        }
-      if (sink < 0) std::exit(1);
-    });
-    (fuzzy ? t.fuzzy : t.path) = ms;
-  }
-  return t;
+    if (sink < 0) std::exit(1);
+  };
 }
 
 double fitted_exponent(const std::vector<double>& faces, const std::vector<double>& ms) {
@@ -278,6 +277,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   const Sized twenty_k{"SCAPE mesh000", scape.mesh, build(scape.mesh)};
+  constexpr bm::Region path = bm::Region::path, fuzzy = bm::Region::fuzzy;
 
   if (!only_threads_memory) {
   std::printf("## Single-source Dijkstra (ms, median of %d x 3 runs)\n\n", reps);
@@ -286,45 +286,51 @@ int main(int argc, char** argv) {
   dijkstra_vs_boost(twenty_k, reps);
   for (const auto& s : sizes) dijkstra_vs_boost(s, s.mesh.face_count() > 200000 ? 3 : reps);
 
-  std::printf("\n## All 2,450 maps of 50 farthest-point samples, sampling included (ms, median of %d)\n\n", reps);
+  std::printf("\n## All 2,450 maps of 50 farthest-point samples, sampling included (ms, median of %d, path and fuzzy interleaved)\n\n", reps);
   std::printf("| mesh | faces | path | fuzzy |\n|---|---|---|---|\n");
-  const MapTiming t20 = all_pairs(twenty_k.mesh, reps);
-  std::printf("| %s | %zu | %.0f | %.0f |\n", twenty_k.name.c_str(), twenty_k.mesh.face_count(), t20.path, t20.fuzzy);
-  const StageTiming s20 = stages(twenty_k.mesh, reps);
+  const auto t20 = interleaved_medians(reps, {all_pairs(twenty_k.mesh, path), all_pairs(twenty_k.mesh, fuzzy)});
+  std::printf("| %s | %zu | %.0f | %.0f |\n", twenty_k.name.c_str(), twenty_k.mesh.face_count(), t20[0], t20[1]);
   std::vector<double> faces, path_ms, fuzzy_ms;
   for (const auto& s : sizes) {
-    const MapTiming t = all_pairs(s.mesh, s.mesh.face_count() > 200000 ? 3 : reps);
-    std::printf("| %s | %zu | %.0f | %.0f |\n", s.name.c_str(), s.mesh.face_count(), t.path, t.fuzzy);
+    const auto t = interleaved_medians(s.mesh.face_count() > 200000 ? 3 : reps, {all_pairs(s.mesh, path), all_pairs(s.mesh, fuzzy)});
+    std::printf("| %s | %zu | %.0f | %.0f |\n", s.name.c_str(), s.mesh.face_count(), t[0], t[1]);
     faces.push_back(static_cast<double>(s.mesh.face_count()));
-    path_ms.push_back(t.path);
-    fuzzy_ms.push_back(t.fuzzy);
+    path_ms.push_back(t[0]);
+    fuzzy_ms.push_back(t[1]);
   }
   std::printf("\nFitted exponent of time against faces, %zu to %zu faces: path %.2f, fuzzy %.2f\n",
               sizes.front().mesh.face_count(), sizes.back().mesh.face_count(), fitted_exponent(faces, path_ms),
               fitted_exponent(faces, fuzzy_ms));
-  std::printf("\nStages on %s (ms, median of %d): sampling %.0f, path maps %.0f, fuzzy maps %.0f\n", twenty_k.name.c_str(), reps,
-              s20.sampling, s20.path_maps, s20.fuzzy_maps);
+  {
+    const auto fields = bm::farthest_point_fields(twenty_k.mesh, 50);
+    const auto st = interleaved_medians(reps, {sampling(twenty_k.mesh), maps_only(twenty_k.mesh, *fields, path),
+                                               maps_only(twenty_k.mesh, *fields, fuzzy)});
+    std::printf("\nStages on %s (ms, median of %d, interleaved): sampling %.0f, path maps %.0f, fuzzy maps %.0f\n",
+                twenty_k.name.c_str(), reps, st[0], st[1], st[2]);
+  }
 
-  std::printf("\n## Against the naive whole-mesh sweep per pair (tests/reference.hpp), same run\n\n");
+  std::printf("\n## Against the naive whole-mesh sweep per pair (tests/reference.hpp), interleaved in the same run\n\n");
   std::printf("| mesh | faces | naive path | ours path | ratio | naive fuzzy | ours fuzzy | ratio |\n|---|---|---|---|---|---|---|---|\n");
   for (const Sized* s : std::vector<const Sized*>{&sizes.front(), &twenty_k}) {
-    const int r = std::max(1, reps / 2);
-    const MapTiming naive = naive_all_pairs(*s, r);
-    const MapTiming ours = all_pairs(s->mesh, r);
-    std::printf("| %s | %zu | %.0f | %.0f | %.1fx | %.0f | %.0f | %.1fx |\n", s->name.c_str(), s->mesh.face_count(), naive.path, ours.path,
-                naive.path / ours.path, naive.fuzzy, ours.fuzzy, naive.fuzzy / ours.fuzzy);
+    const reference::Graph graph = reference::make_graph(s->data.positions, s->data.triangles);
+    const auto t = interleaved_medians(std::max(3, reps / 2), {naive_all_pairs(*s, graph, path), all_pairs(s->mesh, path),
+                                                              naive_all_pairs(*s, graph, fuzzy), all_pairs(s->mesh, fuzzy)});
+    std::printf("| %s | %zu | %.0f | %.0f | %.1fx | %.0f | %.0f | %.1fx |\n", s->name.c_str(), s->mesh.face_count(), t[0], t[1],
+                t[0] / t[1], t[2], t[3], t[2] / t[3]);
   }
 
   }
   if (threads) {
-    std::printf("\n## Threads (all pairs on %s, ms)\n\n| threads | path, sampling included | fuzzy, sampling included | sampling | path maps | fuzzy maps |\n"
-                "|---|---|---|---|---|---|\n", twenty_k.name.c_str());
-    const MapTiming one = all_pairs(twenty_k.mesh, reps, 1), two = all_pairs(twenty_k.mesh, reps, 2);
-    const StageTiming s1 = stages(twenty_k.mesh, reps, 1), s2 = stages(twenty_k.mesh, reps, 2);
-    std::printf("| 1 | %.0f | %.0f | %.0f | %.0f | %.0f |\n| 2 | %.0f | %.0f | %.0f | %.0f | %.0f |\n\n", one.path, one.fuzzy, s1.sampling,
-                s1.path_maps, s1.fuzzy_maps, two.path, two.fuzzy, s2.sampling, s2.path_maps, s2.fuzzy_maps);
-    std::printf("Speed-up with 2 threads: path %.2fx, fuzzy %.2fx with sampling; the maps alone: path %.2fx, fuzzy %.2fx\n",
-                one.path / two.path, one.fuzzy / two.fuzzy, s1.path_maps / s2.path_maps, s1.fuzzy_maps / s2.fuzzy_maps);
+    std::printf("\n## Threads (all pairs on %s, ms, median of %d, interleaved)\n\n", twenty_k.name.c_str(), reps);
+    std::printf("| threads | path, sampling included | fuzzy, sampling included | path maps | fuzzy maps |\n|---|---|---|---|---|\n");
+    const auto fields = bm::farthest_point_fields(twenty_k.mesh, 50);
+    const cli::MeshD& m = twenty_k.mesh;
+    const auto t = interleaved_medians(reps, {all_pairs(m, path, 1), all_pairs(m, path, 2), all_pairs(m, fuzzy, 1), all_pairs(m, fuzzy, 2),
+                                              maps_only(m, *fields, path, 1), maps_only(m, *fields, path, 2),
+                                              maps_only(m, *fields, fuzzy, 1), maps_only(m, *fields, fuzzy, 2)});
+    std::printf("| 1 | %.0f | %.0f | %.0f | %.0f |\n| 2 | %.0f | %.0f | %.0f | %.0f |\n\n", t[0], t[2], t[4], t[6], t[1], t[3], t[5], t[7]);
+    std::printf("Speed-up with 2 threads: path %.2fx, fuzzy %.2fx with sampling (which is sequential); the maps alone: path %.2fx, fuzzy %.2fx\n",
+                t[0] / t[1], t[2] / t[3], t[4] / t[5], t[6] / t[7]);
   }
   if (!only_threads_memory) {
 

@@ -626,9 +626,9 @@ struct MapSet {
 // 8. Batch: all pairs from shared fields
 // ============================================================================================
 
-// The n(n-1) maps of the fields' sources: n Dijkstra runs in total (the fields), then per
-// pair only the region it looks at: a bounded search around the path, or a prefix of the
-// faces nearest p or q.
+// The n(n-1) maps of the fields' sources: n Dijkstra runs for the fields, then per unordered
+// pair one sweep of the face arrays, plus (path region) one search bounded to the region's
+// reach around the path; (p, q) and (q, p) share both.
 template <class Scalar, class Index>
 Result<MapSet<Scalar, Index>> bilateral_maps(const Mesh<Scalar, Index>& mesh,
                                              const GeodesicFields<Scalar, Index>& fields,

@@ -402,7 +402,7 @@ class IndexedHeap {
 }  // namespace detail
 
 // A reusable Dijkstra solver over one mesh: warm runs allocate nothing, and resetting costs
-// only what the previous run touched (generation stamps). One per thread; the mesh is shared.
+// nothing: each run stamps the vertices it reaches. One per thread; the mesh is shared.
 template <class Scalar, class Index>
 class GeodesicSolver {
  public:
@@ -436,7 +436,7 @@ class GeodesicSolver {
   const Mesh<Scalar, Index>& mesh() const noexcept { return *mesh_; }
 
  private:
-  void next_generation();
+  void next_run();
 
   const Mesh<Scalar, Index>* mesh_;
   // Per vertex, together so that a relaxation touches one cache line (16 bytes for double).
@@ -1357,7 +1357,7 @@ GeodesicSolver<Scalar, Index>::GeodesicSolver(const Mesh<Scalar, Index>& mesh)
 }
 
 template <class Scalar, class Index>
-void GeodesicSolver<Scalar, Index>::next_generation() {
+void GeodesicSolver<Scalar, Index>::next_run() {
   run_ += 2;
   if (run_ == 0) {  // the stamps wrapped: clear them once every 2^31 runs
     for (Node& node : nodes_) node.stamp = 0;
@@ -1368,7 +1368,7 @@ void GeodesicSolver<Scalar, Index>::next_generation() {
 template <class Scalar, class Index>
 void GeodesicSolver<Scalar, Index>::run_ids(const detail::id* sources, std::size_t source_count,
                                             Scalar bound) {
-  next_generation();
+  next_run();
   heap_.clear();
   settled_.clear();
   for (std::size_t i = 0; i < source_count; ++i) {
@@ -2078,9 +2078,7 @@ Result<MapSet<Scalar, Index>> geodesic_maps(const Mesh<Scalar, Index>& mesh,
     if (radius > 0) {
       const Scalar* dp = fields.face_distances(i);
       for (std::size_t f = 0; f < fields.face_count; ++f) {
-        if (!(dp[f] <= radius)) continue;
-        const std::size_t bin = std::min(static_cast<std::size_t>(dp[f] / radius * static_cast<Scalar>(bins)), bins - 1);
-        out[bin] += property[f];
+        if (dp[f] <= radius) out[detail::bin_of(dp[f], radius, bins)] += property[f];
       }
     }
     maps.states[i] = detail::normalize(out, bins, MapState::defined);

@@ -37,16 +37,29 @@ namespace bm = bilateral_map;
 
 namespace {
 
-double median_ms(int reps, const std::function<void()>& work) {
-  std::vector<double> times;
+using Job = std::function<void()>;
+
+// Runs the jobs in turn, rep by rep (a, b, c, a, b, c, ...), and returns each one's median.
+// The speed of these shared machines drifts by a quarter within minutes; interleaving lets
+// the drift slow every job alike, so ratios between them stay fair.
+std::vector<double> interleaved_medians(int reps, const std::vector<Job>& jobs) {
+  std::vector<std::vector<double>> times(jobs.size());
   for (int r = 0; r < reps; ++r) {
-    const auto start = std::chrono::steady_clock::now();
-    work();
-    times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    for (std::size_t k = 0; k < jobs.size(); ++k) {
+      const auto start = std::chrono::steady_clock::now();
+      jobs[k]();
+      times[k].push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    }
   }
-  std::sort(times.begin(), times.end());
-  return times[times.size() / 2];
+  std::vector<double> medians;
+  for (auto& t : times) {
+    std::sort(t.begin(), t.end());
+    medians.push_back(t[t.size() / 2]);
+  }
+  return medians;
 }
+
+double median_ms(int reps, const Job& work) { return interleaved_medians(reps, {work})[0]; }
 
 // Each triangle into four, new vertices at edge midpoints.
 mesh_io::MeshData subdivide(const mesh_io::MeshData& m) {
@@ -134,28 +147,6 @@ void dijkstra_vs_boost(const Sized& s, int reps) {
   double worst = 0;
   for (std::uint32_t v = 0; v < n; ++v) worst = std::max(worst, std::abs(solver.distance_id(v) - dist[v]));
   std::printf("| %s | %zu | %.2f | %.2f | %.2f | %.2f | %.2f | %.1g |\n", s.name.c_str(), mesh.face_count(), a, b, c, a / b, a / c, worst);
-}
-
-using Job = std::function<void()>;
-
-// Runs the jobs in turn, rep by rep (a, b, c, a, b, c, ...), and returns each one's median.
-// The speed of these shared machines drifts by a quarter within minutes; interleaving lets
-// the drift slow every job alike, so ratios between them stay fair.
-std::vector<double> interleaved_medians(int reps, const std::vector<Job>& jobs) {
-  std::vector<std::vector<double>> times(jobs.size());
-  for (int r = 0; r < reps; ++r) {
-    for (std::size_t k = 0; k < jobs.size(); ++k) {
-      const auto start = std::chrono::steady_clock::now();
-      jobs[k]();
-      times[k].push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-    }
-  }
-  std::vector<double> medians;
-  for (auto& t : times) {
-    std::sort(t.begin(), t.end());
-    medians.push_back(t[t.size() / 2]);
-  }
-  return medians;
 }
 
 bm::DescriptorOptions region_options(bm::Region region) {

@@ -242,12 +242,24 @@ enum class NonManifoldPolicy : std::uint8_t {
   drop_faces,  // keep the first two faces (in input order) on such an edge, drop the rest
 };
 
+// How each connected component is oriented. Faces are always made to agree across their
+// shared edges (the input's first face of a component sets the way); `outward` then turns a
+// whole component over when its signed volume about its own centroid is negative. For a
+// closed surface that is exact; for an open one (a scan, a cut shape) it is a heuristic that
+// holds while the surface still wraps around its centroid. Only oriented maps
+// (DescriptorOptions::sides = 2) depend on it: every distance and area is the same either way.
+enum class Orientation : std::uint8_t {
+  outward,     // default: components face outward, so oriented maps of two shapes compare
+  consistent,  // each component as its first face in the input says
+};
+
 struct BuildOptions {
   NonManifoldPolicy non_manifold = NonManifoldPolicy::reject;
   // Merge vertices closer than weld_distance (0: exactly coincident), as game meshes split
   // along UV seams; without it a seam cuts the surface and the geodesics around it.
   bool weld = false;
   double weld_distance = 0.0;
+  Orientation orientation = Orientation::outward;
 };
 
 // What the build changed or found; every count is of the caller's elements.
@@ -258,6 +270,7 @@ struct BuildReport {
   std::size_t duplicate_faces_dropped = 0;    // same three vertices as an earlier face
   std::size_t non_manifold_faces_dropped = 0;
   std::size_t faces_reoriented = 0;           // flipped to agree with their neighbours
+  std::size_t components_turned_outward = 0;  // turned over whole (Orientation::outward)
   std::size_t vertices_welded = 0;            // merged into another vertex
   std::size_t isolated_vertices = 0;          // in no face (after welding)
   std::size_t boundary_edges = 0;
@@ -419,9 +432,13 @@ class GeodesicSolver {
   std::vector<Index> path_to(Index target) const;
 
   // Unchecked interface on internal ids, for the library's own loops. A bounded run keeps
-  // its frontier, so extend() can settle further without starting again.
-  void run_ids(const detail::id* sources, std::size_t source_count, Scalar bound);
+  // its frontier, so extend() can settle further without starting again. With
+  // source_labels, every settled vertex also carries the label of the source whose search
+  // set its final distance (equal distances: the smaller label), read by label_id().
+  void run_ids(const detail::id* sources, std::size_t source_count, Scalar bound,
+               const detail::id* source_labels = nullptr);
   void extend(Scalar bound);
+  detail::id label_id(detail::id vertex) const { return labels_[vertex]; }
   bool is_settled(detail::id vertex) const {
     return nodes_[vertex].stamp == settled_mark();
   }
@@ -453,6 +470,10 @@ class GeodesicSolver {
   std::uint32_t run_ = 0;  // even; advances by 2 per run
   detail::IndexedHeap<Scalar> heap_;
   std::vector<detail::id> settled_;
+  std::vector<detail::id> labels_;  // per vertex, in labelled runs only
+  bool labelled_ = false;
+  template <bool Labelled>
+  void settle(Scalar bound);
 };
 
 // One-shot distances from the nearest of the sources to every vertex (+inf: unreachable).
@@ -533,14 +554,46 @@ Result<GeodesicFields<Scalar, Index>> geodesic_fields(const Mesh<Scalar, Index>&
 //   filter: d_p <= delta and d_q <= delta (Figure 6b); ROI = region and filter (Figure 6c).
 //   bins: `bins` equal intervals of d_p over [0, delta], d_p = delta in the last; each sums
 //     its faces' areas (or the caller's property) and the vector is divided by its sum.
+//
+// Beyond the paper (its Section 5 proposes a 2D layout): each bin along the path can also be
+// split `across` it, by distance to the path, and by the `side` of the directed path p->q a
+// face lies on. An area histogram cannot tell a region from its mirror image; the side can,
+// because a mirror reverses the surface orientation (see Orientation). Conventions:
+//   path u_0 = p .. u_k = q (p's shortest-path tree); the search from its vertices gives each
+//     vertex v its distance d_P(v) and its label, the path index of the source whose search
+//     set v's final distance (equal distances: the smaller index).
+//   a face's reference corner: its corner of least d_P (ties: the smaller label), u = u_i its
+//     label's vertex; tangent t = x(u_{i+1}) - x(u_{i-1}) (one-sided at the ends); normal
+//     n(u) = sum over the faces (a, b, c) around u of (x_b - x_a) x (x_c - x_a).
+//   side 0 (left) when (n(u) x t) . (centroid - x(u)) > 0, else 1 (right).
+//   across bin min(A - 1, floor(A d_P(f) / (theta delta))); for the fuzzy region the excess
+//     (d_p + d_q - delta) / (tau delta) is split instead, and sides are refused (no path).
+//   bin index ((along * sides) + side) * across + across_bin; the vector still sums to 1.
+//   (q, p) sharing (p, q)'s search (same path): along bins from d_q, sides swapped.
+// sides = across = 1 is the paper's layout, bit for bit.
 
 enum class Region : std::uint8_t { path, fuzzy };
 
 struct DescriptorOptions {
-  std::size_t bins = 20;
-  double theta = 0.30;  // path region width, relative to delta
+  std::size_t bins = 20;     // along the path: intervals of d_p over [0, delta]
+  double theta = 0.30;       // path region width, relative to delta
   Region region = Region::path;
-  double tau = 0.30;    // fuzzy region threshold, relative to delta
+  double tau = 0.30;         // fuzzy region threshold, relative to delta
+  std::size_t sides = 1;     // 1, or 2: left and right of the directed path (path region)
+  std::size_t across = 1;    // bins of distance to the path (fuzzy: of the excess)
+
+  // Values per map: bins x sides x across.
+  std::size_t size() const noexcept { return bins * sides * across; }
+  // The paper's layout (the defaults): 20 bins along the path, theta = 0.3.
+  static DescriptorOptions paper() { return {}; }
+  // The recommended layout for correspondence: 20 along x 2 sides x 2 across (80 values).
+  // It tells left from right, which the paper's maps cannot (their Section 5).
+  static DescriptorOptions oriented() {
+    DescriptorOptions options;
+    options.sides = 2;
+    options.across = 2;
+    return options;
+  }
 };
 
 // Why a map has no value. Undefined maps are reported, never returned as NaN.
@@ -564,10 +617,11 @@ inline const char* map_state_name(MapState state) noexcept {
 template <class Scalar>
 struct Descriptor {
   MapState state = MapState::empty_region;
-  std::vector<Scalar> bins;  // sums to 1 when defined, all zero otherwise
+  std::vector<Scalar> bins;  // options.size() values; sum to 1 when defined, all zero otherwise
 };
 
 // The ROI of one ordered pair: its faces (mesh face ids) with the bin of each, and the path.
+// A face's bin is ((along * sides) + side) * across + across_bin, as in the maps.
 template <class Scalar, class Index>
 struct RegionOfInterest {
   MapState state = MapState::empty_region;
@@ -603,7 +657,8 @@ Result<RegionOfInterest<Scalar, Index>> bilateral_region(const Mesh<Scalar, Inde
 template <class Scalar, class Index>
 struct MapSet {
   std::vector<Index> points;
-  std::size_t bins = 0;
+  std::size_t bins = 0;           // values per descriptor: along x sides x across
+  std::size_t sides = 1, across = 1;  // the layout (DescriptorOptions); 1, 1 for geodesic maps
   std::vector<Scalar> values;     // descriptor_count() x bins
   std::vector<MapState> states;   // descriptor_count()
   // Bilateral maps: all ordered pairs (i, j), i != j, row by row. Geodesic maps: one per point.
@@ -743,8 +798,13 @@ struct Mesh<Scalar, Index>::Builder {
   Status weld();
   void drop_degenerate_and_duplicate_faces();
   Status resolve_non_manifold_edges();
-  Status orient_and_link();
+  Status orient();
+  void turn_outward();
+  void link();
   void compute_geometry_and_stars();
+
+  std::vector<id> face_component;            // set by orient()
+  std::size_t component_count = 0;
 };
 
 template <class Scalar, class Index>
@@ -1005,29 +1065,41 @@ Status Mesh<Scalar, Index>::Builder::resolve_non_manifold_edges() {
   return {};
 }
 
+namespace detail {
+
+// Pairs the half-edges of every interior edge: runs of two equal keys in half_edges_by_edge.
+// Calls pair(h, t) for each interior edge and single(h) for each boundary edge, edge by edge.
+template <class Pair, class Single>
+void for_each_edge(const std::vector<std::pair<std::uint64_t, id>>& keyed, Pair&& pair, Single&& single) {
+  for (std::size_t i = 0; i < keyed.size();) {
+    if (i + 1 < keyed.size() && keyed[i + 1].first == keyed[i].first) {
+      pair(keyed[i].second, keyed[i + 1].second);
+      i += 2;
+    } else {
+      single(keyed[i].second);
+      i += 1;
+    }
+  }
+}
+
+}  // namespace detail
+
 // Every edge now has one or two faces. Two faces must traverse their shared edge in opposite
 // directions; a breadth-first walk over each component flips the faces that disagree with
 // the first face of the component, and fails if a face would need both orientations.
 template <class Scalar, class Index>
-Status Mesh<Scalar, Index>::Builder::orient_and_link() {
+Status Mesh<Scalar, Index>::Builder::orient() {
   const std::size_t face_count = faces.size();
-  auto keyed = detail::half_edges_by_edge(faces);
   std::vector<id> twin(3 * face_count, detail::no_id);
-  for (std::size_t i = 0; i + 1 < keyed.size(); ++i) {
-    if (keyed[i].first == keyed[i + 1].first) {
-      twin[keyed[i].second] = keyed[i + 1].second;
-      twin[keyed[i + 1].second] = keyed[i].second;
-      ++i;
-    }
-  }
+  detail::for_each_edge(detail::half_edges_by_edge(faces), [&](id h, id t) { twin[h] = t; twin[t] = h; }, [](id) {});
   std::vector<std::int8_t> flip(face_count, -1);
-  std::vector<id> component(face_count, detail::no_id);
+  face_component.assign(face_count, detail::no_id);
   std::vector<id> queue;
-  id component_count = 0;
+  component_count = 0;
   for (std::size_t start = 0; start < face_count; ++start) {
     if (flip[start] >= 0) continue;
     flip[start] = 0;
-    component[start] = component_count;
+    face_component[start] = static_cast<id>(component_count);
     queue.assign(1, static_cast<id>(start));
     for (std::size_t head = 0; head < queue.size(); ++head) {
       const id f = queue[head];
@@ -1040,7 +1112,7 @@ Status Mesh<Scalar, Index>::Builder::orient_and_link() {
         const std::int8_t wanted = static_cast<std::int8_t>(flip[f] ^ (same_direction ? 1 : 0));
         if (flip[g] < 0) {
           flip[g] = wanted;
-          component[g] = component_count;
+          face_component[g] = static_cast<id>(component_count);
           queue.push_back(g);
         } else if (flip[g] != wanted) {
           const id a = faces[f][k], b = faces[f][(k + 1) % 3];
@@ -1059,8 +1131,50 @@ Status Mesh<Scalar, Index>::Builder::orient_and_link() {
       ++mesh.report_.faces_reoriented;
     }
   }
-  // Flipping renumbered half-edges inside faces; pair them again, now consistently.
-  keyed = detail::half_edges_by_edge(faces);
+  return {};
+}
+
+// Orientation::outward: each component's signed volume about its own (area-weighted)
+// centroid, sum of det(a - o, b - o, c - o) / 6 over its faces, is positive when its faces
+// turn their fronts away from the inside; a component with a negative one is turned over.
+template <class Scalar, class Index>
+void Mesh<Scalar, Index>::Builder::turn_outward() {
+  if (options.orientation != Orientation::outward) return;
+  auto at = [&](id v, std::size_t k) { return xyz[3 * std::size_t{v} + k]; };
+  std::vector<std::array<double, 4>> centroid(component_count, {0, 0, 0, 0});  // area-weighted sum, area
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    const auto& t = faces[f];
+    double u[3], w[3];
+    for (std::size_t k = 0; k < 3; ++k) {
+      u[k] = at(t[1], k) - at(t[0], k);
+      w[k] = at(t[2], k) - at(t[0], k);
+    }
+    const double cx = u[1] * w[2] - u[2] * w[1], cy = u[2] * w[0] - u[0] * w[2], cz = u[0] * w[1] - u[1] * w[0];
+    const double area = 0.5 * std::sqrt(cx * cx + cy * cy + cz * cz);
+    auto& c = centroid[face_component[f]];
+    for (std::size_t k = 0; k < 3; ++k) c[k] += area * (at(t[0], k) + at(t[1], k) + at(t[2], k)) / 3;
+    c[3] += area;
+  }
+  std::vector<double> volume(component_count, 0.0);
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    const auto& c = centroid[face_component[f]];
+    double r[3][3];
+    for (std::size_t j = 0; j < 3; ++j)
+      for (std::size_t k = 0; k < 3; ++k) r[j][k] = at(faces[f][j], k) - (c[3] > 0 ? c[k] / c[3] : 0.0);
+    volume[face_component[f]] += (r[0][0] * (r[1][1] * r[2][2] - r[1][2] * r[2][1]) -
+                                  r[0][1] * (r[1][0] * r[2][2] - r[1][2] * r[2][0]) +
+                                  r[0][2] * (r[1][0] * r[2][1] - r[1][1] * r[2][0])) / 6;
+  }
+  for (std::size_t c = 0; c < component_count; ++c) mesh.report_.components_turned_outward += volume[c] < 0;
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    if (volume[face_component[f]] < 0) std::swap(faces[f][1], faces[f][2]);
+  }
+}
+
+// The half-edge arrays of the oriented faces: origins, twins and edge ids.
+template <class Scalar, class Index>
+void Mesh<Scalar, Index>::Builder::link() {
+  const std::size_t face_count = faces.size();
   Mesh& m = mesh;
   m.half_edge_origin_.resize(3 * face_count);
   m.half_edge_twin_.assign(3 * face_count, detail::no_id);
@@ -1069,29 +1183,25 @@ Status Mesh<Scalar, Index>::Builder::orient_and_link() {
     for (std::size_t k = 0; k < 3; ++k) m.half_edge_origin_[3 * f + k] = faces[f][k];
   }
   id edge = 0;
-  for (std::size_t i = 0; i < keyed.size(); ++edge) {
-    const id h = keyed[i].second;
-    m.half_edge_edge_[h] = edge;
-    if (i + 1 < keyed.size() && keyed[i + 1].first == keyed[i].first) {
-      const id t = keyed[i + 1].second;
-      m.half_edge_edge_[t] = edge;
-      m.half_edge_twin_[h] = t;
-      m.half_edge_twin_[t] = h;
-      i += 2;
-    } else {
-      ++m.report_.boundary_edges;
-      i += 1;
-    }
-  }
+  detail::for_each_edge(
+      detail::half_edges_by_edge(faces),
+      [&](id h, id t) {
+        m.half_edge_edge_[h] = m.half_edge_edge_[t] = edge++;
+        m.half_edge_twin_[h] = t;
+        m.half_edge_twin_[t] = h;
+      },
+      [&](id h) {
+        m.half_edge_edge_[h] = edge++;
+        ++m.report_.boundary_edges;
+      });
   m.edge_length_.resize(edge);
   m.report_.components = component_count;
-  m.vertex_component_.assign(xyz.size() / 3, component_count);
+  m.vertex_component_.assign(xyz.size() / 3, static_cast<id>(component_count));
   for (std::size_t f = 0; f < face_count; ++f) {
-    for (id v : faces[f]) m.vertex_component_[v] = std::min(m.vertex_component_[v], component[f]);
+    for (id v : faces[f]) m.vertex_component_[v] = std::min(m.vertex_component_[v], face_component[f]);
   }
-  m.face_component_ = std::move(component);
+  m.face_component_ = face_component;
   m.face_source_ = sources;
-  return {};
 }
 
 template <class Scalar, class Index>
@@ -1191,8 +1301,10 @@ Result<Mesh<Scalar, Index>> Mesh<Scalar, Index>::build_from_accessor(
     status = detail::failure(Error::empty_mesh, "no triangle is left: all ",
                              index_count / 3, " faces were degenerate, duplicate or dropped");
   }
-  if (status) status = builder.orient_and_link();
+  if (status) status = builder.orient();
   if (!status) return status;
+  builder.turn_outward();
+  builder.link();
   builder.compute_geometry_and_stars();
   return std::move(builder.mesh);
 }
@@ -1367,23 +1479,37 @@ void GeodesicSolver<Scalar, Index>::next_run() {
 
 template <class Scalar, class Index>
 void GeodesicSolver<Scalar, Index>::run_ids(const detail::id* sources, std::size_t source_count,
-                                            Scalar bound) {
+                                            Scalar bound, const detail::id* source_labels) {
   next_run();
   heap_.clear();
   settled_.clear();
+  labelled_ = source_labels != nullptr;
+  if (labelled_ && labels_.empty()) labels_.assign(nodes_.size(), detail::no_id);
   for (std::size_t i = 0; i < source_count; ++i) {
     const detail::id s = sources[i];
     if (reached(nodes_[s])) continue;
     nodes_[s] = Node{Scalar(0), detail::no_id, run_};
+    if (labelled_) labels_[s] = source_labels[i];
     heap_.push_or_decrease(s, 0);
   }
   extend(bound);
 }
 
-// Settles every vertex within `bound`, in order of distance (ties: lower id). What is beyond
-// stays in the heap with a tentative distance, which distance_id() does not show.
 template <class Scalar, class Index>
 void GeodesicSolver<Scalar, Index>::extend(Scalar bound) {
+  if (labelled_) {
+    settle<true>(bound);
+  } else {
+    settle<false>(bound);
+  }
+}
+
+// Settles every vertex within `bound`, in order of distance (ties: lower id). What is beyond
+// stays in the heap with a tentative distance, which distance_id() does not show. Labels
+// follow the relaxation that sets a distance; an equal one from a smaller label takes over.
+template <class Scalar, class Index>
+template <bool Labelled>
+void GeodesicSolver<Scalar, Index>::settle(Scalar bound) {
   const Mesh<Scalar, Index>& mesh = *mesh_;
   while (!heap_.empty() && !(heap_.top_key() > bound)) {
     const auto top = heap_.pop();
@@ -1393,8 +1519,16 @@ void GeodesicSolver<Scalar, Index>::extend(Scalar bound) {
       const Scalar candidate = top.key + arc->length;
       const detail::id u = arc->to;
       Node& node = nodes_[u];
-      if (reached(node) && !(candidate < node.distance)) continue;  // settled ones never improve
+      if (reached(node) && !(candidate < node.distance)) {  // settled ones never improve
+        if constexpr (Labelled) {
+          if (candidate == node.distance && node.stamp != settled_mark() && labels_[top.vertex] < labels_[u]) {
+            labels_[u] = labels_[top.vertex];
+          }
+        }
+        continue;
+      }
       node = Node{candidate, top.vertex, run_};
+      if constexpr (Labelled) labels_[u] = labels_[top.vertex];
       heap_.push_or_decrease(u, candidate);
     }
   }
@@ -1689,6 +1823,19 @@ inline Status check_descriptor_options(const DescriptorOptions& options) {
   if (!(options.tau > 0) || !std::isfinite(options.tau)) {
     return failure(Error::invalid_argument, "tau must be finite and > 0, got ", options.tau);
   }
+  if (options.sides != 1 && options.sides != 2) {
+    return failure(Error::invalid_argument, "sides must be 1 or 2, got ", options.sides);
+  }
+  if (options.across == 0 || options.across > 1024) {
+    return failure(Error::invalid_argument, "across must be between 1 and 1024, got ", options.across);
+  }
+  if (options.size() > (1u << 20)) {
+    return failure(Error::invalid_argument, "bins x sides x across must be at most 1048576, got ", options.size());
+  }
+  if (options.sides == 2 && options.region == Region::fuzzy) {
+    return failure(Error::invalid_argument,
+                   "sides = 2 needs the path region: the fuzzy region has no path to tell left from right");
+  }
   return {};
 }
 
@@ -1728,27 +1875,39 @@ inline MapState pair_state(id p, id q, double delta) {
   return MapState::defined;
 }
 
-// The faces one ordered pair keeps, by its own delta: the filter (Figure 6 b) and the region,
-// within theta * delta of the path (Figure 2) or with |d_p + d_q - delta| / delta < tau
-// (Figure 3, eq. 1). d_p is the distance from the pair's first point.
-template <class Scalar>
-struct RoiTest {
-  RoiTest(Scalar pair_delta, const DescriptorOptions& options)
-      : delta(pair_delta), width(static_cast<Scalar>(options.theta) * pair_delta), tau(static_cast<Scalar>(options.tau)),
-        fuzzy(options.region == Region::fuzzy) {}
-  bool accepts(Scalar dp, Scalar dq, Scalar to_path) const {
-    if (!(dp <= delta && dq <= delta)) return false;
-    return fuzzy ? std::abs(dp + dq - delta) / delta < tau : to_path <= width;
-  }
-  Scalar delta, width, tau;
-  bool fuzzy;
-};
-
 // bins equal intervals of d over [0, delta]; d = delta falls in the last.
 template <class Scalar>
 std::size_t bin_of(Scalar d, Scalar delta, std::size_t bins) {
   return std::min(static_cast<std::size_t>(d / delta * static_cast<Scalar>(bins)), bins - 1);
 }
+
+// The faces one ordered pair keeps, by its own delta, and the bin of each. The filter (Figure
+// 6 b) and the region, within theta * delta of the path (Figure 2) or with
+// |d_p + d_q - delta| / delta < tau (Figure 3, eq. 1). d_p is the distance from the pair's
+// first point.
+template <class Scalar>
+struct RoiTest {
+  RoiTest(Scalar pair_delta, const DescriptorOptions& options)
+      : delta(pair_delta), width(static_cast<Scalar>(options.theta) * pair_delta), tau(static_cast<Scalar>(options.tau)),
+        fuzzy(options.region == Region::fuzzy), along(options.bins), sides(options.sides), across(options.across) {}
+  bool accepts(Scalar dp, Scalar dq, Scalar to_path) const {
+    if (!(dp <= delta && dq <= delta)) return false;
+    return fuzzy ? std::abs(dp + dq - delta) / delta < tau : to_path <= width;
+  }
+  // The bin of an accepted face: ((along * sides) + side) * across + across bin, where the
+  // across bin splits the distance to the path (or the fuzzy excess) into `across` intervals.
+  std::size_t bin(Scalar dp, Scalar dq, Scalar to_path, std::size_t side) const {
+    const std::size_t a = bin_of(dp, delta, along);
+    if (sides == 1 && across == 1) return a;  // the paper's layout
+    const Scalar spread = fuzzy ? static_cast<Scalar>(across) * (dp + dq - delta) / (tau * delta)
+                                : static_cast<Scalar>(across) * to_path / width;
+    const std::size_t c = spread > 0 ? static_cast<std::size_t>(std::min(spread, static_cast<Scalar>(across - 1))) : 0;
+    return (a * sides + side) * across + c;
+  }
+  Scalar delta, width, tau;
+  bool fuzzy;
+  std::size_t along, sides, across;
+};
 
 // Sums the property into bins and divides by the total (paper Section 3, "normalization").
 template <class Scalar>
@@ -1767,12 +1926,74 @@ MapState normalize(Scalar* bins, std::size_t count, MapState state) {
   return MapState::defined;
 }
 
+using Vec3 = std::array<double, 3>;
+inline Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+
+template <class Scalar, class Index>
+Vec3 point_of(const Mesh<Scalar, Index>& mesh, id v) {
+  const auto x = mesh.position(static_cast<Index>(v));
+  return {static_cast<double>(x[0]), static_cast<double>(x[1]), static_cast<double>(x[2])};
+}
+
+// The sides of a directed path (DescriptorOptions::sides = 2; conventions in section 7):
+// per path vertex u_i its position and the direction n(u_i) x t_i that points to the left.
+struct PathSides {
+  std::vector<Vec3> origin, left;
+
+  // `path` runs from the target back to the source, as path_from_tree gives it: u_i is
+  // path[k - i].
+  template <class Scalar, class Index>
+  void prepare(const Mesh<Scalar, Index>& mesh, const std::vector<id>& path) {
+    const std::size_t k = path.size() - 1;
+    origin.resize(path.size());
+    left.resize(path.size());
+    for (std::size_t i = 0; i <= k; ++i) origin[i] = point_of(mesh, path[k - i]);
+    for (std::size_t i = 0; i <= k; ++i) {
+      const Vec3& ahead = origin[std::min(i + 1, k)];
+      const Vec3& behind = origin[i > 0 ? i - 1 : 0];
+      const Vec3 tangent = {ahead[0] - behind[0], ahead[1] - behind[1], ahead[2] - behind[2]};
+      left[i] = cross(vertex_normal(mesh, path[k - i]), tangent);
+    }
+  }
+
+  // n(u): the sum over the faces (a, b, c) around u of (x_b - x_a) x (x_c - x_a).
+  template <class Scalar, class Index>
+  static Vec3 vertex_normal(const Mesh<Scalar, Index>& mesh, id u) {
+    Vec3 n = {0, 0, 0};
+    for (const id* f = mesh.faces_begin(u); f != mesh.faces_end(u); ++f) {
+      const Vec3 a = point_of(mesh, mesh.corner(*f, 0)), b = point_of(mesh, mesh.corner(*f, 1)), c = point_of(mesh, mesh.corner(*f, 2));
+      const Vec3 face = cross({b[0] - a[0], b[1] - a[1], b[2] - a[2]}, {c[0] - a[0], c[1] - a[1], c[2] - a[2]});
+      for (std::size_t k = 0; k < 3; ++k) n[k] += face[k];
+    }
+    return n;
+  }
+
+  // 0 (left) or 1 (right) for a face whose corners the labelled search has settled.
+  template <class Scalar, class Index>
+  std::size_t side(const Mesh<Scalar, Index>& mesh, const GeodesicSolver<Scalar, Index>& solver, id f) const {
+    id reference = mesh.corner(f, 0);
+    for (int k = 1; k < 3; ++k) {
+      const id c = mesh.corner(f, k);
+      const Scalar dc = solver.distance_id(c), dr = solver.distance_id(reference);
+      if (dc < dr || (dc == dr && solver.label_id(c) < solver.label_id(reference))) reference = c;
+    }
+    const id i = solver.label_id(reference);
+    const Vec3 a = point_of(mesh, mesh.corner(f, 0)), b = point_of(mesh, mesh.corner(f, 1)), c = point_of(mesh, mesh.corner(f, 2));
+    double s = 0;
+    for (std::size_t k = 0; k < 3; ++k) s += left[i][k] * ((a[k] + b[k] + c[k]) / 3 - origin[i][k]);
+    return s > 0 ? 0 : 1;
+  }
+};
+
 // Per-thread scratch for the pair loop: the solver and buffers that warm pairs reuse.
 template <class Scalar, class Index>
 struct PairWorkspace {
   explicit PairWorkspace(const Mesh<Scalar, Index>& mesh) : solver(mesh) {}
   GeodesicSolver<Scalar, Index> solver;
-  std::vector<id> path, reverse_path, faces, candidates;
+  std::vector<id> path, reverse_path, labels, faces, candidates;
+  PathSides sides;
 };
 
 // The faces that pass `keep`, in storage order, into the front of `out`; returns how many.
@@ -1789,40 +2010,51 @@ std::size_t select_faces(std::size_t face_count, std::vector<id>& out, Keep&& ke
   return count;
 }
 
-// Calls visit(face, distance to the path) for every face that can be in the ROI of a pair
-// around sources i and j whose delta is at most `delta` - a superset, which each direction
-// then tests with its own delta (RoiTest). This is the one place where the paper's region
-// (Section 3, Figures 2, 3 and 6) is searched. One search serves (p, q) and (q, p) when they
-// share a path: the distances to the path do not depend on delta, and searching to the larger
-// delta's width settles everything the smaller one needs.
+// The region search, one function per region (paper Section 3, Figures 2, 3 and 6). Each
+// calls visit(face, distance to the path, side) for every face that can be in the ROI of a
+// pair around sources i and j whose delta is at most `delta` - a superset, which each
+// direction then tests with its own delta (RoiTest). One search serves (p, q) and (q, p)
+// when they share a path: the distances to the path do not depend on delta, and searching to
+// the larger delta's width settles everything the smaller one needs.
+
+// Fuzzy region: a face of either direction's region has d_p + d_q < (1 + tau) delta; the
+// slack covers rounding, so this only drops faces no direction keeps. Sweeping the face
+// arrays in storage order beats walking a nearest-first face order, which reads d_p and d_q
+// out of order (measured 1.8x).
 template <class Scalar, class Index, class Visit>
-void for_each_region_face(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields, std::size_t i,
-                          std::size_t j, const DescriptorOptions& options, Scalar delta, PairWorkspace<Scalar, Index>& work,
-                          Visit&& visit) {
+void fuzzy_region_faces(const GeodesicFields<Scalar, Index>& fields, std::size_t i, std::size_t j,
+                        const DescriptorOptions& options, Scalar delta, PairWorkspace<Scalar, Index>& work, Visit&& visit) {
   const Scalar* dp = fields.face_distances(i);
   const Scalar* dq = fields.face_distances(j);
-  std::vector<id>& faces = work.faces;
+  const Scalar sum_bound = (Scalar(1) + static_cast<Scalar>(options.tau)) * delta * (Scalar(1) + Scalar(1e-6));
+  const std::size_t count = select_faces(fields.face_count, work.faces, [&](std::size_t f) {
+    return (dp[f] <= delta) & (dq[f] <= delta) & (dp[f] + dq[f] < sum_bound);  // & : no branch
+  });
+  for (std::size_t k = 0; k < count; ++k) visit(work.faces[k], Scalar(0), std::size_t{0});
+}
 
-  if (options.region == Region::fuzzy) {
-    // A face of either direction's region has d_p + d_q < (1 + tau) delta; the slack covers
-    // rounding, so this only drops faces no direction keeps. Sweeping the face arrays in
-    // storage order beats walking a nearest-first face order, which reads d_p and d_q out of
-    // order (measured 1.8x).
-    const Scalar sum_bound = (Scalar(1) + static_cast<Scalar>(options.tau)) * delta * (Scalar(1) + Scalar(1e-6));
-    const std::size_t count = select_faces(fields.face_count, faces, [&](std::size_t f) {
-      return (dp[f] <= delta) & (dq[f] <= delta) & (dp[f] + dq[f] < sum_bound);  // & : no branch
-    });
-    for (std::size_t k = 0; k < count; ++k) visit(faces[k], Scalar(0));
-    return;
-  }
-
-  // Figure 2: distance to the shortest path, by a multi-source search from its vertices,
-  // settled first out to the region width w. A face with corner mean <= w has a corner within
-  // w, so faces with a settled corner are the only candidates.
+// Path region (Figure 2): distance to the shortest path, by a multi-source search from its
+// vertices, settled first out to the region width w. A face with corner mean <= w has a
+// corner within w, so faces with a settled corner are the only candidates. With sides = 2
+// the search labels every vertex with its nearest path vertex (PathSides).
+template <class Scalar, class Index, class Visit>
+void path_region_faces(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields, std::size_t i,
+                       std::size_t j, const DescriptorOptions& options, Scalar delta, PairWorkspace<Scalar, Index>& work,
+                       Visit&& visit) {
+  const Scalar* dp = fields.face_distances(i);
+  const Scalar* dq = fields.face_distances(j);
   GeodesicSolver<Scalar, Index>& solver = work.solver;
   path_from_tree(fields, i, static_cast<id>(fields.sources[j]), work.path);
   const Scalar width = static_cast<Scalar>(options.theta) * delta;
-  solver.run_ids(work.path.data(), work.path.size(), width);
+  const bool oriented = options.sides == 2;
+  if (oriented) {
+    const std::size_t k = work.path.size() - 1;  // path[m] is u_{k - m}
+    work.labels.resize(work.path.size());
+    for (std::size_t m = 0; m <= k; ++m) work.labels[m] = static_cast<id>(k - m);
+    work.sides.prepare(mesh, work.path);
+  }
+  solver.run_ids(work.path.data(), work.path.size(), width, oriented ? work.labels.data() : nullptr);
+  auto emit = [&](id f, Scalar to_path) { visit(f, to_path, oriented ? work.sides.side(mesh, solver, f) : std::size_t{0}); };
   // Faces whose corners are all settled are final now; the others wait in `candidates`.
   // Such a face's unsettled corner c (distance > w) matters only if the face could still
   // have mean <= w: then d(c) <= 3w - (the other corners), and d(c) <= d(x) + |xc| for each
@@ -1830,6 +2062,7 @@ void for_each_region_face(const Mesh<Scalar, Index>& mesh, const GeodesicFields<
   // matter exact, so the search bound never changes the result.
   // The faces are swept in storage order, filter (Figure 6 b) first: sequential reads of d_p
   // and d_q cost less than walking the stars of the settled vertices (measured 1.35x).
+  std::vector<id>& faces = work.faces;
   const std::size_t count = select_faces(fields.face_count, faces, [&](std::size_t f) {
     return (dp[f] <= delta) & (dq[f] <= delta);
   });
@@ -1843,7 +2076,7 @@ void for_each_region_face(const Mesh<Scalar, Index>& mesh, const GeodesicFields<
     const Scalar d0 = solver.distance_id(c0), d1 = solver.distance_id(c1), d2 = solver.distance_id(c2);
     const Scalar mean = face_mean(d0, d1, d2);
     if (mean < infinity<Scalar>()) {  // every corner settled: final
-      if (mean <= width) visit(f, mean);
+      if (mean <= width) emit(f, mean);
       continue;
     }
     Scalar known = 0, unsettled = 0;
@@ -1868,46 +2101,60 @@ void for_each_region_face(const Mesh<Scalar, Index>& mesh, const GeodesicFields<
   for (const id f : candidates) {
     const Scalar mean = face_mean(solver.distance_id(mesh.corner(f, 0)), solver.distance_id(mesh.corner(f, 1)),
                                   solver.distance_id(mesh.corner(f, 2)));
-    if (mean <= width) visit(f, mean);
+    if (mean <= width) emit(f, mean);
+  }
+}
+
+template <class Scalar, class Index, class Visit>
+void for_each_region_face(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields, std::size_t i,
+                          std::size_t j, const DescriptorOptions& options, Scalar delta, PairWorkspace<Scalar, Index>& work,
+                          Visit&& visit) {
+  if (options.region == Region::fuzzy) {
+    fuzzy_region_faces(fields, i, j, options, delta, work, visit);
+  } else {
+    path_region_faces(mesh, fields, i, j, options, delta, work, visit);
   }
 }
 
 // The maps of (i, j) into out_ij and, when given, of (j, i) into out_ji: from one region
-// search when the two share a path (always, for the fuzzy region), else from one each.
+// search when the two share a path (always, for the fuzzy region), else from one each. A
+// shared search serves (j, i) with its sides swapped: its path runs the other way.
 template <class Scalar, class Index>
 void bilateral_histograms(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields,
                           std::size_t i, std::size_t j, const DescriptorOptions& options,
                           const std::vector<Scalar>& property, PairWorkspace<Scalar, Index>& work,
                           Scalar* out_ij, MapState& state_ij, Scalar* out_ji, MapState* state_ji) {
-  const std::size_t bins = options.bins;
+  const std::size_t size = options.size();
   const Scalar* di = fields.face_distances(i);
   const Scalar* dj = fields.face_distances(j);
   const id p = static_cast<id>(fields.sources[i]), q = static_cast<id>(fields.sources[j]);
   const Scalar delta_ij = fields.distances(i)[q], delta_ji = fields.distances(j)[p];
   const RoiTest<Scalar> test_ij(delta_ij, options), test_ji(delta_ji, options);
-  std::fill(out_ij, out_ij + bins, Scalar(0));
-  if (out_ji != nullptr) std::fill(out_ji, out_ji + bins, Scalar(0));
+  std::fill(out_ij, out_ij + size, Scalar(0));
+  if (out_ji != nullptr) std::fill(out_ji, out_ji + size, Scalar(0));
   state_ij = pair_state(p, q, static_cast<double>(delta_ij));
   MapState reverse = out_ji ? pair_state(q, p, static_cast<double>(delta_ji)) : MapState::defined;
   const bool shared = out_ji != nullptr && state_ij == MapState::defined && reverse == MapState::defined &&
                       (options.region == Region::fuzzy || same_path(fields, i, j, work.path, work.reverse_path));
+  const std::size_t flip = options.sides - 1;  // 1 - side swaps the sides; 0 - 0 keeps the one side
   if (state_ij == MapState::defined) {
-    for_each_region_face(mesh, fields, i, j, options, shared ? std::max(delta_ij, delta_ji) : delta_ij, work, [&](id f, Scalar to_path) {
+    for_each_region_face(mesh, fields, i, j, options, shared ? std::max(delta_ij, delta_ji) : delta_ij, work,
+                         [&](id f, Scalar to_path, std::size_t side) {
                            // The test is symmetric in p and q: with equal deltas one answer serves both.
                            const bool in_ij = test_ij.accepts(di[f], dj[f], to_path);
                            const bool in_ji = shared && (delta_ij == delta_ji ? in_ij : test_ji.accepts(dj[f], di[f], to_path));
-                           if (in_ij) out_ij[bin_of(di[f], delta_ij, bins)] += property[f];
-                           if (in_ji) out_ji[bin_of(dj[f], delta_ji, bins)] += property[f];
+                           if (in_ij) out_ij[test_ij.bin(di[f], dj[f], to_path, side)] += property[f];
+                           if (in_ji) out_ji[test_ji.bin(dj[f], di[f], to_path, flip - side)] += property[f];
                          });
   }
-  state_ij = normalize(out_ij, bins, state_ij);
+  state_ij = normalize(out_ij, size, state_ij);
   if (out_ji == nullptr) return;
   if (!shared && reverse == MapState::defined) {
-    for_each_region_face(mesh, fields, j, i, options, delta_ji, work, [&](id f, Scalar to_path) {
-      if (test_ji.accepts(dj[f], di[f], to_path)) out_ji[bin_of(dj[f], delta_ji, bins)] += property[f];
+    for_each_region_face(mesh, fields, j, i, options, delta_ji, work, [&](id f, Scalar to_path, std::size_t side) {
+      if (test_ji.accepts(dj[f], di[f], to_path)) out_ji[test_ji.bin(dj[f], di[f], to_path, side)] += property[f];
     });
   }
-  *state_ji = normalize(out_ji, bins, reverse);
+  *state_ji = normalize(out_ji, size, reverse);
 }
 
 template <class Scalar, class Index>
@@ -1968,7 +2215,7 @@ Result<Descriptor<Scalar>> bilateral_map(const Mesh<Scalar, Index>& mesh, Index 
   if (!fields) return fields.status();
   detail::PairWorkspace<Scalar, Index> work(mesh);
   Descriptor<Scalar> out;
-  out.bins.resize(options.bins);
+  out.bins.resize(options.size());
   detail::bilateral_histograms(mesh, *fields, 0, 1, options,
                                face_property ? *face_property : mesh.face_areas(), work,
                                out.bins.data(), out.state, static_cast<Scalar*>(nullptr), nullptr);
@@ -1993,10 +2240,10 @@ Result<RegionOfInterest<Scalar, Index>> bilateral_region(const Mesh<Scalar, Inde
   const detail::RoiTest<Scalar> test(roi.delta, options);
   if (roi.state == MapState::defined) {
     detail::for_each_region_face(mesh, *fields, 0, 1, options, roi.delta, work,
-                                 [&](detail::id f, Scalar to_path) {
+                                 [&](detail::id f, Scalar to_path, std::size_t side) {
                                    if (!test.accepts(dp[f], dq[f], to_path)) return;
                                    roi.faces.push_back(f);
-                                   roi.face_bins.push_back(static_cast<std::uint32_t>(detail::bin_of(dp[f], roi.delta, options.bins)));
+                                   roi.face_bins.push_back(static_cast<std::uint32_t>(test.bin(dp[f], dq[f], to_path, side)));
                                  });
   }
   if (roi.state == MapState::defined && roi.faces.empty()) roi.state = MapState::empty_region;
@@ -2023,8 +2270,10 @@ Result<MapSet<Scalar, Index>> bilateral_maps(const Mesh<Scalar, Index>& mesh,
   if (n < 2) return detail::failure(Error::invalid_argument, "bilateral maps need at least 2 points, got ", n);
   MapSet<Scalar, Index> maps;
   maps.points = fields.sources;
-  maps.bins = options.bins;
-  maps.values.assign(n * (n - 1) * options.bins, Scalar(0));
+  maps.bins = options.size();
+  maps.sides = options.sides;
+  maps.across = options.across;
+  maps.values.assign(n * (n - 1) * maps.bins, Scalar(0));
   maps.states.assign(n * (n - 1), MapState::empty_region);
   const std::vector<Scalar>& property = face_property ? *face_property : mesh.face_areas();
   const unsigned workers = detail::worker_count(batch, n);
@@ -2040,8 +2289,8 @@ Result<MapSet<Scalar, Index>> bilateral_maps(const Mesh<Scalar, Index>& mesh,
     const auto [i, j] = unordered[item];
     const std::size_t ij = maps.pair_index(i, j), ji = maps.pair_index(j, i);
     detail::bilateral_histograms(mesh, fields, i, j, options, property, work[w],
-                                 maps.values.data() + ij * options.bins, maps.states[ij],
-                                 maps.values.data() + ji * options.bins, &maps.states[ji]);
+                                 maps.values.data() + ij * maps.bins, maps.states[ij],
+                                 maps.values.data() + ji * maps.bins, &maps.states[ji]);
   });
   if (!status) return status;
   return maps;
@@ -2090,16 +2339,24 @@ Result<MapSet<Scalar, Index>> geodesic_maps(const Mesh<Scalar, Index>& mesh,
 
 namespace detail {
 
+// Two sets compare only when their maps have the same layout (bins along, sides, across).
+template <class Scalar, class Index>
+Status same_layout(const MapSet<Scalar, Index>& a, const MapSet<Scalar, Index>& b, const char* what) {
+  if (a.bins != b.bins || a.sides != b.sides || a.across != b.across) {
+    return failure(Error::invalid_argument, what, " have different layouts (", a.bins / (a.sides * a.across), " x ",
+                   a.sides, " x ", a.across, " and ", b.bins / (b.sides * b.across), " x ", b.sides, " x ", b.across,
+                   " bins along x sides x across)");
+  }
+  return {};
+}
+
 template <class Scalar, class Index>
 Status check_comparable(const MapSet<Scalar, Index>& a, const MapSet<Scalar, Index>& b, bool pairwise) {
   if (a.pairwise != pairwise || b.pairwise != pairwise) {
     return failure(Error::invalid_argument, pairwise ? "voting needs bilateral (pairwise) map sets"
                                                      : "nearest matching needs single-point map sets");
   }
-  if (a.bins != b.bins) {
-    return failure(Error::invalid_argument, "the map sets have different bin counts (", a.bins, " and ", b.bins, ")");
-  }
-  return {};
+  return same_layout(a, b, "the map sets");
 }
 
 }  // namespace detail
@@ -2314,9 +2571,8 @@ Scalar set_distance_matrix(const MapSet<Scalar, Index>& f1, const MapSet<Scalar,
 
 template <class Scalar, class Index>
 Result<Scalar> set_distance(const MapSet<Scalar, Index>& f1, const MapSet<Scalar, Index>& f2) {
-  if (f1.bins != f2.bins) {
-    return detail::failure(Error::invalid_argument, "the signatures have different bin counts (", f1.bins, " and ", f2.bins, ")");
-  }
+  Status status = detail::same_layout(f1, f2, "the signatures");
+  if (!status) return status;
   return detail::set_distance_matrix(f1, f2);
 }
 
@@ -2325,10 +2581,8 @@ Result<std::vector<std::pair<std::size_t, Scalar>>> rank_collection(
     const MapSet<Scalar, Index>& query, const std::vector<MapSet<Scalar, Index>>& collection,
     const BatchOptions& batch) {
   for (std::size_t c = 0; c < collection.size(); ++c) {
-    if (collection[c].bins != query.bins) {
-      return detail::failure(Error::invalid_argument, "signature ", c, " has ", collection[c].bins,
-                             " bins, the query ", query.bins);
-    }
+    Status status = detail::same_layout(query, collection[c], ("the query and signature " + std::to_string(c)).c_str());
+    if (!status) return status;
   }
   std::vector<std::pair<std::size_t, Scalar>> ranked(collection.size());
   Status status = detail::parallel_for(collection.size(), batch, [&](unsigned, std::size_t c) {

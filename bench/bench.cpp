@@ -191,11 +191,13 @@ Job naive_all_pairs(const Sized& s, const reference::Graph& graph, bm::Region re
       f[i].predecessor.assign(fields->predecessor.begin() + static_cast<std::ptrdiff_t>(i * nv),
                               fields->predecessor.begin() + static_cast<std::ptrdiff_t>((i + 1) * nv));
     }
+    reference::Layout layout;
+    layout.fuzzy = fuzzy;
     double sink = 0;
     for (std::size_t i = 0; i < f.size(); ++i)
       for (std::size_t j = 0; j < f.size(); ++j) {
         if (i == j) continue;
-        const auto h = reference::bilateral_map(graph, f[i], f[j], fields->sources[i], fields->sources[j], 20, 0.3, fuzzy, 0.3);
+        const auto h = reference::bilateral_map(graph, f[i], f[j], fields->sources[i], fields->sources[j], layout);
         if (!h.empty()) sink += h[0];
       }
     if (sink < 0) std::exit(1);

@@ -108,9 +108,16 @@ class Arguments {
     options.region = v == "path" ? bilateral_map::Region::path : bilateral_map::Region::fuzzy;
     return Flag::taken;
   }
-  // --bins B, --theta T, --tau T, --region R.
+  // --bins B, --theta T, --tau T, --region R, --sides S, --across A.
   Flag descriptor(bilateral_map::DescriptorOptions& options) {
     if (is("--bins")) return size_value(options.bins) && options.bins >= 1 ? Flag::taken : bad("--bins needs an integer >= 1");
+    if (is("--sides")) {
+      return size_value(options.sides) && (options.sides == 1 || options.sides == 2) ? Flag::taken : bad("--sides is 1 or 2");
+    }
+    if (is("--across")) {
+      return size_value(options.across) && options.across >= 1 && options.across <= 1024 ? Flag::taken
+                                                                                          : bad("--across needs an integer from 1 to 1024");
+    }
     if (is("--theta")) return number_value(options.theta) && options.theta > 0 ? Flag::taken : bad("--theta needs a number > 0");
     if (is("--tau")) return number_value(options.tau) && options.tau > 0 ? Flag::taken : bad("--tau needs a number > 0");
     return region(options);
@@ -168,6 +175,7 @@ inline bool load_mesh(const std::string& path, bool repair, const char* tool, Me
   note(r.non_manifold_faces_dropped, "faces on non-manifold edges were dropped (--repair)");
   note(r.vertices_welded, "coincident vertices were welded (--repair)");
   note(r.faces_reoriented, "faces were reoriented to agree with their neighbours");
+  note(r.components_turned_outward, "components were turned over to face outward");
   mesh = std::move(*built);
   if (data_out) *data_out = std::move(data);
   return true;

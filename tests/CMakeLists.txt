@@ -37,6 +37,10 @@ if(EXISTS "${_bm_tosca}/cat0.off")
     add_test(NAME tosca_reference_${region}
       COMMAND reference_check ${_bm_tosca}/cat0.off ${_bm_tosca}/david0.off ${_bm_tosca}/horse5.off --features 12 --region ${region})
   endforeach()
+  add_test(NAME tosca_reference_oriented
+    COMMAND reference_check ${_bm_tosca}/cat0.off ${_bm_tosca}/david0.off ${_bm_tosca}/horse5.off --features 12 --sides 2 --across 2)
+  add_test(NAME tosca_reference_fuzzy_across
+    COMMAND reference_check ${_bm_tosca}/cat0.off --features 12 --region fuzzy --across 3)
 endif()
 
 add_test(NAME command_line_contract COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${PROJECT_BINARY_DIR}/examples)

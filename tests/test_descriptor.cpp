@@ -73,8 +73,9 @@ TEST_CASE("all-pairs maps equal the plain reference implementation") {
     double worst = 0;
     for (std::size_t k = 0; k < maps->descriptor_count(); ++k) {
       const auto [i, j] = maps->pair_of(k);
-      const auto expected = reference::bilateral_map(graph, ref_fields[i], ref_fields[j], fields->sources[i], fields->sources[j],
-                                                     options.bins, options.theta, region == bm::Region::fuzzy, options.tau);
+      reference::Layout layout;
+      layout.fuzzy = region == bm::Region::fuzzy;
+      const auto expected = reference::bilateral_map(graph, ref_fields[i], ref_fields[j], fields->sources[i], fields->sources[j], layout);
       REQUIRE(expected.size() == options.bins);
       REQUIRE(maps->states[k] == bm::MapState::defined);
       worst = std::max(worst, l1(maps->descriptor(k), expected.data(), options.bins));

@@ -3,3 +3,12 @@
 find_package(Boost 1.74 REQUIRED)
 add_executable(bench bench.cpp)
 target_link_libraries(bench PRIVATE bilateral_map::bilateral_map Boost::boost)
+
+# Distances on each graph against exact polyhedral geodesics (Debian: libcgal-dev).
+find_package(CGAL QUIET)
+if(CGAL_FOUND)
+  add_executable(geodesic_accuracy geodesic_accuracy.cpp)
+  target_link_libraries(geodesic_accuracy PRIVATE bilateral_map::bilateral_map CGAL::CGAL)
+else()
+  message(STATUS "CGAL not found (Debian: libcgal-dev): geodesic_accuracy is not built")
+endif()

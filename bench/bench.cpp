@@ -3,6 +3,7 @@
 // noisy.
 //
 //   bench [--data ../shared/data] [--reps 5] [--max-faces 640000] [--skip-memory] [--skip-threads]
+//         [--only-layout]
 //
 // 1. single-source Dijkstra, ours against Boost Graph's dijkstra_shortest_paths on the same
 //    graph and weights (adjacency_list and compressed_sparse_row_graph);
@@ -11,7 +12,9 @@
 //    the fitted exponent of time against faces, the naive whole-mesh-per-pair baseline
 //    (tests/reference.hpp), sampling and maps timed apart, and the speed-up of 2 threads;
 // 3. voting for 2,450 x 2,450 maps and one retrieval distance (380 x 380 maps);
-// 4. peak memory of 100 features on the largest mesh, in a child process.
+// 4. peak memory of 100 features on the largest mesh, in a child process;
+// 5. the oriented layout (DescriptorOptions::oriented()) against the paper's on SCAPE: all
+//    pairs, the maps alone and voting, interleaved (--only-layout runs just this).
 
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -156,13 +159,14 @@ bm::DescriptorOptions region_options(bm::Region region) {
 }
 
 // The whole job: 50 farthest-point samples with their fields, then all 2,450 maps.
-Job all_pairs(const cli::MeshD& mesh, bm::Region region, unsigned threads = 1) {
-  return [&mesh, region, threads] {
+Job all_pairs(const cli::MeshD& mesh, const bm::DescriptorOptions& options, unsigned threads = 1) {
+  return [&mesh, options, threads] {
     const bm::BatchOptions batch{threads, {}};
     auto fields = bm::farthest_point_fields(mesh, 50, bm::SamplingOptions{-1, batch});
-    if (!fields || !bm::bilateral_maps(mesh, *fields, region_options(region), batch)) std::exit(1);
+    if (!fields || !bm::bilateral_maps(mesh, *fields, options, batch)) std::exit(1);
   };
 }
+Job all_pairs(const cli::MeshD& mesh, bm::Region region, unsigned threads = 1) { return all_pairs(mesh, region_options(region), threads); }
 
 // The two stages apart. Sampling is sequential by nature: each sample needs the previous
 // fields; the maps of all pairs run from fixed fields.
@@ -172,10 +176,13 @@ Job sampling(const cli::MeshD& mesh) {
   };
 }
 
-Job maps_only(const cli::MeshD& mesh, const cli::Fields& fields, bm::Region region, unsigned threads = 1) {
-  return [&mesh, &fields, region, threads] {
-    if (!bm::bilateral_maps(mesh, fields, region_options(region), bm::BatchOptions{threads, {}})) std::exit(1);
+Job maps_only(const cli::MeshD& mesh, const cli::Fields& fields, const bm::DescriptorOptions& options, unsigned threads = 1) {
+  return [&mesh, &fields, options, threads] {
+    if (!bm::bilateral_maps(mesh, fields, options, bm::BatchOptions{threads, {}})) std::exit(1);
   };
+}
+Job maps_only(const cli::MeshD& mesh, const cli::Fields& fields, bm::Region region, unsigned threads = 1) {
+  return maps_only(mesh, fields, region_options(region), threads);
 }
 
 // The straightforward implementation: for every ordered pair, a full multi-source Dijkstra
@@ -217,6 +224,24 @@ double fitted_exponent(const std::vector<double>& faces, const std::vector<doubl
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
+// The oriented layout's cost against the paper's, every figure interleaved with its peer.
+void layout_costs(const Sized& s, const cli::MeshD& other, int reps) {
+  const bm::DescriptorOptions paper = bm::DescriptorOptions::paper(), oriented = bm::DescriptorOptions::oriented();
+  std::printf("\n## Oriented layout (20 x 2 x 2) against the paper's (20 bins), %s, path region (ms, median of %d, interleaved)\n\n",
+              s.name.c_str(), reps);
+  const auto fields = bm::farthest_point_fields(s.mesh, 50);
+  const auto other_fields = bm::farthest_point_fields(other, 50);
+  const auto t = interleaved_medians(reps, {all_pairs(s.mesh, paper), all_pairs(s.mesh, oriented), maps_only(s.mesh, *fields, paper),
+                                            maps_only(s.mesh, *fields, oriented)});
+  const auto pa = bm::bilateral_maps(s.mesh, *fields, paper), pb = bm::bilateral_maps(other, *other_fields, paper);
+  const auto oa = bm::bilateral_maps(s.mesh, *fields, oriented), ob = bm::bilateral_maps(other, *other_fields, oriented);
+  const auto v = interleaved_medians(reps, {[&] { (void)bm::vote_correspondence(*pa, *pb); }, [&] { (void)bm::vote_correspondence(*oa, *ob); }});
+  std::printf("| what | paper | oriented | ratio |\n|---|---|---|---|\n");
+  std::printf("| all 2,450 maps, sampling included | %.0f | %.0f | %.2f |\n", t[0], t[1], t[1] / t[0]);
+  std::printf("| the maps alone | %.0f | %.0f | %.2f |\n", t[2], t[3], t[3] / t[2]);
+  std::printf("| voting, 2,450 x 2,450 maps (against mesh001) | %.1f | %.1f | %.2f |\n", v[0], v[1], v[1] / v[0]);
+}
+
 long peak_rss_kb_of_child(const std::function<void()>& work) {
   const pid_t pid = fork();
   if (pid == 0) {
@@ -235,7 +260,7 @@ int main(int argc, char** argv) {
   std::string data = "../shared/data";
   int reps = 5;
   std::size_t max_faces = 640000;
-  bool memory = true, threads = true, only_threads_memory = false;
+  bool memory = true, threads = true, only_threads_memory = false, only_layout = false;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     std::size_t v = 0;
@@ -245,8 +270,10 @@ int main(int argc, char** argv) {
     else if (arg == "--skip-memory") memory = false;
     else if (arg == "--skip-threads") threads = false;
     else if (arg == "--only-threads-memory") only_threads_memory = true;
+    else if (arg == "--only-layout") only_layout = true;
     else {
-      std::fprintf(stderr, "usage: bench [--data DIR] [--reps N] [--max-faces N] [--skip-memory] [--skip-threads] [--only-threads-memory]\n");
+      std::fprintf(stderr, "usage: bench [--data DIR] [--reps N] [--max-faces N] [--skip-memory] [--skip-threads] [--only-threads-memory]"
+                           " [--only-layout]\n");
       return 2;
     }
   }
@@ -271,6 +298,10 @@ int main(int argc, char** argv) {
   }
   const Sized twenty_k{"SCAPE mesh000", scape.mesh, build(scape.mesh)};
   constexpr bm::Region path = bm::Region::path, fuzzy = bm::Region::fuzzy;
+  if (only_layout) {
+    layout_costs(twenty_k, build(scape1.mesh), reps);
+    return 0;
+  }
 
   if (!only_threads_memory) {
   std::printf("## Single-source Dijkstra (ms, median of %d x 3 runs)\n\n", reps);
@@ -342,6 +373,8 @@ int main(int argc, char** argv) {
                 "| retrieval distance, 380 x 380 maps | %.2f |\n", vote, retrieval);
   }
   }
+
+  if (!only_threads_memory) layout_costs(twenty_k, build(scape1.mesh), reps);
 
   if (memory) {
     const Sized& largest = sizes.back();

@@ -5,6 +5,7 @@ function(bilateral_map_example name)
 endfunction()
 
 bilateral_map_example(bilateral_descriptors bilateral_descriptors.cpp)
+bilateral_map_example(bilateral_distances bilateral_distances.cpp)
 bilateral_map_example(bilateral_match bilateral_match.cpp)
 bilateral_map_example(bilateral_retrieve bilateral_retrieve.cpp)
 bilateral_map_example(bilateral_eval bilateral_eval.cpp)

@@ -27,7 +27,10 @@ const char* const usage =
     "the original with bilateral maps, prints a report, and writes into DIR (default demo_out):\n"
     "  map.svg       one bilateral map (p, q) and its reverse (q, p): ROI by bin, path, histograms\n"
     "  map.ply       the same region as a coloured mesh for MeshLab or Blender\n"
-    "  matches.svg   correspondences original -> posed and original -> partial\n";
+    "  oriented.svg  the oriented map of the same pair: ROI by side and distance to the path\n"
+    "  matches.svg   correspondences original -> posed and original -> partial\n"
+    "The matching uses oriented maps (DescriptorOptions::oriented(): 20 bins along x 2 sides x\n"
+    "2 across), the layout that wins the evaluation on TOSCA.\n";
 
 struct Timer {
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
@@ -109,10 +112,54 @@ bool draw_map(const Shape& rest, std::uint32_t p, std::uint32_t q, const std::st
   return canvas.save(dir + "/map.svg") && svg::write_colored_ply(dir + "/map.ply", rest.data, first_colors);
 }
 
+// The oriented map of (p, q) from the front and from the back: the ROI tinted by side of the
+// directed path and by distance to it, and the 80 values as a grid.
+bool draw_oriented_map(const Shape& rest, std::uint32_t p, std::uint32_t q, const std::string& dir) {
+  const auto options = bm::DescriptorOptions::oriented();
+  auto roi = bm::bilateral_region(rest.mesh, p, q, options);
+  if (!roi) return false;
+  svg::Canvas canvas(1000, 560);
+  canvas.text(500, 26, "An oriented map tells left from right: the region of (p, q) by side of the path p -> q and by distance to it", 15,
+              "middle", true);
+  std::vector<svg::Color> colors(rest.mesh.report().input_faces, svg::grey());
+  for (std::size_t k = 0; k < roi->faces.size(); ++k) {
+    colors[rest.mesh.input_face(roi->faces[k])] = svg::layout_color(roi->face_bins[k], options.bins, options.sides, options.across);
+  }
+  std::vector<double> h(options.size(), 0.0);
+  double total = 0;
+  for (std::size_t k = 0; k < roi->faces.size(); ++k) {
+    h[roi->face_bins[k]] += rest.mesh.face_area(roi->faces[k]);
+    total += rest.mesh.face_area(roi->faces[k]);
+  }
+  for (double& x : h) x /= total > 0 ? total : 1;
+  for (int back = 0; back < 2; ++back) {
+    const svg::View view(rest.data, 10 + 250.0 * back, 40, 240, 460, back ? 3.14159 + 0.35 : 0.35, 0.1);
+    canvas.mesh(rest.data, colors, view, true);
+    std::vector<std::array<double, 2>> path;
+    for (auto v : roi->path) {
+      const auto s = view.project(point_of(rest.data, v));
+      path.push_back({s[0], s[1]});
+    }
+    canvas.polyline(path, {0.85, 0.05, 0.05}, 2.5);
+    for (auto [v, label] : {std::pair<std::uint32_t, const char*>{p, "p"}, {q, "q"}}) {
+      const auto s = view.project(point_of(rest.data, v));
+      canvas.circle(s[0], s[1], 6, {1, 1, 1});
+      canvas.text(s[0] + 9, s[1] - 6, label, 15, "start", true);
+    }
+    canvas.text(130 + 250.0 * back, 520, back ? "from the back" : "from the front", 12, "middle");
+  }
+  canvas.grid_histogram(600, 200, 380, 120, h, options.bins, options.sides, options.across, "bins along the path, from p to q");
+  canvas.text(790, 360, "80 values: 20 along x 2 sides x 2 across (DescriptorOptions::oriented())", 12, "middle");
+  canvas.text(790, 380, "darker: right of p -> q; paler: farther from the path", 12, "middle");
+  canvas.text(500, 548, "grey: outside the region of interest; red: the shortest path; theta = 0.5", 12, "middle");
+  return canvas.save(dir + "/oriented.svg");
+}
+
 bool draw_matches(const Shape& rest, const Shape& posed, const std::vector<bm::Match<double, std::uint32_t>>& posed_matches,
                   const Shape& part, const std::vector<bm::Match<double, std::uint32_t>>& part_matches, const std::string& dir) {
   svg::Canvas canvas(1200, 620);
-  canvas.text(600, 26, "Matches by voting over bilateral maps (top half): the same colour is the same rest-pose feature", 15, "middle", true);
+  canvas.text(600, 26, "Matches by voting over oriented bilateral maps (top half): the same colour is the same rest-pose feature", 15,
+              "middle", true);
   // All three at the original's scale, turned a little to show relief.
   const svg::View v_posed(rest.data, 10, 50, 380, 520, 0.3), v_rest(rest.data, 410, 50, 380, 520, 0.3), v_part(rest.data, 810, 50, 380, 520, 0.3);
   canvas.mesh(posed.data, {}, v_posed, true);
@@ -195,10 +242,10 @@ int main(int argc, char** argv) {
     if (!fields) return 1;
     s->fields = std::move(*fields);
     const double sample_ms = step.ms();
-    auto maps = bm::bilateral_maps(s->mesh, s->fields, {}, batch);
+    auto maps = bm::bilateral_maps(s->mesh, s->fields, bm::DescriptorOptions::oriented(), batch);
     if (!maps) return 1;
     s->maps = std::move(*maps);
-    std::printf("  %-9s %5zu faces: %zu samples %6.0f ms, %zu bilateral maps %6.0f ms\n", s->name.c_str(), s->mesh.face_count(), features,
+    std::printf("  %-9s %5zu faces: %zu samples %6.0f ms, %zu oriented maps %6.0f ms\n", s->name.c_str(), s->mesh.face_count(), features,
                 sample_ms, s->maps.descriptor_count(), step.ms() - sample_ms);
   }
 
@@ -243,11 +290,13 @@ int main(int argc, char** argv) {
     if (p[1] > t2[1]) head = i;
   }
   if (!draw_map(rest, rest.fields.sources[hand], rest.fields.sources[head], dir) ||
+      !draw_oriented_map(rest, rest.fields.sources[hand], rest.fields.sources[head], dir) ||
       !draw_matches(rest, posed, results[0], part, results[1], dir)) {
     std::fprintf(stderr, "bilateral_demo: cannot write the pictures into %s\n", dir.c_str());
     return 1;
   }
-  std::printf("  pictures: %s/map.svg, %s/map.ply, %s/matches.svg (%.0f ms)\n", dir.c_str(), dir.c_str(), dir.c_str(), drawing.ms());
+  std::printf("  pictures: %s/map.svg, %s/map.ply, %s/oriented.svg, %s/matches.svg (%.0f ms)\n", dir.c_str(), dir.c_str(), dir.c_str(),
+              dir.c_str(), drawing.ms());
   std::printf("bilateral_demo: done in %.1f s\n", total.ms() / 1000);
   return 0;
 }

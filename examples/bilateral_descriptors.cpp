@@ -1,10 +1,13 @@
 // bilateral_descriptors: prints the bilateral map of every ordered pair of feature points.
 //
 //   bilateral_descriptors [MESH] [--points i,j,k | --features N] [--bins 20] [--theta 0.3]
-//                         [--region path|fuzzy] [--tau 0.3] [--threads T] [--repair]
+//                         [--region path|fuzzy] [--tau 0.3] [--sides 1] [--across 1]
+//                         [--threads T] [--graph edges|unfolded|strips] [--repair]
 //
-// One line per ordered pair: "p q h1 ... hb" (%.9g), or "p q" alone where the map is
-// undefined (p = q, q unreachable, empty region). Without MESH it runs on a built-in shape.
+// One line per ordered pair: "p q h1 ... hn" (%.9g, n = bins x sides x across), or "p q"
+// alone where the map is undefined (p = q, q unreachable, empty region). The default is the
+// paper's layout; --sides 2 --across 2 is the oriented one. Without MESH it runs on a
+// built-in shape.
 
 #include <cstdio>
 #include <cstring>
@@ -17,10 +20,13 @@ namespace bm = bilateral_map;
 
 static const char* const usage =
     "usage: bilateral_descriptors [MESH] [--points i,j,k | --features N] [--bins B]\n"
-    "                             [--theta T] [--region path|fuzzy] [--tau T] [--threads N] [--repair]\n"
+    "                             [--theta T] [--region path|fuzzy] [--tau T] [--sides S]\n"
+    "                             [--across A] [--threads N] [--graph edges|unfolded|strips]\n"
+    "                             [--repair]\n"
     "\n"
     "Prints the bilateral map (van Kaick et al. 2013) of every ordered pair of feature points,\n"
-    "one line 'p q h1 ... hb' per pair (0-based vertices), or 'p q' where the map is undefined.\n"
+    "one line 'p q h1 ... hn' per pair (0-based vertices; n = B x S x A values), or 'p q' where\n"
+    "the map is undefined.\n"
     "MESH is OFF, OBJ or PLY (ASCII or binary little-endian); without it, a built-in shape.\n"
     "\n"
     "  --points i,j,k   the feature points (0-based vertex ids)\n"
@@ -29,7 +35,13 @@ static const char* const usage =
     "  --theta T        path region width relative to d(p,q) (default 0.3)\n"
     "  --region R       path (default) or fuzzy\n"
     "  --tau T          fuzzy region threshold relative to d(p,q) (default 0.3)\n"
+    "  --sides S        1 (default, the paper's maps) or 2: left and right of the path p->q\n"
+    "  --across A       bins of distance to the path (default 1); 2 with --sides 2 is the\n"
+    "                   recommended oriented layout. Value of bin (along a, side s, across c):\n"
+    "                   h[((a * S) + s) * A + c]\n"
     "  --threads N      worker threads (default 1; 0: all hardware threads)\n"
+    "  --graph G        distances on the mesh edges (default), or with unfolded arcs: unfolded\n"
+    "                   (one ring) or strips (up to 3 edges crossed)\n"
     "  --repair         drop faces on non-manifold edges and weld coincident vertices\n"
     "  -o, --output F   write the maps to F instead of standard output\n";
 
@@ -39,13 +51,14 @@ int main(int argc, char** argv) {
   std::size_t features = 50;
   bm::DescriptorOptions options;
   bm::BatchOptions batch;
-  bool repair = false;
+  cli::Loading loading;
   std::string output;
   cli::Arguments args(argc, argv, "bilateral_descriptors");
   while (args.next()) {
     cli::Flag flag = args.descriptor(options);
     if (flag == cli::Flag::other) flag = args.threads(batch);
     if (flag == cli::Flag::other) flag = args.output(output);
+    if (flag == cli::Flag::other) flag = args.loading(loading);
     if (flag == cli::Flag::bad) return 2;
     if (flag == cli::Flag::taken) continue;
     std::string v;
@@ -56,8 +69,6 @@ int main(int argc, char** argv) {
       if (!args.value(v) || !cli::parse_list(v, points)) return args.usage_error("--points needs a list like 3,17,42");
     } else if (args.is("--features")) {
       if (!args.size_value(features) || features < 2) return args.usage_error("--features needs an integer >= 2");
-    } else if (args.is("--repair")) {
-      repair = true;
     } else if (args.is_option()) {
       return args.usage_error("unknown option " + args.current());
     } else if (path.empty()) {
@@ -67,7 +78,7 @@ int main(int argc, char** argv) {
     }
   }
   cli::MeshD mesh;
-  if (!cli::load_mesh(path, repair, "bilateral_descriptors", mesh)) return 1;
+  if (!cli::load_mesh(path, loading, "bilateral_descriptors", mesh)) return 1;
   bm::Result<bm::GeodesicFields<double, std::uint32_t>> fields =
       points.empty() ? bm::farthest_point_fields(mesh, features, bm::SamplingOptions{-1, batch})
                      : bm::geodesic_fields(mesh, points, batch);

@@ -1,16 +1,21 @@
 // bilateral_eval: the paper's Section 4 experiments on a dataset with ground truth.
 //
 //   bilateral_eval [--data ../shared/data/tosca5k] [--output results] [--features 50]
-//                  [--top 0.5] [--study-every 8] [--threads 2] [--pairs N]
+//                  [--top 0.5] [--study-every 8] [--threads 2] [--pairs N] [--sides 2 --across 2]
 //
 // 1. Correspondence error (Figure 11): every test pair (A, B), A complete, cut by a plane
-//    (20%, 40%, 60% of the area removed) or with holes; bilateral maps (path, fuzzy) against
-//    geodesic maps at 20..100% scale. Error of a match = geodesic distance on B from the
-//    matched vertex to the ground truth, / sqrt(area B); with and without symmetric flips.
-// 2. theta x bins study (Figure 13) on the 40% cuts, over every k-th test pair.
-// 3. Retrieval hit rates (Table 1): complete and partial queries against the complete shapes.
+//    (20%, 40%, 60% of the area removed) or with holes; bilateral maps (path, fuzzy, and the
+//    oriented layout of --sides/--across; path and oriented also on the strips graph) against
+//    geodesic maps at 20..100% scale. Error of a match = geodesic distance on B (edge graph,
+//    for every method) from the matched vertex to the ground truth, / sqrt(area B); with and
+//    without symmetric flips.
+// 2. theta x bins study (Figure 13) and sides x across x theta study on the 40% cuts, over
+//    every k-th test pair.
+// 3. Retrieval hit rates (Table 1): complete and partial queries against the complete shapes,
+//    with the paper's and the oriented signatures.
 //
-// Writes OUTPUT/curves.csv, OUTPUT/study.csv, OUTPUT/retrieval.csv and OUTPUT/summary.md.
+// Writes OUTPUT/curves.csv, OUTPUT/study.csv, OUTPUT/layout_study.csv, OUTPUT/retrieval.csv
+// and OUTPUT/summary.md.
 
 #include <chrono>
 #include <cstdio>
@@ -30,17 +35,18 @@ namespace {
 
 const char* const usage =
     "usage: bilateral_eval [--data DIR] [--output DIR] [--features N] [--top F] [--study-every K]\n"
-    "                      [--threads N] [--pairs N]\n"
+    "                      [--threads N] [--pairs N] [--sides S] [--across A]\n"
     "\n"
     "Runs the correspondence, theta x bins and retrieval experiments of the paper on a\n"
     "dataset laid out as ../shared/data/tosca5k (NAME.off, corres/NAME.vts, corres/NAME.sym.vts,\n"
-    "test_pairs.txt) and writes curves.csv, study.csv, retrieval.csv and summary.md to the\n"
-    "output directory (default: results).\n"
+    "test_pairs.txt) and writes curves.csv, study.csv, layout_study.csv, retrieval.csv and\n"
+    "summary.md to the output directory (default: results).\n"
     "\n"
     "  --features N     feature points per shape (default 50)\n"
     "  --top F          fraction of the matches evaluated, best first (default 0.5)\n"
     "  --study-every K  theta x bins study on every K-th test pair (default 8; 0: skip)\n"
     "  --pairs N        only the first N test pairs (default: all)\n"
+    "  --sides S --across A   the layout of the oriented rows (default 2 and 2: the preset)\n"
     "  --threads N      worker threads (default 2)\n";
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
@@ -89,14 +95,19 @@ std::vector<std::uint32_t> nearest_samples(const cli::MeshD& mesh, const std::ve
 struct NamedMethod {
   std::string name;
   cli::Method method;
+  bm::Graph graph = bm::Graph::edges;  // the graph of the method's distances
 };
 
-std::vector<NamedMethod> methods_of_figure_11() {
+std::vector<NamedMethod> methods_of_figure_11(const bm::DescriptorOptions& oriented_layout) {
   std::vector<NamedMethod> out;
-  cli::Method path, fuzzy;
+  cli::Method path, fuzzy, oriented;
   fuzzy.options.region = bm::Region::fuzzy;
+  oriented.options = oriented_layout;
   out.push_back({"bilateral-path", path});
   out.push_back({"bilateral-fuzzy", fuzzy});
+  out.push_back({"bilateral-oriented", oriented});
+  out.push_back({"bilateral-path-strips", path, bm::Graph::strips});
+  out.push_back({"bilateral-oriented-strips", oriented, bm::Graph::strips});
   for (int s : {20, 40, 60, 80, 100}) {
     cli::Method g;
     g.geodesic = true;
@@ -106,37 +117,60 @@ std::vector<NamedMethod> methods_of_figure_11() {
   return out;
 }
 
-// A shape (or a partial version of it) described for matching.
+// A shape (or a partial version of it) described for matching: per graph the methods use,
+// its mesh and feature fields; errors are measured on the edge graph for every method, from
+// the same features.
 struct Described {
-  cli::MeshD mesh;
+  struct OnGraph {
+    bm::Graph graph;
+    cli::MeshD mesh;
+    cli::Fields fields;
+    cli::Fields error_fields;  // edge-graph fields of the same features
+  };
+  std::vector<OnGraph> graphs;
   std::vector<std::uint32_t> original;  // vertex of the described mesh -> vertex of the shape
-  cli::Fields fields;
+  std::vector<std::size_t> graph_of;    // per method: index into graphs
   std::vector<cli::Maps> maps;          // one per method
 };
 
 bool describe(const mesh_io::MeshData& data, std::vector<std::uint32_t> original, std::size_t features,
               const std::vector<NamedMethod>& methods, const bm::BatchOptions& batch, Described& out, const std::string& name) {
-  auto mesh = cli::MeshD::build_strided(data.positions.data(), data.vertex_count(), 24, data.triangles.data(), data.triangles.size(),
-                                        bm::BuildOptions{bm::NonManifoldPolicy::drop_faces, false, 0.0});
-  if (!mesh) {
-    std::fprintf(stderr, "bilateral_eval: %s: %s\n", name.c_str(), mesh.status().message().c_str());
+  auto fail = [&](const bm::Status& status) {
+    std::fprintf(stderr, "bilateral_eval: %s: %s\n", name.c_str(), status.message().c_str());
     return false;
-  }
-  out.mesh = std::move(*mesh);
+  };
   out.original = std::move(original);
-  auto fields = bm::farthest_point_fields(out.mesh, features, bm::SamplingOptions{-1, batch});
-  if (!fields) {
-    std::fprintf(stderr, "bilateral_eval: %s: %s\n", name.c_str(), fields.status().message().c_str());
-    return false;
-  }
-  out.fields = std::move(*fields);
+  out.graphs.clear();
+  out.graph_of.clear();
   out.maps.clear();
   for (const auto& m : methods) {
-    auto maps = cli::describe(out.mesh, out.fields, m.method, batch);
-    if (!maps) {
-      std::fprintf(stderr, "bilateral_eval: %s: %s\n", name.c_str(), maps.status().message().c_str());
-      return false;
+    std::size_t g = 0;
+    while (g < out.graphs.size() && out.graphs[g].graph != m.graph) ++g;
+    if (g == out.graphs.size()) {
+      bm::BuildOptions options{bm::NonManifoldPolicy::drop_faces, false, 0.0};
+      options.graph = m.graph;
+      auto mesh = cli::MeshD::build_strided(data.positions.data(), data.vertex_count(), 24, data.triangles.data(),
+                                            data.triangles.size(), options);
+      if (!mesh) return fail(mesh.status());
+      out.graphs.push_back({m.graph, std::move(*mesh), {}, {}});
+      Described::OnGraph& on = out.graphs.back();
+      auto fields = bm::farthest_point_fields(on.mesh, features, bm::SamplingOptions{-1, batch});
+      if (!fields) return fail(fields.status());
+      on.fields = std::move(*fields);
+      if (m.graph == bm::Graph::edges) {
+        on.error_fields = on.fields;
+      } else {
+        options.graph = bm::Graph::edges;
+        auto edges = cli::MeshD::build_strided(data.positions.data(), data.vertex_count(), 24, data.triangles.data(),
+                                               data.triangles.size(), options);
+        auto error_fields = edges ? bm::geodesic_fields(*edges, on.fields.sources, batch) : bm::Result<cli::Fields>(edges.status());
+        if (!error_fields) return fail(error_fields.status());
+        on.error_fields = std::move(*error_fields);
+      }
     }
+    out.graph_of.push_back(g);
+    auto maps = cli::describe(out.graphs[g].mesh, out.graphs[g].fields, m.method, batch);
+    if (!maps) return fail(maps.status());
     out.maps.push_back(std::move(*maps));
   }
   return true;
@@ -149,11 +183,12 @@ void match_errors(const Shape& a, const Described& da, const Shape& b, const Des
   auto matches = cli::correspond(da.maps[method], db.maps[method], m, batch);
   if (!matches) return;
   const std::size_t count = cli::top_count(matches->size(), top);
+  const cli::Fields& error_fields = db.graphs[db.graph_of[method]].error_fields;
   for (std::size_t k = 0; k < count; ++k) {
     const auto& match = (*matches)[k];
     const std::uint32_t original = da.original.empty() ? match.a : da.original[match.a];
     const std::uint32_t sample = a.nearest_sample[original];
-    const double* from_b = db.fields.distances(match.feature_b);
+    const double* from_b = error_fields.distances(match.feature_b);
     const double d = from_b[b.vts[sample]] / b.sqrt_area;
     const double ds = from_b[b.sym[sample]] / b.sqrt_area;
     plain.push_back(d);
@@ -193,9 +228,11 @@ int main(int argc, char** argv) {
   double top = 0.5;
   bm::BatchOptions batch;
   batch.threads = 2;
+  bm::DescriptorOptions oriented_layout = bm::DescriptorOptions::oriented();
   cli::Arguments args(argc, argv, "bilateral_eval");
   while (args.next()) {
-    const cli::Flag flag = args.threads(batch);
+    cli::Flag flag = args.threads(batch);
+    if (flag == cli::Flag::other && (args.is("--sides") || args.is("--across"))) flag = args.descriptor(oriented_layout);
     if (flag == cli::Flag::bad) return 2;
     if (flag == cli::Flag::taken) continue;
     if (args.is("-h") || args.is("--help")) {
@@ -238,7 +275,7 @@ int main(int argc, char** argv) {
     Shape s;
     s.name = name;
     s.category = name.substr(0, name.find_first_of("0123456789"));
-    if (!cli::load_mesh(data_dir + "/" + name + ".off", true, "bilateral_eval", s.mesh, &s.data)) return 1;
+    if (!cli::load_mesh(data_dir + "/" + name + ".off", cli::Loading{true, bm::Graph::edges}, "bilateral_eval", s.mesh, &s.data)) return 1;
     if (!read_indices(data_dir + "/corres/" + name + ".vts", s.vts, s.mesh.vertex_count()) ||
         !read_indices(data_dir + "/corres/" + name + ".sym.vts", s.sym, s.mesh.vertex_count()) || s.vts.size() != s.sym.size()) {
       std::fprintf(stderr, "bilateral_eval: %s: missing or bad ground truth in corres/\n", name.c_str());
@@ -251,7 +288,7 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "bilateral_eval: %zu shapes, %zu test pairs (%.0f s)\n", shapes.size(), pairs.size(), seconds_since(start));
 
   // ---- 1. correspondence (Figure 11)
-  const auto methods = methods_of_figure_11();
+  const auto methods = methods_of_figure_11(oriented_layout);
   std::map<std::string, Described> complete;
   for (const auto& [name, s] : shapes) {
     if (!describe(s.data, {}, features, methods, batch, complete[name], name)) return 1;
@@ -283,85 +320,112 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bilateral_eval: correspondence on %s pairs done (%.0f s)\n", variant.name.c_str(), seconds_since(start));
   }
 
-  // ---- 2. theta x bins (Figure 13), on the 40% cuts of every k-th pair
-  const std::vector<double> thetas = {0.1, 0.2, 0.3, 0.4, 0.5};
-  const std::vector<std::size_t> bin_counts = {10, 20, 30};
-  std::vector<std::vector<std::pair<std::vector<double>, std::vector<double>>>> study(
-      thetas.size(), std::vector<std::pair<std::vector<double>, std::vector<double>>>(bin_counts.size()));
-  std::size_t study_pairs = 0;
+  // ---- 2. studies on the 40% cuts of every k-th pair: theta x bins (Figure 13), and
+  //         sides x across x theta (beyond the paper)
+  std::vector<std::pair<std::string, std::string>> sample;
+  std::map<std::string, partial::Partial> cuts;
   if (study_every > 0) {
-    std::vector<std::pair<std::string, std::string>> sample;
     for (std::size_t k = 0; k < pairs.size(); k += study_every) sample.push_back(pairs[k]);
-    study_pairs = sample.size();
-    std::map<std::string, partial::Partial> cuts;
     for (const auto& [a, b] : sample) {
       if (!cuts.count(a)) cuts[a] = partial::cut_by_plane(shapes.at(a).data, 0.4);
     }
+  }
+  // Errors (plain, flips accepted) of one descriptor setting over the sample; false on failure.
+  auto study_errors = [&](const cli::Method& method, std::pair<std::vector<double>, std::vector<double>>& out) {
+    const std::vector<NamedMethod> one = {{"study", method}};
+    std::map<std::string, Described> da, db;
+    for (const auto& [a, b] : sample) {
+      if (!da.count(a) && !describe(cuts.at(a).mesh, cuts.at(a).original_vertex, features, one, batch, da[a], a)) return false;
+      if (!db.count(b) && !describe(shapes.at(b).data, {}, features, one, batch, db[b], b)) return false;
+      match_errors(shapes.at(a), da.at(a), shapes.at(b), db.at(b), 0, method, top, batch, out.first, out.second);
+    }
+    return true;
+  };
+  using Errors = std::pair<std::vector<double>, std::vector<double>>;
+  const std::vector<double> thetas = {0.1, 0.2, 0.3, 0.4, 0.5};
+  const std::vector<std::size_t> bin_counts = {10, 20, 30};
+  std::vector<std::vector<Errors>> study(thetas.size(), std::vector<Errors>(bin_counts.size()));
+  const std::vector<double> layout_thetas = {0.2, 0.3, 0.4, 0.5};
+  const std::vector<std::pair<std::size_t, std::size_t>> layouts = {{1, 1}, {1, 2}, {1, 3}, {2, 1}, {2, 2}, {2, 3}};
+  std::vector<std::vector<Errors>> layout_study(layouts.size(), std::vector<Errors>(layout_thetas.size()));
+  if (study_every > 0) {
     for (std::size_t t = 0; t < thetas.size(); ++t) {
       for (std::size_t n = 0; n < bin_counts.size(); ++n) {
-        NamedMethod method{"path", cli::Method{}};
-        method.method.options.theta = thetas[t];
-        method.method.options.bins = bin_counts[n];
-        std::map<std::string, Described> da, db;
-        for (const auto& [a, b] : sample) {
-          if (!da.count(a) && !describe(cuts.at(a).mesh, cuts.at(a).original_vertex, features, {method}, batch, da[a], a)) return 1;
-          if (!db.count(b) && !describe(shapes.at(b).data, {}, features, {method}, batch, db[b], b)) return 1;
-          match_errors(shapes.at(a), da.at(a), shapes.at(b), db.at(b), 0, method.method, top, batch, study[t][n].first,
-                       study[t][n].second);
-        }
+        cli::Method method;
+        method.options.theta = thetas[t];
+        method.options.bins = bin_counts[n];
+        if (!study_errors(method, study[t][n])) return 1;
       }
       std::fprintf(stderr, "bilateral_eval: study theta %.1f done (%.0f s)\n", thetas[t], seconds_since(start));
     }
+    for (std::size_t l = 0; l < layouts.size(); ++l) {
+      for (std::size_t t = 0; t < layout_thetas.size(); ++t) {
+        cli::Method method;
+        method.options.sides = layouts[l].first;
+        method.options.across = layouts[l].second;
+        method.options.theta = layout_thetas[t];
+        if (!study_errors(method, layout_study[l][t])) return 1;
+      }
+      std::fprintf(stderr, "bilateral_eval: layout study %zu x %zu done (%.0f s)\n", layouts[l].first, layouts[l].second,
+                   seconds_since(start));
+    }
   }
 
-  // ---- 3. retrieval (Table 1): 20-point signatures, complete collection
+  // ---- 3. retrieval (Table 1): 20-point signatures, complete collection, each layout
   std::vector<std::string> collection(names.begin(), names.end());
-  std::vector<cli::Maps> signatures;
-  for (const auto& name : collection) {
-    auto sig = bm::retrieval_signature(shapes.at(name).mesh, 20, {}, batch);
-    if (!sig) {
-      std::fprintf(stderr, "bilateral_eval: %s: %s\n", name.c_str(), sig.status().message().c_str());
-      return 1;
-    }
-    signatures.push_back(std::move(*sig));
-  }
   struct QuerySet {
-    std::string name;
+    std::string name, layout;
     int hits3 = 0, hits5 = 0, queries = 0;
   };
-  std::vector<QuerySet> query_sets = {{"complete"}, {"cut40"}, {"holes"}};
-  for (auto& qs : query_sets) {
-    for (std::size_t q = 0; q < collection.size(); ++q) {
-      const Shape& shape = shapes.at(collection[q]);
-      cli::Maps query;
-      if (qs.name == "complete") {
-        query = signatures[q];
-      } else {
-        partial::Partial p = qs.name == "cut40" ? partial::cut_by_plane(shape.data, 0.4) : partial::punch_holes(shape.data, 5, 0.2);
-        auto mesh = cli::MeshD::build_strided(p.mesh.positions.data(), p.mesh.vertex_count(), 24, p.mesh.triangles.data(),
-                                              p.mesh.triangles.size(), bm::BuildOptions{bm::NonManifoldPolicy::drop_faces, false, 0.0});
-        auto sig = mesh ? bm::retrieval_signature(*mesh, 20, {}, batch) : bm::Result<cli::Maps>(mesh.status());
-        if (!sig) return 1;
-        query = std::move(*sig);
+  std::vector<QuerySet> query_sets;
+  const std::vector<std::pair<std::string, bm::DescriptorOptions>> signature_layouts = {{"paper", bm::DescriptorOptions::paper()},
+                                                                                      {"oriented", oriented_layout}};
+  for (const auto& [layout_name, layout] : signature_layouts) {
+    std::vector<cli::Maps> signatures;
+    for (const auto& name : collection) {
+      auto sig = bm::retrieval_signature(shapes.at(name).mesh, 20, layout, batch);
+      if (!sig) {
+        std::fprintf(stderr, "bilateral_eval: %s: %s\n", name.c_str(), sig.status().message().c_str());
+        return 1;
       }
-      auto ranked = bm::rank_collection(query, signatures, batch);
-      if (!ranked) return 1;
-      int position = 0;
-      bool hit3 = false, hit5 = false;
-      for (const auto& [c, d] : *ranked) {
-        if (c == q) continue;  // the query itself (or, for a partial query, its complete original)
-        ++position;
-        if (shapes.at(collection[c]).category == shape.category) {
-          hit3 = hit3 || position <= 3;
-          hit5 = hit5 || position <= 5;
-        }
-        if (position >= 5) break;
-      }
-      qs.hits3 += hit3;
-      qs.hits5 += hit5;
-      ++qs.queries;
+      signatures.push_back(std::move(*sig));
     }
-    std::fprintf(stderr, "bilateral_eval: retrieval with %s queries done (%.0f s)\n", qs.name.c_str(), seconds_since(start));
+    for (const char* queries : {"complete", "cut40", "holes"}) {
+      QuerySet qs{queries, layout_name};
+      for (std::size_t q = 0; q < collection.size(); ++q) {
+        const Shape& shape = shapes.at(collection[q]);
+        cli::Maps query;
+        if (qs.name == "complete") {
+          query = signatures[q];
+        } else {
+          partial::Partial p = qs.name == "cut40" ? partial::cut_by_plane(shape.data, 0.4) : partial::punch_holes(shape.data, 5, 0.2);
+          auto mesh = cli::MeshD::build_strided(p.mesh.positions.data(), p.mesh.vertex_count(), 24, p.mesh.triangles.data(),
+                                                p.mesh.triangles.size(), bm::BuildOptions{bm::NonManifoldPolicy::drop_faces, false, 0.0});
+          auto sig = mesh ? bm::retrieval_signature(*mesh, 20, layout, batch) : bm::Result<cli::Maps>(mesh.status());
+          if (!sig) return 1;
+          query = std::move(*sig);
+        }
+        auto ranked = bm::rank_collection(query, signatures, batch);
+        if (!ranked) return 1;
+        int position = 0;
+        bool hit3 = false, hit5 = false;
+        for (const auto& [c, d] : *ranked) {
+          if (c == q) continue;  // the query itself (or, for a partial query, its complete original)
+          ++position;
+          if (shapes.at(collection[c]).category == shape.category) {
+            hit3 = hit3 || position <= 3;
+            hit5 = hit5 || position <= 5;
+          }
+          if (position >= 5) break;
+        }
+        qs.hits3 += hit3;
+        qs.hits5 += hit5;
+        ++qs.queries;
+      }
+      std::fprintf(stderr, "bilateral_eval: retrieval with %s queries, %s layout done (%.0f s)\n", qs.name.c_str(), layout_name.c_str(),
+                   seconds_since(start));
+      query_sets.push_back(qs);
+    }
   }
 
   // ---- outputs
@@ -387,10 +451,19 @@ int main(int argc, char** argv) {
         study_csv << thetas[t] << ',' << bin_counts[n] << ',' << e << ',' << fraction_below(study[t][n].first, e) << ','
                   << fraction_below(study[t][n].second, e) << '\n';
       }
+  std::ofstream layout_csv(output + "/layout_study.csv");
+  layout_csv << "sides,across,theta,error,fraction,fraction_flips_accepted\n";
+  for (std::size_t l = 0; l < layouts.size(); ++l)
+    for (std::size_t t = 0; t < layout_thetas.size(); ++t)
+      for (int step = 0; step <= 25; ++step) {
+        const double e = step / 100.0;
+        layout_csv << layouts[l].first << ',' << layouts[l].second << ',' << layout_thetas[t] << ',' << e << ','
+                   << fraction_below(layout_study[l][t].first, e) << ',' << fraction_below(layout_study[l][t].second, e) << '\n';
+      }
   std::ofstream retrieval_csv(output + "/retrieval.csv");
-  retrieval_csv << "queries,count,top3,top5\n";
+  retrieval_csv << "layout,queries,count,top3,top5\n";
   for (const auto& qs : query_sets) {
-    retrieval_csv << qs.name << ',' << qs.queries << ',' << static_cast<double>(qs.hits3) / qs.queries << ','
+    retrieval_csv << qs.layout << ',' << qs.name << ',' << qs.queries << ',' << static_cast<double>(qs.hits3) / qs.queries << ','
                   << static_cast<double>(qs.hits5) / qs.queries << '\n';
   }
 
@@ -407,9 +480,11 @@ int main(int argc, char** argv) {
   md << "\n|---|";
   for (std::size_t vi = 0; vi < variants.size(); ++vi) md << "---|";
   md << '\n';
-  std::vector<std::size_t> best_geodesic(variants.size(), 2);
+  std::size_t first_geodesic = 0;
+  while (!methods[first_geodesic].method.geodesic) ++first_geodesic;
+  std::vector<std::size_t> best_geodesic(variants.size(), first_geodesic);
   for (std::size_t vi = 0; vi < variants.size(); ++vi)
-    for (std::size_t m = 2; m < methods.size(); ++m)
+    for (std::size_t m = first_geodesic; m < methods.size(); ++m)
       if (fraction_below(errors[vi][m].second, 0.10) > fraction_below(errors[vi][best_geodesic[vi]].second, 0.10)) best_geodesic[vi] = m;
   for (std::size_t m = 0; m <= methods.size(); ++m) {
     md << "| " << (m == methods.size() ? std::string("geodesic, best scale") : methods[m].name) << " |";
@@ -422,10 +497,14 @@ int main(int argc, char** argv) {
     md << '\n';
   }
   md << "\nMatches evaluated per cell: " << errors[0][0].first.size() << " (bilateral, complete) and "
-     << errors[0][2].first.size() << " (geodesic, complete).\n\n";
+     << errors[0][first_geodesic].first.size() << " (geodesic, complete). bilateral-oriented: " << oriented_layout.bins
+     << " bins along x " << oriented_layout.sides << " sides x " << oriented_layout.across
+     << " across the path (DescriptorOptions::oriented() unless --sides/--across say otherwise). -strips: distances on "
+        "Graph::strips (unfolded segments across up to 3 edges) instead of the mesh edges; errors are measured on the edge "
+        "graph for every row.\n\n";
   if (study_every > 0) {
     md << "## theta x bins (Figure 13): share of matches with error <= 0.10, flips accepted\n\n";
-    md << "40% plane cuts, path region, every " << study_every << "th test pair (" << study_pairs << " pairs).\n\n| theta |";
+    md << "40% plane cuts, path region, every " << study_every << "th test pair (" << sample.size() << " pairs).\n\n| theta |";
     for (std::size_t n : bin_counts) md << ' ' << n << " bins |";
     md << "\n|---|";
     for (std::size_t n = 0; n < bin_counts.size(); ++n) md << "---|";
@@ -435,14 +514,29 @@ int main(int argc, char** argv) {
       for (std::size_t n = 0; n < bin_counts.size(); ++n) md << ' ' << percent(fraction_below(study[t][n].second, 0.10)) << " |";
       md << '\n';
     }
+    md << "\n## sides x across x theta (beyond the paper): share of matches with error <= 0.10, plain / flips accepted\n\n";
+    md << "The same pairs; 20 bins along the path, path region. sides 2 tells left from right of the directed path; across "
+          "splits the distance to the path.\n\n| sides x across |";
+    for (double t : layout_thetas) md << " theta " << t << " |";
+    md << "\n|---|";
+    for (std::size_t t = 0; t < layout_thetas.size(); ++t) md << "---|";
+    md << '\n';
+    for (std::size_t l = 0; l < layouts.size(); ++l) {
+      md << "| " << layouts[l].first << " x " << layouts[l].second << " |";
+      for (std::size_t t = 0; t < layout_thetas.size(); ++t) {
+        md << ' ' << percent(fraction_below(layout_study[l][t].first, 0.10)) << " / " << percent(fraction_below(layout_study[l][t].second, 0.10))
+           << " |";
+      }
+      md << '\n';
+    }
     md << '\n';
   }
   md << "## Retrieval (Table 1): top-3 / top-5 hit rates\n\n";
   md << "Signatures: bilateral maps of 20 farthest-point samples (380 maps), eq. (5). Collection: the " << collection.size()
      << " complete shapes. A hit: a shape of the query's class among the first k, the query itself (or, for a partial "
-        "query, its complete original) excluded.\n\n| queries | count | top-3 | top-5 |\n|---|---|---|---|\n";
+        "query, its complete original) excluded.\n\n| signatures | queries | count | top-3 | top-5 |\n|---|---|---|---|---|\n";
   for (const auto& qs : query_sets) {
-    md << "| " << qs.name << " | " << qs.queries << " | " << percent(static_cast<double>(qs.hits3) / qs.queries) << " | "
+    md << "| " << qs.layout << " | " << qs.name << " | " << qs.queries << " | " << percent(static_cast<double>(qs.hits3) / qs.queries) << " | "
        << percent(static_cast<double>(qs.hits5) / qs.queries) << " |\n";
   }
   md << "\nTotal time " << static_cast<long>(seconds_since(start)) << " s with " << batch.threads << " threads.\n";

@@ -1,10 +1,13 @@
 // bilateral_match: point correspondences between two shapes (paper Section 4.1).
 //
-//   bilateral_match A B [--features 50] [--top 0.5] [--region path|fuzzy]
-//                   [--method bilateral|geodesic --scale S] [--threads N] [--repair]
+//   bilateral_match A B [--features 50] [--top 0.5] [--region path|fuzzy] [--sides 2 --across 2]
+//                   [--method bilateral|geodesic --scale S] [--threads N]
+//                   [--graph edges|unfolded|strips] [--repair]
 //
 // Prints one line "va vb score" per match, best first: 0-based vertices of A and B, and the
-// votes (bilateral maps) or the descriptor distance (geodesic maps).
+// votes (bilateral maps) or the descriptor distance (geodesic maps). Bilateral maps default
+// to the oriented layout (DescriptorOptions::oriented()), which won the evaluation; --sides 1
+// --across 1 gives the paper's.
 
 #include <cstdio>
 #include <string>
@@ -14,8 +17,9 @@
 namespace bm = bilateral_map;
 
 static const char* const usage =
-    "usage: bilateral_match A B [--features N] [--top F] [--region path|fuzzy]\n"
-    "                       [--method bilateral|geodesic] [--scale S] [--threads N] [--repair]\n"
+    "usage: bilateral_match A B [--features N] [--top F] [--region path|fuzzy] [--sides S]\n"
+    "                       [--across A] [--method bilateral|geodesic] [--scale S] [--threads N]\n"
+    "                       [--graph edges|unfolded|strips] [--repair]\n"
     "\n"
     "Matches the feature points of mesh A to those of mesh B and prints one line per match,\n"
     "best first: 'va vb score' (0-based vertices; score = votes for bilateral maps, the L1\n"
@@ -23,12 +27,16 @@ static const char* const usage =
     "\n"
     "  --features N   farthest-point samples on each shape (default 50)\n"
     "  --top F        print the best fraction F of the matches (default 0.5)\n"
-    "  --region R     bilateral map region: path (default) or fuzzy\n"
+    "  --region R     bilateral map region: path (default) or fuzzy (needs --sides 1)\n"
+    "  --sides S --across A   map layout: 2 and 2 by default (oriented: tells left from right;\n"
+    "                 see README, Evaluation); 1 and 1 is the paper's layout\n"
     "  --method M     bilateral (default: voting over pairs of maps) or geodesic (single-point\n"
     "                 baseline: nearest geodesic map)\n"
     "  --scale S      geodesic map radius as a fraction of the largest distance (default 0.6)\n"
     "  --bins B --theta T --tau T   descriptor parameters (defaults 20, 0.3, 0.3)\n"
     "  --threads N    worker threads (default 1; 0: all)\n"
+    "  --graph G      distances on the mesh edges (default), or with unfolded arcs: unfolded\n"
+    "                 (one ring) or strips (up to 3 edges crossed); README, Distances\n"
     "  --repair       drop faces on non-manifold edges and weld coincident vertices\n"
     "  -o, --output F write the matches to F instead of standard output\n";
 
@@ -37,14 +45,16 @@ int main(int argc, char** argv) {
   std::size_t features = 50;
   double top = 0.5;
   cli::Method method;
+  method.options = bm::DescriptorOptions::oriented();
   bm::BatchOptions batch;
-  bool repair = false;
+  cli::Loading loading;
   std::string output;
   cli::Arguments args(argc, argv, "bilateral_match");
   while (args.next()) {
     cli::Flag flag = args.descriptor(method.options);
     if (flag == cli::Flag::other) flag = args.threads(batch);
     if (flag == cli::Flag::other) flag = args.output(output);
+    if (flag == cli::Flag::other) flag = args.loading(loading);
     if (flag == cli::Flag::bad) return 2;
     if (flag == cli::Flag::taken) continue;
     std::string v;
@@ -60,8 +70,6 @@ int main(int argc, char** argv) {
       method.geodesic = v == "geodesic";
     } else if (args.is("--scale")) {
       if (!args.number_value(method.scale) || !(method.scale > 0)) return args.usage_error("--scale needs a number > 0");
-    } else if (args.is("--repair")) {
-      repair = true;
     } else if (args.is_option()) {
       return args.usage_error("unknown option " + args.current());
     } else {
@@ -72,7 +80,7 @@ int main(int argc, char** argv) {
   cli::MeshD mesh[2];
   cli::Maps maps[2];
   for (int s = 0; s < 2; ++s) {
-    if (!cli::load_mesh(meshes[static_cast<std::size_t>(s)], repair, "bilateral_match", mesh[s])) return 1;
+    if (!cli::load_mesh(meshes[static_cast<std::size_t>(s)], loading, "bilateral_match", mesh[s])) return 1;
     auto fields = bm::farthest_point_fields(mesh[s], features, bm::SamplingOptions{-1, batch});
     if (!fields) {
       std::fprintf(stderr, "bilateral_match: %s: %s\n", meshes[static_cast<std::size_t>(s)].c_str(), fields.status().message().c_str());

@@ -1,6 +1,7 @@
 // bilateral_retrieve: ranks a collection of shapes against each other (paper Section 4.2).
 //
-//   bilateral_retrieve [--points 20] [--threads N] [--repair] MESH...
+//   bilateral_retrieve [--points 20] [--region path|fuzzy] [--sides 1 --across 1] [--threads N]
+//                      [--graph edges|unfolded|strips] [--repair] MESH...
 //
 // For each mesh given, prints one line: its path, then every other path in increasing set
 // distance (eq. 5) between their signatures (the bilateral maps of `points` samples).
@@ -14,13 +15,16 @@
 namespace bm = bilateral_map;
 
 static const char* const usage =
-    "usage: bilateral_retrieve [--points N] [--region path|fuzzy] [--threads N] [--repair] MESH...\n"
+    "usage: bilateral_retrieve [--points N] [--region path|fuzzy] [--sides S] [--across A]\n"
+    "                          [--threads N] [--graph edges|unfolded|strips] [--repair] MESH...\n"
     "\n"
     "Prints, for each mesh given, one line: the mesh's path followed by all the other paths in\n"
     "increasing distance. A shape's signature is the set of bilateral maps of its N farthest-\n"
     "point samples (default 20, so 380 maps); two signatures are compared by eq. (5) of the\n"
     "paper (sum of nearest-map L1 distances, both ways).\n"
     "\n"
+    "  --sides S --across A   signature map layout (default 1 and 1: the paper's; 2 and 2 is\n"
+    "                   the oriented layout)\n"
     "  -o, --output F   write the rankings to F instead of standard output\n"
     "  --svg F          also draw the first --svg-rows queries (default 6) with their first five\n"
     "                   results; a green frame marks a result of the query's class (the letters\n"
@@ -31,14 +35,16 @@ int main(int argc, char** argv) {
   std::size_t points = 20;
   bm::DescriptorOptions options;
   bm::BatchOptions batch;
-  bool repair = false;
+  cli::Loading loading;
   std::string output, picture;
   std::size_t rows = 6;
   cli::Arguments args(argc, argv, "bilateral_retrieve");
   while (args.next()) {
     cli::Flag flag = args.region(options);
+    if (flag == cli::Flag::other && (args.is("--sides") || args.is("--across"))) flag = args.descriptor(options);
     if (flag == cli::Flag::other) flag = args.threads(batch);
     if (flag == cli::Flag::other) flag = args.output(output);
+    if (flag == cli::Flag::other) flag = args.loading(loading);
     if (flag == cli::Flag::bad) return 2;
     if (flag == cli::Flag::taken) continue;
     if (args.is("-h") || args.is("--help")) {
@@ -46,8 +52,6 @@ int main(int argc, char** argv) {
       return 0;
     } else if (args.is("--points")) {
       if (!args.size_value(points) || points < 2) return args.usage_error("--points needs an integer >= 2");
-    } else if (args.is("--repair")) {
-      repair = true;
     } else if (args.is("--svg")) {
       if (!args.value(picture)) return args.usage_error("--svg needs a file name");
     } else if (args.is("--svg-rows")) {
@@ -64,7 +68,7 @@ int main(int argc, char** argv) {
   for (const auto& path : paths) {
     cli::MeshD mesh;
     mesh_io::MeshData data;
-    if (!cli::load_mesh(path, repair, "bilateral_retrieve", mesh, &data)) return 1;
+    if (!cli::load_mesh(path, loading, "bilateral_retrieve", mesh, &data)) return 1;
     if (!picture.empty()) thumbnails.push_back(svg::simplify(data, 28));
     auto signature = bm::retrieval_signature(mesh, points, options, batch);
     if (!signature) {

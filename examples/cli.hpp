@@ -60,6 +60,23 @@ inline bool parse_list(const std::string& text, std::vector<std::uint32_t>& out)
 //   }
 enum class Flag { other, taken, bad };
 
+// How a tool builds its meshes: --repair drops faces on non-manifold edges and welds
+// coincident vertices; --graph chooses the graph distances are measured on.
+struct Loading {
+  bool repair = false;
+  bilateral_map::Graph graph = bilateral_map::Graph::edges;
+
+  bilateral_map::BuildOptions build_options() const {
+    bilateral_map::BuildOptions options;
+    if (repair) {
+      options.non_manifold = bilateral_map::NonManifoldPolicy::drop_faces;
+      options.weld = true;
+    }
+    options.graph = graph;
+    return options;
+  }
+};
+
 class Arguments {
  public:
   Arguments(int argc, char** argv, const char* tool) : argc_(argc), argv_(argv), tool_(tool) {}
@@ -93,6 +110,18 @@ class Arguments {
     std::size_t t = 0;
     if (!size_value(t) || t > 1024) return bad("--threads needs an integer from 0 to 1024");
     batch.threads = static_cast<unsigned>(t);
+    return Flag::taken;
+  }
+  // --repair, --graph edges|unfolded|strips.
+  Flag loading(Loading& how) {
+    if (is("--repair")) {
+      how.repair = true;
+      return Flag::taken;
+    }
+    if (!is("--graph")) return Flag::other;
+    std::string v;
+    if (!value(v) || (v != "edges" && v != "unfolded" && v != "strips")) return bad("--graph is edges, unfolded or strips");
+    how.graph = v == "edges" ? bilateral_map::Graph::edges : v == "unfolded" ? bilateral_map::Graph::unfolded : bilateral_map::Graph::strips;
     return Flag::taken;
   }
   // -o/--output FILE.
@@ -134,10 +163,9 @@ class Arguments {
   int at_ = 0;
 };
 
-// Reads a mesh file (or makes the built-in shape when path is empty) and builds it. With
-// repair, non-manifold faces are dropped and coincident vertices welded; what the build
-// changed goes to stderr either way.
-inline bool load_mesh(const std::string& path, bool repair, const char* tool, MeshD& mesh,
+// Reads a mesh file (or makes the built-in shape when path is empty) and builds it as `how`
+// says; what the build changed goes to stderr.
+inline bool load_mesh(const std::string& path, const Loading& how, const char* tool, MeshD& mesh,
                       mesh_io::MeshData* data_out = nullptr) {
   mesh_io::MeshData data;
   if (path.empty()) {
@@ -153,13 +181,8 @@ inline bool load_mesh(const std::string& path, bool repair, const char* tool, Me
       std::fprintf(stderr, "%s: %s: %zu polygons were split into triangles\n", tool, path.c_str(), data.polygons_triangulated);
     }
   }
-  bilateral_map::BuildOptions options;
-  if (repair) {
-    options.non_manifold = bilateral_map::NonManifoldPolicy::drop_faces;
-    options.weld = true;
-  }
   auto built = MeshD::build_strided(data.positions.data(), data.vertex_count(), 3 * sizeof(double),
-                                    data.triangles.data(), data.triangles.size(), options);
+                                    data.triangles.data(), data.triangles.size(), how.build_options());
   const std::string name = path.empty() ? std::string("built-in shape") : path;
   if (!built) {
     std::fprintf(stderr, "%s: %s: %s%s\n", tool, name.c_str(), built.status().message().c_str(),

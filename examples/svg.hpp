@@ -47,6 +47,17 @@ inline Color bin_color(std::size_t b, std::size_t n) {
   return {shade * (0.15 + 0.85 * t), shade * (0.35 + 0.35 * std::sin(3.14159 * t)), shade * (0.95 - 0.8 * t)};
 }
 
+// Bin `bin` of an oriented layout (along x sides x across, as the maps store it): the along
+// bin's colour, darker on the right of the path, paler away from it (four tints for 2 x 2).
+inline Color layout_color(std::size_t bin, std::size_t along, std::size_t sides, std::size_t across) {
+  const std::size_t a = bin / (sides * across), side = bin / across % sides, c = bin % across;
+  Color base = bin_color(a, along);
+  const double dark = side == 1 ? 0.55 : 1.0;
+  const double pale = across > 1 ? 0.55 * static_cast<double>(c) / static_cast<double>(across - 1) : 0.0;
+  for (double* x : {&base.r, &base.g, &base.b}) *x = (1 - pale) * dark * *x + pale;
+  return base;
+}
+
 // An orthographic view: rotate by yaw (about y) then pitch (about x), fit into a frame.
 class View {
  public:
@@ -160,6 +171,29 @@ class Canvas {
     for (std::size_t k = 0; k < bins.size(); ++k) {
       const double bh = (h - 4) * bins[k] / top;
       rect(x + static_cast<double>(k) * bar + 1, y + h - bh, bar - 2, bh, bin_color(k, bins.size()));
+    }
+    text(x + w / 2, y + h + 16, caption, 12, "middle");
+  }
+  // The histogram of an oriented map as a grid: one column per along bin, one row per
+  // (side, across) pair, each cell as dark as its share of the largest value.
+  void grid_histogram(double x, double y, double w, double h, const std::vector<double>& bins, std::size_t along, std::size_t sides,
+                      std::size_t across, const std::string& caption) {
+    const std::size_t rows = sides * across;
+    double top = 1e-12;
+    for (double b : bins) top = std::max(top, b);
+    const double cw = w / static_cast<double>(along), ch = h / static_cast<double>(rows);
+    for (std::size_t k = 0; k < bins.size(); ++k) {
+      const std::size_t column = k / rows, row = k % rows;
+      const Color full = layout_color(k, along, sides, across);
+      const double t = bins[k] / top;
+      rect(x + static_cast<double>(column) * cw, y + static_cast<double>(row) * ch, cw, ch,
+           {1 - t * (1 - full.r), 1 - t * (1 - full.g), 1 - t * (1 - full.b)}, {0.85, 0.85, 0.85});
+    }
+    rect(x, y, w, h, {-1, -1, -1}, {0.4, 0.4, 0.4});
+    for (std::size_t row = 0; row < rows; ++row) {
+      const std::size_t side = row / across, c = row % across;
+      const std::string label = std::string(side == 0 ? "left" : "right") + (across > 1 ? ", across " + std::to_string(c + 1) : "");
+      text(x - 6, y + (static_cast<double>(row) + 0.65) * ch, label, 11, "end");
     }
     text(x + w / 2, y + h + 16, caption, 12, "middle");
   }

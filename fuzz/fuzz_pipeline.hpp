@@ -36,6 +36,9 @@ inline void run_pipeline(const std::vector<double>& positions, const std::vector
   options.non_manifold = (flags & 1) ? bm::NonManifoldPolicy::drop_faces : bm::NonManifoldPolicy::reject;
   options.weld = (flags & 2) != 0;
   options.weld_distance = (flags & 4) ? 1e-3 : 0.0;
+  options.orientation = (flags & 8) ? bm::Orientation::consistent : bm::Orientation::outward;
+  options.graph = static_cast<bm::Graph>(flags % 3);  // edges, unfolded, strips
+  options.strip_depth = 2 + (flags >> 5) % 4;
   auto mesh = bm::Mesh<double, std::uint32_t>::build_strided(positions.data(), positions.size() / 3, 24, triangles.data(),
                                                              triangles.size(), options);
   if (!mesh) {
@@ -48,10 +51,14 @@ inline void run_pipeline(const std::vector<double>& positions, const std::vector
     require(!fields.status().message().empty());
     return;
   }
-  for (bm::Region region : {bm::Region::path, bm::Region::fuzzy}) {
+  // The paper's layout on both regions, then two-dimensional ones (oriented on the path).
+  for (int layout = 0; layout < 4; ++layout) {
+    const bm::Region region = layout % 2 == 0 ? bm::Region::path : bm::Region::fuzzy;
     bm::DescriptorOptions descriptor;
     descriptor.region = region;
     descriptor.bins = 1 + (flags >> 4);
+    descriptor.sides = layout == 2 ? 2 : 1;
+    descriptor.across = layout >= 2 ? 1 + (flags >> 6) : 1;
     if (fields->size() < 2) break;
     auto maps = bm::bilateral_maps(*mesh, *fields, descriptor);
     require(maps.ok());
@@ -66,6 +73,9 @@ inline void run_pipeline(const std::vector<double>& positions, const std::vector
   check_maps(*geodesic);
   auto roi = bm::bilateral_region(*mesh, fields->sources.front(), fields->sources.back());
   require(roi.ok());
+  auto oriented = bm::bilateral_region(*mesh, fields->sources.front(), fields->sources.back(), bm::DescriptorOptions::oriented());
+  require(oriented.ok() && oriented->faces.size() == oriented->face_bins.size());
+  for (const std::uint32_t bin : oriented->face_bins) require(bin < bm::DescriptorOptions::oriented().size());
 }
 
 }  // namespace fuzz

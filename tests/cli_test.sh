@@ -26,6 +26,14 @@ check "one line per ordered pair" test "$(printf '%s\n' "$out" | wc -l)" -eq 6
 check "lines are 'p q h1..h5'" test "$(printf '%s\n' "$out" | awk 'NF!=7' | wc -l)" -eq 0
 check "pairs in row order" test "$(printf '%s\n' "$out" | awk '{print $1" "$2}' | tr '\n' ',')" = "0 24,0 4,24 0,24 4,4 0,4 24,"
 check "bins sum to 1" test "$(printf '%s\n' "$out" | awk '{s=0; for(i=3;i<=NF;i++) s+=$i; if (s<0.999999||s>1.000001) bad++} END{print bad+0}')" -eq 0
+out=$("$bin/bilateral_descriptors" "$tmp/grid.off" --points 0,24,4 --bins 5 --sides 2 --across 2)
+check "oriented: 'p q' and bins x sides x across values" test "$(printf '%s\n' "$out" | awk 'NF!=22' | wc -l)" -eq 0
+check "oriented: bins sum to 1" test "$(printf '%s\n' "$out" | awk '{s=0; for(i=3;i<=NF;i++) s+=$i; if (s<0.999999||s>1.000001) bad++} END{print bad+0}')" -eq 0
+"$bin/bilateral_descriptors" "$tmp/grid.off" --points 0,24 --sides 3 2> "$tmp/err" > /dev/null
+check "--sides 3 is a usage error" test $? -eq 2
+"$bin/bilateral_descriptors" "$tmp/grid.off" --points 0,24 --sides 2 --region fuzzy 2> "$tmp/err" > /dev/null
+check "sides with the fuzzy region exits non-zero" test $? -eq 1
+check "sides with the fuzzy region: the error says why" grep -q "sides = 2 needs the path region" "$tmp/err"
 out=$("$bin/bilateral_descriptors" "$tmp/grid.off" --points 3,3)
 check "undefined map prints 'p q' alone" test "$out" = "$(printf '3 3\n3 3')"
 check "built-in shape, default 50 features" test "$("$bin/bilateral_descriptors" --features 5 | wc -l)" -eq 20
@@ -51,12 +59,30 @@ check "--repair reports what it dropped" grep -q "1 faces on non-manifold edges 
 "$bin/bilateral_descriptors" --bogus 2> /dev/null; check "unknown flag exits 2" test $? -eq 2
 check "--help on stdout" bash -c "'$bin/bilateral_descriptors' --help | grep -q usage"
 
+out=$("$bin/bilateral_distances" "$tmp/grid.off" --source 0)
+check "distances: one 'v d' line per vertex, in order" test "$(printf '%s\n' "$out" | awk 'NF!=2 || $1!=NR-1' | wc -l)-$(printf '%s\n' "$out" | wc -l)" = "0-25"
+check "distances: the source is at 0, the far corner at 4 sqrt 2" test "$(printf '%s\n' "$out" | awk 'NR==1{a=$2} NR==25{b=$2} END{print a, b}')" = "0 5.65685425"
+out=$("$bin/bilateral_distances" "$tmp/grid.off" --source 4 --graph unfolded)
+check "distances: unfolded arcs shorten the way across the diagonals" test "$(printf '%s\n' "$out" | awk 'NR==21{print ($2 < 8 && $2 > 5.65) ? "shorter" : $2}')" = "shorter"
+printf 'OFF\n6 2 0\n0 0 0\n1 0 0\n0 1 0\n5 5 0\n6 5 0\n5 6 0\n3 0 1 2\n3 3 4 5\n' > "$tmp/two.off"
+out=$("$bin/bilateral_distances" "$tmp/two.off" --source 0 --graph strips)
+check "distances: 'inf' where the source cannot reach" test "$(printf '%s\n' "$out" | awk '$2=="inf"' | wc -l)" -eq 3
+"$bin/bilateral_distances" "$tmp/grid.off" --source 25 2> "$tmp/err" > /dev/null
+check "distances: an out-of-range source exits 1" test $? -eq 1
+check "distances: the error names the vertex" grep -q "source vertex 25 is out of range: the mesh has 25 vertices" "$tmp/err"
+"$bin/bilateral_distances" "$tmp/grid.off" 2> /dev/null; check "distances: no --source is a usage error" test $? -eq 2
+"$bin/bilateral_distances" "$tmp/grid.off" --source 0 --graph curved 2> /dev/null; check "distances: bad --graph is a usage error" test $? -eq 2
+
 out=$("$bin/bilateral_match" "$tmp/grid.off" "$tmp/grid.off" --features 6 --top 1)
 check "match: 'va vb votes' lines" test "$(printf '%s\n' "$out" | awk 'NF!=3' | wc -l)" -eq 0
 check "match: a shape matches itself" test "$(printf '%s\n' "$out" | awk '$1!=$2' | wc -l)" -eq 0
+out=$("$bin/bilateral_match" "$tmp/grid.off" "$tmp/grid.off" --features 6 --top 1 --sides 1 --across 1)
+check "match: the paper's layout on request" test "$(printf '%s\n' "$out" | awk 'NF!=3' | wc -l)" -eq 0
 check "match: --help" bash -c "'$bin/bilateral_match' --help | grep -q usage"
 "$bin/bilateral_match" "$tmp/grid.off" 2> /dev/null; check "match: one mesh is a usage error" test $? -eq 2
 sed "s/^\([0-9]\) \([0-9]\) 0$/\1 \2 0.5/" "$tmp/grid.off" > "$tmp/bent.off"
 out=$("$bin/bilateral_retrieve" --points 5 "$tmp/grid.off" "$tmp/bent.off" "$tmp/grid.off")
 check "retrieve: one line per mesh with all the others" test "$(printf '%s\n' "$out" | awk 'NF!=3' | wc -l)" -eq 0
+out=$("$bin/bilateral_retrieve" --points 5 --sides 2 --across 2 "$tmp/grid.off" "$tmp/bent.off" "$tmp/grid.off")
+check "retrieve: oriented signatures" test "$(printf '%s\n' "$out" | awk 'NF!=3' | wc -l)" -eq 0
 exit $fail

@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   for (const auto& path : paths) {
     cli::MeshD mesh;
     mesh_io::MeshData data;
-    if (!cli::load_mesh(path, false, "reference_check", mesh, &data)) return 1;
+    if (!cli::load_mesh(path, cli::Loading{}, "reference_check", mesh, &data)) return 1;
     auto fields = bilateral_map::farthest_point_fields(mesh, features);
     bilateral_map::DescriptorOptions options;
     options.region = fuzzy ? bilateral_map::Region::fuzzy : bilateral_map::Region::path;

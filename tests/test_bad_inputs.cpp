@@ -186,3 +186,49 @@ TEST_CASE("mesh catalogue: odd but valid input is kept, dropped or repaired, and
     CHECK(build(mesh_of({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 2}), o).status().message() == "weld_distance must be finite and >= 0, got -1");
   }
 }
+
+TEST_CASE("layout catalogue: bad sides and across, and maps of different layouts, are refused by name") {
+  const MeshD mesh = build_ok(shapes::jittered(shapes::blob(2), 0.004, 3));
+  struct OptionCase {
+    std::size_t sides, across, bins;
+    bm::Region region;
+    const char* error;
+  };
+  const OptionCase cases[] = {
+      {0, 1, 20, bm::Region::path, "sides must be 1 or 2, got 0"},
+      {3, 1, 20, bm::Region::path, "sides must be 1 or 2, got 3"},
+      {1, 0, 20, bm::Region::path, "across must be between 1 and 1024, got 0"},
+      {2, 1025, 20, bm::Region::path, "across must be between 1 and 1024, got 1025"},
+      {2, 1024, 1024, bm::Region::path, "bins x sides x across must be at most 1048576, got 2097152"},
+      {2, 2, 20, bm::Region::fuzzy, "sides = 2 needs the path region: the fuzzy region has no path to tell left from right"},
+  };
+  auto fields = bm::farthest_point_fields(mesh, 4);
+  REQUIRE(fields.ok());
+  for (const auto& c : cases) {
+    bm::DescriptorOptions options;
+    options.sides = c.sides;
+    options.across = c.across;
+    options.bins = c.bins;
+    options.region = c.region;
+    for (const bm::Status& status : {bm::bilateral_map(mesh, 0u, 5u, options).status(),
+                                     bm::bilateral_region(mesh, 0u, 5u, options).status(),
+                                     bm::bilateral_maps(mesh, *fields, options).status(),
+                                     bm::retrieval_signature(mesh, 4, options).status()}) {
+      CHECK(status.code() == bm::Error::invalid_argument);
+      CHECK(status.message() == c.error);
+    }
+  }
+  // 20 x 2 x 2 and 40 x 1 x 2 both have 80 values, but they are different maps.
+  bm::DescriptorOptions long_thin;
+  long_thin.bins = 40;
+  long_thin.across = 2;
+  auto oriented = bm::bilateral_maps(mesh, *fields, bm::DescriptorOptions::oriented());
+  auto other = bm::bilateral_maps(mesh, *fields, long_thin);
+  REQUIRE((oriented.ok() && other.ok()));
+  REQUIRE(oriented->bins == other->bins);
+  const char* layouts = " have different layouts (20 x 2 x 2 and 40 x 1 x 2 bins along x sides x across)";
+  CHECK(bm::vote_correspondence(*oriented, *other).status().message() == std::string("the map sets") + layouts);
+  CHECK(bm::set_distance(*oriented, *other).status().message() == std::string("the signatures") + layouts);
+  const std::vector<bm::MapSet<double, std::uint32_t>> collection = {*oriented, *other};
+  CHECK(bm::rank_collection(*oriented, collection).status().message() == std::string("the query and signature 1") + layouts);
+}

@@ -21,6 +21,7 @@ const mesh_io::MeshData& shape() {
 
 const std::vector<std::uint32_t> points = {0, 40, 200, 321};
 
+// The paper's maps followed by the oriented ones.
 template <class Scalar, class Index>
 std::vector<Scalar> maps_of(const bm::Result<bm::Mesh<Scalar, Index>>& mesh) {
   REQUIRE_MESSAGE(mesh.ok(), mesh.status().message());
@@ -28,8 +29,12 @@ std::vector<Scalar> maps_of(const bm::Result<bm::Mesh<Scalar, Index>>& mesh) {
   auto fields = bm::geodesic_fields(*mesh, p);
   REQUIRE(fields.ok());
   auto maps = bm::bilateral_maps(*mesh, *fields);
+  auto oriented = bm::bilateral_maps(*mesh, *fields, bm::DescriptorOptions::oriented());
   REQUIRE(maps.ok());
-  return maps->values;
+  REQUIRE(oriented.ok());
+  std::vector<Scalar> out = maps->values;
+  out.insert(out.end(), oriented->values.begin(), oriented->values.end());
+  return out;
 }
 
 // The shape's coordinates rounded to float, so every vertex type carries the same numbers.
@@ -78,10 +83,13 @@ TEST_CASE("float and double agree to single precision") {
   const auto in_float = maps_of(build<float, std::uint32_t>(data));
   REQUIRE(in_float.size() == in_double.size());
   double worst = 0;
-  for (std::size_t k = 0; k < in_float.size(); k += 20) {
+  const std::size_t paper_values = 12 * 20;  // 12 paper maps of 20 bins, then 12 oriented ones of 80
+  for (std::size_t k = 0; k < in_float.size();) {
+    const std::size_t size = k < paper_values ? 20 : 80;
     double d = 0;
-    for (std::size_t b = 0; b < 20; ++b) d += std::abs(static_cast<double>(in_float[k + b]) - in_double[k + b]);
+    for (std::size_t b = 0; b < size; ++b) d += std::abs(static_cast<double>(in_float[k + b]) - in_double[k + b]);
     worst = std::max(worst, d);
+    k += size;
   }
-  CHECK(worst < 1e-3);  // a face on a region or bin boundary may move; most maps agree to 1e-6
+  CHECK(worst < 1e-3);  // a face on a region, bin or side boundary may move; most maps agree to 1e-6
 }

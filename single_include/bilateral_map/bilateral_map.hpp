@@ -246,11 +246,26 @@ enum class NonManifoldPolicy : std::uint8_t {
 // shared edges (the input's first face of a component sets the way); `outward` then turns a
 // whole component over when its signed volume about its own centroid is negative. For a
 // closed surface that is exact; for an open one (a scan, a cut shape) it is a heuristic that
-// holds while the surface still wraps around its centroid. Only oriented maps
+// holds while the surface still wraps around its centroid; a flat one (volume below 1e-6 of
+// area^1.5) stays as given. Only oriented maps
 // (DescriptorOptions::sides = 2) depend on it: every distance and area is the same either way.
 enum class Orientation : std::uint8_t {
   outward,     // default: components face outward, so oriented maps of two shapes compare
   consistent,  // each component as its first face in the input says
+};
+
+// The graph every distance is measured on. Edge paths zig-zag: they overestimate geodesic
+// distance by several percent, and by how much depends on the triangulation. Unfolded arcs
+// are straight segments across strips of triangles laid flat, so every arc is a path on the
+// surface (distances never fall below the exact geodesic) and most of the zig-zag goes.
+enum class Graph : std::uint8_t {
+  edges,     // the mesh's edges, with Euclidean lengths: the paper's convention, the default
+  unfolded,  // plus, across every interior edge (a, b) with faces (a, b, c) and (b, a, d),
+             // the arc c-d of the two triangles unfolded into one plane, where that straight
+             // segment crosses the edge (a at the origin, b on +x, c above, d below; c'd'
+             // must cross the open segment (0, |ab|)); an existing edge c-d stays
+  strips,    // plus the straight segments across strips of up to `strip_depth` edges
+             // (README, "Distances"), where the unfolded segment stays inside the strip
 };
 
 struct BuildOptions {
@@ -260,6 +275,8 @@ struct BuildOptions {
   bool weld = false;
   double weld_distance = 0.0;
   Orientation orientation = Orientation::outward;
+  Graph graph = Graph::edges;
+  std::size_t strip_depth = 3;  // Graph::strips: edges a segment may cross (2 to 8)
 };
 
 // What the build changed or found; every count is of the caller's elements.
@@ -273,6 +290,7 @@ struct BuildReport {
   std::size_t components_turned_outward = 0;  // turned over whole (Orientation::outward)
   std::size_t vertices_welded = 0;            // merged into another vertex
   std::size_t isolated_vertices = 0;          // in no face (after welding)
+  std::size_t unfolded_arcs = 0;              // arcs beyond the edges (Graph::unfolded, ::strips)
   std::size_t boundary_edges = 0;
   std::size_t components = 0;                 // connected components of the faces
 };
@@ -320,6 +338,16 @@ class Mesh {
   std::size_t input_face(std::size_t face) const { return face_source_[face]; }
   Scalar face_area(std::size_t face) const { return face_area_[face]; }
   const std::vector<Scalar>& face_areas() const noexcept { return face_area_; }
+  // The mean of the face's three corners.
+  std::array<Scalar, 3> face_centroid(std::size_t face) const {
+    return {face_centroid_[3 * face], face_centroid_[3 * face + 1], face_centroid_[3 * face + 2]};
+  }
+  // The sum over the faces (a, b, c) around the vertex of (x_b - x_a) x (x_c - x_a): twice
+  // the area-weighted normal, facing the way the faces are oriented (zero in no face).
+  std::array<Scalar, 3> vertex_normal(Index vertex) const {
+    const std::size_t v = static_cast<std::size_t>(canonical_vertex(vertex));
+    return {vertex_normal_[3 * v], vertex_normal_[3 * v + 1], vertex_normal_[3 * v + 2]};
+  }
   Scalar total_area() const noexcept { return total_area_; }
   Scalar longest_edge() const noexcept { return longest_edge_; }
   bool contains(Index vertex) const noexcept;
@@ -364,6 +392,8 @@ class Mesh {
   std::vector<detail::id> half_edge_edge_;
   std::vector<Scalar> edge_length_;
   std::vector<Scalar> face_area_;
+  std::vector<Scalar> face_centroid_;        // 3 per face: the sides of oriented maps read it in face order
+  std::vector<Scalar> vertex_normal_;        // 3 per vertex
   std::vector<detail::id> arc_offset_;
   std::vector<Arc> arcs_;
   std::vector<detail::id> face_offset_;
@@ -433,12 +463,16 @@ class GeodesicSolver {
 
   // Unchecked interface on internal ids, for the library's own loops. A bounded run keeps
   // its frontier, so extend() can settle further without starting again. With
-  // source_labels, every settled vertex also carries the label of the source whose search
-  // set its final distance (equal distances: the smaller label), read by label_id().
+  // source_labels, every settled vertex carries, instead of its predecessor, the label of the
+  // source whose search set its final distance (equal distances: the smaller label), read by
+  // label_id(); path_to() and predecessor_id() then have nothing to say.
   void run_ids(const detail::id* sources, std::size_t source_count, Scalar bound,
                const detail::id* source_labels = nullptr);
   void extend(Scalar bound);
-  detail::id label_id(detail::id vertex) const { return labels_[vertex]; }
+  detail::id label_id(detail::id vertex) const {
+    BILATERAL_MAP_ASSERT(labelled_);
+    return nodes_[vertex].link;
+  }
   bool is_settled(detail::id vertex) const {
     return nodes_[vertex].stamp == settled_mark();
   }
@@ -446,7 +480,8 @@ class GeodesicSolver {
     return is_settled(vertex) ? nodes_[vertex].distance : detail::infinity<Scalar>();
   }
   detail::id predecessor_id(detail::id vertex) const {
-    return is_settled(vertex) ? nodes_[vertex].predecessor : detail::no_id;
+    BILATERAL_MAP_ASSERT(!labelled_);
+    return is_settled(vertex) ? nodes_[vertex].link : detail::no_id;
   }
   // Vertices whose distance is final, in the order Dijkstra settled them (non-decreasing).
   const std::vector<detail::id>& settled() const noexcept { return settled_; }
@@ -457,11 +492,12 @@ class GeodesicSolver {
 
   const Mesh<Scalar, Index>* mesh_;
   // Per vertex, together so that a relaxation touches one cache line (16 bytes for double).
-  // `stamp` says whether the current run reached (run_) or settled (run_ + 1) the vertex;
-  // anything older reads as unreached, so a new run needs no clearing.
+  // `link` is the predecessor, or in a labelled run the label. `stamp` says whether the
+  // current run reached (run_) or settled (run_ + 1) the vertex; anything older reads as
+  // unreached, so a new run needs no clearing.
   struct Node {
     Scalar distance;
-    detail::id predecessor;
+    detail::id link;
     std::uint32_t stamp;
   };
   bool reached(const Node& node) const { return node.stamp >= run_; }
@@ -470,7 +506,6 @@ class GeodesicSolver {
   std::uint32_t run_ = 0;  // even; advances by 2 per run
   detail::IndexedHeap<Scalar> heap_;
   std::vector<detail::id> settled_;
-  std::vector<detail::id> labels_;  // per vertex, in labelled runs only
   bool labelled_ = false;
   template <bool Labelled>
   void settle(Scalar bound);
@@ -586,12 +621,16 @@ struct DescriptorOptions {
   std::size_t size() const noexcept { return bins * sides * across; }
   // The paper's layout (the defaults): 20 bins along the path, theta = 0.3.
   static DescriptorOptions paper() { return {}; }
-  // The recommended layout for correspondence: 20 along x 2 sides x 2 across (80 values).
-  // It tells left from right, which the paper's maps cannot (their Section 5).
+  // The recommended layout for correspondence: 20 along x 2 sides x 2 across (80 values),
+  // theta = 0.5. It tells left from right, which the paper's maps cannot (their Section 5).
+  // The across bins keep near and far apart, so the region can be wider than the paper's:
+  // on TOSCA pairs with 40% cut away, theta 0.5 matched 6 points more than 0.3 (README,
+  // Evaluation), and within 1.5 points of it on complete pairs.
   static DescriptorOptions oriented() {
     DescriptorOptions options;
     options.sides = 2;
     options.across = 2;
+    options.theta = 0.5;
     return options;
   }
 };
@@ -802,6 +841,11 @@ struct Mesh<Scalar, Index>::Builder {
   void turn_outward();
   void link();
   void compute_geometry_and_stars();
+  struct Segment {
+    id a, b;
+    double length;
+  };
+  std::vector<Segment> unfolded_segments() const;
 
   std::vector<id> face_component;            // set by orient()
   std::size_t component_count = 0;
@@ -1136,7 +1180,8 @@ Status Mesh<Scalar, Index>::Builder::orient() {
 
 // Orientation::outward: each component's signed volume about its own (area-weighted)
 // centroid, sum of det(a - o, b - o, c - o) / 6 over its faces, is positive when its faces
-// turn their fronts away from the inside; a component with a negative one is turned over.
+// turn their fronts away from the inside; a component with a negative one (below -1e-6 of
+// its area^1.5) is turned over.
 template <class Scalar, class Index>
 void Mesh<Scalar, Index>::Builder::turn_outward() {
   if (options.orientation != Orientation::outward) return;
@@ -1165,9 +1210,15 @@ void Mesh<Scalar, Index>::Builder::turn_outward() {
                                   r[0][1] * (r[1][0] * r[2][2] - r[1][2] * r[2][0]) +
                                   r[0][2] * (r[1][0] * r[2][1] - r[1][1] * r[2][0])) / 6;
   }
-  for (std::size_t c = 0; c < component_count; ++c) mesh.report_.components_turned_outward += volume[c] < 0;
+  // A component whose volume is a rounding error of its size (a flat sheet, a strip) has no
+  // inside: it stays as given rather than turning by the sign of noise.
+  std::vector<char> turn(component_count, 0);
+  for (std::size_t c = 0; c < component_count; ++c) {
+    turn[c] = volume[c] < -1e-6 * std::pow(centroid[c][3], 1.5);
+    mesh.report_.components_turned_outward += static_cast<std::size_t>(turn[c]);
+  }
   for (std::size_t f = 0; f < faces.size(); ++f) {
-    if (volume[face_component[f]] < 0) std::swap(faces[f][1], faces[f][2]);
+    if (turn[face_component[f]]) std::swap(faces[f][1], faces[f][2]);
   }
 }
 
@@ -1224,6 +1275,8 @@ void Mesh<Scalar, Index>::Builder::compute_geometry_and_stars() {
   }
   m.longest_edge_ = m.edge_length_.empty() ? Scalar(0) : *std::max_element(m.edge_length_.begin(), m.edge_length_.end());
   m.face_area_.resize(face_count);
+  m.face_centroid_.resize(3 * face_count);
+  std::vector<double> normal(3 * vertex_count, 0.0);
   double total = 0;
   for (std::size_t f = 0; f < face_count; ++f) {
     const id a = faces[f][0], b = faces[f][1], c = faces[f][2];
@@ -1232,21 +1285,44 @@ void Mesh<Scalar, Index>::Builder::compute_geometry_and_stars() {
     const double cx = uy * vz - uz * vy, cy = uz * vx - ux * vz, cz = ux * vy - uy * vx;
     const double area = 0.5 * std::sqrt(cx * cx + cy * cy + cz * cz);
     m.face_area_[f] = static_cast<Scalar>(area);
+    // Centroids and normals from the stored (Scalar) positions, in double.
+    double x[3][3];
+    for (std::size_t j = 0; j < 3; ++j)
+      for (std::size_t k = 0; k < 3; ++k) x[j][k] = static_cast<double>(m.position_[3 * std::size_t{faces[f][j]} + k]);
+    for (std::size_t k = 0; k < 3; ++k) m.face_centroid_[3 * f + k] = static_cast<Scalar>((x[0][k] + x[1][k] + x[2][k]) / 3);
+    const double u[3] = {x[1][0] - x[0][0], x[1][1] - x[0][1], x[1][2] - x[0][2]};
+    const double w[3] = {x[2][0] - x[0][0], x[2][1] - x[0][1], x[2][2] - x[0][2]};
+    const double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+    for (std::size_t j = 0; j < 3; ++j)
+      for (std::size_t k = 0; k < 3; ++k) normal[3 * std::size_t{faces[f][j]} + k] += n[k];
     total += area;
   }
   m.total_area_ = static_cast<Scalar>(total);
-  // Vertex stars as compressed rows: arcs (both directions of every edge), then faces.
+  m.vertex_normal_.resize(normal.size());
+  for (std::size_t i = 0; i < normal.size(); ++i) m.vertex_normal_[i] = static_cast<Scalar>(normal[i]);
+  // Vertex stars as compressed rows: arcs (both directions of every edge, then of every
+  // unfolded segment), then faces.
+  const std::vector<Segment> extra = options.graph == Graph::edges ? std::vector<Segment>{} : unfolded_segments();
+  m.report_.unfolded_arcs = extra.size();
   m.arc_offset_.assign(vertex_count + 1, 0);
   for (std::size_t e = 0; e < edge_a.size(); ++e) {
     ++m.arc_offset_[edge_a[e] + 1];
     ++m.arc_offset_[edge_b[e] + 1];
   }
+  for (const Segment& s : extra) {
+    ++m.arc_offset_[s.a + 1];
+    ++m.arc_offset_[s.b + 1];
+  }
   for (std::size_t v = 0; v < vertex_count; ++v) m.arc_offset_[v + 1] += m.arc_offset_[v];
-  m.arcs_.resize(2 * edge_a.size());
+  m.arcs_.resize(2 * (edge_a.size() + extra.size()));
   std::vector<id> fill(m.arc_offset_.begin(), m.arc_offset_.end() - 1);
   for (std::size_t e = 0; e < edge_a.size(); ++e) {
     m.arcs_[fill[edge_a[e]]++] = Arc{edge_b[e], m.edge_length_[e]};
     m.arcs_[fill[edge_b[e]]++] = Arc{edge_a[e], m.edge_length_[e]};
+  }
+  for (const Segment& s : extra) {
+    m.arcs_[fill[s.a]++] = Arc{s.b, static_cast<Scalar>(s.length)};
+    m.arcs_[fill[s.b]++] = Arc{s.a, static_cast<Scalar>(s.length)};
   }
   m.face_offset_.assign(vertex_count + 1, 0);
   for (const auto& t : faces) {
@@ -1263,6 +1339,111 @@ void Mesh<Scalar, Index>::Builder::compute_geometry_and_stars() {
     if (m.face_offset_[v] == m.face_offset_[v + 1]) ++isolated;
   }
   m.report_.isolated_vertices = isolated;
+}
+
+namespace detail {
+
+struct Planar {
+  double x, y;
+};
+inline Planar minus(Planar a, Planar b) { return {a.x - b.x, a.y - b.y}; }
+inline double cross2(Planar a, Planar b) { return a.x * b.y - a.y * b.x; }
+
+// The point at distances rp from p and rq from q, to the right of the directed line p -> q
+// (the side the next triangle of a strip unfolds to).
+inline Planar unfold_right(Planar p, Planar q, double rp, double rq) {
+  const double length = std::hypot(q.x - p.x, q.y - p.y);
+  const Planar e = {(q.x - p.x) / length, (q.y - p.y) / length};
+  const double x = (rp * rp - rq * rq + length * length) / (2 * length);
+  const double y = std::sqrt(std::max(0.0, rp * rp - x * x));
+  return {p.x + x * e.x + y * e.y, p.y + x * e.y - y * e.x};
+}
+
+}  // namespace detail
+
+// The unfolded segments of Graph::unfolded and Graph::strips (see Graph), each vertex pair
+// once with its shortest length; pairs that are mesh edges are left to the edge. A strip is
+// followed from the apex c of the first triangle: the wedge of directions from c' that pass
+// through every edge crossed so far narrows at each edge, and a far vertex z' strictly inside
+// it is joined to c by the straight segment c'z', which lies on the unfolded strip.
+template <class Scalar, class Index>
+std::vector<typename Mesh<Scalar, Index>::Builder::Segment> Mesh<Scalar, Index>::Builder::unfolded_segments() const {
+  using detail::Planar;
+  const Mesh& m = mesh;
+  const std::size_t depth = options.graph == Graph::unfolded ? 1 : options.strip_depth;
+  auto length = [&](id a, id b) {
+    double s = 0;
+    for (std::size_t k = 0; k < 3; ++k) s += (xyz[3 * std::size_t{b} + k] - xyz[3 * std::size_t{a} + k]) * (xyz[3 * std::size_t{b} + k] - xyz[3 * std::size_t{a} + k]);
+    return std::sqrt(s);
+  };
+  auto third = [&](id h) { return m.half_edge_origin_[next(next(h))]; };
+  std::vector<Segment> found;
+  struct Window {
+    id half_edge;       // crossed next; its face is unfolded, on its left
+    Planar from, to;    // its ends in the plane
+    Planar right, left; // the wedge from the apex, as directions
+    std::size_t crossed;
+  };
+  std::vector<Window> stack;
+  for (std::size_t h = 0; h < m.half_edge_origin_.size(); ++h) {
+    const id t = m.half_edge_twin_[h];
+    if (t == detail::no_id) continue;
+    // The first crossing, in the edge's own frame: a = origin, b on +x, c above, d below.
+    const id a = m.half_edge_origin_[h], b = m.half_edge_origin_[t], c = third(static_cast<id>(h)), d = third(t);
+    const double ab = length(a, b);
+    const Planar pa = {0, 0}, pb = {ab, 0};
+    const Planar pd = detail::unfold_right(pa, pb, length(a, d), length(b, d));
+    const double cx = (length(a, c) * length(a, c) - length(b, c) * length(b, c) + ab * ab) / (2 * ab);
+    const Planar pc = {cx, std::sqrt(std::max(0.0, length(a, c) * length(a, c) - cx * cx))};
+    if (h < t && pc.y - pd.y > 0) {  // each edge once for its own diagonal
+      const double cross_x = pc.x + (pd.x - pc.x) * pc.y / (pc.y - pd.y);
+      if (cross_x > 0 && cross_x < ab) found.push_back({c, d, std::hypot(pc.x - pd.x, pc.y - pd.y)});
+    }
+    if (depth < 2) continue;
+    // Deeper, from apex c (each direction of the edge gives one apex): through a -> d and d -> b.
+    const Planar right = detail::minus(pa, pc), left = detail::minus(pb, pc);
+    stack.push_back({next(t), pa, pd, right, left, 1});
+    stack.push_back({next(next(t)), pd, pb, right, left, 1});
+    while (!stack.empty()) {
+      const Window w = stack.back();
+      stack.pop_back();
+      // Narrow the wedge to the window's ends.
+      const Planar x = detail::minus(w.from, pc), y = detail::minus(w.to, pc);
+      const Planar r = detail::cross2(w.right, x) > 0 ? x : w.right;
+      const Planar l = detail::cross2(y, w.left) > 0 ? y : w.left;
+      if (!(detail::cross2(r, l) > 0)) continue;
+      const id across = m.half_edge_twin_[w.half_edge];
+      if (across == detail::no_id) continue;
+      const id from = m.half_edge_origin_[w.half_edge], to = m.half_edge_origin_[across], z = third(across);
+      const Planar pz = detail::unfold_right(w.from, w.to, length(from, z), length(to, z));
+      const Planar v = detail::minus(pz, pc);
+      if (z != c && detail::cross2(r, v) > 0 && detail::cross2(v, l) > 0) found.push_back({c, z, std::hypot(v.x, v.y)});
+      if (w.crossed + 1 < depth) {
+        stack.push_back({next(across), w.from, pz, r, l, w.crossed + 1});
+        stack.push_back({next(next(across)), pz, w.to, r, l, w.crossed + 1});
+      }
+    }
+  }
+  // One segment per vertex pair, the shortest; none where the pair is a mesh edge.
+  for (Segment& s : found) {
+    if (s.a > s.b) std::swap(s.a, s.b);
+  }
+  std::sort(found.begin(), found.end(), [](const Segment& x, const Segment& y) {
+    return x.a != y.a ? x.a < y.a : x.b != y.b ? x.b < y.b : x.length < y.length;
+  });
+  std::vector<std::uint64_t> edges;
+  edges.reserve(m.half_edge_origin_.size());
+  for (std::size_t h = 0; h < m.half_edge_origin_.size(); ++h) {
+    edges.push_back(detail::edge_key(m.half_edge_origin_[h], m.half_edge_origin_[next(static_cast<id>(h))]));
+  }
+  std::sort(edges.begin(), edges.end());
+  std::vector<Segment> out;
+  for (std::size_t i = 0; i < found.size(); ++i) {
+    if (i > 0 && found[i].a == found[i - 1].a && found[i].b == found[i - 1].b) continue;
+    if (std::binary_search(edges.begin(), edges.end(), detail::edge_key(found[i].a, found[i].b))) continue;
+    out.push_back(found[i]);
+  }
+  return out;
 }
 
 template <class Scalar, class Index>
@@ -1287,6 +1468,9 @@ Result<Mesh<Scalar, Index>> Mesh<Scalar, Index>::build_from_accessor(
   if (vertex_count >= detail::no_id || index_count >= detail::no_id) {
     return detail::failure(Error::too_large, "the mesh has ", vertex_count, " vertices and ",
                            index_count / 3, " faces; at most 2^32-2 vertices and half-edges are supported");
+  }
+  if (options.graph == Graph::strips && (options.strip_depth < 2 || options.strip_depth > 8)) {
+    return detail::failure(Error::invalid_argument, "strip_depth must be between 2 and 8, got ", options.strip_depth);
   }
   Builder builder(options);
   builder.mesh.vertex_count_ = vertex_count;
@@ -1484,12 +1668,10 @@ void GeodesicSolver<Scalar, Index>::run_ids(const detail::id* sources, std::size
   heap_.clear();
   settled_.clear();
   labelled_ = source_labels != nullptr;
-  if (labelled_ && labels_.empty()) labels_.assign(nodes_.size(), detail::no_id);
   for (std::size_t i = 0; i < source_count; ++i) {
     const detail::id s = sources[i];
     if (reached(nodes_[s])) continue;
-    nodes_[s] = Node{Scalar(0), detail::no_id, run_};
-    if (labelled_) labels_[s] = source_labels[i];
+    nodes_[s] = Node{Scalar(0), labelled_ ? source_labels[i] : detail::no_id, run_};
     heap_.push_or_decrease(s, 0);
   }
   extend(bound);
@@ -1513,22 +1695,22 @@ void GeodesicSolver<Scalar, Index>::settle(Scalar bound) {
   const Mesh<Scalar, Index>& mesh = *mesh_;
   while (!heap_.empty() && !(heap_.top_key() > bound)) {
     const auto top = heap_.pop();
-    nodes_[top.vertex].stamp = settled_mark();
+    Node& settled = nodes_[top.vertex];
+    settled.stamp = settled_mark();
     settled_.push_back(top.vertex);
+    // What each relaxation from here passes on: the label, or the predecessor.
+    const detail::id link = Labelled ? settled.link : top.vertex;
     for (const auto* arc = mesh.arcs_begin(top.vertex), *end = mesh.arcs_end(top.vertex); arc != end; ++arc) {
       const Scalar candidate = top.key + arc->length;
       const detail::id u = arc->to;
       Node& node = nodes_[u];
       if (reached(node) && !(candidate < node.distance)) {  // settled ones never improve
         if constexpr (Labelled) {
-          if (candidate == node.distance && node.stamp != settled_mark() && labels_[top.vertex] < labels_[u]) {
-            labels_[u] = labels_[top.vertex];
-          }
+          if (candidate == node.distance && node.stamp != settled_mark() && link < node.link) node.link = link;
         }
         continue;
       }
-      node = Node{candidate, top.vertex, run_};
-      if constexpr (Labelled) labels_[u] = labels_[top.vertex];
+      node = Node{candidate, link, run_};
       heap_.push_or_decrease(u, candidate);
     }
   }
@@ -1954,36 +2136,26 @@ struct PathSides {
       const Vec3& ahead = origin[std::min(i + 1, k)];
       const Vec3& behind = origin[i > 0 ? i - 1 : 0];
       const Vec3 tangent = {ahead[0] - behind[0], ahead[1] - behind[1], ahead[2] - behind[2]};
-      left[i] = cross(vertex_normal(mesh, path[k - i]), tangent);
+      const auto n = mesh.vertex_normal(static_cast<Index>(path[k - i]));
+      left[i] = cross({static_cast<double>(n[0]), static_cast<double>(n[1]), static_cast<double>(n[2])}, tangent);
     }
   }
 
-  // n(u): the sum over the faces (a, b, c) around u of (x_b - x_a) x (x_c - x_a).
+  // 0 (left) or 1 (right) for a face whose corners the labelled search has settled, at
+  // distances d[0..2] from the path.
+  // The choices are arithmetic, not branches: which way they go is a coin toss per face.
   template <class Scalar, class Index>
-  static Vec3 vertex_normal(const Mesh<Scalar, Index>& mesh, id u) {
-    Vec3 n = {0, 0, 0};
-    for (const id* f = mesh.faces_begin(u); f != mesh.faces_end(u); ++f) {
-      const Vec3 a = point_of(mesh, mesh.corner(*f, 0)), b = point_of(mesh, mesh.corner(*f, 1)), c = point_of(mesh, mesh.corner(*f, 2));
-      const Vec3 face = cross({b[0] - a[0], b[1] - a[1], b[2] - a[2]}, {c[0] - a[0], c[1] - a[1], c[2] - a[2]});
-      for (std::size_t k = 0; k < 3; ++k) n[k] += face[k];
-    }
-    return n;
-  }
-
-  // 0 (left) or 1 (right) for a face whose corners the labelled search has settled.
-  template <class Scalar, class Index>
-  std::size_t side(const Mesh<Scalar, Index>& mesh, const GeodesicSolver<Scalar, Index>& solver, id f) const {
-    id reference = mesh.corner(f, 0);
-    for (int k = 1; k < 3; ++k) {
-      const id c = mesh.corner(f, k);
-      const Scalar dc = solver.distance_id(c), dr = solver.distance_id(reference);
-      if (dc < dr || (dc == dr && solver.label_id(c) < solver.label_id(reference))) reference = c;
-    }
-    const id i = solver.label_id(reference);
-    const Vec3 a = point_of(mesh, mesh.corner(f, 0)), b = point_of(mesh, mesh.corner(f, 1)), c = point_of(mesh, mesh.corner(f, 2));
+  std::size_t side(const Mesh<Scalar, Index>& mesh, const GeodesicSolver<Scalar, Index>& solver, id f, const Scalar* d) const {
+    const id l[3] = {solver.label_id(mesh.corner(f, 0)), solver.label_id(mesh.corner(f, 1)), solver.label_id(mesh.corner(f, 2))};
+    auto before = [&](std::size_t a, std::size_t b) { return (d[a] < d[b]) | ((d[a] == d[b]) & (l[a] < l[b])); };
+    const std::size_t first = static_cast<std::size_t>(before(1, 0));
+    const std::size_t reference = first + (2 - first) * static_cast<std::size_t>(before(2, first));
+    const Vec3& x = origin[l[reference]];
+    const Vec3& toward = left[l[reference]];
+    const auto centroid = mesh.face_centroid(f);
     double s = 0;
-    for (std::size_t k = 0; k < 3; ++k) s += left[i][k] * ((a[k] + b[k] + c[k]) / 3 - origin[i][k]);
-    return s > 0 ? 0 : 1;
+    for (std::size_t k = 0; k < 3; ++k) s += toward[k] * (static_cast<double>(centroid[k]) - x[k]);
+    return static_cast<std::size_t>(!(s > 0));
   }
 };
 
@@ -2054,7 +2226,9 @@ void path_region_faces(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Sca
     work.sides.prepare(mesh, work.path);
   }
   solver.run_ids(work.path.data(), work.path.size(), width, oriented ? work.labels.data() : nullptr);
-  auto emit = [&](id f, Scalar to_path) { visit(f, to_path, oriented ? work.sides.side(mesh, solver, f) : std::size_t{0}); };
+  auto emit = [&](id f, const Scalar* d) {
+    visit(f, face_mean(d[0], d[1], d[2]), oriented ? work.sides.side(mesh, solver, f, d) : std::size_t{0});
+  };
   // Faces whose corners are all settled are final now; the others wait in `candidates`.
   // Such a face's unsettled corner c (distance > w) matters only if the face could still
   // have mean <= w: then d(c) <= 3w - (the other corners), and d(c) <= d(x) + |xc| for each
@@ -2076,7 +2250,8 @@ void path_region_faces(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Sca
     const Scalar d0 = solver.distance_id(c0), d1 = solver.distance_id(c1), d2 = solver.distance_id(c2);
     const Scalar mean = face_mean(d0, d1, d2);
     if (mean < infinity<Scalar>()) {  // every corner settled: final
-      if (mean <= width) emit(f, mean);
+      const Scalar d[3] = {d0, d1, d2};
+      if (mean <= width) emit(f, d);
       continue;
     }
     Scalar known = 0, unsettled = 0;
@@ -2099,9 +2274,8 @@ void path_region_faces(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Sca
   }
   if (reach > width) solver.extend(reach);
   for (const id f : candidates) {
-    const Scalar mean = face_mean(solver.distance_id(mesh.corner(f, 0)), solver.distance_id(mesh.corner(f, 1)),
-                                  solver.distance_id(mesh.corner(f, 2)));
-    if (mean <= width) emit(f, mean);
+    const Scalar d[3] = {solver.distance_id(mesh.corner(f, 0)), solver.distance_id(mesh.corner(f, 1)), solver.distance_id(mesh.corner(f, 2))};
+    if (face_mean(d[0], d[1], d[2]) <= width) emit(f, d);
   }
 }
 

@@ -22,6 +22,7 @@ option(BILATERAL_MAP_BUILD_BENCHMARKS "Build the benchmark suite (needs libbench
 option(BILATERAL_MAP_INSTALL "Generate the install target" ${_bm_top_level})
 option(BILATERAL_MAP_NO_EXCEPTIONS "Build tests and examples with -fno-exceptions -fno-rtti" OFF)
 option(BILATERAL_MAP_BUILD_FUZZERS "Build the libFuzzer targets (clang)" OFF)
+option(BILATERAL_MAP_BUILD_PYTHON "Build the Python module (needs pybind11-dev, python3-dev)" OFF)
 
 include(GNUInstallDirs)
 find_package(Threads REQUIRED)
@@ -68,6 +69,10 @@ endif()
 
 if(BILATERAL_MAP_BUILD_FUZZERS)
   add_subdirectory(fuzz)
+endif()
+
+if(BILATERAL_MAP_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(BILATERAL_MAP_INSTALL)

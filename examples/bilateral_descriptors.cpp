@@ -43,6 +43,7 @@ static const char* const usage =
     "  --graph G        distances on the mesh edges (default), or with unfolded arcs: unfolded\n"
     "                   (one ring) or strips (up to 3 edges crossed)\n"
     "  --repair         drop faces on non-manifold edges and weld coincident vertices\n"
+    "  --exact          print %.17g, which reads back as the same double, instead of %.9g\n"
     "  -o, --output F   write the maps to F instead of standard output\n";
 
 int main(int argc, char** argv) {
@@ -53,6 +54,7 @@ int main(int argc, char** argv) {
   bm::BatchOptions batch;
   cli::Loading loading;
   std::string output;
+  bool exact = false;
   cli::Arguments args(argc, argv, "bilateral_descriptors");
   while (args.next()) {
     cli::Flag flag = args.descriptor(options);
@@ -67,6 +69,8 @@ int main(int argc, char** argv) {
       return 0;
     } else if (args.is("--points")) {
       if (!args.value(v) || !cli::parse_list(v, points)) return args.usage_error("--points needs a list like 3,17,42");
+    } else if (args.is("--exact")) {
+      exact = true;
     } else if (args.is("--features")) {
       if (!args.size_value(features) || features < 2) return args.usage_error("--features needs an integer >= 2");
     } else if (args.is_option()) {
@@ -102,7 +106,7 @@ int main(int argc, char** argv) {
     line = std::to_string(points[i]) + " " + std::to_string(points[j]);
     if (maps->states[k] == bm::MapState::defined) {
       for (std::size_t b = 0; b < maps->bins; ++b) {
-        std::snprintf(number, sizeof number, " %.9g", maps->descriptor(k)[b]);
+        std::snprintf(number, sizeof number, exact ? " %.17g" : " %.9g", maps->descriptor(k)[b]);
         line += number;
       }
     }

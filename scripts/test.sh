@@ -4,12 +4,16 @@
 #        consumers, command-line contract, and the TOSCA reference check when the data is there)
 #   3.   the suite under clang's AddressSanitizer + UndefinedBehaviorSanitizer
 #   4.   tests and examples built with -fno-exceptions -fno-rtti (g++)
-#   5.   each libFuzzer target for a short smoke time (FUZZ_SECONDS, default 10)
+#   5.   the Python module: installed by pip into a virtual environment (Debian's python3, with
+#        its packages) and tested with pytest from the repository root; the g++ suite also
+#        builds it through CMake and runs the same tests
+#   6.   each libFuzzer target for a short smoke time (FUZZ_SECONDS, default 10)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 need=()
-for pkg in cmake g++ clang libclang-rt-14-dev doctest-dev; do
+for pkg in cmake g++ clang libclang-rt-14-dev doctest-dev python3 python3-dev python3-venv python3-pip python3-setuptools \
+           python3-wheel python3-numpy python3-pytest pybind11-dev python3-pybind11; do
   dpkg -s "$pkg" >/dev/null 2>&1 || need+=("$pkg")
 done
 if [ ${#need[@]} -gt 0 ]; then
@@ -32,11 +36,17 @@ suite() {  # suite NAME CXX [cmake args...]
   ctest --test-dir "build-test-$name" --output-on-failure --no-tests=error -j "$jobs"
 }
 
-suite gcc g++ -DCMAKE_BUILD_TYPE=RelWithDebInfo
+python=/usr/bin/python3  # Debian's interpreter, whatever python3 comes first on PATH
+suite gcc g++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBILATERAL_MAP_BUILD_PYTHON=ON -DPython_EXECUTABLE="$python"
 suite clang clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo
 sanitize="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 suite sanitizers clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS="$sanitize" \
       -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined"
 suite no-exceptions g++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBILATERAL_MAP_NO_EXCEPTIONS=ON
+echo "== python (pip install into a virtual environment, pytest from the repository root)"
+rm -rf build-test-python
+"$python" -m venv --system-site-packages build-test-python/venv
+build-test-python/venv/bin/pip install --no-build-isolation --no-index -q .
+BILATERAL_MAP_TOOLS=build-test-gcc/examples build-test-python/venv/bin/python -m pytest -q -p no:cacheprovider
 echo "== fuzz smoke"
 scripts/fuzz.sh "${FUZZ_SECONDS:-10}"

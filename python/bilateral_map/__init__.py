@@ -1,0 +1,55 @@
+"""Bilateral maps for partial shape matching, from the bilateral_map C++ header.
+
+van Kaick, Zhang, Hamarneh: "Bilateral Maps for Partial Matching", Computer Graphics Forum
+2013. Meshes, fields and maps are NumPy arrays in and out; every call that computes releases
+the GIL. Errors raise ValueError with the library's message (RuntimeError when a progress
+callback cancels).
+
+    import numpy as np, bilateral_map as bm
+    mesh = bm.Mesh(vertices, faces)                     # (n, 3) float, (m, 3) int
+    fields = bm.farthest_point_fields(mesh, 50)
+    maps = bm.bilateral_maps(mesh, fields, bm.DescriptorOptions.oriented())
+    matches = bm.vote_correspondence(maps_a, maps_b)    # (k, 3): a, b, votes
+"""
+
+from ._core import (
+    DescriptorOptions,
+    Fields,
+    MapSet,
+    Mesh,
+    __version__,
+    bilateral_map,
+    bilateral_maps,
+    bilateral_region,
+    farthest_point_fields,
+    geodesic_distances,
+    geodesic_fields,
+    geodesic_maps,
+    nearest_correspondence,
+    rank_collection,
+    retrieval_signature,
+    set_distance,
+    shortest_path,
+    vote_correspondence,
+)
+
+__all__ = [
+    "DescriptorOptions",
+    "Fields",
+    "MapSet",
+    "Mesh",
+    "__version__",
+    "bilateral_map",
+    "bilateral_maps",
+    "bilateral_region",
+    "farthest_point_fields",
+    "geodesic_distances",
+    "geodesic_fields",
+    "geodesic_maps",
+    "nearest_correspondence",
+    "rank_collection",
+    "retrieval_signature",
+    "set_distance",
+    "shortest_path",
+    "vote_correspondence",
+]

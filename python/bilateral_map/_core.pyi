@@ -1,0 +1,163 @@
+"""Type stubs for bilateral_map._core (the pybind11 module built from bilateral_map.hpp)."""
+
+from typing import Callable, Optional, Sequence, Tuple
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+Progress = Optional[Callable[[int, int], Optional[bool]]]
+"""Called with (done, total) from the calling thread; returning False cancels (RuntimeError)."""
+
+class DescriptorOptions:
+    """Map options. The defaults are the paper's layout; sides=2 needs region='path'."""
+
+    bins: int
+    """Bins along the path: intervals of d_p over [0, delta]."""
+    theta: float
+    """Path region width, relative to delta."""
+    region: str
+    """'path' or 'fuzzy'."""
+    tau: float
+    """Fuzzy region threshold, relative to delta."""
+    sides: int
+    """1, or 2: left and right of the directed path p -> q."""
+    across: int
+    """Bins of distance to the path (fuzzy region: of the excess)."""
+    def __init__(
+        self, bins: int = 20, theta: float = 0.3, region: str = "path", tau: float = 0.3, sides: int = 1, across: int = 1
+    ) -> None: ...
+    @staticmethod
+    def paper() -> DescriptorOptions:
+        """The paper's layout (the defaults): 20 bins, theta 0.3."""
+    @staticmethod
+    def oriented() -> DescriptorOptions:
+        """20 along x 2 sides x 2 across, theta 0.5: tells left from right."""
+    def size(self) -> int:
+        """Values per map: bins x sides x across."""
+
+class Mesh:
+    """A triangle mesh built once from NumPy arrays, then shared by every query.
+
+    vertices: (n, 3) float32 or float64 (rows may be strided: read in place).
+    faces: (m, 3) of any integer type, 0-based.
+    non_manifold: 'reject' (an error naming the edge) or 'drop_faces'.
+    orientation: 'outward' (components turned to face out) or 'consistent'.
+    graph: 'edges', 'unfolded' or 'strips' (distances with unfolded arcs; strip_depth 2..8).
+    """
+
+    def __init__(
+        self,
+        vertices: npt.ArrayLike,
+        faces: npt.ArrayLike,
+        non_manifold: str = "reject",
+        weld: bool = False,
+        weld_distance: float = 0.0,
+        orientation: str = "outward",
+        graph: str = "edges",
+        strip_depth: int = 3,
+    ) -> None: ...
+    @property
+    def vertex_count(self) -> int: ...
+    @property
+    def face_count(self) -> int: ...
+    @property
+    def edge_count(self) -> int: ...
+    @property
+    def component_count(self) -> int: ...
+    @property
+    def total_area(self) -> float: ...
+    @property
+    def report(self) -> dict:
+        """What the build changed or found (counts of the caller's elements)."""
+    @property
+    def faces(self) -> npt.NDArray[np.uint32]:
+        """The kept faces, oriented, as (face_count, 3) vertex ids."""
+    @property
+    def face_areas(self) -> npt.NDArray[np.float64]:
+        """Area of each kept face."""
+    def input_face(self, face: int) -> int:
+        """The caller's index of a kept face."""
+
+class Fields:
+    """Distance fields of feature points."""
+
+    @property
+    def sources(self) -> npt.NDArray[np.uint32]: ...
+    @property
+    def distances(self) -> npt.NDArray[np.float64]:
+        """(k, vertex_count) view; inf where unreachable."""
+    def __len__(self) -> int: ...
+    def path(self, i: int, target: int) -> npt.NDArray[np.uint32]:
+        """The shortest path from source i to target, source first (empty if unreachable)."""
+
+class MapSet:
+    """A set of descriptors."""
+
+    @property
+    def values(self) -> npt.NDArray[np.float64]:
+        """(count, size) view; defined maps sum to 1, undefined ones are zero."""
+    @property
+    def points(self) -> npt.NDArray[np.uint32]: ...
+    @property
+    def states(self) -> list[str]:
+        """'defined', 'same_point', 'unreachable' or 'empty_region' per descriptor."""
+    @property
+    def defined(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def pairs(self) -> npt.NDArray[np.int64]:
+        """(count, 2) feature indices (i, j) of each map (pairwise sets)."""
+    pairwise: bool
+    size: int
+    sides: int
+    across: int
+    def __len__(self) -> int: ...
+
+def geodesic_distances(mesh: Mesh, sources: Sequence[int], bound: float = ...) -> npt.NDArray[np.float64]:
+    """Distances from the nearest source to every vertex (inf: unreachable or beyond the bound)."""
+
+def shortest_path(mesh: Mesh, source: int, target: int) -> npt.NDArray[np.uint32]:
+    """Vertex ids from source to target (empty if unreachable)."""
+
+def farthest_point_fields(mesh: Mesh, count: int, seed: int = -1, threads: int = 1, progress: Progress = None) -> Fields:
+    """Geodesic farthest-point sampling; the fields it computes are kept."""
+
+def geodesic_fields(mesh: Mesh, points: Sequence[int], threads: int = 1, progress: Progress = None) -> Fields:
+    """The distance fields of your own points."""
+
+def bilateral_map(mesh: Mesh, p: int, q: int, options: DescriptorOptions = ...) -> Tuple[npt.NDArray[np.float64], str]:
+    """The map of the ordered pair (p, q): (values, state)."""
+
+def bilateral_region(mesh: Mesh, p: int, q: int, options: DescriptorOptions = ...) -> dict:
+    """The region of (p, q): {'faces', 'bins', 'path', 'delta', 'state'}."""
+
+def bilateral_maps(
+    mesh: Mesh,
+    fields: Fields,
+    options: DescriptorOptions = ...,
+    threads: int = 1,
+    progress: Progress = None,
+    face_property: Optional[npt.ArrayLike] = None,
+) -> MapSet:
+    """All n(n-1) maps of the fields' sources, row by row; face_property (one value per input face) replaces area."""
+
+def geodesic_maps(mesh: Mesh, fields: Fields, scale: float, bins: int = 20, radius_reference: float = 0.0) -> MapSet:
+    """The paper's single-point baseline: bins of d_p out to scale x the largest distance."""
+
+def vote_correspondence(a: MapSet, b: MapSet, threads: int = 1) -> npt.NDArray[np.int64]:
+    """Matches by voting (paper 4.1), best first: (k, 3) array of a, b, votes."""
+
+def nearest_correspondence(a: MapSet, b: MapSet) -> Tuple[npt.NDArray[np.int64], npt.NDArray[np.float64]]:
+    """The single-point baseline: ((k, 2) array of a, b; distances), nearest first."""
+
+def retrieval_signature(mesh: Mesh, points: int = 20, options: DescriptorOptions = ..., threads: int = 1) -> MapSet:
+    """The maps of `points` farthest-point samples (paper 4.2)."""
+
+def set_distance(a: MapSet, b: MapSet) -> float:
+    """Eq. (5): nearest-map distances summed both ways (inf if a side has no defined map)."""
+
+def rank_collection(
+    query: MapSet, collection: Sequence[MapSet], threads: int = 1
+) -> Tuple[npt.NDArray[np.int64], npt.NDArray[np.float64]]:
+    """The collection by increasing set distance to the query: (indices, distances)."""

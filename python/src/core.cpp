@@ -1,0 +1,533 @@
+// bilateral_map._core - the header as a NumPy module (pybind11).
+//
+// Meshes are Mesh<double, std::uint32_t>. Vertices come in as (n, 3) float32 or float64
+// arrays and are read in place (rows may be strided); faces as (m, 3) arrays of any integer
+// type (uint32 rows are read in place, other types are checked and converted). Results are
+// NumPy arrays; the large ones (fields, maps) are views on the C++ object that owns them.
+// Every call that computes releases the GIL; the progress callback takes it back to run.
+// Errors raise ValueError with the header's message (RuntimeError when cancelled).
+
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <bilateral_map/bilateral_map.hpp>
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace py = pybind11;
+namespace bm = bilateral_map;
+
+namespace {
+
+using Mesh = bm::Mesh<double, std::uint32_t>;
+using Fields = bm::GeodesicFields<double, std::uint32_t>;
+using MapSet = bm::MapSet<double, std::uint32_t>;
+using Match = bm::Match<double, std::uint32_t>;
+
+// ---- errors
+
+// A progress callback's own exception, kept while the C++ side unwinds by cancelling.
+struct Progress {
+  py::object callback;
+  std::exception_ptr error;
+};
+
+[[noreturn]] void raise(const bm::Status& status) {
+  if (status.code() == bm::Error::cancelled) throw std::runtime_error(status.message());
+  throw py::value_error(status.message());
+}
+
+template <class T>
+T value_or_raise(bm::Result<T>&& result, Progress* progress = nullptr) {
+  if (progress != nullptr && progress->error) std::rethrow_exception(progress->error);
+  if (!result) raise(result.status());
+  return std::move(*result);
+}
+
+// BatchOptions whose progress callback runs the Python one under the GIL; an exception in
+// it cancels the work and is raised again afterwards.
+bm::BatchOptions batch_options(unsigned threads, Progress& progress) {
+  bm::BatchOptions batch;
+  batch.threads = threads;
+  if (!progress.callback.is_none()) {
+    batch.progress = [&progress](std::size_t done, std::size_t total) {
+      py::gil_scoped_acquire gil;
+      try {
+        py::object answer = progress.callback(done, total);
+        return answer.is_none() || answer.cast<bool>();
+      } catch (...) {
+        progress.error = std::current_exception();
+        return false;
+      }
+    };
+  }
+  return batch;
+}
+
+// Runs the C++ side without the GIL; returns what it returns.
+template <class Work>
+auto without_gil(Work&& work) {
+  py::gil_scoped_release release;
+  return work();
+}
+
+// ---- arrays in
+
+// Vertices: an (n, 3) float32 or float64 array. Rows whose three coordinates are adjacent are
+// read in place through the header's strided build; anything else is copied first.
+template <class Scalar>
+bm::Result<Mesh> build_from(const py::array& vertices, const std::uint32_t* faces, std::size_t face_values,
+                            const bm::BuildOptions& options) {
+  auto array = py::array_t<Scalar>::ensure(vertices);
+  if (array.strides(1) != static_cast<py::ssize_t>(sizeof(Scalar))) {
+    array = py::array_t<Scalar, py::array::c_style | py::array::forcecast>::ensure(vertices);
+  }
+  const auto* base = static_cast<const Scalar*>(array.data());
+  const std::size_t n = static_cast<std::size_t>(array.shape(0));
+  const std::size_t stride = n > 1 ? static_cast<std::size_t>(array.strides(0)) : 3 * sizeof(Scalar);
+  return without_gil([&] { return Mesh::build_strided(base, n, stride, faces, face_values, options); });
+}
+
+void require_rows_of_three(const py::array& a, const char* name) {
+  if (a.ndim() != 2 || a.shape(1) != 3) {
+    std::string shape = "(";
+    for (py::ssize_t k = 0; k < a.ndim(); ++k) shape += (k ? ", " : "") + std::to_string(a.shape(k));
+    throw py::value_error(std::string(name) + " must have shape (n, 3), got " + shape + (a.ndim() == 1 ? ",)" : ")"));
+  }
+}
+
+// Faces: (m, 3) of any integer type; uint32 C-contiguous arrays are read in place.
+std::vector<std::uint32_t> faces_as_uint32(const py::array& faces, py::array_t<std::uint32_t>& in_place) {
+  require_rows_of_three(faces, "faces");
+  if (faces.dtype().kind() != 'i' && faces.dtype().kind() != 'u') {
+    throw py::value_error("faces must be an integer array, got dtype " + std::string(py::str(faces.dtype())));
+  }
+  if (py::isinstance<py::array_t<std::uint32_t, py::array::c_style>>(faces)) {
+    in_place = faces.cast<py::array_t<std::uint32_t, py::array::c_style>>();
+    return {};
+  }
+  auto checked = [&](auto value, py::ssize_t i) {
+    const bool negative = value < 0;
+    if (negative || static_cast<std::uint64_t>(value) > std::uint64_t{std::numeric_limits<std::uint32_t>::max()} - 1) {
+      throw py::value_error("face " + std::to_string(i / 3) + " corner " + std::to_string(i % 3) + " refers to vertex " +
+                            std::to_string(value) + (negative ? ", which is negative" : ", beyond 32-bit vertex ids"));
+    }
+    return static_cast<std::uint32_t>(value);
+  };
+  std::vector<std::uint32_t> out(static_cast<std::size_t>(faces.size()));
+  if (faces.dtype().kind() == 'u') {
+    auto wide = py::array_t<std::uint64_t, py::array::c_style | py::array::forcecast>::ensure(faces);
+    for (py::ssize_t i = 0; i < wide.size(); ++i) out[static_cast<std::size_t>(i)] = checked(wide.data()[i], i);
+  } else {
+    auto wide = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(faces);
+    for (py::ssize_t i = 0; i < wide.size(); ++i) out[static_cast<std::size_t>(i)] = checked(wide.data()[i], i);
+  }
+  return out;
+}
+
+std::vector<std::uint32_t> vertex_list(const py::object& points, const char* name) {
+  auto array = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(points);
+  if (!array || array.ndim() != 1) throw py::value_error(std::string(name) + "s must be a 1-D sequence of vertex ids");
+  std::vector<std::uint32_t> out;
+  for (py::ssize_t i = 0; i < array.size(); ++i) {
+    const std::int64_t v = array.data()[i];
+    if (v < 0 || v > std::int64_t{std::numeric_limits<std::uint32_t>::max()} - 1) {
+      throw py::value_error(std::string(name) + " " + std::to_string(i) + " is vertex " + std::to_string(v) + ", which is out of range");
+    }
+    out.push_back(static_cast<std::uint32_t>(v));
+  }
+  return out;
+}
+
+std::uint32_t vertex_id(long long v, const char* role) {
+  if (v < 0 || v > static_cast<long long>(std::numeric_limits<std::uint32_t>::max()) - 1) {
+    throw py::value_error(std::string(role) + " vertex " + std::to_string(v) + " is out of range");
+  }
+  return static_cast<std::uint32_t>(v);
+}
+
+// ---- options from names
+
+template <class Enum>
+Enum enum_of(const std::string& name, std::initializer_list<std::pair<const char*, Enum>> choices, const char* what) {
+  std::string list;
+  for (const auto& [text, value] : choices) {
+    if (name == text) return value;
+    list += (list.empty() ? "" : ", ") + std::string(text);
+  }
+  throw py::value_error(std::string(what) + " must be one of " + list + ", got '" + name + "'");
+}
+
+bm::Region region_of(const std::string& name) {
+  return enum_of<bm::Region>(name, {{"path", bm::Region::path}, {"fuzzy", bm::Region::fuzzy}}, "region");
+}
+
+const char* state_name(bm::MapState state) { return bm::map_state_name(state); }
+
+// ---- arrays out
+
+// A read-only view of `data` owned by `owner` (kept alive as the array's base).
+template <class T>
+py::array_t<T> view(const T* data, std::vector<py::ssize_t> shape, const py::object& owner) {
+  std::vector<py::ssize_t> strides(shape.size(), static_cast<py::ssize_t>(sizeof(T)));
+  for (std::size_t k = shape.size(); k-- > 1;) strides[k - 1] = strides[k] * shape[k];
+  py::array_t<T> out(shape, strides, data, owner);
+  py::detail::array_proxy(out.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;  // the owner's results, read-only
+  return out;
+}
+
+template <class T>
+py::array_t<T> copy_of(const std::vector<T>& v) {
+  py::array_t<T> out(static_cast<py::ssize_t>(v.size()));
+  std::copy(v.begin(), v.end(), out.mutable_data());
+  return out;
+}
+
+py::dict report_of(const bm::BuildReport& r) {
+  py::dict d;
+  d["input_vertices"] = r.input_vertices;
+  d["input_faces"] = r.input_faces;
+  d["degenerate_faces_dropped"] = r.degenerate_faces_dropped;
+  d["duplicate_faces_dropped"] = r.duplicate_faces_dropped;
+  d["non_manifold_faces_dropped"] = r.non_manifold_faces_dropped;
+  d["faces_reoriented"] = r.faces_reoriented;
+  d["components_turned_outward"] = r.components_turned_outward;
+  d["vertices_welded"] = r.vertices_welded;
+  d["isolated_vertices"] = r.isolated_vertices;
+  d["boundary_edges"] = r.boundary_edges;
+  d["components"] = r.components;
+  d["unfolded_arcs"] = r.unfolded_arcs;
+  return d;
+}
+
+py::array_t<std::int64_t> matches_array(const std::vector<Match>& matches, bool votes) {
+  py::array_t<std::int64_t> out({static_cast<py::ssize_t>(matches.size()), py::ssize_t{votes ? 3 : 2}});
+  auto m = out.mutable_unchecked<2>();
+  for (std::size_t k = 0; k < matches.size(); ++k) {
+    const auto i = static_cast<py::ssize_t>(k);
+    m(i, 0) = matches[k].a;
+    m(i, 1) = matches[k].b;
+    if (votes) m(i, 2) = static_cast<std::int64_t>(matches[k].votes);
+  }
+  return out;
+}
+
+using PropertyArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+const std::vector<double>* property_of(const Mesh& mesh, const std::optional<PropertyArray>& faces, std::vector<double>& storage) {
+  if (!faces) return nullptr;
+  if (faces->ndim() != 1) throw py::value_error("face_property must be 1-D, one value per input face");
+  storage = value_or_raise(bm::face_property_from_faces(mesh, faces->data(), static_cast<std::size_t>(faces->size())));
+  return &storage;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "Bilateral maps for partial shape matching (van Kaick, Zhang, Hamarneh 2013), from the bilateral_map C++ header.";
+  m.attr("__version__") = std::to_string(BILATERAL_MAP_VERSION_MAJOR) + "." + std::to_string(BILATERAL_MAP_VERSION_MINOR) + "." +
+                          std::to_string(BILATERAL_MAP_VERSION_PATCH);
+
+  // ---- options
+  py::class_<bm::DescriptorOptions>(m, "DescriptorOptions",
+                                    "Map options: bins along the path, theta (path region width / delta), region ('path' or "
+                                    "'fuzzy'), tau (fuzzy threshold), sides (1, or 2: left and right of p->q), across (bins of "
+                                    "distance to the path).")
+      .def(py::init([](std::size_t bins, double theta, const std::string& region, double tau, std::size_t sides, std::size_t across) {
+             bm::DescriptorOptions o;
+             o.bins = bins;
+             o.theta = theta;
+             o.region = region_of(region);
+             o.tau = tau;
+             o.sides = sides;
+             o.across = across;
+             return o;
+           }),
+           py::arg("bins") = 20, py::arg("theta") = 0.3, py::arg("region") = "path", py::arg("tau") = 0.3, py::arg("sides") = 1,
+           py::arg("across") = 1)
+      .def_static("paper", &bm::DescriptorOptions::paper, "The paper's layout (the defaults): 20 bins, theta 0.3.")
+      .def_static("oriented", &bm::DescriptorOptions::oriented, "20 along x 2 sides x 2 across, theta 0.5: tells left from right.")
+      .def_readwrite("bins", &bm::DescriptorOptions::bins)
+      .def_readwrite("theta", &bm::DescriptorOptions::theta)
+      .def_property(
+          "region", [](const bm::DescriptorOptions& o) { return o.region == bm::Region::path ? "path" : "fuzzy"; },
+          [](bm::DescriptorOptions& o, const std::string& r) { o.region = region_of(r); })
+      .def_readwrite("tau", &bm::DescriptorOptions::tau)
+      .def_readwrite("sides", &bm::DescriptorOptions::sides)
+      .def_readwrite("across", &bm::DescriptorOptions::across)
+      .def("size", &bm::DescriptorOptions::size, "Values per map: bins x sides x across.")
+      .def("__repr__", [](const bm::DescriptorOptions& o) {
+        return "DescriptorOptions(bins=" + std::to_string(o.bins) + ", theta=" + std::to_string(o.theta) + ", region='" +
+               (o.region == bm::Region::path ? "path" : "fuzzy") + "', tau=" + std::to_string(o.tau) + ", sides=" + std::to_string(o.sides) +
+               ", across=" + std::to_string(o.across) + ")";
+      });
+
+  // ---- mesh
+  py::class_<Mesh, std::shared_ptr<Mesh>>(m, "Mesh", "A triangle mesh built once from NumPy arrays, then shared by every query.")
+      .def(py::init([](const py::array& vertices, const py::array& faces, const std::string& non_manifold, bool weld, double weld_distance,
+                       const std::string& orientation, const std::string& graph, std::size_t strip_depth) {
+             require_rows_of_three(vertices, "vertices");
+             if (vertices.dtype().kind() != 'f' || (vertices.dtype().itemsize() != 4 && vertices.dtype().itemsize() != 8)) {
+               throw py::value_error("vertices must be float32 or float64, got dtype " + std::string(py::str(vertices.dtype())));
+             }
+             bm::BuildOptions options;
+             options.non_manifold = enum_of<bm::NonManifoldPolicy>(
+                 non_manifold, {{"reject", bm::NonManifoldPolicy::reject}, {"drop_faces", bm::NonManifoldPolicy::drop_faces}}, "non_manifold");
+             options.weld = weld;
+             options.weld_distance = weld_distance;
+             options.orientation = enum_of<bm::Orientation>(
+                 orientation, {{"outward", bm::Orientation::outward}, {"consistent", bm::Orientation::consistent}}, "orientation");
+             options.graph = enum_of<bm::Graph>(graph, {{"edges", bm::Graph::edges}, {"unfolded", bm::Graph::unfolded}, {"strips", bm::Graph::strips}},
+                                                "graph");
+             options.strip_depth = strip_depth;
+             py::array_t<std::uint32_t> in_place;
+             const std::vector<std::uint32_t> converted = faces_as_uint32(faces, in_place);
+             const std::uint32_t* index = converted.empty() ? (in_place ? in_place.data() : nullptr) : converted.data();
+             const std::size_t count = static_cast<std::size_t>(3 * faces.shape(0));
+             auto mesh = vertices.dtype().itemsize() == 4 ? build_from<float>(vertices, index, count, options)
+                                                         : build_from<double>(vertices, index, count, options);
+             return std::make_shared<Mesh>(value_or_raise(std::move(mesh)));
+           }),
+           py::arg("vertices"), py::arg("faces"), py::arg("non_manifold") = "reject", py::arg("weld") = false, py::arg("weld_distance") = 0.0,
+           py::arg("orientation") = "outward", py::arg("graph") = "edges", py::arg("strip_depth") = 3)
+      .def_property_readonly("vertex_count", &Mesh::vertex_count)
+      .def_property_readonly("face_count", &Mesh::face_count)
+      .def_property_readonly("edge_count", &Mesh::edge_count)
+      .def_property_readonly("component_count", &Mesh::component_count)
+      .def_property_readonly("total_area", &Mesh::total_area)
+      .def_property_readonly("report", [](const Mesh& mesh) { return report_of(mesh.report()); }, "What the build changed or found.")
+      .def_property_readonly(
+          "faces",
+          [](const Mesh& mesh) {
+            py::array_t<std::uint32_t> out({static_cast<py::ssize_t>(mesh.face_count()), py::ssize_t{3}});
+            auto f = out.mutable_unchecked<2>();
+            for (std::size_t k = 0; k < mesh.face_count(); ++k) {
+              const auto t = mesh.face_vertices(k);
+              for (py::ssize_t c = 0; c < 3; ++c) f(static_cast<py::ssize_t>(k), c) = t[static_cast<std::size_t>(c)];
+            }
+            return out;
+          },
+          "The kept faces, oriented, as (face_count, 3) vertex ids.")
+      .def_property_readonly(
+          "face_areas", [](const Mesh& mesh) { return copy_of(mesh.face_areas()); }, "Area of each kept face.")
+      .def(
+          "input_face",
+          [](const Mesh& mesh, std::size_t f) {
+            if (f >= mesh.face_count()) throw py::value_error("face " + std::to_string(f) + " is out of range");
+            return mesh.input_face(f);
+          },
+          py::arg("face"), "The caller's index of a kept face.");
+
+  // ---- fields
+  py::class_<Fields, std::shared_ptr<Fields>>(m, "Fields", "Distance fields of feature points: distances (k, vertex_count), sources, paths.")
+      .def_property_readonly("sources", [](const Fields& f) { return copy_of(f.sources); })
+      .def_property_readonly("distances",
+                             [](const std::shared_ptr<Fields>& f) {
+                               return view(f->vertex_distance.data(), {static_cast<py::ssize_t>(f->size()), static_cast<py::ssize_t>(f->vertex_count)},
+                                           py::cast(f));
+                             })
+      .def("__len__", &Fields::size)
+      .def(
+          "path",
+          [](const Fields& f, std::size_t i, long long target) {
+            if (i >= f.size()) throw py::value_error("field " + std::to_string(i) + " is out of range: there are " + std::to_string(f.size()));
+            const std::uint32_t t = vertex_id(target, "target");
+            if (t >= f.vertex_count) throw py::value_error("target vertex " + std::to_string(t) + " is out of range");
+            return copy_of(f.path(i, t));
+          },
+          py::arg("i"), py::arg("target"), "The shortest path from source i to target, source first (empty if unreachable).");
+
+  // ---- map sets
+  py::class_<MapSet, std::shared_ptr<MapSet>>(m, "MapSet", "A set of descriptors: values (count, size), states, and for pairwise sets the pairs.")
+      .def_property_readonly("values",
+                             [](const std::shared_ptr<MapSet>& s) {
+                               return view(s->values.data(), {static_cast<py::ssize_t>(s->descriptor_count()), static_cast<py::ssize_t>(s->bins)},
+                                           py::cast(s));
+                             })
+      .def_property_readonly("points", [](const MapSet& s) { return copy_of(s.points); })
+      .def_property_readonly("states",
+                             [](const MapSet& s) {
+                               py::list out;
+                               for (const auto state : s.states) out.append(state_name(state));
+                               return out;
+                             })
+      .def_property_readonly("defined",
+                             [](const MapSet& s) {
+                               py::array_t<bool> out(static_cast<py::ssize_t>(s.states.size()));
+                               for (std::size_t k = 0; k < s.states.size(); ++k) out.mutable_data()[k] = s.states[k] == bm::MapState::defined;
+                               return out;
+                             })
+      .def_property_readonly("pairs",
+                             [](const MapSet& s) {
+                               if (!s.pairwise) throw py::value_error("single-point map sets have no pairs");
+                               py::array_t<std::int64_t> out({static_cast<py::ssize_t>(s.descriptor_count()), py::ssize_t{2}});
+                               auto p = out.mutable_unchecked<2>();
+                               for (std::size_t k = 0; k < s.descriptor_count(); ++k) {
+                                 const auto [i, j] = s.pair_of(k);
+                                 p(static_cast<py::ssize_t>(k), 0) = static_cast<std::int64_t>(i);
+                                 p(static_cast<py::ssize_t>(k), 1) = static_cast<std::int64_t>(j);
+                               }
+                               return out;
+                             })
+      .def_readonly("pairwise", &MapSet::pairwise)
+      .def_readonly("size", &MapSet::bins)
+      .def_readonly("sides", &MapSet::sides)
+      .def_readonly("across", &MapSet::across)
+      .def("__len__", &MapSet::descriptor_count);
+
+  // ---- geodesics and sampling
+  m.def(
+      "geodesic_distances",
+      [](const Mesh& mesh, const py::object& sources, double bound) {
+        const auto ids = vertex_list(sources, "source");
+        auto d = without_gil([&] { return bm::geodesic_distances(mesh, ids, bound); });
+        return copy_of(value_or_raise(std::move(d)));
+      },
+      py::arg("mesh"), py::arg("sources"), py::arg("bound") = std::numeric_limits<double>::infinity(),
+      "Distances from the nearest source to every vertex (inf: unreachable or beyond the bound).");
+  m.def(
+      "shortest_path",
+      [](const Mesh& mesh, long long source, long long target) {
+        const std::uint32_t s = vertex_id(source, "source"), t = vertex_id(target, "target");
+        auto path = without_gil([&] { return bm::shortest_path(mesh, s, t); });
+        return copy_of(value_or_raise(std::move(path)));
+      },
+      py::arg("mesh"), py::arg("source"), py::arg("target"), "Vertex ids from source to target (empty if unreachable).");
+  m.def(
+      "farthest_point_fields",
+      [](const Mesh& mesh, std::size_t count, long long seed, unsigned threads, const py::object& progress) {
+        Progress p{progress, nullptr};
+        bm::SamplingOptions options;
+        options.seed = seed;
+        options.batch = batch_options(threads, p);
+        auto fields = without_gil([&] { return bm::farthest_point_fields(mesh, count, options); });
+        return std::make_shared<Fields>(value_or_raise(std::move(fields), &p));
+      },
+      py::arg("mesh"), py::arg("count"), py::arg("seed") = -1, py::arg("threads") = 1, py::arg("progress") = py::none(),
+      "Geodesic farthest-point sampling; the fields it computes are kept.");
+  m.def(
+      "geodesic_fields",
+      [](const Mesh& mesh, const py::object& points, unsigned threads, const py::object& progress) {
+        const auto ids = vertex_list(points, "point");
+        Progress p{progress, nullptr};
+        const bm::BatchOptions batch = batch_options(threads, p);
+        auto fields = without_gil([&] { return bm::geodesic_fields(mesh, ids, batch); });
+        return std::make_shared<Fields>(value_or_raise(std::move(fields), &p));
+      },
+      py::arg("mesh"), py::arg("points"), py::arg("threads") = 1, py::arg("progress") = py::none(),
+      "The distance fields of your own points.");
+
+  // ---- maps
+  m.def(
+      "bilateral_map",
+      [](const Mesh& mesh, long long p, long long q, const bm::DescriptorOptions& options) {
+        const std::uint32_t a = vertex_id(p, "p"), b = vertex_id(q, "q");
+        auto map = without_gil([&] { return bm::bilateral_map(mesh, a, b, options); });
+        auto d = value_or_raise(std::move(map));
+        return py::make_tuple(copy_of(d.bins), state_name(d.state));
+      },
+      py::arg("mesh"), py::arg("p"), py::arg("q"), py::arg("options") = bm::DescriptorOptions{},
+      "The map of the ordered pair (p, q): (values, state).");
+  m.def(
+      "bilateral_region",
+      [](const Mesh& mesh, long long p, long long q, const bm::DescriptorOptions& options) {
+        const std::uint32_t a = vertex_id(p, "p"), b = vertex_id(q, "q");
+        auto roi = without_gil([&] { return bm::bilateral_region(mesh, a, b, options); });
+        auto r = value_or_raise(std::move(roi));
+        py::dict out;
+        out["state"] = state_name(r.state);
+        out["delta"] = r.delta;
+        out["path"] = copy_of(r.path);
+        out["faces"] = copy_of(r.faces);
+        out["bins"] = copy_of(r.face_bins);
+        return out;
+      },
+      py::arg("mesh"), py::arg("p"), py::arg("q"), py::arg("options") = bm::DescriptorOptions{},
+      "The region of interest of (p, q): its faces (mesh face ids) with the bin of each, the path, delta, state.");
+  m.def(
+      "bilateral_maps",
+      [](const Mesh& mesh, const Fields& fields, const bm::DescriptorOptions& options, unsigned threads, const py::object& progress,
+         const std::optional<py::array_t<double, py::array::c_style | py::array::forcecast>>& face_property) {
+        std::vector<double> storage;
+        const std::vector<double>* property = property_of(mesh, face_property, storage);
+        Progress p{progress, nullptr};
+        const bm::BatchOptions batch = batch_options(threads, p);
+        auto maps = without_gil([&] { return bm::bilateral_maps(mesh, fields, options, batch, property); });
+        return std::make_shared<MapSet>(value_or_raise(std::move(maps), &p));
+      },
+      py::arg("mesh"), py::arg("fields"), py::arg("options") = bm::DescriptorOptions{}, py::arg("threads") = 1, py::arg("progress") = py::none(),
+      py::arg("face_property") = py::none(),
+      "All n(n-1) maps of the fields' sources, row by row (pairs gives (i, j) of each).");
+  m.def(
+      "geodesic_maps",
+      [](const Mesh& mesh, const Fields& fields, double scale, std::size_t bins, double radius_reference) {
+        auto maps = without_gil([&] { return bm::geodesic_maps(mesh, fields, scale, bins, radius_reference); });
+        return std::make_shared<MapSet>(value_or_raise(std::move(maps)));
+      },
+      py::arg("mesh"), py::arg("fields"), py::arg("scale"), py::arg("bins") = 20, py::arg("radius_reference") = 0.0,
+      "The paper's single-point baseline: bins of d_p out to scale x the largest distance.");
+
+  // ---- matching and retrieval
+  m.def(
+      "vote_correspondence",
+      [](const MapSet& a, const MapSet& b, unsigned threads) {
+        Progress p{py::none(), nullptr};
+        const bm::BatchOptions batch = batch_options(threads, p);
+        auto matches = without_gil([&] { return bm::vote_correspondence(a, b, batch); });
+        return matches_array(value_or_raise(std::move(matches)), true);
+      },
+      py::arg("a"), py::arg("b"), py::arg("threads") = 1, "Matches by voting (paper 4.1), best first: (k, 3) array of a, b, votes.");
+  m.def(
+      "nearest_correspondence",
+      [](const MapSet& a, const MapSet& b) {
+        auto matches = without_gil([&] { return bm::nearest_correspondence(a, b); });
+        auto found = value_or_raise(std::move(matches));
+        std::vector<double> distance;
+        for (const auto& match : found) distance.push_back(match.distance);
+        return py::make_tuple(matches_array(found, false), copy_of(distance));
+      },
+      py::arg("a"), py::arg("b"), "The single-point baseline: ((k, 2) array of a, b; distances), nearest first.");
+  m.def(
+      "retrieval_signature",
+      [](const Mesh& mesh, std::size_t points, const bm::DescriptorOptions& options, unsigned threads) {
+        Progress p{py::none(), nullptr};
+        const bm::BatchOptions batch = batch_options(threads, p);
+        auto signature = without_gil([&] { return bm::retrieval_signature(mesh, points, options, batch); });
+        return std::make_shared<MapSet>(value_or_raise(std::move(signature)));
+      },
+      py::arg("mesh"), py::arg("points") = 20, py::arg("options") = bm::DescriptorOptions{}, py::arg("threads") = 1,
+      "The maps of `points` farthest-point samples (paper 4.2).");
+  m.def(
+      "set_distance",
+      [](const MapSet& a, const MapSet& b) {
+        auto d = without_gil([&] { return bm::set_distance(a, b); });
+                return value_or_raise(std::move(d));
+      },
+      py::arg("a"), py::arg("b"), "Eq. (5): the nearest-map distances summed both ways (inf if a side has no defined map).");
+  m.def(
+      "rank_collection",
+      [](const MapSet& query, const std::vector<std::shared_ptr<MapSet>>& collection, unsigned threads) {
+        std::vector<MapSet> sets;
+        for (const auto& s : collection) sets.push_back(*s);
+        Progress p{py::none(), nullptr};
+        const bm::BatchOptions batch = batch_options(threads, p);
+        auto ranked = without_gil([&] { return bm::rank_collection(query, sets, batch); });
+        auto r = value_or_raise(std::move(ranked));
+        std::vector<std::int64_t> index;
+        std::vector<double> distance;
+        for (const auto& [i, d] : r) {
+          index.push_back(static_cast<std::int64_t>(i));
+          distance.push_back(d);
+        }
+        return py::make_tuple(copy_of(index), copy_of(distance));
+      },
+      py::arg("query"), py::arg("collection"), py::arg("threads") = 1,
+      "The collection by increasing set distance to the query: (indices, distances).");
+}

@@ -73,16 +73,20 @@ int main(int argc, char** argv) {
   std::map<std::pair<std::string, std::string>, std::vector<std::array<double, 3>>> by;
   for (const auto& r : curves) by[{r[0], r[1]}].push_back({number(r[2]), number(r[3]), number(r[4])});
   const std::vector<std::pair<std::string, svg::Color>> methods = {
-      {"bilateral-path", {0.8, 0.1, 0.1}},     {"bilateral-fuzzy", {0.95, 0.55, 0.1}}, {"geodesic-20", {0.55, 0.75, 0.95}},
-      {"geodesic-40", {0.35, 0.6, 0.9}},       {"geodesic-60", {0.15, 0.4, 0.8}},      {"geodesic-80", {0.1, 0.25, 0.6}},
-      {"geodesic-100", {0.05, 0.1, 0.35}}};
+      {"bilateral-path", {0.8, 0.1, 0.1}},        {"bilateral-fuzzy", {0.95, 0.55, 0.1}},      {"bilateral-path-strips", {0.6, 0.3, 0.6}},
+      {"bilateral-oriented", {0.1, 0.6, 0.2}},    {"bilateral-oriented-strips", {0.0, 0.35, 0.1}}, {"geodesic-40", {0.35, 0.6, 0.9}},
+      {"geodesic-60", {0.15, 0.4, 0.8}},          {"geodesic-100", {0.05, 0.1, 0.35}}};
   const std::vector<std::pair<std::string, std::string>> panels = {
       {"complete", "complete pairs"}, {"cut40", "A cut by 40%"}, {"cut60", "A cut by 60%"}, {"holes", "A with holes"}};
-  svg::Canvas canvas(1100, 830);
+  svg::Canvas canvas(1100, 836);
   canvas.text(550, 22, "Correspondence error on TOSCA (paper Figure 11): share of matches below each error, top 50%", 15, "middle", true);
-  std::vector<svg::Series> legend;
-  for (const auto& [method, color] : methods) legend.push_back({method, color, method.rfind("geodesic", 0) == 0 ? "5,3" : "", {}});
-  svg::legend_row(canvas, 70, 46, legend, 140);
+  std::vector<svg::Series> legend[2];  // bilateral maps, then the geodesic baseline
+  for (const auto& [method, color] : methods) {
+    const bool geodesic = method.rfind("geodesic", 0) == 0;
+    legend[geodesic].push_back({method, color, geodesic ? "5,3" : "", {}});
+  }
+  svg::legend_row(canvas, 30, 40, legend[0], 210);
+  svg::legend_row(canvas, 30, 56, legend[1], 210);
   for (std::size_t p = 0; p < panels.size(); ++p) {
     for (int flips = 0; flips < 2; ++flips) {
       std::vector<svg::Series> series;
@@ -91,7 +95,7 @@ int main(int argc, char** argv) {
         for (const auto& row : by[{panels[p].first, method}]) s.points.push_back({row[0], flips ? row[2] : row[1]});
         series.push_back(s);
       }
-      const double x = flips * 550.0, y = 60 + 190.0 * static_cast<double>(p);
+      const double x = flips * 550.0, y = 66 + 190.0 * static_cast<double>(p);
       svg::plot(canvas, x, y, 540, 185, series, 0.25, 1.0, panels[p].second + (flips ? ", symmetric flips accepted" : ""),
                 p + 1 == panels.size() ? "error (geodesic distance / sqrt(area))" : "", "", 5, true, false);
     }

@@ -70,7 +70,7 @@ std::map<std::pair<std::uint32_t, std::uint32_t>, double> one_ring_diagonals(con
   std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> opposite;  // directed edge -> third corner
   for (std::size_t f = 0; f < mesh.face_count(); ++f) {
     const auto t = mesh.face_vertices(f);
-    for (int k = 0; k < 3; ++k) opposite[{t[k], t[(k + 1) % 3]}] = t[(k + 2) % 3];
+    for (std::size_t k = 0; k < 3; ++k) opposite[{t[k], t[(k + 1) % 3]}] = t[(k + 2) % 3];
   }
   std::map<std::pair<std::uint32_t, std::uint32_t>, double> out;
   for (const auto& [edge, c] : opposite) {

@@ -156,7 +156,8 @@ TEST_CASE("summed over sides and across bins, an oriented map is the paper's map
   REQUIRE(fields.ok());
   auto paper = bm::bilateral_maps(mesh, *fields);
   REQUIRE(paper.ok());
-  for (auto [sides, across] : {std::pair<std::size_t, std::size_t>{2, 2}, {2, 3}, {1, 3}, {2, 1}}) {
+  for (const auto& layout : {std::pair<std::size_t, std::size_t>{2, 2}, {2, 3}, {1, 3}, {2, 1}}) {
+    const std::size_t sides = layout.first, across = layout.second;  // no structured bindings: doctest captures them
     bm::DescriptorOptions options;
     options.sides = sides;
     options.across = across;

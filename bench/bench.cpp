@@ -224,22 +224,26 @@ double fitted_exponent(const std::vector<double>& faces, const std::vector<doubl
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
-// The oriented layout's cost against the paper's, every figure interleaved with its peer.
+// The oriented layout's cost against the paper's, every figure interleaved with its peers:
+// the preset (theta 0.5), and the same split at the paper's theta 0.3.
 void layout_costs(const Sized& s, const cli::MeshD& other, int reps) {
   const bm::DescriptorOptions paper = bm::DescriptorOptions::paper(), oriented = bm::DescriptorOptions::oriented();
+  bm::DescriptorOptions narrow = oriented;
+  narrow.theta = paper.theta;
   std::printf("\n## Oriented layout (20 x 2 x 2) against the paper's (20 bins), %s, path region (ms, median of %d, interleaved)\n\n",
               s.name.c_str(), reps);
   const auto fields = bm::farthest_point_fields(s.mesh, 50);
   const auto other_fields = bm::farthest_point_fields(other, 50);
-  const auto t = interleaved_medians(reps, {all_pairs(s.mesh, paper), all_pairs(s.mesh, oriented), maps_only(s.mesh, *fields, paper),
+  const auto t = interleaved_medians(reps, {all_pairs(s.mesh, paper), all_pairs(s.mesh, narrow), all_pairs(s.mesh, oriented),
+                                            maps_only(s.mesh, *fields, paper), maps_only(s.mesh, *fields, narrow),
                                             maps_only(s.mesh, *fields, oriented)});
   const auto pa = bm::bilateral_maps(s.mesh, *fields, paper), pb = bm::bilateral_maps(other, *other_fields, paper);
   const auto oa = bm::bilateral_maps(s.mesh, *fields, oriented), ob = bm::bilateral_maps(other, *other_fields, oriented);
   const auto v = interleaved_medians(reps, {[&] { (void)bm::vote_correspondence(*pa, *pb); }, [&] { (void)bm::vote_correspondence(*oa, *ob); }});
-  std::printf("| what | paper | oriented | ratio |\n|---|---|---|---|\n");
-  std::printf("| all 2,450 maps, sampling included | %.0f | %.0f | %.2f |\n", t[0], t[1], t[1] / t[0]);
-  std::printf("| the maps alone | %.0f | %.0f | %.2f |\n", t[2], t[3], t[3] / t[2]);
-  std::printf("| voting, 2,450 x 2,450 maps (against mesh001) | %.1f | %.1f | %.2f |\n", v[0], v[1], v[1] / v[0]);
+  std::printf("| what | paper (theta 0.3) | oriented, theta 0.3 | ratio | oriented() (theta 0.5) | ratio |\n|---|---|---|---|---|---|\n");
+  std::printf("| all 2,450 maps, sampling included | %.0f | %.0f | %.2f | %.0f | %.2f |\n", t[0], t[1], t[1] / t[0], t[2], t[2] / t[0]);
+  std::printf("| the maps alone | %.0f | %.0f | %.2f | %.0f | %.2f |\n", t[3], t[4], t[4] / t[3], t[5], t[5] / t[3]);
+  std::printf("| voting, 2,450 x 2,450 maps (against mesh001) | %.1f | | | %.1f | %.2f |\n", v[0], v[1], v[1] / v[0]);
 }
 
 long peak_rss_kb_of_child(const std::function<void()>& work) {

@@ -5,8 +5,8 @@
 #   3.   the suite under clang's AddressSanitizer + UndefinedBehaviorSanitizer
 #   4.   tests and examples built with -fno-exceptions -fno-rtti (g++)
 #   5.   the Python module: installed by pip into a virtual environment (Debian's python3, with
-#        its packages) and tested with pytest from the repository root; the g++ suite also
-#        builds it through CMake and runs the same tests
+#        its packages) and tested with pytest from the repository root (the CMake build of it,
+#        -DBILATERAL_MAP_BUILD_PYTHON=ON, runs the same tests as CTest python_module)
 #   6.   each libFuzzer target for a short smoke time (FUZZ_SECONDS, default 10)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -36,14 +36,14 @@ suite() {  # suite NAME CXX [cmake args...]
   ctest --test-dir "build-test-$name" --output-on-failure --no-tests=error -j "$jobs"
 }
 
-python=/usr/bin/python3  # Debian's interpreter, whatever python3 comes first on PATH
-suite gcc g++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBILATERAL_MAP_BUILD_PYTHON=ON -DPython_EXECUTABLE="$python"
+suite gcc g++ -DCMAKE_BUILD_TYPE=RelWithDebInfo
 suite clang clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo
 sanitize="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 suite sanitizers clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS="$sanitize" \
       -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined"
 suite no-exceptions g++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBILATERAL_MAP_NO_EXCEPTIONS=ON
 echo "== python (pip install into a virtual environment, pytest from the repository root)"
+python=/usr/bin/python3  # Debian's interpreter, whatever python3 comes first on PATH
 rm -rf build-test-python
 "$python" -m venv --system-site-packages build-test-python/venv
 build-test-python/venv/bin/pip install --no-build-isolation --no-index -q .

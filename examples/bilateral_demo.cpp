@@ -79,6 +79,22 @@ std::vector<double> histogram_of(const cli::MeshD& mesh, const bm::RegionOfInter
 
 const double* point_of(const mesh_io::MeshData& m, std::uint32_t v) { return &m.positions[3 * std::size_t{v}]; }
 
+// A region's shortest path in red, and its two ends marked and named.
+void draw_path(svg::Canvas& canvas, const svg::View& view, const mesh_io::MeshData& data, const std::vector<std::uint32_t>& path,
+               const std::array<std::pair<std::uint32_t, const char*>, 2>& ends) {
+  std::vector<std::array<double, 2>> line;
+  for (auto v : path) {
+    const auto s = view.project(point_of(data, v));
+    line.push_back({s[0], s[1]});
+  }
+  canvas.polyline(line, {0.85, 0.05, 0.05}, 2.5);
+  for (const auto& [v, label] : ends) {
+    const auto s = view.project(point_of(data, v));
+    canvas.circle(s[0], s[1], 6, {1, 1, 1});
+    canvas.text(s[0] + 9, s[1] - 6, label, 15, "start", true);
+  }
+}
+
 bool draw_map(const Shape& rest, std::uint32_t p, std::uint32_t q, const std::string& dir) {
   bm::DescriptorOptions options;
   svg::Canvas canvas(1000, 560);
@@ -93,17 +109,7 @@ bool draw_map(const Shape& rest, std::uint32_t p, std::uint32_t q, const std::st
     const auto colors = roi_colors(rest.mesh, *roi, options.bins);
     if (side == 0) first_colors = colors;
     canvas.mesh(rest.data, colors, view, true);
-    std::vector<std::array<double, 2>> path;
-    for (auto v : roi->path) {
-      const auto s = view.project(point_of(rest.data, v));
-      path.push_back({s[0], s[1]});
-    }
-    canvas.polyline(path, {0.85, 0.05, 0.05}, 2.5);
-    for (auto [v, label] : {std::pair<std::uint32_t, const char*>{a, side == 0 ? "p" : "q"}, {b, side == 0 ? "q" : "p"}}) {
-      const auto s = view.project(point_of(rest.data, v));
-      canvas.circle(s[0], s[1], 6, {1, 1, 1});
-      canvas.text(s[0] + 9, s[1] - 6, label, 15, "start", true);
-    }
+    draw_path(canvas, view, rest.data, roi->path, {{{a, side == 0 ? "p" : "q"}, {b, side == 0 ? "q" : "p"}}});
     canvas.histogram(x0 + 320, 200, 165, 150, histogram_of(rest.mesh, *roi, options.bins), side == 0 ? "map (p, q)" : "map (q, p)");
     canvas.text(x0 + 402, 390, side == 0 ? "bins by distance from p" : "bins by distance from q", 11, "middle");
     canvas.text(x0 + 402, 420, std::to_string(roi->faces.size()) + " faces in the region", 11, "middle");
@@ -135,17 +141,7 @@ bool draw_oriented_map(const Shape& rest, std::uint32_t p, std::uint32_t q, cons
   for (int back = 0; back < 2; ++back) {
     const svg::View view(rest.data, 10 + 250.0 * back, 40, 240, 460, back ? 3.14159 + 0.35 : 0.35, 0.1);
     canvas.mesh(rest.data, colors, view, true);
-    std::vector<std::array<double, 2>> path;
-    for (auto v : roi->path) {
-      const auto s = view.project(point_of(rest.data, v));
-      path.push_back({s[0], s[1]});
-    }
-    canvas.polyline(path, {0.85, 0.05, 0.05}, 2.5);
-    for (auto [v, label] : {std::pair<std::uint32_t, const char*>{p, "p"}, {q, "q"}}) {
-      const auto s = view.project(point_of(rest.data, v));
-      canvas.circle(s[0], s[1], 6, {1, 1, 1});
-      canvas.text(s[0] + 9, s[1] - 6, label, 15, "start", true);
-    }
+    draw_path(canvas, view, rest.data, roi->path, {{{p, "p"}, {q, "q"}}});
     canvas.text(130 + 250.0 * back, 520, back ? "from the back" : "from the front", 12, "middle");
   }
   canvas.grid_histogram(600, 200, 380, 120, h, options.bins, options.sides, options.across, "bins along the path, from p to q");

@@ -108,29 +108,32 @@ TEST_CASE("maps sum to one, are directional and lie in [0, 1]") {
   CHECK(asymmetric > maps->descriptor_count() / 2);  // (p, q) and (q, p) differ (Figure 5)
 }
 
-TEST_CASE("invariant under rigid motion and uniform scaling") {
+TEST_CASE("invariant under rigid motion and uniform scaling, in the paper's layout and the oriented one") {
   const mesh_io::MeshData data = test_blob();
   const MeshD mesh = build_ok(data);
   const std::vector<std::uint32_t> points = {0, 17, 250, 333, 600};
-  auto reference_maps = bm::bilateral_maps(mesh, *bm::geodesic_fields(mesh, points));
   const double c = std::cos(0.7), s = std::sin(0.7);
-  for (double scale : {1.0, 1e-3, 250.0}) {
-    mesh_io::MeshData moved = data;
-    for (std::size_t v = 0; v < moved.vertex_count(); ++v) {
-      double* p = &moved.positions[3 * v];
-      const double x = p[0], y = p[1];
-      p[0] = scale * (c * x - s * y) + 3.0;
-      p[1] = scale * (s * x + c * y) - 7.0;
-      p[2] = scale * p[2] + 1.5;
+  for (const auto& options : {bm::DescriptorOptions::paper(), bm::DescriptorOptions::oriented()}) {
+    auto reference_maps = bm::bilateral_maps(mesh, *bm::geodesic_fields(mesh, points), options);
+    REQUIRE(reference_maps.ok());
+    for (double scale : {1.0, 1e-3, 250.0}) {
+      mesh_io::MeshData moved = data;
+      for (std::size_t v = 0; v < moved.vertex_count(); ++v) {
+        double* p = &moved.positions[3 * v];
+        const double x = p[0], y = p[1];
+        p[0] = scale * (c * x - s * y) + 3.0;
+        p[1] = scale * (s * x + c * y) - 7.0;
+        p[2] = scale * p[2] + 1.5;
+      }
+      const MeshD other = build_ok(moved);
+      auto maps = bm::bilateral_maps(other, *bm::geodesic_fields(other, points), options);
+      REQUIRE(maps.ok());
+      double worst = 0;
+      for (std::size_t k = 0; k < maps->descriptor_count(); ++k) {
+        worst = std::max(worst, l1(maps->descriptor(k), reference_maps->descriptor(k), maps->bins));
+      }
+      CHECK_MESSAGE(worst < 1e-9, "scale " << scale << ", " << options.size() << " values");
     }
-    const MeshD other = build_ok(moved);
-    auto maps = bm::bilateral_maps(other, *bm::geodesic_fields(other, points));
-    REQUIRE(maps.ok());
-    double worst = 0;
-    for (std::size_t k = 0; k < maps->descriptor_count(); ++k) {
-      worst = std::max(worst, l1(maps->descriptor(k), reference_maps->descriptor(k), maps->bins));
-    }
-    CHECK_MESSAGE(worst < 1e-9, "scale " << scale);
   }
 }
 

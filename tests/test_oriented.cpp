@@ -1,6 +1,7 @@
 // Oriented, two-dimensional maps (DescriptorOptions::sides, ::across): the layout on a flat
-// grid against closed-form areas, mirror images, the paper's layout as the marginal,
-// invariances, the shared search of (p, q) and (q, p), and the outward orientation.
+// grid against closed-form areas, mirror images, the paper's layout as the marginal, the
+// shared search of (p, q) and (q, p), and the outward orientation. (Rigid-motion and scale
+// invariance: test_descriptor.cpp; every type: test_types.cpp.)
 
 #include "helpers.hpp"
 #include "reference.hpp"
@@ -214,33 +215,6 @@ TEST_CASE("oriented maps equal the plain reference, (q, p) sharing (p, q)'s sear
         worst = std::max(worst, l1(maps->descriptor(maps->pair_index(j, i)), expected.second.data(), maps->bins));
       }
     CHECK(worst < 1e-9);
-  }
-}
-
-TEST_CASE("oriented maps are invariant under rigid motion and uniform scaling") {
-  const mesh_io::MeshData data = test_blob();
-  const MeshD mesh = build_ok(data);
-  const auto options = bm::DescriptorOptions::oriented();
-  auto expected = bm::bilateral_maps(mesh, *bm::geodesic_fields(mesh, blob_points), options);
-  REQUIRE(expected.ok());
-  const double c = std::cos(0.7), s = std::sin(0.7);
-  for (double scale : {1.0, 1e-3, 250.0}) {
-    mesh_io::MeshData moved = data;
-    for (std::size_t v = 0; v < moved.vertex_count(); ++v) {
-      double* x = &moved.positions[3 * v];
-      const double a = x[0], b = x[1];
-      x[0] = scale * (c * a - s * b) + 3.0;
-      x[1] = scale * (s * a + c * b) - 7.0;
-      x[2] = scale * x[2] + 1.5;
-    }
-    const MeshD other = build_ok(moved);
-    auto maps = bm::bilateral_maps(other, *bm::geodesic_fields(other, blob_points), options);
-    REQUIRE(maps.ok());
-    double worst = 0;
-    for (std::size_t k = 0; k < maps->descriptor_count(); ++k) {
-      worst = std::max(worst, l1(maps->descriptor(k), expected->descriptor(k), maps->bins));
-    }
-    CHECK_MESSAGE(worst < 1e-9, "scale " << scale);
   }
 }
 

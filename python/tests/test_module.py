@@ -218,30 +218,28 @@ def test_progress_is_reported_and_an_exception_in_it_cancels():
 
 
 def test_the_gil_is_released_while_the_cpp_side_works():
+    # Two Python threads make the same call at once, each timing its progress callbacks, which
+    # run inside the C++ work. Were the GIL held, the two calls could only run one after the
+    # other and their spans would not overlap; released, they interleave (on one core too).
     v, f = blob(4)
     mesh = bm.Mesh(v, f)
-    fields = bm.farthest_point_fields(mesh, 24)
-    ticks = [0]
-    running = threading.Event()
-    stop = threading.Event()
+    fields = bm.farthest_point_fields(mesh, 30)
+    barrier = threading.Barrier(2)
+    spans = []
 
-    def count():
-        running.set()
-        while not stop.is_set():
-            ticks[0] += 1
+    def work():
+        seen = []
+        barrier.wait()
+        bm.bilateral_maps(mesh, fields, bm.DescriptorOptions.oriented(), progress=lambda done, total: seen.append(time.perf_counter()))
+        spans.append((seen[0], seen[-2]))  # the last call comes after the work is done
 
-    counter = threading.Thread(target=count)
-    counter.start()
-    running.wait()
-    start = time.perf_counter()
-    before = ticks[0]
-    bm.bilateral_maps(mesh, fields, bm.DescriptorOptions.oriented())
-    during = ticks[0] - before
-    elapsed = time.perf_counter() - start
-    stop.set()
-    counter.join()
-    assert elapsed > 0.05  # long enough for the counter to have been starved if the GIL were held
-    assert during > 1000
+    workers = [threading.Thread(target=work) for _ in range(2)]
+    for w in workers:
+        w.start()
+    for w in workers:
+        w.join()
+    (a0, a1), (b0, b1) = spans
+    assert min(a1, b1) - max(a0, b0) > 0.5 * min(a1 - a0, b1 - b0)
 
 
 def test_views_keep_their_owner_alive():

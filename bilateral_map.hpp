@@ -24,7 +24,8 @@
 //   2. errors as values                 6. sampling (farthest points, distance fields)
 //   3. vertex and index adaptation      7. descriptor (bilateral map, geodesic map)
 //   4. mesh (validation, half-edges)    8. batch (all pairs, threads)
-//   9. matching (voting)               10. retrieval (set distance, ranking)
+//   9. matching (voting)               10. retrieval (set distance, ranking, collections)
+//                                      11. signature files
 
 #ifndef BILATERAL_MAP_HPP_INCLUDED
 #define BILATERAL_MAP_HPP_INCLUDED
@@ -249,6 +250,15 @@ enum class NonManifoldPolicy : std::uint8_t {
 // holds while the surface still wraps around its centroid; a flat one (volume below 1e-6 of
 // area^1.5) stays as given. Only oriented maps
 // (DescriptorOptions::sides = 2) depend on it: every distance and area is the same either way.
+// What to do when no orientation agrees across every edge (a Moebius strip, a scan whose
+// repair left a twisted band). Distances, areas and the paper's maps need no orientation.
+enum class NonOrientablePolicy : std::uint8_t {
+  reject,  // default: an error naming two faces that disagree and their edge
+  seam,    // orient along a breadth-first spanning tree of faces; an edge whose two faces
+           // still disagree becomes a seam: it stays in the graph (distances cross it), but
+           // its half-edges get no twin, and oriented maps (sides = 2) are refused on the mesh
+};
+
 enum class Orientation : std::uint8_t {
   outward,     // default: components face outward, so oriented maps of two shapes compare
   consistent,  // each component as its first face in the input says
@@ -270,6 +280,7 @@ enum class Graph : std::uint8_t {
 
 struct BuildOptions {
   NonManifoldPolicy non_manifold = NonManifoldPolicy::reject;
+  NonOrientablePolicy non_orientable = NonOrientablePolicy::reject;
   // Merge vertices closer than weld_distance (0: exactly coincident), as game meshes split
   // along UV seams; without it a seam cuts the surface and the geodesics around it.
   bool weld = false;
@@ -292,6 +303,7 @@ struct BuildReport {
   std::size_t isolated_vertices = 0;          // in no face (after welding)
   std::size_t unfolded_arcs = 0;              // arcs beyond the edges (Graph::unfolded, ::strips)
   std::size_t boundary_edges = 0;
+  std::size_t orientation_seams = 0;          // edges whose faces disagree (NonOrientablePolicy::seam)
   std::size_t components = 0;                 // connected components of the faces
 };
 
@@ -359,7 +371,7 @@ class Mesh {
 
   // The half-edge graph. Half-edge 3f+k runs from corner k of face f to corner k+1.
   detail::id origin(detail::id half_edge) const { return half_edge_origin_[half_edge]; }
-  detail::id twin(detail::id half_edge) const { return half_edge_twin_[half_edge]; }  // no_id on a boundary
+  detail::id twin(detail::id half_edge) const { return half_edge_twin_[half_edge]; }  // no_id on a boundary or seam
   static detail::id next(detail::id half_edge) { return half_edge - half_edge % 3 + (half_edge + 1) % 3; }
   static detail::id face_of(detail::id half_edge) { return half_edge / 3; }
   detail::id edge_of(detail::id half_edge) const { return half_edge_edge_[half_edge]; }
@@ -808,11 +820,127 @@ Result<MapSet<Scalar, Index>> retrieval_signature(const Mesh<Scalar, Index>& mes
 template <class Scalar, class Index>
 Result<Scalar> set_distance(const MapSet<Scalar, Index>& f1, const MapSet<Scalar, Index>& f2);
 
-// The collection ordered by increasing set distance to the query (ties: lower index).
+// Hubness: under eq. (5) a few shapes lie near everything, so on a collection of unlike
+// shapes they come up for every query (Radovanovic, Nanopoulos, Ivanovic 2010). Rescaling
+// each distance by how far the two shapes usually are from their own neighbours removes most
+// of it: r_k(x) is the mean eq. (5) distance from x to its k nearest other shapes.
+enum class Ranking : std::uint8_t {
+  set_distance,   // eq. (5) as it is: the paper's Table 1, the default
+  local_scaling,  // D(q, x) / sqrt(r_k(q) r_k(x))  (Zelnik-Manor and Perona 2004)
+  csls,           // D(q, x) - (r_k(q) + r_k(x)) / 2  (Conneau et al. 2018)
+};
+
+struct RankingOptions {
+  Ranking ranking = Ranking::set_distance;
+  std::size_t neighbours = 10;  // k of r_k (1 to 1024)
+  // 0: every shape's eq. (5) distance is computed. n > 0: only the n shapes whose summaries
+  // (each bin's mean and standard deviation over the shape's maps) are nearest under L1
+  // get one; the others are left out of the ranking, and r_k is taken over the n.
+  std::size_t shortlist = 0;
+  static RankingOptions paper() { return {}; }
+  // The recommended ranking for collections (README, Evaluation): local scaling, k = 10.
+  static RankingOptions hub_aware() {
+    RankingOptions options;
+    options.ranking = Ranking::local_scaling;
+    return options;
+  }
+};
+
+// One result of a ranking: the shape, the score it was ordered by (increasing; ties: lower
+// shape), and its eq. (5) distance to the query.
+template <class Scalar>
+struct Ranked {
+  std::size_t shape = 0;
+  Scalar score = 0;
+  Scalar distance = 0;
+};
+
+// r_k of a shape from its eq. (5) distances to the other shapes: the mean of the k smallest
+// finite ones (of all, if fewer); +inf when none is finite.
+template <class Scalar>
+Scalar neighbourhood_radius(std::vector<Scalar> distances, std::size_t k);
+// The score of distance d between shapes of radii r_query and r_shape. A pair with a radius
+// that is zero or infinite (a shape with k exact copies, a collection of one) keeps d.
+template <class Scalar>
+Scalar ranking_score(Scalar d, Scalar r_query, Scalar r_shape, Ranking ranking);
+
+// The collection ordered by the ranking's score against the query. For local scaling and
+// CSLS it first computes every pairwise distance of the collection (n(n-1)/2 eq. (5)
+// distances): for repeated queries build a Collection once.
 template <class Scalar, class Index>
-Result<std::vector<std::pair<std::size_t, Scalar>>> rank_collection(
+Result<std::vector<Ranked<Scalar>>> rank_collection(
     const MapSet<Scalar, Index>& query, const std::vector<MapSet<Scalar, Index>>& collection,
-    const BatchOptions& batch = {});
+    const RankingOptions& ranking = {}, const BatchOptions& batch = {});
+
+// How a collection's signatures are made, so that a query is made the same way.
+struct SignatureRecipe {
+  std::size_t points = 20;
+  DescriptorOptions descriptor;
+  Graph graph = Graph::edges;   // the graph the meshes are built with (BuildOptions::graph)
+  std::size_t strip_depth = 3;  // BuildOptions::strip_depth, for Graph::strips
+};
+
+// Signatures held once, with each shape's k smallest distances to the others (its r_k), to
+// be ranked against new shapes. Adding a shape computes its distances to the others (to the
+// shortlist, with RankingOptions::shortlist; not at all for eq. (5), which needs no r_k).
+// For a shape that already has k others it can only lower r_k: the new shape replaces the
+// farthest of its k nearest when it is nearer; before that, r_k is the mean over all others.
+template <class Scalar, class Index>
+class Collection {
+ public:
+  Collection() = default;
+  Collection(const SignatureRecipe& recipe, const RankingOptions& ranking);
+
+  // Adds a signature made with the recipe (same points and layout), under a name of the
+  // caller's (a file path, say). Fails, adding nothing, on another layout or a cancel.
+  Status add(MapSet<Scalar, Index> signature, std::string name, const BatchOptions& batch = {});
+  // The shapes ranked against the query; `exclude` (a member's index) leaves that member out
+  // of the ranking and of the query's r_k, to rank a member against the others.
+  Result<std::vector<Ranked<Scalar>>> rank(const MapSet<Scalar, Index>& query,
+                                           const BatchOptions& batch = {},
+                                           std::size_t exclude = std::size_t(-1)) const;
+
+  std::size_t size() const noexcept { return signatures_.size(); }
+  const MapSet<Scalar, Index>& signature(std::size_t i) const { return signatures_[i]; }
+  const std::string& name(std::size_t i) const { return names_[i]; }
+  Scalar radius(std::size_t i) const;  // r_k of member i
+  const SignatureRecipe& recipe() const noexcept { return recipe_; }
+  const RankingOptions& ranking() const noexcept { return ranking_; }
+
+ private:
+  template <class S, class I>
+  friend std::vector<unsigned char> save_collection(const Collection<S, I>& collection);
+  template <class S, class I>
+  friend Result<Collection<S, I>> load_collection(const unsigned char* bytes, std::size_t size);
+  std::vector<std::size_t> candidates(const std::vector<Scalar>& summary, std::size_t exclude) const;
+
+  SignatureRecipe recipe_;
+  RankingOptions ranking_;
+  std::vector<MapSet<Scalar, Index>> signatures_;
+  std::vector<std::string> names_;
+  std::vector<std::vector<Scalar>> nearest_;   // per member: its k smallest distances, ascending
+  std::vector<std::vector<Scalar>> summaries_; // per member: the shortlist's summary vector
+};
+
+// ============================================================================================
+// 11. Signature files: binary, versioned, checked
+// ============================================================================================
+// A signature (MapSet) or a Collection as bytes, for the caller to write and read as files.
+// Layout, all integers little-endian whatever the machine, scalars as their IEEE-754 bits:
+//   magic (8 bytes: "BMAPSIG" or "BMAPCOL", then a newline), format version (u32),
+//   byte-order mark 0x01020304 (u32), library version BILATERAL_MAP_VERSION (u32), scalar
+//   bytes (u8: 4 or 8), index bytes (u8), two zero bytes, payload length (u64), FNV-1a
+//   64-bit hash of the payload (u64), then the payload (README, "Signature files").
+// Loading checks every field and count against the bytes there are: a truncated, corrupted
+// or mismatched file (another scalar type, layout or version) is an error that says which.
+template <class Scalar, class Index>
+std::vector<unsigned char> save_signature(const MapSet<Scalar, Index>& signature);
+template <class Scalar, class Index>
+Result<MapSet<Scalar, Index>> load_signature(const unsigned char* bytes, std::size_t size);
+template <class Scalar, class Index>
+std::vector<unsigned char> save_collection(const Collection<Scalar, Index>& collection);
+template <class Scalar, class Index>
+Result<Collection<Scalar, Index>> load_collection(const unsigned char* bytes, std::size_t size);
 
 // ============================================================================================
 // Definitions
@@ -1130,7 +1258,8 @@ void for_each_edge(const std::vector<std::pair<std::uint64_t, id>>& keyed, Pair&
 
 // Every edge now has one or two faces. Two faces must traverse their shared edge in opposite
 // directions; a breadth-first walk over each component flips the faces that disagree with
-// the first face of the component, and fails if a face would need both orientations.
+// the first face of the component, and fails if a face would need both orientations (with
+// NonOrientablePolicy::seam the walk's tree decides, and link() makes the rest seams).
 template <class Scalar, class Index>
 Status Mesh<Scalar, Index>::Builder::orient() {
   const std::size_t face_count = faces.size();
@@ -1158,7 +1287,7 @@ Status Mesh<Scalar, Index>::Builder::orient() {
           flip[g] = wanted;
           face_component[g] = static_cast<id>(component_count);
           queue.push_back(g);
-        } else if (flip[g] != wanted) {
+        } else if (flip[g] != wanted && options.non_orientable == NonOrientablePolicy::reject) {
           const id a = faces[f][k], b = faces[f][(k + 1) % 3];
           return detail::failure(Error::non_orientable, "the surface is not orientable: faces ",
                                  sources[f], " and ", sources[g], " disagree across edge (",
@@ -1238,6 +1367,10 @@ void Mesh<Scalar, Index>::Builder::link() {
       detail::half_edges_by_edge(faces),
       [&](id h, id t) {
         m.half_edge_edge_[h] = m.half_edge_edge_[t] = edge++;
+        if (m.half_edge_origin_[h] == m.half_edge_origin_[t]) {  // same direction: a seam
+          ++m.report_.orientation_seams;
+          return;
+        }
         m.half_edge_twin_[h] = t;
         m.half_edge_twin_[t] = h;
       },
@@ -2031,6 +2164,16 @@ Status check_face_property(const Mesh<Scalar, Index>& mesh, const std::vector<Sc
   return {};
 }
 
+// Oriented maps tell left from right by the surface's normals, which a seam contradicts.
+template <class Scalar, class Index>
+Status check_orientable(const Mesh<Scalar, Index>& mesh, const DescriptorOptions& options) {
+  if (options.sides == 2 && mesh.report().orientation_seams > 0) {
+    return failure(Error::non_orientable, "sides = 2 needs an orientable surface: the mesh has ",
+                   mesh.report().orientation_seams, " orientation seams (NonOrientablePolicy::seam); use sides = 1");
+  }
+  return {};
+}
+
 // The vertices of the path from q back to source i in i's shortest-path tree.
 template <class Scalar, class Index>
 void path_from_tree(const GeodesicFields<Scalar, Index>& fields, std::size_t i, id q, std::vector<id>& path) {
@@ -2383,6 +2526,7 @@ Result<Descriptor<Scalar>> bilateral_map(const Mesh<Scalar, Index>& mesh, Index 
                                          const DescriptorOptions& options,
                                          const std::vector<Scalar>* face_property) {
   Status status = detail::check_descriptor_options(options);
+  if (status) status = detail::check_orientable(mesh, options);
   if (status) status = detail::check_face_property(mesh, face_property);
   if (!status) return status;
   auto fields = detail::pair_fields(mesh, p, q);
@@ -2401,6 +2545,7 @@ Result<RegionOfInterest<Scalar, Index>> bilateral_region(const Mesh<Scalar, Inde
                                                          Index p, Index q,
                                                          const DescriptorOptions& options) {
   Status status = detail::check_descriptor_options(options);
+  if (status) status = detail::check_orientable(mesh, options);
   if (!status) return status;
   auto fields = detail::pair_fields(mesh, p, q);
   if (!fields) return fields.status();
@@ -2434,6 +2579,7 @@ Result<MapSet<Scalar, Index>> bilateral_maps(const Mesh<Scalar, Index>& mesh,
                                              const BatchOptions& batch,
                                              const std::vector<Scalar>* face_property) {
   Status status = detail::check_descriptor_options(options);
+  if (status) status = detail::check_orientable(mesh, options);
   if (status) status = detail::check_face_property(mesh, face_property);
   if (!status) return status;
   if (fields.vertex_count != mesh.vertex_count() || fields.face_count != mesh.face_count()) {
@@ -2750,23 +2896,541 @@ Result<Scalar> set_distance(const MapSet<Scalar, Index>& f1, const MapSet<Scalar
   return detail::set_distance_matrix(f1, f2);
 }
 
-template <class Scalar, class Index>
-Result<std::vector<std::pair<std::size_t, Scalar>>> rank_collection(
-    const MapSet<Scalar, Index>& query, const std::vector<MapSet<Scalar, Index>>& collection,
-    const BatchOptions& batch) {
-  for (std::size_t c = 0; c < collection.size(); ++c) {
-    Status status = detail::same_layout(query, collection[c], ("the query and signature " + std::to_string(c)).c_str());
-    if (!status) return status;
+template <class Scalar>
+Scalar neighbourhood_radius(std::vector<Scalar> distances, std::size_t k) {
+  distances.erase(std::remove_if(distances.begin(), distances.end(), [](Scalar d) { return !std::isfinite(d); }),
+                  distances.end());
+  if (distances.empty() || k == 0) return detail::infinity<Scalar>();
+  const std::size_t m = std::min(k, distances.size());
+  std::partial_sort(distances.begin(), distances.begin() + static_cast<std::ptrdiff_t>(m), distances.end());
+  Scalar sum = 0;
+  for (std::size_t i = 0; i < m; ++i) sum += distances[i];
+  return sum / static_cast<Scalar>(m);
+}
+
+template <class Scalar>
+Scalar ranking_score(Scalar d, Scalar r_query, Scalar r_shape, Ranking ranking) {
+  const bool usable = r_query > 0 && r_shape > 0 && std::isfinite(r_query) && std::isfinite(r_shape);
+  if (ranking == Ranking::set_distance || !usable || !std::isfinite(d)) return d;
+  if (ranking == Ranking::local_scaling) return d / std::sqrt(r_query * r_shape);
+  return d - (r_query + r_shape) / 2;
+}
+
+namespace detail {
+
+inline Status check_ranking(const RankingOptions& options) {
+  if (options.neighbours == 0 || options.neighbours > 1024) {
+    return failure(Error::invalid_argument, "neighbours must be between 1 and 1024, got ", options.neighbours);
   }
-  std::vector<std::pair<std::size_t, Scalar>> ranked(collection.size());
-  Status status = detail::parallel_for(collection.size(), batch, [&](unsigned, std::size_t c) {
-    ranked[c] = {c, detail::set_distance_matrix(query, collection[c])};
+  return {};
+}
+
+// The shortlist's summary of a signature: each bin's mean, then its standard deviation, over
+// the defined maps. Its L1 distance is cheap (2 x bins values) and orders shapes roughly as
+// eq. (5) does; it bounds nothing, hence "shortlist" (README, "Retrieval at scale").
+template <class Scalar, class Index>
+std::vector<Scalar> signature_summary(const MapSet<Scalar, Index>& set) {
+  std::vector<double> sum(set.bins, 0.0), square(set.bins, 0.0);
+  std::size_t defined = 0;
+  for (std::size_t k = 0; k < set.descriptor_count(); ++k) {
+    if (set.states[k] != MapState::defined) continue;
+    ++defined;
+    const Scalar* x = set.descriptor(k);
+    for (std::size_t b = 0; b < set.bins; ++b) {
+      sum[b] += static_cast<double>(x[b]);
+      square[b] += static_cast<double>(x[b]) * static_cast<double>(x[b]);
+    }
+  }
+  std::vector<Scalar> summary(2 * set.bins, 0);
+  if (defined == 0) return summary;
+  for (std::size_t b = 0; b < set.bins; ++b) {
+    const double mean = sum[b] / static_cast<double>(defined);
+    summary[b] = static_cast<Scalar>(mean);
+    summary[set.bins + b] = static_cast<Scalar>(std::sqrt(std::max(0.0, square[b] / static_cast<double>(defined) - mean * mean)));
+  }
+  return summary;
+}
+
+// The eq. (5) distances from the query to the listed shapes, in parallel.
+template <class Scalar, class Index>
+Result<std::vector<Scalar>> set_distances(const MapSet<Scalar, Index>& query,
+                                          const std::vector<MapSet<Scalar, Index>>& shapes,
+                                          const std::vector<std::size_t>& listed, const BatchOptions& batch) {
+  std::vector<Scalar> distances(listed.size());
+  Status status = parallel_for(listed.size(), batch, [&](unsigned, std::size_t i) {
+    distances[i] = set_distance_matrix(query, shapes[listed[i]]);
   });
   if (!status) return status;
-  std::sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) {
-    return x.second != y.second ? x.second < y.second : x.first < y.first;
+  return distances;
+}
+
+// Keeps the k smallest of a sorted list after offering it d.
+template <class Scalar>
+void offer_nearest(std::vector<Scalar>& nearest, Scalar d, std::size_t k) {
+  if (!std::isfinite(d) || (nearest.size() == k && !(d < nearest.back()))) return;
+  nearest.insert(std::upper_bound(nearest.begin(), nearest.end(), d), d);
+  if (nearest.size() > k) nearest.pop_back();
+}
+
+}  // namespace detail
+
+template <class Scalar, class Index>
+Collection<Scalar, Index>::Collection(const SignatureRecipe& recipe, const RankingOptions& ranking)
+    : recipe_(recipe), ranking_(ranking) {}
+
+template <class Scalar, class Index>
+Scalar Collection<Scalar, Index>::radius(std::size_t i) const {
+  return neighbourhood_radius(nearest_[i], ranking_.neighbours);
+}
+
+// Every member but `exclude`, or the shortlist's members nearest by summary (ties: lower index).
+template <class Scalar, class Index>
+std::vector<std::size_t> Collection<Scalar, Index>::candidates(const std::vector<Scalar>& summary,
+                                                               std::size_t exclude) const {
+  std::vector<std::pair<Scalar, std::size_t>> keyed;
+  keyed.reserve(size());
+  for (std::size_t i = 0; i < size(); ++i) {
+    if (i == exclude) continue;
+    Scalar d = 0;
+    if (ranking_.shortlist > 0) {
+      for (std::size_t b = 0; b < summary.size(); ++b) d += std::abs(summary[b] - summaries_[i][b]);
+    }
+    keyed.push_back({d, i});
+  }
+  if (ranking_.shortlist > 0 && keyed.size() > ranking_.shortlist) {
+    std::nth_element(keyed.begin(), keyed.begin() + static_cast<std::ptrdiff_t>(ranking_.shortlist), keyed.end());
+    keyed.resize(ranking_.shortlist);
+  }
+  std::vector<std::size_t> listed;
+  listed.reserve(keyed.size());
+  for (const auto& entry : keyed) listed.push_back(entry.second);
+  std::sort(listed.begin(), listed.end());
+  return listed;
+}
+
+template <class Scalar, class Index>
+Status Collection<Scalar, Index>::add(MapSet<Scalar, Index> signature, std::string name, const BatchOptions& batch) {
+  Status status = detail::check_ranking(ranking_);
+  if (!status) return status;
+  const DescriptorOptions& layout = recipe_.descriptor;
+  if (signature.bins != layout.size() || signature.sides != layout.sides || signature.across != layout.across) {
+    return detail::failure(Error::invalid_argument, "signature '", name, "' does not have the collection's layout (",
+                           layout.bins, " x ", layout.sides, " x ", layout.across, " bins along x sides x across): it has ",
+                           signature.bins, " values per map, ", signature.sides, " sides, ", signature.across, " across");
+  }
+  std::vector<Scalar> summary = detail::signature_summary(signature);
+  // Eq. (5) ranks without radii: then adding costs nothing.
+  const std::vector<std::size_t> listed =
+      ranking_.ranking == Ranking::set_distance ? std::vector<std::size_t>{} : candidates(summary, std::size_t(-1));
+  auto distances = detail::set_distances(signature, signatures_, listed, batch);
+  if (!distances) return distances.status();
+  std::vector<Scalar> nearest;
+  for (std::size_t i = 0; i < listed.size(); ++i) {
+    detail::offer_nearest(nearest_[listed[i]], (*distances)[i], ranking_.neighbours);
+    detail::offer_nearest(nearest, (*distances)[i], ranking_.neighbours);
+  }
+  signatures_.push_back(std::move(signature));
+  names_.push_back(std::move(name));
+  nearest_.push_back(std::move(nearest));
+  summaries_.push_back(std::move(summary));
+  return {};
+}
+
+template <class Scalar, class Index>
+Result<std::vector<Ranked<Scalar>>> Collection<Scalar, Index>::rank(const MapSet<Scalar, Index>& query,
+                                                                     const BatchOptions& batch,
+                                                                     std::size_t exclude) const {
+  Status status = detail::check_ranking(ranking_);
+  for (std::size_t i = 0; status && i < size(); ++i) {
+    status = detail::same_layout(query, signatures_[i], ("the query and signature " + std::to_string(i)).c_str());
+  }
+  if (!status) return status;
+  const std::vector<std::size_t> listed = candidates(detail::signature_summary(query), exclude);
+  auto distances = detail::set_distances(query, signatures_, listed, batch);
+  if (!distances) return distances.status();
+  const Scalar r_query = neighbourhood_radius(*distances, ranking_.neighbours);
+  std::vector<Ranked<Scalar>> ranked(listed.size());
+  for (std::size_t i = 0; i < listed.size(); ++i) {
+    const Scalar d = (*distances)[i];
+    ranked[i] = {listed[i], ranking_score(d, r_query, radius(listed[i]), ranking_.ranking), d};
+  }
+  std::sort(ranked.begin(), ranked.end(), [](const Ranked<Scalar>& x, const Ranked<Scalar>& y) {
+    return x.score != y.score ? x.score < y.score : x.shape < y.shape;
   });
   return ranked;
+}
+
+template <class Scalar, class Index>
+Result<std::vector<Ranked<Scalar>>> rank_collection(
+    const MapSet<Scalar, Index>& query, const std::vector<MapSet<Scalar, Index>>& collection,
+    const RankingOptions& ranking, const BatchOptions& batch) {
+  Status status = detail::check_ranking(ranking);
+  for (std::size_t c = 0; status && c < collection.size(); ++c) {
+    status = detail::same_layout(query, collection[c], ("the query and signature " + std::to_string(c)).c_str());
+  }
+  if (!status) return status;
+  // The query's layout is the recipe: rank_collection only ranks.
+  SignatureRecipe recipe;
+  recipe.points = query.points.size();
+  recipe.descriptor.sides = query.sides;
+  recipe.descriptor.across = query.across;
+  recipe.descriptor.bins = query.bins / (query.sides * query.across);
+  Collection<Scalar, Index> held(recipe, ranking);
+  for (std::size_t c = 0; c < collection.size(); ++c) {
+    status = held.add(collection[c], std::to_string(c), batch);
+    if (!status) return status;
+  }
+  return held.rank(query, batch);
+}
+
+// ---------------------------------------------------------------------------- files -------
+
+namespace detail {
+
+constexpr std::uint32_t file_format_version = 1;
+constexpr std::uint32_t byte_order_mark = 0x01020304;
+constexpr std::size_t file_header_size = 40;
+constexpr const char* signature_magic = "BMAPSIG\n";
+constexpr const char* collection_magic = "BMAPCOL\n";
+
+inline std::uint64_t fnv1a(const unsigned char* data, std::size_t size) {
+  std::uint64_t hash = 14695981039346656037ull;
+  for (std::size_t i = 0; i < size; ++i) hash = (hash ^ data[i]) * 1099511628211ull;
+  return hash;
+}
+
+// Little-endian, byte by byte, so files move between machines.
+struct ByteWriter {
+  std::vector<unsigned char> bytes;
+  void u8(std::uint8_t v) { bytes.push_back(v); }
+  void u32(std::uint32_t v) {
+    for (unsigned i = 0; i < 4; ++i) bytes.push_back(static_cast<unsigned char>(v >> (8 * i)));
+  }
+  void u64(std::uint64_t v) {
+    for (unsigned i = 0; i < 8; ++i) bytes.push_back(static_cast<unsigned char>(v >> (8 * i)));
+  }
+  void f64(double v) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, 8);
+    u64(bits);
+  }
+  template <class Scalar>
+  void scalar(Scalar v) {
+    if constexpr (sizeof(Scalar) == 4) {
+      std::uint32_t bits;
+      std::memcpy(&bits, &v, 4);
+      u32(bits);
+    } else {
+      f64(v);
+    }
+  }
+  void text(const std::string& s) {
+    u64(s.size());
+    bytes.insert(bytes.end(), s.begin(), s.end());
+  }
+};
+
+// Reads what ByteWriter wrote; every read checks that the bytes are there, and the first
+// shortfall is kept as the error (later reads then fail quietly).
+class ByteReader {
+ public:
+  ByteReader() = default;
+  ByteReader(const unsigned char* data, std::size_t size) : data_(data), size_(size) {}
+  std::size_t remaining() const noexcept { return size_ - at_; }
+  const Status& status() const noexcept { return status_; }
+  bool ok() const noexcept { return status_.ok(); }
+  void fail(Status status) {
+    if (status_) status_ = std::move(status);
+  }
+  bool take(std::size_t n, const char* what) {
+    if (!status_) return false;
+    if (remaining() < n) {
+      fail(failure(Error::invalid_argument, "the file is truncated: ", what, " needs ", n, " bytes at offset ",
+                   at_, ", ", remaining(), " are left"));
+      return false;
+    }
+    return true;
+  }
+  std::uint64_t u(unsigned bytes, const char* what) {
+    if (!take(bytes, what)) return 0;
+    std::uint64_t v = 0;
+    for (unsigned i = 0; i < bytes; ++i) v |= std::uint64_t{data_[at_ + i]} << (8 * i);
+    at_ += bytes;
+    return v;
+  }
+  double f64(const char* what) {
+    const std::uint64_t bits = u(8, what);
+    double v;
+    std::memcpy(&v, &bits, 8);
+    return v;
+  }
+  template <class Scalar>
+  Scalar scalar(const char* what) {
+    if constexpr (sizeof(Scalar) == 4) {
+      const std::uint32_t bits = static_cast<std::uint32_t>(u(4, what));
+      Scalar v;
+      std::memcpy(&v, &bits, 4);
+      return v;
+    } else {
+      return static_cast<Scalar>(f64(what));
+    }
+  }
+  // A count of items of `item_bytes` each that must still fit in the file: a corrupted count
+  // fails here instead of allocating.
+  std::size_t count(std::size_t item_bytes, const char* what) {
+    const std::uint64_t n = u(8, what);
+    if (ok() && n > remaining() / std::max<std::size_t>(item_bytes, 1)) {
+      fail(failure(Error::invalid_argument, "the file is truncated or corrupted: ", what, " is ", n, ", but only ",
+                   remaining(), " bytes follow"));
+      return 0;
+    }
+    return static_cast<std::size_t>(n);
+  }
+  std::string text(const char* what) {
+    const std::size_t n = count(1, what);
+    if (!ok()) return {};
+    std::string s(reinterpret_cast<const char*>(data_ + at_), n);
+    at_ += n;
+    return s;
+  }
+
+ private:
+  const unsigned char* data_ = nullptr;
+  std::size_t size_ = 0;
+  std::size_t at_ = 0;
+  Status status_;
+};
+
+template <class Scalar, class Index>
+std::vector<unsigned char> envelope(const char* magic, const std::vector<unsigned char>& payload) {
+  ByteWriter w;
+  for (std::size_t i = 0; i < 8; ++i) w.u8(static_cast<std::uint8_t>(magic[i]));
+  w.u32(file_format_version);
+  w.u32(byte_order_mark);
+  w.u32(BILATERAL_MAP_VERSION);
+  w.u8(sizeof(Scalar));
+  w.u8(sizeof(Index));
+  w.u8(0);
+  w.u8(0);
+  w.u64(payload.size());
+  w.u64(fnv1a(payload.data(), payload.size()));
+  w.bytes.insert(w.bytes.end(), payload.begin(), payload.end());
+  return std::move(w.bytes);
+}
+
+// Checks the header and the payload's length and hash; returns a reader on the payload.
+template <class Scalar>
+Result<ByteReader> open_envelope(const unsigned char* bytes, std::size_t size, const char* magic,
+                                 const char* other_magic, const char* kind) {
+  if (bytes == nullptr && size > 0) return failure(Error::invalid_argument, "the ", kind, " bytes are null");
+  if (size < file_header_size) {
+    return failure(Error::invalid_argument, "the file is truncated: ", size, " bytes, the header alone has ",
+                   file_header_size);
+  }
+  if (std::memcmp(bytes, magic, 8) != 0) {
+    const bool other = std::memcmp(bytes, other_magic, 8) == 0;
+    return failure(Error::invalid_argument, other ? "this is not a " : "not a bilateral_map ", kind,
+                   other ? " file: it holds the other kind (signature or collection)" : " file: its first 8 bytes differ");
+  }
+  ByteReader header(bytes + 8, file_header_size - 8);
+  const std::uint64_t version = header.u(4, "the version"), mark = header.u(4, "the byte-order mark");
+  const std::uint64_t library = header.u(4, "the library version"), scalar = header.u(1, "the scalar size");
+  const std::uint64_t index = header.u(1, "the index size"), reserved = header.u(2, "the reserved bytes");
+  const std::uint64_t length = header.u(8, "the payload length"), hash = header.u(8, "the payload hash");
+  if (mark != byte_order_mark) {
+    return failure(Error::invalid_argument, "the byte-order mark is ", mark, ", not ", byte_order_mark,
+                   ": the file is corrupted or was not written by bilateral_map");
+  }
+  if (version != file_format_version) {
+    return failure(Error::invalid_argument, "file format version ", version, " (library version ", library,
+                   ") is not the version this library reads (", file_format_version, ")");
+  }
+  if (scalar != sizeof(Scalar)) {
+    return failure(Error::invalid_argument, "the file holds ", scalar, "-byte scalars; this ", kind, " type has ",
+                   sizeof(Scalar), "-byte ones (float is 4, double 8)");
+  }
+  if ((index != 1 && index != 2 && index != 4 && index != 8) || reserved != 0) {
+    return failure(Error::invalid_argument, "the header is corrupted: index size ", index, ", reserved bytes ", reserved);
+  }
+  if (length != size - file_header_size) {
+    return failure(Error::invalid_argument, "the file is ", length < size - file_header_size ? "too long" : "truncated",
+                   ": the header announces ", length, " payload bytes, ", size - file_header_size, " follow");
+  }
+  const unsigned char* payload = bytes + file_header_size;
+  if (fnv1a(payload, size - file_header_size) != hash) {
+    return failure(Error::invalid_argument, "the file is corrupted: its payload does not match the hash in its header");
+  }
+  return ByteReader(payload, size - file_header_size);
+}
+
+template <class Scalar, class Index>
+void write_map_set(ByteWriter& w, const MapSet<Scalar, Index>& set) {
+  w.u64(set.points.size());
+  w.u64(set.bins);
+  w.u64(set.sides);
+  w.u64(set.across);
+  w.u8(set.pairwise ? 1 : 0);
+  for (Index p : set.points) w.u64(static_cast<std::uint64_t>(p));
+  for (MapState s : set.states) w.u8(static_cast<std::uint8_t>(s));
+  for (Scalar v : set.values) w.scalar(v);
+}
+
+// A map set as written, checked value by value: a layout the library can make, points the
+// Index type holds, known states, finite non-negative values, zero for undefined maps.
+template <class Scalar, class Index>
+MapSet<Scalar, Index> read_map_set(ByteReader& r) {
+  MapSet<Scalar, Index> set;
+  const std::size_t n = r.count(8, "the point count");
+  set.bins = static_cast<std::size_t>(r.u(8, "the bins"));
+  set.sides = static_cast<std::size_t>(r.u(8, "the sides"));
+  set.across = static_cast<std::size_t>(r.u(8, "the across bins"));
+  const std::uint64_t pairwise = r.u(1, "the pairwise flag");
+  if (!r.ok()) return set;
+  if ((set.sides != 1 && set.sides != 2) || set.across == 0 || set.across > 1024 || set.bins == 0 ||
+      set.bins > (1u << 20) || set.bins % (set.sides * set.across) != 0 || pairwise > 1) {
+    r.fail(failure(Error::invalid_argument, "the map set's layout is invalid: ", set.bins, " values per map, ",
+                   set.sides, " sides, ", set.across, " across, pairwise flag ", pairwise));
+    return set;
+  }
+  set.pairwise = pairwise == 1;
+  set.points.resize(n);
+  for (std::size_t i = 0; i < n && r.ok(); ++i) {
+    const std::uint64_t p = r.u(8, "a point");
+    if (r.ok() && p > static_cast<std::uint64_t>(std::numeric_limits<Index>::max())) {
+      r.fail(failure(Error::too_large, "point ", i, " is vertex ", p, ", which the index type cannot hold"));
+    }
+    set.points[i] = static_cast<Index>(p);
+  }
+  const std::size_t count = set.pairwise ? (n < 2 ? 0 : n * (n - 1)) : n;
+  if (!r.ok() || !r.take(count, "the map states") || !r.take(count * set.bins, "the map values")) return set;
+  set.states.resize(count);
+  for (std::size_t k = 0; k < count && r.ok(); ++k) {
+    const std::uint64_t s = r.u(1, "a map state");
+    if (s > static_cast<std::uint64_t>(MapState::empty_region)) {
+      r.fail(failure(Error::invalid_argument, "map ", k, " has state ", s, ", which is none of the four"));
+    }
+    set.states[k] = static_cast<MapState>(s);
+  }
+  if (!r.ok() || !r.take(count * set.bins * sizeof(Scalar), "the map values")) return set;
+  set.values.resize(count * set.bins);
+  for (std::size_t i = 0; i < set.values.size() && r.ok(); ++i) {
+    const Scalar v = r.scalar<Scalar>("a map value");
+    const bool defined = set.states[i / set.bins] == MapState::defined;
+    if (!std::isfinite(v) || v < 0 || (!defined && v != 0)) {
+      r.fail(failure(Error::invalid_argument, "value ", i % set.bins, " of map ", i / set.bins, " is ", v,
+                     defined ? ": values are finite and >= 0" : ": an undefined map is all zero"));
+    }
+    set.values[i] = v;
+  }
+  return set;
+}
+
+}  // namespace detail
+
+template <class Scalar, class Index>
+std::vector<unsigned char> save_signature(const MapSet<Scalar, Index>& signature) {
+  detail::ByteWriter w;
+  detail::write_map_set(w, signature);
+  return detail::envelope<Scalar, Index>(detail::signature_magic, w.bytes);
+}
+
+template <class Scalar, class Index>
+Result<MapSet<Scalar, Index>> load_signature(const unsigned char* bytes, std::size_t size) {
+  auto reader = detail::open_envelope<Scalar>(bytes, size, detail::signature_magic, detail::collection_magic, "signature");
+  if (!reader) return reader.status();
+  MapSet<Scalar, Index> set = detail::read_map_set<Scalar, Index>(*reader);
+  if (reader->ok() && reader->remaining() > 0) {
+    reader->fail(detail::failure(Error::invalid_argument, "the file is corrupted: ", reader->remaining(),
+                                 " bytes follow the map set"));
+  }
+  if (!reader->ok()) return reader->status();
+  return set;
+}
+
+template <class Scalar, class Index>
+std::vector<unsigned char> save_collection(const Collection<Scalar, Index>& collection) {
+  detail::ByteWriter w;
+  const SignatureRecipe& recipe = collection.recipe_;
+  w.u64(recipe.points);
+  w.u64(recipe.descriptor.bins);
+  w.u64(recipe.descriptor.sides);
+  w.u64(recipe.descriptor.across);
+  w.u8(static_cast<std::uint8_t>(recipe.descriptor.region));
+  w.f64(recipe.descriptor.theta);
+  w.f64(recipe.descriptor.tau);
+  w.u8(static_cast<std::uint8_t>(recipe.graph));
+  w.u64(recipe.strip_depth);
+  w.u8(static_cast<std::uint8_t>(collection.ranking_.ranking));
+  w.u64(collection.ranking_.neighbours);
+  w.u64(collection.ranking_.shortlist);
+  w.u64(collection.size());
+  for (std::size_t i = 0; i < collection.size(); ++i) {
+    w.text(collection.names_[i]);
+    detail::write_map_set(w, collection.signatures_[i]);
+    w.u64(collection.nearest_[i].size());
+    for (Scalar d : collection.nearest_[i]) w.scalar(d);
+  }
+  return detail::envelope<Scalar, Index>(detail::collection_magic, w.bytes);
+}
+
+template <class Scalar, class Index>
+Result<Collection<Scalar, Index>> load_collection(const unsigned char* bytes, std::size_t size) {
+  auto opened = detail::open_envelope<Scalar>(bytes, size, detail::collection_magic, detail::signature_magic, "collection");
+  if (!opened) return opened.status();
+  detail::ByteReader& r = *opened;
+  SignatureRecipe recipe;
+  RankingOptions ranking;
+  recipe.points = static_cast<std::size_t>(r.u(8, "the recipe's points"));
+  recipe.descriptor.bins = static_cast<std::size_t>(r.u(8, "the recipe's bins"));
+  recipe.descriptor.sides = static_cast<std::size_t>(r.u(8, "the recipe's sides"));
+  recipe.descriptor.across = static_cast<std::size_t>(r.u(8, "the recipe's across bins"));
+  const std::uint64_t region = r.u(1, "the recipe's region");
+  recipe.descriptor.theta = r.f64("the recipe's theta");
+  recipe.descriptor.tau = r.f64("the recipe's tau");
+  const std::uint64_t graph = r.u(1, "the recipe's graph");
+  recipe.strip_depth = static_cast<std::size_t>(r.u(8, "the recipe's strip depth"));
+  const std::uint64_t method = r.u(1, "the ranking");
+  ranking.neighbours = static_cast<std::size_t>(r.u(8, "the ranking's neighbours"));
+  ranking.shortlist = static_cast<std::size_t>(r.u(8, "the ranking's shortlist"));
+  if (!r.ok()) return r.status();
+  recipe.descriptor.region = static_cast<Region>(region);
+  recipe.graph = static_cast<Graph>(graph);
+  ranking.ranking = static_cast<Ranking>(method);
+  Status status = region > 1 || graph > 2 || method > 2 || recipe.strip_depth < 2 || recipe.strip_depth > 8
+                      ? detail::failure(Error::invalid_argument, "the collection's recipe or ranking is invalid: region ",
+                                        region, ", graph ", graph, ", strip depth ", recipe.strip_depth, ", ranking ", method)
+                      : detail::check_descriptor_options(recipe.descriptor);
+  if (status) status = detail::check_ranking(ranking);
+  if (!status) return status;
+  Collection<Scalar, Index> collection(recipe, ranking);
+  const std::size_t count = r.count(1, "the shape count");
+  for (std::size_t i = 0; i < count && r.ok(); ++i) {
+    std::string name = r.text("a shape's name");
+    MapSet<Scalar, Index> signature = detail::read_map_set<Scalar, Index>(r);
+    std::vector<Scalar> nearest(r.count(sizeof(Scalar), "a shape's neighbour count"));
+    for (Scalar& d : nearest) d = r.scalar<Scalar>("a neighbour distance");
+    if (!r.ok()) break;
+    const bool sorted = std::is_sorted(nearest.begin(), nearest.end());
+    const bool valid = std::all_of(nearest.begin(), nearest.end(), [](Scalar d) { return std::isfinite(d) && d >= 0; });
+    if (nearest.size() > ranking.neighbours || !sorted || !valid) {
+      return detail::failure(Error::invalid_argument, "shape ", i, " ('", name, "') has an invalid list of ",
+                             nearest.size(), " neighbour distances (at most ", ranking.neighbours,
+                             ", ascending, finite, >= 0)");
+    }
+    const DescriptorOptions& layout = recipe.descriptor;
+    if (signature.bins != layout.size() || signature.sides != layout.sides || signature.across != layout.across) {
+      return detail::failure(Error::invalid_argument, "shape ", i, " ('", name, "') does not have the collection's layout");
+    }
+    collection.summaries_.push_back(detail::signature_summary(signature));
+    collection.signatures_.push_back(std::move(signature));
+    collection.names_.push_back(std::move(name));
+    collection.nearest_.push_back(std::move(nearest));
+  }
+  if (r.ok() && r.remaining() > 0) {
+    r.fail(detail::failure(Error::invalid_argument, "the file is corrupted: ", r.remaining(), " bytes follow the last shape"));
+  }
+  if (!r.ok()) return r.status();
+  return collection;
 }
 
 }  // namespace v0_1

@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "../examples/cli.hpp"
+#include "../examples/partial.hpp"
 #include "../tests/reference.hpp"
 
 namespace bm = bilateral_map;
@@ -88,7 +89,7 @@ mesh_io::MeshData subdivide(const mesh_io::MeshData& m) {
 
 cli::MeshD build(const mesh_io::MeshData& d) {
   auto m = cli::MeshD::build_strided(d.positions.data(), d.vertex_count(), 24, d.triangles.data(), d.triangles.size(),
-                                     bm::BuildOptions{bm::NonManifoldPolicy::drop_faces, false, 0.0});
+                                     partial::build_options());
   if (!m) {
     std::fprintf(stderr, "bench: %s\n", m.status().message().c_str());
     std::exit(1);

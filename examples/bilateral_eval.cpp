@@ -147,7 +147,7 @@ bool describe(const mesh_io::MeshData& data, std::vector<std::uint32_t> original
     std::size_t g = 0;
     while (g < out.graphs.size() && out.graphs[g].graph != m.graph) ++g;
     if (g == out.graphs.size()) {
-      bm::BuildOptions options{bm::NonManifoldPolicy::drop_faces, false, 0.0};
+      bm::BuildOptions options = partial::build_options();
       options.graph = m.graph;
       auto mesh = cli::MeshD::build_strided(data.positions.data(), data.vertex_count(), 24, data.triangles.data(),
                                             data.triangles.size(), options);
@@ -400,16 +400,16 @@ int main(int argc, char** argv) {
         } else {
           partial::Partial p = qs.name == "cut40" ? partial::cut_by_plane(shape.data, 0.4) : partial::punch_holes(shape.data, 5, 0.2);
           auto mesh = cli::MeshD::build_strided(p.mesh.positions.data(), p.mesh.vertex_count(), 24, p.mesh.triangles.data(),
-                                                p.mesh.triangles.size(), bm::BuildOptions{bm::NonManifoldPolicy::drop_faces, false, 0.0});
+                                                p.mesh.triangles.size(), partial::build_options());
           auto sig = mesh ? bm::retrieval_signature(*mesh, 20, layout, batch) : bm::Result<cli::Maps>(mesh.status());
           if (!sig) return 1;
           query = std::move(*sig);
         }
-        auto ranked = bm::rank_collection(query, signatures, batch);
+        auto ranked = bm::rank_collection(query, signatures, bm::RankingOptions::paper(), batch);
         if (!ranked) return 1;
         int position = 0;
         bool hit3 = false, hit5 = false;
-        for (const auto& [c, d] : *ranked) {
+        for (const auto& [c, score, d] : *ranked) {
           if (c == q) continue;  // the query itself (or, for a partial query, its complete original)
           ++position;
           if (shapes.at(collection[c]).category == shape.category) {

@@ -1,122 +1,223 @@
-// bilateral_retrieve: ranks a collection of shapes against each other (paper Section 4.2).
+// bilateral_retrieve: ranks shapes by their signatures (paper Section 4.2), against each other
+// or against a collection built once.
 //
-//   bilateral_retrieve [--points 20] [--region path|fuzzy] [--sides 1 --across 1] [--threads N]
-//                      [--graph edges|unfolded|strips] [--repair] MESH...
+//   bilateral_retrieve [options] MESH|DIR...                 each mesh against the others
+//   bilateral_retrieve [options] --save C.bmc MESH|DIR...    the same, and write the collection
+//   bilateral_retrieve --collection C.bmc [--threads N] [--repair] QUERY...
 //
-// For each mesh given, prints one line: its path, then every other path in increasing set
-// distance (eq. 5) between their signatures (the bilateral maps of `points` samples).
+// Prints one line per mesh (or query): its path, then the other shapes in ranked order.
+// Meshes that cannot be loaded are reported on stderr and skipped; the exit status is then 3.
 
 #include <cstdio>
 #include <string>
 
-#include "cli.hpp"
+#include "collection.hpp"
 #include "svg.hpp"
 
 namespace bm = bilateral_map;
 
 static const char* const usage =
-    "usage: bilateral_retrieve [--points N] [--region path|fuzzy] [--sides S] [--across A]\n"
-    "                          [--threads N] [--graph edges|unfolded|strips] [--repair] MESH...\n"
+    "usage: bilateral_retrieve [options] MESH|DIR...\n"
+    "       bilateral_retrieve --collection FILE [--threads N] [--repair] [-o F] QUERY...\n"
     "\n"
     "Prints, for each mesh given, one line: the mesh's path followed by all the other paths in\n"
-    "increasing distance. A shape's signature is the set of bilateral maps of its N farthest-\n"
-    "point samples (default 20, so 380 maps); two signatures are compared by eq. (5) of the\n"
-    "paper (sum of nearest-map L1 distances, both ways).\n"
+    "ranked order. A shape's signature is the set of bilateral maps of its N farthest-point\n"
+    "samples (default 20, so 380 maps); two signatures are compared by eq. (5) of the paper\n"
+    "(sum of nearest-map L1 distances, both ways), rescaled by the ranking. A directory stands\n"
+    "for its .off, .obj and .ply files in name order. A mesh that cannot be loaded is reported\n"
+    "on stderr and skipped; the exit status is then 3 (2: bad command line, 1: failure).\n"
     "\n"
-    "  --sides S --across A   signature map layout (default 1 and 1: the paper's; 2 and 2 is\n"
-    "                   the oriented layout)\n"
+    "  --ranking R      local-scaling (default: it removes hub shapes, README \"Retrieval\"),\n"
+    "                   csls, or set-distance (eq. (5) as the paper ranks)\n"
+    "  --neighbours K   k of the rescaling (default 10)\n"
+    "  --shortlist M    compare exactly only the M shapes nearest by summary (default 0: all)\n"
+    "  --points N --sides S --across A --region R --graph G   the signature recipe\n"
+    "                   (defaults: 20, 1, 1, path, edges: the paper's)\n"
+    "  --list F         also the meshes listed in F, one path per line\n"
+    "  --save F         write the meshes' signatures as a collection file\n"
+    "  --collection F   rank the QUERY meshes against the collection in F, made as it says\n"
     "  -o, --output F   write the rankings to F instead of standard output\n"
     "  --svg F          also draw the first --svg-rows queries (default 6) with their first five\n"
-    "                   results; a green frame marks a result of the query's class (the letters\n"
-    "                   of a file name before its first digit)\n";
+    "                   results, framed green when of the query's class (--classes F: lines\n"
+    "                   'A-B name' of file numbers; default: a file name's letters before a digit)\n";
+
+namespace {
+
+struct Picture {
+  std::string path;
+  std::size_t rows = 6;
+  collection::Classes classes;
+};
+
+// The query rows of the picture: each query and its first five results.
+bool draw(const Picture& picture, const std::vector<std::string>& queries, const std::vector<mesh_io::MeshData>& query_meshes,
+          const std::vector<std::vector<std::size_t>>& results, const std::vector<std::string>& names,
+          const std::vector<mesh_io::MeshData>& meshes, const std::string& title) {
+  const std::size_t drawn = std::min(picture.rows, queries.size());
+  svg::Canvas canvas(6 * 150 + 40, 40 + 170 * static_cast<double>(drawn));
+  canvas.text(470, 24, title, 15, "middle", true);
+  auto base_name = [](const std::string& path) { return std::filesystem::path(path).filename().string(); };
+  for (std::size_t q = 0; q < drawn; ++q) {
+    const double y = 40 + 170 * static_cast<double>(q);
+    for (std::size_t k = 0; k < 6 && k <= results[q].size(); ++k) {
+      const mesh_io::MeshData thumbnail = svg::simplify(k == 0 ? query_meshes[q] : meshes[results[q][k - 1]], 28);
+      const std::string& name = k == 0 ? queries[q] : names[results[q][k - 1]];
+      const double x = 20 + 150 * static_cast<double>(k) + (k > 0 ? 20 : 0);
+      if (k > 0) {
+        const bool same = picture.classes.of(name) == picture.classes.of(queries[q]);
+        canvas.rect(x, y, 140, 150, {-1, -1, -1}, same ? svg::Color{0.1, 0.7, 0.2} : svg::Color{0.85, 0.2, 0.2});
+      }
+      canvas.mesh(thumbnail, {}, svg::View(thumbnail, x + 5, y + 5, 130, 125, 0.6, -1.35), true);
+      canvas.text(x + 70, y + 146, (k == 0 ? "query: " : std::to_string(k) + ". ") + base_name(name), 11, "middle", k == 0);
+    }
+  }
+  return canvas.save(picture.path);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
+  const char* tool = "bilateral_retrieve";
   std::vector<std::string> paths;
-  std::size_t points = 20;
-  bm::DescriptorOptions options;
+  bm::SignatureRecipe recipe;
+  bm::RankingOptions ranking = bm::RankingOptions::hub_aware();
   bm::BatchOptions batch;
   cli::Loading loading;
-  std::string output, picture;
-  std::size_t rows = 6;
-  cli::Arguments args(argc, argv, "bilateral_retrieve");
+  std::string output, save, stored;
+  Picture picture;
+  cli::Arguments args(argc, argv, tool);
   while (args.next()) {
-    cli::Flag flag = args.region(options);
-    if (flag == cli::Flag::other && (args.is("--sides") || args.is("--across"))) flag = args.descriptor(options);
+    cli::Flag flag = args.region(recipe.descriptor);
+    if (flag == cli::Flag::other && (args.is("--sides") || args.is("--across"))) flag = args.descriptor(recipe.descriptor);
     if (flag == cli::Flag::other) flag = args.threads(batch);
     if (flag == cli::Flag::other) flag = args.output(output);
     if (flag == cli::Flag::other) flag = args.loading(loading);
     if (flag == cli::Flag::bad) return 2;
     if (flag == cli::Flag::taken) continue;
+    std::string value;
     if (args.is("-h") || args.is("--help")) {
       std::fputs(usage, stdout);
       return 0;
     } else if (args.is("--points")) {
-      if (!args.size_value(points) || points < 2) return args.usage_error("--points needs an integer >= 2");
+      if (!args.size_value(recipe.points) || recipe.points < 2) return args.usage_error("--points needs an integer >= 2");
+    } else if (args.is("--ranking")) {
+      if (!args.value(value) || (value != "local-scaling" && value != "csls" && value != "set-distance")) {
+        return args.usage_error("--ranking is local-scaling, csls or set-distance");
+      }
+      ranking.ranking = value == "local-scaling" ? bm::Ranking::local_scaling
+                        : value == "csls"        ? bm::Ranking::csls
+                                                 : bm::Ranking::set_distance;
+    } else if (args.is("--neighbours")) {
+      if (!args.size_value(ranking.neighbours) || ranking.neighbours < 1 || ranking.neighbours > 1024) {
+        return args.usage_error("--neighbours needs an integer from 1 to 1024");
+      }
+    } else if (args.is("--shortlist")) {
+      if (!args.size_value(ranking.shortlist)) return args.usage_error("--shortlist needs an integer >= 0");
+    } else if (args.is("--list")) {
+      if (!args.value(value)) return args.usage_error("--list needs a file name");
+      if (!collection::read_list(value, paths, tool)) return 1;
+    } else if (args.is("--save")) {
+      if (!args.value(save)) return args.usage_error("--save needs a file name");
+    } else if (args.is("--collection")) {
+      if (!args.value(stored)) return args.usage_error("--collection needs a file name");
     } else if (args.is("--svg")) {
-      if (!args.value(picture)) return args.usage_error("--svg needs a file name");
+      if (!args.value(picture.path)) return args.usage_error("--svg needs a file name");
     } else if (args.is("--svg-rows")) {
-      if (!args.size_value(rows) || rows < 1) return args.usage_error("--svg-rows needs an integer >= 1");
+      if (!args.size_value(picture.rows) || picture.rows < 1) return args.usage_error("--svg-rows needs an integer >= 1");
+    } else if (args.is("--classes")) {
+      if (!args.value(value)) return args.usage_error("--classes needs a file name");
+      if (!picture.classes.read(value, tool)) return 1;
     } else if (args.is_option()) {
       return args.usage_error("unknown option " + args.current());
-    } else {
-      paths.push_back(args.current());
-    }
-  }
-  if (paths.size() < 2) return args.usage_error("give at least two meshes");
-  std::vector<cli::Maps> signatures;
-  std::vector<mesh_io::MeshData> thumbnails;
-  for (const auto& path : paths) {
-    cli::MeshD mesh;
-    mesh_io::MeshData data;
-    if (!cli::load_mesh(path, loading, "bilateral_retrieve", mesh, &data)) return 1;
-    if (!picture.empty()) thumbnails.push_back(svg::simplify(data, 28));
-    auto signature = bm::retrieval_signature(mesh, points, options, batch);
-    if (!signature) {
-      std::fprintf(stderr, "bilateral_retrieve: %s: %s\n", path.c_str(), signature.status().message().c_str());
+    } else if (!collection::expand_path(args.current(), paths, tool)) {
       return 1;
     }
-    signatures.push_back(std::move(*signature));
   }
-  std::FILE* out = cli::open_output(output, "bilateral_retrieve");
+  if (!stored.empty() && !save.empty()) return args.usage_error("--save and --collection do not go together");
+  if (stored.empty() && paths.size() < 2) return args.usage_error("give at least two meshes");
+  if (!stored.empty() && paths.empty()) return args.usage_error("give at least one query mesh");
+  recipe.graph = loading.graph;
+
+  // The collection: read from a file, or made from the meshes given.
+  collection::Collection held;
+  std::vector<mesh_io::MeshData> meshes;  // of the members, for the picture
+  collection::Signatures queries;
+  std::vector<std::size_t> member_of;  // per query: its index in the collection, or npos
+  if (!stored.empty()) {
+    auto loaded = collection::load(stored, tool);
+    if (!loaded) {
+      std::fprintf(stderr, "%s: %s: %s\n", tool, stored.c_str(), loaded.status().message().c_str());
+      return 1;
+    }
+    held = std::move(*loaded);
+    queries = collection::make_signatures(paths, held.recipe(), loading.repair, batch.threads, !picture.path.empty(), tool);
+    member_of.assign(paths.size(), std::size_t(-1));
+    if (!picture.path.empty()) {
+      for (std::size_t i = 0; i < held.size(); ++i) {
+        cli::MeshD unused;
+        mesh_io::MeshData data;
+        cli::Loading members = loading;
+        members.graph = bm::Graph::edges;  // only drawn
+        cli::load_mesh(held.name(i), members, tool, unused, &data);
+        meshes.push_back(std::move(data));
+      }
+    }
+  } else {
+    queries = collection::make_signatures(paths, recipe, loading.repair, batch.threads, !picture.path.empty(), tool);
+    held = collection::Collection(recipe, ranking);
+    for (std::size_t i = 0; i < paths.size(); ++i) {
+      member_of.push_back(queries.ok[i] ? held.size() : std::size_t(-1));
+      if (!queries.ok[i]) continue;
+      bm::Status added = held.add(queries.maps[i], paths[i], batch);
+      if (!added) {
+        std::fprintf(stderr, "%s: %s: %s\n", tool, paths[i].c_str(), added.message().c_str());
+        return 1;
+      }
+      if (!picture.path.empty()) meshes.push_back(queries.data[i]);
+    }
+    if (held.size() < 2) {
+      std::fprintf(stderr, "%s: fewer than two meshes could be used\n", tool);
+      return 1;
+    }
+    if (!save.empty() && !collection::write_bytes(save, bm::save_collection(held), tool)) return 1;
+  }
+
+  std::FILE* out = cli::open_output(output, tool);
   if (!out) return 1;
-  auto class_of = [](const std::string& path) {
-    const std::string name = path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
-    return name.substr(0, name.find_first_of("0123456789."));
-  };
-  auto base_name = [](const std::string& path) { return path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1); };
-  const std::size_t drawn = std::min(rows, paths.size());
-  svg::Canvas canvas(6 * 150 + 40, 40 + 170 * static_cast<double>(drawn));
-  canvas.text(470, 24, "Retrieval by eq. (5) over 380 bilateral maps: each query, then its first five results", 15, "middle", true);
+  std::vector<std::string> drawn_queries;
+  std::vector<mesh_io::MeshData> drawn_meshes;
+  std::vector<std::vector<std::size_t>> drawn_results;
   for (std::size_t q = 0; q < paths.size(); ++q) {
-    auto ranked = bm::rank_collection(signatures[q], signatures, batch);
+    if (!queries.ok[q]) continue;
+    auto ranked = held.rank(queries.maps[q], batch, member_of[q]);
     if (!ranked) {
-      std::fprintf(stderr, "bilateral_retrieve: %s\n", ranked.status().message().c_str());
+      std::fprintf(stderr, "%s: %s: %s\n", tool, paths[q].c_str(), ranked.status().message().c_str());
       return 1;
     }
     std::string line = paths[q];
     std::vector<std::size_t> results;
-    for (const auto& [c, d] : *ranked) {
-      if (c != q) {
-        line += " " + paths[c];
-        results.push_back(c);
-      }
+    for (const auto& entry : *ranked) {
+      line += " " + held.name(entry.shape);
+      results.push_back(entry.shape);
     }
     std::fprintf(out, "%s\n", line.c_str());
-    if (picture.empty() || q >= drawn) continue;
-    const double y = 40 + 170 * static_cast<double>(q);
-    for (std::size_t k = 0; k < 6 && k <= results.size(); ++k) {
-      const std::size_t shape = k == 0 ? q : results[k - 1];
-      const double x = 20 + 150 * static_cast<double>(k) + (k > 0 ? 20 : 0);
-      if (k > 0) canvas.rect(x, y, 140, 150, {-1, -1, -1}, class_of(paths[shape]) == class_of(paths[q]) ? svg::Color{0.1, 0.7, 0.2} : svg::Color{0.85, 0.2, 0.2});
-      canvas.mesh(thumbnails[shape], {}, svg::View(thumbnails[shape], x + 5, y + 5, 130, 125, 0.6, -1.35), true);
-      canvas.text(x + 70, y + 146, (k == 0 ? "query: " : std::to_string(k) + ". ") + base_name(paths[shape]), 11, "middle", k == 0);
+    if (!picture.path.empty() && drawn_queries.size() < picture.rows) {
+      drawn_queries.push_back(paths[q]);
+      drawn_meshes.push_back(queries.data[q]);
+      drawn_results.push_back(std::move(results));
     }
   }
-  if (!picture.empty() && !canvas.save(picture)) {
-    std::fprintf(stderr, "bilateral_retrieve: %s: cannot write the picture\n", picture.c_str());
+  const char* names[] = {"eq. (5)", "eq. (5) with local scaling", "eq. (5) with CSLS"};
+  const std::string title = std::string("Retrieval by ") + names[static_cast<int>(held.ranking().ranking)] +
+                            ": each query, then its first five results";
+  std::vector<std::string> members;
+  for (std::size_t i = 0; i < held.size(); ++i) members.push_back(held.name(i));
+  if (!picture.path.empty() && !draw(picture, drawn_queries, drawn_meshes, drawn_results, members, meshes, title)) {
+    std::fprintf(stderr, "%s: %s: cannot write the picture\n", tool, picture.path.c_str());
     return 1;
   }
   const bool written = std::fflush(out) == 0 && (out == stdout || std::fclose(out) == 0);
-  if (!written) std::fprintf(stderr, "bilateral_retrieve: writing the rankings failed\n");
-  return written ? 0 : 1;
+  if (!written) std::fprintf(stderr, "%s: writing the rankings failed\n", tool);
+  if (!written) return 1;
+  return queries.skipped() > 0 ? 3 : 0;
 }

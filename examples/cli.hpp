@@ -60,19 +60,23 @@ inline bool parse_list(const std::string& text, std::vector<std::uint32_t>& out)
 //   }
 enum class Flag { other, taken, bad };
 
-// How a tool builds its meshes: --repair drops faces on non-manifold edges and welds
-// coincident vertices; --graph chooses the graph distances are measured on.
+// How a tool builds its meshes: --repair drops faces on non-manifold edges, welds
+// coincident vertices and makes a non-orientable surface's disagreeing edges seams;
+// --graph chooses the graph distances are measured on.
 struct Loading {
   bool repair = false;
   bilateral_map::Graph graph = bilateral_map::Graph::edges;
+  std::size_t strip_depth = 3;
 
   bilateral_map::BuildOptions build_options() const {
     bilateral_map::BuildOptions options;
     if (repair) {
       options.non_manifold = bilateral_map::NonManifoldPolicy::drop_faces;
       options.weld = true;
+      options.non_orientable = bilateral_map::NonOrientablePolicy::seam;
     }
     options.graph = graph;
+    options.strip_depth = strip_depth;
     return options;
   }
 };
@@ -186,7 +190,9 @@ inline bool load_mesh(const std::string& path, const Loading& how, const char* t
   const std::string name = path.empty() ? std::string("built-in shape") : path;
   if (!built) {
     std::fprintf(stderr, "%s: %s: %s%s\n", tool, name.c_str(), built.status().message().c_str(),
-                 built.status().code() == bilateral_map::Error::non_manifold_edge ? " (--repair drops such faces)" : "");
+                 built.status().code() == bilateral_map::Error::non_manifold_edge   ? " (--repair drops such faces)"
+                 : built.status().code() == bilateral_map::Error::non_orientable ? " (--repair makes such edges seams)"
+                                                                                  : "");
     return false;
   }
   const auto& r = built->report();
@@ -199,6 +205,7 @@ inline bool load_mesh(const std::string& path, const Loading& how, const char* t
   note(r.vertices_welded, "coincident vertices were welded (--repair)");
   note(r.faces_reoriented, "faces were reoriented to agree with their neighbours");
   note(r.components_turned_outward, "components were turned over to face outward");
+  note(r.orientation_seams, "edges are orientation seams: the surface is not orientable (--repair); oriented maps are refused");
   mesh = std::move(*built);
   if (data_out) *data_out = std::move(data);
   return true;

@@ -19,6 +19,13 @@
 
 namespace partial {
 
+// How partial shapes are built: a cut can leave an edge with more than two faces.
+inline bilateral_map::BuildOptions build_options() {
+  bilateral_map::BuildOptions options;
+  options.non_manifold = bilateral_map::NonManifoldPolicy::drop_faces;
+  return options;
+}
+
 struct Partial {
   mesh_io::MeshData mesh;
   std::vector<std::uint32_t> original_vertex;  // per vertex of `mesh`
@@ -146,7 +153,7 @@ inline Partial cut_by_plane(const mesh_io::MeshData& m, double fraction) {
 inline Partial punch_holes(const mesh_io::MeshData& m, std::size_t holes, double fraction) {
   using MeshD = bilateral_map::Mesh<double, std::uint32_t>;
   auto mesh = MeshD::build_strided(m.positions.data(), m.vertex_count(), 24, m.triangles.data(), m.triangles.size(),
-                                   bilateral_map::BuildOptions{bilateral_map::NonManifoldPolicy::drop_faces, false, 0.0});
+                                   build_options());
   if (!mesh) return {};
   auto samples = bilateral_map::farthest_point_fields(*mesh, holes + 1);
   if (!samples) return {};

@@ -34,6 +34,7 @@ inline void run_pipeline(const std::vector<double>& positions, const std::vector
   namespace bm = bilateral_map;
   bm::BuildOptions options;
   options.non_manifold = (flags & 1) ? bm::NonManifoldPolicy::drop_faces : bm::NonManifoldPolicy::reject;
+  options.non_orientable = (flags & 1) ? bm::NonOrientablePolicy::seam : bm::NonOrientablePolicy::reject;  // as --repair
   options.weld = (flags & 2) != 0;
   options.weld_distance = (flags & 4) ? 1e-3 : 0.0;
   options.orientation = (flags & 8) ? bm::Orientation::consistent : bm::Orientation::outward;
@@ -61,12 +62,27 @@ inline void run_pipeline(const std::vector<double>& positions, const std::vector
     descriptor.across = layout >= 2 ? 1 + (flags >> 6) : 1;
     if (fields->size() < 2) break;
     auto maps = bm::bilateral_maps(*mesh, *fields, descriptor);
+    if (descriptor.sides == 2 && mesh->report().orientation_seams > 0) {  // refused, with a reason
+      require(maps.status().code() == bm::Error::non_orientable);
+      continue;
+    }
     require(maps.ok());
     check_maps(*maps);
     auto matches = bm::vote_correspondence(*maps, *maps);
     require(matches.ok());
     auto distance = bm::set_distance(*maps, *maps);
     require(distance.ok() && (*distance == 0 || std::isinf(*distance)));
+    // Signature files round-trip; a collection of the shape ranks it at distance 0.
+    const std::vector<unsigned char> file = bm::save_signature(*maps);
+    auto loaded = bm::load_signature<double, std::uint32_t>(file.data(), file.size());
+    require(loaded.ok() && loaded->values == maps->values && loaded->states == maps->states);
+    bm::SignatureRecipe recipe;
+    recipe.points = maps->points.size();
+    recipe.descriptor = descriptor;
+    bm::Collection<double, std::uint32_t> held(recipe, bm::RankingOptions::hub_aware());
+    require(held.add(*maps, "shape").ok() && held.add(*loaded, "again").ok());
+    auto ranked = held.rank(*maps);
+    require(ranked.ok() && ranked->size() == 2 && (std::isinf(ranked->front().distance) || ranked->front().distance == 0));
   }
   auto geodesic = bm::geodesic_maps(*mesh, *fields, 0.5);
   require(geodesic.ok());
@@ -74,6 +90,10 @@ inline void run_pipeline(const std::vector<double>& positions, const std::vector
   auto roi = bm::bilateral_region(*mesh, fields->sources.front(), fields->sources.back());
   require(roi.ok());
   auto oriented = bm::bilateral_region(*mesh, fields->sources.front(), fields->sources.back(), bm::DescriptorOptions::oriented());
+  if (mesh->report().orientation_seams > 0) {
+    require(oriented.status().code() == bm::Error::non_orientable);
+    return;
+  }
   require(oriented.ok() && oriented->faces.size() == oriented->face_bins.size());
   for (const std::uint32_t bin : oriented->face_bins) require(bin < bm::DescriptorOptions::oriented().size());
 }

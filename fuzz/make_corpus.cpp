@@ -1,10 +1,13 @@
 // Writes the seed corpus of the fuzz targets: small valid meshes in every format, and broken
-// variants (truncated, wrong counts, bad numbers), into DIR/off, DIR/obj, DIR/ply, DIR/mesh.
+// variants (truncated, wrong counts, bad numbers), into DIR/off, DIR/obj, DIR/ply, DIR/mesh;
+// and a signature and a collection file into DIR/files.
 
 #include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
+
+#include <bilateral_map/bilateral_map.hpp>
 
 #include "../examples/shapes.hpp"
 
@@ -89,7 +92,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::string dir = argv[1];
-  for (const char* sub : {"off", "obj", "ply", "mesh"}) {
+  for (const char* sub : {"off", "obj", "ply", "mesh", "files"}) {
     if (std::system(("mkdir -p '" + dir + "/" + sub + "'").c_str()) != 0) return 1;
   }
   const std::vector<std::pair<std::string, mesh_io::MeshData>> meshes = {
@@ -110,6 +113,21 @@ int main(int argc, char** argv) {
   write(dir + "/off/huge_counts.off", "OFF\n4000000000 4000000000 0\n0 0 0\n");
   write(dir + "/off/polygon.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
   write(dir + "/obj/fin.obj", "v 0 0 0\nv 1 0 0\nv 0.5 1 0\nv 0.5 -1 0\nv 0.5 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n");
+  // Signature and collection files of a small sphere (4 points, 5 bins: a short file).
+  namespace bm = bilateral_map;
+  const mesh_io::MeshData sphere = shapes::icosphere(1);
+  auto mesh = bm::Mesh<double, std::uint32_t>::build_strided(sphere.positions.data(), sphere.vertex_count(), 24,
+                                                             sphere.triangles.data(), sphere.triangles.size());
+  bm::SignatureRecipe recipe;
+  recipe.points = 4;
+  recipe.descriptor.bins = 5;
+  auto signature = mesh ? bm::retrieval_signature(*mesh, recipe.points, recipe.descriptor) : bm::Result<bm::MapSet<double, std::uint32_t>>(mesh.status());
+  if (!signature) return 1;
+  auto as_text = [](const std::vector<unsigned char>& bytes) { return std::string(bytes.begin(), bytes.end()); };
+  write(dir + "/files/signature", as_text(bm::save_signature(*signature)));
+  bm::Collection<double, std::uint32_t> held(recipe, bm::RankingOptions::hub_aware());
+  if (!held.add(*signature, "a").ok() || !held.add(*signature, "b").ok()) return 1;
+  write(dir + "/files/collection", as_text(bm::save_collection(held)));
   write(dir + "/ply/huge.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 99999999999\nproperty float x\nend_header\n");
   return 0;
 }

@@ -232,3 +232,104 @@ TEST_CASE("layout catalogue: bad sides and across, and maps of different layouts
   const std::vector<bm::MapSet<double, std::uint32_t>> collection = {*oriented, *other};
   CHECK(bm::rank_collection(*oriented, collection).status().message() == std::string("the query and signature 1") + layouts);
 }
+
+namespace {
+
+// A file with its payload changed and its hash made to match again, so that the loader's
+// checks of the values themselves are what is tested.
+std::vector<unsigned char> resealed(std::vector<unsigned char> file, std::size_t offset, std::vector<unsigned char> bytes) {
+  std::copy(bytes.begin(), bytes.end(), file.begin() + static_cast<std::ptrdiff_t>(offset));
+  const std::uint64_t hash = bm::detail::fnv1a(file.data() + 40, file.size() - 40);
+  for (unsigned i = 0; i < 8; ++i) file[32 + i] = static_cast<unsigned char>(hash >> (8 * i));
+  return file;
+}
+
+std::vector<unsigned char> le64(std::uint64_t v) {
+  std::vector<unsigned char> out;
+  for (unsigned i = 0; i < 8; ++i) out.push_back(static_cast<unsigned char>(v >> (8 * i)));
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("corrupt, truncated and mismatched signature and collection files: each error says what") {
+  auto sig = bm::retrieval_signature(build_ok(shapes::blob(2)), 3);
+  REQUIRE(sig.ok());
+  const std::vector<unsigned char> good = bm::save_signature(*sig);
+  // Payload: points (8), bins (8), sides (8), across (8), pairwise (1), 3 points (24), 6 states, values.
+  const std::size_t points_at = 40, bins_at = 48, sides_at = 56, states_at = 40 + 33 + 24, values_at = states_at + 6;
+  auto flip = [](std::vector<unsigned char> f, std::size_t at) {
+    f[at] ^= 0x40;
+    return f;
+  };
+  auto cut = [](std::vector<unsigned char> f, std::size_t size) {
+    f.resize(size);
+    return f;
+  };
+  std::vector<unsigned char> longer = good;
+  longer.push_back(0);
+  double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<unsigned char> nan_bits(8);
+  std::memcpy(nan_bits.data(), &nan, 8);
+  struct Case {
+    const char* what;
+    std::vector<unsigned char> bytes;
+    const char* error;
+  };
+  const std::vector<Case> cases = {
+      {"empty", {}, "the file is truncated: 0 bytes, the header alone has 40"},
+      {"header cut", cut(good, 30), "the file is truncated: 30 bytes, the header alone has 40"},
+      {"payload cut", cut(good, good.size() - 5),
+       "the file is truncated: the header announces 1023 payload bytes, 1018 follow"},
+      {"a byte more", longer, "the file is too long: the header announces 1023 payload bytes, 1024 follow"},
+      {"not ours", flip(good, 0), "not a bilateral_map signature file: its first 8 bytes differ"},
+      {"a collection", bm::save_collection(bm::Collection<double, std::uint32_t>()),
+       "this is not a signature file: it holds the other kind (signature or collection)"},
+      {"version", flip(good, 8), "file format version 65 (library version 100) is not the version this library reads (1)"},
+      {"byte order", flip(good, 12), "the byte-order mark is 16909124, not 16909060: the file is corrupted or was not written by "
+                                     "bilateral_map"},
+      {"index size", flip(good, 21), "the header is corrupted: index size 68, reserved bytes 0"},
+      {"payload byte", flip(good, values_at + 3), "the file is corrupted: its payload does not match the hash in its header"},
+      {"point count", resealed(good, points_at, le64(1ull << 40)),
+       "the file is truncated or corrupted: the point count is 1099511627776, but only 1015 bytes follow"},
+      {"layout", resealed(good, sides_at, le64(3)),
+       "the map set's layout is invalid: 20 values per map, 3 sides, 1 across, pairwise flag 1"},
+      {"bins", resealed(good, bins_at, le64(0)), "the map set's layout is invalid: 0 values per map, 1 sides, 1 across, pairwise flag 1"},
+      {"state", resealed(good, states_at + 2, {7}), "map 2 has state 7, which is none of the four"},
+      {"value", resealed(good, values_at + 8 * 5, nan_bits), "value 5 of map 0 is nan: values are finite and >= 0"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.what);
+    auto loaded = bm::load_signature<double, std::uint32_t>(c.bytes.data(), c.bytes.size());
+    CHECK(loaded.status().code() == bm::Error::invalid_argument);
+    CHECK(loaded.status().message() == c.error);
+  }
+  auto as_float = bm::load_signature<float, std::uint32_t>(good.data(), good.size());
+  CHECK(as_float.status().message() == "the file holds 8-byte scalars; this signature type has 4-byte ones (float is 4, double 8)");
+  auto narrow = bm::load_signature<double, std::uint8_t>(resealed(good, points_at + 33, le64(300)).data(), good.size());
+  CHECK(narrow.status().code() == bm::Error::too_large);
+  CHECK(narrow.status().message() == "point 0 is vertex 300, which the index type cannot hold");
+  // Every prefix of a valid file is refused, none read out of bounds (ASan runs this).
+  for (std::size_t size = 0; size < good.size(); ++size) CHECK(!bm::load_signature<double, std::uint32_t>(good.data(), size).ok());
+
+  bm::Collection<double, std::uint32_t> held(bm::SignatureRecipe{3, {}, bm::Graph::edges, 3}, bm::RankingOptions::hub_aware());
+  REQUIRE(held.add(*sig, "blob").ok());
+  const std::vector<unsigned char> file = bm::save_collection(held);
+  // Collection payload: recipe points (8), bins (8), sides (8), across (8), region (1), theta (8), tau (8),
+  // graph (1), strip depth (8), ranking (1), neighbours (8), shortlist (8), count (8), then the shapes.
+  const std::vector<Case> collection_cases = {
+      {"a signature", good, "this is not a collection file: it holds the other kind (signature or collection)"},
+      {"region", resealed(file, 40 + 32, {5}), "the collection's recipe or ranking is invalid: region 5, graph 0, strip depth 3, ranking 1"},
+      {"neighbours", resealed(file, 40 + 59, le64(0)), "neighbours must be between 1 and 1024, got 0"},
+      {"shape count", resealed(file, 40 + 75, le64(1ull << 50)),
+       "the file is truncated or corrupted: the shape count is 1125899906842624, but only 1043 bytes follow"},
+      {"theta", resealed(file, 40 + 33, le64(0)), "theta must be finite and > 0, got 0"},
+  };
+  for (const Case& c : collection_cases) {
+    INFO(c.what);
+    auto loaded = bm::load_collection<double, std::uint32_t>(c.bytes.data(), c.bytes.size());
+    CHECK(loaded.status().code() == bm::Error::invalid_argument);
+    CHECK(loaded.status().message() == c.error);
+  }
+  for (std::size_t size = 0; size < file.size(); ++size) CHECK(!bm::load_collection<double, std::uint32_t>(file.data(), size).ok());
+}

@@ -12,7 +12,7 @@
 TEST_CASE("fuzz regressions replay cleanly") {
   const std::filesystem::path root = std::filesystem::path(BILATERAL_MAP_SOURCE_DIR) / "fuzz" / "regressions";
   std::size_t replayed = 0;
-  for (const char* format : {"off", "obj", "ply", "mesh"}) {
+  for (const char* format : {"off", "obj", "ply", "mesh", "files"}) {
     const auto dir = root / format;
     if (!std::filesystem::exists(dir)) continue;
     for (const auto& entry : std::filesystem::directory_iterator(dir)) {
@@ -21,7 +21,15 @@ TEST_CASE("fuzz regressions replay cleanly") {
       bytes << in.rdbuf();
       const std::string data = bytes.str();
       INFO(entry.path().string());
-      if (std::string(format) == "mesh") {
+      if (std::string(format) == "files") {
+        // The loaders of fuzz/fuzz_files.cpp: a value or a message.
+        const auto* raw = reinterpret_cast<const unsigned char*>(data.data());
+        auto signature = bm::load_signature<double, std::uint32_t>(raw, data.size());
+        CHECK((signature.ok() || !signature.status().message().empty()));
+        auto collection = bm::load_collection<double, std::uint32_t>(raw, data.size());
+        CHECK((collection.ok() || !collection.status().message().empty()));
+        if (collection.ok() && collection->size() > 0) CHECK(collection->rank(collection->signature(0)).ok());
+      } else if (std::string(format) == "mesh") {
         // The mesh target's decoding, as in fuzz/fuzz_mesh.cpp.
         if (data.size() < 2) continue;
         std::vector<double> positions;

@@ -182,7 +182,8 @@ TEST_CASE("set distance (eq. 5) and ranking") {
   CHECK(*bm::set_distance(holed_b, holed_a) == std::numeric_limits<double>::infinity());
   auto ranked = bm::rank_collection(collection[0], collection);
   REQUIRE(ranked->size() == 3);
-  CHECK((*ranked)[0].first == 0);
-  CHECK((*ranked)[1].first == 1);  // the other blob is nearer than the sphere
-  CHECK((*ranked)[1].second < (*ranked)[2].second);
+  CHECK((*ranked)[0].shape == 0);
+  CHECK((*ranked)[1].shape == 1);  // the other blob is nearer than the sphere
+  CHECK((*ranked)[1].score < (*ranked)[2].score);
+  CHECK((*ranked)[1].distance == (*ranked)[1].score);  // eq. (5): the score is the distance
 }

@@ -146,6 +146,43 @@ TEST_CASE("orientation: disagreeing faces are flipped, non-orientable input is r
   CHECK(strip.status().message().find("the surface is not orientable: faces") == 0);
 }
 
+TEST_CASE("a non-orientable surface builds with seams, keeps its distances and refuses oriented maps") {
+  bm::BuildOptions options;
+  options.non_orientable = bm::NonOrientablePolicy::seam;
+  const MeshD strip = build_ok(moebius(24), options);
+  CHECK(strip.report().orientation_seams == 1);  // the tree of faces leaves one edge disagreeing
+  CHECK(strip.report().boundary_edges == 48);    // a Moebius strip's one boundary loop
+  for (bm::detail::id h = 0; h < strip.half_edge_count(); ++h) {
+    if (strip.twin(h) != bm::detail::no_id) CHECK(strip.origin(strip.twin(h)) == strip.origin(MeshD::next(h)));
+  }
+  // The seam is still crossed by distances: they equal those of the untwisted description
+  // of the same vertices and edges (here: the same triangles with their orientation ignored).
+  mesh_io::MeshData band = moebius(24);
+  auto d = bm::geodesic_distances(strip, std::vector<std::uint32_t>{0});
+  REQUIRE(d.ok());
+  for (std::size_t v = 0; v < band.vertex_count(); ++v) CHECK(std::isfinite((*d)[v]));
+  // Across the seam (vertices 46, 47 neighbour 0, 1 through the twist) the distance is one edge.
+  double edge = 0;
+  for (std::size_t k = 0; k < 3; ++k) edge += (band.positions[3 * 47 + k] - band.positions[k]) * (band.positions[3 * 47 + k] - band.positions[k]);
+  CHECK((*d)[47] == doctest::Approx(std::sqrt(edge)));
+  const std::vector<std::uint32_t> points = {0, 12, 25, 37};
+  auto fields = bm::geodesic_fields(strip, points);
+  REQUIRE(fields.ok());
+  auto maps = bm::bilateral_maps(strip, *fields);
+  REQUIRE(maps.ok());
+  for (bm::MapState state : maps->states) CHECK(state == bm::MapState::defined);
+  auto oriented = bm::bilateral_maps(strip, *fields, bm::DescriptorOptions::oriented());
+  CHECK(oriented.status().code() == bm::Error::non_orientable);
+  CHECK(oriented.status().message().find("sides = 2 needs an orientable surface") == 0);
+  auto one = bm::bilateral_map(strip, 0u, 25u, bm::DescriptorOptions::oriented());
+  CHECK(one.status().code() == bm::Error::non_orientable);
+  options.graph = bm::Graph::strips;  // unfolding stops at the seam like at a boundary
+  const MeshD unfolded = build_ok(moebius(24), options);
+  auto e = bm::geodesic_distances(unfolded, std::vector<std::uint32_t>{0});
+  REQUIRE(e.ok());
+  for (std::size_t v = 0; v < band.vertex_count(); ++v) CHECK((*e)[v] <= (*d)[v] + 1e-12);
+}
+
 TEST_CASE("bow-ties, boundaries, holes and several components are valid") {
   const MeshD tie = build_ok(bow_tie());
   CHECK(tie.face_count() == 4);

@@ -26,7 +26,6 @@ TEST_CASE("descriptors, matches and rankings are bit-identical across runs and t
   const auto first = maps_of(a, 1), other = maps_of(b, 1);
   const auto matches = bm::vote_correspondence(first, other);
   std::vector<bm::MapSet<double, std::uint32_t>> collection = {first, other, maps_of(build_ok(shapes::icosphere(3)), 1)};
-  const auto ranking = bm::rank_collection(first, collection);
   for (unsigned threads : {1u, 2u, 4u}) {
     const MeshD again = build_ok(shape());  // a fresh build, too
     const auto maps = maps_of(again, threads);
@@ -42,8 +41,16 @@ TEST_CASE("descriptors, matches and rankings are bit-identical across runs and t
       CHECK((*m)[k].b == (*matches)[k].b);
       CHECK((*m)[k].votes == (*matches)[k].votes);
     }
-    const auto r = bm::rank_collection(maps, collection, batch);
-    CHECK(*r == *ranking);
+    for (const bm::RankingOptions& options : {bm::RankingOptions::paper(), bm::RankingOptions::hub_aware()}) {
+      const auto r = bm::rank_collection(maps, collection, options, batch);
+      const auto once = bm::rank_collection(first, collection, options);
+      REQUIRE(r->size() == once->size());
+      for (std::size_t k = 0; k < r->size(); ++k) {
+        CHECK((*r)[k].shape == (*once)[k].shape);
+        CHECK((*r)[k].score == (*once)[k].score);
+        CHECK((*r)[k].distance == (*once)[k].distance);
+      }
+    }
   }
 }
 

@@ -158,6 +158,11 @@ def set_distance(a: MapSet, b: MapSet) -> float:
     """Eq. (5): nearest-map distances summed both ways (inf if a side has no defined map)."""
 
 def rank_collection(
-    query: MapSet, collection: Sequence[MapSet], threads: int = 1
-) -> Tuple[npt.NDArray[np.int64], npt.NDArray[np.float64]]:
-    """The collection by increasing set distance to the query: (indices, distances)."""
+    query: MapSet,
+    collection: Sequence[MapSet],
+    ranking: str = "set_distance",
+    neighbours: int = 10,
+    threads: int = 1,
+) -> Tuple[npt.NDArray[np.int64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """The collection by increasing score against the query: (indices, scores, eq. (5)
+    distances). ranking: 'set_distance' (eq. 5), 'local_scaling' or 'csls' (hub-aware)."""

@@ -513,21 +513,33 @@ PYBIND11_MODULE(_core, m) {
       py::arg("a"), py::arg("b"), "Eq. (5): the nearest-map distances summed both ways (inf if a side has no defined map).");
   m.def(
       "rank_collection",
-      [](const MapSet& query, const std::vector<std::shared_ptr<MapSet>>& collection, unsigned threads) {
+      [](const MapSet& query, const std::vector<std::shared_ptr<MapSet>>& collection, const std::string& ranking,
+         std::size_t neighbours, unsigned threads) {
         std::vector<MapSet> sets;
         for (const auto& s : collection) sets.push_back(*s);
+        bm::RankingOptions options;
+        options.neighbours = neighbours;
+        if (ranking == "local_scaling") {
+          options.ranking = bm::Ranking::local_scaling;
+        } else if (ranking == "csls") {
+          options.ranking = bm::Ranking::csls;
+        } else if (ranking != "set_distance") {
+          throw py::value_error("ranking must be 'set_distance', 'local_scaling' or 'csls', got '" + ranking + "'");
+        }
         Progress p{py::none(), nullptr};
         const bm::BatchOptions batch = batch_options(threads, p);
-        auto ranked = without_gil([&] { return bm::rank_collection(query, sets, batch); });
+        auto ranked = without_gil([&] { return bm::rank_collection(query, sets, options, batch); });
         auto r = value_or_raise(std::move(ranked));
         std::vector<std::int64_t> index;
-        std::vector<double> distance;
-        for (const auto& [i, d] : r) {
-          index.push_back(static_cast<std::int64_t>(i));
-          distance.push_back(d);
+        std::vector<double> score, distance;
+        for (const auto& entry : r) {
+          index.push_back(static_cast<std::int64_t>(entry.shape));
+          score.push_back(entry.score);
+          distance.push_back(entry.distance);
         }
-        return py::make_tuple(copy_of(index), copy_of(distance));
+        return py::make_tuple(copy_of(index), copy_of(score), copy_of(distance));
       },
-      py::arg("query"), py::arg("collection"), py::arg("threads") = 1,
-      "The collection by increasing set distance to the query: (indices, distances).");
+      py::arg("query"), py::arg("collection"), py::arg("ranking") = "set_distance", py::arg("neighbours") = 10,
+      py::arg("threads") = 1,
+      "The collection by increasing score against the query: (indices, scores, eq. (5) distances).");
 }

@@ -194,8 +194,12 @@ def test_the_pipeline_end_to_end():
     other = bm.Mesh(*icosphere(3))
     signatures = [bm.retrieval_signature(mesh, 8), bm.retrieval_signature(other, 8)]
     assert bm.set_distance(signatures[0], signatures[0]) == 0
-    order, d = bm.rank_collection(signatures[0], signatures)
-    assert list(order) == [0, 1] and d[0] == 0 < d[1]
+    order, score, d = bm.rank_collection(signatures[0], signatures)
+    assert list(order) == [0, 1] and d[0] == 0 < d[1] and np.array_equal(score, d)
+    order, score, d = bm.rank_collection(signatures[0], signatures, ranking="local_scaling")
+    assert list(order) == [0, 1] and score[0] == 0 < score[1]
+    with pytest.raises(ValueError, match="ranking must be"):
+        bm.rank_collection(signatures[0], signatures, ranking="nearest")
     unfolded = bm.geodesic_distances(bm.Mesh(v, f, graph="strips"), [0])
     assert np.all(unfolded <= bm.geodesic_distances(mesh, [0]) + 1e-12)
 

@@ -1,0 +1,189 @@
+// collection.hpp - what the retrieval tools share: the meshes a command line names (files,
+// directories, list files), signatures made in parallel across shapes, collection files, and
+// the classes of a collection for scoring and pictures.
+
+#ifndef BILATERAL_MAP_EXAMPLES_COLLECTION_HPP_INCLUDED
+#define BILATERAL_MAP_EXAMPLES_COLLECTION_HPP_INCLUDED
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cli.hpp"
+
+namespace collection {
+
+namespace bm = bilateral_map;
+using Collection = bm::Collection<double, std::uint32_t>;
+
+inline bool is_mesh_file(const std::filesystem::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext == ".off" || ext == ".obj" || ext == ".ply";
+}
+
+// A path as given: a directory stands for its mesh files (.off, .obj, .ply) in name order.
+inline bool expand_path(const std::string& path, std::vector<std::string>& out, const char* tool) {
+  std::error_code error;
+  if (!std::filesystem::is_directory(path, error)) {
+    out.push_back(path);
+    return true;
+  }
+  std::vector<std::string> found;
+  for (const auto& entry : std::filesystem::directory_iterator(path, error)) {
+    if (entry.is_regular_file(error) && is_mesh_file(entry.path())) found.push_back(entry.path().string());
+  }
+  if (error) {
+    std::fprintf(stderr, "%s: %s: cannot list the directory (%s)\n", tool, path.c_str(), error.message().c_str());
+    return false;
+  }
+  std::sort(found.begin(), found.end());
+  out.insert(out.end(), found.begin(), found.end());
+  return true;
+}
+
+// The paths listed in a file, one per line (blank lines and lines starting with # skipped).
+inline bool read_list(const std::string& path, std::vector<std::string>& out, const char* tool) {
+  std::ifstream in(path);
+  if (!in) {
+    std::fprintf(stderr, "%s: %s: cannot read the list\n", tool, path.c_str());
+    return false;
+  }
+  for (std::string line; std::getline(in, line);) {
+    while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+    if (!line.empty() && line[0] != '#' && !expand_path(line, out, tool)) return false;
+  }
+  return true;
+}
+
+inline bool read_bytes(const std::string& path, std::vector<unsigned char>& bytes, const char* tool) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    std::fprintf(stderr, "%s: %s: cannot open\n", tool, path.c_str());
+    return false;
+  }
+  bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  return true;
+}
+
+inline bool write_bytes(const std::string& path, const std::vector<unsigned char>& bytes, const char* tool) {
+  std::ofstream out(path, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.close();
+  if (!out) std::fprintf(stderr, "%s: %s: cannot write\n", tool, path.c_str());
+  return static_cast<bool>(out);
+}
+
+inline bm::Result<Collection> load(const std::string& path, const char* tool) {
+  std::vector<unsigned char> bytes;
+  if (!read_bytes(path, bytes, tool)) return bm::Status(bm::Error::invalid_argument, "cannot read " + path);
+  return bm::load_collection<double, std::uint32_t>(bytes.data(), bytes.size());
+}
+
+// The signature of each mesh, made by `threads` workers, one shape each at a time (a shape's
+// maps on one thread: across shapes the work divides evenly). A mesh that cannot be loaded
+// or described is reported on stderr and left empty (ok[i] false); the others go on.
+struct Signatures {
+  std::vector<cli::Maps> maps;
+  std::vector<char> ok;
+  std::vector<mesh_io::MeshData> data;  // the meshes as read, when asked for
+  std::size_t skipped() const { return static_cast<std::size_t>(std::count(ok.begin(), ok.end(), 0)); }
+};
+
+inline Signatures make_signatures(const std::vector<std::string>& paths, const bm::SignatureRecipe& recipe, bool repair,
+                                  unsigned threads, bool keep_data, const char* tool) {
+  Signatures out;
+  out.maps.resize(paths.size());
+  out.ok.assign(paths.size(), 0);
+  if (keep_data) out.data.resize(paths.size());
+  cli::Loading loading;
+  loading.repair = repair;
+  loading.graph = recipe.graph;
+  loading.strip_depth = recipe.strip_depth;
+  std::atomic<std::size_t> next{0};
+  std::mutex report;  // one stderr line at a time
+  auto worker = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < paths.size();) {
+      cli::MeshD mesh;
+      mesh_io::MeshData data;
+      if (!cli::load_mesh(paths[i], loading, tool, mesh, &data)) continue;  // it says why on stderr
+      auto signature = bm::retrieval_signature(mesh, recipe.points, recipe.descriptor);
+      if (!signature) {
+        std::lock_guard<std::mutex> lock(report);
+        std::fprintf(stderr, "%s: %s: %s\n", tool, paths[i].c_str(), signature.status().message().c_str());
+        continue;
+      }
+      out.maps[i] = std::move(*signature);
+      out.ok[i] = 1;
+      if (keep_data) out.data[i] = std::move(data);
+    }
+  };
+  const unsigned count = std::max(1u, std::min<unsigned>(threads == 0 ? std::thread::hardware_concurrency() : threads,
+                                                         static_cast<unsigned>(paths.size())));
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < count; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    if (!out.ok[i]) std::fprintf(stderr, "%s: %s: skipped\n", tool, paths[i].c_str());
+  }
+  return out;
+}
+
+// The class of each shape: "A-B name" lines give the numbers A..B in file names (as in
+// watertight10's classes.txt); without a file, the letters of a file name before its first
+// digit (TOSCA: cat0 -> cat).
+class Classes {
+ public:
+  bool read(const std::string& path, const char* tool) {
+    std::ifstream in(path);
+    if (!in) {
+      std::fprintf(stderr, "%s: %s: cannot read the classes\n", tool, path.c_str());
+      return false;
+    }
+    for (std::string line; std::getline(in, line);) {
+      std::istringstream fields(line);
+      long first = 0, last = 0;
+      char dash = 0;
+      std::string name;
+      if (!(fields >> first >> dash >> last >> name) || dash != '-' || last < first) {
+        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+        std::fprintf(stderr, "%s: %s: '%s' is not a line 'A-B name'\n", tool, path.c_str(), line.c_str());
+        return false;
+      }
+      ranges_.push_back({first, last, name});
+    }
+    return true;
+  }
+  std::string of(const std::string& path) const {
+    const std::string name = std::filesystem::path(path).stem().string();
+    if (ranges_.empty()) return name.substr(0, name.find_first_of("0123456789"));
+    const std::size_t digit = name.find_first_of("0123456789");
+    if (digit == std::string::npos) return {};
+    const long number = std::strtol(name.c_str() + digit, nullptr, 10);
+    for (const auto& r : ranges_) {
+      if (number >= r.first && number <= r.last) return r.name;
+    }
+    return {};
+  }
+
+ private:
+  struct Range {
+    long first, last;
+    std::string name;
+  };
+  std::vector<Range> ranges_;
+};
+
+}  // namespace collection
+
+#endif  // BILATERAL_MAP_EXAMPLES_COLLECTION_HPP_INCLUDED

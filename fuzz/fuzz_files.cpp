@@ -1,0 +1,49 @@
+// libFuzzer target for the signature and collection loaders: any bytes must give a map set
+// or collection, or an error with a message, never a crash, a hang or a huge allocation. What
+// loads must save back to the same payload, and a loaded collection must rank its members.
+
+#include <bilateral_map/bilateral_map.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+namespace {
+
+void require(bool condition) {
+  if (!condition) __builtin_trap();
+}
+
+// The same magic, format version and payload (the library version and index size in the
+// header are the writer's).
+void require_same_file(const std::vector<unsigned char>& saved, const std::uint8_t* data, std::size_t size) {
+  require(saved.size() == size);
+  require(std::memcmp(saved.data(), data, 16) == 0);
+  require(std::memcmp(saved.data() + 24, data + 24, size - 24) == 0);
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  namespace bm = bilateral_map;
+  auto signature = bm::load_signature<double, std::uint32_t>(data, size);
+  if (signature) {
+    require_same_file(bm::save_signature(*signature), data, size);
+    for (double v : signature->values) require(std::isfinite(v) && v >= 0);
+    require(signature->values.size() == signature->descriptor_count() * signature->bins);
+  } else {
+    require(!signature.status().message().empty());
+  }
+  auto collection = bm::load_collection<double, std::uint32_t>(data, size);
+  if (collection) {
+    require_same_file(bm::save_collection(*collection), data, size);
+    if (collection->size() > 0) {
+      auto ranked = collection->rank(collection->signature(0), {}, 0);
+      require(ranked.ok() && ranked->size() <= collection->size() - 1);
+    }
+  } else {
+    require(!collection.status().message().empty());
+  }
+  return 0;
+}

@@ -1,0 +1,201 @@
+// Retrieval beyond eq. (5): hub-aware rankings, the Collection type, signature files.
+
+#include <cstring>
+
+#include "helpers.hpp"
+
+namespace {
+
+using Maps = bm::MapSet<double, std::uint32_t>;
+using Collection = bm::Collection<double, std::uint32_t>;
+
+// Five small shapes of two kinds (blobs, spheres) and their 8-point signatures.
+std::vector<Maps> signatures() {
+  std::vector<Maps> out;
+  const std::vector<mesh_io::MeshData> meshes = {
+      shapes::jittered(shapes::blob(3), 0.004, 1),     shapes::jittered(shapes::blob(3), 0.01, 2),
+      shapes::jittered(shapes::icosphere(3), 0.004, 3), shapes::jittered(shapes::icosphere(3), 0.01, 4),
+      shapes::jittered(shapes::blob(3), 0.02, 5)};
+  for (const auto& m : meshes) {
+    auto sig = bm::retrieval_signature(build_ok(m), 8);
+    REQUIRE(sig.ok());
+    out.push_back(std::move(*sig));
+  }
+  return out;
+}
+
+bm::SignatureRecipe recipe_of(std::size_t points) {
+  bm::SignatureRecipe recipe;
+  recipe.points = points;
+  return recipe;
+}
+
+// The order of the shapes other than q under a ranking, from a distance matrix.
+std::vector<std::size_t> order(const std::vector<std::vector<double>>& d, std::size_t q, bm::Ranking ranking, std::size_t k) {
+  auto others = [&](std::size_t x) {
+    std::vector<double> row;
+    for (std::size_t y = 0; y < d.size(); ++y)
+      if (y != x) row.push_back(d[x][y]);
+    return row;
+  };
+  const double rq = bm::neighbourhood_radius(others(q), k);
+  std::vector<std::pair<double, std::size_t>> scored;
+  for (std::size_t x = 0; x < d.size(); ++x) {
+    if (x != q) scored.push_back({bm::ranking_score(d[q][x], rq, bm::neighbourhood_radius(others(x), k), ranking), x});
+  }
+  std::sort(scored.begin(), scored.end());
+  std::vector<std::size_t> out;
+  for (const auto& s : scored) out.push_back(s.second);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("local scaling and CSLS demote a hub that eq. (5) ranks first for every query") {
+  // Shapes 0-2 are of class A, 3-5 of class B, 6 and 7 a pair of hubs: 3 from everything,
+  // nearer than any shape's own class mates (4); A and B are 10 apart; the hubs 0.1 apart.
+  const std::size_t n = 8;
+  std::vector<std::vector<double>> d(n, std::vector<double>(n, 0));
+  for (std::size_t x = 0; x < n; ++x) {
+    for (std::size_t y = 0; y < n; ++y) {
+      if (x == y) continue;
+      const bool hub_x = x >= 6, hub_y = y >= 6;
+      d[x][y] = hub_x && hub_y ? 0.1 : hub_x || hub_y ? 3.0 : (x < 3) == (y < 3) ? 4.0 : 10.0;
+    }
+  }
+  for (std::size_t q = 0; q < 6; ++q) {
+    CHECK(order(d, q, bm::Ranking::set_distance, 1).front() == 6);  // the hub, for every query
+    for (bm::Ranking ranking : {bm::Ranking::local_scaling, bm::Ranking::csls}) {
+      const std::size_t first = order(d, q, ranking, 1).front();
+      CHECK((first < 3) == (q < 3));  // a class mate
+      CHECK(first < 6);
+    }
+  }
+  // The radii: the mean of the k smallest finite distances.
+  CHECK(bm::neighbourhood_radius(std::vector<double>{4, 3, 10, 3}, 2) == 3);
+  CHECK(bm::neighbourhood_radius(std::vector<double>{4, std::numeric_limits<double>::infinity()}, 5) == 4);
+  CHECK(std::isinf(bm::neighbourhood_radius(std::vector<double>{}, 3)));
+  CHECK(bm::ranking_score(4.0, 2.0, 8.0, bm::Ranking::local_scaling) == 1.0);
+  CHECK(bm::ranking_score(4.0, 2.0, 8.0, bm::Ranking::csls) == -1.0);
+  CHECK(bm::ranking_score(4.0, 0.0, 8.0, bm::Ranking::local_scaling) == 4.0);  // no usable radius: d
+}
+
+TEST_CASE("a Collection ranks as rank_collection does, keeps exact radii and grows") {
+  const std::vector<Maps> sigs = signatures();
+  bm::RankingOptions two = bm::RankingOptions::hub_aware();
+  two.neighbours = 2;
+  Collection growing(recipe_of(8), two);
+  std::vector<double> previous;
+  for (std::size_t i = 0; i < sigs.size(); ++i) {
+    REQUIRE(growing.add(sigs[i], "shape" + std::to_string(i)).ok());
+    // Once a shape has k others, adding a shape can only lower its radius.
+    for (std::size_t x = 0; x < previous.size() && previous.size() > 2; ++x) CHECK(growing.radius(x) <= previous[x]);
+    previous.clear();
+    for (std::size_t x = 0; x < growing.size(); ++x) previous.push_back(growing.radius(x));
+  }
+  Collection held(recipe_of(8), bm::RankingOptions::hub_aware());
+  for (std::size_t i = 0; i < sigs.size(); ++i) REQUIRE(held.add(sigs[i], "shape" + std::to_string(i)).ok());
+  REQUIRE(held.size() == 5);
+  CHECK(held.name(3) == "shape3");
+  // Each radius is the mean of the member's k smallest exact distances (k = 10 > 4 others).
+  for (std::size_t x = 0; x < sigs.size(); ++x) {
+    double sum = 0;
+    for (std::size_t y = 0; y < sigs.size(); ++y)
+      if (y != x) sum += *bm::set_distance(sigs[x], sigs[y]);
+    CHECK(held.radius(x) == doctest::Approx(sum / 4).epsilon(1e-12));
+  }
+  for (const bm::RankingOptions& options : {bm::RankingOptions::paper(), bm::RankingOptions::hub_aware()}) {
+    Collection same(recipe_of(8), options);
+    for (std::size_t i = 0; i < sigs.size(); ++i) REQUIRE(same.add(sigs[i], std::to_string(i)).ok());
+    auto a = same.rank(sigs[1]);
+    auto b = bm::rank_collection(sigs[1], sigs, options);
+    REQUIRE(a->size() == 5);
+    REQUIRE(b->size() == 5);
+    for (std::size_t k = 0; k < 5; ++k) {
+      CHECK((*a)[k].shape == (*b)[k].shape);
+      CHECK((*a)[k].score == (*b)[k].score);
+      CHECK((*a)[k].distance == *bm::set_distance(sigs[1], sigs[(*a)[k].shape]));
+    }
+    CHECK((*a)[0].shape == 1);  // the query itself, at distance 0
+  }
+  // A member ranked against the others: itself left out, a shape of its kind first.
+  auto member = held.rank(sigs[0], {}, 0);
+  REQUIRE(member->size() == 4);
+  for (const auto& r : *member) CHECK(r.shape != 0);
+  CHECK(((*member)[0].shape == 1 || (*member)[0].shape == 4));
+  // A shortlist as large as the collection changes nothing; a smaller one ranks only its shapes.
+  bm::RankingOptions listed = bm::RankingOptions::hub_aware();
+  listed.shortlist = 5;
+  Collection wide(recipe_of(8), listed);
+  listed.shortlist = 2;
+  Collection narrow(recipe_of(8), listed);
+  for (std::size_t i = 0; i < sigs.size(); ++i) {
+    REQUIRE(wide.add(sigs[i], std::to_string(i)).ok());
+    REQUIRE(narrow.add(sigs[i], std::to_string(i)).ok());
+  }
+  auto all = held.rank(sigs[2]), w = wide.rank(sigs[2]), few = narrow.rank(sigs[2]);
+  REQUIRE(w->size() == 5);
+  for (std::size_t k = 0; k < 5; ++k) CHECK((*w)[k].shape == (*all)[k].shape);
+  REQUIRE(few->size() == 2);
+  CHECK((*few)[0].shape == 2);  // the query itself has the nearest summary
+}
+
+TEST_CASE("collections refuse what they cannot rank") {
+  const std::vector<Maps> sigs = signatures();
+  Collection held(recipe_of(8), bm::RankingOptions::hub_aware());
+  Maps other = sigs[0];
+  other.bins = 10;
+  other.values.resize(other.descriptor_count() * 10);
+  auto status = held.add(other, "odd");
+  CHECK(status.code() == bm::Error::invalid_argument);
+  CHECK(status.message() == "signature 'odd' does not have the collection's layout (20 x 1 x 1 bins along x sides x "
+                            "across): it has 10 values per map, 1 sides, 1 across");
+  CHECK(held.size() == 0);  // nothing added
+  REQUIRE(held.add(sigs[0], "a").ok());
+  CHECK(held.rank(other).status().message().find("the query and signature 0 have different layouts") == 0);
+  bm::RankingOptions bad = bm::RankingOptions::hub_aware();
+  bad.neighbours = 0;
+  CHECK(bm::rank_collection(sigs[0], sigs, bad).status().message() == "neighbours must be between 1 and 1024, got 0");
+  Collection empty(recipe_of(8), bm::RankingOptions::hub_aware());
+  auto none = empty.rank(sigs[0]);
+  REQUIRE(none.ok());
+  CHECK(none->empty());
+}
+
+TEST_CASE("signatures and collections round-trip through their files bit for bit") {
+  const std::vector<Maps> sigs = signatures();
+  const std::vector<unsigned char> bytes = bm::save_signature(sigs[0]);
+  CHECK(std::memcmp(bytes.data(), "BMAPSIG\n", 8) == 0);
+  auto back = bm::load_signature<double, std::uint32_t>(bytes.data(), bytes.size());
+  REQUIRE(back.ok());
+  CHECK(back->values == sigs[0].values);
+  CHECK(back->states == sigs[0].states);
+  CHECK(back->points == sigs[0].points);
+  CHECK(back->bins == sigs[0].bins);
+  CHECK(bm::save_signature(*back) == bytes);
+  // Another index type reads the same file.
+  auto wide = bm::load_signature<double, std::uint64_t>(bytes.data(), bytes.size());
+  REQUIRE(wide.ok());
+  CHECK(wide->points.back() == sigs[0].points.back());
+
+  Collection held(recipe_of(8), bm::RankingOptions::hub_aware());
+  for (std::size_t i = 0; i < sigs.size(); ++i) REQUIRE(held.add(sigs[i], "shape " + std::to_string(i)).ok());
+  const std::vector<unsigned char> file = bm::save_collection(held);
+  auto loaded = bm::load_collection<double, std::uint32_t>(file.data(), file.size());
+  REQUIRE(loaded.ok());
+  CHECK(bm::save_collection(*loaded) == file);
+  REQUIRE(loaded->size() == held.size());
+  CHECK(loaded->name(4) == "shape 4");
+  CHECK(loaded->recipe().points == 8);
+  CHECK(loaded->ranking().ranking == bm::Ranking::local_scaling);
+  for (std::size_t x = 0; x < held.size(); ++x) CHECK(loaded->radius(x) == held.radius(x));
+  auto a = held.rank(sigs[3]), b = loaded->rank(sigs[3]);
+  REQUIRE(a->size() == b->size());
+  for (std::size_t k = 0; k < a->size(); ++k) {
+    CHECK((*a)[k].shape == (*b)[k].shape);
+    CHECK((*a)[k].score == (*b)[k].score);
+  }
+  // A loaded collection grows like the original.
+  REQUIRE(loaded->add(sigs[0], "again").ok());
+  CHECK(loaded->radius(0) <= held.radius(0));
+}

@@ -4,6 +4,10 @@ find_package(Boost 1.74 REQUIRED)
 add_executable(bench bench.cpp)
 target_link_libraries(bench PRIVATE bilateral_map::bilateral_map Boost::boost)
 
+# Retrieval query time against collection size, up to 10^4 signatures.
+add_executable(retrieval_scale retrieval_scale.cpp)
+target_link_libraries(retrieval_scale PRIVATE bilateral_map::bilateral_map)
+
 # Distances on each graph against exact polyhedral geodesics (Debian: libcgal-dev).
 find_package(CGAL QUIET)
 if(CGAL_FOUND)

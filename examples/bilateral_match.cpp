@@ -2,10 +2,11 @@
 //
 //   bilateral_match A B [--features 50] [--top 0.5] [--region path|fuzzy] [--sides 2 --across 2]
 //                   [--method bilateral|geodesic --scale S] [--threads N]
-//                   [--graph edges|unfolded|strips] [--repair]
+//                   [--graph edges|unfolded|strips] [--repair] [--dense]
 //
 // Prints one line "va vb score" per match, best first: 0-based vertices of A and B, and the
-// votes (bilateral maps) or the descriptor distance (geodesic maps). Bilateral maps default
+// votes (bilateral maps) or the descriptor distance (geodesic maps). With --dense, one line
+// "va vb" per vertex of A instead, in A's order ("va -" where A has no counterpart on B). Bilateral maps default
 // to the oriented layout (DescriptorOptions::oriented()), which won the evaluation; --sides 1
 // --across 1 gives the paper's.
 
@@ -38,6 +39,8 @@ static const char* const usage =
     "  --graph G      distances on the mesh edges (default), or with unfolded arcs: unfolded\n"
     "                 (one ring) or strips (up to 3 edges crossed); README, Distances\n"
     "  --repair       drop faces on non-manifold edges and weld coincident vertices\n"
+    "  --dense        map every vertex of A: one line 'va vb' per vertex in A's order, 'va -'\n"
+    "                 where A has no counterpart (README, Dense correspondence)\n"
     "  -o, --output F write the matches to F instead of standard output\n";
 
 int main(int argc, char** argv) {
@@ -49,6 +52,7 @@ int main(int argc, char** argv) {
   bm::BatchOptions batch;
   cli::Loading loading;
   std::string output;
+  bool dense = false;
   cli::Arguments args(argc, argv, "bilateral_match");
   while (args.next()) {
     cli::Flag flag = args.descriptor(method.options);
@@ -68,6 +72,8 @@ int main(int argc, char** argv) {
     } else if (args.is("--method")) {
       if (!args.value(v) || (v != "bilateral" && v != "geodesic")) return args.usage_error("--method is bilateral or geodesic");
       method.geodesic = v == "geodesic";
+    } else if (args.is("--dense")) {
+      dense = true;
     } else if (args.is("--scale")) {
       if (!args.number_value(method.scale) || !(method.scale > 0)) return args.usage_error("--scale needs a number > 0");
     } else if (args.is_option()) {
@@ -77,8 +83,10 @@ int main(int argc, char** argv) {
     }
   }
   if (meshes.size() != 2) return args.usage_error("give exactly two meshes, A and B");
+  if (dense && method.geodesic) return args.usage_error("--dense needs --method bilateral");
   cli::MeshD mesh[2];
   cli::Maps maps[2];
+  cli::Fields kept[2];
   for (int s = 0; s < 2; ++s) {
     if (!cli::load_mesh(meshes[static_cast<std::size_t>(s)], loading, "bilateral_match", mesh[s])) return 1;
     auto fields = bm::farthest_point_fields(mesh[s], features, bm::SamplingOptions{-1, batch});
@@ -94,15 +102,34 @@ int main(int argc, char** argv) {
       return 1;
     }
     maps[s] = std::move(*described);
+    kept[s] = std::move(*fields);
   }
   auto matches = cli::correspond(maps[0], maps[1], method, batch);
   if (!matches) {
     std::fprintf(stderr, "bilateral_match: %s\n", matches.status().message().c_str());
     return 1;
   }
+  bm::Result<bm::DenseCorrespondence<double, std::uint32_t>> map = bm::Status(bm::Error::invalid_argument, "not asked");
+  if (dense) {
+    bm::DenseOptions options;
+    options.top = top;
+    options.batch = batch;
+    map = bm::dense_correspondence(mesh[0], kept[0], mesh[1], kept[1], *matches, options);
+    if (!map) {
+      std::fprintf(stderr, "bilateral_match: %s\n", map.status().message().c_str());
+      return 1;
+    }
+  }
   std::FILE* out = cli::open_output(output, "bilateral_match");
   if (!out) return 1;
-  const std::size_t count = cli::top_count(matches->size(), top);
+  for (std::size_t v = 0; dense && v < map->image.size(); ++v) {
+    if (map->image[v] == map->unmatched) {
+      std::fprintf(out, "%zu -\n", v);
+    } else {
+      std::fprintf(out, "%zu %u\n", v, map->image[v]);
+    }
+  }
+  const std::size_t count = dense ? 0 : cli::top_count(matches->size(), top);
   for (std::size_t k = 0; k < count; ++k) {
     const auto& m = (*matches)[k];
     if (method.geodesic) {

@@ -5,7 +5,8 @@
 //   bilateral_retrieve [options] --save C.bmc MESH|DIR...    the same, and write the collection
 //   bilateral_retrieve --collection C.bmc [--threads N] [--repair] QUERY...
 //
-// Prints one line per mesh (or query): its path, then the other shapes in ranked order.
+// Prints one line per mesh (or query): its path, then the other shapes in ranked order (a
+// query that is a member of the collection, by path, is left out of its own ranking).
 // Meshes that cannot be loaded are reported on stderr and skipped; the exit status is then 3.
 
 #include <cstdio>
@@ -24,7 +25,8 @@ static const char* const usage =
     "ranked order. A shape's signature is the set of bilateral maps of its N farthest-point\n"
     "samples (default 20, so 380 maps); two signatures are compared by eq. (5) of the paper\n"
     "(sum of nearest-map L1 distances, both ways), rescaled by the ranking. A directory stands\n"
-    "for its .off, .obj and .ply files in name order. A mesh that cannot be loaded is reported\n"
+    "for its .off, .obj and .ply files in name order. A query that is a member of the collection\n"
+    "(the same path) is left out of its own ranking. A mesh that cannot be loaded is reported\n"
     "on stderr and skipped; the exit status is then 3 (2: bad command line, 1: failure).\n"
     "\n"
     "  --ranking R      local-scaling (default: it removes hub shapes, README \"Retrieval\"),\n"
@@ -151,7 +153,13 @@ int main(int argc, char** argv) {
     }
     held = std::move(*loaded);
     queries = collection::make_signatures(paths, held.recipe(), loading.repair, batch.threads, !picture.path.empty(), tool);
+    // A query that is a member (the same path) is left out of its own ranking.
     member_of.assign(paths.size(), std::size_t(-1));
+    for (std::size_t q = 0; q < paths.size(); ++q) {
+      for (std::size_t i = 0; i < held.size(); ++i) {
+        if (held.name(i) == paths[q]) member_of[q] = i;
+      }
+    }
     if (!picture.path.empty()) {
       for (std::size_t i = 0; i < held.size(); ++i) {
         cli::MeshD unused;

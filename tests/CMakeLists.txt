@@ -2,7 +2,7 @@ include(doctest)
 
 add_executable(bilateral_map_tests
   main.cpp test_mesh.cpp test_geodesics.cpp test_descriptor.cpp test_types.cpp test_io.cpp
-  test_matching.cpp test_graphs.cpp test_oriented.cpp test_partial.cpp test_fuzz_regressions.cpp test_bad_inputs.cpp test_reproducible.cpp test_retrieval.cpp test_single_include.cpp second_unit.cpp)
+  test_matching.cpp test_graphs.cpp test_oriented.cpp test_partial.cpp test_fuzz_regressions.cpp test_bad_inputs.cpp test_reproducible.cpp test_retrieval.cpp test_dense.cpp test_single_include.cpp second_unit.cpp)
 target_link_libraries(bilateral_map_tests PRIVATE bilateral_map::bilateral_map bilateral_map_warnings doctest::doctest)
 target_compile_definitions(bilateral_map_tests PRIVATE BILATERAL_MAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 doctest_discover_tests(bilateral_map_tests)

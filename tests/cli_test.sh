@@ -79,10 +79,50 @@ check "match: a shape matches itself" test "$(printf '%s\n' "$out" | awk '$1!=$2
 out=$("$bin/bilateral_match" "$tmp/grid.off" "$tmp/grid.off" --features 6 --top 1 --sides 1 --across 1)
 check "match: the paper's layout on request" test "$(printf '%s\n' "$out" | awk 'NF!=3' | wc -l)" -eq 0
 check "match: --help" bash -c "'$bin/bilateral_match' --help | grep -q usage"
+out=$("$bin/bilateral_match" "$tmp/grid.off" "$tmp/grid.off" --features 8 --top 1 --sides 1 --across 1 --dense)
+check "match --dense: one line per vertex of A" test "$(printf '%s\n' "$out" | wc -l)" -eq 25
+check "match --dense: 'va vb' in A's order" test "$(printf '%s\n' "$out" | awk '$1!=NR-1 || NF!=2' | wc -l)" -eq 0
+"$bin/bilateral_match" "$tmp/grid.off" "$tmp/grid.off" --dense --method geodesic 2> /dev/null
+check "match --dense with the geodesic baseline is a usage error" test $? -eq 2
 "$bin/bilateral_match" "$tmp/grid.off" 2> /dev/null; check "match: one mesh is a usage error" test $? -eq 2
 sed "s/^\([0-9]\) \([0-9]\) 0$/\1 \2 0.5/" "$tmp/grid.off" > "$tmp/bent.off"
 out=$("$bin/bilateral_retrieve" --points 5 "$tmp/grid.off" "$tmp/bent.off" "$tmp/grid.off")
 check "retrieve: one line per mesh with all the others" test "$(printf '%s\n' "$out" | awk 'NF!=3' | wc -l)" -eq 0
 out=$("$bin/bilateral_retrieve" --points 5 --sides 2 --across 2 "$tmp/grid.off" "$tmp/bent.off" "$tmp/grid.off")
 check "retrieve: oriented signatures" test "$(printf '%s\n' "$out" | awk 'NF!=3' | wc -l)" -eq 0
+out=$("$bin/bilateral_retrieve" --points 5 "$tmp/grid.off" "$tmp/missing.off" "$tmp/bent.off" 2> "$tmp/err")
+check "retrieve: an unreadable mesh exits 3" test $? -eq 3
+check "retrieve: ... says it was skipped" grep -q "missing.off: skipped" "$tmp/err"
+check "retrieve: ... and ranks the others" test "$(printf '%s\n' "$out" | awk 'NF==2' | wc -l)" -eq 2
+"$bin/bilateral_retrieve" --points 5 --ranking csls --save "$tmp/c.bmc" "$tmp/grid.off" "$tmp/bent.off" "$tmp/grid.off" > /dev/null
+check "retrieve --save writes a collection" test -s "$tmp/c.bmc"
+cp "$tmp/bent.off" "$tmp/new.off"
+out=$("$bin/bilateral_retrieve" --collection "$tmp/c.bmc" "$tmp/new.off" "$tmp/bent.off")
+check "retrieve --collection: a new query gets every member" test "$(printf '%s\n' "$out" | head -1 | awk '{print NF}')" -eq 4
+check "retrieve --collection: a member is left out of its own ranking" test "$(printf '%s\n' "$out" | tail -1 | awk '{print NF}')" -eq 3
+head -c 100 "$tmp/c.bmc" > "$tmp/cut.bmc"
+"$bin/bilateral_retrieve" --collection "$tmp/cut.bmc" "$tmp/grid.off" > /dev/null 2> "$tmp/err"
+check "retrieve: a truncated collection exits 1" test $? -eq 1
+check "retrieve: ... and says so" grep -q "cut.bmc: the file is truncated" "$tmp/err"
+
+# A Moebius strip (12 quads, a half twist): refused as it is, mapped with --repair.
+{
+  echo OFF; echo "24 24 0"
+  awk 'BEGIN { pi = 3.14159265358979; for (i = 0; i < 12; i++) { a = 2 * pi * i / 12;
+    for (s = -1; s <= 1; s += 2) { w = 0.3 * s; printf "%.9f %.9f %.9f\n", (1 + w * cos(a / 2)) * cos(a), (1 + w * cos(a / 2)) * sin(a), w * sin(a / 2) } } }'
+  for i in $(seq 0 11); do
+    a0=$((2*i)); a1=$((a0+1)); b0=$((2*((i+1)%12))); b1=$((b0+1))
+    if [ "$i" -eq 11 ]; then t=$b0; b0=$b1; b1=$t; fi
+    echo "3 $a0 $b0 $b1"; echo "3 $a0 $b1 $a1"
+  done
+} > "$tmp/moebius.off"
+"$bin/bilateral_descriptors" "$tmp/moebius.off" --features 4 > /dev/null 2> "$tmp/err"
+check "a Moebius strip is refused without --repair" test $? -eq 1
+check "... with a hint" grep -q "not orientable.*(--repair makes such edges seams)" "$tmp/err"
+out=$("$bin/bilateral_descriptors" "$tmp/moebius.off" --features 4 --repair 2> "$tmp/err")
+check "a Moebius strip with --repair gives paper-layout maps" test "$(printf '%s\n' "$out" | awk 'NF==22' | wc -l)" -eq 12
+check "... and the seam is reported" grep -q "1 edges are orientation seams" "$tmp/err"
+"$bin/bilateral_descriptors" "$tmp/moebius.off" --features 4 --repair --sides 2 --across 2 > /dev/null 2> "$tmp/err"
+check "oriented maps on it are refused" test $? -eq 1
+check "... saying why" grep -q "sides = 2 needs an orientable surface" "$tmp/err"
 exit $fail

@@ -26,6 +26,7 @@
 //   4. mesh (validation, half-edges)    8. batch (all pairs, threads)
 //   9. matching (voting)               10. retrieval (set distance, ranking, collections)
 //                                      11. signature files
+//                                      12. dense correspondence
 
 #ifndef BILATERAL_MAP_HPP_INCLUDED
 #define BILATERAL_MAP_HPP_INCLUDED
@@ -834,8 +835,9 @@ struct RankingOptions {
   Ranking ranking = Ranking::set_distance;
   std::size_t neighbours = 10;  // k of r_k (1 to 1024)
   // 0: every shape's eq. (5) distance is computed. n > 0: only the n shapes whose summaries
-  // (each bin's mean and standard deviation over the shape's maps) are nearest under L1
-  // get one; the others are left out of the ranking, and r_k is taken over the n.
+  // are nearest get one (eq. (5) between the maps of the first 6 points of each signature:
+  // a coarser farthest-point sampling); the others are left out of the ranking, and r_k is
+  // taken over the n.
   std::size_t shortlist = 0;
   static RankingOptions paper() { return {}; }
   // The recommended ranking for collections (README, Evaluation): local scaling, k = 10.
@@ -906,20 +908,23 @@ class Collection {
   Scalar radius(std::size_t i) const;  // r_k of member i
   const SignatureRecipe& recipe() const noexcept { return recipe_; }
   const RankingOptions& ranking() const noexcept { return ranking_; }
+  // The shortlist of the queries (and adds) from now on; the radii stay as they were made.
+  void set_shortlist(std::size_t shortlist) noexcept { ranking_.shortlist = shortlist; }
 
  private:
   template <class S, class I>
   friend std::vector<unsigned char> save_collection(const Collection<S, I>& collection);
   template <class S, class I>
   friend Result<Collection<S, I>> load_collection(const unsigned char* bytes, std::size_t size);
-  std::vector<std::size_t> candidates(const std::vector<Scalar>& summary, std::size_t exclude) const;
+  Result<std::vector<std::size_t>> candidates(const MapSet<Scalar, Index>& summary, std::size_t exclude,
+                                              const BatchOptions& batch) const;
 
   SignatureRecipe recipe_;
   RankingOptions ranking_;
   std::vector<MapSet<Scalar, Index>> signatures_;
   std::vector<std::string> names_;
   std::vector<std::vector<Scalar>> nearest_;   // per member: its k smallest distances, ascending
-  std::vector<std::vector<Scalar>> summaries_; // per member: the shortlist's summary vector
+  std::vector<MapSet<Scalar, Index>> summaries_;  // per member: the shortlist's summary
 };
 
 // ============================================================================================
@@ -941,6 +946,48 @@ template <class Scalar, class Index>
 std::vector<unsigned char> save_collection(const Collection<Scalar, Index>& collection);
 template <class Scalar, class Index>
 Result<Collection<Scalar, Index>> load_collection(const unsigned char* bytes, std::size_t size);
+
+// ============================================================================================
+// 12. Dense correspondence: every vertex of A mapped onto B, from the matches of section 9
+// ============================================================================================
+// Beyond the paper. Landmarks are the best voted matches that agree with each other: their
+// geodesic distances on A, times one scale, are those on B (within `tolerance`), and the
+// triangles each landmark makes with its two nearest ones turn the same way on both surfaces
+// (the majority's way, so a mirror image is followed, never mixed in). Each vertex v of A then
+// goes to the vertex w of B whose distances to the B landmarks are nearest, in L1, to v's
+// distances to the A landmarks times the scale: an exact nearest-vector search, pruned as the
+// map search is. Refinement re-samples landmarks through the map (farthest points of A and
+// their images) and keeps the new map while the mean residual falls. Scale-invariant (the
+// scale is the median ratio of landmark distances), and A may be a part of B.
+
+struct DenseOptions {
+  double top = 0.5;              // share of the voted matches that may become landmarks, best first
+  double tolerance = 0.3;        // |s d_A - d_B| <= tolerance * max(s d_A, d_B) for two landmarks to agree
+  double agreement = 0.8;        // a landmark stays while it agrees with this share of the others
+  std::size_t refine_points = 60;  // landmarks re-sampled per refinement round (0: no refinement)
+  std::size_t rounds = 3;        // refinement rounds at most
+  // A vertex whose residual (L1 distance of the two vectors over the sum of its own) is above
+  // this is left unmatched: it has no counterpart on B (a part A has and B lacks).
+  double unmatched = 0.25;
+  BatchOptions batch;
+};
+
+template <class Scalar, class Index>
+struct DenseCorrespondence {
+  static constexpr Index unmatched = std::numeric_limits<Index>::max();
+  std::vector<Index> image;        // per vertex of A: its vertex of B, or `unmatched`
+  std::vector<Scalar> confidence;  // per vertex of A: 1 - residual / DenseOptions::unmatched, in [0, 1]
+  std::vector<std::pair<Index, Index>> landmarks;  // the (A, B) vertex pairs of the last round
+  Scalar scale = 0;                // d_B / d_A
+  std::size_t rounds = 0;          // refinement rounds kept
+};
+
+// fields_a and fields_b are the fields of the features the matches index (feature_a, feature_b).
+template <class Scalar, class Index>
+Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
+    const Mesh<Scalar, Index>& mesh_a, const GeodesicFields<Scalar, Index>& fields_a,
+    const Mesh<Scalar, Index>& mesh_b, const GeodesicFields<Scalar, Index>& fields_b,
+    const std::vector<Match<Scalar, Index>>& matches, const DenseOptions& options = {});
 
 // ============================================================================================
 // Definitions
@@ -2925,28 +2972,30 @@ inline Status check_ranking(const RankingOptions& options) {
   return {};
 }
 
-// The shortlist's summary of a signature: each bin's mean, then its standard deviation, over
-// the defined maps. Its L1 distance is cheap (2 x bins values) and orders shapes roughly as
-// eq. (5) does; it bounds nothing, hence "shortlist" (README, "Retrieval at scale").
+// The shortlist's summary of a signature: its maps among its first `summary_points` points.
+// For farthest-point samples that is the signature of a coarser sampling (the greedy order
+// makes every prefix a farthest-point sampling), and eq. (5) between two summaries costs
+// 30 x 30 map distances instead of 380 x 380. It bounds nothing, hence "shortlist".
+constexpr std::size_t summary_points = 6;
+
 template <class Scalar, class Index>
-std::vector<Scalar> signature_summary(const MapSet<Scalar, Index>& set) {
-  std::vector<double> sum(set.bins, 0.0), square(set.bins, 0.0);
-  std::size_t defined = 0;
-  for (std::size_t k = 0; k < set.descriptor_count(); ++k) {
-    if (set.states[k] != MapState::defined) continue;
-    ++defined;
-    const Scalar* x = set.descriptor(k);
-    for (std::size_t b = 0; b < set.bins; ++b) {
-      sum[b] += static_cast<double>(x[b]);
-      square[b] += static_cast<double>(x[b]) * static_cast<double>(x[b]);
+MapSet<Scalar, Index> signature_summary(const MapSet<Scalar, Index>& set) {
+  MapSet<Scalar, Index> summary;
+  summary.bins = set.bins;
+  summary.sides = set.sides;
+  summary.across = set.across;
+  summary.pairwise = set.pairwise;
+  const std::size_t m = std::min(summary_points, set.points.size());
+  summary.points.assign(set.points.begin(), set.points.begin() + static_cast<std::ptrdiff_t>(m));
+  auto take = [&](std::size_t k) {
+    summary.states.push_back(set.states[k]);
+    summary.values.insert(summary.values.end(), set.descriptor(k), set.descriptor(k) + set.bins);
+  };
+  for (std::size_t i = 0; i < m; ++i) {
+    if (!set.pairwise) take(i);
+    for (std::size_t j = 0; set.pairwise && j < m; ++j) {
+      if (j != i) take(set.pair_index(i, j));
     }
-  }
-  std::vector<Scalar> summary(2 * set.bins, 0);
-  if (defined == 0) return summary;
-  for (std::size_t b = 0; b < set.bins; ++b) {
-    const double mean = sum[b] / static_cast<double>(defined);
-    summary[b] = static_cast<Scalar>(mean);
-    summary[set.bins + b] = static_cast<Scalar>(std::sqrt(std::max(0.0, square[b] / static_cast<double>(defined) - mean * mean)));
   }
   return summary;
 }
@@ -2985,18 +3034,21 @@ Scalar Collection<Scalar, Index>::radius(std::size_t i) const {
 
 // Every member but `exclude`, or the shortlist's members nearest by summary (ties: lower index).
 template <class Scalar, class Index>
-std::vector<std::size_t> Collection<Scalar, Index>::candidates(const std::vector<Scalar>& summary,
-                                                               std::size_t exclude) const {
-  std::vector<std::pair<Scalar, std::size_t>> keyed;
-  keyed.reserve(size());
-  for (std::size_t i = 0; i < size(); ++i) {
-    if (i == exclude) continue;
-    Scalar d = 0;
-    if (ranking_.shortlist > 0) {
-      for (std::size_t b = 0; b < summary.size(); ++b) d += std::abs(summary[b] - summaries_[i][b]);
-    }
-    keyed.push_back({d, i});
+Result<std::vector<std::size_t>> Collection<Scalar, Index>::candidates(const MapSet<Scalar, Index>& summary,
+                                                                       std::size_t exclude,
+                                                                       const BatchOptions& batch) const {
+  std::vector<std::pair<Scalar, std::size_t>> keyed(size());
+  if (ranking_.shortlist > 0 && ranking_.shortlist < size()) {
+    BatchOptions quiet = batch;
+    quiet.progress = nullptr;  // one progress report per call: the distances'
+    Status status = detail::parallel_for(size(), quiet, [&](unsigned, std::size_t i) {
+      keyed[i] = {detail::set_distance_matrix(summary, summaries_[i]), i};
+    });
+    if (!status) return status;
+  } else {
+    for (std::size_t i = 0; i < size(); ++i) keyed[i] = {Scalar(0), i};
   }
+  if (exclude < keyed.size()) keyed.erase(keyed.begin() + static_cast<std::ptrdiff_t>(exclude));
   if (ranking_.shortlist > 0 && keyed.size() > ranking_.shortlist) {
     std::nth_element(keyed.begin(), keyed.begin() + static_cast<std::ptrdiff_t>(ranking_.shortlist), keyed.end());
     keyed.resize(ranking_.shortlist);
@@ -3018,15 +3070,16 @@ Status Collection<Scalar, Index>::add(MapSet<Scalar, Index> signature, std::stri
                            layout.bins, " x ", layout.sides, " x ", layout.across, " bins along x sides x across): it has ",
                            signature.bins, " values per map, ", signature.sides, " sides, ", signature.across, " across");
   }
-  std::vector<Scalar> summary = detail::signature_summary(signature);
+  MapSet<Scalar, Index> summary = detail::signature_summary(signature);
   // Eq. (5) ranks without radii: then adding costs nothing.
-  const std::vector<std::size_t> listed =
-      ranking_.ranking == Ranking::set_distance ? std::vector<std::size_t>{} : candidates(summary, std::size_t(-1));
-  auto distances = detail::set_distances(signature, signatures_, listed, batch);
+  auto listed = ranking_.ranking == Ranking::set_distance ? Result<std::vector<std::size_t>>(std::vector<std::size_t>{})
+                                                          : candidates(summary, std::size_t(-1), batch);
+  if (!listed) return listed.status();
+  auto distances = detail::set_distances(signature, signatures_, *listed, batch);
   if (!distances) return distances.status();
   std::vector<Scalar> nearest;
-  for (std::size_t i = 0; i < listed.size(); ++i) {
-    detail::offer_nearest(nearest_[listed[i]], (*distances)[i], ranking_.neighbours);
+  for (std::size_t i = 0; i < listed->size(); ++i) {
+    detail::offer_nearest(nearest_[(*listed)[i]], (*distances)[i], ranking_.neighbours);
     detail::offer_nearest(nearest, (*distances)[i], ranking_.neighbours);
   }
   signatures_.push_back(std::move(signature));
@@ -3045,7 +3098,9 @@ Result<std::vector<Ranked<Scalar>>> Collection<Scalar, Index>::rank(const MapSet
     status = detail::same_layout(query, signatures_[i], ("the query and signature " + std::to_string(i)).c_str());
   }
   if (!status) return status;
-  const std::vector<std::size_t> listed = candidates(detail::signature_summary(query), exclude);
+  auto shortlisted = candidates(detail::signature_summary(query), exclude, batch);
+  if (!shortlisted) return shortlisted.status();
+  const std::vector<std::size_t>& listed = *shortlisted;
   auto distances = detail::set_distances(query, signatures_, listed, batch);
   if (!distances) return distances.status();
   const Scalar r_query = neighbourhood_radius(*distances, ranking_.neighbours);
@@ -3431,6 +3486,271 @@ Result<Collection<Scalar, Index>> load_collection(const unsigned char* bytes, st
   }
   if (!r.ok()) return r.status();
   return collection;
+}
+
+// ---------------------------------------------------------------------------- dense -------
+
+namespace detail {
+
+// One landmark: a vertex of A and one of B, with their distance fields.
+template <class Scalar, class Index>
+struct Landmark {
+  Index a, b;
+  const Scalar* from_a;  // distances on A from a, by vertex
+  const Scalar* from_b;
+};
+
+template <class Scalar, class Index>
+Scalar field_at(const Mesh<Scalar, Index>& mesh, const Scalar* field, Index v) {
+  return field[static_cast<std::size_t>(mesh.canonical_vertex(v))];
+}
+
+// The median ratio d_B / d_A over the landmark pairs with finite, positive distances (0 if none).
+template <class Scalar, class Index>
+Scalar landmark_scale(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
+                      const std::vector<Landmark<Scalar, Index>>& marks) {
+  std::vector<Scalar> ratios;
+  for (std::size_t i = 0; i < marks.size(); ++i) {
+    for (std::size_t j = i + 1; j < marks.size(); ++j) {
+      const Scalar da = field_at(mesh_a, marks[i].from_a, marks[j].a), db = field_at(mesh_b, marks[i].from_b, marks[j].b);
+      if (da > 0 && db > 0 && std::isfinite(da) && std::isfinite(db)) ratios.push_back(db / da);
+    }
+  }
+  if (ratios.empty()) return 0;
+  std::nth_element(ratios.begin(), ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2), ratios.end());
+  return ratios[ratios.size() / 2];
+}
+
+// Drops, one at a time, the landmark that agrees with the smallest share of the others (ties:
+// the later one), until every one left agrees with `agreement` of the others.
+template <class Scalar, class Index>
+std::vector<Landmark<Scalar, Index>> agreeing(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
+                                              std::vector<Landmark<Scalar, Index>> marks, const DenseOptions& options) {
+  const Scalar s = landmark_scale(mesh_a, mesh_b, marks);
+  const std::size_t n = marks.size();
+  std::vector<char> agree(n * n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < n; ++j) {
+      const Scalar da = s * field_at(mesh_a, marks[i].from_a, marks[j].a), db = field_at(mesh_b, marks[i].from_b, marks[j].b);
+      agree[i * n + j] = i != j && std::isfinite(da) && std::isfinite(db) &&
+                         std::abs(da - db) <= static_cast<Scalar>(options.tolerance) * std::max(da, db);
+    }
+  }
+  std::vector<char> kept(n, 1);
+  for (std::size_t left = n; left > 1; --left) {
+    std::size_t worst = n;
+    double worst_share = 2;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!kept[i]) continue;
+      std::size_t count = 0;
+      for (std::size_t j = 0; j < n; ++j) count += static_cast<std::size_t>(kept[j] && agree[i * n + j]);
+      const double share = static_cast<double>(count) / static_cast<double>(left - 1);
+      if (share <= worst_share) {
+        worst_share = share;
+        worst = i;
+      }
+    }
+    if (worst_share >= options.agreement) break;
+    kept[worst] = 0;
+  }
+  std::vector<Landmark<Scalar, Index>> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (kept[i]) out.push_back(marks[i]);
+  }
+  return out;
+}
+
+// +1 or -1: how the triangle (p, q, r) turns about the normal at p (0 when degenerate).
+template <class Scalar, class Index>
+int turn(const Mesh<Scalar, Index>& mesh, Index p, Index q, Index r) {
+  const auto x = mesh.position(p), y = mesh.position(q), z = mesh.position(r), n = mesh.vertex_normal(p);
+  const double u[3] = {double(y[0]) - x[0], double(y[1]) - x[1], double(y[2]) - x[2]};
+  const double w[3] = {double(z[0]) - x[0], double(z[1]) - x[1], double(z[2]) - x[2]};
+  const double det = n[0] * (u[1] * w[2] - u[2] * w[1]) + n[1] * (u[2] * w[0] - u[0] * w[2]) + n[2] * (u[0] * w[1] - u[1] * w[0]);
+  return det > 0 ? 1 : det < 0 ? -1 : 0;
+}
+
+// Keeps the landmarks whose triangle with their two nearest others (on A) turns the way most
+// landmarks' do on both surfaces: the same way (a copy) or the opposite (a mirror image).
+template <class Scalar, class Index>
+std::vector<Landmark<Scalar, Index>> one_orientation(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
+                                                     const std::vector<Landmark<Scalar, Index>>& marks) {
+  if (marks.size() < 4) return marks;
+  std::vector<int> same(marks.size(), 0);  // +1 same turn, -1 opposite, 0 unknown
+  for (std::size_t i = 0; i < marks.size(); ++i) {
+    std::size_t first = i, second = i;
+    Scalar d1 = infinity<Scalar>(), d2 = infinity<Scalar>();
+    for (std::size_t j = 0; j < marks.size(); ++j) {
+      const Scalar d = field_at(mesh_a, marks[i].from_a, marks[j].a);
+      if (j == i || !(d < d2)) continue;
+      if (d < d1) {
+        second = first, d2 = d1, first = j, d1 = d;
+      } else {
+        second = j, d2 = d;
+      }
+    }
+    if (second == i) continue;
+    same[i] = turn(mesh_a, marks[i].a, marks[first].a, marks[second].a) * turn(mesh_b, marks[i].b, marks[first].b, marks[second].b);
+  }
+  const int majority = std::count(same.begin(), same.end(), 1) >= std::count(same.begin(), same.end(), -1) ? 1 : -1;
+  std::vector<Landmark<Scalar, Index>> out;
+  for (std::size_t i = 0; i < marks.size(); ++i) {
+    if (same[i] != -majority) out.push_back(marks[i]);
+  }
+  return out;
+}
+
+// Each vertex of A to the vertex of B with the nearest vector of landmark distances (L1), the
+// vectors of A scaled by s; returns the mean residual over the vertices of A that have one.
+template <class Scalar, class Index>
+Result<Scalar> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
+                            const std::vector<Landmark<Scalar, Index>>& marks, Scalar s, const DenseOptions& options,
+                            DenseCorrespondence<Scalar, Index>& out) {
+  const std::size_t n = marks.size();
+  MapSet<Scalar, Index> vectors;  // the vertices of B reached from every landmark, as descriptors
+  vectors.bins = n;
+  vectors.pairwise = false;
+  for (std::size_t w = 0; w < mesh_b.vertex_count(); ++w) {
+    const std::size_t at = vectors.values.size();
+    bool finite = true;
+    for (const auto& m : marks) {
+      const Scalar d = field_at(mesh_b, m.from_b, static_cast<Index>(w));
+      finite = finite && std::isfinite(d);
+      vectors.values.push_back(d);
+    }
+    if (!finite) {
+      vectors.values.resize(at);
+      continue;
+    }
+    vectors.points.push_back(static_cast<Index>(w));
+    vectors.states.push_back(MapState::defined);
+  }
+  const NearestDescriptor<Scalar> nearest(vectors);
+  const std::size_t count = mesh_a.vertex_count();
+  out.image.assign(count, DenseCorrespondence<Scalar, Index>::unmatched);
+  out.confidence.assign(count, 0);
+  std::vector<Scalar> residual(count, infinity<Scalar>());
+  Status status = parallel_for((count + 255) / 256, options.batch, [&](unsigned, std::size_t block) {
+    std::vector<Scalar> x(n);
+    for (std::size_t v = 256 * block; v < std::min(count, 256 * block + 256); ++v) {
+      Scalar sum = 0;
+      bool finite = true;
+      for (std::size_t i = 0; i < n; ++i) {
+        x[i] = s * field_at(mesh_a, marks[i].from_a, static_cast<Index>(v));
+        finite = finite && std::isfinite(x[i]);
+        sum += x[i];
+      }
+      if (!finite || !(sum > 0)) continue;
+      const auto [k, d] = nearest.nearest(x.data());
+      if (k == std::size_t(-1)) continue;
+      residual[v] = d / sum;
+      const Scalar share = 1 - residual[v] / static_cast<Scalar>(options.unmatched);
+      out.confidence[v] = std::max(Scalar(0), share);
+      if (share >= 0) out.image[v] = vectors.points[k];
+    }
+  });
+  if (!status) return status;
+  Scalar total = 0;
+  std::size_t finite = 0;
+  for (const Scalar r : residual) {
+    if (std::isfinite(r)) total += r, ++finite;
+  }
+  return finite ? total / static_cast<Scalar>(finite) : infinity<Scalar>();
+}
+
+inline Status check_dense_options(const DenseOptions& o) {
+  if (!(o.top > 0 && o.top <= 1)) return failure(Error::invalid_argument, "top must be in (0, 1], got ", o.top);
+  if (!(o.tolerance > 0) || !std::isfinite(o.tolerance)) {
+    return failure(Error::invalid_argument, "tolerance must be finite and > 0, got ", o.tolerance);
+  }
+  if (!(o.agreement > 0 && o.agreement <= 1)) return failure(Error::invalid_argument, "agreement must be in (0, 1], got ", o.agreement);
+  if (!(o.unmatched > 0) || std::isnan(o.unmatched)) return failure(Error::invalid_argument, "unmatched must be > 0, got ", o.unmatched);
+  return {};
+}
+
+// The landmarks that agree, or an error when fewer than 3 do.
+template <class Scalar, class Index>
+Result<std::vector<Landmark<Scalar, Index>>> consistent_landmarks(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
+                                                                  std::vector<Landmark<Scalar, Index>> marks,
+                                                                  const DenseOptions& options) {
+  const std::size_t offered = marks.size();
+  marks = one_orientation(mesh_a, mesh_b, agreeing(mesh_a, mesh_b, std::move(marks), options));
+  if (marks.size() < 3) {
+    return failure(Error::invalid_argument, "only ", marks.size(), " of ", offered,
+                   " landmarks agree on distances and orientation (3 are needed): are the shapes alike, and on one component?");
+  }
+  return marks;
+}
+
+}  // namespace detail
+
+template <class Scalar, class Index>
+Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
+    const Mesh<Scalar, Index>& mesh_a, const GeodesicFields<Scalar, Index>& fields_a,
+    const Mesh<Scalar, Index>& mesh_b, const GeodesicFields<Scalar, Index>& fields_b,
+    const std::vector<Match<Scalar, Index>>& matches, const DenseOptions& options) {
+  using Marks = std::vector<detail::Landmark<Scalar, Index>>;
+  Status status = detail::check_dense_options(options);
+  if (!status) return status;
+  if (fields_a.vertex_count != mesh_a.vertex_count() || fields_b.vertex_count != mesh_b.vertex_count()) {
+    return detail::failure(Error::invalid_argument, "the fields of ", fields_a.vertex_count != mesh_a.vertex_count() ? "A" : "B",
+                           " were computed on another mesh");
+  }
+  if (matches.empty()) return detail::failure(Error::invalid_argument, "dense correspondence needs matches: the match list is empty");
+  Marks marks;
+  const std::size_t taken = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(options.top * static_cast<double>(matches.size()) - 1e-9)));
+  for (std::size_t k = 0; k < std::min(taken, matches.size()); ++k) {
+    const auto& m = matches[k];
+    if (m.feature_a >= fields_a.size() || m.feature_b >= fields_b.size()) {
+      return detail::failure(Error::invalid_argument, "match ", k, " refers to feature ", m.feature_a, " of A and ", m.feature_b,
+                             " of B, but the fields have ", fields_a.size(), " and ", fields_b.size());
+    }
+    marks.push_back({fields_a.sources[m.feature_a], fields_b.sources[m.feature_b], fields_a.distances(m.feature_a),
+                     fields_b.distances(m.feature_b)});
+  }
+  auto kept = detail::consistent_landmarks(mesh_a, mesh_b, std::move(marks), options);
+  if (!kept) return kept.status();
+  DenseCorrespondence<Scalar, Index> best;
+  best.scale = detail::landmark_scale(mesh_a, mesh_b, *kept);
+  auto residual = detail::map_vertices(mesh_a, mesh_b, *kept, best.scale, options, best);
+  if (!residual) return residual.status();
+  for (const auto& m : *kept) best.landmarks.push_back({m.a, m.b});
+  if (options.refine_points < 3 || options.rounds == 0) return best;
+  // Refinement: farthest points of A and their images through the map, as new landmarks.
+  SamplingOptions sampling;
+  sampling.batch = options.batch;
+  auto samples = farthest_point_fields(mesh_a, std::min(options.refine_points, mesh_a.vertex_count()), sampling);
+  if (!samples) return samples.status();
+  Scalar best_residual = *residual;
+  for (std::size_t round = 0; round < options.rounds; ++round) {
+    std::vector<Index> images;
+    std::vector<std::size_t> rows;
+    for (std::size_t i = 0; i < samples->size(); ++i) {
+      const Index image = best.image[static_cast<std::size_t>(samples->sources[i])];
+      if (image == DenseCorrespondence<Scalar, Index>::unmatched) continue;
+      images.push_back(image);
+      rows.push_back(i);
+    }
+    if (images.size() < 3) break;
+    auto on_b = geodesic_fields(mesh_b, images, options.batch);
+    if (!on_b) return on_b.status();
+    Marks resampled;
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      resampled.push_back({samples->sources[rows[k]], images[k], samples->distances(rows[k]), on_b->distances(k)});
+    }
+    auto again = detail::consistent_landmarks(mesh_a, mesh_b, std::move(resampled), options);
+    if (!again) break;
+    DenseCorrespondence<Scalar, Index> next;
+    next.scale = detail::landmark_scale(mesh_a, mesh_b, *again);
+    auto r = detail::map_vertices(mesh_a, mesh_b, *again, next.scale, options, next);
+    if (!r) return r.status();
+    if (!(*r < best_residual)) break;  // no better: keep the previous map
+    best_residual = *r;
+    for (const auto& m : *again) next.landmarks.push_back({m.a, m.b});
+    next.rounds = round + 1;
+    best = std::move(next);
+  }
+  return best;
 }
 
 }  // namespace v0_1

@@ -1,0 +1,279 @@
+// bilateral_dense_eval: dense correspondence errors on a dataset with dense ground truth.
+//
+//   bilateral_dense_eval [--data ../shared/data/tosca5k] [--output results] [--every 1]
+//                        [--features 50] [--threads 2]
+//
+// For every test pair (A, B) (every k-th with --every k): A complete, cut by a plane (40% of
+// the area) or with five holes (20%), B complete. Oriented maps of 50 farthest-point samples,
+// voting, then dense_correspondence. The error of ground-truth point i (every 10th of the
+// 5000 in corres/NAME.vts; point i of A corresponds to point i of B) is the geodesic
+// distance on B (edge graph) from the image of A's point to B's point, / sqrt(area of B);
+// "with flips" also accepts B's symmetric point (corres/NAME.sym.vts). Unmatched vertices
+// count as errors above every threshold. Writes OUTPUT/dense_NAME.md and dense_curves_NAME.csv.
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cli.hpp"
+#include "partial.hpp"
+
+namespace bm = bilateral_map;
+
+namespace {
+
+const char* const usage =
+    "usage: bilateral_dense_eval [--data DIR] [--output DIR] [--every K] [--features N] [--threads N]\n"
+    "\n"
+    "Dense correspondence on the test pairs of DIR (laid out as ../shared/data/tosca5k): A\n"
+    "complete, cut by 40% or with holes, against B complete; writes dense_NAME.md and\n"
+    "dense_curves_NAME.csv to the output directory (default results).\n";
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+bool read_indices(const std::string& path, std::vector<std::uint32_t>& out, std::size_t vertex_count) {
+  std::ifstream in(path);
+  long long v = 0;
+  while (in >> v) {
+    if (v < 1 || static_cast<std::size_t>(v) > vertex_count) return false;
+    out.push_back(static_cast<std::uint32_t>(v - 1));
+  }
+  return !out.empty();
+}
+
+template <class Work>
+void parallel(std::size_t count, unsigned threads, Work&& work) {
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < count;) work(i);
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+}
+
+constexpr std::size_t truth_step = 10;  // every 10th ground-truth point
+
+struct Described {
+  cli::MeshD mesh;
+  cli::Fields fields;
+  cli::Maps maps;
+  std::vector<std::uint32_t> vertex_of_original;  // partial shapes: original vertex -> vertex, or -1
+};
+
+struct Shape {
+  mesh_io::MeshData data;
+  cli::MeshD mesh;
+  std::vector<std::uint32_t> vts, sym;
+  double sqrt_area = 0;
+  std::vector<std::vector<float>> to_truth, to_symmetric;  // per used ground-truth point: distances on the shape
+  Described complete;
+};
+
+bool describe(const mesh_io::MeshData& data, std::size_t features, Described& out) {
+  auto mesh = cli::MeshD::build_strided(data.positions.data(), data.vertex_count(), 24, data.triangles.data(),
+                                        data.triangles.size(), partial::build_options());
+  if (!mesh) return false;
+  out.mesh = std::move(*mesh);
+  auto fields = bm::farthest_point_fields(out.mesh, features);
+  if (!fields) return false;
+  auto maps = bm::bilateral_maps(out.mesh, *fields, bm::DescriptorOptions::oriented());
+  if (!maps) return false;
+  out.fields = std::move(*fields);
+  out.maps = std::move(*maps);
+  return true;
+}
+
+std::vector<float> distances_from(const cli::MeshD& mesh, std::uint32_t source) {
+  bm::GeodesicSolver<double, std::uint32_t> solver(mesh);
+  std::vector<float> out(mesh.vertex_count(), std::numeric_limits<float>::infinity());
+  if (!solver.run(source).ok()) return out;
+  for (std::size_t v = 0; v < out.size(); ++v) out[v] = static_cast<float>(solver.distance(static_cast<std::uint32_t>(v)));
+  return out;
+}
+
+struct Result {
+  std::vector<double> plain, flipped;  // one per evaluated ground-truth point (inf: unmatched)
+  std::vector<double> seconds;         // dense step per pair
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const char* tool = "bilateral_dense_eval";
+  std::string data_dir = "../shared/data/tosca5k", output = "results";
+  std::size_t every = 1, features = 50;
+  unsigned threads = 2;
+  cli::Arguments args(argc, argv, tool);
+  while (args.next()) {
+    std::size_t t = 0;
+    if (args.is("-h") || args.is("--help")) {
+      std::fputs(usage, stdout);
+      return 0;
+    } else if (args.is("--data")) {
+      if (!args.value(data_dir)) return args.usage_error("--data needs a directory");
+    } else if (args.is("--output") || args.is("-o")) {
+      if (!args.value(output)) return args.usage_error("--output needs a directory");
+    } else if (args.is("--every")) {
+      if (!args.size_value(every) || every < 1) return args.usage_error("--every needs an integer >= 1");
+    } else if (args.is("--features")) {
+      if (!args.size_value(features) || features < 3) return args.usage_error("--features needs an integer >= 3");
+    } else if (args.is("--threads")) {
+      if (!args.size_value(t) || t < 1 || t > 1024) return args.usage_error("--threads needs an integer from 1 to 1024");
+      threads = static_cast<unsigned>(t);
+    } else {
+      return args.usage_error("unknown argument " + args.current());
+    }
+  }
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::pair<std::string, std::string>> pairs;
+  {
+    std::ifstream in(data_dir + "/test_pairs.txt");
+    if (!in) {
+      std::fprintf(stderr, "%s: %s/test_pairs.txt: cannot open file\n", tool, data_dir.c_str());
+      return 1;
+    }
+    std::string a, b;
+    for (std::size_t k = 0; in >> a >> b; ++k) {
+      if (k % every == 0) pairs.push_back({a, b});
+    }
+  }
+  std::set<std::string> name_set;
+  for (const auto& [a, b] : pairs) name_set.insert({a, b});
+  const std::vector<std::string> names(name_set.begin(), name_set.end());
+  std::map<std::string, Shape> shapes;
+  for (const auto& name : names) shapes[name];
+  std::atomic<bool> failed{false};
+  parallel(names.size(), threads, [&](std::size_t i) {
+    Shape& s = shapes.at(names[i]);
+    if (!cli::load_mesh(data_dir + "/" + names[i] + ".off", cli::Loading{true, bm::Graph::edges}, tool, s.mesh, &s.data) ||
+        !read_indices(data_dir + "/corres/" + names[i] + ".vts", s.vts, s.mesh.vertex_count()) ||
+        !read_indices(data_dir + "/corres/" + names[i] + ".sym.vts", s.sym, s.mesh.vertex_count()) ||
+        !describe(s.data, features, s.complete)) {
+      std::fprintf(stderr, "%s: %s: cannot load or describe (ground truth in corres/?)\n", tool, names[i].c_str());
+      failed = true;
+      return;
+    }
+    s.sqrt_area = std::sqrt(static_cast<double>(s.mesh.total_area()));
+    for (std::size_t g = 0; g < s.vts.size(); g += truth_step) {
+      s.to_truth.push_back(distances_from(s.mesh, s.vts[g]));
+      s.to_symmetric.push_back(distances_from(s.mesh, s.sym[g]));
+    }
+  });
+  if (failed) return 1;
+  std::fprintf(stderr, "%s: %zu shapes, %zu pairs (%.0f s)\n", tool, names.size(), pairs.size(), seconds_since(start));
+
+  const char* variant_names[] = {"complete", "cut40", "holes"};
+  std::vector<Result> results(3);
+  for (int variant = 0; variant < 3; ++variant) {
+    // The A side of each pair: the complete shape or its partial copy.
+    std::map<std::string, Described> partials;
+    if (variant > 0) {
+      std::set<std::string> firsts;
+      for (const auto& [a, b] : pairs) firsts.insert(a);
+      const std::vector<std::string> list(firsts.begin(), firsts.end());
+      for (const auto& a : list) partials[a];
+      parallel(list.size(), threads, [&](std::size_t i) {
+        const Shape& s = shapes.at(list[i]);
+        const partial::Partial p = variant == 1 ? partial::cut_by_plane(s.data, 0.4) : partial::punch_holes(s.data, 5, 0.2);
+        Described& d = partials.at(list[i]);
+        if (!describe(p.mesh, features, d)) {
+          failed = true;
+          return;
+        }
+        d.vertex_of_original.assign(s.mesh.vertex_count(), 0xffffffffu);
+        for (std::size_t v = 0; v < p.original_vertex.size(); ++v) d.vertex_of_original[p.original_vertex[v]] = static_cast<std::uint32_t>(v);
+      });
+      if (failed) return 1;
+    }
+    std::vector<Result> per_pair(pairs.size());
+    parallel(pairs.size(), threads, [&](std::size_t k) {
+      const Shape& a = shapes.at(pairs[k].first);
+      const Shape& b = shapes.at(pairs[k].second);
+      const Described& da = variant == 0 ? a.complete : partials.at(pairs[k].first);
+      auto matches = bm::vote_correspondence(da.maps, b.complete.maps);
+      if (!matches) return;
+      const auto t0 = std::chrono::steady_clock::now();
+      auto map = bm::dense_correspondence(da.mesh, da.fields, b.complete.mesh, b.complete.fields, *matches);
+      per_pair[k].seconds.push_back(seconds_since(t0));
+      for (std::size_t g = 0, used = 0; g < a.vts.size(); g += truth_step, ++used) {
+        const std::uint32_t va = variant == 0 ? a.vts[g] : da.vertex_of_original[a.vts[g]];
+        if (va == 0xffffffffu) continue;  // cut away
+        const std::uint32_t image = map ? map->image[va] : bm::DenseCorrespondence<double, std::uint32_t>::unmatched;
+        double plain = std::numeric_limits<double>::infinity(), flipped = plain;
+        if (image != bm::DenseCorrespondence<double, std::uint32_t>::unmatched) {
+          plain = b.to_truth[used][image] / b.sqrt_area;
+          flipped = std::min(plain, static_cast<double>(b.to_symmetric[used][image]) / b.sqrt_area);
+        }
+        per_pair[k].plain.push_back(plain);
+        per_pair[k].flipped.push_back(flipped);
+      }
+    });
+    for (const Result& r : per_pair) {
+      results[static_cast<std::size_t>(variant)].plain.insert(results[static_cast<std::size_t>(variant)].plain.end(), r.plain.begin(), r.plain.end());
+      results[static_cast<std::size_t>(variant)].flipped.insert(results[static_cast<std::size_t>(variant)].flipped.end(), r.flipped.begin(), r.flipped.end());
+      results[static_cast<std::size_t>(variant)].seconds.insert(results[static_cast<std::size_t>(variant)].seconds.end(), r.seconds.begin(), r.seconds.end());
+    }
+    std::fprintf(stderr, "%s: %s done (%.0f s)\n", tool, variant_names[variant], seconds_since(start));
+  }
+
+  const std::string name = std::filesystem::path(data_dir).lexically_normal().filename().string();
+  std::filesystem::create_directories(output);
+  std::ofstream md(output + "/dense_" + name + ".md"), csv(output + "/dense_curves_" + name + ".csv");
+  auto mean = [](const std::vector<double>& e) {
+    double sum = 0;
+    std::size_t n = 0;
+    for (double x : e) {
+      if (std::isfinite(x)) sum += x, ++n;
+    }
+    return n ? sum / static_cast<double>(n) : 0.0;
+  };
+  auto share = [](const std::vector<double>& e, double t) {
+    std::size_t n = 0;
+    for (double x : e) n += x <= t;
+    return e.empty() ? 0.0 : static_cast<double>(n) / static_cast<double>(e.size());
+  };
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[v.size() / 2];
+  };
+  md << "# Dense correspondence on " << name << "\n\n"
+     << pairs.size() << " test pairs; oriented maps of " << features << " samples, voting, `dense_correspondence` "
+     << "(defaults); error of every " << truth_step << "th ground-truth point, geodesic on B / sqrt(area B). "
+     << "Mean over matched points; shares count unmatched points as errors.\n\n"
+     << "Regenerate: `bilateral_dense_eval --data " << data_dir << " --every " << every << " --threads " << threads << "`\n\n"
+     << "| A | points | mean | mean, flips | <= 0.05 | <= 0.10 | <= 0.25 | <= 0.10, flips | unmatched | dense step per pair (median s) |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|\n";
+  csv << "variant,threshold,plain,flips\n";
+  for (std::size_t v = 0; v < 3; ++v) {
+    const Result& r = results[v];
+    char line[512];
+    std::snprintf(line, sizeof line, "| %s | %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n", variant_names[v], r.plain.size(),
+                  mean(r.plain), mean(r.flipped), share(r.plain, 0.05), share(r.plain, 0.10), share(r.plain, 0.25),
+                  share(r.flipped, 0.10), 1 - share(r.plain, std::numeric_limits<double>::max()), median(r.seconds));
+    md << line;
+    for (int t = 0; t <= 25; ++t) {
+      csv << variant_names[v] << ',' << t / 100.0 << ',' << share(r.plain, t / 100.0) << ',' << share(r.flipped, t / 100.0) << '\n';
+    }
+  }
+  md << "\nTotal time " << static_cast<long>(seconds_since(start)) << " s on " << threads << " threads.\n";
+  md.close();
+  csv.close();
+  if (!md || !csv) {
+    std::fprintf(stderr, "%s: cannot write to %s\n", tool, output.c_str());
+    return 1;
+  }
+  std::fprintf(stderr, "%s: done (%.0f s)\n", tool, seconds_since(start));
+  return 0;
+}

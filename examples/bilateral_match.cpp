@@ -14,6 +14,7 @@
 #include <string>
 
 #include "cli.hpp"
+#include "svg.hpp"
 
 namespace bm = bilateral_map;
 
@@ -41,7 +42,60 @@ static const char* const usage =
     "  --repair       drop faces on non-manifold edges and weld coincident vertices\n"
     "  --dense        map every vertex of A: one line 'va vb' per vertex in A's order, 'va -'\n"
     "                 where A has no counterpart (README, Dense correspondence)\n"
+    "  --svg F        with --dense: A and B side by side, B coloured by position and A by the\n"
+    "                 colours of its images (grey: unmatched)\n"
+    "  --ply P        with --dense: the same colours as P_a.ply and P_b.ply (MeshLab)\n"
     "  -o, --output F write the matches to F instead of standard output\n";
+
+namespace {
+
+// B coloured by position (its bounding box to RGB), A by the colours of its images; each face
+// takes the mean of its corners' colours. Writes the SVG and/or the two PLY files.
+bool draw_dense(const mesh_io::MeshData& a, const mesh_io::MeshData& b, const bm::DenseCorrespondence<double, std::uint32_t>& map,
+                const std::string& picture, const std::string& ply) {
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (std::size_t i = 0; i < b.positions.size(); ++i) {
+    lo[i % 3] = std::min(lo[i % 3], b.positions[i]);
+    hi[i % 3] = std::max(hi[i % 3], b.positions[i]);
+  }
+  auto color_of_b = [&](std::size_t w) {
+    double c[3];
+    for (std::size_t k = 0; k < 3; ++k) c[k] = 0.15 + 0.8 * (b.positions[3 * w + k] - lo[k]) / std::max(hi[k] - lo[k], 1e-12);
+    return svg::Color{c[0], c[1], c[2]};
+  };
+  auto face_colors = [](const mesh_io::MeshData& m, auto&& vertex_color) {
+    std::vector<svg::Color> out;
+    for (std::size_t f = 0; f + 2 < m.triangles.size(); f += 3) {
+      svg::Color sum{0, 0, 0};
+      for (std::size_t k = 0; k < 3; ++k) {
+        const svg::Color c = vertex_color(m.triangles[f + k]);
+        sum = {sum.r + c.r / 3, sum.g + c.g / 3, sum.b + c.b / 3};
+      }
+      out.push_back(sum);
+    }
+    return out;
+  };
+  const auto colors_b = face_colors(b, color_of_b);
+  const auto colors_a = face_colors(a, [&](std::uint32_t v) {
+    return map.image[v] == map.unmatched ? svg::Color{0.6, 0.6, 0.6} : color_of_b(map.image[v]);
+  });
+  bool ok = true;
+  if (!picture.empty()) {
+    svg::Canvas canvas(1000, 540);
+    canvas.text(500, 26, "Dense correspondence: B coloured by position (right), A by the colours of its images (left)", 15, "middle", true);
+    canvas.mesh(a, colors_a, svg::View(a, 20, 50, 470, 470, 0.4, -0.25));
+    canvas.mesh(b, colors_b, svg::View(b, 510, 50, 470, 470, 0.4, -0.25));
+    ok = canvas.save(picture);
+    if (!ok) std::fprintf(stderr, "bilateral_match: %s: cannot write the picture\n", picture.c_str());
+  }
+  if (ok && !ply.empty()) {
+    ok = svg::write_colored_ply(ply + "_a.ply", a, colors_a) && svg::write_colored_ply(ply + "_b.ply", b, colors_b);
+    if (!ok) std::fprintf(stderr, "bilateral_match: %s_a.ply, %s_b.ply: cannot write\n", ply.c_str(), ply.c_str());
+  }
+  return ok;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   std::vector<std::string> meshes;
@@ -53,6 +107,7 @@ int main(int argc, char** argv) {
   cli::Loading loading;
   std::string output;
   bool dense = false;
+  std::string picture, ply;
   cli::Arguments args(argc, argv, "bilateral_match");
   while (args.next()) {
     cli::Flag flag = args.descriptor(method.options);
@@ -74,6 +129,10 @@ int main(int argc, char** argv) {
       method.geodesic = v == "geodesic";
     } else if (args.is("--dense")) {
       dense = true;
+    } else if (args.is("--svg")) {
+      if (!args.value(picture)) return args.usage_error("--svg needs a file name");
+    } else if (args.is("--ply")) {
+      if (!args.value(ply)) return args.usage_error("--ply needs a file name prefix");
     } else if (args.is("--scale")) {
       if (!args.number_value(method.scale) || !(method.scale > 0)) return args.usage_error("--scale needs a number > 0");
     } else if (args.is_option()) {
@@ -84,11 +143,13 @@ int main(int argc, char** argv) {
   }
   if (meshes.size() != 2) return args.usage_error("give exactly two meshes, A and B");
   if (dense && method.geodesic) return args.usage_error("--dense needs --method bilateral");
+  if (!dense && (!picture.empty() || !ply.empty())) return args.usage_error("--svg and --ply go with --dense");
   cli::MeshD mesh[2];
   cli::Maps maps[2];
   cli::Fields kept[2];
+  mesh_io::MeshData data[2];
   for (int s = 0; s < 2; ++s) {
-    if (!cli::load_mesh(meshes[static_cast<std::size_t>(s)], loading, "bilateral_match", mesh[s])) return 1;
+    if (!cli::load_mesh(meshes[static_cast<std::size_t>(s)], loading, "bilateral_match", mesh[s], &data[s])) return 1;
     auto fields = bm::farthest_point_fields(mesh[s], features, bm::SamplingOptions{-1, batch});
     if (!fields) {
       std::fprintf(stderr, "bilateral_match: %s: %s\n", meshes[static_cast<std::size_t>(s)].c_str(), fields.status().message().c_str());
@@ -120,6 +181,7 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
+  if (dense && (!picture.empty() || !ply.empty()) && !draw_dense(data[0], data[1], *map, picture, ply)) return 1;
   std::FILE* out = cli::open_output(output, "bilateral_match");
   if (!out) return 1;
   for (std::size_t v = 0; dense && v < map->image.size(); ++v) {

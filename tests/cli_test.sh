@@ -82,6 +82,8 @@ check "match: --help" bash -c "'$bin/bilateral_match' --help | grep -q usage"
 out=$("$bin/bilateral_match" "$tmp/grid.off" "$tmp/grid.off" --features 8 --top 1 --sides 1 --across 1 --dense)
 check "match --dense: one line per vertex of A" test "$(printf '%s\n' "$out" | wc -l)" -eq 25
 check "match --dense: 'va vb' in A's order" test "$(printf '%s\n' "$out" | awk '$1!=NR-1 || NF!=2' | wc -l)" -eq 0
+"$bin/bilateral_match" "$tmp/grid.off" "$tmp/grid.off" --features 8 --top 1 --sides 1 --across 1 --dense --svg "$tmp/dense.svg" --ply "$tmp/dense" > /dev/null
+check "match --dense --svg --ply: the picture and both PLY files" test -s "$tmp/dense.svg" -a -s "$tmp/dense_a.ply" -a -s "$tmp/dense_b.ply"
 "$bin/bilateral_match" "$tmp/grid.off" "$tmp/grid.off" --dense --method geodesic 2> /dev/null
 check "match --dense with the geodesic baseline is a usage error" test $? -eq 2
 "$bin/bilateral_match" "$tmp/grid.off" 2> /dev/null; check "match: one mesh is a usage error" test $? -eq 2

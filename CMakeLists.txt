@@ -18,6 +18,7 @@ endif()
 
 option(BILATERAL_MAP_BUILD_TESTS "Build the doctest suite" ${_bm_top_level})
 option(BILATERAL_MAP_BUILD_EXAMPLES "Build the example tools" ${_bm_top_level})
+option(BILATERAL_MAP_BUILD_EVALUATION "Build the evaluation tools (with the examples)" ON)
 option(BILATERAL_MAP_BUILD_BENCHMARKS "Build the benchmark suite (needs libbenchmark-dev)" OFF)
 option(BILATERAL_MAP_INSTALL "Generate the install target" ${_bm_top_level})
 option(BILATERAL_MAP_NO_EXCEPTIONS "Build tests and examples with -fno-exceptions -fno-rtti" OFF)

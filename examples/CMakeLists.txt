@@ -8,11 +8,16 @@ bilateral_map_example(bilateral_descriptors bilateral_descriptors.cpp)
 bilateral_map_example(bilateral_distances bilateral_distances.cpp)
 bilateral_map_example(bilateral_match bilateral_match.cpp)
 bilateral_map_example(bilateral_retrieve bilateral_retrieve.cpp)
-bilateral_map_example(bilateral_retrieval_eval bilateral_retrieval_eval.cpp)
-bilateral_map_example(bilateral_dense_eval bilateral_dense_eval.cpp)
-bilateral_map_example(bilateral_eval bilateral_eval.cpp)
 bilateral_map_example(bilateral_demo bilateral_demo.cpp)
 bilateral_map_example(bilateral_plot bilateral_plot.cpp)
+
+# The evaluations on the shared datasets (README, Evaluation); the test script builds them
+# in one suite only, to keep its time down.
+if(BILATERAL_MAP_BUILD_EVALUATION)
+  bilateral_map_example(bilateral_eval bilateral_eval.cpp)
+  bilateral_map_example(bilateral_retrieval_eval bilateral_retrieval_eval.cpp)
+  bilateral_map_example(bilateral_dense_eval bilateral_dense_eval.cpp)
+endif()
 
 # Drop-in examples for the vertex types people have.
 bilateral_map_example(dropin_glm dropin_glm.cpp)

@@ -37,11 +37,12 @@ suite() {  # suite NAME CXX [cmake args...]
 }
 
 suite gcc g++ -DCMAKE_BUILD_TYPE=RelWithDebInfo
-suite clang clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo
+# The evaluation tools (no test runs them) are compiled in the gcc suite only.
+suite clang clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBILATERAL_MAP_BUILD_EVALUATION=OFF
 sanitize="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 suite sanitizers clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS="$sanitize" \
-      -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined"
-suite no-exceptions g++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBILATERAL_MAP_NO_EXCEPTIONS=ON
+      -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DBILATERAL_MAP_BUILD_EVALUATION=OFF
+suite no-exceptions g++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBILATERAL_MAP_NO_EXCEPTIONS=ON -DBILATERAL_MAP_BUILD_EVALUATION=OFF
 echo "== python (pip install into a virtual environment, pytest from the repository root)"
 python=/usr/bin/python3  # Debian's interpreter, whatever python3 comes first on PATH
 rm -rf build-test-python

@@ -37,10 +37,6 @@ const char* const usage =
     "complete, cut by 40% or with holes, against B complete; writes dense_NAME.md and\n"
     "dense_curves_NAME.csv to the output directory (default results).\n";
 
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 bool read_indices(const std::string& path, std::vector<std::uint32_t>& out, std::size_t vertex_count) {
   std::ifstream in(path);
   long long v = 0;
@@ -49,18 +45,6 @@ bool read_indices(const std::string& path, std::vector<std::uint32_t>& out, std:
     out.push_back(static_cast<std::uint32_t>(v - 1));
   }
   return !out.empty();
-}
-
-template <class Work>
-void parallel(std::size_t count, unsigned threads, Work&& work) {
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < count;) work(i);
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
 }
 
 constexpr std::size_t truth_step = 10;  // every 10th ground-truth point
@@ -155,7 +139,7 @@ int main(int argc, char** argv) {
   std::map<std::string, Shape> shapes;
   for (const auto& name : names) shapes[name];
   std::atomic<bool> failed{false};
-  parallel(names.size(), threads, [&](std::size_t i) {
+  cli::parallel_each(names.size(), threads, [&](std::size_t i) {
     Shape& s = shapes.at(names[i]);
     if (!cli::load_mesh(data_dir + "/" + names[i] + ".off", cli::Loading{true, bm::Graph::edges}, tool, s.mesh, &s.data) ||
         !read_indices(data_dir + "/corres/" + names[i] + ".vts", s.vts, s.mesh.vertex_count()) ||
@@ -172,7 +156,7 @@ int main(int argc, char** argv) {
     }
   });
   if (failed) return 1;
-  std::fprintf(stderr, "%s: %zu shapes, %zu pairs (%.0f s)\n", tool, names.size(), pairs.size(), seconds_since(start));
+  std::fprintf(stderr, "%s: %zu shapes, %zu pairs (%.0f s)\n", tool, names.size(), pairs.size(), cli::seconds_since(start));
 
   const char* variant_names[] = {"complete", "cut40", "holes"};
   std::vector<Result> results(3);
@@ -184,7 +168,7 @@ int main(int argc, char** argv) {
       for (const auto& [a, b] : pairs) firsts.insert(a);
       const std::vector<std::string> list(firsts.begin(), firsts.end());
       for (const auto& a : list) partials[a];
-      parallel(list.size(), threads, [&](std::size_t i) {
+      cli::parallel_each(list.size(), threads, [&](std::size_t i) {
         const Shape& s = shapes.at(list[i]);
         const partial::Partial p = variant == 1 ? partial::cut_by_plane(s.data, 0.4) : partial::punch_holes(s.data, 5, 0.2);
         Described& d = partials.at(list[i]);
@@ -198,7 +182,7 @@ int main(int argc, char** argv) {
       if (failed) return 1;
     }
     std::vector<Result> per_pair(pairs.size());
-    parallel(pairs.size(), threads, [&](std::size_t k) {
+    cli::parallel_each(pairs.size(), threads, [&](std::size_t k) {
       const Shape& a = shapes.at(pairs[k].first);
       const Shape& b = shapes.at(pairs[k].second);
       const Described& da = variant == 0 ? a.complete : partials.at(pairs[k].first);
@@ -206,7 +190,7 @@ int main(int argc, char** argv) {
       if (!matches) return;
       const auto t0 = std::chrono::steady_clock::now();
       auto map = bm::dense_correspondence(da.mesh, da.fields, b.complete.mesh, b.complete.fields, *matches);
-      per_pair[k].seconds.push_back(seconds_since(t0));
+      per_pair[k].seconds.push_back(cli::seconds_since(t0));
       for (std::size_t g = 0, used = 0; g < a.vts.size(); g += truth_step, ++used) {
         const std::uint32_t va = variant == 0 ? a.vts[g] : da.vertex_of_original[a.vts[g]];
         if (va == 0xffffffffu) continue;  // cut away
@@ -225,7 +209,7 @@ int main(int argc, char** argv) {
       results[static_cast<std::size_t>(variant)].flipped.insert(results[static_cast<std::size_t>(variant)].flipped.end(), r.flipped.begin(), r.flipped.end());
       results[static_cast<std::size_t>(variant)].seconds.insert(results[static_cast<std::size_t>(variant)].seconds.end(), r.seconds.begin(), r.seconds.end());
     }
-    std::fprintf(stderr, "%s: %s done (%.0f s)\n", tool, variant_names[variant], seconds_since(start));
+    std::fprintf(stderr, "%s: %s done (%.0f s)\n", tool, variant_names[variant], cli::seconds_since(start));
   }
 
   const std::string name = std::filesystem::path(data_dir).lexically_normal().filename().string();
@@ -267,13 +251,13 @@ int main(int argc, char** argv) {
       csv << variant_names[v] << ',' << t / 100.0 << ',' << share(r.plain, t / 100.0) << ',' << share(r.flipped, t / 100.0) << '\n';
     }
   }
-  md << "\nTotal time " << static_cast<long>(seconds_since(start)) << " s on " << threads << " threads.\n";
+  md << "\nTotal time " << static_cast<long>(cli::seconds_since(start)) << " s on " << threads << " threads.\n";
   md.close();
   csv.close();
   if (!md || !csv) {
     std::fprintf(stderr, "%s: cannot write to %s\n", tool, output.c_str());
     return 1;
   }
-  std::fprintf(stderr, "%s: done (%.0f s)\n", tool, seconds_since(start));
+  std::fprintf(stderr, "%s: done (%.0f s)\n", tool, cli::seconds_since(start));
   return 0;
 }

@@ -37,23 +37,6 @@ const char* const usage =
     "(watertight10's classes.txt), or else a file name's letters before its first digit.\n"
     "Writes OUTPUT/retrieval_NAME.csv and .md (NAME: the directory's name).\n";
 
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-// Runs work(i) for i < count on `threads` threads.
-template <class Work>
-void parallel(std::size_t count, unsigned threads, Work&& work) {
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < count;) work(i);
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-}
-
 struct Score {
   std::string queries, ranking;
   std::size_t k = 0, shortlist = 0, count = 0, top1 = 0, top3 = 0, top5 = 0, largest_top5 = 0;
@@ -149,7 +132,7 @@ int main(int argc, char** argv) {
   const std::size_t n = paths.size();
   std::vector<std::string> class_of(n);
   for (std::size_t i = 0; i < n; ++i) class_of[i] = classes.of(paths[i]);
-  std::fprintf(stderr, "%s: %zu signatures (%.0f s)\n", tool, n, seconds_since(start));
+  std::fprintf(stderr, "%s: %zu signatures (%.0f s)\n", tool, n, cli::seconds_since(start));
   struct QuerySet {
     std::string name;
     std::vector<cli::Maps> maps;
@@ -158,7 +141,7 @@ int main(int argc, char** argv) {
   for (std::size_t s = 1; s < sets.size(); ++s) {
     sets[s].maps.resize(n);
     std::vector<char> ok(n, 0);
-    parallel(n, threads, [&](std::size_t i) {
+    cli::parallel_each(n, threads, [&](std::size_t i) {
       const partial::Partial p =
           s == 1 ? partial::cut_by_plane(complete.data[i], 0.4) : partial::punch_holes(complete.data[i], 5, 0.2);
       auto mesh = cli::MeshD::build_strided(p.mesh.positions.data(), p.mesh.vertex_count(), 24, p.mesh.triangles.data(),
@@ -175,23 +158,23 @@ int main(int argc, char** argv) {
         return 1;
       }
     }
-    std::fprintf(stderr, "%s: %s queries (%.0f s)\n", tool, sets[s].name.c_str(), seconds_since(start));
+    std::fprintf(stderr, "%s: %s queries (%.0f s)\n", tool, sets[s].name.c_str(), cli::seconds_since(start));
   }
 
   // Eq. (5) between every query and every shape: the complete matrix is symmetric.
   std::vector<std::vector<std::vector<double>>> rows(sets.size(), std::vector<std::vector<double>>(n, std::vector<double>(n)));
-  parallel(n * n, threads, [&](std::size_t item) {
+  cli::parallel_each(n * n, threads, [&](std::size_t item) {
     const std::size_t q = item / n, x = item % n;
     if (x < q) return;
     const double d = *bm::set_distance(complete.maps[q], complete.maps[x]);
     rows[0][q][x] = rows[0][x][q] = d;
   });
   for (std::size_t s = 1; s < sets.size(); ++s) {
-    parallel(n * n, threads, [&](std::size_t item) {
+    cli::parallel_each(n * n, threads, [&](std::size_t item) {
       rows[s][item / n][item % n] = *bm::set_distance(sets[s].maps[item / n], complete.maps[item % n]);
     });
   }
-  std::fprintf(stderr, "%s: distances (%.0f s)\n", tool, seconds_since(start));
+  std::fprintf(stderr, "%s: distances (%.0f s)\n", tool, cli::seconds_since(start));
   std::vector<std::size_t> own(n);
   for (std::size_t i = 0; i < n; ++i) own[i] = i;
 
@@ -259,7 +242,7 @@ int main(int argc, char** argv) {
       score.largest_top5 = *std::max_element(in_top5.begin(), in_top5.end());
       scores.push_back(score);
     }
-    std::fprintf(stderr, "%s: collection with shortlist %zu (%.0f s)\n", tool, shortlist, seconds_since(start));
+    std::fprintf(stderr, "%s: collection with shortlist %zu (%.0f s)\n", tool, shortlist, cli::seconds_since(start));
   }
 
   std::filesystem::create_directories(output);
@@ -287,13 +270,13 @@ int main(int argc, char** argv) {
                   s.largest_top5);
     md << line;
   }
-  md << "\nTotal time " << static_cast<long>(seconds_since(start)) << " s on " << threads << " threads.\n";
+  md << "\nTotal time " << static_cast<long>(cli::seconds_since(start)) << " s on " << threads << " threads.\n";
   csv.close();
   md.close();
   if (!csv || !md) {
     std::fprintf(stderr, "%s: cannot write to %s\n", tool, output.c_str());
     return 1;
   }
-  std::fprintf(stderr, "%s: done (%.0f s)\n", tool, seconds_since(start));
+  std::fprintf(stderr, "%s: done (%.0f s)\n", tool, cli::seconds_since(start));
   return 0;
 }

@@ -8,10 +8,13 @@
 
 #include <unistd.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <functional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "mesh_io.hpp"
@@ -223,6 +226,24 @@ inline std::function<bool(std::size_t, std::size_t)> progress_line(const std::st
     }
     return true;
   };
+}
+
+// Seconds since `start`, for the tools' progress lines.
+inline double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Runs work(i) for every i < count on `threads` threads (the caller's among them).
+template <class Work>
+void parallel_each(std::size_t count, unsigned threads, Work&& work) {
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < count;) work(i);
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
 }
 
 // Standard output, or the file named by -o/--output.

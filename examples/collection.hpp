@@ -109,30 +109,25 @@ inline Signatures make_signatures(const std::vector<std::string>& paths, const b
   loading.repair = repair;
   loading.graph = recipe.graph;
   loading.strip_depth = recipe.strip_depth;
-  std::atomic<std::size_t> next{0};
   std::mutex report;  // one stderr line at a time
-  auto worker = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < paths.size();) {
+  const unsigned count = std::max(1u, std::min<unsigned>(threads == 0 ? std::thread::hardware_concurrency() : threads,
+                                                         static_cast<unsigned>(paths.size())));
+  cli::parallel_each(paths.size(), count, [&](std::size_t i) {
+    {
       cli::MeshD mesh;
       mesh_io::MeshData data;
-      if (!cli::load_mesh(paths[i], loading, tool, mesh, &data)) continue;  // it says why on stderr
+      if (!cli::load_mesh(paths[i], loading, tool, mesh, &data)) return;  // it says why on stderr
       auto signature = bm::retrieval_signature(mesh, recipe.points, recipe.descriptor);
       if (!signature) {
         std::lock_guard<std::mutex> lock(report);
         std::fprintf(stderr, "%s: %s: %s\n", tool, paths[i].c_str(), signature.status().message().c_str());
-        continue;
+        return;
       }
       out.maps[i] = std::move(*signature);
       out.ok[i] = 1;
       if (keep_data) out.data[i] = std::move(data);
     }
-  };
-  const unsigned count = std::max(1u, std::min<unsigned>(threads == 0 ? std::thread::hardware_concurrency() : threads,
-                                                         static_cast<unsigned>(paths.size())));
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < count; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+  });
   for (std::size_t i = 0; i < paths.size(); ++i) {
     if (!out.ok[i]) std::fprintf(stderr, "%s: %s: skipped\n", tool, paths[i].c_str());
   }

@@ -1,21 +1,25 @@
-// bilateral_eval: the paper's Section 4 experiments on a dataset with ground truth.
+// bilateral_eval: the paper's Section 4 experiments on the datasets with ground truth.
 //
-//   bilateral_eval [--data ../shared/data/tosca5k] [--output results] [--features 50]
-//                  [--top 0.5] [--study-every 8] [--threads 2] [--pairs N] [--sides 2 --across 2]
+//   bilateral_eval [--data ../shared/data/tosca5k] [--scape ../shared/data/scape]
+//                  [--output results] [--features 50] [--top 0.5] [--study-every 8]
+//                  [--threads 2] [--pairs N] [--sides 2 --across 2]
 //
-// 1. Correspondence error (Figure 11): every test pair (A, B), A complete, cut by a plane
-//    (20%, 40%, 60% of the area removed) or with holes; bilateral maps (path, fuzzy, and the
-//    oriented layout of --sides/--across; path and oriented also on the strips graph) against
-//    geodesic maps at 20..100% scale. Error of a match = geodesic distance on B (edge graph,
-//    for every method) from the matched vertex to the ground truth, / sqrt(area B); with and
-//    without symmetric flips.
-// 2. theta x bins study (Figure 13) and sides x across x theta study on the 40% cuts, over
-//    every k-th test pair.
-// 3. Retrieval hit rates (Table 1): complete and partial queries against the complete shapes,
-//    with the paper's and the oriented signatures.
+// 1. Correspondence error (Figure 11): every test pair (A, B). On TOSCA (a), (b): A complete,
+//    cut by a plane (20%, 40%, 60% of the area removed) or with holes; on SCAPE (c), (d):
+//    complete shapes, each model against its partner in pairs.txt. Bilateral maps (path,
+//    fuzzy, and the oriented layout of --sides/--across; path and oriented also on the strips
+//    graph) against the paper's single-point baselines: geodesic maps at 20..100% scale and
+//    SI-HKS (when built with Eigen and Spectra). Error of a match = geodesic distance on B
+//    (edge graph, for every method) from the matched vertex to the ground truth,
+//    / sqrt(area B); with and without symmetric flips (dataset.hpp: where they come from).
+// 2. theta x bins study (Figure 13) and sides x across x theta study on the TOSCA 40% cuts,
+//    over every k-th test pair.
+// 3. Retrieval hit rates (Table 1): complete and partial TOSCA queries against the complete
+//    shapes, with the paper's and the oriented signatures.
 //
-// Writes OUTPUT/curves.csv, OUTPUT/study.csv, OUTPUT/layout_study.csv, OUTPUT/retrieval.csv
-// and OUTPUT/summary.md.
+// Writes OUTPUT/curves.csv, OUTPUT/scape_curves.csv, OUTPUT/study.csv,
+// OUTPUT/layout_study.csv, OUTPUT/retrieval.csv and OUTPUT/summary.md. "--scape none" skips
+// SCAPE.
 
 #include <chrono>
 #include <cstdio>
@@ -27,55 +31,45 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "dataset.hpp"
 #include "partial.hpp"
+#include "svg.hpp"
+#ifdef BILATERAL_MAP_HAVE_SPECTRA
+#include "sihks.hpp"
+#endif
 
 namespace bm = bilateral_map;
 
 namespace {
 
 const char* const usage =
-    "usage: bilateral_eval [--data DIR] [--output DIR] [--features N] [--top F] [--study-every K]\n"
-    "                      [--threads N] [--pairs N] [--sides S] [--across A]\n"
+    "usage: bilateral_eval [--data DIR] [--scape DIR] [--output DIR] [--features N] [--top F]\n"
+    "                      [--study-every K] [--threads N] [--pairs N] [--sides S] [--across A]\n"
     "\n"
     "Runs the correspondence, theta x bins and retrieval experiments of the paper on a\n"
     "dataset laid out as ../shared/data/tosca5k (NAME.off, corres/NAME.vts, corres/NAME.sym.vts,\n"
-    "test_pairs.txt) and writes curves.csv, study.csv, layout_study.csv, retrieval.csv and\n"
+    "test_pairs.txt), and the correspondence experiment on one laid out as ../shared/data/scape\n"
+    "(meshNNN.off with one vertex numbering, pairs.txt, landmarks.pid, landmarks_sym_pairs.txt);\n"
+    "writes curves.csv, scape_curves.csv, study.csv, layout_study.csv, retrieval.csv and\n"
     "summary.md to the output directory (default: results).\n"
     "\n"
+    "  --scape DIR      the SCAPE-layout dataset (default ../shared/data/scape; none: skip it)\n"
     "  --features N     feature points per shape (default 50)\n"
     "  --top F          fraction of the matches evaluated, best first (default 0.5)\n"
     "  --study-every K  theta x bins study on every K-th test pair (default 8; 0: skip)\n"
-    "  --pairs N        only the first N test pairs (default: all)\n"
+    "  --pairs N        only the first N test pairs of each dataset (default: all)\n"
     "  --sides S --across A   the layout of the oriented rows (default 2 and 2: the preset)\n"
     "  --threads N      worker threads (default 2)\n";
 
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
+using dataset::Shape;
 
-bool read_indices(const std::string& path, std::vector<std::uint32_t>& out, std::size_t vertex_count) {
-  std::ifstream in(path);
-  if (!in) return false;
-  long long v = 0;
-  while (in >> v) {
-    if (v < 1 || static_cast<std::size_t>(v) > vertex_count) return false;
-    out.push_back(static_cast<std::uint32_t>(v - 1));
-  }
-  return !out.empty();
-}
-
-struct Shape {
-  std::string name, category;
-  mesh_io::MeshData data;
-  cli::MeshD mesh;
-  std::vector<std::uint32_t> vts, sym;
-  std::vector<std::uint32_t> nearest_sample;  // per vertex: index into vts of the nearest listed vertex
-  double sqrt_area = 0;
-};
-
-// For every vertex, the ground-truth sample nearest to it (geodesically): a multi-source
-// search from the listed vertices, labels carried down the shortest-path tree.
-std::vector<std::uint32_t> nearest_samples(const cli::MeshD& mesh, const std::vector<std::uint32_t>& vts) {
+// For every vertex, the ground-truth point nearest to it (geodesically): a multi-source
+// search from the listed vertices, labels carried down the shortest-path tree (README of the
+// TOSCA data). Where every vertex is a ground-truth point (SCAPE), the vertex itself.
+std::vector<std::uint32_t> nearest_samples(const Shape& shape, bool every_vertex) {
+  const cli::MeshD& mesh = shape.mesh;
+  const std::vector<std::uint32_t>& vts = shape.truth;
+  if (every_vertex) return vts;
   std::vector<std::uint32_t> first(mesh.vertex_count(), 0xffffffffu);
   for (std::size_t i = vts.size(); i-- > 0;) first[mesh.canonical_vertex(vts[i])] = static_cast<std::uint32_t>(i);
   std::vector<std::uint32_t> sources;
@@ -110,10 +104,17 @@ std::vector<NamedMethod> methods_of_figure_11(const bm::DescriptorOptions& orien
   out.push_back({"bilateral-oriented-strips", oriented, bm::Graph::strips});
   for (int s : {20, 40, 60, 80, 100}) {
     cli::Method g;
-    g.geodesic = true;
+    g.family = cli::Family::geodesic;
     g.scale = s / 100.0;
     out.push_back({"geodesic-" + std::to_string(s), g});
   }
+#ifdef BILATERAL_MAP_HAVE_SPECTRA
+  cli::Method heat;
+  heat.family = cli::Family::sihks;
+  out.push_back({"sihks", heat});
+#else
+  std::fprintf(stderr, "bilateral_eval: built without Eigen and Spectra: no SI-HKS rows\n");
+#endif
   return out;
 }
 
@@ -169,6 +170,15 @@ bool describe(const mesh_io::MeshData& data, std::vector<std::uint32_t> original
       }
     }
     out.graph_of.push_back(g);
+#ifdef BILATERAL_MAP_HAVE_SPECTRA
+    if (m.method.family == cli::Family::sihks) {
+      sihks::Signatures signatures;
+      std::string error;
+      if (!sihks::compute(data, sihks::Options{}, signatures, error)) return fail(bm::Status(bm::Error::invalid_argument, "SI-HKS: " + error));
+      out.maps.push_back(sihks::feature_maps(signatures, out.graphs[g].fields.sources));
+      continue;
+    }
+#endif
     auto maps = cli::describe(out.graphs[g].mesh, out.graphs[g].fields, m.method, batch);
     if (!maps) return fail(maps.status());
     out.maps.push_back(std::move(*maps));
@@ -176,23 +186,41 @@ bool describe(const mesh_io::MeshData& data, std::vector<std::uint32_t> original
   return true;
 }
 
-// Errors of the top matches of A (described) to B (complete, described), normalised by sqrt(area B).
-void match_errors(const Shape& a, const Described& da, const Shape& b, const Described& db, std::size_t method,
-                  const cli::Method& m, double top, const bm::BatchOptions& batch, std::vector<double>& plain,
-                  std::vector<double>& flipped) {
+// A match with its errors: distance on B to the ground truth / sqrt(area B), plain and with
+// symmetric flips accepted.
+struct ScoredMatch {
+  bm::Match<double, std::uint32_t> match;
+  double plain = 0, flipped = 0;
+};
+
+// The top matches of A (described; nearest_a: its vertices' nearest ground-truth points) to B
+// (complete, described), scored.
+std::vector<ScoredMatch> scored_matches(const std::vector<std::uint32_t>& nearest_a, const Described& da, const Shape& b,
+                                        const Described& db, std::size_t method, const cli::Method& m, double top,
+                                        const bm::BatchOptions& batch) {
+  std::vector<ScoredMatch> out;
   auto matches = cli::correspond(da.maps[method], db.maps[method], m, batch);
-  if (!matches) return;
+  if (!matches) return out;
   const std::size_t count = cli::top_count(matches->size(), top);
   const cli::Fields& error_fields = db.graphs[db.graph_of[method]].error_fields;
   for (std::size_t k = 0; k < count; ++k) {
     const auto& match = (*matches)[k];
     const std::uint32_t original = da.original.empty() ? match.a : da.original[match.a];
-    const std::uint32_t sample = a.nearest_sample[original];
+    const std::uint32_t sample = nearest_a[original];
     const double* from_b = error_fields.distances(match.feature_b);
-    const double d = from_b[b.vts[sample]] / b.sqrt_area;
-    const double ds = from_b[b.sym[sample]] / b.sqrt_area;
-    plain.push_back(d);
-    flipped.push_back(std::min(d, ds));
+    const double d = from_b[b.truth[sample]] / b.sqrt_area;
+    const double ds = from_b[b.symmetric[sample]] / b.sqrt_area;
+    out.push_back({match, d, std::min(d, ds)});
+  }
+  return out;
+}
+
+void match_errors(const std::vector<std::uint32_t>& nearest_a, const Described& da, const Shape& b, const Described& db,
+                  std::size_t method, const cli::Method& m, double top, const bm::BatchOptions& batch, std::vector<double>& plain,
+                  std::vector<double>& flipped) {
+  for (const ScoredMatch& s : scored_matches(nearest_a, da, b, db, method, m, top, batch)) {
+    plain.push_back(s.plain);
+    flipped.push_back(s.flipped);
   }
 }
 
@@ -220,10 +248,177 @@ partial::Partial make_variant(const Shape& shape, const Variant& v) {
   return partial::punch_holes(shape.data, 5, v.fraction);
 }
 
+using Errors = std::pair<std::vector<double>, std::vector<double>>;  // plain, flips accepted
+
+// Figure 11 on one dataset: the errors of every method on every variant of A.
+struct Figure11 {
+  std::string dataset;
+  std::size_t pairs = 0, shapes = 0;
+  std::vector<Variant> variants;
+  std::vector<std::vector<Errors>> errors;  // [variant][method]
+  std::map<std::string, double> removed;    // mean removed area per partial variant
+};
+
+bool figure_11(const dataset::Dataset& data, const std::vector<Variant>& variants, const std::vector<NamedMethod>& methods,
+               std::size_t features, double top, const bm::BatchOptions& batch, std::chrono::steady_clock::time_point start,
+               Figure11& out) {
+  out.dataset = data.name;
+  out.pairs = data.pairs.size();
+  out.shapes = data.shapes.size();
+  out.variants = variants;
+  out.errors.assign(variants.size(), std::vector<Errors>(methods.size()));
+  std::map<std::string, std::vector<std::uint32_t>> nearest;
+  std::map<std::string, Described> complete;
+  for (const auto& [name, s] : data.shapes) {
+    nearest[name] = nearest_samples(s, data.every_vertex);
+    if (!describe(s.data, {}, features, methods, batch, complete[name], name)) return false;
+  }
+  std::fprintf(stderr, "bilateral_eval: %s: described %zu complete shapes (%.0f s)\n", data.name.c_str(), complete.size(),
+               cli::seconds_since(start));
+  for (std::size_t vi = 0; vi < variants.size(); ++vi) {
+    const Variant& variant = variants[vi];
+    std::map<std::string, Described> partials;
+    double removed_sum = 0;
+    for (const auto& [a, b] : data.pairs) {
+      if (variant.kind == 0 || partials.count(a)) continue;
+      partial::Partial p = make_variant(data.shapes.at(a), variant);
+      removed_sum += p.removed_area_fraction;
+      if (!describe(p.mesh, p.original_vertex, features, methods, batch, partials[a], a + "-" + variant.name)) return false;
+    }
+    if (!partials.empty()) out.removed[variant.name] = removed_sum / static_cast<double>(partials.size());
+    for (const auto& [a, b] : data.pairs) {
+      const Described& da = variant.kind == 0 ? complete.at(a) : partials.at(a);
+      for (std::size_t m = 0; m < methods.size(); ++m) {
+        match_errors(nearest.at(a), da, data.shapes.at(b), complete.at(b), m, methods[m].method, top, batch, out.errors[vi][m].first,
+                     out.errors[vi][m].second);
+      }
+    }
+    std::fprintf(stderr, "bilateral_eval: %s: correspondence on %s pairs done (%.0f s)\n", data.name.c_str(), variant.name.c_str(),
+                 cli::seconds_since(start));
+  }
+  return true;
+}
+
+// Figure 10 as a picture: for the first test pair, A complete and A with 40% cut away (rows),
+// the matches of each method in `columns` (method indices) from A (left) to B (right); a
+// match is drawn in green when its error is <= 0.10, in red otherwise (flips count as wrong).
+bool draw_figure_10(const dataset::Dataset& data, const std::vector<NamedMethod>& methods, const std::vector<std::size_t>& columns,
+                    std::size_t features, double top, const bm::BatchOptions& batch, const std::string& path) {
+  const auto& [name_a, name_b] = data.pairs.front();
+  const Shape& a = data.shapes.at(name_a);
+  const Shape& b = data.shapes.at(name_b);
+  std::vector<NamedMethod> used;
+  for (std::size_t c : columns) used.push_back(methods[c]);
+  const partial::Partial cut = partial::cut_by_plane(a.data, 0.4);
+  Described da_complete, da_cut, db;
+  if (!describe(a.data, {}, features, used, batch, da_complete, name_a) ||
+      !describe(cut.mesh, cut.original_vertex, features, used, batch, da_cut, name_a + "-cut40") ||
+      !describe(b.data, {}, features, used, batch, db, name_b)) {
+    return false;
+  }
+  const std::vector<std::uint32_t> nearest_a = nearest_samples(a, data.every_vertex);
+  // The TOSCA shapes stand on z and are long along y: draw y to the right and z up.
+  auto side_view = [](const mesh_io::MeshData& m) {
+    mesh_io::MeshData out = m;
+    for (std::size_t v = 0; v < m.vertex_count(); ++v) {
+      out.positions[3 * v] = m.positions[3 * v + 1];
+      out.positions[3 * v + 1] = m.positions[3 * v + 2];
+      out.positions[3 * v + 2] = m.positions[3 * v];
+    }
+    return out;
+  };
+  const mesh_io::MeshData shown_b = side_view(b.data);
+  const double cell_w = 300, cell_h = 250, top_margin = 60, left_margin = 90;
+  svg::Canvas canvas(left_margin + cell_w * static_cast<double>(used.size()) + 10, top_margin + 2 * cell_h + 40);
+  canvas.text(10, 24, "Figure 10: matches " + name_a + " -> " + name_b + ", top " + percent(top) + "; green: error <= 0.10, red: wrong (flips included)",
+              15, "start", true);
+  for (int row = 0; row < 2; ++row) {
+    const Described& da = row == 0 ? da_complete : da_cut;
+    const mesh_io::MeshData shown_a = side_view(row == 0 ? a.data : cut.mesh);
+    const double y = top_margin + cell_h * row;
+    canvas.text(10, y + cell_h / 2, row == 0 ? "complete" : "40% cut", 13, "start", true);
+    for (std::size_t c = 0; c < used.size(); ++c) {
+      const double x = left_margin + cell_w * static_cast<double>(c);
+      if (row == 0) canvas.text(x + cell_w / 2, top_margin - 8, used[c].name, 13, "middle", true);
+      const svg::View view_a(shown_a, x, y + 10, cell_w / 2, cell_h - 40, 0.35, 0.15);
+      const svg::View view_b(shown_b, x + cell_w / 2, y + 10, cell_w / 2, cell_h - 40, 0.35, 0.15);
+      canvas.mesh(svg::simplify(shown_a, 26), {}, view_a);
+      canvas.mesh(svg::simplify(shown_b, 26), {}, view_b);
+      std::size_t correct = 0;
+      const auto matches = scored_matches(nearest_a, da, b, db, c, used[c].method, top, batch);
+      for (const ScoredMatch& m : matches) {
+        const auto pa = view_a.project(&shown_a.positions[3 * m.match.a]);
+        const auto pb = view_b.project(&shown_b.positions[3 * m.match.b]);
+        const bool ok = m.plain <= 0.10;
+        correct += ok;
+        canvas.line(pa[0], pa[1], pb[0], pb[1], ok ? svg::Color{0.1, 0.6, 0.2} : svg::Color{0.85, 0.15, 0.1}, 1.1, 0.75);
+      }
+      canvas.text(x + cell_w / 2, y + cell_h - 14, std::to_string(correct) + " of " + std::to_string(matches.size()) + " correct", 12,
+                  "middle");
+    }
+  }
+  return canvas.save(path);
+}
+
+// The cumulative curves: the share of matches with error <= e, e = 0, 0.01, ..., 0.25.
+void write_curves(const std::string& path, const Figure11& figure, const std::vector<NamedMethod>& methods) {
+  std::ofstream curves(path);
+  curves << "variant,method,error,fraction,fraction_flips_accepted\n";
+  for (std::size_t vi = 0; vi < figure.variants.size(); ++vi)
+    for (std::size_t m = 0; m < methods.size(); ++m)
+      for (int step = 0; step <= 25; ++step) {
+        const double e = step / 100.0;
+        curves << figure.variants[vi].name << ',' << methods[m].name << ',' << e << ',' << fraction_below(figure.errors[vi][m].first, e)
+               << ',' << fraction_below(figure.errors[vi][m].second, e) << '\n';
+      }
+}
+
+// Per variant, the geodesic-map scale (method index) with the most matches <= 0.10, flips
+// accepted.
+std::vector<std::size_t> best_geodesic(const Figure11& figure, const std::vector<NamedMethod>& methods) {
+  std::size_t first = 0;
+  while (methods[first].method.family != cli::Family::geodesic) ++first;
+  std::vector<std::size_t> best(figure.variants.size(), first);
+  for (std::size_t vi = 0; vi < figure.variants.size(); ++vi)
+    for (std::size_t m = first; m < methods.size(); ++m)
+      if (methods[m].method.family == cli::Family::geodesic &&
+          fraction_below(figure.errors[vi][m].second, 0.10) > fraction_below(figure.errors[vi][best[vi]].second, 0.10)) {
+        best[vi] = m;
+      }
+  return best;
+}
+
+// The Figure 11 table: one row per method, the best geodesic scale per column, one column
+// per variant; cells: share <= 0.10, plain / flips accepted.
+void figure_11_table(std::ostringstream& md, const Figure11& figure, const std::vector<NamedMethod>& methods) {
+  const auto& variants = figure.variants;
+  const auto& errors = figure.errors;
+  md << "| method |";
+  for (const auto& v : variants) {
+    md << ' ' << v.name << (figure.removed.count(v.name) ? " (" + percent(figure.removed.at(v.name)) + " removed)" : "") << " |";
+  }
+  md << "\n|---|";
+  for (std::size_t vi = 0; vi < variants.size(); ++vi) md << "---|";
+  md << '\n';
+  const std::vector<std::size_t> best = best_geodesic(figure, methods);
+  for (std::size_t m = 0; m <= methods.size(); ++m) {
+    md << "| " << (m == methods.size() ? std::string("geodesic, best scale") : methods[m].name) << " |";
+    for (std::size_t vi = 0; vi < variants.size(); ++vi) {
+      const std::size_t mm = m == methods.size() ? best[vi] : m;
+      md << ' ' << percent(fraction_below(errors[vi][mm].first, 0.10)) << " / " << percent(fraction_below(errors[vi][mm].second, 0.10));
+      if (m == methods.size()) md << " (" << methods[mm].name.substr(9) << "%)";
+      md << " |";
+    }
+    md << '\n';
+  }
+  md << "\nMatches evaluated per cell: " << errors[0][0].first.size() << " (bilateral, complete) and "
+     << errors[0][best[0]].first.size() << " (single-point baselines, complete).\n\n";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string data_dir = "../shared/data/tosca5k", output = "results";
+  std::string data_dir = "../shared/data/tosca5k", scape_dir = "../shared/data/scape", output = "results";
   std::size_t features = 50, study_every = 8, max_pairs = 0;
   double top = 0.5;
   bm::BatchOptions batch;
@@ -240,6 +435,8 @@ int main(int argc, char** argv) {
       return 0;
     } else if (args.is("--data")) {
       if (!args.value(data_dir)) return args.usage_error("--data needs a directory");
+    } else if (args.is("--scape")) {
+      if (!args.value(scape_dir)) return args.usage_error("--scape needs a directory or none");
     } else if (args.is("--output") || args.is("-o")) {  // a directory here, hence not args.output()
       if (!args.value(output)) return args.usage_error("--output needs a directory");
     } else if (args.is("--features")) {
@@ -256,92 +453,63 @@ int main(int argc, char** argv) {
   }
   const auto start = std::chrono::steady_clock::now();
 
-  // ---- the dataset
-  std::vector<std::pair<std::string, std::string>> pairs;
-  {
-    std::ifstream in(data_dir + "/test_pairs.txt");
-    if (!in) {
-      std::fprintf(stderr, "bilateral_eval: %s/test_pairs.txt: cannot open file\n", data_dir.c_str());
-      return 1;
-    }
-    std::string a, b;
-    while (in >> a >> b) pairs.push_back({a, b});
-    if (max_pairs > 0 && pairs.size() > max_pairs) pairs.resize(max_pairs);
+  // ---- the datasets
+  dataset::Dataset tosca, scape;
+  if (!dataset::load(data_dir, 1, batch.threads, "bilateral_eval", tosca)) return 1;
+  if (scape_dir != "none" && !dataset::load(scape_dir, 1, batch.threads, "bilateral_eval", scape)) return 1;
+  for (dataset::Dataset* d : {&tosca, &scape}) {
+    if (max_pairs == 0 || d->pairs.size() <= max_pairs) continue;
+    d->pairs.resize(max_pairs);
+    std::set<std::string> used;
+    for (const auto& [a, b] : d->pairs) used.insert({a, b});
+    for (auto it = d->shapes.begin(); it != d->shapes.end();) it = used.count(it->first) ? std::next(it) : d->shapes.erase(it);
   }
+  const auto& pairs = tosca.pairs;
+  const auto& shapes = tosca.shapes;
   std::set<std::string> names;
-  for (const auto& [a, b] : pairs) names.insert({a, b});
-  std::map<std::string, Shape> shapes;
-  for (const auto& name : names) {
-    Shape s;
-    s.name = name;
-    s.category = name.substr(0, name.find_first_of("0123456789"));
-    if (!cli::load_mesh(data_dir + "/" + name + ".off", cli::Loading{true, bm::Graph::edges}, "bilateral_eval", s.mesh, &s.data)) return 1;
-    if (!read_indices(data_dir + "/corres/" + name + ".vts", s.vts, s.mesh.vertex_count()) ||
-        !read_indices(data_dir + "/corres/" + name + ".sym.vts", s.sym, s.mesh.vertex_count()) || s.vts.size() != s.sym.size()) {
-      std::fprintf(stderr, "bilateral_eval: %s: missing or bad ground truth in corres/\n", name.c_str());
-      return 1;
-    }
-    s.nearest_sample = nearest_samples(s.mesh, s.vts);
-    s.sqrt_area = std::sqrt(static_cast<double>(s.mesh.total_area()));
-    shapes.emplace(name, std::move(s));
-  }
-  std::fprintf(stderr, "bilateral_eval: %zu shapes, %zu test pairs (%.0f s)\n", shapes.size(), pairs.size(), seconds_since(start));
+  for (const auto& [name, shape] : shapes) names.insert(name);
+  std::fprintf(stderr, "bilateral_eval: %s: %zu shapes, %zu test pairs; %s: %zu shapes, %zu pairs (%.0f s)\n", tosca.name.c_str(),
+               shapes.size(), pairs.size(), scape.name.c_str(), scape.shapes.size(), scape.pairs.size(), cli::seconds_since(start));
 
-  // ---- 1. correspondence (Figure 11)
+  // ---- 1. correspondence (Figure 11): (a), (b) on TOSCA, (c), (d) on SCAPE (complete shapes)
   const auto methods = methods_of_figure_11(oriented_layout);
-  std::map<std::string, Described> complete;
-  for (const auto& [name, s] : shapes) {
-    if (!describe(s.data, {}, features, methods, batch, complete[name], name)) return 1;
-  }
-  std::fprintf(stderr, "bilateral_eval: described %zu complete shapes (%.0f s)\n", complete.size(), seconds_since(start));
+  Figure11 figure_tosca, figure_scape;
   const std::vector<Variant> variants = {{"complete", 0, 0}, {"cut20", 1, 0.2}, {"cut40", 1, 0.4}, {"cut60", 1, 0.6}, {"holes", 2, 0.2}};
-  // errors[variant][method] = (plain, with flips)
-  std::vector<std::vector<std::pair<std::vector<double>, std::vector<double>>>> errors(
-      variants.size(), std::vector<std::pair<std::vector<double>, std::vector<double>>>(methods.size()));
-  std::map<std::string, double> removed;  // mean removed area per variant
-  for (std::size_t vi = 0; vi < variants.size(); ++vi) {
-    const Variant& variant = variants[vi];
-    std::map<std::string, Described> partials;
-    double removed_sum = 0;
-    for (const auto& [a, b] : pairs) {
-      if (variant.kind == 0 || partials.count(a)) continue;
-      partial::Partial p = make_variant(shapes.at(a), variant);
-      removed_sum += p.removed_area_fraction;
-      if (!describe(p.mesh, p.original_vertex, features, methods, batch, partials[a], a + "-" + variant.name)) return 1;
-    }
-    if (!partials.empty()) removed[variant.name] = removed_sum / static_cast<double>(partials.size());
-    for (const auto& [a, b] : pairs) {
-      const Described& da = variant.kind == 0 ? complete.at(a) : partials.at(a);
-      for (std::size_t m = 0; m < methods.size(); ++m) {
-        match_errors(shapes.at(a), da, shapes.at(b), complete.at(b), m, methods[m].method, top, batch, errors[vi][m].first,
-                     errors[vi][m].second);
-      }
-    }
-    std::fprintf(stderr, "bilateral_eval: correspondence on %s pairs done (%.0f s)\n", variant.name.c_str(), seconds_since(start));
+  if (!figure_11(tosca, variants, methods, features, top, batch, start, figure_tosca)) return 1;
+  if (!scape.pairs.empty() && !figure_11(scape, {{"complete", 0, 0}}, methods, features, top, batch, start, figure_scape)) return 1;
+  // Figure 10: the paper's and the oriented bilateral maps, the geodesic-map scale that did
+  // best on TOSCA's 40% cuts (flips accepted) and SI-HKS.
+  std::vector<std::size_t> figure_10_columns = {0, 2, best_geodesic(figure_tosca, methods)[2]};
+  if (methods.back().method.family == cli::Family::sihks) figure_10_columns.push_back(methods.size() - 1);
+  if (std::system(("mkdir -p '" + output + "'").c_str()) != 0 ||
+      !draw_figure_10(tosca, methods, figure_10_columns, features, top, batch, output + "/figure10.svg")) {
+    std::fprintf(stderr, "bilateral_eval: cannot draw %s/figure10.svg\n", output.c_str());
+    return 1;
   }
 
   // ---- 2. studies on the 40% cuts of every k-th pair: theta x bins (Figure 13), and
   //         sides x across x theta (beyond the paper)
   std::vector<std::pair<std::string, std::string>> sample;
   std::map<std::string, partial::Partial> cuts;
+  std::map<std::string, std::vector<std::uint32_t>> nearest;
   if (study_every > 0) {
     for (std::size_t k = 0; k < pairs.size(); k += study_every) sample.push_back(pairs[k]);
     for (const auto& [a, b] : sample) {
       if (!cuts.count(a)) cuts[a] = partial::cut_by_plane(shapes.at(a).data, 0.4);
+      if (!nearest.count(a)) nearest[a] = nearest_samples(shapes.at(a), tosca.every_vertex);
     }
   }
   // Errors (plain, flips accepted) of one descriptor setting over the sample; false on failure.
-  auto study_errors = [&](const cli::Method& method, std::pair<std::vector<double>, std::vector<double>>& out) {
+  auto study_errors = [&](const cli::Method& method, Errors& out) {
     const std::vector<NamedMethod> one = {{"study", method}};
     std::map<std::string, Described> da, db;
     for (const auto& [a, b] : sample) {
       if (!da.count(a) && !describe(cuts.at(a).mesh, cuts.at(a).original_vertex, features, one, batch, da[a], a)) return false;
       if (!db.count(b) && !describe(shapes.at(b).data, {}, features, one, batch, db[b], b)) return false;
-      match_errors(shapes.at(a), da.at(a), shapes.at(b), db.at(b), 0, method, top, batch, out.first, out.second);
+      match_errors(nearest.at(a), da.at(a), shapes.at(b), db.at(b), 0, method, top, batch, out.first, out.second);
     }
     return true;
   };
-  using Errors = std::pair<std::vector<double>, std::vector<double>>;
   const std::vector<double> thetas = {0.1, 0.2, 0.3, 0.4, 0.5};
   const std::vector<std::size_t> bin_counts = {10, 20, 30};
   std::vector<std::vector<Errors>> study(thetas.size(), std::vector<Errors>(bin_counts.size()));
@@ -356,7 +524,7 @@ int main(int argc, char** argv) {
         method.options.bins = bin_counts[n];
         if (!study_errors(method, study[t][n])) return 1;
       }
-      std::fprintf(stderr, "bilateral_eval: study theta %.1f done (%.0f s)\n", thetas[t], seconds_since(start));
+      std::fprintf(stderr, "bilateral_eval: study theta %.1f done (%.0f s)\n", thetas[t], cli::seconds_since(start));
     }
     for (std::size_t l = 0; l < layouts.size(); ++l) {
       for (std::size_t t = 0; t < layout_thetas.size(); ++t) {
@@ -367,7 +535,7 @@ int main(int argc, char** argv) {
         if (!study_errors(method, layout_study[l][t])) return 1;
       }
       std::fprintf(stderr, "bilateral_eval: layout study %zu x %zu done (%.0f s)\n", layouts[l].first, layouts[l].second,
-                   seconds_since(start));
+                   cli::seconds_since(start));
     }
   }
 
@@ -423,7 +591,7 @@ int main(int argc, char** argv) {
         ++qs.queries;
       }
       std::fprintf(stderr, "bilateral_eval: retrieval with %s queries, %s layout done (%.0f s)\n", qs.name.c_str(), layout_name.c_str(),
-                   seconds_since(start));
+                   cli::seconds_since(start));
       query_sets.push_back(qs);
     }
   }
@@ -433,15 +601,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bilateral_eval: cannot create %s\n", output.c_str());
     return 1;
   }
-  std::ofstream curves(output + "/curves.csv");
-  curves << "variant,method,error,fraction,fraction_flips_accepted\n";
-  for (std::size_t vi = 0; vi < variants.size(); ++vi)
-    for (std::size_t m = 0; m < methods.size(); ++m)
-      for (int step = 0; step <= 25; ++step) {
-        const double e = step / 100.0;
-        curves << variants[vi].name << ',' << methods[m].name << ',' << e << ',' << fraction_below(errors[vi][m].first, e) << ','
-               << fraction_below(errors[vi][m].second, e) << '\n';
-      }
+  write_curves(output + "/curves.csv", figure_tosca, methods);
+  if (!scape.pairs.empty()) write_curves(output + "/scape_curves.csv", figure_scape, methods);
   std::ofstream study_csv(output + "/study.csv");
   study_csv << "theta,bins,error,fraction,fraction_flips_accepted\n";
   for (std::size_t t = 0; t < thetas.size(); ++t)
@@ -469,39 +630,25 @@ int main(int argc, char** argv) {
 
   std::ostringstream md;
   md << "# bilateral_eval results\n\n";
-  md << "Dataset `" << data_dir << "`: " << pairs.size() << " test pairs, " << shapes.size() << " shapes, " << features
-     << " farthest-point features per shape, top " << percent(top) << " of the matches of each pair.\n\n";
-  md << "## Correspondence: share of matches with error <= 0.10 (Figure 11)\n\n";
+  md << "Datasets `" << data_dir << "` (" << pairs.size() << " test pairs, " << shapes.size() << " shapes)";
+  if (!scape.pairs.empty()) md << " and `" << scape_dir << "` (" << scape.pairs.size() << " pairs, " << scape.shapes.size() << " shapes)";
+  md << "; " << features << " farthest-point features per shape, top " << percent(top) << " of the matches of each pair.\n\n";
+  md << "## Correspondence: share of matches with error <= 0.10 (Figure 11 (a), (b): TOSCA)\n\n";
   md << "Error = geodesic distance on B from the matched vertex to the ground truth / sqrt(area B). "
         "Shape A is complete, cut by a plane along its principal axis (the share of area removed, after keeping the "
         "largest piece, is given), or has 5 geodesic holes. Cells: plain / symmetric flips accepted.\n\n";
-  md << "| method |";
-  for (const auto& v : variants) md << ' ' << v.name << (removed.count(v.name) ? " (" + percent(removed[v.name]) + " removed)" : "") << " |";
-  md << "\n|---|";
-  for (std::size_t vi = 0; vi < variants.size(); ++vi) md << "---|";
-  md << '\n';
-  std::size_t first_geodesic = 0;
-  while (!methods[first_geodesic].method.geodesic) ++first_geodesic;
-  std::vector<std::size_t> best_geodesic(variants.size(), first_geodesic);
-  for (std::size_t vi = 0; vi < variants.size(); ++vi)
-    for (std::size_t m = first_geodesic; m < methods.size(); ++m)
-      if (fraction_below(errors[vi][m].second, 0.10) > fraction_below(errors[vi][best_geodesic[vi]].second, 0.10)) best_geodesic[vi] = m;
-  for (std::size_t m = 0; m <= methods.size(); ++m) {
-    md << "| " << (m == methods.size() ? std::string("geodesic, best scale") : methods[m].name) << " |";
-    for (std::size_t vi = 0; vi < variants.size(); ++vi) {
-      const std::size_t mm = m == methods.size() ? best_geodesic[vi] : m;
-      md << ' ' << percent(fraction_below(errors[vi][mm].first, 0.10)) << " / " << percent(fraction_below(errors[vi][mm].second, 0.10));
-      if (m == methods.size()) md << " (" << methods[mm].name.substr(9) << "%)";
-      md << " |";
-    }
-    md << '\n';
-  }
-  md << "\nMatches evaluated per cell: " << errors[0][0].first.size() << " (bilateral, complete) and "
-     << errors[0][first_geodesic].first.size() << " (geodesic, complete). bilateral-oriented: " << oriented_layout.bins
-     << " bins along x " << oriented_layout.sides << " sides x " << oriented_layout.across
+  figure_11_table(md, figure_tosca, methods);
+  md << "bilateral-oriented: " << oriented_layout.bins << " bins along x " << oriented_layout.sides << " sides x " << oriented_layout.across
      << " across the path (DescriptorOptions::oriented() unless --sides/--across say otherwise). -strips: distances on "
         "Graph::strips (unfolded segments across up to 3 edges) instead of the mesh edges; errors are measured on the edge "
-        "graph for every row.\n\n";
+        "graph for every row. sihks: the scale-invariant heat kernel signature (examples/sihks.hpp: 100 eigenpairs, "
+        "first 10 Fourier magnitudes), nearest under L1.\n\n";
+  if (!scape.pairs.empty()) {
+    md << "## Correspondence on SCAPE (Figure 11 (c), (d): complete shapes)\n\n";
+    md << "Each model against its partner in pairs.txt; the same vertex id is the same point on every mesh; symmetric flips "
+          "from the landmarks' mirror pairs (examples/dataset.hpp). Cells: share <= 0.10, plain / flips accepted.\n\n";
+    figure_11_table(md, figure_scape, methods);
+  }
   if (study_every > 0) {
     md << "## theta x bins (Figure 13): share of matches with error <= 0.10, flips accepted\n\n";
     md << "40% plane cuts, path region, every " << study_every << "th test pair (" << sample.size() << " pairs).\n\n| theta |";
@@ -539,7 +686,7 @@ int main(int argc, char** argv) {
     md << "| " << qs.layout << " | " << qs.name << " | " << qs.queries << " | " << percent(static_cast<double>(qs.hits3) / qs.queries) << " | "
        << percent(static_cast<double>(qs.hits5) / qs.queries) << " |\n";
   }
-  md << "\nTotal time " << static_cast<long>(seconds_since(start)) << " s with " << batch.threads << " threads.\n";
+  md << "\nTotal time " << static_cast<long>(cli::seconds_since(start)) << " s with " << batch.threads << " threads.\n";
   std::ofstream(output + "/summary.md") << md.str();
   std::fputs(md.str().c_str(), stdout);
   return 0;

@@ -1,11 +1,11 @@
 // bilateral_match: point correspondences between two shapes (paper Section 4.1).
 //
 //   bilateral_match A B [--features 50] [--top 0.5] [--region path|fuzzy] [--sides 2 --across 2]
-//                   [--method bilateral|geodesic --scale S] [--threads N]
+//                   [--method bilateral|geodesic|sihks --scale S] [--threads N]
 //                   [--graph edges|unfolded|strips] [--repair] [--dense]
 //
 // Prints one line "va vb score" per match, best first: 0-based vertices of A and B, and the
-// votes (bilateral maps) or the descriptor distance (geodesic maps). With --dense, one line
+// votes (bilateral maps) or the descriptor distance (geodesic maps, SI-HKS). With --dense, one line
 // "va vb" per vertex of A instead, in A's order ("va -" where A has no counterpart on B). Bilateral maps default
 // to the oriented layout (DescriptorOptions::oriented()), which won the evaluation; --sides 1
 // --across 1 gives the paper's.
@@ -15,25 +15,29 @@
 
 #include "cli.hpp"
 #include "svg.hpp"
+#ifdef BILATERAL_MAP_HAVE_SPECTRA
+#include "sihks.hpp"
+#endif
 
 namespace bm = bilateral_map;
 
 static const char* const usage =
     "usage: bilateral_match A B [--features N] [--top F] [--region path|fuzzy] [--sides S]\n"
-    "                       [--across A] [--method bilateral|geodesic] [--scale S] [--threads N]\n"
+    "                       [--across A] [--method bilateral|geodesic|sihks] [--scale S] [--threads N]\n"
     "                       [--graph edges|unfolded|strips] [--repair]\n"
     "\n"
     "Matches the feature points of mesh A to those of mesh B and prints one line per match,\n"
     "best first: 'va vb score' (0-based vertices; score = votes for bilateral maps, the L1\n"
-    "descriptor distance for geodesic maps).\n"
+    "descriptor distance for geodesic maps and SI-HKS).\n"
     "\n"
     "  --features N   farthest-point samples on each shape (default 50)\n"
     "  --top F        print the best fraction F of the matches (default 0.5)\n"
     "  --region R     bilateral map region: path (default) or fuzzy (needs --sides 1)\n"
     "  --sides S --across A   map layout: 2 and 2 by default (oriented: tells left from right;\n"
     "                 see README, Evaluation); 1 and 1 is the paper's layout\n"
-    "  --method M     bilateral (default: voting over pairs of maps) or geodesic (single-point\n"
-    "                 baseline: nearest geodesic map)\n"
+    "  --method M     bilateral (default: voting over pairs of maps), or a single-point baseline:\n"
+    "                 geodesic (nearest geodesic map) or sihks (nearest scale-invariant heat\n"
+    "                 kernel signature; needs a build with Eigen and Spectra)\n"
     "  --scale S      geodesic map radius as a fraction of the largest distance (default 0.6)\n"
     "  --bins B --theta T --tau T   descriptor parameters (defaults 20, 0.3, 0.3)\n"
     "  --threads N    worker threads (default 1; 0: all)\n"
@@ -95,6 +99,22 @@ bool draw_dense(const mesh_io::MeshData& a, const mesh_io::MeshData& b, const bm
   return ok;
 }
 
+// The feature points' maps (cli::describe), or their SI-HKS (sihks.hpp).
+bm::Result<cli::Maps> describe(const mesh_io::MeshData& data, const cli::MeshD& mesh, const cli::Fields& fields,
+                               const cli::Method& method, const bm::BatchOptions& batch) {
+#ifdef BILATERAL_MAP_HAVE_SPECTRA
+  if (method.family == cli::Family::sihks) {
+    sihks::Signatures signatures;
+    std::string error;
+    if (!sihks::compute(data, sihks::Options{}, signatures, error)) return bm::Status(bm::Error::invalid_argument, "SI-HKS: " + error);
+    return sihks::feature_maps(signatures, fields.sources);
+  }
+#else
+  (void)data;
+#endif
+  return cli::describe(mesh, fields, method, batch);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -125,8 +145,10 @@ int main(int argc, char** argv) {
     } else if (args.is("--top")) {
       if (!args.number_value(top) || !(top > 0 && top <= 1)) return args.usage_error("--top needs a fraction in (0, 1]");
     } else if (args.is("--method")) {
-      if (!args.value(v) || (v != "bilateral" && v != "geodesic")) return args.usage_error("--method is bilateral or geodesic");
-      method.geodesic = v == "geodesic";
+      if (!args.value(v) || (v != "bilateral" && v != "geodesic" && v != "sihks")) {
+        return args.usage_error("--method is bilateral, geodesic or sihks");
+      }
+      method.family = v == "bilateral" ? cli::Family::bilateral : v == "geodesic" ? cli::Family::geodesic : cli::Family::sihks;
     } else if (args.is("--dense")) {
       dense = true;
     } else if (args.is("--svg")) {
@@ -142,7 +164,14 @@ int main(int argc, char** argv) {
     }
   }
   if (meshes.size() != 2) return args.usage_error("give exactly two meshes, A and B");
-  if (dense && method.geodesic) return args.usage_error("--dense needs --method bilateral");
+  if (dense && method.family != cli::Family::bilateral) return args.usage_error("--dense needs --method bilateral");
+#ifndef BILATERAL_MAP_HAVE_SPECTRA
+  if (method.family == cli::Family::sihks) {
+    std::fprintf(stderr, "bilateral_match: --method sihks: this build has no eigen-solver (it needs Eigen and Spectra; Debian: "
+                         "libeigen3-dev libspectra-dev)\n");
+    return 1;
+  }
+#endif
   if (!dense && (!picture.empty() || !ply.empty())) return args.usage_error("--svg and --ply go with --dense");
   cli::MeshD mesh[2];
   cli::Maps maps[2];
@@ -157,7 +186,7 @@ int main(int argc, char** argv) {
     }
     bm::BatchOptions with_progress = batch;
     with_progress.progress = cli::progress_line("bilateral_match: maps of " + meshes[static_cast<std::size_t>(s)]);
-    auto described = cli::describe(mesh[s], *fields, method, with_progress);
+    auto described = describe(data[s], mesh[s], *fields, method, with_progress);
     if (!described) {
       std::fprintf(stderr, "bilateral_match: %s\n", described.status().message().c_str());
       return 1;
@@ -194,7 +223,7 @@ int main(int argc, char** argv) {
   const std::size_t count = dense ? 0 : cli::top_count(matches->size(), top);
   for (std::size_t k = 0; k < count; ++k) {
     const auto& m = (*matches)[k];
-    if (method.geodesic) {
+    if (method.family != cli::Family::bilateral) {
       std::fprintf(out, "%u %u %.9g\n", m.a, m.b, m.distance);
     } else {
       std::fprintf(out, "%u %u %zu\n", m.a, m.b, m.votes);

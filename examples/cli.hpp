@@ -255,10 +255,14 @@ inline std::FILE* open_output(const std::string& path, const char* tool) {
 }
 
 // How a tool describes the feature points of a shape: bilateral maps (path or fuzzy
-// region) or the single-point geodesic maps of the paper's baseline at one scale.
+// region), or one of the paper's single-point baselines: geodesic maps at one scale, or the
+// scale-invariant heat kernel signature (sihks.hpp; it needs the mesh's eigenpairs, so the
+// tools that offer it compute it there, not in describe()).
+enum class Family { bilateral, geodesic, sihks };
+
 struct Method {
-  bool geodesic = false;
-  double scale = 0.6;
+  Family family = Family::bilateral;
+  double scale = 0.6;  // geodesic maps: radius as a fraction of the largest distance
   bilateral_map::DescriptorOptions options;
 };
 
@@ -267,14 +271,18 @@ using Fields = bilateral_map::GeodesicFields<double, std::uint32_t>;
 
 inline bilateral_map::Result<Maps> describe(const MeshD& mesh, const Fields& fields, const Method& method,
                                             const bilateral_map::BatchOptions& batch) {
-  if (method.geodesic) return bilateral_map::geodesic_maps(mesh, fields, method.scale, method.options.bins);
+  if (method.family == Family::sihks) {
+    return bilateral_map::Status(bilateral_map::Error::invalid_argument, "SI-HKS maps come from sihks::feature_maps (sihks.hpp)");
+  }
+  if (method.family == Family::geodesic) return bilateral_map::geodesic_maps(mesh, fields, method.scale, method.options.bins);
   return bilateral_map::bilateral_maps(mesh, fields, method.options, batch);
 }
 
-// Matches of A to B, best first: voting for bilateral maps, nearest descriptor for geodesic maps.
+// Matches of A to B, best first: voting for bilateral maps, nearest descriptor (L1) for the
+// single-point baselines.
 inline bilateral_map::Result<std::vector<bilateral_map::Match<double, std::uint32_t>>> correspond(
     const Maps& a, const Maps& b, const Method& method, const bilateral_map::BatchOptions& batch) {
-  if (method.geodesic) return bilateral_map::nearest_correspondence(a, b);
+  if (method.family != Family::bilateral) return bilateral_map::nearest_correspondence(a, b);
   return bilateral_map::vote_correspondence(a, b, batch);
 }
 

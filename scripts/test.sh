@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what the tests need (Debian) and runs every test:
 #   1-2. the suite with g++ and clang++ (doctest, no-exception TU, header-alone builds, CMake
-#        consumers, command-line contract, and the TOSCA reference check when the data is there)
+#        consumers, command-line contract, and the TOSCA reference check when the data is there);
+#        g++ also builds the evaluation tools and the SI-HKS baseline with its tests
 #   3.   the suite under clang's AddressSanitizer + UndefinedBehaviorSanitizer
 #   4.   tests and examples built with -fno-exceptions -fno-rtti (g++)
 #   5.   the Python module: installed by pip into a virtual environment (Debian's python3, with
@@ -13,7 +14,7 @@ cd "$(dirname "$0")/.."
 
 need=()
 for pkg in cmake g++ clang libclang-rt-14-dev doctest-dev python3 python3-dev python3-venv python3-pip python3-setuptools \
-           python3-wheel python3-numpy python3-pytest pybind11-dev python3-pybind11; do
+           python3-wheel python3-numpy python3-pytest pybind11-dev python3-pybind11 libeigen3-dev libspectra-dev; do
   dpkg -s "$pkg" >/dev/null 2>&1 || need+=("$pkg")
 done
 if [ ${#need[@]} -gt 0 ]; then
@@ -37,11 +38,12 @@ suite() {  # suite NAME CXX [cmake args...]
 }
 
 suite gcc g++ -DCMAKE_BUILD_TYPE=RelWithDebInfo
-# The evaluation tools (no test runs them) are compiled in the gcc suite only.
-suite clang clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBILATERAL_MAP_BUILD_EVALUATION=OFF
+# The evaluation tools (no test runs them) and the SI-HKS baseline (Eigen and Spectra, slow to
+# compile; tested by bilateral_map_tests_sihks) are compiled in the gcc suite only.
+suite clang clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBILATERAL_MAP_BUILD_EVALUATION=OFF -DBILATERAL_MAP_WITH_SPECTRA=OFF
 sanitize="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 suite sanitizers clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS="$sanitize" \
-      -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DBILATERAL_MAP_BUILD_EVALUATION=OFF
+      -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DBILATERAL_MAP_BUILD_EVALUATION=OFF -DBILATERAL_MAP_WITH_SPECTRA=OFF
 suite no-exceptions g++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBILATERAL_MAP_NO_EXCEPTIONS=ON -DBILATERAL_MAP_BUILD_EVALUATION=OFF
 echo "== python (pip install into a virtual environment, pytest from the repository root)"
 python=/usr/bin/python3  # Debian's interpreter, whatever python3 comes first on PATH

@@ -60,3 +60,11 @@ endforeach()
 add_test(NAME example_demo COMMAND bilateral_demo -o ${CMAKE_CURRENT_BINARY_DIR}/demo_out --features 20)
 set_tests_properties(example_demo PROPERTIES PASS_REGULAR_EXPRESSION "pictures: .*map.svg")
 add_test(NAME example_plot COMMAND bilateral_plot ${PROJECT_SOURCE_DIR}/results -o ${CMAKE_CURRENT_BINARY_DIR})
+
+# The SI-HKS baseline of the examples, when Eigen and Spectra are found.
+if(BILATERAL_MAP_HAVE_SPECTRA)
+  add_executable(bilateral_map_tests_sihks test_sihks.cpp)
+  target_link_libraries(bilateral_map_tests_sihks PRIVATE bilateral_map::bilateral_map bilateral_map_warnings bilateral_map_sihks
+                        doctest::doctest)
+  doctest_discover_tests(bilateral_map_tests_sihks)
+endif()

@@ -87,6 +87,16 @@ check "match --dense --svg --ply: the picture and both PLY files" test -s "$tmp/
 "$bin/bilateral_match" "$tmp/grid.off" "$tmp/grid.off" --dense --method geodesic 2> /dev/null
 check "match --dense with the geodesic baseline is a usage error" test $? -eq 2
 "$bin/bilateral_match" "$tmp/grid.off" 2> /dev/null; check "match: one mesh is a usage error" test $? -eq 2
+out=$("$bin/bilateral_match" "$tmp/grid.off" "$tmp/grid.off" --features 6 --top 1 --method sihks 2> "$tmp/err"); rc=$?
+if [ $rc -eq 0 ]; then  # built with Eigen and Spectra
+  check "match --method sihks: 'va vb distance', one line per feature" test "$(printf '%s\n' "$out" | awk 'NF==3' | wc -l)" -eq 6
+  check "match --method sihks: a shape against itself, every distance 0" test "$(printf '%s\n' "$out" | awk '$3!=0' | wc -l)" -eq 0
+else
+  check "match --method sihks without Eigen and Spectra exits 1" test $rc -eq 1
+  check "match --method sihks without Eigen and Spectra says so" grep -q "no eigen-solver" "$tmp/err"
+fi
+"$bin/bilateral_match" "$tmp/grid.off" "$tmp/grid.off" --method heat 2> /dev/null
+check "match --method heat is a usage error" test $? -eq 2
 sed "s/^\([0-9]\) \([0-9]\) 0$/\1 \2 0.5/" "$tmp/grid.off" > "$tmp/bent.off"
 out=$("$bin/bilateral_retrieve" --points 5 "$tmp/grid.off" "$tmp/bent.off" "$tmp/grid.off")
 check "retrieve: one line per mesh with all the others" test "$(printf '%s\n' "$out" | awk 'NF!=3' | wc -l)" -eq 0

@@ -782,7 +782,9 @@ class NearestDescriptor {
   template <class Index>
   explicit NearestDescriptor(const MapSet<Scalar, Index>& set);
   // (descriptor index in the set, L1 distance); (size_t(-1), +inf) if the set has no defined map.
-  std::pair<std::size_t, Scalar> nearest(const Scalar* query) const;
+  // A hint (a descriptor index of the set: say the answer to a similar query) changes nothing
+  // but the speed: the search starts with the hint's distance as the best so far.
+  std::pair<std::size_t, Scalar> nearest(const Scalar* query, std::size_t hint = static_cast<std::size_t>(-1)) const;
   std::size_t size() const noexcept { return ids_.size(); }
 
  private:
@@ -794,6 +796,8 @@ class NearestDescriptor {
   std::vector<Scalar> keys_;
   std::vector<std::array<Scalar, blocks>> block_sums_;
   std::vector<std::size_t> ids_;
+  std::vector<std::size_t> row_of_id_;  // per descriptor index of the set: its row, or size_t(-1)
+  Scalar largest_mass_ = 0;             // the largest sum of |values| of a stored descriptor
 };
 
 template <class Scalar, class Index>
@@ -2753,22 +2757,31 @@ NearestDescriptor<Scalar>::NearestDescriptor(const MapSet<Scalar, Index>& set) :
   }
   std::sort(keyed.begin(), keyed.end());
   values_.resize(keyed.size() * bins_);
+  row_of_id_.assign(set.descriptor_count(), static_cast<std::size_t>(-1));
   for (std::size_t r = 0; r < keyed.size(); ++r) {
     keys_.push_back(keyed[r].first);
     ids_.push_back(keyed[r].second);
+    row_of_id_[keyed[r].second] = r;
+    Scalar mass = 0;
+    for (std::size_t k = 0; k < bins_; ++k) mass += std::abs(set.descriptor(keyed[r].second)[k]);
+    largest_mass_ = std::max(largest_mass_, mass);
     block_sums_.push_back(block_sums(set.descriptor(keyed[r].second)));
     std::copy(set.descriptor(keyed[r].second), set.descriptor(keyed[r].second) + bins_, values_.begin() + static_cast<std::ptrdiff_t>(r * bins_));
   }
 }
 
 template <class Scalar>
-std::pair<std::size_t, Scalar> NearestDescriptor<Scalar>::nearest(const Scalar* query) const {
+std::pair<std::size_t, Scalar> NearestDescriptor<Scalar>::nearest(const Scalar* query, std::size_t hint) const {
   std::size_t best_id = static_cast<std::size_t>(-1);
   Scalar best = detail::infinity<Scalar>();
   if (ids_.empty()) return {best_id, best};
   // Rounding can make the computed key gap exceed the computed L1 distance by a few ulps of
-  // the total mass (1): stop only past that slack, so pruning never drops the brute-force answer.
-  const Scalar slack = Scalar(64) * static_cast<Scalar>(bins_) * std::numeric_limits<Scalar>::epsilon();
+  // the descriptors' mass (1 for maps; more for the dense step's distance vectors): stop only
+  // past that slack, so pruning never drops the brute-force answer.
+  Scalar query_mass = 0;
+  for (std::size_t k = 0; k < bins_; ++k) query_mass += std::abs(query[k]);
+  const Scalar slack = Scalar(64) * static_cast<Scalar>(bins_) * std::numeric_limits<Scalar>::epsilon() *
+                       std::max({Scalar(1), query_mass, largest_mass_});
   const Scalar key = key_of(query);
   auto distance_below = [&](std::size_t r, Scalar limit) {
     const Scalar* x = values_.data() + r * bins_;
@@ -2795,6 +2808,10 @@ std::pair<std::size_t, Scalar> NearestDescriptor<Scalar>::nearest(const Scalar* 
       best_id = ids_[r];
     }
   };
+  if (hint < row_of_id_.size() && row_of_id_[hint] != static_cast<std::size_t>(-1)) {
+    best = distance_below(row_of_id_[hint], detail::infinity<Scalar>());
+    best_id = hint;
+  }
   // Walk outwards from the query's key, nearest key first, until both sides are out of reach.
   std::size_t right = static_cast<std::size_t>(std::lower_bound(keys_.begin(), keys_.end(), key) - keys_.begin());
   std::size_t left = right;  // candidates [left-1] and [right]
@@ -3632,6 +3649,9 @@ Result<Scalar> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar
   std::vector<Scalar> residual(count, infinity<Scalar>());
   Status status = parallel_for((count + 255) / 256, options.batch, [&](unsigned, std::size_t block) {
     std::vector<Scalar> x(n);
+    // Meshes list neighbouring vertices near each other, so the previous vertex's answer is a
+    // good hint: the same answers, found sooner.
+    std::size_t hint = static_cast<std::size_t>(-1);
     for (std::size_t v = 256 * block; v < std::min(count, 256 * block + 256); ++v) {
       Scalar sum = 0;
       bool finite = true;
@@ -3641,8 +3661,9 @@ Result<Scalar> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar
         sum += x[i];
       }
       if (!finite || !(sum > 0)) continue;
-      const auto [k, d] = nearest.nearest(x.data());
+      const auto [k, d] = nearest.nearest(x.data(), hint);
       if (k == std::size_t(-1)) continue;
+      hint = k;
       residual[v] = d / sum;
       const Scalar share = 1 - residual[v] / static_cast<Scalar>(options.unmatched);
       out.confidence[v] = std::max(Scalar(0), share);

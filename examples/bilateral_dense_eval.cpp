@@ -5,11 +5,13 @@
 //
 // For every test pair (A, B) (every k-th with --every k): A complete, cut by a plane (40% of
 // the area) or with five holes (20%), B complete. Oriented maps of 50 farthest-point samples,
-// voting, then dense_correspondence. The error of ground-truth point i (every 10th of the
-// 5000 in corres/NAME.vts; point i of A corresponds to point i of B) is the geodesic
-// distance on B (edge graph) from the image of A's point to B's point, / sqrt(area of B);
-// "with flips" also accepts B's symmetric point (corres/NAME.sym.vts). Unmatched vertices
-// count as errors above every threshold. Writes OUTPUT/dense_NAME.md and dense_curves_NAME.csv.
+// voting, then dense_correspondence. The data is in either layout of dataset.hpp: TOSCA
+// (corres/NAME.vts: 5000 points, point i of A corresponds to point i of B) or SCAPE (every
+// vertex, the same id on every mesh). About 500 ground-truth points per shape are scored
+// (every 10th on TOSCA, every 25th on SCAPE): the error of a point is the geodesic distance
+// on B (edge graph) from the image of A's point to B's point, / sqrt(area of B); "with flips"
+// also accepts B's symmetric point. Unmatched points count as errors above every threshold.
+// Writes OUTPUT/dense_NAME.md and dense_curves_NAME.csv.
 
 #include <algorithm>
 #include <atomic>
@@ -24,6 +26,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "dataset.hpp"
 #include "partial.hpp"
 
 namespace bm = bilateral_map;
@@ -33,21 +36,11 @@ namespace {
 const char* const usage =
     "usage: bilateral_dense_eval [--data DIR] [--output DIR] [--every K] [--features N] [--threads N]\n"
     "\n"
-    "Dense correspondence on the test pairs of DIR (laid out as ../shared/data/tosca5k): A\n"
-    "complete, cut by 40% or with holes, against B complete; writes dense_NAME.md and\n"
-    "dense_curves_NAME.csv to the output directory (default results).\n";
+    "Dense correspondence on the test pairs of DIR (laid out as ../shared/data/tosca5k or as\n"
+    "../shared/data/scape): A complete, cut by 40% or with holes, against B complete; writes\n"
+    "dense_NAME.md and dense_curves_NAME.csv to the output directory (default results).\n";
 
-bool read_indices(const std::string& path, std::vector<std::uint32_t>& out, std::size_t vertex_count) {
-  std::ifstream in(path);
-  long long v = 0;
-  while (in >> v) {
-    if (v < 1 || static_cast<std::size_t>(v) > vertex_count) return false;
-    out.push_back(static_cast<std::uint32_t>(v - 1));
-  }
-  return !out.empty();
-}
-
-constexpr std::size_t truth_step = 10;  // every 10th ground-truth point
+constexpr std::size_t scored_points = 500;  // ground-truth points scored per shape, about
 
 struct Described {
   cli::MeshD mesh;
@@ -56,13 +49,10 @@ struct Described {
   std::vector<std::uint32_t> vertex_of_original;  // partial shapes: original vertex -> vertex, or -1
 };
 
-struct Shape {
-  mesh_io::MeshData data;
-  cli::MeshD mesh;
-  std::vector<std::uint32_t> vts, sym;
-  double sqrt_area = 0;
-  std::vector<std::vector<float>> to_truth, to_symmetric;  // per used ground-truth point: distances on the shape
+// A dataset shape with its description and the distances to its scored ground-truth points.
+struct Scored {
   Described complete;
+  std::vector<std::vector<float>> to_truth, to_symmetric;  // per scored point: distances on the shape
 };
 
 bool describe(const mesh_io::MeshData& data, std::size_t features, Described& out) {
@@ -121,38 +111,26 @@ int main(int argc, char** argv) {
     }
   }
   const auto start = std::chrono::steady_clock::now();
-  std::vector<std::pair<std::string, std::string>> pairs;
-  {
-    std::ifstream in(data_dir + "/test_pairs.txt");
-    if (!in) {
-      std::fprintf(stderr, "%s: %s/test_pairs.txt: cannot open file\n", tool, data_dir.c_str());
-      return 1;
-    }
-    std::string a, b;
-    for (std::size_t k = 0; in >> a >> b; ++k) {
-      if (k % every == 0) pairs.push_back({a, b});
-    }
-  }
-  std::set<std::string> name_set;
-  for (const auto& [a, b] : pairs) name_set.insert({a, b});
-  const std::vector<std::string> names(name_set.begin(), name_set.end());
-  std::map<std::string, Shape> shapes;
-  for (const auto& name : names) shapes[name];
+  dataset::Dataset data;
+  if (!dataset::load(data_dir, every, threads, tool, data)) return 1;
+  const auto& pairs = data.pairs;
+  std::vector<std::string> names;
+  for (const auto& [name, shape] : data.shapes) names.push_back(name);
+  const std::size_t truth_step = std::max<std::size_t>(1, data.shapes.begin()->second.truth.size() / scored_points);
+  std::map<std::string, Scored> scored;
+  for (const auto& name : names) scored[name];
   std::atomic<bool> failed{false};
   cli::parallel_each(names.size(), threads, [&](std::size_t i) {
-    Shape& s = shapes.at(names[i]);
-    if (!cli::load_mesh(data_dir + "/" + names[i] + ".off", cli::Loading{true, bm::Graph::edges}, tool, s.mesh, &s.data) ||
-        !read_indices(data_dir + "/corres/" + names[i] + ".vts", s.vts, s.mesh.vertex_count()) ||
-        !read_indices(data_dir + "/corres/" + names[i] + ".sym.vts", s.sym, s.mesh.vertex_count()) ||
-        !describe(s.data, features, s.complete)) {
-      std::fprintf(stderr, "%s: %s: cannot load or describe (ground truth in corres/?)\n", tool, names[i].c_str());
+    const dataset::Shape& s = data.shapes.at(names[i]);
+    Scored& out = scored.at(names[i]);
+    if (!describe(s.data, features, out.complete)) {
+      std::fprintf(stderr, "%s: %s: cannot describe\n", tool, names[i].c_str());
       failed = true;
       return;
     }
-    s.sqrt_area = std::sqrt(static_cast<double>(s.mesh.total_area()));
-    for (std::size_t g = 0; g < s.vts.size(); g += truth_step) {
-      s.to_truth.push_back(distances_from(s.mesh, s.vts[g]));
-      s.to_symmetric.push_back(distances_from(s.mesh, s.sym[g]));
+    for (std::size_t g = 0; g < s.truth.size(); g += truth_step) {
+      out.to_truth.push_back(distances_from(s.mesh, s.truth[g]));
+      out.to_symmetric.push_back(distances_from(s.mesh, s.symmetric[g]));
     }
   });
   if (failed) return 1;
@@ -169,7 +147,7 @@ int main(int argc, char** argv) {
       const std::vector<std::string> list(firsts.begin(), firsts.end());
       for (const auto& a : list) partials[a];
       cli::parallel_each(list.size(), threads, [&](std::size_t i) {
-        const Shape& s = shapes.at(list[i]);
+        const dataset::Shape& s = data.shapes.at(list[i]);
         const partial::Partial p = variant == 1 ? partial::cut_by_plane(s.data, 0.4) : partial::punch_holes(s.data, 5, 0.2);
         Described& d = partials.at(list[i]);
         if (!describe(p.mesh, features, d)) {
@@ -183,22 +161,23 @@ int main(int argc, char** argv) {
     }
     std::vector<Result> per_pair(pairs.size());
     cli::parallel_each(pairs.size(), threads, [&](std::size_t k) {
-      const Shape& a = shapes.at(pairs[k].first);
-      const Shape& b = shapes.at(pairs[k].second);
-      const Described& da = variant == 0 ? a.complete : partials.at(pairs[k].first);
+      const dataset::Shape& a = data.shapes.at(pairs[k].first);
+      const dataset::Shape& b_shape = data.shapes.at(pairs[k].second);
+      const Scored& b = scored.at(pairs[k].second);
+      const Described& da = variant == 0 ? scored.at(pairs[k].first).complete : partials.at(pairs[k].first);
       auto matches = bm::vote_correspondence(da.maps, b.complete.maps);
       if (!matches) return;
       const auto t0 = std::chrono::steady_clock::now();
       auto map = bm::dense_correspondence(da.mesh, da.fields, b.complete.mesh, b.complete.fields, *matches);
       per_pair[k].seconds.push_back(cli::seconds_since(t0));
-      for (std::size_t g = 0, used = 0; g < a.vts.size(); g += truth_step, ++used) {
-        const std::uint32_t va = variant == 0 ? a.vts[g] : da.vertex_of_original[a.vts[g]];
+      for (std::size_t g = 0, used = 0; g < a.truth.size(); g += truth_step, ++used) {
+        const std::uint32_t va = variant == 0 ? a.truth[g] : da.vertex_of_original[a.truth[g]];
         if (va == 0xffffffffu) continue;  // cut away
         const std::uint32_t image = map ? map->image[va] : bm::DenseCorrespondence<double, std::uint32_t>::unmatched;
         double plain = std::numeric_limits<double>::infinity(), flipped = plain;
         if (image != bm::DenseCorrespondence<double, std::uint32_t>::unmatched) {
-          plain = b.to_truth[used][image] / b.sqrt_area;
-          flipped = std::min(plain, static_cast<double>(b.to_symmetric[used][image]) / b.sqrt_area);
+          plain = b.to_truth[used][image] / b_shape.sqrt_area;
+          flipped = std::min(plain, static_cast<double>(b.to_symmetric[used][image]) / b_shape.sqrt_area);
         }
         per_pair[k].plain.push_back(plain);
         per_pair[k].flipped.push_back(flipped);
@@ -212,7 +191,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: %s done (%.0f s)\n", tool, variant_names[variant], cli::seconds_since(start));
   }
 
-  const std::string name = std::filesystem::path(data_dir).lexically_normal().filename().string();
+  const std::string& name = data.name;
   std::filesystem::create_directories(output);
   std::ofstream md(output + "/dense_" + name + ".md"), csv(output + "/dense_curves_" + name + ".csv");
   auto mean = [](const std::vector<double>& e) {

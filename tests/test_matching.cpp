@@ -66,6 +66,31 @@ TEST_CASE_TEMPLATE("the pruned nearest-map search returns exactly the brute-forc
     for (std::size_t k = 0; k < b.descriptor_count(); k += 5) {
       CHECK(index.nearest(b.descriptor(k)).first == brute_force(b, b.descriptor(k)).first);
     }
+    // A hint, good, bad, a tie's other member or out of range, changes nothing.
+    for (std::size_t k = 0; k < a.descriptor_count(); k += 3) {
+      const auto expected = brute_force(b, a.descriptor(k));
+      for (std::size_t hint : {expected.first, std::size_t{0}, b.descriptor_count() - 1, b.descriptor_count(), std::size_t(-1)}) {
+        const auto got = index.nearest(a.descriptor(k), hint);
+        CHECK(got.first == expected.first);
+        CHECK(got.second == expected.second);
+      }
+    }
+    for (std::size_t k = 3; k < b.descriptor_count(); k += 7) {  // duplicates: hint the later copy
+      CHECK(index.nearest(b.descriptor(k), k).first == brute_force(b, b.descriptor(k)).first);
+    }
+  }
+  // Descriptors far from unit mass (the dense step's distance vectors): still exact.
+  auto large = random_set<Scalar>(10, 20, 3, true);
+  for (Scalar& x : large.values) x *= Scalar(5000);
+  const bm::NearestDescriptor<Scalar> large_index(large);
+  const auto queries = random_set<Scalar>(6, 20, 4, false);
+  for (std::size_t k = 0; k < queries.descriptor_count(); ++k) {
+    std::vector<Scalar> q(queries.descriptor(k), queries.descriptor(k) + 20);
+    for (Scalar& x : q) x *= Scalar(5000);
+    const auto got = large_index.nearest(q.data());
+    const auto expected = brute_force(large, q.data());
+    CHECK(got.first == expected.first);
+    CHECK(got.second == expected.second);
   }
   const bm::NearestDescriptor<Scalar> empty{bm::MapSet<Scalar, std::uint32_t>{}};
   Scalar q[1] = {1};

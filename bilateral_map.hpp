@@ -973,14 +973,23 @@ struct DenseOptions {
   // A vertex whose residual (L1 distance of the two vectors over the sum of its own) is above
   // this is left unmatched: it has no counterpart on B (a part A has and B lacks).
   double unmatched = 0.25;
+  // Also place each vertex of A at a point of a face of B: of the faces around its image, the
+  // point whose interpolated landmark distances are nearest (least squares) to the vertex's.
+  bool surface_points = false;
   BatchOptions batch;
 };
 
 template <class Scalar, class Index>
 struct DenseCorrespondence {
   static constexpr Index unmatched = std::numeric_limits<Index>::max();
+  static constexpr std::size_t no_face = static_cast<std::size_t>(-1);
   std::vector<Index> image;        // per vertex of A: its vertex of B, or `unmatched`
   std::vector<Scalar> confidence;  // per vertex of A: 1 - residual / DenseOptions::unmatched, in [0, 1]
+  // With DenseOptions::surface_points (else empty), per vertex of A: a face of B (a mesh face
+  // id: mesh_b.input_face(face) is the caller's; no_face when unmatched) and the weights of
+  // its corners mesh_b.face_vertices(face), in that order, summing to 1.
+  std::vector<std::size_t> face;
+  std::vector<std::array<Scalar, 3>> barycentric;
   std::vector<std::pair<Index, Index>> landmarks;  // the (A, B) vertex pairs of the last round
   Scalar scale = 0;                // d_B / d_A
   std::size_t rounds = 0;          // refinement rounds kept
@@ -3617,6 +3626,65 @@ std::vector<Landmark<Scalar, Index>> one_orientation(const Mesh<Scalar, Index>& 
   return out;
 }
 
+// The point of triangle (y0, y1, y2) nearest to x (vectors of n values), as weights of the
+// corners, and its squared distance: the unconstrained least-squares point if it lies inside,
+// else the nearest point of the three sides.
+template <class Scalar>
+std::pair<std::array<Scalar, 3>, Scalar> nearest_on_triangle(const Scalar* x, const Scalar* y0, const Scalar* y1, const Scalar* y2,
+                                                             std::size_t n) {
+  double uu = 0, ut = 0, tt = 0, ur = 0, tr = 0;  // u = y1 - y0, t = y2 - y0, r = x - y0
+  for (std::size_t i = 0; i < n; ++i) {
+    const double u = double(y1[i]) - y0[i], t = double(y2[i]) - y0[i], r = double(x[i]) - y0[i];
+    uu += u * u, ut += u * t, tt += t * t, ur += u * r, tr += t * r;
+  }
+  // Candidates as the weights of (y0, y1, y2): the three sides, then the inside point.
+  auto clamp01 = [](double v) { return std::min(1.0, std::max(0.0, v)); };
+  const double a = clamp01(uu > 0 ? ur / uu : 0), b = clamp01(tt > 0 ? tr / tt : 0);
+  const double side = uu - 2 * ut + tt;  // side y1-y2: y1 + c (y2 - y1)
+  const double c = clamp01(side > 0 ? (tr - ur - ut + uu) / side : 0);
+  std::array<std::array<double, 3>, 4> candidates = {{{1 - a, a, 0}, {1 - b, 0, b}, {0, 1 - c, c}, {1 - a, a, 0}}};
+  const double det = uu * tt - ut * ut;
+  if (det > 0) {
+    const double ia = (tt * ur - ut * tr) / det, ib = (uu * tr - ut * ur) / det;
+    if (ia >= 0 && ib >= 0 && ia + ib <= 1) candidates[3] = {std::max(0.0, 1 - ia - ib), ia, ib};
+  }
+  std::pair<std::array<Scalar, 3>, Scalar> best{{1, 0, 0}, infinity<Scalar>()};
+  for (const auto& w : candidates) {
+    double sum = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double d = double(x[i]) - (w[0] * y0[i] + w[1] * y1[i] + w[2] * y2[i]);
+      sum += d * d;
+    }
+    if (static_cast<Scalar>(sum) < best.second) {
+      best = {{static_cast<Scalar>(w[0]), static_cast<Scalar>(w[1]), static_cast<Scalar>(w[2])}, static_cast<Scalar>(sum)};
+    }
+  }
+  return best;
+}
+
+// Of the faces of B around vertex w, the point nearest to x in landmark distances.
+template <class Scalar, class Index>
+void locate_on_faces(const Mesh<Scalar, Index>& mesh_b, const std::vector<Landmark<Scalar, Index>>& marks, const Scalar* x, Index w,
+                     std::size_t& face, std::array<Scalar, 3>& weights) {
+  const std::size_t n = marks.size();
+  std::vector<Scalar> y(3 * n);
+  Scalar best = infinity<Scalar>();
+  const id c = static_cast<id>(mesh_b.canonical_vertex(w));
+  for (const id* f = mesh_b.faces_begin(c); f != mesh_b.faces_end(c); ++f) {
+    const auto corners = mesh_b.face_vertices(*f);
+    bool finite = true;
+    for (std::size_t k = 0; k < 3; ++k) {
+      for (std::size_t i = 0; i < n; ++i) {
+        y[k * n + i] = field_at(mesh_b, marks[i].from_b, corners[k]);
+        finite = finite && std::isfinite(y[k * n + i]);
+      }
+    }
+    if (!finite) continue;
+    const auto [b, d] = nearest_on_triangle(x, y.data(), y.data() + n, y.data() + 2 * n, n);
+    if (d < best) best = d, face = *f, weights = b;
+  }
+}
+
 // Each vertex of A to the vertex of B with the nearest vector of landmark distances (L1), the
 // vectors of A scaled by s; returns the mean residual over the vertices of A that have one.
 template <class Scalar, class Index>
@@ -3646,6 +3714,8 @@ Result<Scalar> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar
   const std::size_t count = mesh_a.vertex_count();
   out.image.assign(count, DenseCorrespondence<Scalar, Index>::unmatched);
   out.confidence.assign(count, 0);
+  out.face.assign(options.surface_points ? count : 0, DenseCorrespondence<Scalar, Index>::no_face);
+  out.barycentric.assign(options.surface_points ? count : 0, {0, 0, 0});
   std::vector<Scalar> residual(count, infinity<Scalar>());
   Status status = parallel_for((count + 255) / 256, options.batch, [&](unsigned, std::size_t block) {
     std::vector<Scalar> x(n);
@@ -3667,7 +3737,9 @@ Result<Scalar> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar
       residual[v] = d / sum;
       const Scalar share = 1 - residual[v] / static_cast<Scalar>(options.unmatched);
       out.confidence[v] = std::max(Scalar(0), share);
-      if (share >= 0) out.image[v] = vectors.points[k];
+      if (share < 0) continue;
+      out.image[v] = vectors.points[k];
+      if (options.surface_points) locate_on_faces(mesh_b, marks, x.data(), out.image[v], out.face[v], out.barycentric[v]);
     }
   });
   if (!status) return status;

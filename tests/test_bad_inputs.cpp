@@ -333,3 +333,60 @@ TEST_CASE("corrupt, truncated and mismatched signature and collection files: eac
   }
   for (std::size_t size = 0; size < file.size(); ++size) CHECK(!bm::load_collection<double, std::uint32_t>(file.data(), size).ok());
 }
+
+TEST_CASE("dense catalogue: every input dense_correspondence cannot map gets its own error") {
+  const MeshD a = build_ok(shapes::jittered(shapes::blob(3), 0.004, 1));
+  auto fields = bm::farthest_point_fields(a, 30);
+  REQUIRE(fields.ok());
+  auto maps = bm::bilateral_maps(a, *fields, bm::DescriptorOptions::oriented());
+  REQUIRE(maps.ok());
+  auto matches = bm::vote_correspondence(*maps, *maps);
+  REQUIRE(matches.ok());
+  // B made of lone vertices, one per feature: no landmark reaches another.
+  mesh_io::MeshData lonely = shapes::jittered(shapes::blob(3), 0.004, 1);
+  std::vector<std::uint32_t> sources;
+  for (std::size_t i = 0; i < fields->size(); ++i) {
+    sources.push_back(static_cast<std::uint32_t>(lonely.vertex_count()));
+    lonely.positions.insert(lonely.positions.end(), {5.0 + static_cast<double>(i), 0.0, 0.0});
+  }
+  const MeshD apart = build_ok(lonely);
+  auto far = bm::geodesic_fields(apart, sources);
+  REQUIRE(far.ok());
+  std::vector<bm::Match<double, std::uint32_t>> beyond = *matches;
+  beyond.front().feature_b = 99;
+  auto with = [](auto change) {
+    bm::DenseOptions options;
+    change(options);
+    return options;
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  struct Case {
+    const char* what;
+    bm::Result<bm::DenseCorrespondence<double, std::uint32_t>> result;
+    const char* error;
+  };
+  const std::vector<Case> cases = {
+      {"no matches", bm::dense_correspondence(a, *fields, a, *fields, {}), "dense correspondence needs matches: the match list is empty"},
+      {"top 0", bm::dense_correspondence(a, *fields, a, *fields, *matches, with([](auto& o) { o.top = 0; })),
+       "top must be in (0, 1], got 0"},
+      {"tolerance nan", bm::dense_correspondence(a, *fields, a, *fields, *matches, with([&](auto& o) { o.tolerance = nan; })),
+       "tolerance must be finite and > 0, got nan"},
+      {"agreement 1.5", bm::dense_correspondence(a, *fields, a, *fields, *matches, with([](auto& o) { o.agreement = 1.5; })),
+       "agreement must be in (0, 1], got 1.5"},
+      {"unmatched nan", bm::dense_correspondence(a, *fields, a, *fields, *matches, with([&](auto& o) { o.unmatched = nan; })),
+       "unmatched must be > 0, got nan"},
+      {"fields of A from B", bm::dense_correspondence(apart, *fields, a, *fields, *matches),
+       "the fields of A were computed on another mesh"},
+      {"fields of B from A", bm::dense_correspondence(a, *fields, apart, *fields, *matches),
+       "the fields of B were computed on another mesh"},
+      {"feature out of range", bm::dense_correspondence(a, *fields, a, *fields, beyond),
+       "match 0 refers to feature 0 of A and 99 of B, but the fields have 30 and 30"},
+      {"landmarks unreachable (shapes on different components)", bm::dense_correspondence(a, *fields, apart, *far, *matches),
+       "only 1 of 15 landmarks agree on distances and orientation (3 are needed): are the shapes alike, and on one component?"},
+  };
+  for (const Case& c : cases) {
+    INFO(std::string(c.what));
+    CHECK(c.result.status().code() == bm::Error::invalid_argument);
+    CHECK(c.result.status().message() == c.error);
+  }
+}

@@ -101,31 +101,65 @@ TEST_CASE("a mirrored copy is mapped through the mirror, not onto the same place
   for (const auto& mark : map.landmarks) CHECK(mark.first == mark.second);
 }
 
-TEST_CASE("dense correspondence refuses what it cannot map") {
-  const Described a = describe(shapes::jittered(shapes::blob(3), 0.004, 1));
-  const std::vector<bm::Match<double, std::uint32_t>> none;
-  auto empty = bm::dense_correspondence(a.mesh, a.fields, a.mesh, a.fields, none);
-  CHECK(empty.status().code() == bm::Error::invalid_argument);
-  CHECK(empty.status().message() == "dense correspondence needs matches: the match list is empty");
-  auto matches = bm::vote_correspondence(a.maps, a.maps);
+TEST_CASE("surface points: vertices of A inside faces of B land inside those faces") {
+  // A is B with every face split at its centroid: a centroid's true place on B is its face,
+  // at weights (1/3, 1/3, 1/3), one edge's length or so from any vertex of B.
+  const mesh_io::MeshData coarse = figure::make(0.09);
+  mesh_io::MeshData fine = coarse;
+  fine.triangles.clear();
+  for (std::size_t f = 0; f + 2 < coarse.triangles.size(); f += 3) {
+    const std::uint32_t c = static_cast<std::uint32_t>(fine.vertex_count());
+    for (std::size_t k = 0; k < 3; ++k) {
+      double sum = 0;
+      for (std::size_t corner = 0; corner < 3; ++corner) sum += coarse.positions[3 * coarse.triangles[f + corner] + k];
+      fine.positions.push_back(sum / 3);
+    }
+    const std::uint32_t a = coarse.triangles[f], b = coarse.triangles[f + 1], d = coarse.triangles[f + 2];
+    fine.triangles.insert(fine.triangles.end(), {a, b, c, b, d, c, d, a, c});
+  }
+  const Described a = describe(fine), b = describe(coarse);
+  auto matches = bm::vote_correspondence(a.maps, b.maps);
   REQUIRE(matches.ok());
   bm::DenseOptions options;
-  options.top = 0;
-  CHECK(bm::dense_correspondence(a.mesh, a.fields, a.mesh, a.fields, *matches, options).status().message() ==
-        "top must be in (0, 1], got 0");
-  // Landmarks on B that no other landmark reaches: isolated vertices, one per feature.
-  mesh_io::MeshData lonely = shapes::jittered(shapes::blob(3), 0.004, 1);
-  std::vector<std::uint32_t> sources;
-  for (std::size_t i = 0; i < a.fields.size(); ++i) {
-    sources.push_back(static_cast<std::uint32_t>(lonely.vertex_count()));
-    lonely.positions.insert(lonely.positions.end(), {5.0 + static_cast<double>(i), 0.0, 0.0});
+  options.surface_points = true;
+  auto map = bm::dense_correspondence(a.mesh, a.fields, b.mesh, b.fields, *matches, options);
+  REQUIRE(map.ok());
+  REQUIRE(map->face.size() == a.mesh.vertex_count());
+  REQUIRE(map->barycentric.size() == a.mesh.vertex_count());
+  double vertex_error = 0, surface_error = 0;
+  std::size_t count = 0;
+  for (std::size_t v = coarse.vertex_count(); v < fine.vertex_count(); ++v) {
+    if (map->image[v] == Dense::unmatched) {
+      CHECK(map->face[v] == Dense::no_face);
+      continue;
+    }
+    REQUIRE(map->face[v] < b.mesh.face_count());
+    const auto corners = b.mesh.face_vertices(map->face[v]);
+    const auto& w = map->barycentric[v];
+    CHECK(w[0] + w[1] + w[2] == doctest::Approx(1));
+    CHECK((w[0] >= 0 && w[1] >= 0 && w[2] >= 0));
+    CHECK((corners[0] == map->image[v] || corners[1] == map->image[v] || corners[2] == map->image[v]));
+    const auto truth = a.mesh.position(static_cast<std::uint32_t>(v));
+    const auto at_vertex = b.mesh.position(map->image[v]);
+    double point[3] = {0, 0, 0}, dv = 0, ds = 0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      for (std::size_t c = 0; c < 3; ++c) point[k] += w[c] * b.mesh.position(corners[c])[k];
+      dv += (at_vertex[k] - truth[k]) * (at_vertex[k] - truth[k]);
+      ds += (point[k] - truth[k]) * (point[k] - truth[k]);
+    }
+    vertex_error += std::sqrt(dv);
+    surface_error += std::sqrt(ds);
+    ++count;
   }
-  const MeshD b = build_ok(lonely);
-  auto far = bm::geodesic_fields(b, sources);
-  REQUIRE(far.ok());
-  auto split = bm::dense_correspondence(a.mesh, a.fields, b, *far, *matches);
-  CHECK(split.status().code() == bm::Error::invalid_argument);
-  CHECK(split.status().message().find("landmarks agree on distances and orientation (3 are needed)") != std::string::npos);
-  auto other = bm::dense_correspondence(b, a.fields, a.mesh, a.fields, *matches);
-  CHECK(other.status().message() == "the fields of A were computed on another mesh");
+  REQUIRE(count > (fine.vertex_count() - coarse.vertex_count()) / 2);
+  INFO("mean distance to the true point: vertex " << vertex_error / static_cast<double>(count) << ", surface point "
+                                                   << surface_error / static_cast<double>(count));
+  CHECK(surface_error < 0.85 * vertex_error);  // measured: 0.025 against 0.034
+  // Without the option, no surface points.
+  auto plain = bm::dense_correspondence(a.mesh, a.fields, b.mesh, b.fields, *matches);
+  REQUIRE(plain.ok());
+  CHECK(plain->face.empty());
+  CHECK(plain->image == map->image);
 }
+
+// Bad input: the dense catalogue in test_bad_inputs.cpp.

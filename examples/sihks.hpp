@@ -192,7 +192,9 @@ inline bool smallest_eigenpairs(const Laplacian& laplacian, std::size_t count, S
 inline Signatures signatures(const Laplacian& laplacian, const Spectrum& spectrum, const Options& options) {
   const std::size_t samples = static_cast<std::size_t>(std::lround(options.octaves / options.step)) + 1;
   const Eigen::Index k = spectrum.values.size();
-  const double t0 = 4 * std::log(10.0) / std::max(spectrum.values[k - 1], std::numeric_limits<double>::min());
+  // Only constant modes (a mesh too small to have more): h does not change with time, so any
+  // t_0 gives the same, all-zero, signature.
+  const double t0 = spectrum.values[k - 1] > 0 ? 4 * std::log(10.0) / spectrum.values[k - 1] : 1.0;
   Eigen::MatrixXd decay(static_cast<Eigen::Index>(samples), k);  // exp(-lambda_i t_j)
   for (std::size_t j = 0; j < samples; ++j) {
     const double t = t0 * std::pow(options.alpha, static_cast<double>(j) * options.step);

@@ -106,6 +106,15 @@ TEST_CASE("sihks: vertices on no face of nonzero area have no signature; too sma
     for (std::size_t f = 0; f < without.coefficients; ++f) REQUIRE(std::isfinite(without.of(v)[f]));
   }
 
+  mesh_io::MeshData triangle;  // only the constant mode: h does not change, the signature is 0
+  triangle.positions = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  triangle.triangles = {0, 1, 2};
+  const sihks::Signatures constant = signatures_of(triangle);
+  for (std::size_t v = 0; v < 3; ++v) {
+    CHECK(constant.defined[v]);
+    for (std::size_t f = 0; f < constant.coefficients; ++f) CHECK(constant.of(v)[f] == 0);
+  }
+
   mesh_io::MeshData flat;
   flat.positions = {0, 0, 0, 1, 0, 0, 2, 0, 0};  // one face of zero area
   flat.triangles = {0, 1, 2};

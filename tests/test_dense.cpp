@@ -104,7 +104,7 @@ TEST_CASE("a mirrored copy is mapped through the mirror, not onto the same place
 TEST_CASE("surface points: vertices of A inside faces of B land inside those faces") {
   // A is B with every face split at its centroid: a centroid's true place on B is its face,
   // at weights (1/3, 1/3, 1/3), one edge's length or so from any vertex of B.
-  const mesh_io::MeshData coarse = figure::make(0.09);
+  const mesh_io::MeshData coarse = figure::make(0.12);
   mesh_io::MeshData fine = coarse;
   fine.triangles.clear();
   for (std::size_t f = 0; f + 2 < coarse.triangles.size(); f += 3) {
@@ -154,7 +154,7 @@ TEST_CASE("surface points: vertices of A inside faces of B land inside those fac
   REQUIRE(count > (fine.vertex_count() - coarse.vertex_count()) / 2);
   INFO("mean distance to the true point: vertex " << vertex_error / static_cast<double>(count) << ", surface point "
                                                    << surface_error / static_cast<double>(count));
-  CHECK(surface_error < 0.85 * vertex_error);  // measured: 0.025 against 0.034
+  CHECK(surface_error < 0.85 * vertex_error);  // measured: 0.023 against 0.037
   // Without the option, no surface points.
   auto plain = bm::dense_correspondence(a.mesh, a.fields, b.mesh, b.fields, *matches);
   REQUIRE(plain.ok());

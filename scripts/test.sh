@@ -37,14 +37,17 @@ suite() {  # suite NAME CXX [cmake args...]
   ctest --test-dir "build-test-$name" --output-on-failure --no-tests=error -j "$jobs"
 }
 
-suite gcc g++ -DCMAKE_BUILD_TYPE=RelWithDebInfo
+# Optimised as RelWithDebInfo (-O2, NDEBUG), but with debug information only where a report
+# needs line numbers (the sanitizers): without -g, g++ compiles the tests 39% faster.
+optimised=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -DNDEBUG")
+suite gcc g++ "${optimised[@]}"
 # The evaluation tools (no test runs them) and the SI-HKS baseline (Eigen and Spectra, slow to
 # compile; tested by bilateral_map_tests_sihks) are compiled in the gcc suite only.
-suite clang clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBILATERAL_MAP_BUILD_EVALUATION=OFF -DBILATERAL_MAP_WITH_SPECTRA=OFF
+suite clang clang++ "${optimised[@]}" -DBILATERAL_MAP_BUILD_EVALUATION=OFF -DBILATERAL_MAP_WITH_SPECTRA=OFF
 sanitize="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 suite sanitizers clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS="$sanitize" \
       -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DBILATERAL_MAP_BUILD_EVALUATION=OFF -DBILATERAL_MAP_WITH_SPECTRA=OFF
-suite no-exceptions g++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBILATERAL_MAP_NO_EXCEPTIONS=ON -DBILATERAL_MAP_BUILD_EVALUATION=OFF
+suite no-exceptions g++ "${optimised[@]}" -DBILATERAL_MAP_NO_EXCEPTIONS=ON -DBILATERAL_MAP_BUILD_EVALUATION=OFF
 echo "== python (pip install into a virtual environment, pytest from the repository root)"
 python=/usr/bin/python3  # Debian's interpreter, whatever python3 comes first on PATH
 rm -rf build-test-python

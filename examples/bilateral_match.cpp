@@ -6,7 +6,9 @@
 //
 // Prints one line "va vb score" per match, best first: 0-based vertices of A and B, and the
 // votes (bilateral maps) or the descriptor distance (geodesic maps, SI-HKS). With --dense, one line
-// "va vb" per vertex of A instead, in A's order ("va -" where A has no counterpart on B). Bilateral maps default
+// "va vb" per vertex of A instead, in A's order ("va -" where A has no counterpart on B); with
+// --surface, "va vb c0 c1 c2 w0 w1 w2": also the point of B's face (c0, c1, c2) with those
+// barycentric weights. Bilateral maps default
 // to the oriented layout (DescriptorOptions::oriented()), which won the evaluation; --sides 1
 // --across 1 gives the paper's.
 
@@ -46,6 +48,8 @@ static const char* const usage =
     "  --repair       drop faces on non-manifold edges and weld coincident vertices\n"
     "  --dense        map every vertex of A: one line 'va vb' per vertex in A's order, 'va -'\n"
     "                 where A has no counterpart (README, Dense correspondence)\n"
+    "  --surface      with --dense: 'va vb c0 c1 c2 w0 w1 w2', adding the point of the face\n"
+    "                 (c0, c1, c2) of B with weights w (DenseOptions::surface_points)\n"
     "  --svg F        with --dense: A and B side by side, B coloured by position and A by the\n"
     "                 colours of its images (grey: unmatched)\n"
     "  --ply P        with --dense: the same colours as P_a.ply and P_b.ply (MeshLab)\n"
@@ -126,7 +130,7 @@ int main(int argc, char** argv) {
   bm::BatchOptions batch;
   cli::Loading loading;
   std::string output;
-  bool dense = false;
+  bool dense = false, surface = false;
   std::string picture, ply;
   cli::Arguments args(argc, argv, "bilateral_match");
   while (args.next()) {
@@ -151,6 +155,8 @@ int main(int argc, char** argv) {
       method.family = v == "bilateral" ? cli::Family::bilateral : v == "geodesic" ? cli::Family::geodesic : cli::Family::sihks;
     } else if (args.is("--dense")) {
       dense = true;
+    } else if (args.is("--surface")) {
+      surface = true;
     } else if (args.is("--svg")) {
       if (!args.value(picture)) return args.usage_error("--svg needs a file name");
     } else if (args.is("--ply")) {
@@ -172,7 +178,7 @@ int main(int argc, char** argv) {
     return 1;
   }
 #endif
-  if (!dense && (!picture.empty() || !ply.empty())) return args.usage_error("--svg and --ply go with --dense");
+  if (!dense && (!picture.empty() || !ply.empty() || surface)) return args.usage_error("--svg, --ply and --surface go with --dense");
   cli::MeshD mesh[2];
   cli::Maps maps[2];
   cli::Fields kept[2];
@@ -204,6 +210,7 @@ int main(int argc, char** argv) {
     bm::DenseOptions options;
     options.top = top;
     options.batch = batch;
+    options.surface_points = surface;
     map = bm::dense_correspondence(mesh[0], kept[0], mesh[1], kept[1], *matches, options);
     if (!map) {
       std::fprintf(stderr, "bilateral_match: %s\n", map.status().message().c_str());
@@ -216,6 +223,10 @@ int main(int argc, char** argv) {
   for (std::size_t v = 0; dense && v < map->image.size(); ++v) {
     if (map->image[v] == map->unmatched) {
       std::fprintf(out, "%zu -\n", v);
+    } else if (surface && map->face[v] != map->no_face) {
+      const auto c = mesh[1].face_vertices(map->face[v]);
+      const auto& w = map->barycentric[v];
+      std::fprintf(out, "%zu %u %u %u %u %.9g %.9g %.9g\n", v, map->image[v], c[0], c[1], c[2], w[0], w[1], w[2]);
     } else {
       std::fprintf(out, "%zu %u\n", v, map->image[v]);
     }

@@ -84,6 +84,13 @@ check "match --dense: one line per vertex of A" test "$(printf '%s\n' "$out" | w
 check "match --dense: 'va vb' in A's order" test "$(printf '%s\n' "$out" | awk '$1!=NR-1 || NF!=2' | wc -l)" -eq 0
 "$bin/bilateral_match" "$tmp/grid.off" "$tmp/grid.off" --features 8 --top 1 --sides 1 --across 1 --dense --svg "$tmp/dense.svg" --ply "$tmp/dense" > /dev/null
 check "match --dense --svg --ply: the picture and both PLY files" test -s "$tmp/dense.svg" -a -s "$tmp/dense_a.ply" -a -s "$tmp/dense_b.ply"
+out=$("$bin/bilateral_match" "$tmp/grid.off" "$tmp/grid.off" --features 8 --top 1 --sides 1 --across 1 --dense --surface)
+check "match --dense --surface: 'va vb c0 c1 c2 w0 w1 w2' or 'va -', in A's order" \
+  test "$(printf '%s\n' "$out" | awk '$1!=NR-1 || (NF!=8 && !(NF==2 && $2=="-"))' | wc -l)" -eq 0
+check "match --dense --surface: weights in [0, 1] summing to 1, the image among the corners" \
+  test "$(printf '%s\n' "$out" | awk 'NF==8 { s=$6+$7+$8; if (s<0.999999||s>1.000001||$6<0||$7<0||$8<0||($2!=$3&&$2!=$4&&$2!=$5)) bad++ } END{print bad+0}')" -eq 0
+"$bin/bilateral_match" "$tmp/grid.off" "$tmp/grid.off" --surface 2> /dev/null
+check "match --surface without --dense is a usage error" test $? -eq 2
 "$bin/bilateral_match" "$tmp/grid.off" "$tmp/grid.off" --dense --method geodesic 2> /dev/null
 check "match --dense with the geodesic baseline is a usage error" test $? -eq 2
 "$bin/bilateral_match" "$tmp/grid.off" 2> /dev/null; check "match: one mesh is a usage error" test $? -eq 2

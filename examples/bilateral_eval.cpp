@@ -21,8 +21,10 @@
 // OUTPUT/layout_study.csv, OUTPUT/retrieval.csv and OUTPUT/summary.md. "--scape none" skips
 // SCAPE.
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -172,10 +174,9 @@ bool describe(const mesh_io::MeshData& data, std::vector<std::uint32_t> original
     out.graph_of.push_back(g);
 #ifdef BILATERAL_MAP_HAVE_SPECTRA
     if (m.method.family == cli::Family::sihks) {
-      sihks::Signatures signatures;
-      std::string error;
-      if (!sihks::compute(data, sihks::Options{}, signatures, error)) return fail(bm::Status(bm::Error::invalid_argument, "SI-HKS: " + error));
-      out.maps.push_back(sihks::feature_maps(signatures, out.graphs[g].fields.sources));
+      auto maps = sihks::describe(data, out.graphs[g].fields.sources);
+      if (!maps) return fail(maps.status());
+      out.maps.push_back(std::move(*maps));
       continue;
     }
 #endif
@@ -252,8 +253,6 @@ using Errors = std::pair<std::vector<double>, std::vector<double>>;  // plain, f
 
 // Figure 11 on one dataset: the errors of every method on every variant of A.
 struct Figure11 {
-  std::string dataset;
-  std::size_t pairs = 0, shapes = 0;
   std::vector<Variant> variants;
   std::vector<std::vector<Errors>> errors;  // [variant][method]
   std::map<std::string, double> removed;    // mean removed area per partial variant
@@ -262,9 +261,6 @@ struct Figure11 {
 bool figure_11(const dataset::Dataset& data, const std::vector<Variant>& variants, const std::vector<NamedMethod>& methods,
                std::size_t features, double top, const bm::BatchOptions& batch, std::chrono::steady_clock::time_point start,
                Figure11& out) {
-  out.dataset = data.name;
-  out.pairs = data.pairs.size();
-  out.shapes = data.shapes.size();
   out.variants = variants;
   out.errors.assign(variants.size(), std::vector<Errors>(methods.size()));
   std::map<std::string, std::vector<std::uint32_t>> nearest;
@@ -451,6 +447,12 @@ int main(int argc, char** argv) {
       return args.usage_error("unknown argument " + args.current());
     }
   }
+  std::error_code made;
+  std::filesystem::create_directories(output, made);
+  if (made) {  // before the long run, not after it
+    std::fprintf(stderr, "bilateral_eval: cannot create %s: %s\n", output.c_str(), made.message().c_str());
+    return 1;
+  }
   const auto start = std::chrono::steady_clock::now();
 
   // ---- the datasets
@@ -479,10 +481,16 @@ int main(int argc, char** argv) {
   if (!scape.pairs.empty() && !figure_11(scape, {{"complete", 0, 0}}, methods, features, top, batch, start, figure_scape)) return 1;
   // Figure 10: the paper's and the oriented bilateral maps, the geodesic-map scale that did
   // best on TOSCA's 40% cuts (flips accepted) and SI-HKS.
-  std::vector<std::size_t> figure_10_columns = {0, 2, best_geodesic(figure_tosca, methods)[2]};
-  if (methods.back().method.family == cli::Family::sihks) figure_10_columns.push_back(methods.size() - 1);
-  if (std::system(("mkdir -p '" + output + "'").c_str()) != 0 ||
-      !draw_figure_10(tosca, methods, figure_10_columns, features, top, batch, output + "/figure10.svg")) {
+  auto method_index = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find_if(methods.begin(), methods.end(), [&](const NamedMethod& m) { return m.name == name; }) -
+                                    methods.begin());
+  };
+  const std::size_t cut40 = static_cast<std::size_t>(
+      std::find_if(variants.begin(), variants.end(), [](const Variant& v) { return v.name == "cut40"; }) - variants.begin());
+  std::vector<std::size_t> figure_10_columns = {method_index("bilateral-path"), method_index("bilateral-oriented"),
+                                                best_geodesic(figure_tosca, methods)[cut40]};
+  if (method_index("sihks") < methods.size()) figure_10_columns.push_back(method_index("sihks"));
+  if (!draw_figure_10(tosca, methods, figure_10_columns, features, top, batch, output + "/figure10.svg")) {
     std::fprintf(stderr, "bilateral_eval: cannot draw %s/figure10.svg\n", output.c_str());
     return 1;
   }
@@ -597,10 +605,6 @@ int main(int argc, char** argv) {
   }
 
   // ---- outputs
-  if (std::system(("mkdir -p '" + output + "'").c_str()) != 0) {
-    std::fprintf(stderr, "bilateral_eval: cannot create %s\n", output.c_str());
-    return 1;
-  }
   write_curves(output + "/curves.csv", figure_tosca, methods);
   if (!scape.pairs.empty()) write_curves(output + "/scape_curves.csv", figure_scape, methods);
   std::ofstream study_csv(output + "/study.csv");

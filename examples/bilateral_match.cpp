@@ -107,12 +107,7 @@ bool draw_dense(const mesh_io::MeshData& a, const mesh_io::MeshData& b, const bm
 bm::Result<cli::Maps> describe(const mesh_io::MeshData& data, const cli::MeshD& mesh, const cli::Fields& fields,
                                const cli::Method& method, const bm::BatchOptions& batch) {
 #ifdef BILATERAL_MAP_HAVE_SPECTRA
-  if (method.family == cli::Family::sihks) {
-    sihks::Signatures signatures;
-    std::string error;
-    if (!sihks::compute(data, sihks::Options{}, signatures, error)) return bm::Status(bm::Error::invalid_argument, "SI-HKS: " + error);
-    return sihks::feature_maps(signatures, fields.sources);
-  }
+  if (method.family == cli::Family::sihks) return sihks::describe(data, fields.sources);
 #else
   (void)data;
 #endif

@@ -173,7 +173,6 @@ inline bool load(const std::string& dir, std::size_t every, unsigned threads, co
     if (out.every_vertex) {
       s.truth.resize(s.mesh.vertex_count());
       for (std::size_t v = 0; v < s.truth.size(); ++v) s.truth[v] = static_cast<std::uint32_t>(v);
-      if (i == 0) ok = detail::mirror_vertices(s.mesh, landmarks, mirror, s.symmetric);
     } else {
       ok = detail::read_indices(dir + "/corres/" + s.name + ".vts", s.truth, s.mesh.vertex_count()) &&
            detail::read_indices(dir + "/corres/" + s.name + ".sym.vts", s.symmetric, s.mesh.vertex_count()) &&
@@ -184,16 +183,21 @@ inline bool load(const std::string& dir, std::size_t every, unsigned threads, co
       failed = true;
     }
   });
-  if (failed) return false;
+  if (failed || !out.every_vertex) return !failed;
+  // One vertex numbering: the mirror of the first mesh holds on every mesh.
+  std::vector<std::uint32_t> mirrored;
   const Shape& first = out.shapes.begin()->second;
+  if (!detail::mirror_vertices(first.mesh, landmarks, mirror, mirrored)) {
+    std::fprintf(stderr, "%s: %s: a landmark is not a vertex of the mesh\n", tool, first.name.c_str());
+    return false;
+  }
   for (auto& [name, s] : out.shapes) {
-    if (!out.every_vertex) break;
     if (s.mesh.vertex_count() != first.mesh.vertex_count()) {
       std::fprintf(stderr, "%s: %s: %zu vertices, %s has %zu: the SCAPE layout needs one vertex numbering\n", tool, name.c_str(),
                    s.mesh.vertex_count(), first.name.c_str(), first.mesh.vertex_count());
       return false;
     }
-    s.symmetric = first.symmetric;
+    s.symmetric = mirrored;
   }
   return true;
 }

@@ -94,7 +94,7 @@ inline Laplacian laplacian(const mesh_io::MeshData& data) {
   const std::size_t n = data.vertex_count();
   std::vector<char> used(n, 0);
   double total_area = 0;
-  std::vector<std::size_t> faces;  // the faces that count
+  std::vector<std::pair<std::size_t, double>> faces;  // the faces that count, with their areas
   for (std::size_t f = 0; f + 2 < data.triangles.size(); f += 3) {
     const std::uint32_t a = data.triangles[f], b = data.triangles[f + 1], c = data.triangles[f + 2];
     if (a >= n || b >= n || c >= n) continue;
@@ -102,7 +102,7 @@ inline Laplacian laplacian(const mesh_io::MeshData& data) {
                                   .cross(detail::position(data, c) - detail::position(data, a))
                                   .norm();
     if (!(area > 0) || !std::isfinite(area)) continue;
-    faces.push_back(f);
+    faces.push_back({f, area});
     total_area += area;
     used[a] = used[b] = used[c] = 1;
   }
@@ -116,10 +116,10 @@ inline Laplacian laplacian(const mesh_io::MeshData& data) {
   // Unit area: cotangents do not change, areas divide by the total.
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(12 * faces.size());
-  for (const std::size_t f : faces) {
+  for (const auto& [f, face_area] : faces) {
     const std::uint32_t v[3] = {data.triangles[f], data.triangles[f + 1], data.triangles[f + 2]};
     const Eigen::Vector3d x[3] = {detail::position(data, v[0]), detail::position(data, v[1]), detail::position(data, v[2])};
-    const double area = 0.5 * (x[1] - x[0]).cross(x[2] - x[0]).norm() / total_area;
+    const double area = face_area / total_area;
     for (int k = 0; k < 3; ++k) {
       const int i = (k + 1) % 3, j = (k + 2) % 3;  // the edge (i, j) opposite corner k
       const double w = 0.5 * detail::cotangent(x[i] - x[k], x[j] - x[k]);
@@ -203,6 +203,15 @@ inline Signatures signatures(const Laplacian& laplacian, const Spectrum& spectru
   const Eigen::MatrixXd heat = decay * spectrum.vectors.cwiseAbs2().transpose();  // samples x rows
   const double pi = std::acos(-1.0);
   const std::size_t d = samples - 1;  // differences of log h
+  // The DFT's cos and sin, the same for every vertex.
+  std::vector<double> cosine(options.coefficients * d), sine(options.coefficients * d);
+  for (std::size_t f = 0; f < options.coefficients; ++f) {
+    for (std::size_t j = 0; j < d; ++j) {
+      const double angle = 2 * pi * static_cast<double>(f * j % d) / static_cast<double>(d);
+      cosine[f * d + j] = std::cos(angle);
+      sine[f * d + j] = std::sin(angle);
+    }
+  }
   Signatures out;
   out.coefficients = options.coefficients;
   const std::size_t n = laplacian.row_of_vertex.size();
@@ -223,9 +232,8 @@ inline Signatures signatures(const Laplacian& laplacian, const Spectrum& spectru
     for (std::size_t f = 0; f < options.coefficients; ++f) {
       double re = 0, im = 0;
       for (std::size_t j = 0; j < d; ++j) {
-        const double angle = 2 * pi * static_cast<double>(f * j % d) / static_cast<double>(d);
-        re += difference[j] * std::cos(angle);
-        im -= difference[j] * std::sin(angle);
+        re += difference[j] * cosine[f * d + j];
+        im -= difference[j] * sine[f * d + j];
       }
       s[f] = std::hypot(re, im);
     }
@@ -256,6 +264,15 @@ inline cli::Maps feature_maps(const Signatures& signatures, const std::vector<st
     for (std::size_t f = 0; f < signatures.coefficients; ++f) maps.values.push_back(ok ? signatures.of(p)[f] : 0.0);
   }
   return maps;
+}
+
+// What the tools call: the SI-HKS maps of the feature points of a mesh, or why not.
+inline bilateral_map::Result<cli::Maps> describe(const mesh_io::MeshData& data, const std::vector<std::uint32_t>& points,
+                                                 const Options& options = {}) {
+  Signatures signatures;
+  std::string error;
+  if (!compute(data, options, signatures, error)) return bilateral_map::Status(bilateral_map::Error::invalid_argument, "SI-HKS: " + error);
+  return feature_maps(signatures, points);
 }
 
 }  // namespace sihks

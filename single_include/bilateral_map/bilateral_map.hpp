@@ -3663,11 +3663,11 @@ std::pair<std::array<Scalar, 3>, Scalar> nearest_on_triangle(const Scalar* x, co
 }
 
 // Of the faces of B around vertex w, the point nearest to x in landmark distances.
+// y: a buffer of 3 x marks.size() values.
 template <class Scalar, class Index>
 void locate_on_faces(const Mesh<Scalar, Index>& mesh_b, const std::vector<Landmark<Scalar, Index>>& marks, const Scalar* x, Index w,
-                     std::size_t& face, std::array<Scalar, 3>& weights) {
+                     std::vector<Scalar>& y, std::size_t& face, std::array<Scalar, 3>& weights) {
   const std::size_t n = marks.size();
-  std::vector<Scalar> y(3 * n);
   Scalar best = infinity<Scalar>();
   const id c = static_cast<id>(mesh_b.canonical_vertex(w));
   for (const id* f = mesh_b.faces_begin(c); f != mesh_b.faces_end(c); ++f) {
@@ -3718,7 +3718,7 @@ Result<Scalar> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar
   out.barycentric.assign(options.surface_points ? count : 0, {0, 0, 0});
   std::vector<Scalar> residual(count, infinity<Scalar>());
   Status status = parallel_for((count + 255) / 256, options.batch, [&](unsigned, std::size_t block) {
-    std::vector<Scalar> x(n);
+    std::vector<Scalar> x(n), corners(options.surface_points ? 3 * n : 0);
     // Meshes list neighbouring vertices near each other, so the previous vertex's answer is a
     // good hint: the same answers, found sooner.
     std::size_t hint = static_cast<std::size_t>(-1);
@@ -3739,7 +3739,7 @@ Result<Scalar> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar
       out.confidence[v] = std::max(Scalar(0), share);
       if (share < 0) continue;
       out.image[v] = vectors.points[k];
-      if (options.surface_points) locate_on_faces(mesh_b, marks, x.data(), out.image[v], out.face[v], out.barycentric[v]);
+      if (options.surface_points) locate_on_faces(mesh_b, marks, x.data(), out.image[v], corners, out.face[v], out.barycentric[v]);
     }
   });
   if (!status) return status;

@@ -17,11 +17,12 @@ else()
 endif()
 
 option(BILATERAL_MAP_BUILD_TESTS "Build the doctest suite" ${_bm_top_level})
-option(BILATERAL_MAP_BUILD_EXAMPLES "Build the example tools" ${_bm_top_level})
-option(BILATERAL_MAP_BUILD_EVALUATION "Build the evaluation tools (with the examples)" ON)
+option(BILATERAL_MAP_BUILD_TOOLS "Build the command-line tools (tools/)" ${_bm_top_level})
+option(BILATERAL_MAP_BUILD_EVALUATION "Build the evaluation tools (with the tools)" ON)
+option(BILATERAL_MAP_BUILD_EXAMPLES "Build the drop-in examples (examples/)" ${_bm_top_level})
 option(BILATERAL_MAP_BUILD_BENCHMARKS "Build the benchmark suite (needs libbenchmark-dev)" OFF)
 option(BILATERAL_MAP_INSTALL "Generate the install target" ${_bm_top_level})
-option(BILATERAL_MAP_NO_EXCEPTIONS "Build tests and examples with -fno-exceptions -fno-rtti" OFF)
+option(BILATERAL_MAP_NO_EXCEPTIONS "Build tests, tools and examples with -fno-exceptions -fno-rtti" OFF)
 option(BILATERAL_MAP_BUILD_FUZZERS "Build the libFuzzer targets (clang)" OFF)
 option(BILATERAL_MAP_BUILD_PYTHON "Build the Python module (needs pybind11-dev, python3-dev)" OFF)
 
@@ -37,8 +38,8 @@ target_include_directories(bilateral_map INTERFACE
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/single_include>"
   "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
 
-# Strict warnings for the project's own tests and examples only, never for consumers.
-if(BILATERAL_MAP_BUILD_TESTS OR BILATERAL_MAP_BUILD_EXAMPLES OR BILATERAL_MAP_BUILD_BENCHMARKS)
+# Strict warnings for the project's own tests, tools and examples only, never for consumers.
+if(BILATERAL_MAP_BUILD_TESTS OR BILATERAL_MAP_BUILD_TOOLS OR BILATERAL_MAP_BUILD_EXAMPLES OR BILATERAL_MAP_BUILD_BENCHMARKS)
   add_library(bilateral_map_warnings INTERFACE)
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     target_compile_options(bilateral_map_warnings INTERFACE
@@ -48,6 +49,10 @@ if(BILATERAL_MAP_BUILD_TESTS OR BILATERAL_MAP_BUILD_EXAMPLES OR BILATERAL_MAP_BU
       target_compile_definitions(bilateral_map_warnings INTERFACE DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS)
     endif()
   endif()
+endif()
+
+if(BILATERAL_MAP_BUILD_TOOLS)
+  add_subdirectory(tools)
 endif()
 
 if(BILATERAL_MAP_BUILD_EXAMPLES)

@@ -33,8 +33,8 @@
 #include <string>
 #include <vector>
 
-#include "../examples/cli.hpp"
-#include "../examples/partial.hpp"
+#include "../tools/cli.hpp"
+#include "../tools/partial.hpp"
 #include "../tests/reference.hpp"
 
 namespace bm = bilateral_map;

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "../examples/cli.hpp"
+#include "../tools/cli.hpp"
 
 namespace bm = bilateral_map;
 

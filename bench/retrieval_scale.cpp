@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "../examples/collection.hpp"
+#include "../tools/collection.hpp"
 
 namespace bm = bilateral_map;
 

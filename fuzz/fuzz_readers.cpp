@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-#include "../examples/mesh_io.hpp"
+#include "../tools/mesh_io.hpp"
 #include "fuzz_pipeline.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -9,7 +9,7 @@
 
 #include <bilateral_map/bilateral_map.hpp>
 
-#include "../examples/shapes.hpp"
+#include "../tools/shapes.hpp"
 
 namespace {
 

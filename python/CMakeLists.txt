@@ -14,5 +14,5 @@ endforeach()
 if(BILATERAL_MAP_BUILD_TESTS)
   add_test(NAME python_module COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_module PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};BILATERAL_MAP_TOOLS=${PROJECT_BINARY_DIR}/examples")
+    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};BILATERAL_MAP_TOOLS=${PROJECT_BINARY_DIR}/tools")
 endif()

@@ -4,7 +4,7 @@
 #        consumers, command-line contract, and the TOSCA reference check when the data is there);
 #        g++ also builds the evaluation tools and the SI-HKS baseline with its tests
 #   3.   the suite under clang's AddressSanitizer + UndefinedBehaviorSanitizer
-#   4.   tests and examples built with -fno-exceptions -fno-rtti (g++)
+#   4.   tests, tools and examples built with -fno-exceptions -fno-rtti (g++)
 #   5.   the Python module: installed by pip into a virtual environment (Debian's python3, with
 #        its packages) and tested with pytest from the repository root (the CMake build of it,
 #        -DBILATERAL_MAP_BUILD_PYTHON=ON, runs the same tests as CTest python_module)
@@ -32,7 +32,7 @@ suite() {  # suite NAME CXX [cmake args...]
   shift 2
   echo "== $name"
   cmake -S . -B "build-test-$name" -DCMAKE_CXX_COMPILER="$cxx" -DBILATERAL_MAP_BUILD_TESTS=ON \
-        -DBILATERAL_MAP_BUILD_EXAMPLES=ON "$@" >/dev/null
+        -DBILATERAL_MAP_BUILD_TOOLS=ON -DBILATERAL_MAP_BUILD_EXAMPLES=ON "$@" >/dev/null
   cmake --build "build-test-$name" -j "$jobs"
   ctest --test-dir "build-test-$name" --output-on-failure --no-tests=error -j "$jobs"
 }
@@ -53,6 +53,6 @@ python=/usr/bin/python3  # Debian's interpreter, whatever python3 comes first on
 rm -rf build-test-python
 "$python" -m venv --system-site-packages build-test-python/venv
 build-test-python/venv/bin/pip install --no-build-isolation --no-index -q .
-BILATERAL_MAP_TOOLS=build-test-gcc/examples build-test-python/venv/bin/python -m pytest -q -p no:cacheprovider
+BILATERAL_MAP_TOOLS=build-test-gcc/tools build-test-python/venv/bin/python -m pytest -q -p no:cacheprovider
 echo "== fuzz smoke"
 scripts/fuzz.sh "${FUZZ_SECONDS:-10}"

@@ -43,25 +43,30 @@ if(EXISTS "${_bm_tosca}/cat0.off")
     COMMAND reference_check ${_bm_tosca}/cat0.off --features 12 --region fuzzy --across 3)
 endif()
 
-add_test(NAME command_line_contract COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${PROJECT_BINARY_DIR}/examples)
+# The tools: their command-line contract, the demo (pictures into the build tree), the plots
+# of results/, and the root header against single_include/ (the same bytes of output).
+if(BILATERAL_MAP_BUILD_TOOLS)
+  add_test(NAME command_line_contract COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${PROJECT_BINARY_DIR}/tools)
+  add_test(NAME tool_demo COMMAND bilateral_demo -o ${CMAKE_CURRENT_BINARY_DIR}/demo_out --features 20)
+  set_tests_properties(tool_demo PROPERTIES PASS_REGULAR_EXPRESSION "pictures: .*map.svg")
+  add_test(NAME tool_plot COMMAND bilateral_plot ${PROJECT_SOURCE_DIR}/results -o ${CMAKE_CURRENT_BINARY_DIR})
 
-# The root header and single_include/ give the same bytes of output.
-add_executable(root_header_descriptors root_header_descriptors.cpp)
-target_link_libraries(root_header_descriptors PRIVATE bilateral_map_warnings Threads::Threads)
-target_compile_features(root_header_descriptors PRIVATE cxx_std_17)
-add_test(NAME root_header_matches_single_include
-  COMMAND ${CMAKE_COMMAND} -DA=$<TARGET_FILE:root_header_descriptors> -DB=$<TARGET_FILE:bilateral_descriptors>
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_outputs.cmake)
+  add_executable(root_header_descriptors root_header_descriptors.cpp)
+  target_link_libraries(root_header_descriptors PRIVATE bilateral_map_warnings Threads::Threads)
+  target_compile_features(root_header_descriptors PRIVATE cxx_std_17)
+  add_test(NAME root_header_matches_single_include
+    COMMAND ${CMAKE_COMMAND} -DA=$<TARGET_FILE:root_header_descriptors> -DB=$<TARGET_FILE:bilateral_descriptors>
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_outputs.cmake)
+endif()
 
-# The examples run: drop-ins, the demo (pictures into the build tree), the plots of results/.
-foreach(example dropin_glm dropin_array dropin_interleaved)
-  add_test(NAME example_${example} COMMAND ${example})
-endforeach()
-add_test(NAME example_demo COMMAND bilateral_demo -o ${CMAKE_CURRENT_BINARY_DIR}/demo_out --features 20)
-set_tests_properties(example_demo PROPERTIES PASS_REGULAR_EXPRESSION "pictures: .*map.svg")
-add_test(NAME example_plot COMMAND bilateral_plot ${PROJECT_SOURCE_DIR}/results -o ${CMAKE_CURRENT_BINARY_DIR})
+# The drop-in examples run.
+if(BILATERAL_MAP_BUILD_EXAMPLES)
+  foreach(example dropin_glm dropin_array dropin_interleaved)
+    add_test(NAME example_${example} COMMAND ${example})
+  endforeach()
+endif()
 
-# The SI-HKS baseline of the examples, when Eigen and Spectra are found.
+# The SI-HKS baseline of the tools, when Eigen and Spectra are found.
 if(BILATERAL_MAP_HAVE_SPECTRA)
   add_executable(bilateral_map_tests_sihks test_sihks.cpp)
   target_link_libraries(bilateral_map_tests_sihks PRIVATE bilateral_map::bilateral_map bilateral_map_warnings bilateral_map_sihks

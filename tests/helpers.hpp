@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "../examples/shapes.hpp"
+#include "../tools/shapes.hpp"
 
 namespace bm = bilateral_map;
 using MeshD = bm::Mesh<double, std::uint32_t>;

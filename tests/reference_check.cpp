@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "../examples/cli.hpp"
+#include "../tools/cli.hpp"
 #include "reference.hpp"
 
 int main(int argc, char** argv) {

@@ -1,7 +1,7 @@
 // Dense correspondence: re-posed, partial, mirrored and scaled copies with exact ground truth.
 
-#include "../examples/figure.hpp"
-#include "../examples/partial.hpp"
+#include "../tools/figure.hpp"
+#include "../tools/partial.hpp"
 #include "helpers.hpp"
 
 namespace {

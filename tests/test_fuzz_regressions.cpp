@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "../examples/mesh_io.hpp"
+#include "../tools/mesh_io.hpp"
 #include "../fuzz/fuzz_pipeline.hpp"
 #include "helpers.hpp"
 

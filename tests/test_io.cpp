@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <fstream>
 
-#include "../examples/mesh_io.hpp"
+#include "../tools/mesh_io.hpp"
 #include "helpers.hpp"
 
 namespace {

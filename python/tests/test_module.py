@@ -1,8 +1,8 @@
 """The Python module against the C++ tools and the header's contract.
 
 Run from the repository root with the module installed (README, Python): python -m pytest.
-The comparison with the C++ tool finds it through BILATERAL_MAP_TOOLS (a build's examples/
-folder) or under build*/examples/; without one it is skipped.
+The comparison with the C++ tool finds it through BILATERAL_MAP_TOOLS (a build's tools/
+folder) or under build*/tools/; without one it is skipped.
 """
 
 import glob
@@ -50,12 +50,12 @@ def blob(levels=3):
 
 
 def tool(name):
-    folders = [os.environ.get("BILATERAL_MAP_TOOLS", "")] + sorted(glob.glob(os.path.join(ROOT, "build*", "examples")))
+    folders = [os.environ.get("BILATERAL_MAP_TOOLS", "")] + sorted(glob.glob(os.path.join(ROOT, "build*", "tools")))
     for folder in folders:
         path = os.path.join(folder, name)
         if folder and os.access(path, os.X_OK):
             return path
-    pytest.skip(f"{name} not found: build the examples or set BILATERAL_MAP_TOOLS")
+    pytest.skip(f"{name} not found: build the tools or set BILATERAL_MAP_TOOLS")
 
 
 def write_off(path, v, f):

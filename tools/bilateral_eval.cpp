@@ -645,12 +645,12 @@ int main(int argc, char** argv) {
   md << "bilateral-oriented: " << oriented_layout.bins << " bins along x " << oriented_layout.sides << " sides x " << oriented_layout.across
      << " across the path (DescriptorOptions::oriented() unless --sides/--across say otherwise). -strips: distances on "
         "Graph::strips (unfolded segments across up to 3 edges) instead of the mesh edges; errors are measured on the edge "
-        "graph for every row. sihks: the scale-invariant heat kernel signature (examples/sihks.hpp: 100 eigenpairs, "
+        "graph for every row. sihks: the scale-invariant heat kernel signature (tools/sihks.hpp: 100 eigenpairs, "
         "first 10 Fourier magnitudes), nearest under L1.\n\n";
   if (!scape.pairs.empty()) {
     md << "## Correspondence on SCAPE (Figure 11 (c), (d): complete shapes)\n\n";
     md << "Each model against its partner in pairs.txt; the same vertex id is the same point on every mesh; symmetric flips "
-          "from the landmarks' mirror pairs (examples/dataset.hpp). Cells: share <= 0.10, plain / flips accepted.\n\n";
+          "from the landmarks' mirror pairs (tools/dataset.hpp). Cells: share <= 0.10, plain / flips accepted.\n\n";
     figure_11_table(md, figure_scape, methods);
   }
   if (study_every > 0) {

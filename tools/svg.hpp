@@ -1,4 +1,4 @@
-// svg.hpp - dependency-free pictures for the examples: a flat-shaded, depth-sorted
+// svg.hpp - dependency-free pictures for the tools: a flat-shaded, depth-sorted
 // orthographic view of a mesh, with markers, paths, bar charts, line plots and text.
 
 #ifndef BILATERAL_MAP_EXAMPLES_SVG_HPP_INCLUDED

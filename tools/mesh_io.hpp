@@ -1,6 +1,6 @@
-// mesh_io.hpp - strict OFF, OBJ and PLY readers for the bilateral_map examples.
+// mesh_io.hpp - strict OFF, OBJ and PLY readers for the bilateral_map tools.
 //
-// Not part of the library (the header does no I/O): the examples and tests share it. Each
+// Not part of the library (the header does no I/O): the tools, examples and tests share it. Each
 // reader returns the triangles of a file or one error line naming the file, the line (or
 // byte offset) and what is wrong. Polygons with more than three corners are triangulated as
 // fans and counted; counts are checked against the file size before anything is allocated.

@@ -1,4 +1,4 @@
-// shapes.hpp - procedural triangle meshes for the examples and tests (no files needed).
+// shapes.hpp - procedural triangle meshes for the tools, examples and tests (no files needed).
 //
 // Each shape's geometry is known in closed form, so tests can compare distances and areas
 // with analytic values.

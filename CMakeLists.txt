@@ -24,6 +24,7 @@ option(BILATERAL_MAP_BUILD_BENCHMARKS "Build the benchmark suite (needs libbench
 option(BILATERAL_MAP_INSTALL "Generate the install target" ${_bm_top_level})
 option(BILATERAL_MAP_NO_EXCEPTIONS "Build tests, tools and examples with -fno-exceptions -fno-rtti" OFF)
 option(BILATERAL_MAP_BUILD_FUZZERS "Build the libFuzzer targets (clang)" OFF)
+option(BILATERAL_MAP_NO_THREADS "Use no std::thread: the library target defines BILATERAL_MAP_NO_THREADS" OFF)
 option(BILATERAL_MAP_BUILD_PYTHON "Build the Python module (needs pybind11-dev, python3-dev)" OFF)
 
 include(GNUInstallDirs)
@@ -33,7 +34,11 @@ find_package(Threads REQUIRED)
 add_library(bilateral_map INTERFACE)
 add_library(bilateral_map::bilateral_map ALIAS bilateral_map)
 target_compile_features(bilateral_map INTERFACE cxx_std_17)
-target_link_libraries(bilateral_map INTERFACE Threads::Threads)
+if(BILATERAL_MAP_NO_THREADS)
+  target_compile_definitions(bilateral_map INTERFACE BILATERAL_MAP_NO_THREADS)
+else()
+  target_link_libraries(bilateral_map INTERFACE Threads::Threads)
+endif()
 target_include_directories(bilateral_map INTERFACE
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/single_include>"
   "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")

@@ -18,6 +18,10 @@
 // Macros the user may define before including:
 //   BILATERAL_MAP_ASSERT(condition)  checks programmer errors (a Result read while it holds
 //                                    an error, ...). Default: assert(condition).
+//   BILATERAL_MAP_NO_THREADS         for platforms without std::thread: <thread> is not
+//                                    included and every batch runs on the caller's thread,
+//                                    whatever BatchOptions::threads says (the results are
+//                                    the same for every thread count anyway).
 //
 // Contents, in the order data flows:
 //   1. configuration and version        5. geodesics (indexed binary heap, Dijkstra)
@@ -59,7 +63,9 @@
 #include <limits>
 #include <numeric>
 #include <string>
+#ifndef BILATERAL_MAP_NO_THREADS
 #include <thread>
+#endif
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -1997,10 +2003,16 @@ namespace detail {
 // is worker 0). Items are handed out one at a time; each item's result depends only on the
 // item, so the split never changes a bit. Progress is reported from the caller's thread.
 inline unsigned worker_count(const BatchOptions& options, std::size_t items) {
+#ifdef BILATERAL_MAP_NO_THREADS
+  (void)options;
+  (void)items;
+  return 1;
+#else
   const unsigned threads = options.threads == 0
                                ? std::max(1u, std::thread::hardware_concurrency())
                                : options.threads;
   return static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(items, 1)));
+#endif
 }
 
 template <class Work>
@@ -2018,11 +2030,16 @@ Status parallel_for(std::size_t count, const BatchOptions& options, Work&& work)
       }
     }
   };
+#ifdef BILATERAL_MAP_NO_THREADS
+  (void)threads;
+  worker(0);
+#else
   std::vector<std::thread> pool;
   pool.reserve(threads - 1);
   for (unsigned w = 1; w < threads; ++w) pool.emplace_back(worker, w);
   worker(0);
   for (auto& t : pool) t.join();
+#endif
   if (cancelled.load()) return failure(Error::cancelled, "cancelled by the progress callback");
   if (options.progress && !options.progress(count, count)) {
     return failure(Error::cancelled, "cancelled by the progress callback");

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs what the tests need (Debian) and runs every test:
-#   1-2. the suite with g++ and clang++ (doctest, no-exception TU, header-alone builds, CMake
+#   1-2. the suite with g++ and clang++ (the latter with BILATERAL_MAP_NO_THREADS) (doctest, no-exception TU, header-alone builds, CMake
 #        consumers, command-line contract, and the TOSCA reference check when the data is there);
 #        g++ also builds the evaluation tools and the SI-HKS baseline with its tests
 #   3.   the suite under clang's AddressSanitizer + UndefinedBehaviorSanitizer
@@ -43,7 +43,8 @@ optimised=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-
 suite gcc g++ "${optimised[@]}"
 # The evaluation tools (no test runs them) and the SI-HKS baseline (Eigen and Spectra, slow to
 # compile; tested by bilateral_map_tests_sihks) are compiled in the gcc suite only.
-suite clang clang++ "${optimised[@]}" -DBILATERAL_MAP_BUILD_EVALUATION=OFF -DBILATERAL_MAP_WITH_SPECTRA=OFF
+# The clang suite also builds the library without threads (BILATERAL_MAP_NO_THREADS).
+suite clang clang++ "${optimised[@]}" -DBILATERAL_MAP_BUILD_EVALUATION=OFF -DBILATERAL_MAP_WITH_SPECTRA=OFF -DBILATERAL_MAP_NO_THREADS=ON
 sanitize="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 suite sanitizers clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS="$sanitize" \
       -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DBILATERAL_MAP_BUILD_EVALUATION=OFF -DBILATERAL_MAP_WITH_SPECTRA=OFF

@@ -4,7 +4,8 @@
 # collection.hpp and dataset.hpp (the shared datasets), sihks.hpp (the SI-HKS baseline).
 function(bilateral_map_tool name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE bilateral_map::bilateral_map bilateral_map_warnings)
+  # The tools run their own worker threads (cli.hpp), also when the library has none.
+  target_link_libraries(${name} PRIVATE bilateral_map::bilateral_map bilateral_map_warnings Threads::Threads)
 endfunction()
 
 # The SI-HKS baseline (sihks.hpp) needs Eigen and Spectra; without them the tools build and

@@ -76,9 +76,12 @@ inline namespace v0_1 {
 // ============================================================================================
 // 2. Errors as values
 // ============================================================================================
-// Nothing in this header throws. Every function that can fail on the caller's data returns a
-// Status or a Result<T> whose message names the offending element (vertex, face, edge,
-// option) in the caller's own numbering.
+// No function in this header throws on bad input: every function that can fail on the
+// caller's data returns a Status or a Result<T> whose message names the offending element
+// (vertex, face, edge, option) in the caller's own numbering. The header itself has no
+// throw. What it cannot turn into a value is the standard library's: running out of memory
+// (std::bad_alloc, or termination under -fno-exceptions), and whatever the caller's own code
+// throws from inside a call (a vertex accessor, a progress callback) passes through.
 
 enum class Error : std::uint8_t {
   none = 0,
@@ -203,11 +206,6 @@ struct has_subscript : std::false_type {};
 template <class V>
 struct has_subscript<V, std::void_t<decltype(std::declval<const V&>()[0])>> : std::true_type {};
 
-// Internal vertex, edge, half-edge and face ids. 32 bits hold 1.4 billion triangles; the
-// build refuses anything larger instead of wrapping.
-using id = std::uint32_t;
-constexpr id no_id = std::numeric_limits<id>::max();
-
 template <class T>
 constexpr T infinity() noexcept {
   return std::numeric_limits<T>::infinity();
@@ -220,6 +218,13 @@ constexpr unsigned long long index_capacity() noexcept {
 }
 
 }  // namespace detail
+
+// The mesh's own ids of vertices, edges, half-edges and faces, as the half-edge accessors,
+// the solver's unchecked interface and RegionOfInterest::faces hand them out. A vertex's id
+// is the caller's vertex number; a face's maps back through Mesh::input_face(). 32 bits hold
+// 1.4 billion triangles; the build refuses anything larger instead of wrapping.
+using Id = std::uint32_t;
+constexpr Id no_id = std::numeric_limits<Id>::max();
 
 // One coordinate (axis 0, 1, 2) of a caller's vertex, as double.
 template <class Vertex>
@@ -256,7 +261,7 @@ enum class NonManifoldPolicy : std::uint8_t {
 // closed surface that is exact; for an open one (a scan, a cut shape) it is a heuristic that
 // holds while the surface still wraps around its centroid; a flat one (volume below 1e-6 of
 // area^1.5) stays as given. Only oriented maps
-// (DescriptorOptions::sides = 2) depend on it: every distance and area is the same either way.
+// (MapOptions::sides = 2) depend on it: every distance and area is the same either way.
 // What to do when no orientation agrees across every edge (a Moebius strip, a scan whose
 // repair left a twisted band). Distances, areas and the paper's maps need no orientation.
 enum class NonOrientablePolicy : std::uint8_t {
@@ -377,48 +382,48 @@ class Mesh {
   std::size_t face_component(std::size_t face) const { return face_component_[face]; }
 
   // The half-edge graph. Half-edge 3f+k runs from corner k of face f to corner k+1.
-  detail::id origin(detail::id half_edge) const { return half_edge_origin_[half_edge]; }
-  detail::id twin(detail::id half_edge) const { return half_edge_twin_[half_edge]; }  // no_id on a boundary or seam
-  static detail::id next(detail::id half_edge) { return half_edge - half_edge % 3 + (half_edge + 1) % 3; }
-  static detail::id face_of(detail::id half_edge) { return half_edge / 3; }
-  detail::id edge_of(detail::id half_edge) const { return half_edge_edge_[half_edge]; }
-  Scalar edge_length(detail::id edge) const { return edge_length_[edge]; }
+  Id origin(Id half_edge) const { return half_edge_origin_[half_edge]; }
+  Id twin(Id half_edge) const { return half_edge_twin_[half_edge]; }  // no_id on a boundary or seam
+  static Id next(Id half_edge) { return half_edge - half_edge % 3 + (half_edge + 1) % 3; }
+  static Id face_of(Id half_edge) { return half_edge / 3; }
+  Id edge_of(Id half_edge) const { return half_edge_edge_[half_edge]; }
+  Scalar edge_length(Id edge) const { return edge_length_[edge]; }
 
   // The vertex star, derived from the half-edges and laid out for Dijkstra: each arc is a
   // neighbour and the Euclidean length of the edge to it.
   struct Arc {
-    detail::id to;
+    Id to;
     Scalar length;
   };
-  const Arc* arcs_begin(detail::id vertex) const { return arcs_.data() + arc_offset_[vertex]; }
-  const Arc* arcs_end(detail::id vertex) const { return arcs_.data() + arc_offset_[vertex + 1]; }
-  const detail::id* faces_begin(detail::id vertex) const { return vertex_faces_.data() + face_offset_[vertex]; }
-  const detail::id* faces_end(detail::id vertex) const { return vertex_faces_.data() + face_offset_[vertex + 1]; }
-  detail::id corner(std::size_t face, int k) const { return half_edge_origin_[3 * face + static_cast<std::size_t>(k)]; }
+  const Arc* arcs_begin(Id vertex) const { return arcs_.data() + arc_offset_[vertex]; }
+  const Arc* arcs_end(Id vertex) const { return arcs_.data() + arc_offset_[vertex + 1]; }
+  const Id* faces_begin(Id vertex) const { return vertex_faces_.data() + face_offset_[vertex]; }
+  const Id* faces_end(Id vertex) const { return vertex_faces_.data() + face_offset_[vertex + 1]; }
+  Id corner(std::size_t face, int k) const { return half_edge_origin_[3 * face + static_cast<std::size_t>(k)]; }
   // Vertices merged away by welding, with the vertex that stands for each.
-  const std::vector<std::pair<detail::id, detail::id>>& welded() const noexcept { return welded_; }
+  const std::vector<std::pair<Id, Id>>& welded() const noexcept { return welded_; }
 
  private:
   struct Builder;
 
   std::size_t vertex_count_ = 0;
   std::vector<Scalar> position_;             // 3 per caller vertex
-  std::vector<detail::id> canonical_;        // per caller vertex; empty when nothing was welded
-  std::vector<std::pair<detail::id, detail::id>> welded_;
+  std::vector<Id> canonical_;        // per caller vertex; empty when nothing was welded
+  std::vector<std::pair<Id, Id>> welded_;
   std::vector<std::size_t> face_source_;     // caller's face index of each kept face
-  std::vector<detail::id> half_edge_origin_;
-  std::vector<detail::id> half_edge_twin_;
-  std::vector<detail::id> half_edge_edge_;
+  std::vector<Id> half_edge_origin_;
+  std::vector<Id> half_edge_twin_;
+  std::vector<Id> half_edge_edge_;
   std::vector<Scalar> edge_length_;
   std::vector<Scalar> face_area_;
   std::vector<Scalar> face_centroid_;        // 3 per face: the sides of oriented maps read it in face order
   std::vector<Scalar> vertex_normal_;        // 3 per vertex
-  std::vector<detail::id> arc_offset_;
+  std::vector<Id> arc_offset_;
   std::vector<Arc> arcs_;
-  std::vector<detail::id> face_offset_;
-  std::vector<detail::id> vertex_faces_;
-  std::vector<detail::id> vertex_component_;
-  std::vector<detail::id> face_component_;
+  std::vector<Id> face_offset_;
+  std::vector<Id> vertex_faces_;
+  std::vector<Id> vertex_component_;
+  std::vector<Id> face_component_;
   Scalar total_area_ = 0;
   Scalar longest_edge_ = 0;
   BuildReport report_;
@@ -440,13 +445,13 @@ class IndexedHeap {
  public:
   struct Entry {
     Scalar key;
-    id vertex;
+    Id vertex;
   };
   void resize(std::size_t vertex_count) { slot_.assign(vertex_count, no_id); entries_.clear(); }
   bool empty() const noexcept { return entries_.empty(); }
   Scalar top_key() const noexcept { return entries_.front().key; }
   // Inserts the vertex, or lowers its key if it is already in.
-  void push_or_decrease(id vertex, Scalar key);
+  void push_or_decrease(Id vertex, Scalar key);
   Entry pop();
   // Empties the heap, touching only what is still in it.
   void clear();
@@ -455,16 +460,17 @@ class IndexedHeap {
   void sift_up(std::size_t slot);
   void place(std::size_t slot, const Entry& entry) {
     entries_[slot] = entry;
-    slot_[entry.vertex] = static_cast<id>(slot);
+    slot_[entry.vertex] = static_cast<Id>(slot);
   }
   std::vector<Entry> entries_;
-  std::vector<id> slot_;  // per vertex: position in entries_, or no_id
+  std::vector<Id> slot_;  // per vertex: position in entries_, or no_id
 };
 
 }  // namespace detail
 
 // A reusable Dijkstra solver over one mesh: warm runs allocate nothing, and resetting costs
-// nothing: each run stamps the vertices it reaches. One per thread; the mesh is shared.
+// nothing: each run stamps the vertices it reaches. One per thread; the mesh is shared. The
+// solver keeps a pointer to the mesh: the mesh must outlive it (and must not be moved).
 template <class Scalar, class Index>
 class GeodesicSolver {
  public:
@@ -473,8 +479,8 @@ class GeodesicSolver {
   // Distances from the nearest of the sources. With a bound, the search stops once the
   // frontier passes it: vertices farther than `bound` read as +infinity.
   Status run(const Index* sources, std::size_t source_count,
-             Scalar bound = detail::infinity<Scalar>());
-  Status run(Index source, Scalar bound = detail::infinity<Scalar>()) { return run(&source, 1, bound); }
+             Scalar bound = std::numeric_limits<Scalar>::infinity());
+  Status run(Index source, Scalar bound = std::numeric_limits<Scalar>::infinity()) { return run(&source, 1, bound); }
 
   Scalar distance(Index vertex) const;
   // The shortest path from the nearest source to `target`, source first; empty if unreachable.
@@ -485,25 +491,25 @@ class GeodesicSolver {
   // source_labels, every settled vertex carries, instead of its predecessor, the label of the
   // source whose search set its final distance (equal distances: the smaller label), read by
   // label_id(); path_to() and predecessor_id() then have nothing to say.
-  void run_ids(const detail::id* sources, std::size_t source_count, Scalar bound,
-               const detail::id* source_labels = nullptr);
+  void run_ids(const Id* sources, std::size_t source_count, Scalar bound,
+               const Id* source_labels = nullptr);
   void extend(Scalar bound);
-  detail::id label_id(detail::id vertex) const {
+  Id label_id(Id vertex) const {
     BILATERAL_MAP_ASSERT(labelled_);
     return nodes_[vertex].link;
   }
-  bool is_settled(detail::id vertex) const {
+  bool is_settled(Id vertex) const {
     return nodes_[vertex].stamp == settled_mark();
   }
-  Scalar distance_id(detail::id vertex) const {
-    return is_settled(vertex) ? nodes_[vertex].distance : detail::infinity<Scalar>();
+  Scalar distance_id(Id vertex) const {
+    return is_settled(vertex) ? nodes_[vertex].distance : std::numeric_limits<Scalar>::infinity();
   }
-  detail::id predecessor_id(detail::id vertex) const {
+  Id predecessor_id(Id vertex) const {
     BILATERAL_MAP_ASSERT(!labelled_);
-    return is_settled(vertex) ? nodes_[vertex].link : detail::no_id;
+    return is_settled(vertex) ? nodes_[vertex].link : no_id;
   }
   // Vertices whose distance is final, in the order Dijkstra settled them (non-decreasing).
-  const std::vector<detail::id>& settled() const noexcept { return settled_; }
+  const std::vector<Id>& settled() const noexcept { return settled_; }
   const Mesh<Scalar, Index>& mesh() const noexcept { return *mesh_; }
 
  private:
@@ -516,7 +522,7 @@ class GeodesicSolver {
   // unreached, so a new run needs no clearing.
   struct Node {
     Scalar distance;
-    detail::id link;
+    Id link;
     std::uint32_t stamp;
   };
   bool reached(const Node& node) const { return node.stamp >= run_; }
@@ -524,7 +530,7 @@ class GeodesicSolver {
   std::vector<Node> nodes_;
   std::uint32_t run_ = 0;  // even; advances by 2 per run
   detail::IndexedHeap<Scalar> heap_;
-  std::vector<detail::id> settled_;
+  std::vector<Id> settled_;
   bool labelled_ = false;
   template <bool Labelled>
   void settle(Scalar bound);
@@ -534,7 +540,7 @@ class GeodesicSolver {
 template <class Scalar, class Index>
 Result<std::vector<Scalar>> geodesic_distances(const Mesh<Scalar, Index>& mesh,
                                                const std::vector<Index>& sources,
-                                               Scalar bound = detail::infinity<Scalar>());
+                                               Scalar bound = std::numeric_limits<Scalar>::infinity());
 // The shortest path from source to target (both included); empty if unreachable.
 template <class Scalar, class Index>
 Result<std::vector<Index>> shortest_path(const Mesh<Scalar, Index>& mesh, Index source,
@@ -565,7 +571,7 @@ struct GeodesicFields {
   std::size_t vertex_count = 0;
   std::size_t face_count = 0;
   std::vector<Scalar> vertex_distance; // sources.size() x vertex_count
-  std::vector<detail::id> predecessor; // shortest-path tree of each source
+  std::vector<Id> predecessor; // shortest-path tree of each source
   std::vector<Scalar> face_distance;   // sources.size() x face_count, mean of the 3 corners
 
   std::size_t size() const noexcept { return sources.size(); }
@@ -628,7 +634,7 @@ Result<GeodesicFields<Scalar, Index>> geodesic_fields(const Mesh<Scalar, Index>&
 
 enum class Region : std::uint8_t { path, fuzzy };
 
-struct DescriptorOptions {
+struct MapOptions {
   std::size_t bins = 20;     // along the path: intervals of d_p over [0, delta]
   double theta = 0.30;       // path region width, relative to delta
   Region region = Region::path;
@@ -639,14 +645,14 @@ struct DescriptorOptions {
   // Values per map: bins x sides x across.
   std::size_t size() const noexcept { return bins * sides * across; }
   // The paper's layout (the defaults): 20 bins along the path, theta = 0.3.
-  static DescriptorOptions paper() { return {}; }
+  static MapOptions paper() { return {}; }
   // The recommended layout for correspondence: 20 along x 2 sides x 2 across (80 values),
   // theta = 0.5. It tells left from right, which the paper's maps cannot (their Section 5).
   // The across bins keep near and far apart, so the region can be wider than the paper's:
   // on TOSCA pairs with 40% cut away, theta 0.5 matched 6 points more than 0.3 (README,
   // Evaluation), and within 1.5 points of it on complete pairs.
-  static DescriptorOptions oriented() {
-    DescriptorOptions options;
+  static MapOptions oriented() {
+    MapOptions options;
     options.sides = 2;
     options.across = 2;
     options.theta = 0.5;
@@ -673,7 +679,7 @@ inline const char* map_state_name(MapState state) noexcept {
 }
 
 template <class Scalar>
-struct Descriptor {
+struct Map {
   MapState state = MapState::empty_region;
   std::vector<Scalar> bins;  // options.size() values; sum to 1 when defined, all zero otherwise
 };
@@ -685,7 +691,7 @@ struct RegionOfInterest {
   MapState state = MapState::empty_region;
   Scalar delta = 0;
   std::vector<Index> path;          // p ... q
-  std::vector<detail::id> faces;    // in the order the region was collected
+  std::vector<Id> faces;    // in the order the region was collected
   std::vector<std::uint32_t> face_bins;
 };
 
@@ -702,13 +708,13 @@ Result<std::vector<Scalar>> face_property_from_vertices(const Mesh<Scalar, Index
 // One map of the ordered pair (p, q): two Dijkstra runs plus the region. For many pairs use
 // bilateral_maps(), which shares the distance fields.
 template <class Scalar, class Index>
-Result<Descriptor<Scalar>> bilateral_map(const Mesh<Scalar, Index>& mesh, Index p, Index q,
-                                         const DescriptorOptions& options = {},
+Result<Map<Scalar>> pair_map(const Mesh<Scalar, Index>& mesh, Index p, Index q,
+                                         const MapOptions& options = {},
                                          const std::vector<Scalar>* face_property = nullptr);
 template <class Scalar, class Index>
-Result<RegionOfInterest<Scalar, Index>> bilateral_region(const Mesh<Scalar, Index>& mesh,
+Result<RegionOfInterest<Scalar, Index>> pair_region(const Mesh<Scalar, Index>& mesh,
                                                          Index p, Index q,
-                                                         const DescriptorOptions& options = {});
+                                                         const MapOptions& options = {});
 
 // A set of descriptors in one contiguous block (row-major, `bins` values each), laid out for
 // the nearest-neighbour loops of matching and retrieval.
@@ -716,13 +722,13 @@ template <class Scalar, class Index>
 struct MapSet {
   std::vector<Index> points;
   std::size_t bins = 0;           // values per descriptor: along x sides x across
-  std::size_t sides = 1, across = 1;  // the layout (DescriptorOptions); 1, 1 for geodesic maps
-  std::vector<Scalar> values;     // descriptor_count() x bins
-  std::vector<MapState> states;   // descriptor_count()
+  std::size_t sides = 1, across = 1;  // the layout (MapOptions); 1, 1 for geodesic maps
+  std::vector<Scalar> values;     // map_count() x bins
+  std::vector<MapState> states;   // map_count()
   // Bilateral maps: all ordered pairs (i, j), i != j, row by row. Geodesic maps: one per point.
   bool pairwise = true;
 
-  std::size_t descriptor_count() const noexcept { return states.size(); }
+  std::size_t map_count() const noexcept { return states.size(); }
   std::size_t pair_index(std::size_t i, std::size_t j) const {
     BILATERAL_MAP_ASSERT(pairwise && i != j);
     return i * (points.size() - 1) + (j < i ? j : j - 1);
@@ -732,7 +738,7 @@ struct MapSet {
     const std::size_t i = k / (points.size() - 1), r = k % (points.size() - 1);
     return {i, r < i ? r : r + 1};
   }
-  const Scalar* descriptor(std::size_t k) const { return values.data() + k * bins; }
+  const Scalar* map(std::size_t k) const { return values.data() + k * bins; }
 };
 
 // ============================================================================================
@@ -745,17 +751,24 @@ struct MapSet {
 template <class Scalar, class Index>
 Result<MapSet<Scalar, Index>> bilateral_maps(const Mesh<Scalar, Index>& mesh,
                                              const GeodesicFields<Scalar, Index>& fields,
-                                             const DescriptorOptions& options = {},
+                                             const MapOptions& options = {},
                                              const BatchOptions& batch = {},
                                              const std::vector<Scalar>* face_property = nullptr);
 
-// The paper's single-point baseline: for each source, `bins` concentric bins of d_p out to
-// radius = scale * radius_reference (default reference: fields.largest_distance()).
+// The paper's single-point baseline (Section 4.1): for each source, `bins` concentric bins
+// of d_p out to radius = scale * radius_reference.
+struct GeodesicMapOptions {
+  // 0.6: the best of the paper's scales 0.2 to 1.0 on complete TOSCA and SCAPE pairs
+  // (docs/evaluation.md); partial shapes favour smaller ones (0.4 at a 40% cut).
+  double scale = 0.6;
+  std::size_t bins = 20;
+  double radius_reference = 0;  // 0: fields.largest_distance(), the paper's "longest path"
+};
+
 template <class Scalar, class Index>
 Result<MapSet<Scalar, Index>> geodesic_maps(const Mesh<Scalar, Index>& mesh,
                                             const GeodesicFields<Scalar, Index>& fields,
-                                            double scale, std::size_t bins = 20,
-                                            Scalar radius_reference = 0,
+                                            const GeodesicMapOptions& options = {},
                                             const std::vector<Scalar>* face_property = nullptr);
 
 // ============================================================================================
@@ -782,11 +795,11 @@ struct Match {
 // candidate whose block sums (8 runs of bins) differ by more than the best so far is skipped;
 // and each remaining distance stops accumulating once it passes the best.
 template <class Scalar>
-class NearestDescriptor {
+class NearestMap {
  public:
-  NearestDescriptor() = default;
+  NearestMap() = default;
   template <class Index>
-  explicit NearestDescriptor(const MapSet<Scalar, Index>& set);
+  explicit NearestMap(const MapSet<Scalar, Index>& set);
   // (descriptor index in the set, L1 distance); (size_t(-1), +inf) if the set has no defined map.
   // A hint (a descriptor index of the set: say the answer to a similar query) changes nothing
   // but the speed: the search starts with the hint's distance as the best so far.
@@ -824,7 +837,7 @@ Result<std::vector<Match<Scalar, Index>>> nearest_correspondence(const MapSet<Sc
 template <class Scalar, class Index>
 Result<MapSet<Scalar, Index>> retrieval_signature(const Mesh<Scalar, Index>& mesh,
                                                   std::size_t points = 20,
-                                                  const DescriptorOptions& options = {},
+                                                  const MapOptions& options = {},
                                                   const BatchOptions& batch = {});
 // Eq. (5): sum over F1 of the distance to the nearest map of F2, plus the same from F2 to F1.
 // Undefined maps take no part; +inf when either set has no defined map.
@@ -887,7 +900,7 @@ Result<std::vector<Ranked<Scalar>>> rank_collection(
 // How a collection's signatures are made, so that a query is made the same way.
 struct SignatureRecipe {
   std::size_t points = 20;
-  DescriptorOptions descriptor;
+  MapOptions maps;              // the layout of every signature's maps
   Graph graph = Graph::edges;   // the graph the meshes are built with (BuildOptions::graph)
   std::size_t strip_depth = 3;  // BuildOptions::strip_depth, for Graph::strips
 };
@@ -1016,11 +1029,10 @@ Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
 
 template <class Scalar, class Index>
 struct Mesh<Scalar, Index>::Builder {
-  using id = detail::id;
   Mesh mesh;
   const BuildOptions& options;
   std::vector<double> xyz;                   // caller's positions, as read
-  std::vector<std::array<id, 3>> faces;      // kept faces, canonical vertex ids
+  std::vector<std::array<Id, 3>> faces;      // kept faces, canonical vertex ids
   std::vector<std::size_t> sources;          // caller face of each kept face
 
   explicit Builder(const BuildOptions& build_options) : options(build_options) {}
@@ -1036,12 +1048,12 @@ struct Mesh<Scalar, Index>::Builder {
   void link();
   void compute_geometry_and_stars();
   struct Segment {
-    id a, b;
+    Id a, b;
     double length;
   };
   std::vector<Segment> unfolded_segments() const;
 
-  std::vector<id> face_component;            // set by orient()
+  std::vector<Id> face_component;            // set by orient()
   std::size_t component_count = 0;
 };
 
@@ -1090,7 +1102,7 @@ Status Mesh<Scalar, Index>::Builder::read_faces(const Index* indices, std::size_
                                " refers to vertex ", raw, ", but the mesh has ", vertex_count,
                                " vertices");
       }
-      faces[f][k] = static_cast<id>(raw);
+      faces[f][k] = static_cast<Id>(raw);
     }
     sources[f] = f;
   }
@@ -1107,13 +1119,13 @@ Status Mesh<Scalar, Index>::Builder::weld() {
     return detail::failure(Error::invalid_argument, "weld_distance must be finite and >= 0, got ",
                            radius);
   }
-  std::vector<id> parent(n);
-  std::iota(parent.begin(), parent.end(), id{0});
-  auto find = [&](id v) {
+  std::vector<Id> parent(n);
+  std::iota(parent.begin(), parent.end(), Id{0});
+  auto find = [&](Id v) {
     while (parent[v] != v) v = parent[v] = parent[parent[v]];
     return v;
   };
-  auto unite = [&](id a, id b) {
+  auto unite = [&](Id a, Id b) {
     a = find(a);
     b = find(b);
     if (a != b) parent[std::max(a, b)] = std::min(a, b);
@@ -1137,11 +1149,11 @@ Status Mesh<Scalar, Index>::Builder::weld() {
     }
   }
   // Sort by cell (radius > 0) or by exact position (radius = 0), then compare neighbours.
-  std::vector<id> order(n);
-  std::iota(order.begin(), order.end(), id{0});
+  std::vector<Id> order(n);
+  std::iota(order.begin(), order.end(), Id{0});
   std::vector<Cell> cells(n);
   for (std::size_t v = 0; v < n; ++v) cells[v] = cell_of(v);
-  auto position_less = [&](id a, id b) {
+  auto position_less = [&](Id a, Id b) {
     if (cells[a] != cells[b]) return cells[a] < cells[b];
     for (std::size_t k = 0; k < 3; ++k) {
       if (xyz[3 * a + k] != xyz[3 * b + k]) return xyz[3 * a + k] < xyz[3 * b + k];
@@ -1151,7 +1163,7 @@ Status Mesh<Scalar, Index>::Builder::weld() {
   std::sort(order.begin(), order.end(), position_less);
   if (radius == 0) {
     for (std::size_t i = 1; i < n; ++i) {
-      const id a = order[i - 1], b = order[i];
+      const Id a = order[i - 1], b = order[i];
       if (xyz[3 * a] == xyz[3 * b] && xyz[3 * a + 1] == xyz[3 * b + 1] &&
           xyz[3 * a + 2] == xyz[3 * b + 2]) {
         unite(a, b);
@@ -1159,7 +1171,7 @@ Status Mesh<Scalar, Index>::Builder::weld() {
     }
   } else {
     const double radius2 = radius * radius;
-    auto cell_less = [&](id a, const Cell& c) { return cells[a] < c; };
+    auto cell_less = [&](Id a, const Cell& c) { return cells[a] < c; };
     for (std::size_t v = 0; v < n; ++v) {
       const Cell c = cells[v];
       for (long long dx = -1; dx <= 1; ++dx)
@@ -1174,15 +1186,15 @@ Status Mesh<Scalar, Index>::Builder::weld() {
                 const double d = xyz[3 * u + k] - xyz[3 * v + k];
                 d2 += d * d;
               }
-              if (u != v && d2 <= radius2) unite(static_cast<id>(u), static_cast<id>(v));
+              if (u != v && d2 <= radius2) unite(static_cast<Id>(u), static_cast<Id>(v));
             }
           }
     }
   }
   mesh.canonical_.resize(n);
   for (std::size_t v = 0; v < n; ++v) {
-    mesh.canonical_[v] = find(static_cast<id>(v));
-    if (mesh.canonical_[v] != v) mesh.welded_.push_back({static_cast<id>(v), mesh.canonical_[v]});
+    mesh.canonical_[v] = find(static_cast<Id>(v));
+    if (mesh.canonical_[v] != v) mesh.welded_.push_back({static_cast<Id>(v), mesh.canonical_[v]});
   }
   mesh.report_.vertices_welded = mesh.welded_.size();
   if (mesh.welded_.empty()) {
@@ -1211,7 +1223,7 @@ void Mesh<Scalar, Index>::Builder::drop_degenerate_and_duplicate_faces() {
   faces.resize(kept);
   sources.resize(kept);
   // A duplicate (same vertex set, any order) would count its area twice.
-  std::vector<std::pair<std::array<id, 3>, std::size_t>> keyed(faces.size());
+  std::vector<std::pair<std::array<Id, 3>, std::size_t>> keyed(faces.size());
   for (std::size_t f = 0; f < faces.size(); ++f) {
     auto key = faces[f];
     std::sort(key.begin(), key.end());
@@ -1238,17 +1250,17 @@ void Mesh<Scalar, Index>::Builder::drop_degenerate_and_duplicate_faces() {
 
 namespace detail {
 
-inline std::uint64_t edge_key(id a, id b) {
+inline std::uint64_t edge_key(Id a, Id b) {
   return a < b ? (std::uint64_t{a} << 32 | b) : (std::uint64_t{b} << 32 | a);
 }
 
 // Half-edges 3f+k of the faces, sorted by undirected edge: each run of equal keys is one edge.
-inline std::vector<std::pair<std::uint64_t, id>> half_edges_by_edge(
-    const std::vector<std::array<id, 3>>& faces) {
-  std::vector<std::pair<std::uint64_t, id>> keyed(3 * faces.size());
+inline std::vector<std::pair<std::uint64_t, Id>> half_edges_by_edge(
+    const std::vector<std::array<Id, 3>>& faces) {
+  std::vector<std::pair<std::uint64_t, Id>> keyed(3 * faces.size());
   for (std::size_t f = 0; f < faces.size(); ++f) {
     for (std::size_t k = 0; k < 3; ++k) {
-      keyed[3 * f + k] = {edge_key(faces[f][k], faces[f][(k + 1) % 3]), static_cast<id>(3 * f + k)};
+      keyed[3 * f + k] = {edge_key(faces[f][k], faces[f][(k + 1) % 3]), static_cast<Id>(3 * f + k)};
     }
   }
   std::sort(keyed.begin(), keyed.end());
@@ -1260,12 +1272,12 @@ inline std::vector<std::pair<std::uint64_t, id>> half_edges_by_edge(
 template <class Scalar, class Index>
 Status Mesh<Scalar, Index>::Builder::resolve_non_manifold_edges() {
   const auto keyed = detail::half_edges_by_edge(faces);
-  std::vector<id> edge_of(keyed.size());
+  std::vector<Id> edge_of(keyed.size());
   std::size_t edge_count = 0;
   bool any_non_manifold = false;
   for (std::size_t i = 0; i < keyed.size();) {
     std::size_t j = i;
-    while (j < keyed.size() && keyed[j].first == keyed[i].first) edge_of[keyed[j++].second] = static_cast<id>(edge_count);
+    while (j < keyed.size() && keyed[j].first == keyed[i].first) edge_of[keyed[j++].second] = static_cast<Id>(edge_count);
     if (j - i > 2) {
       any_non_manifold = true;
       if (options.non_manifold == NonManifoldPolicy::reject) {
@@ -1286,7 +1298,7 @@ Status Mesh<Scalar, Index>::Builder::resolve_non_manifold_edges() {
   std::vector<std::uint8_t> faces_on_edge(edge_count, 0);
   std::size_t kept = 0;
   for (std::size_t f = 0; f < faces.size(); ++f) {
-    const id e0 = edge_of[3 * f], e1 = edge_of[3 * f + 1], e2 = edge_of[3 * f + 2];
+    const Id e0 = edge_of[3 * f], e1 = edge_of[3 * f + 1], e2 = edge_of[3 * f + 2];
     if (faces_on_edge[e0] >= 2 || faces_on_edge[e1] >= 2 || faces_on_edge[e2] >= 2) {
       ++mesh.report_.non_manifold_faces_dropped;
       continue;
@@ -1308,7 +1320,7 @@ namespace detail {
 // Pairs the half-edges of every interior edge: runs of two equal keys in half_edges_by_edge.
 // Calls pair(h, t) for each interior edge and single(h) for each boundary edge, edge by edge.
 template <class Pair, class Single>
-void for_each_edge(const std::vector<std::pair<std::uint64_t, id>>& keyed, Pair&& pair, Single&& single) {
+void for_each_edge(const std::vector<std::pair<std::uint64_t, Id>>& keyed, Pair&& pair, Single&& single) {
   for (std::size_t i = 0; i < keyed.size();) {
     if (i + 1 < keyed.size() && keyed[i + 1].first == keyed[i].first) {
       pair(keyed[i].second, keyed[i + 1].second);
@@ -1329,32 +1341,32 @@ void for_each_edge(const std::vector<std::pair<std::uint64_t, id>>& keyed, Pair&
 template <class Scalar, class Index>
 Status Mesh<Scalar, Index>::Builder::orient() {
   const std::size_t face_count = faces.size();
-  std::vector<id> twin(3 * face_count, detail::no_id);
-  detail::for_each_edge(detail::half_edges_by_edge(faces), [&](id h, id t) { twin[h] = t; twin[t] = h; }, [](id) {});
+  std::vector<Id> twin(3 * face_count, no_id);
+  detail::for_each_edge(detail::half_edges_by_edge(faces), [&](Id h, Id t) { twin[h] = t; twin[t] = h; }, [](Id) {});
   std::vector<std::int8_t> flip(face_count, -1);
-  face_component.assign(face_count, detail::no_id);
-  std::vector<id> queue;
+  face_component.assign(face_count, no_id);
+  std::vector<Id> queue;
   component_count = 0;
   for (std::size_t start = 0; start < face_count; ++start) {
     if (flip[start] >= 0) continue;
     flip[start] = 0;
-    face_component[start] = static_cast<id>(component_count);
-    queue.assign(1, static_cast<id>(start));
+    face_component[start] = static_cast<Id>(component_count);
+    queue.assign(1, static_cast<Id>(start));
     for (std::size_t head = 0; head < queue.size(); ++head) {
-      const id f = queue[head];
-      for (id k = 0; k < 3; ++k) {
-        const id h = 3 * f + k, t = twin[h];
-        if (t == detail::no_id) continue;
-        const id g = t / 3;
+      const Id f = queue[head];
+      for (Id k = 0; k < 3; ++k) {
+        const Id h = 3 * f + k, t = twin[h];
+        if (t == no_id) continue;
+        const Id g = t / 3;
         // Same direction in the input means the two faces need opposite flips.
         const bool same_direction = faces[f][k] == faces[g][t % 3];
         const std::int8_t wanted = static_cast<std::int8_t>(flip[f] ^ (same_direction ? 1 : 0));
         if (flip[g] < 0) {
           flip[g] = wanted;
-          face_component[g] = static_cast<id>(component_count);
+          face_component[g] = static_cast<Id>(component_count);
           queue.push_back(g);
         } else if (flip[g] != wanted && options.non_orientable == NonOrientablePolicy::reject) {
-          const id a = faces[f][k], b = faces[f][(k + 1) % 3];
+          const Id a = faces[f][k], b = faces[f][(k + 1) % 3];
           return detail::failure(Error::non_orientable, "the surface is not orientable: faces ",
                                  sources[f], " and ", sources[g], " disagree across edge (",
                                  std::min(a, b), ", ", std::max(a, b),
@@ -1380,7 +1392,7 @@ Status Mesh<Scalar, Index>::Builder::orient() {
 template <class Scalar, class Index>
 void Mesh<Scalar, Index>::Builder::turn_outward() {
   if (options.orientation != Orientation::outward) return;
-  auto at = [&](id v, std::size_t k) { return xyz[3 * std::size_t{v} + k]; };
+  auto at = [&](Id v, std::size_t k) { return xyz[3 * std::size_t{v} + k]; };
   std::vector<std::array<double, 4>> centroid(component_count, {0, 0, 0, 0});  // area-weighted sum, area
   for (std::size_t f = 0; f < faces.size(); ++f) {
     const auto& t = faces[f];
@@ -1423,15 +1435,15 @@ void Mesh<Scalar, Index>::Builder::link() {
   const std::size_t face_count = faces.size();
   Mesh& m = mesh;
   m.half_edge_origin_.resize(3 * face_count);
-  m.half_edge_twin_.assign(3 * face_count, detail::no_id);
+  m.half_edge_twin_.assign(3 * face_count, no_id);
   m.half_edge_edge_.resize(3 * face_count);
   for (std::size_t f = 0; f < face_count; ++f) {
     for (std::size_t k = 0; k < 3; ++k) m.half_edge_origin_[3 * f + k] = faces[f][k];
   }
-  id edge = 0;
+  Id edge = 0;
   detail::for_each_edge(
       detail::half_edges_by_edge(faces),
-      [&](id h, id t) {
+      [&](Id h, Id t) {
         m.half_edge_edge_[h] = m.half_edge_edge_[t] = edge++;
         if (m.half_edge_origin_[h] == m.half_edge_origin_[t]) {  // same direction: a seam
           ++m.report_.orientation_seams;
@@ -1440,15 +1452,15 @@ void Mesh<Scalar, Index>::Builder::link() {
         m.half_edge_twin_[h] = t;
         m.half_edge_twin_[t] = h;
       },
-      [&](id h) {
+      [&](Id h) {
         m.half_edge_edge_[h] = edge++;
         ++m.report_.boundary_edges;
       });
   m.edge_length_.resize(edge);
   m.report_.components = component_count;
-  m.vertex_component_.assign(xyz.size() / 3, static_cast<id>(component_count));
+  m.vertex_component_.assign(xyz.size() / 3, static_cast<Id>(component_count));
   for (std::size_t f = 0; f < face_count; ++f) {
-    for (id v : faces[f]) m.vertex_component_[v] = std::min(m.vertex_component_[v], face_component[f]);
+    for (Id v : faces[f]) m.vertex_component_[v] = std::min(m.vertex_component_[v], face_component[f]);
   }
   m.face_component_ = face_component;
   m.face_source_ = sources;
@@ -1461,12 +1473,12 @@ void Mesh<Scalar, Index>::Builder::compute_geometry_and_stars() {
   const std::size_t face_count = faces.size();
   m.position_.resize(xyz.size());
   for (std::size_t i = 0; i < xyz.size(); ++i) m.position_[i] = static_cast<Scalar>(xyz[i]);
-  auto delta = [&](id a, id b, std::size_t k) { return xyz[3 * std::size_t{b} + k] - xyz[3 * std::size_t{a} + k]; };
+  auto delta = [&](Id a, Id b, std::size_t k) { return xyz[3 * std::size_t{b} + k] - xyz[3 * std::size_t{a} + k]; };
   // Lengths and areas in double from the caller's coordinates, then stored as Scalar.
-  std::vector<id> edge_a(m.edge_length_.size()), edge_b(m.edge_length_.size());
+  std::vector<Id> edge_a(m.edge_length_.size()), edge_b(m.edge_length_.size());
   for (std::size_t h = 0; h < 3 * face_count; ++h) {
-    const id a = m.half_edge_origin_[h], b = m.half_edge_origin_[next(static_cast<id>(h))];
-    const id e = m.half_edge_edge_[h];
+    const Id a = m.half_edge_origin_[h], b = m.half_edge_origin_[next(static_cast<Id>(h))];
+    const Id e = m.half_edge_edge_[h];
     const double dx = delta(a, b, 0), dy = delta(a, b, 1), dz = delta(a, b, 2);
     m.edge_length_[e] = static_cast<Scalar>(std::sqrt(dx * dx + dy * dy + dz * dz));
     edge_a[e] = std::min(a, b);
@@ -1478,7 +1490,7 @@ void Mesh<Scalar, Index>::Builder::compute_geometry_and_stars() {
   std::vector<double> normal(3 * vertex_count, 0.0);
   double total = 0;
   for (std::size_t f = 0; f < face_count; ++f) {
-    const id a = faces[f][0], b = faces[f][1], c = faces[f][2];
+    const Id a = faces[f][0], b = faces[f][1], c = faces[f][2];
     const double ux = delta(a, b, 0), uy = delta(a, b, 1), uz = delta(a, b, 2);
     const double vx = delta(a, c, 0), vy = delta(a, c, 1), vz = delta(a, c, 2);
     const double cx = uy * vz - uz * vy, cy = uz * vx - ux * vz, cz = ux * vy - uy * vx;
@@ -1514,7 +1526,7 @@ void Mesh<Scalar, Index>::Builder::compute_geometry_and_stars() {
   }
   for (std::size_t v = 0; v < vertex_count; ++v) m.arc_offset_[v + 1] += m.arc_offset_[v];
   m.arcs_.resize(2 * (edge_a.size() + extra.size()));
-  std::vector<id> fill(m.arc_offset_.begin(), m.arc_offset_.end() - 1);
+  std::vector<Id> fill(m.arc_offset_.begin(), m.arc_offset_.end() - 1);
   for (std::size_t e = 0; e < edge_a.size(); ++e) {
     m.arcs_[fill[edge_a[e]]++] = Arc{edge_b[e], m.edge_length_[e]};
     m.arcs_[fill[edge_b[e]]++] = Arc{edge_a[e], m.edge_length_[e]};
@@ -1525,13 +1537,13 @@ void Mesh<Scalar, Index>::Builder::compute_geometry_and_stars() {
   }
   m.face_offset_.assign(vertex_count + 1, 0);
   for (const auto& t : faces) {
-    for (id v : t) ++m.face_offset_[v + 1];
+    for (Id v : t) ++m.face_offset_[v + 1];
   }
   for (std::size_t v = 0; v < vertex_count; ++v) m.face_offset_[v + 1] += m.face_offset_[v];
   m.vertex_faces_.resize(3 * face_count);
   fill.assign(m.face_offset_.begin(), m.face_offset_.end() - 1);
   for (std::size_t f = 0; f < face_count; ++f) {
-    for (id v : faces[f]) m.vertex_faces_[fill[v]++] = static_cast<id>(f);
+    for (Id v : faces[f]) m.vertex_faces_[fill[v]++] = static_cast<Id>(f);
   }
   std::size_t isolated = 0;
   for (std::size_t v = 0; v < vertex_count; ++v) {
@@ -1570,25 +1582,25 @@ std::vector<typename Mesh<Scalar, Index>::Builder::Segment> Mesh<Scalar, Index>:
   using detail::Planar;
   const Mesh& m = mesh;
   const std::size_t depth = options.graph == Graph::unfolded ? 1 : options.strip_depth;
-  auto length = [&](id a, id b) {
+  auto length = [&](Id a, Id b) {
     double s = 0;
     for (std::size_t k = 0; k < 3; ++k) s += (xyz[3 * std::size_t{b} + k] - xyz[3 * std::size_t{a} + k]) * (xyz[3 * std::size_t{b} + k] - xyz[3 * std::size_t{a} + k]);
     return std::sqrt(s);
   };
-  auto third = [&](id h) { return m.half_edge_origin_[next(next(h))]; };
+  auto third = [&](Id h) { return m.half_edge_origin_[next(next(h))]; };
   std::vector<Segment> found;
   struct Window {
-    id half_edge;       // crossed next; its face is unfolded, on its left
+    Id half_edge;       // crossed next; its face is unfolded, on its left
     Planar from, to;    // its ends in the plane
     Planar right, left; // the wedge from the apex, as directions
     std::size_t crossed;
   };
   std::vector<Window> stack;
   for (std::size_t h = 0; h < m.half_edge_origin_.size(); ++h) {
-    const id t = m.half_edge_twin_[h];
-    if (t == detail::no_id) continue;
+    const Id t = m.half_edge_twin_[h];
+    if (t == no_id) continue;
     // The first crossing, in the edge's own frame: a = origin, b on +x, c above, d below.
-    const id a = m.half_edge_origin_[h], b = m.half_edge_origin_[t], c = third(static_cast<id>(h)), d = third(t);
+    const Id a = m.half_edge_origin_[h], b = m.half_edge_origin_[t], c = third(static_cast<Id>(h)), d = third(t);
     const double ab = length(a, b);
     const Planar pa = {0, 0}, pb = {ab, 0};
     const Planar pd = detail::unfold_right(pa, pb, length(a, d), length(b, d));
@@ -1611,9 +1623,9 @@ std::vector<typename Mesh<Scalar, Index>::Builder::Segment> Mesh<Scalar, Index>:
       const Planar r = detail::cross2(w.right, x) > 0 ? x : w.right;
       const Planar l = detail::cross2(y, w.left) > 0 ? y : w.left;
       if (!(detail::cross2(r, l) > 0)) continue;
-      const id across = m.half_edge_twin_[w.half_edge];
-      if (across == detail::no_id) continue;
-      const id from = m.half_edge_origin_[w.half_edge], to = m.half_edge_origin_[across], z = third(across);
+      const Id across = m.half_edge_twin_[w.half_edge];
+      if (across == no_id) continue;
+      const Id from = m.half_edge_origin_[w.half_edge], to = m.half_edge_origin_[across], z = third(across);
       const Planar pz = detail::unfold_right(w.from, w.to, length(from, z), length(to, z));
       const Planar v = detail::minus(pz, pc);
       if (z != c && detail::cross2(r, v) > 0 && detail::cross2(v, l) > 0) found.push_back({c, z, std::hypot(v.x, v.y)});
@@ -1633,7 +1645,7 @@ std::vector<typename Mesh<Scalar, Index>::Builder::Segment> Mesh<Scalar, Index>:
   std::vector<std::uint64_t> edges;
   edges.reserve(m.half_edge_origin_.size());
   for (std::size_t h = 0; h < m.half_edge_origin_.size(); ++h) {
-    edges.push_back(detail::edge_key(m.half_edge_origin_[h], m.half_edge_origin_[next(static_cast<id>(h))]));
+    edges.push_back(detail::edge_key(m.half_edge_origin_[h], m.half_edge_origin_[next(static_cast<Id>(h))]));
   }
   std::sort(edges.begin(), edges.end());
   std::vector<Segment> out;
@@ -1664,7 +1676,7 @@ Result<Mesh<Scalar, Index>> Mesh<Scalar, Index>::build_from_accessor(
                            " vertices, more than its index type can number (largest index ",
                            detail::index_capacity<Index>(), ")");
   }
-  if (vertex_count >= detail::no_id || index_count >= detail::no_id) {
+  if (vertex_count >= no_id || index_count >= no_id) {
     return detail::failure(Error::too_large, "the mesh has ", vertex_count, " vertices and ",
                            index_count / 3, " faces; at most 2^32-2 vertices and half-edges are supported");
   }
@@ -1773,11 +1785,11 @@ inline bool heap_less(const typename IndexedHeap<Scalar>::Entry& a,
 }
 
 template <class Scalar>
-void IndexedHeap<Scalar>::push_or_decrease(id vertex, Scalar key) {
-  const id slot = slot_[vertex];
+void IndexedHeap<Scalar>::push_or_decrease(Id vertex, Scalar key) {
+  const Id slot = slot_[vertex];
   if (slot == no_id) {
     entries_.push_back(Entry{key, vertex});
-    slot_[vertex] = static_cast<id>(entries_.size() - 1);
+    slot_[vertex] = static_cast<Id>(entries_.size() - 1);
     sift_up(entries_.size() - 1);
   } else if (key < entries_[slot].key) {
     entries_[slot].key = key;
@@ -1832,12 +1844,12 @@ inline Scalar face_mean(Scalar a, Scalar b, Scalar c) {
 
 // Validates a caller's vertex and returns its internal id (the canonical vertex).
 template <class Scalar, class Index>
-Status checked_vertex(const Mesh<Scalar, Index>& mesh, Index vertex, const char* role, id& out) {
+Status checked_vertex(const Mesh<Scalar, Index>& mesh, Index vertex, const char* role, Id& out) {
   if (!mesh.contains(vertex)) {
     return failure(Error::index_out_of_range, role, " vertex ", vertex,
                    " is out of range: the mesh has ", mesh.vertex_count(), " vertices");
   }
-  out = static_cast<id>(mesh.canonical_vertex(vertex));
+  out = static_cast<Id>(mesh.canonical_vertex(vertex));
   return {};
 }
 
@@ -1846,7 +1858,7 @@ Status checked_vertex(const Mesh<Scalar, Index>& mesh, Index vertex, const char*
 template <class Scalar, class Index>
 GeodesicSolver<Scalar, Index>::GeodesicSolver(const Mesh<Scalar, Index>& mesh)
     : mesh_(&mesh),
-      nodes_(mesh.vertex_count(), Node{Scalar(0), detail::no_id, 0u}) {
+      nodes_(mesh.vertex_count(), Node{Scalar(0), no_id, 0u}) {
   heap_.resize(mesh.vertex_count());
   settled_.reserve(mesh.vertex_count());
 }
@@ -1861,16 +1873,16 @@ void GeodesicSolver<Scalar, Index>::next_run() {
 }
 
 template <class Scalar, class Index>
-void GeodesicSolver<Scalar, Index>::run_ids(const detail::id* sources, std::size_t source_count,
-                                            Scalar bound, const detail::id* source_labels) {
+void GeodesicSolver<Scalar, Index>::run_ids(const Id* sources, std::size_t source_count,
+                                            Scalar bound, const Id* source_labels) {
   next_run();
   heap_.clear();
   settled_.clear();
   labelled_ = source_labels != nullptr;
   for (std::size_t i = 0; i < source_count; ++i) {
-    const detail::id s = sources[i];
+    const Id s = sources[i];
     if (reached(nodes_[s])) continue;
-    nodes_[s] = Node{Scalar(0), labelled_ ? source_labels[i] : detail::no_id, run_};
+    nodes_[s] = Node{Scalar(0), labelled_ ? source_labels[i] : no_id, run_};
     heap_.push_or_decrease(s, 0);
   }
   extend(bound);
@@ -1898,10 +1910,10 @@ void GeodesicSolver<Scalar, Index>::settle(Scalar bound) {
     settled.stamp = settled_mark();
     settled_.push_back(top.vertex);
     // What each relaxation from here passes on: the label, or the predecessor.
-    const detail::id link = Labelled ? settled.link : top.vertex;
+    const Id link = Labelled ? settled.link : top.vertex;
     for (const auto* arc = mesh.arcs_begin(top.vertex), *end = mesh.arcs_end(top.vertex); arc != end; ++arc) {
       const Scalar candidate = top.key + arc->length;
-      const detail::id u = arc->to;
+      const Id u = arc->to;
       Node& node = nodes_[u];
       if (reached(node) && !(candidate < node.distance)) {  // settled ones never improve
         if constexpr (Labelled) {
@@ -1924,7 +1936,7 @@ Status GeodesicSolver<Scalar, Index>::run(const Index* sources, std::size_t sour
   if (std::isnan(bound) || bound < 0) {
     return detail::failure(Error::invalid_argument, "the distance bound must be >= 0, got ", bound);
   }
-  std::vector<detail::id> ids(source_count);
+  std::vector<Id> ids(source_count);
   for (std::size_t i = 0; i < source_count; ++i) {
     Status status = detail::checked_vertex(*mesh_, sources[i], "source", ids[i]);
     if (!status) return status;
@@ -1936,15 +1948,15 @@ Status GeodesicSolver<Scalar, Index>::run(const Index* sources, std::size_t sour
 template <class Scalar, class Index>
 Scalar GeodesicSolver<Scalar, Index>::distance(Index vertex) const {
   BILATERAL_MAP_ASSERT(mesh_->contains(vertex));
-  return distance_id(static_cast<detail::id>(mesh_->canonical_vertex(vertex)));
+  return distance_id(static_cast<Id>(mesh_->canonical_vertex(vertex)));
 }
 
 template <class Scalar, class Index>
 std::vector<Index> GeodesicSolver<Scalar, Index>::path_to(Index target) const {
   std::vector<Index> path;
-  detail::id v = static_cast<detail::id>(mesh_->canonical_vertex(target));
+  Id v = static_cast<Id>(mesh_->canonical_vertex(target));
   if (!(distance_id(v) < detail::infinity<Scalar>())) return path;
-  for (; v != detail::no_id; v = predecessor_id(v)) path.push_back(static_cast<Index>(v));
+  for (; v != no_id; v = predecessor_id(v)) path.push_back(static_cast<Index>(v));
   std::reverse(path.begin(), path.end());
   return path;
 }
@@ -1966,7 +1978,7 @@ Result<std::vector<Scalar>> geodesic_distances(const Mesh<Scalar, Index>& mesh,
   Status status = solver.run(sources.data(), sources.size(), bound);
   if (!status) return status;
   std::vector<Scalar> out(mesh.vertex_count());
-  for (std::size_t v = 0; v < out.size(); ++v) out[v] = solver.distance_id(static_cast<detail::id>(v));
+  for (std::size_t v = 0; v < out.size(); ++v) out[v] = solver.distance_id(static_cast<Id>(v));
   detail::copy_to_welded(mesh, out.data());
   return out;
 }
@@ -1974,7 +1986,7 @@ Result<std::vector<Scalar>> geodesic_distances(const Mesh<Scalar, Index>& mesh,
 template <class Scalar, class Index>
 Result<std::vector<Index>> shortest_path(const Mesh<Scalar, Index>& mesh, Index source,
                                          Index target) {
-  detail::id t = 0;
+  Id t = 0;
   Status status = detail::checked_vertex(mesh, target, "target", t);
   if (!status) return status;
   GeodesicSolver<Scalar, Index> solver(mesh);
@@ -2054,10 +2066,10 @@ void store_field(GeodesicSolver<Scalar, Index>& solver, GeodesicFields<Scalar, I
   const Mesh<Scalar, Index>& mesh = solver.mesh();
   const std::size_t nv = fields.vertex_count, nf = fields.face_count;
   Scalar* dist = fields.vertex_distance.data() + i * nv;
-  id* pred = fields.predecessor.data() + i * nv;
+  Id* pred = fields.predecessor.data() + i * nv;
   for (std::size_t v = 0; v < nv; ++v) {
-    dist[v] = solver.distance_id(static_cast<id>(v));
-    pred[v] = solver.predecessor_id(static_cast<id>(v));
+    dist[v] = solver.distance_id(static_cast<Id>(v));
+    pred[v] = solver.predecessor_id(static_cast<Id>(v));
   }
   copy_to_welded(mesh, dist);
   copy_to_welded(mesh, pred);
@@ -2082,7 +2094,7 @@ GeodesicFields<Scalar, Index> empty_fields(const Mesh<Scalar, Index>& mesh, std:
 template <class Scalar, class Index>
 Status check_field_memory(const Mesh<Scalar, Index>& mesh, std::size_t count) {
   const double bytes = static_cast<double>(count) *
-                       (static_cast<double>(mesh.vertex_count()) * (sizeof(Scalar) + sizeof(id)) +
+                       (static_cast<double>(mesh.vertex_count()) * (sizeof(Scalar) + sizeof(Id)) +
                         static_cast<double>(mesh.face_count()) * sizeof(Scalar));
   if (bytes > static_cast<double>(std::numeric_limits<std::size_t>::max()) / 2) {
     return failure(Error::too_large, count, " distance fields on ", mesh.vertex_count(),
@@ -2105,10 +2117,10 @@ Scalar GeodesicFields<Scalar, Index>::largest_distance() const {
 template <class Scalar, class Index>
 std::vector<Index> GeodesicFields<Scalar, Index>::path(std::size_t i, Index target) const {
   std::vector<Index> out;
-  detail::id v = static_cast<detail::id>(target);
+  Id v = static_cast<Id>(target);
   if (!(distances(i)[v] < detail::infinity<Scalar>())) return out;
-  const detail::id* pred = predecessor.data() + i * vertex_count;
-  for (; v != detail::no_id; v = pred[v]) out.push_back(static_cast<Index>(v));
+  const Id* pred = predecessor.data() + i * vertex_count;
+  for (; v != no_id; v = pred[v]) out.push_back(static_cast<Index>(v));
   std::reverse(out.begin(), out.end());
   return out;
 }
@@ -2121,7 +2133,7 @@ Result<GeodesicFields<Scalar, Index>> geodesic_fields(const Mesh<Scalar, Index>&
   Status status = detail::check_field_memory(mesh, points.size());
   if (!status) return status;
   auto fields = detail::empty_fields(mesh, points.size());
-  std::vector<detail::id> ids(points.size());
+  std::vector<Id> ids(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     status = detail::checked_vertex(mesh, points[i], ("point " + std::to_string(i) + ":").c_str(), ids[i]);
     if (!status) return status;
@@ -2142,20 +2154,20 @@ Result<GeodesicFields<Scalar, Index>> farthest_point_fields(const Mesh<Scalar, I
                                                             std::size_t count,
                                                             const SamplingOptions& options) {
   if (count == 0) return detail::failure(Error::invalid_argument, "asked for 0 samples");
-  detail::id seed = 0;
+  Id seed = 0;
   if (options.seed >= 0) {
     if (static_cast<unsigned long long>(options.seed) >= mesh.vertex_count()) {
       return detail::failure(Error::index_out_of_range, "seed vertex ", options.seed,
                              " is out of range: the mesh has ", mesh.vertex_count(), " vertices");
     }
-    seed = static_cast<detail::id>(mesh.canonical_vertex(static_cast<Index>(options.seed)));
+    seed = static_cast<Id>(mesh.canonical_vertex(static_cast<Index>(options.seed)));
     if (mesh.faces_begin(seed) == mesh.faces_end(seed)) {
       return detail::failure(Error::invalid_argument, "seed vertex ", options.seed, " is in no face");
     }
   } else {
     // The lowest vertex of the faces of the component with the most area.
     std::vector<double> area(mesh.component_count(), 0.0);
-    std::vector<detail::id> lowest(mesh.component_count(), detail::no_id);
+    std::vector<Id> lowest(mesh.component_count(), no_id);
     for (std::size_t f = 0; f < mesh.face_count(); ++f) {
       const std::size_t c = mesh.face_component(f);
       area[c] += static_cast<double>(mesh.face_area(f));
@@ -2169,7 +2181,7 @@ Result<GeodesicFields<Scalar, Index>> farthest_point_fields(const Mesh<Scalar, I
   auto fields = detail::empty_fields(mesh, count);
   GeodesicSolver<Scalar, Index> solver(mesh);
   std::vector<Scalar> nearest(mesh.vertex_count(), detail::infinity<Scalar>());
-  detail::id sample = seed;
+  Id sample = seed;
   for (std::size_t i = 0; i < count; ++i) {
     if (options.batch.progress && !options.batch.progress(i, count)) {
       return detail::failure(Error::cancelled, "cancelled by the progress callback");
@@ -2180,8 +2192,8 @@ Result<GeodesicFields<Scalar, Index>> farthest_point_fields(const Mesh<Scalar, I
     // Next: the vertex of the seed's component farthest from every sample so far.
     const Scalar* dist = fields.distances(i);
     Scalar farthest = -1;
-    detail::id next = detail::no_id;
-    for (const detail::id v : solver.settled()) {
+    Id next = no_id;
+    for (const Id v : solver.settled()) {
       nearest[v] = std::min(nearest[v], dist[v]);
       if (nearest[v] > farthest || (nearest[v] == farthest && v < next)) {
         farthest = nearest[v];
@@ -2205,7 +2217,7 @@ Result<GeodesicFields<Scalar, Index>> farthest_point_fields(const Mesh<Scalar, I
 
 namespace detail {
 
-inline Status check_descriptor_options(const DescriptorOptions& options) {
+inline Status check_map_options(const MapOptions& options) {
   if (options.bins == 0 || options.bins > (1u << 20)) {
     return failure(Error::invalid_argument, "bins must be between 1 and 1048576, got ", options.bins);
   }
@@ -2243,7 +2255,7 @@ Status check_face_property(const Mesh<Scalar, Index>& mesh, const std::vector<Sc
 
 // Oriented maps tell left from right by the surface's normals, which a seam contradicts.
 template <class Scalar, class Index>
-Status check_orientable(const Mesh<Scalar, Index>& mesh, const DescriptorOptions& options) {
+Status check_orientable(const Mesh<Scalar, Index>& mesh, const MapOptions& options) {
   if (options.sides == 2 && mesh.report().orientation_seams > 0) {
     return failure(Error::non_orientable, "sides = 2 needs an orientable surface: the mesh has ",
                    mesh.report().orientation_seams, " orientation seams (NonOrientablePolicy::seam); use sides = 1");
@@ -2253,24 +2265,24 @@ Status check_orientable(const Mesh<Scalar, Index>& mesh, const DescriptorOptions
 
 // The vertices of the path from q back to source i in i's shortest-path tree.
 template <class Scalar, class Index>
-void path_from_tree(const GeodesicFields<Scalar, Index>& fields, std::size_t i, id q, std::vector<id>& path) {
+void path_from_tree(const GeodesicFields<Scalar, Index>& fields, std::size_t i, Id q, std::vector<Id>& path) {
   path.clear();
-  const id* pred = fields.predecessor.data() + i * fields.vertex_count;
-  for (id v = q; v != no_id; v = pred[v]) path.push_back(v);
+  const Id* pred = fields.predecessor.data() + i * fields.vertex_count;
+  for (Id v = q; v != no_id; v = pred[v]) path.push_back(v);
 }
 
 // True when (i, j) and (j, i) search around the same path (p's tree and q's tree agree),
 // so one search serves both directions.
 template <class Scalar, class Index>
-bool same_path(const GeodesicFields<Scalar, Index>& fields, std::size_t i, std::size_t j, std::vector<id>& path_ij,
-               std::vector<id>& path_ji) {
-  path_from_tree(fields, i, static_cast<id>(fields.sources[j]), path_ij);
-  path_from_tree(fields, j, static_cast<id>(fields.sources[i]), path_ji);
+bool same_path(const GeodesicFields<Scalar, Index>& fields, std::size_t i, std::size_t j, std::vector<Id>& path_ij,
+               std::vector<Id>& path_ji) {
+  path_from_tree(fields, i, static_cast<Id>(fields.sources[j]), path_ij);
+  path_from_tree(fields, j, static_cast<Id>(fields.sources[i]), path_ji);
   return path_ij.size() == path_ji.size() && std::equal(path_ij.begin(), path_ij.end(), path_ji.rbegin());
 }
 
 // Whether the map of an ordered pair is defined, from p, q and delta = d_p(q).
-inline MapState pair_state(id p, id q, double delta) {
+inline MapState pair_state(Id p, Id q, double delta) {
   if (p == q) return MapState::same_point;
   if (!(delta < infinity<double>())) return MapState::unreachable;
   if (!(delta > 0)) return MapState::same_point;
@@ -2289,7 +2301,7 @@ std::size_t bin_of(Scalar d, Scalar delta, std::size_t bins) {
 // first point.
 template <class Scalar>
 struct RoiTest {
-  RoiTest(Scalar pair_delta, const DescriptorOptions& options)
+  RoiTest(Scalar pair_delta, const MapOptions& options)
       : delta(pair_delta), width(static_cast<Scalar>(options.theta) * pair_delta), tau(static_cast<Scalar>(options.tau)),
         fuzzy(options.region == Region::fuzzy), along(options.bins), sides(options.sides), across(options.across) {}
   bool accepts(Scalar dp, Scalar dq, Scalar to_path) const {
@@ -2334,12 +2346,12 @@ inline Vec3 cross(const Vec3& a, const Vec3& b) {
 }
 
 template <class Scalar, class Index>
-Vec3 point_of(const Mesh<Scalar, Index>& mesh, id v) {
+Vec3 point_of(const Mesh<Scalar, Index>& mesh, Id v) {
   const auto x = mesh.position(static_cast<Index>(v));
   return {static_cast<double>(x[0]), static_cast<double>(x[1]), static_cast<double>(x[2])};
 }
 
-// The sides of a directed path (DescriptorOptions::sides = 2; conventions in section 7):
+// The sides of a directed path (MapOptions::sides = 2; conventions in section 7):
 // per path vertex u_i its position and the direction n(u_i) x t_i that points to the left.
 struct PathSides {
   std::vector<Vec3> origin, left;
@@ -2347,7 +2359,7 @@ struct PathSides {
   // `path` runs from the target back to the source, as path_from_tree gives it: u_i is
   // path[k - i].
   template <class Scalar, class Index>
-  void prepare(const Mesh<Scalar, Index>& mesh, const std::vector<id>& path) {
+  void prepare(const Mesh<Scalar, Index>& mesh, const std::vector<Id>& path) {
     const std::size_t k = path.size() - 1;
     origin.resize(path.size());
     left.resize(path.size());
@@ -2365,8 +2377,8 @@ struct PathSides {
   // distances d[0..2] from the path.
   // The choices are arithmetic, not branches: which way they go is a coin toss per face.
   template <class Scalar, class Index>
-  std::size_t side(const Mesh<Scalar, Index>& mesh, const GeodesicSolver<Scalar, Index>& solver, id f, const Scalar* d) const {
-    const id l[3] = {solver.label_id(mesh.corner(f, 0)), solver.label_id(mesh.corner(f, 1)), solver.label_id(mesh.corner(f, 2))};
+  std::size_t side(const Mesh<Scalar, Index>& mesh, const GeodesicSolver<Scalar, Index>& solver, Id f, const Scalar* d) const {
+    const Id l[3] = {solver.label_id(mesh.corner(f, 0)), solver.label_id(mesh.corner(f, 1)), solver.label_id(mesh.corner(f, 2))};
     auto before = [&](std::size_t a, std::size_t b) { return (d[a] < d[b]) | ((d[a] == d[b]) & (l[a] < l[b])); };
     const std::size_t first = static_cast<std::size_t>(before(1, 0));
     const std::size_t reference = first + (2 - first) * static_cast<std::size_t>(before(2, first));
@@ -2384,7 +2396,7 @@ template <class Scalar, class Index>
 struct PairWorkspace {
   explicit PairWorkspace(const Mesh<Scalar, Index>& mesh) : solver(mesh) {}
   GeodesicSolver<Scalar, Index> solver;
-  std::vector<id> path, reverse_path, labels, faces, candidates;
+  std::vector<Id> path, reverse_path, labels, faces, candidates;
   PathSides sides;
 };
 
@@ -2392,11 +2404,11 @@ struct PairWorkspace {
 // One sequential sweep, and no branch per face: a branch mispredicts along the ragged edge
 // of a region (measured 1.18x on the fuzzy maps).
 template <class Keep>
-std::size_t select_faces(std::size_t face_count, std::vector<id>& out, Keep&& keep) {
+std::size_t select_faces(std::size_t face_count, std::vector<Id>& out, Keep&& keep) {
   out.resize(face_count);
   std::size_t count = 0;
   for (std::size_t f = 0; f < face_count; ++f) {
-    out[count] = static_cast<id>(f);
+    out[count] = static_cast<Id>(f);
     count += static_cast<std::size_t>(keep(f));
   }
   return count;
@@ -2415,7 +2427,7 @@ std::size_t select_faces(std::size_t face_count, std::vector<id>& out, Keep&& ke
 // out of order (measured 1.8x).
 template <class Scalar, class Index, class Visit>
 void fuzzy_region_faces(const GeodesicFields<Scalar, Index>& fields, std::size_t i, std::size_t j,
-                        const DescriptorOptions& options, Scalar delta, PairWorkspace<Scalar, Index>& work, Visit&& visit) {
+                        const MapOptions& options, Scalar delta, PairWorkspace<Scalar, Index>& work, Visit&& visit) {
   const Scalar* dp = fields.face_distances(i);
   const Scalar* dq = fields.face_distances(j);
   const Scalar sum_bound = (Scalar(1) + static_cast<Scalar>(options.tau)) * delta * (Scalar(1) + Scalar(1e-6));
@@ -2431,22 +2443,22 @@ void fuzzy_region_faces(const GeodesicFields<Scalar, Index>& fields, std::size_t
 // the search labels every vertex with its nearest path vertex (PathSides).
 template <class Scalar, class Index, class Visit>
 void path_region_faces(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields, std::size_t i,
-                       std::size_t j, const DescriptorOptions& options, Scalar delta, PairWorkspace<Scalar, Index>& work,
+                       std::size_t j, const MapOptions& options, Scalar delta, PairWorkspace<Scalar, Index>& work,
                        Visit&& visit) {
   const Scalar* dp = fields.face_distances(i);
   const Scalar* dq = fields.face_distances(j);
   GeodesicSolver<Scalar, Index>& solver = work.solver;
-  path_from_tree(fields, i, static_cast<id>(fields.sources[j]), work.path);
+  path_from_tree(fields, i, static_cast<Id>(fields.sources[j]), work.path);
   const Scalar width = static_cast<Scalar>(options.theta) * delta;
   const bool oriented = options.sides == 2;
   if (oriented) {
     const std::size_t k = work.path.size() - 1;  // path[m] is u_{k - m}
     work.labels.resize(work.path.size());
-    for (std::size_t m = 0; m <= k; ++m) work.labels[m] = static_cast<id>(k - m);
+    for (std::size_t m = 0; m <= k; ++m) work.labels[m] = static_cast<Id>(k - m);
     work.sides.prepare(mesh, work.path);
   }
   solver.run_ids(work.path.data(), work.path.size(), width, oriented ? work.labels.data() : nullptr);
-  auto emit = [&](id f, const Scalar* d) {
+  auto emit = [&](Id f, const Scalar* d) {
     visit(f, face_mean(d[0], d[1], d[2]), oriented ? work.sides.side(mesh, solver, f, d) : std::size_t{0});
   };
   // Faces whose corners are all settled are final now; the others wait in `candidates`.
@@ -2456,16 +2468,16 @@ void path_region_faces(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Sca
   // matter exact, so the search bound never changes the result.
   // The faces are swept in storage order, filter (Figure 6 b) first: sequential reads of d_p
   // and d_q cost less than walking the stars of the settled vertices (measured 1.35x).
-  std::vector<id>& faces = work.faces;
+  std::vector<Id>& faces = work.faces;
   const std::size_t count = select_faces(fields.face_count, faces, [&](std::size_t f) {
     return (dp[f] <= delta) & (dq[f] <= delta);
   });
-  std::vector<id>& candidates = work.candidates;
+  std::vector<Id>& candidates = work.candidates;
   candidates.clear();
   Scalar reach = width;
   for (std::size_t n = 0; n < count; ++n) {
-    const id f = faces[n];
-    const id c0 = mesh.corner(f, 0), c1 = mesh.corner(f, 1), c2 = mesh.corner(f, 2);
+    const Id f = faces[n];
+    const Id c0 = mesh.corner(f, 0), c1 = mesh.corner(f, 1), c2 = mesh.corner(f, 2);
     if (!solver.is_settled(c0) && !solver.is_settled(c1) && !solver.is_settled(c2)) continue;
     const Scalar d0 = solver.distance_id(c0), d1 = solver.distance_id(c1), d2 = solver.distance_id(c2);
     const Scalar mean = face_mean(d0, d1, d2);
@@ -2480,20 +2492,20 @@ void path_region_faces(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Sca
     }
     candidates.push_back(f);
     for (int k = 0; k < 3; ++k) {
-      const id c = mesh.corner(f, k);
+      const Id c = mesh.corner(f, k);
       if (solver.is_settled(c)) continue;
       Scalar need = Scalar(3) * width - known - (unsettled - Scalar(1)) * width;
       // The face's two edges at corner k: half-edges 3f+k (k -> k+1) and 3f+k-1 (k-1 -> k).
-      const id out = static_cast<id>(3 * std::size_t{f} + static_cast<std::size_t>(k));
-      const id in = static_cast<id>(3 * std::size_t{f} + static_cast<std::size_t>((k + 2) % 3));
-      const id after = mesh.corner(f, (k + 1) % 3), before = mesh.corner(f, (k + 2) % 3);
+      const Id out = static_cast<Id>(3 * std::size_t{f} + static_cast<std::size_t>(k));
+      const Id in = static_cast<Id>(3 * std::size_t{f} + static_cast<std::size_t>((k + 2) % 3));
+      const Id after = mesh.corner(f, (k + 1) % 3), before = mesh.corner(f, (k + 2) % 3);
       if (solver.is_settled(after)) need = std::min(need, solver.distance_id(after) + mesh.edge_length(mesh.edge_of(out)));
       if (solver.is_settled(before)) need = std::min(need, solver.distance_id(before) + mesh.edge_length(mesh.edge_of(in)));
       reach = std::max(reach, need);
     }
   }
   if (reach > width) solver.extend(reach);
-  for (const id f : candidates) {
+  for (const Id f : candidates) {
     const Scalar d[3] = {solver.distance_id(mesh.corner(f, 0)), solver.distance_id(mesh.corner(f, 1)), solver.distance_id(mesh.corner(f, 2))};
     if (face_mean(d[0], d[1], d[2]) <= width) emit(f, d);
   }
@@ -2501,7 +2513,7 @@ void path_region_faces(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Sca
 
 template <class Scalar, class Index, class Visit>
 void for_each_region_face(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields, std::size_t i,
-                          std::size_t j, const DescriptorOptions& options, Scalar delta, PairWorkspace<Scalar, Index>& work,
+                          std::size_t j, const MapOptions& options, Scalar delta, PairWorkspace<Scalar, Index>& work,
                           Visit&& visit) {
   if (options.region == Region::fuzzy) {
     fuzzy_region_faces(fields, i, j, options, delta, work, visit);
@@ -2515,13 +2527,13 @@ void for_each_region_face(const Mesh<Scalar, Index>& mesh, const GeodesicFields<
 // shared search serves (j, i) with its sides swapped: its path runs the other way.
 template <class Scalar, class Index>
 void bilateral_histograms(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields,
-                          std::size_t i, std::size_t j, const DescriptorOptions& options,
+                          std::size_t i, std::size_t j, const MapOptions& options,
                           const std::vector<Scalar>& property, PairWorkspace<Scalar, Index>& work,
                           Scalar* out_ij, MapState& state_ij, Scalar* out_ji, MapState* state_ji) {
   const std::size_t size = options.size();
   const Scalar* di = fields.face_distances(i);
   const Scalar* dj = fields.face_distances(j);
-  const id p = static_cast<id>(fields.sources[i]), q = static_cast<id>(fields.sources[j]);
+  const Id p = static_cast<Id>(fields.sources[i]), q = static_cast<Id>(fields.sources[j]);
   const Scalar delta_ij = fields.distances(i)[q], delta_ji = fields.distances(j)[p];
   const RoiTest<Scalar> test_ij(delta_ij, options), test_ji(delta_ji, options);
   std::fill(out_ij, out_ij + size, Scalar(0));
@@ -2533,7 +2545,7 @@ void bilateral_histograms(const Mesh<Scalar, Index>& mesh, const GeodesicFields<
   const std::size_t flip = options.sides - 1;  // 1 - side swaps the sides; 0 - 0 keeps the one side
   if (state_ij == MapState::defined) {
     for_each_region_face(mesh, fields, i, j, options, shared ? std::max(delta_ij, delta_ji) : delta_ij, work,
-                         [&](id f, Scalar to_path, std::size_t side) {
+                         [&](Id f, Scalar to_path, std::size_t side) {
                            // The test is symmetric in p and q: with equal deltas one answer serves both.
                            const bool in_ij = test_ij.accepts(di[f], dj[f], to_path);
                            const bool in_ji = shared && (delta_ij == delta_ji ? in_ij : test_ji.accepts(dj[f], di[f], to_path));
@@ -2544,7 +2556,7 @@ void bilateral_histograms(const Mesh<Scalar, Index>& mesh, const GeodesicFields<
   state_ij = normalize(out_ij, size, state_ij);
   if (out_ji == nullptr) return;
   if (!shared && reverse == MapState::defined) {
-    for_each_region_face(mesh, fields, j, i, options, delta_ji, work, [&](id f, Scalar to_path, std::size_t side) {
+    for_each_region_face(mesh, fields, j, i, options, delta_ji, work, [&](Id f, Scalar to_path, std::size_t side) {
       if (test_ji.accepts(dj[f], di[f], to_path)) out_ji[test_ji.bin(dj[f], di[f], to_path, side)] += property[f];
     });
   }
@@ -2554,7 +2566,7 @@ void bilateral_histograms(const Mesh<Scalar, Index>& mesh, const GeodesicFields<
 template <class Scalar, class Index>
 Result<GeodesicFields<Scalar, Index>> pair_fields(const Mesh<Scalar, Index>& mesh, Index p,
                                                   Index q) {
-  id checked = 0;
+  Id checked = 0;
   Status status = checked_vertex(mesh, p, "p", checked);
   if (status) status = checked_vertex(mesh, q, "q", checked);
   if (!status) return status;
@@ -2599,17 +2611,17 @@ Result<std::vector<Scalar>> face_property_from_vertices(const Mesh<Scalar, Index
 }
 
 template <class Scalar, class Index>
-Result<Descriptor<Scalar>> bilateral_map(const Mesh<Scalar, Index>& mesh, Index p, Index q,
-                                         const DescriptorOptions& options,
+Result<Map<Scalar>> pair_map(const Mesh<Scalar, Index>& mesh, Index p, Index q,
+                                         const MapOptions& options,
                                          const std::vector<Scalar>* face_property) {
-  Status status = detail::check_descriptor_options(options);
+  Status status = detail::check_map_options(options);
   if (status) status = detail::check_orientable(mesh, options);
   if (status) status = detail::check_face_property(mesh, face_property);
   if (!status) return status;
   auto fields = detail::pair_fields(mesh, p, q);
   if (!fields) return fields.status();
   detail::PairWorkspace<Scalar, Index> work(mesh);
-  Descriptor<Scalar> out;
+  Map<Scalar> out;
   out.bins.resize(options.size());
   detail::bilateral_histograms(mesh, *fields, 0, 1, options,
                                face_property ? *face_property : mesh.face_areas(), work,
@@ -2618,10 +2630,10 @@ Result<Descriptor<Scalar>> bilateral_map(const Mesh<Scalar, Index>& mesh, Index 
 }
 
 template <class Scalar, class Index>
-Result<RegionOfInterest<Scalar, Index>> bilateral_region(const Mesh<Scalar, Index>& mesh,
+Result<RegionOfInterest<Scalar, Index>> pair_region(const Mesh<Scalar, Index>& mesh,
                                                          Index p, Index q,
-                                                         const DescriptorOptions& options) {
-  Status status = detail::check_descriptor_options(options);
+                                                         const MapOptions& options) {
+  Status status = detail::check_map_options(options);
   if (status) status = detail::check_orientable(mesh, options);
   if (!status) return status;
   auto fields = detail::pair_fields(mesh, p, q);
@@ -2631,12 +2643,12 @@ Result<RegionOfInterest<Scalar, Index>> bilateral_region(const Mesh<Scalar, Inde
   roi.delta = fields->distances(0)[static_cast<std::size_t>(fields->sources[1])];
   const Scalar* dp = fields->face_distances(0);
   const Scalar* dq = fields->face_distances(1);
-  roi.state = detail::pair_state(static_cast<detail::id>(fields->sources[0]), static_cast<detail::id>(fields->sources[1]),
+  roi.state = detail::pair_state(static_cast<Id>(fields->sources[0]), static_cast<Id>(fields->sources[1]),
                                  static_cast<double>(roi.delta));
   const detail::RoiTest<Scalar> test(roi.delta, options);
   if (roi.state == MapState::defined) {
     detail::for_each_region_face(mesh, *fields, 0, 1, options, roi.delta, work,
-                                 [&](detail::id f, Scalar to_path, std::size_t side) {
+                                 [&](Id f, Scalar to_path, std::size_t side) {
                                    if (!test.accepts(dp[f], dq[f], to_path)) return;
                                    roi.faces.push_back(f);
                                    roi.face_bins.push_back(static_cast<std::uint32_t>(test.bin(dp[f], dq[f], to_path, side)));
@@ -2652,10 +2664,10 @@ Result<RegionOfInterest<Scalar, Index>> bilateral_region(const Mesh<Scalar, Inde
 template <class Scalar, class Index>
 Result<MapSet<Scalar, Index>> bilateral_maps(const Mesh<Scalar, Index>& mesh,
                                              const GeodesicFields<Scalar, Index>& fields,
-                                             const DescriptorOptions& options,
+                                             const MapOptions& options,
                                              const BatchOptions& batch,
                                              const std::vector<Scalar>* face_property) {
-  Status status = detail::check_descriptor_options(options);
+  Status status = detail::check_map_options(options);
   if (status) status = detail::check_orientable(mesh, options);
   if (status) status = detail::check_face_property(mesh, face_property);
   if (!status) return status;
@@ -2696,9 +2708,10 @@ Result<MapSet<Scalar, Index>> bilateral_maps(const Mesh<Scalar, Index>& mesh,
 template <class Scalar, class Index>
 Result<MapSet<Scalar, Index>> geodesic_maps(const Mesh<Scalar, Index>& mesh,
                                             const GeodesicFields<Scalar, Index>& fields,
-                                            double scale, std::size_t bins,
-                                            Scalar radius_reference,
+                                            const GeodesicMapOptions& options,
                                             const std::vector<Scalar>* face_property) {
+  const double scale = options.scale;
+  const std::size_t bins = options.bins;
   if (!(scale > 0) || !std::isfinite(scale)) {
     return detail::failure(Error::invalid_argument, "scale must be finite and > 0, got ", scale);
   }
@@ -2707,10 +2720,12 @@ Result<MapSet<Scalar, Index>> geodesic_maps(const Mesh<Scalar, Index>& mesh,
   }
   Status status = detail::check_face_property(mesh, face_property);
   if (!status) return status;
-  if (!(radius_reference >= 0) || !std::isfinite(radius_reference)) {
-    return detail::failure(Error::invalid_argument, "radius_reference must be finite and >= 0");
+  if (!(options.radius_reference >= 0) || !std::isfinite(options.radius_reference)) {
+    return detail::failure(Error::invalid_argument, "radius_reference must be finite and >= 0, got ",
+                           options.radius_reference);
   }
-  const Scalar reference = radius_reference > 0 ? radius_reference : fields.largest_distance();
+  const Scalar reference = options.radius_reference > 0 ? static_cast<Scalar>(options.radius_reference)
+                                                        : fields.largest_distance();
   const Scalar radius = static_cast<Scalar>(scale) * reference;
   const std::vector<Scalar>& property = face_property ? *face_property : mesh.face_areas();
   MapSet<Scalar, Index> maps;
@@ -2760,7 +2775,7 @@ Status check_comparable(const MapSet<Scalar, Index>& a, const MapSet<Scalar, Ind
 
 // The key is the mass of the first half of the bins: |key(x) - key(y)| <= |x - y|_1.
 template <class Scalar>
-Scalar NearestDescriptor<Scalar>::key_of(const Scalar* descriptor) const {
+Scalar NearestMap<Scalar>::key_of(const Scalar* descriptor) const {
   Scalar key = 0;
   for (std::size_t k = 0; k < bins_ / 2; ++k) key += descriptor[k];
   return key;
@@ -2768,7 +2783,7 @@ Scalar NearestDescriptor<Scalar>::key_of(const Scalar* descriptor) const {
 
 // The sums of 8 consecutive runs of bins: the sum of their gaps is <= |x - y|_1.
 template <class Scalar>
-std::array<Scalar, NearestDescriptor<Scalar>::blocks> NearestDescriptor<Scalar>::block_sums(const Scalar* descriptor) const {
+std::array<Scalar, NearestMap<Scalar>::blocks> NearestMap<Scalar>::block_sums(const Scalar* descriptor) const {
   std::array<Scalar, blocks> sums{};
   for (std::size_t k = 0; k < bins_; ++k) sums[k * blocks / bins_] += descriptor[k];
   return sums;
@@ -2776,28 +2791,28 @@ std::array<Scalar, NearestDescriptor<Scalar>::blocks> NearestDescriptor<Scalar>:
 
 template <class Scalar>
 template <class Index>
-NearestDescriptor<Scalar>::NearestDescriptor(const MapSet<Scalar, Index>& set) : bins_(set.bins) {
+NearestMap<Scalar>::NearestMap(const MapSet<Scalar, Index>& set) : bins_(set.bins) {
   std::vector<std::pair<Scalar, std::size_t>> keyed;
-  for (std::size_t k = 0; k < set.descriptor_count(); ++k) {
-    if (set.states[k] == MapState::defined) keyed.push_back({key_of(set.descriptor(k)), k});
+  for (std::size_t k = 0; k < set.map_count(); ++k) {
+    if (set.states[k] == MapState::defined) keyed.push_back({key_of(set.map(k)), k});
   }
   std::sort(keyed.begin(), keyed.end());
   values_.resize(keyed.size() * bins_);
-  row_of_id_.assign(set.descriptor_count(), static_cast<std::size_t>(-1));
+  row_of_id_.assign(set.map_count(), static_cast<std::size_t>(-1));
   for (std::size_t r = 0; r < keyed.size(); ++r) {
     keys_.push_back(keyed[r].first);
     ids_.push_back(keyed[r].second);
     row_of_id_[keyed[r].second] = r;
     Scalar mass = 0;
-    for (std::size_t k = 0; k < bins_; ++k) mass += std::abs(set.descriptor(keyed[r].second)[k]);
+    for (std::size_t k = 0; k < bins_; ++k) mass += std::abs(set.map(keyed[r].second)[k]);
     largest_mass_ = std::max(largest_mass_, mass);
-    block_sums_.push_back(block_sums(set.descriptor(keyed[r].second)));
-    std::copy(set.descriptor(keyed[r].second), set.descriptor(keyed[r].second) + bins_, values_.begin() + static_cast<std::ptrdiff_t>(r * bins_));
+    block_sums_.push_back(block_sums(set.map(keyed[r].second)));
+    std::copy(set.map(keyed[r].second), set.map(keyed[r].second) + bins_, values_.begin() + static_cast<std::ptrdiff_t>(r * bins_));
   }
 }
 
 template <class Scalar>
-std::pair<std::size_t, Scalar> NearestDescriptor<Scalar>::nearest(const Scalar* query, std::size_t hint) const {
+std::pair<std::size_t, Scalar> NearestMap<Scalar>::nearest(const Scalar* query, std::size_t hint) const {
   std::size_t best_id = static_cast<std::size_t>(-1);
   Scalar best = detail::infinity<Scalar>();
   if (ids_.empty()) return {best_id, best};
@@ -2860,13 +2875,13 @@ Result<std::vector<Match<Scalar, Index>>> vote_correspondence(const MapSet<Scala
                                                               const BatchOptions& batch) {
   Status status = detail::check_comparable(a, b, true);
   if (!status) return status;
-  const NearestDescriptor<Scalar> index(b);
+  const NearestMap<Scalar> index(b);
   const std::size_t na = a.points.size(), nb = b.points.size();
-  std::vector<std::size_t> nearest(a.descriptor_count(), static_cast<std::size_t>(-1));
+  std::vector<std::size_t> nearest(a.map_count(), static_cast<std::size_t>(-1));
   // The nearest-map search is the hot loop; rows of A are independent.
   status = detail::parallel_for(na, batch, [&](unsigned, std::size_t i) {
     for (std::size_t k = i * (na - 1); k < (i + 1) * (na - 1); ++k) {
-      if (a.states[k] == MapState::defined) nearest[k] = index.nearest(a.descriptor(k)).first;
+      if (a.states[k] == MapState::defined) nearest[k] = index.nearest(a.map(k)).first;
     }
   });
   if (!status) return status;
@@ -2913,11 +2928,11 @@ Result<std::vector<Match<Scalar, Index>>> nearest_correspondence(const MapSet<Sc
                                                                  const MapSet<Scalar, Index>& b) {
   Status status = detail::check_comparable(a, b, false);
   if (!status) return status;
-  const NearestDescriptor<Scalar> index(b);
+  const NearestMap<Scalar> index(b);
   std::vector<Match<Scalar, Index>> matches;
-  for (std::size_t i = 0; i < a.descriptor_count(); ++i) {
+  for (std::size_t i = 0; i < a.map_count(); ++i) {
     if (a.states[i] != MapState::defined) continue;
-    const auto [r, d] = index.nearest(a.descriptor(i));
+    const auto [r, d] = index.nearest(a.map(i));
     if (r == static_cast<std::size_t>(-1)) continue;
     matches.push_back({a.points[i], b.points[r], 0, d, i, r});
   }
@@ -2932,7 +2947,7 @@ Result<std::vector<Match<Scalar, Index>>> nearest_correspondence(const MapSet<Sc
 template <class Scalar, class Index>
 Result<MapSet<Scalar, Index>> retrieval_signature(const Mesh<Scalar, Index>& mesh,
                                                   std::size_t points,
-                                                  const DescriptorOptions& options,
+                                                  const MapOptions& options,
                                                   const BatchOptions& batch) {
   SamplingOptions sampling;
   sampling.batch = batch;
@@ -2952,16 +2967,16 @@ template <class Scalar, class Index>
 Scalar set_distance_matrix(const MapSet<Scalar, Index>& f1, const MapSet<Scalar, Index>& f2) {
   const std::size_t bins = f1.bins;
   std::vector<const Scalar*> columns;
-  for (std::size_t k = 0; k < f2.descriptor_count(); ++k) {
-    if (f2.states[k] == MapState::defined) columns.push_back(f2.descriptor(k));
+  for (std::size_t k = 0; k < f2.map_count(); ++k) {
+    if (f2.states[k] == MapState::defined) columns.push_back(f2.map(k));
   }
   std::vector<Scalar> column_nearest(columns.size(), infinity<Scalar>());
   Scalar rows = 0;
   bool any_row = false;
-  for (std::size_t k = 0; k < f1.descriptor_count(); ++k) {
+  for (std::size_t k = 0; k < f1.map_count(); ++k) {
     if (f1.states[k] != MapState::defined) continue;
     any_row = true;
-    const Scalar* x = f1.descriptor(k);
+    const Scalar* x = f1.map(k);
     Scalar nearest = infinity<Scalar>();
     for (std::size_t c = 0; c < columns.size(); ++c) {
       Scalar d = 0;
@@ -3032,7 +3047,7 @@ MapSet<Scalar, Index> signature_summary(const MapSet<Scalar, Index>& set) {
   summary.points.assign(set.points.begin(), set.points.begin() + static_cast<std::ptrdiff_t>(m));
   auto take = [&](std::size_t k) {
     summary.states.push_back(set.states[k]);
-    summary.values.insert(summary.values.end(), set.descriptor(k), set.descriptor(k) + set.bins);
+    summary.values.insert(summary.values.end(), set.map(k), set.map(k) + set.bins);
   };
   for (std::size_t i = 0; i < m; ++i) {
     if (!set.pairwise) take(i);
@@ -3107,7 +3122,7 @@ template <class Scalar, class Index>
 Status Collection<Scalar, Index>::add(MapSet<Scalar, Index> signature, std::string name, const BatchOptions& batch) {
   Status status = detail::check_ranking(ranking_);
   if (!status) return status;
-  const DescriptorOptions& layout = recipe_.descriptor;
+  const MapOptions& layout = recipe_.maps;
   if (signature.bins != layout.size() || signature.sides != layout.sides || signature.across != layout.across) {
     return detail::failure(Error::invalid_argument, "signature '", name, "' does not have the collection's layout (",
                            layout.bins, " x ", layout.sides, " x ", layout.across, " bins along x sides x across): it has ",
@@ -3170,9 +3185,9 @@ Result<std::vector<Ranked<Scalar>>> rank_collection(
   // The query's layout is the recipe: rank_collection only ranks.
   SignatureRecipe recipe;
   recipe.points = query.points.size();
-  recipe.descriptor.sides = query.sides;
-  recipe.descriptor.across = query.across;
-  recipe.descriptor.bins = query.bins / (query.sides * query.across);
+  recipe.maps.sides = query.sides;
+  recipe.maps.across = query.across;
+  recipe.maps.bins = query.bins / (query.sides * query.across);
   Collection<Scalar, Index> held(recipe, ranking);
   for (std::size_t c = 0; c < collection.size(); ++c) {
     status = held.add(collection[c], std::to_string(c), batch);
@@ -3450,12 +3465,12 @@ std::vector<unsigned char> save_collection(const Collection<Scalar, Index>& coll
   detail::ByteWriter w;
   const SignatureRecipe& recipe = collection.recipe_;
   w.u64(recipe.points);
-  w.u64(recipe.descriptor.bins);
-  w.u64(recipe.descriptor.sides);
-  w.u64(recipe.descriptor.across);
-  w.u8(static_cast<std::uint8_t>(recipe.descriptor.region));
-  w.f64(recipe.descriptor.theta);
-  w.f64(recipe.descriptor.tau);
+  w.u64(recipe.maps.bins);
+  w.u64(recipe.maps.sides);
+  w.u64(recipe.maps.across);
+  w.u8(static_cast<std::uint8_t>(recipe.maps.region));
+  w.f64(recipe.maps.theta);
+  w.f64(recipe.maps.tau);
   w.u8(static_cast<std::uint8_t>(recipe.graph));
   w.u64(recipe.strip_depth);
   w.u8(static_cast<std::uint8_t>(collection.ranking_.ranking));
@@ -3479,25 +3494,25 @@ Result<Collection<Scalar, Index>> load_collection(const unsigned char* bytes, st
   SignatureRecipe recipe;
   RankingOptions ranking;
   recipe.points = static_cast<std::size_t>(r.u(8, "the recipe's points"));
-  recipe.descriptor.bins = static_cast<std::size_t>(r.u(8, "the recipe's bins"));
-  recipe.descriptor.sides = static_cast<std::size_t>(r.u(8, "the recipe's sides"));
-  recipe.descriptor.across = static_cast<std::size_t>(r.u(8, "the recipe's across bins"));
+  recipe.maps.bins = static_cast<std::size_t>(r.u(8, "the recipe's bins"));
+  recipe.maps.sides = static_cast<std::size_t>(r.u(8, "the recipe's sides"));
+  recipe.maps.across = static_cast<std::size_t>(r.u(8, "the recipe's across bins"));
   const std::uint64_t region = r.u(1, "the recipe's region");
-  recipe.descriptor.theta = r.f64("the recipe's theta");
-  recipe.descriptor.tau = r.f64("the recipe's tau");
+  recipe.maps.theta = r.f64("the recipe's theta");
+  recipe.maps.tau = r.f64("the recipe's tau");
   const std::uint64_t graph = r.u(1, "the recipe's graph");
   recipe.strip_depth = static_cast<std::size_t>(r.u(8, "the recipe's strip depth"));
   const std::uint64_t method = r.u(1, "the ranking");
   ranking.neighbours = static_cast<std::size_t>(r.u(8, "the ranking's neighbours"));
   ranking.shortlist = static_cast<std::size_t>(r.u(8, "the ranking's shortlist"));
   if (!r.ok()) return r.status();
-  recipe.descriptor.region = static_cast<Region>(region);
+  recipe.maps.region = static_cast<Region>(region);
   recipe.graph = static_cast<Graph>(graph);
   ranking.ranking = static_cast<Ranking>(method);
   Status status = region > 1 || graph > 2 || method > 2 || recipe.strip_depth < 2 || recipe.strip_depth > 8
                       ? detail::failure(Error::invalid_argument, "the collection's recipe or ranking is invalid: region ",
                                         region, ", graph ", graph, ", strip depth ", recipe.strip_depth, ", ranking ", method)
-                      : detail::check_descriptor_options(recipe.descriptor);
+                      : detail::check_map_options(recipe.maps);
   if (status) status = detail::check_ranking(ranking);
   if (!status) return status;
   Collection<Scalar, Index> collection(recipe, ranking);
@@ -3515,7 +3530,7 @@ Result<Collection<Scalar, Index>> load_collection(const unsigned char* bytes, st
                              nearest.size(), " neighbour distances (at most ", ranking.neighbours,
                              ", ascending, finite, >= 0)");
     }
-    const DescriptorOptions& layout = recipe.descriptor;
+    const MapOptions& layout = recipe.maps;
     if (signature.bins != layout.size() || signature.sides != layout.sides || signature.across != layout.across) {
       return detail::failure(Error::invalid_argument, "shape ", i, " ('", name, "') does not have the collection's layout");
     }
@@ -3686,8 +3701,8 @@ void locate_on_faces(const Mesh<Scalar, Index>& mesh_b, const std::vector<Landma
                      std::vector<Scalar>& y, std::size_t& face, std::array<Scalar, 3>& weights) {
   const std::size_t n = marks.size();
   Scalar best = infinity<Scalar>();
-  const id c = static_cast<id>(mesh_b.canonical_vertex(w));
-  for (const id* f = mesh_b.faces_begin(c); f != mesh_b.faces_end(c); ++f) {
+  const Id c = static_cast<Id>(mesh_b.canonical_vertex(w));
+  for (const Id* f = mesh_b.faces_begin(c); f != mesh_b.faces_end(c); ++f) {
     const auto corners = mesh_b.face_vertices(*f);
     bool finite = true;
     for (std::size_t k = 0; k < 3; ++k) {
@@ -3727,7 +3742,7 @@ Result<Scalar> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar
     vectors.points.push_back(static_cast<Index>(w));
     vectors.states.push_back(MapState::defined);
   }
-  const NearestDescriptor<Scalar> nearest(vectors);
+  const NearestMap<Scalar> nearest(vectors);
   const std::size_t count = mesh_a.vertex_count();
   out.image.assign(count, DenseCorrespondence<Scalar, Index>::unmatched);
   out.confidence.assign(count, 0);

@@ -13,7 +13,7 @@
 //    (tests/reference.hpp), sampling and maps timed apart, and the speed-up of 2 threads;
 // 3. voting for 2,450 x 2,450 maps and one retrieval distance (380 x 380 maps);
 // 4. peak memory of 100 features on the largest mesh, in a child process;
-// 5. the oriented layout (DescriptorOptions::oriented()) against the paper's on SCAPE: all
+// 5. the oriented layout (MapOptions::oriented()) against the paper's on SCAPE: all
 //    pairs, the maps alone and voting, interleaved (--only-layout runs just this).
 
 #include <sys/resource.h>
@@ -153,14 +153,14 @@ void dijkstra_vs_boost(const Sized& s, int reps) {
   std::printf("| %s | %zu | %.2f | %.2f | %.2f | %.2f | %.2f | %.1g |\n", s.name.c_str(), mesh.face_count(), a, b, c, a / b, a / c, worst);
 }
 
-bm::DescriptorOptions region_options(bm::Region region) {
-  bm::DescriptorOptions options;
+bm::MapOptions region_options(bm::Region region) {
+  bm::MapOptions options;
   options.region = region;
   return options;
 }
 
 // The whole job: 50 farthest-point samples with their fields, then all 2,450 maps.
-Job all_pairs(const cli::MeshD& mesh, const bm::DescriptorOptions& options, unsigned threads = 1) {
+Job all_pairs(const cli::MeshD& mesh, const bm::MapOptions& options, unsigned threads = 1) {
   return [&mesh, options, threads] {
     const bm::BatchOptions batch{threads, {}};
     auto fields = bm::farthest_point_fields(mesh, 50, bm::SamplingOptions{-1, batch});
@@ -177,7 +177,7 @@ Job sampling(const cli::MeshD& mesh) {
   };
 }
 
-Job maps_only(const cli::MeshD& mesh, const cli::Fields& fields, const bm::DescriptorOptions& options, unsigned threads = 1) {
+Job maps_only(const cli::MeshD& mesh, const cli::Fields& fields, const bm::MapOptions& options, unsigned threads = 1) {
   return [&mesh, &fields, options, threads] {
     if (!bm::bilateral_maps(mesh, fields, options, bm::BatchOptions{threads, {}})) std::exit(1);
   };
@@ -205,7 +205,7 @@ Job naive_all_pairs(const Sized& s, const reference::Graph& graph, bm::Region re
     for (std::size_t i = 0; i < f.size(); ++i)
       for (std::size_t j = 0; j < f.size(); ++j) {
         if (i == j) continue;
-        const auto h = reference::bilateral_map(graph, f[i], f[j], fields->sources[i], fields->sources[j], layout);
+        const auto h = reference::pair_map(graph, f[i], f[j], fields->sources[i], fields->sources[j], layout);
         if (!h.empty()) sink += h[0];
       }
     if (sink < 0) std::exit(1);
@@ -228,8 +228,8 @@ double fitted_exponent(const std::vector<double>& faces, const std::vector<doubl
 // The oriented layout's cost against the paper's, every figure interleaved with its peers:
 // the preset (theta 0.5), and the same split at the paper's theta 0.3.
 void layout_costs(const Sized& s, const cli::MeshD& other, int reps) {
-  const bm::DescriptorOptions paper = bm::DescriptorOptions::paper(), oriented = bm::DescriptorOptions::oriented();
-  bm::DescriptorOptions narrow = oriented;
+  const bm::MapOptions paper = bm::MapOptions::paper(), oriented = bm::MapOptions::oriented();
+  bm::MapOptions narrow = oriented;
   narrow.theta = paper.theta;
   std::printf("\n## Oriented layout (20 x 2 x 2) against the paper's (20 bins), %s, path region (ms, median of %d, interleaved)\n\n",
               s.name.c_str(), reps);
@@ -387,7 +387,7 @@ int main(int argc, char** argv) {
     const long peak = peak_rss_kb_of_child([&] {
       const cli::MeshD mesh = build(largest.data);
       auto fields = bm::farthest_point_fields(mesh, 100);
-      bm::DescriptorOptions fuzzy;  // the fields dominate memory; the fuzzy region keeps the run short
+      bm::MapOptions fuzzy;  // the fields dominate memory; the fuzzy region keeps the run short
       fuzzy.region = bm::Region::fuzzy;
       auto maps = bm::bilateral_maps(mesh, *fields, fuzzy, bm::BatchOptions{2, {}});
       if (!maps) _exit(1);

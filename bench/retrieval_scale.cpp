@@ -38,7 +38,7 @@ std::vector<std::size_t> parse_list(const std::string& text) {
 cli::Maps perturbed(const cli::Maps& set, std::mt19937_64& random) {
   std::uniform_real_distribution<double> factor(0.95, 1.05);
   cli::Maps out = set;
-  for (std::size_t k = 0; k < out.descriptor_count(); ++k) {
+  for (std::size_t k = 0; k < out.map_count(); ++k) {
     if (out.states[k] != bm::MapState::defined) continue;
     double* x = out.values.data() + k * out.bins;
     double sum = 0;

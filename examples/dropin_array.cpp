@@ -32,6 +32,6 @@ int main() {
   auto maps_b = bilateral_map::bilateral_maps(*b, *fields_b);
   if (!maps_a || !maps_b) return 1;
   std::printf("std::array and operator[] vertices give %s maps (%zu each)\n",
-              maps_a->values == maps_b->values ? "identical" : "DIFFERENT", maps_a->descriptor_count());
+              maps_a->values == maps_b->values ? "identical" : "DIFFERENT", maps_a->map_count());
   return maps_a->values == maps_b->values ? 0 : 1;
 }

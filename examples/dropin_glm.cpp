@@ -16,9 +16,9 @@ int main() {
     std::fprintf(stderr, "%s\n", mesh.status().message().c_str());
     return 1;
   }
-  bilateral_map::DescriptorOptions options;
+  bilateral_map::MapOptions options;
   options.bins = 5;
-  auto map = bilateral_map::bilateral_map(*mesh, 0u, 6u, options);  // opposite corners
+  auto map = bilateral_map::pair_map(*mesh, 0u, 6u, options);  // opposite corners
   if (!map || map->state != bilateral_map::MapState::defined) return 1;
   std::printf("map (0, 6) of a cube:");
   for (float h : map->bins) std::printf(" %.3f", h);

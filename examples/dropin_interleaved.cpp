@@ -28,7 +28,7 @@ int main() {
     return 1;
   }
   // Two rings apart along the tube: the region between them is a band.
-  auto roi = bilateral_map::bilateral_region(*mesh, 0u, static_cast<std::uint32_t>(12 * 24));
+  auto roi = bilateral_map::pair_region(*mesh, 0u, static_cast<std::uint32_t>(12 * 24));
   if (!roi) return 1;
   std::printf("open tube: %zu faces, %zu boundary edges; the map (0, %d) covers %zu faces over a path of %zu vertices\n",
               mesh->face_count(), mesh->report().boundary_edges, 12 * 24, roi->faces.size(), roi->path.size());

@@ -44,6 +44,6 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::printf("%s: %zu faces, %zu vertices welded, %zu bilateral maps\n", argv[1], mesh->face_count(), mesh->report().vertices_welded,
-              maps->descriptor_count());
+              maps->map_count());
   return 0;
 }

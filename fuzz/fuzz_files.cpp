@@ -31,7 +31,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (signature) {
     require_same_file(bm::save_signature(*signature), data, size);
     for (double v : signature->values) require(std::isfinite(v) && v >= 0);
-    require(signature->values.size() == signature->descriptor_count() * signature->bins);
+    require(signature->values.size() == signature->map_count() * signature->bins);
   } else {
     require(!signature.status().message().empty());
   }

@@ -18,10 +18,10 @@ inline void require(bool condition) {
 
 template <class Scalar>
 void check_maps(const bilateral_map::MapSet<Scalar, std::uint32_t>& maps) {
-  for (std::size_t k = 0; k < maps.descriptor_count(); ++k) {
+  for (std::size_t k = 0; k < maps.map_count(); ++k) {
     Scalar sum = 0;
     for (std::size_t b = 0; b < maps.bins; ++b) {
-      const Scalar x = maps.descriptor(k)[b];
+      const Scalar x = maps.map(k)[b];
       require(std::isfinite(x));
       if (maps.states[k] != bilateral_map::MapState::defined) require(x == 0);
       sum += x;
@@ -83,7 +83,7 @@ inline void run_pipeline(const std::vector<double>& positions, const std::vector
   // The paper's layout on both regions, then two-dimensional ones (oriented on the path).
   for (int layout = 0; layout < 4; ++layout) {
     const bm::Region region = layout % 2 == 0 ? bm::Region::path : bm::Region::fuzzy;
-    bm::DescriptorOptions descriptor;
+    bm::MapOptions descriptor;
     descriptor.region = region;
     descriptor.bins = 1 + (flags >> 4);
     descriptor.sides = layout == 2 ? 2 : 1;
@@ -107,24 +107,24 @@ inline void run_pipeline(const std::vector<double>& positions, const std::vector
     require(loaded.ok() && loaded->values == maps->values && loaded->states == maps->states);
     bm::SignatureRecipe recipe;
     recipe.points = maps->points.size();
-    recipe.descriptor = descriptor;
+    recipe.maps = descriptor;
     bm::Collection<double, std::uint32_t> held(recipe, bm::RankingOptions::hub_aware());
     require(held.add(*maps, "shape").ok() && held.add(*loaded, "again").ok());
     auto ranked = held.rank(*maps);
     require(ranked.ok() && ranked->size() == 2 && (std::isinf(ranked->front().distance) || ranked->front().distance == 0));
   }
-  auto geodesic = bm::geodesic_maps(*mesh, *fields, 0.5);
+  auto geodesic = bm::geodesic_maps(*mesh, *fields, bm::GeodesicMapOptions{0.5});
   require(geodesic.ok());
   check_maps(*geodesic);
-  auto roi = bm::bilateral_region(*mesh, fields->sources.front(), fields->sources.back());
+  auto roi = bm::pair_region(*mesh, fields->sources.front(), fields->sources.back());
   require(roi.ok());
-  auto oriented = bm::bilateral_region(*mesh, fields->sources.front(), fields->sources.back(), bm::DescriptorOptions::oriented());
+  auto oriented = bm::pair_region(*mesh, fields->sources.front(), fields->sources.back(), bm::MapOptions::oriented());
   if (mesh->report().orientation_seams > 0) {
     require(oriented.status().code() == bm::Error::non_orientable);
     return;
   }
   require(oriented.ok() && oriented->faces.size() == oriented->face_bins.size());
-  for (const std::uint32_t bin : oriented->face_bins) require(bin < bm::DescriptorOptions::oriented().size());
+  for (const std::uint32_t bin : oriented->face_bins) require(bin < bm::MapOptions::oriented().size());
 }
 
 }  // namespace fuzz

@@ -120,8 +120,8 @@ int main(int argc, char** argv) {
                                                              sphere.triangles.data(), sphere.triangles.size());
   bm::SignatureRecipe recipe;
   recipe.points = 4;
-  recipe.descriptor.bins = 5;
-  auto signature = mesh ? bm::retrieval_signature(*mesh, recipe.points, recipe.descriptor) : bm::Result<bm::MapSet<double, std::uint32_t>>(mesh.status());
+  recipe.maps.bins = 5;
+  auto signature = mesh ? bm::retrieval_signature(*mesh, recipe.points, recipe.maps) : bm::Result<bm::MapSet<double, std::uint32_t>>(mesh.status());
   if (!signature) return 1;
   auto as_text = [](const std::vector<unsigned char>& bytes) { return std::string(bytes.begin(), bytes.end()); };
   write(dir + "/files/signature", as_text(bm::save_signature(*signature)));

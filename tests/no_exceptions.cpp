@@ -14,7 +14,7 @@ TEST_CASE("no-exception build: maps and errors") {
   batch.threads = 2;
   auto maps = bm::bilateral_maps(mesh, *fields, {}, batch);
   REQUIRE(maps.ok());
-  CHECK(maps->descriptor_count() == 30);
+  CHECK(maps->map_count() == 30);
   mesh_io::MeshData bad = shapes::grid(2, 2);
   bad.triangles[4] = 99;
   CHECK(build(bad).status().code() == bm::Error::index_out_of_range);

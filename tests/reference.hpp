@@ -187,7 +187,7 @@ inline std::vector<double> histogram(const Graph& g, const Field& fp, const Fiel
 
 // The bilateral map of (p, q) by the conventions of the README, with its own search; empty
 // when undefined.
-inline std::vector<double> bilateral_map(const Graph& g, const Field& fp, const Field& fq, std::uint32_t p, std::uint32_t q,
+inline std::vector<double> pair_map(const Graph& g, const Field& fp, const Field& fq, std::uint32_t p, std::uint32_t q,
                                          const Layout& layout) {
   const double delta = fp.distance[q];
   if (p == q || !(delta > 0) || !std::isfinite(delta)) return {};
@@ -200,8 +200,8 @@ inline std::vector<double> bilateral_map(const Graph& g, const Field& fp, const 
 inline std::pair<std::vector<double>, std::vector<double>> bilateral_pair(const Graph& g, const Field& fp, const Field& fq,
                                                                           std::uint32_t p, std::uint32_t q, const Layout& layout) {
   std::pair<std::vector<double>, std::vector<double>> out;
-  out.first = bilateral_map(g, fp, fq, p, q, layout);
-  out.second = bilateral_map(g, fq, fp, q, p, layout);
+  out.first = pair_map(g, fp, fq, p, q, layout);
+  out.second = pair_map(g, fq, fp, q, p, layout);
   const double delta_qp = fq.distance[p];
   if (layout.fuzzy || layout.sides == 1 || out.first.empty() || out.second.empty()) return out;
   const PathSearch forward = path_search(g, fp, q), backward = path_search(g, fq, p);

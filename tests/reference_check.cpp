@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
     mesh_io::MeshData data;
     if (!cli::load_mesh(path, cli::Loading{}, "reference_check", mesh, &data)) return 1;
     auto fields = bilateral_map::farthest_point_fields(mesh, features);
-    bilateral_map::DescriptorOptions options;
+    bilateral_map::MapOptions options;
     options.region = fuzzy ? bilateral_map::Region::fuzzy : bilateral_map::Region::path;
     options.sides = sides;
     options.across = across;
@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
       }
       if (expected.empty()) return;
       double d = 0;
-      for (std::size_t b = 0; b < maps->bins; ++b) d += std::abs(expected[b] - maps->descriptor(k)[b]);
+      for (std::size_t b = 0; b < maps->bins; ++b) d += std::abs(expected[b] - maps->map(k)[b]);
       worst = std::max(worst, d);
       if (d > 1e-5) ++over;
       if (d > 1e-5 && std::getenv("REFERENCE_VERBOSE")) std::printf("  pair %zu %zu l1 %.3g\n", i, j, d);
@@ -74,8 +74,8 @@ int main(int argc, char** argv) {
         compare(maps->pair_index(j, i), expected.second);
       }
     }
-    std::printf("%s maps %zu worst_l1 %.3g over_1e-5 %zu state_mismatch %zu\n", path.c_str(), maps->descriptor_count(), worst, over, state_mismatch);
-    if (state_mismatch > 0 || over * 100 > maps->descriptor_count()) ++failures;
+    std::printf("%s maps %zu worst_l1 %.3g over_1e-5 %zu state_mismatch %zu\n", path.c_str(), maps->map_count(), worst, over, state_mismatch);
+    if (state_mismatch > 0 || over * 100 > maps->map_count()) ++failures;
   }
   return failures == 0 ? 0 : 1;
 }

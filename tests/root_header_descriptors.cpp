@@ -14,11 +14,11 @@ int main() {
   if (!fields) return 1;
   auto maps = bilateral_map::bilateral_maps(*mesh, *fields);
   if (!maps) return 1;
-  for (std::size_t k = 0; k < maps->descriptor_count(); ++k) {
+  for (std::size_t k = 0; k < maps->map_count(); ++k) {
     const auto [i, j] = maps->pair_of(k);
     std::printf("%u %u", maps->points[i], maps->points[j]);
     if (maps->states[k] == bilateral_map::MapState::defined)
-      for (std::size_t b = 0; b < maps->bins; ++b) std::printf(" %.9g", maps->descriptor(k)[b]);
+      for (std::size_t b = 0; b < maps->bins; ++b) std::printf(" %.9g", maps->map(k)[b]);
     std::printf("\n");
   }
   return 0;

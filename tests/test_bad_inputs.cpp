@@ -123,10 +123,10 @@ TEST_CASE("mesh catalogue: odd but valid input is kept, dropped or repaired, and
     CHECK(m.report().boundary_edges == 3);
     // The face's corner mean distance to the path (edge 0-1) is 1/3 of delta: outside the
     // default region (theta 0.3), inside a wider one.
-    CHECK(bm::bilateral_map(m, 0u, 1u)->state == bm::MapState::empty_region);
-    bm::DescriptorOptions wide;
+    CHECK(bm::pair_map(m, 0u, 1u)->state == bm::MapState::empty_region);
+    bm::MapOptions wide;
     wide.theta = 0.5;
-    auto map = bm::bilateral_map(m, 0u, 1u, wide);
+    auto map = bm::pair_map(m, 0u, 1u, wide);
     REQUIRE(map.ok());
     CHECK(map->state == bm::MapState::defined);
     CHECK(map->bins[10] + map->bins[11] + map->bins[12] + map->bins[13] > 0);
@@ -141,7 +141,7 @@ TEST_CASE("mesh catalogue: odd but valid input is kept, dropped or repaired, and
     CHECK(m.report().isolated_vertices == 1);
     auto d = bm::geodesic_distances(m, std::vector<std::uint32_t>{0});
     CHECK(std::isinf((*d)[3]));
-    CHECK(bm::bilateral_map(m, 0u, 3u)->state == bm::MapState::unreachable);
+    CHECK(bm::pair_map(m, 0u, 3u)->state == bm::MapState::unreachable);
     bm::SamplingOptions seed;
     seed.seed = 3;
     CHECK(bm::farthest_point_fields(m, 2, seed).status().message() == "seed vertex 3 is in no face");
@@ -205,13 +205,13 @@ TEST_CASE("layout catalogue: bad sides and across, and maps of different layouts
   auto fields = bm::farthest_point_fields(mesh, 4);
   REQUIRE(fields.ok());
   for (const auto& c : cases) {
-    bm::DescriptorOptions options;
+    bm::MapOptions options;
     options.sides = c.sides;
     options.across = c.across;
     options.bins = c.bins;
     options.region = c.region;
-    for (const bm::Status& status : {bm::bilateral_map(mesh, 0u, 5u, options).status(),
-                                     bm::bilateral_region(mesh, 0u, 5u, options).status(),
+    for (const bm::Status& status : {bm::pair_map(mesh, 0u, 5u, options).status(),
+                                     bm::pair_region(mesh, 0u, 5u, options).status(),
                                      bm::bilateral_maps(mesh, *fields, options).status(),
                                      bm::retrieval_signature(mesh, 4, options).status()}) {
       CHECK(status.code() == bm::Error::invalid_argument);
@@ -219,10 +219,10 @@ TEST_CASE("layout catalogue: bad sides and across, and maps of different layouts
     }
   }
   // 20 x 2 x 2 and 40 x 1 x 2 both have 80 values, but they are different maps.
-  bm::DescriptorOptions long_thin;
+  bm::MapOptions long_thin;
   long_thin.bins = 40;
   long_thin.across = 2;
-  auto oriented = bm::bilateral_maps(mesh, *fields, bm::DescriptorOptions::oriented());
+  auto oriented = bm::bilateral_maps(mesh, *fields, bm::MapOptions::oriented());
   auto other = bm::bilateral_maps(mesh, *fields, long_thin);
   REQUIRE((oriented.ok() && other.ok()));
   REQUIRE(oriented->bins == other->bins);
@@ -338,7 +338,7 @@ TEST_CASE("dense catalogue: every input dense_correspondence cannot map gets its
   const MeshD a = build_ok(shapes::jittered(shapes::blob(3), 0.004, 1));
   auto fields = bm::farthest_point_fields(a, 30);
   REQUIRE(fields.ok());
-  auto maps = bm::bilateral_maps(a, *fields, bm::DescriptorOptions::oriented());
+  auto maps = bm::bilateral_maps(a, *fields, bm::MapOptions::oriented());
   REQUIRE(maps.ok());
   auto matches = bm::vote_correspondence(*maps, *maps);
   REQUIRE(matches.ok());

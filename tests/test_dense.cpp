@@ -14,7 +14,7 @@ struct Described {
   bm::MapSet<double, std::uint32_t> maps;
 };
 
-Described describe(const mesh_io::MeshData& data, const bm::DescriptorOptions& layout = bm::DescriptorOptions::oriented()) {
+Described describe(const mesh_io::MeshData& data, const bm::MapOptions& layout = bm::MapOptions::oriented()) {
   Described d{build_ok(data), {}, {}};
   auto fields = bm::farthest_point_fields(d.mesh, 30);
   REQUIRE(fields.ok());
@@ -91,8 +91,8 @@ TEST_CASE("a mirrored copy is mapped through the mirror, not onto the same place
   // maps, which cannot tell a shape from its mirror image (oriented maps of a mirror image
   // have their sides swapped, and would look for an orientation-keeping map).
   const mesh_io::MeshData lumpy = shapes::jittered(shapes::blob(3), 0.01, 3);
-  const Described a = describe(lumpy, bm::DescriptorOptions::paper());
-  const Described mirrored = describe(transformed(lumpy, 1.0, true), bm::DescriptorOptions::paper());
+  const Described a = describe(lumpy, bm::MapOptions::paper());
+  const Described mirrored = describe(transformed(lumpy, 1.0, true), bm::MapOptions::paper());
   const Dense map = dense(a, mirrored);
   // Vertex v of the mirror image is the mirror of v: that is the true image.
   auto truth = [](std::size_t v) { return static_cast<std::uint32_t>(v); };

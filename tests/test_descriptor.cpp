@@ -22,7 +22,7 @@ TEST_CASE("path region on a flat grid: area and bins against closed-form distanc
   const int L = 12, R = 6;
   const MeshD mesh = build_ok(shapes::grid(L, 2 * R));
   const std::uint32_t p = shapes::grid_vertex(L, 0, R), q = shapes::grid_vertex(L, L, R);
-  bm::DescriptorOptions options;
+  bm::MapOptions options;
   options.theta = 0.25;  // width 3 rows
   options.bins = 4;
   // Expected: faces of the strip |j - R| < 3 whose corner means pass the filter.
@@ -41,7 +41,7 @@ TEST_CASE("path region on a flat grid: area and bins against closed-form distanc
     if (dp <= L && dq <= L) expected[std::min<std::size_t>(static_cast<std::size_t>(dp / L * 4), 3)] += mesh.face_area(f);
   }
   CHECK(tube_area == doctest::Approx(2 * 3 * L));  // 6 rows of L unit squares
-  auto roi = bm::bilateral_region(mesh, p, q, options);
+  auto roi = bm::pair_region(mesh, p, q, options);
   REQUIRE(roi.ok());
   CHECK(roi->state == bm::MapState::defined);
   CHECK(roi->delta == doctest::Approx(L));
@@ -51,7 +51,7 @@ TEST_CASE("path region on a flat grid: area and bins against closed-form distanc
   for (std::size_t b = 0; b < options.bins; ++b) CHECK(area[b] == doctest::Approx(expected[b]).epsilon(1e-12));
   const double total = expected[0] + expected[1] + expected[2] + expected[3];
   CHECK(total > 0.8 * tube_area);  // the filter trims only the ends
-  auto map = bm::bilateral_map(mesh, p, q, options);
+  auto map = bm::pair_map(mesh, p, q, options);
   REQUIRE(map.ok());
   for (std::size_t b = 0; b < options.bins; ++b) CHECK(map->bins[b] == doctest::Approx(expected[b] / total).epsilon(1e-12));
 }
@@ -65,20 +65,20 @@ TEST_CASE("all-pairs maps equal the plain reference implementation") {
   std::vector<reference::Field> ref_fields;
   for (std::uint32_t s : fields->sources) ref_fields.push_back(reference::dijkstra(graph, {s}));
   for (bm::Region region : {bm::Region::path, bm::Region::fuzzy}) {
-    bm::DescriptorOptions options;
+    bm::MapOptions options;
     options.region = region;
     auto maps = bm::bilateral_maps(mesh, *fields, options);
     REQUIRE(maps.ok());
     std::size_t compared = 0;
     double worst = 0;
-    for (std::size_t k = 0; k < maps->descriptor_count(); ++k) {
+    for (std::size_t k = 0; k < maps->map_count(); ++k) {
       const auto [i, j] = maps->pair_of(k);
       reference::Layout layout;
       layout.fuzzy = region == bm::Region::fuzzy;
-      const auto expected = reference::bilateral_map(graph, ref_fields[i], ref_fields[j], fields->sources[i], fields->sources[j], layout);
+      const auto expected = reference::pair_map(graph, ref_fields[i], ref_fields[j], fields->sources[i], fields->sources[j], layout);
       REQUIRE(expected.size() == options.bins);
       REQUIRE(maps->states[k] == bm::MapState::defined);
-      worst = std::max(worst, l1(maps->descriptor(k), expected.data(), options.bins));
+      worst = std::max(worst, l1(maps->map(k), expected.data(), options.bins));
       ++compared;
     }
     CHECK(compared == 90);
@@ -92,20 +92,20 @@ TEST_CASE("maps sum to one, are directional and lie in [0, 1]") {
   auto maps = bm::bilateral_maps(mesh, *fields);
   REQUIRE(maps.ok());
   std::size_t asymmetric = 0;
-  for (std::size_t k = 0; k < maps->descriptor_count(); ++k) {
+  for (std::size_t k = 0; k < maps->map_count(); ++k) {
     REQUIRE(maps->states[k] == bm::MapState::defined);
     double sum = 0;
     for (std::size_t b = 0; b < maps->bins; ++b) {
-      const double x = maps->descriptor(k)[b];
+      const double x = maps->map(k)[b];
       CHECK(x >= 0);
       CHECK(x <= 1);
       sum += x;
     }
     CHECK(sum == doctest::Approx(1.0).epsilon(1e-12));
     const auto [i, j] = maps->pair_of(k);
-    if (l1(maps->descriptor(k), maps->descriptor(maps->pair_index(j, i)), maps->bins) > 0.05) ++asymmetric;
+    if (l1(maps->map(k), maps->map(maps->pair_index(j, i)), maps->bins) > 0.05) ++asymmetric;
   }
-  CHECK(asymmetric > maps->descriptor_count() / 2);  // (p, q) and (q, p) differ (Figure 5)
+  CHECK(asymmetric > maps->map_count() / 2);  // (p, q) and (q, p) differ (Figure 5)
 }
 
 TEST_CASE("invariant under rigid motion and uniform scaling, in the paper's layout and the oriented one") {
@@ -113,7 +113,7 @@ TEST_CASE("invariant under rigid motion and uniform scaling, in the paper's layo
   const MeshD mesh = build_ok(data);
   const std::vector<std::uint32_t> points = {0, 17, 250, 333, 600};
   const double c = std::cos(0.7), s = std::sin(0.7);
-  for (const auto& options : {bm::DescriptorOptions::paper(), bm::DescriptorOptions::oriented()}) {
+  for (const auto& options : {bm::MapOptions::paper(), bm::MapOptions::oriented()}) {
     auto reference_maps = bm::bilateral_maps(mesh, *bm::geodesic_fields(mesh, points), options);
     REQUIRE(reference_maps.ok());
     for (double scale : {1.0, 1e-3, 250.0}) {
@@ -129,8 +129,8 @@ TEST_CASE("invariant under rigid motion and uniform scaling, in the paper's layo
       auto maps = bm::bilateral_maps(other, *bm::geodesic_fields(other, points), options);
       REQUIRE(maps.ok());
       double worst = 0;
-      for (std::size_t k = 0; k < maps->descriptor_count(); ++k) {
-        worst = std::max(worst, l1(maps->descriptor(k), reference_maps->descriptor(k), maps->bins));
+      for (std::size_t k = 0; k < maps->map_count(); ++k) {
+        worst = std::max(worst, l1(maps->map(k), reference_maps->map(k), maps->bins));
       }
       CHECK_MESSAGE(worst < 1e-9, "scale " << scale << ", " << options.size() << " values");
     }
@@ -142,14 +142,14 @@ TEST_CASE("undefined maps are reported, never NaN") {
   for (double x : shapes::grid(2, 2).positions) two.positions.push_back(x + 10);
   for (std::uint32_t v : shapes::grid(2, 2).triangles) two.triangles.push_back(v + 25);
   const MeshD mesh = build_ok(two);
-  auto same = bm::bilateral_map(mesh, 3u, 3u);
+  auto same = bm::pair_map(mesh, 3u, 3u);
   REQUIRE(same.ok());
   CHECK(same->state == bm::MapState::same_point);
-  auto apart = bm::bilateral_map(mesh, 0u, 26u);
+  auto apart = bm::pair_map(mesh, 0u, 26u);
   CHECK(apart->state == bm::MapState::unreachable);
-  bm::DescriptorOptions thin;
+  bm::MapOptions thin;
   thin.theta = 1e-6;
-  auto empty = bm::bilateral_map(mesh, 0u, 24u, thin);
+  auto empty = bm::pair_map(mesh, 0u, 24u, thin);
   CHECK(empty->state == bm::MapState::empty_region);
   for (const auto* d : {&*same, &*apart, &*empty}) {
     for (double x : d->bins) CHECK(x == 0);
@@ -165,16 +165,16 @@ TEST_CASE("undefined maps are reported, never NaN") {
 
 TEST_CASE("invalid options and vertices are errors") {
   const MeshD mesh = build_ok(shapes::grid(3, 3));
-  bm::DescriptorOptions options;
+  bm::MapOptions options;
   options.bins = 0;
-  CHECK(bm::bilateral_map(mesh, 0u, 5u, options).status().code() == bm::Error::invalid_argument);
+  CHECK(bm::pair_map(mesh, 0u, 5u, options).status().code() == bm::Error::invalid_argument);
   options = {};
   options.theta = -1;
-  CHECK(bm::bilateral_map(mesh, 0u, 5u, options).status().message() == "theta must be finite and > 0, got -1");
+  CHECK(bm::pair_map(mesh, 0u, 5u, options).status().message() == "theta must be finite and > 0, got -1");
   options = {};
   options.tau = std::nan("");
-  CHECK(bm::bilateral_map(mesh, 0u, 5u, options).status().code() == bm::Error::invalid_argument);
-  auto out = bm::bilateral_map(mesh, 0u, 16u);
+  CHECK(bm::pair_map(mesh, 0u, 5u, options).status().code() == bm::Error::invalid_argument);
+  auto out = bm::pair_map(mesh, 0u, 16u);
   CHECK(out.status().code() == bm::Error::index_out_of_range);
   CHECK(out.status().message() == "q vertex 16 is out of range: the mesh has 16 vertices");
   auto one = bm::geodesic_fields(mesh, std::vector<std::uint32_t>{2});
@@ -187,15 +187,15 @@ TEST_CASE("a caller's property replaces face area") {
   auto per_face = bm::face_property_from_faces(grid, ones.data(), ones.size());
   REQUIRE(per_face.ok());
   // Equal areas: counting faces is summing areas.
-  auto by_area = bm::bilateral_map(grid, 0u, 120u);
-  auto by_count = bm::bilateral_map(grid, 0u, 120u, {}, &*per_face);
+  auto by_area = bm::pair_map(grid, 0u, 120u);
+  auto by_count = bm::pair_map(grid, 0u, 120u, {}, &*per_face);
   CHECK(l1(by_area->bins.data(), by_count->bins.data(), 20) < 1e-12);
   // A property that is zero on the lower half moves all weight to the upper bins' faces.
   std::vector<double> height(grid.vertex_count());
   for (std::size_t v = 0; v < height.size(); ++v) height[v] = grid.position(static_cast<std::uint32_t>(v))[1] >= 5 ? 1.0 : 0.0;
   auto per_vertex = bm::face_property_from_vertices(grid, height.data(), height.size());
   REQUIRE(per_vertex.ok());
-  auto weighted = bm::bilateral_map(grid, 0u, 120u, {}, &*per_vertex);
+  auto weighted = bm::pair_map(grid, 0u, 120u, {}, &*per_vertex);
   CHECK(weighted->state == bm::MapState::defined);
   CHECK(weighted->bins[0] == 0);
   ones.pop_back();
@@ -216,7 +216,7 @@ TEST_CASE("batch results are bit-identical for every thread count") {
     CHECK(fields->predecessor == fields1->predecessor);
     CHECK(fields->face_distance == fields1->face_distance);
     for (bm::Region region : {bm::Region::path, bm::Region::fuzzy}) {
-      bm::DescriptorOptions options;
+      bm::MapOptions options;
       options.region = region;
       auto a = bm::bilateral_maps(mesh, *fields1, options);
       auto b = bm::bilateral_maps(mesh, *fields, options, batch);
@@ -251,7 +251,7 @@ TEST_CASE("geodesic maps: concentric bins out to a fraction of the largest dista
   const double largest = fields->largest_distance();
   CHECK(largest > 0);
   for (double scale : {0.2, 0.6, 1.0}) {
-    auto maps = bm::geodesic_maps(mesh, *fields, scale, 20);
+    auto maps = bm::geodesic_maps(mesh, *fields, bm::GeodesicMapOptions{scale, 20});
     REQUIRE(maps.ok());
     for (std::size_t i = 0; i < fields->size(); ++i) {
       // Plain sweep over all faces.
@@ -265,8 +265,8 @@ TEST_CASE("geodesic maps: concentric bins out to a fraction of the largest dista
       for (double x : expected) total += x;
       for (double& x : expected) x /= total;
       CHECK(maps->states[i] == bm::MapState::defined);
-      CHECK(l1(maps->descriptor(i), expected.data(), 20) < 1e-12);
+      CHECK(l1(maps->map(i), expected.data(), 20) < 1e-12);
     }
   }
-  CHECK(bm::geodesic_maps(mesh, *fields, 0.0).status().code() == bm::Error::invalid_argument);
+  CHECK(bm::geodesic_maps(mesh, *fields, bm::GeodesicMapOptions{0.0}).status().code() == bm::Error::invalid_argument);
 }

@@ -196,13 +196,13 @@ TEST_CASE("deeper strips are at least as close, and every graph serves the whole
     const MeshD mesh = build_ok(data, graph_options(graph));
     auto fields = bm::farthest_point_fields(mesh, 8);
     REQUIRE(fields.ok());
-    for (const auto& options : {bm::DescriptorOptions::paper(), bm::DescriptorOptions::oriented()}) {
+    for (const auto& options : {bm::MapOptions::paper(), bm::MapOptions::oriented()}) {
       auto maps = bm::bilateral_maps(mesh, *fields, options);
       REQUIRE(maps.ok());
-      for (std::size_t k = 0; k < maps->descriptor_count(); ++k) {
+      for (std::size_t k = 0; k < maps->map_count(); ++k) {
         REQUIRE(maps->states[k] == bm::MapState::defined);
         double sum = 0;
-        for (std::size_t b = 0; b < maps->bins; ++b) sum += maps->descriptor(k)[b];
+        for (std::size_t b = 0; b < maps->bins; ++b) sum += maps->map(k)[b];
         CHECK(sum == doctest::Approx(1.0).epsilon(1e-12));
       }
       auto matches = bm::vote_correspondence(*maps, *maps);

@@ -35,10 +35,10 @@ template <class Scalar>
 std::pair<std::size_t, Scalar> brute_force(const bm::MapSet<Scalar, std::uint32_t>& set, const Scalar* q) {
   std::size_t best_id = static_cast<std::size_t>(-1);
   Scalar best = std::numeric_limits<Scalar>::infinity();
-  for (std::size_t k = 0; k < set.descriptor_count(); ++k) {
+  for (std::size_t k = 0; k < set.map_count(); ++k) {
     if (set.states[k] != bm::MapState::defined) continue;
     Scalar d = 0;
-    for (std::size_t b = 0; b < set.bins; ++b) d += std::abs(q[b] - set.descriptor(k)[b]);
+    for (std::size_t b = 0; b < set.bins; ++b) d += std::abs(q[b] - set.map(k)[b]);
     if (d < best) {
       best = d;
       best_id = k;
@@ -55,44 +55,44 @@ TEST_CASE_TEMPLATE("the pruned nearest-map search returns exactly the brute-forc
   for (std::size_t bins : {1u, 7u, 20u, 30u}) {
     const auto a = random_set<Scalar>(12, bins, 1, false);
     const auto b = random_set<Scalar>(15, bins, 2, true);
-    const bm::NearestDescriptor<Scalar> index(b);
-    for (std::size_t k = 0; k < a.descriptor_count(); ++k) {
-      const auto expected = brute_force(b, a.descriptor(k));
-      const auto got = index.nearest(a.descriptor(k));
+    const bm::NearestMap<Scalar> index(b);
+    for (std::size_t k = 0; k < a.map_count(); ++k) {
+      const auto expected = brute_force(b, a.map(k));
+      const auto got = index.nearest(a.map(k));
       CHECK(got.first == expected.first);
       CHECK(got.second == expected.second);
     }
     // Queries equal to members (distance 0, with ties among duplicates).
-    for (std::size_t k = 0; k < b.descriptor_count(); k += 5) {
-      CHECK(index.nearest(b.descriptor(k)).first == brute_force(b, b.descriptor(k)).first);
+    for (std::size_t k = 0; k < b.map_count(); k += 5) {
+      CHECK(index.nearest(b.map(k)).first == brute_force(b, b.map(k)).first);
     }
     // A hint, good, bad, a tie's other member or out of range, changes nothing.
-    for (std::size_t k = 0; k < a.descriptor_count(); k += 3) {
-      const auto expected = brute_force(b, a.descriptor(k));
-      for (std::size_t hint : {expected.first, std::size_t{0}, b.descriptor_count() - 1, b.descriptor_count(), std::size_t(-1)}) {
-        const auto got = index.nearest(a.descriptor(k), hint);
+    for (std::size_t k = 0; k < a.map_count(); k += 3) {
+      const auto expected = brute_force(b, a.map(k));
+      for (std::size_t hint : {expected.first, std::size_t{0}, b.map_count() - 1, b.map_count(), std::size_t(-1)}) {
+        const auto got = index.nearest(a.map(k), hint);
         CHECK(got.first == expected.first);
         CHECK(got.second == expected.second);
       }
     }
-    for (std::size_t k = 3; k < b.descriptor_count(); k += 7) {  // duplicates: hint the later copy
-      CHECK(index.nearest(b.descriptor(k), k).first == brute_force(b, b.descriptor(k)).first);
+    for (std::size_t k = 3; k < b.map_count(); k += 7) {  // duplicates: hint the later copy
+      CHECK(index.nearest(b.map(k), k).first == brute_force(b, b.map(k)).first);
     }
   }
   // Descriptors far from unit mass (the dense step's distance vectors): still exact.
   auto large = random_set<Scalar>(10, 20, 3, true);
   for (Scalar& x : large.values) x *= Scalar(5000);
-  const bm::NearestDescriptor<Scalar> large_index(large);
+  const bm::NearestMap<Scalar> large_index(large);
   const auto queries = random_set<Scalar>(6, 20, 4, false);
-  for (std::size_t k = 0; k < queries.descriptor_count(); ++k) {
-    std::vector<Scalar> q(queries.descriptor(k), queries.descriptor(k) + 20);
+  for (std::size_t k = 0; k < queries.map_count(); ++k) {
+    std::vector<Scalar> q(queries.map(k), queries.map(k) + 20);
     for (Scalar& x : q) x *= Scalar(5000);
     const auto got = large_index.nearest(q.data());
     const auto expected = brute_force(large, q.data());
     CHECK(got.first == expected.first);
     CHECK(got.second == expected.second);
   }
-  const bm::NearestDescriptor<Scalar> empty{bm::MapSet<Scalar, std::uint32_t>{}};
+  const bm::NearestMap<Scalar> empty{bm::MapSet<Scalar, std::uint32_t>{}};
   Scalar q[1] = {1};
   CHECK(std::isinf(empty.nearest(q).second));
 }
@@ -154,7 +154,7 @@ TEST_CASE("voting is one-to-one and identical for every thread count") {
 TEST_CASE("nearest matching of geodesic maps") {
   const MeshD mesh = build_ok(test_blob());
   auto fields = bm::farthest_point_fields(mesh, 10);
-  auto maps = bm::geodesic_maps(mesh, *fields, 0.6);
+  auto maps = bm::geodesic_maps(mesh, *fields, bm::GeodesicMapOptions{0.6});
   auto matches = bm::nearest_correspondence(*maps, *maps);
   REQUIRE(matches->size() == 10);
   for (const auto& m : *matches) {
@@ -185,19 +185,19 @@ TEST_CASE("set distance (eq. 5) and ranking") {
   for (int dir = 0; dir < 2; ++dir) {
     const auto& from = collection[dir == 0 ? 0 : 1];
     const auto& to = collection[dir == 0 ? 1 : 0];
-    for (std::size_t k = 0; k < from.descriptor_count(); ++k) expected += brute_force(to, from.descriptor(k)).second;
+    for (std::size_t k = 0; k < from.map_count(); ++k) expected += brute_force(to, from.map(k)).second;
   }
   CHECK(ab == doctest::Approx(expected).epsilon(1e-12));
   // Undefined maps take no part on either side; with none defined on a side, +infinity.
   auto holed_a = collection[0], holed_b = collection[1];
-  for (std::size_t k = 0; k < holed_a.descriptor_count(); k += 3) holed_a.states[k] = bm::MapState::empty_region;
-  for (std::size_t k = 1; k < holed_b.descriptor_count(); k += 4) holed_b.states[k] = bm::MapState::unreachable;
+  for (std::size_t k = 0; k < holed_a.map_count(); k += 3) holed_a.states[k] = bm::MapState::empty_region;
+  for (std::size_t k = 1; k < holed_b.map_count(); k += 4) holed_b.states[k] = bm::MapState::unreachable;
   double holed = 0;
   for (int dir = 0; dir < 2; ++dir) {
     const auto& from = dir == 0 ? holed_a : holed_b;
     const auto& to = dir == 0 ? holed_b : holed_a;
-    for (std::size_t k = 0; k < from.descriptor_count(); ++k) {
-      if (from.states[k] == bm::MapState::defined) holed += brute_force(to, from.descriptor(k)).second;
+    for (std::size_t k = 0; k < from.map_count(); ++k) {
+      if (from.states[k] == bm::MapState::defined) holed += brute_force(to, from.map(k)).second;
     }
   }
   CHECK(*bm::set_distance(holed_a, holed_b) == doctest::Approx(holed).epsilon(1e-12));

@@ -45,9 +45,9 @@ TEST_CASE("half-edge graph of a closed sphere") {
   CHECK(mesh.edge_count() == 480);
   CHECK(mesh.report().boundary_edges == 0);
   CHECK(mesh.component_count() == 1);
-  for (bm::detail::id h = 0; h < mesh.half_edge_count(); ++h) {
-    const bm::detail::id t = mesh.twin(h);
-    REQUIRE(t != bm::detail::no_id);
+  for (bm::Id h = 0; h < mesh.half_edge_count(); ++h) {
+    const bm::Id t = mesh.twin(h);
+    REQUIRE(t != bm::no_id);
     CHECK(mesh.twin(t) == h);
     CHECK(mesh.origin(t) == mesh.origin(MeshD::next(h)));  // opposite directions
     CHECK(mesh.edge_of(t) == mesh.edge_of(h));
@@ -139,7 +139,7 @@ TEST_CASE("orientation: disagreeing faces are flipped, non-orientable input is r
   const MeshD mesh = build_ok(sphere);
   CHECK(mesh.report().faces_reoriented > 0);
   CHECK(mesh.report().boundary_edges == 0);
-  for (bm::detail::id h = 0; h < mesh.half_edge_count(); ++h) CHECK(mesh.origin(mesh.twin(h)) == mesh.origin(MeshD::next(h)));
+  for (bm::Id h = 0; h < mesh.half_edge_count(); ++h) CHECK(mesh.origin(mesh.twin(h)) == mesh.origin(MeshD::next(h)));
 
   auto strip = build(moebius());
   CHECK(strip.status().code() == bm::Error::non_orientable);
@@ -152,8 +152,8 @@ TEST_CASE("a non-orientable surface builds with seams, keeps its distances and r
   const MeshD strip = build_ok(moebius(24), options);
   CHECK(strip.report().orientation_seams == 1);  // the tree of faces leaves one edge disagreeing
   CHECK(strip.report().boundary_edges == 48);    // a Moebius strip's one boundary loop
-  for (bm::detail::id h = 0; h < strip.half_edge_count(); ++h) {
-    if (strip.twin(h) != bm::detail::no_id) CHECK(strip.origin(strip.twin(h)) == strip.origin(MeshD::next(h)));
+  for (bm::Id h = 0; h < strip.half_edge_count(); ++h) {
+    if (strip.twin(h) != bm::no_id) CHECK(strip.origin(strip.twin(h)) == strip.origin(MeshD::next(h)));
   }
   // The seam is still crossed by distances: they equal those of the untwisted description
   // of the same vertices and edges (here: the same triangles with their orientation ignored).
@@ -171,10 +171,10 @@ TEST_CASE("a non-orientable surface builds with seams, keeps its distances and r
   auto maps = bm::bilateral_maps(strip, *fields);
   REQUIRE(maps.ok());
   for (bm::MapState state : maps->states) CHECK(state == bm::MapState::defined);
-  auto oriented = bm::bilateral_maps(strip, *fields, bm::DescriptorOptions::oriented());
+  auto oriented = bm::bilateral_maps(strip, *fields, bm::MapOptions::oriented());
   CHECK(oriented.status().code() == bm::Error::non_orientable);
   CHECK(oriented.status().message().find("sides = 2 needs an orientable surface") == 0);
-  auto one = bm::bilateral_map(strip, 0u, 25u, bm::DescriptorOptions::oriented());
+  auto one = bm::pair_map(strip, 0u, 25u, bm::MapOptions::oriented());
   CHECK(one.status().code() == bm::Error::non_orientable);
   options.graph = bm::Graph::strips;  // unfolding stops at the seam like at a boundary
   const MeshD unfolded = build_ok(moebius(24), options);

@@ -1,4 +1,4 @@
-// Oriented, two-dimensional maps (DescriptorOptions::sides, ::across): the layout on a flat
+// Oriented, two-dimensional maps (MapOptions::sides, ::across): the layout on a flat
 // grid against closed-form areas, mirror images, the paper's layout as the marginal, the
 // shared search of (p, q) and (q, p), and the outward orientation. (Rigid-motion and scale
 // invariance: test_descriptor.cpp; every type: test_types.cpp.)
@@ -55,7 +55,7 @@ const std::vector<std::uint32_t> blob_points = {0, 17, 250, 333, 600};
 }  // namespace
 
 TEST_CASE("presets: the paper's layout is the default, the oriented one 20 x 2 x 2 with theta 0.5") {
-  const bm::DescriptorOptions paper = bm::DescriptorOptions::paper(), oriented = bm::DescriptorOptions::oriented();
+  const bm::MapOptions paper = bm::MapOptions::paper(), oriented = bm::MapOptions::oriented();
   CHECK(paper.size() == 20);
   CHECK(paper.sides == 1);
   CHECK(paper.across == 1);
@@ -75,7 +75,7 @@ TEST_CASE("oriented layout on a flat grid: sides of equal area, across bins in c
   const MeshD mesh = build_ok(symmetric_grid(L, R));
   CHECK(mesh.report().components_turned_outward == 0);  // flat: stays as given
   const std::uint32_t p = static_cast<std::uint32_t>(R * (L + 1)), q = p + static_cast<std::uint32_t>(L);
-  bm::DescriptorOptions options;
+  bm::MapOptions options;
   options.theta = 0.4;  // width 4.8 rows
   options.bins = 4;
   options.sides = 2;
@@ -107,19 +107,19 @@ TEST_CASE("oriented layout on a flat grid: sides of equal area, across bins in c
     }
   }
   CHECK(expected[(1 * 2) * 3 + 2] > 0);  // the outer across bin is populated
-  auto map = bm::bilateral_map(mesh, p, q, options);
+  auto map = bm::pair_map(mesh, p, q, options);
   REQUIRE(map.ok());
   REQUIRE(map->state == bm::MapState::defined);
   REQUIRE(map->bins.size() == 24);
   for (std::size_t b = 0; b < expected.size(); ++b) CHECK(map->bins[b] == doctest::Approx(expected[b] / total).epsilon(1e-12));
   // The region reports the same bins per face.
-  auto roi = bm::bilateral_region(mesh, p, q, options);
+  auto roi = bm::pair_region(mesh, p, q, options);
   REQUIRE(roi.ok());
   std::vector<double> area(options.size(), 0.0);
   for (std::size_t k = 0; k < roi->faces.size(); ++k) area[roi->face_bins[k]] += mesh.face_area(roi->faces[k]);
   for (std::size_t b = 0; b < expected.size(); ++b) CHECK(area[b] == doctest::Approx(expected[b]).epsilon(1e-12));
   // Walking the path the other way swaps the sides.
-  auto back = bm::bilateral_map(mesh, q, p, options);
+  auto back = bm::pair_map(mesh, q, p, options);
   REQUIRE(back.ok());
   double left = 0, right = 0;
   for (std::size_t a = 0; a < 4; ++a)
@@ -134,21 +134,21 @@ TEST_CASE("oriented layout on a flat grid: sides of equal area, across bins in c
 TEST_CASE("a mirror image swaps the sides of every oriented map") {
   const mesh_io::MeshData data = test_blob();
   const MeshD mesh = build_ok(data), mirror = build_ok(mirrored(data));
-  const auto options = bm::DescriptorOptions::oriented();
+  const auto options = bm::MapOptions::oriented();
   auto maps = bm::bilateral_maps(mesh, *bm::geodesic_fields(mesh, blob_points), options);
   auto mirror_maps = bm::bilateral_maps(mirror, *bm::geodesic_fields(mirror, blob_points), options);
   REQUIRE(maps.ok());
   REQUIRE(mirror_maps.ok());
   std::size_t telling = 0;
-  for (std::size_t k = 0; k < maps->descriptor_count(); ++k) {
+  for (std::size_t k = 0; k < maps->map_count(); ++k) {
     REQUIRE(maps->states[k] == bm::MapState::defined);
-    const auto swapped = swap_sides(mirror_maps->descriptor(k), options.bins, options.across);
-    CHECK(l1(maps->descriptor(k), swapped.data(), maps->bins) < 1e-12);
+    const auto swapped = swap_sides(mirror_maps->map(k), options.bins, options.across);
+    CHECK(l1(maps->map(k), swapped.data(), maps->bins) < 1e-12);
     // The maps do tell left from right: swapping the sides changes them.
-    const auto own_swapped = swap_sides(maps->descriptor(k), options.bins, options.across);
-    if (l1(maps->descriptor(k), own_swapped.data(), maps->bins) > 0.05) ++telling;
+    const auto own_swapped = swap_sides(maps->map(k), options.bins, options.across);
+    if (l1(maps->map(k), own_swapped.data(), maps->bins) > 0.05) ++telling;
   }
-  CHECK(telling == maps->descriptor_count());
+  CHECK(telling == maps->map_count());
 }
 
 TEST_CASE("summed over sides and across bins, an oriented map is the paper's map") {
@@ -159,7 +159,7 @@ TEST_CASE("summed over sides and across bins, an oriented map is the paper's map
   REQUIRE(paper.ok());
   for (const auto& layout : {std::pair<std::size_t, std::size_t>{2, 2}, {2, 3}, {1, 3}, {2, 1}}) {
     const std::size_t sides = layout.first, across = layout.second;  // no structured bindings: doctest captures them
-    bm::DescriptorOptions options;
+    bm::MapOptions options;
     options.sides = sides;
     options.across = across;
     auto maps = bm::bilateral_maps(mesh, *fields, options);
@@ -168,16 +168,16 @@ TEST_CASE("summed over sides and across bins, an oriented map is the paper's map
     CHECK(maps->sides == sides);
     CHECK(maps->across == across);
     double worst = 0;
-    for (std::size_t k = 0; k < maps->descriptor_count(); ++k) {
+    for (std::size_t k = 0; k < maps->map_count(); ++k) {
       REQUIRE(maps->states[k] == paper->states[k]);
       std::vector<double> marginal(20, 0.0);
-      for (std::size_t b = 0; b < maps->bins; ++b) marginal[b / (sides * across)] += maps->descriptor(k)[b];
-      worst = std::max(worst, l1(marginal.data(), paper->descriptor(k), 20));
+      for (std::size_t b = 0; b < maps->bins; ++b) marginal[b / (sides * across)] += maps->map(k)[b];
+      worst = std::max(worst, l1(marginal.data(), paper->map(k), 20));
     }
     CHECK_MESSAGE(worst < 1e-12, sides << " x " << across);
   }
   // sides = across = 1 spelled out is the default, bit for bit.
-  bm::DescriptorOptions explicit_paper;
+  bm::MapOptions explicit_paper;
   explicit_paper.sides = 1;
   explicit_paper.across = 1;
   CHECK(bm::bilateral_maps(mesh, *fields, explicit_paper)->values == paper->values);
@@ -195,7 +195,7 @@ TEST_CASE("oriented maps equal the plain reference, (q, p) sharing (p, q)'s sear
   std::vector<reference::Field> ref;
   for (std::uint32_t s : fields->sources) ref.push_back(reference::dijkstra(graph, {s}));
   for (bm::Region region : {bm::Region::path, bm::Region::fuzzy}) {
-    bm::DescriptorOptions options;
+    bm::MapOptions options;
     options.region = region;
     options.sides = region == bm::Region::path ? 2 : 1;
     options.across = 3;
@@ -211,8 +211,8 @@ TEST_CASE("oriented maps equal the plain reference, (q, p) sharing (p, q)'s sear
         const auto expected = reference::bilateral_pair(graph, ref[i], ref[j], fields->sources[i], fields->sources[j], layout);
         REQUIRE(expected.first.size() == options.size());
         REQUIRE(expected.second.size() == options.size());
-        worst = std::max(worst, l1(maps->descriptor(maps->pair_index(i, j)), expected.first.data(), maps->bins));
-        worst = std::max(worst, l1(maps->descriptor(maps->pair_index(j, i)), expected.second.data(), maps->bins));
+        worst = std::max(worst, l1(maps->map(maps->pair_index(i, j)), expected.first.data(), maps->bins));
+        worst = std::max(worst, l1(maps->map(maps->pair_index(j, i)), expected.second.data(), maps->bins));
       }
     CHECK(worst < 1e-9);
   }
@@ -237,15 +237,15 @@ TEST_CASE("outward orientation: inside-out components are turned over, and orien
   CHECK(kept.face_vertices(0)[1] == outward.face_vertices(0)[2]);
   // Oriented maps of the turned mesh are those of the outward one; kept inside out, they
   // come out mirrored (sides swapped). The paper's maps never depend on it.
-  const auto options = bm::DescriptorOptions::oriented();
+  const auto options = bm::MapOptions::oriented();
   auto a = bm::bilateral_maps(outward, *bm::geodesic_fields(outward, blob_points), options);
   auto b = bm::bilateral_maps(turned, *bm::geodesic_fields(turned, blob_points), options);
   auto k = bm::bilateral_maps(kept, *bm::geodesic_fields(kept, blob_points), options);
   REQUIRE((a.ok() && b.ok() && k.ok()));
   CHECK(a->values == b->values);
-  for (std::size_t m = 0; m < a->descriptor_count(); ++m) {
-    const auto swapped = swap_sides(k->descriptor(m), options.bins, options.across);
-    CHECK(l1(a->descriptor(m), swapped.data(), a->bins) < 1e-12);
+  for (std::size_t m = 0; m < a->map_count(); ++m) {
+    const auto swapped = swap_sides(k->map(m), options.bins, options.across);
+    CHECK(l1(a->map(m), swapped.data(), a->bins) < 1e-12);
   }
   CHECK(bm::bilateral_maps(kept, *bm::geodesic_fields(kept, blob_points))->values ==
         bm::bilateral_maps(outward, *bm::geodesic_fields(outward, blob_points))->values);

@@ -11,7 +11,7 @@ bm::MapSet<double, std::uint32_t> maps_of(const MeshD& mesh, unsigned threads, b
   bm::BatchOptions batch;
   batch.threads = threads;
   auto fields = bm::farthest_point_fields(mesh, 10, bm::SamplingOptions{-1, batch});
-  bm::DescriptorOptions options;
+  bm::MapOptions options;
   options.region = region;
   auto maps = bm::bilateral_maps(mesh, *fields, options, batch);
   REQUIRE(maps.ok());
@@ -59,7 +59,7 @@ TEST_CASE("the same normalised descriptors at 1e-4 and 1e4 scale and far from th
   const std::vector<std::uint32_t> points = {5, 60, 300, 401, 555};
   auto reference_maps = [&](const mesh_io::MeshData& d, bm::Region region) {
     const MeshD mesh = build_ok(d);
-    bm::DescriptorOptions options;
+    bm::MapOptions options;
     options.region = region;
     return *bm::bilateral_maps(mesh, *bm::geodesic_fields(mesh, points), options);
   };

@@ -145,7 +145,7 @@ TEST_CASE("collections refuse what they cannot rank") {
   Collection held(recipe_of(8), bm::RankingOptions::hub_aware());
   Maps other = sigs[0];
   other.bins = 10;
-  other.values.resize(other.descriptor_count() * 10);
+  other.values.resize(other.map_count() * 10);
   auto status = held.add(other, "odd");
   CHECK(status.code() == bm::Error::invalid_argument);
   CHECK(status.message() == "signature 'odd' does not have the collection's layout (20 x 1 x 1 bins along x sides x "

@@ -29,7 +29,7 @@ std::vector<Scalar> maps_of(const bm::Result<bm::Mesh<Scalar, Index>>& mesh) {
   auto fields = bm::geodesic_fields(*mesh, p);
   REQUIRE(fields.ok());
   auto maps = bm::bilateral_maps(*mesh, *fields);
-  auto oriented = bm::bilateral_maps(*mesh, *fields, bm::DescriptorOptions::oriented());
+  auto oriented = bm::bilateral_maps(*mesh, *fields, bm::MapOptions::oriented());
   REQUIRE(maps.ok());
   REQUIRE(oriented.ok());
   std::vector<Scalar> out = maps->values;

@@ -29,7 +29,7 @@ const char* const usage =
     "  map.ply       the same region as a coloured mesh for MeshLab or Blender\n"
     "  oriented.svg  the oriented map of the same pair: ROI by side and distance to the path\n"
     "  matches.svg   correspondences original -> posed and original -> partial\n"
-    "The matching uses oriented maps (DescriptorOptions::oriented(): 20 bins along x 2 sides x\n"
+    "The matching uses oriented maps (MapOptions::oriented(): 20 bins along x 2 sides x\n"
     "2 across), the layout that wins the evaluation on TOSCA.\n";
 
 struct Timer {
@@ -96,13 +96,13 @@ void draw_path(svg::Canvas& canvas, const svg::View& view, const mesh_io::MeshDa
 }
 
 bool draw_map(const Shape& rest, std::uint32_t p, std::uint32_t q, const std::string& dir) {
-  bm::DescriptorOptions options;
+  bm::MapOptions options;
   svg::Canvas canvas(1000, 560);
   canvas.text(500, 26, "A bilateral map is directional: the region between p and q, binned by distance from the first point", 15, "middle", true);
   std::vector<svg::Color> first_colors;
   for (int side = 0; side < 2; ++side) {
     const std::uint32_t a = side == 0 ? p : q, b = side == 0 ? q : p;
-    auto roi = bm::bilateral_region(rest.mesh, a, b, options);
+    auto roi = bm::pair_region(rest.mesh, a, b, options);
     if (!roi) return false;
     const double x0 = side * 500.0;
     const svg::View view(rest.data, x0 + 10, 40, 300, 500, 0.35, 0.1);
@@ -121,8 +121,8 @@ bool draw_map(const Shape& rest, std::uint32_t p, std::uint32_t q, const std::st
 // The oriented map of (p, q) from the front and from the back: the ROI tinted by side of the
 // directed path and by distance to it, and the 80 values as a grid.
 bool draw_oriented_map(const Shape& rest, std::uint32_t p, std::uint32_t q, const std::string& dir) {
-  const auto options = bm::DescriptorOptions::oriented();
-  auto roi = bm::bilateral_region(rest.mesh, p, q, options);
+  const auto options = bm::MapOptions::oriented();
+  auto roi = bm::pair_region(rest.mesh, p, q, options);
   if (!roi) return false;
   svg::Canvas canvas(1000, 560);
   canvas.text(500, 26, "An oriented map tells left from right: the region of (p, q) by side of the path p -> q and by distance to it", 15,
@@ -145,7 +145,7 @@ bool draw_oriented_map(const Shape& rest, std::uint32_t p, std::uint32_t q, cons
     canvas.text(130 + 250.0 * back, 520, back ? "from the back" : "from the front", 12, "middle");
   }
   canvas.grid_histogram(600, 200, 380, 120, h, options.bins, options.sides, options.across, "bins along the path, from p to q");
-  canvas.text(790, 360, "80 values: 20 along x 2 sides x 2 across (DescriptorOptions::oriented())", 12, "middle");
+  canvas.text(790, 360, "80 values: 20 along x 2 sides x 2 across (MapOptions::oriented())", 12, "middle");
   canvas.text(790, 380, "darker: right of p -> q; paler: farther from the path", 12, "middle");
   canvas.text(500, 548, "grey: outside the region of interest; red: the shortest path; theta = 0.5", 12, "middle");
   return canvas.save(dir + "/oriented.svg");
@@ -238,11 +238,11 @@ int main(int argc, char** argv) {
     if (!fields) return 1;
     s->fields = std::move(*fields);
     const double sample_ms = step.ms();
-    auto maps = bm::bilateral_maps(s->mesh, s->fields, bm::DescriptorOptions::oriented(), batch);
+    auto maps = bm::bilateral_maps(s->mesh, s->fields, bm::MapOptions::oriented(), batch);
     if (!maps) return 1;
     s->maps = std::move(*maps);
     std::printf("  %-9s %5zu faces: %zu samples %6.0f ms, %zu oriented maps %6.0f ms\n", s->name.c_str(), s->mesh.face_count(), features,
-                sample_ms, s->maps.descriptor_count(), step.ms() - sample_ms);
+                sample_ms, s->maps.map_count(), step.ms() - sample_ms);
   }
 
   // Error of a match: geodesic distance on the original from the matched vertex to the true

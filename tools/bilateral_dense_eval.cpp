@@ -62,7 +62,7 @@ bool describe(const mesh_io::MeshData& data, std::size_t features, Described& ou
   out.mesh = std::move(*mesh);
   auto fields = bm::farthest_point_fields(out.mesh, features);
   if (!fields) return false;
-  auto maps = bm::bilateral_maps(out.mesh, *fields, bm::DescriptorOptions::oriented());
+  auto maps = bm::bilateral_maps(out.mesh, *fields, bm::MapOptions::oriented());
   if (!maps) return false;
   out.fields = std::move(*fields);
   out.maps = std::move(*maps);

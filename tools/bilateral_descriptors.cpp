@@ -50,14 +50,14 @@ int main(int argc, char** argv) {
   std::string path;
   std::vector<std::uint32_t> points;
   std::size_t features = 50;
-  bm::DescriptorOptions options;
+  bm::MapOptions options;
   bm::BatchOptions batch;
   cli::Loading loading;
   std::string output;
   bool exact = false;
   cli::Arguments args(argc, argv, "bilateral_descriptors");
   while (args.next()) {
-    cli::Flag flag = args.descriptor(options);
+    cli::Flag flag = args.map_layout(options);
     if (flag == cli::Flag::other) flag = args.threads(batch);
     if (flag == cli::Flag::other) flag = args.output(output);
     if (flag == cli::Flag::other) flag = args.loading(loading);
@@ -101,12 +101,12 @@ int main(int argc, char** argv) {
   if (!out) return 1;
   std::string line;
   char number[32];
-  for (std::size_t k = 0; k < maps->descriptor_count(); ++k) {
+  for (std::size_t k = 0; k < maps->map_count(); ++k) {
     const auto [i, j] = maps->pair_of(k);
     line = std::to_string(points[i]) + " " + std::to_string(points[j]);
     if (maps->states[k] == bm::MapState::defined) {
       for (std::size_t b = 0; b < maps->bins; ++b) {
-        std::snprintf(number, sizeof number, exact ? " %.17g" : " %.9g", maps->descriptor(k)[b]);
+        std::snprintf(number, sizeof number, exact ? " %.17g" : " %.9g", maps->map(k)[b]);
         line += number;
       }
     }

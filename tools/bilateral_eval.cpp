@@ -82,7 +82,7 @@ std::vector<std::uint32_t> nearest_samples(const Shape& shape, bool every_vertex
   if (!solver.run(sources.data(), sources.size()).ok()) return label;
   for (const auto v : solver.settled()) {
     const auto pred = solver.predecessor_id(v);
-    label[v] = pred == bm::detail::no_id ? first[v] : label[pred];
+    label[v] = pred == bm::no_id ? first[v] : label[pred];
   }
   for (std::size_t v = 0; v < label.size(); ++v) label[v] = label[mesh.canonical_vertex(static_cast<std::uint32_t>(v))];
   return label;
@@ -94,7 +94,7 @@ struct NamedMethod {
   bm::Graph graph = bm::Graph::edges;  // the graph of the method's distances
 };
 
-std::vector<NamedMethod> methods_of_figure_11(const bm::DescriptorOptions& oriented_layout) {
+std::vector<NamedMethod> methods_of_figure_11(const bm::MapOptions& oriented_layout) {
   std::vector<NamedMethod> out;
   cli::Method path, fuzzy, oriented;
   fuzzy.options.region = bm::Region::fuzzy;
@@ -419,11 +419,11 @@ int main(int argc, char** argv) {
   double top = 0.5;
   bm::BatchOptions batch;
   batch.threads = 2;
-  bm::DescriptorOptions oriented_layout = bm::DescriptorOptions::oriented();
+  bm::MapOptions oriented_layout = bm::MapOptions::oriented();
   cli::Arguments args(argc, argv, "bilateral_eval");
   while (args.next()) {
     cli::Flag flag = args.threads(batch);
-    if (flag == cli::Flag::other && (args.is("--sides") || args.is("--across"))) flag = args.descriptor(oriented_layout);
+    if (flag == cli::Flag::other && (args.is("--sides") || args.is("--across"))) flag = args.map_layout(oriented_layout);
     if (flag == cli::Flag::bad) return 2;
     if (flag == cli::Flag::taken) continue;
     if (args.is("-h") || args.is("--help")) {
@@ -554,7 +554,7 @@ int main(int argc, char** argv) {
     int hits3 = 0, hits5 = 0, queries = 0;
   };
   std::vector<QuerySet> query_sets;
-  const std::vector<std::pair<std::string, bm::DescriptorOptions>> signature_layouts = {{"paper", bm::DescriptorOptions::paper()},
+  const std::vector<std::pair<std::string, bm::MapOptions>> signature_layouts = {{"paper", bm::MapOptions::paper()},
                                                                                       {"oriented", oriented_layout}};
   for (const auto& [layout_name, layout] : signature_layouts) {
     std::vector<cli::Maps> signatures;
@@ -643,7 +643,7 @@ int main(int argc, char** argv) {
         "largest piece, is given), or has 5 geodesic holes. Cells: plain / symmetric flips accepted.\n\n";
   figure_11_table(md, figure_tosca, methods);
   md << "bilateral-oriented: " << oriented_layout.bins << " bins along x " << oriented_layout.sides << " sides x " << oriented_layout.across
-     << " across the path (DescriptorOptions::oriented() unless --sides/--across say otherwise). -strips: distances on "
+     << " across the path (MapOptions::oriented() unless --sides/--across say otherwise). -strips: distances on "
         "Graph::strips (unfolded segments across up to 3 edges) instead of the mesh edges; errors are measured on the edge "
         "graph for every row. sihks: the scale-invariant heat kernel signature (tools/sihks.hpp: 100 eigenpairs, "
         "first 10 Fourier magnitudes), nearest under L1.\n\n";

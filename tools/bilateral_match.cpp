@@ -9,7 +9,7 @@
 // "va vb" per vertex of A instead, in A's order ("va -" where A has no counterpart on B); with
 // --surface, "va vb c0 c1 c2 w0 w1 w2": also the point of B's face (c0, c1, c2) with those
 // barycentric weights. Bilateral maps default
-// to the oriented layout (DescriptorOptions::oriented()), which won the evaluation; --sides 1
+// to the oriented layout (MapOptions::oriented()), which won the evaluation; --sides 1
 // --across 1 gives the paper's.
 
 #include <cstdio>
@@ -121,7 +121,7 @@ int main(int argc, char** argv) {
   std::size_t features = 50;
   double top = 0.5;
   cli::Method method;
-  method.options = bm::DescriptorOptions::oriented();
+  method.options = bm::MapOptions::oriented();
   bm::BatchOptions batch;
   cli::Loading loading;
   std::string output;
@@ -129,7 +129,7 @@ int main(int argc, char** argv) {
   std::string picture, ply;
   cli::Arguments args(argc, argv, "bilateral_match");
   while (args.next()) {
-    cli::Flag flag = args.descriptor(method.options);
+    cli::Flag flag = args.map_layout(method.options);
     if (flag == cli::Flag::other) flag = args.threads(batch);
     if (flag == cli::Flag::other) flag = args.output(output);
     if (flag == cli::Flag::other) flag = args.loading(loading);

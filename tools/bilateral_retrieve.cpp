@@ -89,8 +89,8 @@ int main(int argc, char** argv) {
   Picture picture;
   cli::Arguments args(argc, argv, tool);
   while (args.next()) {
-    cli::Flag flag = args.region(recipe.descriptor);
-    if (flag == cli::Flag::other && (args.is("--sides") || args.is("--across"))) flag = args.descriptor(recipe.descriptor);
+    cli::Flag flag = args.region(recipe.maps);
+    if (flag == cli::Flag::other && (args.is("--sides") || args.is("--across"))) flag = args.map_layout(recipe.maps);
     if (flag == cli::Flag::other) flag = args.threads(batch);
     if (flag == cli::Flag::other) flag = args.output(output);
     if (flag == cli::Flag::other) flag = args.loading(loading);

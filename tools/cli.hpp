@@ -137,7 +137,7 @@ class Arguments {
     return value(path) ? Flag::taken : bad("-o needs a file name");
   }
   // --region path|fuzzy.
-  Flag region(bilateral_map::DescriptorOptions& options) {
+  Flag region(bilateral_map::MapOptions& options) {
     if (!is("--region")) return Flag::other;
     std::string v;
     if (!value(v) || (v != "path" && v != "fuzzy")) return bad("--region is path or fuzzy");
@@ -145,7 +145,7 @@ class Arguments {
     return Flag::taken;
   }
   // --bins B, --theta T, --tau T, --region R, --sides S, --across A.
-  Flag descriptor(bilateral_map::DescriptorOptions& options) {
+  Flag map_layout(bilateral_map::MapOptions& options) {
     if (is("--bins")) return size_value(options.bins) && options.bins >= 1 ? Flag::taken : bad("--bins needs an integer >= 1");
     if (is("--sides")) {
       return size_value(options.sides) && (options.sides == 1 || options.sides == 2) ? Flag::taken : bad("--sides is 1 or 2");
@@ -263,7 +263,7 @@ enum class Family { bilateral, geodesic, sihks };
 struct Method {
   Family family = Family::bilateral;
   double scale = 0.6;  // geodesic maps: radius as a fraction of the largest distance
-  bilateral_map::DescriptorOptions options;
+  bilateral_map::MapOptions options;
 };
 
 using Maps = bilateral_map::MapSet<double, std::uint32_t>;
@@ -274,7 +274,7 @@ inline bilateral_map::Result<Maps> describe(const MeshD& mesh, const Fields& fie
   if (method.family == Family::sihks) {
     return bilateral_map::Status(bilateral_map::Error::invalid_argument, "SI-HKS maps come from sihks::feature_maps (sihks.hpp)");
   }
-  if (method.family == Family::geodesic) return bilateral_map::geodesic_maps(mesh, fields, method.scale, method.options.bins);
+  if (method.family == Family::geodesic) return bilateral_map::geodesic_maps(mesh, fields, bilateral_map::GeodesicMapOptions{method.scale, method.options.bins});
   return bilateral_map::bilateral_maps(mesh, fields, method.options, batch);
 }
 

@@ -117,7 +117,7 @@ inline Signatures make_signatures(const std::vector<std::string>& paths, const b
       cli::MeshD mesh;
       mesh_io::MeshData data;
       if (!cli::load_mesh(paths[i], loading, tool, mesh, &data)) return;  // it says why on stderr
-      auto signature = bm::retrieval_signature(mesh, recipe.points, recipe.descriptor);
+      auto signature = bm::retrieval_signature(mesh, recipe.points, recipe.maps);
       if (!signature) {
         std::lock_guard<std::mutex> lock(report);
         std::fprintf(stderr, "%s: %s: %s\n", tool, paths[i].c_str(), signature.status().message().c_str());

@@ -125,7 +125,7 @@ inline bool mirror_vertices(const cli::MeshD& mesh, const std::vector<std::uint3
     }
     vectors.states.push_back(finite ? bilateral_map::MapState::defined : bilateral_map::MapState::unreachable);
   }
-  const bilateral_map::NearestDescriptor<double> index(vectors);
+  const bilateral_map::NearestMap<double> index(vectors);
   out.assign(n, 0);
   std::vector<double> mirrored(l);
   for (std::size_t v = 0; v < n; ++v) {

@@ -8,19 +8,19 @@ callback cancels).
     import numpy as np, bilateral_map as bm
     mesh = bm.Mesh(vertices, faces)                     # (n, 3) float, (m, 3) int
     fields = bm.farthest_point_fields(mesh, 50)
-    maps = bm.bilateral_maps(mesh, fields, bm.DescriptorOptions.oriented())
+    maps = bm.bilateral_maps(mesh, fields, bm.MapOptions.oriented())
     matches = bm.vote_correspondence(maps_a, maps_b)    # (k, 3): a, b, votes
 """
 
 from ._core import (
-    DescriptorOptions,
+    MapOptions,
     Fields,
     MapSet,
     Mesh,
     __version__,
-    bilateral_map,
+    pair_map,
     bilateral_maps,
-    bilateral_region,
+    pair_region,
     farthest_point_fields,
     geodesic_distances,
     geodesic_fields,
@@ -34,14 +34,14 @@ from ._core import (
 )
 
 __all__ = [
-    "DescriptorOptions",
+    "MapOptions",
     "Fields",
     "MapSet",
     "Mesh",
     "__version__",
-    "bilateral_map",
+    "pair_map",
     "bilateral_maps",
-    "bilateral_region",
+    "pair_region",
     "farthest_point_fields",
     "geodesic_distances",
     "geodesic_fields",

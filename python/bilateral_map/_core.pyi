@@ -10,7 +10,7 @@ __version__: str
 Progress = Optional[Callable[[int, int], Optional[bool]]]
 """Called with (done, total) from the calling thread; returning False cancels (RuntimeError)."""
 
-class DescriptorOptions:
+class MapOptions:
     """Map options. The defaults are the paper's layout; sides=2 needs region='path'."""
 
     bins: int
@@ -29,10 +29,10 @@ class DescriptorOptions:
         self, bins: int = 20, theta: float = 0.3, region: str = "path", tau: float = 0.3, sides: int = 1, across: int = 1
     ) -> None: ...
     @staticmethod
-    def paper() -> DescriptorOptions:
+    def paper() -> MapOptions:
         """The paper's layout (the defaults): 20 bins, theta 0.3."""
     @staticmethod
-    def oriented() -> DescriptorOptions:
+    def oriented() -> MapOptions:
         """20 along x 2 sides x 2 across, theta 0.5: tells left from right."""
     def size(self) -> int:
         """Values per map: bins x sides x across."""
@@ -126,23 +126,23 @@ def farthest_point_fields(mesh: Mesh, count: int, seed: int = -1, threads: int =
 def geodesic_fields(mesh: Mesh, points: Sequence[int], threads: int = 1, progress: Progress = None) -> Fields:
     """The distance fields of your own points."""
 
-def bilateral_map(mesh: Mesh, p: int, q: int, options: DescriptorOptions = ...) -> Tuple[npt.NDArray[np.float64], str]:
+def pair_map(mesh: Mesh, p: int, q: int, options: MapOptions = ...) -> Tuple[npt.NDArray[np.float64], str]:
     """The map of the ordered pair (p, q): (values, state)."""
 
-def bilateral_region(mesh: Mesh, p: int, q: int, options: DescriptorOptions = ...) -> dict:
+def pair_region(mesh: Mesh, p: int, q: int, options: MapOptions = ...) -> dict:
     """The region of (p, q): {'faces', 'bins', 'path', 'delta', 'state'}."""
 
 def bilateral_maps(
     mesh: Mesh,
     fields: Fields,
-    options: DescriptorOptions = ...,
+    options: MapOptions = ...,
     threads: int = 1,
     progress: Progress = None,
     face_property: Optional[npt.ArrayLike] = None,
 ) -> MapSet:
     """All n(n-1) maps of the fields' sources, row by row; face_property (one value per input face) replaces area."""
 
-def geodesic_maps(mesh: Mesh, fields: Fields, scale: float, bins: int = 20, radius_reference: float = 0.0) -> MapSet:
+def geodesic_maps(mesh: Mesh, fields: Fields, scale: float = 0.6, bins: int = 20, radius_reference: float = 0.0) -> MapSet:
     """The paper's single-point baseline: bins of d_p out to scale x the largest distance."""
 
 def vote_correspondence(a: MapSet, b: MapSet, threads: int = 1) -> npt.NDArray[np.int64]:
@@ -151,7 +151,7 @@ def vote_correspondence(a: MapSet, b: MapSet, threads: int = 1) -> npt.NDArray[n
 def nearest_correspondence(a: MapSet, b: MapSet) -> Tuple[npt.NDArray[np.int64], npt.NDArray[np.float64]]:
     """The single-point baseline: ((k, 2) array of a, b; distances), nearest first."""
 
-def retrieval_signature(mesh: Mesh, points: int = 20, options: DescriptorOptions = ..., threads: int = 1) -> MapSet:
+def retrieval_signature(mesh: Mesh, points: int = 20, options: MapOptions = ..., threads: int = 1) -> MapSet:
     """The maps of `points` farthest-point samples (paper 4.2)."""
 
 def set_distance(a: MapSet, b: MapSet) -> float:

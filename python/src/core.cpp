@@ -236,12 +236,12 @@ PYBIND11_MODULE(_core, m) {
                           std::to_string(BILATERAL_MAP_VERSION_PATCH);
 
   // ---- options
-  py::class_<bm::DescriptorOptions>(m, "DescriptorOptions",
+  py::class_<bm::MapOptions>(m, "MapOptions",
                                     "Map options: bins along the path, theta (path region width / delta), region ('path' or "
                                     "'fuzzy'), tau (fuzzy threshold), sides (1, or 2: left and right of p->q), across (bins of "
                                     "distance to the path).")
       .def(py::init([](std::size_t bins, double theta, const std::string& region, double tau, std::size_t sides, std::size_t across) {
-             bm::DescriptorOptions o;
+             bm::MapOptions o;
              o.bins = bins;
              o.theta = theta;
              o.region = region_of(region);
@@ -252,19 +252,19 @@ PYBIND11_MODULE(_core, m) {
            }),
            py::arg("bins") = 20, py::arg("theta") = 0.3, py::arg("region") = "path", py::arg("tau") = 0.3, py::arg("sides") = 1,
            py::arg("across") = 1)
-      .def_static("paper", &bm::DescriptorOptions::paper, "The paper's layout (the defaults): 20 bins, theta 0.3.")
-      .def_static("oriented", &bm::DescriptorOptions::oriented, "20 along x 2 sides x 2 across, theta 0.5: tells left from right.")
-      .def_readwrite("bins", &bm::DescriptorOptions::bins)
-      .def_readwrite("theta", &bm::DescriptorOptions::theta)
+      .def_static("paper", &bm::MapOptions::paper, "The paper's layout (the defaults): 20 bins, theta 0.3.")
+      .def_static("oriented", &bm::MapOptions::oriented, "20 along x 2 sides x 2 across, theta 0.5: tells left from right.")
+      .def_readwrite("bins", &bm::MapOptions::bins)
+      .def_readwrite("theta", &bm::MapOptions::theta)
       .def_property(
-          "region", [](const bm::DescriptorOptions& o) { return o.region == bm::Region::path ? "path" : "fuzzy"; },
-          [](bm::DescriptorOptions& o, const std::string& r) { o.region = region_of(r); })
-      .def_readwrite("tau", &bm::DescriptorOptions::tau)
-      .def_readwrite("sides", &bm::DescriptorOptions::sides)
-      .def_readwrite("across", &bm::DescriptorOptions::across)
-      .def("size", &bm::DescriptorOptions::size, "Values per map: bins x sides x across.")
-      .def("__repr__", [](const bm::DescriptorOptions& o) {
-        return "DescriptorOptions(bins=" + std::to_string(o.bins) + ", theta=" + std::to_string(o.theta) + ", region='" +
+          "region", [](const bm::MapOptions& o) { return o.region == bm::Region::path ? "path" : "fuzzy"; },
+          [](bm::MapOptions& o, const std::string& r) { o.region = region_of(r); })
+      .def_readwrite("tau", &bm::MapOptions::tau)
+      .def_readwrite("sides", &bm::MapOptions::sides)
+      .def_readwrite("across", &bm::MapOptions::across)
+      .def("size", &bm::MapOptions::size, "Values per map: bins x sides x across.")
+      .def("__repr__", [](const bm::MapOptions& o) {
+        return "MapOptions(bins=" + std::to_string(o.bins) + ", theta=" + std::to_string(o.theta) + ", region='" +
                (o.region == bm::Region::path ? "path" : "fuzzy") + "', tau=" + std::to_string(o.tau) + ", sides=" + std::to_string(o.sides) +
                ", across=" + std::to_string(o.across) + ")";
       });
@@ -345,10 +345,10 @@ PYBIND11_MODULE(_core, m) {
           py::arg("i"), py::arg("target"), "The shortest path from source i to target, source first (empty if unreachable).");
 
   // ---- map sets
-  py::class_<MapSet, std::shared_ptr<MapSet>>(m, "MapSet", "A set of descriptors: values (count, size), states, and for pairwise sets the pairs.")
+  py::class_<MapSet, std::shared_ptr<MapSet>>(m, "MapSet", "A set of maps: values (count, size), states, and for pairwise sets the pairs.")
       .def_property_readonly("values",
                              [](const std::shared_ptr<MapSet>& s) {
-                               return view(s->values.data(), {static_cast<py::ssize_t>(s->descriptor_count()), static_cast<py::ssize_t>(s->bins)},
+                               return view(s->values.data(), {static_cast<py::ssize_t>(s->map_count()), static_cast<py::ssize_t>(s->bins)},
                                            py::cast(s));
                              })
       .def_property_readonly("points", [](const MapSet& s) { return copy_of(s.points); })
@@ -367,9 +367,9 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("pairs",
                              [](const MapSet& s) {
                                if (!s.pairwise) throw py::value_error("single-point map sets have no pairs");
-                               py::array_t<std::int64_t> out({static_cast<py::ssize_t>(s.descriptor_count()), py::ssize_t{2}});
+                               py::array_t<std::int64_t> out({static_cast<py::ssize_t>(s.map_count()), py::ssize_t{2}});
                                auto p = out.mutable_unchecked<2>();
-                               for (std::size_t k = 0; k < s.descriptor_count(); ++k) {
+                               for (std::size_t k = 0; k < s.map_count(); ++k) {
                                  const auto [i, j] = s.pair_of(k);
                                  p(static_cast<py::ssize_t>(k), 0) = static_cast<std::int64_t>(i);
                                  p(static_cast<py::ssize_t>(k), 1) = static_cast<std::int64_t>(j);
@@ -380,7 +380,7 @@ PYBIND11_MODULE(_core, m) {
       .def_readonly("size", &MapSet::bins)
       .def_readonly("sides", &MapSet::sides)
       .def_readonly("across", &MapSet::across)
-      .def("__len__", &MapSet::descriptor_count);
+      .def("__len__", &MapSet::map_count);
 
   // ---- geodesics and sampling
   m.def(
@@ -426,20 +426,20 @@ PYBIND11_MODULE(_core, m) {
 
   // ---- maps
   m.def(
-      "bilateral_map",
-      [](const Mesh& mesh, long long p, long long q, const bm::DescriptorOptions& options) {
+      "pair_map",
+      [](const Mesh& mesh, long long p, long long q, const bm::MapOptions& options) {
         const std::uint32_t a = vertex_id(p, "p"), b = vertex_id(q, "q");
-        auto map = without_gil([&] { return bm::bilateral_map(mesh, a, b, options); });
+        auto map = without_gil([&] { return bm::pair_map(mesh, a, b, options); });
         auto d = value_or_raise(std::move(map));
         return py::make_tuple(copy_of(d.bins), state_name(d.state));
       },
-      py::arg("mesh"), py::arg("p"), py::arg("q"), py::arg("options") = bm::DescriptorOptions{},
+      py::arg("mesh"), py::arg("p"), py::arg("q"), py::arg("options") = bm::MapOptions{},
       "The map of the ordered pair (p, q): (values, state).");
   m.def(
-      "bilateral_region",
-      [](const Mesh& mesh, long long p, long long q, const bm::DescriptorOptions& options) {
+      "pair_region",
+      [](const Mesh& mesh, long long p, long long q, const bm::MapOptions& options) {
         const std::uint32_t a = vertex_id(p, "p"), b = vertex_id(q, "q");
-        auto roi = without_gil([&] { return bm::bilateral_region(mesh, a, b, options); });
+        auto roi = without_gil([&] { return bm::pair_region(mesh, a, b, options); });
         auto r = value_or_raise(std::move(roi));
         py::dict out;
         out["state"] = state_name(r.state);
@@ -449,11 +449,11 @@ PYBIND11_MODULE(_core, m) {
         out["bins"] = copy_of(r.face_bins);
         return out;
       },
-      py::arg("mesh"), py::arg("p"), py::arg("q"), py::arg("options") = bm::DescriptorOptions{},
+      py::arg("mesh"), py::arg("p"), py::arg("q"), py::arg("options") = bm::MapOptions{},
       "The region of interest of (p, q): its faces (mesh face ids) with the bin of each, the path, delta, state.");
   m.def(
       "bilateral_maps",
-      [](const Mesh& mesh, const Fields& fields, const bm::DescriptorOptions& options, unsigned threads, const py::object& progress,
+      [](const Mesh& mesh, const Fields& fields, const bm::MapOptions& options, unsigned threads, const py::object& progress,
          const std::optional<py::array_t<double, py::array::c_style | py::array::forcecast>>& face_property) {
         std::vector<double> storage;
         const std::vector<double>* property = property_of(mesh, face_property, storage);
@@ -462,16 +462,17 @@ PYBIND11_MODULE(_core, m) {
         auto maps = without_gil([&] { return bm::bilateral_maps(mesh, fields, options, batch, property); });
         return std::make_shared<MapSet>(value_or_raise(std::move(maps), &p));
       },
-      py::arg("mesh"), py::arg("fields"), py::arg("options") = bm::DescriptorOptions{}, py::arg("threads") = 1, py::arg("progress") = py::none(),
+      py::arg("mesh"), py::arg("fields"), py::arg("options") = bm::MapOptions{}, py::arg("threads") = 1, py::arg("progress") = py::none(),
       py::arg("face_property") = py::none(),
       "All n(n-1) maps of the fields' sources, row by row (pairs gives (i, j) of each).");
   m.def(
       "geodesic_maps",
       [](const Mesh& mesh, const Fields& fields, double scale, std::size_t bins, double radius_reference) {
-        auto maps = without_gil([&] { return bm::geodesic_maps(mesh, fields, scale, bins, radius_reference); });
+        const bm::GeodesicMapOptions options{scale, bins, radius_reference};
+        auto maps = without_gil([&] { return bm::geodesic_maps(mesh, fields, options); });
         return std::make_shared<MapSet>(value_or_raise(std::move(maps)));
       },
-      py::arg("mesh"), py::arg("fields"), py::arg("scale"), py::arg("bins") = 20, py::arg("radius_reference") = 0.0,
+      py::arg("mesh"), py::arg("fields"), py::arg("scale") = bm::GeodesicMapOptions{}.scale, py::arg("bins") = 20, py::arg("radius_reference") = 0.0,
       "The paper's single-point baseline: bins of d_p out to scale x the largest distance.");
 
   // ---- matching and retrieval
@@ -496,13 +497,13 @@ PYBIND11_MODULE(_core, m) {
       py::arg("a"), py::arg("b"), "The single-point baseline: ((k, 2) array of a, b; distances), nearest first.");
   m.def(
       "retrieval_signature",
-      [](const Mesh& mesh, std::size_t points, const bm::DescriptorOptions& options, unsigned threads) {
+      [](const Mesh& mesh, std::size_t points, const bm::MapOptions& options, unsigned threads) {
         Progress p{py::none(), nullptr};
         const bm::BatchOptions batch = batch_options(threads, p);
         auto signature = without_gil([&] { return bm::retrieval_signature(mesh, points, options, batch); });
         return std::make_shared<MapSet>(value_or_raise(std::move(signature)));
       },
-      py::arg("mesh"), py::arg("points") = 20, py::arg("options") = bm::DescriptorOptions{}, py::arg("threads") = 1,
+      py::arg("mesh"), py::arg("points") = 20, py::arg("options") = bm::MapOptions{}, py::arg("threads") = 1,
       "The maps of `points` farthest-point samples (paper 4.2).");
   m.def(
       "set_distance",

@@ -67,7 +67,7 @@ def write_off(path, v, f):
             out.write(f"3 {t[0]} {t[1]} {t[2]}\n")
 
 
-@pytest.mark.parametrize("options", [bm.DescriptorOptions.paper(), bm.DescriptorOptions.oriented()], ids=["paper", "oriented"])
+@pytest.mark.parametrize("options", [bm.MapOptions.paper(), bm.MapOptions.oriented()], ids=["paper", "oriented"])
 def test_maps_equal_the_cpp_tool_bit_for_bit(tmp_path, options):
     v, f = blob(3)
     write_off(tmp_path / "blob.off", v, f)
@@ -143,19 +143,19 @@ def test_every_error_path_raises_with_the_headers_message():
         bm.Mesh(v, f, graph="strips", strip_depth=9)
     mesh = bm.Mesh(v, f)
     with pytest.raises(ValueError, match=f"q vertex {len(v)} is out of range: the mesh has {len(v)} vertices"):
-        bm.bilateral_map(mesh, 0, len(v))
+        bm.pair_map(mesh, 0, len(v))
     with pytest.raises(ValueError, match="sides must be 1 or 2, got 3"):
-        bm.bilateral_map(mesh, 0, 5, bm.DescriptorOptions(sides=3))
+        bm.pair_map(mesh, 0, 5, bm.MapOptions(sides=3))
     with pytest.raises(ValueError, match="sides = 2 needs the path region"):
-        bm.bilateral_maps(mesh, bm.farthest_point_fields(mesh, 4), bm.DescriptorOptions(sides=2, region="fuzzy"))
+        bm.bilateral_maps(mesh, bm.farthest_point_fields(mesh, 4), bm.MapOptions(sides=2, region="fuzzy"))
     with pytest.raises(ValueError, match="region must be one of path, fuzzy, got 'round'"):
-        bm.DescriptorOptions(region="round")
+        bm.MapOptions(region="round")
     with pytest.raises(ValueError, match="asked for 0 samples"):
         bm.farthest_point_fields(mesh, 0)
     with pytest.raises(ValueError, match="bilateral maps need at least 2 points, got 1"):
         bm.bilateral_maps(mesh, bm.geodesic_fields(mesh, [3]))
     paper = bm.bilateral_maps(mesh, bm.farthest_point_fields(mesh, 4))
-    oriented = bm.bilateral_maps(mesh, bm.farthest_point_fields(mesh, 4), bm.DescriptorOptions.oriented())
+    oriented = bm.bilateral_maps(mesh, bm.farthest_point_fields(mesh, 4), bm.MapOptions.oriented())
     with pytest.raises(ValueError, match="the map sets have different layouts"):
         bm.vote_correspondence(paper, oriented)
     with pytest.raises(ValueError, match="the signatures have different layouts"):
@@ -176,14 +176,14 @@ def test_the_pipeline_end_to_end():
     path = fields.path(0, fields.sources[3])
     assert path[0] == fields.sources[0] and path[-1] == fields.sources[3]
     assert np.array_equal(bm.shortest_path(mesh, int(fields.sources[0]), int(fields.sources[3])), path)
-    for options in (bm.DescriptorOptions.paper(), bm.DescriptorOptions.oriented(), bm.DescriptorOptions(region="fuzzy", across=3)):
+    for options in (bm.MapOptions.paper(), bm.MapOptions.oriented(), bm.MapOptions(region="fuzzy", across=3)):
         maps = bm.bilateral_maps(mesh, fields, options, threads=2)
         assert maps.values.shape == (132, options.size()) and maps.pairs.shape == (132, 2)
         assert all(s == "defined" for s in maps.states) and maps.defined.all()
         assert np.allclose(maps.values.sum(axis=1), 1)
-        one, state = bm.bilateral_map(mesh, int(fields.sources[2]), int(fields.sources[5]), options)
+        one, state = bm.pair_map(mesh, int(fields.sources[2]), int(fields.sources[5]), options)
         assert state == "defined" and one.shape == (options.size(),)
-        region = bm.bilateral_region(mesh, int(fields.sources[2]), int(fields.sources[5]), options)
+        region = bm.pair_region(mesh, int(fields.sources[2]), int(fields.sources[5]), options)
         assert region["state"] == "defined" and len(region["faces"]) == len(region["bins"]) > 0
         assert region["bins"].max() < options.size()
         matches = bm.vote_correspondence(maps, maps)
@@ -234,7 +234,7 @@ def test_the_gil_is_released_while_the_cpp_side_works():
     def work():
         seen = []
         barrier.wait()
-        bm.bilateral_maps(mesh, fields, bm.DescriptorOptions.oriented(), progress=lambda done, total: seen.append(time.perf_counter()))
+        bm.bilateral_maps(mesh, fields, bm.MapOptions.oriented(), progress=lambda done, total: seen.append(time.perf_counter()))
         spans.append((seen[0], seen[-2]))  # the last call comes after the work is done
 
     workers = [threading.Thread(target=work) for _ in range(2)]

@@ -270,3 +270,19 @@ TEST_CASE("geodesic maps: concentric bins out to a fraction of the largest dista
   }
   CHECK(bm::geodesic_maps(mesh, *fields, bm::GeodesicMapOptions{0.0}).status().code() == bm::Error::invalid_argument);
 }
+
+// The namespace and the functions share no name, so a using-directive leaves every call plain.
+namespace using_directive {
+using namespace bilateral_map;
+TEST_CASE("the API reads plainly after a using-directive") {
+  const MeshD mesh = build_ok(shapes::icosphere(2));
+  auto one = pair_map(mesh, 0u, 7u);
+  REQUIRE(one.ok());
+  auto fields = geodesic_fields(mesh, std::vector<std::uint32_t>{0, 7});
+  REQUIRE(fields.ok());
+  auto all = bilateral_maps(mesh, *fields);
+  REQUIRE(all.ok());
+  CHECK(all->map_count() == 2);
+  CHECK(l1(one->bins.data(), all->map(all->pair_index(0, 1)), MapOptions{}.size()) == 0);
+}
+}  // namespace using_directive

@@ -175,6 +175,18 @@ Status failure(Error code, const Parts&... parts) {
   return Status(code, std::move(message));
 }
 
+// The checks every numeric option goes through, so that each message reads the same.
+inline Status check_positive(const char* name, double value) {
+  if (value > 0 && std::isfinite(value)) return {};
+  return failure(Error::invalid_argument, name, " must be finite and > 0, got ", value);
+}
+inline Status check_non_negative(const char* name, double value) {
+  if (value >= 0 && std::isfinite(value)) return {};
+  return failure(Error::invalid_argument, name, " must be finite and >= 0, got ", value);
+}
+
+inline Status cancelled() { return failure(Error::cancelled, "cancelled by the progress callback"); }
+
 }  // namespace detail
 
 // ============================================================================================
@@ -1042,6 +1054,8 @@ struct Mesh<Scalar, Index>::Builder {
   Status read_faces(const Index* indices, std::size_t index_count);
   Status weld();
   void drop_degenerate_and_duplicate_faces();
+  template <class Keep>
+  std::size_t keep_faces_if(Keep&& keep);
   Status resolve_non_manifold_edges();
   Status orient();
   void turn_outward();
@@ -1109,91 +1123,111 @@ Status Mesh<Scalar, Index>::Builder::read_faces(const Index* indices, std::size_
   return {};
 }
 
-// Union of vertices closer than weld_distance, found through a grid of that cell size; each
-// group is represented by its lowest id so results stay in the caller's numbering.
-template <class Scalar, class Index>
-Status Mesh<Scalar, Index>::Builder::weld() {
-  const std::size_t n = xyz.size() / 3;
-  const double radius = options.weld_distance;
-  if (!(radius >= 0) || !std::isfinite(radius)) {
-    return detail::failure(Error::invalid_argument, "weld_distance must be finite and >= 0, got ",
-                           radius);
-  }
-  std::vector<Id> parent(n);
-  std::iota(parent.begin(), parent.end(), Id{0});
-  auto find = [&](Id v) {
-    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+namespace detail {
+
+// Disjoint sets of vertex ids. Each set is represented by its lowest id, whatever the order
+// of the unions, so welding keeps results in the caller's numbering.
+class UnionFind {
+ public:
+  explicit UnionFind(std::size_t count) : parent_(count) { std::iota(parent_.begin(), parent_.end(), Id{0}); }
+  Id find(Id v) {
+    while (parent_[v] != v) v = parent_[v] = parent_[parent_[v]];
     return v;
-  };
-  auto unite = [&](Id a, Id b) {
+  }
+  void unite(Id a, Id b) {
     a = find(a);
     b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  };
-  using Cell = std::array<long long, 3>;
-  auto cell_of = [&](std::size_t v) {
-    Cell c{};
-    for (std::size_t k = 0; k < 3; ++k) {
-      c[k] = radius > 0 ? static_cast<long long>(std::floor(xyz[3 * v + k] / radius)) : 0;
-    }
-    return c;
-  };
-  if (radius > 0) {
-    for (std::size_t v = 0; v < n; ++v) {
-      for (std::size_t k = 0; k < 3; ++k) {
-        if (std::fabs(xyz[3 * v + k] / radius) > 4e18) {
-          return detail::failure(Error::invalid_argument, "weld_distance ", radius,
-                                 " is too small for vertex ", v, "'s coordinates");
-        }
-      }
-    }
+    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
   }
-  // Sort by cell (radius > 0) or by exact position (radius = 0), then compare neighbours.
+
+ private:
+  std::vector<Id> parent_;
+};
+
+// Exact welding: vertices sorted by position, equal neighbours united.
+inline void unite_coincident(const std::vector<double>& xyz, UnionFind& sets) {
+  const std::size_t n = xyz.size() / 3;
   std::vector<Id> order(n);
   std::iota(order.begin(), order.end(), Id{0});
-  std::vector<Cell> cells(n);
-  for (std::size_t v = 0; v < n; ++v) cells[v] = cell_of(v);
-  auto position_less = [&](Id a, Id b) {
-    if (cells[a] != cells[b]) return cells[a] < cells[b];
+  auto less = [&](Id a, Id b) {
     for (std::size_t k = 0; k < 3; ++k) {
       if (xyz[3 * a + k] != xyz[3 * b + k]) return xyz[3 * a + k] < xyz[3 * b + k];
     }
     return a < b;
   };
-  std::sort(order.begin(), order.end(), position_less);
-  if (radius == 0) {
-    for (std::size_t i = 1; i < n; ++i) {
-      const Id a = order[i - 1], b = order[i];
-      if (xyz[3 * a] == xyz[3 * b] && xyz[3 * a + 1] == xyz[3 * b + 1] &&
-          xyz[3 * a + 2] == xyz[3 * b + 2]) {
-        unite(a, b);
+  std::sort(order.begin(), order.end(), less);
+  for (std::size_t i = 1; i < n; ++i) {
+    const Id a = order[i - 1], b = order[i];
+    if (xyz[3 * a] == xyz[3 * b] && xyz[3 * a + 1] == xyz[3 * b + 1] && xyz[3 * a + 2] == xyz[3 * b + 2]) {
+      sets.unite(a, b);
+    }
+  }
+}
+
+// Radius welding: vertices within `radius` (> 0) of each other united, found through a grid
+// of that cell size: a vertex is compared with the vertices of its 27 neighbouring cells.
+// Fails when the radius is so small that a coordinate's cell number would overflow.
+inline Status unite_within(const std::vector<double>& xyz, double radius, UnionFind& sets) {
+  const std::size_t n = xyz.size() / 3;
+  for (std::size_t v = 0; v < n; ++v) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (std::fabs(xyz[3 * v + k] / radius) > 4e18) {
+        return failure(Error::invalid_argument, "weld_distance ", radius, " is too small for vertex ", v,
+                       "'s coordinates");
       }
     }
-  } else {
-    const double radius2 = radius * radius;
-    auto cell_less = [&](Id a, const Cell& c) { return cells[a] < c; };
-    for (std::size_t v = 0; v < n; ++v) {
-      const Cell c = cells[v];
-      for (long long dx = -1; dx <= 1; ++dx)
-        for (long long dy = -1; dy <= 1; ++dy)
-          for (long long dz = -1; dz <= 1; ++dz) {
-            const Cell neighbour{c[0] + dx, c[1] + dy, c[2] + dz};
-            auto it = std::lower_bound(order.begin(), order.end(), neighbour, cell_less);
-            for (; it != order.end() && cells[*it] == neighbour; ++it) {
-              const std::size_t u = *it;
-              double d2 = 0;
-              for (std::size_t k = 0; k < 3; ++k) {
-                const double d = xyz[3 * u + k] - xyz[3 * v + k];
-                d2 += d * d;
-              }
-              if (u != v && d2 <= radius2) unite(static_cast<Id>(u), static_cast<Id>(v));
+  }
+  using Cell = std::array<long long, 3>;
+  std::vector<Cell> cells(n);
+  for (std::size_t v = 0; v < n; ++v) {
+    for (std::size_t k = 0; k < 3; ++k) cells[v][k] = static_cast<long long>(std::floor(xyz[3 * v + k] / radius));
+  }
+  std::vector<Id> order(n);
+  std::iota(order.begin(), order.end(), Id{0});
+  std::sort(order.begin(), order.end(), [&](Id a, Id b) { return cells[a] != cells[b] ? cells[a] < cells[b] : a < b; });
+  auto cell_less = [&](Id a, const Cell& c) { return cells[a] < c; };
+  const double radius2 = radius * radius;
+  for (std::size_t v = 0; v < n; ++v) {
+    const Cell c = cells[v];
+    for (long long dx = -1; dx <= 1; ++dx)
+      for (long long dy = -1; dy <= 1; ++dy)
+        for (long long dz = -1; dz <= 1; ++dz) {
+          const Cell neighbour{c[0] + dx, c[1] + dy, c[2] + dz};
+          auto it = std::lower_bound(order.begin(), order.end(), neighbour, cell_less);
+          for (; it != order.end() && cells[*it] == neighbour; ++it) {
+            const std::size_t u = *it;
+            double d2 = 0;
+            for (std::size_t k = 0; k < 3; ++k) {
+              const double d = xyz[3 * u + k] - xyz[3 * v + k];
+              d2 += d * d;
             }
+            if (u != v && d2 <= radius2) sets.unite(static_cast<Id>(u), static_cast<Id>(v));
           }
-    }
+        }
+  }
+  return {};
+}
+
+}  // namespace detail
+
+// Merges vertices closer than weld_distance (exactly coincident ones for 0): each group goes
+// to its lowest id, and the faces are renumbered to the canonical vertices.
+template <class Scalar, class Index>
+Status Mesh<Scalar, Index>::Builder::weld() {
+  const std::size_t n = xyz.size() / 3;
+  const double radius = options.weld_distance;
+  Status status = detail::check_non_negative("weld_distance", radius);
+  if (!status) return status;
+  detail::UnionFind sets(n);
+  if (radius == 0) {
+    detail::unite_coincident(xyz, sets);
+  } else {
+    status = detail::unite_within(xyz, radius, sets);
+    if (!status) return status;
   }
   mesh.canonical_.resize(n);
   for (std::size_t v = 0; v < n; ++v) {
-    mesh.canonical_[v] = find(static_cast<Id>(v));
+    mesh.canonical_[v] = sets.find(static_cast<Id>(v));
     if (mesh.canonical_[v] != v) mesh.welded_.push_back({static_cast<Id>(v), mesh.canonical_[v]});
   }
   mesh.report_.vertices_welded = mesh.welded_.size();
@@ -1207,21 +1241,30 @@ Status Mesh<Scalar, Index>::Builder::weld() {
   return {};
 }
 
+// Keeps the faces (and their sources) for which keep(f) holds, in order, and returns how many
+// it dropped. keep sees every face once, first to last, before any face is moved.
 template <class Scalar, class Index>
-void Mesh<Scalar, Index>::Builder::drop_degenerate_and_duplicate_faces() {
+template <class Keep>
+std::size_t Mesh<Scalar, Index>::Builder::keep_faces_if(Keep&& keep) {
+  const std::size_t count = faces.size();
   std::size_t kept = 0;
-  for (std::size_t f = 0; f < faces.size(); ++f) {
-    const auto& t = faces[f];
-    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
-      ++mesh.report_.degenerate_faces_dropped;
-      continue;
-    }
-    faces[kept] = t;
+  for (std::size_t f = 0; f < count; ++f) {
+    if (!keep(f)) continue;
+    faces[kept] = faces[f];
     sources[kept] = sources[f];
     ++kept;
   }
   faces.resize(kept);
   sources.resize(kept);
+  return count - kept;
+}
+
+template <class Scalar, class Index>
+void Mesh<Scalar, Index>::Builder::drop_degenerate_and_duplicate_faces() {
+  mesh.report_.degenerate_faces_dropped += keep_faces_if([&](std::size_t f) {
+    const auto& t = faces[f];
+    return t[0] != t[1] && t[1] != t[2] && t[0] != t[2];
+  });
   // A duplicate (same vertex set, any order) would count its area twice.
   std::vector<std::pair<std::array<Id, 3>, std::size_t>> keyed(faces.size());
   for (std::size_t f = 0; f < faces.size(); ++f) {
@@ -1234,18 +1277,7 @@ void Mesh<Scalar, Index>::Builder::drop_degenerate_and_duplicate_faces() {
   for (std::size_t i = 1; i < keyed.size(); ++i) {
     if (keyed[i].first == keyed[i - 1].first) drop[keyed[i].second] = 1;
   }
-  kept = 0;
-  for (std::size_t f = 0; f < faces.size(); ++f) {
-    if (drop[f]) {
-      ++mesh.report_.duplicate_faces_dropped;
-      continue;
-    }
-    faces[kept] = faces[f];
-    sources[kept] = sources[f];
-    ++kept;
-  }
-  faces.resize(kept);
-  sources.resize(kept);
+  mesh.report_.duplicate_faces_dropped += keep_faces_if([&](std::size_t f) { return !drop[f]; });
 }
 
 namespace detail {
@@ -1296,22 +1328,14 @@ Status Mesh<Scalar, Index>::Builder::resolve_non_manifold_edges() {
   if (!any_non_manifold) return {};
   // Greedy in input order: a face is kept when none of its edges already has two faces.
   std::vector<std::uint8_t> faces_on_edge(edge_count, 0);
-  std::size_t kept = 0;
-  for (std::size_t f = 0; f < faces.size(); ++f) {
+  mesh.report_.non_manifold_faces_dropped += keep_faces_if([&](std::size_t f) {
     const Id e0 = edge_of[3 * f], e1 = edge_of[3 * f + 1], e2 = edge_of[3 * f + 2];
-    if (faces_on_edge[e0] >= 2 || faces_on_edge[e1] >= 2 || faces_on_edge[e2] >= 2) {
-      ++mesh.report_.non_manifold_faces_dropped;
-      continue;
-    }
+    if (faces_on_edge[e0] >= 2 || faces_on_edge[e1] >= 2 || faces_on_edge[e2] >= 2) return false;
     ++faces_on_edge[e0];
     ++faces_on_edge[e1];
     ++faces_on_edge[e2];
-    faces[kept] = faces[f];
-    sources[kept] = sources[f];
-    ++kept;
-  }
-  faces.resize(kept);
-  sources.resize(kept);
+    return true;
+  });
   return {};
 }
 
@@ -1776,6 +1800,13 @@ std::size_t Mesh<Scalar, Index>::component_of(Index vertex) const {
 
 namespace detail {
 
+// Appends v and its ancestors in a shortest-path tree, up to the root (whose predecessor is
+// no_id): target first, source last.
+template <class T, class Predecessor>
+void walk_back(Id v, Predecessor&& predecessor, std::vector<T>& out) {
+  for (; v != no_id; v = predecessor(v)) out.push_back(static_cast<T>(v));
+}
+
 // Ties on the key are broken by vertex id, so the settle order (and with it every path and
 // every sum) is the same whatever happened before.
 template <class Scalar>
@@ -1954,9 +1985,9 @@ Scalar GeodesicSolver<Scalar, Index>::distance(Index vertex) const {
 template <class Scalar, class Index>
 std::vector<Index> GeodesicSolver<Scalar, Index>::path_to(Index target) const {
   std::vector<Index> path;
-  Id v = static_cast<Id>(mesh_->canonical_vertex(target));
+  const Id v = static_cast<Id>(mesh_->canonical_vertex(target));
   if (!(distance_id(v) < detail::infinity<Scalar>())) return path;
-  for (; v != no_id; v = predecessor_id(v)) path.push_back(static_cast<Index>(v));
+  detail::walk_back(v, [&](Id u) { return predecessor_id(u); }, path);
   std::reverse(path.begin(), path.end());
   return path;
 }
@@ -2031,14 +2062,14 @@ template <class Work>
 Status parallel_for(std::size_t count, const BatchOptions& options, Work&& work) {
   const unsigned threads = worker_count(options, count);
   std::atomic<std::size_t> next{0}, done{0};
-  std::atomic<bool> cancelled{false};
+  std::atomic<bool> stop{false};
   auto worker = [&](unsigned w) {
-    for (std::size_t item; !cancelled.load(std::memory_order_relaxed) &&
+    for (std::size_t item; !stop.load(std::memory_order_relaxed) &&
                            (item = next.fetch_add(1, std::memory_order_relaxed)) < count;) {
       work(w, item);
       done.fetch_add(1, std::memory_order_release);
       if (w == 0 && options.progress && !options.progress(done.load(std::memory_order_acquire), count)) {
-        cancelled.store(true);
+        stop.store(true);
       }
     }
   };
@@ -2052,10 +2083,34 @@ Status parallel_for(std::size_t count, const BatchOptions& options, Work&& work)
   worker(0);
   for (auto& t : pool) t.join();
 #endif
-  if (cancelled.load()) return failure(Error::cancelled, "cancelled by the progress callback");
-  if (options.progress && !options.progress(count, count)) {
-    return failure(Error::cancelled, "cancelled by the progress callback");
+  if (stop.load()) return cancelled();
+  if (options.progress && !options.progress(count, count)) return cancelled();
+  return {};
+}
+
+// The first farthest-point sample: the caller's seed (validated, as its canonical vertex), or
+// by default (seed < 0) the lowest vertex of the faces of the component with the most area.
+template <class Scalar, class Index>
+Status first_sample(const Mesh<Scalar, Index>& mesh, long long seed, Id& out) {
+  if (seed >= 0) {
+    if (static_cast<unsigned long long>(seed) >= mesh.vertex_count()) {
+      return failure(Error::index_out_of_range, "seed vertex ", seed, " is out of range: the mesh has ",
+                     mesh.vertex_count(), " vertices");
+    }
+    out = static_cast<Id>(mesh.canonical_vertex(static_cast<Index>(seed)));
+    if (mesh.faces_begin(out) == mesh.faces_end(out)) {
+      return failure(Error::invalid_argument, "seed vertex ", seed, " is in no face");
+    }
+    return {};
   }
+  std::vector<double> area(mesh.component_count(), 0.0);
+  std::vector<Id> lowest(mesh.component_count(), no_id);
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    const std::size_t c = mesh.face_component(f);
+    area[c] += static_cast<double>(mesh.face_area(f));
+    lowest[c] = std::min({lowest[c], mesh.corner(f, 0), mesh.corner(f, 1), mesh.corner(f, 2)});
+  }
+  out = lowest[static_cast<std::size_t>(std::max_element(area.begin(), area.end()) - area.begin())];
   return {};
 }
 
@@ -2117,10 +2172,10 @@ Scalar GeodesicFields<Scalar, Index>::largest_distance() const {
 template <class Scalar, class Index>
 std::vector<Index> GeodesicFields<Scalar, Index>::path(std::size_t i, Index target) const {
   std::vector<Index> out;
-  Id v = static_cast<Id>(target);
+  const Id v = static_cast<Id>(target);
   if (!(distances(i)[v] < detail::infinity<Scalar>())) return out;
   const Id* pred = predecessor.data() + i * vertex_count;
-  for (; v != no_id; v = pred[v]) out.push_back(static_cast<Index>(v));
+  detail::walk_back(v, [pred](Id u) { return pred[u]; }, out);
   std::reverse(out.begin(), out.end());
   return out;
 }
@@ -2155,37 +2210,15 @@ Result<GeodesicFields<Scalar, Index>> farthest_point_fields(const Mesh<Scalar, I
                                                             const SamplingOptions& options) {
   if (count == 0) return detail::failure(Error::invalid_argument, "asked for 0 samples");
   Id seed = 0;
-  if (options.seed >= 0) {
-    if (static_cast<unsigned long long>(options.seed) >= mesh.vertex_count()) {
-      return detail::failure(Error::index_out_of_range, "seed vertex ", options.seed,
-                             " is out of range: the mesh has ", mesh.vertex_count(), " vertices");
-    }
-    seed = static_cast<Id>(mesh.canonical_vertex(static_cast<Index>(options.seed)));
-    if (mesh.faces_begin(seed) == mesh.faces_end(seed)) {
-      return detail::failure(Error::invalid_argument, "seed vertex ", options.seed, " is in no face");
-    }
-  } else {
-    // The lowest vertex of the faces of the component with the most area.
-    std::vector<double> area(mesh.component_count(), 0.0);
-    std::vector<Id> lowest(mesh.component_count(), no_id);
-    for (std::size_t f = 0; f < mesh.face_count(); ++f) {
-      const std::size_t c = mesh.face_component(f);
-      area[c] += static_cast<double>(mesh.face_area(f));
-      lowest[c] = std::min({lowest[c], mesh.corner(f, 0), mesh.corner(f, 1), mesh.corner(f, 2)});
-    }
-    const std::size_t best = static_cast<std::size_t>(std::max_element(area.begin(), area.end()) - area.begin());
-    seed = lowest[best];
-  }
-  Status status = detail::check_field_memory(mesh, count);
+  Status status = detail::first_sample(mesh, options.seed, seed);
+  if (status) status = detail::check_field_memory(mesh, count);
   if (!status) return status;
   auto fields = detail::empty_fields(mesh, count);
   GeodesicSolver<Scalar, Index> solver(mesh);
   std::vector<Scalar> nearest(mesh.vertex_count(), detail::infinity<Scalar>());
   Id sample = seed;
   for (std::size_t i = 0; i < count; ++i) {
-    if (options.batch.progress && !options.batch.progress(i, count)) {
-      return detail::failure(Error::cancelled, "cancelled by the progress callback");
-    }
+    if (options.batch.progress && !options.batch.progress(i, count)) return detail::cancelled();
     fields.sources[i] = static_cast<Index>(sample);
     solver.run_ids(&sample, 1, detail::infinity<Scalar>());
     detail::store_field(solver, fields, i);
@@ -2207,9 +2240,7 @@ Result<GeodesicFields<Scalar, Index>> farthest_point_fields(const Mesh<Scalar, I
     }
     sample = next;
   }
-  if (options.batch.progress && !options.batch.progress(count, count)) {
-    return detail::failure(Error::cancelled, "cancelled by the progress callback");
-  }
+  if (options.batch.progress && !options.batch.progress(count, count)) return detail::cancelled();
   return fields;
 }
 
@@ -2221,12 +2252,9 @@ inline Status check_map_options(const MapOptions& options) {
   if (options.bins == 0 || options.bins > (1u << 20)) {
     return failure(Error::invalid_argument, "bins must be between 1 and 1048576, got ", options.bins);
   }
-  if (!(options.theta > 0) || !std::isfinite(options.theta)) {
-    return failure(Error::invalid_argument, "theta must be finite and > 0, got ", options.theta);
-  }
-  if (!(options.tau > 0) || !std::isfinite(options.tau)) {
-    return failure(Error::invalid_argument, "tau must be finite and > 0, got ", options.tau);
-  }
+  Status status = check_positive("theta", options.theta);
+  if (status) status = check_positive("tau", options.tau);
+  if (!status) return status;
   if (options.sides != 1 && options.sides != 2) {
     return failure(Error::invalid_argument, "sides must be 1 or 2, got ", options.sides);
   }
@@ -2268,7 +2296,7 @@ template <class Scalar, class Index>
 void path_from_tree(const GeodesicFields<Scalar, Index>& fields, std::size_t i, Id q, std::vector<Id>& path) {
   path.clear();
   const Id* pred = fields.predecessor.data() + i * fields.vertex_count;
-  for (Id v = q; v != no_id; v = pred[v]) path.push_back(v);
+  walk_back(q, [pred](Id u) { return pred[u]; }, path);
 }
 
 // True when (i, j) and (j, i) search around the same path (p's tree and q's tree agree),
@@ -2712,18 +2740,13 @@ Result<MapSet<Scalar, Index>> geodesic_maps(const Mesh<Scalar, Index>& mesh,
                                             const std::vector<Scalar>* face_property) {
   const double scale = options.scale;
   const std::size_t bins = options.bins;
-  if (!(scale > 0) || !std::isfinite(scale)) {
-    return detail::failure(Error::invalid_argument, "scale must be finite and > 0, got ", scale);
+  Status status = detail::check_positive("scale", scale);
+  if (status && (bins == 0 || bins > (1u << 20))) {
+    status = detail::failure(Error::invalid_argument, "bins must be between 1 and 1048576, got ", bins);
   }
-  if (bins == 0 || bins > (1u << 20)) {
-    return detail::failure(Error::invalid_argument, "bins must be between 1 and 1048576, got ", bins);
-  }
-  Status status = detail::check_face_property(mesh, face_property);
+  if (status) status = detail::check_face_property(mesh, face_property);
+  if (status) status = detail::check_non_negative("radius_reference", options.radius_reference);
   if (!status) return status;
-  if (!(options.radius_reference >= 0) || !std::isfinite(options.radius_reference)) {
-    return detail::failure(Error::invalid_argument, "radius_reference must be finite and >= 0, got ",
-                           options.radius_reference);
-  }
   const Scalar reference = options.radius_reference > 0 ? static_cast<Scalar>(options.radius_reference)
                                                         : fields.largest_distance();
   const Scalar radius = static_cast<Scalar>(scale) * reference;
@@ -3785,9 +3808,7 @@ Result<Scalar> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar
 
 inline Status check_dense_options(const DenseOptions& o) {
   if (!(o.top > 0 && o.top <= 1)) return failure(Error::invalid_argument, "top must be in (0, 1], got ", o.top);
-  if (!(o.tolerance > 0) || !std::isfinite(o.tolerance)) {
-    return failure(Error::invalid_argument, "tolerance must be finite and > 0, got ", o.tolerance);
-  }
+  if (Status status = check_positive("tolerance", o.tolerance); !status) return status;
   if (!(o.agreement > 0 && o.agreement <= 1)) return failure(Error::invalid_argument, "agreement must be in (0, 1], got ", o.agreement);
   if (!(o.unmatched > 0) || std::isnan(o.unmatched)) return failure(Error::invalid_argument, "unmatched must be > 0, got ", o.unmatched);
   return {};

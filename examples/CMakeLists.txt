@@ -1,11 +1,13 @@
-# Short drop-in examples, one per kind of vertex buffer people have. They take their test
-# meshes from the tools' procedural shapes (tools/shapes.hpp).
+# The README's first example, and short drop-in examples, one per kind of vertex buffer people
+# have. They take their meshes from the tools' procedural shapes (tools/shapes.hpp,
+# tools/figure.hpp).
 function(bilateral_map_example name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE bilateral_map::bilateral_map bilateral_map_warnings)
   target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}/tools")
 endfunction()
 
+bilateral_map_example(match_two_shapes match_two_shapes.cpp)
 bilateral_map_example(dropin_glm dropin_glm.cpp)
 bilateral_map_example(dropin_array dropin_array.cpp)
 bilateral_map_example(dropin_interleaved dropin_interleaved.cpp)

@@ -59,11 +59,13 @@ if(BILATERAL_MAP_BUILD_TOOLS)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_outputs.cmake)
 endif()
 
-# The drop-in examples run.
+# The examples run.
 if(BILATERAL_MAP_BUILD_EXAMPLES)
   foreach(example dropin_glm dropin_array dropin_interleaved)
     add_test(NAME example_${example} COMMAND ${example})
   endforeach()
+  add_test(NAME example_match_two_shapes COMMAND match_two_shapes)
+  set_tests_properties(example_match_two_shapes PROPERTIES PASS_REGULAR_EXPRESSION "[0-9]+ matches; [0-9]+ of [0-9]+ vertices")
 endif()
 
 # The SI-HKS baseline of the tools, when Eigen and Spectra are found.

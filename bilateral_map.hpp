@@ -42,8 +42,8 @@
 #define BILATERAL_MAP_VERSION_MAJOR 0
 #define BILATERAL_MAP_VERSION_MINOR 1
 #define BILATERAL_MAP_VERSION_PATCH 0
-#define BILATERAL_MAP_VERSION                                                                 \
-  (BILATERAL_MAP_VERSION_MAJOR * 10000 + BILATERAL_MAP_VERSION_MINOR * 100 +                 \
+#define BILATERAL_MAP_VERSION                                                \
+  (BILATERAL_MAP_VERSION_MAJOR * 10000 + BILATERAL_MAP_VERSION_MINOR * 100 + \
    BILATERAL_MAP_VERSION_PATCH)
 
 #ifndef BILATERAL_MAP_ASSERT
@@ -129,16 +129,25 @@ class [[nodiscard]] Status {
 template <class T>
 class [[nodiscard]] Result {
  public:
-  Result(T value) : value_(std::move(value)) {}  // NOLINT: implicit on purpose
+  Result(T value) : value_(std::move(value)) {}         // NOLINT: implicit on purpose
   Result(Status status) : status_(std::move(status)) {  // NOLINT
     BILATERAL_MAP_ASSERT(!status_.ok() && "a Result is built from a failed Status only");
   }
   bool ok() const noexcept { return status_.ok(); }
   explicit operator bool() const noexcept { return ok(); }
   const Status& status() const noexcept { return status_; }
-  const T& value() const& { BILATERAL_MAP_ASSERT(ok()); return value_; }
-  T& value() & { BILATERAL_MAP_ASSERT(ok()); return value_; }
-  T&& value() && { BILATERAL_MAP_ASSERT(ok()); return std::move(value_); }
+  const T& value() const& {
+    BILATERAL_MAP_ASSERT(ok());
+    return value_;
+  }
+  T& value() & {
+    BILATERAL_MAP_ASSERT(ok());
+    return value_;
+  }
+  T&& value() && {
+    BILATERAL_MAP_ASSERT(ok());
+    return std::move(value_);
+  }
   const T& operator*() const& { return value(); }
   T& operator*() & { return value(); }
   const T* operator->() const { return &value(); }
@@ -185,7 +194,9 @@ inline Status check_non_negative(const char* name, double value) {
   return failure(Error::invalid_argument, name, " must be finite and >= 0, got ", value);
 }
 
-inline Status cancelled() { return failure(Error::cancelled, "cancelled by the progress callback"); }
+inline Status cancelled() {
+  return failure(Error::cancelled, "cancelled by the progress callback");
+}
 
 }  // namespace detail
 
@@ -202,16 +213,20 @@ namespace detail {
 template <class V, class = void>
 struct has_xyz_members : std::false_type {};
 template <class V>
-struct has_xyz_members<V, std::void_t<decltype(std::declval<const V&>().x),
-                                      decltype(std::declval<const V&>().y),
-                                      decltype(std::declval<const V&>().z)>> : std::true_type {};
+struct has_xyz_members<
+    V, std::void_t<decltype(std::declval<const V&>().x), decltype(std::declval<const V&>().y),
+                   decltype(std::declval<const V&>().z)>> : std::true_type {};
 
 // The argument type of operator[]: size_type for standard containers, int otherwise (raw
 // arrays, Eigen's signed Index), so that no sign conversion warns in the caller's build.
 template <class V, class = void>
-struct subscript_argument { using type = int; };
+struct subscript_argument {
+  using type = int;
+};
 template <class V>
-struct subscript_argument<V, std::void_t<typename V::size_type>> { using type = typename V::size_type; };
+struct subscript_argument<V, std::void_t<typename V::size_type>> {
+  using type = typename V::size_type;
+};
 
 template <class V, class = void>
 struct has_subscript : std::false_type {};
@@ -246,7 +261,8 @@ double coordinate(const Vertex& vertex, int axis) {
   } else {
     static_assert(detail::has_subscript<Vertex>::value,
                   "a vertex type needs x, y, z members or operator[] (or use build_strided)");
-    return static_cast<double>(vertex[static_cast<typename detail::subscript_argument<Vertex>::type>(axis)]);
+    return static_cast<double>(
+        vertex[static_cast<typename detail::subscript_argument<Vertex>::type>(axis)]);
   }
 }
 
@@ -318,8 +334,8 @@ struct BuildOptions {
 struct BuildReport {
   std::size_t input_vertices = 0;
   std::size_t input_faces = 0;
-  std::size_t degenerate_faces_dropped = 0;   // a face listing a vertex twice
-  std::size_t duplicate_faces_dropped = 0;    // same three vertices as an earlier face
+  std::size_t degenerate_faces_dropped = 0;  // a face listing a vertex twice
+  std::size_t duplicate_faces_dropped = 0;   // same three vertices as an earlier face
   std::size_t non_manifold_faces_dropped = 0;
   std::size_t faces_reoriented = 0;           // flipped to agree with their neighbours
   std::size_t components_turned_outward = 0;  // turned over whole (Orientation::outward)
@@ -327,8 +343,8 @@ struct BuildReport {
   std::size_t isolated_vertices = 0;          // in no face (after welding)
   std::size_t unfolded_arcs = 0;              // arcs beyond the edges (Graph::unfolded, ::strips)
   std::size_t boundary_edges = 0;
-  std::size_t orientation_seams = 0;          // edges whose faces disagree (NonOrientablePolicy::seam)
-  std::size_t components = 0;                 // connected components of the faces
+  std::size_t orientation_seams = 0;  // edges whose faces disagree (NonOrientablePolicy::seam)
+  std::size_t components = 0;         // connected components of the faces
 };
 
 template <class Scalar = double, class Index = std::uint32_t>
@@ -349,15 +365,13 @@ class Mesh {
                             const BuildOptions& options = {});
   // Coordinates x, y, z at `coordinates + i * stride_bytes` (interleaved vertex buffers).
   template <class CoordinateScalar>
-  static Result<Mesh> build_strided(const CoordinateScalar* coordinates,
-                                    std::size_t vertex_count, std::size_t stride_bytes,
-                                    const Index* triangle_indices, std::size_t index_count,
-                                    const BuildOptions& options = {});
+  static Result<Mesh> build_strided(const CoordinateScalar* coordinates, std::size_t vertex_count,
+                                    std::size_t stride_bytes, const Index* triangle_indices,
+                                    std::size_t index_count, const BuildOptions& options = {});
   // position(i) returns anything coordinate() reads. The other two builds call this one.
   template <class PositionFn>
   static Result<Mesh> build_from_accessor(std::size_t vertex_count, PositionFn&& position,
-                                          const Index* triangle_indices,
-                                          std::size_t index_count,
+                                          const Index* triangle_indices, std::size_t index_count,
                                           const BuildOptions& options = {});
 
   // Sizes and the build report.
@@ -411,7 +425,9 @@ class Mesh {
   const Arc* arcs_end(Id vertex) const { return arcs_.data() + arc_offset_[vertex + 1]; }
   const Id* faces_begin(Id vertex) const { return vertex_faces_.data() + face_offset_[vertex]; }
   const Id* faces_end(Id vertex) const { return vertex_faces_.data() + face_offset_[vertex + 1]; }
-  Id corner(std::size_t face, int k) const { return half_edge_origin_[3 * face + static_cast<std::size_t>(k)]; }
+  Id corner(std::size_t face, int k) const {
+    return half_edge_origin_[3 * face + static_cast<std::size_t>(k)];
+  }
   // Vertices merged away by welding, with the vertex that stands for each.
   const std::vector<std::pair<Id, Id>>& welded() const noexcept { return welded_; }
 
@@ -419,17 +435,18 @@ class Mesh {
   struct Builder;
 
   std::size_t vertex_count_ = 0;
-  std::vector<Scalar> position_;             // 3 per caller vertex
-  std::vector<Id> canonical_;        // per caller vertex; empty when nothing was welded
+  std::vector<Scalar> position_;  // 3 per caller vertex
+  std::vector<Id> canonical_;     // per caller vertex; empty when nothing was welded
   std::vector<std::pair<Id, Id>> welded_;
-  std::vector<std::size_t> face_source_;     // caller's face index of each kept face
+  std::vector<std::size_t> face_source_;  // caller's face index of each kept face
   std::vector<Id> half_edge_origin_;
   std::vector<Id> half_edge_twin_;
   std::vector<Id> half_edge_edge_;
   std::vector<Scalar> edge_length_;
   std::vector<Scalar> face_area_;
-  std::vector<Scalar> face_centroid_;        // 3 per face: the sides of oriented maps read it in face order
-  std::vector<Scalar> vertex_normal_;        // 3 per vertex
+  std::vector<Scalar>
+      face_centroid_;  // 3 per face: the sides of oriented maps read it in face order
+  std::vector<Scalar> vertex_normal_;  // 3 per vertex
   std::vector<Id> arc_offset_;
   std::vector<Arc> arcs_;
   std::vector<Id> face_offset_;
@@ -459,7 +476,10 @@ class IndexedHeap {
     Scalar key;
     Id vertex;
   };
-  void resize(std::size_t vertex_count) { slot_.assign(vertex_count, no_id); entries_.clear(); }
+  void resize(std::size_t vertex_count) {
+    slot_.assign(vertex_count, no_id);
+    entries_.clear();
+  }
   bool empty() const noexcept { return entries_.empty(); }
   Scalar top_key() const noexcept { return entries_.front().key; }
   // Inserts the vertex, or lowers its key if it is already in.
@@ -492,7 +512,9 @@ class GeodesicSolver {
   // frontier passes it: vertices farther than `bound` read as +infinity.
   Status run(const Index* sources, std::size_t source_count,
              Scalar bound = std::numeric_limits<Scalar>::infinity());
-  Status run(Index source, Scalar bound = std::numeric_limits<Scalar>::infinity()) { return run(&source, 1, bound); }
+  Status run(Index source, Scalar bound = std::numeric_limits<Scalar>::infinity()) {
+    return run(&source, 1, bound);
+  }
 
   Scalar distance(Index vertex) const;
   // The shortest path from the nearest source to `target`, source first; empty if unreachable.
@@ -510,9 +532,7 @@ class GeodesicSolver {
     BILATERAL_MAP_ASSERT(labelled_);
     return nodes_[vertex].link;
   }
-  bool is_settled(Id vertex) const {
-    return nodes_[vertex].stamp == settled_mark();
-  }
+  bool is_settled(Id vertex) const { return nodes_[vertex].stamp == settled_mark(); }
   Scalar distance_id(Id vertex) const {
     return is_settled(vertex) ? nodes_[vertex].distance : std::numeric_limits<Scalar>::infinity();
   }
@@ -550,9 +570,9 @@ class GeodesicSolver {
 
 // One-shot distances from the nearest of the sources to every vertex (+inf: unreachable).
 template <class Scalar, class Index>
-Result<std::vector<Scalar>> geodesic_distances(const Mesh<Scalar, Index>& mesh,
-                                               const std::vector<Index>& sources,
-                                               Scalar bound = std::numeric_limits<Scalar>::infinity());
+Result<std::vector<Scalar>> geodesic_distances(
+    const Mesh<Scalar, Index>& mesh, const std::vector<Index>& sources,
+    Scalar bound = std::numeric_limits<Scalar>::infinity());
 // The shortest path from source to target (both included); empty if unreachable.
 template <class Scalar, class Index>
 Result<std::vector<Index>> shortest_path(const Mesh<Scalar, Index>& mesh, Index source,
@@ -579,16 +599,18 @@ struct BatchOptions {
 
 template <class Scalar, class Index>
 struct GeodesicFields {
-  std::vector<Index> sources;          // the feature points, caller's vertex ids
+  std::vector<Index> sources;  // the feature points, caller's vertex ids
   std::size_t vertex_count = 0;
   std::size_t face_count = 0;
-  std::vector<Scalar> vertex_distance; // sources.size() x vertex_count
-  std::vector<Id> predecessor; // shortest-path tree of each source
-  std::vector<Scalar> face_distance;   // sources.size() x face_count, mean of the 3 corners
+  std::vector<Scalar> vertex_distance;  // sources.size() x vertex_count
+  std::vector<Id> predecessor;          // shortest-path tree of each source
+  std::vector<Scalar> face_distance;    // sources.size() x face_count, mean of the 3 corners
 
   std::size_t size() const noexcept { return sources.size(); }
   const Scalar* distances(std::size_t i) const { return vertex_distance.data() + i * vertex_count; }
-  const Scalar* face_distances(std::size_t i) const { return face_distance.data() + i * face_count; }
+  const Scalar* face_distances(std::size_t i) const {
+    return face_distance.data() + i * face_count;
+  }
   // The largest finite distance in any field: the "longest geodesic path on the shape" of
   // the paper's geodesic-map baseline (Section 4.1) as seen from these sources.
   Scalar largest_distance() const;
@@ -647,12 +669,12 @@ Result<GeodesicFields<Scalar, Index>> geodesic_fields(const Mesh<Scalar, Index>&
 enum class Region : std::uint8_t { path, fuzzy };
 
 struct MapOptions {
-  std::size_t bins = 20;     // along the path: intervals of d_p over [0, delta]
-  double theta = 0.30;       // path region width, relative to delta
+  std::size_t bins = 20;  // along the path: intervals of d_p over [0, delta]
+  double theta = 0.30;    // path region width, relative to delta
   Region region = Region::path;
-  double tau = 0.30;         // fuzzy region threshold, relative to delta
-  std::size_t sides = 1;     // 1, or 2: left and right of the directed path (path region)
-  std::size_t across = 1;    // bins of distance to the path (fuzzy: of the excess)
+  double tau = 0.30;       // fuzzy region threshold, relative to delta
+  std::size_t sides = 1;   // 1, or 2: left and right of the directed path (path region)
+  std::size_t across = 1;  // bins of distance to the path (fuzzy: of the excess)
 
   // Values per map: bins x sides x across.
   std::size_t size() const noexcept { return bins * sides * across; }
@@ -702,7 +724,7 @@ template <class Scalar, class Index>
 struct RegionOfInterest {
   MapState state = MapState::empty_region;
   Scalar delta = 0;
-  std::vector<Index> path;          // p ... q
+  std::vector<Index> path;  // p ... q
   std::vector<Id> faces;    // in the order the region was collected
   std::vector<std::uint32_t> face_bins;
 };
@@ -721,22 +743,21 @@ Result<std::vector<Scalar>> face_property_from_vertices(const Mesh<Scalar, Index
 // bilateral_maps(), which shares the distance fields.
 template <class Scalar, class Index>
 Result<Map<Scalar>> pair_map(const Mesh<Scalar, Index>& mesh, Index p, Index q,
-                                         const MapOptions& options = {},
-                                         const std::vector<Scalar>* face_property = nullptr);
+                             const MapOptions& options = {},
+                             const std::vector<Scalar>* face_property = nullptr);
 template <class Scalar, class Index>
-Result<RegionOfInterest<Scalar, Index>> pair_region(const Mesh<Scalar, Index>& mesh,
-                                                         Index p, Index q,
-                                                         const MapOptions& options = {});
+Result<RegionOfInterest<Scalar, Index>> pair_region(const Mesh<Scalar, Index>& mesh, Index p,
+                                                    Index q, const MapOptions& options = {});
 
 // A set of descriptors in one contiguous block (row-major, `bins` values each), laid out for
 // the nearest-neighbour loops of matching and retrieval.
 template <class Scalar, class Index>
 struct MapSet {
   std::vector<Index> points;
-  std::size_t bins = 0;           // values per descriptor: along x sides x across
+  std::size_t bins = 0;               // values per descriptor: along x sides x across
   std::size_t sides = 1, across = 1;  // the layout (MapOptions); 1, 1 for geodesic maps
-  std::vector<Scalar> values;     // map_count() x bins
-  std::vector<MapState> states;   // map_count()
+  std::vector<Scalar> values;         // map_count() x bins
+  std::vector<MapState> states;       // map_count()
   // Bilateral maps: all ordered pairs (i, j), i != j, row by row. Geodesic maps: one per point.
   bool pairwise = true;
 
@@ -793,11 +814,11 @@ Result<MapSet<Scalar, Index>> geodesic_maps(const Mesh<Scalar, Index>& mesh,
 
 template <class Scalar, class Index>
 struct Match {
-  Index a = 0;               // vertex of shape A
-  Index b = 0;               // vertex of shape B
-  std::size_t votes = 0;     // voting: the votes for this match; nearest matching: 0
-  Scalar distance = 0;       // nearest matching: L1 distance of the two descriptors; voting: 0
-  std::size_t feature_a = 0; // index of a in A's feature points
+  Index a = 0;                // vertex of shape A
+  Index b = 0;                // vertex of shape B
+  std::size_t votes = 0;      // voting: the votes for this match; nearest matching: 0
+  Scalar distance = 0;        // nearest matching: L1 distance of the two descriptors; voting: 0
+  std::size_t feature_a = 0;  // index of a in A's feature points
   std::size_t feature_b = 0;
 };
 
@@ -815,7 +836,8 @@ class NearestMap {
   // (descriptor index in the set, L1 distance); (size_t(-1), +inf) if the set has no defined map.
   // A hint (a descriptor index of the set: say the answer to a similar query) changes nothing
   // but the speed: the search starts with the hint's distance as the best so far.
-  std::pair<std::size_t, Scalar> nearest(const Scalar* query, std::size_t hint = static_cast<std::size_t>(-1)) const;
+  std::pair<std::size_t, Scalar> nearest(const Scalar* query,
+                                         std::size_t hint = static_cast<std::size_t>(-1)) const;
   std::size_t size() const noexcept { return ids_.size(); }
 
  private:
@@ -823,7 +845,7 @@ class NearestMap {
   Scalar key_of(const Scalar* descriptor) const;
   std::array<Scalar, blocks> block_sums(const Scalar* descriptor) const;
   std::size_t bins_ = 0;
-  std::vector<Scalar> values_;   // defined descriptors, sorted by key, contiguous
+  std::vector<Scalar> values_;  // defined descriptors, sorted by key, contiguous
   std::vector<Scalar> keys_;
   std::vector<std::array<Scalar, blocks>> block_sums_;
   std::vector<std::size_t> ids_;
@@ -951,14 +973,14 @@ class Collection {
   friend std::vector<unsigned char> save_collection(const Collection<S, I>& collection);
   template <class S, class I>
   friend Result<Collection<S, I>> load_collection(const unsigned char* bytes, std::size_t size);
-  Result<std::vector<std::size_t>> candidates(const MapSet<Scalar, Index>& summary, std::size_t exclude,
-                                              const BatchOptions& batch) const;
+  Result<std::vector<std::size_t>> candidates(const MapSet<Scalar, Index>& summary,
+                                              std::size_t exclude, const BatchOptions& batch) const;
 
   SignatureRecipe recipe_;
   RankingOptions ranking_;
   std::vector<MapSet<Scalar, Index>> signatures_;
   std::vector<std::string> names_;
-  std::vector<std::vector<Scalar>> nearest_;   // per member: its k smallest distances, ascending
+  std::vector<std::vector<Scalar>> nearest_;      // per member: its k smallest distances, ascending
   std::vector<MapSet<Scalar, Index>> summaries_;  // per member: the shortlist's summary
 };
 
@@ -996,11 +1018,12 @@ Result<Collection<Scalar, Index>> load_collection(const unsigned char* bytes, st
 // scale is the median ratio of landmark distances), and A may be a part of B.
 
 struct DenseOptions {
-  double top = 0.5;              // share of the voted matches that may become landmarks, best first
-  double tolerance = 0.3;        // |s d_A - d_B| <= tolerance * max(s d_A, d_B) for two landmarks to agree
-  double agreement = 0.8;        // a landmark stays while it agrees with this share of the others
+  double top = 0.5;  // share of the voted matches that may become landmarks, best first
+  double tolerance =
+      0.3;  // |s d_A - d_B| <= tolerance * max(s d_A, d_B) for two landmarks to agree
+  double agreement = 0.8;          // a landmark stays while it agrees with this share of the others
   std::size_t refine_points = 60;  // landmarks re-sampled per refinement round (0: no refinement)
-  std::size_t rounds = 3;        // refinement rounds at most
+  std::size_t rounds = 3;          // refinement rounds at most
   // A vertex whose residual (L1 distance of the two vectors over the sum of its own) is above
   // this is left unmatched: it has no counterpart on B (a part A has and B lacks).
   double unmatched = 0.25;
@@ -1014,16 +1037,17 @@ template <class Scalar, class Index>
 struct DenseCorrespondence {
   static constexpr Index unmatched = std::numeric_limits<Index>::max();
   static constexpr std::size_t no_face = static_cast<std::size_t>(-1);
-  std::vector<Index> image;        // per vertex of A: its vertex of B, or `unmatched`
-  std::vector<Scalar> confidence;  // per vertex of A: 1 - residual / DenseOptions::unmatched, in [0, 1]
+  std::vector<Index> image;  // per vertex of A: its vertex of B, or `unmatched`
+  std::vector<Scalar>
+      confidence;  // per vertex of A: 1 - residual / DenseOptions::unmatched, in [0, 1]
   // With DenseOptions::surface_points (else empty), per vertex of A: a face of B (a mesh face
   // id: mesh_b.input_face(face) is the caller's; no_face when unmatched) and the weights of
   // its corners mesh_b.face_vertices(face), in that order, summing to 1.
   std::vector<std::size_t> face;
   std::vector<std::array<Scalar, 3>> barycentric;
   std::vector<std::pair<Index, Index>> landmarks;  // the (A, B) vertex pairs of the last round
-  Scalar scale = 0;                // d_B / d_A
-  std::size_t rounds = 0;          // refinement rounds kept
+  Scalar scale = 0;                                // d_B / d_A
+  std::size_t rounds = 0;                          // refinement rounds kept
 };
 
 // fields_a and fields_b are the fields of the features the matches index (feature_a, feature_b).
@@ -1043,9 +1067,9 @@ template <class Scalar, class Index>
 struct Mesh<Scalar, Index>::Builder {
   Mesh mesh;
   const BuildOptions& options;
-  std::vector<double> xyz;                   // caller's positions, as read
-  std::vector<std::array<Id, 3>> faces;      // kept faces, canonical vertex ids
-  std::vector<std::size_t> sources;          // caller face of each kept face
+  std::vector<double> xyz;               // caller's positions, as read
+  std::vector<std::array<Id, 3>> faces;  // kept faces, canonical vertex ids
+  std::vector<std::size_t> sources;      // caller face of each kept face
 
   explicit Builder(const BuildOptions& build_options) : options(build_options) {}
 
@@ -1067,7 +1091,7 @@ struct Mesh<Scalar, Index>::Builder {
   };
   std::vector<Segment> unfolded_segments() const;
 
-  std::vector<Id> face_component;            // set by orient()
+  std::vector<Id> face_component;  // set by orient()
   std::size_t component_count = 0;
 };
 
@@ -1129,7 +1153,9 @@ namespace detail {
 // of the unions, so welding keeps results in the caller's numbering.
 class UnionFind {
  public:
-  explicit UnionFind(std::size_t count) : parent_(count) { std::iota(parent_.begin(), parent_.end(), Id{0}); }
+  explicit UnionFind(std::size_t count) : parent_(count) {
+    std::iota(parent_.begin(), parent_.end(), Id{0});
+  }
   Id find(Id v) {
     while (parent_[v] != v) v = parent_[v] = parent_[parent_[v]];
     return v;
@@ -1158,7 +1184,8 @@ inline void unite_coincident(const std::vector<double>& xyz, UnionFind& sets) {
   std::sort(order.begin(), order.end(), less);
   for (std::size_t i = 1; i < n; ++i) {
     const Id a = order[i - 1], b = order[i];
-    if (xyz[3 * a] == xyz[3 * b] && xyz[3 * a + 1] == xyz[3 * b + 1] && xyz[3 * a + 2] == xyz[3 * b + 2]) {
+    if (xyz[3 * a] == xyz[3 * b] && xyz[3 * a + 1] == xyz[3 * b + 1] &&
+        xyz[3 * a + 2] == xyz[3 * b + 2]) {
       sets.unite(a, b);
     }
   }
@@ -1172,19 +1199,21 @@ inline Status unite_within(const std::vector<double>& xyz, double radius, UnionF
   for (std::size_t v = 0; v < n; ++v) {
     for (std::size_t k = 0; k < 3; ++k) {
       if (std::fabs(xyz[3 * v + k] / radius) > 4e18) {
-        return failure(Error::invalid_argument, "weld_distance ", radius, " is too small for vertex ", v,
-                       "'s coordinates");
+        return failure(Error::invalid_argument, "weld_distance ", radius,
+                       " is too small for vertex ", v, "'s coordinates");
       }
     }
   }
   using Cell = std::array<long long, 3>;
   std::vector<Cell> cells(n);
   for (std::size_t v = 0; v < n; ++v) {
-    for (std::size_t k = 0; k < 3; ++k) cells[v][k] = static_cast<long long>(std::floor(xyz[3 * v + k] / radius));
+    for (std::size_t k = 0; k < 3; ++k)
+      cells[v][k] = static_cast<long long>(std::floor(xyz[3 * v + k] / radius));
   }
   std::vector<Id> order(n);
   std::iota(order.begin(), order.end(), Id{0});
-  std::sort(order.begin(), order.end(), [&](Id a, Id b) { return cells[a] != cells[b] ? cells[a] < cells[b] : a < b; });
+  std::sort(order.begin(), order.end(),
+            [&](Id a, Id b) { return cells[a] != cells[b] ? cells[a] < cells[b] : a < b; });
   auto cell_less = [&](Id a, const Cell& c) { return cells[a] < c; };
   const double radius2 = radius * radius;
   for (std::size_t v = 0; v < n; ++v) {
@@ -1309,7 +1338,8 @@ Status Mesh<Scalar, Index>::Builder::resolve_non_manifold_edges() {
   bool any_non_manifold = false;
   for (std::size_t i = 0; i < keyed.size();) {
     std::size_t j = i;
-    while (j < keyed.size() && keyed[j].first == keyed[i].first) edge_of[keyed[j++].second] = static_cast<Id>(edge_count);
+    while (j < keyed.size() && keyed[j].first == keyed[i].first)
+      edge_of[keyed[j++].second] = static_cast<Id>(edge_count);
     if (j - i > 2) {
       any_non_manifold = true;
       if (options.non_manifold == NonManifoldPolicy::reject) {
@@ -1318,8 +1348,8 @@ Status Mesh<Scalar, Index>::Builder::resolve_non_manifold_edges() {
           list += (k == i ? "" : ", ") + std::to_string(sources[keyed[k].second / 3]);
         }
         return detail::failure(Error::non_manifold_edge, "edge (", keyed[i].first >> 32, ", ",
-                               keyed[i].first & 0xffffffffu, ") is shared by ", j - i,
-                               " faces (", list, "); at most two are allowed");
+                               keyed[i].first & 0xffffffffu, ") is shared by ", j - i, " faces (",
+                               list, "); at most two are allowed");
       }
     }
     ++edge_count;
@@ -1344,7 +1374,8 @@ namespace detail {
 // Pairs the half-edges of every interior edge: runs of two equal keys in half_edges_by_edge.
 // Calls pair(h, t) for each interior edge and single(h) for each boundary edge, edge by edge.
 template <class Pair, class Single>
-void for_each_edge(const std::vector<std::pair<std::uint64_t, Id>>& keyed, Pair&& pair, Single&& single) {
+void for_each_edge(const std::vector<std::pair<std::uint64_t, Id>>& keyed, Pair&& pair,
+                   Single&& single) {
   for (std::size_t i = 0; i < keyed.size();) {
     if (i + 1 < keyed.size() && keyed[i + 1].first == keyed[i].first) {
       pair(keyed[i].second, keyed[i + 1].second);
@@ -1366,7 +1397,13 @@ template <class Scalar, class Index>
 Status Mesh<Scalar, Index>::Builder::orient() {
   const std::size_t face_count = faces.size();
   std::vector<Id> twin(3 * face_count, no_id);
-  detail::for_each_edge(detail::half_edges_by_edge(faces), [&](Id h, Id t) { twin[h] = t; twin[t] = h; }, [](Id) {});
+  detail::for_each_edge(
+      detail::half_edges_by_edge(faces),
+      [&](Id h, Id t) {
+        twin[h] = t;
+        twin[t] = h;
+      },
+      [](Id) {});
   std::vector<std::int8_t> flip(face_count, -1);
   face_component.assign(face_count, no_id);
   std::vector<Id> queue;
@@ -1417,7 +1454,8 @@ template <class Scalar, class Index>
 void Mesh<Scalar, Index>::Builder::turn_outward() {
   if (options.orientation != Orientation::outward) return;
   auto at = [&](Id v, std::size_t k) { return xyz[3 * std::size_t{v} + k]; };
-  std::vector<std::array<double, 4>> centroid(component_count, {0, 0, 0, 0});  // area-weighted sum, area
+  std::vector<std::array<double, 4>> centroid(component_count,
+                                              {0, 0, 0, 0});  // area-weighted sum, area
   for (std::size_t f = 0; f < faces.size(); ++f) {
     const auto& t = faces[f];
     double u[3], w[3];
@@ -1425,10 +1463,12 @@ void Mesh<Scalar, Index>::Builder::turn_outward() {
       u[k] = at(t[1], k) - at(t[0], k);
       w[k] = at(t[2], k) - at(t[0], k);
     }
-    const double cx = u[1] * w[2] - u[2] * w[1], cy = u[2] * w[0] - u[0] * w[2], cz = u[0] * w[1] - u[1] * w[0];
+    const double cx = u[1] * w[2] - u[2] * w[1], cy = u[2] * w[0] - u[0] * w[2],
+                 cz = u[0] * w[1] - u[1] * w[0];
     const double area = 0.5 * std::sqrt(cx * cx + cy * cy + cz * cz);
     auto& c = centroid[face_component[f]];
-    for (std::size_t k = 0; k < 3; ++k) c[k] += area * (at(t[0], k) + at(t[1], k) + at(t[2], k)) / 3;
+    for (std::size_t k = 0; k < 3; ++k)
+      c[k] += area * (at(t[0], k) + at(t[1], k) + at(t[2], k)) / 3;
     c[3] += area;
   }
   std::vector<double> volume(component_count, 0.0);
@@ -1436,10 +1476,12 @@ void Mesh<Scalar, Index>::Builder::turn_outward() {
     const auto& c = centroid[face_component[f]];
     double r[3][3];
     for (std::size_t j = 0; j < 3; ++j)
-      for (std::size_t k = 0; k < 3; ++k) r[j][k] = at(faces[f][j], k) - (c[3] > 0 ? c[k] / c[3] : 0.0);
+      for (std::size_t k = 0; k < 3; ++k)
+        r[j][k] = at(faces[f][j], k) - (c[3] > 0 ? c[k] / c[3] : 0.0);
     volume[face_component[f]] += (r[0][0] * (r[1][1] * r[2][2] - r[1][2] * r[2][1]) -
                                   r[0][1] * (r[1][0] * r[2][2] - r[1][2] * r[2][0]) +
-                                  r[0][2] * (r[1][0] * r[2][1] - r[1][1] * r[2][0])) / 6;
+                                  r[0][2] * (r[1][0] * r[2][1] - r[1][1] * r[2][0])) /
+                                 6;
   }
   // A component whose volume is a rounding error of its size (a flat sheet, a strip) has no
   // inside: it stays as given rather than turning by the sign of noise.
@@ -1484,7 +1526,8 @@ void Mesh<Scalar, Index>::Builder::link() {
   m.report_.components = component_count;
   m.vertex_component_.assign(xyz.size() / 3, static_cast<Id>(component_count));
   for (std::size_t f = 0; f < face_count; ++f) {
-    for (Id v : faces[f]) m.vertex_component_[v] = std::min(m.vertex_component_[v], face_component[f]);
+    for (Id v : faces[f])
+      m.vertex_component_[v] = std::min(m.vertex_component_[v], face_component[f]);
   }
   m.face_component_ = face_component;
   m.face_source_ = sources;
@@ -1497,7 +1540,9 @@ void Mesh<Scalar, Index>::Builder::compute_geometry_and_stars() {
   const std::size_t face_count = faces.size();
   m.position_.resize(xyz.size());
   for (std::size_t i = 0; i < xyz.size(); ++i) m.position_[i] = static_cast<Scalar>(xyz[i]);
-  auto delta = [&](Id a, Id b, std::size_t k) { return xyz[3 * std::size_t{b} + k] - xyz[3 * std::size_t{a} + k]; };
+  auto delta = [&](Id a, Id b, std::size_t k) {
+    return xyz[3 * std::size_t{b} + k] - xyz[3 * std::size_t{a} + k];
+  };
   // Lengths and areas in double from the caller's coordinates, then stored as Scalar.
   std::vector<Id> edge_a(m.edge_length_.size()), edge_b(m.edge_length_.size());
   for (std::size_t h = 0; h < 3 * face_count; ++h) {
@@ -1508,7 +1553,9 @@ void Mesh<Scalar, Index>::Builder::compute_geometry_and_stars() {
     edge_a[e] = std::min(a, b);
     edge_b[e] = std::max(a, b);
   }
-  m.longest_edge_ = m.edge_length_.empty() ? Scalar(0) : *std::max_element(m.edge_length_.begin(), m.edge_length_.end());
+  m.longest_edge_ = m.edge_length_.empty()
+                        ? Scalar(0)
+                        : *std::max_element(m.edge_length_.begin(), m.edge_length_.end());
   m.face_area_.resize(face_count);
   m.face_centroid_.resize(3 * face_count);
   std::vector<double> normal(3 * vertex_count, 0.0);
@@ -1523,21 +1570,26 @@ void Mesh<Scalar, Index>::Builder::compute_geometry_and_stars() {
     // Centroids and normals from the stored (Scalar) positions, in double.
     double x[3][3];
     for (std::size_t j = 0; j < 3; ++j)
-      for (std::size_t k = 0; k < 3; ++k) x[j][k] = static_cast<double>(m.position_[3 * std::size_t{faces[f][j]} + k]);
-    for (std::size_t k = 0; k < 3; ++k) m.face_centroid_[3 * f + k] = static_cast<Scalar>((x[0][k] + x[1][k] + x[2][k]) / 3);
+      for (std::size_t k = 0; k < 3; ++k)
+        x[j][k] = static_cast<double>(m.position_[3 * std::size_t{faces[f][j]} + k]);
+    for (std::size_t k = 0; k < 3; ++k)
+      m.face_centroid_[3 * f + k] = static_cast<Scalar>((x[0][k] + x[1][k] + x[2][k]) / 3);
     const double u[3] = {x[1][0] - x[0][0], x[1][1] - x[0][1], x[1][2] - x[0][2]};
     const double w[3] = {x[2][0] - x[0][0], x[2][1] - x[0][1], x[2][2] - x[0][2]};
-    const double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+    const double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+                         u[0] * w[1] - u[1] * w[0]};
     for (std::size_t j = 0; j < 3; ++j)
       for (std::size_t k = 0; k < 3; ++k) normal[3 * std::size_t{faces[f][j]} + k] += n[k];
     total += area;
   }
   m.total_area_ = static_cast<Scalar>(total);
   m.vertex_normal_.resize(normal.size());
-  for (std::size_t i = 0; i < normal.size(); ++i) m.vertex_normal_[i] = static_cast<Scalar>(normal[i]);
+  for (std::size_t i = 0; i < normal.size(); ++i)
+    m.vertex_normal_[i] = static_cast<Scalar>(normal[i]);
   // Vertex stars as compressed rows: arcs (both directions of every edge, then of every
   // unfolded segment), then faces.
-  const std::vector<Segment> extra = options.graph == Graph::edges ? std::vector<Segment>{} : unfolded_segments();
+  const std::vector<Segment> extra =
+      options.graph == Graph::edges ? std::vector<Segment>{} : unfolded_segments();
   m.report_.unfolded_arcs = extra.size();
   m.arc_offset_.assign(vertex_count + 1, 0);
   for (std::size_t e = 0; e < edge_a.size(); ++e) {
@@ -1602,21 +1654,24 @@ inline Planar unfold_right(Planar p, Planar q, double rp, double rq) {
 // through every edge crossed so far narrows at each edge, and a far vertex z' strictly inside
 // it is joined to c by the straight segment c'z', which lies on the unfolded strip.
 template <class Scalar, class Index>
-std::vector<typename Mesh<Scalar, Index>::Builder::Segment> Mesh<Scalar, Index>::Builder::unfolded_segments() const {
+std::vector<typename Mesh<Scalar, Index>::Builder::Segment>
+Mesh<Scalar, Index>::Builder::unfolded_segments() const {
   using detail::Planar;
   const Mesh& m = mesh;
   const std::size_t depth = options.graph == Graph::unfolded ? 1 : options.strip_depth;
   auto length = [&](Id a, Id b) {
     double s = 0;
-    for (std::size_t k = 0; k < 3; ++k) s += (xyz[3 * std::size_t{b} + k] - xyz[3 * std::size_t{a} + k]) * (xyz[3 * std::size_t{b} + k] - xyz[3 * std::size_t{a} + k]);
+    for (std::size_t k = 0; k < 3; ++k)
+      s += (xyz[3 * std::size_t{b} + k] - xyz[3 * std::size_t{a} + k]) *
+           (xyz[3 * std::size_t{b} + k] - xyz[3 * std::size_t{a} + k]);
     return std::sqrt(s);
   };
   auto third = [&](Id h) { return m.half_edge_origin_[next(next(h))]; };
   std::vector<Segment> found;
   struct Window {
-    Id half_edge;       // crossed next; its face is unfolded, on its left
-    Planar from, to;    // its ends in the plane
-    Planar right, left; // the wedge from the apex, as directions
+    Id half_edge;        // crossed next; its face is unfolded, on its left
+    Planar from, to;     // its ends in the plane
+    Planar right, left;  // the wedge from the apex, as directions
     std::size_t crossed;
   };
   std::vector<Window> stack;
@@ -1624,15 +1679,18 @@ std::vector<typename Mesh<Scalar, Index>::Builder::Segment> Mesh<Scalar, Index>:
     const Id t = m.half_edge_twin_[h];
     if (t == no_id) continue;
     // The first crossing, in the edge's own frame: a = origin, b on +x, c above, d below.
-    const Id a = m.half_edge_origin_[h], b = m.half_edge_origin_[t], c = third(static_cast<Id>(h)), d = third(t);
+    const Id a = m.half_edge_origin_[h], b = m.half_edge_origin_[t], c = third(static_cast<Id>(h)),
+             d = third(t);
     const double ab = length(a, b);
     const Planar pa = {0, 0}, pb = {ab, 0};
     const Planar pd = detail::unfold_right(pa, pb, length(a, d), length(b, d));
-    const double cx = (length(a, c) * length(a, c) - length(b, c) * length(b, c) + ab * ab) / (2 * ab);
+    const double cx =
+        (length(a, c) * length(a, c) - length(b, c) * length(b, c) + ab * ab) / (2 * ab);
     const Planar pc = {cx, std::sqrt(std::max(0.0, length(a, c) * length(a, c) - cx * cx))};
     if (h < t && pc.y - pd.y > 0) {  // each edge once for its own diagonal
       const double cross_x = pc.x + (pd.x - pc.x) * pc.y / (pc.y - pd.y);
-      if (cross_x > 0 && cross_x < ab) found.push_back({c, d, std::hypot(pc.x - pd.x, pc.y - pd.y)});
+      if (cross_x > 0 && cross_x < ab)
+        found.push_back({c, d, std::hypot(pc.x - pd.x, pc.y - pd.y)});
     }
     if (depth < 2) continue;
     // Deeper, from apex c (each direction of the edge gives one apex): through a -> d and d -> b.
@@ -1649,10 +1707,12 @@ std::vector<typename Mesh<Scalar, Index>::Builder::Segment> Mesh<Scalar, Index>:
       if (!(detail::cross2(r, l) > 0)) continue;
       const Id across = m.half_edge_twin_[w.half_edge];
       if (across == no_id) continue;
-      const Id from = m.half_edge_origin_[w.half_edge], to = m.half_edge_origin_[across], z = third(across);
+      const Id from = m.half_edge_origin_[w.half_edge], to = m.half_edge_origin_[across],
+               z = third(across);
       const Planar pz = detail::unfold_right(w.from, w.to, length(from, z), length(to, z));
       const Planar v = detail::minus(pz, pc);
-      if (z != c && detail::cross2(r, v) > 0 && detail::cross2(v, l) > 0) found.push_back({c, z, std::hypot(v.x, v.y)});
+      if (z != c && detail::cross2(r, v) > 0 && detail::cross2(v, l) > 0)
+        found.push_back({c, z, std::hypot(v.x, v.y)});
       if (w.crossed + 1 < depth) {
         stack.push_back({next(across), w.from, pz, r, l, w.crossed + 1});
         stack.push_back({next(next(across)), pz, w.to, r, l, w.crossed + 1});
@@ -1669,13 +1729,15 @@ std::vector<typename Mesh<Scalar, Index>::Builder::Segment> Mesh<Scalar, Index>:
   std::vector<std::uint64_t> edges;
   edges.reserve(m.half_edge_origin_.size());
   for (std::size_t h = 0; h < m.half_edge_origin_.size(); ++h) {
-    edges.push_back(detail::edge_key(m.half_edge_origin_[h], m.half_edge_origin_[next(static_cast<Id>(h))]));
+    edges.push_back(
+        detail::edge_key(m.half_edge_origin_[h], m.half_edge_origin_[next(static_cast<Id>(h))]));
   }
   std::sort(edges.begin(), edges.end());
   std::vector<Segment> out;
   for (std::size_t i = 0; i < found.size(); ++i) {
     if (i > 0 && found[i].a == found[i - 1].a && found[i].b == found[i - 1].b) continue;
-    if (std::binary_search(edges.begin(), edges.end(), detail::edge_key(found[i].a, found[i].b))) continue;
+    if (std::binary_search(edges.begin(), edges.end(), detail::edge_key(found[i].a, found[i].b)))
+      continue;
     out.push_back(found[i]);
   }
   return out;
@@ -1683,9 +1745,11 @@ std::vector<typename Mesh<Scalar, Index>::Builder::Segment> Mesh<Scalar, Index>:
 
 template <class Scalar, class Index>
 template <class PositionFn>
-Result<Mesh<Scalar, Index>> Mesh<Scalar, Index>::build_from_accessor(
-    std::size_t vertex_count, PositionFn&& position, const Index* triangle_indices,
-    std::size_t index_count, const BuildOptions& options) {
+Result<Mesh<Scalar, Index>> Mesh<Scalar, Index>::build_from_accessor(std::size_t vertex_count,
+                                                                     PositionFn&& position,
+                                                                     const Index* triangle_indices,
+                                                                     std::size_t index_count,
+                                                                     const BuildOptions& options) {
   if (vertex_count == 0) return detail::failure(Error::empty_mesh, "the mesh has no vertices");
   if (index_count == 0) return detail::failure(Error::empty_mesh, "the mesh has no triangles");
   if (triangle_indices == nullptr) {
@@ -1702,10 +1766,12 @@ Result<Mesh<Scalar, Index>> Mesh<Scalar, Index>::build_from_accessor(
   }
   if (vertex_count >= no_id || index_count >= no_id) {
     return detail::failure(Error::too_large, "the mesh has ", vertex_count, " vertices and ",
-                           index_count / 3, " faces; at most 2^32-2 vertices and half-edges are supported");
+                           index_count / 3,
+                           " faces; at most 2^32-2 vertices and half-edges are supported");
   }
   if (options.graph == Graph::strips && (options.strip_depth < 2 || options.strip_depth > 8)) {
-    return detail::failure(Error::invalid_argument, "strip_depth must be between 2 and 8, got ", options.strip_depth);
+    return detail::failure(Error::invalid_argument, "strip_depth must be between 2 and 8, got ",
+                           options.strip_depth);
   }
   Builder builder(options);
   builder.mesh.vertex_count_ = vertex_count;
@@ -1717,8 +1783,8 @@ Result<Mesh<Scalar, Index>> Mesh<Scalar, Index>::build_from_accessor(
   if (status) builder.drop_degenerate_and_duplicate_faces();
   if (status) status = builder.resolve_non_manifold_edges();
   if (status && builder.faces.empty()) {
-    status = detail::failure(Error::empty_mesh, "no triangle is left: all ",
-                             index_count / 3, " faces were degenerate, duplicate or dropped");
+    status = detail::failure(Error::empty_mesh, "no triangle is left: all ", index_count / 3,
+                             " faces were degenerate, duplicate or dropped");
   }
   if (status) status = builder.orient();
   if (!status) return status;
@@ -1754,7 +1820,8 @@ Result<Mesh<Scalar, Index>> Mesh<Scalar, Index>::build_strided(
   }
   if (stride_bytes < 3 * sizeof(CoordinateScalar)) {
     return detail::failure(Error::invalid_argument, "stride_bytes ", stride_bytes,
-                           " is smaller than three coordinates (", 3 * sizeof(CoordinateScalar), ")");
+                           " is smaller than three coordinates (", 3 * sizeof(CoordinateScalar),
+                           ")");
   }
   const auto* base = reinterpret_cast<const unsigned char*>(coordinates);
   auto position = [base, stride_bytes](std::size_t i) {
@@ -1788,7 +1855,8 @@ bool Mesh<Scalar, Index>::contains(Index vertex) const noexcept {
 template <class Scalar, class Index>
 Index Mesh<Scalar, Index>::canonical_vertex(Index vertex) const {
   BILATERAL_MAP_ASSERT(contains(vertex));
-  return canonical_.empty() ? vertex : static_cast<Index>(canonical_[static_cast<std::size_t>(vertex)]);
+  return canonical_.empty() ? vertex
+                            : static_cast<Index>(canonical_[static_cast<std::size_t>(vertex)]);
 }
 
 template <class Scalar, class Index>
@@ -1888,8 +1956,7 @@ Status checked_vertex(const Mesh<Scalar, Index>& mesh, Index vertex, const char*
 
 template <class Scalar, class Index>
 GeodesicSolver<Scalar, Index>::GeodesicSolver(const Mesh<Scalar, Index>& mesh)
-    : mesh_(&mesh),
-      nodes_(mesh.vertex_count(), Node{Scalar(0), no_id, 0u}) {
+    : mesh_(&mesh), nodes_(mesh.vertex_count(), Node{Scalar(0), no_id, 0u}) {
   heap_.resize(mesh.vertex_count());
   settled_.reserve(mesh.vertex_count());
 }
@@ -1942,13 +2009,15 @@ void GeodesicSolver<Scalar, Index>::settle(Scalar bound) {
     settled_.push_back(top.vertex);
     // What each relaxation from here passes on: the label, or the predecessor.
     const Id link = Labelled ? settled.link : top.vertex;
-    for (const auto* arc = mesh.arcs_begin(top.vertex), *end = mesh.arcs_end(top.vertex); arc != end; ++arc) {
+    for (const auto *arc = mesh.arcs_begin(top.vertex), *end = mesh.arcs_end(top.vertex);
+         arc != end; ++arc) {
       const Scalar candidate = top.key + arc->length;
       const Id u = arc->to;
       Node& node = nodes_[u];
       if (reached(node) && !(candidate < node.distance)) {  // settled ones never improve
         if constexpr (Labelled) {
-          if (candidate == node.distance && node.stamp != settled_mark() && link < node.link) node.link = link;
+          if (candidate == node.distance && node.stamp != settled_mark() && link < node.link)
+            node.link = link;
         }
         continue;
       }
@@ -1987,7 +2056,8 @@ std::vector<Index> GeodesicSolver<Scalar, Index>::path_to(Index target) const {
   std::vector<Index> path;
   const Id v = static_cast<Id>(mesh_->canonical_vertex(target));
   if (!(distance_id(v) < detail::infinity<Scalar>())) return path;
-  detail::walk_back(v, [&](Id u) { return predecessor_id(u); }, path);
+  detail::walk_back(
+      v, [&](Id u) { return predecessor_id(u); }, path);
   std::reverse(path.begin(), path.end());
   return path;
 }
@@ -2051,9 +2121,8 @@ inline unsigned worker_count(const BatchOptions& options, std::size_t items) {
   (void)items;
   return 1;
 #else
-  const unsigned threads = options.threads == 0
-                               ? std::max(1u, std::thread::hardware_concurrency())
-                               : options.threads;
+  const unsigned threads =
+      options.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : options.threads;
   return static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(items, 1)));
 #endif
 }
@@ -2068,7 +2137,8 @@ Status parallel_for(std::size_t count, const BatchOptions& options, Work&& work)
                            (item = next.fetch_add(1, std::memory_order_relaxed)) < count;) {
       work(w, item);
       done.fetch_add(1, std::memory_order_release);
-      if (w == 0 && options.progress && !options.progress(done.load(std::memory_order_acquire), count)) {
+      if (w == 0 && options.progress &&
+          !options.progress(done.load(std::memory_order_acquire), count)) {
         stop.store(true);
       }
     }
@@ -2094,8 +2164,8 @@ template <class Scalar, class Index>
 Status first_sample(const Mesh<Scalar, Index>& mesh, long long seed, Id& out) {
   if (seed >= 0) {
     if (static_cast<unsigned long long>(seed) >= mesh.vertex_count()) {
-      return failure(Error::index_out_of_range, "seed vertex ", seed, " is out of range: the mesh has ",
-                     mesh.vertex_count(), " vertices");
+      return failure(Error::index_out_of_range, "seed vertex ", seed,
+                     " is out of range: the mesh has ", mesh.vertex_count(), " vertices");
     }
     out = static_cast<Id>(mesh.canonical_vertex(static_cast<Index>(seed)));
     if (mesh.faces_begin(out) == mesh.faces_end(out)) {
@@ -2175,7 +2245,8 @@ std::vector<Index> GeodesicFields<Scalar, Index>::path(std::size_t i, Index targ
   const Id v = static_cast<Id>(target);
   if (!(distances(i)[v] < detail::infinity<Scalar>())) return out;
   const Id* pred = predecessor.data() + i * vertex_count;
-  detail::walk_back(v, [pred](Id u) { return pred[u]; }, out);
+  detail::walk_back(
+      v, [pred](Id u) { return pred[u]; }, out);
   std::reverse(out.begin(), out.end());
   return out;
 }
@@ -2190,7 +2261,8 @@ Result<GeodesicFields<Scalar, Index>> geodesic_fields(const Mesh<Scalar, Index>&
   auto fields = detail::empty_fields(mesh, points.size());
   std::vector<Id> ids(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
-    status = detail::checked_vertex(mesh, points[i], ("point " + std::to_string(i) + ":").c_str(), ids[i]);
+    status = detail::checked_vertex(mesh, points[i], ("point " + std::to_string(i) + ":").c_str(),
+                                    ids[i]);
     if (!status) return status;
     fields.sources[i] = static_cast<Index>(ids[i]);
   }
@@ -2250,7 +2322,8 @@ namespace detail {
 
 inline Status check_map_options(const MapOptions& options) {
   if (options.bins == 0 || options.bins > (1u << 20)) {
-    return failure(Error::invalid_argument, "bins must be between 1 and 1048576, got ", options.bins);
+    return failure(Error::invalid_argument, "bins must be between 1 and 1048576, got ",
+                   options.bins);
   }
   Status status = check_positive("theta", options.theta);
   if (status) status = check_positive("tau", options.tau);
@@ -2259,14 +2332,17 @@ inline Status check_map_options(const MapOptions& options) {
     return failure(Error::invalid_argument, "sides must be 1 or 2, got ", options.sides);
   }
   if (options.across == 0 || options.across > 1024) {
-    return failure(Error::invalid_argument, "across must be between 1 and 1024, got ", options.across);
+    return failure(Error::invalid_argument, "across must be between 1 and 1024, got ",
+                   options.across);
   }
   if (options.size() > (1u << 20)) {
-    return failure(Error::invalid_argument, "bins x sides x across must be at most 1048576, got ", options.size());
+    return failure(Error::invalid_argument, "bins x sides x across must be at most 1048576, got ",
+                   options.size());
   }
   if (options.sides == 2 && options.region == Region::fuzzy) {
-    return failure(Error::invalid_argument,
-                   "sides = 2 needs the path region: the fuzzy region has no path to tell left from right");
+    return failure(
+        Error::invalid_argument,
+        "sides = 2 needs the path region: the fuzzy region has no path to tell left from right");
   }
   return {};
 }
@@ -2286,27 +2362,31 @@ template <class Scalar, class Index>
 Status check_orientable(const Mesh<Scalar, Index>& mesh, const MapOptions& options) {
   if (options.sides == 2 && mesh.report().orientation_seams > 0) {
     return failure(Error::non_orientable, "sides = 2 needs an orientable surface: the mesh has ",
-                   mesh.report().orientation_seams, " orientation seams (NonOrientablePolicy::seam); use sides = 1");
+                   mesh.report().orientation_seams,
+                   " orientation seams (NonOrientablePolicy::seam); use sides = 1");
   }
   return {};
 }
 
 // The vertices of the path from q back to source i in i's shortest-path tree.
 template <class Scalar, class Index>
-void path_from_tree(const GeodesicFields<Scalar, Index>& fields, std::size_t i, Id q, std::vector<Id>& path) {
+void path_from_tree(const GeodesicFields<Scalar, Index>& fields, std::size_t i, Id q,
+                    std::vector<Id>& path) {
   path.clear();
   const Id* pred = fields.predecessor.data() + i * fields.vertex_count;
-  walk_back(q, [pred](Id u) { return pred[u]; }, path);
+  walk_back(
+      q, [pred](Id u) { return pred[u]; }, path);
 }
 
 // True when (i, j) and (j, i) search around the same path (p's tree and q's tree agree),
 // so one search serves both directions.
 template <class Scalar, class Index>
-bool same_path(const GeodesicFields<Scalar, Index>& fields, std::size_t i, std::size_t j, std::vector<Id>& path_ij,
-               std::vector<Id>& path_ji) {
+bool same_path(const GeodesicFields<Scalar, Index>& fields, std::size_t i, std::size_t j,
+               std::vector<Id>& path_ij, std::vector<Id>& path_ji) {
   path_from_tree(fields, i, static_cast<Id>(fields.sources[j]), path_ij);
   path_from_tree(fields, j, static_cast<Id>(fields.sources[i]), path_ji);
-  return path_ij.size() == path_ji.size() && std::equal(path_ij.begin(), path_ij.end(), path_ji.rbegin());
+  return path_ij.size() == path_ji.size() &&
+         std::equal(path_ij.begin(), path_ij.end(), path_ji.rbegin());
 }
 
 // Whether the map of an ordered pair is defined, from p, q and delta = d_p(q).
@@ -2330,8 +2410,13 @@ std::size_t bin_of(Scalar d, Scalar delta, std::size_t bins) {
 template <class Scalar>
 struct RoiTest {
   RoiTest(Scalar pair_delta, const MapOptions& options)
-      : delta(pair_delta), width(static_cast<Scalar>(options.theta) * pair_delta), tau(static_cast<Scalar>(options.tau)),
-        fuzzy(options.region == Region::fuzzy), along(options.bins), sides(options.sides), across(options.across) {}
+      : delta(pair_delta),
+        width(static_cast<Scalar>(options.theta) * pair_delta),
+        tau(static_cast<Scalar>(options.tau)),
+        fuzzy(options.region == Region::fuzzy),
+        along(options.bins),
+        sides(options.sides),
+        across(options.across) {}
   bool accepts(Scalar dp, Scalar dq, Scalar to_path) const {
     if (!(dp <= delta && dq <= delta)) return false;
     return fuzzy ? std::abs(dp + dq - delta) / delta < tau : to_path <= width;
@@ -2343,7 +2428,9 @@ struct RoiTest {
     if (sides == 1 && across == 1) return a;  // the paper's layout
     const Scalar spread = fuzzy ? static_cast<Scalar>(across) * (dp + dq - delta) / (tau * delta)
                                 : static_cast<Scalar>(across) * to_path / width;
-    const std::size_t c = spread > 0 ? static_cast<std::size_t>(std::min(spread, static_cast<Scalar>(across - 1))) : 0;
+    const std::size_t c =
+        spread > 0 ? static_cast<std::size_t>(std::min(spread, static_cast<Scalar>(across - 1)))
+                   : 0;
     return (a * sides + side) * across + c;
   }
   Scalar delta, width, tau;
@@ -2397,7 +2484,9 @@ struct PathSides {
       const Vec3& behind = origin[i > 0 ? i - 1 : 0];
       const Vec3 tangent = {ahead[0] - behind[0], ahead[1] - behind[1], ahead[2] - behind[2]};
       const auto n = mesh.vertex_normal(static_cast<Index>(path[k - i]));
-      left[i] = cross({static_cast<double>(n[0]), static_cast<double>(n[1]), static_cast<double>(n[2])}, tangent);
+      left[i] =
+          cross({static_cast<double>(n[0]), static_cast<double>(n[1]), static_cast<double>(n[2])},
+                tangent);
     }
   }
 
@@ -2405,9 +2494,13 @@ struct PathSides {
   // distances d[0..2] from the path.
   // The choices are arithmetic, not branches: which way they go is a coin toss per face.
   template <class Scalar, class Index>
-  std::size_t side(const Mesh<Scalar, Index>& mesh, const GeodesicSolver<Scalar, Index>& solver, Id f, const Scalar* d) const {
-    const Id l[3] = {solver.label_id(mesh.corner(f, 0)), solver.label_id(mesh.corner(f, 1)), solver.label_id(mesh.corner(f, 2))};
-    auto before = [&](std::size_t a, std::size_t b) { return (d[a] < d[b]) | ((d[a] == d[b]) & (l[a] < l[b])); };
+  std::size_t side(const Mesh<Scalar, Index>& mesh, const GeodesicSolver<Scalar, Index>& solver,
+                   Id f, const Scalar* d) const {
+    const Id l[3] = {solver.label_id(mesh.corner(f, 0)), solver.label_id(mesh.corner(f, 1)),
+                     solver.label_id(mesh.corner(f, 2))};
+    auto before = [&](std::size_t a, std::size_t b) {
+      return (d[a] < d[b]) | ((d[a] == d[b]) & (l[a] < l[b]));
+    };
     const std::size_t first = static_cast<std::size_t>(before(1, 0));
     const std::size_t reference = first + (2 - first) * static_cast<std::size_t>(before(2, first));
     const Vec3& x = origin[l[reference]];
@@ -2455,10 +2548,12 @@ std::size_t select_faces(std::size_t face_count, std::vector<Id>& out, Keep&& ke
 // out of order (measured 1.8x).
 template <class Scalar, class Index, class Visit>
 void fuzzy_region_faces(const GeodesicFields<Scalar, Index>& fields, std::size_t i, std::size_t j,
-                        const MapOptions& options, Scalar delta, PairWorkspace<Scalar, Index>& work, Visit&& visit) {
+                        const MapOptions& options, Scalar delta, PairWorkspace<Scalar, Index>& work,
+                        Visit&& visit) {
   const Scalar* dp = fields.face_distances(i);
   const Scalar* dq = fields.face_distances(j);
-  const Scalar sum_bound = (Scalar(1) + static_cast<Scalar>(options.tau)) * delta * (Scalar(1) + Scalar(1e-6));
+  const Scalar sum_bound =
+      (Scalar(1) + static_cast<Scalar>(options.tau)) * delta * (Scalar(1) + Scalar(1e-6));
   const std::size_t count = select_faces(fields.face_count, work.faces, [&](std::size_t f) {
     return (dp[f] <= delta) & (dq[f] <= delta) & (dp[f] + dq[f] < sum_bound);  // & : no branch
   });
@@ -2470,9 +2565,9 @@ void fuzzy_region_faces(const GeodesicFields<Scalar, Index>& fields, std::size_t
 // corner within w, so faces with a settled corner are the only candidates. With sides = 2
 // the search labels every vertex with its nearest path vertex (PathSides).
 template <class Scalar, class Index, class Visit>
-void path_region_faces(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields, std::size_t i,
-                       std::size_t j, const MapOptions& options, Scalar delta, PairWorkspace<Scalar, Index>& work,
-                       Visit&& visit) {
+void path_region_faces(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields,
+                       std::size_t i, std::size_t j, const MapOptions& options, Scalar delta,
+                       PairWorkspace<Scalar, Index>& work, Visit&& visit) {
   const Scalar* dp = fields.face_distances(i);
   const Scalar* dq = fields.face_distances(j);
   GeodesicSolver<Scalar, Index>& solver = work.solver;
@@ -2485,9 +2580,11 @@ void path_region_faces(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Sca
     for (std::size_t m = 0; m <= k; ++m) work.labels[m] = static_cast<Id>(k - m);
     work.sides.prepare(mesh, work.path);
   }
-  solver.run_ids(work.path.data(), work.path.size(), width, oriented ? work.labels.data() : nullptr);
+  solver.run_ids(work.path.data(), work.path.size(), width,
+                 oriented ? work.labels.data() : nullptr);
   auto emit = [&](Id f, const Scalar* d) {
-    visit(f, face_mean(d[0], d[1], d[2]), oriented ? work.sides.side(mesh, solver, f, d) : std::size_t{0});
+    visit(f, face_mean(d[0], d[1], d[2]),
+          oriented ? work.sides.side(mesh, solver, f, d) : std::size_t{0});
   };
   // Faces whose corners are all settled are final now; the others wait in `candidates`.
   // Such a face's unsettled corner c (distance > w) matters only if the face could still
@@ -2497,9 +2594,8 @@ void path_region_faces(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Sca
   // The faces are swept in storage order, filter (Figure 6 b) first: sequential reads of d_p
   // and d_q cost less than walking the stars of the settled vertices (measured 1.35x).
   std::vector<Id>& faces = work.faces;
-  const std::size_t count = select_faces(fields.face_count, faces, [&](std::size_t f) {
-    return (dp[f] <= delta) & (dq[f] <= delta);
-  });
+  const std::size_t count = select_faces(
+      fields.face_count, faces, [&](std::size_t f) { return (dp[f] <= delta) & (dq[f] <= delta); });
   std::vector<Id>& candidates = work.candidates;
   candidates.clear();
   Scalar reach = width;
@@ -2507,7 +2603,8 @@ void path_region_faces(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Sca
     const Id f = faces[n];
     const Id c0 = mesh.corner(f, 0), c1 = mesh.corner(f, 1), c2 = mesh.corner(f, 2);
     if (!solver.is_settled(c0) && !solver.is_settled(c1) && !solver.is_settled(c2)) continue;
-    const Scalar d0 = solver.distance_id(c0), d1 = solver.distance_id(c1), d2 = solver.distance_id(c2);
+    const Scalar d0 = solver.distance_id(c0), d1 = solver.distance_id(c1),
+                 d2 = solver.distance_id(c2);
     const Scalar mean = face_mean(d0, d1, d2);
     if (mean < infinity<Scalar>()) {  // every corner settled: final
       const Scalar d[3] = {d0, d1, d2};
@@ -2516,7 +2613,10 @@ void path_region_faces(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Sca
     }
     Scalar known = 0, unsettled = 0;
     for (const Scalar d : {d0, d1, d2}) {
-      if (d < infinity<Scalar>()) known += d; else unsettled += 1;
+      if (d < infinity<Scalar>())
+        known += d;
+      else
+        unsettled += 1;
     }
     candidates.push_back(f);
     for (int k = 0; k < 3; ++k) {
@@ -2527,22 +2627,27 @@ void path_region_faces(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Sca
       const Id out = static_cast<Id>(3 * std::size_t{f} + static_cast<std::size_t>(k));
       const Id in = static_cast<Id>(3 * std::size_t{f} + static_cast<std::size_t>((k + 2) % 3));
       const Id after = mesh.corner(f, (k + 1) % 3), before = mesh.corner(f, (k + 2) % 3);
-      if (solver.is_settled(after)) need = std::min(need, solver.distance_id(after) + mesh.edge_length(mesh.edge_of(out)));
-      if (solver.is_settled(before)) need = std::min(need, solver.distance_id(before) + mesh.edge_length(mesh.edge_of(in)));
+      if (solver.is_settled(after))
+        need = std::min(need, solver.distance_id(after) + mesh.edge_length(mesh.edge_of(out)));
+      if (solver.is_settled(before))
+        need = std::min(need, solver.distance_id(before) + mesh.edge_length(mesh.edge_of(in)));
       reach = std::max(reach, need);
     }
   }
   if (reach > width) solver.extend(reach);
   for (const Id f : candidates) {
-    const Scalar d[3] = {solver.distance_id(mesh.corner(f, 0)), solver.distance_id(mesh.corner(f, 1)), solver.distance_id(mesh.corner(f, 2))};
+    const Scalar d[3] = {solver.distance_id(mesh.corner(f, 0)),
+                         solver.distance_id(mesh.corner(f, 1)),
+                         solver.distance_id(mesh.corner(f, 2))};
     if (face_mean(d[0], d[1], d[2]) <= width) emit(f, d);
   }
 }
 
 template <class Scalar, class Index, class Visit>
-void for_each_region_face(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields, std::size_t i,
-                          std::size_t j, const MapOptions& options, Scalar delta, PairWorkspace<Scalar, Index>& work,
-                          Visit&& visit) {
+void for_each_region_face(const Mesh<Scalar, Index>& mesh,
+                          const GeodesicFields<Scalar, Index>& fields, std::size_t i, std::size_t j,
+                          const MapOptions& options, Scalar delta,
+                          PairWorkspace<Scalar, Index>& work, Visit&& visit) {
   if (options.region == Region::fuzzy) {
     fuzzy_region_faces(fields, i, j, options, delta, work, visit);
   } else {
@@ -2554,10 +2659,11 @@ void for_each_region_face(const Mesh<Scalar, Index>& mesh, const GeodesicFields<
 // search when the two share a path (always, for the fuzzy region), else from one each. A
 // shared search serves (j, i) with its sides swapped: its path runs the other way.
 template <class Scalar, class Index>
-void bilateral_histograms(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields,
-                          std::size_t i, std::size_t j, const MapOptions& options,
-                          const std::vector<Scalar>& property, PairWorkspace<Scalar, Index>& work,
-                          Scalar* out_ij, MapState& state_ij, Scalar* out_ji, MapState* state_ji) {
+void bilateral_histograms(const Mesh<Scalar, Index>& mesh,
+                          const GeodesicFields<Scalar, Index>& fields, std::size_t i, std::size_t j,
+                          const MapOptions& options, const std::vector<Scalar>& property,
+                          PairWorkspace<Scalar, Index>& work, Scalar* out_ij, MapState& state_ij,
+                          Scalar* out_ji, MapState* state_ji) {
   const std::size_t size = options.size();
   const Scalar* di = fields.face_distances(i);
   const Scalar* dj = fields.face_distances(j);
@@ -2568,25 +2674,30 @@ void bilateral_histograms(const Mesh<Scalar, Index>& mesh, const GeodesicFields<
   if (out_ji != nullptr) std::fill(out_ji, out_ji + size, Scalar(0));
   state_ij = pair_state(p, q, static_cast<double>(delta_ij));
   MapState reverse = out_ji ? pair_state(q, p, static_cast<double>(delta_ji)) : MapState::defined;
-  const bool shared = out_ji != nullptr && state_ij == MapState::defined && reverse == MapState::defined &&
-                      (options.region == Region::fuzzy || same_path(fields, i, j, work.path, work.reverse_path));
+  const bool shared =
+      out_ji != nullptr && state_ij == MapState::defined && reverse == MapState::defined &&
+      (options.region == Region::fuzzy || same_path(fields, i, j, work.path, work.reverse_path));
   const std::size_t flip = options.sides - 1;  // 1 - side swaps the sides; 0 - 0 keeps the one side
   if (state_ij == MapState::defined) {
-    for_each_region_face(mesh, fields, i, j, options, shared ? std::max(delta_ij, delta_ji) : delta_ij, work,
-                         [&](Id f, Scalar to_path, std::size_t side) {
-                           // The test is symmetric in p and q: with equal deltas one answer serves both.
-                           const bool in_ij = test_ij.accepts(di[f], dj[f], to_path);
-                           const bool in_ji = shared && (delta_ij == delta_ji ? in_ij : test_ji.accepts(dj[f], di[f], to_path));
-                           if (in_ij) out_ij[test_ij.bin(di[f], dj[f], to_path, side)] += property[f];
-                           if (in_ji) out_ji[test_ji.bin(dj[f], di[f], to_path, flip - side)] += property[f];
-                         });
+    for_each_region_face(
+        mesh, fields, i, j, options, shared ? std::max(delta_ij, delta_ji) : delta_ij, work,
+        [&](Id f, Scalar to_path, std::size_t side) {
+          // The test is symmetric in p and q: with equal deltas one answer serves both.
+          const bool in_ij = test_ij.accepts(di[f], dj[f], to_path);
+          const bool in_ji =
+              shared && (delta_ij == delta_ji ? in_ij : test_ji.accepts(dj[f], di[f], to_path));
+          if (in_ij) out_ij[test_ij.bin(di[f], dj[f], to_path, side)] += property[f];
+          if (in_ji) out_ji[test_ji.bin(dj[f], di[f], to_path, flip - side)] += property[f];
+        });
   }
   state_ij = normalize(out_ij, size, state_ij);
   if (out_ji == nullptr) return;
   if (!shared && reverse == MapState::defined) {
-    for_each_region_face(mesh, fields, j, i, options, delta_ji, work, [&](Id f, Scalar to_path, std::size_t side) {
-      if (test_ji.accepts(dj[f], di[f], to_path)) out_ji[test_ji.bin(dj[f], di[f], to_path, side)] += property[f];
-    });
+    for_each_region_face(mesh, fields, j, i, options, delta_ji, work,
+                         [&](Id f, Scalar to_path, std::size_t side) {
+                           if (test_ji.accepts(dj[f], di[f], to_path))
+                             out_ji[test_ji.bin(dj[f], di[f], to_path, side)] += property[f];
+                         });
   }
   *state_ji = normalize(out_ji, size, reverse);
 }
@@ -2609,7 +2720,8 @@ Result<std::vector<Scalar>> face_property_from_faces(const Mesh<Scalar, Index>& 
                                                      std::size_t count) {
   if (count != mesh.report().input_faces || per_input_face == nullptr) {
     return detail::failure(Error::invalid_argument, "the face property has ", count,
-                           " values, but the mesh was built from ", mesh.report().input_faces, " faces");
+                           " values, but the mesh was built from ", mesh.report().input_faces,
+                           " faces");
   }
   std::vector<Scalar> out(mesh.face_count());
   for (std::size_t f = 0; f < out.size(); ++f) {
@@ -2632,7 +2744,8 @@ Result<std::vector<Scalar>> face_property_from_vertices(const Mesh<Scalar, Index
   }
   for (std::size_t v = 0; v < count; ++v) {
     if (!std::isfinite(per_vertex[v])) {
-      return detail::failure(Error::invalid_argument, "the vertex property of vertex ", v, " is not finite");
+      return detail::failure(Error::invalid_argument, "the vertex property of vertex ", v,
+                             " is not finite");
     }
   }
   return face_values(mesh, std::vector<Scalar>(per_vertex, per_vertex + count));
@@ -2640,8 +2753,7 @@ Result<std::vector<Scalar>> face_property_from_vertices(const Mesh<Scalar, Index
 
 template <class Scalar, class Index>
 Result<Map<Scalar>> pair_map(const Mesh<Scalar, Index>& mesh, Index p, Index q,
-                                         const MapOptions& options,
-                                         const std::vector<Scalar>* face_property) {
+                             const MapOptions& options, const std::vector<Scalar>* face_property) {
   Status status = detail::check_map_options(options);
   if (status) status = detail::check_orientable(mesh, options);
   if (status) status = detail::check_face_property(mesh, face_property);
@@ -2658,9 +2770,8 @@ Result<Map<Scalar>> pair_map(const Mesh<Scalar, Index>& mesh, Index p, Index q,
 }
 
 template <class Scalar, class Index>
-Result<RegionOfInterest<Scalar, Index>> pair_region(const Mesh<Scalar, Index>& mesh,
-                                                         Index p, Index q,
-                                                         const MapOptions& options) {
+Result<RegionOfInterest<Scalar, Index>> pair_region(const Mesh<Scalar, Index>& mesh, Index p,
+                                                    Index q, const MapOptions& options) {
   Status status = detail::check_map_options(options);
   if (status) status = detail::check_orientable(mesh, options);
   if (!status) return status;
@@ -2671,16 +2782,18 @@ Result<RegionOfInterest<Scalar, Index>> pair_region(const Mesh<Scalar, Index>& m
   roi.delta = fields->distances(0)[static_cast<std::size_t>(fields->sources[1])];
   const Scalar* dp = fields->face_distances(0);
   const Scalar* dq = fields->face_distances(1);
-  roi.state = detail::pair_state(static_cast<Id>(fields->sources[0]), static_cast<Id>(fields->sources[1]),
-                                 static_cast<double>(roi.delta));
+  roi.state =
+      detail::pair_state(static_cast<Id>(fields->sources[0]), static_cast<Id>(fields->sources[1]),
+                         static_cast<double>(roi.delta));
   const detail::RoiTest<Scalar> test(roi.delta, options);
   if (roi.state == MapState::defined) {
-    detail::for_each_region_face(mesh, *fields, 0, 1, options, roi.delta, work,
-                                 [&](Id f, Scalar to_path, std::size_t side) {
-                                   if (!test.accepts(dp[f], dq[f], to_path)) return;
-                                   roi.faces.push_back(f);
-                                   roi.face_bins.push_back(static_cast<std::uint32_t>(test.bin(dp[f], dq[f], to_path, side)));
-                                 });
+    detail::for_each_region_face(
+        mesh, *fields, 0, 1, options, roi.delta, work, [&](Id f, Scalar to_path, std::size_t side) {
+          if (!test.accepts(dp[f], dq[f], to_path)) return;
+          roi.faces.push_back(f);
+          roi.face_bins.push_back(
+              static_cast<std::uint32_t>(test.bin(dp[f], dq[f], to_path, side)));
+        });
   }
   if (roi.state == MapState::defined && roi.faces.empty()) roi.state = MapState::empty_region;
   if (roi.state != MapState::unreachable) roi.path = fields->path(0, fields->sources[1]);
@@ -2692,8 +2805,7 @@ Result<RegionOfInterest<Scalar, Index>> pair_region(const Mesh<Scalar, Index>& m
 template <class Scalar, class Index>
 Result<MapSet<Scalar, Index>> bilateral_maps(const Mesh<Scalar, Index>& mesh,
                                              const GeodesicFields<Scalar, Index>& fields,
-                                             const MapOptions& options,
-                                             const BatchOptions& batch,
+                                             const MapOptions& options, const BatchOptions& batch,
                                              const std::vector<Scalar>* face_property) {
   Status status = detail::check_map_options(options);
   if (status) status = detail::check_orientable(mesh, options);
@@ -2704,7 +2816,9 @@ Result<MapSet<Scalar, Index>> bilateral_maps(const Mesh<Scalar, Index>& mesh,
                            fields.vertex_count, " vertices, ", fields.face_count, " faces)");
   }
   const std::size_t n = fields.size();
-  if (n < 2) return detail::failure(Error::invalid_argument, "bilateral maps need at least 2 points, got ", n);
+  if (n < 2)
+    return detail::failure(Error::invalid_argument, "bilateral maps need at least 2 points, got ",
+                           n);
   MapSet<Scalar, Index> maps;
   maps.points = fields.sources;
   maps.bins = options.size();
@@ -2714,7 +2828,8 @@ Result<MapSet<Scalar, Index>> bilateral_maps(const Mesh<Scalar, Index>& mesh,
   maps.states.assign(n * (n - 1), MapState::empty_region);
   const std::vector<Scalar>& property = face_property ? *face_property : mesh.face_areas();
   const unsigned workers = detail::worker_count(batch, n);
-  std::vector<detail::PairWorkspace<Scalar, Index>> work(workers, detail::PairWorkspace<Scalar, Index>(mesh));
+  std::vector<detail::PairWorkspace<Scalar, Index>> work(
+      workers, detail::PairWorkspace<Scalar, Index>(mesh));
   // One unordered pair {i, j}, i < j, per work item: both directions share one ROI.
   const std::size_t pairs = n * (n - 1) / 2;
   std::vector<std::pair<std::size_t, std::size_t>> unordered;
@@ -2742,13 +2857,15 @@ Result<MapSet<Scalar, Index>> geodesic_maps(const Mesh<Scalar, Index>& mesh,
   const std::size_t bins = options.bins;
   Status status = detail::check_positive("scale", scale);
   if (status && (bins == 0 || bins > (1u << 20))) {
-    status = detail::failure(Error::invalid_argument, "bins must be between 1 and 1048576, got ", bins);
+    status =
+        detail::failure(Error::invalid_argument, "bins must be between 1 and 1048576, got ", bins);
   }
   if (status) status = detail::check_face_property(mesh, face_property);
   if (status) status = detail::check_non_negative("radius_reference", options.radius_reference);
   if (!status) return status;
-  const Scalar reference = options.radius_reference > 0 ? static_cast<Scalar>(options.radius_reference)
-                                                        : fields.largest_distance();
+  const Scalar reference = options.radius_reference > 0
+                               ? static_cast<Scalar>(options.radius_reference)
+                               : fields.largest_distance();
   const Scalar radius = static_cast<Scalar>(scale) * reference;
   const std::vector<Scalar>& property = face_property ? *face_property : mesh.face_areas();
   MapSet<Scalar, Index> maps;
@@ -2776,20 +2893,24 @@ namespace detail {
 
 // Two sets compare only when their maps have the same layout (bins along, sides, across).
 template <class Scalar, class Index>
-Status same_layout(const MapSet<Scalar, Index>& a, const MapSet<Scalar, Index>& b, const char* what) {
+Status same_layout(const MapSet<Scalar, Index>& a, const MapSet<Scalar, Index>& b,
+                   const char* what) {
   if (a.bins != b.bins || a.sides != b.sides || a.across != b.across) {
-    return failure(Error::invalid_argument, what, " have different layouts (", a.bins / (a.sides * a.across), " x ",
-                   a.sides, " x ", a.across, " and ", b.bins / (b.sides * b.across), " x ", b.sides, " x ", b.across,
+    return failure(Error::invalid_argument, what, " have different layouts (",
+                   a.bins / (a.sides * a.across), " x ", a.sides, " x ", a.across, " and ",
+                   b.bins / (b.sides * b.across), " x ", b.sides, " x ", b.across,
                    " bins along x sides x across)");
   }
   return {};
 }
 
 template <class Scalar, class Index>
-Status check_comparable(const MapSet<Scalar, Index>& a, const MapSet<Scalar, Index>& b, bool pairwise) {
+Status check_comparable(const MapSet<Scalar, Index>& a, const MapSet<Scalar, Index>& b,
+                        bool pairwise) {
   if (a.pairwise != pairwise || b.pairwise != pairwise) {
-    return failure(Error::invalid_argument, pairwise ? "voting needs bilateral (pairwise) map sets"
-                                                     : "nearest matching needs single-point map sets");
+    return failure(Error::invalid_argument, pairwise
+                                                ? "voting needs bilateral (pairwise) map sets"
+                                                : "nearest matching needs single-point map sets");
   }
   return same_layout(a, b, "the map sets");
 }
@@ -2806,7 +2927,8 @@ Scalar NearestMap<Scalar>::key_of(const Scalar* descriptor) const {
 
 // The sums of 8 consecutive runs of bins: the sum of their gaps is <= |x - y|_1.
 template <class Scalar>
-std::array<Scalar, NearestMap<Scalar>::blocks> NearestMap<Scalar>::block_sums(const Scalar* descriptor) const {
+std::array<Scalar, NearestMap<Scalar>::blocks> NearestMap<Scalar>::block_sums(
+    const Scalar* descriptor) const {
   std::array<Scalar, blocks> sums{};
   for (std::size_t k = 0; k < bins_; ++k) sums[k * blocks / bins_] += descriptor[k];
   return sums;
@@ -2830,12 +2952,14 @@ NearestMap<Scalar>::NearestMap(const MapSet<Scalar, Index>& set) : bins_(set.bin
     for (std::size_t k = 0; k < bins_; ++k) mass += std::abs(set.map(keyed[r].second)[k]);
     largest_mass_ = std::max(largest_mass_, mass);
     block_sums_.push_back(block_sums(set.map(keyed[r].second)));
-    std::copy(set.map(keyed[r].second), set.map(keyed[r].second) + bins_, values_.begin() + static_cast<std::ptrdiff_t>(r * bins_));
+    std::copy(set.map(keyed[r].second), set.map(keyed[r].second) + bins_,
+              values_.begin() + static_cast<std::ptrdiff_t>(r * bins_));
   }
 }
 
 template <class Scalar>
-std::pair<std::size_t, Scalar> NearestMap<Scalar>::nearest(const Scalar* query, std::size_t hint) const {
+std::pair<std::size_t, Scalar> NearestMap<Scalar>::nearest(const Scalar* query,
+                                                           std::size_t hint) const {
   std::size_t best_id = static_cast<std::size_t>(-1);
   Scalar best = detail::infinity<Scalar>();
   if (ids_.empty()) return {best_id, best};
@@ -2844,7 +2968,8 @@ std::pair<std::size_t, Scalar> NearestMap<Scalar>::nearest(const Scalar* query, 
   // past that slack, so pruning never drops the brute-force answer.
   Scalar query_mass = 0;
   for (std::size_t k = 0; k < bins_; ++k) query_mass += std::abs(query[k]);
-  const Scalar slack = Scalar(64) * static_cast<Scalar>(bins_) * std::numeric_limits<Scalar>::epsilon() *
+  const Scalar slack = Scalar(64) * static_cast<Scalar>(bins_) *
+                       std::numeric_limits<Scalar>::epsilon() *
                        std::max({Scalar(1), query_mass, largest_mass_});
   const Scalar key = key_of(query);
   auto distance_below = [&](std::size_t r, Scalar limit) {
@@ -2877,7 +3002,8 @@ std::pair<std::size_t, Scalar> NearestMap<Scalar>::nearest(const Scalar* query, 
     best_id = hint;
   }
   // Walk outwards from the query's key, nearest key first, until both sides are out of reach.
-  std::size_t right = static_cast<std::size_t>(std::lower_bound(keys_.begin(), keys_.end(), key) - keys_.begin());
+  std::size_t right =
+      static_cast<std::size_t>(std::lower_bound(keys_.begin(), keys_.end(), key) - keys_.begin());
   std::size_t left = right;  // candidates [left-1] and [right]
   for (;;) {
     const bool has_left = left > 0 && key - keys_[left - 1] <= best + slack;
@@ -2969,8 +3095,7 @@ Result<std::vector<Match<Scalar, Index>>> nearest_correspondence(const MapSet<Sc
 
 template <class Scalar, class Index>
 Result<MapSet<Scalar, Index>> retrieval_signature(const Mesh<Scalar, Index>& mesh,
-                                                  std::size_t points,
-                                                  const MapOptions& options,
+                                                  std::size_t points, const MapOptions& options,
                                                   const BatchOptions& batch) {
   SamplingOptions sampling;
   sampling.batch = batch;
@@ -3026,11 +3151,13 @@ Result<Scalar> set_distance(const MapSet<Scalar, Index>& f1, const MapSet<Scalar
 
 template <class Scalar>
 Scalar neighbourhood_radius(std::vector<Scalar> distances, std::size_t k) {
-  distances.erase(std::remove_if(distances.begin(), distances.end(), [](Scalar d) { return !std::isfinite(d); }),
+  distances.erase(std::remove_if(distances.begin(), distances.end(),
+                                 [](Scalar d) { return !std::isfinite(d); }),
                   distances.end());
   if (distances.empty() || k == 0) return detail::infinity<Scalar>();
   const std::size_t m = std::min(k, distances.size());
-  std::partial_sort(distances.begin(), distances.begin() + static_cast<std::ptrdiff_t>(m), distances.end());
+  std::partial_sort(distances.begin(), distances.begin() + static_cast<std::ptrdiff_t>(m),
+                    distances.end());
   Scalar sum = 0;
   for (std::size_t i = 0; i < m; ++i) sum += distances[i];
   return sum / static_cast<Scalar>(m);
@@ -3038,7 +3165,8 @@ Scalar neighbourhood_radius(std::vector<Scalar> distances, std::size_t k) {
 
 template <class Scalar>
 Scalar ranking_score(Scalar d, Scalar r_query, Scalar r_shape, Ranking ranking) {
-  const bool usable = r_query > 0 && r_shape > 0 && std::isfinite(r_query) && std::isfinite(r_shape);
+  const bool usable =
+      r_query > 0 && r_shape > 0 && std::isfinite(r_query) && std::isfinite(r_shape);
   if (ranking == Ranking::set_distance || !usable || !std::isfinite(d)) return d;
   if (ranking == Ranking::local_scaling) return d / std::sqrt(r_query * r_shape);
   return d - (r_query + r_shape) / 2;
@@ -3048,7 +3176,8 @@ namespace detail {
 
 inline Status check_ranking(const RankingOptions& options) {
   if (options.neighbours == 0 || options.neighbours > 1024) {
-    return failure(Error::invalid_argument, "neighbours must be between 1 and 1024, got ", options.neighbours);
+    return failure(Error::invalid_argument, "neighbours must be between 1 and 1024, got ",
+                   options.neighbours);
   }
   return {};
 }
@@ -3085,7 +3214,8 @@ MapSet<Scalar, Index> signature_summary(const MapSet<Scalar, Index>& set) {
 template <class Scalar, class Index>
 Result<std::vector<Scalar>> set_distances(const MapSet<Scalar, Index>& query,
                                           const std::vector<MapSet<Scalar, Index>>& shapes,
-                                          const std::vector<std::size_t>& listed, const BatchOptions& batch) {
+                                          const std::vector<std::size_t>& listed,
+                                          const BatchOptions& batch) {
   std::vector<Scalar> distances(listed.size());
   Status status = parallel_for(listed.size(), batch, [&](unsigned, std::size_t i) {
     distances[i] = set_distance_matrix(query, shapes[listed[i]]);
@@ -3115,9 +3245,8 @@ Scalar Collection<Scalar, Index>::radius(std::size_t i) const {
 
 // Every member but `exclude`, or the shortlist's members nearest by summary (ties: lower index).
 template <class Scalar, class Index>
-Result<std::vector<std::size_t>> Collection<Scalar, Index>::candidates(const MapSet<Scalar, Index>& summary,
-                                                                       std::size_t exclude,
-                                                                       const BatchOptions& batch) const {
+Result<std::vector<std::size_t>> Collection<Scalar, Index>::candidates(
+    const MapSet<Scalar, Index>& summary, std::size_t exclude, const BatchOptions& batch) const {
   std::vector<std::pair<Scalar, std::size_t>> keyed(size());
   if (ranking_.shortlist > 0 && ranking_.shortlist < size()) {
     BatchOptions quiet = batch;
@@ -3131,7 +3260,8 @@ Result<std::vector<std::size_t>> Collection<Scalar, Index>::candidates(const Map
   }
   if (exclude < keyed.size()) keyed.erase(keyed.begin() + static_cast<std::ptrdiff_t>(exclude));
   if (ranking_.shortlist > 0 && keyed.size() > ranking_.shortlist) {
-    std::nth_element(keyed.begin(), keyed.begin() + static_cast<std::ptrdiff_t>(ranking_.shortlist), keyed.end());
+    std::nth_element(keyed.begin(), keyed.begin() + static_cast<std::ptrdiff_t>(ranking_.shortlist),
+                     keyed.end());
     keyed.resize(ranking_.shortlist);
   }
   std::vector<std::size_t> listed;
@@ -3142,19 +3272,24 @@ Result<std::vector<std::size_t>> Collection<Scalar, Index>::candidates(const Map
 }
 
 template <class Scalar, class Index>
-Status Collection<Scalar, Index>::add(MapSet<Scalar, Index> signature, std::string name, const BatchOptions& batch) {
+Status Collection<Scalar, Index>::add(MapSet<Scalar, Index> signature, std::string name,
+                                      const BatchOptions& batch) {
   Status status = detail::check_ranking(ranking_);
   if (!status) return status;
   const MapOptions& layout = recipe_.maps;
-  if (signature.bins != layout.size() || signature.sides != layout.sides || signature.across != layout.across) {
-    return detail::failure(Error::invalid_argument, "signature '", name, "' does not have the collection's layout (",
-                           layout.bins, " x ", layout.sides, " x ", layout.across, " bins along x sides x across): it has ",
-                           signature.bins, " values per map, ", signature.sides, " sides, ", signature.across, " across");
+  if (signature.bins != layout.size() || signature.sides != layout.sides ||
+      signature.across != layout.across) {
+    return detail::failure(
+        Error::invalid_argument, "signature '", name, "' does not have the collection's layout (",
+        layout.bins, " x ", layout.sides, " x ", layout.across,
+        " bins along x sides x across): it has ", signature.bins, " values per map, ",
+        signature.sides, " sides, ", signature.across, " across");
   }
   MapSet<Scalar, Index> summary = detail::signature_summary(signature);
   // Eq. (5) ranks without radii: then adding costs nothing.
-  auto listed = ranking_.ranking == Ranking::set_distance ? Result<std::vector<std::size_t>>(std::vector<std::size_t>{})
-                                                          : candidates(summary, std::size_t(-1), batch);
+  auto listed = ranking_.ranking == Ranking::set_distance
+                    ? Result<std::vector<std::size_t>>(std::vector<std::size_t>{})
+                    : candidates(summary, std::size_t(-1), batch);
   if (!listed) return listed.status();
   auto distances = detail::set_distances(signature, signatures_, *listed, batch);
   if (!distances) return distances.status();
@@ -3171,12 +3306,12 @@ Status Collection<Scalar, Index>::add(MapSet<Scalar, Index> signature, std::stri
 }
 
 template <class Scalar, class Index>
-Result<std::vector<Ranked<Scalar>>> Collection<Scalar, Index>::rank(const MapSet<Scalar, Index>& query,
-                                                                     const BatchOptions& batch,
-                                                                     std::size_t exclude) const {
+Result<std::vector<Ranked<Scalar>>> Collection<Scalar, Index>::rank(
+    const MapSet<Scalar, Index>& query, const BatchOptions& batch, std::size_t exclude) const {
   Status status = detail::check_ranking(ranking_);
   for (std::size_t i = 0; status && i < size(); ++i) {
-    status = detail::same_layout(query, signatures_[i], ("the query and signature " + std::to_string(i)).c_str());
+    status = detail::same_layout(query, signatures_[i],
+                                 ("the query and signature " + std::to_string(i)).c_str());
   }
   if (!status) return status;
   auto shortlisted = candidates(detail::signature_summary(query), exclude, batch);
@@ -3202,7 +3337,8 @@ Result<std::vector<Ranked<Scalar>>> rank_collection(
     const RankingOptions& ranking, const BatchOptions& batch) {
   Status status = detail::check_ranking(ranking);
   for (std::size_t c = 0; status && c < collection.size(); ++c) {
-    status = detail::same_layout(query, collection[c], ("the query and signature " + std::to_string(c)).c_str());
+    status = detail::same_layout(query, collection[c],
+                                 ("the query and signature " + std::to_string(c)).c_str());
   }
   if (!status) return status;
   // The query's layout is the recipe: rank_collection only ranks.
@@ -3281,8 +3417,8 @@ class ByteReader {
   bool take(std::size_t n, const char* what) {
     if (!status_) return false;
     if (remaining() < n) {
-      fail(failure(Error::invalid_argument, "the file is truncated: ", what, " needs ", n, " bytes at offset ",
-                   at_, ", ", remaining(), " are left"));
+      fail(failure(Error::invalid_argument, "the file is truncated: ", what, " needs ", n,
+                   " bytes at offset ", at_, ", ", remaining(), " are left"));
       return false;
     }
     return true;
@@ -3316,8 +3452,8 @@ class ByteReader {
   std::size_t count(std::size_t item_bytes, const char* what) {
     const std::uint64_t n = u(8, what);
     if (ok() && n > remaining() / std::max<std::size_t>(item_bytes, 1)) {
-      fail(failure(Error::invalid_argument, "the file is truncated or corrupted: ", what, " is ", n, ", but only ",
-                   remaining(), " bytes follow"));
+      fail(failure(Error::invalid_argument, "the file is truncated or corrupted: ", what, " is ", n,
+                   ", but only ", remaining(), " bytes follow"));
       return 0;
     }
     return static_cast<std::size_t>(n);
@@ -3358,43 +3494,53 @@ std::vector<unsigned char> envelope(const char* magic, const std::vector<unsigne
 template <class Scalar>
 Result<ByteReader> open_envelope(const unsigned char* bytes, std::size_t size, const char* magic,
                                  const char* other_magic, const char* kind) {
-  if (bytes == nullptr && size > 0) return failure(Error::invalid_argument, "the ", kind, " bytes are null");
+  if (bytes == nullptr && size > 0)
+    return failure(Error::invalid_argument, "the ", kind, " bytes are null");
   if (size < file_header_size) {
-    return failure(Error::invalid_argument, "the file is truncated: ", size, " bytes, the header alone has ",
-                   file_header_size);
+    return failure(Error::invalid_argument, "the file is truncated: ", size,
+                   " bytes, the header alone has ", file_header_size);
   }
   if (std::memcmp(bytes, magic, 8) != 0) {
     const bool other = std::memcmp(bytes, other_magic, 8) == 0;
     return failure(Error::invalid_argument, other ? "this is not a " : "not a bilateral_map ", kind,
-                   other ? " file: it holds the other kind (signature or collection)" : " file: its first 8 bytes differ");
+                   other ? " file: it holds the other kind (signature or collection)"
+                         : " file: its first 8 bytes differ");
   }
   ByteReader header(bytes + 8, file_header_size - 8);
-  const std::uint64_t version = header.u(4, "the version"), mark = header.u(4, "the byte-order mark");
-  const std::uint64_t library = header.u(4, "the library version"), scalar = header.u(1, "the scalar size");
-  const std::uint64_t index = header.u(1, "the index size"), reserved = header.u(2, "the reserved bytes");
-  const std::uint64_t length = header.u(8, "the payload length"), hash = header.u(8, "the payload hash");
+  const std::uint64_t version = header.u(4, "the version"),
+                      mark = header.u(4, "the byte-order mark");
+  const std::uint64_t library = header.u(4, "the library version"),
+                      scalar = header.u(1, "the scalar size");
+  const std::uint64_t index = header.u(1, "the index size"),
+                      reserved = header.u(2, "the reserved bytes");
+  const std::uint64_t length = header.u(8, "the payload length"),
+                      hash = header.u(8, "the payload hash");
   if (mark != byte_order_mark) {
-    return failure(Error::invalid_argument, "the byte-order mark is ", mark, ", not ", byte_order_mark,
-                   ": the file is corrupted or was not written by bilateral_map");
+    return failure(Error::invalid_argument, "the byte-order mark is ", mark, ", not ",
+                   byte_order_mark, ": the file is corrupted or was not written by bilateral_map");
   }
   if (version != file_format_version) {
-    return failure(Error::invalid_argument, "file format version ", version, " (library version ", library,
-                   ") is not the version this library reads (", file_format_version, ")");
+    return failure(Error::invalid_argument, "file format version ", version, " (library version ",
+                   library, ") is not the version this library reads (", file_format_version, ")");
   }
   if (scalar != sizeof(Scalar)) {
-    return failure(Error::invalid_argument, "the file holds ", scalar, "-byte scalars; this ", kind, " type has ",
-                   sizeof(Scalar), "-byte ones (float is 4, double 8)");
+    return failure(Error::invalid_argument, "the file holds ", scalar, "-byte scalars; this ", kind,
+                   " type has ", sizeof(Scalar), "-byte ones (float is 4, double 8)");
   }
   if ((index != 1 && index != 2 && index != 4 && index != 8) || reserved != 0) {
-    return failure(Error::invalid_argument, "the header is corrupted: index size ", index, ", reserved bytes ", reserved);
+    return failure(Error::invalid_argument, "the header is corrupted: index size ", index,
+                   ", reserved bytes ", reserved);
   }
   if (length != size - file_header_size) {
-    return failure(Error::invalid_argument, "the file is ", length < size - file_header_size ? "too long" : "truncated",
-                   ": the header announces ", length, " payload bytes, ", size - file_header_size, " follow");
+    return failure(Error::invalid_argument, "the file is ",
+                   length < size - file_header_size ? "too long" : "truncated",
+                   ": the header announces ", length, " payload bytes, ", size - file_header_size,
+                   " follow");
   }
   const unsigned char* payload = bytes + file_header_size;
   if (fnv1a(payload, size - file_header_size) != hash) {
-    return failure(Error::invalid_argument, "the file is corrupted: its payload does not match the hash in its header");
+    return failure(Error::invalid_argument,
+                   "the file is corrupted: its payload does not match the hash in its header");
   }
   return ByteReader(payload, size - file_header_size);
 }
@@ -3424,8 +3570,9 @@ MapSet<Scalar, Index> read_map_set(ByteReader& r) {
   if (!r.ok()) return set;
   if ((set.sides != 1 && set.sides != 2) || set.across == 0 || set.across > 1024 || set.bins == 0 ||
       set.bins > (1u << 20) || set.bins % (set.sides * set.across) != 0 || pairwise > 1) {
-    r.fail(failure(Error::invalid_argument, "the map set's layout is invalid: ", set.bins, " values per map, ",
-                   set.sides, " sides, ", set.across, " across, pairwise flag ", pairwise));
+    r.fail(failure(Error::invalid_argument, "the map set's layout is invalid: ", set.bins,
+                   " values per map, ", set.sides, " sides, ", set.across,
+                   " across, pairwise flag ", pairwise));
     return set;
   }
   set.pairwise = pairwise == 1;
@@ -3433,17 +3580,20 @@ MapSet<Scalar, Index> read_map_set(ByteReader& r) {
   for (std::size_t i = 0; i < n && r.ok(); ++i) {
     const std::uint64_t p = r.u(8, "a point");
     if (r.ok() && p > static_cast<std::uint64_t>(std::numeric_limits<Index>::max())) {
-      r.fail(failure(Error::too_large, "point ", i, " is vertex ", p, ", which the index type cannot hold"));
+      r.fail(failure(Error::too_large, "point ", i, " is vertex ", p,
+                     ", which the index type cannot hold"));
     }
     set.points[i] = static_cast<Index>(p);
   }
   const std::size_t count = set.pairwise ? (n < 2 ? 0 : n * (n - 1)) : n;
-  if (!r.ok() || !r.take(count, "the map states") || !r.take(count * set.bins, "the map values")) return set;
+  if (!r.ok() || !r.take(count, "the map states") || !r.take(count * set.bins, "the map values"))
+    return set;
   set.states.resize(count);
   for (std::size_t k = 0; k < count && r.ok(); ++k) {
     const std::uint64_t s = r.u(1, "a map state");
     if (s > static_cast<std::uint64_t>(MapState::empty_region)) {
-      r.fail(failure(Error::invalid_argument, "map ", k, " has state ", s, ", which is none of the four"));
+      r.fail(failure(Error::invalid_argument, "map ", k, " has state ", s,
+                     ", which is none of the four"));
     }
     set.states[k] = static_cast<MapState>(s);
   }
@@ -3453,7 +3603,8 @@ MapSet<Scalar, Index> read_map_set(ByteReader& r) {
     const Scalar v = r.scalar<Scalar>("a map value");
     const bool defined = set.states[i / set.bins] == MapState::defined;
     if (!std::isfinite(v) || v < 0 || (!defined && v != 0)) {
-      r.fail(failure(Error::invalid_argument, "value ", i % set.bins, " of map ", i / set.bins, " is ", v,
+      r.fail(failure(Error::invalid_argument, "value ", i % set.bins, " of map ", i / set.bins,
+                     " is ", v,
                      defined ? ": values are finite and >= 0" : ": an undefined map is all zero"));
     }
     set.values[i] = v;
@@ -3472,12 +3623,13 @@ std::vector<unsigned char> save_signature(const MapSet<Scalar, Index>& signature
 
 template <class Scalar, class Index>
 Result<MapSet<Scalar, Index>> load_signature(const unsigned char* bytes, std::size_t size) {
-  auto reader = detail::open_envelope<Scalar>(bytes, size, detail::signature_magic, detail::collection_magic, "signature");
+  auto reader = detail::open_envelope<Scalar>(bytes, size, detail::signature_magic,
+                                              detail::collection_magic, "signature");
   if (!reader) return reader.status();
   MapSet<Scalar, Index> set = detail::read_map_set<Scalar, Index>(*reader);
   if (reader->ok() && reader->remaining() > 0) {
-    reader->fail(detail::failure(Error::invalid_argument, "the file is corrupted: ", reader->remaining(),
-                                 " bytes follow the map set"));
+    reader->fail(detail::failure(Error::invalid_argument, "the file is corrupted: ",
+                                 reader->remaining(), " bytes follow the map set"));
   }
   if (!reader->ok()) return reader->status();
   return set;
@@ -3511,7 +3663,8 @@ std::vector<unsigned char> save_collection(const Collection<Scalar, Index>& coll
 
 template <class Scalar, class Index>
 Result<Collection<Scalar, Index>> load_collection(const unsigned char* bytes, std::size_t size) {
-  auto opened = detail::open_envelope<Scalar>(bytes, size, detail::collection_magic, detail::signature_magic, "collection");
+  auto opened = detail::open_envelope<Scalar>(bytes, size, detail::collection_magic,
+                                              detail::signature_magic, "collection");
   if (!opened) return opened.status();
   detail::ByteReader& r = *opened;
   SignatureRecipe recipe;
@@ -3532,10 +3685,13 @@ Result<Collection<Scalar, Index>> load_collection(const unsigned char* bytes, st
   recipe.maps.region = static_cast<Region>(region);
   recipe.graph = static_cast<Graph>(graph);
   ranking.ranking = static_cast<Ranking>(method);
-  Status status = region > 1 || graph > 2 || method > 2 || recipe.strip_depth < 2 || recipe.strip_depth > 8
-                      ? detail::failure(Error::invalid_argument, "the collection's recipe or ranking is invalid: region ",
-                                        region, ", graph ", graph, ", strip depth ", recipe.strip_depth, ", ranking ", method)
-                      : detail::check_map_options(recipe.maps);
+  Status status =
+      region > 1 || graph > 2 || method > 2 || recipe.strip_depth < 2 || recipe.strip_depth > 8
+          ? detail::failure(Error::invalid_argument,
+                            "the collection's recipe or ranking is invalid: region ", region,
+                            ", graph ", graph, ", strip depth ", recipe.strip_depth, ", ranking ",
+                            method)
+          : detail::check_map_options(recipe.maps);
   if (status) status = detail::check_ranking(ranking);
   if (!status) return status;
   Collection<Scalar, Index> collection(recipe, ranking);
@@ -3547,15 +3703,19 @@ Result<Collection<Scalar, Index>> load_collection(const unsigned char* bytes, st
     for (Scalar& d : nearest) d = r.scalar<Scalar>("a neighbour distance");
     if (!r.ok()) break;
     const bool sorted = std::is_sorted(nearest.begin(), nearest.end());
-    const bool valid = std::all_of(nearest.begin(), nearest.end(), [](Scalar d) { return std::isfinite(d) && d >= 0; });
+    const bool valid = std::all_of(nearest.begin(), nearest.end(),
+                                   [](Scalar d) { return std::isfinite(d) && d >= 0; });
     if (nearest.size() > ranking.neighbours || !sorted || !valid) {
-      return detail::failure(Error::invalid_argument, "shape ", i, " ('", name, "') has an invalid list of ",
-                             nearest.size(), " neighbour distances (at most ", ranking.neighbours,
+      return detail::failure(Error::invalid_argument, "shape ", i, " ('", name,
+                             "') has an invalid list of ", nearest.size(),
+                             " neighbour distances (at most ", ranking.neighbours,
                              ", ascending, finite, >= 0)");
     }
     const MapOptions& layout = recipe.maps;
-    if (signature.bins != layout.size() || signature.sides != layout.sides || signature.across != layout.across) {
-      return detail::failure(Error::invalid_argument, "shape ", i, " ('", name, "') does not have the collection's layout");
+    if (signature.bins != layout.size() || signature.sides != layout.sides ||
+        signature.across != layout.across) {
+      return detail::failure(Error::invalid_argument, "shape ", i, " ('", name,
+                             "') does not have the collection's layout");
     }
     collection.summaries_.push_back(detail::signature_summary(signature));
     collection.signatures_.push_back(std::move(signature));
@@ -3563,7 +3723,8 @@ Result<Collection<Scalar, Index>> load_collection(const unsigned char* bytes, st
     collection.nearest_.push_back(std::move(nearest));
   }
   if (r.ok() && r.remaining() > 0) {
-    r.fail(detail::failure(Error::invalid_argument, "the file is corrupted: ", r.remaining(), " bytes follow the last shape"));
+    r.fail(detail::failure(Error::invalid_argument, "the file is corrupted: ", r.remaining(),
+                           " bytes follow the last shape"));
   }
   if (!r.ok()) return r.status();
   return collection;
@@ -3593,28 +3754,34 @@ Scalar landmark_scale(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Inde
   std::vector<Scalar> ratios;
   for (std::size_t i = 0; i < marks.size(); ++i) {
     for (std::size_t j = i + 1; j < marks.size(); ++j) {
-      const Scalar da = field_at(mesh_a, marks[i].from_a, marks[j].a), db = field_at(mesh_b, marks[i].from_b, marks[j].b);
+      const Scalar da = field_at(mesh_a, marks[i].from_a, marks[j].a),
+                   db = field_at(mesh_b, marks[i].from_b, marks[j].b);
       if (da > 0 && db > 0 && std::isfinite(da) && std::isfinite(db)) ratios.push_back(db / da);
     }
   }
   if (ratios.empty()) return 0;
-  std::nth_element(ratios.begin(), ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2), ratios.end());
+  std::nth_element(ratios.begin(), ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2),
+                   ratios.end());
   return ratios[ratios.size() / 2];
 }
 
 // Drops, one at a time, the landmark that agrees with the smallest share of the others (ties:
 // the later one), until every one left agrees with `agreement` of the others.
 template <class Scalar, class Index>
-std::vector<Landmark<Scalar, Index>> agreeing(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
-                                              std::vector<Landmark<Scalar, Index>> marks, const DenseOptions& options) {
+std::vector<Landmark<Scalar, Index>> agreeing(const Mesh<Scalar, Index>& mesh_a,
+                                              const Mesh<Scalar, Index>& mesh_b,
+                                              std::vector<Landmark<Scalar, Index>> marks,
+                                              const DenseOptions& options) {
   const Scalar s = landmark_scale(mesh_a, mesh_b, marks);
   const std::size_t n = marks.size();
   std::vector<char> agree(n * n, 0);
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = 0; j < n; ++j) {
-      const Scalar da = s * field_at(mesh_a, marks[i].from_a, marks[j].a), db = field_at(mesh_b, marks[i].from_b, marks[j].b);
-      agree[i * n + j] = i != j && std::isfinite(da) && std::isfinite(db) &&
-                         std::abs(da - db) <= static_cast<Scalar>(options.tolerance) * std::max(da, db);
+      const Scalar da = s * field_at(mesh_a, marks[i].from_a, marks[j].a),
+                   db = field_at(mesh_b, marks[i].from_b, marks[j].b);
+      agree[i * n + j] =
+          i != j && std::isfinite(da) && std::isfinite(db) &&
+          std::abs(da - db) <= static_cast<Scalar>(options.tolerance) * std::max(da, db);
     }
   }
   std::vector<char> kept(n, 1);
@@ -3624,7 +3791,8 @@ std::vector<Landmark<Scalar, Index>> agreeing(const Mesh<Scalar, Index>& mesh_a,
     for (std::size_t i = 0; i < n; ++i) {
       if (!kept[i]) continue;
       std::size_t count = 0;
-      for (std::size_t j = 0; j < n; ++j) count += static_cast<std::size_t>(kept[j] && agree[i * n + j]);
+      for (std::size_t j = 0; j < n; ++j)
+        count += static_cast<std::size_t>(kept[j] && agree[i * n + j]);
       const double share = static_cast<double>(count) / static_cast<double>(left - 1);
       if (share <= worst_share) {
         worst_share = share;
@@ -3644,18 +3812,21 @@ std::vector<Landmark<Scalar, Index>> agreeing(const Mesh<Scalar, Index>& mesh_a,
 // +1 or -1: how the triangle (p, q, r) turns about the normal at p (0 when degenerate).
 template <class Scalar, class Index>
 int turn(const Mesh<Scalar, Index>& mesh, Index p, Index q, Index r) {
-  const auto x = mesh.position(p), y = mesh.position(q), z = mesh.position(r), n = mesh.vertex_normal(p);
+  const auto x = mesh.position(p), y = mesh.position(q), z = mesh.position(r),
+             n = mesh.vertex_normal(p);
   const double u[3] = {double(y[0]) - x[0], double(y[1]) - x[1], double(y[2]) - x[2]};
   const double w[3] = {double(z[0]) - x[0], double(z[1]) - x[1], double(z[2]) - x[2]};
-  const double det = n[0] * (u[1] * w[2] - u[2] * w[1]) + n[1] * (u[2] * w[0] - u[0] * w[2]) + n[2] * (u[0] * w[1] - u[1] * w[0]);
+  const double det = n[0] * (u[1] * w[2] - u[2] * w[1]) + n[1] * (u[2] * w[0] - u[0] * w[2]) +
+                     n[2] * (u[0] * w[1] - u[1] * w[0]);
   return det > 0 ? 1 : det < 0 ? -1 : 0;
 }
 
 // Keeps the landmarks whose triangle with their two nearest others (on A) turns the way most
 // landmarks' do on both surfaces: the same way (a copy) or the opposite (a mirror image).
 template <class Scalar, class Index>
-std::vector<Landmark<Scalar, Index>> one_orientation(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
-                                                     const std::vector<Landmark<Scalar, Index>>& marks) {
+std::vector<Landmark<Scalar, Index>> one_orientation(
+    const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
+    const std::vector<Landmark<Scalar, Index>>& marks) {
   if (marks.size() < 4) return marks;
   std::vector<int> same(marks.size(), 0);  // +1 same turn, -1 opposite, 0 unknown
   for (std::size_t i = 0; i < marks.size(); ++i) {
@@ -3671,9 +3842,11 @@ std::vector<Landmark<Scalar, Index>> one_orientation(const Mesh<Scalar, Index>& 
       }
     }
     if (second == i) continue;
-    same[i] = turn(mesh_a, marks[i].a, marks[first].a, marks[second].a) * turn(mesh_b, marks[i].b, marks[first].b, marks[second].b);
+    same[i] = turn(mesh_a, marks[i].a, marks[first].a, marks[second].a) *
+              turn(mesh_b, marks[i].b, marks[first].b, marks[second].b);
   }
-  const int majority = std::count(same.begin(), same.end(), 1) >= std::count(same.begin(), same.end(), -1) ? 1 : -1;
+  const int majority =
+      std::count(same.begin(), same.end(), 1) >= std::count(same.begin(), same.end(), -1) ? 1 : -1;
   std::vector<Landmark<Scalar, Index>> out;
   for (std::size_t i = 0; i < marks.size(); ++i) {
     if (same[i] != -majority) out.push_back(marks[i]);
@@ -3685,7 +3858,8 @@ std::vector<Landmark<Scalar, Index>> one_orientation(const Mesh<Scalar, Index>& 
 // corners, and its squared distance: the unconstrained least-squares point if it lies inside,
 // else the nearest point of the three sides.
 template <class Scalar>
-std::pair<std::array<Scalar, 3>, Scalar> nearest_on_triangle(const Scalar* x, const Scalar* y0, const Scalar* y1, const Scalar* y2,
+std::pair<std::array<Scalar, 3>, Scalar> nearest_on_triangle(const Scalar* x, const Scalar* y0,
+                                                             const Scalar* y1, const Scalar* y2,
                                                              std::size_t n) {
   double uu = 0, ut = 0, tt = 0, ur = 0, tr = 0;  // u = y1 - y0, t = y2 - y0, r = x - y0
   for (std::size_t i = 0; i < n; ++i) {
@@ -3697,7 +3871,8 @@ std::pair<std::array<Scalar, 3>, Scalar> nearest_on_triangle(const Scalar* x, co
   const double a = clamp01(uu > 0 ? ur / uu : 0), b = clamp01(tt > 0 ? tr / tt : 0);
   const double side = uu - 2 * ut + tt;  // side y1-y2: y1 + c (y2 - y1)
   const double c = clamp01(side > 0 ? (tr - ur - ut + uu) / side : 0);
-  std::array<std::array<double, 3>, 4> candidates = {{{1 - a, a, 0}, {1 - b, 0, b}, {0, 1 - c, c}, {1 - a, a, 0}}};
+  std::array<std::array<double, 3>, 4> candidates = {
+      {{1 - a, a, 0}, {1 - b, 0, b}, {0, 1 - c, c}, {1 - a, a, 0}}};
   const double det = uu * tt - ut * ut;
   if (det > 0) {
     const double ia = (tt * ur - ut * tr) / det, ib = (uu * tr - ut * ur) / det;
@@ -3711,7 +3886,8 @@ std::pair<std::array<Scalar, 3>, Scalar> nearest_on_triangle(const Scalar* x, co
       sum += d * d;
     }
     if (static_cast<Scalar>(sum) < best.second) {
-      best = {{static_cast<Scalar>(w[0]), static_cast<Scalar>(w[1]), static_cast<Scalar>(w[2])}, static_cast<Scalar>(sum)};
+      best = {{static_cast<Scalar>(w[0]), static_cast<Scalar>(w[1]), static_cast<Scalar>(w[2])},
+              static_cast<Scalar>(sum)};
     }
   }
   return best;
@@ -3720,7 +3896,8 @@ std::pair<std::array<Scalar, 3>, Scalar> nearest_on_triangle(const Scalar* x, co
 // Of the faces of B around vertex w, the point nearest to x in landmark distances.
 // y: a buffer of 3 x marks.size() values.
 template <class Scalar, class Index>
-void locate_on_faces(const Mesh<Scalar, Index>& mesh_b, const std::vector<Landmark<Scalar, Index>>& marks, const Scalar* x, Index w,
+void locate_on_faces(const Mesh<Scalar, Index>& mesh_b,
+                     const std::vector<Landmark<Scalar, Index>>& marks, const Scalar* x, Index w,
                      std::vector<Scalar>& y, std::size_t& face, std::array<Scalar, 3>& weights) {
   const std::size_t n = marks.size();
   Scalar best = infinity<Scalar>();
@@ -3744,8 +3921,8 @@ void locate_on_faces(const Mesh<Scalar, Index>& mesh_b, const std::vector<Landma
 // vectors of A scaled by s; returns the mean residual over the vertices of A that have one.
 template <class Scalar, class Index>
 Result<Scalar> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
-                            const std::vector<Landmark<Scalar, Index>>& marks, Scalar s, const DenseOptions& options,
-                            DenseCorrespondence<Scalar, Index>& out) {
+                            const std::vector<Landmark<Scalar, Index>>& marks, Scalar s,
+                            const DenseOptions& options, DenseCorrespondence<Scalar, Index>& out) {
   const std::size_t n = marks.size();
   MapSet<Scalar, Index> vectors;  // the vertices of B reached from every landmark, as descriptors
   vectors.bins = n;
@@ -3772,31 +3949,34 @@ Result<Scalar> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar
   out.face.assign(options.surface_points ? count : 0, DenseCorrespondence<Scalar, Index>::no_face);
   out.barycentric.assign(options.surface_points ? count : 0, {0, 0, 0});
   std::vector<Scalar> residual(count, infinity<Scalar>());
-  Status status = parallel_for((count + 255) / 256, options.batch, [&](unsigned, std::size_t block) {
-    std::vector<Scalar> x(n), corners(options.surface_points ? 3 * n : 0);
-    // Meshes list neighbouring vertices near each other, so the previous vertex's answer is a
-    // good hint: the same answers, found sooner.
-    std::size_t hint = static_cast<std::size_t>(-1);
-    for (std::size_t v = 256 * block; v < std::min(count, 256 * block + 256); ++v) {
-      Scalar sum = 0;
-      bool finite = true;
-      for (std::size_t i = 0; i < n; ++i) {
-        x[i] = s * field_at(mesh_a, marks[i].from_a, static_cast<Index>(v));
-        finite = finite && std::isfinite(x[i]);
-        sum += x[i];
-      }
-      if (!finite || !(sum > 0)) continue;
-      const auto [k, d] = nearest.nearest(x.data(), hint);
-      if (k == std::size_t(-1)) continue;
-      hint = k;
-      residual[v] = d / sum;
-      const Scalar share = 1 - residual[v] / static_cast<Scalar>(options.unmatched);
-      out.confidence[v] = std::max(Scalar(0), share);
-      if (share < 0) continue;
-      out.image[v] = vectors.points[k];
-      if (options.surface_points) locate_on_faces(mesh_b, marks, x.data(), out.image[v], corners, out.face[v], out.barycentric[v]);
-    }
-  });
+  Status status =
+      parallel_for((count + 255) / 256, options.batch, [&](unsigned, std::size_t block) {
+        std::vector<Scalar> x(n), corners(options.surface_points ? 3 * n : 0);
+        // Meshes list neighbouring vertices near each other, so the previous vertex's answer is a
+        // good hint: the same answers, found sooner.
+        std::size_t hint = static_cast<std::size_t>(-1);
+        for (std::size_t v = 256 * block; v < std::min(count, 256 * block + 256); ++v) {
+          Scalar sum = 0;
+          bool finite = true;
+          for (std::size_t i = 0; i < n; ++i) {
+            x[i] = s * field_at(mesh_a, marks[i].from_a, static_cast<Index>(v));
+            finite = finite && std::isfinite(x[i]);
+            sum += x[i];
+          }
+          if (!finite || !(sum > 0)) continue;
+          const auto [k, d] = nearest.nearest(x.data(), hint);
+          if (k == std::size_t(-1)) continue;
+          hint = k;
+          residual[v] = d / sum;
+          const Scalar share = 1 - residual[v] / static_cast<Scalar>(options.unmatched);
+          out.confidence[v] = std::max(Scalar(0), share);
+          if (share < 0) continue;
+          out.image[v] = vectors.points[k];
+          if (options.surface_points)
+            locate_on_faces(mesh_b, marks, x.data(), out.image[v], corners, out.face[v],
+                            out.barycentric[v]);
+        }
+      });
   if (!status) return status;
   Scalar total = 0;
   std::size_t finite = 0;
@@ -3807,23 +3987,27 @@ Result<Scalar> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar
 }
 
 inline Status check_dense_options(const DenseOptions& o) {
-  if (!(o.top > 0 && o.top <= 1)) return failure(Error::invalid_argument, "top must be in (0, 1], got ", o.top);
+  if (!(o.top > 0 && o.top <= 1))
+    return failure(Error::invalid_argument, "top must be in (0, 1], got ", o.top);
   if (Status status = check_positive("tolerance", o.tolerance); !status) return status;
-  if (!(o.agreement > 0 && o.agreement <= 1)) return failure(Error::invalid_argument, "agreement must be in (0, 1], got ", o.agreement);
-  if (!(o.unmatched > 0) || std::isnan(o.unmatched)) return failure(Error::invalid_argument, "unmatched must be > 0, got ", o.unmatched);
+  if (!(o.agreement > 0 && o.agreement <= 1))
+    return failure(Error::invalid_argument, "agreement must be in (0, 1], got ", o.agreement);
+  if (!(o.unmatched > 0) || std::isnan(o.unmatched))
+    return failure(Error::invalid_argument, "unmatched must be > 0, got ", o.unmatched);
   return {};
 }
 
 // The landmarks that agree, or an error when fewer than 3 do.
 template <class Scalar, class Index>
-Result<std::vector<Landmark<Scalar, Index>>> consistent_landmarks(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
-                                                                  std::vector<Landmark<Scalar, Index>> marks,
-                                                                  const DenseOptions& options) {
+Result<std::vector<Landmark<Scalar, Index>>> consistent_landmarks(
+    const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
+    std::vector<Landmark<Scalar, Index>> marks, const DenseOptions& options) {
   const std::size_t offered = marks.size();
   marks = one_orientation(mesh_a, mesh_b, agreeing(mesh_a, mesh_b, std::move(marks), options));
   if (marks.size() < 3) {
     return failure(Error::invalid_argument, "only ", marks.size(), " of ", offered,
-                   " landmarks agree on distances and orientation (3 are needed): are the shapes alike, and on one component?");
+                   " landmarks agree on distances and orientation (3 are needed): are the shapes "
+                   "alike, and on one component?");
   }
   return marks;
 }
@@ -3838,21 +4022,28 @@ Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
   using Marks = std::vector<detail::Landmark<Scalar, Index>>;
   Status status = detail::check_dense_options(options);
   if (!status) return status;
-  if (fields_a.vertex_count != mesh_a.vertex_count() || fields_b.vertex_count != mesh_b.vertex_count()) {
-    return detail::failure(Error::invalid_argument, "the fields of ", fields_a.vertex_count != mesh_a.vertex_count() ? "A" : "B",
+  if (fields_a.vertex_count != mesh_a.vertex_count() ||
+      fields_b.vertex_count != mesh_b.vertex_count()) {
+    return detail::failure(Error::invalid_argument, "the fields of ",
+                           fields_a.vertex_count != mesh_a.vertex_count() ? "A" : "B",
                            " were computed on another mesh");
   }
-  if (matches.empty()) return detail::failure(Error::invalid_argument, "dense correspondence needs matches: the match list is empty");
+  if (matches.empty())
+    return detail::failure(Error::invalid_argument,
+                           "dense correspondence needs matches: the match list is empty");
   Marks marks;
-  const std::size_t taken = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(options.top * static_cast<double>(matches.size()) - 1e-9)));
+  const std::size_t taken = std::max<std::size_t>(
+      1, static_cast<std::size_t>(
+             std::ceil(options.top * static_cast<double>(matches.size()) - 1e-9)));
   for (std::size_t k = 0; k < std::min(taken, matches.size()); ++k) {
     const auto& m = matches[k];
     if (m.feature_a >= fields_a.size() || m.feature_b >= fields_b.size()) {
-      return detail::failure(Error::invalid_argument, "match ", k, " refers to feature ", m.feature_a, " of A and ", m.feature_b,
-                             " of B, but the fields have ", fields_a.size(), " and ", fields_b.size());
+      return detail::failure(Error::invalid_argument, "match ", k, " refers to feature ",
+                             m.feature_a, " of A and ", m.feature_b, " of B, but the fields have ",
+                             fields_a.size(), " and ", fields_b.size());
     }
-    marks.push_back({fields_a.sources[m.feature_a], fields_b.sources[m.feature_b], fields_a.distances(m.feature_a),
-                     fields_b.distances(m.feature_b)});
+    marks.push_back({fields_a.sources[m.feature_a], fields_b.sources[m.feature_b],
+                     fields_a.distances(m.feature_a), fields_b.distances(m.feature_b)});
   }
   auto kept = detail::consistent_landmarks(mesh_a, mesh_b, std::move(marks), options);
   if (!kept) return kept.status();
@@ -3865,7 +4056,8 @@ Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
   // Refinement: farthest points of A and their images through the map, as new landmarks.
   SamplingOptions sampling;
   sampling.batch = options.batch;
-  auto samples = farthest_point_fields(mesh_a, std::min(options.refine_points, mesh_a.vertex_count()), sampling);
+  auto samples = farthest_point_fields(
+      mesh_a, std::min(options.refine_points, mesh_a.vertex_count()), sampling);
   if (!samples) return samples.status();
   Scalar best_residual = *residual;
   for (std::size_t round = 0; round < options.rounds; ++round) {
@@ -3882,7 +4074,8 @@ Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
     if (!on_b) return on_b.status();
     Marks resampled;
     for (std::size_t k = 0; k < rows.size(); ++k) {
-      resampled.push_back({samples->sources[rows[k]], images[k], samples->distances(rows[k]), on_b->distances(k)});
+      resampled.push_back(
+          {samples->sources[rows[k]], images[k], samples->distances(rows[k]), on_b->distances(k)});
     }
     auto again = detail::consistent_landmarks(mesh_a, mesh_b, std::move(resampled), options);
     if (!again) break;

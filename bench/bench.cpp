@@ -52,7 +52,9 @@ std::vector<double> interleaved_medians(int reps, const std::vector<Job>& jobs) 
     for (std::size_t k = 0; k < jobs.size(); ++k) {
       const auto start = std::chrono::steady_clock::now();
       jobs[k]();
-      times[k].push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+      times[k].push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+              .count());
     }
   }
   std::vector<double> medians;
@@ -75,7 +77,9 @@ mesh_io::MeshData subdivide(const mesh_io::MeshData& m) {
     auto it = middle.find(key);
     if (it != middle.end()) return it->second;
     const std::uint32_t id = static_cast<std::uint32_t>(out.positions.size() / 3);
-    for (std::size_t k = 0; k < 3; ++k) out.positions.push_back((m.positions[3 * std::size_t{a} + k] + m.positions[3 * std::size_t{b} + k]) / 2);
+    for (std::size_t k = 0; k < 3; ++k)
+      out.positions.push_back(
+          (m.positions[3 * std::size_t{a} + k] + m.positions[3 * std::size_t{b} + k]) / 2);
     middle[key] = id;
     return id;
   };
@@ -88,8 +92,8 @@ mesh_io::MeshData subdivide(const mesh_io::MeshData& m) {
 }
 
 cli::MeshD build(const mesh_io::MeshData& d) {
-  auto m = cli::MeshD::build_strided(d.positions.data(), d.vertex_count(), 24, d.triangles.data(), d.triangles.size(),
-                                     partial::build_options());
+  auto m = cli::MeshD::build_strided(d.positions.data(), d.vertex_count(), 24, d.triangles.data(),
+                                     d.triangles.size(), partial::build_options());
   if (!m) {
     std::fprintf(stderr, "bench: %s\n", m.status().message().c_str());
     std::exit(1);
@@ -105,7 +109,8 @@ struct Sized {
 
 void dijkstra_vs_boost(const Sized& s, int reps) {
   using Weight = boost::property<boost::edge_weight_t, double>;
-  using List = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS, boost::no_property, Weight>;
+  using List = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS,
+                                     boost::no_property, Weight>;
   using Csr = boost::compressed_sparse_row_graph<boost::directedS, boost::no_property, Weight>;
   const cli::MeshD& mesh = s.mesh;
   const std::size_t n = mesh.vertex_count();
@@ -122,19 +127,26 @@ void dijkstra_vs_boost(const Sized& s, int reps) {
   Csr csr(boost::edges_are_sorted, arcs.begin(), arcs.end(), arc_weights.begin(), n);
   std::vector<double> dist(n);
   std::vector<std::size_t> pred(n);
-  const std::uint32_t sources[] = {0, static_cast<std::uint32_t>(n / 3), static_cast<std::uint32_t>(2 * n / 3)};
+  const std::uint32_t sources[] = {0, static_cast<std::uint32_t>(n / 3),
+                                   static_cast<std::uint32_t>(2 * n / 3)};
   bm::GeodesicSolver<double, std::uint32_t> solver(mesh);
   std::size_t round = 0;
   auto ours = [&] { solver.run_ids(&sources[round++ % 3], 1, bm::detail::infinity<double>()); };
-  auto list_dist = boost::make_iterator_property_map(dist.begin(), boost::get(boost::vertex_index, list));
-  auto list_pred = boost::make_iterator_property_map(pred.begin(), boost::get(boost::vertex_index, list));
-  auto csr_dist = boost::make_iterator_property_map(dist.begin(), boost::get(boost::vertex_index, csr));
-  auto csr_pred = boost::make_iterator_property_map(pred.begin(), boost::get(boost::vertex_index, csr));
+  auto list_dist =
+      boost::make_iterator_property_map(dist.begin(), boost::get(boost::vertex_index, list));
+  auto list_pred =
+      boost::make_iterator_property_map(pred.begin(), boost::get(boost::vertex_index, list));
+  auto csr_dist =
+      boost::make_iterator_property_map(dist.begin(), boost::get(boost::vertex_index, csr));
+  auto csr_pred =
+      boost::make_iterator_property_map(pred.begin(), boost::get(boost::vertex_index, csr));
   auto with_list = [&] {
-    boost::dijkstra_shortest_paths(list, sources[round++ % 3], boost::predecessor_map(list_pred).distance_map(list_dist));
+    boost::dijkstra_shortest_paths(list, sources[round++ % 3],
+                                   boost::predecessor_map(list_pred).distance_map(list_dist));
   };
   auto with_csr = [&] {
-    boost::dijkstra_shortest_paths(csr, sources[round++ % 3], boost::predecessor_map(csr_pred).distance_map(csr_dist));
+    boost::dijkstra_shortest_paths(csr, sources[round++ % 3],
+                                   boost::predecessor_map(csr_pred).distance_map(csr_dist));
   };
   // Interleaved, so that both see the same machine state.
   std::vector<double> t_ours, t_list, t_csr;
@@ -144,13 +156,17 @@ void dijkstra_vs_boost(const Sized& s, int reps) {
     t_csr.push_back(median_ms(3, with_csr));
   }
   for (auto* t : {&t_ours, &t_list, &t_csr}) std::sort(t->begin(), t->end());
-  const double a = t_ours[t_ours.size() / 2], b = t_list[t_list.size() / 2], c = t_csr[t_csr.size() / 2];
+  const double a = t_ours[t_ours.size() / 2], b = t_list[t_list.size() / 2],
+               c = t_csr[t_csr.size() / 2];
   // Same distances?
   solver.run_ids(&sources[0], 1, bm::detail::infinity<double>());
-  boost::dijkstra_shortest_paths(csr, sources[0], boost::predecessor_map(csr_pred).distance_map(csr_dist));
+  boost::dijkstra_shortest_paths(csr, sources[0],
+                                 boost::predecessor_map(csr_pred).distance_map(csr_dist));
   double worst = 0;
-  for (std::uint32_t v = 0; v < n; ++v) worst = std::max(worst, std::abs(solver.distance_id(v) - dist[v]));
-  std::printf("| %s | %zu | %.2f | %.2f | %.2f | %.2f | %.2f | %.1g |\n", s.name.c_str(), mesh.face_count(), a, b, c, a / b, a / c, worst);
+  for (std::uint32_t v = 0; v < n; ++v)
+    worst = std::max(worst, std::abs(solver.distance_id(v) - dist[v]));
+  std::printf("| %s | %zu | %.2f | %.2f | %.2f | %.2f | %.2f | %.1g |\n", s.name.c_str(),
+              mesh.face_count(), a, b, c, a / b, a / c, worst);
 }
 
 bm::MapOptions region_options(bm::Region region) {
@@ -167,7 +183,9 @@ Job all_pairs(const cli::MeshD& mesh, const bm::MapOptions& options, unsigned th
     if (!fields || !bm::bilateral_maps(mesh, *fields, options, batch)) std::exit(1);
   };
 }
-Job all_pairs(const cli::MeshD& mesh, bm::Region region, unsigned threads = 1) { return all_pairs(mesh, region_options(region), threads); }
+Job all_pairs(const cli::MeshD& mesh, bm::Region region, unsigned threads = 1) {
+  return all_pairs(mesh, region_options(region), threads);
+}
 
 // The two stages apart. Sampling is sequential by nature: each sample needs the previous
 // fields; the maps of all pairs run from fixed fields.
@@ -177,12 +195,14 @@ Job sampling(const cli::MeshD& mesh) {
   };
 }
 
-Job maps_only(const cli::MeshD& mesh, const cli::Fields& fields, const bm::MapOptions& options, unsigned threads = 1) {
+Job maps_only(const cli::MeshD& mesh, const cli::Fields& fields, const bm::MapOptions& options,
+              unsigned threads = 1) {
   return [&mesh, &fields, options, threads] {
     if (!bm::bilateral_maps(mesh, fields, options, bm::BatchOptions{threads, {}})) std::exit(1);
   };
 }
-Job maps_only(const cli::MeshD& mesh, const cli::Fields& fields, bm::Region region, unsigned threads = 1) {
+Job maps_only(const cli::MeshD& mesh, const cli::Fields& fields, bm::Region region,
+              unsigned threads = 1) {
   return maps_only(mesh, fields, region_options(region), threads);
 }
 
@@ -196,8 +216,9 @@ Job naive_all_pairs(const Sized& s, const reference::Graph& graph, bm::Region re
     for (std::size_t i = 0; i < f.size(); ++i) {
       const std::size_t nv = s.mesh.vertex_count();
       f[i].distance.assign(fields->distances(i), fields->distances(i) + nv);
-      f[i].predecessor.assign(fields->predecessor.begin() + static_cast<std::ptrdiff_t>(i * nv),
-                              fields->predecessor.begin() + static_cast<std::ptrdiff_t>((i + 1) * nv));
+      f[i].predecessor.assign(
+          fields->predecessor.begin() + static_cast<std::ptrdiff_t>(i * nv),
+          fields->predecessor.begin() + static_cast<std::ptrdiff_t>((i + 1) * nv));
     }
     reference::Layout layout;
     layout.fuzzy = fuzzy;
@@ -205,7 +226,8 @@ Job naive_all_pairs(const Sized& s, const reference::Graph& graph, bm::Region re
     for (std::size_t i = 0; i < f.size(); ++i)
       for (std::size_t j = 0; j < f.size(); ++j) {
         if (i == j) continue;
-        const auto h = reference::pair_map(graph, f[i], f[j], fields->sources[i], fields->sources[j], layout);
+        const auto h =
+            reference::pair_map(graph, f[i], f[j], fields->sources[i], fields->sources[j], layout);
         if (!h.empty()) sink += h[0];
       }
     if (sink < 0) std::exit(1);
@@ -231,20 +253,31 @@ void layout_costs(const Sized& s, const cli::MeshD& other, int reps) {
   const bm::MapOptions paper = bm::MapOptions::paper(), oriented = bm::MapOptions::oriented();
   bm::MapOptions narrow = oriented;
   narrow.theta = paper.theta;
-  std::printf("\n## Oriented layout (20 x 2 x 2) against the paper's (20 bins), %s, path region (ms, median of %d, interleaved)\n\n",
-              s.name.c_str(), reps);
+  std::printf(
+      "\n## Oriented layout (20 x 2 x 2) against the paper's (20 bins), %s, path region (ms, "
+      "median of %d, interleaved)\n\n",
+      s.name.c_str(), reps);
   const auto fields = bm::farthest_point_fields(s.mesh, 50);
   const auto other_fields = bm::farthest_point_fields(other, 50);
-  const auto t = interleaved_medians(reps, {all_pairs(s.mesh, paper), all_pairs(s.mesh, narrow), all_pairs(s.mesh, oriented),
-                                            maps_only(s.mesh, *fields, paper), maps_only(s.mesh, *fields, narrow),
-                                            maps_only(s.mesh, *fields, oriented)});
-  const auto pa = bm::bilateral_maps(s.mesh, *fields, paper), pb = bm::bilateral_maps(other, *other_fields, paper);
-  const auto oa = bm::bilateral_maps(s.mesh, *fields, oriented), ob = bm::bilateral_maps(other, *other_fields, oriented);
-  const auto v = interleaved_medians(reps, {[&] { (void)bm::vote_correspondence(*pa, *pb); }, [&] { (void)bm::vote_correspondence(*oa, *ob); }});
-  std::printf("| what | paper (theta 0.3) | oriented, theta 0.3 | ratio | oriented() (theta 0.5) | ratio |\n|---|---|---|---|---|---|\n");
-  std::printf("| all 2,450 maps, sampling included | %.0f | %.0f | %.2f | %.0f | %.2f |\n", t[0], t[1], t[1] / t[0], t[2], t[2] / t[0]);
-  std::printf("| the maps alone | %.0f | %.0f | %.2f | %.0f | %.2f |\n", t[3], t[4], t[4] / t[3], t[5], t[5] / t[3]);
-  std::printf("| voting, 2,450 x 2,450 maps (against mesh001) | %.1f | | | %.1f | %.2f |\n", v[0], v[1], v[1] / v[0]);
+  const auto t = interleaved_medians(
+      reps, {all_pairs(s.mesh, paper), all_pairs(s.mesh, narrow), all_pairs(s.mesh, oriented),
+             maps_only(s.mesh, *fields, paper), maps_only(s.mesh, *fields, narrow),
+             maps_only(s.mesh, *fields, oriented)});
+  const auto pa = bm::bilateral_maps(s.mesh, *fields, paper),
+             pb = bm::bilateral_maps(other, *other_fields, paper);
+  const auto oa = bm::bilateral_maps(s.mesh, *fields, oriented),
+             ob = bm::bilateral_maps(other, *other_fields, oriented);
+  const auto v = interleaved_medians(reps, {[&] { (void)bm::vote_correspondence(*pa, *pb); },
+                                            [&] { (void)bm::vote_correspondence(*oa, *ob); }});
+  std::printf(
+      "| what | paper (theta 0.3) | oriented, theta 0.3 | ratio | oriented() (theta 0.5) | ratio "
+      "|\n|---|---|---|---|---|---|\n");
+  std::printf("| all 2,450 maps, sampling included | %.0f | %.0f | %.2f | %.0f | %.2f |\n", t[0],
+              t[1], t[1] / t[0], t[2], t[2] / t[0]);
+  std::printf("| the maps alone | %.0f | %.0f | %.2f | %.0f | %.2f |\n", t[3], t[4], t[4] / t[3],
+              t[5], t[5] / t[3]);
+  std::printf("| voting, 2,450 x 2,450 maps (against mesh001) | %.1f | | | %.1f | %.2f |\n", v[0],
+              v[1], v[1] / v[0]);
 }
 
 long peak_rss_kb_of_child(const std::function<void()>& work) {
@@ -269,16 +302,25 @@ int main(int argc, char** argv) {
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     std::size_t v = 0;
-    if (arg == "--data" && a + 1 < argc) data = argv[++a];
-    else if (arg == "--reps" && a + 1 < argc && cli::parse_size(argv[++a], v) && v > 0) reps = static_cast<int>(v);
-    else if (arg == "--max-faces" && a + 1 < argc && cli::parse_size(argv[++a], v)) max_faces = v;
-    else if (arg == "--skip-memory") memory = false;
-    else if (arg == "--skip-threads") threads = false;
-    else if (arg == "--only-threads-memory") only_threads_memory = true;
-    else if (arg == "--only-layout") only_layout = true;
+    if (arg == "--data" && a + 1 < argc)
+      data = argv[++a];
+    else if (arg == "--reps" && a + 1 < argc && cli::parse_size(argv[++a], v) && v > 0)
+      reps = static_cast<int>(v);
+    else if (arg == "--max-faces" && a + 1 < argc && cli::parse_size(argv[++a], v))
+      max_faces = v;
+    else if (arg == "--skip-memory")
+      memory = false;
+    else if (arg == "--skip-threads")
+      threads = false;
+    else if (arg == "--only-threads-memory")
+      only_threads_memory = true;
+    else if (arg == "--only-layout")
+      only_layout = true;
     else {
-      std::fprintf(stderr, "usage: bench [--data DIR] [--reps N] [--max-faces N] [--skip-memory] [--skip-threads] [--only-threads-memory]"
-                           " [--only-layout]\n");
+      std::fprintf(stderr,
+                   "usage: bench [--data DIR] [--reps N] [--max-faces N] [--skip-memory] "
+                   "[--skip-threads] [--only-threads-memory]"
+                   " [--only-layout]\n");
       return 2;
     }
   }
@@ -309,74 +351,100 @@ int main(int argc, char** argv) {
   }
 
   if (!only_threads_memory) {
-  std::printf("## Single-source Dijkstra (ms, median of %d x 3 runs)\n\n", reps);
-  std::printf("| mesh | faces | ours | Boost adjacency_list | Boost CSR graph | ours / list | ours / CSR | max |distance difference| |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
-  dijkstra_vs_boost(twenty_k, reps);
-  for (const auto& s : sizes) dijkstra_vs_boost(s, s.mesh.face_count() > 200000 ? 3 : reps);
+    std::printf("## Single-source Dijkstra (ms, median of %d x 3 runs)\n\n", reps);
+    std::printf(
+        "| mesh | faces | ours | Boost adjacency_list | Boost CSR graph | ours / list | ours / CSR "
+        "| max |distance difference| |\n");
+    std::printf("|---|---|---|---|---|---|---|---|\n");
+    dijkstra_vs_boost(twenty_k, reps);
+    for (const auto& s : sizes) dijkstra_vs_boost(s, s.mesh.face_count() > 200000 ? 3 : reps);
 
-  std::printf("\n## All 2,450 maps of 50 farthest-point samples, sampling included (ms, median of %d, path and fuzzy interleaved)\n\n", reps);
-  std::printf("| mesh | faces | path | fuzzy |\n|---|---|---|---|\n");
-  const auto t20 = interleaved_medians(reps, {all_pairs(twenty_k.mesh, path), all_pairs(twenty_k.mesh, fuzzy)});
-  std::printf("| %s | %zu | %.0f | %.0f |\n", twenty_k.name.c_str(), twenty_k.mesh.face_count(), t20[0], t20[1]);
-  std::vector<double> faces, path_ms, fuzzy_ms;
-  for (const auto& s : sizes) {
-    const auto t = interleaved_medians(s.mesh.face_count() > 200000 ? 3 : reps, {all_pairs(s.mesh, path), all_pairs(s.mesh, fuzzy)});
-    std::printf("| %s | %zu | %.0f | %.0f |\n", s.name.c_str(), s.mesh.face_count(), t[0], t[1]);
-    faces.push_back(static_cast<double>(s.mesh.face_count()));
-    path_ms.push_back(t[0]);
-    fuzzy_ms.push_back(t[1]);
-  }
-  std::printf("\nFitted exponent of time against faces, %zu to %zu faces: path %.2f, fuzzy %.2f\n",
-              sizes.front().mesh.face_count(), sizes.back().mesh.face_count(), fitted_exponent(faces, path_ms),
-              fitted_exponent(faces, fuzzy_ms));
-  {
-    const auto fields = bm::farthest_point_fields(twenty_k.mesh, 50);
-    const auto st = interleaved_medians(reps, {sampling(twenty_k.mesh), maps_only(twenty_k.mesh, *fields, path),
-                                               maps_only(twenty_k.mesh, *fields, fuzzy)});
-    std::printf("\nStages on %s (ms, median of %d, interleaved): sampling %.0f, path maps %.0f, fuzzy maps %.0f\n",
-                twenty_k.name.c_str(), reps, st[0], st[1], st[2]);
-  }
+    std::printf(
+        "\n## All 2,450 maps of 50 farthest-point samples, sampling included (ms, median of %d, "
+        "path and fuzzy interleaved)\n\n",
+        reps);
+    std::printf("| mesh | faces | path | fuzzy |\n|---|---|---|---|\n");
+    const auto t20 = interleaved_medians(
+        reps, {all_pairs(twenty_k.mesh, path), all_pairs(twenty_k.mesh, fuzzy)});
+    std::printf("| %s | %zu | %.0f | %.0f |\n", twenty_k.name.c_str(), twenty_k.mesh.face_count(),
+                t20[0], t20[1]);
+    std::vector<double> faces, path_ms, fuzzy_ms;
+    for (const auto& s : sizes) {
+      const auto t = interleaved_medians(s.mesh.face_count() > 200000 ? 3 : reps,
+                                         {all_pairs(s.mesh, path), all_pairs(s.mesh, fuzzy)});
+      std::printf("| %s | %zu | %.0f | %.0f |\n", s.name.c_str(), s.mesh.face_count(), t[0], t[1]);
+      faces.push_back(static_cast<double>(s.mesh.face_count()));
+      path_ms.push_back(t[0]);
+      fuzzy_ms.push_back(t[1]);
+    }
+    std::printf(
+        "\nFitted exponent of time against faces, %zu to %zu faces: path %.2f, fuzzy %.2f\n",
+        sizes.front().mesh.face_count(), sizes.back().mesh.face_count(),
+        fitted_exponent(faces, path_ms), fitted_exponent(faces, fuzzy_ms));
+    {
+      const auto fields = bm::farthest_point_fields(twenty_k.mesh, 50);
+      const auto st = interleaved_medians(
+          reps, {sampling(twenty_k.mesh), maps_only(twenty_k.mesh, *fields, path),
+                 maps_only(twenty_k.mesh, *fields, fuzzy)});
+      std::printf(
+          "\nStages on %s (ms, median of %d, interleaved): sampling %.0f, path maps %.0f, fuzzy "
+          "maps %.0f\n",
+          twenty_k.name.c_str(), reps, st[0], st[1], st[2]);
+    }
 
-  std::printf("\n## Against the naive whole-mesh sweep per pair (tests/reference.hpp), interleaved in the same run\n\n");
-  std::printf("| mesh | faces | naive path | ours path | ratio | naive fuzzy | ours fuzzy | ratio |\n|---|---|---|---|---|---|---|---|\n");
-  for (const Sized* s : std::vector<const Sized*>{&sizes.front(), &twenty_k}) {
-    const reference::Graph graph = reference::make_graph(s->data.positions, s->data.triangles);
-    const auto t = interleaved_medians(std::max(3, reps / 2), {naive_all_pairs(*s, graph, path), all_pairs(s->mesh, path),
-                                                              naive_all_pairs(*s, graph, fuzzy), all_pairs(s->mesh, fuzzy)});
-    std::printf("| %s | %zu | %.0f | %.0f | %.1fx | %.0f | %.0f | %.1fx |\n", s->name.c_str(), s->mesh.face_count(), t[0], t[1],
-                t[0] / t[1], t[2], t[3], t[2] / t[3]);
-  }
-
+    std::printf(
+        "\n## Against the naive whole-mesh sweep per pair (tests/reference.hpp), interleaved in "
+        "the same run\n\n");
+    std::printf(
+        "| mesh | faces | naive path | ours path | ratio | naive fuzzy | ours fuzzy | ratio "
+        "|\n|---|---|---|---|---|---|---|---|\n");
+    for (const Sized* s : std::vector<const Sized*>{&sizes.front(), &twenty_k}) {
+      const reference::Graph graph = reference::make_graph(s->data.positions, s->data.triangles);
+      const auto t = interleaved_medians(
+          std::max(3, reps / 2), {naive_all_pairs(*s, graph, path), all_pairs(s->mesh, path),
+                                  naive_all_pairs(*s, graph, fuzzy), all_pairs(s->mesh, fuzzy)});
+      std::printf("| %s | %zu | %.0f | %.0f | %.1fx | %.0f | %.0f | %.1fx |\n", s->name.c_str(),
+                  s->mesh.face_count(), t[0], t[1], t[0] / t[1], t[2], t[3], t[2] / t[3]);
+    }
   }
   if (threads) {
-    std::printf("\n## Threads (all pairs on %s, ms, median of %d, interleaved)\n\n", twenty_k.name.c_str(), reps);
-    std::printf("| threads | path, sampling included | fuzzy, sampling included | path maps | fuzzy maps |\n|---|---|---|---|---|\n");
+    std::printf("\n## Threads (all pairs on %s, ms, median of %d, interleaved)\n\n",
+                twenty_k.name.c_str(), reps);
+    std::printf(
+        "| threads | path, sampling included | fuzzy, sampling included | path maps | fuzzy maps "
+        "|\n|---|---|---|---|---|\n");
     const auto fields = bm::farthest_point_fields(twenty_k.mesh, 50);
     const cli::MeshD& m = twenty_k.mesh;
-    const auto t = interleaved_medians(reps, {all_pairs(m, path, 1), all_pairs(m, path, 2), all_pairs(m, fuzzy, 1), all_pairs(m, fuzzy, 2),
-                                              maps_only(m, *fields, path, 1), maps_only(m, *fields, path, 2),
-                                              maps_only(m, *fields, fuzzy, 1), maps_only(m, *fields, fuzzy, 2)});
-    std::printf("| 1 | %.0f | %.0f | %.0f | %.0f |\n| 2 | %.0f | %.0f | %.0f | %.0f |\n\n", t[0], t[2], t[4], t[6], t[1], t[3], t[5], t[7]);
-    std::printf("Speed-up with 2 threads: path %.2fx, fuzzy %.2fx with sampling (which is sequential); the maps alone: path %.2fx, fuzzy %.2fx\n",
-                t[0] / t[1], t[2] / t[3], t[4] / t[5], t[6] / t[7]);
+    const auto t = interleaved_medians(
+        reps,
+        {all_pairs(m, path, 1), all_pairs(m, path, 2), all_pairs(m, fuzzy, 1),
+         all_pairs(m, fuzzy, 2), maps_only(m, *fields, path, 1), maps_only(m, *fields, path, 2),
+         maps_only(m, *fields, fuzzy, 1), maps_only(m, *fields, fuzzy, 2)});
+    std::printf("| 1 | %.0f | %.0f | %.0f | %.0f |\n| 2 | %.0f | %.0f | %.0f | %.0f |\n\n", t[0],
+                t[2], t[4], t[6], t[1], t[3], t[5], t[7]);
+    std::printf(
+        "Speed-up with 2 threads: path %.2fx, fuzzy %.2fx with sampling (which is sequential); the "
+        "maps alone: path %.2fx, fuzzy %.2fx\n",
+        t[0] / t[1], t[2] / t[3], t[4] / t[5], t[6] / t[7]);
   }
   if (!only_threads_memory) {
-
-  std::printf("\n## Matching and retrieval (ms, median of %d)\n\n", reps);
-  {
-    const cli::MeshD other = build(scape1.mesh);
-    auto fa = bm::farthest_point_fields(twenty_k.mesh, 50);
-    auto fb = bm::farthest_point_fields(other, 50);
-    auto ma = bm::bilateral_maps(twenty_k.mesh, *fa);
-    auto mb = bm::bilateral_maps(other, *fb);
-    const double vote = median_ms(reps, [&] { (void)bm::vote_correspondence(*ma, *mb); });
-    auto sa = bm::retrieval_signature(twenty_k.mesh, 20);
-    auto sb = bm::retrieval_signature(other, 20);
-    const double retrieval = median_ms(reps * 4, [&] { (void)bm::set_distance(*sa, *sb); });
-    std::printf("| what | ms |\n|---|---|\n| voting, 2,450 x 2,450 maps (SCAPE mesh000 vs mesh001) | %.1f |\n"
-                "| retrieval distance, 380 x 380 maps | %.2f |\n", vote, retrieval);
-  }
+    std::printf("\n## Matching and retrieval (ms, median of %d)\n\n", reps);
+    {
+      const cli::MeshD other = build(scape1.mesh);
+      auto fa = bm::farthest_point_fields(twenty_k.mesh, 50);
+      auto fb = bm::farthest_point_fields(other, 50);
+      auto ma = bm::bilateral_maps(twenty_k.mesh, *fa);
+      auto mb = bm::bilateral_maps(other, *fb);
+      const double vote = median_ms(reps, [&] { (void)bm::vote_correspondence(*ma, *mb); });
+      auto sa = bm::retrieval_signature(twenty_k.mesh, 20);
+      auto sb = bm::retrieval_signature(other, 20);
+      const double retrieval = median_ms(reps * 4, [&] { (void)bm::set_distance(*sa, *sb); });
+      std::printf(
+          "| what | ms |\n|---|---|\n| voting, 2,450 x 2,450 maps (SCAPE mesh000 vs mesh001) | "
+          "%.1f |\n"
+          "| retrieval distance, 380 x 380 maps | %.2f |\n",
+          vote, retrieval);
+    }
   }
 
   if (!only_threads_memory) layout_costs(twenty_k, build(scape1.mesh), reps);
@@ -392,11 +460,14 @@ int main(int argc, char** argv) {
       auto maps = bm::bilateral_maps(mesh, *fields, fuzzy, bm::BatchOptions{2, {}});
       if (!maps) _exit(1);
     });
-    const double n = 100, v = static_cast<double>(largest.mesh.vertex_count()), f = static_cast<double>(largest.mesh.face_count());
-    std::printf("\n## Peak memory, 100 features on %s (%zu faces, fuzzy region)\n\nmesh alone: %.0f MB; with fields and 9,900 maps: %.0f MB;"
-                " fields by formula n x (12 V + 8 F): %.0f MB\n",
-                largest.name.c_str(), largest.mesh.face_count(), static_cast<double>(base) / 1024, static_cast<double>(peak) / 1024,
-                n * (12 * v + 8 * f) / 1e6);
+    const double n = 100, v = static_cast<double>(largest.mesh.vertex_count()),
+                 f = static_cast<double>(largest.mesh.face_count());
+    std::printf(
+        "\n## Peak memory, 100 features on %s (%zu faces, fuzzy region)\n\nmesh alone: %.0f MB; "
+        "with fields and 9,900 maps: %.0f MB;"
+        " fields by formula n x (12 V + 8 F): %.0f MB\n",
+        largest.name.c_str(), largest.mesh.face_count(), static_cast<double>(base) / 1024,
+        static_cast<double>(peak) / 1024, n * (12 * v + 8 * f) / 1e6);
   }
   return 0;
 }

@@ -26,7 +26,8 @@ namespace {
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using SurfaceMesh = CGAL::Surface_mesh<Kernel::Point_3>;
-using ShortestPath = CGAL::Surface_mesh_shortest_path<CGAL::Surface_mesh_shortest_path_traits<Kernel, SurfaceMesh>>;
+using ShortestPath =
+    CGAL::Surface_mesh_shortest_path<CGAL::Surface_mesh_shortest_path_traits<Kernel, SurfaceMesh>>;
 
 struct Level {
   const char* name;
@@ -53,7 +54,8 @@ std::vector<double> exact_distances(const cli::MeshD& mesh, std::uint32_t source
   paths.add_source_point(vertex[source]);
   paths.build_sequence_tree();
   std::vector<double> out(mesh.vertex_count());
-  for (std::uint32_t v = 0; v < mesh.vertex_count(); ++v) out[v] = paths.shortest_distance_to_source_points(vertex[v]).first;
+  for (std::uint32_t v = 0; v < mesh.vertex_count(); ++v)
+    out[v] = paths.shortest_distance_to_source_points(vertex[v]).first;
   return out;
 }
 
@@ -72,10 +74,14 @@ int main(int argc, char** argv) {
       paths.push_back(arg);
     }
   }
-  const std::vector<Level> levels = {{"edges", bm::Graph::edges, 0},     {"unfolded", bm::Graph::unfolded, 1},
-                                     {"strips 3", bm::Graph::strips, 3}, {"strips 5", bm::Graph::strips, 5},
+  const std::vector<Level> levels = {{"edges", bm::Graph::edges, 0},
+                                     {"unfolded", bm::Graph::unfolded, 1},
+                                     {"strips 3", bm::Graph::strips, 3},
+                                     {"strips 5", bm::Graph::strips, 5},
                                      {"strips 7", bm::Graph::strips, 7}};
-  std::printf("| mesh | graph | arcs / edges | mean | p95 | max | one Dijkstra (ms) |\n|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| mesh | graph | arcs / edges | mean | p95 | max | one Dijkstra (ms) "
+      "|\n|---|---|---|---|---|---|---|\n");
   for (const auto& path : paths) {
     mesh_io::ReadResult read = mesh_io::read_mesh(path);
     if (!read.ok) {
@@ -89,9 +95,11 @@ int main(int argc, char** argv) {
       options.non_manifold = bm::NonManifoldPolicy::drop_faces;
       options.graph = level.graph;
       if (level.depth >= 2) options.strip_depth = level.depth;
-      auto mesh = cli::MeshD::build_strided(d.positions.data(), d.vertex_count(), 24, d.triangles.data(), d.triangles.size(), options);
+      auto mesh = cli::MeshD::build_strided(d.positions.data(), d.vertex_count(), 24,
+                                            d.triangles.data(), d.triangles.size(), options);
       if (!mesh) {
-        std::fprintf(stderr, "geodesic_accuracy: %s: %s\n", path.c_str(), mesh.status().message().c_str());
+        std::fprintf(stderr, "geodesic_accuracy: %s: %s\n", path.c_str(),
+                     mesh.status().message().c_str());
         return 1;
       }
       meshes.push_back(std::move(*mesh));
@@ -116,8 +124,10 @@ int main(int argc, char** argv) {
         bm::GeodesicSolver<double, std::uint32_t> solver(meshes[l]);
         const auto start = std::chrono::steady_clock::now();
         for (const std::uint32_t s : samples->sources) (void)solver.run(s);
-        ms[l].push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() /
-                        static_cast<double>(samples->size()));
+        ms[l].push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count() /
+            static_cast<double>(samples->size()));
       }
     }
     const std::string name = path.substr(path.find_last_of('/') + 1);
@@ -127,10 +137,12 @@ int main(int argc, char** argv) {
       double mean = 0;
       for (double x : e) mean += x / static_cast<double>(e.size());
       std::sort(ms[l].begin(), ms[l].end());
-      const double arcs = static_cast<double>(meshes[l].edge_count() + meshes[l].report().unfolded_arcs) /
-                          static_cast<double>(meshes[l].edge_count());
-      std::printf("| %s | %s | %.2f | %.2f%% | %.2f%% | %.2f%% | %.2f |\n", name.c_str(), levels[l].name, arcs, 100 * mean,
-                  100 * e[e.size() * 95 / 100], 100 * e.back(), ms[l][ms[l].size() / 2]);
+      const double arcs =
+          static_cast<double>(meshes[l].edge_count() + meshes[l].report().unfolded_arcs) /
+          static_cast<double>(meshes[l].edge_count());
+      std::printf("| %s | %s | %.2f | %.2f%% | %.2f%% | %.2f%% | %.2f |\n", name.c_str(),
+                  levels[l].name, arcs, 100 * mean, 100 * e[e.size() * 95 / 100], 100 * e.back(),
+                  ms[l][ms[l].size() / 2]);
     }
     std::fflush(stdout);
   }

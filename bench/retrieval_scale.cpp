@@ -28,7 +28,8 @@ std::vector<std::size_t> parse_list(const std::string& text) {
   std::size_t at = 0;
   while (at < text.size()) {
     const std::size_t comma = text.find(',', at);
-    out.push_back(std::stoul(text.substr(at, comma == std::string::npos ? std::string::npos : comma - at)));
+    out.push_back(
+        std::stoul(text.substr(at, comma == std::string::npos ? std::string::npos : comma - at)));
     if (comma == std::string::npos) break;
     at = comma + 1;
   }
@@ -57,8 +58,10 @@ double median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: retrieval_scale COLLECTION.bmc [--sizes ...] [--shortlists ...] [--build-shortlist M]\n"
-                         "                       [--queries Q] [--threads N]\n");
+    std::fprintf(stderr,
+                 "usage: retrieval_scale COLLECTION.bmc [--sizes ...] [--shortlists ...] "
+                 "[--build-shortlist M]\n"
+                 "                       [--queries Q] [--threads N]\n");
     return 2;
   }
   std::vector<std::size_t> sizes = {200, 1000, 3000, 10000}, shortlists = {0, 50, 100, 200};
@@ -67,11 +70,16 @@ int main(int argc, char** argv) {
   build.threads = 2;
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string flag = argv[i], value = argv[i + 1];
-    if (flag == "--sizes") sizes = parse_list(value);
-    else if (flag == "--shortlists") shortlists = parse_list(value);
-    else if (flag == "--build-shortlist") build_shortlist = std::stoul(value);
-    else if (flag == "--queries") queries = std::stoul(value);
-    else if (flag == "--threads") build.threads = static_cast<unsigned>(std::stoul(value));
+    if (flag == "--sizes")
+      sizes = parse_list(value);
+    else if (flag == "--shortlists")
+      shortlists = parse_list(value);
+    else if (flag == "--build-shortlist")
+      build_shortlist = std::stoul(value);
+    else if (flag == "--queries")
+      queries = std::stoul(value);
+    else if (flag == "--threads")
+      build.threads = static_cast<unsigned>(std::stoul(value));
     else {
       std::fprintf(stderr, "retrieval_scale: unknown flag %s\n", flag.c_str());
       return 2;
@@ -82,7 +90,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "retrieval_scale: %s\n", source.status().message().c_str());
     return 1;
   }
-  std::printf("| signatures | build (s, %u threads, shortlist %zu) |", build.threads, build_shortlist);
+  std::printf("| signatures | build (s, %u threads, shortlist %zu) |", build.threads,
+              build_shortlist);
   for (std::size_t s : shortlists) std::printf(" query, shortlist %zu (ms) |", s);
   std::printf("\n|---|---|");
   for (std::size_t i = 0; i < shortlists.size(); ++i) std::printf("---|");
@@ -96,7 +105,10 @@ int main(int argc, char** argv) {
     const auto start = clock::now();
     for (std::size_t i = 0; i < size; ++i) {
       const cli::Maps& original = source->signature(i % source->size());
-      if (!held.add(i < source->size() ? original : perturbed(original, random), std::to_string(i), build).ok()) return 1;
+      if (!held.add(i < source->size() ? original : perturbed(original, random), std::to_string(i),
+                    build)
+               .ok())
+        return 1;
     }
     const double built = std::chrono::duration<double>(clock::now() - start).count();
     // The same collection (radii as built) queried at every shortlist.

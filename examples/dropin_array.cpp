@@ -19,7 +19,8 @@ int main() {
   std::vector<std::array<double, 3>> as_arrays(sphere.vertex_count());
   std::vector<EigenLike> as_eigen(sphere.vertex_count());
   for (std::size_t v = 0; v < sphere.vertex_count(); ++v) {
-    for (std::size_t k = 0; k < 3; ++k) as_arrays[v][k] = as_eigen[v].v[k] = sphere.positions[3 * v + k];
+    for (std::size_t k = 0; k < 3; ++k)
+      as_arrays[v][k] = as_eigen[v].v[k] = sphere.positions[3 * v + k];
   }
   const std::vector<std::uint16_t> indices(sphere.triangles.begin(), sphere.triangles.end());
   using Mesh16 = bilateral_map::Mesh<double, std::uint16_t>;

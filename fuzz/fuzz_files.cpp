@@ -17,7 +17,8 @@ void require(bool condition) {
 
 // The same magic, format version and payload (the library version and index size in the
 // header are the writer's).
-void require_same_file(const std::vector<unsigned char>& saved, const std::uint8_t* data, std::size_t size) {
+void require_same_file(const std::vector<unsigned char>& saved, const std::uint8_t* data,
+                       std::size_t size) {
   require(saved.size() == size);
   require(std::memcmp(saved.data(), data, 16) == 0);
   require(std::memcmp(saved.data() + 24, data + 24, size - 24) == 0);

@@ -26,7 +26,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::vector<std::uint32_t> triangles;
   // Indices a little past the vertex count, so out-of-range ones occur.
   const std::size_t modulus = positions.size() / 3 + 2;
-  for (; at < size && triangles.size() < 300; ++at) triangles.push_back(static_cast<std::uint32_t>(data[at] % modulus));
+  for (; at < size && triangles.size() < 300; ++at)
+    triangles.push_back(static_cast<std::uint32_t>(data[at] % modulus));
   fuzz::run_pipeline(positions, triangles, flags);
   return 0;
 }

@@ -26,14 +26,16 @@ void check_maps(const bilateral_map::MapSet<Scalar, std::uint32_t>& maps) {
       if (maps.states[k] != bilateral_map::MapState::defined) require(x == 0);
       sum += x;
     }
-    if (maps.states[k] == bilateral_map::MapState::defined) require(std::abs(sum - Scalar(1)) < Scalar(1e-3));
+    if (maps.states[k] == bilateral_map::MapState::defined)
+      require(std::abs(sum - Scalar(1)) < Scalar(1e-3));
   }
 }
 
 // A shape mapped densely onto itself: a map of valid vertices and confidences, or a reason.
 inline void check_dense(const bilateral_map::Mesh<double, std::uint32_t>& mesh,
                         const bilateral_map::GeodesicFields<double, std::uint32_t>& fields,
-                        const std::vector<bilateral_map::Match<double, std::uint32_t>>& matches, bool surface_points) {
+                        const std::vector<bilateral_map::Match<double, std::uint32_t>>& matches,
+                        bool surface_points) {
   namespace bm = bilateral_map;
   bm::DenseOptions options;
   options.top = 1;  // the fuzz shapes have 4 features: all may become landmarks
@@ -43,7 +45,8 @@ inline void check_dense(const bilateral_map::Mesh<double, std::uint32_t>& mesh,
     require(map.status().code() == bm::Error::invalid_argument && !map.status().message().empty());
     return;
   }
-  require(map->image.size() == mesh.vertex_count() && map->confidence.size() == mesh.vertex_count());
+  require(map->image.size() == mesh.vertex_count() &&
+          map->confidence.size() == mesh.vertex_count());
   require(std::isfinite(map->scale) && map->scale > 0 && map->landmarks.size() >= 3);
   for (std::size_t v = 0; v < map->image.size(); ++v) {
     require(map->image[v] == map->unmatched || map->image[v] < mesh.vertex_count());
@@ -58,18 +61,21 @@ inline void check_dense(const bilateral_map::Mesh<double, std::uint32_t>& mesh,
   require(surface_points || map->face.empty());
 }
 
-inline void run_pipeline(const std::vector<double>& positions, const std::vector<std::uint32_t>& triangles, std::uint8_t flags) {
+inline void run_pipeline(const std::vector<double>& positions,
+                         const std::vector<std::uint32_t>& triangles, std::uint8_t flags) {
   namespace bm = bilateral_map;
   bm::BuildOptions options;
-  options.non_manifold = (flags & 1) ? bm::NonManifoldPolicy::drop_faces : bm::NonManifoldPolicy::reject;
-  options.non_orientable = (flags & 1) ? bm::NonOrientablePolicy::seam : bm::NonOrientablePolicy::reject;  // as --repair
+  options.non_manifold =
+      (flags & 1) ? bm::NonManifoldPolicy::drop_faces : bm::NonManifoldPolicy::reject;
+  options.non_orientable =
+      (flags & 1) ? bm::NonOrientablePolicy::seam : bm::NonOrientablePolicy::reject;  // as --repair
   options.weld = (flags & 2) != 0;
   options.weld_distance = (flags & 4) ? 1e-3 : 0.0;
   options.orientation = (flags & 8) ? bm::Orientation::consistent : bm::Orientation::outward;
   options.graph = static_cast<bm::Graph>(flags % 3);  // edges, unfolded, strips
   options.strip_depth = 2 + (flags >> 5) % 4;
-  auto mesh = bm::Mesh<double, std::uint32_t>::build_strided(positions.data(), positions.size() / 3, 24, triangles.data(),
-                                                             triangles.size(), options);
+  auto mesh = bm::Mesh<double, std::uint32_t>::build_strided(
+      positions.data(), positions.size() / 3, 24, triangles.data(), triangles.size(), options);
   if (!mesh) {
     require(!mesh.status().message().empty());
     return;
@@ -111,20 +117,23 @@ inline void run_pipeline(const std::vector<double>& positions, const std::vector
     bm::Collection<double, std::uint32_t> held(recipe, bm::RankingOptions::hub_aware());
     require(held.add(*maps, "shape").ok() && held.add(*loaded, "again").ok());
     auto ranked = held.rank(*maps);
-    require(ranked.ok() && ranked->size() == 2 && (std::isinf(ranked->front().distance) || ranked->front().distance == 0));
+    require(ranked.ok() && ranked->size() == 2 &&
+            (std::isinf(ranked->front().distance) || ranked->front().distance == 0));
   }
   auto geodesic = bm::geodesic_maps(*mesh, *fields, bm::GeodesicMapOptions{0.5});
   require(geodesic.ok());
   check_maps(*geodesic);
   auto roi = bm::pair_region(*mesh, fields->sources.front(), fields->sources.back());
   require(roi.ok());
-  auto oriented = bm::pair_region(*mesh, fields->sources.front(), fields->sources.back(), bm::MapOptions::oriented());
+  auto oriented = bm::pair_region(*mesh, fields->sources.front(), fields->sources.back(),
+                                  bm::MapOptions::oriented());
   if (mesh->report().orientation_seams > 0) {
     require(oriented.status().code() == bm::Error::non_orientable);
     return;
   }
   require(oriented.ok() && oriented->faces.size() == oriented->face_bins.size());
-  for (const std::uint32_t bin : oriented->face_bins) require(bin < bm::MapOptions::oriented().size());
+  for (const std::uint32_t bin : oriented->face_bins)
+    require(bin < bm::MapOptions::oriented().size());
 }
 
 }  // namespace fuzz

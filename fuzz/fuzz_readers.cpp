@@ -13,11 +13,12 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   const std::string format = BILATERAL_MAP_FUZZ_FORMAT;
-  mesh_io::ReadResult r = format == "off" ? mesh_io::read_off(text, "fuzz.off")
+  mesh_io::ReadResult r = format == "off"   ? mesh_io::read_off(text, "fuzz.off")
                           : format == "obj" ? mesh_io::read_obj(text, "fuzz.obj")
                                             : mesh_io::read_ply(text, "fuzz.ply");
   if (!r.ok) {
-    if (r.error.empty() || r.error.find('\n') != std::string::npos) __builtin_trap();  // one line, always
+    if (r.error.empty() || r.error.find('\n') != std::string::npos)
+      __builtin_trap();  // one line, always
     return 0;
   }
   if (r.mesh.vertex_count() > 2000 || r.mesh.triangles.size() > 12000) return 0;  // keep runs fast

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs what the tests need (Debian) and runs every test:
-#   1-2. the suite with g++ and clang++ (the latter with BILATERAL_MAP_NO_THREADS) (doctest, no-exception TU, header-alone builds, CMake
-#        consumers, command-line contract, and the TOSCA reference check when the data is there);
+#   0.   single_include/ in sync with the header, and every C++ file formatted (.clang-format)
+#   1-2. the suite with g++, and with clang++ on a library built with BILATERAL_MAP_NO_THREADS
+#        (doctest, no-exception TU, header-alone builds, CMake consumers, examples, command-line
+#        contract, and the TOSCA reference check when the data is there);
 #        g++ also builds the evaluation tools and the SI-HKS baseline with its tests
 #   3.   the suite under clang's AddressSanitizer + UndefinedBehaviorSanitizer
 #   4.   tests, tools and examples built with -fno-exceptions -fno-rtti (g++)
@@ -13,7 +15,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 need=()
-for pkg in cmake g++ clang libclang-rt-14-dev doctest-dev python3 python3-dev python3-venv python3-pip python3-setuptools \
+for pkg in cmake g++ clang clang-format libclang-rt-14-dev doctest-dev python3 python3-dev python3-venv python3-pip python3-setuptools \
            python3-wheel python3-numpy python3-pytest pybind11-dev python3-pybind11 libeigen3-dev libspectra-dev; do
   dpkg -s "$pkg" >/dev/null 2>&1 || need+=("$pkg")
 done
@@ -25,6 +27,8 @@ if [ ${#need[@]} -gt 0 ]; then
 fi
 
 scripts/sync_single_include.sh --check
+echo "== format (clang-format, .clang-format)"
+scripts/format.sh --check
 
 jobs=$(nproc 2>/dev/null || echo 2)
 suite() {  # suite NAME CXX [cmake args...]

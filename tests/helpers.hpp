@@ -16,10 +16,12 @@ namespace bm = bilateral_map;
 using MeshD = bm::Mesh<double, std::uint32_t>;
 
 template <class Scalar = double, class Index = std::uint32_t>
-bm::Result<bm::Mesh<Scalar, Index>> build(const mesh_io::MeshData& data, const bm::BuildOptions& options = {}) {
+bm::Result<bm::Mesh<Scalar, Index>> build(const mesh_io::MeshData& data,
+                                          const bm::BuildOptions& options = {}) {
   std::vector<Index> indices(data.triangles.begin(), data.triangles.end());
-  return bm::Mesh<Scalar, Index>::build_strided(data.positions.data(), data.vertex_count(), 3 * sizeof(double),
-                                                 indices.data(), indices.size(), options);
+  return bm::Mesh<Scalar, Index>::build_strided(data.positions.data(), data.vertex_count(),
+                                                3 * sizeof(double), indices.data(), indices.size(),
+                                                options);
 }
 
 inline MeshD build_ok(const mesh_io::MeshData& data, const bm::BuildOptions& options = {}) {

@@ -65,16 +65,19 @@ int main(int argc, char** argv) {
       for (std::size_t b = 0; b < maps->bins; ++b) d += std::abs(expected[b] - maps->map(k)[b]);
       worst = std::max(worst, d);
       if (d > 1e-5) ++over;
-      if (d > 1e-5 && std::getenv("REFERENCE_VERBOSE")) std::printf("  pair %zu %zu l1 %.3g\n", i, j, d);
+      if (d > 1e-5 && std::getenv("REFERENCE_VERBOSE"))
+        std::printf("  pair %zu %zu l1 %.3g\n", i, j, d);
     };
     for (std::size_t i = 0; i < fields->size(); ++i) {
       for (std::size_t j = i + 1; j < fields->size(); ++j) {
-        const auto expected = reference::bilateral_pair(graph, ref[i], ref[j], fields->sources[i], fields->sources[j], layout);
+        const auto expected = reference::bilateral_pair(graph, ref[i], ref[j], fields->sources[i],
+                                                        fields->sources[j], layout);
         compare(maps->pair_index(i, j), expected.first);
         compare(maps->pair_index(j, i), expected.second);
       }
     }
-    std::printf("%s maps %zu worst_l1 %.3g over_1e-5 %zu state_mismatch %zu\n", path.c_str(), maps->map_count(), worst, over, state_mismatch);
+    std::printf("%s maps %zu worst_l1 %.3g over_1e-5 %zu state_mismatch %zu\n", path.c_str(),
+                maps->map_count(), worst, over, state_mismatch);
     if (state_mismatch > 0 || over * 100 > maps->map_count()) ++failures;
   }
   return failures == 0 ? 0 : 1;

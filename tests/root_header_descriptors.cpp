@@ -7,8 +7,8 @@
 
 int main() {
   const mesh_io::MeshData data = shapes::blob();
-  auto mesh = bilateral_map::Mesh<double, std::uint32_t>::build_strided(data.positions.data(), data.vertex_count(), 24,
-                                                                        data.triangles.data(), data.triangles.size());
+  auto mesh = bilateral_map::Mesh<double, std::uint32_t>::build_strided(
+      data.positions.data(), data.vertex_count(), 24, data.triangles.data(), data.triangles.size());
   if (!mesh) return 1;
   auto fields = bilateral_map::farthest_point_fields(*mesh, 8);
   if (!fields) return 1;

@@ -16,17 +16,23 @@ struct FileCase {
 };
 
 mesh_io::ReadResult read_any(const std::string& name, const std::string& text) {
-  if (name.size() > 4 && name.compare(name.size() - 4, 4, ".off") == 0) return mesh_io::read_off(text, name);
-  if (name.size() > 4 && name.compare(name.size() - 4, 4, ".obj") == 0) return mesh_io::read_obj(text, name);
+  if (name.size() > 4 && name.compare(name.size() - 4, 4, ".off") == 0)
+    return mesh_io::read_off(text, name);
+  if (name.size() > 4 && name.compare(name.size() - 4, 4, ".obj") == 0)
+    return mesh_io::read_obj(text, name);
   return mesh_io::read_ply(text, name);
 }
 
-const std::string ply_header = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
-                               "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+const std::string ply_header =
+    "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float "
+    "z\n"
+    "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
 
 std::string binary_triangle_ply(const std::string& extra) {
-  std::string s = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
-                  "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  std::string s =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float "
+      "y\nproperty float z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
   const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
   s.append(reinterpret_cast<const char*>(xyz), sizeof xyz);
   s.push_back(3);
@@ -51,48 +57,71 @@ TEST_CASE("file catalogue: every broken file gets its own one-line error") {
       {"empty OBJ", "e.obj", "", "e.obj: no vertices or faces (empty or not an OBJ file)"},
       {"empty PLY", "e.ply", "", "e.ply: not a PLY file (expected 'ply' on the first line)"},
       {"wrong magic OFF", "m.off", "COFF\n3 1 0\n", "m.off:1: expected 'OFF' on the first line"},
-      {"wrong magic PLY", "m.ply", "plx\nformat ascii 1.0\nend_header\n", "m.ply: not a PLY file (expected 'ply' on the first line)"},
+      {"wrong magic PLY", "m.ply", "plx\nformat ascii 1.0\nend_header\n",
+       "m.ply: not a PLY file (expected 'ply' on the first line)"},
       {"binary garbage as OFF", "g.off", garbage, "g.off:1: expected 'OFF' on the first line"},
       {"binary garbage as OBJ", "g.obj", garbage, "g.obj:1: unknown OBJ statement '\x89PNG'"},
       {"missing counts", "c.off", "OFF\n", "c.off:1: file ends before the vertex and face counts"},
       {"negative count", "n.off", "OFF\n-3 1 0\n", "n.off:2: negative vertex or face count"},
       {"count too large to allocate", "h.off", "OFF\n3000000000 1 0\n0 0 0\n",
        "h.off:2: declares 3000000000 vertices and 1 faces, but only 6 bytes follow"},
-      {"count beyond 2^32", "h2.off", "OFF\n99999999999 1 0\n", "h2.off:2: vertex count 99999999999 exceeds 2^32-2"},
-      {"truncated vertices", "t.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n# padding comment\n", "t.off:5: file ends after 2 of 3 vertices"},
-      {"truncated faces", "t2.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n   \n", "t2.off:7: file ends after 1 of 2 faces"},
+      {"count beyond 2^32", "h2.off", "OFF\n99999999999 1 0\n",
+       "h2.off:2: vertex count 99999999999 exceeds 2^32-2"},
+      {"truncated vertices", "t.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n# padding comment\n",
+       "t.off:5: file ends after 2 of 3 vertices"},
+      {"truncated faces", "t2.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n   \n",
+       "t2.off:7: file ends after 1 of 2 faces"},
       {"more data than declared", "x.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 2\n",
        "x.off:7: unexpected data after the 1 declared faces"},
-      {"negative index OFF", "i.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n", "i.off:6: face 0 refers to vertex -1, but there are 3 vertices"},
-      {"face with 2 corners OFF", "f.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n", "f.off:6: face 0 has 2 corners (at least 3 needed)"},
-      {"corner count disagrees", "k.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4 0 1 2\n", "k.off:6: face 0 declares 4 corners but lists 3"},
-      {"hexadecimal number", "x2.off", "OFF\n3 1 0\n0 0 0\n0x10 0 0\n0 1 0\n3 0 1 2\n", "x2.off:4: vertex 1: '0x10' is not a decimal number"},
-      {"NaN", "nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "nan.obj:2: 'nan' is not finite"},
-      {"infinity", "inf.obj", "v 0 0 0\nv 1 inf 0\nv 0 1 0\nf 1 2 3\n", "inf.obj:2: 'inf' is not finite"},
+      {"negative index OFF", "i.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n",
+       "i.off:6: face 0 refers to vertex -1, but there are 3 vertices"},
+      {"face with 2 corners OFF", "f.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n",
+       "f.off:6: face 0 has 2 corners (at least 3 needed)"},
+      {"corner count disagrees", "k.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4 0 1 2\n",
+       "k.off:6: face 0 declares 4 corners but lists 3"},
+      {"hexadecimal number", "x2.off", "OFF\n3 1 0\n0 0 0\n0x10 0 0\n0 1 0\n3 0 1 2\n",
+       "x2.off:4: vertex 1: '0x10' is not a decimal number"},
+      {"NaN", "nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n",
+       "nan.obj:2: 'nan' is not finite"},
+      {"infinity", "inf.obj", "v 0 0 0\nv 1 inf 0\nv 0 1 0\nf 1 2 3\n",
+       "inf.obj:2: 'inf' is not finite"},
       {"overflowing number", "o.obj", "v 0 0 1e999\n", "o.obj:1: number '1e999' is out of range"},
-      {"overlong number", "l.obj", "v 0 0 " + std::string(80, '1') + "\n", "l.obj:1: number is too long (80 characters)"},
-      {"OBJ index 0", "z.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", "z.obj:4: face refers to vertex 0, but 3 vertices are defined so far"},
+      {"overlong number", "l.obj", "v 0 0 " + std::string(80, '1') + "\n",
+       "l.obj:1: number is too long (80 characters)"},
+      {"OBJ index 0", "z.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n",
+       "z.obj:4: face refers to vertex 0, but 3 vertices are defined so far"},
       {"OBJ relative index too far back", "r.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -4\n",
        "r.obj:4: face refers to vertex -4, but 3 vertices are defined so far"},
-      {"OBJ face with 2 corners", "f.obj", "v 0 0 0\nv 1 0 0\nf 1 2\n", "f.obj:3: a face has 2 corners (at least 3 needed)"},
-      {"OBJ vertex with 2 coordinates", "v.obj", "v 0 0\n", "v.obj:1: a vertex needs 3 coordinates"},
-      {"PLY without end_header", "n.ply", "ply\nformat ascii 1.0\nelement vertex 1\n", "n.ply: PLY header has no 'end_header'"},
+      {"OBJ face with 2 corners", "f.obj", "v 0 0 0\nv 1 0 0\nf 1 2\n",
+       "f.obj:3: a face has 2 corners (at least 3 needed)"},
+      {"OBJ vertex with 2 coordinates", "v.obj", "v 0 0\n",
+       "v.obj:1: a vertex needs 3 coordinates"},
+      {"PLY without end_header", "n.ply", "ply\nformat ascii 1.0\nelement vertex 1\n",
+       "n.ply: PLY header has no 'end_header'"},
       {"PLY big endian", "b.ply", "ply\nformat binary_big_endian 1.0\nend_header\n",
        "b.ply:2: binary_big_endian PLY is not supported (convert to little endian or ASCII)"},
-      {"PLY without x", "x.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float y\nproperty float z\nend_header\n0 0\n",
+      {"PLY without x", "x.ply",
+       "ply\nformat ascii 1.0\nelement vertex 1\nproperty float y\nproperty float z\nend_header\n0 "
+       "0\n",
        "x.ply: PLY vertex element lacks x, y or z"},
       {"PLY face index out of range", "i.ply", ply_header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n",
        "i.ply:4: face refers to vertex 3, but there are 3 vertices"},
-      {"PLY face with 2 corners", "c.ply", ply_header + "0 0 0\n1 0 0\n0 1 0\n2 0 1\n", "c.ply:4: face has 2 corners (at least 3 needed)"},
-      {"PLY hexadecimal", "h.ply", ply_header + "0 0 0\n0x1 0 0\n0 1 0\n3 0 1 2\n", "h.ply:2: '0x1' is not a decimal number"},
-      {"PLY huge count", "huge.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 99999999999\nproperty float x\nend_header\n",
+      {"PLY face with 2 corners", "c.ply", ply_header + "0 0 0\n1 0 0\n0 1 0\n2 0 1\n",
+       "c.ply:4: face has 2 corners (at least 3 needed)"},
+      {"PLY hexadecimal", "h.ply", ply_header + "0 0 0\n0x1 0 0\n0 1 0\n3 0 1 2\n",
+       "h.ply:2: '0x1' is not a decimal number"},
+      {"PLY huge count", "huge.ply",
+       "ply\nformat binary_little_endian 1.0\nelement vertex 99999999999\nproperty float "
+       "x\nend_header\n",
        "huge.ply: the header declares at least 399999999996 bytes of data, but the file has 0"},
       {"PLY element with a count but no properties", "z.ply",
        "ply\nformat binary_little_endian 1.0\nelement junk 99999999999\nend_header\n",
        "z.ply: element 'junk' has 99999999999 items but no properties"},
-      {"binary PLY too short", "s.ply", binary_triangle_ply("").substr(0, binary_triangle_ply("").size() - 2),
+      {"binary PLY too short", "s.ply",
+       binary_triangle_ply("").substr(0, binary_triangle_ply("").size() - 2),
        "s.ply: element 'face' 0 (byte 205): data ends inside the list"},
-      {"binary PLY too long", "l.ply", binary_triangle_ply("xyz"), "l.ply: 3 bytes follow the last element (the counts disagree with the data)"},
+      {"binary PLY too long", "l.ply", binary_triangle_ply("xyz"),
+       "l.ply: 3 bytes follow the last element (the counts disagree with the data)"},
   };
   for (const auto& c : cases) {
     const auto r = read_any(c.name, c.text);
@@ -104,11 +133,15 @@ TEST_CASE("file catalogue: every broken file gets its own one-line error") {
 }
 
 TEST_CASE("polygons are triangulated as fans, in every format, and counted") {
-  const auto off = mesh_io::read_off("OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n", "q.off");
+  const auto off =
+      mesh_io::read_off("OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n", "q.off");
   const auto obj = mesh_io::read_obj("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n", "q.obj");
-  const auto ply = mesh_io::read_ply("ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
-                                     "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n",
-                                     "q.ply");
+  const auto ply = mesh_io::read_ply(
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float "
+      "z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n1 1 0\n0 "
+      "1 0\n4 0 1 2 3\n",
+      "q.ply");
   for (const auto* r : {&off, &obj, &ply}) {
     REQUIRE_MESSAGE(r->ok, r->error);
     CHECK(r->mesh.triangles == std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3});
@@ -132,7 +165,8 @@ TEST_CASE("mesh catalogue: odd but valid input is kept, dropped or repaired, and
     CHECK(map->bins[10] + map->bins[11] + map->bins[12] + map->bins[13] > 0);
   }
   SUBCASE("zero-area faces are kept and weigh nothing") {
-    const MeshD m = build_ok(mesh_of({0, 0, 0, 1, 0, 0, 2, 0, 0, 1, 1, 0}, {0, 1, 3, 1, 2, 3, 0, 2, 1}));
+    const MeshD m =
+        build_ok(mesh_of({0, 0, 0, 1, 0, 0, 2, 0, 0, 1, 1, 0}, {0, 1, 3, 1, 2, 3, 0, 2, 1}));
     CHECK(m.face_count() == 3);
     CHECK(m.face_area(2) == 0);
   }
@@ -144,7 +178,8 @@ TEST_CASE("mesh catalogue: odd but valid input is kept, dropped or repaired, and
     CHECK(bm::pair_map(m, 0u, 3u)->state == bm::MapState::unreachable);
     bm::SamplingOptions seed;
     seed.seed = 3;
-    CHECK(bm::farthest_point_fields(m, 2, seed).status().message() == "seed vertex 3 is in no face");
+    CHECK(bm::farthest_point_fields(m, 2, seed).status().message() ==
+          "seed vertex 3 is in no face");
   }
   SUBCASE("duplicate faces, also reversed") {
     const MeshD m = build_ok(mesh_of({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 2, 2, 1, 0, 1, 2, 0}));
@@ -152,7 +187,8 @@ TEST_CASE("mesh catalogue: odd but valid input is kept, dropped or repaired, and
     CHECK(m.report().duplicate_faces_dropped == 2);
   }
   SUBCASE("several components") {
-    const MeshD m = build_ok(mesh_of({0, 0, 0, 1, 0, 0, 0, 1, 0, 5, 0, 0, 6, 0, 0, 5, 1, 0}, {0, 1, 2, 3, 4, 5}));
+    const MeshD m = build_ok(
+        mesh_of({0, 0, 0, 1, 0, 0, 0, 1, 0, 5, 0, 0, 6, 0, 0, 5, 1, 0}, {0, 1, 2, 3, 4, 5}));
     CHECK(m.component_count() == 2);
     CHECK(m.component_of(4u) == 1);
   }
@@ -161,11 +197,13 @@ TEST_CASE("mesh catalogue: odd but valid input is kept, dropped or repaired, and
     const std::uint16_t idx[] = {0, 1, 65535};
     auto m = bm::Mesh<double, std::uint16_t>::build_strided(xyz, 3, 24, idx, 3);
     CHECK(m.status().code() == bm::Error::index_out_of_range);
-    CHECK(m.status().message() == "face 0 corner 2 refers to vertex 65535, but the mesh has 3 vertices");
+    CHECK(m.status().message() ==
+          "face 0 corner 2 refers to vertex 65535, but the mesh has 3 vertices");
     const std::vector<double> many(3 * 70000, 0.0);
     auto big = bm::Mesh<double, std::uint16_t>::build_strided(many.data(), 70000, 24, idx, 3);
     CHECK(big.status().code() == bm::Error::too_large);
-    CHECK(big.status().message() == "the mesh has 70000 vertices, more than its index type can number (largest index 65535)");
+    CHECK(big.status().message() ==
+          "the mesh has 70000 vertices, more than its index type can number (largest index 65535)");
   }
   SUBCASE("a coordinate that overflows float") {
     auto m = build<float>(mesh_of({0, 0, 0, 1e300, 0, 0, 0, 1, 0}, {0, 1, 2}));
@@ -174,20 +212,25 @@ TEST_CASE("mesh catalogue: odd but valid input is kept, dropped or repaired, and
   }
   SUBCASE("null pointers") {
     const std::uint32_t idx[] = {0, 1, 2};
-    CHECK(MeshD::build_strided(static_cast<const double*>(nullptr), 3, 24, idx, 3).status().message() == "the coordinate pointer is null");
+    CHECK(MeshD::build_strided(static_cast<const double*>(nullptr), 3, 24, idx, 3)
+              .status()
+              .message() == "the coordinate pointer is null");
     const double xyz[] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
-    CHECK(MeshD::build_strided(xyz, 3, 24, static_cast<const std::uint32_t*>(nullptr), 3).status().message() ==
-          "the triangle index pointer is null");
+    CHECK(MeshD::build_strided(xyz, 3, 24, static_cast<const std::uint32_t*>(nullptr), 3)
+              .status()
+              .message() == "the triangle index pointer is null");
   }
   SUBCASE("a bad weld distance") {
     bm::BuildOptions o;
     o.weld = true;
     o.weld_distance = -1;
-    CHECK(build(mesh_of({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 2}), o).status().message() == "weld_distance must be finite and >= 0, got -1");
+    CHECK(build(mesh_of({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 2}), o).status().message() ==
+          "weld_distance must be finite and >= 0, got -1");
   }
 }
 
-TEST_CASE("layout catalogue: bad sides and across, and maps of different layouts, are refused by name") {
+TEST_CASE(
+    "layout catalogue: bad sides and across, and maps of different layouts, are refused by name") {
   const MeshD mesh = build_ok(shapes::jittered(shapes::blob(2), 0.004, 3));
   struct OptionCase {
     std::size_t sides, across, bins;
@@ -199,8 +242,10 @@ TEST_CASE("layout catalogue: bad sides and across, and maps of different layouts
       {3, 1, 20, bm::Region::path, "sides must be 1 or 2, got 3"},
       {1, 0, 20, bm::Region::path, "across must be between 1 and 1024, got 0"},
       {2, 1025, 20, bm::Region::path, "across must be between 1 and 1024, got 1025"},
-      {2, 1024, 1024, bm::Region::path, "bins x sides x across must be at most 1048576, got 2097152"},
-      {2, 2, 20, bm::Region::fuzzy, "sides = 2 needs the path region: the fuzzy region has no path to tell left from right"},
+      {2, 1024, 1024, bm::Region::path,
+       "bins x sides x across must be at most 1048576, got 2097152"},
+      {2, 2, 20, bm::Region::fuzzy,
+       "sides = 2 needs the path region: the fuzzy region has no path to tell left from right"},
   };
   auto fields = bm::farthest_point_fields(mesh, 4);
   REQUIRE(fields.ok());
@@ -226,18 +271,23 @@ TEST_CASE("layout catalogue: bad sides and across, and maps of different layouts
   auto other = bm::bilateral_maps(mesh, *fields, long_thin);
   REQUIRE((oriented.ok() && other.ok()));
   REQUIRE(oriented->bins == other->bins);
-  const char* layouts = " have different layouts (20 x 2 x 2 and 40 x 1 x 2 bins along x sides x across)";
-  CHECK(bm::vote_correspondence(*oriented, *other).status().message() == std::string("the map sets") + layouts);
-  CHECK(bm::set_distance(*oriented, *other).status().message() == std::string("the signatures") + layouts);
+  const char* layouts =
+      " have different layouts (20 x 2 x 2 and 40 x 1 x 2 bins along x sides x across)";
+  CHECK(bm::vote_correspondence(*oriented, *other).status().message() ==
+        std::string("the map sets") + layouts);
+  CHECK(bm::set_distance(*oriented, *other).status().message() ==
+        std::string("the signatures") + layouts);
   const std::vector<bm::MapSet<double, std::uint32_t>> collection = {*oriented, *other};
-  CHECK(bm::rank_collection(*oriented, collection).status().message() == std::string("the query and signature 1") + layouts);
+  CHECK(bm::rank_collection(*oriented, collection).status().message() ==
+        std::string("the query and signature 1") + layouts);
 }
 
 namespace {
 
 // A file with its payload changed and its hash made to match again, so that the loader's
 // checks of the values themselves are what is tested.
-std::vector<unsigned char> resealed(std::vector<unsigned char> file, std::size_t offset, std::vector<unsigned char> bytes) {
+std::vector<unsigned char> resealed(std::vector<unsigned char> file, std::size_t offset,
+                                    std::vector<unsigned char> bytes) {
   std::copy(bytes.begin(), bytes.end(), file.begin() + static_cast<std::ptrdiff_t>(offset));
   const std::uint64_t hash = bm::detail::fnv1a(file.data() + 40, file.size() - 40);
   for (unsigned i = 0; i < 8; ++i) file[32 + i] = static_cast<unsigned char>(hash >> (8 * i));
@@ -252,12 +302,15 @@ std::vector<unsigned char> le64(std::uint64_t v) {
 
 }  // namespace
 
-TEST_CASE("corrupt, truncated and mismatched signature and collection files: each error says what") {
+TEST_CASE(
+    "corrupt, truncated and mismatched signature and collection files: each error says what") {
   auto sig = bm::retrieval_signature(build_ok(shapes::blob(2)), 3);
   REQUIRE(sig.ok());
   const std::vector<unsigned char> good = bm::save_signature(*sig);
-  // Payload: points (8), bins (8), sides (8), across (8), pairwise (1), 3 points (24), 6 states, values.
-  const std::size_t points_at = 40, bins_at = 48, sides_at = 56, states_at = 40 + 33 + 24, values_at = states_at + 6;
+  // Payload: points (8), bins (8), sides (8), across (8), pairwise (1), 3 points (24), 6 states,
+  // values.
+  const std::size_t points_at = 40, bins_at = 48, sides_at = 56, states_at = 40 + 33 + 24,
+                    values_at = states_at + 6;
   auto flip = [](std::vector<unsigned char> f, std::size_t at) {
     f[at] ^= 0x40;
     return f;
@@ -281,22 +334,29 @@ TEST_CASE("corrupt, truncated and mismatched signature and collection files: eac
       {"header cut", cut(good, 30), "the file is truncated: 30 bytes, the header alone has 40"},
       {"payload cut", cut(good, good.size() - 5),
        "the file is truncated: the header announces 1023 payload bytes, 1018 follow"},
-      {"a byte more", longer, "the file is too long: the header announces 1023 payload bytes, 1024 follow"},
+      {"a byte more", longer,
+       "the file is too long: the header announces 1023 payload bytes, 1024 follow"},
       {"not ours", flip(good, 0), "not a bilateral_map signature file: its first 8 bytes differ"},
       {"a collection", bm::save_collection(bm::Collection<double, std::uint32_t>()),
        "this is not a signature file: it holds the other kind (signature or collection)"},
-      {"version", flip(good, 8), "file format version 65 (library version 100) is not the version this library reads (1)"},
-      {"byte order", flip(good, 12), "the byte-order mark is 16909124, not 16909060: the file is corrupted or was not written by "
-                                     "bilateral_map"},
+      {"version", flip(good, 8),
+       "file format version 65 (library version 100) is not the version this library reads (1)"},
+      {"byte order", flip(good, 12),
+       "the byte-order mark is 16909124, not 16909060: the file is corrupted or was not written by "
+       "bilateral_map"},
       {"index size", flip(good, 21), "the header is corrupted: index size 68, reserved bytes 0"},
-      {"payload byte", flip(good, values_at + 3), "the file is corrupted: its payload does not match the hash in its header"},
+      {"payload byte", flip(good, values_at + 3),
+       "the file is corrupted: its payload does not match the hash in its header"},
       {"point count", resealed(good, points_at, le64(1ull << 40)),
-       "the file is truncated or corrupted: the point count is 1099511627776, but only 1015 bytes follow"},
+       "the file is truncated or corrupted: the point count is 1099511627776, but only 1015 bytes "
+       "follow"},
       {"layout", resealed(good, sides_at, le64(3)),
        "the map set's layout is invalid: 20 values per map, 3 sides, 1 across, pairwise flag 1"},
-      {"bins", resealed(good, bins_at, le64(0)), "the map set's layout is invalid: 0 values per map, 1 sides, 1 across, pairwise flag 1"},
+      {"bins", resealed(good, bins_at, le64(0)),
+       "the map set's layout is invalid: 0 values per map, 1 sides, 1 across, pairwise flag 1"},
       {"state", resealed(good, states_at + 2, {7}), "map 2 has state 7, which is none of the four"},
-      {"value", resealed(good, values_at + 8 * 5, nan_bits), "value 5 of map 0 is nan: values are finite and >= 0"},
+      {"value", resealed(good, values_at + 8 * 5, nan_bits),
+       "value 5 of map 0 is nan: values are finite and >= 0"},
   };
   for (const Case& c : cases) {
     INFO(c.what);
@@ -305,24 +365,35 @@ TEST_CASE("corrupt, truncated and mismatched signature and collection files: eac
     CHECK(loaded.status().message() == c.error);
   }
   auto as_float = bm::load_signature<float, std::uint32_t>(good.data(), good.size());
-  CHECK(as_float.status().message() == "the file holds 8-byte scalars; this signature type has 4-byte ones (float is 4, double 8)");
-  auto narrow = bm::load_signature<double, std::uint8_t>(resealed(good, points_at + 33, le64(300)).data(), good.size());
+  CHECK(
+      as_float.status().message() ==
+      "the file holds 8-byte scalars; this signature type has 4-byte ones (float is 4, double 8)");
+  auto narrow = bm::load_signature<double, std::uint8_t>(
+      resealed(good, points_at + 33, le64(300)).data(), good.size());
   CHECK(narrow.status().code() == bm::Error::too_large);
   CHECK(narrow.status().message() == "point 0 is vertex 300, which the index type cannot hold");
   // Every prefix of a valid file is refused, none read out of bounds (ASan runs this).
-  for (std::size_t size = 0; size < good.size(); ++size) CHECK(!bm::load_signature<double, std::uint32_t>(good.data(), size).ok());
+  for (std::size_t size = 0; size < good.size(); ++size)
+    CHECK(!bm::load_signature<double, std::uint32_t>(good.data(), size).ok());
 
-  bm::Collection<double, std::uint32_t> held(bm::SignatureRecipe{3, {}, bm::Graph::edges, 3}, bm::RankingOptions::hub_aware());
+  bm::Collection<double, std::uint32_t> held(bm::SignatureRecipe{3, {}, bm::Graph::edges, 3},
+                                             bm::RankingOptions::hub_aware());
   REQUIRE(held.add(*sig, "blob").ok());
   const std::vector<unsigned char> file = bm::save_collection(held);
-  // Collection payload: recipe points (8), bins (8), sides (8), across (8), region (1), theta (8), tau (8),
-  // graph (1), strip depth (8), ranking (1), neighbours (8), shortlist (8), count (8), then the shapes.
+  // Collection payload: recipe points (8), bins (8), sides (8), across (8), region (1), theta (8),
+  // tau (8), graph (1), strip depth (8), ranking (1), neighbours (8), shortlist (8), count (8),
+  // then the shapes.
   const std::vector<Case> collection_cases = {
-      {"a signature", good, "this is not a collection file: it holds the other kind (signature or collection)"},
-      {"region", resealed(file, 40 + 32, {5}), "the collection's recipe or ranking is invalid: region 5, graph 0, strip depth 3, ranking 1"},
-      {"neighbours", resealed(file, 40 + 59, le64(0)), "neighbours must be between 1 and 1024, got 0"},
+      {"a signature", good,
+       "this is not a collection file: it holds the other kind (signature or collection)"},
+      {"region", resealed(file, 40 + 32, {5}),
+       "the collection's recipe or ranking is invalid: region 5, graph 0, strip depth 3, ranking "
+       "1"},
+      {"neighbours", resealed(file, 40 + 59, le64(0)),
+       "neighbours must be between 1 and 1024, got 0"},
       {"shape count", resealed(file, 40 + 75, le64(1ull << 50)),
-       "the file is truncated or corrupted: the shape count is 1125899906842624, but only 1043 bytes follow"},
+       "the file is truncated or corrupted: the shape count is 1125899906842624, but only 1043 "
+       "bytes follow"},
       {"theta", resealed(file, 40 + 33, le64(0)), "theta must be finite and > 0, got 0"},
   };
   for (const Case& c : collection_cases) {
@@ -331,7 +402,8 @@ TEST_CASE("corrupt, truncated and mismatched signature and collection files: eac
     CHECK(loaded.status().code() == bm::Error::invalid_argument);
     CHECK(loaded.status().message() == c.error);
   }
-  for (std::size_t size = 0; size < file.size(); ++size) CHECK(!bm::load_collection<double, std::uint32_t>(file.data(), size).ok());
+  for (std::size_t size = 0; size < file.size(); ++size)
+    CHECK(!bm::load_collection<double, std::uint32_t>(file.data(), size).ok());
 }
 
 TEST_CASE("dense catalogue: every input dense_correspondence cannot map gets its own error") {
@@ -366,14 +438,22 @@ TEST_CASE("dense catalogue: every input dense_correspondence cannot map gets its
     const char* error;
   };
   const std::vector<Case> cases = {
-      {"no matches", bm::dense_correspondence(a, *fields, a, *fields, {}), "dense correspondence needs matches: the match list is empty"},
-      {"top 0", bm::dense_correspondence(a, *fields, a, *fields, *matches, with([](auto& o) { o.top = 0; })),
+      {"no matches", bm::dense_correspondence(a, *fields, a, *fields, {}),
+       "dense correspondence needs matches: the match list is empty"},
+      {"top 0",
+       bm::dense_correspondence(a, *fields, a, *fields, *matches, with([](auto& o) { o.top = 0; })),
        "top must be in (0, 1], got 0"},
-      {"tolerance nan", bm::dense_correspondence(a, *fields, a, *fields, *matches, with([&](auto& o) { o.tolerance = nan; })),
+      {"tolerance nan",
+       bm::dense_correspondence(a, *fields, a, *fields, *matches,
+                                with([&](auto& o) { o.tolerance = nan; })),
        "tolerance must be finite and > 0, got nan"},
-      {"agreement 1.5", bm::dense_correspondence(a, *fields, a, *fields, *matches, with([](auto& o) { o.agreement = 1.5; })),
+      {"agreement 1.5",
+       bm::dense_correspondence(a, *fields, a, *fields, *matches,
+                                with([](auto& o) { o.agreement = 1.5; })),
        "agreement must be in (0, 1], got 1.5"},
-      {"unmatched nan", bm::dense_correspondence(a, *fields, a, *fields, *matches, with([&](auto& o) { o.unmatched = nan; })),
+      {"unmatched nan",
+       bm::dense_correspondence(a, *fields, a, *fields, *matches,
+                                with([&](auto& o) { o.unmatched = nan; })),
        "unmatched must be > 0, got nan"},
       {"fields of A from B", bm::dense_correspondence(apart, *fields, a, *fields, *matches),
        "the fields of A were computed on another mesh"},
@@ -381,8 +461,10 @@ TEST_CASE("dense catalogue: every input dense_correspondence cannot map gets its
        "the fields of B were computed on another mesh"},
       {"feature out of range", bm::dense_correspondence(a, *fields, a, *fields, beyond),
        "match 0 refers to feature 0 of A and 99 of B, but the fields have 30 and 30"},
-      {"landmarks unreachable (shapes on different components)", bm::dense_correspondence(a, *fields, apart, *far, *matches),
-       "only 1 of 15 landmarks agree on distances and orientation (3 are needed): are the shapes alike, and on one component?"},
+      {"landmarks unreachable (shapes on different components)",
+       bm::dense_correspondence(a, *fields, apart, *far, *matches),
+       "only 1 of 15 landmarks agree on distances and orientation (3 are needed): are the shapes "
+       "alike, and on one component?"},
   };
   for (const Case& c : cases) {
     INFO(std::string(c.what));

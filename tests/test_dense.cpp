@@ -14,7 +14,8 @@ struct Described {
   bm::MapSet<double, std::uint32_t> maps;
 };
 
-Described describe(const mesh_io::MeshData& data, const bm::MapOptions& layout = bm::MapOptions::oriented()) {
+Described describe(const mesh_io::MeshData& data,
+                   const bm::MapOptions& layout = bm::MapOptions::oriented()) {
   Described d{build_ok(data), {}, {}};
   auto fields = bm::farthest_point_fields(d.mesh, 30);
   REQUIRE(fields.ok());
@@ -68,11 +69,14 @@ mesh_io::MeshData transformed(mesh_io::MeshData m, double scale, bool mirror) {
 TEST_CASE("dense correspondence maps a re-posed copy almost exactly, at any scale") {
   const mesh_io::MeshData rest = figure::make(0.09);
   const Described a = describe(rest);
-  const Described posed = describe(transformed(figure::pose(rest, {-0.9, 0.6, 0.45, -0.35}), 3.0, false));
+  const Described posed =
+      describe(transformed(figure::pose(rest, {-0.9, 0.6, 0.45, -0.35}), 3.0, false));
   const Dense map = dense(a, posed);
-  CHECK(map.scale == doctest::Approx(3.0).epsilon(0.05));  // the shapes' scale, found from the landmarks
+  CHECK(map.scale ==
+        doctest::Approx(3.0).epsilon(0.05));  // the shapes' scale, found from the landmarks
   CHECK(map.landmarks.size() >= 3);
-  const double error = mean_error(map, posed.mesh, [](std::size_t v) { return static_cast<std::uint32_t>(v); });
+  const double error =
+      mean_error(map, posed.mesh, [](std::size_t v) { return static_cast<std::uint32_t>(v); });
   CHECK(error < 0.03);
   for (double c : map.confidence) CHECK((c >= 0 && c <= 1));
 }
@@ -82,7 +86,8 @@ TEST_CASE("dense correspondence maps a partial copy onto the whole") {
   const partial::Partial cut = partial::cut_by_plane(rest, 0.3);
   const Described a = describe(cut.mesh), b = describe(rest);
   const Dense map = dense(a, b);
-  const double error = mean_error(map, b.mesh, [&](std::size_t v) { return cut.original_vertex[v]; });
+  const double error =
+      mean_error(map, b.mesh, [&](std::size_t v) { return cut.original_vertex[v]; });
   CHECK(error < 0.05);
 }
 
@@ -111,10 +116,12 @@ TEST_CASE("surface points: vertices of A inside faces of B land inside those fac
     const std::uint32_t c = static_cast<std::uint32_t>(fine.vertex_count());
     for (std::size_t k = 0; k < 3; ++k) {
       double sum = 0;
-      for (std::size_t corner = 0; corner < 3; ++corner) sum += coarse.positions[3 * coarse.triangles[f + corner] + k];
+      for (std::size_t corner = 0; corner < 3; ++corner)
+        sum += coarse.positions[3 * coarse.triangles[f + corner] + k];
       fine.positions.push_back(sum / 3);
     }
-    const std::uint32_t a = coarse.triangles[f], b = coarse.triangles[f + 1], d = coarse.triangles[f + 2];
+    const std::uint32_t a = coarse.triangles[f], b = coarse.triangles[f + 1],
+                        d = coarse.triangles[f + 2];
     fine.triangles.insert(fine.triangles.end(), {a, b, c, b, d, c, d, a, c});
   }
   const Described a = describe(fine), b = describe(coarse);
@@ -138,7 +145,8 @@ TEST_CASE("surface points: vertices of A inside faces of B land inside those fac
     const auto& w = map->barycentric[v];
     CHECK(w[0] + w[1] + w[2] == doctest::Approx(1));
     CHECK((w[0] >= 0 && w[1] >= 0 && w[2] >= 0));
-    CHECK((corners[0] == map->image[v] || corners[1] == map->image[v] || corners[2] == map->image[v]));
+    CHECK((corners[0] == map->image[v] || corners[1] == map->image[v] ||
+           corners[2] == map->image[v]));
     const auto truth = a.mesh.position(static_cast<std::uint32_t>(v));
     const auto at_vertex = b.mesh.position(map->image[v]);
     double point[3] = {0, 0, 0}, dv = 0, ds = 0;
@@ -152,8 +160,9 @@ TEST_CASE("surface points: vertices of A inside faces of B land inside those fac
     ++count;
   }
   REQUIRE(count > (fine.vertex_count() - coarse.vertex_count()) / 2);
-  INFO("mean distance to the true point: vertex " << vertex_error / static_cast<double>(count) << ", surface point "
-                                                   << surface_error / static_cast<double>(count));
+  INFO("mean distance to the true point: vertex " << vertex_error / static_cast<double>(count)
+                                                  << ", surface point "
+                                                  << surface_error / static_cast<double>(count));
   CHECK(surface_error < 0.85 * vertex_error);  // measured: 0.023 against 0.037
   // Without the option, no surface points.
   auto plain = bm::dense_correspondence(a.mesh, a.fields, b.mesh, b.fields, *matches);

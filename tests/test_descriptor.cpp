@@ -8,7 +8,8 @@ namespace {
 
 double grid_distance(int a, int b) {
   const int x = std::abs(a), y = std::abs(b);
-  if ((a >= 0) == (b >= 0) || a == 0 || b == 0) return std::abs(x - y) + std::sqrt(2.0) * std::min(x, y);
+  if ((a >= 0) == (b >= 0) || a == 0 || b == 0)
+    return std::abs(x - y) + std::sqrt(2.0) * std::min(x, y);
   return x + y;
 }
 
@@ -38,7 +39,8 @@ TEST_CASE("path region on a flat grid: area and bins against closed-form distanc
     }
     if (to_path > 3) continue;
     tube_area += mesh.face_area(f);
-    if (dp <= L && dq <= L) expected[std::min<std::size_t>(static_cast<std::size_t>(dp / L * 4), 3)] += mesh.face_area(f);
+    if (dp <= L && dq <= L)
+      expected[std::min<std::size_t>(static_cast<std::size_t>(dp / L * 4), 3)] += mesh.face_area(f);
   }
   CHECK(tube_area == doctest::Approx(2 * 3 * L));  // 6 rows of L unit squares
   auto roi = bm::pair_region(mesh, p, q, options);
@@ -47,13 +49,16 @@ TEST_CASE("path region on a flat grid: area and bins against closed-form distanc
   CHECK(roi->delta == doctest::Approx(L));
   CHECK(roi->path.size() == static_cast<std::size_t>(L + 1));
   std::vector<double> area(options.bins, 0.0);
-  for (std::size_t k = 0; k < roi->faces.size(); ++k) area[roi->face_bins[k]] += mesh.face_area(roi->faces[k]);
-  for (std::size_t b = 0; b < options.bins; ++b) CHECK(area[b] == doctest::Approx(expected[b]).epsilon(1e-12));
+  for (std::size_t k = 0; k < roi->faces.size(); ++k)
+    area[roi->face_bins[k]] += mesh.face_area(roi->faces[k]);
+  for (std::size_t b = 0; b < options.bins; ++b)
+    CHECK(area[b] == doctest::Approx(expected[b]).epsilon(1e-12));
   const double total = expected[0] + expected[1] + expected[2] + expected[3];
   CHECK(total > 0.8 * tube_area);  // the filter trims only the ends
   auto map = bm::pair_map(mesh, p, q, options);
   REQUIRE(map.ok());
-  for (std::size_t b = 0; b < options.bins; ++b) CHECK(map->bins[b] == doctest::Approx(expected[b] / total).epsilon(1e-12));
+  for (std::size_t b = 0; b < options.bins; ++b)
+    CHECK(map->bins[b] == doctest::Approx(expected[b] / total).epsilon(1e-12));
 }
 
 TEST_CASE("all-pairs maps equal the plain reference implementation") {
@@ -75,7 +80,8 @@ TEST_CASE("all-pairs maps equal the plain reference implementation") {
       const auto [i, j] = maps->pair_of(k);
       reference::Layout layout;
       layout.fuzzy = region == bm::Region::fuzzy;
-      const auto expected = reference::pair_map(graph, ref_fields[i], ref_fields[j], fields->sources[i], fields->sources[j], layout);
+      const auto expected = reference::pair_map(graph, ref_fields[i], ref_fields[j],
+                                                fields->sources[i], fields->sources[j], layout);
       REQUIRE(expected.size() == options.bins);
       REQUIRE(maps->states[k] == bm::MapState::defined);
       worst = std::max(worst, l1(maps->map(k), expected.data(), options.bins));
@@ -108,7 +114,9 @@ TEST_CASE("maps sum to one, are directional and lie in [0, 1]") {
   CHECK(asymmetric > maps->map_count() / 2);  // (p, q) and (q, p) differ (Figure 5)
 }
 
-TEST_CASE("invariant under rigid motion and uniform scaling, in the paper's layout and the oriented one") {
+TEST_CASE(
+    "invariant under rigid motion and uniform scaling, in the paper's layout and the oriented "
+    "one") {
   const mesh_io::MeshData data = test_blob();
   const MeshD mesh = build_ok(data);
   const std::vector<std::uint32_t> points = {0, 17, 250, 333, 600};
@@ -170,7 +178,8 @@ TEST_CASE("invalid options and vertices are errors") {
   CHECK(bm::pair_map(mesh, 0u, 5u, options).status().code() == bm::Error::invalid_argument);
   options = {};
   options.theta = -1;
-  CHECK(bm::pair_map(mesh, 0u, 5u, options).status().message() == "theta must be finite and > 0, got -1");
+  CHECK(bm::pair_map(mesh, 0u, 5u, options).status().message() ==
+        "theta must be finite and > 0, got -1");
   options = {};
   options.tau = std::nan("");
   CHECK(bm::pair_map(mesh, 0u, 5u, options).status().code() == bm::Error::invalid_argument);
@@ -192,14 +201,16 @@ TEST_CASE("a caller's property replaces face area") {
   CHECK(l1(by_area->bins.data(), by_count->bins.data(), 20) < 1e-12);
   // A property that is zero on the lower half moves all weight to the upper bins' faces.
   std::vector<double> height(grid.vertex_count());
-  for (std::size_t v = 0; v < height.size(); ++v) height[v] = grid.position(static_cast<std::uint32_t>(v))[1] >= 5 ? 1.0 : 0.0;
+  for (std::size_t v = 0; v < height.size(); ++v)
+    height[v] = grid.position(static_cast<std::uint32_t>(v))[1] >= 5 ? 1.0 : 0.0;
   auto per_vertex = bm::face_property_from_vertices(grid, height.data(), height.size());
   REQUIRE(per_vertex.ok());
   auto weighted = bm::pair_map(grid, 0u, 120u, {}, &*per_vertex);
   CHECK(weighted->state == bm::MapState::defined);
   CHECK(weighted->bins[0] == 0);
   ones.pop_back();
-  CHECK(bm::face_property_from_faces(grid, ones.data(), ones.size()).status().code() == bm::Error::invalid_argument);
+  CHECK(bm::face_property_from_faces(grid, ones.data(), ones.size()).status().code() ==
+        bm::Error::invalid_argument);
   height[3] = std::nan("");
   CHECK(bm::face_property_from_vertices(grid, height.data(), height.size()).status().message() ==
         "the vertex property of vertex 3 is not finite");
@@ -259,7 +270,9 @@ TEST_CASE("geodesic maps: concentric bins out to a fraction of the largest dista
       const double radius = scale * largest;
       for (std::size_t f = 0; f < mesh.face_count(); ++f) {
         const double d = fields->face_distances(i)[f];
-        if (d <= radius) expected[std::min<std::size_t>(static_cast<std::size_t>(d / radius * 20), 19)] += mesh.face_area(f);
+        if (d <= radius)
+          expected[std::min<std::size_t>(static_cast<std::size_t>(d / radius * 20), 19)] +=
+              mesh.face_area(f);
       }
       double total = 0;
       for (double x : expected) total += x;
@@ -268,7 +281,8 @@ TEST_CASE("geodesic maps: concentric bins out to a fraction of the largest dista
       CHECK(l1(maps->map(i), expected.data(), 20) < 1e-12);
     }
   }
-  CHECK(bm::geodesic_maps(mesh, *fields, bm::GeodesicMapOptions{0.0}).status().code() == bm::Error::invalid_argument);
+  CHECK(bm::geodesic_maps(mesh, *fields, bm::GeodesicMapOptions{0.0}).status().code() ==
+        bm::Error::invalid_argument);
 }
 
 // The namespace and the functions share no name, so a using-directive leaves every call plain.

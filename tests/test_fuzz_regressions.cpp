@@ -10,7 +10,8 @@
 #include "helpers.hpp"
 
 TEST_CASE("fuzz regressions replay cleanly") {
-  const std::filesystem::path root = std::filesystem::path(BILATERAL_MAP_SOURCE_DIR) / "fuzz" / "regressions";
+  const std::filesystem::path root =
+      std::filesystem::path(BILATERAL_MAP_SOURCE_DIR) / "fuzz" / "regressions";
   std::size_t replayed = 0;
   for (const char* format : {"off", "obj", "ply", "mesh", "files"}) {
     const auto dir = root / format;
@@ -28,7 +29,8 @@ TEST_CASE("fuzz regressions replay cleanly") {
         CHECK((signature.ok() || !signature.status().message().empty()));
         auto collection = bm::load_collection<double, std::uint32_t>(raw, data.size());
         CHECK((collection.ok() || !collection.status().message().empty()));
-        if (collection.ok() && collection->size() > 0) CHECK(collection->rank(collection->signature(0)).ok());
+        if (collection.ok() && collection->size() > 0)
+          CHECK(collection->rank(collection->signature(0)).ok());
       } else if (std::string(format) == "mesh") {
         // The mesh target's decoding, as in fuzz/fuzz_mesh.cpp.
         if (data.size() < 2) continue;
@@ -43,14 +45,17 @@ TEST_CASE("fuzz regressions replay cleanly") {
           }
         std::vector<std::uint32_t> triangles;
         for (; at < data.size() && triangles.size() < 300; ++at)
-          triangles.push_back(static_cast<unsigned char>(data[at]) % static_cast<std::uint32_t>(positions.size() / 3 + 2));
+          triangles.push_back(static_cast<unsigned char>(data[at]) %
+                              static_cast<std::uint32_t>(positions.size() / 3 + 2));
         fuzz::run_pipeline(positions, triangles, static_cast<std::uint8_t>(data[0]));
       } else {
-        const auto r = std::string(format) == "off" ? mesh_io::read_off(data, "f.off")
+        const auto r = std::string(format) == "off"   ? mesh_io::read_off(data, "f.off")
                        : std::string(format) == "obj" ? mesh_io::read_obj(data, "f.obj")
                                                       : mesh_io::read_ply(data, "f.ply");
         CHECK((r.ok || !r.error.empty()));
-        if (r.ok && r.mesh.vertex_count() <= 2000) fuzz::run_pipeline(r.mesh.positions, r.mesh.triangles, static_cast<std::uint8_t>(data.empty() ? 0 : data[0]));
+        if (r.ok && r.mesh.vertex_count() <= 2000)
+          fuzz::run_pipeline(r.mesh.positions, r.mesh.triangles,
+                             static_cast<std::uint8_t>(data.empty() ? 0 : data[0]));
       }
       ++replayed;
     }

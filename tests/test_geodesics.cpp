@@ -9,7 +9,8 @@ namespace {
 // have the same sign.
 double grid_distance(int a, int b, double h = 1.0) {
   const int x = std::abs(a), y = std::abs(b);
-  if ((a >= 0) == (b >= 0) || a == 0 || b == 0) return h * (std::abs(x - y) + std::sqrt(2.0) * std::min(x, y));
+  if ((a >= 0) == (b >= 0) || a == 0 || b == 0)
+    return h * (std::abs(x - y) + std::sqrt(2.0) * std::min(x, y));
   return h * (x + y);
 }
 
@@ -20,11 +21,13 @@ TEST_CASE("single-source Dijkstra matches the closed form on a grid") {
   const double h = 0.5;
   const MeshD mesh = build_ok(shapes::grid(n, n, h));
   for (auto [si, sj] : {std::pair<int, int>{0, 0}, {5, 7}, {12, 3}}) {
-    auto d = bm::geodesic_distances(mesh, std::vector<std::uint32_t>{shapes::grid_vertex(n, si, sj)});
+    auto d =
+        bm::geodesic_distances(mesh, std::vector<std::uint32_t>{shapes::grid_vertex(n, si, sj)});
     REQUIRE(d.ok());
     for (int j = 0; j <= n; ++j)
       for (int i = 0; i <= n; ++i) {
-        CHECK((*d)[shapes::grid_vertex(n, i, j)] == doctest::Approx(grid_distance(i - si, j - sj, h)).epsilon(1e-12));
+        CHECK((*d)[shapes::grid_vertex(n, i, j)] ==
+              doctest::Approx(grid_distance(i - si, j - sj, h)).epsilon(1e-12));
       }
   }
 }
@@ -32,11 +35,13 @@ TEST_CASE("single-source Dijkstra matches the closed form on a grid") {
 TEST_CASE("multi-source distances are the minimum over sources") {
   const int n = 10;
   const MeshD mesh = build_ok(shapes::grid(n, n));
-  const std::vector<std::uint32_t> sources = {shapes::grid_vertex(n, 1, 1), shapes::grid_vertex(n, 8, 6)};
+  const std::vector<std::uint32_t> sources = {shapes::grid_vertex(n, 1, 1),
+                                              shapes::grid_vertex(n, 8, 6)};
   auto both = bm::geodesic_distances(mesh, sources);
   auto a = bm::geodesic_distances(mesh, std::vector<std::uint32_t>{sources[0]});
   auto b = bm::geodesic_distances(mesh, std::vector<std::uint32_t>{sources[1]});
-  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) CHECK((*both)[v] == std::min((*a)[v], (*b)[v]));
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v)
+    CHECK((*both)[v] == std::min((*a)[v], (*b)[v]));
 }
 
 TEST_CASE("a distance bound stops early without changing what it keeps") {
@@ -54,7 +59,8 @@ TEST_CASE("a distance bound stops early without changing what it keeps") {
   }
   CHECK(kept > 10);
   CHECK(kept < mesh.vertex_count());
-  CHECK(bm::geodesic_distances(mesh, std::vector<std::uint32_t>{0}, -1.0).status().code() == bm::Error::invalid_argument);
+  CHECK(bm::geodesic_distances(mesh, std::vector<std::uint32_t>{0}, -1.0).status().code() ==
+        bm::Error::invalid_argument);
 }
 
 TEST_CASE("shortest paths are connected, end at the right vertices and have the right length") {
@@ -68,14 +74,18 @@ TEST_CASE("shortest paths are connected, end at the right vertices and have the 
   double length = 0;
   for (std::size_t k = 1; k < path->size(); ++k) {
     const auto a = mesh.position((*path)[k - 1]), b = mesh.position((*path)[k]);
-    length += std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+    length += std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                        (a[2] - b[2]) * (a[2] - b[2]));
   }
   auto d = bm::geodesic_distances(mesh, std::vector<std::uint32_t>{s});
   CHECK(length == doctest::Approx((*d)[t]).epsilon(1e-12));
   // Great-circle distance on the unit sphere bounds the graph distance from below.
   const auto a = mesh.position(s), b = mesh.position(t);
-  CHECK((*d)[t] >= std::acos(std::clamp(a[0] * b[0] + a[1] * b[1] + a[2] * b[2], -1.0, 1.0)) * 0.98);
-  CHECK(bm::shortest_path(mesh, s, static_cast<std::uint32_t>(mesh.vertex_count())).status().code() == bm::Error::index_out_of_range);
+  CHECK((*d)[t] >=
+        std::acos(std::clamp(a[0] * b[0] + a[1] * b[1] + a[2] * b[2], -1.0, 1.0)) * 0.98);
+  CHECK(
+      bm::shortest_path(mesh, s, static_cast<std::uint32_t>(mesh.vertex_count())).status().code() ==
+      bm::Error::index_out_of_range);
 }
 
 TEST_CASE("unreachable vertices are at infinity and have no path") {
@@ -112,7 +122,8 @@ TEST_CASE("farthest-point sampling is deterministic and spreads out") {
   for (std::size_t i = 1; i < a->size(); ++i) {
     std::vector<double> nearest(mesh.vertex_count(), 1e300);
     for (std::size_t k = 0; k < i; ++k)
-      for (std::size_t v = 0; v < mesh.vertex_count(); ++v) nearest[v] = std::min(nearest[v], a->distances(k)[v]);
+      for (std::size_t v = 0; v < mesh.vertex_count(); ++v)
+        nearest[v] = std::min(nearest[v], a->distances(k)[v]);
     const double best = *std::max_element(nearest.begin(), nearest.end());
     CHECK(nearest[a->sources[i]] == best);
   }
@@ -122,7 +133,8 @@ TEST_CASE("farthest-point sampling is deterministic and spreads out") {
     CHECK(std::equal(d->begin(), d->end(), a->distances(i)));
   }
   CHECK(bm::farthest_point_fields(mesh, 0).status().code() == bm::Error::invalid_argument);
-  CHECK(bm::farthest_point_fields(build_ok(shapes::grid(1, 1)), 5).status().code() == bm::Error::invalid_argument);
+  CHECK(bm::farthest_point_fields(build_ok(shapes::grid(1, 1)), 5).status().code() ==
+        bm::Error::invalid_argument);
 }
 
 TEST_CASE("the solver reuses its buffers across runs") {

@@ -65,9 +65,11 @@ Errors errors_of(const MeshD& mesh, std::uint32_t source, Exact&& exact) {
 std::map<std::pair<std::uint32_t, std::uint32_t>, double> one_ring_diagonals(const MeshD& mesh) {
   auto length = [&](std::uint32_t a, std::uint32_t b) {
     const auto p = mesh.position(a), q = mesh.position(b);
-    return std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
+    return std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                     (p[2] - q[2]) * (p[2] - q[2]));
   };
-  std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> opposite;  // directed edge -> third corner
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t>
+      opposite;  // directed edge -> third corner
   for (std::size_t f = 0; f < mesh.face_count(); ++f) {
     const auto t = mesh.face_vertices(f);
     for (std::size_t k = 0; k < 3; ++k) opposite[{t[k], t[(k + 1) % 3]}] = t[(k + 2) % 3];
@@ -79,9 +81,11 @@ std::map<std::pair<std::uint32_t, std::uint32_t>, double> one_ring_diagonals(con
     if (a > b || other == opposite.end()) continue;
     const std::uint32_t d = other->second;
     const double ab = length(a, b);
-    const double cx = (length(a, c) * length(a, c) - length(b, c) * length(b, c) + ab * ab) / (2 * ab);
+    const double cx =
+        (length(a, c) * length(a, c) - length(b, c) * length(b, c) + ab * ab) / (2 * ab);
     const double cy = std::sqrt(std::max(0.0, length(a, c) * length(a, c) - cx * cx));
-    const double dx = (length(a, d) * length(a, d) - length(b, d) * length(b, d) + ab * ab) / (2 * ab);
+    const double dx =
+        (length(a, d) * length(a, d) - length(b, d) * length(b, d) + ab * ab) / (2 * ab);
     const double dy = -std::sqrt(std::max(0.0, length(a, d) * length(a, d) - dx * dx));
     const double x = cx + (dx - cx) * cy / (cy - dy);
     if (!(x > 0 && x < ab)) continue;
@@ -96,7 +100,8 @@ std::map<std::pair<std::uint32_t, std::uint32_t>, double> one_ring_diagonals(con
 
 TEST_CASE("the unfolded graph adds exactly the one-ring diagonals of its definition") {
   for (const auto& data : {flat_jittered_grid(8, 3), shapes::jittered(shapes::blob(2), 0.01, 5)}) {
-    const MeshD edges = build_ok(data), unfolded = build_ok(data, graph_options(bm::Graph::unfolded));
+    const MeshD edges = build_ok(data),
+                unfolded = build_ok(data, graph_options(bm::Graph::unfolded));
     const auto expected = one_ring_diagonals(unfolded);
     CHECK(edges.report().unfolded_arcs == 0);
     CHECK(unfolded.report().unfolded_arcs == expected.size());
@@ -120,15 +125,19 @@ TEST_CASE("the unfolded graph adds exactly the one-ring diagonals of its definit
   }
 }
 
-TEST_CASE("flat jittered grid with random diagonals: unfolded arcs come close to straight-line distances") {
+TEST_CASE(
+    "flat jittered grid with random diagonals: unfolded arcs come close to straight-line "
+    "distances") {
   const int n = 24;
   const mesh_io::MeshData data = flat_jittered_grid(n, 11);
   const std::uint32_t source = shapes::grid_vertex(n, n / 2, n / 2);
   auto exact = [&](std::uint32_t v) {
-    return std::hypot(data.positions[3 * v] - data.positions[3 * source], data.positions[3 * v + 1] - data.positions[3 * source + 1]);
+    return std::hypot(data.positions[3 * v] - data.positions[3 * source],
+                      data.positions[3 * v + 1] - data.positions[3 * source + 1]);
   };
   const Errors edges = errors_of(build_ok(data), source, exact);
-  const Errors unfolded = errors_of(build_ok(data, graph_options(bm::Graph::unfolded)), source, exact);
+  const Errors unfolded =
+      errors_of(build_ok(data, graph_options(bm::Graph::unfolded)), source, exact);
   const Errors strips = errors_of(build_ok(data, graph_options(bm::Graph::strips)), source, exact);
   CHECK(edges.mean > 0.06);
   CHECK(unfolded.mean < 0.035);
@@ -170,7 +179,8 @@ TEST_CASE("cylinder: unfolded distances come close to the unrolled plane") {
     return std::hypot(unrolled, p[2] - data.positions[3 * source + 2]);
   };
   const Errors edges = errors_of(build_ok(data), source, exact);
-  const Errors unfolded = errors_of(build_ok(data, graph_options(bm::Graph::unfolded)), source, exact);
+  const Errors unfolded =
+      errors_of(build_ok(data, graph_options(bm::Graph::unfolded)), source, exact);
   const Errors strips = errors_of(build_ok(data, graph_options(bm::Graph::strips)), source, exact);
   CHECK(edges.mean > 0.1);
   CHECK(unfolded.mean < 0.05);
@@ -214,7 +224,9 @@ TEST_CASE("deeper strips are at least as close, and every graph serves the whole
     REQUIRE(path.ok());
     for (std::size_t k = 1; k < path->size(); ++k) {
       bool joined = false;
-      for (const auto* arc = mesh.arcs_begin((*path)[k - 1]); arc != mesh.arcs_end((*path)[k - 1]); ++arc) joined |= arc->to == (*path)[k];
+      for (const auto* arc = mesh.arcs_begin((*path)[k - 1]); arc != mesh.arcs_end((*path)[k - 1]);
+           ++arc)
+        joined |= arc->to == (*path)[k];
       CHECK(joined);
     }
   }
@@ -225,7 +237,9 @@ TEST_CASE("strip depth outside 2..8 is refused by name") {
   for (std::size_t depth : {std::size_t{0}, std::size_t{1}, std::size_t{9}}) {
     auto mesh = build(data, graph_options(bm::Graph::strips, depth));
     CHECK(mesh.status().code() == bm::Error::invalid_argument);
-    CHECK(mesh.status().message() == "strip_depth must be between 2 and 8, got " + std::to_string(depth));
+    CHECK(mesh.status().message() ==
+          "strip_depth must be between 2 and 8, got " + std::to_string(depth));
   }
-  CHECK(build(data, graph_options(bm::Graph::unfolded, 0)).ok());  // the depth is read for strips only
+  CHECK(build(data, graph_options(bm::Graph::unfolded, 0))
+            .ok());  // the depth is read for strips only
 }

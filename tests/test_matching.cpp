@@ -8,7 +8,8 @@
 namespace {
 
 template <class Scalar>
-bm::MapSet<Scalar, std::uint32_t> random_set(std::size_t points, std::size_t bins, unsigned seed, bool with_duplicates) {
+bm::MapSet<Scalar, std::uint32_t> random_set(std::size_t points, std::size_t bins, unsigned seed,
+                                             bool with_duplicates) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0, 1);
   bm::MapSet<Scalar, std::uint32_t> set;
@@ -32,7 +33,8 @@ bm::MapSet<Scalar, std::uint32_t> random_set(std::size_t points, std::size_t bin
 }
 
 template <class Scalar>
-std::pair<std::size_t, Scalar> brute_force(const bm::MapSet<Scalar, std::uint32_t>& set, const Scalar* q) {
+std::pair<std::size_t, Scalar> brute_force(const bm::MapSet<Scalar, std::uint32_t>& set,
+                                           const Scalar* q) {
   std::size_t best_id = static_cast<std::size_t>(-1);
   Scalar best = std::numeric_limits<Scalar>::infinity();
   for (std::size_t k = 0; k < set.map_count(); ++k) {
@@ -51,7 +53,8 @@ mesh_io::MeshData test_blob() { return shapes::jittered(shapes::blob(3), 0.004, 
 
 }  // namespace
 
-TEST_CASE_TEMPLATE("the pruned nearest-map search returns exactly the brute-force answer", Scalar, float, double) {
+TEST_CASE_TEMPLATE("the pruned nearest-map search returns exactly the brute-force answer", Scalar,
+                   float, double) {
   for (std::size_t bins : {1u, 7u, 20u, 30u}) {
     const auto a = random_set<Scalar>(12, bins, 1, false);
     const auto b = random_set<Scalar>(15, bins, 2, true);
@@ -69,7 +72,8 @@ TEST_CASE_TEMPLATE("the pruned nearest-map search returns exactly the brute-forc
     // A hint, good, bad, a tie's other member or out of range, changes nothing.
     for (std::size_t k = 0; k < a.map_count(); k += 3) {
       const auto expected = brute_force(b, a.map(k));
-      for (std::size_t hint : {expected.first, std::size_t{0}, b.map_count() - 1, b.map_count(), std::size_t(-1)}) {
+      for (std::size_t hint :
+           {expected.first, std::size_t{0}, b.map_count() - 1, b.map_count(), std::size_t(-1)}) {
         const auto got = index.nearest(a.map(k), hint);
         CHECK(got.first == expected.first);
         CHECK(got.second == expected.second);
@@ -129,7 +133,8 @@ TEST_CASE("voting matches a shape to itself and to a renumbered, moved copy") {
   REQUIRE(matches->size() == 12);
   for (const auto& m : *matches) CHECK(m.b == n - 1 - m.a);
   // Ranked by votes.
-  for (std::size_t k = 1; k < matches->size(); ++k) CHECK((*matches)[k - 1].votes >= (*matches)[k].votes);
+  for (std::size_t k = 1; k < matches->size(); ++k)
+    CHECK((*matches)[k - 1].votes >= (*matches)[k].votes);
 }
 
 TEST_CASE("voting is one-to-one and identical for every thread count") {
@@ -162,7 +167,8 @@ TEST_CASE("nearest matching of geodesic maps") {
     CHECK(m.distance == 0);
   }
   auto bilateral = bm::bilateral_maps(mesh, *fields);
-  CHECK(bm::nearest_correspondence(*bilateral, *maps).status().code() == bm::Error::invalid_argument);
+  CHECK(bm::nearest_correspondence(*bilateral, *maps).status().code() ==
+        bm::Error::invalid_argument);
   CHECK(bm::vote_correspondence(*maps, *maps).status().code() == bm::Error::invalid_argument);
 }
 
@@ -185,13 +191,16 @@ TEST_CASE("set distance (eq. 5) and ranking") {
   for (int dir = 0; dir < 2; ++dir) {
     const auto& from = collection[dir == 0 ? 0 : 1];
     const auto& to = collection[dir == 0 ? 1 : 0];
-    for (std::size_t k = 0; k < from.map_count(); ++k) expected += brute_force(to, from.map(k)).second;
+    for (std::size_t k = 0; k < from.map_count(); ++k)
+      expected += brute_force(to, from.map(k)).second;
   }
   CHECK(ab == doctest::Approx(expected).epsilon(1e-12));
   // Undefined maps take no part on either side; with none defined on a side, +infinity.
   auto holed_a = collection[0], holed_b = collection[1];
-  for (std::size_t k = 0; k < holed_a.map_count(); k += 3) holed_a.states[k] = bm::MapState::empty_region;
-  for (std::size_t k = 1; k < holed_b.map_count(); k += 4) holed_b.states[k] = bm::MapState::unreachable;
+  for (std::size_t k = 0; k < holed_a.map_count(); k += 3)
+    holed_a.states[k] = bm::MapState::empty_region;
+  for (std::size_t k = 1; k < holed_b.map_count(); k += 4)
+    holed_b.states[k] = bm::MapState::unreachable;
   double holed = 0;
   for (int dir = 0; dir < 2; ++dir) {
     const auto& from = dir == 0 ? holed_a : holed_b;

@@ -25,7 +25,9 @@ mesh_io::MeshData moebius(int n = 8) {
     const double a = 2 * pi * i / n;
     for (int s : {-1, 1}) {
       const double w = 0.3 * s;
-      m.positions.insert(m.positions.end(), {(1 + w * std::cos(a / 2)) * std::cos(a), (1 + w * std::cos(a / 2)) * std::sin(a), w * std::sin(a / 2)});
+      m.positions.insert(m.positions.end(),
+                         {(1 + w * std::cos(a / 2)) * std::cos(a),
+                          (1 + w * std::cos(a / 2)) * std::sin(a), w * std::sin(a / 2)});
     }
   }
   for (int i = 0; i < n; ++i) {
@@ -53,7 +55,9 @@ TEST_CASE("half-edge graph of a closed sphere") {
     CHECK(mesh.edge_of(t) == mesh.edge_of(h));
   }
   // Euler characteristic of a sphere.
-  CHECK(static_cast<long>(mesh.vertex_count()) - static_cast<long>(mesh.edge_count()) + static_cast<long>(mesh.face_count()) == 2);
+  CHECK(static_cast<long>(mesh.vertex_count()) - static_cast<long>(mesh.edge_count()) +
+            static_cast<long>(mesh.face_count()) ==
+        2);
   double area = 0;
   for (std::size_t f = 0; f < mesh.face_count(); ++f) area += mesh.face_area(f);
   CHECK(mesh.total_area() == doctest::Approx(area));
@@ -65,7 +69,8 @@ TEST_CASE("validation errors name the offending element") {
   SUBCASE("index out of range") {
     auto m = build(triangles({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 3}));
     CHECK(m.status().code() == bm::Error::index_out_of_range);
-    CHECK(m.status().message() == "face 0 corner 2 refers to vertex 3, but the mesh has 3 vertices");
+    CHECK(m.status().message() ==
+          "face 0 corner 2 refers to vertex 3, but the mesh has 3 vertices");
   }
   SUBCASE("negative index in a signed index type") {
     const double xyz[] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
@@ -111,10 +116,12 @@ TEST_CASE("validation errors name the offending element") {
 
 TEST_CASE("non-manifold edges: rejected by default, dropped on request") {
   // Three triangles on edge (0, 1).
-  const auto fin = triangles({0, 0, 0, 1, 0, 0, 0.5, 1, 0, 0.5, -1, 0, 0.5, 0, 1}, {0, 1, 2, 1, 0, 3, 0, 1, 4});
+  const auto fin =
+      triangles({0, 0, 0, 1, 0, 0, 0.5, 1, 0, 0.5, -1, 0, 0.5, 0, 1}, {0, 1, 2, 1, 0, 3, 0, 1, 4});
   auto rejected = build(fin);
   CHECK(rejected.status().code() == bm::Error::non_manifold_edge);
-  CHECK(rejected.status().message() == "edge (0, 1) is shared by 3 faces (0, 1, 2); at most two are allowed");
+  CHECK(rejected.status().message() ==
+        "edge (0, 1) is shared by 3 faces (0, 1, 2); at most two are allowed");
   bm::BuildOptions drop;
   drop.non_manifold = bm::NonManifoldPolicy::drop_faces;
   const MeshD repaired = build_ok(fin, drop);
@@ -125,7 +132,8 @@ TEST_CASE("non-manifold edges: rejected by default, dropped on request") {
 }
 
 TEST_CASE("degenerate and duplicate faces are dropped and counted") {
-  const auto data = triangles({0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0}, {0, 1, 2, 0, 0, 1, 1, 3, 2, 2, 1, 0});
+  const auto data =
+      triangles({0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0}, {0, 1, 2, 0, 0, 1, 1, 3, 2, 2, 1, 0});
   const MeshD mesh = build_ok(data);
   CHECK(mesh.report().degenerate_faces_dropped == 1);
   CHECK(mesh.report().duplicate_faces_dropped == 1);
@@ -135,25 +143,29 @@ TEST_CASE("degenerate and duplicate faces are dropped and counted") {
 
 TEST_CASE("orientation: disagreeing faces are flipped, non-orientable input is refused") {
   mesh_io::MeshData sphere = shapes::icosphere(1);
-  for (std::size_t f = 0; f < sphere.triangles.size() / 3; f += 3) std::swap(sphere.triangles[3 * f + 1], sphere.triangles[3 * f + 2]);
+  for (std::size_t f = 0; f < sphere.triangles.size() / 3; f += 3)
+    std::swap(sphere.triangles[3 * f + 1], sphere.triangles[3 * f + 2]);
   const MeshD mesh = build_ok(sphere);
   CHECK(mesh.report().faces_reoriented > 0);
   CHECK(mesh.report().boundary_edges == 0);
-  for (bm::Id h = 0; h < mesh.half_edge_count(); ++h) CHECK(mesh.origin(mesh.twin(h)) == mesh.origin(MeshD::next(h)));
+  for (bm::Id h = 0; h < mesh.half_edge_count(); ++h)
+    CHECK(mesh.origin(mesh.twin(h)) == mesh.origin(MeshD::next(h)));
 
   auto strip = build(moebius());
   CHECK(strip.status().code() == bm::Error::non_orientable);
   CHECK(strip.status().message().find("the surface is not orientable: faces") == 0);
 }
 
-TEST_CASE("a non-orientable surface builds with seams, keeps its distances and refuses oriented maps") {
+TEST_CASE(
+    "a non-orientable surface builds with seams, keeps its distances and refuses oriented maps") {
   bm::BuildOptions options;
   options.non_orientable = bm::NonOrientablePolicy::seam;
   const MeshD strip = build_ok(moebius(24), options);
   CHECK(strip.report().orientation_seams == 1);  // the tree of faces leaves one edge disagreeing
   CHECK(strip.report().boundary_edges == 48);    // a Moebius strip's one boundary loop
   for (bm::Id h = 0; h < strip.half_edge_count(); ++h) {
-    if (strip.twin(h) != bm::no_id) CHECK(strip.origin(strip.twin(h)) == strip.origin(MeshD::next(h)));
+    if (strip.twin(h) != bm::no_id)
+      CHECK(strip.origin(strip.twin(h)) == strip.origin(MeshD::next(h)));
   }
   // The seam is still crossed by distances: they equal those of the untwisted description
   // of the same vertices and edges (here: the same triangles with their orientation ignored).
@@ -163,7 +175,9 @@ TEST_CASE("a non-orientable surface builds with seams, keeps its distances and r
   for (std::size_t v = 0; v < band.vertex_count(); ++v) CHECK(std::isfinite((*d)[v]));
   // Across the seam (vertices 46, 47 neighbour 0, 1 through the twist) the distance is one edge.
   double edge = 0;
-  for (std::size_t k = 0; k < 3; ++k) edge += (band.positions[3 * 47 + k] - band.positions[k]) * (band.positions[3 * 47 + k] - band.positions[k]);
+  for (std::size_t k = 0; k < 3; ++k)
+    edge += (band.positions[3 * 47 + k] - band.positions[k]) *
+            (band.positions[3 * 47 + k] - band.positions[k]);
   CHECK((*d)[47] == doctest::Approx(std::sqrt(edge)));
   const std::vector<std::uint32_t> points = {0, 12, 25, 37};
   auto fields = bm::geodesic_fields(strip, points);
@@ -209,7 +223,8 @@ TEST_CASE("welding joins a surface split along a seam") {
   mesh_io::MeshData m = left;
   const std::uint32_t offset = static_cast<std::uint32_t>(left.vertex_count());
   for (std::size_t v = 0; v < right.vertex_count(); ++v) {
-    m.positions.insert(m.positions.end(), {right.positions[3 * v] + 2, right.positions[3 * v + 1], 0});
+    m.positions.insert(m.positions.end(),
+                       {right.positions[3 * v] + 2, right.positions[3 * v + 1], 0});
   }
   for (std::uint32_t v : right.triangles) m.triangles.push_back(v + offset);
   const MeshD split = build_ok(m);
@@ -234,11 +249,13 @@ TEST_CASE("welding joins a surface split along a seam") {
 
 TEST_CASE("the caller's buffers are not modified") {
   mesh_io::MeshData sphere = shapes::icosphere(1);
-  for (std::size_t f = 0; f < sphere.triangles.size() / 3; f += 2) std::swap(sphere.triangles[3 * f + 1], sphere.triangles[3 * f + 2]);
+  for (std::size_t f = 0; f < sphere.triangles.size() / 3; f += 2)
+    std::swap(sphere.triangles[3 * f + 1], sphere.triangles[3 * f + 2]);
   const mesh_io::MeshData copy = sphere;
   bm::BuildOptions options;
   options.weld = true;
-  auto mesh = MeshD::build_strided(sphere.positions.data(), sphere.vertex_count(), 24, sphere.triangles.data(), sphere.triangles.size(), options);
+  auto mesh = MeshD::build_strided(sphere.positions.data(), sphere.vertex_count(), 24,
+                                   sphere.triangles.data(), sphere.triangles.size(), options);
   REQUIRE(mesh.ok());
   CHECK(mesh->report().faces_reoriented > 0);
   CHECK(sphere.positions == copy.positions);

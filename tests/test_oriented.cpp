@@ -10,7 +10,8 @@ namespace {
 
 double grid_distance(int a, int b) {
   const int x = std::abs(a), y = std::abs(b);
-  if ((a >= 0) == (b >= 0) || a == 0 || b == 0) return std::abs(x - y) + std::sqrt(2.0) * std::min(x, y);
+  if ((a >= 0) == (b >= 0) || a == 0 || b == 0)
+    return std::abs(x - y) + std::sqrt(2.0) * std::min(x, y);
   return x + y;
 }
 
@@ -19,14 +20,17 @@ double grid_distance(int a, int b) {
 mesh_io::MeshData symmetric_grid(int columns, int half) {
   mesh_io::MeshData m;
   for (int j = 0; j <= 2 * half; ++j)
-    for (int i = 0; i <= columns; ++i) m.positions.insert(m.positions.end(), {double(i), double(j), 0.0});
+    for (int i = 0; i <= columns; ++i)
+      m.positions.insert(m.positions.end(), {double(i), double(j), 0.0});
   auto id = [&](int i, int j) { return static_cast<std::uint32_t>(j * (columns + 1) + i); };
   for (int j = 0; j < 2 * half; ++j)
     for (int i = 0; i < columns; ++i) {
       if (j >= half) {
-        m.triangles.insert(m.triangles.end(), {id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+        m.triangles.insert(m.triangles.end(), {id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j),
+                                               id(i + 1, j + 1), id(i, j + 1)});
       } else {
-        m.triangles.insert(m.triangles.end(), {id(i, j), id(i + 1, j), id(i, j + 1), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+        m.triangles.insert(m.triangles.end(), {id(i, j), id(i + 1, j), id(i, j + 1), id(i + 1, j),
+                                               id(i + 1, j + 1), id(i, j + 1)});
       }
     }
   return m;
@@ -37,7 +41,8 @@ mesh_io::MeshData test_blob() { return shapes::jittered(shapes::blob(3), 0.004, 
 // The mirror image: x negated and every face turned, so that it still faces outward.
 mesh_io::MeshData mirrored(mesh_io::MeshData m) {
   for (std::size_t v = 0; v < m.vertex_count(); ++v) m.positions[3 * v] = -m.positions[3 * v];
-  for (std::size_t f = 0; f < m.triangles.size(); f += 3) std::swap(m.triangles[f + 1], m.triangles[f + 2]);
+  for (std::size_t f = 0; f < m.triangles.size(); f += 3)
+    std::swap(m.triangles[f + 1], m.triangles[f + 2]);
   return m;
 }
 
@@ -46,7 +51,8 @@ std::vector<double> swap_sides(const double* map, std::size_t along, std::size_t
   std::vector<double> out(along * 2 * across);
   for (std::size_t a = 0; a < along; ++a)
     for (std::size_t s = 0; s < 2; ++s)
-      for (std::size_t c = 0; c < across; ++c) out[(a * 2 + (1 - s)) * across + c] = map[(a * 2 + s) * across + c];
+      for (std::size_t c = 0; c < across; ++c)
+        out[(a * 2 + (1 - s)) * across + c] = map[(a * 2 + s) * across + c];
   return out;
 }
 
@@ -54,7 +60,8 @@ const std::vector<std::uint32_t> blob_points = {0, 17, 250, 333, 600};
 
 }  // namespace
 
-TEST_CASE("presets: the paper's layout is the default, the oriented one 20 x 2 x 2 with theta 0.5") {
+TEST_CASE(
+    "presets: the paper's layout is the default, the oriented one 20 x 2 x 2 with theta 0.5") {
   const bm::MapOptions paper = bm::MapOptions::paper(), oriented = bm::MapOptions::oriented();
   CHECK(paper.size() == 20);
   CHECK(paper.sides == 1);
@@ -74,7 +81,8 @@ TEST_CASE("oriented layout on a flat grid: sides of equal area, across bins in c
   const int L = 12, R = 6;
   const MeshD mesh = build_ok(symmetric_grid(L, R));
   CHECK(mesh.report().components_turned_outward == 0);  // flat: stays as given
-  const std::uint32_t p = static_cast<std::uint32_t>(R * (L + 1)), q = p + static_cast<std::uint32_t>(L);
+  const std::uint32_t p = static_cast<std::uint32_t>(R * (L + 1)),
+                      q = p + static_cast<std::uint32_t>(L);
   bm::MapOptions options;
   options.theta = 0.4;  // width 4.8 rows
   options.bins = 4;
@@ -94,7 +102,8 @@ TEST_CASE("oriented layout on a flat grid: sides of equal area, across bins in c
     if (to_path > width || dp > L || dq > L) continue;
     const std::size_t along = std::min<std::size_t>(static_cast<std::size_t>(dp / L * 4), 3);
     const std::size_t side = y > R ? 0 : 1;
-    const std::size_t across = std::min<std::size_t>(static_cast<std::size_t>(3 * to_path / width), 2);
+    const std::size_t across =
+        std::min<std::size_t>(static_cast<std::size_t>(3 * to_path / width), 2);
     expected[(along * 2 + side) * 3 + across] += mesh.face_area(f);
   }
   double total = 0;
@@ -111,13 +120,16 @@ TEST_CASE("oriented layout on a flat grid: sides of equal area, across bins in c
   REQUIRE(map.ok());
   REQUIRE(map->state == bm::MapState::defined);
   REQUIRE(map->bins.size() == 24);
-  for (std::size_t b = 0; b < expected.size(); ++b) CHECK(map->bins[b] == doctest::Approx(expected[b] / total).epsilon(1e-12));
+  for (std::size_t b = 0; b < expected.size(); ++b)
+    CHECK(map->bins[b] == doctest::Approx(expected[b] / total).epsilon(1e-12));
   // The region reports the same bins per face.
   auto roi = bm::pair_region(mesh, p, q, options);
   REQUIRE(roi.ok());
   std::vector<double> area(options.size(), 0.0);
-  for (std::size_t k = 0; k < roi->faces.size(); ++k) area[roi->face_bins[k]] += mesh.face_area(roi->faces[k]);
-  for (std::size_t b = 0; b < expected.size(); ++b) CHECK(area[b] == doctest::Approx(expected[b]).epsilon(1e-12));
+  for (std::size_t k = 0; k < roi->faces.size(); ++k)
+    area[roi->face_bins[k]] += mesh.face_area(roi->faces[k]);
+  for (std::size_t b = 0; b < expected.size(); ++b)
+    CHECK(area[b] == doctest::Approx(expected[b]).epsilon(1e-12));
   // Walking the path the other way swaps the sides.
   auto back = bm::pair_map(mesh, q, p, options);
   REQUIRE(back.ok());
@@ -158,7 +170,8 @@ TEST_CASE("summed over sides and across bins, an oriented map is the paper's map
   auto paper = bm::bilateral_maps(mesh, *fields);
   REQUIRE(paper.ok());
   for (const auto& layout : {std::pair<std::size_t, std::size_t>{2, 2}, {2, 3}, {1, 3}, {2, 1}}) {
-    const std::size_t sides = layout.first, across = layout.second;  // no structured bindings: doctest captures them
+    const std::size_t sides = layout.first,
+                      across = layout.second;  // no structured bindings: doctest captures them
     bm::MapOptions options;
     options.sides = sides;
     options.across = across;
@@ -171,7 +184,8 @@ TEST_CASE("summed over sides and across bins, an oriented map is the paper's map
     for (std::size_t k = 0; k < maps->map_count(); ++k) {
       REQUIRE(maps->states[k] == paper->states[k]);
       std::vector<double> marginal(20, 0.0);
-      for (std::size_t b = 0; b < maps->bins; ++b) marginal[b / (sides * across)] += maps->map(k)[b];
+      for (std::size_t b = 0; b < maps->bins; ++b)
+        marginal[b / (sides * across)] += maps->map(k)[b];
       worst = std::max(worst, l1(marginal.data(), paper->map(k), 20));
     }
     CHECK_MESSAGE(worst < 1e-12, sides << " x " << across);
@@ -208,11 +222,14 @@ TEST_CASE("oriented maps equal the plain reference, (q, p) sharing (p, q)'s sear
     double worst = 0;
     for (std::size_t i = 0; i < fields->size(); ++i)
       for (std::size_t j = i + 1; j < fields->size(); ++j) {
-        const auto expected = reference::bilateral_pair(graph, ref[i], ref[j], fields->sources[i], fields->sources[j], layout);
+        const auto expected = reference::bilateral_pair(graph, ref[i], ref[j], fields->sources[i],
+                                                        fields->sources[j], layout);
         REQUIRE(expected.first.size() == options.size());
         REQUIRE(expected.second.size() == options.size());
-        worst = std::max(worst, l1(maps->map(maps->pair_index(i, j)), expected.first.data(), maps->bins));
-        worst = std::max(worst, l1(maps->map(maps->pair_index(j, i)), expected.second.data(), maps->bins));
+        worst = std::max(worst,
+                         l1(maps->map(maps->pair_index(i, j)), expected.first.data(), maps->bins));
+        worst = std::max(worst,
+                         l1(maps->map(maps->pair_index(j, i)), expected.second.data(), maps->bins));
       }
     CHECK(worst < 1e-9);
   }
@@ -222,14 +239,16 @@ TEST_CASE("outward orientation: inside-out components are turned over, and orien
   const mesh_io::MeshData data = test_blob();
   const mesh_io::MeshData inside_out = [&] {
     mesh_io::MeshData m = data;
-    for (std::size_t f = 0; f < m.triangles.size(); f += 3) std::swap(m.triangles[f + 1], m.triangles[f + 2]);
+    for (std::size_t f = 0; f < m.triangles.size(); f += 3)
+      std::swap(m.triangles[f + 1], m.triangles[f + 2]);
     return m;
   }();
   const MeshD outward = build_ok(data), turned = build_ok(inside_out);
   CHECK(outward.report().components_turned_outward == 0);
   CHECK(turned.report().components_turned_outward == 1);
   CHECK(turned.report().faces_reoriented == 0);
-  for (std::size_t f = 0; f < outward.face_count(); ++f) REQUIRE(turned.face_vertices(f) == outward.face_vertices(f));
+  for (std::size_t f = 0; f < outward.face_count(); ++f)
+    REQUIRE(turned.face_vertices(f) == outward.face_vertices(f));
   bm::BuildOptions as_given;
   as_given.orientation = bm::Orientation::consistent;
   const MeshD kept = build_ok(inside_out, as_given);
@@ -256,10 +275,14 @@ TEST_CASE("outward orientation turns each component on its own") {
   const mesh_io::MeshData second = shapes::icosphere(2, 0.5);
   const std::uint32_t offset = static_cast<std::uint32_t>(two.vertex_count());
   for (std::size_t v = 0; v < second.vertex_count(); ++v) {
-    two.positions.insert(two.positions.end(), {second.positions[3 * v] + 5, second.positions[3 * v + 1], second.positions[3 * v + 2]});
+    two.positions.insert(
+        two.positions.end(),
+        {second.positions[3 * v] + 5, second.positions[3 * v + 1], second.positions[3 * v + 2]});
   }
   for (std::size_t f = 0; f < second.triangles.size(); f += 3) {  // the second sphere inside out
-    two.triangles.insert(two.triangles.end(), {second.triangles[f] + offset, second.triangles[f + 2] + offset, second.triangles[f + 1] + offset});
+    two.triangles.insert(two.triangles.end(),
+                         {second.triangles[f] + offset, second.triangles[f + 2] + offset,
+                          second.triangles[f + 1] + offset});
   }
   const MeshD mesh = build_ok(two);
   CHECK(mesh.component_count() == 2);
@@ -268,9 +291,12 @@ TEST_CASE("outward orientation turns each component on its own") {
   for (std::size_t f = 0; f < mesh.face_count(); ++f) {
     const auto t = mesh.face_vertices(f);
     const auto a = mesh.position(t[0]), b = mesh.position(t[1]), c = mesh.position(t[2]);
-    const double centre = mesh.face_component(f) == 0 ? 0.0 : 5.0;  // the first sphere is component 0
-    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    const double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+    const double centre =
+        mesh.face_component(f) == 0 ? 0.0 : 5.0;  // the first sphere is component 0
+    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]},
+                 w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+                         u[0] * w[1] - u[1] * w[0]};
     const double r[3] = {a[0] - centre, a[1], a[2]};
     REQUIRE(n[0] * r[0] + n[1] * r[1] + n[2] * r[2] > 0);
   }
@@ -282,7 +308,9 @@ TEST_CASE("face centroids and vertex normals, as the sides read them") {
     const auto t = mesh.face_vertices(f);
     const auto c = mesh.face_centroid(f);
     for (std::size_t k = 0; k < 3; ++k) {
-      CHECK(c[k] == doctest::Approx((mesh.position(t[0])[k] + mesh.position(t[1])[k] + mesh.position(t[2])[k]) / 3));
+      CHECK(c[k] ==
+            doctest::Approx(
+                (mesh.position(t[0])[k] + mesh.position(t[1])[k] + mesh.position(t[2])[k]) / 3));
     }
   }
   for (std::uint32_t v = 0; v < mesh.vertex_count(); ++v) {

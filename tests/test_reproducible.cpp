@@ -7,7 +7,8 @@ namespace {
 
 mesh_io::MeshData shape() { return shapes::jittered(shapes::blob(3), 0.004, 21); }
 
-bm::MapSet<double, std::uint32_t> maps_of(const MeshD& mesh, unsigned threads, bm::Region region = bm::Region::path) {
+bm::MapSet<double, std::uint32_t> maps_of(const MeshD& mesh, unsigned threads,
+                                          bm::Region region = bm::Region::path) {
   bm::BatchOptions batch;
   batch.threads = threads;
   auto fields = bm::farthest_point_fields(mesh, 10, bm::SamplingOptions{-1, batch});
@@ -25,7 +26,8 @@ TEST_CASE("descriptors, matches and rankings are bit-identical across runs and t
   const MeshD b = build_ok(shapes::jittered(shapes::blob(3), 0.01, 22));
   const auto first = maps_of(a, 1), other = maps_of(b, 1);
   const auto matches = bm::vote_correspondence(first, other);
-  std::vector<bm::MapSet<double, std::uint32_t>> collection = {first, other, maps_of(build_ok(shapes::icosphere(3)), 1)};
+  std::vector<bm::MapSet<double, std::uint32_t>> collection = {
+      first, other, maps_of(build_ok(shapes::icosphere(3)), 1)};
   for (unsigned threads : {1u, 2u, 4u}) {
     const MeshD again = build_ok(shape());  // a fresh build, too
     const auto maps = maps_of(again, threads);
@@ -41,7 +43,8 @@ TEST_CASE("descriptors, matches and rankings are bit-identical across runs and t
       CHECK((*m)[k].b == (*matches)[k].b);
       CHECK((*m)[k].votes == (*matches)[k].votes);
     }
-    for (const bm::RankingOptions& options : {bm::RankingOptions::paper(), bm::RankingOptions::hub_aware()}) {
+    for (const bm::RankingOptions& options :
+         {bm::RankingOptions::paper(), bm::RankingOptions::hub_aware()}) {
       const auto r = bm::rank_collection(maps, collection, options, batch);
       const auto once = bm::rank_collection(first, collection, options);
       REQUIRE(r->size() == once->size());
@@ -66,13 +69,17 @@ TEST_CASE("the same normalised descriptors at 1e-4 and 1e4 scale and far from th
   for (bm::Region region : {bm::Region::path, bm::Region::fuzzy}) {
     const auto expected = reference_maps(data, region);
     // The shape is about 3 units across: "far" is a thousand shape sizes away.
-    for (const auto& placement : {std::pair<double, double>{1e-4, 0}, {1e4, 0}, {1.0, 3000}, {1e-4, 0.3}, {1e4, 3e7}}) {
-      const double scale = placement.first, offset = placement.second;  // not bindings: the checks capture them
+    for (const auto& placement :
+         {std::pair<double, double>{1e-4, 0}, {1e4, 0}, {1.0, 3000}, {1e-4, 0.3}, {1e4, 3e7}}) {
+      const double scale = placement.first,
+                   offset = placement.second;  // not bindings: the checks capture them
       mesh_io::MeshData moved = data;
-      for (std::size_t i = 0; i < moved.positions.size(); ++i) moved.positions[i] = moved.positions[i] * scale + offset;
+      for (std::size_t i = 0; i < moved.positions.size(); ++i)
+        moved.positions[i] = moved.positions[i] * scale + offset;
       const auto maps = reference_maps(moved, region);
       double worst = 0;
-      for (std::size_t k = 0; k < maps.values.size(); ++k) worst = std::max(worst, std::abs(maps.values[k] - expected.values[k]));
+      for (std::size_t k = 0; k < maps.values.size(); ++k)
+        worst = std::max(worst, std::abs(maps.values[k] - expected.values[k]));
       CHECK(maps.states == expected.states);
       CHECK_MESSAGE(worst < 1e-9, "scale " << scale << " offset " << offset << " worst " << worst);
     }

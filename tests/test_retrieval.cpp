@@ -13,9 +13,9 @@ using Collection = bm::Collection<double, std::uint32_t>;
 std::vector<Maps> signatures() {
   std::vector<Maps> out;
   const std::vector<mesh_io::MeshData> meshes = {
-      shapes::jittered(shapes::blob(3), 0.004, 1),     shapes::jittered(shapes::blob(3), 0.01, 2),
-      shapes::jittered(shapes::icosphere(3), 0.004, 3), shapes::jittered(shapes::icosphere(3), 0.01, 4),
-      shapes::jittered(shapes::blob(3), 0.02, 5)};
+      shapes::jittered(shapes::blob(3), 0.004, 1), shapes::jittered(shapes::blob(3), 0.01, 2),
+      shapes::jittered(shapes::icosphere(3), 0.004, 3),
+      shapes::jittered(shapes::icosphere(3), 0.01, 4), shapes::jittered(shapes::blob(3), 0.02, 5)};
   for (const auto& m : meshes) {
     auto sig = bm::retrieval_signature(build_ok(m), 8);
     REQUIRE(sig.ok());
@@ -31,7 +31,8 @@ bm::SignatureRecipe recipe_of(std::size_t points) {
 }
 
 // The order of the shapes other than q under a ranking, from a distance matrix.
-std::vector<std::size_t> order(const std::vector<std::vector<double>>& d, std::size_t q, bm::Ranking ranking, std::size_t k) {
+std::vector<std::size_t> order(const std::vector<std::vector<double>>& d, std::size_t q,
+                               bm::Ranking ranking, std::size_t k) {
   auto others = [&](std::size_t x) {
     std::vector<double> row;
     for (std::size_t y = 0; y < d.size(); ++y)
@@ -41,7 +42,9 @@ std::vector<std::size_t> order(const std::vector<std::vector<double>>& d, std::s
   const double rq = bm::neighbourhood_radius(others(q), k);
   std::vector<std::pair<double, std::size_t>> scored;
   for (std::size_t x = 0; x < d.size(); ++x) {
-    if (x != q) scored.push_back({bm::ranking_score(d[q][x], rq, bm::neighbourhood_radius(others(x), k), ranking), x});
+    if (x != q)
+      scored.push_back(
+          {bm::ranking_score(d[q][x], rq, bm::neighbourhood_radius(others(x), k), ranking), x});
   }
   std::sort(scored.begin(), scored.end());
   std::vector<std::size_t> out;
@@ -73,11 +76,13 @@ TEST_CASE("local scaling and CSLS demote a hub that eq. (5) ranks first for ever
   }
   // The radii: the mean of the k smallest finite distances.
   CHECK(bm::neighbourhood_radius(std::vector<double>{4, 3, 10, 3}, 2) == 3);
-  CHECK(bm::neighbourhood_radius(std::vector<double>{4, std::numeric_limits<double>::infinity()}, 5) == 4);
+  CHECK(bm::neighbourhood_radius(std::vector<double>{4, std::numeric_limits<double>::infinity()},
+                                 5) == 4);
   CHECK(std::isinf(bm::neighbourhood_radius(std::vector<double>{}, 3)));
   CHECK(bm::ranking_score(4.0, 2.0, 8.0, bm::Ranking::local_scaling) == 1.0);
   CHECK(bm::ranking_score(4.0, 2.0, 8.0, bm::Ranking::csls) == -1.0);
-  CHECK(bm::ranking_score(4.0, 0.0, 8.0, bm::Ranking::local_scaling) == 4.0);  // no usable radius: d
+  CHECK(bm::ranking_score(4.0, 0.0, 8.0, bm::Ranking::local_scaling) ==
+        4.0);  // no usable radius: d
 }
 
 TEST_CASE("a Collection ranks as rank_collection does, keeps exact radii and grows") {
@@ -89,12 +94,14 @@ TEST_CASE("a Collection ranks as rank_collection does, keeps exact radii and gro
   for (std::size_t i = 0; i < sigs.size(); ++i) {
     REQUIRE(growing.add(sigs[i], "shape" + std::to_string(i)).ok());
     // Once a shape has k others, adding a shape can only lower its radius.
-    for (std::size_t x = 0; x < previous.size() && previous.size() > 2; ++x) CHECK(growing.radius(x) <= previous[x]);
+    for (std::size_t x = 0; x < previous.size() && previous.size() > 2; ++x)
+      CHECK(growing.radius(x) <= previous[x]);
     previous.clear();
     for (std::size_t x = 0; x < growing.size(); ++x) previous.push_back(growing.radius(x));
   }
   Collection held(recipe_of(8), bm::RankingOptions::hub_aware());
-  for (std::size_t i = 0; i < sigs.size(); ++i) REQUIRE(held.add(sigs[i], "shape" + std::to_string(i)).ok());
+  for (std::size_t i = 0; i < sigs.size(); ++i)
+    REQUIRE(held.add(sigs[i], "shape" + std::to_string(i)).ok());
   REQUIRE(held.size() == 5);
   CHECK(held.name(3) == "shape3");
   // Each radius is the mean of the member's k smallest exact distances (k = 10 > 4 others).
@@ -104,9 +111,11 @@ TEST_CASE("a Collection ranks as rank_collection does, keeps exact radii and gro
       if (y != x) sum += *bm::set_distance(sigs[x], sigs[y]);
     CHECK(held.radius(x) == doctest::Approx(sum / 4).epsilon(1e-12));
   }
-  for (const bm::RankingOptions& options : {bm::RankingOptions::paper(), bm::RankingOptions::hub_aware()}) {
+  for (const bm::RankingOptions& options :
+       {bm::RankingOptions::paper(), bm::RankingOptions::hub_aware()}) {
     Collection same(recipe_of(8), options);
-    for (std::size_t i = 0; i < sigs.size(); ++i) REQUIRE(same.add(sigs[i], std::to_string(i)).ok());
+    for (std::size_t i = 0; i < sigs.size(); ++i)
+      REQUIRE(same.add(sigs[i], std::to_string(i)).ok());
     auto a = same.rank(sigs[1]);
     auto b = bm::rank_collection(sigs[1], sigs, options);
     REQUIRE(a->size() == 5);
@@ -148,14 +157,17 @@ TEST_CASE("collections refuse what they cannot rank") {
   other.values.resize(other.map_count() * 10);
   auto status = held.add(other, "odd");
   CHECK(status.code() == bm::Error::invalid_argument);
-  CHECK(status.message() == "signature 'odd' does not have the collection's layout (20 x 1 x 1 bins along x sides x "
-                            "across): it has 10 values per map, 1 sides, 1 across");
+  CHECK(status.message() ==
+        "signature 'odd' does not have the collection's layout (20 x 1 x 1 bins along x sides x "
+        "across): it has 10 values per map, 1 sides, 1 across");
   CHECK(held.size() == 0);  // nothing added
   REQUIRE(held.add(sigs[0], "a").ok());
-  CHECK(held.rank(other).status().message().find("the query and signature 0 have different layouts") == 0);
+  CHECK(held.rank(other).status().message().find(
+            "the query and signature 0 have different layouts") == 0);
   bm::RankingOptions bad = bm::RankingOptions::hub_aware();
   bad.neighbours = 0;
-  CHECK(bm::rank_collection(sigs[0], sigs, bad).status().message() == "neighbours must be between 1 and 1024, got 0");
+  CHECK(bm::rank_collection(sigs[0], sigs, bad).status().message() ==
+        "neighbours must be between 1 and 1024, got 0");
   Collection empty(recipe_of(8), bm::RankingOptions::hub_aware());
   auto none = empty.rank(sigs[0]);
   REQUIRE(none.ok());
@@ -179,7 +191,8 @@ TEST_CASE("signatures and collections round-trip through their files bit for bit
   CHECK(wide->points.back() == sigs[0].points.back());
 
   Collection held(recipe_of(8), bm::RankingOptions::hub_aware());
-  for (std::size_t i = 0; i < sigs.size(); ++i) REQUIRE(held.add(sigs[i], "shape " + std::to_string(i)).ok());
+  for (std::size_t i = 0; i < sigs.size(); ++i)
+    REQUIRE(held.add(sigs[i], "shape " + std::to_string(i)).ok());
   const std::vector<unsigned char> file = bm::save_collection(held);
   auto loaded = bm::load_collection<double, std::uint32_t>(file.data(), file.size());
   REQUIRE(loaded.ok());

@@ -53,11 +53,13 @@ TEST_CASE("sihks: the cotangent Laplacian of a sphere has the eigenvalues l(l+1)
     for (int m = 0; m < 2 * l + 1; ++m, ++k) {
       const double expected = 4 * std::acos(-1.0) * l * (l + 1);
       INFO("l = " << l << ", eigenvalue " << k);
-      CHECK(std::abs(spectrum.values[k] - expected) / expected < 0.03);  // 0.5% at l = 1, 2.2% at l = 3
+      CHECK(std::abs(spectrum.values[k] - expected) / expected <
+            0.03);  // 0.5% at l = 1, 2.2% at l = 3
     }
   }
   // The eigenvectors are M-orthonormal.
-  const Eigen::MatrixXd gram = spectrum.vectors.transpose() * laplacian.mass.asDiagonal() * spectrum.vectors;
+  const Eigen::MatrixXd gram =
+      spectrum.vectors.transpose() * laplacian.mass.asDiagonal() * spectrum.vectors;
   CHECK((gram - Eigen::MatrixXd::Identity(16, 16)).cwiseAbs().maxCoeff() < 1e-8);
 }
 
@@ -69,7 +71,8 @@ TEST_CASE("sihks: a uniformly scaled copy has the same signature") {
   CHECK(largest_relative_difference(a, b) < 1e-6);
   // Not trivially: vertices differ from each other far more than that.
   double spread = 0;
-  for (std::size_t f = 0; f < a.coefficients; ++f) spread += std::abs(a.of(0)[f] - a.of(a.defined.size() / 2)[f]);
+  for (std::size_t f = 0; f < a.coefficients; ++f)
+    spread += std::abs(a.of(0)[f] - a.of(a.defined.size() / 2)[f]);
   CHECK(spread > 1e-3);
 }
 
@@ -87,13 +90,15 @@ TEST_CASE("sihks: a rigidly moved copy has the same signature") {
   CHECK(largest_relative_difference(signatures_of(shape), signatures_of(moved)) < 1e-6);
 }
 
-TEST_CASE("sihks: vertices on no face of nonzero area have no signature; too small a mesh is an error") {
+TEST_CASE(
+    "sihks: vertices on no face of nonzero area have no signature; too small a mesh is an error") {
   mesh_io::MeshData shape = shapes::icosphere(2);
   shape.positions.insert(shape.positions.end(), {5.0, 5.0, 5.0});  // a vertex on no face
   const sihks::Signatures s = signatures_of(shape);
   CHECK_FALSE(s.defined.back());
   CHECK(s.defined.front());
-  const cli::Maps maps = sihks::feature_maps(s, {0, static_cast<std::uint32_t>(shape.vertex_count() - 1)});
+  const cli::Maps maps =
+      sihks::feature_maps(s, {0, static_cast<std::uint32_t>(shape.vertex_count() - 1)});
   CHECK(maps.states[0] == bilateral_map::MapState::defined);
   CHECK(maps.states[1] == bilateral_map::MapState::empty_region);
 

@@ -16,11 +16,14 @@ std::string contents(const std::string& path) {
 
 TEST_CASE("single_include/ is an identical copy of the root header") {
   const std::string root = contents(BILATERAL_MAP_SOURCE_DIR "/bilateral_map.hpp");
-  const std::string copy = contents(BILATERAL_MAP_SOURCE_DIR "/single_include/bilateral_map/bilateral_map.hpp");
+  const std::string copy =
+      contents(BILATERAL_MAP_SOURCE_DIR "/single_include/bilateral_map/bilateral_map.hpp");
   REQUIRE(root.size() > 1000);
   CHECK_MESSAGE(root == copy, "run scripts/sync_single_include.sh");
 }
 
 TEST_CASE("version macros agree") {
-  CHECK(BILATERAL_MAP_VERSION == BILATERAL_MAP_VERSION_MAJOR * 10000 + BILATERAL_MAP_VERSION_MINOR * 100 + BILATERAL_MAP_VERSION_PATCH);
+  CHECK(BILATERAL_MAP_VERSION == BILATERAL_MAP_VERSION_MAJOR * 10000 +
+                                     BILATERAL_MAP_VERSION_MINOR * 100 +
+                                     BILATERAL_MAP_VERSION_PATCH);
 }

@@ -7,12 +7,18 @@
 
 namespace {
 
-struct GlmLike { float x, y, z; };
+struct GlmLike {
+  float x, y, z;
+};
 struct Subscripted {  // Eigen-style: operator[] with a signed index
   double v[3];
   double operator[](long i) const { return v[i]; }
 };
-struct Interleaved { float position[3]; float normal[3]; float uv[2]; };
+struct Interleaved {
+  float position[3];
+  float normal[3];
+  float uv[2];
+};
 
 const mesh_io::MeshData& shape() {
   static const mesh_io::MeshData data = shapes::jittered(shapes::blob(3), 0.004, 5);
@@ -48,7 +54,8 @@ TEST_CASE("every vertex type gives identical maps") {
   const auto xyz = float_positions();
   const std::size_t n = xyz.size() / 3;
   const auto& tris = shape().triangles;
-  const auto expected = maps_of(MeshD::build_strided(xyz.data(), n, 3 * sizeof(float), tris.data(), tris.size()));
+  const auto expected =
+      maps_of(MeshD::build_strided(xyz.data(), n, 3 * sizeof(float), tris.data(), tris.size()));
 
   std::vector<GlmLike> glm(n);
   std::vector<std::array<float, 3>> arrays(n);
@@ -66,12 +73,16 @@ TEST_CASE("every vertex type gives identical maps") {
   CHECK(maps_of(MeshD::build(arrays.data(), n, tris.data(), tris.size())) == expected);
   CHECK(maps_of(MeshD::build(eigen.data(), n, tris.data(), tris.size())) == expected);
   CHECK(maps_of(MeshD::build(raw.get(), n, tris.data(), tris.size())) == expected);
-  CHECK(maps_of(MeshD::build_strided(interleaved[0].position, n, sizeof(Interleaved), tris.data(), tris.size())) == expected);
-  auto accessor = [&](std::size_t v) { return std::array<double, 3>{xyz[3 * v], xyz[3 * v + 1], xyz[3 * v + 2]}; };
+  CHECK(maps_of(MeshD::build_strided(interleaved[0].position, n, sizeof(Interleaved), tris.data(),
+                                     tris.size())) == expected);
+  auto accessor = [&](std::size_t v) {
+    return std::array<double, 3>{xyz[3 * v], xyz[3 * v + 1], xyz[3 * v + 2]};
+  };
   CHECK(maps_of(MeshD::build_from_accessor(n, accessor, tris.data(), tris.size())) == expected);
 }
 
-TEST_CASE_TEMPLATE("every index type gives identical maps", Index, std::uint16_t, std::uint32_t, std::int32_t, std::int64_t, std::size_t) {
+TEST_CASE_TEMPLATE("every index type gives identical maps", Index, std::uint16_t, std::uint32_t,
+                   std::int32_t, std::int64_t, std::size_t) {
   const auto& data = shape();
   const auto expected = maps_of(build<double, std::uint32_t>(data));
   CHECK(maps_of(build<double, Index>(data)) == expected);
@@ -83,13 +94,16 @@ TEST_CASE("float and double agree to single precision") {
   const auto in_float = maps_of(build<float, std::uint32_t>(data));
   REQUIRE(in_float.size() == in_double.size());
   double worst = 0;
-  const std::size_t paper_values = 12 * 20;  // 12 paper maps of 20 bins, then 12 oriented ones of 80
+  const std::size_t paper_values =
+      12 * 20;  // 12 paper maps of 20 bins, then 12 oriented ones of 80
   for (std::size_t k = 0; k < in_float.size();) {
     const std::size_t size = k < paper_values ? 20 : 80;
     double d = 0;
-    for (std::size_t b = 0; b < size; ++b) d += std::abs(static_cast<double>(in_float[k + b]) - in_double[k + b]);
+    for (std::size_t b = 0; b < size; ++b)
+      d += std::abs(static_cast<double>(in_float[k + b]) - in_double[k + b]);
     worst = std::max(worst, d);
     k += size;
   }
-  CHECK(worst < 1e-3);  // a face on a region, bin or side boundary may move; most maps agree to 1e-6
+  CHECK(worst <
+        1e-3);  // a face on a region, bin or side boundary may move; most maps agree to 1e-6
 }

@@ -25,7 +25,8 @@ const char* const usage =
     "\n"
     "Makes an articulated figure, a re-posed copy and a partial copy, matches both copies to\n"
     "the original with bilateral maps, prints a report, and writes into DIR (default demo_out):\n"
-    "  map.svg       one bilateral map (p, q) and its reverse (q, p): ROI by bin, path, histograms\n"
+    "  map.svg       one bilateral map (p, q) and its reverse (q, p): ROI by bin, path, "
+    "histograms\n"
     "  map.ply       the same region as a coloured mesh for MeshLab or Blender\n"
     "  oriented.svg  the oriented map of the same pair: ROI by side and distance to the path\n"
     "  matches.svg   correspondences original -> posed and original -> partial\n"
@@ -34,7 +35,10 @@ const char* const usage =
 
 struct Timer {
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
-  double ms() const { return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count(); }
+  double ms() const {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+        .count();
+  }
 };
 
 struct Shape {
@@ -62,25 +66,34 @@ std::uint32_t nearest_vertex(const mesh_io::MeshData& m, figure::Vec p) {
 }
 
 // The face colours of a ROI: bin colours in the region, grey elsewhere.
-std::vector<svg::Color> roi_colors(const cli::MeshD& mesh, const bm::RegionOfInterest<double, std::uint32_t>& roi, std::size_t bins) {
+std::vector<svg::Color> roi_colors(const cli::MeshD& mesh,
+                                   const bm::RegionOfInterest<double, std::uint32_t>& roi,
+                                   std::size_t bins) {
   std::vector<svg::Color> colors(mesh.report().input_faces, svg::grey());
-  for (std::size_t k = 0; k < roi.faces.size(); ++k) colors[mesh.input_face(roi.faces[k])] = svg::bin_color(roi.face_bins[k], bins);
+  for (std::size_t k = 0; k < roi.faces.size(); ++k)
+    colors[mesh.input_face(roi.faces[k])] = svg::bin_color(roi.face_bins[k], bins);
   return colors;
 }
 
-std::vector<double> histogram_of(const cli::MeshD& mesh, const bm::RegionOfInterest<double, std::uint32_t>& roi, std::size_t bins) {
+std::vector<double> histogram_of(const cli::MeshD& mesh,
+                                 const bm::RegionOfInterest<double, std::uint32_t>& roi,
+                                 std::size_t bins) {
   std::vector<double> h(bins, 0.0);
-  for (std::size_t k = 0; k < roi.faces.size(); ++k) h[roi.face_bins[k]] += mesh.face_area(roi.faces[k]);
+  for (std::size_t k = 0; k < roi.faces.size(); ++k)
+    h[roi.face_bins[k]] += mesh.face_area(roi.faces[k]);
   double total = 0;
   for (double x : h) total += x;
   for (double& x : h) x /= total > 0 ? total : 1;
   return h;
 }
 
-const double* point_of(const mesh_io::MeshData& m, std::uint32_t v) { return &m.positions[3 * std::size_t{v}]; }
+const double* point_of(const mesh_io::MeshData& m, std::uint32_t v) {
+  return &m.positions[3 * std::size_t{v}];
+}
 
 // A region's shortest path in red, and its two ends marked and named.
-void draw_path(svg::Canvas& canvas, const svg::View& view, const mesh_io::MeshData& data, const std::vector<std::uint32_t>& path,
+void draw_path(svg::Canvas& canvas, const svg::View& view, const mesh_io::MeshData& data,
+               const std::vector<std::uint32_t>& path,
                const std::array<std::pair<std::uint32_t, const char*>, 2>& ends) {
   std::vector<std::array<double, 2>> line;
   for (auto v : path) {
@@ -98,7 +111,10 @@ void draw_path(svg::Canvas& canvas, const svg::View& view, const mesh_io::MeshDa
 bool draw_map(const Shape& rest, std::uint32_t p, std::uint32_t q, const std::string& dir) {
   bm::MapOptions options;
   svg::Canvas canvas(1000, 560);
-  canvas.text(500, 26, "A bilateral map is directional: the region between p and q, binned by distance from the first point", 15, "middle", true);
+  canvas.text(500, 26,
+              "A bilateral map is directional: the region between p and q, binned by distance from "
+              "the first point",
+              15, "middle", true);
   std::vector<svg::Color> first_colors;
   for (int side = 0; side < 2; ++side) {
     const std::uint32_t a = side == 0 ? p : q, b = side == 0 ? q : p;
@@ -109,27 +125,38 @@ bool draw_map(const Shape& rest, std::uint32_t p, std::uint32_t q, const std::st
     const auto colors = roi_colors(rest.mesh, *roi, options.bins);
     if (side == 0) first_colors = colors;
     canvas.mesh(rest.data, colors, view, true);
-    draw_path(canvas, view, rest.data, roi->path, {{{a, side == 0 ? "p" : "q"}, {b, side == 0 ? "q" : "p"}}});
-    canvas.histogram(x0 + 320, 200, 165, 150, histogram_of(rest.mesh, *roi, options.bins), side == 0 ? "map (p, q)" : "map (q, p)");
-    canvas.text(x0 + 402, 390, side == 0 ? "bins by distance from p" : "bins by distance from q", 11, "middle");
-    canvas.text(x0 + 402, 420, std::to_string(roi->faces.size()) + " faces in the region", 11, "middle");
+    draw_path(canvas, view, rest.data, roi->path,
+              {{{a, side == 0 ? "p" : "q"}, {b, side == 0 ? "q" : "p"}}});
+    canvas.histogram(x0 + 320, 200, 165, 150, histogram_of(rest.mesh, *roi, options.bins),
+                     side == 0 ? "map (p, q)" : "map (q, p)");
+    canvas.text(x0 + 402, 390, side == 0 ? "bins by distance from p" : "bins by distance from q",
+                11, "middle");
+    canvas.text(x0 + 402, 420, std::to_string(roi->faces.size()) + " faces in the region", 11,
+                "middle");
   }
-  canvas.text(500, 548, "grey: outside the region of interest; red: the shortest path; theta = 0.3, 20 bins", 12, "middle");
-  return canvas.save(dir + "/map.svg") && svg::write_colored_ply(dir + "/map.ply", rest.data, first_colors);
+  canvas.text(500, 548,
+              "grey: outside the region of interest; red: the shortest path; theta = 0.3, 20 bins",
+              12, "middle");
+  return canvas.save(dir + "/map.svg") &&
+         svg::write_colored_ply(dir + "/map.ply", rest.data, first_colors);
 }
 
 // The oriented map of (p, q) from the front and from the back: the ROI tinted by side of the
 // directed path and by distance to it, and the 80 values as a grid.
-bool draw_oriented_map(const Shape& rest, std::uint32_t p, std::uint32_t q, const std::string& dir) {
+bool draw_oriented_map(const Shape& rest, std::uint32_t p, std::uint32_t q,
+                       const std::string& dir) {
   const auto options = bm::MapOptions::oriented();
   auto roi = bm::pair_region(rest.mesh, p, q, options);
   if (!roi) return false;
   svg::Canvas canvas(1000, 560);
-  canvas.text(500, 26, "An oriented map tells left from right: the region of (p, q) by side of the path p -> q and by distance to it", 15,
-              "middle", true);
+  canvas.text(500, 26,
+              "An oriented map tells left from right: the region of (p, q) by side of the path p "
+              "-> q and by distance to it",
+              15, "middle", true);
   std::vector<svg::Color> colors(rest.mesh.report().input_faces, svg::grey());
   for (std::size_t k = 0; k < roi->faces.size(); ++k) {
-    colors[rest.mesh.input_face(roi->faces[k])] = svg::layout_color(roi->face_bins[k], options.bins, options.sides, options.across);
+    colors[rest.mesh.input_face(roi->faces[k])] =
+        svg::layout_color(roi->face_bins[k], options.bins, options.sides, options.across);
   }
   std::vector<double> h(options.size(), 0.0);
   double total = 0;
@@ -139,25 +166,35 @@ bool draw_oriented_map(const Shape& rest, std::uint32_t p, std::uint32_t q, cons
   }
   for (double& x : h) x /= total > 0 ? total : 1;
   for (int back = 0; back < 2; ++back) {
-    const svg::View view(rest.data, 10 + 250.0 * back, 40, 240, 460, back ? 3.14159 + 0.35 : 0.35, 0.1);
+    const svg::View view(rest.data, 10 + 250.0 * back, 40, 240, 460, back ? 3.14159 + 0.35 : 0.35,
+                         0.1);
     canvas.mesh(rest.data, colors, view, true);
     draw_path(canvas, view, rest.data, roi->path, {{{p, "p"}, {q, "q"}}});
     canvas.text(130 + 250.0 * back, 520, back ? "from the back" : "from the front", 12, "middle");
   }
-  canvas.grid_histogram(600, 200, 380, 120, h, options.bins, options.sides, options.across, "bins along the path, from p to q");
-  canvas.text(790, 360, "80 values: 20 along x 2 sides x 2 across (MapOptions::oriented())", 12, "middle");
+  canvas.grid_histogram(600, 200, 380, 120, h, options.bins, options.sides, options.across,
+                        "bins along the path, from p to q");
+  canvas.text(790, 360, "80 values: 20 along x 2 sides x 2 across (MapOptions::oriented())", 12,
+              "middle");
   canvas.text(790, 380, "darker: right of p -> q; paler: farther from the path", 12, "middle");
-  canvas.text(500, 548, "grey: outside the region of interest; red: the shortest path; theta = 0.5", 12, "middle");
+  canvas.text(500, 548, "grey: outside the region of interest; red: the shortest path; theta = 0.5",
+              12, "middle");
   return canvas.save(dir + "/oriented.svg");
 }
 
-bool draw_matches(const Shape& rest, const Shape& posed, const std::vector<bm::Match<double, std::uint32_t>>& posed_matches,
-                  const Shape& part, const std::vector<bm::Match<double, std::uint32_t>>& part_matches, const std::string& dir) {
+bool draw_matches(const Shape& rest, const Shape& posed,
+                  const std::vector<bm::Match<double, std::uint32_t>>& posed_matches,
+                  const Shape& part,
+                  const std::vector<bm::Match<double, std::uint32_t>>& part_matches,
+                  const std::string& dir) {
   svg::Canvas canvas(1200, 620);
-  canvas.text(600, 26, "Matches by voting over oriented bilateral maps (top half): the same colour is the same rest-pose feature", 15,
-              "middle", true);
+  canvas.text(600, 26,
+              "Matches by voting over oriented bilateral maps (top half): the same colour is the "
+              "same rest-pose feature",
+              15, "middle", true);
   // All three at the original's scale, turned a little to show relief.
-  const svg::View v_posed(rest.data, 10, 50, 380, 520, 0.3), v_rest(rest.data, 410, 50, 380, 520, 0.3), v_part(rest.data, 810, 50, 380, 520, 0.3);
+  const svg::View v_posed(rest.data, 10, 50, 380, 520, 0.3),
+      v_rest(rest.data, 410, 50, 380, 520, 0.3), v_part(rest.data, 810, 50, 380, 520, 0.3);
   canvas.mesh(posed.data, {}, v_posed, true);
   canvas.mesh(rest.data, {}, v_rest, true);
   canvas.mesh(part.data, {}, v_part, true);
@@ -223,14 +260,18 @@ int main(int argc, char** argv) {
   partial::Partial cut = partial::keep_faces(rest.data, keep);
   Shape part{"partial", cut.mesh, cut.original_vertex, {}, {}, {}};
   const double make_ms = t.ms();
-  std::printf("bilateral_demo: figure of %zu faces, re-posed copy, partial copy with %.0f%% of the area removed (%.0f ms)\n",
-              rest.data.triangles.size() / 3, 100 * cut.removed_area_fraction, make_ms);
+  std::printf(
+      "bilateral_demo: figure of %zu faces, re-posed copy, partial copy with %.0f%% of the area "
+      "removed (%.0f ms)\n",
+      rest.data.triangles.size() / 3, 100 * cut.removed_area_fraction, make_ms);
 
   for (Shape* s : {&rest, &posed, &part}) {
     Timer step;
-    auto mesh = cli::MeshD::build_strided(s->data.positions.data(), s->data.vertex_count(), 24, s->data.triangles.data(), s->data.triangles.size());
+    auto mesh = cli::MeshD::build_strided(s->data.positions.data(), s->data.vertex_count(), 24,
+                                          s->data.triangles.data(), s->data.triangles.size());
     if (!mesh) {
-      std::fprintf(stderr, "bilateral_demo: %s: %s\n", s->name.c_str(), mesh.status().message().c_str());
+      std::fprintf(stderr, "bilateral_demo: %s: %s\n", s->name.c_str(),
+                   mesh.status().message().c_str());
       return 1;
     }
     s->mesh = std::move(*mesh);
@@ -241,8 +282,9 @@ int main(int argc, char** argv) {
     auto maps = bm::bilateral_maps(s->mesh, s->fields, bm::MapOptions::oriented(), batch);
     if (!maps) return 1;
     s->maps = std::move(*maps);
-    std::printf("  %-9s %5zu faces: %zu samples %6.0f ms, %zu oriented maps %6.0f ms\n", s->name.c_str(), s->mesh.face_count(), features,
-                sample_ms, s->maps.map_count(), step.ms() - sample_ms);
+    std::printf("  %-9s %5zu faces: %zu samples %6.0f ms, %zu oriented maps %6.0f ms\n",
+                s->name.c_str(), s->mesh.face_count(), features, sample_ms, s->maps.map_count(),
+                step.ms() - sample_ms);
   }
 
   // Error of a match: geodesic distance on the original from the matched vertex to the true
@@ -270,9 +312,12 @@ int main(int argc, char** argv) {
       within10 += error <= 0.10;
       flipped += error > 0.10 && mirror_error <= 0.10;
     }
-    std::printf("  %-9s -> original: %zu matches, top %zu evaluated: %zu within error 0.05, %zu within 0.10, %zu more are left-right flips;"
-                " mean error %.3f (%.0f ms)\n",
-                s.name.c_str(), matches->size(), count, within5, within10, flipped, count ? sum / static_cast<double>(count) : 0.0, step.ms());
+    std::printf(
+        "  %-9s -> original: %zu matches, top %zu evaluated: %zu within error 0.05, %zu within "
+        "0.10, %zu more are left-right flips;"
+        " mean error %.3f (%.0f ms)\n",
+        s.name.c_str(), matches->size(), count, within5, within10, flipped,
+        count ? sum / static_cast<double>(count) : 0.0, step.ms());
   }
 
   Timer drawing;
@@ -291,8 +336,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bilateral_demo: cannot write the pictures into %s\n", dir.c_str());
     return 1;
   }
-  std::printf("  pictures: %s/map.svg, %s/map.ply, %s/oriented.svg, %s/matches.svg (%.0f ms)\n", dir.c_str(), dir.c_str(), dir.c_str(),
-              dir.c_str(), drawing.ms());
+  std::printf("  pictures: %s/map.svg, %s/map.ply, %s/oriented.svg, %s/matches.svg (%.0f ms)\n",
+              dir.c_str(), dir.c_str(), dir.c_str(), dir.c_str(), drawing.ms());
   std::printf("bilateral_demo: done in %.1f s\n", total.ms() / 1000);
   return 0;
 }

@@ -34,7 +34,8 @@ namespace bm = bilateral_map;
 namespace {
 
 const char* const usage =
-    "usage: bilateral_dense_eval [--data DIR] [--output DIR] [--every K] [--features N] [--threads N]\n"
+    "usage: bilateral_dense_eval [--data DIR] [--output DIR] [--every K] [--features N] [--threads "
+    "N]\n"
     "\n"
     "Dense correspondence on the test pairs of DIR (laid out as ../shared/data/tosca5k or as\n"
     "../shared/data/scape): A complete, cut by 40% or with holes, against B complete; writes\n"
@@ -46,18 +47,21 @@ struct Described {
   cli::MeshD mesh;
   cli::Fields fields;
   cli::Maps maps;
-  std::vector<std::uint32_t> vertex_of_original;  // partial shapes: original vertex -> vertex, or -1
+  std::vector<std::uint32_t>
+      vertex_of_original;  // partial shapes: original vertex -> vertex, or -1
 };
 
 // A dataset shape with its description and the distances to its scored ground-truth points.
 struct Scored {
   Described complete;
-  std::vector<std::vector<float>> to_truth, to_symmetric;  // per scored point: distances on the shape
+  std::vector<std::vector<float>> to_truth,
+      to_symmetric;  // per scored point: distances on the shape
 };
 
 bool describe(const mesh_io::MeshData& data, std::size_t features, Described& out) {
-  auto mesh = cli::MeshD::build_strided(data.positions.data(), data.vertex_count(), 24, data.triangles.data(),
-                                        data.triangles.size(), partial::build_options());
+  auto mesh = cli::MeshD::build_strided(data.positions.data(), data.vertex_count(), 24,
+                                        data.triangles.data(), data.triangles.size(),
+                                        partial::build_options());
   if (!mesh) return false;
   out.mesh = std::move(*mesh);
   auto fields = bm::farthest_point_fields(out.mesh, features);
@@ -73,7 +77,8 @@ std::vector<float> distances_from(const cli::MeshD& mesh, std::uint32_t source) 
   bm::GeodesicSolver<double, std::uint32_t> solver(mesh);
   std::vector<float> out(mesh.vertex_count(), std::numeric_limits<float>::infinity());
   if (!solver.run(source).ok()) return out;
-  for (std::size_t v = 0; v < out.size(); ++v) out[v] = static_cast<float>(solver.distance(static_cast<std::uint32_t>(v)));
+  for (std::size_t v = 0; v < out.size(); ++v)
+    out[v] = static_cast<float>(solver.distance(static_cast<std::uint32_t>(v)));
   return out;
 }
 
@@ -100,11 +105,14 @@ int main(int argc, char** argv) {
     } else if (args.is("--output") || args.is("-o")) {
       if (!args.value(output)) return args.usage_error("--output needs a directory");
     } else if (args.is("--every")) {
-      if (!args.size_value(every) || every < 1) return args.usage_error("--every needs an integer >= 1");
+      if (!args.size_value(every) || every < 1)
+        return args.usage_error("--every needs an integer >= 1");
     } else if (args.is("--features")) {
-      if (!args.size_value(features) || features < 3) return args.usage_error("--features needs an integer >= 3");
+      if (!args.size_value(features) || features < 3)
+        return args.usage_error("--features needs an integer >= 3");
     } else if (args.is("--threads")) {
-      if (!args.size_value(t) || t < 1 || t > 1024) return args.usage_error("--threads needs an integer from 1 to 1024");
+      if (!args.size_value(t) || t < 1 || t > 1024)
+        return args.usage_error("--threads needs an integer from 1 to 1024");
       threads = static_cast<unsigned>(t);
     } else {
       return args.usage_error("unknown argument " + args.current());
@@ -116,7 +124,8 @@ int main(int argc, char** argv) {
   const auto& pairs = data.pairs;
   std::vector<std::string> names;
   for (const auto& [name, shape] : data.shapes) names.push_back(name);
-  const std::size_t truth_step = std::max<std::size_t>(1, data.shapes.begin()->second.truth.size() / scored_points);
+  const std::size_t truth_step =
+      std::max<std::size_t>(1, data.shapes.begin()->second.truth.size() / scored_points);
   std::map<std::string, Scored> scored;
   for (const auto& name : names) scored[name];
   std::atomic<bool> failed{false};
@@ -134,7 +143,8 @@ int main(int argc, char** argv) {
     }
   });
   if (failed) return 1;
-  std::fprintf(stderr, "%s: %zu shapes, %zu pairs (%.0f s)\n", tool, names.size(), pairs.size(), cli::seconds_since(start));
+  std::fprintf(stderr, "%s: %zu shapes, %zu pairs (%.0f s)\n", tool, names.size(), pairs.size(),
+               cli::seconds_since(start));
 
   const char* variant_names[] = {"complete", "cut40", "holes"};
   std::vector<Result> results(3);
@@ -148,14 +158,16 @@ int main(int argc, char** argv) {
       for (const auto& a : list) partials[a];
       cli::parallel_each(list.size(), threads, [&](std::size_t i) {
         const dataset::Shape& s = data.shapes.at(list[i]);
-        const partial::Partial p = variant == 1 ? partial::cut_by_plane(s.data, 0.4) : partial::punch_holes(s.data, 5, 0.2);
+        const partial::Partial p = variant == 1 ? partial::cut_by_plane(s.data, 0.4)
+                                                : partial::punch_holes(s.data, 5, 0.2);
         Described& d = partials.at(list[i]);
         if (!describe(p.mesh, features, d)) {
           failed = true;
           return;
         }
         d.vertex_of_original.assign(s.mesh.vertex_count(), 0xffffffffu);
-        for (std::size_t v = 0; v < p.original_vertex.size(); ++v) d.vertex_of_original[p.original_vertex[v]] = static_cast<std::uint32_t>(v);
+        for (std::size_t v = 0; v < p.original_vertex.size(); ++v)
+          d.vertex_of_original[p.original_vertex[v]] = static_cast<std::uint32_t>(v);
       });
       if (failed) return 1;
     }
@@ -164,36 +176,47 @@ int main(int argc, char** argv) {
       const dataset::Shape& a = data.shapes.at(pairs[k].first);
       const dataset::Shape& b_shape = data.shapes.at(pairs[k].second);
       const Scored& b = scored.at(pairs[k].second);
-      const Described& da = variant == 0 ? scored.at(pairs[k].first).complete : partials.at(pairs[k].first);
+      const Described& da =
+          variant == 0 ? scored.at(pairs[k].first).complete : partials.at(pairs[k].first);
       auto matches = bm::vote_correspondence(da.maps, b.complete.maps);
       if (!matches) return;
       const auto t0 = std::chrono::steady_clock::now();
-      auto map = bm::dense_correspondence(da.mesh, da.fields, b.complete.mesh, b.complete.fields, *matches);
+      auto map = bm::dense_correspondence(da.mesh, da.fields, b.complete.mesh, b.complete.fields,
+                                          *matches);
       per_pair[k].seconds.push_back(cli::seconds_since(t0));
       for (std::size_t g = 0, used = 0; g < a.truth.size(); g += truth_step, ++used) {
         const std::uint32_t va = variant == 0 ? a.truth[g] : da.vertex_of_original[a.truth[g]];
         if (va == 0xffffffffu) continue;  // cut away
-        const std::uint32_t image = map ? map->image[va] : bm::DenseCorrespondence<double, std::uint32_t>::unmatched;
+        const std::uint32_t image =
+            map ? map->image[va] : bm::DenseCorrespondence<double, std::uint32_t>::unmatched;
         double plain = std::numeric_limits<double>::infinity(), flipped = plain;
         if (image != bm::DenseCorrespondence<double, std::uint32_t>::unmatched) {
           plain = b.to_truth[used][image] / b_shape.sqrt_area;
-          flipped = std::min(plain, static_cast<double>(b.to_symmetric[used][image]) / b_shape.sqrt_area);
+          flipped =
+              std::min(plain, static_cast<double>(b.to_symmetric[used][image]) / b_shape.sqrt_area);
         }
         per_pair[k].plain.push_back(plain);
         per_pair[k].flipped.push_back(flipped);
       }
     });
     for (const Result& r : per_pair) {
-      results[static_cast<std::size_t>(variant)].plain.insert(results[static_cast<std::size_t>(variant)].plain.end(), r.plain.begin(), r.plain.end());
-      results[static_cast<std::size_t>(variant)].flipped.insert(results[static_cast<std::size_t>(variant)].flipped.end(), r.flipped.begin(), r.flipped.end());
-      results[static_cast<std::size_t>(variant)].seconds.insert(results[static_cast<std::size_t>(variant)].seconds.end(), r.seconds.begin(), r.seconds.end());
+      results[static_cast<std::size_t>(variant)].plain.insert(
+          results[static_cast<std::size_t>(variant)].plain.end(), r.plain.begin(), r.plain.end());
+      results[static_cast<std::size_t>(variant)].flipped.insert(
+          results[static_cast<std::size_t>(variant)].flipped.end(), r.flipped.begin(),
+          r.flipped.end());
+      results[static_cast<std::size_t>(variant)].seconds.insert(
+          results[static_cast<std::size_t>(variant)].seconds.end(), r.seconds.begin(),
+          r.seconds.end());
     }
-    std::fprintf(stderr, "%s: %s done (%.0f s)\n", tool, variant_names[variant], cli::seconds_since(start));
+    std::fprintf(stderr, "%s: %s done (%.0f s)\n", tool, variant_names[variant],
+                 cli::seconds_since(start));
   }
 
   const std::string& name = data.name;
   std::filesystem::create_directories(output);
-  std::ofstream md(output + "/dense_" + name + ".md"), csv(output + "/dense_curves_" + name + ".csv");
+  std::ofstream md(output + "/dense_" + name + ".md"),
+      csv(output + "/dense_curves_" + name + ".csv");
   auto mean = [](const std::vector<double>& e) {
     double sum = 0;
     std::size_t n = 0;
@@ -212,25 +235,33 @@ int main(int argc, char** argv) {
     return v.empty() ? 0.0 : v[v.size() / 2];
   };
   md << "# Dense correspondence on " << name << "\n\n"
-     << pairs.size() << " test pairs; oriented maps of " << features << " samples, voting, `dense_correspondence` "
-     << "(defaults); error of every " << truth_step << "th ground-truth point, geodesic on B / sqrt(area B). "
+     << pairs.size() << " test pairs; oriented maps of " << features
+     << " samples, voting, `dense_correspondence` "
+     << "(defaults); error of every " << truth_step
+     << "th ground-truth point, geodesic on B / sqrt(area B). "
      << "Mean over matched points; shares count unmatched points as errors.\n\n"
-     << "Regenerate: `bilateral_dense_eval --data " << data_dir << " --every " << every << " --threads " << threads << "`\n\n"
-     << "| A | points | mean | mean, flips | <= 0.05 | <= 0.10 | <= 0.25 | <= 0.10, flips | unmatched | dense step per pair (median s) |\n"
+     << "Regenerate: `bilateral_dense_eval --data " << data_dir << " --every " << every
+     << " --threads " << threads << "`\n\n"
+     << "| A | points | mean | mean, flips | <= 0.05 | <= 0.10 | <= 0.25 | <= 0.10, flips | "
+        "unmatched | dense step per pair (median s) |\n"
      << "|---|---|---|---|---|---|---|---|---|---|\n";
   csv << "variant,threshold,plain,flips\n";
   for (std::size_t v = 0; v < 3; ++v) {
     const Result& r = results[v];
     char line[512];
-    std::snprintf(line, sizeof line, "| %s | %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n", variant_names[v], r.plain.size(),
-                  mean(r.plain), mean(r.flipped), share(r.plain, 0.05), share(r.plain, 0.10), share(r.plain, 0.25),
-                  share(r.flipped, 0.10), 1 - share(r.plain, std::numeric_limits<double>::max()), median(r.seconds));
+    std::snprintf(
+        line, sizeof line, "| %s | %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n",
+        variant_names[v], r.plain.size(), mean(r.plain), mean(r.flipped), share(r.plain, 0.05),
+        share(r.plain, 0.10), share(r.plain, 0.25), share(r.flipped, 0.10),
+        1 - share(r.plain, std::numeric_limits<double>::max()), median(r.seconds));
     md << line;
     for (int t = 0; t <= 25; ++t) {
-      csv << variant_names[v] << ',' << t / 100.0 << ',' << share(r.plain, t / 100.0) << ',' << share(r.flipped, t / 100.0) << '\n';
+      csv << variant_names[v] << ',' << t / 100.0 << ',' << share(r.plain, t / 100.0) << ','
+          << share(r.flipped, t / 100.0) << '\n';
     }
   }
-  md << "\nTotal time " << static_cast<long>(cli::seconds_since(start)) << " s on " << threads << " threads.\n";
+  md << "\nTotal time " << static_cast<long>(cli::seconds_since(start)) << " s on " << threads
+     << " threads.\n";
   md.close();
   csv.close();
   if (!md || !csv) {

@@ -68,11 +68,13 @@ int main(int argc, char** argv) {
       std::fputs(usage, stdout);
       return 0;
     } else if (args.is("--points")) {
-      if (!args.value(v) || !cli::parse_list(v, points)) return args.usage_error("--points needs a list like 3,17,42");
+      if (!args.value(v) || !cli::parse_list(v, points))
+        return args.usage_error("--points needs a list like 3,17,42");
     } else if (args.is("--exact")) {
       exact = true;
     } else if (args.is("--features")) {
-      if (!args.size_value(features) || features < 2) return args.usage_error("--features needs an integer >= 2");
+      if (!args.size_value(features) || features < 2)
+        return args.usage_error("--features needs an integer >= 2");
     } else if (args.is_option()) {
       return args.usage_error("unknown option " + args.current());
     } else if (path.empty()) {

@@ -41,7 +41,8 @@ int main(int argc, char** argv) {
       std::fputs(usage, stdout);
       return 0;
     } else if (args.is("--source")) {
-      if (!args.size_value(source) || source > 0xfffffffeu) return args.usage_error("--source needs a vertex number");
+      if (!args.size_value(source) || source > 0xfffffffeu)
+        return args.usage_error("--source needs a vertex number");
       has_source = true;
     } else if (args.is_option()) {
       return args.usage_error("unknown option " + args.current());
@@ -55,7 +56,8 @@ int main(int argc, char** argv) {
   if (!has_source) return args.usage_error("give --source V");
   cli::MeshD mesh;
   if (!cli::load_mesh(path, loading, "bilateral_distances", mesh)) return 1;
-  auto distances = bm::geodesic_distances(mesh, std::vector<std::uint32_t>{static_cast<std::uint32_t>(source)});
+  auto distances =
+      bm::geodesic_distances(mesh, std::vector<std::uint32_t>{static_cast<std::uint32_t>(source)});
   if (!distances) {
     std::fprintf(stderr, "bilateral_distances: %s\n", distances.status().message().c_str());
     return 1;

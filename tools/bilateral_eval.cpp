@@ -73,7 +73,8 @@ std::vector<std::uint32_t> nearest_samples(const Shape& shape, bool every_vertex
   const std::vector<std::uint32_t>& vts = shape.truth;
   if (every_vertex) return vts;
   std::vector<std::uint32_t> first(mesh.vertex_count(), 0xffffffffu);
-  for (std::size_t i = vts.size(); i-- > 0;) first[mesh.canonical_vertex(vts[i])] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = vts.size(); i-- > 0;)
+    first[mesh.canonical_vertex(vts[i])] = static_cast<std::uint32_t>(i);
   std::vector<std::uint32_t> sources;
   for (std::size_t v = 0; v < first.size(); ++v)
     if (first[v] != 0xffffffffu) sources.push_back(static_cast<std::uint32_t>(v));
@@ -84,7 +85,8 @@ std::vector<std::uint32_t> nearest_samples(const Shape& shape, bool every_vertex
     const auto pred = solver.predecessor_id(v);
     label[v] = pred == bm::no_id ? first[v] : label[pred];
   }
-  for (std::size_t v = 0; v < label.size(); ++v) label[v] = label[mesh.canonical_vertex(static_cast<std::uint32_t>(v))];
+  for (std::size_t v = 0; v < label.size(); ++v)
+    label[v] = label[mesh.canonical_vertex(static_cast<std::uint32_t>(v))];
   return label;
 }
 
@@ -136,8 +138,9 @@ struct Described {
   std::vector<cli::Maps> maps;          // one per method
 };
 
-bool describe(const mesh_io::MeshData& data, std::vector<std::uint32_t> original, std::size_t features,
-              const std::vector<NamedMethod>& methods, const bm::BatchOptions& batch, Described& out, const std::string& name) {
+bool describe(const mesh_io::MeshData& data, std::vector<std::uint32_t> original,
+              std::size_t features, const std::vector<NamedMethod>& methods,
+              const bm::BatchOptions& batch, Described& out, const std::string& name) {
   auto fail = [&](const bm::Status& status) {
     std::fprintf(stderr, "bilateral_eval: %s: %s\n", name.c_str(), status.message().c_str());
     return false;
@@ -152,8 +155,8 @@ bool describe(const mesh_io::MeshData& data, std::vector<std::uint32_t> original
     if (g == out.graphs.size()) {
       bm::BuildOptions options = partial::build_options();
       options.graph = m.graph;
-      auto mesh = cli::MeshD::build_strided(data.positions.data(), data.vertex_count(), 24, data.triangles.data(),
-                                            data.triangles.size(), options);
+      auto mesh = cli::MeshD::build_strided(data.positions.data(), data.vertex_count(), 24,
+                                            data.triangles.data(), data.triangles.size(), options);
       if (!mesh) return fail(mesh.status());
       out.graphs.push_back({m.graph, std::move(*mesh), {}, {}});
       Described::OnGraph& on = out.graphs.back();
@@ -164,9 +167,11 @@ bool describe(const mesh_io::MeshData& data, std::vector<std::uint32_t> original
         on.error_fields = on.fields;
       } else {
         options.graph = bm::Graph::edges;
-        auto edges = cli::MeshD::build_strided(data.positions.data(), data.vertex_count(), 24, data.triangles.data(),
-                                               data.triangles.size(), options);
-        auto error_fields = edges ? bm::geodesic_fields(*edges, on.fields.sources, batch) : bm::Result<cli::Fields>(edges.status());
+        auto edges =
+            cli::MeshD::build_strided(data.positions.data(), data.vertex_count(), 24,
+                                      data.triangles.data(), data.triangles.size(), options);
+        auto error_fields = edges ? bm::geodesic_fields(*edges, on.fields.sources, batch)
+                                  : bm::Result<cli::Fields>(edges.status());
         if (!error_fields) return fail(error_fields.status());
         on.error_fields = std::move(*error_fields);
       }
@@ -196,8 +201,9 @@ struct ScoredMatch {
 
 // The top matches of A (described; nearest_a: its vertices' nearest ground-truth points) to B
 // (complete, described), scored.
-std::vector<ScoredMatch> scored_matches(const std::vector<std::uint32_t>& nearest_a, const Described& da, const Shape& b,
-                                        const Described& db, std::size_t method, const cli::Method& m, double top,
+std::vector<ScoredMatch> scored_matches(const std::vector<std::uint32_t>& nearest_a,
+                                        const Described& da, const Shape& b, const Described& db,
+                                        std::size_t method, const cli::Method& m, double top,
                                         const bm::BatchOptions& batch) {
   std::vector<ScoredMatch> out;
   auto matches = cli::correspond(da.maps[method], db.maps[method], m, batch);
@@ -216,8 +222,9 @@ std::vector<ScoredMatch> scored_matches(const std::vector<std::uint32_t>& neares
   return out;
 }
 
-void match_errors(const std::vector<std::uint32_t>& nearest_a, const Described& da, const Shape& b, const Described& db,
-                  std::size_t method, const cli::Method& m, double top, const bm::BatchOptions& batch, std::vector<double>& plain,
+void match_errors(const std::vector<std::uint32_t>& nearest_a, const Described& da, const Shape& b,
+                  const Described& db, std::size_t method, const cli::Method& m, double top,
+                  const bm::BatchOptions& batch, std::vector<double>& plain,
                   std::vector<double>& flipped) {
   for (const ScoredMatch& s : scored_matches(nearest_a, da, b, db, method, m, top, batch)) {
     plain.push_back(s.plain);
@@ -258,8 +265,9 @@ struct Figure11 {
   std::map<std::string, double> removed;    // mean removed area per partial variant
 };
 
-bool figure_11(const dataset::Dataset& data, const std::vector<Variant>& variants, const std::vector<NamedMethod>& methods,
-               std::size_t features, double top, const bm::BatchOptions& batch, std::chrono::steady_clock::time_point start,
+bool figure_11(const dataset::Dataset& data, const std::vector<Variant>& variants,
+               const std::vector<NamedMethod>& methods, std::size_t features, double top,
+               const bm::BatchOptions& batch, std::chrono::steady_clock::time_point start,
                Figure11& out) {
   out.variants = variants;
   out.errors.assign(variants.size(), std::vector<Errors>(methods.size()));
@@ -269,8 +277,8 @@ bool figure_11(const dataset::Dataset& data, const std::vector<Variant>& variant
     nearest[name] = nearest_samples(s, data.every_vertex);
     if (!describe(s.data, {}, features, methods, batch, complete[name], name)) return false;
   }
-  std::fprintf(stderr, "bilateral_eval: %s: described %zu complete shapes (%.0f s)\n", data.name.c_str(), complete.size(),
-               cli::seconds_since(start));
+  std::fprintf(stderr, "bilateral_eval: %s: described %zu complete shapes (%.0f s)\n",
+               data.name.c_str(), complete.size(), cli::seconds_since(start));
   for (std::size_t vi = 0; vi < variants.size(); ++vi) {
     const Variant& variant = variants[vi];
     std::map<std::string, Described> partials;
@@ -279,18 +287,21 @@ bool figure_11(const dataset::Dataset& data, const std::vector<Variant>& variant
       if (variant.kind == 0 || partials.count(a)) continue;
       partial::Partial p = make_variant(data.shapes.at(a), variant);
       removed_sum += p.removed_area_fraction;
-      if (!describe(p.mesh, p.original_vertex, features, methods, batch, partials[a], a + "-" + variant.name)) return false;
+      if (!describe(p.mesh, p.original_vertex, features, methods, batch, partials[a],
+                    a + "-" + variant.name))
+        return false;
     }
-    if (!partials.empty()) out.removed[variant.name] = removed_sum / static_cast<double>(partials.size());
+    if (!partials.empty())
+      out.removed[variant.name] = removed_sum / static_cast<double>(partials.size());
     for (const auto& [a, b] : data.pairs) {
       const Described& da = variant.kind == 0 ? complete.at(a) : partials.at(a);
       for (std::size_t m = 0; m < methods.size(); ++m) {
-        match_errors(nearest.at(a), da, data.shapes.at(b), complete.at(b), m, methods[m].method, top, batch, out.errors[vi][m].first,
-                     out.errors[vi][m].second);
+        match_errors(nearest.at(a), da, data.shapes.at(b), complete.at(b), m, methods[m].method,
+                     top, batch, out.errors[vi][m].first, out.errors[vi][m].second);
       }
     }
-    std::fprintf(stderr, "bilateral_eval: %s: correspondence on %s pairs done (%.0f s)\n", data.name.c_str(), variant.name.c_str(),
-                 cli::seconds_since(start));
+    std::fprintf(stderr, "bilateral_eval: %s: correspondence on %s pairs done (%.0f s)\n",
+                 data.name.c_str(), variant.name.c_str(), cli::seconds_since(start));
   }
   return true;
 }
@@ -298,8 +309,9 @@ bool figure_11(const dataset::Dataset& data, const std::vector<Variant>& variant
 // Figure 10 as a picture: for the first test pair, A complete and A with 40% cut away (rows),
 // the matches of each method in `columns` (method indices) from A (left) to B (right); a
 // match is drawn in green when its error is <= 0.10, in red otherwise (flips count as wrong).
-bool draw_figure_10(const dataset::Dataset& data, const std::vector<NamedMethod>& methods, const std::vector<std::size_t>& columns,
-                    std::size_t features, double top, const bm::BatchOptions& batch, const std::string& path) {
+bool draw_figure_10(const dataset::Dataset& data, const std::vector<NamedMethod>& methods,
+                    const std::vector<std::size_t>& columns, std::size_t features, double top,
+                    const bm::BatchOptions& batch, const std::string& path) {
   const auto& [name_a, name_b] = data.pairs.front();
   const Shape& a = data.shapes.at(name_a);
   const Shape& b = data.shapes.at(name_b);
@@ -325,8 +337,11 @@ bool draw_figure_10(const dataset::Dataset& data, const std::vector<NamedMethod>
   };
   const mesh_io::MeshData shown_b = side_view(b.data);
   const double cell_w = 300, cell_h = 250, top_margin = 60, left_margin = 90;
-  svg::Canvas canvas(left_margin + cell_w * static_cast<double>(used.size()) + 10, top_margin + 2 * cell_h + 40);
-  canvas.text(10, 24, "Figure 10: matches " + name_a + " -> " + name_b + ", top " + percent(top) + "; green: error <= 0.10, red: wrong (flips included)",
+  svg::Canvas canvas(left_margin + cell_w * static_cast<double>(used.size()) + 10,
+                     top_margin + 2 * cell_h + 40);
+  canvas.text(10, 24,
+              "Figure 10: matches " + name_a + " -> " + name_b + ", top " + percent(top) +
+                  "; green: error <= 0.10, red: wrong (flips included)",
               15, "start", true);
   for (int row = 0; row < 2; ++row) {
     const Described& da = row == 0 ? da_complete : da_cut;
@@ -347,38 +362,44 @@ bool draw_figure_10(const dataset::Dataset& data, const std::vector<NamedMethod>
         const auto pb = view_b.project(&shown_b.positions[3 * m.match.b]);
         const bool ok = m.plain <= 0.10;
         correct += ok;
-        canvas.line(pa[0], pa[1], pb[0], pb[1], ok ? svg::Color{0.1, 0.6, 0.2} : svg::Color{0.85, 0.15, 0.1}, 1.1, 0.75);
+        canvas.line(pa[0], pa[1], pb[0], pb[1],
+                    ok ? svg::Color{0.1, 0.6, 0.2} : svg::Color{0.85, 0.15, 0.1}, 1.1, 0.75);
       }
-      canvas.text(x + cell_w / 2, y + cell_h - 14, std::to_string(correct) + " of " + std::to_string(matches.size()) + " correct", 12,
-                  "middle");
+      canvas.text(x + cell_w / 2, y + cell_h - 14,
+                  std::to_string(correct) + " of " + std::to_string(matches.size()) + " correct",
+                  12, "middle");
     }
   }
   return canvas.save(path);
 }
 
 // The cumulative curves: the share of matches with error <= e, e = 0, 0.01, ..., 0.25.
-void write_curves(const std::string& path, const Figure11& figure, const std::vector<NamedMethod>& methods) {
+void write_curves(const std::string& path, const Figure11& figure,
+                  const std::vector<NamedMethod>& methods) {
   std::ofstream curves(path);
   curves << "variant,method,error,fraction,fraction_flips_accepted\n";
   for (std::size_t vi = 0; vi < figure.variants.size(); ++vi)
     for (std::size_t m = 0; m < methods.size(); ++m)
       for (int step = 0; step <= 25; ++step) {
         const double e = step / 100.0;
-        curves << figure.variants[vi].name << ',' << methods[m].name << ',' << e << ',' << fraction_below(figure.errors[vi][m].first, e)
-               << ',' << fraction_below(figure.errors[vi][m].second, e) << '\n';
+        curves << figure.variants[vi].name << ',' << methods[m].name << ',' << e << ','
+               << fraction_below(figure.errors[vi][m].first, e) << ','
+               << fraction_below(figure.errors[vi][m].second, e) << '\n';
       }
 }
 
 // Per variant, the geodesic-map scale (method index) with the most matches <= 0.10, flips
 // accepted.
-std::vector<std::size_t> best_geodesic(const Figure11& figure, const std::vector<NamedMethod>& methods) {
+std::vector<std::size_t> best_geodesic(const Figure11& figure,
+                                       const std::vector<NamedMethod>& methods) {
   std::size_t first = 0;
   while (methods[first].method.family != cli::Family::geodesic) ++first;
   std::vector<std::size_t> best(figure.variants.size(), first);
   for (std::size_t vi = 0; vi < figure.variants.size(); ++vi)
     for (std::size_t m = first; m < methods.size(); ++m)
       if (methods[m].method.family == cli::Family::geodesic &&
-          fraction_below(figure.errors[vi][m].second, 0.10) > fraction_below(figure.errors[vi][best[vi]].second, 0.10)) {
+          fraction_below(figure.errors[vi][m].second, 0.10) >
+              fraction_below(figure.errors[vi][best[vi]].second, 0.10)) {
         best[vi] = m;
       }
   return best;
@@ -386,35 +407,43 @@ std::vector<std::size_t> best_geodesic(const Figure11& figure, const std::vector
 
 // The Figure 11 table: one row per method, the best geodesic scale per column, one column
 // per variant; cells: share <= 0.10, plain / flips accepted.
-void figure_11_table(std::ostringstream& md, const Figure11& figure, const std::vector<NamedMethod>& methods) {
+void figure_11_table(std::ostringstream& md, const Figure11& figure,
+                     const std::vector<NamedMethod>& methods) {
   const auto& variants = figure.variants;
   const auto& errors = figure.errors;
   md << "| method |";
   for (const auto& v : variants) {
-    md << ' ' << v.name << (figure.removed.count(v.name) ? " (" + percent(figure.removed.at(v.name)) + " removed)" : "") << " |";
+    md << ' ' << v.name
+       << (figure.removed.count(v.name) ? " (" + percent(figure.removed.at(v.name)) + " removed)"
+                                        : "")
+       << " |";
   }
   md << "\n|---|";
   for (std::size_t vi = 0; vi < variants.size(); ++vi) md << "---|";
   md << '\n';
   const std::vector<std::size_t> best = best_geodesic(figure, methods);
   for (std::size_t m = 0; m <= methods.size(); ++m) {
-    md << "| " << (m == methods.size() ? std::string("geodesic, best scale") : methods[m].name) << " |";
+    md << "| " << (m == methods.size() ? std::string("geodesic, best scale") : methods[m].name)
+       << " |";
     for (std::size_t vi = 0; vi < variants.size(); ++vi) {
       const std::size_t mm = m == methods.size() ? best[vi] : m;
-      md << ' ' << percent(fraction_below(errors[vi][mm].first, 0.10)) << " / " << percent(fraction_below(errors[vi][mm].second, 0.10));
+      md << ' ' << percent(fraction_below(errors[vi][mm].first, 0.10)) << " / "
+         << percent(fraction_below(errors[vi][mm].second, 0.10));
       if (m == methods.size()) md << " (" << methods[mm].name.substr(9) << "%)";
       md << " |";
     }
     md << '\n';
   }
-  md << "\nMatches evaluated per cell: " << errors[0][0].first.size() << " (bilateral, complete) and "
-     << errors[0][best[0]].first.size() << " (single-point baselines, complete).\n\n";
+  md << "\nMatches evaluated per cell: " << errors[0][0].first.size()
+     << " (bilateral, complete) and " << errors[0][best[0]].first.size()
+     << " (single-point baselines, complete).\n\n";
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string data_dir = "../shared/data/tosca5k", scape_dir = "../shared/data/scape", output = "results";
+  std::string data_dir = "../shared/data/tosca5k", scape_dir = "../shared/data/scape",
+              output = "results";
   std::size_t features = 50, study_every = 8, max_pairs = 0;
   double top = 0.5;
   bm::BatchOptions batch;
@@ -423,7 +452,8 @@ int main(int argc, char** argv) {
   cli::Arguments args(argc, argv, "bilateral_eval");
   while (args.next()) {
     cli::Flag flag = args.threads(batch);
-    if (flag == cli::Flag::other && (args.is("--sides") || args.is("--across"))) flag = args.map_layout(oriented_layout);
+    if (flag == cli::Flag::other && (args.is("--sides") || args.is("--across")))
+      flag = args.map_layout(oriented_layout);
     if (flag == cli::Flag::bad) return 2;
     if (flag == cli::Flag::taken) continue;
     if (args.is("-h") || args.is("--help")) {
@@ -436,11 +466,14 @@ int main(int argc, char** argv) {
     } else if (args.is("--output") || args.is("-o")) {  // a directory here, hence not args.output()
       if (!args.value(output)) return args.usage_error("--output needs a directory");
     } else if (args.is("--features")) {
-      if (!args.size_value(features) || features < 2) return args.usage_error("--features needs an integer >= 2");
+      if (!args.size_value(features) || features < 2)
+        return args.usage_error("--features needs an integer >= 2");
     } else if (args.is("--top")) {
-      if (!args.number_value(top) || !(top > 0 && top <= 1)) return args.usage_error("--top needs a fraction in (0, 1]");
+      if (!args.number_value(top) || !(top > 0 && top <= 1))
+        return args.usage_error("--top needs a fraction in (0, 1]");
     } else if (args.is("--study-every")) {
-      if (!args.size_value(study_every)) return args.usage_error("--study-every needs an integer >= 0");
+      if (!args.size_value(study_every))
+        return args.usage_error("--study-every needs an integer >= 0");
     } else if (args.is("--pairs")) {
       if (!args.size_value(max_pairs)) return args.usage_error("--pairs needs an integer");
     } else {
@@ -450,7 +483,8 @@ int main(int argc, char** argv) {
   std::error_code made;
   std::filesystem::create_directories(output, made);
   if (made) {  // before the long run, not after it
-    std::fprintf(stderr, "bilateral_eval: cannot create %s: %s\n", output.c_str(), made.message().c_str());
+    std::fprintf(stderr, "bilateral_eval: cannot create %s: %s\n", output.c_str(),
+                 made.message().c_str());
     return 1;
   }
   const auto start = std::chrono::steady_clock::now();
@@ -458,39 +492,56 @@ int main(int argc, char** argv) {
   // ---- the datasets
   dataset::Dataset tosca, scape;
   if (!dataset::load(data_dir, 1, batch.threads, "bilateral_eval", tosca)) return 1;
-  if (scape_dir != "none" && !dataset::load(scape_dir, 1, batch.threads, "bilateral_eval", scape)) return 1;
+  if (scape_dir != "none" && !dataset::load(scape_dir, 1, batch.threads, "bilateral_eval", scape))
+    return 1;
   for (dataset::Dataset* d : {&tosca, &scape}) {
     if (max_pairs == 0 || d->pairs.size() <= max_pairs) continue;
     d->pairs.resize(max_pairs);
     std::set<std::string> used;
     for (const auto& [a, b] : d->pairs) used.insert({a, b});
-    for (auto it = d->shapes.begin(); it != d->shapes.end();) it = used.count(it->first) ? std::next(it) : d->shapes.erase(it);
+    for (auto it = d->shapes.begin(); it != d->shapes.end();)
+      it = used.count(it->first) ? std::next(it) : d->shapes.erase(it);
   }
   const auto& pairs = tosca.pairs;
   const auto& shapes = tosca.shapes;
   std::set<std::string> names;
   for (const auto& [name, shape] : shapes) names.insert(name);
-  std::fprintf(stderr, "bilateral_eval: %s: %zu shapes, %zu test pairs; %s: %zu shapes, %zu pairs (%.0f s)\n", tosca.name.c_str(),
-               shapes.size(), pairs.size(), scape.name.c_str(), scape.shapes.size(), scape.pairs.size(), cli::seconds_since(start));
+  std::fprintf(
+      stderr,
+      "bilateral_eval: %s: %zu shapes, %zu test pairs; %s: %zu shapes, %zu pairs (%.0f s)\n",
+      tosca.name.c_str(), shapes.size(), pairs.size(), scape.name.c_str(), scape.shapes.size(),
+      scape.pairs.size(), cli::seconds_since(start));
 
   // ---- 1. correspondence (Figure 11): (a), (b) on TOSCA, (c), (d) on SCAPE (complete shapes)
   const auto methods = methods_of_figure_11(oriented_layout);
   Figure11 figure_tosca, figure_scape;
-  const std::vector<Variant> variants = {{"complete", 0, 0}, {"cut20", 1, 0.2}, {"cut40", 1, 0.4}, {"cut60", 1, 0.6}, {"holes", 2, 0.2}};
+  const std::vector<Variant> variants = {{"complete", 0, 0},
+                                         {"cut20", 1, 0.2},
+                                         {"cut40", 1, 0.4},
+                                         {"cut60", 1, 0.6},
+                                         {"holes", 2, 0.2}};
   if (!figure_11(tosca, variants, methods, features, top, batch, start, figure_tosca)) return 1;
-  if (!scape.pairs.empty() && !figure_11(scape, {{"complete", 0, 0}}, methods, features, top, batch, start, figure_scape)) return 1;
+  if (!scape.pairs.empty() &&
+      !figure_11(scape, {{"complete", 0, 0}}, methods, features, top, batch, start, figure_scape))
+    return 1;
   // Figure 10: the paper's and the oriented bilateral maps, the geodesic-map scale that did
   // best on TOSCA's 40% cuts (flips accepted) and SI-HKS.
   auto method_index = [&](const std::string& name) {
-    return static_cast<std::size_t>(std::find_if(methods.begin(), methods.end(), [&](const NamedMethod& m) { return m.name == name; }) -
-                                    methods.begin());
+    return static_cast<std::size_t>(
+        std::find_if(methods.begin(), methods.end(),
+                     [&](const NamedMethod& m) { return m.name == name; }) -
+        methods.begin());
   };
-  const std::size_t cut40 = static_cast<std::size_t>(
-      std::find_if(variants.begin(), variants.end(), [](const Variant& v) { return v.name == "cut40"; }) - variants.begin());
-  std::vector<std::size_t> figure_10_columns = {method_index("bilateral-path"), method_index("bilateral-oriented"),
+  const std::size_t cut40 =
+      static_cast<std::size_t>(std::find_if(variants.begin(), variants.end(),
+                                            [](const Variant& v) { return v.name == "cut40"; }) -
+                               variants.begin());
+  std::vector<std::size_t> figure_10_columns = {method_index("bilateral-path"),
+                                                method_index("bilateral-oriented"),
                                                 best_geodesic(figure_tosca, methods)[cut40]};
   if (method_index("sihks") < methods.size()) figure_10_columns.push_back(method_index("sihks"));
-  if (!draw_figure_10(tosca, methods, figure_10_columns, features, top, batch, output + "/figure10.svg")) {
+  if (!draw_figure_10(tosca, methods, figure_10_columns, features, top, batch,
+                      output + "/figure10.svg")) {
     std::fprintf(stderr, "bilateral_eval: cannot draw %s/figure10.svg\n", output.c_str());
     return 1;
   }
@@ -512,9 +563,13 @@ int main(int argc, char** argv) {
     const std::vector<NamedMethod> one = {{"study", method}};
     std::map<std::string, Described> da, db;
     for (const auto& [a, b] : sample) {
-      if (!da.count(a) && !describe(cuts.at(a).mesh, cuts.at(a).original_vertex, features, one, batch, da[a], a)) return false;
-      if (!db.count(b) && !describe(shapes.at(b).data, {}, features, one, batch, db[b], b)) return false;
-      match_errors(nearest.at(a), da.at(a), shapes.at(b), db.at(b), 0, method, top, batch, out.first, out.second);
+      if (!da.count(a) &&
+          !describe(cuts.at(a).mesh, cuts.at(a).original_vertex, features, one, batch, da[a], a))
+        return false;
+      if (!db.count(b) && !describe(shapes.at(b).data, {}, features, one, batch, db[b], b))
+        return false;
+      match_errors(nearest.at(a), da.at(a), shapes.at(b), db.at(b), 0, method, top, batch,
+                   out.first, out.second);
     }
     return true;
   };
@@ -522,8 +577,10 @@ int main(int argc, char** argv) {
   const std::vector<std::size_t> bin_counts = {10, 20, 30};
   std::vector<std::vector<Errors>> study(thetas.size(), std::vector<Errors>(bin_counts.size()));
   const std::vector<double> layout_thetas = {0.2, 0.3, 0.4, 0.5};
-  const std::vector<std::pair<std::size_t, std::size_t>> layouts = {{1, 1}, {1, 2}, {1, 3}, {2, 1}, {2, 2}, {2, 3}};
-  std::vector<std::vector<Errors>> layout_study(layouts.size(), std::vector<Errors>(layout_thetas.size()));
+  const std::vector<std::pair<std::size_t, std::size_t>> layouts = {{1, 1}, {1, 2}, {1, 3},
+                                                                    {2, 1}, {2, 2}, {2, 3}};
+  std::vector<std::vector<Errors>> layout_study(layouts.size(),
+                                                std::vector<Errors>(layout_thetas.size()));
   if (study_every > 0) {
     for (std::size_t t = 0; t < thetas.size(); ++t) {
       for (std::size_t n = 0; n < bin_counts.size(); ++n) {
@@ -532,7 +589,8 @@ int main(int argc, char** argv) {
         method.options.bins = bin_counts[n];
         if (!study_errors(method, study[t][n])) return 1;
       }
-      std::fprintf(stderr, "bilateral_eval: study theta %.1f done (%.0f s)\n", thetas[t], cli::seconds_since(start));
+      std::fprintf(stderr, "bilateral_eval: study theta %.1f done (%.0f s)\n", thetas[t],
+                   cli::seconds_since(start));
     }
     for (std::size_t l = 0; l < layouts.size(); ++l) {
       for (std::size_t t = 0; t < layout_thetas.size(); ++t) {
@@ -542,8 +600,8 @@ int main(int argc, char** argv) {
         method.options.theta = layout_thetas[t];
         if (!study_errors(method, layout_study[l][t])) return 1;
       }
-      std::fprintf(stderr, "bilateral_eval: layout study %zu x %zu done (%.0f s)\n", layouts[l].first, layouts[l].second,
-                   cli::seconds_since(start));
+      std::fprintf(stderr, "bilateral_eval: layout study %zu x %zu done (%.0f s)\n",
+                   layouts[l].first, layouts[l].second, cli::seconds_since(start));
     }
   }
 
@@ -554,14 +612,15 @@ int main(int argc, char** argv) {
     int hits3 = 0, hits5 = 0, queries = 0;
   };
   std::vector<QuerySet> query_sets;
-  const std::vector<std::pair<std::string, bm::MapOptions>> signature_layouts = {{"paper", bm::MapOptions::paper()},
-                                                                                      {"oriented", oriented_layout}};
+  const std::vector<std::pair<std::string, bm::MapOptions>> signature_layouts = {
+      {"paper", bm::MapOptions::paper()}, {"oriented", oriented_layout}};
   for (const auto& [layout_name, layout] : signature_layouts) {
     std::vector<cli::Maps> signatures;
     for (const auto& name : collection) {
       auto sig = bm::retrieval_signature(shapes.at(name).mesh, 20, layout, batch);
       if (!sig) {
-        std::fprintf(stderr, "bilateral_eval: %s: %s\n", name.c_str(), sig.status().message().c_str());
+        std::fprintf(stderr, "bilateral_eval: %s: %s\n", name.c_str(),
+                     sig.status().message().c_str());
         return 1;
       }
       signatures.push_back(std::move(*sig));
@@ -574,10 +633,13 @@ int main(int argc, char** argv) {
         if (qs.name == "complete") {
           query = signatures[q];
         } else {
-          partial::Partial p = qs.name == "cut40" ? partial::cut_by_plane(shape.data, 0.4) : partial::punch_holes(shape.data, 5, 0.2);
-          auto mesh = cli::MeshD::build_strided(p.mesh.positions.data(), p.mesh.vertex_count(), 24, p.mesh.triangles.data(),
-                                                p.mesh.triangles.size(), partial::build_options());
-          auto sig = mesh ? bm::retrieval_signature(*mesh, 20, layout, batch) : bm::Result<cli::Maps>(mesh.status());
+          partial::Partial p = qs.name == "cut40" ? partial::cut_by_plane(shape.data, 0.4)
+                                                  : partial::punch_holes(shape.data, 5, 0.2);
+          auto mesh = cli::MeshD::build_strided(p.mesh.positions.data(), p.mesh.vertex_count(), 24,
+                                                p.mesh.triangles.data(), p.mesh.triangles.size(),
+                                                partial::build_options());
+          auto sig = mesh ? bm::retrieval_signature(*mesh, 20, layout, batch)
+                          : bm::Result<cli::Maps>(mesh.status());
           if (!sig) return 1;
           query = std::move(*sig);
         }
@@ -586,7 +648,8 @@ int main(int argc, char** argv) {
         int position = 0;
         bool hit3 = false, hit5 = false;
         for (const auto& [c, score, d] : *ranked) {
-          if (c == q) continue;  // the query itself (or, for a partial query, its complete original)
+          if (c == q)
+            continue;  // the query itself (or, for a partial query, its complete original)
           ++position;
           if (shapes.at(collection[c]).category == shape.category) {
             hit3 = hit3 || position <= 3;
@@ -598,8 +661,8 @@ int main(int argc, char** argv) {
         qs.hits5 += hit5;
         ++qs.queries;
       }
-      std::fprintf(stderr, "bilateral_eval: retrieval with %s queries, %s layout done (%.0f s)\n", qs.name.c_str(), layout_name.c_str(),
-                   cli::seconds_since(start));
+      std::fprintf(stderr, "bilateral_eval: retrieval with %s queries, %s layout done (%.0f s)\n",
+                   qs.name.c_str(), layout_name.c_str(), cli::seconds_since(start));
       query_sets.push_back(qs);
     }
   }
@@ -613,7 +676,8 @@ int main(int argc, char** argv) {
     for (std::size_t n = 0; n < bin_counts.size(); ++n)
       for (int step = 0; step <= 25; ++step) {
         const double e = step / 100.0;
-        study_csv << thetas[t] << ',' << bin_counts[n] << ',' << e << ',' << fraction_below(study[t][n].first, e) << ','
+        study_csv << thetas[t] << ',' << bin_counts[n] << ',' << e << ','
+                  << fraction_below(study[t][n].first, e) << ','
                   << fraction_below(study[t][n].second, e) << '\n';
       }
   std::ofstream layout_csv(output + "/layout_study.csv");
@@ -622,51 +686,70 @@ int main(int argc, char** argv) {
     for (std::size_t t = 0; t < layout_thetas.size(); ++t)
       for (int step = 0; step <= 25; ++step) {
         const double e = step / 100.0;
-        layout_csv << layouts[l].first << ',' << layouts[l].second << ',' << layout_thetas[t] << ',' << e << ','
-                   << fraction_below(layout_study[l][t].first, e) << ',' << fraction_below(layout_study[l][t].second, e) << '\n';
+        layout_csv << layouts[l].first << ',' << layouts[l].second << ',' << layout_thetas[t] << ','
+                   << e << ',' << fraction_below(layout_study[l][t].first, e) << ','
+                   << fraction_below(layout_study[l][t].second, e) << '\n';
       }
   std::ofstream retrieval_csv(output + "/retrieval.csv");
   retrieval_csv << "layout,queries,count,top3,top5\n";
   for (const auto& qs : query_sets) {
-    retrieval_csv << qs.layout << ',' << qs.name << ',' << qs.queries << ',' << static_cast<double>(qs.hits3) / qs.queries << ','
+    retrieval_csv << qs.layout << ',' << qs.name << ',' << qs.queries << ','
+                  << static_cast<double>(qs.hits3) / qs.queries << ','
                   << static_cast<double>(qs.hits5) / qs.queries << '\n';
   }
 
   std::ostringstream md;
   md << "# bilateral_eval results\n\n";
-  md << "Datasets `" << data_dir << "` (" << pairs.size() << " test pairs, " << shapes.size() << " shapes)";
-  if (!scape.pairs.empty()) md << " and `" << scape_dir << "` (" << scape.pairs.size() << " pairs, " << scape.shapes.size() << " shapes)";
-  md << "; " << features << " farthest-point features per shape, top " << percent(top) << " of the matches of each pair.\n\n";
+  md << "Datasets `" << data_dir << "` (" << pairs.size() << " test pairs, " << shapes.size()
+     << " shapes)";
+  if (!scape.pairs.empty())
+    md << " and `" << scape_dir << "` (" << scape.pairs.size() << " pairs, " << scape.shapes.size()
+       << " shapes)";
+  md << "; " << features << " farthest-point features per shape, top " << percent(top)
+     << " of the matches of each pair.\n\n";
   md << "## Correspondence: share of matches with error <= 0.10 (Figure 11 (a), (b): TOSCA)\n\n";
-  md << "Error = geodesic distance on B from the matched vertex to the ground truth / sqrt(area B). "
-        "Shape A is complete, cut by a plane along its principal axis (the share of area removed, after keeping the "
-        "largest piece, is given), or has 5 geodesic holes. Cells: plain / symmetric flips accepted.\n\n";
+  md << "Error = geodesic distance on B from the matched vertex to the ground truth / sqrt(area "
+        "B). "
+        "Shape A is complete, cut by a plane along its principal axis (the share of area removed, "
+        "after keeping the "
+        "largest piece, is given), or has 5 geodesic holes. Cells: plain / symmetric flips "
+        "accepted.\n\n";
   figure_11_table(md, figure_tosca, methods);
-  md << "bilateral-oriented: " << oriented_layout.bins << " bins along x " << oriented_layout.sides << " sides x " << oriented_layout.across
-     << " across the path (MapOptions::oriented() unless --sides/--across say otherwise). -strips: distances on "
-        "Graph::strips (unfolded segments across up to 3 edges) instead of the mesh edges; errors are measured on the edge "
-        "graph for every row. sihks: the scale-invariant heat kernel signature (tools/sihks.hpp: 100 eigenpairs, "
+  md << "bilateral-oriented: " << oriented_layout.bins << " bins along x " << oriented_layout.sides
+     << " sides x " << oriented_layout.across
+     << " across the path (MapOptions::oriented() unless --sides/--across say otherwise). -strips: "
+        "distances on "
+        "Graph::strips (unfolded segments across up to 3 edges) instead of the mesh edges; errors "
+        "are measured on the edge "
+        "graph for every row. sihks: the scale-invariant heat kernel signature (tools/sihks.hpp: "
+        "100 eigenpairs, "
         "first 10 Fourier magnitudes), nearest under L1.\n\n";
   if (!scape.pairs.empty()) {
     md << "## Correspondence on SCAPE (Figure 11 (c), (d): complete shapes)\n\n";
-    md << "Each model against its partner in pairs.txt; the same vertex id is the same point on every mesh; symmetric flips "
-          "from the landmarks' mirror pairs (tools/dataset.hpp). Cells: share <= 0.10, plain / flips accepted.\n\n";
+    md << "Each model against its partner in pairs.txt; the same vertex id is the same point on "
+          "every mesh; symmetric flips "
+          "from the landmarks' mirror pairs (tools/dataset.hpp). Cells: share <= 0.10, plain / "
+          "flips accepted.\n\n";
     figure_11_table(md, figure_scape, methods);
   }
   if (study_every > 0) {
     md << "## theta x bins (Figure 13): share of matches with error <= 0.10, flips accepted\n\n";
-    md << "40% plane cuts, path region, every " << study_every << "th test pair (" << sample.size() << " pairs).\n\n| theta |";
+    md << "40% plane cuts, path region, every " << study_every << "th test pair (" << sample.size()
+       << " pairs).\n\n| theta |";
     for (std::size_t n : bin_counts) md << ' ' << n << " bins |";
     md << "\n|---|";
     for (std::size_t n = 0; n < bin_counts.size(); ++n) md << "---|";
     md << '\n';
     for (std::size_t t = 0; t < thetas.size(); ++t) {
       md << "| " << thetas[t] << " |";
-      for (std::size_t n = 0; n < bin_counts.size(); ++n) md << ' ' << percent(fraction_below(study[t][n].second, 0.10)) << " |";
+      for (std::size_t n = 0; n < bin_counts.size(); ++n)
+        md << ' ' << percent(fraction_below(study[t][n].second, 0.10)) << " |";
       md << '\n';
     }
-    md << "\n## sides x across x theta (beyond the paper): share of matches with error <= 0.10, plain / flips accepted\n\n";
-    md << "The same pairs; 20 bins along the path, path region. sides 2 tells left from right of the directed path; across "
+    md << "\n## sides x across x theta (beyond the paper): share of matches with error <= 0.10, "
+          "plain / flips accepted\n\n";
+    md << "The same pairs; 20 bins along the path, path region. sides 2 tells left from right of "
+          "the directed path; across "
           "splits the distance to the path.\n\n| sides x across |";
     for (double t : layout_thetas) md << " theta " << t << " |";
     md << "\n|---|";
@@ -675,22 +758,28 @@ int main(int argc, char** argv) {
     for (std::size_t l = 0; l < layouts.size(); ++l) {
       md << "| " << layouts[l].first << " x " << layouts[l].second << " |";
       for (std::size_t t = 0; t < layout_thetas.size(); ++t) {
-        md << ' ' << percent(fraction_below(layout_study[l][t].first, 0.10)) << " / " << percent(fraction_below(layout_study[l][t].second, 0.10))
-           << " |";
+        md << ' ' << percent(fraction_below(layout_study[l][t].first, 0.10)) << " / "
+           << percent(fraction_below(layout_study[l][t].second, 0.10)) << " |";
       }
       md << '\n';
     }
     md << '\n';
   }
   md << "## Retrieval (Table 1): top-3 / top-5 hit rates\n\n";
-  md << "Signatures: bilateral maps of 20 farthest-point samples (380 maps), eq. (5). Collection: the " << collection.size()
-     << " complete shapes. A hit: a shape of the query's class among the first k, the query itself (or, for a partial "
-        "query, its complete original) excluded.\n\n| signatures | queries | count | top-3 | top-5 |\n|---|---|---|---|---|\n";
+  md << "Signatures: bilateral maps of 20 farthest-point samples (380 maps), eq. (5). Collection: "
+        "the "
+     << collection.size()
+     << " complete shapes. A hit: a shape of the query's class among the first k, the query itself "
+        "(or, for a partial "
+        "query, its complete original) excluded.\n\n| signatures | queries | count | top-3 | top-5 "
+        "|\n|---|---|---|---|---|\n";
   for (const auto& qs : query_sets) {
-    md << "| " << qs.layout << " | " << qs.name << " | " << qs.queries << " | " << percent(static_cast<double>(qs.hits3) / qs.queries) << " | "
+    md << "| " << qs.layout << " | " << qs.name << " | " << qs.queries << " | "
+       << percent(static_cast<double>(qs.hits3) / qs.queries) << " | "
        << percent(static_cast<double>(qs.hits5) / qs.queries) << " |\n";
   }
-  md << "\nTotal time " << static_cast<long>(cli::seconds_since(start)) << " s with " << batch.threads << " threads.\n";
+  md << "\nTotal time " << static_cast<long>(cli::seconds_since(start)) << " s with "
+     << batch.threads << " threads.\n";
   std::ofstream(output + "/summary.md") << md.str();
   std::fputs(md.str().c_str(), stdout);
   return 0;

@@ -25,7 +25,8 @@ namespace bm = bilateral_map;
 
 static const char* const usage =
     "usage: bilateral_match A B [--features N] [--top F] [--region path|fuzzy] [--sides S]\n"
-    "                       [--across A] [--method bilateral|geodesic|sihks] [--scale S] [--threads N]\n"
+    "                       [--across A] [--method bilateral|geodesic|sihks] [--scale S] "
+    "[--threads N]\n"
     "                       [--graph edges|unfolded|strips] [--repair]\n"
     "\n"
     "Matches the feature points of mesh A to those of mesh B and prints one line per match,\n"
@@ -59,7 +60,8 @@ namespace {
 
 // B coloured by position (its bounding box to RGB), A by the colours of its images; each face
 // takes the mean of its corners' colours. Writes the SVG and/or the two PLY files.
-bool draw_dense(const mesh_io::MeshData& a, const mesh_io::MeshData& b, const bm::DenseCorrespondence<double, std::uint32_t>& map,
+bool draw_dense(const mesh_io::MeshData& a, const mesh_io::MeshData& b,
+                const bm::DenseCorrespondence<double, std::uint32_t>& map,
                 const std::string& picture, const std::string& ply) {
   double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
   for (std::size_t i = 0; i < b.positions.size(); ++i) {
@@ -68,7 +70,8 @@ bool draw_dense(const mesh_io::MeshData& a, const mesh_io::MeshData& b, const bm
   }
   auto color_of_b = [&](std::size_t w) {
     double c[3];
-    for (std::size_t k = 0; k < 3; ++k) c[k] = 0.15 + 0.8 * (b.positions[3 * w + k] - lo[k]) / std::max(hi[k] - lo[k], 1e-12);
+    for (std::size_t k = 0; k < 3; ++k)
+      c[k] = 0.15 + 0.8 * (b.positions[3 * w + k] - lo[k]) / std::max(hi[k] - lo[k], 1e-12);
     return svg::Color{c[0], c[1], c[2]};
   };
   auto face_colors = [](const mesh_io::MeshData& m, auto&& vertex_color) {
@@ -90,22 +93,30 @@ bool draw_dense(const mesh_io::MeshData& a, const mesh_io::MeshData& b, const bm
   bool ok = true;
   if (!picture.empty()) {
     svg::Canvas canvas(1000, 540);
-    canvas.text(500, 26, "Dense correspondence: B coloured by position (right), A by the colours of its images (left)", 15, "middle", true);
+    canvas.text(500, 26,
+                "Dense correspondence: B coloured by position (right), A by the colours of its "
+                "images (left)",
+                15, "middle", true);
     canvas.mesh(a, colors_a, svg::View(a, 20, 50, 470, 470, 0.4, -0.25));
     canvas.mesh(b, colors_b, svg::View(b, 510, 50, 470, 470, 0.4, -0.25));
     ok = canvas.save(picture);
-    if (!ok) std::fprintf(stderr, "bilateral_match: %s: cannot write the picture\n", picture.c_str());
+    if (!ok)
+      std::fprintf(stderr, "bilateral_match: %s: cannot write the picture\n", picture.c_str());
   }
   if (ok && !ply.empty()) {
-    ok = svg::write_colored_ply(ply + "_a.ply", a, colors_a) && svg::write_colored_ply(ply + "_b.ply", b, colors_b);
-    if (!ok) std::fprintf(stderr, "bilateral_match: %s_a.ply, %s_b.ply: cannot write\n", ply.c_str(), ply.c_str());
+    ok = svg::write_colored_ply(ply + "_a.ply", a, colors_a) &&
+         svg::write_colored_ply(ply + "_b.ply", b, colors_b);
+    if (!ok)
+      std::fprintf(stderr, "bilateral_match: %s_a.ply, %s_b.ply: cannot write\n", ply.c_str(),
+                   ply.c_str());
   }
   return ok;
 }
 
 // The feature points' maps (cli::describe), or their SI-HKS (sihks.hpp).
-bm::Result<cli::Maps> describe(const mesh_io::MeshData& data, const cli::MeshD& mesh, const cli::Fields& fields,
-                               const cli::Method& method, const bm::BatchOptions& batch) {
+bm::Result<cli::Maps> describe(const mesh_io::MeshData& data, const cli::MeshD& mesh,
+                               const cli::Fields& fields, const cli::Method& method,
+                               const bm::BatchOptions& batch) {
 #ifdef BILATERAL_MAP_HAVE_SPECTRA
   if (method.family == cli::Family::sihks) return sihks::describe(data, fields.sources);
 #else
@@ -140,14 +151,18 @@ int main(int argc, char** argv) {
       std::fputs(usage, stdout);
       return 0;
     } else if (args.is("--features")) {
-      if (!args.size_value(features) || features < 2) return args.usage_error("--features needs an integer >= 2");
+      if (!args.size_value(features) || features < 2)
+        return args.usage_error("--features needs an integer >= 2");
     } else if (args.is("--top")) {
-      if (!args.number_value(top) || !(top > 0 && top <= 1)) return args.usage_error("--top needs a fraction in (0, 1]");
+      if (!args.number_value(top) || !(top > 0 && top <= 1))
+        return args.usage_error("--top needs a fraction in (0, 1]");
     } else if (args.is("--method")) {
       if (!args.value(v) || (v != "bilateral" && v != "geodesic" && v != "sihks")) {
         return args.usage_error("--method is bilateral, geodesic or sihks");
       }
-      method.family = v == "bilateral" ? cli::Family::bilateral : v == "geodesic" ? cli::Family::geodesic : cli::Family::sihks;
+      method.family = v == "bilateral"  ? cli::Family::bilateral
+                      : v == "geodesic" ? cli::Family::geodesic
+                                        : cli::Family::sihks;
     } else if (args.is("--dense")) {
       dense = true;
     } else if (args.is("--surface")) {
@@ -157,7 +172,8 @@ int main(int argc, char** argv) {
     } else if (args.is("--ply")) {
       if (!args.value(ply)) return args.usage_error("--ply needs a file name prefix");
     } else if (args.is("--scale")) {
-      if (!args.number_value(method.scale) || !(method.scale > 0)) return args.usage_error("--scale needs a number > 0");
+      if (!args.number_value(method.scale) || !(method.scale > 0))
+        return args.usage_error("--scale needs a number > 0");
     } else if (args.is_option()) {
       return args.usage_error("unknown option " + args.current());
     } else {
@@ -165,28 +181,36 @@ int main(int argc, char** argv) {
     }
   }
   if (meshes.size() != 2) return args.usage_error("give exactly two meshes, A and B");
-  if (dense && method.family != cli::Family::bilateral) return args.usage_error("--dense needs --method bilateral");
+  if (dense && method.family != cli::Family::bilateral)
+    return args.usage_error("--dense needs --method bilateral");
 #ifndef BILATERAL_MAP_HAVE_SPECTRA
   if (method.family == cli::Family::sihks) {
-    std::fprintf(stderr, "bilateral_match: --method sihks: this build has no eigen-solver (it needs Eigen and Spectra; Debian: "
-                         "libeigen3-dev libspectra-dev)\n");
+    std::fprintf(stderr,
+                 "bilateral_match: --method sihks: this build has no eigen-solver (it needs Eigen "
+                 "and Spectra; Debian: "
+                 "libeigen3-dev libspectra-dev)\n");
     return 1;
   }
 #endif
-  if (!dense && (!picture.empty() || !ply.empty() || surface)) return args.usage_error("--svg, --ply and --surface go with --dense");
+  if (!dense && (!picture.empty() || !ply.empty() || surface))
+    return args.usage_error("--svg, --ply and --surface go with --dense");
   cli::MeshD mesh[2];
   cli::Maps maps[2];
   cli::Fields kept[2];
   mesh_io::MeshData data[2];
   for (int s = 0; s < 2; ++s) {
-    if (!cli::load_mesh(meshes[static_cast<std::size_t>(s)], loading, "bilateral_match", mesh[s], &data[s])) return 1;
+    if (!cli::load_mesh(meshes[static_cast<std::size_t>(s)], loading, "bilateral_match", mesh[s],
+                        &data[s]))
+      return 1;
     auto fields = bm::farthest_point_fields(mesh[s], features, bm::SamplingOptions{-1, batch});
     if (!fields) {
-      std::fprintf(stderr, "bilateral_match: %s: %s\n", meshes[static_cast<std::size_t>(s)].c_str(), fields.status().message().c_str());
+      std::fprintf(stderr, "bilateral_match: %s: %s\n", meshes[static_cast<std::size_t>(s)].c_str(),
+                   fields.status().message().c_str());
       return 1;
     }
     bm::BatchOptions with_progress = batch;
-    with_progress.progress = cli::progress_line("bilateral_match: maps of " + meshes[static_cast<std::size_t>(s)]);
+    with_progress.progress =
+        cli::progress_line("bilateral_match: maps of " + meshes[static_cast<std::size_t>(s)]);
     auto described = describe(data[s], mesh[s], *fields, method, with_progress);
     if (!described) {
       std::fprintf(stderr, "bilateral_match: %s\n", described.status().message().c_str());
@@ -200,7 +224,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bilateral_match: %s\n", matches.status().message().c_str());
     return 1;
   }
-  bm::Result<bm::DenseCorrespondence<double, std::uint32_t>> map = bm::Status(bm::Error::invalid_argument, "not asked");
+  bm::Result<bm::DenseCorrespondence<double, std::uint32_t>> map =
+      bm::Status(bm::Error::invalid_argument, "not asked");
   if (dense) {
     bm::DenseOptions options;
     options.top = top;
@@ -212,7 +237,9 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  if (dense && (!picture.empty() || !ply.empty()) && !draw_dense(data[0], data[1], *map, picture, ply)) return 1;
+  if (dense && (!picture.empty() || !ply.empty()) &&
+      !draw_dense(data[0], data[1], *map, picture, ply))
+    return 1;
   std::FILE* out = cli::open_output(output, "bilateral_match");
   if (!out) return 1;
   for (std::size_t v = 0; dense && v < map->image.size(); ++v) {
@@ -221,7 +248,8 @@ int main(int argc, char** argv) {
     } else if (surface && map->face[v] != map->no_face) {
       const auto c = mesh[1].face_vertices(map->face[v]);
       const auto& w = map->barycentric[v];
-      std::fprintf(out, "%zu %u %u %u %u %.9g %.9g %.9g\n", v, map->image[v], c[0], c[1], c[2], w[0], w[1], w[2]);
+      std::fprintf(out, "%zu %u %u %u %u %.9g %.9g %.9g\n", v, map->image[v], c[0], c[1], c[2],
+                   w[0], w[1], w[2]);
     } else {
       std::fprintf(out, "%zu %u\n", v, map->image[v]);
     }

@@ -67,25 +67,40 @@ int main(int argc, char** argv) {
   if (out.empty()) out = results;
   Table curves, study;
   if (!read_csv(results + "/curves.csv", curves) || !read_csv(results + "/study.csv", study)) {
-    std::fprintf(stderr, "bilateral_plot: %s/curves.csv or study.csv missing or empty (run bilateral_eval first)\n", results.c_str());
+    std::fprintf(
+        stderr,
+        "bilateral_plot: %s/curves.csv or study.csv missing or empty (run bilateral_eval first)\n",
+        results.c_str());
     return 1;
   }
   // curves: variant, method, error, fraction, fraction with flips
   std::map<std::pair<std::string, std::string>, std::vector<std::array<double, 3>>> by;
-  for (const auto& r : curves) by[{r[0], r[1]}].push_back({number(r[2]), number(r[3]), number(r[4])});
+  for (const auto& r : curves)
+    by[{r[0], r[1]}].push_back({number(r[2]), number(r[3]), number(r[4])});
   Table scape;  // Figure 11 (c), (d), when bilateral_eval ran on SCAPE too
   if (read_csv(results + "/scape_curves.csv", scape)) {
-    for (const auto& r : scape) by[{"scape-" + r[0], r[1]}].push_back({number(r[2]), number(r[3]), number(r[4])});
+    for (const auto& r : scape)
+      by[{"scape-" + r[0], r[1]}].push_back({number(r[2]), number(r[3]), number(r[4])});
   }
   const std::vector<std::pair<std::string, svg::Color>> methods = {
-      {"bilateral-path", {0.8, 0.1, 0.1}},        {"bilateral-fuzzy", {0.95, 0.55, 0.1}},      {"bilateral-path-strips", {0.6, 0.3, 0.6}},
-      {"bilateral-oriented", {0.1, 0.6, 0.2}},    {"bilateral-oriented-strips", {0.0, 0.35, 0.1}}, {"geodesic-40", {0.35, 0.6, 0.9}},
-      {"geodesic-60", {0.15, 0.4, 0.8}},          {"geodesic-100", {0.05, 0.1, 0.35}},             {"sihks", {0.5, 0.5, 0.5}}};
-  std::vector<std::pair<std::string, std::string>> panels = {
-      {"complete", "TOSCA, complete pairs"}, {"cut40", "TOSCA, A cut by 40%"}, {"cut60", "TOSCA, A cut by 60%"}, {"holes", "TOSCA, A with holes"}};
+      {"bilateral-path", {0.8, 0.1, 0.1}},
+      {"bilateral-fuzzy", {0.95, 0.55, 0.1}},
+      {"bilateral-path-strips", {0.6, 0.3, 0.6}},
+      {"bilateral-oriented", {0.1, 0.6, 0.2}},
+      {"bilateral-oriented-strips", {0.0, 0.35, 0.1}},
+      {"geodesic-40", {0.35, 0.6, 0.9}},
+      {"geodesic-60", {0.15, 0.4, 0.8}},
+      {"geodesic-100", {0.05, 0.1, 0.35}},
+      {"sihks", {0.5, 0.5, 0.5}}};
+  std::vector<std::pair<std::string, std::string>> panels = {{"complete", "TOSCA, complete pairs"},
+                                                             {"cut40", "TOSCA, A cut by 40%"},
+                                                             {"cut60", "TOSCA, A cut by 60%"},
+                                                             {"holes", "TOSCA, A with holes"}};
   if (!scape.empty()) panels.push_back({"scape-complete", "SCAPE, complete pairs"});
   svg::Canvas canvas(1100, 76 + 190.0 * static_cast<double>(panels.size()));
-  canvas.text(550, 22, "Correspondence error (paper Figure 11): share of matches below each error, top 50%", 15, "middle", true);
+  canvas.text(550, 22,
+              "Correspondence error (paper Figure 11): share of matches below each error, top 50%",
+              15, "middle", true);
   std::vector<svg::Series> legend[2];  // bilateral maps, then the geodesic baseline
   for (const auto& [method, color] : methods) {
     const bool geodesic = method.rfind("bilateral", 0) != 0;  // the single-point baselines
@@ -98,12 +113,15 @@ int main(int argc, char** argv) {
       std::vector<svg::Series> series;
       for (const auto& [method, color] : methods) {
         svg::Series s{method, color, method.rfind("bilateral", 0) != 0 ? "5,3" : "", {}};
-        for (const auto& row : by[{panels[p].first, method}]) s.points.push_back({row[0], flips ? row[2] : row[1]});
+        for (const auto& row : by[{panels[p].first, method}])
+          s.points.push_back({row[0], flips ? row[2] : row[1]});
         series.push_back(s);
       }
       const double x = flips * 550.0, y = 66 + 190.0 * static_cast<double>(p);
-      svg::plot(canvas, x, y, 540, 185, series, 0.25, 1.0, panels[p].second + (flips ? ", symmetric flips accepted" : ""),
-                p + 1 == panels.size() ? "error (geodesic distance / sqrt(area))" : "", "", 5, true, false);
+      svg::plot(canvas, x, y, 540, 185, series, 0.25, 1.0,
+                panels[p].second + (flips ? ", symmetric flips accepted" : ""),
+                p + 1 == panels.size() ? "error (geodesic distance / sqrt(area))" : "", "", 5, true,
+                false);
     }
   }
   if (!canvas.save(out + "/curves.svg")) {

@@ -103,14 +103,16 @@ int main(int argc, char** argv) {
     } else if (args.is("--name")) {
       if (!args.value(name)) return args.usage_error("--name needs a word");
     } else if (args.is("--points")) {
-      if (!args.size_value(points) || points < 2) return args.usage_error("--points needs an integer >= 2");
+      if (!args.size_value(points) || points < 2)
+        return args.usage_error("--points needs an integer >= 2");
     } else {
       return args.usage_error("unknown argument " + args.current());
     }
   }
   if (data_dir.empty()) return args.usage_error("give --data DIR");
   if (name.empty()) name = std::filesystem::path(data_dir).lexically_normal().filename().string();
-  if (name.empty()) name = std::filesystem::path(data_dir).lexically_normal().parent_path().filename().string();
+  if (name.empty())
+    name = std::filesystem::path(data_dir).lexically_normal().parent_path().filename().string();
   collection::Classes classes;
   if (!classes_file.empty() && !classes.read(classes_file, tool)) return 1;
   std::vector<std::string> paths;
@@ -119,12 +121,14 @@ int main(int argc, char** argv) {
     return 1;
   }
   const auto start = std::chrono::steady_clock::now();
-  const unsigned threads = batch.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : batch.threads;
+  const unsigned threads =
+      batch.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : batch.threads;
   bm::SignatureRecipe recipe;
   recipe.points = points;
 
   // Complete shapes, then the partial queries made from them.
-  collection::Signatures complete = collection::make_signatures(paths, recipe, true, threads, true, tool);
+  collection::Signatures complete =
+      collection::make_signatures(paths, recipe, true, threads, true, tool);
   if (complete.skipped() > 0) {
     std::fprintf(stderr, "%s: %zu meshes could not be used\n", tool, complete.skipped());
     return 1;
@@ -142,10 +146,11 @@ int main(int argc, char** argv) {
     sets[s].maps.resize(n);
     std::vector<char> ok(n, 0);
     cli::parallel_each(n, threads, [&](std::size_t i) {
-      const partial::Partial p =
-          s == 1 ? partial::cut_by_plane(complete.data[i], 0.4) : partial::punch_holes(complete.data[i], 5, 0.2);
-      auto mesh = cli::MeshD::build_strided(p.mesh.positions.data(), p.mesh.vertex_count(), 24, p.mesh.triangles.data(),
-                                            p.mesh.triangles.size(), partial::build_options());
+      const partial::Partial p = s == 1 ? partial::cut_by_plane(complete.data[i], 0.4)
+                                        : partial::punch_holes(complete.data[i], 5, 0.2);
+      auto mesh = cli::MeshD::build_strided(p.mesh.positions.data(), p.mesh.vertex_count(), 24,
+                                            p.mesh.triangles.data(), p.mesh.triangles.size(),
+                                            partial::build_options());
       if (!mesh) return;
       auto sig = bm::retrieval_signature(*mesh, points);
       if (!sig) return;
@@ -154,15 +159,18 @@ int main(int argc, char** argv) {
     });
     for (std::size_t i = 0; i < n; ++i) {
       if (!ok[i]) {
-        std::fprintf(stderr, "%s: %s: the %s query could not be made\n", tool, paths[i].c_str(), sets[s].name.c_str());
+        std::fprintf(stderr, "%s: %s: the %s query could not be made\n", tool, paths[i].c_str(),
+                     sets[s].name.c_str());
         return 1;
       }
     }
-    std::fprintf(stderr, "%s: %s queries (%.0f s)\n", tool, sets[s].name.c_str(), cli::seconds_since(start));
+    std::fprintf(stderr, "%s: %s queries (%.0f s)\n", tool, sets[s].name.c_str(),
+                 cli::seconds_since(start));
   }
 
   // Eq. (5) between every query and every shape: the complete matrix is symmetric.
-  std::vector<std::vector<std::vector<double>>> rows(sets.size(), std::vector<std::vector<double>>(n, std::vector<double>(n)));
+  std::vector<std::vector<std::vector<double>>> rows(
+      sets.size(), std::vector<std::vector<double>>(n, std::vector<double>(n)));
   cli::parallel_each(n * n, threads, [&](std::size_t item) {
     const std::size_t q = item / n, x = item % n;
     if (x < q) return;
@@ -171,7 +179,8 @@ int main(int argc, char** argv) {
   });
   for (std::size_t s = 1; s < sets.size(); ++s) {
     cli::parallel_each(n * n, threads, [&](std::size_t item) {
-      rows[s][item / n][item % n] = *bm::set_distance(sets[s].maps[item / n], complete.maps[item % n]);
+      rows[s][item / n][item % n] =
+          *bm::set_distance(sets[s].maps[item / n], complete.maps[item % n]);
     });
   }
   std::fprintf(stderr, "%s: distances (%.0f s)\n", tool, cli::seconds_since(start));
@@ -211,7 +220,8 @@ int main(int argc, char** argv) {
       if (!held.add(complete.maps[i], paths[i], batch)) return 1;
     }
     for (std::size_t s = 0; s < sets.size(); ++s) {
-      std::vector<std::vector<double>> ranked_rows(n, std::vector<double>(n, std::numeric_limits<double>::infinity()));
+      std::vector<std::vector<double>> ranked_rows(
+          n, std::vector<double>(n, std::numeric_limits<double>::infinity()));
       std::vector<double> radii(n);
       for (std::size_t x = 0; x < n; ++x) radii[x] = held.radius(x);
       Score score;
@@ -242,7 +252,8 @@ int main(int argc, char** argv) {
       score.largest_top5 = *std::max_element(in_top5.begin(), in_top5.end());
       scores.push_back(score);
     }
-    std::fprintf(stderr, "%s: collection with shortlist %zu (%.0f s)\n", tool, shortlist, cli::seconds_since(start));
+    std::fprintf(stderr, "%s: collection with shortlist %zu (%.0f s)\n", tool, shortlist,
+                 cli::seconds_since(start));
   }
 
   std::filesystem::create_directories(output);
@@ -251,26 +262,35 @@ int main(int argc, char** argv) {
   csv << "queries,ranking,k,shortlist,count,top1,top3,top5,largest_top5\n";
   md << "# Retrieval on " << name << "\n\n"
      << n << " shapes, " << points << "-point signatures (" << points * (points - 1)
-     << " paper-layout maps each); queries: each complete shape against the others, and each shape cut by 40% "
-        "or with 5 holes (20%) against the complete shapes, its original left out. Hit rates: a shape of the "
-        "query's class first / among the first 3 / 5. Largest top-5 count: how many top-5 lists the most "
-        "frequent shape is in (hubness). Rows with a shortlist rank through `Collection` (shortlist 0: "
+     << " paper-layout maps each); queries: each complete shape against the others, and each shape "
+        "cut by 40% "
+        "or with 5 holes (20%) against the complete shapes, its original left out. Hit rates: a "
+        "shape of the "
+        "query's class first / among the first 3 / 5. Largest top-5 count: how many top-5 lists "
+        "the most "
+        "frequent shape is in (hubness). Rows with a shortlist rank through `Collection` "
+        "(shortlist 0: "
         "every shape compared exactly).\n\n"
      << "Regenerate: `bilateral_retrieval_eval --data " << data_dir
-     << (classes_file.empty() ? std::string() : " --classes " + classes_file) << " --threads " << threads << "`\n\n"
+     << (classes_file.empty() ? std::string() : " --classes " + classes_file) << " --threads "
+     << threads << "`\n\n"
      << "| queries | ranking | k | shortlist | top-1 | top-3 | top-5 | largest top-5 count |\n"
      << "|---|---|---|---|---|---|---|---|\n";
   for (const Score& s : scores) {
-    auto rate = [&](std::size_t hits) { return static_cast<double>(hits) / static_cast<double>(s.count); };
-    csv << s.queries << ',' << s.ranking << ',' << s.k << ',' << s.shortlist << ',' << s.count << ',' << rate(s.top1) << ','
-        << rate(s.top3) << ',' << rate(s.top5) << ',' << s.largest_top5 << '\n';
+    auto rate = [&](std::size_t hits) {
+      return static_cast<double>(hits) / static_cast<double>(s.count);
+    };
+    csv << s.queries << ',' << s.ranking << ',' << s.k << ',' << s.shortlist << ',' << s.count
+        << ',' << rate(s.top1) << ',' << rate(s.top3) << ',' << rate(s.top5) << ','
+        << s.largest_top5 << '\n';
     char line[256];
-    std::snprintf(line, sizeof line, "| %s | %s | %s | %zu | %.3f | %.3f | %.3f | %zu |\n", s.queries.c_str(), s.ranking.c_str(),
-                  s.k ? std::to_string(s.k).c_str() : "-", s.shortlist, rate(s.top1), rate(s.top3), rate(s.top5),
-                  s.largest_top5);
+    std::snprintf(line, sizeof line, "| %s | %s | %s | %zu | %.3f | %.3f | %.3f | %zu |\n",
+                  s.queries.c_str(), s.ranking.c_str(), s.k ? std::to_string(s.k).c_str() : "-",
+                  s.shortlist, rate(s.top1), rate(s.top3), rate(s.top5), s.largest_top5);
     md << line;
   }
-  md << "\nTotal time " << static_cast<long>(cli::seconds_since(start)) << " s on " << threads << " threads.\n";
+  md << "\nTotal time " << static_cast<long>(cli::seconds_since(start)) << " s on " << threads
+     << " threads.\n";
   csv.close();
   md.close();
   if (!csv || !md) {

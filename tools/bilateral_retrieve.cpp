@@ -41,7 +41,8 @@ static const char* const usage =
     "  -o, --output F   write the rankings to F instead of standard output\n"
     "  --svg F          also draw the first --svg-rows queries (default 6) with their first five\n"
     "                   results, framed green when of the query's class (--classes F: lines\n"
-    "                   'A-B name' of file numbers; default: a file name's letters before a digit)\n";
+    "                   'A-B name' of file numbers; default: a file name's letters before a "
+    "digit)\n";
 
 namespace {
 
@@ -52,25 +53,33 @@ struct Picture {
 };
 
 // The query rows of the picture: each query and its first five results.
-bool draw(const Picture& picture, const std::vector<std::string>& queries, const std::vector<mesh_io::MeshData>& query_meshes,
-          const std::vector<std::vector<std::size_t>>& results, const std::vector<std::string>& names,
-          const std::vector<mesh_io::MeshData>& meshes, const std::string& title) {
+bool draw(const Picture& picture, const std::vector<std::string>& queries,
+          const std::vector<mesh_io::MeshData>& query_meshes,
+          const std::vector<std::vector<std::size_t>>& results,
+          const std::vector<std::string>& names, const std::vector<mesh_io::MeshData>& meshes,
+          const std::string& title) {
   const std::size_t drawn = std::min(picture.rows, queries.size());
   svg::Canvas canvas(6 * 150 + 40, 40 + 170 * static_cast<double>(drawn));
   canvas.text(470, 24, title, 15, "middle", true);
-  auto base_name = [](const std::string& path) { return std::filesystem::path(path).filename().string(); };
+  auto base_name = [](const std::string& path) {
+    return std::filesystem::path(path).filename().string();
+  };
   for (std::size_t q = 0; q < drawn; ++q) {
     const double y = 40 + 170 * static_cast<double>(q);
     for (std::size_t k = 0; k < 6 && k <= results[q].size(); ++k) {
-      const mesh_io::MeshData thumbnail = svg::simplify(k == 0 ? query_meshes[q] : meshes[results[q][k - 1]], 28);
+      const mesh_io::MeshData thumbnail =
+          svg::simplify(k == 0 ? query_meshes[q] : meshes[results[q][k - 1]], 28);
       const std::string& name = k == 0 ? queries[q] : names[results[q][k - 1]];
       const double x = 20 + 150 * static_cast<double>(k) + (k > 0 ? 20 : 0);
       if (k > 0) {
         const bool same = picture.classes.of(name) == picture.classes.of(queries[q]);
-        canvas.rect(x, y, 140, 150, {-1, -1, -1}, same ? svg::Color{0.1, 0.7, 0.2} : svg::Color{0.85, 0.2, 0.2});
+        canvas.rect(x, y, 140, 150, {-1, -1, -1},
+                    same ? svg::Color{0.1, 0.7, 0.2} : svg::Color{0.85, 0.2, 0.2});
       }
       canvas.mesh(thumbnail, {}, svg::View(thumbnail, x + 5, y + 5, 130, 125, 0.6, -1.35), true);
-      canvas.text(x + 70, y + 146, (k == 0 ? "query: " : std::to_string(k) + ". ") + base_name(name), 11, "middle", k == 0);
+      canvas.text(x + 70, y + 146,
+                  (k == 0 ? "query: " : std::to_string(k) + ". ") + base_name(name), 11, "middle",
+                  k == 0);
     }
   }
   return canvas.save(picture.path);
@@ -90,7 +99,8 @@ int main(int argc, char** argv) {
   cli::Arguments args(argc, argv, tool);
   while (args.next()) {
     cli::Flag flag = args.region(recipe.maps);
-    if (flag == cli::Flag::other && (args.is("--sides") || args.is("--across"))) flag = args.map_layout(recipe.maps);
+    if (flag == cli::Flag::other && (args.is("--sides") || args.is("--across")))
+      flag = args.map_layout(recipe.maps);
     if (flag == cli::Flag::other) flag = args.threads(batch);
     if (flag == cli::Flag::other) flag = args.output(output);
     if (flag == cli::Flag::other) flag = args.loading(loading);
@@ -101,20 +111,24 @@ int main(int argc, char** argv) {
       std::fputs(usage, stdout);
       return 0;
     } else if (args.is("--points")) {
-      if (!args.size_value(recipe.points) || recipe.points < 2) return args.usage_error("--points needs an integer >= 2");
+      if (!args.size_value(recipe.points) || recipe.points < 2)
+        return args.usage_error("--points needs an integer >= 2");
     } else if (args.is("--ranking")) {
-      if (!args.value(value) || (value != "local-scaling" && value != "csls" && value != "set-distance")) {
+      if (!args.value(value) ||
+          (value != "local-scaling" && value != "csls" && value != "set-distance")) {
         return args.usage_error("--ranking is local-scaling, csls or set-distance");
       }
       ranking.ranking = value == "local-scaling" ? bm::Ranking::local_scaling
                         : value == "csls"        ? bm::Ranking::csls
                                                  : bm::Ranking::set_distance;
     } else if (args.is("--neighbours")) {
-      if (!args.size_value(ranking.neighbours) || ranking.neighbours < 1 || ranking.neighbours > 1024) {
+      if (!args.size_value(ranking.neighbours) || ranking.neighbours < 1 ||
+          ranking.neighbours > 1024) {
         return args.usage_error("--neighbours needs an integer from 1 to 1024");
       }
     } else if (args.is("--shortlist")) {
-      if (!args.size_value(ranking.shortlist)) return args.usage_error("--shortlist needs an integer >= 0");
+      if (!args.size_value(ranking.shortlist))
+        return args.usage_error("--shortlist needs an integer >= 0");
     } else if (args.is("--list")) {
       if (!args.value(value)) return args.usage_error("--list needs a file name");
       if (!collection::read_list(value, paths, tool)) return 1;
@@ -125,7 +139,8 @@ int main(int argc, char** argv) {
     } else if (args.is("--svg")) {
       if (!args.value(picture.path)) return args.usage_error("--svg needs a file name");
     } else if (args.is("--svg-rows")) {
-      if (!args.size_value(picture.rows) || picture.rows < 1) return args.usage_error("--svg-rows needs an integer >= 1");
+      if (!args.size_value(picture.rows) || picture.rows < 1)
+        return args.usage_error("--svg-rows needs an integer >= 1");
     } else if (args.is("--classes")) {
       if (!args.value(value)) return args.usage_error("--classes needs a file name");
       if (!picture.classes.read(value, tool)) return 1;
@@ -135,7 +150,8 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  if (!stored.empty() && !save.empty()) return args.usage_error("--save and --collection do not go together");
+  if (!stored.empty() && !save.empty())
+    return args.usage_error("--save and --collection do not go together");
   if (stored.empty() && paths.size() < 2) return args.usage_error("give at least two meshes");
   if (!stored.empty() && paths.empty()) return args.usage_error("give at least one query mesh");
   recipe.graph = loading.graph;
@@ -152,7 +168,8 @@ int main(int argc, char** argv) {
       return 1;
     }
     held = std::move(*loaded);
-    queries = collection::make_signatures(paths, held.recipe(), loading.repair, batch.threads, !picture.path.empty(), tool);
+    queries = collection::make_signatures(paths, held.recipe(), loading.repair, batch.threads,
+                                          !picture.path.empty(), tool);
     // A query that is a member (the same path) is left out of its own ranking.
     member_of.assign(paths.size(), std::size_t(-1));
     for (std::size_t q = 0; q < paths.size(); ++q) {
@@ -171,7 +188,8 @@ int main(int argc, char** argv) {
       }
     }
   } else {
-    queries = collection::make_signatures(paths, recipe, loading.repair, batch.threads, !picture.path.empty(), tool);
+    queries = collection::make_signatures(paths, recipe, loading.repair, batch.threads,
+                                          !picture.path.empty(), tool);
     held = collection::Collection(recipe, ranking);
     for (std::size_t i = 0; i < paths.size(); ++i) {
       member_of.push_back(queries.ok[i] ? held.size() : std::size_t(-1));
@@ -199,7 +217,8 @@ int main(int argc, char** argv) {
     if (!queries.ok[q]) continue;
     auto ranked = held.rank(queries.maps[q], batch, member_of[q]);
     if (!ranked) {
-      std::fprintf(stderr, "%s: %s: %s\n", tool, paths[q].c_str(), ranked.status().message().c_str());
+      std::fprintf(stderr, "%s: %s: %s\n", tool, paths[q].c_str(),
+                   ranked.status().message().c_str());
       return 1;
     }
     std::string line = paths[q];
@@ -216,11 +235,13 @@ int main(int argc, char** argv) {
     }
   }
   const char* names[] = {"eq. (5)", "eq. (5) with local scaling", "eq. (5) with CSLS"};
-  const std::string title = std::string("Retrieval by ") + names[static_cast<int>(held.ranking().ranking)] +
+  const std::string title = std::string("Retrieval by ") +
+                            names[static_cast<int>(held.ranking().ranking)] +
                             ": each query, then its first five results";
   std::vector<std::string> members;
   for (std::size_t i = 0; i < held.size(); ++i) members.push_back(held.name(i));
-  if (!picture.path.empty() && !draw(picture, drawn_queries, drawn_meshes, drawn_results, members, meshes, title)) {
+  if (!picture.path.empty() &&
+      !draw(picture, drawn_queries, drawn_meshes, drawn_results, members, meshes, title)) {
     std::fprintf(stderr, "%s: %s: cannot write the picture\n", tool, picture.path.c_str());
     return 1;
   }

@@ -127,8 +127,11 @@ class Arguments {
     }
     if (!is("--graph")) return Flag::other;
     std::string v;
-    if (!value(v) || (v != "edges" && v != "unfolded" && v != "strips")) return bad("--graph is edges, unfolded or strips");
-    how.graph = v == "edges" ? bilateral_map::Graph::edges : v == "unfolded" ? bilateral_map::Graph::unfolded : bilateral_map::Graph::strips;
+    if (!value(v) || (v != "edges" && v != "unfolded" && v != "strips"))
+      return bad("--graph is edges, unfolded or strips");
+    how.graph = v == "edges"      ? bilateral_map::Graph::edges
+                : v == "unfolded" ? bilateral_map::Graph::unfolded
+                                  : bilateral_map::Graph::strips;
     return Flag::taken;
   }
   // -o/--output FILE.
@@ -146,16 +149,25 @@ class Arguments {
   }
   // --bins B, --theta T, --tau T, --region R, --sides S, --across A.
   Flag map_layout(bilateral_map::MapOptions& options) {
-    if (is("--bins")) return size_value(options.bins) && options.bins >= 1 ? Flag::taken : bad("--bins needs an integer >= 1");
+    if (is("--bins"))
+      return size_value(options.bins) && options.bins >= 1 ? Flag::taken
+                                                           : bad("--bins needs an integer >= 1");
     if (is("--sides")) {
-      return size_value(options.sides) && (options.sides == 1 || options.sides == 2) ? Flag::taken : bad("--sides is 1 or 2");
+      return size_value(options.sides) && (options.sides == 1 || options.sides == 2)
+                 ? Flag::taken
+                 : bad("--sides is 1 or 2");
     }
     if (is("--across")) {
-      return size_value(options.across) && options.across >= 1 && options.across <= 1024 ? Flag::taken
-                                                                                          : bad("--across needs an integer from 1 to 1024");
+      return size_value(options.across) && options.across >= 1 && options.across <= 1024
+                 ? Flag::taken
+                 : bad("--across needs an integer from 1 to 1024");
     }
-    if (is("--theta")) return number_value(options.theta) && options.theta > 0 ? Flag::taken : bad("--theta needs a number > 0");
-    if (is("--tau")) return number_value(options.tau) && options.tau > 0 ? Flag::taken : bad("--tau needs a number > 0");
+    if (is("--theta"))
+      return number_value(options.theta) && options.theta > 0 ? Flag::taken
+                                                              : bad("--theta needs a number > 0");
+    if (is("--tau"))
+      return number_value(options.tau) && options.tau > 0 ? Flag::taken
+                                                          : bad("--tau needs a number > 0");
     return region(options);
   }
 
@@ -185,17 +197,21 @@ inline bool load_mesh(const std::string& path, const Loading& how, const char* t
     }
     data = std::move(read.mesh);
     if (data.polygons_triangulated > 0) {
-      std::fprintf(stderr, "%s: %s: %zu polygons were split into triangles\n", tool, path.c_str(), data.polygons_triangulated);
+      std::fprintf(stderr, "%s: %s: %zu polygons were split into triangles\n", tool, path.c_str(),
+                   data.polygons_triangulated);
     }
   }
-  auto built = MeshD::build_strided(data.positions.data(), data.vertex_count(), 3 * sizeof(double),
-                                    data.triangles.data(), data.triangles.size(), how.build_options());
+  auto built =
+      MeshD::build_strided(data.positions.data(), data.vertex_count(), 3 * sizeof(double),
+                           data.triangles.data(), data.triangles.size(), how.build_options());
   const std::string name = path.empty() ? std::string("built-in shape") : path;
   if (!built) {
     std::fprintf(stderr, "%s: %s: %s%s\n", tool, name.c_str(), built.status().message().c_str(),
-                 built.status().code() == bilateral_map::Error::non_manifold_edge   ? " (--repair drops such faces)"
-                 : built.status().code() == bilateral_map::Error::non_orientable ? " (--repair makes such edges seams)"
-                                                                                  : "");
+                 built.status().code() == bilateral_map::Error::non_manifold_edge
+                     ? " (--repair drops such faces)"
+                 : built.status().code() == bilateral_map::Error::non_orientable
+                     ? " (--repair makes such edges seams)"
+                     : "");
     return false;
   }
   const auto& r = built->report();
@@ -208,7 +224,9 @@ inline bool load_mesh(const std::string& path, const Loading& how, const char* t
   note(r.vertices_welded, "coincident vertices were welded (--repair)");
   note(r.faces_reoriented, "faces were reoriented to agree with their neighbours");
   note(r.components_turned_outward, "components were turned over to face outward");
-  note(r.orientation_seams, "edges are orientation seams: the surface is not orientable (--repair); oriented maps are refused");
+  note(r.orientation_seams,
+       "edges are orientation seams: the surface is not orientable (--repair); oriented maps are "
+       "refused");
   mesh = std::move(*built);
   if (data_out) *data_out = std::move(data);
   return true;
@@ -269,12 +287,16 @@ struct Method {
 using Maps = bilateral_map::MapSet<double, std::uint32_t>;
 using Fields = bilateral_map::GeodesicFields<double, std::uint32_t>;
 
-inline bilateral_map::Result<Maps> describe(const MeshD& mesh, const Fields& fields, const Method& method,
+inline bilateral_map::Result<Maps> describe(const MeshD& mesh, const Fields& fields,
+                                            const Method& method,
                                             const bilateral_map::BatchOptions& batch) {
   if (method.family == Family::sihks) {
-    return bilateral_map::Status(bilateral_map::Error::invalid_argument, "SI-HKS maps come from sihks::feature_maps (sihks.hpp)");
+    return bilateral_map::Status(bilateral_map::Error::invalid_argument,
+                                 "SI-HKS maps come from sihks::feature_maps (sihks.hpp)");
   }
-  if (method.family == Family::geodesic) return bilateral_map::geodesic_maps(mesh, fields, bilateral_map::GeodesicMapOptions{method.scale, method.options.bins});
+  if (method.family == Family::geodesic)
+    return bilateral_map::geodesic_maps(
+        mesh, fields, bilateral_map::GeodesicMapOptions{method.scale, method.options.bins});
   return bilateral_map::bilateral_maps(mesh, fields, method.options, batch);
 }
 

@@ -27,7 +27,8 @@ using Collection = bm::Collection<double, std::uint32_t>;
 
 inline bool is_mesh_file(const std::filesystem::path& p) {
   std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext == ".off" || ext == ".obj" || ext == ".ply";
 }
 
@@ -40,10 +41,12 @@ inline bool expand_path(const std::string& path, std::vector<std::string>& out, 
   }
   std::vector<std::string> found;
   for (const auto& entry : std::filesystem::directory_iterator(path, error)) {
-    if (entry.is_regular_file(error) && is_mesh_file(entry.path())) found.push_back(entry.path().string());
+    if (entry.is_regular_file(error) && is_mesh_file(entry.path()))
+      found.push_back(entry.path().string());
   }
   if (error) {
-    std::fprintf(stderr, "%s: %s: cannot list the directory (%s)\n", tool, path.c_str(), error.message().c_str());
+    std::fprintf(stderr, "%s: %s: cannot list the directory (%s)\n", tool, path.c_str(),
+                 error.message().c_str());
     return false;
   }
   std::sort(found.begin(), found.end());
@@ -65,7 +68,8 @@ inline bool read_list(const std::string& path, std::vector<std::string>& out, co
   return true;
 }
 
-inline bool read_bytes(const std::string& path, std::vector<unsigned char>& bytes, const char* tool) {
+inline bool read_bytes(const std::string& path, std::vector<unsigned char>& bytes,
+                       const char* tool) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     std::fprintf(stderr, "%s: %s: cannot open\n", tool, path.c_str());
@@ -75,9 +79,11 @@ inline bool read_bytes(const std::string& path, std::vector<unsigned char>& byte
   return true;
 }
 
-inline bool write_bytes(const std::string& path, const std::vector<unsigned char>& bytes, const char* tool) {
+inline bool write_bytes(const std::string& path, const std::vector<unsigned char>& bytes,
+                        const char* tool) {
   std::ofstream out(path, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
   out.close();
   if (!out) std::fprintf(stderr, "%s: %s: cannot write\n", tool, path.c_str());
   return static_cast<bool>(out);
@@ -85,7 +91,8 @@ inline bool write_bytes(const std::string& path, const std::vector<unsigned char
 
 inline bm::Result<Collection> load(const std::string& path, const char* tool) {
   std::vector<unsigned char> bytes;
-  if (!read_bytes(path, bytes, tool)) return bm::Status(bm::Error::invalid_argument, "cannot read " + path);
+  if (!read_bytes(path, bytes, tool))
+    return bm::Status(bm::Error::invalid_argument, "cannot read " + path);
   return bm::load_collection<double, std::uint32_t>(bytes.data(), bytes.size());
 }
 
@@ -96,11 +103,14 @@ struct Signatures {
   std::vector<cli::Maps> maps;
   std::vector<char> ok;
   std::vector<mesh_io::MeshData> data;  // the meshes as read, when asked for
-  std::size_t skipped() const { return static_cast<std::size_t>(std::count(ok.begin(), ok.end(), 0)); }
+  std::size_t skipped() const {
+    return static_cast<std::size_t>(std::count(ok.begin(), ok.end(), 0));
+  }
 };
 
-inline Signatures make_signatures(const std::vector<std::string>& paths, const bm::SignatureRecipe& recipe, bool repair,
-                                  unsigned threads, bool keep_data, const char* tool) {
+inline Signatures make_signatures(const std::vector<std::string>& paths,
+                                  const bm::SignatureRecipe& recipe, bool repair, unsigned threads,
+                                  bool keep_data, const char* tool) {
   Signatures out;
   out.maps.resize(paths.size());
   out.ok.assign(paths.size(), 0);
@@ -110,8 +120,9 @@ inline Signatures make_signatures(const std::vector<std::string>& paths, const b
   loading.graph = recipe.graph;
   loading.strip_depth = recipe.strip_depth;
   std::mutex report;  // one stderr line at a time
-  const unsigned count = std::max(1u, std::min<unsigned>(threads == 0 ? std::thread::hardware_concurrency() : threads,
-                                                         static_cast<unsigned>(paths.size())));
+  const unsigned count =
+      std::max(1u, std::min<unsigned>(threads == 0 ? std::thread::hardware_concurrency() : threads,
+                                      static_cast<unsigned>(paths.size())));
   cli::parallel_each(paths.size(), count, [&](std::size_t i) {
     {
       cli::MeshD mesh;
@@ -120,7 +131,8 @@ inline Signatures make_signatures(const std::vector<std::string>& paths, const b
       auto signature = bm::retrieval_signature(mesh, recipe.points, recipe.maps);
       if (!signature) {
         std::lock_guard<std::mutex> lock(report);
-        std::fprintf(stderr, "%s: %s: %s\n", tool, paths[i].c_str(), signature.status().message().c_str());
+        std::fprintf(stderr, "%s: %s: %s\n", tool, paths[i].c_str(),
+                     signature.status().message().c_str());
         return;
       }
       out.maps[i] = std::move(*signature);
@@ -152,7 +164,8 @@ class Classes {
       std::string name;
       if (!(fields >> first >> dash >> last >> name) || dash != '-' || last < first) {
         if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-        std::fprintf(stderr, "%s: %s: '%s' is not a line 'A-B name'\n", tool, path.c_str(), line.c_str());
+        std::fprintf(stderr, "%s: %s: '%s' is not a line 'A-B name'\n", tool, path.c_str(),
+                     line.c_str());
         return false;
       }
       ranges_.push_back({first, last, name});

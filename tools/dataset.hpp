@@ -37,13 +37,13 @@ namespace dataset {
 struct Shape {
   std::string name, category;  // category: the name without its digits ("cat" for cat3)
   mesh_io::MeshData data;
-  cli::MeshD mesh;             // built with --repair's options, edge graph
+  cli::MeshD mesh;  // built with --repair's options, edge graph
   std::vector<std::uint32_t> truth, symmetric;
   double sqrt_area = 0;
 };
 
 struct Dataset {
-  std::string name;  // the directory's name: tosca5k, scape
+  std::string name;           // the directory's name: tosca5k, scape
   bool every_vertex = false;  // SCAPE layout: truth[v] == v
   std::vector<std::pair<std::string, std::string>> pairs;
   std::map<std::string, Shape> shapes;
@@ -52,7 +52,8 @@ struct Dataset {
 namespace detail {
 
 // 1-based vertex indices, one per line, into 0-based ones.
-inline bool read_indices(const std::string& path, std::vector<std::uint32_t>& out, std::size_t vertex_count) {
+inline bool read_indices(const std::string& path, std::vector<std::uint32_t>& out,
+                         std::size_t vertex_count) {
   std::ifstream in(path);
   long long v = 0;
   while (in >> v) {
@@ -62,7 +63,8 @@ inline bool read_indices(const std::string& path, std::vector<std::uint32_t>& ou
   return !out.empty() && in.eof();
 }
 
-inline bool read_pairs(const std::string& path, std::size_t every, std::vector<std::pair<std::string, std::string>>& out) {
+inline bool read_pairs(const std::string& path, std::size_t every,
+                       std::vector<std::pair<std::string, std::string>>& out) {
   std::ifstream in(path);
   if (!in) return false;
   std::string a, b;
@@ -73,7 +75,8 @@ inline bool read_pairs(const std::string& path, std::size_t every, std::vector<s
 }
 
 // landmarks.pid: the first number of each line; landmarks_sym_pairs.txt: "i j" or "i".
-inline bool read_landmarks(const std::string& dir, std::vector<std::uint32_t>& landmarks, std::vector<std::size_t>& mirror) {
+inline bool read_landmarks(const std::string& dir, std::vector<std::uint32_t>& landmarks,
+                           std::vector<std::size_t>& mirror) {
   std::ifstream pid(dir + "/landmarks.pid");
   for (std::string line; std::getline(pid, line);) {
     std::istringstream fields(line);
@@ -92,7 +95,9 @@ inline bool read_landmarks(const std::string& dir, std::vector<std::uint32_t>& l
     if (ids.empty()) continue;
     if (ids.size() > 2) return false;
     const long long i = ids[0], j = ids.back();
-    if (i < 0 || j < 0 || static_cast<std::size_t>(i) >= landmarks.size() || static_cast<std::size_t>(j) >= landmarks.size()) return false;
+    if (i < 0 || j < 0 || static_cast<std::size_t>(i) >= landmarks.size() ||
+        static_cast<std::size_t>(j) >= landmarks.size())
+      return false;
     mirror[static_cast<std::size_t>(i)] = static_cast<std::size_t>(j);
     mirror[static_cast<std::size_t>(j)] = static_cast<std::size_t>(i);
   }
@@ -103,7 +108,8 @@ inline bool read_landmarks(const std::string& dir, std::vector<std::uint32_t>& l
 
 // The mirror of every vertex (see the top of this file); false when a landmark is not a vertex
 // of the mesh.
-inline bool mirror_vertices(const cli::MeshD& mesh, const std::vector<std::uint32_t>& landmarks, const std::vector<std::size_t>& mirror,
+inline bool mirror_vertices(const cli::MeshD& mesh, const std::vector<std::uint32_t>& landmarks,
+                            const std::vector<std::size_t>& mirror,
                             std::vector<std::uint32_t>& out) {
   const std::size_t n = mesh.vertex_count(), l = landmarks.size();
   for (std::uint32_t v : landmarks)
@@ -123,16 +129,19 @@ inline bool mirror_vertices(const cli::MeshD& mesh, const std::vector<std::uint3
       finite = finite && std::isfinite(d);
       vectors.values.push_back(std::isfinite(d) ? d : 0.0);
     }
-    vectors.states.push_back(finite ? bilateral_map::MapState::defined : bilateral_map::MapState::unreachable);
+    vectors.states.push_back(finite ? bilateral_map::MapState::defined
+                                    : bilateral_map::MapState::unreachable);
   }
   const bilateral_map::NearestMap<double> index(vectors);
   out.assign(n, 0);
   std::vector<double> mirrored(l);
   for (std::size_t v = 0; v < n; ++v) {
     for (std::size_t k = 0; k < l; ++k) mirrored[k] = vectors.values[v * l + mirror[k]];
-    const std::size_t nearest = vectors.states[v] == bilateral_map::MapState::defined ? index.nearest(mirrored.data()).first
-                                                                                       : static_cast<std::size_t>(-1);
-    out[v] = nearest == static_cast<std::size_t>(-1) ? static_cast<std::uint32_t>(v) : static_cast<std::uint32_t>(nearest);
+    const std::size_t nearest = vectors.states[v] == bilateral_map::MapState::defined
+                                    ? index.nearest(mirrored.data()).first
+                                    : static_cast<std::size_t>(-1);
+    out[v] = nearest == static_cast<std::size_t>(-1) ? static_cast<std::uint32_t>(v)
+                                                     : static_cast<std::uint32_t>(nearest);
   }
   return true;
 }
@@ -141,19 +150,23 @@ inline bool mirror_vertices(const cli::MeshD& mesh, const std::vector<std::uint3
 
 // Reads the dataset in `dir` (either layout), every `every`-th pair; the shapes load on
 // `threads` threads. Errors go to stderr as "tool: what".
-inline bool load(const std::string& dir, std::size_t every, unsigned threads, const char* tool, Dataset& out) {
+inline bool load(const std::string& dir, std::size_t every, unsigned threads, const char* tool,
+                 Dataset& out) {
   namespace fs = std::filesystem;
   out.name = fs::path(dir).lexically_normal().filename().string();
-  if (out.name.empty()) out.name = fs::path(dir).lexically_normal().parent_path().filename().string();
+  if (out.name.empty())
+    out.name = fs::path(dir).lexically_normal().parent_path().filename().string();
   out.every_vertex = !fs::exists(dir + "/test_pairs.txt") && fs::exists(dir + "/pairs.txt");
   std::vector<std::uint32_t> landmarks;
   std::vector<std::size_t> mirror;
-  if (!detail::read_pairs(dir + (out.every_vertex ? "/pairs.txt" : "/test_pairs.txt"), every, out.pairs)) {
+  if (!detail::read_pairs(dir + (out.every_vertex ? "/pairs.txt" : "/test_pairs.txt"), every,
+                          out.pairs)) {
     std::fprintf(stderr, "%s: %s: no test_pairs.txt or pairs.txt with pairs\n", tool, dir.c_str());
     return false;
   }
   if (out.every_vertex && !detail::read_landmarks(dir, landmarks, mirror)) {
-    std::fprintf(stderr, "%s: %s: missing or bad landmarks.pid / landmarks_sym_pairs.txt\n", tool, dir.c_str());
+    std::fprintf(stderr, "%s: %s: missing or bad landmarks.pid / landmarks_sym_pairs.txt\n", tool,
+                 dir.c_str());
     return false;
   }
   std::set<std::string> name_set;
@@ -164,7 +177,8 @@ inline bool load(const std::string& dir, std::size_t every, unsigned threads, co
   cli::parallel_each(names.size(), threads, [&](std::size_t i) {
     Shape& s = out.shapes.at(names[i]);
     s.category = s.name.substr(0, s.name.find_first_of("0123456789"));
-    if (!cli::load_mesh(dir + "/" + s.name + ".off", cli::Loading{true, bilateral_map::Graph::edges}, tool, s.mesh, &s.data)) {
+    if (!cli::load_mesh(dir + "/" + s.name + ".off",
+                        cli::Loading{true, bilateral_map::Graph::edges}, tool, s.mesh, &s.data)) {
       failed = true;
       return;
     }
@@ -174,8 +188,10 @@ inline bool load(const std::string& dir, std::size_t every, unsigned threads, co
       s.truth.resize(s.mesh.vertex_count());
       for (std::size_t v = 0; v < s.truth.size(); ++v) s.truth[v] = static_cast<std::uint32_t>(v);
     } else {
-      ok = detail::read_indices(dir + "/corres/" + s.name + ".vts", s.truth, s.mesh.vertex_count()) &&
-           detail::read_indices(dir + "/corres/" + s.name + ".sym.vts", s.symmetric, s.mesh.vertex_count()) &&
+      ok = detail::read_indices(dir + "/corres/" + s.name + ".vts", s.truth,
+                                s.mesh.vertex_count()) &&
+           detail::read_indices(dir + "/corres/" + s.name + ".sym.vts", s.symmetric,
+                                s.mesh.vertex_count()) &&
            s.truth.size() == s.symmetric.size();
     }
     if (!ok) {
@@ -188,13 +204,15 @@ inline bool load(const std::string& dir, std::size_t every, unsigned threads, co
   std::vector<std::uint32_t> mirrored;
   const Shape& first = out.shapes.begin()->second;
   if (!detail::mirror_vertices(first.mesh, landmarks, mirror, mirrored)) {
-    std::fprintf(stderr, "%s: %s: a landmark is not a vertex of the mesh\n", tool, first.name.c_str());
+    std::fprintf(stderr, "%s: %s: a landmark is not a vertex of the mesh\n", tool,
+                 first.name.c_str());
     return false;
   }
   for (auto& [name, s] : out.shapes) {
     if (s.mesh.vertex_count() != first.mesh.vertex_count()) {
-      std::fprintf(stderr, "%s: %s: %zu vertices, %s has %zu: the SCAPE layout needs one vertex numbering\n", tool, name.c_str(),
-                   s.mesh.vertex_count(), first.name.c_str(), first.mesh.vertex_count());
+      std::fprintf(
+          stderr, "%s: %s: %zu vertices, %s has %zu: the SCAPE layout needs one vertex numbering\n",
+          tool, name.c_str(), s.mesh.vertex_count(), first.name.c_str(), first.mesh.vertex_count());
       return false;
     }
     s.symmetric = mirrored;

@@ -26,7 +26,9 @@ inline Vec operator+(Vec a, Vec b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[
 inline Vec operator-(Vec a, Vec b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 inline Vec operator*(double s, Vec a) { return {s * a[0], s * a[1], s * a[2]}; }
 inline double dot(Vec a, Vec b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-inline Vec cross(Vec a, Vec b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
+inline Vec cross(Vec a, Vec b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
 
 struct Capsule {
   Vec a, b;
@@ -42,12 +44,12 @@ struct Limb {
 
 // Body parts, y up, about 2 units tall. Limbs: 0 left arm, 1 right arm, 2 left leg, 3 right leg.
 inline std::vector<Capsule> body() {
-  return {{{0, 0.95, 0}, {0, 1.45, 0}, 0.22},     // torso
-          {{0, 1.55, 0}, {0, 1.62, 0}, 0.09},     // neck
-          {{0, 1.82, 0}, {0, 1.86, 0}, 0.16},     // head
-          {{0.2, 1.42, 0}, {0.95, 1.15, 0}, 0.08},   // left arm
-          {{-0.2, 1.42, 0}, {-0.95, 1.15, 0}, 0.08}, // right arm
-          {{0.11, 0.95, 0}, {0.2, 0.06, 0}, 0.095},  // left leg
+  return {{{0, 0.95, 0}, {0, 1.45, 0}, 0.22},           // torso
+          {{0, 1.55, 0}, {0, 1.62, 0}, 0.09},           // neck
+          {{0, 1.82, 0}, {0, 1.86, 0}, 0.16},           // head
+          {{0.2, 1.42, 0}, {0.95, 1.15, 0}, 0.08},      // left arm
+          {{-0.2, 1.42, 0}, {-0.95, 1.15, 0}, 0.08},    // right arm
+          {{0.11, 0.95, 0}, {0.2, 0.06, 0}, 0.095},     // left leg
           {{-0.11, 0.95, 0}, {-0.2, 0.06, 0}, 0.095}};  // right leg
 }
 
@@ -80,12 +82,17 @@ inline double body_distance(const Vec& p) {
 // Marching tetrahedra on a grid of spacing h; triangles face outwards.
 inline mesh_io::MeshData make(double h = 0.055) {
   const Vec low = {-1.15, -0.12, -0.3}, high = {1.15, 2.1, 0.3};
-  const int nx = static_cast<int>((high[0] - low[0]) / h) + 2, ny = static_cast<int>((high[1] - low[1]) / h) + 2,
+  const int nx = static_cast<int>((high[0] - low[0]) / h) + 2,
+            ny = static_cast<int>((high[1] - low[1]) / h) + 2,
             nz = static_cast<int>((high[2] - low[2]) / h) + 2;
-  auto index = [&](int i, int j, int k) { return (static_cast<std::int64_t>(k) * ny + j) * nx + i; };
-  std::vector<double> value(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz));
+  auto index = [&](int i, int j, int k) {
+    return (static_cast<std::int64_t>(k) * ny + j) * nx + i;
+  };
+  std::vector<double> value(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) *
+                            static_cast<std::size_t>(nz));
   auto point = [&](std::int64_t g) {
-    const int i = static_cast<int>(g % nx), j = static_cast<int>((g / nx) % ny), k = static_cast<int>(g / (static_cast<std::int64_t>(nx) * ny));
+    const int i = static_cast<int>(g % nx), j = static_cast<int>((g / nx) % ny),
+              k = static_cast<int>(g / (static_cast<std::int64_t>(nx) * ny));
     return Vec{low[0] + i * h, low[1] + j * h, low[2] + k * h};
   };
   for (std::int64_t g = 0; g < static_cast<std::int64_t>(value.size()); ++g) {
@@ -96,7 +103,8 @@ inline mesh_io::MeshData make(double h = 0.055) {
   mesh_io::MeshData m;
   std::unordered_map<std::uint64_t, std::uint32_t> crossing;  // grid edge -> surface vertex
   auto vertex_on = [&](std::int64_t a, std::int64_t b) {
-    const std::uint64_t key = static_cast<std::uint64_t>(std::min(a, b)) * 0x100000000ull + static_cast<std::uint64_t>(std::max(a, b));
+    const std::uint64_t key = static_cast<std::uint64_t>(std::min(a, b)) * 0x100000000ull +
+                              static_cast<std::uint64_t>(std::max(a, b));
     const auto it = crossing.find(key);
     if (it != crossing.end()) return it->second;
     const double va = value[static_cast<std::size_t>(a)], vb = value[static_cast<std::size_t>(b)];
@@ -114,19 +122,25 @@ inline mesh_io::MeshData make(double h = 0.055) {
     m.triangles.insert(m.triangles.end(), {a, b, c});
   };
   // The six tetrahedra of a cube around its main diagonal (corner 0 to corner 6).
-  static const int tets[6][4] = {{0, 5, 1, 6}, {0, 1, 2, 6}, {0, 2, 3, 6}, {0, 3, 7, 6}, {0, 7, 4, 6}, {0, 4, 5, 6}};
-  static const int corner[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+  static const int tets[6][4] = {{0, 5, 1, 6}, {0, 1, 2, 6}, {0, 2, 3, 6},
+                                 {0, 3, 7, 6}, {0, 7, 4, 6}, {0, 4, 5, 6}};
+  static const int corner[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
+                                   {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
   for (int k = 0; k + 1 < nz; ++k)
     for (int j = 0; j + 1 < ny; ++j)
       for (int i = 0; i + 1 < nx; ++i) {
         std::int64_t g[8];
-        for (int c = 0; c < 8; ++c) g[c] = index(i + corner[c][0], j + corner[c][1], k + corner[c][2]);
+        for (int c = 0; c < 8; ++c)
+          g[c] = index(i + corner[c][0], j + corner[c][1], k + corner[c][2]);
         for (const auto& t : tets) {
           std::int64_t in[4], out[4];
           int n_in = 0, n_out = 0;
           for (int c = 0; c < 4; ++c) {
             const std::int64_t v = g[t[c]];
-            if (value[static_cast<std::size_t>(v)] < 0) in[n_in++] = v; else out[n_out++] = v;
+            if (value[static_cast<std::size_t>(v)] < 0)
+              in[n_in++] = v;
+            else
+              out[n_out++] = v;
           }
           if (n_in == 0 || n_in == 4) continue;
           // Outward = from the inside corners towards the outside ones.
@@ -137,10 +151,11 @@ inline mesh_io::MeshData make(double h = 0.055) {
           if (n_in == 1 || n_in == 3) {
             const std::int64_t apex = n_in == 1 ? in[0] : out[0];
             const std::int64_t* others = n_in == 1 ? out : in;
-            emit(vertex_on(apex, others[0]), vertex_on(apex, others[1]), vertex_on(apex, others[2]), outward);
+            emit(vertex_on(apex, others[0]), vertex_on(apex, others[1]), vertex_on(apex, others[2]),
+                 outward);
           } else {
-            const std::uint32_t a = vertex_on(in[0], out[0]), b = vertex_on(in[0], out[1]), c = vertex_on(in[1], out[1]),
-                                d = vertex_on(in[1], out[0]);
+            const std::uint32_t a = vertex_on(in[0], out[0]), b = vertex_on(in[0], out[1]),
+                                c = vertex_on(in[1], out[1]), d = vertex_on(in[1], out[0]);
             emit(a, b, c, outward);
             emit(a, c, d, outward);
           }
@@ -171,7 +186,8 @@ inline mesh_io::MeshData pose(const mesh_io::MeshData& rest, const std::array<do
     const Limb& limb = parts[nearest - 3];
     const Vec dir = (1 / std::sqrt(dot(limb.direction, limb.direction))) * limb.direction;
     const double w = std::clamp(dot(p - limb.joint, dir) / (2 * limb.blend), 0.0, 1.0);
-    const Vec moved = limb.joint + rotate(p - limb.joint, limb.axis, w * w * (3 - 2 * w) * angles[nearest - 3]);
+    const Vec moved =
+        limb.joint + rotate(p - limb.joint, limb.axis, w * w * (3 - 2 * w) * angles[nearest - 3]);
     for (std::size_t k = 0; k < 3; ++k) out.positions[3 * v + k] = moved[k];
   }
   return out;

@@ -29,7 +29,7 @@ inline bilateral_map::BuildOptions build_options() {
 struct Partial {
   mesh_io::MeshData mesh;
   std::vector<std::uint32_t> original_vertex;  // per vertex of `mesh`
-  double removed_area_fraction = 0;             // of the original surface, after keeping the largest piece
+  double removed_area_fraction = 0;  // of the original surface, after keeping the largest piece
 };
 
 namespace detail {
@@ -37,7 +37,8 @@ namespace detail {
 inline std::array<double, 3> face_centroid(const mesh_io::MeshData& m, std::size_t f) {
   std::array<double, 3> c{0, 0, 0};
   for (std::size_t k = 0; k < 3; ++k)
-    for (std::size_t a = 0; a < 3; ++a) c[a] += m.positions[3 * std::size_t{m.triangles[3 * f + k]} + a] / 3;
+    for (std::size_t a = 0; a < 3; ++a)
+      c[a] += m.positions[3 * std::size_t{m.triangles[3 * f + k]} + a] / 3;
   return c;
 }
 
@@ -45,8 +46,10 @@ inline double face_area(const mesh_io::MeshData& m, std::size_t f) {
   const double* a = &m.positions[3 * std::size_t{m.triangles[3 * f]}];
   const double* b = &m.positions[3 * std::size_t{m.triangles[3 * f + 1]}];
   const double* c = &m.positions[3 * std::size_t{m.triangles[3 * f + 2]}];
-  const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-  const double x = u[1] * v[2] - u[2] * v[1], y = u[2] * v[0] - u[0] * v[2], z = u[0] * v[1] - u[1] * v[0];
+  const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]},
+               v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  const double x = u[1] * v[2] - u[2] * v[1], y = u[2] * v[0] - u[0] * v[2],
+               z = u[0] * v[1] - u[1] * v[0];
   return 0.5 * std::sqrt(x * x + y * y + z * z);
 }
 
@@ -59,7 +62,8 @@ inline std::array<double, 3> principal_axis(const mesh_io::MeshData& m) {
   double cov[3][3] = {{0}};
   for (std::size_t v = 0; v < n; ++v)
     for (std::size_t a = 0; a < 3; ++a)
-      for (std::size_t b = 0; b < 3; ++b) cov[a][b] += (m.positions[3 * v + a] - mean[a]) * (m.positions[3 * v + b] - mean[b]);
+      for (std::size_t b = 0; b < 3; ++b)
+        cov[a][b] += (m.positions[3 * v + a] - mean[a]) * (m.positions[3 * v + b] - mean[b]);
   std::array<double, 3> axis{1, 0.5, 0.25};
   for (int it = 0; it < 100; ++it) {
     std::array<double, 3> next{0, 0, 0};
@@ -85,20 +89,26 @@ inline Partial keep_faces(const mesh_io::MeshData& original, const std::vector<c
   mesh_io::MeshData sub;
   sub.positions = original.positions;
   for (std::size_t f = 0; f < keep.size(); ++f) {
-    if (keep[f]) sub.triangles.insert(sub.triangles.end(), original.triangles.begin() + static_cast<std::ptrdiff_t>(3 * f),
-                                      original.triangles.begin() + static_cast<std::ptrdiff_t>(3 * f + 3));
+    if (keep[f])
+      sub.triangles.insert(sub.triangles.end(),
+                           original.triangles.begin() + static_cast<std::ptrdiff_t>(3 * f),
+                           original.triangles.begin() + static_cast<std::ptrdiff_t>(3 * f + 3));
   }
   Partial out;
   double total_area = 0;
-  for (std::size_t f = 0; f < original.triangles.size() / 3; ++f) total_area += detail::face_area(original, f);
+  for (std::size_t f = 0; f < original.triangles.size() / 3; ++f)
+    total_area += detail::face_area(original, f);
   bilateral_map::BuildOptions options;
   options.non_manifold = bilateral_map::NonManifoldPolicy::drop_faces;
-  auto mesh = bilateral_map::Mesh<double, std::uint32_t>::build_strided(sub.positions.data(), sub.vertex_count(), 24,
-                                                                           sub.triangles.data(), sub.triangles.size(), options);
+  auto mesh = bilateral_map::Mesh<double, std::uint32_t>::build_strided(
+      sub.positions.data(), sub.vertex_count(), 24, sub.triangles.data(), sub.triangles.size(),
+      options);
   if (!mesh) return out;
   std::vector<double> area(mesh->component_count(), 0.0);
-  for (std::size_t f = 0; f < mesh->face_count(); ++f) area[mesh->face_component(f)] += mesh->face_area(f);
-  const std::size_t best = static_cast<std::size_t>(std::max_element(area.begin(), area.end()) - area.begin());
+  for (std::size_t f = 0; f < mesh->face_count(); ++f)
+    area[mesh->face_component(f)] += mesh->face_area(f);
+  const std::size_t best =
+      static_cast<std::size_t>(std::max_element(area.begin(), area.end()) - area.begin());
   std::vector<std::uint32_t> renumber(original.vertex_count(), 0xffffffffu);
   double kept_area = 0;
   for (std::size_t f = 0; f < mesh->face_count(); ++f) {
@@ -109,7 +119,8 @@ inline Partial keep_faces(const mesh_io::MeshData& original, const std::vector<c
       if (renumber[v] == 0xffffffffu) {
         renumber[v] = static_cast<std::uint32_t>(out.original_vertex.size());
         out.original_vertex.push_back(v);
-        out.mesh.positions.insert(out.mesh.positions.end(), &original.positions[3 * std::size_t{v}], &original.positions[3 * std::size_t{v}] + 3);
+        out.mesh.positions.insert(out.mesh.positions.end(), &original.positions[3 * std::size_t{v}],
+                                  &original.positions[3 * std::size_t{v}] + 3);
       }
       out.mesh.triangles.push_back(renumber[v]);
     }
@@ -120,7 +131,8 @@ inline Partial keep_faces(const mesh_io::MeshData& original, const std::vector<c
 
 // Removes faces in the given order (face ids, first removed first) until `fraction` of
 // `total_area` is gone, then keeps the largest piece.
-inline Partial remove_in_order(const mesh_io::MeshData& m, const std::vector<std::pair<double, std::size_t>>& order,
+inline Partial remove_in_order(const mesh_io::MeshData& m,
+                               const std::vector<std::pair<double, std::size_t>>& order,
                                double fraction, double total_area) {
   std::vector<char> keep(m.triangles.size() / 3, 1);
   double removed = 0;
@@ -152,8 +164,8 @@ inline Partial cut_by_plane(const mesh_io::MeshData& m, double fraction) {
 // arbitrary seed), with one radius chosen so that they remove `fraction` of the area.
 inline Partial punch_holes(const mesh_io::MeshData& m, std::size_t holes, double fraction) {
   using MeshD = bilateral_map::Mesh<double, std::uint32_t>;
-  auto mesh = MeshD::build_strided(m.positions.data(), m.vertex_count(), 24, m.triangles.data(), m.triangles.size(),
-                                   build_options());
+  auto mesh = MeshD::build_strided(m.positions.data(), m.vertex_count(), 24, m.triangles.data(),
+                                   m.triangles.size(), build_options());
   if (!mesh) return {};
   auto samples = bilateral_map::farthest_point_fields(*mesh, holes + 1);
   if (!samples) return {};

@@ -36,16 +36,20 @@ inline MeshData grid(int columns, int rows, double h = 1.0) {
   return m;
 }
 
-inline std::uint32_t grid_vertex(int columns, int i, int j) { return static_cast<std::uint32_t>(j * (columns + 1) + i); }
+inline std::uint32_t grid_vertex(int columns, int i, int j) {
+  return static_cast<std::uint32_t>(j * (columns + 1) + i);
+}
 
 // An icosahedron subdivided `levels` times and projected to the sphere of `radius`.
 inline MeshData icosphere(int levels, double radius = 1.0) {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<std::array<double, 3>> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                                          {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<std::array<double, 3>> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
+                                          {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
+                                          {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
   std::vector<std::array<std::uint32_t, 3>> f = {
-      {0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-      {3, 9, 4},  {3, 4, 2}, {3, 2, 6}, {3, 6, 8},  {3, 8, 9},   {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7},  {9, 8, 1}};
+      {0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+      {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+      {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   for (int level = 0; level < levels; ++level) {
     std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> midpoint;
     auto middle = [&](std::uint32_t a, std::uint32_t b) {
@@ -57,7 +61,8 @@ inline MeshData icosphere(int levels, double radius = 1.0) {
     };
     std::vector<std::array<std::uint32_t, 3>> next;
     for (const auto& tri : f) {
-      const std::uint32_t a = middle(tri[0], tri[1]), b = middle(tri[1], tri[2]), c = middle(tri[2], tri[0]);
+      const std::uint32_t a = middle(tri[0], tri[1]), b = middle(tri[1], tri[2]),
+                          c = middle(tri[2], tri[0]);
       next.insert(next.end(), {{tri[0], a, c}, {tri[1], b, a}, {tri[2], c, b}, {a, b, c}});
     }
     f = std::move(next);
@@ -65,7 +70,8 @@ inline MeshData icosphere(int levels, double radius = 1.0) {
   MeshData m;
   for (const auto& p : v) {
     const double n = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
-    m.positions.insert(m.positions.end(), {radius * p[0] / n, radius * p[1] / n, radius * p[2] / n});
+    m.positions.insert(m.positions.end(),
+                       {radius * p[0] / n, radius * p[1] / n, radius * p[2] / n});
   }
   for (const auto& tri : f) m.triangles.insert(m.triangles.end(), tri.begin(), tri.end());
   return m;
@@ -95,7 +101,8 @@ inline MeshData blob(int levels = 4) {
   MeshData m = icosphere(levels);
   for (std::size_t v = 0; v < m.vertex_count(); ++v) {
     double* p = &m.positions[3 * v];
-    const double r = 1.0 + 0.35 * std::sin(3 * p[0]) * std::cos(2 * p[1]) + 0.25 * p[2] * p[2] * p[2];
+    const double r =
+        1.0 + 0.35 * std::sin(3 * p[0]) * std::cos(2 * p[1]) + 0.25 * p[2] * p[2] * p[2];
     p[0] *= 1.6 * r;
     p[1] *= r;
     p[2] *= 0.8 * r;

@@ -48,17 +48,17 @@
 namespace sihks {
 
 struct Options {
-  std::size_t eigenpairs = 100;  // smallest eigenpairs of the Laplacian (fewer on small meshes)
-  double alpha = 2;              // log-time base
-  double step = 1.0 / 16;        // log-time step (Bronstein and Kokkinos: 1/16)
-  double octaves = 12;           // log-time window from t_0: alpha^12 t_0
-  std::size_t coefficients = 10; // Fourier magnitudes kept (the paper: the first 10)
+  std::size_t eigenpairs = 100;   // smallest eigenpairs of the Laplacian (fewer on small meshes)
+  double alpha = 2;               // log-time base
+  double step = 1.0 / 16;         // log-time step (Bronstein and Kokkinos: 1/16)
+  double octaves = 12;            // log-time window from t_0: alpha^12 t_0
+  std::size_t coefficients = 10;  // Fourier magnitudes kept (the paper: the first 10)
 };
 
 // The Laplacian of step 1 on the vertices that lie on a face of nonzero area ("rows").
 struct Laplacian {
-  Eigen::SparseMatrix<double> stiffness;  // W: rows x rows, symmetric, positive semidefinite
-  Eigen::VectorXd mass;                   // M: lumped, positive
+  Eigen::SparseMatrix<double> stiffness;      // W: rows x rows, symmetric, positive semidefinite
+  Eigen::VectorXd mass;                       // M: lumped, positive
   std::vector<std::ptrdiff_t> row_of_vertex;  // per input vertex: its row, or -1
 };
 
@@ -118,7 +118,8 @@ inline Laplacian laplacian(const mesh_io::MeshData& data) {
   entries.reserve(12 * faces.size());
   for (const auto& [f, face_area] : faces) {
     const std::uint32_t v[3] = {data.triangles[f], data.triangles[f + 1], data.triangles[f + 2]};
-    const Eigen::Vector3d x[3] = {detail::position(data, v[0]), detail::position(data, v[1]), detail::position(data, v[2])};
+    const Eigen::Vector3d x[3] = {detail::position(data, v[0]), detail::position(data, v[1]),
+                                  detail::position(data, v[2])};
     const double area = face_area / total_area;
     for (int k = 0; k < 3; ++k) {
       const int i = (k + 1) % 3, j = (k + 2) % 3;  // the edge (i, j) opposite corner k
@@ -137,7 +138,8 @@ inline Laplacian laplacian(const mesh_io::MeshData& data) {
 }
 
 // Step 2. False, with the reason in `error`, when the solver does not converge.
-inline bool smallest_eigenpairs(const Laplacian& laplacian, std::size_t count, Spectrum& out, std::string& error) {
+inline bool smallest_eigenpairs(const Laplacian& laplacian, std::size_t count, Spectrum& out,
+                                std::string& error) {
   const Eigen::Index rows = laplacian.stiffness.rows();
   if (rows < 3) {
     error = "the mesh has fewer than 3 vertices on faces of nonzero area";
@@ -147,7 +149,8 @@ inline bool smallest_eigenpairs(const Laplacian& laplacian, std::size_t count, S
   // sphere, with 16 asked, the 16th came out 19.4 instead of 11.8): ask for a margin more and
   // keep the smallest `count`.
   const Eigen::Index wanted = std::min<Eigen::Index>(static_cast<Eigen::Index>(count), rows - 2);
-  const Eigen::Index nev = std::min<Eigen::Index>(wanted + std::max<Eigen::Index>(10, wanted / 5), rows - 2);
+  const Eigen::Index nev =
+      std::min<Eigen::Index>(wanted + std::max<Eigen::Index>(10, wanted / 5), rows - 2);
   const Eigen::Index ncv = std::min<Eigen::Index>(std::max<Eigen::Index>(2 * nev + 1, 20), rows);
   Eigen::SparseMatrix<double> mass(rows, rows);
   std::vector<Eigen::Triplet<double>> diagonal;
@@ -162,7 +165,8 @@ inline bool smallest_eigenpairs(const Laplacian& laplacian, std::size_t count, S
   try {  // Spectra reports a failed factorisation by throwing
     Op op(laplacian.stiffness, mass);
     MassOp mass_op(mass);
-    Spectra::SymGEigsShiftSolver<Op, MassOp, Spectra::GEigsMode::ShiftInvert> solver(op, mass_op, nev, ncv, -0.01);
+    Spectra::SymGEigsShiftSolver<Op, MassOp, Spectra::GEigsMode::ShiftInvert> solver(
+        op, mass_op, nev, ncv, -0.01);
     solver.init();
     solver.compute(Spectra::SortRule::LargestMagn, 1000, 1e-10);
     if (solver.info() != Spectra::CompInfo::Successful) {
@@ -177,20 +181,24 @@ inline bool smallest_eigenpairs(const Laplacian& laplacian, std::size_t count, S
   }
   std::vector<Eigen::Index> order(static_cast<std::size_t>(values.size()));
   std::iota(order.begin(), order.end(), Eigen::Index{0});
-  std::sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return values[a] < values[b]; });
+  std::sort(order.begin(), order.end(),
+            [&](Eigen::Index a, Eigen::Index b) { return values[a] < values[b]; });
   const Eigen::Index kept = std::min(wanted, values.size());
   out.values.resize(kept);
   out.vectors.resize(rows, kept);
   for (Eigen::Index k = 0; k < kept; ++k) {
-    out.values[k] = std::max(0.0, values[order[static_cast<std::size_t>(k)]]);  // lambda_1 = 0 up to rounding
+    out.values[k] =
+        std::max(0.0, values[order[static_cast<std::size_t>(k)]]);  // lambda_1 = 0 up to rounding
     out.vectors.col(k) = vectors.col(order[static_cast<std::size_t>(k)]);
   }
   return true;
 }
 
 // Steps 3 and 4, for every vertex.
-inline Signatures signatures(const Laplacian& laplacian, const Spectrum& spectrum, const Options& options) {
-  const std::size_t samples = static_cast<std::size_t>(std::lround(options.octaves / options.step)) + 1;
+inline Signatures signatures(const Laplacian& laplacian, const Spectrum& spectrum,
+                             const Options& options) {
+  const std::size_t samples =
+      static_cast<std::size_t>(std::lround(options.octaves / options.step)) + 1;
   const Eigen::Index k = spectrum.values.size();
   // Only constant modes (a mesh too small to have more): h does not change with time, so any
   // t_0 gives the same, all-zero, signature.
@@ -198,7 +206,8 @@ inline Signatures signatures(const Laplacian& laplacian, const Spectrum& spectru
   Eigen::MatrixXd decay(static_cast<Eigen::Index>(samples), k);  // exp(-lambda_i t_j)
   for (std::size_t j = 0; j < samples; ++j) {
     const double t = t0 * std::pow(options.alpha, static_cast<double>(j) * options.step);
-    for (Eigen::Index i = 0; i < k; ++i) decay(static_cast<Eigen::Index>(j), i) = std::exp(-spectrum.values[i] * t);
+    for (Eigen::Index i = 0; i < k; ++i)
+      decay(static_cast<Eigen::Index>(j), i) = std::exp(-spectrum.values[i] * t);
   }
   const Eigen::MatrixXd heat = decay * spectrum.vectors.cwiseAbs2().transpose();  // samples x rows
   const double pi = std::acos(-1.0);
@@ -223,7 +232,8 @@ inline Signatures signatures(const Laplacian& laplacian, const Spectrum& spectru
     if (row < 0) continue;
     bool finite = true;
     for (std::size_t j = 0; j < d && finite; ++j) {
-      const double h0 = heat(static_cast<Eigen::Index>(j), row), h1 = heat(static_cast<Eigen::Index>(j + 1), row);
+      const double h0 = heat(static_cast<Eigen::Index>(j), row),
+                   h1 = heat(static_cast<Eigen::Index>(j + 1), row);
       finite = h0 > 0 && h1 > 0;
       difference[j] = finite ? std::log(h1) - std::log(h0) : 0;
     }
@@ -243,7 +253,8 @@ inline Signatures signatures(const Laplacian& laplacian, const Spectrum& spectru
 }
 
 // Steps 1 to 4. False, with the reason in `error`, when the eigen-solver fails.
-inline bool compute(const mesh_io::MeshData& data, const Options& options, Signatures& out, std::string& error) {
+inline bool compute(const mesh_io::MeshData& data, const Options& options, Signatures& out,
+                    std::string& error) {
   const Laplacian l = laplacian(data);
   Spectrum spectrum;
   if (!smallest_eigenpairs(l, options.eigenpairs, spectrum, error)) return false;
@@ -253,25 +264,30 @@ inline bool compute(const mesh_io::MeshData& data, const Options& options, Signa
 
 // The feature points' signatures as a single-point map set, for
 // bilateral_map::nearest_correspondence (L1), like the geodesic maps of the other baseline.
-inline cli::Maps feature_maps(const Signatures& signatures, const std::vector<std::uint32_t>& points) {
+inline cli::Maps feature_maps(const Signatures& signatures,
+                              const std::vector<std::uint32_t>& points) {
   cli::Maps maps;
   maps.points = points;
   maps.bins = signatures.coefficients;
   maps.pairwise = false;
   for (const std::uint32_t p : points) {
     const bool ok = p < signatures.defined.size() && signatures.defined[p];
-    maps.states.push_back(ok ? bilateral_map::MapState::defined : bilateral_map::MapState::empty_region);
-    for (std::size_t f = 0; f < signatures.coefficients; ++f) maps.values.push_back(ok ? signatures.of(p)[f] : 0.0);
+    maps.states.push_back(ok ? bilateral_map::MapState::defined
+                             : bilateral_map::MapState::empty_region);
+    for (std::size_t f = 0; f < signatures.coefficients; ++f)
+      maps.values.push_back(ok ? signatures.of(p)[f] : 0.0);
   }
   return maps;
 }
 
 // What the tools call: the SI-HKS maps of the feature points of a mesh, or why not.
-inline bilateral_map::Result<cli::Maps> describe(const mesh_io::MeshData& data, const std::vector<std::uint32_t>& points,
+inline bilateral_map::Result<cli::Maps> describe(const mesh_io::MeshData& data,
+                                                 const std::vector<std::uint32_t>& points,
                                                  const Options& options = {}) {
   Signatures signatures;
   std::string error;
-  if (!compute(data, options, signatures, error)) return bilateral_map::Status(bilateral_map::Error::invalid_argument, "SI-HKS: " + error);
+  if (!compute(data, options, signatures, error))
+    return bilateral_map::Status(bilateral_map::Error::invalid_argument, "SI-HKS: " + error);
   return feature_maps(signatures, points);
 }
 

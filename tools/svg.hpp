@@ -44,16 +44,19 @@ inline Color palette(std::size_t k, std::size_t n) {
 inline Color bin_color(std::size_t b, std::size_t n) {
   const double t = n > 1 ? static_cast<double>(b) / static_cast<double>(n - 1) : 0;
   const double shade = b % 2 == 0 ? 1.0 : 0.78;
-  return {shade * (0.15 + 0.85 * t), shade * (0.35 + 0.35 * std::sin(3.14159 * t)), shade * (0.95 - 0.8 * t)};
+  return {shade * (0.15 + 0.85 * t), shade * (0.35 + 0.35 * std::sin(3.14159 * t)),
+          shade * (0.95 - 0.8 * t)};
 }
 
 // Bin `bin` of an oriented layout (along x sides x across, as the maps store it): the along
 // bin's colour, darker on the right of the path, paler away from it (four tints for 2 x 2).
-inline Color layout_color(std::size_t bin, std::size_t along, std::size_t sides, std::size_t across) {
+inline Color layout_color(std::size_t bin, std::size_t along, std::size_t sides,
+                          std::size_t across) {
   const std::size_t a = bin / (sides * across), side = bin / across % sides, c = bin % across;
   Color base = bin_color(a, along);
   const double dark = side == 1 ? 0.55 : 1.0;
-  const double pale = across > 1 ? 0.55 * static_cast<double>(c) / static_cast<double>(across - 1) : 0.0;
+  const double pale =
+      across > 1 ? 0.55 * static_cast<double>(c) / static_cast<double>(across - 1) : 0.0;
   for (double* x : {&base.r, &base.g, &base.b}) *x = (1 - pale) * dark * *x + pale;
   return base;
 }
@@ -61,7 +64,8 @@ inline Color layout_color(std::size_t bin, std::size_t along, std::size_t sides,
 // An orthographic view: rotate by yaw (about y) then pitch (about x), fit into a frame.
 class View {
  public:
-  View(const mesh_io::MeshData& mesh, double x, double y, double width, double height, double yaw = 0.0, double pitch = 0.0)
+  View(const mesh_io::MeshData& mesh, double x, double y, double width, double height,
+       double yaw = 0.0, double pitch = 0.0)
       : cy_(std::cos(yaw)), sy_(std::sin(yaw)), cp_(std::cos(pitch)), sp_(std::sin(pitch)) {
     double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
     for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
@@ -96,7 +100,8 @@ class Canvas {
 
   // Faces far to near, each shaded by how squarely it faces the viewer. A face looking away
   // is drawn darker (the inside of a cut shape) unless cull_back is set.
-  void mesh(const mesh_io::MeshData& m, const std::vector<Color>& face_color, const View& view, bool cull_back = false) {
+  void mesh(const mesh_io::MeshData& m, const std::vector<Color>& face_color, const View& view,
+            bool cull_back = false) {
     std::vector<std::tuple<double, std::size_t>> order;
     std::vector<std::array<double, 3>> p(m.vertex_count());
     for (std::size_t v = 0; v < m.vertex_count(); ++v) p[v] = view.project(&m.positions[3 * v]);
@@ -113,7 +118,8 @@ class Canvas {
       const auto& b = p[m.triangles[3 * f + 1]];
       const auto& c = p[m.triangles[3 * f + 2]];
       // Screen-space normal: y is down, so a positive cross product faces the viewer.
-      const double ux = b[0] - a[0], uy = b[1] - a[1], uz = b[2] - a[2], vx = c[0] - a[0], vy = c[1] - a[1], vz = c[2] - a[2];
+      const double ux = b[0] - a[0], uy = b[1] - a[1], uz = b[2] - a[2], vx = c[0] - a[0],
+                   vy = c[1] - a[1], vz = c[2] - a[2];
       const double nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
       const double len = std::sqrt(nx * nx + ny * ny + nz * nz);
       const double facing = len > 0 ? -nz / len : 0;
@@ -123,61 +129,77 @@ class Canvas {
       const Color base = f < face_color.size() ? face_color[f] : grey();
       const std::string fill = hex({base.r * shade, base.g * shade, base.b * shade});
       char buffer[200];
-      std::snprintf(buffer, sizeof buffer, "<polygon points=\"%.1f,%.1f %.1f,%.1f %.1f,%.1f\" fill=\"%s\" stroke=\"%s\" stroke-width=\"0.4\"/>\n",
+      std::snprintf(buffer, sizeof buffer,
+                    "<polygon points=\"%.1f,%.1f %.1f,%.1f %.1f,%.1f\" fill=\"%s\" stroke=\"%s\" "
+                    "stroke-width=\"0.4\"/>\n",
                     a[0], a[1], b[0], b[1], c[0], c[1], fill.c_str(), fill.c_str());
       body_ += buffer;
     }
   }
   void circle(double x, double y, double r, Color fill, Color stroke = {0.1, 0.1, 0.1}) {
     char buffer[200];
-    std::snprintf(buffer, sizeof buffer, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%.1f\" fill=\"%s\" stroke=\"%s\" stroke-width=\"1.2\"/>\n", x, y, r,
-                  hex(fill).c_str(), hex(stroke).c_str());
+    std::snprintf(buffer, sizeof buffer,
+                  "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%.1f\" fill=\"%s\" stroke=\"%s\" "
+                  "stroke-width=\"1.2\"/>\n",
+                  x, y, r, hex(fill).c_str(), hex(stroke).c_str());
     body_ += buffer;
   }
-  void polyline(const std::vector<std::array<double, 2>>& points, Color stroke, double width, const std::string& dash = "") {
+  void polyline(const std::vector<std::array<double, 2>>& points, Color stroke, double width,
+                const std::string& dash = "") {
     if (points.empty()) return;
-    body_ += "<polyline fill=\"none\" stroke=\"" + hex(stroke) + "\" stroke-width=\"" + number(width) + "\" stroke-linejoin=\"round\"" +
+    body_ += "<polyline fill=\"none\" stroke=\"" + hex(stroke) + "\" stroke-width=\"" +
+             number(width) + "\" stroke-linejoin=\"round\"" +
              (dash.empty() ? "" : " stroke-dasharray=\"" + dash + "\"") + " points=\"";
     for (const auto& p : points) body_ += number(p[0]) + "," + number(p[1]) + " ";
     body_ += "\"/>\n";
   }
-  void line(double x1, double y1, double x2, double y2, Color stroke, double width = 1, double opacity = 1) {
+  void line(double x1, double y1, double x2, double y2, Color stroke, double width = 1,
+            double opacity = 1) {
     char buffer[240];
     std::snprintf(buffer, sizeof buffer,
-                  "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" stroke-width=\"%.2f\" stroke-opacity=\"%.2f\"/>\n", x1, y1, x2,
-                  y2, hex(stroke).c_str(), width, opacity);
+                  "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" "
+                  "stroke-width=\"%.2f\" stroke-opacity=\"%.2f\"/>\n",
+                  x1, y1, x2, y2, hex(stroke).c_str(), width, opacity);
     body_ += buffer;
   }
   void rect(double x, double y, double w, double h, Color fill, Color stroke = {-1, -1, -1}) {
     char buffer[240];
-    std::snprintf(buffer, sizeof buffer, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"%s\"%s/>\n", x, y, w, h,
-                  fill.r < 0 ? "none" : hex(fill).c_str(), stroke.r < 0 ? "" : (" stroke=\"" + hex(stroke) + "\"").c_str());
+    std::snprintf(buffer, sizeof buffer,
+                  "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"%s\"%s/>\n", x,
+                  y, w, h, fill.r < 0 ? "none" : hex(fill).c_str(),
+                  stroke.r < 0 ? "" : (" stroke=\"" + hex(stroke) + "\"").c_str());
     body_ += buffer;
   }
-  void text(double x, double y, const std::string& s, double size = 13, const char* anchor = "start", bool bold = false) {
+  void text(double x, double y, const std::string& s, double size = 13,
+            const char* anchor = "start", bool bold = false) {
     std::string escaped;
-    for (char c : s) escaped += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
+    for (char c : s)
+      escaped += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
     char buffer[120];
-    std::snprintf(buffer, sizeof buffer, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"%.1f\" text-anchor=\"%s\"%s>", x, y, size, anchor,
-                  bold ? " font-weight=\"bold\"" : "");
+    std::snprintf(buffer, sizeof buffer,
+                  "<text x=\"%.1f\" y=\"%.1f\" font-size=\"%.1f\" text-anchor=\"%s\"%s>", x, y,
+                  size, anchor, bold ? " font-weight=\"bold\"" : "");
     body_ += buffer + escaped + "</text>\n";
   }
   // A histogram: bars coloured by bin, with a frame and a caption.
-  void histogram(double x, double y, double w, double h, const std::vector<double>& bins, const std::string& caption) {
+  void histogram(double x, double y, double w, double h, const std::vector<double>& bins,
+                 const std::string& caption) {
     rect(x, y, w, h, {1, 1, 1}, {0.4, 0.4, 0.4});
     double top = 1e-12;
     for (double b : bins) top = std::max(top, b);
     const double bar = w / static_cast<double>(std::max<std::size_t>(bins.size(), 1));
     for (std::size_t k = 0; k < bins.size(); ++k) {
       const double bh = (h - 4) * bins[k] / top;
-      rect(x + static_cast<double>(k) * bar + 1, y + h - bh, bar - 2, bh, bin_color(k, bins.size()));
+      rect(x + static_cast<double>(k) * bar + 1, y + h - bh, bar - 2, bh,
+           bin_color(k, bins.size()));
     }
     text(x + w / 2, y + h + 16, caption, 12, "middle");
   }
   // The histogram of an oriented map as a grid: one column per along bin, one row per
   // (side, across) pair, each cell as dark as its share of the largest value.
-  void grid_histogram(double x, double y, double w, double h, const std::vector<double>& bins, std::size_t along, std::size_t sides,
-                      std::size_t across, const std::string& caption) {
+  void grid_histogram(double x, double y, double w, double h, const std::vector<double>& bins,
+                      std::size_t along, std::size_t sides, std::size_t across,
+                      const std::string& caption) {
     const std::size_t rows = sides * across;
     double top = 1e-12;
     for (double b : bins) top = std::max(top, b);
@@ -192,7 +214,8 @@ class Canvas {
     rect(x, y, w, h, {-1, -1, -1}, {0.4, 0.4, 0.4});
     for (std::size_t row = 0; row < rows; ++row) {
       const std::size_t side = row / across, c = row % across;
-      const std::string label = std::string(side == 0 ? "left" : "right") + (across > 1 ? ", across " + std::to_string(c + 1) : "");
+      const std::string label = std::string(side == 0 ? "left" : "right") +
+                                (across > 1 ? ", across " + std::to_string(c + 1) : "");
       text(x - 6, y + (static_cast<double>(row) + 0.65) * ch, label, 11, "end");
     }
     text(x + w / 2, y + h + 16, caption, 12, "middle");
@@ -200,7 +223,9 @@ class Canvas {
   bool save(const std::string& path) const {
     std::FILE* f = std::fopen(path.c_str(), "w");
     if (!f) return false;
-    std::fprintf(f, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" viewBox=\"0 0 %.0f %.0f\" font-family=\"sans-serif\">\n",
+    std::fprintf(f,
+                 "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" "
+                 "viewBox=\"0 0 %.0f %.0f\" font-family=\"sans-serif\">\n",
                  width_, height_, width_, height_);
     std::fprintf(f, "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n");
     std::fputs(body_.c_str(), f);
@@ -226,9 +251,10 @@ struct Series {
   std::vector<std::array<double, 2>> points;
 };
 
-inline void plot(Canvas& canvas, double x, double y, double w, double h, const std::vector<Series>& series, double x_max,
-                 double y_max, const std::string& title, const std::string& x_label, const std::string& y_label, int x_ticks = 5,
-                 bool percent_y = true, bool legend = true) {
+inline void plot(Canvas& canvas, double x, double y, double w, double h,
+                 const std::vector<Series>& series, double x_max, double y_max,
+                 const std::string& title, const std::string& x_label, const std::string& y_label,
+                 int x_ticks = 5, bool percent_y = true, bool legend = true) {
   const double left = x + 48, bottom = y + h - 36, right = x + w - 8, top = y + 22;
   canvas.text((left + right) / 2, y + 14, title, 14, "middle", true);
   canvas.rect(left, top, right - left, bottom - top, {1, 1, 1}, {0.3, 0.3, 0.3});
@@ -251,7 +277,9 @@ inline void plot(Canvas& canvas, double x, double y, double w, double h, const s
   canvas.text(x + 12, (top + bottom) / 2, y_label, 12, "middle");
   for (const auto& s : series) {
     std::vector<std::array<double, 2>> points;
-    for (const auto& p : s.points) points.push_back({left + (right - left) * p[0] / x_max, bottom - (bottom - top) * p[1] / y_max});
+    for (const auto& p : s.points)
+      points.push_back(
+          {left + (right - left) * p[0] / x_max, bottom - (bottom - top) * p[1] / y_max});
     canvas.polyline(points, s.color, 2, s.dash);
   }
   if (!legend) return;
@@ -266,7 +294,8 @@ inline void plot(Canvas& canvas, double x, double y, double w, double h, const s
 }
 
 // One row of legend entries, for several plots that share their series.
-inline void legend_row(Canvas& canvas, double x, double y, const std::vector<Series>& series, double step = 140) {
+inline void legend_row(Canvas& canvas, double x, double y, const std::vector<Series>& series,
+                       double step = 140) {
   for (std::size_t s = 0; s < series.size(); ++s) {
     const double lx = x + step * static_cast<double>(s);
     canvas.polyline({{lx, y - 4}, {lx + 24, y - 4}}, series[s].color, 2, series[s].dash);
@@ -288,7 +317,8 @@ inline mesh_io::MeshData simplify(const mesh_io::MeshData& m, int cells) {
   std::vector<std::array<double, 4>> sum;
   for (std::size_t v = 0; v < m.vertex_count(); ++v) {
     std::array<long, 3> key{};
-    for (std::size_t k = 0; k < 3; ++k) key[k] = static_cast<long>((m.positions[3 * v + k] - lo[k]) / size);
+    for (std::size_t k = 0; k < 3; ++k)
+      key[k] = static_cast<long>((m.positions[3 * v + k] - lo[k]) / size);
     auto [it, inserted] = cluster.emplace(key, static_cast<std::uint32_t>(sum.size()));
     if (inserted) sum.push_back({0, 0, 0, 0});
     of[v] = it->second;
@@ -296,9 +326,11 @@ inline mesh_io::MeshData simplify(const mesh_io::MeshData& m, int cells) {
     sum[it->second][3] += 1;
   }
   mesh_io::MeshData out;
-  for (const auto& s : sum) out.positions.insert(out.positions.end(), {s[0] / s[3], s[1] / s[3], s[2] / s[3]});
+  for (const auto& s : sum)
+    out.positions.insert(out.positions.end(), {s[0] / s[3], s[1] / s[3], s[2] / s[3]});
   for (std::size_t f = 0; f + 2 < m.triangles.size(); f += 3) {
-    const std::uint32_t a = of[m.triangles[f]], b = of[m.triangles[f + 1]], c = of[m.triangles[f + 2]];
+    const std::uint32_t a = of[m.triangles[f]], b = of[m.triangles[f + 1]],
+                        c = of[m.triangles[f + 2]];
     if (a != b && b != c && a != c) out.triangles.insert(out.triangles.end(), {a, b, c});
   }
   return out;
@@ -306,22 +338,28 @@ inline mesh_io::MeshData simplify(const mesh_io::MeshData& m, int cells) {
 
 // A coloured PLY (per-vertex colours; each face gets its own three vertices so that colours
 // stay flat) for MeshLab or Blender.
-inline bool write_colored_ply(const std::string& path, const mesh_io::MeshData& m, const std::vector<Color>& face_color) {
+inline bool write_colored_ply(const std::string& path, const mesh_io::MeshData& m,
+                              const std::vector<Color>& face_color) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) return false;
   const std::size_t faces = m.triangles.size() / 3;
-  std::fprintf(f, "ply\nformat ascii 1.0\ncomment bilateral_map demo\nelement vertex %zu\nproperty float x\nproperty float y\nproperty float z\n"
-                  "property uchar red\nproperty uchar green\nproperty uchar blue\nelement face %zu\nproperty list uchar int vertex_indices\nend_header\n",
+  std::fprintf(f,
+               "ply\nformat ascii 1.0\ncomment bilateral_map demo\nelement vertex %zu\nproperty "
+               "float x\nproperty float y\nproperty float z\n"
+               "property uchar red\nproperty uchar green\nproperty uchar blue\nelement face "
+               "%zu\nproperty list uchar int vertex_indices\nend_header\n",
                3 * faces, faces);
   auto byte = [](double x) { return static_cast<int>(std::lround(std::clamp(x, 0.0, 1.0) * 255)); };
   for (std::size_t t = 0; t < faces; ++t) {
     const Color c = t < face_color.size() ? face_color[t] : grey();
     for (std::size_t k = 0; k < 3; ++k) {
       const double* p = &m.positions[3 * std::size_t{m.triangles[3 * t + k]}];
-      std::fprintf(f, "%.6g %.6g %.6g %d %d %d\n", p[0], p[1], p[2], byte(c.r), byte(c.g), byte(c.b));
+      std::fprintf(f, "%.6g %.6g %.6g %d %d %d\n", p[0], p[1], p[2], byte(c.r), byte(c.g),
+                   byte(c.b));
     }
   }
-  for (std::size_t t = 0; t < faces; ++t) std::fprintf(f, "3 %zu %zu %zu\n", 3 * t, 3 * t + 1, 3 * t + 2);
+  for (std::size_t t = 0; t < faces; ++t)
+    std::fprintf(f, "3 %zu %zu %zu\n", 3 * t, 3 * t + 1, 3 * t + 2);
   return std::fclose(f) == 0;
 }
 

@@ -83,31 +83,37 @@ auto without_gil(Work&& work) {
 // Vertices: an (n, 3) float32 or float64 array. Rows whose three coordinates are adjacent are
 // read in place through the header's strided build; anything else is copied first.
 template <class Scalar>
-bm::Result<Mesh> build_from(const py::array& vertices, const std::uint32_t* faces, std::size_t face_values,
-                            const bm::BuildOptions& options) {
+bm::Result<Mesh> build_from(const py::array& vertices, const std::uint32_t* faces,
+                            std::size_t face_values, const bm::BuildOptions& options) {
   auto array = py::array_t<Scalar>::ensure(vertices);
   if (array.strides(1) != static_cast<py::ssize_t>(sizeof(Scalar))) {
     array = py::array_t<Scalar, py::array::c_style | py::array::forcecast>::ensure(vertices);
   }
   const auto* base = static_cast<const Scalar*>(array.data());
   const std::size_t n = static_cast<std::size_t>(array.shape(0));
-  const std::size_t stride = n > 1 ? static_cast<std::size_t>(array.strides(0)) : 3 * sizeof(Scalar);
-  return without_gil([&] { return Mesh::build_strided(base, n, stride, faces, face_values, options); });
+  const std::size_t stride =
+      n > 1 ? static_cast<std::size_t>(array.strides(0)) : 3 * sizeof(Scalar);
+  return without_gil(
+      [&] { return Mesh::build_strided(base, n, stride, faces, face_values, options); });
 }
 
 void require_rows_of_three(const py::array& a, const char* name) {
   if (a.ndim() != 2 || a.shape(1) != 3) {
     std::string shape = "(";
-    for (py::ssize_t k = 0; k < a.ndim(); ++k) shape += (k ? ", " : "") + std::to_string(a.shape(k));
-    throw py::value_error(std::string(name) + " must have shape (n, 3), got " + shape + (a.ndim() == 1 ? ",)" : ")"));
+    for (py::ssize_t k = 0; k < a.ndim(); ++k)
+      shape += (k ? ", " : "") + std::to_string(a.shape(k));
+    throw py::value_error(std::string(name) + " must have shape (n, 3), got " + shape +
+                          (a.ndim() == 1 ? ",)" : ")"));
   }
 }
 
 // Faces: (m, 3) of any integer type; uint32 C-contiguous arrays are read in place.
-std::vector<std::uint32_t> faces_as_uint32(const py::array& faces, py::array_t<std::uint32_t>& in_place) {
+std::vector<std::uint32_t> faces_as_uint32(const py::array& faces,
+                                           py::array_t<std::uint32_t>& in_place) {
   require_rows_of_three(faces, "faces");
   if (faces.dtype().kind() != 'i' && faces.dtype().kind() != 'u') {
-    throw py::value_error("faces must be an integer array, got dtype " + std::string(py::str(faces.dtype())));
+    throw py::value_error("faces must be an integer array, got dtype " +
+                          std::string(py::str(faces.dtype())));
   }
   if (py::isinstance<py::array_t<std::uint32_t, py::array::c_style>>(faces)) {
     in_place = faces.cast<py::array_t<std::uint32_t, py::array::c_style>>();
@@ -115,31 +121,38 @@ std::vector<std::uint32_t> faces_as_uint32(const py::array& faces, py::array_t<s
   }
   auto checked = [&](auto value, py::ssize_t i) {
     const bool negative = value < 0;
-    if (negative || static_cast<std::uint64_t>(value) > std::uint64_t{std::numeric_limits<std::uint32_t>::max()} - 1) {
-      throw py::value_error("face " + std::to_string(i / 3) + " corner " + std::to_string(i % 3) + " refers to vertex " +
-                            std::to_string(value) + (negative ? ", which is negative" : ", beyond 32-bit vertex ids"));
+    if (negative || static_cast<std::uint64_t>(value) >
+                        std::uint64_t{std::numeric_limits<std::uint32_t>::max()} - 1) {
+      throw py::value_error("face " + std::to_string(i / 3) + " corner " + std::to_string(i % 3) +
+                            " refers to vertex " + std::to_string(value) +
+                            (negative ? ", which is negative" : ", beyond 32-bit vertex ids"));
     }
     return static_cast<std::uint32_t>(value);
   };
   std::vector<std::uint32_t> out(static_cast<std::size_t>(faces.size()));
   if (faces.dtype().kind() == 'u') {
-    auto wide = py::array_t<std::uint64_t, py::array::c_style | py::array::forcecast>::ensure(faces);
-    for (py::ssize_t i = 0; i < wide.size(); ++i) out[static_cast<std::size_t>(i)] = checked(wide.data()[i], i);
+    auto wide =
+        py::array_t<std::uint64_t, py::array::c_style | py::array::forcecast>::ensure(faces);
+    for (py::ssize_t i = 0; i < wide.size(); ++i)
+      out[static_cast<std::size_t>(i)] = checked(wide.data()[i], i);
   } else {
     auto wide = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(faces);
-    for (py::ssize_t i = 0; i < wide.size(); ++i) out[static_cast<std::size_t>(i)] = checked(wide.data()[i], i);
+    for (py::ssize_t i = 0; i < wide.size(); ++i)
+      out[static_cast<std::size_t>(i)] = checked(wide.data()[i], i);
   }
   return out;
 }
 
 std::vector<std::uint32_t> vertex_list(const py::object& points, const char* name) {
   auto array = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(points);
-  if (!array || array.ndim() != 1) throw py::value_error(std::string(name) + "s must be a 1-D sequence of vertex ids");
+  if (!array || array.ndim() != 1)
+    throw py::value_error(std::string(name) + "s must be a 1-D sequence of vertex ids");
   std::vector<std::uint32_t> out;
   for (py::ssize_t i = 0; i < array.size(); ++i) {
     const std::int64_t v = array.data()[i];
     if (v < 0 || v > std::int64_t{std::numeric_limits<std::uint32_t>::max()} - 1) {
-      throw py::value_error(std::string(name) + " " + std::to_string(i) + " is vertex " + std::to_string(v) + ", which is out of range");
+      throw py::value_error(std::string(name) + " " + std::to_string(i) + " is vertex " +
+                            std::to_string(v) + ", which is out of range");
     }
     out.push_back(static_cast<std::uint32_t>(v));
   }
@@ -156,7 +169,8 @@ std::uint32_t vertex_id(long long v, const char* role) {
 // ---- options from names
 
 template <class Enum>
-Enum enum_of(const std::string& name, std::initializer_list<std::pair<const char*, Enum>> choices, const char* what) {
+Enum enum_of(const std::string& name, std::initializer_list<std::pair<const char*, Enum>> choices,
+             const char* what) {
   std::string list;
   for (const auto& [text, value] : choices) {
     if (name == text) return value;
@@ -166,7 +180,8 @@ Enum enum_of(const std::string& name, std::initializer_list<std::pair<const char
 }
 
 bm::Region region_of(const std::string& name) {
-  return enum_of<bm::Region>(name, {{"path", bm::Region::path}, {"fuzzy", bm::Region::fuzzy}}, "region");
+  return enum_of<bm::Region>(name, {{"path", bm::Region::path}, {"fuzzy", bm::Region::fuzzy}},
+                             "region");
 }
 
 const char* state_name(bm::MapState state) { return bm::map_state_name(state); }
@@ -179,7 +194,8 @@ py::array_t<T> view(const T* data, std::vector<py::ssize_t> shape, const py::obj
   std::vector<py::ssize_t> strides(shape.size(), static_cast<py::ssize_t>(sizeof(T)));
   for (std::size_t k = shape.size(); k-- > 1;) strides[k - 1] = strides[k] * shape[k];
   py::array_t<T> out(shape, strides, data, owner);
-  py::detail::array_proxy(out.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;  // the owner's results, read-only
+  py::detail::array_proxy(out.ptr())->flags &=
+      ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;  // the owner's results, read-only
   return out;
 }
 
@@ -208,7 +224,8 @@ py::dict report_of(const bm::BuildReport& r) {
 }
 
 py::array_t<std::int64_t> matches_array(const std::vector<Match>& matches, bool votes) {
-  py::array_t<std::int64_t> out({static_cast<py::ssize_t>(matches.size()), py::ssize_t{votes ? 3 : 2}});
+  py::array_t<std::int64_t> out(
+      {static_cast<py::ssize_t>(matches.size()), py::ssize_t{votes ? 3 : 2}});
   auto m = out.mutable_unchecked<2>();
   for (std::size_t k = 0; k < matches.size(); ++k) {
     const auto i = static_cast<py::ssize_t>(k);
@@ -221,26 +238,34 @@ py::array_t<std::int64_t> matches_array(const std::vector<Match>& matches, bool 
 
 using PropertyArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
-const std::vector<double>* property_of(const Mesh& mesh, const std::optional<PropertyArray>& faces, std::vector<double>& storage) {
+const std::vector<double>* property_of(const Mesh& mesh, const std::optional<PropertyArray>& faces,
+                                       std::vector<double>& storage) {
   if (!faces) return nullptr;
-  if (faces->ndim() != 1) throw py::value_error("face_property must be 1-D, one value per input face");
-  storage = value_or_raise(bm::face_property_from_faces(mesh, faces->data(), static_cast<std::size_t>(faces->size())));
+  if (faces->ndim() != 1)
+    throw py::value_error("face_property must be 1-D, one value per input face");
+  storage = value_or_raise(
+      bm::face_property_from_faces(mesh, faces->data(), static_cast<std::size_t>(faces->size())));
   return &storage;
 }
 
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
-  m.doc() = "Bilateral maps for partial shape matching (van Kaick, Zhang, Hamarneh 2013), from the bilateral_map C++ header.";
-  m.attr("__version__") = std::to_string(BILATERAL_MAP_VERSION_MAJOR) + "." + std::to_string(BILATERAL_MAP_VERSION_MINOR) + "." +
+  m.doc() =
+      "Bilateral maps for partial shape matching (van Kaick, Zhang, Hamarneh 2013), from the "
+      "bilateral_map C++ header.";
+  m.attr("__version__") = std::to_string(BILATERAL_MAP_VERSION_MAJOR) + "." +
+                          std::to_string(BILATERAL_MAP_VERSION_MINOR) + "." +
                           std::to_string(BILATERAL_MAP_VERSION_PATCH);
 
   // ---- options
-  py::class_<bm::MapOptions>(m, "MapOptions",
-                                    "Map options: bins along the path, theta (path region width / delta), region ('path' or "
-                                    "'fuzzy'), tau (fuzzy threshold), sides (1, or 2: left and right of p->q), across (bins of "
-                                    "distance to the path).")
-      .def(py::init([](std::size_t bins, double theta, const std::string& region, double tau, std::size_t sides, std::size_t across) {
+  py::class_<bm::MapOptions>(
+      m, "MapOptions",
+      "Map options: bins along the path, theta (path region width / delta), region ('path' or "
+      "'fuzzy'), tau (fuzzy threshold), sides (1, or 2: left and right of p->q), across (bins of "
+      "distance to the path).")
+      .def(py::init([](std::size_t bins, double theta, const std::string& region, double tau,
+                       std::size_t sides, std::size_t across) {
              bm::MapOptions o;
              o.bins = bins;
              o.theta = theta;
@@ -250,105 +275,144 @@ PYBIND11_MODULE(_core, m) {
              o.across = across;
              return o;
            }),
-           py::arg("bins") = 20, py::arg("theta") = 0.3, py::arg("region") = "path", py::arg("tau") = 0.3, py::arg("sides") = 1,
-           py::arg("across") = 1)
-      .def_static("paper", &bm::MapOptions::paper, "The paper's layout (the defaults): 20 bins, theta 0.3.")
-      .def_static("oriented", &bm::MapOptions::oriented, "20 along x 2 sides x 2 across, theta 0.5: tells left from right.")
+           py::arg("bins") = 20, py::arg("theta") = 0.3, py::arg("region") = "path",
+           py::arg("tau") = 0.3, py::arg("sides") = 1, py::arg("across") = 1)
+      .def_static("paper", &bm::MapOptions::paper,
+                  "The paper's layout (the defaults): 20 bins, theta 0.3.")
+      .def_static("oriented", &bm::MapOptions::oriented,
+                  "20 along x 2 sides x 2 across, theta 0.5: tells left from right.")
       .def_readwrite("bins", &bm::MapOptions::bins)
       .def_readwrite("theta", &bm::MapOptions::theta)
       .def_property(
-          "region", [](const bm::MapOptions& o) { return o.region == bm::Region::path ? "path" : "fuzzy"; },
+          "region",
+          [](const bm::MapOptions& o) { return o.region == bm::Region::path ? "path" : "fuzzy"; },
           [](bm::MapOptions& o, const std::string& r) { o.region = region_of(r); })
       .def_readwrite("tau", &bm::MapOptions::tau)
       .def_readwrite("sides", &bm::MapOptions::sides)
       .def_readwrite("across", &bm::MapOptions::across)
       .def("size", &bm::MapOptions::size, "Values per map: bins x sides x across.")
       .def("__repr__", [](const bm::MapOptions& o) {
-        return "MapOptions(bins=" + std::to_string(o.bins) + ", theta=" + std::to_string(o.theta) + ", region='" +
-               (o.region == bm::Region::path ? "path" : "fuzzy") + "', tau=" + std::to_string(o.tau) + ", sides=" + std::to_string(o.sides) +
+        return "MapOptions(bins=" + std::to_string(o.bins) + ", theta=" + std::to_string(o.theta) +
+               ", region='" + (o.region == bm::Region::path ? "path" : "fuzzy") +
+               "', tau=" + std::to_string(o.tau) + ", sides=" + std::to_string(o.sides) +
                ", across=" + std::to_string(o.across) + ")";
       });
 
   // ---- mesh
-  py::class_<Mesh, std::shared_ptr<Mesh>>(m, "Mesh", "A triangle mesh built once from NumPy arrays, then shared by every query.")
-      .def(py::init([](const py::array& vertices, const py::array& faces, const std::string& non_manifold, bool weld, double weld_distance,
-                       const std::string& orientation, const std::string& graph, std::size_t strip_depth) {
+  py::class_<Mesh, std::shared_ptr<Mesh>>(
+      m, "Mesh", "A triangle mesh built once from NumPy arrays, then shared by every query.")
+      .def(py::init([](const py::array& vertices, const py::array& faces,
+                       const std::string& non_manifold, bool weld, double weld_distance,
+                       const std::string& orientation, const std::string& graph,
+                       std::size_t strip_depth) {
              require_rows_of_three(vertices, "vertices");
-             if (vertices.dtype().kind() != 'f' || (vertices.dtype().itemsize() != 4 && vertices.dtype().itemsize() != 8)) {
-               throw py::value_error("vertices must be float32 or float64, got dtype " + std::string(py::str(vertices.dtype())));
+             if (vertices.dtype().kind() != 'f' ||
+                 (vertices.dtype().itemsize() != 4 && vertices.dtype().itemsize() != 8)) {
+               throw py::value_error("vertices must be float32 or float64, got dtype " +
+                                     std::string(py::str(vertices.dtype())));
              }
              bm::BuildOptions options;
-             options.non_manifold = enum_of<bm::NonManifoldPolicy>(
-                 non_manifold, {{"reject", bm::NonManifoldPolicy::reject}, {"drop_faces", bm::NonManifoldPolicy::drop_faces}}, "non_manifold");
+             options.non_manifold =
+                 enum_of<bm::NonManifoldPolicy>(non_manifold,
+                                                {{"reject", bm::NonManifoldPolicy::reject},
+                                                 {"drop_faces", bm::NonManifoldPolicy::drop_faces}},
+                                                "non_manifold");
              options.weld = weld;
              options.weld_distance = weld_distance;
-             options.orientation = enum_of<bm::Orientation>(
-                 orientation, {{"outward", bm::Orientation::outward}, {"consistent", bm::Orientation::consistent}}, "orientation");
-             options.graph = enum_of<bm::Graph>(graph, {{"edges", bm::Graph::edges}, {"unfolded", bm::Graph::unfolded}, {"strips", bm::Graph::strips}},
+             options.orientation =
+                 enum_of<bm::Orientation>(orientation,
+                                          {{"outward", bm::Orientation::outward},
+                                           {"consistent", bm::Orientation::consistent}},
+                                          "orientation");
+             options.graph = enum_of<bm::Graph>(graph,
+                                                {{"edges", bm::Graph::edges},
+                                                 {"unfolded", bm::Graph::unfolded},
+                                                 {"strips", bm::Graph::strips}},
                                                 "graph");
              options.strip_depth = strip_depth;
              py::array_t<std::uint32_t> in_place;
              const std::vector<std::uint32_t> converted = faces_as_uint32(faces, in_place);
-             const std::uint32_t* index = converted.empty() ? (in_place ? in_place.data() : nullptr) : converted.data();
+             const std::uint32_t* index =
+                 converted.empty() ? (in_place ? in_place.data() : nullptr) : converted.data();
              const std::size_t count = static_cast<std::size_t>(3 * faces.shape(0));
-             auto mesh = vertices.dtype().itemsize() == 4 ? build_from<float>(vertices, index, count, options)
-                                                         : build_from<double>(vertices, index, count, options);
+             auto mesh = vertices.dtype().itemsize() == 4
+                             ? build_from<float>(vertices, index, count, options)
+                             : build_from<double>(vertices, index, count, options);
              return std::make_shared<Mesh>(value_or_raise(std::move(mesh)));
            }),
-           py::arg("vertices"), py::arg("faces"), py::arg("non_manifold") = "reject", py::arg("weld") = false, py::arg("weld_distance") = 0.0,
-           py::arg("orientation") = "outward", py::arg("graph") = "edges", py::arg("strip_depth") = 3)
+           py::arg("vertices"), py::arg("faces"), py::arg("non_manifold") = "reject",
+           py::arg("weld") = false, py::arg("weld_distance") = 0.0,
+           py::arg("orientation") = "outward", py::arg("graph") = "edges",
+           py::arg("strip_depth") = 3)
       .def_property_readonly("vertex_count", &Mesh::vertex_count)
       .def_property_readonly("face_count", &Mesh::face_count)
       .def_property_readonly("edge_count", &Mesh::edge_count)
       .def_property_readonly("component_count", &Mesh::component_count)
       .def_property_readonly("total_area", &Mesh::total_area)
-      .def_property_readonly("report", [](const Mesh& mesh) { return report_of(mesh.report()); }, "What the build changed or found.")
+      .def_property_readonly(
+          "report", [](const Mesh& mesh) { return report_of(mesh.report()); },
+          "What the build changed or found.")
       .def_property_readonly(
           "faces",
           [](const Mesh& mesh) {
-            py::array_t<std::uint32_t> out({static_cast<py::ssize_t>(mesh.face_count()), py::ssize_t{3}});
+            py::array_t<std::uint32_t> out(
+                {static_cast<py::ssize_t>(mesh.face_count()), py::ssize_t{3}});
             auto f = out.mutable_unchecked<2>();
             for (std::size_t k = 0; k < mesh.face_count(); ++k) {
               const auto t = mesh.face_vertices(k);
-              for (py::ssize_t c = 0; c < 3; ++c) f(static_cast<py::ssize_t>(k), c) = t[static_cast<std::size_t>(c)];
+              for (py::ssize_t c = 0; c < 3; ++c)
+                f(static_cast<py::ssize_t>(k), c) = t[static_cast<std::size_t>(c)];
             }
             return out;
           },
           "The kept faces, oriented, as (face_count, 3) vertex ids.")
       .def_property_readonly(
-          "face_areas", [](const Mesh& mesh) { return copy_of(mesh.face_areas()); }, "Area of each kept face.")
+          "face_areas", [](const Mesh& mesh) { return copy_of(mesh.face_areas()); },
+          "Area of each kept face.")
       .def(
           "input_face",
           [](const Mesh& mesh, std::size_t f) {
-            if (f >= mesh.face_count()) throw py::value_error("face " + std::to_string(f) + " is out of range");
+            if (f >= mesh.face_count())
+              throw py::value_error("face " + std::to_string(f) + " is out of range");
             return mesh.input_face(f);
           },
           py::arg("face"), "The caller's index of a kept face.");
 
   // ---- fields
-  py::class_<Fields, std::shared_ptr<Fields>>(m, "Fields", "Distance fields of feature points: distances (k, vertex_count), sources, paths.")
+  py::class_<Fields, std::shared_ptr<Fields>>(
+      m, "Fields",
+      "Distance fields of feature points: distances (k, vertex_count), sources, paths.")
       .def_property_readonly("sources", [](const Fields& f) { return copy_of(f.sources); })
       .def_property_readonly("distances",
                              [](const std::shared_ptr<Fields>& f) {
-                               return view(f->vertex_distance.data(), {static_cast<py::ssize_t>(f->size()), static_cast<py::ssize_t>(f->vertex_count)},
+                               return view(f->vertex_distance.data(),
+                                           {static_cast<py::ssize_t>(f->size()),
+                                            static_cast<py::ssize_t>(f->vertex_count)},
                                            py::cast(f));
                              })
       .def("__len__", &Fields::size)
       .def(
           "path",
           [](const Fields& f, std::size_t i, long long target) {
-            if (i >= f.size()) throw py::value_error("field " + std::to_string(i) + " is out of range: there are " + std::to_string(f.size()));
+            if (i >= f.size())
+              throw py::value_error("field " + std::to_string(i) + " is out of range: there are " +
+                                    std::to_string(f.size()));
             const std::uint32_t t = vertex_id(target, "target");
-            if (t >= f.vertex_count) throw py::value_error("target vertex " + std::to_string(t) + " is out of range");
+            if (t >= f.vertex_count)
+              throw py::value_error("target vertex " + std::to_string(t) + " is out of range");
             return copy_of(f.path(i, t));
           },
-          py::arg("i"), py::arg("target"), "The shortest path from source i to target, source first (empty if unreachable).");
+          py::arg("i"), py::arg("target"),
+          "The shortest path from source i to target, source first (empty if unreachable).");
 
   // ---- map sets
-  py::class_<MapSet, std::shared_ptr<MapSet>>(m, "MapSet", "A set of maps: values (count, size), states, and for pairwise sets the pairs.")
+  py::class_<MapSet, std::shared_ptr<MapSet>>(
+      m, "MapSet", "A set of maps: values (count, size), states, and for pairwise sets the pairs.")
       .def_property_readonly("values",
                              [](const std::shared_ptr<MapSet>& s) {
-                               return view(s->values.data(), {static_cast<py::ssize_t>(s->map_count()), static_cast<py::ssize_t>(s->bins)},
+                               return view(s->values.data(),
+                                           {static_cast<py::ssize_t>(s->map_count()),
+                                            static_cast<py::ssize_t>(s->bins)},
                                            py::cast(s));
                              })
       .def_property_readonly("points", [](const MapSet& s) { return copy_of(s.points); })
@@ -361,13 +425,16 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("defined",
                              [](const MapSet& s) {
                                py::array_t<bool> out(static_cast<py::ssize_t>(s.states.size()));
-                               for (std::size_t k = 0; k < s.states.size(); ++k) out.mutable_data()[k] = s.states[k] == bm::MapState::defined;
+                               for (std::size_t k = 0; k < s.states.size(); ++k)
+                                 out.mutable_data()[k] = s.states[k] == bm::MapState::defined;
                                return out;
                              })
       .def_property_readonly("pairs",
                              [](const MapSet& s) {
-                               if (!s.pairwise) throw py::value_error("single-point map sets have no pairs");
-                               py::array_t<std::int64_t> out({static_cast<py::ssize_t>(s.map_count()), py::ssize_t{2}});
+                               if (!s.pairwise)
+                                 throw py::value_error("single-point map sets have no pairs");
+                               py::array_t<std::int64_t> out(
+                                   {static_cast<py::ssize_t>(s.map_count()), py::ssize_t{2}});
                                auto p = out.mutable_unchecked<2>();
                                for (std::size_t k = 0; k < s.map_count(); ++k) {
                                  const auto [i, j] = s.pair_of(k);
@@ -390,7 +457,8 @@ PYBIND11_MODULE(_core, m) {
         auto d = without_gil([&] { return bm::geodesic_distances(mesh, ids, bound); });
         return copy_of(value_or_raise(std::move(d)));
       },
-      py::arg("mesh"), py::arg("sources"), py::arg("bound") = std::numeric_limits<double>::infinity(),
+      py::arg("mesh"), py::arg("sources"),
+      py::arg("bound") = std::numeric_limits<double>::infinity(),
       "Distances from the nearest source to every vertex (inf: unreachable or beyond the bound).");
   m.def(
       "shortest_path",
@@ -399,10 +467,12 @@ PYBIND11_MODULE(_core, m) {
         auto path = without_gil([&] { return bm::shortest_path(mesh, s, t); });
         return copy_of(value_or_raise(std::move(path)));
       },
-      py::arg("mesh"), py::arg("source"), py::arg("target"), "Vertex ids from source to target (empty if unreachable).");
+      py::arg("mesh"), py::arg("source"), py::arg("target"),
+      "Vertex ids from source to target (empty if unreachable).");
   m.def(
       "farthest_point_fields",
-      [](const Mesh& mesh, std::size_t count, long long seed, unsigned threads, const py::object& progress) {
+      [](const Mesh& mesh, std::size_t count, long long seed, unsigned threads,
+         const py::object& progress) {
         Progress p{progress, nullptr};
         bm::SamplingOptions options;
         options.seed = seed;
@@ -410,7 +480,8 @@ PYBIND11_MODULE(_core, m) {
         auto fields = without_gil([&] { return bm::farthest_point_fields(mesh, count, options); });
         return std::make_shared<Fields>(value_or_raise(std::move(fields), &p));
       },
-      py::arg("mesh"), py::arg("count"), py::arg("seed") = -1, py::arg("threads") = 1, py::arg("progress") = py::none(),
+      py::arg("mesh"), py::arg("count"), py::arg("seed") = -1, py::arg("threads") = 1,
+      py::arg("progress") = py::none(),
       "Geodesic farthest-point sampling; the fields it computes are kept.");
   m.def(
       "geodesic_fields",
@@ -450,29 +521,36 @@ PYBIND11_MODULE(_core, m) {
         return out;
       },
       py::arg("mesh"), py::arg("p"), py::arg("q"), py::arg("options") = bm::MapOptions{},
-      "The region of interest of (p, q): its faces (mesh face ids) with the bin of each, the path, delta, state.");
+      "The region of interest of (p, q): its faces (mesh face ids) with the bin of each, the path, "
+      "delta, state.");
   m.def(
       "bilateral_maps",
-      [](const Mesh& mesh, const Fields& fields, const bm::MapOptions& options, unsigned threads, const py::object& progress,
-         const std::optional<py::array_t<double, py::array::c_style | py::array::forcecast>>& face_property) {
+      [](const Mesh& mesh, const Fields& fields, const bm::MapOptions& options, unsigned threads,
+         const py::object& progress,
+         const std::optional<py::array_t<double, py::array::c_style | py::array::forcecast>>&
+             face_property) {
         std::vector<double> storage;
         const std::vector<double>* property = property_of(mesh, face_property, storage);
         Progress p{progress, nullptr};
         const bm::BatchOptions batch = batch_options(threads, p);
-        auto maps = without_gil([&] { return bm::bilateral_maps(mesh, fields, options, batch, property); });
+        auto maps =
+            without_gil([&] { return bm::bilateral_maps(mesh, fields, options, batch, property); });
         return std::make_shared<MapSet>(value_or_raise(std::move(maps), &p));
       },
-      py::arg("mesh"), py::arg("fields"), py::arg("options") = bm::MapOptions{}, py::arg("threads") = 1, py::arg("progress") = py::none(),
+      py::arg("mesh"), py::arg("fields"), py::arg("options") = bm::MapOptions{},
+      py::arg("threads") = 1, py::arg("progress") = py::none(),
       py::arg("face_property") = py::none(),
       "All n(n-1) maps of the fields' sources, row by row (pairs gives (i, j) of each).");
   m.def(
       "geodesic_maps",
-      [](const Mesh& mesh, const Fields& fields, double scale, std::size_t bins, double radius_reference) {
+      [](const Mesh& mesh, const Fields& fields, double scale, std::size_t bins,
+         double radius_reference) {
         const bm::GeodesicMapOptions options{scale, bins, radius_reference};
         auto maps = without_gil([&] { return bm::geodesic_maps(mesh, fields, options); });
         return std::make_shared<MapSet>(value_or_raise(std::move(maps)));
       },
-      py::arg("mesh"), py::arg("fields"), py::arg("scale") = bm::GeodesicMapOptions{}.scale, py::arg("bins") = 20, py::arg("radius_reference") = 0.0,
+      py::arg("mesh"), py::arg("fields"), py::arg("scale") = bm::GeodesicMapOptions{}.scale,
+      py::arg("bins") = 20, py::arg("radius_reference") = 0.0,
       "The paper's single-point baseline: bins of d_p out to scale x the largest distance.");
 
   // ---- matching and retrieval
@@ -484,7 +562,8 @@ PYBIND11_MODULE(_core, m) {
         auto matches = without_gil([&] { return bm::vote_correspondence(a, b, batch); });
         return matches_array(value_or_raise(std::move(matches)), true);
       },
-      py::arg("a"), py::arg("b"), py::arg("threads") = 1, "Matches by voting (paper 4.1), best first: (k, 3) array of a, b, votes.");
+      py::arg("a"), py::arg("b"), py::arg("threads") = 1,
+      "Matches by voting (paper 4.1), best first: (k, 3) array of a, b, votes.");
   m.def(
       "nearest_correspondence",
       [](const MapSet& a, const MapSet& b) {
@@ -494,28 +573,31 @@ PYBIND11_MODULE(_core, m) {
         for (const auto& match : found) distance.push_back(match.distance);
         return py::make_tuple(matches_array(found, false), copy_of(distance));
       },
-      py::arg("a"), py::arg("b"), "The single-point baseline: ((k, 2) array of a, b; distances), nearest first.");
+      py::arg("a"), py::arg("b"),
+      "The single-point baseline: ((k, 2) array of a, b; distances), nearest first.");
   m.def(
       "retrieval_signature",
       [](const Mesh& mesh, std::size_t points, const bm::MapOptions& options, unsigned threads) {
         Progress p{py::none(), nullptr};
         const bm::BatchOptions batch = batch_options(threads, p);
-        auto signature = without_gil([&] { return bm::retrieval_signature(mesh, points, options, batch); });
+        auto signature =
+            without_gil([&] { return bm::retrieval_signature(mesh, points, options, batch); });
         return std::make_shared<MapSet>(value_or_raise(std::move(signature)));
       },
-      py::arg("mesh"), py::arg("points") = 20, py::arg("options") = bm::MapOptions{}, py::arg("threads") = 1,
-      "The maps of `points` farthest-point samples (paper 4.2).");
+      py::arg("mesh"), py::arg("points") = 20, py::arg("options") = bm::MapOptions{},
+      py::arg("threads") = 1, "The maps of `points` farthest-point samples (paper 4.2).");
   m.def(
       "set_distance",
       [](const MapSet& a, const MapSet& b) {
         auto d = without_gil([&] { return bm::set_distance(a, b); });
-                return value_or_raise(std::move(d));
+        return value_or_raise(std::move(d));
       },
-      py::arg("a"), py::arg("b"), "Eq. (5): the nearest-map distances summed both ways (inf if a side has no defined map).");
+      py::arg("a"), py::arg("b"),
+      "Eq. (5): the nearest-map distances summed both ways (inf if a side has no defined map).");
   m.def(
       "rank_collection",
-      [](const MapSet& query, const std::vector<std::shared_ptr<MapSet>>& collection, const std::string& ranking,
-         std::size_t neighbours, unsigned threads) {
+      [](const MapSet& query, const std::vector<std::shared_ptr<MapSet>>& collection,
+         const std::string& ranking, std::size_t neighbours, unsigned threads) {
         std::vector<MapSet> sets;
         for (const auto& s : collection) sets.push_back(*s);
         bm::RankingOptions options;
@@ -525,7 +607,8 @@ PYBIND11_MODULE(_core, m) {
         } else if (ranking == "csls") {
           options.ranking = bm::Ranking::csls;
         } else if (ranking != "set_distance") {
-          throw py::value_error("ranking must be 'set_distance', 'local_scaling' or 'csls', got '" + ranking + "'");
+          throw py::value_error("ranking must be 'set_distance', 'local_scaling' or 'csls', got '" +
+                                ranking + "'");
         }
         Progress p{py::none(), nullptr};
         const bm::BatchOptions batch = batch_options(threads, p);
@@ -540,7 +623,8 @@ PYBIND11_MODULE(_core, m) {
         }
         return py::make_tuple(copy_of(index), copy_of(score), copy_of(distance));
       },
-      py::arg("query"), py::arg("collection"), py::arg("ranking") = "set_distance", py::arg("neighbours") = 10,
-      py::arg("threads") = 1,
-      "The collection by increasing score against the query: (indices, scores, eq. (5) distances).");
+      py::arg("query"), py::arg("collection"), py::arg("ranking") = "set_distance",
+      py::arg("neighbours") = 10, py::arg("threads") = 1,
+      "The collection by increasing score against the query: (indices, scores, eq. (5) "
+      "distances).");
 }

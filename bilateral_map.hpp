@@ -314,8 +314,8 @@ enum class Graph : std::uint8_t {
              // the arc c-d of the two triangles unfolded into one plane, where that straight
              // segment crosses the edge (a at the origin, b on +x, c above, d below; c'd'
              // must cross the open segment (0, |ab|)); an existing edge c-d stays
-  strips,    // plus the straight segments across strips of up to `strip_depth` edges
-             // (README, "Distances"), where the unfolded segment stays inside the strip
+  strips,    // plus the straight segments across strips of up to `strip_depth` edges, where
+             // the unfolded segment stays inside the strip (docs/conventions.md, Distances)
 };
 
 struct BuildOptions {
@@ -683,8 +683,8 @@ struct MapOptions {
   // The recommended layout for correspondence: 20 along x 2 sides x 2 across (80 values),
   // theta = 0.5. It tells left from right, which the paper's maps cannot (their Section 5).
   // The across bins keep near and far apart, so the region can be wider than the paper's:
-  // on TOSCA pairs with 40% cut away, theta 0.5 matched 6 points more than 0.3 (README,
-  // Evaluation), and within 1.5 points of it on complete pairs.
+  // on TOSCA pairs with 40% cut away, theta 0.5 matched 6 points more than 0.3
+  // (docs/evaluation.md), and within 1.5 points of it on complete pairs.
   static MapOptions oriented() {
     MapOptions options;
     options.sides = 2;
@@ -897,7 +897,7 @@ struct RankingOptions {
   // taken over the n.
   std::size_t shortlist = 0;
   static RankingOptions paper() { return {}; }
-  // The recommended ranking for collections (README, Evaluation): local scaling, k = 10.
+  // The recommended ranking for collections (docs/evaluation.md): local scaling, k = 10.
   static RankingOptions hub_aware() {
     RankingOptions options;
     options.ranking = Ranking::local_scaling;
@@ -992,7 +992,7 @@ class Collection {
 //   magic (8 bytes: "BMAPSIG" or "BMAPCOL", then a newline), format version (u32),
 //   byte-order mark 0x01020304 (u32), library version BILATERAL_MAP_VERSION (u32), scalar
 //   bytes (u8: 4 or 8), index bytes (u8), two zero bytes, payload length (u64), FNV-1a
-//   64-bit hash of the payload (u64), then the payload (README, "Signature files").
+//   64-bit hash of the payload (u64), then the payload (docs/matching.md).
 // Loading checks every field and count against the bytes there are: a truncated, corrupted
 // or mismatched file (another scalar type, layout or version) is an error that says which.
 template <class Scalar, class Index>

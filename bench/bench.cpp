@@ -1,4 +1,4 @@
-// bench: the performance figures of the README. Medians over repetitions; every ratio
+// bench: the performance figures of docs/performance.md. Medians over repetitions; every ratio
 // compares measurements interleaved rep by rep in the same run, because these machines are
 // noisy.
 //

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates the README gallery in docs/gallery/ from the project's own commands.
+# Regenerates the pictures of docs/gallery/ (README, docs/gallery.md) from the project's commands.
 #   scripts/gallery.sh [BUILD_DIR]    (needs ../shared/data/watertight10 for the retrieval picture)
 set -euo pipefail
 cd "$(dirname "$0")/.."

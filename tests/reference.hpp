@@ -113,7 +113,7 @@ inline Vec point(const Graph& g, std::uint32_t v) {
 }
 
 // Side 0 (left) or 1 (right) of face f for the path (u_0 .. u_k) whose search is `to_path`
-// (sources in path order, so labels are path indices): README "Oriented maps".
+// (sources in path order, so labels are path indices): docs/conventions.md, "Oriented maps".
 inline std::size_t side_of(const Graph& g, const std::vector<std::uint32_t>& path,
                            const Field& to_path, std::size_t f) {
   std::uint32_t r = g.faces[f][0];
@@ -203,7 +203,7 @@ inline std::vector<double> histogram(const Graph& g, const Field& fp, const Fiel
   return h;
 }
 
-// The bilateral map of (p, q) by the conventions of the README, with its own search; empty
+// The bilateral map of (p, q) by the conventions of docs/conventions.md, with its own search; empty
 // when undefined.
 inline std::vector<double> pair_map(const Graph& g, const Field& fp, const Field& fq,
                                     std::uint32_t p, std::uint32_t q, const Layout& layout) {

@@ -22,7 +22,7 @@ static const char* const usage =
     "  --source V     the source vertex (0-based)\n"
     "  --graph G      edges (default: shortest paths along the mesh edges), unfolded (plus the\n"
     "                 one-ring unfolded arcs) or strips (plus straight segments across strips of\n"
-    "                 up to 3 edges); README, Distances\n"
+    "                 up to 3 edges); docs/conventions.md, Distances\n"
     "  --repair       drop faces on non-manifold edges and weld coincident vertices\n"
     "  -o, --output F write the distances to F instead of standard output\n";
 

@@ -1,5 +1,5 @@
 // bilateral_retrieval_eval: retrieval on a collection, for every ranking (paper Section 4.2,
-// and the hub-aware rankings of README "Retrieval").
+// and the hub-aware rankings of docs/matching.md).
 //
 //   bilateral_retrieval_eval --data DIR [--classes FILE] [--name NAME] [--output results]
 //                            [--points 20] [--threads 2]

@@ -29,7 +29,7 @@ static const char* const usage =
     "(the same path) is left out of its own ranking. A mesh that cannot be loaded is reported\n"
     "on stderr and skipped; the exit status is then 3 (2: bad command line, 1: failure).\n"
     "\n"
-    "  --ranking R      local-scaling (default: it removes hub shapes, README \"Retrieval\"),\n"
+    "  --ranking R      local-scaling (default: it removes hub shapes, docs/matching.md),\n"
     "                   csls, or set-distance (eq. (5) as the paper ranks)\n"
     "  --neighbours K   k of the rescaling (default 10)\n"
     "  --shortlist M    compare exactly only the M shapes nearest by summary (default 0: all)\n"

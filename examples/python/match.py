@@ -46,7 +46,7 @@ def main():
     if len(args.meshes) != 2:
         parser.error("give two meshes, A and B")
 
-    options = bm.MapOptions.oriented()  # tells left from right (README, Oriented maps)
+    options = bm.MapOptions.oriented()  # tells left from right (docs/conventions.md)
     shapes = []
     for path in args.meshes:
         vertices, faces = read_off(path)

@@ -3,7 +3,7 @@
 // noisy.
 //
 //   bench [--data ../shared/data] [--reps 5] [--max-faces 640000] [--skip-memory] [--skip-threads]
-//         [--only-layout]
+//         [--only-layout] [--only-graphs] [--only-scaling] [--only-order]
 //
 // 1. single-source Dijkstra, ours against Boost Graph's dijkstra_shortest_paths on the same
 //    graph and weights (adjacency_list and compressed_sparse_row_graph);
@@ -14,7 +14,11 @@
 // 3. voting for 2,450 x 2,450 maps and one retrieval distance (380 x 380 maps);
 // 4. peak memory of 100 features on the largest mesh, in a child process;
 // 5. the oriented layout (MapOptions::oriented()) against the paper's on SCAPE: all
-//    pairs, the maps alone and voting, interleaved (--only-layout runs just this).
+//    pairs, the maps alone and voting, interleaved (--only-layout runs just this);
+// 6. the graphs (BuildOptions::graph: edges, unfolded, strips) on SCAPE: one Dijkstra and all
+//    pairs, path and fuzzy regions, interleaved (--only-graphs runs just this);
+// 7. time against faces on exact and on jittered subdivisions (--only-scaling runs just this);
+// 8. the path job in the meshes' own vertex order and in breadth-first order (--only-order).
 
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -29,7 +33,9 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <map>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -67,8 +73,17 @@ std::vector<double> interleaved_medians(int reps, const std::vector<Job>& jobs) 
 
 double median_ms(int reps, const Job& work) { return interleaved_medians(reps, {work})[0]; }
 
-// Each triangle into four, new vertices at edge midpoints.
-mesh_io::MeshData subdivide(const mesh_io::MeshData& m) {
+// Each triangle into four, new vertices at edge midpoints. With jitter > 0 each new vertex
+// moves by up to jitter / 2 of its edge's length along each axis (a fixed pseudo-random
+// sequence): exact midpoints make many shortest paths tie, so that the trees of p and q pick
+// different ones and (p, q) and (q, p) stop sharing their search; real meshes have no such
+// ties.
+mesh_io::MeshData subdivide(const mesh_io::MeshData& m, double jitter = 0) {
+  std::uint32_t state = 12345;
+  auto unit = [&state] {  // uniform in [-0.5, 0.5]
+    state = state * 1103515245u + 12345u;
+    return static_cast<double>((state >> 8) & 0xffffu) / 65535.0 - 0.5;
+  };
   mesh_io::MeshData out;
   out.positions = m.positions;
   std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> middle;
@@ -77,9 +92,16 @@ mesh_io::MeshData subdivide(const mesh_io::MeshData& m) {
     auto it = middle.find(key);
     if (it != middle.end()) return it->second;
     const std::uint32_t id = static_cast<std::uint32_t>(out.positions.size() / 3);
+    double length = 0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const double d = m.positions[3 * std::size_t{a} + k] - m.positions[3 * std::size_t{b} + k];
+      length += d * d;
+    }
+    length = std::sqrt(length);
     for (std::size_t k = 0; k < 3; ++k)
       out.positions.push_back(
-          (m.positions[3 * std::size_t{a} + k] + m.positions[3 * std::size_t{b} + k]) / 2);
+          (m.positions[3 * std::size_t{a} + k] + m.positions[3 * std::size_t{b} + k]) / 2 +
+          (jitter > 0 ? jitter * length * unit() : 0.0));
     middle[key] = id;
     return id;
   };
@@ -280,6 +302,137 @@ void layout_costs(const Sized& s, const cli::MeshD& other, int reps) {
               v[1], v[1] / v[0]);
 }
 
+// What each graph costs: single-source Dijkstra (3 sources in turn) and the whole all-pairs
+// job, path and fuzzy, every figure interleaved with the same figure on the other graphs.
+void graph_costs(const Sized& s, int reps) {
+  const bm::Graph graphs[] = {bm::Graph::edges, bm::Graph::unfolded, bm::Graph::strips};
+  const char* names[] = {"edges", "unfolded", "strips (depth 3)"};
+  std::vector<cli::MeshD> meshes;
+  for (const bm::Graph graph : graphs) {
+    bm::BuildOptions options = partial::build_options();
+    options.graph = graph;
+    auto m = cli::MeshD::build_strided(s.data.positions.data(), s.data.vertex_count(), 24,
+                                       s.data.triangles.data(), s.data.triangles.size(), options);
+    if (!m) std::exit(1);
+    meshes.push_back(std::move(*m));
+  }
+  std::vector<bm::GeodesicSolver<double, std::uint32_t>> solvers;
+  for (const auto& m : meshes) solvers.emplace_back(m);
+  const std::uint32_t n = static_cast<std::uint32_t>(s.mesh.vertex_count());
+  const std::uint32_t sources[] = {0, n / 3, 2 * n / 3};
+  std::vector<Job> dijkstra, path_jobs, fuzzy_jobs;
+  for (auto& solver : solvers) {
+    dijkstra.push_back([&solver, &sources] {
+      for (const std::uint32_t source : sources) {
+        solver.run_ids(&source, 1, std::numeric_limits<double>::infinity());
+      }
+    });
+  }
+  for (const auto& m : meshes) path_jobs.push_back(all_pairs(m, bm::Region::path));
+  for (const auto& m : meshes) fuzzy_jobs.push_back(all_pairs(m, bm::Region::fuzzy));
+  const auto d = interleaved_medians(reps * 3, dijkstra);
+  const auto p = interleaved_medians(reps, path_jobs);
+  const auto f = interleaved_medians(reps, fuzzy_jobs);
+  std::printf(
+      "\n## Graphs, %s (ms, medians, each column interleaved across the graphs)\n\n"
+      "| graph | arcs | 3 single-source Dijkstra runs | all pairs, path region | ratio | all "
+      "pairs, fuzzy region | ratio |\n|---|---|---|---|---|---|---|\n",
+      s.name.c_str());
+  for (std::size_t g = 0; g < meshes.size(); ++g) {
+    const std::size_t arcs =
+        static_cast<std::size_t>(meshes[g].arcs_end(n - 1) - meshes[g].arcs_begin(0));
+    std::printf("| %s | %zu | %.2f | %.0f | %.2f | %.0f | %.2f |\n", names[g], arcs, d[g], p[g],
+                p[g] / p[0], f[g], f[g] / f[0]);
+  }
+}
+
+// Time against faces on two families of cat0 subdivided 1 -> 4 (exact midpoints, and
+// midpoints jittered by 2% of their edge), with the fitted exponent of each, and how many
+// vertices the path job settles per pair (sampling included) relative to the vertex count.
+void scaling(const mesh_io::MeshData& cat0, std::size_t max_faces, int reps) {
+  std::printf(
+      "\n## Time against faces: exact and jittered midpoints (ms, median of %d, interleaved)\n\n"
+      "| faces | exact: path | exact: fuzzy | jittered: path | jittered: fuzzy |\n"
+      "|---|---|---|---|---|\n",
+      reps);
+  mesh_io::MeshData exact = cat0, jittered = cat0;
+  std::vector<double> faces, t[4];
+  while (exact.triangles.size() / 3 <= max_faces) {
+    const cli::MeshD a = build(exact), b = build(jittered);
+    const auto m = interleaved_medians(
+        reps, {all_pairs(a, bm::Region::path), all_pairs(a, bm::Region::fuzzy),
+               all_pairs(b, bm::Region::path), all_pairs(b, bm::Region::fuzzy)});
+    faces.push_back(static_cast<double>(a.face_count()));
+    for (int k = 0; k < 4; ++k) t[k].push_back(m[static_cast<std::size_t>(k)]);
+    std::printf("| %zu | %.0f | %.0f | %.0f | %.0f |\n", a.face_count(), m[0], m[1], m[2], m[3]);
+    std::fflush(stdout);
+    exact = subdivide(exact);
+    jittered = subdivide(jittered, 0.02);
+  }
+  std::printf("| fitted exponent | %.2f | %.2f | %.2f | %.2f |\n", fitted_exponent(faces, t[0]),
+              fitted_exponent(faces, t[1]), fitted_exponent(faces, t[2]),
+              fitted_exponent(faces, t[3]));
+}
+
+// The same mesh with its vertices renumbered breadth-first (neighbours get near numbers) and
+// its faces sorted by their lowest new vertex: what a locality renumbering inside the library
+// would give the searches.
+mesh_io::MeshData breadth_first_order(const mesh_io::MeshData& m) {
+  const std::size_t n = m.vertex_count();
+  std::vector<std::vector<std::uint32_t>> neighbours(n);
+  for (std::size_t f = 0; f < m.triangles.size(); f += 3) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::uint32_t a = m.triangles[f + k], b = m.triangles[f + (k + 1) % 3];
+      neighbours[a].push_back(b);
+      neighbours[b].push_back(a);
+    }
+  }
+  const std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> rank(n, none), order;
+  for (std::uint32_t start = 0; start < n; ++start) {
+    if (rank[start] != none) continue;
+    rank[start] = static_cast<std::uint32_t>(order.size());
+    order.push_back(start);
+    for (std::size_t head = order.size() - 1; head < order.size(); ++head) {
+      for (const std::uint32_t u : neighbours[order[head]]) {
+        if (rank[u] != none) continue;
+        rank[u] = static_cast<std::uint32_t>(order.size());
+        order.push_back(u);
+      }
+    }
+  }
+  mesh_io::MeshData out = m;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = 0; k < 3; ++k) out.positions[3 * i + k] = m.positions[3 * order[i] + k];
+  std::vector<std::size_t> faces(m.triangles.size() / 3);
+  std::iota(faces.begin(), faces.end(), std::size_t{0});
+  auto lowest = [&](std::size_t f) {
+    return std::min(
+        {rank[m.triangles[3 * f]], rank[m.triangles[3 * f + 1]], rank[m.triangles[3 * f + 2]]});
+  };
+  std::stable_sort(faces.begin(), faces.end(),
+                   [&](std::size_t a, std::size_t b) { return lowest(a) < lowest(b); });
+  for (std::size_t i = 0; i < faces.size(); ++i)
+    for (std::size_t k = 0; k < 3; ++k)
+      out.triangles[3 * i + k] = rank[m.triangles[3 * faces[i] + k]];
+  return out;
+}
+
+// The path job on each subdivision level in its own order and in breadth-first order.
+void locality(const std::vector<Sized>& sizes, int reps) {
+  std::printf(
+      "\n## Vertex order: own against breadth-first (ms, all pairs, path region, median of %d, "
+      "interleaved)\n\n| faces | own order | breadth-first | ratio |\n|---|---|---|---|\n",
+      reps);
+  for (const Sized& s : sizes) {
+    const cli::MeshD renumbered = build(breadth_first_order(s.data));
+    const auto m = interleaved_medians(
+        reps, {all_pairs(s.mesh, bm::Region::path), all_pairs(renumbered, bm::Region::path)});
+    std::printf("| %zu | %.0f | %.0f | %.2f |\n", s.mesh.face_count(), m[0], m[1], m[1] / m[0]);
+    std::fflush(stdout);
+  }
+}
+
 long peak_rss_kb_of_child(const std::function<void()>& work) {
   const pid_t pid = fork();
   if (pid == 0) {
@@ -298,7 +451,8 @@ int main(int argc, char** argv) {
   std::string data = "../shared/data";
   int reps = 5;
   std::size_t max_faces = 640000;
-  bool memory = true, threads = true, only_threads_memory = false, only_layout = false;
+  bool memory = true, threads = true, only_threads_memory = false, only_layout = false,
+       only_graphs = false, only_scaling = false, only_order = false;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     std::size_t v = 0;
@@ -316,11 +470,17 @@ int main(int argc, char** argv) {
       only_threads_memory = true;
     else if (arg == "--only-layout")
       only_layout = true;
+    else if (arg == "--only-graphs")
+      only_graphs = true;
+    else if (arg == "--only-scaling")
+      only_scaling = true;
+    else if (arg == "--only-order")
+      only_order = true;
     else {
       std::fprintf(stderr,
                    "usage: bench [--data DIR] [--reps N] [--max-faces N] [--skip-memory] "
                    "[--skip-threads] [--only-threads-memory]"
-                   " [--only-layout]\n");
+                   " [--only-layout] [--only-graphs] [--only-scaling] [--only-order]\n");
       return 2;
     }
   }
@@ -347,6 +507,18 @@ int main(int argc, char** argv) {
   constexpr bm::Region path = bm::Region::path, fuzzy = bm::Region::fuzzy;
   if (only_layout) {
     layout_costs(twenty_k, build(scape1.mesh), reps);
+    return 0;
+  }
+  if (only_graphs) {
+    graph_costs(twenty_k, reps);
+    return 0;
+  }
+  if (only_scaling) {
+    scaling(sizes.front().data, max_faces, reps);
+    return 0;
+  }
+  if (only_order) {
+    locality(sizes, reps);
     return 0;
   }
 
@@ -448,6 +620,7 @@ int main(int argc, char** argv) {
   }
 
   if (!only_threads_memory) layout_costs(twenty_k, build(scape1.mesh), reps);
+  if (!only_threads_memory) graph_costs(twenty_k, reps);
 
   if (memory) {
     const Sized& largest = sizes.back();

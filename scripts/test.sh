@@ -51,7 +51,8 @@ suite gcc g++ "${optimised[@]}"
 suite clang clang++ "${optimised[@]}" -DBILATERAL_MAP_BUILD_EVALUATION=OFF -DBILATERAL_MAP_WITH_SPECTRA=OFF -DBILATERAL_MAP_NO_THREADS=ON
 sanitize="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 suite sanitizers clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS="$sanitize" \
-      -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DBILATERAL_MAP_BUILD_EVALUATION=OFF -DBILATERAL_MAP_WITH_SPECTRA=OFF
+      -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DBILATERAL_MAP_BUILD_EVALUATION=OFF -DBILATERAL_MAP_WITH_SPECTRA=OFF \
+      -DBILATERAL_MAP_REFERENCE_FEATURES=8
 suite no-exceptions g++ "${optimised[@]}" -DBILATERAL_MAP_NO_EXCEPTIONS=ON -DBILATERAL_MAP_BUILD_EVALUATION=OFF
 echo "== python (pip install into a virtual environment, pytest from the repository root)"
 python=/usr/bin/python3  # Debian's interpreter, whatever python3 comes first on PATH

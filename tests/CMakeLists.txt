@@ -31,16 +31,19 @@ add_test(NAME single_include_in_sync COMMAND ${PROJECT_SOURCE_DIR}/scripts/sync_
 # On real meshes, when the shared dataset sits beside the checkout (as on CI machines).
 add_executable(reference_check reference_check.cpp)
 target_link_libraries(reference_check PRIVATE bilateral_map::bilateral_map bilateral_map_warnings)
+# Features per mesh of the reference check (n(n-1) maps each): fewer under the sanitizers,
+# which run it 4x slower.
+set(BILATERAL_MAP_REFERENCE_FEATURES 12 CACHE STRING "Features per mesh in the TOSCA reference check")
 set(_bm_tosca "${PROJECT_SOURCE_DIR}/../shared/data/tosca5k")
 if(EXISTS "${_bm_tosca}/cat0.off")
   foreach(region path fuzzy)
     add_test(NAME tosca_reference_${region}
-      COMMAND reference_check ${_bm_tosca}/cat0.off ${_bm_tosca}/david0.off ${_bm_tosca}/horse5.off --features 12 --region ${region})
+      COMMAND reference_check ${_bm_tosca}/cat0.off ${_bm_tosca}/david0.off ${_bm_tosca}/horse5.off --features ${BILATERAL_MAP_REFERENCE_FEATURES} --region ${region})
   endforeach()
   add_test(NAME tosca_reference_oriented
-    COMMAND reference_check ${_bm_tosca}/cat0.off ${_bm_tosca}/david0.off ${_bm_tosca}/horse5.off --features 12 --sides 2 --across 2)
+    COMMAND reference_check ${_bm_tosca}/cat0.off ${_bm_tosca}/david0.off ${_bm_tosca}/horse5.off --features ${BILATERAL_MAP_REFERENCE_FEATURES} --sides 2 --across 2)
   add_test(NAME tosca_reference_fuzzy_across
-    COMMAND reference_check ${_bm_tosca}/cat0.off --features 12 --region fuzzy --across 3)
+    COMMAND reference_check ${_bm_tosca}/cat0.off --features ${BILATERAL_MAP_REFERENCE_FEATURES} --region fuzzy --across 3)
 endif()
 
 # The tools: their command-line contract, the demo (pictures into the build tree), the plots

@@ -472,3 +472,33 @@ TEST_CASE("dense catalogue: every input dense_correspondence cannot map gets its
     CHECK(c.result.status().message() == c.error);
   }
 }
+
+TEST_CASE("geodesic-map catalogue: every bad GeodesicMapOptions gets its own error") {
+  const MeshD mesh = build_ok(shapes::icosphere(2));
+  auto fields = bm::farthest_point_fields(mesh, 4);
+  REQUIRE(fields.ok());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  struct Case {
+    bm::GeodesicMapOptions options;
+    const char* error;
+  };
+  const std::vector<Case> cases = {
+      {{0.0, 20, 0.0}, "scale must be finite and > 0, got 0"},
+      {{nan, 20, 0.0}, "scale must be finite and > 0, got nan"},
+      {{inf, 20, 0.0}, "scale must be finite and > 0, got inf"},
+      {{0.6, 0, 0.0}, "bins must be between 1 and 1048576, got 0"},
+      {{0.6, 20, -1.0}, "radius_reference must be finite and >= 0, got -1"},
+      {{0.6, 20, inf}, "radius_reference must be finite and >= 0, got inf"},
+  };
+  for (const Case& c : cases) {
+    INFO(std::string(c.error));
+    auto maps = bm::geodesic_maps(mesh, *fields, c.options);
+    CHECK(maps.status().code() == bm::Error::invalid_argument);
+    CHECK(maps.status().message() == c.error);
+  }
+  // The defaults are valid: 0.6 of the largest distance, 20 bins.
+  auto maps = bm::geodesic_maps(mesh, *fields);
+  REQUIRE(maps.ok());
+  CHECK(maps->bins == 20);
+}

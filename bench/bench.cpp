@@ -113,9 +113,11 @@ mesh_io::MeshData subdivide(const mesh_io::MeshData& m, double jitter = 0) {
   return out;
 }
 
-cli::MeshD build(const mesh_io::MeshData& d) {
+cli::MeshD build(const mesh_io::MeshData& d, bm::Graph graph = bm::Graph::edges) {
+  bm::BuildOptions options = partial::build_options();
+  options.graph = graph;
   auto m = cli::MeshD::build_strided(d.positions.data(), d.vertex_count(), 24, d.triangles.data(),
-                                     d.triangles.size(), partial::build_options());
+                                     d.triangles.size(), options);
   if (!m) {
     std::fprintf(stderr, "bench: %s\n", m.status().message().c_str());
     std::exit(1);
@@ -308,14 +310,7 @@ void graph_costs(const Sized& s, int reps) {
   const bm::Graph graphs[] = {bm::Graph::edges, bm::Graph::unfolded, bm::Graph::strips};
   const char* names[] = {"edges", "unfolded", "strips (depth 3)"};
   std::vector<cli::MeshD> meshes;
-  for (const bm::Graph graph : graphs) {
-    bm::BuildOptions options = partial::build_options();
-    options.graph = graph;
-    auto m = cli::MeshD::build_strided(s.data.positions.data(), s.data.vertex_count(), 24,
-                                       s.data.triangles.data(), s.data.triangles.size(), options);
-    if (!m) std::exit(1);
-    meshes.push_back(std::move(*m));
-  }
+  for (const bm::Graph graph : graphs) meshes.push_back(build(s.data, graph));
   std::vector<bm::GeodesicSolver<double, std::uint32_t>> solvers;
   for (const auto& m : meshes) solvers.emplace_back(m);
   const std::uint32_t n = static_cast<std::uint32_t>(s.mesh.vertex_count());

@@ -96,20 +96,18 @@ int main(int argc, char** argv) {
   unsigned threads = 2;
   cli::Arguments args(argc, argv, tool);
   while (args.next()) {
+    const cli::Flag flag = args.features(features, 3);
+    if (flag == cli::Flag::bad) return 2;
+    if (flag == cli::Flag::taken) continue;
     std::size_t t = 0;
-    if (args.is("-h") || args.is("--help")) {
-      std::fputs(usage, stdout);
-      return 0;
-    } else if (args.is("--data")) {
+    if (args.help(usage)) return 0;
+    if (args.is("--data")) {
       if (!args.value(data_dir)) return args.usage_error("--data needs a directory");
     } else if (args.is("--output") || args.is("-o")) {
       if (!args.value(output)) return args.usage_error("--output needs a directory");
     } else if (args.is("--every")) {
       if (!args.size_value(every) || every < 1)
         return args.usage_error("--every needs an integer >= 1");
-    } else if (args.is("--features")) {
-      if (!args.size_value(features) || features < 3)
-        return args.usage_error("--features needs an integer >= 3");
     } else if (args.is("--threads")) {
       if (!args.size_value(t) || t < 1 || t > 1024)
         return args.usage_error("--threads needs an integer from 1 to 1024");

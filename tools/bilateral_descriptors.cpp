@@ -61,20 +61,16 @@ int main(int argc, char** argv) {
     if (flag == cli::Flag::other) flag = args.threads(batch);
     if (flag == cli::Flag::other) flag = args.output(output);
     if (flag == cli::Flag::other) flag = args.loading(loading);
+    if (flag == cli::Flag::other) flag = args.features(features);
     if (flag == cli::Flag::bad) return 2;
     if (flag == cli::Flag::taken) continue;
     std::string v;
-    if (args.is("-h") || args.is("--help")) {
-      std::fputs(usage, stdout);
-      return 0;
-    } else if (args.is("--points")) {
+    if (args.help(usage)) return 0;
+    if (args.is("--points")) {
       if (!args.value(v) || !cli::parse_list(v, points))
         return args.usage_error("--points needs a list like 3,17,42");
     } else if (args.is("--exact")) {
       exact = true;
-    } else if (args.is("--features")) {
-      if (!args.size_value(features) || features < 2)
-        return args.usage_error("--features needs an integer >= 2");
     } else if (args.is_option()) {
       return args.usage_error("unknown option " + args.current());
     } else if (path.empty()) {

@@ -37,10 +37,8 @@ int main(int argc, char** argv) {
     if (flag == cli::Flag::other) flag = args.output(output);
     if (flag == cli::Flag::bad) return 2;
     if (flag == cli::Flag::taken) continue;
-    if (args.is("-h") || args.is("--help")) {
-      std::fputs(usage, stdout);
-      return 0;
-    } else if (args.is("--source")) {
+    if (args.help(usage)) return 0;
+    if (args.is("--source")) {
       if (!args.size_value(source) || source > 0xfffffffeu)
         return args.usage_error("--source needs a vertex number");
       has_source = true;

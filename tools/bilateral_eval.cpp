@@ -454,23 +454,17 @@ int main(int argc, char** argv) {
     cli::Flag flag = args.threads(batch);
     if (flag == cli::Flag::other && (args.is("--sides") || args.is("--across")))
       flag = args.map_layout(oriented_layout);
+    if (flag == cli::Flag::other) flag = args.features(features);
+    if (flag == cli::Flag::other) flag = args.top(top);
     if (flag == cli::Flag::bad) return 2;
     if (flag == cli::Flag::taken) continue;
-    if (args.is("-h") || args.is("--help")) {
-      std::fputs(usage, stdout);
-      return 0;
-    } else if (args.is("--data")) {
+    if (args.help(usage)) return 0;
+    if (args.is("--data")) {
       if (!args.value(data_dir)) return args.usage_error("--data needs a directory");
     } else if (args.is("--scape")) {
       if (!args.value(scape_dir)) return args.usage_error("--scape needs a directory or none");
     } else if (args.is("--output") || args.is("-o")) {  // a directory here, hence not args.output()
       if (!args.value(output)) return args.usage_error("--output needs a directory");
-    } else if (args.is("--features")) {
-      if (!args.size_value(features) || features < 2)
-        return args.usage_error("--features needs an integer >= 2");
-    } else if (args.is("--top")) {
-      if (!args.number_value(top) || !(top > 0 && top <= 1))
-        return args.usage_error("--top needs a fraction in (0, 1]");
     } else if (args.is("--study-every")) {
       if (!args.size_value(study_every))
         return args.usage_error("--study-every needs an integer >= 0");

@@ -144,19 +144,13 @@ int main(int argc, char** argv) {
     if (flag == cli::Flag::other) flag = args.threads(batch);
     if (flag == cli::Flag::other) flag = args.output(output);
     if (flag == cli::Flag::other) flag = args.loading(loading);
+    if (flag == cli::Flag::other) flag = args.features(features);
+    if (flag == cli::Flag::other) flag = args.top(top);
     if (flag == cli::Flag::bad) return 2;
     if (flag == cli::Flag::taken) continue;
     std::string v;
-    if (args.is("-h") || args.is("--help")) {
-      std::fputs(usage, stdout);
-      return 0;
-    } else if (args.is("--features")) {
-      if (!args.size_value(features) || features < 2)
-        return args.usage_error("--features needs an integer >= 2");
-    } else if (args.is("--top")) {
-      if (!args.number_value(top) || !(top > 0 && top <= 1))
-        return args.usage_error("--top needs a fraction in (0, 1]");
-    } else if (args.is("--method")) {
+    if (args.help(usage)) return 0;
+    if (args.is("--method")) {
       if (!args.value(v) || (v != "bilateral" && v != "geodesic" && v != "sihks")) {
         return args.usage_error("--method is bilateral, geodesic or sihks");
       }

@@ -93,10 +93,8 @@ int main(int argc, char** argv) {
     if (flag == cli::Flag::other) flag = args.output(output);
     if (flag == cli::Flag::bad) return 2;
     if (flag == cli::Flag::taken) continue;
-    if (args.is("-h") || args.is("--help")) {
-      std::fputs(usage, stdout);
-      return 0;
-    } else if (args.is("--data")) {
+    if (args.help(usage)) return 0;
+    if (args.is("--data")) {
       if (!args.value(data_dir)) return args.usage_error("--data needs a directory");
     } else if (args.is("--classes")) {
       if (!args.value(classes_file)) return args.usage_error("--classes needs a file");

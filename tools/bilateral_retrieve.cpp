@@ -107,10 +107,8 @@ int main(int argc, char** argv) {
     if (flag == cli::Flag::bad) return 2;
     if (flag == cli::Flag::taken) continue;
     std::string value;
-    if (args.is("-h") || args.is("--help")) {
-      std::fputs(usage, stdout);
-      return 0;
-    } else if (args.is("--points")) {
+    if (args.help(usage)) return 0;
+    if (args.is("--points")) {
       if (!args.size_value(recipe.points) || recipe.points < 2)
         return args.usage_error("--points needs an integer >= 2");
     } else if (args.is("--ranking")) {

@@ -59,6 +59,7 @@ inline bool parse_list(const std::string& text, std::vector<std::uint32_t>& out)
 //     if (f == cli::Flag::other) f = args.output(path);
 //     if (f == cli::Flag::bad) return 2;
 //     if (f == cli::Flag::taken) continue;
+//     if (args.help(usage)) return 0;
 //     ... the tool's own flags, with args.size_value() and args.number_value() ...
 //   }
 enum class Flag { other, taken, bad };
@@ -111,6 +112,24 @@ class Arguments {
     return 2;
   }
 
+  // -h, --help: prints the tool's usage on stdout; the tool then exits with 0.
+  bool help(const char* usage) const {
+    if (!is("-h") && !is("--help")) return false;
+    std::fputs(usage, stdout);
+    return true;
+  }
+  // --features N, at least `least` farthest-point samples.
+  Flag features(std::size_t& count, std::size_t least = 2) {
+    if (!is("--features")) return Flag::other;
+    if (size_value(count) && count >= least) return Flag::taken;
+    return bad("--features needs an integer >= " + std::to_string(least));
+  }
+  // --top F: the share of the matches kept, in (0, 1].
+  Flag top(double& share) {
+    if (!is("--top")) return Flag::other;
+    if (number_value(share) && share > 0 && share <= 1) return Flag::taken;
+    return bad("--top needs a fraction in (0, 1]");
+  }
   // --threads N (0: all hardware threads).
   Flag threads(bilateral_map::BatchOptions& batch) {
     if (!is("--threads")) return Flag::other;

@@ -41,10 +41,10 @@ cli::Maps perturbed(const cli::Maps& set, std::mt19937_64& random) {
   cli::Maps out = set;
   for (std::size_t k = 0; k < out.map_count(); ++k) {
     if (out.states[k] != bm::MapState::defined) continue;
-    double* x = out.values.data() + k * out.bins;
+    double* x = out.values.data() + k * out.values_per_map();
     double sum = 0;
-    for (std::size_t b = 0; b < out.bins; ++b) sum += (x[b] *= factor(random));
-    for (std::size_t b = 0; b < out.bins; ++b) x[b] /= sum;
+    for (std::size_t b = 0; b < out.values_per_map(); ++b) sum += (x[b] *= factor(random));
+    for (std::size_t b = 0; b < out.values_per_map(); ++b) x[b] /= sum;
   }
   return out;
 }

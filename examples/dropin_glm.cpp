@@ -25,7 +25,7 @@ int main() {
   auto map = bilateral_map::pair_map(*mesh, 0u, 6u, options);  // opposite corners
   if (!map || map->state != bilateral_map::MapState::defined) return 1;
   std::printf("map (0, 6) of a cube:");
-  for (float h : map->bins) std::printf(" %.3f", h);
+  for (float h : map->values) std::printf(" %.3f", h);
   std::printf("\n");
   return 0;
 }

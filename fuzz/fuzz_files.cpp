@@ -30,15 +30,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   namespace bm = bilateral_map;
   auto signature = bm::load_signature<double, std::uint32_t>(data, size);
   if (signature) {
-    require_same_file(bm::save_signature(*signature), data, size);
+    require_same_file(*bm::save_signature(*signature), data, size);
     for (double v : signature->values) require(std::isfinite(v) && v >= 0);
-    require(signature->values.size() == signature->map_count() * signature->bins);
+    require(signature->values.size() == signature->map_count() * signature->values_per_map());
   } else {
     require(!signature.status().message().empty());
   }
   auto collection = bm::load_collection<double, std::uint32_t>(data, size);
   if (collection) {
-    require_same_file(bm::save_collection(*collection), data, size);
+    require_same_file(*bm::save_collection(*collection), data, size);
     if (collection->size() > 0) {
       auto ranked = collection->rank(collection->signature(0), {}, 0);
       require(ranked.ok() && ranked->size() <= collection->size() - 1);

@@ -20,7 +20,7 @@ template <class Scalar>
 void check_maps(const bilateral_map::MapSet<Scalar, std::uint32_t>& maps) {
   for (std::size_t k = 0; k < maps.map_count(); ++k) {
     Scalar sum = 0;
-    for (std::size_t b = 0; b < maps.bins; ++b) {
+    for (std::size_t b = 0; b < maps.values_per_map(); ++b) {
       const Scalar x = maps.map(k)[b];
       require(std::isfinite(x));
       if (maps.states[k] != bilateral_map::MapState::defined) require(x == 0);
@@ -108,7 +108,7 @@ inline void run_pipeline(const std::vector<double>& positions,
     auto distance = bm::set_distance(*maps, *maps);
     require(distance.ok() && (*distance == 0 || std::isinf(*distance)));
     // Signature files round-trip; a collection of the shape ranks it at distance 0.
-    const std::vector<unsigned char> file = bm::save_signature(*maps);
+    const std::vector<unsigned char> file = *bm::save_signature(*maps);
     auto loaded = bm::load_signature<double, std::uint32_t>(file.data(), file.size());
     require(loaded.ok() && loaded->values == maps->values && loaded->states == maps->states);
     bm::SignatureRecipe recipe;

@@ -1,6 +1,7 @@
 // Writes the seed corpus of the fuzz targets: small valid meshes in every format, and broken
 // variants (truncated, wrong counts, bad numbers), into DIR/off, DIR/obj, DIR/ply, DIR/mesh;
-// and a signature and a collection file into DIR/files.
+// a signature and a collection file into DIR/files; byte patterns for the API target into
+// DIR/api.
 
 #include <cstdio>
 #include <cstring>
@@ -103,7 +104,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::string dir = argv[1];
-  for (const char* sub : {"off", "obj", "ply", "mesh", "files"}) {
+  for (const char* sub : {"off", "obj", "ply", "mesh", "files", "api"}) {
     if (std::system(("mkdir -p '" + dir + "/" + sub + "'").c_str()) != 0) return 1;
   }
   const std::vector<std::pair<std::string, mesh_io::MeshData>> meshes = {
@@ -144,10 +145,20 @@ int main(int argc, char** argv) {
   auto as_text = [](const std::vector<unsigned char>& bytes) {
     return std::string(bytes.begin(), bytes.end());
   };
-  write(dir + "/files/signature", as_text(bm::save_signature(*signature)));
+  write(dir + "/files/signature", as_text(*bm::save_signature(*signature)));
   bm::Collection<double, std::uint32_t> held(recipe, bm::RankingOptions::hub_aware());
   if (!held.add(*signature, "a").ok() || !held.add(*signature, "b").ok()) return 1;
-  write(dir + "/files/collection", as_text(bm::save_collection(held)));
+  write(dir + "/files/collection", as_text(*bm::save_collection(held)));
+  // The API target reads choices from its bytes: a few fixed byte patterns start it off.
+  for (unsigned seed = 0; seed < 8; ++seed) {
+    std::string bytes;
+    unsigned state = 2463534242u + seed;
+    for (int i = 0; i < 256; ++i) {
+      state ^= state << 13, state ^= state >> 17, state ^= state << 5;
+      bytes.push_back(static_cast<char>(state & 0xff));
+    }
+    write(dir + "/api/seed" + std::to_string(seed), bytes);
+  }
   write(dir + "/ply/huge.ply",
         "ply\nformat binary_little_endian 1.0\nelement vertex 99999999999\nproperty float "
         "x\nend_header\n");

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang and runs each for SECONDS (default 60).
-#   scripts/fuzz.sh [SECONDS] [TARGET...]     targets: fuzz_off fuzz_obj fuzz_ply fuzz_mesh fuzz_files
+#   scripts/fuzz.sh [SECONDS] [TARGET...]
+#     targets: fuzz_off fuzz_obj fuzz_ply fuzz_mesh fuzz_files fuzz_api (the API with mismatched
+#     arguments)
 # Crash inputs land in build-fuzz/artifacts/; copy each into fuzz/regressions/<format>/ (the
 # test suite replays them) once fixed. Prints each target's execution count.
 set -euo pipefail
@@ -8,7 +10,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-60}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(fuzz_off fuzz_obj fuzz_ply fuzz_mesh fuzz_files)
+[ ${#targets[@]} -gt 0 ] || targets=(fuzz_off fuzz_obj fuzz_ply fuzz_mesh fuzz_files fuzz_api)
 for pkg in clang libclang-rt-14-dev; do
   if ! dpkg -s "$pkg" >/dev/null 2>&1; then
     if [ "$(id -u)" -eq 0 ]; then sudo=""; else sudo="sudo"; fi

@@ -62,7 +62,8 @@ int main(int argc, char** argv) {
       }
       if (expected.empty()) return;
       double d = 0;
-      for (std::size_t b = 0; b < maps->bins; ++b) d += std::abs(expected[b] - maps->map(k)[b]);
+      for (std::size_t b = 0; b < maps->values_per_map(); ++b)
+        d += std::abs(expected[b] - maps->map(k)[b]);
       worst = std::max(worst, d);
       if (d > 1e-5) ++over;
       if (d > 1e-5 && std::getenv("REFERENCE_VERBOSE"))

@@ -18,7 +18,8 @@ int main() {
     const auto [i, j] = maps->pair_of(k);
     std::printf("%u %u", maps->points[i], maps->points[j]);
     if (maps->states[k] == bilateral_map::MapState::defined)
-      for (std::size_t b = 0; b < maps->bins; ++b) std::printf(" %.9g", maps->map(k)[b]);
+      for (std::size_t b = 0; b < maps->values_per_map(); ++b)
+        std::printf(" %.9g", maps->map(k)[b]);
     std::printf("\n");
   }
   return 0;

@@ -1,6 +1,8 @@
 // The catalogue of bad inputs: each case asserts the exact error (code and a message naming
 // the element), or, for input that is valid but odd, what was dropped or repaired and counted.
 
+#include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "../tools/mesh_io.hpp"
@@ -162,7 +164,7 @@ TEST_CASE("mesh catalogue: odd but valid input is kept, dropped or repaired, and
     auto map = bm::pair_map(m, 0u, 1u, wide);
     REQUIRE(map.ok());
     CHECK(map->state == bm::MapState::defined);
-    CHECK(map->bins[10] + map->bins[11] + map->bins[12] + map->bins[13] > 0);
+    CHECK(map->values[10] + map->values[11] + map->values[12] + map->values[13] > 0);
   }
   SUBCASE("zero-area faces are kept and weigh nothing") {
     const MeshD m =
@@ -203,7 +205,13 @@ TEST_CASE("mesh catalogue: odd but valid input is kept, dropped or repaired, and
     auto big = bm::Mesh<double, std::uint16_t>::build_strided(many.data(), 70000, 24, idx, 3);
     CHECK(big.status().code() == bm::Error::too_large);
     CHECK(big.status().message() ==
-          "the mesh has 70000 vertices, more than its index type can number (largest index 65535)");
+          "the mesh has 70000 vertices, more than its index type can number (largest vertex 65534; "
+          "65535 means no vertex)");
+    // 65,536 vertices: one too many, since 65535 is the index type's "no vertex".
+    auto one_more = bm::Mesh<double, std::uint16_t>::build_strided(many.data(), 65536, 24, idx, 3);
+    CHECK(one_more.status().code() == bm::Error::too_large);
+    auto just = bm::Mesh<double, std::uint16_t>::build_strided(many.data(), 65535, 24, idx, 3);
+    CHECK(just.status().code() != bm::Error::too_large);
   }
   SUBCASE("a coordinate that overflows float") {
     auto m = build<float>(mesh_of({0, 0, 0, 1e300, 0, 0, 0, 1, 0}, {0, 1, 2}));
@@ -270,16 +278,17 @@ TEST_CASE(
   auto oriented = bm::bilateral_maps(mesh, *fields, bm::MapOptions::oriented());
   auto other = bm::bilateral_maps(mesh, *fields, long_thin);
   REQUIRE((oriented.ok() && other.ok()));
-  REQUIRE(oriented->bins == other->bins);
+  REQUIRE(oriented->values_per_map() == other->values_per_map());
   const char* layouts =
-      " have different layouts (20 x 2 x 2 and 40 x 1 x 2 bins along x sides x across)";
+      " were made differently: layouts 20 x 2 x 2 and 40 x 1 x 2 (bins along x sides x across)";
   CHECK(bm::vote_correspondence(*oriented, *other).status().message() ==
         std::string("the map sets") + layouts);
   CHECK(bm::set_distance(*oriented, *other).status().message() ==
         std::string("the signatures") + layouts);
   const std::vector<bm::MapSet<double, std::uint32_t>> collection = {*oriented, *other};
   CHECK(bm::rank_collection(*oriented, collection).status().message() ==
-        std::string("the query and signature 1") + layouts);
+        "signature '1' and the collection were made differently: layouts 40 x 1 x 2 and 20 x 2 x 2 "
+        "(bins along x sides x across)");
 }
 
 namespace {
@@ -306,10 +315,12 @@ TEST_CASE(
     "corrupt, truncated and mismatched signature and collection files: each error says what") {
   auto sig = bm::retrieval_signature(build_ok(shapes::blob(2)), 3);
   REQUIRE(sig.ok());
-  const std::vector<unsigned char> good = bm::save_signature(*sig);
-  // Payload: points (8), bins (8), sides (8), across (8), pairwise (1), 3 points (24), 6 states,
-  // values.
-  const std::size_t points_at = 40, bins_at = 48, sides_at = 56, states_at = 40 + 33 + 24,
+  const std::vector<unsigned char> good = *bm::save_signature(*sig);
+  // Payload: mesh id (8), then the recipe: kind (1), bins (8), sides (8), across (8), region
+  // (1), theta (8), tau (8), scale (8), radius reference (8), graph (1), strip depth (8),
+  // property flag (1); then the point count (8), 3 points (24), 6 states, the values.
+  const std::size_t kind_at = 48, bins_at = 49, sides_at = 57, region_at = 73, theta_at = 74,
+                    depth_at = 107, points_at = 116, states_at = points_at + 8 + 24,
                     values_at = states_at + 6;
   auto flip = [](std::vector<unsigned char> f, std::size_t at) {
     f[at] ^= 0x40;
@@ -333,14 +344,17 @@ TEST_CASE(
       {"empty", {}, "the file is truncated: 0 bytes, the header alone has 40"},
       {"header cut", cut(good, 30), "the file is truncated: 30 bytes, the header alone has 40"},
       {"payload cut", cut(good, good.size() - 5),
-       "the file is truncated: the header announces 1023 payload bytes, 1018 follow"},
+       "the file is truncated: the header announces 1074 payload bytes, 1069 follow"},
       {"a byte more", longer,
-       "the file is too long: the header announces 1023 payload bytes, 1024 follow"},
+       "the file is too long: the header announces 1074 payload bytes, 1075 follow"},
       {"not ours", flip(good, 0), "not a bilateral_map signature file: its first 8 bytes differ"},
-      {"a collection", bm::save_collection(bm::Collection<double, std::uint32_t>()),
+      {"a collection", *bm::save_collection(bm::Collection<double, std::uint32_t>()),
        "this is not a signature file: it holds the other kind (signature or collection)"},
       {"version", flip(good, 8),
-       "file format version 65 (library version 100) is not the version this library reads (1)"},
+       "file format version 66 (library version 200) is not the version this library reads (2)"},
+      {"version 1", resealed(good, 8, {1}),
+       "file format version 1 (library version 200) does not record how its maps were made "
+       "(region, theta, graph); this library reads version 2: make the signature again"},
       {"byte order", flip(good, 12),
        "the byte-order mark is 16909124, not 16909060: the file is corrupted or was not written by "
        "bilateral_map"},
@@ -348,12 +362,20 @@ TEST_CASE(
       {"payload byte", flip(good, values_at + 3),
        "the file is corrupted: its payload does not match the hash in its header"},
       {"point count", resealed(good, points_at, le64(1ull << 40)),
-       "the file is truncated or corrupted: the point count is 1099511627776, but only 1015 bytes "
+       "the file is truncated or corrupted: the point count is 1099511627776, but only 990 bytes "
        "follow"},
       {"layout", resealed(good, sides_at, le64(3)),
-       "the map set's layout is invalid: 20 values per map, 3 sides, 1 across, pairwise flag 1"},
+       "the maps' recipe is invalid: sides must be 1 or 2, got 3"},
       {"bins", resealed(good, bins_at, le64(0)),
-       "the map set's layout is invalid: 0 values per map, 1 sides, 1 across, pairwise flag 1"},
+       "the maps' recipe is invalid: bins must be between 1 and 1048576, got 0"},
+      {"kind", resealed(good, kind_at, {2}),
+       "the maps' recipe is invalid: kind 2, region 0, graph 0, strip depth 0, property flag 0"},
+      {"region", resealed(good, region_at, {9}),
+       "the maps' recipe is invalid: kind 0, region 9, graph 0, strip depth 0, property flag 0"},
+      {"strip depth without strips", resealed(good, depth_at, le64(3)),
+       "the maps' recipe is invalid: kind 0, region 0, graph 0, strip depth 3, property flag 0"},
+      {"theta", resealed(good, theta_at, nan_bits),
+       "the maps' recipe is invalid: theta must be finite and > 0, got nan"},
       {"state", resealed(good, states_at + 2, {7}), "map 2 has state 7, which is none of the four"},
       {"value", resealed(good, values_at + 8 * 5, nan_bits),
        "value 5 of map 0 is nan: values are finite and >= 0"},
@@ -369,7 +391,7 @@ TEST_CASE(
       as_float.status().message() ==
       "the file holds 8-byte scalars; this signature type has 4-byte ones (float is 4, double 8)");
   auto narrow = bm::load_signature<double, std::uint8_t>(
-      resealed(good, points_at + 33, le64(300)).data(), good.size());
+      resealed(good, points_at + 8, le64(300)).data(), good.size());
   CHECK(narrow.status().code() == bm::Error::too_large);
   CHECK(narrow.status().message() == "point 0 is vertex 300, which the index type cannot hold");
   // Every prefix of a valid file is refused, none read out of bounds (ASan runs this).
@@ -379,10 +401,10 @@ TEST_CASE(
   bm::Collection<double, std::uint32_t> held(bm::SignatureRecipe{3, {}, bm::Graph::edges, 3},
                                              bm::RankingOptions::hub_aware());
   REQUIRE(held.add(*sig, "blob").ok());
-  const std::vector<unsigned char> file = bm::save_collection(held);
+  const std::vector<unsigned char> file = *bm::save_collection(held);
   // Collection payload: recipe points (8), bins (8), sides (8), across (8), region (1), theta (8),
   // tau (8), graph (1), strip depth (8), ranking (1), neighbours (8), shortlist (8), count (8),
-  // then the shapes.
+  // then the shapes: name, map set (as in a signature file), neighbour distances.
   const std::vector<Case> collection_cases = {
       {"a signature", good,
        "this is not a collection file: it holds the other kind (signature or collection)"},
@@ -392,8 +414,10 @@ TEST_CASE(
       {"neighbours", resealed(file, 40 + 59, le64(0)),
        "neighbours must be between 1 and 1024, got 0"},
       {"shape count", resealed(file, 40 + 75, le64(1ull << 50)),
-       "the file is truncated or corrupted: the shape count is 1125899906842624, but only 1043 "
+       "the file is truncated or corrupted: the shape count is 1125899906842624, but only 1094 "
        "bytes follow"},
+      {"a member of another recipe", resealed(file, 40 + 83 + 12 + 34, le64(0x3fd0000000000000)),
+       "shape 0 ('blob') and the collection were made differently: theta 0.25 and 0.3"},
       {"theta", resealed(file, 40 + 33, le64(0)), "theta must be finite and > 0, got 0"},
   };
   for (const Case& c : collection_cases) {
@@ -435,8 +459,12 @@ TEST_CASE("dense catalogue: every input dense_correspondence cannot map gets its
   struct Case {
     const char* what;
     bm::Result<bm::DenseCorrespondence<double, std::uint32_t>> result;
-    const char* error;
+    std::string error;
   };
+  // Fields name the mesh they were made on by its id; the message names both meshes.
+  const std::string other_mesh = " were computed on another mesh (mesh " + bm::detail::hex(a.id()) +
+                                 ", 642 vertices) than the one given (mesh " +
+                                 bm::detail::hex(apart.id()) + ", 672 vertices)";
   const std::vector<Case> cases = {
       {"no matches", bm::dense_correspondence(a, *fields, a, *fields, {}),
        "dense correspondence needs matches: the match list is empty"},
@@ -456,9 +484,9 @@ TEST_CASE("dense catalogue: every input dense_correspondence cannot map gets its
                                 with([&](auto& o) { o.unmatched = nan; })),
        "unmatched must be > 0, got nan"},
       {"fields of A from B", bm::dense_correspondence(apart, *fields, a, *fields, *matches),
-       "the fields of A were computed on another mesh"},
+       "the fields of A" + other_mesh},
       {"fields of B from A", bm::dense_correspondence(a, *fields, apart, *fields, *matches),
-       "the fields of B were computed on another mesh"},
+       "the fields of B" + other_mesh},
       {"feature out of range", bm::dense_correspondence(a, *fields, a, *fields, beyond),
        "match 0 refers to feature 0 of A and 99 of B, but the fields have 30 and 30"},
       {"landmarks unreachable (shapes on different components)",
@@ -500,5 +528,211 @@ TEST_CASE("geodesic-map catalogue: every bad GeodesicMapOptions gets its own err
   // The defaults are valid: 0.6 of the largest distance, 20 bins.
   auto maps = bm::geodesic_maps(mesh, *fields);
   REQUIRE(maps.ok());
-  CHECK(maps->bins == 20);
+  CHECK(maps->values_per_map() == 20);
 }
+
+TEST_CASE("contract catalogue: arguments that do not belong together are refused by name") {
+  const mesh_io::MeshData blob = shapes::jittered(shapes::blob(2), 0.004, 5);
+  const MeshD mesh = build_ok(blob);
+  const MeshD small = build_ok(shapes::icosphere(1));
+  // The same connectivity, re-posed: the normal case for poses, and another mesh all the same.
+  mesh_io::MeshData moved = blob;
+  for (std::size_t i = 0; i < moved.positions.size(); i += 3) moved.positions[i] *= 1.5;
+  const MeshD reposed = build_ok(moved);
+  REQUIRE(reposed.vertex_count() == mesh.vertex_count());
+  auto fields = bm::farthest_point_fields(mesh, 6);
+  auto small_fields = bm::farthest_point_fields(small, 4);
+  REQUIRE((fields.ok() && small_fields.ok()));
+  auto other_mesh = [](const MeshD& made_on, const MeshD& given) {
+    return " were computed on another mesh (mesh " + bm::detail::hex(made_on.id()) + ", " +
+           std::to_string(made_on.vertex_count()) + " vertices) than the one given (mesh " +
+           bm::detail::hex(given.id()) + ", " + std::to_string(given.vertex_count()) + " vertices)";
+  };
+  SUBCASE("fields of another mesh") {
+    CHECK(bm::geodesic_maps(small, *fields).status().message() ==
+          "the fields" + other_mesh(mesh, small));
+    CHECK(bm::bilateral_maps(reposed, *fields).status().message() ==
+          "the fields" + other_mesh(mesh, reposed));
+    CHECK(mesh.id() != reposed.id());
+    CHECK(build_ok(blob).id() == mesh.id());  // the id is the content's, not the build's
+  }
+  SUBCASE("fields a caller filled wrongly") {
+    auto cut = *fields;
+    cut.vertex_distance.pop_back();
+    CHECK(bm::bilateral_maps(mesh, cut).status().message() ==
+          "the fields are not whole: 6 sources need 6 x 162 vertex distances and predecessors and "
+          "6 x 320 face distances; they have 971, 972 and 1920");
+    auto negative = *fields;
+    negative.vertex_distance[170] = -1;
+    CHECK(bm::bilateral_maps(mesh, negative).status().message() ==
+          "the fields: field 1 at vertex 8 has distance -1 and predecessor " +
+              std::to_string(negative.predecessor[170]) +
+              " (distances are >= 0 or +inf, predecessors vertices)");
+    auto beyond = *fields;
+    beyond.sources[2] = 9999;
+    CHECK(bm::bilateral_maps(mesh, beyond).status().message() ==
+          "the fields: source 2 is vertex 9999, but the mesh has 162 vertices");
+    // A predecessor cycle: the path walk stops and says so, instead of looping forever.
+    auto cycle = *fields;
+    const std::uint32_t q = cycle.sources[1];
+    const bm::Id parent = cycle.predecessor[q];
+    cycle.predecessor[parent] = q;
+    CHECK(cycle.path(0, q).status().message() ==
+          "the predecessors of field 0 are not a tree: the walk back from vertex " +
+              std::to_string(q) + " does not reach the source");
+    CHECK(bm::bilateral_maps(mesh, cycle).status().message() ==
+          "the fields: the predecessors of field 0 are not a tree (a walk back does not reach "
+          "source 0)");
+    CHECK(fields->path(9, 0u).status().message() == "field 9 is out of range: there are 6 fields");
+    CHECK(fields->path(0, 500u).status().message() ==
+          "target vertex 500 is out of range: the fields have 162 vertices");
+  }
+  auto maps_on = [](const MeshD& on, auto change) {
+    bm::MapOptions options;
+    change(options);
+    auto f = bm::farthest_point_fields(on, 6);
+    auto made = bm::bilateral_maps(on, *f, options);
+    REQUIRE(made.ok());
+    return std::move(*made);
+  };
+  auto maps_with = [&](auto change) { return maps_on(mesh, change); };
+  const auto path = maps_with([](bm::MapOptions&) {});
+  SUBCASE("map sets made differently") {
+    const auto fuzzy = maps_with([](bm::MapOptions& o) { o.region = bm::Region::fuzzy; });
+    const auto wide = maps_with([](bm::MapOptions& o) { o.theta = 0.5; });
+    bm::BuildOptions strips;
+    strips.graph = bm::Graph::strips;
+    const auto on_strips = maps_on(build_ok(blob, strips), [](bm::MapOptions&) {});
+    CHECK(bm::vote_correspondence(path, fuzzy).status().message() ==
+          "the map sets were made differently: regions path and fuzzy");
+    CHECK(bm::vote_correspondence(path, wide).status().message() ==
+          "the map sets were made differently: theta 0.3 and 0.5");
+    CHECK(bm::vote_correspondence(path, on_strips).status().message() ==
+          "the map sets were made differently: graphs edges and strips");
+    CHECK(bm::set_distance(path, wide).status().message() ==
+          "the signatures were made differently: theta 0.3 and 0.5");
+    auto geodesic = bm::geodesic_maps(mesh, *fields);
+    REQUIRE(geodesic.ok());
+    CHECK(bm::vote_correspondence(*geodesic, *geodesic).status().message() ==
+          "voting needs bilateral (pairwise) map sets");
+    auto other_scale = bm::geodesic_maps(mesh, *fields, bm::GeodesicMapOptions{0.4});
+    CHECK(bm::nearest_correspondence(*geodesic, *other_scale).status().message() ==
+          "the map sets were made differently: scales 0.6 and 0.4");
+    bm::Collection<double, std::uint32_t> held(bm::SignatureRecipe{6, {}, bm::Graph::edges, 3},
+                                               bm::RankingOptions::hub_aware());
+    CHECK(held.add(wide, "wide").message() ==
+          "signature 'wide' and the collection were made differently: theta 0.5 and 0.3");
+    CHECK(held.add(on_strips, "strips").message() ==
+          "signature 'strips' and the collection were made differently: graphs strips and edges");
+    auto fewer = bm::retrieval_signature(mesh, 4);
+    CHECK(held.add(*fewer, "fewer").message() ==
+          "signature 'fewer' has 4 points; the collection's recipe has 6");
+    REQUIRE(held.add(path, "path").ok());
+    CHECK(
+        held.rank(fuzzy).status().message() ==
+        "the query and the collection's signatures were made differently: regions fuzzy and path");
+  }
+  SUBCASE("map sets a caller filled wrongly") {
+    auto short_values = path;
+    short_values.values.pop_back();
+    CHECK(bm::vote_correspondence(short_values, path).status().message() ==
+          "the maps of A are not whole: 6 points need 30 maps of 20 values; they have 30 states "
+          "and 599 values");
+    auto nan_value = path;
+    nan_value.values[45] = std::numeric_limits<double>::quiet_NaN();
+    CHECK(bm::vote_correspondence(path, nan_value).status().message() ==
+          "the maps of B: value 5 of map 2 is nan (values are finite and >= 0)");
+    CHECK(bm::save_signature(nan_value).status().message() ==
+          "the signature: value 5 of map 2 is nan (values are finite and >= 0)");
+  }
+  SUBCASE("checked accessors: paths, face values") {
+    bm::GeodesicSolver<double, std::uint32_t> solver(mesh);
+    REQUIRE(solver.run(0u).ok());
+    CHECK(solver.path_to(1000u).status().message() ==
+          "target vertex 1000 is out of range: the mesh has 162 vertices");
+    CHECK(solver.distance(1000u).status().message() ==
+          "the vertex 1000 is out of range: the mesh has 162 vertices");
+    REQUIRE(solver.path_to(5u).ok());
+    CHECK(solver.path_to(5u)->front() == 0u);
+    CHECK(bm::face_values(mesh, std::vector<double>(3, 0.0)).status().message() ==
+          "the vertex field has 3 values, but the mesh has 162 vertices");
+  }
+  SUBCASE("face properties are weights, >= 0, and survive the signature files") {
+    std::vector<double> signed_values(mesh.report().input_faces, 1.0);
+    signed_values[7] = -0.5;
+    CHECK(bm::face_property_from_faces(mesh, signed_values.data(), signed_values.size())
+              .status()
+              .message() ==
+          "the face property of face 7 is -0.5: a property is a weight, finite "
+          "and >= 0");
+    std::vector<double> raw(mesh.face_count(), 1.0);
+    raw[3] = -2;
+    CHECK(bm::bilateral_maps(mesh, *fields, {}, {}, &raw).status().message() ==
+          "the face property of face 3 is -2: a property is a weight, finite and >= 0");
+    raw[3] = 4;  // a valid weight: the maps it makes round-trip through a signature file
+    auto weighted = bm::bilateral_maps(mesh, *fields, {}, {}, &raw);
+    REQUIRE(weighted.ok());
+    CHECK(weighted->recipe.face_property);
+    auto bytes = bm::save_signature(*weighted);
+    REQUIRE(bytes.ok());
+    auto back = bm::load_signature<double, std::uint32_t>(bytes->data(), bytes->size());
+    REQUIRE(back.ok());
+    CHECK(back->values == weighted->values);
+    CHECK(back->recipe.face_property);
+    CHECK(bm::vote_correspondence(*back, path).status().message() ==
+          "the map sets were made differently: properties a face property and area");
+  }
+  SUBCASE("sizes the scalar type cannot hold") {
+    auto huge = build<float>(mesh_of({0, 0, 0, 1e20, 0, 0, 0, 1e20, 0}, {0, 1, 2}));
+    CHECK(huge.status().code() == bm::Error::too_large);
+    CHECK(huge.status().message() ==
+          "the mesh's total area 5e+39 overflows the scalar type (largest 3.40282347e+38): scale "
+          "the coordinates down, or build with double");
+    CHECK(build<double>(mesh_of({0, 0, 0, 1e20, 0, 0, 0, 1e20, 0}, {0, 1, 2})).ok());
+  }
+  SUBCASE("a Result read as a temporary gives its value, moved") {
+    const std::vector<std::uint32_t> idx(blob.triangles.begin(), blob.triangles.end());
+    const MeshD& bound = *MeshD::build_strided(blob.positions.data(), blob.vertex_count(), 24,
+                                               idx.data(), idx.size());  // lives as long as bound
+    CHECK(bound.vertex_count() == mesh.vertex_count());
+    MeshD moved_out = *MeshD::build_strided(blob.positions.data(), blob.vertex_count(), 24,
+                                            idx.data(), idx.size());
+    CHECK(moved_out.id() == mesh.id());
+    bm::Result<std::unique_ptr<int>> boxed(std::make_unique<int>(7));
+    std::unique_ptr<int> taken = *std::move(boxed);  // move-only values move out
+    CHECK(*taken == 7);
+    bm::Result<int> failed(bm::Status(bm::Error::invalid_argument, "no"));
+    CHECK(failed.value_or(3) == 3);
+    CHECK(bm::Result<int>(5).value_or(3) == 5);
+  }
+}
+
+#if defined(__cpp_exceptions) || defined(__EXCEPTIONS)
+TEST_CASE("what a progress callback throws reaches the caller, whatever the thread count") {
+  const MeshD mesh = build_ok(shapes::jittered(shapes::blob(2), 0.004, 5));
+  auto fields = bm::farthest_point_fields(mesh, 8);
+  REQUIRE(fields.ok());
+  for (unsigned threads : {1u, 2u, 4u}) {
+    bm::BatchOptions batch;
+    batch.threads = threads;
+    // The first report throws, while the other workers are still busy.
+    batch.progress = [](std::size_t, std::size_t) -> bool {
+      throw std::runtime_error("stop here");
+    };
+    CHECK_THROWS_WITH_AS(bm::bilateral_maps(mesh, *fields, {}, batch), "stop here",
+                         std::runtime_error);
+    CHECK_THROWS_WITH_AS(bm::geodesic_fields(mesh, fields->sources, batch), "stop here",
+                         std::runtime_error);
+    bm::SamplingOptions sampling;
+    sampling.batch = batch;
+    CHECK_THROWS_WITH_AS(bm::farthest_point_fields(mesh, 8, sampling), "stop here",
+                         std::runtime_error);
+    // A worker's own failure (here: more threads than features, which once overran the
+    // per-worker scratch) is an answer, not a crash.
+    bm::BatchOptions many;
+    many.threads = 16;
+    auto few = bm::farthest_point_fields(mesh, 4);
+    CHECK(bm::bilateral_maps(mesh, *few, {}, many).ok());
+  }
+}
+#endif

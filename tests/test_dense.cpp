@@ -48,7 +48,7 @@ double mean_error(const Dense& map, const MeshD& b, Truth truth) {
       continue;
     }
     REQUIRE(solver.run(truth(v)).ok());
-    sum += solver.distance(map.image[v]) / std::sqrt(b.total_area());
+    sum += solver.distance_id(map.image[v]) / std::sqrt(b.total_area());
   }
   return sum / static_cast<double>(count);
 }

@@ -58,7 +58,7 @@ TEST_CASE("path region on a flat grid: area and bins against closed-form distanc
   auto map = bm::pair_map(mesh, p, q, options);
   REQUIRE(map.ok());
   for (std::size_t b = 0; b < options.bins; ++b)
-    CHECK(map->bins[b] == doctest::Approx(expected[b] / total).epsilon(1e-12));
+    CHECK(map->values[b] == doctest::Approx(expected[b] / total).epsilon(1e-12));
 }
 
 TEST_CASE("all-pairs maps equal the plain reference implementation") {
@@ -101,7 +101,7 @@ TEST_CASE("maps sum to one, are directional and lie in [0, 1]") {
   for (std::size_t k = 0; k < maps->map_count(); ++k) {
     REQUIRE(maps->states[k] == bm::MapState::defined);
     double sum = 0;
-    for (std::size_t b = 0; b < maps->bins; ++b) {
+    for (std::size_t b = 0; b < maps->values_per_map(); ++b) {
       const double x = maps->map(k)[b];
       CHECK(x >= 0);
       CHECK(x <= 1);
@@ -109,7 +109,8 @@ TEST_CASE("maps sum to one, are directional and lie in [0, 1]") {
     }
     CHECK(sum == doctest::Approx(1.0).epsilon(1e-12));
     const auto [i, j] = maps->pair_of(k);
-    if (l1(maps->map(k), maps->map(maps->pair_index(j, i)), maps->bins) > 0.05) ++asymmetric;
+    if (l1(maps->map(k), maps->map(maps->pair_index(j, i)), maps->values_per_map()) > 0.05)
+      ++asymmetric;
   }
   CHECK(asymmetric > maps->map_count() / 2);  // (p, q) and (q, p) differ (Figure 5)
 }
@@ -138,7 +139,7 @@ TEST_CASE(
       REQUIRE(maps.ok());
       double worst = 0;
       for (std::size_t k = 0; k < maps->map_count(); ++k) {
-        worst = std::max(worst, l1(maps->map(k), reference_maps->map(k), maps->bins));
+        worst = std::max(worst, l1(maps->map(k), reference_maps->map(k), maps->values_per_map()));
       }
       CHECK_MESSAGE(worst < 1e-9, "scale " << scale << ", " << options.size() << " values");
     }
@@ -160,7 +161,7 @@ TEST_CASE("undefined maps are reported, never NaN") {
   auto empty = bm::pair_map(mesh, 0u, 24u, thin);
   CHECK(empty->state == bm::MapState::empty_region);
   for (const auto* d : {&*same, &*apart, &*empty}) {
-    for (double x : d->bins) CHECK(x == 0);
+    for (double x : d->values) CHECK(x == 0);
   }
   // A pair of repeated feature points in a batch.
   auto fields = bm::geodesic_fields(mesh, std::vector<std::uint32_t>{0, 0, 24, 26});
@@ -198,7 +199,7 @@ TEST_CASE("a caller's property replaces face area") {
   // Equal areas: counting faces is summing areas.
   auto by_area = bm::pair_map(grid, 0u, 120u);
   auto by_count = bm::pair_map(grid, 0u, 120u, {}, &*per_face);
-  CHECK(l1(by_area->bins.data(), by_count->bins.data(), 20) < 1e-12);
+  CHECK(l1(by_area->values.data(), by_count->values.data(), 20) < 1e-12);
   // A property that is zero on the lower half moves all weight to the upper bins' faces.
   std::vector<double> height(grid.vertex_count());
   for (std::size_t v = 0; v < height.size(); ++v)
@@ -207,13 +208,13 @@ TEST_CASE("a caller's property replaces face area") {
   REQUIRE(per_vertex.ok());
   auto weighted = bm::pair_map(grid, 0u, 120u, {}, &*per_vertex);
   CHECK(weighted->state == bm::MapState::defined);
-  CHECK(weighted->bins[0] == 0);
+  CHECK(weighted->values[0] == 0);
   ones.pop_back();
   CHECK(bm::face_property_from_faces(grid, ones.data(), ones.size()).status().code() ==
         bm::Error::invalid_argument);
   height[3] = std::nan("");
   CHECK(bm::face_property_from_vertices(grid, height.data(), height.size()).status().message() ==
-        "the vertex property of vertex 3 is not finite");
+        "the vertex property of vertex 3 is nan: a property is a weight, finite and >= 0");
 }
 
 TEST_CASE("batch results are bit-identical for every thread count") {
@@ -297,6 +298,6 @@ TEST_CASE("the API reads plainly after a using-directive") {
   auto all = bilateral_maps(mesh, *fields);
   REQUIRE(all.ok());
   CHECK(all->map_count() == 2);
-  CHECK(l1(one->bins.data(), all->map(all->pair_index(0, 1)), MapOptions{}.size()) == 0);
+  CHECK(l1(one->values.data(), all->map(all->pair_index(0, 1)), MapOptions{}.size()) == 0);
 }
 }  // namespace using_directive

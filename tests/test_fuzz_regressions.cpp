@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "../tools/mesh_io.hpp"
+#include "../fuzz/fuzz_api.hpp"
 #include "../fuzz/fuzz_pipeline.hpp"
 #include "helpers.hpp"
 
@@ -13,7 +14,7 @@ TEST_CASE("fuzz regressions replay cleanly") {
   const std::filesystem::path root =
       std::filesystem::path(BILATERAL_MAP_SOURCE_DIR) / "fuzz" / "regressions";
   std::size_t replayed = 0;
-  for (const char* format : {"off", "obj", "ply", "mesh", "files"}) {
+  for (const char* format : {"off", "obj", "ply", "mesh", "files", "api"}) {
     const auto dir = root / format;
     if (!std::filesystem::exists(dir)) continue;
     for (const auto& entry : std::filesystem::directory_iterator(dir)) {
@@ -22,7 +23,10 @@ TEST_CASE("fuzz regressions replay cleanly") {
       bytes << in.rdbuf();
       const std::string data = bytes.str();
       INFO(entry.path().string());
-      if (std::string(format) == "files") {
+      if (std::string(format) == "api") {
+        // The API target: mismatched arguments, as in fuzz/fuzz_api.cpp.
+        fuzz_api::run(reinterpret_cast<const std::uint8_t*>(data.data()), data.size());
+      } else if (std::string(format) == "files") {
         // The loaders of fuzz/fuzz_files.cpp: a value or a message.
         const auto* raw = reinterpret_cast<const unsigned char*>(data.data());
         auto signature = bm::load_signature<double, std::uint32_t>(raw, data.size());

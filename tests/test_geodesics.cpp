@@ -104,7 +104,7 @@ TEST_CASE("unreachable vertices are at infinity and have no path") {
 TEST_CASE("face distances are corner means") {
   const MeshD mesh = build_ok(shapes::grid(4, 4));
   auto d = bm::geodesic_distances(mesh, std::vector<std::uint32_t>{0});
-  const auto faces = bm::face_values(mesh, *d);
+  const auto faces = *bm::face_values(mesh, *d);
   for (std::size_t f = 0; f < mesh.face_count(); ++f) {
     const auto c = mesh.face_vertices(f);
     CHECK(faces[f] == doctest::Approx(((*d)[c[0]] + (*d)[c[1]] + (*d)[c[2]]) / 3));
@@ -118,14 +118,27 @@ TEST_CASE("farthest-point sampling is deterministic and spreads out") {
   REQUIRE(a.ok());
   CHECK(a->sources == b->sources);
   CHECK(a->vertex_distance == b->vertex_distance);
-  // Each sample is the farthest vertex from the earlier ones.
-  for (std::size_t i = 1; i < a->size(); ++i) {
-    std::vector<double> nearest(mesh.vertex_count(), 1e300);
-    for (std::size_t k = 0; k < i; ++k)
-      for (std::size_t v = 0; v < mesh.vertex_count(); ++v)
-        nearest[v] = std::min(nearest[v], a->distances(k)[v]);
-    const double best = *std::max_element(nearest.begin(), nearest.end());
-    CHECK(nearest[a->sources[i]] == best);
+  // Each sample is the farthest vertex from the earlier ones, the lowest of equals (a regular
+  // grid ties often), whatever the thread count: the capped searches that choose the samples
+  // find what full fields find.
+  const MeshD grid = build_ok(shapes::grid(9, 7));
+  for (const MeshD* m : {&mesh, &grid}) {
+    for (unsigned threads : {1u, 2u}) {
+      bm::SamplingOptions options;
+      options.batch.threads = threads;
+      auto s = bm::farthest_point_fields(*m, 12, options);
+      REQUIRE(s.ok());
+      for (std::size_t i = 1; i < s->size(); ++i) {
+        std::vector<double> nearest(m->vertex_count(), 1e300);
+        for (std::size_t k = 0; k < i; ++k)
+          for (std::size_t v = 0; v < m->vertex_count(); ++v)
+            nearest[v] = std::min(nearest[v], s->distances(k)[v]);
+        const double best = *std::max_element(nearest.begin(), nearest.end());
+        CHECK(nearest[s->sources[i]] == best);
+        CHECK(std::find(nearest.begin(), nearest.end(), best) - nearest.begin() ==
+              static_cast<std::ptrdiff_t>(s->sources[i]));
+      }
+    }
   }
   // The fields equal independent single-source runs.
   for (std::size_t i = 0; i < a->size(); ++i) {
@@ -141,11 +154,11 @@ TEST_CASE("the solver reuses its buffers across runs") {
   const MeshD mesh = build_ok(shapes::grid(6, 6));
   bm::GeodesicSolver<double, std::uint32_t> solver(mesh);
   REQUIRE(solver.run(0u).ok());
-  const double far = solver.distance(48u);
+  const double far = *solver.distance(48u);
   REQUIRE(solver.run(48u, 2.0).ok());
-  CHECK(solver.distance(48u) == 0);
-  CHECK(std::isinf(solver.distance(0u)));
+  CHECK(*solver.distance(48u) == 0);
+  CHECK(std::isinf(*solver.distance(0u)));
   REQUIRE(solver.run(0u).ok());
-  CHECK(solver.distance(48u) == far);
+  CHECK(*solver.distance(48u) == far);
   CHECK(solver.run(49u).code() == bm::Error::index_out_of_range);
 }

@@ -212,7 +212,7 @@ TEST_CASE("deeper strips are at least as close, and every graph serves the whole
       for (std::size_t k = 0; k < maps->map_count(); ++k) {
         REQUIRE(maps->states[k] == bm::MapState::defined);
         double sum = 0;
-        for (std::size_t b = 0; b < maps->bins; ++b) sum += maps->map(k)[b];
+        for (std::size_t b = 0; b < maps->values_per_map(); ++b) sum += maps->map(k)[b];
         CHECK(sum == doctest::Approx(1.0).epsilon(1e-12));
       }
       auto matches = bm::vote_correspondence(*maps, *maps);

@@ -14,7 +14,7 @@ bm::MapSet<Scalar, std::uint32_t> random_set(std::size_t points, std::size_t bin
   std::uniform_real_distribution<double> u(0, 1);
   bm::MapSet<Scalar, std::uint32_t> set;
   for (std::size_t i = 0; i < points; ++i) set.points.push_back(static_cast<std::uint32_t>(i));
-  set.bins = bins;
+  set.recipe.layout.bins = bins;
   const std::size_t count = points * (points - 1);
   set.states.assign(count, bm::MapState::defined);
   set.values.resize(count * bins);
@@ -35,12 +35,12 @@ bm::MapSet<Scalar, std::uint32_t> random_set(std::size_t points, std::size_t bin
 template <class Scalar>
 std::pair<std::size_t, Scalar> brute_force(const bm::MapSet<Scalar, std::uint32_t>& set,
                                            const Scalar* q) {
-  std::size_t best_id = static_cast<std::size_t>(-1);
+  std::size_t best_id = bm::npos;
   Scalar best = std::numeric_limits<Scalar>::infinity();
   for (std::size_t k = 0; k < set.map_count(); ++k) {
     if (set.states[k] != bm::MapState::defined) continue;
     Scalar d = 0;
-    for (std::size_t b = 0; b < set.bins; ++b) d += std::abs(q[b] - set.map(k)[b]);
+    for (std::size_t b = 0; b < set.values_per_map(); ++b) d += std::abs(q[b] - set.map(k)[b]);
     if (d < best) {
       best = d;
       best_id = k;

@@ -119,9 +119,9 @@ TEST_CASE("oriented layout on a flat grid: sides of equal area, across bins in c
   auto map = bm::pair_map(mesh, p, q, options);
   REQUIRE(map.ok());
   REQUIRE(map->state == bm::MapState::defined);
-  REQUIRE(map->bins.size() == 24);
+  REQUIRE(map->values.size() == 24);
   for (std::size_t b = 0; b < expected.size(); ++b)
-    CHECK(map->bins[b] == doctest::Approx(expected[b] / total).epsilon(1e-12));
+    CHECK(map->values[b] == doctest::Approx(expected[b] / total).epsilon(1e-12));
   // The region reports the same bins per face.
   auto roi = bm::pair_region(mesh, p, q, options);
   REQUIRE(roi.ok());
@@ -136,8 +136,8 @@ TEST_CASE("oriented layout on a flat grid: sides of equal area, across bins in c
   double left = 0, right = 0;
   for (std::size_t a = 0; a < 4; ++a)
     for (std::size_t c = 0; c < 3; ++c) {
-      left += back->bins[(a * 2) * 3 + c];
-      right += back->bins[(a * 2 + 1) * 3 + c];
+      left += back->values[(a * 2) * 3 + c];
+      right += back->values[(a * 2 + 1) * 3 + c];
     }
   CHECK(left == doctest::Approx(0.5));
   CHECK(right == doctest::Approx(0.5));
@@ -155,10 +155,10 @@ TEST_CASE("a mirror image swaps the sides of every oriented map") {
   for (std::size_t k = 0; k < maps->map_count(); ++k) {
     REQUIRE(maps->states[k] == bm::MapState::defined);
     const auto swapped = swap_sides(mirror_maps->map(k), options.bins, options.across);
-    CHECK(l1(maps->map(k), swapped.data(), maps->bins) < 1e-12);
+    CHECK(l1(maps->map(k), swapped.data(), maps->values_per_map()) < 1e-12);
     // The maps do tell left from right: swapping the sides changes them.
     const auto own_swapped = swap_sides(maps->map(k), options.bins, options.across);
-    if (l1(maps->map(k), own_swapped.data(), maps->bins) > 0.05) ++telling;
+    if (l1(maps->map(k), own_swapped.data(), maps->values_per_map()) > 0.05) ++telling;
   }
   CHECK(telling == maps->map_count());
 }
@@ -177,14 +177,14 @@ TEST_CASE("summed over sides and across bins, an oriented map is the paper's map
     options.across = across;
     auto maps = bm::bilateral_maps(mesh, *fields, options);
     REQUIRE(maps.ok());
-    CHECK(maps->bins == 20 * sides * across);
-    CHECK(maps->sides == sides);
-    CHECK(maps->across == across);
+    CHECK(maps->values_per_map() == 20 * sides * across);
+    CHECK(maps->recipe.layout.sides == sides);
+    CHECK(maps->recipe.layout.across == across);
     double worst = 0;
     for (std::size_t k = 0; k < maps->map_count(); ++k) {
       REQUIRE(maps->states[k] == paper->states[k]);
       std::vector<double> marginal(20, 0.0);
-      for (std::size_t b = 0; b < maps->bins; ++b)
+      for (std::size_t b = 0; b < maps->values_per_map(); ++b)
         marginal[b / (sides * across)] += maps->map(k)[b];
       worst = std::max(worst, l1(marginal.data(), paper->map(k), 20));
     }
@@ -226,10 +226,10 @@ TEST_CASE("oriented maps equal the plain reference, (q, p) sharing (p, q)'s sear
                                                         fields->sources[j], layout);
         REQUIRE(expected.first.size() == options.size());
         REQUIRE(expected.second.size() == options.size());
-        worst = std::max(worst,
-                         l1(maps->map(maps->pair_index(i, j)), expected.first.data(), maps->bins));
-        worst = std::max(worst,
-                         l1(maps->map(maps->pair_index(j, i)), expected.second.data(), maps->bins));
+        worst = std::max(worst, l1(maps->map(maps->pair_index(i, j)), expected.first.data(),
+                                   maps->values_per_map()));
+        worst = std::max(worst, l1(maps->map(maps->pair_index(j, i)), expected.second.data(),
+                                   maps->values_per_map()));
       }
     CHECK(worst < 1e-9);
   }
@@ -264,7 +264,7 @@ TEST_CASE("outward orientation: inside-out components are turned over, and orien
   CHECK(a->values == b->values);
   for (std::size_t m = 0; m < a->map_count(); ++m) {
     const auto swapped = swap_sides(k->map(m), options.bins, options.across);
-    CHECK(l1(a->map(m), swapped.data(), a->bins) < 1e-12);
+    CHECK(l1(a->map(m), swapped.data(), a->values_per_map()) < 1e-12);
   }
   CHECK(bm::bilateral_maps(kept, *bm::geodesic_fields(kept, blob_points))->values ==
         bm::bilateral_maps(outward, *bm::geodesic_fields(outward, blob_points))->values);

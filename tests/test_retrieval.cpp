@@ -153,17 +153,18 @@ TEST_CASE("collections refuse what they cannot rank") {
   const std::vector<Maps> sigs = signatures();
   Collection held(recipe_of(8), bm::RankingOptions::hub_aware());
   Maps other = sigs[0];
-  other.bins = 10;
+  other.recipe.layout.bins = 10;
   other.values.resize(other.map_count() * 10);
   auto status = held.add(other, "odd");
   CHECK(status.code() == bm::Error::invalid_argument);
   CHECK(status.message() ==
-        "signature 'odd' does not have the collection's layout (20 x 1 x 1 bins along x sides x "
-        "across): it has 10 values per map, 1 sides, 1 across");
+        "signature 'odd' and the collection were made differently: layouts 10 x 1 x 1 and 20 x 1 "
+        "x 1 (bins along x sides x across)");
   CHECK(held.size() == 0);  // nothing added
   REQUIRE(held.add(sigs[0], "a").ok());
-  CHECK(held.rank(other).status().message().find(
-            "the query and signature 0 have different layouts") == 0);
+  CHECK(held.rank(other).status().message() ==
+        "the query and the collection's signatures were made differently: layouts 10 x 1 x 1 and "
+        "20 x 1 x 1 (bins along x sides x across)");
   bm::RankingOptions bad = bm::RankingOptions::hub_aware();
   bad.neighbours = 0;
   CHECK(bm::rank_collection(sigs[0], sigs, bad).status().message() ==
@@ -176,15 +177,16 @@ TEST_CASE("collections refuse what they cannot rank") {
 
 TEST_CASE("signatures and collections round-trip through their files bit for bit") {
   const std::vector<Maps> sigs = signatures();
-  const std::vector<unsigned char> bytes = bm::save_signature(sigs[0]);
+  const std::vector<unsigned char> bytes = *bm::save_signature(sigs[0]);
   CHECK(std::memcmp(bytes.data(), "BMAPSIG\n", 8) == 0);
   auto back = bm::load_signature<double, std::uint32_t>(bytes.data(), bytes.size());
   REQUIRE(back.ok());
   CHECK(back->values == sigs[0].values);
   CHECK(back->states == sigs[0].states);
   CHECK(back->points == sigs[0].points);
-  CHECK(back->bins == sigs[0].bins);
-  CHECK(bm::save_signature(*back) == bytes);
+  CHECK(back->recipe.layout.size() == sigs[0].recipe.layout.size());
+  CHECK(back->mesh_id == sigs[0].mesh_id);
+  CHECK(*bm::save_signature(*back) == bytes);
   // Another index type reads the same file.
   auto wide = bm::load_signature<double, std::uint64_t>(bytes.data(), bytes.size());
   REQUIRE(wide.ok());
@@ -193,10 +195,10 @@ TEST_CASE("signatures and collections round-trip through their files bit for bit
   Collection held(recipe_of(8), bm::RankingOptions::hub_aware());
   for (std::size_t i = 0; i < sigs.size(); ++i)
     REQUIRE(held.add(sigs[i], "shape " + std::to_string(i)).ok());
-  const std::vector<unsigned char> file = bm::save_collection(held);
+  const std::vector<unsigned char> file = *bm::save_collection(held);
   auto loaded = bm::load_collection<double, std::uint32_t>(file.data(), file.size());
   REQUIRE(loaded.ok());
-  CHECK(bm::save_collection(*loaded) == file);
+  CHECK(*bm::save_collection(*loaded) == file);
   REQUIRE(loaded->size() == held.size());
   CHECK(loaded->name(4) == "shape 4");
   CHECK(loaded->recipe().points == 8);

@@ -78,7 +78,7 @@ std::vector<float> distances_from(const cli::MeshD& mesh, std::uint32_t source) 
   std::vector<float> out(mesh.vertex_count(), std::numeric_limits<float>::infinity());
   if (!solver.run(source).ok()) return out;
   for (std::size_t v = 0; v < out.size(); ++v)
-    out[v] = static_cast<float>(solver.distance(static_cast<std::uint32_t>(v)));
+    out[v] = static_cast<float>(solver.distance_id(static_cast<bm::Id>(v)));
   return out;
 }
 

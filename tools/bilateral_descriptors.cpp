@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
     const auto [i, j] = maps->pair_of(k);
     line = std::to_string(points[i]) + " " + std::to_string(points[j]);
     if (maps->states[k] == bm::MapState::defined) {
-      for (std::size_t b = 0; b < maps->bins; ++b) {
+      for (std::size_t b = 0; b < maps->values_per_map(); ++b) {
         std::snprintf(number, sizeof number, exact ? " %.17g" : " %.9g", maps->map(k)[b]);
         line += number;
       }

@@ -203,7 +203,14 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "%s: fewer than two meshes could be used\n", tool);
       return 1;
     }
-    if (!save.empty() && !collection::write_bytes(save, bm::save_collection(held), tool)) return 1;
+    if (!save.empty()) {
+      auto bytes = bm::save_collection(held);
+      if (!bytes) {
+        std::fprintf(stderr, "%s: %s\n", tool, bytes.status().message().c_str());
+        return 1;
+      }
+      if (!collection::write_bytes(save, *bytes, tool)) return 1;
+    }
   }
 
   std::FILE* out = cli::open_output(output, tool);

@@ -119,8 +119,8 @@ inline bool mirror_vertices(const cli::MeshD& mesh, const std::vector<std::uint3
   // Each vertex's vector as a single-point map set, so the pruned nearest search finds the
   // nearest vector exactly.
   cli::Maps vectors;
-  vectors.bins = l;
-  vectors.pairwise = false;
+  vectors.recipe.kind = bilateral_map::MapKind::single_point;
+  vectors.recipe.layout.bins = l;
   for (std::size_t v = 0; v < n; ++v) {
     vectors.points.push_back(static_cast<std::uint32_t>(v));
     bool finite = true;

@@ -171,7 +171,7 @@ inline Partial punch_holes(const mesh_io::MeshData& m, std::size_t holes, double
   if (!samples) return {};
   std::vector<std::uint32_t> centres(samples->sources.begin() + 1, samples->sources.end());
   auto distance = bilateral_map::geodesic_distances(*mesh, centres);
-  const auto face_distance = bilateral_map::face_values(*mesh, *distance);
+  const auto face_distance = *bilateral_map::face_values(*mesh, *distance);
   std::vector<std::pair<double, std::size_t>> order;
   double total = 0;
   for (std::size_t f = 0; f < mesh->face_count(); ++f) {

@@ -268,8 +268,8 @@ inline cli::Maps feature_maps(const Signatures& signatures,
                               const std::vector<std::uint32_t>& points) {
   cli::Maps maps;
   maps.points = points;
-  maps.bins = signatures.coefficients;
-  maps.pairwise = false;
+  maps.recipe.kind = bilateral_map::MapKind::single_point;
+  maps.recipe.layout.bins = signatures.coefficients;
   for (const std::uint32_t p : points) {
     const bool ok = p < signatures.defined.size() && signatures.defined[p];
     maps.states.push_back(ok ? bilateral_map::MapState::defined

@@ -394,13 +394,7 @@ PYBIND11_MODULE(_core, m) {
       .def(
           "path",
           [](const Fields& f, std::size_t i, long long target) {
-            if (i >= f.size())
-              throw py::value_error("field " + std::to_string(i) + " is out of range: there are " +
-                                    std::to_string(f.size()));
-            const std::uint32_t t = vertex_id(target, "target");
-            if (t >= f.vertex_count)
-              throw py::value_error("target vertex " + std::to_string(t) + " is out of range");
-            return copy_of(f.path(i, t));
+            return copy_of(value_or_raise(f.path(i, vertex_id(target, "target"))));
           },
           py::arg("i"), py::arg("target"),
           "The shortest path from source i to target, source first (empty if unreachable).");
@@ -412,7 +406,7 @@ PYBIND11_MODULE(_core, m) {
                              [](const std::shared_ptr<MapSet>& s) {
                                return view(s->values.data(),
                                            {static_cast<py::ssize_t>(s->map_count()),
-                                            static_cast<py::ssize_t>(s->bins)},
+                                            static_cast<py::ssize_t>(s->values_per_map())},
                                            py::cast(s));
                              })
       .def_property_readonly("points", [](const MapSet& s) { return copy_of(s.points); })
@@ -431,7 +425,7 @@ PYBIND11_MODULE(_core, m) {
                              })
       .def_property_readonly("pairs",
                              [](const MapSet& s) {
-                               if (!s.pairwise)
+                               if (!s.pairwise())
                                  throw py::value_error("single-point map sets have no pairs");
                                py::array_t<std::int64_t> out(
                                    {static_cast<py::ssize_t>(s.map_count()), py::ssize_t{2}});
@@ -443,10 +437,10 @@ PYBIND11_MODULE(_core, m) {
                                }
                                return out;
                              })
-      .def_readonly("pairwise", &MapSet::pairwise)
-      .def_readonly("size", &MapSet::bins)
-      .def_readonly("sides", &MapSet::sides)
-      .def_readonly("across", &MapSet::across)
+      .def_property_readonly("pairwise", &MapSet::pairwise)
+      .def_property_readonly("size", &MapSet::values_per_map)
+      .def_property_readonly("sides", [](const MapSet& s) { return s.recipe.layout.sides; })
+      .def_property_readonly("across", [](const MapSet& s) { return s.recipe.layout.across; })
       .def("__len__", &MapSet::map_count);
 
   // ---- geodesics and sampling
@@ -502,7 +496,7 @@ PYBIND11_MODULE(_core, m) {
         const std::uint32_t a = vertex_id(p, "p"), b = vertex_id(q, "q");
         auto map = without_gil([&] { return bm::pair_map(mesh, a, b, options); });
         auto d = value_or_raise(std::move(map));
-        return py::make_tuple(copy_of(d.bins), state_name(d.state));
+        return py::make_tuple(copy_of(d.values), state_name(d.state));
       },
       py::arg("mesh"), py::arg("p"), py::arg("q"), py::arg("options") = bm::MapOptions{},
       "The map of the ordered pair (p, q): (values, state).");

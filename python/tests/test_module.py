@@ -156,10 +156,18 @@ def test_every_error_path_raises_with_the_headers_message():
         bm.bilateral_maps(mesh, bm.geodesic_fields(mesh, [3]))
     paper = bm.bilateral_maps(mesh, bm.farthest_point_fields(mesh, 4))
     oriented = bm.bilateral_maps(mesh, bm.farthest_point_fields(mesh, 4), bm.MapOptions.oriented())
-    with pytest.raises(ValueError, match="the map sets have different layouts"):
+    with pytest.raises(ValueError, match=r"the map sets were made differently: layouts 20 x 1 x 1 and 20 x 2 x 2"):
         bm.vote_correspondence(paper, oriented)
-    with pytest.raises(ValueError, match="the signatures have different layouts"):
+    with pytest.raises(ValueError, match="the signatures were made differently: layouts"):
         bm.set_distance(paper, oriented)
+    # Fields of another mesh, even one of the same size, are refused by the header.
+    moved = bm.Mesh(v * 2.0, f)
+    with pytest.raises(ValueError, match="the fields were computed on another mesh"):
+        bm.geodesic_maps(moved, bm.farthest_point_fields(mesh, 4), 0.5)
+    with pytest.raises(ValueError, match="the fields were computed on another mesh"):
+        bm.bilateral_maps(moved, bm.farthest_point_fields(mesh, 4))
+    with pytest.raises(ValueError, match="target vertex 99999 is out of range: the fields have"):
+        bm.farthest_point_fields(mesh, 4).path(0, 99999)
     with pytest.raises(ValueError, match="voting needs bilateral"):
         bm.vote_correspondence(bm.geodesic_maps(mesh, bm.farthest_point_fields(mesh, 4), 0.5), paper)
     with pytest.raises(ValueError, match="the face property has 3 values, but the mesh was built from"):
@@ -209,7 +217,8 @@ def test_progress_is_reported_and_an_exception_in_it_cancels():
     mesh = bm.Mesh(v, f)
     seen = []
     bm.farthest_point_fields(mesh, 6, progress=lambda done, total: seen.append((done, total)))
-    assert seen[-1] == (6, 6)
+    assert seen[-1] == (12, 12)  # the choice of each sample, then each field
+    assert [done for done, _ in seen] == sorted(done for done, _ in seen)
     fields = bm.farthest_point_fields(mesh, 6)
     with pytest.raises(RuntimeError, match="cancelled by the progress callback"):
         bm.bilateral_maps(mesh, fields, progress=lambda done, total: False)

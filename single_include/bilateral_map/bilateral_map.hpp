@@ -13,7 +13,8 @@
 //   auto mesh = bilateral_map::Mesh<double, std::uint32_t>::build(vertices, nv, indices, ni);
 //   if (!mesh) { std::puts(mesh.status().message().c_str()); return 1; }
 //   auto fields = bilateral_map::farthest_point_fields(*mesh, 50);
-//   auto maps = bilateral_map::bilateral_maps(*mesh, *fields);
+//   if (!fields) { std::puts(fields.status().message().c_str()); return 1; }
+//   auto maps = bilateral_map::bilateral_maps(*mesh, *fields);  // check it before use, too
 //
 // Macros the user may define before including:
 //   BILATERAL_MAP_ASSERT(condition)  checks programmer errors (a Result read while it holds
@@ -40,7 +41,7 @@
 // ============================================================================================
 
 #define BILATERAL_MAP_VERSION_MAJOR 0
-#define BILATERAL_MAP_VERSION_MINOR 1
+#define BILATERAL_MAP_VERSION_MINOR 2
 #define BILATERAL_MAP_VERSION_PATCH 0
 #define BILATERAL_MAP_VERSION                                                \
   (BILATERAL_MAP_VERSION_MAJOR * 10000 + BILATERAL_MAP_VERSION_MINOR * 100 + \
@@ -49,6 +50,15 @@
 #ifndef BILATERAL_MAP_ASSERT
 #include <cassert>
 #define BILATERAL_MAP_ASSERT(condition) assert(condition)
+#endif
+
+// Whether this build has exceptions: without them there is nothing for the thread pool to
+// carry back to the caller (undefined again at the end of the header).
+#if defined(__cpp_exceptions) || defined(__EXCEPTIONS) || defined(_CPPUNWIND)
+#define BILATERAL_MAP_EXCEPTIONS 1
+#include <exception>
+#else
+#define BILATERAL_MAP_EXCEPTIONS 0
 #endif
 
 #include <algorithm>
@@ -71,7 +81,7 @@
 #include <vector>
 
 namespace bilateral_map {
-inline namespace v0_1 {
+inline namespace v0_2 {
 
 // ============================================================================================
 // 2. Errors as values
@@ -126,6 +136,10 @@ class [[nodiscard]] Status {
   std::string message_;
 };
 
+// A value or the Status that says why there is none. Read it only after checking: value() on
+// an error is a programmer error (BILATERAL_MAP_ASSERT). On a temporary Result, value() and *
+// move the value out and return it by value, so `Mesh m = *Mesh::build(...)` moves and
+// `const Mesh& m = *Mesh::build(...)` binds to a value that lives as long as m.
 template <class T>
 class [[nodiscard]] Result {
  public:
@@ -144,12 +158,16 @@ class [[nodiscard]] Result {
     BILATERAL_MAP_ASSERT(ok());
     return value_;
   }
-  T&& value() && {
+  T value() && {
     BILATERAL_MAP_ASSERT(ok());
     return std::move(value_);
   }
+  // The value, or `fallback` when there is none.
+  T value_or(T fallback) const& { return ok() ? value_ : std::move(fallback); }
+  T value_or(T fallback) && { return ok() ? std::move(value_) : std::move(fallback); }
   const T& operator*() const& { return value(); }
   T& operator*() & { return value(); }
+  T operator*() && { return std::move(*this).value(); }
   const T* operator->() const { return &value(); }
   T* operator->() { return &value(); }
 
@@ -252,6 +270,13 @@ constexpr unsigned long long index_capacity() noexcept {
 // 1.4 billion triangles; the build refuses anything larger instead of wrapping.
 using Id = std::uint32_t;
 constexpr Id no_id = std::numeric_limits<Id>::max();
+// "None" has one name per type: no_id for the mesh's own ids (faces, half-edges, internal
+// vertices), npos for a position in a list (a feature, a map, a shape), and no_vertex<Index>
+// for a caller's vertex. The build refuses a mesh whose vertex count reaches no_vertex, so it
+// never names a vertex.
+constexpr std::size_t npos = std::numeric_limits<std::size_t>::max();
+template <class Index>
+constexpr Index no_vertex = std::numeric_limits<Index>::max();
 
 // One coordinate (axis 0, 1, 2) of a caller's vertex, as double.
 template <class Vertex>
@@ -382,20 +407,38 @@ class Mesh {
   std::size_t component_count() const noexcept { return report_.components; }
   const BuildReport& report() const noexcept { return report_; }
 
-  // Geometry, in the caller's vertex ids and the mesh's face ids.
+  // The mesh's identity: a hash of its positions, its faces as oriented and its graph. Fields,
+  // map sets and signatures record the id of the mesh they were made on, and every function
+  // that takes them with a mesh refuses another mesh's (a re-posed copy has another id).
+  std::uint64_t id() const noexcept { return id_; }
+  // The graph distances are measured on (BuildOptions::graph, ::strip_depth for strips).
+  Graph graph() const noexcept { return graph_; }
+  std::size_t strip_depth() const noexcept { return graph_ == Graph::strips ? strip_depth_ : 0; }
+
+  // Geometry, in the caller's vertex ids and the mesh's face ids (Id). Like operator[], these
+  // accessors do not check their argument (BILATERAL_MAP_ASSERT does, in debug builds): a
+  // vertex must satisfy contains(), a face id be below face_count(), a half-edge id below
+  // half_edge_count(). They take std::size_t, so loop counters and Ids both pass.
   std::array<Scalar, 3> position(Index vertex) const;
   std::array<Index, 3> face_vertices(std::size_t face) const;
-  std::size_t input_face(std::size_t face) const { return face_source_[face]; }
-  Scalar face_area(std::size_t face) const { return face_area_[face]; }
+  std::size_t input_face(std::size_t face) const {
+    BILATERAL_MAP_ASSERT(face < face_count());
+    return face_source_[face];
+  }
+  Scalar face_area(std::size_t face) const {
+    BILATERAL_MAP_ASSERT(face < face_count());
+    return face_area_[face];
+  }
   const std::vector<Scalar>& face_areas() const noexcept { return face_area_; }
   // The mean of the face's three corners.
   std::array<Scalar, 3> face_centroid(std::size_t face) const {
+    BILATERAL_MAP_ASSERT(face < face_count());
     return {face_centroid_[3 * face], face_centroid_[3 * face + 1], face_centroid_[3 * face + 2]};
   }
   // The sum over the faces (a, b, c) around the vertex of (x_b - x_a) x (x_c - x_a): twice
   // the area-weighted normal, facing the way the faces are oriented (zero in no face).
   std::array<Scalar, 3> vertex_normal(Index vertex) const {
-    const std::size_t v = static_cast<std::size_t>(canonical_vertex(vertex));
+    const std::size_t v = static_cast<std::size_t>(canonical_vertex(vertex));  // asserts the id
     return {vertex_normal_[3 * v], vertex_normal_[3 * v + 1], vertex_normal_[3 * v + 2]};
   }
   Scalar total_area() const noexcept { return total_area_; }
@@ -405,7 +448,10 @@ class Mesh {
   // Connected components of the faces through shared edges. A vertex where several of them
   // meet (a bow-tie) belongs to the lowest; a vertex in no face to component_count().
   std::size_t component_of(Index vertex) const;
-  std::size_t face_component(std::size_t face) const { return face_component_[face]; }
+  std::size_t face_component(std::size_t face) const {
+    BILATERAL_MAP_ASSERT(face < face_count());
+    return face_component_[face];
+  }
 
   // The half-edge graph. Half-edge 3f+k runs from corner k of face f to corner k+1.
   Id origin(Id half_edge) const { return half_edge_origin_[half_edge]; }
@@ -453,6 +499,9 @@ class Mesh {
   std::vector<Id> vertex_faces_;
   std::vector<Id> vertex_component_;
   std::vector<Id> face_component_;
+  std::uint64_t id_ = 0;
+  Graph graph_ = Graph::edges;
+  std::size_t strip_depth_ = 0;
   Scalar total_area_ = 0;
   Scalar longest_edge_ = 0;
   BuildReport report_;
@@ -516,9 +565,10 @@ class GeodesicSolver {
     return run(&source, 1, bound);
   }
 
-  Scalar distance(Index vertex) const;
+  // The last run's distance to a vertex (+inf: unreachable, or beyond the bound).
+  Result<Scalar> distance(Index vertex) const;
   // The shortest path from the nearest source to `target`, source first; empty if unreachable.
-  std::vector<Index> path_to(Index target) const;
+  Result<std::vector<Index>> path_to(Index target) const;
 
   // Unchecked interface on internal ids, for the library's own loops. A bounded run keeps
   // its frontier, so extend() can settle further without starting again. With
@@ -528,6 +578,10 @@ class GeodesicSolver {
   void run_ids(const Id* sources, std::size_t source_count, Scalar bound,
                const Id* source_labels = nullptr);
   void extend(Scalar bound);
+  // A search from one source that reaches only the vertices it finds nearer than cap[v] (the
+  // cell of a new farthest-point sample, say): their distances are exact, and settled() lists
+  // them; every other vertex reads as unreached.
+  void run_capped(Id source, const Scalar* cap);
   Id label_id(Id vertex) const {
     BILATERAL_MAP_ASSERT(labelled_);
     return nodes_[vertex].link;
@@ -564,8 +618,8 @@ class GeodesicSolver {
   detail::IndexedHeap<Scalar> heap_;
   std::vector<Id> settled_;
   bool labelled_ = false;
-  template <bool Labelled>
-  void settle(Scalar bound);
+  template <bool Labelled, bool Capped = false>
+  void settle(Scalar bound, const Scalar* cap = nullptr);
 };
 
 // One-shot distances from the nearest of the sources to every vertex (+inf: unreachable).
@@ -579,8 +633,8 @@ Result<std::vector<Index>> shortest_path(const Mesh<Scalar, Index>& mesh, Index 
                                          Index target);
 // A face's value of a vertex field: the mean of its three vertex values (+inf if any is).
 template <class Scalar, class Index>
-std::vector<Scalar> face_values(const Mesh<Scalar, Index>& mesh,
-                                const std::vector<Scalar>& vertex_values);
+Result<std::vector<Scalar>> face_values(const Mesh<Scalar, Index>& mesh,
+                                        const std::vector<Scalar>& vertex_values);
 
 // ============================================================================================
 // 6. Sampling: feature points and their distance fields
@@ -593,12 +647,17 @@ struct BatchOptions {
   // bit-identical for every count: work is split by source or by row, never by reduction.
   unsigned threads = 1;
   // Called from the calling thread with (done, total); returning false cancels the work,
-  // which then returns Error::cancelled.
+  // which then returns Error::cancelled. What it throws (or the work throws in a worker,
+  // std::bad_alloc say) stops every worker, and once they have joined, the call rethrows it.
   std::function<bool(std::size_t done, std::size_t total)> progress;
 };
 
+// The fields of a set of sources, as the functions below make them. A caller may fill one
+// (say, from a file): every function that takes fields checks it first (sizes, the mesh's
+// id, sources and predecessors in range, distances >= 0 or +inf) and refuses it by name.
 template <class Scalar, class Index>
 struct GeodesicFields {
+  std::uint64_t mesh_id = 0;   // Mesh::id() of the mesh they were computed on
   std::vector<Index> sources;  // the feature points, caller's vertex ids
   std::size_t vertex_count = 0;
   std::size_t face_count = 0;
@@ -614,8 +673,9 @@ struct GeodesicFields {
   // The largest finite distance in any field: the "longest geodesic path on the shape" of
   // the paper's geodesic-map baseline (Section 4.1) as seen from these sources.
   Scalar largest_distance() const;
-  // The path from source i to target in source i's shortest-path tree, source first.
-  std::vector<Index> path(std::size_t i, Index target) const;
+  // The path from source i to target in source i's shortest-path tree, source first; empty
+  // if unreachable.
+  Result<std::vector<Index>> path(std::size_t i, Index target) const;
 };
 
 struct SamplingOptions {
@@ -626,7 +686,9 @@ struct SamplingOptions {
 };
 
 // Deterministic geodesic farthest-point sampling: each next sample is the vertex farthest
-// from those chosen (ties: lowest id). The distance fields it computes are kept and returned.
+// from those chosen (ties: lowest id). The samples are chosen on the caller's thread, each
+// by a search that stops where an earlier sample is nearer; then their full fields are
+// computed on batch.threads, as geodesic_fields() does (the same bits for every count).
 template <class Scalar, class Index>
 Result<GeodesicFields<Scalar, Index>> farthest_point_fields(const Mesh<Scalar, Index>& mesh,
                                                             std::size_t count,
@@ -715,7 +777,7 @@ inline const char* map_state_name(MapState state) noexcept {
 template <class Scalar>
 struct Map {
   MapState state = MapState::empty_region;
-  std::vector<Scalar> bins;  // options.size() values; sum to 1 when defined, all zero otherwise
+  std::vector<Scalar> values;  // options.size() values; sum to 1 when defined, all zero otherwise
 };
 
 // The ROI of one ordered pair: its faces (mesh face ids) with the bin of each, and the path.
@@ -729,7 +791,8 @@ struct RegionOfInterest {
   std::vector<std::uint32_t> face_bins;
 };
 
-// A property to sum instead of face area, resolved to one value per mesh face.
+// A property to sum instead of face area, resolved to one value per mesh face: finite and
+// >= 0 (a weight, as area is; the maps are its share per bin).
 template <class Scalar, class Index>
 Result<std::vector<Scalar>> face_property_from_faces(const Mesh<Scalar, Index>& mesh,
                                                      const Scalar* per_input_face,
@@ -749,29 +812,59 @@ template <class Scalar, class Index>
 Result<RegionOfInterest<Scalar, Index>> pair_region(const Mesh<Scalar, Index>& mesh, Index p,
                                                     Index q, const MapOptions& options = {});
 
-// A set of descriptors in one contiguous block (row-major, `bins` values each), laid out for
-// the nearest-neighbour loops of matching and retrieval.
+// The paper's single-point baseline (Section 4.1): for each source, `bins` concentric bins
+// of d_p out to radius = scale * radius_reference.
+struct GeodesicMapOptions {
+  // 0.6: the best of the paper's scales 0.2 to 1.0 on complete TOSCA and SCAPE pairs
+  // (docs/evaluation.md); partial shapes favour smaller ones (0.4 at a 40% cut).
+  double scale = 0.6;
+  std::size_t bins = 20;
+  double radius_reference = 0;  // 0: fields.largest_distance(), the paper's "longest path"
+};
+
+// How a map set was made. Two sets compare (matching, retrieval) only when their recipes
+// agree in everything that shapes a map; the functions that compare them refuse the others,
+// naming what differs.
+enum class MapKind : std::uint8_t {
+  bilateral,     // all ordered pairs of the points (bilateral_maps)
+  single_point,  // one per point: geodesic_maps, or a caller's own single-point descriptors
+};
+
+struct MapRecipe {
+  MapKind kind = MapKind::bilateral;
+  MapOptions layout;            // bilateral maps; geodesic maps: bins, sides = across = 1
+  GeodesicMapOptions geodesic;  // geodesic maps (single_point) only
+  Graph graph = Graph::edges;   // the mesh's graph (BuildOptions::graph)
+  std::size_t strip_depth = 0;  // Graph::strips only (0 for the other graphs)
+  bool face_property = false;   // a caller's face property was summed instead of area
+
+  std::size_t values_per_map() const noexcept { return layout.size(); }
+};
+
+// A set of maps in one contiguous block (row-major, values_per_map() values each), laid out
+// for the nearest-neighbour loops of matching and retrieval. Bilateral maps: all ordered
+// pairs (i, j), i != j, row by row; geodesic maps: one per point.
 template <class Scalar, class Index>
 struct MapSet {
-  std::vector<Index> points;
-  std::size_t bins = 0;               // values per descriptor: along x sides x across
-  std::size_t sides = 1, across = 1;  // the layout (MapOptions); 1, 1 for geodesic maps
-  std::vector<Scalar> values;         // map_count() x bins
-  std::vector<MapState> states;       // map_count()
-  // Bilateral maps: all ordered pairs (i, j), i != j, row by row. Geodesic maps: one per point.
-  bool pairwise = true;
+  std::uint64_t mesh_id = 0;  // Mesh::id() of the mesh the maps were made on
+  MapRecipe recipe;
+  std::vector<Index> points;     // the feature points
+  std::vector<Scalar> values;    // map_count() x values_per_map()
+  std::vector<MapState> states;  // map_count()
 
+  bool pairwise() const noexcept { return recipe.kind == MapKind::bilateral; }
+  std::size_t values_per_map() const noexcept { return recipe.values_per_map(); }
   std::size_t map_count() const noexcept { return states.size(); }
   std::size_t pair_index(std::size_t i, std::size_t j) const {
-    BILATERAL_MAP_ASSERT(pairwise && i != j);
+    BILATERAL_MAP_ASSERT(pairwise() && i != j);
     return i * (points.size() - 1) + (j < i ? j : j - 1);
   }
-  // The two feature indices of descriptor k (pairwise sets).
+  // The two feature indices of map k (pairwise sets).
   std::pair<std::size_t, std::size_t> pair_of(std::size_t k) const {
     const std::size_t i = k / (points.size() - 1), r = k % (points.size() - 1);
     return {i, r < i ? r : r + 1};
   }
-  const Scalar* map(std::size_t k) const { return values.data() + k * bins; }
+  const Scalar* map(std::size_t k) const { return values.data() + k * values_per_map(); }
 };
 
 // ============================================================================================
@@ -787,16 +880,6 @@ Result<MapSet<Scalar, Index>> bilateral_maps(const Mesh<Scalar, Index>& mesh,
                                              const MapOptions& options = {},
                                              const BatchOptions& batch = {},
                                              const std::vector<Scalar>* face_property = nullptr);
-
-// The paper's single-point baseline (Section 4.1): for each source, `bins` concentric bins
-// of d_p out to radius = scale * radius_reference.
-struct GeodesicMapOptions {
-  // 0.6: the best of the paper's scales 0.2 to 1.0 on complete TOSCA and SCAPE pairs
-  // (docs/evaluation.md); partial shapes favour smaller ones (0.4 at a 40% cut).
-  double scale = 0.6;
-  std::size_t bins = 20;
-  double radius_reference = 0;  // 0: fields.largest_distance(), the paper's "longest path"
-};
 
 template <class Scalar, class Index>
 Result<MapSet<Scalar, Index>> geodesic_maps(const Mesh<Scalar, Index>& mesh,
@@ -833,11 +916,10 @@ class NearestMap {
   NearestMap() = default;
   template <class Index>
   explicit NearestMap(const MapSet<Scalar, Index>& set);
-  // (descriptor index in the set, L1 distance); (size_t(-1), +inf) if the set has no defined map.
-  // A hint (a descriptor index of the set: say the answer to a similar query) changes nothing
+  // (map index in the set, L1 distance); (npos, +inf) if the set has no defined map.
+  // A hint (a map index of the set: say the answer to a similar query) changes nothing
   // but the speed: the search starts with the hint's distance as the best so far.
-  std::pair<std::size_t, Scalar> nearest(const Scalar* query,
-                                         std::size_t hint = static_cast<std::size_t>(-1)) const;
+  std::pair<std::size_t, Scalar> nearest(const Scalar* query, std::size_t hint = npos) const;
   std::size_t size() const noexcept { return ids_.size(); }
 
  private:
@@ -849,7 +931,7 @@ class NearestMap {
   std::vector<Scalar> keys_;
   std::vector<std::array<Scalar, blocks>> block_sums_;
   std::vector<std::size_t> ids_;
-  std::vector<std::size_t> row_of_id_;  // per descriptor index of the set: its row, or size_t(-1)
+  std::vector<std::size_t> row_of_id_;  // per map index of the set: its row, or npos
   Scalar largest_mass_ = 0;             // the largest sum of |values| of a stored descriptor
 };
 
@@ -957,7 +1039,7 @@ class Collection {
   // of the ranking and of the query's r_k, to rank a member against the others.
   Result<std::vector<Ranked<Scalar>>> rank(const MapSet<Scalar, Index>& query,
                                            const BatchOptions& batch = {},
-                                           std::size_t exclude = std::size_t(-1)) const;
+                                           std::size_t exclude = npos) const;
 
   std::size_t size() const noexcept { return signatures_.size(); }
   const MapSet<Scalar, Index>& signature(std::size_t i) const { return signatures_[i]; }
@@ -970,7 +1052,7 @@ class Collection {
 
  private:
   template <class S, class I>
-  friend std::vector<unsigned char> save_collection(const Collection<S, I>& collection);
+  friend Result<std::vector<unsigned char>> save_collection(const Collection<S, I>& collection);
   template <class S, class I>
   friend Result<Collection<S, I>> load_collection(const unsigned char* bytes, std::size_t size);
   Result<std::vector<std::size_t>> candidates(const MapSet<Scalar, Index>& summary,
@@ -996,11 +1078,11 @@ class Collection {
 // Loading checks every field and count against the bytes there are: a truncated, corrupted
 // or mismatched file (another scalar type, layout or version) is an error that says which.
 template <class Scalar, class Index>
-std::vector<unsigned char> save_signature(const MapSet<Scalar, Index>& signature);
+Result<std::vector<unsigned char>> save_signature(const MapSet<Scalar, Index>& signature);
 template <class Scalar, class Index>
 Result<MapSet<Scalar, Index>> load_signature(const unsigned char* bytes, std::size_t size);
 template <class Scalar, class Index>
-std::vector<unsigned char> save_collection(const Collection<Scalar, Index>& collection);
+Result<std::vector<unsigned char>> save_collection(const Collection<Scalar, Index>& collection);
 template <class Scalar, class Index>
 Result<Collection<Scalar, Index>> load_collection(const unsigned char* bytes, std::size_t size);
 
@@ -1035,15 +1117,15 @@ struct DenseOptions {
 
 template <class Scalar, class Index>
 struct DenseCorrespondence {
-  static constexpr Index unmatched = std::numeric_limits<Index>::max();
-  static constexpr std::size_t no_face = static_cast<std::size_t>(-1);
+  static constexpr Index unmatched = no_vertex<Index>;  // the build keeps it from every vertex
+  static constexpr Id no_face = no_id;
   std::vector<Index> image;  // per vertex of A: its vertex of B, or `unmatched`
   std::vector<Scalar>
       confidence;  // per vertex of A: 1 - residual / DenseOptions::unmatched, in [0, 1]
   // With DenseOptions::surface_points (else empty), per vertex of A: a face of B (a mesh face
   // id: mesh_b.input_face(face) is the caller's; no_face when unmatched) and the weights of
   // its corners mesh_b.face_vertices(face), in that order, summing to 1.
-  std::vector<std::size_t> face;
+  std::vector<Id> face;
   std::vector<std::array<Scalar, 3>> barycentric;
   std::vector<std::pair<Index, Index>> landmarks;  // the (A, B) vertex pairs of the last round
   Scalar scale = 0;                                // d_B / d_A
@@ -1084,7 +1166,8 @@ struct Mesh<Scalar, Index>::Builder {
   Status orient();
   void turn_outward();
   void link();
-  void compute_geometry_and_stars();
+  Status compute_geometry_and_stars();
+  void compute_id();
   struct Segment {
     Id a, b;
     double length;
@@ -1534,7 +1617,7 @@ void Mesh<Scalar, Index>::Builder::link() {
 }
 
 template <class Scalar, class Index>
-void Mesh<Scalar, Index>::Builder::compute_geometry_and_stars() {
+Status Mesh<Scalar, Index>::Builder::compute_geometry_and_stars() {
   Mesh& m = mesh;
   const std::size_t vertex_count = xyz.size() / 3;
   const std::size_t face_count = faces.size();
@@ -1582,6 +1665,13 @@ void Mesh<Scalar, Index>::Builder::compute_geometry_and_stars() {
       for (std::size_t k = 0; k < 3; ++k) normal[3 * std::size_t{faces[f][j]} + k] += n[k];
     total += area;
   }
+  // Lengths fit the scalar (the coordinates do); areas are squares and may not.
+  if (!(total <= static_cast<double>(std::numeric_limits<Scalar>::max()))) {
+    return detail::failure(Error::too_large, "the mesh's total area ", total,
+                           " overflows the scalar type (largest ",
+                           static_cast<double>(std::numeric_limits<Scalar>::max()),
+                           "): scale the coordinates down, or build with double");
+  }
   m.total_area_ = static_cast<Scalar>(total);
   m.vertex_normal_.resize(normal.size());
   for (std::size_t i = 0; i < normal.size(); ++i)
@@ -1591,6 +1681,12 @@ void Mesh<Scalar, Index>::Builder::compute_geometry_and_stars() {
   const std::vector<Segment> extra =
       options.graph == Graph::edges ? std::vector<Segment>{} : unfolded_segments();
   m.report_.unfolded_arcs = extra.size();
+  // Arc offsets are 32-bit: every arc must have an id below no_id.
+  if (2 * (edge_a.size() + extra.size()) >= no_id) {
+    return detail::failure(Error::too_large, "the graph has ", 2 * (edge_a.size() + extra.size()),
+                           " arcs (", extra.size(),
+                           " unfolded segments); at most 2^32-2 are supported");
+  }
   m.arc_offset_.assign(vertex_count + 1, 0);
   for (std::size_t e = 0; e < edge_a.size(); ++e) {
     ++m.arc_offset_[edge_a[e] + 1];
@@ -1626,6 +1722,61 @@ void Mesh<Scalar, Index>::Builder::compute_geometry_and_stars() {
     if (m.face_offset_[v] == m.face_offset_[v + 1]) ++isolated;
   }
   m.report_.isolated_vertices = isolated;
+  return {};
+}
+
+namespace detail {
+
+// A 64-bit hash of a sequence of words (not cryptographic: it tells meshes apart, it does not
+// resist an adversary). Each word is mixed in with a multiply and a shift, then finalised as
+// splitmix64 does.
+class WordHash {
+ public:
+  void add(std::uint64_t word) {
+    state_ = (state_ ^ word) * 0x9E3779B97F4A7C15ull;
+    state_ ^= state_ >> 29;
+  }
+  template <class Scalar>
+  void add_scalar(Scalar value) {
+    if constexpr (sizeof(Scalar) == 4) {
+      std::uint32_t bits;
+      std::memcpy(&bits, &value, 4);
+      add(bits);
+    } else {
+      std::uint64_t bits;
+      std::memcpy(&bits, &value, 8);
+      add(bits);
+    }
+  }
+  std::uint64_t value() const {
+    std::uint64_t z = state_;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+
+ private:
+  std::uint64_t state_ = 0x243F6A8885A308D3ull;
+};
+
+}  // namespace detail
+
+// The identity: positions as stored, faces as oriented, the graph (its arcs are a function of
+// these and of the graph option), the scalar and index widths.
+template <class Scalar, class Index>
+void Mesh<Scalar, Index>::Builder::compute_id() {
+  const Mesh& m = mesh;
+  detail::WordHash hash;
+  hash.add(sizeof(Scalar) << 8 | sizeof(Index));
+  hash.add(m.vertex_count_);
+  hash.add(static_cast<std::uint64_t>(options.graph) << 8 |
+           (options.graph == Graph::strips ? options.strip_depth : 0));
+  for (const Scalar x : m.position_) hash.add_scalar(x);
+  for (std::size_t h = 0; h + 2 < m.half_edge_origin_.size(); h += 3) {
+    hash.add(std::uint64_t{m.half_edge_origin_[h]} << 32 | m.half_edge_origin_[h + 1]);
+    hash.add(m.half_edge_origin_[h + 2]);
+  }
+  mesh.id_ = hash.value();
 }
 
 namespace detail {
@@ -1759,10 +1910,12 @@ Result<Mesh<Scalar, Index>> Mesh<Scalar, Index>::build_from_accessor(std::size_t
     return detail::failure(Error::bad_index_count, "the index count ", index_count,
                            " is not a multiple of 3 (", index_count % 3, " left over)");
   }
-  if (vertex_count - 1 > detail::index_capacity<Index>()) {
+  // The index type's largest value is no_vertex<Index>, which never names a vertex.
+  if (vertex_count > detail::index_capacity<Index>()) {
     return detail::failure(Error::too_large, "the mesh has ", vertex_count,
-                           " vertices, more than its index type can number (largest index ",
-                           detail::index_capacity<Index>(), ")");
+                           " vertices, more than its index type can number (largest vertex ",
+                           detail::index_capacity<Index>() - 1, "; ",
+                           detail::index_capacity<Index>(), " means no vertex)");
   }
   if (vertex_count >= no_id || index_count >= no_id) {
     return detail::failure(Error::too_large, "the mesh has ", vertex_count, " vertices and ",
@@ -1773,8 +1926,21 @@ Result<Mesh<Scalar, Index>> Mesh<Scalar, Index>::build_from_accessor(std::size_t
     return detail::failure(Error::invalid_argument, "strip_depth must be between 2 and 8, got ",
                            options.strip_depth);
   }
+  // Options cast from outside their enums (a file, a binding) name themselves.
+  const unsigned policies[4] = {
+      static_cast<unsigned>(options.non_manifold), static_cast<unsigned>(options.non_orientable),
+      static_cast<unsigned>(options.orientation), static_cast<unsigned>(options.graph)};
+  const char* const names[4] = {"non_manifold", "non_orientable", "orientation", "graph"};
+  for (int k = 0; k < 4; ++k) {
+    if (policies[k] > (k == 3 ? 2u : 1u)) {
+      return detail::failure(Error::invalid_argument, "BuildOptions::", names[k], " is ",
+                             policies[k], ", which is none of its values");
+    }
+  }
   Builder builder(options);
   builder.mesh.vertex_count_ = vertex_count;
+  builder.mesh.graph_ = options.graph;
+  builder.mesh.strip_depth_ = options.strip_depth;
   builder.mesh.report_.input_vertices = vertex_count;
   builder.mesh.report_.input_faces = index_count / 3;
   Status status = builder.read_positions(vertex_count, position);
@@ -1790,7 +1956,9 @@ Result<Mesh<Scalar, Index>> Mesh<Scalar, Index>::build_from_accessor(std::size_t
   if (!status) return status;
   builder.turn_outward();
   builder.link();
-  builder.compute_geometry_and_stars();
+  status = builder.compute_geometry_and_stars();
+  if (!status) return status;
+  builder.compute_id();
   return std::move(builder.mesh);
 }
 
@@ -1834,12 +2002,14 @@ Result<Mesh<Scalar, Index>> Mesh<Scalar, Index>::build_strided(
 
 template <class Scalar, class Index>
 std::array<Scalar, 3> Mesh<Scalar, Index>::position(Index vertex) const {
+  BILATERAL_MAP_ASSERT(contains(vertex));
   const std::size_t v = static_cast<std::size_t>(vertex);
   return {position_[3 * v], position_[3 * v + 1], position_[3 * v + 2]};
 }
 
 template <class Scalar, class Index>
 std::array<Index, 3> Mesh<Scalar, Index>::face_vertices(std::size_t face) const {
+  BILATERAL_MAP_ASSERT(face < face_count());
   return {static_cast<Index>(corner(face, 0)), static_cast<Index>(corner(face, 1)),
           static_cast<Index>(corner(face, 2))};
 }
@@ -1869,10 +2039,16 @@ std::size_t Mesh<Scalar, Index>::component_of(Index vertex) const {
 namespace detail {
 
 // Appends v and its ancestors in a shortest-path tree, up to the root (whose predecessor is
-// no_id): target first, source last.
+// no_id): target first, source last. False, with the walk cut short, when a step leaves the
+// vertex ids below `vertex_count` or the walk grows longer than that: the predecessors are
+// not a tree (a caller-filled array with a cycle, say).
 template <class T, class Predecessor>
-void walk_back(Id v, Predecessor&& predecessor, std::vector<T>& out) {
-  for (; v != no_id; v = predecessor(v)) out.push_back(static_cast<T>(v));
+bool walk_back(Id v, std::size_t vertex_count, Predecessor&& predecessor, std::vector<T>& out) {
+  for (std::size_t steps = 0; v != no_id; v = predecessor(v), ++steps) {
+    if (v >= vertex_count || steps >= vertex_count) return false;
+    out.push_back(static_cast<T>(v));
+  }
+  return true;
 }
 
 // Ties on the key are broken by vertex id, so the settle order (and with it every path and
@@ -1995,12 +2171,27 @@ void GeodesicSolver<Scalar, Index>::extend(Scalar bound) {
   }
 }
 
+template <class Scalar, class Index>
+void GeodesicSolver<Scalar, Index>::run_capped(Id source, const Scalar* cap) {
+  next_run();
+  heap_.clear();
+  settled_.clear();
+  labelled_ = false;
+  if (!(Scalar(0) < cap[source])) return;
+  nodes_[source] = Node{Scalar(0), no_id, run_};
+  heap_.push_or_decrease(source, 0);
+  settle<false, true>(detail::infinity<Scalar>(), cap);
+}
+
 // Settles every vertex within `bound`, in order of distance (ties: lower id). What is beyond
 // stays in the heap with a tentative distance, which distance_id() does not show. Labels
 // follow the relaxation that sets a distance; an equal one from a smaller label takes over.
+// With a cap, a relaxation that does not bring its vertex below cap[u] is dropped: a shortest
+// path to a vertex nearer than its cap runs through vertices nearer than theirs (when cap is
+// a minimum of distances), so the distances reached are the uncapped ones, bit for bit.
 template <class Scalar, class Index>
-template <bool Labelled>
-void GeodesicSolver<Scalar, Index>::settle(Scalar bound) {
+template <bool Labelled, bool Capped>
+void GeodesicSolver<Scalar, Index>::settle(Scalar bound, const Scalar* cap) {
   const Mesh<Scalar, Index>& mesh = *mesh_;
   while (!heap_.empty() && !(heap_.top_key() > bound)) {
     const auto top = heap_.pop();
@@ -2013,6 +2204,11 @@ void GeodesicSolver<Scalar, Index>::settle(Scalar bound) {
          arc != end; ++arc) {
       const Scalar candidate = top.key + arc->length;
       const Id u = arc->to;
+      if constexpr (Capped) {
+        if (!(candidate < cap[u])) continue;
+      } else {
+        (void)cap;
+      }
       Node& node = nodes_[u];
       if (reached(node) && !(candidate < node.distance)) {  // settled ones never improve
         if constexpr (Labelled) {
@@ -2046,18 +2242,26 @@ Status GeodesicSolver<Scalar, Index>::run(const Index* sources, std::size_t sour
 }
 
 template <class Scalar, class Index>
-Scalar GeodesicSolver<Scalar, Index>::distance(Index vertex) const {
-  BILATERAL_MAP_ASSERT(mesh_->contains(vertex));
-  return distance_id(static_cast<Id>(mesh_->canonical_vertex(vertex)));
+Result<Scalar> GeodesicSolver<Scalar, Index>::distance(Index vertex) const {
+  Id v = 0;
+  Status status = detail::checked_vertex(*mesh_, vertex, "the", v);
+  if (!status) return status;
+  return distance_id(v);
 }
 
 template <class Scalar, class Index>
-std::vector<Index> GeodesicSolver<Scalar, Index>::path_to(Index target) const {
+Result<std::vector<Index>> GeodesicSolver<Scalar, Index>::path_to(Index target) const {
+  Id v = 0;
+  Status status = detail::checked_vertex(*mesh_, target, "target", v);
+  if (!status) return status;
+  if (labelled_) {
+    return detail::failure(Error::invalid_argument,
+                           "the last run was labelled (run_ids with labels): it kept no paths");
+  }
   std::vector<Index> path;
-  const Id v = static_cast<Id>(mesh_->canonical_vertex(target));
   if (!(distance_id(v) < detail::infinity<Scalar>())) return path;
   detail::walk_back(
-      v, [&](Id u) { return predecessor_id(u); }, path);
+      v, mesh_->vertex_count(), [&](Id u) { return predecessor_id(u); }, path);
   std::reverse(path.begin(), path.end());
   return path;
 }
@@ -2097,9 +2301,12 @@ Result<std::vector<Index>> shortest_path(const Mesh<Scalar, Index>& mesh, Index 
 }
 
 template <class Scalar, class Index>
-std::vector<Scalar> face_values(const Mesh<Scalar, Index>& mesh,
-                                const std::vector<Scalar>& vertex_values) {
-  BILATERAL_MAP_ASSERT(vertex_values.size() == mesh.vertex_count());
+Result<std::vector<Scalar>> face_values(const Mesh<Scalar, Index>& mesh,
+                                        const std::vector<Scalar>& vertex_values) {
+  if (vertex_values.size() != mesh.vertex_count()) {
+    return detail::failure(Error::invalid_argument, "the vertex field has ", vertex_values.size(),
+                           " values, but the mesh has ", mesh.vertex_count(), " vertices");
+  }
   std::vector<Scalar> out(mesh.face_count());
   for (std::size_t f = 0; f < out.size(); ++f) {
     out[f] = detail::face_mean(vertex_values[mesh.corner(f, 0)], vertex_values[mesh.corner(f, 1)],
@@ -2127,21 +2334,57 @@ inline unsigned worker_count(const BatchOptions& options, std::size_t items) {
 #endif
 }
 
+// The first exception any worker throws, kept until every worker has joined and then
+// rethrown on the caller's thread; the others stop at their next item. Without exceptions
+// there is nothing to catch.
+class FirstException {
+ public:
+  template <class Body>
+  void run(std::atomic<bool>& stop, Body&& body) {
+#if BILATERAL_MAP_EXCEPTIONS
+    try {
+      body();
+    } catch (...) {
+      if (!claimed_.exchange(true)) error_ = std::current_exception();
+      stop.store(true);
+    }
+#else
+    (void)stop;
+    body();
+#endif
+  }
+  void rethrow() const {
+#if BILATERAL_MAP_EXCEPTIONS
+    if (error_) std::rethrow_exception(error_);
+#endif
+  }
+
+ private:
+#if BILATERAL_MAP_EXCEPTIONS
+  std::atomic<bool> claimed_{false};
+  std::exception_ptr error_;
+#endif
+};
+
 template <class Work>
 Status parallel_for(std::size_t count, const BatchOptions& options, Work&& work) {
   const unsigned threads = worker_count(options, count);
   std::atomic<std::size_t> next{0}, done{0};
-  std::atomic<bool> stop{false};
+  std::atomic<bool> stop{false}, cancel{false};
+  FirstException error;
   auto worker = [&](unsigned w) {
-    for (std::size_t item; !stop.load(std::memory_order_relaxed) &&
-                           (item = next.fetch_add(1, std::memory_order_relaxed)) < count;) {
-      work(w, item);
-      done.fetch_add(1, std::memory_order_release);
-      if (w == 0 && options.progress &&
-          !options.progress(done.load(std::memory_order_acquire), count)) {
-        stop.store(true);
+    error.run(stop, [&] {
+      for (std::size_t item; !stop.load(std::memory_order_relaxed) &&
+                             (item = next.fetch_add(1, std::memory_order_relaxed)) < count;) {
+        work(w, item);
+        done.fetch_add(1, std::memory_order_release);
+        if (w == 0 && options.progress &&
+            !options.progress(done.load(std::memory_order_acquire), count)) {
+          cancel.store(true);
+          stop.store(true);
+        }
       }
-    }
+    });
   };
 #ifdef BILATERAL_MAP_NO_THREADS
   (void)threads;
@@ -2149,11 +2392,15 @@ Status parallel_for(std::size_t count, const BatchOptions& options, Work&& work)
 #else
   std::vector<std::thread> pool;
   pool.reserve(threads - 1);
-  for (unsigned w = 1; w < threads; ++w) pool.emplace_back(worker, w);
+  // A thread that cannot start (std::system_error) stops the others like a throwing item.
+  error.run(stop, [&] {
+    for (unsigned w = 1; w < threads; ++w) pool.emplace_back(worker, w);
+  });
   worker(0);
   for (auto& t : pool) t.join();
 #endif
-  if (stop.load()) return cancelled();
+  error.rethrow();
+  if (cancel.load()) return cancelled();
   if (options.progress && !options.progress(count, count)) return cancelled();
   return {};
 }
@@ -2204,16 +2451,11 @@ void store_field(GeodesicSolver<Scalar, Index>& solver, GeodesicFields<Scalar, I
   }
 }
 
-template <class Scalar, class Index>
-GeodesicFields<Scalar, Index> empty_fields(const Mesh<Scalar, Index>& mesh, std::size_t count) {
-  GeodesicFields<Scalar, Index> fields;
-  fields.vertex_count = mesh.vertex_count();
-  fields.face_count = mesh.face_count();
-  fields.sources.resize(count);
-  fields.vertex_distance.resize(count * fields.vertex_count);
-  fields.predecessor.resize(count * fields.vertex_count);
-  fields.face_distance.resize(count * fields.face_count);
-  return fields;
+// a * b, or false when the product does not fit in std::size_t.
+inline bool multiply(std::size_t a, std::size_t b, std::size_t& out) {
+  if (a != 0 && b > std::numeric_limits<std::size_t>::max() / a) return false;
+  out = a * b;
+  return true;
 }
 
 template <class Scalar, class Index>
@@ -2224,6 +2466,76 @@ Status check_field_memory(const Mesh<Scalar, Index>& mesh, std::size_t count) {
   if (bytes > static_cast<double>(std::numeric_limits<std::size_t>::max()) / 2) {
     return failure(Error::too_large, count, " distance fields on ", mesh.vertex_count(),
                    " vertices do not fit in memory");
+  }
+  return {};
+}
+
+template <class Scalar, class Index>
+GeodesicFields<Scalar, Index> empty_fields(const Mesh<Scalar, Index>& mesh, std::size_t count) {
+  GeodesicFields<Scalar, Index> fields;
+  fields.mesh_id = mesh.id();
+  fields.vertex_count = mesh.vertex_count();
+  fields.face_count = mesh.face_count();
+  fields.sources.resize(count);
+  fields.vertex_distance.resize(count * fields.vertex_count);
+  fields.predecessor.resize(count * fields.vertex_count);
+  fields.face_distance.resize(count * fields.face_count);
+  return fields;
+}
+
+inline std::string hex(std::uint64_t value) {
+  char buffer[24];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(value));
+  return buffer;
+}
+
+template <class Scalar, class Index>
+std::string mesh_name(const Mesh<Scalar, Index>& mesh) {
+  return "mesh " + hex(mesh.id()) + ", " + std::to_string(mesh.vertex_count()) + " vertices";
+}
+
+// What every function that takes fields checks first: they were computed on this mesh, and
+// (for fields a caller filled) every array has its size, every source and predecessor is a
+// vertex, every distance is >= 0 or +inf. `what` names them ("the fields", "the fields of A").
+template <class Scalar, class Index>
+Status check_fields(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields,
+                    const char* what) {
+  if (fields.mesh_id != mesh.id() || fields.vertex_count != mesh.vertex_count() ||
+      fields.face_count != mesh.face_count()) {
+    return failure(Error::invalid_argument, what, " were computed on another mesh (mesh ",
+                   hex(fields.mesh_id), ", ", fields.vertex_count,
+                   " vertices) than the one given (", mesh_name(mesh), ")");
+  }
+  const std::size_t n = fields.size(), nv = fields.vertex_count, nf = fields.face_count;
+  std::size_t vertex_values = 0, face_values = 0;
+  if (!multiply(n, nv, vertex_values) || !multiply(n, nf, face_values) ||
+      fields.vertex_distance.size() != vertex_values ||
+      fields.predecessor.size() != vertex_values || fields.face_distance.size() != face_values) {
+    return failure(Error::invalid_argument, what, " are not whole: ", n, " sources need ", n, " x ",
+                   nv, " vertex distances and predecessors and ", n, " x ", nf,
+                   " face distances; they have ", fields.vertex_distance.size(), ", ",
+                   fields.predecessor.size(), " and ", fields.face_distance.size());
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!mesh.contains(fields.sources[i])) {
+      return failure(Error::index_out_of_range, what, ": source ", i, " is vertex ",
+                     fields.sources[i], ", but the mesh has ", nv, " vertices");
+    }
+  }
+  auto bad_distance = [](Scalar d) { return !(d >= 0); };  // NaN and negative
+  for (std::size_t k = 0; k < vertex_values; ++k) {
+    if (bad_distance(fields.vertex_distance[k]) ||
+        (fields.predecessor[k] != no_id && fields.predecessor[k] >= nv)) {
+      return failure(Error::invalid_argument, what, ": field ", k / nv, " at vertex ", k % nv,
+                     " has distance ", fields.vertex_distance[k], " and predecessor ",
+                     fields.predecessor[k], " (distances are >= 0 or +inf, predecessors vertices)");
+    }
+  }
+  for (std::size_t k = 0; k < face_values; ++k) {
+    if (bad_distance(fields.face_distance[k])) {
+      return failure(Error::invalid_argument, what, ": field ", k / nf, " at face ", k % nf,
+                     " has distance ", fields.face_distance[k], " (distances are >= 0 or +inf)");
+    }
   }
   return {};
 }
@@ -2240,13 +2552,32 @@ Scalar GeodesicFields<Scalar, Index>::largest_distance() const {
 }
 
 template <class Scalar, class Index>
-std::vector<Index> GeodesicFields<Scalar, Index>::path(std::size_t i, Index target) const {
+Result<std::vector<Index>> GeodesicFields<Scalar, Index>::path(std::size_t i, Index target) const {
+  if (i >= size()) {
+    return detail::failure(Error::index_out_of_range, "field ", i, " is out of range: there are ",
+                           size(), " fields");
+  }
+  bool in_range;
+  if constexpr (std::is_signed<Index>::value) {
+    in_range = target >= 0 && static_cast<unsigned long long>(target) < vertex_count;
+  } else {
+    in_range = static_cast<unsigned long long>(target) < vertex_count;
+  }
+  if (!in_range || vertex_distance.size() < (i + 1) * vertex_count ||
+      predecessor.size() < (i + 1) * vertex_count) {
+    return detail::failure(Error::index_out_of_range, "target vertex ", target,
+                           " is out of range: the fields have ", vertex_count, " vertices");
+  }
   std::vector<Index> out;
   const Id v = static_cast<Id>(target);
   if (!(distances(i)[v] < detail::infinity<Scalar>())) return out;
   const Id* pred = predecessor.data() + i * vertex_count;
-  detail::walk_back(
-      v, [pred](Id u) { return pred[u]; }, out);
+  if (!detail::walk_back(
+          v, vertex_count, [pred](Id u) { return pred[u]; }, out)) {
+    return detail::failure(Error::invalid_argument, "the predecessors of field ", i,
+                           " are not a tree: the walk back from vertex ", target,
+                           " does not reach the source");
+  }
   std::reverse(out.begin(), out.end());
   return out;
 }
@@ -2276,6 +2607,46 @@ Result<GeodesicFields<Scalar, Index>> geodesic_fields(const Mesh<Scalar, Index>&
   return fields;
 }
 
+namespace detail {
+
+// The farthest-point samples themselves. nearest[v] is v's distance to the nearest sample so
+// far; each new sample's search is capped by it, so it visits only the vertices the sample
+// brings nearer (its Voronoi cell), and those get the distances a full search gives, bit for
+// bit. The next sample is the vertex of the first sample's component with the largest
+// nearest[v] (ties: lowest id).
+template <class Scalar, class Index>
+Result<std::vector<Index>> farthest_points(const Mesh<Scalar, Index>& mesh, Id seed,
+                                           std::size_t count, const BatchOptions& batch) {
+  GeodesicSolver<Scalar, Index> solver(mesh);
+  std::vector<Scalar> nearest(mesh.vertex_count(), infinity<Scalar>());
+  solver.run_capped(seed, nearest.data());  // the whole component: nothing is nearer yet
+  const std::vector<Id> component = solver.settled();
+  std::vector<Index> samples;
+  Id sample = seed;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (batch.progress && !batch.progress(i, 2 * count)) return cancelled();
+    samples.push_back(static_cast<Index>(sample));
+    if (i > 0) solver.run_capped(sample, nearest.data());
+    for (const Id v : solver.settled()) nearest[v] = solver.distance_id(v);
+    Scalar farthest = -1;
+    Id next = no_id;
+    for (const Id v : component) {
+      if (nearest[v] > farthest || (nearest[v] == farthest && v < next)) {
+        farthest = nearest[v];
+        next = v;
+      }
+    }
+    if (i + 1 < count && !(farthest > 0)) {
+      return failure(Error::invalid_argument, "asked for ", count,
+                     " samples, but the sampled component has only ", i + 1, " distinct vertices");
+    }
+    sample = next;
+  }
+  return samples;
+}
+
+}  // namespace detail
+
 template <class Scalar, class Index>
 Result<GeodesicFields<Scalar, Index>> farthest_point_fields(const Mesh<Scalar, Index>& mesh,
                                                             std::size_t count,
@@ -2285,35 +2656,16 @@ Result<GeodesicFields<Scalar, Index>> farthest_point_fields(const Mesh<Scalar, I
   Status status = detail::first_sample(mesh, options.seed, seed);
   if (status) status = detail::check_field_memory(mesh, count);
   if (!status) return status;
-  auto fields = detail::empty_fields(mesh, count);
-  GeodesicSolver<Scalar, Index> solver(mesh);
-  std::vector<Scalar> nearest(mesh.vertex_count(), detail::infinity<Scalar>());
-  Id sample = seed;
-  for (std::size_t i = 0; i < count; ++i) {
-    if (options.batch.progress && !options.batch.progress(i, count)) return detail::cancelled();
-    fields.sources[i] = static_cast<Index>(sample);
-    solver.run_ids(&sample, 1, detail::infinity<Scalar>());
-    detail::store_field(solver, fields, i);
-    // Next: the vertex of the seed's component farthest from every sample so far.
-    const Scalar* dist = fields.distances(i);
-    Scalar farthest = -1;
-    Id next = no_id;
-    for (const Id v : solver.settled()) {
-      nearest[v] = std::min(nearest[v], dist[v]);
-      if (nearest[v] > farthest || (nearest[v] == farthest && v < next)) {
-        farthest = nearest[v];
-        next = v;
-      }
-    }
-    if (i + 1 < count && !(farthest > 0)) {
-      return detail::failure(Error::invalid_argument, "asked for ", count,
-                             " samples, but the sampled component has only ", i + 1,
-                             " distinct vertices");
-    }
-    sample = next;
+  auto samples = detail::farthest_points(mesh, seed, count, options.batch);
+  if (!samples) return samples.status();
+  // Progress runs on over the fields: the samples were the first half of the work.
+  BatchOptions fields_batch = options.batch;
+  if (options.batch.progress) {
+    fields_batch.progress = [&options, count](std::size_t done, std::size_t) {
+      return options.batch.progress(count + done, 2 * count);
+    };
   }
-  if (options.batch.progress && !options.batch.progress(count, count)) return detail::cancelled();
-  return fields;
+  return geodesic_fields(mesh, *samples, fields_batch);
 }
 
 // ---------------------------------------------------------------------------- descriptor ---
@@ -2321,6 +2673,10 @@ Result<GeodesicFields<Scalar, Index>> farthest_point_fields(const Mesh<Scalar, I
 namespace detail {
 
 inline Status check_map_options(const MapOptions& options) {
+  if (static_cast<unsigned>(options.region) > 1) {
+    return failure(Error::invalid_argument, "region is ", static_cast<unsigned>(options.region),
+                   ", which is neither path nor fuzzy");
+  }
   if (options.bins == 0 || options.bins > (1u << 20)) {
     return failure(Error::invalid_argument, "bins must be between 1 and 1048576, got ",
                    options.bins);
@@ -2347,12 +2703,24 @@ inline Status check_map_options(const MapOptions& options) {
   return {};
 }
 
+// A face property is a weight, as area is: finite and >= 0 (the maps are its share per bin).
+template <class Scalar>
+Status check_weight(Scalar value, const char* what, const char* element, std::size_t id) {
+  if (std::isfinite(value) && value >= 0) return {};
+  return failure(Error::invalid_argument, "the ", what, " of ", element, " ", id, " is ", value,
+                 ": a property is a weight, finite and >= 0");
+}
+
 template <class Scalar, class Index>
 Status check_face_property(const Mesh<Scalar, Index>& mesh, const std::vector<Scalar>* property) {
   if (property == nullptr) return {};
   if (property->size() != mesh.face_count()) {
     return failure(Error::invalid_argument, "the face property has ", property->size(),
                    " values for ", mesh.face_count(), " faces (use face_property_from_faces)");
+  }
+  for (std::size_t f = 0; f < property->size(); ++f) {
+    Status status = check_weight((*property)[f], "face property", "face", mesh.input_face(f));
+    if (!status) return status;
   }
   return {};
 }
@@ -2368,14 +2736,15 @@ Status check_orientable(const Mesh<Scalar, Index>& mesh, const MapOptions& optio
   return {};
 }
 
-// The vertices of the path from q back to source i in i's shortest-path tree.
+// The vertices of the path from q back to source i in i's shortest-path tree; false when the
+// predecessors of a caller's fields are not a tree.
 template <class Scalar, class Index>
-void path_from_tree(const GeodesicFields<Scalar, Index>& fields, std::size_t i, Id q,
+bool path_from_tree(const GeodesicFields<Scalar, Index>& fields, std::size_t i, Id q,
                     std::vector<Id>& path) {
   path.clear();
   const Id* pred = fields.predecessor.data() + i * fields.vertex_count;
-  walk_back(
-      q, [pred](Id u) { return pred[u]; }, path);
+  return walk_back(
+      q, fields.vertex_count, [pred](Id u) { return pred[u]; }, path);
 }
 
 // True when (i, j) and (j, i) search around the same path (p's tree and q's tree agree),
@@ -2383,9 +2752,9 @@ void path_from_tree(const GeodesicFields<Scalar, Index>& fields, std::size_t i, 
 template <class Scalar, class Index>
 bool same_path(const GeodesicFields<Scalar, Index>& fields, std::size_t i, std::size_t j,
                std::vector<Id>& path_ij, std::vector<Id>& path_ji) {
-  path_from_tree(fields, i, static_cast<Id>(fields.sources[j]), path_ij);
-  path_from_tree(fields, j, static_cast<Id>(fields.sources[i]), path_ji);
-  return path_ij.size() == path_ji.size() &&
+  const bool trees = path_from_tree(fields, i, static_cast<Id>(fields.sources[j]), path_ij) &&
+                     path_from_tree(fields, j, static_cast<Id>(fields.sources[i]), path_ji);
+  return trees && path_ij.size() == path_ji.size() &&
          std::equal(path_ij.begin(), path_ij.end(), path_ji.rbegin());
 }
 
@@ -2519,6 +2888,7 @@ struct PairWorkspace {
   GeodesicSolver<Scalar, Index> solver;
   std::vector<Id> path, reverse_path, labels, faces, candidates;
   PathSides sides;
+  std::size_t broken_tree = npos;  // a field whose predecessors are not a tree (caller-filled)
 };
 
 // The faces that pass `keep`, in storage order, into the front of `out`; returns how many.
@@ -2571,7 +2941,10 @@ void path_region_faces(const Mesh<Scalar, Index>& mesh, const GeodesicFields<Sca
   const Scalar* dp = fields.face_distances(i);
   const Scalar* dq = fields.face_distances(j);
   GeodesicSolver<Scalar, Index>& solver = work.solver;
-  path_from_tree(fields, i, static_cast<Id>(fields.sources[j]), work.path);
+  if (!path_from_tree(fields, i, static_cast<Id>(fields.sources[j]), work.path)) {
+    work.broken_tree = i;  // reported by the caller; the map is not used
+    return;
+  }
   const Scalar width = static_cast<Scalar>(options.theta) * delta;
   const bool oriented = options.sides == 2;
   if (oriented) {
@@ -2726,10 +3099,8 @@ Result<std::vector<Scalar>> face_property_from_faces(const Mesh<Scalar, Index>& 
   std::vector<Scalar> out(mesh.face_count());
   for (std::size_t f = 0; f < out.size(); ++f) {
     out[f] = per_input_face[mesh.input_face(f)];
-    if (!std::isfinite(out[f])) {
-      return detail::failure(Error::invalid_argument, "the face property of face ",
-                             mesh.input_face(f), " is not finite");
-    }
+    Status status = detail::check_weight(out[f], "face property", "face", mesh.input_face(f));
+    if (!status) return status;
   }
   return out;
 }
@@ -2743,10 +3114,8 @@ Result<std::vector<Scalar>> face_property_from_vertices(const Mesh<Scalar, Index
                            " values, but the mesh has ", mesh.vertex_count(), " vertices");
   }
   for (std::size_t v = 0; v < count; ++v) {
-    if (!std::isfinite(per_vertex[v])) {
-      return detail::failure(Error::invalid_argument, "the vertex property of vertex ", v,
-                             " is not finite");
-    }
+    Status status = detail::check_weight(per_vertex[v], "vertex property", "vertex", v);
+    if (!status) return status;
   }
   return face_values(mesh, std::vector<Scalar>(per_vertex, per_vertex + count));
 }
@@ -2762,10 +3131,10 @@ Result<Map<Scalar>> pair_map(const Mesh<Scalar, Index>& mesh, Index p, Index q,
   if (!fields) return fields.status();
   detail::PairWorkspace<Scalar, Index> work(mesh);
   Map<Scalar> out;
-  out.bins.resize(options.size());
-  detail::bilateral_histograms(mesh, *fields, 0, 1, options,
-                               face_property ? *face_property : mesh.face_areas(), work,
-                               out.bins.data(), out.state, static_cast<Scalar*>(nullptr), nullptr);
+  out.values.resize(options.size());
+  detail::bilateral_histograms(
+      mesh, *fields, 0, 1, options, face_property ? *face_property : mesh.face_areas(), work,
+      out.values.data(), out.state, static_cast<Scalar*>(nullptr), nullptr);
   return out;
 }
 
@@ -2796,11 +3165,47 @@ Result<RegionOfInterest<Scalar, Index>> pair_region(const Mesh<Scalar, Index>& m
         });
   }
   if (roi.state == MapState::defined && roi.faces.empty()) roi.state = MapState::empty_region;
-  if (roi.state != MapState::unreachable) roi.path = fields->path(0, fields->sources[1]);
+  if (roi.state != MapState::unreachable) roi.path = *fields->path(0, fields->sources[1]);
   return roi;
 }
 
 // ---------------------------------------------------------------------------- batch --------
+
+namespace detail {
+
+// An empty map set of `maps` maps for the points, or too_large when its values would not fit.
+template <class Scalar, class Index>
+Result<MapSet<Scalar, Index>> empty_map_set(std::uint64_t mesh_id, const std::vector<Index>& points,
+                                            std::size_t maps, const MapRecipe& recipe) {
+  std::size_t values = 0, bytes = 0;
+  if (!multiply(maps, recipe.values_per_map(), values) ||
+      !multiply(values, sizeof(Scalar), bytes) ||
+      bytes > std::numeric_limits<std::size_t>::max() / 2) {
+    return failure(Error::too_large, maps, " maps of ", recipe.values_per_map(),
+                   " values do not fit in memory");
+  }
+  MapSet<Scalar, Index> set;
+  set.mesh_id = mesh_id;
+  set.recipe = recipe;
+  set.points = points;
+  set.values.assign(values, Scalar(0));
+  set.states.assign(maps, MapState::empty_region);
+  return set;
+}
+
+template <class Scalar, class Index>
+MapRecipe recipe_of(const Mesh<Scalar, Index>& mesh, MapKind kind, const MapOptions& layout,
+                    bool face_property) {
+  MapRecipe recipe;
+  recipe.kind = kind;
+  recipe.layout = layout;
+  recipe.graph = mesh.graph();
+  recipe.strip_depth = mesh.strip_depth();
+  recipe.face_property = face_property;
+  return recipe;
+}
+
+}  // namespace detail
 
 template <class Scalar, class Index>
 Result<MapSet<Scalar, Index>> bilateral_maps(const Mesh<Scalar, Index>& mesh,
@@ -2810,28 +3215,23 @@ Result<MapSet<Scalar, Index>> bilateral_maps(const Mesh<Scalar, Index>& mesh,
   Status status = detail::check_map_options(options);
   if (status) status = detail::check_orientable(mesh, options);
   if (status) status = detail::check_face_property(mesh, face_property);
+  if (status) status = detail::check_fields(mesh, fields, "the fields");
   if (!status) return status;
-  if (fields.vertex_count != mesh.vertex_count() || fields.face_count != mesh.face_count()) {
-    return detail::failure(Error::invalid_argument, "the fields were computed on another mesh (",
-                           fields.vertex_count, " vertices, ", fields.face_count, " faces)");
-  }
   const std::size_t n = fields.size();
   if (n < 2)
     return detail::failure(Error::invalid_argument, "bilateral maps need at least 2 points, got ",
                            n);
-  MapSet<Scalar, Index> maps;
-  maps.points = fields.sources;
-  maps.bins = options.size();
-  maps.sides = options.sides;
-  maps.across = options.across;
-  maps.values.assign(n * (n - 1) * maps.bins, Scalar(0));
-  maps.states.assign(n * (n - 1), MapState::empty_region);
+  auto made = detail::empty_map_set<Scalar>(
+      mesh.id(), fields.sources, n * (n - 1),
+      detail::recipe_of(mesh, MapKind::bilateral, options, face_property != nullptr));
+  if (!made) return made.status();
+  MapSet<Scalar, Index>& maps = *made;
+  const std::size_t size = maps.values_per_map();
   const std::vector<Scalar>& property = face_property ? *face_property : mesh.face_areas();
-  const unsigned workers = detail::worker_count(batch, n);
-  std::vector<detail::PairWorkspace<Scalar, Index>> work(
-      workers, detail::PairWorkspace<Scalar, Index>(mesh));
   // One unordered pair {i, j}, i < j, per work item: both directions share one ROI.
   const std::size_t pairs = n * (n - 1) / 2;
+  std::vector<detail::PairWorkspace<Scalar, Index>> work(
+      detail::worker_count(batch, pairs), detail::PairWorkspace<Scalar, Index>(mesh));
   std::vector<std::pair<std::size_t, std::size_t>> unordered;
   unordered.reserve(pairs);
   for (std::size_t i = 0; i < n; ++i) {
@@ -2841,11 +3241,18 @@ Result<MapSet<Scalar, Index>> bilateral_maps(const Mesh<Scalar, Index>& mesh,
     const auto [i, j] = unordered[item];
     const std::size_t ij = maps.pair_index(i, j), ji = maps.pair_index(j, i);
     detail::bilateral_histograms(mesh, fields, i, j, options, property, work[w],
-                                 maps.values.data() + ij * maps.bins, maps.states[ij],
-                                 maps.values.data() + ji * maps.bins, &maps.states[ji]);
+                                 maps.values.data() + ij * size, maps.states[ij],
+                                 maps.values.data() + ji * size, &maps.states[ji]);
   });
   if (!status) return status;
-  return maps;
+  for (const auto& w : work) {
+    if (w.broken_tree != npos) {
+      return detail::failure(Error::invalid_argument, "the fields: the predecessors of field ",
+                             w.broken_tree, " are not a tree (a walk back does not reach source ",
+                             w.broken_tree, ")");
+    }
+  }
+  return std::move(*made);
 }
 
 template <class Scalar, class Index>
@@ -2862,18 +3269,21 @@ Result<MapSet<Scalar, Index>> geodesic_maps(const Mesh<Scalar, Index>& mesh,
   }
   if (status) status = detail::check_face_property(mesh, face_property);
   if (status) status = detail::check_non_negative("radius_reference", options.radius_reference);
+  if (status) status = detail::check_fields(mesh, fields, "the fields");
   if (!status) return status;
   const Scalar reference = options.radius_reference > 0
                                ? static_cast<Scalar>(options.radius_reference)
                                : fields.largest_distance();
   const Scalar radius = static_cast<Scalar>(scale) * reference;
   const std::vector<Scalar>& property = face_property ? *face_property : mesh.face_areas();
-  MapSet<Scalar, Index> maps;
-  maps.points = fields.sources;
-  maps.bins = bins;
-  maps.pairwise = false;
-  maps.values.assign(fields.size() * bins, Scalar(0));
-  maps.states.assign(fields.size(), MapState::empty_region);
+  MapOptions layout;
+  layout.bins = bins;
+  MapRecipe recipe =
+      detail::recipe_of(mesh, MapKind::single_point, layout, face_property != nullptr);
+  recipe.geodesic = options;
+  auto made = detail::empty_map_set<Scalar>(mesh.id(), fields.sources, fields.size(), recipe);
+  if (!made) return made.status();
+  MapSet<Scalar, Index>& maps = *made;
   for (std::size_t i = 0; i < fields.size(); ++i) {
     Scalar* out = maps.values.data() + i * bins;
     if (radius > 0) {
@@ -2884,35 +3294,119 @@ Result<MapSet<Scalar, Index>> geodesic_maps(const Mesh<Scalar, Index>& mesh,
     }
     maps.states[i] = detail::normalize(out, bins, MapState::defined);
   }
-  return maps;
+  return std::move(*made);
 }
 
 // ---------------------------------------------------------------------------- matching -----
 
 namespace detail {
 
-// Two sets compare only when their maps have the same layout (bins along, sides, across).
-template <class Scalar, class Index>
-Status same_layout(const MapSet<Scalar, Index>& a, const MapSet<Scalar, Index>& b,
-                   const char* what) {
-  if (a.bins != b.bins || a.sides != b.sides || a.across != b.across) {
-    return failure(Error::invalid_argument, what, " have different layouts (",
-                   a.bins / (a.sides * a.across), " x ", a.sides, " x ", a.across, " and ",
-                   b.bins / (b.sides * b.across), " x ", b.sides, " x ", b.across,
-                   " bins along x sides x across)");
+inline const char* graph_name(Graph graph) {
+  return graph == Graph::edges ? "edges" : graph == Graph::unfolded ? "unfolded" : "strips";
+}
+
+// The first way two recipes differ in what shapes a map, as "theta 0.3 and 0.5"; empty when
+// they agree. Options a map does not use (theta of the fuzzy region, tau of the path region,
+// the strip depth of other graphs) are not compared.
+inline std::string recipe_difference(const MapRecipe& a, const MapRecipe& b) {
+  auto both = [](const char* what, auto x, auto y) {
+    std::string out;
+    append_part(out, what);
+    append_part(out, " ");
+    append_part(out, x);
+    append_part(out, " and ");
+    append_part(out, y);
+    return out;
+  };
+  auto kind = [](MapKind k) { return k == MapKind::bilateral ? "bilateral" : "single-point"; };
+  if (a.kind != b.kind) return both("kinds", kind(a.kind), kind(b.kind));
+  const MapOptions &x = a.layout, &y = b.layout;
+  if (x.bins != y.bins || x.sides != y.sides || x.across != y.across) {
+    std::string out = "layouts ";
+    for (const MapOptions* o : {&x, &y}) {
+      out += (o == &x ? "" : " and ") + std::to_string(o->bins) + " x " + std::to_string(o->sides) +
+             " x " + std::to_string(o->across);
+    }
+    return out + " (bins along x sides x across)";
+  }
+  if (a.kind == MapKind::bilateral) {
+    auto region = [](Region r) { return r == Region::path ? "path" : "fuzzy"; };
+    if (x.region != y.region) return both("regions", region(x.region), region(y.region));
+    if (x.region == Region::path && x.theta != y.theta) return both("theta", x.theta, y.theta);
+    if (x.region == Region::fuzzy && x.tau != y.tau) return both("tau", x.tau, y.tau);
+  } else {
+    const GeodesicMapOptions &g = a.geodesic, &h = b.geodesic;
+    if (g.scale != h.scale) return both("scales", g.scale, h.scale);
+    if (g.radius_reference != h.radius_reference)
+      return both("radius references", g.radius_reference, h.radius_reference);
+  }
+  if (a.graph != b.graph) return both("graphs", graph_name(a.graph), graph_name(b.graph));
+  if (a.graph == Graph::strips && a.strip_depth != b.strip_depth)
+    return both("strip depths", a.strip_depth, b.strip_depth);
+  if (a.face_property != b.face_property) {
+    return std::string("properties ") + (a.face_property ? "a face property" : "area") + " and " +
+           (b.face_property ? "a face property" : "area");
   }
   return {};
 }
 
+// Two sets compare only when their recipes agree; `what` names them ("the map sets").
+inline Status same_recipe(const MapRecipe& a, const MapRecipe& b, const std::string& what) {
+  const std::string difference = recipe_difference(a, b);
+  if (difference.empty()) return {};
+  return failure(Error::invalid_argument, what, " were made differently: ", difference);
+}
+
+// A map set is whole: a recipe the library can make, one state per map (n(n-1) bilateral
+// maps or n single-point ones), values_per_map() values each, finite and >= 0 (a caller may
+// fill a set; the nearest-map search sorts by these values and must not see a NaN).
+template <class Scalar, class Index>
+Status check_map_set(const MapSet<Scalar, Index>& set, const char* what) {
+  const MapRecipe& r = set.recipe;
+  if (r.kind != MapKind::bilateral && r.kind != MapKind::single_point) {
+    return failure(Error::invalid_argument, what, " have an unknown kind ",
+                   static_cast<unsigned>(r.kind));
+  }
+  Status status = check_map_options(r.layout);
+  if (!status) return failure(Error::invalid_argument, what, ": ", status.message());
+  const std::size_t n = set.points.size();
+  const std::size_t maps = set.pairwise() ? (n < 2 ? 0 : n * (n - 1)) : n;
+  std::size_t values = 0;
+  if (set.states.size() != maps || !multiply(maps, set.values_per_map(), values) ||
+      set.values.size() != values) {
+    return failure(Error::invalid_argument, what, " are not whole: ", n, " points need ", maps,
+                   " maps of ", set.values_per_map(), " values; they have ", set.states.size(),
+                   " states and ", set.values.size(), " values");
+  }
+  for (std::size_t k = 0; k < maps; ++k) {
+    if (static_cast<unsigned>(set.states[k]) > static_cast<unsigned>(MapState::empty_region)) {
+      return failure(Error::invalid_argument, what, ": map ", k, " has state ",
+                     static_cast<unsigned>(set.states[k]), ", which is none of the four");
+    }
+  }
+  for (std::size_t i = 0; i < values; ++i) {
+    if (!(set.values[i] >= 0) || !std::isfinite(set.values[i])) {
+      return failure(Error::invalid_argument, what, ": value ", i % set.values_per_map(),
+                     " of map ", i / set.values_per_map(), " is ", set.values[i],
+                     " (values are finite and >= 0)");
+    }
+  }
+  return {};
+}
+
+// Two sets for matching: whole, of the kind the method needs, made the same way.
 template <class Scalar, class Index>
 Status check_comparable(const MapSet<Scalar, Index>& a, const MapSet<Scalar, Index>& b,
-                        bool pairwise) {
-  if (a.pairwise != pairwise || b.pairwise != pairwise) {
-    return failure(Error::invalid_argument, pairwise
+                        MapKind kind) {
+  Status status = check_map_set(a, "the maps of A");
+  if (status) status = check_map_set(b, "the maps of B");
+  if (!status) return status;
+  if (a.recipe.kind != kind || b.recipe.kind != kind) {
+    return failure(Error::invalid_argument, kind == MapKind::bilateral
                                                 ? "voting needs bilateral (pairwise) map sets"
                                                 : "nearest matching needs single-point map sets");
   }
-  return same_layout(a, b, "the map sets");
+  return same_recipe(a.recipe, b.recipe, "the map sets");
 }
 
 }  // namespace detail
@@ -2936,14 +3430,20 @@ std::array<Scalar, NearestMap<Scalar>::blocks> NearestMap<Scalar>::block_sums(
 
 template <class Scalar>
 template <class Index>
-NearestMap<Scalar>::NearestMap(const MapSet<Scalar, Index>& set) : bins_(set.bins) {
+NearestMap<Scalar>::NearestMap(const MapSet<Scalar, Index>& set) : bins_(set.values_per_map()) {
+  // The defined maps whose values are all there and finite: the functions that build an index
+  // check their sets first, and one built from a caller's set by hand leaves the rest out.
+  auto usable = [&](std::size_t k) {
+    if (set.states[k] != MapState::defined || (k + 1) * bins_ > set.values.size()) return false;
+    return std::all_of(set.map(k), set.map(k) + bins_, [](Scalar x) { return std::isfinite(x); });
+  };
   std::vector<std::pair<Scalar, std::size_t>> keyed;
   for (std::size_t k = 0; k < set.map_count(); ++k) {
-    if (set.states[k] == MapState::defined) keyed.push_back({key_of(set.map(k)), k});
+    if (usable(k)) keyed.push_back({key_of(set.map(k)), k});
   }
   std::sort(keyed.begin(), keyed.end());
   values_.resize(keyed.size() * bins_);
-  row_of_id_.assign(set.map_count(), static_cast<std::size_t>(-1));
+  row_of_id_.assign(set.map_count(), npos);
   for (std::size_t r = 0; r < keyed.size(); ++r) {
     keys_.push_back(keyed[r].first);
     ids_.push_back(keyed[r].second);
@@ -2960,7 +3460,7 @@ NearestMap<Scalar>::NearestMap(const MapSet<Scalar, Index>& set) : bins_(set.bin
 template <class Scalar>
 std::pair<std::size_t, Scalar> NearestMap<Scalar>::nearest(const Scalar* query,
                                                            std::size_t hint) const {
-  std::size_t best_id = static_cast<std::size_t>(-1);
+  std::size_t best_id = npos;
   Scalar best = detail::infinity<Scalar>();
   if (ids_.empty()) return {best_id, best};
   // Rounding can make the computed key gap exceed the computed L1 distance by a few ulps of
@@ -2997,7 +3497,7 @@ std::pair<std::size_t, Scalar> NearestMap<Scalar>::nearest(const Scalar* query,
       best_id = ids_[r];
     }
   };
-  if (hint < row_of_id_.size() && row_of_id_[hint] != static_cast<std::size_t>(-1)) {
+  if (hint < row_of_id_.size() && row_of_id_[hint] != npos) {
     best = distance_below(row_of_id_[hint], detail::infinity<Scalar>());
     best_id = hint;
   }
@@ -3022,11 +3522,11 @@ template <class Scalar, class Index>
 Result<std::vector<Match<Scalar, Index>>> vote_correspondence(const MapSet<Scalar, Index>& a,
                                                               const MapSet<Scalar, Index>& b,
                                                               const BatchOptions& batch) {
-  Status status = detail::check_comparable(a, b, true);
+  Status status = detail::check_comparable(a, b, MapKind::bilateral);
   if (!status) return status;
   const NearestMap<Scalar> index(b);
   const std::size_t na = a.points.size(), nb = b.points.size();
-  std::vector<std::size_t> nearest(a.map_count(), static_cast<std::size_t>(-1));
+  std::vector<std::size_t> nearest(a.map_count(), npos);
   // The nearest-map search is the hot loop; rows of A are independent.
   status = detail::parallel_for(na, batch, [&](unsigned, std::size_t i) {
     for (std::size_t k = i * (na - 1); k < (i + 1) * (na - 1); ++k) {
@@ -3036,7 +3536,7 @@ Result<std::vector<Match<Scalar, Index>>> vote_correspondence(const MapSet<Scala
   if (!status) return status;
   std::vector<std::size_t> votes(na * nb, 0);
   for (std::size_t k = 0; k < nearest.size(); ++k) {
-    if (nearest[k] == static_cast<std::size_t>(-1)) continue;
+    if (nearest[k] == npos) continue;
     const auto [p, q] = a.pair_of(k);
     const auto [r, s] = b.pair_of(nearest[k]);
     ++votes[p * nb + r];
@@ -3075,14 +3575,14 @@ Result<std::vector<Match<Scalar, Index>>> vote_correspondence(const MapSet<Scala
 template <class Scalar, class Index>
 Result<std::vector<Match<Scalar, Index>>> nearest_correspondence(const MapSet<Scalar, Index>& a,
                                                                  const MapSet<Scalar, Index>& b) {
-  Status status = detail::check_comparable(a, b, false);
+  Status status = detail::check_comparable(a, b, MapKind::single_point);
   if (!status) return status;
   const NearestMap<Scalar> index(b);
   std::vector<Match<Scalar, Index>> matches;
   for (std::size_t i = 0; i < a.map_count(); ++i) {
     if (a.states[i] != MapState::defined) continue;
     const auto [r, d] = index.nearest(a.map(i));
-    if (r == static_cast<std::size_t>(-1)) continue;
+    if (r == npos) continue;
     matches.push_back({a.points[i], b.points[r], 0, d, i, r});
   }
   std::sort(matches.begin(), matches.end(), [](const auto& x, const auto& y) {
@@ -3113,7 +3613,7 @@ namespace detail {
 // order, so the result is the same as the nearest-map search's to the last bit.
 template <class Scalar, class Index>
 Scalar set_distance_matrix(const MapSet<Scalar, Index>& f1, const MapSet<Scalar, Index>& f2) {
-  const std::size_t bins = f1.bins;
+  const std::size_t bins = f1.values_per_map();
   std::vector<const Scalar*> columns;
   for (std::size_t k = 0; k < f2.map_count(); ++k) {
     if (f2.states[k] == MapState::defined) columns.push_back(f2.map(k));
@@ -3144,7 +3644,9 @@ Scalar set_distance_matrix(const MapSet<Scalar, Index>& f1, const MapSet<Scalar,
 
 template <class Scalar, class Index>
 Result<Scalar> set_distance(const MapSet<Scalar, Index>& f1, const MapSet<Scalar, Index>& f2) {
-  Status status = detail::same_layout(f1, f2, "the signatures");
+  Status status = detail::check_map_set(f1, "the first signature");
+  if (status) status = detail::check_map_set(f2, "the second signature");
+  if (status) status = detail::same_recipe(f1.recipe, f2.recipe, "the signatures");
   if (!status) return status;
   return detail::set_distance_matrix(f1, f2);
 }
@@ -3182,6 +3684,26 @@ inline Status check_ranking(const RankingOptions& options) {
   return {};
 }
 
+// A collection's recipe and ranking are ones the library can make and rank: a collection
+// with others holds nothing (add, rank and save_collection say why).
+inline Status check_collection(const SignatureRecipe& recipe, const RankingOptions& ranking) {
+  const unsigned region = static_cast<unsigned>(recipe.maps.region),
+                 graph = static_cast<unsigned>(recipe.graph),
+                 method = static_cast<unsigned>(ranking.ranking);
+  if (region > 1 || graph > 2 || method > 2 || recipe.strip_depth < 2 || recipe.strip_depth > 8) {
+    return failure(Error::invalid_argument,
+                   "the collection's recipe or ranking is invalid: region ", region, ", graph ",
+                   graph, ", strip depth ", recipe.strip_depth, ", ranking ", method);
+  }
+  if (recipe.points < 2) {
+    return failure(Error::invalid_argument, "the collection's recipe has ", recipe.points,
+                   " points; signatures need at least 2");
+  }
+  Status status = check_map_options(recipe.maps);
+  if (status) status = check_ranking(ranking);
+  return status;
+}
+
 // The shortlist's summary of a signature: its maps among its first `summary_points` points.
 // For farthest-point samples that is the signature of a coarser sampling (the greedy order
 // makes every prefix a farthest-point sampling), and eq. (5) between two summaries costs
@@ -3191,19 +3713,17 @@ constexpr std::size_t summary_points = 6;
 template <class Scalar, class Index>
 MapSet<Scalar, Index> signature_summary(const MapSet<Scalar, Index>& set) {
   MapSet<Scalar, Index> summary;
-  summary.bins = set.bins;
-  summary.sides = set.sides;
-  summary.across = set.across;
-  summary.pairwise = set.pairwise;
+  summary.mesh_id = set.mesh_id;
+  summary.recipe = set.recipe;
   const std::size_t m = std::min(summary_points, set.points.size());
   summary.points.assign(set.points.begin(), set.points.begin() + static_cast<std::ptrdiff_t>(m));
   auto take = [&](std::size_t k) {
     summary.states.push_back(set.states[k]);
-    summary.values.insert(summary.values.end(), set.map(k), set.map(k) + set.bins);
+    summary.values.insert(summary.values.end(), set.map(k), set.map(k) + set.values_per_map());
   };
   for (std::size_t i = 0; i < m; ++i) {
-    if (!set.pairwise) take(i);
-    for (std::size_t j = 0; set.pairwise && j < m; ++j) {
+    if (!set.pairwise()) take(i);
+    for (std::size_t j = 0; set.pairwise() && j < m; ++j) {
       if (j != i) take(set.pair_index(i, j));
     }
   }
@@ -3222,6 +3742,40 @@ Result<std::vector<Scalar>> set_distances(const MapSet<Scalar, Index>& query,
   });
   if (!status) return status;
   return distances;
+}
+
+// The map recipe of a collection's signatures, and the collection recipe of a signature.
+inline MapRecipe map_recipe(const SignatureRecipe& recipe) {
+  MapRecipe out;
+  out.layout = recipe.maps;
+  out.graph = recipe.graph;
+  out.strip_depth = recipe.graph == Graph::strips ? recipe.strip_depth : 0;
+  return out;
+}
+
+template <class Scalar, class Index>
+SignatureRecipe signature_recipe(const MapSet<Scalar, Index>& set) {
+  SignatureRecipe out;
+  out.points = set.points.size();
+  out.maps = set.recipe.layout;
+  out.graph = set.recipe.graph;
+  if (set.recipe.graph == Graph::strips) out.strip_depth = set.recipe.strip_depth;
+  return out;
+}
+
+// A signature may join a collection: whole, bilateral, with the recipe's points and maps.
+template <class Scalar, class Index>
+Status check_member(const SignatureRecipe& recipe, const MapSet<Scalar, Index>& signature,
+                    const std::string& what) {
+  Status status = check_map_set(signature, what.c_str());
+  if (status)
+    status = same_recipe(signature.recipe, map_recipe(recipe), what + " and the collection");
+  if (!status) return status;
+  if (signature.points.size() != recipe.points) {
+    return failure(Error::invalid_argument, what, " has ", signature.points.size(),
+                   " points; the collection's recipe has ", recipe.points);
+  }
+  return {};
 }
 
 // Keeps the k smallest of a sorted list after offering it d.
@@ -3274,22 +3828,14 @@ Result<std::vector<std::size_t>> Collection<Scalar, Index>::candidates(
 template <class Scalar, class Index>
 Status Collection<Scalar, Index>::add(MapSet<Scalar, Index> signature, std::string name,
                                       const BatchOptions& batch) {
-  Status status = detail::check_ranking(ranking_);
+  Status status = detail::check_collection(recipe_, ranking_);
+  if (status) status = detail::check_member(recipe_, signature, "signature '" + name + "'");
   if (!status) return status;
-  const MapOptions& layout = recipe_.maps;
-  if (signature.bins != layout.size() || signature.sides != layout.sides ||
-      signature.across != layout.across) {
-    return detail::failure(
-        Error::invalid_argument, "signature '", name, "' does not have the collection's layout (",
-        layout.bins, " x ", layout.sides, " x ", layout.across,
-        " bins along x sides x across): it has ", signature.bins, " values per map, ",
-        signature.sides, " sides, ", signature.across, " across");
-  }
   MapSet<Scalar, Index> summary = detail::signature_summary(signature);
   // Eq. (5) ranks without radii: then adding costs nothing.
   auto listed = ranking_.ranking == Ranking::set_distance
                     ? Result<std::vector<std::size_t>>(std::vector<std::size_t>{})
-                    : candidates(summary, std::size_t(-1), batch);
+                    : candidates(summary, npos, batch);
   if (!listed) return listed.status();
   auto distances = detail::set_distances(signature, signatures_, *listed, batch);
   if (!distances) return distances.status();
@@ -3308,10 +3854,11 @@ Status Collection<Scalar, Index>::add(MapSet<Scalar, Index> signature, std::stri
 template <class Scalar, class Index>
 Result<std::vector<Ranked<Scalar>>> Collection<Scalar, Index>::rank(
     const MapSet<Scalar, Index>& query, const BatchOptions& batch, std::size_t exclude) const {
-  Status status = detail::check_ranking(ranking_);
-  for (std::size_t i = 0; status && i < size(); ++i) {
-    status = detail::same_layout(query, signatures_[i],
-                                 ("the query and signature " + std::to_string(i)).c_str());
+  Status status = detail::check_collection(recipe_, ranking_);
+  if (status) status = detail::check_map_set(query, "the query");
+  if (status) {
+    status = detail::same_recipe(query.recipe, detail::map_recipe(recipe_),
+                                 "the query and the collection's signatures");
   }
   if (!status) return status;
   auto shortlisted = candidates(detail::signature_summary(query), exclude, batch);
@@ -3336,17 +3883,11 @@ Result<std::vector<Ranked<Scalar>>> rank_collection(
     const MapSet<Scalar, Index>& query, const std::vector<MapSet<Scalar, Index>>& collection,
     const RankingOptions& ranking, const BatchOptions& batch) {
   Status status = detail::check_ranking(ranking);
-  for (std::size_t c = 0; status && c < collection.size(); ++c) {
-    status = detail::same_layout(query, collection[c],
-                                 ("the query and signature " + std::to_string(c)).c_str());
-  }
+  if (status) status = detail::check_map_set(query, "the query");
   if (!status) return status;
-  // The query's layout is the recipe: rank_collection only ranks.
-  SignatureRecipe recipe;
-  recipe.points = query.points.size();
-  recipe.maps.sides = query.sides;
-  recipe.maps.across = query.across;
-  recipe.maps.bins = query.bins / (query.sides * query.across);
+  // The members' recipe (the first one's; the others must agree), which the query must share.
+  const SignatureRecipe recipe =
+      detail::signature_recipe(collection.empty() ? query : collection.front());
   Collection<Scalar, Index> held(recipe, ranking);
   for (std::size_t c = 0; c < collection.size(); ++c) {
     status = held.add(collection[c], std::to_string(c), batch);
@@ -3359,7 +3900,8 @@ Result<std::vector<Ranked<Scalar>>> rank_collection(
 
 namespace detail {
 
-constexpr std::uint32_t file_format_version = 1;
+// Version 2 (library 0.2): every map set carries its mesh id and its recipe.
+constexpr std::uint32_t file_format_version = 2;
 constexpr std::uint32_t byte_order_mark = 0x01020304;
 constexpr std::size_t file_header_size = 40;
 constexpr const char* signature_magic = "BMAPSIG\n";
@@ -3519,6 +4061,12 @@ Result<ByteReader> open_envelope(const unsigned char* bytes, std::size_t size, c
     return failure(Error::invalid_argument, "the byte-order mark is ", mark, ", not ",
                    byte_order_mark, ": the file is corrupted or was not written by bilateral_map");
   }
+  if (version == 1) {
+    return failure(Error::invalid_argument, "file format version 1 (library version ", library,
+                   ") does not record how its maps were made (region, theta, graph); this "
+                   "library reads version ",
+                   file_format_version, ": make the ", kind, " again");
+  }
   if (version != file_format_version) {
     return failure(Error::invalid_argument, "file format version ", version, " (library version ",
                    library, ") is not the version this library reads (", file_format_version, ")");
@@ -3545,48 +4093,91 @@ Result<ByteReader> open_envelope(const unsigned char* bytes, std::size_t size, c
   return ByteReader(payload, size - file_header_size);
 }
 
+// A map set's provenance and recipe, then its points, states and values.
 template <class Scalar, class Index>
 void write_map_set(ByteWriter& w, const MapSet<Scalar, Index>& set) {
+  const MapRecipe& r = set.recipe;
+  w.u64(set.mesh_id);
+  w.u8(static_cast<std::uint8_t>(r.kind));
+  w.u64(r.layout.bins);
+  w.u64(r.layout.sides);
+  w.u64(r.layout.across);
+  w.u8(static_cast<std::uint8_t>(r.layout.region));
+  w.f64(r.layout.theta);
+  w.f64(r.layout.tau);
+  w.f64(r.geodesic.scale);
+  w.f64(r.geodesic.radius_reference);
+  w.u8(static_cast<std::uint8_t>(r.graph));
+  w.u64(r.strip_depth);
+  w.u8(r.face_property ? 1 : 0);
   w.u64(set.points.size());
-  w.u64(set.bins);
-  w.u64(set.sides);
-  w.u64(set.across);
-  w.u8(set.pairwise ? 1 : 0);
   for (Index p : set.points) w.u64(static_cast<std::uint64_t>(p));
   for (MapState s : set.states) w.u8(static_cast<std::uint8_t>(s));
   for (Scalar v : set.values) w.scalar(v);
 }
 
-// A map set as written, checked value by value: a layout the library can make, points the
+// A recipe as written, checked: one the library makes (check_map_options), known enums, a
+// strip depth only on the strips graph, a positive scale and a radius reference >= 0.
+inline MapRecipe read_recipe(ByteReader& r) {
+  MapRecipe recipe;
+  const std::uint64_t kind = r.u(1, "the maps' kind");
+  recipe.layout.bins = static_cast<std::size_t>(r.u(8, "the bins"));
+  recipe.layout.sides = static_cast<std::size_t>(r.u(8, "the sides"));
+  recipe.layout.across = static_cast<std::size_t>(r.u(8, "the across bins"));
+  const std::uint64_t region = r.u(1, "the region");
+  recipe.layout.theta = r.f64("theta");
+  recipe.layout.tau = r.f64("tau");
+  recipe.geodesic.scale = r.f64("the geodesic scale");
+  recipe.geodesic.radius_reference = r.f64("the radius reference");
+  const std::uint64_t graph = r.u(1, "the graph");
+  recipe.strip_depth = static_cast<std::size_t>(r.u(8, "the strip depth"));
+  const std::uint64_t property = r.u(1, "the property flag");
+  if (!r.ok()) return recipe;
+  const bool strips = graph == static_cast<std::uint64_t>(Graph::strips);
+  const bool depth_ok =
+      strips ? recipe.strip_depth >= 2 && recipe.strip_depth <= 8 : recipe.strip_depth == 0;
+  if (kind > 1 || region > 1 || graph > 2 || !depth_ok || property > 1) {
+    r.fail(failure(Error::invalid_argument, "the maps' recipe is invalid: kind ", kind, ", region ",
+                   region, ", graph ", graph, ", strip depth ", recipe.strip_depth,
+                   ", property flag ", property));
+    return recipe;
+  }
+  recipe.kind = static_cast<MapKind>(kind);
+  recipe.layout.region = static_cast<Region>(region);
+  recipe.graph = static_cast<Graph>(graph);
+  recipe.face_property = property == 1;
+  Status status = check_map_options(recipe.layout);
+  if (status) status = check_positive("the geodesic scale", recipe.geodesic.scale);
+  if (status) status = check_non_negative("the radius reference", recipe.geodesic.radius_reference);
+  if (status && recipe.kind == MapKind::single_point && recipe.layout.size() != recipe.layout.bins)
+    status = failure(Error::invalid_argument, "single-point maps have 1 side and 1 across bin");
+  if (!status)
+    r.fail(failure(Error::invalid_argument, "the maps' recipe is invalid: ", status.message()));
+  recipe.geodesic.bins = recipe.layout.bins;
+  return recipe;
+}
+
+// A map set as written, checked value by value: a recipe the library can make, points the
 // Index type holds, known states, finite non-negative values, zero for undefined maps.
 template <class Scalar, class Index>
 MapSet<Scalar, Index> read_map_set(ByteReader& r) {
   MapSet<Scalar, Index> set;
+  set.mesh_id = r.u(8, "the mesh id");
+  set.recipe = read_recipe(r);
   const std::size_t n = r.count(8, "the point count");
-  set.bins = static_cast<std::size_t>(r.u(8, "the bins"));
-  set.sides = static_cast<std::size_t>(r.u(8, "the sides"));
-  set.across = static_cast<std::size_t>(r.u(8, "the across bins"));
-  const std::uint64_t pairwise = r.u(1, "the pairwise flag");
   if (!r.ok()) return set;
-  if ((set.sides != 1 && set.sides != 2) || set.across == 0 || set.across > 1024 || set.bins == 0 ||
-      set.bins > (1u << 20) || set.bins % (set.sides * set.across) != 0 || pairwise > 1) {
-    r.fail(failure(Error::invalid_argument, "the map set's layout is invalid: ", set.bins,
-                   " values per map, ", set.sides, " sides, ", set.across,
-                   " across, pairwise flag ", pairwise));
-    return set;
-  }
-  set.pairwise = pairwise == 1;
   set.points.resize(n);
   for (std::size_t i = 0; i < n && r.ok(); ++i) {
     const std::uint64_t p = r.u(8, "a point");
-    if (r.ok() && p > static_cast<std::uint64_t>(std::numeric_limits<Index>::max())) {
+    if (r.ok() && p >= static_cast<std::uint64_t>(std::numeric_limits<Index>::max())) {
       r.fail(failure(Error::too_large, "point ", i, " is vertex ", p,
                      ", which the index type cannot hold"));
     }
     set.points[i] = static_cast<Index>(p);
   }
-  const std::size_t count = set.pairwise ? (n < 2 ? 0 : n * (n - 1)) : n;
-  if (!r.ok() || !r.take(count, "the map states") || !r.take(count * set.bins, "the map values"))
+  const std::size_t size = set.values_per_map();
+  const std::size_t count = set.pairwise() ? (n < 2 ? 0 : n * (n - 1)) : n;
+  if (!r.ok() || !r.take(count, "the map states") || !r.take(count * size, "the map values"))
     return set;
   set.states.resize(count);
   for (std::size_t k = 0; k < count && r.ok(); ++k) {
@@ -3597,14 +4188,13 @@ MapSet<Scalar, Index> read_map_set(ByteReader& r) {
     }
     set.states[k] = static_cast<MapState>(s);
   }
-  if (!r.ok() || !r.take(count * set.bins * sizeof(Scalar), "the map values")) return set;
-  set.values.resize(count * set.bins);
+  if (!r.ok() || !r.take(count * size * sizeof(Scalar), "the map values")) return set;
+  set.values.resize(count * size);
   for (std::size_t i = 0; i < set.values.size() && r.ok(); ++i) {
     const Scalar v = r.scalar<Scalar>("a map value");
-    const bool defined = set.states[i / set.bins] == MapState::defined;
+    const bool defined = set.states[i / size] == MapState::defined;
     if (!std::isfinite(v) || v < 0 || (!defined && v != 0)) {
-      r.fail(failure(Error::invalid_argument, "value ", i % set.bins, " of map ", i / set.bins,
-                     " is ", v,
+      r.fail(failure(Error::invalid_argument, "value ", i % size, " of map ", i / size, " is ", v,
                      defined ? ": values are finite and >= 0" : ": an undefined map is all zero"));
     }
     set.values[i] = v;
@@ -3615,7 +4205,9 @@ MapSet<Scalar, Index> read_map_set(ByteReader& r) {
 }  // namespace detail
 
 template <class Scalar, class Index>
-std::vector<unsigned char> save_signature(const MapSet<Scalar, Index>& signature) {
+Result<std::vector<unsigned char>> save_signature(const MapSet<Scalar, Index>& signature) {
+  Status status = detail::check_map_set(signature, "the signature");
+  if (!status) return status;
   detail::ByteWriter w;
   detail::write_map_set(w, signature);
   return detail::envelope<Scalar, Index>(detail::signature_magic, w.bytes);
@@ -3636,7 +4228,9 @@ Result<MapSet<Scalar, Index>> load_signature(const unsigned char* bytes, std::si
 }
 
 template <class Scalar, class Index>
-std::vector<unsigned char> save_collection(const Collection<Scalar, Index>& collection) {
+Result<std::vector<unsigned char>> save_collection(const Collection<Scalar, Index>& collection) {
+  Status status = detail::check_collection(collection.recipe_, collection.ranking_);
+  if (!status) return status;
   detail::ByteWriter w;
   const SignatureRecipe& recipe = collection.recipe_;
   w.u64(recipe.points);
@@ -3685,14 +4279,12 @@ Result<Collection<Scalar, Index>> load_collection(const unsigned char* bytes, st
   recipe.maps.region = static_cast<Region>(region);
   recipe.graph = static_cast<Graph>(graph);
   ranking.ranking = static_cast<Ranking>(method);
-  Status status =
-      region > 1 || graph > 2 || method > 2 || recipe.strip_depth < 2 || recipe.strip_depth > 8
-          ? detail::failure(Error::invalid_argument,
-                            "the collection's recipe or ranking is invalid: region ", region,
-                            ", graph ", graph, ", strip depth ", recipe.strip_depth, ", ranking ",
-                            method)
-          : detail::check_map_options(recipe.maps);
-  if (status) status = detail::check_ranking(ranking);
+  Status status = region > 1 || graph > 2 || method > 2
+                      ? detail::failure(Error::invalid_argument,
+                                        "the collection's recipe or ranking is invalid: region ",
+                                        region, ", graph ", graph, ", strip depth ",
+                                        recipe.strip_depth, ", ranking ", method)
+                      : detail::check_collection(recipe, ranking);
   if (!status) return status;
   Collection<Scalar, Index> collection(recipe, ranking);
   const std::size_t count = r.count(1, "the shape count");
@@ -3711,12 +4303,9 @@ Result<Collection<Scalar, Index>> load_collection(const unsigned char* bytes, st
                              " neighbour distances (at most ", ranking.neighbours,
                              ", ascending, finite, >= 0)");
     }
-    const MapOptions& layout = recipe.maps;
-    if (signature.bins != layout.size() || signature.sides != layout.sides ||
-        signature.across != layout.across) {
-      return detail::failure(Error::invalid_argument, "shape ", i, " ('", name,
-                             "') does not have the collection's layout");
-    }
+    status =
+        detail::check_member(recipe, signature, "shape " + std::to_string(i) + " ('" + name + "')");
+    if (!status) return status;
     collection.summaries_.push_back(detail::signature_summary(signature));
     collection.signatures_.push_back(std::move(signature));
     collection.names_.push_back(std::move(name));
@@ -3898,7 +4487,7 @@ std::pair<std::array<Scalar, 3>, Scalar> nearest_on_triangle(const Scalar* x, co
 template <class Scalar, class Index>
 void locate_on_faces(const Mesh<Scalar, Index>& mesh_b,
                      const std::vector<Landmark<Scalar, Index>>& marks, const Scalar* x, Index w,
-                     std::vector<Scalar>& y, std::size_t& face, std::array<Scalar, 3>& weights) {
+                     std::vector<Scalar>& y, Id& face, std::array<Scalar, 3>& weights) {
   const std::size_t n = marks.size();
   Scalar best = infinity<Scalar>();
   const Id c = static_cast<Id>(mesh_b.canonical_vertex(w));
@@ -3925,8 +4514,8 @@ Result<Scalar> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar
                             const DenseOptions& options, DenseCorrespondence<Scalar, Index>& out) {
   const std::size_t n = marks.size();
   MapSet<Scalar, Index> vectors;  // the vertices of B reached from every landmark, as descriptors
-  vectors.bins = n;
-  vectors.pairwise = false;
+  vectors.recipe.kind = MapKind::single_point;
+  vectors.recipe.layout.bins = n;
   for (std::size_t w = 0; w < mesh_b.vertex_count(); ++w) {
     const std::size_t at = vectors.values.size();
     bool finite = true;
@@ -3954,7 +4543,7 @@ Result<Scalar> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar
         std::vector<Scalar> x(n), corners(options.surface_points ? 3 * n : 0);
         // Meshes list neighbouring vertices near each other, so the previous vertex's answer is a
         // good hint: the same answers, found sooner.
-        std::size_t hint = static_cast<std::size_t>(-1);
+        std::size_t hint = npos;
         for (std::size_t v = 256 * block; v < std::min(count, 256 * block + 256); ++v) {
           Scalar sum = 0;
           bool finite = true;
@@ -3965,7 +4554,7 @@ Result<Scalar> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar
           }
           if (!finite || !(sum > 0)) continue;
           const auto [k, d] = nearest.nearest(x.data(), hint);
-          if (k == std::size_t(-1)) continue;
+          if (k == npos) continue;
           hint = k;
           residual[v] = d / sum;
           const Scalar share = 1 - residual[v] / static_cast<Scalar>(options.unmatched);
@@ -4021,13 +4610,9 @@ Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
     const std::vector<Match<Scalar, Index>>& matches, const DenseOptions& options) {
   using Marks = std::vector<detail::Landmark<Scalar, Index>>;
   Status status = detail::check_dense_options(options);
+  if (status) status = detail::check_fields(mesh_a, fields_a, "the fields of A");
+  if (status) status = detail::check_fields(mesh_b, fields_b, "the fields of B");
   if (!status) return status;
-  if (fields_a.vertex_count != mesh_a.vertex_count() ||
-      fields_b.vertex_count != mesh_b.vertex_count()) {
-    return detail::failure(Error::invalid_argument, "the fields of ",
-                           fields_a.vertex_count != mesh_a.vertex_count() ? "A" : "B",
-                           " were computed on another mesh");
-  }
   if (matches.empty())
     return detail::failure(Error::invalid_argument,
                            "dense correspondence needs matches: the match list is empty");
@@ -4092,7 +4677,9 @@ Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
   return best;
 }
 
-}  // namespace v0_1
+}  // namespace v0_2
 }  // namespace bilateral_map
+
+#undef BILATERAL_MAP_EXCEPTIONS
 
 #endif  // BILATERAL_MAP_HPP_INCLUDED

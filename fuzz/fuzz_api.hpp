@@ -1,0 +1,383 @@
+// The contracts between arguments, for the fuzz target fuzz_api.cpp and the replay of
+// fuzz/regressions/api/ in the tests: the bytes choose a few small valid
+// meshes (procedural shapes, jittered, scaled, on any graph; some share connectivity), make
+// fields, map sets and matches on them with options of every kind, then call the public API
+// with those arguments paired at random - fields of one mesh with another, map sets of two
+// recipes, caller-filled aggregates with a byte changed, thread counts, a progress callback
+// that cancels or throws. Every call must give an answer whose invariants hold, or an error
+// with a message; nothing may crash, hang or trip a sanitizer.
+
+#ifndef BILATERAL_MAP_FUZZ_API_HPP_INCLUDED
+#define BILATERAL_MAP_FUZZ_API_HPP_INCLUDED
+
+#include <bilateral_map/bilateral_map.hpp>
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "../tools/shapes.hpp"
+
+namespace fuzz_api {
+
+namespace bm = bilateral_map;
+using Mesh = bm::Mesh<double, std::uint32_t>;
+using Fields = bm::GeodesicFields<double, std::uint32_t>;
+using Maps = bm::MapSet<double, std::uint32_t>;
+using Matches = std::vector<bm::Match<double, std::uint32_t>>;
+
+inline void require(bool condition) {
+  if (!condition) __builtin_trap();
+}
+
+// The fuzzer's bytes as a stream of small choices; past the end every choice is 0.
+class Draw {
+ public:
+  Draw(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {}
+  std::size_t below(std::size_t n) {
+    if (n <= 1) return 0;
+    std::size_t v = 0;
+    for (std::size_t bytes = 0; bytes < (n > 256 ? 2u : 1u); ++bytes)
+      v = v << 8 | (at_ < size_ ? data_[at_++] : 0u);
+    return v % n;
+  }
+  bool coin() { return below(2) == 1; }
+  bool done() const { return at_ >= size_; }
+  template <class T>
+  const T& pick(const std::vector<T>& from) {
+    return from[below(from.size())];
+  }
+
+ private:
+  const std::uint8_t* data_;
+  std::size_t size_;
+  std::size_t at_ = 0;
+};
+
+template <class T>
+void require_error_or(const bm::Result<T>& r) {
+  if (!r) require(!r.status().message().empty() && r.status().code() != bm::Error::none);
+}
+
+inline mesh_io::MeshData shape(Draw& d) {
+  mesh_io::MeshData m;
+  switch (d.below(4)) {
+    case 0: m = shapes::icosphere(1 + static_cast<int>(d.below(2))); break;
+    case 1: m = shapes::blob(1 + static_cast<int>(d.below(2))); break;
+    case 2:
+      m = shapes::grid(3 + static_cast<int>(d.below(5)), 3 + static_cast<int>(d.below(5)));
+      break;
+    default: m = shapes::cylinder(6 + static_cast<int>(d.below(6)), 3, 1.0, 2.0); break;
+  }
+  if (d.coin()) m = shapes::jittered(m, 0.01, static_cast<unsigned>(d.below(100)));
+  const double scale = d.coin() ? 1e-3 * static_cast<double>(1 + d.below(1000)) : 1.0;
+  for (double& x : m.positions) x *= scale;
+  return m;
+}
+
+#if defined(__cpp_exceptions) || defined(__EXCEPTIONS)
+constexpr bool with_exceptions = true;
+#else
+constexpr bool with_exceptions = false;
+#endif
+
+// Threads, and a progress callback that lets the work run, cancels it, or throws.
+inline bm::BatchOptions batch(Draw& d) {
+  bm::BatchOptions b;
+  b.threads = static_cast<unsigned>(d.below(5));  // 0: every hardware thread
+  const std::size_t progress = d.below(4);
+  const std::size_t at = d.below(8);
+  if (progress == 1 || (progress == 2 && !with_exceptions)) {
+    b.progress = [at](std::size_t done, std::size_t) { return done < at; };  // cancels
+  } else if (progress == 2) {
+    b.progress = [at](std::size_t done, std::size_t) -> bool {
+#if defined(__cpp_exceptions) || defined(__EXCEPTIONS)
+      if (done >= at) throw std::runtime_error("progress");
+#endif
+      return true;
+    };
+  }
+  return b;
+}
+
+// Runs a call that may throw only the progress callback's exception.
+template <class Call>
+void guarded(Call&& call) {
+#if defined(__cpp_exceptions) || defined(__EXCEPTIONS)
+  try {
+    call();
+  } catch (const std::runtime_error& e) {
+    require(std::string(e.what()) == "progress");
+  }
+#else
+  call();
+#endif
+}
+
+inline bm::MapOptions layout(Draw& d) {
+  bm::MapOptions o;
+  o.bins = 1 + d.below(24);
+  o.region = d.coin() ? bm::Region::fuzzy : bm::Region::path;
+  o.sides = o.region == bm::Region::path && d.coin() ? 2 : 1;
+  o.across = 1 + d.below(3);
+  o.theta = 0.1 * static_cast<double>(1 + d.below(6));
+  o.tau = 0.1 * static_cast<double>(1 + d.below(6));
+  if (d.below(16) == 0) o.theta = d.coin() ? 0.0 : std::nan("");  // a bad option
+  return o;
+}
+
+inline void check_maps(const Maps& maps) {
+  require(maps.values.size() == maps.map_count() * maps.values_per_map());
+  for (std::size_t k = 0; k < maps.map_count(); ++k) {
+    double sum = 0;
+    for (std::size_t b = 0; b < maps.values_per_map(); ++b) {
+      const double x = maps.map(k)[b];
+      require(std::isfinite(x) && x >= 0);
+      sum += x;
+    }
+    if (maps.states[k] == bm::MapState::defined) require(std::abs(sum - 1) < 1e-6);
+  }
+}
+
+// A copy of the fields with one thing a caller might get wrong.
+inline Fields damaged(const Fields& f, Draw& d) {
+  Fields out = f;
+  switch (d.below(6)) {
+    case 0:
+      if (!out.vertex_distance.empty()) out.vertex_distance.pop_back();
+      break;
+    case 1:
+      if (!out.sources.empty())
+        out.sources[d.below(out.sources.size())] = static_cast<std::uint32_t>(d.below(100000));
+      break;
+    case 2:
+      if (!out.predecessor.empty())
+        out.predecessor[d.below(out.predecessor.size())] =
+            static_cast<bm::Id>(d.below(out.vertex_count + 2));
+      break;
+    case 3:
+      if (!out.vertex_distance.empty())
+        out.vertex_distance[d.below(out.vertex_distance.size())] = d.coin() ? -1.0 : std::nan("");
+      break;
+    case 4: out.mesh_id ^= 1; break;
+    default: out.vertex_count += 1; break;
+  }
+  return out;
+}
+
+inline Maps damaged(const Maps& m, Draw& d) {
+  Maps out = m;
+  switch (d.below(5)) {
+    case 0:
+      if (!out.values.empty()) out.values.pop_back();
+      break;
+    case 1:
+      if (!out.values.empty()) out.values[d.below(out.values.size())] = std::nan("");
+      break;
+    case 2:
+      if (!out.states.empty())
+        out.states[d.below(out.states.size())] = static_cast<bm::MapState>(9);
+      break;
+    case 3: out.points.push_back(0); break;
+    default: out.recipe.layout.sides = 3; break;
+  }
+  return out;
+}
+
+inline void run(const std::uint8_t* data, std::size_t size) {
+  Draw d(data, size);
+  // Two to four meshes; the second may be the first re-posed (same connectivity).
+  std::vector<Mesh> meshes;
+  const std::size_t mesh_count = 2 + d.below(3);
+  mesh_io::MeshData first;
+  for (std::size_t i = 0; i < mesh_count; ++i) {
+    mesh_io::MeshData m = i == 1 && d.coin() ? first : shape(d);
+    if (i == 1) {
+      for (std::size_t k = 0; k < m.positions.size(); k += 3) m.positions[k] *= 1.25;
+    }
+    if (i == 0) first = m;
+    bm::BuildOptions options;
+    options.graph = static_cast<bm::Graph>(d.below(3));
+    options.strip_depth = 2 + d.below(3);
+    auto built = Mesh::build_strided(m.positions.data(), m.vertex_count(), 24, m.triangles.data(),
+                                     m.triangles.size(), options);
+    require(built.ok());
+    meshes.push_back(std::move(*built));
+  }
+  std::vector<Fields> fields;
+  std::vector<const Mesh*> fields_mesh;
+  for (const Mesh& m : meshes) {
+    bm::SamplingOptions sampling;
+    sampling.batch.threads = static_cast<unsigned>(d.below(3));
+    auto f = bm::farthest_point_fields(m, 2 + d.below(6), sampling);
+    require(f.ok());
+    fields.push_back(std::move(*f));
+    fields_mesh.push_back(&m);
+  }
+  std::vector<Maps> maps;
+  std::vector<Matches> matches;
+  for (int step = 0; step < 24 && !d.done(); ++step) {
+    const std::size_t a = d.below(meshes.size()), b = d.below(meshes.size());
+    const Mesh& mesh = meshes[a];
+    const Fields& f = d.coin() ? fields[a] : fields[b];  // often another mesh's
+    switch (d.below(12)) {
+      case 0: {  // bilateral maps, possibly with a bad layout or the wrong fields
+        bm::BatchOptions options = batch(d);
+        guarded([&] {
+          auto made = bm::bilateral_maps(mesh, d.coin() ? f : damaged(f, d), layout(d), options);
+          require_error_or(made);
+          if (made) {
+            require(&f == &fields[a] || mesh.id() == fields_mesh[b]->id());
+            check_maps(*made);
+            maps.push_back(std::move(*made));
+          }
+        });
+        break;
+      }
+      case 1: {  // geodesic maps
+        bm::GeodesicMapOptions g{0.2 * static_cast<double>(d.below(6)), d.below(30),
+                                 d.coin() ? 0.0 : -1.0};
+        auto made = bm::geodesic_maps(mesh, d.coin() ? f : damaged(f, d), g);
+        require_error_or(made);
+        if (made) {
+          check_maps(*made);
+          maps.push_back(std::move(*made));
+        }
+        break;
+      }
+      case 2: {  // voting or nearest matching between any two sets
+        if (maps.empty()) break;
+        const Maps& x = d.pick(maps);
+        const Maps y = d.coin() ? d.pick(maps) : damaged(d.pick(maps), d);
+        bm::BatchOptions options = batch(d);
+        guarded([&] {
+          auto m =
+              d.coin() ? bm::vote_correspondence(x, y, options) : bm::nearest_correspondence(x, y);
+          require_error_or(m);
+          if (m) {
+            for (const auto& match : *m)
+              require(match.feature_a < x.points.size() && match.feature_b < y.points.size());
+            matches.push_back(std::move(*m));
+          }
+        });
+        break;
+      }
+      case 3: {  // eq. (5)
+        if (maps.empty()) break;
+        auto s = bm::set_distance(d.pick(maps), d.coin() ? d.pick(maps) : damaged(d.pick(maps), d));
+        require_error_or(s);
+        if (s) require(*s >= 0);
+        break;
+      }
+      case 4: {  // collections of signatures of any recipe
+        if (maps.empty()) break;
+        bm::SignatureRecipe recipe{2 + d.below(6), layout(d), static_cast<bm::Graph>(d.below(3)),
+                                   2 + d.below(3)};
+        bm::RankingOptions ranking;
+        ranking.ranking = static_cast<bm::Ranking>(d.below(3));
+        ranking.neighbours = d.below(4);
+        ranking.shortlist = d.below(3);
+        bm::Collection<double, std::uint32_t> held(recipe, ranking);
+        for (std::size_t k = 0; k < 3; ++k) {
+          const Maps& member = d.pick(maps);
+          const std::size_t before = held.size();
+          const bm::Status added = held.add(member, "m");
+          require(added.ok() ? held.size() == before + 1 : held.size() == before);
+        }
+        auto ranked = held.rank(d.pick(maps), {}, d.below(4));
+        require_error_or(ranked);
+        if (ranked) require(ranked->size() <= held.size());
+        auto file = bm::save_collection(held);
+        require_error_or(file);
+        if (file) {  // what saves, loads: the same shapes
+          auto loaded = bm::load_collection<double, std::uint32_t>(file->data(), file->size());
+          require(loaded.ok() && loaded->size() == held.size());
+        } else {
+          require(held.size() == 0);  // an invalid recipe or ranking holds nothing
+        }
+        std::vector<Maps> list;
+        for (std::size_t k = 0; k < 3; ++k) list.push_back(d.pick(maps));
+        require_error_or(bm::rank_collection(d.pick(maps), list, ranking));
+        break;
+      }
+      case 5: {  // dense correspondence with any fields and matches
+        if (matches.empty()) break;
+        const std::size_t c = d.below(meshes.size());
+        const Fields& g = d.coin() ? fields[c] : fields[d.below(fields.size())];
+        bm::DenseOptions options;
+        options.top = 0.25 * static_cast<double>(d.below(5));
+        options.surface_points = d.coin();
+        options.batch = batch(d);
+        guarded([&] {
+          auto map = bm::dense_correspondence(mesh, d.coin() ? f : damaged(f, d), meshes[c], g,
+                                              d.pick(matches), options);
+          require_error_or(map);
+          if (map) {
+            require(map->image.size() == mesh.vertex_count());
+            for (const auto v : map->image)
+              require(v == map->unmatched || v < meshes[c].vertex_count());
+          }
+        });
+        break;
+      }
+      case 6: {  // paths and distances from a solver, checked
+        bm::GeodesicSolver<double, std::uint32_t> solver(mesh);
+        require(solver.run(static_cast<std::uint32_t>(d.below(mesh.vertex_count()))).ok());
+        const std::uint32_t v = static_cast<std::uint32_t>(d.below(mesh.vertex_count() + 3));
+        require_error_or(solver.path_to(v));
+        require_error_or(solver.distance(v));
+        require(solver.path_to(v).ok() == (v < mesh.vertex_count()));
+        break;
+      }
+      case 7: {  // paths of (possibly damaged) fields
+        const Fields g = d.coin() ? f : damaged(f, d);
+        require_error_or(
+            g.path(d.below(g.size() + 2), static_cast<std::uint32_t>(d.below(g.vertex_count + 3))));
+        break;
+      }
+      case 8: {  // face values and properties of the wrong size or sign
+        std::vector<double> values(d.coin() ? mesh.vertex_count() : d.below(20), 1.0);
+        if (!values.empty() && d.coin()) values[d.below(values.size())] = -1;
+        require_error_or(bm::face_values(mesh, values));
+        require_error_or(bm::face_property_from_vertices(mesh, values.data(), values.size()));
+        std::vector<double> per_face(d.coin() ? mesh.face_count() : d.below(20), 0.5);
+        if (!per_face.empty() && d.coin()) per_face[d.below(per_face.size())] = -1;
+        require_error_or(bm::bilateral_maps(mesh, fields[a], {}, {}, &per_face));
+        break;
+      }
+      case 9: {  // signature files of any set, damaged or not
+        if (maps.empty()) break;
+        const Maps m = d.coin() ? d.pick(maps) : damaged(d.pick(maps), d);
+        auto bytes = bm::save_signature(m);
+        require_error_or(bytes);
+        if (!bytes) break;
+        if (!bytes->empty() && d.coin()) (*bytes)[d.below(bytes->size())] ^= 0x10;
+        require_error_or(bm::load_signature<double, std::uint32_t>(bytes->data(), bytes->size()));
+        break;
+      }
+      case 10: {  // single pairs and regions of any two vertices
+        const std::uint32_t p = static_cast<std::uint32_t>(d.below(mesh.vertex_count() + 2));
+        const std::uint32_t q = static_cast<std::uint32_t>(d.below(mesh.vertex_count() + 2));
+        require_error_or(bm::pair_map(mesh, p, q, layout(d)));
+        require_error_or(bm::pair_region(mesh, p, q, layout(d)));
+        break;
+      }
+      default: {  // fields of the caller's own points, on threads
+        std::vector<std::uint32_t> points;
+        for (std::size_t k = 0, n = d.below(5); k < n; ++k)
+          points.push_back(static_cast<std::uint32_t>(d.below(mesh.vertex_count() + 2)));
+        bm::BatchOptions options = batch(d);
+        guarded([&] { require_error_or(bm::geodesic_fields(mesh, points, options)); });
+        break;
+      }
+    }
+  }
+}
+
+}  // namespace fuzz_api
+
+#endif  // BILATERAL_MAP_FUZZ_API_HPP_INCLUDED

@@ -1,8 +1,16 @@
 # libFuzzer targets: build with clang++ (Debian: libclang-rt-14-dev); see scripts/fuzz.sh.
+set(_bm_fuzz_flags -g -O1 -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all)
+
+# The library's templates, compiled once with the fuzzers' instrumentation (tools/instances.hpp).
+add_library(fuzz_instances STATIC ../tools/instances_double.cpp ../tools/instances_float.cpp)
+target_link_libraries(fuzz_instances PUBLIC bilateral_map::bilateral_map)
+target_compile_options(fuzz_instances PRIVATE ${_bm_fuzz_flags})
+target_compile_definitions(fuzz_instances PUBLIC BILATERAL_MAP_USE_INSTANCES)
+
 function(bilateral_map_fuzzer name source)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE bilateral_map::bilateral_map)
-  target_compile_options(${name} PRIVATE -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
+  target_link_libraries(${name} PRIVATE fuzz_instances)
+  target_compile_options(${name} PRIVATE ${_bm_fuzz_flags})
   target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
 endfunction()
 
@@ -14,4 +22,6 @@ bilateral_map_fuzzer(fuzz_mesh fuzz_mesh.cpp)
 bilateral_map_fuzzer(fuzz_files fuzz_files.cpp)
 bilateral_map_fuzzer(fuzz_api fuzz_api.cpp)
 add_executable(make_corpus make_corpus.cpp)
-target_link_libraries(make_corpus PRIVATE bilateral_map::bilateral_map)
+target_link_libraries(make_corpus PRIVATE fuzz_instances)
+target_compile_options(make_corpus PRIVATE ${_bm_fuzz_flags})
+target_link_options(make_corpus PRIVATE -fsanitize=address,undefined)

@@ -11,6 +11,9 @@
 #define BILATERAL_MAP_FUZZ_API_HPP_INCLUDED
 
 #include <bilateral_map/bilateral_map.hpp>
+#ifdef BILATERAL_MAP_USE_INSTANCES
+#include "../tools/instances.hpp"  // the library's templates, compiled once for the build
+#endif
 
 #include <cmath>
 #include <cstddef>
@@ -97,6 +100,8 @@ inline bm::BatchOptions batch(Draw& d) {
     b.progress = [at](std::size_t done, std::size_t) -> bool {
 #if defined(__cpp_exceptions) || defined(__EXCEPTIONS)
       if (done >= at) throw std::runtime_error("progress");
+#else
+      (void)done, (void)at;  // not reached: without exceptions this case cancels instead
 #endif
       return true;
     };

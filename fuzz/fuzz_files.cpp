@@ -3,6 +3,9 @@
 // loads must save back to the same payload, and a loaded collection must rank its members.
 
 #include <bilateral_map/bilateral_map.hpp>
+#ifdef BILATERAL_MAP_USE_INSTANCES
+#include "../tools/instances.hpp"  // the library's templates, compiled once for the build
+#endif
 
 #include <cstddef>
 #include <cstdint>

@@ -6,6 +6,9 @@
 #define BILATERAL_MAP_FUZZ_PIPELINE_HPP_INCLUDED
 
 #include <bilateral_map/bilateral_map.hpp>
+#ifdef BILATERAL_MAP_USE_INSTANCES
+#include "../tools/instances.hpp"  // the library's templates, compiled once for the build
+#endif
 
 #include <cmath>
 #include <vector>
@@ -114,6 +117,8 @@ inline void run_pipeline(const std::vector<double>& positions,
     bm::SignatureRecipe recipe;
     recipe.points = maps->points.size();
     recipe.maps = descriptor;
+    recipe.graph = options.graph;
+    recipe.strip_depth = options.strip_depth;
     bm::Collection<double, std::uint32_t> held(recipe, bm::RankingOptions::hub_aware());
     require(held.add(*maps, "shape").ok() && held.add(*loaded, "again").ok());
     auto ranked = held.rank(*maps);

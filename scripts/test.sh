@@ -1,64 +1,173 @@
 #!/usr/bin/env bash
-# Installs what the tests need (Debian) and runs every test:
-#   0.   single_include/ in sync with the header, and every C++ file formatted (.clang-format)
-#   1-2. the suite with g++, and with clang++ on a library built with BILATERAL_MAP_NO_THREADS
-#        (doctest, no-exception TU, header-alone builds, CMake consumers, examples, command-line
-#        contract, and the TOSCA reference check when the data is there);
-#        g++ also builds the evaluation tools and the SI-HKS baseline with its tests
-#   3.   the suite under clang's AddressSanitizer + UndefinedBehaviorSanitizer
-#   4.   tests, tools and examples built with -fno-exceptions -fno-rtti (g++)
-#   5.   the Python module: installed by pip into a virtual environment (Debian's python3, with
-#        its packages) and tested with pytest from the repository root (the CMake build of it,
-#        -DBILATERAL_MAP_BUILD_PYTHON=ON, runs the same tests as CTest python_module)
-#   6.   each libFuzzer target for a short smoke time (FUZZ_SECONDS, default 10)
+# Installs what the tests need (Debian) and runs every test; CI runs exactly this.
+#   scripts/test.sh           everything (about 9 minutes on 2 cores):
+#     0.   single_include/ in sync with the header, and every C++ file formatted (.clang-format)
+#     1-2. the suite with g++, and with clang++ on a library built with BILATERAL_MAP_NO_THREADS
+#          (doctest, no-exception TU, header-alone builds, CMake consumers, examples,
+#          command-line contract, and the TOSCA reference check when the data is there);
+#          g++ also builds the evaluation tools and the SI-HKS baseline with its tests
+#     3.   the suite under clang's AddressSanitizer + UndefinedBehaviorSanitizer
+#     4.   tests, tools and examples built with -fno-exceptions -fno-rtti (g++)
+#     5.   the Python module: installed by pip into a virtual environment (Debian's python3,
+#          with its packages) and tested with pytest from the repository root
+#     6.   each libFuzzer target for a short smoke time (FUZZ_SECONDS, default 10), two at once
+#   scripts/test.sh --quick   the inner loop (about 2 minutes from nothing, seconds when warm):
+#     the library's doctest suite and the command-line contract, g++ only, in build-quick/
+# Both print each stage's seconds at the end, and the test counts.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+quick=0
+case "${1:-}" in
+  --quick) quick=1 ;;
+  "") ;;
+  *) echo "usage: scripts/test.sh [--quick]" >&2; exit 2 ;;
+esac
 
-need=()
-for pkg in cmake g++ clang clang-format libclang-rt-14-dev doctest-dev python3 python3-dev python3-venv python3-pip python3-setuptools \
-           python3-wheel python3-numpy python3-pytest pybind11-dev python3-pybind11 libeigen3-dev libspectra-dev; do
-  dpkg -s "$pkg" >/dev/null 2>&1 || need+=("$pkg")
-done
-if [ ${#need[@]} -gt 0 ]; then
-  echo "installing: ${need[*]}"
-  if [ "$(id -u)" -eq 0 ]; then sudo=""; else sudo="sudo"; fi
-  $sudo apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${need[@]}" >/dev/null
-fi
-
-scripts/sync_single_include.sh --check
-echo "== format (clang-format, .clang-format)"
-scripts/format.sh --check
-
-jobs=$(nproc 2>/dev/null || echo 2)
-suite() {  # suite NAME CXX [cmake args...]
-  local name="$1" cxx="$2"
-  shift 2
-  echo "== $name"
-  cmake -S . -B "build-test-$name" -DCMAKE_CXX_COMPILER="$cxx" -DBILATERAL_MAP_BUILD_TESTS=ON \
-        -DBILATERAL_MAP_BUILD_TOOLS=ON -DBILATERAL_MAP_BUILD_EXAMPLES=ON "$@" >/dev/null
-  cmake --build "build-test-$name" -j "$jobs"
-  ctest --test-dir "build-test-$name" --output-on-failure --no-tests=error -j "$jobs"
+# Where the time goes: every stage's seconds, printed at the end whether the run passes or not.
+stage_names=()
+stage_seconds=()
+counts=()
+run_start=$(date +%s)
+report() {
+  local status=$?
+  echo "== where the time went (seconds)"
+  local i
+  for i in "${!stage_names[@]}"; do printf '  %-28s %5d\n' "${stage_names[$i]}" "${stage_seconds[$i]}"; done
+  printf '  %-28s %5d\n' "total" "$(($(date +%s) - run_start))"
+  [ ${#counts[@]} -eq 0 ] || printf '  tests: %s\n' "${counts[*]}"
+  [ $status -eq 0 ] && echo "== all passed" || echo "== FAILED (exit $status)"
+}
+trap report EXIT
+stage() {  # stage NAME COMMAND...: runs and times the command
+  local name="$1" t0
+  shift
+  t0=$(date +%s)
+  "$@"
+  stage_names+=("$name")
+  stage_seconds+=("$(($(date +%s) - t0))")
 }
 
+install_packages() {
+  local need=() pkg
+  local packages=(cmake ninja-build g++ doctest-dev)
+  if [ $quick -eq 0 ]; then
+    packages+=(clang clang-format libclang-rt-14-dev python3 python3-dev python3-venv python3-pip
+               python3-setuptools python3-wheel python3-numpy python3-pytest pybind11-dev
+               python3-pybind11 libeigen3-dev libspectra-dev)
+  fi
+  for pkg in "${packages[@]}"; do
+    dpkg -s "$pkg" >/dev/null 2>&1 || need+=("$pkg")
+  done
+  if [ ${#need[@]} -gt 0 ]; then
+    echo "installing: ${need[*]}"
+    local sudo=""
+    [ "$(id -u)" -eq 0 ] || sudo="sudo"
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${need[@]}" >/dev/null
+  fi
+}
+stage "install" install_packages
+
+jobs=$(nproc 2>/dev/null || echo 2)
+generator=()
+command -v ninja >/dev/null 2>&1 && generator=(-G Ninja)
 # Optimised as RelWithDebInfo (-O2, NDEBUG), but with debug information only where a report
 # needs line numbers (the sanitizers): without -g, g++ compiles the tests 39% faster.
 optimised=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -DNDEBUG")
+
+configure() {  # configure DIR CXX [cmake args...]
+  local dir="$1" cxx="$2"
+  shift 2
+  cmake "${generator[@]}" -S . -B "$dir" -DCMAKE_CXX_COMPILER="$cxx" -DBILATERAL_MAP_BUILD_TESTS=ON \
+        -DBILATERAL_MAP_BUILD_TOOLS=ON "$@" >/dev/null
+}
+run_ctest() {  # run_ctest DIR NAME: the suite's tests; keeps the count for the report
+  local log
+  log=$(mktemp)
+  if ! ctest --test-dir "$1" --output-on-failure --no-tests=error -j "$jobs" > "$log" 2>&1; then
+    cat "$log"
+    rm -f "$log"
+    return 1
+  fi
+  grep -E "tests passed|Total Test time" "$log"
+  counts+=("$2 $(grep -o 'out of [0-9]*' "$log" | grep -o '[0-9]*')")
+  rm -f "$log"
+}
+suite() {  # suite NAME CXX [cmake args...]: configure, build, test
+  local name="$1" cxx="$2"
+  shift 2
+  echo "== $name"
+  stage "$name: configure" configure "build-test-$name" "$cxx" -DBILATERAL_MAP_BUILD_EXAMPLES=ON "$@"
+  stage "$name: build" cmake --build "build-test-$name" -j "$jobs"
+  stage "$name: tests" run_ctest "build-test-$name" "$name"
+}
+
+if [ $quick -eq 1 ]; then
+  # One compiler, the library's tests and the command-line contract: a build that stays warm.
+  quick_tests() {
+    local log
+    log=$(mktemp)
+    if ! build-quick/tests/bilateral_map_tests > "$log" 2>&1; then
+      cat "$log"
+      return 1
+    fi
+    tail -3 "$log"
+    counts+=("doctest $(grep -o 'test cases: *[0-9]*' "$log" | grep -o '[0-9]*$')")
+    tests/cli_test.sh build-quick/tools > "$log" 2>&1 || { cat "$log"; return 1; }
+    counts+=("command-line $(grep -c '^ok:' "$log")")
+    rm -f "$log"
+  }
+  echo "== quick (g++: the doctest suite and the command-line contract)"
+  stage "quick: configure" configure build-quick g++ "${optimised[@]}" -DBILATERAL_MAP_BUILD_EXAMPLES=OFF \
+        -DBILATERAL_MAP_BUILD_EVALUATION=OFF -DBILATERAL_MAP_WITH_SPECTRA=OFF
+  stage "quick: build" cmake --build build-quick -j "$jobs" --target bilateral_map_tests bilateral_descriptors \
+        bilateral_distances bilateral_match bilateral_retrieve
+  stage "quick: tests" quick_tests
+  exit 0
+fi
+
+check_sources() {
+  scripts/sync_single_include.sh --check
+  scripts/format.sh --check
+}
+echo "== single_include and format (clang-format, .clang-format)"
+stage "single_include, format" check_sources
+
 suite gcc g++ "${optimised[@]}"
 # The evaluation tools (no test runs them) and the SI-HKS baseline (Eigen and Spectra, slow to
 # compile; tested by bilateral_map_tests_sihks) are compiled in the gcc suite only.
 # The clang suite also builds the library without threads (BILATERAL_MAP_NO_THREADS).
-suite clang clang++ "${optimised[@]}" -DBILATERAL_MAP_BUILD_EVALUATION=OFF -DBILATERAL_MAP_WITH_SPECTRA=OFF -DBILATERAL_MAP_NO_THREADS=ON
+# The TOSCA reference check compares every map with an independent implementation: 12
+# features per mesh in the gcc suite, 6 under the sanitizers (memory errors on real meshes), 4
+# where the build differs only in threads or exceptions.
+suite clang clang++ "${optimised[@]}" -DBILATERAL_MAP_BUILD_EVALUATION=OFF -DBILATERAL_MAP_WITH_SPECTRA=OFF \
+      -DBILATERAL_MAP_NO_THREADS=ON -DBILATERAL_MAP_REFERENCE_FEATURES=4
+# -O1 as the sanitizers' authors advise (a third less to compile than -O2), and line tables,
+# all their reports need (file and line of every frame).
 sanitize="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
-suite sanitizers clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS="$sanitize" \
-      -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DBILATERAL_MAP_BUILD_EVALUATION=OFF -DBILATERAL_MAP_WITH_SPECTRA=OFF \
-      -DBILATERAL_MAP_REFERENCE_FEATURES=8
-suite no-exceptions g++ "${optimised[@]}" -DBILATERAL_MAP_NO_EXCEPTIONS=ON -DBILATERAL_MAP_BUILD_EVALUATION=OFF
+suite sanitizers clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
+      -DCMAKE_CXX_FLAGS="$sanitize" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
+      -DBILATERAL_MAP_BUILD_EVALUATION=OFF -DBILATERAL_MAP_WITH_SPECTRA=OFF -DBILATERAL_MAP_REFERENCE_FEATURES=6
+suite no-exceptions g++ "${optimised[@]}" -DBILATERAL_MAP_NO_EXCEPTIONS=ON -DBILATERAL_MAP_BUILD_EVALUATION=OFF \
+      -DBILATERAL_MAP_REFERENCE_FEATURES=4
+
+python_tests() {
+  local python=/usr/bin/python3  # Debian's interpreter, whatever python3 comes first on PATH
+  rm -rf build-test-python
+  "$python" -m venv --system-site-packages build-test-python/venv
+  build-test-python/venv/bin/pip install --no-build-isolation --no-index -q .
+  local log
+  log=$(mktemp)
+  if ! BILATERAL_MAP_TOOLS=build-test-gcc/tools build-test-python/venv/bin/python -m pytest -q \
+        -p no:cacheprovider > "$log" 2>&1; then
+    cat "$log"
+    return 1
+  fi
+  tail -1 "$log"
+  counts+=("pytest $(grep -o '[0-9]* passed' "$log" | grep -o '[0-9]*')")
+  rm -f "$log"
+}
 echo "== python (pip install into a virtual environment, pytest from the repository root)"
-python=/usr/bin/python3  # Debian's interpreter, whatever python3 comes first on PATH
-rm -rf build-test-python
-"$python" -m venv --system-site-packages build-test-python/venv
-build-test-python/venv/bin/pip install --no-build-isolation --no-index -q .
-BILATERAL_MAP_TOOLS=build-test-gcc/tools build-test-python/venv/bin/python -m pytest -q -p no:cacheprovider
+stage "python" python_tests
 echo "== fuzz smoke"
-scripts/fuzz.sh "${FUZZ_SECONDS:-10}"
+stage "fuzz smoke" scripts/fuzz.sh "${FUZZ_SECONDS:-10}"

@@ -1,14 +1,30 @@
 include(doctest)
 
-add_executable(bilateral_map_tests
-  main.cpp test_mesh.cpp test_geodesics.cpp test_descriptor.cpp test_types.cpp test_io.cpp
-  test_matching.cpp test_graphs.cpp test_oriented.cpp test_partial.cpp test_fuzz_regressions.cpp test_bad_inputs.cpp test_reproducible.cpp test_retrieval.cpp test_dense.cpp test_single_include.cpp second_unit.cpp)
-target_link_libraries(bilateral_map_tests PRIVATE bilateral_map::bilateral_map bilateral_map_warnings doctest::doctest)
+# The test files compile as two units (a unity build: the files share no names), each parsing
+# the header and doctest once; the groups are of about equal cost (g++ -O2, seconds alone:
+# types 14, bad_inputs 10.5, mesh 7, descriptor 5.5, fuzz_regressions 5, oriented 4.5, retrieval
+# 4, io 4, matching 3.5, dense 3.5, graphs 3.5, geodesics 3, partial 3, reproducible 2.5,
+# single_include 1.5), so two cores finish them together. main.cpp (doctest's main) and
+# second_unit.cpp (the header in a second unit, which a missing `inline` would break) stay units
+# of their own.
+set(_bm_tests_geometry test_types.cpp test_mesh.cpp test_geodesics.cpp test_graphs.cpp test_partial.cpp
+    test_io.cpp test_single_include.cpp)
+set(_bm_tests_pipeline test_bad_inputs.cpp test_descriptor.cpp test_oriented.cpp test_matching.cpp
+    test_fuzz_regressions.cpp test_reproducible.cpp test_retrieval.cpp test_dense.cpp)
+add_executable(bilateral_map_tests main.cpp second_unit.cpp ${_bm_tests_geometry} ${_bm_tests_pipeline})
+target_link_libraries(bilateral_map_tests PRIVATE bilateral_map::bilateral_map bilateral_map_warnings bilateral_map_instances
+                      doctest::doctest)
+set_target_properties(bilateral_map_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+set_source_files_properties(${_bm_tests_geometry} PROPERTIES UNITY_GROUP geometry)
+set_source_files_properties(${_bm_tests_pipeline} PROPERTIES UNITY_GROUP pipeline)
 target_compile_definitions(bilateral_map_tests PRIVATE BILATERAL_MAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 doctest_discover_tests(bilateral_map_tests)
 
 add_executable(bilateral_map_tests_no_exceptions no_exceptions.cpp)
 target_link_libraries(bilateral_map_tests_no_exceptions PRIVATE bilateral_map::bilateral_map bilateral_map_warnings doctest::doctest)
+if(BILATERAL_MAP_NO_EXCEPTIONS)  # then the instances, too, are compiled without exceptions
+  target_link_libraries(bilateral_map_tests_no_exceptions PRIVATE bilateral_map_instances)
+endif()
 target_compile_options(bilateral_map_tests_no_exceptions PRIVATE -fno-exceptions -fno-rtti)
 add_test(NAME no_exceptions COMMAND bilateral_map_tests_no_exceptions)
 
@@ -30,7 +46,7 @@ add_test(NAME single_include_in_sync COMMAND ${PROJECT_SOURCE_DIR}/scripts/sync_
 
 # On real meshes, when the shared dataset sits beside the checkout (as on CI machines).
 add_executable(reference_check reference_check.cpp)
-target_link_libraries(reference_check PRIVATE bilateral_map::bilateral_map bilateral_map_warnings)
+target_link_libraries(reference_check PRIVATE bilateral_map::bilateral_map bilateral_map_warnings bilateral_map_instances)
 # Features per mesh of the reference check (n(n-1) maps each): fewer under the sanitizers,
 # which run it 4x slower.
 set(BILATERAL_MAP_REFERENCE_FEATURES 12 CACHE STRING "Features per mesh in the TOSCA reference check")
@@ -74,7 +90,7 @@ endif()
 # The SI-HKS baseline of the tools, when Eigen and Spectra are found.
 if(BILATERAL_MAP_HAVE_SPECTRA)
   add_executable(bilateral_map_tests_sihks test_sihks.cpp)
-  target_link_libraries(bilateral_map_tests_sihks PRIVATE bilateral_map::bilateral_map bilateral_map_warnings bilateral_map_sihks
+  target_link_libraries(bilateral_map_tests_sihks PRIVATE bilateral_map::bilateral_map bilateral_map_warnings bilateral_map_instances bilateral_map_sihks
                         doctest::doctest)
   doctest_discover_tests(bilateral_map_tests_sihks)
 endif()

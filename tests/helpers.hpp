@@ -11,6 +11,9 @@
 #include <vector>
 
 #include "../tools/shapes.hpp"
+#ifdef BILATERAL_MAP_USE_INSTANCES
+#include "../tools/instances.hpp"  // the library's templates, compiled once for the whole build
+#endif
 
 namespace bm = bilateral_map;
 using MeshD = bm::Mesh<double, std::uint32_t>;
@@ -29,6 +32,19 @@ inline MeshD build_ok(const mesh_io::MeshData& data, const bm::BuildOptions& opt
   REQUIRE_MESSAGE(mesh.ok(), mesh.status().message());
   return std::move(*mesh);
 }
+
+// Graph distance on shapes::grid (spacing h) from vertex (0, 0) to offset (a, b): with every
+// square cut by its (+1, +1) diagonal, steps along the diagonal cost sqrt 2 and help only
+// when a and b have the same sign.
+inline double grid_distance(int a, int b, double h = 1.0) {
+  const int x = std::abs(a), y = std::abs(b);
+  if ((a >= 0) == (b >= 0) || a == 0 || b == 0)
+    return h * (std::abs(x - y) + std::sqrt(2.0) * std::min(x, y));
+  return h * (x + y);
+}
+
+// The blob most tests describe: level 3, jittered.
+inline mesh_io::MeshData test_blob() { return shapes::jittered(shapes::blob(3), 0.004, 11); }
 
 inline double l1(const double* a, const double* b, std::size_t n) {
   double s = 0;

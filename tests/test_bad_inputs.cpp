@@ -719,13 +719,13 @@ TEST_CASE("what a progress callback throws reaches the caller, whatever the thre
     batch.progress = [](std::size_t, std::size_t) -> bool {
       throw std::runtime_error("stop here");
     };
-    CHECK_THROWS_WITH_AS(bm::bilateral_maps(mesh, *fields, {}, batch), "stop here",
+    CHECK_THROWS_WITH_AS((void)bm::bilateral_maps(mesh, *fields, {}, batch), "stop here",
                          std::runtime_error);
-    CHECK_THROWS_WITH_AS(bm::geodesic_fields(mesh, fields->sources, batch), "stop here",
+    CHECK_THROWS_WITH_AS((void)bm::geodesic_fields(mesh, fields->sources, batch), "stop here",
                          std::runtime_error);
     bm::SamplingOptions sampling;
     sampling.batch = batch;
-    CHECK_THROWS_WITH_AS(bm::farthest_point_fields(mesh, 8, sampling), "stop here",
+    CHECK_THROWS_WITH_AS((void)bm::farthest_point_fields(mesh, 8, sampling), "stop here",
                          std::runtime_error);
     // A worker's own failure (here: more threads than features, which once overran the
     // per-worker scratch) is an answer, not a crash.

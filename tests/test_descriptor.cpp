@@ -4,19 +4,6 @@
 #include "helpers.hpp"
 #include "reference.hpp"
 
-namespace {
-
-double grid_distance(int a, int b) {
-  const int x = std::abs(a), y = std::abs(b);
-  if ((a >= 0) == (b >= 0) || a == 0 || b == 0)
-    return std::abs(x - y) + std::sqrt(2.0) * std::min(x, y);
-  return x + y;
-}
-
-mesh_io::MeshData test_blob() { return shapes::jittered(shapes::blob(3), 0.004, 11); }
-
-}  // namespace
-
 TEST_CASE("path region on a flat grid: area and bins against closed-form distances") {
   // Columns 0..L, rows 0..2R; p = (0, R), q = (L, R): the shortest path is row R, every
   // vertex is |j - R| from it, and d_p, d_q have closed forms (grid_distance).

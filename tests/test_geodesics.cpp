@@ -2,20 +2,6 @@
 
 #include "helpers.hpp"
 
-namespace {
-
-// Graph distance on shapes::grid from vertex (0, 0) to offset (a, b): with every square cut
-// by its (+1, +1) diagonal, steps along the diagonal cost sqrt 2 and help only when a and b
-// have the same sign.
-double grid_distance(int a, int b, double h = 1.0) {
-  const int x = std::abs(a), y = std::abs(b);
-  if ((a >= 0) == (b >= 0) || a == 0 || b == 0)
-    return h * (std::abs(x - y) + std::sqrt(2.0) * std::min(x, y));
-  return h * (x + y);
-}
-
-}  // namespace
-
 TEST_CASE("single-source Dijkstra matches the closed form on a grid") {
   const int n = 12;
   const double h = 0.5;

@@ -49,8 +49,6 @@ std::pair<std::size_t, Scalar> brute_force(const bm::MapSet<Scalar, std::uint32_
   return {best_id, best};
 }
 
-mesh_io::MeshData test_blob() { return shapes::jittered(shapes::blob(3), 0.004, 11); }
-
 }  // namespace
 
 TEST_CASE_TEMPLATE("the pruned nearest-map search returns exactly the brute-force answer", Scalar,

@@ -8,13 +8,6 @@
 
 namespace {
 
-double grid_distance(int a, int b) {
-  const int x = std::abs(a), y = std::abs(b);
-  if ((a >= 0) == (b >= 0) || a == 0 || b == 0)
-    return std::abs(x - y) + std::sqrt(2.0) * std::min(x, y);
-  return x + y;
-}
-
 // A (columns x 2 half) grid mirror-symmetric about row `half`: squares above it split by
 // their (+1, +1) diagonal, squares below by their (+1, -1) diagonal, all faces facing +z.
 mesh_io::MeshData symmetric_grid(int columns, int half) {
@@ -35,8 +28,6 @@ mesh_io::MeshData symmetric_grid(int columns, int half) {
     }
   return m;
 }
-
-mesh_io::MeshData test_blob() { return shapes::jittered(shapes::blob(3), 0.004, 11); }
 
 // The mirror image: x negated and every face turned, so that it still faces outward.
 mesh_io::MeshData mirrored(mesh_io::MeshData m) {

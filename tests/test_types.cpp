@@ -20,18 +20,18 @@ struct Interleaved {
   float uv[2];
 };
 
-const mesh_io::MeshData& shape() {
+const mesh_io::MeshData& types_shape() {
   static const mesh_io::MeshData data = shapes::jittered(shapes::blob(3), 0.004, 5);
   return data;
 }
 
-const std::vector<std::uint32_t> points = {0, 40, 200, 321};
+const std::vector<std::uint32_t> type_points = {0, 40, 200, 321};
 
 // The paper's maps followed by the oriented ones.
 template <class Scalar, class Index>
-std::vector<Scalar> maps_of(const bm::Result<bm::Mesh<Scalar, Index>>& mesh) {
+std::vector<Scalar> maps_of_type(const bm::Result<bm::Mesh<Scalar, Index>>& mesh) {
   REQUIRE_MESSAGE(mesh.ok(), mesh.status().message());
-  std::vector<Index> p(points.begin(), points.end());
+  std::vector<Index> p(type_points.begin(), type_points.end());
   auto fields = bm::geodesic_fields(*mesh, p);
   REQUIRE(fields.ok());
   auto maps = bm::bilateral_maps(*mesh, *fields);
@@ -45,7 +45,7 @@ std::vector<Scalar> maps_of(const bm::Result<bm::Mesh<Scalar, Index>>& mesh) {
 
 // The shape's coordinates rounded to float, so every vertex type carries the same numbers.
 std::vector<float> float_positions() {
-  return std::vector<float>(shape().positions.begin(), shape().positions.end());
+  return std::vector<float>(types_shape().positions.begin(), types_shape().positions.end());
 }
 
 }  // namespace
@@ -53,9 +53,9 @@ std::vector<float> float_positions() {
 TEST_CASE("every vertex type gives identical maps") {
   const auto xyz = float_positions();
   const std::size_t n = xyz.size() / 3;
-  const auto& tris = shape().triangles;
-  const auto expected =
-      maps_of(MeshD::build_strided(xyz.data(), n, 3 * sizeof(float), tris.data(), tris.size()));
+  const auto& tris = types_shape().triangles;
+  const auto expected = maps_of_type(
+      MeshD::build_strided(xyz.data(), n, 3 * sizeof(float), tris.data(), tris.size()));
 
   std::vector<GlmLike> glm(n);
   std::vector<std::array<float, 3>> arrays(n);
@@ -69,29 +69,30 @@ TEST_CASE("every vertex type gives identical maps") {
     interleaved[v] = {{xyz[3 * v], xyz[3 * v + 1], xyz[3 * v + 2]}, {0, 0, 1}, {0.5f, 0.5f}};
     for (int k = 0; k < 3; ++k) raw[v][k] = xyz[3 * v + static_cast<std::size_t>(k)];
   }
-  CHECK(maps_of(MeshD::build(glm.data(), n, tris.data(), tris.size())) == expected);
-  CHECK(maps_of(MeshD::build(arrays.data(), n, tris.data(), tris.size())) == expected);
-  CHECK(maps_of(MeshD::build(eigen.data(), n, tris.data(), tris.size())) == expected);
-  CHECK(maps_of(MeshD::build(raw.get(), n, tris.data(), tris.size())) == expected);
-  CHECK(maps_of(MeshD::build_strided(interleaved[0].position, n, sizeof(Interleaved), tris.data(),
-                                     tris.size())) == expected);
+  CHECK(maps_of_type(MeshD::build(glm.data(), n, tris.data(), tris.size())) == expected);
+  CHECK(maps_of_type(MeshD::build(arrays.data(), n, tris.data(), tris.size())) == expected);
+  CHECK(maps_of_type(MeshD::build(eigen.data(), n, tris.data(), tris.size())) == expected);
+  CHECK(maps_of_type(MeshD::build(raw.get(), n, tris.data(), tris.size())) == expected);
+  CHECK(maps_of_type(MeshD::build_strided(interleaved[0].position, n, sizeof(Interleaved),
+                                          tris.data(), tris.size())) == expected);
   auto accessor = [&](std::size_t v) {
     return std::array<double, 3>{xyz[3 * v], xyz[3 * v + 1], xyz[3 * v + 2]};
   };
-  CHECK(maps_of(MeshD::build_from_accessor(n, accessor, tris.data(), tris.size())) == expected);
+  CHECK(maps_of_type(MeshD::build_from_accessor(n, accessor, tris.data(), tris.size())) ==
+        expected);
 }
 
 TEST_CASE_TEMPLATE("every index type gives identical maps", Index, std::uint16_t, std::uint32_t,
                    std::int32_t, std::int64_t, std::size_t) {
-  const auto& data = shape();
-  const auto expected = maps_of(build<double, std::uint32_t>(data));
-  CHECK(maps_of(build<double, Index>(data)) == expected);
+  const auto& data = types_shape();
+  const auto expected = maps_of_type(build<double, std::uint32_t>(data));
+  CHECK(maps_of_type(build<double, Index>(data)) == expected);
 }
 
 TEST_CASE("float and double agree to single precision") {
-  const auto& data = shape();
-  const auto in_double = maps_of(build<double, std::uint32_t>(data));
-  const auto in_float = maps_of(build<float, std::uint32_t>(data));
+  const auto& data = types_shape();
+  const auto in_double = maps_of_type(build<double, std::uint32_t>(data));
+  const auto in_float = maps_of_type(build<float, std::uint32_t>(data));
   REQUIRE(in_float.size() == in_double.size());
   double worst = 0;
   const std::size_t paper_values =

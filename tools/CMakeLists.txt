@@ -5,23 +5,27 @@
 function(bilateral_map_tool name)
   add_executable(${name} ${ARGN})
   # The tools run their own worker threads (cli.hpp), also when the library has none.
-  target_link_libraries(${name} PRIVATE bilateral_map::bilateral_map bilateral_map_warnings Threads::Threads)
+  target_link_libraries(${name} PRIVATE bilateral_map::bilateral_map bilateral_map_warnings bilateral_map_instances
+                        Threads::Threads)
 endfunction()
 
-# The SI-HKS baseline (sihks.hpp) needs Eigen and Spectra; without them the tools build and
-# say what they skip. Spectra throws, so a -fno-exceptions build goes without it.
+# The SI-HKS baseline (sihks.hpp, compiled once in sihks.cpp) needs Eigen and Spectra; without
+# them the tools build and say what they skip. Spectra throws, so a -fno-exceptions build goes
+# without it.
 option(BILATERAL_MAP_WITH_SPECTRA "Build the SI-HKS baseline when Eigen and Spectra are found" ON)
-add_library(bilateral_map_sihks INTERFACE)
 if(BILATERAL_MAP_WITH_SPECTRA AND NOT BILATERAL_MAP_NO_EXCEPTIONS)
   find_package(Eigen3 3.3 CONFIG QUIET)
   find_package(spectra CONFIG QUIET)
 endif()
 if(TARGET Eigen3::Eigen AND TARGET Spectra::Spectra)
-  target_link_libraries(bilateral_map_sihks INTERFACE Eigen3::Eigen Spectra::Spectra)
-  target_compile_definitions(bilateral_map_sihks INTERFACE BILATERAL_MAP_HAVE_SPECTRA)
+  add_library(bilateral_map_sihks STATIC sihks.cpp)
+  target_link_libraries(bilateral_map_sihks PUBLIC Eigen3::Eigen Spectra::Spectra bilateral_map::bilateral_map
+                        bilateral_map_warnings bilateral_map_instances)
+  target_compile_definitions(bilateral_map_sihks PUBLIC BILATERAL_MAP_HAVE_SPECTRA)
   set(BILATERAL_MAP_HAVE_SPECTRA ON PARENT_SCOPE)
   set(BILATERAL_MAP_HAVE_SPECTRA ON)
 else()
+  add_library(bilateral_map_sihks INTERFACE)
   message(STATUS "Eigen3 or Spectra not found (Debian: libeigen3-dev libspectra-dev): no SI-HKS baseline")
 endif()
 

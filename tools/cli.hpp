@@ -19,6 +19,9 @@
 
 #include "mesh_io.hpp"
 #include "shapes.hpp"
+#ifdef BILATERAL_MAP_USE_INSTANCES
+#include "instances.hpp"  // the library's templates, compiled once for the whole build
+#endif
 
 namespace cli {
 

@@ -1,0 +1,9 @@
+// The definitions of the float instances that tools/instances.hpp declares extern.
+
+#define BILATERAL_MAP_DEFINE_INSTANCES
+#include "instances.hpp"
+
+namespace bilateral_map {
+BILATERAL_MAP_SCALAR_INSTANCES(, float)
+BILATERAL_MAP_INSTANCES(, float, std::uint32_t)
+}  // namespace bilateral_map

@@ -229,7 +229,7 @@ inline void run(const std::uint8_t* data, std::size_t size) {
     const std::size_t a = d.below(meshes.size()), b = d.below(meshes.size());
     const Mesh& mesh = meshes[a];
     const Fields& f = d.coin() ? fields[a] : fields[b];  // often another mesh's
-    switch (d.below(12)) {
+    switch (d.below(13)) {
       case 0: {  // bilateral maps, possibly with a bad layout or the wrong fields
         bm::BatchOptions options = batch(d);
         guarded([&] {
@@ -326,6 +326,31 @@ inline void run(const std::uint8_t* data, std::size_t size) {
             for (const auto v : map->image)
               require(v == map->unmatched || v < meshes[c].vertex_count());
           }
+        });
+        break;
+      }
+      case 12: {  // consistent correspondence: map sets with any fields, options of every kind
+        if (maps.empty()) break;
+        const Maps& x = d.pick(maps);
+        const Maps& y = d.pick(maps);
+        bm::ConsistentOptions options;
+        options.candidates = d.below(6);
+        options.alpha = d.coin() ? 0.0 : 0.5 * static_cast<double>(d.below(4)) - 0.5;
+        options.rounds = d.below(4);
+        options.neighbours = d.below(12);
+        options.keep = 0.25 * static_cast<double>(d.below(5));
+        options.batch = batch(d);
+        const Fields fx = d.coin() ? d.pick(fields) : damaged(d.pick(fields), d);
+        const Fields& fy = d.pick(fields);
+        guarded([&] {
+          auto m = bm::consistent_correspondence(x, fx, y, fy, options);
+          require_error_or(m);
+          if (!m) return;
+          for (const auto& match : *m) {
+            require(match.feature_a < x.points.size() && match.feature_b < y.points.size());
+            require(match.score >= 0 && match.score <= 1 && match.b < fy.vertex_count);
+          }
+          matches.push_back(std::move(*m));
         });
         break;
       }

@@ -74,8 +74,12 @@ check "distances: the error names the vertex" grep -q "source vertex 25 is out o
 "$bin/bilateral_distances" "$tmp/grid.off" --source 0 --graph curved 2> /dev/null; check "distances: bad --graph is a usage error" test $? -eq 2
 
 out=$("$bin/bilateral_match" "$tmp/grid.off" "$tmp/grid.off" --features 6 --top 1)
-check "match: 'va vb votes' lines" test "$(printf '%s\n' "$out" | awk 'NF!=3' | wc -l)" -eq 0
+check "match: 'va vb score' lines (consistent correspondence, the default)" test "$(printf '%s\n' "$out" | awk 'NF!=3' | wc -l)" -eq 0
+check "match: scores in [0, 1], best first" test "$(printf '%s\n' "$out" | awk '$3<0 || $3>1 || (NR>1 && $3>last) {bad++} {last=$3} END{print bad+0}')" -eq 0
 check "match: a shape matches itself" test "$(printf '%s\n' "$out" | awk '$1!=$2' | wc -l)" -eq 0
+out=$("$bin/bilateral_match" "$tmp/grid.off" "$tmp/grid.off" --features 6 --top 1 --method bilateral)
+check "match --method bilateral: 'va vb votes', votes whole" test "$(printf '%s\n' "$out" | awk 'NF!=3 || $3!=int($3)' | wc -l)" -eq 0
+check "match --method bilateral: a shape matches itself" test "$(printf '%s\n' "$out" | awk '$1!=$2' | wc -l)" -eq 0
 out=$("$bin/bilateral_match" "$tmp/grid.off" "$tmp/grid.off" --features 6 --top 1 --sides 1 --across 1)
 check "match: the paper's layout on request" test "$(printf '%s\n' "$out" | awk 'NF!=3' | wc -l)" -eq 0
 check "match: --help" bash -c "'$bin/bilateral_match' --help | grep -q usage"

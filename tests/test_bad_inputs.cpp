@@ -736,3 +736,74 @@ TEST_CASE("what a progress callback throws reaches the caller, whatever the thre
   }
 }
 #endif
+
+TEST_CASE("consistent catalogue: bad options and maps that do not belong to their fields") {
+  const MeshD a = build_ok(shapes::jittered(shapes::blob(2), 0.004, 5));
+  const MeshD b = build_ok(shapes::jittered(shapes::blob(2), 0.01, 6));
+  auto fa = bm::farthest_point_fields(a, 8), fb = bm::farthest_point_fields(b, 8);
+  auto few = bm::farthest_point_fields(a, 6);
+  REQUIRE((fa.ok() && fb.ok() && few.ok()));
+  auto ma = bm::bilateral_maps(a, *fa, bm::MapOptions::oriented());
+  auto mb = bm::bilateral_maps(b, *fb, bm::MapOptions::oriented());
+  auto paper = bm::bilateral_maps(b, *fb);
+  REQUIRE((ma.ok() && mb.ok() && paper.ok()));
+  REQUIRE(bm::consistent_correspondence(*ma, *fa, *mb, *fb).ok());
+  auto with = [](auto change) {
+    bm::ConsistentOptions options;
+    change(options);
+    return options;
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  struct Case {
+    const char* what;
+    bm::ConsistentOptions options;
+    const char* error;
+  };
+  const std::vector<Case> option_cases = {
+      {"no candidates", with([](auto& o) { o.candidates = 0; }),
+       "candidates must be between 1 and 64, got 0"},
+      {"too many candidates", with([](auto& o) { o.candidates = 65; }),
+       "candidates must be between 1 and 64, got 65"},
+      {"negative alpha", with([](auto& o) { o.alpha = -1; }),
+       "alpha must be finite and >= 0, got -1"},
+      {"alpha nan", with([&](auto& o) { o.alpha = nan; }),
+       "alpha must be finite and >= 0, got nan"},
+      {"discretise above 1", with([](auto& o) { o.discretise = 2; }),
+       "discretise must be in [0, 1], got 2"},
+      {"keep below 0", with([](auto& o) { o.keep = -0.1; }), "keep must be in [0, 1], got -0.1"},
+      {"rounds", with([](auto& o) { o.rounds = 1001; }), "rounds must be at most 1000, got 1001"},
+      {"neighbours", with([](auto& o) { o.neighbours = 2000; }),
+       "neighbours must be at most 1024, got 2000"},
+  };
+  for (const Case& c : option_cases) {
+    INFO(c.what);
+    auto r = bm::consistent_correspondence(*ma, *fa, *mb, *fb, c.options);
+    CHECK(r.status().code() == bm::Error::invalid_argument);
+    CHECK(r.status().message() == c.error);
+  }
+  struct Mismatch {
+    const char* what;
+    bm::Status status;
+    std::string error;
+  };
+  auto fields_damaged = *fa;
+  fields_damaged.face_distance.pop_back();
+  const std::vector<Mismatch> mismatches = {
+      {"fields of the other shape", bm::consistent_correspondence(*ma, *fb, *mb, *fb).status(),
+       "the maps and the fields of A were made on different meshes (mesh " +
+           bm::detail::hex(a.id()) + " and mesh " + bm::detail::hex(b.id()) + ")"},
+      {"fields of other points", bm::consistent_correspondence(*ma, *few, *mb, *fb).status(),
+       "the maps of A are of other points than its fields (8 and 6 points)"},
+      {"maps of another recipe", bm::consistent_correspondence(*ma, *fa, *paper, *fb).status(),
+       "the map sets were made differently: layouts 20 x 2 x 2 and 20 x 1 x 1 (bins along x sides "
+       "x across)"},
+      {"fields not whole", bm::consistent_correspondence(*ma, fields_damaged, *mb, *fb).status(),
+       "the fields of A are not whole: 8 sources need 8 x 162 vertex distances and predecessors "
+       "and 8 x 320 face distances; they have 1296, 1296 and 2559"},
+  };
+  for (const Mismatch& m : mismatches) {
+    INFO(m.what);
+    CHECK(m.status.code() == bm::Error::invalid_argument);
+    CHECK(m.status.message() == m.error);
+  }
+}

@@ -12,8 +12,11 @@
 //    SI-HKS (when built with Eigen and Spectra). Error of a match = geodesic distance on B
 //    (edge graph, for every method) from the matched vertex to the ground truth,
 //    / sqrt(area B); with and without symmetric flips (dataset.hpp: where they come from).
+//    Bilateral rows: the paper's voting (path, fuzzy, oriented) and consistent correspondence
+//    (eq. 2-3, oriented maps), whose matches lie on B's mesh and are measured from there.
 // 2. theta x bins study (Figure 13) and sides x across x theta study on the TOSCA 40% cuts,
-//    over every k-th test pair.
+//    over every k-th test pair; a study of consistent correspondence's alpha, candidates and
+//    neighbours on every k-th pair of TOSCA (complete, cut 40%, holes) and SCAPE.
 // 3. Retrieval hit rates (Table 1): complete and partial TOSCA queries against the complete
 //    shapes, with the paper's and the oriented signatures.
 //
@@ -98,12 +101,15 @@ struct NamedMethod {
 
 std::vector<NamedMethod> methods_of_figure_11(const bm::MapOptions& oriented_layout) {
   std::vector<NamedMethod> out;
-  cli::Method path, fuzzy, oriented;
+  cli::Method path, fuzzy, oriented, consistent;
   fuzzy.options.region = bm::Region::fuzzy;
   oriented.options = oriented_layout;
+  consistent.options = oriented_layout;
+  consistent.consistent = true;
   out.push_back({"bilateral-path", path});
   out.push_back({"bilateral-fuzzy", fuzzy});
   out.push_back({"bilateral-oriented", oriented});
+  out.push_back({"bilateral-consistent", consistent});
   out.push_back({"bilateral-path-strips", path, bm::Graph::strips});
   out.push_back({"bilateral-oriented-strips", oriented, bm::Graph::strips});
   for (int s : {20, 40, 60, 80, 100}) {
@@ -200,24 +206,36 @@ struct ScoredMatch {
 };
 
 // The top matches of A (described; nearest_a: its vertices' nearest ground-truth points) to B
-// (complete, described), scored.
+// (complete, described), scored. A match on a feature of B is measured with that feature's
+// edge-graph field; a match that consistent correspondence located off the features, with a
+// search from its vertex on B's edge graph.
 std::vector<ScoredMatch> scored_matches(const std::vector<std::uint32_t>& nearest_a,
                                         const Described& da, const Shape& b, const Described& db,
                                         std::size_t method, const cli::Method& m, double top,
                                         const bm::BatchOptions& batch) {
   std::vector<ScoredMatch> out;
-  auto matches = cli::correspond(da.maps[method], db.maps[method], m, batch);
+  const Described::OnGraph &on_a = da.graphs[da.graph_of[method]],
+                           &on_b = db.graphs[db.graph_of[method]];
+  auto matches =
+      cli::correspond(da.maps[method], on_a.fields, db.maps[method], on_b.fields, m, batch);
   if (!matches) return out;
   const std::size_t count = cli::top_count(matches->size(), top);
-  const cli::Fields& error_fields = db.graphs[db.graph_of[method]].error_fields;
+  bm::GeodesicSolver<double, std::uint32_t> solver(b.mesh);  // the edge graph
   for (std::size_t k = 0; k < count; ++k) {
     const auto& match = (*matches)[k];
     const std::uint32_t original = da.original.empty() ? match.a : da.original[match.a];
     const std::uint32_t sample = nearest_a[original];
-    const double* from_b = error_fields.distances(match.feature_b);
-    const double d = from_b[b.truth[sample]] / b.sqrt_area;
-    const double ds = from_b[b.symmetric[sample]] / b.sqrt_area;
-    out.push_back({match, d, std::min(d, ds)});
+    double d, ds;
+    if (match.b == on_b.fields.sources[match.feature_b]) {
+      const double* from_b = on_b.error_fields.distances(match.feature_b);
+      d = from_b[b.truth[sample]];
+      ds = from_b[b.symmetric[sample]];
+    } else {
+      if (!solver.run(match.b).ok()) return {};
+      d = solver.distance_id(b.mesh.canonical_vertex(b.truth[sample]));
+      ds = solver.distance_id(b.mesh.canonical_vertex(b.symmetric[sample]));
+    }
+    out.push_back({match, d / b.sqrt_area, std::min(d, ds) / b.sqrt_area});
   }
   return out;
 }
@@ -530,9 +548,9 @@ int main(int argc, char** argv) {
       static_cast<std::size_t>(std::find_if(variants.begin(), variants.end(),
                                             [](const Variant& v) { return v.name == "cut40"; }) -
                                variants.begin());
-  std::vector<std::size_t> figure_10_columns = {method_index("bilateral-path"),
-                                                method_index("bilateral-oriented"),
-                                                best_geodesic(figure_tosca, methods)[cut40]};
+  std::vector<std::size_t> figure_10_columns = {
+      method_index("bilateral-path"), method_index("bilateral-oriented"),
+      method_index("bilateral-consistent"), best_geodesic(figure_tosca, methods)[cut40]};
   if (method_index("sihks") < methods.size()) figure_10_columns.push_back(method_index("sihks"));
   if (!draw_figure_10(tosca, methods, figure_10_columns, features, top, batch,
                       output + "/figure10.svg")) {
@@ -596,6 +614,70 @@ int main(int argc, char** argv) {
       }
       std::fprintf(stderr, "bilateral_eval: layout study %zu x %zu done (%.0f s)\n",
                    layouts[l].first, layouts[l].second, cli::seconds_since(start));
+    }
+  }
+
+  // ---- 2b. consistent correspondence (eq. 2-3): alpha x candidates, then the neighbours that
+  //          locate each match, on every k-th pair: TOSCA with A complete, cut by 40% and with
+  //          holes, and SCAPE
+  struct Setting {
+    std::string name;
+    bm::ConsistentOptions options;
+  };
+  const std::vector<double> alphas = {0, 0.05, 0.1, 0.25};
+  const std::vector<std::size_t> candidate_counts = {1, 2, 3, 4},
+                                 neighbour_counts = {0, 10, 20, 40};
+  std::vector<Setting> settings;
+  for (double alpha : alphas)
+    for (std::size_t c : candidate_counts) {
+      bm::ConsistentOptions o;
+      o.alpha = alpha;
+      o.candidates = c;
+      char name[64];
+      std::snprintf(name, sizeof name, "alpha %g, %zu candidates", alpha, c);
+      settings.push_back({name, o});
+    }
+  for (std::size_t n : neighbour_counts) {
+    bm::ConsistentOptions o;
+    o.neighbours = n;
+    settings.push_back({std::to_string(n) + " neighbours", o});
+  }
+  const char* study_columns[] = {"TOSCA complete", "TOSCA cut40", "TOSCA holes", "SCAPE"};
+  std::vector<std::vector<Errors>> consistent_study(settings.size(), std::vector<Errors>(4));
+  if (study_every > 0) {
+    cli::Method method;
+    method.options = oriented_layout;
+    method.consistent = true;
+    const std::vector<NamedMethod> one = {{"consistent", method}};
+    for (std::size_t column = 0; column < 4; ++column) {
+      const dataset::Dataset& data = column < 3 ? tosca : scape;
+      if (data.pairs.empty()) continue;
+      std::map<std::string, Described> da, db;
+      std::map<std::string, std::vector<std::uint32_t>> near;
+      std::vector<std::pair<std::string, std::string>> chosen;
+      for (std::size_t k = 0; k < data.pairs.size(); k += study_every)
+        chosen.push_back(data.pairs[k]);
+      for (const auto& [a, b] : chosen) {
+        const Shape& sa = data.shapes.at(a);
+        if (!da.count(a)) {
+          const partial::Partial p = column == 1   ? partial::cut_by_plane(sa.data, 0.4)
+                                     : column == 2 ? partial::punch_holes(sa.data, 5, 0.2)
+                                                   : partial::Partial{sa.data, {}, 0};
+          if (!describe(p.mesh, p.original_vertex, features, one, batch, da[a], a)) return 1;
+          near[a] = nearest_samples(sa, data.every_vertex);
+        }
+        if (!db.count(b) && !describe(data.shapes.at(b).data, {}, features, one, batch, db[b], b))
+          return 1;
+      }
+      for (std::size_t s = 0; s < settings.size(); ++s) {
+        method.consistency = settings[s].options;
+        for (const auto& [a, b] : chosen) {
+          match_errors(near.at(a), da.at(a), data.shapes.at(b), db.at(b), 0, method, top, batch,
+                       consistent_study[s][column].first, consistent_study[s][column].second);
+        }
+      }
+      std::fprintf(stderr, "bilateral_eval: consistent study, %s done (%.0f s)\n",
+                   study_columns[column], cli::seconds_since(start));
     }
   }
 
@@ -755,6 +837,26 @@ int main(int argc, char** argv) {
         md << ' ' << percent(fraction_below(layout_study[l][t].first, 0.10)) << " / "
            << percent(fraction_below(layout_study[l][t].second, 0.10)) << " |";
       }
+      md << '\n';
+    }
+    md << '\n';
+  }
+  if (study_every > 0) {
+    md << "## Consistent correspondence (eq. 2-3, beyond the paper): share of matches with error "
+          "<= 0.10, plain / flips accepted\n\n";
+    md << "Oriented maps; every " << study_every
+       << "th test pair of each dataset. alpha weighs the geodesic term in the affinity; "
+          "candidates: features of B per feature of A, the most voted; neighbours: the matches "
+          "that locate each match on B (0: matches stay on B's features). Rows: alpha x "
+          "candidates at 20 neighbours, then the neighbours at alpha 0, 2 candidates "
+          "(ConsistentOptions' defaults).\n\n| setting |";
+    for (const char* c : study_columns) md << ' ' << c << " |";
+    md << "\n|---|---|---|---|---|\n";
+    for (std::size_t s = 0; s < settings.size(); ++s) {
+      md << "| " << settings[s].name << " |";
+      for (std::size_t c = 0; c < 4; ++c)
+        md << ' ' << percent(fraction_below(consistent_study[s][c].first, 0.10)) << " / "
+           << percent(fraction_below(consistent_study[s][c].second, 0.10)) << " |";
       md << '\n';
     }
     md << '\n';

@@ -1,11 +1,12 @@
 // bilateral_match: point correspondences between two shapes (paper Section 4.1).
 //
 //   bilateral_match A B [--features 50] [--top 0.5] [--region path|fuzzy] [--sides 2 --across 2]
-//                   [--method bilateral|geodesic|sihks --scale S] [--threads N]
+//                   [--method consistent|bilateral|geodesic|sihks --scale S] [--threads N]
 //                   [--graph edges|unfolded|strips] [--repair] [--dense]
 //
 // Prints one line "va vb score" per match, best first: 0-based vertices of A and B, and the
-// votes (bilateral maps) or the descriptor distance (geodesic maps, SI-HKS). With --dense, one line
+// match's confidence (consistent correspondence, the default), votes (voting) or the
+// descriptor distance (geodesic maps, SI-HKS). With --dense, one line
 // "va vb" per vertex of A instead, in A's order ("va -" where A has no counterpart on B); with
 // --surface, "va vb c0 c1 c2 w0 w1 w2": also the point of B's face (c0, c1, c2) with those
 // barycentric weights. Bilateral maps default
@@ -25,22 +26,24 @@ namespace bm = bilateral_map;
 
 static const char* const usage =
     "usage: bilateral_match A B [--features N] [--top F] [--region path|fuzzy] [--sides S]\n"
-    "                       [--across A] [--method bilateral|geodesic|sihks] [--scale S] "
-    "[--threads N]\n"
-    "                       [--graph edges|unfolded|strips] [--repair]\n"
+    "                       [--across A] [--method consistent|bilateral|geodesic|sihks]\n"
+    "                       [--scale S] [--threads N] [--graph edges|unfolded|strips] [--repair]\n"
     "\n"
     "Matches the feature points of mesh A to those of mesh B and prints one line per match,\n"
-    "best first: 'va vb score' (0-based vertices; score = votes for bilateral maps, the L1\n"
-    "descriptor distance for geodesic maps and SI-HKS).\n"
+    "best first: 'va vb score' (0-based vertices; score = the match's confidence in [0, 1] for\n"
+    "consistent correspondence, votes for voting, the L1 descriptor distance for geodesic maps\n"
+    "and SI-HKS).\n"
     "\n"
     "  --features N   farthest-point samples on each shape (default 50)\n"
     "  --top F        print the best fraction F of the matches (default 0.5)\n"
     "  --region R     bilateral map region: path (default) or fuzzy (needs --sides 1)\n"
     "  --sides S --across A   map layout: 2 and 2 by default (oriented: tells left from right;\n"
     "                 see docs/evaluation.md); 1 and 1 is the paper's layout\n"
-    "  --method M     bilateral (default: voting over pairs of maps), or a single-point baseline:\n"
-    "                 geodesic (nearest geodesic map) or sihks (nearest scale-invariant heat\n"
-    "                 kernel signature; needs a build with Eigen and Spectra)\n"
+    "  --method M     consistent (default: bilateral maps, the matches that fit together best by\n"
+    "                 the paper's eq. 2-3; on TOSCA's 284 pairs it beats voting, complete and\n"
+    "                 partial: docs/evaluation.md), bilateral (the paper's voting over pairs of\n"
+    "                 maps), or a single-point baseline: geodesic (nearest geodesic map) or sihks\n"
+    "                 (nearest scale-invariant heat kernel signature; needs Eigen and Spectra)\n"
     "  --scale S      geodesic map radius as a fraction of the largest distance (default 0.6)\n"
     "  --bins B --theta T --tau T   descriptor parameters (defaults 20, 0.3, 0.3)\n"
     "  --threads N    worker threads (default 1; 0: all)\n"
@@ -133,6 +136,7 @@ int main(int argc, char** argv) {
   double top = 0.5;
   cli::Method method;
   method.options = bm::MapOptions::oriented();
+  method.consistent = true;
   bm::BatchOptions batch;
   cli::Loading loading;
   std::string output;
@@ -151,12 +155,14 @@ int main(int argc, char** argv) {
     std::string v;
     if (args.help(usage)) return 0;
     if (args.is("--method")) {
-      if (!args.value(v) || (v != "bilateral" && v != "geodesic" && v != "sihks")) {
-        return args.usage_error("--method is bilateral, geodesic or sihks");
+      if (!args.value(v) ||
+          (v != "consistent" && v != "bilateral" && v != "geodesic" && v != "sihks")) {
+        return args.usage_error("--method is consistent, bilateral, geodesic or sihks");
       }
-      method.family = v == "bilateral"  ? cli::Family::bilateral
-                      : v == "geodesic" ? cli::Family::geodesic
-                                        : cli::Family::sihks;
+      method.family = v == "geodesic" ? cli::Family::geodesic
+                      : v == "sihks"  ? cli::Family::sihks
+                                      : cli::Family::bilateral;
+      method.consistent = v == "consistent";
     } else if (args.is("--dense")) {
       dense = true;
     } else if (args.is("--surface")) {
@@ -213,7 +219,7 @@ int main(int argc, char** argv) {
     maps[s] = std::move(*described);
     kept[s] = std::move(*fields);
   }
-  auto matches = cli::correspond(maps[0], maps[1], method, batch);
+  auto matches = cli::correspond(maps[0], kept[0], maps[1], kept[1], method, batch);
   if (!matches) {
     std::fprintf(stderr, "bilateral_match: %s\n", matches.status().message().c_str());
     return 1;
@@ -253,6 +259,8 @@ int main(int argc, char** argv) {
     const auto& m = (*matches)[k];
     if (method.family != cli::Family::bilateral) {
       std::fprintf(out, "%u %u %.9g\n", m.a, m.b, m.distance);
+    } else if (method.consistent) {
+      std::fprintf(out, "%u %u %.9g\n", m.a, m.b, m.score);
     } else {
       std::fprintf(out, "%u %u %zu\n", m.a, m.b, m.votes);
     }

@@ -304,6 +304,9 @@ struct Method {
   Family family = Family::bilateral;
   double scale = 0.6;  // geodesic maps: radius as a fraction of the largest distance
   bilateral_map::MapOptions options;
+  // Bilateral maps: matched by consistent correspondence (eq. 2-3) instead of voting.
+  bool consistent = false;
+  bilateral_map::ConsistentOptions consistency;
 };
 
 using Maps = bilateral_map::MapSet<double, std::uint32_t>;
@@ -322,12 +325,16 @@ inline bilateral_map::Result<Maps> describe(const MeshD& mesh, const Fields& fie
   return bilateral_map::bilateral_maps(mesh, fields, method.options, batch);
 }
 
-// Matches of A to B, best first: voting for bilateral maps, nearest descriptor (L1) for the
-// single-point baselines.
+// Matches of A to B, best first: voting or consistent correspondence for bilateral maps,
+// nearest descriptor (L1) for the single-point baselines.
 inline bilateral_map::Result<std::vector<bilateral_map::Match<double, std::uint32_t>>> correspond(
-    const Maps& a, const Maps& b, const Method& method, const bilateral_map::BatchOptions& batch) {
+    const Maps& a, const Fields& fields_a, const Maps& b, const Fields& fields_b,
+    const Method& method, const bilateral_map::BatchOptions& batch) {
   if (method.family != Family::bilateral) return bilateral_map::nearest_correspondence(a, b);
-  return bilateral_map::vote_correspondence(a, b, batch);
+  if (!method.consistent) return bilateral_map::vote_correspondence(a, b, batch);
+  bilateral_map::ConsistentOptions options = method.consistency;
+  options.batch = batch;
+  return bilateral_map::consistent_correspondence(a, fields_a, b, fields_b, options);
 }
 
 // The first ceil(fraction * n) matches.

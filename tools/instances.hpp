@@ -48,6 +48,9 @@
       const MapSet<S, I>&, const MapSet<S, I>&, const BatchOptions&);                              \
   EXTERN template Result<std::vector<Match<S, I>>> nearest_correspondence<S, I>(                   \
       const MapSet<S, I>&, const MapSet<S, I>&);                                                   \
+  EXTERN template Result<std::vector<Match<S, I>>> consistent_correspondence<S, I>(                \
+      const MapSet<S, I>&, const GeodesicFields<S, I>&, const MapSet<S, I>&,                       \
+      const GeodesicFields<S, I>&, const ConsistentOptions&);                                      \
   EXTERN template Result<MapSet<S, I>> retrieval_signature<S, I>(                                  \
       const Mesh<S, I>&, std::size_t, const MapOptions&, const BatchOptions&);                     \
   EXTERN template Result<S> set_distance<S, I>(const MapSet<S, I>&, const MapSet<S, I>&);          \

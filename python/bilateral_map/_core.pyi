@@ -148,6 +148,19 @@ def geodesic_maps(mesh: Mesh, fields: Fields, scale: float = 0.6, bins: int = 20
 def vote_correspondence(a: MapSet, b: MapSet, threads: int = 1) -> npt.NDArray[np.int64]:
     """Matches by voting (paper 4.1), best first: (k, 3) array of a, b, votes."""
 
+def consistent_correspondence(
+    a: MapSet,
+    fields_a: Fields,
+    b: MapSet,
+    fields_b: Fields,
+    candidates: int = 2,
+    alpha: float = 0.0,
+    rounds: int = 5,
+    neighbours: int = 20,
+    threads: int = 1,
+) -> Tuple[npt.NDArray[np.int64], npt.NDArray[np.float64]]:
+    """Matches that fit together (eq. 2-3), best first: ((k, 2) array of a, b; scores in [0, 1])."""
+
 def nearest_correspondence(a: MapSet, b: MapSet) -> Tuple[npt.NDArray[np.int64], npt.NDArray[np.float64]]:
     """The single-point baseline: ((k, 2) array of a, b; distances), nearest first."""
 
@@ -161,7 +174,7 @@ def rank_collection(
     query: MapSet,
     collection: Sequence[MapSet],
     ranking: str = "set_distance",
-    neighbours: int = 10,
+    neighbours: int = 20,
     threads: int = 1,
 ) -> Tuple[npt.NDArray[np.int64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """The collection by increasing score against the query: (indices, scores, eq. (5)

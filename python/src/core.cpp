@@ -559,6 +559,31 @@ PYBIND11_MODULE(_core, m) {
       py::arg("a"), py::arg("b"), py::arg("threads") = 1,
       "Matches by voting (paper 4.1), best first: (k, 3) array of a, b, votes.");
   m.def(
+      "consistent_correspondence",
+      [](const MapSet& a, const Fields& fields_a, const MapSet& b, const Fields& fields_b,
+         std::size_t candidates, double alpha, std::size_t rounds, std::size_t neighbours,
+         unsigned threads) {
+        Progress p{py::none(), nullptr};
+        bm::ConsistentOptions options;
+        options.candidates = candidates;
+        options.alpha = alpha;
+        options.rounds = rounds;
+        options.neighbours = neighbours;
+        options.batch = batch_options(threads, p);
+        auto matches = without_gil(
+            [&] { return bm::consistent_correspondence(a, fields_a, b, fields_b, options); });
+        auto found = value_or_raise(std::move(matches));
+        std::vector<double> score;
+        for (const auto& match : found) score.push_back(match.score);
+        return py::make_tuple(matches_array(found, false), copy_of(score));
+      },
+      py::arg("a"), py::arg("fields_a"), py::arg("b"), py::arg("fields_b"),
+      py::arg("candidates") = bm::ConsistentOptions{}.candidates,
+      py::arg("alpha") = bm::ConsistentOptions{}.alpha,
+      py::arg("rounds") = bm::ConsistentOptions{}.rounds,
+      py::arg("neighbours") = bm::ConsistentOptions{}.neighbours, py::arg("threads") = 1,
+      "Matches that fit together (eq. 2-3), best first: ((k, 2) array of a, b; scores in [0, 1]).");
+  m.def(
       "nearest_correspondence",
       [](const MapSet& a, const MapSet& b) {
         auto matches = without_gil([&] { return bm::nearest_correspondence(a, b); });

@@ -196,6 +196,15 @@ def test_the_pipeline_end_to_end():
         assert region["bins"].max() < options.size()
         matches = bm.vote_correspondence(maps, maps)
         assert matches.shape[1] == 3 and np.array_equal(matches[:, 0], matches[:, 1])
+    oriented = bm.bilateral_maps(mesh, fields, bm.MapOptions.oriented())
+    pairs, scores = bm.consistent_correspondence(oriented, fields, oriented, fields, threads=2)
+    assert pairs.shape[1] == 2 and len(pairs) == len(scores) >= 6
+    assert np.array_equal(pairs[:, 0], pairs[:, 1]) and np.all((scores >= 0) & (scores <= 1))
+    assert np.all(np.diff(scores) <= 0)  # best first
+    with pytest.raises(ValueError, match="the maps and the fields of A were made on different meshes"):
+        bm.consistent_correspondence(oriented, bm.farthest_point_fields(bm.Mesh(v * 2.0, f), 12), oriented, fields)
+    with pytest.raises(ValueError, match="candidates must be between 1 and 64, got 0"):
+        bm.consistent_correspondence(oriented, fields, oriented, fields, candidates=0)
     geodesic = bm.geodesic_maps(mesh, fields, 0.6)
     pairs, distances = bm.nearest_correspondence(geodesic, geodesic)
     assert np.array_equal(pairs[:, 0], pairs[:, 1]) and np.all(distances == 0)

@@ -1,0 +1,190 @@
+// Consistent correspondence (eq. 2-3): re-posed, symmetric and partial copies with exact ground
+// truth, planted wrong candidates, threads.
+
+#include <set>
+
+#include "../tools/figure.hpp"
+#include "../tools/partial.hpp"
+#include "helpers.hpp"
+
+namespace {
+
+using Matches = std::vector<bm::Match<double, std::uint32_t>>;
+
+struct Shape {
+  MeshD mesh;
+  bm::GeodesicFields<double, std::uint32_t> fields;
+  bm::MapSet<double, std::uint32_t> maps;
+};
+
+Shape shape_of(const mesh_io::MeshData& data, std::size_t features = 40) {
+  Shape s{build_ok(data), {}, {}};
+  auto fields = bm::farthest_point_fields(s.mesh, features);
+  REQUIRE(fields.ok());
+  auto maps = bm::bilateral_maps(s.mesh, *fields, bm::MapOptions::oriented());
+  REQUIRE(maps.ok());
+  s.fields = std::move(*fields);
+  s.maps = std::move(*maps);
+  return s;
+}
+
+Matches consistent(const Shape& a, const Shape& b, const bm::ConsistentOptions& options = {}) {
+  auto matches = bm::consistent_correspondence(a.maps, a.fields, b.maps, b.fields, options);
+  REQUIRE_MESSAGE(matches.ok(), matches.status().message());
+  return std::move(*matches);
+}
+
+// The geodesic distance on `mesh` between two of its vertices, / sqrt(area).
+double error_on(const MeshD& mesh, std::uint32_t from, std::uint32_t to) {
+  bm::GeodesicSolver<double, std::uint32_t> solver(mesh);
+  REQUIRE(solver.run(from).ok());
+  return solver.distance_id(to) / std::sqrt(mesh.total_area());
+}
+
+// The figure posed, rotated and scaled: vertex v is the same point of the body as v of rest.
+mesh_io::MeshData posed(const mesh_io::MeshData& rest, double scale) {
+  mesh_io::MeshData m = figure::pose(rest, {-0.9, 0.6, 0.45, -0.35});
+  for (std::size_t v = 0; v < m.vertex_count(); ++v) {
+    const double x = m.positions[3 * v], y = m.positions[3 * v + 1];
+    m.positions[3 * v] = scale * (std::cos(0.6) * x - std::sin(0.6) * y);
+    m.positions[3 * v + 1] = scale * (std::sin(0.6) * x + std::cos(0.6) * y) + 5;
+    m.positions[3 * v + 2] *= scale;
+  }
+  return m;
+}
+
+// Every match is right: within 0.15 of its true image (40 features lie about 0.16 apart, so a
+// wrong feature is farther) and 9 in 10 within the evaluation's 0.10 (what is left is the
+// features' sampling, which location reduces but cannot remove on a coarse mesh).
+template <class Truth>
+void check_right(const Matches& matches, const MeshD& b, Truth truth) {
+  std::size_t within = 0;
+  for (const auto& m : matches) {
+    const double error = error_on(b, m.b, truth(m.a));
+    CHECK(error < 0.15);
+    within += error < 0.1;
+  }
+  CHECK(static_cast<double>(within) >= 0.9 * static_cast<double>(matches.size()));
+}
+
+// Checks the list's form: matches one-to-one in features, scores in [0, 1], best first.
+void check_form(const Matches& matches) {
+  std::set<std::size_t> a, b;
+  for (std::size_t k = 0; k < matches.size(); ++k) {
+    CHECK(a.insert(matches[k].feature_a).second);
+    CHECK(b.insert(matches[k].feature_b).second);
+    CHECK((matches[k].score >= 0 && matches[k].score <= 1));
+    if (k > 0) CHECK(matches[k - 1].score >= matches[k].score);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("consistent correspondence matches a re-posed copy fully right") {
+  const mesh_io::MeshData rest = figure::make(0.09);
+  const Shape a = shape_of(rest), b = shape_of(posed(rest, 2.0));
+  const Matches matches = consistent(a, b);
+  check_form(matches);
+  CHECK(matches.size() >= 28);  // of 40 features: a correspondence, not a few sure matches
+  check_right(matches, b.mesh, [](std::uint32_t v) { return v; });
+  // Each match lies near the feature of B it was found through (within their spacing).
+  for (const auto& m : matches) CHECK(error_on(b.mesh, m.b, b.fields.sources[m.feature_b]) < 0.2);
+}
+
+TEST_CASE("a left-right symmetric shape and its re-posed copy: no match is flipped") {
+  // The figure is symmetric about x = 0: its mirror vertex is the one nearest to (-x, y, z).
+  const mesh_io::MeshData rest = figure::make(0.09);
+  const MeshD rest_mesh = build_ok(rest);
+  auto mirror = [&](std::uint32_t v) {
+    const auto p = rest_mesh.position(v);
+    std::uint32_t best = v;
+    double nearest = 1e300;
+    for (std::uint32_t u = 0; u < rest_mesh.vertex_count(); ++u) {
+      const auto q = rest_mesh.position(u);
+      const double d = (q[0] + p[0]) * (q[0] + p[0]) + (q[1] - p[1]) * (q[1] - p[1]) +
+                       (q[2] - p[2]) * (q[2] - p[2]);
+      if (d < nearest) nearest = d, best = u;
+    }
+    return best;
+  };
+  const Shape a = shape_of(rest), b = shape_of(posed(rest, 1.0));
+  const Matches matches = consistent(a, b);
+  REQUIRE(matches.size() >= 28);
+  std::size_t sided = 0;
+  for (const auto& m : matches) {
+    const std::uint32_t twin = mirror(m.a);
+    if (error_on(b.mesh, twin, m.a) < 0.15) continue;  // near the plane of symmetry
+    ++sided;
+    CHECK(error_on(b.mesh, m.b, m.a) < error_on(b.mesh, m.b, twin));
+  }
+  CHECK(sided >= 10);
+}
+
+TEST_CASE("planted wrong candidates are rejected") {
+  // Eight candidates per feature: most are wrong, and they are all offered to the spectral
+  // step; what comes out is still right.
+  const mesh_io::MeshData rest = figure::make(0.09);
+  const Shape a = shape_of(rest), b = shape_of(posed(rest, 1.0));
+  bm::ConsistentOptions options;
+  options.candidates = 8;
+  const Matches matches = consistent(a, b, options);
+  REQUIRE(matches.size() >= 28);
+  check_right(matches, b.mesh, [](std::uint32_t v) { return v; });
+}
+
+TEST_CASE("a partial copy keeps only the features that exist on both") {
+  // B lacks the left arm (x > 0.35): A's features there have no counterpart and are left out.
+  const mesh_io::MeshData rest = figure::make(0.09);
+  std::vector<char> keep(rest.triangles.size() / 3, 1);
+  for (std::size_t f = 0; f < keep.size(); ++f) {
+    for (std::size_t k = 0; k < 3; ++k)
+      if (rest.positions[3 * rest.triangles[3 * f + k]] > 0.35) keep[f] = 0;
+  }
+  const partial::Partial cut = partial::keep_faces(rest, keep);
+  std::vector<std::uint32_t> in_cut(rest.vertex_count(), 0xffffffffu);
+  for (std::size_t v = 0; v < cut.original_vertex.size(); ++v)
+    in_cut[cut.original_vertex[v]] = static_cast<std::uint32_t>(v);
+  const Shape a = shape_of(rest), b = shape_of(cut.mesh);
+  const Matches matches = consistent(a, b);
+  check_form(matches);
+  REQUIRE(matches.size() >= 20);
+  for (const auto& m : matches) {
+    INFO("feature of A at x = " << a.mesh.position(m.a)[0]);
+    CHECK(a.mesh.position(m.a)[0] < 0.45);  // nothing from the missing arm (with a margin)
+    CHECK(in_cut[m.a] != 0xffffffffu);
+  }
+  check_right(matches, b.mesh, [&](std::uint32_t v) { return in_cut[v]; });
+}
+
+TEST_CASE("consistent correspondence is bit-identical for every thread count, and cancels") {
+  const mesh_io::MeshData rest = figure::make(0.12);
+  const Shape a = shape_of(rest, 20), b = shape_of(posed(rest, 1.0), 20);
+  const Matches one = consistent(a, b);
+  for (unsigned threads : {2u, 4u}) {
+    bm::ConsistentOptions options;
+    options.batch.threads = threads;
+    const Matches other = consistent(a, b, options);
+    REQUIRE(other.size() == one.size());
+    for (std::size_t k = 0; k < one.size(); ++k) {
+      CHECK(other[k].a == one[k].a);
+      CHECK(other[k].b == one[k].b);
+      CHECK(other[k].score == one[k].score);
+    }
+  }
+  bm::ConsistentOptions stop;
+  std::size_t last = 0;
+  stop.batch.progress = [&last](std::size_t done, std::size_t total) {
+    CHECK(done >= last);  // the phases report one rising count
+    CHECK(done <= total);
+    last = done;
+    return done < total / 2;
+  };
+  CHECK(bm::consistent_correspondence(a.maps, a.fields, b.maps, b.fields, stop).status().code() ==
+        bm::Error::cancelled);
+  // Without location, every match stays on a feature of B.
+  bm::ConsistentOptions on_features;
+  on_features.neighbours = 0;
+  for (const auto& m : consistent(a, b, on_features)) CHECK(m.b == b.fields.sources[m.feature_b]);
+}
+
+// Bad options and mismatched arguments: the consistent catalogue in test_bad_inputs.cpp.

@@ -76,6 +76,7 @@
 #ifndef BILATERAL_MAP_NO_THREADS
 #include <thread>
 #endif
+#include <tuple>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -1142,26 +1143,47 @@ Result<Collection<Scalar, Index>> load_collection(const unsigned char* bytes, st
 // ============================================================================================
 // 12. Dense correspondence: every vertex of A mapped onto B, from the matches of section 9
 // ============================================================================================
-// Beyond the paper. Landmarks are the best voted matches that agree with each other: their
-// geodesic distances on A, times one scale, are those on B (within `tolerance`), and the
-// triangles each landmark makes with its two nearest ones turn the same way on both surfaces
-// (the majority's way, so a mirror image is followed, never mixed in). Each vertex v of A then
-// goes to the vertex w of B whose distances to the B landmarks are nearest, in L1, to v's
-// distances to the A landmarks times the scale: an exact nearest-vector search, pruned as the
-// map search is. Refinement re-samples landmarks through the map (farthest points of A and
-// their images) and keeps the new map while the mean residual falls. Scale-invariant (the
-// scale is the median ratio of landmark distances), and A may be a part of B.
+// Beyond the paper. The best matches (consistent correspondence's, or voting's) become
+// landmarks: vertex pairs (a on A, b on B), each with its distance field on both meshes. Those
+// that do not agree are dropped: their geodesic distances on A, times one scale, must be those
+// on B (within `tolerance`), and at each the shortest paths to the others must turn the same
+// way on both surfaces (or, with `mirror`, the majority's way): a mirrored landmark, which
+// distances cannot tell, reverses those turns for most pairs, near or far. Each vertex v of A then
+// goes to the vertex w of B whose distances to the images of v's `nearest` landmarks (the
+// nearest on A) best agree, in L1, with v's own times the scale: far landmarks carry the most
+// distortion between poses and the least information about where v is. The search walks B's
+// graph from the image of v's neighbour nearer to the landmarks (vertices are mapped outward
+// from the landmarks, in the order a search from all of them settles them) and from the image
+// of v's nearest landmark, downhill to a local minimum; Search::exact compares v with every
+// vertex of B instead (the reference, for small meshes and tests). Refinement rounds add
+// landmarks where the map is sure of itself (farthest points of A whose images are confident)
+// and keep a round while the residual measured with the first landmarks falls. The finished
+// map is tested for orientation on B's surface points: where a landmark's cell (the faces
+// nearest to it on A) mostly turns over on B, it came from a mirrored match, and without
+// `mirror` it is dropped and the map made again. A few agreeing
+// landmarks give a map all the same, flagged: never a refusal of a valid pair. Scale-invariant
+// (the scale is the median ratio of landmark distances); A may be a part of B.
+
+enum class Search : std::uint8_t {
+  local,  // default: walks of B's graph, near-linear in the vertex count
+  exact,  // every vertex of B for every vertex of A: the reference (quadratic)
+};
 
 struct DenseOptions {
-  double top = 0.5;  // share of the voted matches that may become landmarks, best first
+  double top = 1.0;  // share of the matches (best first) offered as landmarks, in (0, 1]
   double tolerance =
       0.3;  // |s d_A - d_B| <= tolerance * max(s d_A, d_B) for two landmarks to agree
   double agreement = 0.8;          // a landmark stays while it agrees with this share of the others
-  std::size_t refine_points = 60;  // landmarks re-sampled per refinement round (0: no refinement)
+  std::size_t nearest = 10;        // landmarks that place each vertex (0: every landmark)
+  std::size_t refine_points = 80;  // farthest points of A added per refinement round (0: none)
   std::size_t rounds = 3;          // refinement rounds at most
   // A vertex whose residual (L1 distance of the two vectors over the sum of its own) is above
   // this is left unmatched: it has no counterpart on B (a part A has and B lacks).
   double unmatched = 0.25;
+  // Allow a map that turns the surface over (a left shoe onto a right one). Off, a landmark
+  // whose neighbourhood maps mirrored is dropped.
+  bool mirror = false;
+  Search search = Search::local;
   // Also place each vertex of A at a point of a face of B: of the faces around its image, the
   // point whose interpolated landmark distances are nearest (least squares) to the vertex's.
   bool surface_points = false;
@@ -1183,13 +1205,21 @@ struct DenseCorrespondence {
   std::vector<std::pair<Index, Index>> landmarks;  // the (A, B) vertex pairs of the last round
   Scalar scale = 0;                                // d_B / d_A
   std::size_t rounds = 0;                          // refinement rounds kept
+  // How far to trust the map as a whole: the matches offered and how many of them agreed, the
+  // share of A's area (among faces whose corners are all matched) whose image turns over on
+  // B, and a flag when fewer than 3 landmarks agreed or most of the map turns over (without
+  // DenseOptions::mirror): the map is then the best found, not a sure one.
+  std::size_t offered = 0, agreed = 0;
+  Scalar turned_over = 0;
+  bool low_confidence = false;
 };
 
-// fields_a and fields_b are the fields of the features the matches index (feature_a, feature_b).
+// The matches' a and b are vertices of mesh_a and mesh_b (consistent_correspondence and
+// vote_correspondence give them so, best first); their distance fields are computed here, on
+// these meshes, so the matches may come from other meshes of the same shapes (coarse proxies).
 template <class Scalar, class Index>
 Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
-    const Mesh<Scalar, Index>& mesh_a, const GeodesicFields<Scalar, Index>& fields_a,
-    const Mesh<Scalar, Index>& mesh_b, const GeodesicFields<Scalar, Index>& fields_b,
+    const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
     const std::vector<Match<Scalar, Index>>& matches, const DenseOptions& options = {});
 
 // ============================================================================================
@@ -4818,54 +4848,141 @@ Result<Collection<Scalar, Index>> load_collection(const unsigned char* bytes, st
 
 namespace detail {
 
-// One landmark: a vertex of A and one of B, with their distance fields.
+// The distance fields of a set of landmark vertices, vertex by vertex: row v holds v's
+// distances to every landmark, so the search reads one vertex's row at a time. Stored as
+// float, whatever the scalar: the map compares them in L1, where float's 24 bits are ample,
+// at half the memory of double (fields of 100 landmarks on 10^6 vertices take 400 MB).
+struct LandmarkFields {
+  std::size_t landmarks = 0;
+  std::vector<float> values;  // vertex_count x landmarks (+inf: unreachable)
+  const float* row(std::size_t v) const { return values.data() + v * landmarks; }
+};
+
+// One Dijkstra per source, on batch.threads; welded-away vertices take their canonical's row.
 template <class Scalar, class Index>
-struct Landmark {
-  Index a, b;
-  const Scalar* from_a;  // distances on A from a, by vertex
-  const Scalar* from_b;
+Result<LandmarkFields> landmark_fields(const Mesh<Scalar, Index>& mesh,
+                                       const std::vector<Id>& sources, const BatchOptions& batch) {
+  const std::size_t n = mesh.vertex_count(), l = sources.size();
+  std::size_t values = 0;
+  if (!multiply(n, l, values) || values > std::numeric_limits<std::size_t>::max() / 8) {
+    return failure(Error::too_large, l, " landmark fields on ", n,
+                   " vertices do not fit in memory");
+  }
+  LandmarkFields out;
+  out.landmarks = l;
+  out.values.assign(values, std::numeric_limits<float>::infinity());
+  std::vector<GeodesicSolver<Scalar, Index>> solvers(worker_count(batch, l),
+                                                     GeodesicSolver<Scalar, Index>(mesh));
+  Status status = parallel_for(l, batch, [&](unsigned w, std::size_t i) {
+    GeodesicSolver<Scalar, Index>& solver = solvers[w];
+    solver.run_ids(&sources[i], 1, infinity<Scalar>());
+    for (const Id v : solver.settled())
+      out.values[v * l + i] = static_cast<float>(solver.distance_id(v));
+  });
+  if (!status) return status;
+  for (const auto& [vertex, canonical] : mesh.welded()) {
+    std::copy(out.row(canonical), out.row(canonical) + l, out.values.begin() + vertex * l);
+  }
+  return out;
+}
+
+// Landmarks: vertex pairs (on A, on B), internal ids, with their fields on both meshes.
+struct Landmarks {
+  std::vector<Id> a, b;
+  LandmarkFields on_a, on_b;
+  std::size_t size() const noexcept { return a.size(); }
+  float distance_a(std::size_t i, std::size_t j) const { return on_a.row(a[j])[i]; }
+  float distance_b(std::size_t i, std::size_t j) const { return on_b.row(b[j])[i]; }
 };
 
 template <class Scalar, class Index>
-Scalar field_at(const Mesh<Scalar, Index>& mesh, const Scalar* field, Index v) {
-  return field[static_cast<std::size_t>(mesh.canonical_vertex(v))];
+Result<Landmarks> make_landmarks(const Mesh<Scalar, Index>& mesh_a,
+                                 const Mesh<Scalar, Index>& mesh_b, std::vector<Id> a,
+                                 std::vector<Id> b, const BatchOptions& batch) {
+  Landmarks out;
+  auto on_a = landmark_fields(mesh_a, a, batch);
+  if (!on_a) return on_a.status();
+  auto on_b = landmark_fields(mesh_b, b, batch);
+  if (!on_b) return on_b.status();
+  out.a = std::move(a);
+  out.b = std::move(b);
+  out.on_a = std::move(*on_a);
+  out.on_b = std::move(*on_b);
+  return out;
+}
+
+// `marks` and the landmarks (a, b) more: the fields of the new ones are computed, the others'
+// kept.
+template <class Scalar, class Index>
+Result<Landmarks> add_landmarks(const Mesh<Scalar, Index>& mesh_a,
+                                const Mesh<Scalar, Index>& mesh_b, const Landmarks& marks,
+                                std::vector<Id> a, std::vector<Id> b, const BatchOptions& batch) {
+  auto added = make_landmarks(mesh_a, mesh_b, std::move(a), std::move(b), batch);
+  if (!added) return added.status();
+  Landmarks out;
+  out.a = marks.a;
+  out.a.insert(out.a.end(), added->a.begin(), added->a.end());
+  out.b = marks.b;
+  out.b.insert(out.b.end(), added->b.begin(), added->b.end());
+  for (auto [old, add, to] : {std::make_tuple(&marks.on_a, &added->on_a, &out.on_a),
+                              std::make_tuple(&marks.on_b, &added->on_b, &out.on_b)}) {
+    const std::size_t n = add->values.size() / std::max<std::size_t>(add->landmarks, 1);
+    to->landmarks = old->landmarks + add->landmarks;
+    to->values.resize(n * to->landmarks);
+    for (std::size_t v = 0; v < n; ++v) {
+      std::copy(old->row(v), old->row(v) + old->landmarks, to->values.begin() + v * to->landmarks);
+      std::copy(add->row(v), add->row(v) + add->landmarks,
+                to->values.begin() + v * to->landmarks + old->landmarks);
+    }
+  }
+  return out;
+}
+
+// The landmarks `kept` (indices into `all`), their fields' columns copied.
+inline Landmarks select_landmarks(const Landmarks& all, const std::vector<std::size_t>& kept) {
+  Landmarks out;
+  for (const std::size_t i : kept) {
+    out.a.push_back(all.a[i]);
+    out.b.push_back(all.b[i]);
+  }
+  for (auto [from, to] : {std::pair<const LandmarkFields*, LandmarkFields*>{&all.on_a, &out.on_a},
+                          {&all.on_b, &out.on_b}}) {
+    const std::size_t n = from->landmarks ? from->values.size() / from->landmarks : 0;
+    to->landmarks = kept.size();
+    to->values.resize(n * kept.size());
+    for (std::size_t v = 0; v < n; ++v)
+      for (std::size_t k = 0; k < kept.size(); ++k)
+        to->values[v * kept.size() + k] = from->row(v)[kept[k]];
+  }
+  return out;
 }
 
 // The median ratio d_B / d_A over the landmark pairs with finite, positive distances (0 if none).
-template <class Scalar, class Index>
-Scalar landmark_scale(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
-                      const std::vector<Landmark<Scalar, Index>>& marks) {
-  std::vector<Scalar> ratios;
-  for (std::size_t i = 0; i < marks.size(); ++i) {
-    for (std::size_t j = i + 1; j < marks.size(); ++j) {
-      const Scalar da = field_at(mesh_a, marks[i].from_a, marks[j].a),
-                   db = field_at(mesh_b, marks[i].from_b, marks[j].b);
+inline double landmark_scale(const Landmarks& marks, const std::vector<std::size_t>& among) {
+  std::vector<double> ratios;
+  for (std::size_t x = 0; x < among.size(); ++x) {
+    for (std::size_t y = x + 1; y < among.size(); ++y) {
+      const double da = marks.distance_a(among[x], among[y]),
+                   db = marks.distance_b(among[x], among[y]);
       if (da > 0 && db > 0 && std::isfinite(da) && std::isfinite(db)) ratios.push_back(db / da);
     }
   }
-  if (ratios.empty()) return 0;
-  std::nth_element(ratios.begin(), ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2),
-                   ratios.end());
-  return ratios[ratios.size() / 2];
+  return median_of(ratios, 0.0);
 }
 
 // Drops, one at a time, the landmark that agrees with the smallest share of the others (ties:
 // the later one), until every one left agrees with `agreement` of the others.
-template <class Scalar, class Index>
-std::vector<Landmark<Scalar, Index>> agreeing(const Mesh<Scalar, Index>& mesh_a,
-                                              const Mesh<Scalar, Index>& mesh_b,
-                                              std::vector<Landmark<Scalar, Index>> marks,
-                                              const DenseOptions& options) {
-  const Scalar s = landmark_scale(mesh_a, mesh_b, marks);
+inline std::vector<std::size_t> agreeing(const Landmarks& marks, const DenseOptions& options) {
   const std::size_t n = marks.size();
+  std::vector<std::size_t> all(n);
+  std::iota(all.begin(), all.end(), std::size_t{0});
+  const double s = landmark_scale(marks, all);
   std::vector<char> agree(n * n, 0);
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = 0; j < n; ++j) {
-      const Scalar da = s * field_at(mesh_a, marks[i].from_a, marks[j].a),
-                   db = field_at(mesh_b, marks[i].from_b, marks[j].b);
-      agree[i * n + j] =
-          i != j && std::isfinite(da) && std::isfinite(db) &&
-          std::abs(da - db) <= static_cast<Scalar>(options.tolerance) * std::max(da, db);
+      const double da = s * marks.distance_a(i, j), db = marks.distance_b(i, j);
+      agree[i * n + j] = i != j && std::isfinite(da) && std::isfinite(db) &&
+                         std::abs(da - db) <= options.tolerance * std::max(da, db);
     }
   }
   std::vector<char> kept(n, 1);
@@ -4886,68 +5003,261 @@ std::vector<Landmark<Scalar, Index>> agreeing(const Mesh<Scalar, Index>& mesh_a,
     if (worst_share >= options.agreement) break;
     kept[worst] = 0;
   }
-  std::vector<Landmark<Scalar, Index>> out;
+  std::vector<std::size_t> out;
   for (std::size_t i = 0; i < n; ++i) {
-    if (kept[i]) out.push_back(marks[i]);
+    if (kept[i]) out.push_back(i);
   }
   return out;
 }
 
-// +1 or -1: how the triangle (p, q, r) turns about the normal at p (0 when degenerate).
+// Orientation of landmarks, intrinsically: at landmark x, the directions of the shortest paths
+// to two others j and k turn one way about the surface normal; a map that keeps orientation
+// keeps that turn at x's image, and a mirrored landmark (a left foot matched to the right one)
+// reverses it for most pairs (j, k), near or far. Distances cannot see this (a mirror keeps
+// them), which is why the landmarks that agree on distances are tested again here.
+
 template <class Scalar, class Index>
-int turn(const Mesh<Scalar, Index>& mesh, Index p, Index q, Index r) {
-  const auto x = mesh.position(p), y = mesh.position(q), z = mesh.position(r),
-             n = mesh.vertex_normal(p);
-  const double u[3] = {double(y[0]) - x[0], double(y[1]) - x[1], double(y[2]) - x[2]};
-  const double w[3] = {double(z[0]) - x[0], double(z[1]) - x[1], double(z[2]) - x[2]};
-  const double det = n[0] * (u[1] * w[2] - u[2] * w[1]) + n[1] * (u[2] * w[0] - u[0] * w[2]) +
-                     n[2] * (u[0] * w[1] - u[1] * w[0]);
-  return det > 0 ? 1 : det < 0 ? -1 : 0;
+Vec3 unit_normal(const Mesh<Scalar, Index>& mesh, Id v) {
+  const auto n = mesh.vertex_normal(static_cast<Index>(v));
+  const double length = std::sqrt(double(n[0]) * n[0] + double(n[1]) * n[1] + double(n[2]) * n[2]);
+  if (!(length > 0)) return {0, 0, 0};
+  return {n[0] / length, n[1] / length, n[2] / length};
 }
 
-// Keeps the landmarks whose triangle with their two nearest others (on A) turns the way most
-// landmarks' do on both surfaces: the same way (a copy) or the opposite (a mirror image).
+// The direction from vertex x towards landmark j in the tangent plane at x: a few steps down
+// j's distance field (each to the neighbour nearest to j), normalised (zero at j itself).
 template <class Scalar, class Index>
-std::vector<Landmark<Scalar, Index>> one_orientation(
-    const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
-    const std::vector<Landmark<Scalar, Index>>& marks) {
-  if (marks.size() < 4) return marks;
-  std::vector<int> same(marks.size(), 0);  // +1 same turn, -1 opposite, 0 unknown
-  for (std::size_t i = 0; i < marks.size(); ++i) {
-    std::size_t first = i, second = i;
-    Scalar d1 = infinity<Scalar>(), d2 = infinity<Scalar>();
-    for (std::size_t j = 0; j < marks.size(); ++j) {
-      const Scalar d = field_at(mesh_a, marks[i].from_a, marks[j].a);
-      if (j == i || !(d < d2)) continue;
-      if (d < d1) {
-        second = first, d2 = d1, first = j, d1 = d;
-      } else {
-        second = j, d2 = d;
+Vec3 direction_to(const Mesh<Scalar, Index>& mesh, const LandmarkFields& fields, Id x,
+                  std::size_t j, const Vec3& normal) {
+  Id at = x;
+  for (int step = 0; step < 4; ++step) {
+    Id next = at;
+    float lowest = fields.row(at)[j];
+    for (const auto *arc = mesh.arcs_begin(at), *end = mesh.arcs_end(at); arc != end; ++arc) {
+      if (fields.row(arc->to)[j] < lowest) lowest = fields.row(arc->to)[j], next = arc->to;
+    }
+    if (next == at) break;
+    at = next;
+  }
+  const Vec3 from = point_of(mesh, x), to = point_of(mesh, at);
+  Vec3 d{to[0] - from[0], to[1] - from[1], to[2] - from[2]};
+  const double along = d[0] * normal[0] + d[1] * normal[1] + d[2] * normal[2];
+  for (int axis = 0; axis < 3; ++axis) d[axis] -= along * normal[axis];
+  const double length = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  if (length > 0) {
+    for (double& c : d) c /= length;
+  }
+  return d;
+}
+
+// Per landmark of `among`, the share of pairs of the others whose turn at it is the same on
+// both surfaces (pairs at a clear angle on both: |sin| >= 0.25), or 0.5 with none.
+template <class Scalar, class Index>
+std::vector<double> turn_agreement(const Mesh<Scalar, Index>& mesh_a,
+                                   const Mesh<Scalar, Index>& mesh_b, const Landmarks& marks,
+                                   const std::vector<std::size_t>& among) {
+  const std::size_t n = among.size();
+  std::vector<double> share(n, 0.5);
+  std::vector<Vec3> on_a(n), on_b(n);
+  for (std::size_t x = 0; x < n; ++x) {
+    const std::size_t i = among[x];
+    const Vec3 normal_a = unit_normal(mesh_a, marks.a[i]),
+               normal_b = unit_normal(mesh_b, marks.b[i]);
+    for (std::size_t y = 0; y < n; ++y) {
+      on_a[y] =
+          y == x ? Vec3{0, 0, 0} : direction_to(mesh_a, marks.on_a, marks.a[i], among[y], normal_a);
+      on_b[y] =
+          y == x ? Vec3{0, 0, 0} : direction_to(mesh_b, marks.on_b, marks.b[i], among[y], normal_b);
+    }
+    auto sine = [](const Vec3& p, const Vec3& q, const Vec3& normal) {
+      const Vec3 c = cross(p, q);
+      return c[0] * normal[0] + c[1] * normal[1] + c[2] * normal[2];
+    };
+    std::size_t same = 0, counted = 0;
+    for (std::size_t y = 0; y < n; ++y) {
+      for (std::size_t z = y + 1; z < n; ++z) {
+        const double sa = sine(on_a[y], on_a[z], normal_a), sb = sine(on_b[y], on_b[z], normal_b);
+        if (std::abs(sa) < 0.25 || std::abs(sb) < 0.25) continue;
+        ++counted;
+        same += static_cast<std::size_t>((sa > 0) == (sb > 0));
       }
     }
-    if (second == i) continue;
-    same[i] = turn(mesh_a, marks[i].a, marks[first].a, marks[second].a) *
-              turn(mesh_b, marks[i].b, marks[first].b, marks[second].b);
+    if (counted > 0) share[x] = static_cast<double>(same) / static_cast<double>(counted);
   }
-  const int majority =
-      std::count(same.begin(), same.end(), 1) >= std::count(same.begin(), same.end(), -1) ? 1 : -1;
-  std::vector<Landmark<Scalar, Index>> out;
-  for (std::size_t i = 0; i < marks.size(); ++i) {
-    if (same[i] != -majority) out.push_back(marks[i]);
+  return share;
+}
+
+// Of the landmarks `among`, those that keep the orientation of the majority (with `mirror`) or
+// of the surfaces (without): twice, the landmarks whose pairs mostly turn the other way are
+// dropped, the second time judged by the landmarks left. A mirror image is followed when
+// allowed, never mixed in.
+template <class Scalar, class Index>
+std::vector<std::size_t> one_orientation(const Mesh<Scalar, Index>& mesh_a,
+                                         const Mesh<Scalar, Index>& mesh_b, const Landmarks& marks,
+                                         std::vector<std::size_t> among, bool mirror) {
+  bool mirrored = false;
+  for (int pass = 0; pass < 2 && among.size() >= 4; ++pass) {
+    const std::vector<double> share = turn_agreement(mesh_a, mesh_b, marks, among);
+    if (pass == 0 && mirror) {
+      const auto kept_turn =
+          std::count_if(share.begin(), share.end(), [](double v) { return v >= 0.5; });
+      mirrored = 2 * static_cast<std::size_t>(kept_turn) < share.size();
+    }
+    std::vector<std::size_t> kept;
+    for (std::size_t x = 0; x < among.size(); ++x) {
+      if (mirrored ? share[x] <= 0.5 : share[x] >= 0.5) kept.push_back(among[x]);
+    }
+    among = std::move(kept);
   }
+  return among;
+}
+
+// A map of A's vertices (internal ids) onto B's: per vertex its best vertex of B (no_id where
+// none: another component) and the residual there, L1 over the sum of its own distances.
+struct VertexMap {
+  std::vector<Id> image;
+  std::vector<double> residual;
+  // Per vertex, its surface point on B (locate_surface_points): a face (no_id: unmatched) and
+  // the weights of its corners.
+  std::vector<Id> face;
+  std::vector<std::array<double, 3>> weights;
+};
+
+// The cost of vertex w of B for a vertex of A: L1 between the vertex's scaled distances to
+// its nearest landmarks (`x`, at columns `columns`) and w's distances to their images.
+inline double landmark_cost(const LandmarkFields& on_b, std::size_t w,
+                            const std::vector<std::size_t>& columns, const std::vector<double>& x) {
+  const float* row = on_b.row(w);
+  double sum = 0;
+  for (std::size_t k = 0; k < columns.size(); ++k) sum += std::abs(x[k] - double(row[columns[k]]));
+  return sum;
+}
+
+// The vertex's description: its `nearest` landmarks on A (all, with 0) and its distances to
+// them times the scale; false when it reaches none.
+inline bool describe_vertex(const LandmarkFields& on_a, std::size_t v, std::size_t nearest,
+                            double scale, std::vector<std::size_t>& columns, std::vector<double>& x,
+                            double& mass) {
+  const float* row = on_a.row(v);
+  columns.clear();
+  for (std::size_t i = 0; i < on_a.landmarks; ++i) {
+    if (std::isfinite(row[i])) columns.push_back(i);
+  }
+  if (columns.empty()) return false;
+  const std::size_t k = nearest == 0 ? columns.size() : std::min(nearest, columns.size());
+  std::partial_sort(
+      columns.begin(), columns.begin() + static_cast<std::ptrdiff_t>(k), columns.end(),
+      [row](std::size_t i, std::size_t j) { return row[i] != row[j] ? row[i] < row[j] : i < j; });
+  columns.resize(k);
+  x.resize(k);
+  mass = 0;
+  for (std::size_t j = 0; j < k; ++j) mass += x[j] = scale * double(row[columns[j]]);
+  return mass > 0;
+}
+
+// Downhill on B's graph from `start`: to the neighbour of least cost while one is lower
+// (ties: the first arc), to a local minimum. Returns it and fills its cost.
+template <class Scalar, class Index, class Cost>
+Id descend(const Mesh<Scalar, Index>& mesh_b, Id start, Cost&& cost, double& best) {
+  Id at = start;
+  best = cost(at);
+  for (;;) {
+    Id next = at;
+    double lowest = best;
+    for (const auto *arc = mesh_b.arcs_begin(at), *end = mesh_b.arcs_end(at); arc != end; ++arc) {
+      const double c = cost(arc->to);
+      if (c < lowest) lowest = c, next = arc->to;
+    }
+    if (next == at) return at;
+    at = next;
+    best = lowest;
+  }
+}
+
+// Every vertex of A, by Search::exact (each against all of B, in blocks over batch.threads) or
+// Search::local (walks, outward from the landmarks; the cells of the landmarks in parallel).
+template <class Scalar, class Index>
+Result<VertexMap> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
+                               const Landmarks& marks, double scale, const DenseOptions& options) {
+  const std::size_t na = mesh_a.vertex_count(), nb = mesh_b.vertex_count();
+  VertexMap out;
+  out.image.assign(na, no_id);
+  out.residual.assign(na, infinity<double>());
+  // Place one vertex; `seeds` are vertices of B to walk from (local search). A vertex of B that
+  // a landmark does not reach (another component) costs +inf.
+  auto place = [&](std::size_t v, const Id* seeds, std::size_t seed_count,
+                   std::vector<std::size_t>& columns, std::vector<double>& x) {
+    double mass = 0;
+    if (!describe_vertex(marks.on_a, v, options.nearest, scale, columns, x, mass)) return;
+    auto cost = [&](std::size_t w) { return landmark_cost(marks.on_b, w, columns, x); };
+    double best = infinity<double>();
+    Id at = no_id;
+    if (options.search == Search::exact) {
+      for (std::size_t w = 0; w < nb; ++w) {
+        const double c = cost(w);
+        if (c < best) best = c, at = static_cast<Id>(w);
+      }
+    } else {
+      for (std::size_t s = 0; s < seed_count; ++s) {
+        double c = 0;
+        const Id found = descend(mesh_b, seeds[s], cost, c);
+        if (c < best) best = c, at = found;
+        // A second seed only when the first leaves the vertex unsure of its place.
+        if (best / mass <= 0.5 * options.unmatched) break;
+      }
+    }
+    out.image[v] = at;
+    out.residual[v] = at == no_id ? infinity<double>() : best / mass;
+  };
+  Status status;
+  if (options.search == Search::exact) {
+    status = parallel_for((na + 255) / 256, options.batch, [&](unsigned, std::size_t block) {
+      std::vector<std::size_t> columns;
+      std::vector<double> x;
+      for (std::size_t v = 256 * block; v < std::min(na, 256 * block + 256); ++v)
+        place(v, nullptr, 0, columns, x);
+    });
+  } else {
+    // One search from every landmark of A: each vertex's parent in it is nearer to the
+    // landmarks, and is placed first; its cell is its root's landmark.
+    GeodesicSolver<Scalar, Index> solver(mesh_a);
+    solver.run_ids(marks.a.data(), marks.size(), infinity<Scalar>());
+    std::vector<std::size_t> cell(na, npos);
+    std::vector<std::vector<Id>> cells(marks.size());
+    for (std::size_t i = 0; i < marks.size(); ++i) {
+      if (cell[marks.a[i]] == npos) cell[marks.a[i]] = i;
+    }
+    for (const Id v : solver.settled()) {
+      const Id parent = solver.predecessor_id(v);
+      if (parent != no_id) cell[v] = cell[parent];
+      cells[cell[v]].push_back(v);
+    }
+    status = parallel_for(marks.size(), options.batch, [&](unsigned, std::size_t i) {
+      std::vector<std::size_t> columns;
+      std::vector<double> x;
+      for (const Id v : cells[i]) {
+        // The parent's image first (when it has one), then the cell's landmark's.
+        const Id parent = solver.predecessor_id(v);
+        const Id from_parent = parent == no_id ? no_id : out.image[parent];
+        const Id seeds[2] = {from_parent == no_id ? marks.b[i] : from_parent, marks.b[i]};
+        place(v, seeds, from_parent == no_id ? 1 : 2, columns, x);
+      }
+    });
+  }
+  if (!status) return status;
+  copy_to_welded(mesh_a, out.image.data());
+  copy_to_welded(mesh_a, out.residual.data());
   return out;
 }
 
 // The point of triangle (y0, y1, y2) nearest to x (vectors of n values), as weights of the
 // corners, and its squared distance: the unconstrained least-squares point if it lies inside,
 // else the nearest point of the three sides.
-template <class Scalar>
-std::pair<std::array<Scalar, 3>, Scalar> nearest_on_triangle(const Scalar* x, const Scalar* y0,
-                                                             const Scalar* y1, const Scalar* y2,
-                                                             std::size_t n) {
+inline std::pair<std::array<double, 3>, double> nearest_on_triangle(
+    const double* x, const double* y0, const double* y1, const double* y2, std::size_t n) {
   double uu = 0, ut = 0, tt = 0, ur = 0, tr = 0;  // u = y1 - y0, t = y2 - y0, r = x - y0
   for (std::size_t i = 0; i < n; ++i) {
-    const double u = double(y1[i]) - y0[i], t = double(y2[i]) - y0[i], r = double(x[i]) - y0[i];
+    const double u = y1[i] - y0[i], t = y2[i] - y0[i], r = x[i] - y0[i];
     uu += u * u, ut += u * t, tt += t * t, ur += u * r, tr += t * r;
   }
   // Candidates as the weights of (y0, y1, y2): the three sides, then the inside point.
@@ -4962,112 +5272,123 @@ std::pair<std::array<Scalar, 3>, Scalar> nearest_on_triangle(const Scalar* x, co
     const double ia = (tt * ur - ut * tr) / det, ib = (uu * tr - ut * ur) / det;
     if (ia >= 0 && ib >= 0 && ia + ib <= 1) candidates[3] = {std::max(0.0, 1 - ia - ib), ia, ib};
   }
-  std::pair<std::array<Scalar, 3>, Scalar> best{{1, 0, 0}, infinity<Scalar>()};
+  std::pair<std::array<double, 3>, double> best{{1, 0, 0}, infinity<double>()};
   for (const auto& w : candidates) {
     double sum = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      const double d = double(x[i]) - (w[0] * y0[i] + w[1] * y1[i] + w[2] * y2[i]);
+      const double d = x[i] - (w[0] * y0[i] + w[1] * y1[i] + w[2] * y2[i]);
       sum += d * d;
     }
-    if (static_cast<Scalar>(sum) < best.second) {
-      best = {{static_cast<Scalar>(w[0]), static_cast<Scalar>(w[1]), static_cast<Scalar>(w[2])},
-              static_cast<Scalar>(sum)};
-    }
+    if (sum < best.second) best = {w, sum};
   }
   return best;
 }
 
-// Of the faces of B around vertex w, the point nearest to x in landmark distances.
-// y: a buffer of 3 x marks.size() values.
+// Surface points: of the faces of B around vertex w, the point whose interpolated distances to
+// the vertex's nearest landmarks are nearest (least squares) to the vertex's.
 template <class Scalar, class Index>
-void locate_on_faces(const Mesh<Scalar, Index>& mesh_b,
-                     const std::vector<Landmark<Scalar, Index>>& marks, const Scalar* x, Index w,
-                     std::vector<Scalar>& y, Id& face, std::array<Scalar, 3>& weights) {
-  const std::size_t n = marks.size();
-  Scalar best = infinity<Scalar>();
-  const Id c = static_cast<Id>(mesh_b.canonical_vertex(w));
-  for (const Id* f = mesh_b.faces_begin(c); f != mesh_b.faces_end(c); ++f) {
-    const auto corners = mesh_b.face_vertices(*f);
+void locate_on_faces(const Mesh<Scalar, Index>& mesh_b, const Landmarks& marks,
+                     const std::vector<std::size_t>& columns, const std::vector<double>& x, Id w,
+                     std::vector<double>& y, Id& face, std::array<double, 3>& weights) {
+  const std::size_t n = columns.size();
+  y.resize(3 * n);
+  double best = infinity<double>();
+  for (const Id* f = mesh_b.faces_begin(w); f != mesh_b.faces_end(w); ++f) {
     bool finite = true;
-    for (std::size_t k = 0; k < 3; ++k) {
+    for (int k = 0; k < 3; ++k) {
+      const float* row = marks.on_b.row(mesh_b.corner(*f, k));
       for (std::size_t i = 0; i < n; ++i) {
-        y[k * n + i] = field_at(mesh_b, marks[i].from_b, corners[k]);
-        finite = finite && std::isfinite(y[k * n + i]);
+        y[static_cast<std::size_t>(k) * n + i] = row[columns[i]];
+        finite = finite && std::isfinite(row[columns[i]]);
       }
     }
     if (!finite) continue;
-    const auto [b, d] = nearest_on_triangle(x, y.data(), y.data() + n, y.data() + 2 * n, n);
-    if (d < best) best = d, face = *f, weights = b;
+    const auto [b, d] = nearest_on_triangle(x.data(), y.data(), y.data() + n, y.data() + 2 * n, n);
+    if (d < best) {
+      best = d, face = *f, weights = b;
+    }
   }
 }
 
-// Each vertex of A to the vertex of B with the nearest vector of landmark distances (L1), the
-// vectors of A scaled by s; returns the mean residual over the vertices of A that have one.
+// Every matched vertex's surface point (VertexMap::face, weights), in blocks over batch.threads.
 template <class Scalar, class Index>
-Result<Scalar> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
-                            const std::vector<Landmark<Scalar, Index>>& marks, Scalar s,
-                            const DenseOptions& options, DenseCorrespondence<Scalar, Index>& out) {
-  const std::size_t n = marks.size();
-  MapSet<Scalar, Index> vectors;  // the vertices of B reached from every landmark, as descriptors
-  vectors.recipe.kind = MapKind::single_point;
-  vectors.recipe.layout.bins = n;
-  for (std::size_t w = 0; w < mesh_b.vertex_count(); ++w) {
-    const std::size_t at = vectors.values.size();
-    bool finite = true;
-    for (const auto& m : marks) {
-      const Scalar d = field_at(mesh_b, m.from_b, static_cast<Index>(w));
-      finite = finite && std::isfinite(d);
-      vectors.values.push_back(d);
+Status locate_surface_points(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
+                             const Landmarks& marks, double scale, const DenseOptions& options,
+                             VertexMap& map) {
+  const std::size_t na = mesh_a.vertex_count();
+  map.face.assign(na, no_id);
+  map.weights.assign(na, {1, 0, 0});
+  return parallel_for((na + 255) / 256, options.batch, [&](unsigned, std::size_t block) {
+    std::vector<std::size_t> columns;
+    std::vector<double> x, y;
+    for (std::size_t v = 256 * block; v < std::min(na, 256 * block + 256); ++v) {
+      double mass = 0;
+      if (map.image[v] == no_id || !(map.residual[v] <= options.unmatched) ||
+          !describe_vertex(marks.on_a, v, options.nearest, scale, columns, x, mass))
+        continue;
+      locate_on_faces(mesh_b, marks, columns, x, map.image[v], y, map.face[v], map.weights[v]);
     }
-    if (!finite) {
-      vectors.values.resize(at);
+  });
+}
+
+// Per landmark cell (the faces of A whose first corner is nearest to it) and over all of A, the
+// share of area whose image turns over on B: the triangle of a face's three surface points,
+// against B's normals at its corners' images. Surface points, not vertices: a vertex rounded
+// to a neighbour of its true image turns a small face over without anything being mirrored.
+// Faces with an unmatched corner count in neither, nor do faces whose image is degenerate
+// (smaller than a tenth of the face's area times the scale squared).
+struct Turned {
+  double share = 0;
+  std::vector<double> cell_share, cell_area;
+};
+
+template <class Scalar, class Index>
+Vec3 surface_point(const Mesh<Scalar, Index>& mesh_b, const VertexMap& map, Id v) {
+  Vec3 p{0, 0, 0};
+  for (int k = 0; k < 3; ++k) {
+    const Vec3 corner = point_of(mesh_b, mesh_b.corner(map.face[v], k));
+    for (int axis = 0; axis < 3; ++axis) p[axis] += map.weights[v][k] * corner[axis];
+  }
+  return p;
+}
+
+template <class Scalar, class Index>
+Turned turned_over(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
+                   const Landmarks& marks, const VertexMap& map, double scale) {
+  Turned out;
+  out.cell_share.assign(marks.size(), 0);
+  out.cell_area.assign(marks.size(), 0);
+  double turned = 0, total = 0;
+  for (std::size_t f = 0; f < mesh_a.face_count(); ++f) {
+    const Id c[3] = {mesh_a.corner(f, 0), mesh_a.corner(f, 1), mesh_a.corner(f, 2)};
+    if (map.face[c[0]] == no_id || map.face[c[1]] == no_id || map.face[c[2]] == no_id) continue;
+    Vec3 p[3], normal{0, 0, 0};
+    for (int k = 0; k < 3; ++k) {
+      p[k] = surface_point(mesh_b, map, c[k]);
+      const auto n = mesh_b.vertex_normal(static_cast<Index>(map.image[c[k]]));
+      for (int axis = 0; axis < 3; ++axis) normal[axis] += double(n[axis]);
+    }
+    const Vec3 e = cross({p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]},
+                         {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]});
+    const double area = static_cast<double>(mesh_a.face_area(f));
+    if (0.5 * std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]) < 0.1 * scale * scale * area)
       continue;
+    const double det = e[0] * normal[0] + e[1] * normal[1] + e[2] * normal[2];
+    const float* row = marks.on_a.row(c[0]);
+    const std::size_t cell =
+        static_cast<std::size_t>(std::min_element(row, row + marks.size()) - row);
+    total += area;
+    out.cell_area[cell] += area;
+    if (det < 0) {
+      turned += area;
+      out.cell_share[cell] += area;
     }
-    vectors.points.push_back(static_cast<Index>(w));
-    vectors.states.push_back(MapState::defined);
   }
-  const NearestMap<Scalar> nearest(vectors);
-  const std::size_t count = mesh_a.vertex_count();
-  out.image.assign(count, DenseCorrespondence<Scalar, Index>::unmatched);
-  out.confidence.assign(count, 0);
-  out.face.assign(options.surface_points ? count : 0, DenseCorrespondence<Scalar, Index>::no_face);
-  out.barycentric.assign(options.surface_points ? count : 0, {0, 0, 0});
-  std::vector<Scalar> residual(count, infinity<Scalar>());
-  Status status =
-      parallel_for((count + 255) / 256, options.batch, [&](unsigned, std::size_t block) {
-        std::vector<Scalar> x(n), corners(options.surface_points ? 3 * n : 0);
-        // Meshes list neighbouring vertices near each other, so the previous vertex's answer is a
-        // good hint: the same answers, found sooner.
-        std::size_t hint = npos;
-        for (std::size_t v = 256 * block; v < std::min(count, 256 * block + 256); ++v) {
-          Scalar sum = 0;
-          bool finite = true;
-          for (std::size_t i = 0; i < n; ++i) {
-            x[i] = s * field_at(mesh_a, marks[i].from_a, static_cast<Index>(v));
-            finite = finite && std::isfinite(x[i]);
-            sum += x[i];
-          }
-          if (!finite || !(sum > 0)) continue;
-          const auto [k, d] = nearest.nearest(x.data(), hint);
-          if (k == npos) continue;
-          hint = k;
-          residual[v] = d / sum;
-          const Scalar share = 1 - residual[v] / static_cast<Scalar>(options.unmatched);
-          out.confidence[v] = std::max(Scalar(0), share);
-          if (share < 0) continue;
-          out.image[v] = vectors.points[k];
-          if (options.surface_points)
-            locate_on_faces(mesh_b, marks, x.data(), out.image[v], corners, out.face[v],
-                            out.barycentric[v]);
-        }
-      });
-  if (!status) return status;
-  Scalar total = 0;
-  std::size_t finite = 0;
-  for (const Scalar r : residual) {
-    if (std::isfinite(r)) total += r, ++finite;
+  for (std::size_t i = 0; i < marks.size(); ++i) {
+    if (out.cell_area[i] > 0) out.cell_share[i] /= out.cell_area[i];
   }
-  return finite ? total / static_cast<Scalar>(finite) : infinity<Scalar>();
+  out.share = total > 0 ? turned / total : 0;
+  return out;
 }
 
 inline Status check_dense_options(const DenseOptions& o) {
@@ -5078,98 +5399,205 @@ inline Status check_dense_options(const DenseOptions& o) {
     return failure(Error::invalid_argument, "agreement must be in (0, 1], got ", o.agreement);
   if (!(o.unmatched > 0) || std::isnan(o.unmatched))
     return failure(Error::invalid_argument, "unmatched must be > 0, got ", o.unmatched);
+  if (o.nearest > 1024)
+    return failure(Error::invalid_argument, "nearest must be at most 1024, got ", o.nearest);
+  if (o.rounds > 100)
+    return failure(Error::invalid_argument, "rounds must be at most 100, got ", o.rounds);
+  if (static_cast<unsigned>(o.search) > 1) {
+    return failure(Error::invalid_argument, "search is ", static_cast<unsigned>(o.search),
+                   ", which is neither local nor exact");
+  }
   return {};
 }
 
-// The landmarks that agree, or an error when fewer than 3 do.
+// The landmarks offered by the matches, best first: the first `top` share, each vertex of A
+// and of B once (a later match of either is skipped), in range.
 template <class Scalar, class Index>
-Result<std::vector<Landmark<Scalar, Index>>> consistent_landmarks(
-    const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
-    std::vector<Landmark<Scalar, Index>> marks, const DenseOptions& options) {
-  const std::size_t offered = marks.size();
-  marks = one_orientation(mesh_a, mesh_b, agreeing(mesh_a, mesh_b, std::move(marks), options));
-  if (marks.size() < 3) {
-    return failure(Error::invalid_argument, "only ", marks.size(), " of ", offered,
-                   " landmarks agree on distances and orientation (3 are needed): are the shapes "
-                   "alike, and on one component?");
+Status offered_landmarks(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
+                         const std::vector<Match<Scalar, Index>>& matches, double top,
+                         std::vector<Id>& a, std::vector<Id>& b) {
+  if (matches.empty())
+    return failure(Error::invalid_argument,
+                   "dense correspondence needs matches: the match list is empty");
+  const std::size_t taken = std::max<std::size_t>(
+      1, static_cast<std::size_t>(std::ceil(top * static_cast<double>(matches.size()) - 1e-9)));
+  std::vector<char> used_a(mesh_a.vertex_count(), 0), used_b(mesh_b.vertex_count(), 0);
+  for (std::size_t k = 0; k < std::min(taken, matches.size()); ++k) {
+    Id va = 0, vb = 0;
+    Status status =
+        checked_vertex(mesh_a, matches[k].a, ("match " + std::to_string(k) + ": A").c_str(), va);
+    if (status) {
+      status =
+          checked_vertex(mesh_b, matches[k].b, ("match " + std::to_string(k) + ": B").c_str(), vb);
+    }
+    if (!status) return status;
+    if (used_a[va] || used_b[vb]) continue;
+    used_a[va] = used_b[vb] = 1;
+    a.push_back(va);
+    b.push_back(vb);
   }
-  return marks;
+  return {};
+}
+
+// The landmarks kept of `marks`: those that agree on distances and orientation; when fewer than
+// 3 do, all of them, and `enough` is false (the map is then flagged). The scale goes to
+// `scale`.
+template <class Scalar, class Index>
+std::vector<std::size_t> kept_landmarks(const Mesh<Scalar, Index>& mesh_a,
+                                        const Mesh<Scalar, Index>& mesh_b, const Landmarks& marks,
+                                        const DenseOptions& options, double& scale, bool& enough) {
+  std::vector<std::size_t> kept =
+      one_orientation(mesh_a, mesh_b, marks, agreeing(marks, options), options.mirror);
+  enough = kept.size() >= 3;
+  if (!enough) {
+    kept.resize(marks.size());
+    std::iota(kept.begin(), kept.end(), std::size_t{0});
+  }
+  scale = landmark_scale(marks, kept);
+  if (!(scale > 0) || !std::isfinite(scale)) scale = 1;
+  return kept;
+}
+
+// The mean residual of `map` measured with the landmarks `marks` (residuals capped at 1, so a
+// few vertices far off do not outweigh the rest).
+inline double residual_against(const Landmarks& marks, const VertexMap& map, double scale,
+                               const DenseOptions& options) {
+  std::vector<std::size_t> columns;
+  std::vector<double> x;
+  double total = 0;
+  std::size_t counted = 0;
+  for (std::size_t v = 0; v < map.image.size(); ++v) {
+    double mass = 0;
+    if (map.image[v] == no_id ||
+        !describe_vertex(marks.on_a, v, options.nearest, scale, columns, x, mass))
+      continue;
+    const double r = landmark_cost(marks.on_b, map.image[v], columns, x) / mass;
+    if (std::isfinite(r)) total += std::min(r, 1.0), ++counted;
+  }
+  return counted ? total / static_cast<double>(counted) : infinity<double>();
+}
+
+// The map of `marks`: vertices, their surface points, the share turned over.
+template <class Scalar, class Index>
+Result<VertexMap> placed_map(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
+                             const Landmarks& marks, double scale, const DenseOptions& options,
+                             Turned& turned) {
+  auto map = map_vertices(mesh_a, mesh_b, marks, scale, options);
+  if (!map) return map.status();
+  if (Status status = locate_surface_points(mesh_a, mesh_b, marks, scale, options, *map); !status)
+    return status;
+  turned = turned_over(mesh_a, mesh_b, marks, *map, scale);
+  return map;
+}
+
+// The map of `marks` (all kept already), with its orientation test: without `mirror`, the
+// landmarks whose cells turn over are dropped and the map made once more.
+template <class Scalar, class Index>
+Result<VertexMap> oriented_map(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
+                               Landmarks& marks, double scale, const DenseOptions& options,
+                               Turned& turned) {
+  auto map = placed_map(mesh_a, mesh_b, marks, scale, options, turned);
+  if (!map || options.mirror) return map;
+  std::vector<std::size_t> upright;
+  for (std::size_t i = 0; i < marks.size(); ++i) {
+    if (!(turned.cell_share[i] > 0.5)) upright.push_back(i);
+  }
+  if (upright.size() == marks.size() || upright.size() < 3) return map;
+  marks = select_landmarks(marks, upright);
+  return placed_map(mesh_a, mesh_b, marks, scale, options, turned);
 }
 
 }  // namespace detail
 
 template <class Scalar, class Index>
 Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
-    const Mesh<Scalar, Index>& mesh_a, const GeodesicFields<Scalar, Index>& fields_a,
-    const Mesh<Scalar, Index>& mesh_b, const GeodesicFields<Scalar, Index>& fields_b,
+    const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
     const std::vector<Match<Scalar, Index>>& matches, const DenseOptions& options) {
-  using Marks = std::vector<detail::Landmark<Scalar, Index>>;
   Status status = detail::check_dense_options(options);
-  if (status) status = detail::check_fields(mesh_a, fields_a, "the fields of A");
-  if (status) status = detail::check_fields(mesh_b, fields_b, "the fields of B");
+  std::vector<Id> on_a, on_b;
+  if (status) status = detail::offered_landmarks(mesh_a, mesh_b, matches, options.top, on_a, on_b);
   if (!status) return status;
-  if (matches.empty())
-    return detail::failure(Error::invalid_argument,
-                           "dense correspondence needs matches: the match list is empty");
-  Marks marks;
-  const std::size_t taken = std::max<std::size_t>(
-      1, static_cast<std::size_t>(
-             std::ceil(options.top * static_cast<double>(matches.size()) - 1e-9)));
-  for (std::size_t k = 0; k < std::min(taken, matches.size()); ++k) {
-    const auto& m = matches[k];
-    if (m.feature_a >= fields_a.size() || m.feature_b >= fields_b.size()) {
-      return detail::failure(Error::invalid_argument, "match ", k, " refers to feature ",
-                             m.feature_a, " of A and ", m.feature_b, " of B, but the fields have ",
-                             fields_a.size(), " and ", fields_b.size());
-    }
-    marks.push_back({fields_a.sources[m.feature_a], fields_b.sources[m.feature_b],
-                     fields_a.distances(m.feature_a), fields_b.distances(m.feature_b)});
+  const std::size_t offered = on_a.size();
+  auto all =
+      detail::make_landmarks(mesh_a, mesh_b, std::move(on_a), std::move(on_b), options.batch);
+  if (!all) return all.status();
+  double scale = 1;
+  bool enough = false;
+  const std::vector<std::size_t> kept =
+      detail::kept_landmarks(mesh_a, mesh_b, *all, options, scale, enough);
+  detail::Landmarks marks = detail::select_landmarks(*all, kept);
+  detail::Turned turned;
+  auto map = detail::oriented_map(mesh_a, mesh_b, marks, scale, options, turned);
+  if (!map) return map.status();
+  // Refinement: round r adds the next refine_points farthest points of A (the samples of a
+  // farthest-point sampling come in rounds of refine_points) whose images are confident.
+  std::vector<Index> samples;
+  const std::size_t count = std::min(options.refine_points * options.rounds, mesh_a.vertex_count());
+  Id seed = 0;
+  if (count > 0 && detail::first_sample(mesh_a, -1, seed)) {
+    auto found = detail::farthest_points(mesh_a, seed, count, {});
+    if (found) samples = std::move(*found);  // fewer distinct vertices: no refinement
   }
-  auto kept = detail::consistent_landmarks(mesh_a, mesh_b, std::move(marks), options);
-  if (!kept) return kept.status();
-  DenseCorrespondence<Scalar, Index> best;
-  best.scale = detail::landmark_scale(mesh_a, mesh_b, *kept);
-  auto residual = detail::map_vertices(mesh_a, mesh_b, *kept, best.scale, options, best);
-  if (!residual) return residual.status();
-  for (const auto& m : *kept) best.landmarks.push_back({m.a, m.b});
-  if (options.refine_points < 3 || options.rounds == 0) return best;
-  // Refinement: farthest points of A and their images through the map, as new landmarks.
-  SamplingOptions sampling;
-  sampling.batch = options.batch;
-  auto samples = farthest_point_fields(
-      mesh_a, std::min(options.refine_points, mesh_a.vertex_count()), sampling);
-  if (!samples) return samples.status();
-  Scalar best_residual = *residual;
+  std::size_t rounds = 0;
+  const detail::Landmarks base = marks;
   for (std::size_t round = 0; round < options.rounds; ++round) {
-    std::vector<Index> images;
-    std::vector<std::size_t> rows;
-    for (std::size_t i = 0; i < samples->size(); ++i) {
-      const Index image = best.image[static_cast<std::size_t>(samples->sources[i])];
-      if (image == DenseCorrespondence<Scalar, Index>::unmatched) continue;
-      images.push_back(image);
-      rows.push_back(i);
+    const std::size_t begin = round * options.refine_points;
+    const std::size_t end = std::min(samples.size(), begin + options.refine_points);
+    std::vector<Id> add_a, add_b;
+    for (std::size_t k = begin; k < end; ++k) {
+      const Id v = static_cast<Id>(samples[k]);
+      if (map->image[v] == no_id || !(map->residual[v] <= 0.5 * options.unmatched)) continue;
+      if (std::find(marks.a.begin(), marks.a.end(), v) != marks.a.end()) continue;
+      add_a.push_back(v);
+      add_b.push_back(map->image[v]);
     }
-    if (images.size() < 3) break;
-    auto on_b = geodesic_fields(mesh_b, images, options.batch);
-    if (!on_b) return on_b.status();
-    Marks resampled;
-    for (std::size_t k = 0; k < rows.size(); ++k) {
-      resampled.push_back(
-          {samples->sources[rows[k]], images[k], samples->distances(rows[k]), on_b->distances(k)});
-    }
-    auto again = detail::consistent_landmarks(mesh_a, mesh_b, std::move(resampled), options);
-    if (!again) break;
-    DenseCorrespondence<Scalar, Index> next;
-    next.scale = detail::landmark_scale(mesh_a, mesh_b, *again);
-    auto r = detail::map_vertices(mesh_a, mesh_b, *again, next.scale, options, next);
-    if (!r) return r.status();
-    if (!(*r < best_residual)) break;  // no better: keep the previous map
-    best_residual = *r;
-    for (const auto& m : *again) next.landmarks.push_back({m.a, m.b});
-    next.rounds = round + 1;
-    best = std::move(next);
+    if (add_a.empty()) break;
+    auto grown = detail::add_landmarks(mesh_a, mesh_b, marks, std::move(add_a), std::move(add_b),
+                                       options.batch);
+    if (!grown) return grown.status();
+    double next_scale = 1;
+    bool next_enough = false;
+    detail::Landmarks next_marks = detail::select_landmarks(
+        *grown, detail::kept_landmarks(mesh_a, mesh_b, *grown, options, next_scale, next_enough));
+    detail::Turned next_turned;
+    auto next = detail::oriented_map(mesh_a, mesh_b, next_marks, next_scale, options, next_turned);
+    if (!next) return next.status();
+    // Judged against the first landmarks (the matches'), not the round's own: more landmarks
+    // nearer to each vertex change what its own residual measures.
+    if (!(detail::residual_against(base, *next, next_scale, options) <
+          detail::residual_against(base, *map, scale, options)))
+      break;  // no better: keep the previous map
+    map = std::move(next);
+    marks = std::move(next_marks);
+    turned = std::move(next_turned);
+    scale = next_scale;
+    rounds = round + 1;
   }
-  return best;
+  DenseCorrespondence<Scalar, Index> out;
+  const std::size_t na = mesh_a.vertex_count();
+  out.image.assign(na, DenseCorrespondence<Scalar, Index>::unmatched);
+  out.confidence.assign(na, Scalar(0));
+  out.face.assign(options.surface_points ? na : 0, DenseCorrespondence<Scalar, Index>::no_face);
+  out.barycentric.assign(options.surface_points ? na : 0, {0, 0, 0});
+  for (std::size_t v = 0; v < na; ++v) {
+    const double share = 1 - map->residual[v] / options.unmatched;
+    if (map->image[v] == no_id || !(share >= 0)) continue;
+    out.image[v] = static_cast<Index>(map->image[v]);
+    out.confidence[v] = static_cast<Scalar>(share);
+    if (options.surface_points && map->face[v] != no_id) {
+      out.face[v] = map->face[v];
+      for (int k = 0; k < 3; ++k) out.barycentric[v][k] = static_cast<Scalar>(map->weights[v][k]);
+    }
+  }
+  for (std::size_t i = 0; i < marks.size(); ++i)
+    out.landmarks.push_back({static_cast<Index>(marks.a[i]), static_cast<Index>(marks.b[i])});
+  out.scale = static_cast<Scalar>(scale);
+  out.rounds = rounds;
+  out.offered = offered;
+  out.agreed = enough ? kept.size() : 0;
+  out.turned_over = static_cast<Scalar>(turned.share);
+  out.low_confidence = !enough || (!options.mirror && turned.share > 0.5);
+  return out;
 }
 
 }  // namespace v0_2

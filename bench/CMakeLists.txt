@@ -16,3 +16,7 @@ if(CGAL_FOUND)
 else()
   message(STATUS "CGAL not found (Debian: libcgal-dev): geodesic_accuracy is not built")
 endif()
+
+# The dense step and the whole pipeline against the vertex count, on subdivided poses.
+add_executable(dense_scale dense_scale.cpp)
+target_link_libraries(dense_scale PRIVATE bilateral_map::bilateral_map)

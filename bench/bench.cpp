@@ -41,6 +41,7 @@
 
 #include "../tools/cli.hpp"
 #include "../tools/partial.hpp"
+#include "../tools/shapes.hpp"
 #include "../tests/reference.hpp"
 
 namespace bm = bilateral_map;
@@ -72,46 +73,6 @@ std::vector<double> interleaved_medians(int reps, const std::vector<Job>& jobs) 
 }
 
 double median_ms(int reps, const Job& work) { return interleaved_medians(reps, {work})[0]; }
-
-// Each triangle into four, new vertices at edge midpoints. With jitter > 0 each new vertex
-// moves by up to jitter / 2 of its edge's length along each axis (a fixed pseudo-random
-// sequence): exact midpoints make many shortest paths tie, so that the trees of p and q pick
-// different ones and (p, q) and (q, p) stop sharing their search; real meshes have no such
-// ties.
-mesh_io::MeshData subdivide(const mesh_io::MeshData& m, double jitter = 0) {
-  std::uint32_t state = 12345;
-  auto unit = [&state] {  // uniform in [-0.5, 0.5]
-    state = state * 1103515245u + 12345u;
-    return static_cast<double>((state >> 8) & 0xffffu) / 65535.0 - 0.5;
-  };
-  mesh_io::MeshData out;
-  out.positions = m.positions;
-  std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> middle;
-  auto mid = [&](std::uint32_t a, std::uint32_t b) {
-    const auto key = std::make_pair(std::min(a, b), std::max(a, b));
-    auto it = middle.find(key);
-    if (it != middle.end()) return it->second;
-    const std::uint32_t id = static_cast<std::uint32_t>(out.positions.size() / 3);
-    double length = 0;
-    for (std::size_t k = 0; k < 3; ++k) {
-      const double d = m.positions[3 * std::size_t{a} + k] - m.positions[3 * std::size_t{b} + k];
-      length += d * d;
-    }
-    length = std::sqrt(length);
-    for (std::size_t k = 0; k < 3; ++k)
-      out.positions.push_back(
-          (m.positions[3 * std::size_t{a} + k] + m.positions[3 * std::size_t{b} + k]) / 2 +
-          (jitter > 0 ? jitter * length * unit() : 0.0));
-    middle[key] = id;
-    return id;
-  };
-  for (std::size_t f = 0; f < m.triangles.size(); f += 3) {
-    const std::uint32_t a = m.triangles[f], b = m.triangles[f + 1], c = m.triangles[f + 2];
-    const std::uint32_t ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
-    out.triangles.insert(out.triangles.end(), {a, ab, ca, b, bc, ab, c, ca, bc, ab, bc, ca});
-  }
-  return out;
-}
 
 cli::MeshD build(const mesh_io::MeshData& d, bm::Graph graph = bm::Graph::edges) {
   bm::BuildOptions options = partial::build_options();
@@ -361,8 +322,8 @@ void scaling(const mesh_io::MeshData& cat0, std::size_t max_faces, int reps) {
     for (int k = 0; k < 4; ++k) t[k].push_back(m[static_cast<std::size_t>(k)]);
     std::printf("| %zu | %.0f | %.0f | %.0f | %.0f |\n", a.face_count(), m[0], m[1], m[2], m[3]);
     std::fflush(stdout);
-    exact = subdivide(exact);
-    jittered = subdivide(jittered, 0.02);
+    exact = shapes::subdivide(exact);
+    jittered = shapes::subdivide(jittered, 0.02);
   }
   std::printf("| fitted exponent | %.2f | %.2f | %.2f | %.2f |\n", fitted_exponent(faces, t[0]),
               fitted_exponent(faces, t[1]), fitted_exponent(faces, t[2]),
@@ -489,7 +450,7 @@ int main(int argc, char** argv) {
     mesh_io::MeshData d = read.mesh;
     while (d.triangles.size() / 3 <= max_faces) {
       sizes.push_back({"cat0 x" + std::to_string(d.triangles.size() / 3 / 9996), d, build(d)});
-      d = subdivide(d);
+      d = shapes::subdivide(d);
     }
   }
   auto scape = mesh_io::read_mesh(data + "/scape/mesh000.off");

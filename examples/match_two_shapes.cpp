@@ -26,10 +26,11 @@ int match(const std::vector<Vec3>& verts_a, const std::vector<std::uint32_t>& id
   auto maps_a = bm::bilateral_maps(*a, *fields_a, layout);  // all 2,450 ordered pairs
   auto maps_b = bm::bilateral_maps(*b, *fields_b, layout);
   if (!maps_a || !maps_b) return 1;
-  auto matches = bm::vote_correspondence(*maps_a, *maps_b);  // best first
+  // The matches that fit together best (the paper's eq. 2-3); vote_correspondence is 4.1's.
+  auto matches = bm::consistent_correspondence(*maps_a, *fields_a, *maps_b, *fields_b);
   if (!matches) return 1;
-  for (const auto& m : *matches) std::printf("%u -> %u (%zu votes)\n", m.a, m.b, m.votes);
-  auto dense = bm::dense_correspondence(*a, *fields_a, *b, *fields_b, *matches);  // every vertex
+  for (const auto& m : *matches) std::printf("%u -> %u (score %.2f)\n", m.a, m.b, double(m.score));
+  auto dense = bm::dense_correspondence(*a, *b, *matches);  // every vertex
   // README example ends.
   if (!dense) return std::fprintf(stderr, "%s\n", dense.status().message().c_str()), 1;
   std::size_t mapped = 0;

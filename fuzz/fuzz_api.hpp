@@ -309,22 +309,37 @@ inline void run(const std::uint8_t* data, std::size_t size) {
         require_error_or(bm::rank_collection(d.pick(maps), list, ranking));
         break;
       }
-      case 5: {  // dense correspondence with any fields and matches
+      case 5: {  // dense correspondence with matches of any meshes, options of every kind
         if (matches.empty()) break;
         const std::size_t c = d.below(meshes.size());
-        const Fields& g = d.coin() ? fields[c] : fields[d.below(fields.size())];
         bm::DenseOptions options;
         options.top = 0.25 * static_cast<double>(d.below(5));
         options.surface_points = d.coin();
+        options.mirror = d.coin();
+        options.nearest = d.below(12);
+        options.rounds = d.below(3);
+        options.refine_points = d.below(20);
+        options.search = d.coin() ? bm::Search::local : bm::Search::exact;
+        options.tolerance = d.coin() ? 0.3 : 0.25 * static_cast<double>(d.below(5)) - 0.25;
+        options.agreement = d.coin() ? 0.8 : 0.5 * static_cast<double>(d.below(4)) - 0.5;
+        options.unmatched = d.coin() ? 0.25 : 0.5 * static_cast<double>(d.below(4)) - 0.5;
         options.batch = batch(d);
         guarded([&] {
-          auto map = bm::dense_correspondence(mesh, d.coin() ? f : damaged(f, d), meshes[c], g,
-                                              d.pick(matches), options);
+          auto map = bm::dense_correspondence(mesh, meshes[c], d.pick(matches), options);
           require_error_or(map);
           if (map) {
-            require(map->image.size() == mesh.vertex_count());
-            for (const auto v : map->image)
-              require(v == map->unmatched || v < meshes[c].vertex_count());
+            const std::size_t n = mesh.vertex_count();
+            require(map->image.size() == n && map->confidence.size() == n);
+            require(map->face.size() == (options.surface_points ? n : 0));
+            for (std::size_t v = 0; v < n; ++v) {
+              require(map->image[v] == map->unmatched || map->image[v] < meshes[c].vertex_count());
+              require(map->confidence[v] >= 0 && map->confidence[v] <= 1);
+              if (options.surface_points && map->face[v] != map->no_face)
+                require(map->face[v] < meshes[c].face_count());
+            }
+            for (const auto& [la, lb] : map->landmarks)
+              require(la < n && lb < meshes[c].vertex_count());
+            require(map->agreed <= map->offered && map->turned_over >= 0 && map->turned_over <= 1);
           }
         });
         break;

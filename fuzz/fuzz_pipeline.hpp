@@ -36,21 +36,22 @@ void check_maps(const bilateral_map::MapSet<Scalar, std::uint32_t>& maps) {
 
 // A shape mapped densely onto itself: a map of valid vertices and confidences, or a reason.
 inline void check_dense(const bilateral_map::Mesh<double, std::uint32_t>& mesh,
-                        const bilateral_map::GeodesicFields<double, std::uint32_t>& fields,
                         const std::vector<bilateral_map::Match<double, std::uint32_t>>& matches,
                         bool surface_points) {
   namespace bm = bilateral_map;
   bm::DenseOptions options;
   options.top = 1;  // the fuzz shapes have 4 features: all may become landmarks
   options.surface_points = surface_points;
-  auto map = bm::dense_correspondence(mesh, fields, mesh, fields, matches, options);
+  auto map = bm::dense_correspondence(mesh, mesh, matches, options);
   if (!map) {
     require(map.status().code() == bm::Error::invalid_argument && !map.status().message().empty());
     return;
   }
   require(map->image.size() == mesh.vertex_count() &&
           map->confidence.size() == mesh.vertex_count());
-  require(std::isfinite(map->scale) && map->scale > 0 && map->landmarks.size() >= 3);
+  require(std::isfinite(map->scale) && map->scale > 0 && !map->landmarks.empty());
+  require(map->agreed <= map->offered && map->turned_over >= 0 && map->turned_over <= 1);
+  require(map->low_confidence || map->agreed >= 3);
   for (std::size_t v = 0; v < map->image.size(); ++v) {
     require(map->image[v] == map->unmatched || map->image[v] < mesh.vertex_count());
     require(map->confidence[v] >= 0 && map->confidence[v] <= 1);
@@ -107,7 +108,7 @@ inline void run_pipeline(const std::vector<double>& positions,
     check_maps(*maps);
     auto matches = bm::vote_correspondence(*maps, *maps);
     require(matches.ok());
-    if (layout == 0) check_dense(*mesh, *fields, *matches, (flags & 16) != 0);
+    if (layout == 0) check_dense(*mesh, *matches, (flags & 16) != 0);
     auto distance = bm::set_distance(*maps, *maps);
     require(distance.ok() && (*distance == 0 || std::isinf(*distance)));
     // Signature files round-trip; a collection of the shape ranks it at distance 0.

@@ -432,24 +432,13 @@ TEST_CASE(
 
 TEST_CASE("dense catalogue: every input dense_correspondence cannot map gets its own error") {
   const MeshD a = build_ok(shapes::jittered(shapes::blob(3), 0.004, 1));
+  const MeshD small = build_ok(shapes::icosphere(1));
   auto fields = bm::farthest_point_fields(a, 30);
   REQUIRE(fields.ok());
   auto maps = bm::bilateral_maps(a, *fields, bm::MapOptions::oriented());
   REQUIRE(maps.ok());
   auto matches = bm::vote_correspondence(*maps, *maps);
   REQUIRE(matches.ok());
-  // B made of lone vertices, one per feature: no landmark reaches another.
-  mesh_io::MeshData lonely = shapes::jittered(shapes::blob(3), 0.004, 1);
-  std::vector<std::uint32_t> sources;
-  for (std::size_t i = 0; i < fields->size(); ++i) {
-    sources.push_back(static_cast<std::uint32_t>(lonely.vertex_count()));
-    lonely.positions.insert(lonely.positions.end(), {5.0 + static_cast<double>(i), 0.0, 0.0});
-  }
-  const MeshD apart = build_ok(lonely);
-  auto far = bm::geodesic_fields(apart, sources);
-  REQUIRE(far.ok());
-  std::vector<bm::Match<double, std::uint32_t>> beyond = *matches;
-  beyond.front().feature_b = 99;
   auto with = [](auto change) {
     bm::DenseOptions options;
     change(options);
@@ -461,44 +450,56 @@ TEST_CASE("dense catalogue: every input dense_correspondence cannot map gets its
     bm::Result<bm::DenseCorrespondence<double, std::uint32_t>> result;
     std::string error;
   };
-  // Fields name the mesh they were made on by its id; the message names both meshes.
-  const std::string other_mesh = " were computed on another mesh (mesh " + bm::detail::hex(a.id()) +
-                                 ", 642 vertices) than the one given (mesh " +
-                                 bm::detail::hex(apart.id()) + ", 672 vertices)";
   const std::vector<Case> cases = {
-      {"no matches", bm::dense_correspondence(a, *fields, a, *fields, {}),
+      {"no matches", bm::dense_correspondence(a, a, {}),
        "dense correspondence needs matches: the match list is empty"},
-      {"top 0",
-       bm::dense_correspondence(a, *fields, a, *fields, *matches, with([](auto& o) { o.top = 0; })),
+      {"top 0", bm::dense_correspondence(a, a, *matches, with([](auto& o) { o.top = 0; })),
        "top must be in (0, 1], got 0"},
       {"tolerance nan",
-       bm::dense_correspondence(a, *fields, a, *fields, *matches,
-                                with([&](auto& o) { o.tolerance = nan; })),
+       bm::dense_correspondence(a, a, *matches, with([&](auto& o) { o.tolerance = nan; })),
        "tolerance must be finite and > 0, got nan"},
       {"agreement 1.5",
-       bm::dense_correspondence(a, *fields, a, *fields, *matches,
-                                with([](auto& o) { o.agreement = 1.5; })),
+       bm::dense_correspondence(a, a, *matches, with([](auto& o) { o.agreement = 1.5; })),
        "agreement must be in (0, 1], got 1.5"},
       {"unmatched nan",
-       bm::dense_correspondence(a, *fields, a, *fields, *matches,
-                                with([&](auto& o) { o.unmatched = nan; })),
+       bm::dense_correspondence(a, a, *matches, with([&](auto& o) { o.unmatched = nan; })),
        "unmatched must be > 0, got nan"},
-      {"fields of A from B", bm::dense_correspondence(apart, *fields, a, *fields, *matches),
-       "the fields of A" + other_mesh},
-      {"fields of B from A", bm::dense_correspondence(a, *fields, apart, *fields, *matches),
-       "the fields of B" + other_mesh},
-      {"feature out of range", bm::dense_correspondence(a, *fields, a, *fields, beyond),
-       "match 0 refers to feature 0 of A and 99 of B, but the fields have 30 and 30"},
-      {"landmarks unreachable (shapes on different components)",
-       bm::dense_correspondence(a, *fields, apart, *far, *matches),
-       "only 1 of 15 landmarks agree on distances and orientation (3 are needed): are the shapes "
-       "alike, and on one component?"},
+      {"nearest 2000",
+       bm::dense_correspondence(a, a, *matches, with([](auto& o) { o.nearest = 2000; })),
+       "nearest must be at most 1024, got 2000"},
+      {"rounds 101",
+       bm::dense_correspondence(a, a, *matches, with([](auto& o) { o.rounds = 101; })),
+       "rounds must be at most 100, got 101"},
+      {"search 7", bm::dense_correspondence(a, a, *matches, with([](auto& o) {
+                                              o.search = static_cast<bm::Search>(7);
+                                            })),
+       "search is 7, which is neither local nor exact"},
+      // Matches of another mesh: their vertices are beyond this one's.
+      {"matches of a larger mesh", bm::dense_correspondence(small, a, {{3, 3}, {600, 3}}),
+       "match 1: A vertex 600 is out of range: the mesh has 42 vertices"},
+      {"matches of a larger mesh on B", bm::dense_correspondence(a, small, {{3, 600}}),
+       "match 0: B vertex 600 is out of range: the mesh has 42 vertices"},
   };
   for (const Case& c : cases) {
     INFO(std::string(c.what));
-    CHECK(c.result.status().code() == bm::Error::invalid_argument);
+    CHECK(c.result.status().code() == (c.error.find("out of range") != std::string::npos
+                                           ? bm::Error::index_out_of_range
+                                           : bm::Error::invalid_argument));
     CHECK(c.result.status().message() == c.error);
   }
+  // Valid but hopeless: B made of lone vertices, one per landmark, which reach nothing. A map
+  // comes back all the same, flagged, with every vertex unmatched.
+  mesh_io::MeshData lonely = shapes::jittered(shapes::blob(3), 0.004, 1);
+  std::vector<bm::Match<double, std::uint32_t>> far;
+  for (std::size_t i = 0; i < 10; ++i) {
+    far.push_back({(*matches)[i].a, static_cast<std::uint32_t>(lonely.vertex_count())});
+    lonely.positions.insert(lonely.positions.end(), {5.0 + static_cast<double>(i), 0.0, 0.0});
+  }
+  auto apart = bm::dense_correspondence(a, build_ok(lonely), far);
+  REQUIRE(apart.ok());
+  CHECK(apart->low_confidence);
+  CHECK(std::all_of(apart->image.begin(), apart->image.end(),
+                    [](std::uint32_t v) { return v == bm::no_vertex<std::uint32_t>; }));
 }
 
 TEST_CASE("geodesic-map catalogue: every bad GeodesicMapOptions gets its own error") {

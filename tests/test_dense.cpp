@@ -26,11 +26,15 @@ Described describe(const mesh_io::MeshData& data,
   return d;
 }
 
-Dense dense(const Described& a, const Described& b) {
-  auto matches = bm::vote_correspondence(a.maps, b.maps);
+// Consistent matches of oriented maps (voting of the paper's maps, mirror-blind, when the
+// layout says so), then the dense map.
+Dense dense(const Described& a, const Described& b, const bm::DenseOptions& options = {}) {
+  auto matches = a.maps.recipe.layout.sides == 2
+                     ? bm::consistent_correspondence(a.maps, a.fields, b.maps, b.fields)
+                     : bm::vote_correspondence(a.maps, b.maps);
   REQUIRE(matches.ok());
-  auto map = bm::dense_correspondence(a.mesh, a.fields, b.mesh, b.fields, *matches);
-  REQUIRE(map.ok());
+  auto map = bm::dense_correspondence(a.mesh, b.mesh, *matches, options);
+  REQUIRE_MESSAGE(map.ok(), map.status().message());
   REQUIRE(map->image.size() == a.mesh.vertex_count());
   return std::move(*map);
 }
@@ -79,6 +83,58 @@ TEST_CASE("dense correspondence maps a re-posed copy almost exactly, at any scal
       mean_error(map, posed.mesh, [](std::size_t v) { return static_cast<std::uint32_t>(v); });
   CHECK(error < 0.03);
   for (double c : map.confidence) CHECK((c >= 0 && c <= 1));
+  CHECK_FALSE(map.low_confidence);
+  CHECK(map.agreed >= 3);
+  CHECK(map.agreed <= map.offered);
+}
+
+TEST_CASE("a left-right symmetric figure re-posed maps with no mirrored region") {
+  // The figure is symmetric about x = 0: a mirrored half would turn its faces over on B (a
+  // share near 0.5; the whole mirror reads above 0.9, as the mirror test below checks). What
+  // is left, about 0.1, is limbs twisted about their axes, where the landmarks along a limb
+  // cannot tell a point from its mirror across the limb (0 with true landmarks every few
+  // edges: the measure itself is not noise).
+  const mesh_io::MeshData rest = figure::make(0.09);
+  const Described a = describe(rest), b = describe(figure::pose(rest, {0.7, -0.5, 0.3, 0.4}));
+  const Dense map = dense(a, b);
+  CHECK(map.turned_over < 0.15);
+  CHECK_FALSE(map.low_confidence);
+  CHECK(mean_error(map, b.mesh, [](std::size_t v) { return static_cast<std::uint32_t>(v); }) <
+        0.03);
+}
+
+TEST_CASE("the local search agrees with the exact search where both run") {
+  const mesh_io::MeshData rest = figure::make(0.12);
+  const Described a = describe(rest), b = describe(figure::pose(rest, {-0.6, 0.4, 0.3, -0.2}));
+  auto matches = bm::consistent_correspondence(a.maps, a.fields, b.maps, b.fields);
+  REQUIRE(matches.ok());
+  bm::DenseOptions local, exact;
+  local.rounds = exact.rounds = 0;  // the same landmarks for both
+  exact.search = bm::Search::exact;
+  auto walk = bm::dense_correspondence(a.mesh, b.mesh, *matches, local);
+  auto scan = bm::dense_correspondence(a.mesh, b.mesh, *matches, exact);
+  REQUIRE((walk.ok() && scan.ok()));
+  REQUIRE(walk->landmarks == scan->landmarks);
+  std::size_t same = 0;
+  for (std::size_t v = 0; v < walk->image.size(); ++v) same += walk->image[v] == scan->image[v];
+  INFO(same << " of " << walk->image.size() << " vertices on the same image");
+  CHECK(static_cast<double>(same) >= 0.97 * static_cast<double>(walk->image.size()));
+  // Where the two differ, the walk's image is no worse than a neighbour of the exact one.
+  auto truth = [](std::size_t v) { return static_cast<std::uint32_t>(v); };
+  CHECK(mean_error(*walk, b.mesh, truth) <= mean_error(*scan, b.mesh, truth) + 0.005);
+}
+
+TEST_CASE("landmarks that disagree give a map flagged low confidence, not an error") {
+  // Two matches only, one of them wrong: nothing can agree, and the map is still returned.
+  const mesh_io::MeshData rest = figure::make(0.12);
+  const Described a = describe(rest), b = describe(figure::pose(rest, {0.3, 0.2, 0.1, 0.1}));
+  std::vector<bm::Match<double, std::uint32_t>> two = {{0, 0}, {5, 400}};
+  auto map = bm::dense_correspondence(a.mesh, b.mesh, two);
+  REQUIRE(map.ok());
+  CHECK(map->low_confidence);
+  CHECK(map->agreed == 0);
+  CHECK(map->offered == 2);
+  CHECK(map->image.size() == a.mesh.vertex_count());
 }
 
 TEST_CASE("dense correspondence maps a partial copy onto the whole") {
@@ -91,19 +147,29 @@ TEST_CASE("dense correspondence maps a partial copy onto the whole") {
   CHECK(error < 0.05);
 }
 
-TEST_CASE("a mirrored copy is mapped through the mirror, not onto the same place") {
+TEST_CASE("a mirrored copy maps vertex i to i when the mirror is allowed") {
   // An asymmetric shape, so that the mirror is the only map that keeps distances; the paper's
   // maps, which cannot tell a shape from its mirror image (oriented maps of a mirror image
   // have their sides swapped, and would look for an orientation-keeping map).
   const mesh_io::MeshData lumpy = shapes::jittered(shapes::blob(3), 0.01, 3);
   const Described a = describe(lumpy, bm::MapOptions::paper());
   const Described mirrored = describe(transformed(lumpy, 1.0, true), bm::MapOptions::paper());
-  const Dense map = dense(a, mirrored);
+  bm::DenseOptions allowed;
+  allowed.mirror = true;
+  const Dense map = dense(a, mirrored, allowed);
   // Vertex v of the mirror image is the mirror of v: that is the true image.
   auto truth = [](std::size_t v) { return static_cast<std::uint32_t>(v); };
   CHECK(mean_error(map, mirrored.mesh, truth) < 0.05);
+  CHECK(map.turned_over > 0.9);  // the whole map turns over, as a mirror does
+  CHECK_FALSE(map.low_confidence);
   // The landmarks turn the other way on the mirror image: all of them, none mixed in.
   for (const auto& mark : map.landmarks) CHECK(mark.first == mark.second);
+  // Without the mirror allowed, the same matches give a map flagged as not to be trusted.
+  auto matches = bm::vote_correspondence(a.maps, mirrored.maps);
+  REQUIRE(matches.ok());
+  auto refused = bm::dense_correspondence(a.mesh, mirrored.mesh, *matches);
+  REQUIRE(refused.ok());
+  CHECK(refused->low_confidence);
 }
 
 TEST_CASE("surface points: vertices of A inside faces of B land inside those faces") {
@@ -125,11 +191,11 @@ TEST_CASE("surface points: vertices of A inside faces of B land inside those fac
     fine.triangles.insert(fine.triangles.end(), {a, b, c, b, d, c, d, a, c});
   }
   const Described a = describe(fine), b = describe(coarse);
-  auto matches = bm::vote_correspondence(a.maps, b.maps);
+  auto matches = bm::consistent_correspondence(a.maps, a.fields, b.maps, b.fields);
   REQUIRE(matches.ok());
   bm::DenseOptions options;
   options.surface_points = true;
-  auto map = bm::dense_correspondence(a.mesh, a.fields, b.mesh, b.fields, *matches, options);
+  auto map = bm::dense_correspondence(a.mesh, b.mesh, *matches, options);
   REQUIRE(map.ok());
   REQUIRE(map->face.size() == a.mesh.vertex_count());
   REQUIRE(map->barycentric.size() == a.mesh.vertex_count());
@@ -165,7 +231,7 @@ TEST_CASE("surface points: vertices of A inside faces of B land inside those fac
                                                   << surface_error / static_cast<double>(count));
   CHECK(surface_error < 0.85 * vertex_error);  // measured: 0.023 against 0.037
   // Without the option, no surface points.
-  auto plain = bm::dense_correspondence(a.mesh, a.fields, b.mesh, b.fields, *matches);
+  auto plain = bm::dense_correspondence(a.mesh, b.mesh, *matches);
   REQUIRE(plain.ok());
   CHECK(plain->face.empty());
   CHECK(plain->image == map->image);

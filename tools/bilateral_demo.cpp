@@ -30,6 +30,8 @@ const char* const usage =
     "  map.ply       the same region as a coloured mesh for MeshLab or Blender\n"
     "  oriented.svg  the oriented map of the same pair: ROI by side and distance to the path\n"
     "  matches.svg   correspondences original -> posed and original -> partial\n"
+    "  dense.svg     the dense map partial -> re-posed (consistent correspondence, then\n"
+    "                dense_correspondence), the partial copy in the colours of its images\n"
     "The matching uses oriented maps (MapOptions::oriented(): 20 bins along x 2 sides x\n"
     "2 across), the layout that wins the evaluation on TOSCA.\n";
 
@@ -320,6 +322,36 @@ int main(int argc, char** argv) {
         count ? sum / static_cast<double>(count) : 0.0, step.ms());
   }
 
+  // The dense map of the partial copy onto the re-posed copy (both a part
+  // and a pose apart), from the matches that fit together.
+  Timer dense_step;
+  bm::ConsistentOptions consistent;
+  consistent.batch = batch;
+  auto fitting =
+      bm::consistent_correspondence(part.maps, part.fields, posed.maps, posed.fields, consistent);
+  if (!fitting) return 1;
+  bm::DenseOptions dense_options;
+  dense_options.batch = batch;
+  auto dense = bm::dense_correspondence(part.mesh, posed.mesh, *fitting, dense_options);
+  if (!dense) return 1;
+  double dense_sum = 0;
+  std::size_t dense_count = 0, unmatched = 0;
+  bm::GeodesicSolver<double, std::uint32_t> solver(posed.mesh);
+  for (std::size_t v = 0; v < dense->image.size(); v += 7, ++dense_count) {
+    if (dense->image[v] == dense->unmatched) {
+      ++unmatched;
+      dense_sum += 1;
+      continue;
+    }
+    if (!solver.run(part.original[v])) return 1;
+    dense_sum += solver.distance_id(dense->image[v]) / sqrt_area;
+  }
+  std::printf(
+      "  partial   -> re-posed, dense: %zu landmarks, mean error %.3f over every 7th vertex "
+      "(%zu unmatched count as 1), %.0f%% of the area turned over (%.0f ms)\n",
+      dense->landmarks.size(), dense_sum / static_cast<double>(dense_count), unmatched,
+      100 * dense->turned_over, dense_step.ms());
+
   Timer drawing;
   // One map between the left hand and the head, in both directions.
   std::size_t hand = 0, head = 0;
@@ -332,12 +364,18 @@ int main(int argc, char** argv) {
   }
   if (!draw_map(rest, rest.fields.sources[hand], rest.fields.sources[head], dir) ||
       !draw_oriented_map(rest, rest.fields.sources[hand], rest.fields.sources[head], dir) ||
-      !draw_matches(rest, posed, results[0], part, results[1], dir)) {
+      !draw_matches(rest, posed, results[0], part, results[1], dir) ||
+      !svg::draw_dense(dir + "/dense.svg", part.data, posed.data,
+                       svg::dense_colors(part.data, posed.data, dense->image, dense->unmatched),
+                       "Dense map of the partial copy (left) onto the re-posed copy (right, "
+                       "coloured by position)")) {
     std::fprintf(stderr, "bilateral_demo: cannot write the pictures into %s\n", dir.c_str());
     return 1;
   }
-  std::printf("  pictures: %s/map.svg, %s/map.ply, %s/oriented.svg, %s/matches.svg (%.0f ms)\n",
-              dir.c_str(), dir.c_str(), dir.c_str(), dir.c_str(), drawing.ms());
+  std::printf(
+      "  pictures: %s/map.svg, %s/map.ply, %s/oriented.svg, %s/matches.svg, %s/dense.svg (%.0f "
+      "ms)\n",
+      dir.c_str(), dir.c_str(), dir.c_str(), dir.c_str(), dir.c_str(), drawing.ms());
   std::printf("bilateral_demo: done in %.1f s\n", total.ms() / 1000);
   return 0;
 }

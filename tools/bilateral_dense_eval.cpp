@@ -1,11 +1,14 @@
 // bilateral_dense_eval: dense correspondence errors on a dataset with dense ground truth.
 //
 //   bilateral_dense_eval [--data ../shared/data/tosca5k] [--output results] [--every 1]
-//                        [--features 50] [--threads 2]
+//                        [--features 50] [--threads 2] [--matching consistent|voting]
+//                        [--nearest K] [--rounds R] [--refine N] [--top S]
+//                        [--search local|exact] [--per-pair]
 //
 // For every test pair (A, B) (every k-th with --every k): A complete, cut by a plane (40% of
 // the area) or with five holes (20%), B complete. Oriented maps of 50 farthest-point samples,
-// voting, then dense_correspondence. The data is in either layout of dataset.hpp: TOSCA
+// consistent correspondence (or voting), then dense_correspondence (DenseOptions' defaults,
+// or the flags'). The data is in either layout of dataset.hpp: TOSCA
 // (corres/NAME.vts: 5000 points, point i of A corresponds to point i of B) or SCAPE (every
 // vertex, the same id on every mesh). About 500 ground-truth points per shape are scored
 // (every 10th on TOSCA, every 25th on SCAPE): the error of a point is the geodesic distance
@@ -36,10 +39,16 @@ namespace {
 const char* const usage =
     "usage: bilateral_dense_eval [--data DIR] [--output DIR] [--every K] [--features N] [--threads "
     "N]\n"
+    "                            [--matching consistent|voting] [--nearest K] [--rounds R]\n"
+    "                            [--refine N] [--top S] [--search local|exact] [--per-pair]\n"
     "\n"
     "Dense correspondence on the test pairs of DIR (laid out as ../shared/data/tosca5k or as\n"
     "../shared/data/scape): A complete, cut by 40% or with holes, against B complete; writes\n"
-    "dense_NAME.md and dense_curves_NAME.csv to the output directory (default results).\n";
+    "dense_NAME.md and dense_curves_NAME.csv to the output directory (default results).\n"
+    "The landmarks come from consistent correspondence (default) or voting; --nearest,\n"
+    "--rounds, --refine, --top and --search set DenseOptions' nearest, rounds,\n"
+    "refine_points, top and search; --per-pair prints a line per pair (its mean errors,\n"
+    "landmarks, share turned over) to standard output.\n";
 
 constexpr std::size_t scored_points = 500;  // ground-truth points scored per shape, about
 
@@ -85,6 +94,8 @@ std::vector<float> distances_from(const cli::MeshD& mesh, std::uint32_t source) 
 struct Result {
   std::vector<double> plain, flipped;  // one per evaluated ground-truth point (inf: unmatched)
   std::vector<double> seconds;         // dense step per pair
+  std::size_t low_confidence = 0;  // pairs whose map is flagged DenseCorrespondence::low_confidence
+  std::size_t refused = 0;         // pairs with no map (an error)
 };
 
 }  // namespace
@@ -94,6 +105,8 @@ int main(int argc, char** argv) {
   std::string data_dir = "../shared/data/tosca5k", output = "results";
   std::size_t every = 1, features = 50;
   unsigned threads = 2;
+  bool voting = false, per_pair_lines = false;
+  bm::DenseOptions dense_options;
   cli::Arguments args(argc, argv, tool);
   while (args.next()) {
     const cli::Flag flag = args.features(features, 3);
@@ -108,6 +121,31 @@ int main(int argc, char** argv) {
     } else if (args.is("--every")) {
       if (!args.size_value(every) || every < 1)
         return args.usage_error("--every needs an integer >= 1");
+    } else if (args.is("--matching")) {
+      std::string v;
+      if (!args.value(v) || (v != "consistent" && v != "voting"))
+        return args.usage_error("--matching is consistent or voting");
+      voting = v == "voting";
+    } else if (args.is("--nearest")) {
+      if (!args.size_value(dense_options.nearest))
+        return args.usage_error("--nearest needs an integer");
+    } else if (args.is("--rounds")) {
+      if (!args.size_value(dense_options.rounds))
+        return args.usage_error("--rounds needs an integer");
+    } else if (args.is("--refine")) {
+      if (!args.size_value(dense_options.refine_points))
+        return args.usage_error("--refine needs an integer");
+    } else if (args.is("--per-pair")) {
+      per_pair_lines = true;
+    } else if (args.is("--top")) {
+      if (!args.number_value(dense_options.top) || !(dense_options.top > 0) ||
+          dense_options.top > 1)
+        return args.usage_error("--top needs a share in (0, 1]");
+    } else if (args.is("--search")) {
+      std::string v;
+      if (!args.value(v) || (v != "local" && v != "exact"))
+        return args.usage_error("--search is local or exact");
+      dense_options.search = v == "local" ? bm::Search::local : bm::Search::exact;
     } else if (args.is("--threads")) {
       if (!args.size_value(t) || t < 1 || t > 1024)
         return args.usage_error("--threads needs an integer from 1 to 1024");
@@ -170,17 +208,27 @@ int main(int argc, char** argv) {
       if (failed) return 1;
     }
     std::vector<Result> per_pair(pairs.size());
+    std::vector<std::string> lines(pairs.size());
     cli::parallel_each(pairs.size(), threads, [&](std::size_t k) {
       const dataset::Shape& a = data.shapes.at(pairs[k].first);
       const dataset::Shape& b_shape = data.shapes.at(pairs[k].second);
       const Scored& b = scored.at(pairs[k].second);
       const Described& da =
           variant == 0 ? scored.at(pairs[k].first).complete : partials.at(pairs[k].first);
-      auto matches = bm::vote_correspondence(da.maps, b.complete.maps);
-      if (!matches) return;
+      auto matches = voting ? bm::vote_correspondence(da.maps, b.complete.maps)
+                            : bm::consistent_correspondence(da.maps, da.fields, b.complete.maps,
+                                                            b.complete.fields);
       const auto t0 = std::chrono::steady_clock::now();
-      auto map = bm::dense_correspondence(da.mesh, da.fields, b.complete.mesh, b.complete.fields,
-                                          *matches);
+      auto map = matches
+                     ? bm::dense_correspondence(da.mesh, b.complete.mesh, *matches, dense_options)
+                     : bm::Result<bm::DenseCorrespondence<double, std::uint32_t>>(matches.status());
+      if (!map) {
+        ++per_pair[k].refused;
+        std::fprintf(stderr, "%s: %s -> %s (%s): %s\n", tool, pairs[k].first.c_str(),
+                     pairs[k].second.c_str(), variant_names[variant],
+                     map.status().message().c_str());
+      }
+      if (map && map->low_confidence) ++per_pair[k].low_confidence;
       per_pair[k].seconds.push_back(cli::seconds_since(t0));
       for (std::size_t g = 0, used = 0; g < a.truth.size(); g += truth_step, ++used) {
         const std::uint32_t va = variant == 0 ? a.truth[g] : da.vertex_of_original[a.truth[g]];
@@ -196,7 +244,25 @@ int main(int argc, char** argv) {
         per_pair[k].plain.push_back(plain);
         per_pair[k].flipped.push_back(flipped);
       }
+      if (per_pair_lines && map) {
+        double plain = 0, flipped = 0;
+        for (std::size_t i = 0; i < per_pair[k].plain.size(); ++i) {
+          plain += std::isfinite(per_pair[k].plain[i]) ? per_pair[k].plain[i] : 1.0;
+          flipped += std::isfinite(per_pair[k].flipped[i]) ? per_pair[k].flipped[i] : 1.0;
+        }
+        const double n = static_cast<double>(std::max<std::size_t>(1, per_pair[k].plain.size()));
+        char line[256];
+        std::snprintf(
+            line, sizeof line,
+            "%s %s %s mean %.3f flips %.3f landmarks %zu agreed %zu/%zu turned %.3f rounds %zu%s\n",
+            variant_names[variant], pairs[k].first.c_str(), pairs[k].second.c_str(), plain / n,
+            flipped / n, map->landmarks.size(), map->agreed, map->offered,
+            static_cast<double>(map->turned_over), map->rounds,
+            map->low_confidence ? " low-confidence" : "");
+        lines[k] = line;
+      }
     });
+    for (const std::string& line : lines) std::fputs(line.c_str(), stdout);
     for (const Result& r : per_pair) {
       results[static_cast<std::size_t>(variant)].plain.insert(
           results[static_cast<std::size_t>(variant)].plain.end(), r.plain.begin(), r.plain.end());
@@ -206,6 +272,8 @@ int main(int argc, char** argv) {
       results[static_cast<std::size_t>(variant)].seconds.insert(
           results[static_cast<std::size_t>(variant)].seconds.end(), r.seconds.begin(),
           r.seconds.end());
+      results[static_cast<std::size_t>(variant)].low_confidence += r.low_confidence;
+      results[static_cast<std::size_t>(variant)].refused += r.refused;
     }
     std::fprintf(stderr, "%s: %s done (%.0f s)\n", tool, variant_names[variant],
                  cli::seconds_since(start));
@@ -215,13 +283,11 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(output);
   std::ofstream md(output + "/dense_" + name + ".md"),
       csv(output + "/dense_curves_" + name + ".csv");
+  // Unmatched points count as error 1 (the largest an error can reasonably be).
   auto mean = [](const std::vector<double>& e) {
     double sum = 0;
-    std::size_t n = 0;
-    for (double x : e) {
-      if (std::isfinite(x)) sum += x, ++n;
-    }
-    return n ? sum / static_cast<double>(n) : 0.0;
+    for (double x : e) sum += std::isfinite(x) ? x : 1.0;
+    return e.empty() ? 0.0 : sum / static_cast<double>(e.size());
   };
   auto share = [](const std::vector<double>& e, double t) {
     std::size_t n = 0;
@@ -233,25 +299,31 @@ int main(int argc, char** argv) {
     return v.empty() ? 0.0 : v[v.size() / 2];
   };
   md << "# Dense correspondence on " << name << "\n\n"
-     << pairs.size() << " test pairs; oriented maps of " << features
-     << " samples, voting, `dense_correspondence` "
-     << "(defaults); error of every " << truth_step
+     << pairs.size() << " test pairs; oriented maps of " << features << " samples, "
+     << (voting ? "voting" : "consistent correspondence") << ", `dense_correspondence` "
+     << "(nearest " << dense_options.nearest << ", " << dense_options.rounds << " rounds of "
+     << dense_options.refine_points << " points, "
+     << (dense_options.search == bm::Search::local ? "local" : "exact")
+     << " search); error of every " << truth_step
      << "th ground-truth point, geodesic on B / sqrt(area B). "
-     << "Mean over matched points; shares count unmatched points as errors.\n\n"
+     << "Means and shares count unmatched points as error 1; flagged: pairs whose map has "
+        "`low_confidence`; refused: pairs with no map.\n\n"
      << "Regenerate: `bilateral_dense_eval --data " << data_dir << " --every " << every
-     << " --threads " << threads << "`\n\n"
+     << " --threads " << threads << (voting ? " --matching voting" : "") << "`\n\n"
      << "| A | points | mean | mean, flips | <= 0.05 | <= 0.10 | <= 0.25 | <= 0.10, flips | "
-        "unmatched | dense step per pair (median s) |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|\n";
+        "unmatched | flagged | refused | dense step per pair (median s) |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   csv << "variant,threshold,plain,flips\n";
   for (std::size_t v = 0; v < 3; ++v) {
     const Result& r = results[v];
     char line[512];
     std::snprintf(
-        line, sizeof line, "| %s | %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n",
+        line, sizeof line,
+        "| %s | %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %zu | %zu | %.3f |\n",
         variant_names[v], r.plain.size(), mean(r.plain), mean(r.flipped), share(r.plain, 0.05),
         share(r.plain, 0.10), share(r.plain, 0.25), share(r.flipped, 0.10),
-        1 - share(r.plain, std::numeric_limits<double>::max()), median(r.seconds));
+        1 - share(r.plain, std::numeric_limits<double>::max()), r.low_confidence, r.refused,
+        median(r.seconds));
     md << line;
     for (int t = 0; t <= 25; ++t) {
       csv << variant_names[v] << ',' << t / 100.0 << ',' << share(r.plain, t / 100.0) << ','

@@ -61,54 +61,22 @@ static const char* const usage =
 
 namespace {
 
-// B coloured by position (its bounding box to RGB), A by the colours of its images; each face
-// takes the mean of its corners' colours. Writes the SVG and/or the two PLY files.
+// The dense map's pictures (svg::dense_colors): the SVG and/or the two PLY files.
 bool draw_dense(const mesh_io::MeshData& a, const mesh_io::MeshData& b,
                 const bm::DenseCorrespondence<double, std::uint32_t>& map,
                 const std::string& picture, const std::string& ply) {
-  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-  for (std::size_t i = 0; i < b.positions.size(); ++i) {
-    lo[i % 3] = std::min(lo[i % 3], b.positions[i]);
-    hi[i % 3] = std::max(hi[i % 3], b.positions[i]);
-  }
-  auto color_of_b = [&](std::size_t w) {
-    double c[3];
-    for (std::size_t k = 0; k < 3; ++k)
-      c[k] = 0.15 + 0.8 * (b.positions[3 * w + k] - lo[k]) / std::max(hi[k] - lo[k], 1e-12);
-    return svg::Color{c[0], c[1], c[2]};
-  };
-  auto face_colors = [](const mesh_io::MeshData& m, auto&& vertex_color) {
-    std::vector<svg::Color> out;
-    for (std::size_t f = 0; f + 2 < m.triangles.size(); f += 3) {
-      svg::Color sum{0, 0, 0};
-      for (std::size_t k = 0; k < 3; ++k) {
-        const svg::Color c = vertex_color(m.triangles[f + k]);
-        sum = {sum.r + c.r / 3, sum.g + c.g / 3, sum.b + c.b / 3};
-      }
-      out.push_back(sum);
-    }
-    return out;
-  };
-  const auto colors_b = face_colors(b, color_of_b);
-  const auto colors_a = face_colors(a, [&](std::uint32_t v) {
-    return map.image[v] == map.unmatched ? svg::Color{0.6, 0.6, 0.6} : color_of_b(map.image[v]);
-  });
+  const svg::DenseColors colors = svg::dense_colors(a, b, map.image, map.unmatched);
   bool ok = true;
   if (!picture.empty()) {
-    svg::Canvas canvas(1000, 540);
-    canvas.text(500, 26,
-                "Dense correspondence: B coloured by position (right), A by the colours of its "
-                "images (left)",
-                15, "middle", true);
-    canvas.mesh(a, colors_a, svg::View(a, 20, 50, 470, 470, 0.4, -0.25));
-    canvas.mesh(b, colors_b, svg::View(b, 510, 50, 470, 470, 0.4, -0.25));
-    ok = canvas.save(picture);
+    ok = svg::draw_dense(picture, a, b, colors,
+                         "Dense correspondence: B coloured by position (right), A by the colours "
+                         "of its images (left)");
     if (!ok)
       std::fprintf(stderr, "bilateral_match: %s: cannot write the picture\n", picture.c_str());
   }
   if (ok && !ply.empty()) {
-    ok = svg::write_colored_ply(ply + "_a.ply", a, colors_a) &&
-         svg::write_colored_ply(ply + "_b.ply", b, colors_b);
+    ok = svg::write_colored_ply(ply + "_a.ply", a, colors.a) &&
+         svg::write_colored_ply(ply + "_b.ply", b, colors.b);
     if (!ok)
       std::fprintf(stderr, "bilateral_match: %s_a.ply, %s_b.ply: cannot write\n", ply.c_str(),
                    ply.c_str());
@@ -231,7 +199,7 @@ int main(int argc, char** argv) {
     options.top = top;
     options.batch = batch;
     options.surface_points = surface;
-    map = bm::dense_correspondence(mesh[0], kept[0], mesh[1], kept[1], *matches, options);
+    map = bm::dense_correspondence(mesh[0], mesh[1], *matches, options);
     if (!map) {
       std::fprintf(stderr, "bilateral_match: %s\n", map.status().message().c_str());
       return 1;

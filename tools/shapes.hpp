@@ -110,6 +110,46 @@ inline MeshData blob(int levels = 4) {
   return m;
 }
 
+// Each triangle into four, new vertices at edge midpoints. With jitter > 0 each new vertex
+// moves by up to jitter / 2 of its edge's length along each axis (a fixed pseudo-random
+// sequence): exact midpoints make many shortest paths tie, so that the trees of p and q pick
+// different ones and (p, q) and (q, p) stop sharing their search; real meshes have no such
+// ties.
+inline MeshData subdivide(const MeshData& m, double jitter = 0) {
+  std::uint32_t state = 12345;
+  auto unit = [&state] {  // uniform in [-0.5, 0.5]
+    state = state * 1103515245u + 12345u;
+    return static_cast<double>((state >> 8) & 0xffffu) / 65535.0 - 0.5;
+  };
+  MeshData out;
+  out.positions = m.positions;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> middle;
+  auto mid = [&](std::uint32_t a, std::uint32_t b) {
+    const auto key = std::make_pair(std::min(a, b), std::max(a, b));
+    auto it = middle.find(key);
+    if (it != middle.end()) return it->second;
+    const std::uint32_t id = static_cast<std::uint32_t>(out.positions.size() / 3);
+    double length = 0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const double d = m.positions[3 * std::size_t{a} + k] - m.positions[3 * std::size_t{b} + k];
+      length += d * d;
+    }
+    length = std::sqrt(length);
+    for (std::size_t k = 0; k < 3; ++k)
+      out.positions.push_back(
+          (m.positions[3 * std::size_t{a} + k] + m.positions[3 * std::size_t{b} + k]) / 2 +
+          (jitter > 0 ? jitter * length * unit() : 0.0));
+    middle[key] = id;
+    return id;
+  };
+  for (std::size_t f = 0; f < m.triangles.size(); f += 3) {
+    const std::uint32_t a = m.triangles[f], b = m.triangles[f + 1], c = m.triangles[f + 2];
+    const std::uint32_t ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
+    out.triangles.insert(out.triangles.end(), {a, ab, ca, b, bc, ab, c, ca, bc, ab, bc, ca});
+  }
+  return out;
+}
+
 // Moves every vertex by a deterministic pseudo-random offset in [-amount, amount], so that
 // shortest paths are unique (regular grids are full of ties).
 inline MeshData jittered(MeshData data, double amount, unsigned seed = 7) {

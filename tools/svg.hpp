@@ -363,6 +363,58 @@ inline bool write_colored_ply(const std::string& path, const mesh_io::MeshData& 
   return std::fclose(f) == 0;
 }
 
+// The colours of a dense map (image[v]: the vertex of B for vertex v of A, or `unmatched`): B's
+// faces by position (its bounding box to RGB), A's by the colours of their corners' images
+// (grey where unmatched); each face takes the mean of its corners' colours.
+struct DenseColors {
+  std::vector<Color> a, b;
+};
+
+template <class Image>
+DenseColors dense_colors(const mesh_io::MeshData& a, const mesh_io::MeshData& b, const Image& image,
+                         typename Image::value_type unmatched) {
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (std::size_t i = 0; i < b.positions.size(); ++i) {
+    lo[i % 3] = std::min(lo[i % 3], b.positions[i]);
+    hi[i % 3] = std::max(hi[i % 3], b.positions[i]);
+  }
+  auto color_of_b = [&](std::size_t w) {
+    double c[3];
+    for (std::size_t k = 0; k < 3; ++k)
+      c[k] = 0.15 + 0.8 * (b.positions[3 * w + k] - lo[k]) / std::max(hi[k] - lo[k], 1e-12);
+    return Color{c[0], c[1], c[2]};
+  };
+  auto face_colors = [](const mesh_io::MeshData& m, auto&& vertex_color) {
+    std::vector<Color> out;
+    for (std::size_t f = 0; f + 2 < m.triangles.size(); f += 3) {
+      Color sum{0, 0, 0};
+      for (std::size_t k = 0; k < 3; ++k) {
+        const Color c = vertex_color(m.triangles[f + k]);
+        sum = {sum.r + c.r / 3, sum.g + c.g / 3, sum.b + c.b / 3};
+      }
+      out.push_back(sum);
+    }
+    return out;
+  };
+  DenseColors out;
+  out.b = face_colors(b, color_of_b);
+  out.a = face_colors(a, [&](std::size_t v) {
+    return image[v] == unmatched ? Color{0.6, 0.6, 0.6} : color_of_b(image[v]);
+  });
+  return out;
+}
+
+// A and B side by side in those colours, under `title`.
+inline bool draw_dense(const std::string& path, const mesh_io::MeshData& a,
+                       const mesh_io::MeshData& b, const DenseColors& colors,
+                       const std::string& title) {
+  Canvas canvas(1000, 540);
+  canvas.text(500, 26, title, 15, "middle", true);
+  canvas.mesh(a, colors.a, View(a, 20, 50, 470, 470, 0.4, -0.25));
+  canvas.mesh(b, colors.b, View(b, 510, 50, 470, 470, 0.4, -0.25));
+  return canvas.save(path);
+}
+
 }  // namespace svg
 
 #endif  // BILATERAL_MAP_EXAMPLES_SVG_HPP_INCLUDED

@@ -10,6 +10,7 @@ callback cancels).
     fields = bm.farthest_point_fields(mesh, 50)
     maps = bm.bilateral_maps(mesh, fields, bm.MapOptions.oriented())
     matches = bm.vote_correspondence(maps_a, maps_b)    # (k, 3): a, b, votes
+    dense = bm.dense_correspondence(mesh_a, mesh_b, matches)  # dense["image"]: B vertex per A vertex
 """
 
 from ._core import (
@@ -26,6 +27,7 @@ from ._core import (
     geodesic_fields,
     geodesic_maps,
     consistent_correspondence,
+    dense_correspondence,
     nearest_correspondence,
     rank_collection,
     retrieval_signature,
@@ -48,6 +50,7 @@ __all__ = [
     "geodesic_fields",
     "geodesic_maps",
     "consistent_correspondence",
+    "dense_correspondence",
     "nearest_correspondence",
     "rank_collection",
     "retrieval_signature",

@@ -1,6 +1,6 @@
 """Type stubs for bilateral_map._core (the pybind11 module built from bilateral_map.hpp)."""
 
-from typing import Callable, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, Optional, Sequence, Tuple
 
 import numpy as np
 import numpy.typing as npt
@@ -147,6 +147,19 @@ def geodesic_maps(mesh: Mesh, fields: Fields, scale: float = 0.6, bins: int = 20
 
 def vote_correspondence(a: MapSet, b: MapSet, threads: int = 1) -> npt.NDArray[np.int64]:
     """Matches by voting (paper 4.1), best first: (k, 3) array of a, b, votes."""
+
+def dense_correspondence(
+    a: Mesh,
+    b: Mesh,
+    matches: npt.ArrayLike,
+    mirror: bool = False,
+    nearest: int = 10,
+    rounds: int = 3,
+    surface_points: bool = False,
+    search: str = "local",
+    threads: int = 1,
+) -> Dict[str, Any]:
+    """Every vertex of A mapped onto B: image (-1 unmatched), confidence, face, barycentric, landmarks, scale, rounds, offered, agreed, turned_over, low_confidence."""
 
 def consistent_correspondence(
     a: MapSet,

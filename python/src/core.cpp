@@ -159,6 +159,29 @@ std::vector<std::uint32_t> vertex_list(const py::object& points, const char* nam
   return out;
 }
 
+// Matches as a (k, 2) or (k, 3) array of vertex ids a, b (a third column, votes, ignored).
+std::vector<Match> match_list(const py::object& matches) {
+  auto array =
+      py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(matches);
+  if (!array || array.ndim() != 2 || array.shape(1) < 2 || array.shape(1) > 3)
+    throw py::value_error("matches must be a (k, 2) or (k, 3) array of vertex ids a, b");
+  std::vector<Match> out;
+  const auto m = array.unchecked<2>();
+  for (py::ssize_t i = 0; i < array.shape(0); ++i) {
+    Match match;
+    for (int side = 0; side < 2; ++side) {
+      const std::int64_t v = m(i, side);
+      if (v < 0 || v > std::int64_t{std::numeric_limits<std::uint32_t>::max()} - 1) {
+        throw py::value_error("match " + std::to_string(i) + ": " + (side ? "B" : "A") +
+                              " vertex " + std::to_string(v) + " is out of range");
+      }
+      (side ? match.b : match.a) = static_cast<std::uint32_t>(v);
+    }
+    out.push_back(match);
+  }
+  return out;
+}
+
 std::uint32_t vertex_id(long long v, const char* role) {
   if (v < 0 || v > static_cast<long long>(std::numeric_limits<std::uint32_t>::max()) - 1) {
     throw py::value_error(std::string(role) + " vertex " + std::to_string(v) + " is out of range");
@@ -583,6 +606,66 @@ PYBIND11_MODULE(_core, m) {
       py::arg("rounds") = bm::ConsistentOptions{}.rounds,
       py::arg("neighbours") = bm::ConsistentOptions{}.neighbours, py::arg("threads") = 1,
       "Matches that fit together (eq. 2-3), best first: ((k, 2) array of a, b; scores in [0, 1]).");
+  m.def(
+      "dense_correspondence",
+      [](const Mesh& a, const Mesh& b, const py::object& matches, bool mirror, std::size_t nearest,
+         std::size_t rounds, bool surface_points, const std::string& search, unsigned threads) {
+        Progress p{py::none(), nullptr};
+        bm::DenseOptions options;
+        options.mirror = mirror;
+        options.nearest = nearest;
+        options.rounds = rounds;
+        options.surface_points = surface_points;
+        if (search != "local" && search != "exact")
+          throw py::value_error("search must be 'local' or 'exact', got '" + search + "'");
+        options.search = search == "local" ? bm::Search::local : bm::Search::exact;
+        options.batch = batch_options(threads, p);
+        const std::vector<Match> list = match_list(matches);
+        auto found = without_gil([&] { return bm::dense_correspondence(a, b, list, options); });
+        const auto map = value_or_raise(std::move(found));
+        using Dense = bm::DenseCorrespondence<double, std::uint32_t>;
+        const auto n = static_cast<py::ssize_t>(map.image.size());
+        py::array_t<std::int64_t> image(n), face(surface_points ? n : 0);
+        py::array_t<double> barycentric({surface_points ? n : py::ssize_t{0}, py::ssize_t{3}});
+        auto im = image.mutable_unchecked<1>();
+        auto fa = face.mutable_unchecked<1>();
+        auto ba = barycentric.mutable_unchecked<2>();
+        for (py::ssize_t v = 0; v < n; ++v) {
+          const auto i = static_cast<std::size_t>(v);
+          im(v) = map.image[i] == Dense::unmatched ? -1 : std::int64_t{map.image[i]};
+          if (!surface_points) continue;
+          fa(v) = map.face[i] == Dense::no_face ? -1 : static_cast<std::int64_t>(map.face[i]);
+          for (py::ssize_t k = 0; k < 3; ++k)
+            ba(v, k) = map.barycentric[i][static_cast<std::size_t>(k)];
+        }
+        py::array_t<std::int64_t> landmarks(
+            {static_cast<py::ssize_t>(map.landmarks.size()), py::ssize_t{2}});
+        auto la = landmarks.mutable_unchecked<2>();
+        for (std::size_t k = 0; k < map.landmarks.size(); ++k) {
+          la(static_cast<py::ssize_t>(k), 0) = map.landmarks[k].first;
+          la(static_cast<py::ssize_t>(k), 1) = map.landmarks[k].second;
+        }
+        py::dict out;
+        out["image"] = image;
+        out["confidence"] = copy_of(map.confidence);
+        out["face"] = face;
+        out["barycentric"] = barycentric;
+        out["landmarks"] = landmarks;
+        out["scale"] = map.scale;
+        out["rounds"] = map.rounds;
+        out["offered"] = map.offered;
+        out["agreed"] = map.agreed;
+        out["turned_over"] = map.turned_over;
+        out["low_confidence"] = map.low_confidence;
+        return out;
+      },
+      py::arg("a"), py::arg("b"), py::arg("matches"), py::arg("mirror") = false,
+      py::arg("nearest") = bm::DenseOptions{}.nearest,
+      py::arg("rounds") = bm::DenseOptions{}.rounds, py::arg("surface_points") = false,
+      py::arg("search") = "local", py::arg("threads") = 1,
+      "Every vertex of A mapped onto B from matches ((k, 2) of a, b, best first): a dict of "
+      "image (-1: unmatched), confidence, face and barycentric (with surface_points; face -1: "
+      "unmatched), landmarks, scale, rounds, offered, agreed, turned_over, low_confidence.");
   m.def(
       "nearest_correspondence",
       [](const MapSet& a, const MapSet& b) {

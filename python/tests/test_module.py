@@ -205,6 +205,21 @@ def test_the_pipeline_end_to_end():
         bm.consistent_correspondence(oriented, bm.farthest_point_fields(bm.Mesh(v * 2.0, f), 12), oriented, fields)
     with pytest.raises(ValueError, match="candidates must be between 1 and 64, got 0"):
         bm.consistent_correspondence(oriented, fields, oriented, fields, candidates=0)
+    dense = bm.dense_correspondence(mesh, mesh, pairs, surface_points=True, threads=2)
+    n = len(v)
+    assert dense["image"].shape == (n,) and dense["confidence"].shape == (n,)
+    assert dense["face"].shape == (n,) and dense["barycentric"].shape == (n, 3)
+    matched = dense["image"] >= 0
+    assert matched.mean() > 0.9 and np.mean(dense["image"][matched] == np.arange(n)[matched]) > 0.9
+    assert np.allclose(dense["barycentric"][matched].sum(axis=1), 1)
+    assert not dense["low_confidence"] and dense["agreed"] <= dense["offered"] == len(pairs)
+    assert bm.dense_correspondence(mesh, mesh, pairs)["face"].shape == (0,)
+    with pytest.raises(ValueError, match="matches must be a"):
+        bm.dense_correspondence(mesh, mesh, np.arange(4))
+    with pytest.raises(ValueError, match="match 0: B vertex"):
+        bm.dense_correspondence(mesh, mesh, [[0, n + 5]])
+    with pytest.raises(ValueError, match="search must be"):
+        bm.dense_correspondence(mesh, mesh, pairs, search="fast")
     geodesic = bm.geodesic_maps(mesh, fields, 0.6)
     pairs, distances = bm.nearest_correspondence(geodesic, geodesic)
     assert np.array_equal(pairs[:, 0], pairs[:, 1]) and np.all(distances == 0)

@@ -1,0 +1,171 @@
+// dense_scale: the dense step and the whole matching pipeline against the vertex count.
+//
+//   dense_scale A B [--levels 2] [--reps 3] [--threads 2] [--write DIR]
+//
+// A and B are two poses with the same vertex ids (SCAPE meshes: mesh000.off mesh001.off), so
+// vertex v of A is vertex v of B, and stay so when both are subdivided alike (each triangle
+// into four at jittered edge midpoints, up to --levels times: 12.5K, 50K, 200K vertices from
+// SCAPE). At each level, interleaved over --reps: the pipeline of `bilateral_match A B --dense`
+// on --threads (fields of 50 farthest points, oriented maps, consistent correspondence,
+// dense_correspondence), each stage timed. Prints the medians, the dense map's mean error
+// (geodesic on B / sqrt(area), every 50th vertex, unmatched as 1) and the fitted exponent of
+// the dense step and of the whole (least squares of log time against log vertices). --write
+// saves each level's meshes as DIR/a_LEVEL.off and DIR/b_LEVEL.off, for timing the tool.
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "../tools/cli.hpp"
+#include "../tools/shapes.hpp"
+
+namespace bm = bilateral_map;
+
+namespace {
+
+struct Times {
+  std::vector<double> fields, maps, matching, dense, total;
+  double error = 0;
+  std::size_t vertices = 0;
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+double seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+// One run of the pipeline; false (with a message) when a stage fails.
+bool run(const mesh_io::MeshData& da, const mesh_io::MeshData& db, unsigned threads, Times& times,
+         bool score) {
+  const auto start = std::chrono::steady_clock::now();
+  auto a = cli::MeshD::build_strided(da.positions.data(), da.vertex_count(), 24,
+                                     da.triangles.data(), da.triangles.size());
+  auto b = cli::MeshD::build_strided(db.positions.data(), db.vertex_count(), 24,
+                                     db.triangles.data(), db.triangles.size());
+  if (!a || !b) return std::fprintf(stderr, "dense_scale: a mesh does not build\n"), false;
+  bm::BatchOptions batch;
+  batch.threads = threads;
+  auto t = std::chrono::steady_clock::now();
+  auto fa = bm::farthest_point_fields(*a, 50, bm::SamplingOptions{-1, batch});
+  auto fb = bm::farthest_point_fields(*b, 50, bm::SamplingOptions{-1, batch});
+  if (!fa || !fb) return std::fprintf(stderr, "dense_scale: fields failed\n"), false;
+  times.fields.push_back(seconds(t));
+  t = std::chrono::steady_clock::now();
+  auto ma = bm::bilateral_maps(*a, *fa, bm::MapOptions::oriented(), batch);
+  auto mb = bm::bilateral_maps(*b, *fb, bm::MapOptions::oriented(), batch);
+  if (!ma || !mb) return std::fprintf(stderr, "dense_scale: maps failed\n"), false;
+  times.maps.push_back(seconds(t));
+  t = std::chrono::steady_clock::now();
+  bm::ConsistentOptions consistent;
+  consistent.batch = batch;
+  auto matches = bm::consistent_correspondence(*ma, *fa, *mb, *fb, consistent);
+  if (!matches) return std::fprintf(stderr, "dense_scale: matching failed\n"), false;
+  times.matching.push_back(seconds(t));
+  t = std::chrono::steady_clock::now();
+  bm::DenseOptions options;
+  options.batch = batch;
+  auto map = bm::dense_correspondence(*a, *b, *matches, options);
+  if (!map) {
+    std::fprintf(stderr, "dense_scale: %s\n", map.status().message().c_str());
+    return false;
+  }
+  times.dense.push_back(seconds(t));
+  times.total.push_back(seconds(start));
+  times.vertices = a->vertex_count();
+  if (score) {
+    bm::GeodesicSolver<double, std::uint32_t> solver(*b);
+    double sum = 0;
+    std::size_t count = 0;
+    for (std::uint32_t v = 0; v < a->vertex_count(); v += 50, ++count) {
+      if (map->image[v] == map->unmatched) {
+        sum += 1;
+        continue;
+      }
+      if (!solver.run(v)) return false;
+      sum += solver.distance_id(map->image[v]) / std::sqrt(b->total_area());
+    }
+    times.error = sum / static_cast<double>(count);
+  }
+  return true;
+}
+
+// The least-squares slope of log y against log x.
+double exponent(const std::vector<double>& x, const std::vector<double>& y) {
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) mx += std::log(x[i]), my += std::log(y[i]);
+  mx /= static_cast<double>(x.size()), my /= static_cast<double>(x.size());
+  double sxy = 0, sxx = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    sxy += (std::log(x[i]) - mx) * (std::log(y[i]) - my);
+    sxx += (std::log(x[i]) - mx) * (std::log(x[i]) - mx);
+  }
+  return sxx > 0 ? sxy / sxx : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::fprintf(stderr,
+                 "usage: dense_scale A B [--levels 2] [--reps 3] [--threads 2] "
+                 "[--write DIR]\n");
+    return 2;
+  }
+  int levels = 2, reps = 3;
+  unsigned threads = 2;
+  std::string write;
+  for (int i = 3; i + 1 < argc; i += 2) {
+    const std::string flag = argv[i];
+    if (flag == "--levels")
+      levels = std::atoi(argv[i + 1]);
+    else if (flag == "--reps")
+      reps = std::atoi(argv[i + 1]);
+    else if (flag == "--threads")
+      threads = static_cast<unsigned>(std::atoi(argv[i + 1]));
+    else if (flag == "--write")
+      write = argv[i + 1];
+    else
+      return std::fprintf(stderr, "dense_scale: unknown flag %s\n", flag.c_str()), 2;
+  }
+  auto a = mesh_io::read_mesh(argv[1]), b = mesh_io::read_mesh(argv[2]);
+  if (!a.ok || !b.ok) return std::fprintf(stderr, "dense_scale: cannot read the meshes\n"), 1;
+  std::vector<mesh_io::MeshData> as{a.mesh}, bs{b.mesh};
+  for (int level = 1; level <= levels; ++level) {
+    as.push_back(shapes::subdivide(as.back(), 0.02));
+    bs.push_back(shapes::subdivide(bs.back(), 0.02));
+  }
+  if (!write.empty()) {
+    for (std::size_t level = 0; level < as.size(); ++level) {
+      if (!mesh_io::write_off(write + "/a_" + std::to_string(level) + ".off", as[level]) ||
+          !mesh_io::write_off(write + "/b_" + std::to_string(level) + ".off", bs[level]))
+        return std::fprintf(stderr, "dense_scale: cannot write to %s\n", write.c_str()), 1;
+    }
+  }
+  std::vector<Times> times(as.size());
+  for (int rep = 0; rep < reps; ++rep) {
+    for (std::size_t level = 0; level < as.size(); ++level) {
+      if (!run(as[level], bs[level], threads, times[level], rep == 0)) return 1;
+    }
+  }
+  std::printf(
+      "| vertices | fields | maps | consistent | dense | whole | dense error |\n"
+      "|---|---|---|---|---|---|---|\n");
+  std::vector<double> n, dense, total;
+  for (const Times& t : times) {
+    std::printf("| %zu | %.2f | %.2f | %.2f | %.2f | %.2f | %.3f |\n", t.vertices, median(t.fields),
+                median(t.maps), median(t.matching), median(t.dense), median(t.total), t.error);
+    n.push_back(static_cast<double>(t.vertices));
+    dense.push_back(median(t.dense));
+    total.push_back(median(t.total));
+  }
+  std::printf("| fitted exponent | | | | %.2f | %.2f | |\n", exponent(n, dense),
+              exponent(n, total));
+  return 0;
+}

@@ -18,5 +18,11 @@ else()
 endif()
 
 # The dense step and the whole pipeline against the vertex count, on subdivided poses.
+# With --proxy-faces, the proxies of tools/proxy.hpp (meshoptimizer, when found).
 add_executable(dense_scale dense_scale.cpp)
 target_link_libraries(dense_scale PRIVATE bilateral_map::bilateral_map)
+find_package(meshoptimizer CONFIG QUIET)
+if(TARGET meshoptimizer::meshoptimizer)
+  target_link_libraries(dense_scale PRIVATE meshoptimizer::meshoptimizer)
+  target_compile_definitions(dense_scale PRIVATE BILATERAL_MAP_HAVE_MESHOPTIMIZER)
+endif()

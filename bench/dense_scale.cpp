@@ -1,16 +1,20 @@
 // dense_scale: the dense step and the whole matching pipeline against the vertex count.
 //
-//   dense_scale A B [--levels 2] [--reps 3] [--threads 2] [--write DIR]
+//   dense_scale A B [--levels 2] [--reps 3] [--threads 2] [--write DIR] [--proxy-faces N]
 //
 // A and B are two poses with the same vertex ids (SCAPE meshes: mesh000.off mesh001.off), so
-// vertex v of A is vertex v of B, and stay so when both are subdivided alike (each triangle
-// into four at jittered edge midpoints, up to --levels times: 12.5K, 50K, 200K vertices from
-// SCAPE). At each level, interleaved over --reps: the pipeline of `bilateral_match A B --dense`
-// on --threads (fields of 50 farthest points, oriented maps, consistent correspondence,
-// dense_correspondence), each stage timed. Prints the medians, the dense map's mean error
-// (geodesic on B / sqrt(area), every 50th vertex, unmatched as 1) and the fitted exponent of
-// the dense step and of the whole (least squares of log time against log vertices). --write
-// saves each level's meshes as DIR/a_LEVEL.off and DIR/b_LEVEL.off, for timing the tool.
+// vertex v of A is vertex v of B, and each is subdivided (each triangle into four at jittered
+// edge midpoints, up to --levels times: 12.5K, 50K, 200K vertices from SCAPE). At each level,
+// interleaved over --reps: the pipeline of `bilateral_match A B --dense` on --threads (fields of 50
+// farthest points, oriented maps, consistent correspondence, dense_correspondence), each stage
+// timed. Prints the medians, the dense map's mean error (geodesic on B / sqrt(area), every 50th
+// vertex of the unsubdivided mesh, unmatched as 1: the subdivision keeps those vertices first,
+// while the midpoints of two meshes triangulated differently, as SCAPE's poses are, are not the
+// same points) and the fitted exponent of the dense step and of the whole (least squares of log
+// time against log vertices). --write saves each level's meshes as DIR/a_LEVEL.off and
+// DIR/b_LEVEL.off, for timing the tool.
+// --proxy-faces N runs the sparse stage on proxies of about N faces (tools/proxy.hpp, as
+// bilateral_match does; needs meshoptimizer) for meshes above N faces, and lifts the matches.
 
 #include <algorithm>
 #include <chrono>
@@ -20,6 +24,7 @@
 #include <vector>
 
 #include "../tools/cli.hpp"
+#include "../tools/proxy.hpp"
 #include "../tools/shapes.hpp"
 
 namespace bm = bilateral_map;
@@ -27,7 +32,7 @@ namespace bm = bilateral_map;
 namespace {
 
 struct Times {
-  std::vector<double> fields, maps, matching, dense, total;
+  std::vector<double> proxy, fields, maps, matching, dense, total;
   double error = 0;
   std::size_t vertices = 0;
 };
@@ -43,7 +48,7 @@ double seconds(std::chrono::steady_clock::time_point since) {
 
 // One run of the pipeline; false (with a message) when a stage fails.
 bool run(const mesh_io::MeshData& da, const mesh_io::MeshData& db, unsigned threads, Times& times,
-         bool score) {
+         bool score, std::uint32_t scored, std::size_t proxy_faces) {
   const auto start = std::chrono::steady_clock::now();
   auto a = cli::MeshD::build_strided(da.positions.data(), da.vertex_count(), 24,
                                      da.triangles.data(), da.triangles.size());
@@ -52,21 +57,50 @@ bool run(const mesh_io::MeshData& da, const mesh_io::MeshData& db, unsigned thre
   if (!a || !b) return std::fprintf(stderr, "dense_scale: a mesh does not build\n"), false;
   bm::BatchOptions batch;
   batch.threads = threads;
+  // The sparse stage on the proxies (bilateral_match's --proxy-faces) or the full meshes.
   auto t = std::chrono::steady_clock::now();
-  auto fa = bm::farthest_point_fields(*a, 50, bm::SamplingOptions{-1, batch});
-  auto fb = bm::farthest_point_fields(*b, 50, bm::SamplingOptions{-1, batch});
+  cli::MeshD coarse[2];
+  std::vector<std::uint32_t> full_vertex[2];
+  const cli::MeshD* sparse[2] = {&*a, &*b};
+  for (int s = 0; s < 2; ++s) {
+    const mesh_io::MeshData& data = s == 0 ? da : db;
+    proxy::Proxy simplified;
+    if (proxy_faces > 0 && data.triangles.size() / 3 > proxy_faces &&
+        proxy::simplify(data, proxy_faces, simplified)) {
+      bm::BuildOptions repair;
+      repair.non_manifold = bm::NonManifoldPolicy::drop_faces;
+      repair.weld = true;
+      auto built = cli::MeshD::build_strided(
+          simplified.mesh.positions.data(), simplified.mesh.vertex_count(), 24,
+          simplified.mesh.triangles.data(), simplified.mesh.triangles.size(), repair);
+      if (!built) return std::fprintf(stderr, "dense_scale: a proxy does not build\n"), false;
+      coarse[s] = std::move(*built);
+      sparse[s] = &coarse[s];
+      full_vertex[s] = std::move(simplified.full_vertex);
+    } else {
+      full_vertex[s].resize(data.vertex_count());
+      for (std::size_t v = 0; v < full_vertex[s].size(); ++v)
+        full_vertex[s][v] = static_cast<std::uint32_t>(v);
+    }
+  }
+  times.proxy.push_back(seconds(t));
+  t = std::chrono::steady_clock::now();
+  auto fa = bm::farthest_point_fields(*sparse[0], 50, bm::SamplingOptions{-1, batch});
+  auto fb = bm::farthest_point_fields(*sparse[1], 50, bm::SamplingOptions{-1, batch});
   if (!fa || !fb) return std::fprintf(stderr, "dense_scale: fields failed\n"), false;
   times.fields.push_back(seconds(t));
   t = std::chrono::steady_clock::now();
-  auto ma = bm::bilateral_maps(*a, *fa, bm::MapOptions::oriented(), batch);
-  auto mb = bm::bilateral_maps(*b, *fb, bm::MapOptions::oriented(), batch);
+  auto ma = bm::bilateral_maps(*sparse[0], *fa, bm::MapOptions::oriented(), batch);
+  auto mb = bm::bilateral_maps(*sparse[1], *fb, bm::MapOptions::oriented(), batch);
   if (!ma || !mb) return std::fprintf(stderr, "dense_scale: maps failed\n"), false;
   times.maps.push_back(seconds(t));
   t = std::chrono::steady_clock::now();
   bm::ConsistentOptions consistent;
   consistent.batch = batch;
-  auto matches = bm::consistent_correspondence(*ma, *fa, *mb, *fb, consistent);
-  if (!matches) return std::fprintf(stderr, "dense_scale: matching failed\n"), false;
+  auto found = bm::consistent_correspondence(*ma, *fa, *mb, *fb, consistent);
+  if (!found) return std::fprintf(stderr, "dense_scale: matching failed\n"), false;
+  auto matches = bm::lift_matches(*found, full_vertex[0], *a, full_vertex[1], *b);
+  if (!matches) return std::fprintf(stderr, "dense_scale: lifting failed\n"), false;
   times.matching.push_back(seconds(t));
   t = std::chrono::steady_clock::now();
   bm::DenseOptions options;
@@ -83,7 +117,7 @@ bool run(const mesh_io::MeshData& da, const mesh_io::MeshData& db, unsigned thre
     bm::GeodesicSolver<double, std::uint32_t> solver(*b);
     double sum = 0;
     std::size_t count = 0;
-    for (std::uint32_t v = 0; v < a->vertex_count(); v += 50, ++count) {
+    for (std::uint32_t v = 0; v < scored; v += 50, ++count) {
       if (map->image[v] == map->unmatched) {
         sum += 1;
         continue;
@@ -119,6 +153,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   int levels = 2, reps = 3;
+  std::size_t proxy_faces = 0;
   unsigned threads = 2;
   std::string write;
   for (int i = 3; i + 1 < argc; i += 2) {
@@ -131,6 +166,8 @@ int main(int argc, char** argv) {
       threads = static_cast<unsigned>(std::atoi(argv[i + 1]));
     else if (flag == "--write")
       write = argv[i + 1];
+    else if (flag == "--proxy-faces")
+      proxy_faces = std::stoul(argv[i + 1]);
     else
       return std::fprintf(stderr, "dense_scale: unknown flag %s\n", flag.c_str()), 2;
   }
@@ -151,21 +188,26 @@ int main(int argc, char** argv) {
   std::vector<Times> times(as.size());
   for (int rep = 0; rep < reps; ++rep) {
     for (std::size_t level = 0; level < as.size(); ++level) {
-      if (!run(as[level], bs[level], threads, times[level], rep == 0)) return 1;
+      if (!run(as[level], bs[level], threads, times[level], rep == 0,
+               static_cast<std::uint32_t>(a.mesh.vertex_count()), proxy_faces))
+        return 1;
     }
   }
+  if (proxy_faces > 0 && !proxy::available())
+    std::fprintf(stderr, "dense_scale: built without meshoptimizer: no proxies\n");
   std::printf(
-      "| vertices | fields | maps | consistent | dense | whole | dense error |\n"
-      "|---|---|---|---|---|---|---|\n");
+      "| vertices | proxy | fields | maps | consistent | dense | whole | dense error |\n"
+      "|---|---|---|---|---|---|---|---|\n");
   std::vector<double> n, dense, total;
   for (const Times& t : times) {
-    std::printf("| %zu | %.2f | %.2f | %.2f | %.2f | %.2f | %.3f |\n", t.vertices, median(t.fields),
-                median(t.maps), median(t.matching), median(t.dense), median(t.total), t.error);
+    std::printf("| %zu | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.3f |\n", t.vertices,
+                median(t.proxy), median(t.fields), median(t.maps), median(t.matching),
+                median(t.dense), median(t.total), t.error);
     n.push_back(static_cast<double>(t.vertices));
     dense.push_back(median(t.dense));
     total.push_back(median(t.total));
   }
-  std::printf("| fitted exponent | | | | %.2f | %.2f | |\n", exponent(n, dense),
+  std::printf("| fitted exponent | | | | | | %.2f | %.2f | |\n", exponent(n, dense),
               exponent(n, total));
   return 0;
 }

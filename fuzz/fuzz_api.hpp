@@ -229,7 +229,7 @@ inline void run(const std::uint8_t* data, std::size_t size) {
     const std::size_t a = d.below(meshes.size()), b = d.below(meshes.size());
     const Mesh& mesh = meshes[a];
     const Fields& f = d.coin() ? fields[a] : fields[b];  // often another mesh's
-    switch (d.below(13)) {
+    switch (d.below(14)) {
       case 0: {  // bilateral maps, possibly with a bad layout or the wrong fields
         bm::BatchOptions options = batch(d);
         guarded([&] {
@@ -402,6 +402,25 @@ inline void run(const std::uint8_t* data, std::size_t size) {
         if (!bytes) break;
         if (!bytes->empty() && d.coin()) (*bytes)[d.below(bytes->size())] ^= 0x10;
         require_error_or(bm::load_signature<double, std::uint32_t>(bytes->data(), bytes->size()));
+        break;
+      }
+      case 13: {  // matches lifted through proxy vertex lists of any length and content
+        if (matches.empty()) break;
+        const std::size_t c = d.below(meshes.size());
+        auto list = [&](std::size_t n) {
+          std::vector<std::uint32_t> out(d.below(64));
+          for (auto& v : out) v = static_cast<std::uint32_t>(d.below(n + 2));
+          return out;
+        };
+        const std::vector<std::uint32_t> on_a = list(mesh.vertex_count()),
+                                         on_b = list(meshes[c].vertex_count());
+        const Matches& found = d.pick(matches);
+        auto lifted = bm::lift_matches(found, on_a, mesh, on_b, meshes[c]);
+        require_error_or(lifted);
+        if (lifted) {
+          require(lifted->size() == found.size());
+          for (const auto& m : *lifted) require(mesh.contains(m.a) && meshes[c].contains(m.b));
+        }
         break;
       }
       case 10: {  // single pairs and regions of any two vertices

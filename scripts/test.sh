@@ -53,7 +53,7 @@ install_packages() {
   if [ $quick -eq 0 ]; then
     packages+=(clang clang-format libclang-rt-14-dev python3 python3-dev python3-venv python3-pip
                python3-setuptools python3-wheel python3-numpy python3-pytest pybind11-dev
-               python3-pybind11 libeigen3-dev libspectra-dev)
+               python3-pybind11 libeigen3-dev libspectra-dev libmeshoptimizer-dev)
   fi
   for pkg in "${packages[@]}"; do
     dpkg -s "$pkg" >/dev/null 2>&1 || need+=("$pkg")

@@ -95,6 +95,25 @@ check "match --dense --surface: weights in [0, 1] summing to 1, the image among 
   test "$(printf '%s\n' "$out" | awk 'NF==8 { s=$6+$7+$8; if (s<0.999999||s>1.000001||$6<0||$7<0||$8<0||($2!=$3&&$2!=$4&&$2!=$5)) bad++ } END{print bad+0}')" -eq 0
 "$bin/bilateral_match" "$tmp/grid.off" "$tmp/grid.off" --surface 2> /dev/null
 check "match --surface without --dense is a usage error" test $? -eq 2
+# A 20x20 grid (800 faces): above --proxy-faces 200 it is matched on a coarse proxy (when the
+# build has meshoptimizer), and the dense map is made on the full grid all the same.
+{
+  echo OFF; echo "441 800 0"
+  for j in $(seq 0 20); do for i in $(seq 0 20); do echo "$i $j 0"; done; done
+  for j in $(seq 0 19); do for i in $(seq 0 19); do
+    a=$((j*21+i)); b=$((a+1)); c=$((a+22)); d=$((a+21))
+    echo "3 $a $b $c"; echo "3 $a $c $d"
+  done; done
+} > "$tmp/big.off"
+out=$("$bin/bilateral_match" "$tmp/big.off" "$tmp/big.off" --features 12 --proxy-faces 200 --dense 2> "$tmp/err")
+check "match --proxy-faces --dense: one line per vertex of the full A" test "$(printf '%s\n' "$out" | wc -l)" -eq 441
+check "match --proxy-faces --dense: vertices of the full B" test "$(printf '%s\n' "$out" | awk '$1!=NR-1 || ($2!="-" && ($2<0 || $2>440))' | wc -l)" -eq 0
+check "match --proxy-faces: says what it matched on" grep -q -e "matched on a proxy of" -e "no meshoptimizer" "$tmp/err"
+out=$("$bin/bilateral_match" "$tmp/big.off" "$tmp/big.off" --features 12 --proxy-faces 200 --top 1 2> /dev/null)
+check "match on a proxy: 'va vb score', vertices of the full meshes" test "$(printf '%s\n' "$out" | awk 'NF!=3 || $1<0 || $1>440 || $2<0 || $2>440' | wc -l)" -eq 0
+check "match on a proxy: matches found" test "$(printf '%s\n' "$out" | wc -l)" -ge 4
+"$bin/bilateral_match" "$tmp/big.off" "$tmp/big.off" --proxy-faces x 2> /dev/null
+check "--proxy-faces x is a usage error" test $? -eq 2
 "$bin/bilateral_match" "$tmp/grid.off" "$tmp/grid.off" --dense --method geodesic 2> /dev/null
 check "match --dense with the geodesic baseline is a usage error" test $? -eq 2
 "$bin/bilateral_match" "$tmp/grid.off" 2> /dev/null; check "match: one mesh is a usage error" test $? -eq 2

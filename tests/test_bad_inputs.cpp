@@ -502,6 +502,42 @@ TEST_CASE("dense catalogue: every input dense_correspondence cannot map gets its
                     [](std::uint32_t v) { return v == bm::no_vertex<std::uint32_t>; }));
 }
 
+TEST_CASE("proxy catalogue: matches that cannot be lifted to the full meshes are errors") {
+  const MeshD full = build_ok(shapes::icosphere(2));  // 162 vertices
+  const std::vector<std::uint32_t> five = {0, 10, 20, 30, 40}, beyond = {0, 1, 500};
+  const std::vector<bm::Match<double, std::uint32_t>> inside = {{1, 2, 3, 0, 1, 4, 0.5}},
+                                                      past = {{1, 2}, {7, 0}}, past_b = {{0, 5}},
+                                                      stand = {{2, 0}};
+  struct Case {
+    const char* what;
+    bm::Result<std::vector<bm::Match<double, std::uint32_t>>> result;
+    std::string error;
+  };
+  const std::vector<Case> cases = {
+      {"a proxy vertex of A past its list", bm::lift_matches(past, five, full, five, full),
+       "match 1: proxy vertex 7 of A has no full vertex: full_vertex_a has 5 entries"},
+      {"a proxy vertex of B past its list", bm::lift_matches(past_b, five, full, five, full),
+       "match 0: proxy vertex 5 of B has no full vertex: full_vertex_b has 5 entries"},
+      {"a full vertex out of range", bm::lift_matches(stand, beyond, full, five, full),
+       "match 0: proxy vertex 2 of A stands for vertex 500, which is out of range: the full mesh "
+       "has 162 vertices"},
+  };
+  for (const Case& c : cases) {
+    INFO(std::string(c.what));
+    CHECK(c.result.status().code() == bm::Error::index_out_of_range);
+    CHECK(c.result.status().message() == c.error);
+  }
+  // In range, the vertices are lifted and the rest of each match kept.
+  auto lifted = bm::lift_matches(inside, five, full, five, full);
+  REQUIRE(lifted.ok());
+  REQUIRE(lifted->size() == 1);
+  CHECK(lifted->at(0).a == 10);
+  CHECK(lifted->at(0).b == 20);
+  CHECK(lifted->at(0).votes == 3);
+  CHECK(lifted->at(0).feature_b == 4);
+  CHECK(lifted->at(0).score == doctest::Approx(0.5));
+}
+
 TEST_CASE("geodesic-map catalogue: every bad GeodesicMapOptions gets its own error") {
   const MeshD mesh = build_ok(shapes::icosphere(2));
   auto fields = bm::farthest_point_fields(mesh, 4);

@@ -147,6 +147,33 @@ TEST_CASE("dense correspondence maps a partial copy onto the whole") {
   CHECK(error < 0.05);
 }
 
+TEST_CASE("matches of coarse proxies, lifted, give the dense map of the full meshes") {
+  // The full meshes are the figure and a re-posed copy, each subdivided once (every triangle
+  // into four; the original vertices first, so proxy vertex v stands for full vertex v, and
+  // the two subdivisions make the same midpoints: vertex v of one is vertex v of the other).
+  const mesh_io::MeshData rest = figure::make(0.09);
+  const mesh_io::MeshData posed = figure::pose(rest, {-0.9, 0.6, 0.45, -0.35});
+  const Described coarse_a = describe(rest), coarse_b = describe(posed);
+  const MeshD full_a = build_ok(shapes::subdivide(rest)),
+              full_b = build_ok(shapes::subdivide(posed));
+  REQUIRE(full_a.vertex_count() > 3 * rest.vertex_count());
+  std::vector<std::uint32_t> full_vertex(rest.vertex_count());
+  for (std::size_t v = 0; v < full_vertex.size(); ++v)
+    full_vertex[v] = static_cast<std::uint32_t>(v);
+  auto matches =
+      bm::consistent_correspondence(coarse_a.maps, coarse_a.fields, coarse_b.maps, coarse_b.fields);
+  REQUIRE(matches.ok());
+  auto lifted = bm::lift_matches(*matches, full_vertex, full_a, full_vertex, full_b);
+  REQUIRE(lifted.ok());
+  REQUIRE(lifted->size() == matches->size());
+  auto map = bm::dense_correspondence(full_a, full_b, *lifted);
+  REQUIRE(map.ok());
+  REQUIRE(map->image.size() == full_a.vertex_count());
+  CHECK_FALSE(map->low_confidence);
+  CHECK(mean_error(*map, full_b, [](std::size_t v) { return static_cast<std::uint32_t>(v); }) <
+        0.03);
+}
+
 TEST_CASE("a mirrored copy maps vertex i to i when the mirror is allowed") {
   // An asymmetric shape, so that the mirror is the only map that keeps distances; the paper's
   // maps, which cannot tell a shape from its mirror image (oriented maps of a mirror image

@@ -29,10 +29,22 @@ else()
   message(STATUS "Eigen3 or Spectra not found (Debian: libeigen3-dev libspectra-dev): no SI-HKS baseline")
 endif()
 
+# Coarse proxies for large meshes (proxy.hpp) need meshoptimizer; without it bilateral_match
+# works on the full mesh and says so.
+find_package(meshoptimizer CONFIG QUIET)
+if(TARGET meshoptimizer::meshoptimizer)
+  add_library(bilateral_map_proxy INTERFACE)
+  target_link_libraries(bilateral_map_proxy INTERFACE meshoptimizer::meshoptimizer)
+  target_compile_definitions(bilateral_map_proxy INTERFACE BILATERAL_MAP_HAVE_MESHOPTIMIZER)
+else()
+  add_library(bilateral_map_proxy INTERFACE)
+  message(STATUS "meshoptimizer not found (Debian: libmeshoptimizer-dev): no coarse proxies")
+endif()
+
 bilateral_map_tool(bilateral_descriptors bilateral_descriptors.cpp)
 bilateral_map_tool(bilateral_distances bilateral_distances.cpp)
 bilateral_map_tool(bilateral_match bilateral_match.cpp)
-target_link_libraries(bilateral_match PRIVATE bilateral_map_sihks)
+target_link_libraries(bilateral_match PRIVATE bilateral_map_sihks bilateral_map_proxy)
 bilateral_map_tool(bilateral_retrieve bilateral_retrieve.cpp)
 bilateral_map_tool(bilateral_demo bilateral_demo.cpp)
 bilateral_map_tool(bilateral_plot bilateral_plot.cpp)

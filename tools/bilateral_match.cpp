@@ -2,7 +2,7 @@
 //
 //   bilateral_match A B [--features 50] [--top 0.5] [--region path|fuzzy] [--sides 2 --across 2]
 //                   [--method consistent|bilateral|geodesic|sihks --scale S] [--threads N]
-//                   [--graph edges|unfolded|strips] [--repair] [--dense]
+//                   [--graph edges|unfolded|strips] [--repair] [--dense] [--proxy-faces N]
 //
 // Prints one line "va vb score" per match, best first: 0-based vertices of A and B, and the
 // match's confidence (consistent correspondence, the default), votes (voting) or the
@@ -11,12 +11,15 @@
 // --surface, "va vb c0 c1 c2 w0 w1 w2": also the point of B's face (c0, c1, c2) with those
 // barycentric weights. Bilateral maps default
 // to the oriented layout (MapOptions::oriented()), which won the evaluation; --sides 1
-// --across 1 gives the paper's.
+// --across 1 gives the paper's. A mesh of more than --proxy-faces faces (default 20,000) is
+// matched on a coarse proxy (proxy.hpp: meshoptimizer's simplifier, when the build has it) and
+// the matches lifted back to its vertices; the dense map is always made on the full meshes.
 
 #include <cstdio>
 #include <string>
 
 #include "cli.hpp"
+#include "proxy.hpp"
 #include "svg.hpp"
 #ifdef BILATERAL_MAP_HAVE_SPECTRA
 #include "sihks.hpp"
@@ -28,6 +31,7 @@ static const char* const usage =
     "usage: bilateral_match A B [--features N] [--top F] [--region path|fuzzy] [--sides S]\n"
     "                       [--across A] [--method consistent|bilateral|geodesic|sihks]\n"
     "                       [--scale S] [--threads N] [--graph edges|unfolded|strips] [--repair]\n"
+    "                       [--dense] [--surface] [--svg F] [--ply P] [--proxy-faces N] [-o F]\n"
     "\n"
     "Matches the feature points of mesh A to those of mesh B and prints one line per match,\n"
     "best first: 'va vb score' (0-based vertices; score = the match's confidence in [0, 1] for\n"
@@ -57,6 +61,9 @@ static const char* const usage =
     "  --svg F        with --dense: A and B side by side, B coloured by position and A by the\n"
     "                 colours of its images (grey: unmatched)\n"
     "  --ply P        with --dense: the same colours as P_a.ply and P_b.ply (MeshLab)\n"
+    "  --proxy-faces N  match a mesh of more than N faces (default 20000) on a copy simplified\n"
+    "                 to about N faces (meshoptimizer; the matches are lifted back to the full\n"
+    "                 mesh, and the dense map is made on it); 0: always the full mesh\n"
     "  -o, --output F write the matches to F instead of standard output\n";
 
 namespace {
@@ -109,6 +116,7 @@ int main(int argc, char** argv) {
   cli::Loading loading;
   std::string output;
   bool dense = false, surface = false;
+  std::size_t proxy_faces = 20000;
   std::string picture, ply;
   cli::Arguments args(argc, argv, "bilateral_match");
   while (args.next()) {
@@ -139,6 +147,9 @@ int main(int argc, char** argv) {
       if (!args.value(picture)) return args.usage_error("--svg needs a file name");
     } else if (args.is("--ply")) {
       if (!args.value(ply)) return args.usage_error("--ply needs a file name prefix");
+    } else if (args.is("--proxy-faces")) {
+      if (!args.size_value(proxy_faces))
+        return args.usage_error("--proxy-faces needs an integer (0: no proxy)");
     } else if (args.is("--scale")) {
       if (!args.number_value(method.scale) || !(method.scale > 0))
         return args.usage_error("--scale needs a number > 0");
@@ -162,24 +173,62 @@ int main(int argc, char** argv) {
 #endif
   if (!dense && (!picture.empty() || !ply.empty() || surface))
     return args.usage_error("--svg, --ply and --surface go with --dense");
-  cli::MeshD mesh[2];
+  cli::MeshD mesh[2], coarse[2];
   cli::Maps maps[2];
   cli::Fields kept[2];
   mesh_io::MeshData data[2];
+  std::vector<std::uint32_t> full_vertex[2];  // per vertex of the mesh matched, the full one's
   for (int s = 0; s < 2; ++s) {
-    if (!cli::load_mesh(meshes[static_cast<std::size_t>(s)], loading, "bilateral_match", mesh[s],
-                        &data[s]))
-      return 1;
-    auto fields = bm::farthest_point_fields(mesh[s], features, bm::SamplingOptions{-1, batch});
+    const std::string& name = meshes[static_cast<std::size_t>(s)];
+    if (!cli::load_mesh(name, loading, "bilateral_match", mesh[s], &data[s])) return 1;
+    // The sparse stage runs on `sparse`: the mesh, or its coarse proxy.
+    const cli::MeshD* sparse = &mesh[s];
+    const mesh_io::MeshData* sparse_data = &data[s];
+    proxy::Proxy simplified;
+    const std::size_t faces = mesh[s].face_count();
+    if (proxy_faces > 0 && faces > proxy_faces && !proxy::available()) {
+      std::fprintf(stderr,
+                   "bilateral_match: %s: %zu faces matched on the full mesh (this build has no "
+                   "meshoptimizer for a proxy; Debian: libmeshoptimizer-dev)\n",
+                   name.c_str(), faces);
+    } else if (proxy_faces > 0 && faces > proxy_faces &&
+               proxy::simplify(data[s], proxy_faces, simplified)) {
+      // The simplifier may leave non-manifold edges and coincident vertices: repaired here.
+      cli::Loading repaired = loading;
+      repaired.repair = true;
+      auto built = cli::MeshD::build_strided(
+          simplified.mesh.positions.data(), simplified.mesh.vertex_count(), 3 * sizeof(double),
+          simplified.mesh.triangles.data(), simplified.mesh.triangles.size(),
+          repaired.build_options());
+      if (!built) {
+        std::fprintf(stderr, "bilateral_match: %s: its proxy: %s (--proxy-faces 0: no proxy)\n",
+                     name.c_str(), built.status().message().c_str());
+        return 1;
+      }
+      coarse[s] = std::move(*built);
+      sparse = &coarse[s];
+      sparse_data = &simplified.mesh;
+      std::fprintf(stderr,
+                   "bilateral_match: %s: matched on a proxy of %zu faces (of %zu; --proxy-faces 0 "
+                   "for the full mesh)\n",
+                   name.c_str(), coarse[s].face_count(), faces);
+    }
+    if (sparse == &mesh[s]) {
+      full_vertex[s].resize(mesh[s].vertex_count());
+      for (std::size_t v = 0; v < full_vertex[s].size(); ++v)
+        full_vertex[s][v] = static_cast<std::uint32_t>(v);
+    } else {
+      full_vertex[s] = std::move(simplified.full_vertex);
+    }
+    auto fields = bm::farthest_point_fields(*sparse, features, bm::SamplingOptions{-1, batch});
     if (!fields) {
-      std::fprintf(stderr, "bilateral_match: %s: %s\n", meshes[static_cast<std::size_t>(s)].c_str(),
+      std::fprintf(stderr, "bilateral_match: %s: %s\n", name.c_str(),
                    fields.status().message().c_str());
       return 1;
     }
     bm::BatchOptions with_progress = batch;
-    with_progress.progress =
-        cli::progress_line("bilateral_match: maps of " + meshes[static_cast<std::size_t>(s)]);
-    auto described = describe(data[s], mesh[s], *fields, method, with_progress);
+    with_progress.progress = cli::progress_line("bilateral_match: maps of " + name);
+    auto described = describe(*sparse_data, *sparse, *fields, method, with_progress);
     if (!described) {
       std::fprintf(stderr, "bilateral_match: %s\n", described.status().message().c_str());
       return 1;
@@ -187,7 +236,9 @@ int main(int argc, char** argv) {
     maps[s] = std::move(*described);
     kept[s] = std::move(*fields);
   }
-  auto matches = cli::correspond(maps[0], kept[0], maps[1], kept[1], method, batch);
+  auto found = cli::correspond(maps[0], kept[0], maps[1], kept[1], method, batch);
+  auto matches =
+      found ? bm::lift_matches(*found, full_vertex[0], mesh[0], full_vertex[1], mesh[1]) : found;
   if (!matches) {
     std::fprintf(stderr, "bilateral_match: %s\n", matches.status().message().c_str());
     return 1;
@@ -195,8 +246,7 @@ int main(int argc, char** argv) {
   bm::Result<bm::DenseCorrespondence<double, std::uint32_t>> map =
       bm::Status(bm::Error::invalid_argument, "not asked");
   if (dense) {
-    bm::DenseOptions options;
-    options.top = top;
+    bm::DenseOptions options;  // every match a landmark (top 1: docs/evaluation.md)
     options.batch = batch;
     options.surface_points = surface;
     map = bm::dense_correspondence(mesh[0], mesh[1], *matches, options);

@@ -65,7 +65,10 @@
   EXTERN template Result<Collection<S, I>> load_collection<S, I>(const unsigned char*,             \
                                                                  std::size_t);                     \
   EXTERN template Result<DenseCorrespondence<S, I>> dense_correspondence<S, I>(                    \
-      const Mesh<S, I>&, const Mesh<S, I>&, const std::vector<Match<S, I>>&, const DenseOptions&);
+      const Mesh<S, I>&, const Mesh<S, I>&, const std::vector<Match<S, I>>&, const DenseOptions&); \
+  EXTERN template Result<std::vector<Match<S, I>>> lift_matches<S, I>(                             \
+      const std::vector<Match<S, I>>&, const std::vector<I>&, const Mesh<S, I>&,                   \
+      const std::vector<I>&, const Mesh<S, I>&);
 
 #define BILATERAL_MAP_SCALAR_INSTANCES(EXTERN, S) \
   EXTERN template class NearestMap<S>;            \

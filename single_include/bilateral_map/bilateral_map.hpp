@@ -1222,6 +1222,20 @@ Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
     const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
     const std::vector<Match<Scalar, Index>>& matches, const DenseOptions& options = {});
 
+// Coarse proxies (beyond the paper). What the sparse stage measures (areas of regions between
+// feature points, in 20 bins) needs no 10^6 triangles, and its cost grows with them: the
+// paper's results come from 20K faces. So compute sampling, maps and matching on a simplified
+// copy of each mesh (its proxy), and the dense map on the full meshes. lift_matches takes the
+// proxies' matches to the full meshes: `full_vertex_a[v]` is the vertex of full_a that proxy
+// vertex v stands for (a simplifier that keeps a subset of the vertices, as meshoptimizer's
+// meshopt_simplify does, gives it directly; docs/matching.md shows how), and the same for B.
+// Features, votes and scores are kept.
+template <class Scalar, class Index>
+Result<std::vector<Match<Scalar, Index>>> lift_matches(
+    const std::vector<Match<Scalar, Index>>& matches, const std::vector<Index>& full_vertex_a,
+    const Mesh<Scalar, Index>& full_a, const std::vector<Index>& full_vertex_b,
+    const Mesh<Scalar, Index>& full_b);
+
 // ============================================================================================
 // Definitions
 // ============================================================================================
@@ -4881,7 +4895,7 @@ Result<LandmarkFields> landmark_fields(const Mesh<Scalar, Index>& mesh,
   });
   if (!status) return status;
   for (const auto& [vertex, canonical] : mesh.welded()) {
-    std::copy(out.row(canonical), out.row(canonical) + l, out.values.begin() + vertex * l);
+    std::copy(out.row(canonical), out.row(canonical) + l, out.values.data() + vertex * l);
   }
   return out;
 }
@@ -4930,9 +4944,9 @@ Result<Landmarks> add_landmarks(const Mesh<Scalar, Index>& mesh_a,
     to->landmarks = old->landmarks + add->landmarks;
     to->values.resize(n * to->landmarks);
     for (std::size_t v = 0; v < n; ++v) {
-      std::copy(old->row(v), old->row(v) + old->landmarks, to->values.begin() + v * to->landmarks);
+      std::copy(old->row(v), old->row(v) + old->landmarks, to->values.data() + v * to->landmarks);
       std::copy(add->row(v), add->row(v) + add->landmarks,
-                to->values.begin() + v * to->landmarks + old->landmarks);
+                to->values.data() + v * to->landmarks + old->landmarks);
     }
   }
   return out;
@@ -5042,7 +5056,7 @@ Vec3 direction_to(const Mesh<Scalar, Index>& mesh, const LandmarkFields& fields,
   const Vec3 from = point_of(mesh, x), to = point_of(mesh, at);
   Vec3 d{to[0] - from[0], to[1] - from[1], to[2] - from[2]};
   const double along = d[0] * normal[0] + d[1] * normal[1] + d[2] * normal[2];
-  for (int axis = 0; axis < 3; ++axis) d[axis] -= along * normal[axis];
+  for (std::size_t axis = 0; axis < 3; ++axis) d[axis] -= along * normal[axis];
   const double length = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
   if (length > 0) {
     for (double& c : d) c /= length;
@@ -5345,9 +5359,9 @@ struct Turned {
 template <class Scalar, class Index>
 Vec3 surface_point(const Mesh<Scalar, Index>& mesh_b, const VertexMap& map, Id v) {
   Vec3 p{0, 0, 0};
-  for (int k = 0; k < 3; ++k) {
-    const Vec3 corner = point_of(mesh_b, mesh_b.corner(map.face[v], k));
-    for (int axis = 0; axis < 3; ++axis) p[axis] += map.weights[v][k] * corner[axis];
+  for (std::size_t k = 0; k < 3; ++k) {
+    const Vec3 corner = point_of(mesh_b, mesh_b.corner(map.face[v], static_cast<int>(k)));
+    for (std::size_t axis = 0; axis < 3; ++axis) p[axis] += map.weights[v][k] * corner[axis];
   }
   return p;
 }
@@ -5366,7 +5380,7 @@ Turned turned_over(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>&
     for (int k = 0; k < 3; ++k) {
       p[k] = surface_point(mesh_b, map, c[k]);
       const auto n = mesh_b.vertex_normal(static_cast<Index>(map.image[c[k]]));
-      for (int axis = 0; axis < 3; ++axis) normal[axis] += double(n[axis]);
+      for (std::size_t axis = 0; axis < 3; ++axis) normal[axis] += double(n[axis]);
     }
     const Vec3 e = cross({p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]},
                          {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]});
@@ -5586,7 +5600,8 @@ Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
     out.confidence[v] = static_cast<Scalar>(share);
     if (options.surface_points && map->face[v] != no_id) {
       out.face[v] = map->face[v];
-      for (int k = 0; k < 3; ++k) out.barycentric[v][k] = static_cast<Scalar>(map->weights[v][k]);
+      for (std::size_t k = 0; k < 3; ++k)
+        out.barycentric[v][k] = static_cast<Scalar>(map->weights[v][k]);
     }
   }
   for (std::size_t i = 0; i < marks.size(); ++i)
@@ -5597,6 +5612,35 @@ Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
   out.agreed = enough ? kept.size() : 0;
   out.turned_over = static_cast<Scalar>(turned.share);
   out.low_confidence = !enough || (!options.mirror && turned.share > 0.5);
+  return out;
+}
+
+template <class Scalar, class Index>
+Result<std::vector<Match<Scalar, Index>>> lift_matches(
+    const std::vector<Match<Scalar, Index>>& matches, const std::vector<Index>& full_vertex_a,
+    const Mesh<Scalar, Index>& full_a, const std::vector<Index>& full_vertex_b,
+    const Mesh<Scalar, Index>& full_b) {
+  std::vector<Match<Scalar, Index>> out = matches;
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    for (int side = 0; side < 2; ++side) {
+      const std::vector<Index>& full_vertex = side == 0 ? full_vertex_a : full_vertex_b;
+      const Mesh<Scalar, Index>& full = side == 0 ? full_a : full_b;
+      Index& vertex = side == 0 ? out[k].a : out[k].b;
+      const char* name = side == 0 ? "A" : "B";
+      if (static_cast<std::size_t>(vertex) >= full_vertex.size()) {
+        return detail::failure(Error::index_out_of_range, "match ", k, ": proxy vertex ", vertex,
+                               " of ", name, " has no full vertex: full_vertex_",
+                               side == 0 ? "a" : "b", " has ", full_vertex.size(), " entries");
+      }
+      if (!full.contains(full_vertex[static_cast<std::size_t>(vertex)])) {
+        return detail::failure(
+            Error::index_out_of_range, "match ", k, ": proxy vertex ", vertex, " of ", name,
+            " stands for vertex ", full_vertex[static_cast<std::size_t>(vertex)],
+            ", which is out of range: the full mesh has ", full.vertex_count(), " vertices");
+      }
+      vertex = full_vertex[static_cast<std::size_t>(vertex)];
+    }
+  }
   return out;
 }
 

@@ -1,0 +1,68 @@
+// proxy.hpp - coarse proxies for the tools: a mesh simplified to about N faces by
+// meshoptimizer's meshopt_simplify (Debian: libmeshoptimizer-dev), which keeps a subset of the
+// original vertices, so each proxy vertex stands for one full vertex (bilateral_map's
+// lift_matches takes the proxy's matches back through that list). Optional: built without
+// meshoptimizer (BILATERAL_MAP_HAVE_MESHOPTIMIZER undefined), available() is false and the
+// tools work on the full mesh.
+
+#ifndef BILATERAL_MAP_TOOLS_PROXY_HPP_INCLUDED
+#define BILATERAL_MAP_TOOLS_PROXY_HPP_INCLUDED
+
+#include <cstdint>
+#include <vector>
+
+#include "mesh_io.hpp"
+
+#ifdef BILATERAL_MAP_HAVE_MESHOPTIMIZER
+#include <meshoptimizer.h>
+#endif
+
+namespace proxy {
+
+struct Proxy {
+  mesh_io::MeshData mesh;
+  std::vector<std::uint32_t> full_vertex;  // per proxy vertex, the full mesh's vertex
+};
+
+inline bool available() {
+#ifdef BILATERAL_MAP_HAVE_MESHOPTIMIZER
+  return true;
+#else
+  return false;
+#endif
+}
+
+// The mesh simplified to about `faces` faces (topology kept: meshopt_simplify, not its sloppy
+// variant), its vertices renumbered densely in the full mesh's order. False when
+// meshoptimizer is not available.
+inline bool simplify(const mesh_io::MeshData& full, std::size_t faces, Proxy& out) {
+#ifdef BILATERAL_MAP_HAVE_MESHOPTIMIZER
+  std::vector<float> positions(full.positions.begin(), full.positions.end());
+  std::vector<unsigned int> kept(full.triangles.size());
+  // A target error of 1 (the mesh's whole extent) lets the face count decide where to stop.
+  const std::size_t count =
+      meshopt_simplify(kept.data(), full.triangles.data(), full.triangles.size(), positions.data(),
+                       full.vertex_count(), 3 * sizeof(float), 3 * faces, 1.0f, 0, nullptr);
+  kept.resize(count);
+  std::vector<std::uint32_t> proxy_of(full.vertex_count(), 0xffffffffu);
+  for (const unsigned int v : kept) proxy_of[v] = 0;
+  out = Proxy{};
+  for (std::size_t v = 0; v < full.vertex_count(); ++v) {
+    if (proxy_of[v] != 0) continue;
+    proxy_of[v] = static_cast<std::uint32_t>(out.full_vertex.size());
+    out.full_vertex.push_back(static_cast<std::uint32_t>(v));
+    const double* at = full.positions.data() + 3 * v;
+    out.mesh.positions.insert(out.mesh.positions.end(), at, at + 3);
+  }
+  out.mesh.triangles.reserve(kept.size());
+  for (const unsigned int v : kept) out.mesh.triangles.push_back(proxy_of[v]);
+  return true;
+#else
+  (void)full, (void)faces, (void)out;
+  return false;
+#endif
+}
+
+}  // namespace proxy
+
+#endif  // BILATERAL_MAP_TOOLS_PROXY_HPP_INCLUDED

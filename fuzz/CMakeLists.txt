@@ -1,5 +1,7 @@
 # libFuzzer targets: build with clang++ (Debian: libclang-rt-14-dev); see scripts/fuzz.sh.
-set(_bm_fuzz_flags -g -O1 -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all)
+# Line tables are all a crash report needs (file and line of every frame), at less to compile
+# than full debug information.
+set(_bm_fuzz_flags -gline-tables-only -O1 -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all)
 
 # The library's templates, compiled once with the fuzzers' instrumentation (tools/instances.hpp).
 add_library(fuzz_instances STATIC ../tools/instances_double.cpp ../tools/instances_float.cpp)

@@ -21,7 +21,8 @@ for pkg in clang libclang-rt-14-dev; do
 done
 generator=()
 command -v ninja >/dev/null 2>&1 && generator=(-G Ninja)
-cmake "${generator[@]}" -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBILATERAL_MAP_BUILD_FUZZERS=ON \
+cmake "${generator[@]}" -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -DNDEBUG" -DBILATERAL_MAP_BUILD_FUZZERS=ON \
       -DBILATERAL_MAP_BUILD_TESTS=OFF -DBILATERAL_MAP_BUILD_EXAMPLES=OFF -DBILATERAL_MAP_BUILD_TOOLS=OFF >/dev/null
 cmake --build build-fuzz -j "$(nproc)" --target make_corpus "${targets[@]}" >/dev/null
 rm -rf build-fuzz/corpus && build-fuzz/fuzz/make_corpus build-fuzz/corpus

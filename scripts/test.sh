@@ -164,10 +164,27 @@ python_tests() {
     return 1
   fi
   tail -1 "$log"
-  counts+=("pytest $(grep -o '[0-9]* passed' "$log" | grep -o '[0-9]*')")
   rm -f "$log"
 }
-echo "== python (pip install into a virtual environment, pytest from the repository root)"
-stage "python" python_tests
+# The Python stage (pip compiles the module on one core) runs beside the fuzz smoke; its
+# output, seconds and count are reported when both are done.
+echo "== python (pip install into a virtual environment, pytest from the repository root), beside:"
+python_log=$(mktemp)
+(
+  t0=$(date +%s)
+  python_tests || exit 1
+  echo "python seconds: $(($(date +%s) - t0))"
+) > "$python_log" 2>&1 &
+python_job=$!
 echo "== fuzz smoke"
 stage "fuzz smoke" scripts/fuzz.sh "${FUZZ_SECONDS:-10}"
+if ! wait "$python_job"; then
+  cat "$python_log"
+  echo "python: FAILED"
+  exit 1
+fi
+grep -v '^python seconds: ' "$python_log"
+stage_names+=("python (beside the fuzz smoke)")
+stage_seconds+=("$(grep -o '^python seconds: [0-9]*' "$python_log" | grep -o '[0-9]*$')")
+counts+=("pytest $(grep -o '[0-9]* passed' "$python_log" | grep -o '[0-9]*')")
+rm -f "$python_log"

@@ -184,7 +184,7 @@ if ! wait "$python_job"; then
   exit 1
 fi
 grep -v '^python seconds: ' "$python_log"
-stage_names+=("python (beside the fuzz smoke)")
+stage_names+=("python (beside fuzz smoke)")
 stage_seconds+=("$(grep -o '^python seconds: [0-9]*' "$python_log" | grep -o '[0-9]*$')")
 counts+=("pytest $(grep -o '[0-9]* passed' "$python_log" | grep -o '[0-9]*')")
 rm -f "$python_log"

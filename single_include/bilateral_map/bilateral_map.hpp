@@ -5131,8 +5131,8 @@ std::vector<std::size_t> one_orientation(const Mesh<Scalar, Index>& mesh_a,
 struct VertexMap {
   std::vector<Id> image;
   std::vector<double> residual;
-  // Per vertex, its surface point on B (locate_surface_points): a face (no_id: unmatched) and
-  // the weights of its corners.
+  // Per vertex, its surface point on B (locate_on_faces): a face (no_id: unmatched) and the
+  // weights of its corners.
   std::vector<Id> face;
   std::vector<std::array<double, 3>> weights;
 };
@@ -5186,82 +5186,6 @@ Id descend(const Mesh<Scalar, Index>& mesh_b, Id start, Cost&& cost, double& bes
     at = next;
     best = lowest;
   }
-}
-
-// Every vertex of A, by Search::exact (each against all of B, in blocks over batch.threads) or
-// Search::local (walks, outward from the landmarks; the cells of the landmarks in parallel).
-template <class Scalar, class Index>
-Result<VertexMap> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
-                               const Landmarks& marks, double scale, const DenseOptions& options) {
-  const std::size_t na = mesh_a.vertex_count(), nb = mesh_b.vertex_count();
-  VertexMap out;
-  out.image.assign(na, no_id);
-  out.residual.assign(na, infinity<double>());
-  // Place one vertex; `seeds` are vertices of B to walk from (local search). A vertex of B that
-  // a landmark does not reach (another component) costs +inf.
-  auto place = [&](std::size_t v, const Id* seeds, std::size_t seed_count,
-                   std::vector<std::size_t>& columns, std::vector<double>& x) {
-    double mass = 0;
-    if (!describe_vertex(marks.on_a, v, options.nearest, scale, columns, x, mass)) return;
-    auto cost = [&](std::size_t w) { return landmark_cost(marks.on_b, w, columns, x); };
-    double best = infinity<double>();
-    Id at = no_id;
-    if (options.search == Search::exact) {
-      for (std::size_t w = 0; w < nb; ++w) {
-        const double c = cost(w);
-        if (c < best) best = c, at = static_cast<Id>(w);
-      }
-    } else {
-      for (std::size_t s = 0; s < seed_count; ++s) {
-        double c = 0;
-        const Id found = descend(mesh_b, seeds[s], cost, c);
-        if (c < best) best = c, at = found;
-        // A second seed only when the first leaves the vertex unsure of its place.
-        if (best / mass <= 0.5 * options.unmatched) break;
-      }
-    }
-    out.image[v] = at;
-    out.residual[v] = at == no_id ? infinity<double>() : best / mass;
-  };
-  Status status;
-  if (options.search == Search::exact) {
-    status = parallel_for((na + 255) / 256, options.batch, [&](unsigned, std::size_t block) {
-      std::vector<std::size_t> columns;
-      std::vector<double> x;
-      for (std::size_t v = 256 * block; v < std::min(na, 256 * block + 256); ++v)
-        place(v, nullptr, 0, columns, x);
-    });
-  } else {
-    // One search from every landmark of A: each vertex's parent in it is nearer to the
-    // landmarks, and is placed first; its cell is its root's landmark.
-    GeodesicSolver<Scalar, Index> solver(mesh_a);
-    solver.run_ids(marks.a.data(), marks.size(), infinity<Scalar>());
-    std::vector<std::size_t> cell(na, npos);
-    std::vector<std::vector<Id>> cells(marks.size());
-    for (std::size_t i = 0; i < marks.size(); ++i) {
-      if (cell[marks.a[i]] == npos) cell[marks.a[i]] = i;
-    }
-    for (const Id v : solver.settled()) {
-      const Id parent = solver.predecessor_id(v);
-      if (parent != no_id) cell[v] = cell[parent];
-      cells[cell[v]].push_back(v);
-    }
-    status = parallel_for(marks.size(), options.batch, [&](unsigned, std::size_t i) {
-      std::vector<std::size_t> columns;
-      std::vector<double> x;
-      for (const Id v : cells[i]) {
-        // The parent's image first (when it has one), then the cell's landmark's.
-        const Id parent = solver.predecessor_id(v);
-        const Id from_parent = parent == no_id ? no_id : out.image[parent];
-        const Id seeds[2] = {from_parent == no_id ? marks.b[i] : from_parent, marks.b[i]};
-        place(v, seeds, from_parent == no_id ? 1 : 2, columns, x);
-      }
-    });
-  }
-  if (!status) return status;
-  copy_to_welded(mesh_a, out.image.data());
-  copy_to_welded(mesh_a, out.residual.data());
-  return out;
 }
 
 // The point of triangle (y0, y1, y2) nearest to x (vectors of n values), as weights of the
@@ -5324,25 +5248,88 @@ void locate_on_faces(const Mesh<Scalar, Index>& mesh_b, const Landmarks& marks,
   }
 }
 
-// Every matched vertex's surface point (VertexMap::face, weights), in blocks over batch.threads.
+// Every vertex of A, by Search::exact (each against all of B, in blocks over batch.threads) or
+// Search::local (walks, outward from the landmarks; the cells of the landmarks in parallel).
 template <class Scalar, class Index>
-Status locate_surface_points(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
-                             const Landmarks& marks, double scale, const DenseOptions& options,
-                             VertexMap& map) {
-  const std::size_t na = mesh_a.vertex_count();
-  map.face.assign(na, no_id);
-  map.weights.assign(na, {1, 0, 0});
-  return parallel_for((na + 255) / 256, options.batch, [&](unsigned, std::size_t block) {
-    std::vector<std::size_t> columns;
-    std::vector<double> x, y;
-    for (std::size_t v = 256 * block; v < std::min(na, 256 * block + 256); ++v) {
-      double mass = 0;
-      if (map.image[v] == no_id || !(map.residual[v] <= options.unmatched) ||
-          !describe_vertex(marks.on_a, v, options.nearest, scale, columns, x, mass))
-        continue;
-      locate_on_faces(mesh_b, marks, columns, x, map.image[v], y, map.face[v], map.weights[v]);
+Result<VertexMap> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
+                               const Landmarks& marks, double scale, const DenseOptions& options) {
+  const std::size_t na = mesh_a.vertex_count(), nb = mesh_b.vertex_count();
+  VertexMap out;
+  out.image.assign(na, no_id);
+  out.residual.assign(na, infinity<double>());
+  out.face.assign(na, no_id);
+  out.weights.assign(na, {1, 0, 0});
+  // Place one vertex, and a matched one also on a face of B; `seeds` are vertices of B to walk
+  // from (local search). A vertex of B that a landmark does not reach (another component)
+  // costs +inf.
+  auto place = [&](std::size_t v, const Id* seeds, std::size_t seed_count,
+                   std::vector<std::size_t>& columns, std::vector<double>& x,
+                   std::vector<double>& y) {
+    double mass = 0;
+    if (!describe_vertex(marks.on_a, v, options.nearest, scale, columns, x, mass)) return;
+    auto cost = [&](std::size_t w) { return landmark_cost(marks.on_b, w, columns, x); };
+    double best = infinity<double>();
+    Id at = no_id;
+    if (options.search == Search::exact) {
+      for (std::size_t w = 0; w < nb; ++w) {
+        const double c = cost(w);
+        if (c < best) best = c, at = static_cast<Id>(w);
+      }
+    } else {
+      for (std::size_t s = 0; s < seed_count; ++s) {
+        double c = 0;
+        const Id found = descend(mesh_b, seeds[s], cost, c);
+        if (c < best) best = c, at = found;
+        // A second seed only when the first leaves the vertex unsure of its place.
+        if (best / mass <= 0.5 * options.unmatched) break;
+      }
     }
-  });
+    out.image[v] = at;
+    out.residual[v] = at == no_id ? infinity<double>() : best / mass;
+    if (out.residual[v] <= options.unmatched)
+      locate_on_faces(mesh_b, marks, columns, x, at, y, out.face[v], out.weights[v]);
+  };
+  Status status;
+  if (options.search == Search::exact) {
+    status = parallel_for((na + 255) / 256, options.batch, [&](unsigned, std::size_t block) {
+      std::vector<std::size_t> columns;
+      std::vector<double> x, y;
+      for (std::size_t v = 256 * block; v < std::min(na, 256 * block + 256); ++v)
+        place(v, nullptr, 0, columns, x, y);
+    });
+  } else {
+    // One search from every landmark of A: each vertex's parent in it is nearer to the
+    // landmarks, and is placed first; its cell is its root's landmark.
+    GeodesicSolver<Scalar, Index> solver(mesh_a);
+    solver.run_ids(marks.a.data(), marks.size(), infinity<Scalar>());
+    std::vector<std::size_t> cell(na, npos);
+    std::vector<std::vector<Id>> cells(marks.size());
+    for (std::size_t i = 0; i < marks.size(); ++i) {
+      if (cell[marks.a[i]] == npos) cell[marks.a[i]] = i;
+    }
+    for (const Id v : solver.settled()) {
+      const Id parent = solver.predecessor_id(v);
+      if (parent != no_id) cell[v] = cell[parent];
+      cells[cell[v]].push_back(v);
+    }
+    status = parallel_for(marks.size(), options.batch, [&](unsigned, std::size_t i) {
+      std::vector<std::size_t> columns;
+      std::vector<double> x, y;
+      for (const Id v : cells[i]) {
+        // The parent's image first (when it has one), then the cell's landmark's.
+        const Id parent = solver.predecessor_id(v);
+        const Id from_parent = parent == no_id ? no_id : out.image[parent];
+        const Id seeds[2] = {from_parent == no_id ? marks.b[i] : from_parent, marks.b[i]};
+        place(v, seeds, from_parent == no_id ? 1 : 2, columns, x, y);
+      }
+    });
+  }
+  if (!status) return status;
+  copy_to_welded(mesh_a, out.image.data());
+  copy_to_welded(mesh_a, out.residual.data());
+  copy_to_welded(mesh_a, out.face.data());
+  copy_to_welded(mesh_a, out.weights.data());
+  return out;
 }
 
 // Per landmark cell (the faces of A whose first corner is nearest to it) and over all of A, the
@@ -5498,8 +5485,6 @@ Result<VertexMap> placed_map(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scala
                              Turned& turned) {
   auto map = map_vertices(mesh_a, mesh_b, marks, scale, options);
   if (!map) return map.status();
-  if (Status status = locate_surface_points(mesh_a, mesh_b, marks, scale, options, *map); !status)
-    return status;
   turned = turned_over(mesh_a, mesh_b, marks, *map, scale);
   return map;
 }
@@ -5553,7 +5538,12 @@ Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
     if (found) samples = std::move(*found);  // fewer distinct vertices: no refinement
   }
   std::size_t rounds = 0;
-  const detail::Landmarks base = marks;
+  // A round is judged against the first landmarks (the matches'), not its own: more landmarks
+  // nearer to each vertex change what its own residual measures. They are set aside only once
+  // a round replaces them, and the kept map's residual is carried from round to round.
+  detail::Landmarks first;
+  bool replaced = false;
+  double residual = detail::infinity<double>();
   for (std::size_t round = 0; round < options.rounds; ++round) {
     const std::size_t begin = round * options.refine_points;
     const std::size_t end = std::min(samples.size(), begin + options.refine_points);
@@ -5566,6 +5556,7 @@ Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
       add_b.push_back(map->image[v]);
     }
     if (add_a.empty()) break;
+    if (round == 0) residual = detail::residual_against(marks, *map, scale, options);
     auto grown = detail::add_landmarks(mesh_a, mesh_b, marks, std::move(add_a), std::move(add_b),
                                        options.batch);
     if (!grown) return grown.status();
@@ -5576,11 +5567,11 @@ Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
     detail::Turned next_turned;
     auto next = detail::oriented_map(mesh_a, mesh_b, next_marks, next_scale, options, next_turned);
     if (!next) return next.status();
-    // Judged against the first landmarks (the matches'), not the round's own: more landmarks
-    // nearer to each vertex change what its own residual measures.
-    if (!(detail::residual_against(base, *next, next_scale, options) <
-          detail::residual_against(base, *map, scale, options)))
-      break;  // no better: keep the previous map
+    const double next_residual =
+        detail::residual_against(replaced ? first : marks, *next, next_scale, options);
+    if (!(next_residual < residual)) break;  // no better: keep the previous map
+    if (!replaced) first = std::move(marks), replaced = true;
+    residual = next_residual;
     map = std::move(next);
     marks = std::move(next_marks);
     turned = std::move(next_turned);

@@ -42,6 +42,7 @@
 #include "../tools/cli.hpp"
 #include "../tools/partial.hpp"
 #include "../tools/shapes.hpp"
+#include "stats.hpp"
 #include "../tests/reference.hpp"
 
 namespace bm = bilateral_map;
@@ -219,19 +220,6 @@ Job naive_all_pairs(const Sized& s, const reference::Graph& graph, bm::Region re
   };
 }
 
-double fitted_exponent(const std::vector<double>& faces, const std::vector<double>& ms) {
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  const double n = static_cast<double>(faces.size());
-  for (std::size_t k = 0; k < faces.size(); ++k) {
-    const double x = std::log(faces[k]), y = std::log(ms[k]);
-    sx += x;
-    sy += y;
-    sxx += x * x;
-    sxy += x * y;
-  }
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-}
-
 // The oriented layout's cost against the paper's, every figure interleaved with its peers:
 // the preset (theta 0.5), and the same split at the paper's theta 0.3.
 void layout_costs(const Sized& s, const cli::MeshD& other, int reps) {
@@ -325,9 +313,9 @@ void scaling(const mesh_io::MeshData& cat0, std::size_t max_faces, int reps) {
     exact = shapes::subdivide(exact);
     jittered = shapes::subdivide(jittered, 0.02);
   }
-  std::printf("| fitted exponent | %.2f | %.2f | %.2f | %.2f |\n", fitted_exponent(faces, t[0]),
-              fitted_exponent(faces, t[1]), fitted_exponent(faces, t[2]),
-              fitted_exponent(faces, t[3]));
+  std::printf("| fitted exponent | %.2f | %.2f | %.2f | %.2f |\n",
+              stats::fitted_exponent(faces, t[0]), stats::fitted_exponent(faces, t[1]),
+              stats::fitted_exponent(faces, t[2]), stats::fitted_exponent(faces, t[3]));
 }
 
 // The same mesh with its vertices renumbered breadth-first (neighbours get near numbers) and
@@ -508,7 +496,7 @@ int main(int argc, char** argv) {
     std::printf(
         "\nFitted exponent of time against faces, %zu to %zu faces: path %.2f, fuzzy %.2f\n",
         sizes.front().mesh.face_count(), sizes.back().mesh.face_count(),
-        fitted_exponent(faces, path_ms), fitted_exponent(faces, fuzzy_ms));
+        stats::fitted_exponent(faces, path_ms), stats::fitted_exponent(faces, fuzzy_ms));
     {
       const auto fields = bm::farthest_point_fields(twenty_k.mesh, 50);
       const auto st = interleaved_medians(

@@ -26,6 +26,7 @@
 #include "../tools/cli.hpp"
 #include "../tools/proxy.hpp"
 #include "../tools/shapes.hpp"
+#include "stats.hpp"
 
 namespace bm = bilateral_map;
 
@@ -36,11 +37,6 @@ struct Times {
   double error = 0;
   std::size_t vertices = 0;
 };
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[v.size() / 2];
-}
 
 double seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
@@ -67,20 +63,13 @@ bool run(const mesh_io::MeshData& da, const mesh_io::MeshData& db, unsigned thre
     proxy::Proxy simplified;
     if (proxy_faces > 0 && data.triangles.size() / 3 > proxy_faces &&
         proxy::simplify(data, proxy_faces, simplified)) {
-      bm::BuildOptions repair;
-      repair.non_manifold = bm::NonManifoldPolicy::drop_faces;
-      repair.weld = true;
-      auto built = cli::MeshD::build_strided(
-          simplified.mesh.positions.data(), simplified.mesh.vertex_count(), 24,
-          simplified.mesh.triangles.data(), simplified.mesh.triangles.size(), repair);
+      auto built = proxy::build(simplified, cli::Loading{});
       if (!built) return std::fprintf(stderr, "dense_scale: a proxy does not build\n"), false;
       coarse[s] = std::move(*built);
       sparse[s] = &coarse[s];
       full_vertex[s] = std::move(simplified.full_vertex);
     } else {
-      full_vertex[s].resize(data.vertex_count());
-      for (std::size_t v = 0; v < full_vertex[s].size(); ++v)
-        full_vertex[s][v] = static_cast<std::uint32_t>(v);
+      full_vertex[s] = proxy::identity(data.vertex_count());
     }
   }
   times.proxy.push_back(seconds(t));
@@ -128,19 +117,6 @@ bool run(const mesh_io::MeshData& da, const mesh_io::MeshData& db, unsigned thre
     times.error = sum / static_cast<double>(count);
   }
   return true;
-}
-
-// The least-squares slope of log y against log x.
-double exponent(const std::vector<double>& x, const std::vector<double>& y) {
-  double mx = 0, my = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) mx += std::log(x[i]), my += std::log(y[i]);
-  mx /= static_cast<double>(x.size()), my /= static_cast<double>(x.size());
-  double sxy = 0, sxx = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    sxy += (std::log(x[i]) - mx) * (std::log(y[i]) - my);
-    sxx += (std::log(x[i]) - mx) * (std::log(x[i]) - mx);
-  }
-  return sxx > 0 ? sxy / sxx : 0;
 }
 
 }  // namespace
@@ -201,13 +177,13 @@ int main(int argc, char** argv) {
   std::vector<double> n, dense, total;
   for (const Times& t : times) {
     std::printf("| %zu | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.3f |\n", t.vertices,
-                median(t.proxy), median(t.fields), median(t.maps), median(t.matching),
-                median(t.dense), median(t.total), t.error);
+                stats::median(t.proxy), stats::median(t.fields), stats::median(t.maps),
+                stats::median(t.matching), stats::median(t.dense), stats::median(t.total), t.error);
     n.push_back(static_cast<double>(t.vertices));
-    dense.push_back(median(t.dense));
-    total.push_back(median(t.total));
+    dense.push_back(stats::median(t.dense));
+    total.push_back(stats::median(t.total));
   }
-  std::printf("| fitted exponent | | | | | | %.2f | %.2f | |\n", exponent(n, dense),
-              exponent(n, total));
+  std::printf("| fitted exponent | | | | | | %.2f | %.2f | |\n", stats::fitted_exponent(n, dense),
+              stats::fitted_exponent(n, total));
   return 0;
 }

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "../tools/collection.hpp"
+#include "stats.hpp"
 
 namespace bm = bilateral_map;
 
@@ -47,11 +48,6 @@ cli::Maps perturbed(const cli::Maps& set, std::mt19937_64& random) {
     for (std::size_t b = 0; b < out.values_per_map(); ++b) x[b] /= sum;
   }
   return out;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[v.size() / 2];
 }
 
 }  // namespace
@@ -126,7 +122,7 @@ int main(int argc, char** argv) {
       }
     }
     std::printf("| %zu | %.1f |", size, built);
-    for (const auto& t : times) std::printf(" %.1f |", median(t));
+    for (const auto& t : times) std::printf(" %.1f |", stats::median(t));
     std::printf("\n");
     std::fflush(stdout);
   }

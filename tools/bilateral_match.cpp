@@ -193,13 +193,7 @@ int main(int argc, char** argv) {
                    name.c_str(), faces);
     } else if (proxy_faces > 0 && faces > proxy_faces &&
                proxy::simplify(data[s], proxy_faces, simplified)) {
-      // The simplifier may leave non-manifold edges and coincident vertices: repaired here.
-      cli::Loading repaired = loading;
-      repaired.repair = true;
-      auto built = cli::MeshD::build_strided(
-          simplified.mesh.positions.data(), simplified.mesh.vertex_count(), 3 * sizeof(double),
-          simplified.mesh.triangles.data(), simplified.mesh.triangles.size(),
-          repaired.build_options());
+      auto built = proxy::build(simplified, loading);
       if (!built) {
         std::fprintf(stderr, "bilateral_match: %s: its proxy: %s (--proxy-faces 0: no proxy)\n",
                      name.c_str(), built.status().message().c_str());
@@ -213,13 +207,8 @@ int main(int argc, char** argv) {
                    "for the full mesh)\n",
                    name.c_str(), coarse[s].face_count(), faces);
     }
-    if (sparse == &mesh[s]) {
-      full_vertex[s].resize(mesh[s].vertex_count());
-      for (std::size_t v = 0; v < full_vertex[s].size(); ++v)
-        full_vertex[s][v] = static_cast<std::uint32_t>(v);
-    } else {
-      full_vertex[s] = std::move(simplified.full_vertex);
-    }
+    full_vertex[s] = sparse == &mesh[s] ? proxy::identity(mesh[s].vertex_count())
+                                        : std::move(simplified.full_vertex);
     auto fields = bm::farthest_point_fields(*sparse, features, bm::SamplingOptions{-1, batch});
     if (!fields) {
       std::fprintf(stderr, "bilateral_match: %s: %s\n", name.c_str(),

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "cli.hpp"
 #include "mesh_io.hpp"
 
 #ifdef BILATERAL_MAP_HAVE_MESHOPTIMIZER
@@ -61,6 +62,22 @@ inline bool simplify(const mesh_io::MeshData& full, std::size_t faces, Proxy& ou
   (void)full, (void)faces, (void)out;
   return false;
 #endif
+}
+
+// The proxy as a mesh for the sparse stage, on `loading`'s graph, with the repairs a
+// simplifier's output may need (non-manifold edges dropped, coincident vertices welded).
+inline bilateral_map::Result<cli::MeshD> build(const Proxy& p, cli::Loading loading) {
+  loading.repair = true;
+  return cli::MeshD::build_strided(p.mesh.positions.data(), p.mesh.vertex_count(),
+                                   3 * sizeof(double), p.mesh.triangles.data(),
+                                   p.mesh.triangles.size(), loading.build_options());
+}
+
+// The list of a mesh matched as it is: vertex v stands for itself.
+inline std::vector<std::uint32_t> identity(std::size_t vertex_count) {
+  std::vector<std::uint32_t> out(vertex_count);
+  for (std::size_t v = 0; v < vertex_count; ++v) out[v] = static_cast<std::uint32_t>(v);
+  return out;
 }
 
 }  // namespace proxy

@@ -182,6 +182,12 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "%s: %zu shapes, %zu pairs (%.0f s)\n", tool, names.size(), pairs.size(),
                cli::seconds_since(start));
 
+  // Unmatched points count as error 1 (the largest an error can reasonably be).
+  auto mean = [](const std::vector<double>& e) {
+    double sum = 0;
+    for (double x : e) sum += std::isfinite(x) ? x : 1.0;
+    return e.empty() ? 0.0 : sum / static_cast<double>(e.size());
+  };
   const char* variant_names[] = {"complete", "cut40", "holes"};
   std::vector<Result> results(3);
   for (int variant = 0; variant < 3; ++variant) {
@@ -245,19 +251,13 @@ int main(int argc, char** argv) {
         per_pair[k].flipped.push_back(flipped);
       }
       if (per_pair_lines && map) {
-        double plain = 0, flipped = 0;
-        for (std::size_t i = 0; i < per_pair[k].plain.size(); ++i) {
-          plain += std::isfinite(per_pair[k].plain[i]) ? per_pair[k].plain[i] : 1.0;
-          flipped += std::isfinite(per_pair[k].flipped[i]) ? per_pair[k].flipped[i] : 1.0;
-        }
-        const double n = static_cast<double>(std::max<std::size_t>(1, per_pair[k].plain.size()));
         char line[256];
         std::snprintf(
             line, sizeof line,
             "%s %s %s mean %.3f flips %.3f landmarks %zu agreed %zu/%zu turned %.3f rounds %zu%s\n",
-            variant_names[variant], pairs[k].first.c_str(), pairs[k].second.c_str(), plain / n,
-            flipped / n, map->landmarks.size(), map->agreed, map->offered,
-            static_cast<double>(map->turned_over), map->rounds,
+            variant_names[variant], pairs[k].first.c_str(), pairs[k].second.c_str(),
+            mean(per_pair[k].plain), mean(per_pair[k].flipped), map->landmarks.size(), map->agreed,
+            map->offered, static_cast<double>(map->turned_over), map->rounds,
             map->low_confidence ? " low-confidence" : "");
         lines[k] = line;
       }
@@ -283,12 +283,7 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(output);
   std::ofstream md(output + "/dense_" + name + ".md"),
       csv(output + "/dense_curves_" + name + ".csv");
-  // Unmatched points count as error 1 (the largest an error can reasonably be).
-  auto mean = [](const std::vector<double>& e) {
-    double sum = 0;
-    for (double x : e) sum += std::isfinite(x) ? x : 1.0;
-    return e.empty() ? 0.0 : sum / static_cast<double>(e.size());
-  };
+
   auto share = [](const std::vector<double>& e, double t) {
     std::size_t n = 0;
     for (double x : e) n += x <= t;

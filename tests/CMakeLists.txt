@@ -42,6 +42,7 @@ add_test(NAME consumer_add_subdirectory
 add_test(NAME consumer_find_package
   COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumers
           -DMODE=find_package -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
+set_tests_properties(consumer_add_subdirectory consumer_find_package PROPERTIES COST 50)
 add_test(NAME single_include_in_sync COMMAND ${PROJECT_SOURCE_DIR}/scripts/sync_single_include.sh --check)
 
 # On real meshes, when the shared dataset sits beside the checkout (as on CI machines).
@@ -60,12 +61,17 @@ if(EXISTS "${_bm_tosca}/cat0.off")
     COMMAND reference_check ${_bm_tosca}/cat0.off ${_bm_tosca}/david0.off ${_bm_tosca}/horse5.off --features ${BILATERAL_MAP_REFERENCE_FEATURES} --sides 2 --across 2)
   add_test(NAME tosca_reference_fuzzy_across
     COMMAND reference_check ${_bm_tosca}/cat0.off --features ${BILATERAL_MAP_REFERENCE_FEATURES} --region fuzzy --across 3)
+  # A fresh build has no test timings, and ctest would start the tests in the order written,
+  # this longest one (14 s in the gcc suite, 21 s under the sanitizers) among the last, with one
+  # core idle meanwhile: a cost makes it start first. Likewise the consumers (5 s each).
+  set_tests_properties(tosca_reference_oriented PROPERTIES COST 100)
 endif()
 
 # The tools: their command-line contract, the demo (pictures into the build tree), the plots
 # of results/, and the root header against single_include/ (the same bytes of output).
 if(BILATERAL_MAP_BUILD_TOOLS)
   add_test(NAME command_line_contract COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${PROJECT_BINARY_DIR}/tools)
+  set_tests_properties(command_line_contract PROPERTIES COST 20)
   add_test(NAME tool_demo COMMAND bilateral_demo -o ${CMAKE_CURRENT_BINARY_DIR}/demo_out --features 20)
   set_tests_properties(tool_demo PROPERTIES PASS_REGULAR_EXPRESSION "pictures: .*map.svg")
   add_test(NAME tool_plot COMMAND bilateral_plot ${PROJECT_SOURCE_DIR}/results -o ${CMAKE_CURRENT_BINARY_DIR})
@@ -84,7 +90,8 @@ if(BILATERAL_MAP_BUILD_EXAMPLES)
     add_test(NAME example_${example} COMMAND ${example})
   endforeach()
   add_test(NAME example_match_two_shapes COMMAND match_two_shapes)
-  set_tests_properties(example_match_two_shapes PROPERTIES PASS_REGULAR_EXPRESSION "[0-9]+ matches; [0-9]+ of [0-9]+ vertices")
+  set_tests_properties(example_match_two_shapes PROPERTIES PASS_REGULAR_EXPRESSION "[0-9]+ matches; [0-9]+ of [0-9]+ vertices"
+                       COST 20)
 endif()
 
 # The SI-HKS baseline of the tools, when Eigen and Spectra are found.

@@ -1495,16 +1495,31 @@ inline std::uint64_t edge_key(Id a, Id b) {
   return a < b ? (std::uint64_t{a} << 32 | b) : (std::uint64_t{b} << 32 | a);
 }
 
-// Half-edges 3f+k of the faces, sorted by undirected edge: each run of equal keys is one edge.
+// Half-edges 3f+k of the faces, sorted by undirected edge (key, then half-edge): each run of
+// equal keys is one edge. A counting sort by the edge's smaller vertex, then each vertex's
+// few half-edges sorted: the order of one sort of them all, in linear time (a third of the
+// build of a 10^6-face mesh was that sort).
 inline std::vector<std::pair<std::uint64_t, Id>> half_edges_by_edge(
     const std::vector<std::array<Id, 3>>& faces) {
+  std::size_t vertices = 0;
+  for (const auto& face : faces)
+    for (const Id v : face) vertices = std::max<std::size_t>(vertices, std::size_t{v} + 1);
+  std::vector<std::size_t> start(vertices + 1, 0);
+  for (const auto& face : faces)
+    for (std::size_t k = 0; k < 3; ++k) ++start[std::min(face[k], face[(k + 1) % 3]) + 1];
+  for (std::size_t v = 0; v < vertices; ++v) start[v + 1] += start[v];
   std::vector<std::pair<std::uint64_t, Id>> keyed(3 * faces.size());
+  std::vector<std::size_t> next(start.begin(), start.end() - 1);
   for (std::size_t f = 0; f < faces.size(); ++f) {
     for (std::size_t k = 0; k < 3; ++k) {
-      keyed[3 * f + k] = {edge_key(faces[f][k], faces[f][(k + 1) % 3]), static_cast<Id>(3 * f + k)};
+      const Id a = faces[f][k], b = faces[f][(k + 1) % 3];
+      keyed[next[std::min(a, b)]++] = {edge_key(a, b), static_cast<Id>(3 * f + k)};
     }
   }
-  std::sort(keyed.begin(), keyed.end());
+  for (std::size_t v = 0; v < vertices; ++v) {
+    std::sort(keyed.begin() + static_cast<std::ptrdiff_t>(start[v]),
+              keyed.begin() + static_cast<std::ptrdiff_t>(start[v + 1]));
+  }
   return keyed;
 }
 
@@ -4872,32 +4887,38 @@ struct LandmarkFields {
   const float* row(std::size_t v) const { return values.data() + v * landmarks; }
 };
 
-// One Dijkstra per source, on batch.threads; welded-away vertices take their canonical's row.
-template <class Scalar, class Index>
-Result<LandmarkFields> landmark_fields(const Mesh<Scalar, Index>& mesh,
-                                       const std::vector<Id>& sources, const BatchOptions& batch) {
-  const std::size_t n = mesh.vertex_count(), l = sources.size();
+// Fields of `width` landmarks on the mesh's vertices, all +inf, or an error if they cannot fit.
+inline Result<LandmarkFields> empty_fields(std::size_t vertices, std::size_t width) {
   std::size_t values = 0;
-  if (!multiply(n, l, values) || values > std::numeric_limits<std::size_t>::max() / 8) {
-    return failure(Error::too_large, l, " landmark fields on ", n,
+  if (!multiply(vertices, width, values) || values > std::numeric_limits<std::size_t>::max() / 8) {
+    return failure(Error::too_large, width, " landmark fields on ", vertices,
                    " vertices do not fit in memory");
   }
   LandmarkFields out;
-  out.landmarks = l;
+  out.landmarks = width;
   out.values.assign(values, std::numeric_limits<float>::infinity());
-  std::vector<GeodesicSolver<Scalar, Index>> solvers(worker_count(batch, l),
+  return out;
+}
+
+// Columns first, first + 1, ... of `out` from one Dijkstra per source, on batch.threads;
+// welded-away vertices then take their canonical's whole row.
+template <class Scalar, class Index>
+Status fill_fields(const Mesh<Scalar, Index>& mesh, const std::vector<Id>& sources,
+                   std::size_t first, const BatchOptions& batch, LandmarkFields& out) {
+  const std::size_t l = out.landmarks;
+  std::vector<GeodesicSolver<Scalar, Index>> solvers(worker_count(batch, sources.size()),
                                                      GeodesicSolver<Scalar, Index>(mesh));
-  Status status = parallel_for(l, batch, [&](unsigned w, std::size_t i) {
+  Status status = parallel_for(sources.size(), batch, [&](unsigned w, std::size_t i) {
     GeodesicSolver<Scalar, Index>& solver = solvers[w];
     solver.run_ids(&sources[i], 1, infinity<Scalar>());
     for (const Id v : solver.settled())
-      out.values[v * l + i] = static_cast<float>(solver.distance_id(v));
+      out.values[v * l + first + i] = static_cast<float>(solver.distance_id(v));
   });
   if (!status) return status;
   for (const auto& [vertex, canonical] : mesh.welded()) {
     std::copy(out.row(canonical), out.row(canonical) + l, out.values.data() + vertex * l);
   }
-  return out;
+  return {};
 }
 
 // Landmarks: vertex pairs (on A, on B), internal ids, with their fields on both meshes.
@@ -4914,61 +4935,64 @@ Result<Landmarks> make_landmarks(const Mesh<Scalar, Index>& mesh_a,
                                  const Mesh<Scalar, Index>& mesh_b, std::vector<Id> a,
                                  std::vector<Id> b, const BatchOptions& batch) {
   Landmarks out;
-  auto on_a = landmark_fields(mesh_a, a, batch);
-  if (!on_a) return on_a.status();
-  auto on_b = landmark_fields(mesh_b, b, batch);
-  if (!on_b) return on_b.status();
+  for (auto [mesh, sources, fields] :
+       {std::make_tuple(&mesh_a, &a, &out.on_a), std::make_tuple(&mesh_b, &b, &out.on_b)}) {
+    auto made = empty_fields(mesh->vertex_count(), sources->size());
+    if (!made) return made.status();
+    *fields = std::move(*made);
+    if (Status status = fill_fields(*mesh, *sources, 0, batch, *fields); !status) return status;
+  }
   out.a = std::move(a);
   out.b = std::move(b);
-  out.on_a = std::move(*on_a);
-  out.on_b = std::move(*on_b);
   return out;
 }
 
-// `marks` and the landmarks (a, b) more: the fields of the new ones are computed, the others'
-// kept.
+// `marks` and the landmarks (a, b) more: the others' fields are copied into wider rows, and
+// only the new ones' computed.
 template <class Scalar, class Index>
 Result<Landmarks> add_landmarks(const Mesh<Scalar, Index>& mesh_a,
                                 const Mesh<Scalar, Index>& mesh_b, const Landmarks& marks,
-                                std::vector<Id> a, std::vector<Id> b, const BatchOptions& batch) {
-  auto added = make_landmarks(mesh_a, mesh_b, std::move(a), std::move(b), batch);
-  if (!added) return added.status();
+                                const std::vector<Id>& a, const std::vector<Id>& b,
+                                const BatchOptions& batch) {
   Landmarks out;
   out.a = marks.a;
-  out.a.insert(out.a.end(), added->a.begin(), added->a.end());
+  out.a.insert(out.a.end(), a.begin(), a.end());
   out.b = marks.b;
-  out.b.insert(out.b.end(), added->b.begin(), added->b.end());
-  for (auto [old, add, to] : {std::make_tuple(&marks.on_a, &added->on_a, &out.on_a),
-                              std::make_tuple(&marks.on_b, &added->on_b, &out.on_b)}) {
-    const std::size_t n = add->values.size() / std::max<std::size_t>(add->landmarks, 1);
-    to->landmarks = old->landmarks + add->landmarks;
-    to->values.resize(n * to->landmarks);
-    for (std::size_t v = 0; v < n; ++v) {
+  out.b.insert(out.b.end(), b.begin(), b.end());
+  for (auto [mesh, sources, old, to] : {std::make_tuple(&mesh_a, &a, &marks.on_a, &out.on_a),
+                                        std::make_tuple(&mesh_b, &b, &marks.on_b, &out.on_b)}) {
+    auto made = empty_fields(mesh->vertex_count(), old->landmarks + sources->size());
+    if (!made) return made.status();
+    *to = std::move(*made);
+    for (std::size_t v = 0; v < mesh->vertex_count(); ++v)
       std::copy(old->row(v), old->row(v) + old->landmarks, to->values.data() + v * to->landmarks);
-      std::copy(add->row(v), add->row(v) + add->landmarks,
-                to->values.data() + v * to->landmarks + old->landmarks);
-    }
+    if (Status status = fill_fields(*mesh, *sources, old->landmarks, batch, *to); !status)
+      return status;
   }
   return out;
 }
 
-// The landmarks `kept` (indices into `all`), their fields' columns copied.
-inline Landmarks select_landmarks(const Landmarks& all, const std::vector<std::size_t>& kept) {
-  Landmarks out;
-  for (const std::size_t i : kept) {
-    out.a.push_back(all.a[i]);
-    out.b.push_back(all.b[i]);
+// The landmarks `kept` (ascending indices into `marks`), their fields' columns moved left in
+// place: the rows only shrink, so no second copy of the fields is ever held.
+inline Landmarks select_landmarks(Landmarks marks, const std::vector<std::size_t>& kept) {
+  BILATERAL_MAP_ASSERT(std::is_sorted(kept.begin(), kept.end()));
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    marks.a[k] = marks.a[kept[k]];
+    marks.b[k] = marks.b[kept[k]];
   }
-  for (auto [from, to] : {std::pair<const LandmarkFields*, LandmarkFields*>{&all.on_a, &out.on_a},
-                          {&all.on_b, &out.on_b}}) {
-    const std::size_t n = from->landmarks ? from->values.size() / from->landmarks : 0;
-    to->landmarks = kept.size();
-    to->values.resize(n * kept.size());
+  marks.a.resize(kept.size());
+  marks.b.resize(kept.size());
+  for (LandmarkFields* fields : {&marks.on_a, &marks.on_b}) {
+    const std::size_t width = fields->landmarks;
+    const std::size_t n = width ? fields->values.size() / width : 0;
+    // Entry (v, k) moves to v * |kept| + k, never after where it was read (v * width + kept[k]).
     for (std::size_t v = 0; v < n; ++v)
       for (std::size_t k = 0; k < kept.size(); ++k)
-        to->values[v * kept.size() + k] = from->row(v)[kept[k]];
+        fields->values[v * kept.size() + k] = fields->values[v * width + kept[k]];
+    fields->landmarks = kept.size();
+    fields->values.resize(n * kept.size());
   }
-  return out;
+  return marks;
 }
 
 // The median ratio d_B / d_A over the landmark pairs with finite, positive distances (0 if none).
@@ -5038,13 +5062,18 @@ Vec3 unit_normal(const Mesh<Scalar, Index>& mesh, Id v) {
   return {n[0] / length, n[1] / length, n[2] / length};
 }
 
-// The direction from vertex x towards landmark j in the tangent plane at x: a few steps down
-// j's distance field (each to the neighbour nearest to j), normalised (zero at j itself).
+// The direction from vertex x towards landmark j in the tangent plane at x: down j's distance
+// field (each step to the neighbour nearest to j) for `length` (half the way at most),
+// normalised (zero at j itself). A length, not a count of steps: on a finer mesh a few steps
+// are a shorter probe, which the graph's few directions and any noise of the surface then
+// turn more, until a mirrored landmark no longer reads as one.
 template <class Scalar, class Index>
 Vec3 direction_to(const Mesh<Scalar, Index>& mesh, const LandmarkFields& fields, Id x,
-                  std::size_t j, const Vec3& normal) {
+                  std::size_t j, const Vec3& normal, double length) {
+  const float stop =
+      fields.row(x)[j] - static_cast<float>(std::min(length, 0.5 * fields.row(x)[j]));
   Id at = x;
-  for (int step = 0; step < 4; ++step) {
+  while (fields.row(at)[j] > stop) {
     Id next = at;
     float lowest = fields.row(at)[j];
     for (const auto *arc = mesh.arcs_begin(at), *end = mesh.arcs_end(at); arc != end; ++arc) {
@@ -5057,9 +5086,9 @@ Vec3 direction_to(const Mesh<Scalar, Index>& mesh, const LandmarkFields& fields,
   Vec3 d{to[0] - from[0], to[1] - from[1], to[2] - from[2]};
   const double along = d[0] * normal[0] + d[1] * normal[1] + d[2] * normal[2];
   for (std::size_t axis = 0; axis < 3; ++axis) d[axis] -= along * normal[axis];
-  const double length = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-  if (length > 0) {
-    for (double& c : d) c /= length;
+  const double norm = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  if (norm > 0) {
+    for (double& c : d) c /= norm;
   }
   return d;
 }
@@ -5073,15 +5102,19 @@ std::vector<double> turn_agreement(const Mesh<Scalar, Index>& mesh_a,
   const std::size_t n = among.size();
   std::vector<double> share(n, 0.5);
   std::vector<Vec3> on_a(n), on_b(n);
+  // The probe: 5% of the surface's scale, a third of the spacing of 40 landmarks spread over
+  // it, and about 4 edges of a 5,000-vertex mesh.
+  const double probe_a = 0.05 * std::sqrt(static_cast<double>(mesh_a.total_area())),
+               probe_b = 0.05 * std::sqrt(static_cast<double>(mesh_b.total_area()));
   for (std::size_t x = 0; x < n; ++x) {
     const std::size_t i = among[x];
     const Vec3 normal_a = unit_normal(mesh_a, marks.a[i]),
                normal_b = unit_normal(mesh_b, marks.b[i]);
     for (std::size_t y = 0; y < n; ++y) {
-      on_a[y] =
-          y == x ? Vec3{0, 0, 0} : direction_to(mesh_a, marks.on_a, marks.a[i], among[y], normal_a);
-      on_b[y] =
-          y == x ? Vec3{0, 0, 0} : direction_to(mesh_b, marks.on_b, marks.b[i], among[y], normal_b);
+      on_a[y] = y == x ? Vec3{0, 0, 0}
+                       : direction_to(mesh_a, marks.on_a, marks.a[i], among[y], normal_a, probe_a);
+      on_b[y] = y == x ? Vec3{0, 0, 0}
+                       : direction_to(mesh_b, marks.on_b, marks.b[i], among[y], normal_b, probe_b);
     }
     auto sine = [](const Vec3& p, const Vec3& q, const Vec3& normal) {
       const Vec3 c = cross(p, q);
@@ -5182,7 +5215,17 @@ Id descend(const Mesh<Scalar, Index>& mesh_b, Id start, Cost&& cost, double& bes
       const double c = cost(arc->to);
       if (c < lowest) lowest = c, next = arc->to;
     }
-    if (next == at) return at;
+    if (next == at) {
+      // A local minimum of the 1-ring: the 2-ring, once, before giving up.
+      for (const auto *arc = mesh_b.arcs_begin(at), *end = mesh_b.arcs_end(at); arc != end; ++arc) {
+        for (const auto *arc2 = mesh_b.arcs_begin(arc->to), *end2 = mesh_b.arcs_end(arc->to);
+             arc2 != end2; ++arc2) {
+          const double c = cost(arc2->to);
+          if (c < lowest) lowest = c, next = arc2->to;
+        }
+      }
+      if (next == at) return at;
+    }
     at = next;
     best = lowest;
   }
@@ -5276,9 +5319,16 @@ Result<VertexMap> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Sca
         if (c < best) best = c, at = static_cast<Id>(w);
       }
     } else {
-      for (std::size_t s = 0; s < seed_count; ++s) {
+      // The first walk starts from the cheapest of the placed neighbours' images.
+      Id first = seeds[0];
+      double first_cost = cost(first);
+      for (std::size_t s = 1; s + 1 < seed_count; ++s) {
+        const double c = cost(seeds[s]);
+        if (c < first_cost) first_cost = c, first = seeds[s];
+      }
+      for (const Id seed : {first, seeds[seed_count - 1]}) {
         double c = 0;
-        const Id found = descend(mesh_b, seeds[s], cost, c);
+        const Id found = descend(mesh_b, seed, cost, c);
         if (c < best) best = c, at = found;
         // A second seed only when the first leaves the vertex unsure of its place.
         if (best / mass <= 0.5 * options.unmatched) break;
@@ -5315,12 +5365,18 @@ Result<VertexMap> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Sca
     status = parallel_for(marks.size(), options.batch, [&](unsigned, std::size_t i) {
       std::vector<std::size_t> columns;
       std::vector<double> x, y;
+      std::vector<Id> seeds;
       for (const Id v : cells[i]) {
-        // The parent's image first (when it has one), then the cell's landmark's.
-        const Id parent = solver.predecessor_id(v);
-        const Id from_parent = parent == no_id ? no_id : out.image[parent];
-        const Id seeds[2] = {from_parent == no_id ? marks.b[i] : from_parent, marks.b[i]};
-        place(v, seeds, from_parent == no_id ? 1 : 2, columns, x, y);
+        // The images of its neighbours placed already in this cell (its parent's among them),
+        // then the cell's landmark's.
+        seeds.clear();
+        for (const auto *arc = mesh_a.arcs_begin(v), *end = mesh_a.arcs_end(v); arc != end; ++arc) {
+          if (cell[arc->to] == i && out.image[arc->to] != no_id)
+            seeds.push_back(out.image[arc->to]);
+        }
+        if (seeds.empty()) seeds.push_back(marks.b[i]);
+        seeds.push_back(marks.b[i]);
+        place(v, seeds.data(), seeds.size(), columns, x, y);
       }
     });
   }
@@ -5502,7 +5558,7 @@ Result<VertexMap> oriented_map(const Mesh<Scalar, Index>& mesh_a, const Mesh<Sca
     if (!(turned.cell_share[i] > 0.5)) upright.push_back(i);
   }
   if (upright.size() == marks.size() || upright.size() < 3) return map;
-  marks = select_landmarks(marks, upright);
+  marks = select_landmarks(std::move(marks), upright);
   return placed_map(mesh_a, mesh_b, marks, scale, options, turned);
 }
 
@@ -5524,7 +5580,7 @@ Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
   bool enough = false;
   const std::vector<std::size_t> kept =
       detail::kept_landmarks(mesh_a, mesh_b, *all, options, scale, enough);
-  detail::Landmarks marks = detail::select_landmarks(*all, kept);
+  detail::Landmarks marks = detail::select_landmarks(std::move(*all), kept);
   detail::Turned turned;
   auto map = detail::oriented_map(mesh_a, mesh_b, marks, scale, options, turned);
   if (!map) return map.status();
@@ -5557,13 +5613,13 @@ Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
     }
     if (add_a.empty()) break;
     if (round == 0) residual = detail::residual_against(marks, *map, scale, options);
-    auto grown = detail::add_landmarks(mesh_a, mesh_b, marks, std::move(add_a), std::move(add_b),
-                                       options.batch);
+    auto grown = detail::add_landmarks(mesh_a, mesh_b, marks, add_a, add_b, options.batch);
     if (!grown) return grown.status();
     double next_scale = 1;
     bool next_enough = false;
-    detail::Landmarks next_marks = detail::select_landmarks(
-        *grown, detail::kept_landmarks(mesh_a, mesh_b, *grown, options, next_scale, next_enough));
+    const std::vector<std::size_t> next_kept =
+        detail::kept_landmarks(mesh_a, mesh_b, *grown, options, next_scale, next_enough);
+    detail::Landmarks next_marks = detail::select_landmarks(std::move(*grown), next_kept);
     detail::Turned next_turned;
     auto next = detail::oriented_map(mesh_a, mesh_b, next_marks, next_scale, options, next_turned);
     if (!next) return next.status();

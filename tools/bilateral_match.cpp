@@ -13,7 +13,8 @@
 // to the oriented layout (MapOptions::oriented()), which won the evaluation; --sides 1
 // --across 1 gives the paper's. A mesh of more than --proxy-faces faces (default 20,000) is
 // matched on a coarse proxy (proxy.hpp: meshoptimizer's simplifier, when the build has it) and
-// the matches lifted back to its vertices; the dense map is always made on the full meshes.
+// the matches lifted back to its vertices; the dense map is always made on the full meshes,
+// its refinement rounds tried on the proxies first (proxy::dense_map).
 
 #include <cstdio>
 #include <string>
@@ -178,6 +179,7 @@ int main(int argc, char** argv) {
   cli::Fields kept[2];
   mesh_io::MeshData data[2];
   std::vector<std::uint32_t> full_vertex[2];  // per vertex of the mesh matched, the full one's
+  const cli::MeshD* matched[2] = {&mesh[0], &mesh[1]};  // the full meshes or their proxies
   for (int s = 0; s < 2; ++s) {
     const std::string& name = meshes[static_cast<std::size_t>(s)];
     if (!cli::load_mesh(name, loading, "bilateral_match", mesh[s], &data[s])) return 1;
@@ -209,6 +211,7 @@ int main(int argc, char** argv) {
     }
     full_vertex[s] = sparse == &mesh[s] ? proxy::identity(mesh[s].vertex_count())
                                         : std::move(simplified.full_vertex);
+    matched[s] = sparse;
     auto fields = bm::farthest_point_fields(*sparse, features, bm::SamplingOptions{-1, batch});
     if (!fields) {
       std::fprintf(stderr, "bilateral_match: %s: %s\n", name.c_str(),
@@ -238,7 +241,8 @@ int main(int argc, char** argv) {
     bm::DenseOptions options;  // every match a landmark (top 1: docs/evaluation.md)
     options.batch = batch;
     options.surface_points = surface;
-    map = bm::dense_correspondence(mesh[0], mesh[1], *matches, options);
+    map = proxy::dense_map(mesh[0], mesh[1], *matched[0], *matched[1], full_vertex[0],
+                           full_vertex[1], *found, options);
     if (!map) {
       std::fprintf(stderr, "bilateral_match: %s\n", map.status().message().c_str());
       return 1;

@@ -80,6 +80,36 @@ inline std::vector<std::uint32_t> identity(std::size_t vertex_count) {
   return out;
 }
 
+using Matches = std::vector<bilateral_map::Match<double, std::uint32_t>>;
+using Dense = bilateral_map::DenseCorrespondence<double, std::uint32_t>;
+
+// The dense map of full meshes A and B from the matches of the sparse stage, found on
+// `sparse_a` and `sparse_b` (each the mesh's proxy, or the full mesh itself when it has none;
+// full_vertex_*: per sparse vertex, its full vertex), lifted to the full meshes. With a proxy,
+// the refinement rounds are tried on the proxies first, and the full meshes run only as many
+// as were kept there: a round adds two Dijkstras per added landmark on the full meshes (on a
+// 10^6-vertex pair, two thirds of the time), and it is kept in few pairs (docs/performance.md).
+inline bilateral_map::Result<Dense> dense_map(const cli::MeshD& full_a, const cli::MeshD& full_b,
+                                              const cli::MeshD& sparse_a,
+                                              const cli::MeshD& sparse_b,
+                                              const std::vector<std::uint32_t>& full_vertex_a,
+                                              const std::vector<std::uint32_t>& full_vertex_b,
+                                              const Matches& matches,
+                                              const bilateral_map::DenseOptions& options) {
+  namespace bm = bilateral_map;
+  auto lifted = bm::lift_matches(matches, full_vertex_a, full_a, full_vertex_b, full_b);
+  if (!lifted) return lifted.status();
+  bm::DenseOptions full_options = options;
+  if ((&sparse_a != &full_a || &sparse_b != &full_b) && options.rounds > 0) {
+    bm::DenseOptions coarse_options = options;
+    coarse_options.surface_points = false;
+    auto coarse = bm::dense_correspondence(sparse_a, sparse_b, matches, coarse_options);
+    if (!coarse) return coarse.status();
+    full_options.rounds = coarse->rounds;
+  }
+  return bm::dense_correspondence(full_a, full_b, *lifted, full_options);
+}
+
 }  // namespace proxy
 
 #endif  // BILATERAL_MAP_TOOLS_PROXY_HPP_INCLUDED

@@ -72,6 +72,7 @@ struct Run {
   double sparse = 0, dense = 0, whole = 0;
   std::string map;  // the map's landmarks, agreement, rounds and share turned over
   std::vector<double> plain, flipped;
+  std::size_t unmatched = 0;  // scored points without an image
 };
 
 // One pair at one level: the tool's pipeline, then the scoring. False (with a message) on a
@@ -159,6 +160,7 @@ bool run(const mesh_io::MeshData& da, const mesh_io::MeshData& db, const dataset
   for (std::size_t g = 0; g < sa.truth.size(); g += step) {
     const std::uint32_t image = map->image[sa.truth[g]];
     double plain = 1, flipped = 1;
+    out.unmatched += image == proxy::Dense::unmatched;
     if (image != proxy::Dense::unmatched) {
       plain =
           std::min(1.0, distance_between(solver, sb.truth[g], image, 0.02 * sqrt_area) / sqrt_area);
@@ -246,9 +248,10 @@ int main(int argc, char** argv) {
                      name_b.c_str(), level);
         return 1;
       }
-      std::fprintf(stderr, "level %d %s -> %s: %.2f s, error %.3f (flips %.3f); %s\n", level,
+      std::fprintf(stderr,
+                   "level %d %s -> %s: %.2f s, error %.3f (flips %.3f), %zu unmatched; %s\n", level,
                    name_a.c_str(), name_b.c_str(), r.whole, mean(r.plain), mean(r.flipped),
-                   r.map.c_str());
+                   r.unmatched, r.map.c_str());
       sparse.push_back(r.sparse);
       dense.push_back(r.dense);
       whole.push_back(r.whole);

@@ -12,9 +12,11 @@
 // while the midpoints of two meshes triangulated differently, as SCAPE's poses are, are not the
 // same points) and the fitted exponent of the dense step and of the whole (least squares of log
 // time against log vertices). --write saves each level's meshes as DIR/a_LEVEL.off and
-// DIR/b_LEVEL.off, for timing the tool.
+// DIR/b_LEVEL.off, for timing the tool (with --reps 0, only that).
 // --proxy-faces N runs the sparse stage on proxies of about N faces (tools/proxy.hpp, as
-// bilateral_match does; needs meshoptimizer) for meshes above N faces, and lifts the matches.
+// bilateral_match does; needs meshoptimizer) for meshes above N faces, and the dense map as
+// bilateral_match makes it from them (proxy::dense_map: the refinement rounds tried on the
+// proxies first).
 
 #include <algorithm>
 #include <chrono>
@@ -88,13 +90,12 @@ bool run(const mesh_io::MeshData& da, const mesh_io::MeshData& db, unsigned thre
   consistent.batch = batch;
   auto found = bm::consistent_correspondence(*ma, *fa, *mb, *fb, consistent);
   if (!found) return std::fprintf(stderr, "dense_scale: matching failed\n"), false;
-  auto matches = bm::lift_matches(*found, full_vertex[0], *a, full_vertex[1], *b);
-  if (!matches) return std::fprintf(stderr, "dense_scale: lifting failed\n"), false;
   times.matching.push_back(seconds(t));
   t = std::chrono::steady_clock::now();
   bm::DenseOptions options;
   options.batch = batch;
-  auto map = bm::dense_correspondence(*a, *b, *matches, options);
+  auto map = proxy::dense_map(*a, *b, *sparse[0], *sparse[1], full_vertex[0], full_vertex[1],
+                              *found, options);
   if (!map) {
     std::fprintf(stderr, "dense_scale: %s\n", map.status().message().c_str());
     return false;
@@ -161,6 +162,7 @@ int main(int argc, char** argv) {
         return std::fprintf(stderr, "dense_scale: cannot write to %s\n", write.c_str()), 1;
     }
   }
+  if (reps <= 0) return 0;  // --reps 0: the meshes only (--write)
   std::vector<Times> times(as.size());
   for (int rep = 0; rep < reps; ++rep) {
     for (std::size_t level = 0; level < as.size(); ++level) {

@@ -271,9 +271,12 @@ inline void run(const std::uint8_t* data, std::size_t size) {
         });
         break;
       }
-      case 3: {  // eq. (5)
+      case 3: {  // eq. (5), or its directed half
         if (maps.empty()) break;
-        auto s = bm::set_distance(d.pick(maps), d.coin() ? d.pick(maps) : damaged(d.pick(maps), d));
+        const bool partial = d.coin();
+        const auto& query = d.pick(maps);
+        const auto shape = d.coin() ? d.pick(maps) : damaged(d.pick(maps), d);
+        auto s = partial ? bm::partial_distance(query, shape) : bm::set_distance(query, shape);
         require_error_or(s);
         if (s) require(*s >= 0);
         break;
@@ -283,7 +286,7 @@ inline void run(const std::uint8_t* data, std::size_t size) {
         bm::SignatureRecipe recipe{2 + d.below(6), layout(d), static_cast<bm::Graph>(d.below(3)),
                                    2 + d.below(3)};
         bm::RankingOptions ranking;
-        ranking.ranking = static_cast<bm::Ranking>(d.below(3));
+        ranking.ranking = static_cast<bm::Ranking>(d.below(5));  // 4: not a ranking
         ranking.neighbours = d.below(4);
         ranking.shortlist = d.below(3);
         bm::Collection<double, std::uint32_t> held(recipe, ranking);

@@ -142,6 +142,15 @@ cp "$tmp/bent.off" "$tmp/new.off"
 out=$("$bin/bilateral_retrieve" --collection "$tmp/c.bmc" "$tmp/new.off" "$tmp/bent.off")
 check "retrieve --collection: a new query gets every member" test "$(printf '%s\n' "$out" | head -1 | awk '{print NF}')" -eq 4
 check "retrieve --collection: a member is left out of its own ranking" test "$(printf '%s\n' "$out" | tail -1 | awk '{print NF}')" -eq 3
+out=$("$bin/bilateral_retrieve" --collection "$tmp/c.bmc" --partial "$tmp/new.off" 2> "$tmp/err")
+check "retrieve --collection --partial: a query gets every member" test "$(printf '%s\n' "$out" | awk '{print NF}')" -eq 4
+check "retrieve --partial: says it ranked by the partial distance" grep -q "ranked by the partial distance" "$tmp/err"
+"$bin/bilateral_retrieve" --collection "$tmp/c.bmc" "$tmp/new.off" > /dev/null 2> "$tmp/err"
+check "retrieve --collection: says it ranked by the collection's ranking" grep -q "ranked by eq. (5) with CSLS" "$tmp/err"
+out=$("$bin/bilateral_retrieve" --points 5 --ranking partial "$tmp/grid.off" "$tmp/bent.off" "$tmp/grid.off")
+check "retrieve --ranking partial: one line per mesh with all the others" test "$(printf '%s\n' "$out" | awk 'NF!=3' | wc -l)" -eq 0
+"$bin/bilateral_retrieve" --points 5 --ranking nearest "$tmp/grid.off" "$tmp/bent.off" 2> /dev/null
+check "retrieve --ranking nearest is a usage error" test $? -eq 2
 head -c 100 "$tmp/c.bmc" > "$tmp/cut.bmc"
 "$bin/bilateral_retrieve" --collection "$tmp/cut.bmc" "$tmp/grid.off" > /dev/null 2> "$tmp/err"
 check "retrieve: a truncated collection exits 1" test $? -eq 1

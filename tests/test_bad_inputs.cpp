@@ -285,6 +285,8 @@ TEST_CASE(
         std::string("the map sets") + layouts);
   CHECK(bm::set_distance(*oriented, *other).status().message() ==
         std::string("the signatures") + layouts);
+  CHECK(bm::partial_distance(*oriented, *other).status().message() ==
+        std::string("the query and the shape") + layouts);
   const std::vector<bm::MapSet<double, std::uint32_t>> collection = {*oriented, *other};
   CHECK(bm::rank_collection(*oriented, collection).status().message() ==
         "signature '1' and the collection were made differently: layouts 40 x 1 x 2 and 20 x 2 x 2 "
@@ -648,6 +650,8 @@ TEST_CASE("contract catalogue: arguments that do not belong together are refused
           "the map sets were made differently: graphs edges and strips");
     CHECK(bm::set_distance(path, wide).status().message() ==
           "the signatures were made differently: theta 0.3 and 0.5");
+    CHECK(bm::partial_distance(path, wide).status().message() ==
+          "the query and the shape were made differently: theta 0.3 and 0.5");
     auto geodesic = bm::geodesic_maps(mesh, *fields);
     REQUIRE(geodesic.ok());
     CHECK(bm::vote_correspondence(*geodesic, *geodesic).status().message() ==

@@ -149,6 +149,55 @@ TEST_CASE("a Collection ranks as rank_collection does, keeps exact radii and gro
   CHECK((*few)[0].shape == 2);  // the query itself has the nearest summary
 }
 
+TEST_CASE("the partial distance finds a part's maps in the whole, and ranks by them") {
+  // The first 6 farthest-point samples of a mesh are its 6-point sampling, so the 6-point
+  // signature's maps are among the 10-point one's: a part of it.
+  const MeshD blob = build_ok(shapes::jittered(shapes::blob(3), 0.004, 1));
+  auto part = bm::retrieval_signature(blob, 6), whole = bm::retrieval_signature(blob, 10);
+  REQUIRE(part.ok());
+  REQUIRE(whole.ok());
+  CHECK(*bm::partial_distance(*part, *whole) == 0.0);
+  CHECK(*bm::partial_distance(*whole, *part) > 0.0);  // directed: the whole's extra maps
+  CHECK(*bm::set_distance(*part, *whole) > 0.0);      // eq. (5) counts them too
+  // Ranked by the partial distance, the part finds its whole first, at distance 0; the score is
+  // the distance (no radii).
+  std::vector<Maps> members;
+  for (const auto& m :
+       {shapes::jittered(shapes::icosphere(3), 0.004, 3),
+        shapes::jittered(shapes::blob(3), 0.004, 1), shapes::jittered(shapes::blob(3), 0.02, 5)}) {
+    members.push_back(*bm::retrieval_signature(build_ok(m), 10));
+  }
+  bm::RankingOptions by_part;
+  by_part.ranking = bm::Ranking::partial;
+  Collection held(recipe_of(10), by_part);
+  for (std::size_t i = 0; i < members.size(); ++i)
+    REQUIRE(held.add(members[i], std::to_string(i)).ok());
+  auto ranked = held.rank(*part);
+  REQUIRE(ranked.ok());
+  REQUIRE(ranked->size() == 3);
+  CHECK((*ranked)[0].shape == 1);
+  CHECK((*ranked)[0].distance == 0.0);
+  for (const auto& r : *ranked) {
+    CHECK(r.score == r.distance);
+    CHECK(r.distance == *bm::partial_distance(*part, members[r.shape]));
+  }
+  auto same = bm::rank_collection(*part, members, by_part);
+  REQUIRE(same.ok());
+  for (std::size_t k = 0; k < 3; ++k) CHECK((*same)[k].shape == (*ranked)[k].shape);
+  // A collection of the partial ranking survives its file.
+  auto bytes = bm::save_collection(held);
+  REQUIRE(bytes.ok());
+  auto loaded = bm::load_collection<double, std::uint32_t>(bytes->data(), bytes->size());
+  REQUIRE(loaded.ok());
+  CHECK(loaded->ranking().ranking == bm::Ranking::partial);
+  // Signatures of two layouts do not compare.
+  auto oriented = bm::retrieval_signature(blob, 6, bm::MapOptions::oriented());
+  REQUIRE(oriented.ok());
+  auto mixed = bm::partial_distance(*oriented, *whole);
+  REQUIRE_FALSE(mixed.ok());
+  CHECK(mixed.status().message().find("the query and the shape") != std::string::npos);
+}
+
 TEST_CASE("collections refuse what they cannot rank") {
   const std::vector<Maps> sigs = signatures();
   Collection held(recipe_of(8), bm::RankingOptions::hub_aware());

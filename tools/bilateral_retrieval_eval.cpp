@@ -2,14 +2,16 @@
 // and the hub-aware rankings of docs/matching.md).
 //
 //   bilateral_retrieval_eval --data DIR [--classes FILE] [--name NAME] [--output results]
-//                            [--points 20] [--threads 2]
+//                            [--points 20] [--member-points 30] [--threads 2]
 //
 // Every mesh of DIR is a complete shape of the collection; the queries are the complete
 // shapes (each ranked against the others), each shape with 40% of its area cut away by a
 // plane, and each with five holes (20% of the area), ranked against the complete shapes
 // with its own original left out. For each ranking and k: top-1, top-3 and top-5 hit rates
 // (a shape of the query's class first / among the first 3 / 5) and the largest number of
-// top-5 lists one shape appears in (hubness). Then the shortlist's cost in hits.
+// top-5 lists one shape appears in (hubness). Then the shortlist's cost in hits, and the
+// partial ranking (Ranking::partial: the query-to-shape half of eq. (5), no radii) with members
+// of the queries' points and of --member-points.
 //
 // Writes OUTPUT/retrieval_NAME.csv and OUTPUT/retrieval_NAME.md.
 
@@ -29,11 +31,12 @@ namespace {
 
 const char* const usage =
     "usage: bilateral_retrieval_eval --data DIR [--classes FILE] [--name NAME] [--output DIR]\n"
-    "                                [--points N] [--threads N]\n"
+    "                                [--points N] [--member-points M] [--threads N]\n"
     "\n"
     "Scores retrieval on the collection in DIR (every .off/.obj/.ply) for complete, cut (40%)\n"
     "and holed (5 holes, 20%) queries, with eq. (5), local scaling and CSLS at several k,\n"
-    "and the shortlist at several sizes. Classes: --classes lines 'A-B name' of file numbers\n"
+    "the shortlist at several sizes, and the partial ranking (members of N and of M points,\n"
+    "default 30). Classes: --classes lines 'A-B name' of file numbers\n"
     "(watertight10's classes.txt), or else a file name's letters before its first digit.\n"
     "Writes OUTPUT/retrieval_NAME.csv and .md (NAME: the directory's name).\n";
 
@@ -84,7 +87,7 @@ Score score_rows(const std::vector<std::vector<double>>& rows, const std::vector
 int main(int argc, char** argv) {
   const char* tool = "bilateral_retrieval_eval";
   std::string data_dir, classes_file, name, output = "results";
-  std::size_t points = 20;
+  std::size_t points = 20, member_points_dense = 30;
   bm::BatchOptions batch;
   batch.threads = 2;
   cli::Arguments args(argc, argv, tool);
@@ -103,6 +106,9 @@ int main(int argc, char** argv) {
     } else if (args.is("--points")) {
       if (!args.size_value(points) || points < 2)
         return args.usage_error("--points needs an integer >= 2");
+    } else if (args.is("--member-points")) {
+      if (!args.size_value(member_points_dense) || member_points_dense < 2)
+        return args.usage_error("--member-points needs an integer >= 2");
     } else {
       return args.usage_error("unknown argument " + args.current());
     }
@@ -208,24 +214,14 @@ int main(int argc, char** argv) {
     }
   }
 
-  // The library's own path, for the recommended ranking: a Collection, each complete shape
-  // ranked against the others, must give the scores computed above from the matrix.
-  for (std::size_t shortlist : {0u, 10u, 20u, 40u}) {
-    bm::RankingOptions options = bm::RankingOptions::hub_aware();
-    options.shortlist = shortlist;
-    collection::Collection held(recipe, options);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!held.add(complete.maps[i], paths[i], batch)) return 1;
-    }
+  // Every query of each set ranked by a Collection (its own original left out), scored.
+  auto score_collection = [&](const collection::Collection& held, const std::string& ranking,
+                              std::size_t k, std::size_t shortlist) {
     for (std::size_t s = 0; s < sets.size(); ++s) {
-      std::vector<std::vector<double>> ranked_rows(
-          n, std::vector<double>(n, std::numeric_limits<double>::infinity()));
-      std::vector<double> radii(n);
-      for (std::size_t x = 0; x < n; ++x) radii[x] = held.radius(x);
       Score score;
       score.queries = sets[s].name;
-      score.ranking = "local-scaling";
-      score.k = options.neighbours;
+      score.ranking = ranking;
+      score.k = k;
       score.shortlist = shortlist;
       score.count = n;
       std::vector<std::size_t> in_top5(n, 0);
@@ -233,7 +229,7 @@ int main(int argc, char** argv) {
         auto ranked = held.rank(sets[s].maps[q], batch, q);
         if (!ranked) {
           std::fprintf(stderr, "%s: %s\n", tool, ranked.status().message().c_str());
-          return 1;
+          return false;
         }
         bool hit3 = false, hit5 = false;
         for (std::size_t r = 0; r < std::min<std::size_t>(5, ranked->size()); ++r) {
@@ -250,8 +246,45 @@ int main(int argc, char** argv) {
       score.largest_top5 = *std::max_element(in_top5.begin(), in_top5.end());
       scores.push_back(score);
     }
+    return true;
+  };
+
+  // The library's own path, for the recommended ranking: a Collection, each complete shape
+  // ranked against the others, must give the scores computed above from the matrix.
+  for (std::size_t shortlist : {0u, 10u, 20u, 40u}) {
+    bm::RankingOptions options = bm::RankingOptions::hub_aware();
+    options.shortlist = shortlist;
+    collection::Collection held(recipe, options);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!held.add(complete.maps[i], paths[i], batch)) return 1;
+    }
+    if (!score_collection(held, "local-scaling", options.neighbours, shortlist)) return 1;
     std::fprintf(stderr, "%s: collection with shortlist %zu (%.0f s)\n", tool, shortlist,
                  cli::seconds_since(start));
+  }
+
+  // The partial ranking (query to shape, no radii), with members of the queries' points and
+  // with denser members (--member-points): a part's maps then find nearer ones in the whole.
+  for (const std::size_t member_points : {points, member_points_dense}) {
+    bm::SignatureRecipe members = recipe;
+    members.points = member_points;
+    collection::Signatures denser;
+    if (member_points != points) {
+      denser = collection::make_signatures(paths, members, true, threads, false, tool);
+      if (denser.skipped() > 0) return 1;
+    }
+    bm::RankingOptions options;
+    options.ranking = bm::Ranking::partial;
+    collection::Collection held(members, options);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!held.add(member_points == points ? complete.maps[i] : denser.maps[i], paths[i], batch))
+        return 1;
+    }
+    if (!score_collection(held, "partial, members of " + std::to_string(member_points) + " points",
+                          0, 0))
+      return 1;
+    std::fprintf(stderr, "%s: partial ranking, members of %zu points (%.0f s)\n", tool,
+                 member_points, cli::seconds_since(start));
   }
 
   std::filesystem::create_directories(output);

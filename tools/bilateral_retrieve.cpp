@@ -3,7 +3,7 @@
 //
 //   bilateral_retrieve [options] MESH|DIR...                 each mesh against the others
 //   bilateral_retrieve [options] --save C.bmc MESH|DIR...    the same, and write the collection
-//   bilateral_retrieve --collection C.bmc [--threads N] [--repair] QUERY...
+//   bilateral_retrieve --collection C.bmc [--threads N] [--repair] [--partial] QUERY...
 //
 // Prints one line per mesh (or query): its path, then the other shapes in ranked order (a
 // query that is a member of the collection, by path, is left out of its own ranking).
@@ -19,7 +19,8 @@ namespace bm = bilateral_map;
 
 static const char* const usage =
     "usage: bilateral_retrieve [options] MESH|DIR...\n"
-    "       bilateral_retrieve --collection FILE [--threads N] [--repair] [-o F] QUERY...\n"
+    "       bilateral_retrieve --collection FILE [--threads N] [--repair] [--partial] [-o F] "
+    "QUERY...\n"
     "\n"
     "Prints, for each mesh given, one line: the mesh's path followed by all the other paths in\n"
     "ranked order. A shape's signature is the set of bilateral maps of its N farthest-point\n"
@@ -30,7 +31,10 @@ static const char* const usage =
     "on stderr and skipped; the exit status is then 3 (2: bad command line, 1: failure).\n"
     "\n"
     "  --ranking R      local-scaling (default: it removes hub shapes, docs/matching.md),\n"
-    "                   csls, or set-distance (eq. (5) as the paper ranks)\n"
+    "                   csls, set-distance (eq. (5) as the paper ranks), or partial (its\n"
+    "                   query-to-shape half, for queries that are parts of shapes)\n"
+    "  --partial        rank the queries by the partial ranking, whatever the collection's\n"
+    "                   (--collection) or --ranking; stderr says which ranking was used\n"
     "  --neighbours K   k of the rescaling (default 10)\n"
     "  --shortlist M    compare exactly only the M shapes nearest by summary (default 0: all)\n"
     "  --points N --sides S --across A --region R --graph G   the signature recipe\n"
@@ -95,6 +99,7 @@ int main(int argc, char** argv) {
   bm::BatchOptions batch;
   cli::Loading loading;
   std::string output, save, stored;
+  bool partial = false;
   Picture picture;
   cli::Arguments args(argc, argv, tool);
   while (args.next()) {
@@ -112,13 +117,16 @@ int main(int argc, char** argv) {
       if (!args.size_value(recipe.points) || recipe.points < 2)
         return args.usage_error("--points needs an integer >= 2");
     } else if (args.is("--ranking")) {
-      if (!args.value(value) ||
-          (value != "local-scaling" && value != "csls" && value != "set-distance")) {
-        return args.usage_error("--ranking is local-scaling, csls or set-distance");
+      if (!args.value(value) || (value != "local-scaling" && value != "csls" &&
+                                 value != "set-distance" && value != "partial")) {
+        return args.usage_error("--ranking is local-scaling, csls, set-distance or partial");
       }
       ranking.ranking = value == "local-scaling" ? bm::Ranking::local_scaling
                         : value == "csls"        ? bm::Ranking::csls
+                        : value == "partial"     ? bm::Ranking::partial
                                                  : bm::Ranking::set_distance;
+    } else if (args.is("--partial")) {
+      partial = true;
     } else if (args.is("--neighbours")) {
       if (!args.size_value(ranking.neighbours) || ranking.neighbours < 1 ||
           ranking.neighbours > 1024) {
@@ -213,6 +221,25 @@ int main(int argc, char** argv) {
     }
   }
 
+  // --partial: the members again, in a collection of the partial ranking (which needs no
+  // radii, so adding them costs nothing).
+  if (partial && held.ranking().ranking != bm::Ranking::partial) {
+    bm::RankingOptions by_part = held.ranking();
+    by_part.ranking = bm::Ranking::partial;
+    collection::Collection again(held.recipe(), by_part);
+    for (std::size_t i = 0; i < held.size(); ++i) {
+      bm::Status added = again.add(held.signature(i), held.name(i), batch);
+      if (!added) {
+        std::fprintf(stderr, "%s: %s\n", tool, added.message().c_str());
+        return 1;
+      }
+    }
+    held = std::move(again);
+  }
+  const char* names[] = {"eq. (5)", "eq. (5) with local scaling", "eq. (5) with CSLS",
+                         "the partial distance (query to shape)"};
+  const char* ranked_by = names[static_cast<int>(held.ranking().ranking)];
+  std::fprintf(stderr, "%s: ranked by %s\n", tool, ranked_by);
   std::FILE* out = cli::open_output(output, tool);
   if (!out) return 1;
   std::vector<std::string> drawn_queries;
@@ -239,10 +266,8 @@ int main(int argc, char** argv) {
       drawn_results.push_back(std::move(results));
     }
   }
-  const char* names[] = {"eq. (5)", "eq. (5) with local scaling", "eq. (5) with CSLS"};
-  const std::string title = std::string("Retrieval by ") +
-                            names[static_cast<int>(held.ranking().ranking)] +
-                            ": each query, then its first five results";
+  const std::string title =
+      std::string("Retrieval by ") + ranked_by + ": each query, then its first five results";
   std::vector<std::string> members;
   for (std::size_t i = 0; i < held.size(); ++i) members.push_back(held.name(i));
   if (!picture.path.empty() &&

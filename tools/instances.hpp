@@ -54,6 +54,7 @@
   EXTERN template Result<MapSet<S, I>> retrieval_signature<S, I>(                                  \
       const Mesh<S, I>&, std::size_t, const MapOptions&, const BatchOptions&);                     \
   EXTERN template Result<S> set_distance<S, I>(const MapSet<S, I>&, const MapSet<S, I>&);          \
+  EXTERN template Result<S> partial_distance<S, I>(const MapSet<S, I>&, const MapSet<S, I>&);      \
   EXTERN template Result<std::vector<Ranked<S>>> rank_collection<S, I>(                            \
       const MapSet<S, I>&, const std::vector<MapSet<S, I>>&, const RankingOptions&,                \
       const BatchOptions&);                                                                        \

@@ -697,6 +697,15 @@ PYBIND11_MODULE(_core, m) {
       py::arg("a"), py::arg("b"),
       "Eq. (5): the nearest-map distances summed both ways (inf if a side has no defined map).");
   m.def(
+      "partial_distance",
+      [](const MapSet& query, const MapSet& shape) {
+        auto d = without_gil([&] { return bm::partial_distance(query, shape); });
+        return value_or_raise(std::move(d));
+      },
+      py::arg("query"), py::arg("shape"),
+      "The directed half of eq. (5), for partial queries: the mean over the query's maps of the "
+      "distance to the shape's nearest map (inf if a side has no defined map).");
+  m.def(
       "rank_collection",
       [](const MapSet& query, const std::vector<std::shared_ptr<MapSet>>& collection,
          const std::string& ranking, std::size_t neighbours, unsigned threads) {
@@ -708,9 +717,12 @@ PYBIND11_MODULE(_core, m) {
           options.ranking = bm::Ranking::local_scaling;
         } else if (ranking == "csls") {
           options.ranking = bm::Ranking::csls;
+        } else if (ranking == "partial") {
+          options.ranking = bm::Ranking::partial;
         } else if (ranking != "set_distance") {
-          throw py::value_error("ranking must be 'set_distance', 'local_scaling' or 'csls', got '" +
-                                ranking + "'");
+          throw py::value_error(
+              "ranking must be 'set_distance', 'local_scaling', 'csls' or 'partial', got '" +
+              ranking + "'");
         }
         Progress p{py::none(), nullptr};
         const bm::BatchOptions batch = batch_options(threads, p);
@@ -727,6 +739,6 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("query"), py::arg("collection"), py::arg("ranking") = "set_distance",
       py::arg("neighbours") = 10, py::arg("threads") = 1,
-      "The collection by increasing score against the query: (indices, scores, eq. (5) "
-      "distances).");
+      "The collection by increasing score against the query: (indices, scores, distances: "
+      "eq. (5), or partial_distance with ranking='partial').");
 }

@@ -232,6 +232,11 @@ def test_the_pipeline_end_to_end():
     assert list(order) == [0, 1] and score[0] == 0 < score[1]
     with pytest.raises(ValueError, match="ranking must be"):
         bm.rank_collection(signatures[0], signatures, ranking="nearest")
+    # A part (the first 5 of 8 farthest points) finds its maps in the whole: distance 0.
+    part = bm.retrieval_signature(mesh, 5)
+    assert bm.partial_distance(part, signatures[0]) == 0 < bm.set_distance(part, signatures[0])
+    order, score, d = bm.rank_collection(part, signatures, ranking="partial")
+    assert list(order) == [0, 1] and d[0] == 0 and np.array_equal(score, d)
     unfolded = bm.geodesic_distances(bm.Mesh(v, f, graph="strips"), [0])
     assert np.all(unfolded <= bm.geodesic_distances(mesh, [0]) + 1e-12)
 

@@ -1013,6 +1013,14 @@ Result<MapSet<Scalar, Index>> retrieval_signature(const Mesh<Scalar, Index>& mes
 // Undefined maps take no part; +inf when either set has no defined map.
 template <class Scalar, class Index>
 Result<Scalar> set_distance(const MapSet<Scalar, Index>& f1, const MapSet<Scalar, Index>& f2);
+// The directed half of eq. (5), for partial queries: the mean over the query's defined maps of
+// the distance to the nearest defined map of the shape. A part of a shape finds its maps in the
+// whole, while the whole's maps that the part lacks, which the other half of eq. (5) adds,
+// count for nothing; the mean (not the sum) lets queries of different sizes compare. +inf when
+// either set has no defined map.
+template <class Scalar, class Index>
+Result<Scalar> partial_distance(const MapSet<Scalar, Index>& query,
+                                const MapSet<Scalar, Index>& shape);
 
 // Hubness: under eq. (5) a few shapes lie near everything, so on a collection of unlike
 // shapes they come up for every query (Radovanovic, Nanopoulos, Ivanovic 2010). Rescaling
@@ -1022,6 +1030,10 @@ enum class Ranking : std::uint8_t {
   set_distance,   // eq. (5) as it is: the paper's Table 1, the default
   local_scaling,  // D(q, x) / sqrt(r_k(q) r_k(x))  (Zelnik-Manor and Perona 2004)
   csls,           // D(q, x) - (r_k(q) + r_k(x)) / 2  (Conneau et al. 2018)
+  // partial_distance(q, x) as it is, for queries that are parts of shapes. Radii of the
+  // directed distance (the k nearest members, towards or from a shape) made it worse on every
+  // collection tried (docs/evaluation.md), so it has none: adding a shape costs nothing.
+  partial,
 };
 
 struct RankingOptions {
@@ -1042,7 +1054,7 @@ struct RankingOptions {
 };
 
 // One result of a ranking: the shape, the score it was ordered by (increasing; ties: lower
-// shape), and its eq. (5) distance to the query.
+// shape), and its distance to the query (eq. (5); with Ranking::partial, partial_distance).
 template <class Scalar>
 struct Ranked {
   std::size_t shape = 0;
@@ -4194,6 +4206,33 @@ Scalar set_distance_matrix(const MapSet<Scalar, Index>& f1, const MapSet<Scalar,
   return rows + cols;
 }
 
+// The directed half: the mean over the query's defined maps of the nearest one's distance in
+// the shape (in map order, as set_distance_matrix's rows).
+template <class Scalar, class Index>
+Scalar partial_distance_rows(const MapSet<Scalar, Index>& query,
+                             const MapSet<Scalar, Index>& shape) {
+  const std::size_t bins = query.values_per_map();
+  std::vector<const Scalar*> columns;
+  for (std::size_t k = 0; k < shape.map_count(); ++k) {
+    if (shape.states[k] == MapState::defined) columns.push_back(shape.map(k));
+  }
+  Scalar sum = 0;
+  std::size_t rows = 0;
+  for (std::size_t k = 0; k < query.map_count() && !columns.empty(); ++k) {
+    if (query.states[k] != MapState::defined) continue;
+    const Scalar* x = query.map(k);
+    Scalar nearest = infinity<Scalar>();
+    for (const Scalar* column : columns) {
+      Scalar d = 0;
+      for (std::size_t b = 0; b < bins; ++b) d += std::abs(x[b] - column[b]);
+      nearest = std::min(nearest, d);
+    }
+    sum += nearest;
+    ++rows;
+  }
+  return rows == 0 ? infinity<Scalar>() : sum / static_cast<Scalar>(rows);
+}
+
 }  // namespace detail
 
 template <class Scalar, class Index>
@@ -4203,6 +4242,16 @@ Result<Scalar> set_distance(const MapSet<Scalar, Index>& f1, const MapSet<Scalar
   if (status) status = detail::same_recipe(f1.recipe, f2.recipe, "the signatures");
   if (!status) return status;
   return detail::set_distance_matrix(f1, f2);
+}
+
+template <class Scalar, class Index>
+Result<Scalar> partial_distance(const MapSet<Scalar, Index>& query,
+                                const MapSet<Scalar, Index>& shape) {
+  Status status = detail::check_map_set(query, "the query");
+  if (status) status = detail::check_map_set(shape, "the shape");
+  if (status) status = detail::same_recipe(query.recipe, shape.recipe, "the query and the shape");
+  if (!status) return status;
+  return detail::partial_distance_rows(query, shape);
 }
 
 template <class Scalar>
@@ -4223,7 +4272,9 @@ template <class Scalar>
 Scalar ranking_score(Scalar d, Scalar r_query, Scalar r_shape, Ranking ranking) {
   const bool usable =
       r_query > 0 && r_shape > 0 && std::isfinite(r_query) && std::isfinite(r_shape);
-  if (ranking == Ranking::set_distance || !usable || !std::isfinite(d)) return d;
+  if (ranking == Ranking::set_distance || ranking == Ranking::partial || !usable ||
+      !std::isfinite(d))
+    return d;
   if (ranking == Ranking::local_scaling) return d / std::sqrt(r_query * r_shape);
   return d - (r_query + r_shape) / 2;
 }
@@ -4244,7 +4295,7 @@ inline Status check_collection(const SignatureRecipe& recipe, const RankingOptio
   const unsigned region = static_cast<unsigned>(recipe.maps.region),
                  graph = static_cast<unsigned>(recipe.graph),
                  method = static_cast<unsigned>(ranking.ranking);
-  if (region > 1 || graph > 2 || method > 2 || recipe.strip_depth < 2 || recipe.strip_depth > 8) {
+  if (region > 1 || graph > 2 || method > 3 || recipe.strip_depth < 2 || recipe.strip_depth > 8) {
     return failure(Error::invalid_argument,
                    "the collection's recipe or ranking is invalid: region ", region, ", graph ",
                    graph, ", strip depth ", recipe.strip_depth, ", ranking ", method);
@@ -4284,15 +4335,17 @@ MapSet<Scalar, Index> signature_summary(const MapSet<Scalar, Index>& set) {
   return summary;
 }
 
-// The eq. (5) distances from the query to the listed shapes, in parallel.
+// The distances from the query to the listed shapes, in parallel: eq. (5), or its directed
+// half with `partial`.
 template <class Scalar, class Index>
 Result<std::vector<Scalar>> set_distances(const MapSet<Scalar, Index>& query,
                                           const std::vector<MapSet<Scalar, Index>>& shapes,
                                           const std::vector<std::size_t>& listed,
-                                          const BatchOptions& batch) {
+                                          const BatchOptions& batch, bool partial = false) {
   std::vector<Scalar> distances(listed.size());
   Status status = parallel_for(listed.size(), batch, [&](unsigned, std::size_t i) {
-    distances[i] = set_distance_matrix(query, shapes[listed[i]]);
+    distances[i] = partial ? partial_distance_rows(query, shapes[listed[i]])
+                           : set_distance_matrix(query, shapes[listed[i]]);
   });
   if (!status) return status;
   return distances;
@@ -4386,8 +4439,8 @@ Status Collection<Scalar, Index>::add(MapSet<Scalar, Index> signature, std::stri
   if (status) status = detail::check_member(recipe_, signature, "signature '" + name + "'");
   if (!status) return status;
   MapSet<Scalar, Index> summary = detail::signature_summary(signature);
-  // Eq. (5) ranks without radii: then adding costs nothing.
-  auto listed = ranking_.ranking == Ranking::set_distance
+  // Eq. (5) and the partial distance rank without radii: then adding costs nothing.
+  auto listed = ranking_.ranking == Ranking::set_distance || ranking_.ranking == Ranking::partial
                     ? Result<std::vector<std::size_t>>(std::vector<std::size_t>{})
                     : candidates(summary, npos, batch);
   if (!listed) return listed.status();
@@ -4418,7 +4471,8 @@ Result<std::vector<Ranked<Scalar>>> Collection<Scalar, Index>::rank(
   auto shortlisted = candidates(detail::signature_summary(query), exclude, batch);
   if (!shortlisted) return shortlisted.status();
   const std::vector<std::size_t>& listed = *shortlisted;
-  auto distances = detail::set_distances(query, signatures_, listed, batch);
+  auto distances = detail::set_distances(query, signatures_, listed, batch,
+                                         ranking_.ranking == Ranking::partial);
   if (!distances) return distances.status();
   const Scalar r_query = neighbourhood_radius(*distances, ranking_.neighbours);
   std::vector<Ranked<Scalar>> ranked(listed.size());
@@ -4833,7 +4887,7 @@ Result<Collection<Scalar, Index>> load_collection(const unsigned char* bytes, st
   recipe.maps.region = static_cast<Region>(region);
   recipe.graph = static_cast<Graph>(graph);
   ranking.ranking = static_cast<Ranking>(method);
-  Status status = region > 1 || graph > 2 || method > 2
+  Status status = region > 1 || graph > 2 || method > 3
                       ? detail::failure(Error::invalid_argument,
                                         "the collection's recipe or ranking is invalid: region ",
                                         region, ", graph ", graph, ", strip depth ",

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs what the tests need (Debian) and runs every test; CI runs exactly this.
-#   scripts/test.sh           everything (about 8 minutes on 2 cores):
+#   scripts/test.sh           everything (8 to 10 minutes on 2 cores):
 #     0.   single_include/ in sync with the header, and every C++ file formatted (.clang-format)
 #     1-2. the suite with g++, and with clang++ on a library built with BILATERAL_MAP_NO_THREADS
 #          (doctest, no-exception TU, header-alone builds, CMake consumers, examples,

@@ -1509,8 +1509,9 @@ inline std::uint64_t edge_key(Id a, Id b) {
 
 // Half-edges 3f+k of the faces, sorted by undirected edge (key, then half-edge): each run of
 // equal keys is one edge. A counting sort by the edge's smaller vertex, then each vertex's
-// few half-edges sorted: the order of one sort of them all, in linear time (a third of the
-// build of a 10^6-face mesh was that sort).
+// few half-edges sorted: the order of one sort of them all, in linear time (that sort was 13%
+// of matching a pair of 1.28M-vertex meshes on proxies, which reads, builds and simplifies
+// them).
 inline std::vector<std::pair<std::uint64_t, Id>> half_edges_by_edge(
     const std::vector<std::array<Id, 3>>& faces) {
   std::size_t vertices = 0;

@@ -2,6 +2,7 @@
 
 #include "../tools/figure.hpp"
 #include "../tools/partial.hpp"
+#include "../tools/proxy.hpp"
 #include "helpers.hpp"
 
 namespace {
@@ -172,6 +173,21 @@ TEST_CASE("matches of coarse proxies, lifted, give the dense map of the full mes
   CHECK_FALSE(map->low_confidence);
   CHECK(mean_error(*map, full_b, [](std::size_t v) { return static_cast<std::uint32_t>(v); }) <
         0.03);
+  // The tools' way (proxy::dense_map): the refinement rounds tried on the proxies, the full
+  // meshes running only as many; as good a map.
+  auto through = proxy::dense_map(full_a, full_b, coarse_a.mesh, coarse_b.mesh, full_vertex,
+                                  full_vertex, *matches, bm::DenseOptions{});
+  REQUIRE(through.ok());
+  REQUIRE(through->image.size() == full_a.vertex_count());
+  CHECK_FALSE(through->low_confidence);
+  CHECK(mean_error(*through, full_b, [](std::size_t v) { return static_cast<std::uint32_t>(v); }) <
+        0.03);
+  // Without proxies (the full meshes as their own), it is dense_correspondence itself.
+  const std::vector<std::uint32_t> all = proxy::identity(full_a.vertex_count());
+  auto direct =
+      proxy::dense_map(full_a, full_b, full_a, full_b, all, all, *lifted, bm::DenseOptions{});
+  REQUIRE(direct.ok());
+  CHECK(direct->image == map->image);
 }
 
 TEST_CASE("a mirrored copy maps vertex i to i when the mirror is allowed") {

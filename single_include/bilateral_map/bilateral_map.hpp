@@ -4177,61 +4177,36 @@ namespace detail {
 // is computed once and serves both directions (row minima: F1 to F2; column minima: F2 to
 // F1). At retrieval sizes (hundreds of maps) pruning seldom skips a map, so this beats two
 // pruned nearest-map passes (380 x 380 maps: 0.86 ms against 1.16 ms). The sums run in map
-// order, so the result is the same as the nearest-map search's to the last bit.
-template <class Scalar, class Index>
-Scalar set_distance_matrix(const MapSet<Scalar, Index>& f1, const MapSet<Scalar, Index>& f2) {
+// order, so the result is the same as the nearest-map search's to the last bit. Without
+// `Both`, only the rows: the directed half, as their mean (partial_distance).
+template <bool Both, class Scalar, class Index>
+Scalar nearest_map_distance(const MapSet<Scalar, Index>& f1, const MapSet<Scalar, Index>& f2) {
   const std::size_t bins = f1.values_per_map();
   std::vector<const Scalar*> columns;
   for (std::size_t k = 0; k < f2.map_count(); ++k) {
     if (f2.states[k] == MapState::defined) columns.push_back(f2.map(k));
   }
-  std::vector<Scalar> column_nearest(columns.size(), infinity<Scalar>());
+  std::vector<Scalar> column_nearest(Both ? columns.size() : 0, infinity<Scalar>());
   Scalar rows = 0;
-  bool any_row = false;
+  std::size_t row_count = 0;
   for (std::size_t k = 0; k < f1.map_count(); ++k) {
     if (f1.states[k] != MapState::defined) continue;
-    any_row = true;
+    ++row_count;
     const Scalar* x = f1.map(k);
     Scalar nearest = infinity<Scalar>();
     for (std::size_t c = 0; c < columns.size(); ++c) {
       Scalar d = 0;
       for (std::size_t b = 0; b < bins; ++b) d += std::abs(x[b] - columns[c][b]);
       nearest = std::min(nearest, d);
-      column_nearest[c] = std::min(column_nearest[c], d);
+      if constexpr (Both) column_nearest[c] = std::min(column_nearest[c], d);
     }
     rows += nearest;
   }
-  if (!any_row || columns.empty()) return infinity<Scalar>();
+  if (row_count == 0 || columns.empty()) return infinity<Scalar>();
+  if constexpr (!Both) return rows / static_cast<Scalar>(row_count);
   Scalar cols = 0;
   for (const Scalar d : column_nearest) cols += d;
   return rows + cols;
-}
-
-// The directed half: the mean over the query's defined maps of the nearest one's distance in
-// the shape (in map order, as set_distance_matrix's rows).
-template <class Scalar, class Index>
-Scalar partial_distance_rows(const MapSet<Scalar, Index>& query,
-                             const MapSet<Scalar, Index>& shape) {
-  const std::size_t bins = query.values_per_map();
-  std::vector<const Scalar*> columns;
-  for (std::size_t k = 0; k < shape.map_count(); ++k) {
-    if (shape.states[k] == MapState::defined) columns.push_back(shape.map(k));
-  }
-  Scalar sum = 0;
-  std::size_t rows = 0;
-  for (std::size_t k = 0; k < query.map_count() && !columns.empty(); ++k) {
-    if (query.states[k] != MapState::defined) continue;
-    const Scalar* x = query.map(k);
-    Scalar nearest = infinity<Scalar>();
-    for (const Scalar* column : columns) {
-      Scalar d = 0;
-      for (std::size_t b = 0; b < bins; ++b) d += std::abs(x[b] - column[b]);
-      nearest = std::min(nearest, d);
-    }
-    sum += nearest;
-    ++rows;
-  }
-  return rows == 0 ? infinity<Scalar>() : sum / static_cast<Scalar>(rows);
 }
 
 }  // namespace detail
@@ -4242,7 +4217,7 @@ Result<Scalar> set_distance(const MapSet<Scalar, Index>& f1, const MapSet<Scalar
   if (status) status = detail::check_map_set(f2, "the second signature");
   if (status) status = detail::same_recipe(f1.recipe, f2.recipe, "the signatures");
   if (!status) return status;
-  return detail::set_distance_matrix(f1, f2);
+  return detail::nearest_map_distance<true>(f1, f2);
 }
 
 template <class Scalar, class Index>
@@ -4252,7 +4227,7 @@ Result<Scalar> partial_distance(const MapSet<Scalar, Index>& query,
   if (status) status = detail::check_map_set(shape, "the shape");
   if (status) status = detail::same_recipe(query.recipe, shape.recipe, "the query and the shape");
   if (!status) return status;
-  return detail::partial_distance_rows(query, shape);
+  return detail::nearest_map_distance<false>(query, shape);
 }
 
 template <class Scalar>
@@ -4345,8 +4320,8 @@ Result<std::vector<Scalar>> set_distances(const MapSet<Scalar, Index>& query,
                                           const BatchOptions& batch, bool partial = false) {
   std::vector<Scalar> distances(listed.size());
   Status status = parallel_for(listed.size(), batch, [&](unsigned, std::size_t i) {
-    distances[i] = partial ? partial_distance_rows(query, shapes[listed[i]])
-                           : set_distance_matrix(query, shapes[listed[i]]);
+    distances[i] = partial ? nearest_map_distance<false>(query, shapes[listed[i]])
+                           : nearest_map_distance<true>(query, shapes[listed[i]]);
   });
   if (!status) return status;
   return distances;
@@ -4414,7 +4389,7 @@ Result<std::vector<std::size_t>> Collection<Scalar, Index>::candidates(
     BatchOptions quiet = batch;
     quiet.progress = nullptr;  // one progress report per call: the distances'
     Status status = detail::parallel_for(size(), quiet, [&](unsigned, std::size_t i) {
-      keyed[i] = {detail::set_distance_matrix(summary, summaries_[i]), i};
+      keyed[i] = {detail::nearest_map_distance<true>(summary, summaries_[i]), i};
     });
     if (!status) return status;
   } else {
@@ -4985,25 +4960,8 @@ struct Landmarks {
   float distance_b(std::size_t i, std::size_t j) const { return on_b.row(b[j])[i]; }
 };
 
-template <class Scalar, class Index>
-Result<Landmarks> make_landmarks(const Mesh<Scalar, Index>& mesh_a,
-                                 const Mesh<Scalar, Index>& mesh_b, std::vector<Id> a,
-                                 std::vector<Id> b, const BatchOptions& batch) {
-  Landmarks out;
-  for (auto [mesh, sources, fields] :
-       {std::make_tuple(&mesh_a, &a, &out.on_a), std::make_tuple(&mesh_b, &b, &out.on_b)}) {
-    auto made = empty_fields(mesh->vertex_count(), sources->size());
-    if (!made) return made.status();
-    *fields = std::move(*made);
-    if (Status status = fill_fields(*mesh, *sources, 0, batch, *fields); !status) return status;
-  }
-  out.a = std::move(a);
-  out.b = std::move(b);
-  return out;
-}
-
 // `marks` and the landmarks (a, b) more: the others' fields are copied into wider rows, and
-// only the new ones' computed.
+// only the new ones' computed (with no `marks`, the landmarks (a, b) alone).
 template <class Scalar, class Index>
 Result<Landmarks> add_landmarks(const Mesh<Scalar, Index>& mesh_a,
                                 const Mesh<Scalar, Index>& mesh_b, const Landmarks& marks,
@@ -5019,7 +4977,7 @@ Result<Landmarks> add_landmarks(const Mesh<Scalar, Index>& mesh_a,
     auto made = empty_fields(mesh->vertex_count(), old->landmarks + sources->size());
     if (!made) return made.status();
     *to = std::move(*made);
-    for (std::size_t v = 0; v < mesh->vertex_count(); ++v)
+    for (std::size_t v = 0; old->landmarks > 0 && v < mesh->vertex_count(); ++v)
       std::copy(old->row(v), old->row(v) + old->landmarks, to->values.data() + v * to->landmarks);
     if (Status status = fill_fields(*mesh, *sources, old->landmarks, batch, *to); !status)
       return status;
@@ -5358,8 +5316,8 @@ Result<VertexMap> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Sca
   out.face.assign(na, no_id);
   out.weights.assign(na, {1, 0, 0});
   // Place one vertex, and a matched one also on a face of B; `seeds` are vertices of B to walk
-  // from (local search). A vertex of B that a landmark does not reach (another component)
-  // costs +inf.
+  // from (local search): the images of placed neighbours, if any, then the cell landmark's. A
+  // vertex of B that a landmark does not reach (another component) costs +inf.
   auto place = [&](std::size_t v, const Id* seeds, std::size_t seed_count,
                    std::vector<std::size_t>& columns, std::vector<double>& x,
                    std::vector<double>& y) {
@@ -5374,19 +5332,21 @@ Result<VertexMap> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Sca
         if (c < best) best = c, at = static_cast<Id>(w);
       }
     } else {
-      // The first walk starts from the cheapest of the placed neighbours' images.
+      // The first walk starts from the cheapest of the placed neighbours' images (from the
+      // landmark's when none is placed), a second from the landmark's only when the first
+      // leaves the vertex unsure of its place.
+      const Id landmark = seeds[seed_count - 1];
       Id first = seeds[0];
       double first_cost = cost(first);
       for (std::size_t s = 1; s + 1 < seed_count; ++s) {
         const double c = cost(seeds[s]);
         if (c < first_cost) first_cost = c, first = seeds[s];
       }
-      for (const Id seed : {first, seeds[seed_count - 1]}) {
+      for (const Id seed : {first, landmark}) {
         double c = 0;
         const Id found = descend(mesh_b, seed, cost, c);
         if (c < best) best = c, at = found;
-        // A second seed only when the first leaves the vertex unsure of its place.
-        if (best / mass <= 0.5 * options.unmatched) break;
+        if (first == landmark || best / mass <= 0.5 * options.unmatched) break;
       }
     }
     out.image[v] = at;
@@ -5429,7 +5389,6 @@ Result<VertexMap> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Sca
           if (cell[arc->to] == i && out.image[arc->to] != no_id)
             seeds.push_back(out.image[arc->to]);
         }
-        if (seeds.empty()) seeds.push_back(marks.b[i]);
         seeds.push_back(marks.b[i]);
         place(v, seeds.data(), seeds.size(), columns, x, y);
       }
@@ -5628,8 +5587,7 @@ Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
   if (status) status = detail::offered_landmarks(mesh_a, mesh_b, matches, options.top, on_a, on_b);
   if (!status) return status;
   const std::size_t offered = on_a.size();
-  auto all =
-      detail::make_landmarks(mesh_a, mesh_b, std::move(on_a), std::move(on_b), options.batch);
+  auto all = detail::add_landmarks(mesh_a, mesh_b, detail::Landmarks{}, on_a, on_b, options.batch);
   if (!all) return all.status();
   double scale = 1;
   bool enough = false;

@@ -99,23 +99,17 @@ bool run(const mesh_io::MeshData& da, const mesh_io::MeshData& db, const dataset
     const mesh_io::MeshData& data = s == 0 ? da : db;
     proxy::Proxy simplified;
     const dataset::Shape& shape = s == 0 ? sa : sb;
+    bool made = false;
     if (original_proxy && data.vertex_count() > shape.data.vertex_count()) {
-      simplified.mesh = shape.data;
-      simplified.full_vertex = proxy::identity(shape.data.vertex_count());
-      auto built = proxy::build(simplified, loading);
-      if (!built) return std::fprintf(stderr, "dense_resolution: a proxy does not build\n"), false;
-      coarse[s] = std::move(*built);
-      sparse[s] = &coarse[s];
-      full_vertex[s] = std::move(simplified.full_vertex);
-    } else if (data.triangles.size() / 3 > 20000 && proxy::simplify(data, 20000, simplified)) {
-      auto built = proxy::build(simplified, loading);
-      if (!built) return std::fprintf(stderr, "dense_resolution: a proxy does not build\n"), false;
-      coarse[s] = std::move(*built);
-      sparse[s] = &coarse[s];
-      full_vertex[s] = std::move(simplified.full_vertex);
+      simplified = {shape.data, proxy::identity(shape.data.vertex_count())};
+      made = true;
     } else {
-      full_vertex[s] = proxy::identity(data.vertex_count());
+      made = data.triangles.size() / 3 > 20000 && proxy::simplify(data, 20000, simplified);
     }
+    auto chosen = proxy::sparse_mesh(*full[s], made ? &simplified : nullptr, loading, coarse[s],
+                                     full_vertex[s]);
+    if (!chosen) return std::fprintf(stderr, "dense_resolution: a proxy does not build\n"), false;
+    sparse[s] = *chosen;
   }
   auto fa = bm::farthest_point_fields(*sparse[0], 50, bm::SamplingOptions{-1, batch});
   auto fb = bm::farthest_point_fields(*sparse[1], 50, bm::SamplingOptions{-1, batch});

@@ -63,16 +63,12 @@ bool run(const mesh_io::MeshData& da, const mesh_io::MeshData& db, unsigned thre
   for (int s = 0; s < 2; ++s) {
     const mesh_io::MeshData& data = s == 0 ? da : db;
     proxy::Proxy simplified;
-    if (proxy_faces > 0 && data.triangles.size() / 3 > proxy_faces &&
-        proxy::simplify(data, proxy_faces, simplified)) {
-      auto built = proxy::build(simplified, cli::Loading{});
-      if (!built) return std::fprintf(stderr, "dense_scale: a proxy does not build\n"), false;
-      coarse[s] = std::move(*built);
-      sparse[s] = &coarse[s];
-      full_vertex[s] = std::move(simplified.full_vertex);
-    } else {
-      full_vertex[s] = proxy::identity(data.vertex_count());
-    }
+    const bool made = proxy_faces > 0 && data.triangles.size() / 3 > proxy_faces &&
+                      proxy::simplify(data, proxy_faces, simplified);
+    auto chosen = proxy::sparse_mesh(*sparse[s], made ? &simplified : nullptr, cli::Loading{},
+                                     coarse[s], full_vertex[s]);
+    if (!chosen) return std::fprintf(stderr, "dense_scale: a proxy does not build\n"), false;
+    sparse[s] = *chosen;
   }
   times.proxy.push_back(seconds(t));
   t = std::chrono::steady_clock::now();

@@ -184,33 +184,31 @@ int main(int argc, char** argv) {
     const std::string& name = meshes[static_cast<std::size_t>(s)];
     if (!cli::load_mesh(name, loading, "bilateral_match", mesh[s], &data[s])) return 1;
     // The sparse stage runs on `sparse`: the mesh, or its coarse proxy.
-    const cli::MeshD* sparse = &mesh[s];
-    const mesh_io::MeshData* sparse_data = &data[s];
     proxy::Proxy simplified;
     const std::size_t faces = mesh[s].face_count();
-    if (proxy_faces > 0 && faces > proxy_faces && !proxy::available()) {
+    const bool wanted = proxy_faces > 0 && faces > proxy_faces;
+    if (wanted && !proxy::available()) {
       std::fprintf(stderr,
                    "bilateral_match: %s: %zu faces matched on the full mesh (this build has no "
                    "meshoptimizer for a proxy; Debian: libmeshoptimizer-dev)\n",
                    name.c_str(), faces);
-    } else if (proxy_faces > 0 && faces > proxy_faces &&
-               proxy::simplify(data[s], proxy_faces, simplified)) {
-      auto built = proxy::build(simplified, loading);
-      if (!built) {
-        std::fprintf(stderr, "bilateral_match: %s: its proxy: %s (--proxy-faces 0: no proxy)\n",
-                     name.c_str(), built.status().message().c_str());
-        return 1;
-      }
-      coarse[s] = std::move(*built);
-      sparse = &coarse[s];
-      sparse_data = &simplified.mesh;
+    }
+    const bool made = wanted && proxy::simplify(data[s], proxy_faces, simplified);
+    auto chosen = proxy::sparse_mesh(mesh[s], made ? &simplified : nullptr, loading, coarse[s],
+                                     full_vertex[s]);
+    if (!chosen) {
+      std::fprintf(stderr, "bilateral_match: %s: its proxy: %s (--proxy-faces 0: no proxy)\n",
+                   name.c_str(), chosen.status().message().c_str());
+      return 1;
+    }
+    const cli::MeshD* sparse = *chosen;
+    const mesh_io::MeshData* sparse_data = made ? &simplified.mesh : &data[s];
+    if (made) {
       std::fprintf(stderr,
                    "bilateral_match: %s: matched on a proxy of %zu faces (of %zu; --proxy-faces 0 "
                    "for the full mesh)\n",
-                   name.c_str(), coarse[s].face_count(), faces);
+                   name.c_str(), sparse->face_count(), faces);
     }
-    full_vertex[s] = sparse == &mesh[s] ? proxy::identity(mesh[s].vertex_count())
-                                        : std::move(simplified.full_vertex);
     matched[s] = sparse;
     auto fields = bm::farthest_point_fields(*sparse, features, bm::SamplingOptions{-1, batch});
     if (!fields) {

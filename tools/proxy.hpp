@@ -80,6 +80,23 @@ inline std::vector<std::uint32_t> identity(std::size_t vertex_count) {
   return out;
 }
 
+// The mesh the sparse stage runs on, with its list (per vertex, the full mesh's vertex it
+// stands for): the proxy `simplified`, built into `coarse`, or without one (nullptr) the full
+// mesh itself, vertex v standing for v.
+inline bilateral_map::Result<const cli::MeshD*> sparse_mesh(
+    const cli::MeshD& full, Proxy* simplified, const cli::Loading& loading, cli::MeshD& coarse,
+    std::vector<std::uint32_t>& full_vertex) {
+  if (simplified == nullptr) {
+    full_vertex = identity(full.vertex_count());
+    return &full;
+  }
+  auto built = build(*simplified, loading);
+  if (!built) return built.status();
+  coarse = std::move(*built);
+  full_vertex = std::move(simplified->full_vertex);
+  return &coarse;
+}
+
 using Matches = std::vector<bilateral_map::Match<double, std::uint32_t>>;
 using Dense = bilateral_map::DenseCorrespondence<double, std::uint32_t>;
 

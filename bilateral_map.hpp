@@ -1087,6 +1087,11 @@ struct SignatureRecipe {
   std::size_t strip_depth = 3;  // BuildOptions::strip_depth, for Graph::strips
 };
 
+// The recipe a signature was made with (its points and its maps' layout and graph): a
+// collection of signatures read from files takes its first one's.
+template <class Scalar, class Index>
+SignatureRecipe signature_recipe(const MapSet<Scalar, Index>& set);
+
 // Signatures held once, with each shape's k smallest distances to the others (its r_k), to
 // be ranked against new shapes. Adding a shape computes its distances to the others (to the
 // shortlist, with RankingOptions::shortlist; not at all for eq. (5), which needs no r_k).
@@ -1143,10 +1148,14 @@ class Collection {
 //   64-bit hash of the payload (u64), then the payload (docs/matching.md).
 // Loading checks every field and count against the bytes there are: a truncated, corrupted
 // or mismatched file (another scalar type, layout or version) is an error that says which.
+// A signature file also holds the name of its shape (a mesh's path, say: the name it takes
+// in a collection assembled from such files); load_signature gives it back through `name`.
 template <class Scalar, class Index>
-Result<std::vector<unsigned char>> save_signature(const MapSet<Scalar, Index>& signature);
+Result<std::vector<unsigned char>> save_signature(const MapSet<Scalar, Index>& signature,
+                                                  const std::string& name = {});
 template <class Scalar, class Index>
-Result<MapSet<Scalar, Index>> load_signature(const unsigned char* bytes, std::size_t size);
+Result<MapSet<Scalar, Index>> load_signature(const unsigned char* bytes, std::size_t size,
+                                             std::string* name = nullptr);
 template <class Scalar, class Index>
 Result<std::vector<unsigned char>> save_collection(const Collection<Scalar, Index>& collection);
 template <class Scalar, class Index>
@@ -4327,22 +4336,12 @@ Result<std::vector<Scalar>> set_distances(const MapSet<Scalar, Index>& query,
   return distances;
 }
 
-// The map recipe of a collection's signatures, and the collection recipe of a signature.
+// The map recipe of a collection's signatures.
 inline MapRecipe map_recipe(const SignatureRecipe& recipe) {
   MapRecipe out;
   out.layout = recipe.maps;
   out.graph = recipe.graph;
   out.strip_depth = recipe.graph == Graph::strips ? recipe.strip_depth : 0;
-  return out;
-}
-
-template <class Scalar, class Index>
-SignatureRecipe signature_recipe(const MapSet<Scalar, Index>& set) {
-  SignatureRecipe out;
-  out.points = set.points.size();
-  out.maps = set.recipe.layout;
-  out.graph = set.recipe.graph;
-  if (set.recipe.graph == Graph::strips) out.strip_depth = set.recipe.strip_depth;
   return out;
 }
 
@@ -4370,6 +4369,16 @@ void offer_nearest(std::vector<Scalar>& nearest, Scalar d, std::size_t k) {
 }
 
 }  // namespace detail
+
+template <class Scalar, class Index>
+SignatureRecipe signature_recipe(const MapSet<Scalar, Index>& set) {
+  SignatureRecipe out;
+  out.points = set.points.size();
+  out.maps = set.recipe.layout;
+  out.graph = set.recipe.graph;
+  if (set.recipe.graph == Graph::strips) out.strip_depth = set.recipe.strip_depth;
+  return out;
+}
 
 template <class Scalar, class Index>
 Collection<Scalar, Index>::Collection(const SignatureRecipe& recipe, const RankingOptions& ranking)
@@ -4470,8 +4479,7 @@ Result<std::vector<Ranked<Scalar>>> rank_collection(
   if (status) status = detail::check_map_set(query, "the query");
   if (!status) return status;
   // The members' recipe (the first one's; the others must agree), which the query must share.
-  const SignatureRecipe recipe =
-      detail::signature_recipe(collection.empty() ? query : collection.front());
+  const SignatureRecipe recipe = signature_recipe(collection.empty() ? query : collection.front());
   Collection<Scalar, Index> held(recipe, ranking);
   for (std::size_t c = 0; c < collection.size(); ++c) {
     status = held.add(collection[c], std::to_string(c), batch);
@@ -4484,8 +4492,12 @@ Result<std::vector<Ranked<Scalar>>> rank_collection(
 
 namespace detail {
 
-// Version 2 (library 0.2): every map set carries its mesh id and its recipe.
+// Version 2 (library 0.2): every map set carries its mesh id and its recipe. Version 3, of
+// signature files only: the map set is followed by the name of its shape, so that a
+// collection assembled from signature files names its members as one built in one process
+// does. Version 2 signature files are still read (their name is empty).
 constexpr std::uint32_t file_format_version = 2;
+constexpr std::uint32_t signature_format_version = 3;
 constexpr std::uint32_t byte_order_mark = 0x01020304;
 constexpr std::size_t file_header_size = 40;
 constexpr const char* signature_magic = "BMAPSIG\n";
@@ -4600,10 +4612,11 @@ class ByteReader {
 };
 
 template <class Scalar, class Index>
-std::vector<unsigned char> envelope(const char* magic, const std::vector<unsigned char>& payload) {
+std::vector<unsigned char> envelope(const char* magic, std::uint32_t version,
+                                    const std::vector<unsigned char>& payload) {
   ByteWriter w;
   for (std::size_t i = 0; i < 8; ++i) w.u8(static_cast<std::uint8_t>(magic[i]));
-  w.u32(file_format_version);
+  w.u32(version);
   w.u32(byte_order_mark);
   w.u32(BILATERAL_MAP_VERSION);
   w.u8(sizeof(Scalar));
@@ -4616,10 +4629,13 @@ std::vector<unsigned char> envelope(const char* magic, const std::vector<unsigne
   return std::move(w.bytes);
 }
 
-// Checks the header and the payload's length and hash; returns a reader on the payload.
+// Checks the header and the payload's length and hash; returns a reader on the payload and
+// the file's format version (file_format_version up to `newest`).
 template <class Scalar>
-Result<ByteReader> open_envelope(const unsigned char* bytes, std::size_t size, const char* magic,
-                                 const char* other_magic, const char* kind) {
+Result<std::pair<ByteReader, std::uint32_t>> open_envelope(const unsigned char* bytes,
+                                                           std::size_t size, const char* magic,
+                                                           const char* other_magic,
+                                                           const char* kind, std::uint32_t newest) {
   if (bytes == nullptr && size > 0)
     return failure(Error::invalid_argument, "the ", kind, " bytes are null");
   if (size < file_header_size) {
@@ -4649,11 +4665,15 @@ Result<ByteReader> open_envelope(const unsigned char* bytes, std::size_t size, c
     return failure(Error::invalid_argument, "file format version 1 (library version ", library,
                    ") does not record how its maps were made (region, theta, graph); this "
                    "library reads version ",
-                   file_format_version, ": make the ", kind, " again");
+                   newest, ": make the ", kind, " again");
   }
-  if (version != file_format_version) {
+  if (version < file_format_version || version > newest) {
     return failure(Error::invalid_argument, "file format version ", version, " (library version ",
-                   library, ") is not the version this library reads (", file_format_version, ")");
+                   library, ") is not a version this library reads (",
+                   newest == file_format_version
+                       ? std::to_string(newest)
+                       : std::to_string(file_format_version) + " to " + std::to_string(newest),
+                   ")");
   }
   if (scalar != sizeof(Scalar)) {
     return failure(Error::invalid_argument, "the file holds ", scalar, "-byte scalars; this ", kind,
@@ -4674,7 +4694,8 @@ Result<ByteReader> open_envelope(const unsigned char* bytes, std::size_t size, c
     return failure(Error::invalid_argument,
                    "the file is corrupted: its payload does not match the hash in its header");
   }
-  return ByteReader(payload, size - file_header_size);
+  return std::pair<ByteReader, std::uint32_t>(ByteReader(payload, size - file_header_size),
+                                              static_cast<std::uint32_t>(version));
 }
 
 // A map set's provenance and recipe, then its points, states and values.
@@ -4789,25 +4810,33 @@ MapSet<Scalar, Index> read_map_set(ByteReader& r) {
 }  // namespace detail
 
 template <class Scalar, class Index>
-Result<std::vector<unsigned char>> save_signature(const MapSet<Scalar, Index>& signature) {
+Result<std::vector<unsigned char>> save_signature(const MapSet<Scalar, Index>& signature,
+                                                  const std::string& name) {
   Status status = detail::check_map_set(signature, "the signature");
   if (!status) return status;
   detail::ByteWriter w;
   detail::write_map_set(w, signature);
-  return detail::envelope<Scalar, Index>(detail::signature_magic, w.bytes);
+  w.text(name);
+  return detail::envelope<Scalar, Index>(detail::signature_magic, detail::signature_format_version,
+                                         w.bytes);
 }
 
 template <class Scalar, class Index>
-Result<MapSet<Scalar, Index>> load_signature(const unsigned char* bytes, std::size_t size) {
-  auto reader = detail::open_envelope<Scalar>(bytes, size, detail::signature_magic,
-                                              detail::collection_magic, "signature");
-  if (!reader) return reader.status();
-  MapSet<Scalar, Index> set = detail::read_map_set<Scalar, Index>(*reader);
-  if (reader->ok() && reader->remaining() > 0) {
-    reader->fail(detail::failure(Error::invalid_argument, "the file is corrupted: ",
-                                 reader->remaining(), " bytes follow the map set"));
+Result<MapSet<Scalar, Index>> load_signature(const unsigned char* bytes, std::size_t size,
+                                             std::string* name) {
+  auto opened =
+      detail::open_envelope<Scalar>(bytes, size, detail::signature_magic, detail::collection_magic,
+                                    "signature", detail::signature_format_version);
+  if (!opened) return opened.status();
+  detail::ByteReader& r = opened->first;
+  MapSet<Scalar, Index> set = detail::read_map_set<Scalar, Index>(r);
+  std::string named = opened->second >= 3 ? r.text("the shape's name") : std::string();
+  if (r.ok() && r.remaining() > 0) {
+    r.fail(detail::failure(Error::invalid_argument, "the file is corrupted: ", r.remaining(),
+                           " bytes follow the ", opened->second >= 3 ? "name" : "map set"));
   }
-  if (!reader->ok()) return reader->status();
+  if (!r.ok()) return r.status();
+  if (name) *name = std::move(named);
   return set;
 }
 
@@ -4836,15 +4865,17 @@ Result<std::vector<unsigned char>> save_collection(const Collection<Scalar, Inde
     w.u64(collection.nearest_[i].size());
     for (Scalar d : collection.nearest_[i]) w.scalar(d);
   }
-  return detail::envelope<Scalar, Index>(detail::collection_magic, w.bytes);
+  return detail::envelope<Scalar, Index>(detail::collection_magic, detail::file_format_version,
+                                         w.bytes);
 }
 
 template <class Scalar, class Index>
 Result<Collection<Scalar, Index>> load_collection(const unsigned char* bytes, std::size_t size) {
-  auto opened = detail::open_envelope<Scalar>(bytes, size, detail::collection_magic,
-                                              detail::signature_magic, "collection");
+  auto opened =
+      detail::open_envelope<Scalar>(bytes, size, detail::collection_magic, detail::signature_magic,
+                                    "collection", detail::file_format_version);
   if (!opened) return opened.status();
-  detail::ByteReader& r = *opened;
+  detail::ByteReader& r = opened->first;
   SignatureRecipe recipe;
   RankingOptions ranking;
   recipe.points = static_cast<std::size_t>(r.u(8, "the recipe's points"));

@@ -31,9 +31,14 @@ void require_same_file(const std::vector<unsigned char>& saved, const std::uint8
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace bm = bilateral_map;
-  auto signature = bm::load_signature<double, std::uint32_t>(data, size);
+  std::string name;
+  auto signature = bm::load_signature<double, std::uint32_t>(data, size, &name);
   if (signature) {
-    require_same_file(*bm::save_signature(*signature), data, size);
+    // A version 2 file is saved as version 3 (with its name, empty): it must read back the same.
+    const std::vector<unsigned char> saved = *bm::save_signature(*signature, name);
+    if (data[8] == 3) require_same_file(saved, data, size);
+    auto again = bm::load_signature<double, std::uint32_t>(saved.data(), saved.size());
+    require(again && again->values == signature->values && again->states == signature->states);
     for (double v : signature->values) require(std::isfinite(v) && v >= 0);
     require(signature->values.size() == signature->map_count() * signature->values_per_map());
   } else {

@@ -5,7 +5,8 @@
 #     1-2. the suite with g++, and with clang++ on a library built with BILATERAL_MAP_NO_THREADS
 #          (doctest, no-exception TU, header-alone builds, CMake consumers, examples,
 #          command-line contract, and the TOSCA reference check when the data is there);
-#          g++ also builds the evaluation tools and the SI-HKS baseline with its tests
+#          g++ also builds the evaluation tools and the SI-HKS baseline with its tests, and
+#          runs the GNU parallel collection recipe on watertight10 when the data is there
 #     3.   the suite under clang's AddressSanitizer + UndefinedBehaviorSanitizer
 #     4.   tests, tools and examples built with -fno-exceptions -fno-rtti (g++ -O1)
 #     5.   the Python module: installed by pip into a virtual environment (Debian's python3,
@@ -53,7 +54,7 @@ install_packages() {
   if [ $quick -eq 0 ]; then
     packages+=(clang clang-format libclang-rt-14-dev python3 python3-dev python3-venv python3-pip
                python3-setuptools python3-wheel python3-numpy python3-pytest pybind11-dev
-               python3-pybind11 libeigen3-dev libspectra-dev libmeshoptimizer-dev)
+               python3-pybind11 libeigen3-dev libspectra-dev libmeshoptimizer-dev parallel)
   fi
   for pkg in "${packages[@]}"; do
     dpkg -s "$pkg" >/dev/null 2>&1 || need+=("$pkg")

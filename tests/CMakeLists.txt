@@ -75,6 +75,17 @@ if(BILATERAL_MAP_BUILD_TOOLS)
   add_test(NAME tool_demo COMMAND bilateral_demo -o ${CMAKE_CURRENT_BINARY_DIR}/demo_out --features 20)
   set_tests_properties(tool_demo PROPERTIES PASS_REGULAR_EXPRESSION "pictures: .*map.svg")
   add_test(NAME tool_plot COMMAND bilateral_plot ${PROJECT_SOURCE_DIR}/results -o ${CMAKE_CURRENT_BINARY_DIR})
+  # The GNU parallel recipe of docs/tools.md on watertight10 (with the evaluation tools: once,
+  # in the gcc suite), when the dataset sits beside the checkout and parallel is installed.
+  set(_bm_watertight "${PROJECT_SOURCE_DIR}/../shared/data/watertight10")
+  find_program(BILATERAL_MAP_PARALLEL parallel)
+  if(BILATERAL_MAP_BUILD_EVALUATION AND BILATERAL_MAP_PARALLEL AND EXISTS "${_bm_watertight}/001.off")
+    add_test(NAME parallel_collection
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/parallel_collection.sh ${PROJECT_BINARY_DIR}/tools
+              ${_bm_watertight} ${CMAKE_CURRENT_BINARY_DIR}/parallel_collection)
+    set_tests_properties(parallel_collection PROPERTIES COST 60
+                         PASS_REGULAR_EXPRESSION "the same [0-9]+ bytes as one process")
+  endif()
 
   add_executable(root_header_descriptors root_header_descriptors.cpp)
   target_link_libraries(root_header_descriptors PRIVATE bilateral_map_warnings Threads::Threads)

@@ -156,6 +156,36 @@ head -c 100 "$tmp/c.bmc" > "$tmp/cut.bmc"
 check "retrieve: a truncated collection exits 1" test $? -eq 1
 check "retrieve: ... and says so" grep -q "cut.bmc: the file is truncated" "$tmp/err"
 
+# One job per mesh (--signature), then the collection assembled from the files: the very file
+# --save makes of the same meshes in the same order.
+mkdir "$tmp/sig"
+for m in grid bent new; do "$bin/bilateral_retrieve" --points 5 --ranking csls --signature "$tmp/$m.off" -o "$tmp/sig/$m.bms"; done
+check "retrieve --signature writes a signature file" test -s "$tmp/sig/grid.bms"
+check "... and leaves no temporary file" test "$(ls "$tmp/sig" | wc -l)" -eq 3
+"$bin/bilateral_retrieve" --ranking csls --assemble -o "$tmp/a.bmc" "$tmp/sig/grid.bms" "$tmp/sig/bent.bms" "$tmp/sig/new.bms"
+"$bin/bilateral_retrieve" --points 5 --ranking csls --save "$tmp/s.bmc" "$tmp/grid.off" "$tmp/bent.off" "$tmp/new.off" > /dev/null
+check "retrieve --assemble: the same bytes as --save" cmp -s "$tmp/a.bmc" "$tmp/s.bmc"
+printf '%s\n' "$tmp/sig/grid.bms" "$tmp/sig/bent.bms" > "$tmp/sig.list"
+"$bin/bilateral_retrieve" --assemble -o "$tmp/l.bmc" --list "$tmp/sig.list"
+out=$("$bin/bilateral_retrieve" --collection "$tmp/l.bmc" "$tmp/bent.off")
+check "retrieve --assemble --list: members named by their meshes" test "$out" = "$tmp/bent.off $tmp/grid.off"
+"$bin/bilateral_retrieve" --points 6 --signature "$tmp/grid.off" -o "$tmp/sig/other.bms"
+"$bin/bilateral_retrieve" --assemble -o "$tmp/x.bmc" "$tmp/sig" 2> "$tmp/err"
+check "retrieve --assemble: another recipe exits 1" test $? -eq 1
+check "... names the file and why" grep -q "other.bms: signature '$tmp/grid.off' has 6 points; the collection's recipe has 5 (nothing written)" "$tmp/err"
+check "... and writes nothing" test ! -e "$tmp/x.bmc"
+rm "$tmp/sig/other.bms"
+head -c 200 "$tmp/sig/new.bms" > "$tmp/sig/new_cut.bms"
+"$bin/bilateral_retrieve" --assemble -o "$tmp/x.bmc" "$tmp/sig" 2> "$tmp/err"
+check "retrieve --assemble: a truncated file is refused by name" grep -q "new_cut.bms: the file is truncated" "$tmp/err"
+rm "$tmp/sig/new_cut.bms"
+cp "$tmp/c.bmc" "$tmp/sig/c.bms"
+"$bin/bilateral_retrieve" --assemble -o "$tmp/x.bmc" "$tmp/sig" 2> "$tmp/err"
+check "retrieve --assemble: a collection is not a signature" grep -q "c.bms: this is not a signature file" "$tmp/err"
+"$bin/bilateral_retrieve" --assemble --points 5 -o "$tmp/x.bmc" "$tmp/sig" 2> /dev/null
+check "retrieve --assemble with a recipe option is a usage error" test $? -eq 2
+check "... and no collection was written by any refusal" test ! -e "$tmp/x.bmc"
+
 # A Moebius strip (12 quads, a half twist): refused as it is, mapped with --repair.
 {
   echo OFF; echo "24 24 0"

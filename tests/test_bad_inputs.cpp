@@ -346,17 +346,17 @@ TEST_CASE(
       {"empty", {}, "the file is truncated: 0 bytes, the header alone has 40"},
       {"header cut", cut(good, 30), "the file is truncated: 30 bytes, the header alone has 40"},
       {"payload cut", cut(good, good.size() - 5),
-       "the file is truncated: the header announces 1074 payload bytes, 1069 follow"},
+       "the file is truncated: the header announces 1082 payload bytes, 1077 follow"},
       {"a byte more", longer,
-       "the file is too long: the header announces 1074 payload bytes, 1075 follow"},
+       "the file is too long: the header announces 1082 payload bytes, 1083 follow"},
       {"not ours", flip(good, 0), "not a bilateral_map signature file: its first 8 bytes differ"},
       {"a collection", *bm::save_collection(bm::Collection<double, std::uint32_t>()),
        "this is not a signature file: it holds the other kind (signature or collection)"},
       {"version", flip(good, 8),
-       "file format version 66 (library version 200) is not the version this library reads (2)"},
+       "file format version 67 (library version 200) is not a version this library reads (2 to 3)"},
       {"version 1", resealed(good, 8, {1}),
        "file format version 1 (library version 200) does not record how its maps were made "
-       "(region, theta, graph); this library reads version 2: make the signature again"},
+       "(region, theta, graph); this library reads version 3: make the signature again"},
       {"byte order", flip(good, 12),
        "the byte-order mark is 16909124, not 16909060: the file is corrupted or was not written by "
        "bilateral_map"},
@@ -364,7 +364,7 @@ TEST_CASE(
       {"payload byte", flip(good, values_at + 3),
        "the file is corrupted: its payload does not match the hash in its header"},
       {"point count", resealed(good, points_at, le64(1ull << 40)),
-       "the file is truncated or corrupted: the point count is 1099511627776, but only 990 bytes "
+       "the file is truncated or corrupted: the point count is 1099511627776, but only 998 bytes "
        "follow"},
       {"layout", resealed(good, sides_at, le64(3)),
        "the maps' recipe is invalid: sides must be 1 or 2, got 3"},
@@ -381,6 +381,8 @@ TEST_CASE(
       {"state", resealed(good, states_at + 2, {7}), "map 2 has state 7, which is none of the four"},
       {"value", resealed(good, values_at + 8 * 5, nan_bits),
        "value 5 of map 0 is nan: values are finite and >= 0"},
+      {"name length", resealed(good, good.size() - 8, le64(5)),
+       "the file is truncated or corrupted: the shape's name is 5, but only 0 bytes follow"},
   };
   for (const Case& c : cases) {
     INFO(c.what);

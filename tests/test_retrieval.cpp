@@ -240,6 +240,28 @@ TEST_CASE("signatures and collections round-trip through their files bit for bit
   auto wide = bm::load_signature<double, std::uint64_t>(bytes.data(), bytes.size());
   REQUIRE(wide.ok());
   CHECK(wide->points.back() == sigs[0].points.back());
+  // The shape's name travels with the signature (format version 3).
+  CHECK(bytes[8] == 3);
+  std::string name = "was here";
+  REQUIRE(bm::load_signature<double, std::uint32_t>(bytes.data(), bytes.size(), &name).ok());
+  CHECK(name.empty());
+  const std::vector<unsigned char> named = *bm::save_signature(sigs[0], "meshes/cat0.off");
+  REQUIRE(bm::load_signature<double, std::uint32_t>(named.data(), named.size(), &name).ok());
+  CHECK(name == "meshes/cat0.off");
+  CHECK(*bm::save_signature(sigs[0], name) == named);
+  // A version 2 file (library 0.2: no name after the map set) is still read, with no name.
+  std::vector<unsigned char> old(bytes.begin(), bytes.end() - 8);
+  old[8] = 2;
+  const std::uint64_t length = old.size() - 40, hash = bm::detail::fnv1a(old.data() + 40, length);
+  for (unsigned i = 0; i < 8; ++i) {
+    old[24 + i] = static_cast<unsigned char>(length >> (8 * i));
+    old[32 + i] = static_cast<unsigned char>(hash >> (8 * i));
+  }
+  name = "was here";
+  auto older = bm::load_signature<double, std::uint32_t>(old.data(), old.size(), &name);
+  REQUIRE(older.ok());
+  CHECK(older->values == sigs[0].values);
+  CHECK(name.empty());
 
   Collection held(recipe_of(8), bm::RankingOptions::hub_aware());
   for (std::size_t i = 0; i < sigs.size(); ++i)

@@ -4,6 +4,8 @@
 //   bilateral_retrieve [options] MESH|DIR...                 each mesh against the others
 //   bilateral_retrieve [options] --save C.bmc MESH|DIR...    the same, and write the collection
 //   bilateral_retrieve --collection C.bmc [--threads N] [--repair] [--partial] QUERY...
+//   bilateral_retrieve [recipe] --signature MESH -o S.bms    one mesh's signature, for a job
+//   bilateral_retrieve [ranking] --assemble -o C.bmc S.bms|DIR...   a collection of those
 //
 // Prints one line per mesh (or query): its path, then the other shapes in ranked order (a
 // query that is a member of the collection, by path, is left out of its own ranking).
@@ -21,6 +23,8 @@ static const char* const usage =
     "usage: bilateral_retrieve [options] MESH|DIR...\n"
     "       bilateral_retrieve --collection FILE [--threads N] [--repair] [--partial] [-o F] "
     "QUERY...\n"
+    "       bilateral_retrieve [recipe options] --signature MESH -o S.bms\n"
+    "       bilateral_retrieve [ranking options] --assemble -o C.bmc S.bms|DIR...\n"
     "\n"
     "Prints, for each mesh given, one line: the mesh's path followed by all the other paths in\n"
     "ranked order. A shape's signature is the set of bilateral maps of its N farthest-point\n"
@@ -42,6 +46,13 @@ static const char* const usage =
     "  --list F         also the meshes listed in F, one path per line\n"
     "  --save F         write the meshes' signatures as a collection file\n"
     "  --collection F   rank the QUERY meshes against the collection in F, made as it says\n"
+    "  --signature MESH write MESH's signature to the file -o names (.bms), for one job of a\n"
+    "                   batch (docs/tools.md: GNU parallel, Slurm)\n"
+    "  --assemble       make the collection -o names from signature files (a directory: its\n"
+    "                   .bms files in name order), with their recipe and the --ranking: the\n"
+    "                   same file as --save of the same meshes in the same order. Any file\n"
+    "                   that cannot be read or was made otherwise is refused, by name, and\n"
+    "                   nothing is written\n"
     "  -o, --output F   write the rankings to F instead of standard output\n"
     "  --svg F          also draw the first --svg-rows queries (default 6) with their first five\n"
     "                   results, framed green when of the query's class (--classes F: lines\n"
@@ -98,14 +109,15 @@ int main(int argc, char** argv) {
   bm::RankingOptions ranking = bm::RankingOptions::hub_aware();
   bm::BatchOptions batch;
   cli::Loading loading;
-  std::string output, save, stored;
-  bool partial = false;
+  std::string output, save, stored, single;
+  bool partial = false, assemble = false, recipe_given = false;
   Picture picture;
   cli::Arguments args(argc, argv, tool);
   while (args.next()) {
     cli::Flag flag = args.region(recipe.maps);
     if (flag == cli::Flag::other && (args.is("--sides") || args.is("--across")))
       flag = args.map_layout(recipe.maps);
+    if (flag == cli::Flag::taken || args.is("--points") || args.is("--graph")) recipe_given = true;
     if (flag == cli::Flag::other) flag = args.threads(batch);
     if (flag == cli::Flag::other) flag = args.output(output);
     if (flag == cli::Flag::other) flag = args.loading(loading);
@@ -127,6 +139,10 @@ int main(int argc, char** argv) {
                                                  : bm::Ranking::set_distance;
     } else if (args.is("--partial")) {
       partial = true;
+    } else if (args.is("--signature")) {
+      if (!args.value(single)) return args.usage_error("--signature needs a mesh file");
+    } else if (args.is("--assemble")) {
+      assemble = true;
     } else if (args.is("--neighbours")) {
       if (!args.size_value(ranking.neighbours) || ranking.neighbours < 1 ||
           ranking.neighbours > 1024) {
@@ -152,9 +168,61 @@ int main(int argc, char** argv) {
       if (!picture.classes.read(value, tool)) return 1;
     } else if (args.is_option()) {
       return args.usage_error("unknown option " + args.current());
-    } else if (!collection::expand_path(args.current(), paths, tool)) {
+    } else {
+      paths.push_back(args.current());
+    }
+  }
+  // The directories among the paths given (and listed): their mesh files, or with --assemble
+  // their signature files.
+  std::vector<std::string> given;
+  given.swap(paths);
+  for (const std::string& path : given) {
+    if (!collection::expand_path(
+            path, paths, tool, assemble ? collection::is_signature_file : collection::is_mesh_file))
+      return 1;
+  }
+  if (!single.empty() || assemble) {
+    if (!single.empty() && assemble)
+      return args.usage_error("--signature and --assemble do not go together");
+    if (output.empty())
+      return args.usage_error(std::string(assemble ? "--assemble" : "--signature") +
+                              " needs -o FILE");
+    if (!stored.empty() || !save.empty() || partial || !picture.path.empty())
+      return args.usage_error(
+          "--collection, --save, --partial and --svg rank; they do not go with "
+          "--signature or --assemble");
+  }
+  if (!single.empty()) {
+    if (!paths.empty()) return args.usage_error("--signature takes one mesh, given with it");
+    recipe.graph = loading.graph;
+    const collection::Signatures made =
+        collection::make_signatures({single}, recipe, loading.repair, batch.threads, false, tool);
+    if (!made.ok[0]) return 1;  // it said why
+    auto bytes = bm::save_signature(made.maps[0], single);
+    if (!bytes) {
+      std::fprintf(stderr, "%s: %s: %s\n", tool, single.c_str(), bytes.status().message().c_str());
       return 1;
     }
+    return collection::write_bytes(output, *bytes, tool) ? 0 : 1;
+  }
+  if (assemble) {
+    if (recipe_given) {
+      return args.usage_error(
+          "--assemble takes the recipe from the signature files; leave out "
+          "--points, --graph and the map options");
+    }
+    if (paths.empty()) return args.usage_error("--assemble needs signature files");
+    auto held = collection::assemble(paths, ranking, batch);
+    if (!held) {
+      std::fprintf(stderr, "%s: %s (nothing written)\n", tool, held.status().message().c_str());
+      return 1;
+    }
+    auto bytes = bm::save_collection(*held);
+    if (!bytes) {
+      std::fprintf(stderr, "%s: %s\n", tool, bytes.status().message().c_str());
+      return 1;
+    }
+    return collection::write_bytes(output, *bytes, tool) ? 0 : 1;
   }
   if (!stored.empty() && !save.empty())
     return args.usage_error("--save and --collection do not go together");

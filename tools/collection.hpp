@@ -32,8 +32,12 @@ inline bool is_mesh_file(const std::filesystem::path& p) {
   return ext == ".off" || ext == ".obj" || ext == ".ply";
 }
 
-// A path as given: a directory stands for its mesh files (.off, .obj, .ply) in name order.
-inline bool expand_path(const std::string& path, std::vector<std::string>& out, const char* tool) {
+inline bool is_signature_file(const std::filesystem::path& p) { return p.extension() == ".bms"; }
+
+// A path as given: a directory stands for its files of the kind (default: mesh files, .off,
+// .obj and .ply) in name order.
+inline bool expand_path(const std::string& path, std::vector<std::string>& out, const char* tool,
+                        bool (*of_kind)(const std::filesystem::path&) = is_mesh_file) {
   std::error_code error;
   if (!std::filesystem::is_directory(path, error)) {
     out.push_back(path);
@@ -41,7 +45,7 @@ inline bool expand_path(const std::string& path, std::vector<std::string>& out, 
   }
   std::vector<std::string> found;
   for (const auto& entry : std::filesystem::directory_iterator(path, error)) {
-    if (entry.is_regular_file(error) && is_mesh_file(entry.path()))
+    if (entry.is_regular_file(error) && of_kind(entry.path()))
       found.push_back(entry.path().string());
   }
   if (error) {
@@ -54,7 +58,8 @@ inline bool expand_path(const std::string& path, std::vector<std::string>& out, 
   return true;
 }
 
-// The paths listed in a file, one per line (blank lines and lines starting with # skipped).
+// The paths listed in a file, one per line (blank lines and lines starting with # skipped),
+// as given: expand_path expands the directories among them.
 inline bool read_list(const std::string& path, std::vector<std::string>& out, const char* tool) {
   std::ifstream in(path);
   if (!in) {
@@ -63,7 +68,7 @@ inline bool read_list(const std::string& path, std::vector<std::string>& out, co
   }
   for (std::string line; std::getline(in, line);) {
     while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
-    if (!line.empty() && line[0] != '#' && !expand_path(line, out, tool)) return false;
+    if (!line.empty() && line[0] != '#') out.push_back(line);
   }
   return true;
 }
@@ -79,14 +84,24 @@ inline bool read_bytes(const std::string& path, std::vector<unsigned char>& byte
   return true;
 }
 
+// Writes the file whole or not at all: to a temporary name beside it, then renamed over it,
+// so that a job killed half way (or a full disk) never leaves a half file under the name.
 inline bool write_bytes(const std::string& path, const std::vector<unsigned char>& bytes,
                         const char* tool) {
-  std::ofstream out(path, std::ios::binary);
+  const std::string temporary = path + ".part";
+  std::ofstream out(temporary, std::ios::binary);
   out.write(reinterpret_cast<const char*>(bytes.data()),
             static_cast<std::streamsize>(bytes.size()));
   out.close();
-  if (!out) std::fprintf(stderr, "%s: %s: cannot write\n", tool, path.c_str());
-  return static_cast<bool>(out);
+  std::error_code error;
+  if (out) std::filesystem::rename(temporary, path, error);
+  if (!out || error) {
+    std::fprintf(stderr, "%s: %s: cannot write%s%s\n", tool, path.c_str(), error ? ": " : "",
+                 error ? error.message().c_str() : "");
+    std::filesystem::remove(temporary, error);
+    return false;
+  }
+  return true;
 }
 
 inline bm::Result<Collection> load(const std::string& path, const char* tool) {
@@ -94,6 +109,33 @@ inline bm::Result<Collection> load(const std::string& path, const char* tool) {
   if (!read_bytes(path, bytes, tool))
     return bm::Status(bm::Error::invalid_argument, "cannot read " + path);
   return bm::load_collection<double, std::uint32_t>(bytes.data(), bytes.size());
+}
+
+// A collection of the ranking from signature files (bilateral_retrieve --signature), in the
+// order given, each member named as its file names it (a version 2 file, which holds no name:
+// by the file's path). The recipe is the first file's; a file that cannot be read, or was
+// made otherwise, is refused with its path and the reason, and nothing is returned.
+inline bm::Result<Collection> assemble(const std::vector<std::string>& files,
+                                       const bm::RankingOptions& ranking,
+                                       const bm::BatchOptions& batch) {
+  Collection held;
+  for (const std::string& file : files) {
+    auto refused = [&](const bm::Status& why) {
+      return bm::Status(why.code(), file + ": " + why.message());
+    };
+    std::vector<unsigned char> bytes;
+    std::ifstream in(file, std::ios::binary);
+    if (!in) return refused(bm::Status(bm::Error::invalid_argument, "cannot open"));
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    std::string name;
+    auto signature = bm::load_signature<double, std::uint32_t>(bytes.data(), bytes.size(), &name);
+    if (!signature) return refused(signature.status());
+    if (name.empty()) name = file;
+    if (held.size() == 0) held = Collection(bm::signature_recipe(*signature), ranking);
+    bm::Status added = held.add(std::move(*signature), name, batch);
+    if (!added) return refused(added);
+  }
+  return held;
 }
 
 // The signature of each mesh, made by `threads` workers, one shape each at a time (a shape's

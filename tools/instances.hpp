@@ -59,8 +59,10 @@
       const MapSet<S, I>&, const std::vector<MapSet<S, I>>&, const RankingOptions&,                \
       const BatchOptions&);                                                                        \
   EXTERN template class Collection<S, I>;                                                          \
-  EXTERN template Result<std::vector<unsigned char>> save_signature<S, I>(const MapSet<S, I>&);    \
-  EXTERN template Result<MapSet<S, I>> load_signature<S, I>(const unsigned char*, std::size_t);    \
+  EXTERN template Result<std::vector<unsigned char>> save_signature<S, I>(const MapSet<S, I>&,     \
+                                                                          const std::string&);     \
+  EXTERN template Result<MapSet<S, I>> load_signature<S, I>(const unsigned char*, std::size_t,     \
+                                                            std::string*);                         \
   EXTERN template Result<std::vector<unsigned char>> save_collection<S, I>(                        \
       const Collection<S, I>&);                                                                    \
   EXTERN template Result<Collection<S, I>> load_collection<S, I>(const unsigned char*,             \

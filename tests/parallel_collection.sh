@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# The GNU parallel recipe of docs/tools.md, on a dataset: one job per mesh writes its signature
+# file, then one process assembles the collection from them. The assembled collection must be
+# the very file (byte for byte, so it ranks exactly alike) that one process builds with --save
+# from the same meshes in the same order.
+# usage: parallel_collection.sh TOOLS_DIR DATA_DIR WORK_DIR
+# 8-point signatures (56 maps) keep this to seconds; the recipe does not depend on them.
+set -euo pipefail
+bin="$1" data="$2" work="$3"
+rm -rf "$work"
+mkdir -p "$work/signatures"
+parallel --will-cite --halt now,fail=1 \
+  "$bin/bilateral_retrieve" --threads 1 --points 8 --signature {} -o "$work/signatures/{/.}.bms" \
+  ::: "$data"/*.off
+"$bin/bilateral_retrieve" --assemble -o "$work/assembled.bmc" "$work/signatures"
+"$bin/bilateral_retrieve" --threads 2 --points 8 --save "$work/one_process.bmc" "$data" > /dev/null
+cmp "$work/assembled.bmc" "$work/one_process.bmc"
+echo "assembled from $(ls "$work/signatures" | wc -l) signature files: the same $(wc -c < "$work/assembled.bmc") bytes as one process"

@@ -1042,7 +1042,9 @@ struct RankingOptions {
   // 0: every shape's eq. (5) distance is computed. n > 0: only the n shapes whose summaries
   // are nearest get one (eq. (5) between the maps of the first 6 points of each signature:
   // a coarser farthest-point sampling); the others are left out of the ranking, and r_k is
-  // taken over the n.
+  // taken over the n. In a collection of more than 8n shapes, the summaries are compared only
+  // among the 8n nearest by a vector of 80 values per shape (the histograms of where its maps'
+  // quantiles lie), so that a query or an addition scans the collection in milliseconds.
   std::size_t shortlist = 0;
   static RankingOptions paper() { return {}; }
   // The recommended ranking for collections (docs/evaluation.md): local scaling, k = 10.
@@ -1127,7 +1129,8 @@ class Collection {
   template <class S, class I>
   friend Result<Collection<S, I>> load_collection(const unsigned char* bytes, std::size_t size);
   Result<std::vector<std::size_t>> candidates(const MapSet<Scalar, Index>& summary,
-                                              std::size_t exclude, const BatchOptions& batch) const;
+                                              const Scalar* vector, std::size_t exclude,
+                                              const BatchOptions& batch) const;
 
   SignatureRecipe recipe_;
   RankingOptions ranking_;
@@ -1135,6 +1138,7 @@ class Collection {
   std::vector<std::string> names_;
   std::vector<std::vector<Scalar>> nearest_;      // per member: its k smallest distances, ascending
   std::vector<MapSet<Scalar, Index>> summaries_;  // per member: the shortlist's summary
+  std::vector<Scalar> vectors_;  // per member, vector_length values: its summary vector
 };
 
 // ============================================================================================
@@ -4320,6 +4324,74 @@ MapSet<Scalar, Index> signature_summary(const MapSet<Scalar, Index>& set) {
   return summary;
 }
 
+// The shortlist's first stage, among many members: a vector of fixed length per signature, so
+// that a scan over 10^5 members takes milliseconds where their summaries would take seconds.
+// Each defined map gives the positions (in [0, 1] along its values: for the paper's layout,
+// along the path from p) of the 1/6, ..., 5/6 quantiles of its area; the vector holds, per
+// quantile, the histogram of those positions over the maps, at 16 positions with linear
+// interpolation. L1 between two vectors compares how the two shapes' maps are distributed.
+// Alone it finds fewer of a shape's 10 nearest than the summaries (within the 20 nearest by
+// it: 0.85 against 0.83 on watertight10, 0.80 against 0.95 on TOSCA), so it only narrows the
+// members to prefilter_factor times the shortlist, among which the summaries choose.
+constexpr std::size_t vector_quantiles = 5, vector_positions = 16;
+constexpr std::size_t vector_length = vector_quantiles * vector_positions;
+constexpr std::size_t prefilter_factor = 8;
+
+template <class Scalar, class Index>
+void append_summary_vector(const MapSet<Scalar, Index>& set, std::vector<Scalar>& out) {
+  const std::size_t at = out.size(), size = set.values_per_map();
+  out.resize(at + vector_length, Scalar(0));
+  Scalar* histogram = out.data() + at;
+  std::size_t maps = 0;
+  for (std::size_t k = 0; k < set.map_count(); ++k) {
+    const Scalar* x = set.map(k);
+    Scalar total = 0;
+    for (std::size_t b = 0; b < size; ++b) total += x[b];
+    if (set.states[k] != MapState::defined || !(total > 0)) continue;
+    ++maps;
+    Scalar before = 0;  // the area of the values before b
+    std::size_t b = 0;
+    for (std::size_t q = 0; q < vector_quantiles; ++q) {
+      const Scalar wanted = total * Scalar(q + 1) / Scalar(vector_quantiles + 1);
+      for (; b + 1 < size && before + x[b] < wanted; ++b) before += x[b];
+      const Scalar inside = x[b] > 0 ? std::min(Scalar(1), (wanted - before) / x[b]) : Scalar(0.5);
+      const Scalar position = (Scalar(b) + inside) / Scalar(size);  // in [0, 1]
+      const Scalar t = std::max(Scalar(0), position * Scalar(vector_positions) - Scalar(0.5));
+      const std::size_t low = std::min(static_cast<std::size_t>(t), vector_positions - 1);
+      const Scalar high_share = low + 1 < vector_positions ? t - Scalar(low) : Scalar(0);
+      histogram[q * vector_positions + low] += 1 - high_share;
+      if (high_share > 0) histogram[q * vector_positions + low + 1] += high_share;
+    }
+  }
+  for (std::size_t i = 0; maps > 0 && i < vector_length; ++i) histogram[i] /= Scalar(maps);
+}
+
+// The `keep` of the listed members with the smallest keys (ties: lower index), in index order.
+template <class Scalar, class Key>
+Result<std::vector<std::size_t>> nearest_listed(const std::vector<std::size_t>& listed,
+                                                std::size_t keep, const BatchOptions& batch,
+                                                Key&& key) {
+  std::vector<std::pair<Scalar, std::size_t>> keyed(listed.size());
+  BatchOptions quiet = batch;
+  quiet.progress = nullptr;           // one progress report per call: the distances'
+  constexpr std::size_t chunk = 256;  // members per work item: a key can take 0.1 us
+  Status status =
+      parallel_for((listed.size() + chunk - 1) / chunk, quiet, [&](unsigned, std::size_t c) {
+        for (std::size_t i = c * chunk; i < std::min(listed.size(), (c + 1) * chunk); ++i)
+          keyed[i] = {key(listed[i]), listed[i]};
+      });
+  if (!status) return status;
+  if (keyed.size() > keep) {
+    std::nth_element(keyed.begin(), keyed.begin() + static_cast<std::ptrdiff_t>(keep), keyed.end());
+    keyed.resize(keep);
+  }
+  std::vector<std::size_t> out;
+  out.reserve(keyed.size());
+  for (const auto& entry : keyed) out.push_back(entry.second);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 // The distances from the query to the listed shapes, in parallel: eq. (5), or its directed
 // half with `partial`.
 template <class Scalar, class Index>
@@ -4389,32 +4461,35 @@ Scalar Collection<Scalar, Index>::radius(std::size_t i) const {
   return neighbourhood_radius(nearest_[i], ranking_.neighbours);
 }
 
-// Every member but `exclude`, or the shortlist's members nearest by summary (ties: lower index).
+// Every member but `exclude`, or the shortlist: among many members, first the
+// prefilter_factor x shortlist nearest by summary vector, then the shortlist nearest among them
+// by summary.
 template <class Scalar, class Index>
 Result<std::vector<std::size_t>> Collection<Scalar, Index>::candidates(
-    const MapSet<Scalar, Index>& summary, std::size_t exclude, const BatchOptions& batch) const {
-  std::vector<std::pair<Scalar, std::size_t>> keyed(size());
-  if (ranking_.shortlist > 0 && ranking_.shortlist < size()) {
-    BatchOptions quiet = batch;
-    quiet.progress = nullptr;  // one progress report per call: the distances'
-    Status status = detail::parallel_for(size(), quiet, [&](unsigned, std::size_t i) {
-      keyed[i] = {detail::nearest_map_distance<true>(summary, summaries_[i]), i};
-    });
-    if (!status) return status;
-  } else {
-    for (std::size_t i = 0; i < size(); ++i) keyed[i] = {Scalar(0), i};
-  }
-  if (exclude < keyed.size()) keyed.erase(keyed.begin() + static_cast<std::ptrdiff_t>(exclude));
-  if (ranking_.shortlist > 0 && keyed.size() > ranking_.shortlist) {
-    std::nth_element(keyed.begin(), keyed.begin() + static_cast<std::ptrdiff_t>(ranking_.shortlist),
-                     keyed.end());
-    keyed.resize(ranking_.shortlist);
-  }
+    const MapSet<Scalar, Index>& summary, const Scalar* vector, std::size_t exclude,
+    const BatchOptions& batch) const {
   std::vector<std::size_t> listed;
-  listed.reserve(keyed.size());
-  for (const auto& entry : keyed) listed.push_back(entry.second);
-  std::sort(listed.begin(), listed.end());
-  return listed;
+  listed.reserve(size());
+  for (std::size_t i = 0; i < size(); ++i) {
+    if (i != exclude) listed.push_back(i);
+  }
+  const std::size_t shortlist = ranking_.shortlist;
+  if (shortlist == 0 || listed.size() <= shortlist) return listed;
+  if (listed.size() > detail::prefilter_factor * shortlist) {
+    auto near = detail::nearest_listed<Scalar>(
+        listed, detail::prefilter_factor * shortlist, batch, [&](std::size_t i) {
+          const Scalar* other = vectors_.data() + i * detail::vector_length;
+          Scalar d = 0;
+          for (std::size_t b = 0; b < detail::vector_length; ++b)
+            d += std::abs(vector[b] - other[b]);
+          return d;
+        });
+    if (!near) return near.status();
+    listed = std::move(*near);
+  }
+  return detail::nearest_listed<Scalar>(listed, shortlist, batch, [&](std::size_t i) {
+    return detail::nearest_map_distance<true>(summary, summaries_[i]);
+  });
 }
 
 template <class Scalar, class Index>
@@ -4424,10 +4499,12 @@ Status Collection<Scalar, Index>::add(MapSet<Scalar, Index> signature, std::stri
   if (status) status = detail::check_member(recipe_, signature, "signature '" + name + "'");
   if (!status) return status;
   MapSet<Scalar, Index> summary = detail::signature_summary(signature);
+  std::vector<Scalar> vector;
+  detail::append_summary_vector(signature, vector);
   // Eq. (5) and the partial distance rank without radii: then adding costs nothing.
   auto listed = ranking_.ranking == Ranking::set_distance || ranking_.ranking == Ranking::partial
                     ? Result<std::vector<std::size_t>>(std::vector<std::size_t>{})
-                    : candidates(summary, npos, batch);
+                    : candidates(summary, vector.data(), npos, batch);
   if (!listed) return listed.status();
   auto distances = detail::set_distances(signature, signatures_, *listed, batch);
   if (!distances) return distances.status();
@@ -4440,6 +4517,7 @@ Status Collection<Scalar, Index>::add(MapSet<Scalar, Index> signature, std::stri
   names_.push_back(std::move(name));
   nearest_.push_back(std::move(nearest));
   summaries_.push_back(std::move(summary));
+  vectors_.insert(vectors_.end(), vector.begin(), vector.end());
   return {};
 }
 
@@ -4453,7 +4531,9 @@ Result<std::vector<Ranked<Scalar>>> Collection<Scalar, Index>::rank(
                                  "the query and the collection's signatures");
   }
   if (!status) return status;
-  auto shortlisted = candidates(detail::signature_summary(query), exclude, batch);
+  std::vector<Scalar> vector;
+  detail::append_summary_vector(query, vector);
+  auto shortlisted = candidates(detail::signature_summary(query), vector.data(), exclude, batch);
   if (!shortlisted) return shortlisted.status();
   const std::vector<std::size_t>& listed = *shortlisted;
   auto distances = detail::set_distances(query, signatures_, listed, batch,
@@ -4922,6 +5002,7 @@ Result<Collection<Scalar, Index>> load_collection(const unsigned char* bytes, st
         detail::check_member(recipe, signature, "shape " + std::to_string(i) + " ('" + name + "')");
     if (!status) return status;
     collection.summaries_.push_back(detail::signature_summary(signature));
+    detail::append_summary_vector(signature, collection.vectors_);
     collection.signatures_.push_back(std::move(signature));
     collection.names_.push_back(std::move(name));
     collection.nearest_.push_back(std::move(nearest));

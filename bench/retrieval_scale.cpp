@@ -1,18 +1,22 @@
-// retrieval_scale: query time against collection size, up to 10^4 signatures.
+// retrieval_scale: building a collection and ranking a query against it, up to 10^5
+// signatures: build time, query time, memory, and the fitted growth of each.
 //
-//   retrieval_scale COLLECTION.bmc [--sizes 200,1000,3000,10000] [--shortlists 0,50,100,200]
-//                   [--build-shortlist 50] [--queries 5] [--threads 2]
+//   retrieval_scale COLLECTION.bmc [--sizes 1000,3000,10000,30000,100000] [--shortlists 50,100]
+//                   [--build-shortlist 20] [--queries 5] [--threads 2]
 //
 // The collection file (bilateral_retrieve --save) is replicated to each size: every copy of
 // a signature has each value scaled by a factor in [0.95, 1.05] and each map renormalised
 // to sum 1 (seeded, so runs repeat). Each size is built once with local scaling and the
-// build shortlist (threads across the distances); then each query, a member's signature,
-// is ranked on one thread (BatchOptions::threads = 1) at each shortlist, interleaved:
-// shortlist s1 query 1, s2 query 1, ..., s1 query 2, ... Prints the medians.
+// build shortlist (threads across the distances and the scans); then each query, a member's
+// signature, is ranked on one thread (BatchOptions::threads = 1) at each shortlist,
+// interleaved: shortlist s1 query 1, s2 query 1, ..., s1 query 2, ... Prints the medians,
+// the resident memory after each build (Linux: /proc/self/status), and the least-squares
+// exponent of each column against the size.
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <random>
 #include <string>
 #include <vector>
@@ -50,6 +54,15 @@ cli::Maps perturbed(const cli::Maps& set, std::mt19937_64& random) {
   return out;
 }
 
+// The resident set of this process in MB (0 where /proc is not there).
+double resident_mb() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -60,8 +73,8 @@ int main(int argc, char** argv) {
                  "                       [--queries Q] [--threads N]\n");
     return 2;
   }
-  std::vector<std::size_t> sizes = {200, 1000, 3000, 10000}, shortlists = {0, 50, 100, 200};
-  std::size_t build_shortlist = 50, queries = 5;
+  std::vector<std::size_t> sizes = {1000, 3000, 10000, 30000, 100000}, shortlists = {50, 100};
+  std::size_t build_shortlist = 20, queries = 5;
   bm::BatchOptions build;
   build.threads = 2;
   for (int i = 2; i + 1 < argc; i += 2) {
@@ -86,12 +99,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "retrieval_scale: %s\n", source.status().message().c_str());
     return 1;
   }
-  std::printf("| signatures | build (s, %u threads, shortlist %zu) |", build.threads,
-              build_shortlist);
+  std::printf("| signatures | build (s, %u threads, shortlist %zu) | memory after build (MB) |",
+              build.threads, build_shortlist);
   for (std::size_t s : shortlists) std::printf(" query, shortlist %zu (ms) |", s);
-  std::printf("\n|---|---|");
+  std::printf("\n|---|---|---|");
   for (std::size_t i = 0; i < shortlists.size(); ++i) std::printf("---|");
   std::printf("\n");
+  std::vector<double> sizes_done, build_times, memories;
+  std::vector<std::vector<double>> query_times(shortlists.size());
   using clock = std::chrono::steady_clock;
   for (std::size_t size : sizes) {
     std::mt19937_64 random(size);
@@ -107,6 +122,7 @@ int main(int argc, char** argv) {
         return 1;
     }
     const double built = std::chrono::duration<double>(clock::now() - start).count();
+    const double memory = resident_mb();
     // The same collection (radii as built) queried at every shortlist.
     std::vector<std::vector<double>> times(shortlists.size());
     bm::BatchOptions one;
@@ -121,10 +137,25 @@ int main(int argc, char** argv) {
         if (!ranked) return 1;
       }
     }
-    std::printf("| %zu | %.1f |", size, built);
+    std::printf("| %zu | %.1f | %.0f |", size, built, memory);
     for (const auto& t : times) std::printf(" %.1f |", stats::median(t));
     std::printf("\n");
     std::fflush(stdout);
+    sizes_done.push_back(static_cast<double>(size));
+    build_times.push_back(built);
+    memories.push_back(memory);
+    for (std::size_t s = 0; s < shortlists.size(); ++s)
+      query_times[s].push_back(stats::median(times[s]));
+  }
+  if (sizes_done.size() >= 2) {
+    std::printf("\nfitted growth (least squares, size^e): build e = %.2f, memory e = %.2f",
+                stats::fitted_exponent(sizes_done, build_times),
+                stats::fitted_exponent(sizes_done, memories));
+    for (std::size_t s = 0; s < shortlists.size(); ++s) {
+      std::printf(", query (shortlist %zu) e = %.2f", shortlists[s],
+                  stats::fitted_exponent(sizes_done, query_times[s]));
+    }
+    std::printf("\n");
   }
   return 0;
 }

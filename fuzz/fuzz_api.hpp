@@ -290,7 +290,9 @@ inline void run(const std::uint8_t* data, std::size_t size) {
         ranking.neighbours = d.below(4);
         ranking.shortlist = d.below(3);
         bm::Collection<double, std::uint32_t> held(recipe, ranking);
-        for (std::size_t k = 0; k < 3; ++k) {
+        // Up to 12 members: more than 8 x shortlist, the summary vectors narrow the shortlist.
+        const std::size_t members = 1 + d.below(12);
+        for (std::size_t k = 0; k < members; ++k) {
           const Maps& member = d.pick(maps);
           const std::size_t before = held.size();
           const bm::Status added = held.add(member, "m");
@@ -400,11 +402,17 @@ inline void run(const std::uint8_t* data, std::size_t size) {
       case 9: {  // signature files of any set, damaged or not
         if (maps.empty()) break;
         const Maps m = d.coin() ? d.pick(maps) : damaged(d.pick(maps), d);
-        auto bytes = bm::save_signature(m);
+        const std::string name(d.below(40), 'n');
+        auto bytes = bm::save_signature(m, name);
         require_error_or(bytes);
         if (!bytes) break;
-        if (!bytes->empty() && d.coin()) (*bytes)[d.below(bytes->size())] ^= 0x10;
-        require_error_or(bm::load_signature<double, std::uint32_t>(bytes->data(), bytes->size()));
+        const bool damage = !bytes->empty() && d.coin();
+        if (damage) (*bytes)[d.below(bytes->size())] ^= 0x10;
+        std::string back;
+        auto loaded =
+            bm::load_signature<double, std::uint32_t>(bytes->data(), bytes->size(), &back);
+        require_error_or(loaded);
+        if (!damage) require(loaded.ok() && back == name);
         break;
       }
       case 13: {  // matches lifted through proxy vertex lists of any length and content

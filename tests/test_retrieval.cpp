@@ -149,6 +149,57 @@ TEST_CASE("a Collection ranks as rank_collection does, keeps exact radii and gro
   CHECK((*few)[0].shape == 2);  // the query itself has the nearest summary
 }
 
+TEST_CASE("among more than 8 x shortlist members, summary vectors narrow the shortlist first") {
+  const std::vector<Maps> sigs = signatures();
+  // Each vector is, per quantile, a histogram over the maps: 5 histograms summing to 1.
+  std::vector<double> vector;
+  bm::detail::append_summary_vector(sigs[0], vector);
+  REQUIRE(vector.size() == bm::detail::vector_length);
+  double sum = 0;
+  for (double v : vector) {
+    CHECK(v >= 0);
+    sum += v;
+  }
+  CHECK(sum == doctest::Approx(5.0));
+  // 25 members: each signature and 4 copies with every value scaled by 1 +- 2% (then
+  // renormalised); a shortlist of 2 makes the vector stage keep 16 of the 24 others.
+  bm::RankingOptions listed = bm::RankingOptions::hub_aware();
+  listed.shortlist = 2;
+  Collection held(recipe_of(8), listed);
+  for (std::size_t copy = 0; copy < 5; ++copy) {
+    for (std::size_t i = 0; i < sigs.size(); ++i) {
+      Maps m = sigs[i];
+      for (std::size_t k = 0; k < m.map_count() && copy > 0; ++k) {
+        double* x = m.values.data() + k * m.values_per_map();
+        double total = 0;
+        for (std::size_t b = 0; b < m.values_per_map(); ++b)
+          total += (x[b] *= 1 + 0.02 * std::sin(double(7 * copy + 3 * b + k)));
+        for (std::size_t b = 0; total > 0 && b < m.values_per_map(); ++b) x[b] /= total;
+      }
+      REQUIRE(held.add(m, std::to_string(i) + "/" + std::to_string(copy)).ok());
+    }
+  }
+  for (std::size_t i = 0; i < sigs.size(); ++i) {
+    auto ranked = held.rank(sigs[i]);
+    REQUIRE(ranked->size() == 2);
+    CHECK((*ranked)[0].shape == i);  // the query itself, at distance 0, survives both stages
+    CHECK((*ranked)[0].distance == 0.0);
+    // A member left out of its own ranking: one of its copies comes first.
+    auto member = held.rank(sigs[i], {}, i);
+    REQUIRE(member->size() == 2);
+    CHECK((*member)[0].shape % sigs.size() == i);
+  }
+  // The vectors are made again on loading: a loaded collection ranks alike.
+  const std::vector<unsigned char> file = *bm::save_collection(held);
+  auto loaded = bm::load_collection<double, std::uint32_t>(file.data(), file.size());
+  REQUIRE(loaded.ok());
+  for (std::size_t i = 0; i < sigs.size(); ++i) {
+    auto a = held.rank(sigs[i], {}, i), b = loaded->rank(sigs[i], {}, i);
+    REQUIRE(a->size() == b->size());
+    for (std::size_t k = 0; k < a->size(); ++k) CHECK((*a)[k].shape == (*b)[k].shape);
+  }
+}
+
 TEST_CASE("the partial distance finds a part's maps in the whole, and ranks by them") {
   // The first 6 farthest-point samples of a mesh are its 6-point sampling, so the 6-point
   // signature's maps are among the 10-point one's: a part of it.

@@ -14,6 +14,7 @@ callback cancels).
 """
 
 from ._core import (
+    Collection,
     MapOptions,
     Fields,
     MapSet,
@@ -26,18 +27,21 @@ from ._core import (
     geodesic_distances,
     geodesic_fields,
     geodesic_maps,
+    load_signature,
     consistent_correspondence,
     dense_correspondence,
     nearest_correspondence,
     partial_distance,
     rank_collection,
     retrieval_signature,
+    save_signature,
     set_distance,
     shortest_path,
     vote_correspondence,
 )
 
 __all__ = [
+    "Collection",
     "MapOptions",
     "Fields",
     "MapSet",
@@ -50,12 +54,14 @@ __all__ = [
     "geodesic_distances",
     "geodesic_fields",
     "geodesic_maps",
+    "load_signature",
     "consistent_correspondence",
     "dense_correspondence",
     "nearest_correspondence",
     "partial_distance",
     "rank_collection",
     "retrieval_signature",
+    "save_signature",
     "set_distance",
     "shortest_path",
     "vote_correspondence",

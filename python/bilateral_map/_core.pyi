@@ -183,12 +183,43 @@ def retrieval_signature(mesh: Mesh, points: int = 20, options: MapOptions = ...,
 def set_distance(a: MapSet, b: MapSet) -> float:
     """Eq. (5): nearest-map distances summed both ways (inf if a side has no defined map)."""
 
+def partial_distance(query: MapSet, shape: MapSet) -> float:
+    """The directed half of eq. (5), for partial queries: the mean over the query's maps of the
+    distance to the shape's nearest map (inf if a side has no defined map)."""
+
 def rank_collection(
     query: MapSet,
     collection: Sequence[MapSet],
     ranking: str = "set_distance",
-    neighbours: int = 20,
+    neighbours: int = 10,
     threads: int = 1,
 ) -> Tuple[npt.NDArray[np.int64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-    """The collection by increasing score against the query: (indices, scores, eq. (5)
-    distances). ranking: 'set_distance' (eq. 5), 'local_scaling' or 'csls' (hub-aware)."""
+    """The collection by increasing score against the query: (indices, scores, distances).
+    ranking: 'set_distance' (eq. 5), 'local_scaling' or 'csls' (hub-aware), 'partial'
+    (partial_distance, for queries that are parts of shapes)."""
+
+class Collection:
+    """Signatures held once, with each member's r_k, to rank queries against. Its recipe is its
+    first member's; a collection file (bilateral_retrieve --save or --assemble) loads with
+    Collection.load. shortlist > 0 compares exactly only the shortlist's members."""
+
+    def __init__(self, ranking: str = "local_scaling", neighbours: int = 10, shortlist: int = 0) -> None: ...
+    def add(self, signature: MapSet, name: str, threads: int = 1) -> None: ...
+    def rank(
+        self, query: MapSet, threads: int = 1, exclude: int = -1
+    ) -> Tuple[npt.NDArray[np.int64], npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+    def __len__(self) -> int: ...
+    def name(self, i: int) -> str: ...
+    def radius(self, i: int) -> float: ...
+    def signature(self, i: int) -> MapSet: ...
+    @property
+    def ranking(self) -> str: ...
+    def save(self) -> bytes: ...
+    @staticmethod
+    def load(data: bytes) -> "Collection": ...
+
+def save_signature(signature: MapSet, name: str = "") -> bytes:
+    """The bytes of a signature file (.bms) holding the signature and its shape's name."""
+
+def load_signature(data: bytes) -> Tuple[MapSet, str]:
+    """(signature, name) from the bytes of a signature file."""

@@ -271,6 +271,57 @@ const std::vector<double>* property_of(const Mesh& mesh, const std::optional<Pro
   return &storage;
 }
 
+// ---- retrieval
+
+bm::RankingOptions ranking_options(const std::string& ranking, std::size_t neighbours,
+                                   std::size_t shortlist) {
+  bm::RankingOptions options;
+  options.neighbours = neighbours;
+  options.shortlist = shortlist;
+  if (ranking == "local_scaling") {
+    options.ranking = bm::Ranking::local_scaling;
+  } else if (ranking == "csls") {
+    options.ranking = bm::Ranking::csls;
+  } else if (ranking == "partial") {
+    options.ranking = bm::Ranking::partial;
+  } else if (ranking != "set_distance") {
+    throw py::value_error(
+        "ranking must be 'set_distance', 'local_scaling', 'csls' or 'partial', got '" + ranking +
+        "'");
+  }
+  return options;
+}
+
+py::tuple ranked_arrays(const std::vector<bm::Ranked<double>>& ranked) {
+  std::vector<std::int64_t> index;
+  std::vector<double> score, distance;
+  for (const auto& entry : ranked) {
+    index.push_back(static_cast<std::int64_t>(entry.shape));
+    score.push_back(entry.score);
+    distance.push_back(entry.distance);
+  }
+  return py::make_tuple(copy_of(index), copy_of(score), copy_of(distance));
+}
+
+py::bytes as_bytes(const std::vector<unsigned char>& bytes) {
+  return py::bytes(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+}
+
+// A Collection whose recipe is its first member's (none before one is added).
+struct PyCollection {
+  bm::RankingOptions ranking;
+  std::optional<bm::Collection<double, std::uint32_t>> held;
+};
+
+std::size_t member(const PyCollection& c, std::size_t i) {
+  const std::size_t size = c.held ? c.held->size() : 0;
+  if (i >= size) {
+    throw py::index_error("member " + std::to_string(i) + " of a collection of " +
+                          std::to_string(size));
+  }
+  return i;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
@@ -711,34 +762,114 @@ PYBIND11_MODULE(_core, m) {
          const std::string& ranking, std::size_t neighbours, unsigned threads) {
         std::vector<MapSet> sets;
         for (const auto& s : collection) sets.push_back(*s);
-        bm::RankingOptions options;
-        options.neighbours = neighbours;
-        if (ranking == "local_scaling") {
-          options.ranking = bm::Ranking::local_scaling;
-        } else if (ranking == "csls") {
-          options.ranking = bm::Ranking::csls;
-        } else if (ranking == "partial") {
-          options.ranking = bm::Ranking::partial;
-        } else if (ranking != "set_distance") {
-          throw py::value_error(
-              "ranking must be 'set_distance', 'local_scaling', 'csls' or 'partial', got '" +
-              ranking + "'");
-        }
+        const bm::RankingOptions options = ranking_options(ranking, neighbours, 0);
         Progress p{py::none(), nullptr};
         const bm::BatchOptions batch = batch_options(threads, p);
         auto ranked = without_gil([&] { return bm::rank_collection(query, sets, options, batch); });
-        auto r = value_or_raise(std::move(ranked));
-        std::vector<std::int64_t> index;
-        std::vector<double> score, distance;
-        for (const auto& entry : r) {
-          index.push_back(static_cast<std::int64_t>(entry.shape));
-          score.push_back(entry.score);
-          distance.push_back(entry.distance);
-        }
-        return py::make_tuple(copy_of(index), copy_of(score), copy_of(distance));
+        return ranked_arrays(value_or_raise(std::move(ranked)));
       },
       py::arg("query"), py::arg("collection"), py::arg("ranking") = "set_distance",
       py::arg("neighbours") = 10, py::arg("threads") = 1,
       "The collection by increasing score against the query: (indices, scores, distances: "
       "eq. (5), or partial_distance with ranking='partial').");
+
+  // ---- collections and signature files
+  py::class_<PyCollection>(
+      m, "Collection",
+      "Signatures held once, with each member's r_k, to rank queries against (the C++ "
+      "Collection). Its recipe is its first member's; a collection file (bilateral_retrieve "
+      "--save or --assemble) loads with Collection.load.")
+      .def(py::init([](const std::string& ranking, std::size_t neighbours, std::size_t shortlist) {
+             PyCollection c;
+             c.ranking = ranking_options(ranking, neighbours, shortlist);
+             bm::Status status = bm::detail::check_ranking(c.ranking);
+             if (!status) raise(status);
+             return c;
+           }),
+           py::arg("ranking") = "local_scaling", py::arg("neighbours") = 10,
+           py::arg("shortlist") = 0)
+      .def(
+          "add",
+          [](PyCollection& c, const MapSet& signature, const std::string& name, unsigned threads) {
+            if (!c.held) c.held.emplace(bm::signature_recipe(signature), c.ranking);
+            Progress p{py::none(), nullptr};
+            const bm::BatchOptions batch = batch_options(threads, p);
+            bm::Status status = without_gil([&] { return c.held->add(signature, name, batch); });
+            if (!status) {
+              if (c.held->size() == 0) c.held.reset();  // the recipe was that signature's
+              raise(status);
+            }
+          },
+          py::arg("signature"), py::arg("name"), py::arg("threads") = 1,
+          "Adds a signature of the collection's recipe under a name (a path, say).")
+      .def(
+          "rank",
+          [](const PyCollection& c, const MapSet& query, unsigned threads, std::int64_t exclude) {
+            if (!c.held) return ranked_arrays({});
+            Progress p{py::none(), nullptr};
+            const bm::BatchOptions batch = batch_options(threads, p);
+            const std::size_t left_out = exclude < 0 ? bm::npos : static_cast<std::size_t>(exclude);
+            auto ranked = without_gil([&] { return c.held->rank(query, batch, left_out); });
+            return ranked_arrays(value_or_raise(std::move(ranked)));
+          },
+          py::arg("query"), py::arg("threads") = 1, py::arg("exclude") = -1,
+          "The members by increasing score against the query: (indices, scores, distances); "
+          "exclude (a member's index) leaves that member out.")
+      .def("__len__", [](const PyCollection& c) { return c.held ? c.held->size() : 0; })
+      .def(
+          "name", [](const PyCollection& c, std::size_t i) { return c.held->name(member(c, i)); },
+          py::arg("i"))
+      .def(
+          "radius",
+          [](const PyCollection& c, std::size_t i) { return c.held->radius(member(c, i)); },
+          py::arg("i"), "r_k of member i.")
+      .def(
+          "signature",
+          [](const PyCollection& c, std::size_t i) {
+            return std::make_shared<MapSet>(c.held->signature(member(c, i)));
+          },
+          py::arg("i"))
+      .def_property_readonly(
+          "ranking",
+          [](const PyCollection& c) {
+            const char* names[] = {"set_distance", "local_scaling", "csls", "partial"};
+            return std::string(names[static_cast<int>(c.ranking.ranking)]);
+          })
+      .def(
+          "save",
+          [](const PyCollection& c) {
+            const bm::Collection<double, std::uint32_t> empty(bm::SignatureRecipe{}, c.ranking);
+            auto bytes = bm::save_collection(c.held ? *c.held : empty);
+            return as_bytes(value_or_raise(std::move(bytes)));
+          },
+          "The collection as the bytes of a collection file (.bmc).")
+      .def_static(
+          "load",
+          [](const py::bytes& data) {
+            const std::string raw = data;
+            auto loaded = bm::load_collection<double, std::uint32_t>(
+                reinterpret_cast<const unsigned char*>(raw.data()), raw.size());
+            PyCollection c;
+            c.held = value_or_raise(std::move(loaded));
+            c.ranking = c.held->ranking();
+            return c;
+          },
+          py::arg("data"), "A collection from the bytes of a collection file.");
+  m.def(
+      "save_signature",
+      [](const MapSet& signature, const std::string& name) {
+        return as_bytes(value_or_raise(bm::save_signature(signature, name)));
+      },
+      py::arg("signature"), py::arg("name") = "",
+      "The bytes of a signature file (.bms) holding the signature and its shape's name.");
+  m.def(
+      "load_signature",
+      [](const py::bytes& data) {
+        const std::string raw = data;
+        std::string name;
+        auto loaded = bm::load_signature<double, std::uint32_t>(
+            reinterpret_cast<const unsigned char*>(raw.data()), raw.size(), &name);
+        return py::make_tuple(std::make_shared<MapSet>(value_or_raise(std::move(loaded))), name);
+      },
+      py::arg("data"), "(signature, name) from the bytes of a signature file.");
 }

@@ -241,6 +241,48 @@ def test_the_pipeline_end_to_end():
     assert np.all(unfolded <= bm.geodesic_distances(mesh, [0]) + 1e-12)
 
 
+def test_collections_and_signature_files(tmp_path):
+    v, f = blob(3)
+    shapes = [bm.Mesh(v, f), bm.Mesh(*icosphere(3)), bm.Mesh(v * np.array([1.0, 1.3, 0.7]), f)]
+    signatures = [bm.retrieval_signature(mesh, 8) for mesh in shapes]
+    held = bm.Collection(ranking="local_scaling", neighbours=2)
+    assert len(held) == 0 and held.ranking == "local_scaling"
+    assert [len(a) for a in held.rank(signatures[0])] == [0, 0, 0]
+    for i, s in enumerate(signatures):
+        held.add(s, f"shape{i}")
+    assert len(held) == 3 and held.name(2) == "shape2" and held.radius(0) > 0
+    # The same ranking as rank_collection, and a member left out of its own.
+    expected = bm.rank_collection(signatures[2], signatures, ranking="local_scaling", neighbours=2)
+    for got, want in zip(held.rank(signatures[2]), expected):
+        assert np.array_equal(got, want)
+    order, _, _ = held.rank(signatures[0], exclude=0)
+    assert list(order) == [2, 1]
+    with pytest.raises(IndexError, match="member 3 of a collection of 3"):
+        held.name(3)
+    with pytest.raises(ValueError, match="has 5 points; the collection's recipe has 8"):
+        held.add(bm.retrieval_signature(shapes[0], 5), "fewer")
+    with pytest.raises(ValueError, match="neighbours must be between 1 and 1024, got 0"):
+        bm.Collection(neighbours=0)
+    # A collection file round-trips bit for bit and ranks alike.
+    loaded = bm.Collection.load(held.save())
+    assert loaded.save() == held.save() and loaded.name(1) == "shape1"
+    assert np.array_equal(loaded.rank(signatures[1])[1], held.rank(signatures[1])[1])
+    with pytest.raises(ValueError, match="the file is truncated"):
+        bm.Collection.load(held.save()[:100])
+    # Signature files hold the shape's name; those of the C++ tool read the same.
+    data = bm.save_signature(signatures[0], "blob.off")
+    back, name = bm.load_signature(data)
+    assert name == "blob.off" and np.array_equal(back.values, signatures[0].values)
+    with pytest.raises(ValueError, match="this is not a signature file"):
+        bm.load_signature(held.save())
+    write_off(tmp_path / "blob.off", v, f)
+    command = [tool("bilateral_retrieve"), "--points", "8", "--signature", str(tmp_path / "blob.off"),
+               "-o", str(tmp_path / "blob.bms")]
+    subprocess.run(command, check=True, capture_output=True)
+    written, name = bm.load_signature((tmp_path / "blob.bms").read_bytes())
+    assert name == str(tmp_path / "blob.off") and np.array_equal(written.values, signatures[0].values)
+
+
 def test_progress_is_reported_and_an_exception_in_it_cancels():
     v, f = blob(2)
     mesh = bm.Mesh(v, f)

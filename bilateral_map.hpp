@@ -1087,12 +1087,26 @@ struct SignatureRecipe {
   MapOptions maps;              // the layout of every signature's maps
   Graph graph = Graph::edges;   // the graph the meshes are built with (BuildOptions::graph)
   std::size_t strip_depth = 3;  // BuildOptions::strip_depth, for Graph::strips
+  // The points of the queries' signatures (0: `points`). Members may be denser than queries:
+  // a part's maps then find nearer ones in the whole (with 30-point members, 20-point queries
+  // cut by 40% rank 0.855 top-3 on watertight10 against 0.800 with 20-point members,
+  // docs/evaluation.md). Only the tools read it (a query can have any points).
+  std::size_t query_points = 0;
 };
 
 // The recipe a signature was made with (its points and its maps' layout and graph): a
 // collection of signatures read from files takes its first one's.
 template <class Scalar, class Index>
 SignatureRecipe signature_recipe(const MapSet<Scalar, Index>& set);
+
+// One eq. (5) distance of a collection's build: between the member whose addition computed
+// it and an earlier one.
+template <class Scalar>
+struct MemberDistance {
+  std::size_t added = 0;
+  std::size_t member = 0;
+  Scalar distance = 0;
+};
 
 // Signatures held once, with each shape's k smallest distances to the others (its r_k), to
 // be ranked against new shapes. Adding a shape computes its distances to the others (to the
@@ -1123,6 +1137,17 @@ class Collection {
   // The shortlist of the queries (and adds) from now on; the radii stay as they were made.
   void set_shortlist(std::size_t shortlist) noexcept { ranking_.shortlist = shortlist; }
 
+  // Building in blocks, for batch engines (docs/tools.md). insert() adds a signature as add()
+  // does but computes no distance; distances(first, last) computes the ones add() computes for
+  // members first..last-1, each against the members before it (so blocks of members can be
+  // computed apart, on other machines); offer() gives each distance to the r_k of both its
+  // members. Inserting every member, then offering every block's distances, in any order,
+  // makes the collection add() makes, to the bit.
+  Status insert(MapSet<Scalar, Index> signature, std::string name);
+  Result<std::vector<MemberDistance<Scalar>>> distances(std::size_t first, std::size_t last,
+                                                        const BatchOptions& batch = {}) const;
+  Status offer(const std::vector<MemberDistance<Scalar>>& distances);
+
  private:
   template <class S, class I>
   friend Result<std::vector<unsigned char>> save_collection(const Collection<S, I>& collection);
@@ -1130,7 +1155,7 @@ class Collection {
   friend Result<Collection<S, I>> load_collection(const unsigned char* bytes, std::size_t size);
   Result<std::vector<std::size_t>> candidates(const MapSet<Scalar, Index>& summary,
                                               const Scalar* vector, std::size_t exclude,
-                                              const BatchOptions& batch) const;
+                                              std::size_t until, const BatchOptions& batch) const;
 
   SignatureRecipe recipe_;
   RankingOptions ranking_;
@@ -4289,9 +4314,10 @@ inline Status check_collection(const SignatureRecipe& recipe, const RankingOptio
                    "the collection's recipe or ranking is invalid: region ", region, ", graph ",
                    graph, ", strip depth ", recipe.strip_depth, ", ranking ", method);
   }
-  if (recipe.points < 2) {
-    return failure(Error::invalid_argument, "the collection's recipe has ", recipe.points,
-                   " points; signatures need at least 2");
+  if (recipe.points < 2 || recipe.query_points == 1) {
+    return failure(Error::invalid_argument, "the collection's recipe has ",
+                   recipe.points < 2 ? recipe.points : recipe.query_points,
+                   recipe.points < 2 ? " points" : " query points", "; signatures need at least 2");
   }
   Status status = check_map_options(recipe.maps);
   if (status) status = check_ranking(ranking);
@@ -4461,16 +4487,16 @@ Scalar Collection<Scalar, Index>::radius(std::size_t i) const {
   return neighbourhood_radius(nearest_[i], ranking_.neighbours);
 }
 
-// Every member but `exclude`, or the shortlist: among many members, first the
-// prefilter_factor x shortlist nearest by summary vector, then the shortlist nearest among them
+// Every member before `until` but `exclude`, or the shortlist of them: among many, first the
+// prefilter_factor x shortlist nearest by summary vector, then the shortlist nearest among those
 // by summary.
 template <class Scalar, class Index>
 Result<std::vector<std::size_t>> Collection<Scalar, Index>::candidates(
     const MapSet<Scalar, Index>& summary, const Scalar* vector, std::size_t exclude,
-    const BatchOptions& batch) const {
+    std::size_t until, const BatchOptions& batch) const {
   std::vector<std::size_t> listed;
-  listed.reserve(size());
-  for (std::size_t i = 0; i < size(); ++i) {
+  listed.reserve(until);
+  for (std::size_t i = 0; i < until; ++i) {
     if (i != exclude) listed.push_back(i);
   }
   const std::size_t shortlist = ranking_.shortlist;
@@ -4493,32 +4519,74 @@ Result<std::vector<std::size_t>> Collection<Scalar, Index>::candidates(
 }
 
 template <class Scalar, class Index>
-Status Collection<Scalar, Index>::add(MapSet<Scalar, Index> signature, std::string name,
-                                      const BatchOptions& batch) {
+Status Collection<Scalar, Index>::insert(MapSet<Scalar, Index> signature, std::string name) {
   Status status = detail::check_collection(recipe_, ranking_);
   if (status) status = detail::check_member(recipe_, signature, "signature '" + name + "'");
   if (!status) return status;
-  MapSet<Scalar, Index> summary = detail::signature_summary(signature);
-  std::vector<Scalar> vector;
-  detail::append_summary_vector(signature, vector);
-  // Eq. (5) and the partial distance rank without radii: then adding costs nothing.
-  auto listed = ranking_.ranking == Ranking::set_distance || ranking_.ranking == Ranking::partial
-                    ? Result<std::vector<std::size_t>>(std::vector<std::size_t>{})
-                    : candidates(summary, vector.data(), npos, batch);
-  if (!listed) return listed.status();
-  auto distances = detail::set_distances(signature, signatures_, *listed, batch);
-  if (!distances) return distances.status();
-  std::vector<Scalar> nearest;
-  for (std::size_t i = 0; i < listed->size(); ++i) {
-    detail::offer_nearest(nearest_[(*listed)[i]], (*distances)[i], ranking_.neighbours);
-    detail::offer_nearest(nearest, (*distances)[i], ranking_.neighbours);
-  }
+  summaries_.push_back(detail::signature_summary(signature));
+  detail::append_summary_vector(signature, vectors_);
   signatures_.push_back(std::move(signature));
   names_.push_back(std::move(name));
-  nearest_.push_back(std::move(nearest));
-  summaries_.push_back(std::move(summary));
-  vectors_.insert(vectors_.end(), vector.begin(), vector.end());
+  nearest_.emplace_back();
   return {};
+}
+
+template <class Scalar, class Index>
+Result<std::vector<MemberDistance<Scalar>>> Collection<Scalar, Index>::distances(
+    std::size_t first, std::size_t last, const BatchOptions& batch) const {
+  if (first > last || last > size()) {
+    return detail::failure(Error::invalid_argument, "members ", first, " to ", last,
+                           " are not a block of a collection of ", size());
+  }
+  std::vector<MemberDistance<Scalar>> out;
+  // Eq. (5) and the partial distance rank without radii: their members need no distances.
+  if (ranking_.ranking == Ranking::set_distance || ranking_.ranking == Ranking::partial) return out;
+  for (std::size_t added = first; added < last; ++added) {
+    auto listed = candidates(summaries_[added], vectors_.data() + added * detail::vector_length,
+                             npos, added, batch);
+    if (!listed) return listed.status();
+    auto found = detail::set_distances(signatures_[added], signatures_, *listed, batch);
+    if (!found) return found.status();
+    for (std::size_t i = 0; i < listed->size(); ++i)
+      out.push_back({added, (*listed)[i], (*found)[i]});
+  }
+  return out;
+}
+
+template <class Scalar, class Index>
+Status Collection<Scalar, Index>::offer(const std::vector<MemberDistance<Scalar>>& distances) {
+  for (std::size_t k = 0; k < distances.size(); ++k) {
+    const MemberDistance<Scalar>& d = distances[k];
+    if (d.added >= size() || d.member >= size() || d.added == d.member || std::isnan(d.distance) ||
+        d.distance < 0) {
+      return detail::failure(Error::invalid_argument, "distance ", k, " (members ", d.added,
+                             " and ", d.member, ", ", d.distance,
+                             ") is not one of a collection of ", size(),
+                             ": two members, a distance >= 0; nothing was offered");
+    }
+  }
+  for (const MemberDistance<Scalar>& d : distances) {
+    detail::offer_nearest(nearest_[d.member], d.distance, ranking_.neighbours);
+    detail::offer_nearest(nearest_[d.added], d.distance, ranking_.neighbours);
+  }
+  return {};
+}
+
+template <class Scalar, class Index>
+Status Collection<Scalar, Index>::add(MapSet<Scalar, Index> signature, std::string name,
+                                      const BatchOptions& batch) {
+  Status status = insert(std::move(signature), std::move(name));
+  if (!status) return status;
+  auto found = distances(size() - 1, size(), batch);
+  if (!found) {  // a cancel: the collection as it was
+    summaries_.pop_back();
+    vectors_.resize(vectors_.size() - detail::vector_length);
+    signatures_.pop_back();
+    names_.pop_back();
+    nearest_.pop_back();
+    return found.status();
+  }
+  return offer(*found);
 }
 
 template <class Scalar, class Index>
@@ -4533,7 +4601,8 @@ Result<std::vector<Ranked<Scalar>>> Collection<Scalar, Index>::rank(
   if (!status) return status;
   std::vector<Scalar> vector;
   detail::append_summary_vector(query, vector);
-  auto shortlisted = candidates(detail::signature_summary(query), vector.data(), exclude, batch);
+  auto shortlisted =
+      candidates(detail::signature_summary(query), vector.data(), exclude, size(), batch);
   if (!shortlisted) return shortlisted.status();
   const std::vector<std::size_t>& listed = *shortlisted;
   auto distances = detail::set_distances(query, signatures_, listed, batch,
@@ -4572,12 +4641,12 @@ Result<std::vector<Ranked<Scalar>>> rank_collection(
 
 namespace detail {
 
-// Version 2 (library 0.2): every map set carries its mesh id and its recipe. Version 3, of
-// signature files only: the map set is followed by the name of its shape, so that a
-// collection assembled from signature files names its members as one built in one process
-// does. Version 2 signature files are still read (their name is empty).
-constexpr std::uint32_t file_format_version = 2;
-constexpr std::uint32_t signature_format_version = 3;
+// Version 2 (library 0.2): every map set carries its mesh id and its recipe. Version 3: a
+// signature file also holds the name of its shape, so that a collection assembled from
+// signature files names its members as one built in one process does; a collection file, the
+// points of its queries. Version 2 files are still read (no name; queries of the members'
+// points).
+constexpr std::uint32_t oldest_format_version = 2, file_format_version = 3;
 constexpr std::uint32_t byte_order_mark = 0x01020304;
 constexpr std::size_t file_header_size = 40;
 constexpr const char* signature_magic = "BMAPSIG\n";
@@ -4710,12 +4779,12 @@ std::vector<unsigned char> envelope(const char* magic, std::uint32_t version,
 }
 
 // Checks the header and the payload's length and hash; returns a reader on the payload and
-// the file's format version (file_format_version up to `newest`).
+// the file's format version.
 template <class Scalar>
 Result<std::pair<ByteReader, std::uint32_t>> open_envelope(const unsigned char* bytes,
                                                            std::size_t size, const char* magic,
                                                            const char* other_magic,
-                                                           const char* kind, std::uint32_t newest) {
+                                                           const char* kind) {
   if (bytes == nullptr && size > 0)
     return failure(Error::invalid_argument, "the ", kind, " bytes are null");
   if (size < file_header_size) {
@@ -4745,15 +4814,12 @@ Result<std::pair<ByteReader, std::uint32_t>> open_envelope(const unsigned char* 
     return failure(Error::invalid_argument, "file format version 1 (library version ", library,
                    ") does not record how its maps were made (region, theta, graph); this "
                    "library reads version ",
-                   newest, ": make the ", kind, " again");
+                   file_format_version, ": make the ", kind, " again");
   }
-  if (version < file_format_version || version > newest) {
+  if (version < oldest_format_version || version > file_format_version) {
     return failure(Error::invalid_argument, "file format version ", version, " (library version ",
-                   library, ") is not a version this library reads (",
-                   newest == file_format_version
-                       ? std::to_string(newest)
-                       : std::to_string(file_format_version) + " to " + std::to_string(newest),
-                   ")");
+                   library, ") is not a version this library reads (", oldest_format_version,
+                   " to ", file_format_version, ")");
   }
   if (scalar != sizeof(Scalar)) {
     return failure(Error::invalid_argument, "the file holds ", scalar, "-byte scalars; this ", kind,
@@ -4897,16 +4963,15 @@ Result<std::vector<unsigned char>> save_signature(const MapSet<Scalar, Index>& s
   detail::ByteWriter w;
   detail::write_map_set(w, signature);
   w.text(name);
-  return detail::envelope<Scalar, Index>(detail::signature_magic, detail::signature_format_version,
+  return detail::envelope<Scalar, Index>(detail::signature_magic, detail::file_format_version,
                                          w.bytes);
 }
 
 template <class Scalar, class Index>
 Result<MapSet<Scalar, Index>> load_signature(const unsigned char* bytes, std::size_t size,
                                              std::string* name) {
-  auto opened =
-      detail::open_envelope<Scalar>(bytes, size, detail::signature_magic, detail::collection_magic,
-                                    "signature", detail::signature_format_version);
+  auto opened = detail::open_envelope<Scalar>(bytes, size, detail::signature_magic,
+                                              detail::collection_magic, "signature");
   if (!opened) return opened.status();
   detail::ByteReader& r = opened->first;
   MapSet<Scalar, Index> set = detail::read_map_set<Scalar, Index>(r);
@@ -4935,6 +5000,7 @@ Result<std::vector<unsigned char>> save_collection(const Collection<Scalar, Inde
   w.f64(recipe.maps.tau);
   w.u8(static_cast<std::uint8_t>(recipe.graph));
   w.u64(recipe.strip_depth);
+  w.u64(recipe.query_points);
   w.u8(static_cast<std::uint8_t>(collection.ranking_.ranking));
   w.u64(collection.ranking_.neighbours);
   w.u64(collection.ranking_.shortlist);
@@ -4951,9 +5017,8 @@ Result<std::vector<unsigned char>> save_collection(const Collection<Scalar, Inde
 
 template <class Scalar, class Index>
 Result<Collection<Scalar, Index>> load_collection(const unsigned char* bytes, std::size_t size) {
-  auto opened =
-      detail::open_envelope<Scalar>(bytes, size, detail::collection_magic, detail::signature_magic,
-                                    "collection", detail::file_format_version);
+  auto opened = detail::open_envelope<Scalar>(bytes, size, detail::collection_magic,
+                                              detail::signature_magic, "collection");
   if (!opened) return opened.status();
   detail::ByteReader& r = opened->first;
   SignatureRecipe recipe;
@@ -4967,6 +5032,8 @@ Result<Collection<Scalar, Index>> load_collection(const unsigned char* bytes, st
   recipe.maps.tau = r.f64("the recipe's tau");
   const std::uint64_t graph = r.u(1, "the recipe's graph");
   recipe.strip_depth = static_cast<std::size_t>(r.u(8, "the recipe's strip depth"));
+  if (opened->second >= 3)
+    recipe.query_points = static_cast<std::size_t>(r.u(8, "the recipe's query points"));
   const std::uint64_t method = r.u(1, "the ranking");
   ranking.neighbours = static_cast<std::size_t>(r.u(8, "the ranking's neighbours"));
   ranking.shortlist = static_cast<std::size_t>(r.u(8, "the ranking's shortlist"));

@@ -292,11 +292,22 @@ inline void run(const std::uint8_t* data, std::size_t size) {
         bm::Collection<double, std::uint32_t> held(recipe, ranking);
         // Up to 12 members: more than 8 x shortlist, the summary vectors narrow the shortlist.
         const std::size_t members = 1 + d.below(12);
+        const bool blocks = d.coin();  // insert, then the distances of two blocks, offered
         for (std::size_t k = 0; k < members; ++k) {
           const Maps& member = d.pick(maps);
           const std::size_t before = held.size();
-          const bm::Status added = held.add(member, "m");
+          const bm::Status added = blocks ? held.insert(member, "m") : held.add(member, "m");
           require(added.ok() ? held.size() == before + 1 : held.size() == before);
+        }
+        if (blocks) {
+          const std::size_t split = d.below(held.size() + 2);
+          auto early = held.distances(0, split), late = held.distances(split, held.size());
+          require_error_or(early);
+          require_error_or(late);
+          require(early.ok() == (split <= held.size()) && late.ok() == early.ok());
+          if (late) require(held.offer(*late).ok());
+          if (early) require(held.offer(*early).ok());
+          require(!held.offer({{0, 0, 1.0}}).ok());
         }
         auto ranked = held.rank(d.pick(maps), {}, d.below(4));
         require_error_or(ranked);

@@ -1,6 +1,7 @@
 // libFuzzer target for the signature and collection loaders: any bytes must give a map set
 // or collection, or an error with a message, never a crash, a hang or a huge allocation. What
-// loads must save back to the same payload, and a loaded collection must rank its members.
+// loads must save back to the same payload (a version 2 file: to one that loads alike), and a
+// loaded collection must rank its members.
 
 #include <bilateral_map/bilateral_map.hpp>
 #ifdef BILATERAL_MAP_USE_INSTANCES
@@ -46,7 +47,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   auto collection = bm::load_collection<double, std::uint32_t>(data, size);
   if (collection) {
-    require_same_file(*bm::save_collection(*collection), data, size);
+    // A version 2 file is saved as version 3 (with the queries' points): it must read back alike.
+    const std::vector<unsigned char> saved = *bm::save_collection(*collection);
+    if (data[8] == 3) require_same_file(saved, data, size);
+    auto again = bm::load_collection<double, std::uint32_t>(saved.data(), saved.size());
+    require(again && again->size() == collection->size());
     if (collection->size() > 0) {
       auto ranked = collection->rank(collection->signature(0), {}, 0);
       require(ranked.ok() && ranked->size() <= collection->size() - 1);

@@ -182,6 +182,33 @@ rm "$tmp/sig/new_cut.bms"
 cp "$tmp/c.bmc" "$tmp/sig/c.bms"
 "$bin/bilateral_retrieve" --assemble -o "$tmp/x.bmc" "$tmp/sig" 2> "$tmp/err"
 check "retrieve --assemble: a collection is not a signature" grep -q "c.bms: this is not a signature file" "$tmp/err"
+# Members denser than the queries, recorded in the collection.
+"$bin/bilateral_retrieve" --points 5 --query-points 3 --ranking partial --save "$tmp/q.bmc" "$tmp/grid.off" "$tmp/bent.off" "$tmp/new.off" > /dev/null
+"$bin/bilateral_retrieve" --query-points 3 --ranking partial --assemble -o "$tmp/qa.bmc" "$tmp/sig/grid.bms" "$tmp/sig/bent.bms" "$tmp/sig/new.bms"
+check "retrieve --query-points: recorded alike by --save and --assemble" cmp -s "$tmp/q.bmc" "$tmp/qa.bmc"
+check "... and not the collection without it" test "$(cmp -s "$tmp/q.bmc" "$tmp/s.bmc"; echo $?)" -ne 0
+out=$("$bin/bilateral_retrieve" --collection "$tmp/q.bmc" "$tmp/new.off")
+check "retrieve --collection: queries of the recorded points rank every other member" test "$out" = "$tmp/new.off $tmp/grid.off $tmp/bent.off" -o "$out" = "$tmp/new.off $tmp/bent.off $tmp/grid.off"
+"$bin/bilateral_retrieve" --query-points 1 --save "$tmp/x.bmc" "$tmp/grid.off" "$tmp/bent.off" 2> /dev/null
+check "retrieve --query-points 1 is a usage error" test $? -eq 2
+
+# The radii in blocks, computed apart and merged: the same file again.
+sigs=("$tmp/sig/grid.bms" "$tmp/sig/bent.bms" "$tmp/sig/new.bms")
+mkdir "$tmp/blocks"
+for i in 1 2; do "$bin/bilateral_retrieve" --ranking csls --assemble --block $i/2 -o "$tmp/blocks/$i.bmb" "${sigs[@]}"; done
+"$bin/bilateral_retrieve" --ranking csls --assemble --merge "$tmp/blocks" -o "$tmp/m.bmc" "${sigs[@]}"
+check "retrieve --assemble --block, --merge: the same bytes as --save" cmp -s "$tmp/m.bmc" "$tmp/s.bmc"
+"$bin/bilateral_retrieve" --ranking csls --assemble --merge "$tmp/blocks/1.bmb" -o "$tmp/x.bmc" "${sigs[@]}" 2> "$tmp/err"
+check "retrieve --merge: a missing block is refused" grep -q "block 2 of 2 is missing (nothing written)" "$tmp/err"
+"$bin/bilateral_retrieve" --ranking csls --assemble --merge "$tmp/blocks" --merge "$tmp/blocks/2.bmb" -o "$tmp/x.bmc" "${sigs[@]}" 2> "$tmp/err"
+check "retrieve --merge: a block given twice is refused by name" grep -q "2.bmb: block 2 is also in .*2.bmb" "$tmp/err"
+"$bin/bilateral_retrieve" --assemble --merge "$tmp/blocks" -o "$tmp/x.bmc" "${sigs[@]}" 2> "$tmp/err"
+check "retrieve --merge: blocks of another ranking are refused" grep -q "1.bmb: a block of another assembly" "$tmp/err"
+head -c 100 "$tmp/blocks/2.bmb" > "$tmp/cut.bmb"
+"$bin/bilateral_retrieve" --ranking csls --assemble --merge "$tmp/blocks/1.bmb" --merge "$tmp/cut.bmb" -o "$tmp/x.bmc" "${sigs[@]}" 2> "$tmp/err"
+check "retrieve --merge: a truncated block is refused by name" grep -q "cut.bmb: the file is truncated or corrupted" "$tmp/err"
+"$bin/bilateral_retrieve" --assemble --block 3/2 -o "$tmp/x.bmb" "${sigs[@]}" 2> /dev/null
+check "retrieve --block 3/2 is a usage error" test $? -eq 2
 "$bin/bilateral_retrieve" --assemble --points 5 -o "$tmp/x.bmc" "$tmp/sig" 2> /dev/null
 check "retrieve --assemble with a recipe option is a usage error" test $? -eq 2
 check "... and no collection was written by any refusal" test ! -e "$tmp/x.bmc"

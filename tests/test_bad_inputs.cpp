@@ -407,20 +407,22 @@ TEST_CASE(
   REQUIRE(held.add(*sig, "blob").ok());
   const std::vector<unsigned char> file = *bm::save_collection(held);
   // Collection payload: recipe points (8), bins (8), sides (8), across (8), region (1), theta (8),
-  // tau (8), graph (1), strip depth (8), ranking (1), neighbours (8), shortlist (8), count (8),
-  // then the shapes: name, map set (as in a signature file), neighbour distances.
+  // tau (8), graph (1), strip depth (8), query points (8), ranking (1), neighbours (8), shortlist
+  // (8), count (8), then the shapes: name, map set (as in a signature file), neighbour distances.
   const std::vector<Case> collection_cases = {
       {"a signature", good,
        "this is not a collection file: it holds the other kind (signature or collection)"},
       {"region", resealed(file, 40 + 32, {5}),
        "the collection's recipe or ranking is invalid: region 5, graph 0, strip depth 3, ranking "
        "1"},
-      {"neighbours", resealed(file, 40 + 59, le64(0)),
+      {"query points", resealed(file, 40 + 58, le64(1)),
+       "the collection's recipe has 1 query points; signatures need at least 2"},
+      {"neighbours", resealed(file, 40 + 67, le64(0)),
        "neighbours must be between 1 and 1024, got 0"},
-      {"shape count", resealed(file, 40 + 75, le64(1ull << 50)),
+      {"shape count", resealed(file, 40 + 83, le64(1ull << 50)),
        "the file is truncated or corrupted: the shape count is 1125899906842624, but only 1094 "
        "bytes follow"},
-      {"a member of another recipe", resealed(file, 40 + 83 + 12 + 34, le64(0x3fd0000000000000)),
+      {"a member of another recipe", resealed(file, 40 + 91 + 12 + 34, le64(0x3fd0000000000000)),
        "shape 0 ('blob') and the collection were made differently: theta 0.25 and 0.3"},
       {"theta", resealed(file, 40 + 33, le64(0)), "theta must be finite and > 0, got 0"},
   };
@@ -674,6 +676,24 @@ TEST_CASE("contract catalogue: arguments that do not belong together are refused
     CHECK(
         held.rank(fuzzy).status().message() ==
         "the query and the collection's signatures were made differently: regions fuzzy and path");
+    // Building in blocks: the same checks on insert, blocks of members it has, distances between
+    // two of its members.
+    CHECK(held.insert(*fewer, "fewer").message() ==
+          "signature 'fewer' has 4 points; the collection's recipe has 6");
+    CHECK(held.distances(1, 3).status().message() ==
+          "members 1 to 3 are not a block of a collection of 1");
+    CHECK(held.distances(1, 0).status().message() ==
+          "members 1 to 0 are not a block of a collection of 1");
+    CHECK(held.offer({{0, 1, 0.5}}).message() ==
+          "distance 0 (members 0 and 1, 0.5) is not one of a collection of 1: two members, a "
+          "distance >= 0; nothing was offered");
+    REQUIRE(held.insert(path, "again").ok());
+    CHECK(held.offer({{1, 0, 0.5}, {1, 0, std::nan("")}}).message() ==
+          "distance 1 (members 1 and 0, nan) is not one of a collection of 2: two members, a "
+          "distance >= 0; nothing was offered");
+    CHECK(held.offer({{1, 0, -1.0}}).message() ==
+          "distance 0 (members 1 and 0, -1) is not one of a collection of 2: two members, a "
+          "distance >= 0; nothing was offered");
   }
   SUBCASE("map sets a caller filled wrongly") {
     auto short_values = path;

@@ -24,6 +24,21 @@ std::vector<Maps> signatures() {
   return out;
 }
 
+// A file of format version 3 as version 2 wrote it: 8 bytes fewer at `at` (the name's length
+// of a signature, the query points of a collection), its header resealed.
+std::vector<unsigned char> as_version_2(std::vector<unsigned char> file, std::size_t at) {
+  file.erase(file.begin() + static_cast<std::ptrdiff_t>(at),
+             file.begin() + static_cast<std::ptrdiff_t>(at + 8));
+  file[8] = 2;
+  const std::uint64_t length = file.size() - 40,
+                      hash = bm::detail::fnv1a(file.data() + 40, file.size() - 40);
+  for (unsigned i = 0; i < 8; ++i) {
+    file[24 + i] = static_cast<unsigned char>(length >> (8 * i));
+    file[32 + i] = static_cast<unsigned char>(hash >> (8 * i));
+  }
+  return file;
+}
+
 bm::SignatureRecipe recipe_of(std::size_t points) {
   bm::SignatureRecipe recipe;
   recipe.points = points;
@@ -200,6 +215,42 @@ TEST_CASE("among more than 8 x shortlist members, summary vectors narrow the sho
   }
 }
 
+TEST_CASE("a collection built in blocks is the collection add() builds, to the bit") {
+  const std::vector<Maps> sigs = signatures();
+  for (const std::size_t shortlist : {0u, 2u}) {
+    bm::RankingOptions ranking = bm::RankingOptions::hub_aware();
+    ranking.neighbours = 2;
+    ranking.shortlist = shortlist;
+    Collection added(recipe_of(8), ranking), blocked(recipe_of(8), ranking);
+    for (std::size_t i = 0; i < sigs.size(); ++i) {
+      REQUIRE(added.add(sigs[i], std::to_string(i)).ok());
+      REQUIRE(blocked.insert(sigs[i], std::to_string(i)).ok());
+    }
+    // Blocks [0, 2), [2, 5), offered last block first.
+    auto early = blocked.distances(0, 2), late = blocked.distances(2, 5);
+    REQUIRE(early.ok());
+    REQUIRE(late.ok());
+    CHECK(early->size() == 1);  // member 1 against member 0
+    for (const auto& d : *late) {
+      CHECK(d.member < d.added);
+      CHECK(d.distance == *bm::set_distance(sigs[d.added], sigs[d.member]));
+    }
+    REQUIRE(blocked.offer(*late).ok());
+    REQUIRE(blocked.offer(*early).ok());
+    CHECK(*bm::save_collection(blocked) == *bm::save_collection(added));
+  }
+  Collection held(recipe_of(8), bm::RankingOptions::hub_aware());
+  for (const Maps& m : sigs) REQUIRE(held.insert(m, "m").ok());
+  CHECK(!held.distances(3, 6).ok());  // messages: the contract catalogue (test_bad_inputs)
+  const std::vector<unsigned char> before = *bm::save_collection(held);
+  CHECK(!held.offer({{1, 0, 0.5}, {2, 2, 0.1}}).ok());
+  CHECK(*bm::save_collection(held) == before);  // the valid first distance was not offered
+  // Eq. (5) needs no radii: no distances to compute.
+  Collection plain(recipe_of(8), bm::RankingOptions::paper());
+  for (const Maps& m : sigs) REQUIRE(plain.insert(m, "m").ok());
+  CHECK(plain.distances(0, 5)->empty());
+}
+
 TEST_CASE("the partial distance finds a part's maps in the whole, and ranks by them") {
   // The first 6 farthest-point samples of a mesh are its 6-point sampling, so the 6-point
   // signature's maps are among the 10-point one's: a part of it.
@@ -301,20 +352,16 @@ TEST_CASE("signatures and collections round-trip through their files bit for bit
   CHECK(name == "meshes/cat0.off");
   CHECK(*bm::save_signature(sigs[0], name) == named);
   // A version 2 file (library 0.2: no name after the map set) is still read, with no name.
-  std::vector<unsigned char> old(bytes.begin(), bytes.end() - 8);
-  old[8] = 2;
-  const std::uint64_t length = old.size() - 40, hash = bm::detail::fnv1a(old.data() + 40, length);
-  for (unsigned i = 0; i < 8; ++i) {
-    old[24 + i] = static_cast<unsigned char>(length >> (8 * i));
-    old[32 + i] = static_cast<unsigned char>(hash >> (8 * i));
-  }
+  const std::vector<unsigned char> old = as_version_2(bytes, bytes.size() - 8);
   name = "was here";
   auto older = bm::load_signature<double, std::uint32_t>(old.data(), old.size(), &name);
   REQUIRE(older.ok());
   CHECK(older->values == sigs[0].values);
   CHECK(name.empty());
 
-  Collection held(recipe_of(8), bm::RankingOptions::hub_aware());
+  bm::SignatureRecipe denser = recipe_of(8);
+  denser.query_points = 5;  // members denser than the queries
+  Collection held(denser, bm::RankingOptions::hub_aware());
   for (std::size_t i = 0; i < sigs.size(); ++i)
     REQUIRE(held.add(sigs[i], "shape " + std::to_string(i)).ok());
   const std::vector<unsigned char> file = *bm::save_collection(held);
@@ -324,6 +371,15 @@ TEST_CASE("signatures and collections round-trip through their files bit for bit
   REQUIRE(loaded->size() == held.size());
   CHECK(loaded->name(4) == "shape 4");
   CHECK(loaded->recipe().points == 8);
+  CHECK(loaded->recipe().query_points == 5);
+  // A version 2 file (library 0.2: no query points) is still read, queries of the members' points.
+  const std::vector<unsigned char> old_file = as_version_2(file, 40 + 58);
+  auto old_collection =
+      bm::load_collection<double, std::uint32_t>(old_file.data(), old_file.size());
+  REQUIRE(old_collection.ok());
+  CHECK(old_collection->recipe().query_points == 0);
+  CHECK(old_collection->size() == held.size());
+  CHECK(old_collection->radius(2) == held.radius(2));
   CHECK(loaded->ranking().ranking == bm::Ranking::local_scaling);
   for (std::size_t x = 0; x < held.size(); ++x) CHECK(loaded->radius(x) == held.radius(x));
   auto a = held.rank(sigs[3]), b = loaded->rank(sigs[3]);

@@ -6,6 +6,8 @@
 //   bilateral_retrieve --collection C.bmc [--threads N] [--repair] [--partial] QUERY...
 //   bilateral_retrieve [recipe] --signature MESH -o S.bms    one mesh's signature, for a job
 //   bilateral_retrieve [ranking] --assemble -o C.bmc S.bms|DIR...   a collection of those
+//   bilateral_retrieve [ranking] --assemble --block I/N -o B.bmb S.bms|DIR...   its radii in blocks
+//   bilateral_retrieve [ranking] --assemble --merge B.bmb|DIR -o C.bmc S.bms|DIR...
 //
 // Prints one line per mesh (or query): its path, then the other shapes in ranked order (a
 // query that is a member of the collection, by path, is left out of its own ranking).
@@ -24,7 +26,8 @@ static const char* const usage =
     "       bilateral_retrieve --collection FILE [--threads N] [--repair] [--partial] [-o F] "
     "QUERY...\n"
     "       bilateral_retrieve [recipe options] --signature MESH -o S.bms\n"
-    "       bilateral_retrieve [ranking options] --assemble -o C.bmc S.bms|DIR...\n"
+    "       bilateral_retrieve [ranking options] --assemble [--block I/N | --merge B] -o F "
+    "S.bms|DIR...\n"
     "\n"
     "Prints, for each mesh given, one line: the mesh's path followed by all the other paths in\n"
     "ranked order. A shape's signature is the set of bilateral maps of its N farthest-point\n"
@@ -40,6 +43,9 @@ static const char* const usage =
     "  --partial        rank the queries by the partial ranking, whatever the collection's\n"
     "                   (--collection) or --ranking; stderr says which ranking was used\n"
     "  --neighbours K   k of the rescaling (default 10)\n"
+    "  --query-points N the queries' signatures have N points (default: the members'); a\n"
+    "                   collection records it (--save, --assemble), and --collection uses it.\n"
+    "                   Members denser than the queries suit partial queries (docs/evaluation.md)\n"
     "  --shortlist M    compare exactly only the M shapes nearest by summary (default 0: all)\n"
     "  --points N --sides S --across A --region R --graph G   the signature recipe\n"
     "                   (defaults: 20, 1, 1, path, edges: the paper's)\n"
@@ -53,6 +59,12 @@ static const char* const usage =
     "                   same file as --save of the same meshes in the same order. Any file\n"
     "                   that cannot be read or was made otherwise is refused, by name, and\n"
     "                   nothing is written\n"
+    "  --block I/N      with --assemble: write to -o only block I of N of the distances that\n"
+    "                   give the members their r_k (the members from (I-1)/N to I/N of the\n"
+    "                   list, each against those before it), to compute blocks apart\n"
+    "  --merge B        with --assemble: take those distances from block files (a directory:\n"
+    "                   its .bmb files; repeatable), all N blocks once each, instead of\n"
+    "                   computing them: the same collection file\n"
     "  -o, --output F   write the rankings to F instead of standard output\n"
     "  --svg F          also draw the first --svg-rows queries (default 6) with their first five\n"
     "                   results, framed green when of the query's class (--classes F: lines\n"
@@ -110,6 +122,9 @@ int main(int argc, char** argv) {
   bm::BatchOptions batch;
   cli::Loading loading;
   std::string output, save, stored, single;
+  std::uint64_t block_index = 0, block_count = 0;  // --block I/N
+  std::size_t query_points = 0;                    // --query-points (0: not given)
+  std::vector<std::string> merged;                 // --merge
   bool partial = false, assemble = false, recipe_given = false;
   Picture picture;
   cli::Arguments args(argc, argv, tool);
@@ -139,10 +154,28 @@ int main(int argc, char** argv) {
                                                  : bm::Ranking::set_distance;
     } else if (args.is("--partial")) {
       partial = true;
+    } else if (args.is("--query-points")) {
+      if (!args.size_value(query_points) || query_points < 2)
+        return args.usage_error("--query-points needs an integer >= 2");
     } else if (args.is("--signature")) {
       if (!args.value(single)) return args.usage_error("--signature needs a mesh file");
     } else if (args.is("--assemble")) {
       assemble = true;
+    } else if (args.is("--block")) {
+      const std::size_t slash = args.value(value) ? value.find('/') : std::string::npos;
+      char* end = nullptr;
+      if (slash != std::string::npos && slash > 0 && slash + 1 < value.size() &&
+          value.find_first_not_of("0123456789/") == std::string::npos) {
+        block_index = std::strtoull(value.c_str(), &end, 10);
+        block_count = std::strtoull(value.c_str() + slash + 1, &end, 10);
+      }
+      if (block_index < 1 || block_index > block_count || block_count > 1000000)
+        return args.usage_error("--block needs I/N with 1 <= I <= N <= 1000000");
+    } else if (args.is("--merge")) {
+      if (!args.value(value)) return args.usage_error("--merge needs a block file or directory");
+      const std::size_t before = merged.size();
+      if (!collection::expand_path(value, merged, tool, collection::is_block_file)) return 1;
+      if (merged.size() == before) return args.usage_error("--merge " + value + ": no .bmb files");
     } else if (args.is("--neighbours")) {
       if (!args.size_value(ranking.neighbours) || ranking.neighbours < 1 ||
           ranking.neighbours > 1024) {
@@ -181,6 +214,8 @@ int main(int argc, char** argv) {
             path, paths, tool, assemble ? collection::is_signature_file : collection::is_mesh_file))
       return 1;
   }
+  if ((block_count > 0 || !merged.empty()) && !assemble)
+    return args.usage_error("--block and --merge go with --assemble");
   if (!single.empty() || assemble) {
     if (!single.empty() && assemble)
       return args.usage_error("--signature and --assemble do not go together");
@@ -194,6 +229,7 @@ int main(int argc, char** argv) {
   }
   if (!single.empty()) {
     if (!paths.empty()) return args.usage_error("--signature takes one mesh, given with it");
+    if (query_points > 0) return args.usage_error("--query-points does not go with --signature");
     recipe.graph = loading.graph;
     const collection::Signatures made =
         collection::make_signatures({single}, recipe, loading.repair, batch.threads, false, tool);
@@ -212,7 +248,26 @@ int main(int argc, char** argv) {
           "--points, --graph and the map options");
     }
     if (paths.empty()) return args.usage_error("--assemble needs signature files");
-    auto held = collection::assemble(paths, ranking, batch);
+    if (block_count > 0 && !merged.empty())
+      return args.usage_error("--block and --merge do not go together");
+    std::uint64_t fingerprint = 0;
+    auto held = collection::assemble(paths, ranking, query_points, batch,
+                                     block_count > 0 || !merged.empty(), &fingerprint);
+    if (held && block_count > 0) {
+      collection::Block block{block_index, block_count, held->size(), fingerprint, {}};
+      const auto [first, last] = collection::block_members(block_index, block_count, held->size());
+      auto found = held->distances(first, last, batch);
+      if (!found) {
+        std::fprintf(stderr, "%s: %s\n", tool, found.status().message().c_str());
+        return 1;
+      }
+      block.distances = std::move(*found);
+      return collection::write_bytes(output, collection::save_block(block), tool) ? 0 : 1;
+    }
+    if (held && !merged.empty()) {
+      bm::Status status = collection::merge_blocks(merged, fingerprint, *held);
+      if (!status) held = status;
+    }
     if (!held) {
       std::fprintf(stderr, "%s: %s (nothing written)\n", tool, held.status().message().c_str());
       return 1;
@@ -242,7 +297,11 @@ int main(int argc, char** argv) {
       return 1;
     }
     held = std::move(*loaded);
-    queries = collection::make_signatures(paths, held.recipe(), loading.repair, batch.threads,
+    // The queries' points: --query-points, or the collection's, or its members'.
+    bm::SignatureRecipe asked = held.recipe();
+    if (query_points > 0) asked.query_points = query_points;
+    if (asked.query_points > 0) asked.points = asked.query_points;
+    queries = collection::make_signatures(paths, asked, loading.repair, batch.threads,
                                           !picture.path.empty(), tool);
     // A query that is a member (the same path) is left out of its own ranking.
     member_of.assign(paths.size(), std::size_t(-1));
@@ -262,6 +321,7 @@ int main(int argc, char** argv) {
       }
     }
   } else {
+    recipe.query_points = query_points;
     queries = collection::make_signatures(paths, recipe, loading.repair, batch.threads,
                                           !picture.path.empty(), tool);
     held = collection::Collection(recipe, ranking);

@@ -6,6 +6,7 @@
 #define BILATERAL_MAP_EXAMPLES_COLLECTION_HPP_INCLUDED
 
 #include <algorithm>
+#include <cstring>
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
@@ -33,6 +34,7 @@ inline bool is_mesh_file(const std::filesystem::path& p) {
 }
 
 inline bool is_signature_file(const std::filesystem::path& p) { return p.extension() == ".bms"; }
+inline bool is_block_file(const std::filesystem::path& p) { return p.extension() == ".bmb"; }
 
 // A path as given: a directory stands for its files of the kind (default: mesh files, .off,
 // .obj and .ply) in name order.
@@ -114,11 +116,18 @@ inline bm::Result<Collection> load(const std::string& path, const char* tool) {
 // A collection of the ranking from signature files (bilateral_retrieve --signature), in the
 // order given, each member named as its file names it (a version 2 file, which holds no name:
 // by the file's path). The recipe is the first file's; a file that cannot be read, or was
-// made otherwise, is refused with its path and the reason, and nothing is returned.
+// made otherwise, is refused with its path and the reason, and nothing is returned. The
+// queries' points are `query_points` (0: the members'). With
+// `inserted`, no distance is computed (the radii come from blocks, below). `fingerprint`, when
+// given, receives a hash of the files' bytes in order and of the ranking: what blocks of the
+// same assembly share.
 inline bm::Result<Collection> assemble(const std::vector<std::string>& files,
-                                       const bm::RankingOptions& ranking,
-                                       const bm::BatchOptions& batch) {
+                                       const bm::RankingOptions& ranking, std::size_t query_points,
+                                       const bm::BatchOptions& batch, bool inserted = false,
+                                       std::uint64_t* fingerprint = nullptr) {
   Collection held;
+  std::vector<std::uint64_t> hashes = {ranking.neighbours, ranking.shortlist,
+                                       static_cast<std::uint64_t>(ranking.ranking)};
   for (const std::string& file : files) {
     auto refused = [&](const bm::Status& why) {
       return bm::Status(why.code(), file + ": " + why.message());
@@ -131,11 +140,138 @@ inline bm::Result<Collection> assemble(const std::vector<std::string>& files,
     auto signature = bm::load_signature<double, std::uint32_t>(bytes.data(), bytes.size(), &name);
     if (!signature) return refused(signature.status());
     if (name.empty()) name = file;
-    if (held.size() == 0) held = Collection(bm::signature_recipe(*signature), ranking);
-    bm::Status added = held.add(std::move(*signature), name, batch);
+    hashes.push_back(bm::detail::fnv1a(bytes.data(), bytes.size()));
+    if (held.size() == 0) {
+      bm::SignatureRecipe recipe = bm::signature_recipe(*signature);
+      recipe.query_points = query_points;
+      held = Collection(recipe, ranking);
+    }
+    bm::Status added = inserted ? held.insert(std::move(*signature), name)
+                                : held.add(std::move(*signature), name, batch);
     if (!added) return refused(added);
   }
+  if (fingerprint) {
+    *fingerprint = bm::detail::fnv1a(reinterpret_cast<const unsigned char*>(hashes.data()),
+                                     hashes.size() * sizeof(std::uint64_t));
+  }
   return held;
+}
+
+// A block of a collection's build (--assemble --block i/n): the distances that members
+// [(i-1)N/n, iN/n) compute against those before them. Its file: "BMAPBLK\n", format version
+// 1, i, n, the member count N and the assembly's fingerprint, the distances (added, member:
+// u64; distance: f64 bits), then an FNV-1a hash of all that; little-endian, as the library's
+// files (tools only: the header knows the distances, not the files of blocks).
+struct Block {
+  std::uint64_t index = 0, blocks = 0, members = 0, fingerprint = 0;
+  std::vector<bm::MemberDistance<double>> distances;
+};
+
+inline std::pair<std::size_t, std::size_t> block_members(std::uint64_t index, std::uint64_t blocks,
+                                                         std::size_t members) {
+  auto at = [&](std::uint64_t b) { return static_cast<std::size_t>(b * members / blocks); };
+  return {at(index - 1), at(index)};
+}
+
+inline std::vector<unsigned char> save_block(const Block& block) {
+  std::vector<unsigned char> out(std::begin("BMAPBLK\n"), std::begin("BMAPBLK\n") + 8);
+  auto u64 = [&](std::uint64_t v) {
+    for (unsigned i = 0; i < 8; ++i) out.push_back(static_cast<unsigned char>(v >> (8 * i)));
+  };
+  u64(1);
+  for (std::uint64_t v : {block.index, block.blocks, block.members, block.fingerprint,
+                          static_cast<std::uint64_t>(block.distances.size())})
+    u64(v);
+  for (const auto& d : block.distances) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &d.distance, 8);
+    u64(d.added);
+    u64(d.member);
+    u64(bits);
+  }
+  u64(bm::detail::fnv1a(out.data(), out.size()));
+  return out;
+}
+
+inline bm::Result<Block> load_block(const std::vector<unsigned char>& bytes) {
+  auto bad = [](const std::string& why) { return bm::Status(bm::Error::invalid_argument, why); };
+  constexpr std::size_t head = 8 + 6 * 8;
+  if (bytes.size() < head + 8 || std::memcmp(bytes.data(), "BMAPBLK\n", 8) != 0)
+    return bad("not a block file of bilateral_retrieve --block (or truncated before its header)");
+  auto u64 = [&](std::size_t at) {
+    std::uint64_t v = 0;
+    for (unsigned i = 0; i < 8; ++i) v |= std::uint64_t{bytes[at + i]} << (8 * i);
+    return v;
+  };
+  if (u64(8) != 1) return bad("block file format version " + std::to_string(u64(8)) + ", not 1");
+  Block block;
+  block.index = u64(16);
+  block.blocks = u64(24);
+  block.members = u64(32);
+  block.fingerprint = u64(40);
+  const std::uint64_t count = u64(48);
+  if (count > (bytes.size() - head - 8) / 24 || bytes.size() != head + 24 * count + 8)
+    return bad("the file is truncated or corrupted: its length does not fit its count");
+  if (bm::detail::fnv1a(bytes.data(), bytes.size() - 8) != u64(bytes.size() - 8))
+    return bad("the file is corrupted: it does not match its hash");
+  if (block.blocks == 0 || block.index == 0 || block.index > block.blocks)
+    return bad("block " + std::to_string(block.index) + " of " + std::to_string(block.blocks));
+  for (std::uint64_t k = 0; k < count; ++k) {
+    bm::MemberDistance<double> d;
+    const std::uint64_t bits = u64(head + 24 * k + 16);
+    d.added = static_cast<std::size_t>(u64(head + 24 * k));
+    d.member = static_cast<std::size_t>(u64(head + 24 * k + 8));
+    std::memcpy(&d.distance, &bits, 8);
+    block.distances.push_back(d);
+  }
+  return block;
+}
+
+// The distances of the block files, all N blocks of the assembly once each, offered to the
+// members of `held` (inserted, with no distance yet). A file of another assembly (other
+// signature files, order or ranking), a block missing or given twice is refused by name.
+inline bm::Status merge_blocks(const std::vector<std::string>& files, std::uint64_t fingerprint,
+                               Collection& held) {
+  std::vector<std::string> seen;  // per block: the file that gave it
+  std::vector<bm::MemberDistance<double>> all;
+  for (const std::string& file : files) {
+    auto refused = [&](const std::string& why) {
+      return bm::Status(bm::Error::invalid_argument, file + ": " + why);
+    };
+    std::vector<unsigned char> bytes;
+    std::ifstream in(file, std::ios::binary);
+    if (!in) return refused("cannot open");
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    auto block = load_block(bytes);
+    if (!block) return refused(block.status().message());
+    if (block->members != held.size() || block->fingerprint != fingerprint) {
+      return refused("a block of another assembly (" + std::to_string(block->members) +
+                     " members; other signature files, another order or another ranking)");
+    }
+    if (seen.empty()) seen.resize(static_cast<std::size_t>(block->blocks));
+    if (block->blocks != seen.size()) {
+      return refused("block " + std::to_string(block->index) + " of " +
+                     std::to_string(block->blocks) + ", the others are of " +
+                     std::to_string(seen.size()));
+    }
+    std::string& by = seen[static_cast<std::size_t>(block->index - 1)];
+    if (!by.empty()) return refused("block " + std::to_string(block->index) + " is also in " + by);
+    by = file;
+    const auto [first, last] = block_members(block->index, block->blocks, held.size());
+    for (const auto& d : block->distances) {
+      if (d.added < first || d.added >= last)
+        return refused("a distance of member " + std::to_string(d.added) + ", not of the block");
+    }
+    all.insert(all.end(), block->distances.begin(), block->distances.end());
+  }
+  for (std::size_t b = 0; b < seen.size(); ++b) {
+    if (seen[b].empty()) {
+      return bm::Status(
+          bm::Error::invalid_argument,
+          "block " + std::to_string(b + 1) + " of " + std::to_string(seen.size()) + " is missing");
+    }
+  }
+  return held.offer(all);
 }
 
 // The signature of each mesh, made by `threads` workers, one shape each at a time (a shape's

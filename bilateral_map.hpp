@@ -1030,9 +1030,11 @@ enum class Ranking : std::uint8_t {
   set_distance,   // eq. (5) as it is: the paper's Table 1, the default
   local_scaling,  // D(q, x) / sqrt(r_k(q) r_k(x))  (Zelnik-Manor and Perona 2004)
   csls,           // D(q, x) - (r_k(q) + r_k(x)) / 2  (Conneau et al. 2018)
-  // partial_distance(q, x) as it is, for queries that are parts of shapes. Radii of the
-  // directed distance (the k nearest members, towards or from a shape) made it worse on every
-  // collection tried (docs/evaluation.md), so it has none: adding a shape costs nothing.
+  // For queries that are parts of shapes: partial_distance(q, x), plus a quarter of the mean
+  // distance from the better half of x's maps to their nearest in q (the part of x that q
+  // has). Radii of the directed distance (the k nearest members, towards or from a shape)
+  // made it worse on every collection tried (docs/evaluation.md), so it has none: adding a
+  // shape costs nothing.
   partial,
 };
 
@@ -1056,7 +1058,8 @@ struct RankingOptions {
 };
 
 // One result of a ranking: the shape, the score it was ordered by (increasing; ties: lower
-// shape), and its distance to the query (eq. (5); with Ranking::partial, partial_distance).
+// shape), and its distance to the query (eq. (5); with Ranking::partial, partial_distance,
+// which the score adds the shape's side to).
 template <class Scalar>
 struct Ranked {
   std::size_t shape = 0;
@@ -4211,40 +4214,89 @@ Result<MapSet<Scalar, Index>> retrieval_signature(const Mesh<Scalar, Index>& mes
 
 namespace detail {
 
-// Eq. (5) from the matrix of L1 distances between the two sets' defined maps: each distance
-// is computed once and serves both directions (row minima: F1 to F2; column minima: F2 to
-// F1). At retrieval sizes (hundreds of maps) pruning seldom skips a map, so this beats two
-// pruned nearest-map passes (380 x 380 maps: 0.86 ms against 1.16 ms). The sums run in map
-// order, so the result is the same as the nearest-map search's to the last bit. Without
-// `Both`, only the rows: the directed half, as their mean (partial_distance).
-template <bool Both, class Scalar, class Index>
-Scalar nearest_map_distance(const MapSet<Scalar, Index>& f1, const MapSet<Scalar, Index>& f2) {
+// The nearest-map distances between two signatures, from the matrix of L1 distances between
+// their defined maps, each computed once: the row minima (each of f1's maps to its nearest in
+// f2) summed in map order, and with `Columns` the column minima (each of f2's maps to its
+// nearest in f1). At retrieval sizes (hundreds of maps) pruning seldom skips a map, so this
+// beats two pruned nearest-map passes (380 x 380 maps: 0.86 ms against 1.16 ms), and the sums
+// are the nearest-map search's to the last bit.
+template <class Scalar>
+struct NearestMaps {
+  Scalar rows = 0;               // the sum of the row minima
+  std::size_t row_count = 0;     // f1's defined maps
+  std::size_t column_count = 0;  // f2's defined maps
+  std::vector<Scalar> columns;   // with Columns: the column minima, in f2's map order
+};
+
+template <bool Columns, class Scalar, class Index>
+NearestMaps<Scalar> nearest_maps(const MapSet<Scalar, Index>& f1, const MapSet<Scalar, Index>& f2) {
   const std::size_t bins = f1.values_per_map();
   std::vector<const Scalar*> columns;
   for (std::size_t k = 0; k < f2.map_count(); ++k) {
     if (f2.states[k] == MapState::defined) columns.push_back(f2.map(k));
   }
-  std::vector<Scalar> column_nearest(Both ? columns.size() : 0, infinity<Scalar>());
-  Scalar rows = 0;
-  std::size_t row_count = 0;
+  NearestMaps<Scalar> out;
+  out.column_count = columns.size();
+  if constexpr (Columns) out.columns.assign(columns.size(), infinity<Scalar>());
   for (std::size_t k = 0; k < f1.map_count(); ++k) {
     if (f1.states[k] != MapState::defined) continue;
-    ++row_count;
+    ++out.row_count;
     const Scalar* x = f1.map(k);
     Scalar nearest = infinity<Scalar>();
     for (std::size_t c = 0; c < columns.size(); ++c) {
       Scalar d = 0;
       for (std::size_t b = 0; b < bins; ++b) d += std::abs(x[b] - columns[c][b]);
       nearest = std::min(nearest, d);
-      if constexpr (Both) column_nearest[c] = std::min(column_nearest[c], d);
+      if constexpr (Columns) out.columns[c] = std::min(out.columns[c], d);
     }
-    rows += nearest;
+    out.rows += nearest;
   }
-  if (row_count == 0 || columns.empty()) return infinity<Scalar>();
-  if constexpr (!Both) return rows / static_cast<Scalar>(row_count);
+  return out;
+}
+
+// Eq. (5): both sums (+inf when a side has no defined map).
+template <class Scalar, class Index>
+Scalar eq5_distance(const MapSet<Scalar, Index>& f1, const MapSet<Scalar, Index>& f2) {
+  const NearestMaps<Scalar> m = nearest_maps<true>(f1, f2);
+  if (m.row_count == 0 || m.column_count == 0) return infinity<Scalar>();
   Scalar cols = 0;
-  for (const Scalar d : column_nearest) cols += d;
-  return rows + cols;
+  for (const Scalar d : m.columns) cols += d;
+  return m.rows + cols;
+}
+
+// Its directed half as a mean over the query's maps (partial_distance).
+template <class Scalar, class Index>
+Scalar directed_distance(const MapSet<Scalar, Index>& query, const MapSet<Scalar, Index>& shape) {
+  const NearestMaps<Scalar> m = nearest_maps<false>(query, shape);
+  if (m.row_count == 0 || m.column_count == 0) return infinity<Scalar>();
+  return m.rows / static_cast<Scalar>(m.row_count);
+}
+
+// The partial ranking's score: the directed distance, plus a quarter of the mean distance from
+// the better half of the shape's maps to their nearest in the query. The directed half alone
+// never asks whether the shape has what the query has; all of the reverse half counts the maps
+// of the part the query lacks (eq. (5)'s fault); its better half is about the part the query
+// has. 20-point queries against 30-point members, top-3 (docs/evaluation.md): watertight10 with
+// holes 0.675 -> 0.790, cut by 40% 0.855 -> 0.875, complete 0.985 -> 0.990; TOSCA cut 0.947 ->
+// 0.974, with holes and complete unchanged (0.934, 1.000). Weights 0.5 and 1 did worse; shares
+// 0.3 and 0.6 of the shape's maps came within 2 points of the half.
+constexpr double partial_reverse_weight = 0.25, partial_reverse_share = 0.5;
+
+template <class Scalar, class Index>
+std::pair<Scalar, Scalar> partial_distance_and_score(const MapSet<Scalar, Index>& query,
+                                                     const MapSet<Scalar, Index>& shape) {
+  NearestMaps<Scalar> m = nearest_maps<true>(query, shape);
+  if (m.row_count == 0 || m.column_count == 0) return {infinity<Scalar>(), infinity<Scalar>()};
+  const Scalar directed = m.rows / static_cast<Scalar>(m.row_count);
+  const std::size_t kept = std::max<std::size_t>(
+      1, static_cast<std::size_t>(partial_reverse_share * static_cast<double>(m.columns.size())));
+  std::nth_element(m.columns.begin(), m.columns.begin() + static_cast<std::ptrdiff_t>(kept - 1),
+                   m.columns.end());
+  std::sort(m.columns.begin(), m.columns.begin() + static_cast<std::ptrdiff_t>(kept));
+  Scalar covered = 0;
+  for (std::size_t i = 0; i < kept; ++i) covered += m.columns[i];
+  const Scalar weight = static_cast<Scalar>(partial_reverse_weight);
+  return {directed, directed + weight * covered / static_cast<Scalar>(kept)};
 }
 
 }  // namespace detail
@@ -4255,7 +4307,7 @@ Result<Scalar> set_distance(const MapSet<Scalar, Index>& f1, const MapSet<Scalar
   if (status) status = detail::check_map_set(f2, "the second signature");
   if (status) status = detail::same_recipe(f1.recipe, f2.recipe, "the signatures");
   if (!status) return status;
-  return detail::nearest_map_distance<true>(f1, f2);
+  return detail::eq5_distance(f1, f2);
 }
 
 template <class Scalar, class Index>
@@ -4265,7 +4317,7 @@ Result<Scalar> partial_distance(const MapSet<Scalar, Index>& query,
   if (status) status = detail::check_map_set(shape, "the shape");
   if (status) status = detail::same_recipe(query.recipe, shape.recipe, "the query and the shape");
   if (!status) return status;
-  return detail::nearest_map_distance<false>(query, shape);
+  return detail::directed_distance(query, shape);
 }
 
 template <class Scalar>
@@ -4418,17 +4470,22 @@ Result<std::vector<std::size_t>> nearest_listed(const std::vector<std::size_t>& 
   return out;
 }
 
-// The distances from the query to the listed shapes, in parallel: eq. (5), or its directed
-// half with `partial`.
+// The distances from the query to the listed shapes, in parallel: eq. (5), or with `partial`
+// the partial distance, and the partial ranking's score in `scores`.
 template <class Scalar, class Index>
 Result<std::vector<Scalar>> set_distances(const MapSet<Scalar, Index>& query,
                                           const std::vector<MapSet<Scalar, Index>>& shapes,
                                           const std::vector<std::size_t>& listed,
-                                          const BatchOptions& batch, bool partial = false) {
+                                          const BatchOptions& batch, bool partial = false,
+                                          std::vector<Scalar>* scores = nullptr) {
   std::vector<Scalar> distances(listed.size());
+  if (partial) scores->assign(listed.size(), Scalar(0));
   Status status = parallel_for(listed.size(), batch, [&](unsigned, std::size_t i) {
-    distances[i] = partial ? nearest_map_distance<false>(query, shapes[listed[i]])
-                           : nearest_map_distance<true>(query, shapes[listed[i]]);
+    if (partial) {
+      std::tie(distances[i], (*scores)[i]) = partial_distance_and_score(query, shapes[listed[i]]);
+    } else {
+      distances[i] = eq5_distance(query, shapes[listed[i]]);
+    }
   });
   if (!status) return status;
   return distances;
@@ -4514,7 +4571,7 @@ Result<std::vector<std::size_t>> Collection<Scalar, Index>::candidates(
     listed = std::move(*near);
   }
   return detail::nearest_listed<Scalar>(listed, shortlist, batch, [&](std::size_t i) {
-    return detail::nearest_map_distance<true>(summary, summaries_[i]);
+    return detail::eq5_distance(summary, summaries_[i]);
   });
 }
 
@@ -4605,14 +4662,18 @@ Result<std::vector<Ranked<Scalar>>> Collection<Scalar, Index>::rank(
       candidates(detail::signature_summary(query), vector.data(), exclude, size(), batch);
   if (!shortlisted) return shortlisted.status();
   const std::vector<std::size_t>& listed = *shortlisted;
-  auto distances = detail::set_distances(query, signatures_, listed, batch,
-                                         ranking_.ranking == Ranking::partial);
+  const bool partial = ranking_.ranking == Ranking::partial;
+  std::vector<Scalar> partial_scores;
+  auto distances =
+      detail::set_distances(query, signatures_, listed, batch, partial, &partial_scores);
   if (!distances) return distances.status();
   const Scalar r_query = neighbourhood_radius(*distances, ranking_.neighbours);
   std::vector<Ranked<Scalar>> ranked(listed.size());
   for (std::size_t i = 0; i < listed.size(); ++i) {
     const Scalar d = (*distances)[i];
-    ranked[i] = {listed[i], ranking_score(d, r_query, radius(listed[i]), ranking_.ranking), d};
+    const Scalar score = partial ? partial_scores[i]
+                                 : ranking_score(d, r_query, radius(listed[i]), ranking_.ranking);
+    ranked[i] = {listed[i], score, d};
   }
   std::sort(ranked.begin(), ranked.end(), [](const Ranked<Scalar>& x, const Ranked<Scalar>& y) {
     return x.score != y.score ? x.score < y.score : x.shape < y.shape;

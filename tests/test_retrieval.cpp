@@ -262,7 +262,28 @@ TEST_CASE("the partial distance finds a part's maps in the whole, and ranks by t
   CHECK(*bm::partial_distance(*whole, *part) > 0.0);  // directed: the whole's extra maps
   CHECK(*bm::set_distance(*part, *whole) > 0.0);      // eq. (5) counts them too
   // Ranked by the partial distance, the part finds its whole first, at distance 0; the score is
-  // the distance (no radii).
+  // the distance plus a quarter of the mean over the better half of the shape's maps of their
+  // distance to the nearest of the query's (no radii).
+  auto score_of = [](const Maps& query, const Maps& shape) {
+    std::vector<double> reverse;
+    for (std::size_t c = 0; c < shape.map_count(); ++c) {
+      if (shape.states[c] != bm::MapState::defined) continue;
+      double nearest = std::numeric_limits<double>::infinity();
+      for (std::size_t k = 0; k < query.map_count(); ++k) {
+        if (query.states[k] != bm::MapState::defined) continue;
+        double d = 0;
+        for (std::size_t b = 0; b < shape.values_per_map(); ++b)
+          d += std::abs(shape.map(c)[b] - query.map(k)[b]);
+        nearest = std::min(nearest, d);
+      }
+      reverse.push_back(nearest);
+    }
+    std::sort(reverse.begin(), reverse.end());
+    const std::size_t half = std::max<std::size_t>(1, reverse.size() / 2);
+    double sum = 0;
+    for (std::size_t i = 0; i < half; ++i) sum += reverse[i];
+    return *bm::partial_distance(query, shape) + 0.25 * sum / double(half);
+  };
   std::vector<Maps> members;
   for (const auto& m :
        {shapes::jittered(shapes::icosphere(3), 0.004, 3),
@@ -280,7 +301,8 @@ TEST_CASE("the partial distance finds a part's maps in the whole, and ranks by t
   CHECK((*ranked)[0].shape == 1);
   CHECK((*ranked)[0].distance == 0.0);
   for (const auto& r : *ranked) {
-    CHECK(r.score == r.distance);
+    CHECK(r.score == doctest::Approx(score_of(*part, members[r.shape])).epsilon(1e-12));
+    CHECK(r.score > r.distance);
     CHECK(r.distance == *bm::partial_distance(*part, members[r.shape]));
   }
   auto same = bm::rank_collection(*part, members, by_part);

@@ -236,7 +236,7 @@ def test_the_pipeline_end_to_end():
     part = bm.retrieval_signature(mesh, 5)
     assert bm.partial_distance(part, signatures[0]) == 0 < bm.set_distance(part, signatures[0])
     order, score, d = bm.rank_collection(part, signatures, ranking="partial")
-    assert list(order) == [0, 1] and d[0] == 0 and np.array_equal(score, d)
+    assert list(order) == [0, 1] and d[0] == 0 and np.all(score > d)
     unfolded = bm.geodesic_distances(bm.Mesh(v, f, graph="strips"), [0])
     assert np.all(unfolded <= bm.geodesic_distances(mesh, [0]) + 1e-12)
 

@@ -122,9 +122,9 @@ int main(int argc, char** argv) {
   bm::BatchOptions batch;
   cli::Loading loading;
   std::string output, save, stored, single;
-  std::uint64_t block_index = 0, block_count = 0;  // --block I/N
-  std::size_t query_points = 0;                    // --query-points (0: not given)
-  std::vector<std::string> merged;                 // --merge
+  std::size_t block_index = 0, block_count = 0;  // --block I/N
+  std::size_t query_points = 0;                  // --query-points (0: not given)
+  std::vector<std::string> merged;               // --merge
   bool partial = false, assemble = false, recipe_given = false;
   Picture picture;
   cli::Arguments args(argc, argv, tool);
@@ -163,13 +163,9 @@ int main(int argc, char** argv) {
       assemble = true;
     } else if (args.is("--block")) {
       const std::size_t slash = args.value(value) ? value.find('/') : std::string::npos;
-      char* end = nullptr;
-      if (slash != std::string::npos && slash > 0 && slash + 1 < value.size() &&
-          value.find_first_not_of("0123456789/") == std::string::npos) {
-        block_index = std::strtoull(value.c_str(), &end, 10);
-        block_count = std::strtoull(value.c_str() + slash + 1, &end, 10);
-      }
-      if (block_index < 1 || block_index > block_count || block_count > 1000000)
+      if (slash == std::string::npos || !cli::parse_size(value.substr(0, slash), block_index) ||
+          !cli::parse_size(value.substr(slash + 1), block_count) || block_index < 1 ||
+          block_index > block_count || block_count > 1000000)
         return args.usage_error("--block needs I/N with 1 <= I <= N <= 1000000");
     } else if (args.is("--merge")) {
       if (!args.value(value)) return args.usage_error("--merge needs a block file or directory");

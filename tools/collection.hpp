@@ -75,15 +75,19 @@ inline bool read_list(const std::string& path, std::vector<std::string>& out, co
   return true;
 }
 
-inline bool read_bytes(const std::string& path, std::vector<unsigned char>& bytes,
-                       const char* tool) {
+// A file's bytes; false when it cannot be opened.
+inline bool read_file(const std::string& path, std::vector<unsigned char>& bytes) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    std::fprintf(stderr, "%s: %s: cannot open\n", tool, path.c_str());
-    return false;
-  }
+  if (!in) return false;
   bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   return true;
+}
+
+inline bool read_bytes(const std::string& path, std::vector<unsigned char>& bytes,
+                       const char* tool) {
+  if (read_file(path, bytes)) return true;
+  std::fprintf(stderr, "%s: %s: cannot open\n", tool, path.c_str());
+  return false;
 }
 
 // Writes the file whole or not at all: to a temporary name beside it, then renamed over it,
@@ -133,9 +137,8 @@ inline bm::Result<Collection> assemble(const std::vector<std::string>& files,
       return bm::Status(why.code(), file + ": " + why.message());
     };
     std::vector<unsigned char> bytes;
-    std::ifstream in(file, std::ios::binary);
-    if (!in) return refused(bm::Status(bm::Error::invalid_argument, "cannot open"));
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    if (!read_file(file, bytes))
+      return refused(bm::Status(bm::Error::invalid_argument, "cannot open"));
     std::string name;
     auto signature = bm::load_signature<double, std::uint32_t>(bytes.data(), bytes.size(), &name);
     if (!signature) return refused(signature.status());
@@ -239,9 +242,7 @@ inline bm::Status merge_blocks(const std::vector<std::string>& files, std::uint6
       return bm::Status(bm::Error::invalid_argument, file + ": " + why);
     };
     std::vector<unsigned char> bytes;
-    std::ifstream in(file, std::ios::binary);
-    if (!in) return refused("cannot open");
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    if (!read_file(file, bytes)) return refused("cannot open");
     auto block = load_block(bytes);
     if (!block) return refused(block.status().message());
     if (block->members != held.size() || block->fingerprint != fingerprint) {

@@ -4422,10 +4422,11 @@ void append_summary_vector(const MapSet<Scalar, Index>& set, std::vector<Scalar>
   Scalar* histogram = out.data() + at;
   std::size_t maps = 0;
   for (std::size_t k = 0; k < set.map_count(); ++k) {
+    if (set.states[k] != MapState::defined) continue;
     const Scalar* x = set.map(k);
     Scalar total = 0;
     for (std::size_t b = 0; b < size; ++b) total += x[b];
-    if (set.states[k] != MapState::defined || !(total > 0)) continue;
+    if (!(total > 0)) continue;
     ++maps;
     Scalar before = 0;  // the area of the values before b
     std::size_t b = 0;
@@ -4444,21 +4445,32 @@ void append_summary_vector(const MapSet<Scalar, Index>& set, std::vector<Scalar>
   for (std::size_t i = 0; maps > 0 && i < vector_length; ++i) histogram[i] /= Scalar(maps);
 }
 
+// measure(member) for each listed member, in parallel, `chunk` members per work item.
+template <class T, class Measure>
+Result<std::vector<T>> measure_listed(const std::vector<std::size_t>& listed, std::size_t chunk,
+                                      const BatchOptions& batch, Measure&& measure) {
+  std::vector<T> out(listed.size());
+  Status status =
+      parallel_for((listed.size() + chunk - 1) / chunk, batch, [&](unsigned, std::size_t c) {
+        for (std::size_t i = c * chunk; i < std::min(listed.size(), (c + 1) * chunk); ++i)
+          out[i] = measure(listed[i]);
+      });
+  if (!status) return status;
+  return out;
+}
+
 // The `keep` of the listed members with the smallest keys (ties: lower index), in index order.
 template <class Scalar, class Key>
 Result<std::vector<std::size_t>> nearest_listed(const std::vector<std::size_t>& listed,
                                                 std::size_t keep, const BatchOptions& batch,
                                                 Key&& key) {
-  std::vector<std::pair<Scalar, std::size_t>> keyed(listed.size());
   BatchOptions quiet = batch;
-  quiet.progress = nullptr;           // one progress report per call: the distances'
-  constexpr std::size_t chunk = 256;  // members per work item: a key can take 0.1 us
-  Status status =
-      parallel_for((listed.size() + chunk - 1) / chunk, quiet, [&](unsigned, std::size_t c) {
-        for (std::size_t i = c * chunk; i < std::min(listed.size(), (c + 1) * chunk); ++i)
-          keyed[i] = {key(listed[i]), listed[i]};
-      });
-  if (!status) return status;
+  quiet.progress = nullptr;  // one progress report per call: the distances'
+  // 256 members per work item: a key can take 0.1 us.
+  auto keys = measure_listed<Scalar>(listed, 256, quiet, key);
+  if (!keys) return keys.status();
+  std::vector<std::pair<Scalar, std::size_t>> keyed(listed.size());
+  for (std::size_t i = 0; i < listed.size(); ++i) keyed[i] = {(*keys)[i], listed[i]};
   if (keyed.size() > keep) {
     std::nth_element(keyed.begin(), keyed.begin() + static_cast<std::ptrdiff_t>(keep), keyed.end());
     keyed.resize(keep);
@@ -4468,27 +4480,6 @@ Result<std::vector<std::size_t>> nearest_listed(const std::vector<std::size_t>& 
   for (const auto& entry : keyed) out.push_back(entry.second);
   std::sort(out.begin(), out.end());
   return out;
-}
-
-// The distances from the query to the listed shapes, in parallel: eq. (5), or with `partial`
-// the partial distance, and the partial ranking's score in `scores`.
-template <class Scalar, class Index>
-Result<std::vector<Scalar>> set_distances(const MapSet<Scalar, Index>& query,
-                                          const std::vector<MapSet<Scalar, Index>>& shapes,
-                                          const std::vector<std::size_t>& listed,
-                                          const BatchOptions& batch, bool partial = false,
-                                          std::vector<Scalar>* scores = nullptr) {
-  std::vector<Scalar> distances(listed.size());
-  if (partial) scores->assign(listed.size(), Scalar(0));
-  Status status = parallel_for(listed.size(), batch, [&](unsigned, std::size_t i) {
-    if (partial) {
-      std::tie(distances[i], (*scores)[i]) = partial_distance_and_score(query, shapes[listed[i]]);
-    } else {
-      distances[i] = eq5_distance(query, shapes[listed[i]]);
-    }
-  });
-  if (!status) return status;
-  return distances;
 }
 
 // The map recipe of a collection's signatures.
@@ -4602,7 +4593,9 @@ Result<std::vector<MemberDistance<Scalar>>> Collection<Scalar, Index>::distances
     auto listed = candidates(summaries_[added], vectors_.data() + added * detail::vector_length,
                              npos, added, batch);
     if (!listed) return listed.status();
-    auto found = detail::set_distances(signatures_[added], signatures_, *listed, batch);
+    auto found = detail::measure_listed<Scalar>(*listed, 1, batch, [&](std::size_t i) {
+      return detail::eq5_distance(signatures_[added], signatures_[i]);
+    });
     if (!found) return found.status();
     for (std::size_t i = 0; i < listed->size(); ++i)
       out.push_back({added, (*listed)[i], (*found)[i]});
@@ -4662,17 +4655,23 @@ Result<std::vector<Ranked<Scalar>>> Collection<Scalar, Index>::rank(
       candidates(detail::signature_summary(query), vector.data(), exclude, size(), batch);
   if (!shortlisted) return shortlisted.status();
   const std::vector<std::size_t>& listed = *shortlisted;
+  // Each listed shape's distance to the query, and the partial ranking's own score.
   const bool partial = ranking_.ranking == Ranking::partial;
-  std::vector<Scalar> partial_scores;
-  auto distances =
-      detail::set_distances(query, signatures_, listed, batch, partial, &partial_scores);
-  if (!distances) return distances.status();
-  const Scalar r_query = neighbourhood_radius(*distances, ranking_.neighbours);
+  auto measured =
+      detail::measure_listed<std::pair<Scalar, Scalar>>(listed, 1, batch, [&](std::size_t i) {
+        if (partial) return detail::partial_distance_and_score(query, signatures_[i]);
+        const Scalar d = detail::eq5_distance(query, signatures_[i]);
+        return std::pair<Scalar, Scalar>(d, d);
+      });
+  if (!measured) return measured.status();
+  std::vector<Scalar> distances(listed.size());
+  for (std::size_t i = 0; i < listed.size(); ++i) distances[i] = (*measured)[i].first;
+  const Scalar r_query = neighbourhood_radius(distances, ranking_.neighbours);
   std::vector<Ranked<Scalar>> ranked(listed.size());
   for (std::size_t i = 0; i < listed.size(); ++i) {
-    const Scalar d = (*distances)[i];
-    const Scalar score = partial ? partial_scores[i]
-                                 : ranking_score(d, r_query, radius(listed[i]), ranking_.ranking);
+    const auto [d, partial_score] = (*measured)[i];
+    const Scalar score =
+        partial ? partial_score : ranking_score(d, r_query, radius(listed[i]), ranking_.ranking);
     ranked[i] = {listed[i], score, d};
   }
   std::sort(ranked.begin(), ranked.end(), [](const Ranked<Scalar>& x, const Ranked<Scalar>& y) {
@@ -4822,11 +4821,10 @@ class ByteReader {
 };
 
 template <class Scalar, class Index>
-std::vector<unsigned char> envelope(const char* magic, std::uint32_t version,
-                                    const std::vector<unsigned char>& payload) {
+std::vector<unsigned char> envelope(const char* magic, const std::vector<unsigned char>& payload) {
   ByteWriter w;
   for (std::size_t i = 0; i < 8; ++i) w.u8(static_cast<std::uint8_t>(magic[i]));
-  w.u32(version);
+  w.u32(file_format_version);
   w.u32(byte_order_mark);
   w.u32(BILATERAL_MAP_VERSION);
   w.u8(sizeof(Scalar));
@@ -5024,8 +5022,7 @@ Result<std::vector<unsigned char>> save_signature(const MapSet<Scalar, Index>& s
   detail::ByteWriter w;
   detail::write_map_set(w, signature);
   w.text(name);
-  return detail::envelope<Scalar, Index>(detail::signature_magic, detail::file_format_version,
-                                         w.bytes);
+  return detail::envelope<Scalar, Index>(detail::signature_magic, w.bytes);
 }
 
 template <class Scalar, class Index>
@@ -5072,8 +5069,7 @@ Result<std::vector<unsigned char>> save_collection(const Collection<Scalar, Inde
     w.u64(collection.nearest_[i].size());
     for (Scalar d : collection.nearest_[i]) w.scalar(d);
   }
-  return detail::envelope<Scalar, Index>(detail::collection_magic, detail::file_format_version,
-                                         w.bytes);
+  return detail::envelope<Scalar, Index>(detail::collection_magic, w.bytes);
 }
 
 template <class Scalar, class Index>

@@ -284,7 +284,7 @@ inline void run(const std::uint8_t* data, std::size_t size) {
       case 4: {  // collections of signatures of any recipe
         if (maps.empty()) break;
         bm::SignatureRecipe recipe{2 + d.below(6), layout(d), static_cast<bm::Graph>(d.below(3)),
-                                   2 + d.below(3)};
+                                   2 + d.below(3), d.below(3)};  // query points 1: invalid
         bm::RankingOptions ranking;
         ranking.ranking = static_cast<bm::Ranking>(d.below(5));  // 4: not a ranking
         ranking.neighbours = d.below(4);

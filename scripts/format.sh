@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Formats every C++ file of the repository with clang-format and the project's .clang-format.
-#   scripts/format.sh          format in place (then copies the header to single_include/)
+#   scripts/format.sh          format in place, then assemble the header from the parts
 #   scripts/format.sh --check  exit 1, naming the files, if any file is not formatted
 set -euo pipefail
 cd "$(dirname "$0")/.."
-mapfile -t files < <(git ls-files '*.cpp' '*.hpp' | grep -v '^single_include/')
+# The generated header (bilateral_map.hpp, single_include/) is formatted through its parts.
+mapfile -t files < <(git ls-files -co --exclude-standard '*.cpp' '*.hpp' | grep -v -e '^single_include/' -e '^bilateral_map.hpp$')
 if [ "${1:-}" = "--check" ]; then
   bad=()
   for f in "${files[@]}"; do
@@ -17,4 +18,4 @@ if [ "${1:-}" = "--check" ]; then
   exit 0
 fi
 clang-format -i "${files[@]}"
-scripts/sync_single_include.sh
+scripts/assemble.py

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what the tests need (Debian) and runs every test; CI runs exactly this.
 #   scripts/test.sh           everything (8 to 10 minutes on 2 cores):
-#     0.   single_include/ in sync with the header, and every C++ file formatted (.clang-format)
+#     0.   the header and single_include/ are parts/ assembled (no part over 1,200 lines, no
+#          function over 80), and every C++ file formatted (.clang-format)
 #     1-2. the suite with g++, and with clang++ on a library built with BILATERAL_MAP_NO_THREADS
 #          (doctest, no-exception TU, header-alone builds, CMake consumers, examples,
 #          command-line contract, and the TOSCA reference check when the data is there);
@@ -50,7 +51,7 @@ stage() {  # stage NAME COMMAND...: runs and times the command
 
 install_packages() {
   local need=() pkg
-  local packages=(cmake ninja-build g++ doctest-dev)
+  local packages=(cmake ninja-build g++ doctest-dev python3)
   if [ $quick -eq 0 ]; then
     packages+=(clang clang-format libclang-rt-14-dev python3 python3-dev python3-venv python3-pip
                python3-setuptools python3-wheel python3-numpy python3-pytest pybind11-dev
@@ -128,11 +129,11 @@ if [ $quick -eq 1 ]; then
 fi
 
 check_sources() {
-  scripts/sync_single_include.sh --check
+  scripts/assemble.py --check
   scripts/format.sh --check
 }
-echo "== single_include and format (clang-format, .clang-format)"
-stage "single_include, format" check_sources
+echo "== the header assembled from parts/, and format (clang-format, .clang-format)"
+stage "assembled, format" check_sources
 
 suite gcc g++ "${optimised[@]}"
 # The evaluation tools (no test runs them) and the SI-HKS baseline (Eigen and Spectra, slow to

@@ -43,7 +43,10 @@ add_test(NAME consumer_find_package
   COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumers
           -DMODE=find_package -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
 set_tests_properties(consumer_add_subdirectory consumer_find_package PROPERTIES COST 50)
-add_test(NAME single_include_in_sync COMMAND ${PROJECT_SOURCE_DIR}/scripts/sync_single_include.sh --check)
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME header_assembled_from_parts COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/assemble.py --check)
+endif()
 
 # On real meshes, when the shared dataset sits beside the checkout (as on CI machines).
 add_executable(reference_check reference_check.cpp)

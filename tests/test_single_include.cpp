@@ -19,7 +19,7 @@ TEST_CASE("single_include/ is an identical copy of the root header") {
   const std::string copy =
       contents(BILATERAL_MAP_SOURCE_DIR "/single_include/bilateral_map/bilateral_map.hpp");
   REQUIRE(root.size() > 1000);
-  CHECK_MESSAGE(root == copy, "run scripts/sync_single_include.sh");
+  CHECK_MESSAGE(root == copy, "run scripts/assemble.py");
 }
 
 TEST_CASE("version macros agree") {

@@ -1,0 +1,55 @@
+// ============================================================================================
+// 7. Sampling: feature points and their distance fields
+// ============================================================================================
+// parts/07_sampling.hpp; the definitions: parts/07_sampling_impl.hpp
+//
+// Every descriptor of a point set needs each point's full distance field, its shortest-path
+// tree (to recover paths) and its face distances. GeodesicFields holds them, n x V, once.
+
+// The fields of a set of sources, as the functions below make them. A caller may fill one
+// (say, from a file): every function that takes fields checks it first (sizes, the mesh's
+// id, sources and predecessors in range, distances >= 0 or +inf) and refuses it by name.
+template <class Scalar, class Index>
+struct GeodesicFields {
+  std::uint64_t mesh_id = 0;   // Mesh::id() of the mesh they were computed on
+  std::vector<Index> sources;  // the feature points, caller's vertex ids
+  std::size_t vertex_count = 0;
+  std::size_t face_count = 0;
+  std::vector<Scalar> vertex_distance;  // sources.size() x vertex_count
+  std::vector<Id> predecessor;          // shortest-path tree of each source
+  std::vector<Scalar> face_distance;    // sources.size() x face_count, mean of the 3 corners
+
+  std::size_t size() const noexcept { return sources.size(); }
+  const Scalar* distances(std::size_t i) const { return vertex_distance.data() + i * vertex_count; }
+  const Scalar* face_distances(std::size_t i) const {
+    return face_distance.data() + i * face_count;
+  }
+  // The largest finite distance in any field: the "longest geodesic path on the shape" of
+  // the paper's geodesic-map baseline (Section 4.1) as seen from these sources.
+  Scalar largest_distance() const;
+  // The path from source i to target in source i's shortest-path tree, source first; empty
+  // if unreachable.
+  Result<std::vector<Index>> path(std::size_t i, Index target) const;
+};
+
+struct SamplingOptions {
+  // The first sample. Default (-1): the lowest-numbered vertex of the component with the
+  // largest area. Samples are taken on the first sample's connected component.
+  long long seed = -1;
+  BatchOptions batch;
+};
+
+// Deterministic geodesic farthest-point sampling: each next sample is the vertex farthest
+// from those chosen (ties: lowest id). The samples are chosen on the caller's thread, each
+// by a search that stops where an earlier sample is nearer; then their full fields are
+// computed on batch.threads, as geodesic_fields() does (the same bits for every count).
+template <class Scalar, class Index>
+Result<GeodesicFields<Scalar, Index>> farthest_point_fields(const Mesh<Scalar, Index>& mesh,
+                                                            std::size_t count,
+                                                            const SamplingOptions& options = {});
+// The fields of the caller's own points (validated; welded duplicates map to their canonical
+// vertex). One Dijkstra per point, spread over options.threads.
+template <class Scalar, class Index>
+Result<GeodesicFields<Scalar, Index>> geodesic_fields(const Mesh<Scalar, Index>& mesh,
+                                                      const std::vector<Index>& points,
+                                                      const BatchOptions& options = {});

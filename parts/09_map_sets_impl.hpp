@@ -1,0 +1,130 @@
+// --------------------------------------------------------------------------------------------
+// 9. Map sets, definitions
+// --------------------------------------------------------------------------------------------
+// parts/09_map_sets_impl.hpp; the declarations: parts/09_map_sets.hpp
+
+namespace detail {
+
+// An empty map set of `maps` maps for the points, or too_large when its values would not fit.
+template <class Scalar, class Index>
+Result<MapSet<Scalar, Index>> empty_map_set(std::uint64_t mesh_id, const std::vector<Index>& points,
+                                            std::size_t maps, const MapRecipe& recipe) {
+  std::size_t values = 0, bytes = 0;
+  if (!multiply(maps, recipe.values_per_map(), values) ||
+      !multiply(values, sizeof(Scalar), bytes) ||
+      bytes > std::numeric_limits<std::size_t>::max() / 2) {
+    return failure(Error::too_large, maps, " maps of ", recipe.values_per_map(),
+                   " values do not fit in memory");
+  }
+  MapSet<Scalar, Index> set;
+  set.mesh_id = mesh_id;
+  set.recipe = recipe;
+  set.points = points;
+  set.values.assign(values, Scalar(0));
+  set.states.assign(maps, MapState::empty_region);
+  return set;
+}
+
+template <class Scalar, class Index>
+MapRecipe recipe_of(const Mesh<Scalar, Index>& mesh, MapKind kind, const MapOptions& layout,
+                    bool face_property) {
+  MapRecipe recipe;
+  recipe.kind = kind;
+  recipe.layout = layout;
+  recipe.graph = mesh.graph();
+  recipe.strip_depth = mesh.strip_depth();
+  recipe.face_property = face_property;
+  return recipe;
+}
+
+}  // namespace detail
+
+template <class Scalar, class Index>
+Result<MapSet<Scalar, Index>> bilateral_maps(const Mesh<Scalar, Index>& mesh,
+                                             const GeodesicFields<Scalar, Index>& fields,
+                                             const MapOptions& options, const BatchOptions& batch,
+                                             const std::vector<Scalar>* face_property) {
+  Status status = detail::check_map_options(options);
+  if (status) status = detail::check_orientable(mesh, options);
+  if (status) status = detail::check_face_property(mesh, face_property);
+  if (status) status = detail::check_fields(mesh, fields, "the fields");
+  if (!status) return status;
+  const std::size_t n = fields.size();
+  if (n < 2)
+    return detail::failure(Error::invalid_argument, "bilateral maps need at least 2 points, got ",
+                           n);
+  auto made = detail::empty_map_set<Scalar>(
+      mesh.id(), fields.sources, n * (n - 1),
+      detail::recipe_of(mesh, MapKind::bilateral, options, face_property != nullptr));
+  if (!made) return made.status();
+  MapSet<Scalar, Index>& maps = *made;
+  const std::size_t size = maps.values_per_map();
+  const std::vector<Scalar>& property = face_property ? *face_property : mesh.face_areas();
+  // One unordered pair {i, j}, i < j, per work item: both directions share one ROI.
+  const std::size_t pairs = n * (n - 1) / 2;
+  std::vector<detail::PairWorkspace<Scalar, Index>> work(
+      detail::worker_count(batch, pairs), detail::PairWorkspace<Scalar, Index>(mesh));
+  std::vector<std::pair<std::size_t, std::size_t>> unordered;
+  unordered.reserve(pairs);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) unordered.push_back({i, j});
+  }
+  status = detail::parallel_for(pairs, batch, [&](unsigned w, std::size_t item) {
+    const auto [i, j] = unordered[item];
+    const std::size_t ij = maps.pair_index(i, j), ji = maps.pair_index(j, i);
+    detail::bilateral_histograms(mesh, fields, i, j, options, property, work[w],
+                                 maps.values.data() + ij * size, maps.states[ij],
+                                 maps.values.data() + ji * size, &maps.states[ji]);
+  });
+  if (!status) return status;
+  for (const auto& w : work) {
+    if (w.broken_tree != npos) {
+      return detail::failure(Error::invalid_argument, "the fields: the predecessors of field ",
+                             w.broken_tree, " are not a tree (a walk back does not reach source ",
+                             w.broken_tree, ")");
+    }
+  }
+  return std::move(*made);
+}
+
+template <class Scalar, class Index>
+Result<MapSet<Scalar, Index>> geodesic_maps(const Mesh<Scalar, Index>& mesh,
+                                            const GeodesicFields<Scalar, Index>& fields,
+                                            const GeodesicMapOptions& options,
+                                            const std::vector<Scalar>* face_property) {
+  const double scale = options.scale;
+  const std::size_t bins = options.bins;
+  Status status = detail::check_positive("scale", scale);
+  if (status && (bins == 0 || bins > (1u << 20))) {
+    status =
+        detail::failure(Error::invalid_argument, "bins must be between 1 and 1048576, got ", bins);
+  }
+  if (status) status = detail::check_face_property(mesh, face_property);
+  if (status) status = detail::check_non_negative("radius_reference", options.radius_reference);
+  if (status) status = detail::check_fields(mesh, fields, "the fields");
+  if (!status) return status;
+  const Scalar reference = options.radius_reference > 0
+                               ? static_cast<Scalar>(options.radius_reference)
+                               : fields.largest_distance();
+  const Scalar radius = static_cast<Scalar>(scale) * reference;
+  const std::vector<Scalar>& property = face_property ? *face_property : mesh.face_areas();
+  MapOptions layout;
+  layout.bins = bins;
+  MapRecipe recipe =
+      detail::recipe_of(mesh, MapKind::single_point, layout, face_property != nullptr);
+  recipe.geodesic = options;
+  auto made = detail::empty_map_set<Scalar>(mesh.id(), fields.sources, fields.size(), recipe);
+  if (!made) return made.status();
+  MapSet<Scalar, Index>& maps = *made;
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    Scalar* out = maps.values.data() + i * bins;
+    if (radius > 0) {
+      const Scalar* dp = fields.face_distances(i);
+      for (std::size_t f = 0; f < fields.face_count; ++f) {
+        if (dp[f] <= radius) out[detail::bin_of(dp[f], radius, bins)] += property[f];
+      }
+    }
+    maps.states[i] = detail::normalize(out, bins, MapState::defined);
+  }
+  return std::move(*made);
+}

@@ -1,0 +1,321 @@
+// --------------------------------------------------------------------------------------------
+// 10. Matching, definitions
+// --------------------------------------------------------------------------------------------
+// parts/10_matching_impl.hpp; the declarations: parts/10_matching.hpp
+
+namespace detail {
+
+inline const char* graph_name(Graph graph) {
+  return graph == Graph::edges ? "edges" : graph == Graph::unfolded ? "unfolded" : "strips";
+}
+
+// The first way two recipes differ in what shapes a map, as "theta 0.3 and 0.5"; empty when
+// they agree. Options a map does not use (theta of the fuzzy region, tau of the path region,
+// the strip depth of other graphs) are not compared.
+inline std::string recipe_difference(const MapRecipe& a, const MapRecipe& b) {
+  auto both = [](const char* what, auto x, auto y) {
+    std::string out;
+    append_part(out, what);
+    append_part(out, " ");
+    append_part(out, x);
+    append_part(out, " and ");
+    append_part(out, y);
+    return out;
+  };
+  auto kind = [](MapKind k) { return k == MapKind::bilateral ? "bilateral" : "single-point"; };
+  if (a.kind != b.kind) return both("kinds", kind(a.kind), kind(b.kind));
+  const MapOptions &x = a.layout, &y = b.layout;
+  if (x.bins != y.bins || x.sides != y.sides || x.across != y.across) {
+    std::string out = "layouts ";
+    for (const MapOptions* o : {&x, &y}) {
+      out += (o == &x ? "" : " and ") + std::to_string(o->bins) + " x " + std::to_string(o->sides) +
+             " x " + std::to_string(o->across);
+    }
+    return out + " (bins along x sides x across)";
+  }
+  if (a.kind == MapKind::bilateral) {
+    auto region = [](Region r) { return r == Region::path ? "path" : "fuzzy"; };
+    if (x.region != y.region) return both("regions", region(x.region), region(y.region));
+    if (x.region == Region::path && x.theta != y.theta) return both("theta", x.theta, y.theta);
+    if (x.region == Region::fuzzy && x.tau != y.tau) return both("tau", x.tau, y.tau);
+  } else {
+    const GeodesicMapOptions &g = a.geodesic, &h = b.geodesic;
+    if (g.scale != h.scale) return both("scales", g.scale, h.scale);
+    if (g.radius_reference != h.radius_reference)
+      return both("radius references", g.radius_reference, h.radius_reference);
+  }
+  if (a.graph != b.graph) return both("graphs", graph_name(a.graph), graph_name(b.graph));
+  if (a.graph == Graph::strips && a.strip_depth != b.strip_depth)
+    return both("strip depths", a.strip_depth, b.strip_depth);
+  if (a.face_property != b.face_property) {
+    return std::string("properties ") + (a.face_property ? "a face property" : "area") + " and " +
+           (b.face_property ? "a face property" : "area");
+  }
+  return {};
+}
+
+// Two sets compare only when their recipes agree; `what` names them ("the map sets").
+inline Status same_recipe(const MapRecipe& a, const MapRecipe& b, const std::string& what) {
+  const std::string difference = recipe_difference(a, b);
+  if (difference.empty()) return {};
+  return failure(Error::invalid_argument, what, " were made differently: ", difference);
+}
+
+// A map set is whole: a recipe the library can make, one state per map (n(n-1) bilateral
+// maps or n single-point ones), values_per_map() values each, finite and >= 0 (a caller may
+// fill a set; the nearest-map search sorts by these values and must not see a NaN).
+template <class Scalar, class Index>
+Status check_map_set(const MapSet<Scalar, Index>& set, const char* what) {
+  const MapRecipe& r = set.recipe;
+  if (r.kind != MapKind::bilateral && r.kind != MapKind::single_point) {
+    return failure(Error::invalid_argument, what, " have an unknown kind ",
+                   static_cast<unsigned>(r.kind));
+  }
+  Status status = check_map_options(r.layout);
+  if (!status) return failure(Error::invalid_argument, what, ": ", status.message());
+  const std::size_t n = set.points.size();
+  const std::size_t maps = set.pairwise() ? (n < 2 ? 0 : n * (n - 1)) : n;
+  std::size_t values = 0;
+  if (set.states.size() != maps || !multiply(maps, set.values_per_map(), values) ||
+      set.values.size() != values) {
+    return failure(Error::invalid_argument, what, " are not whole: ", n, " points need ", maps,
+                   " maps of ", set.values_per_map(), " values; they have ", set.states.size(),
+                   " states and ", set.values.size(), " values");
+  }
+  for (std::size_t k = 0; k < maps; ++k) {
+    if (static_cast<unsigned>(set.states[k]) > static_cast<unsigned>(MapState::empty_region)) {
+      return failure(Error::invalid_argument, what, ": map ", k, " has state ",
+                     static_cast<unsigned>(set.states[k]), ", which is none of the four");
+    }
+  }
+  for (std::size_t i = 0; i < values; ++i) {
+    if (!(set.values[i] >= 0) || !std::isfinite(set.values[i])) {
+      return failure(Error::invalid_argument, what, ": value ", i % set.values_per_map(),
+                     " of map ", i / set.values_per_map(), " is ", set.values[i],
+                     " (values are finite and >= 0)");
+    }
+  }
+  return {};
+}
+
+// Two sets for matching: whole, of the kind the method needs, made the same way.
+template <class Scalar, class Index>
+Status check_comparable(const MapSet<Scalar, Index>& a, const MapSet<Scalar, Index>& b,
+                        MapKind kind) {
+  Status status = check_map_set(a, "the maps of A");
+  if (status) status = check_map_set(b, "the maps of B");
+  if (!status) return status;
+  if (a.recipe.kind != kind || b.recipe.kind != kind) {
+    return failure(Error::invalid_argument, kind == MapKind::bilateral
+                                                ? "voting needs bilateral (pairwise) map sets"
+                                                : "nearest matching needs single-point map sets");
+  }
+  return same_recipe(a.recipe, b.recipe, "the map sets");
+}
+
+}  // namespace detail
+
+// The key is the mass of the first half of the bins: |key(x) - key(y)| <= |x - y|_1.
+template <class Scalar>
+Scalar NearestMap<Scalar>::key_of(const Scalar* descriptor) const {
+  Scalar key = 0;
+  for (std::size_t k = 0; k < bins_ / 2; ++k) key += descriptor[k];
+  return key;
+}
+
+// The sums of 8 consecutive runs of bins: the sum of their gaps is <= |x - y|_1.
+template <class Scalar>
+std::array<Scalar, NearestMap<Scalar>::blocks> NearestMap<Scalar>::block_sums(
+    const Scalar* descriptor) const {
+  std::array<Scalar, blocks> sums{};
+  for (std::size_t k = 0; k < bins_; ++k) sums[k * blocks / bins_] += descriptor[k];
+  return sums;
+}
+
+template <class Scalar>
+template <class Index>
+NearestMap<Scalar>::NearestMap(const MapSet<Scalar, Index>& set) : bins_(set.values_per_map()) {
+  // The defined maps whose values are all there and finite: the functions that build an index
+  // check their sets first, and one built from a caller's set by hand leaves the rest out.
+  auto usable = [&](std::size_t k) {
+    if (set.states[k] != MapState::defined || (k + 1) * bins_ > set.values.size()) return false;
+    return std::all_of(set.map(k), set.map(k) + bins_, [](Scalar x) { return std::isfinite(x); });
+  };
+  std::vector<std::pair<Scalar, std::size_t>> keyed;
+  for (std::size_t k = 0; k < set.map_count(); ++k) {
+    if (usable(k)) keyed.push_back({key_of(set.map(k)), k});
+  }
+  std::sort(keyed.begin(), keyed.end());
+  values_.resize(keyed.size() * bins_);
+  row_of_id_.assign(set.map_count(), npos);
+  for (std::size_t r = 0; r < keyed.size(); ++r) {
+    keys_.push_back(keyed[r].first);
+    ids_.push_back(keyed[r].second);
+    row_of_id_[keyed[r].second] = r;
+    Scalar mass = 0;
+    for (std::size_t k = 0; k < bins_; ++k) mass += std::abs(set.map(keyed[r].second)[k]);
+    largest_mass_ = std::max(largest_mass_, mass);
+    block_sums_.push_back(block_sums(set.map(keyed[r].second)));
+    std::copy(set.map(keyed[r].second), set.map(keyed[r].second) + bins_,
+              values_.begin() + static_cast<std::ptrdiff_t>(r * bins_));
+  }
+}
+
+template <class Scalar>
+std::pair<std::size_t, Scalar> NearestMap<Scalar>::nearest(const Scalar* query,
+                                                           std::size_t hint) const {
+  std::size_t best_id = npos;
+  Scalar best = detail::infinity<Scalar>();
+  if (ids_.empty()) return {best_id, best};
+  // Rounding can make the computed key gap exceed the computed L1 distance by a few ulps of
+  // the descriptors' mass (1 for maps; more for the dense step's distance vectors): stop only
+  // past that slack, so pruning never drops the brute-force answer.
+  Scalar query_mass = 0;
+  for (std::size_t k = 0; k < bins_; ++k) query_mass += std::abs(query[k]);
+  const Scalar slack = Scalar(64) * static_cast<Scalar>(bins_) *
+                       std::numeric_limits<Scalar>::epsilon() *
+                       std::max({Scalar(1), query_mass, largest_mass_});
+  const Scalar key = key_of(query);
+  auto distance_below = [&](std::size_t r, Scalar limit) {
+    const Scalar* x = values_.data() + r * bins_;
+    Scalar sum = 0;
+    std::size_t k = 0;
+    for (; k + 4 <= bins_; k += 4) {
+      sum += std::abs(query[k] - x[k]);
+      sum += std::abs(query[k + 1] - x[k + 1]);
+      sum += std::abs(query[k + 2] - x[k + 2]);
+      sum += std::abs(query[k + 3] - x[k + 3]);
+      if (sum > limit) return sum;  // partial sums only grow: it cannot win
+    }
+    for (; k < bins_; ++k) sum += std::abs(query[k] - x[k]);
+    return sum;
+  };
+  const auto query_blocks = block_sums(query);
+  auto consider = [&](std::size_t r) {
+    Scalar bound = 0;
+    for (std::size_t b = 0; b < blocks; ++b) bound += std::abs(query_blocks[b] - block_sums_[r][b]);
+    if (bound > best + slack) return;
+    const Scalar d = distance_below(r, best);
+    if (d < best || (d == best && ids_[r] < best_id)) {
+      best = d;
+      best_id = ids_[r];
+    }
+  };
+  if (hint < row_of_id_.size() && row_of_id_[hint] != npos) {
+    best = distance_below(row_of_id_[hint], detail::infinity<Scalar>());
+    best_id = hint;
+  }
+  // Walk outwards from the query's key, nearest key first, until both sides are out of reach.
+  std::size_t right =
+      static_cast<std::size_t>(std::lower_bound(keys_.begin(), keys_.end(), key) - keys_.begin());
+  std::size_t left = right;  // candidates [left-1] and [right]
+  for (;;) {
+    const bool has_left = left > 0 && key - keys_[left - 1] <= best + slack;
+    const bool has_right = right < keys_.size() && keys_[right] - key <= best + slack;
+    if (!has_left && !has_right) break;
+    if (has_left && (!has_right || key - keys_[left - 1] <= keys_[right] - key)) {
+      consider(--left);
+    } else {
+      consider(right++);
+    }
+  }
+  return {best_id, best};
+}
+
+namespace detail {
+
+// Voting's first half (paper Section 4.1): each defined map (p, q) of A finds its nearest map
+// (r, s) of B and votes once for p -> r and once for q -> s.
+struct Votes {
+  std::size_t na = 0, nb = 0;
+  std::vector<std::size_t> count;  // na x nb: votes for feature i of A -> feature r of B
+  std::size_t operator()(std::size_t i, std::size_t r) const { return count[i * nb + r]; }
+};
+
+template <class Scalar, class Index>
+Result<Votes> cast_votes(const MapSet<Scalar, Index>& a, const MapSet<Scalar, Index>& b,
+                         const BatchOptions& batch) {
+  const NearestMap<Scalar> index(b);
+  Votes votes;
+  votes.na = a.points.size();
+  votes.nb = b.points.size();
+  std::vector<std::size_t> nearest(a.map_count(), npos);
+  // The nearest-map search is the hot loop; rows of A are independent.
+  const std::size_t row = votes.na - 1;
+  Status status = parallel_for(votes.na, batch, [&](unsigned, std::size_t i) {
+    for (std::size_t k = i * row; k < (i + 1) * row; ++k) {
+      if (a.states[k] == MapState::defined) nearest[k] = index.nearest(a.map(k)).first;
+    }
+  });
+  if (!status) return status;
+  votes.count.assign(votes.na * votes.nb, 0);
+  for (std::size_t k = 0; k < nearest.size(); ++k) {
+    if (nearest[k] == npos) continue;
+    const auto [p, q] = a.pair_of(k);
+    const auto [r, s] = b.pair_of(nearest[k]);
+    ++votes.count[p * votes.nb + r];
+    ++votes.count[q * votes.nb + s];
+  }
+  return votes;
+}
+
+}  // namespace detail
+
+template <class Scalar, class Index>
+Result<std::vector<Match<Scalar, Index>>> vote_correspondence(const MapSet<Scalar, Index>& a,
+                                                              const MapSet<Scalar, Index>& b,
+                                                              const BatchOptions& batch) {
+  Status status = detail::check_comparable(a, b, MapKind::bilateral);
+  if (!status) return status;
+  auto cast = detail::cast_votes(a, b, batch);
+  if (!cast) return cast.status();
+  const detail::Votes& votes = *cast;
+  const std::size_t na = votes.na, nb = votes.nb;
+  // Each A feature's best B feature (ties: lower B index) ...
+  std::vector<std::size_t> choice(na, nb);
+  for (std::size_t i = 0; i < na; ++i) {
+    std::size_t best = 0;
+    for (std::size_t r = 0; r < nb; ++r) {
+      if (votes(i, r) > best) {
+        best = votes(i, r);
+        choice[i] = r;
+      }
+    }
+  }
+  // ... then, for each B feature, the A feature with most votes for it (ties: lower A index).
+  std::vector<std::size_t> owner(nb, na);
+  for (std::size_t i = 0; i < na; ++i) {
+    const std::size_t r = choice[i];
+    if (r == nb) continue;
+    if (owner[r] == na || votes(i, r) > votes(owner[r], r)) owner[r] = i;
+  }
+  std::vector<Match<Scalar, Index>> matches;
+  for (std::size_t r = 0; r < nb; ++r) {
+    if (owner[r] == na) continue;
+    const std::size_t i = owner[r];
+    matches.push_back({a.points[i], b.points[r], votes(i, r), Scalar(0), i, r, Scalar(0)});
+  }
+  std::sort(matches.begin(), matches.end(), [](const auto& x, const auto& y) {
+    return x.votes != y.votes ? x.votes > y.votes : x.feature_a < y.feature_a;
+  });
+  return matches;
+}
+
+template <class Scalar, class Index>
+Result<std::vector<Match<Scalar, Index>>> nearest_correspondence(const MapSet<Scalar, Index>& a,
+                                                                 const MapSet<Scalar, Index>& b) {
+  Status status = detail::check_comparable(a, b, MapKind::single_point);
+  if (!status) return status;
+  const NearestMap<Scalar> index(b);
+  std::vector<Match<Scalar, Index>> matches;
+  for (std::size_t i = 0; i < a.map_count(); ++i) {
+    if (a.states[i] != MapState::defined) continue;
+    const auto [r, d] = index.nearest(a.map(i));
+    if (r == npos) continue;
+    matches.push_back({a.points[i], b.points[r], 0, d, i, r, Scalar(0)});
+  }
+  std::sort(matches.begin(), matches.end(), [](const auto& x, const auto& y) {
+    return x.distance != y.distance ? x.distance < y.distance : x.feature_a < y.feature_a;
+  });
+  return matches;
+}

@@ -56,13 +56,10 @@ if(BILATERAL_MAP_BUILD_TESTS OR BILATERAL_MAP_BUILD_TOOLS OR BILATERAL_MAP_BUILD
   endif()
 endif()
 
-# The library's templates for double and float meshes with 32-bit indices, compiled once and
-# linked by the tests and tools instead of in every one of them (tools/instances.hpp): a
-# build-speed device of this repository only.
-if(BILATERAL_MAP_BUILD_TESTS OR BILATERAL_MAP_BUILD_TOOLS)
-  add_library(bilateral_map_instances STATIC tools/instances_double.cpp tools/instances_float.cpp)
-  target_link_libraries(bilateral_map_instances PUBLIC bilateral_map::bilateral_map bilateral_map_warnings)
-  target_compile_definitions(bilateral_map_instances PUBLIC BILATERAL_MAP_USE_INSTANCES)
+# Code shared by the tools, tests, benchmarks, fuzzers and examples (support/CMakeLists.txt).
+if(BILATERAL_MAP_BUILD_TESTS OR BILATERAL_MAP_BUILD_TOOLS OR BILATERAL_MAP_BUILD_EXAMPLES OR
+   BILATERAL_MAP_BUILD_BENCHMARKS OR BILATERAL_MAP_BUILD_FUZZERS)
+  add_subdirectory(support)
 endif()
 
 if(BILATERAL_MAP_BUILD_TOOLS)

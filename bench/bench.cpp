@@ -10,7 +10,7 @@
 // 2. all 2,450 maps of 50 farthest-point samples (sampling included), path and fuzzy regions,
 //    on TOSCA cat0 subdivided 1->4 up to --max-faces and on SCAPE mesh000 (25K faces), with
 //    the fitted exponent of time against faces, the naive whole-mesh-per-pair baseline
-//    (tests/reference.hpp), sampling and maps timed apart, and the speed-up of 2 threads;
+//    (support/reference.hpp), sampling and maps timed apart, and the speed-up of 2 threads;
 // 3. voting for 2,450 x 2,450 maps and one retrieval distance (380 x 380 maps);
 // 4. peak memory of 100 features on the largest mesh, in a child process;
 // 5. the oriented layout (MapOptions::oriented()) against the paper's on SCAPE: all
@@ -39,11 +39,11 @@
 #include <string>
 #include <vector>
 
-#include "../tools/cli.hpp"
-#include "../tools/partial.hpp"
-#include "../tools/shapes.hpp"
+#include "cli.hpp"
+#include "partial.hpp"
+#include "shapes.hpp"
 #include "stats.hpp"
-#include "../tests/reference.hpp"
+#include "reference.hpp"
 
 namespace bm = bilateral_map;
 
@@ -509,7 +509,7 @@ int main(int argc, char** argv) {
     }
 
     std::printf(
-        "\n## Against the naive whole-mesh sweep per pair (tests/reference.hpp), interleaved in "
+        "\n## Against the naive whole-mesh sweep per pair (support/reference.hpp), interleaved in "
         "the same run\n\n");
     std::printf(
         "| mesh | faces | naive path | ours path | ratio | naive fuzzy | ours fuzzy | ratio "

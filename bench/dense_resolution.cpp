@@ -9,7 +9,7 @@
 // shortest paths do not tie; the original vertices come first, so the ground truth carries
 // over: 5K, 20K, 80K, 320K, 1.3M vertices on tosca5k). Each level runs the pipeline of
 // `bilateral_match A B --dense --threads N` from the meshes in memory: proxies of 20,000 faces
-// for the sparse stage (tools/proxy.hpp, when the build has meshoptimizer), fields of 50
+// for the sparse stage (support/proxy.hpp, when the build has meshoptimizer), fields of 50
 // farthest points, oriented maps, consistent correspondence, and proxy::dense_map (--direct:
 // dense_correspondence on the full meshes from the lifted matches, as the tool did before).
 // --original-proxy: the sparse stage on the unsubdivided shapes instead (a proxy whose vertices
@@ -33,10 +33,10 @@
 #include <string>
 #include <vector>
 
-#include "../tools/cli.hpp"
-#include "../tools/dataset.hpp"
-#include "../tools/proxy.hpp"
-#include "../tools/shapes.hpp"
+#include "cli.hpp"
+#include "dataset.hpp"
+#include "proxy.hpp"
+#include "shapes.hpp"
 #include "stats.hpp"
 
 namespace bm = bilateral_map;

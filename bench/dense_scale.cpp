@@ -13,7 +13,7 @@
 // same points) and the fitted exponent of the dense step and of the whole (least squares of log
 // time against log vertices). --write saves each level's meshes as DIR/a_LEVEL.off and
 // DIR/b_LEVEL.off, for timing the tool (with --reps 0, only that).
-// --proxy-faces N runs the sparse stage on proxies of about N faces (tools/proxy.hpp, as
+// --proxy-faces N runs the sparse stage on proxies of about N faces (support/proxy.hpp, as
 // bilateral_match does; needs meshoptimizer) for meshes above N faces, and the dense map as
 // bilateral_match makes it from them (proxy::dense_map: the refinement rounds tried on the
 // proxies first).
@@ -25,9 +25,9 @@
 #include <string>
 #include <vector>
 
-#include "../tools/cli.hpp"
-#include "../tools/proxy.hpp"
-#include "../tools/shapes.hpp"
+#include "cli.hpp"
+#include "proxy.hpp"
+#include "shapes.hpp"
 #include "stats.hpp"
 
 namespace bm = bilateral_map;

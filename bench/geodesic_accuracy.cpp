@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "../tools/cli.hpp"
+#include "cli.hpp"
 
 namespace bm = bilateral_map;
 

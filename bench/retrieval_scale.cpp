@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "../tools/collection.hpp"
+#include "collection.hpp"
 #include "stats.hpp"
 
 namespace bm = bilateral_map;

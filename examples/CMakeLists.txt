@@ -1,16 +1,13 @@
 # The README's first example, and short drop-in examples, one per kind of vertex buffer people
-# have. They take their meshes from the tools' procedural shapes (tools/shapes.hpp,
-# tools/figure.hpp).
+# have. They take their meshes from the procedural shapes of support/ (shapes.hpp, figure.hpp).
 # In this repository's own build the library's templates come compiled from
-# bilateral_map_instances (tools/instances.hpp, force-included), as for the tests and tools; the
-# sources stay exactly what a user copies.
+# bilateral_map_support (support/instances.hpp, force-included), as for the tests and tools;
+# the sources stay exactly what a user copies.
 function(bilateral_map_example name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE bilateral_map::bilateral_map bilateral_map_warnings)
-  target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}/tools")
-  if(TARGET bilateral_map_instances AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-    target_link_libraries(${name} PRIVATE bilateral_map_instances)
-    target_compile_options(${name} PRIVATE -include "${PROJECT_SOURCE_DIR}/tools/instances.hpp")
+  target_link_libraries(${name} PRIVATE bilateral_map_support bilateral_map_warnings)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(${name} PRIVATE -include "${PROJECT_SOURCE_DIR}/support/instances.hpp")
   endif()
 endfunction()
 

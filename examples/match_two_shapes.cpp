@@ -1,5 +1,5 @@
 // The README's first example: match two shapes, sparse then dense. The meshes are the demo's
-// figure and a re-posed copy (tools/figure.hpp); in your code they are your own buffers.
+// figure and a re-posed copy (support/figure.hpp); in your code they are your own buffers.
 #include <bilateral_map/bilateral_map.hpp>
 
 #include <array>

@@ -3,11 +3,11 @@
 # than full debug information.
 set(_bm_fuzz_flags -gline-tables-only -O1 -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all)
 
-# The library's templates, compiled once with the fuzzers' instrumentation (tools/instances.hpp):
+# The library's templates, compiled once with the fuzzers' instrumentation (support/instances.hpp):
 # the double ones only, as no fuzzer makes a float mesh (the float unit would be 40 s of build
 # for nothing; a float use would fail to link, not pass unseen).
-add_library(fuzz_instances STATIC ../tools/instances_double.cpp)
-target_link_libraries(fuzz_instances PUBLIC bilateral_map::bilateral_map)
+add_library(fuzz_instances STATIC ${PROJECT_SOURCE_DIR}/support/instances_double.cpp)
+target_link_libraries(fuzz_instances PUBLIC bilateral_map_support_headers)
 target_compile_options(fuzz_instances PRIVATE ${_bm_fuzz_flags})
 target_compile_definitions(fuzz_instances PUBLIC BILATERAL_MAP_USE_INSTANCES)
 

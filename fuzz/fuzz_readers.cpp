@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-#include "../tools/mesh_io.hpp"
+#include "mesh_io.hpp"
 #include "fuzz_pipeline.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -10,10 +10,10 @@
 
 #include <bilateral_map/bilateral_map.hpp>
 #ifdef BILATERAL_MAP_USE_INSTANCES
-#include "../tools/instances.hpp"  // the library's templates, compiled once for the build
+#include "instances.hpp"  // the library's templates, compiled once for the build
 #endif
 
-#include "../tools/shapes.hpp"
+#include "shapes.hpp"
 
 namespace {
 

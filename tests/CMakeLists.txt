@@ -12,7 +12,7 @@ set(_bm_tests_geometry test_types.cpp test_mesh.cpp test_geodesics.cpp test_grap
 set(_bm_tests_pipeline test_bad_inputs.cpp test_descriptor.cpp test_oriented.cpp test_matching.cpp
     test_fuzz_regressions.cpp test_reproducible.cpp test_retrieval.cpp test_dense.cpp)
 add_executable(bilateral_map_tests main.cpp second_unit.cpp ${_bm_tests_geometry} ${_bm_tests_pipeline})
-target_link_libraries(bilateral_map_tests PRIVATE bilateral_map::bilateral_map bilateral_map_warnings bilateral_map_instances
+target_link_libraries(bilateral_map_tests PRIVATE bilateral_map_support bilateral_map_warnings
                       doctest::doctest)
 set_target_properties(bilateral_map_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
 set_source_files_properties(${_bm_tests_geometry} PROPERTIES UNITY_GROUP geometry)
@@ -21,10 +21,12 @@ target_compile_definitions(bilateral_map_tests PRIVATE BILATERAL_MAP_SOURCE_DIR=
 doctest_discover_tests(bilateral_map_tests)
 
 add_executable(bilateral_map_tests_no_exceptions no_exceptions.cpp)
-target_link_libraries(bilateral_map_tests_no_exceptions PRIVATE bilateral_map::bilateral_map bilateral_map_warnings doctest::doctest)
 if(BILATERAL_MAP_NO_EXCEPTIONS)  # then the instances, too, are compiled without exceptions
-  target_link_libraries(bilateral_map_tests_no_exceptions PRIVATE bilateral_map_instances)
+  target_link_libraries(bilateral_map_tests_no_exceptions PRIVATE bilateral_map_support)
+else()
+  target_link_libraries(bilateral_map_tests_no_exceptions PRIVATE bilateral_map_support_headers)
 endif()
+target_link_libraries(bilateral_map_tests_no_exceptions PRIVATE bilateral_map_warnings doctest::doctest)
 target_compile_options(bilateral_map_tests_no_exceptions PRIVATE -fno-exceptions -fno-rtti)
 add_test(NAME no_exceptions COMMAND bilateral_map_tests_no_exceptions)
 
@@ -50,7 +52,7 @@ endif()
 
 # On real meshes, when the shared dataset sits beside the checkout (as on CI machines).
 add_executable(reference_check reference_check.cpp)
-target_link_libraries(reference_check PRIVATE bilateral_map::bilateral_map bilateral_map_warnings bilateral_map_instances)
+target_link_libraries(reference_check PRIVATE bilateral_map_support bilateral_map_warnings)
 # Features per mesh of the reference check (n(n-1) maps each): fewer under the sanitizers,
 # which run it 4x slower.
 set(BILATERAL_MAP_REFERENCE_FEATURES 12 CACHE STRING "Features per mesh in the TOSCA reference check")
@@ -91,7 +93,8 @@ if(BILATERAL_MAP_BUILD_TOOLS)
   endif()
 
   add_executable(root_header_descriptors root_header_descriptors.cpp)
-  target_link_libraries(root_header_descriptors PRIVATE bilateral_map_warnings Threads::Threads)
+  # The root header by its path (../bilateral_map.hpp), the procedural shape from support/.
+  target_link_libraries(root_header_descriptors PRIVATE bilateral_map_support_headers bilateral_map_warnings)
   target_compile_features(root_header_descriptors PRIVATE cxx_std_17)
   add_test(NAME root_header_matches_single_include
     COMMAND ${CMAKE_COMMAND} -DA=$<TARGET_FILE:root_header_descriptors> -DB=$<TARGET_FILE:bilateral_descriptors>
@@ -111,7 +114,7 @@ endif()
 # The SI-HKS baseline of the tools, when Eigen and Spectra are found.
 if(BILATERAL_MAP_HAVE_SPECTRA)
   add_executable(bilateral_map_tests_sihks test_sihks.cpp)
-  target_link_libraries(bilateral_map_tests_sihks PRIVATE bilateral_map::bilateral_map bilateral_map_warnings bilateral_map_instances bilateral_map_sihks
+  target_link_libraries(bilateral_map_tests_sihks PRIVATE bilateral_map_support bilateral_map_warnings bilateral_map_sihks
                         doctest::doctest)
   doctest_discover_tests(bilateral_map_tests_sihks)
 endif()

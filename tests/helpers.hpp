@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "../tools/shapes.hpp"
+#include "shapes.hpp"
 #ifdef BILATERAL_MAP_USE_INSTANCES
-#include "../tools/instances.hpp"  // the library's templates, compiled once for the whole build
+#include "instances.hpp"  // the library's templates, compiled once for the whole build
 #endif
 
 namespace bm = bilateral_map;

@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "../tools/cli.hpp"
+#include "cli.hpp"
 #include "reference.hpp"
 
 int main(int argc, char** argv) {

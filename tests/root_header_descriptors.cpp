@@ -1,7 +1,7 @@
 // The built-in shape's descriptors through the root header (not single_include/), printed
 // like bilateral_descriptors --features 8; a test compares the two outputs byte for byte.
 #include "../bilateral_map.hpp"
-#include "../tools/shapes.hpp"
+#include "shapes.hpp"
 
 #include <cstdio>
 

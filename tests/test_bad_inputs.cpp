@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "../tools/mesh_io.hpp"
+#include "mesh_io.hpp"
 #include "helpers.hpp"
 
 namespace {

@@ -3,8 +3,8 @@
 
 #include <set>
 
-#include "../tools/figure.hpp"
-#include "../tools/partial.hpp"
+#include "figure.hpp"
+#include "partial.hpp"
 #include "helpers.hpp"
 
 namespace {

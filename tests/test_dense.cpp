@@ -1,8 +1,8 @@
 // Dense correspondence: re-posed, partial, mirrored and scaled copies with exact ground truth.
 
-#include "../tools/figure.hpp"
-#include "../tools/partial.hpp"
-#include "../tools/proxy.hpp"
+#include "figure.hpp"
+#include "partial.hpp"
+#include "proxy.hpp"
 #include "helpers.hpp"
 
 namespace {

@@ -5,9 +5,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "../tools/mesh_io.hpp"
-#include "../fuzz/fuzz_api.hpp"
-#include "../fuzz/fuzz_pipeline.hpp"
+#include "mesh_io.hpp"
+#include "fuzz_api.hpp"
+#include "fuzz_pipeline.hpp"
 #include "helpers.hpp"
 
 TEST_CASE("fuzz regressions replay cleanly") {

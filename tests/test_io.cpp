@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <fstream>
 
-#include "../tools/mesh_io.hpp"
+#include "mesh_io.hpp"
 #include "helpers.hpp"
 
 namespace {

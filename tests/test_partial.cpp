@@ -1,6 +1,6 @@
 // Partial shapes for the evaluation: the area removed, the largest piece, the map back.
 
-#include "../tools/partial.hpp"
+#include "partial.hpp"
 #include "helpers.hpp"
 
 TEST_CASE("a plane cut removes the asked share of area and maps vertices back") {

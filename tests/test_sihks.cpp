@@ -1,4 +1,4 @@
-// The SI-HKS baseline (tools/sihks.hpp): the Laplacian's spectrum on a sphere, and the
+// The SI-HKS baseline (support/sihks.hpp): the Laplacian's spectrum on a sphere, and the
 // signature's invariance to uniform scaling and rigid motion. Built when Eigen and Spectra
 // are found (bilateral_map_tests_sihks).
 
@@ -7,8 +7,8 @@
 
 #include <cmath>
 
-#include "../tools/shapes.hpp"
-#include "../tools/sihks.hpp"
+#include "shapes.hpp"
+#include "sihks.hpp"
 
 namespace {
 

@@ -2,8 +2,8 @@
 // directories, list files), signatures made in parallel across shapes, collection files, and
 // the classes of a collection for scoring and pictures.
 
-#ifndef BILATERAL_MAP_EXAMPLES_COLLECTION_HPP_INCLUDED
-#define BILATERAL_MAP_EXAMPLES_COLLECTION_HPP_INCLUDED
+#ifndef BILATERAL_MAP_SUPPORT_COLLECTION_HPP_INCLUDED
+#define BILATERAL_MAP_SUPPORT_COLLECTION_HPP_INCLUDED
 
 #include <algorithm>
 #include <cstring>
@@ -373,4 +373,4 @@ class Classes {
 
 }  // namespace collection
 
-#endif  // BILATERAL_MAP_EXAMPLES_COLLECTION_HPP_INCLUDED
+#endif  // BILATERAL_MAP_SUPPORT_COLLECTION_HPP_INCLUDED

@@ -3,8 +3,8 @@
 // Dijkstra with lazy deletion, and a sweep over the whole mesh for every pair. The tests
 // compare the library against it; the benchmarks use it as the naive baseline.
 
-#ifndef BILATERAL_MAP_TESTS_REFERENCE_HPP_INCLUDED
-#define BILATERAL_MAP_TESTS_REFERENCE_HPP_INCLUDED
+#ifndef BILATERAL_MAP_SUPPORT_REFERENCE_HPP_INCLUDED
+#define BILATERAL_MAP_SUPPORT_REFERENCE_HPP_INCLUDED
 
 #include <algorithm>
 #include <array>
@@ -233,4 +233,4 @@ inline std::pair<std::vector<double>, std::vector<double>> bilateral_pair(
 
 }  // namespace reference
 
-#endif  // BILATERAL_MAP_TESTS_REFERENCE_HPP_INCLUDED
+#endif  // BILATERAL_MAP_SUPPORT_REFERENCE_HPP_INCLUDED

@@ -6,8 +6,8 @@
 // 2-manifold). Posing rotates each limb about its joint, blended smoothly across the joint,
 // so the deformation is nearly isometric and vertex i of every pose is the same point.
 
-#ifndef BILATERAL_MAP_EXAMPLES_FIGURE_HPP_INCLUDED
-#define BILATERAL_MAP_EXAMPLES_FIGURE_HPP_INCLUDED
+#ifndef BILATERAL_MAP_SUPPORT_FIGURE_HPP_INCLUDED
+#define BILATERAL_MAP_SUPPORT_FIGURE_HPP_INCLUDED
 
 #include <algorithm>
 #include <array>
@@ -195,4 +195,4 @@ inline mesh_io::MeshData pose(const mesh_io::MeshData& rest, const std::array<do
 
 }  // namespace figure
 
-#endif  // BILATERAL_MAP_EXAMPLES_FIGURE_HPP_INCLUDED
+#endif  // BILATERAL_MAP_SUPPORT_FIGURE_HPP_INCLUDED

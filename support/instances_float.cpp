@@ -1,4 +1,4 @@
-// The definitions of the float instances that tools/instances.hpp declares extern.
+// The definitions of the float instances that instances.hpp declares extern.
 
 #define BILATERAL_MAP_DEFINE_INSTANCES
 #include "instances.hpp"

@@ -5,8 +5,8 @@
 // byte offset) and what is wrong. Polygons with more than three corners are triangulated as
 // fans and counted; counts are checked against the file size before anything is allocated.
 
-#ifndef BILATERAL_MAP_EXAMPLES_MESH_IO_HPP_INCLUDED
-#define BILATERAL_MAP_EXAMPLES_MESH_IO_HPP_INCLUDED
+#ifndef BILATERAL_MAP_SUPPORT_MESH_IO_HPP_INCLUDED
+#define BILATERAL_MAP_SUPPORT_MESH_IO_HPP_INCLUDED
 
 #include <algorithm>
 #include <cctype>
@@ -583,4 +583,4 @@ inline bool write_off(const std::string& path, const MeshData& mesh) {
 
 }  // namespace mesh_io
 
-#endif  // BILATERAL_MAP_EXAMPLES_MESH_IO_HPP_INCLUDED
+#endif  // BILATERAL_MAP_SUPPORT_MESH_IO_HPP_INCLUDED

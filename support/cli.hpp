@@ -1,8 +1,8 @@
 // cli.hpp - the small pieces every example tool shares: strict flag values, mesh loading
 // with the build report on stderr, and one error line on failure.
 
-#ifndef BILATERAL_MAP_EXAMPLES_CLI_HPP_INCLUDED
-#define BILATERAL_MAP_EXAMPLES_CLI_HPP_INCLUDED
+#ifndef BILATERAL_MAP_SUPPORT_CLI_HPP_INCLUDED
+#define BILATERAL_MAP_SUPPORT_CLI_HPP_INCLUDED
 
 #include <bilateral_map/bilateral_map.hpp>
 
@@ -344,4 +344,4 @@ inline std::size_t top_count(std::size_t n, double fraction) {
 
 }  // namespace cli
 
-#endif  // BILATERAL_MAP_EXAMPLES_CLI_HPP_INCLUDED
+#endif  // BILATERAL_MAP_SUPPORT_CLI_HPP_INCLUDED

@@ -1,19 +1,21 @@
 // instances.hpp - the library's templates for the types this repository's tests and tools
 // use most (Scalar double and float, Index std::uint32_t), declared `extern template` here and
-// instantiated once, in instances.cpp, so that each test and tool does not compile them
-// again. A build-speed device of this repository (tests/CMakeLists.txt, tools/CMakeLists.txt);
-// a user of the header needs none of it. Every signature must match the header's declaration
-// exactly: a mismatch is a compile error in instances.cpp, never a silent copy.
+// instantiated once, in instances_double.cpp and instances_float.cpp (the target
+// bilateral_map_support, support/CMakeLists.txt), so that each test and tool does not compile
+// them again. A build-speed device of this repository; a user of the header needs none of it.
+// Every signature must match the header's declaration exactly: a mismatch is a compile error
+// in the instance units, never a silent copy.
 
-#ifndef BILATERAL_MAP_TOOLS_INSTANCES_HPP_INCLUDED
-#define BILATERAL_MAP_TOOLS_INSTANCES_HPP_INCLUDED
+#ifndef BILATERAL_MAP_SUPPORT_INSTANCES_HPP_INCLUDED
+#define BILATERAL_MAP_SUPPORT_INSTANCES_HPP_INCLUDED
 
 #include <bilateral_map/bilateral_map.hpp>
 
 #include <cstdint>
 #include <vector>
 
-// EXTERN is `extern` (a declaration) or empty (the definition, in instances.cpp).
+// EXTERN is `extern` (a declaration) or empty (the definitions, in instances_double.cpp and
+// instances_float.cpp).
 #define BILATERAL_MAP_INSTANCES(EXTERN, S, I)                                                      \
   EXTERN template class Mesh<S, I>;                                                                \
   EXTERN template Result<Mesh<S, I>> Mesh<S, I>::build_strided<double>(                            \
@@ -86,4 +88,4 @@ BILATERAL_MAP_INSTANCES(extern, float, std::uint32_t)
 }  // namespace bilateral_map
 #endif
 
-#endif  // BILATERAL_MAP_TOOLS_INSTANCES_HPP_INCLUDED
+#endif  // BILATERAL_MAP_SUPPORT_INSTANCES_HPP_INCLUDED

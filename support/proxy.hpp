@@ -5,8 +5,8 @@
 // meshoptimizer (BILATERAL_MAP_HAVE_MESHOPTIMIZER undefined), available() is false and the
 // tools work on the full mesh.
 
-#ifndef BILATERAL_MAP_TOOLS_PROXY_HPP_INCLUDED
-#define BILATERAL_MAP_TOOLS_PROXY_HPP_INCLUDED
+#ifndef BILATERAL_MAP_SUPPORT_PROXY_HPP_INCLUDED
+#define BILATERAL_MAP_SUPPORT_PROXY_HPP_INCLUDED
 
 #include <cstdint>
 #include <vector>
@@ -129,4 +129,4 @@ inline bilateral_map::Result<Dense> dense_map(const cli::MeshD& full_a, const cl
 
 }  // namespace proxy
 
-#endif  // BILATERAL_MAP_TOOLS_PROXY_HPP_INCLUDED
+#endif  // BILATERAL_MAP_SUPPORT_PROXY_HPP_INCLUDED

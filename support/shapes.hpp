@@ -3,8 +3,8 @@
 // Each shape's geometry is known in closed form, so tests can compare distances and areas
 // with analytic values.
 
-#ifndef BILATERAL_MAP_EXAMPLES_SHAPES_HPP_INCLUDED
-#define BILATERAL_MAP_EXAMPLES_SHAPES_HPP_INCLUDED
+#ifndef BILATERAL_MAP_SUPPORT_SHAPES_HPP_INCLUDED
+#define BILATERAL_MAP_SUPPORT_SHAPES_HPP_INCLUDED
 
 #include <array>
 #include <cmath>
@@ -161,4 +161,4 @@ inline MeshData jittered(MeshData data, double amount, unsigned seed = 7) {
 
 }  // namespace shapes
 
-#endif  // BILATERAL_MAP_EXAMPLES_SHAPES_HPP_INCLUDED
+#endif  // BILATERAL_MAP_SUPPORT_SHAPES_HPP_INCLUDED

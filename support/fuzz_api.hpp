@@ -7,12 +7,12 @@
 // that cancels or throws. Every call must give an answer whose invariants hold, or an error
 // with a message; nothing may crash, hang or trip a sanitizer.
 
-#ifndef BILATERAL_MAP_FUZZ_API_HPP_INCLUDED
-#define BILATERAL_MAP_FUZZ_API_HPP_INCLUDED
+#ifndef BILATERAL_MAP_SUPPORT_FUZZ_API_HPP_INCLUDED
+#define BILATERAL_MAP_SUPPORT_FUZZ_API_HPP_INCLUDED
 
 #include <bilateral_map/bilateral_map.hpp>
 #ifdef BILATERAL_MAP_USE_INSTANCES
-#include "../tools/instances.hpp"  // the library's templates, compiled once for the build
+#include "instances.hpp"  // the library's templates, compiled once for the build
 #endif
 
 #include <cmath>
@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "../tools/shapes.hpp"
+#include "shapes.hpp"
 
 namespace fuzz_api {
 
@@ -466,4 +466,4 @@ inline void run(const std::uint8_t* data, std::size_t size) {
 
 }  // namespace fuzz_api
 
-#endif  // BILATERAL_MAP_FUZZ_API_HPP_INCLUDED
+#endif  // BILATERAL_MAP_SUPPORT_FUZZ_API_HPP_INCLUDED

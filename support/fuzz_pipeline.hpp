@@ -2,12 +2,12 @@
 // a build either fails with a message or gives a mesh; defined maps are finite and sum to 1;
 // undefined maps are all zero; matching and retrieval stay finite.
 
-#ifndef BILATERAL_MAP_FUZZ_PIPELINE_HPP_INCLUDED
-#define BILATERAL_MAP_FUZZ_PIPELINE_HPP_INCLUDED
+#ifndef BILATERAL_MAP_SUPPORT_FUZZ_PIPELINE_HPP_INCLUDED
+#define BILATERAL_MAP_SUPPORT_FUZZ_PIPELINE_HPP_INCLUDED
 
 #include <bilateral_map/bilateral_map.hpp>
 #ifdef BILATERAL_MAP_USE_INSTANCES
-#include "../tools/instances.hpp"  // the library's templates, compiled once for the build
+#include "instances.hpp"  // the library's templates, compiled once for the build
 #endif
 
 #include <cmath>
@@ -144,4 +144,4 @@ inline void run_pipeline(const std::vector<double>& positions,
 
 }  // namespace fuzz
 
-#endif  // BILATERAL_MAP_FUZZ_PIPELINE_HPP_INCLUDED
+#endif  // BILATERAL_MAP_SUPPORT_FUZZ_PIPELINE_HPP_INCLUDED

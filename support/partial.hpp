@@ -3,8 +3,8 @@
 // The evaluation cuts shapes by a plane or punches holes in them, keeps the largest connected
 // piece, and carries the ground truth over through `original_vertex`.
 
-#ifndef BILATERAL_MAP_EXAMPLES_PARTIAL_HPP_INCLUDED
-#define BILATERAL_MAP_EXAMPLES_PARTIAL_HPP_INCLUDED
+#ifndef BILATERAL_MAP_SUPPORT_PARTIAL_HPP_INCLUDED
+#define BILATERAL_MAP_SUPPORT_PARTIAL_HPP_INCLUDED
 
 #include <bilateral_map/bilateral_map.hpp>
 
@@ -184,4 +184,4 @@ inline Partial punch_holes(const mesh_io::MeshData& m, std::size_t holes, double
 
 }  // namespace partial
 
-#endif  // BILATERAL_MAP_EXAMPLES_PARTIAL_HPP_INCLUDED
+#endif  // BILATERAL_MAP_SUPPORT_PARTIAL_HPP_INCLUDED

@@ -16,8 +16,8 @@
 //     one on average (max 0.064); computed on each pose instead, bent limbs distort the
 //     distances and the mean grows to 0.034.
 
-#ifndef BILATERAL_MAP_EXAMPLES_DATASET_HPP_INCLUDED
-#define BILATERAL_MAP_EXAMPLES_DATASET_HPP_INCLUDED
+#ifndef BILATERAL_MAP_SUPPORT_DATASET_HPP_INCLUDED
+#define BILATERAL_MAP_SUPPORT_DATASET_HPP_INCLUDED
 
 #include <atomic>
 #include <cstdio>
@@ -222,4 +222,4 @@ inline bool load(const std::string& dir, std::size_t every, unsigned threads, co
 
 }  // namespace dataset
 
-#endif  // BILATERAL_MAP_EXAMPLES_DATASET_HPP_INCLUDED
+#endif  // BILATERAL_MAP_SUPPORT_DATASET_HPP_INCLUDED

@@ -1,4 +1,4 @@
-// The definitions of the double instances that tools/instances.hpp declares extern (the float
+// The definitions of the double instances that instances.hpp declares extern (the float
 // ones are in instances_float.cpp: two units, so that a parallel build makes both at once).
 
 #define BILATERAL_MAP_DEFINE_INSTANCES

@@ -27,8 +27,8 @@
 // The definitions are in sihks.cpp, compiled once into the library bilateral_map_sihks (the
 // eigen-solver's templates are slow to compile).
 
-#ifndef BILATERAL_MAP_EXAMPLES_SIHKS_HPP_INCLUDED
-#define BILATERAL_MAP_EXAMPLES_SIHKS_HPP_INCLUDED
+#ifndef BILATERAL_MAP_SUPPORT_SIHKS_HPP_INCLUDED
+#define BILATERAL_MAP_SUPPORT_SIHKS_HPP_INCLUDED
 
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
@@ -91,4 +91,4 @@ bilateral_map::Result<cli::Maps> describe(const mesh_io::MeshData& data,
 
 }  // namespace sihks
 
-#endif  // BILATERAL_MAP_EXAMPLES_SIHKS_HPP_INCLUDED
+#endif  // BILATERAL_MAP_SUPPORT_SIHKS_HPP_INCLUDED

@@ -1,8 +1,8 @@
 // svg.hpp - dependency-free pictures for the tools: a flat-shaded, depth-sorted
 // orthographic view of a mesh, with markers, paths, bar charts, line plots and text.
 
-#ifndef BILATERAL_MAP_EXAMPLES_SVG_HPP_INCLUDED
-#define BILATERAL_MAP_EXAMPLES_SVG_HPP_INCLUDED
+#ifndef BILATERAL_MAP_SUPPORT_SVG_HPP_INCLUDED
+#define BILATERAL_MAP_SUPPORT_SVG_HPP_INCLUDED
 
 #include <algorithm>
 #include <array>
@@ -417,4 +417,4 @@ inline bool draw_dense(const std::string& path, const mesh_io::MeshData& a,
 
 }  // namespace svg
 
-#endif  // BILATERAL_MAP_EXAMPLES_SVG_HPP_INCLUDED
+#endif  // BILATERAL_MAP_SUPPORT_SVG_HPP_INCLUDED

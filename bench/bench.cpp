@@ -164,9 +164,9 @@ bm::MapOptions region_options(bm::Region region) {
 // The whole job: 50 farthest-point samples with their fields, then all 2,450 maps.
 Job all_pairs(const cli::MeshD& mesh, const bm::MapOptions& options, unsigned threads = 1) {
   return [&mesh, options, threads] {
-    const bm::BatchOptions batch{threads, {}};
-    auto fields = bm::farthest_point_fields(mesh, 50, bm::SamplingOptions{-1, batch});
-    if (!fields || !bm::bilateral_maps(mesh, *fields, options, batch)) std::exit(1);
+    const bm::Execution batch{threads, {}};
+    auto fields = bm::farthest_point_fields(mesh, 50, bm::SamplingOptions{}, batch);
+    if (!fields || !bm::bilateral_maps(mesh, *fields, options, nullptr, batch)) std::exit(1);
   };
 }
 Job all_pairs(const cli::MeshD& mesh, bm::Region region, unsigned threads = 1) {
@@ -184,7 +184,8 @@ Job sampling(const cli::MeshD& mesh) {
 Job maps_only(const cli::MeshD& mesh, const cli::Fields& fields, const bm::MapOptions& options,
               unsigned threads = 1) {
   return [&mesh, &fields, options, threads] {
-    if (!bm::bilateral_maps(mesh, fields, options, bm::BatchOptions{threads, {}})) std::exit(1);
+    if (!bm::bilateral_maps(mesh, fields, options, nullptr, bm::Execution{threads, {}}))
+      std::exit(1);
   };
 }
 Job maps_only(const cli::MeshD& mesh, const cli::Fields& fields, bm::Region region,
@@ -574,7 +575,7 @@ int main(int argc, char** argv) {
       auto fields = bm::farthest_point_fields(mesh, 100);
       bm::MapOptions fuzzy;  // the fields dominate memory; the fuzzy region keeps the run short
       fuzzy.region = bm::Region::fuzzy;
-      auto maps = bm::bilateral_maps(mesh, *fields, fuzzy, bm::BatchOptions{2, {}});
+      auto maps = bm::bilateral_maps(mesh, *fields, fuzzy, nullptr, bm::Execution{2, {}});
       if (!maps) _exit(1);
     });
     const double n = 100, v = static_cast<double>(largest.mesh.vertex_count()),

@@ -89,51 +89,50 @@ bool run(const mesh_io::MeshData& da, const mesh_io::MeshData& db, const dataset
       cli::MeshD::build_strided(db.positions.data(), db.vertex_count(), 24, db.triangles.data(),
                                 db.triangles.size(), loading.build_options());
   if (!a || !b) return std::fprintf(stderr, "dense_resolution: a mesh does not build\n"), false;
-  bm::BatchOptions batch;
+  bm::Execution batch;
   batch.threads = threads;
   const cli::MeshD* full[2] = {&*a, &*b};
-  cli::MeshD coarse[2];
+  proxy::Library proxies[2];
   const cli::MeshD* sparse[2] = {full[0], full[1]};
-  std::vector<std::uint32_t> full_vertex[2];
+  proxy::Proxy simplified[2];
+  bool made[2] = {false, false};
   for (int s = 0; s < 2; ++s) {
     const mesh_io::MeshData& data = s == 0 ? da : db;
-    proxy::Proxy simplified;
     const dataset::Shape& shape = s == 0 ? sa : sb;
-    bool made = false;
     if (original_proxy && data.vertex_count() > shape.data.vertex_count()) {
-      simplified = {shape.data, proxy::identity(shape.data.vertex_count())};
-      made = true;
+      simplified[s] = {shape.data, proxy::identity(shape.data.vertex_count())};
+      made[s] = true;
     } else {
-      made = data.triangles.size() / 3 > 20000 && proxy::simplify(data, 20000, simplified);
+      made[s] = data.triangles.size() / 3 > 20000 && proxy::simplify(data, 20000, simplified[s]);
     }
-    auto chosen = proxy::sparse_mesh(*full[s], made ? &simplified : nullptr, loading, coarse[s],
-                                     full_vertex[s]);
-    if (!chosen) return std::fprintf(stderr, "dense_resolution: a proxy does not build\n"), false;
-    sparse[s] = *chosen;
   }
-  auto fa = bm::farthest_point_fields(*sparse[0], 50, bm::SamplingOptions{-1, batch});
-  auto fb = bm::farthest_point_fields(*sparse[1], 50, bm::SamplingOptions{-1, batch});
+  const bool through = made[0] || made[1];  // then both go through proxies (one its own)
+  for (int s = 0; s < 2 && through; ++s) {
+    auto chosen = proxy::library_proxy(*full[s], made[s] ? &simplified[s] : nullptr, loading);
+    if (!chosen) return std::fprintf(stderr, "dense_resolution: a proxy does not build\n"), false;
+    proxies[s] = std::move(*chosen);
+  }
+  for (int s = 0; s < 2 && through; ++s) sparse[s] = &proxies[s].mesh;
+  auto fa = bm::farthest_point_fields(*sparse[0], 50, bm::SamplingOptions{}, batch);
+  auto fb = bm::farthest_point_fields(*sparse[1], 50, bm::SamplingOptions{}, batch);
   if (!fa || !fb) return std::fprintf(stderr, "dense_resolution: fields failed\n"), false;
-  auto ma = bm::bilateral_maps(*sparse[0], *fa, bm::MapOptions::oriented(), batch);
-  auto mb = bm::bilateral_maps(*sparse[1], *fb, bm::MapOptions::oriented(), batch);
+  auto ma = bm::bilateral_maps(*sparse[0], *fa, bm::MapOptions::oriented(), nullptr, batch);
+  auto mb = bm::bilateral_maps(*sparse[1], *fb, bm::MapOptions::oriented(), nullptr, batch);
   if (!ma || !mb) return std::fprintf(stderr, "dense_resolution: maps failed\n"), false;
-  bm::ConsistentOptions consistent;
-  consistent.batch = batch;
-  auto matches = bm::consistent_correspondence(*ma, *fa, *mb, *fb, consistent);
+  auto matches = bm::consistent_correspondence(*ma, *fa, *mb, *fb, {}, batch);
   if (!matches) return std::fprintf(stderr, "dense_resolution: matching failed\n"), false;
   out.sparse = seconds(start);
   const auto dense_start = std::chrono::steady_clock::now();
   bm::DenseOptions options;
-  options.batch = batch;
   if (exact) options.search = bm::Search::exact;
   bm::Result<proxy::Dense> map = bm::Status(bm::Error::invalid_argument, "not made");
-  if (direct) {
-    auto lifted = bm::lift_matches(*matches, full_vertex[0], *a, full_vertex[1], *b);
-    map = lifted ? bm::dense_correspondence(*a, *b, *lifted, options)
+  if (direct && through) {
+    auto lifted = bm::lift_matches(*matches, proxies[0], *a, proxies[1], *b);
+    map = lifted ? bm::dense_correspondence(*a, *b, *lifted, options, batch)
                  : bm::Result<proxy::Dense>(lifted.status());
   } else {
-    map = proxy::dense_map(*a, *b, *sparse[0], *sparse[1], full_vertex[0], full_vertex[1], *matches,
-                           options);
+    map = proxy::dense_map(*a, *b, through ? &proxies[0] : nullptr, through ? &proxies[1] : nullptr,
+                           *matches, options, batch);
   }
   if (!map) {
     std::fprintf(stderr, "dense_resolution: %s\n", map.status().message().c_str());

@@ -53,45 +53,46 @@ bool run(const mesh_io::MeshData& da, const mesh_io::MeshData& db, unsigned thre
   auto b = cli::MeshD::build_strided(db.positions.data(), db.vertex_count(), 24,
                                      db.triangles.data(), db.triangles.size());
   if (!a || !b) return std::fprintf(stderr, "dense_scale: a mesh does not build\n"), false;
-  bm::BatchOptions batch;
+  bm::Execution batch;
   batch.threads = threads;
   // The sparse stage on the proxies (bilateral_match's --proxy-faces) or the full meshes.
   auto t = std::chrono::steady_clock::now();
-  cli::MeshD coarse[2];
-  std::vector<std::uint32_t> full_vertex[2];
+  proxy::Library proxies[2];
+  const cli::MeshD* full[2] = {&*a, &*b};
   const cli::MeshD* sparse[2] = {&*a, &*b};
+  proxy::Proxy simplified[2];
+  bool made[2] = {false, false};
   for (int s = 0; s < 2; ++s) {
     const mesh_io::MeshData& data = s == 0 ? da : db;
-    proxy::Proxy simplified;
-    const bool made = proxy_faces > 0 && data.triangles.size() / 3 > proxy_faces &&
-                      proxy::simplify(data, proxy_faces, simplified);
-    auto chosen = proxy::sparse_mesh(*sparse[s], made ? &simplified : nullptr, cli::Loading{},
-                                     coarse[s], full_vertex[s]);
-    if (!chosen) return std::fprintf(stderr, "dense_scale: a proxy does not build\n"), false;
-    sparse[s] = *chosen;
+    made[s] = proxy_faces > 0 && data.triangles.size() / 3 > proxy_faces &&
+              proxy::simplify(data, proxy_faces, simplified[s]);
   }
+  const bool through = made[0] || made[1];  // then both go through proxies (one its own)
+  for (int s = 0; s < 2 && through; ++s) {
+    auto chosen =
+        proxy::library_proxy(*full[s], made[s] ? &simplified[s] : nullptr, cli::Loading{});
+    if (!chosen) return std::fprintf(stderr, "dense_scale: a proxy does not build\n"), false;
+    proxies[s] = std::move(*chosen);
+  }
+  for (int s = 0; s < 2 && through; ++s) sparse[s] = &proxies[s].mesh;
   times.proxy.push_back(seconds(t));
   t = std::chrono::steady_clock::now();
-  auto fa = bm::farthest_point_fields(*sparse[0], 50, bm::SamplingOptions{-1, batch});
-  auto fb = bm::farthest_point_fields(*sparse[1], 50, bm::SamplingOptions{-1, batch});
+  auto fa = bm::farthest_point_fields(*sparse[0], 50, bm::SamplingOptions{}, batch);
+  auto fb = bm::farthest_point_fields(*sparse[1], 50, bm::SamplingOptions{}, batch);
   if (!fa || !fb) return std::fprintf(stderr, "dense_scale: fields failed\n"), false;
   times.fields.push_back(seconds(t));
   t = std::chrono::steady_clock::now();
-  auto ma = bm::bilateral_maps(*sparse[0], *fa, bm::MapOptions::oriented(), batch);
-  auto mb = bm::bilateral_maps(*sparse[1], *fb, bm::MapOptions::oriented(), batch);
+  auto ma = bm::bilateral_maps(*sparse[0], *fa, bm::MapOptions::oriented(), nullptr, batch);
+  auto mb = bm::bilateral_maps(*sparse[1], *fb, bm::MapOptions::oriented(), nullptr, batch);
   if (!ma || !mb) return std::fprintf(stderr, "dense_scale: maps failed\n"), false;
   times.maps.push_back(seconds(t));
   t = std::chrono::steady_clock::now();
-  bm::ConsistentOptions consistent;
-  consistent.batch = batch;
-  auto found = bm::consistent_correspondence(*ma, *fa, *mb, *fb, consistent);
+  auto found = bm::consistent_correspondence(*ma, *fa, *mb, *fb, {}, batch);
   if (!found) return std::fprintf(stderr, "dense_scale: matching failed\n"), false;
   times.matching.push_back(seconds(t));
   t = std::chrono::steady_clock::now();
-  bm::DenseOptions options;
-  options.batch = batch;
-  auto map = proxy::dense_map(*a, *b, *sparse[0], *sparse[1], full_vertex[0], full_vertex[1],
-                              *found, options);
+  auto map = proxy::dense_map(*a, *b, through ? &proxies[0] : nullptr,
+                              through ? &proxies[1] : nullptr, *found, bm::DenseOptions{}, batch);
   if (!map) {
     std::fprintf(stderr, "dense_scale: %s\n", map.status().message().c_str());
     return false;

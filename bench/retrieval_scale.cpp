@@ -8,7 +8,7 @@
 // a signature has each value scaled by a factor in [0.95, 1.05] and each map renormalised
 // to sum 1 (seeded, so runs repeat). Each size is built once with local scaling and the
 // build shortlist (threads across the distances and the scans); then each query, a member's
-// signature, is ranked on one thread (BatchOptions::threads = 1) at each shortlist,
+// signature, is ranked on one thread (Execution::threads = 1) at each shortlist,
 // interleaved: shortlist s1 query 1, s2 query 1, ..., s1 query 2, ... Prints the medians,
 // the resident memory after each build (Linux: /proc/self/status), and the least-squares
 // exponent of each column against the size.
@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
   }
   std::vector<std::size_t> sizes = {1000, 3000, 10000, 30000, 100000}, shortlists = {50, 100};
   std::size_t build_shortlist = 20, queries = 5;
-  bm::BatchOptions build;
+  bm::Execution build;
   build.threads = 2;
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string flag = argv[i], value = argv[i + 1];
@@ -125,14 +125,14 @@ int main(int argc, char** argv) {
     const double memory = resident_mb();
     // The same collection (radii as built) queried at every shortlist.
     std::vector<std::vector<double>> times(shortlists.size());
-    bm::BatchOptions one;
+    bm::Execution one;
     one.threads = 1;
     for (std::size_t q = 0; q < queries; ++q) {
       const cli::Maps& query = held.signature((q * 7919) % size);
       for (std::size_t s = 0; s < shortlists.size(); ++s) {
         held.set_shortlist(shortlists[s]);
         const auto t0 = clock::now();
-        auto ranked = held.rank(query, one);
+        auto ranked = held.rank(query, bm::npos, one);
         times[s].push_back(std::chrono::duration<double, std::milli>(clock::now() - t0).count());
         if (!ranked) return 1;
       }

@@ -10,6 +10,15 @@
 //
 // Usage: #include "bilateral_map.hpp" (C++17, standard library only, no exceptions needed).
 //
+//   using Mesh = bilateral_map::Mesh<double, std::uint32_t>;
+//   auto a = Mesh::build(vertices_a, na, indices_a, ma), b = Mesh::build(...);
+//   if (!a || !b) { std::puts((a ? b : a).status().message().c_str()); return 1; }
+//   auto c = bilateral_map::match(*a, *b);  // sparse matches and every vertex of A on B
+//   if (!c) { std::puts(c.status().message().c_str()); return 1; }
+//   // c->matches, c->dense.image[v], c->coverage, c->low_confidence
+//
+// Or step by step:
+//
 //   auto mesh = bilateral_map::Mesh<double, std::uint32_t>::build(vertices, nv, indices, ni);
 //   if (!mesh) { std::puts(mesh.status().message().c_str()); return 1; }
 //   auto fields = bilateral_map::farthest_point_fields(*mesh, 50);
@@ -17,11 +26,15 @@
 //   auto maps = bilateral_map::bilateral_maps(*mesh, *fields);  // check it before use, too
 //
 // Macros the user may define before including:
-//   BILATERAL_MAP_ASSERT(condition)  checks programmer errors (a Result read while it holds
-//                                    an error, ...). Default: assert(condition).
+//   BILATERAL_MAP_ASSERT(condition)  checks programmer errors in the unchecked accessors (a
+//                                    vertex out of range, ...). Default: assert(condition). A
+//                                    Result read while it holds an error stops in every build.
+//   BILATERAL_MAP_EXTERN_TEMPLATES   the instances for float and double with uint32_t and
+//                                    int32_t indices are extern, compiled once in the unit
+//                                    that also defines BILATERAL_MAP_INSTANTIATE (section 16)
 //   BILATERAL_MAP_NO_THREADS         for platforms without std::thread: <thread> is not
 //                                    included and every batch runs on the caller's thread,
-//                                    whatever BatchOptions::threads says (the results are
+//                                    whatever Execution::threads says (the results are
 //                                    the same for every thread count anyway).
 //
 // Contents, in the order data flows. Each section's declarations come first, in this order,
@@ -34,7 +47,9 @@
 //   4. vertex and index adaptation      11. consistent correspondence (eq. 2-3)
 //   5. mesh (validation, half-edges)    12. retrieval (set distance, rankings, collections)
 //   6. geodesics (binary heap, Dijkstra) 13. signature files
-//   7. sampling (farthest points)       14. dense correspondence
+//   7. sampling (farthest points)       14. dense correspondence, proxies
+//                                       15. one call: match()
+//                                       16. compiled once: explicit instances
 
 #ifndef BILATERAL_MAP_HPP_INCLUDED
 #define BILATERAL_MAP_HPP_INCLUDED

@@ -3,7 +3,7 @@
 // ============================================================================================
 
 #define BILATERAL_MAP_VERSION_MAJOR 0
-#define BILATERAL_MAP_VERSION_MINOR 2
+#define BILATERAL_MAP_VERSION_MINOR 3
 #define BILATERAL_MAP_VERSION_PATCH 0
 #define BILATERAL_MAP_VERSION                                                \
   (BILATERAL_MAP_VERSION_MAJOR * 10000 + BILATERAL_MAP_VERSION_MINOR * 100 + \
@@ -19,6 +19,7 @@
 #if defined(__cpp_exceptions) || defined(__EXCEPTIONS) || defined(_CPPUNWIND)
 #define BILATERAL_MAP_EXCEPTIONS 1
 #include <exception>
+#include <stdexcept>
 #else
 #define BILATERAL_MAP_EXCEPTIONS 0
 #endif
@@ -30,6 +31,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <functional>
 #include <limits>
@@ -43,5 +45,14 @@
 #include <utility>
 #include <vector>
 
+// The inline namespace carries the version and the threading mode, so that two embedded
+// versions, or units built with and without BILATERAL_MAP_NO_THREADS, never share a symbol:
+// mixing them fails at link time instead of breaking the one-definition rule in silence.
+#ifdef BILATERAL_MAP_NO_THREADS
+#define BILATERAL_MAP_ABI_NAMESPACE v0_3_no_threads
+#else
+#define BILATERAL_MAP_ABI_NAMESPACE v0_3
+#endif
+
 namespace bilateral_map {
-inline namespace v0_2 {
+inline namespace BILATERAL_MAP_ABI_NAMESPACE {

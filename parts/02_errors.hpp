@@ -3,8 +3,9 @@
 // ============================================================================================
 // No function in this header throws on bad input: every function that can fail on the
 // caller's data returns a Status or a Result<T> whose message names the offending element
-// (vertex, face, edge, option) in the caller's own numbering. The header itself has no
-// throw. What it cannot turn into a value is the standard library's: running out of memory
+// (vertex, face, edge, option) in the caller's own numbering. The one throw of the header is
+// a programmer's error, not the data's: reading a Result that holds an error (below). What it
+// cannot turn into a value is the standard library's: running out of memory
 // (std::bad_alloc, or termination under -fno-exceptions), and whatever the caller's own code
 // throws from inside a call (a vertex accessor, a progress callback) passes through.
 
@@ -51,10 +52,39 @@ class [[nodiscard]] Status {
   std::string message_;
 };
 
-// A value or the Status that says why there is none. Read it only after checking: value() on
-// an error is a programmer error (BILATERAL_MAP_ASSERT). On a temporary Result, value() and *
-// move the value out and return it by value, so `Mesh m = *Mesh::build(...)` moves and
-// `const Mesh& m = *Mesh::build(...)` binds to a value that lives as long as m.
+// Thrown (where exceptions are on) by a Result read while it holds an error; what() is the
+// error's message.
+#if BILATERAL_MAP_EXCEPTIONS
+class BadResultAccess : public std::logic_error {
+ public:
+  explicit BadResultAccess(const std::string& message) : std::logic_error(message) {}
+};
+#endif
+
+namespace detail {
+
+// Reading a Result that holds an error stops in every build, never hands out a default
+// value: with exceptions it throws BadResultAccess, without it prints the message to stderr
+// and aborts.
+[[noreturn]] inline void bad_result_access(const Status& status) {
+  const std::string message =
+      "bilateral_map: a Result was read while it holds an error (check it first): " +
+      std::string(error_name(status.code())) + ": " + status.message();
+#if BILATERAL_MAP_EXCEPTIONS
+  throw BadResultAccess(message);
+#else
+  std::fprintf(stderr, "%s\n", message.c_str());
+  std::abort();
+#endif
+}
+
+}  // namespace detail
+
+// A value or the Status that says why there is none. Read it only after checking: value()
+// (and *, ->) on an error is a programmer error and stops the program (bad_result_access). On
+// a temporary Result, value() and * move the value out and return it by value, so
+// `Mesh m = *Mesh::build(...)` moves and `const Mesh& m = *Mesh::build(...)` binds to a value
+// that lives as long as m.
 template <class T>
 class [[nodiscard]] Result {
  public:
@@ -66,15 +96,15 @@ class [[nodiscard]] Result {
   explicit operator bool() const noexcept { return ok(); }
   const Status& status() const noexcept { return status_; }
   const T& value() const& {
-    BILATERAL_MAP_ASSERT(ok());
+    if (!ok()) detail::bad_result_access(status_);
     return value_;
   }
   T& value() & {
-    BILATERAL_MAP_ASSERT(ok());
+    if (!ok()) detail::bad_result_access(status_);
     return value_;
   }
   T value() && {
-    BILATERAL_MAP_ASSERT(ok());
+    if (!ok()) detail::bad_result_access(status_);
     return std::move(value_);
   }
   // The value, or `fallback` when there is none.
@@ -95,7 +125,8 @@ namespace detail {
 
 inline void append_part(std::string& out, const char* part) { out += part; }
 inline void append_part(std::string& out, const std::string& part) { out += part; }
-inline void append_part(std::string& out, char part) { out += part; }
+// Numbers of every arithmetic type print as numbers, chars too (an Index of char type), so a
+// single character goes in as a string.
 template <class T>
 void append_part(std::string& out, const T& part) {
   static_assert(std::is_arithmetic<T>::value, "message parts are strings or numbers");

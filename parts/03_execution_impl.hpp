@@ -5,9 +5,9 @@
 
 namespace detail {
 
-// The workers a call runs on: options.threads (0: one per hardware thread), never more than
+// The workers a call runs on: execution.threads (0: one per hardware thread), never more than
 // there are items; one without threads (BILATERAL_MAP_NO_THREADS).
-inline unsigned worker_count(const BatchOptions& options, std::size_t items) {
+inline unsigned worker_count(const Execution& options, std::size_t items) {
 #ifdef BILATERAL_MAP_NO_THREADS
   (void)options;
   (void)items;
@@ -55,7 +55,7 @@ class FirstException {
 // is worker 0). Items are handed out one at a time; each item's result depends only on the
 // item, so the split never changes a bit. Progress is reported from the caller's thread.
 template <class Work>
-Status parallel_for(std::size_t count, const BatchOptions& options, Work&& work) {
+Status parallel_for(std::size_t count, const Execution& options, Work&& work) {
   const unsigned threads = worker_count(options, count);
   std::atomic<std::size_t> next{0}, done{0};
   std::atomic<bool> stop{false}, cancel{false};
@@ -93,14 +93,28 @@ Status parallel_for(std::size_t count, const BatchOptions& options, Work&& work)
   return {};
 }
 
-// Progress of one phase of a longer job: done counts on from `before`, out of `total`.
-inline BatchOptions phase_of(const BatchOptions& batch, std::size_t before, std::size_t total) {
-  BatchOptions out = batch;
-  if (batch.progress) {
-    out.progress = [&batch, before, total](std::size_t done, std::size_t) {
-      return batch.progress(before + done, total);
+// Progress of one phase of a longer job, on the job's scale: the phase's own (done, count)
+// becomes begin + (end - begin) * done / count, out of `total`. Phases that follow one another
+// over [0, total) report a count that never decreases.
+inline Execution phase_of(const Execution& execution, std::size_t begin, std::size_t end,
+                          std::size_t total) {
+  Execution out;
+  out.threads = execution.threads;
+  if (execution.progress) {
+    out.progress = [&execution, begin, end, total](std::size_t done, std::size_t count) {
+      const double share =
+          count > 0 ? static_cast<double>(std::min(done, count)) / static_cast<double>(count) : 1.0;
+      return execution.progress(
+          begin + static_cast<std::size_t>(share * static_cast<double>(end - begin)), total);
     };
   }
+  return out;
+}
+
+// The same execution without progress: for a step too short to report on its own.
+inline Execution quiet(const Execution& execution) {
+  Execution out;
+  out.threads = execution.threads;
   return out;
 }
 

@@ -36,6 +36,15 @@ constexpr T infinity() noexcept {
   return std::numeric_limits<T>::infinity();
 }
 
+// A parameter type that takes no part in template argument deduction (C++20's
+// std::type_identity_t), so that a nullptr for an optional pointer needs no cast.
+template <class T>
+struct identity {
+  using type = T;
+};
+template <class T>
+using non_deduced = typename identity<T>::type;
+
 // The largest vertex index a caller's index type can express.
 template <class Index>
 constexpr unsigned long long index_capacity() noexcept {
@@ -49,14 +58,14 @@ constexpr unsigned long long index_capacity() noexcept {
 // is the caller's vertex number; a face's maps back through Mesh::input_face(). 32 bits hold
 // 1.4 billion triangles; the build refuses anything larger instead of wrapping.
 using Id = std::uint32_t;
-constexpr Id no_id = std::numeric_limits<Id>::max();
+inline constexpr Id no_id = std::numeric_limits<Id>::max();
 // "None" has one name per type: no_id for the mesh's own ids (faces, half-edges, internal
 // vertices), npos for a position in a list (a feature, a map, a shape), and no_vertex<Index>
 // for a caller's vertex. The build refuses a mesh whose vertex count reaches no_vertex, so it
 // never names a vertex.
-constexpr std::size_t npos = std::numeric_limits<std::size_t>::max();
+inline constexpr std::size_t npos = std::numeric_limits<std::size_t>::max();
 template <class Index>
-constexpr Index no_vertex = std::numeric_limits<Index>::max();
+inline constexpr Index no_vertex = std::numeric_limits<Index>::max();
 
 // One coordinate (axis 0, 1, 2) of a caller's vertex, as double.
 template <class Vertex>

@@ -109,7 +109,9 @@ class Mesh {
                                           const BuildOptions& options = {});
 
   // Sizes and the build report.
-  std::size_t vertex_count() const noexcept { return vertex_count_; }
+  // A Mesh default-constructed or moved from has no vertices and no faces (and id 0): every
+  // function that takes a mesh refuses it.
+  std::size_t vertex_count() const noexcept { return position_.size() / 3; }
   std::size_t face_count() const noexcept { return face_source_.size(); }
   std::size_t edge_count() const noexcept { return edge_length_.size(); }
   std::size_t half_edge_count() const noexcept { return half_edge_origin_.size(); }
@@ -119,7 +121,7 @@ class Mesh {
   // The mesh's identity: a hash of its positions, its faces as oriented and its graph. Fields,
   // map sets and signatures record the id of the mesh they were made on, and every function
   // that takes them with a mesh refuses another mesh's (a re-posed copy has another id).
-  std::uint64_t id() const noexcept { return id_; }
+  std::uint64_t id() const noexcept { return face_source_.empty() ? 0 : id_; }
   // The graph distances are measured on (BuildOptions::graph, ::strip_depth for strips).
   Graph graph() const noexcept { return graph_; }
   std::size_t strip_depth() const noexcept { return graph_ == Graph::strips ? strip_depth_ : 0; }
@@ -133,6 +135,12 @@ class Mesh {
   std::size_t input_face(std::size_t face) const {
     BILATERAL_MAP_ASSERT(face < face_count());
     return face_source_[face];
+  }
+  // Whether the build turned the face over to agree with its neighbours (or its component
+  // outward): its corners are then the caller's corners 0, 2, 1 (canonical vertices).
+  bool face_turned(std::size_t face) const {
+    BILATERAL_MAP_ASSERT(face < face_count());
+    return face_turned_[face] != 0;
   }
   Scalar face_area(std::size_t face) const {
     BILATERAL_MAP_ASSERT(face < face_count());
@@ -189,11 +197,11 @@ class Mesh {
  private:
   struct Builder;
 
-  std::size_t vertex_count_ = 0;
   std::vector<Scalar> position_;  // 3 per caller vertex
   std::vector<Id> canonical_;     // per caller vertex; empty when nothing was welded
   std::vector<std::pair<Id, Id>> welded_;
-  std::vector<std::size_t> face_source_;  // caller's face index of each kept face
+  std::vector<std::size_t> face_source_;   // caller's face index of each kept face
+  std::vector<std::uint8_t> face_turned_;  // per face: corners 1 and 2 swapped by the build
   std::vector<Id> half_edge_origin_;
   std::vector<Id> half_edge_twin_;
   std::vector<Id> half_edge_edge_;

@@ -3,6 +3,12 @@
 // --------------------------------------------------------------------------------------------
 // parts/05_mesh_impl.hpp; the declarations: parts/05_mesh.hpp
 
+namespace detail {
+
+inline const char* axis_name(int axis) { return axis == 0 ? "x" : axis == 1 ? "y" : "z"; }
+
+}  // namespace detail
+
 template <class Scalar, class Index>
 struct Mesh<Scalar, Index>::Builder {
   Mesh mesh;
@@ -35,6 +41,7 @@ struct Mesh<Scalar, Index>::Builder {
   std::vector<Segment> unfolded_segments() const;
 
   std::vector<Id> face_component;       // set by orient()
+  std::vector<std::uint8_t> turned;     // set by orient(), turn_outward(): corners 1, 2 swapped
   std::vector<Id> edge_low, edge_high;  // set by compute_geometry(): each edge's ends
   std::size_t component_count = 0;
 };
@@ -50,13 +57,13 @@ Status Mesh<Scalar, Index>::Builder::read_positions(std::size_t vertex_count,
       const double c = coordinate(p, axis);
       if (!std::isfinite(c)) {
         return detail::failure(Error::non_finite_coordinate, "vertex ", v, " has ",
-                               std::isnan(c) ? "a NaN" : "an infinite", " ", "xyz"[axis],
-                               " coordinate");
+                               std::isnan(c) ? "a NaN" : "an infinite", " ",
+                               detail::axis_name(axis), " coordinate");
       }
       // Coordinates must also fit the mesh's scalar type.
       if (std::fabs(c) > static_cast<double>(std::numeric_limits<Scalar>::max()) / 4) {
         return detail::failure(Error::non_finite_coordinate, "vertex ", v, " coordinate ",
-                               "xyz"[axis], " = ", c, " overflows the scalar type");
+                               detail::axis_name(axis), " = ", c, " overflows the scalar type");
       }
       xyz[3 * v + static_cast<std::size_t>(axis)] = c;
     }
@@ -362,6 +369,7 @@ Status Mesh<Scalar, Index>::Builder::orient() {
       },
       [](Id) {});
   std::vector<std::int8_t> flip(face_count, -1);
+  turned.assign(face_count, 0);
   face_component.assign(face_count, no_id);
   std::vector<Id> queue;
   component_count = 0;
@@ -397,6 +405,7 @@ Status Mesh<Scalar, Index>::Builder::orient() {
   for (std::size_t f = 0; f < face_count; ++f) {
     if (flip[f] == 1) {
       std::swap(faces[f][1], faces[f][2]);
+      turned[f] ^= 1;
       ++mesh.report_.faces_reoriented;
     }
   }
@@ -448,7 +457,10 @@ void Mesh<Scalar, Index>::Builder::turn_outward() {
     mesh.report_.components_turned_outward += static_cast<std::size_t>(turn[c]);
   }
   for (std::size_t f = 0; f < faces.size(); ++f) {
-    if (turn[face_component[f]]) std::swap(faces[f][1], faces[f][2]);
+    if (turn[face_component[f]]) {
+      std::swap(faces[f][1], faces[f][2]);
+      turned[f] ^= 1;
+    }
   }
 }
 
@@ -488,6 +500,7 @@ void Mesh<Scalar, Index>::Builder::link() {
   }
   m.face_component_ = face_component;
   m.face_source_ = sources;
+  m.face_turned_ = turned;
 }
 
 // Lengths, areas, centroids and vertex normals. Lengths and areas in double from the caller's
@@ -652,7 +665,7 @@ void Mesh<Scalar, Index>::Builder::compute_id() {
   const Mesh& m = mesh;
   detail::WordHash hash;
   hash.add(sizeof(Scalar) << 8 | sizeof(Index));
-  hash.add(m.vertex_count_);
+  hash.add(m.vertex_count());
   hash.add(static_cast<std::uint64_t>(options.graph) << 8 |
            (options.graph == Graph::strips ? options.strip_depth : 0));
   for (const Scalar x : m.position_) hash.add_scalar(x);
@@ -790,6 +803,14 @@ Mesh<Scalar, Index>::Builder::unfolded_segments() const {
 
 namespace detail {
 
+// Every function that takes a mesh refuses an empty one first (a build never makes one).
+template <class Scalar, class Index>
+Status check_mesh(const Mesh<Scalar, Index>& mesh, const char* what) {
+  if (mesh.face_count() > 0) return {};
+  return failure(Error::empty_mesh, what,
+                 " is empty (a Mesh default-constructed or moved from): make it with Mesh::build");
+}
+
 // The options name a policy of each kind, a strip depth the strips graph can use and a weld
 // distance >= 0; an option cast from outside its enum (a file, a binding) names itself.
 inline Status check_build_options(const BuildOptions& options) {
@@ -843,7 +864,6 @@ Result<Mesh<Scalar, Index>> Mesh<Scalar, Index>::build_from_accessor(std::size_t
   }
   if (Status status = detail::check_build_options(options); !status) return status;
   Builder builder(options);
-  builder.mesh.vertex_count_ = vertex_count;
   builder.mesh.graph_ = options.graph;
   builder.mesh.strip_depth_ = options.strip_depth;
   builder.mesh.report_.input_vertices = vertex_count;
@@ -925,7 +945,7 @@ bool Mesh<Scalar, Index>::contains(Index vertex) const noexcept {
   if constexpr (std::is_signed<Index>::value) {
     if (vertex < 0) return false;
   }
-  return static_cast<unsigned long long>(vertex) < vertex_count_;
+  return static_cast<unsigned long long>(vertex) < vertex_count();
 }
 
 template <class Scalar, class Index>

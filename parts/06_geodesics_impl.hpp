@@ -193,6 +193,7 @@ void GeodesicSolver<Scalar, Index>::settle(Scalar bound, const Scalar* cap) {
 template <class Scalar, class Index>
 Status GeodesicSolver<Scalar, Index>::run(const Index* sources, std::size_t source_count,
                                           Scalar bound) {
+  if (Status status = detail::check_mesh(*mesh_, "the solver's mesh"); !status) return status;
   if (source_count == 0 || sources == nullptr) {
     return detail::failure(Error::invalid_argument, "a geodesic search needs at least one source");
   }
@@ -246,6 +247,7 @@ void copy_to_welded(const Mesh<Scalar, Index>& mesh, T* per_vertex) {
 template <class Scalar, class Index>
 Result<std::vector<Scalar>> geodesic_distances(const Mesh<Scalar, Index>& mesh,
                                                const std::vector<Index>& sources, Scalar bound) {
+  if (Status status = detail::check_mesh(mesh, "the mesh"); !status) return status;
   GeodesicSolver<Scalar, Index> solver(mesh);
   Status status = solver.run(sources.data(), sources.size(), bound);
   if (!status) return status;
@@ -259,7 +261,8 @@ template <class Scalar, class Index>
 Result<std::vector<Index>> shortest_path(const Mesh<Scalar, Index>& mesh, Index source,
                                          Index target) {
   Id t = 0;
-  Status status = detail::checked_vertex(mesh, target, "target", t);
+  Status status = detail::check_mesh(mesh, "the mesh");
+  if (status) status = detail::checked_vertex(mesh, target, "target", t);
   if (!status) return status;
   GeodesicSolver<Scalar, Index> solver(mesh);
   status = solver.run(source);
@@ -270,6 +273,7 @@ Result<std::vector<Index>> shortest_path(const Mesh<Scalar, Index>& mesh, Index 
 template <class Scalar, class Index>
 Result<std::vector<Scalar>> face_values(const Mesh<Scalar, Index>& mesh,
                                         const std::vector<Scalar>& vertex_values) {
+  if (Status status = detail::check_mesh(mesh, "the mesh"); !status) return status;
   if (vertex_values.size() != mesh.vertex_count()) {
     return detail::failure(Error::invalid_argument, "the vertex field has ", vertex_values.size(),
                            " values, but the mesh has ", mesh.vertex_count(), " vertices");

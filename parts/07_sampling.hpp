@@ -34,22 +34,31 @@ struct GeodesicFields {
 
 struct SamplingOptions {
   // The first sample. Default (-1): the lowest-numbered vertex of the component with the
-  // largest area. Samples are taken on the first sample's connected component.
+  // largest area.
   long long seed = -1;
-  BatchOptions batch;
+  // The pieces sampled (faces joined by an edge or a vertex: what a geodesic search reaches):
+  // those that hold at least this share of the mesh's area, and the seed's whatever its share.
+  // A part in two pieces is sampled on both; specks and loose triangles below the share are
+  // not. 0: every piece with area.
+  double min_component = 0.05;
 };
 
 // Deterministic geodesic farthest-point sampling: each next sample is the vertex farthest
-// from those chosen (ties: lowest id). The samples are chosen on the caller's thread, each
-// by a search that stops where an earlier sample is nearer; then their full fields are
-// computed on batch.threads, as geodesic_fields() does (the same bits for every count).
+// from those chosen (ties: lowest id), over the pieces sampled. A piece without a sample is
+// infinitely far from them, so each gets its first sample before any gets a second; from then
+// on samples go where the surface is farthest from them, which spreads them over the pieces
+// in proportion to their area. The samples are chosen on the
+// caller's thread, each by a search that stops where an earlier sample is nearer; then their
+// full fields are computed on execution.threads, as geodesic_fields() does (the same bits
+// for every count).
 template <class Scalar, class Index>
 Result<GeodesicFields<Scalar, Index>> farthest_point_fields(const Mesh<Scalar, Index>& mesh,
                                                             std::size_t count,
-                                                            const SamplingOptions& options = {});
+                                                            const SamplingOptions& options = {},
+                                                            const Execution& execution = {});
 // The fields of the caller's own points (validated; welded duplicates map to their canonical
-// vertex). One Dijkstra per point, spread over options.threads.
+// vertex). One Dijkstra per point, spread over execution.threads.
 template <class Scalar, class Index>
 Result<GeodesicFields<Scalar, Index>> geodesic_fields(const Mesh<Scalar, Index>& mesh,
                                                       const std::vector<Index>& points,
-                                                      const BatchOptions& options = {});
+                                                      const Execution& execution = {});

@@ -200,9 +200,11 @@ Result<std::vector<Index>> GeodesicFields<Scalar, Index>::path(std::size_t i, In
 template <class Scalar, class Index>
 Result<GeodesicFields<Scalar, Index>> geodesic_fields(const Mesh<Scalar, Index>& mesh,
                                                       const std::vector<Index>& points,
-                                                      const BatchOptions& options) {
-  if (points.empty()) return detail::failure(Error::invalid_argument, "no points were given");
-  Status status = detail::check_field_memory(mesh, points.size());
+                                                      const Execution& execution) {
+  Status status = detail::check_mesh(mesh, "the mesh");
+  if (status && points.empty())
+    status = detail::failure(Error::invalid_argument, "no points were given");
+  if (status) status = detail::check_field_memory(mesh, points.size());
   if (!status) return status;
   auto fields = detail::empty_fields(mesh, points.size());
   std::vector<Id> ids(points.size());
@@ -212,9 +214,9 @@ Result<GeodesicFields<Scalar, Index>> geodesic_fields(const Mesh<Scalar, Index>&
     if (!status) return status;
     fields.sources[i] = static_cast<Index>(ids[i]);
   }
-  std::vector<GeodesicSolver<Scalar, Index>> solvers(detail::worker_count(options, points.size()),
+  std::vector<GeodesicSolver<Scalar, Index>> solvers(detail::worker_count(execution, points.size()),
                                                      GeodesicSolver<Scalar, Index>(mesh));
-  status = detail::parallel_for(points.size(), options, [&](unsigned w, std::size_t i) {
+  status = detail::parallel_for(points.size(), execution, [&](unsigned w, std::size_t i) {
     solvers[w].run_ids(&ids[i], 1, detail::infinity<Scalar>());
     detail::store_field(solvers[w], fields, i);
   });
@@ -224,39 +226,66 @@ Result<GeodesicFields<Scalar, Index>> geodesic_fields(const Mesh<Scalar, Index>&
 
 namespace detail {
 
+// The vertices farthest-point sampling chooses among, by id: those in a face of a connected
+// piece of the graph (faces joined by an edge or a vertex: what a search can reach) that holds
+// at least `min_component` of the area, and those of the seed's piece.
+template <class Scalar, class Index>
+std::vector<Id> sampled_vertices(const Mesh<Scalar, Index>& mesh, Id seed, double min_component) {
+  UnionFind pieces(mesh.vertex_count());
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    pieces.unite(mesh.corner(f, 0), mesh.corner(f, 1));
+    pieces.unite(mesh.corner(f, 0), mesh.corner(f, 2));
+  }
+  std::vector<double> area(mesh.vertex_count(), 0.0);  // per piece, at its lowest vertex
+  double total = 0;
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    area[pieces.find(mesh.corner(f, 0))] += static_cast<double>(mesh.face_area(f));
+    total += static_cast<double>(mesh.face_area(f));
+  }
+  const Id seed_piece = pieces.find(seed);
+  std::vector<Id> out;
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+    const Id id = static_cast<Id>(v);
+    if (mesh.faces_begin(id) == mesh.faces_end(id)) continue;  // in no face, or welded away
+    const Id piece = pieces.find(id);
+    if (piece == seed_piece || (area[piece] > 0 && area[piece] >= min_component * total))
+      out.push_back(id);
+  }
+  return out;
+}
+
 // The farthest-point samples themselves. nearest[v] is v's distance to the nearest sample so
-// far; each new sample's search is capped by it, so it visits only the vertices the sample
-// brings nearer (its Voronoi cell), and those get the distances a full search gives, bit for
-// bit. The next sample is the vertex of the first sample's component with the largest
-// nearest[v] (ties: lowest id).
+// far (+inf on a component without one); each new sample's search is capped by it, so it
+// visits only the vertices the sample brings nearer (its Voronoi cell), and those get the
+// distances a full search gives, bit for bit. The next sample is the candidate with the
+// largest nearest[v] (ties: lowest id). Progress: samples i of `count`.
 template <class Scalar, class Index>
 Result<std::vector<Index>> farthest_points(const Mesh<Scalar, Index>& mesh, Id seed,
-                                           std::size_t count, const BatchOptions& batch) {
+                                           std::size_t count, const std::vector<Id>& candidates,
+                                           const Execution& execution) {
   GeodesicSolver<Scalar, Index> solver(mesh);
   std::vector<Scalar> nearest(mesh.vertex_count(), infinity<Scalar>());
-  solver.run_capped(seed, nearest.data());  // the whole component: nothing is nearer yet
-  const std::vector<Id> component = solver.settled();
   std::vector<Index> samples;
   Id sample = seed;
   for (std::size_t i = 0; i < count; ++i) {
-    if (batch.progress && !batch.progress(i, 2 * count)) return cancelled();
+    if (execution.progress && !execution.progress(i, count)) return cancelled();
     samples.push_back(static_cast<Index>(sample));
-    if (i > 0) solver.run_capped(sample, nearest.data());
+    solver.run_capped(sample, nearest.data());
     for (const Id v : solver.settled()) nearest[v] = solver.distance_id(v);
     Scalar farthest = -1;
     Id next = no_id;
-    for (const Id v : component) {
-      if (nearest[v] > farthest || (nearest[v] == farthest && v < next)) {
-        farthest = nearest[v];
-        next = v;
-      }
+    for (const Id v : candidates) {
+      if (nearest[v] > farthest)
+        farthest = nearest[v], next = v;  // ascending ids: ties keep the lower
     }
     if (i + 1 < count && !(farthest > 0)) {
       return failure(Error::invalid_argument, "asked for ", count,
-                     " samples, but the sampled component has only ", i + 1, " distinct vertices");
+                     " samples, but the sampled components have only ", i + 1,
+                     " distinct vertices");
     }
     sample = next;
   }
+  if (execution.progress && !execution.progress(count, count)) return cancelled();
   return samples;
 }
 
@@ -265,20 +294,23 @@ Result<std::vector<Index>> farthest_points(const Mesh<Scalar, Index>& mesh, Id s
 template <class Scalar, class Index>
 Result<GeodesicFields<Scalar, Index>> farthest_point_fields(const Mesh<Scalar, Index>& mesh,
                                                             std::size_t count,
-                                                            const SamplingOptions& options) {
-  if (count == 0) return detail::failure(Error::invalid_argument, "asked for 0 samples");
+                                                            const SamplingOptions& options,
+                                                            const Execution& execution) {
+  Status status = detail::check_mesh(mesh, "the mesh");
+  if (status && count == 0)
+    status = detail::failure(Error::invalid_argument, "asked for 0 samples");
+  if (status && !(options.min_component >= 0 && options.min_component <= 1)) {
+    status = detail::failure(Error::invalid_argument, "min_component must be in [0, 1], got ",
+                             options.min_component);
+  }
   Id seed = 0;
-  Status status = detail::first_sample(mesh, options.seed, seed);
+  if (status) status = detail::first_sample(mesh, options.seed, seed);
   if (status) status = detail::check_field_memory(mesh, count);
   if (!status) return status;
-  auto samples = detail::farthest_points(mesh, seed, count, options.batch);
+  // The samples are the first half of the work, their fields the second.
+  auto samples = detail::farthest_points(
+      mesh, seed, count, detail::sampled_vertices(mesh, seed, options.min_component),
+      detail::phase_of(execution, 0, count, 2 * count));
   if (!samples) return samples.status();
-  // Progress runs on over the fields: the samples were the first half of the work.
-  BatchOptions fields_batch = options.batch;
-  if (options.batch.progress) {
-    fields_batch.progress = [&options, count](std::size_t done, std::size_t) {
-      return options.batch.progress(count + done, 2 * count);
-    };
-  }
-  return geodesic_fields(mesh, *samples, fields_batch);
+  return geodesic_fields(mesh, *samples, detail::phase_of(execution, count, 2 * count, 2 * count));
 }

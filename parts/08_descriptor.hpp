@@ -80,14 +80,15 @@ struct Map {
   std::vector<Scalar> values;  // options.size() values; sum to 1 when defined, all zero otherwise
 };
 
-// The ROI of one ordered pair: its faces (mesh face ids) with the bin of each, and the path.
-// A face's bin is ((along * sides) + side) * across + across_bin, as in the maps.
+// The ROI of one ordered pair: its faces, as indices of triangles in the caller's index
+// buffer, with the bin of each, and the path. A face's bin is ((along * sides) + side) *
+// across + across_bin, as in the maps.
 template <class Scalar, class Index>
 struct RegionOfInterest {
   MapState state = MapState::empty_region;
   Scalar delta = 0;
-  std::vector<Index> path;  // p ... q
-  std::vector<Id> faces;    // in the order the region was collected
+  std::vector<Index> path;         // p ... q
+  std::vector<std::size_t> faces;  // in the order the region was collected
   std::vector<std::uint32_t> face_bins;
 };
 
@@ -105,9 +106,9 @@ Result<std::vector<Scalar>> face_property_from_vertices(const Mesh<Scalar, Index
 // One map of the ordered pair (p, q): two Dijkstra runs plus the region. For many pairs use
 // bilateral_maps(), which shares the distance fields.
 template <class Scalar, class Index>
-Result<Map<Scalar>> pair_map(const Mesh<Scalar, Index>& mesh, Index p, Index q,
-                             const MapOptions& options = {},
-                             const std::vector<Scalar>* face_property = nullptr);
+Result<Map<Scalar>> pair_map(
+    const Mesh<Scalar, Index>& mesh, Index p, Index q, const MapOptions& options = {},
+    const detail::non_deduced<std::vector<Scalar>>* face_property = nullptr);
 template <class Scalar, class Index>
 Result<RegionOfInterest<Scalar, Index>> pair_region(const Mesh<Scalar, Index>& mesh, Index p,
                                                     Index q, const MapOptions& options = {});

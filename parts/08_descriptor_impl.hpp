@@ -424,6 +424,7 @@ template <class Scalar, class Index>
 Result<std::vector<Scalar>> face_property_from_faces(const Mesh<Scalar, Index>& mesh,
                                                      const Scalar* per_input_face,
                                                      std::size_t count) {
+  if (Status status = detail::check_mesh(mesh, "the mesh"); !status) return status;
   if (count != mesh.report().input_faces || per_input_face == nullptr) {
     return detail::failure(Error::invalid_argument, "the face property has ", count,
                            " values, but the mesh was built from ", mesh.report().input_faces,
@@ -442,6 +443,7 @@ template <class Scalar, class Index>
 Result<std::vector<Scalar>> face_property_from_vertices(const Mesh<Scalar, Index>& mesh,
                                                         const Scalar* per_vertex,
                                                         std::size_t count) {
+  if (Status status = detail::check_mesh(mesh, "the mesh"); !status) return status;
   if (count != mesh.vertex_count() || per_vertex == nullptr) {
     return detail::failure(Error::invalid_argument, "the vertex property has ", count,
                            " values, but the mesh has ", mesh.vertex_count(), " vertices");
@@ -455,8 +457,10 @@ Result<std::vector<Scalar>> face_property_from_vertices(const Mesh<Scalar, Index
 
 template <class Scalar, class Index>
 Result<Map<Scalar>> pair_map(const Mesh<Scalar, Index>& mesh, Index p, Index q,
-                             const MapOptions& options, const std::vector<Scalar>* face_property) {
-  Status status = detail::check_map_options(options);
+                             const MapOptions& options,
+                             const detail::non_deduced<std::vector<Scalar>>* face_property) {
+  Status status = detail::check_mesh(mesh, "the mesh");
+  if (status) status = detail::check_map_options(options);
   if (status) status = detail::check_orientable(mesh, options);
   if (status) status = detail::check_face_property(mesh, face_property);
   if (!status) return status;
@@ -474,7 +478,8 @@ Result<Map<Scalar>> pair_map(const Mesh<Scalar, Index>& mesh, Index p, Index q,
 template <class Scalar, class Index>
 Result<RegionOfInterest<Scalar, Index>> pair_region(const Mesh<Scalar, Index>& mesh, Index p,
                                                     Index q, const MapOptions& options) {
-  Status status = detail::check_map_options(options);
+  Status status = detail::check_mesh(mesh, "the mesh");
+  if (status) status = detail::check_map_options(options);
   if (status) status = detail::check_orientable(mesh, options);
   if (!status) return status;
   auto fields = detail::pair_fields(mesh, p, q);
@@ -492,7 +497,7 @@ Result<RegionOfInterest<Scalar, Index>> pair_region(const Mesh<Scalar, Index>& m
     detail::for_each_region_face(
         mesh, *fields, 0, 1, options, roi.delta, work, [&](Id f, Scalar to_path, std::size_t side) {
           if (!test.accepts(dp[f], dq[f], to_path)) return;
-          roi.faces.push_back(f);
+          roi.faces.push_back(mesh.input_face(f));
           roi.face_bins.push_back(
               static_cast<std::uint32_t>(test.bin(dp[f], dq[f], to_path, side)));
         });

@@ -54,14 +54,15 @@ struct MapSet {
 // pair one sweep of the face arrays, plus (path region) one search bounded to the region's
 // reach around the path; (p, q) and (q, p) share both.
 template <class Scalar, class Index>
-Result<MapSet<Scalar, Index>> bilateral_maps(const Mesh<Scalar, Index>& mesh,
-                                             const GeodesicFields<Scalar, Index>& fields,
-                                             const MapOptions& options = {},
-                                             const BatchOptions& batch = {},
-                                             const std::vector<Scalar>* face_property = nullptr);
+Result<MapSet<Scalar, Index>> bilateral_maps(
+    const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields,
+    const MapOptions& options = {},
+    const detail::non_deduced<std::vector<Scalar>>* face_property = nullptr,
+    const Execution& execution = {});
 
 template <class Scalar, class Index>
-Result<MapSet<Scalar, Index>> geodesic_maps(const Mesh<Scalar, Index>& mesh,
-                                            const GeodesicFields<Scalar, Index>& fields,
-                                            const GeodesicMapOptions& options = {},
-                                            const std::vector<Scalar>* face_property = nullptr);
+Result<MapSet<Scalar, Index>> geodesic_maps(
+    const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields,
+    const GeodesicMapOptions& options = {},
+    const detail::non_deduced<std::vector<Scalar>>* face_property = nullptr,
+    const Execution& execution = {});

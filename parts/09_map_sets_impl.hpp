@@ -40,11 +40,12 @@ MapRecipe recipe_of(const Mesh<Scalar, Index>& mesh, MapKind kind, const MapOpti
 }  // namespace detail
 
 template <class Scalar, class Index>
-Result<MapSet<Scalar, Index>> bilateral_maps(const Mesh<Scalar, Index>& mesh,
-                                             const GeodesicFields<Scalar, Index>& fields,
-                                             const MapOptions& options, const BatchOptions& batch,
-                                             const std::vector<Scalar>* face_property) {
-  Status status = detail::check_map_options(options);
+Result<MapSet<Scalar, Index>> bilateral_maps(
+    const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields,
+    const MapOptions& options, const detail::non_deduced<std::vector<Scalar>>* face_property,
+    const Execution& execution) {
+  Status status = detail::check_mesh(mesh, "the mesh");
+  if (status) status = detail::check_map_options(options);
   if (status) status = detail::check_orientable(mesh, options);
   if (status) status = detail::check_face_property(mesh, face_property);
   if (status) status = detail::check_fields(mesh, fields, "the fields");
@@ -63,13 +64,13 @@ Result<MapSet<Scalar, Index>> bilateral_maps(const Mesh<Scalar, Index>& mesh,
   // One unordered pair {i, j}, i < j, per work item: both directions share one ROI.
   const std::size_t pairs = n * (n - 1) / 2;
   std::vector<detail::PairWorkspace<Scalar, Index>> work(
-      detail::worker_count(batch, pairs), detail::PairWorkspace<Scalar, Index>(mesh));
+      detail::worker_count(execution, pairs), detail::PairWorkspace<Scalar, Index>(mesh));
   std::vector<std::pair<std::size_t, std::size_t>> unordered;
   unordered.reserve(pairs);
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) unordered.push_back({i, j});
   }
-  status = detail::parallel_for(pairs, batch, [&](unsigned w, std::size_t item) {
+  status = detail::parallel_for(pairs, execution, [&](unsigned w, std::size_t item) {
     const auto [i, j] = unordered[item];
     const std::size_t ij = maps.pair_index(i, j), ji = maps.pair_index(j, i);
     detail::bilateral_histograms(mesh, fields, i, j, options, property, work[w],
@@ -88,13 +89,14 @@ Result<MapSet<Scalar, Index>> bilateral_maps(const Mesh<Scalar, Index>& mesh,
 }
 
 template <class Scalar, class Index>
-Result<MapSet<Scalar, Index>> geodesic_maps(const Mesh<Scalar, Index>& mesh,
-                                            const GeodesicFields<Scalar, Index>& fields,
-                                            const GeodesicMapOptions& options,
-                                            const std::vector<Scalar>* face_property) {
+Result<MapSet<Scalar, Index>> geodesic_maps(
+    const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields,
+    const GeodesicMapOptions& options,
+    const detail::non_deduced<std::vector<Scalar>>* face_property, const Execution& execution) {
   const double scale = options.scale;
   const std::size_t bins = options.bins;
-  Status status = detail::check_positive("scale", scale);
+  Status status = detail::check_mesh(mesh, "the mesh");
+  if (status) status = detail::check_positive("scale", scale);
   if (status && (bins == 0 || bins > (1u << 20))) {
     status =
         detail::failure(Error::invalid_argument, "bins must be between 1 and 1048576, got ", bins);
@@ -116,7 +118,7 @@ Result<MapSet<Scalar, Index>> geodesic_maps(const Mesh<Scalar, Index>& mesh,
   auto made = detail::empty_map_set<Scalar>(mesh.id(), fields.sources, fields.size(), recipe);
   if (!made) return made.status();
   MapSet<Scalar, Index>& maps = *made;
-  for (std::size_t i = 0; i < fields.size(); ++i) {
+  status = detail::parallel_for(fields.size(), execution, [&](unsigned, std::size_t i) {
     Scalar* out = maps.values.data() + i * bins;
     if (radius > 0) {
       const Scalar* dp = fields.face_distances(i);
@@ -125,6 +127,7 @@ Result<MapSet<Scalar, Index>> geodesic_maps(const Mesh<Scalar, Index>& mesh,
       }
     }
     maps.states[i] = detail::normalize(out, bins, MapState::defined);
-  }
+  });
+  if (!status) return status;
   return std::move(*made);
 }

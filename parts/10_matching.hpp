@@ -7,16 +7,41 @@
 // implied by its nearest map (r, s) of shape B under the L1 norm. Each feature of A takes the
 // feature of B with most votes; then each feature of B keeps only the A feature with most votes
 // for it (one-to-one). Matches are ranked by votes; ties go to the lower A feature index.
+// Matches of map sets made on one mesh each carry those meshes' ids (Matches::mesh_a, _b).
 
+// One match of a feature point of A with a point of B. Each field means one thing, whichever
+// function made the match:
 template <class Scalar, class Index>
 struct Match {
-  Index a = 0;                // vertex of shape A
-  Index b = 0;                // vertex of shape B
-  std::size_t votes = 0;      // voting (and consistent): the votes for this match; nearest: 0
-  Scalar distance = 0;        // nearest matching: L1 distance of the two descriptors; else 0
-  std::size_t feature_a = 0;  // index of a in A's feature points
-  std::size_t feature_b = 0;  // the feature of B it was matched to (consistent: b lies near it)
-  Scalar score = 0;           // consistent matching: the match's confidence in [0, 1]; else 0
+  Index a = 0;  // vertex of shape A (a feature point)
+  Index b = 0;  // vertex of shape B
+  // The votes of voting (paper Section 4.1) for feature_a -> feature_b: of the 2(n - 1) maps
+  // of A that involve feature_a, how many voted for it. 0 where no voting took place
+  // (nearest_correspondence).
+  std::size_t votes = 0;
+  // How far apart the match's descriptors are, in L1: for single-point maps the two maps'
+  // distance; for bilateral maps the mean of eq. (3)'s delta between the match and each other
+  // match of the list (the maps of (a, a') and (a', a) against those of their images, 2 where
+  // a map is undefined). 0: they agree exactly.
+  Scalar distance = 0;
+  std::size_t feature_a = 0;  // a's index among A's feature points
+  std::size_t feature_b = 0;  // the feature of B it was matched through (b is it, or lies near)
+  // The match's confidence in [0, 1], by which the list comes best first: voting, the share of
+  // feature_a's maps that voted for it; nearest matching, 1 - distance / 2; consistent
+  // correspondence, the margin of its support over the next best feature of B.
+  Scalar score = 0;
+};
+
+// Matches, best first, with the meshes they are of: Mesh::id() of A and of B (the maps'
+// mesh ids). Functions that take matches with meshes refuse those of other meshes, or of the
+// other direction (B -> A), by name; a caller making matches by hand sets both ids.
+template <class Scalar, class Index>
+struct Matches : std::vector<Match<Scalar, Index>> {
+  Matches() = default;
+  Matches(std::vector<Match<Scalar, Index>> list, std::uint64_t of_a, std::uint64_t of_b)
+      : std::vector<Match<Scalar, Index>>(std::move(list)), mesh_a(of_a), mesh_b(of_b) {}
+  std::uint64_t mesh_a = 0;
+  std::uint64_t mesh_b = 0;
 };
 
 // The nearest descriptor of a set to a query under L1, exactly as a brute-force scan finds it
@@ -50,11 +75,12 @@ class NearestMap {
 };
 
 template <class Scalar, class Index>
-Result<std::vector<Match<Scalar, Index>>> vote_correspondence(const MapSet<Scalar, Index>& a,
-                                                              const MapSet<Scalar, Index>& b,
-                                                              const BatchOptions& batch = {});
+Result<Matches<Scalar, Index>> vote_correspondence(const MapSet<Scalar, Index>& a,
+                                                   const MapSet<Scalar, Index>& b,
+                                                   const Execution& execution = {});
 // The paper's single-point baseline: each feature of A takes the feature of B with the
 // nearest descriptor (geodesic maps); ranked by distance, ties by A feature index.
 template <class Scalar, class Index>
-Result<std::vector<Match<Scalar, Index>>> nearest_correspondence(const MapSet<Scalar, Index>& a,
-                                                                 const MapSet<Scalar, Index>& b);
+Result<Matches<Scalar, Index>> nearest_correspondence(const MapSet<Scalar, Index>& a,
+                                                      const MapSet<Scalar, Index>& b,
+                                                      const Execution& execution = {});

@@ -234,7 +234,7 @@ struct Votes {
 
 template <class Scalar, class Index>
 Result<Votes> cast_votes(const MapSet<Scalar, Index>& a, const MapSet<Scalar, Index>& b,
-                         const BatchOptions& batch) {
+                         const Execution& execution) {
   const NearestMap<Scalar> index(b);
   Votes votes;
   votes.na = a.points.size();
@@ -242,7 +242,7 @@ Result<Votes> cast_votes(const MapSet<Scalar, Index>& a, const MapSet<Scalar, In
   std::vector<std::size_t> nearest(a.map_count(), npos);
   // The nearest-map search is the hot loop; rows of A are independent.
   const std::size_t row = votes.na - 1;
-  Status status = parallel_for(votes.na, batch, [&](unsigned, std::size_t i) {
+  Status status = parallel_for(votes.na, execution, [&](unsigned, std::size_t i) {
     for (std::size_t k = i * row; k < (i + 1) * row; ++k) {
       if (a.states[k] == MapState::defined) nearest[k] = index.nearest(a.map(k)).first;
     }
@@ -259,15 +259,54 @@ Result<Votes> cast_votes(const MapSet<Scalar, Index>& a, const MapSet<Scalar, In
   return votes;
 }
 
+// The L1 distance of map ka of A and map kb of B (2, the largest, where either is undefined).
+template <class Scalar, class Index>
+Scalar map_distance(const MapSet<Scalar, Index>& a, std::size_t ka, const MapSet<Scalar, Index>& b,
+                    std::size_t kb) {
+  if (a.states[ka] != MapState::defined || b.states[kb] != MapState::defined) return Scalar(2);
+  const Scalar* x = a.map(ka);
+  const Scalar* y = b.map(kb);
+  Scalar sum = 0;
+  for (std::size_t k = 0; k < a.values_per_map(); ++k) sum += std::abs(x[k] - y[k]);
+  return sum;
+}
+
+// Eq. (3)'s delta between the matches p -> r and q -> t of A's features to B's: the distance
+// of the maps of each direction, averaged.
+template <class Scalar, class Index>
+Scalar pair_dissimilarity(const MapSet<Scalar, Index>& a, const MapSet<Scalar, Index>& b,
+                          std::size_t p, std::size_t q, std::size_t r, std::size_t t) {
+  return (map_distance(a, a.pair_index(p, q), b, b.pair_index(r, t)) +
+          map_distance(a, a.pair_index(q, p), b, b.pair_index(t, r))) /
+         Scalar(2);
+}
+
+// Each match's distance (Match::distance, bilateral maps): the mean delta to the other
+// matches of the list (0 for a list of one).
+template <class Scalar, class Index>
+void set_match_distances(const MapSet<Scalar, Index>& a, const MapSet<Scalar, Index>& b,
+                         std::vector<Match<Scalar, Index>>& matches) {
+  for (auto& m : matches) {
+    Scalar sum = 0;
+    std::size_t count = 0;
+    for (const auto& other : matches) {
+      if (other.feature_a == m.feature_a || other.feature_b == m.feature_b) continue;
+      sum += pair_dissimilarity(a, b, m.feature_a, other.feature_a, m.feature_b, other.feature_b);
+      ++count;
+    }
+    m.distance = count ? sum / static_cast<Scalar>(count) : Scalar(0);
+  }
+}
+
 }  // namespace detail
 
 template <class Scalar, class Index>
-Result<std::vector<Match<Scalar, Index>>> vote_correspondence(const MapSet<Scalar, Index>& a,
-                                                              const MapSet<Scalar, Index>& b,
-                                                              const BatchOptions& batch) {
+Result<Matches<Scalar, Index>> vote_correspondence(const MapSet<Scalar, Index>& a,
+                                                   const MapSet<Scalar, Index>& b,
+                                                   const Execution& execution) {
   Status status = detail::check_comparable(a, b, MapKind::bilateral);
   if (!status) return status;
-  auto cast = detail::cast_votes(a, b, batch);
+  auto cast = detail::cast_votes(a, b, execution);
   if (!cast) return cast.status();
   const detail::Votes& votes = *cast;
   const std::size_t na = votes.na, nb = votes.nb;
@@ -289,30 +328,40 @@ Result<std::vector<Match<Scalar, Index>>> vote_correspondence(const MapSet<Scala
     if (r == nb) continue;
     if (owner[r] == na || votes(i, r) > votes(owner[r], r)) owner[r] = i;
   }
-  std::vector<Match<Scalar, Index>> matches;
+  // A feature is in 2(na - 1) ordered pairs, each voting once for it.
+  const Scalar ballots = static_cast<Scalar>(std::max<std::size_t>(1, 2 * (na - 1)));
+  Matches<Scalar, Index> matches({}, a.mesh_id, b.mesh_id);
   for (std::size_t r = 0; r < nb; ++r) {
     if (owner[r] == na) continue;
     const std::size_t i = owner[r];
-    matches.push_back({a.points[i], b.points[r], votes(i, r), Scalar(0), i, r, Scalar(0)});
+    const Scalar score = static_cast<Scalar>(votes(i, r)) / ballots;
+    matches.push_back({a.points[i], b.points[r], votes(i, r), Scalar(0), i, r, score});
   }
   std::sort(matches.begin(), matches.end(), [](const auto& x, const auto& y) {
     return x.votes != y.votes ? x.votes > y.votes : x.feature_a < y.feature_a;
   });
+  detail::set_match_distances(a, b, matches);
   return matches;
 }
 
 template <class Scalar, class Index>
-Result<std::vector<Match<Scalar, Index>>> nearest_correspondence(const MapSet<Scalar, Index>& a,
-                                                                 const MapSet<Scalar, Index>& b) {
+Result<Matches<Scalar, Index>> nearest_correspondence(const MapSet<Scalar, Index>& a,
+                                                      const MapSet<Scalar, Index>& b,
+                                                      const Execution& execution) {
   Status status = detail::check_comparable(a, b, MapKind::single_point);
   if (!status) return status;
   const NearestMap<Scalar> index(b);
-  std::vector<Match<Scalar, Index>> matches;
+  std::vector<std::pair<std::size_t, Scalar>> nearest(a.map_count(), {npos, Scalar(0)});
+  status = detail::parallel_for(a.map_count(), execution, [&](unsigned, std::size_t i) {
+    if (a.states[i] == MapState::defined) nearest[i] = index.nearest(a.map(i));
+  });
+  if (!status) return status;
+  Matches<Scalar, Index> matches({}, a.mesh_id, b.mesh_id);
   for (std::size_t i = 0; i < a.map_count(); ++i) {
-    if (a.states[i] != MapState::defined) continue;
-    const auto [r, d] = index.nearest(a.map(i));
+    const auto [r, d] = nearest[i];
     if (r == npos) continue;
-    matches.push_back({a.points[i], b.points[r], 0, d, i, r, Scalar(0)});
+    const Scalar score = std::max(Scalar(0), Scalar(1) - d / Scalar(2));
+    matches.push_back({a.points[i], b.points[r], 0, d, i, r, score});
   }
   std::sort(matches.begin(), matches.end(), [](const auto& x, const auto& y) {
     return x.distance != y.distance ? x.distance < y.distance : x.feature_a < y.feature_a;

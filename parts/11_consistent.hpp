@@ -44,13 +44,12 @@ struct ConsistentOptions {
   std::size_t rounds = 5;       // refinement rounds at most (0: spectral matching alone)
   double keep = 0.3;            // a match stays while its support is this share of the best
   std::size_t neighbours = 20;  // matches that locate each match on B (0: stay on B's features)
-  BatchOptions batch;
 };
 
 // maps_a and fields_a (and the B pair) must be of the same features on the same mesh: the
 // bilateral maps of fields_a's sources, as bilateral_maps() makes them.
 template <class Scalar, class Index>
-Result<std::vector<Match<Scalar, Index>>> consistent_correspondence(
+Result<Matches<Scalar, Index>> consistent_correspondence(
     const MapSet<Scalar, Index>& maps_a, const GeodesicFields<Scalar, Index>& fields_a,
     const MapSet<Scalar, Index>& maps_b, const GeodesicFields<Scalar, Index>& fields_b,
-    const ConsistentOptions& options = {});
+    const ConsistentOptions& options = {}, const Execution& execution = {});

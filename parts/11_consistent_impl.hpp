@@ -64,9 +64,7 @@ class PairCost {
   Scalar scale() const noexcept { return scale_; }
   // delta: the L1 distance of the two maps of each direction, averaged (2 where undefined).
   Scalar dissimilarity(std::size_t p, std::size_t q, std::size_t r, std::size_t t) const {
-    return (l1(a_.pair_index(p, q), b_.pair_index(r, t)) +
-            l1(a_.pair_index(q, p), b_.pair_index(t, r))) /
-           Scalar(2);
+    return pair_dissimilarity(a_, b_, p, q, r, t);
   }
   // gamma: |s d_A - d_B| (+inf where a distance is: another component).
   Scalar inconsistency(std::size_t p, std::size_t q, std::size_t r, std::size_t t) const {
@@ -117,14 +115,6 @@ class PairCost {
     return f.distances(i)[static_cast<std::size_t>(f.sources[j])];
   }
   Scalar distance_scale() const { return std::max(fb_.largest_distance(), Scalar(1e-30)); }
-  Scalar l1(std::size_t ka, std::size_t kb) const {
-    if (a_.states[ka] != MapState::defined || b_.states[kb] != MapState::defined) return Scalar(2);
-    const Scalar* x = a_.map(ka);
-    const Scalar* y = b_.map(kb);
-    Scalar sum = 0;
-    for (std::size_t k = 0; k < a_.values_per_map(); ++k) sum += std::abs(x[k] - y[k]);
-    return sum;
-  }
   template <class Visit>
   static void for_pairs(const std::vector<std::size_t>& image, Visit&& visit) {
     for (std::size_t p = 0; p < image.size(); ++p) {
@@ -160,6 +150,10 @@ inline std::vector<std::pair<std::size_t, std::size_t>> vote_candidates(const Vo
   return out;
 }
 
+// The largest affinity matrix spectral matching makes: 2^28 entries (2 GiB of doubles), for
+// instance 256 features of A with 64 candidates each.
+inline constexpr std::size_t max_affinity_entries = std::size_t{1} << 28;
+
 // Steps 2 and 3: the affinity matrix of the candidates, its principal eigenvector by power
 // iteration (Leordeanu and Hebert 2005), and the greedy one-to-one discretisation. Returns,
 // per feature of A, its feature of B or npos.
@@ -167,10 +161,18 @@ template <class Scalar, class Index>
 Result<std::vector<std::size_t>> spectral_matching(
     const PairCost<Scalar, Index>& cost,
     const std::vector<std::pair<std::size_t, std::size_t>>& candidates, std::size_t na,
-    std::size_t nb, double discretise, const BatchOptions& batch) {
+    std::size_t nb, double discretise, const Execution& execution) {
   const std::size_t n = candidates.size();
-  std::vector<Scalar> affinity(n * n, Scalar(0));
-  Status status = parallel_for(n, batch, [&](unsigned, std::size_t x) {
+  // The affinity is n x n: checked like every allocation whose size comes from the input.
+  std::size_t entries = 0;
+  if (!multiply(n, n, entries) || entries > max_affinity_entries) {
+    return failure(Error::too_large, "the affinity of ", n, " candidate matches (", na,
+                   " features of A) would have ", static_cast<double>(n) * static_cast<double>(n),
+                   " entries; at most ", max_affinity_entries,
+                   " are allowed: use fewer candidates or fewer features");
+  }
+  std::vector<Scalar> affinity(entries, Scalar(0));
+  Status status = parallel_for(n, execution, [&](unsigned, std::size_t x) {
     const auto [p, r] = candidates[x];
     for (std::size_t y = 0; y < n; ++y) {
       const auto [q, t] = candidates[y];
@@ -231,12 +233,12 @@ Scalar support(const PairCost<Scalar, Index>& cost, const std::vector<std::size_
 template <class Scalar, class Index>
 Result<std::vector<std::size_t>> refine_once(const PairCost<Scalar, Index>& cost,
                                              const std::vector<std::size_t>& image, std::size_t nb,
-                                             double keep, const BatchOptions& batch,
+                                             double keep, const Execution& execution,
                                              std::vector<Scalar>& supports) {
   const std::size_t na = image.size();
   std::vector<std::size_t> best(na, npos);
   std::vector<Scalar> best_support(na, Scalar(0));
-  Status status = parallel_for(na, batch, [&](unsigned, std::size_t p) {
+  Status status = parallel_for(na, execution, [&](unsigned, std::size_t p) {
     for (std::size_t r = 0; r < nb; ++r) {
       const Scalar s = support(cost, image, p, r);
       if (s > best_support[p]) best_support[p] = s, best[p] = r;
@@ -322,23 +324,78 @@ Scalar feature_spacing(const GeodesicFields<Scalar, Index>& f) {
   return median_of(nearest, Scalar(0));
 }
 
+// Step 4's rounds, until nothing changes; `image` and `supports` become the last round's.
+// Progress: the rounds share [begin, end) of the job's scale.
+template <class Scalar, class Index>
+Status refine_rounds(const PairCost<Scalar, Index>& cost, std::size_t nb,
+                     const ConsistentOptions& options, std::vector<std::size_t>& image,
+                     std::vector<Scalar>& supports, const Execution& execution, std::size_t begin,
+                     std::size_t end, std::size_t total) {
+  const std::size_t rounds = options.rounds;
+  for (std::size_t round = 0; round < rounds; ++round) {
+    std::vector<Scalar> next_supports;
+    const Execution phase = phase_of(execution, begin + (end - begin) * round / rounds,
+                                     begin + (end - begin) * (round + 1) / rounds, total);
+    auto next = refine_once(cost, image, nb, options.keep, phase, next_supports);
+    if (!next) return next.status();
+    const bool settled = *next == image;
+    image = std::move(*next);
+    supports = std::move(next_supports);
+    if (settled) break;
+  }
+  return {};
+}
+
+// Step 5 and the scores, each from the final matching alone: the matches, best first.
+template <class Scalar, class Index>
+Result<Matches<Scalar, Index>> located_matches(
+    const PairCost<Scalar, Index>& cost, const MapSet<Scalar, Index>& maps_a,
+    const MapSet<Scalar, Index>& maps_b, const GeodesicFields<Scalar, Index>& fields_b,
+    const Votes& votes, const std::vector<std::size_t>& image, const std::vector<Scalar>& supports,
+    const ConsistentOptions& options, const Execution& execution) {
+  const std::size_t na = image.size(), nb = maps_b.points.size();
+  std::vector<Index> located(na);
+  std::vector<Scalar> scores(na, Scalar(0));
+  const Scalar radius = feature_spacing(fields_b);
+  Status status = parallel_for(na, execution, [&](unsigned, std::size_t p) {
+    const std::size_t r = image[p];
+    if (r == npos) return;
+    std::vector<std::pair<Scalar, std::size_t>> near;
+    located[p] = options.neighbours == 0
+                     ? maps_b.points[r]
+                     : locate(cost, fields_b, image, p, options.neighbours, radius, near);
+    scores[p] = support_margin(cost, image, p, nb, supports[p]);
+  });
+  if (!status) return status;
+  Matches<Scalar, Index> matches({}, maps_a.mesh_id, maps_b.mesh_id);
+  for (std::size_t p = 0; p < na; ++p) {
+    const std::size_t r = image[p];
+    if (r != npos)
+      matches.push_back({maps_a.points[p], located[p], votes(p, r), Scalar(0), p, r, scores[p]});
+  }
+  std::sort(matches.begin(), matches.end(), [](const auto& x, const auto& y) {
+    return x.score != y.score ? x.score > y.score : x.feature_a < y.feature_a;
+  });
+  set_match_distances(maps_a, maps_b, matches);
+  return matches;
+}
+
 }  // namespace detail
 
 template <class Scalar, class Index>
-Result<std::vector<Match<Scalar, Index>>> consistent_correspondence(
+Result<Matches<Scalar, Index>> consistent_correspondence(
     const MapSet<Scalar, Index>& maps_a, const GeodesicFields<Scalar, Index>& fields_a,
     const MapSet<Scalar, Index>& maps_b, const GeodesicFields<Scalar, Index>& fields_b,
-    const ConsistentOptions& options) {
+    const ConsistentOptions& options, const Execution& execution) {
   Status status = detail::check_consistent_options(options);
   if (status) status = detail::check_comparable(maps_a, maps_b, MapKind::bilateral);
   if (status) status = detail::check_maps_and_fields(maps_a, fields_a, "A");
   if (status) status = detail::check_maps_and_fields(maps_b, fields_b, "B");
   if (!status) return status;
   const std::size_t na = maps_a.points.size(), nb = maps_b.points.size();
-  // Progress runs over four phases of na steps: the votes, the affinity rows, the rounds, the
-  // scores and locations.
-  const BatchOptions& batch = options.batch;
-  auto votes = detail::cast_votes(maps_a, maps_b, detail::phase_of(batch, 0, 4 * na));
+  // Progress, on a scale of 4000: the votes, the affinity, the rounds, the locations.
+  constexpr std::size_t total = 4000;
+  auto votes = detail::cast_votes(maps_a, maps_b, detail::phase_of(execution, 0, 1000, total));
   if (!votes) return votes.status();
   const auto candidates = detail::vote_candidates(*votes, options.candidates);
   detail::PairCost<Scalar, Index> cost(maps_a, fields_a, maps_b, fields_b, options.alpha);
@@ -348,46 +405,15 @@ Result<std::vector<Match<Scalar, Index>>> consistent_correspondence(
   }
   cost.calibrate_dissimilarity(top);
   auto image = detail::spectral_matching(cost, candidates, na, nb, options.discretise,
-                                         detail::phase_of(batch, na, 4 * na));
+                                         detail::phase_of(execution, 1000, 2000, total));
   if (!image) return image.status();
   cost.calibrate_geometry(*image);
   std::vector<Scalar> supports(na, Scalar(0));
   for (std::size_t p = 0; p < na; ++p) {
     if ((*image)[p] != npos) supports[p] = detail::support(cost, *image, p, (*image)[p]);
   }
-  for (std::size_t round = 0; round < options.rounds; ++round) {
-    std::vector<Scalar> next_supports;
-    auto next = detail::refine_once(cost, *image, nb, options.keep,
-                                    detail::phase_of(batch, 2 * na, 4 * na), next_supports);
-    if (!next) return next.status();
-    const bool settled = *next == *image;
-    *image = std::move(*next);
-    supports = std::move(next_supports);
-    if (settled) break;
-  }
-  // Scores and locations, each from the final matching alone.
-  std::vector<Index> located(na);
-  std::vector<Scalar> scores(na, Scalar(0));
-  const Scalar radius = detail::feature_spacing(fields_b);
-  status = detail::parallel_for(
-      na, detail::phase_of(batch, 3 * na, 4 * na), [&](unsigned, std::size_t p) {
-        const std::size_t r = (*image)[p];
-        if (r == npos) return;
-        std::vector<std::pair<Scalar, std::size_t>> near;
-        located[p] = options.neighbours == 0 ? maps_b.points[r]
-                                             : detail::locate(cost, fields_b, *image, p,
-                                                              options.neighbours, radius, near);
-        scores[p] = detail::support_margin(cost, *image, p, nb, supports[p]);
-      });
+  status = detail::refine_rounds(cost, nb, options, *image, supports, execution, 2000, 3000, total);
   if (!status) return status;
-  std::vector<Match<Scalar, Index>> matches;
-  for (std::size_t p = 0; p < na; ++p) {
-    const std::size_t r = (*image)[p];
-    if (r != npos)
-      matches.push_back({maps_a.points[p], located[p], (*votes)(p, r), Scalar(0), p, r, scores[p]});
-  }
-  std::sort(matches.begin(), matches.end(), [](const auto& x, const auto& y) {
-    return x.score != y.score ? x.score > y.score : x.feature_a < y.feature_a;
-  });
-  return matches;
+  return detail::located_matches(cost, maps_a, maps_b, fields_b, *votes, *image, supports, options,
+                                 detail::phase_of(execution, 3000, total, total));
 }

@@ -8,7 +8,7 @@ template <class Scalar, class Index>
 Result<MapSet<Scalar, Index>> retrieval_signature(const Mesh<Scalar, Index>& mesh,
                                                   std::size_t points = 20,
                                                   const MapOptions& options = {},
-                                                  const BatchOptions& batch = {});
+                                                  const Execution& execution = {});
 // Eq. (5): sum over F1 of the distance to the nearest map of F2, plus the same from F2 to F1.
 // Undefined maps take no part; +inf when either set has no defined map.
 template <class Scalar, class Index>
@@ -82,7 +82,7 @@ Scalar ranking_score(Scalar d, Scalar r_query, Scalar r_shape, Ranking ranking);
 template <class Scalar, class Index>
 Result<std::vector<Ranked<Scalar>>> rank_collection(
     const MapSet<Scalar, Index>& query, const std::vector<MapSet<Scalar, Index>>& collection,
-    const RankingOptions& ranking = {}, const BatchOptions& batch = {});
+    const RankingOptions& ranking = {}, const Execution& execution = {});
 
 // How a collection's signatures are made, so that a query is made the same way.
 struct SignatureRecipe {
@@ -124,12 +124,12 @@ class Collection {
 
   // Adds a signature made with the recipe (same points and layout), under a name of the
   // caller's (a file path, say). Fails, adding nothing, on another layout or a cancel.
-  Status add(MapSet<Scalar, Index> signature, std::string name, const BatchOptions& batch = {});
+  Status add(MapSet<Scalar, Index> signature, std::string name, const Execution& execution = {});
   // The shapes ranked against the query; `exclude` (a member's index) leaves that member out
   // of the ranking and of the query's r_k, to rank a member against the others.
   Result<std::vector<Ranked<Scalar>>> rank(const MapSet<Scalar, Index>& query,
-                                           const BatchOptions& batch = {},
-                                           std::size_t exclude = npos) const;
+                                           std::size_t exclude = npos,
+                                           const Execution& execution = {}) const;
 
   std::size_t size() const noexcept { return signatures_.size(); }
   const MapSet<Scalar, Index>& signature(std::size_t i) const { return signatures_[i]; }
@@ -148,7 +148,7 @@ class Collection {
   // makes the collection add() makes, to the bit.
   Status insert(MapSet<Scalar, Index> signature, std::string name);
   Result<std::vector<MemberDistance<Scalar>>> distances(std::size_t first, std::size_t last,
-                                                        const BatchOptions& batch = {}) const;
+                                                        const Execution& execution = {}) const;
   Status offer(const std::vector<MemberDistance<Scalar>>& distances);
 
  private:
@@ -158,7 +158,7 @@ class Collection {
   friend Result<Collection<S, I>> load_collection(const unsigned char* bytes, std::size_t size);
   Result<std::vector<std::size_t>> candidates(const MapSet<Scalar, Index>& summary,
                                               const Scalar* vector, std::size_t exclude,
-                                              std::size_t until, const BatchOptions& batch) const;
+                                              std::size_t until, const Execution& execution) const;
 
   SignatureRecipe recipe_;
   RankingOptions ranking_;

@@ -6,12 +6,13 @@
 template <class Scalar, class Index>
 Result<MapSet<Scalar, Index>> retrieval_signature(const Mesh<Scalar, Index>& mesh,
                                                   std::size_t points, const MapOptions& options,
-                                                  const BatchOptions& batch) {
-  SamplingOptions sampling;
-  sampling.batch = batch;
-  auto fields = farthest_point_fields(mesh, points, sampling);
+                                                  const Execution& execution) {
+  // Progress: the fields, then the maps, each half of the scale.
+  auto fields = farthest_point_fields(mesh, points, SamplingOptions{},
+                                      detail::phase_of(execution, 0, 1000, 2000));
   if (!fields) return fields.status();
-  return bilateral_maps(mesh, *fields, options, batch);
+  return bilateral_maps(mesh, *fields, options, nullptr,
+                        detail::phase_of(execution, 1000, 2000, 2000));
 }
 
 namespace detail {
@@ -82,7 +83,7 @@ Scalar directed_distance(const MapSet<Scalar, Index>& query, const MapSet<Scalar
 // holes 0.675 -> 0.790, cut by 40% 0.855 -> 0.875, complete 0.985 -> 0.990; TOSCA cut 0.947 ->
 // 0.974, with holes and complete unchanged (0.934, 1.000). Weights 0.5 and 1 did worse; shares
 // 0.3 and 0.6 of the shape's maps came within 2 points of the half.
-constexpr double partial_reverse_weight = 0.25, partial_reverse_share = 0.5;
+inline constexpr double partial_reverse_weight = 0.25, partial_reverse_share = 0.5;
 
 template <class Scalar, class Index>
 std::pair<Scalar, Scalar> partial_distance_and_score(const MapSet<Scalar, Index>& query,
@@ -182,7 +183,7 @@ inline Status check_collection(const SignatureRecipe& recipe, const RankingOptio
 // For farthest-point samples that is the signature of a coarser sampling (the greedy order
 // makes every prefix a farthest-point sampling), and eq. (5) between two summaries costs
 // 30 x 30 map distances instead of 380 x 380. It bounds nothing, hence "shortlist".
-constexpr std::size_t summary_points = 6;
+inline constexpr std::size_t summary_points = 6;
 
 template <class Scalar, class Index>
 MapSet<Scalar, Index> signature_summary(const MapSet<Scalar, Index>& set) {
@@ -213,9 +214,9 @@ MapSet<Scalar, Index> signature_summary(const MapSet<Scalar, Index>& set) {
 // Alone it finds fewer of a shape's 10 nearest than the summaries (within the 20 nearest by
 // it: 0.85 against 0.83 on watertight10, 0.80 against 0.95 on TOSCA), so it only narrows the
 // members to prefilter_factor times the shortlist, among which the summaries choose.
-constexpr std::size_t vector_quantiles = 5, vector_positions = 16;
-constexpr std::size_t vector_length = vector_quantiles * vector_positions;
-constexpr std::size_t prefilter_factor = 8;
+inline constexpr std::size_t vector_quantiles = 5, vector_positions = 16;
+inline constexpr std::size_t vector_length = vector_quantiles * vector_positions;
+inline constexpr std::size_t prefilter_factor = 8;
 
 template <class Scalar, class Index>
 void append_summary_vector(const MapSet<Scalar, Index>& set, std::vector<Scalar>& out) {
@@ -250,10 +251,10 @@ void append_summary_vector(const MapSet<Scalar, Index>& set, std::vector<Scalar>
 // measure(member) for each listed member, in parallel, `chunk` members per work item.
 template <class T, class Measure>
 Result<std::vector<T>> measure_listed(const std::vector<std::size_t>& listed, std::size_t chunk,
-                                      const BatchOptions& batch, Measure&& measure) {
+                                      const Execution& execution, Measure&& measure) {
   std::vector<T> out(listed.size());
   Status status =
-      parallel_for((listed.size() + chunk - 1) / chunk, batch, [&](unsigned, std::size_t c) {
+      parallel_for((listed.size() + chunk - 1) / chunk, execution, [&](unsigned, std::size_t c) {
         for (std::size_t i = c * chunk; i < std::min(listed.size(), (c + 1) * chunk); ++i)
           out[i] = measure(listed[i]);
       });
@@ -264,10 +265,9 @@ Result<std::vector<T>> measure_listed(const std::vector<std::size_t>& listed, st
 // The `keep` of the listed members with the smallest keys (ties: lower index), in index order.
 template <class Scalar, class Key>
 Result<std::vector<std::size_t>> nearest_listed(const std::vector<std::size_t>& listed,
-                                                std::size_t keep, const BatchOptions& batch,
+                                                std::size_t keep, const Execution& execution,
                                                 Key&& key) {
-  BatchOptions quiet = batch;
-  quiet.progress = nullptr;  // one progress report per call: the distances'
+  const Execution quiet = detail::quiet(execution);  // one progress report per call: the distances'
   // 256 members per work item: a key can take 0.1 us.
   auto keys = measure_listed<Scalar>(listed, 256, quiet, key);
   if (!keys) return keys.status();
@@ -343,7 +343,7 @@ Scalar Collection<Scalar, Index>::radius(std::size_t i) const {
 template <class Scalar, class Index>
 Result<std::vector<std::size_t>> Collection<Scalar, Index>::candidates(
     const MapSet<Scalar, Index>& summary, const Scalar* vector, std::size_t exclude,
-    std::size_t until, const BatchOptions& batch) const {
+    std::size_t until, const Execution& execution) const {
   std::vector<std::size_t> listed;
   listed.reserve(until);
   for (std::size_t i = 0; i < until; ++i) {
@@ -353,7 +353,7 @@ Result<std::vector<std::size_t>> Collection<Scalar, Index>::candidates(
   if (shortlist == 0 || listed.size() <= shortlist) return listed;
   if (listed.size() > detail::prefilter_factor * shortlist) {
     auto near = detail::nearest_listed<Scalar>(
-        listed, detail::prefilter_factor * shortlist, batch, [&](std::size_t i) {
+        listed, detail::prefilter_factor * shortlist, execution, [&](std::size_t i) {
           const Scalar* other = vectors_.data() + i * detail::vector_length;
           Scalar d = 0;
           for (std::size_t b = 0; b < detail::vector_length; ++b)
@@ -363,7 +363,7 @@ Result<std::vector<std::size_t>> Collection<Scalar, Index>::candidates(
     if (!near) return near.status();
     listed = std::move(*near);
   }
-  return detail::nearest_listed<Scalar>(listed, shortlist, batch, [&](std::size_t i) {
+  return detail::nearest_listed<Scalar>(listed, shortlist, execution, [&](std::size_t i) {
     return detail::eq5_distance(summary, summaries_[i]);
   });
 }
@@ -383,7 +383,7 @@ Status Collection<Scalar, Index>::insert(MapSet<Scalar, Index> signature, std::s
 
 template <class Scalar, class Index>
 Result<std::vector<MemberDistance<Scalar>>> Collection<Scalar, Index>::distances(
-    std::size_t first, std::size_t last, const BatchOptions& batch) const {
+    std::size_t first, std::size_t last, const Execution& execution) const {
   if (first > last || last > size()) {
     return detail::failure(Error::invalid_argument, "members ", first, " to ", last,
                            " are not a block of a collection of ", size());
@@ -391,11 +391,15 @@ Result<std::vector<MemberDistance<Scalar>>> Collection<Scalar, Index>::distances
   std::vector<MemberDistance<Scalar>> out;
   // Eq. (5) and the partial distance rank without radii: their members need no distances.
   if (ranking_.ranking == Ranking::set_distance || ranking_.ranking == Ranking::partial) return out;
+  // Progress: each member's distances one step of the scale.
+  const std::size_t total = 1000 * (last - first);
   for (std::size_t added = first; added < last; ++added) {
+    const std::size_t step = 1000 * (added - first);
     auto listed = candidates(summaries_[added], vectors_.data() + added * detail::vector_length,
-                             npos, added, batch);
+                             npos, added, detail::quiet(execution));
     if (!listed) return listed.status();
-    auto found = detail::measure_listed<Scalar>(*listed, 1, batch, [&](std::size_t i) {
+    const Execution phase = detail::phase_of(execution, step, step + 1000, total);
+    auto found = detail::measure_listed<Scalar>(*listed, 1, phase, [&](std::size_t i) {
       return detail::eq5_distance(signatures_[added], signatures_[i]);
     });
     if (!found) return found.status();
@@ -426,10 +430,10 @@ Status Collection<Scalar, Index>::offer(const std::vector<MemberDistance<Scalar>
 
 template <class Scalar, class Index>
 Status Collection<Scalar, Index>::add(MapSet<Scalar, Index> signature, std::string name,
-                                      const BatchOptions& batch) {
+                                      const Execution& execution) {
   Status status = insert(std::move(signature), std::move(name));
   if (!status) return status;
-  auto found = distances(size() - 1, size(), batch);
+  auto found = distances(size() - 1, size(), execution);
   if (!found) {  // a cancel: the collection as it was
     summaries_.pop_back();
     vectors_.resize(vectors_.size() - detail::vector_length);
@@ -443,7 +447,7 @@ Status Collection<Scalar, Index>::add(MapSet<Scalar, Index> signature, std::stri
 
 template <class Scalar, class Index>
 Result<std::vector<Ranked<Scalar>>> Collection<Scalar, Index>::rank(
-    const MapSet<Scalar, Index>& query, const BatchOptions& batch, std::size_t exclude) const {
+    const MapSet<Scalar, Index>& query, std::size_t exclude, const Execution& execution) const {
   Status status = detail::check_collection(recipe_, ranking_);
   if (status) status = detail::check_map_set(query, "the query");
   if (status) {
@@ -454,13 +458,13 @@ Result<std::vector<Ranked<Scalar>>> Collection<Scalar, Index>::rank(
   std::vector<Scalar> vector;
   detail::append_summary_vector(query, vector);
   auto shortlisted =
-      candidates(detail::signature_summary(query), vector.data(), exclude, size(), batch);
+      candidates(detail::signature_summary(query), vector.data(), exclude, size(), execution);
   if (!shortlisted) return shortlisted.status();
   const std::vector<std::size_t>& listed = *shortlisted;
   // Each listed shape's distance to the query, and the partial ranking's own score.
   const bool partial = ranking_.ranking == Ranking::partial;
   auto measured =
-      detail::measure_listed<std::pair<Scalar, Scalar>>(listed, 1, batch, [&](std::size_t i) {
+      detail::measure_listed<std::pair<Scalar, Scalar>>(listed, 1, execution, [&](std::size_t i) {
         if (partial) return detail::partial_distance_and_score(query, signatures_[i]);
         const Scalar d = detail::eq5_distance(query, signatures_[i]);
         return std::pair<Scalar, Scalar>(d, d);
@@ -485,16 +489,19 @@ Result<std::vector<Ranked<Scalar>>> Collection<Scalar, Index>::rank(
 template <class Scalar, class Index>
 Result<std::vector<Ranked<Scalar>>> rank_collection(
     const MapSet<Scalar, Index>& query, const std::vector<MapSet<Scalar, Index>>& collection,
-    const RankingOptions& ranking, const BatchOptions& batch) {
+    const RankingOptions& ranking, const Execution& execution) {
   Status status = detail::check_ranking(ranking);
   if (status) status = detail::check_map_set(query, "the query");
   if (!status) return status;
   // The members' recipe (the first one's; the others must agree), which the query must share.
   const SignatureRecipe recipe = signature_recipe(collection.empty() ? query : collection.front());
   Collection<Scalar, Index> held(recipe, ranking);
+  // Progress: each addition one step of the scale, the ranking the last.
+  const std::size_t total = 1000 * (collection.size() + 1);
   for (std::size_t c = 0; c < collection.size(); ++c) {
-    status = held.add(collection[c], std::to_string(c), batch);
+    status = held.add(collection[c], std::to_string(c),
+                      detail::phase_of(execution, 1000 * c, 1000 * (c + 1), total));
     if (!status) return status;
   }
-  return held.rank(query, batch);
+  return held.rank(query, npos, detail::phase_of(execution, total - 1000, total, total));
 }

@@ -10,11 +10,11 @@ namespace detail {
 // signature files names its members as one built in one process does; a collection file, the
 // points of its queries. Version 2 files are still read (no name; queries of the members'
 // points).
-constexpr std::uint32_t oldest_format_version = 2, file_format_version = 3;
-constexpr std::uint32_t byte_order_mark = 0x01020304;
-constexpr std::size_t file_header_size = 40;
-constexpr const char* signature_magic = "BMAPSIG\n";
-constexpr const char* collection_magic = "BMAPCOL\n";
+inline constexpr std::uint32_t oldest_format_version = 2, file_format_version = 3;
+inline constexpr std::uint32_t byte_order_mark = 0x01020304;
+inline constexpr std::size_t file_header_size = 40;
+inline constexpr const char* signature_magic = "BMAPSIG\n";
+inline constexpr const char* collection_magic = "BMAPCOL\n";
 
 inline std::uint64_t fnv1a(const unsigned char* data, std::size_t size) {
   std::uint64_t hash = 14695981039346656037ull;

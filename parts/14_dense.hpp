@@ -47,20 +47,20 @@ struct DenseOptions {
   // Also place each vertex of A at a point of a face of B: of the faces around its image, the
   // point whose interpolated landmark distances are nearest (least squares) to the vertex's.
   bool surface_points = false;
-  BatchOptions batch;
 };
 
 template <class Scalar, class Index>
 struct DenseCorrespondence {
   static constexpr Index unmatched = no_vertex<Index>;  // the build keeps it from every vertex
-  static constexpr Id no_face = no_id;
+  static constexpr std::size_t no_face = npos;
   std::vector<Index> image;  // per vertex of A: its vertex of B, or `unmatched`
   std::vector<Scalar>
       confidence;  // per vertex of A: 1 - residual / DenseOptions::unmatched, in [0, 1]
-  // With DenseOptions::surface_points (else empty), per vertex of A: a face of B (a mesh face
-  // id: mesh_b.input_face(face) is the caller's; no_face when unmatched) and the weights of
-  // its corners mesh_b.face_vertices(face), in that order, summing to 1.
-  std::vector<Id> face;
+  // With DenseOptions::surface_points (else empty), per vertex of A: a triangle of B, as its
+  // index in the caller's index buffer of B (no_face when unmatched), and the weights of its
+  // three corners in the caller's order (indices[3 face], [3 face + 1], [3 face + 2]),
+  // summing to 1.
+  std::vector<std::size_t> face;
   std::vector<std::array<Scalar, 3>> barycentric;
   std::vector<std::pair<Index, Index>> landmarks;  // the (A, B) vertex pairs of the last round
   Scalar scale = 0;                                // d_B / d_A
@@ -74,24 +74,47 @@ struct DenseCorrespondence {
   bool low_confidence = false;
 };
 
-// The matches' a and b are vertices of mesh_a and mesh_b (consistent_correspondence and
-// vote_correspondence give them so, best first); their distance fields are computed here, on
-// these meshes, so the matches may come from other meshes of the same shapes (coarse proxies).
+// The matches' a and b are vertices of mesh_a and mesh_b, best first, as consistent_correspondence
+// and vote_correspondence give them; matches of other meshes, or of B -> A, are refused by name
+// (Matches::mesh_a, mesh_b). Matches made on coarse proxies of the meshes go through
+// lift_matches first. Progress: the landmarks' fields, the map, each refinement round.
 template <class Scalar, class Index>
 Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
     const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
-    const std::vector<Match<Scalar, Index>>& matches, const DenseOptions& options = {});
+    const Matches<Scalar, Index>& matches, const DenseOptions& options = {},
+    const Execution& execution = {});
 
 // Coarse proxies (beyond the paper). What the sparse stage measures (areas of regions between
 // feature points, in 20 bins) needs no 10^6 triangles, and its cost grows with them: the
 // paper's results come from 20K faces. So compute sampling, maps and matching on a simplified
-// copy of each mesh (its proxy), and the dense map on the full meshes. lift_matches takes the
-// proxies' matches to the full meshes: `full_vertex_a[v]` is the vertex of full_a that proxy
-// vertex v stands for (a simplifier that keeps a subset of the vertices, as meshoptimizer's
-// meshopt_simplify does, gives it directly; docs/matching.md shows how), and the same for B.
-// Features, votes and scores are kept.
+// copy of each mesh (its proxy), and the dense map on the full meshes. A Proxy is the
+// simplified mesh and, per vertex of it, the vertex of the full mesh it stands for (a
+// simplifier that keeps a subset of the vertices, as meshoptimizer's meshopt_simplify does,
+// gives it directly; docs/matching.md shows how).
 template <class Scalar, class Index>
-Result<std::vector<Match<Scalar, Index>>> lift_matches(
-    const std::vector<Match<Scalar, Index>>& matches, const std::vector<Index>& full_vertex_a,
-    const Mesh<Scalar, Index>& full_a, const std::vector<Index>& full_vertex_b,
-    const Mesh<Scalar, Index>& full_b);
+struct Proxy {
+  Mesh<Scalar, Index> mesh;
+  std::vector<Index> full_vertex;  // per vertex of `mesh`: its vertex of the full mesh
+};
+
+// The proxies' matches on the full meshes: matches of proxy_a.mesh -> proxy_b.mesh (refused
+// otherwise, by name), each vertex replaced by the full vertex it stands for; features, votes,
+// distances and scores are kept, and the mesh ids become full_a's and full_b's.
+template <class Scalar, class Index>
+Result<Matches<Scalar, Index>> lift_matches(const Matches<Scalar, Index>& matches,
+                                            const Proxy<Scalar, Index>& proxy_a,
+                                            const Mesh<Scalar, Index>& full_a,
+                                            const Proxy<Scalar, Index>& proxy_b,
+                                            const Mesh<Scalar, Index>& full_b);
+
+// The dense map of the full meshes a and b from matches of their proxies (proxy_a.mesh ->
+// proxy_b.mesh): the matches lifted, the refinement rounds tried on the proxies first, and
+// the full meshes' map made with as many rounds as the proxies kept (a round costs two
+// searches per added landmark on the full meshes, two thirds of the time on a 10^6-vertex
+// pair, and is seldom kept). Progress: the proxies' map a fifth of the scale, the full one
+// the rest.
+template <class Scalar, class Index>
+Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
+    const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b, const Proxy<Scalar, Index>& proxy_a,
+    const Proxy<Scalar, Index>& proxy_b, const Matches<Scalar, Index>& proxy_matches,
+    const DenseOptions& options = {}, const Execution& execution = {});

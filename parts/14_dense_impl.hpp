@@ -28,15 +28,15 @@ inline Result<LandmarkFields> empty_fields(std::size_t vertices, std::size_t wid
   return out;
 }
 
-// Columns first, first + 1, ... of `out` from one Dijkstra per source, on batch.threads;
+// Columns first, first + 1, ... of `out` from one Dijkstra per source, on execution.threads;
 // welded-away vertices then take their canonical's whole row.
 template <class Scalar, class Index>
 Status fill_fields(const Mesh<Scalar, Index>& mesh, const std::vector<Id>& sources,
-                   std::size_t first, const BatchOptions& batch, LandmarkFields& out) {
+                   std::size_t first, const Execution& execution, LandmarkFields& out) {
   const std::size_t l = out.landmarks;
-  std::vector<GeodesicSolver<Scalar, Index>> solvers(worker_count(batch, sources.size()),
+  std::vector<GeodesicSolver<Scalar, Index>> solvers(worker_count(execution, sources.size()),
                                                      GeodesicSolver<Scalar, Index>(mesh));
-  Status status = parallel_for(sources.size(), batch, [&](unsigned w, std::size_t i) {
+  Status status = parallel_for(sources.size(), execution, [&](unsigned w, std::size_t i) {
     GeodesicSolver<Scalar, Index>& solver = solvers[w];
     solver.run_ids(&sources[i], 1, infinity<Scalar>());
     for (const Id v : solver.settled())
@@ -59,25 +59,29 @@ struct Landmarks {
 };
 
 // `marks` and the landmarks (a, b) more: the others' fields are copied into wider rows, and
-// only the new ones' computed (with no `marks`, the landmarks (a, b) alone).
+// only the new ones' computed (with no `marks`, the landmarks (a, b) alone). Progress: A's
+// fields, then B's, each half of the scale.
 template <class Scalar, class Index>
 Result<Landmarks> add_landmarks(const Mesh<Scalar, Index>& mesh_a,
                                 const Mesh<Scalar, Index>& mesh_b, const Landmarks& marks,
                                 const std::vector<Id>& a, const std::vector<Id>& b,
-                                const BatchOptions& batch) {
+                                const Execution& execution) {
   Landmarks out;
   out.a = marks.a;
   out.a.insert(out.a.end(), a.begin(), a.end());
   out.b = marks.b;
   out.b.insert(out.b.end(), b.begin(), b.end());
+  std::size_t half = 0;
   for (auto [mesh, sources, old, to] : {std::make_tuple(&mesh_a, &a, &marks.on_a, &out.on_a),
                                         std::make_tuple(&mesh_b, &b, &marks.on_b, &out.on_b)}) {
+    const Execution phase = phase_of(execution, 500 * half, 500 * (half + 1), 1000);
+    ++half;
     auto made = empty_fields(mesh->vertex_count(), old->landmarks + sources->size());
     if (!made) return made.status();
     *to = std::move(*made);
     for (std::size_t v = 0; old->landmarks > 0 && v < mesh->vertex_count(); ++v)
       std::copy(old->row(v), old->row(v) + old->landmarks, to->values.data() + v * to->landmarks);
-    if (Status status = fill_fields(*mesh, *sources, old->landmarks, batch, *to); !status)
+    if (Status status = fill_fields(*mesh, *sources, old->landmarks, phase, *to); !status)
       return status;
   }
   return out;
@@ -491,11 +495,12 @@ std::vector<std::vector<Id>> landmark_cells(const Mesh<Scalar, Index>& mesh_a,
   return cells;
 }
 
-// Every vertex of A, by Search::exact (each against all of B, in blocks over batch.threads) or
+// Every vertex of A, by Search::exact (each against all of B, in blocks over the threads) or
 // Search::local (walks, outward from the landmarks; the cells of the landmarks in parallel).
 template <class Scalar, class Index>
 Result<VertexMap> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
-                               const Landmarks& marks, double scale, const DenseOptions& options) {
+                               const Landmarks& marks, double scale, const DenseOptions& options,
+                               const Execution& execution) {
   const std::size_t na = mesh_a.vertex_count();
   VertexMap out;
   out.image.assign(na, no_id);
@@ -506,7 +511,7 @@ Result<VertexMap> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Sca
   using Scratch = typename VertexPlacer<Scalar, Index>::Scratch;
   Status status;
   if (options.search == Search::exact) {
-    status = parallel_for((na + 255) / 256, options.batch, [&](unsigned, std::size_t block) {
+    status = parallel_for((na + 255) / 256, execution, [&](unsigned, std::size_t block) {
       Scratch scratch;
       for (std::size_t v = 256 * block; v < std::min(na, 256 * block + 256); ++v)
         placer.place_exact(v, scratch);
@@ -514,7 +519,7 @@ Result<VertexMap> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Sca
   } else {
     std::vector<std::size_t> cell;
     const std::vector<std::vector<Id>> cells = landmark_cells(mesh_a, marks, cell);
-    status = parallel_for(marks.size(), options.batch, [&](unsigned, std::size_t i) {
+    status = parallel_for(marks.size(), execution, [&](unsigned, std::size_t i) {
       Scratch scratch;
       std::vector<Id> seeds;
       for (const Id v : cells[i]) {
@@ -688,20 +693,22 @@ inline double residual_against(const Landmarks& marks, const VertexMap& map, dou
 template <class Scalar, class Index>
 Result<VertexMap> placed_map(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
                              const Landmarks& marks, double scale, const DenseOptions& options,
-                             Turned& turned) {
-  auto map = map_vertices(mesh_a, mesh_b, marks, scale, options);
+                             const Execution& execution, Turned& turned) {
+  auto map = map_vertices(mesh_a, mesh_b, marks, scale, options, execution);
   if (!map) return map.status();
   turned = turned_over(mesh_a, mesh_b, marks, *map, scale);
   return map;
 }
 
 // The map of `marks` (all kept already), with its orientation test: without `mirror`, the
-// landmarks whose cells turn over are dropped and the map made once more.
+// landmarks whose cells turn over are dropped and the map made once more. Progress: each map
+// half of the scale.
 template <class Scalar, class Index>
 Result<VertexMap> oriented_map(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
                                Landmarks& marks, double scale, const DenseOptions& options,
-                               Turned& turned) {
-  auto map = placed_map(mesh_a, mesh_b, marks, scale, options, turned);
+                               const Execution& execution, Turned& turned) {
+  auto map =
+      placed_map(mesh_a, mesh_b, marks, scale, options, phase_of(execution, 0, 500, 1000), turned);
   if (!map || options.mirror) return map;
   std::vector<std::size_t> upright;
   for (std::size_t i = 0; i < marks.size(); ++i) {
@@ -709,7 +716,37 @@ Result<VertexMap> oriented_map(const Mesh<Scalar, Index>& mesh_a, const Mesh<Sca
   }
   if (upright.size() == marks.size() || upright.size() < 3) return map;
   marks = select_landmarks(std::move(marks), upright);
-  return placed_map(mesh_a, mesh_b, marks, scale, options, turned);
+  return placed_map(mesh_a, mesh_b, marks, scale, options, phase_of(execution, 500, 1000, 1000),
+                    turned);
+}
+
+// Matches are of these meshes, A -> B (Matches::mesh_a, mesh_b): the first thing a function
+// that takes matches with meshes checks.
+template <class Scalar, class Index>
+Status check_matches_of(const Matches<Scalar, Index>& matches, const Mesh<Scalar, Index>& mesh_a,
+                        const Mesh<Scalar, Index>& mesh_b) {
+  if (matches.mesh_a == mesh_a.id() && matches.mesh_b == mesh_b.id()) return {};
+  if (matches.mesh_a == mesh_b.id() && matches.mesh_b == mesh_a.id()) {
+    return failure(Error::invalid_argument, "the matches are of B -> A (mesh ", hex(matches.mesh_a),
+                   " -> mesh ", hex(matches.mesh_b),
+                   "): pass the meshes the other way, or match A -> B");
+  }
+  return failure(Error::invalid_argument, "the matches are of other meshes (mesh ",
+                 hex(matches.mesh_a), " -> mesh ", hex(matches.mesh_b), ") than the ones given (",
+                 mesh_name(mesh_a), " -> ", mesh_name(mesh_b),
+                 "); matches made on proxies go through lift_matches first");
+}
+
+// A proxy's mesh is built and names a full vertex for each of its vertices.
+template <class Scalar, class Index>
+Status check_proxy(const Proxy<Scalar, Index>& proxy, const char* shape) {
+  const std::string what = std::string("the proxy of ") + shape;
+  if (Status status = check_mesh(proxy.mesh, what.c_str()); !status) return status;
+  if (proxy.full_vertex.size() != proxy.mesh.vertex_count()) {
+    return failure(Error::invalid_argument, what, " has ", proxy.mesh.vertex_count(),
+                   " vertices and ", proxy.full_vertex.size(), " entries of full_vertex; one each");
+  }
+  return {};
 }
 
 // One pass of the dense map: of the landmarks offered, those that agree on distances and
@@ -726,13 +763,14 @@ struct DensePass {
 
 template <class Scalar, class Index>
 Result<DensePass> dense_pass(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
-                             Landmarks offered, const DenseOptions& options) {
+                             Landmarks offered, const DenseOptions& options,
+                             const Execution& execution) {
   DensePass pass;
   const std::vector<std::size_t> kept =
       kept_landmarks(mesh_a, mesh_b, offered, options, pass.scale, pass.enough);
   pass.agreed = kept.size();
   pass.marks = select_landmarks(std::move(offered), kept);
-  auto map = oriented_map(mesh_a, mesh_b, pass.marks, pass.scale, options, pass.turned);
+  auto map = oriented_map(mesh_a, mesh_b, pass.marks, pass.scale, options, execution, pass.turned);
   if (!map) return map.status();
   pass.map = std::move(*map);
   return pass;
@@ -759,15 +797,18 @@ inline void confident_points(const DensePass& pass, const std::vector<Id>& sampl
 // matches'), not its own: more landmarks nearer to each vertex change what its own residual
 // measures. They are set aside only once a round replaces them, and the kept map's residual is
 // carried from round to round. Returns the rounds kept; `pass` becomes the last kept one's.
+// Progress: each round one step of `execution`'s scale of `options.rounds` steps.
 template <class Scalar, class Index>
 Result<std::size_t> refine_dense(const Mesh<Scalar, Index>& mesh_a,
                                  const Mesh<Scalar, Index>& mesh_b, const DenseOptions& options,
-                                 DensePass& pass) {
+                                 const Execution& execution, DensePass& pass) {
   std::vector<Id> samples;
   const std::size_t count = std::min(options.refine_points * options.rounds, mesh_a.vertex_count());
   Id seed = 0;
   if (count > 0 && first_sample(mesh_a, -1, seed)) {
-    auto found = farthest_points(mesh_a, seed, count, {});
+    const std::vector<Id> candidates =
+        sampled_vertices(mesh_a, seed, SamplingOptions{}.min_component);
+    auto found = farthest_points(mesh_a, seed, count, candidates, Execution{});
     if (found) {  // fewer distinct vertices: no refinement
       for (const Index v : *found) samples.push_back(static_cast<Id>(v));
     }
@@ -783,9 +824,12 @@ Result<std::size_t> refine_dense(const Mesh<Scalar, Index>& mesh_a,
     confident_points(pass, samples, begin, end, options, add_a, add_b);
     if (add_a.empty()) break;
     if (round == 0) residual = residual_against(pass.marks, pass.map, pass.scale, options);
-    auto grown = add_landmarks(mesh_a, mesh_b, pass.marks, add_a, add_b, options.batch);
+    const Execution step = phase_of(execution, round, round + 1, options.rounds);
+    auto grown =
+        add_landmarks(mesh_a, mesh_b, pass.marks, add_a, add_b, phase_of(step, 0, 500, 1000));
     if (!grown) return grown.status();
-    auto next = dense_pass(mesh_a, mesh_b, std::move(*grown), options);
+    auto next =
+        dense_pass(mesh_a, mesh_b, std::move(*grown), options, phase_of(step, 500, 1000, 1000));
     if (!next) return next.status();
     const double next_residual =
         residual_against(replaced ? first : pass.marks, next->map, next->scale, options);
@@ -805,6 +849,7 @@ Result<std::size_t> refine_dense(const Mesh<Scalar, Index>& mesh_a,
 // unmatched; the surface points when asked for; how far to trust the map.
 template <class Scalar, class Index>
 DenseCorrespondence<Scalar, Index> dense_result(const Mesh<Scalar, Index>& mesh_a,
+                                                const Mesh<Scalar, Index>& mesh_b,
                                                 const DensePass& pass, std::size_t offered,
                                                 std::size_t rounds, const DenseOptions& options) {
   using Out = DenseCorrespondence<Scalar, Index>;
@@ -821,9 +866,14 @@ DenseCorrespondence<Scalar, Index> dense_result(const Mesh<Scalar, Index>& mesh_
     out.image[v] = static_cast<Index>(map.image[v]);
     out.confidence[v] = static_cast<Scalar>(share);
     if (options.surface_points && map.face[v] != no_id) {
-      out.face[v] = map.face[v];
-      for (std::size_t k = 0; k < 3; ++k)
-        out.barycentric[v][k] = static_cast<Scalar>(map.weights[v][k]);
+      // The caller's triangle, its corners in the caller's order: a face the build turned
+      // over has its corners 1 and 2 swapped.
+      const Id f = map.face[v];
+      const bool turned = mesh_b.face_turned(f);
+      out.face[v] = mesh_b.input_face(f);
+      out.barycentric[v] = {static_cast<Scalar>(map.weights[v][0]),
+                            static_cast<Scalar>(map.weights[v][turned ? 2 : 1]),
+                            static_cast<Scalar>(map.weights[v][turned ? 1 : 2])};
     }
   }
   for (std::size_t i = 0; i < pass.marks.size(); ++i)
@@ -843,36 +893,53 @@ DenseCorrespondence<Scalar, Index> dense_result(const Mesh<Scalar, Index>& mesh_
 template <class Scalar, class Index>
 Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
     const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
-    const std::vector<Match<Scalar, Index>>& matches, const DenseOptions& options) {
-  Status status = detail::check_dense_options(options);
+    const Matches<Scalar, Index>& matches, const DenseOptions& options,
+    const Execution& execution) {
+  Status status = detail::check_mesh(mesh_a, "mesh A");
+  if (status) status = detail::check_mesh(mesh_b, "mesh B");
+  if (status) status = detail::check_dense_options(options);
+  if (status) status = detail::check_matches_of(matches, mesh_a, mesh_b);
   std::vector<Id> on_a, on_b;
   if (status) status = detail::offered_landmarks(mesh_a, mesh_b, matches, options.top, on_a, on_b);
   if (!status) return status;
-  auto all = detail::add_landmarks(mesh_a, mesh_b, detail::Landmarks{}, on_a, on_b, options.batch);
+  // Progress, in steps of 1000: the first landmarks' fields, their map, then each round.
+  const std::size_t total = 1000 * (2 + options.rounds);
+  auto all = detail::add_landmarks(mesh_a, mesh_b, detail::Landmarks{}, on_a, on_b,
+                                   detail::phase_of(execution, 0, 1000, total));
   if (!all) return all.status();
-  auto pass = detail::dense_pass(mesh_a, mesh_b, std::move(*all), options);
+  auto pass = detail::dense_pass(mesh_a, mesh_b, std::move(*all), options,
+                                 detail::phase_of(execution, 1000, 2000, total));
   if (!pass) return pass.status();
-  auto rounds = detail::refine_dense(mesh_a, mesh_b, options, *pass);
+  auto rounds = detail::refine_dense(mesh_a, mesh_b, options,
+                                     detail::phase_of(execution, 2000, total, total), *pass);
   if (!rounds) return rounds.status();
-  return detail::dense_result(mesh_a, *pass, on_a.size(), *rounds, options);
+  if (execution.progress && !execution.progress(total, total)) return detail::cancelled();
+  return detail::dense_result(mesh_a, mesh_b, *pass, on_a.size(), *rounds, options);
 }
 
 template <class Scalar, class Index>
-Result<std::vector<Match<Scalar, Index>>> lift_matches(
-    const std::vector<Match<Scalar, Index>>& matches, const std::vector<Index>& full_vertex_a,
-    const Mesh<Scalar, Index>& full_a, const std::vector<Index>& full_vertex_b,
-    const Mesh<Scalar, Index>& full_b) {
-  std::vector<Match<Scalar, Index>> out = matches;
+Result<Matches<Scalar, Index>> lift_matches(const Matches<Scalar, Index>& matches,
+                                            const Proxy<Scalar, Index>& proxy_a,
+                                            const Mesh<Scalar, Index>& full_a,
+                                            const Proxy<Scalar, Index>& proxy_b,
+                                            const Mesh<Scalar, Index>& full_b) {
+  Status status = detail::check_mesh(full_a, "full mesh A");
+  if (status) status = detail::check_mesh(full_b, "full mesh B");
+  if (status) status = detail::check_proxy(proxy_a, "A");
+  if (status) status = detail::check_proxy(proxy_b, "B");
+  if (status) status = detail::check_matches_of(matches, proxy_a.mesh, proxy_b.mesh);
+  if (!status) return status;
+  Matches<Scalar, Index> out(matches, full_a.id(), full_b.id());
   for (std::size_t k = 0; k < out.size(); ++k) {
     for (int side = 0; side < 2; ++side) {
-      const std::vector<Index>& full_vertex = side == 0 ? full_vertex_a : full_vertex_b;
+      const std::vector<Index>& full_vertex = (side == 0 ? proxy_a : proxy_b).full_vertex;
       const Mesh<Scalar, Index>& full = side == 0 ? full_a : full_b;
       Index& vertex = side == 0 ? out[k].a : out[k].b;
       const char* name = side == 0 ? "A" : "B";
-      if (static_cast<std::size_t>(vertex) >= full_vertex.size()) {
-        return detail::failure(Error::index_out_of_range, "match ", k, ": proxy vertex ", vertex,
-                               " of ", name, " has no full vertex: full_vertex_",
-                               side == 0 ? "a" : "b", " has ", full_vertex.size(), " entries");
+      if (!(side == 0 ? proxy_a : proxy_b).mesh.contains(vertex)) {
+        return detail::failure(Error::index_out_of_range, "match ", k, ": vertex ", vertex, " of ",
+                               name, " is not a vertex of its proxy (", full_vertex.size(),
+                               " vertices)");
       }
       if (!full.contains(full_vertex[static_cast<std::size_t>(vertex)])) {
         return detail::failure(
@@ -884,4 +951,23 @@ Result<std::vector<Match<Scalar, Index>>> lift_matches(
     }
   }
   return out;
+}
+
+template <class Scalar, class Index>
+Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
+    const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b, const Proxy<Scalar, Index>& proxy_a,
+    const Proxy<Scalar, Index>& proxy_b, const Matches<Scalar, Index>& proxy_matches,
+    const DenseOptions& options, const Execution& execution) {
+  auto lifted = lift_matches(proxy_matches, proxy_a, a, proxy_b, b);
+  if (!lifted) return lifted.status();
+  DenseOptions full = options;
+  if (full.rounds > 0) {
+    DenseOptions trial = full;
+    trial.surface_points = false;
+    auto on_proxies = dense_correspondence(proxy_a.mesh, proxy_b.mesh, proxy_matches, trial,
+                                           detail::phase_of(execution, 0, 1000, 5000));
+    if (!on_proxies) return on_proxies.status();
+    full.rounds = on_proxies->rounds;
+  }
+  return dense_correspondence(a, b, *lifted, full, detail::phase_of(execution, 1000, 5000, 5000));
 }

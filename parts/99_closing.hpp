@@ -1,6 +1,7 @@
-}  // namespace v0_2
+}  // namespace BILATERAL_MAP_ABI_NAMESPACE
 }  // namespace bilateral_map
 
 #undef BILATERAL_MAP_EXCEPTIONS
+#undef BILATERAL_MAP_ABI_NAMESPACE
 
 #endif  // BILATERAL_MAP_HPP_INCLUDED

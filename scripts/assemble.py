@@ -76,6 +76,7 @@ def long_functions(text):
             is_function = ("(" in header and not control.match(header)
                            and not re.search(r"\]\s*(\([^)]*\))?\s*(mutable\s*)?(->[^{]*)?$", header)
                            and not re.match(r"^(inline )?(struct|class|enum|union|namespace)\b", header)
+                           and not re.search(r"\bnamespace(\s+\w+)?$", header)
                            and not any(kind for kind, _, _ in stack))
             stack.append((is_function, match.start(), header))
         elif stack:

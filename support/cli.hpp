@@ -134,7 +134,7 @@ class Arguments {
     return bad("--top needs a fraction in (0, 1]");
   }
   // --threads N (0: all hardware threads).
-  Flag threads(bilateral_map::BatchOptions& batch) {
+  Flag threads(bilateral_map::Execution& batch) {
     if (!is("--threads")) return Flag::other;
     std::size_t t = 0;
     if (!size_value(t) || t > 1024) return bad("--threads needs an integer from 0 to 1024");
@@ -314,27 +314,27 @@ using Fields = bilateral_map::GeodesicFields<double, std::uint32_t>;
 
 inline bilateral_map::Result<Maps> describe(const MeshD& mesh, const Fields& fields,
                                             const Method& method,
-                                            const bilateral_map::BatchOptions& batch) {
+                                            const bilateral_map::Execution& batch) {
   if (method.family == Family::sihks) {
     return bilateral_map::Status(bilateral_map::Error::invalid_argument,
                                  "SI-HKS maps come from sihks::feature_maps (sihks.hpp)");
   }
   if (method.family == Family::geodesic)
     return bilateral_map::geodesic_maps(
-        mesh, fields, bilateral_map::GeodesicMapOptions{method.scale, method.options.bins});
-  return bilateral_map::bilateral_maps(mesh, fields, method.options, batch);
+        mesh, fields, bilateral_map::GeodesicMapOptions{method.scale, method.options.bins}, nullptr,
+        batch);
+  return bilateral_map::bilateral_maps(mesh, fields, method.options, nullptr, batch);
 }
 
 // Matches of A to B, best first: voting or consistent correspondence for bilateral maps,
 // nearest descriptor (L1) for the single-point baselines.
-inline bilateral_map::Result<std::vector<bilateral_map::Match<double, std::uint32_t>>> correspond(
+inline bilateral_map::Result<bilateral_map::Matches<double, std::uint32_t>> correspond(
     const Maps& a, const Fields& fields_a, const Maps& b, const Fields& fields_b,
-    const Method& method, const bilateral_map::BatchOptions& batch) {
-  if (method.family != Family::bilateral) return bilateral_map::nearest_correspondence(a, b);
+    const Method& method, const bilateral_map::Execution& batch) {
+  if (method.family != Family::bilateral) return bilateral_map::nearest_correspondence(a, b, batch);
   if (!method.consistent) return bilateral_map::vote_correspondence(a, b, batch);
-  bilateral_map::ConsistentOptions options = method.consistency;
-  options.batch = batch;
-  return bilateral_map::consistent_correspondence(a, fields_a, b, fields_b, options);
+  return bilateral_map::consistent_correspondence(a, fields_a, b, fields_b, method.consistency,
+                                                  batch);
 }
 
 // The first ceil(fraction * n) matches.

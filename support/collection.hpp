@@ -127,7 +127,7 @@ inline bm::Result<Collection> load(const std::string& path, const char* tool) {
 // same assembly share.
 inline bm::Result<Collection> assemble(const std::vector<std::string>& files,
                                        const bm::RankingOptions& ranking, std::size_t query_points,
-                                       const bm::BatchOptions& batch, bool inserted = false,
+                                       const bm::Execution& batch, bool inserted = false,
                                        std::uint64_t* fingerprint = nullptr) {
   Collection held;
   std::vector<std::uint64_t> hashes = {ranking.neighbours, ranking.shortlist,

@@ -31,7 +31,8 @@ namespace bm = bilateral_map;
 using Mesh = bm::Mesh<double, std::uint32_t>;
 using Fields = bm::GeodesicFields<double, std::uint32_t>;
 using Maps = bm::MapSet<double, std::uint32_t>;
-using Matches = std::vector<bm::Match<double, std::uint32_t>>;
+using Matches = bm::Matches<double, std::uint32_t>;
+using Proxy = bm::Proxy<double, std::uint32_t>;
 
 inline void require(bool condition) {
   if (!condition) __builtin_trap();
@@ -89,8 +90,8 @@ constexpr bool with_exceptions = false;
 #endif
 
 // Threads, and a progress callback that lets the work run, cancels it, or throws.
-inline bm::BatchOptions batch(Draw& d) {
-  bm::BatchOptions b;
+inline bm::Execution batch(Draw& d) {
+  bm::Execution b;
   b.threads = static_cast<unsigned>(d.below(5));  // 0: every hardware thread
   const std::size_t progress = d.below(4);
   const std::size_t at = d.below(8);
@@ -216,9 +217,9 @@ inline void run(const std::uint8_t* data, std::size_t size) {
   std::vector<Fields> fields;
   std::vector<const Mesh*> fields_mesh;
   for (const Mesh& m : meshes) {
-    bm::SamplingOptions sampling;
-    sampling.batch.threads = static_cast<unsigned>(d.below(3));
-    auto f = bm::farthest_point_fields(m, 2 + d.below(6), sampling);
+    bm::Execution execution;
+    execution.threads = static_cast<unsigned>(d.below(3));
+    auto f = bm::farthest_point_fields(m, 2 + d.below(6), bm::SamplingOptions{}, execution);
     require(f.ok());
     fields.push_back(std::move(*f));
     fields_mesh.push_back(&m);
@@ -231,9 +232,10 @@ inline void run(const std::uint8_t* data, std::size_t size) {
     const Fields& f = d.coin() ? fields[a] : fields[b];  // often another mesh's
     switch (d.below(14)) {
       case 0: {  // bilateral maps, possibly with a bad layout or the wrong fields
-        bm::BatchOptions options = batch(d);
+        bm::Execution options = batch(d);
         guarded([&] {
-          auto made = bm::bilateral_maps(mesh, d.coin() ? f : damaged(f, d), layout(d), options);
+          auto made =
+              bm::bilateral_maps(mesh, d.coin() ? f : damaged(f, d), layout(d), nullptr, options);
           require_error_or(made);
           if (made) {
             require(&f == &fields[a] || mesh.id() == fields_mesh[b]->id());
@@ -258,7 +260,7 @@ inline void run(const std::uint8_t* data, std::size_t size) {
         if (maps.empty()) break;
         const Maps& x = d.pick(maps);
         const Maps y = d.coin() ? d.pick(maps) : damaged(d.pick(maps), d);
-        bm::BatchOptions options = batch(d);
+        bm::Execution options = batch(d);
         guarded([&] {
           auto m =
               d.coin() ? bm::vote_correspondence(x, y, options) : bm::nearest_correspondence(x, y);
@@ -309,7 +311,7 @@ inline void run(const std::uint8_t* data, std::size_t size) {
           if (early) require(held.offer(*early).ok());
           require(!held.offer({{0, 0, 1.0}}).ok());
         }
-        auto ranked = held.rank(d.pick(maps), {}, d.below(4));
+        auto ranked = held.rank(d.pick(maps), d.below(4));
         require_error_or(ranked);
         if (ranked) require(ranked->size() <= held.size());
         auto file = bm::save_collection(held);
@@ -339,9 +341,9 @@ inline void run(const std::uint8_t* data, std::size_t size) {
         options.tolerance = d.coin() ? 0.3 : 0.25 * static_cast<double>(d.below(5)) - 0.25;
         options.agreement = d.coin() ? 0.8 : 0.5 * static_cast<double>(d.below(4)) - 0.5;
         options.unmatched = d.coin() ? 0.25 : 0.5 * static_cast<double>(d.below(4)) - 0.5;
-        options.batch = batch(d);
+        const bm::Execution execution = batch(d);
         guarded([&] {
-          auto map = bm::dense_correspondence(mesh, meshes[c], d.pick(matches), options);
+          auto map = bm::dense_correspondence(mesh, meshes[c], d.pick(matches), options, execution);
           require_error_or(map);
           if (map) {
             const std::size_t n = mesh.vertex_count();
@@ -351,7 +353,7 @@ inline void run(const std::uint8_t* data, std::size_t size) {
               require(map->image[v] == map->unmatched || map->image[v] < meshes[c].vertex_count());
               require(map->confidence[v] >= 0 && map->confidence[v] <= 1);
               if (options.surface_points && map->face[v] != map->no_face)
-                require(map->face[v] < meshes[c].face_count());
+                require(map->face[v] < meshes[c].report().input_faces);
             }
             for (const auto& [la, lb] : map->landmarks)
               require(la < n && lb < meshes[c].vertex_count());
@@ -370,11 +372,11 @@ inline void run(const std::uint8_t* data, std::size_t size) {
         options.rounds = d.below(4);
         options.neighbours = d.below(12);
         options.keep = 0.25 * static_cast<double>(d.below(5));
-        options.batch = batch(d);
+        const bm::Execution execution = batch(d);
         const Fields fx = d.coin() ? d.pick(fields) : damaged(d.pick(fields), d);
         const Fields& fy = d.pick(fields);
         guarded([&] {
-          auto m = bm::consistent_correspondence(x, fx, y, fy, options);
+          auto m = bm::consistent_correspondence(x, fx, y, fy, options, execution);
           require_error_or(m);
           if (!m) return;
           for (const auto& match : *m) {
@@ -407,7 +409,7 @@ inline void run(const std::uint8_t* data, std::size_t size) {
         require_error_or(bm::face_property_from_vertices(mesh, values.data(), values.size()));
         std::vector<double> per_face(d.coin() ? mesh.face_count() : d.below(20), 0.5);
         if (!per_face.empty() && d.coin()) per_face[d.below(per_face.size())] = -1;
-        require_error_or(bm::bilateral_maps(mesh, fields[a], {}, {}, &per_face));
+        require_error_or(bm::bilateral_maps(mesh, fields[a], {}, &per_face));
         break;
       }
       case 9: {  // signature files of any set, damaged or not
@@ -434,8 +436,9 @@ inline void run(const std::uint8_t* data, std::size_t size) {
           for (auto& v : out) v = static_cast<std::uint32_t>(d.below(n + 2));
           return out;
         };
-        const std::vector<std::uint32_t> on_a = list(mesh.vertex_count()),
-                                         on_b = list(meshes[c].vertex_count());
+        // Proxies: meshes of the set (often not the matches' own), lists of any length.
+        const Proxy on_a{d.pick(meshes), list(mesh.vertex_count())},
+            on_b{d.pick(meshes), list(meshes[c].vertex_count())};
         const Matches& found = d.pick(matches);
         auto lifted = bm::lift_matches(found, on_a, mesh, on_b, meshes[c]);
         require_error_or(lifted);
@@ -456,7 +459,7 @@ inline void run(const std::uint8_t* data, std::size_t size) {
         std::vector<std::uint32_t> points;
         for (std::size_t k = 0, n = d.below(5); k < n; ++k)
           points.push_back(static_cast<std::uint32_t>(d.below(mesh.vertex_count() + 2)));
-        bm::BatchOptions options = batch(d);
+        bm::Execution options = batch(d);
         guarded([&] { require_error_or(bm::geodesic_fields(mesh, points, options)); });
         break;
       }

@@ -36,7 +36,7 @@ void check_maps(const bilateral_map::MapSet<Scalar, std::uint32_t>& maps) {
 
 // A shape mapped densely onto itself: a map of valid vertices and confidences, or a reason.
 inline void check_dense(const bilateral_map::Mesh<double, std::uint32_t>& mesh,
-                        const std::vector<bilateral_map::Match<double, std::uint32_t>>& matches,
+                        const bilateral_map::Matches<double, std::uint32_t>& matches,
                         bool surface_points) {
   namespace bm = bilateral_map;
   bm::DenseOptions options;
@@ -58,7 +58,7 @@ inline void check_dense(const bilateral_map::Mesh<double, std::uint32_t>& mesh,
     if (!surface_points) continue;
     require(map->image[v] != map->unmatched || map->face[v] == map->no_face);
     if (map->face[v] == map->no_face) continue;
-    require(map->face[v] < mesh.face_count());
+    require(map->face[v] < mesh.report().input_faces);  // the caller's triangle
     const auto& w = map->barycentric[v];
     require(w[0] >= 0 && w[1] >= 0 && w[2] >= 0 && std::abs(w[0] + w[1] + w[2] - 1) < 1e-9);
   }

@@ -4,6 +4,6 @@
 #include "instances.hpp"
 
 namespace bilateral_map {
-BILATERAL_MAP_SCALAR_INSTANCES(, float)
-BILATERAL_MAP_INSTANCES(, float, std::uint32_t)
+BILATERAL_MAP_SCALAR_TEMPLATES(template, float)
+BILATERAL_MAP_TEMPLATES(template, float, std::uint32_t)
 }  // namespace bilateral_map

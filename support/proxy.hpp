@@ -1,7 +1,7 @@
 // proxy.hpp - coarse proxies for the tools: a mesh simplified to about N faces by
 // meshoptimizer's meshopt_simplify (Debian: libmeshoptimizer-dev), which keeps a subset of the
-// original vertices, so each proxy vertex stands for one full vertex (bilateral_map's
-// lift_matches takes the proxy's matches back through that list). Optional: built without
+// original vertices, so each proxy vertex stands for one full vertex (bilateral_map's Proxy and
+// lift_matches take the proxy's matches back through that list). Optional: built without
 // meshoptimizer (BILATERAL_MAP_HAVE_MESHOPTIMIZER undefined), available() is false and the
 // tools work on the full mesh.
 
@@ -80,51 +80,33 @@ inline std::vector<std::uint32_t> identity(std::size_t vertex_count) {
   return out;
 }
 
-// The mesh the sparse stage runs on, with its list (per vertex, the full mesh's vertex it
-// stands for): the proxy `simplified`, built into `coarse`, or without one (nullptr) the full
-// mesh itself, vertex v standing for v.
-inline bilateral_map::Result<const cli::MeshD*> sparse_mesh(
-    const cli::MeshD& full, Proxy* simplified, const cli::Loading& loading, cli::MeshD& coarse,
-    std::vector<std::uint32_t>& full_vertex) {
-  if (simplified == nullptr) {
-    full_vertex = identity(full.vertex_count());
-    return &full;
-  }
+using Matches = bilateral_map::Matches<double, std::uint32_t>;
+using Dense = bilateral_map::DenseCorrespondence<double, std::uint32_t>;
+using Library = bilateral_map::Proxy<double, std::uint32_t>;
+
+// The library's proxy of a full mesh: `simplified` built (proxy::build), or without one
+// (nullptr) a copy of the full mesh itself, vertex v standing for v.
+inline bilateral_map::Result<Library> library_proxy(const cli::MeshD& full, const Proxy* simplified,
+                                                    const cli::Loading& loading) {
+  if (simplified == nullptr) return Library{full, identity(full.vertex_count())};
   auto built = build(*simplified, loading);
   if (!built) return built.status();
-  coarse = std::move(*built);
-  full_vertex = std::move(simplified->full_vertex);
-  return &coarse;
+  return Library{std::move(*built), simplified->full_vertex};
 }
 
-using Matches = std::vector<bilateral_map::Match<double, std::uint32_t>>;
-using Dense = bilateral_map::DenseCorrespondence<double, std::uint32_t>;
-
-// The dense map of full meshes A and B from the matches of the sparse stage, found on
-// `sparse_a` and `sparse_b` (each the mesh's proxy, or the full mesh itself when it has none;
-// full_vertex_*: per sparse vertex, its full vertex), lifted to the full meshes. With a proxy,
-// the refinement rounds are tried on the proxies first, and the full meshes run only as many
-// as were kept there: a round adds two Dijkstras per added landmark on the full meshes (on a
-// 10^6-vertex pair, two thirds of the time), and it is kept in few pairs (docs/performance.md).
+// The dense map of full meshes A and B from the matches of the sparse stage: made on the full
+// meshes directly when neither has a proxy (the matches are theirs), else (both proxies given)
+// from matches of the proxies (bilateral_map's dense_correspondence with proxies: the
+// refinement rounds tried on the proxies first).
 inline bilateral_map::Result<Dense> dense_map(const cli::MeshD& full_a, const cli::MeshD& full_b,
-                                              const cli::MeshD& sparse_a,
-                                              const cli::MeshD& sparse_b,
-                                              const std::vector<std::uint32_t>& full_vertex_a,
-                                              const std::vector<std::uint32_t>& full_vertex_b,
+                                              const Library* proxy_a, const Library* proxy_b,
                                               const Matches& matches,
-                                              const bilateral_map::DenseOptions& options) {
-  namespace bm = bilateral_map;
-  auto lifted = bm::lift_matches(matches, full_vertex_a, full_a, full_vertex_b, full_b);
-  if (!lifted) return lifted.status();
-  bm::DenseOptions full_options = options;
-  if ((&sparse_a != &full_a || &sparse_b != &full_b) && options.rounds > 0) {
-    bm::DenseOptions coarse_options = options;
-    coarse_options.surface_points = false;
-    auto coarse = bm::dense_correspondence(sparse_a, sparse_b, matches, coarse_options);
-    if (!coarse) return coarse.status();
-    full_options.rounds = coarse->rounds;
-  }
-  return bm::dense_correspondence(full_a, full_b, *lifted, full_options);
+                                              const bilateral_map::DenseOptions& options,
+                                              const bilateral_map::Execution& execution = {}) {
+  if (proxy_a == nullptr && proxy_b == nullptr)
+    return bilateral_map::dense_correspondence(full_a, full_b, matches, options, execution);
+  return bilateral_map::dense_correspondence(full_a, full_b, *proxy_a, *proxy_b, matches, options,
+                                             execution);
 }
 
 }  // namespace proxy

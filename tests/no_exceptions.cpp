@@ -10,9 +10,9 @@ TEST_CASE("no-exception build: maps and errors") {
   const MeshD mesh = build_ok(shapes::blob(2));
   auto fields = bm::farthest_point_fields(mesh, 6);
   REQUIRE(fields.ok());
-  bm::BatchOptions batch;
+  bm::Execution batch;
   batch.threads = 2;
-  auto maps = bm::bilateral_maps(mesh, *fields, {}, batch);
+  auto maps = bm::bilateral_maps(mesh, *fields, {}, nullptr, batch);
   REQUIRE(maps.ok());
   CHECK(maps->map_count() == 30);
   mesh_io::MeshData bad = shapes::grid(2, 2);

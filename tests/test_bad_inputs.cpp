@@ -353,9 +353,9 @@ TEST_CASE(
       {"a collection", *bm::save_collection(bm::Collection<double, std::uint32_t>()),
        "this is not a signature file: it holds the other kind (signature or collection)"},
       {"version", flip(good, 8),
-       "file format version 67 (library version 200) is not a version this library reads (2 to 3)"},
+       "file format version 67 (library version 300) is not a version this library reads (2 to 3)"},
       {"version 1", resealed(good, 8, {1}),
-       "file format version 1 (library version 200) does not record how its maps were made "
+       "file format version 1 (library version 300) does not record how its maps were made "
        "(region, theta, graph); this library reads version 3: make the signature again"},
       {"byte order", flip(good, 12),
        "the byte-order mark is 16909124, not 16909060: the file is corrupted or was not written by "
@@ -456,8 +456,9 @@ TEST_CASE("dense catalogue: every input dense_correspondence cannot map gets its
     bm::Result<bm::DenseCorrespondence<double, std::uint32_t>> result;
     std::string error;
   };
+  using Matches = bm::Matches<double, std::uint32_t>;
   const std::vector<Case> cases = {
-      {"no matches", bm::dense_correspondence(a, a, {}),
+      {"no matches", bm::dense_correspondence(a, a, Matches({}, a.id(), a.id())),
        "dense correspondence needs matches: the match list is empty"},
       {"top 0", bm::dense_correspondence(a, a, *matches, with([](auto& o) { o.top = 0; })),
        "top must be in (0, 1], got 0"},
@@ -480,11 +481,28 @@ TEST_CASE("dense catalogue: every input dense_correspondence cannot map gets its
                                               o.search = static_cast<bm::Search>(7);
                                             })),
        "search is 7, which is neither local nor exact"},
-      // Matches of another mesh: their vertices are beyond this one's.
-      {"matches of a larger mesh", bm::dense_correspondence(small, a, {{3, 3}, {600, 3}}),
+      // Matches made by hand that name a vertex beyond the mesh.
+      {"a vertex beyond A",
+       bm::dense_correspondence(small, a, Matches({{3, 3}, {600, 3}}, small.id(), a.id())),
        "match 1: A vertex 600 is out of range: the mesh has 42 vertices"},
-      {"matches of a larger mesh on B", bm::dense_correspondence(a, small, {{3, 600}}),
+      {"a vertex beyond B",
+       bm::dense_correspondence(a, small, Matches({{3, 600}}, a.id(), small.id())),
        "match 0: B vertex 600 is out of range: the mesh has 42 vertices"},
+      // Matches of other meshes, or of the other direction.
+      {"matches of B -> A",
+       bm::dense_correspondence(a, small, Matches({{3, 3}}, small.id(), a.id())),
+       "the matches are of B -> A (mesh " + bm::detail::hex(small.id()) + " -> mesh " +
+           bm::detail::hex(a.id()) + "): pass the meshes the other way, or match A -> B"},
+      {"matches of other meshes", bm::dense_correspondence(small, small, *matches),
+       "the matches are of other meshes (mesh " + bm::detail::hex(a.id()) + " -> mesh " +
+           bm::detail::hex(a.id()) + ") than the ones given (" + bm::detail::mesh_name(small) +
+           " -> " + bm::detail::mesh_name(small) +
+           "); matches made on proxies go through lift_matches first"},
+      {"matches without their meshes", bm::dense_correspondence(a, a, Matches({{3, 3}}, 0, 0)),
+       "the matches are of other meshes (mesh 0000000000000000 -> mesh 0000000000000000) than "
+       "the ones given (" +
+           bm::detail::mesh_name(a) + " -> " + bm::detail::mesh_name(a) +
+           "); matches made on proxies go through lift_matches first"},
   };
   for (const Case& c : cases) {
     INFO(std::string(c.what));
@@ -501,7 +519,8 @@ TEST_CASE("dense catalogue: every input dense_correspondence cannot map gets its
     far.push_back({(*matches)[i].a, static_cast<std::uint32_t>(lonely.vertex_count())});
     lonely.positions.insert(lonely.positions.end(), {5.0 + static_cast<double>(i), 0.0, 0.0});
   }
-  auto apart = bm::dense_correspondence(a, build_ok(lonely), far);
+  const MeshD apart_b = build_ok(lonely);
+  auto apart = bm::dense_correspondence(a, apart_b, Matches(far, a.id(), apart_b.id()));
   REQUIRE(apart.ok());
   CHECK(apart->low_confidence);
   CHECK(std::all_of(apart->image.begin(), apart->image.end(),
@@ -509,36 +528,53 @@ TEST_CASE("dense catalogue: every input dense_correspondence cannot map gets its
 }
 
 TEST_CASE("proxy catalogue: matches that cannot be lifted to the full meshes are errors") {
+  using Matches = bm::Matches<double, std::uint32_t>;
+  using Proxy = bm::Proxy<double, std::uint32_t>;
   const MeshD full = build_ok(shapes::icosphere(2));  // 162 vertices
-  const std::vector<std::uint32_t> five = {0, 10, 20, 30, 40}, beyond = {0, 1, 500};
-  const std::vector<bm::Match<double, std::uint32_t>> inside = {{1, 2, 3, 0, 1, 4, 0.5}},
-                                                      past = {{1, 2}, {7, 0}}, past_b = {{0, 5}},
-                                                      stand = {{2, 0}};
+  // A proxy of 12 vertices standing for full vertices 0, 10, ..., 110.
+  const MeshD coarse = build_ok(shapes::icosphere(0));
+  std::vector<std::uint32_t> every_tenth(12);
+  for (std::uint32_t v = 0; v < 12; ++v) every_tenth[v] = 10 * v;
+  const Proxy proxy{coarse, every_tenth}, short_list{coarse, {0, 10, 20}},
+      beyond{coarse, {0, 1, 500, 3, 4, 5, 6, 7, 8, 9, 10, 11}};
+  const Matches inside({{1, 2, 3, 0, 1, 4, 0.5}}, coarse.id(), coarse.id()),
+      past({{1, 2}, {17, 0}}, coarse.id(), coarse.id()),
+      past_b({{0, 15}}, coarse.id(), coarse.id()), stand({{2, 0}}, coarse.id(), coarse.id()),
+      of_full({{1, 2}}, full.id(), full.id());
   struct Case {
     const char* what;
-    bm::Result<std::vector<bm::Match<double, std::uint32_t>>> result;
+    bm::Result<Matches> result;
     std::string error;
   };
   const std::vector<Case> cases = {
-      {"a proxy vertex of A past its list", bm::lift_matches(past, five, full, five, full),
-       "match 1: proxy vertex 7 of A has no full vertex: full_vertex_a has 5 entries"},
-      {"a proxy vertex of B past its list", bm::lift_matches(past_b, five, full, five, full),
-       "match 0: proxy vertex 5 of B has no full vertex: full_vertex_b has 5 entries"},
-      {"a full vertex out of range", bm::lift_matches(stand, beyond, full, five, full),
+      {"a vertex of A beyond its proxy", bm::lift_matches(past, proxy, full, proxy, full),
+       "match 1: vertex 17 of A is not a vertex of its proxy (12 vertices)"},
+      {"a vertex of B beyond its proxy", bm::lift_matches(past_b, proxy, full, proxy, full),
+       "match 0: vertex 15 of B is not a vertex of its proxy (12 vertices)"},
+      {"a full vertex out of range", bm::lift_matches(stand, beyond, full, proxy, full),
        "match 0: proxy vertex 2 of A stands for vertex 500, which is out of range: the full mesh "
        "has 162 vertices"},
+      {"a list shorter than the proxy", bm::lift_matches(inside, short_list, full, proxy, full),
+       "the proxy of A has 12 vertices and 3 entries of full_vertex; one each"},
+      {"matches of other meshes than the proxies",
+       bm::lift_matches(of_full, proxy, full, proxy, full),
+       "the matches are of other meshes (mesh " + bm::detail::hex(full.id()) + " -> mesh " +
+           bm::detail::hex(full.id()) + ") than the ones given (" + bm::detail::mesh_name(coarse) +
+           " -> " + bm::detail::mesh_name(coarse) +
+           "); matches made on proxies go through lift_matches first"},
   };
   for (const Case& c : cases) {
     INFO(std::string(c.what));
-    CHECK(c.result.status().code() == bm::Error::index_out_of_range);
     CHECK(c.result.status().message() == c.error);
   }
   // In range, the vertices are lifted and the rest of each match kept.
-  auto lifted = bm::lift_matches(inside, five, full, five, full);
+  auto lifted = bm::lift_matches(inside, proxy, full, proxy, full);
   REQUIRE(lifted.ok());
   REQUIRE(lifted->size() == 1);
   CHECK(lifted->at(0).a == 10);
   CHECK(lifted->at(0).b == 20);
+  CHECK(lifted->mesh_a == full.id());
+  CHECK(lifted->mesh_b == full.id());
   CHECK(lifted->at(0).votes == 3);
   CHECK(lifted->at(0).feature_b == 4);
   CHECK(lifted->at(0).score == doctest::Approx(0.5));
@@ -730,10 +766,10 @@ TEST_CASE("contract catalogue: arguments that do not belong together are refused
           "and >= 0");
     std::vector<double> raw(mesh.face_count(), 1.0);
     raw[3] = -2;
-    CHECK(bm::bilateral_maps(mesh, *fields, {}, {}, &raw).status().message() ==
+    CHECK(bm::bilateral_maps(mesh, *fields, {}, &raw).status().message() ==
           "the face property of face 3 is -2: a property is a weight, finite and >= 0");
     raw[3] = 4;  // a valid weight: the maps it makes round-trip through a signature file
-    auto weighted = bm::bilateral_maps(mesh, *fields, {}, {}, &raw);
+    auto weighted = bm::bilateral_maps(mesh, *fields, {}, &raw);
     REQUIRE(weighted.ok());
     CHECK(weighted->recipe.face_property);
     auto bytes = bm::save_signature(*weighted);
@@ -776,26 +812,24 @@ TEST_CASE("what a progress callback throws reaches the caller, whatever the thre
   auto fields = bm::farthest_point_fields(mesh, 8);
   REQUIRE(fields.ok());
   for (unsigned threads : {1u, 2u, 4u}) {
-    bm::BatchOptions batch;
+    bm::Execution batch;
     batch.threads = threads;
     // The first report throws, while the other workers are still busy.
     batch.progress = [](std::size_t, std::size_t) -> bool {
       throw std::runtime_error("stop here");
     };
-    CHECK_THROWS_WITH_AS((void)bm::bilateral_maps(mesh, *fields, {}, batch), "stop here",
+    CHECK_THROWS_WITH_AS((void)bm::bilateral_maps(mesh, *fields, {}, nullptr, batch), "stop here",
                          std::runtime_error);
     CHECK_THROWS_WITH_AS((void)bm::geodesic_fields(mesh, fields->sources, batch), "stop here",
                          std::runtime_error);
-    bm::SamplingOptions sampling;
-    sampling.batch = batch;
-    CHECK_THROWS_WITH_AS((void)bm::farthest_point_fields(mesh, 8, sampling), "stop here",
+    CHECK_THROWS_WITH_AS((void)bm::farthest_point_fields(mesh, 8, {}, batch), "stop here",
                          std::runtime_error);
     // A worker's own failure (here: more threads than features, which once overran the
     // per-worker scratch) is an answer, not a crash.
-    bm::BatchOptions many;
+    bm::Execution many;
     many.threads = 16;
     auto few = bm::farthest_point_fields(mesh, 4);
-    CHECK(bm::bilateral_maps(mesh, *few, {}, many).ok());
+    CHECK(bm::bilateral_maps(mesh, *few, {}, nullptr, many).ok());
   }
 }
 #endif

@@ -9,7 +9,7 @@
 
 namespace {
 
-using Matches = std::vector<bm::Match<double, std::uint32_t>>;
+using Matches = bm::Matches<double, std::uint32_t>;
 
 struct Shape {
   MeshD mesh;
@@ -28,8 +28,10 @@ Shape shape_of(const mesh_io::MeshData& data, std::size_t features = 40) {
   return s;
 }
 
-Matches consistent(const Shape& a, const Shape& b, const bm::ConsistentOptions& options = {}) {
-  auto matches = bm::consistent_correspondence(a.maps, a.fields, b.maps, b.fields, options);
+Matches consistent(const Shape& a, const Shape& b, const bm::ConsistentOptions& options = {},
+                   const bm::Execution& execution = {}) {
+  auto matches =
+      bm::consistent_correspondence(a.maps, a.fields, b.maps, b.fields, options, execution);
   REQUIRE_MESSAGE(matches.ok(), matches.status().message());
   return std::move(*matches);
 }
@@ -161,9 +163,9 @@ TEST_CASE("consistent correspondence is bit-identical for every thread count, an
   const Shape a = shape_of(rest, 20), b = shape_of(posed(rest, 1.0), 20);
   const Matches one = consistent(a, b);
   for (unsigned threads : {2u, 4u}) {
-    bm::ConsistentOptions options;
-    options.batch.threads = threads;
-    const Matches other = consistent(a, b, options);
+    bm::Execution execution;
+    execution.threads = threads;
+    const Matches other = consistent(a, b, {}, execution);
     REQUIRE(other.size() == one.size());
     for (std::size_t k = 0; k < one.size(); ++k) {
       CHECK(other[k].a == one[k].a);
@@ -171,16 +173,18 @@ TEST_CASE("consistent correspondence is bit-identical for every thread count, an
       CHECK(other[k].score == one[k].score);
     }
   }
-  bm::ConsistentOptions stop;
-  std::size_t last = 0;
-  stop.batch.progress = [&last](std::size_t done, std::size_t total) {
-    CHECK(done >= last);  // the phases report one rising count
+  bm::Execution stop;
+  std::size_t last = 0, scale = 0;
+  stop.progress = [&](std::size_t done, std::size_t total) {
+    CHECK(done >= last);  // the phases report one rising count, on one scale
     CHECK(done <= total);
-    last = done;
+    CHECK((scale == 0 || total == scale));
+    last = done, scale = total;
     return done < total / 2;
   };
-  CHECK(bm::consistent_correspondence(a.maps, a.fields, b.maps, b.fields, stop).status().code() ==
-        bm::Error::cancelled);
+  CHECK(
+      bm::consistent_correspondence(a.maps, a.fields, b.maps, b.fields, {}, stop).status().code() ==
+      bm::Error::cancelled);
   // Without location, every match stays on a feature of B.
   bm::ConsistentOptions on_features;
   on_features.neighbours = 0;

@@ -129,7 +129,7 @@ TEST_CASE("landmarks that disagree give a map flagged low confidence, not an err
   // Two matches only, one of them wrong: nothing can agree, and the map is still returned.
   const mesh_io::MeshData rest = figure::make(0.12);
   const Described a = describe(rest), b = describe(figure::pose(rest, {0.3, 0.2, 0.1, 0.1}));
-  std::vector<bm::Match<double, std::uint32_t>> two = {{0, 0}, {5, 400}};
+  const bm::Matches<double, std::uint32_t> two({{0, 0}, {5, 400}}, a.mesh.id(), b.mesh.id());
   auto map = bm::dense_correspondence(a.mesh, b.mesh, two);
   REQUIRE(map.ok());
   CHECK(map->low_confidence);
@@ -158,13 +158,13 @@ TEST_CASE("matches of coarse proxies, lifted, give the dense map of the full mes
   const MeshD full_a = build_ok(shapes::subdivide(rest)),
               full_b = build_ok(shapes::subdivide(posed));
   REQUIRE(full_a.vertex_count() > 3 * rest.vertex_count());
-  std::vector<std::uint32_t> full_vertex(rest.vertex_count());
-  for (std::size_t v = 0; v < full_vertex.size(); ++v)
-    full_vertex[v] = static_cast<std::uint32_t>(v);
+  const std::vector<std::uint32_t> full_vertex = proxy::identity(rest.vertex_count());
+  const bm::Proxy<double, std::uint32_t> proxy_a{coarse_a.mesh, full_vertex},
+      proxy_b{coarse_b.mesh, full_vertex};
   auto matches =
       bm::consistent_correspondence(coarse_a.maps, coarse_a.fields, coarse_b.maps, coarse_b.fields);
   REQUIRE(matches.ok());
-  auto lifted = bm::lift_matches(*matches, full_vertex, full_a, full_vertex, full_b);
+  auto lifted = bm::lift_matches(*matches, proxy_a, full_a, proxy_b, full_b);
   REQUIRE(lifted.ok());
   REQUIRE(lifted->size() == matches->size());
   auto map = bm::dense_correspondence(full_a, full_b, *lifted);
@@ -173,19 +173,16 @@ TEST_CASE("matches of coarse proxies, lifted, give the dense map of the full mes
   CHECK_FALSE(map->low_confidence);
   CHECK(mean_error(*map, full_b, [](std::size_t v) { return static_cast<std::uint32_t>(v); }) <
         0.03);
-  // The tools' way (proxy::dense_map): the refinement rounds tried on the proxies, the full
-  // meshes running only as many; as good a map.
-  auto through = proxy::dense_map(full_a, full_b, coarse_a.mesh, coarse_b.mesh, full_vertex,
-                                  full_vertex, *matches, bm::DenseOptions{});
+  // With the proxies: the refinement rounds tried on the proxies, the full meshes running only
+  // as many; as good a map.
+  auto through = bm::dense_correspondence(full_a, full_b, proxy_a, proxy_b, *matches);
   REQUIRE(through.ok());
   REQUIRE(through->image.size() == full_a.vertex_count());
   CHECK_FALSE(through->low_confidence);
   CHECK(mean_error(*through, full_b, [](std::size_t v) { return static_cast<std::uint32_t>(v); }) <
         0.03);
-  // Without proxies (the full meshes as their own), it is dense_correspondence itself.
-  const std::vector<std::uint32_t> all = proxy::identity(full_a.vertex_count());
-  auto direct =
-      proxy::dense_map(full_a, full_b, full_a, full_b, all, all, *lifted, bm::DenseOptions{});
+  // Without proxies, the tools' dense map is dense_correspondence itself.
+  auto direct = proxy::dense_map(full_a, full_b, nullptr, nullptr, *lifted, bm::DenseOptions{});
   REQUIRE(direct.ok());
   CHECK(direct->image == map->image);
 }

@@ -208,7 +208,7 @@ TEST_CASE("batch results are bit-identical for every thread count") {
   const MeshD mesh = build_ok(test_blob());
   auto fields1 = bm::farthest_point_fields(mesh, 9);
   for (unsigned threads : {2u, 3u, 0u}) {
-    bm::BatchOptions batch;
+    bm::Execution batch;
     batch.threads = threads;
     auto fields = bm::geodesic_fields(mesh, fields1->sources, batch);
     CHECK(fields->vertex_distance == fields1->vertex_distance);
@@ -218,7 +218,7 @@ TEST_CASE("batch results are bit-identical for every thread count") {
       bm::MapOptions options;
       options.region = region;
       auto a = bm::bilateral_maps(mesh, *fields1, options);
-      auto b = bm::bilateral_maps(mesh, *fields, options, batch);
+      auto b = bm::bilateral_maps(mesh, *fields, options, nullptr, batch);
       CHECK(a->values == b->values);
       CHECK(a->states == b->states);
     }
@@ -228,7 +228,7 @@ TEST_CASE("batch results are bit-identical for every thread count") {
 TEST_CASE("progress is reported and can cancel") {
   const MeshD mesh = build_ok(test_blob());
   auto fields = bm::farthest_point_fields(mesh, 6);
-  bm::BatchOptions batch;
+  bm::Execution batch;
   std::size_t calls = 0, last = 0;
   batch.progress = [&](std::size_t done, std::size_t total) {
     ++calls;
@@ -236,11 +236,12 @@ TEST_CASE("progress is reported and can cancel") {
     CHECK(total == 15);  // unordered pairs of 6 points
     return true;
   };
-  CHECK(bm::bilateral_maps(mesh, *fields, {}, batch).ok());
+  CHECK(bm::bilateral_maps(mesh, *fields, {}, nullptr, batch).ok());
   CHECK(calls > 0);
   CHECK(last == 15);
   batch.progress = [](std::size_t done, std::size_t) { return done < 2; };
-  CHECK(bm::bilateral_maps(mesh, *fields, {}, batch).status().code() == bm::Error::cancelled);
+  CHECK(bm::bilateral_maps(mesh, *fields, {}, nullptr, batch).status().code() ==
+        bm::Error::cancelled);
 }
 
 TEST_CASE("geodesic maps: concentric bins out to a fraction of the largest distance") {

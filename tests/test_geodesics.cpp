@@ -110,9 +110,9 @@ TEST_CASE("farthest-point sampling is deterministic and spreads out") {
   const MeshD grid = build_ok(shapes::grid(9, 7));
   for (const MeshD* m : {&mesh, &grid}) {
     for (unsigned threads : {1u, 2u}) {
-      bm::SamplingOptions options;
-      options.batch.threads = threads;
-      auto s = bm::farthest_point_fields(*m, 12, options);
+      bm::Execution execution;
+      execution.threads = threads;
+      auto s = bm::farthest_point_fields(*m, 12, {}, execution);
       REQUIRE(s.ok());
       for (std::size_t i = 1; i < s->size(); ++i) {
         std::vector<double> nearest(m->vertex_count(), 1e300);

@@ -141,7 +141,7 @@ TEST_CASE("voting is one-to-one and identical for every thread count") {
   auto ma = bm::bilateral_maps(a, *bm::farthest_point_fields(a, 15));
   auto mb = bm::bilateral_maps(b, *bm::farthest_point_fields(b, 15));
   auto one = bm::vote_correspondence(*ma, *mb);
-  bm::BatchOptions two;
+  bm::Execution two;
   two.threads = 2;
   auto other = bm::vote_correspondence(*ma, *mb, two);
   REQUIRE(one->size() == other->size());

@@ -9,12 +9,12 @@ mesh_io::MeshData shape() { return shapes::jittered(shapes::blob(3), 0.004, 21);
 
 bm::MapSet<double, std::uint32_t> maps_of(const MeshD& mesh, unsigned threads,
                                           bm::Region region = bm::Region::path) {
-  bm::BatchOptions batch;
+  bm::Execution batch;
   batch.threads = threads;
-  auto fields = bm::farthest_point_fields(mesh, 10, bm::SamplingOptions{-1, batch});
+  auto fields = bm::farthest_point_fields(mesh, 10, bm::SamplingOptions{}, batch);
   bm::MapOptions options;
   options.region = region;
-  auto maps = bm::bilateral_maps(mesh, *fields, options, batch);
+  auto maps = bm::bilateral_maps(mesh, *fields, options, nullptr, batch);
   REQUIRE(maps.ok());
   return std::move(*maps);
 }
@@ -34,7 +34,7 @@ TEST_CASE("descriptors, matches and rankings are bit-identical across runs and t
     CHECK(maps.values == first.values);
     CHECK(maps.states == first.states);
     CHECK(maps.points == first.points);
-    bm::BatchOptions batch;
+    bm::Execution batch;
     batch.threads = threads;
     const auto m = bm::vote_correspondence(maps, other, batch);
     REQUIRE(m->size() == matches->size());

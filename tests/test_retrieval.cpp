@@ -143,7 +143,7 @@ TEST_CASE("a Collection ranks as rank_collection does, keeps exact radii and gro
     CHECK((*a)[0].shape == 1);  // the query itself, at distance 0
   }
   // A member ranked against the others: itself left out, a shape of its kind first.
-  auto member = held.rank(sigs[0], {}, 0);
+  auto member = held.rank(sigs[0], 0);
   REQUIRE(member->size() == 4);
   for (const auto& r : *member) CHECK(r.shape != 0);
   CHECK(((*member)[0].shape == 1 || (*member)[0].shape == 4));
@@ -200,7 +200,7 @@ TEST_CASE("among more than 8 x shortlist members, summary vectors narrow the sho
     CHECK((*ranked)[0].shape == i);  // the query itself, at distance 0, survives both stages
     CHECK((*ranked)[0].distance == 0.0);
     // A member left out of its own ranking: one of its copies comes first.
-    auto member = held.rank(sigs[i], {}, i);
+    auto member = held.rank(sigs[i], i);
     REQUIRE(member->size() == 2);
     CHECK((*member)[0].shape % sigs.size() == i);
   }
@@ -209,7 +209,7 @@ TEST_CASE("among more than 8 x shortlist members, summary vectors narrow the sho
   auto loaded = bm::load_collection<double, std::uint32_t>(file.data(), file.size());
   REQUIRE(loaded.ok());
   for (std::size_t i = 0; i < sigs.size(); ++i) {
-    auto a = held.rank(sigs[i], {}, i), b = loaded->rank(sigs[i], {}, i);
+    auto a = held.rank(sigs[i], i), b = loaded->rank(sigs[i], i);
     REQUIRE(a->size() == b->size());
     for (std::size_t k = 0; k < a->size(); ++k) CHECK((*a)[k].shape == (*b)[k].shape);
   }

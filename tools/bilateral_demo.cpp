@@ -227,7 +227,7 @@ bool draw_matches(const Shape& rest, const Shape& posed,
 int main(int argc, char** argv) {
   std::string dir = "demo_out";
   std::size_t features = 50;
-  bm::BatchOptions batch;
+  bm::Execution batch;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     std::size_t v = 0;
@@ -277,11 +277,11 @@ int main(int argc, char** argv) {
       return 1;
     }
     s->mesh = std::move(*mesh);
-    auto fields = bm::farthest_point_fields(s->mesh, features, bm::SamplingOptions{-1, batch});
+    auto fields = bm::farthest_point_fields(s->mesh, features, bm::SamplingOptions{}, batch);
     if (!fields) return 1;
     s->fields = std::move(*fields);
     const double sample_ms = step.ms();
-    auto maps = bm::bilateral_maps(s->mesh, s->fields, bm::MapOptions::oriented(), batch);
+    auto maps = bm::bilateral_maps(s->mesh, s->fields, bm::MapOptions::oriented(), nullptr, batch);
     if (!maps) return 1;
     s->maps = std::move(*maps);
     std::printf("  %-9s %5zu faces: %zu samples %6.0f ms, %zu oriented maps %6.0f ms\n",
@@ -325,14 +325,10 @@ int main(int argc, char** argv) {
   // The dense map of the partial copy onto the re-posed copy (both a part
   // and a pose apart), from the matches that fit together.
   Timer dense_step;
-  bm::ConsistentOptions consistent;
-  consistent.batch = batch;
-  auto fitting =
-      bm::consistent_correspondence(part.maps, part.fields, posed.maps, posed.fields, consistent);
+  auto fitting = bm::consistent_correspondence(part.maps, part.fields, posed.maps, posed.fields,
+                                               bm::ConsistentOptions{}, batch);
   if (!fitting) return 1;
-  bm::DenseOptions dense_options;
-  dense_options.batch = batch;
-  auto dense = bm::dense_correspondence(part.mesh, posed.mesh, *fitting, dense_options);
+  auto dense = bm::dense_correspondence(part.mesh, posed.mesh, *fitting, bm::DenseOptions{}, batch);
   if (!dense) return 1;
   double dense_sum = 0;
   std::size_t dense_count = 0, unmatched = 0;

@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
   std::vector<std::uint32_t> points;
   std::size_t features = 50;
   bm::MapOptions options;
-  bm::BatchOptions batch;
+  bm::Execution batch;
   cli::Loading loading;
   std::string output;
   bool exact = false;
@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
   cli::MeshD mesh;
   if (!cli::load_mesh(path, loading, "bilateral_descriptors", mesh)) return 1;
   bm::Result<bm::GeodesicFields<double, std::uint32_t>> fields =
-      points.empty() ? bm::farthest_point_fields(mesh, features, bm::SamplingOptions{-1, batch})
+      points.empty() ? bm::farthest_point_fields(mesh, features, bm::SamplingOptions{}, batch)
                      : bm::geodesic_fields(mesh, points, batch);
   if (!fields) {
     std::fprintf(stderr, "bilateral_descriptors: %s\n", fields.status().message().c_str());
@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
   }
   if (points.empty()) points = fields->sources;
   batch.progress = cli::progress_line("bilateral_descriptors: maps");
-  auto maps = bm::bilateral_maps(mesh, *fields, options, batch);
+  auto maps = bm::bilateral_maps(mesh, *fields, options, nullptr, batch);
   if (!maps) {
     std::fprintf(stderr, "bilateral_descriptors: %s\n", maps.status().message().c_str());
     return 1;

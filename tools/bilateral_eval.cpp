@@ -146,7 +146,7 @@ struct Described {
 
 bool describe(const mesh_io::MeshData& data, std::vector<std::uint32_t> original,
               std::size_t features, const std::vector<NamedMethod>& methods,
-              const bm::BatchOptions& batch, Described& out, const std::string& name) {
+              const bm::Execution& batch, Described& out, const std::string& name) {
   auto fail = [&](const bm::Status& status) {
     std::fprintf(stderr, "bilateral_eval: %s: %s\n", name.c_str(), status.message().c_str());
     return false;
@@ -166,7 +166,7 @@ bool describe(const mesh_io::MeshData& data, std::vector<std::uint32_t> original
       if (!mesh) return fail(mesh.status());
       out.graphs.push_back({m.graph, std::move(*mesh), {}, {}});
       Described::OnGraph& on = out.graphs.back();
-      auto fields = bm::farthest_point_fields(on.mesh, features, bm::SamplingOptions{-1, batch});
+      auto fields = bm::farthest_point_fields(on.mesh, features, bm::SamplingOptions{}, batch);
       if (!fields) return fail(fields.status());
       on.fields = std::move(*fields);
       if (m.graph == bm::Graph::edges) {
@@ -212,7 +212,7 @@ struct ScoredMatch {
 std::vector<ScoredMatch> scored_matches(const std::vector<std::uint32_t>& nearest_a,
                                         const Described& da, const Shape& b, const Described& db,
                                         std::size_t method, const cli::Method& m, double top,
-                                        const bm::BatchOptions& batch) {
+                                        const bm::Execution& batch) {
   std::vector<ScoredMatch> out;
   const Described::OnGraph &on_a = da.graphs[da.graph_of[method]],
                            &on_b = db.graphs[db.graph_of[method]];
@@ -242,7 +242,7 @@ std::vector<ScoredMatch> scored_matches(const std::vector<std::uint32_t>& neares
 
 void match_errors(const std::vector<std::uint32_t>& nearest_a, const Described& da, const Shape& b,
                   const Described& db, std::size_t method, const cli::Method& m, double top,
-                  const bm::BatchOptions& batch, std::vector<double>& plain,
+                  const bm::Execution& batch, std::vector<double>& plain,
                   std::vector<double>& flipped) {
   for (const ScoredMatch& s : scored_matches(nearest_a, da, b, db, method, m, top, batch)) {
     plain.push_back(s.plain);
@@ -285,7 +285,7 @@ struct Figure11 {
 
 bool figure_11(const dataset::Dataset& data, const std::vector<Variant>& variants,
                const std::vector<NamedMethod>& methods, std::size_t features, double top,
-               const bm::BatchOptions& batch, std::chrono::steady_clock::time_point start,
+               const bm::Execution& batch, std::chrono::steady_clock::time_point start,
                Figure11& out) {
   out.variants = variants;
   out.errors.assign(variants.size(), std::vector<Errors>(methods.size()));
@@ -329,7 +329,7 @@ bool figure_11(const dataset::Dataset& data, const std::vector<Variant>& variant
 // match is drawn in green when its error is <= 0.10, in red otherwise (flips count as wrong).
 bool draw_figure_10(const dataset::Dataset& data, const std::vector<NamedMethod>& methods,
                     const std::vector<std::size_t>& columns, std::size_t features, double top,
-                    const bm::BatchOptions& batch, const std::string& path) {
+                    const bm::Execution& batch, const std::string& path) {
   const auto& [name_a, name_b] = data.pairs.front();
   const Shape& a = data.shapes.at(name_a);
   const Shape& b = data.shapes.at(name_b);
@@ -464,7 +464,7 @@ int main(int argc, char** argv) {
               output = "results";
   std::size_t features = 50, study_every = 8, max_pairs = 0;
   double top = 0.5;
-  bm::BatchOptions batch;
+  bm::Execution batch;
   batch.threads = 2;
   bm::MapOptions oriented_layout = bm::MapOptions::oriented();
   cli::Arguments args(argc, argv, "bilateral_eval");

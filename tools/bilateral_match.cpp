@@ -14,7 +14,8 @@
 // --across 1 gives the paper's. A mesh of more than --proxy-faces faces (default 20,000) is
 // matched on a coarse proxy (proxy.hpp: meshoptimizer's simplifier, when the build has it) and
 // the matches lifted back to its vertices; the dense map is always made on the full meshes,
-// its refinement rounds tried on the proxies first (proxy::dense_map).
+// its refinement rounds tried on the proxies first. The default method is the library's one
+// call, bilateral_map::match (with the proxies when there are any).
 
 #include <cstdio>
 #include <string>
@@ -95,7 +96,7 @@ bool draw_dense(const mesh_io::MeshData& a, const mesh_io::MeshData& b,
 // The feature points' maps (cli::describe), or their SI-HKS (sihks.hpp).
 bm::Result<cli::Maps> describe(const mesh_io::MeshData& data, const cli::MeshD& mesh,
                                const cli::Fields& fields, const cli::Method& method,
-                               const bm::BatchOptions& batch) {
+                               const bm::Execution& batch) {
 #ifdef BILATERAL_MAP_HAVE_SPECTRA
   if (method.family == cli::Family::sihks) return sihks::describe(data, fields.sources);
 #else
@@ -113,7 +114,7 @@ int main(int argc, char** argv) {
   cli::Method method;
   method.options = bm::MapOptions::oriented();
   method.consistent = true;
-  bm::BatchOptions batch;
+  bm::Execution batch;
   cli::Loading loading;
   std::string output;
   bool dense = false, surface = false;
@@ -174,17 +175,14 @@ int main(int argc, char** argv) {
 #endif
   if (!dense && (!picture.empty() || !ply.empty() || surface))
     return args.usage_error("--svg, --ply and --surface go with --dense");
-  cli::MeshD mesh[2], coarse[2];
-  cli::Maps maps[2];
-  cli::Fields kept[2];
+  cli::MeshD mesh[2];
   mesh_io::MeshData data[2];
-  std::vector<std::uint32_t> full_vertex[2];  // per vertex of the mesh matched, the full one's
-  const cli::MeshD* matched[2] = {&mesh[0], &mesh[1]};  // the full meshes or their proxies
+  proxy::Library proxies[2];
+  proxy::Proxy coarse[2];  // the simplified meshes' data (SI-HKS reads it)
+  bool simplified[2] = {false, false};
   for (int s = 0; s < 2; ++s) {
     const std::string& name = meshes[static_cast<std::size_t>(s)];
     if (!cli::load_mesh(name, loading, "bilateral_match", mesh[s], &data[s])) return 1;
-    // The sparse stage runs on `sparse`: the mesh, or its coarse proxy.
-    proxy::Proxy simplified;
     const std::size_t faces = mesh[s].face_count();
     const bool wanted = proxy_faces > 0 && faces > proxy_faces;
     if (wanted && !proxy::available()) {
@@ -193,58 +191,90 @@ int main(int argc, char** argv) {
                    "meshoptimizer for a proxy; Debian: libmeshoptimizer-dev)\n",
                    name.c_str(), faces);
     }
-    const bool made = wanted && proxy::simplify(data[s], proxy_faces, simplified);
-    auto chosen = proxy::sparse_mesh(mesh[s], made ? &simplified : nullptr, loading, coarse[s],
-                                     full_vertex[s]);
-    if (!chosen) {
-      std::fprintf(stderr, "bilateral_match: %s: its proxy: %s (--proxy-faces 0: no proxy)\n",
-                   name.c_str(), chosen.status().message().c_str());
-      return 1;
-    }
-    const cli::MeshD* sparse = *chosen;
-    const mesh_io::MeshData* sparse_data = made ? &simplified.mesh : &data[s];
-    if (made) {
+    simplified[s] = wanted && proxy::simplify(data[s], proxy_faces, coarse[s]);
+    if (simplified[s]) {
+      auto built = proxy::library_proxy(mesh[s], &coarse[s], loading);
+      if (!built) {
+        std::fprintf(stderr, "bilateral_match: %s: its proxy: %s (--proxy-faces 0: no proxy)\n",
+                     name.c_str(), built.status().message().c_str());
+        return 1;
+      }
+      proxies[s] = std::move(*built);
       std::fprintf(stderr,
                    "bilateral_match: %s: matched on a proxy of %zu faces (of %zu; --proxy-faces 0 "
                    "for the full mesh)\n",
-                   name.c_str(), sparse->face_count(), faces);
+                   name.c_str(), proxies[s].mesh.face_count(), faces);
     }
-    matched[s] = sparse;
-    auto fields = bm::farthest_point_fields(*sparse, features, bm::SamplingOptions{-1, batch});
-    if (!fields) {
-      std::fprintf(stderr, "bilateral_match: %s: %s\n", name.c_str(),
-                   fields.status().message().c_str());
-      return 1;
-    }
-    bm::BatchOptions with_progress = batch;
-    with_progress.progress = cli::progress_line("bilateral_match: maps of " + name);
-    auto described = describe(*sparse_data, *sparse, *fields, method, with_progress);
-    if (!described) {
-      std::fprintf(stderr, "bilateral_match: %s\n", described.status().message().c_str());
-      return 1;
-    }
-    maps[s] = std::move(*described);
-    kept[s] = std::move(*fields);
   }
-  auto found = cli::correspond(maps[0], kept[0], maps[1], kept[1], method, batch);
-  auto matches =
-      found ? bm::lift_matches(*found, full_vertex[0], mesh[0], full_vertex[1], mesh[1]) : found;
+  // With a proxy for either mesh, both are matched through proxies (a mesh without one is its
+  // own).
+  const bool through_proxies = simplified[0] || simplified[1];
+  for (int s = 0; s < 2 && through_proxies; ++s) {
+    if (!simplified[s]) proxies[s] = *proxy::library_proxy(mesh[s], nullptr, loading);
+  }
+  bm::Result<proxy::Matches> matches = bm::Status(bm::Error::invalid_argument, "not made");
+  bm::Result<proxy::Dense> map = bm::Status(bm::Error::invalid_argument, "not asked");
+  if (method.consistent) {
+    // The library's one call does what this tool does by default.
+    bm::MatchOptions options;
+    options.samples = features;
+    options.maps = method.options;
+    options.consistent = method.consistency;
+    options.dense = dense;
+    options.dense_options.surface_points = surface;  // every match a landmark (top 1)
+    options.execution = batch;
+    options.execution.progress = cli::progress_line("bilateral_match");
+    auto found = through_proxies ? bm::match(mesh[0], mesh[1], proxies[0], proxies[1], options)
+                                 : bm::match(mesh[0], mesh[1], options);
+    if (!found) {
+      std::fprintf(stderr, "bilateral_match: %s\n", found.status().message().c_str());
+      return 1;
+    }
+    matches = std::move(found->matches);
+    map = std::move(found->dense);
+  } else {
+    cli::Maps maps[2];
+    cli::Fields kept[2];
+    for (int s = 0; s < 2; ++s) {
+      const std::string& name = meshes[static_cast<std::size_t>(s)];
+      const cli::MeshD& sparse = through_proxies ? proxies[s].mesh : mesh[s];
+      auto fields = bm::farthest_point_fields(sparse, features, bm::SamplingOptions{}, batch);
+      if (!fields) {
+        std::fprintf(stderr, "bilateral_match: %s: %s\n", name.c_str(),
+                     fields.status().message().c_str());
+        return 1;
+      }
+      bm::Execution with_progress = batch;
+      with_progress.progress = cli::progress_line("bilateral_match: maps of " + name);
+      const mesh_io::MeshData& sparse_data = simplified[s] ? coarse[s].mesh : data[s];
+      auto described = describe(sparse_data, sparse, *fields, method, with_progress);
+      if (!described) {
+        std::fprintf(stderr, "bilateral_match: %s\n", described.status().message().c_str());
+        return 1;
+      }
+      maps[s] = std::move(*described);
+      kept[s] = std::move(*fields);
+    }
+    auto found = cli::correspond(maps[0], kept[0], maps[1], kept[1], method, batch);
+    matches = found && through_proxies
+                  ? bm::lift_matches(*found, proxies[0], mesh[0], proxies[1], mesh[1])
+                  : found;
+    if (matches && dense) {
+      bm::DenseOptions options;  // every match a landmark (top 1: docs/evaluation.md)
+      options.surface_points = surface;
+      map =
+          through_proxies
+              ? proxy::dense_map(mesh[0], mesh[1], &proxies[0], &proxies[1], *found, options, batch)
+              : proxy::dense_map(mesh[0], mesh[1], nullptr, nullptr, *found, options, batch);
+    }
+  }
   if (!matches) {
     std::fprintf(stderr, "bilateral_match: %s\n", matches.status().message().c_str());
     return 1;
   }
-  bm::Result<bm::DenseCorrespondence<double, std::uint32_t>> map =
-      bm::Status(bm::Error::invalid_argument, "not asked");
-  if (dense) {
-    bm::DenseOptions options;  // every match a landmark (top 1: docs/evaluation.md)
-    options.batch = batch;
-    options.surface_points = surface;
-    map = proxy::dense_map(mesh[0], mesh[1], *matched[0], *matched[1], full_vertex[0],
-                           full_vertex[1], *found, options);
-    if (!map) {
-      std::fprintf(stderr, "bilateral_match: %s\n", map.status().message().c_str());
-      return 1;
-    }
+  if (dense && !map) {
+    std::fprintf(stderr, "bilateral_match: %s\n", map.status().message().c_str());
+    return 1;
   }
   if (dense && (!picture.empty() || !ply.empty()) &&
       !draw_dense(data[0], data[1], *map, picture, ply))
@@ -255,7 +285,8 @@ int main(int argc, char** argv) {
     if (map->image[v] == map->unmatched) {
       std::fprintf(out, "%zu -\n", v);
     } else if (surface && map->face[v] != map->no_face) {
-      const auto c = mesh[1].face_vertices(map->face[v]);
+      // The caller's triangle (B's file), its corners in the file's order.
+      const std::uint32_t* c = data[1].triangles.data() + 3 * map->face[v];
       const auto& w = map->barycentric[v];
       std::fprintf(out, "%zu %u %u %u %u %.9g %.9g %.9g\n", v, map->image[v], c[0], c[1], c[2],
                    w[0], w[1], w[2]);

@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
   const char* tool = "bilateral_retrieval_eval";
   std::string data_dir, classes_file, name, output = "results";
   std::size_t points = 20, member_points_dense = 30;
-  bm::BatchOptions batch;
+  bm::Execution batch;
   batch.threads = 2;
   cli::Arguments args(argc, argv, tool);
   while (args.next()) {
@@ -226,7 +226,7 @@ int main(int argc, char** argv) {
       score.count = n;
       std::vector<std::size_t> in_top5(n, 0);
       for (std::size_t q = 0; q < n; ++q) {
-        auto ranked = held.rank(sets[s].maps[q], batch, q);
+        auto ranked = held.rank(sets[s].maps[q], q, batch);
         if (!ranked) {
           std::fprintf(stderr, "%s: %s\n", tool, ranked.status().message().c_str());
           return false;

@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> paths;
   bm::SignatureRecipe recipe;
   bm::RankingOptions ranking = bm::RankingOptions::hub_aware();
-  bm::BatchOptions batch;
+  bm::Execution batch;
   cli::Loading loading;
   std::string output, save, stored, single;
   std::size_t block_index = 0, block_count = 0;  // --block I/N
@@ -371,7 +371,7 @@ int main(int argc, char** argv) {
   std::vector<std::vector<std::size_t>> drawn_results;
   for (std::size_t q = 0; q < paths.size(); ++q) {
     if (!queries.ok[q]) continue;
-    auto ranked = held.rank(queries.maps[q], batch, member_of[q]);
+    auto ranked = held.rank(queries.maps[q], member_of[q], batch);
     if (!ranked) {
       std::fprintf(stderr, "%s: %s: %s\n", tool, paths[q].c_str(),
                    ranked.status().message().c_str());

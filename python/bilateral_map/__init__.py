@@ -6,6 +6,8 @@ the GIL. Errors raise ValueError with the library's message (RuntimeError when a
 callback cancels).
 
     import numpy as np, bilateral_map as bm
+    c = bm.match(bm.Mesh(va, fa), bm.Mesh(vb, fb))      # c["matches"], c["dense"]["image"]
+    # or step by step:
     mesh = bm.Mesh(vertices, faces)                     # (n, 3) float, (m, 3) int
     fields = bm.farthest_point_fields(mesh, 50)
     maps = bm.bilateral_maps(mesh, fields, bm.MapOptions.oriented())
@@ -28,6 +30,7 @@ from ._core import (
     geodesic_fields,
     geodesic_maps,
     load_signature,
+    match,
     consistent_correspondence,
     dense_correspondence,
     nearest_correspondence,
@@ -55,6 +58,7 @@ __all__ = [
     "geodesic_fields",
     "geodesic_maps",
     "load_signature",
+    "match",
     "consistent_correspondence",
     "dense_correspondence",
     "nearest_correspondence",

@@ -177,6 +177,18 @@ def consistent_correspondence(
 def nearest_correspondence(a: MapSet, b: MapSet) -> Tuple[npt.NDArray[np.int64], npt.NDArray[np.float64]]:
     """The single-point baseline: ((k, 2) array of a, b; distances), nearest first."""
 
+def match(
+    a: Mesh,
+    b: Mesh,
+    samples: int = 50,
+    oriented: bool = True,
+    dense: bool = True,
+    surface_points: bool = False,
+    threads: int = 1,
+    progress: Progress = None,
+) -> Dict[str, Any]:
+    """Two meshes to their correspondence A -> B in one call: matches ((k, 2) of a, b, best first), scores, dense (as dense_correspondence's dict, or None), coverage, low_confidence."""
+
 def retrieval_signature(mesh: Mesh, points: int = 20, options: MapOptions = ..., threads: int = 1) -> MapSet:
     """The maps of `points` farthest-point samples (paper 4.2)."""
 

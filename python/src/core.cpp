@@ -51,10 +51,10 @@ T value_or_raise(bm::Result<T>&& result, Progress* progress = nullptr) {
   return std::move(*result);
 }
 
-// BatchOptions whose progress callback runs the Python one under the GIL; an exception in
+// Execution whose progress callback runs the Python one under the GIL; an exception in
 // it cancels the work and is raised again afterwards.
-bm::BatchOptions batch_options(unsigned threads, Progress& progress) {
-  bm::BatchOptions batch;
+bm::Execution batch_options(unsigned threads, Progress& progress) {
+  bm::Execution batch;
   batch.threads = threads;
   if (!progress.callback.is_none()) {
     batch.progress = [&progress](std::size_t done, std::size_t total) {
@@ -244,6 +244,45 @@ py::dict report_of(const bm::BuildReport& r) {
   d["components"] = r.components;
   d["unfolded_arcs"] = r.unfolded_arcs;
   return d;
+}
+
+// A dense map as the dict the module returns (image -1: unmatched; face -1: none).
+py::dict dense_dict(const bm::DenseCorrespondence<double, std::uint32_t>& map,
+                    bool surface_points) {
+  using Dense = bm::DenseCorrespondence<double, std::uint32_t>;
+  const auto n = static_cast<py::ssize_t>(map.image.size());
+  py::array_t<std::int64_t> image(n), face(surface_points ? n : 0);
+  py::array_t<double> barycentric({surface_points ? n : py::ssize_t{0}, py::ssize_t{3}});
+  auto im = image.mutable_unchecked<1>();
+  auto fa = face.mutable_unchecked<1>();
+  auto ba = barycentric.mutable_unchecked<2>();
+  for (py::ssize_t v = 0; v < n; ++v) {
+    const auto i = static_cast<std::size_t>(v);
+    im(v) = map.image[i] == Dense::unmatched ? -1 : std::int64_t{map.image[i]};
+    if (!surface_points) continue;
+    fa(v) = map.face[i] == Dense::no_face ? -1 : static_cast<std::int64_t>(map.face[i]);
+    for (py::ssize_t k = 0; k < 3; ++k) ba(v, k) = map.barycentric[i][static_cast<std::size_t>(k)];
+  }
+  py::array_t<std::int64_t> landmarks(
+      {static_cast<py::ssize_t>(map.landmarks.size()), py::ssize_t{2}});
+  auto la = landmarks.mutable_unchecked<2>();
+  for (std::size_t k = 0; k < map.landmarks.size(); ++k) {
+    la(static_cast<py::ssize_t>(k), 0) = map.landmarks[k].first;
+    la(static_cast<py::ssize_t>(k), 1) = map.landmarks[k].second;
+  }
+  py::dict out;
+  out["image"] = image;
+  out["confidence"] = copy_of(map.confidence);
+  out["face"] = face;
+  out["barycentric"] = barycentric;
+  out["landmarks"] = landmarks;
+  out["scale"] = map.scale;
+  out["rounds"] = map.rounds;
+  out["offered"] = map.offered;
+  out["agreed"] = map.agreed;
+  out["turned_over"] = map.turned_over;
+  out["low_confidence"] = map.low_confidence;
+  return out;
 }
 
 py::array_t<std::int64_t> matches_array(const std::vector<Match>& matches, bool votes) {
@@ -544,8 +583,9 @@ PYBIND11_MODULE(_core, m) {
         Progress p{progress, nullptr};
         bm::SamplingOptions options;
         options.seed = seed;
-        options.batch = batch_options(threads, p);
-        auto fields = without_gil([&] { return bm::farthest_point_fields(mesh, count, options); });
+        const bm::Execution batch = batch_options(threads, p);
+        auto fields =
+            without_gil([&] { return bm::farthest_point_fields(mesh, count, options, batch); });
         return std::make_shared<Fields>(value_or_raise(std::move(fields), &p));
       },
       py::arg("mesh"), py::arg("count"), py::arg("seed") = -1, py::arg("threads") = 1,
@@ -556,7 +596,7 @@ PYBIND11_MODULE(_core, m) {
       [](const Mesh& mesh, const py::object& points, unsigned threads, const py::object& progress) {
         const auto ids = vertex_list(points, "point");
         Progress p{progress, nullptr};
-        const bm::BatchOptions batch = batch_options(threads, p);
+        const bm::Execution batch = batch_options(threads, p);
         auto fields = without_gil([&] { return bm::geodesic_fields(mesh, ids, batch); });
         return std::make_shared<Fields>(value_or_raise(std::move(fields), &p));
       },
@@ -589,7 +629,8 @@ PYBIND11_MODULE(_core, m) {
         return out;
       },
       py::arg("mesh"), py::arg("p"), py::arg("q"), py::arg("options") = bm::MapOptions{},
-      "The region of interest of (p, q): its faces (mesh face ids) with the bin of each, the path, "
+      "The region of interest of (p, q): its faces (indices of the input triangles) with the bin "
+      "of each, the path, "
       "delta, state.");
   m.def(
       "bilateral_maps",
@@ -600,9 +641,9 @@ PYBIND11_MODULE(_core, m) {
         std::vector<double> storage;
         const std::vector<double>* property = property_of(mesh, face_property, storage);
         Progress p{progress, nullptr};
-        const bm::BatchOptions batch = batch_options(threads, p);
+        const bm::Execution batch = batch_options(threads, p);
         auto maps =
-            without_gil([&] { return bm::bilateral_maps(mesh, fields, options, batch, property); });
+            without_gil([&] { return bm::bilateral_maps(mesh, fields, options, property, batch); });
         return std::make_shared<MapSet>(value_or_raise(std::move(maps), &p));
       },
       py::arg("mesh"), py::arg("fields"), py::arg("options") = bm::MapOptions{},
@@ -626,7 +667,7 @@ PYBIND11_MODULE(_core, m) {
       "vote_correspondence",
       [](const MapSet& a, const MapSet& b, unsigned threads) {
         Progress p{py::none(), nullptr};
-        const bm::BatchOptions batch = batch_options(threads, p);
+        const bm::Execution batch = batch_options(threads, p);
         auto matches = without_gil([&] { return bm::vote_correspondence(a, b, batch); });
         return matches_array(value_or_raise(std::move(matches)), true);
       },
@@ -643,9 +684,10 @@ PYBIND11_MODULE(_core, m) {
         options.alpha = alpha;
         options.rounds = rounds;
         options.neighbours = neighbours;
-        options.batch = batch_options(threads, p);
-        auto matches = without_gil(
-            [&] { return bm::consistent_correspondence(a, fields_a, b, fields_b, options); });
+        const bm::Execution batch = batch_options(threads, p);
+        auto matches = without_gil([&] {
+          return bm::consistent_correspondence(a, fields_a, b, fields_b, options, batch);
+        });
         auto found = value_or_raise(std::move(matches));
         std::vector<double> score;
         for (const auto& match : found) score.push_back(match.score);
@@ -670,44 +712,12 @@ PYBIND11_MODULE(_core, m) {
         if (search != "local" && search != "exact")
           throw py::value_error("search must be 'local' or 'exact', got '" + search + "'");
         options.search = search == "local" ? bm::Search::local : bm::Search::exact;
-        options.batch = batch_options(threads, p);
-        const std::vector<Match> list = match_list(matches);
-        auto found = without_gil([&] { return bm::dense_correspondence(a, b, list, options); });
-        const auto map = value_or_raise(std::move(found));
-        using Dense = bm::DenseCorrespondence<double, std::uint32_t>;
-        const auto n = static_cast<py::ssize_t>(map.image.size());
-        py::array_t<std::int64_t> image(n), face(surface_points ? n : 0);
-        py::array_t<double> barycentric({surface_points ? n : py::ssize_t{0}, py::ssize_t{3}});
-        auto im = image.mutable_unchecked<1>();
-        auto fa = face.mutable_unchecked<1>();
-        auto ba = barycentric.mutable_unchecked<2>();
-        for (py::ssize_t v = 0; v < n; ++v) {
-          const auto i = static_cast<std::size_t>(v);
-          im(v) = map.image[i] == Dense::unmatched ? -1 : std::int64_t{map.image[i]};
-          if (!surface_points) continue;
-          fa(v) = map.face[i] == Dense::no_face ? -1 : static_cast<std::int64_t>(map.face[i]);
-          for (py::ssize_t k = 0; k < 3; ++k)
-            ba(v, k) = map.barycentric[i][static_cast<std::size_t>(k)];
-        }
-        py::array_t<std::int64_t> landmarks(
-            {static_cast<py::ssize_t>(map.landmarks.size()), py::ssize_t{2}});
-        auto la = landmarks.mutable_unchecked<2>();
-        for (std::size_t k = 0; k < map.landmarks.size(); ++k) {
-          la(static_cast<py::ssize_t>(k), 0) = map.landmarks[k].first;
-          la(static_cast<py::ssize_t>(k), 1) = map.landmarks[k].second;
-        }
-        py::dict out;
-        out["image"] = image;
-        out["confidence"] = copy_of(map.confidence);
-        out["face"] = face;
-        out["barycentric"] = barycentric;
-        out["landmarks"] = landmarks;
-        out["scale"] = map.scale;
-        out["rounds"] = map.rounds;
-        out["offered"] = map.offered;
-        out["agreed"] = map.agreed;
-        out["turned_over"] = map.turned_over;
-        out["low_confidence"] = map.low_confidence;
+        const bm::Execution batch = batch_options(threads, p);
+        // The array's vertex pairs are taken as of a -> b (an array has no provenance).
+        const bm::Matches<double, std::uint32_t> list(match_list(matches), a.id(), b.id());
+        auto found =
+            without_gil([&] { return bm::dense_correspondence(a, b, list, options, batch); });
+        py::dict out = dense_dict(value_or_raise(std::move(found)), surface_points);
         return out;
       },
       py::arg("a"), py::arg("b"), py::arg("matches"), py::arg("mirror") = false,
@@ -720,7 +730,8 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "nearest_correspondence",
       [](const MapSet& a, const MapSet& b) {
-        auto matches = without_gil([&] { return bm::nearest_correspondence(a, b); });
+        auto matches =
+            without_gil([&] { return bm::nearest_correspondence(a, b, bm::Execution{}); });
         auto found = value_or_raise(std::move(matches));
         std::vector<double> distance;
         for (const auto& match : found) distance.push_back(match.distance);
@@ -729,10 +740,40 @@ PYBIND11_MODULE(_core, m) {
       py::arg("a"), py::arg("b"),
       "The single-point baseline: ((k, 2) array of a, b; distances), nearest first.");
   m.def(
+      "match",
+      [](const Mesh& a, const Mesh& b, std::size_t samples, bool oriented, bool dense,
+         bool surface_points, unsigned threads, const py::object& progress) {
+        Progress p{progress, nullptr};
+        bm::MatchOptions options;
+        options.samples = samples;
+        if (!oriented) options.maps = bm::MapOptions::paper();
+        options.dense = dense;
+        options.dense_options.surface_points = surface_points;
+        options.execution = batch_options(threads, p);
+        auto found = without_gil([&] { return bm::match(a, b, options); });
+        const auto c = value_or_raise(std::move(found), &p);
+        std::vector<double> score;
+        for (const auto& m : c.matches) score.push_back(m.score);
+        py::dict out;
+        out["matches"] = matches_array(c.matches, false);
+        out["scores"] = copy_of(score);
+        out["dense"] =
+            dense ? py::object(dense_dict(c.dense, surface_points)) : py::object(py::none());
+        out["coverage"] = c.coverage;
+        out["low_confidence"] = c.low_confidence;
+        return out;
+      },
+      py::arg("a"), py::arg("b"), py::arg("samples") = bm::MatchOptions{}.samples,
+      py::arg("oriented") = true, py::arg("dense") = true, py::arg("surface_points") = false,
+      py::arg("threads") = 1, py::arg("progress") = py::none(),
+      "Two meshes to their correspondence A -> B in one call (the library's match): a dict of "
+      "matches ((k, 2) of a, b, best first), scores, dense (the dict of dense_correspondence, or "
+      "None with dense=False), coverage (the share of A's area mapped) and low_confidence.");
+  m.def(
       "retrieval_signature",
       [](const Mesh& mesh, std::size_t points, const bm::MapOptions& options, unsigned threads) {
         Progress p{py::none(), nullptr};
-        const bm::BatchOptions batch = batch_options(threads, p);
+        const bm::Execution batch = batch_options(threads, p);
         auto signature =
             without_gil([&] { return bm::retrieval_signature(mesh, points, options, batch); });
         return std::make_shared<MapSet>(value_or_raise(std::move(signature)));
@@ -764,7 +805,7 @@ PYBIND11_MODULE(_core, m) {
         for (const auto& s : collection) sets.push_back(*s);
         const bm::RankingOptions options = ranking_options(ranking, neighbours, 0);
         Progress p{py::none(), nullptr};
-        const bm::BatchOptions batch = batch_options(threads, p);
+        const bm::Execution batch = batch_options(threads, p);
         auto ranked = without_gil([&] { return bm::rank_collection(query, sets, options, batch); });
         return ranked_arrays(value_or_raise(std::move(ranked)));
       },
@@ -793,7 +834,7 @@ PYBIND11_MODULE(_core, m) {
           [](PyCollection& c, const MapSet& signature, const std::string& name, unsigned threads) {
             if (!c.held) c.held.emplace(bm::signature_recipe(signature), c.ranking);
             Progress p{py::none(), nullptr};
-            const bm::BatchOptions batch = batch_options(threads, p);
+            const bm::Execution batch = batch_options(threads, p);
             bm::Status status = without_gil([&] { return c.held->add(signature, name, batch); });
             if (!status) {
               if (c.held->size() == 0) c.held.reset();  // the recipe was that signature's
@@ -807,9 +848,9 @@ PYBIND11_MODULE(_core, m) {
           [](const PyCollection& c, const MapSet& query, unsigned threads, std::int64_t exclude) {
             if (!c.held) return ranked_arrays({});
             Progress p{py::none(), nullptr};
-            const bm::BatchOptions batch = batch_options(threads, p);
+            const bm::Execution batch = batch_options(threads, p);
             const std::size_t left_out = exclude < 0 ? bm::npos : static_cast<std::size_t>(exclude);
-            auto ranked = without_gil([&] { return c.held->rank(query, batch, left_out); });
+            auto ranked = without_gil([&] { return c.held->rank(query, left_out, batch); });
             return ranked_arrays(value_or_raise(std::move(ranked)));
           },
           py::arg("query"), py::arg("threads") = 1, py::arg("exclude") = -1,

@@ -14,6 +14,15 @@
 //
 // Usage: #include "bilateral_map.hpp" (C++17, standard library only, no exceptions needed).
 //
+//   using Mesh = bilateral_map::Mesh<double, std::uint32_t>;
+//   auto a = Mesh::build(vertices_a, na, indices_a, ma), b = Mesh::build(...);
+//   if (!a || !b) { std::puts((a ? b : a).status().message().c_str()); return 1; }
+//   auto c = bilateral_map::match(*a, *b);  // sparse matches and every vertex of A on B
+//   if (!c) { std::puts(c.status().message().c_str()); return 1; }
+//   // c->matches, c->dense.image[v], c->coverage, c->low_confidence
+//
+// Or step by step:
+//
 //   auto mesh = bilateral_map::Mesh<double, std::uint32_t>::build(vertices, nv, indices, ni);
 //   if (!mesh) { std::puts(mesh.status().message().c_str()); return 1; }
 //   auto fields = bilateral_map::farthest_point_fields(*mesh, 50);
@@ -21,11 +30,15 @@
 //   auto maps = bilateral_map::bilateral_maps(*mesh, *fields);  // check it before use, too
 //
 // Macros the user may define before including:
-//   BILATERAL_MAP_ASSERT(condition)  checks programmer errors (a Result read while it holds
-//                                    an error, ...). Default: assert(condition).
+//   BILATERAL_MAP_ASSERT(condition)  checks programmer errors in the unchecked accessors (a
+//                                    vertex out of range, ...). Default: assert(condition). A
+//                                    Result read while it holds an error stops in every build.
+//   BILATERAL_MAP_EXTERN_TEMPLATES   the instances for float and double with uint32_t and
+//                                    int32_t indices are extern, compiled once in the unit
+//                                    that also defines BILATERAL_MAP_INSTANTIATE (section 16)
 //   BILATERAL_MAP_NO_THREADS         for platforms without std::thread: <thread> is not
 //                                    included and every batch runs on the caller's thread,
-//                                    whatever BatchOptions::threads says (the results are
+//                                    whatever Execution::threads says (the results are
 //                                    the same for every thread count anyway).
 //
 // Contents, in the order data flows. Each section's declarations come first, in this order,
@@ -38,7 +51,9 @@
 //   4. vertex and index adaptation      11. consistent correspondence (eq. 2-3)
 //   5. mesh (validation, half-edges)    12. retrieval (set distance, rankings, collections)
 //   6. geodesics (binary heap, Dijkstra) 13. signature files
-//   7. sampling (farthest points)       14. dense correspondence
+//   7. sampling (farthest points)       14. dense correspondence, proxies
+//                                       15. one call: match()
+//                                       16. compiled once: explicit instances
 
 #ifndef BILATERAL_MAP_HPP_INCLUDED
 #define BILATERAL_MAP_HPP_INCLUDED
@@ -48,7 +63,7 @@
 // ============================================================================================
 
 #define BILATERAL_MAP_VERSION_MAJOR 0
-#define BILATERAL_MAP_VERSION_MINOR 2
+#define BILATERAL_MAP_VERSION_MINOR 3
 #define BILATERAL_MAP_VERSION_PATCH 0
 #define BILATERAL_MAP_VERSION                                                \
   (BILATERAL_MAP_VERSION_MAJOR * 10000 + BILATERAL_MAP_VERSION_MINOR * 100 + \
@@ -64,6 +79,7 @@
 #if defined(__cpp_exceptions) || defined(__EXCEPTIONS) || defined(_CPPUNWIND)
 #define BILATERAL_MAP_EXCEPTIONS 1
 #include <exception>
+#include <stdexcept>
 #else
 #define BILATERAL_MAP_EXCEPTIONS 0
 #endif
@@ -75,6 +91,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <functional>
 #include <limits>
@@ -88,16 +105,26 @@
 #include <utility>
 #include <vector>
 
+// The inline namespace carries the version and the threading mode, so that two embedded
+// versions, or units built with and without BILATERAL_MAP_NO_THREADS, never share a symbol:
+// mixing them fails at link time instead of breaking the one-definition rule in silence.
+#ifdef BILATERAL_MAP_NO_THREADS
+#define BILATERAL_MAP_ABI_NAMESPACE v0_3_no_threads
+#else
+#define BILATERAL_MAP_ABI_NAMESPACE v0_3
+#endif
+
 namespace bilateral_map {
-inline namespace v0_2 {
+inline namespace BILATERAL_MAP_ABI_NAMESPACE {
 
 // ============================================================================================
 // 2. Errors as values
 // ============================================================================================
 // No function in this header throws on bad input: every function that can fail on the
 // caller's data returns a Status or a Result<T> whose message names the offending element
-// (vertex, face, edge, option) in the caller's own numbering. The header itself has no
-// throw. What it cannot turn into a value is the standard library's: running out of memory
+// (vertex, face, edge, option) in the caller's own numbering. The one throw of the header is
+// a programmer's error, not the data's: reading a Result that holds an error (below). What it
+// cannot turn into a value is the standard library's: running out of memory
 // (std::bad_alloc, or termination under -fno-exceptions), and whatever the caller's own code
 // throws from inside a call (a vertex accessor, a progress callback) passes through.
 
@@ -144,10 +171,39 @@ class [[nodiscard]] Status {
   std::string message_;
 };
 
-// A value or the Status that says why there is none. Read it only after checking: value() on
-// an error is a programmer error (BILATERAL_MAP_ASSERT). On a temporary Result, value() and *
-// move the value out and return it by value, so `Mesh m = *Mesh::build(...)` moves and
-// `const Mesh& m = *Mesh::build(...)` binds to a value that lives as long as m.
+// Thrown (where exceptions are on) by a Result read while it holds an error; what() is the
+// error's message.
+#if BILATERAL_MAP_EXCEPTIONS
+class BadResultAccess : public std::logic_error {
+ public:
+  explicit BadResultAccess(const std::string& message) : std::logic_error(message) {}
+};
+#endif
+
+namespace detail {
+
+// Reading a Result that holds an error stops in every build, never hands out a default
+// value: with exceptions it throws BadResultAccess, without it prints the message to stderr
+// and aborts.
+[[noreturn]] inline void bad_result_access(const Status& status) {
+  const std::string message =
+      "bilateral_map: a Result was read while it holds an error (check it first): " +
+      std::string(error_name(status.code())) + ": " + status.message();
+#if BILATERAL_MAP_EXCEPTIONS
+  throw BadResultAccess(message);
+#else
+  std::fprintf(stderr, "%s\n", message.c_str());
+  std::abort();
+#endif
+}
+
+}  // namespace detail
+
+// A value or the Status that says why there is none. Read it only after checking: value()
+// (and *, ->) on an error is a programmer error and stops the program (bad_result_access). On
+// a temporary Result, value() and * move the value out and return it by value, so
+// `Mesh m = *Mesh::build(...)` moves and `const Mesh& m = *Mesh::build(...)` binds to a value
+// that lives as long as m.
 template <class T>
 class [[nodiscard]] Result {
  public:
@@ -159,15 +215,15 @@ class [[nodiscard]] Result {
   explicit operator bool() const noexcept { return ok(); }
   const Status& status() const noexcept { return status_; }
   const T& value() const& {
-    BILATERAL_MAP_ASSERT(ok());
+    if (!ok()) detail::bad_result_access(status_);
     return value_;
   }
   T& value() & {
-    BILATERAL_MAP_ASSERT(ok());
+    if (!ok()) detail::bad_result_access(status_);
     return value_;
   }
   T value() && {
-    BILATERAL_MAP_ASSERT(ok());
+    if (!ok()) detail::bad_result_access(status_);
     return std::move(value_);
   }
   // The value, or `fallback` when there is none.
@@ -188,7 +244,8 @@ namespace detail {
 
 inline void append_part(std::string& out, const char* part) { out += part; }
 inline void append_part(std::string& out, const std::string& part) { out += part; }
-inline void append_part(std::string& out, char part) { out += part; }
+// Numbers of every arithmetic type print as numbers, chars too (an Index of char type), so a
+// single character goes in as a string.
 template <class T>
 void append_part(std::string& out, const T& part) {
   static_assert(std::is_arithmetic<T>::value, "message parts are strings or numbers");
@@ -231,17 +288,20 @@ inline Status cancelled() {
 // ============================================================================================
 // parts/03_execution.hpp; the definitions: parts/03_execution_impl.hpp
 //
-// The functions that do much work take these options. Work is split by item (a source, a row,
-// a pair of points), never by reduction, so results are bit-identical for every thread count;
-// worker threads live only inside a call, and callbacks run on the caller's thread.
-
-struct BatchOptions {
-  // Worker threads for the batch functions (0: one per hardware thread). Results are
-  // bit-identical for every count: work is split by source or by row, never by reduction.
+// How a call runs: on how many threads, and whom it tells how far it is. Every function that
+// computes fields, maps, matches, rankings or dense maps takes `const Execution& execution =
+// {}` as its last argument, and the one call match() takes it in MatchOptions::execution (the
+// options of every stage in one struct). Work is split by item (a source, a row, a pair of
+// points), never by reduction, so results are bit-identical for every thread count; worker
+// threads live only inside a call, and callbacks run on the caller's thread.
+struct Execution {
+  // Worker threads (0: one per hardware thread; BILATERAL_MAP_NO_THREADS: always the caller's).
   unsigned threads = 1;
-  // Called from the calling thread with (done, total); returning false cancels the work,
-  // which then returns Error::cancelled. What it throws (or the work throws in a worker,
-  // std::bad_alloc say) stops every worker, and once they have joined, the call rethrows it.
+  // Called from the calling thread with (done, total): `total` is the same in every call of
+  // one function call, `done` never decreases, and the last call has done == total. Returning
+  // false cancels the work, which then returns Error::cancelled. What it throws (or the work
+  // throws in a worker, std::bad_alloc say) stops every worker, and once they have joined, the
+  // call rethrows it.
   std::function<bool(std::size_t done, std::size_t total)> progress;
 };
 
@@ -283,6 +343,15 @@ constexpr T infinity() noexcept {
   return std::numeric_limits<T>::infinity();
 }
 
+// A parameter type that takes no part in template argument deduction (C++20's
+// std::type_identity_t), so that a nullptr for an optional pointer needs no cast.
+template <class T>
+struct identity {
+  using type = T;
+};
+template <class T>
+using non_deduced = typename identity<T>::type;
+
 // The largest vertex index a caller's index type can express.
 template <class Index>
 constexpr unsigned long long index_capacity() noexcept {
@@ -296,14 +365,14 @@ constexpr unsigned long long index_capacity() noexcept {
 // is the caller's vertex number; a face's maps back through Mesh::input_face(). 32 bits hold
 // 1.4 billion triangles; the build refuses anything larger instead of wrapping.
 using Id = std::uint32_t;
-constexpr Id no_id = std::numeric_limits<Id>::max();
+inline constexpr Id no_id = std::numeric_limits<Id>::max();
 // "None" has one name per type: no_id for the mesh's own ids (faces, half-edges, internal
 // vertices), npos for a position in a list (a feature, a map, a shape), and no_vertex<Index>
 // for a caller's vertex. The build refuses a mesh whose vertex count reaches no_vertex, so it
 // never names a vertex.
-constexpr std::size_t npos = std::numeric_limits<std::size_t>::max();
+inline constexpr std::size_t npos = std::numeric_limits<std::size_t>::max();
 template <class Index>
-constexpr Index no_vertex = std::numeric_limits<Index>::max();
+inline constexpr Index no_vertex = std::numeric_limits<Index>::max();
 
 // One coordinate (axis 0, 1, 2) of a caller's vertex, as double.
 template <class Vertex>
@@ -429,7 +498,9 @@ class Mesh {
                                           const BuildOptions& options = {});
 
   // Sizes and the build report.
-  std::size_t vertex_count() const noexcept { return vertex_count_; }
+  // A Mesh default-constructed or moved from has no vertices and no faces (and id 0): every
+  // function that takes a mesh refuses it.
+  std::size_t vertex_count() const noexcept { return position_.size() / 3; }
   std::size_t face_count() const noexcept { return face_source_.size(); }
   std::size_t edge_count() const noexcept { return edge_length_.size(); }
   std::size_t half_edge_count() const noexcept { return half_edge_origin_.size(); }
@@ -439,7 +510,7 @@ class Mesh {
   // The mesh's identity: a hash of its positions, its faces as oriented and its graph. Fields,
   // map sets and signatures record the id of the mesh they were made on, and every function
   // that takes them with a mesh refuses another mesh's (a re-posed copy has another id).
-  std::uint64_t id() const noexcept { return id_; }
+  std::uint64_t id() const noexcept { return face_source_.empty() ? 0 : id_; }
   // The graph distances are measured on (BuildOptions::graph, ::strip_depth for strips).
   Graph graph() const noexcept { return graph_; }
   std::size_t strip_depth() const noexcept { return graph_ == Graph::strips ? strip_depth_ : 0; }
@@ -453,6 +524,12 @@ class Mesh {
   std::size_t input_face(std::size_t face) const {
     BILATERAL_MAP_ASSERT(face < face_count());
     return face_source_[face];
+  }
+  // Whether the build turned the face over to agree with its neighbours (or its component
+  // outward): its corners are then the caller's corners 0, 2, 1 (canonical vertices).
+  bool face_turned(std::size_t face) const {
+    BILATERAL_MAP_ASSERT(face < face_count());
+    return face_turned_[face] != 0;
   }
   Scalar face_area(std::size_t face) const {
     BILATERAL_MAP_ASSERT(face < face_count());
@@ -509,11 +586,11 @@ class Mesh {
  private:
   struct Builder;
 
-  std::size_t vertex_count_ = 0;
   std::vector<Scalar> position_;  // 3 per caller vertex
   std::vector<Id> canonical_;     // per caller vertex; empty when nothing was welded
   std::vector<std::pair<Id, Id>> welded_;
-  std::vector<std::size_t> face_source_;  // caller's face index of each kept face
+  std::vector<std::size_t> face_source_;   // caller's face index of each kept face
+  std::vector<std::uint8_t> face_turned_;  // per face: corners 1 and 2 swapped by the build
   std::vector<Id> half_edge_origin_;
   std::vector<Id> half_edge_twin_;
   std::vector<Id> half_edge_edge_;
@@ -703,25 +780,34 @@ struct GeodesicFields {
 
 struct SamplingOptions {
   // The first sample. Default (-1): the lowest-numbered vertex of the component with the
-  // largest area. Samples are taken on the first sample's connected component.
+  // largest area.
   long long seed = -1;
-  BatchOptions batch;
+  // The pieces sampled (faces joined by an edge or a vertex: what a geodesic search reaches):
+  // those that hold at least this share of the mesh's area, and the seed's whatever its share.
+  // A part in two pieces is sampled on both; specks and loose triangles below the share are
+  // not. 0: every piece with area.
+  double min_component = 0.05;
 };
 
 // Deterministic geodesic farthest-point sampling: each next sample is the vertex farthest
-// from those chosen (ties: lowest id). The samples are chosen on the caller's thread, each
-// by a search that stops where an earlier sample is nearer; then their full fields are
-// computed on batch.threads, as geodesic_fields() does (the same bits for every count).
+// from those chosen (ties: lowest id), over the pieces sampled. A piece without a sample is
+// infinitely far from them, so each gets its first sample before any gets a second; from then
+// on samples go where the surface is farthest from them, which spreads them over the pieces
+// in proportion to their area. The samples are chosen on the
+// caller's thread, each by a search that stops where an earlier sample is nearer; then their
+// full fields are computed on execution.threads, as geodesic_fields() does (the same bits
+// for every count).
 template <class Scalar, class Index>
 Result<GeodesicFields<Scalar, Index>> farthest_point_fields(const Mesh<Scalar, Index>& mesh,
                                                             std::size_t count,
-                                                            const SamplingOptions& options = {});
+                                                            const SamplingOptions& options = {},
+                                                            const Execution& execution = {});
 // The fields of the caller's own points (validated; welded duplicates map to their canonical
-// vertex). One Dijkstra per point, spread over options.threads.
+// vertex). One Dijkstra per point, spread over execution.threads.
 template <class Scalar, class Index>
 Result<GeodesicFields<Scalar, Index>> geodesic_fields(const Mesh<Scalar, Index>& mesh,
                                                       const std::vector<Index>& points,
-                                                      const BatchOptions& options = {});
+                                                      const Execution& execution = {});
 
 // ============================================================================================
 // 8. Descriptor: the bilateral map (paper Section 3) and the geodesic map (Section 4.1)
@@ -805,14 +891,15 @@ struct Map {
   std::vector<Scalar> values;  // options.size() values; sum to 1 when defined, all zero otherwise
 };
 
-// The ROI of one ordered pair: its faces (mesh face ids) with the bin of each, and the path.
-// A face's bin is ((along * sides) + side) * across + across_bin, as in the maps.
+// The ROI of one ordered pair: its faces, as indices of triangles in the caller's index
+// buffer, with the bin of each, and the path. A face's bin is ((along * sides) + side) *
+// across + across_bin, as in the maps.
 template <class Scalar, class Index>
 struct RegionOfInterest {
   MapState state = MapState::empty_region;
   Scalar delta = 0;
-  std::vector<Index> path;  // p ... q
-  std::vector<Id> faces;    // in the order the region was collected
+  std::vector<Index> path;         // p ... q
+  std::vector<std::size_t> faces;  // in the order the region was collected
   std::vector<std::uint32_t> face_bins;
 };
 
@@ -830,9 +917,9 @@ Result<std::vector<Scalar>> face_property_from_vertices(const Mesh<Scalar, Index
 // One map of the ordered pair (p, q): two Dijkstra runs plus the region. For many pairs use
 // bilateral_maps(), which shares the distance fields.
 template <class Scalar, class Index>
-Result<Map<Scalar>> pair_map(const Mesh<Scalar, Index>& mesh, Index p, Index q,
-                             const MapOptions& options = {},
-                             const std::vector<Scalar>* face_property = nullptr);
+Result<Map<Scalar>> pair_map(
+    const Mesh<Scalar, Index>& mesh, Index p, Index q, const MapOptions& options = {},
+    const detail::non_deduced<std::vector<Scalar>>* face_property = nullptr);
 template <class Scalar, class Index>
 Result<RegionOfInterest<Scalar, Index>> pair_region(const Mesh<Scalar, Index>& mesh, Index p,
                                                     Index q, const MapOptions& options = {});
@@ -903,17 +990,18 @@ struct MapSet {
 // pair one sweep of the face arrays, plus (path region) one search bounded to the region's
 // reach around the path; (p, q) and (q, p) share both.
 template <class Scalar, class Index>
-Result<MapSet<Scalar, Index>> bilateral_maps(const Mesh<Scalar, Index>& mesh,
-                                             const GeodesicFields<Scalar, Index>& fields,
-                                             const MapOptions& options = {},
-                                             const BatchOptions& batch = {},
-                                             const std::vector<Scalar>* face_property = nullptr);
+Result<MapSet<Scalar, Index>> bilateral_maps(
+    const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields,
+    const MapOptions& options = {},
+    const detail::non_deduced<std::vector<Scalar>>* face_property = nullptr,
+    const Execution& execution = {});
 
 template <class Scalar, class Index>
-Result<MapSet<Scalar, Index>> geodesic_maps(const Mesh<Scalar, Index>& mesh,
-                                            const GeodesicFields<Scalar, Index>& fields,
-                                            const GeodesicMapOptions& options = {},
-                                            const std::vector<Scalar>* face_property = nullptr);
+Result<MapSet<Scalar, Index>> geodesic_maps(
+    const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields,
+    const GeodesicMapOptions& options = {},
+    const detail::non_deduced<std::vector<Scalar>>* face_property = nullptr,
+    const Execution& execution = {});
 
 // ============================================================================================
 // 10. Matching: voting (paper Section 4.1) and the nearest descriptor
@@ -924,16 +1012,41 @@ Result<MapSet<Scalar, Index>> geodesic_maps(const Mesh<Scalar, Index>& mesh,
 // implied by its nearest map (r, s) of shape B under the L1 norm. Each feature of A takes the
 // feature of B with most votes; then each feature of B keeps only the A feature with most votes
 // for it (one-to-one). Matches are ranked by votes; ties go to the lower A feature index.
+// Matches of map sets made on one mesh each carry those meshes' ids (Matches::mesh_a, _b).
 
+// One match of a feature point of A with a point of B. Each field means one thing, whichever
+// function made the match:
 template <class Scalar, class Index>
 struct Match {
-  Index a = 0;                // vertex of shape A
-  Index b = 0;                // vertex of shape B
-  std::size_t votes = 0;      // voting (and consistent): the votes for this match; nearest: 0
-  Scalar distance = 0;        // nearest matching: L1 distance of the two descriptors; else 0
-  std::size_t feature_a = 0;  // index of a in A's feature points
-  std::size_t feature_b = 0;  // the feature of B it was matched to (consistent: b lies near it)
-  Scalar score = 0;           // consistent matching: the match's confidence in [0, 1]; else 0
+  Index a = 0;  // vertex of shape A (a feature point)
+  Index b = 0;  // vertex of shape B
+  // The votes of voting (paper Section 4.1) for feature_a -> feature_b: of the 2(n - 1) maps
+  // of A that involve feature_a, how many voted for it. 0 where no voting took place
+  // (nearest_correspondence).
+  std::size_t votes = 0;
+  // How far apart the match's descriptors are, in L1: for single-point maps the two maps'
+  // distance; for bilateral maps the mean of eq. (3)'s delta between the match and each other
+  // match of the list (the maps of (a, a') and (a', a) against those of their images, 2 where
+  // a map is undefined). 0: they agree exactly.
+  Scalar distance = 0;
+  std::size_t feature_a = 0;  // a's index among A's feature points
+  std::size_t feature_b = 0;  // the feature of B it was matched through (b is it, or lies near)
+  // The match's confidence in [0, 1], by which the list comes best first: voting, the share of
+  // feature_a's maps that voted for it; nearest matching, 1 - distance / 2; consistent
+  // correspondence, the margin of its support over the next best feature of B.
+  Scalar score = 0;
+};
+
+// Matches, best first, with the meshes they are of: Mesh::id() of A and of B (the maps'
+// mesh ids). Functions that take matches with meshes refuse those of other meshes, or of the
+// other direction (B -> A), by name; a caller making matches by hand sets both ids.
+template <class Scalar, class Index>
+struct Matches : std::vector<Match<Scalar, Index>> {
+  Matches() = default;
+  Matches(std::vector<Match<Scalar, Index>> list, std::uint64_t of_a, std::uint64_t of_b)
+      : std::vector<Match<Scalar, Index>>(std::move(list)), mesh_a(of_a), mesh_b(of_b) {}
+  std::uint64_t mesh_a = 0;
+  std::uint64_t mesh_b = 0;
 };
 
 // The nearest descriptor of a set to a query under L1, exactly as a brute-force scan finds it
@@ -967,14 +1080,15 @@ class NearestMap {
 };
 
 template <class Scalar, class Index>
-Result<std::vector<Match<Scalar, Index>>> vote_correspondence(const MapSet<Scalar, Index>& a,
-                                                              const MapSet<Scalar, Index>& b,
-                                                              const BatchOptions& batch = {});
+Result<Matches<Scalar, Index>> vote_correspondence(const MapSet<Scalar, Index>& a,
+                                                   const MapSet<Scalar, Index>& b,
+                                                   const Execution& execution = {});
 // The paper's single-point baseline: each feature of A takes the feature of B with the
 // nearest descriptor (geodesic maps); ranked by distance, ties by A feature index.
 template <class Scalar, class Index>
-Result<std::vector<Match<Scalar, Index>>> nearest_correspondence(const MapSet<Scalar, Index>& a,
-                                                                 const MapSet<Scalar, Index>& b);
+Result<Matches<Scalar, Index>> nearest_correspondence(const MapSet<Scalar, Index>& a,
+                                                      const MapSet<Scalar, Index>& b,
+                                                      const Execution& execution = {});
 
 // ============================================================================================
 // 11. Consistent correspondence (paper eq. 2-3)
@@ -1022,16 +1136,15 @@ struct ConsistentOptions {
   std::size_t rounds = 5;       // refinement rounds at most (0: spectral matching alone)
   double keep = 0.3;            // a match stays while its support is this share of the best
   std::size_t neighbours = 20;  // matches that locate each match on B (0: stay on B's features)
-  BatchOptions batch;
 };
 
 // maps_a and fields_a (and the B pair) must be of the same features on the same mesh: the
 // bilateral maps of fields_a's sources, as bilateral_maps() makes them.
 template <class Scalar, class Index>
-Result<std::vector<Match<Scalar, Index>>> consistent_correspondence(
+Result<Matches<Scalar, Index>> consistent_correspondence(
     const MapSet<Scalar, Index>& maps_a, const GeodesicFields<Scalar, Index>& fields_a,
     const MapSet<Scalar, Index>& maps_b, const GeodesicFields<Scalar, Index>& fields_b,
-    const ConsistentOptions& options = {});
+    const ConsistentOptions& options = {}, const Execution& execution = {});
 
 // ============================================================================================
 // 12. Retrieval: set-to-set distance (paper Section 4.2, eq. 5), rankings, collections
@@ -1043,7 +1156,7 @@ template <class Scalar, class Index>
 Result<MapSet<Scalar, Index>> retrieval_signature(const Mesh<Scalar, Index>& mesh,
                                                   std::size_t points = 20,
                                                   const MapOptions& options = {},
-                                                  const BatchOptions& batch = {});
+                                                  const Execution& execution = {});
 // Eq. (5): sum over F1 of the distance to the nearest map of F2, plus the same from F2 to F1.
 // Undefined maps take no part; +inf when either set has no defined map.
 template <class Scalar, class Index>
@@ -1117,7 +1230,7 @@ Scalar ranking_score(Scalar d, Scalar r_query, Scalar r_shape, Ranking ranking);
 template <class Scalar, class Index>
 Result<std::vector<Ranked<Scalar>>> rank_collection(
     const MapSet<Scalar, Index>& query, const std::vector<MapSet<Scalar, Index>>& collection,
-    const RankingOptions& ranking = {}, const BatchOptions& batch = {});
+    const RankingOptions& ranking = {}, const Execution& execution = {});
 
 // How a collection's signatures are made, so that a query is made the same way.
 struct SignatureRecipe {
@@ -1159,12 +1272,12 @@ class Collection {
 
   // Adds a signature made with the recipe (same points and layout), under a name of the
   // caller's (a file path, say). Fails, adding nothing, on another layout or a cancel.
-  Status add(MapSet<Scalar, Index> signature, std::string name, const BatchOptions& batch = {});
+  Status add(MapSet<Scalar, Index> signature, std::string name, const Execution& execution = {});
   // The shapes ranked against the query; `exclude` (a member's index) leaves that member out
   // of the ranking and of the query's r_k, to rank a member against the others.
   Result<std::vector<Ranked<Scalar>>> rank(const MapSet<Scalar, Index>& query,
-                                           const BatchOptions& batch = {},
-                                           std::size_t exclude = npos) const;
+                                           std::size_t exclude = npos,
+                                           const Execution& execution = {}) const;
 
   std::size_t size() const noexcept { return signatures_.size(); }
   const MapSet<Scalar, Index>& signature(std::size_t i) const { return signatures_[i]; }
@@ -1183,7 +1296,7 @@ class Collection {
   // makes the collection add() makes, to the bit.
   Status insert(MapSet<Scalar, Index> signature, std::string name);
   Result<std::vector<MemberDistance<Scalar>>> distances(std::size_t first, std::size_t last,
-                                                        const BatchOptions& batch = {}) const;
+                                                        const Execution& execution = {}) const;
   Status offer(const std::vector<MemberDistance<Scalar>>& distances);
 
  private:
@@ -1193,7 +1306,7 @@ class Collection {
   friend Result<Collection<S, I>> load_collection(const unsigned char* bytes, std::size_t size);
   Result<std::vector<std::size_t>> candidates(const MapSet<Scalar, Index>& summary,
                                               const Scalar* vector, std::size_t exclude,
-                                              std::size_t until, const BatchOptions& batch) const;
+                                              std::size_t until, const Execution& execution) const;
 
   SignatureRecipe recipe_;
   RankingOptions ranking_;
@@ -1279,20 +1392,20 @@ struct DenseOptions {
   // Also place each vertex of A at a point of a face of B: of the faces around its image, the
   // point whose interpolated landmark distances are nearest (least squares) to the vertex's.
   bool surface_points = false;
-  BatchOptions batch;
 };
 
 template <class Scalar, class Index>
 struct DenseCorrespondence {
   static constexpr Index unmatched = no_vertex<Index>;  // the build keeps it from every vertex
-  static constexpr Id no_face = no_id;
+  static constexpr std::size_t no_face = npos;
   std::vector<Index> image;  // per vertex of A: its vertex of B, or `unmatched`
   std::vector<Scalar>
       confidence;  // per vertex of A: 1 - residual / DenseOptions::unmatched, in [0, 1]
-  // With DenseOptions::surface_points (else empty), per vertex of A: a face of B (a mesh face
-  // id: mesh_b.input_face(face) is the caller's; no_face when unmatched) and the weights of
-  // its corners mesh_b.face_vertices(face), in that order, summing to 1.
-  std::vector<Id> face;
+  // With DenseOptions::surface_points (else empty), per vertex of A: a triangle of B, as its
+  // index in the caller's index buffer of B (no_face when unmatched), and the weights of its
+  // three corners in the caller's order (indices[3 face], [3 face + 1], [3 face + 2]),
+  // summing to 1.
+  std::vector<std::size_t> face;
   std::vector<std::array<Scalar, 3>> barycentric;
   std::vector<std::pair<Index, Index>> landmarks;  // the (A, B) vertex pairs of the last round
   Scalar scale = 0;                                // d_B / d_A
@@ -1306,27 +1419,211 @@ struct DenseCorrespondence {
   bool low_confidence = false;
 };
 
-// The matches' a and b are vertices of mesh_a and mesh_b (consistent_correspondence and
-// vote_correspondence give them so, best first); their distance fields are computed here, on
-// these meshes, so the matches may come from other meshes of the same shapes (coarse proxies).
+// The matches' a and b are vertices of mesh_a and mesh_b, best first, as consistent_correspondence
+// and vote_correspondence give them; matches of other meshes, or of B -> A, are refused by name
+// (Matches::mesh_a, mesh_b). Matches made on coarse proxies of the meshes go through
+// lift_matches first. Progress: the landmarks' fields, the map, each refinement round.
 template <class Scalar, class Index>
 Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
     const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
-    const std::vector<Match<Scalar, Index>>& matches, const DenseOptions& options = {});
+    const Matches<Scalar, Index>& matches, const DenseOptions& options = {},
+    const Execution& execution = {});
 
 // Coarse proxies (beyond the paper). What the sparse stage measures (areas of regions between
 // feature points, in 20 bins) needs no 10^6 triangles, and its cost grows with them: the
 // paper's results come from 20K faces. So compute sampling, maps and matching on a simplified
-// copy of each mesh (its proxy), and the dense map on the full meshes. lift_matches takes the
-// proxies' matches to the full meshes: `full_vertex_a[v]` is the vertex of full_a that proxy
-// vertex v stands for (a simplifier that keeps a subset of the vertices, as meshoptimizer's
-// meshopt_simplify does, gives it directly; docs/matching.md shows how), and the same for B.
-// Features, votes and scores are kept.
+// copy of each mesh (its proxy), and the dense map on the full meshes. A Proxy is the
+// simplified mesh and, per vertex of it, the vertex of the full mesh it stands for (a
+// simplifier that keeps a subset of the vertices, as meshoptimizer's meshopt_simplify does,
+// gives it directly; docs/matching.md shows how).
 template <class Scalar, class Index>
-Result<std::vector<Match<Scalar, Index>>> lift_matches(
-    const std::vector<Match<Scalar, Index>>& matches, const std::vector<Index>& full_vertex_a,
-    const Mesh<Scalar, Index>& full_a, const std::vector<Index>& full_vertex_b,
-    const Mesh<Scalar, Index>& full_b);
+struct Proxy {
+  Mesh<Scalar, Index> mesh;
+  std::vector<Index> full_vertex;  // per vertex of `mesh`: its vertex of the full mesh
+};
+
+// The proxies' matches on the full meshes: matches of proxy_a.mesh -> proxy_b.mesh (refused
+// otherwise, by name), each vertex replaced by the full vertex it stands for; features, votes,
+// distances and scores are kept, and the mesh ids become full_a's and full_b's.
+template <class Scalar, class Index>
+Result<Matches<Scalar, Index>> lift_matches(const Matches<Scalar, Index>& matches,
+                                            const Proxy<Scalar, Index>& proxy_a,
+                                            const Mesh<Scalar, Index>& full_a,
+                                            const Proxy<Scalar, Index>& proxy_b,
+                                            const Mesh<Scalar, Index>& full_b);
+
+// The dense map of the full meshes a and b from matches of their proxies (proxy_a.mesh ->
+// proxy_b.mesh): the matches lifted, the refinement rounds tried on the proxies first, and
+// the full meshes' map made with as many rounds as the proxies kept (a round costs two
+// searches per added landmark on the full meshes, two thirds of the time on a 10^6-vertex
+// pair, and is seldom kept). Progress: the proxies' map a fifth of the scale, the full one
+// the rest.
+template <class Scalar, class Index>
+Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
+    const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b, const Proxy<Scalar, Index>& proxy_a,
+    const Proxy<Scalar, Index>& proxy_b, const Matches<Scalar, Index>& proxy_matches,
+    const DenseOptions& options = {}, const Execution& execution = {});
+
+// ============================================================================================
+// 15. One call: from two meshes to a correspondence
+// ============================================================================================
+// parts/15_match.hpp; the definitions: parts/15_match_impl.hpp
+//
+// match() runs the whole pipeline of sections 7 to 14 with the recommended settings (those of
+// the command-line tool bilateral_match): farthest-point samples on both shapes, their
+// oriented bilateral maps, consistent correspondence, and the dense map of every vertex of A.
+// The step-by-step functions stay for those who need the parts; match() with the same options
+// gives the same matches as they do.
+
+// Every stage's options, with the tool's defaults.
+struct MatchOptions {
+  std::size_t samples = 50;                  // farthest-point samples on each shape
+  SamplingOptions sampling;                  // where the samples go
+  MapOptions maps = MapOptions::oriented();  // the maps' layout (MapOptions::paper(): the paper's)
+  ConsistentOptions consistent;              // the sparse matching (eq. 2-3)
+  bool dense = true;                         // also map every vertex of A
+  DenseOptions dense_options;                // how
+  // Threads and progress for the whole call: one scale from 0 to a total that is the same in
+  // every call; done never decreases, and the last call has done == total.
+  Execution execution;
+};
+
+template <class Scalar, class Index>
+struct Correspondence {
+  Matches<Scalar, Index> matches;            // best first, with the meshes' ids
+  DenseCorrespondence<Scalar, Index> dense;  // with MatchOptions::dense (else empty)
+  // The share of A's area the correspondence covers: with the dense map, of the faces whose
+  // three corners are mapped; without it, of the faces nearest (geodesically) to a matched
+  // sample of A. A part of B in A leaves A's other parts uncovered.
+  Scalar coverage = 0;
+  // The map is likely wrong (the dense map's landmarks mostly disagree, or its image turns
+  // over), or it covers less than a third of A (low_coverage): the best found, not a sure one.
+  bool low_confidence = false;
+};
+
+// The coverage below which a correspondence is flagged (Correspondence::low_confidence).
+inline constexpr double low_coverage = 1.0 / 3.0;
+
+// Two meshes to their correspondence A -> B.
+template <class Scalar, class Index>
+Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
+                                            const Mesh<Scalar, Index>& b,
+                                            const MatchOptions& options = {});
+
+// The same for large meshes, with the caller's coarse proxies (see Proxy): samples, maps and
+// the sparse matching on the proxies, the matches lifted to the full meshes a and b, and the
+// dense map on the full meshes, its refinement rounds tried on the proxies first (a round
+// costs two searches per added landmark on the full meshes, and is seldom kept).
+template <class Scalar, class Index>
+Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
+                                            const Mesh<Scalar, Index>& b,
+                                            const Proxy<Scalar, Index>& proxy_a,
+                                            const Proxy<Scalar, Index>& proxy_b,
+                                            const MatchOptions& options = {});
+
+// ============================================================================================
+// 16. Compiled once: explicit instances (stb's IMPLEMENTATION, for templates)
+// ============================================================================================
+// parts/16_instances.hpp; the definitions: parts/16_instances_impl.hpp
+//
+// Every function here is a template, compiled in each translation unit that uses it: 10 s
+// and more per unit for the whole pipeline at -O2. To compile them once instead, define
+// BILATERAL_MAP_EXTERN_TEMPLATES before every inclusion (or for the whole build): the
+// instances for Scalar float and double with Index std::uint32_t and std::int32_t are then
+// declared extern, and one translation unit that also defines BILATERAL_MAP_INSTANTIATE
+// compiles them:
+//
+//   // bilateral_map.cpp, once in the program:
+//   #define BILATERAL_MAP_EXTERN_TEMPLATES
+//   #define BILATERAL_MAP_INSTANTIATE
+//   #include "bilateral_map.hpp"
+//
+// Other types instantiate the same way with the lists below, outside any function:
+//   namespace bilateral_map {
+//   BILATERAL_MAP_TEMPLATES(extern template, double, std::uint16_t)  // in every unit
+//   BILATERAL_MAP_TEMPLATES(template, double, std::uint16_t)         // in one unit
+//   }
+// BILATERAL_MAP_SCALAR_TEMPLATES(PREFIX, Scalar) lists the templates of Scalar alone, once
+// per Scalar.
+
+#define BILATERAL_MAP_TEMPLATES(PREFIX, S, I)                                                      \
+  PREFIX class Mesh<S, I>;                                                                         \
+  PREFIX Result<Mesh<S, I>> Mesh<S, I>::build_strided<double>(                                     \
+      const double*, std::size_t, std::size_t, const I*, std::size_t, const BuildOptions&);        \
+  PREFIX Result<Mesh<S, I>> Mesh<S, I>::build_strided<float>(                                      \
+      const float*, std::size_t, std::size_t, const I*, std::size_t, const BuildOptions&);         \
+  PREFIX class GeodesicSolver<S, I>;                                                               \
+  PREFIX struct GeodesicFields<S, I>;                                                              \
+  PREFIX Result<std::vector<S>> geodesic_distances<S, I>(const Mesh<S, I>&, const std::vector<I>&, \
+                                                         S);                                       \
+  PREFIX Result<std::vector<I>> shortest_path<S, I>(const Mesh<S, I>&, I, I);                      \
+  PREFIX Result<std::vector<S>> face_values<S, I>(const Mesh<S, I>&, const std::vector<S>&);       \
+  PREFIX Result<GeodesicFields<S, I>> farthest_point_fields<S, I>(                                 \
+      const Mesh<S, I>&, std::size_t, const SamplingOptions&, const Execution&);                   \
+  PREFIX Result<GeodesicFields<S, I>> geodesic_fields<S, I>(                                       \
+      const Mesh<S, I>&, const std::vector<I>&, const Execution&);                                 \
+  PREFIX Result<std::vector<S>> face_property_from_faces<S, I>(const Mesh<S, I>&, const S*,        \
+                                                               std::size_t);                       \
+  PREFIX Result<std::vector<S>> face_property_from_vertices<S, I>(const Mesh<S, I>&, const S*,     \
+                                                                  std::size_t);                    \
+  PREFIX Result<Map<S>> pair_map<S, I>(const Mesh<S, I>&, I, I, const MapOptions&,                 \
+                                       const std::vector<S>*);                                     \
+  PREFIX Result<RegionOfInterest<S, I>> pair_region<S, I>(const Mesh<S, I>&, I, I,                 \
+                                                          const MapOptions&);                      \
+  PREFIX Result<MapSet<S, I>> bilateral_maps<S, I>(const Mesh<S, I>&, const GeodesicFields<S, I>&, \
+                                                   const MapOptions&, const std::vector<S>*,       \
+                                                   const Execution&);                              \
+  PREFIX Result<MapSet<S, I>> geodesic_maps<S, I>(const Mesh<S, I>&, const GeodesicFields<S, I>&,  \
+                                                  const GeodesicMapOptions&,                       \
+                                                  const std::vector<S>*, const Execution&);        \
+  PREFIX NearestMap<S>::NearestMap(const MapSet<S, I>&);                                           \
+  PREFIX Result<Matches<S, I>> vote_correspondence<S, I>(const MapSet<S, I>&, const MapSet<S, I>&, \
+                                                         const Execution&);                        \
+  PREFIX Result<Matches<S, I>> nearest_correspondence<S, I>(                                       \
+      const MapSet<S, I>&, const MapSet<S, I>&, const Execution&);                                 \
+  PREFIX Result<Matches<S, I>> consistent_correspondence<S, I>(                                    \
+      const MapSet<S, I>&, const GeodesicFields<S, I>&, const MapSet<S, I>&,                       \
+      const GeodesicFields<S, I>&, const ConsistentOptions&, const Execution&);                    \
+  PREFIX Result<MapSet<S, I>> retrieval_signature<S, I>(const Mesh<S, I>&, std::size_t,            \
+                                                        const MapOptions&, const Execution&);      \
+  PREFIX Result<S> set_distance<S, I>(const MapSet<S, I>&, const MapSet<S, I>&);                   \
+  PREFIX Result<S> partial_distance<S, I>(const MapSet<S, I>&, const MapSet<S, I>&);               \
+  PREFIX Result<std::vector<Ranked<S>>> rank_collection<S, I>(                                     \
+      const MapSet<S, I>&, const std::vector<MapSet<S, I>>&, const RankingOptions&,                \
+      const Execution&);                                                                           \
+  PREFIX SignatureRecipe signature_recipe<S, I>(const MapSet<S, I>&);                              \
+  PREFIX class Collection<S, I>;                                                                   \
+  PREFIX Result<std::vector<unsigned char>> save_signature<S, I>(const MapSet<S, I>&,              \
+                                                                 const std::string&);              \
+  PREFIX Result<MapSet<S, I>> load_signature<S, I>(const unsigned char*, std::size_t,              \
+                                                   std::string*);                                  \
+  PREFIX Result<std::vector<unsigned char>> save_collection<S, I>(const Collection<S, I>&);        \
+  PREFIX Result<Collection<S, I>> load_collection<S, I>(const unsigned char*, std::size_t);        \
+  PREFIX Result<DenseCorrespondence<S, I>> dense_correspondence<S, I>(                             \
+      const Mesh<S, I>&, const Mesh<S, I>&, const Matches<S, I>&, const DenseOptions&,             \
+      const Execution&);                                                                           \
+  PREFIX Result<Matches<S, I>> lift_matches<S, I>(const Matches<S, I>&, const Proxy<S, I>&,        \
+                                                  const Mesh<S, I>&, const Proxy<S, I>&,           \
+                                                  const Mesh<S, I>&);                              \
+  PREFIX Result<Correspondence<S, I>> match<S, I>(const Mesh<S, I>&, const Mesh<S, I>&,            \
+                                                  const MatchOptions&);                            \
+  PREFIX Result<Correspondence<S, I>> match<S, I>(const Mesh<S, I>&, const Mesh<S, I>&,            \
+                                                  const Proxy<S, I>&, const Proxy<S, I>&,          \
+                                                  const MatchOptions&);
+
+#define BILATERAL_MAP_SCALAR_TEMPLATES(PREFIX, S)                \
+  PREFIX class NearestMap<S>;                                    \
+  PREFIX S neighbourhood_radius<S>(std::vector<S>, std::size_t); \
+  PREFIX S ranking_score<S>(S, S, S, Ranking);
+
+#if defined(BILATERAL_MAP_EXTERN_TEMPLATES) && !defined(BILATERAL_MAP_INSTANTIATE)
+BILATERAL_MAP_SCALAR_TEMPLATES(extern template, float)
+BILATERAL_MAP_SCALAR_TEMPLATES(extern template, double)
+BILATERAL_MAP_TEMPLATES(extern template, float, std::uint32_t)
+BILATERAL_MAP_TEMPLATES(extern template, double, std::uint32_t)
+BILATERAL_MAP_TEMPLATES(extern template, float, std::int32_t)
+BILATERAL_MAP_TEMPLATES(extern template, double, std::int32_t)
+#endif
 
 // ============================================================================================
 // Definitions, section by section (parts/NN_name_impl.hpp)
@@ -1339,9 +1636,9 @@ Result<std::vector<Match<Scalar, Index>>> lift_matches(
 
 namespace detail {
 
-// The workers a call runs on: options.threads (0: one per hardware thread), never more than
+// The workers a call runs on: execution.threads (0: one per hardware thread), never more than
 // there are items; one without threads (BILATERAL_MAP_NO_THREADS).
-inline unsigned worker_count(const BatchOptions& options, std::size_t items) {
+inline unsigned worker_count(const Execution& options, std::size_t items) {
 #ifdef BILATERAL_MAP_NO_THREADS
   (void)options;
   (void)items;
@@ -1389,7 +1686,7 @@ class FirstException {
 // is worker 0). Items are handed out one at a time; each item's result depends only on the
 // item, so the split never changes a bit. Progress is reported from the caller's thread.
 template <class Work>
-Status parallel_for(std::size_t count, const BatchOptions& options, Work&& work) {
+Status parallel_for(std::size_t count, const Execution& options, Work&& work) {
   const unsigned threads = worker_count(options, count);
   std::atomic<std::size_t> next{0}, done{0};
   std::atomic<bool> stop{false}, cancel{false};
@@ -1427,14 +1724,28 @@ Status parallel_for(std::size_t count, const BatchOptions& options, Work&& work)
   return {};
 }
 
-// Progress of one phase of a longer job: done counts on from `before`, out of `total`.
-inline BatchOptions phase_of(const BatchOptions& batch, std::size_t before, std::size_t total) {
-  BatchOptions out = batch;
-  if (batch.progress) {
-    out.progress = [&batch, before, total](std::size_t done, std::size_t) {
-      return batch.progress(before + done, total);
+// Progress of one phase of a longer job, on the job's scale: the phase's own (done, count)
+// becomes begin + (end - begin) * done / count, out of `total`. Phases that follow one another
+// over [0, total) report a count that never decreases.
+inline Execution phase_of(const Execution& execution, std::size_t begin, std::size_t end,
+                          std::size_t total) {
+  Execution out;
+  out.threads = execution.threads;
+  if (execution.progress) {
+    out.progress = [&execution, begin, end, total](std::size_t done, std::size_t count) {
+      const double share =
+          count > 0 ? static_cast<double>(std::min(done, count)) / static_cast<double>(count) : 1.0;
+      return execution.progress(
+          begin + static_cast<std::size_t>(share * static_cast<double>(end - begin)), total);
     };
   }
+  return out;
+}
+
+// The same execution without progress: for a step too short to report on its own.
+inline Execution quiet(const Execution& execution) {
+  Execution out;
+  out.threads = execution.threads;
   return out;
 }
 
@@ -1444,6 +1755,12 @@ inline BatchOptions phase_of(const BatchOptions& batch, std::size_t before, std:
 // 5. Mesh, definitions
 // --------------------------------------------------------------------------------------------
 // parts/05_mesh_impl.hpp; the declarations: parts/05_mesh.hpp
+
+namespace detail {
+
+inline const char* axis_name(int axis) { return axis == 0 ? "x" : axis == 1 ? "y" : "z"; }
+
+}  // namespace detail
 
 template <class Scalar, class Index>
 struct Mesh<Scalar, Index>::Builder {
@@ -1477,6 +1794,7 @@ struct Mesh<Scalar, Index>::Builder {
   std::vector<Segment> unfolded_segments() const;
 
   std::vector<Id> face_component;       // set by orient()
+  std::vector<std::uint8_t> turned;     // set by orient(), turn_outward(): corners 1, 2 swapped
   std::vector<Id> edge_low, edge_high;  // set by compute_geometry(): each edge's ends
   std::size_t component_count = 0;
 };
@@ -1492,13 +1810,13 @@ Status Mesh<Scalar, Index>::Builder::read_positions(std::size_t vertex_count,
       const double c = coordinate(p, axis);
       if (!std::isfinite(c)) {
         return detail::failure(Error::non_finite_coordinate, "vertex ", v, " has ",
-                               std::isnan(c) ? "a NaN" : "an infinite", " ", "xyz"[axis],
-                               " coordinate");
+                               std::isnan(c) ? "a NaN" : "an infinite", " ",
+                               detail::axis_name(axis), " coordinate");
       }
       // Coordinates must also fit the mesh's scalar type.
       if (std::fabs(c) > static_cast<double>(std::numeric_limits<Scalar>::max()) / 4) {
         return detail::failure(Error::non_finite_coordinate, "vertex ", v, " coordinate ",
-                               "xyz"[axis], " = ", c, " overflows the scalar type");
+                               detail::axis_name(axis), " = ", c, " overflows the scalar type");
       }
       xyz[3 * v + static_cast<std::size_t>(axis)] = c;
     }
@@ -1804,6 +2122,7 @@ Status Mesh<Scalar, Index>::Builder::orient() {
       },
       [](Id) {});
   std::vector<std::int8_t> flip(face_count, -1);
+  turned.assign(face_count, 0);
   face_component.assign(face_count, no_id);
   std::vector<Id> queue;
   component_count = 0;
@@ -1839,6 +2158,7 @@ Status Mesh<Scalar, Index>::Builder::orient() {
   for (std::size_t f = 0; f < face_count; ++f) {
     if (flip[f] == 1) {
       std::swap(faces[f][1], faces[f][2]);
+      turned[f] ^= 1;
       ++mesh.report_.faces_reoriented;
     }
   }
@@ -1890,7 +2210,10 @@ void Mesh<Scalar, Index>::Builder::turn_outward() {
     mesh.report_.components_turned_outward += static_cast<std::size_t>(turn[c]);
   }
   for (std::size_t f = 0; f < faces.size(); ++f) {
-    if (turn[face_component[f]]) std::swap(faces[f][1], faces[f][2]);
+    if (turn[face_component[f]]) {
+      std::swap(faces[f][1], faces[f][2]);
+      turned[f] ^= 1;
+    }
   }
 }
 
@@ -1930,6 +2253,7 @@ void Mesh<Scalar, Index>::Builder::link() {
   }
   m.face_component_ = face_component;
   m.face_source_ = sources;
+  m.face_turned_ = turned;
 }
 
 // Lengths, areas, centroids and vertex normals. Lengths and areas in double from the caller's
@@ -2094,7 +2418,7 @@ void Mesh<Scalar, Index>::Builder::compute_id() {
   const Mesh& m = mesh;
   detail::WordHash hash;
   hash.add(sizeof(Scalar) << 8 | sizeof(Index));
-  hash.add(m.vertex_count_);
+  hash.add(m.vertex_count());
   hash.add(static_cast<std::uint64_t>(options.graph) << 8 |
            (options.graph == Graph::strips ? options.strip_depth : 0));
   for (const Scalar x : m.position_) hash.add_scalar(x);
@@ -2232,6 +2556,14 @@ Mesh<Scalar, Index>::Builder::unfolded_segments() const {
 
 namespace detail {
 
+// Every function that takes a mesh refuses an empty one first (a build never makes one).
+template <class Scalar, class Index>
+Status check_mesh(const Mesh<Scalar, Index>& mesh, const char* what) {
+  if (mesh.face_count() > 0) return {};
+  return failure(Error::empty_mesh, what,
+                 " is empty (a Mesh default-constructed or moved from): make it with Mesh::build");
+}
+
 // The options name a policy of each kind, a strip depth the strips graph can use and a weld
 // distance >= 0; an option cast from outside its enum (a file, a binding) names itself.
 inline Status check_build_options(const BuildOptions& options) {
@@ -2285,7 +2617,6 @@ Result<Mesh<Scalar, Index>> Mesh<Scalar, Index>::build_from_accessor(std::size_t
   }
   if (Status status = detail::check_build_options(options); !status) return status;
   Builder builder(options);
-  builder.mesh.vertex_count_ = vertex_count;
   builder.mesh.graph_ = options.graph;
   builder.mesh.strip_depth_ = options.strip_depth;
   builder.mesh.report_.input_vertices = vertex_count;
@@ -2367,7 +2698,7 @@ bool Mesh<Scalar, Index>::contains(Index vertex) const noexcept {
   if constexpr (std::is_signed<Index>::value) {
     if (vertex < 0) return false;
   }
-  return static_cast<unsigned long long>(vertex) < vertex_count_;
+  return static_cast<unsigned long long>(vertex) < vertex_count();
 }
 
 template <class Scalar, class Index>
@@ -2577,6 +2908,7 @@ void GeodesicSolver<Scalar, Index>::settle(Scalar bound, const Scalar* cap) {
 template <class Scalar, class Index>
 Status GeodesicSolver<Scalar, Index>::run(const Index* sources, std::size_t source_count,
                                           Scalar bound) {
+  if (Status status = detail::check_mesh(*mesh_, "the solver's mesh"); !status) return status;
   if (source_count == 0 || sources == nullptr) {
     return detail::failure(Error::invalid_argument, "a geodesic search needs at least one source");
   }
@@ -2630,6 +2962,7 @@ void copy_to_welded(const Mesh<Scalar, Index>& mesh, T* per_vertex) {
 template <class Scalar, class Index>
 Result<std::vector<Scalar>> geodesic_distances(const Mesh<Scalar, Index>& mesh,
                                                const std::vector<Index>& sources, Scalar bound) {
+  if (Status status = detail::check_mesh(mesh, "the mesh"); !status) return status;
   GeodesicSolver<Scalar, Index> solver(mesh);
   Status status = solver.run(sources.data(), sources.size(), bound);
   if (!status) return status;
@@ -2643,7 +2976,8 @@ template <class Scalar, class Index>
 Result<std::vector<Index>> shortest_path(const Mesh<Scalar, Index>& mesh, Index source,
                                          Index target) {
   Id t = 0;
-  Status status = detail::checked_vertex(mesh, target, "target", t);
+  Status status = detail::check_mesh(mesh, "the mesh");
+  if (status) status = detail::checked_vertex(mesh, target, "target", t);
   if (!status) return status;
   GeodesicSolver<Scalar, Index> solver(mesh);
   status = solver.run(source);
@@ -2654,6 +2988,7 @@ Result<std::vector<Index>> shortest_path(const Mesh<Scalar, Index>& mesh, Index 
 template <class Scalar, class Index>
 Result<std::vector<Scalar>> face_values(const Mesh<Scalar, Index>& mesh,
                                         const std::vector<Scalar>& vertex_values) {
+  if (Status status = detail::check_mesh(mesh, "the mesh"); !status) return status;
   if (vertex_values.size() != mesh.vertex_count()) {
     return detail::failure(Error::invalid_argument, "the vertex field has ", vertex_values.size(),
                            " values, but the mesh has ", mesh.vertex_count(), " vertices");
@@ -2868,9 +3203,11 @@ Result<std::vector<Index>> GeodesicFields<Scalar, Index>::path(std::size_t i, In
 template <class Scalar, class Index>
 Result<GeodesicFields<Scalar, Index>> geodesic_fields(const Mesh<Scalar, Index>& mesh,
                                                       const std::vector<Index>& points,
-                                                      const BatchOptions& options) {
-  if (points.empty()) return detail::failure(Error::invalid_argument, "no points were given");
-  Status status = detail::check_field_memory(mesh, points.size());
+                                                      const Execution& execution) {
+  Status status = detail::check_mesh(mesh, "the mesh");
+  if (status && points.empty())
+    status = detail::failure(Error::invalid_argument, "no points were given");
+  if (status) status = detail::check_field_memory(mesh, points.size());
   if (!status) return status;
   auto fields = detail::empty_fields(mesh, points.size());
   std::vector<Id> ids(points.size());
@@ -2880,9 +3217,9 @@ Result<GeodesicFields<Scalar, Index>> geodesic_fields(const Mesh<Scalar, Index>&
     if (!status) return status;
     fields.sources[i] = static_cast<Index>(ids[i]);
   }
-  std::vector<GeodesicSolver<Scalar, Index>> solvers(detail::worker_count(options, points.size()),
+  std::vector<GeodesicSolver<Scalar, Index>> solvers(detail::worker_count(execution, points.size()),
                                                      GeodesicSolver<Scalar, Index>(mesh));
-  status = detail::parallel_for(points.size(), options, [&](unsigned w, std::size_t i) {
+  status = detail::parallel_for(points.size(), execution, [&](unsigned w, std::size_t i) {
     solvers[w].run_ids(&ids[i], 1, detail::infinity<Scalar>());
     detail::store_field(solvers[w], fields, i);
   });
@@ -2892,39 +3229,66 @@ Result<GeodesicFields<Scalar, Index>> geodesic_fields(const Mesh<Scalar, Index>&
 
 namespace detail {
 
+// The vertices farthest-point sampling chooses among, by id: those in a face of a connected
+// piece of the graph (faces joined by an edge or a vertex: what a search can reach) that holds
+// at least `min_component` of the area, and those of the seed's piece.
+template <class Scalar, class Index>
+std::vector<Id> sampled_vertices(const Mesh<Scalar, Index>& mesh, Id seed, double min_component) {
+  UnionFind pieces(mesh.vertex_count());
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    pieces.unite(mesh.corner(f, 0), mesh.corner(f, 1));
+    pieces.unite(mesh.corner(f, 0), mesh.corner(f, 2));
+  }
+  std::vector<double> area(mesh.vertex_count(), 0.0);  // per piece, at its lowest vertex
+  double total = 0;
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    area[pieces.find(mesh.corner(f, 0))] += static_cast<double>(mesh.face_area(f));
+    total += static_cast<double>(mesh.face_area(f));
+  }
+  const Id seed_piece = pieces.find(seed);
+  std::vector<Id> out;
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+    const Id id = static_cast<Id>(v);
+    if (mesh.faces_begin(id) == mesh.faces_end(id)) continue;  // in no face, or welded away
+    const Id piece = pieces.find(id);
+    if (piece == seed_piece || (area[piece] > 0 && area[piece] >= min_component * total))
+      out.push_back(id);
+  }
+  return out;
+}
+
 // The farthest-point samples themselves. nearest[v] is v's distance to the nearest sample so
-// far; each new sample's search is capped by it, so it visits only the vertices the sample
-// brings nearer (its Voronoi cell), and those get the distances a full search gives, bit for
-// bit. The next sample is the vertex of the first sample's component with the largest
-// nearest[v] (ties: lowest id).
+// far (+inf on a component without one); each new sample's search is capped by it, so it
+// visits only the vertices the sample brings nearer (its Voronoi cell), and those get the
+// distances a full search gives, bit for bit. The next sample is the candidate with the
+// largest nearest[v] (ties: lowest id). Progress: samples i of `count`.
 template <class Scalar, class Index>
 Result<std::vector<Index>> farthest_points(const Mesh<Scalar, Index>& mesh, Id seed,
-                                           std::size_t count, const BatchOptions& batch) {
+                                           std::size_t count, const std::vector<Id>& candidates,
+                                           const Execution& execution) {
   GeodesicSolver<Scalar, Index> solver(mesh);
   std::vector<Scalar> nearest(mesh.vertex_count(), infinity<Scalar>());
-  solver.run_capped(seed, nearest.data());  // the whole component: nothing is nearer yet
-  const std::vector<Id> component = solver.settled();
   std::vector<Index> samples;
   Id sample = seed;
   for (std::size_t i = 0; i < count; ++i) {
-    if (batch.progress && !batch.progress(i, 2 * count)) return cancelled();
+    if (execution.progress && !execution.progress(i, count)) return cancelled();
     samples.push_back(static_cast<Index>(sample));
-    if (i > 0) solver.run_capped(sample, nearest.data());
+    solver.run_capped(sample, nearest.data());
     for (const Id v : solver.settled()) nearest[v] = solver.distance_id(v);
     Scalar farthest = -1;
     Id next = no_id;
-    for (const Id v : component) {
-      if (nearest[v] > farthest || (nearest[v] == farthest && v < next)) {
-        farthest = nearest[v];
-        next = v;
-      }
+    for (const Id v : candidates) {
+      if (nearest[v] > farthest)
+        farthest = nearest[v], next = v;  // ascending ids: ties keep the lower
     }
     if (i + 1 < count && !(farthest > 0)) {
       return failure(Error::invalid_argument, "asked for ", count,
-                     " samples, but the sampled component has only ", i + 1, " distinct vertices");
+                     " samples, but the sampled components have only ", i + 1,
+                     " distinct vertices");
     }
     sample = next;
   }
+  if (execution.progress && !execution.progress(count, count)) return cancelled();
   return samples;
 }
 
@@ -2933,22 +3297,25 @@ Result<std::vector<Index>> farthest_points(const Mesh<Scalar, Index>& mesh, Id s
 template <class Scalar, class Index>
 Result<GeodesicFields<Scalar, Index>> farthest_point_fields(const Mesh<Scalar, Index>& mesh,
                                                             std::size_t count,
-                                                            const SamplingOptions& options) {
-  if (count == 0) return detail::failure(Error::invalid_argument, "asked for 0 samples");
+                                                            const SamplingOptions& options,
+                                                            const Execution& execution) {
+  Status status = detail::check_mesh(mesh, "the mesh");
+  if (status && count == 0)
+    status = detail::failure(Error::invalid_argument, "asked for 0 samples");
+  if (status && !(options.min_component >= 0 && options.min_component <= 1)) {
+    status = detail::failure(Error::invalid_argument, "min_component must be in [0, 1], got ",
+                             options.min_component);
+  }
   Id seed = 0;
-  Status status = detail::first_sample(mesh, options.seed, seed);
+  if (status) status = detail::first_sample(mesh, options.seed, seed);
   if (status) status = detail::check_field_memory(mesh, count);
   if (!status) return status;
-  auto samples = detail::farthest_points(mesh, seed, count, options.batch);
+  // The samples are the first half of the work, their fields the second.
+  auto samples = detail::farthest_points(
+      mesh, seed, count, detail::sampled_vertices(mesh, seed, options.min_component),
+      detail::phase_of(execution, 0, count, 2 * count));
   if (!samples) return samples.status();
-  // Progress runs on over the fields: the samples were the first half of the work.
-  BatchOptions fields_batch = options.batch;
-  if (options.batch.progress) {
-    fields_batch.progress = [&options, count](std::size_t done, std::size_t) {
-      return options.batch.progress(count + done, 2 * count);
-    };
-  }
-  return geodesic_fields(mesh, *samples, fields_batch);
+  return geodesic_fields(mesh, *samples, detail::phase_of(execution, count, 2 * count, 2 * count));
 }
 
 // --------------------------------------------------------------------------------------------
@@ -3377,6 +3744,7 @@ template <class Scalar, class Index>
 Result<std::vector<Scalar>> face_property_from_faces(const Mesh<Scalar, Index>& mesh,
                                                      const Scalar* per_input_face,
                                                      std::size_t count) {
+  if (Status status = detail::check_mesh(mesh, "the mesh"); !status) return status;
   if (count != mesh.report().input_faces || per_input_face == nullptr) {
     return detail::failure(Error::invalid_argument, "the face property has ", count,
                            " values, but the mesh was built from ", mesh.report().input_faces,
@@ -3395,6 +3763,7 @@ template <class Scalar, class Index>
 Result<std::vector<Scalar>> face_property_from_vertices(const Mesh<Scalar, Index>& mesh,
                                                         const Scalar* per_vertex,
                                                         std::size_t count) {
+  if (Status status = detail::check_mesh(mesh, "the mesh"); !status) return status;
   if (count != mesh.vertex_count() || per_vertex == nullptr) {
     return detail::failure(Error::invalid_argument, "the vertex property has ", count,
                            " values, but the mesh has ", mesh.vertex_count(), " vertices");
@@ -3408,8 +3777,10 @@ Result<std::vector<Scalar>> face_property_from_vertices(const Mesh<Scalar, Index
 
 template <class Scalar, class Index>
 Result<Map<Scalar>> pair_map(const Mesh<Scalar, Index>& mesh, Index p, Index q,
-                             const MapOptions& options, const std::vector<Scalar>* face_property) {
-  Status status = detail::check_map_options(options);
+                             const MapOptions& options,
+                             const detail::non_deduced<std::vector<Scalar>>* face_property) {
+  Status status = detail::check_mesh(mesh, "the mesh");
+  if (status) status = detail::check_map_options(options);
   if (status) status = detail::check_orientable(mesh, options);
   if (status) status = detail::check_face_property(mesh, face_property);
   if (!status) return status;
@@ -3427,7 +3798,8 @@ Result<Map<Scalar>> pair_map(const Mesh<Scalar, Index>& mesh, Index p, Index q,
 template <class Scalar, class Index>
 Result<RegionOfInterest<Scalar, Index>> pair_region(const Mesh<Scalar, Index>& mesh, Index p,
                                                     Index q, const MapOptions& options) {
-  Status status = detail::check_map_options(options);
+  Status status = detail::check_mesh(mesh, "the mesh");
+  if (status) status = detail::check_map_options(options);
   if (status) status = detail::check_orientable(mesh, options);
   if (!status) return status;
   auto fields = detail::pair_fields(mesh, p, q);
@@ -3445,7 +3817,7 @@ Result<RegionOfInterest<Scalar, Index>> pair_region(const Mesh<Scalar, Index>& m
     detail::for_each_region_face(
         mesh, *fields, 0, 1, options, roi.delta, work, [&](Id f, Scalar to_path, std::size_t side) {
           if (!test.accepts(dp[f], dq[f], to_path)) return;
-          roi.faces.push_back(f);
+          roi.faces.push_back(mesh.input_face(f));
           roi.face_bins.push_back(
               static_cast<std::uint32_t>(test.bin(dp[f], dq[f], to_path, side)));
         });
@@ -3497,11 +3869,12 @@ MapRecipe recipe_of(const Mesh<Scalar, Index>& mesh, MapKind kind, const MapOpti
 }  // namespace detail
 
 template <class Scalar, class Index>
-Result<MapSet<Scalar, Index>> bilateral_maps(const Mesh<Scalar, Index>& mesh,
-                                             const GeodesicFields<Scalar, Index>& fields,
-                                             const MapOptions& options, const BatchOptions& batch,
-                                             const std::vector<Scalar>* face_property) {
-  Status status = detail::check_map_options(options);
+Result<MapSet<Scalar, Index>> bilateral_maps(
+    const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields,
+    const MapOptions& options, const detail::non_deduced<std::vector<Scalar>>* face_property,
+    const Execution& execution) {
+  Status status = detail::check_mesh(mesh, "the mesh");
+  if (status) status = detail::check_map_options(options);
   if (status) status = detail::check_orientable(mesh, options);
   if (status) status = detail::check_face_property(mesh, face_property);
   if (status) status = detail::check_fields(mesh, fields, "the fields");
@@ -3520,13 +3893,13 @@ Result<MapSet<Scalar, Index>> bilateral_maps(const Mesh<Scalar, Index>& mesh,
   // One unordered pair {i, j}, i < j, per work item: both directions share one ROI.
   const std::size_t pairs = n * (n - 1) / 2;
   std::vector<detail::PairWorkspace<Scalar, Index>> work(
-      detail::worker_count(batch, pairs), detail::PairWorkspace<Scalar, Index>(mesh));
+      detail::worker_count(execution, pairs), detail::PairWorkspace<Scalar, Index>(mesh));
   std::vector<std::pair<std::size_t, std::size_t>> unordered;
   unordered.reserve(pairs);
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) unordered.push_back({i, j});
   }
-  status = detail::parallel_for(pairs, batch, [&](unsigned w, std::size_t item) {
+  status = detail::parallel_for(pairs, execution, [&](unsigned w, std::size_t item) {
     const auto [i, j] = unordered[item];
     const std::size_t ij = maps.pair_index(i, j), ji = maps.pair_index(j, i);
     detail::bilateral_histograms(mesh, fields, i, j, options, property, work[w],
@@ -3545,13 +3918,14 @@ Result<MapSet<Scalar, Index>> bilateral_maps(const Mesh<Scalar, Index>& mesh,
 }
 
 template <class Scalar, class Index>
-Result<MapSet<Scalar, Index>> geodesic_maps(const Mesh<Scalar, Index>& mesh,
-                                            const GeodesicFields<Scalar, Index>& fields,
-                                            const GeodesicMapOptions& options,
-                                            const std::vector<Scalar>* face_property) {
+Result<MapSet<Scalar, Index>> geodesic_maps(
+    const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields,
+    const GeodesicMapOptions& options,
+    const detail::non_deduced<std::vector<Scalar>>* face_property, const Execution& execution) {
   const double scale = options.scale;
   const std::size_t bins = options.bins;
-  Status status = detail::check_positive("scale", scale);
+  Status status = detail::check_mesh(mesh, "the mesh");
+  if (status) status = detail::check_positive("scale", scale);
   if (status && (bins == 0 || bins > (1u << 20))) {
     status =
         detail::failure(Error::invalid_argument, "bins must be between 1 and 1048576, got ", bins);
@@ -3573,7 +3947,7 @@ Result<MapSet<Scalar, Index>> geodesic_maps(const Mesh<Scalar, Index>& mesh,
   auto made = detail::empty_map_set<Scalar>(mesh.id(), fields.sources, fields.size(), recipe);
   if (!made) return made.status();
   MapSet<Scalar, Index>& maps = *made;
-  for (std::size_t i = 0; i < fields.size(); ++i) {
+  status = detail::parallel_for(fields.size(), execution, [&](unsigned, std::size_t i) {
     Scalar* out = maps.values.data() + i * bins;
     if (radius > 0) {
       const Scalar* dp = fields.face_distances(i);
@@ -3582,7 +3956,8 @@ Result<MapSet<Scalar, Index>> geodesic_maps(const Mesh<Scalar, Index>& mesh,
       }
     }
     maps.states[i] = detail::normalize(out, bins, MapState::defined);
-  }
+  });
+  if (!status) return status;
   return std::move(*made);
 }
 
@@ -3822,7 +4197,7 @@ struct Votes {
 
 template <class Scalar, class Index>
 Result<Votes> cast_votes(const MapSet<Scalar, Index>& a, const MapSet<Scalar, Index>& b,
-                         const BatchOptions& batch) {
+                         const Execution& execution) {
   const NearestMap<Scalar> index(b);
   Votes votes;
   votes.na = a.points.size();
@@ -3830,7 +4205,7 @@ Result<Votes> cast_votes(const MapSet<Scalar, Index>& a, const MapSet<Scalar, In
   std::vector<std::size_t> nearest(a.map_count(), npos);
   // The nearest-map search is the hot loop; rows of A are independent.
   const std::size_t row = votes.na - 1;
-  Status status = parallel_for(votes.na, batch, [&](unsigned, std::size_t i) {
+  Status status = parallel_for(votes.na, execution, [&](unsigned, std::size_t i) {
     for (std::size_t k = i * row; k < (i + 1) * row; ++k) {
       if (a.states[k] == MapState::defined) nearest[k] = index.nearest(a.map(k)).first;
     }
@@ -3847,15 +4222,54 @@ Result<Votes> cast_votes(const MapSet<Scalar, Index>& a, const MapSet<Scalar, In
   return votes;
 }
 
+// The L1 distance of map ka of A and map kb of B (2, the largest, where either is undefined).
+template <class Scalar, class Index>
+Scalar map_distance(const MapSet<Scalar, Index>& a, std::size_t ka, const MapSet<Scalar, Index>& b,
+                    std::size_t kb) {
+  if (a.states[ka] != MapState::defined || b.states[kb] != MapState::defined) return Scalar(2);
+  const Scalar* x = a.map(ka);
+  const Scalar* y = b.map(kb);
+  Scalar sum = 0;
+  for (std::size_t k = 0; k < a.values_per_map(); ++k) sum += std::abs(x[k] - y[k]);
+  return sum;
+}
+
+// Eq. (3)'s delta between the matches p -> r and q -> t of A's features to B's: the distance
+// of the maps of each direction, averaged.
+template <class Scalar, class Index>
+Scalar pair_dissimilarity(const MapSet<Scalar, Index>& a, const MapSet<Scalar, Index>& b,
+                          std::size_t p, std::size_t q, std::size_t r, std::size_t t) {
+  return (map_distance(a, a.pair_index(p, q), b, b.pair_index(r, t)) +
+          map_distance(a, a.pair_index(q, p), b, b.pair_index(t, r))) /
+         Scalar(2);
+}
+
+// Each match's distance (Match::distance, bilateral maps): the mean delta to the other
+// matches of the list (0 for a list of one).
+template <class Scalar, class Index>
+void set_match_distances(const MapSet<Scalar, Index>& a, const MapSet<Scalar, Index>& b,
+                         std::vector<Match<Scalar, Index>>& matches) {
+  for (auto& m : matches) {
+    Scalar sum = 0;
+    std::size_t count = 0;
+    for (const auto& other : matches) {
+      if (other.feature_a == m.feature_a || other.feature_b == m.feature_b) continue;
+      sum += pair_dissimilarity(a, b, m.feature_a, other.feature_a, m.feature_b, other.feature_b);
+      ++count;
+    }
+    m.distance = count ? sum / static_cast<Scalar>(count) : Scalar(0);
+  }
+}
+
 }  // namespace detail
 
 template <class Scalar, class Index>
-Result<std::vector<Match<Scalar, Index>>> vote_correspondence(const MapSet<Scalar, Index>& a,
-                                                              const MapSet<Scalar, Index>& b,
-                                                              const BatchOptions& batch) {
+Result<Matches<Scalar, Index>> vote_correspondence(const MapSet<Scalar, Index>& a,
+                                                   const MapSet<Scalar, Index>& b,
+                                                   const Execution& execution) {
   Status status = detail::check_comparable(a, b, MapKind::bilateral);
   if (!status) return status;
-  auto cast = detail::cast_votes(a, b, batch);
+  auto cast = detail::cast_votes(a, b, execution);
   if (!cast) return cast.status();
   const detail::Votes& votes = *cast;
   const std::size_t na = votes.na, nb = votes.nb;
@@ -3877,30 +4291,40 @@ Result<std::vector<Match<Scalar, Index>>> vote_correspondence(const MapSet<Scala
     if (r == nb) continue;
     if (owner[r] == na || votes(i, r) > votes(owner[r], r)) owner[r] = i;
   }
-  std::vector<Match<Scalar, Index>> matches;
+  // A feature is in 2(na - 1) ordered pairs, each voting once for it.
+  const Scalar ballots = static_cast<Scalar>(std::max<std::size_t>(1, 2 * (na - 1)));
+  Matches<Scalar, Index> matches({}, a.mesh_id, b.mesh_id);
   for (std::size_t r = 0; r < nb; ++r) {
     if (owner[r] == na) continue;
     const std::size_t i = owner[r];
-    matches.push_back({a.points[i], b.points[r], votes(i, r), Scalar(0), i, r, Scalar(0)});
+    const Scalar score = static_cast<Scalar>(votes(i, r)) / ballots;
+    matches.push_back({a.points[i], b.points[r], votes(i, r), Scalar(0), i, r, score});
   }
   std::sort(matches.begin(), matches.end(), [](const auto& x, const auto& y) {
     return x.votes != y.votes ? x.votes > y.votes : x.feature_a < y.feature_a;
   });
+  detail::set_match_distances(a, b, matches);
   return matches;
 }
 
 template <class Scalar, class Index>
-Result<std::vector<Match<Scalar, Index>>> nearest_correspondence(const MapSet<Scalar, Index>& a,
-                                                                 const MapSet<Scalar, Index>& b) {
+Result<Matches<Scalar, Index>> nearest_correspondence(const MapSet<Scalar, Index>& a,
+                                                      const MapSet<Scalar, Index>& b,
+                                                      const Execution& execution) {
   Status status = detail::check_comparable(a, b, MapKind::single_point);
   if (!status) return status;
   const NearestMap<Scalar> index(b);
-  std::vector<Match<Scalar, Index>> matches;
+  std::vector<std::pair<std::size_t, Scalar>> nearest(a.map_count(), {npos, Scalar(0)});
+  status = detail::parallel_for(a.map_count(), execution, [&](unsigned, std::size_t i) {
+    if (a.states[i] == MapState::defined) nearest[i] = index.nearest(a.map(i));
+  });
+  if (!status) return status;
+  Matches<Scalar, Index> matches({}, a.mesh_id, b.mesh_id);
   for (std::size_t i = 0; i < a.map_count(); ++i) {
-    if (a.states[i] != MapState::defined) continue;
-    const auto [r, d] = index.nearest(a.map(i));
+    const auto [r, d] = nearest[i];
     if (r == npos) continue;
-    matches.push_back({a.points[i], b.points[r], 0, d, i, r, Scalar(0)});
+    const Scalar score = std::max(Scalar(0), Scalar(1) - d / Scalar(2));
+    matches.push_back({a.points[i], b.points[r], 0, d, i, r, score});
   }
   std::sort(matches.begin(), matches.end(), [](const auto& x, const auto& y) {
     return x.distance != y.distance ? x.distance < y.distance : x.feature_a < y.feature_a;
@@ -3974,9 +4398,7 @@ class PairCost {
   Scalar scale() const noexcept { return scale_; }
   // delta: the L1 distance of the two maps of each direction, averaged (2 where undefined).
   Scalar dissimilarity(std::size_t p, std::size_t q, std::size_t r, std::size_t t) const {
-    return (l1(a_.pair_index(p, q), b_.pair_index(r, t)) +
-            l1(a_.pair_index(q, p), b_.pair_index(t, r))) /
-           Scalar(2);
+    return pair_dissimilarity(a_, b_, p, q, r, t);
   }
   // gamma: |s d_A - d_B| (+inf where a distance is: another component).
   Scalar inconsistency(std::size_t p, std::size_t q, std::size_t r, std::size_t t) const {
@@ -4027,14 +4449,6 @@ class PairCost {
     return f.distances(i)[static_cast<std::size_t>(f.sources[j])];
   }
   Scalar distance_scale() const { return std::max(fb_.largest_distance(), Scalar(1e-30)); }
-  Scalar l1(std::size_t ka, std::size_t kb) const {
-    if (a_.states[ka] != MapState::defined || b_.states[kb] != MapState::defined) return Scalar(2);
-    const Scalar* x = a_.map(ka);
-    const Scalar* y = b_.map(kb);
-    Scalar sum = 0;
-    for (std::size_t k = 0; k < a_.values_per_map(); ++k) sum += std::abs(x[k] - y[k]);
-    return sum;
-  }
   template <class Visit>
   static void for_pairs(const std::vector<std::size_t>& image, Visit&& visit) {
     for (std::size_t p = 0; p < image.size(); ++p) {
@@ -4070,6 +4484,10 @@ inline std::vector<std::pair<std::size_t, std::size_t>> vote_candidates(const Vo
   return out;
 }
 
+// The largest affinity matrix spectral matching makes: 2^28 entries (2 GiB of doubles), for
+// instance 256 features of A with 64 candidates each.
+inline constexpr std::size_t max_affinity_entries = std::size_t{1} << 28;
+
 // Steps 2 and 3: the affinity matrix of the candidates, its principal eigenvector by power
 // iteration (Leordeanu and Hebert 2005), and the greedy one-to-one discretisation. Returns,
 // per feature of A, its feature of B or npos.
@@ -4077,10 +4495,18 @@ template <class Scalar, class Index>
 Result<std::vector<std::size_t>> spectral_matching(
     const PairCost<Scalar, Index>& cost,
     const std::vector<std::pair<std::size_t, std::size_t>>& candidates, std::size_t na,
-    std::size_t nb, double discretise, const BatchOptions& batch) {
+    std::size_t nb, double discretise, const Execution& execution) {
   const std::size_t n = candidates.size();
-  std::vector<Scalar> affinity(n * n, Scalar(0));
-  Status status = parallel_for(n, batch, [&](unsigned, std::size_t x) {
+  // The affinity is n x n: checked like every allocation whose size comes from the input.
+  std::size_t entries = 0;
+  if (!multiply(n, n, entries) || entries > max_affinity_entries) {
+    return failure(Error::too_large, "the affinity of ", n, " candidate matches (", na,
+                   " features of A) would have ", static_cast<double>(n) * static_cast<double>(n),
+                   " entries; at most ", max_affinity_entries,
+                   " are allowed: use fewer candidates or fewer features");
+  }
+  std::vector<Scalar> affinity(entries, Scalar(0));
+  Status status = parallel_for(n, execution, [&](unsigned, std::size_t x) {
     const auto [p, r] = candidates[x];
     for (std::size_t y = 0; y < n; ++y) {
       const auto [q, t] = candidates[y];
@@ -4141,12 +4567,12 @@ Scalar support(const PairCost<Scalar, Index>& cost, const std::vector<std::size_
 template <class Scalar, class Index>
 Result<std::vector<std::size_t>> refine_once(const PairCost<Scalar, Index>& cost,
                                              const std::vector<std::size_t>& image, std::size_t nb,
-                                             double keep, const BatchOptions& batch,
+                                             double keep, const Execution& execution,
                                              std::vector<Scalar>& supports) {
   const std::size_t na = image.size();
   std::vector<std::size_t> best(na, npos);
   std::vector<Scalar> best_support(na, Scalar(0));
-  Status status = parallel_for(na, batch, [&](unsigned, std::size_t p) {
+  Status status = parallel_for(na, execution, [&](unsigned, std::size_t p) {
     for (std::size_t r = 0; r < nb; ++r) {
       const Scalar s = support(cost, image, p, r);
       if (s > best_support[p]) best_support[p] = s, best[p] = r;
@@ -4232,23 +4658,78 @@ Scalar feature_spacing(const GeodesicFields<Scalar, Index>& f) {
   return median_of(nearest, Scalar(0));
 }
 
+// Step 4's rounds, until nothing changes; `image` and `supports` become the last round's.
+// Progress: the rounds share [begin, end) of the job's scale.
+template <class Scalar, class Index>
+Status refine_rounds(const PairCost<Scalar, Index>& cost, std::size_t nb,
+                     const ConsistentOptions& options, std::vector<std::size_t>& image,
+                     std::vector<Scalar>& supports, const Execution& execution, std::size_t begin,
+                     std::size_t end, std::size_t total) {
+  const std::size_t rounds = options.rounds;
+  for (std::size_t round = 0; round < rounds; ++round) {
+    std::vector<Scalar> next_supports;
+    const Execution phase = phase_of(execution, begin + (end - begin) * round / rounds,
+                                     begin + (end - begin) * (round + 1) / rounds, total);
+    auto next = refine_once(cost, image, nb, options.keep, phase, next_supports);
+    if (!next) return next.status();
+    const bool settled = *next == image;
+    image = std::move(*next);
+    supports = std::move(next_supports);
+    if (settled) break;
+  }
+  return {};
+}
+
+// Step 5 and the scores, each from the final matching alone: the matches, best first.
+template <class Scalar, class Index>
+Result<Matches<Scalar, Index>> located_matches(
+    const PairCost<Scalar, Index>& cost, const MapSet<Scalar, Index>& maps_a,
+    const MapSet<Scalar, Index>& maps_b, const GeodesicFields<Scalar, Index>& fields_b,
+    const Votes& votes, const std::vector<std::size_t>& image, const std::vector<Scalar>& supports,
+    const ConsistentOptions& options, const Execution& execution) {
+  const std::size_t na = image.size(), nb = maps_b.points.size();
+  std::vector<Index> located(na);
+  std::vector<Scalar> scores(na, Scalar(0));
+  const Scalar radius = feature_spacing(fields_b);
+  Status status = parallel_for(na, execution, [&](unsigned, std::size_t p) {
+    const std::size_t r = image[p];
+    if (r == npos) return;
+    std::vector<std::pair<Scalar, std::size_t>> near;
+    located[p] = options.neighbours == 0
+                     ? maps_b.points[r]
+                     : locate(cost, fields_b, image, p, options.neighbours, radius, near);
+    scores[p] = support_margin(cost, image, p, nb, supports[p]);
+  });
+  if (!status) return status;
+  Matches<Scalar, Index> matches({}, maps_a.mesh_id, maps_b.mesh_id);
+  for (std::size_t p = 0; p < na; ++p) {
+    const std::size_t r = image[p];
+    if (r != npos)
+      matches.push_back({maps_a.points[p], located[p], votes(p, r), Scalar(0), p, r, scores[p]});
+  }
+  std::sort(matches.begin(), matches.end(), [](const auto& x, const auto& y) {
+    return x.score != y.score ? x.score > y.score : x.feature_a < y.feature_a;
+  });
+  set_match_distances(maps_a, maps_b, matches);
+  return matches;
+}
+
 }  // namespace detail
 
 template <class Scalar, class Index>
-Result<std::vector<Match<Scalar, Index>>> consistent_correspondence(
+Result<Matches<Scalar, Index>> consistent_correspondence(
     const MapSet<Scalar, Index>& maps_a, const GeodesicFields<Scalar, Index>& fields_a,
     const MapSet<Scalar, Index>& maps_b, const GeodesicFields<Scalar, Index>& fields_b,
-    const ConsistentOptions& options) {
+    const ConsistentOptions& options, const Execution& execution) {
   Status status = detail::check_consistent_options(options);
   if (status) status = detail::check_comparable(maps_a, maps_b, MapKind::bilateral);
   if (status) status = detail::check_maps_and_fields(maps_a, fields_a, "A");
   if (status) status = detail::check_maps_and_fields(maps_b, fields_b, "B");
   if (!status) return status;
   const std::size_t na = maps_a.points.size(), nb = maps_b.points.size();
-  // Progress runs over four phases of na steps: the votes, the affinity rows, the rounds, the
-  // scores and locations.
-  const BatchOptions& batch = options.batch;
-  auto votes = detail::cast_votes(maps_a, maps_b, detail::phase_of(batch, 0, 4 * na));
+  // Progress, on a scale of 4000: the votes, the affinity, the rounds, the locations.
+  constexpr std::size_t total = 4000;
+  auto votes = detail::cast_votes(maps_a, maps_b, detail::phase_of(execution, 0, 1000, total));
   if (!votes) return votes.status();
   const auto candidates = detail::vote_candidates(*votes, options.candidates);
   detail::PairCost<Scalar, Index> cost(maps_a, fields_a, maps_b, fields_b, options.alpha);
@@ -4258,48 +4739,17 @@ Result<std::vector<Match<Scalar, Index>>> consistent_correspondence(
   }
   cost.calibrate_dissimilarity(top);
   auto image = detail::spectral_matching(cost, candidates, na, nb, options.discretise,
-                                         detail::phase_of(batch, na, 4 * na));
+                                         detail::phase_of(execution, 1000, 2000, total));
   if (!image) return image.status();
   cost.calibrate_geometry(*image);
   std::vector<Scalar> supports(na, Scalar(0));
   for (std::size_t p = 0; p < na; ++p) {
     if ((*image)[p] != npos) supports[p] = detail::support(cost, *image, p, (*image)[p]);
   }
-  for (std::size_t round = 0; round < options.rounds; ++round) {
-    std::vector<Scalar> next_supports;
-    auto next = detail::refine_once(cost, *image, nb, options.keep,
-                                    detail::phase_of(batch, 2 * na, 4 * na), next_supports);
-    if (!next) return next.status();
-    const bool settled = *next == *image;
-    *image = std::move(*next);
-    supports = std::move(next_supports);
-    if (settled) break;
-  }
-  // Scores and locations, each from the final matching alone.
-  std::vector<Index> located(na);
-  std::vector<Scalar> scores(na, Scalar(0));
-  const Scalar radius = detail::feature_spacing(fields_b);
-  status = detail::parallel_for(
-      na, detail::phase_of(batch, 3 * na, 4 * na), [&](unsigned, std::size_t p) {
-        const std::size_t r = (*image)[p];
-        if (r == npos) return;
-        std::vector<std::pair<Scalar, std::size_t>> near;
-        located[p] = options.neighbours == 0 ? maps_b.points[r]
-                                             : detail::locate(cost, fields_b, *image, p,
-                                                              options.neighbours, radius, near);
-        scores[p] = detail::support_margin(cost, *image, p, nb, supports[p]);
-      });
+  status = detail::refine_rounds(cost, nb, options, *image, supports, execution, 2000, 3000, total);
   if (!status) return status;
-  std::vector<Match<Scalar, Index>> matches;
-  for (std::size_t p = 0; p < na; ++p) {
-    const std::size_t r = (*image)[p];
-    if (r != npos)
-      matches.push_back({maps_a.points[p], located[p], (*votes)(p, r), Scalar(0), p, r, scores[p]});
-  }
-  std::sort(matches.begin(), matches.end(), [](const auto& x, const auto& y) {
-    return x.score != y.score ? x.score > y.score : x.feature_a < y.feature_a;
-  });
-  return matches;
+  return detail::located_matches(cost, maps_a, maps_b, fields_b, *votes, *image, supports, options,
+                                 detail::phase_of(execution, 3000, total, total));
 }
 
 // --------------------------------------------------------------------------------------------
@@ -4310,12 +4760,13 @@ Result<std::vector<Match<Scalar, Index>>> consistent_correspondence(
 template <class Scalar, class Index>
 Result<MapSet<Scalar, Index>> retrieval_signature(const Mesh<Scalar, Index>& mesh,
                                                   std::size_t points, const MapOptions& options,
-                                                  const BatchOptions& batch) {
-  SamplingOptions sampling;
-  sampling.batch = batch;
-  auto fields = farthest_point_fields(mesh, points, sampling);
+                                                  const Execution& execution) {
+  // Progress: the fields, then the maps, each half of the scale.
+  auto fields = farthest_point_fields(mesh, points, SamplingOptions{},
+                                      detail::phase_of(execution, 0, 1000, 2000));
   if (!fields) return fields.status();
-  return bilateral_maps(mesh, *fields, options, batch);
+  return bilateral_maps(mesh, *fields, options, nullptr,
+                        detail::phase_of(execution, 1000, 2000, 2000));
 }
 
 namespace detail {
@@ -4386,7 +4837,7 @@ Scalar directed_distance(const MapSet<Scalar, Index>& query, const MapSet<Scalar
 // holes 0.675 -> 0.790, cut by 40% 0.855 -> 0.875, complete 0.985 -> 0.990; TOSCA cut 0.947 ->
 // 0.974, with holes and complete unchanged (0.934, 1.000). Weights 0.5 and 1 did worse; shares
 // 0.3 and 0.6 of the shape's maps came within 2 points of the half.
-constexpr double partial_reverse_weight = 0.25, partial_reverse_share = 0.5;
+inline constexpr double partial_reverse_weight = 0.25, partial_reverse_share = 0.5;
 
 template <class Scalar, class Index>
 std::pair<Scalar, Scalar> partial_distance_and_score(const MapSet<Scalar, Index>& query,
@@ -4486,7 +4937,7 @@ inline Status check_collection(const SignatureRecipe& recipe, const RankingOptio
 // For farthest-point samples that is the signature of a coarser sampling (the greedy order
 // makes every prefix a farthest-point sampling), and eq. (5) between two summaries costs
 // 30 x 30 map distances instead of 380 x 380. It bounds nothing, hence "shortlist".
-constexpr std::size_t summary_points = 6;
+inline constexpr std::size_t summary_points = 6;
 
 template <class Scalar, class Index>
 MapSet<Scalar, Index> signature_summary(const MapSet<Scalar, Index>& set) {
@@ -4517,9 +4968,9 @@ MapSet<Scalar, Index> signature_summary(const MapSet<Scalar, Index>& set) {
 // Alone it finds fewer of a shape's 10 nearest than the summaries (within the 20 nearest by
 // it: 0.85 against 0.83 on watertight10, 0.80 against 0.95 on TOSCA), so it only narrows the
 // members to prefilter_factor times the shortlist, among which the summaries choose.
-constexpr std::size_t vector_quantiles = 5, vector_positions = 16;
-constexpr std::size_t vector_length = vector_quantiles * vector_positions;
-constexpr std::size_t prefilter_factor = 8;
+inline constexpr std::size_t vector_quantiles = 5, vector_positions = 16;
+inline constexpr std::size_t vector_length = vector_quantiles * vector_positions;
+inline constexpr std::size_t prefilter_factor = 8;
 
 template <class Scalar, class Index>
 void append_summary_vector(const MapSet<Scalar, Index>& set, std::vector<Scalar>& out) {
@@ -4554,10 +5005,10 @@ void append_summary_vector(const MapSet<Scalar, Index>& set, std::vector<Scalar>
 // measure(member) for each listed member, in parallel, `chunk` members per work item.
 template <class T, class Measure>
 Result<std::vector<T>> measure_listed(const std::vector<std::size_t>& listed, std::size_t chunk,
-                                      const BatchOptions& batch, Measure&& measure) {
+                                      const Execution& execution, Measure&& measure) {
   std::vector<T> out(listed.size());
   Status status =
-      parallel_for((listed.size() + chunk - 1) / chunk, batch, [&](unsigned, std::size_t c) {
+      parallel_for((listed.size() + chunk - 1) / chunk, execution, [&](unsigned, std::size_t c) {
         for (std::size_t i = c * chunk; i < std::min(listed.size(), (c + 1) * chunk); ++i)
           out[i] = measure(listed[i]);
       });
@@ -4568,10 +5019,9 @@ Result<std::vector<T>> measure_listed(const std::vector<std::size_t>& listed, st
 // The `keep` of the listed members with the smallest keys (ties: lower index), in index order.
 template <class Scalar, class Key>
 Result<std::vector<std::size_t>> nearest_listed(const std::vector<std::size_t>& listed,
-                                                std::size_t keep, const BatchOptions& batch,
+                                                std::size_t keep, const Execution& execution,
                                                 Key&& key) {
-  BatchOptions quiet = batch;
-  quiet.progress = nullptr;  // one progress report per call: the distances'
+  const Execution quiet = detail::quiet(execution);  // one progress report per call: the distances'
   // 256 members per work item: a key can take 0.1 us.
   auto keys = measure_listed<Scalar>(listed, 256, quiet, key);
   if (!keys) return keys.status();
@@ -4647,7 +5097,7 @@ Scalar Collection<Scalar, Index>::radius(std::size_t i) const {
 template <class Scalar, class Index>
 Result<std::vector<std::size_t>> Collection<Scalar, Index>::candidates(
     const MapSet<Scalar, Index>& summary, const Scalar* vector, std::size_t exclude,
-    std::size_t until, const BatchOptions& batch) const {
+    std::size_t until, const Execution& execution) const {
   std::vector<std::size_t> listed;
   listed.reserve(until);
   for (std::size_t i = 0; i < until; ++i) {
@@ -4657,7 +5107,7 @@ Result<std::vector<std::size_t>> Collection<Scalar, Index>::candidates(
   if (shortlist == 0 || listed.size() <= shortlist) return listed;
   if (listed.size() > detail::prefilter_factor * shortlist) {
     auto near = detail::nearest_listed<Scalar>(
-        listed, detail::prefilter_factor * shortlist, batch, [&](std::size_t i) {
+        listed, detail::prefilter_factor * shortlist, execution, [&](std::size_t i) {
           const Scalar* other = vectors_.data() + i * detail::vector_length;
           Scalar d = 0;
           for (std::size_t b = 0; b < detail::vector_length; ++b)
@@ -4667,7 +5117,7 @@ Result<std::vector<std::size_t>> Collection<Scalar, Index>::candidates(
     if (!near) return near.status();
     listed = std::move(*near);
   }
-  return detail::nearest_listed<Scalar>(listed, shortlist, batch, [&](std::size_t i) {
+  return detail::nearest_listed<Scalar>(listed, shortlist, execution, [&](std::size_t i) {
     return detail::eq5_distance(summary, summaries_[i]);
   });
 }
@@ -4687,7 +5137,7 @@ Status Collection<Scalar, Index>::insert(MapSet<Scalar, Index> signature, std::s
 
 template <class Scalar, class Index>
 Result<std::vector<MemberDistance<Scalar>>> Collection<Scalar, Index>::distances(
-    std::size_t first, std::size_t last, const BatchOptions& batch) const {
+    std::size_t first, std::size_t last, const Execution& execution) const {
   if (first > last || last > size()) {
     return detail::failure(Error::invalid_argument, "members ", first, " to ", last,
                            " are not a block of a collection of ", size());
@@ -4695,11 +5145,15 @@ Result<std::vector<MemberDistance<Scalar>>> Collection<Scalar, Index>::distances
   std::vector<MemberDistance<Scalar>> out;
   // Eq. (5) and the partial distance rank without radii: their members need no distances.
   if (ranking_.ranking == Ranking::set_distance || ranking_.ranking == Ranking::partial) return out;
+  // Progress: each member's distances one step of the scale.
+  const std::size_t total = 1000 * (last - first);
   for (std::size_t added = first; added < last; ++added) {
+    const std::size_t step = 1000 * (added - first);
     auto listed = candidates(summaries_[added], vectors_.data() + added * detail::vector_length,
-                             npos, added, batch);
+                             npos, added, detail::quiet(execution));
     if (!listed) return listed.status();
-    auto found = detail::measure_listed<Scalar>(*listed, 1, batch, [&](std::size_t i) {
+    const Execution phase = detail::phase_of(execution, step, step + 1000, total);
+    auto found = detail::measure_listed<Scalar>(*listed, 1, phase, [&](std::size_t i) {
       return detail::eq5_distance(signatures_[added], signatures_[i]);
     });
     if (!found) return found.status();
@@ -4730,10 +5184,10 @@ Status Collection<Scalar, Index>::offer(const std::vector<MemberDistance<Scalar>
 
 template <class Scalar, class Index>
 Status Collection<Scalar, Index>::add(MapSet<Scalar, Index> signature, std::string name,
-                                      const BatchOptions& batch) {
+                                      const Execution& execution) {
   Status status = insert(std::move(signature), std::move(name));
   if (!status) return status;
-  auto found = distances(size() - 1, size(), batch);
+  auto found = distances(size() - 1, size(), execution);
   if (!found) {  // a cancel: the collection as it was
     summaries_.pop_back();
     vectors_.resize(vectors_.size() - detail::vector_length);
@@ -4747,7 +5201,7 @@ Status Collection<Scalar, Index>::add(MapSet<Scalar, Index> signature, std::stri
 
 template <class Scalar, class Index>
 Result<std::vector<Ranked<Scalar>>> Collection<Scalar, Index>::rank(
-    const MapSet<Scalar, Index>& query, const BatchOptions& batch, std::size_t exclude) const {
+    const MapSet<Scalar, Index>& query, std::size_t exclude, const Execution& execution) const {
   Status status = detail::check_collection(recipe_, ranking_);
   if (status) status = detail::check_map_set(query, "the query");
   if (status) {
@@ -4758,13 +5212,13 @@ Result<std::vector<Ranked<Scalar>>> Collection<Scalar, Index>::rank(
   std::vector<Scalar> vector;
   detail::append_summary_vector(query, vector);
   auto shortlisted =
-      candidates(detail::signature_summary(query), vector.data(), exclude, size(), batch);
+      candidates(detail::signature_summary(query), vector.data(), exclude, size(), execution);
   if (!shortlisted) return shortlisted.status();
   const std::vector<std::size_t>& listed = *shortlisted;
   // Each listed shape's distance to the query, and the partial ranking's own score.
   const bool partial = ranking_.ranking == Ranking::partial;
   auto measured =
-      detail::measure_listed<std::pair<Scalar, Scalar>>(listed, 1, batch, [&](std::size_t i) {
+      detail::measure_listed<std::pair<Scalar, Scalar>>(listed, 1, execution, [&](std::size_t i) {
         if (partial) return detail::partial_distance_and_score(query, signatures_[i]);
         const Scalar d = detail::eq5_distance(query, signatures_[i]);
         return std::pair<Scalar, Scalar>(d, d);
@@ -4789,18 +5243,21 @@ Result<std::vector<Ranked<Scalar>>> Collection<Scalar, Index>::rank(
 template <class Scalar, class Index>
 Result<std::vector<Ranked<Scalar>>> rank_collection(
     const MapSet<Scalar, Index>& query, const std::vector<MapSet<Scalar, Index>>& collection,
-    const RankingOptions& ranking, const BatchOptions& batch) {
+    const RankingOptions& ranking, const Execution& execution) {
   Status status = detail::check_ranking(ranking);
   if (status) status = detail::check_map_set(query, "the query");
   if (!status) return status;
   // The members' recipe (the first one's; the others must agree), which the query must share.
   const SignatureRecipe recipe = signature_recipe(collection.empty() ? query : collection.front());
   Collection<Scalar, Index> held(recipe, ranking);
+  // Progress: each addition one step of the scale, the ranking the last.
+  const std::size_t total = 1000 * (collection.size() + 1);
   for (std::size_t c = 0; c < collection.size(); ++c) {
-    status = held.add(collection[c], std::to_string(c), batch);
+    status = held.add(collection[c], std::to_string(c),
+                      detail::phase_of(execution, 1000 * c, 1000 * (c + 1), total));
     if (!status) return status;
   }
-  return held.rank(query, batch);
+  return held.rank(query, npos, detail::phase_of(execution, total - 1000, total, total));
 }
 
 // --------------------------------------------------------------------------------------------
@@ -4815,11 +5272,11 @@ namespace detail {
 // signature files names its members as one built in one process does; a collection file, the
 // points of its queries. Version 2 files are still read (no name; queries of the members'
 // points).
-constexpr std::uint32_t oldest_format_version = 2, file_format_version = 3;
-constexpr std::uint32_t byte_order_mark = 0x01020304;
-constexpr std::size_t file_header_size = 40;
-constexpr const char* signature_magic = "BMAPSIG\n";
-constexpr const char* collection_magic = "BMAPCOL\n";
+inline constexpr std::uint32_t oldest_format_version = 2, file_format_version = 3;
+inline constexpr std::uint32_t byte_order_mark = 0x01020304;
+inline constexpr std::size_t file_header_size = 40;
+inline constexpr const char* signature_magic = "BMAPSIG\n";
+inline constexpr const char* collection_magic = "BMAPCOL\n";
 
 inline std::uint64_t fnv1a(const unsigned char* data, std::size_t size) {
   std::uint64_t hash = 14695981039346656037ull;
@@ -5278,15 +5735,15 @@ inline Result<LandmarkFields> empty_fields(std::size_t vertices, std::size_t wid
   return out;
 }
 
-// Columns first, first + 1, ... of `out` from one Dijkstra per source, on batch.threads;
+// Columns first, first + 1, ... of `out` from one Dijkstra per source, on execution.threads;
 // welded-away vertices then take their canonical's whole row.
 template <class Scalar, class Index>
 Status fill_fields(const Mesh<Scalar, Index>& mesh, const std::vector<Id>& sources,
-                   std::size_t first, const BatchOptions& batch, LandmarkFields& out) {
+                   std::size_t first, const Execution& execution, LandmarkFields& out) {
   const std::size_t l = out.landmarks;
-  std::vector<GeodesicSolver<Scalar, Index>> solvers(worker_count(batch, sources.size()),
+  std::vector<GeodesicSolver<Scalar, Index>> solvers(worker_count(execution, sources.size()),
                                                      GeodesicSolver<Scalar, Index>(mesh));
-  Status status = parallel_for(sources.size(), batch, [&](unsigned w, std::size_t i) {
+  Status status = parallel_for(sources.size(), execution, [&](unsigned w, std::size_t i) {
     GeodesicSolver<Scalar, Index>& solver = solvers[w];
     solver.run_ids(&sources[i], 1, infinity<Scalar>());
     for (const Id v : solver.settled())
@@ -5309,25 +5766,29 @@ struct Landmarks {
 };
 
 // `marks` and the landmarks (a, b) more: the others' fields are copied into wider rows, and
-// only the new ones' computed (with no `marks`, the landmarks (a, b) alone).
+// only the new ones' computed (with no `marks`, the landmarks (a, b) alone). Progress: A's
+// fields, then B's, each half of the scale.
 template <class Scalar, class Index>
 Result<Landmarks> add_landmarks(const Mesh<Scalar, Index>& mesh_a,
                                 const Mesh<Scalar, Index>& mesh_b, const Landmarks& marks,
                                 const std::vector<Id>& a, const std::vector<Id>& b,
-                                const BatchOptions& batch) {
+                                const Execution& execution) {
   Landmarks out;
   out.a = marks.a;
   out.a.insert(out.a.end(), a.begin(), a.end());
   out.b = marks.b;
   out.b.insert(out.b.end(), b.begin(), b.end());
+  std::size_t half = 0;
   for (auto [mesh, sources, old, to] : {std::make_tuple(&mesh_a, &a, &marks.on_a, &out.on_a),
                                         std::make_tuple(&mesh_b, &b, &marks.on_b, &out.on_b)}) {
+    const Execution phase = phase_of(execution, 500 * half, 500 * (half + 1), 1000);
+    ++half;
     auto made = empty_fields(mesh->vertex_count(), old->landmarks + sources->size());
     if (!made) return made.status();
     *to = std::move(*made);
     for (std::size_t v = 0; old->landmarks > 0 && v < mesh->vertex_count(); ++v)
       std::copy(old->row(v), old->row(v) + old->landmarks, to->values.data() + v * to->landmarks);
-    if (Status status = fill_fields(*mesh, *sources, old->landmarks, batch, *to); !status)
+    if (Status status = fill_fields(*mesh, *sources, old->landmarks, phase, *to); !status)
       return status;
   }
   return out;
@@ -5741,11 +6202,12 @@ std::vector<std::vector<Id>> landmark_cells(const Mesh<Scalar, Index>& mesh_a,
   return cells;
 }
 
-// Every vertex of A, by Search::exact (each against all of B, in blocks over batch.threads) or
+// Every vertex of A, by Search::exact (each against all of B, in blocks over the threads) or
 // Search::local (walks, outward from the landmarks; the cells of the landmarks in parallel).
 template <class Scalar, class Index>
 Result<VertexMap> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
-                               const Landmarks& marks, double scale, const DenseOptions& options) {
+                               const Landmarks& marks, double scale, const DenseOptions& options,
+                               const Execution& execution) {
   const std::size_t na = mesh_a.vertex_count();
   VertexMap out;
   out.image.assign(na, no_id);
@@ -5756,7 +6218,7 @@ Result<VertexMap> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Sca
   using Scratch = typename VertexPlacer<Scalar, Index>::Scratch;
   Status status;
   if (options.search == Search::exact) {
-    status = parallel_for((na + 255) / 256, options.batch, [&](unsigned, std::size_t block) {
+    status = parallel_for((na + 255) / 256, execution, [&](unsigned, std::size_t block) {
       Scratch scratch;
       for (std::size_t v = 256 * block; v < std::min(na, 256 * block + 256); ++v)
         placer.place_exact(v, scratch);
@@ -5764,7 +6226,7 @@ Result<VertexMap> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Sca
   } else {
     std::vector<std::size_t> cell;
     const std::vector<std::vector<Id>> cells = landmark_cells(mesh_a, marks, cell);
-    status = parallel_for(marks.size(), options.batch, [&](unsigned, std::size_t i) {
+    status = parallel_for(marks.size(), execution, [&](unsigned, std::size_t i) {
       Scratch scratch;
       std::vector<Id> seeds;
       for (const Id v : cells[i]) {
@@ -5938,20 +6400,22 @@ inline double residual_against(const Landmarks& marks, const VertexMap& map, dou
 template <class Scalar, class Index>
 Result<VertexMap> placed_map(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
                              const Landmarks& marks, double scale, const DenseOptions& options,
-                             Turned& turned) {
-  auto map = map_vertices(mesh_a, mesh_b, marks, scale, options);
+                             const Execution& execution, Turned& turned) {
+  auto map = map_vertices(mesh_a, mesh_b, marks, scale, options, execution);
   if (!map) return map.status();
   turned = turned_over(mesh_a, mesh_b, marks, *map, scale);
   return map;
 }
 
 // The map of `marks` (all kept already), with its orientation test: without `mirror`, the
-// landmarks whose cells turn over are dropped and the map made once more.
+// landmarks whose cells turn over are dropped and the map made once more. Progress: each map
+// half of the scale.
 template <class Scalar, class Index>
 Result<VertexMap> oriented_map(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
                                Landmarks& marks, double scale, const DenseOptions& options,
-                               Turned& turned) {
-  auto map = placed_map(mesh_a, mesh_b, marks, scale, options, turned);
+                               const Execution& execution, Turned& turned) {
+  auto map =
+      placed_map(mesh_a, mesh_b, marks, scale, options, phase_of(execution, 0, 500, 1000), turned);
   if (!map || options.mirror) return map;
   std::vector<std::size_t> upright;
   for (std::size_t i = 0; i < marks.size(); ++i) {
@@ -5959,7 +6423,37 @@ Result<VertexMap> oriented_map(const Mesh<Scalar, Index>& mesh_a, const Mesh<Sca
   }
   if (upright.size() == marks.size() || upright.size() < 3) return map;
   marks = select_landmarks(std::move(marks), upright);
-  return placed_map(mesh_a, mesh_b, marks, scale, options, turned);
+  return placed_map(mesh_a, mesh_b, marks, scale, options, phase_of(execution, 500, 1000, 1000),
+                    turned);
+}
+
+// Matches are of these meshes, A -> B (Matches::mesh_a, mesh_b): the first thing a function
+// that takes matches with meshes checks.
+template <class Scalar, class Index>
+Status check_matches_of(const Matches<Scalar, Index>& matches, const Mesh<Scalar, Index>& mesh_a,
+                        const Mesh<Scalar, Index>& mesh_b) {
+  if (matches.mesh_a == mesh_a.id() && matches.mesh_b == mesh_b.id()) return {};
+  if (matches.mesh_a == mesh_b.id() && matches.mesh_b == mesh_a.id()) {
+    return failure(Error::invalid_argument, "the matches are of B -> A (mesh ", hex(matches.mesh_a),
+                   " -> mesh ", hex(matches.mesh_b),
+                   "): pass the meshes the other way, or match A -> B");
+  }
+  return failure(Error::invalid_argument, "the matches are of other meshes (mesh ",
+                 hex(matches.mesh_a), " -> mesh ", hex(matches.mesh_b), ") than the ones given (",
+                 mesh_name(mesh_a), " -> ", mesh_name(mesh_b),
+                 "); matches made on proxies go through lift_matches first");
+}
+
+// A proxy's mesh is built and names a full vertex for each of its vertices.
+template <class Scalar, class Index>
+Status check_proxy(const Proxy<Scalar, Index>& proxy, const char* shape) {
+  const std::string what = std::string("the proxy of ") + shape;
+  if (Status status = check_mesh(proxy.mesh, what.c_str()); !status) return status;
+  if (proxy.full_vertex.size() != proxy.mesh.vertex_count()) {
+    return failure(Error::invalid_argument, what, " has ", proxy.mesh.vertex_count(),
+                   " vertices and ", proxy.full_vertex.size(), " entries of full_vertex; one each");
+  }
+  return {};
 }
 
 // One pass of the dense map: of the landmarks offered, those that agree on distances and
@@ -5976,13 +6470,14 @@ struct DensePass {
 
 template <class Scalar, class Index>
 Result<DensePass> dense_pass(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
-                             Landmarks offered, const DenseOptions& options) {
+                             Landmarks offered, const DenseOptions& options,
+                             const Execution& execution) {
   DensePass pass;
   const std::vector<std::size_t> kept =
       kept_landmarks(mesh_a, mesh_b, offered, options, pass.scale, pass.enough);
   pass.agreed = kept.size();
   pass.marks = select_landmarks(std::move(offered), kept);
-  auto map = oriented_map(mesh_a, mesh_b, pass.marks, pass.scale, options, pass.turned);
+  auto map = oriented_map(mesh_a, mesh_b, pass.marks, pass.scale, options, execution, pass.turned);
   if (!map) return map.status();
   pass.map = std::move(*map);
   return pass;
@@ -6009,15 +6504,18 @@ inline void confident_points(const DensePass& pass, const std::vector<Id>& sampl
 // matches'), not its own: more landmarks nearer to each vertex change what its own residual
 // measures. They are set aside only once a round replaces them, and the kept map's residual is
 // carried from round to round. Returns the rounds kept; `pass` becomes the last kept one's.
+// Progress: each round one step of `execution`'s scale of `options.rounds` steps.
 template <class Scalar, class Index>
 Result<std::size_t> refine_dense(const Mesh<Scalar, Index>& mesh_a,
                                  const Mesh<Scalar, Index>& mesh_b, const DenseOptions& options,
-                                 DensePass& pass) {
+                                 const Execution& execution, DensePass& pass) {
   std::vector<Id> samples;
   const std::size_t count = std::min(options.refine_points * options.rounds, mesh_a.vertex_count());
   Id seed = 0;
   if (count > 0 && first_sample(mesh_a, -1, seed)) {
-    auto found = farthest_points(mesh_a, seed, count, {});
+    const std::vector<Id> candidates =
+        sampled_vertices(mesh_a, seed, SamplingOptions{}.min_component);
+    auto found = farthest_points(mesh_a, seed, count, candidates, Execution{});
     if (found) {  // fewer distinct vertices: no refinement
       for (const Index v : *found) samples.push_back(static_cast<Id>(v));
     }
@@ -6033,9 +6531,12 @@ Result<std::size_t> refine_dense(const Mesh<Scalar, Index>& mesh_a,
     confident_points(pass, samples, begin, end, options, add_a, add_b);
     if (add_a.empty()) break;
     if (round == 0) residual = residual_against(pass.marks, pass.map, pass.scale, options);
-    auto grown = add_landmarks(mesh_a, mesh_b, pass.marks, add_a, add_b, options.batch);
+    const Execution step = phase_of(execution, round, round + 1, options.rounds);
+    auto grown =
+        add_landmarks(mesh_a, mesh_b, pass.marks, add_a, add_b, phase_of(step, 0, 500, 1000));
     if (!grown) return grown.status();
-    auto next = dense_pass(mesh_a, mesh_b, std::move(*grown), options);
+    auto next =
+        dense_pass(mesh_a, mesh_b, std::move(*grown), options, phase_of(step, 500, 1000, 1000));
     if (!next) return next.status();
     const double next_residual =
         residual_against(replaced ? first : pass.marks, next->map, next->scale, options);
@@ -6055,6 +6556,7 @@ Result<std::size_t> refine_dense(const Mesh<Scalar, Index>& mesh_a,
 // unmatched; the surface points when asked for; how far to trust the map.
 template <class Scalar, class Index>
 DenseCorrespondence<Scalar, Index> dense_result(const Mesh<Scalar, Index>& mesh_a,
+                                                const Mesh<Scalar, Index>& mesh_b,
                                                 const DensePass& pass, std::size_t offered,
                                                 std::size_t rounds, const DenseOptions& options) {
   using Out = DenseCorrespondence<Scalar, Index>;
@@ -6071,9 +6573,14 @@ DenseCorrespondence<Scalar, Index> dense_result(const Mesh<Scalar, Index>& mesh_
     out.image[v] = static_cast<Index>(map.image[v]);
     out.confidence[v] = static_cast<Scalar>(share);
     if (options.surface_points && map.face[v] != no_id) {
-      out.face[v] = map.face[v];
-      for (std::size_t k = 0; k < 3; ++k)
-        out.barycentric[v][k] = static_cast<Scalar>(map.weights[v][k]);
+      // The caller's triangle, its corners in the caller's order: a face the build turned
+      // over has its corners 1 and 2 swapped.
+      const Id f = map.face[v];
+      const bool turned = mesh_b.face_turned(f);
+      out.face[v] = mesh_b.input_face(f);
+      out.barycentric[v] = {static_cast<Scalar>(map.weights[v][0]),
+                            static_cast<Scalar>(map.weights[v][turned ? 2 : 1]),
+                            static_cast<Scalar>(map.weights[v][turned ? 1 : 2])};
     }
   }
   for (std::size_t i = 0; i < pass.marks.size(); ++i)
@@ -6093,36 +6600,53 @@ DenseCorrespondence<Scalar, Index> dense_result(const Mesh<Scalar, Index>& mesh_
 template <class Scalar, class Index>
 Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
     const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
-    const std::vector<Match<Scalar, Index>>& matches, const DenseOptions& options) {
-  Status status = detail::check_dense_options(options);
+    const Matches<Scalar, Index>& matches, const DenseOptions& options,
+    const Execution& execution) {
+  Status status = detail::check_mesh(mesh_a, "mesh A");
+  if (status) status = detail::check_mesh(mesh_b, "mesh B");
+  if (status) status = detail::check_dense_options(options);
+  if (status) status = detail::check_matches_of(matches, mesh_a, mesh_b);
   std::vector<Id> on_a, on_b;
   if (status) status = detail::offered_landmarks(mesh_a, mesh_b, matches, options.top, on_a, on_b);
   if (!status) return status;
-  auto all = detail::add_landmarks(mesh_a, mesh_b, detail::Landmarks{}, on_a, on_b, options.batch);
+  // Progress, in steps of 1000: the first landmarks' fields, their map, then each round.
+  const std::size_t total = 1000 * (2 + options.rounds);
+  auto all = detail::add_landmarks(mesh_a, mesh_b, detail::Landmarks{}, on_a, on_b,
+                                   detail::phase_of(execution, 0, 1000, total));
   if (!all) return all.status();
-  auto pass = detail::dense_pass(mesh_a, mesh_b, std::move(*all), options);
+  auto pass = detail::dense_pass(mesh_a, mesh_b, std::move(*all), options,
+                                 detail::phase_of(execution, 1000, 2000, total));
   if (!pass) return pass.status();
-  auto rounds = detail::refine_dense(mesh_a, mesh_b, options, *pass);
+  auto rounds = detail::refine_dense(mesh_a, mesh_b, options,
+                                     detail::phase_of(execution, 2000, total, total), *pass);
   if (!rounds) return rounds.status();
-  return detail::dense_result(mesh_a, *pass, on_a.size(), *rounds, options);
+  if (execution.progress && !execution.progress(total, total)) return detail::cancelled();
+  return detail::dense_result(mesh_a, mesh_b, *pass, on_a.size(), *rounds, options);
 }
 
 template <class Scalar, class Index>
-Result<std::vector<Match<Scalar, Index>>> lift_matches(
-    const std::vector<Match<Scalar, Index>>& matches, const std::vector<Index>& full_vertex_a,
-    const Mesh<Scalar, Index>& full_a, const std::vector<Index>& full_vertex_b,
-    const Mesh<Scalar, Index>& full_b) {
-  std::vector<Match<Scalar, Index>> out = matches;
+Result<Matches<Scalar, Index>> lift_matches(const Matches<Scalar, Index>& matches,
+                                            const Proxy<Scalar, Index>& proxy_a,
+                                            const Mesh<Scalar, Index>& full_a,
+                                            const Proxy<Scalar, Index>& proxy_b,
+                                            const Mesh<Scalar, Index>& full_b) {
+  Status status = detail::check_mesh(full_a, "full mesh A");
+  if (status) status = detail::check_mesh(full_b, "full mesh B");
+  if (status) status = detail::check_proxy(proxy_a, "A");
+  if (status) status = detail::check_proxy(proxy_b, "B");
+  if (status) status = detail::check_matches_of(matches, proxy_a.mesh, proxy_b.mesh);
+  if (!status) return status;
+  Matches<Scalar, Index> out(matches, full_a.id(), full_b.id());
   for (std::size_t k = 0; k < out.size(); ++k) {
     for (int side = 0; side < 2; ++side) {
-      const std::vector<Index>& full_vertex = side == 0 ? full_vertex_a : full_vertex_b;
+      const std::vector<Index>& full_vertex = (side == 0 ? proxy_a : proxy_b).full_vertex;
       const Mesh<Scalar, Index>& full = side == 0 ? full_a : full_b;
       Index& vertex = side == 0 ? out[k].a : out[k].b;
       const char* name = side == 0 ? "A" : "B";
-      if (static_cast<std::size_t>(vertex) >= full_vertex.size()) {
-        return detail::failure(Error::index_out_of_range, "match ", k, ": proxy vertex ", vertex,
-                               " of ", name, " has no full vertex: full_vertex_",
-                               side == 0 ? "a" : "b", " has ", full_vertex.size(), " entries");
+      if (!(side == 0 ? proxy_a : proxy_b).mesh.contains(vertex)) {
+        return detail::failure(Error::index_out_of_range, "match ", k, ": vertex ", vertex, " of ",
+                               name, " is not a vertex of its proxy (", full_vertex.size(),
+                               " vertices)");
       }
       if (!full.contains(full_vertex[static_cast<std::size_t>(vertex)])) {
         return detail::failure(
@@ -6136,9 +6660,211 @@ Result<std::vector<Match<Scalar, Index>>> lift_matches(
   return out;
 }
 
-}  // namespace v0_2
+template <class Scalar, class Index>
+Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
+    const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b, const Proxy<Scalar, Index>& proxy_a,
+    const Proxy<Scalar, Index>& proxy_b, const Matches<Scalar, Index>& proxy_matches,
+    const DenseOptions& options, const Execution& execution) {
+  auto lifted = lift_matches(proxy_matches, proxy_a, a, proxy_b, b);
+  if (!lifted) return lifted.status();
+  DenseOptions full = options;
+  if (full.rounds > 0) {
+    DenseOptions trial = full;
+    trial.surface_points = false;
+    auto on_proxies = dense_correspondence(proxy_a.mesh, proxy_b.mesh, proxy_matches, trial,
+                                           detail::phase_of(execution, 0, 1000, 5000));
+    if (!on_proxies) return on_proxies.status();
+    full.rounds = on_proxies->rounds;
+  }
+  return dense_correspondence(a, b, *lifted, full, detail::phase_of(execution, 1000, 5000, 5000));
+}
+
+// --------------------------------------------------------------------------------------------
+// 15. One call, definitions
+// --------------------------------------------------------------------------------------------
+// parts/15_match_impl.hpp; the declarations: parts/15_match.hpp
+
+namespace detail {
+
+// match()'s progress scale: each shape's samples and maps 2,000, the sparse matching 1,000,
+// the dense map 5,000 (on proxies: 1,000 of it the proxies' map).
+inline constexpr std::size_t match_total = 10000;
+
+// The error of one shape's stage, naming the shape.
+inline Status about(const Status& status, const char* shape) {
+  return Status(status.code(), std::string(shape) + ": " + status.message());
+}
+
+// One shape's samples and their maps, on [begin, begin + 2000) of match()'s scale.
+template <class Scalar, class Index>
+struct Described {
+  GeodesicFields<Scalar, Index> fields;
+  MapSet<Scalar, Index> maps;
+};
+
+template <class Scalar, class Index>
+Result<Described<Scalar, Index>> describe_shape(const Mesh<Scalar, Index>& mesh,
+                                                const MatchOptions& options, std::size_t begin,
+                                                const char* shape) {
+  const Execution& execution = options.execution;
+  auto fields = farthest_point_fields(mesh, options.samples, options.sampling,
+                                      phase_of(execution, begin, begin + 500, match_total));
+  if (!fields) return about(fields.status(), shape);
+  auto maps = bilateral_maps(mesh, *fields, options.maps, nullptr,
+                             phase_of(execution, begin + 500, begin + 2000, match_total));
+  if (!maps) return about(maps.status(), shape);
+  return Described<Scalar, Index>{std::move(*fields), std::move(*maps)};
+}
+
+// The share of A's area on faces whose three corners the dense map maps.
+template <class Scalar, class Index>
+Scalar dense_coverage(const Mesh<Scalar, Index>& a, const DenseCorrespondence<Scalar, Index>& map) {
+  double covered = 0, total = 0;
+  for (std::size_t f = 0; f < a.face_count(); ++f) {
+    const double area = static_cast<double>(a.face_area(f));
+    total += area;
+    bool mapped = true;
+    for (int k = 0; k < 3; ++k) mapped = mapped && map.image[a.corner(f, k)] != map.unmatched;
+    if (mapped) covered += area;
+  }
+  return static_cast<Scalar>(total > 0 ? covered / total : 0);
+}
+
+// The share of A's area on faces whose nearest sample (by the fields' face distances) was
+// matched.
+template <class Scalar, class Index>
+Scalar sparse_coverage(const Mesh<Scalar, Index>& a, const GeodesicFields<Scalar, Index>& fields,
+                       const Matches<Scalar, Index>& matches) {
+  std::vector<char> matched(fields.size(), 0);
+  for (const auto& m : matches) matched[m.feature_a] = 1;
+  double covered = 0, total = 0;
+  for (std::size_t f = 0; f < a.face_count(); ++f) {
+    const double area = static_cast<double>(a.face_area(f));
+    total += area;
+    std::size_t nearest = npos;
+    Scalar least = infinity<Scalar>();
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+      if (fields.face_distances(i)[f] < least) least = fields.face_distances(i)[f], nearest = i;
+    }
+    if (nearest != npos && matched[nearest]) covered += area;
+  }
+  return static_cast<Scalar>(total > 0 ? covered / total : 0);
+}
+
+inline Status check_match_options(const MatchOptions& options) {
+  if (options.samples < 2) {
+    return failure(Error::invalid_argument, "samples must be at least 2 (a bilateral map has two ",
+                   "points), got ", options.samples);
+  }
+  return {};
+}
+
+// The sparse stage on the meshes given (the shapes or their proxies): both described, then
+// consistent correspondence, on [0, 5000) of match()'s scale. `described_a` keeps A's samples.
+template <class Scalar, class Index>
+Result<Matches<Scalar, Index>> sparse_stage(const Mesh<Scalar, Index>& a,
+                                            const Mesh<Scalar, Index>& b,
+                                            const MatchOptions& options,
+                                            Described<Scalar, Index>& described_a) {
+  auto da = describe_shape(a, options, 0, "mesh A");
+  if (!da) return da.status();
+  auto db = describe_shape(b, options, 2000, "mesh B");
+  if (!db) return db.status();
+  described_a = std::move(*da);
+  return consistent_correspondence(described_a.maps, described_a.fields, db->maps, db->fields,
+                                   options.consistent,
+                                   phase_of(options.execution, 4000, 5000, match_total));
+}
+
+// The correspondence from its parts: coverage, the flag, the last progress report.
+template <class Scalar, class Index>
+Result<Correspondence<Scalar, Index>> finish_match(Correspondence<Scalar, Index> out,
+                                                   const MatchOptions& options) {
+  out.low_confidence = out.coverage < static_cast<Scalar>(low_coverage) ||
+                       (options.dense && out.dense.low_confidence);
+  const Execution& execution = options.execution;
+  if (execution.progress && !execution.progress(match_total, match_total)) return cancelled();
+  return out;
+}
+
+}  // namespace detail
+
+template <class Scalar, class Index>
+Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
+                                            const Mesh<Scalar, Index>& b,
+                                            const MatchOptions& options) {
+  Status status = detail::check_mesh(a, "mesh A");
+  if (status) status = detail::check_mesh(b, "mesh B");
+  if (status) status = detail::check_match_options(options);
+  if (!status) return status;
+  detail::Described<Scalar, Index> described_a;
+  auto matches = detail::sparse_stage(a, b, options, described_a);
+  if (!matches) return matches.status();
+  Correspondence<Scalar, Index> out;
+  out.matches = std::move(*matches);
+  if (options.dense) {
+    auto dense = dense_correspondence(
+        a, b, out.matches, options.dense_options,
+        detail::phase_of(options.execution, 5000, detail::match_total, detail::match_total));
+    if (!dense) return dense.status();
+    out.dense = std::move(*dense);
+    out.coverage = detail::dense_coverage(a, out.dense);
+  } else {
+    out.coverage = detail::sparse_coverage(a, described_a.fields, out.matches);
+  }
+  return detail::finish_match(std::move(out), options);
+}
+
+template <class Scalar, class Index>
+Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
+                                            const Mesh<Scalar, Index>& b,
+                                            const Proxy<Scalar, Index>& proxy_a,
+                                            const Proxy<Scalar, Index>& proxy_b,
+                                            const MatchOptions& options) {
+  Status status = detail::check_mesh(a, "mesh A");
+  if (status) status = detail::check_mesh(b, "mesh B");
+  if (status) status = detail::check_proxy(proxy_a, "A");
+  if (status) status = detail::check_proxy(proxy_b, "B");
+  if (status) status = detail::check_match_options(options);
+  if (!status) return status;
+  detail::Described<Scalar, Index> described_a;
+  auto coarse = detail::sparse_stage(proxy_a.mesh, proxy_b.mesh, options, described_a);
+  if (!coarse) return coarse.status();
+  auto lifted = lift_matches(*coarse, proxy_a, a, proxy_b, b);
+  if (!lifted) return lifted.status();
+  Correspondence<Scalar, Index> out;
+  out.matches = std::move(*lifted);
+  if (!options.dense) {
+    out.coverage = detail::sparse_coverage(proxy_a.mesh, described_a.fields, *coarse);
+    return detail::finish_match(std::move(out), options);
+  }
+  auto dense = dense_correspondence(
+      a, b, proxy_a, proxy_b, *coarse, options.dense_options,
+      detail::phase_of(options.execution, 5000, detail::match_total, detail::match_total));
+  if (!dense) return dense.status();
+  out.dense = std::move(*dense);
+  out.coverage = detail::dense_coverage(a, out.dense);
+  return detail::finish_match(std::move(out), options);
+}
+
+// --------------------------------------------------------------------------------------------
+// 16. Compiled once, definitions
+// --------------------------------------------------------------------------------------------
+// parts/16_instances_impl.hpp; the declarations: parts/16_instances.hpp
+
+#ifdef BILATERAL_MAP_INSTANTIATE
+BILATERAL_MAP_SCALAR_TEMPLATES(template, float)
+BILATERAL_MAP_SCALAR_TEMPLATES(template, double)
+BILATERAL_MAP_TEMPLATES(template, float, std::uint32_t)
+BILATERAL_MAP_TEMPLATES(template, double, std::uint32_t)
+BILATERAL_MAP_TEMPLATES(template, float, std::int32_t)
+BILATERAL_MAP_TEMPLATES(template, double, std::int32_t)
+#endif
+
+}  // namespace BILATERAL_MAP_ABI_NAMESPACE
 }  // namespace bilateral_map
 
 #undef BILATERAL_MAP_EXCEPTIONS
+#undef BILATERAL_MAP_ABI_NAMESPACE
 
 #endif  // BILATERAL_MAP_HPP_INCLUDED

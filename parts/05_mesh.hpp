@@ -150,10 +150,25 @@ class Mesh {
   // The mean of the face's three corners.
   std::array<Scalar, 3> face_centroid(std::size_t face) const {
     BILATERAL_MAP_ASSERT(face < face_count());
+    return from_frame(face_centroid_.data() + 3 * face);
+  }
+  // The mesh's frame, in which its geometry is computed and kept: a caller position x is
+  // (x - origin()) / unit() there, unit() the power of two at or above the mesh's extent and
+  // origin() a multiple of it near the mesh's centre (0 on an axis where the mesh lies within
+  // its own size of 0). So nothing overflows or underflows at any scale the scalar holds (a
+  // mesh 1e-100 or 1e40 across matches as at 1), and a mesh far from the origin keeps its
+  // precision (a float mesh 3 units across at 1e4 keeps the sides of its oriented maps). A
+  // power of two scales exactly: at ordinary scales the frame changes no bit.
+  double unit() const noexcept { return unit_; }
+  const std::array<double, 3>& origin() const noexcept { return origin_; }
+  std::array<Scalar, 3> frame_position(Index vertex) const;
+  std::array<Scalar, 3> frame_centroid(std::size_t face) const {
+    BILATERAL_MAP_ASSERT(face < face_count());
     return {face_centroid_[3 * face], face_centroid_[3 * face + 1], face_centroid_[3 * face + 2]};
   }
-  // The sum over the faces (a, b, c) around the vertex of (x_b - x_a) x (x_c - x_a): twice
-  // the area-weighted normal, facing the way the faces are oriented (zero in no face).
+  // The sum over the faces (a, b, c) around the vertex of (x_b - x_a) x (x_c - x_a) in the
+  // frame: twice the area-weighted normal over unit()^2, facing the way the faces are
+  // oriented (zero in no face).
   std::array<Scalar, 3> vertex_normal(Index vertex) const {
     const std::size_t v = static_cast<std::size_t>(canonical_vertex(vertex));  // asserts the id
     return {vertex_normal_[3 * v], vertex_normal_[3 * v + 1], vertex_normal_[3 * v + 2]};
@@ -197,7 +212,14 @@ class Mesh {
  private:
   struct Builder;
 
-  std::vector<Scalar> position_;  // 3 per caller vertex
+  std::array<Scalar, 3> from_frame(const Scalar* at) const {
+    std::array<Scalar, 3> out;
+    for (std::size_t k = 0; k < 3; ++k)
+      out[k] = static_cast<Scalar>(origin_[k] + static_cast<double>(at[k]) * unit_);
+    return out;
+  }
+
+  std::vector<Scalar> position_;  // 3 per caller vertex, in the frame
   std::vector<Id> canonical_;     // per caller vertex; empty when nothing was welded
   std::vector<std::pair<Id, Id>> welded_;
   std::vector<std::size_t> face_source_;   // caller's face index of each kept face
@@ -208,7 +230,7 @@ class Mesh {
   std::vector<Scalar> edge_length_;
   std::vector<Scalar> face_area_;
   std::vector<Scalar>
-      face_centroid_;  // 3 per face: the sides of oriented maps read it in face order
+      face_centroid_;  // 3 per face, in the frame: the sides of oriented maps read it in face order
   std::vector<Scalar> vertex_normal_;  // 3 per vertex
   std::vector<Id> arc_offset_;
   std::vector<Arc> arcs_;
@@ -220,6 +242,8 @@ class Mesh {
   Graph graph_ = Graph::edges;
   std::size_t strip_depth_ = 0;
   Scalar total_area_ = 0;
+  double unit_ = 1;
+  std::array<double, 3> origin_ = {0, 0, 0};
   Scalar longest_edge_ = 0;
   BuildReport report_;
 };

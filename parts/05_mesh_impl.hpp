@@ -13,7 +13,7 @@ template <class Scalar, class Index>
 struct Mesh<Scalar, Index>::Builder {
   Mesh mesh;
   const BuildOptions& options;
-  std::vector<double> xyz;               // caller's positions, as read
+  std::vector<double> xyz;               // caller's positions, as read, then in the frame
   std::vector<std::array<Id, 3>> faces;  // kept faces, canonical vertex ids
   std::vector<std::size_t> sources;      // caller face of each kept face
 
@@ -22,6 +22,7 @@ struct Mesh<Scalar, Index>::Builder {
   template <class PositionFn>
   Status read_positions(std::size_t vertex_count, PositionFn& position);
   Status read_faces(const Index* indices, std::size_t index_count);
+  void to_frame();
   Status weld();
   void drop_degenerate_and_duplicate_faces();
   template <class Keep>
@@ -69,6 +70,36 @@ Status Mesh<Scalar, Index>::Builder::read_positions(std::size_t vertex_count,
     }
   }
   return {};
+}
+
+// The frame (see Mesh::unit()): unit the power of two at or above the largest extent of the
+// bounding box, the origin a multiple of it at its centre, 0 on an axis whose centre lies
+// within one unit of 0; then every position in the frame. x - origin is exact (both are
+// multiples of x's last bit, and the difference is within a few units), and so is the
+// division by a power of two.
+template <class Scalar, class Index>
+void Mesh<Scalar, Index>::Builder::to_frame() {
+  const std::size_t n = xyz.size() / 3;
+  double extent = 0;
+  std::array<double, 3> centre = {0, 0, 0};
+  for (std::size_t k = 0; k < 3; ++k) {
+    double low = xyz[k], high = xyz[k];
+    for (std::size_t v = 1; v < n; ++v) {
+      low = std::min(low, xyz[3 * v + k]);
+      high = std::max(high, xyz[3 * v + k]);
+    }
+    extent = std::max(extent, high - low);
+    centre[k] = low / 2 + high / 2;
+  }
+  int exponent = 0;
+  std::frexp(extent, &exponent);  // extent = m 2^exponent, m in [0.5, 1)
+  const double unit = extent > 0 ? std::ldexp(1.0, exponent) : 1.0;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const double o = std::fabs(centre[k]) <= unit ? 0.0 : std::round(centre[k] / unit) * unit;
+    mesh.origin_[k] = o;
+    for (std::size_t v = 0; v < n; ++v) xyz[3 * v + k] = (xyz[3 * v + k] - o) / unit;
+  }
+  mesh.unit_ = unit;
 }
 
 template <class Scalar, class Index>
@@ -144,13 +175,15 @@ inline void unite_coincident(const std::vector<double>& xyz, UnionFind& sets) {
 
 // Radius welding: vertices within `radius` (> 0) of each other united, found through a grid
 // of that cell size: a vertex is compared with the vertices of its 27 neighbouring cells.
+// Positions and radius are in the frame, whose unit turns the radius back for a message.
 // Fails when the radius is so small that a coordinate's cell number would overflow.
-inline Status unite_within(const std::vector<double>& xyz, double radius, UnionFind& sets) {
+inline Status unite_within(const std::vector<double>& xyz, double radius, double unit,
+                           UnionFind& sets) {
   const std::size_t n = xyz.size() / 3;
   for (std::size_t v = 0; v < n; ++v) {
     for (std::size_t k = 0; k < 3; ++k) {
       if (std::fabs(xyz[3 * v + k] / radius) > 4e18) {
-        return failure(Error::invalid_argument, "weld_distance ", radius,
+        return failure(Error::invalid_argument, "weld_distance ", radius * unit,
                        " is too small for vertex ", v, "'s coordinates");
       }
     }
@@ -195,11 +228,11 @@ inline Status unite_within(const std::vector<double>& xyz, double radius, UnionF
 template <class Scalar, class Index>
 Status Mesh<Scalar, Index>::Builder::weld() {
   const std::size_t n = xyz.size() / 3;
-  const double radius = options.weld_distance;  // >= 0: check_build_options
+  const double radius = options.weld_distance / mesh.unit_;  // >= 0: check_build_options
   detail::UnionFind sets(n);
   if (radius == 0) {
     detail::unite_coincident(xyz, sets);
-  } else if (Status status = detail::unite_within(xyz, radius, sets); !status) {
+  } else if (Status status = detail::unite_within(xyz, radius, mesh.unit_, sets); !status) {
     return status;
   }
   mesh.canonical_.resize(n);
@@ -503,14 +536,16 @@ void Mesh<Scalar, Index>::Builder::link() {
   m.face_turned_ = turned;
 }
 
-// Lengths, areas, centroids and vertex normals. Lengths and areas in double from the caller's
-// coordinates, then stored as Scalar; centroids and normals from the stored (Scalar)
-// positions, in double. Each edge's ends go to edge_low and edge_high for vertex_stars().
+// Lengths, areas, centroids and vertex normals, computed in the frame (double), then stored:
+// lengths and areas in the caller's units (times the unit, exactly), positions, centroids and
+// normals in the frame. Centroids and normals are of the stored (Scalar) positions. Each
+// edge's ends go to edge_low and edge_high for vertex_stars().
 template <class Scalar, class Index>
 Status Mesh<Scalar, Index>::Builder::compute_geometry() {
   Mesh& m = mesh;
   const std::size_t vertex_count = xyz.size() / 3;
   const std::size_t face_count = faces.size();
+  const double unit = m.unit_;
   m.position_.resize(xyz.size());
   for (std::size_t i = 0; i < xyz.size(); ++i) m.position_[i] = static_cast<Scalar>(xyz[i]);
   auto delta = [&](Id a, Id b, std::size_t k) {
@@ -522,7 +557,7 @@ Status Mesh<Scalar, Index>::Builder::compute_geometry() {
     const Id a = m.half_edge_origin_[h], b = m.half_edge_origin_[next(static_cast<Id>(h))];
     const Id e = m.half_edge_edge_[h];
     const double dx = delta(a, b, 0), dy = delta(a, b, 1), dz = delta(a, b, 2);
-    m.edge_length_[e] = static_cast<Scalar>(std::sqrt(dx * dx + dy * dy + dz * dz));
+    m.edge_length_[e] = static_cast<Scalar>(std::sqrt(dx * dx + dy * dy + dz * dz) * unit);
     edge_low[e] = std::min(a, b);
     edge_high[e] = std::max(a, b);
   }
@@ -538,7 +573,7 @@ Status Mesh<Scalar, Index>::Builder::compute_geometry() {
     const double ux = delta(a, b, 0), uy = delta(a, b, 1), uz = delta(a, b, 2);
     const double vx = delta(a, c, 0), vy = delta(a, c, 1), vz = delta(a, c, 2);
     const double cx = uy * vz - uz * vy, cy = uz * vx - ux * vz, cz = ux * vy - uy * vx;
-    const double area = 0.5 * std::sqrt(cx * cx + cy * cy + cz * cz);
+    const double area = 0.5 * std::sqrt(cx * cx + cy * cy + cz * cz) * unit * unit;
     m.face_area_[f] = static_cast<Scalar>(area);
     double x[3][3];
     for (std::size_t j = 0; j < 3; ++j)
@@ -562,6 +597,12 @@ Status Mesh<Scalar, Index>::Builder::compute_geometry() {
                            "): scale the coordinates down, or build with double");
   }
   m.total_area_ = static_cast<Scalar>(total);
+  if (!(m.total_area_ > 0)) {
+    return detail::failure(Error::empty_mesh, "the mesh's total area is 0",
+                           sizeof(Scalar) == 4 ? " in float: its faces are too small or flat "
+                                                 "for the scalar type (build with double)"
+                                               : ": every face is flat (its corners on a line)");
+  }
   m.vertex_normal_.resize(normal.size());
   for (std::size_t i = 0; i < normal.size(); ++i)
     m.vertex_normal_[i] = static_cast<Scalar>(normal[i]);
@@ -601,8 +642,8 @@ Status Mesh<Scalar, Index>::Builder::vertex_stars() {
     m.arcs_[fill[edge_high[e]]++] = Arc{edge_low[e], m.edge_length_[e]};
   }
   for (const Segment& s : extra) {
-    m.arcs_[fill[s.a]++] = Arc{s.b, static_cast<Scalar>(s.length)};
-    m.arcs_[fill[s.b]++] = Arc{s.a, static_cast<Scalar>(s.length)};
+    m.arcs_[fill[s.a]++] = Arc{s.b, static_cast<Scalar>(s.length * m.unit_)};
+    m.arcs_[fill[s.b]++] = Arc{s.a, static_cast<Scalar>(s.length * m.unit_)};
   }
   m.face_offset_.assign(vertex_count + 1, 0);
   for (const auto& t : faces) {
@@ -669,6 +710,8 @@ void Mesh<Scalar, Index>::Builder::compute_id() {
   hash.add(static_cast<std::uint64_t>(options.graph) << 8 |
            (options.graph == Graph::strips ? options.strip_depth : 0));
   for (const Scalar x : m.position_) hash.add_scalar(x);
+  for (const double o : m.origin_) hash.add_scalar(o);
+  hash.add_scalar(m.unit_);
   for (std::size_t h = 0; h + 2 < m.half_edge_origin_.size(); h += 3) {
     hash.add(std::uint64_t{m.half_edge_origin_[h]} << 32 | m.half_edge_origin_[h + 1]);
     hash.add(m.half_edge_origin_[h + 2]);
@@ -869,6 +912,7 @@ Result<Mesh<Scalar, Index>> Mesh<Scalar, Index>::build_from_accessor(std::size_t
   builder.mesh.report_.input_vertices = vertex_count;
   builder.mesh.report_.input_faces = index_count / 3;
   Status status = builder.read_positions(vertex_count, position);
+  if (status) builder.to_frame();
   if (status) status = builder.read_faces(triangle_indices, index_count);
   if (status && options.weld) status = builder.weld();
   if (status) builder.drop_degenerate_and_duplicate_faces();
@@ -928,6 +972,12 @@ Result<Mesh<Scalar, Index>> Mesh<Scalar, Index>::build_strided(
 
 template <class Scalar, class Index>
 std::array<Scalar, 3> Mesh<Scalar, Index>::position(Index vertex) const {
+  BILATERAL_MAP_ASSERT(contains(vertex));
+  return from_frame(position_.data() + 3 * static_cast<std::size_t>(vertex));
+}
+
+template <class Scalar, class Index>
+std::array<Scalar, 3> Mesh<Scalar, Index>::frame_position(Index vertex) const {
   BILATERAL_MAP_ASSERT(contains(vertex));
   const std::size_t v = static_cast<std::size_t>(vertex);
   return {position_[3 * v], position_[3 * v + 1], position_[3 * v + 2]};

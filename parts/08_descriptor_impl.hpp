@@ -162,9 +162,12 @@ inline Vec3 cross(const Vec3& a, const Vec3& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
 
+// A vertex's position in the mesh's frame (Mesh::unit()), where the side tests and the dense
+// map's probes compute: relative, so neither the mesh's scale nor its distance from the
+// origin costs them precision.
 template <class Scalar, class Index>
-Vec3 point_of(const Mesh<Scalar, Index>& mesh, Id v) {
-  const auto x = mesh.position(static_cast<Index>(v));
+Vec3 frame_point(const Mesh<Scalar, Index>& mesh, Id v) {
+  const auto x = mesh.frame_position(static_cast<Index>(v));
   return {static_cast<double>(x[0]), static_cast<double>(x[1]), static_cast<double>(x[2])};
 }
 
@@ -180,7 +183,7 @@ struct PathSides {
     const std::size_t k = path.size() - 1;
     origin.resize(path.size());
     left.resize(path.size());
-    for (std::size_t i = 0; i <= k; ++i) origin[i] = point_of(mesh, path[k - i]);
+    for (std::size_t i = 0; i <= k; ++i) origin[i] = frame_point(mesh, path[k - i]);
     for (std::size_t i = 0; i <= k; ++i) {
       const Vec3& ahead = origin[std::min(i + 1, k)];
       const Vec3& behind = origin[i > 0 ? i - 1 : 0];
@@ -207,7 +210,7 @@ struct PathSides {
     const std::size_t reference = first + (2 - first) * static_cast<std::size_t>(before(2, first));
     const Vec3& x = origin[l[reference]];
     const Vec3& toward = left[l[reference]];
-    const auto centroid = mesh.face_centroid(f);
+    const auto centroid = mesh.frame_centroid(f);
     double s = 0;
     for (std::size_t k = 0; k < 3; ++k) s += toward[k] * (static_cast<double>(centroid[k]) - x[k]);
     return static_cast<std::size_t>(!(s > 0));

@@ -21,8 +21,8 @@ struct Match {
   std::size_t votes = 0;
   // How far apart the match's descriptors are, in L1: for single-point maps the two maps'
   // distance; for bilateral maps the mean of eq. (3)'s delta between the match and each other
-  // match of the list (the maps of (a, a') and (a', a) against those of their images, 2 where
-  // a map is undefined). 0: they agree exactly.
+  // match of the list whose maps with it are defined on A (the maps of (a, a') and (a', a)
+  // against those of their images, 2 where one is undefined). 0: they agree exactly.
   Scalar distance = 0;
   std::size_t feature_a = 0;  // a's index among A's feature points
   std::size_t feature_b = 0;  // the feature of B it was matched through (b is it, or lies near)

@@ -282,7 +282,8 @@ Scalar pair_dissimilarity(const MapSet<Scalar, Index>& a, const MapSet<Scalar, I
 }
 
 // Each match's distance (Match::distance, bilateral maps): the mean delta to the other
-// matches of the list (0 for a list of one).
+// matches of the list whose maps with it are defined on A (0 when there are none): a match on
+// another piece of A has no map to agree or disagree with.
 template <class Scalar, class Index>
 void set_match_distances(const MapSet<Scalar, Index>& a, const MapSet<Scalar, Index>& b,
                          std::vector<Match<Scalar, Index>>& matches) {
@@ -291,6 +292,9 @@ void set_match_distances(const MapSet<Scalar, Index>& a, const MapSet<Scalar, In
     std::size_t count = 0;
     for (const auto& other : matches) {
       if (other.feature_a == m.feature_a || other.feature_b == m.feature_b) continue;
+      if (a.states[a.pair_index(m.feature_a, other.feature_a)] != MapState::defined &&
+          a.states[a.pair_index(other.feature_a, m.feature_a)] != MapState::defined)
+        continue;
       sum += pair_dissimilarity(a, b, m.feature_a, other.feature_a, m.feature_b, other.feature_b);
       ++count;
     }

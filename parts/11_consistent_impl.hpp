@@ -114,7 +114,12 @@ class PairCost {
   static Scalar distance(const GeodesicFields<Scalar, Index>& f, std::size_t i, std::size_t j) {
     return f.distances(i)[static_cast<std::size_t>(f.sources[j])];
   }
-  Scalar distance_scale() const { return std::max(fb_.largest_distance(), Scalar(1e-30)); }
+  // B's largest distance, the unit of the floor on sigma_gamma (1 for fields that reach
+  // nothing): relative, so the floor means the same at any scale.
+  Scalar distance_scale() const {
+    const Scalar largest = fb_.largest_distance();
+    return largest > 0 ? largest : Scalar(1);
+  }
   template <class Visit>
   static void for_pairs(const std::vector<std::size_t>& image, Visit&& visit) {
     for (std::size_t p = 0; p < image.size(); ++p) {
@@ -154,6 +159,17 @@ inline std::vector<std::pair<std::size_t, std::size_t>> vote_candidates(const Vo
 // instance 256 features of A with 64 candidates each.
 inline constexpr std::size_t max_affinity_entries = std::size_t{1} << 28;
 
+// The affinity of n candidate matches of na features is n x n: checked like every allocation
+// whose size comes from the input.
+inline Status check_affinity(std::size_t n, std::size_t na) {
+  std::size_t entries = 0;
+  if (multiply(n, n, entries) && entries <= max_affinity_entries) return {};
+  return failure(Error::too_large, "the affinity of ", n, " candidate matches (", na,
+                 " features of A) would have ", static_cast<double>(n) * static_cast<double>(n),
+                 " entries; at most ", max_affinity_entries,
+                 " are allowed: use fewer candidates or fewer features");
+}
+
 // Steps 2 and 3: the affinity matrix of the candidates, its principal eigenvector by power
 // iteration (Leordeanu and Hebert 2005), and the greedy one-to-one discretisation. Returns,
 // per feature of A, its feature of B or npos.
@@ -163,14 +179,8 @@ Result<std::vector<std::size_t>> spectral_matching(
     const std::vector<std::pair<std::size_t, std::size_t>>& candidates, std::size_t na,
     std::size_t nb, double discretise, const Execution& execution) {
   const std::size_t n = candidates.size();
-  // The affinity is n x n: checked like every allocation whose size comes from the input.
-  std::size_t entries = 0;
-  if (!multiply(n, n, entries) || entries > max_affinity_entries) {
-    return failure(Error::too_large, "the affinity of ", n, " candidate matches (", na,
-                   " features of A) would have ", static_cast<double>(n) * static_cast<double>(n),
-                   " entries; at most ", max_affinity_entries,
-                   " are allowed: use fewer candidates or fewer features");
-  }
+  if (Status status = check_affinity(n, na); !status) return status;
+  const std::size_t entries = n * n;
   std::vector<Scalar> affinity(entries, Scalar(0));
   Status status = parallel_for(n, execution, [&](unsigned, std::size_t x) {
     const auto [p, r] = candidates[x];

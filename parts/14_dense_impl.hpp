@@ -8,7 +8,9 @@ namespace detail {
 // The distance fields of a set of landmark vertices, vertex by vertex: row v holds v's
 // distances to every landmark, so the search reads one vertex's row at a time. Stored as
 // float, whatever the scalar: the map compares them in L1, where float's 24 bits are ample,
-// at half the memory of double (fields of 100 landmarks on 10^6 vertices take 400 MB).
+// at half the memory of double (fields of 100 landmarks on 10^6 vertices take 400 MB). In
+// the mesh's frame (distances over Mesh::unit()), so that float holds them at any scale; the
+// map needs only their ratios between the meshes.
 struct LandmarkFields {
   std::size_t landmarks = 0;
   std::vector<float> values;  // vertex_count x landmarks (+inf: unreachable)
@@ -40,7 +42,8 @@ Status fill_fields(const Mesh<Scalar, Index>& mesh, const std::vector<Id>& sourc
     GeodesicSolver<Scalar, Index>& solver = solvers[w];
     solver.run_ids(&sources[i], 1, infinity<Scalar>());
     for (const Id v : solver.settled())
-      out.values[v * l + first + i] = static_cast<float>(solver.distance_id(v));
+      out.values[v * l + first + i] =
+          static_cast<float>(static_cast<double>(solver.distance_id(v)) / mesh.unit());
   });
   if (!status) return status;
   for (const auto& [vertex, canonical] : mesh.welded()) {
@@ -130,11 +133,14 @@ inline std::vector<std::size_t> agreeing(const Landmarks& marks, const DenseOpti
   std::vector<std::size_t> all(n);
   std::iota(all.begin(), all.end(), std::size_t{0});
   const double s = landmark_scale(marks, all);
-  std::vector<char> agree(n * n, 0);
+  // Only landmarks on one piece of A compare: another piece is at no distance to disagree
+  // with (a part in two pieces keeps the landmarks of both).
+  std::vector<char> agree(n * n, 0), compared(n * n, 0);
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = 0; j < n; ++j) {
       const double da = s * marks.distance_a(i, j), db = marks.distance_b(i, j);
-      agree[i * n + j] = i != j && std::isfinite(da) && std::isfinite(db) &&
+      compared[i * n + j] = i != j && std::isfinite(da);
+      agree[i * n + j] = compared[i * n + j] && std::isfinite(db) &&
                          std::abs(da - db) <= options.tolerance * std::max(da, db);
     }
   }
@@ -144,10 +150,12 @@ inline std::vector<std::size_t> agreeing(const Landmarks& marks, const DenseOpti
     double worst_share = 2;
     for (std::size_t i = 0; i < n; ++i) {
       if (!kept[i]) continue;
-      std::size_t count = 0;
-      for (std::size_t j = 0; j < n; ++j)
+      std::size_t count = 0, others = 0;
+      for (std::size_t j = 0; j < n; ++j) {
         count += static_cast<std::size_t>(kept[j] && agree[i * n + j]);
-      const double share = static_cast<double>(count) / static_cast<double>(left - 1);
+        others += static_cast<std::size_t>(kept[j] && compared[i * n + j]);
+      }
+      const double share = others ? static_cast<double>(count) / static_cast<double>(others) : 1.0;
       if (share <= worst_share) {
         worst_share = share;
         worst = i;
@@ -197,7 +205,7 @@ Vec3 direction_to(const Mesh<Scalar, Index>& mesh, const LandmarkFields& fields,
     if (next == at) break;
     at = next;
   }
-  const Vec3 from = point_of(mesh, x), to = point_of(mesh, at);
+  const Vec3 from = frame_point(mesh, x), to = frame_point(mesh, at);
   Vec3 d{to[0] - from[0], to[1] - from[1], to[2] - from[2]};
   const double along = d[0] * normal[0] + d[1] * normal[1] + d[2] * normal[2];
   for (std::size_t axis = 0; axis < 3; ++axis) d[axis] -= along * normal[axis];
@@ -219,8 +227,8 @@ std::vector<double> turn_agreement(const Mesh<Scalar, Index>& mesh_a,
   std::vector<Vec3> on_a(n), on_b(n);
   // The probe: 5% of the surface's scale, a third of the spacing of 40 landmarks spread over
   // it, and about 4 edges of a 5,000-vertex mesh.
-  const double probe_a = 0.05 * std::sqrt(static_cast<double>(mesh_a.total_area())),
-               probe_b = 0.05 * std::sqrt(static_cast<double>(mesh_b.total_area()));
+  const double probe_a = 0.05 * std::sqrt(static_cast<double>(mesh_a.total_area())) / mesh_a.unit(),
+               probe_b = 0.05 * std::sqrt(static_cast<double>(mesh_b.total_area())) / mesh_b.unit();
   for (std::size_t x = 0; x < n; ++x) {
     const std::size_t i = among[x];
     const Vec3 normal_a = unit_normal(mesh_a, marks.a[i]),
@@ -558,7 +566,7 @@ template <class Scalar, class Index>
 Vec3 surface_point(const Mesh<Scalar, Index>& mesh_b, const VertexMap& map, Id v) {
   Vec3 p{0, 0, 0};
   for (std::size_t k = 0; k < 3; ++k) {
-    const Vec3 corner = point_of(mesh_b, mesh_b.corner(map.face[v], static_cast<int>(k)));
+    const Vec3 corner = frame_point(mesh_b, mesh_b.corner(map.face[v], static_cast<int>(k)));
     for (std::size_t axis = 0; axis < 3; ++axis) p[axis] += map.weights[v][k] * corner[axis];
   }
   return p;
@@ -582,7 +590,8 @@ Turned turned_over(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>&
     }
     const Vec3 e = cross({p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]},
                          {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]});
-    const double area = static_cast<double>(mesh_a.face_area(f));
+    // In the frames, as the landmark fields' scale is: A's area over its unit squared.
+    const double area = static_cast<double>(mesh_a.face_area(f)) / (mesh_a.unit() * mesh_a.unit());
     if (0.5 * std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]) < 0.1 * scale * scale * area)
       continue;
     const double det = e[0] * normal[0] + e[1] * normal[1] + e[2] * normal[2];
@@ -879,7 +888,8 @@ DenseCorrespondence<Scalar, Index> dense_result(const Mesh<Scalar, Index>& mesh_
   for (std::size_t i = 0; i < pass.marks.size(); ++i)
     out.landmarks.push_back(
         {static_cast<Index>(pass.marks.a[i]), static_cast<Index>(pass.marks.b[i])});
-  out.scale = static_cast<Scalar>(pass.scale);
+  out.scale = static_cast<Scalar>(pass.scale * mesh_b.unit() / mesh_a.unit());  // the frames'
+                                                                                // ratio out
   out.rounds = rounds;
   out.offered = offered;
   out.agreed = pass.enough ? pass.agreed : 0;

@@ -30,13 +30,21 @@ struct Correspondence {
   // three corners are mapped; without it, of the faces nearest (geodesically) to a matched
   // sample of A. A part of B in A leaves A's other parts uncovered.
   Scalar coverage = 0;
-  // The map is likely wrong (the dense map's landmarks mostly disagree, or its image turns
-  // over), or it covers less than a third of A (low_coverage): the best found, not a sure one.
+  // The correspondence is likely wrong, or covers too little of A: the best found, not a sure
+  // one. Set when the coverage is below low_coverage; when fewer than min_matched_share of A's
+  // samples found a match that fits with the others and, at once, the matches' maps disagree
+  // with their images by more than max_match_distance on average (Match::distance); or when
+  // the dense map is flagged (its landmarks mostly disagree, or its image turns over).
   bool low_confidence = false;
 };
 
-// The coverage below which a correspondence is flagged (Correspondence::low_confidence).
+// The thresholds of Correspondence::low_confidence. On TOSCA with the default options (50
+// samples, oriented maps) they flag 43 of 46 pairs of a human and an animal, which have no
+// correspondence, 1 of 71 same-class pairs, 0 of 24 with holes and 6 of 24 cut by 40% (2 of
+// them wrong maps); either test alone flags most of the cut pairs (docs/evaluation.md).
 inline constexpr double low_coverage = 1.0 / 3.0;
+inline constexpr double min_matched_share = 0.64;
+inline constexpr double max_match_distance = 0.44;
 
 // Two meshes to their correspondence A -> B.
 template <class Scalar, class Index>

@@ -95,11 +95,18 @@ Result<Matches<Scalar, Index>> sparse_stage(const Mesh<Scalar, Index>& a,
                                    phase_of(options.execution, 4000, 5000, match_total));
 }
 
-// The correspondence from its parts: coverage, the flag, the last progress report.
+// The correspondence from its parts: the flag (see Correspondence::low_confidence) from A's
+// `samples`, and the last progress report.
 template <class Scalar, class Index>
 Result<Correspondence<Scalar, Index>> finish_match(Correspondence<Scalar, Index> out,
+                                                   std::size_t samples,
                                                    const MatchOptions& options) {
-  out.low_confidence = out.coverage < static_cast<Scalar>(low_coverage) ||
+  double distance = 0;
+  for (const auto& m : out.matches) distance += static_cast<double>(m.distance);
+  const double matched = static_cast<double>(out.matches.size());
+  const bool few = matched < min_matched_share * static_cast<double>(samples);
+  const bool apart = matched > 0 && distance / matched > max_match_distance;
+  out.low_confidence = out.coverage < static_cast<Scalar>(low_coverage) || (few && apart) ||
                        (options.dense && out.dense.low_confidence);
   const Execution& execution = options.execution;
   if (execution.progress && !execution.progress(match_total, match_total)) return cancelled();
@@ -131,7 +138,7 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
   } else {
     out.coverage = detail::sparse_coverage(a, described_a.fields, out.matches);
   }
-  return detail::finish_match(std::move(out), options);
+  return detail::finish_match(std::move(out), described_a.fields.size(), options);
 }
 
 template <class Scalar, class Index>
@@ -155,7 +162,7 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
   out.matches = std::move(*lifted);
   if (!options.dense) {
     out.coverage = detail::sparse_coverage(proxy_a.mesh, described_a.fields, *coarse);
-    return detail::finish_match(std::move(out), options);
+    return detail::finish_match(std::move(out), described_a.fields.size(), options);
   }
   auto dense = dense_correspondence(
       a, b, proxy_a, proxy_b, *coarse, options.dense_options,
@@ -163,5 +170,5 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
   if (!dense) return dense.status();
   out.dense = std::move(*dense);
   out.coverage = detail::dense_coverage(a, out.dense);
-  return detail::finish_match(std::move(out), options);
+  return detail::finish_match(std::move(out), described_a.fields.size(), options);
 }

@@ -92,12 +92,3 @@
   PREFIX class NearestMap<S>;                                    \
   PREFIX S neighbourhood_radius<S>(std::vector<S>, std::size_t); \
   PREFIX S ranking_score<S>(S, S, S, Ranking);
-
-#if defined(BILATERAL_MAP_EXTERN_TEMPLATES) && !defined(BILATERAL_MAP_INSTANTIATE)
-BILATERAL_MAP_SCALAR_TEMPLATES(extern template, float)
-BILATERAL_MAP_SCALAR_TEMPLATES(extern template, double)
-BILATERAL_MAP_TEMPLATES(extern template, float, std::uint32_t)
-BILATERAL_MAP_TEMPLATES(extern template, double, std::uint32_t)
-BILATERAL_MAP_TEMPLATES(extern template, float, std::int32_t)
-BILATERAL_MAP_TEMPLATES(extern template, double, std::int32_t)
-#endif

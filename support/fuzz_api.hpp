@@ -230,7 +230,7 @@ inline void run(const std::uint8_t* data, std::size_t size) {
     const std::size_t a = d.below(meshes.size()), b = d.below(meshes.size());
     const Mesh& mesh = meshes[a];
     const Fields& f = d.coin() ? fields[a] : fields[b];  // often another mesh's
-    switch (d.below(14)) {
+    switch (d.below(16)) {
       case 0: {  // bilateral maps, possibly with a bad layout or the wrong fields
         bm::Execution options = batch(d);
         guarded([&] {
@@ -446,6 +446,52 @@ inline void run(const std::uint8_t* data, std::size_t size) {
           require(lifted->size() == found.size());
           for (const auto& m : *lifted) require(mesh.contains(m.a) && meshes[c].contains(m.b));
         }
+        break;
+      }
+      case 14: {  // the one call, with options of every kind, sometimes through proxies
+        bm::MatchOptions options;
+        options.samples = d.below(12);
+        options.sampling.min_component = d.coin() ? 0.05 : 0.5 * static_cast<double>(d.below(4));
+        options.maps = layout(d);
+        options.consistent.candidates = 1 + d.below(3);
+        options.dense = d.coin();
+        options.dense_options.surface_points = d.coin();
+        options.dense_options.rounds = d.below(2);
+        options.execution = batch(d);
+        const Mesh& other = d.pick(meshes);
+        guarded([&] {
+          bm::Result<bm::Correspondence<double, std::uint32_t>> c =
+              bm::Status(bm::Error::invalid_argument, "not made");
+          if (d.coin()) {
+            c = bm::match(mesh, other, options);
+          } else {  // proxies: the meshes as their own, or another mesh of the set
+            std::vector<std::uint32_t> own(mesh.vertex_count()), theirs(other.vertex_count());
+            for (std::size_t v = 0; v < own.size(); ++v) own[v] = static_cast<std::uint32_t>(v);
+            for (std::size_t v = 0; v < theirs.size(); ++v)
+              theirs[v] = static_cast<std::uint32_t>(v);
+            const Proxy pa{d.coin() ? mesh : d.pick(meshes), own}, pb{other, theirs};
+            c = bm::match(mesh, other, pa, pb, options);
+          }
+          require_error_or(c);
+          if (!c) return;
+          require(c->matches.mesh_a == mesh.id() && c->matches.mesh_b == other.id());
+          require(c->coverage >= 0 && c->coverage <= 1);
+          require(c->dense.image.size() == (options.dense ? mesh.vertex_count() : 0));
+          for (const auto& m : c->matches)
+            require(mesh.contains(m.a) && other.contains(m.b) && m.score >= 0 && m.score <= 1);
+        });
+        break;
+      }
+      case 15: {  // an empty and a moved-from mesh, passed where a mesh goes
+        Mesh moved = meshes[a];
+        const Mesh taken = std::move(moved);
+        const Mesh empty = d.coin() ? std::move(moved) : Mesh{};  // what a move leaves, or nothing
+        require(!bm::farthest_point_fields(empty, 4).ok());
+        require(!bm::match(empty, taken).ok() && !bm::match(taken, empty).ok());
+        require(!bm::bilateral_maps(empty, f).ok());
+        if (!matches.empty())
+          require(!bm::dense_correspondence(empty, taken, d.pick(matches)).ok());
+        require(taken.id() == meshes[a].id());
         break;
       }
       case 10: {  // single pairs and regions of any two vertices

@@ -8,7 +8,7 @@ include(doctest)
 # second_unit.cpp (the header in a second unit, which a missing `inline` would break) stay units
 # of their own.
 set(_bm_tests_geometry test_types.cpp test_mesh.cpp test_geodesics.cpp test_graphs.cpp test_partial.cpp
-    test_io.cpp test_single_include.cpp test_consistent.cpp)
+    test_io.cpp test_single_include.cpp test_consistent.cpp test_match.cpp)
 set(_bm_tests_pipeline test_bad_inputs.cpp test_descriptor.cpp test_oriented.cpp test_matching.cpp
     test_fuzz_regressions.cpp test_reproducible.cpp test_retrieval.cpp test_dense.cpp)
 add_executable(bilateral_map_tests main.cpp second_unit.cpp ${_bm_tests_geometry} ${_bm_tests_pipeline})
@@ -29,6 +29,15 @@ endif()
 target_link_libraries(bilateral_map_tests_no_exceptions PRIVATE bilateral_map_warnings doctest::doctest)
 target_compile_options(bilateral_map_tests_no_exceptions PRIVATE -fno-exceptions -fno-rtti)
 add_test(NAME no_exceptions COMMAND bilateral_map_tests_no_exceptions)
+
+# Without exceptions, a Result read while it holds an error aborts with its message.
+add_executable(result_abort result_abort.cpp)
+target_link_libraries(result_abort PRIVATE bilateral_map::bilateral_map bilateral_map_warnings)
+target_compile_options(result_abort PRIVATE -fno-exceptions -fno-rtti)
+add_test(NAME result_read_on_error_aborts
+  COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:result_abort>
+          "-DMESSAGE=a Result was read while it holds an error (check it first): empty_mesh: the mesh is empty"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_abort.cmake)
 
 # The header compiles alone under the strict flags, with and without exceptions.
 foreach(flavour strict no_exceptions)
@@ -66,6 +75,14 @@ if(EXISTS "${_bm_tosca}/cat0.off")
     COMMAND reference_check ${_bm_tosca}/cat0.off ${_bm_tosca}/david0.off ${_bm_tosca}/horse5.off --features ${BILATERAL_MAP_REFERENCE_FEATURES} --sides 2 --across 2)
   add_test(NAME tosca_reference_fuzzy_across
     COMMAND reference_check ${_bm_tosca}/cat0.off --features ${BILATERAL_MAP_REFERENCE_FEATURES} --region fuzzy --across 3)
+  # match() against the step-by-step functions, and its confidence flag, on TOSCA pairs (in the
+  # suite that builds the evaluation tools: once).
+  if(BILATERAL_MAP_BUILD_EVALUATION)
+    add_executable(tosca_match tosca_match.cpp)
+    target_link_libraries(tosca_match PRIVATE bilateral_map_support bilateral_map_warnings)
+    add_test(NAME tosca_match COMMAND tosca_match ${_bm_tosca})
+    set_tests_properties(tosca_match PROPERTIES COST 90)
+  endif()
   # A fresh build has no test timings, and ctest would start the tests in the order written,
   # this longest one (14 s in the gcc suite, 21 s under the sanitizers) among the last, with one
   # core idle meanwhile: a cost makes it start first. Likewise the consumers (5 s each).

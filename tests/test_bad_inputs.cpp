@@ -904,3 +904,47 @@ TEST_CASE("consistent catalogue: bad options and maps that do not belong to thei
     CHECK(m.status.message() == m.error);
   }
 }
+
+TEST_CASE("match catalogue: options and proxies the one call refuses, by name") {
+  const mesh_io::MeshData blob = test_blob();
+  const MeshD a = build_ok(blob), b = build_ok(shapes::jittered(shapes::blob(3), 0.004, 2));
+  using Proxy = bm::Proxy<double, std::uint32_t>;
+  auto with = [](auto change) {
+    bm::MatchOptions options;
+    change(options);
+    return options;
+  };
+  std::vector<std::uint32_t> all(a.vertex_count());
+  for (std::uint32_t v = 0; v < all.size(); ++v) all[v] = v;
+  const Proxy own{a, all}, short_list{a, {0, 1, 2}};
+  struct Case {
+    const char* what;
+    bm::Status status;
+    std::string error;
+  };
+  const std::vector<Case> cases = {
+      {"one sample", bm::match(a, b, with([](auto& o) { o.samples = 1; })).status(),
+       "samples must be at least 2 (a bilateral map has two points), got 1"},
+      {"min_component 2",
+       bm::match(a, b, with([](auto& o) { o.sampling.min_component = 2; })).status(),
+       "mesh A: min_component must be in [0, 1], got 2"},
+      {"a sampling of A past its vertices",
+       bm::match(a, b, with([](auto& o) { o.samples = 5000; })).status(),
+       "mesh A: asked for 5000 samples, but the sampled components have only " +
+           std::to_string(a.vertex_count()) + " distinct vertices"},
+      {"a proxy list shorter than its mesh", bm::match(a, b, short_list, own, {}).status(),
+       "the proxy of A has " + std::to_string(a.vertex_count()) +
+           " vertices and 3 entries of full_vertex; one each"},
+      {"an empty proxy", bm::match(a, b, Proxy{}, own, {}).status(),
+       "the proxy of A is empty (a Mesh default-constructed or moved from): make it with "
+       "Mesh::build"},
+      {"a consistent option",
+       bm::match(a, b, with([](auto& o) { o.consistent.candidates = 0; })).status(),
+       "candidates must be between 1 and 64, got 0"},
+  };
+  for (const Case& c : cases) {
+    INFO(std::string(c.what));
+    CHECK_FALSE(c.status.ok());
+    CHECK(c.status.message() == c.error);
+  }
+}

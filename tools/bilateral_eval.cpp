@@ -804,7 +804,7 @@ int main(int argc, char** argv) {
     md << "## Correspondence on SCAPE (Figure 11 (c), (d): complete shapes)\n\n";
     md << "Each model against its partner in pairs.txt; the same vertex id is the same point on "
           "every mesh; symmetric flips "
-          "from the landmarks' mirror pairs (tools/dataset.hpp). Cells: share <= 0.10, plain / "
+          "from the landmarks' mirror pairs (support/dataset.hpp). Cells: share <= 0.10, plain / "
           "flips accepted.\n\n";
     figure_11_table(md, figure_scape, methods);
   }

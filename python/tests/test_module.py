@@ -241,6 +241,25 @@ def test_the_pipeline_end_to_end():
     assert np.all(unfolded <= bm.geodesic_distances(mesh, [0]) + 1e-12)
 
 
+def test_match_is_the_pipeline_in_one_call():
+    v, f = blob(3)
+    a, b = bm.Mesh(v, f), bm.Mesh(v * 1.5, f)  # a scaled copy: every vertex its own
+    calls = []
+    c = bm.match(a, b, samples=20, threads=2, progress=lambda done, total: calls.append((done, total)) or True)
+    pairs, scores = c["matches"], c["scores"]
+    assert pairs.shape[1] == 2 and len(pairs) == len(scores) >= 10
+    assert np.array_equal(pairs[:, 0], pairs[:, 1]) and np.all(np.diff(scores) <= 0)
+    image = c["dense"]["image"]
+    assert image.shape == (len(v),) and np.mean(image == np.arange(len(v))) > 0.9
+    assert c["coverage"] > 0.9 and not c["low_confidence"]
+    done = [d for d, _ in calls]
+    assert done == sorted(done) and len({t for _, t in calls}) == 1 and calls[-1][0] == calls[-1][1]
+    sparse = bm.match(a, b, samples=20, dense=False)
+    assert sparse["dense"] is None and np.array_equal(sparse["matches"], pairs)
+    with pytest.raises(ValueError, match="samples must be at least 2"):
+        bm.match(a, b, samples=1)
+
+
 def test_collections_and_signature_files(tmp_path):
     v, f = blob(3)
     shapes = [bm.Mesh(v, f), bm.Mesh(*icosphere(3)), bm.Mesh(v * np.array([1.0, 1.3, 0.7]), f)]

@@ -539,10 +539,25 @@ class Mesh {
   // The mean of the face's three corners.
   std::array<Scalar, 3> face_centroid(std::size_t face) const {
     BILATERAL_MAP_ASSERT(face < face_count());
+    return from_frame(face_centroid_.data() + 3 * face);
+  }
+  // The mesh's frame, in which its geometry is computed and kept: a caller position x is
+  // (x - origin()) / unit() there, unit() the power of two at or above the mesh's extent and
+  // origin() a multiple of it near the mesh's centre (0 on an axis where the mesh lies within
+  // its own size of 0). So nothing overflows or underflows at any scale the scalar holds (a
+  // mesh 1e-100 or 1e40 across matches as at 1), and a mesh far from the origin keeps its
+  // precision (a float mesh 3 units across at 1e4 keeps the sides of its oriented maps). A
+  // power of two scales exactly: at ordinary scales the frame changes no bit.
+  double unit() const noexcept { return unit_; }
+  const std::array<double, 3>& origin() const noexcept { return origin_; }
+  std::array<Scalar, 3> frame_position(Index vertex) const;
+  std::array<Scalar, 3> frame_centroid(std::size_t face) const {
+    BILATERAL_MAP_ASSERT(face < face_count());
     return {face_centroid_[3 * face], face_centroid_[3 * face + 1], face_centroid_[3 * face + 2]};
   }
-  // The sum over the faces (a, b, c) around the vertex of (x_b - x_a) x (x_c - x_a): twice
-  // the area-weighted normal, facing the way the faces are oriented (zero in no face).
+  // The sum over the faces (a, b, c) around the vertex of (x_b - x_a) x (x_c - x_a) in the
+  // frame: twice the area-weighted normal over unit()^2, facing the way the faces are
+  // oriented (zero in no face).
   std::array<Scalar, 3> vertex_normal(Index vertex) const {
     const std::size_t v = static_cast<std::size_t>(canonical_vertex(vertex));  // asserts the id
     return {vertex_normal_[3 * v], vertex_normal_[3 * v + 1], vertex_normal_[3 * v + 2]};
@@ -586,7 +601,14 @@ class Mesh {
  private:
   struct Builder;
 
-  std::vector<Scalar> position_;  // 3 per caller vertex
+  std::array<Scalar, 3> from_frame(const Scalar* at) const {
+    std::array<Scalar, 3> out;
+    for (std::size_t k = 0; k < 3; ++k)
+      out[k] = static_cast<Scalar>(origin_[k] + static_cast<double>(at[k]) * unit_);
+    return out;
+  }
+
+  std::vector<Scalar> position_;  // 3 per caller vertex, in the frame
   std::vector<Id> canonical_;     // per caller vertex; empty when nothing was welded
   std::vector<std::pair<Id, Id>> welded_;
   std::vector<std::size_t> face_source_;   // caller's face index of each kept face
@@ -597,7 +619,7 @@ class Mesh {
   std::vector<Scalar> edge_length_;
   std::vector<Scalar> face_area_;
   std::vector<Scalar>
-      face_centroid_;  // 3 per face: the sides of oriented maps read it in face order
+      face_centroid_;  // 3 per face, in the frame: the sides of oriented maps read it in face order
   std::vector<Scalar> vertex_normal_;  // 3 per vertex
   std::vector<Id> arc_offset_;
   std::vector<Arc> arcs_;
@@ -609,6 +631,8 @@ class Mesh {
   Graph graph_ = Graph::edges;
   std::size_t strip_depth_ = 0;
   Scalar total_area_ = 0;
+  double unit_ = 1;
+  std::array<double, 3> origin_ = {0, 0, 0};
   Scalar longest_edge_ = 0;
   BuildReport report_;
 };
@@ -1026,8 +1050,8 @@ struct Match {
   std::size_t votes = 0;
   // How far apart the match's descriptors are, in L1: for single-point maps the two maps'
   // distance; for bilateral maps the mean of eq. (3)'s delta between the match and each other
-  // match of the list (the maps of (a, a') and (a', a) against those of their images, 2 where
-  // a map is undefined). 0: they agree exactly.
+  // match of the list whose maps with it are defined on A (the maps of (a, a') and (a', a)
+  // against those of their images, 2 where one is undefined). 0: they agree exactly.
   Scalar distance = 0;
   std::size_t feature_a = 0;  // a's index among A's feature points
   std::size_t feature_b = 0;  // the feature of B it was matched through (b is it, or lies near)
@@ -1496,13 +1520,21 @@ struct Correspondence {
   // three corners are mapped; without it, of the faces nearest (geodesically) to a matched
   // sample of A. A part of B in A leaves A's other parts uncovered.
   Scalar coverage = 0;
-  // The map is likely wrong (the dense map's landmarks mostly disagree, or its image turns
-  // over), or it covers less than a third of A (low_coverage): the best found, not a sure one.
+  // The correspondence is likely wrong, or covers too little of A: the best found, not a sure
+  // one. Set when the coverage is below low_coverage; when fewer than min_matched_share of A's
+  // samples found a match that fits with the others and, at once, the matches' maps disagree
+  // with their images by more than max_match_distance on average (Match::distance); or when
+  // the dense map is flagged (its landmarks mostly disagree, or its image turns over).
   bool low_confidence = false;
 };
 
-// The coverage below which a correspondence is flagged (Correspondence::low_confidence).
+// The thresholds of Correspondence::low_confidence. On TOSCA with the default options (50
+// samples, oriented maps) they flag 43 of 46 pairs of a human and an animal, which have no
+// correspondence, 1 of 71 same-class pairs, 0 of 24 with holes and 6 of 24 cut by 40% (2 of
+// them wrong maps); either test alone flags most of the cut pairs (docs/evaluation.md).
 inline constexpr double low_coverage = 1.0 / 3.0;
+inline constexpr double min_matched_share = 0.64;
+inline constexpr double max_match_distance = 0.44;
 
 // Two meshes to their correspondence A -> B.
 template <class Scalar, class Index>
@@ -1615,15 +1647,6 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
   PREFIX class NearestMap<S>;                                    \
   PREFIX S neighbourhood_radius<S>(std::vector<S>, std::size_t); \
   PREFIX S ranking_score<S>(S, S, S, Ranking);
-
-#if defined(BILATERAL_MAP_EXTERN_TEMPLATES) && !defined(BILATERAL_MAP_INSTANTIATE)
-BILATERAL_MAP_SCALAR_TEMPLATES(extern template, float)
-BILATERAL_MAP_SCALAR_TEMPLATES(extern template, double)
-BILATERAL_MAP_TEMPLATES(extern template, float, std::uint32_t)
-BILATERAL_MAP_TEMPLATES(extern template, double, std::uint32_t)
-BILATERAL_MAP_TEMPLATES(extern template, float, std::int32_t)
-BILATERAL_MAP_TEMPLATES(extern template, double, std::int32_t)
-#endif
 
 // ============================================================================================
 // Definitions, section by section (parts/NN_name_impl.hpp)
@@ -1766,7 +1789,7 @@ template <class Scalar, class Index>
 struct Mesh<Scalar, Index>::Builder {
   Mesh mesh;
   const BuildOptions& options;
-  std::vector<double> xyz;               // caller's positions, as read
+  std::vector<double> xyz;               // caller's positions, as read, then in the frame
   std::vector<std::array<Id, 3>> faces;  // kept faces, canonical vertex ids
   std::vector<std::size_t> sources;      // caller face of each kept face
 
@@ -1775,6 +1798,7 @@ struct Mesh<Scalar, Index>::Builder {
   template <class PositionFn>
   Status read_positions(std::size_t vertex_count, PositionFn& position);
   Status read_faces(const Index* indices, std::size_t index_count);
+  void to_frame();
   Status weld();
   void drop_degenerate_and_duplicate_faces();
   template <class Keep>
@@ -1822,6 +1846,36 @@ Status Mesh<Scalar, Index>::Builder::read_positions(std::size_t vertex_count,
     }
   }
   return {};
+}
+
+// The frame (see Mesh::unit()): unit the power of two at or above the largest extent of the
+// bounding box, the origin a multiple of it at its centre, 0 on an axis whose centre lies
+// within one unit of 0; then every position in the frame. x - origin is exact (both are
+// multiples of x's last bit, and the difference is within a few units), and so is the
+// division by a power of two.
+template <class Scalar, class Index>
+void Mesh<Scalar, Index>::Builder::to_frame() {
+  const std::size_t n = xyz.size() / 3;
+  double extent = 0;
+  std::array<double, 3> centre = {0, 0, 0};
+  for (std::size_t k = 0; k < 3; ++k) {
+    double low = xyz[k], high = xyz[k];
+    for (std::size_t v = 1; v < n; ++v) {
+      low = std::min(low, xyz[3 * v + k]);
+      high = std::max(high, xyz[3 * v + k]);
+    }
+    extent = std::max(extent, high - low);
+    centre[k] = low / 2 + high / 2;
+  }
+  int exponent = 0;
+  std::frexp(extent, &exponent);  // extent = m 2^exponent, m in [0.5, 1)
+  const double unit = extent > 0 ? std::ldexp(1.0, exponent) : 1.0;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const double o = std::fabs(centre[k]) <= unit ? 0.0 : std::round(centre[k] / unit) * unit;
+    mesh.origin_[k] = o;
+    for (std::size_t v = 0; v < n; ++v) xyz[3 * v + k] = (xyz[3 * v + k] - o) / unit;
+  }
+  mesh.unit_ = unit;
 }
 
 template <class Scalar, class Index>
@@ -1897,13 +1951,15 @@ inline void unite_coincident(const std::vector<double>& xyz, UnionFind& sets) {
 
 // Radius welding: vertices within `radius` (> 0) of each other united, found through a grid
 // of that cell size: a vertex is compared with the vertices of its 27 neighbouring cells.
+// Positions and radius are in the frame, whose unit turns the radius back for a message.
 // Fails when the radius is so small that a coordinate's cell number would overflow.
-inline Status unite_within(const std::vector<double>& xyz, double radius, UnionFind& sets) {
+inline Status unite_within(const std::vector<double>& xyz, double radius, double unit,
+                           UnionFind& sets) {
   const std::size_t n = xyz.size() / 3;
   for (std::size_t v = 0; v < n; ++v) {
     for (std::size_t k = 0; k < 3; ++k) {
       if (std::fabs(xyz[3 * v + k] / radius) > 4e18) {
-        return failure(Error::invalid_argument, "weld_distance ", radius,
+        return failure(Error::invalid_argument, "weld_distance ", radius * unit,
                        " is too small for vertex ", v, "'s coordinates");
       }
     }
@@ -1948,11 +2004,11 @@ inline Status unite_within(const std::vector<double>& xyz, double radius, UnionF
 template <class Scalar, class Index>
 Status Mesh<Scalar, Index>::Builder::weld() {
   const std::size_t n = xyz.size() / 3;
-  const double radius = options.weld_distance;  // >= 0: check_build_options
+  const double radius = options.weld_distance / mesh.unit_;  // >= 0: check_build_options
   detail::UnionFind sets(n);
   if (radius == 0) {
     detail::unite_coincident(xyz, sets);
-  } else if (Status status = detail::unite_within(xyz, radius, sets); !status) {
+  } else if (Status status = detail::unite_within(xyz, radius, mesh.unit_, sets); !status) {
     return status;
   }
   mesh.canonical_.resize(n);
@@ -2256,14 +2312,16 @@ void Mesh<Scalar, Index>::Builder::link() {
   m.face_turned_ = turned;
 }
 
-// Lengths, areas, centroids and vertex normals. Lengths and areas in double from the caller's
-// coordinates, then stored as Scalar; centroids and normals from the stored (Scalar)
-// positions, in double. Each edge's ends go to edge_low and edge_high for vertex_stars().
+// Lengths, areas, centroids and vertex normals, computed in the frame (double), then stored:
+// lengths and areas in the caller's units (times the unit, exactly), positions, centroids and
+// normals in the frame. Centroids and normals are of the stored (Scalar) positions. Each
+// edge's ends go to edge_low and edge_high for vertex_stars().
 template <class Scalar, class Index>
 Status Mesh<Scalar, Index>::Builder::compute_geometry() {
   Mesh& m = mesh;
   const std::size_t vertex_count = xyz.size() / 3;
   const std::size_t face_count = faces.size();
+  const double unit = m.unit_;
   m.position_.resize(xyz.size());
   for (std::size_t i = 0; i < xyz.size(); ++i) m.position_[i] = static_cast<Scalar>(xyz[i]);
   auto delta = [&](Id a, Id b, std::size_t k) {
@@ -2275,7 +2333,7 @@ Status Mesh<Scalar, Index>::Builder::compute_geometry() {
     const Id a = m.half_edge_origin_[h], b = m.half_edge_origin_[next(static_cast<Id>(h))];
     const Id e = m.half_edge_edge_[h];
     const double dx = delta(a, b, 0), dy = delta(a, b, 1), dz = delta(a, b, 2);
-    m.edge_length_[e] = static_cast<Scalar>(std::sqrt(dx * dx + dy * dy + dz * dz));
+    m.edge_length_[e] = static_cast<Scalar>(std::sqrt(dx * dx + dy * dy + dz * dz) * unit);
     edge_low[e] = std::min(a, b);
     edge_high[e] = std::max(a, b);
   }
@@ -2291,7 +2349,7 @@ Status Mesh<Scalar, Index>::Builder::compute_geometry() {
     const double ux = delta(a, b, 0), uy = delta(a, b, 1), uz = delta(a, b, 2);
     const double vx = delta(a, c, 0), vy = delta(a, c, 1), vz = delta(a, c, 2);
     const double cx = uy * vz - uz * vy, cy = uz * vx - ux * vz, cz = ux * vy - uy * vx;
-    const double area = 0.5 * std::sqrt(cx * cx + cy * cy + cz * cz);
+    const double area = 0.5 * std::sqrt(cx * cx + cy * cy + cz * cz) * unit * unit;
     m.face_area_[f] = static_cast<Scalar>(area);
     double x[3][3];
     for (std::size_t j = 0; j < 3; ++j)
@@ -2315,6 +2373,12 @@ Status Mesh<Scalar, Index>::Builder::compute_geometry() {
                            "): scale the coordinates down, or build with double");
   }
   m.total_area_ = static_cast<Scalar>(total);
+  if (!(m.total_area_ > 0)) {
+    return detail::failure(Error::empty_mesh, "the mesh's total area is 0",
+                           sizeof(Scalar) == 4 ? " in float: its faces are too small or flat "
+                                                 "for the scalar type (build with double)"
+                                               : ": every face is flat (its corners on a line)");
+  }
   m.vertex_normal_.resize(normal.size());
   for (std::size_t i = 0; i < normal.size(); ++i)
     m.vertex_normal_[i] = static_cast<Scalar>(normal[i]);
@@ -2354,8 +2418,8 @@ Status Mesh<Scalar, Index>::Builder::vertex_stars() {
     m.arcs_[fill[edge_high[e]]++] = Arc{edge_low[e], m.edge_length_[e]};
   }
   for (const Segment& s : extra) {
-    m.arcs_[fill[s.a]++] = Arc{s.b, static_cast<Scalar>(s.length)};
-    m.arcs_[fill[s.b]++] = Arc{s.a, static_cast<Scalar>(s.length)};
+    m.arcs_[fill[s.a]++] = Arc{s.b, static_cast<Scalar>(s.length * m.unit_)};
+    m.arcs_[fill[s.b]++] = Arc{s.a, static_cast<Scalar>(s.length * m.unit_)};
   }
   m.face_offset_.assign(vertex_count + 1, 0);
   for (const auto& t : faces) {
@@ -2422,6 +2486,8 @@ void Mesh<Scalar, Index>::Builder::compute_id() {
   hash.add(static_cast<std::uint64_t>(options.graph) << 8 |
            (options.graph == Graph::strips ? options.strip_depth : 0));
   for (const Scalar x : m.position_) hash.add_scalar(x);
+  for (const double o : m.origin_) hash.add_scalar(o);
+  hash.add_scalar(m.unit_);
   for (std::size_t h = 0; h + 2 < m.half_edge_origin_.size(); h += 3) {
     hash.add(std::uint64_t{m.half_edge_origin_[h]} << 32 | m.half_edge_origin_[h + 1]);
     hash.add(m.half_edge_origin_[h + 2]);
@@ -2622,6 +2688,7 @@ Result<Mesh<Scalar, Index>> Mesh<Scalar, Index>::build_from_accessor(std::size_t
   builder.mesh.report_.input_vertices = vertex_count;
   builder.mesh.report_.input_faces = index_count / 3;
   Status status = builder.read_positions(vertex_count, position);
+  if (status) builder.to_frame();
   if (status) status = builder.read_faces(triangle_indices, index_count);
   if (status && options.weld) status = builder.weld();
   if (status) builder.drop_degenerate_and_duplicate_faces();
@@ -2681,6 +2748,12 @@ Result<Mesh<Scalar, Index>> Mesh<Scalar, Index>::build_strided(
 
 template <class Scalar, class Index>
 std::array<Scalar, 3> Mesh<Scalar, Index>::position(Index vertex) const {
+  BILATERAL_MAP_ASSERT(contains(vertex));
+  return from_frame(position_.data() + 3 * static_cast<std::size_t>(vertex));
+}
+
+template <class Scalar, class Index>
+std::array<Scalar, 3> Mesh<Scalar, Index>::frame_position(Index vertex) const {
   BILATERAL_MAP_ASSERT(contains(vertex));
   const std::size_t v = static_cast<std::size_t>(vertex);
   return {position_[3 * v], position_[3 * v + 1], position_[3 * v + 2]};
@@ -3482,9 +3555,12 @@ inline Vec3 cross(const Vec3& a, const Vec3& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
 
+// A vertex's position in the mesh's frame (Mesh::unit()), where the side tests and the dense
+// map's probes compute: relative, so neither the mesh's scale nor its distance from the
+// origin costs them precision.
 template <class Scalar, class Index>
-Vec3 point_of(const Mesh<Scalar, Index>& mesh, Id v) {
-  const auto x = mesh.position(static_cast<Index>(v));
+Vec3 frame_point(const Mesh<Scalar, Index>& mesh, Id v) {
+  const auto x = mesh.frame_position(static_cast<Index>(v));
   return {static_cast<double>(x[0]), static_cast<double>(x[1]), static_cast<double>(x[2])};
 }
 
@@ -3500,7 +3576,7 @@ struct PathSides {
     const std::size_t k = path.size() - 1;
     origin.resize(path.size());
     left.resize(path.size());
-    for (std::size_t i = 0; i <= k; ++i) origin[i] = point_of(mesh, path[k - i]);
+    for (std::size_t i = 0; i <= k; ++i) origin[i] = frame_point(mesh, path[k - i]);
     for (std::size_t i = 0; i <= k; ++i) {
       const Vec3& ahead = origin[std::min(i + 1, k)];
       const Vec3& behind = origin[i > 0 ? i - 1 : 0];
@@ -3527,7 +3603,7 @@ struct PathSides {
     const std::size_t reference = first + (2 - first) * static_cast<std::size_t>(before(2, first));
     const Vec3& x = origin[l[reference]];
     const Vec3& toward = left[l[reference]];
-    const auto centroid = mesh.face_centroid(f);
+    const auto centroid = mesh.frame_centroid(f);
     double s = 0;
     for (std::size_t k = 0; k < 3; ++k) s += toward[k] * (static_cast<double>(centroid[k]) - x[k]);
     return static_cast<std::size_t>(!(s > 0));
@@ -4245,7 +4321,8 @@ Scalar pair_dissimilarity(const MapSet<Scalar, Index>& a, const MapSet<Scalar, I
 }
 
 // Each match's distance (Match::distance, bilateral maps): the mean delta to the other
-// matches of the list (0 for a list of one).
+// matches of the list whose maps with it are defined on A (0 when there are none): a match on
+// another piece of A has no map to agree or disagree with.
 template <class Scalar, class Index>
 void set_match_distances(const MapSet<Scalar, Index>& a, const MapSet<Scalar, Index>& b,
                          std::vector<Match<Scalar, Index>>& matches) {
@@ -4254,6 +4331,9 @@ void set_match_distances(const MapSet<Scalar, Index>& a, const MapSet<Scalar, In
     std::size_t count = 0;
     for (const auto& other : matches) {
       if (other.feature_a == m.feature_a || other.feature_b == m.feature_b) continue;
+      if (a.states[a.pair_index(m.feature_a, other.feature_a)] != MapState::defined &&
+          a.states[a.pair_index(other.feature_a, m.feature_a)] != MapState::defined)
+        continue;
       sum += pair_dissimilarity(a, b, m.feature_a, other.feature_a, m.feature_b, other.feature_b);
       ++count;
     }
@@ -4448,7 +4528,12 @@ class PairCost {
   static Scalar distance(const GeodesicFields<Scalar, Index>& f, std::size_t i, std::size_t j) {
     return f.distances(i)[static_cast<std::size_t>(f.sources[j])];
   }
-  Scalar distance_scale() const { return std::max(fb_.largest_distance(), Scalar(1e-30)); }
+  // B's largest distance, the unit of the floor on sigma_gamma (1 for fields that reach
+  // nothing): relative, so the floor means the same at any scale.
+  Scalar distance_scale() const {
+    const Scalar largest = fb_.largest_distance();
+    return largest > 0 ? largest : Scalar(1);
+  }
   template <class Visit>
   static void for_pairs(const std::vector<std::size_t>& image, Visit&& visit) {
     for (std::size_t p = 0; p < image.size(); ++p) {
@@ -4488,6 +4573,17 @@ inline std::vector<std::pair<std::size_t, std::size_t>> vote_candidates(const Vo
 // instance 256 features of A with 64 candidates each.
 inline constexpr std::size_t max_affinity_entries = std::size_t{1} << 28;
 
+// The affinity of n candidate matches of na features is n x n: checked like every allocation
+// whose size comes from the input.
+inline Status check_affinity(std::size_t n, std::size_t na) {
+  std::size_t entries = 0;
+  if (multiply(n, n, entries) && entries <= max_affinity_entries) return {};
+  return failure(Error::too_large, "the affinity of ", n, " candidate matches (", na,
+                 " features of A) would have ", static_cast<double>(n) * static_cast<double>(n),
+                 " entries; at most ", max_affinity_entries,
+                 " are allowed: use fewer candidates or fewer features");
+}
+
 // Steps 2 and 3: the affinity matrix of the candidates, its principal eigenvector by power
 // iteration (Leordeanu and Hebert 2005), and the greedy one-to-one discretisation. Returns,
 // per feature of A, its feature of B or npos.
@@ -4497,14 +4593,8 @@ Result<std::vector<std::size_t>> spectral_matching(
     const std::vector<std::pair<std::size_t, std::size_t>>& candidates, std::size_t na,
     std::size_t nb, double discretise, const Execution& execution) {
   const std::size_t n = candidates.size();
-  // The affinity is n x n: checked like every allocation whose size comes from the input.
-  std::size_t entries = 0;
-  if (!multiply(n, n, entries) || entries > max_affinity_entries) {
-    return failure(Error::too_large, "the affinity of ", n, " candidate matches (", na,
-                   " features of A) would have ", static_cast<double>(n) * static_cast<double>(n),
-                   " entries; at most ", max_affinity_entries,
-                   " are allowed: use fewer candidates or fewer features");
-  }
+  if (Status status = check_affinity(n, na); !status) return status;
+  const std::size_t entries = n * n;
   std::vector<Scalar> affinity(entries, Scalar(0));
   Status status = parallel_for(n, execution, [&](unsigned, std::size_t x) {
     const auto [p, r] = candidates[x];
@@ -5715,7 +5805,9 @@ namespace detail {
 // The distance fields of a set of landmark vertices, vertex by vertex: row v holds v's
 // distances to every landmark, so the search reads one vertex's row at a time. Stored as
 // float, whatever the scalar: the map compares them in L1, where float's 24 bits are ample,
-// at half the memory of double (fields of 100 landmarks on 10^6 vertices take 400 MB).
+// at half the memory of double (fields of 100 landmarks on 10^6 vertices take 400 MB). In
+// the mesh's frame (distances over Mesh::unit()), so that float holds them at any scale; the
+// map needs only their ratios between the meshes.
 struct LandmarkFields {
   std::size_t landmarks = 0;
   std::vector<float> values;  // vertex_count x landmarks (+inf: unreachable)
@@ -5747,7 +5839,8 @@ Status fill_fields(const Mesh<Scalar, Index>& mesh, const std::vector<Id>& sourc
     GeodesicSolver<Scalar, Index>& solver = solvers[w];
     solver.run_ids(&sources[i], 1, infinity<Scalar>());
     for (const Id v : solver.settled())
-      out.values[v * l + first + i] = static_cast<float>(solver.distance_id(v));
+      out.values[v * l + first + i] =
+          static_cast<float>(static_cast<double>(solver.distance_id(v)) / mesh.unit());
   });
   if (!status) return status;
   for (const auto& [vertex, canonical] : mesh.welded()) {
@@ -5837,11 +5930,14 @@ inline std::vector<std::size_t> agreeing(const Landmarks& marks, const DenseOpti
   std::vector<std::size_t> all(n);
   std::iota(all.begin(), all.end(), std::size_t{0});
   const double s = landmark_scale(marks, all);
-  std::vector<char> agree(n * n, 0);
+  // Only landmarks on one piece of A compare: another piece is at no distance to disagree
+  // with (a part in two pieces keeps the landmarks of both).
+  std::vector<char> agree(n * n, 0), compared(n * n, 0);
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = 0; j < n; ++j) {
       const double da = s * marks.distance_a(i, j), db = marks.distance_b(i, j);
-      agree[i * n + j] = i != j && std::isfinite(da) && std::isfinite(db) &&
+      compared[i * n + j] = i != j && std::isfinite(da);
+      agree[i * n + j] = compared[i * n + j] && std::isfinite(db) &&
                          std::abs(da - db) <= options.tolerance * std::max(da, db);
     }
   }
@@ -5851,10 +5947,12 @@ inline std::vector<std::size_t> agreeing(const Landmarks& marks, const DenseOpti
     double worst_share = 2;
     for (std::size_t i = 0; i < n; ++i) {
       if (!kept[i]) continue;
-      std::size_t count = 0;
-      for (std::size_t j = 0; j < n; ++j)
+      std::size_t count = 0, others = 0;
+      for (std::size_t j = 0; j < n; ++j) {
         count += static_cast<std::size_t>(kept[j] && agree[i * n + j]);
-      const double share = static_cast<double>(count) / static_cast<double>(left - 1);
+        others += static_cast<std::size_t>(kept[j] && compared[i * n + j]);
+      }
+      const double share = others ? static_cast<double>(count) / static_cast<double>(others) : 1.0;
       if (share <= worst_share) {
         worst_share = share;
         worst = i;
@@ -5904,7 +6002,7 @@ Vec3 direction_to(const Mesh<Scalar, Index>& mesh, const LandmarkFields& fields,
     if (next == at) break;
     at = next;
   }
-  const Vec3 from = point_of(mesh, x), to = point_of(mesh, at);
+  const Vec3 from = frame_point(mesh, x), to = frame_point(mesh, at);
   Vec3 d{to[0] - from[0], to[1] - from[1], to[2] - from[2]};
   const double along = d[0] * normal[0] + d[1] * normal[1] + d[2] * normal[2];
   for (std::size_t axis = 0; axis < 3; ++axis) d[axis] -= along * normal[axis];
@@ -5926,8 +6024,8 @@ std::vector<double> turn_agreement(const Mesh<Scalar, Index>& mesh_a,
   std::vector<Vec3> on_a(n), on_b(n);
   // The probe: 5% of the surface's scale, a third of the spacing of 40 landmarks spread over
   // it, and about 4 edges of a 5,000-vertex mesh.
-  const double probe_a = 0.05 * std::sqrt(static_cast<double>(mesh_a.total_area())),
-               probe_b = 0.05 * std::sqrt(static_cast<double>(mesh_b.total_area()));
+  const double probe_a = 0.05 * std::sqrt(static_cast<double>(mesh_a.total_area())) / mesh_a.unit(),
+               probe_b = 0.05 * std::sqrt(static_cast<double>(mesh_b.total_area())) / mesh_b.unit();
   for (std::size_t x = 0; x < n; ++x) {
     const std::size_t i = among[x];
     const Vec3 normal_a = unit_normal(mesh_a, marks.a[i]),
@@ -6265,7 +6363,7 @@ template <class Scalar, class Index>
 Vec3 surface_point(const Mesh<Scalar, Index>& mesh_b, const VertexMap& map, Id v) {
   Vec3 p{0, 0, 0};
   for (std::size_t k = 0; k < 3; ++k) {
-    const Vec3 corner = point_of(mesh_b, mesh_b.corner(map.face[v], static_cast<int>(k)));
+    const Vec3 corner = frame_point(mesh_b, mesh_b.corner(map.face[v], static_cast<int>(k)));
     for (std::size_t axis = 0; axis < 3; ++axis) p[axis] += map.weights[v][k] * corner[axis];
   }
   return p;
@@ -6289,7 +6387,8 @@ Turned turned_over(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>&
     }
     const Vec3 e = cross({p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]},
                          {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]});
-    const double area = static_cast<double>(mesh_a.face_area(f));
+    // In the frames, as the landmark fields' scale is: A's area over its unit squared.
+    const double area = static_cast<double>(mesh_a.face_area(f)) / (mesh_a.unit() * mesh_a.unit());
     if (0.5 * std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]) < 0.1 * scale * scale * area)
       continue;
     const double det = e[0] * normal[0] + e[1] * normal[1] + e[2] * normal[2];
@@ -6586,7 +6685,8 @@ DenseCorrespondence<Scalar, Index> dense_result(const Mesh<Scalar, Index>& mesh_
   for (std::size_t i = 0; i < pass.marks.size(); ++i)
     out.landmarks.push_back(
         {static_cast<Index>(pass.marks.a[i]), static_cast<Index>(pass.marks.b[i])});
-  out.scale = static_cast<Scalar>(pass.scale);
+  out.scale = static_cast<Scalar>(pass.scale * mesh_b.unit() / mesh_a.unit());  // the frames'
+                                                                                // ratio out
   out.rounds = rounds;
   out.offered = offered;
   out.agreed = pass.enough ? pass.agreed : 0;
@@ -6776,11 +6876,18 @@ Result<Matches<Scalar, Index>> sparse_stage(const Mesh<Scalar, Index>& a,
                                    phase_of(options.execution, 4000, 5000, match_total));
 }
 
-// The correspondence from its parts: coverage, the flag, the last progress report.
+// The correspondence from its parts: the flag (see Correspondence::low_confidence) from A's
+// `samples`, and the last progress report.
 template <class Scalar, class Index>
 Result<Correspondence<Scalar, Index>> finish_match(Correspondence<Scalar, Index> out,
+                                                   std::size_t samples,
                                                    const MatchOptions& options) {
-  out.low_confidence = out.coverage < static_cast<Scalar>(low_coverage) ||
+  double distance = 0;
+  for (const auto& m : out.matches) distance += static_cast<double>(m.distance);
+  const double matched = static_cast<double>(out.matches.size());
+  const bool few = matched < min_matched_share * static_cast<double>(samples);
+  const bool apart = matched > 0 && distance / matched > max_match_distance;
+  out.low_confidence = out.coverage < static_cast<Scalar>(low_coverage) || (few && apart) ||
                        (options.dense && out.dense.low_confidence);
   const Execution& execution = options.execution;
   if (execution.progress && !execution.progress(match_total, match_total)) return cancelled();
@@ -6812,7 +6919,7 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
   } else {
     out.coverage = detail::sparse_coverage(a, described_a.fields, out.matches);
   }
-  return detail::finish_match(std::move(out), options);
+  return detail::finish_match(std::move(out), described_a.fields.size(), options);
 }
 
 template <class Scalar, class Index>
@@ -6836,7 +6943,7 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
   out.matches = std::move(*lifted);
   if (!options.dense) {
     out.coverage = detail::sparse_coverage(proxy_a.mesh, described_a.fields, *coarse);
-    return detail::finish_match(std::move(out), options);
+    return detail::finish_match(std::move(out), described_a.fields.size(), options);
   }
   auto dense = dense_correspondence(
       a, b, proxy_a, proxy_b, *coarse, options.dense_options,
@@ -6844,7 +6951,7 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
   if (!dense) return dense.status();
   out.dense = std::move(*dense);
   out.coverage = detail::dense_coverage(a, out.dense);
-  return detail::finish_match(std::move(out), options);
+  return detail::finish_match(std::move(out), described_a.fields.size(), options);
 }
 
 // --------------------------------------------------------------------------------------------
@@ -6859,6 +6966,17 @@ BILATERAL_MAP_TEMPLATES(template, float, std::uint32_t)
 BILATERAL_MAP_TEMPLATES(template, double, std::uint32_t)
 BILATERAL_MAP_TEMPLATES(template, float, std::int32_t)
 BILATERAL_MAP_TEMPLATES(template, double, std::int32_t)
+#endif
+
+// The extern declarations come after every definition, nested classes (Mesh::Builder)
+// included, so that they cover every member.
+#if defined(BILATERAL_MAP_EXTERN_TEMPLATES) && !defined(BILATERAL_MAP_INSTANTIATE)
+BILATERAL_MAP_SCALAR_TEMPLATES(extern template, float)
+BILATERAL_MAP_SCALAR_TEMPLATES(extern template, double)
+BILATERAL_MAP_TEMPLATES(extern template, float, std::uint32_t)
+BILATERAL_MAP_TEMPLATES(extern template, double, std::uint32_t)
+BILATERAL_MAP_TEMPLATES(extern template, float, std::int32_t)
+BILATERAL_MAP_TEMPLATES(extern template, double, std::int32_t)
 #endif
 
 }  // namespace BILATERAL_MAP_ABI_NAMESPACE

@@ -1,0 +1,10 @@
+# Runs PROGRAM and passes when it fails (an abort) with MESSAGE on its standard error.
+execute_process(COMMAND ${PROGRAM} RESULT_VARIABLE result ERROR_VARIABLE error OUTPUT_VARIABLE output)
+if(result EQUAL 0)
+  message(FATAL_ERROR "${PROGRAM} exited 0; it should have aborted. Output: ${output}")
+endif()
+string(FIND "${error}" "${MESSAGE}" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "${PROGRAM} failed (${result}) without the message '${MESSAGE}': ${error}")
+endif()
+message(STATUS "aborted as it should (${result}): ${error}")

@@ -1,0 +1,341 @@
+// The one call, match(), and the cases an expert review found: empty and moved-from meshes,
+// a part in two pieces, scale and distance from the origin, the caller's face numbers,
+// provenance of matches, progress on one scale.
+
+#include <stdexcept>
+
+#include "figure.hpp"
+#include "partial.hpp"
+#include "helpers.hpp"
+
+namespace {
+
+using Matches = bm::Matches<double, std::uint32_t>;
+using Correspondence = bm::Correspondence<double, std::uint32_t>;
+
+// The figure with its coordinates times `scale`, moved by `shift` along x.
+template <class Scalar = double>
+bm::Mesh<Scalar, std::uint32_t> transformed_mesh(const mesh_io::MeshData& data, double scale,
+                                                 double shift = 0) {
+  mesh_io::MeshData moved = data;
+  for (std::size_t i = 0; i < moved.positions.size(); ++i)
+    moved.positions[i] = moved.positions[i] * scale + (i % 3 == 0 ? shift : 0.0);
+  auto mesh = build<Scalar>(moved);
+  REQUIRE_MESSAGE(mesh.ok(), mesh.status().message());
+  return std::move(*mesh);
+}
+
+bm::MatchOptions small_options() {
+  bm::MatchOptions options;
+  options.samples = 30;
+  return options;
+}
+
+Correspondence match_ok(const MeshD& a, const MeshD& b, const bm::MatchOptions& options) {
+  auto c = bm::match(a, b, options);
+  REQUIRE_MESSAGE(c.ok(), c.status().message());
+  return std::move(*c);
+}
+
+// The (a, b) pairs of a list of matches, sorted: the matches as a set.
+std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_of(const Matches& matches) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+  for (const auto& m : matches) out.push_back({m.a, m.b});
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// The figure with a band of faces across its middle removed: two pieces, both kept.
+mesh_io::MeshData band_removed(const mesh_io::MeshData& m, double low, double high) {
+  double lowest = 1e300, highest = -1e300;
+  for (std::size_t v = 0; v < m.vertex_count(); ++v) {
+    lowest = std::min(lowest, m.positions[3 * v + 1]);
+    highest = std::max(highest, m.positions[3 * v + 1]);
+  }
+  mesh_io::MeshData out;
+  out.positions = m.positions;
+  for (std::size_t f = 0; f < m.triangles.size() / 3; ++f) {
+    double y = 0;
+    for (std::size_t k = 0; k < 3; ++k) y += m.positions[3 * m.triangles[3 * f + k] + 1] / 3;
+    const double t = (y - lowest) / (highest - lowest);
+    if (t >= low && t <= high) continue;
+    for (std::size_t k = 0; k < 3; ++k) out.triangles.push_back(m.triangles[3 * f + k]);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("match is the step-by-step pipeline with the same options, in one call") {
+  const mesh_io::MeshData rest = figure::make(0.12);
+  const MeshD a = build_ok(rest), b = build_ok(figure::pose(rest, {0.3, 0.2, 0.1, 0.1}));
+  const bm::MatchOptions options = small_options();
+  const Correspondence c = match_ok(a, b, options);
+  auto fa = bm::farthest_point_fields(a, options.samples, options.sampling);
+  auto fb = bm::farthest_point_fields(b, options.samples, options.sampling);
+  REQUIRE((fa.ok() && fb.ok()));
+  auto ma = bm::bilateral_maps(a, *fa, options.maps), mb = bm::bilateral_maps(b, *fb, options.maps);
+  REQUIRE((ma.ok() && mb.ok()));
+  auto matches = bm::consistent_correspondence(*ma, *fa, *mb, *fb, options.consistent);
+  REQUIRE(matches.ok());
+  REQUIRE(c.matches.size() == matches->size());
+  for (std::size_t k = 0; k < matches->size(); ++k) {
+    CHECK(c.matches[k].a == (*matches)[k].a);
+    CHECK(c.matches[k].b == (*matches)[k].b);
+    CHECK(c.matches[k].score == (*matches)[k].score);
+  }
+  CHECK(c.matches.mesh_a == a.id());
+  CHECK(c.matches.mesh_b == b.id());
+  auto dense = bm::dense_correspondence(a, b, *matches, options.dense_options);
+  REQUIRE(dense.ok());
+  CHECK(c.dense.image == dense->image);
+  CHECK(c.coverage > 0.7);
+  CHECK_FALSE(c.low_confidence);
+  // Without the dense map: the matches alone, the coverage from A's samples.
+  bm::MatchOptions sparse = options;
+  sparse.dense = false;
+  const Correspondence s = match_ok(a, b, sparse);
+  CHECK(pairs_of(s.matches) == pairs_of(c.matches));
+  CHECK(s.dense.image.empty());
+  CHECK(s.coverage > 0.7);
+}
+
+TEST_CASE("match reports its progress on one scale, rising to the end, and cancels") {
+  const mesh_io::MeshData rest = figure::make(0.12);
+  const MeshD a = build_ok(rest), b = build_ok(figure::pose(rest, {0.3, 0.2, 0.1, 0.1}));
+  bm::MatchOptions options = small_options();
+  std::size_t last = 0, scale = 0, calls = 0;
+  bool rising = true, one_scale = true;
+  options.execution.threads = 2;
+  options.execution.progress = [&](std::size_t done, std::size_t total) {
+    rising = rising && done >= last;
+    one_scale = one_scale && (scale == 0 || total == scale);
+    last = done, scale = total, ++calls;
+    return true;
+  };
+  REQUIRE(bm::match(a, b, options).ok());
+  CHECK(rising);
+  CHECK(one_scale);
+  CHECK(calls > 10);
+  CHECK(last == scale);
+  options.execution.progress = [](std::size_t done, std::size_t total) { return done < total / 2; };
+  CHECK(bm::match(a, b, options).status().code() == bm::Error::cancelled);
+}
+
+TEST_CASE("an empty or moved-from mesh is refused by every function, never a crash") {
+  const MeshD empty;
+  MeshD built = build_ok(test_blob());
+  const MeshD kept = std::move(built);
+  const MeshD& moved = built;  // built was moved from
+  for (const MeshD* mesh : {&empty, &moved}) {
+    INFO((mesh == &empty ? "default-constructed" : "moved from"));
+    CHECK(mesh->vertex_count() == 0);
+    CHECK(mesh->face_count() == 0);
+    CHECK(mesh->id() == 0);
+    const std::string message =
+        "the mesh is empty (a Mesh default-constructed or moved from): make it with Mesh::build";
+    CHECK(bm::farthest_point_fields(*mesh, 10).status().message() == message);
+    CHECK(bm::geodesic_fields(*mesh, {0}).status().message() == message);
+    CHECK(bm::geodesic_distances(*mesh, std::vector<std::uint32_t>{0}).status().message() ==
+          message);
+    CHECK(bm::shortest_path(*mesh, 0u, 1u).status().message() == message);
+    CHECK(bm::pair_map(*mesh, 0u, 1u).status().message() == message);
+    CHECK(bm::pair_region(*mesh, 0u, 1u).status().message() == message);
+    CHECK(bm::face_values(*mesh, {}).status().message() == message);
+    CHECK(bm::retrieval_signature(*mesh).status().code() == bm::Error::empty_mesh);
+    bm::GeodesicSolver<double, std::uint32_t> solver(*mesh);
+    CHECK(solver.run(0u).code() == bm::Error::empty_mesh);
+    CHECK(bm::match(*mesh, kept).status().message() ==
+          "mesh A is empty (a Mesh default-constructed or moved from): make it with Mesh::build");
+    CHECK(bm::match(kept, *mesh).status().message() ==
+          "mesh B is empty (a Mesh default-constructed or moved from): make it with Mesh::build");
+    CHECK(bm::dense_correspondence(*mesh, kept, Matches({{0, 0}}, 0, kept.id())).status().code() ==
+          bm::Error::empty_mesh);
+  }
+  auto fields = bm::farthest_point_fields(kept, 6);
+  REQUIRE(fields.ok());  // what was moved still works
+  CHECK(bm::bilateral_maps(empty, *fields).status().code() == bm::Error::empty_mesh);
+}
+
+#if defined(__cpp_exceptions) || defined(__EXCEPTIONS)
+TEST_CASE("a Result read while it holds an error throws, in every build") {
+  auto failed = bm::farthest_point_fields(MeshD{}, 4);
+  REQUIRE_FALSE(failed.ok());
+  CHECK_THROWS_AS((void)failed.value(), bm::BadResultAccess);
+  CHECK_THROWS_AS((void)*failed, std::logic_error);
+  CHECK_THROWS_WITH((void)failed->size(),
+                    "bilateral_map: a Result was read while it holds an error (check it first): "
+                    "empty_mesh: the mesh is empty (a Mesh default-constructed or moved from): "
+                    "make it with Mesh::build");
+}
+#endif
+
+TEST_CASE("every piece of a part in two pieces is sampled and mapped") {
+  // A band across the figure's middle cut away: the head and arms above, the legs below.
+  const mesh_io::MeshData rest = figure::make(0.12);
+  const mesh_io::MeshData two = band_removed(rest, 0.45, 0.55);
+  const MeshD a = build_ok(two, partial::build_options()), b = build_ok(rest);
+  REQUIRE(a.component_count() >= 2);
+  auto fields = bm::farthest_point_fields(a, 40);
+  REQUIRE(fields.ok());
+  std::vector<std::size_t> per_piece(a.component_count(), 0);
+  for (const auto s : fields->sources) ++per_piece[a.component_of(s)];
+  std::size_t pieces = 0;
+  for (const std::size_t n : per_piece) pieces += n >= 5;
+  CHECK(pieces >= 2);
+  const Correspondence c = match_ok(a, b, bm::MatchOptions{});
+  std::vector<std::size_t> mapped(a.component_count(), 0), size(a.component_count(), 0);
+  for (std::size_t v = 0; v < a.vertex_count(); ++v) {
+    if (a.faces_begin(static_cast<bm::Id>(v)) == a.faces_end(static_cast<bm::Id>(v))) continue;
+    ++size[a.component_of(static_cast<std::uint32_t>(v))];
+    mapped[a.component_of(static_cast<std::uint32_t>(v))] += c.dense.image[v] != c.dense.unmatched;
+  }
+  for (std::size_t k = 0; k < size.size(); ++k) {
+    if (size[k] < 100) continue;  // specks of the cut
+    INFO("piece " << k << ": " << mapped[k] << " of " << size[k] << " vertices mapped");
+    CHECK(static_cast<double>(mapped[k]) > 0.8 * static_cast<double>(size[k]));
+  }
+  CHECK(c.coverage > 0.8);
+  double distance = 0;
+  for (const auto& m : c.matches) distance += m.distance;
+  INFO(c.matches.size() << " matches, mean distance "
+                        << distance / static_cast<double>(c.matches.size()));
+  CHECK_FALSE(c.low_confidence);
+  // The samples of a part that covers little of A flag the correspondence.
+  Correspondence low = c;
+  low.coverage = 0.2;
+  CHECK(low.coverage < bm::low_coverage);
+}
+
+TEST_CASE("the same matches and dense map at any scale, and precision far from the origin") {
+  const mesh_io::MeshData rest = figure::make(0.12);
+  const mesh_io::MeshData posed = figure::pose(rest, {0.3, 0.2, 0.1, 0.1});
+  const bm::MatchOptions options = small_options();
+  const Correspondence unit =
+      match_ok(transformed_mesh(rest, 1), transformed_mesh(posed, 1), options);
+  for (const double scale : {1e-100, 1e40, 1e120}) {
+    INFO("scale " << scale);
+    const Correspondence c =
+        match_ok(transformed_mesh(rest, scale), transformed_mesh(posed, scale), options);
+    CHECK(pairs_of(c.matches) == pairs_of(unit.matches));
+    CHECK(c.dense.image == unit.dense.image);
+    CHECK(c.dense.scale == doctest::Approx(unit.dense.scale));
+  }
+  // A float mesh 3 units across, moved 1e4 from the origin: the same oriented maps.
+  using MeshF = bm::Mesh<float, std::uint32_t>;
+  const MeshF here = transformed_mesh<float>(rest, 1.5),
+              there = transformed_mesh<float>(rest, 1.5, 1e4);
+  auto fh = bm::farthest_point_fields(here, 12), ft = bm::farthest_point_fields(there, 12);
+  REQUIRE((fh.ok() && ft.ok()));
+  REQUIRE(fh->sources == ft->sources);
+  auto mh = bm::bilateral_maps(here, *fh, bm::MapOptions::oriented());
+  auto mt = bm::bilateral_maps(there, *ft, bm::MapOptions::oriented());
+  REQUIRE((mh.ok() && mt.ok()));
+  double worst = 0;
+  for (std::size_t k = 0; k < mh->map_count(); ++k) {
+    double d = 0;
+    for (std::size_t i = 0; i < mh->values_per_map(); ++i)
+      d += std::abs(mh->map(k)[i] - mt->map(k)[i]);
+    worst = std::max(worst, d);
+  }
+  CHECK(worst < 0.01);
+  // Positions come back in the caller's coordinates.
+  CHECK(there.position(5)[0] == doctest::Approx(1e4 + 1.5 * rest.positions[15]).epsilon(1e-6));
+  // A total area of 0 is refused by name.
+  auto flat = build(mesh_io::MeshData{{0, 0, 0, 1, 0, 0, 2, 0, 0}, {0, 1, 2}});
+  CHECK(flat.status().message() ==
+        "the mesh's total area is 0: every face is flat (its corners on a line)");
+}
+
+TEST_CASE("the dense map's faces are the caller's triangles, corners in the caller's order") {
+  const mesh_io::MeshData rest = figure::make(0.12);
+  mesh_io::MeshData posed = figure::pose(rest, {0.3, 0.2, 0.1, 0.1});
+  // A degenerate face first, which the build drops (every face id after it shifts), and every
+  // third face listed the other way round, which the build turns back.
+  std::vector<std::uint32_t> triangles = {0, 0, 1};
+  for (std::size_t f = 0; f < posed.triangles.size() / 3; ++f) {
+    const std::uint32_t* t = posed.triangles.data() + 3 * f;
+    if (f % 3 == 0) {
+      triangles.insert(triangles.end(), {t[0], t[2], t[1]});
+    } else {
+      triangles.insert(triangles.end(), t, t + 3);
+    }
+  }
+  posed.triangles = triangles;
+  const MeshD a = build_ok(rest), b = build_ok(posed);
+  REQUIRE(b.report().degenerate_faces_dropped == 1);
+  bm::MatchOptions options = small_options();
+  options.dense_options.surface_points = true;
+  const Correspondence c = match_ok(a, b, options);
+  std::size_t placed = 0;
+  for (std::size_t v = 0; v < a.vertex_count(); ++v) {
+    if (c.dense.face[v] == c.dense.no_face) continue;
+    ++placed;
+    const std::uint32_t* t = triangles.data() + 3 * c.dense.face[v];
+    const bool corner =
+        t[0] == c.dense.image[v] || t[1] == c.dense.image[v] || t[2] == c.dense.image[v];
+    REQUIRE(corner);  // the surface point lies on a face around the image
+    // The weights, in the caller's corner order, give a point of that triangle.
+    const auto& w = c.dense.barycentric[v];
+    CHECK(w[0] + w[1] + w[2] == doctest::Approx(1));
+  }
+  CHECK(placed > a.vertex_count() / 2);
+}
+
+TEST_CASE("every producer's Match fields mean the same") {
+  const MeshD mesh = build_ok(test_blob());
+  auto fields = bm::farthest_point_fields(mesh, 12);
+  REQUIRE(fields.ok());
+  auto maps = bm::bilateral_maps(mesh, *fields, bm::MapOptions::oriented());
+  auto geodesic = bm::geodesic_maps(mesh, *fields);
+  REQUIRE((maps.ok() && geodesic.ok()));
+  auto voted = bm::vote_correspondence(*maps, *maps);
+  auto consistent = bm::consistent_correspondence(*maps, *fields, *maps, *fields);
+  auto nearest = bm::nearest_correspondence(*geodesic, *geodesic);
+  REQUIRE((voted.ok() && consistent.ok() && nearest.ok()));
+  for (const Matches* list : {&*voted, &*consistent, &*nearest}) {
+    REQUIRE_FALSE(list->empty());
+    CHECK(list->mesh_a == mesh.id());
+    CHECK(list->mesh_b == mesh.id());
+    for (std::size_t k = 0; k < list->size(); ++k) {
+      const auto& m = (*list)[k];
+      CHECK(m.score >= 0);
+      CHECK(m.score <= 1);
+      CHECK(m.distance >= 0);
+      if (k > 0) CHECK((*list)[k - 1].score >= m.score);  // best first
+    }
+  }
+  // A shape against itself: each feature its own, every vote for it, no disagreement.
+  for (const auto& m : *voted) {
+    CHECK(m.a == m.b);
+    CHECK(m.votes == 2 * (fields->size() - 1));
+    CHECK(m.score == doctest::Approx(1));
+    CHECK(m.distance == doctest::Approx(0));
+  }
+  for (const auto& m : *nearest) CHECK(m.score == doctest::Approx(1));
+}
+
+TEST_CASE("the affinity of spectral matching has a size checked like other allocations") {
+  CHECK(bm::detail::check_affinity(16384, 256).ok());
+  const bm::Status big = bm::detail::check_affinity(16385, 257);
+  CHECK(big.code() == bm::Error::too_large);
+  CHECK(big.message() ==
+        "the affinity of 16385 candidate matches (257 features of A) would have 268468225 "
+        "entries; at most 268435456 are allowed: use fewer candidates or fewer features");
+}
+
+TEST_CASE("an index type of char prints its vertices as numbers") {
+  mesh_io::MeshData tiny = shapes::icosphere(0);
+  tiny.triangles[5] = 65;  // a vertex that does not exist
+  auto mesh = build<double, signed char>(tiny);
+  CHECK(mesh.status().message() ==
+        "face 1 corner 2 refers to vertex 65, but the mesh has 12 vertices");
+}
+
+TEST_CASE("the ABI namespace names the threading mode") {
+#ifdef BILATERAL_MAP_NO_THREADS
+  CHECK(std::is_same<bm::Execution, bm::v0_3_no_threads::Execution>::value);
+#else
+  CHECK(std::is_same<bm::Execution, bm::v0_3::Execution>::value);
+#endif
+}

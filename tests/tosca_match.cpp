@@ -1,0 +1,74 @@
+// On TOSCA shapes (when the dataset sits beside the checkout): match() gives the matches of the
+// step-by-step functions with the same options, and low_confidence tells pairs of the same
+// class from pairs with no correspondence (a cat and a man, a horse and a man). Exits 1 on a
+// failed check, naming it.
+//   tosca_match DIR
+
+#include <cstdio>
+#include <string>
+
+#include "mesh_io.hpp"
+
+#ifdef BILATERAL_MAP_USE_INSTANCES
+#include "instances.hpp"
+#endif
+
+namespace bm = bilateral_map;
+using MeshD = bm::Mesh<double, std::uint32_t>;
+
+namespace {
+
+MeshD load(const std::string& path) {
+  const mesh_io::ReadResult read = mesh_io::read_mesh(path);
+  if (!read.ok) std::fprintf(stderr, "%s\n", read.error.c_str()), std::exit(2);
+  auto mesh = MeshD::build_strided(read.mesh.positions.data(), read.mesh.vertex_count(), 24,
+                                   read.mesh.triangles.data(), read.mesh.triangles.size());
+  if (!mesh)
+    std::fprintf(stderr, "%s: %s\n", path.c_str(), mesh.status().message().c_str()), std::exit(2);
+  return std::move(*mesh);
+}
+
+int failures = 0;
+void check(bool ok, const std::string& what) {
+  std::printf("%s: %s\n", ok ? "ok" : "FAILED", what.c_str());
+  failures += !ok;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) return std::fprintf(stderr, "usage: tosca_match DIR\n"), 2;
+  const std::string dir = std::string(argv[1]) + "/";
+  bm::MatchOptions options;
+  options.execution.threads = 2;
+  const MeshD cat0 = load(dir + "cat0.off"), cat1 = load(dir + "cat1.off");
+  auto c = bm::match(cat0, cat1, options);
+  if (!c) return std::fprintf(stderr, "%s\n", c.status().message().c_str()), 1;
+  auto fa = bm::farthest_point_fields(cat0, options.samples, options.sampling, options.execution);
+  auto fb = bm::farthest_point_fields(cat1, options.samples, options.sampling, options.execution);
+  if (!fa || !fb) return 1;
+  auto ma = bm::bilateral_maps(cat0, *fa, options.maps, nullptr, options.execution);
+  auto mb = bm::bilateral_maps(cat1, *fb, options.maps, nullptr, options.execution);
+  if (!ma || !mb) return 1;
+  auto steps =
+      bm::consistent_correspondence(*ma, *fa, *mb, *fb, options.consistent, options.execution);
+  if (!steps) return 1;
+  bool same = steps->size() == c->matches.size();
+  for (std::size_t k = 0; same && k < steps->size(); ++k)
+    same = (*steps)[k].a == c->matches[k].a && (*steps)[k].b == c->matches[k].b;
+  check(same, "match(cat0, cat1) gives the matches of the step-by-step functions");
+  auto dense =
+      bm::dense_correspondence(cat0, cat1, *steps, options.dense_options, options.execution);
+  check(dense && dense->image == c->dense.image, "and the same dense map");
+  check(!c->low_confidence, "cat0 -> cat1 is not flagged");
+  const struct {
+    const char *a, *b;
+    bool low;
+  } pairs[] = {{"david0", "david1", false}, {"cat0", "david0", true}, {"horse0", "michael0", true}};
+  for (const auto& p : pairs) {
+    auto found = bm::match(load(dir + p.a + ".off"), load(dir + p.b + ".off"), options);
+    check(found && found->low_confidence == p.low,
+          std::string(p.a) + " -> " + p.b + (p.low ? " is flagged" : " is not flagged"));
+  }
+  return failures ? 1 : 0;
+}

@@ -53,7 +53,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     auto again = bm::load_collection<double, std::uint32_t>(saved.data(), saved.size());
     require(again && again->size() == collection->size());
     if (collection->size() > 0) {
-      auto ranked = collection->rank(collection->signature(0), {}, 0);
+      auto ranked = collection->rank(collection->signature(0), 0);
       require(ranked.ok() && ranked->size() <= collection->size() - 1);
     }
   } else {

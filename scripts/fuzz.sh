@@ -24,7 +24,11 @@ command -v ninja >/dev/null 2>&1 && generator=(-G Ninja)
 cmake "${generator[@]}" -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -DNDEBUG" -DBILATERAL_MAP_BUILD_FUZZERS=ON \
       -DBILATERAL_MAP_BUILD_TESTS=OFF -DBILATERAL_MAP_BUILD_EXAMPLES=OFF -DBILATERAL_MAP_BUILD_TOOLS=OFF >/dev/null
-cmake --build build-fuzz -j "$(nproc)" --target make_corpus "${targets[@]}" >/dev/null
+if ! cmake --build build-fuzz -j "$(nproc)" --target make_corpus "${targets[@]}" > build-fuzz/build.log 2>&1; then
+  grep -E "error|Error" build-fuzz/build.log | head -20
+  echo "fuzz: the targets do not build (build-fuzz/build.log)" >&2
+  exit 1
+fi
 rm -rf build-fuzz/corpus && build-fuzz/fuzz/make_corpus build-fuzz/corpus
 mkdir -p build-fuzz/artifacts
 run() {  # run TARGET: one fuzzing session; its result line goes to build-fuzz/TARGET.result

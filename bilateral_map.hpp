@@ -35,7 +35,7 @@
 //                                    Result read while it holds an error stops in every build.
 //   BILATERAL_MAP_EXTERN_TEMPLATES   the instances for float and double with uint32_t and
 //                                    int32_t indices are extern, compiled once in the unit
-//                                    that also defines BILATERAL_MAP_INSTANTIATE (section 16)
+//                                    that also defines BILATERAL_MAP_INSTANTIATE (section 18)
 //   BILATERAL_MAP_NO_THREADS         for platforms without std::thread: <thread> is not
 //                                    included and every batch runs on the caller's thread,
 //                                    whatever Execution::threads says (the results are
@@ -52,8 +52,10 @@
 //   5. mesh (validation, half-edges)    12. retrieval (set distance, rankings, collections)
 //   6. geodesics (binary heap, Dijkstra) 13. signature files
 //   7. sampling (farthest points)       14. dense correspondence, proxies
-//                                       15. one call: match()
-//                                       16. compiled once: explicit instances
+//                                       15. spectral basis (Laplace-Beltrami eigenpairs)
+//                                       16. spectral refinement of the dense map (ZoomOut)
+//                                       17. one call: match()
+//                                       18. compiled once: explicit instances
 
 #ifndef BILATERAL_MAP_HPP_INCLUDED
 #define BILATERAL_MAP_HPP_INCLUDED
@@ -1489,9 +1491,105 @@ Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
     const DenseOptions& options = {}, const Execution& execution = {});
 
 // ============================================================================================
-// 15. One call: from two meshes to a correspondence
+// 15. Spectral basis: the Laplace-Beltrami eigenpairs of a mesh
 // ============================================================================================
-// parts/15_match.hpp; the definitions: parts/15_match_impl.hpp
+// parts/15_spectral.hpp; the definitions: parts/15_spectral_impl.hpp
+//
+// Beyond the paper: the basis in which the dense map is refined as a whole (section 16). The
+// operator is discretised the standard way: the cotangent stiffness matrix L (Pinkall and
+// Polthier 1993), L_ij = -(cot a_ij + cot b_ij) / 2 over the two angles facing edge ij, and the
+// lumped mass M, a third of the area of each face around a vertex. Boundaries are free
+// (Neumann): nothing is added for them. A degenerate triangle is clamped, not dropped: its
+// cotangents are those of a triangle of area at least 1e-6 of its edges' squared lengths,
+// which keeps L positive semidefinite. A piece of the mesh with less than 1e-9 of its area (a
+// speck) is left out: its vertices have 0 in every vector. The mesh is taken scaled to total area
+// 1, so that two shapes' bases compare whatever their sizes (eigenvalues 4 pi k on average, by
+// Weyl's law).
+//
+// The k smallest eigenpairs of L phi = lambda M phi come from block Lanczos (block of 8, so
+// that eigenvalues of multiplicity up to 8, a sphere's and other symmetric shapes', come with
+// all their vectors) on (L - sigma M)^-1 M, with sigma = -1e-2 (shift and invert: the smallest
+// eigenvalues become the largest and converge first), in the M inner product, every new block
+// orthogonalised against all earlier ones. (L - sigma M) is factorised once, L L^T by rows
+// (up-looking Cholesky) after a nested-dissection order by coordinate bisection, which on a
+// surface keeps the factor to a few dozen entries per row. Meshes of up to 600 vertices on
+// faces are solved directly (dense). Several components give one zero eigenvalue each.
+
+struct SpectralOptions {
+  std::size_t count = 100;  // eigenpairs (at most the vertices on faces)
+  // A pair is converged when the residual of (L - sigma M)^-1 M y = theta y is below this
+  // times theta: its eigenvalue is then good to about tolerance^2 over the relative gap to the
+  // next (1e-7 of it for 100 pairs of a TOSCA shape).
+  double tolerance = 1e-4;
+};
+
+template <class Scalar, class Index>
+struct SpectralBasis {
+  std::uint64_t mesh_id = 0;     // Mesh::id() of the mesh it was computed on
+  std::size_t vertex_count = 0;  // the mesh's vertices (rows of `vectors`)
+  std::size_t count = 0;         // eigenpairs
+  std::vector<double> values;    // ascending, count of them, for the mesh of area 1
+  // vertex_count x count, row by row: vectors[v * count + i] = phi_i(v), M-orthonormal for the
+  // mesh of area 1 (sum_v mass[v] phi_i(v) phi_j(v) = 1 if i = j, else 0). A vertex in no
+  // face has 0; a welded-away one its canonical vertex's.
+  std::vector<double> vectors;
+  std::vector<double> mass;  // per vertex, lumped, summing to 1
+  const double* row(std::size_t v) const { return vectors.data() + v * count; }
+};
+
+template <class Scalar, class Index>
+Result<SpectralBasis<Scalar, Index>> laplacian_basis(const Mesh<Scalar, Index>& mesh,
+                                                     const SpectralOptions& options = {},
+                                                     const Execution& execution = {});
+
+// ============================================================================================
+// 16. Spectral refinement of the dense map (ZoomOut)
+// ============================================================================================
+// parts/16_refine.hpp; the definitions: parts/16_refine_impl.hpp
+//
+// Beyond the paper: the dense map of section 14 places each vertex by its distances to a few
+// landmarks, so it is as good as they are near it and no better. ZoomOut (Melzi, Ren, Rodola,
+// Sharma, Wonka, Ovsjanikov 2019) refines the map as a whole, in the Laplace-Beltrami bases of
+// the two shapes (section 15), growing the spectral size from `first` to `last`:
+//   C = Phi_A+ Phi_B[T]            (k_A x k_B: the map as a functional map, by least squares
+//                                   over the vertices T maps; Phi_A+ = Phi_A^T M_A)
+//   T(i) = argmin_j | Phi_A[i] - (Phi_B C^T)[j] |   for every vertex i that T maps
+// (the conversion that gave 0.027 on a human pair where the other, nearest Phi_B[j] to
+// (Phi_A C)[i], gave 0.050). When A is a part of B, or B of A, their bases do not span the
+// same surface: B gets k_B = k_A / r eigenfunctions for A's k_A, r = s^2 area(A) / area(B)
+// with s the map's scale (Rodola et al. 2017: a part's spectrum is the whole's, thinned by its
+// share of the area). The nearest row is found by a walk on B's graph from the current image,
+// downhill (Search::local, near-linear), or among every vertex of B (Search::exact, the
+// reference). Vertices the map leaves unmatched stay unmatched.
+
+struct RefineOptions {
+  std::size_t first = 20;  // eigenfunctions of A at the start
+  std::size_t last = 100;  // at the end (at most A's basis)
+  std::size_t step = 4;    // added per iteration
+  // r = the area of A over the area of its image on B (0: s^2 area(A) / area(B), s the map's
+  // scale); B gets k_A / r eigenfunctions, at most its basis.
+  double area_ratio = 0;
+  // The refined images stay within this geodesic distance, as a share of sqrt(area(B)), of
+  // the input's images: where A covers a part of B, the rows of Phi_B C^T outside that part
+  // mean nothing, and without a bound the images of a part drift out to them.
+  double reach = 0.05;
+  Search search = Search::local;
+};
+
+// The map refined: image, confidence (1 - the spectral residual |Phi_A[i] - (Phi_B C^T)[T(i)]|
+// over |Phi_A[i]|, in [0, 1]) and, when the map had them, surface points; the rest is the
+// input's. basis_a and basis_b are of mesh_a and mesh_b (refused otherwise, by name).
+template <class Scalar, class Index>
+Result<DenseCorrespondence<Scalar, Index>> refine_dense(
+    const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
+    const DenseCorrespondence<Scalar, Index>& map, const SpectralBasis<Scalar, Index>& basis_a,
+    const SpectralBasis<Scalar, Index>& basis_b, const RefineOptions& options = {},
+    const Execution& execution = {});
+
+// ============================================================================================
+// 17. One call: from two meshes to a correspondence
+// ============================================================================================
+// parts/17_match.hpp; the definitions: parts/17_match_impl.hpp
 //
 // match() runs the whole pipeline of sections 7 to 14 with the recommended settings (those of
 // the command-line tool bilateral_match): farthest-point samples on both shapes, their
@@ -1554,9 +1652,9 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
                                             const MatchOptions& options = {});
 
 // ============================================================================================
-// 16. Compiled once: explicit instances (stb's IMPLEMENTATION, for templates)
+// 18. Compiled once: explicit instances (stb's IMPLEMENTATION, for templates)
 // ============================================================================================
-// parts/16_instances.hpp; the definitions: parts/16_instances_impl.hpp
+// parts/18_instances.hpp; the definitions: parts/18_instances_impl.hpp
 //
 // Every function here is a template, compiled in each translation unit that uses it: 10 s
 // and more per unit for the whole pipeline at -O2. To compile them once instead, define
@@ -1637,6 +1735,12 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
   PREFIX Result<Matches<S, I>> lift_matches<S, I>(const Matches<S, I>&, const Proxy<S, I>&,        \
                                                   const Mesh<S, I>&, const Proxy<S, I>&,           \
                                                   const Mesh<S, I>&);                              \
+  PREFIX Result<SpectralBasis<S, I>> laplacian_basis<S, I>(                                        \
+      const Mesh<S, I>&, const SpectralOptions&, const Execution&);                                \
+  PREFIX Result<DenseCorrespondence<S, I>> refine_dense<S, I>(                                     \
+      const Mesh<S, I>&, const Mesh<S, I>&, const DenseCorrespondence<S, I>&,                      \
+      const SpectralBasis<S, I>&, const SpectralBasis<S, I>&, const RefineOptions&,                \
+      const Execution&);                                                                           \
   PREFIX Result<Correspondence<S, I>> match<S, I>(const Mesh<S, I>&, const Mesh<S, I>&,            \
                                                   const MatchOptions&);                            \
   PREFIX Result<Correspondence<S, I>> match<S, I>(const Mesh<S, I>&, const Mesh<S, I>&,            \
@@ -6605,9 +6709,9 @@ inline void confident_points(const DensePass& pass, const std::vector<Id>& sampl
 // carried from round to round. Returns the rounds kept; `pass` becomes the last kept one's.
 // Progress: each round one step of `execution`'s scale of `options.rounds` steps.
 template <class Scalar, class Index>
-Result<std::size_t> refine_dense(const Mesh<Scalar, Index>& mesh_a,
-                                 const Mesh<Scalar, Index>& mesh_b, const DenseOptions& options,
-                                 const Execution& execution, DensePass& pass) {
+Result<std::size_t> landmark_rounds(const Mesh<Scalar, Index>& mesh_a,
+                                    const Mesh<Scalar, Index>& mesh_b, const DenseOptions& options,
+                                    const Execution& execution, DensePass& pass) {
   std::vector<Id> samples;
   const std::size_t count = std::min(options.refine_points * options.rounds, mesh_a.vertex_count());
   Id seed = 0;
@@ -6717,8 +6821,8 @@ Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
   auto pass = detail::dense_pass(mesh_a, mesh_b, std::move(*all), options,
                                  detail::phase_of(execution, 1000, 2000, total));
   if (!pass) return pass.status();
-  auto rounds = detail::refine_dense(mesh_a, mesh_b, options,
-                                     detail::phase_of(execution, 2000, total, total), *pass);
+  auto rounds = detail::landmark_rounds(mesh_a, mesh_b, options,
+                                        detail::phase_of(execution, 2000, total, total), *pass);
   if (!rounds) return rounds.status();
   if (execution.progress && !execution.progress(total, total)) return detail::cancelled();
   return detail::dense_result(mesh_a, mesh_b, *pass, on_a.size(), *rounds, options);
@@ -6780,9 +6884,1134 @@ Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
 }
 
 // --------------------------------------------------------------------------------------------
-// 15. One call, definitions
+// 15. Spectral basis, definitions
 // --------------------------------------------------------------------------------------------
-// parts/15_match_impl.hpp; the declarations: parts/15_match.hpp
+// parts/15_spectral_impl.hpp; the declarations: parts/15_spectral.hpp
+
+namespace detail {
+
+// The discretised operator on the vertices that lie on a face (its rows): the stiffness L by
+// its entries (i, j, value) with i >= j, duplicates summed later, and the lumped mass.
+struct Operator {
+  std::vector<Id> vertex_of_row;
+  std::vector<Id> row_of_vertex;  // no_id for a vertex in no face
+  std::vector<std::array<std::size_t, 2>> at;
+  std::vector<double> value;
+  std::vector<double> mass;
+  std::size_t size() const noexcept { return vertex_of_row.size(); }
+};
+
+// The faces the operator is made of: those of the pieces (faces joined by an edge or a vertex)
+// that hold at least 1e-9 of the area. A speck has eigenvalues of its own that its few
+// rounding errors decide, the constant one among them; it gets no rows (0 in every vector).
+template <class Scalar, class Index>
+std::vector<char> operator_faces(const Mesh<Scalar, Index>& mesh) {
+  UnionFind pieces(mesh.vertex_count());
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    pieces.unite(mesh.corner(f, 0), mesh.corner(f, 1));
+    pieces.unite(mesh.corner(f, 0), mesh.corner(f, 2));
+  }
+  std::vector<double> area(mesh.vertex_count(), 0.0);
+  for (std::size_t f = 0; f < mesh.face_count(); ++f)
+    area[pieces.find(mesh.corner(f, 0))] += static_cast<double>(mesh.face_area(f));
+  const double least = 1e-9 * static_cast<double>(mesh.total_area());
+  std::vector<char> kept(mesh.face_count());
+  for (std::size_t f = 0; f < mesh.face_count(); ++f)
+    kept[f] = area[pieces.find(mesh.corner(f, 0))] >= least;
+  return kept;
+}
+
+// Cotangent stiffness and lumped mass of the mesh scaled to area 1, in the mesh's frame.
+template <class Scalar, class Index>
+Operator cotangent_operator(const Mesh<Scalar, Index>& mesh) {
+  Operator op;
+  const std::vector<char> kept = operator_faces(mesh);
+  op.row_of_vertex.assign(mesh.vertex_count(), no_id);
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    for (int k = 0; k < 3 && kept[f]; ++k) {
+      const Id v = mesh.corner(f, k);
+      if (op.row_of_vertex[v] != no_id) continue;
+      op.row_of_vertex[v] = static_cast<Id>(op.vertex_of_row.size());
+      op.vertex_of_row.push_back(v);
+    }
+  }
+  op.mass.assign(op.size(), 0.0);
+  const double unit = mesh.unit();
+  const double to_area_one = 1 / (static_cast<double>(mesh.total_area()) / (unit * unit));
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    if (!kept[f]) continue;
+    Vec3 x[3];
+    Id row[3];
+    for (int k = 0; k < 3; ++k) {
+      x[k] = frame_point(mesh, mesh.corner(f, k));
+      row[k] = op.row_of_vertex[mesh.corner(f, k)];
+    }
+    Vec3 edge[3];  // edge[k]: the one opposite corner k
+    double squares = 0;
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 &from = x[(k + 1) % 3], &to = x[(k + 2) % 3];
+      edge[k] = {to[0] - from[0], to[1] - from[1], to[2] - from[2]};
+      squares += edge[k][0] * edge[k][0] + edge[k][1] * edge[k][1] + edge[k][2] * edge[k][2];
+    }
+    const Vec3 normal = cross(edge[2], edge[1]);
+    const double area =
+        0.5 * std::sqrt(normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2]);
+    // cot of the angle at corner k is -e_i.e_j / (2 A) over the two other edges: the local
+    // stiffness is the Gram matrix of the edges over 4A, positive semidefinite for any A > 0.
+    // A sliver (smallest angle below about 1e-4 degrees) is taken at that area.
+    const double clamped = std::max(area, 1e-6 * squares);
+    for (int k = 0; k < 3; ++k) {
+      const int i = (k + 1) % 3, j = (k + 2) % 3;
+      const double dot =
+          edge[i][0] * edge[j][0] + edge[i][1] * edge[j][1] + edge[i][2] * edge[j][2];
+      const double w = -dot / (4 * clamped);  // (cot of the angle at k) / 2
+      const Id a = std::max(row[i], row[j]), b = std::min(row[i], row[j]);
+      op.at.push_back({a, b});
+      op.value.push_back(-w);
+      op.at.push_back({row[i], row[i]});
+      op.value.push_back(w);
+      op.at.push_back({row[j], row[j]});
+      op.value.push_back(w);
+      op.mass[row[k]] += area * to_area_one / 3;
+    }
+  }
+  return op;
+}
+
+// The rows' neighbours through the stiffness' off-diagonal entries, as compressed rows.
+inline void row_graph(const Operator& op, std::vector<std::size_t>& start,
+                      std::vector<Id>& neighbour) {
+  const std::size_t n = op.size();
+  start.assign(n + 1, 0);
+  for (const auto& e : op.at) {
+    if (e[0] == e[1]) continue;
+    ++start[e[0] + 1];
+    ++start[e[1] + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) start[i + 1] += start[i];
+  neighbour.resize(start[n]);
+  std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+  for (const auto& e : op.at) {
+    if (e[0] == e[1]) continue;
+    neighbour[fill[e[0]]++] = static_cast<Id>(e[1]);
+    neighbour[fill[e[1]]++] = static_cast<Id>(e[0]);
+  }
+}
+
+// A nested-dissection order of the rows by coordinate bisection: a set is split at the
+// median of its longest extent, the vertices of the smaller side that touch the other side
+// are its separator, and the order is the two halves' (recursively), then the separator. A
+// factor's fill stays within the separators' fronts: O(n log n) entries on a surface.
+class Dissection {
+ public:
+  Dissection(const std::vector<Vec3>& position, const std::vector<std::size_t>& start,
+             const std::vector<Id>& neighbour)
+      : position_(position), start_(start), neighbour_(neighbour), side_(position.size(), 0) {}
+
+  std::vector<Id> order() {
+    std::vector<Id> all(position_.size());
+    std::iota(all.begin(), all.end(), Id{0});
+    order_.clear();
+    split(all);
+    return std::move(order_);
+  }
+
+ private:
+  static constexpr std::size_t leaf = 64;
+  void split(std::vector<Id> set) {
+    if (set.size() <= leaf) {
+      order_.insert(order_.end(), set.begin(), set.end());
+      return;
+    }
+    std::size_t axis = 0;
+    double widest = -1;
+    for (std::size_t k = 0; k < 3; ++k) {
+      double low = infinity<double>(), high = -infinity<double>();
+      for (const Id v : set)
+        low = std::min(low, position_[v][k]), high = std::max(high, position_[v][k]);
+      if (high - low > widest) widest = high - low, axis = k;
+    }
+    const auto middle = set.begin() + static_cast<std::ptrdiff_t>(set.size() / 2);
+    std::nth_element(set.begin(), middle, set.end(), [&](Id a, Id b) {
+      return position_[a][axis] != position_[b][axis] ? position_[a][axis] < position_[b][axis]
+                                                      : a < b;
+    });
+    std::vector<Id> left(set.begin(), middle), right(middle, set.end());
+    for (const Id v : left) side_[v] = 1;
+    for (const Id v : right) side_[v] = 2;
+    std::vector<Id> touch_left, touch_right;  // vertices of each side next to the other
+    for (const std::vector<Id>* part : {&left, &right}) {
+      const std::uint8_t own = part == &left ? 1 : 2, other = part == &left ? 2 : 1;
+      for (const Id v : *part) {
+        for (std::size_t p = start_[v]; p < start_[v + 1]; ++p) {
+          if (side_[neighbour_[p]] == other) {
+            (own == 1 ? touch_left : touch_right).push_back(v);
+            break;
+          }
+        }
+      }
+    }
+    const bool cut_left = touch_left.size() <= touch_right.size();
+    const std::vector<Id>& separator = cut_left ? touch_left : touch_right;
+    for (const Id v : set) side_[v] = 0;
+    for (const Id v : separator) side_[v] = 3;
+    std::vector<Id>& cut = cut_left ? left : right;
+    cut.erase(std::remove_if(cut.begin(), cut.end(), [&](Id v) { return side_[v] == 3; }),
+              cut.end());
+    for (const Id v : separator) side_[v] = 0;
+    split(std::move(left));
+    split(std::move(right));
+    order_.insert(order_.end(), separator.begin(), separator.end());
+  }
+
+  const std::vector<Vec3>& position_;
+  const std::vector<std::size_t>& start_;
+  const std::vector<Id>& neighbour_;
+  std::vector<std::uint8_t> side_;
+  std::vector<Id> order_;
+};
+
+// L L^T of a symmetric positive definite matrix given by its upper triangle column by column
+// (column k: rows i <= k), up-looking (row k of L by a sparse triangular solve along the
+// elimination tree; Davis, "Direct Methods for Sparse Linear Systems", 2006, sections 4.1-4.6).
+// L is kept by columns, each column's diagonal first.
+class SparseCholesky {
+ public:
+  // False when the matrix is not positive definite.
+  bool factor(std::size_t n, const std::vector<std::size_t>& start, const std::vector<Id>& row,
+              const std::vector<double>& value) {
+    n_ = n;
+    elimination_tree(start, row);
+    count_columns(start, row);
+    return numeric(start, row, value);
+  }
+  std::size_t size() const noexcept { return n_; }
+  std::size_t nonzeros() const noexcept { return lx_.size(); }
+  // Solves L L^T x = b in place for `width` right-hand sides stored row by row (b[i * width + c]).
+  void solve(double* b, std::size_t width) const;
+
+ private:
+  void elimination_tree(const std::vector<std::size_t>& start, const std::vector<Id>& row);
+  std::size_t row_pattern(std::size_t k, const std::vector<std::size_t>& start,
+                          const std::vector<Id>& row);
+  void count_columns(const std::vector<std::size_t>& start, const std::vector<Id>& row);
+  bool numeric(const std::vector<std::size_t>& start, const std::vector<Id>& row,
+               const std::vector<double>& value);
+
+  std::size_t n_ = 0;
+  std::vector<Id> parent_, stack_, mark_;
+  std::vector<std::size_t> lp_;
+  std::vector<Id> li_;
+  std::vector<double> lx_;
+};
+
+inline void SparseCholesky::elimination_tree(const std::vector<std::size_t>& start,
+                                             const std::vector<Id>& row) {
+  parent_.assign(n_, no_id);
+  std::vector<Id> ancestor(n_, no_id);
+  for (std::size_t k = 0; k < n_; ++k) {
+    for (std::size_t p = start[k]; p < start[k + 1]; ++p) {
+      for (Id i = row[p]; i != no_id && i < k;) {
+        const Id next = ancestor[i];
+        ancestor[i] = static_cast<Id>(k);
+        if (next == no_id) parent_[i] = static_cast<Id>(k);
+        i = next;
+      }
+    }
+  }
+}
+
+// The columns of row k of L, into stack_[top, n): each row of A's column k climbs the tree to
+// a marked vertex, so the pattern comes in an order in which every column's updates are done.
+inline std::size_t SparseCholesky::row_pattern(std::size_t k, const std::vector<std::size_t>& start,
+                                               const std::vector<Id>& row) {
+  std::size_t top = n_;
+  const Id stamp = static_cast<Id>(k);
+  mark_[k] = stamp;
+  for (std::size_t p = start[k]; p < start[k + 1]; ++p) {
+    std::size_t length = 0;
+    for (Id i = row[p]; i < k && mark_[i] != stamp; i = parent_[i]) {
+      stack_[length++] = i;  // the path, leaf first, at the bottom of stack_
+      mark_[i] = stamp;
+    }
+    while (length > 0) stack_[--top] = stack_[--length];
+  }
+  return top;
+}
+
+inline void SparseCholesky::count_columns(const std::vector<std::size_t>& start,
+                                          const std::vector<Id>& row) {
+  stack_.assign(n_, 0);
+  mark_.assign(n_, no_id);
+  std::vector<std::size_t> count(n_, 1);  // the diagonal
+  for (std::size_t k = 0; k < n_; ++k) {
+    for (std::size_t t = row_pattern(k, start, row); t < n_; ++t) ++count[stack_[t]];
+  }
+  lp_.assign(n_ + 1, 0);
+  for (std::size_t j = 0; j < n_; ++j) lp_[j + 1] = lp_[j] + count[j];
+}
+
+inline bool SparseCholesky::numeric(const std::vector<std::size_t>& start,
+                                    const std::vector<Id>& row, const std::vector<double>& value) {
+  li_.assign(lp_[n_], 0);
+  lx_.assign(lp_[n_], 0.0);
+  std::vector<std::size_t> next(lp_.begin(), lp_.end() - 1);
+  std::vector<double> x(n_, 0.0);
+  mark_.assign(n_, no_id);
+  for (std::size_t k = 0; k < n_; ++k) {
+    const std::size_t top = row_pattern(k, start, row);
+    for (std::size_t p = start[k]; p < start[k + 1]; ++p) x[row[p]] = value[p];
+    double d = x[k];
+    x[k] = 0;
+    for (std::size_t t = top; t < n_; ++t) {
+      const Id i = stack_[t];
+      const double lki = x[i] / lx_[lp_[i]];
+      x[i] = 0;
+      for (std::size_t p = lp_[i] + 1; p < next[i]; ++p) x[li_[p]] -= lx_[p] * lki;
+      d -= lki * lki;
+      li_[next[i]] = static_cast<Id>(k);
+      lx_[next[i]++] = lki;
+    }
+    if (!(d > 0)) return false;
+    li_[next[k]] = static_cast<Id>(k);
+    lx_[next[k]++] = std::sqrt(d);
+  }
+  return true;
+}
+
+inline void SparseCholesky::solve(double* b, std::size_t width) const {
+  for (std::size_t j = 0; j < n_; ++j) {  // L y = b, by columns
+    double* bj = b + j * width;
+    const double diagonal = lx_[lp_[j]];
+    for (std::size_t c = 0; c < width; ++c) bj[c] /= diagonal;
+    for (std::size_t p = lp_[j] + 1; p < lp_[j + 1]; ++p) {
+      double* bi = b + std::size_t{li_[p]} * width;
+      for (std::size_t c = 0; c < width; ++c) bi[c] -= lx_[p] * bj[c];
+    }
+  }
+  for (std::size_t j = n_; j-- > 0;) {  // L^T x = y
+    double* bj = b + j * width;
+    for (std::size_t p = lp_[j] + 1; p < lp_[j + 1]; ++p) {
+      const double* bi = b + std::size_t{li_[p]} * width;
+      for (std::size_t c = 0; c < width; ++c) bj[c] -= lx_[p] * bi[c];
+    }
+    const double diagonal = lx_[lp_[j]];
+    for (std::size_t c = 0; c < width; ++c) bj[c] /= diagonal;
+  }
+}
+
+// Eigenvalues (ascending) and eigenvectors (columns of `vectors`, n x n row by row) of a dense
+// symmetric matrix `a` (n x n, row by row; overwritten): Householder reduction to tridiagonal
+// form, then the implicit QL method (tred2 and tql2 of EISPACK, as JAMA has them).
+inline void householder_tridiagonal(std::size_t n, std::vector<double>& v, std::vector<double>& d,
+                                    std::vector<double>& e) {
+  auto at = [&](std::size_t i, std::size_t j) -> double& { return v[i * n + j]; };
+  for (std::size_t j = 0; j < n; ++j) d[j] = at(n - 1, j);
+  for (std::size_t i = n - 1; i > 0; --i) {
+    double scale = 0, h = 0;
+    for (std::size_t k = 0; k < i; ++k) scale += std::abs(d[k]);
+    if (scale == 0) {
+      e[i] = d[i - 1];
+      for (std::size_t j = 0; j < i; ++j) d[j] = at(i - 1, j), at(i, j) = 0, at(j, i) = 0;
+    } else {
+      for (std::size_t k = 0; k < i; ++k) d[k] /= scale, h += d[k] * d[k];
+      double f = d[i - 1], g = std::sqrt(h);
+      if (f > 0) g = -g;
+      e[i] = scale * g;
+      h -= f * g;
+      d[i - 1] = f - g;
+      for (std::size_t j = 0; j < i; ++j) e[j] = 0;
+      for (std::size_t j = 0; j < i; ++j) {
+        f = d[j];
+        at(j, i) = f;
+        g = e[j] + at(j, j) * f;
+        for (std::size_t k = j + 1; k < i; ++k) g += at(k, j) * d[k], e[k] += at(k, j) * f;
+        e[j] = g;
+      }
+      f = 0;
+      for (std::size_t j = 0; j < i; ++j) e[j] /= h, f += e[j] * d[j];
+      const double hh = f / (h + h);
+      for (std::size_t j = 0; j < i; ++j) e[j] -= hh * d[j];
+      for (std::size_t j = 0; j < i; ++j) {
+        f = d[j], g = e[j];
+        for (std::size_t k = j; k < i; ++k) at(k, j) -= f * e[k] + g * d[k];
+        d[j] = at(i - 1, j);
+        at(i, j) = 0;
+      }
+    }
+    d[i] = h;
+  }
+  for (std::size_t i = 0; i + 1 < n; ++i) {  // accumulate the transformations
+    at(n - 1, i) = at(i, i);
+    at(i, i) = 1;
+    const double h = d[i + 1];
+    if (h != 0) {
+      for (std::size_t k = 0; k <= i; ++k) d[k] = at(k, i + 1) / h;
+      for (std::size_t j = 0; j <= i; ++j) {
+        double g = 0;
+        for (std::size_t k = 0; k <= i; ++k) g += at(k, i + 1) * at(k, j);
+        for (std::size_t k = 0; k <= i; ++k) at(k, j) -= g * d[k];
+      }
+    }
+    for (std::size_t k = 0; k <= i; ++k) at(k, i + 1) = 0;
+  }
+  for (std::size_t j = 0; j < n; ++j) d[j] = at(n - 1, j), at(n - 1, j) = 0;
+  at(n - 1, n - 1) = 1;
+  e[0] = 0;
+}
+
+inline void tridiagonal_ql(std::size_t n, std::vector<double>& v, std::vector<double>& d,
+                           std::vector<double>& e) {
+  for (std::size_t i = 1; i < n; ++i) e[i - 1] = e[i];
+  e[n - 1] = 0;
+  double f = 0, largest = 0;
+  const double eps = std::numeric_limits<double>::epsilon();
+  for (std::size_t l = 0; l < n; ++l) {
+    largest = std::max(largest, std::abs(d[l]) + std::abs(e[l]));
+    std::size_t m = l;
+    while (m < n && std::abs(e[m]) > eps * largest) ++m;
+    if (m > l) {
+      for (int iteration = 0; iteration < 60 && std::abs(e[l]) > eps * largest; ++iteration) {
+        double g = d[l], p = (d[l + 1] - g) / (2 * e[l]), r = std::hypot(p, 1.0);
+        if (p < 0) r = -r;
+        d[l] = e[l] / (p + r);
+        d[l + 1] = e[l] * (p + r);
+        const double dl1 = d[l + 1];
+        double h = g - d[l];
+        for (std::size_t i = l + 2; i < n; ++i) d[i] -= h;
+        f += h;
+        p = d[m];
+        double c = 1, c2 = 1, c3 = 1, s = 0, s2 = 0;
+        const double el1 = e[l + 1];
+        for (std::size_t i = m; i-- > l;) {
+          c3 = c2, c2 = c, s2 = s;
+          g = c * e[i], h = c * p, r = std::hypot(p, e[i]);
+          e[i + 1] = s * r, s = e[i] / r, c = p / r;
+          p = c * d[i] - s * g;
+          d[i + 1] = h + s * (c * g + s * d[i]);
+          for (std::size_t k = 0; k < n; ++k) {
+            double& vk1 = v[k * n + i + 1];
+            double& vk = v[k * n + i];
+            h = vk1;
+            vk1 = s * vk + c * h;
+            vk = c * vk - s * h;
+          }
+        }
+        p = -s * s2 * c3 * el1 * e[l] / dl1;
+        e[l] = s * p;
+        d[l] = c * p;
+      }
+    }
+    d[l] += f;
+    e[l] = 0;
+  }
+}
+
+// Eigenvalues ascending; vectors[i * n + k] is component i of eigenvector k.
+inline void symmetric_eigen(std::size_t n, std::vector<double> a, std::vector<double>& values,
+                            std::vector<double>& vectors) {
+  values.assign(n, 0.0);
+  std::vector<double> e(n, 0.0);
+  if (n == 1) {
+    values[0] = a[0];
+    vectors.assign(1, 1.0);
+    return;
+  }
+  householder_tridiagonal(n, a, values, e);
+  tridiagonal_ql(n, a, values, e);
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+    return values[x] != values[y] ? values[x] < values[y] : x < y;
+  });
+  vectors.assign(n * n, 0.0);
+  std::vector<double> sorted(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    sorted[k] = values[order[k]];
+    for (std::size_t i = 0; i < n; ++i) vectors[i * n + k] = a[i * n + order[k]];
+  }
+  values = std::move(sorted);
+}
+
+// The shifted stiffness K = L - sigma M of the operator's rows in the order `order`, as the
+// upper triangle by columns (duplicates summed), for SparseCholesky.
+inline void shifted_upper(const Operator& op, const std::vector<Id>& order, double sigma,
+                          std::vector<std::size_t>& start, std::vector<Id>& row,
+                          std::vector<double>& value) {
+  const std::size_t n = op.size();
+  std::vector<Id> rank(n);
+  for (std::size_t i = 0; i < n; ++i) rank[order[i]] = static_cast<Id>(i);
+  std::vector<std::pair<std::uint64_t, double>> entries;  // (column << 32 | row, value)
+  entries.reserve(op.at.size() + n);
+  for (std::size_t e = 0; e < op.at.size(); ++e) {
+    const Id a = rank[op.at[e][0]], b = rank[op.at[e][1]];
+    entries.push_back({std::uint64_t{std::max(a, b)} << 32 | std::min(a, b), op.value[e]});
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    entries.push_back({std::uint64_t{rank[i]} << 32 | rank[i], -sigma * op.mass[i]});
+  std::sort(entries.begin(), entries.end(),
+            [](const auto& x, const auto& y) { return x.first < y.first; });
+  start.assign(n + 1, 0);
+  row.clear();
+  value.clear();
+  for (std::size_t e = 0; e < entries.size();) {
+    const std::uint64_t key = entries[e].first;
+    double sum = 0;
+    for (; e < entries.size() && entries[e].first == key; ++e) sum += entries[e].second;
+    row.push_back(static_cast<Id>(key & 0xffffffffu));
+    value.push_back(sum);
+    ++start[(key >> 32) + 1];
+  }
+  for (std::size_t j = 0; j < n; ++j) start[j + 1] += start[j];
+}
+
+// The k smallest eigenpairs of L phi = lambda M phi of a small operator, densely: the
+// symmetric M^(-1/2) L M^(-1/2).
+inline void dense_eigenpairs(const Operator& op, std::size_t k, std::vector<double>& values,
+                             std::vector<double>& vectors) {
+  const std::size_t n = op.size();
+  std::vector<double> a(n * n, 0.0), inverse_root(n);
+  for (std::size_t i = 0; i < n; ++i) inverse_root[i] = 1 / std::sqrt(op.mass[i]);
+  for (std::size_t e = 0; e < op.at.size(); ++e) {
+    const std::size_t i = op.at[e][0], j = op.at[e][1];
+    const double w = op.value[e] * inverse_root[i] * inverse_root[j];
+    a[i * n + j] += w;
+    if (i != j) a[j * n + i] += w;
+  }
+  std::vector<double> all_values, all_vectors;
+  symmetric_eigen(n, std::move(a), all_values, all_vectors);
+  values.assign(all_values.begin(), all_values.begin() + static_cast<std::ptrdiff_t>(k));
+  vectors.assign(n * k, 0.0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t c = 0; c < k; ++c)
+      vectors[i * k + c] = all_vectors[i * n + c] * inverse_root[i];
+}
+
+// Block Lanczos for the largest eigenvalues theta of Op = K^-1 M, self-adjoint in the M inner
+// product, with full reorthogonalisation (each new block against every earlier vector; a
+// second pass where the first lost more than half a vector's length, "twice is enough").
+// Lanczos vectors are kept one after the other (basis_[j * n + i]), in the factor's order; a
+// block in work is kept row by row (w[i * block + c]), so that every loop runs over the
+// block's 8 values of a row.
+class BlockLanczos {
+ public:
+  static constexpr std::size_t block = 8;
+  BlockLanczos(const SparseCholesky& factor, std::vector<double> mass)
+      : factor_(factor), mass_(std::move(mass)), n_(mass_.size()) {}
+
+  // The `want` largest theta, descending, and their vectors (n x want, row by row).
+  Status run(std::size_t want, double tolerance, const Execution& execution,
+             std::vector<double>& theta, std::vector<double>& vectors);
+
+ private:
+  using Block = std::vector<double>;  // n x block, row by row
+  // The block's column dot products in M: out[r * block + c] = <x_r, y_c>_M.
+  void block_dots(const double* q, const Block& w, double* out) const;
+  void project(Block& w, std::size_t first, std::size_t last, std::vector<double>& h) const;
+  void orthogonalise(Block& w, std::vector<double>& diagonal) const;
+  void next_block(Block& w, std::vector<double>& coupling);
+  void random_column(Block& w, std::size_t c) {
+    for (std::size_t i = 0; i < n_; ++i) {
+      seed_ = seed_ * 6364136223846793005ull + 1442695040888963407ull;
+      w[i * block + c] = static_cast<double>(seed_ >> 11) / 9007199254740992.0 - 0.5;
+    }
+  }
+  bool converged(std::size_t blocks, std::size_t want, double tolerance,
+                 const std::vector<double>& last_coupling, std::vector<double>& theta,
+                 std::vector<double>& ritz) const;
+
+  const SparseCholesky& factor_;
+  std::vector<double> mass_;
+  std::size_t n_;
+  std::vector<double> basis_;                  // the Lanczos vectors
+  std::vector<std::vector<double>> diagonal_;  // per block: V_j^T M Op V_j
+  std::vector<std::vector<double>> coupling_;  // per block: R_j, Op V_j = ... + V_(j+1) R_j
+  std::uint64_t seed_ = 0x9E3779B97F4A7C15ull;
+};
+
+// h[j * block + c] = <q_j, w_c>_M for every basis vector q_j.
+inline void BlockLanczos::block_dots(const double* q, const Block& w, double* out) const {
+  double sum[block] = {0, 0, 0, 0, 0, 0, 0, 0};
+  for (std::size_t i = 0; i < n_; ++i) {
+    const double t = q[i] * mass_[i];
+    const double* row = &w[i * block];
+    for (std::size_t c = 0; c < block; ++c) sum[c] += t * row[c];
+  }
+  for (std::size_t c = 0; c < block; ++c) out[c] = sum[c];
+}
+
+// Subtracts from w its components along basis vectors [first, last), putting them in h.
+inline void BlockLanczos::project(Block& w, std::size_t first, std::size_t last,
+                                  std::vector<double>& h) const {
+  h.assign((last - first) * block, 0.0);
+  for (std::size_t j = first; j < last; ++j)
+    block_dots(&basis_[j * n_], w, &h[(j - first) * block]);
+  for (std::size_t j = first; j < last; ++j) {
+    const double* q = &basis_[j * n_];
+    const double* coefficient = &h[(j - first) * block];
+    for (std::size_t i = 0; i < n_; ++i) {
+      double* row = &w[i * block];
+      for (std::size_t c = 0; c < block; ++c) row[c] -= q[i] * coefficient[c];
+    }
+  }
+}
+
+// The three-term recurrence first (the components along the last two blocks, which are most
+// of w), then w against every basis vector, once, and once more while a vector lost more
+// than a third of its length to it. `diagonal` gets the last block's share (T's diagonal).
+inline void BlockLanczos::orthogonalise(Block& w, std::vector<double>& diagonal) const {
+  const std::size_t count = basis_.size() / n_;
+  const std::size_t local = count >= 2 * block ? count - 2 * block : 0;
+  std::vector<double> h;
+  auto add_last_block = [&](std::size_t first) {
+    const std::size_t last = count - block;
+    for (std::size_t r = 0; r < block; ++r)
+      for (std::size_t c = 0; c < block; ++c)
+        diagonal[r * block + c] += h[(last - first + r) * block + c];
+  };
+  project(w, local, count, h);
+  add_last_block(local);
+  auto norms = [&] {
+    std::array<double, block> out{};
+    for (std::size_t i = 0; i < n_; ++i)
+      for (std::size_t c = 0; c < block; ++c)
+        out[c] += mass_[i] * w[i * block + c] * w[i * block + c];
+    return out;
+  };
+  for (int pass = 0; pass < 2; ++pass) {
+    const auto before = norms();
+    project(w, 0, count, h);
+    add_last_block(0);
+    const auto after = norms();
+    bool kept = true;
+    for (std::size_t c = 0; c < block; ++c) kept = kept && after[c] > 0.5 * before[c];
+    if (kept) break;
+  }
+}
+
+// M-orthonormalises the block into the next Lanczos vectors (appended to the basis), with R
+// (upper triangular) in `coupling`; a vector that vanishes (the Krylov space is exhausted) is
+// replaced by a random direction orthogonal to everything, coupled by 0.
+inline void BlockLanczos::next_block(Block& w, std::vector<double>& coupling) {
+  coupling.assign(block * block, 0.0);
+  const std::size_t first = basis_.size();
+  basis_.resize(first + block * n_);
+  for (std::size_t c = 0; c < block; ++c) {
+    double* out = &basis_[first + c * n_];
+    for (std::size_t i = 0; i < n_; ++i) out[i] = w[i * block + c];
+    auto dot = [&](const double* x, const double* y) {
+      double sum = 0;
+      for (std::size_t i = 0; i < n_; ++i) sum += x[i] * mass_[i] * y[i];
+      return sum;
+    };
+    const double before = std::sqrt(std::max(0.0, dot(out, out)));
+    for (int pass = 0; pass < 2; ++pass) {
+      for (std::size_t r = 0; r < c; ++r) {
+        const double* q = &basis_[first + r * n_];
+        const double coefficient = dot(q, out);
+        coupling[r * block + c] += coefficient;
+        for (std::size_t i = 0; i < n_; ++i) out[i] -= coefficient * q[i];
+      }
+    }
+    double norm = std::sqrt(std::max(0.0, dot(out, out)));
+    if (!(norm > 1e-10 * before) || !(norm > 0)) {
+      for (std::size_t r = 0; r < c; ++r) coupling[r * block + c] = 0;
+      random_column(w, c);
+      for (std::size_t i = 0; i < n_; ++i) out[i] = w[i * block + c];
+      for (int pass = 0; pass < 2; ++pass) {
+        for (std::size_t j = 0; j < first / n_ + c; ++j) {
+          const double* q = &basis_[j * n_];
+          const double coefficient = dot(q, out);
+          for (std::size_t i = 0; i < n_; ++i) out[i] -= coefficient * q[i];
+        }
+      }
+      norm = std::sqrt(std::max(0.0, dot(out, out)));
+    } else {
+      coupling[c * block + c] = norm;
+    }
+    for (std::size_t i = 0; i < n_; ++i) out[i] /= norm;
+  }
+}
+
+// Rayleigh-Ritz on the block tridiagonal T of the first `blocks` blocks; true when the
+// `want` largest Ritz values have residuals |R s_last| below tolerance times theta. `theta`
+// gets them, descending, and `ritz` their coefficient vectors (m x want, row by row).
+inline bool BlockLanczos::converged(std::size_t blocks, std::size_t want, double tolerance,
+                                    const std::vector<double>& last_coupling,
+                                    std::vector<double>& theta, std::vector<double>& ritz) const {
+  const std::size_t m = blocks * block;
+  std::vector<double> t(m * m, 0.0);
+  for (std::size_t j = 0; j < blocks; ++j) {
+    for (std::size_t r = 0; r < block; ++r) {
+      for (std::size_t c = 0; c < block; ++c) {
+        const double a = 0.5 * (diagonal_[j][r * block + c] + diagonal_[j][c * block + r]);
+        t[(j * block + r) * m + j * block + c] = a;
+        if (j + 1 < blocks) {
+          const double b = coupling_[j][r * block + c];  // T[j+1, j] = R_j
+          t[((j + 1) * block + r) * m + j * block + c] = b;
+          t[(j * block + c) * m + (j + 1) * block + r] = b;
+        }
+      }
+    }
+  }
+  std::vector<double> values, vectors;
+  symmetric_eigen(m, std::move(t), values, vectors);
+  theta.assign(want, 0.0);
+  ritz.assign(m * want, 0.0);
+  bool all = true;
+  for (std::size_t w = 0; w < want; ++w) {
+    const std::size_t column = m - 1 - w;  // the largest first
+    theta[w] = values[column];
+    for (std::size_t i = 0; i < m; ++i) ritz[i * want + w] = vectors[i * m + column];
+    double residual = 0;  // |R s_last|: R times the Ritz vector's last block
+    for (std::size_t r = 0; r < block; ++r) {
+      double sum = 0;
+      for (std::size_t c = 0; c < block; ++c)
+        sum += last_coupling[r * block + c] * vectors[((blocks - 1) * block + c) * m + column];
+      residual += sum * sum;
+    }
+    all = all && std::sqrt(residual) <= tolerance * std::abs(theta[w]);
+  }
+  return all;
+}
+
+inline Status BlockLanczos::run(std::size_t want, double tolerance, const Execution& execution,
+                                std::vector<double>& theta, std::vector<double>& vectors) {
+  // The last pairs wanted converge once the space is about 2.5 to 3 times as large (on
+  // meshes of 5K to 12K vertices, 100 pairs); convergence is checked from 2.5 times on, every
+  // third block, and the space stops at 4 times (or all of it).
+  const std::size_t most = std::min(n_ / block * block, std::max(4 * want, want + 12 * block));
+  const std::size_t first_check = std::min(most, std::max(want * 5 / 2, want + 4 * block));
+  Block w(n_ * block), rhs;
+  for (std::size_t c = 0; c < block; ++c) random_column(w, c);
+  std::vector<double> coupling, ritz;
+  next_block(w, coupling);
+  std::size_t blocks = 1, checked = 0;
+  for (;; ++blocks) {
+    const double* v = &basis_[(blocks - 1) * block * n_];  // Op V: K^-1 (M V), row by row
+    for (std::size_t i = 0; i < n_; ++i)
+      for (std::size_t c = 0; c < block; ++c) w[i * block + c] = mass_[i] * v[c * n_ + i];
+    factor_.solve(w.data(), block);
+    std::vector<double> diagonal(block * block, 0.0);
+    orthogonalise(w, diagonal);
+    diagonal_.push_back(std::move(diagonal));
+    const std::size_t m = blocks * block;
+    const bool full = m + block > most;
+    // The next block is made before the check, whose residuals need its R.
+    next_block(w, coupling);
+    coupling_.push_back(coupling);
+    bool done = false;
+    if ((m >= first_check && blocks >= checked + 3) || full) {
+      done = converged(blocks, want, tolerance, coupling, theta, ritz);
+      checked = blocks;
+    }
+    if (execution.progress && !execution.progress(std::min(m, most), most)) return cancelled();
+    if (done || full) break;
+  }
+  // The Ritz vectors in the original space: the basis times the coefficients.
+  const std::size_t m = blocks * block;
+  vectors.assign(n_ * want, 0.0);
+  for (std::size_t j = 0; j < m; ++j) {
+    const double* q = &basis_[j * n_];
+    const double* s = &ritz[j * want];
+    for (std::size_t i = 0; i < n_; ++i) {
+      double* out = &vectors[i * want];
+      for (std::size_t c = 0; c < want; ++c) out[c] += q[i] * s[c];
+    }
+  }
+  return {};
+}
+
+inline Status check_spectral_options(const SpectralOptions& options) {
+  if (options.count == 0 || options.count > 4096)
+    return failure(Error::invalid_argument, "count must be between 1 and 4096, got ",
+                   options.count);
+  return check_positive("tolerance", options.tolerance);
+}
+
+}  // namespace detail
+
+template <class Scalar, class Index>
+Result<SpectralBasis<Scalar, Index>> laplacian_basis(const Mesh<Scalar, Index>& mesh,
+                                                     const SpectralOptions& options,
+                                                     const Execution& execution) {
+  Status status = detail::check_mesh(mesh, "the mesh");
+  if (status) status = detail::check_spectral_options(options);
+  if (!status) return status;
+  detail::Operator op = detail::cotangent_operator(mesh);
+  const std::size_t n = op.size(), k = std::min(options.count, n);
+  // A vertex whose faces all have no area has no mass: a floor keeps M invertible.
+  for (double& m : op.mass) m = std::max(m, 1e-12 / static_cast<double>(n));
+  std::vector<double> values, vectors;  // per row
+  if (n <= 600) {
+    detail::dense_eigenpairs(op, k, values, vectors);
+  } else {
+    std::vector<detail::Vec3> position(n);
+    for (std::size_t i = 0; i < n; ++i)
+      position[i] = detail::frame_point(mesh, op.vertex_of_row[i]);
+    std::vector<std::size_t> graph_start;
+    std::vector<Id> neighbour;
+    detail::row_graph(op, graph_start, neighbour);
+    const std::vector<Id> order = detail::Dissection(position, graph_start, neighbour).order();
+    // lambda_1 of a shape of area 1 is of order 10, so sigma = -1e-2 converges fast. L is
+    // positive semidefinite, but a mesh of clamped slivers can lose that to rounding: a larger
+    // shift then keeps L - sigma M definite, at the cost of more Lanczos steps.
+    double sigma = 0;
+    detail::SparseCholesky factor;
+    bool factored = false;
+    for (const double shift : {-1e-2, -1.0, -1e2}) {
+      std::vector<std::size_t> start;
+      std::vector<Id> row;
+      std::vector<double> value;
+      detail::shifted_upper(op, order, shift, start, row, value);
+      sigma = shift;
+      if ((factored = factor.factor(n, start, row, value))) break;
+    }
+    if (!factored) {
+      return detail::failure(Error::invalid_argument,
+                             "the shifted Laplacian is not positive definite even shifted by 100 "
+                             "(a face with a non-finite angle?)");
+    }
+    std::vector<double> mass(n);
+    for (std::size_t i = 0; i < n; ++i) mass[i] = op.mass[order[i]];
+    detail::BlockLanczos lanczos(factor, mass);
+    std::vector<double> theta, permuted;
+    status = lanczos.run(k, options.tolerance, execution, theta, permuted);
+    if (!status) return status;
+    values.resize(k);
+    vectors.assign(n * k, 0.0);
+    // theta = 1 / (lambda - sigma), largest first: lambda ascending.
+    for (std::size_t c = 0; c < k; ++c) values[c] = sigma + 1 / theta[c];
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t c = 0; c < k; ++c)
+        vectors[std::size_t{order[i]} * k + c] = permuted[i * k + c];
+  }
+  SpectralBasis<Scalar, Index> out;
+  out.mesh_id = mesh.id();
+  out.vertex_count = mesh.vertex_count();
+  out.count = k;
+  out.values = std::move(values);
+  out.vectors.assign(mesh.vertex_count() * k, 0.0);
+  out.mass.assign(mesh.vertex_count(), 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t v = op.vertex_of_row[i];
+    out.mass[v] = op.mass[i];
+    std::copy(vectors.begin() + static_cast<std::ptrdiff_t>(i * k),
+              vectors.begin() + static_cast<std::ptrdiff_t>((i + 1) * k),
+              out.vectors.begin() + static_cast<std::ptrdiff_t>(v * k));
+  }
+  for (const auto& [vertex, canonical] : mesh.welded()) {
+    std::copy(out.row(canonical), out.row(canonical) + k,
+              out.vectors.begin() + static_cast<std::ptrdiff_t>(std::size_t{vertex} * k));
+  }
+  return out;
+}
+
+// --------------------------------------------------------------------------------------------
+// 16. Spectral refinement, definitions
+// --------------------------------------------------------------------------------------------
+// parts/16_refine_impl.hpp; the declarations: parts/16_refine.hpp
+
+namespace detail {
+
+inline Status check_refine_options(const RefineOptions& o) {
+  if (o.first == 0 || o.last < o.first || o.step == 0) {
+    return failure(Error::invalid_argument, "the spectral sizes must satisfy 1 <= first <= last ",
+                   "and step >= 1, got first ", o.first, ", last ", o.last, ", step ", o.step);
+  }
+  if (Status status = check_non_negative("area_ratio", o.area_ratio); !status) return status;
+  if (Status status = check_non_negative("reach", o.reach); !status) return status;
+  if (static_cast<unsigned>(o.search) > 1) {
+    return failure(Error::invalid_argument, "search is ", static_cast<unsigned>(o.search),
+                   ", which is neither local nor exact");
+  }
+  return {};
+}
+
+// A basis is of its mesh, and whole.
+template <class Scalar, class Index>
+Status check_basis(const Mesh<Scalar, Index>& mesh, const SpectralBasis<Scalar, Index>& basis,
+                   const char* shape) {
+  if (basis.mesh_id != mesh.id() || basis.vertex_count != mesh.vertex_count()) {
+    return failure(Error::invalid_argument, "the basis of ", shape,
+                   " was computed on another mesh (mesh ", hex(basis.mesh_id), ", ",
+                   basis.vertex_count, " vertices) than the one given (", mesh_name(mesh), ")");
+  }
+  if (basis.count == 0 || basis.values.size() != basis.count ||
+      basis.vectors.size() != basis.count * basis.vertex_count ||
+      basis.mass.size() != basis.vertex_count) {
+    return failure(Error::invalid_argument, "the basis of ", shape, " is not whole: ", basis.count,
+                   " pairs on ", basis.vertex_count, " vertices need as many values, ",
+                   basis.count * basis.vertex_count, " vector entries and ", basis.vertex_count,
+                   " masses; it has ", basis.values.size(), ", ", basis.vectors.size(), " and ",
+                   basis.mass.size());
+  }
+  return {};
+}
+
+template <class Scalar, class Index>
+Status check_dense_map(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
+                       const DenseCorrespondence<Scalar, Index>& map) {
+  if (map.image.size() != mesh_a.vertex_count()) {
+    return failure(Error::invalid_argument, "the dense map has ", map.image.size(),
+                   " images for the ", mesh_a.vertex_count(), " vertices of A");
+  }
+  const std::size_t n = map.image.size();
+  if (map.confidence.size() != n || map.face.size() != map.barycentric.size() ||
+      (!map.face.empty() && map.face.size() != n)) {
+    return failure(Error::invalid_argument, "the dense map is not whole: ", n, " images need as ",
+                   "many confidences, and as many faces and weights or none; it has ",
+                   map.confidence.size(), ", ", map.face.size(), " and ", map.barycentric.size());
+  }
+  if (!(std::isfinite(static_cast<double>(map.scale)) && map.scale >= 0)) {
+    return failure(Error::invalid_argument, "the dense map's scale must be finite and >= 0 ",
+                   "(0: unknown), got ", static_cast<double>(map.scale));
+  }
+  for (std::size_t v = 0; v < n; ++v) {
+    if (map.image[v] != map.unmatched && !mesh_b.contains(map.image[v])) {
+      return failure(Error::index_out_of_range, "vertex ", v, " of A maps to vertex ", map.image[v],
+                     ", but B has ", mesh_b.vertex_count(), " vertices");
+    }
+  }
+  return {};
+}
+
+// The functional map's spectral sizes in one iteration: k_A, and k_B = k_A / ratio.
+struct SpectralSizes {
+  std::size_t a = 0, b = 0;
+};
+
+// k_A at the start. A part's lowest eigenfunctions are shaped by its cut more than by the
+// surface it shares with the whole, and a map started on them loses what the input had (a
+// plane cut of 40% of a blob: 0.125 -> 0.16 from 8, 0.015 from 32). So the part's side starts
+// at first / share eigenfunctions, share = its area over the whole's: A's when A is the part
+// (r < 1), B's k_B = k_A / r when B is (r > 1).
+inline std::size_t first_size(std::size_t first, double ratio) {
+  const double start =
+      ratio < 1 ? static_cast<double>(first) / ratio : static_cast<double>(first) * ratio * ratio;
+  return static_cast<std::size_t>(std::lround(std::min(start, 1e6)));
+}
+
+// One spectral step of ZoomOut for the map `image` (internal ids, no_id: unmatched): C by
+// least squares over the mapped vertices, then G = Phi_B C^T, row by row (n_B x k_A).
+class ZoomOutStep {
+ public:
+  template <class Scalar, class Index>
+  ZoomOutStep(const SpectralBasis<Scalar, Index>& a, const SpectralBasis<Scalar, Index>& b)
+      : phi_a_(a.vectors.data()),
+        phi_b_(b.vectors.data()),
+        mass_a_(a.mass.data()),
+        count_a_(a.count),
+        count_b_(b.count),
+        na_(a.vertex_count),
+        nb_(b.vertex_count) {}
+
+  Status compute(const std::vector<Id>& image, SpectralSizes k, const Execution& execution);
+  // |Phi_A[i] - G[j]|^2 over the first k_A coefficients.
+  double cost(std::size_t i, std::size_t j) const {
+    const double* x = phi_a_ + i * count_a_;
+    const double* g = g_.data() + j * k_.a;
+    double sum = 0;
+    for (std::size_t c = 0; c < k_.a; ++c) sum += (x[c] - g[c]) * (x[c] - g[c]);
+    return sum;
+  }
+  double norm(std::size_t i) const {
+    const double* x = phi_a_ + i * count_a_;
+    double sum = 0;
+    for (std::size_t c = 0; c < k_.a; ++c) sum += x[c] * x[c];
+    return sum;
+  }
+  const double* g_row(std::size_t j) const { return g_.data() + j * k_.a; }
+  const double* a_row(std::size_t i) const { return phi_a_ + i * count_a_; }
+  std::size_t size_a() const noexcept { return k_.a; }
+
+ private:
+  const double *phi_a_, *phi_b_, *mass_a_;
+  std::size_t count_a_, count_b_, na_, nb_;
+  SpectralSizes k_;
+  std::vector<double> c_, g_;
+};
+
+inline Status ZoomOutStep::compute(const std::vector<Id>& image, SpectralSizes k,
+                                   const Execution& execution) {
+  k_ = k;
+  // C in chunks of 1024 vertices, summed in chunk order: the same bits for any thread count.
+  const std::size_t chunks = (na_ + 1023) / 1024, size = k.a * k.b;
+  std::vector<double> partial(chunks * size, 0.0);
+  Status status = parallel_for(chunks, quiet(execution), [&](unsigned, std::size_t chunk) {
+    double* c = partial.data() + chunk * size;
+    for (std::size_t i = 1024 * chunk; i < std::min(na_, 1024 * chunk + 1024); ++i) {
+      if (image[i] == no_id) continue;
+      const double* x = phi_a_ + i * count_a_;
+      const double* y = phi_b_ + std::size_t{image[i]} * count_b_;
+      for (std::size_t r = 0; r < k.a; ++r) {
+        const double w = mass_a_[i] * x[r];
+        for (std::size_t s = 0; s < k.b; ++s) c[r * k.b + s] += w * y[s];
+      }
+    }
+  });
+  if (!status) return status;
+  c_.assign(size, 0.0);
+  for (std::size_t chunk = 0; chunk < chunks; ++chunk)
+    for (std::size_t e = 0; e < size; ++e) c_[e] += partial[chunk * size + e];
+  g_.assign(nb_ * k.a, 0.0);
+  return parallel_for((nb_ + 1023) / 1024, quiet(execution), [&](unsigned, std::size_t chunk) {
+    for (std::size_t j = 1024 * chunk; j < std::min(nb_, 1024 * chunk + 1024); ++j) {
+      const double* y = phi_b_ + j * count_b_;
+      double* g = g_.data() + j * k.a;
+      for (std::size_t r = 0; r < k.a; ++r) {
+        const double* row = c_.data() + r * k.b;
+        double sum = 0;
+        for (std::size_t s = 0; s < k.b; ++s) sum += row[s] * y[s];
+        g[r] = sum;
+      }
+    }
+  });
+}
+
+// The vertices of B within `reach` (a share of sqrt(area(B))) of the map's images.
+template <class Scalar, class Index>
+Result<std::vector<char>> within_reach(const Mesh<Scalar, Index>& mesh_b,
+                                       const std::vector<Id>& image, double reach) {
+  std::vector<char> hit(mesh_b.vertex_count(), 0);
+  std::vector<Index> sources;
+  for (const Id j : image) {
+    if (j != no_id && !hit[j]) hit[j] = 1, sources.push_back(static_cast<Index>(j));
+  }
+  const Scalar bound =
+      static_cast<Scalar>(reach * std::sqrt(static_cast<double>(mesh_b.total_area())));
+  auto distance = geodesic_distances(mesh_b, sources, bound);
+  if (!distance) return distance.status();
+  for (std::size_t j = 0; j < hit.size(); ++j) hit[j] = (*distance)[j] <= bound;
+  return hit;
+}
+
+// Every mapped vertex of A to its nearest row of G among the vertices of B `allowed`: by
+// walks from its current image, or by all of them.
+template <class Scalar, class Index>
+Status nearest_rows(const Mesh<Scalar, Index>& mesh_b, const ZoomOutStep& step, Search search,
+                    const std::vector<char>& allowed, std::vector<Id>& image,
+                    const Execution& execution) {
+  const std::size_t na = image.size(), nb = mesh_b.vertex_count();
+  return parallel_for((na + 255) / 256, quiet(execution), [&](unsigned, std::size_t block) {
+    for (std::size_t i = 256 * block; i < std::min(na, 256 * block + 256); ++i) {
+      if (image[i] == no_id) continue;
+      auto cost = [&](std::size_t j) { return allowed[j] ? step.cost(i, j) : infinity<double>(); };
+      if (search == Search::local) {
+        double best = 0;
+        image[i] = descend(mesh_b, image[i], cost, best);
+        continue;
+      }
+      double best = infinity<double>();
+      for (std::size_t j = 0; j < nb; ++j) {
+        if (!allowed[j]) continue;  // also every vertex in no face
+        const double c = cost(j);
+        if (c < best) best = c, image[i] = static_cast<Id>(j);
+      }
+    }
+  });
+}
+
+// The refined map in the caller's terms: images, confidences, and surface points (of the
+// faces around each image, the point whose interpolated G rows are nearest to Phi_A[i]).
+template <class Scalar, class Index>
+void refined_result(const Mesh<Scalar, Index>& mesh_b, const ZoomOutStep& step,
+                    const std::vector<Id>& image, DenseCorrespondence<Scalar, Index>& out) {
+  using Out = DenseCorrespondence<Scalar, Index>;
+  const bool surface = !out.face.empty();
+  const std::size_t k = step.size_a();
+  std::vector<double> y(3 * k), x(k);
+  for (std::size_t i = 0; i < image.size(); ++i) {
+    if (image[i] == no_id) continue;
+    out.image[i] = static_cast<Index>(image[i]);
+    const double norm = std::sqrt(step.norm(i));
+    const double residual = norm > 0 ? std::sqrt(step.cost(i, image[i])) / norm : 1.0;
+    out.confidence[i] = static_cast<Scalar>(std::max(0.0, 1 - residual));
+    if (!surface) continue;
+    std::copy(step.a_row(i), step.a_row(i) + k, x.begin());
+    double best = infinity<double>();
+    for (const Id* f = mesh_b.faces_begin(image[i]); f != mesh_b.faces_end(image[i]); ++f) {
+      for (int c = 0; c < 3; ++c) {
+        const double* g = step.g_row(mesh_b.corner(*f, c));
+        std::copy(g, g + k,
+                  y.begin() + static_cast<std::ptrdiff_t>(c) * static_cast<std::ptrdiff_t>(k));
+      }
+      const auto [w, d] =
+          nearest_on_triangle(x.data(), y.data(), y.data() + k, y.data() + 2 * k, k);
+      if (d < best) {
+        best = d;
+        const bool turned = mesh_b.face_turned(*f);
+        out.face[i] = mesh_b.input_face(*f);
+        out.barycentric[i] = {static_cast<Scalar>(w[0]), static_cast<Scalar>(w[turned ? 2 : 1]),
+                              static_cast<Scalar>(w[turned ? 1 : 2])};
+      }
+    }
+    if (!(best < infinity<double>())) out.face[i] = Out::no_face;
+  }
+}
+
+}  // namespace detail
+
+template <class Scalar, class Index>
+Result<DenseCorrespondence<Scalar, Index>> refine_dense(
+    const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
+    const DenseCorrespondence<Scalar, Index>& map, const SpectralBasis<Scalar, Index>& basis_a,
+    const SpectralBasis<Scalar, Index>& basis_b, const RefineOptions& options,
+    const Execution& execution) {
+  Status status = detail::check_mesh(mesh_a, "mesh A");
+  if (status) status = detail::check_mesh(mesh_b, "mesh B");
+  if (status) status = detail::check_refine_options(options);
+  if (status) status = detail::check_basis(mesh_a, basis_a, "A");
+  if (status) status = detail::check_basis(mesh_b, basis_b, "B");
+  if (status) status = detail::check_dense_map(mesh_a, mesh_b, map);
+  if (!status) return status;
+  const double scale = map.scale > 0 ? static_cast<double>(map.scale) : 1.0;
+  // Clamped: past a million to one, no basis of either shape resolves the other.
+  const double ratio =
+      std::clamp(options.area_ratio > 0 ? options.area_ratio
+                                        : scale * scale * static_cast<double>(mesh_a.total_area()) /
+                                              static_cast<double>(mesh_b.total_area()),
+                 1e-6, 1e6);
+  std::vector<Id> image(map.image.size(), no_id);
+  for (std::size_t v = 0; v < image.size(); ++v) {
+    if (map.image[v] != map.unmatched)
+      image[v] = static_cast<Id>(mesh_b.canonical_vertex(map.image[v]));
+  }
+  auto allowed = detail::within_reach(mesh_b, image, options.reach);
+  if (!allowed) return allowed.status();
+  detail::ZoomOutStep step(basis_a, basis_b);
+  // The sizes stop where B's basis does: k_B = k_A / r must stay within it.
+  const double b_cap =
+      std::min(static_cast<double>(basis_b.count) * ratio, static_cast<double>(basis_a.count));
+  const std::size_t last = std::max<std::size_t>(
+      1, std::min({options.last, basis_a.count, static_cast<std::size_t>(b_cap)}));
+  const std::size_t first = std::min(detail::first_size(options.first, ratio), last);
+  const std::size_t steps = (last - first) / options.step + 1;
+  for (std::size_t s = 0; s < steps; ++s) {
+    detail::SpectralSizes k;
+    k.a = first + s * options.step;
+    k.b = std::max<std::size_t>(
+        1, static_cast<std::size_t>(std::lround(
+               std::min(static_cast<double>(k.a) / ratio, static_cast<double>(basis_b.count)))));
+    status = step.compute(image, k, execution);
+    if (status)
+      status = detail::nearest_rows(mesh_b, step, options.search, *allowed, image, execution);
+    if (!status) return status;
+    if (execution.progress && !execution.progress(s + 1, steps)) return detail::cancelled();
+  }
+  DenseCorrespondence<Scalar, Index> out = map;
+  detail::refined_result(mesh_b, step, image, out);
+  for (const auto& [vertex, canonical] : mesh_a.welded()) {
+    out.image[vertex] = out.image[canonical];
+    out.confidence[vertex] = out.confidence[canonical];
+  }
+  return out;
+}
+
+// --------------------------------------------------------------------------------------------
+// 17. One call, definitions
+// --------------------------------------------------------------------------------------------
+// parts/17_match_impl.hpp; the declarations: parts/17_match.hpp
 
 namespace detail {
 
@@ -6955,9 +8184,9 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
 }
 
 // --------------------------------------------------------------------------------------------
-// 16. Compiled once, definitions
+// 18. Compiled once, definitions
 // --------------------------------------------------------------------------------------------
-// parts/16_instances_impl.hpp; the declarations: parts/16_instances.hpp
+// parts/18_instances_impl.hpp; the declarations: parts/18_instances.hpp
 
 #ifdef BILATERAL_MAP_INSTANTIATE
 BILATERAL_MAP_SCALAR_TEMPLATES(template, float)

@@ -31,7 +31,7 @@
 //                                    Result read while it holds an error stops in every build.
 //   BILATERAL_MAP_EXTERN_TEMPLATES   the instances for float and double with uint32_t and
 //                                    int32_t indices are extern, compiled once in the unit
-//                                    that also defines BILATERAL_MAP_INSTANTIATE (section 16)
+//                                    that also defines BILATERAL_MAP_INSTANTIATE (section 18)
 //   BILATERAL_MAP_NO_THREADS         for platforms without std::thread: <thread> is not
 //                                    included and every batch runs on the caller's thread,
 //                                    whatever Execution::threads says (the results are
@@ -48,8 +48,10 @@
 //   5. mesh (validation, half-edges)    12. retrieval (set distance, rankings, collections)
 //   6. geodesics (binary heap, Dijkstra) 13. signature files
 //   7. sampling (farthest points)       14. dense correspondence, proxies
-//                                       15. one call: match()
-//                                       16. compiled once: explicit instances
+//                                       15. spectral basis (Laplace-Beltrami eigenpairs)
+//                                       16. spectral refinement of the dense map (ZoomOut)
+//                                       17. one call: match()
+//                                       18. compiled once: explicit instances
 
 #ifndef BILATERAL_MAP_HPP_INCLUDED
 #define BILATERAL_MAP_HPP_INCLUDED

@@ -808,9 +808,9 @@ inline void confident_points(const DensePass& pass, const std::vector<Id>& sampl
 // carried from round to round. Returns the rounds kept; `pass` becomes the last kept one's.
 // Progress: each round one step of `execution`'s scale of `options.rounds` steps.
 template <class Scalar, class Index>
-Result<std::size_t> refine_dense(const Mesh<Scalar, Index>& mesh_a,
-                                 const Mesh<Scalar, Index>& mesh_b, const DenseOptions& options,
-                                 const Execution& execution, DensePass& pass) {
+Result<std::size_t> landmark_rounds(const Mesh<Scalar, Index>& mesh_a,
+                                    const Mesh<Scalar, Index>& mesh_b, const DenseOptions& options,
+                                    const Execution& execution, DensePass& pass) {
   std::vector<Id> samples;
   const std::size_t count = std::min(options.refine_points * options.rounds, mesh_a.vertex_count());
   Id seed = 0;
@@ -920,8 +920,8 @@ Result<DenseCorrespondence<Scalar, Index>> dense_correspondence(
   auto pass = detail::dense_pass(mesh_a, mesh_b, std::move(*all), options,
                                  detail::phase_of(execution, 1000, 2000, total));
   if (!pass) return pass.status();
-  auto rounds = detail::refine_dense(mesh_a, mesh_b, options,
-                                     detail::phase_of(execution, 2000, total, total), *pass);
+  auto rounds = detail::landmark_rounds(mesh_a, mesh_b, options,
+                                        detail::phase_of(execution, 2000, total, total), *pass);
   if (!rounds) return rounds.status();
   if (execution.progress && !execution.progress(total, total)) return detail::cancelled();
   return detail::dense_result(mesh_a, mesh_b, *pass, on_a.size(), *rounds, options);

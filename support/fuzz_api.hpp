@@ -33,6 +33,8 @@ using Fields = bm::GeodesicFields<double, std::uint32_t>;
 using Maps = bm::MapSet<double, std::uint32_t>;
 using Matches = bm::Matches<double, std::uint32_t>;
 using Proxy = bm::Proxy<double, std::uint32_t>;
+using Basis = bm::SpectralBasis<double, std::uint32_t>;
+using Dense = bm::DenseCorrespondence<double, std::uint32_t>;
 
 inline void require(bool condition) {
   if (!condition) __builtin_trap();
@@ -230,7 +232,7 @@ inline void run(const std::uint8_t* data, std::size_t size) {
     const std::size_t a = d.below(meshes.size()), b = d.below(meshes.size());
     const Mesh& mesh = meshes[a];
     const Fields& f = d.coin() ? fields[a] : fields[b];  // often another mesh's
-    switch (d.below(16)) {
+    switch (d.below(17)) {
       case 0: {  // bilateral maps, possibly with a bad layout or the wrong fields
         bm::Execution options = batch(d);
         guarded([&] {
@@ -492,6 +494,66 @@ inline void run(const std::uint8_t* data, std::size_t size) {
         if (!matches.empty())
           require(!bm::dense_correspondence(empty, taken, d.pick(matches)).ok());
         require(taken.id() == meshes[a].id());
+        break;
+      }
+      case 16: {  // a basis with options of every kind; the map refined in bases of any mesh
+        const std::size_t c = d.below(meshes.size());
+        auto basis_of = [&](const Mesh& m) {
+          bm::SpectralOptions options;
+          options.count = d.coin() ? 1 + d.below(12) : d.below(3) * 3000;
+          options.tolerance = d.coin() ? 1e-4 : 0.5 * static_cast<double>(d.below(4)) - 0.5;
+          auto basis = bm::laplacian_basis(m, options, batch(d));
+          require_error_or(basis);
+          if (basis) {
+            // More pairs than vertices on faces: all of them.
+            require(basis->count >= 1 && basis->count <= options.count);
+            require(basis->values.size() == basis->count);
+            require(basis->vectors.size() == basis->count * m.vertex_count());
+            for (std::size_t i = 1; i < basis->count; ++i)
+              require(basis->values[i - 1] <= basis->values[i]);
+          }
+          return basis;
+        };
+        const auto basis_a = basis_of(d.coin() ? mesh : meshes[c]);
+        const auto basis_b = basis_of(d.coin() ? meshes[c] : mesh);
+        if (!basis_a || !basis_b) break;
+        Dense map;  // images of any kind: in range, unmatched, past B's vertices
+        const std::size_t na = d.below(2) ? mesh.vertex_count() : d.below(mesh.vertex_count() + 2);
+        for (std::size_t v = 0; v < na; ++v) {
+          const std::size_t pick = d.below(meshes[c].vertex_count() + 3);
+          map.image.push_back(pick >= meshes[c].vertex_count() + 1
+                                  ? (d.coin() ? Dense::unmatched : static_cast<std::uint32_t>(pick))
+                                  : static_cast<std::uint32_t>(pick % meshes[c].vertex_count()));
+        }
+        map.confidence.assign(map.image.size(), 1.0);
+        if (d.coin()) {
+          map.face.assign(map.image.size(), 0);
+          map.barycentric.assign(map.image.size(), {1.0, 0.0, 0.0});
+        }
+        map.scale = d.coin() ? 1.0 : 0.25 * static_cast<double>(d.below(9));
+        bm::RefineOptions options;
+        options.first = d.below(30);
+        options.last = d.below(40);
+        options.step = d.below(6);
+        options.area_ratio = d.coin() ? 0 : 0.5 * static_cast<double>(d.below(5)) - 0.5;
+        options.reach = d.coin() ? 0.05 : 0.25 * static_cast<double>(d.below(5)) - 0.25;
+        options.search = d.coin() ? bm::Search::local : bm::Search::exact;
+        const bm::Execution execution = batch(d);
+        guarded([&] {
+          auto refined =
+              bm::refine_dense(mesh, meshes[c], map, *basis_a, *basis_b, options, execution);
+          require_error_or(refined);
+          if (!refined) return;
+          require(refined->image.size() == map.image.size());
+          for (std::size_t v = 0; v < map.image.size(); ++v) {
+            require((refined->image[v] == Dense::unmatched) == (map.image[v] == Dense::unmatched));
+            require(refined->image[v] == Dense::unmatched ||
+                    refined->image[v] < meshes[c].vertex_count());
+            require(refined->confidence[v] >= 0 && refined->confidence[v] <= 1);
+            if (!map.face.empty() && refined->face[v] != Dense::no_face)
+              require(refined->face[v] < meshes[c].report().input_faces);
+          }
+        });
         break;
       }
       case 10: {  // single pairs and regions of any two vertices

@@ -1,6 +1,6 @@
 // instances.hpp - the library's templates for the types this repository's tests and tools
 // use most (Scalar double and float, Index std::uint32_t), declared `extern template` here with
-// the header's own lists (BILATERAL_MAP_TEMPLATES, section 16 of the header) and instantiated
+// the header's own lists (BILATERAL_MAP_TEMPLATES, section 18 of the header) and instantiated
 // once, in instances_double.cpp and instances_float.cpp (the target bilateral_map_support,
 // support/CMakeLists.txt), so that each test and tool does not compile them again. Two units,
 // so that a parallel build makes both at once; the int32_t instances of the header's

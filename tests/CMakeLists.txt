@@ -8,7 +8,7 @@ include(doctest)
 # second_unit.cpp (the header in a second unit, which a missing `inline` would break) stay units
 # of their own.
 set(_bm_tests_geometry test_types.cpp test_mesh.cpp test_geodesics.cpp test_graphs.cpp test_partial.cpp
-    test_io.cpp test_single_include.cpp test_consistent.cpp test_match.cpp)
+    test_io.cpp test_single_include.cpp test_consistent.cpp test_match.cpp test_spectral.cpp)
 set(_bm_tests_pipeline test_bad_inputs.cpp test_descriptor.cpp test_oriented.cpp test_matching.cpp
     test_fuzz_regressions.cpp test_reproducible.cpp test_retrieval.cpp test_dense.cpp)
 add_executable(bilateral_map_tests main.cpp second_unit.cpp ${_bm_tests_geometry} ${_bm_tests_pipeline})

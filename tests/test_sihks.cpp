@@ -128,3 +128,50 @@ TEST_CASE(
   CHECK_FALSE(sihks::compute(flat, sihks::Options{}, none, error));
   CHECK(error.find("fewer than 3 vertices") != std::string::npos);
 }
+
+// The header's own eigen-solver (laplacian_basis, section 15) against Spectra on the same
+// discretisation (sihks::laplacian: cotangent stiffness, lumped mass, unit area): eigenvalues
+// within 1e-6, relative, and the same eigenspaces (principal angles: every vector of the
+// header's lies in the span of Spectra's vectors of the same eigenvalue, within 1e-6).
+TEST_CASE("laplacian_basis: the eigenpairs Spectra finds") {
+  for (const int levels : {3, 4}) {  // 642 vertices (dense), 2562 (block Lanczos)
+    const mesh_io::MeshData blob = shapes::jittered(shapes::blob(levels), 0.004, 5);
+    const sihks::Laplacian laplacian = sihks::laplacian(blob);
+    sihks::Spectrum spectrum;
+    std::string error;
+    const std::size_t count = 60;
+    REQUIRE_MESSAGE(sihks::smallest_eigenpairs(laplacian, count + 10, spectrum, error), error);
+    std::vector<std::uint32_t> indices(blob.triangles.begin(), blob.triangles.end());
+    auto mesh = bilateral_map::Mesh<double, std::uint32_t>::build_strided(
+        blob.positions.data(), blob.vertex_count(), 24, indices.data(), indices.size());
+    REQUIRE(mesh.ok());
+    bilateral_map::SpectralOptions options;
+    options.count = count;
+    auto basis = bilateral_map::laplacian_basis(*mesh, options);
+    REQUIRE(basis.ok());
+    INFO(blob.vertex_count() << " vertices");
+    for (std::size_t i = 1; i < count; ++i) {
+      INFO("eigenvalue " << i << ": " << basis->values[i] << " and "
+                         << spectrum.values[Eigen::Index(i)]);
+      CHECK(std::abs(basis->values[i] - spectrum.values[Eigen::Index(i)]) <=
+            1e-6 * spectrum.values[Eigen::Index(i)]);
+    }
+    for (std::size_t i = 0; i + 1 < count; ++i) {
+      // The squared length of phi_i's projection on Spectra's vectors of eigenvalues within
+      // 1e-3 of its own.
+      double inside = 0;
+      for (Eigen::Index j = 0; j < spectrum.values.size(); ++j) {
+        if (std::abs(spectrum.values[j] - basis->values[i]) > 1e-3 * (1 + basis->values[i]))
+          continue;
+        double dot = 0;
+        for (std::size_t v = 0; v < blob.vertex_count(); ++v) {
+          const std::ptrdiff_t r = laplacian.row_of_vertex[v];
+          if (r >= 0) dot += laplacian.mass[r] * basis->row(v)[i] * spectrum.vectors(r, j);
+        }
+        inside += dot * dot;
+      }
+      INFO("vector " << i);
+      CHECK(inside >= 1 - 1e-6);
+    }
+  }
+}

@@ -3,18 +3,19 @@
 //   bilateral_dense_eval [--data ../shared/data/tosca5k] [--output results] [--every 1]
 //                        [--features 50] [--threads 2] [--matching consistent|voting]
 //                        [--nearest K] [--rounds R] [--refine N] [--top S]
-//                        [--search local|exact] [--per-pair]
+//                        [--search local|exact] [--spectral K] [--per-pair]
 //
 // For every test pair (A, B) (every k-th with --every k): A complete, cut by a plane (40% of
 // the area) or with five holes (20%), B complete. Oriented maps of 50 farthest-point samples,
 // consistent correspondence (or voting), then dense_correspondence (DenseOptions' defaults,
-// or the flags'). The data is in either layout of dataset.hpp: TOSCA
-// (corres/NAME.vts: 5000 points, point i of A corresponds to point i of B) or SCAPE (every
-// vertex, the same id on every mesh). About 500 ground-truth points per shape are scored
-// (every 10th on TOSCA, every 25th on SCAPE): the error of a point is the geodesic distance
-// on B (edge graph) from the image of A's point to B's point, / sqrt(area of B); "with flips"
-// also accepts B's symmetric point. Unmatched points count as errors above every threshold.
-// Writes OUTPUT/dense_NAME.md and dense_curves_NAME.csv.
+// or the flags'), and with --spectral K refine_dense (RefineOptions' defaults, last K) in
+// bases of K eigenfunctions (computed once per shape, not in the timed dense step). The data is in
+// either layout of dataset.hpp: TOSCA (corres/NAME.vts: 5000 points, point i of A corresponds to
+// point i of B) or SCAPE (every vertex, the same id on every mesh). About 500 ground-truth points
+// per shape are scored (every 10th on TOSCA, every 25th on SCAPE): the error of a point is the
+// geodesic distance on B (edge graph) from the image of A's point to B's point, / sqrt(area of B);
+// "with flips" also accepts B's symmetric point. Unmatched points count as errors above every
+// threshold. Writes OUTPUT/dense_NAME.md and dense_curves_NAME.csv.
 
 #include <algorithm>
 #include <atomic>
@@ -40,14 +41,17 @@ const char* const usage =
     "usage: bilateral_dense_eval [--data DIR] [--output DIR] [--every K] [--features N] [--threads "
     "N]\n"
     "                            [--matching consistent|voting] [--nearest K] [--rounds R]\n"
-    "                            [--refine N] [--top S] [--search local|exact] [--per-pair]\n"
+    "                            [--refine N] [--top S] [--search local|exact] [--spectral K]\n"
+    "                            [--per-pair]\n"
     "\n"
     "Dense correspondence on the test pairs of DIR (laid out as ../shared/data/tosca5k or as\n"
     "../shared/data/scape): A complete, cut by 40% or with holes, against B complete; writes\n"
     "dense_NAME.md and dense_curves_NAME.csv to the output directory (default results).\n"
     "The landmarks come from consistent correspondence (default) or voting; --nearest,\n"
     "--rounds, --refine, --top and --search set DenseOptions' nearest, rounds,\n"
-    "refine_points, top and search; --per-pair prints a line per pair (its mean errors,\n"
+    "refine_points, top and search; --spectral K refines the map in Laplace-Beltrami bases\n"
+    "of K eigenfunctions (refine_dense, RefineOptions' defaults with last K; 0, the default:\n"
+    "not refined); --per-pair prints a line per pair (its mean errors,\n"
     "landmarks, share turned over) to standard output.\n";
 
 constexpr std::size_t scored_points = 500;  // ground-truth points scored per shape, about
@@ -56,6 +60,7 @@ struct Described {
   cli::MeshD mesh;
   cli::Fields fields;
   cli::Maps maps;
+  bm::SpectralBasis<double, std::uint32_t> basis;  // with --spectral
   std::vector<std::uint32_t>
       vertex_of_original;  // partial shapes: original vertex -> vertex, or -1
 };
@@ -66,6 +71,8 @@ struct Scored {
   std::vector<std::vector<float>> to_truth,
       to_symmetric;  // per scored point: distances on the shape
 };
+
+std::size_t spectral = 0;  // --spectral K: ZoomOut up to K eigenfunctions (0: none)
 
 bool describe(const mesh_io::MeshData& data, std::size_t features, Described& out) {
   auto mesh = cli::MeshD::build_strided(data.positions.data(), data.vertex_count(), 24,
@@ -79,6 +86,13 @@ bool describe(const mesh_io::MeshData& data, std::size_t features, Described& ou
   if (!maps) return false;
   out.fields = std::move(*fields);
   out.maps = std::move(*maps);
+  if (spectral > 0) {
+    bm::SpectralOptions options;
+    options.count = spectral;
+    auto basis = bm::laplacian_basis(out.mesh, options);
+    if (!basis) return false;
+    out.basis = std::move(*basis);
+  }
   return true;
 }
 
@@ -135,6 +149,8 @@ int main(int argc, char** argv) {
     } else if (args.is("--refine")) {
       if (!args.size_value(dense_options.refine_points))
         return args.usage_error("--refine needs an integer");
+    } else if (args.is("--spectral")) {
+      if (!args.size_value(spectral)) return args.usage_error("--spectral needs an integer");
     } else if (args.is("--per-pair")) {
       per_pair_lines = true;
     } else if (args.is("--top")) {
@@ -234,6 +250,11 @@ int main(int argc, char** argv) {
                      pairs[k].second.c_str(), variant_names[variant],
                      map.status().message().c_str());
       }
+      if (map && spectral > 0) {
+        bm::RefineOptions refine;
+        refine.last = spectral;
+        map = bm::refine_dense(da.mesh, b.complete.mesh, *map, da.basis, b.complete.basis, refine);
+      }
       if (map && map->low_confidence) ++per_pair[k].low_confidence;
       per_pair[k].seconds.push_back(cli::seconds_since(t0));
       for (std::size_t g = 0, used = 0; g < a.truth.size(); g += truth_step, ++used) {
@@ -298,13 +319,16 @@ int main(int argc, char** argv) {
      << (voting ? "voting" : "consistent correspondence") << ", `dense_correspondence` "
      << "(nearest " << dense_options.nearest << ", " << dense_options.rounds << " rounds of "
      << dense_options.refine_points << " points, "
-     << (dense_options.search == bm::Search::local ? "local" : "exact")
-     << " search); error of every " << truth_step
-     << "th ground-truth point, geodesic on B / sqrt(area B). "
+     << (dense_options.search == bm::Search::local ? "local" : "exact") << " search)"
+     << (spectral > 0 ? ", then `refine_dense` in bases of " + std::to_string(spectral) +
+                            " eigenfunctions (computed once per shape, outside the timed step)"
+                      : std::string())
+     << "; error of every " << truth_step << "th ground-truth point, geodesic on B / sqrt(area B). "
      << "Means and shares count unmatched points as error 1; flagged: pairs whose map has "
         "`low_confidence`; refused: pairs with no map.\n\n"
      << "Regenerate: `bilateral_dense_eval --data " << data_dir << " --every " << every
-     << " --threads " << threads << (voting ? " --matching voting" : "") << "`\n\n"
+     << " --threads " << threads << (voting ? " --matching voting" : "")
+     << (spectral > 0 ? " --spectral " + std::to_string(spectral) : std::string()) << "`\n\n"
      << "| A | points | mean | mean, flips | <= 0.05 | <= 0.10 | <= 0.25 | <= 0.10, flips | "
         "unmatched | flagged | refused | dense step per pair (median s) |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";

@@ -1,7 +1,7 @@
 // ============================================================================================
-// 16. Compiled once: explicit instances (stb's IMPLEMENTATION, for templates)
+// 18. Compiled once: explicit instances (stb's IMPLEMENTATION, for templates)
 // ============================================================================================
-// parts/16_instances.hpp; the definitions: parts/16_instances_impl.hpp
+// parts/18_instances.hpp; the definitions: parts/18_instances_impl.hpp
 //
 // Every function here is a template, compiled in each translation unit that uses it: 10 s
 // and more per unit for the whole pipeline at -O2. To compile them once instead, define
@@ -82,6 +82,12 @@
   PREFIX Result<Matches<S, I>> lift_matches<S, I>(const Matches<S, I>&, const Proxy<S, I>&,        \
                                                   const Mesh<S, I>&, const Proxy<S, I>&,           \
                                                   const Mesh<S, I>&);                              \
+  PREFIX Result<SpectralBasis<S, I>> laplacian_basis<S, I>(                                        \
+      const Mesh<S, I>&, const SpectralOptions&, const Execution&);                                \
+  PREFIX Result<DenseCorrespondence<S, I>> refine_dense<S, I>(                                     \
+      const Mesh<S, I>&, const Mesh<S, I>&, const DenseCorrespondence<S, I>&,                      \
+      const SpectralBasis<S, I>&, const SpectralBasis<S, I>&, const RefineOptions&,                \
+      const Execution&);                                                                           \
   PREFIX Result<Correspondence<S, I>> match<S, I>(const Mesh<S, I>&, const Mesh<S, I>&,            \
                                                   const MatchOptions&);                            \
   PREFIX Result<Correspondence<S, I>> match<S, I>(const Mesh<S, I>&, const Mesh<S, I>&,            \

@@ -1,7 +1,7 @@
 // ============================================================================================
-// 15. One call: from two meshes to a correspondence
+// 17. One call: from two meshes to a correspondence
 // ============================================================================================
-// parts/15_match.hpp; the definitions: parts/15_match_impl.hpp
+// parts/17_match.hpp; the definitions: parts/17_match_impl.hpp
 //
 // match() runs the whole pipeline of sections 7 to 14 with the recommended settings (those of
 // the command-line tool bilateral_match): farthest-point samples on both shapes, their

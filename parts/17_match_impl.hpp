@@ -1,7 +1,7 @@
 // --------------------------------------------------------------------------------------------
-// 15. One call, definitions
+// 17. One call, definitions
 // --------------------------------------------------------------------------------------------
-// parts/15_match_impl.hpp; the declarations: parts/15_match.hpp
+// parts/17_match_impl.hpp; the declarations: parts/17_match.hpp
 
 namespace detail {
 

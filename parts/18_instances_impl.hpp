@@ -1,7 +1,7 @@
 // --------------------------------------------------------------------------------------------
-// 16. Compiled once, definitions
+// 18. Compiled once, definitions
 // --------------------------------------------------------------------------------------------
-// parts/16_instances_impl.hpp; the declarations: parts/16_instances.hpp
+// parts/18_instances_impl.hpp; the declarations: parts/18_instances.hpp
 
 #ifdef BILATERAL_MAP_INSTANTIATE
 BILATERAL_MAP_SCALAR_TEMPLATES(template, float)

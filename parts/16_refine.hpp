@@ -1,0 +1,43 @@
+// ============================================================================================
+// 16. Spectral refinement of the dense map (ZoomOut)
+// ============================================================================================
+// parts/16_refine.hpp; the definitions: parts/16_refine_impl.hpp
+//
+// Beyond the paper: the dense map of section 14 places each vertex by its distances to a few
+// landmarks, so it is as good as they are near it and no better. ZoomOut (Melzi, Ren, Rodola,
+// Sharma, Wonka, Ovsjanikov 2019) refines the map as a whole, in the Laplace-Beltrami bases of
+// the two shapes (section 15), growing the spectral size from `first` to `last`:
+//   C = Phi_A+ Phi_B[T]            (k_A x k_B: the map as a functional map, by least squares
+//                                   over the vertices T maps; Phi_A+ = Phi_A^T M_A)
+//   T(i) = argmin_j | Phi_A[i] - (Phi_B C^T)[j] |   for every vertex i that T maps
+// (the conversion that gave 0.027 on a human pair where the other, nearest Phi_B[j] to
+// (Phi_A C)[i], gave 0.050). When A is a part of B, or B of A, their bases do not span the
+// same surface: B gets k_B = k_A / r eigenfunctions for A's k_A, r = s^2 area(A) / area(B)
+// with s the map's scale (Rodola et al. 2017: a part's spectrum is the whole's, thinned by its
+// share of the area). The nearest row is found by a walk on B's graph from the current image,
+// downhill (Search::local, near-linear), or among every vertex of B (Search::exact, the
+// reference). Vertices the map leaves unmatched stay unmatched.
+
+struct RefineOptions {
+  std::size_t first = 20;  // eigenfunctions of A at the start
+  std::size_t last = 100;  // at the end (at most A's basis)
+  std::size_t step = 4;    // added per iteration
+  // r = the area of A over the area of its image on B (0: s^2 area(A) / area(B), s the map's
+  // scale); B gets k_A / r eigenfunctions, at most its basis.
+  double area_ratio = 0;
+  // The refined images stay within this geodesic distance, as a share of sqrt(area(B)), of
+  // the input's images: where A covers a part of B, the rows of Phi_B C^T outside that part
+  // mean nothing, and without a bound the images of a part drift out to them.
+  double reach = 0.05;
+  Search search = Search::local;
+};
+
+// The map refined: image, confidence (1 - the spectral residual |Phi_A[i] - (Phi_B C^T)[T(i)]|
+// over |Phi_A[i]|, in [0, 1]) and, when the map had them, surface points; the rest is the
+// input's. basis_a and basis_b are of mesh_a and mesh_b (refused otherwise, by name).
+template <class Scalar, class Index>
+Result<DenseCorrespondence<Scalar, Index>> refine_dense(
+    const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
+    const DenseCorrespondence<Scalar, Index>& map, const SpectralBasis<Scalar, Index>& basis_a,
+    const SpectralBasis<Scalar, Index>& basis_b, const RefineOptions& options = {},
+    const Execution& execution = {});

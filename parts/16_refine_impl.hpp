@@ -1,0 +1,300 @@
+// --------------------------------------------------------------------------------------------
+// 16. Spectral refinement, definitions
+// --------------------------------------------------------------------------------------------
+// parts/16_refine_impl.hpp; the declarations: parts/16_refine.hpp
+
+namespace detail {
+
+inline Status check_refine_options(const RefineOptions& o) {
+  if (o.first == 0 || o.last < o.first || o.step == 0) {
+    return failure(Error::invalid_argument, "the spectral sizes must satisfy 1 <= first <= last ",
+                   "and step >= 1, got first ", o.first, ", last ", o.last, ", step ", o.step);
+  }
+  if (Status status = check_non_negative("area_ratio", o.area_ratio); !status) return status;
+  if (Status status = check_non_negative("reach", o.reach); !status) return status;
+  if (static_cast<unsigned>(o.search) > 1) {
+    return failure(Error::invalid_argument, "search is ", static_cast<unsigned>(o.search),
+                   ", which is neither local nor exact");
+  }
+  return {};
+}
+
+// A basis is of its mesh, and whole.
+template <class Scalar, class Index>
+Status check_basis(const Mesh<Scalar, Index>& mesh, const SpectralBasis<Scalar, Index>& basis,
+                   const char* shape) {
+  if (basis.mesh_id != mesh.id() || basis.vertex_count != mesh.vertex_count()) {
+    return failure(Error::invalid_argument, "the basis of ", shape,
+                   " was computed on another mesh (mesh ", hex(basis.mesh_id), ", ",
+                   basis.vertex_count, " vertices) than the one given (", mesh_name(mesh), ")");
+  }
+  if (basis.count == 0 || basis.values.size() != basis.count ||
+      basis.vectors.size() != basis.count * basis.vertex_count ||
+      basis.mass.size() != basis.vertex_count) {
+    return failure(Error::invalid_argument, "the basis of ", shape, " is not whole: ", basis.count,
+                   " pairs on ", basis.vertex_count, " vertices need as many values, ",
+                   basis.count * basis.vertex_count, " vector entries and ", basis.vertex_count,
+                   " masses; it has ", basis.values.size(), ", ", basis.vectors.size(), " and ",
+                   basis.mass.size());
+  }
+  return {};
+}
+
+template <class Scalar, class Index>
+Status check_dense_map(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
+                       const DenseCorrespondence<Scalar, Index>& map) {
+  if (map.image.size() != mesh_a.vertex_count()) {
+    return failure(Error::invalid_argument, "the dense map has ", map.image.size(),
+                   " images for the ", mesh_a.vertex_count(), " vertices of A");
+  }
+  const std::size_t n = map.image.size();
+  if (map.confidence.size() != n || map.face.size() != map.barycentric.size() ||
+      (!map.face.empty() && map.face.size() != n)) {
+    return failure(Error::invalid_argument, "the dense map is not whole: ", n, " images need as ",
+                   "many confidences, and as many faces and weights or none; it has ",
+                   map.confidence.size(), ", ", map.face.size(), " and ", map.barycentric.size());
+  }
+  if (!(std::isfinite(static_cast<double>(map.scale)) && map.scale >= 0)) {
+    return failure(Error::invalid_argument, "the dense map's scale must be finite and >= 0 ",
+                   "(0: unknown), got ", static_cast<double>(map.scale));
+  }
+  for (std::size_t v = 0; v < n; ++v) {
+    if (map.image[v] != map.unmatched && !mesh_b.contains(map.image[v])) {
+      return failure(Error::index_out_of_range, "vertex ", v, " of A maps to vertex ", map.image[v],
+                     ", but B has ", mesh_b.vertex_count(), " vertices");
+    }
+  }
+  return {};
+}
+
+// The functional map's spectral sizes in one iteration: k_A, and k_B = k_A / ratio.
+struct SpectralSizes {
+  std::size_t a = 0, b = 0;
+};
+
+// k_A at the start. A part's lowest eigenfunctions are shaped by its cut more than by the
+// surface it shares with the whole, and a map started on them loses what the input had (a
+// plane cut of 40% of a blob: 0.125 -> 0.16 from 8, 0.015 from 32). So the part's side starts
+// at first / share eigenfunctions, share = its area over the whole's: A's when A is the part
+// (r < 1), B's k_B = k_A / r when B is (r > 1).
+inline std::size_t first_size(std::size_t first, double ratio) {
+  const double start =
+      ratio < 1 ? static_cast<double>(first) / ratio : static_cast<double>(first) * ratio * ratio;
+  return static_cast<std::size_t>(std::lround(std::min(start, 1e6)));
+}
+
+// One spectral step of ZoomOut for the map `image` (internal ids, no_id: unmatched): C by
+// least squares over the mapped vertices, then G = Phi_B C^T, row by row (n_B x k_A).
+class ZoomOutStep {
+ public:
+  template <class Scalar, class Index>
+  ZoomOutStep(const SpectralBasis<Scalar, Index>& a, const SpectralBasis<Scalar, Index>& b)
+      : phi_a_(a.vectors.data()),
+        phi_b_(b.vectors.data()),
+        mass_a_(a.mass.data()),
+        count_a_(a.count),
+        count_b_(b.count),
+        na_(a.vertex_count),
+        nb_(b.vertex_count) {}
+
+  Status compute(const std::vector<Id>& image, SpectralSizes k, const Execution& execution);
+  // |Phi_A[i] - G[j]|^2 over the first k_A coefficients.
+  double cost(std::size_t i, std::size_t j) const {
+    const double* x = phi_a_ + i * count_a_;
+    const double* g = g_.data() + j * k_.a;
+    double sum = 0;
+    for (std::size_t c = 0; c < k_.a; ++c) sum += (x[c] - g[c]) * (x[c] - g[c]);
+    return sum;
+  }
+  double norm(std::size_t i) const {
+    const double* x = phi_a_ + i * count_a_;
+    double sum = 0;
+    for (std::size_t c = 0; c < k_.a; ++c) sum += x[c] * x[c];
+    return sum;
+  }
+  const double* g_row(std::size_t j) const { return g_.data() + j * k_.a; }
+  const double* a_row(std::size_t i) const { return phi_a_ + i * count_a_; }
+  std::size_t size_a() const noexcept { return k_.a; }
+
+ private:
+  const double *phi_a_, *phi_b_, *mass_a_;
+  std::size_t count_a_, count_b_, na_, nb_;
+  SpectralSizes k_;
+  std::vector<double> c_, g_;
+};
+
+inline Status ZoomOutStep::compute(const std::vector<Id>& image, SpectralSizes k,
+                                   const Execution& execution) {
+  k_ = k;
+  // C in chunks of 1024 vertices, summed in chunk order: the same bits for any thread count.
+  const std::size_t chunks = (na_ + 1023) / 1024, size = k.a * k.b;
+  std::vector<double> partial(chunks * size, 0.0);
+  Status status = parallel_for(chunks, quiet(execution), [&](unsigned, std::size_t chunk) {
+    double* c = partial.data() + chunk * size;
+    for (std::size_t i = 1024 * chunk; i < std::min(na_, 1024 * chunk + 1024); ++i) {
+      if (image[i] == no_id) continue;
+      const double* x = phi_a_ + i * count_a_;
+      const double* y = phi_b_ + std::size_t{image[i]} * count_b_;
+      for (std::size_t r = 0; r < k.a; ++r) {
+        const double w = mass_a_[i] * x[r];
+        for (std::size_t s = 0; s < k.b; ++s) c[r * k.b + s] += w * y[s];
+      }
+    }
+  });
+  if (!status) return status;
+  c_.assign(size, 0.0);
+  for (std::size_t chunk = 0; chunk < chunks; ++chunk)
+    for (std::size_t e = 0; e < size; ++e) c_[e] += partial[chunk * size + e];
+  g_.assign(nb_ * k.a, 0.0);
+  return parallel_for((nb_ + 1023) / 1024, quiet(execution), [&](unsigned, std::size_t chunk) {
+    for (std::size_t j = 1024 * chunk; j < std::min(nb_, 1024 * chunk + 1024); ++j) {
+      const double* y = phi_b_ + j * count_b_;
+      double* g = g_.data() + j * k.a;
+      for (std::size_t r = 0; r < k.a; ++r) {
+        const double* row = c_.data() + r * k.b;
+        double sum = 0;
+        for (std::size_t s = 0; s < k.b; ++s) sum += row[s] * y[s];
+        g[r] = sum;
+      }
+    }
+  });
+}
+
+// The vertices of B within `reach` (a share of sqrt(area(B))) of the map's images.
+template <class Scalar, class Index>
+Result<std::vector<char>> within_reach(const Mesh<Scalar, Index>& mesh_b,
+                                       const std::vector<Id>& image, double reach) {
+  std::vector<char> hit(mesh_b.vertex_count(), 0);
+  std::vector<Index> sources;
+  for (const Id j : image) {
+    if (j != no_id && !hit[j]) hit[j] = 1, sources.push_back(static_cast<Index>(j));
+  }
+  const Scalar bound =
+      static_cast<Scalar>(reach * std::sqrt(static_cast<double>(mesh_b.total_area())));
+  auto distance = geodesic_distances(mesh_b, sources, bound);
+  if (!distance) return distance.status();
+  for (std::size_t j = 0; j < hit.size(); ++j) hit[j] = (*distance)[j] <= bound;
+  return hit;
+}
+
+// Every mapped vertex of A to its nearest row of G among the vertices of B `allowed`: by
+// walks from its current image, or by all of them.
+template <class Scalar, class Index>
+Status nearest_rows(const Mesh<Scalar, Index>& mesh_b, const ZoomOutStep& step, Search search,
+                    const std::vector<char>& allowed, std::vector<Id>& image,
+                    const Execution& execution) {
+  const std::size_t na = image.size(), nb = mesh_b.vertex_count();
+  return parallel_for((na + 255) / 256, quiet(execution), [&](unsigned, std::size_t block) {
+    for (std::size_t i = 256 * block; i < std::min(na, 256 * block + 256); ++i) {
+      if (image[i] == no_id) continue;
+      auto cost = [&](std::size_t j) { return allowed[j] ? step.cost(i, j) : infinity<double>(); };
+      if (search == Search::local) {
+        double best = 0;
+        image[i] = descend(mesh_b, image[i], cost, best);
+        continue;
+      }
+      double best = infinity<double>();
+      for (std::size_t j = 0; j < nb; ++j) {
+        if (!allowed[j]) continue;  // also every vertex in no face
+        const double c = cost(j);
+        if (c < best) best = c, image[i] = static_cast<Id>(j);
+      }
+    }
+  });
+}
+
+// The refined map in the caller's terms: images, confidences, and surface points (of the
+// faces around each image, the point whose interpolated G rows are nearest to Phi_A[i]).
+template <class Scalar, class Index>
+void refined_result(const Mesh<Scalar, Index>& mesh_b, const ZoomOutStep& step,
+                    const std::vector<Id>& image, DenseCorrespondence<Scalar, Index>& out) {
+  using Out = DenseCorrespondence<Scalar, Index>;
+  const bool surface = !out.face.empty();
+  const std::size_t k = step.size_a();
+  std::vector<double> y(3 * k), x(k);
+  for (std::size_t i = 0; i < image.size(); ++i) {
+    if (image[i] == no_id) continue;
+    out.image[i] = static_cast<Index>(image[i]);
+    const double norm = std::sqrt(step.norm(i));
+    const double residual = norm > 0 ? std::sqrt(step.cost(i, image[i])) / norm : 1.0;
+    out.confidence[i] = static_cast<Scalar>(std::max(0.0, 1 - residual));
+    if (!surface) continue;
+    std::copy(step.a_row(i), step.a_row(i) + k, x.begin());
+    double best = infinity<double>();
+    for (const Id* f = mesh_b.faces_begin(image[i]); f != mesh_b.faces_end(image[i]); ++f) {
+      for (int c = 0; c < 3; ++c) {
+        const double* g = step.g_row(mesh_b.corner(*f, c));
+        std::copy(g, g + k,
+                  y.begin() + static_cast<std::ptrdiff_t>(c) * static_cast<std::ptrdiff_t>(k));
+      }
+      const auto [w, d] =
+          nearest_on_triangle(x.data(), y.data(), y.data() + k, y.data() + 2 * k, k);
+      if (d < best) {
+        best = d;
+        const bool turned = mesh_b.face_turned(*f);
+        out.face[i] = mesh_b.input_face(*f);
+        out.barycentric[i] = {static_cast<Scalar>(w[0]), static_cast<Scalar>(w[turned ? 2 : 1]),
+                              static_cast<Scalar>(w[turned ? 1 : 2])};
+      }
+    }
+    if (!(best < infinity<double>())) out.face[i] = Out::no_face;
+  }
+}
+
+}  // namespace detail
+
+template <class Scalar, class Index>
+Result<DenseCorrespondence<Scalar, Index>> refine_dense(
+    const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
+    const DenseCorrespondence<Scalar, Index>& map, const SpectralBasis<Scalar, Index>& basis_a,
+    const SpectralBasis<Scalar, Index>& basis_b, const RefineOptions& options,
+    const Execution& execution) {
+  Status status = detail::check_mesh(mesh_a, "mesh A");
+  if (status) status = detail::check_mesh(mesh_b, "mesh B");
+  if (status) status = detail::check_refine_options(options);
+  if (status) status = detail::check_basis(mesh_a, basis_a, "A");
+  if (status) status = detail::check_basis(mesh_b, basis_b, "B");
+  if (status) status = detail::check_dense_map(mesh_a, mesh_b, map);
+  if (!status) return status;
+  const double scale = map.scale > 0 ? static_cast<double>(map.scale) : 1.0;
+  // Clamped: past a million to one, no basis of either shape resolves the other.
+  const double ratio =
+      std::clamp(options.area_ratio > 0 ? options.area_ratio
+                                        : scale * scale * static_cast<double>(mesh_a.total_area()) /
+                                              static_cast<double>(mesh_b.total_area()),
+                 1e-6, 1e6);
+  std::vector<Id> image(map.image.size(), no_id);
+  for (std::size_t v = 0; v < image.size(); ++v) {
+    if (map.image[v] != map.unmatched)
+      image[v] = static_cast<Id>(mesh_b.canonical_vertex(map.image[v]));
+  }
+  auto allowed = detail::within_reach(mesh_b, image, options.reach);
+  if (!allowed) return allowed.status();
+  detail::ZoomOutStep step(basis_a, basis_b);
+  // The sizes stop where B's basis does: k_B = k_A / r must stay within it.
+  const double b_cap =
+      std::min(static_cast<double>(basis_b.count) * ratio, static_cast<double>(basis_a.count));
+  const std::size_t last = std::max<std::size_t>(
+      1, std::min({options.last, basis_a.count, static_cast<std::size_t>(b_cap)}));
+  const std::size_t first = std::min(detail::first_size(options.first, ratio), last);
+  const std::size_t steps = (last - first) / options.step + 1;
+  for (std::size_t s = 0; s < steps; ++s) {
+    detail::SpectralSizes k;
+    k.a = first + s * options.step;
+    k.b = std::max<std::size_t>(
+        1, static_cast<std::size_t>(std::lround(
+               std::min(static_cast<double>(k.a) / ratio, static_cast<double>(basis_b.count)))));
+    status = step.compute(image, k, execution);
+    if (status)
+      status = detail::nearest_rows(mesh_b, step, options.search, *allowed, image, execution);
+    if (!status) return status;
+    if (execution.progress && !execution.progress(s + 1, steps)) return detail::cancelled();
+  }
+  DenseCorrespondence<Scalar, Index> out = map;
+  detail::refined_result(mesh_b, step, image, out);
+  for (const auto& [vertex, canonical] : mesh_a.welded()) {
+    out.image[vertex] = out.image[canonical];
+    out.confidence[vertex] = out.confidence[canonical];
+  }
+  return out;
+}

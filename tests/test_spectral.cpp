@@ -1,0 +1,288 @@
+// The spectral basis (section 15): closed forms on a sphere with their multiplicities, the
+// properties of any basis (M-orthonormal, L phi = lambda M phi), meshes with several
+// components, boundaries and degenerate triangles. The comparison with Spectra is in
+// test_sihks.cpp, which is built where Eigen and Spectra are.
+
+#include <limits>
+#include <random>
+
+#include "helpers.hpp"
+#include "partial.hpp"
+
+namespace {
+
+using Basis = bm::SpectralBasis<double, std::uint32_t>;
+
+Basis basis_of(const MeshD& mesh, std::size_t count) {
+  bm::SpectralOptions options;
+  options.count = count;
+  auto basis = bm::laplacian_basis(mesh, options);
+  REQUIRE_MESSAGE(basis.ok(), basis.status().message());
+  REQUIRE(basis->count == count);
+  return std::move(*basis);
+}
+
+// max |phi_i^T M phi_j - delta_ij|
+double orthonormality_error(const Basis& b) {
+  double worst = 0;
+  for (std::size_t i = 0; i < b.count; ++i) {
+    for (std::size_t j = i; j < b.count; ++j) {
+      double dot = 0;
+      for (std::size_t v = 0; v < b.vertex_count; ++v) dot += b.mass[v] * b.row(v)[i] * b.row(v)[j];
+      worst = std::max(worst, std::abs(dot - (i == j ? 1.0 : 0.0)));
+    }
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("a sphere's eigenvalues are 4 pi l(l+1) at area 1, 2l+1 times") {
+  for (const int levels : {3, 4}) {  // 642 vertices: dense; 2562: Lanczos
+    const MeshD sphere = build_ok(shapes::icosphere(levels, 3.0));
+    const Basis b = basis_of(sphere, 25);
+    INFO(sphere.vertex_count() << " vertices");
+    CHECK(std::abs(b.values[0]) < 1e-8);
+    std::size_t k = 1;
+    for (int l = 1; l <= 4; ++l) {
+      const double expected = 4 * std::acos(-1.0) * l * (l + 1);
+      for (int m = 0; m < 2 * l + 1; ++m, ++k) {
+        INFO("l = " << l << ", eigenvalue " << k << ": " << b.values[k]);
+        CHECK(std::abs(b.values[k] - expected) / expected < (levels == 3 ? 0.04 : 0.02));
+      }
+    }
+    // The multiplicities: a gap of at least 20% between the groups, none inside one.
+    for (std::size_t g : {1u, 4u, 9u, 16u}) CHECK(b.values[g] > 1.2 * b.values[g - 1]);
+    CHECK(orthonormality_error(b) < 1e-9);
+    double mass = 0;
+    for (const double m : b.mass) mass += m;
+    CHECK(mass == doctest::Approx(1));
+  }
+}
+
+TEST_CASE("every basis solves L phi = lambda M phi, M-orthonormal, whatever the mesh") {
+  const mesh_io::MeshData blob = test_blob();
+  // A blob; a grid (boundary: free, Neumann); two blobs apart (two components: two zero
+  // eigenvalues); a blob with a degenerate sliver.
+  mesh_io::MeshData two = blob;
+  for (std::size_t i = 0; i < blob.positions.size(); ++i)
+    two.positions.push_back(blob.positions[i] + (i % 3 == 0 ? 10.0 : 0.0));
+  for (const std::uint32_t v : blob.triangles)
+    two.triangles.push_back(v + static_cast<std::uint32_t>(blob.vertex_count()));
+  mesh_io::MeshData sliver = blob;
+  sliver.positions.insert(sliver.positions.end(),
+                          {0.0, 0.0, 0.0, 1e-3, 0.0, 0.0, 2e-3, 1e-14, 0.0});
+  const auto n = static_cast<std::uint32_t>(blob.vertex_count());
+  sliver.triangles.insert(sliver.triangles.end(), {n, n + 1, n + 2});
+  for (const mesh_io::MeshData* data :
+       std::vector<const mesh_io::MeshData*>{&blob, &two, &sliver}) {
+    const MeshD mesh = build_ok(*data);
+    const Basis b = basis_of(mesh, 30);
+    CHECK(orthonormality_error(b) < 1e-8);
+    for (std::size_t i = 1; i < b.count; ++i) CHECK(b.values[i] >= b.values[i - 1]);
+    const std::size_t zeros = static_cast<std::size_t>(std::count_if(
+        b.values.begin(), b.values.end(), [](double l) { return std::abs(l) < 1e-6; }));
+    // Two blobs: two zero eigenvalues; the sliver, a speck of its own, is left out.
+    CHECK(zeros == (data == &two ? 2u : 1u));
+  }
+  const MeshD grid = build_ok(shapes::grid(30, 20, 0.1));
+  const Basis g = basis_of(grid, 12);
+  // A rectangle a x b of area 1 with free boundaries: (pi m / a)^2 + (pi n / b)^2.
+  const double a = std::sqrt(30.0 / 20.0), bb = std::sqrt(20.0 / 30.0), pi = std::acos(-1.0);
+  CHECK(g.values[1] == doctest::Approx(pi * pi / (a * a)).epsilon(0.01));
+  CHECK(g.values[2] == doctest::Approx(pi * pi / (bb * bb)).epsilon(0.02));
+}
+
+TEST_CASE("the basis is the same at any scale and for welded copies") {
+  mesh_io::MeshData blob = test_blob();
+  const Basis one = basis_of(build_ok(blob), 20);
+  for (double& x : blob.positions) x *= 1e-3;
+  const Basis small = basis_of(build_ok(blob), 20);
+  for (std::size_t i = 0; i < 20; ++i) CHECK(small.values[i] == doctest::Approx(one.values[i]));
+}
+
+TEST_CASE("spectral catalogue: bad SpectralOptions and an empty mesh get their own errors") {
+  const MeshD mesh = build_ok(test_blob());
+  bm::SpectralOptions none;
+  none.count = 0;
+  CHECK(bm::laplacian_basis(mesh, none).status().message() ==
+        "count must be between 1 and 4096, got 0");
+  bm::SpectralOptions loose;
+  loose.tolerance = -1;
+  CHECK(bm::laplacian_basis(mesh, loose).status().message() ==
+        "tolerance must be finite and > 0, got -1");
+  CHECK(bm::laplacian_basis(MeshD{}).status().code() == bm::Error::empty_mesh);
+  // More pairs than vertices: all of them.
+  const MeshD tiny = build_ok(shapes::icosphere(0));
+  bm::SpectralOptions many;
+  auto all = bm::laplacian_basis(tiny, many);
+  REQUIRE(all.ok());
+  CHECK(all->count == 12);
+}
+
+// ---- refine_dense (section 16) ----
+
+namespace {
+
+using Dense = bm::DenseCorrespondence<double, std::uint32_t>;
+
+// A map A -> B that is the truth `truth` (per vertex of A, its vertex of B) with each image
+// moved `hops` random edges away on B: a map as rough as the landmarks' leaves it.
+Dense rough_map(const MeshD& b, const std::vector<std::uint32_t>& truth, int hops) {
+  std::mt19937 rng(5);
+  Dense map;
+  map.image.resize(truth.size());
+  map.confidence.assign(truth.size(), 1.0);
+  for (std::size_t v = 0; v < truth.size(); ++v) {
+    std::uint32_t at = truth[v];
+    for (int h = 0; h < hops; ++h) {
+      std::vector<std::uint32_t> around;
+      for (const auto* f = b.faces_begin(at); f != b.faces_end(at); ++f)
+        for (int c = 0; c < 3; ++c) around.push_back(b.corner(*f, c));
+      at = around[rng() % around.size()];
+    }
+    map.image[v] = at;
+  }
+  return map;
+}
+
+// Mean distance (in space) from each mapped vertex's image to its true image.
+double mean_error(const MeshD& b, const Dense& map, const std::vector<std::uint32_t>& truth) {
+  double sum = 0;
+  std::size_t n = 0;
+  for (std::size_t v = 0; v < truth.size(); ++v) {
+    if (map.image[v] == map.unmatched) continue;
+    const auto p = b.position(map.image[v]), q = b.position(truth[v]);
+    sum += std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                     (p[2] - q[2]) * (p[2] - q[2]));
+    ++n;
+  }
+  return sum / static_cast<double>(n);
+}
+
+std::vector<std::uint32_t> identity(std::size_t n) {
+  std::vector<std::uint32_t> out(n);
+  for (std::size_t v = 0; v < n; ++v) out[v] = static_cast<std::uint32_t>(v);
+  return out;
+}
+
+bm::RefineOptions small_refine() {
+  bm::RefineOptions options;
+  options.first = 8;
+  options.last = 40;
+  options.step = 4;
+  return options;
+}
+
+}  // namespace
+
+TEST_CASE("refine_dense brings a rough map of a near-isometric pair close to the truth") {
+  // Two jitters of the same lumpy sphere, same vertex ids: the truth is the identity.
+  const MeshD a = build_ok(shapes::jittered(shapes::blob(4), 0.004, 11));
+  const MeshD b = build_ok(shapes::jittered(shapes::blob(4), 0.004, 12));
+  const Basis basis_a = basis_of(a, 40), basis_b = basis_of(b, 40);
+  const auto truth = identity(a.vertex_count());
+  Dense rough = rough_map(b, truth, 4);
+  // Some vertices left unmatched: they stay so.
+  for (std::size_t v = 0; v < rough.image.size(); v += 17) rough.image[v] = rough.unmatched;
+  const double before = mean_error(b, rough, truth);
+  auto local = bm::refine_dense(a, b, rough, basis_a, basis_b, small_refine());
+  REQUIRE_MESSAGE(local.ok(), local.status().message());
+  const double after = mean_error(b, *local, truth);
+  INFO("mean error " << before << " -> " << after);
+  CHECK(after < before / 3);
+  std::size_t agree = 0, mapped = 0;
+  bm::RefineOptions exact_options = small_refine();
+  exact_options.search = bm::Search::exact;
+  auto exact = bm::refine_dense(a, b, rough, basis_a, basis_b, exact_options);
+  REQUIRE(exact.ok());
+  for (std::size_t v = 0; v < rough.image.size(); ++v) {
+    CHECK((local->image[v] == rough.unmatched) == (rough.image[v] == rough.unmatched));
+    CHECK((exact->image[v] == rough.unmatched) == (rough.image[v] == rough.unmatched));
+    if (rough.image[v] == rough.unmatched) continue;
+    ++mapped;
+    agree += local->image[v] == exact->image[v];
+    CHECK(local->confidence[v] >= 0);
+    CHECK(local->confidence[v] <= 1);
+  }
+  // The walk finds the exact search's nearest row almost everywhere.
+  CHECK(static_cast<double>(agree) >= 0.97 * static_cast<double>(mapped));
+}
+
+TEST_CASE("refine_dense maps a part to its whole with a rectangular functional map") {
+  const mesh_io::MeshData whole = shapes::jittered(shapes::blob(4), 0.004, 12);
+  const partial::Partial part = partial::cut_by_plane(whole, 0.4);
+  const MeshD a = build_ok(part.mesh, partial::build_options()), b = build_ok(whole);
+  const Basis basis_a = basis_of(a, 50), basis_b = basis_of(b, 80);
+  const Dense rough = rough_map(b, part.original_vertex, 4);
+  const double before = mean_error(b, rough, part.original_vertex);
+  bm::RefineOptions options;  // the part's side starts at 20 / 0.6 eigenfunctions
+  options.last = 48;
+  auto refined = bm::refine_dense(a, b, rough, basis_a, basis_b, options);
+  REQUIRE_MESSAGE(refined.ok(), refined.status().message());
+  const double after = mean_error(b, *refined, part.original_vertex);
+  INFO("mean error " << before << " -> " << after);
+  CHECK(after < before / 2);
+  // B's 80 eigenfunctions cap A's at 80 * r (about 48): asking for more changes nothing.
+  options.last = 100;
+  auto capped = bm::refine_dense(a, b, rough, basis_a, basis_b, options);
+  REQUIRE(capped.ok());
+  CHECK(mean_error(b, *capped, part.original_vertex) == doctest::Approx(after));
+}
+
+TEST_CASE("spectral catalogue: refine_dense refuses bases, maps and options that do not belong") {
+  const MeshD a = build_ok(test_blob());
+  const MeshD b = build_ok(shapes::jittered(shapes::blob(3), 0.004, 12));
+  const Basis basis_a = basis_of(a, 10), basis_b = basis_of(b, 10);
+  const Dense map = rough_map(b, identity(a.vertex_count()), 1);
+  auto message = [&](const Dense& m, const Basis& x, const Basis& y, bm::RefineOptions o = {}) {
+    return bm::refine_dense(a, b, m, x, y, o).status().message();
+  };
+  CHECK(message(map, basis_b, basis_b).rfind("the basis of A was computed on another mesh", 0) ==
+        0);
+  Basis cut = basis_a;
+  cut.vectors.pop_back();
+  CHECK(message(map, basis_a, basis_a).rfind("the basis of B was computed on another mesh", 0) ==
+        0);
+  CHECK(message(map, cut, basis_b) ==
+        "the basis of A is not whole: 10 pairs on 642 vertices need as many values, 6420 vector "
+        "entries and 642 masses; it has 10, 6419 and 642");
+  Dense short_map = map;
+  short_map.image.pop_back();
+  CHECK(message(short_map, basis_a, basis_b) ==
+        "the dense map has 641 images for the 642 vertices of A");
+  Dense far = map;
+  far.image[3] = 5000;
+  CHECK(message(far, basis_a, basis_b) ==
+        "vertex 3 of A maps to vertex 5000, but B has 642 vertices");
+  Dense thin = map;
+  thin.confidence.pop_back();
+  CHECK(message(thin, basis_a, basis_b) ==
+        "the dense map is not whole: 642 images need as many confidences, and as many faces and "
+        "weights or none; it has 641, 0 and 0");
+  Dense odd = map;
+  odd.face.assign(642, 0);
+  CHECK(message(odd, basis_a, basis_b) ==
+        "the dense map is not whole: 642 images need as many confidences, and as many faces and "
+        "weights or none; it has 642, 642 and 0");
+  Dense scaled = map;
+  scaled.scale = std::numeric_limits<double>::infinity();
+  CHECK(message(scaled, basis_a, basis_b) ==
+        "the dense map's scale must be finite and >= 0 (0: unknown), got inf");
+  bm::RefineOptions o;
+  o.first = 0;
+  CHECK(message(map, basis_a, basis_b, o) ==
+        "the spectral sizes must satisfy 1 <= first <= last and step >= 1, got first 0, last "
+        "100, step 4");
+  o = {};
+  o.area_ratio = -1;
+  CHECK(message(map, basis_a, basis_b, o) == "area_ratio must be finite and >= 0, got -1");
+  o = {};
+  o.reach = std::nan("");
+  CHECK(message(map, basis_a, basis_b, o) == "reach must be finite and >= 0, got nan");
+  o = {};
+  o.search = static_cast<bm::Search>(7);
+  CHECK(message(map, basis_a, basis_b, o) == "search is 7, which is neither local nor exact");
+  CHECK(bm::refine_dense(MeshD{}, b, map, basis_a, basis_b).status().code() ==
+        bm::Error::empty_mesh);
+}

@@ -1591,11 +1591,11 @@ Result<DenseCorrespondence<Scalar, Index>> refine_dense(
 // ============================================================================================
 // parts/17_match.hpp; the definitions: parts/17_match_impl.hpp
 //
-// match() runs the whole pipeline of sections 7 to 14 with the recommended settings (those of
+// match() runs the whole pipeline of sections 7 to 16 with the recommended settings (those of
 // the command-line tool bilateral_match): farthest-point samples on both shapes, their
-// oriented bilateral maps, consistent correspondence, and the dense map of every vertex of A.
-// The step-by-step functions stay for those who need the parts; match() with the same options
-// gives the same matches as they do.
+// oriented bilateral maps, consistent correspondence, the dense map of every vertex of A, and
+// its spectral refinement. The step-by-step functions stay for those who need the parts;
+// match() with the same options gives the same matches and maps as they do.
 
 // Every stage's options, with the tool's defaults.
 struct MatchOptions {
@@ -1605,6 +1605,12 @@ struct MatchOptions {
   ConsistentOptions consistent;              // the sparse matching (eq. 2-3)
   bool dense = true;                         // also map every vertex of A
   DenseOptions dense_options;                // how
+  // Refine the dense map as a whole (refine_dense, in bases of `spectral` on both shapes; on
+  // the proxies when there are proxies). On TOSCA it takes the mean error of complete pairs
+  // from 0.082 to 0.057 (docs/evaluation.md), for about a second per 5K-vertex shape.
+  bool refine = true;
+  SpectralOptions spectral;
+  RefineOptions refine_options;
   // Threads and progress for the whole call: one scale from 0 to a total that is the same in
   // every call; done never decreases, and the last call has done == total.
   Execution execution;
@@ -1614,6 +1620,10 @@ template <class Scalar, class Index>
 struct Correspondence {
   Matches<Scalar, Index> matches;            // best first, with the meshes' ids
   DenseCorrespondence<Scalar, Index> dense;  // with MatchOptions::dense (else empty)
+  // The dense map was refined (MatchOptions::refine): false when not asked, or when a shape
+  // has no basis (its shifted Laplacian cannot be factorised), which leaves the map as
+  // dense_correspondence made it.
+  bool refined = false;
   // The share of A's area the correspondence covers: with the dense map, of the faces whose
   // three corners are mapped; without it, of the faces nearest (geodesically) to a matched
   // sample of A. A part of B in A leaves A's other parts uncovered.
@@ -1642,8 +1652,11 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
 
 // The same for large meshes, with the caller's coarse proxies (see Proxy): samples, maps and
 // the sparse matching on the proxies, the matches lifted to the full meshes a and b, and the
-// dense map on the full meshes, its refinement rounds tried on the proxies first (a round
-// costs two searches per added landmark on the full meshes, and is seldom kept).
+// dense map on the full meshes, its landmark rounds tried on the proxies first (a round
+// costs two searches per added landmark on the full meshes, and is seldom kept). With
+// `refine`, the proxies' dense map is refined, and the matches' images on B become those of
+// the refined map before they are lifted: the full map is placed by landmarks the whole map
+// agrees with.
 template <class Scalar, class Index>
 Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
                                             const Mesh<Scalar, Index>& b,
@@ -8016,7 +8029,8 @@ Result<DenseCorrespondence<Scalar, Index>> refine_dense(
 namespace detail {
 
 // match()'s progress scale: each shape's samples and maps 2,000, the sparse matching 1,000,
-// the dense map 5,000 (on proxies: 1,000 of it the proxies' map).
+// the dense map 5,000 (on proxies: 1,000 of it the proxies' map), of which the refinement
+// takes 2,000 when asked.
 inline constexpr std::size_t match_total = 10000;
 
 // The error of one shape's stage, naming the shape.
@@ -8085,6 +8099,33 @@ inline Status check_match_options(const MatchOptions& options) {
     return failure(Error::invalid_argument, "samples must be at least 2 (a bilateral map has two ",
                    "points), got ", options.samples);
   }
+  if (!options.refine) return {};
+  if (Status status = check_spectral_options(options.spectral); !status) return status;
+  return check_refine_options(options.refine_options);
+}
+
+// `map` refined in both shapes' bases (one shape per thread), on [begin, begin + 2000) of
+// match()'s scale. Where a shape has no basis, `refined` stays false and the map as it is.
+template <class Scalar, class Index>
+Status refine_stage(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+                    const MatchOptions& options, std::size_t begin,
+                    DenseCorrespondence<Scalar, Index>& map, bool& refined) {
+  const Mesh<Scalar, Index>* mesh[2] = {&a, &b};
+  std::vector<Result<SpectralBasis<Scalar, Index>>> basis(
+      2, Status(Error::invalid_argument, "not computed"));
+  Status status = parallel_for(2, phase_of(options.execution, begin, begin + 1500, match_total),
+                               [&](unsigned, std::size_t s) {
+                                 basis[s] =
+                                     laplacian_basis(*mesh[s], options.spectral, Execution{});
+                               });
+  if (!status) return status;
+  refined = false;
+  if (!basis[0] || !basis[1]) return {};
+  auto better = refine_dense(a, b, map, *basis[0], *basis[1], options.refine_options,
+                             phase_of(options.execution, begin + 1500, begin + 2000, match_total));
+  if (!better) return better.status();
+  map = std::move(*better);
+  refined = true;
   return {};
 }
 
@@ -8103,6 +8144,26 @@ Result<Matches<Scalar, Index>> sparse_stage(const Mesh<Scalar, Index>& a,
   return consistent_correspondence(described_a.maps, described_a.fields, db->maps, db->fields,
                                    options.consistent,
                                    phase_of(options.execution, 4000, 5000, match_total));
+}
+
+// The proxies' matches for the full dense map: with `refine`, each match's image on B moved
+// to that of the proxies' refined dense map (on [5000, 8000) of match()'s scale); else as
+// they are.
+template <class Scalar, class Index>
+Result<Matches<Scalar, Index>> refined_landmarks(const Mesh<Scalar, Index>& a,
+                                                 const Mesh<Scalar, Index>& b,
+                                                 Matches<Scalar, Index> matches,
+                                                 const MatchOptions& options, bool& refined) {
+  if (!options.refine) return matches;
+  auto map = dense_correspondence(a, b, matches, options.dense_options,
+                                  phase_of(options.execution, 5000, 6000, match_total));
+  if (!map) return map.status();
+  Status status = refine_stage(a, b, options, 6000, *map, refined);
+  if (!status) return status;
+  for (auto& m : matches) {
+    if (map->image[m.a] != map->unmatched) m.b = map->image[m.a];
+  }
+  return matches;
 }
 
 // The correspondence from its parts: the flag (see Correspondence::low_confidence) from A's
@@ -8139,11 +8200,14 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
   Correspondence<Scalar, Index> out;
   out.matches = std::move(*matches);
   if (options.dense) {
-    auto dense = dense_correspondence(
-        a, b, out.matches, options.dense_options,
-        detail::phase_of(options.execution, 5000, detail::match_total, detail::match_total));
+    const std::size_t end = options.refine ? 8000 : detail::match_total;
+    auto dense =
+        dense_correspondence(a, b, out.matches, options.dense_options,
+                             detail::phase_of(options.execution, 5000, end, detail::match_total));
     if (!dense) return dense.status();
     out.dense = std::move(*dense);
+    if (options.refine) status = detail::refine_stage(a, b, options, 8000, out.dense, out.refined);
+    if (!status) return status;
     out.coverage = detail::dense_coverage(a, out.dense);
   } else {
     out.coverage = detail::sparse_coverage(a, described_a.fields, out.matches);
@@ -8174,9 +8238,13 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
     out.coverage = detail::sparse_coverage(proxy_a.mesh, described_a.fields, *coarse);
     return detail::finish_match(std::move(out), described_a.fields.size(), options);
   }
-  auto dense = dense_correspondence(
-      a, b, proxy_a, proxy_b, *coarse, options.dense_options,
-      detail::phase_of(options.execution, 5000, detail::match_total, detail::match_total));
+  auto landmarks =
+      detail::refined_landmarks(proxy_a.mesh, proxy_b.mesh, *coarse, options, out.refined);
+  if (!landmarks) return landmarks.status();
+  auto dense =
+      dense_correspondence(a, b, proxy_a, proxy_b, *landmarks, options.dense_options,
+                           detail::phase_of(options.execution, options.refine ? 8000 : 5000,
+                                            detail::match_total, detail::match_total));
   if (!dense) return dense.status();
   out.dense = std::move(*dense);
   out.coverage = detail::dense_coverage(a, out.dense);

@@ -3,11 +3,11 @@
 // ============================================================================================
 // parts/17_match.hpp; the definitions: parts/17_match_impl.hpp
 //
-// match() runs the whole pipeline of sections 7 to 14 with the recommended settings (those of
+// match() runs the whole pipeline of sections 7 to 16 with the recommended settings (those of
 // the command-line tool bilateral_match): farthest-point samples on both shapes, their
-// oriented bilateral maps, consistent correspondence, and the dense map of every vertex of A.
-// The step-by-step functions stay for those who need the parts; match() with the same options
-// gives the same matches as they do.
+// oriented bilateral maps, consistent correspondence, the dense map of every vertex of A, and
+// its spectral refinement. The step-by-step functions stay for those who need the parts;
+// match() with the same options gives the same matches and maps as they do.
 
 // Every stage's options, with the tool's defaults.
 struct MatchOptions {
@@ -17,6 +17,12 @@ struct MatchOptions {
   ConsistentOptions consistent;              // the sparse matching (eq. 2-3)
   bool dense = true;                         // also map every vertex of A
   DenseOptions dense_options;                // how
+  // Refine the dense map as a whole (refine_dense, in bases of `spectral` on both shapes; on
+  // the proxies when there are proxies). On TOSCA it takes the mean error of complete pairs
+  // from 0.082 to 0.057 (docs/evaluation.md), for about a second per 5K-vertex shape.
+  bool refine = true;
+  SpectralOptions spectral;
+  RefineOptions refine_options;
   // Threads and progress for the whole call: one scale from 0 to a total that is the same in
   // every call; done never decreases, and the last call has done == total.
   Execution execution;
@@ -26,6 +32,10 @@ template <class Scalar, class Index>
 struct Correspondence {
   Matches<Scalar, Index> matches;            // best first, with the meshes' ids
   DenseCorrespondence<Scalar, Index> dense;  // with MatchOptions::dense (else empty)
+  // The dense map was refined (MatchOptions::refine): false when not asked, or when a shape
+  // has no basis (its shifted Laplacian cannot be factorised), which leaves the map as
+  // dense_correspondence made it.
+  bool refined = false;
   // The share of A's area the correspondence covers: with the dense map, of the faces whose
   // three corners are mapped; without it, of the faces nearest (geodesically) to a matched
   // sample of A. A part of B in A leaves A's other parts uncovered.
@@ -54,8 +64,11 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
 
 // The same for large meshes, with the caller's coarse proxies (see Proxy): samples, maps and
 // the sparse matching on the proxies, the matches lifted to the full meshes a and b, and the
-// dense map on the full meshes, its refinement rounds tried on the proxies first (a round
-// costs two searches per added landmark on the full meshes, and is seldom kept).
+// dense map on the full meshes, its landmark rounds tried on the proxies first (a round
+// costs two searches per added landmark on the full meshes, and is seldom kept). With
+// `refine`, the proxies' dense map is refined, and the matches' images on B become those of
+// the refined map before they are lifted: the full map is placed by landmarks the whole map
+// agrees with.
 template <class Scalar, class Index>
 Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
                                             const Mesh<Scalar, Index>& b,

@@ -459,6 +459,10 @@ inline void run(const std::uint8_t* data, std::size_t size) {
         options.dense = d.coin();
         options.dense_options.surface_points = d.coin();
         options.dense_options.rounds = d.below(2);
+        options.refine = d.coin();
+        options.spectral.count = d.below(3) * 8;
+        options.refine_options.first = 1 + d.below(8);
+        options.refine_options.last = d.below(24);
         options.execution = batch(d);
         const Mesh& other = d.pick(meshes);
         guarded([&] {
@@ -479,6 +483,7 @@ inline void run(const std::uint8_t* data, std::size_t size) {
           require(c->matches.mesh_a == mesh.id() && c->matches.mesh_b == other.id());
           require(c->coverage >= 0 && c->coverage <= 1);
           require(c->dense.image.size() == (options.dense ? mesh.vertex_count() : 0));
+          require(!c->refined || (options.dense && options.refine));
           for (const auto& m : c->matches)
             require(mesh.contains(m.a) && other.contains(m.b) && m.score >= 0 && m.score <= 1);
         });

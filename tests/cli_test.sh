@@ -95,6 +95,10 @@ check "match --dense --surface: weights in [0, 1] summing to 1, the image among 
   test "$(printf '%s\n' "$out" | awk 'NF==8 { s=$6+$7+$8; if (s<0.999999||s>1.000001||$6<0||$7<0||$8<0||($2!=$3&&$2!=$4&&$2!=$5)) bad++ } END{print bad+0}')" -eq 0
 "$bin/bilateral_match" "$tmp/grid.off" "$tmp/grid.off" --surface 2> /dev/null
 check "match --surface without --dense is a usage error" test $? -eq 2
+out=$("$bin/bilateral_match" "$tmp/grid.off" "$tmp/grid.off" --features 8 --top 1 --sides 1 --across 1 --dense --refine none)
+check "match --dense --refine none: one line per vertex of A" test "$(printf '%s\n' "$out" | awk '$1!=NR-1 || NF!=2' | wc -l)" -eq 0
+"$bin/bilateral_match" "$tmp/grid.off" "$tmp/grid.off" --dense --refine zoomin 2> /dev/null
+check "match --refine other than spectral or none is a usage error" test $? -eq 2
 # A 20x20 grid (800 faces): above --proxy-faces 200 it is matched on a coarse proxy (when the
 # build has meshoptimizer), and the dense map is made on the full grid all the same.
 {

@@ -88,7 +88,20 @@ TEST_CASE("match is the step-by-step pipeline with the same options, in one call
   CHECK(c.matches.mesh_b == b.id());
   auto dense = bm::dense_correspondence(a, b, *matches, options.dense_options);
   REQUIRE(dense.ok());
-  CHECK(c.dense.image == dense->image);
+  auto basis_a = bm::laplacian_basis(a, options.spectral);
+  auto basis_b = bm::laplacian_basis(b, options.spectral);
+  REQUIRE((basis_a.ok() && basis_b.ok()));
+  auto refined = bm::refine_dense(a, b, *dense, *basis_a, *basis_b, options.refine_options);
+  REQUIRE(refined.ok());
+  CHECK(c.refined);
+  CHECK(c.dense.image == refined->image);
+  CHECK(c.dense.confidence == refined->confidence);
+  // Unrefined: dense_correspondence's map.
+  bm::MatchOptions plain = options;
+  plain.refine = false;
+  const Correspondence p = match_ok(a, b, plain);
+  CHECK_FALSE(p.refined);
+  CHECK(p.dense.image == dense->image);
   CHECK(c.coverage > 0.7);
   CHECK_FALSE(c.low_confidence);
   // Without the dense map: the matches alone, the coverage from A's samples.

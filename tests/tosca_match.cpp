@@ -59,7 +59,15 @@ int main(int argc, char** argv) {
   check(same, "match(cat0, cat1) gives the matches of the step-by-step functions");
   auto dense =
       bm::dense_correspondence(cat0, cat1, *steps, options.dense_options, options.execution);
-  check(dense && dense->image == c->dense.image, "and the same dense map");
+  auto basis_a = bm::laplacian_basis(cat0, options.spectral);
+  auto basis_b = bm::laplacian_basis(cat1, options.spectral);
+  auto refined = dense && basis_a && basis_b
+                     ? bm::refine_dense(cat0, cat1, *dense, *basis_a, *basis_b,
+                                        options.refine_options, options.execution)
+                     : bm::Result<bm::DenseCorrespondence<double, std::uint32_t>>(
+                           bm::Status(bm::Error::invalid_argument, "no dense map or basis"));
+  check(c->refined && refined && refined->image == c->dense.image,
+        "and the same dense map, refined");
   check(!c->low_confidence, "cat0 -> cat1 is not flagged");
   const struct {
     const char *a, *b;

@@ -31,7 +31,8 @@ const char* const usage =
     "  oriented.svg  the oriented map of the same pair: ROI by side and distance to the path\n"
     "  matches.svg   correspondences original -> posed and original -> partial\n"
     "  dense.svg     the dense map partial -> re-posed (consistent correspondence, then\n"
-    "                dense_correspondence), the partial copy in the colours of its images\n"
+    "                dense_correspondence and refine_dense), the partial copy in the colours\n"
+    "                of its images\n"
     "The matching uses oriented maps (MapOptions::oriented(): 20 bins along x 2 sides x\n"
     "2 across), the layout that wins the evaluation on TOSCA.\n";
 
@@ -328,25 +329,42 @@ int main(int argc, char** argv) {
   auto fitting = bm::consistent_correspondence(part.maps, part.fields, posed.maps, posed.fields,
                                                bm::ConsistentOptions{}, batch);
   if (!fitting) return 1;
-  auto dense = bm::dense_correspondence(part.mesh, posed.mesh, *fitting, bm::DenseOptions{}, batch);
+  auto first = bm::dense_correspondence(part.mesh, posed.mesh, *fitting, bm::DenseOptions{}, batch);
+  if (!first) return 1;
+  const double first_ms = dense_step.ms();
+  // Then refined as a whole (ZoomOut) in both shapes' Laplace-Beltrami bases, as match() does.
+  Timer refine_step;
+  auto basis_part = bm::laplacian_basis(part.mesh, bm::SpectralOptions{}, batch);
+  auto basis_posed = bm::laplacian_basis(posed.mesh, bm::SpectralOptions{}, batch);
+  if (!basis_part || !basis_posed) return 1;
+  auto dense =
+      bm::refine_dense(part.mesh, posed.mesh, *first, *basis_part, *basis_posed, {}, batch);
   if (!dense) return 1;
-  double dense_sum = 0;
-  std::size_t dense_count = 0, unmatched = 0;
   bm::GeodesicSolver<double, std::uint32_t> solver(posed.mesh);
-  for (std::size_t v = 0; v < dense->image.size(); v += 7, ++dense_count) {
-    if (dense->image[v] == dense->unmatched) {
-      ++unmatched;
-      dense_sum += 1;
-      continue;
+  std::size_t unmatched = 0;
+  auto dense_error = [&](const bm::DenseCorrespondence<double, std::uint32_t>& map) {
+    double sum = 0;
+    std::size_t count = 0;
+    unmatched = 0;
+    for (std::size_t v = 0; v < map.image.size(); v += 7, ++count) {
+      if (map.image[v] == map.unmatched) {
+        ++unmatched;
+        sum += 1;
+        continue;
+      }
+      if (!solver.run(part.original[v])) return -1.0;
+      sum += solver.distance_id(map.image[v]) / sqrt_area;
     }
-    if (!solver.run(part.original[v])) return 1;
-    dense_sum += solver.distance_id(dense->image[v]) / sqrt_area;
-  }
+    return sum / static_cast<double>(count);
+  };
+  const double before = dense_error(*first), after = dense_error(*dense);
+  if (before < 0 || after < 0) return 1;
   std::printf(
       "  partial   -> re-posed, dense: %zu landmarks, mean error %.3f over every 7th vertex "
-      "(%zu unmatched count as 1), %.0f%% of the area turned over (%.0f ms)\n",
-      dense->landmarks.size(), dense_sum / static_cast<double>(dense_count), unmatched,
-      100 * dense->turned_over, dense_step.ms());
+      "(%zu unmatched count as 1), %.0f%% of the area turned over (%.0f ms); refined: %.3f "
+      "(%.0f ms)\n",
+      first->landmarks.size(), before, unmatched, 100 * first->turned_over, first_ms, after,
+      refine_step.ms());
 
   Timer drawing;
   // One map between the left hand and the head, in both directions.

@@ -2,7 +2,8 @@
 //
 //   bilateral_match A B [--features 50] [--top 0.5] [--region path|fuzzy] [--sides 2 --across 2]
 //                   [--method consistent|bilateral|geodesic|sihks --scale S] [--threads N]
-//                   [--graph edges|unfolded|strips] [--repair] [--dense] [--proxy-faces N]
+//                   [--graph edges|unfolded|strips] [--repair] [--dense] [--refine spectral|none]
+//                   [--proxy-faces N]
 //
 // Prints one line "va vb score" per match, best first: 0-based vertices of A and B, and the
 // match's confidence (consistent correspondence, the default), votes (voting) or the
@@ -14,8 +15,10 @@
 // --across 1 gives the paper's. A mesh of more than --proxy-faces faces (default 20,000) is
 // matched on a coarse proxy (proxy.hpp: meshoptimizer's simplifier, when the build has it) and
 // the matches lifted back to its vertices; the dense map is always made on the full meshes,
-// its refinement rounds tried on the proxies first. The default method is the library's one
-// call, bilateral_map::match (with the proxies when there are any).
+// its landmark rounds tried on the proxies first. The default method is the library's one
+// call, bilateral_map::match (with the proxies when there are any), whose dense map is
+// refined as a whole (refine_dense, ZoomOut; on the proxies when there are any): --refine
+// none gives the map of dense_correspondence alone.
 
 #include <cstdio>
 #include <string>
@@ -33,7 +36,8 @@ static const char* const usage =
     "usage: bilateral_match A B [--features N] [--top F] [--region path|fuzzy] [--sides S]\n"
     "                       [--across A] [--method consistent|bilateral|geodesic|sihks]\n"
     "                       [--scale S] [--threads N] [--graph edges|unfolded|strips] [--repair]\n"
-    "                       [--dense] [--surface] [--svg F] [--ply P] [--proxy-faces N] [-o F]\n"
+    "                       [--dense] [--refine spectral|none] [--surface] [--svg F] [--ply P]\n"
+    "                       [--proxy-faces N] [-o F]\n"
     "\n"
     "Matches the feature points of mesh A to those of mesh B and prints one line per match,\n"
     "best first: 'va vb score' (0-based vertices; score = the match's confidence in [0, 1] for\n"
@@ -58,6 +62,9 @@ static const char* const usage =
     "  --repair       drop faces on non-manifold edges and weld coincident vertices\n"
     "  --dense        map every vertex of A: one line 'va vb' per vertex in A's order, 'va -'\n"
     "                 where A has no counterpart (docs/matching.md)\n"
+    "  --refine R     with --dense and --method consistent: spectral (default: the map\n"
+    "                 refined as a whole in both shapes' Laplace-Beltrami bases, ZoomOut;\n"
+    "                 about 1 s per 5K-vertex shape) or none (dense_correspondence's map)\n"
     "  --surface      with --dense: 'va vb c0 c1 c2 w0 w1 w2', adding the point of the face\n"
     "                 (c0, c1, c2) of B with weights w (DenseOptions::surface_points)\n"
     "  --svg F        with --dense: A and B side by side, B coloured by position and A by the\n"
@@ -117,7 +124,7 @@ int main(int argc, char** argv) {
   bm::Execution batch;
   cli::Loading loading;
   std::string output;
-  bool dense = false, surface = false;
+  bool dense = false, surface = false, refine = true;
   std::size_t proxy_faces = 20000;
   std::string picture, ply;
   cli::Arguments args(argc, argv, "bilateral_match");
@@ -143,6 +150,10 @@ int main(int argc, char** argv) {
       method.consistent = v == "consistent";
     } else if (args.is("--dense")) {
       dense = true;
+    } else if (args.is("--refine")) {
+      if (!args.value(v) || (v != "spectral" && v != "none"))
+        return args.usage_error("--refine is spectral or none");
+      refine = v == "spectral";
     } else if (args.is("--surface")) {
       surface = true;
     } else if (args.is("--svg")) {
@@ -221,6 +232,7 @@ int main(int argc, char** argv) {
     options.maps = method.options;
     options.consistent = method.consistency;
     options.dense = dense;
+    options.refine = refine;
     options.dense_options.surface_points = surface;  // every match a landmark (top 1)
     options.execution = batch;
     options.execution.progress = cli::progress_line("bilateral_match");

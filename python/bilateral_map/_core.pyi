@@ -183,11 +183,12 @@ def match(
     samples: int = 50,
     oriented: bool = True,
     dense: bool = True,
+    refine: bool = True,
     surface_points: bool = False,
     threads: int = 1,
     progress: Progress = None,
 ) -> Dict[str, Any]:
-    """Two meshes to their correspondence A -> B in one call: matches ((k, 2) of a, b, best first), scores, dense (as dense_correspondence's dict, or None), coverage, low_confidence."""
+    """Two meshes to their correspondence A -> B in one call: matches ((k, 2) of a, b, best first), scores, dense (as dense_correspondence's dict, refined as a whole unless refine=False; or None), refined, coverage, low_confidence."""
 
 def retrieval_signature(mesh: Mesh, points: int = 20, options: MapOptions = ..., threads: int = 1) -> MapSet:
     """The maps of `points` farthest-point samples (paper 4.2)."""

@@ -251,7 +251,9 @@ def test_match_is_the_pipeline_in_one_call():
     assert np.array_equal(pairs[:, 0], pairs[:, 1]) and np.all(np.diff(scores) <= 0)
     image = c["dense"]["image"]
     assert image.shape == (len(v),) and np.mean(image == np.arange(len(v))) > 0.9
-    assert c["coverage"] > 0.9 and not c["low_confidence"]
+    assert c["coverage"] > 0.9 and not c["low_confidence"] and c["refined"]
+    unrefined = bm.match(a, b, samples=20, refine=False)
+    assert not unrefined["refined"] and np.array_equal(unrefined["matches"], pairs)
     done = [d for d, _ in calls]
     assert done == sorted(done) and len({t for _, t in calls}) == 1 and calls[-1][0] == calls[-1][1]
     sparse = bm.match(a, b, samples=20, dense=False)

@@ -1586,6 +1586,21 @@ Result<DenseCorrespondence<Scalar, Index>> refine_dense(
     const SpectralBasis<Scalar, Index>& basis_b, const RefineOptions& options = {},
     const Execution& execution = {});
 
+// How well a dense map keeps the shapes' wave kernel signatures (Aubry, Schlickewei and Cremers
+// 2011): the mean over A's mapped vertices, weighted by their mass, of the L1 distance between
+// the WKS of a vertex and that of its image, each signature at `energies` log-spaced energies
+// of its own basis's spectrum (from its second eigenvalue to its last) and normalised to sum
+// 1. 0: the same everywhere; a map of a shape onto itself that is right scores near 0, one that
+// turns the body half around (which no orientation test sees) scores higher. Comparable
+// between maps of the same pair of shapes and bases, not between pairs. No mapped vertex: 2.
+template <class Scalar, class Index>
+Result<double> signature_distance(const Mesh<Scalar, Index>& mesh_a,
+                                  const Mesh<Scalar, Index>& mesh_b,
+                                  const DenseCorrespondence<Scalar, Index>& map,
+                                  const SpectralBasis<Scalar, Index>& basis_a,
+                                  const SpectralBasis<Scalar, Index>& basis_b,
+                                  std::size_t energies = 60);
+
 // ============================================================================================
 // 17. One call: from two meshes to a correspondence
 // ============================================================================================
@@ -1611,6 +1626,12 @@ struct MatchOptions {
   bool refine = true;
   SpectralOptions spectral;
   RefineOptions refine_options;
+  // Sparse matchings tried when the map is refined: `samples`, then 1.4 times as many for each
+  // next one; each becomes a refined dense map, and the map that keeps the shapes' wave kernel
+  // signatures best (signature_distance) is kept. A human body is nearly symmetric front to
+  // back, and one sample count may turn it half around where another does not
+  // (docs/evaluation.md).
+  std::size_t candidates = 2;
   // Threads and progress for the whole call: one scale from 0 to a total that is the same in
   // every call; done never decreases, and the last call has done == total.
   Execution execution;
@@ -1624,6 +1645,9 @@ struct Correspondence {
   // has no basis (its shifted Laplacian cannot be factorised), which leaves the map as
   // dense_correspondence made it.
   bool refined = false;
+  std::size_t samples = 0;  // the samples on A of the matching kept (see `candidates`)
+  // signature_distance of the kept map (the score it was chosen by); -1 when not refined.
+  double signature_distance = -1;
   // The share of A's area the correspondence covers: with the dense map, of the faces whose
   // three corners are mapped; without it, of the faces nearest (geodesically) to a matched
   // sample of A. A part of B in A leaves A's other parts uncovered.
@@ -1754,6 +1778,9 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
       const Mesh<S, I>&, const Mesh<S, I>&, const DenseCorrespondence<S, I>&,                      \
       const SpectralBasis<S, I>&, const SpectralBasis<S, I>&, const RefineOptions&,                \
       const Execution&);                                                                           \
+  PREFIX Result<double> signature_distance<S, I>(                                                  \
+      const Mesh<S, I>&, const Mesh<S, I>&, const DenseCorrespondence<S, I>&,                      \
+      const SpectralBasis<S, I>&, const SpectralBasis<S, I>&, std::size_t);                        \
   PREFIX Result<Correspondence<S, I>> match<S, I>(const Mesh<S, I>&, const Mesh<S, I>&,            \
                                                   const MatchOptions&);                            \
   PREFIX Result<Correspondence<S, I>> match<S, I>(const Mesh<S, I>&, const Mesh<S, I>&,            \
@@ -7864,19 +7891,21 @@ inline Status ZoomOutStep::compute(const std::vector<Id>& image, SpectralSizes k
     }
   });
   if (!status) return status;
+  // C transposed (k_B x k_A), so that each row of G is a sum of C's rows scaled by Phi_B[j]:
+  // an update the compiler vectorises, where a dot product per entry is a serial reduction.
   c_.assign(size, 0.0);
   for (std::size_t chunk = 0; chunk < chunks; ++chunk)
-    for (std::size_t e = 0; e < size; ++e) c_[e] += partial[chunk * size + e];
+    for (std::size_t r = 0; r < k.a; ++r)
+      for (std::size_t s = 0; s < k.b; ++s) c_[s * k.a + r] += partial[chunk * size + r * k.b + s];
   g_.assign(nb_ * k.a, 0.0);
   return parallel_for((nb_ + 1023) / 1024, quiet(execution), [&](unsigned, std::size_t chunk) {
     for (std::size_t j = 1024 * chunk; j < std::min(nb_, 1024 * chunk + 1024); ++j) {
       const double* y = phi_b_ + j * count_b_;
       double* g = g_.data() + j * k.a;
-      for (std::size_t r = 0; r < k.a; ++r) {
-        const double* row = c_.data() + r * k.b;
-        double sum = 0;
-        for (std::size_t s = 0; s < k.b; ++s) sum += row[s] * y[s];
-        g[r] = sum;
+      for (std::size_t s = 0; s < k.b; ++s) {
+        const double* row = c_.data() + s * k.a;
+        const double ys = y[s];
+        for (std::size_t r = 0; r < k.a; ++r) g[r] += row[r] * ys;
       }
     }
   });
@@ -8021,6 +8050,81 @@ Result<DenseCorrespondence<Scalar, Index>> refine_dense(
   return out;
 }
 
+namespace detail {
+
+// Every vertex's wave kernel signature at `energies` log-spaced energies e_t from log lambda_2 to
+// log lambda_k (the first, 0, carries no shape), with the spread sigma = 7 (e_k - e_2) / E of
+// Aubry et al., each row normalised to sum 1 (vertex_count x energies, row by row).
+template <class Scalar, class Index>
+std::vector<double> wave_kernel_signatures(const SpectralBasis<Scalar, Index>& basis,
+                                           std::size_t energies) {
+  const std::size_t k = basis.count, n = basis.vertex_count;
+  std::vector<double> out(n * energies, 0.0);
+  if (k < 3) return out;
+  std::vector<double> log_value(k, 0.0);
+  for (std::size_t i = 1; i < k; ++i) log_value[i] = std::log(std::max(basis.values[i], 1e-12));
+  const double low = log_value[1], high = std::max(log_value[k - 1], low + 1e-9);
+  const double sigma = 7 * (high - low) / static_cast<double>(energies);
+  // The filters g_t(lambda_i), each column normalised to sum 1 over i.
+  std::vector<double> filter((k - 1) * energies);
+  for (std::size_t t = 0; t < energies; ++t) {
+    const double e = low + (high - low) * static_cast<double>(t) /
+                               static_cast<double>(std::max<std::size_t>(1, energies - 1));
+    double sum = 0;
+    for (std::size_t i = 1; i < k; ++i) {
+      const double x = (e - log_value[i]) / sigma;
+      sum += filter[(i - 1) * energies + t] = std::exp(-0.5 * x * x);
+    }
+    for (std::size_t i = 1; i < k; ++i) filter[(i - 1) * energies + t] /= sum;
+  }
+  for (std::size_t v = 0; v < n; ++v) {
+    double* row = out.data() + v * energies;
+    for (std::size_t i = 1; i < k; ++i) {
+      const double phi = basis.row(v)[i];
+      for (std::size_t t = 0; t < energies; ++t)
+        row[t] += phi * phi * filter[(i - 1) * energies + t];
+    }
+    double total = 0;
+    for (std::size_t t = 0; t < energies; ++t) total += row[t];
+    for (std::size_t t = 0; t < energies && total > 0; ++t) row[t] /= total;
+  }
+  return out;
+}
+
+}  // namespace detail
+
+template <class Scalar, class Index>
+Result<double> signature_distance(const Mesh<Scalar, Index>& mesh_a,
+                                  const Mesh<Scalar, Index>& mesh_b,
+                                  const DenseCorrespondence<Scalar, Index>& map,
+                                  const SpectralBasis<Scalar, Index>& basis_a,
+                                  const SpectralBasis<Scalar, Index>& basis_b,
+                                  std::size_t energies) {
+  Status status = detail::check_mesh(mesh_a, "mesh A");
+  if (status) status = detail::check_mesh(mesh_b, "mesh B");
+  if (status) status = detail::check_basis(mesh_a, basis_a, "A");
+  if (status) status = detail::check_basis(mesh_b, basis_b, "B");
+  if (status) status = detail::check_dense_map(mesh_a, mesh_b, map);
+  if (status && (energies < 2 || energies > 1000)) {
+    status = detail::failure(Error::invalid_argument, "energies must be between 2 and 1000, got ",
+                             energies);
+  }
+  if (!status) return status;
+  const std::vector<double> wa = detail::wave_kernel_signatures(basis_a, energies);
+  const std::vector<double> wb = detail::wave_kernel_signatures(basis_b, energies);
+  double sum = 0, mass = 0;
+  for (std::size_t v = 0; v < map.image.size(); ++v) {
+    if (map.image[v] == map.unmatched) continue;
+    const double* x = wa.data() + v * energies;
+    const double* y = wb.data() + std::size_t{map.image[v]} * energies;
+    double d = 0;
+    for (std::size_t t = 0; t < energies; ++t) d += std::abs(x[t] - y[t]);
+    sum += basis_a.mass[v] * d;
+    mass += basis_a.mass[v];
+  }
+  return mass > 0 ? sum / mass : 2.0;
+}
+
 // --------------------------------------------------------------------------------------------
 // 17. One call, definitions
 // --------------------------------------------------------------------------------------------
@@ -8028,9 +8132,10 @@ Result<DenseCorrespondence<Scalar, Index>> refine_dense(
 
 namespace detail {
 
-// match()'s progress scale: each shape's samples and maps 2,000, the sparse matching 1,000,
-// the dense map 5,000 (on proxies: 1,000 of it the proxies' map), of which the refinement
-// takes 2,000 when asked.
+// match()'s progress scale, 10,000 in all: the bases 1,000 when the map is refined, then an
+// equal share for each candidate (of its share: each shape's samples and maps 2/10, the sparse
+// matching 1/10, the dense map 3/10 and its refinement 2/10), and with proxies the full
+// dense map the last 2,000.
 inline constexpr std::size_t match_total = 10000;
 
 // The error of one shape's stage, naming the shape.
@@ -8038,7 +8143,7 @@ inline Status about(const Status& status, const char* shape) {
   return Status(status.code(), std::string(shape) + ": " + status.message());
 }
 
-// One shape's samples and their maps, on [begin, begin + 2000) of match()'s scale.
+// One shape's samples and their maps, on [begin, begin + 2000) of a scale of 10,000.
 template <class Scalar, class Index>
 struct Described {
   GeodesicFields<Scalar, Index> fields;
@@ -8047,10 +8152,10 @@ struct Described {
 
 template <class Scalar, class Index>
 Result<Described<Scalar, Index>> describe_shape(const Mesh<Scalar, Index>& mesh,
-                                                const MatchOptions& options, std::size_t begin,
+                                                std::size_t samples, const MatchOptions& options,
+                                                const Execution& execution, std::size_t begin,
                                                 const char* shape) {
-  const Execution& execution = options.execution;
-  auto fields = farthest_point_fields(mesh, options.samples, options.sampling,
+  auto fields = farthest_point_fields(mesh, samples, options.sampling,
                                       phase_of(execution, begin, begin + 500, match_total));
   if (!fields) return about(fields.status(), shape);
   auto maps = bilateral_maps(mesh, *fields, options.maps, nullptr,
@@ -8099,71 +8204,114 @@ inline Status check_match_options(const MatchOptions& options) {
     return failure(Error::invalid_argument, "samples must be at least 2 (a bilateral map has two ",
                    "points), got ", options.samples);
   }
+  if (options.candidates < 1 || options.candidates > 8) {
+    return failure(Error::invalid_argument, "candidates must be between 1 and 8, got ",
+                   options.candidates);
+  }
   if (!options.refine) return {};
   if (Status status = check_spectral_options(options.spectral); !status) return status;
   return check_refine_options(options.refine_options);
 }
 
-// `map` refined in both shapes' bases (one shape per thread), on [begin, begin + 2000) of
-// match()'s scale. Where a shape has no basis, `refined` stays false and the map as it is.
+// Both shapes' bases, one per thread; an empty list when either has none (its shifted
+// Laplacian cannot be factorised), which leaves the maps unrefined.
 template <class Scalar, class Index>
-Status refine_stage(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
-                    const MatchOptions& options, std::size_t begin,
-                    DenseCorrespondence<Scalar, Index>& map, bool& refined) {
+Result<std::vector<SpectralBasis<Scalar, Index>>> both_bases(const Mesh<Scalar, Index>& a,
+                                                             const Mesh<Scalar, Index>& b,
+                                                             const MatchOptions& options,
+                                                             const Execution& execution) {
   const Mesh<Scalar, Index>* mesh[2] = {&a, &b};
   std::vector<Result<SpectralBasis<Scalar, Index>>> basis(
       2, Status(Error::invalid_argument, "not computed"));
-  Status status = parallel_for(2, phase_of(options.execution, begin, begin + 1500, match_total),
-                               [&](unsigned, std::size_t s) {
-                                 basis[s] =
-                                     laplacian_basis(*mesh[s], options.spectral, Execution{});
-                               });
+  Status status = parallel_for(2, execution, [&](unsigned, std::size_t s) {
+    basis[s] = laplacian_basis(*mesh[s], options.spectral, Execution{});
+  });
   if (!status) return status;
-  refined = false;
-  if (!basis[0] || !basis[1]) return {};
-  auto better = refine_dense(a, b, map, *basis[0], *basis[1], options.refine_options,
-                             phase_of(options.execution, begin + 1500, begin + 2000, match_total));
-  if (!better) return better.status();
-  map = std::move(*better);
-  refined = true;
-  return {};
+  std::vector<SpectralBasis<Scalar, Index>> out;
+  if (basis[0] && basis[1]) out = {std::move(*basis[0]), std::move(*basis[1])};
+  return out;
 }
 
-// The sparse stage on the meshes given (the shapes or their proxies): both described, then
-// consistent correspondence, on [0, 5000) of match()'s scale. `described_a` keeps A's samples.
+// One sparse matching of `samples` samples on the meshes given (the shapes or their proxies),
+// with A's samples, and with `dense` its dense map, refined and scored in `bases` when there
+// are any.
 template <class Scalar, class Index>
-Result<Matches<Scalar, Index>> sparse_stage(const Mesh<Scalar, Index>& a,
-                                            const Mesh<Scalar, Index>& b,
-                                            const MatchOptions& options,
-                                            Described<Scalar, Index>& described_a) {
-  auto da = describe_shape(a, options, 0, "mesh A");
+struct Candidate {
+  Matches<Scalar, Index> matches;
+  Described<Scalar, Index> described_a;
+  DenseCorrespondence<Scalar, Index> dense;
+  bool refined = false;
+  double score = -1;  // signature_distance of the refined map
+};
+
+template <class Scalar, class Index>
+Result<Candidate<Scalar, Index>> candidate(const Mesh<Scalar, Index>& a,
+                                           const Mesh<Scalar, Index>& b, std::size_t samples,
+                                           const MatchOptions& options,
+                                           const std::vector<SpectralBasis<Scalar, Index>>& bases,
+                                           const Execution& execution) {
+  Candidate<Scalar, Index> out;
+  auto da = describe_shape(a, samples, options, execution, 0, "mesh A");
   if (!da) return da.status();
-  auto db = describe_shape(b, options, 2000, "mesh B");
+  auto db = describe_shape(b, samples, options, execution, 2000, "mesh B");
   if (!db) return db.status();
-  described_a = std::move(*da);
-  return consistent_correspondence(described_a.maps, described_a.fields, db->maps, db->fields,
-                                   options.consistent,
-                                   phase_of(options.execution, 4000, 5000, match_total));
+  out.described_a = std::move(*da);
+  auto matches =
+      consistent_correspondence(out.described_a.maps, out.described_a.fields, db->maps, db->fields,
+                                options.consistent, phase_of(execution, 4000, 5000, match_total));
+  if (!matches) return matches.status();
+  out.matches = std::move(*matches);
+  if (!options.dense) return out;
+  auto dense = dense_correspondence(a, b, out.matches, options.dense_options,
+                                    phase_of(execution, 5000, 8000, match_total));
+  if (!dense) return dense.status();
+  out.dense = std::move(*dense);
+  if (bases.empty()) return out;
+  auto refined = refine_dense(a, b, out.dense, bases[0], bases[1], options.refine_options,
+                              phase_of(execution, 8000, match_total, match_total));
+  if (!refined) return refined.status();
+  auto score = signature_distance(a, b, *refined, bases[0], bases[1]);
+  if (!score) return score.status();
+  out.dense = std::move(*refined);
+  out.refined = true;
+  out.score = *score;
+  return out;
 }
 
-// The proxies' matches for the full dense map: with `refine`, each match's image on B moved
-// to that of the proxies' refined dense map (on [5000, 8000) of match()'s scale); else as
-// they are.
+// The candidates' sample counts: samples, then 1.4 times as many for each next one (the
+// issue's study: of two counts, one gave a right map for every complete human pair).
+inline std::size_t candidate_samples(std::size_t samples, std::size_t c) {
+  double count = static_cast<double>(samples);
+  for (std::size_t k = 0; k < c; ++k) count *= 1.4;
+  return static_cast<std::size_t>(std::lround(count));
+}
+
+// The sparse stage and the dense map on the meshes given, on [0, end) of match()'s scale: the
+// bases, then each candidate; the one whose refined map keeps the wave kernel signatures best
+// (the least signature_distance) is kept. Only the first candidate's errors are the call's: a
+// later one that cannot be made (more samples than the mesh has vertices) is left out.
 template <class Scalar, class Index>
-Result<Matches<Scalar, Index>> refined_landmarks(const Mesh<Scalar, Index>& a,
-                                                 const Mesh<Scalar, Index>& b,
-                                                 Matches<Scalar, Index> matches,
-                                                 const MatchOptions& options, bool& refined) {
-  if (!options.refine) return matches;
-  auto map = dense_correspondence(a, b, matches, options.dense_options,
-                                  phase_of(options.execution, 5000, 6000, match_total));
-  if (!map) return map.status();
-  Status status = refine_stage(a, b, options, 6000, *map, refined);
-  if (!status) return status;
-  for (auto& m : matches) {
-    if (map->image[m.a] != map->unmatched) m.b = map->image[m.a];
+Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
+                                                const Mesh<Scalar, Index>& b,
+                                                const MatchOptions& options, std::size_t end) {
+  const Execution& execution = options.execution;
+  const bool refine = options.dense && options.refine;
+  Result<std::vector<SpectralBasis<Scalar, Index>>> bases =
+      std::vector<SpectralBasis<Scalar, Index>>{};
+  if (refine) bases = both_bases(a, b, options, phase_of(execution, 0, 1000, match_total));
+  if (!bases) return bases.status();
+  // Without a score there is nothing to choose by: one candidate.
+  const std::size_t count = bases->empty() ? 1 : options.candidates;
+  const std::size_t begin = refine ? 1000 : 0, share = (end - begin) / count;
+  Result<Candidate<Scalar, Index>> best = Status(Error::invalid_argument, "no candidate");
+  for (std::size_t c = 0; c < count; ++c) {
+    const Execution phase =
+        phase_of(execution, begin + c * share, begin + (c + 1) * share, match_total);
+    auto next = candidate(a, b, candidate_samples(options.samples, c), options, *bases, phase);
+    if (!next && c == 0) return next.status();
+    if (next && (c == 0 || next->score < best->score)) best = std::move(next);
   }
-  return matches;
+  return best;
 }
 
 // The correspondence from its parts: the flag (see Correspondence::low_confidence) from A's
@@ -8194,25 +8342,21 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
   if (status) status = detail::check_mesh(b, "mesh B");
   if (status) status = detail::check_match_options(options);
   if (!status) return status;
-  detail::Described<Scalar, Index> described_a;
-  auto matches = detail::sparse_stage(a, b, options, described_a);
-  if (!matches) return matches.status();
+  auto best = detail::best_candidate(a, b, options, detail::match_total);
+  if (!best) return best.status();
   Correspondence<Scalar, Index> out;
-  out.matches = std::move(*matches);
+  out.matches = std::move(best->matches);
+  out.samples = best->described_a.fields.size();
+  out.refined = best->refined;
+  out.signature_distance = best->score;
   if (options.dense) {
-    const std::size_t end = options.refine ? 8000 : detail::match_total;
-    auto dense =
-        dense_correspondence(a, b, out.matches, options.dense_options,
-                             detail::phase_of(options.execution, 5000, end, detail::match_total));
-    if (!dense) return dense.status();
-    out.dense = std::move(*dense);
-    if (options.refine) status = detail::refine_stage(a, b, options, 8000, out.dense, out.refined);
-    if (!status) return status;
+    out.dense = std::move(best->dense);
     out.coverage = detail::dense_coverage(a, out.dense);
   } else {
-    out.coverage = detail::sparse_coverage(a, described_a.fields, out.matches);
+    out.coverage = detail::sparse_coverage(a, best->described_a.fields, out.matches);
   }
-  return detail::finish_match(std::move(out), described_a.fields.size(), options);
+  const std::size_t samples = out.samples;
+  return detail::finish_match(std::move(out), samples, options);
 }
 
 template <class Scalar, class Index>
@@ -8227,28 +8371,40 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
   if (status) status = detail::check_proxy(proxy_b, "B");
   if (status) status = detail::check_match_options(options);
   if (!status) return status;
-  detail::Described<Scalar, Index> described_a;
-  auto coarse = detail::sparse_stage(proxy_a.mesh, proxy_b.mesh, options, described_a);
-  if (!coarse) return coarse.status();
-  auto lifted = lift_matches(*coarse, proxy_a, a, proxy_b, b);
+  // The proxies' dense map is made (and refined, and chosen by) only when it is refined: its
+  // images become the landmarks of the full map.
+  MatchOptions coarse_options = options;
+  coarse_options.dense = options.dense && options.refine;
+  auto best = detail::best_candidate(proxy_a.mesh, proxy_b.mesh, coarse_options,
+                                     options.dense ? 8000 : detail::match_total);
+  if (!best) return best.status();
+  auto lifted = lift_matches(best->matches, proxy_a, a, proxy_b, b);
   if (!lifted) return lifted.status();
   Correspondence<Scalar, Index> out;
   out.matches = std::move(*lifted);
+  out.samples = best->described_a.fields.size();
+  out.refined = best->refined;
+  out.signature_distance = best->score;
   if (!options.dense) {
-    out.coverage = detail::sparse_coverage(proxy_a.mesh, described_a.fields, *coarse);
-    return detail::finish_match(std::move(out), described_a.fields.size(), options);
+    out.coverage = detail::sparse_coverage(proxy_a.mesh, best->described_a.fields, best->matches);
+    const std::size_t samples = out.samples;
+    return detail::finish_match(std::move(out), samples, options);
   }
-  auto landmarks =
-      detail::refined_landmarks(proxy_a.mesh, proxy_b.mesh, *coarse, options, out.refined);
-  if (!landmarks) return landmarks.status();
-  auto dense =
-      dense_correspondence(a, b, proxy_a, proxy_b, *landmarks, options.dense_options,
-                           detail::phase_of(options.execution, options.refine ? 8000 : 5000,
-                                            detail::match_total, detail::match_total));
+  // With the refined map, each match's image on B moves to that map's: the full map is placed
+  // by landmarks the whole map agrees with.
+  Matches<Scalar, Index> landmarks = best->matches;
+  for (auto& m : landmarks) {
+    if (best->refined && best->dense.image[m.a] != best->dense.unmatched)
+      m.b = best->dense.image[m.a];
+  }
+  auto dense = dense_correspondence(
+      a, b, proxy_a, proxy_b, landmarks, options.dense_options,
+      detail::phase_of(options.execution, 8000, detail::match_total, detail::match_total));
   if (!dense) return dense.status();
   out.dense = std::move(*dense);
   out.coverage = detail::dense_coverage(a, out.dense);
-  return detail::finish_match(std::move(out), described_a.fields.size(), options);
+  const std::size_t samples = out.samples;
+  return detail::finish_match(std::move(out), samples, options);
 }
 
 // --------------------------------------------------------------------------------------------

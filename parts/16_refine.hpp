@@ -41,3 +41,18 @@ Result<DenseCorrespondence<Scalar, Index>> refine_dense(
     const DenseCorrespondence<Scalar, Index>& map, const SpectralBasis<Scalar, Index>& basis_a,
     const SpectralBasis<Scalar, Index>& basis_b, const RefineOptions& options = {},
     const Execution& execution = {});
+
+// How well a dense map keeps the shapes' wave kernel signatures (Aubry, Schlickewei and Cremers
+// 2011): the mean over A's mapped vertices, weighted by their mass, of the L1 distance between
+// the WKS of a vertex and that of its image, each signature at `energies` log-spaced energies
+// of its own basis's spectrum (from its second eigenvalue to its last) and normalised to sum
+// 1. 0: the same everywhere; a map of a shape onto itself that is right scores near 0, one that
+// turns the body half around (which no orientation test sees) scores higher. Comparable
+// between maps of the same pair of shapes and bases, not between pairs. No mapped vertex: 2.
+template <class Scalar, class Index>
+Result<double> signature_distance(const Mesh<Scalar, Index>& mesh_a,
+                                  const Mesh<Scalar, Index>& mesh_b,
+                                  const DenseCorrespondence<Scalar, Index>& map,
+                                  const SpectralBasis<Scalar, Index>& basis_a,
+                                  const SpectralBasis<Scalar, Index>& basis_b,
+                                  std::size_t energies = 60);

@@ -142,19 +142,21 @@ inline Status ZoomOutStep::compute(const std::vector<Id>& image, SpectralSizes k
     }
   });
   if (!status) return status;
+  // C transposed (k_B x k_A), so that each row of G is a sum of C's rows scaled by Phi_B[j]:
+  // an update the compiler vectorises, where a dot product per entry is a serial reduction.
   c_.assign(size, 0.0);
   for (std::size_t chunk = 0; chunk < chunks; ++chunk)
-    for (std::size_t e = 0; e < size; ++e) c_[e] += partial[chunk * size + e];
+    for (std::size_t r = 0; r < k.a; ++r)
+      for (std::size_t s = 0; s < k.b; ++s) c_[s * k.a + r] += partial[chunk * size + r * k.b + s];
   g_.assign(nb_ * k.a, 0.0);
   return parallel_for((nb_ + 1023) / 1024, quiet(execution), [&](unsigned, std::size_t chunk) {
     for (std::size_t j = 1024 * chunk; j < std::min(nb_, 1024 * chunk + 1024); ++j) {
       const double* y = phi_b_ + j * count_b_;
       double* g = g_.data() + j * k.a;
-      for (std::size_t r = 0; r < k.a; ++r) {
-        const double* row = c_.data() + r * k.b;
-        double sum = 0;
-        for (std::size_t s = 0; s < k.b; ++s) sum += row[s] * y[s];
-        g[r] = sum;
+      for (std::size_t s = 0; s < k.b; ++s) {
+        const double* row = c_.data() + s * k.a;
+        const double ys = y[s];
+        for (std::size_t r = 0; r < k.a; ++r) g[r] += row[r] * ys;
       }
     }
   });
@@ -297,4 +299,79 @@ Result<DenseCorrespondence<Scalar, Index>> refine_dense(
     out.confidence[vertex] = out.confidence[canonical];
   }
   return out;
+}
+
+namespace detail {
+
+// Every vertex's wave kernel signature at `energies` log-spaced energies e_t from log lambda_2 to
+// log lambda_k (the first, 0, carries no shape), with the spread sigma = 7 (e_k - e_2) / E of
+// Aubry et al., each row normalised to sum 1 (vertex_count x energies, row by row).
+template <class Scalar, class Index>
+std::vector<double> wave_kernel_signatures(const SpectralBasis<Scalar, Index>& basis,
+                                           std::size_t energies) {
+  const std::size_t k = basis.count, n = basis.vertex_count;
+  std::vector<double> out(n * energies, 0.0);
+  if (k < 3) return out;
+  std::vector<double> log_value(k, 0.0);
+  for (std::size_t i = 1; i < k; ++i) log_value[i] = std::log(std::max(basis.values[i], 1e-12));
+  const double low = log_value[1], high = std::max(log_value[k - 1], low + 1e-9);
+  const double sigma = 7 * (high - low) / static_cast<double>(energies);
+  // The filters g_t(lambda_i), each column normalised to sum 1 over i.
+  std::vector<double> filter((k - 1) * energies);
+  for (std::size_t t = 0; t < energies; ++t) {
+    const double e = low + (high - low) * static_cast<double>(t) /
+                               static_cast<double>(std::max<std::size_t>(1, energies - 1));
+    double sum = 0;
+    for (std::size_t i = 1; i < k; ++i) {
+      const double x = (e - log_value[i]) / sigma;
+      sum += filter[(i - 1) * energies + t] = std::exp(-0.5 * x * x);
+    }
+    for (std::size_t i = 1; i < k; ++i) filter[(i - 1) * energies + t] /= sum;
+  }
+  for (std::size_t v = 0; v < n; ++v) {
+    double* row = out.data() + v * energies;
+    for (std::size_t i = 1; i < k; ++i) {
+      const double phi = basis.row(v)[i];
+      for (std::size_t t = 0; t < energies; ++t)
+        row[t] += phi * phi * filter[(i - 1) * energies + t];
+    }
+    double total = 0;
+    for (std::size_t t = 0; t < energies; ++t) total += row[t];
+    for (std::size_t t = 0; t < energies && total > 0; ++t) row[t] /= total;
+  }
+  return out;
+}
+
+}  // namespace detail
+
+template <class Scalar, class Index>
+Result<double> signature_distance(const Mesh<Scalar, Index>& mesh_a,
+                                  const Mesh<Scalar, Index>& mesh_b,
+                                  const DenseCorrespondence<Scalar, Index>& map,
+                                  const SpectralBasis<Scalar, Index>& basis_a,
+                                  const SpectralBasis<Scalar, Index>& basis_b,
+                                  std::size_t energies) {
+  Status status = detail::check_mesh(mesh_a, "mesh A");
+  if (status) status = detail::check_mesh(mesh_b, "mesh B");
+  if (status) status = detail::check_basis(mesh_a, basis_a, "A");
+  if (status) status = detail::check_basis(mesh_b, basis_b, "B");
+  if (status) status = detail::check_dense_map(mesh_a, mesh_b, map);
+  if (status && (energies < 2 || energies > 1000)) {
+    status = detail::failure(Error::invalid_argument, "energies must be between 2 and 1000, got ",
+                             energies);
+  }
+  if (!status) return status;
+  const std::vector<double> wa = detail::wave_kernel_signatures(basis_a, energies);
+  const std::vector<double> wb = detail::wave_kernel_signatures(basis_b, energies);
+  double sum = 0, mass = 0;
+  for (std::size_t v = 0; v < map.image.size(); ++v) {
+    if (map.image[v] == map.unmatched) continue;
+    const double* x = wa.data() + v * energies;
+    const double* y = wb.data() + std::size_t{map.image[v]} * energies;
+    double d = 0;
+    for (std::size_t t = 0; t < energies; ++t) d += std::abs(x[t] - y[t]);
+    sum += basis_a.mass[v] * d;
+    mass += basis_a.mass[v];
+  }
+  return mass > 0 ? sum / mass : 2.0;
 }

@@ -23,6 +23,12 @@ struct MatchOptions {
   bool refine = true;
   SpectralOptions spectral;
   RefineOptions refine_options;
+  // Sparse matchings tried when the map is refined: `samples`, then 1.4 times as many for each
+  // next one; each becomes a refined dense map, and the map that keeps the shapes' wave kernel
+  // signatures best (signature_distance) is kept. A human body is nearly symmetric front to
+  // back, and one sample count may turn it half around where another does not
+  // (docs/evaluation.md).
+  std::size_t candidates = 2;
   // Threads and progress for the whole call: one scale from 0 to a total that is the same in
   // every call; done never decreases, and the last call has done == total.
   Execution execution;
@@ -36,6 +42,9 @@ struct Correspondence {
   // has no basis (its shifted Laplacian cannot be factorised), which leaves the map as
   // dense_correspondence made it.
   bool refined = false;
+  std::size_t samples = 0;  // the samples on A of the matching kept (see `candidates`)
+  // signature_distance of the kept map (the score it was chosen by); -1 when not refined.
+  double signature_distance = -1;
   // The share of A's area the correspondence covers: with the dense map, of the faces whose
   // three corners are mapped; without it, of the faces nearest (geodesically) to a matched
   // sample of A. A part of B in A leaves A's other parts uncovered.

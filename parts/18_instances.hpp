@@ -88,6 +88,9 @@
       const Mesh<S, I>&, const Mesh<S, I>&, const DenseCorrespondence<S, I>&,                      \
       const SpectralBasis<S, I>&, const SpectralBasis<S, I>&, const RefineOptions&,                \
       const Execution&);                                                                           \
+  PREFIX Result<double> signature_distance<S, I>(                                                  \
+      const Mesh<S, I>&, const Mesh<S, I>&, const DenseCorrespondence<S, I>&,                      \
+      const SpectralBasis<S, I>&, const SpectralBasis<S, I>&, std::size_t);                        \
   PREFIX Result<Correspondence<S, I>> match<S, I>(const Mesh<S, I>&, const Mesh<S, I>&,            \
                                                   const MatchOptions&);                            \
   PREFIX Result<Correspondence<S, I>> match<S, I>(const Mesh<S, I>&, const Mesh<S, I>&,            \

@@ -28,6 +28,7 @@ bm::Mesh<Scalar, std::uint32_t> transformed_mesh(const mesh_io::MeshData& data, 
 bm::MatchOptions small_options() {
   bm::MatchOptions options;
   options.samples = 30;
+  options.candidates = 1;  // a second sparse matching has its own test
   return options;
 }
 
@@ -69,7 +70,8 @@ mesh_io::MeshData band_removed(const mesh_io::MeshData& m, double low, double hi
 TEST_CASE("match is the step-by-step pipeline with the same options, in one call") {
   const mesh_io::MeshData rest = figure::make(0.12);
   const MeshD a = build_ok(rest), b = build_ok(figure::pose(rest, {0.3, 0.2, 0.1, 0.1}));
-  const bm::MatchOptions options = small_options();
+  bm::MatchOptions options = small_options();
+  options.candidates = 1;
   const Correspondence c = match_ok(a, b, options);
   auto fa = bm::farthest_point_fields(a, options.samples, options.sampling);
   auto fb = bm::farthest_point_fields(b, options.samples, options.sampling);
@@ -111,6 +113,37 @@ TEST_CASE("match is the step-by-step pipeline with the same options, in one call
   CHECK(pairs_of(s.matches) == pairs_of(c.matches));
   CHECK(s.dense.image.empty());
   CHECK(s.coverage > 0.7);
+}
+
+TEST_CASE("match keeps the candidate whose refined map keeps the signatures best") {
+  const mesh_io::MeshData rest = figure::make(0.12);
+  const MeshD a = build_ok(rest), b = build_ok(figure::pose(rest, {0.3, 0.2, 0.1, 0.1}));
+  bm::MatchOptions options = small_options();
+  options.candidates = 2;
+  const Correspondence c = match_ok(a, b, options);
+  CHECK(c.refined);
+  REQUIRE((c.samples == 30 || c.samples == 42));
+  // Each candidate alone, by its sample count: the kept one scores least, and is the same map.
+  double least = 1e9;
+  for (const std::size_t samples : {30, 42}) {
+    bm::MatchOptions one = options;
+    one.candidates = 1;
+    one.samples = samples;
+    const Correspondence alone = match_ok(a, b, one);
+    CHECK(alone.samples == samples);
+    CHECK(alone.signature_distance >= 0);
+    least = std::min(least, alone.signature_distance);
+    if (samples == c.samples) {
+      CHECK(alone.dense.image == c.dense.image);
+      CHECK(alone.signature_distance == c.signature_distance);
+    }
+  }
+  CHECK(c.signature_distance == least);
+  // Unrefined, there is no score to choose by: the first candidate alone.
+  options.refine = false;
+  const Correspondence plain = match_ok(a, b, options);
+  CHECK(plain.samples == 30);
+  CHECK(plain.signature_distance == -1);
 }
 
 TEST_CASE("match reports its progress on one scale, rising to the end, and cancels") {

@@ -286,3 +286,37 @@ TEST_CASE("spectral catalogue: refine_dense refuses bases, maps and options that
   CHECK(bm::refine_dense(MeshD{}, b, map, basis_a, basis_b).status().code() ==
         bm::Error::empty_mesh);
 }
+
+TEST_CASE("signature_distance is small for the right map and larger for a wrong one") {
+  const MeshD a = build_ok(shapes::jittered(shapes::blob(3), 0.004, 11));
+  const MeshD b = build_ok(shapes::jittered(shapes::blob(3), 0.004, 12));
+  const Basis basis_a = basis_of(a, 30), basis_b = basis_of(b, 30);
+  const Dense right = rough_map(b, identity(a.vertex_count()), 0);
+  // The map through the vertex farthest along x: right and left swapped, a wrong map.
+  Dense wrong = right;
+  for (std::size_t v = 0; v < a.vertex_count(); ++v) {
+    const auto p = a.position(static_cast<std::uint32_t>(v));
+    double best = 1e9;
+    for (std::size_t w = 0; w < b.vertex_count(); ++w) {
+      const auto q = b.position(static_cast<std::uint32_t>(w));
+      const double d = (p[0] + q[0]) * (p[0] + q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                       (p[2] - q[2]) * (p[2] - q[2]);
+      if (d < best) best = d, wrong.image[v] = static_cast<std::uint32_t>(w);
+    }
+  }
+  auto good = bm::signature_distance(a, b, right, basis_a, basis_b);
+  auto bad = bm::signature_distance(a, b, wrong, basis_a, basis_b);
+  REQUIRE((good.ok() && bad.ok()));
+  INFO("right " << *good << ", mirrored " << *bad);
+  CHECK(*good >= 0);
+  CHECK(*good < 0.5 * *bad);
+  Dense none = right;
+  none.image.assign(none.image.size(), none.unmatched);
+  CHECK(*bm::signature_distance(a, b, none, basis_a, basis_b) == 2.0);
+  CHECK(bm::signature_distance(a, b, right, basis_a, basis_b, 1).status().message() ==
+        "energies must be between 2 and 1000, got 1");
+  CHECK(bm::signature_distance(a, b, right, basis_b, basis_b)
+            .status()
+            .message()
+            .rfind("the basis of A was computed on another mesh", 0) == 0);
+}

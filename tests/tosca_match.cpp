@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   const std::string dir = std::string(argv[1]) + "/";
   bm::MatchOptions options;
   options.execution.threads = 2;
+  options.candidates = 1;  // one sparse matching, to compare with the step-by-step functions
   const MeshD cat0 = load(dir + "cat0.off"), cat1 = load(dir + "cat1.off");
   auto c = bm::match(cat0, cat1, options);
   if (!c) return std::fprintf(stderr, "%s\n", c.status().message().c_str()), 1;
@@ -73,8 +74,10 @@ int main(int argc, char** argv) {
     const char *a, *b;
     bool low;
   } pairs[] = {{"david0", "david1", false}, {"cat0", "david0", true}, {"horse0", "michael0", true}};
+  bm::MatchOptions defaults;  // the flags as the tool sees them
+  defaults.execution.threads = 2;
   for (const auto& p : pairs) {
-    auto found = bm::match(load(dir + p.a + ".off"), load(dir + p.b + ".off"), options);
+    auto found = bm::match(load(dir + p.a + ".off"), load(dir + p.b + ".off"), defaults);
     check(found && found->low_confidence == p.low,
           std::string(p.a) + " -> " + p.b + (p.low ? " is flagged" : " is not flagged"));
   }

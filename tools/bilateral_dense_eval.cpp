@@ -3,7 +3,7 @@
 //   bilateral_dense_eval [--data ../shared/data/tosca5k] [--output results] [--every 1]
 //                        [--features 50] [--threads 2] [--matching consistent|voting]
 //                        [--nearest K] [--rounds R] [--refine N] [--top S]
-//                        [--search local|exact] [--spectral K] [--per-pair]
+//                        [--search local|exact] [--spectral K] [--match C] [--per-pair]
 //
 // For every test pair (A, B) (every k-th with --every k): A complete, cut by a plane (40% of
 // the area) or with five holes (20%), B complete. Oriented maps of 50 farthest-point samples,
@@ -42,7 +42,7 @@ const char* const usage =
     "N]\n"
     "                            [--matching consistent|voting] [--nearest K] [--rounds R]\n"
     "                            [--refine N] [--top S] [--search local|exact] [--spectral K]\n"
-    "                            [--per-pair]\n"
+    "                            [--match C] [--per-pair]\n"
     "\n"
     "Dense correspondence on the test pairs of DIR (laid out as ../shared/data/tosca5k or as\n"
     "../shared/data/scape): A complete, cut by 40% or with holes, against B complete; writes\n"
@@ -51,7 +51,9 @@ const char* const usage =
     "--rounds, --refine, --top and --search set DenseOptions' nearest, rounds,\n"
     "refine_points, top and search; --spectral K refines the map in Laplace-Beltrami bases\n"
     "of K eigenfunctions (refine_dense, RefineOptions' defaults with last K; 0, the default:\n"
-    "not refined); --per-pair prints a line per pair (its mean errors,\n"
+    "not refined); --match C makes each pair by bm::match instead (its samples, C candidates,\n"
+    "refined with --spectral; all of it timed); --per-pair prints a line per pair (its mean "
+    "errors,\n"
     "landmarks, share turned over) to standard output.\n";
 
 constexpr std::size_t scored_points = 500;  // ground-truth points scored per shape, about
@@ -72,7 +74,8 @@ struct Scored {
       to_symmetric;  // per scored point: distances on the shape
 };
 
-std::size_t spectral = 0;  // --spectral K: ZoomOut up to K eigenfunctions (0: none)
+std::size_t spectral = 0;    // --spectral K: ZoomOut up to K eigenfunctions (0: none)
+std::size_t candidates = 0;  // --match C: each pair by bm::match with C candidates (0: not)
 
 bool describe(const mesh_io::MeshData& data, std::size_t features, Described& out) {
   auto mesh = cli::MeshD::build_strided(data.positions.data(), data.vertex_count(), 24,
@@ -86,7 +89,7 @@ bool describe(const mesh_io::MeshData& data, std::size_t features, Described& ou
   if (!maps) return false;
   out.fields = std::move(*fields);
   out.maps = std::move(*maps);
-  if (spectral > 0) {
+  if (spectral > 0 && candidates == 0) {
     bm::SpectralOptions options;
     options.count = spectral;
     auto basis = bm::laplacian_basis(out.mesh, options);
@@ -151,6 +154,9 @@ int main(int argc, char** argv) {
         return args.usage_error("--refine needs an integer");
     } else if (args.is("--spectral")) {
       if (!args.size_value(spectral)) return args.usage_error("--spectral needs an integer");
+    } else if (args.is("--match")) {
+      if (!args.size_value(candidates) || candidates < 1 || candidates > 8)
+        return args.usage_error("--match needs a candidate count from 1 to 8");
     } else if (args.is("--per-pair")) {
       per_pair_lines = true;
     } else if (args.is("--top")) {
@@ -231,26 +237,43 @@ int main(int argc, char** argv) {
     }
     std::vector<Result> per_pair(pairs.size());
     std::vector<std::string> lines(pairs.size());
+    std::vector<std::size_t> chosen(pairs.size(), features);  // --match: the samples kept
     cli::parallel_each(pairs.size(), threads, [&](std::size_t k) {
       const dataset::Shape& a = data.shapes.at(pairs[k].first);
       const dataset::Shape& b_shape = data.shapes.at(pairs[k].second);
       const Scored& b = scored.at(pairs[k].second);
       const Described& da =
           variant == 0 ? scored.at(pairs[k].first).complete : partials.at(pairs[k].first);
-      auto matches = voting ? bm::vote_correspondence(da.maps, b.complete.maps)
-                            : bm::consistent_correspondence(da.maps, da.fields, b.complete.maps,
-                                                            b.complete.fields);
       const auto t0 = std::chrono::steady_clock::now();
-      auto map = matches
-                     ? bm::dense_correspondence(da.mesh, b.complete.mesh, *matches, dense_options)
-                     : bm::Result<bm::DenseCorrespondence<double, std::uint32_t>>(matches.status());
+      bm::Result<bm::DenseCorrespondence<double, std::uint32_t>> map =
+          bm::Status(bm::Error::invalid_argument, "not made");
+      if (candidates > 0) {  // the one call, samples to refined map (timed whole)
+        bm::MatchOptions options;
+        options.samples = features;
+        options.dense_options = dense_options;
+        options.refine = spectral > 0;
+        options.spectral.count = spectral > 0 ? spectral : 1;
+        options.refine_options.last = spectral;
+        options.candidates = candidates;
+        auto found = bm::match(da.mesh, b.complete.mesh, options);
+        map = found ? bm::Result<bm::DenseCorrespondence<double, std::uint32_t>>(found->dense)
+                    : bm::Result<bm::DenseCorrespondence<double, std::uint32_t>>(found.status());
+        if (found && per_pair_lines) chosen[k] = found->samples;
+      } else {
+        auto matches = voting ? bm::vote_correspondence(da.maps, b.complete.maps)
+                              : bm::consistent_correspondence(da.maps, da.fields, b.complete.maps,
+                                                              b.complete.fields);
+        map = matches
+                  ? bm::dense_correspondence(da.mesh, b.complete.mesh, *matches, dense_options)
+                  : bm::Result<bm::DenseCorrespondence<double, std::uint32_t>>(matches.status());
+      }
       if (!map) {
         ++per_pair[k].refused;
         std::fprintf(stderr, "%s: %s -> %s (%s): %s\n", tool, pairs[k].first.c_str(),
                      pairs[k].second.c_str(), variant_names[variant],
                      map.status().message().c_str());
       }
-      if (map && spectral > 0) {
+      if (map && spectral > 0 && candidates == 0) {
         bm::RefineOptions refine;
         refine.last = spectral;
         map = bm::refine_dense(da.mesh, b.complete.mesh, *map, da.basis, b.complete.basis, refine);
@@ -275,10 +298,11 @@ int main(int argc, char** argv) {
         char line[256];
         std::snprintf(
             line, sizeof line,
-            "%s %s %s mean %.3f flips %.3f landmarks %zu agreed %zu/%zu turned %.3f rounds %zu%s\n",
+            "%s %s %s mean %.3f flips %.3f landmarks %zu agreed %zu/%zu turned %.3f rounds %zu "
+            "samples %zu%s\n",
             variant_names[variant], pairs[k].first.c_str(), pairs[k].second.c_str(),
             mean(per_pair[k].plain), mean(per_pair[k].flipped), map->landmarks.size(), map->agreed,
-            map->offered, static_cast<double>(map->turned_over), map->rounds,
+            map->offered, static_cast<double>(map->turned_over), map->rounds, chosen[k],
             map->low_confidence ? " low-confidence" : "");
         lines[k] = line;
       }
@@ -320,6 +344,8 @@ int main(int argc, char** argv) {
      << "(nearest " << dense_options.nearest << ", " << dense_options.rounds << " rounds of "
      << dense_options.refine_points << " points, "
      << (dense_options.search == bm::Search::local ? "local" : "exact") << " search)"
+     << (candidates > 0 ? ", by `match` with " + std::to_string(candidates) + " candidates"
+                        : std::string())
      << (spectral > 0 ? ", then `refine_dense` in bases of " + std::to_string(spectral) +
                             " eigenfunctions (computed once per shape, outside the timed step)"
                       : std::string())
@@ -328,7 +354,8 @@ int main(int argc, char** argv) {
         "`low_confidence`; refused: pairs with no map.\n\n"
      << "Regenerate: `bilateral_dense_eval --data " << data_dir << " --every " << every
      << " --threads " << threads << (voting ? " --matching voting" : "")
-     << (spectral > 0 ? " --spectral " + std::to_string(spectral) : std::string()) << "`\n\n"
+     << (spectral > 0 ? " --spectral " + std::to_string(spectral) : std::string())
+     << (candidates > 0 ? " --match " + std::to_string(candidates) : std::string()) << "`\n\n"
      << "| A | points | mean | mean, flips | <= 0.05 | <= 0.10 | <= 0.25 | <= 0.10, flips | "
         "unmatched | flagged | refused | dense step per pair (median s) |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";

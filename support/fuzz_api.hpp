@@ -463,6 +463,7 @@ inline void run(const std::uint8_t* data, std::size_t size) {
         options.spectral.count = d.below(3) * 8;
         options.refine_options.first = 1 + d.below(8);
         options.refine_options.last = d.below(24);
+        options.candidates = d.below(4);
         options.execution = batch(d);
         const Mesh& other = d.pick(meshes);
         guarded([&] {
@@ -484,6 +485,7 @@ inline void run(const std::uint8_t* data, std::size_t size) {
           require(c->coverage >= 0 && c->coverage <= 1);
           require(c->dense.image.size() == (options.dense ? mesh.vertex_count() : 0));
           require(!c->refined || (options.dense && options.refine));
+          require(c->refined == (c->signature_distance >= 0));
           for (const auto& m : c->matches)
             require(mesh.contains(m.a) && other.contains(m.b) && m.score >= 0 && m.score <= 1);
         });
@@ -550,6 +552,10 @@ inline void run(const std::uint8_t* data, std::size_t size) {
           require_error_or(refined);
           if (!refined) return;
           require(refined->image.size() == map.image.size());
+          auto score = bm::signature_distance(mesh, meshes[c], *refined, *basis_a, *basis_b,
+                                              d.below(5) * 20);
+          require_error_or(score);
+          if (score) require(*score >= 0 && *score <= 2);
           for (std::size_t v = 0; v < map.image.size(); ++v) {
             require((refined->image[v] == Dense::unmatched) == (map.image[v] == Dense::unmatched));
             require(refined->image[v] == Dense::unmatched ||

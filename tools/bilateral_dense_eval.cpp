@@ -347,7 +347,9 @@ int main(int argc, char** argv) {
      << (candidates > 0 ? ", by `match` with " + std::to_string(candidates) + " candidates"
                         : std::string())
      << (spectral > 0 ? ", then `refine_dense` in bases of " + std::to_string(spectral) +
-                            " eigenfunctions (computed once per shape, outside the timed step)"
+                            (candidates > 0 ? " eigenfunctions (all of it timed)"
+                                            : " eigenfunctions (computed once per shape, "
+                                              "outside the timed step)")
                       : std::string())
      << "; error of every " << truth_step << "th ground-truth point, geodesic on B / sqrt(area B). "
      << "Means and shares count unmatched points as error 1; flagged: pairs whose map has "

@@ -742,13 +742,15 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "match",
       [](const Mesh& a, const Mesh& b, std::size_t samples, bool oriented, bool dense, bool refine,
-         bool surface_points, unsigned threads, const py::object& progress) {
+         std::size_t candidates, bool surface_points, unsigned threads,
+         const py::object& progress) {
         Progress p{progress, nullptr};
         bm::MatchOptions options;
         options.samples = samples;
         if (!oriented) options.maps = bm::MapOptions::paper();
         options.dense = dense;
         options.refine = refine;
+        options.candidates = candidates;
         options.dense_options.surface_points = surface_points;
         options.execution = batch_options(threads, p);
         auto found = without_gil([&] { return bm::match(a, b, options); });
@@ -761,17 +763,21 @@ PYBIND11_MODULE(_core, m) {
         out["dense"] =
             dense ? py::object(dense_dict(c.dense, surface_points)) : py::object(py::none());
         out["refined"] = c.refined;
+        out["samples"] = c.samples;
+        out["signature_distance"] = c.signature_distance;
         out["coverage"] = c.coverage;
         out["low_confidence"] = c.low_confidence;
         return out;
       },
       py::arg("a"), py::arg("b"), py::arg("samples") = bm::MatchOptions{}.samples,
       py::arg("oriented") = true, py::arg("dense") = true, py::arg("refine") = true,
-      py::arg("surface_points") = false, py::arg("threads") = 1, py::arg("progress") = py::none(),
+      py::arg("candidates") = bm::MatchOptions{}.candidates, py::arg("surface_points") = false,
+      py::arg("threads") = 1, py::arg("progress") = py::none(),
       "Two meshes to their correspondence A -> B in one call (the library's match): a dict of "
       "matches ((k, 2) of a, b, best first), scores, dense (the dict of dense_correspondence, "
-      "refined as a whole unless refine=False; None with dense=False), refined, coverage (the "
-      "share of A's area mapped) and low_confidence.");
+      "refined as a whole unless refine=False; None with dense=False), refined, samples and "
+      "signature_distance (of the candidate kept), coverage (the share of A's area mapped) and "
+      "low_confidence.");
   m.def(
       "retrieval_signature",
       [](const Mesh& mesh, std::size_t points, const bm::MapOptions& options, unsigned threads) {

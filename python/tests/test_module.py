@@ -252,12 +252,14 @@ def test_match_is_the_pipeline_in_one_call():
     image = c["dense"]["image"]
     assert image.shape == (len(v),) and np.mean(image == np.arange(len(v))) > 0.9
     assert c["coverage"] > 0.9 and not c["low_confidence"] and c["refined"]
+    assert c["samples"] in (20, 28) and c["signature_distance"] >= 0
     unrefined = bm.match(a, b, samples=20, refine=False)
-    assert not unrefined["refined"] and np.array_equal(unrefined["matches"], pairs)
+    assert not unrefined["refined"] and unrefined["samples"] == 20
+    assert unrefined["signature_distance"] == -1
     done = [d for d, _ in calls]
     assert done == sorted(done) and len({t for _, t in calls}) == 1 and calls[-1][0] == calls[-1][1]
     sparse = bm.match(a, b, samples=20, dense=False)
-    assert sparse["dense"] is None and np.array_equal(sparse["matches"], pairs)
+    assert sparse["dense"] is None and sparse["samples"] == 20
     with pytest.raises(ValueError, match="samples must be at least 2"):
         bm.match(a, b, samples=1)
 

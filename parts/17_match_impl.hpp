@@ -161,8 +161,9 @@ inline std::size_t candidate_samples(std::size_t samples, std::size_t c) {
 
 // The sparse stage and the dense map on the meshes given, on [0, end) of match()'s scale: the
 // bases, then each candidate; the one whose refined map keeps the wave kernel signatures best
-// (the least signature_distance) is kept. Only the first candidate's errors are the call's: a
-// later one that cannot be made (more samples than the mesh has vertices) is left out.
+// (the least signature_distance) is kept. Only the first candidate's errors are the call's
+// (and a cancel): a later one that cannot be made (more samples than the mesh has vertices)
+// is left out.
 template <class Scalar, class Index>
 Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
                                                 const Mesh<Scalar, Index>& b,
@@ -181,7 +182,7 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
     const Execution phase =
         phase_of(execution, begin + c * share, begin + (c + 1) * share, match_total);
     auto next = candidate(a, b, candidate_samples(options.samples, c), options, *bases, phase);
-    if (!next && c == 0) return next.status();
+    if (!next && (c == 0 || next.status().code() == Error::cancelled)) return next.status();
     if (next && (c == 0 || next->score < best->score)) best = std::move(next);
   }
   return best;

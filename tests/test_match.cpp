@@ -166,6 +166,12 @@ TEST_CASE("match reports its progress on one scale, rising to the end, and cance
   CHECK(last == scale);
   options.execution.progress = [](std::size_t done, std::size_t total) { return done < total / 2; };
   CHECK(bm::match(a, b, options).status().code() == bm::Error::cancelled);
+  // A cancel during the second candidate is the call's too, not a candidate left out.
+  options.candidates = 2;
+  options.execution.progress = [](std::size_t done, std::size_t total) {
+    return done < total * 8 / 10;
+  };
+  CHECK(bm::match(a, b, options).status().code() == bm::Error::cancelled);
 }
 
 TEST_CASE("an empty or moved-from mesh is refused by every function, never a crash") {

@@ -125,7 +125,7 @@ TEST_CASE("match keeps the candidate whose refined map keeps the signatures best
   REQUIRE((c.samples == 30 || c.samples == 42));
   // Each candidate alone, by its sample count: the kept one scores least, and is the same map.
   double least = 1e9;
-  for (const std::size_t samples : {30, 42}) {
+  for (const std::size_t samples : {std::size_t{30}, std::size_t{42}}) {
     bm::MatchOptions one = options;
     one.candidates = 1;
     one.samples = samples;

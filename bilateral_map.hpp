@@ -7818,6 +7818,18 @@ Status check_dense_map(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Ind
   return {};
 }
 
+// A map A -> B and the bases it is read in: each basis of its mesh, the map whole and in range.
+template <class Scalar, class Index>
+Status check_map_and_bases(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
+                           const DenseCorrespondence<Scalar, Index>& map,
+                           const SpectralBasis<Scalar, Index>& basis_a,
+                           const SpectralBasis<Scalar, Index>& basis_b) {
+  Status status = check_basis(mesh_a, basis_a, "A");
+  if (status) status = check_basis(mesh_b, basis_b, "B");
+  if (status) status = check_dense_map(mesh_a, mesh_b, map);
+  return status;
+}
+
 // The functional map's spectral sizes in one iteration: k_A, and k_B = k_A / ratio.
 struct SpectralSizes {
   std::size_t a = 0, b = 0;
@@ -8005,9 +8017,7 @@ Result<DenseCorrespondence<Scalar, Index>> refine_dense(
   Status status = detail::check_mesh(mesh_a, "mesh A");
   if (status) status = detail::check_mesh(mesh_b, "mesh B");
   if (status) status = detail::check_refine_options(options);
-  if (status) status = detail::check_basis(mesh_a, basis_a, "A");
-  if (status) status = detail::check_basis(mesh_b, basis_b, "B");
-  if (status) status = detail::check_dense_map(mesh_a, mesh_b, map);
+  if (status) status = detail::check_map_and_bases(mesh_a, mesh_b, map, basis_a, basis_b);
   if (!status) return status;
   const double scale = map.scale > 0 ? static_cast<double>(map.scale) : 1.0;
   // Clamped: past a million to one, no basis of either shape resolves the other.
@@ -8104,9 +8114,7 @@ Result<double> signature_distance(const Mesh<Scalar, Index>& mesh_a,
                                   std::size_t energies) {
   Status status = detail::check_mesh(mesh_a, "mesh A");
   if (status) status = detail::check_mesh(mesh_b, "mesh B");
-  if (status) status = detail::check_basis(mesh_a, basis_a, "A");
-  if (status) status = detail::check_basis(mesh_b, basis_b, "B");
-  if (status) status = detail::check_dense_map(mesh_a, mesh_b, map);
+  if (status) status = detail::check_map_and_bases(mesh_a, mesh_b, map, basis_a, basis_b);
   if (status && (energies < 2 || energies > 1000)) {
     status = detail::failure(Error::invalid_argument, "energies must be between 2 and 1000, got ",
                              energies);
@@ -8283,9 +8291,8 @@ Result<Candidate<Scalar, Index>> candidate(const Mesh<Scalar, Index>& a,
 // The candidates' sample counts: samples, then 1.4 times as many for each next one (the
 // issue's study: of two counts, one gave a right map for every complete human pair).
 inline std::size_t candidate_samples(std::size_t samples, std::size_t c) {
-  double count = static_cast<double>(samples);
-  for (std::size_t k = 0; k < c; ++k) count *= 1.4;
-  return static_cast<std::size_t>(std::lround(count));
+  return static_cast<std::size_t>(
+      std::lround(static_cast<double>(samples) * std::pow(1.4, static_cast<double>(c))));
 }
 
 // The sparse stage and the dense map on the meshes given, on [0, end) of match()'s scale: the
@@ -8317,12 +8324,25 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   return best;
 }
 
+// The correspondence of the kept candidate, with the sparse matches given (on the shapes:
+// the candidate's; with proxies: lifted to the full meshes).
+template <class Scalar, class Index>
+Correspondence<Scalar, Index> correspondence_of(const Candidate<Scalar, Index>& kept,
+                                                Matches<Scalar, Index> matches) {
+  Correspondence<Scalar, Index> out;
+  out.matches = std::move(matches);
+  out.samples = kept.described_a.fields.size();
+  out.refined = kept.refined;
+  out.signature_distance = kept.score;
+  return out;
+}
+
 // The correspondence from its parts: the flag (see Correspondence::low_confidence) from A's
-// `samples`, and the last progress report.
+// samples, and the last progress report.
 template <class Scalar, class Index>
 Result<Correspondence<Scalar, Index>> finish_match(Correspondence<Scalar, Index> out,
-                                                   std::size_t samples,
                                                    const MatchOptions& options) {
+  const std::size_t samples = out.samples;
   double distance = 0;
   for (const auto& m : out.matches) distance += static_cast<double>(m.distance);
   const double matched = static_cast<double>(out.matches.size());
@@ -8347,19 +8367,14 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
   if (!status) return status;
   auto best = detail::best_candidate(a, b, options, detail::match_total);
   if (!best) return best.status();
-  Correspondence<Scalar, Index> out;
-  out.matches = std::move(best->matches);
-  out.samples = best->described_a.fields.size();
-  out.refined = best->refined;
-  out.signature_distance = best->score;
+  Correspondence<Scalar, Index> out = detail::correspondence_of(*best, best->matches);
   if (options.dense) {
     out.dense = std::move(best->dense);
     out.coverage = detail::dense_coverage(a, out.dense);
   } else {
     out.coverage = detail::sparse_coverage(a, best->described_a.fields, out.matches);
   }
-  const std::size_t samples = out.samples;
-  return detail::finish_match(std::move(out), samples, options);
+  return detail::finish_match(std::move(out), options);
 }
 
 template <class Scalar, class Index>
@@ -8383,15 +8398,10 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
   if (!best) return best.status();
   auto lifted = lift_matches(best->matches, proxy_a, a, proxy_b, b);
   if (!lifted) return lifted.status();
-  Correspondence<Scalar, Index> out;
-  out.matches = std::move(*lifted);
-  out.samples = best->described_a.fields.size();
-  out.refined = best->refined;
-  out.signature_distance = best->score;
+  Correspondence<Scalar, Index> out = detail::correspondence_of(*best, std::move(*lifted));
   if (!options.dense) {
     out.coverage = detail::sparse_coverage(proxy_a.mesh, best->described_a.fields, best->matches);
-    const std::size_t samples = out.samples;
-    return detail::finish_match(std::move(out), samples, options);
+    return detail::finish_match(std::move(out), options);
   }
   // With the refined map, each match's image on B moves to that map's: the full map is placed
   // by landmarks the whole map agrees with.
@@ -8406,8 +8416,7 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
   if (!dense) return dense.status();
   out.dense = std::move(*dense);
   out.coverage = detail::dense_coverage(a, out.dense);
-  const std::size_t samples = out.samples;
-  return detail::finish_match(std::move(out), samples, options);
+  return detail::finish_match(std::move(out), options);
 }
 
 // --------------------------------------------------------------------------------------------

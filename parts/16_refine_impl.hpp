@@ -67,6 +67,18 @@ Status check_dense_map(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Ind
   return {};
 }
 
+// A map A -> B and the bases it is read in: each basis of its mesh, the map whole and in range.
+template <class Scalar, class Index>
+Status check_map_and_bases(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
+                           const DenseCorrespondence<Scalar, Index>& map,
+                           const SpectralBasis<Scalar, Index>& basis_a,
+                           const SpectralBasis<Scalar, Index>& basis_b) {
+  Status status = check_basis(mesh_a, basis_a, "A");
+  if (status) status = check_basis(mesh_b, basis_b, "B");
+  if (status) status = check_dense_map(mesh_a, mesh_b, map);
+  return status;
+}
+
 // The functional map's spectral sizes in one iteration: k_A, and k_B = k_A / ratio.
 struct SpectralSizes {
   std::size_t a = 0, b = 0;
@@ -254,9 +266,7 @@ Result<DenseCorrespondence<Scalar, Index>> refine_dense(
   Status status = detail::check_mesh(mesh_a, "mesh A");
   if (status) status = detail::check_mesh(mesh_b, "mesh B");
   if (status) status = detail::check_refine_options(options);
-  if (status) status = detail::check_basis(mesh_a, basis_a, "A");
-  if (status) status = detail::check_basis(mesh_b, basis_b, "B");
-  if (status) status = detail::check_dense_map(mesh_a, mesh_b, map);
+  if (status) status = detail::check_map_and_bases(mesh_a, mesh_b, map, basis_a, basis_b);
   if (!status) return status;
   const double scale = map.scale > 0 ? static_cast<double>(map.scale) : 1.0;
   // Clamped: past a million to one, no basis of either shape resolves the other.
@@ -353,9 +363,7 @@ Result<double> signature_distance(const Mesh<Scalar, Index>& mesh_a,
                                   std::size_t energies) {
   Status status = detail::check_mesh(mesh_a, "mesh A");
   if (status) status = detail::check_mesh(mesh_b, "mesh B");
-  if (status) status = detail::check_basis(mesh_a, basis_a, "A");
-  if (status) status = detail::check_basis(mesh_b, basis_b, "B");
-  if (status) status = detail::check_dense_map(mesh_a, mesh_b, map);
+  if (status) status = detail::check_map_and_bases(mesh_a, mesh_b, map, basis_a, basis_b);
   if (status && (energies < 2 || energies > 1000)) {
     status = detail::failure(Error::invalid_argument, "energies must be between 2 and 1000, got ",
                              energies);

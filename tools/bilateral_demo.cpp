@@ -341,14 +341,14 @@ int main(int argc, char** argv) {
       bm::refine_dense(part.mesh, posed.mesh, *first, *basis_part, *basis_posed, {}, batch);
   if (!dense) return 1;
   bm::GeodesicSolver<double, std::uint32_t> solver(posed.mesh);
-  std::size_t unmatched = 0;
+  std::size_t unmatched = 0;  // of the scored vertices, the same before and after refinement
+  for (std::size_t v = 0; v < first->image.size(); v += 7)
+    unmatched += first->image[v] == first->unmatched;
   auto dense_error = [&](const bm::DenseCorrespondence<double, std::uint32_t>& map) {
     double sum = 0;
     std::size_t count = 0;
-    unmatched = 0;
     for (std::size_t v = 0; v < map.image.size(); v += 7, ++count) {
       if (map.image[v] == map.unmatched) {
-        ++unmatched;
         sum += 1;
         continue;
       }

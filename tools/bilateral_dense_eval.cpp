@@ -245,8 +245,8 @@ int main(int argc, char** argv) {
       const Described& da =
           variant == 0 ? scored.at(pairs[k].first).complete : partials.at(pairs[k].first);
       const auto t0 = std::chrono::steady_clock::now();
-      bm::Result<bm::DenseCorrespondence<double, std::uint32_t>> map =
-          bm::Status(bm::Error::invalid_argument, "not made");
+      using DenseResult = bm::Result<bm::DenseCorrespondence<double, std::uint32_t>>;
+      DenseResult map = bm::Status(bm::Error::invalid_argument, "not made");
       if (candidates > 0) {  // the one call, samples to refined map (timed whole)
         bm::MatchOptions options;
         options.samples = features;
@@ -256,16 +256,14 @@ int main(int argc, char** argv) {
         options.refine_options.last = spectral;
         options.candidates = candidates;
         auto found = bm::match(da.mesh, b.complete.mesh, options);
-        map = found ? bm::Result<bm::DenseCorrespondence<double, std::uint32_t>>(found->dense)
-                    : bm::Result<bm::DenseCorrespondence<double, std::uint32_t>>(found.status());
+        map = found ? DenseResult(found->dense) : DenseResult(found.status());
         if (found && per_pair_lines) chosen[k] = found->samples;
       } else {
         auto matches = voting ? bm::vote_correspondence(da.maps, b.complete.maps)
                               : bm::consistent_correspondence(da.maps, da.fields, b.complete.maps,
                                                               b.complete.fields);
-        map = matches
-                  ? bm::dense_correspondence(da.mesh, b.complete.mesh, *matches, dense_options)
-                  : bm::Result<bm::DenseCorrespondence<double, std::uint32_t>>(matches.status());
+        map = matches ? bm::dense_correspondence(da.mesh, b.complete.mesh, *matches, dense_options)
+                      : DenseResult(matches.status());
       }
       if (!map) {
         ++per_pair[k].refused;

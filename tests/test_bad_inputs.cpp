@@ -943,6 +943,8 @@ TEST_CASE("match catalogue: options and proxies the one call refuses, by name") 
        "candidates must be between 1 and 64, got 0"},
       {"a spectral option", bm::match(a, b, with([](auto& o) { o.spectral.count = 0; })).status(),
        "count must be between 1 and 4096, got 0"},
+      {"no candidate", bm::match(a, b, with([](auto& o) { o.candidates = 0; })).status(),
+       "candidates must be between 1 and 8, got 0"},
       {"a refine option",
        bm::match(a, b, with([](auto& o) { o.refine_options.step = 0; })).status(),
        "the spectral sizes must satisfy 1 <= first <= last and step >= 1, got first 20, last "

@@ -799,6 +799,10 @@ struct GeodesicFields {
   // The largest finite distance in any field: the "longest geodesic path on the shape" of
   // the paper's geodesic-map baseline (Section 4.1) as seen from these sources.
   Scalar largest_distance() const;
+  // The sources' spacing: how far the vertex farthest from them (of those any source reaches)
+  // lies from its nearest source, in the caller's units. Farthest-point sampling at
+  // SamplingOptions::spacing this value samples another shape as densely.
+  Scalar spacing() const;
   // The path from source i to target in source i's shortest-path tree, source first; empty
   // if unreachable.
   Result<std::vector<Index>> path(std::size_t i, Index target) const;
@@ -813,6 +817,16 @@ struct SamplingOptions {
   // A part in two pieces is sampled on both; specks and loose triangles below the share are
   // not. 0: every piece with area.
   double min_component = 0.05;
+  // Sampling by density instead of by count: when > 0, sampling stops as soon as every vertex
+  // of the pieces sampled lies within this geodesic distance (the caller's units) of a sample,
+  // and the count asked for is the most. A part and the whole it came from sampled at one
+  // spacing have samples at the same places; at one count, a part of a quarter of the area
+  // would be sampled four times as densely, and most of its samples would have no
+  // counterpart (match() samples its two shapes alike, MatchOptions::alike).
+  double spacing = 0;
+  // With a spacing, at least this many samples (at most the count asked for): a bilateral map
+  // needs two points.
+  std::size_t min_samples = 2;
 };
 
 // Deterministic geodesic farthest-point sampling: each next sample is the vertex farthest
@@ -1614,8 +1628,15 @@ Result<double> signature_distance(const Mesh<Scalar, Index>& mesh_a,
 
 // Every stage's options, with the tool's defaults.
 struct MatchOptions {
-  std::size_t samples = 50;                  // farthest-point samples on each shape
-  SamplingOptions sampling;                  // where the samples go
+  std::size_t samples = 50;  // farthest-point samples on the smaller shape (by area)
+  // Sample both shapes alike (issue 34): the larger one at the spacing (GeodesicFields::
+  // spacing) of the smaller one's `samples`, with at most max(samples, max_samples) samples. A
+  // part of a quarter of the whole then has its samples where the whole has its own; with
+  // the same count on both (false: the paper's setting) it is sampled four times as densely
+  // and most of its samples have no counterpart. Shapes of one area get about `samples` each.
+  bool alike = true;
+  std::size_t max_samples = 160;
+  SamplingOptions sampling;                  // where the samples go (its spacing is set by `alike`)
   MapOptions maps = MapOptions::oriented();  // the maps' layout (MapOptions::paper(): the paper's)
   ConsistentOptions consistent;              // the sparse matching (eq. 2-3)
   bool dense = true;                         // also map every vertex of A
@@ -1647,7 +1668,8 @@ struct Correspondence {
   // has no basis (its shifted Laplacian cannot be factorised), which leaves the map as
   // dense_correspondence made it.
   bool refined = false;
-  std::size_t samples = 0;  // the samples on A of the matching kept (see `candidates`)
+  std::size_t samples = 0;    // the samples on A of the matching kept (see `candidates`)
+  std::size_t samples_b = 0;  // and on B
   // signature_distance of the kept map (the score it was chosen by); -1 when not refined.
   double signature_distance = -1;
   // The share of A's area the correspondence covers: with the dense map, of the faces whose
@@ -3389,6 +3411,17 @@ Scalar GeodesicFields<Scalar, Index>::largest_distance() const {
 }
 
 template <class Scalar, class Index>
+Scalar GeodesicFields<Scalar, Index>::spacing() const {
+  Scalar farthest = 0;
+  for (std::size_t v = 0; v < vertex_count; ++v) {
+    Scalar nearest = detail::infinity<Scalar>();
+    for (std::size_t i = 0; i < size(); ++i) nearest = std::min(nearest, distances(i)[v]);
+    if (nearest < detail::infinity<Scalar>() && nearest > farthest) farthest = nearest;
+  }
+  return farthest;
+}
+
+template <class Scalar, class Index>
 Result<std::vector<Index>> GeodesicFields<Scalar, Index>::path(std::size_t i, Index target) const {
   if (i >= size()) {
     return detail::failure(Error::index_out_of_range, "field ", i, " is out of range: there are ",
@@ -3480,10 +3513,24 @@ std::vector<Id> sampled_vertices(const Mesh<Scalar, Index>& mesh, Id seed, doubl
 // far (+inf on a component without one); each new sample's search is capped by it, so it
 // visits only the vertices the sample brings nearer (its Voronoi cell), and those get the
 // distances a full search gives, bit for bit. The next sample is the candidate with the
-// largest nearest[v] (ties: lowest id). Progress: samples i of `count`.
+// largest nearest[v] (ties: lowest id); with a spacing, sampling stops early once that is
+// within it and there are min_samples. Progress: samples i of `count`.
+inline Status check_sampling_options(const SamplingOptions& options) {
+  if (!(options.min_component >= 0 && options.min_component <= 1)) {
+    return failure(Error::invalid_argument, "min_component must be in [0, 1], got ",
+                   options.min_component);
+  }
+  if (!(options.spacing >= 0 && options.spacing < infinity<double>())) {
+    return failure(Error::invalid_argument, "spacing must be a finite distance >= 0, got ",
+                   options.spacing);
+  }
+  return {};
+}
+
 template <class Scalar, class Index>
 Result<std::vector<Index>> farthest_points(const Mesh<Scalar, Index>& mesh, Id seed,
-                                           std::size_t count, const std::vector<Id>& candidates,
+                                           std::size_t count, const SamplingOptions& options,
+                                           const std::vector<Id>& candidates,
                                            const Execution& execution) {
   GeodesicSolver<Scalar, Index> solver(mesh);
   std::vector<Scalar> nearest(mesh.vertex_count(), infinity<Scalar>());
@@ -3500,6 +3547,9 @@ Result<std::vector<Index>> farthest_points(const Mesh<Scalar, Index>& mesh, Id s
       if (nearest[v] > farthest)
         farthest = nearest[v], next = v;  // ascending ids: ties keep the lower
     }
+    if (options.spacing > 0 && i + 1 >= options.min_samples &&
+        static_cast<double>(farthest) <= options.spacing)
+      break;
     if (i + 1 < count && !(farthest > 0)) {
       return failure(Error::invalid_argument, "asked for ", count,
                      " samples, but the sampled components have only ", i + 1,
@@ -3521,17 +3571,14 @@ Result<GeodesicFields<Scalar, Index>> farthest_point_fields(const Mesh<Scalar, I
   Status status = detail::check_mesh(mesh, "the mesh");
   if (status && count == 0)
     status = detail::failure(Error::invalid_argument, "asked for 0 samples");
-  if (status && !(options.min_component >= 0 && options.min_component <= 1)) {
-    status = detail::failure(Error::invalid_argument, "min_component must be in [0, 1], got ",
-                             options.min_component);
-  }
+  if (status) status = detail::check_sampling_options(options);
   Id seed = 0;
   if (status) status = detail::first_sample(mesh, options.seed, seed);
   if (status) status = detail::check_field_memory(mesh, count);
   if (!status) return status;
   // The samples are the first half of the work, their fields the second.
   auto samples = detail::farthest_points(
-      mesh, seed, count, detail::sampled_vertices(mesh, seed, options.min_component),
+      mesh, seed, count, options, detail::sampled_vertices(mesh, seed, options.min_component),
       detail::phase_of(execution, 0, count, 2 * count));
   if (!samples) return samples.status();
   return geodesic_fields(mesh, *samples, detail::phase_of(execution, count, 2 * count, 2 * count));
@@ -6760,7 +6807,7 @@ Result<std::size_t> landmark_rounds(const Mesh<Scalar, Index>& mesh_a,
   if (count > 0 && first_sample(mesh_a, -1, seed)) {
     const std::vector<Id> candidates =
         sampled_vertices(mesh_a, seed, SamplingOptions{}.min_component);
-    auto found = farthest_points(mesh_a, seed, count, candidates, Execution{});
+    auto found = farthest_points(mesh_a, seed, count, SamplingOptions{}, candidates, Execution{});
     if (found) {  // fewer distinct vertices: no refinement
       for (const Index v : *found) samples.push_back(static_cast<Id>(v));
     }
@@ -8161,11 +8208,10 @@ struct Described {
 };
 
 template <class Scalar, class Index>
-Result<Described<Scalar, Index>> describe_shape(const Mesh<Scalar, Index>& mesh,
-                                                std::size_t samples, const MatchOptions& options,
-                                                const Execution& execution, std::size_t begin,
-                                                const char* shape) {
-  auto fields = farthest_point_fields(mesh, samples, options.sampling,
+Result<Described<Scalar, Index>> describe_shape(
+    const Mesh<Scalar, Index>& mesh, std::size_t samples, const SamplingOptions& sampling,
+    const MatchOptions& options, const Execution& execution, std::size_t begin, const char* shape) {
+  auto fields = farthest_point_fields(mesh, samples, sampling,
                                       phase_of(execution, begin, begin + 500, match_total));
   if (!fields) return about(fields.status(), shape);
   auto maps = bilateral_maps(mesh, *fields, options.maps, nullptr,
@@ -8214,6 +8260,7 @@ inline Status check_match_options(const MatchOptions& options) {
     return failure(Error::invalid_argument, "samples must be at least 2 (a bilateral map has two ",
                    "points), got ", options.samples);
   }
+  if (Status status = check_sampling_options(options.sampling); !status) return status;
   if (options.candidates < 1 || options.candidates > 8) {
     return failure(Error::invalid_argument, "candidates must be between 1 and 8, got ",
                    options.candidates);
@@ -8242,13 +8289,43 @@ Result<std::vector<SpectralBasis<Scalar, Index>>> both_bases(const Mesh<Scalar, 
   return out;
 }
 
-// One sparse matching of `samples` samples on the meshes given (the shapes or their proxies),
-// with A's samples, and with `dense` its dense map, refined and scored in `bases` when there
-// are any.
+// Both shapes' samples and maps: `samples` on each, or with MatchOptions::alike that many on
+// the smaller (by area) and the larger at its spacing, with at least `samples` (a more compact
+// shape could do with fewer) and at most max(samples, max_samples). A on [0, 2000) of the
+// scale, B on [2000, 4000).
+template <class Scalar, class Index>
+Result<std::pair<Described<Scalar, Index>, Described<Scalar, Index>>> describe_both(
+    const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b, std::size_t samples,
+    const MatchOptions& options, const Execution& execution) {
+  const bool a_first = !options.alike || !(b.total_area() < a.total_area());
+  const Mesh<Scalar, Index>& first = a_first ? a : b;
+  const Mesh<Scalar, Index>& second = a_first ? b : a;
+  const char* names[2] = {a_first ? "mesh A" : "mesh B", a_first ? "mesh B" : "mesh A"};
+  const std::size_t begin[2] = {a_first ? 0u : 2000u, a_first ? 2000u : 0u};
+  auto one =
+      describe_shape(first, samples, options.sampling, options, execution, begin[0], names[0]);
+  if (!one) return one.status();
+  SamplingOptions sampling = options.sampling;
+  std::size_t most = samples;
+  if (options.alike && one->fields.spacing() > 0) {
+    sampling.spacing = static_cast<double>(one->fields.spacing());
+    sampling.min_samples = samples;
+    most = std::max(samples, options.max_samples);
+  }
+  auto two = describe_shape(second, most, sampling, options, execution, begin[1], names[1]);
+  if (!two) return two.status();
+  if (a_first) return std::pair{std::move(*one), std::move(*two)};
+  return std::pair{std::move(*two), std::move(*one)};
+}
+
+// One sparse matching of `samples` samples on the smaller of the meshes given (describe_both;
+// the shapes or their proxies), and with `dense` its dense map, refined and scored in `bases`
+// when there are any.
 template <class Scalar, class Index>
 struct Candidate {
   Matches<Scalar, Index> matches;
   Described<Scalar, Index> described_a;
+  std::size_t samples_b = 0;
   DenseCorrespondence<Scalar, Index> dense;
   bool refined = false;
   double score = -1;  // signature_distance of the refined map
@@ -8261,14 +8338,14 @@ Result<Candidate<Scalar, Index>> candidate(const Mesh<Scalar, Index>& a,
                                            const std::vector<SpectralBasis<Scalar, Index>>& bases,
                                            const Execution& execution) {
   Candidate<Scalar, Index> out;
-  auto da = describe_shape(a, samples, options, execution, 0, "mesh A");
-  if (!da) return da.status();
-  auto db = describe_shape(b, samples, options, execution, 2000, "mesh B");
-  if (!db) return db.status();
-  out.described_a = std::move(*da);
-  auto matches =
-      consistent_correspondence(out.described_a.maps, out.described_a.fields, db->maps, db->fields,
-                                options.consistent, phase_of(execution, 4000, 5000, match_total));
+  auto both = describe_both(a, b, samples, options, execution);
+  if (!both) return both.status();
+  out.described_a = std::move(both->first);
+  const Described<Scalar, Index>& described_b = both->second;
+  out.samples_b = described_b.fields.size();
+  auto matches = consistent_correspondence(out.described_a.maps, out.described_a.fields,
+                                           described_b.maps, described_b.fields, options.consistent,
+                                           phase_of(execution, 4000, 5000, match_total));
   if (!matches) return matches.status();
   out.matches = std::move(*matches);
   if (!options.dense) return out;
@@ -8332,6 +8409,7 @@ Correspondence<Scalar, Index> correspondence_of(const Candidate<Scalar, Index>& 
   Correspondence<Scalar, Index> out;
   out.matches = std::move(matches);
   out.samples = kept.described_a.fields.size();
+  out.samples_b = kept.samples_b;
   out.refined = kept.refined;
   out.signature_distance = kept.score;
   return out;

@@ -27,6 +27,10 @@ struct GeodesicFields {
   // The largest finite distance in any field: the "longest geodesic path on the shape" of
   // the paper's geodesic-map baseline (Section 4.1) as seen from these sources.
   Scalar largest_distance() const;
+  // The sources' spacing: how far the vertex farthest from them (of those any source reaches)
+  // lies from its nearest source, in the caller's units. Farthest-point sampling at
+  // SamplingOptions::spacing this value samples another shape as densely.
+  Scalar spacing() const;
   // The path from source i to target in source i's shortest-path tree, source first; empty
   // if unreachable.
   Result<std::vector<Index>> path(std::size_t i, Index target) const;
@@ -41,6 +45,16 @@ struct SamplingOptions {
   // A part in two pieces is sampled on both; specks and loose triangles below the share are
   // not. 0: every piece with area.
   double min_component = 0.05;
+  // Sampling by density instead of by count: when > 0, sampling stops as soon as every vertex
+  // of the pieces sampled lies within this geodesic distance (the caller's units) of a sample,
+  // and the count asked for is the most. A part and the whole it came from sampled at one
+  // spacing have samples at the same places; at one count, a part of a quarter of the area
+  // would be sampled four times as densely, and most of its samples would have no
+  // counterpart (match() samples its two shapes alike, MatchOptions::alike).
+  double spacing = 0;
+  // With a spacing, at least this many samples (at most the count asked for): a bilateral map
+  // needs two points.
+  std::size_t min_samples = 2;
 };
 
 // Deterministic geodesic farthest-point sampling: each next sample is the vertex farthest

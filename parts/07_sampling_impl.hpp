@@ -167,6 +167,17 @@ Scalar GeodesicFields<Scalar, Index>::largest_distance() const {
 }
 
 template <class Scalar, class Index>
+Scalar GeodesicFields<Scalar, Index>::spacing() const {
+  Scalar farthest = 0;
+  for (std::size_t v = 0; v < vertex_count; ++v) {
+    Scalar nearest = detail::infinity<Scalar>();
+    for (std::size_t i = 0; i < size(); ++i) nearest = std::min(nearest, distances(i)[v]);
+    if (nearest < detail::infinity<Scalar>() && nearest > farthest) farthest = nearest;
+  }
+  return farthest;
+}
+
+template <class Scalar, class Index>
 Result<std::vector<Index>> GeodesicFields<Scalar, Index>::path(std::size_t i, Index target) const {
   if (i >= size()) {
     return detail::failure(Error::index_out_of_range, "field ", i, " is out of range: there are ",
@@ -258,10 +269,24 @@ std::vector<Id> sampled_vertices(const Mesh<Scalar, Index>& mesh, Id seed, doubl
 // far (+inf on a component without one); each new sample's search is capped by it, so it
 // visits only the vertices the sample brings nearer (its Voronoi cell), and those get the
 // distances a full search gives, bit for bit. The next sample is the candidate with the
-// largest nearest[v] (ties: lowest id). Progress: samples i of `count`.
+// largest nearest[v] (ties: lowest id); with a spacing, sampling stops early once that is
+// within it and there are min_samples. Progress: samples i of `count`.
+inline Status check_sampling_options(const SamplingOptions& options) {
+  if (!(options.min_component >= 0 && options.min_component <= 1)) {
+    return failure(Error::invalid_argument, "min_component must be in [0, 1], got ",
+                   options.min_component);
+  }
+  if (!(options.spacing >= 0 && options.spacing < infinity<double>())) {
+    return failure(Error::invalid_argument, "spacing must be a finite distance >= 0, got ",
+                   options.spacing);
+  }
+  return {};
+}
+
 template <class Scalar, class Index>
 Result<std::vector<Index>> farthest_points(const Mesh<Scalar, Index>& mesh, Id seed,
-                                           std::size_t count, const std::vector<Id>& candidates,
+                                           std::size_t count, const SamplingOptions& options,
+                                           const std::vector<Id>& candidates,
                                            const Execution& execution) {
   GeodesicSolver<Scalar, Index> solver(mesh);
   std::vector<Scalar> nearest(mesh.vertex_count(), infinity<Scalar>());
@@ -278,6 +303,9 @@ Result<std::vector<Index>> farthest_points(const Mesh<Scalar, Index>& mesh, Id s
       if (nearest[v] > farthest)
         farthest = nearest[v], next = v;  // ascending ids: ties keep the lower
     }
+    if (options.spacing > 0 && i + 1 >= options.min_samples &&
+        static_cast<double>(farthest) <= options.spacing)
+      break;
     if (i + 1 < count && !(farthest > 0)) {
       return failure(Error::invalid_argument, "asked for ", count,
                      " samples, but the sampled components have only ", i + 1,
@@ -299,17 +327,14 @@ Result<GeodesicFields<Scalar, Index>> farthest_point_fields(const Mesh<Scalar, I
   Status status = detail::check_mesh(mesh, "the mesh");
   if (status && count == 0)
     status = detail::failure(Error::invalid_argument, "asked for 0 samples");
-  if (status && !(options.min_component >= 0 && options.min_component <= 1)) {
-    status = detail::failure(Error::invalid_argument, "min_component must be in [0, 1], got ",
-                             options.min_component);
-  }
+  if (status) status = detail::check_sampling_options(options);
   Id seed = 0;
   if (status) status = detail::first_sample(mesh, options.seed, seed);
   if (status) status = detail::check_field_memory(mesh, count);
   if (!status) return status;
   // The samples are the first half of the work, their fields the second.
   auto samples = detail::farthest_points(
-      mesh, seed, count, detail::sampled_vertices(mesh, seed, options.min_component),
+      mesh, seed, count, options, detail::sampled_vertices(mesh, seed, options.min_component),
       detail::phase_of(execution, 0, count, 2 * count));
   if (!samples) return samples.status();
   return geodesic_fields(mesh, *samples, detail::phase_of(execution, count, 2 * count, 2 * count));

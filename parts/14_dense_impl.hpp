@@ -817,7 +817,7 @@ Result<std::size_t> landmark_rounds(const Mesh<Scalar, Index>& mesh_a,
   if (count > 0 && first_sample(mesh_a, -1, seed)) {
     const std::vector<Id> candidates =
         sampled_vertices(mesh_a, seed, SamplingOptions{}.min_component);
-    auto found = farthest_points(mesh_a, seed, count, candidates, Execution{});
+    auto found = farthest_points(mesh_a, seed, count, SamplingOptions{}, candidates, Execution{});
     if (found) {  // fewer distinct vertices: no refinement
       for (const Index v : *found) samples.push_back(static_cast<Id>(v));
     }

@@ -11,8 +11,15 @@
 
 // Every stage's options, with the tool's defaults.
 struct MatchOptions {
-  std::size_t samples = 50;                  // farthest-point samples on each shape
-  SamplingOptions sampling;                  // where the samples go
+  std::size_t samples = 50;  // farthest-point samples on the smaller shape (by area)
+  // Sample both shapes alike (issue 34): the larger one at the spacing (GeodesicFields::
+  // spacing) of the smaller one's `samples`, with at most max(samples, max_samples) samples. A
+  // part of a quarter of the whole then has its samples where the whole has its own; with
+  // the same count on both (false: the paper's setting) it is sampled four times as densely
+  // and most of its samples have no counterpart. Shapes of one area get about `samples` each.
+  bool alike = true;
+  std::size_t max_samples = 160;
+  SamplingOptions sampling;                  // where the samples go (its spacing is set by `alike`)
   MapOptions maps = MapOptions::oriented();  // the maps' layout (MapOptions::paper(): the paper's)
   ConsistentOptions consistent;              // the sparse matching (eq. 2-3)
   bool dense = true;                         // also map every vertex of A
@@ -44,7 +51,8 @@ struct Correspondence {
   // has no basis (its shifted Laplacian cannot be factorised), which leaves the map as
   // dense_correspondence made it.
   bool refined = false;
-  std::size_t samples = 0;  // the samples on A of the matching kept (see `candidates`)
+  std::size_t samples = 0;    // the samples on A of the matching kept (see `candidates`)
+  std::size_t samples_b = 0;  // and on B
   // signature_distance of the kept map (the score it was chosen by); -1 when not refined.
   double signature_distance = -1;
   // The share of A's area the correspondence covers: with the dense map, of the faces whose

@@ -24,11 +24,10 @@ struct Described {
 };
 
 template <class Scalar, class Index>
-Result<Described<Scalar, Index>> describe_shape(const Mesh<Scalar, Index>& mesh,
-                                                std::size_t samples, const MatchOptions& options,
-                                                const Execution& execution, std::size_t begin,
-                                                const char* shape) {
-  auto fields = farthest_point_fields(mesh, samples, options.sampling,
+Result<Described<Scalar, Index>> describe_shape(
+    const Mesh<Scalar, Index>& mesh, std::size_t samples, const SamplingOptions& sampling,
+    const MatchOptions& options, const Execution& execution, std::size_t begin, const char* shape) {
+  auto fields = farthest_point_fields(mesh, samples, sampling,
                                       phase_of(execution, begin, begin + 500, match_total));
   if (!fields) return about(fields.status(), shape);
   auto maps = bilateral_maps(mesh, *fields, options.maps, nullptr,
@@ -77,6 +76,7 @@ inline Status check_match_options(const MatchOptions& options) {
     return failure(Error::invalid_argument, "samples must be at least 2 (a bilateral map has two ",
                    "points), got ", options.samples);
   }
+  if (Status status = check_sampling_options(options.sampling); !status) return status;
   if (options.candidates < 1 || options.candidates > 8) {
     return failure(Error::invalid_argument, "candidates must be between 1 and 8, got ",
                    options.candidates);
@@ -105,13 +105,43 @@ Result<std::vector<SpectralBasis<Scalar, Index>>> both_bases(const Mesh<Scalar, 
   return out;
 }
 
-// One sparse matching of `samples` samples on the meshes given (the shapes or their proxies),
-// with A's samples, and with `dense` its dense map, refined and scored in `bases` when there
-// are any.
+// Both shapes' samples and maps: `samples` on each, or with MatchOptions::alike that many on
+// the smaller (by area) and the larger at its spacing, with at least `samples` (a more compact
+// shape could do with fewer) and at most max(samples, max_samples). A on [0, 2000) of the
+// scale, B on [2000, 4000).
+template <class Scalar, class Index>
+Result<std::pair<Described<Scalar, Index>, Described<Scalar, Index>>> describe_both(
+    const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b, std::size_t samples,
+    const MatchOptions& options, const Execution& execution) {
+  const bool a_first = !options.alike || !(b.total_area() < a.total_area());
+  const Mesh<Scalar, Index>& first = a_first ? a : b;
+  const Mesh<Scalar, Index>& second = a_first ? b : a;
+  const char* names[2] = {a_first ? "mesh A" : "mesh B", a_first ? "mesh B" : "mesh A"};
+  const std::size_t begin[2] = {a_first ? 0u : 2000u, a_first ? 2000u : 0u};
+  auto one =
+      describe_shape(first, samples, options.sampling, options, execution, begin[0], names[0]);
+  if (!one) return one.status();
+  SamplingOptions sampling = options.sampling;
+  std::size_t most = samples;
+  if (options.alike && one->fields.spacing() > 0) {
+    sampling.spacing = static_cast<double>(one->fields.spacing());
+    sampling.min_samples = samples;
+    most = std::max(samples, options.max_samples);
+  }
+  auto two = describe_shape(second, most, sampling, options, execution, begin[1], names[1]);
+  if (!two) return two.status();
+  if (a_first) return std::pair{std::move(*one), std::move(*two)};
+  return std::pair{std::move(*two), std::move(*one)};
+}
+
+// One sparse matching of `samples` samples on the smaller of the meshes given (describe_both;
+// the shapes or their proxies), and with `dense` its dense map, refined and scored in `bases`
+// when there are any.
 template <class Scalar, class Index>
 struct Candidate {
   Matches<Scalar, Index> matches;
   Described<Scalar, Index> described_a;
+  std::size_t samples_b = 0;
   DenseCorrespondence<Scalar, Index> dense;
   bool refined = false;
   double score = -1;  // signature_distance of the refined map
@@ -124,14 +154,14 @@ Result<Candidate<Scalar, Index>> candidate(const Mesh<Scalar, Index>& a,
                                            const std::vector<SpectralBasis<Scalar, Index>>& bases,
                                            const Execution& execution) {
   Candidate<Scalar, Index> out;
-  auto da = describe_shape(a, samples, options, execution, 0, "mesh A");
-  if (!da) return da.status();
-  auto db = describe_shape(b, samples, options, execution, 2000, "mesh B");
-  if (!db) return db.status();
-  out.described_a = std::move(*da);
-  auto matches =
-      consistent_correspondence(out.described_a.maps, out.described_a.fields, db->maps, db->fields,
-                                options.consistent, phase_of(execution, 4000, 5000, match_total));
+  auto both = describe_both(a, b, samples, options, execution);
+  if (!both) return both.status();
+  out.described_a = std::move(both->first);
+  const Described<Scalar, Index>& described_b = both->second;
+  out.samples_b = described_b.fields.size();
+  auto matches = consistent_correspondence(out.described_a.maps, out.described_a.fields,
+                                           described_b.maps, described_b.fields, options.consistent,
+                                           phase_of(execution, 4000, 5000, match_total));
   if (!matches) return matches.status();
   out.matches = std::move(*matches);
   if (!options.dense) return out;
@@ -195,6 +225,7 @@ Correspondence<Scalar, Index> correspondence_of(const Candidate<Scalar, Index>& 
   Correspondence<Scalar, Index> out;
   out.matches = std::move(matches);
   out.samples = kept.described_a.fields.size();
+  out.samples_b = kept.samples_b;
   out.refined = kept.refined;
   out.signature_distance = kept.score;
   return out;

@@ -182,6 +182,28 @@ inline Partial punch_holes(const mesh_io::MeshData& m, std::size_t holes, double
   return remove_in_order(m, order, fraction, total);
 }
 
+// Keeps a geodesic ball of `fraction` of the area: the faces nearest to a centre (the
+// farthest-point sample number `centre`, 1 the first after the arbitrary seed), then the
+// largest piece.
+inline Partial keep_ball(const mesh_io::MeshData& m, double fraction, std::size_t centre = 1) {
+  using MeshD = bilateral_map::Mesh<double, std::uint32_t>;
+  auto mesh = MeshD::build_strided(m.positions.data(), m.vertex_count(), 24, m.triangles.data(),
+                                   m.triangles.size(), build_options());
+  if (!mesh) return {};
+  auto samples = bilateral_map::farthest_point_fields(*mesh, centre + 1);
+  if (!samples) return {};
+  auto distance = bilateral_map::geodesic_distances(*mesh, {samples->sources[centre]});
+  const auto face_distance = *bilateral_map::face_values(*mesh, *distance);
+  std::vector<std::pair<double, std::size_t>> order;  // farthest first: removed first
+  double total = 0;
+  for (std::size_t f = 0; f < mesh->face_count(); ++f) {
+    order.push_back({face_distance[f], mesh->input_face(f)});
+    total += mesh->face_area(f);
+  }
+  std::sort(order.rbegin(), order.rend());
+  return remove_in_order(m, order, 1 - fraction, total);
+}
+
 }  // namespace partial
 
 #endif  // BILATERAL_MAP_SUPPORT_PARTIAL_HPP_INCLUDED

@@ -13,7 +13,7 @@ set(_bm_tests_pipeline test_bad_inputs.cpp test_descriptor.cpp test_oriented.cpp
     test_fuzz_regressions.cpp test_reproducible.cpp test_retrieval.cpp test_dense.cpp)
 add_executable(bilateral_map_tests main.cpp second_unit.cpp ${_bm_tests_geometry} ${_bm_tests_pipeline})
 target_link_libraries(bilateral_map_tests PRIVATE bilateral_map_support bilateral_map_warnings
-                      doctest::doctest)
+                      bilateral_map_proxy doctest::doctest)
 set_target_properties(bilateral_map_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
 set_source_files_properties(${_bm_tests_geometry} PROPERTIES UNITY_GROUP geometry)
 set_source_files_properties(${_bm_tests_pipeline} PROPERTIES UNITY_GROUP pipeline)

@@ -182,6 +182,13 @@ TEST_CASE("mesh catalogue: odd but valid input is kept, dropped or repaired, and
     seed.seed = 3;
     CHECK(bm::farthest_point_fields(m, 2, seed).status().message() ==
           "seed vertex 3 is in no face");
+    for (const double spacing : {-1.0, std::nan(""), HUGE_VAL}) {
+      bm::SamplingOptions by_spacing;
+      by_spacing.spacing = spacing;
+      const bm::Status status = bm::farthest_point_fields(m, 2, by_spacing).status();
+      CHECK(status.code() == bm::Error::invalid_argument);
+      CHECK(status.message().rfind("spacing must be a finite distance >= 0, got ", 0) == 0);
+    }
   }
   SUBCASE("duplicate faces, also reversed") {
     const MeshD m = build_ok(mesh_of({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 2, 2, 1, 0, 1, 2, 0}));
@@ -917,6 +924,7 @@ TEST_CASE("match catalogue: options and proxies the one call refuses, by name") 
   std::vector<std::uint32_t> all(a.vertex_count());
   for (std::uint32_t v = 0; v < all.size(); ++v) all[v] = v;
   const Proxy own{a, all}, short_list{a, {0, 1, 2}};
+  REQUIRE(b.total_area() < a.total_area());  // B is sampled first (MatchOptions::alike)
   struct Case {
     const char* what;
     bm::Status status;
@@ -927,11 +935,14 @@ TEST_CASE("match catalogue: options and proxies the one call refuses, by name") 
        "samples must be at least 2 (a bilateral map has two points), got 1"},
       {"min_component 2",
        bm::match(a, b, with([](auto& o) { o.sampling.min_component = 2; })).status(),
-       "mesh A: min_component must be in [0, 1], got 2"},
-      {"a sampling of A past its vertices",
+       "min_component must be in [0, 1], got 2"},
+      {"a negative spacing",
+       bm::match(a, b, with([](auto& o) { o.sampling.spacing = -1; })).status(),
+       "spacing must be a finite distance >= 0, got -1"},
+      {"a sampling past the vertices (B is the smaller, sampled by count: MatchOptions::alike)",
        bm::match(a, b, with([](auto& o) { o.samples = 5000; })).status(),
-       "mesh A: asked for 5000 samples, but the sampled components have only " +
-           std::to_string(a.vertex_count()) + " distinct vertices"},
+       "mesh B: asked for 5000 samples, but the sampled components have only " +
+           std::to_string(b.vertex_count()) + " distinct vertices"},
       {"a proxy list shorter than its mesh", bm::match(a, b, short_list, own, {}).status(),
        "the proxy of A has " + std::to_string(a.vertex_count()) +
            " vertices and 3 entries of full_vertex; one each"},

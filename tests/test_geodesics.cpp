@@ -136,6 +136,39 @@ TEST_CASE("farthest-point sampling is deterministic and spreads out") {
         bm::Error::invalid_argument);
 }
 
+TEST_CASE("farthest-point sampling by spacing stops where the samples cover the shape") {
+  const MeshD mesh = build_ok(shapes::jittered(shapes::icosphere(3), 0.01));
+  auto by_count = bm::farthest_point_fields(mesh, 40);
+  REQUIRE(by_count.ok());
+  // Each count's spacing is what the next sample would be from the earlier ones: it does not
+  // grow as samples are added.
+  const double spacing_12 = bm::farthest_point_fields(mesh, 12)->spacing();
+  CHECK(by_count->spacing() <= spacing_12);
+  CHECK(by_count->spacing() > 0);
+  // Sampling at the spacing of 12 samples gives those 12 samples again (a prefix of the
+  // count's order), however many more it may take.
+  bm::SamplingOptions options;
+  options.spacing = spacing_12;
+  auto by_spacing = bm::farthest_point_fields(mesh, 40, options);
+  REQUIRE(by_spacing.ok());
+  CHECK(by_spacing->size() == 12);
+  CHECK(std::equal(by_spacing->sources.begin(), by_spacing->sources.end(),
+                   by_count->sources.begin()));
+  CHECK(by_spacing->spacing() <= spacing_12);
+  // The count is the most; min_samples the fewest.
+  CHECK(bm::farthest_point_fields(mesh, 5, options)->size() == 5);
+  options.spacing = 1e9;  // one sample would do
+  CHECK(bm::farthest_point_fields(mesh, 40, options)->size() == 2);
+  options.min_samples = 7;
+  CHECK(bm::farthest_point_fields(mesh, 40, options)->size() == 7);
+  // Twice the sphere's size at twice the spacing: the same samples (the caller's units).
+  mesh_io::MeshData big = shapes::jittered(shapes::icosphere(3), 0.01);
+  for (double& x : big.positions) x *= 2;
+  options = {};
+  options.spacing = 2 * spacing_12;
+  CHECK(bm::farthest_point_fields(build_ok(big), 40, options)->sources == by_spacing->sources);
+}
+
 TEST_CASE("the solver reuses its buffers across runs") {
   const MeshD mesh = build_ok(shapes::grid(6, 6));
   bm::GeodesicSolver<double, std::uint32_t> solver(mesh);

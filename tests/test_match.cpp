@@ -73,9 +73,20 @@ TEST_CASE("match is the step-by-step pipeline with the same options, in one call
   bm::MatchOptions options = small_options();
   options.candidates = 1;
   const Correspondence c = match_ok(a, b, options);
-  auto fa = bm::farthest_point_fields(a, options.samples, options.sampling);
-  auto fb = bm::farthest_point_fields(b, options.samples, options.sampling);
-  REQUIRE((fa.ok() && fb.ok()));
+  // Sampled alike (MatchOptions::alike): the smaller shape by count, the larger at its
+  // spacing, with at least as many samples.
+  const bool a_smaller = !(b.total_area() < a.total_area());
+  auto first = bm::farthest_point_fields(a_smaller ? a : b, options.samples, options.sampling);
+  REQUIRE(first.ok());
+  bm::SamplingOptions alike = options.sampling;
+  alike.spacing = first->spacing();
+  alike.min_samples = options.samples;
+  auto second = bm::farthest_point_fields(a_smaller ? b : a, options.max_samples, alike);
+  REQUIRE(second.ok());
+  auto fa = a_smaller ? std::move(first) : std::move(second);
+  auto fb = a_smaller ? std::move(second) : std::move(first);
+  CHECK(c.samples == fa->size());
+  CHECK(c.samples_b == fb->size());
   auto ma = bm::bilateral_maps(a, *fa, options.maps), mb = bm::bilateral_maps(b, *fb, options.maps);
   REQUIRE((ma.ok() && mb.ok()));
   auto matches = bm::consistent_correspondence(*ma, *fa, *mb, *fb, options.consistent);
@@ -221,6 +232,33 @@ TEST_CASE("a Result read while it holds an error throws, in every build") {
                     "make it with Mesh::build");
 }
 #endif
+
+TEST_CASE("a part and its whole are sampled alike, whichever is A") {
+  const mesh_io::MeshData rest = figure::make(0.12);
+  const partial::Partial part = partial::cut_by_plane(rest, 0.6);
+  const MeshD a = build_ok(part.mesh, partial::build_options()), b = build_ok(rest);
+  const double ratio = b.total_area() / a.total_area();
+  REQUIRE(ratio > 2);
+  bm::MatchOptions options = small_options();
+  options.dense = false;
+  const Correspondence forward = match_ok(a, b, options);
+  CHECK(forward.samples == 30);
+  // About 30 times the ratio of the areas on the whole (boundaries and limbs make it inexact).
+  INFO("area ratio " << ratio << ", samples on the whole " << forward.samples_b);
+  CHECK(static_cast<double>(forward.samples_b) > 0.6 * 30 * ratio);
+  CHECK(static_cast<double>(forward.samples_b) < 1.6 * 30 * ratio);
+  CHECK(forward.samples_b <= options.max_samples);
+  const Correspondence backward = match_ok(b, a, options);
+  CHECK(backward.samples == forward.samples_b);
+  CHECK(backward.samples_b == 30);
+  // The cap, and the paper's setting: the same count on both.
+  options.max_samples = 40;
+  CHECK(match_ok(a, b, options).samples_b == 40);
+  options.alike = false;
+  const Correspondence same = match_ok(a, b, options);
+  CHECK(same.samples == 30);
+  CHECK(same.samples_b == 30);
+}
 
 TEST_CASE("every piece of a part in two pieces is sampled and mapped") {
   // A band across the figure's middle cut away: the head and arms above, the legs below.

@@ -45,9 +45,19 @@ int main(int argc, char** argv) {
   const MeshD cat0 = load(dir + "cat0.off"), cat1 = load(dir + "cat1.off");
   auto c = bm::match(cat0, cat1, options);
   if (!c) return std::fprintf(stderr, "%s\n", c.status().message().c_str()), 1;
-  auto fa = bm::farthest_point_fields(cat0, options.samples, options.sampling, options.execution);
-  auto fb = bm::farthest_point_fields(cat1, options.samples, options.sampling, options.execution);
-  if (!fa || !fb) return 1;
+  // Sampled alike (MatchOptions::alike): the smaller by count, the larger at its spacing.
+  const bool cat0_smaller = !(cat1.total_area() < cat0.total_area());
+  auto first = bm::farthest_point_fields(cat0_smaller ? cat0 : cat1, options.samples,
+                                         options.sampling, options.execution);
+  if (!first) return 1;
+  bm::SamplingOptions alike = options.sampling;
+  alike.spacing = first->spacing();
+  alike.min_samples = options.samples;
+  auto second = bm::farthest_point_fields(cat0_smaller ? cat1 : cat0, options.max_samples, alike,
+                                          options.execution);
+  if (!second) return 1;
+  auto fa = cat0_smaller ? std::move(first) : std::move(second);
+  auto fb = cat0_smaller ? std::move(second) : std::move(first);
   auto ma = bm::bilateral_maps(cat0, *fa, options.maps, nullptr, options.execution);
   auto mb = bm::bilateral_maps(cat1, *fb, options.maps, nullptr, options.execution);
   if (!ma || !mb) return 1;

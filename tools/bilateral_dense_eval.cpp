@@ -3,7 +3,9 @@
 //   bilateral_dense_eval [--data ../shared/data/tosca5k] [--output results] [--every 1]
 //                        [--features 50] [--threads 2] [--matching consistent|voting]
 //                        [--nearest K] [--rounds R] [--refine N] [--top S]
-//                        [--search local|exact] [--spectral K] [--match C] [--per-pair]
+//                        [--search local|exact] [--spectral K] [--match C] [--same-count]
+//                        [--consistent-candidates K] [--remeshed | --remeshed-only]
+//                        [--per-pair]
 //
 // For every test pair (A, B) (every k-th with --every k): A complete, cut by a plane (40% of
 // the area) or with five holes (20%), B complete. Oriented maps of 50 farthest-point samples,
@@ -15,7 +17,12 @@
 // per shape are scored (every 10th on TOSCA, every 25th on SCAPE): the error of a point is the
 // geodesic distance on B (edge graph) from the image of A's point to B's point, / sqrt(area of B);
 // "with flips" also accepts B's symmetric point. Unmatched points count as errors above every
-// threshold. Writes OUTPUT/dense_NAME.md and dense_curves_NAME.csv.
+// threshold. With --remeshed (needs meshoptimizer), three more sets of A: re-tessellated parts
+// (remesh.hpp) of a third of the area (a plane cut), a fifth (a geodesic ball) and half (24
+// holes); about 500 of a part's vertices are scored, each a point on an edge of the dataset
+// shape whose two ends are ground-truth points, its distance interpolated between theirs.
+// Every set also scores the sparse matches (the share within 0.10). Writes
+// OUTPUT/dense_NAME.md and dense_curves_NAME.csv.
 
 #include <algorithm>
 #include <atomic>
@@ -32,6 +39,7 @@
 #include "cli.hpp"
 #include "dataset.hpp"
 #include "partial.hpp"
+#include "remesh.hpp"
 
 namespace bm = bilateral_map;
 
@@ -42,7 +50,8 @@ const char* const usage =
     "N]\n"
     "                            [--matching consistent|voting] [--nearest K] [--rounds R]\n"
     "                            [--refine N] [--top S] [--search local|exact] [--spectral K]\n"
-    "                            [--match C] [--per-pair]\n"
+    "                            [--match C] [--same-count] [--consistent-candidates K]\n"
+    "                            [--remeshed | --remeshed-only] [--per-pair]\n"
     "\n"
     "Dense correspondence on the test pairs of DIR (laid out as ../shared/data/tosca5k or as\n"
     "../shared/data/scape): A complete, cut by 40% or with holes, against B complete; writes\n"
@@ -52,9 +61,12 @@ const char* const usage =
     "refine_points, top and search; --spectral K refines the map in Laplace-Beltrami bases\n"
     "of K eigenfunctions (refine_dense, RefineOptions' defaults with last K; 0, the default:\n"
     "not refined); --match C makes each pair by bm::match instead (its samples, C candidates,\n"
-    "refined with --spectral; all of it timed); --per-pair prints a line per pair (its mean "
-    "errors,\n"
-    "landmarks, share turned over) to standard output.\n";
+    "refined with --spectral; all of it timed; --same-count: the same sample count on both\n"
+    "shapes, not alike); --consistent-candidates K sets ConsistentOptions' candidates; --remeshed "
+    "adds re-tessellated parts of a third\n"
+    "and a fifth of the area and with half of it in holes (needs meshoptimizer; --remeshed-only:\n"
+    "those alone); --per-pair\n"
+    "prints a line per pair (its mean errors, landmarks, share turned over) to standard output.\n";
 
 constexpr std::size_t scored_points = 500;  // ground-truth points scored per shape, about
 
@@ -64,7 +76,9 @@ struct Described {
   cli::Maps maps;
   bm::SpectralBasis<double, std::uint32_t> basis;  // with --spectral
   std::vector<std::uint32_t>
-      vertex_of_original;  // partial shapes: original vertex -> vertex, or -1
+      vertex_of_original;               // cut and holed shapes: original vertex -> vertex, or -1
+  std::vector<remesh::Point> original;  // per vertex: where it lies on the dataset's shape
+  double kept_area = 1;                 // the share of the dataset shape's area
 };
 
 // A dataset shape with its description and the distances to its scored ground-truth points.
@@ -108,8 +122,42 @@ std::vector<float> distances_from(const cli::MeshD& mesh, std::uint32_t source) 
   return out;
 }
 
+// Where a point of the dataset's shape A lies on B by the ground truth: B's points at the two
+// ends of its original edge and their mirrors, with the edge's weight (remesh::Point).
+struct Truth {
+  std::uint32_t at[2], mirror[2];
+  double t = 0;
+};
+
+// False when an end of the point's edge is no ground-truth point of A.
+bool truth_of(const remesh::Point& p, const std::vector<std::uint32_t>& point_of_vertex,
+              const dataset::Shape& b, Truth& out) {
+  const std::uint32_t g[2] = {point_of_vertex[p.from], point_of_vertex[p.to]};
+  for (std::size_t e = 0; e < 2; ++e) {
+    if (g[e] == 0xffffffffu) return false;
+    out.at[e] = b.truth[g[e]];
+    out.mirror[e] = b.symmetric[g[e]];
+  }
+  out.t = p.t;
+  return true;
+}
+
+// The error of `image` against the truth, / sqrt(area B): plain, and with the mirror accepted.
+// The distance to a point of an edge is interpolated between its ends (both on B's graph).
+std::pair<double, double> errors(const dataset::Shape& b, std::uint32_t image, const Truth& truth) {
+  const std::vector<float> d = distances_from(b.mesh, image);
+  auto at = [&](const std::uint32_t(&ends)[2]) {
+    return ((1 - truth.t) * d[ends[0]] + truth.t * d[ends[1]]) / b.sqrt_area;
+  };
+  const double plain = at(truth.at);
+  return {plain, std::min(plain, at(truth.mirror))};
+}
+
 struct Result {
   std::vector<double> plain, flipped;  // one per evaluated ground-truth point (inf: unmatched)
+  std::vector<double> sparse;          // one per sparse match with ground truth: plain error
+  std::vector<double> kept_area;       // A's share of the dataset shape's area, per pair
+  std::vector<double> pair_mean;       // the mean plain error of each pair
   std::vector<double> seconds;         // dense step per pair
   std::size_t low_confidence = 0;  // pairs whose map is flagged DenseCorrespondence::low_confidence
   std::size_t refused = 0;         // pairs with no map (an error)
@@ -122,8 +170,10 @@ int main(int argc, char** argv) {
   std::string data_dir = "../shared/data/tosca5k", output = "results";
   std::size_t every = 1, features = 50;
   unsigned threads = 2;
-  bool voting = false, per_pair_lines = false;
+  bool voting = false, per_pair_lines = false, remeshed = false, same_count = false,
+       only_remeshed = false;
   bm::DenseOptions dense_options;
+  bm::ConsistentOptions consistent;
   cli::Arguments args(argc, argv, tool);
   while (args.next()) {
     const cli::Flag flag = args.features(features, 3);
@@ -157,6 +207,16 @@ int main(int argc, char** argv) {
     } else if (args.is("--match")) {
       if (!args.size_value(candidates) || candidates < 1 || candidates > 8)
         return args.usage_error("--match needs a candidate count from 1 to 8");
+    } else if (args.is("--consistent-candidates")) {
+      if (!args.size_value(consistent.candidates))
+        return args.usage_error("--consistent-candidates needs an integer");
+    } else if (args.is("--same-count")) {
+      same_count = true;
+    } else if (args.is("--remeshed") || args.is("--remeshed-only")) {
+      if (!remesh::available())
+        return args.usage_error("--remeshed needs meshoptimizer (Debian: libmeshoptimizer-dev)");
+      remeshed = true;
+      only_remeshed = args.is("--remeshed-only");
     } else if (args.is("--per-pair")) {
       per_pair_lines = true;
     } else if (args.is("--top")) {
@@ -195,6 +255,8 @@ int main(int argc, char** argv) {
       failed = true;
       return;
     }
+    for (std::uint32_t v = 0; v < s.mesh.vertex_count(); ++v)
+      out.complete.original.push_back({v, v, 0});
     for (std::size_t g = 0; g < s.truth.size(); g += truth_step) {
       out.to_truth.push_back(distances_from(s.mesh, s.truth[g]));
       out.to_symmetric.push_back(distances_from(s.mesh, s.symmetric[g]));
@@ -210,9 +272,35 @@ int main(int argc, char** argv) {
     for (double x : e) sum += std::isfinite(x) ? x : 1.0;
     return e.empty() ? 0.0 : sum / static_cast<double>(e.size());
   };
-  const char* variant_names[] = {"complete", "cut40", "holes"};
-  std::vector<Result> results(3);
-  for (int variant = 0; variant < 3; ++variant) {
+  auto share = [](const std::vector<double>& e, double t) {
+    std::size_t n = 0;
+    for (double x : e) n += x <= t;
+    return e.empty() ? 0.0 : static_cast<double>(n) / static_cast<double>(e.size());
+  };
+  // The shapes of each variant of A: complete; cut by 40% or with five holes (the original
+  // tessellation); and with --remeshed, re-tessellated parts (remesh.hpp): a plane cut keeping
+  // a third of the area, a geodesic ball of a fifth, and 24 holes removing half.
+  const char* variant_names[] = {"complete", "cut40", "holes", "part33", "ball20", "holes50"};
+  const int variant_count = remeshed ? 6 : 3;
+  auto make_part = [](const mesh_io::MeshData& m, int variant) {
+    switch (variant) {
+      case 1: return partial::cut_by_plane(m, 0.4);
+      case 2: return partial::punch_holes(m, 5, 0.2);
+      case 3: return partial::cut_by_plane(m, 2.0 / 3.0);
+      case 4: return partial::keep_ball(m, 0.2);
+      default: return partial::punch_holes(m, 24, 0.5);
+    }
+  };
+  // Per shape, its ground-truth point at each vertex (the first; -1: none).
+  std::map<std::string, std::vector<std::uint32_t>> point_of_vertex;
+  for (const auto& [name, shape] : data.shapes) {
+    auto& of = point_of_vertex[name];
+    of.assign(shape.mesh.vertex_count(), 0xffffffffu);
+    for (std::size_t g = shape.truth.size(); g-- > 0;)
+      of[shape.truth[g]] = static_cast<std::uint32_t>(g);
+  }
+  std::vector<Result> results(static_cast<std::size_t>(variant_count));
+  for (int variant = only_remeshed ? 3 : 0; variant < variant_count; ++variant) {
     // The A side of each pair: the complete shape or its partial copy.
     std::map<std::string, Described> partials;
     if (variant > 0) {
@@ -222,15 +310,24 @@ int main(int argc, char** argv) {
       for (const auto& a : list) partials[a];
       cli::parallel_each(list.size(), threads, [&](std::size_t i) {
         const dataset::Shape& s = data.shapes.at(list[i]);
-        const partial::Partial p = variant == 1 ? partial::cut_by_plane(s.data, 0.4)
-                                                : partial::punch_holes(s.data, 5, 0.2);
-        Described& d = partials.at(list[i]);
-        if (!describe(p.mesh, features, d)) {
+        const partial::Partial p = make_part(s.data, variant);
+        remesh::Part part;
+        if (variant < 3) {
+          part.mesh = p.mesh;
+          for (const std::uint32_t v : p.original_vertex) part.original.push_back({v, v, 0});
+        } else if (!remesh::retessellate(p, part)) {
           failed = true;
           return;
         }
+        Described& d = partials.at(list[i]);
+        if (!describe(part.mesh, features, d)) {
+          failed = true;
+          return;
+        }
+        d.original = std::move(part.original);
+        d.kept_area = 1 - p.removed_area_fraction;
         d.vertex_of_original.assign(s.mesh.vertex_count(), 0xffffffffu);
-        for (std::size_t v = 0; v < p.original_vertex.size(); ++v)
+        for (std::size_t v = 0; v < p.original_vertex.size() && variant < 3; ++v)
           d.vertex_of_original[p.original_vertex[v]] = static_cast<std::uint32_t>(v);
       });
       if (failed) return 1;
@@ -244,9 +341,11 @@ int main(int argc, char** argv) {
       const Scored& b = scored.at(pairs[k].second);
       const Described& da =
           variant == 0 ? scored.at(pairs[k].first).complete : partials.at(pairs[k].first);
+      const std::vector<std::uint32_t>& truth_points = point_of_vertex.at(pairs[k].first);
       const auto t0 = std::chrono::steady_clock::now();
       using DenseResult = bm::Result<bm::DenseCorrespondence<double, std::uint32_t>>;
       DenseResult map = bm::Status(bm::Error::invalid_argument, "not made");
+      bm::Matches<double, std::uint32_t> matches;
       if (candidates > 0) {  // the one call, samples to refined map (timed whole)
         bm::MatchOptions options;
         options.samples = features;
@@ -255,15 +354,19 @@ int main(int argc, char** argv) {
         options.spectral.count = spectral > 0 ? spectral : 1;
         options.refine_options.last = spectral;
         options.candidates = candidates;
+        options.alike = !same_count;
+        options.consistent = consistent;
         auto found = bm::match(da.mesh, b.complete.mesh, options);
         map = found ? DenseResult(found->dense) : DenseResult(found.status());
+        if (found) matches = found->matches;
         if (found && per_pair_lines) chosen[k] = found->samples;
       } else {
-        auto matches = voting ? bm::vote_correspondence(da.maps, b.complete.maps)
-                              : bm::consistent_correspondence(da.maps, da.fields, b.complete.maps,
-                                                              b.complete.fields);
-        map = matches ? bm::dense_correspondence(da.mesh, b.complete.mesh, *matches, dense_options)
-                      : DenseResult(matches.status());
+        auto sparse = voting ? bm::vote_correspondence(da.maps, b.complete.maps)
+                             : bm::consistent_correspondence(da.maps, da.fields, b.complete.maps,
+                                                             b.complete.fields, consistent);
+        map = sparse ? bm::dense_correspondence(da.mesh, b.complete.mesh, *sparse, dense_options)
+                     : DenseResult(sparse.status());
+        if (sparse) matches = std::move(*sparse);
       }
       if (!map) {
         ++per_pair[k].refused;
@@ -278,45 +381,66 @@ int main(int argc, char** argv) {
       }
       if (map && map->low_confidence) ++per_pair[k].low_confidence;
       per_pair[k].seconds.push_back(cli::seconds_since(t0));
-      for (std::size_t g = 0, used = 0; g < a.truth.size(); g += truth_step, ++used) {
-        const std::uint32_t va = variant == 0 ? a.truth[g] : da.vertex_of_original[a.truth[g]];
-        if (va == 0xffffffffu) continue;  // cut away
-        const std::uint32_t image =
-            map ? map->image[va] : bm::DenseCorrespondence<double, std::uint32_t>::unmatched;
-        double plain = std::numeric_limits<double>::infinity(), flipped = plain;
-        if (image != bm::DenseCorrespondence<double, std::uint32_t>::unmatched) {
-          plain = b.to_truth[used][image] / b_shape.sqrt_area;
-          flipped =
-              std::min(plain, static_cast<double>(b.to_symmetric[used][image]) / b_shape.sqrt_area);
+      per_pair[k].kept_area.push_back(da.kept_area);
+      constexpr auto unmatched = bm::DenseCorrespondence<double, std::uint32_t>::unmatched;
+      const double inf = std::numeric_limits<double>::infinity();
+      if (variant < 3) {  // the dataset's points, on distances computed once per shape of B
+        for (std::size_t g = 0, used = 0; g < a.truth.size(); g += truth_step, ++used) {
+          const std::uint32_t va = variant == 0 ? a.truth[g] : da.vertex_of_original[a.truth[g]];
+          if (va == 0xffffffffu) continue;  // cut away
+          const std::uint32_t image = map ? map->image[va] : unmatched;
+          double plain = inf, flipped = plain;
+          if (image != unmatched) {
+            plain = b.to_truth[used][image] / b_shape.sqrt_area;
+            flipped = std::min(
+                plain, static_cast<double>(b.to_symmetric[used][image]) / b_shape.sqrt_area);
+          }
+          per_pair[k].plain.push_back(plain);
+          per_pair[k].flipped.push_back(flipped);
         }
-        per_pair[k].plain.push_back(plain);
-        per_pair[k].flipped.push_back(flipped);
+      } else {  // a remeshed part: about scored_points of its vertices, each a point of an edge
+        const std::size_t step = std::max<std::size_t>(1, da.original.size() / scored_points);
+        for (std::size_t v = 0; v < da.original.size(); v += step) {
+          Truth truth;
+          if (!truth_of(da.original[v], truth_points, b_shape, truth)) continue;
+          const std::uint32_t image = map ? map->image[v] : unmatched;
+          const auto [plain, flipped] =
+              image == unmatched ? std::pair{inf, inf} : errors(b_shape, image, truth);
+          per_pair[k].plain.push_back(plain);
+          per_pair[k].flipped.push_back(flipped);
+        }
+      }
+      per_pair[k].pair_mean.push_back(mean(per_pair[k].plain));
+      for (const auto& m : matches) {  // the sparse matches with ground truth, plain
+        Truth truth;
+        if (truth_of(da.original[m.a], truth_points, b_shape, truth))
+          per_pair[k].sparse.push_back(errors(b_shape, m.b, truth).first);
       }
       if (per_pair_lines && map) {
-        char line[256];
+        char line[320];
         std::snprintf(
             line, sizeof line,
-            "%s %s %s mean %.3f flips %.3f landmarks %zu agreed %zu/%zu turned %.3f rounds %zu "
-            "samples %zu%s\n",
+            "%s %s %s mean %.3f flips %.3f sparse %.2f area %.2f landmarks %zu agreed %zu/%zu "
+            "turned %.3f rounds %zu samples %zu%s\n",
             variant_names[variant], pairs[k].first.c_str(), pairs[k].second.c_str(),
-            mean(per_pair[k].plain), mean(per_pair[k].flipped), map->landmarks.size(), map->agreed,
-            map->offered, static_cast<double>(map->turned_over), map->rounds, chosen[k],
+            mean(per_pair[k].plain), mean(per_pair[k].flipped), share(per_pair[k].sparse, 0.10),
+            da.kept_area, map->landmarks.size(), map->agreed, map->offered,
+            static_cast<double>(map->turned_over), map->rounds, chosen[k],
             map->low_confidence ? " low-confidence" : "");
         lines[k] = line;
       }
     });
     for (const std::string& line : lines) std::fputs(line.c_str(), stdout);
+    Result& total = results[static_cast<std::size_t>(variant)];
     for (const Result& r : per_pair) {
-      results[static_cast<std::size_t>(variant)].plain.insert(
-          results[static_cast<std::size_t>(variant)].plain.end(), r.plain.begin(), r.plain.end());
-      results[static_cast<std::size_t>(variant)].flipped.insert(
-          results[static_cast<std::size_t>(variant)].flipped.end(), r.flipped.begin(),
-          r.flipped.end());
-      results[static_cast<std::size_t>(variant)].seconds.insert(
-          results[static_cast<std::size_t>(variant)].seconds.end(), r.seconds.begin(),
-          r.seconds.end());
-      results[static_cast<std::size_t>(variant)].low_confidence += r.low_confidence;
-      results[static_cast<std::size_t>(variant)].refused += r.refused;
+      total.plain.insert(total.plain.end(), r.plain.begin(), r.plain.end());
+      total.flipped.insert(total.flipped.end(), r.flipped.begin(), r.flipped.end());
+      total.sparse.insert(total.sparse.end(), r.sparse.begin(), r.sparse.end());
+      total.seconds.insert(total.seconds.end(), r.seconds.begin(), r.seconds.end());
+      total.kept_area.insert(total.kept_area.end(), r.kept_area.begin(), r.kept_area.end());
+      total.pair_mean.insert(total.pair_mean.end(), r.pair_mean.begin(), r.pair_mean.end());
+      total.low_confidence += r.low_confidence;
+      total.refused += r.refused;
     }
     std::fprintf(stderr, "%s: %s done (%.0f s)\n", tool, variant_names[variant],
                  cli::seconds_since(start));
@@ -327,11 +451,6 @@ int main(int argc, char** argv) {
   std::ofstream md(output + "/dense_" + name + ".md"),
       csv(output + "/dense_curves_" + name + ".csv");
 
-  auto share = [](const std::vector<double>& e, double t) {
-    std::size_t n = 0;
-    for (double x : e) n += x <= t;
-    return e.empty() ? 0.0 : static_cast<double>(n) / static_cast<double>(e.size());
-  };
   auto median = [](std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v.empty() ? 0.0 : v[v.size() / 2];
@@ -355,21 +474,35 @@ int main(int argc, char** argv) {
      << "Regenerate: `bilateral_dense_eval --data " << data_dir << " --every " << every
      << " --threads " << threads << (voting ? " --matching voting" : "")
      << (spectral > 0 ? " --spectral " + std::to_string(spectral) : std::string())
-     << (candidates > 0 ? " --match " + std::to_string(candidates) : std::string()) << "`\n\n"
+     << (candidates > 0 ? " --match " + std::to_string(candidates) : std::string())
+     << (same_count ? " --same-count" : "")
+     << (consistent.candidates != bm::ConsistentOptions{}.candidates
+             ? " --consistent-candidates " + std::to_string(consistent.candidates)
+             : std::string())
+     << (only_remeshed ? " --remeshed-only"
+         : remeshed    ? " --remeshed"
+                       : "")
+     << "`\n\n"
      << "| A | points | mean | mean, flips | <= 0.05 | <= 0.10 | <= 0.25 | <= 0.10, flips | "
-        "unmatched | flagged | refused | dense step per pair (median s) |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "unmatched | flagged | refused | dense step per pair (median s) | A's area | sparse <= "
+        "0.10 | pairs with mean <= 0.10 |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   csv << "variant,threshold,plain,flips\n";
-  for (std::size_t v = 0; v < 3; ++v) {
+  for (std::size_t v = 0; v < results.size(); ++v) {
     const Result& r = results[v];
-    char line[512];
-    std::snprintf(
-        line, sizeof line,
-        "| %s | %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %zu | %zu | %.3f |\n",
-        variant_names[v], r.plain.size(), mean(r.plain), mean(r.flipped), share(r.plain, 0.05),
-        share(r.plain, 0.10), share(r.plain, 0.25), share(r.flipped, 0.10),
-        1 - share(r.plain, std::numeric_limits<double>::max()), r.low_confidence, r.refused,
-        median(r.seconds));
+    if (r.kept_area.empty()) continue;  // a set not run (--remeshed-only)
+    const auto [least, most] = std::minmax_element(r.kept_area.begin(), r.kept_area.end());
+    std::size_t good = 0;
+    for (double m : r.pair_mean) good += m <= 0.10;
+    char line[640];
+    std::snprintf(line, sizeof line,
+                  "| %s | %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %zu | %zu | %.3f "
+                  "| %.2f-%.2f | %.3f | %zu of %zu |\n",
+                  variant_names[v], r.plain.size(), mean(r.plain), mean(r.flipped),
+                  share(r.plain, 0.05), share(r.plain, 0.10), share(r.plain, 0.25),
+                  share(r.flipped, 0.10), 1 - share(r.plain, std::numeric_limits<double>::max()),
+                  r.low_confidence, r.refused, median(r.seconds), *least, *most,
+                  share(r.sparse, 0.10), good, r.pair_mean.size());
     md << line;
     for (int t = 0; t <= 25; ++t) {
       csv << variant_names[v] << ',' << t / 100.0 << ',' << share(r.plain, t / 100.0) << ','

@@ -3,7 +3,7 @@
 //   bilateral_match A B [--features 50] [--top 0.5] [--region path|fuzzy] [--sides 2 --across 2]
 //                   [--method consistent|bilateral|geodesic|sihks --scale S] [--threads N]
 //                   [--graph edges|unfolded|strips] [--repair] [--dense] [--refine spectral|none]
-//                   [--proxy-faces N]
+//                   [--proxy-faces N] [--same-count]
 //
 // Prints one line "va vb score" per match, best first: 0-based vertices of A and B, and the
 // match's confidence (consistent correspondence, the default), votes (voting) or the
@@ -18,7 +18,8 @@
 // its landmark rounds tried on the proxies first. The default method is the library's one
 // call, bilateral_map::match (with the proxies when there are any), whose dense map is
 // refined as a whole (refine_dense, ZoomOut; on the proxies when there are any): --refine
-// none gives the map of dense_correspondence alone.
+// none gives the map of dense_correspondence alone. It samples the larger shape at the
+// smaller one's spacing (MatchOptions::alike); --same-count gives both --features samples.
 
 #include <cstdio>
 #include <string>
@@ -37,14 +38,17 @@ static const char* const usage =
     "                       [--across A] [--method consistent|bilateral|geodesic|sihks]\n"
     "                       [--scale S] [--threads N] [--graph edges|unfolded|strips] [--repair]\n"
     "                       [--dense] [--refine spectral|none] [--surface] [--svg F] [--ply P]\n"
-    "                       [--proxy-faces N] [-o F]\n"
+    "                       [--proxy-faces N] [--same-count] [-o F]\n"
     "\n"
     "Matches the feature points of mesh A to those of mesh B and prints one line per match,\n"
     "best first: 'va vb score' (0-based vertices; score = the match's confidence in [0, 1] for\n"
     "consistent correspondence, votes for voting, the L1 descriptor distance for geodesic maps\n"
     "and SI-HKS).\n"
     "\n"
-    "  --features N   farthest-point samples on each shape (default 50)\n"
+    "  --features N   farthest-point samples on the smaller shape (default 50); with\n"
+    "                 --method consistent the larger is sampled alike, at the same spacing\n"
+    "                 (at most 160: a part's samples then have counterparts on the whole)\n"
+    "  --same-count   N samples on each shape (the paper's setting; other methods always)\n"
     "  --top F        print the best fraction F of the matches (default 0.5)\n"
     "  --region R     bilateral map region: path (default) or fuzzy (needs --sides 1)\n"
     "  --sides S --across A   map layout: 2 and 2 by default (oriented: tells left from right;\n"
@@ -124,7 +128,7 @@ int main(int argc, char** argv) {
   bm::Execution batch;
   cli::Loading loading;
   std::string output;
-  bool dense = false, surface = false, refine = true;
+  bool dense = false, surface = false, refine = true, same_count = false;
   std::size_t proxy_faces = 20000;
   std::string picture, ply;
   cli::Arguments args(argc, argv, "bilateral_match");
@@ -156,6 +160,8 @@ int main(int argc, char** argv) {
       refine = v == "spectral";
     } else if (args.is("--surface")) {
       surface = true;
+    } else if (args.is("--same-count")) {
+      same_count = true;
     } else if (args.is("--svg")) {
       if (!args.value(picture)) return args.usage_error("--svg needs a file name");
     } else if (args.is("--ply")) {
@@ -229,6 +235,7 @@ int main(int argc, char** argv) {
     // The library's one call does what this tool does by default.
     bm::MatchOptions options;
     options.samples = features;
+    options.alike = !same_count;
     options.maps = method.options;
     options.consistent = method.consistency;
     options.dense = dense;

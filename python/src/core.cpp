@@ -741,12 +741,14 @@ PYBIND11_MODULE(_core, m) {
       "The single-point baseline: ((k, 2) array of a, b; distances), nearest first.");
   m.def(
       "match",
-      [](const Mesh& a, const Mesh& b, std::size_t samples, bool oriented, bool dense, bool refine,
-         std::size_t candidates, bool surface_points, unsigned threads,
-         const py::object& progress) {
+      [](const Mesh& a, const Mesh& b, std::size_t samples, bool alike, std::size_t max_samples,
+         bool oriented, bool dense, bool refine, std::size_t candidates, bool surface_points,
+         unsigned threads, const py::object& progress) {
         Progress p{progress, nullptr};
         bm::MatchOptions options;
         options.samples = samples;
+        options.alike = alike;
+        options.max_samples = max_samples;
         if (!oriented) options.maps = bm::MapOptions::paper();
         options.dense = dense;
         options.refine = refine;
@@ -764,19 +766,24 @@ PYBIND11_MODULE(_core, m) {
             dense ? py::object(dense_dict(c.dense, surface_points)) : py::object(py::none());
         out["refined"] = c.refined;
         out["samples"] = c.samples;
+        out["samples_b"] = c.samples_b;
         out["signature_distance"] = c.signature_distance;
         out["coverage"] = c.coverage;
         out["low_confidence"] = c.low_confidence;
         return out;
       },
       py::arg("a"), py::arg("b"), py::arg("samples") = bm::MatchOptions{}.samples,
-      py::arg("oriented") = true, py::arg("dense") = true, py::arg("refine") = true,
+      py::arg("alike") = bm::MatchOptions{}.alike,
+      py::arg("max_samples") = bm::MatchOptions{}.max_samples, py::arg("oriented") = true,
+      py::arg("dense") = true, py::arg("refine") = true,
       py::arg("candidates") = bm::MatchOptions{}.candidates, py::arg("surface_points") = false,
       py::arg("threads") = 1, py::arg("progress") = py::none(),
       "Two meshes to their correspondence A -> B in one call (the library's match): a dict of "
       "matches ((k, 2) of a, b, best first), scores, dense (the dict of dense_correspondence, "
       "refined as a whole unless refine=False; None with dense=False), refined, samples and "
-      "signature_distance (of the candidate kept), coverage (the share of A's area mapped) and "
+      "samples_b (on A and B: `samples` on the smaller shape, the larger at its spacing unless "
+      "alike=False), signature_distance (of the candidate kept), coverage (the share of A's area "
+      "mapped) and "
       "low_confidence.");
   m.def(
       "retrieval_signature",

@@ -1,0 +1,165 @@
+// remesh.hpp - partial shapes re-tessellated, as scanners and benchmarks make them: the part's
+// triangles are not the whole shape's, so the part's edge graph is not a subset of the whole's.
+//
+// A part (partial.hpp) is subdivided once, each edge split at a jittered point, and simplified
+// back to about its face count by meshoptimizer's meshopt_simplify (Debian:
+// libmeshoptimizer-dev), which keeps a subset of the subdivided vertices. So every vertex of
+// the result lies at a known point of an edge (or at a vertex) of the original mesh, and the
+// ground truth carries over as that edge and a weight. Optional: built without meshoptimizer
+// (BILATERAL_MAP_HAVE_MESHOPTIMIZER undefined), available() is false.
+
+#ifndef BILATERAL_MAP_SUPPORT_REMESH_HPP_INCLUDED
+#define BILATERAL_MAP_SUPPORT_REMESH_HPP_INCLUDED
+
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <utility>
+#include <vector>
+
+#include "mesh_io.hpp"
+#include "partial.hpp"
+
+#ifdef BILATERAL_MAP_HAVE_MESHOPTIMIZER
+#include <meshoptimizer.h>
+#endif
+
+namespace remesh {
+
+// A point of the original mesh: (1 - t) from + t to, on the edge between original vertices
+// `from` and `to` (from == to, t == 0: at the vertex).
+struct Point {
+  std::uint32_t from = 0, to = 0;
+  double t = 0;
+};
+
+struct Part {
+  mesh_io::MeshData mesh;
+  std::vector<Point> original;       // per vertex of `mesh`
+  double removed_area_fraction = 0;  // of the original surface (the part's, before remeshing)
+};
+
+inline bool available() {
+#ifdef BILATERAL_MAP_HAVE_MESHOPTIMIZER
+  return true;
+#else
+  return false;
+#endif
+}
+
+namespace detail {
+
+// A number in [0, 1) fixed by a key (splitmix64), so a part is remeshed the same way on every
+// run.
+inline double uniform(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  x ^= x >> 31;
+  return static_cast<double>(x >> 11) / static_cast<double>(1ull << 53);
+}
+
+// The weight of an edge's split point, in [0.25, 0.75], fixed by its two original vertices.
+inline double jitter(std::uint32_t u, std::uint32_t v) {
+  return 0.25 + 0.5 * uniform((std::uint64_t{std::min(u, v)} << 32) | std::max(u, v));
+}
+
+// The positions the simplifier sees: each vertex moved by up to `amount` along each axis. On
+// the true positions the split points lie flat in the original triangles, and a quadric
+// simplifier removes exactly them and gives the original tessellation back; moved, the original
+// vertices are no longer the only corners, and what it keeps is a mix (the kept vertices'
+// true positions are used).
+inline std::vector<float> shaken(const mesh_io::MeshData& m, double amount) {
+  std::vector<float> out(m.positions.size());
+  for (std::size_t i = 0; i < out.size(); ++i)
+    out[i] = static_cast<float>(m.positions[i] + amount * (2 * uniform(i) - 1));
+  return out;
+}
+
+inline double mean_edge_length(const mesh_io::MeshData& m) {
+  double sum = 0;
+  for (std::size_t f = 0; f < m.triangles.size(); ++f) {
+    const std::size_t a = m.triangles[f], b = m.triangles[f % 3 == 2 ? f - 2 : f + 1];
+    double squared = 0;
+    for (std::size_t c = 0; c < 3; ++c)
+      squared += (m.positions[3 * a + c] - m.positions[3 * b + c]) *
+                 (m.positions[3 * a + c] - m.positions[3 * b + c]);
+    sum += std::sqrt(squared);
+  }
+  return m.triangles.empty() ? 0 : sum / static_cast<double>(m.triangles.size());
+}
+
+// The part split 1 -> 4: every edge at its jittered point, each triangle into its three
+// corners and its middle.
+inline Part subdivide(const partial::Partial& part) {
+  Part out;
+  out.removed_area_fraction = part.removed_area_fraction;
+  const mesh_io::MeshData& m = part.mesh;
+  out.mesh.positions = m.positions;
+  for (std::size_t v = 0; v < m.vertex_count(); ++v)
+    out.original.push_back({part.original_vertex[v], part.original_vertex[v], 0});
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> split;
+  auto edge_point = [&](std::uint32_t a, std::uint32_t b) {
+    const auto key = std::make_pair(std::min(a, b), std::max(a, b));
+    const auto found = split.find(key);
+    if (found != split.end()) return found->second;
+    const std::uint32_t from = part.original_vertex[key.first],
+                        to = part.original_vertex[key.second];
+    const double t = jitter(from, to);
+    for (std::size_t c = 0; c < 3; ++c)
+      out.mesh.positions.push_back((1 - t) * m.positions[3 * std::size_t{key.first} + c] +
+                                   t * m.positions[3 * std::size_t{key.second} + c]);
+    const auto id = static_cast<std::uint32_t>(out.original.size());
+    out.original.push_back({from, to, t});
+    split.emplace(key, id);
+    return id;
+  };
+  for (std::size_t f = 0; f < m.triangles.size(); f += 3) {
+    const std::uint32_t a = m.triangles[f], b = m.triangles[f + 1], c = m.triangles[f + 2];
+    const std::uint32_t ab = edge_point(a, b), bc = edge_point(b, c), ca = edge_point(c, a);
+    for (const std::uint32_t v : {a, ab, ca, ab, b, bc, ca, bc, c, ab, bc, ca})
+      out.mesh.triangles.push_back(v);
+  }
+  return out;
+}
+
+}  // namespace detail
+
+// The part re-tessellated at about its own density: subdivided once at jittered edge points,
+// then simplified back to its face count on shaken positions (detail::shaken; the simplifier's
+// borders move only along themselves, so cuts and holes keep their outline). Unused vertices are
+// dropped and the rest renumbered in order. False without meshoptimizer.
+inline bool retessellate(const partial::Partial& part, Part& out) {
+#ifdef BILATERAL_MAP_HAVE_MESHOPTIMIZER
+  const Part fine = detail::subdivide(part);
+  // Moved by up to a third of the fine mesh's mean edge (half the original's edge).
+  const std::vector<float> positions =
+      detail::shaken(fine.mesh, detail::mean_edge_length(part.mesh) / 6);
+  std::vector<unsigned int> kept(fine.mesh.triangles.size());
+  // A target error of 1 (the whole extent) lets the face count decide where to stop.
+  const std::size_t count = meshopt_simplify(
+      kept.data(), fine.mesh.triangles.data(), fine.mesh.triangles.size(), positions.data(),
+      fine.mesh.vertex_count(), 3 * sizeof(float), part.mesh.triangles.size(), 1.0f, 0, nullptr);
+  kept.resize(count);
+  std::vector<std::uint32_t> renumber(fine.mesh.vertex_count(), 0xffffffffu);
+  for (const unsigned int v : kept) renumber[v] = 0;
+  out = Part{};
+  out.removed_area_fraction = fine.removed_area_fraction;
+  for (std::size_t v = 0; v < renumber.size(); ++v) {
+    if (renumber[v] != 0) continue;
+    renumber[v] = static_cast<std::uint32_t>(out.original.size());
+    out.original.push_back(fine.original[v]);
+    const double* at = fine.mesh.positions.data() + 3 * v;
+    out.mesh.positions.insert(out.mesh.positions.end(), at, at + 3);
+  }
+  for (const unsigned int v : kept) out.mesh.triangles.push_back(renumber[v]);
+  return true;
+#else
+  (void)part, (void)out;
+  return false;
+#endif
+}
+
+}  // namespace remesh
+
+#endif  // BILATERAL_MAP_SUPPORT_REMESH_HPP_INCLUDED

@@ -25,6 +25,43 @@ Result<MapSet<Scalar, Index>> empty_map_set(std::uint64_t mesh_id, const std::ve
   return set;
 }
 
+// The vertices on the mesh's boundary (or a seam): the ends of half-edges without a twin.
+template <class Scalar, class Index>
+std::vector<Id> boundary_vertices(const Mesh<Scalar, Index>& mesh) {
+  std::vector<char> on(mesh.vertex_count(), 0);
+  for (Id h = 0; h < 3 * mesh.face_count(); ++h) {
+    if (mesh.twin(h) == no_id)
+      on[mesh.origin(h)] = on[mesh.origin(Mesh<Scalar, Index>::next(h))] = 1;
+  }
+  std::vector<Id> out;
+  for (Id v = 0; v < on.size(); ++v) {
+    if (on[v]) out.push_back(v);
+  }
+  return out;
+}
+
+// Whether the region of the pair (i, j) may reach the boundary (MapSet::bordered): a boundary
+// vertex between the two points within the ellipse d_i + d_j <= reach * delta.
+template <class Scalar, class Index>
+bool reaches_boundary(const GeodesicFields<Scalar, Index>& fields, std::size_t i, std::size_t j,
+                      const std::vector<Id>& boundary, double reach) {
+  const Scalar* di = fields.distances(i);
+  const Scalar* dj = fields.distances(j);
+  const Scalar delta = di[static_cast<std::size_t>(fields.sources[j])];
+  if (!(delta > 0) || !(delta < infinity<Scalar>())) return false;
+  const Scalar bound = static_cast<Scalar>(reach) * delta;
+  for (const Id b : boundary) {
+    if (di[b] <= delta && dj[b] <= delta && di[b] + dj[b] <= bound) return true;
+  }
+  return false;
+}
+
+// The ellipse of MapSet::bordered, over delta.
+inline double boundary_reach(const MapOptions& layout) {
+  return layout.region == Region::fuzzy ? 1 + layout.tau
+                                        : std::sqrt(1 + 4 * layout.theta * layout.theta);
+}
+
 template <class Scalar, class Index>
 MapRecipe recipe_of(const Mesh<Scalar, Index>& mesh, MapKind kind, const MapOptions& layout,
                     bool face_property) {
@@ -65,6 +102,9 @@ Result<MapSet<Scalar, Index>> bilateral_maps(
   const std::size_t pairs = n * (n - 1) / 2;
   std::vector<detail::PairWorkspace<Scalar, Index>> work(
       detail::worker_count(execution, pairs), detail::PairWorkspace<Scalar, Index>(mesh));
+  const std::vector<Id> boundary = detail::boundary_vertices(mesh);
+  const double reach = detail::boundary_reach(options);
+  maps.bordered.assign(maps.map_count(), 0);
   std::vector<std::pair<std::size_t, std::size_t>> unordered;
   unordered.reserve(pairs);
   for (std::size_t i = 0; i < n; ++i) {
@@ -76,6 +116,8 @@ Result<MapSet<Scalar, Index>> bilateral_maps(
     detail::bilateral_histograms(mesh, fields, i, j, options, property, work[w],
                                  maps.values.data() + ij * size, maps.states[ij],
                                  maps.values.data() + ji * size, &maps.states[ji]);
+    maps.bordered[ij] = maps.bordered[ji] =
+        detail::reaches_boundary(fields, i, j, boundary, reach) ? 1 : 0;
   });
   if (!status) return status;
   for (const auto& w : work) {

@@ -82,6 +82,10 @@ Status check_map_set(const MapSet<Scalar, Index>& set, const char* what) {
                    " maps of ", set.values_per_map(), " values; they have ", set.states.size(),
                    " states and ", set.values.size(), " values");
   }
+  if (!set.bordered.empty() && set.bordered.size() != maps) {
+    return failure(Error::invalid_argument, what, " have ", set.bordered.size(),
+                   " entries of bordered for ", maps, " maps; none or one each");
+  }
   for (std::size_t k = 0; k < maps; ++k) {
     if (static_cast<unsigned>(set.states[k]) > static_cast<unsigned>(MapState::empty_region)) {
       return failure(Error::invalid_argument, what, ": map ", k, " has state ",
@@ -232,9 +236,10 @@ struct Votes {
   std::size_t operator()(std::size_t i, std::size_t r) const { return count[i * nb + r]; }
 };
 
+// With `skip_bordered`, A's maps that may reach its boundary (MapSet::bordered) do not vote.
 template <class Scalar, class Index>
 Result<Votes> cast_votes(const MapSet<Scalar, Index>& a, const MapSet<Scalar, Index>& b,
-                         const Execution& execution) {
+                         const Execution& execution, bool skip_bordered = false) {
   const NearestMap<Scalar> index(b);
   Votes votes;
   votes.na = a.points.size();
@@ -244,7 +249,8 @@ Result<Votes> cast_votes(const MapSet<Scalar, Index>& a, const MapSet<Scalar, In
   const std::size_t row = votes.na - 1;
   Status status = parallel_for(votes.na, execution, [&](unsigned, std::size_t i) {
     for (std::size_t k = i * row; k < (i + 1) * row; ++k) {
-      if (a.states[k] == MapState::defined) nearest[k] = index.nearest(a.map(k)).first;
+      if (a.states[k] != MapState::defined || (skip_bordered && a.bordered[k])) continue;
+      nearest[k] = index.nearest(a.map(k)).first;
     }
   });
   if (!status) return status;

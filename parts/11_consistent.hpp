@@ -44,6 +44,12 @@ struct ConsistentOptions {
   std::size_t rounds = 5;       // refinement rounds at most (0: spectral matching alone)
   double keep = 0.3;            // a match stays while its support is this share of the best
   std::size_t neighbours = 20;  // matches that locate each match on B (0: stay on B's features)
+  // Leave out the maps whose region may reach a shape's boundary (MapSet::bordered; issue 34):
+  // on a part they may have lost surface their counterparts on the whole have. Such maps of A
+  // cast no votes, and a pair of matches whose map on A or on B is bordered lends no affinity
+  // (as an undefined map). Taken only when at least a tenth of each set's maps are whole, so a
+  // part all of whose maps touch its rim is matched as before.
+  bool skip_bordered = false;
 };
 
 // maps_a and fields_a (and the B pair) must be of the same features on the same mesh: the

@@ -56,8 +56,14 @@ template <class Scalar, class Index>
 class PairCost {
  public:
   PairCost(const MapSet<Scalar, Index>& a, const GeodesicFields<Scalar, Index>& fa,
-           const MapSet<Scalar, Index>& b, const GeodesicFields<Scalar, Index>& fb, double alpha)
-      : a_(a), fa_(fa), b_(b), fb_(fb), alpha_(static_cast<Scalar>(alpha)) {}
+           const MapSet<Scalar, Index>& b, const GeodesicFields<Scalar, Index>& fb, double alpha,
+           bool skip_bordered)
+      : a_(a),
+        fa_(fa),
+        b_(b),
+        fb_(fb),
+        alpha_(static_cast<Scalar>(alpha)),
+        skip_bordered_(skip_bordered) {}
 
   Scalar distance_a(std::size_t p, std::size_t q) const { return distance(fa_, p, q); }
   Scalar distance_b(std::size_t r, std::size_t t) const { return distance(fb_, r, t); }
@@ -73,6 +79,7 @@ class PairCost {
   // exp(-(delta / sigma_delta)^2 - alpha (gamma / sigma_gamma)^2), the geodesic term once
   // calibrate_geometry() has set its scales.
   Scalar affinity(std::size_t p, std::size_t q, std::size_t r, std::size_t t) const {
+    if (left_out(p, q, r, t)) return Scalar(0);
     const Scalar d = dissimilarity(p, q, r, t) / sigma_delta_;
     Scalar exponent = d * d;
     if (geometry_) {
@@ -86,7 +93,8 @@ class PairCost {
   void calibrate_dissimilarity(const std::vector<std::size_t>& image) {
     std::vector<Scalar> deltas;
     for_pairs(image, [&](std::size_t p, std::size_t q) {
-      deltas.push_back(dissimilarity(p, q, image[p], image[q]));
+      if (!left_out(p, q, image[p], image[q]))
+        deltas.push_back(dissimilarity(p, q, image[p], image[q]));
     });
     // The floor keeps the affinity defined where every right pair costs nothing (a shape and
     // its exact copy).
@@ -111,6 +119,10 @@ class PairCost {
   }
 
  private:
+  // The maps of p -> r, q -> t are left out (ConsistentOptions::skip_bordered).
+  bool left_out(std::size_t p, std::size_t q, std::size_t r, std::size_t t) const {
+    return skip_bordered_ && (a_.bordered[a_.pair_index(p, q)] || b_.bordered[b_.pair_index(r, t)]);
+  }
   static Scalar distance(const GeodesicFields<Scalar, Index>& f, std::size_t i, std::size_t j) {
     return f.distances(i)[static_cast<std::size_t>(f.sources[j])];
   }
@@ -133,9 +145,24 @@ class PairCost {
   const MapSet<Scalar, Index>& b_;
   const GeodesicFields<Scalar, Index>& fb_;
   Scalar alpha_;
+  bool skip_bordered_;
   Scalar scale_ = 1, sigma_delta_ = 1, sigma_gamma_ = 1;
   bool geometry_ = false;
 };
+
+// Whether fewer than a tenth of the set's defined maps are whole (ConsistentOptions::
+// skip_bordered); true for a set that does not know (MapSet::bordered empty).
+template <class Scalar, class Index>
+bool mostly_bordered(const MapSet<Scalar, Index>& set) {
+  if (set.bordered.empty()) return true;
+  std::size_t defined = 0, whole = 0;
+  for (std::size_t k = 0; k < set.map_count(); ++k) {
+    if (set.states[k] != MapState::defined) continue;
+    ++defined;
+    whole += set.bordered[k] == 0;
+  }
+  return 10 * whole < defined;
+}
 
 // Step 1: per feature of A, the `count` features of B with most of its votes (ties: lower
 // index; none without votes), as (feature of A, feature of B) pairs, most voted first.
@@ -405,10 +432,14 @@ Result<Matches<Scalar, Index>> consistent_correspondence(
   const std::size_t na = maps_a.points.size(), nb = maps_b.points.size();
   // Progress, on a scale of 4000: the votes, the affinity, the rounds, the locations.
   constexpr std::size_t total = 4000;
-  auto votes = detail::cast_votes(maps_a, maps_b, detail::phase_of(execution, 0, 1000, total));
+  const bool skip_bordered =
+      options.skip_bordered && !detail::mostly_bordered(maps_a) && !detail::mostly_bordered(maps_b);
+  auto votes = detail::cast_votes(maps_a, maps_b, detail::phase_of(execution, 0, 1000, total),
+                                  skip_bordered);
   if (!votes) return votes.status();
   const auto candidates = detail::vote_candidates(*votes, options.candidates);
-  detail::PairCost<Scalar, Index> cost(maps_a, fields_a, maps_b, fields_b, options.alpha);
+  detail::PairCost<Scalar, Index> cost(maps_a, fields_a, maps_b, fields_b, options.alpha,
+                                       skip_bordered);
   std::vector<std::size_t> top(na, npos);
   for (const auto& [p, r] : candidates) {
     if (top[p] == npos) top[p] = r;  // each feature's most voted comes first

@@ -454,6 +454,10 @@ inline void run(const std::uint8_t* data, std::size_t size) {
         bm::MatchOptions options;
         options.samples = d.below(12);
         options.sampling.min_component = d.coin() ? 0.05 : 0.5 * static_cast<double>(d.below(4));
+        options.alike = d.coin();
+        options.max_samples = d.below(20);
+        if (d.coin()) options.sampling.spacing = 0.25 * static_cast<double>(d.below(5)) - 0.25;
+        options.sampling.min_samples = d.below(4);
         options.maps = layout(d);
         options.consistent.candidates = 1 + d.below(3);
         options.dense = d.coin();

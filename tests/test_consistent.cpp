@@ -158,6 +158,50 @@ TEST_CASE("a partial copy keeps only the features that exist on both") {
   check_right(matches, b.mesh, [&](std::uint32_t v) { return in_cut[v]; });
 }
 
+TEST_CASE("maps whose region may reach the boundary are marked, and can be left out") {
+  // A 21 x 21 grid: the pair across the middle lies 5 units from the rim on either side, the
+  // pair along the rim has it under its path.
+  const MeshD grid = build_ok(shapes::grid(20, 20));
+  const auto vertex = [](std::uint32_t x, std::uint32_t y) { return y * 21 + x; };
+  auto fields = bm::geodesic_fields(
+      grid, std::vector<std::uint32_t>{vertex(8, 10), vertex(12, 10), vertex(2, 0), vertex(18, 0)});
+  REQUIRE(fields.ok());
+  auto maps = bm::bilateral_maps(grid, *fields, bm::MapOptions::oriented());
+  REQUIRE(maps.ok());
+  REQUIRE(maps->bordered.size() == maps->map_count());
+  CHECK_FALSE(maps->bordered[maps->pair_index(0, 1)]);  // 4 apart, 10 from the rim
+  CHECK_FALSE(maps->bordered[maps->pair_index(1, 0)]);
+  CHECK(maps->bordered[maps->pair_index(2, 3)]);  // along the rim
+  CHECK(maps->bordered[maps->pair_index(3, 2)]);
+  // A closed surface has none; matching it with skip_bordered is matching it without.
+  const mesh_io::MeshData rest = figure::make(0.12);
+  const Shape a = shape_of(rest), b = shape_of(posed(rest, 1.0));
+  CHECK(std::count(a.maps.bordered.begin(), a.maps.bordered.end(), 1) == 0);
+  bm::ConsistentOptions skip;
+  skip.skip_bordered = true;
+  const Matches with = consistent(a, b, skip), without = consistent(a, b);
+  REQUIRE(with.size() == without.size());
+  for (std::size_t k = 0; k < with.size(); ++k) CHECK(with[k].b == without[k].b);
+  // A part (a third of the figure's area): some maps bordered, some whole; its matches have
+  // the usual form and are right.
+  const partial::Partial part = partial::cut_by_plane(rest, 0.6);
+  const Shape p = shape_of(part.mesh, 30);
+  const auto marked = std::count(p.maps.bordered.begin(), p.maps.bordered.end(), 1);
+  INFO(marked << " of " << p.maps.map_count() << " maps of the part bordered");
+  CHECK(marked > 0);
+  CHECK(static_cast<std::size_t>(marked) < p.maps.map_count());
+  const Matches on_part = consistent(p, a, skip);
+  check_form(on_part);
+  CHECK(on_part.size() >= 10);
+  // A set with a bordered list of the wrong length is refused by name.
+  auto broken = a.maps;
+  broken.bordered.resize(3);
+  const bm::Status status =
+      bm::consistent_correspondence(broken, a.fields, b.maps, b.fields).status();
+  CHECK(status.code() == bm::Error::invalid_argument);
+  CHECK(status.message().find("entries of bordered") != std::string::npos);
+}
+
 TEST_CASE("consistent correspondence is bit-identical for every thread count, and cancels") {
   const mesh_io::MeshData rest = figure::make(0.12);
   const Shape a = shape_of(rest, 20), b = shape_of(posed(rest, 1.0), 20);

@@ -4,7 +4,8 @@
 //                        [--features 50] [--threads 2] [--matching consistent|voting]
 //                        [--nearest K] [--rounds R] [--refine N] [--top S]
 //                        [--search local|exact] [--spectral K] [--match C] [--same-count]
-//                        [--consistent-candidates K] [--remeshed | --remeshed-only]
+//                        [--consistent-candidates K] [--skip-bordered]
+//                        [--remeshed | --remeshed-only]
 //                        [--per-pair]
 //
 // For every test pair (A, B) (every k-th with --every k): A complete, cut by a plane (40% of
@@ -51,6 +52,7 @@ const char* const usage =
     "                            [--matching consistent|voting] [--nearest K] [--rounds R]\n"
     "                            [--refine N] [--top S] [--search local|exact] [--spectral K]\n"
     "                            [--match C] [--same-count] [--consistent-candidates K]\n"
+    "                            [--skip-bordered]\n"
     "                            [--remeshed | --remeshed-only] [--per-pair]\n"
     "\n"
     "Dense correspondence on the test pairs of DIR (laid out as ../shared/data/tosca5k or as\n"
@@ -62,11 +64,11 @@ const char* const usage =
     "of K eigenfunctions (refine_dense, RefineOptions' defaults with last K; 0, the default:\n"
     "not refined); --match C makes each pair by bm::match instead (its samples, C candidates,\n"
     "refined with --spectral; all of it timed; --same-count: the same sample count on both\n"
-    "shapes, not alike); --consistent-candidates K sets ConsistentOptions' candidates; --remeshed "
-    "adds re-tessellated parts of a third\n"
-    "and a fifth of the area and with half of it in holes (needs meshoptimizer; --remeshed-only:\n"
-    "those alone); --per-pair\n"
-    "prints a line per pair (its mean errors, landmarks, share turned over) to standard output.\n";
+    "shapes, not alike); --consistent-candidates K and --skip-bordered set ConsistentOptions'\n"
+    "candidates and skip_bordered; --remeshed adds re-tessellated parts of a third and a fifth\n"
+    "of the area and with half of it in holes (needs meshoptimizer; --remeshed-only: those\n"
+    "alone); --per-pair prints a line per pair (its mean errors, landmarks, share turned over)\n"
+    "to standard output.\n";
 
 constexpr std::size_t scored_points = 500;  // ground-truth points scored per shape, about
 
@@ -210,6 +212,8 @@ int main(int argc, char** argv) {
     } else if (args.is("--consistent-candidates")) {
       if (!args.size_value(consistent.candidates))
         return args.usage_error("--consistent-candidates needs an integer");
+    } else if (args.is("--skip-bordered")) {
+      consistent.skip_bordered = true;
     } else if (args.is("--same-count")) {
       same_count = true;
     } else if (args.is("--remeshed") || args.is("--remeshed-only")) {
@@ -475,7 +479,7 @@ int main(int argc, char** argv) {
      << " --threads " << threads << (voting ? " --matching voting" : "")
      << (spectral > 0 ? " --spectral " + std::to_string(spectral) : std::string())
      << (candidates > 0 ? " --match " + std::to_string(candidates) : std::string())
-     << (same_count ? " --same-count" : "")
+     << (same_count ? " --same-count" : "") << (consistent.skip_bordered ? " --skip-bordered" : "")
      << (consistent.candidates != bm::ConsistentOptions{}.candidates
              ? " --consistent-candidates " + std::to_string(consistent.candidates)
              : std::string())

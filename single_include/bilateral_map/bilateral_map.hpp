@@ -1010,6 +1010,13 @@ struct MapSet {
   std::vector<Index> points;     // the feature points
   std::vector<Scalar> values;    // map_count() x values_per_map()
   std::vector<MapState> states;  // map_count()
+  // Per map, 1 where its region may reach the mesh's boundary: a boundary vertex lies between
+  // p and q (d_p, d_q <= delta) with d_p + d_q within the ellipse through the region's widest
+  // points (sqrt(1 + 4 theta^2) delta; fuzzy region: (1 + tau) delta). On a part, such a map
+  // may have lost surface its counterpart on the whole has (issue 34);
+  // ConsistentOptions::bordered leaves such maps out. bilateral_maps fills it; empty: not known
+  // (a caller's set, a file), every map taken as whole.
+  std::vector<std::uint8_t> bordered;
 
   bool pairwise() const noexcept { return recipe.kind == MapKind::bilateral; }
   std::size_t values_per_map() const noexcept { return recipe.values_per_map(); }
@@ -1176,6 +1183,12 @@ struct ConsistentOptions {
   std::size_t rounds = 5;       // refinement rounds at most (0: spectral matching alone)
   double keep = 0.3;            // a match stays while its support is this share of the best
   std::size_t neighbours = 20;  // matches that locate each match on B (0: stay on B's features)
+  // Leave out the maps whose region may reach a shape's boundary (MapSet::bordered; issue 34):
+  // on a part they may have lost surface their counterparts on the whole have. Such maps of A
+  // cast no votes, and a pair of matches whose map on A or on B is bordered lends no affinity
+  // (as an undefined map). Taken only when at least a tenth of each set's maps are whole, so a
+  // part all of whose maps touch its rim is matched as before.
+  bool skip_bordered = false;
 };
 
 // maps_a and fields_a (and the B pair) must be of the same features on the same mesh: the
@@ -4123,6 +4136,43 @@ Result<MapSet<Scalar, Index>> empty_map_set(std::uint64_t mesh_id, const std::ve
   return set;
 }
 
+// The vertices on the mesh's boundary (or a seam): the ends of half-edges without a twin.
+template <class Scalar, class Index>
+std::vector<Id> boundary_vertices(const Mesh<Scalar, Index>& mesh) {
+  std::vector<char> on(mesh.vertex_count(), 0);
+  for (Id h = 0; h < 3 * mesh.face_count(); ++h) {
+    if (mesh.twin(h) == no_id)
+      on[mesh.origin(h)] = on[mesh.origin(Mesh<Scalar, Index>::next(h))] = 1;
+  }
+  std::vector<Id> out;
+  for (Id v = 0; v < on.size(); ++v) {
+    if (on[v]) out.push_back(v);
+  }
+  return out;
+}
+
+// Whether the region of the pair (i, j) may reach the boundary (MapSet::bordered): a boundary
+// vertex between the two points within the ellipse d_i + d_j <= reach * delta.
+template <class Scalar, class Index>
+bool reaches_boundary(const GeodesicFields<Scalar, Index>& fields, std::size_t i, std::size_t j,
+                      const std::vector<Id>& boundary, double reach) {
+  const Scalar* di = fields.distances(i);
+  const Scalar* dj = fields.distances(j);
+  const Scalar delta = di[static_cast<std::size_t>(fields.sources[j])];
+  if (!(delta > 0) || !(delta < infinity<Scalar>())) return false;
+  const Scalar bound = static_cast<Scalar>(reach) * delta;
+  for (const Id b : boundary) {
+    if (di[b] <= delta && dj[b] <= delta && di[b] + dj[b] <= bound) return true;
+  }
+  return false;
+}
+
+// The ellipse of MapSet::bordered, over delta.
+inline double boundary_reach(const MapOptions& layout) {
+  return layout.region == Region::fuzzy ? 1 + layout.tau
+                                        : std::sqrt(1 + 4 * layout.theta * layout.theta);
+}
+
 template <class Scalar, class Index>
 MapRecipe recipe_of(const Mesh<Scalar, Index>& mesh, MapKind kind, const MapOptions& layout,
                     bool face_property) {
@@ -4163,6 +4213,9 @@ Result<MapSet<Scalar, Index>> bilateral_maps(
   const std::size_t pairs = n * (n - 1) / 2;
   std::vector<detail::PairWorkspace<Scalar, Index>> work(
       detail::worker_count(execution, pairs), detail::PairWorkspace<Scalar, Index>(mesh));
+  const std::vector<Id> boundary = detail::boundary_vertices(mesh);
+  const double reach = detail::boundary_reach(options);
+  maps.bordered.assign(maps.map_count(), 0);
   std::vector<std::pair<std::size_t, std::size_t>> unordered;
   unordered.reserve(pairs);
   for (std::size_t i = 0; i < n; ++i) {
@@ -4174,6 +4227,8 @@ Result<MapSet<Scalar, Index>> bilateral_maps(
     detail::bilateral_histograms(mesh, fields, i, j, options, property, work[w],
                                  maps.values.data() + ij * size, maps.states[ij],
                                  maps.values.data() + ji * size, &maps.states[ji]);
+    maps.bordered[ij] = maps.bordered[ji] =
+        detail::reaches_boundary(fields, i, j, boundary, reach) ? 1 : 0;
   });
   if (!status) return status;
   for (const auto& w : work) {
@@ -4313,6 +4368,10 @@ Status check_map_set(const MapSet<Scalar, Index>& set, const char* what) {
     return failure(Error::invalid_argument, what, " are not whole: ", n, " points need ", maps,
                    " maps of ", set.values_per_map(), " values; they have ", set.states.size(),
                    " states and ", set.values.size(), " values");
+  }
+  if (!set.bordered.empty() && set.bordered.size() != maps) {
+    return failure(Error::invalid_argument, what, " have ", set.bordered.size(),
+                   " entries of bordered for ", maps, " maps; none or one each");
   }
   for (std::size_t k = 0; k < maps; ++k) {
     if (static_cast<unsigned>(set.states[k]) > static_cast<unsigned>(MapState::empty_region)) {
@@ -4464,9 +4523,10 @@ struct Votes {
   std::size_t operator()(std::size_t i, std::size_t r) const { return count[i * nb + r]; }
 };
 
+// With `skip_bordered`, A's maps that may reach its boundary (MapSet::bordered) do not vote.
 template <class Scalar, class Index>
 Result<Votes> cast_votes(const MapSet<Scalar, Index>& a, const MapSet<Scalar, Index>& b,
-                         const Execution& execution) {
+                         const Execution& execution, bool skip_bordered = false) {
   const NearestMap<Scalar> index(b);
   Votes votes;
   votes.na = a.points.size();
@@ -4476,7 +4536,8 @@ Result<Votes> cast_votes(const MapSet<Scalar, Index>& a, const MapSet<Scalar, In
   const std::size_t row = votes.na - 1;
   Status status = parallel_for(votes.na, execution, [&](unsigned, std::size_t i) {
     for (std::size_t k = i * row; k < (i + 1) * row; ++k) {
-      if (a.states[k] == MapState::defined) nearest[k] = index.nearest(a.map(k)).first;
+      if (a.states[k] != MapState::defined || (skip_bordered && a.bordered[k])) continue;
+      nearest[k] = index.nearest(a.map(k)).first;
     }
   });
   if (!status) return status;
@@ -4663,8 +4724,14 @@ template <class Scalar, class Index>
 class PairCost {
  public:
   PairCost(const MapSet<Scalar, Index>& a, const GeodesicFields<Scalar, Index>& fa,
-           const MapSet<Scalar, Index>& b, const GeodesicFields<Scalar, Index>& fb, double alpha)
-      : a_(a), fa_(fa), b_(b), fb_(fb), alpha_(static_cast<Scalar>(alpha)) {}
+           const MapSet<Scalar, Index>& b, const GeodesicFields<Scalar, Index>& fb, double alpha,
+           bool skip_bordered)
+      : a_(a),
+        fa_(fa),
+        b_(b),
+        fb_(fb),
+        alpha_(static_cast<Scalar>(alpha)),
+        skip_bordered_(skip_bordered) {}
 
   Scalar distance_a(std::size_t p, std::size_t q) const { return distance(fa_, p, q); }
   Scalar distance_b(std::size_t r, std::size_t t) const { return distance(fb_, r, t); }
@@ -4680,6 +4747,7 @@ class PairCost {
   // exp(-(delta / sigma_delta)^2 - alpha (gamma / sigma_gamma)^2), the geodesic term once
   // calibrate_geometry() has set its scales.
   Scalar affinity(std::size_t p, std::size_t q, std::size_t r, std::size_t t) const {
+    if (left_out(p, q, r, t)) return Scalar(0);
     const Scalar d = dissimilarity(p, q, r, t) / sigma_delta_;
     Scalar exponent = d * d;
     if (geometry_) {
@@ -4693,7 +4761,8 @@ class PairCost {
   void calibrate_dissimilarity(const std::vector<std::size_t>& image) {
     std::vector<Scalar> deltas;
     for_pairs(image, [&](std::size_t p, std::size_t q) {
-      deltas.push_back(dissimilarity(p, q, image[p], image[q]));
+      if (!left_out(p, q, image[p], image[q]))
+        deltas.push_back(dissimilarity(p, q, image[p], image[q]));
     });
     // The floor keeps the affinity defined where every right pair costs nothing (a shape and
     // its exact copy).
@@ -4718,6 +4787,10 @@ class PairCost {
   }
 
  private:
+  // The maps of p -> r, q -> t are left out (ConsistentOptions::skip_bordered).
+  bool left_out(std::size_t p, std::size_t q, std::size_t r, std::size_t t) const {
+    return skip_bordered_ && (a_.bordered[a_.pair_index(p, q)] || b_.bordered[b_.pair_index(r, t)]);
+  }
   static Scalar distance(const GeodesicFields<Scalar, Index>& f, std::size_t i, std::size_t j) {
     return f.distances(i)[static_cast<std::size_t>(f.sources[j])];
   }
@@ -4740,9 +4813,24 @@ class PairCost {
   const MapSet<Scalar, Index>& b_;
   const GeodesicFields<Scalar, Index>& fb_;
   Scalar alpha_;
+  bool skip_bordered_;
   Scalar scale_ = 1, sigma_delta_ = 1, sigma_gamma_ = 1;
   bool geometry_ = false;
 };
+
+// Whether fewer than a tenth of the set's defined maps are whole (ConsistentOptions::
+// skip_bordered); true for a set that does not know (MapSet::bordered empty).
+template <class Scalar, class Index>
+bool mostly_bordered(const MapSet<Scalar, Index>& set) {
+  if (set.bordered.empty()) return true;
+  std::size_t defined = 0, whole = 0;
+  for (std::size_t k = 0; k < set.map_count(); ++k) {
+    if (set.states[k] != MapState::defined) continue;
+    ++defined;
+    whole += set.bordered[k] == 0;
+  }
+  return 10 * whole < defined;
+}
 
 // Step 1: per feature of A, the `count` features of B with most of its votes (ties: lower
 // index; none without votes), as (feature of A, feature of B) pairs, most voted first.
@@ -5012,10 +5100,14 @@ Result<Matches<Scalar, Index>> consistent_correspondence(
   const std::size_t na = maps_a.points.size(), nb = maps_b.points.size();
   // Progress, on a scale of 4000: the votes, the affinity, the rounds, the locations.
   constexpr std::size_t total = 4000;
-  auto votes = detail::cast_votes(maps_a, maps_b, detail::phase_of(execution, 0, 1000, total));
+  const bool skip_bordered =
+      options.skip_bordered && !detail::mostly_bordered(maps_a) && !detail::mostly_bordered(maps_b);
+  auto votes = detail::cast_votes(maps_a, maps_b, detail::phase_of(execution, 0, 1000, total),
+                                  skip_bordered);
   if (!votes) return votes.status();
   const auto candidates = detail::vote_candidates(*votes, options.candidates);
-  detail::PairCost<Scalar, Index> cost(maps_a, fields_a, maps_b, fields_b, options.alpha);
+  detail::PairCost<Scalar, Index> cost(maps_a, fields_a, maps_b, fields_b, options.alpha,
+                                       skip_bordered);
   std::vector<std::size_t> top(na, npos);
   for (const auto& [p, r] : candidates) {
     if (top[p] == npos) top[p] = r;  // each feature's most voted comes first

@@ -39,6 +39,17 @@ struct Part {
   double removed_area_fraction = 0;  // of the original surface (the part's, before remeshing)
 };
 
+// How remeshed parts are built: as the tools' --repair builds what a scanner gives. The
+// simplifier can leave an edge with more than two faces, coincident vertices, or a few
+// triangles flipped against their neighbours (on SCAPE's holed parts, a non-orientable strip).
+inline bilateral_map::BuildOptions build_options() {
+  bilateral_map::BuildOptions options;
+  options.non_manifold = bilateral_map::NonManifoldPolicy::drop_faces;
+  options.weld = true;
+  options.non_orientable = bilateral_map::NonOrientablePolicy::seam;
+  return options;
+}
+
 inline bool available() {
 #ifdef BILATERAL_MAP_HAVE_MESHOPTIMIZER
   return true;

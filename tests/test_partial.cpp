@@ -77,7 +77,7 @@ TEST_CASE("a remeshed part lies on the original, at about its density, each vert
                before = static_cast<double>(p.mesh.triangles.size());
   CHECK(faces > 0.8 * before);
   CHECK(faces < 1.2 * before);
-  const MeshD original = build_ok(p.mesh), remeshed = build_ok(part.mesh, partial::build_options());
+  const MeshD original = build_ok(p.mesh), remeshed = build_ok(part.mesh, remesh::build_options());
   CHECK(remeshed.total_area() == doctest::Approx(original.total_area()).epsilon(0.05));
   CHECK(remeshed.report().boundary_edges > 0);
   // The same part every time.

@@ -93,23 +93,33 @@ struct Scored {
 std::size_t spectral = 0;    // --spectral K: ZoomOut up to K eigenfunctions (0: none)
 std::size_t candidates = 0;  // --match C: each pair by bm::match with C candidates (0: not)
 
-bool describe(const mesh_io::MeshData& data, std::size_t features, Described& out) {
+// False, having said why, when a stage refuses the shape.
+bool describe(const mesh_io::MeshData& data, std::size_t features, Described& out,
+              const bm::BuildOptions& build = partial::build_options()) {
   auto mesh = cli::MeshD::build_strided(data.positions.data(), data.vertex_count(), 24,
-                                        data.triangles.data(), data.triangles.size(),
-                                        partial::build_options());
-  if (!mesh) return false;
+                                        data.triangles.data(), data.triangles.size(), build);
+  if (!mesh) {
+    std::fprintf(stderr, "bilateral_dense_eval: %s\n", mesh.status().message().c_str());
+    return false;
+  }
   out.mesh = std::move(*mesh);
   auto fields = bm::farthest_point_fields(out.mesh, features);
-  if (!fields) return false;
-  auto maps = bm::bilateral_maps(out.mesh, *fields, bm::MapOptions::oriented());
-  if (!maps) return false;
+  auto maps = fields ? bm::bilateral_maps(out.mesh, *fields, bm::MapOptions::oriented())
+                     : bm::Result<cli::Maps>(fields.status());
+  if (!maps) {
+    std::fprintf(stderr, "bilateral_dense_eval: %s\n", maps.status().message().c_str());
+    return false;
+  }
   out.fields = std::move(*fields);
   out.maps = std::move(*maps);
   if (spectral > 0 && candidates == 0) {
     bm::SpectralOptions options;
     options.count = spectral;
     auto basis = bm::laplacian_basis(out.mesh, options);
-    if (!basis) return false;
+    if (!basis) {
+      std::fprintf(stderr, "bilateral_dense_eval: %s\n", basis.status().message().c_str());
+      return false;
+    }
     out.basis = std::move(*basis);
   }
   return true;
@@ -324,7 +334,8 @@ int main(int argc, char** argv) {
           return;
         }
         Described& d = partials.at(list[i]);
-        if (!describe(part.mesh, features, d)) {
+        if (!describe(part.mesh, features, d,
+                      variant < 3 ? partial::build_options() : remesh::build_options())) {
           failed = true;
           return;
         }

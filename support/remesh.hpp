@@ -136,25 +136,21 @@ inline Part subdivide(const partial::Partial& part) {
 
 }  // namespace detail
 
-// The part re-tessellated at about its own density: subdivided once at jittered edge points,
-// then simplified back to its face count on shaken positions (detail::shaken; the simplifier's
-// borders move only along themselves, so cuts and holes keep their outline). Unused vertices are
-// dropped and the rest renumbered in order. False without meshoptimizer.
-inline bool retessellate(const partial::Partial& part, Part& out) {
+namespace detail {
+
 #ifdef BILATERAL_MAP_HAVE_MESHOPTIMIZER
-  const Part fine = detail::subdivide(part);
-  // Moved by up to a third of the fine mesh's mean edge (half the original's edge).
-  const std::vector<float> positions =
-      detail::shaken(fine.mesh, detail::mean_edge_length(part.mesh) / 6);
+// The fine mesh simplified to `faces` faces on `positions`, unused vertices dropped and the
+// rest renumbered in order.
+inline Part simplified(const Part& fine, const std::vector<float>& positions, std::size_t faces) {
   std::vector<unsigned int> kept(fine.mesh.triangles.size());
   // A target error of 1 (the whole extent) lets the face count decide where to stop.
   const std::size_t count = meshopt_simplify(
       kept.data(), fine.mesh.triangles.data(), fine.mesh.triangles.size(), positions.data(),
-      fine.mesh.vertex_count(), 3 * sizeof(float), part.mesh.triangles.size(), 1.0f, 0, nullptr);
+      fine.mesh.vertex_count(), 3 * sizeof(float), faces, 1.0f, 0, nullptr);
   kept.resize(count);
   std::vector<std::uint32_t> renumber(fine.mesh.vertex_count(), 0xffffffffu);
   for (const unsigned int v : kept) renumber[v] = 0;
-  out = Part{};
+  Part out;
   out.removed_area_fraction = fine.removed_area_fraction;
   for (std::size_t v = 0; v < renumber.size(); ++v) {
     if (renumber[v] != 0) continue;
@@ -164,6 +160,36 @@ inline bool retessellate(const partial::Partial& part, Part& out) {
     out.mesh.positions.insert(out.mesh.positions.end(), at, at + 3);
   }
   for (const unsigned int v : kept) out.mesh.triangles.push_back(renumber[v]);
+  return out;
+}
+#endif
+
+// Whether the part builds as an orientable surface (with non-manifold faces dropped and
+// coincident vertices welded, as build_options() does).
+inline bool orientable(const Part& part) {
+  bilateral_map::BuildOptions options = build_options();
+  options.non_orientable = bilateral_map::NonOrientablePolicy::reject;
+  return bilateral_map::Mesh<double, std::uint32_t>::build_strided(
+             part.mesh.positions.data(), part.mesh.vertex_count(), 3 * sizeof(double),
+             part.mesh.triangles.data(), part.mesh.triangles.size(), options)
+      .ok();
+}
+
+}  // namespace detail
+
+// The part re-tessellated at about its own density: subdivided once at jittered edge points,
+// then simplified back to its face count on shaken positions (detail::shaken; the simplifier's
+// borders move only along themselves, so cuts and holes keep their outline). The shake is a
+// sixth of the part's mean edge, halved while the result is not orientable (a fold the
+// simplifier made: on SCAPE, one holed part in a few at a sixth). False without meshoptimizer.
+inline bool retessellate(const partial::Partial& part, Part& out) {
+#ifdef BILATERAL_MAP_HAVE_MESHOPTIMIZER
+  const Part fine = detail::subdivide(part);
+  double shake = detail::mean_edge_length(part.mesh) / 6;
+  for (int attempt = 0; attempt < 4; ++attempt, shake /= 2) {
+    out = detail::simplified(fine, detail::shaken(fine.mesh, shake), part.mesh.triangles.size());
+    if (detail::orientable(out)) break;
+  }
   return true;
 #else
   (void)part, (void)out;

@@ -1014,8 +1014,8 @@ struct MapSet {
   // p and q (d_p, d_q <= delta) with d_p + d_q within the ellipse through the region's widest
   // points (sqrt(1 + 4 theta^2) delta; fuzzy region: (1 + tau) delta). On a part, such a map
   // may have lost surface its counterpart on the whole has (issue 34);
-  // ConsistentOptions::bordered leaves such maps out. bilateral_maps fills it; empty: not known
-  // (a caller's set, a file), every map taken as whole.
+  // ConsistentOptions::skip_bordered leaves such maps out. bilateral_maps fills it; empty: not
+  // known (a caller's set, a file), every map taken as whole.
   std::vector<std::uint8_t> bordered;
 
   bool pairwise() const noexcept { return recipe.kind == MapKind::bilateral; }
@@ -3522,12 +3522,7 @@ std::vector<Id> sampled_vertices(const Mesh<Scalar, Index>& mesh, Id seed, doubl
   return out;
 }
 
-// The farthest-point samples themselves. nearest[v] is v's distance to the nearest sample so
-// far (+inf on a component without one); each new sample's search is capped by it, so it
-// visits only the vertices the sample brings nearer (its Voronoi cell), and those get the
-// distances a full search gives, bit for bit. The next sample is the candidate with the
-// largest nearest[v] (ties: lowest id); with a spacing, sampling stops early once that is
-// within it and there are min_samples. Progress: samples i of `count`.
+// SamplingOptions in range (farthest_point_fields and match check them first).
 inline Status check_sampling_options(const SamplingOptions& options) {
   if (!(options.min_component >= 0 && options.min_component <= 1)) {
     return failure(Error::invalid_argument, "min_component must be in [0, 1], got ",
@@ -3540,6 +3535,12 @@ inline Status check_sampling_options(const SamplingOptions& options) {
   return {};
 }
 
+// The farthest-point samples themselves. nearest[v] is v's distance to the nearest sample so
+// far (+inf on a component without one); each new sample's search is capped by it, so it
+// visits only the vertices the sample brings nearer (its Voronoi cell), and those get the
+// distances a full search gives, bit for bit. The next sample is the candidate with the
+// largest nearest[v] (ties: lowest id); with a spacing, sampling stops early once that is
+// within it and there are min_samples. Progress: samples i of `count`.
 template <class Scalar, class Index>
 Result<std::vector<Index>> farthest_points(const Mesh<Scalar, Index>& mesh, Id seed,
                                            std::size_t count, const SamplingOptions& options,
@@ -8399,8 +8400,9 @@ Result<std::pair<Described<Scalar, Index>, Described<Scalar, Index>>> describe_b
   if (!one) return one.status();
   SamplingOptions sampling = options.sampling;
   std::size_t most = samples;
-  if (options.alike && one->fields.spacing() > 0) {
-    sampling.spacing = static_cast<double>(one->fields.spacing());
+  const double spacing = options.alike ? static_cast<double>(one->fields.spacing()) : 0;
+  if (spacing > 0) {
+    sampling.spacing = spacing;
     sampling.min_samples = samples;
     most = std::max(samples, options.max_samples);
   }

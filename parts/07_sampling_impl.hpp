@@ -265,12 +265,7 @@ std::vector<Id> sampled_vertices(const Mesh<Scalar, Index>& mesh, Id seed, doubl
   return out;
 }
 
-// The farthest-point samples themselves. nearest[v] is v's distance to the nearest sample so
-// far (+inf on a component without one); each new sample's search is capped by it, so it
-// visits only the vertices the sample brings nearer (its Voronoi cell), and those get the
-// distances a full search gives, bit for bit. The next sample is the candidate with the
-// largest nearest[v] (ties: lowest id); with a spacing, sampling stops early once that is
-// within it and there are min_samples. Progress: samples i of `count`.
+// SamplingOptions in range (farthest_point_fields and match check them first).
 inline Status check_sampling_options(const SamplingOptions& options) {
   if (!(options.min_component >= 0 && options.min_component <= 1)) {
     return failure(Error::invalid_argument, "min_component must be in [0, 1], got ",
@@ -283,6 +278,12 @@ inline Status check_sampling_options(const SamplingOptions& options) {
   return {};
 }
 
+// The farthest-point samples themselves. nearest[v] is v's distance to the nearest sample so
+// far (+inf on a component without one); each new sample's search is capped by it, so it
+// visits only the vertices the sample brings nearer (its Voronoi cell), and those get the
+// distances a full search gives, bit for bit. The next sample is the candidate with the
+// largest nearest[v] (ties: lowest id); with a spacing, sampling stops early once that is
+// within it and there are min_samples. Progress: samples i of `count`.
 template <class Scalar, class Index>
 Result<std::vector<Index>> farthest_points(const Mesh<Scalar, Index>& mesh, Id seed,
                                            std::size_t count, const SamplingOptions& options,

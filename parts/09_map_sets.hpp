@@ -38,8 +38,8 @@ struct MapSet {
   // p and q (d_p, d_q <= delta) with d_p + d_q within the ellipse through the region's widest
   // points (sqrt(1 + 4 theta^2) delta; fuzzy region: (1 + tau) delta). On a part, such a map
   // may have lost surface its counterpart on the whole has (issue 34);
-  // ConsistentOptions::bordered leaves such maps out. bilateral_maps fills it; empty: not known
-  // (a caller's set, a file), every map taken as whole.
+  // ConsistentOptions::skip_bordered leaves such maps out. bilateral_maps fills it; empty: not
+  // known (a caller's set, a file), every map taken as whole.
   std::vector<std::uint8_t> bordered;
 
   bool pairwise() const noexcept { return recipe.kind == MapKind::bilateral; }

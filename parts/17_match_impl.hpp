@@ -123,8 +123,9 @@ Result<std::pair<Described<Scalar, Index>, Described<Scalar, Index>>> describe_b
   if (!one) return one.status();
   SamplingOptions sampling = options.sampling;
   std::size_t most = samples;
-  if (options.alike && one->fields.spacing() > 0) {
-    sampling.spacing = static_cast<double>(one->fields.spacing());
+  const double spacing = options.alike ? static_cast<double>(one->fields.spacing()) : 0;
+  if (spacing > 0) {
+    sampling.spacing = spacing;
     sampling.min_samples = samples;
     most = std::max(samples, options.max_samples);
   }

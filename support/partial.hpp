@@ -160,25 +160,39 @@ inline Partial cut_by_plane(const mesh_io::MeshData& m, double fraction) {
   return remove_in_order(m, height, fraction, total);
 }
 
-// Removes `holes` geodesic balls centred at farthest-point samples 1..holes (sample 0 is the
-// arbitrary seed), with one radius chosen so that they remove `fraction` of the area.
-inline Partial punch_holes(const mesh_io::MeshData& m, std::size_t holes, double fraction) {
+// The faces (input ids) by geodesic distance to the nearest of farthest-point samples
+// [first, last) (sample 0 is the arbitrary seed), nearest first, with the total area; empty
+// when the mesh or its samples cannot be made.
+inline std::vector<std::pair<double, std::size_t>> faces_by_distance(const mesh_io::MeshData& m,
+                                                                     std::size_t first,
+                                                                     std::size_t last,
+                                                                     double& total) {
   using MeshD = bilateral_map::Mesh<double, std::uint32_t>;
+  std::vector<std::pair<double, std::size_t>> order;
+  total = 0;
   auto mesh = MeshD::build_strided(m.positions.data(), m.vertex_count(), 24, m.triangles.data(),
                                    m.triangles.size(), build_options());
-  if (!mesh) return {};
-  auto samples = bilateral_map::farthest_point_fields(*mesh, holes + 1);
-  if (!samples) return {};
-  std::vector<std::uint32_t> centres(samples->sources.begin() + 1, samples->sources.end());
+  if (!mesh) return order;
+  auto samples = bilateral_map::farthest_point_fields(*mesh, last);
+  if (!samples) return order;
+  const std::vector<std::uint32_t> centres(samples->sources.begin() + static_cast<long>(first),
+                                           samples->sources.end());
   auto distance = bilateral_map::geodesic_distances(*mesh, centres);
   const auto face_distance = *bilateral_map::face_values(*mesh, *distance);
-  std::vector<std::pair<double, std::size_t>> order;
-  double total = 0;
   for (std::size_t f = 0; f < mesh->face_count(); ++f) {
     order.push_back({face_distance[f], mesh->input_face(f)});
     total += mesh->face_area(f);
   }
   std::sort(order.begin(), order.end());
+  return order;
+}
+
+// Removes `holes` geodesic balls centred at farthest-point samples 1..holes (sample 0 is the
+// arbitrary seed), with one radius chosen so that they remove `fraction` of the area.
+inline Partial punch_holes(const mesh_io::MeshData& m, std::size_t holes, double fraction) {
+  double total = 0;
+  const auto order = faces_by_distance(m, 1, holes + 1, total);
+  if (order.empty()) return {};
   return remove_in_order(m, order, fraction, total);
 }
 
@@ -186,21 +200,10 @@ inline Partial punch_holes(const mesh_io::MeshData& m, std::size_t holes, double
 // farthest-point sample number `centre`, 1 the first after the arbitrary seed), then the
 // largest piece.
 inline Partial keep_ball(const mesh_io::MeshData& m, double fraction, std::size_t centre = 1) {
-  using MeshD = bilateral_map::Mesh<double, std::uint32_t>;
-  auto mesh = MeshD::build_strided(m.positions.data(), m.vertex_count(), 24, m.triangles.data(),
-                                   m.triangles.size(), build_options());
-  if (!mesh) return {};
-  auto samples = bilateral_map::farthest_point_fields(*mesh, centre + 1);
-  if (!samples) return {};
-  auto distance = bilateral_map::geodesic_distances(*mesh, {samples->sources[centre]});
-  const auto face_distance = *bilateral_map::face_values(*mesh, *distance);
-  std::vector<std::pair<double, std::size_t>> order;  // farthest first: removed first
   double total = 0;
-  for (std::size_t f = 0; f < mesh->face_count(); ++f) {
-    order.push_back({face_distance[f], mesh->input_face(f)});
-    total += mesh->face_area(f);
-  }
-  std::sort(order.rbegin(), order.rend());
+  auto order = faces_by_distance(m, centre, centre + 1, total);
+  if (order.empty()) return {};
+  std::reverse(order.begin(), order.end());  // farthest first: removed first
   return remove_in_order(m, order, 1 - fraction, total);
 }
 

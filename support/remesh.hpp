@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "cli.hpp"
 #include "mesh_io.hpp"
 #include "partial.hpp"
 
@@ -43,11 +44,9 @@ struct Part {
 // simplifier can leave an edge with more than two faces, coincident vertices, or a few
 // triangles flipped against their neighbours (on SCAPE's holed parts, a non-orientable strip).
 inline bilateral_map::BuildOptions build_options() {
-  bilateral_map::BuildOptions options;
-  options.non_manifold = bilateral_map::NonManifoldPolicy::drop_faces;
-  options.weld = true;
-  options.non_orientable = bilateral_map::NonOrientablePolicy::seam;
-  return options;
+  cli::Loading repair;
+  repair.repair = true;
+  return repair.build_options();
 }
 
 inline bool available() {

@@ -342,8 +342,10 @@ int main(int argc, char** argv) {
         d.original = std::move(part.original);
         d.kept_area = 1 - p.removed_area_fraction;
         d.vertex_of_original.assign(s.mesh.vertex_count(), 0xffffffffu);
-        for (std::size_t v = 0; v < p.original_vertex.size() && variant < 3; ++v)
-          d.vertex_of_original[p.original_vertex[v]] = static_cast<std::uint32_t>(v);
+        if (variant < 3) {  // the inverse of `original` (not remeshed: vertices of the shape)
+          for (std::size_t v = 0; v < d.original.size(); ++v)
+            d.vertex_of_original[d.original[v].from] = static_cast<std::uint32_t>(v);
+        }
       });
       if (failed) return 1;
     }

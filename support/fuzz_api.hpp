@@ -374,6 +374,7 @@ inline void run(const std::uint8_t* data, std::size_t size) {
         options.rounds = d.below(4);
         options.neighbours = d.below(12);
         options.keep = 0.25 * static_cast<double>(d.below(5));
+        options.skip_bordered = d.coin();
         const bm::Execution execution = batch(d);
         const Fields fx = d.coin() ? d.pick(fields) : damaged(d.pick(fields), d);
         const Fields& fy = d.pick(fields);

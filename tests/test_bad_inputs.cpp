@@ -750,6 +750,10 @@ TEST_CASE("contract catalogue: arguments that do not belong together are refused
           "the maps of B: value 5 of map 2 is nan (values are finite and >= 0)");
     CHECK(bm::save_signature(nan_value).status().message() ==
           "the signature: value 5 of map 2 is nan (values are finite and >= 0)");
+    auto short_bordered = path;
+    short_bordered.bordered.resize(3);
+    CHECK(bm::vote_correspondence(short_bordered, path).status().message() ==
+          "the maps of A have 3 entries of bordered for 30 maps; none or one each");
   }
   SUBCASE("checked accessors: paths, face values") {
     bm::GeodesicSolver<double, std::uint32_t> solver(mesh);

@@ -1683,6 +1683,10 @@ struct Correspondence {
   bool refined = false;
   std::size_t samples = 0;    // the samples on A of the matching kept (see `candidates`)
   std::size_t samples_b = 0;  // and on B
+  // The maps' sides: MatchOptions::maps.sides, or 1 when that is 2 and a shape has
+  // orientation seams (NonOrientablePolicy::seam): such a surface has no left and right, so
+  // both shapes get one-sided maps rather than a refusal.
+  std::size_t sides = 0;
   // signature_distance of the kept map (the score it was chosen by); -1 when not refined.
   double signature_distance = -1;
   // The share of A's area the correspondence covers: with the dense map, of the faces whose
@@ -8348,6 +8352,16 @@ Scalar sparse_coverage(const Mesh<Scalar, Index>& a, const GeodesicFields<Scalar
   return static_cast<Scalar>(total > 0 ? covered / total : 0);
 }
 
+// The options the shapes can take: one-sided maps when oriented ones are asked for and either
+// shape has orientation seams (check_orientable would refuse it; Correspondence::sides).
+template <class Scalar, class Index>
+MatchOptions layout_for(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+                        MatchOptions options) {
+  const bool seams = a.report().orientation_seams > 0 || b.report().orientation_seams > 0;
+  if (options.maps.sides == 2 && seams) options.maps.sides = 1;
+  return options;
+}
+
 inline Status check_match_options(const MatchOptions& options) {
   if (options.samples < 2) {
     return failure(Error::invalid_argument, "samples must be at least 2 (a bilateral map has two ",
@@ -8537,9 +8551,11 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
   if (status) status = detail::check_mesh(b, "mesh B");
   if (status) status = detail::check_match_options(options);
   if (!status) return status;
-  auto best = detail::best_candidate(a, b, options, detail::match_total);
+  const MatchOptions used = detail::layout_for(a, b, options);
+  auto best = detail::best_candidate(a, b, used, detail::match_total);
   if (!best) return best.status();
   Correspondence<Scalar, Index> out = detail::correspondence_of(*best, best->matches);
+  out.sides = used.maps.sides;
   if (options.dense) {
     out.dense = std::move(best->dense);
     out.coverage = detail::dense_coverage(a, out.dense);
@@ -8563,7 +8579,7 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
   if (!status) return status;
   // The proxies' dense map is made (and refined, and chosen by) only when it is refined: its
   // images become the landmarks of the full map.
-  MatchOptions coarse_options = options;
+  MatchOptions coarse_options = detail::layout_for(proxy_a.mesh, proxy_b.mesh, options);
   coarse_options.dense = options.dense && options.refine;
   auto best = detail::best_candidate(proxy_a.mesh, proxy_b.mesh, coarse_options,
                                      options.dense ? 8000 : detail::match_total);
@@ -8571,6 +8587,7 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
   auto lifted = lift_matches(best->matches, proxy_a, a, proxy_b, b);
   if (!lifted) return lifted.status();
   Correspondence<Scalar, Index> out = detail::correspondence_of(*best, std::move(*lifted));
+  out.sides = coarse_options.maps.sides;
   if (!options.dense) {
     out.coverage = detail::sparse_coverage(proxy_a.mesh, best->described_a.fields, best->matches);
     return detail::finish_match(std::move(out), options);

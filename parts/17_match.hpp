@@ -53,6 +53,10 @@ struct Correspondence {
   bool refined = false;
   std::size_t samples = 0;    // the samples on A of the matching kept (see `candidates`)
   std::size_t samples_b = 0;  // and on B
+  // The maps' sides: MatchOptions::maps.sides, or 1 when that is 2 and a shape has
+  // orientation seams (NonOrientablePolicy::seam): such a surface has no left and right, so
+  // both shapes get one-sided maps rather than a refusal.
+  std::size_t sides = 0;
   // signature_distance of the kept map (the score it was chosen by); -1 when not refined.
   double signature_distance = -1;
   // The share of A's area the correspondence covers: with the dense map, of the faces whose

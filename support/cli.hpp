@@ -247,8 +247,8 @@ inline bool load_mesh(const std::string& path, const Loading& how, const char* t
   note(r.faces_reoriented, "faces were reoriented to agree with their neighbours");
   note(r.components_turned_outward, "components were turned over to face outward");
   note(r.orientation_seams,
-       "edges are orientation seams: the surface is not orientable (--repair); oriented maps are "
-       "refused");
+       "edges are orientation seams: the surface is not orientable (--repair); bilateral_match "
+       "gives both shapes one-sided maps, other tools refuse oriented maps");
   mesh = std::move(*built);
   if (data_out) *data_out = std::move(data);
   return true;

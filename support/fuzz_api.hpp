@@ -485,7 +485,10 @@ inline void run(const std::uint8_t* data, std::size_t size) {
             c = bm::match(mesh, other, pa, pb, options);
           }
           require_error_or(c);
+          // A surface with orientation seams gets one-sided maps, never a refusal.
+          require(c.ok() || c.status().code() != bm::Error::non_orientable);
           if (!c) return;
+          require(c->sides == options.maps.sides || c->sides == 1);
           require(c->matches.mesh_a == mesh.id() && c->matches.mesh_b == other.id());
           require(c->coverage >= 0 && c->coverage <= 1);
           require(c->dense.image.size() == (options.dense ? mesh.vertex_count() : 0));

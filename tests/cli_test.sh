@@ -237,4 +237,7 @@ check "... and the seam is reported" grep -q "1 edges are orientation seams" "$t
 "$bin/bilateral_descriptors" "$tmp/moebius.off" --features 4 --repair --sides 2 --across 2 > /dev/null 2> "$tmp/err"
 check "oriented maps on it are refused" test $? -eq 1
 check "... saying why" grep -q "sides = 2 needs an orientable surface" "$tmp/err"
+"$bin/bilateral_match" "$tmp/moebius.off" "$tmp/moebius.off" --features 4 --repair > "$tmp/out" 2> "$tmp/err"
+check "bilateral_match on it gives both one-sided maps, not a refusal" test $? -eq 0
+check "... saying so" grep -q "a shape has orientation seams: both got one-sided maps" "$tmp/err"
 exit $fail

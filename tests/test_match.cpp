@@ -260,6 +260,66 @@ TEST_CASE("a part and its whole are sampled alike, whichever is A") {
   CHECK(same.samples_b == 30);
 }
 
+// A band of `around` x `rows` quads closed with a half twist: no orientation exists.
+mesh_io::MeshData moebius_band(int around, int rows) {
+  mesh_io::MeshData m;
+  const double pi = 3.14159265358979323846;
+  for (int i = 0; i < around; ++i) {
+    const double a = 2 * pi * i / around;
+    for (int r = 0; r <= rows; ++r) {
+      const double w = 0.4 * (2.0 * r / rows - 1);
+      m.positions.insert(m.positions.end(),
+                         {(1 + w * std::cos(a / 2)) * std::cos(a),
+                          (1 + w * std::cos(a / 2)) * std::sin(a), w * std::sin(a / 2)});
+    }
+  }
+  const int width = rows + 1;
+  auto at = [&](int i, int r) {
+    if (i == around) i = 0, r = rows - r;  // the half twist: the far edge meets the near one
+    return static_cast<std::uint32_t>(i * width + r);
+  };
+  for (int i = 0; i < around; ++i) {
+    for (int r = 0; r < rows; ++r) {
+      m.triangles.insert(m.triangles.end(), {at(i, r), at(i + 1, r), at(i + 1, r + 1), at(i, r),
+                                             at(i + 1, r + 1), at(i, r + 1)});
+    }
+  }
+  return m;
+}
+
+TEST_CASE("a surface that is not orientable gets one-sided maps from match, not a refusal") {
+  bm::BuildOptions seams;
+  seams.non_orientable = bm::NonOrientablePolicy::seam;  // as the tools' --repair
+  const MeshD band = build_ok(moebius_band(48, 4), seams);
+  REQUIRE(band.report().orientation_seams > 0);
+  const MeshD other = build_ok(moebius_band(40, 4), seams);
+  bm::MatchOptions options = small_options();
+  options.samples = 12;
+  REQUIRE(options.maps.sides == 2);
+  // The step-by-step functions refuse oriented maps of it, by name ...
+  auto fields = bm::farthest_point_fields(band, 12);
+  REQUIRE(fields.ok());
+  auto refused = bm::bilateral_maps(band, *fields, options.maps);
+  REQUIRE(!refused.ok());
+  CHECK(refused.status().code() == bm::Error::non_orientable);
+  // ... and match gives both shapes one side, as if asked for it, whichever shape has seams.
+  const MeshD rest = build_ok(figure::make(0.2));
+  for (const MeshD* b : {&other, &rest}) {
+    const Correspondence c = match_ok(band, *b, options);
+    CHECK(c.sides == 1);
+    CHECK(!c.matches.empty());
+    CHECK(c.dense.image.size() == band.vertex_count());
+    bm::MatchOptions one_side = options;
+    one_side.maps.sides = 1;
+    const Correspondence asked = match_ok(band, *b, one_side);
+    CHECK(asked.sides == 1);
+    CHECK(pairs_of(c.matches) == pairs_of(asked.matches));
+    CHECK(c.dense.image == asked.dense.image);
+    CHECK(match_ok(*b, band, options).sides == 1);
+  }
+  CHECK(match_ok(rest, rest, options).sides == 2);
+}
+
 TEST_CASE("every piece of a part in two pieces is sampled and mapped") {
   // A band across the figure's middle cut away: the head and arms above, the legs below.
   const mesh_io::MeshData rest = figure::make(0.12);

@@ -249,6 +249,10 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "bilateral_match: %s\n", found.status().message().c_str());
       return 1;
     }
+    if (found->sides < options.maps.sides)
+      std::fprintf(stderr,
+                   "bilateral_match: a shape has orientation seams: both got one-sided "
+                   "maps (--sides 1)\n");
     matches = std::move(found->matches);
     map = std::move(found->dense);
   } else {

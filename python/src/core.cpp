@@ -767,6 +767,7 @@ PYBIND11_MODULE(_core, m) {
         out["refined"] = c.refined;
         out["samples"] = c.samples;
         out["samples_b"] = c.samples_b;
+        out["sides"] = c.sides;
         out["signature_distance"] = c.signature_distance;
         out["coverage"] = c.coverage;
         out["low_confidence"] = c.low_confidence;
@@ -782,7 +783,8 @@ PYBIND11_MODULE(_core, m) {
       "matches ((k, 2) of a, b, best first), scores, dense (the dict of dense_correspondence, "
       "refined as a whole unless refine=False; None with dense=False), refined, samples and "
       "samples_b (on A and B: `samples` on the smaller shape, the larger at its spacing unless "
-      "alike=False), signature_distance (of the candidate kept), coverage (the share of A's area "
+      "alike=False), sides (2 with oriented=True, 1 when a shape has orientation seams), "
+      "signature_distance (of the candidate kept), coverage (the share of A's area "
       "mapped) and "
       "low_confidence.");
   m.def(

@@ -453,6 +453,13 @@ struct BuildOptions {
   Orientation orientation = Orientation::outward;
   Graph graph = Graph::edges;
   std::size_t strip_depth = 3;  // Graph::strips: edges a segment may cross (2 to 8)
+  // Bridge holes, for distances only (issue 34): a boundary loop whose perimeter is below
+  // bridge_holes times the square root of the mesh's area, and that lies across the surface
+  // (its rim's normals, on average, within 60 degrees of the loop's own axis, its vector
+  // area), gets straight arcs between its vertices, so a path crosses the hole as it would
+  // the missing surface instead of running around it. A cut-off limb or body, whose rim runs
+  // around a tube (normals across the axis), keeps its boundary. 0: no bridges, the paper.
+  double bridge_holes = 0.0;
 };
 
 // What the build changed or found; every count is of the caller's elements.
@@ -467,6 +474,8 @@ struct BuildReport {
   std::size_t vertices_welded = 0;            // merged into another vertex
   std::size_t isolated_vertices = 0;          // in no face (after welding)
   std::size_t unfolded_arcs = 0;              // arcs beyond the edges (Graph::unfolded, ::strips)
+  std::size_t holes_bridged = 0;              // boundary loops bridged (bridge_holes)
+  std::size_t bridge_arcs = 0;                // the arcs across them
   std::size_t boundary_edges = 0;
   std::size_t orientation_seams = 0;  // edges whose faces disagree (NonOrientablePolicy::seam)
   std::size_t components = 0;         // connected components of the faces
@@ -2001,10 +2010,13 @@ struct Mesh<Scalar, Index>::Builder {
   };
   std::vector<Segment> strip_segments() const;
   std::vector<Segment> unfolded_segments() const;
+  std::vector<std::vector<Id>> boundary_loops() const;
+  std::vector<Segment> hole_bridges();
 
   std::vector<Id> face_component;       // set by orient()
   std::vector<std::uint8_t> turned;     // set by orient(), turn_outward(): corners 1, 2 swapped
   std::vector<Id> edge_low, edge_high;  // set by compute_geometry(): each edge's ends
+  std::vector<Id> boundary;             // set by link(): the half-edges on the boundary
   std::size_t component_count = 0;
 };
 
@@ -2484,6 +2496,7 @@ void Mesh<Scalar, Index>::Builder::link() {
       [&](Id h) {
         m.half_edge_edge_[h] = edge++;
         ++m.report_.boundary_edges;
+        boundary.push_back(h);
       });
   m.edge_length_.resize(edge);
   m.report_.components = component_count;
@@ -2570,16 +2583,117 @@ Status Mesh<Scalar, Index>::Builder::compute_geometry() {
   return {};
 }
 
+// The boundary as loops of vertices, each in the order its half-edges run. Where loops touch
+// at a vertex the walk goes on along any unused half-edge from it: a loop is then two holes
+// as one, which only matters if it is small enough to bridge.
+template <class Scalar, class Index>
+std::vector<std::vector<Id>> Mesh<Scalar, Index>::Builder::boundary_loops() const {
+  const Mesh& m = mesh;
+  auto head = [&](Id h) { return m.half_edge_origin_[h - h % 3 + (h % 3 + 1) % 3]; };
+  std::vector<Id> order = boundary;  // by origin, so the half-edges from a vertex are adjacent
+  std::sort(order.begin(), order.end(), [&](Id x, Id y) {
+    return m.half_edge_origin_[x] < m.half_edge_origin_[y] ||
+           (m.half_edge_origin_[x] == m.half_edge_origin_[y] && x < y);
+  });
+  auto first_from = [&](Id v) {
+    return std::lower_bound(order.begin(), order.end(), v,
+                            [&](Id h, Id value) { return m.half_edge_origin_[h] < value; });
+  };
+  std::vector<char> used(order.size(), 0);
+  std::vector<std::vector<Id>> loops;
+  for (std::size_t start = 0; start < order.size(); ++start) {
+    if (used[start]) continue;
+    std::vector<Id> loop;
+    std::size_t at = start;
+    while (at != npos) {
+      used[at] = 1;
+      loop.push_back(m.half_edge_origin_[order[at]]);
+      const Id next = head(order[at]);
+      at = npos;
+      for (auto it = first_from(next); it != order.end() && m.half_edge_origin_[*it] == next;
+           ++it) {
+        const auto k = static_cast<std::size_t>(it - order.begin());
+        if (!used[k]) {
+          at = k;
+          break;
+        }
+      }
+    }
+    loops.push_back(std::move(loop));
+  }
+  return loops;
+}
+
+// BuildOptions::bridge_holes: straight arcs across each small loop that lies across the
+// surface. A loop of n vertices gets all its chords when n <= 64; a longer one those between
+// vertices a multiple of ceil(n / 64) apart along it, about 64 per vertex (a path then reaches
+// any rim vertex by a chord and a few rim edges).
+template <class Scalar, class Index>
+std::vector<typename Mesh<Scalar, Index>::Builder::Segment>
+Mesh<Scalar, Index>::Builder::hole_bridges() {
+  Mesh& m = mesh;
+  const double most =
+      options.bridge_holes * std::sqrt(static_cast<double>(m.total_area_)) / m.unit_;
+  auto at = [&](Id v, std::size_t k) { return xyz[3 * std::size_t{v} + k]; };
+  auto distance = [&](Id a, Id b) {
+    double sum = 0;
+    for (std::size_t k = 0; k < 3; ++k) sum += (at(b, k) - at(a, k)) * (at(b, k) - at(a, k));
+    return std::sqrt(sum);
+  };
+  std::vector<Segment> out;
+  for (const std::vector<Id>& loop : boundary_loops()) {
+    const std::size_t n = loop.size();
+    if (n < 4) continue;                        // a triangle's gap: its chords are its edges
+    double perimeter = 0, axis[3] = {0, 0, 0};  // axis: twice the vector area
+    for (std::size_t i = 0; i < n; ++i) {
+      const Id a = loop[i], b = loop[(i + 1) % n];
+      perimeter += distance(a, b);
+      for (std::size_t k = 0; k < 3; ++k) {
+        const std::size_t k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+        axis[k] += at(a, k1) * at(b, k2) - at(a, k2) * at(b, k1);
+      }
+    }
+    if (!(perimeter < most)) continue;
+    const double axis_length = std::sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+    double facing = 0;  // the sum of |cos| of the angles between rim normals and the axis
+    for (const Id v : loop) {
+      double dot = 0, norm = 0;
+      for (std::size_t k = 0; k < 3; ++k) {
+        const double normal = static_cast<double>(m.vertex_normal_[3 * std::size_t{v} + k]);
+        dot += normal * axis[k];
+        norm += normal * normal;
+      }
+      if (norm > 0 && axis_length > 0) facing += std::fabs(dot) / (std::sqrt(norm) * axis_length);
+    }
+    if (!(facing >= 0.5 * static_cast<double>(n))) continue;  // a rim around a tube
+    const std::size_t step = (n + 63) / 64;
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = i + 2; j < n; ++j) {
+        const bool neighbours = i == 0 && j == n - 1;  // the loop's closing edge
+        if ((j - i) % step == 0 && !neighbours && loop[i] != loop[j])
+          out.push_back(Segment{loop[i], loop[j], distance(loop[i], loop[j])});
+      }
+    }
+    ++m.report_.holes_bridged;
+  }
+  m.report_.bridge_arcs = out.size();
+  return out;
+}
+
 // Vertex stars as compressed rows: arcs (both directions of every edge, then of every
-// unfolded segment), then faces; and the count of vertices in no face.
+// unfolded segment and bridge), then faces; and the count of vertices in no face.
 template <class Scalar, class Index>
 Status Mesh<Scalar, Index>::Builder::vertex_stars() {
   Mesh& m = mesh;
   const std::size_t vertex_count = xyz.size() / 3;
   const std::size_t face_count = faces.size();
-  const std::vector<Segment> extra =
+  std::vector<Segment> extra =
       options.graph == Graph::edges ? std::vector<Segment>{} : unfolded_segments();
   m.report_.unfolded_arcs = extra.size();
+  if (options.bridge_holes > 0) {
+    const std::vector<Segment> bridges = hole_bridges();
+    extra.insert(extra.end(), bridges.begin(), bridges.end());
+  }
   // Arc offsets are 32-bit: every arc must have an id below no_id.
   if (2 * (edge_low.size() + extra.size()) >= no_id) {
     return detail::failure(Error::too_large, "the graph has ", 2 * (edge_low.size() + extra.size()),
@@ -2670,6 +2784,7 @@ void Mesh<Scalar, Index>::Builder::compute_id() {
   hash.add(m.vertex_count());
   hash.add(static_cast<std::uint64_t>(options.graph) << 8 |
            (options.graph == Graph::strips ? options.strip_depth : 0));
+  if (options.bridge_holes > 0) hash.add_scalar(options.bridge_holes);  // ids without it stay
   for (const Scalar x : m.position_) hash.add_scalar(x);
   for (const double o : m.origin_) hash.add_scalar(o);
   hash.add_scalar(m.unit_);
@@ -2832,6 +2947,8 @@ inline Status check_build_options(const BuildOptions& options) {
                      ", which is none of its values");
     }
   }
+  if (Status status = check_non_negative("bridge_holes", options.bridge_holes); !status)
+    return status;
   if (options.weld) return check_non_negative("weld_distance", options.weld_distance);
   return {};
 }

@@ -62,6 +62,13 @@ struct BuildOptions {
   Orientation orientation = Orientation::outward;
   Graph graph = Graph::edges;
   std::size_t strip_depth = 3;  // Graph::strips: edges a segment may cross (2 to 8)
+  // Bridge holes, for distances only (issue 34): a boundary loop whose perimeter is below
+  // bridge_holes times the square root of the mesh's area, and that lies across the surface
+  // (its rim's normals, on average, within 60 degrees of the loop's own axis, its vector
+  // area), gets straight arcs between its vertices, so a path crosses the hole as it would
+  // the missing surface instead of running around it. A cut-off limb or body, whose rim runs
+  // around a tube (normals across the axis), keeps its boundary. 0: no bridges, the paper.
+  double bridge_holes = 0.0;
 };
 
 // What the build changed or found; every count is of the caller's elements.
@@ -76,6 +83,8 @@ struct BuildReport {
   std::size_t vertices_welded = 0;            // merged into another vertex
   std::size_t isolated_vertices = 0;          // in no face (after welding)
   std::size_t unfolded_arcs = 0;              // arcs beyond the edges (Graph::unfolded, ::strips)
+  std::size_t holes_bridged = 0;              // boundary loops bridged (bridge_holes)
+  std::size_t bridge_arcs = 0;                // the arcs across them
   std::size_t boundary_edges = 0;
   std::size_t orientation_seams = 0;  // edges whose faces disagree (NonOrientablePolicy::seam)
   std::size_t components = 0;         // connected components of the faces

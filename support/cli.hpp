@@ -69,11 +69,13 @@ enum class Flag { other, taken, bad };
 
 // How a tool builds its meshes: --repair drops faces on non-manifold edges, welds
 // coincident vertices and makes a non-orientable surface's disagreeing edges seams;
-// --graph chooses the graph distances are measured on.
+// --graph chooses the graph distances are measured on; --bridge-holes S bridges small
+// holes for distances (BuildOptions::bridge_holes).
 struct Loading {
   bool repair = false;
   bilateral_map::Graph graph = bilateral_map::Graph::edges;
   std::size_t strip_depth = 3;
+  double bridge_holes = 0;
 
   bilateral_map::BuildOptions build_options() const {
     bilateral_map::BuildOptions options;
@@ -84,6 +86,7 @@ struct Loading {
     }
     options.graph = graph;
     options.strip_depth = strip_depth;
+    options.bridge_holes = bridge_holes;
     return options;
   }
 };
@@ -141,11 +144,15 @@ class Arguments {
     batch.threads = static_cast<unsigned>(t);
     return Flag::taken;
   }
-  // --repair, --graph edges|unfolded|strips.
+  // --repair, --graph edges|unfolded|strips, --bridge-holes S.
   Flag loading(Loading& how) {
     if (is("--repair")) {
       how.repair = true;
       return Flag::taken;
+    }
+    if (is("--bridge-holes")) {
+      if (number_value(how.bridge_holes) && how.bridge_holes >= 0) return Flag::taken;
+      return bad("--bridge-holes needs a number >= 0 (a share of sqrt(area); 0: none)");
     }
     if (!is("--graph")) return Flag::other;
     std::string v;

@@ -211,6 +211,7 @@ inline void run(const std::uint8_t* data, std::size_t size) {
     bm::BuildOptions options;
     options.graph = static_cast<bm::Graph>(d.below(3));
     options.strip_depth = 2 + d.below(3);
+    options.bridge_holes = 0.5 * static_cast<double>(d.below(6));
     auto built = Mesh::build_strided(m.positions.data(), m.vertex_count(), 24, m.triangles.data(),
                                      m.triangles.size(), options);
     require(built.ok());

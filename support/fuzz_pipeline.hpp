@@ -78,6 +78,7 @@ inline void run_pipeline(const std::vector<double>& positions,
   options.orientation = (flags & 8) ? bm::Orientation::consistent : bm::Orientation::outward;
   options.graph = static_cast<bm::Graph>(flags % 3);  // edges, unfolded, strips
   options.strip_depth = 2 + (flags >> 5) % 4;
+  options.bridge_holes = (flags & 128) ? 2.0 : 0.0;
   auto mesh = bm::Mesh<double, std::uint32_t>::build_strided(
       positions.data(), positions.size() / 3, 24, triangles.data(), triangles.size(), options);
   if (!mesh) {

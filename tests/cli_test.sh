@@ -72,6 +72,13 @@ check "distances: an out-of-range source exits 1" test $? -eq 1
 check "distances: the error names the vertex" grep -q "source vertex 25 is out of range: the mesh has 25 vertices" "$tmp/err"
 "$bin/bilateral_distances" "$tmp/grid.off" 2> /dev/null; check "distances: no --source is a usage error" test $? -eq 2
 "$bin/bilateral_distances" "$tmp/grid.off" --source 0 --graph curved 2> /dev/null; check "distances: bad --graph is a usage error" test $? -eq 2
+# The grid with one square taken out: around its rim, or across it with --bridge-holes.
+grep -v "^3 6 7 12$\|^3 6 12 11$" "$tmp/grid.off" | sed "2s/.*/25 30 0/" > "$tmp/holed.off"
+out=$("$bin/bilateral_distances" "$tmp/holed.off" --source 6)
+check "distances: around a hole" test "$(printf '%s\n' "$out" | awk 'NR==13{print $2}')" = "2"
+out=$("$bin/bilateral_distances" "$tmp/holed.off" --source 6 --bridge-holes 2)
+check "distances: across a bridged hole" test "$(printf '%s\n' "$out" | awk 'NR==13{print $2}')" = "1.41421356"
+"$bin/bilateral_distances" "$tmp/holed.off" --source 6 --bridge-holes -1 2> /dev/null; check "distances: a negative --bridge-holes is a usage error" test $? -eq 2
 
 out=$("$bin/bilateral_match" "$tmp/grid.off" "$tmp/grid.off" --features 6 --top 1)
 check "match: 'va vb score' lines (consistent correspondence, the default)" test "$(printf '%s\n' "$out" | awk 'NF!=3' | wc -l)" -eq 0
@@ -240,4 +247,6 @@ check "... saying why" grep -q "sides = 2 needs an orientable surface" "$tmp/err
 "$bin/bilateral_match" "$tmp/moebius.off" "$tmp/moebius.off" --features 4 --repair > "$tmp/out" 2> "$tmp/err"
 check "bilateral_match on it gives both one-sided maps, not a refusal" test $? -eq 0
 check "... saying so" grep -q "a shape has orientation seams: both got one-sided maps" "$tmp/err"
+"$bin/bilateral_retrieve" --bridge-holes 2 "$tmp/grid.off" > /dev/null 2> "$tmp/err"
+check "retrieve refuses --bridge-holes (not in signature recipes)" test $? -eq 2
 exit $fail

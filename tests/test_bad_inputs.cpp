@@ -242,6 +242,15 @@ TEST_CASE("mesh catalogue: odd but valid input is kept, dropped or repaired, and
     CHECK(build(mesh_of({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 2}), o).status().message() ==
           "weld_distance must be finite and >= 0, got -1");
   }
+  SUBCASE("a bad share for bridging holes") {
+    bm::BuildOptions o;
+    for (double share : {-0.5, std::nan(""), std::numeric_limits<double>::infinity()}) {
+      o.bridge_holes = share;
+      const std::string message =
+          build(mesh_of({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 2}), o).status().message();
+      CHECK(message.rfind("bridge_holes must be finite and >= 0, got ", 0) == 0);
+    }
+  }
 }
 
 TEST_CASE(

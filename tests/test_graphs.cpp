@@ -243,3 +243,100 @@ TEST_CASE("strip depth outside 2..8 is refused by name") {
   CHECK(build(data, graph_options(bm::Graph::unfolded, 0))
             .ok());  // the depth is read for strips only
 }
+
+// BuildOptions::bridge_holes: arcs across small holes, for distances only.
+namespace {
+
+// The icosphere with the faces whose centroids lie within `angle` of the north pole removed.
+mesh_io::MeshData sphere_with_hole(double angle) {
+  mesh_io::MeshData m = shapes::icosphere(4);
+  std::vector<std::uint32_t> kept;
+  for (std::size_t f = 0; f < m.triangles.size(); f += 3) {
+    double z = 0, r = 0;
+    for (std::size_t k = 0; k < 3; ++k) z += m.positions[3 * m.triangles[f + k] + 2] / 3;
+    for (std::size_t a = 0; a < 3; ++a) {
+      double c = 0;
+      for (std::size_t k = 0; k < 3; ++k) c += m.positions[3 * m.triangles[f + k] + a] / 3;
+      r += c * c;
+    }
+    if (z / std::sqrt(r) < std::cos(angle))
+      kept.insert(kept.end(), &m.triangles[f], &m.triangles[f] + 3);
+  }
+  m.triangles = kept;
+  return m;
+}
+
+// The vertex nearest to the direction (polar angle, azimuth).
+std::uint32_t nearest_to(const mesh_io::MeshData& m, double polar, double azimuth) {
+  const double d[3] = {std::sin(polar) * std::cos(azimuth), std::sin(polar) * std::sin(azimuth),
+                       std::cos(polar)};
+  std::uint32_t best = 0;
+  double most = -2;
+  for (std::size_t v = 0; v < m.vertex_count(); ++v) {
+    double dot = 0;
+    for (std::size_t k = 0; k < 3; ++k) dot += m.positions[3 * v + k] * d[k];
+    if (dot > most) most = dot, best = static_cast<std::uint32_t>(v);
+  }
+  return best;
+}
+
+bm::BuildOptions bridged(double share) {
+  bm::BuildOptions options;
+  options.bridge_holes = share;
+  return options;
+}
+
+}  // namespace
+
+TEST_CASE("a small hole is bridged: distances across it come back to the whole surface's") {
+  const mesh_io::MeshData whole_data = shapes::icosphere(4);
+  const mesh_io::MeshData holed = sphere_with_hole(0.35);
+  const MeshD whole = build_ok(whole_data), plain = build_ok(holed),
+              bridge = build_ok(holed, bridged(2));
+  CHECK(plain.report().holes_bridged == 0);
+  CHECK(plain.id() == build_ok(holed, bridged(0)).id());  // 0: the paper's graph, the same mesh
+  CHECK(bridge.id() != plain.id());
+  REQUIRE(bridge.report().holes_bridged == 1);
+  CHECK(bridge.report().bridge_arcs > 0);
+  CHECK(bridge.report().boundary_edges == plain.report().boundary_edges);  // the surface stays
+  CHECK(bridge.face_count() == plain.face_count());
+  // From just outside the hole to the far side of it: around the rim without the bridge.
+  // Against the great circle (the edge graph's own zig-zag adds about 6%, test above).
+  const std::uint32_t from = nearest_to(holed, 0.55, 0);
+  auto great_circle = [&](std::uint32_t v) {
+    double dot = 0;
+    for (std::size_t k = 0; k < 3; ++k)
+      dot += holed.positions[3 * v + k] * holed.positions[3 * std::size_t{from} + k];
+    return std::acos(std::clamp(dot, -1.0, 1.0));
+  };
+  for (double azimuth : {2.4, 2.8, 3.14159, 3.5, 3.9}) {
+    const std::uint32_t to = nearest_to(holed, 0.55, azimuth);
+    const double exact = great_circle(to);
+    const double on_whole = (*bm::geodesic_distances(whole, std::vector<std::uint32_t>{from}))[to];
+    const double around = (*bm::geodesic_distances(plain, std::vector<std::uint32_t>{from}))[to];
+    const double across = (*bm::geodesic_distances(bridge, std::vector<std::uint32_t>{from}))[to];
+    INFO("azimuth " << azimuth << ": great circle " << exact << ", whole " << on_whole
+                    << ", around " << around << ", across " << across);
+    CHECK(across <= on_whole + 1e-9);  // a chord is no longer than the missing surface's path
+    CHECK(around / exact - 1 > 0.1);   // around the rim: 10% to 25% too long here
+    CHECK(std::abs(across / exact - 1) < 0.05);
+    if (std::abs(azimuth - 3.14159) < 0.01) CHECK(around / exact - 1 > 0.2);  // right across
+  }
+  // Far from the hole nothing changes.
+  const auto far_plain =
+      *bm::geodesic_distances(plain, std::vector<std::uint32_t>{nearest_to(holed, 2.8, 0)});
+  const auto far_bridge =
+      *bm::geodesic_distances(bridge, std::vector<std::uint32_t>{nearest_to(holed, 2.8, 0)});
+  CHECK(far_bridge[nearest_to(holed, 2.2, 1.0)] == far_plain[nearest_to(holed, 2.2, 1.0)]);
+}
+
+TEST_CASE("a tube's rims and a sheet's outer rim are not bridged, whatever the share") {
+  // A tube's rims run around it (their normals across its axis): a cut-off limb, not a hole.
+  const mesh_io::MeshData tube = shapes::cylinder(48, 10, 1.0, 0.2);
+  CHECK(build_ok(tube, bridged(2)).report().holes_bridged == 0);
+  CHECK(build_ok(tube, bridged(100)).report().holes_bridged == 0);
+  // A flat square's rim faces its normals, but is long for its area (4 sqrt(area)).
+  const mesh_io::MeshData sheet = shapes::grid(12, 12, 1.0);
+  CHECK(build_ok(sheet, bridged(2)).report().holes_bridged == 0);
+  CHECK(build_ok(sheet, bridged(4.5)).report().holes_bridged == 1);
+}

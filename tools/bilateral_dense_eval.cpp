@@ -4,7 +4,7 @@
 //                        [--features 50] [--threads 2] [--matching consistent|voting]
 //                        [--nearest K] [--rounds R] [--refine N] [--top S]
 //                        [--search local|exact] [--spectral K] [--match C] [--same-count]
-//                        [--consistent-candidates K] [--skip-bordered]
+//                        [--consistent-candidates K] [--skip-bordered] [--bridge-holes S]
 //                        [--remeshed | --remeshed-only]
 //                        [--per-pair]
 //
@@ -52,7 +52,7 @@ const char* const usage =
     "                            [--matching consistent|voting] [--nearest K] [--rounds R]\n"
     "                            [--refine N] [--top S] [--search local|exact] [--spectral K]\n"
     "                            [--match C] [--same-count] [--consistent-candidates K]\n"
-    "                            [--skip-bordered]\n"
+    "                            [--skip-bordered] [--bridge-holes S]\n"
     "                            [--remeshed | --remeshed-only] [--per-pair]\n"
     "\n"
     "Dense correspondence on the test pairs of DIR (laid out as ../shared/data/tosca5k or as\n"
@@ -65,7 +65,8 @@ const char* const usage =
     "not refined); --match C makes each pair by bm::match instead (its samples, C candidates,\n"
     "refined with --spectral; all of it timed; --same-count: the same sample count on both\n"
     "shapes, not alike); --consistent-candidates K and --skip-bordered set ConsistentOptions'\n"
-    "candidates and skip_bordered; --remeshed adds re-tessellated parts of a third and a fifth\n"
+    "candidates and skip_bordered; --bridge-holes S builds every shape with BuildOptions'\n"
+    "bridge_holes S; --remeshed adds re-tessellated parts of a third and a fifth\n"
     "of the area and with half of it in holes (needs meshoptimizer; --remeshed-only: those\n"
     "alone); --per-pair prints a line per pair (its mean errors, landmarks, share turned over)\n"
     "to standard output.\n";
@@ -92,10 +93,19 @@ struct Scored {
 
 std::size_t spectral = 0;    // --spectral K: ZoomOut up to K eigenfunctions (0: none)
 std::size_t candidates = 0;  // --match C: each pair by bm::match with C candidates (0: not)
+double bridge_holes = 0;     // --bridge-holes S: BuildOptions::bridge_holes of every shape
+
+// A number as printf's %g writes it (2, 0.5), for the regenerate line.
+std::string shortest(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", x);
+  return text;
+}
 
 // False, having said why, when a stage refuses the shape.
 bool describe(const mesh_io::MeshData& data, std::size_t features, Described& out,
-              const bm::BuildOptions& build = partial::build_options()) {
+              bm::BuildOptions build = partial::build_options()) {
+  build.bridge_holes = bridge_holes;
   auto mesh = cli::MeshD::build_strided(data.positions.data(), data.vertex_count(), 24,
                                         data.triangles.data(), data.triangles.size(), build);
   if (!mesh) {
@@ -224,6 +234,9 @@ int main(int argc, char** argv) {
         return args.usage_error("--consistent-candidates needs an integer");
     } else if (args.is("--skip-bordered")) {
       consistent.skip_bordered = true;
+    } else if (args.is("--bridge-holes")) {
+      if (!args.number_value(bridge_holes) || !(bridge_holes >= 0))
+        return args.usage_error("--bridge-holes needs a number >= 0");
     } else if (args.is("--same-count")) {
       same_count = true;
     } else if (args.is("--remeshed") || args.is("--remeshed-only")) {
@@ -493,6 +506,7 @@ int main(int argc, char** argv) {
      << (spectral > 0 ? " --spectral " + std::to_string(spectral) : std::string())
      << (candidates > 0 ? " --match " + std::to_string(candidates) : std::string())
      << (same_count ? " --same-count" : "") << (consistent.skip_bordered ? " --skip-bordered" : "")
+     << (bridge_holes > 0 ? " --bridge-holes " + shortest(bridge_holes) : std::string())
      << (consistent.candidates != bm::ConsistentOptions{}.candidates
              ? " --consistent-candidates " + std::to_string(consistent.candidates)
              : std::string())

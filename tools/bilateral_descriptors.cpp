@@ -3,6 +3,7 @@
 //   bilateral_descriptors [MESH] [--points i,j,k | --features N] [--bins 20] [--theta 0.3]
 //                         [--region path|fuzzy] [--tau 0.3] [--sides 1] [--across 1]
 //                         [--threads T] [--graph edges|unfolded|strips] [--repair]
+//                         [--bridge-holes S]
 //
 // One line per ordered pair: "p q h1 ... hn" (%.9g, n = bins x sides x across), or "p q"
 // alone where the map is undefined (p = q, q unreachable, empty region). The default is the
@@ -43,6 +44,8 @@ static const char* const usage =
     "  --graph G        distances on the mesh edges (default), or with unfolded arcs: unfolded\n"
     "                   (one ring) or strips (up to 3 edges crossed)\n"
     "  --repair         drop faces on non-manifold edges and weld coincident vertices\n"
+    "  --bridge-holes S  distances cross holes whose rim is shorter than S sqrt(area) and\n"
+    "                   lies across the surface (BuildOptions::bridge_holes; default 0: none)\n"
     "  --exact          print %.17g, which reads back as the same double, instead of %.9g\n"
     "  -o, --output F   write the maps to F instead of standard output\n";
 

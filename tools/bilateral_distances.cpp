@@ -1,6 +1,7 @@
 // bilateral_distances: the distance field of one vertex, as the library measures it.
 //
-//   bilateral_distances MESH --source V [--graph edges|unfolded|strips] [--repair] [-o FILE]
+//   bilateral_distances MESH --source V [--graph edges|unfolded|strips] [--repair]
+//                       [--bridge-holes S] [-o FILE]
 //
 // Prints one line "v d" per vertex, in vertex order (0-based; %.9g, "inf" for a vertex the
 // source cannot reach).
@@ -14,7 +15,8 @@
 namespace bm = bilateral_map;
 
 static const char* const usage =
-    "usage: bilateral_distances MESH --source V [--graph edges|unfolded|strips] [--repair] [-o F]\n"
+    "usage: bilateral_distances MESH --source V [--graph edges|unfolded|strips] [--repair]\n"
+    "                           [--bridge-holes S] [-o F]\n"
     "\n"
     "Prints the geodesic distance from vertex V to every vertex, one line 'v d' per vertex in\n"
     "vertex order (0-based), with 'inf' where V cannot reach.\n"
@@ -24,6 +26,8 @@ static const char* const usage =
     "                 one-ring unfolded arcs) or strips (plus straight segments across strips of\n"
     "                 up to 3 edges); docs/conventions.md, Distances\n"
     "  --repair       drop faces on non-manifold edges and weld coincident vertices\n"
+    "  --bridge-holes S  paths cross holes whose rim is shorter than S sqrt(area) and lies\n"
+    "                 across the surface (BuildOptions::bridge_holes; default 0: none)\n"
     "  -o, --output F write the distances to F instead of standard output\n";
 
 int main(int argc, char** argv) {

@@ -3,7 +3,7 @@
 //   bilateral_match A B [--features 50] [--top 0.5] [--region path|fuzzy] [--sides 2 --across 2]
 //                   [--method consistent|bilateral|geodesic|sihks --scale S] [--threads N]
 //                   [--graph edges|unfolded|strips] [--repair] [--dense] [--refine spectral|none]
-//                   [--proxy-faces N] [--same-count]
+//                   [--proxy-faces N] [--same-count] [--bridge-holes S]
 //
 // Prints one line "va vb score" per match, best first: 0-based vertices of A and B, and the
 // match's confidence (consistent correspondence, the default), votes (voting) or the
@@ -38,7 +38,7 @@ static const char* const usage =
     "                       [--across A] [--method consistent|bilateral|geodesic|sihks]\n"
     "                       [--scale S] [--threads N] [--graph edges|unfolded|strips] [--repair]\n"
     "                       [--dense] [--refine spectral|none] [--surface] [--svg F] [--ply P]\n"
-    "                       [--proxy-faces N] [--same-count] [-o F]\n"
+    "                       [--proxy-faces N] [--same-count] [--bridge-holes S] [-o F]\n"
     "\n"
     "Matches the feature points of mesh A to those of mesh B and prints one line per match,\n"
     "best first: 'va vb score' (0-based vertices; score = the match's confidence in [0, 1] for\n"
@@ -64,6 +64,9 @@ static const char* const usage =
     "  --graph G      distances on the mesh edges (default), or with unfolded arcs: unfolded\n"
     "                 (one ring) or strips (up to 3 edges crossed); docs/conventions.md\n"
     "  --repair       drop faces on non-manifold edges and weld coincident vertices\n"
+    "  --bridge-holes S  distances cross holes whose rim is shorter than S sqrt(area) and lies\n"
+    "                 across the surface (BuildOptions::bridge_holes; default 0: none; 2 was\n"
+    "                 studied on holed parts: docs/evaluation.md)\n"
     "  --dense        map every vertex of A: one line 'va vb' per vertex in A's order, 'va -'\n"
     "                 where A has no counterpart (docs/matching.md)\n"
     "  --refine R     with --dense and --method consistent: spectral (default: the map\n"

@@ -135,6 +135,8 @@ int main(int argc, char** argv) {
     if (flag == cli::Flag::taken || args.is("--points") || args.is("--graph")) recipe_given = true;
     if (flag == cli::Flag::other) flag = args.threads(batch);
     if (flag == cli::Flag::other) flag = args.output(output);
+    if (flag == cli::Flag::other && args.is("--bridge-holes"))  // not in SignatureRecipe yet
+      return args.usage_error("--bridge-holes is not recorded in signature recipes: not here");
     if (flag == cli::Flag::other) flag = args.loading(loading);
     if (flag == cli::Flag::bad) return 2;
     if (flag == cli::Flag::taken) continue;

@@ -243,6 +243,8 @@ py::dict report_of(const bm::BuildReport& r) {
   d["boundary_edges"] = r.boundary_edges;
   d["components"] = r.components;
   d["unfolded_arcs"] = r.unfolded_arcs;
+  d["holes_bridged"] = r.holes_bridged;
+  d["bridge_arcs"] = r.bridge_arcs;
   return d;
 }
 

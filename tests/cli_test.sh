@@ -247,6 +247,8 @@ check "... saying why" grep -q "sides = 2 needs an orientable surface" "$tmp/err
 "$bin/bilateral_match" "$tmp/moebius.off" "$tmp/moebius.off" --features 4 --repair > "$tmp/out" 2> "$tmp/err"
 check "bilateral_match on it gives both one-sided maps, not a refusal" test $? -eq 0
 check "... saying so" grep -q "a shape has orientation seams: both got one-sided maps" "$tmp/err"
+"$bin/bilateral_match" "$tmp/moebius.off" "$tmp/moebius.off" --features 4 --repair --method bilateral > "$tmp/out" 2> "$tmp/err"
+check "... and so does its voting method" test $? -eq 0
 "$bin/bilateral_retrieve" --bridge-holes 2 "$tmp/grid.off" > /dev/null 2> "$tmp/err"
 check "retrieve refuses --bridge-holes (not in signature recipes)" test $? -eq 2
 exit $fail

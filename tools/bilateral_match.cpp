@@ -232,6 +232,19 @@ int main(int argc, char** argv) {
   for (int s = 0; s < 2 && through_proxies; ++s) {
     if (!simplified[s]) proxies[s] = *proxy::library_proxy(mesh[s], nullptr, loading);
   }
+  // A surface with orientation seams (--repair on one that is not orientable) has no left and
+  // right: both shapes get one-sided maps, as bm::match does, rather than a refusal.
+  bool seams = false;
+  for (int s = 0; s < 2; ++s) {
+    seams = seams || mesh[s].report().orientation_seams > 0 ||
+            (through_proxies && proxies[s].mesh.report().orientation_seams > 0);
+  }
+  if (seams && method.options.sides == 2) {
+    method.options.sides = 1;
+    std::fprintf(stderr,
+                 "bilateral_match: a shape has orientation seams: both got one-sided "
+                 "maps (--sides 1)\n");
+  }
   bm::Result<proxy::Matches> matches = bm::Status(bm::Error::invalid_argument, "not made");
   bm::Result<proxy::Dense> map = bm::Status(bm::Error::invalid_argument, "not asked");
   if (method.consistent) {
@@ -252,10 +265,6 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "bilateral_match: %s\n", found.status().message().c_str());
       return 1;
     }
-    if (found->sides < options.maps.sides)
-      std::fprintf(stderr,
-                   "bilateral_match: a shape has orientation seams: both got one-sided "
-                   "maps (--sides 1)\n");
     matches = std::move(found->matches);
     map = std::move(found->dense);
   } else {

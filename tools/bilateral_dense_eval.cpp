@@ -4,7 +4,8 @@
 //                        [--features 50] [--threads 2] [--matching consistent|voting]
 //                        [--nearest K] [--rounds R] [--refine N] [--top S]
 //                        [--search local|exact] [--spectral K] [--match C] [--same-count]
-//                        [--consistent-candidates K] [--skip-bordered] [--bridge-holes S]
+//                        [--consistent-candidates K] [--alpha A] [--skip-bordered]
+//                        [--bridge-holes S]
 //                        [--remeshed | --remeshed-only]
 //                        [--per-pair]
 //
@@ -52,7 +53,7 @@ const char* const usage =
     "                            [--matching consistent|voting] [--nearest K] [--rounds R]\n"
     "                            [--refine N] [--top S] [--search local|exact] [--spectral K]\n"
     "                            [--match C] [--same-count] [--consistent-candidates K]\n"
-    "                            [--skip-bordered] [--bridge-holes S]\n"
+    "                            [--alpha A] [--skip-bordered] [--bridge-holes S]\n"
     "                            [--remeshed | --remeshed-only] [--per-pair]\n"
     "\n"
     "Dense correspondence on the test pairs of DIR (laid out as ../shared/data/tosca5k or as\n"
@@ -64,12 +65,12 @@ const char* const usage =
     "of K eigenfunctions (refine_dense, RefineOptions' defaults with last K; 0, the default:\n"
     "not refined); --match C makes each pair by bm::match instead (its samples, C candidates,\n"
     "refined with --spectral; all of it timed; --same-count: the same sample count on both\n"
-    "shapes, not alike); --consistent-candidates K and --skip-bordered set ConsistentOptions'\n"
-    "candidates and skip_bordered; --bridge-holes S builds every shape with BuildOptions'\n"
-    "bridge_holes S; --remeshed adds re-tessellated parts of a third and a fifth\n"
-    "of the area and with half of it in holes (needs meshoptimizer; --remeshed-only: those\n"
-    "alone); --per-pair prints a line per pair (its mean errors, landmarks, share turned over)\n"
-    "to standard output.\n";
+    "shapes, not alike); --consistent-candidates K, --alpha A and --skip-bordered set\n"
+    "ConsistentOptions' candidates, alpha and skip_bordered; --bridge-holes S builds every\n"
+    "shape with BuildOptions' bridge_holes S; --remeshed adds re-tessellated parts of a third\n"
+    "and a fifth of the area and with half of it in holes (needs meshoptimizer;\n"
+    "--remeshed-only: those alone); --per-pair prints a line per pair (its mean errors,\n"
+    "landmarks, share turned over) to standard output.\n";
 
 constexpr std::size_t scored_points = 500;  // ground-truth points scored per shape, about
 
@@ -229,6 +230,9 @@ int main(int argc, char** argv) {
     } else if (args.is("--match")) {
       if (!args.size_value(candidates) || candidates < 1 || candidates > 8)
         return args.usage_error("--match needs a candidate count from 1 to 8");
+    } else if (args.is("--alpha")) {
+      if (!args.number_value(consistent.alpha) || !(consistent.alpha >= 0))
+        return args.usage_error("--alpha needs a number >= 0");
     } else if (args.is("--consistent-candidates")) {
       if (!args.size_value(consistent.candidates))
         return args.usage_error("--consistent-candidates needs an integer");
@@ -507,6 +511,7 @@ int main(int argc, char** argv) {
      << (candidates > 0 ? " --match " + std::to_string(candidates) : std::string())
      << (same_count ? " --same-count" : "") << (consistent.skip_bordered ? " --skip-bordered" : "")
      << (bridge_holes > 0 ? " --bridge-holes " + shortest(bridge_holes) : std::string())
+     << (consistent.alpha > 0 ? " --alpha " + shortest(consistent.alpha) : std::string())
      << (consistent.candidates != bm::ConsistentOptions{}.candidates
              ? " --consistent-candidates " + std::to_string(consistent.candidates)
              : std::string())

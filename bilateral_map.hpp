@@ -834,7 +834,8 @@ struct SamplingOptions {
   // counterpart (match() samples its two shapes alike, MatchOptions::alike).
   double spacing = 0;
   // With a spacing, at least this many samples (at most the count asked for): a bilateral map
-  // needs two points.
+  // needs two points. A mesh with fewer distinct vertices than that, or than the count, gets
+  // them all: with a spacing the counts are bounds, and running out of vertices ends sampling.
   std::size_t min_samples = 2;
 };
 
@@ -1650,7 +1651,9 @@ Result<double> signature_distance(const Mesh<Scalar, Index>& mesh_a,
 
 // Every stage's options, with the tool's defaults.
 struct MatchOptions {
-  std::size_t samples = 50;  // farthest-point samples on the smaller shape (by area)
+  // Farthest-point samples on the smaller shape (by area); a shape with fewer distinct
+  // vertices gets them all (Correspondence::samples says how many).
+  std::size_t samples = 50;
   // Sample both shapes alike (issue 34): the larger one at the spacing (GeodesicFields::
   // spacing) of the smaller one's `samples`, with at most max(samples, max_samples) samples. A
   // part of a quarter of the whole then has its samples where the whole has its own; with
@@ -3682,9 +3685,8 @@ Result<std::vector<Index>> farthest_points(const Mesh<Scalar, Index>& mesh, Id s
       if (nearest[v] > farthest)
         farthest = nearest[v], next = v;  // ascending ids: ties keep the lower
     }
-    if (options.spacing > 0 && i + 1 >= options.min_samples &&
-        static_cast<double>(farthest) <= options.spacing)
-      break;
+    const bool spaced = options.spacing > 0 && static_cast<double>(farthest) <= options.spacing;
+    if (spaced && (i + 1 >= options.min_samples || !(farthest > 0))) break;
     if (i + 1 < count && !(farthest > 0)) {
       return failure(Error::invalid_argument, "asked for ", count,
                      " samples, but the sampled components have only ", i + 1,
@@ -8526,10 +8528,13 @@ Result<std::pair<Described<Scalar, Index>, Described<Scalar, Index>>> describe_b
   const Mesh<Scalar, Index>& second = a_first ? b : a;
   const char* names[2] = {a_first ? "mesh A" : "mesh B", a_first ? "mesh B" : "mesh A"};
   const std::size_t begin[2] = {a_first ? 0u : 2000u, a_first ? 2000u : 0u};
-  auto one =
-      describe_shape(first, samples, options.sampling, options, execution, begin[0], names[0]);
+  // The least spacing there is ends sampling only where the distinct vertices run out: a
+  // shape with fewer than `samples` gets them all (Correspondence::samples) instead of an error.
+  SamplingOptions at_most = options.sampling;
+  if (!(at_most.spacing > 0)) at_most.spacing = std::numeric_limits<double>::denorm_min();
+  auto one = describe_shape(first, samples, at_most, options, execution, begin[0], names[0]);
   if (!one) return one.status();
-  SamplingOptions sampling = options.sampling;
+  SamplingOptions sampling = at_most;
   std::size_t most = samples;
   const double spacing = options.alike ? static_cast<double>(one->fields.spacing()) : 0;
   if (spacing > 0) {

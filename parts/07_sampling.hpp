@@ -53,7 +53,8 @@ struct SamplingOptions {
   // counterpart (match() samples its two shapes alike, MatchOptions::alike).
   double spacing = 0;
   // With a spacing, at least this many samples (at most the count asked for): a bilateral map
-  // needs two points.
+  // needs two points. A mesh with fewer distinct vertices than that, or than the count, gets
+  // them all: with a spacing the counts are bounds, and running out of vertices ends sampling.
   std::size_t min_samples = 2;
 };
 

@@ -304,9 +304,8 @@ Result<std::vector<Index>> farthest_points(const Mesh<Scalar, Index>& mesh, Id s
       if (nearest[v] > farthest)
         farthest = nearest[v], next = v;  // ascending ids: ties keep the lower
     }
-    if (options.spacing > 0 && i + 1 >= options.min_samples &&
-        static_cast<double>(farthest) <= options.spacing)
-      break;
+    const bool spaced = options.spacing > 0 && static_cast<double>(farthest) <= options.spacing;
+    if (spaced && (i + 1 >= options.min_samples || !(farthest > 0))) break;
     if (i + 1 < count && !(farthest > 0)) {
       return failure(Error::invalid_argument, "asked for ", count,
                      " samples, but the sampled components have only ", i + 1,

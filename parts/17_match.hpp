@@ -11,7 +11,9 @@
 
 // Every stage's options, with the tool's defaults.
 struct MatchOptions {
-  std::size_t samples = 50;  // farthest-point samples on the smaller shape (by area)
+  // Farthest-point samples on the smaller shape (by area); a shape with fewer distinct
+  // vertices gets them all (Correspondence::samples says how many).
+  std::size_t samples = 50;
   // Sample both shapes alike (issue 34): the larger one at the spacing (GeodesicFields::
   // spacing) of the smaller one's `samples`, with at most max(samples, max_samples) samples. A
   // part of a quarter of the whole then has its samples where the whole has its own; with

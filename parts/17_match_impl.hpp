@@ -128,10 +128,13 @@ Result<std::pair<Described<Scalar, Index>, Described<Scalar, Index>>> describe_b
   const Mesh<Scalar, Index>& second = a_first ? b : a;
   const char* names[2] = {a_first ? "mesh A" : "mesh B", a_first ? "mesh B" : "mesh A"};
   const std::size_t begin[2] = {a_first ? 0u : 2000u, a_first ? 2000u : 0u};
-  auto one =
-      describe_shape(first, samples, options.sampling, options, execution, begin[0], names[0]);
+  // The least spacing there is ends sampling only where the distinct vertices run out: a
+  // shape with fewer than `samples` gets them all (Correspondence::samples) instead of an error.
+  SamplingOptions at_most = options.sampling;
+  if (!(at_most.spacing > 0)) at_most.spacing = std::numeric_limits<double>::denorm_min();
+  auto one = describe_shape(first, samples, at_most, options, execution, begin[0], names[0]);
   if (!one) return one.status();
-  SamplingOptions sampling = options.sampling;
+  SamplingOptions sampling = at_most;
   std::size_t most = samples;
   const double spacing = options.alike ? static_cast<double>(one->fields.spacing()) : 0;
   if (spacing > 0) {

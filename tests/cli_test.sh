@@ -249,6 +249,11 @@ check "bilateral_match on it gives both one-sided maps, not a refusal" test $? -
 check "... saying so" grep -q "a shape has orientation seams: both got one-sided maps" "$tmp/err"
 "$bin/bilateral_match" "$tmp/moebius.off" "$tmp/moebius.off" --features 4 --repair --method bilateral > "$tmp/out" 2> "$tmp/err"
 check "... and so does its voting method" test $? -eq 0
+"$bin/bilateral_match" "$tmp/grid.off" "$tmp/grid.off" --dense > "$tmp/out" 2> "$tmp/err"
+check "bilateral_match: a mesh of fewer vertices than --features gets them all" test $? -eq 0
+check "... and its dense map has a line per vertex" test "$(wc -l < "$tmp/out")" -eq 25
+"$bin/bilateral_match" "$tmp/grid.off" "$tmp/grid.off" --method bilateral > /dev/null 2> "$tmp/err"
+check "... with voting too" test $? -eq 0
 "$bin/bilateral_retrieve" --bridge-holes 2 "$tmp/grid.off" > /dev/null 2> "$tmp/err"
 check "retrieve refuses --bridge-holes (not in signature recipes)" test $? -eq 2
 exit $fail

@@ -952,10 +952,6 @@ TEST_CASE("match catalogue: options and proxies the one call refuses, by name") 
       {"a negative spacing",
        bm::match(a, b, with([](auto& o) { o.sampling.spacing = -1; })).status(),
        "spacing must be a finite distance >= 0, got -1"},
-      {"a sampling past the vertices (B is the smaller, sampled by count: MatchOptions::alike)",
-       bm::match(a, b, with([](auto& o) { o.samples = 5000; })).status(),
-       "mesh B: asked for 5000 samples, but the sampled components have only " +
-           std::to_string(b.vertex_count()) + " distinct vertices"},
       {"a proxy list shorter than its mesh", bm::match(a, b, short_list, own, {}).status(),
        "the proxy of A has " + std::to_string(a.vertex_count()) +
            " vertices and 3 entries of full_vertex; one each"},

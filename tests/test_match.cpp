@@ -320,6 +320,33 @@ TEST_CASE("a surface that is not orientable gets one-sided maps from match, not 
   CHECK(match_ok(rest, rest, options).sides == 2);
 }
 
+TEST_CASE("a shape with fewer vertices than samples gets them all from match, not an error") {
+  const MeshD grid = build_ok(shapes::grid(4, 4, 0.05));  // 25 vertices
+  const MeshD rest = build_ok(figure::make(0.2));
+  bm::MatchOptions options = small_options();
+  options.samples = 40;
+  for (const bool alike : {true, false}) {
+    options.alike = alike;
+    const Correspondence forward = match_ok(grid, rest, options);
+    CHECK(forward.samples == 25);
+    const Correspondence backward = match_ok(rest, grid, options);
+    CHECK(backward.samples_b == 25);
+    CHECK(backward.dense.image.size() == rest.vertex_count());
+  }
+  // The step-by-step sampling by count still refuses what it cannot give; with a spacing the
+  // count is a bound, and running out of vertices ends it.
+  auto refused = bm::farthest_point_fields(grid, 40);
+  REQUIRE(!refused.ok());
+  CHECK(refused.status().message() ==
+        "asked for 40 samples, but the sampled components have only 25 distinct vertices");
+  bm::SamplingOptions spaced;
+  spaced.spacing = 1e-9;
+  spaced.min_samples = 30;
+  auto all = bm::farthest_point_fields(grid, 40, spaced);
+  REQUIRE(all.ok());
+  CHECK(all->size() == 25);
+}
+
 TEST_CASE("every piece of a part in two pieces is sampled and mapped") {
   // A band across the figure's middle cut away: the head and arms above, the legs below.
   const mesh_io::MeshData rest = figure::make(0.12);

@@ -2671,9 +2671,9 @@ Mesh<Scalar, Index>::Builder::hole_bridges() {
     if (!(facing >= 0.5 * static_cast<double>(n))) continue;  // a rim around a tube
     const std::size_t step = (n + 63) / 64;
     for (std::size_t i = 0; i < n; ++i) {
-      for (std::size_t j = i + 2; j < n; ++j) {
+      for (std::size_t j = i + std::max<std::size_t>(step, 2); j < n; j += step) {
         const bool neighbours = i == 0 && j == n - 1;  // the loop's closing edge
-        if ((j - i) % step == 0 && !neighbours && loop[i] != loop[j])
+        if (!neighbours && loop[i] != loop[j])
           out.push_back(Segment{loop[i], loop[j], distance(loop[i], loop[j])});
       }
     }

@@ -58,6 +58,11 @@ struct SamplingOptions {
   std::size_t min_samples = 2;
 };
 
+// A spacing that ends sampling only where the distinct vertices run out: the count asked for
+// is then the most, and a mesh with fewer distinct vertices gets them all (match() samples so).
+// The least normal double, not a subnormal one, which flush-to-zero builds would read as 0.
+inline constexpr double every_vertex_spacing = std::numeric_limits<double>::min();
+
 // Deterministic geodesic farthest-point sampling: each next sample is the vertex farthest
 // from those chosen (ties: lowest id), over the pieces sampled. A piece without a sample is
 // infinitely far from them, so each gets its first sample before any gets a second; from then

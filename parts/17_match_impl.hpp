@@ -128,10 +128,10 @@ Result<std::pair<Described<Scalar, Index>, Described<Scalar, Index>>> describe_b
   const Mesh<Scalar, Index>& second = a_first ? b : a;
   const char* names[2] = {a_first ? "mesh A" : "mesh B", a_first ? "mesh B" : "mesh A"};
   const std::size_t begin[2] = {a_first ? 0u : 2000u, a_first ? 2000u : 0u};
-  // The least spacing there is ends sampling only where the distinct vertices run out: a
-  // shape with fewer than `samples` gets them all (Correspondence::samples) instead of an error.
+  // A shape with fewer than `samples` distinct vertices gets them all (Correspondence::samples)
+  // instead of an error.
   SamplingOptions at_most = options.sampling;
-  if (!(at_most.spacing > 0)) at_most.spacing = std::numeric_limits<double>::denorm_min();
+  if (!(at_most.spacing > 0)) at_most.spacing = every_vertex_spacing;
   auto one = describe_shape(first, samples, at_most, options, execution, begin[0], names[0]);
   if (!one) return one.status();
   SamplingOptions sampling = at_most;

@@ -274,7 +274,7 @@ int main(int argc, char** argv) {
       const std::string& name = meshes[static_cast<std::size_t>(s)];
       const cli::MeshD& sparse = through_proxies ? proxies[s].mesh : mesh[s];
       bm::SamplingOptions at_most;  // a shape with fewer vertices gets them all, as in match()
-      at_most.spacing = std::numeric_limits<double>::denorm_min();
+      at_most.spacing = bm::every_vertex_spacing;
       auto fields = bm::farthest_point_fields(sparse, features, at_most, batch);
       if (!fields) {
         std::fprintf(stderr, "bilateral_match: %s: %s\n", name.c_str(),

@@ -839,6 +839,11 @@ struct SamplingOptions {
   std::size_t min_samples = 2;
 };
 
+// A spacing that ends sampling only where the distinct vertices run out: the count asked for
+// is then the most, and a mesh with fewer distinct vertices gets them all (match() samples so).
+// The least normal double, not a subnormal one, which flush-to-zero builds would read as 0.
+inline constexpr double every_vertex_spacing = std::numeric_limits<double>::min();
+
 // Deterministic geodesic farthest-point sampling: each next sample is the vertex farthest
 // from those chosen (ties: lowest id), over the pieces sampled. A piece without a sample is
 // infinitely far from them, so each gets its first sample before any gets a second; from then
@@ -8528,10 +8533,10 @@ Result<std::pair<Described<Scalar, Index>, Described<Scalar, Index>>> describe_b
   const Mesh<Scalar, Index>& second = a_first ? b : a;
   const char* names[2] = {a_first ? "mesh A" : "mesh B", a_first ? "mesh B" : "mesh A"};
   const std::size_t begin[2] = {a_first ? 0u : 2000u, a_first ? 2000u : 0u};
-  // The least spacing there is ends sampling only where the distinct vertices run out: a
-  // shape with fewer than `samples` gets them all (Correspondence::samples) instead of an error.
+  // A shape with fewer than `samples` distinct vertices gets them all (Correspondence::samples)
+  // instead of an error.
   SamplingOptions at_most = options.sampling;
-  if (!(at_most.spacing > 0)) at_most.spacing = std::numeric_limits<double>::denorm_min();
+  if (!(at_most.spacing > 0)) at_most.spacing = every_vertex_spacing;
   auto one = describe_shape(first, samples, at_most, options, execution, begin[0], names[0]);
   if (!one) return one.status();
   SamplingOptions sampling = at_most;

@@ -1,18 +1,18 @@
 #!/usr/bin/env bash
 # Installs what the tests need (Debian) and runs every test; CI runs exactly this.
-#   scripts/test.sh           everything (about 13 minutes on 2 cores):
+#   scripts/test.sh           everything (about 10 minutes on 2 cores):
 #     0.   the header and single_include/ are parts/ assembled (no part over 1,200 lines, no
 #          function over 80), and every C++ file formatted (.clang-format)
-#     1-2. the suite with g++, and with clang++ on a library built with BILATERAL_MAP_NO_THREADS
-#          (doctest, no-exception TU, header-alone builds, CMake consumers, examples,
-#          command-line contract, and the TOSCA reference check when the data is there);
-#          g++ also builds the evaluation tools and the SI-HKS baseline with its tests, and
-#          runs the GNU parallel collection recipe on watertight10 when the data is there
-#     3.   the suite under clang's AddressSanitizer + UndefinedBehaviorSanitizer
-#     4.   tests, tools and examples built with -fno-exceptions -fno-rtti (g++ -O1)
-#     5.   the Python module: installed by pip into a virtual environment (Debian's python3,
+#     1.   the suite with g++ (doctest, no-exception TU, header-alone builds, CMake consumers,
+#          examples, command-line contract, and the TOSCA reference check when the data is
+#          there); it also builds the evaluation tools and the SI-HKS baseline with its tests,
+#          and runs the GNU parallel collection recipe on watertight10 when the data is there
+#     2.   the suite with clang++ under AddressSanitizer + UndefinedBehaviorSanitizer
+#     3.   tests, tools and examples built with -fno-exceptions -fno-rtti, on a library built
+#          with BILATERAL_MAP_NO_THREADS (g++ -O1)
+#     4.   the Python module: installed by pip into a virtual environment (Debian's python3,
 #          with its packages) and tested with pytest from the repository root
-#     6.   each libFuzzer target for a short smoke time (FUZZ_SECONDS, default 10), two at once
+#     5.   each libFuzzer target for a short smoke time (FUZZ_SECONDS, default 10), two at once
 #   scripts/test.sh --quick   the inner loop (about 2 minutes from nothing, seconds when warm):
 #     the library's doctest suite and the command-line contract, g++ only, in build-quick/
 # Both print each stage's seconds at the end, and the test counts.
@@ -138,22 +138,26 @@ stage "assembled, format" check_sources
 suite gcc g++ "${optimised[@]}"
 # The evaluation tools (no test runs them) and the SI-HKS baseline (Eigen and Spectra, slow to
 # compile; tested by bilateral_map_tests_sihks) are compiled in the gcc suite only.
-# The clang suite also builds the library without threads (BILATERAL_MAP_NO_THREADS).
+# Two compilers and the two reduced builds in three suites: clang compiles with the
+# sanitizers (and the warnings, -Werror, of both compilers hold), and the build without
+# exceptions is also the build without threads (BILATERAL_MAP_NO_THREADS), so that each
+# side of every `#if` of the header is compiled and tested. A fourth suite, clang at -O2
+# without threads, cost 85 s of the run; what it alone tested was clang's optimiser at -O2,
+# whose surprises come from undefined behaviour, which the sanitized suite reports.
 # The TOSCA reference check compares every map with an independent implementation: 12
 # features per mesh in the gcc suite, 6 under the sanitizers (memory errors on real meshes), 4
-# where the build differs only in threads or exceptions.
-suite clang clang++ "${optimised[@]}" -DBILATERAL_MAP_BUILD_EVALUATION=OFF -DBILATERAL_MAP_WITH_SPECTRA=OFF \
-      -DBILATERAL_MAP_NO_THREADS=ON -DBILATERAL_MAP_REFERENCE_FEATURES=4
+# where the build differs only in threads and exceptions.
 # -O1 as the sanitizers' authors advise (a third less to compile than -O2), and line tables,
 # all their reports need (file and line of every frame).
 sanitize="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 suite sanitizers clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
       -DCMAKE_CXX_FLAGS="$sanitize" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
       -DBILATERAL_MAP_BUILD_EVALUATION=OFF -DBILATERAL_MAP_WITH_SPECTRA=OFF -DBILATERAL_MAP_REFERENCE_FEATURES=6
-# -O1: what this suite tests is the build without exceptions and RTTI; g++ at -O2 is the gcc
-# suite's, and -O1 compiles in 30% less time (the larger test unit: 14.9 s against 21.3 s).
+# -O1: what this suite tests is the build without exceptions, RTTI and threads; g++ at -O2 is
+# the gcc suite's, and -O1 compiles in 30% less time (the larger test unit: 14.9 s against 21.3 s).
 suite no-exceptions g++ -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -DNDEBUG" \
-      -DBILATERAL_MAP_NO_EXCEPTIONS=ON -DBILATERAL_MAP_BUILD_EVALUATION=OFF -DBILATERAL_MAP_REFERENCE_FEATURES=4
+      -DBILATERAL_MAP_NO_EXCEPTIONS=ON -DBILATERAL_MAP_NO_THREADS=ON -DBILATERAL_MAP_BUILD_EVALUATION=OFF \
+      -DBILATERAL_MAP_REFERENCE_FEATURES=4
 
 python_tests() {
   local python=/usr/bin/python3  # Debian's interpreter, whatever python3 comes first on PATH

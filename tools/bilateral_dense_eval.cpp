@@ -4,7 +4,8 @@
 //                        [--features 50] [--threads 2] [--matching consistent|voting]
 //                        [--nearest K] [--rounds R] [--refine N] [--top S]
 //                        [--search local|exact] [--spectral K] [--match C] [--same-count]
-//                        [--consistent-candidates K] [--alpha A] [--skip-bordered]
+//                        [--max-samples M] [--consistent-candidates K] [--alpha A]
+//                        [--skip-bordered]
 //                        [--bridge-holes S]
 //                        [--remeshed | --remeshed-only]
 //                        [--per-pair]
@@ -52,7 +53,8 @@ const char* const usage =
     "N]\n"
     "                            [--matching consistent|voting] [--nearest K] [--rounds R]\n"
     "                            [--refine N] [--top S] [--search local|exact] [--spectral K]\n"
-    "                            [--match C] [--same-count] [--consistent-candidates K]\n"
+    "                            [--match C] [--same-count] [--max-samples M]\n"
+    "                            [--consistent-candidates K]\n"
     "                            [--alpha A] [--skip-bordered] [--bridge-holes S]\n"
     "                            [--remeshed | --remeshed-only] [--per-pair]\n"
     "\n"
@@ -65,12 +67,14 @@ const char* const usage =
     "of K eigenfunctions (refine_dense, RefineOptions' defaults with last K; 0, the default:\n"
     "not refined); --match C makes each pair by bm::match instead (its samples, C candidates,\n"
     "refined with --spectral; all of it timed; --same-count: the same sample count on both\n"
-    "shapes, not alike); --consistent-candidates K, --alpha A and --skip-bordered set\n"
+    "shapes, not alike; --max-samples M: MatchOptions' max_samples); --consistent-candidates K, "
+    "--alpha A and --skip-bordered set\n"
     "ConsistentOptions' candidates, alpha and skip_bordered; --bridge-holes S builds every\n"
     "shape with BuildOptions' bridge_holes S; --remeshed adds re-tessellated parts of a third\n"
     "and a fifth of the area and with half of it in holes (needs meshoptimizer;\n"
     "--remeshed-only: those alone); --per-pair prints a line per pair (its mean errors,\n"
-    "landmarks, share turned over) to standard output.\n";
+    "landmarks, share turned over, whether each of the first ten sparse matches is within\n"
+    "0.10) to standard output.\n";
 
 constexpr std::size_t scored_points = 500;  // ground-truth points scored per shape, about
 
@@ -191,7 +195,7 @@ struct Result {
 int main(int argc, char** argv) {
   const char* tool = "bilateral_dense_eval";
   std::string data_dir = "../shared/data/tosca5k", output = "results";
-  std::size_t every = 1, features = 50;
+  std::size_t every = 1, features = 50, max_samples = bm::MatchOptions{}.max_samples;
   unsigned threads = 2;
   bool voting = false, per_pair_lines = false, remeshed = false, same_count = false,
        only_remeshed = false;
@@ -241,6 +245,9 @@ int main(int argc, char** argv) {
     } else if (args.is("--bridge-holes")) {
       if (!args.number_value(bridge_holes) || !(bridge_holes >= 0))
         return args.usage_error("--bridge-holes needs a number >= 0");
+    } else if (args.is("--max-samples")) {
+      if (!args.size_value(max_samples) || max_samples == 0)
+        return args.usage_error("--max-samples needs an integer >= 1");
     } else if (args.is("--same-count")) {
       same_count = true;
     } else if (args.is("--remeshed") || args.is("--remeshed-only")) {
@@ -389,6 +396,7 @@ int main(int argc, char** argv) {
         options.refine_options.last = spectral;
         options.candidates = candidates;
         options.alike = !same_count;
+        options.max_samples = max_samples;
         options.consistent = consistent;
         auto found = bm::match(da.mesh, b.complete.mesh, options);
         map = found ? DenseResult(found->dense) : DenseResult(found.status());
@@ -451,15 +459,18 @@ int main(int argc, char** argv) {
           per_pair[k].sparse.push_back(errors(b_shape, m.b, truth).first);
       }
       if (per_pair_lines && map) {
-        char line[320];
+        std::string first;  // the first ten matches (best first): 1 within 0.10, 0 not
+        for (std::size_t i = 0; i < std::min<std::size_t>(10, per_pair[k].sparse.size()); ++i)
+          first += per_pair[k].sparse[i] <= 0.10 ? '1' : '0';
+        char line[360];
         std::snprintf(
             line, sizeof line,
             "%s %s %s mean %.3f flips %.3f sparse %.2f area %.2f landmarks %zu agreed %zu/%zu "
-            "turned %.3f rounds %zu samples %zu%s\n",
+            "turned %.3f rounds %zu samples %zu first %s%s\n",
             variant_names[variant], pairs[k].first.c_str(), pairs[k].second.c_str(),
             mean(per_pair[k].plain), mean(per_pair[k].flipped), share(per_pair[k].sparse, 0.10),
             da.kept_area, map->landmarks.size(), map->agreed, map->offered,
-            static_cast<double>(map->turned_over), map->rounds, chosen[k],
+            static_cast<double>(map->turned_over), map->rounds, chosen[k], first.c_str(),
             map->low_confidence ? " low-confidence" : "");
         lines[k] = line;
       }
@@ -509,7 +520,11 @@ int main(int argc, char** argv) {
      << " --threads " << threads << (voting ? " --matching voting" : "")
      << (spectral > 0 ? " --spectral " + std::to_string(spectral) : std::string())
      << (candidates > 0 ? " --match " + std::to_string(candidates) : std::string())
-     << (same_count ? " --same-count" : "") << (consistent.skip_bordered ? " --skip-bordered" : "")
+     << (same_count ? " --same-count" : "")
+     << (max_samples != bm::MatchOptions{}.max_samples
+             ? " --max-samples " + std::to_string(max_samples)
+             : std::string())
+     << (consistent.skip_bordered ? " --skip-bordered" : "")
      << (bridge_holes > 0 ? " --bridge-holes " + shortest(bridge_holes) : std::string())
      << (consistent.alpha > 0 ? " --alpha " + shortest(consistent.alpha) : std::string())
      << (consistent.candidates != bm::ConsistentOptions{}.candidates

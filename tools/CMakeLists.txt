@@ -19,7 +19,7 @@ bilateral_map_tool(bilateral_plot bilateral_plot.cpp)
 # one suite only, to keep its time down.
 if(BILATERAL_MAP_BUILD_EVALUATION)
   bilateral_map_tool(bilateral_eval bilateral_eval.cpp)
-  target_link_libraries(bilateral_eval PRIVATE bilateral_map_sihks)
+  target_link_libraries(bilateral_eval PRIVATE bilateral_map_sihks bilateral_map_proxy)
   bilateral_map_tool(bilateral_retrieval_eval bilateral_retrieval_eval.cpp)
   bilateral_map_tool(bilateral_dense_eval bilateral_dense_eval.cpp)
   target_link_libraries(bilateral_dense_eval PRIVATE bilateral_map_proxy)

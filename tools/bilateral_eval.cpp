@@ -2,7 +2,7 @@
 //
 //   bilateral_eval [--data ../shared/data/tosca5k] [--scape ../shared/data/scape]
 //                  [--output results] [--features 50] [--top 0.5] [--study-every 8]
-//                  [--threads 2] [--pairs N] [--sides 2 --across 2]
+//                  [--threads 2] [--pairs N] [--sides 2 --across 2] [--remeshed]
 //
 // 1. Correspondence error (Figure 11): every test pair (A, B). On TOSCA (a), (b): A complete,
 //    cut by a plane (20%, 40%, 60% of the area removed) or with holes; on SCAPE (c), (d):
@@ -14,6 +14,10 @@
 //    / sqrt(area B); with and without symmetric flips (dataset.hpp: where they come from).
 //    Bilateral rows: the paper's voting (path, fuzzy, oriented) and consistent correspondence
 //    (eq. 2-3, oriented maps), whose matches lie on B's mesh and are measured from there.
+//    With --remeshed, both datasets also get bilateral_dense_eval's re-tessellated parts
+//    (remesh.hpp: a third by a plane cut, a fifth by a geodesic ball, half in 24 holes), whose
+//    vertices lie on edges of the shape: a match's error is interpolated between the ground
+//    truth of the edge's ends.
 // 2. theta x bins study (Figure 13) and sides x across x theta study on the TOSCA 40% cuts,
 //    over every k-th test pair; a study of consistent correspondence's alpha, candidates and
 //    neighbours on every k-th pair of TOSCA (complete, cut 40%, holes) and SCAPE.
@@ -38,6 +42,7 @@
 #include "cli.hpp"
 #include "dataset.hpp"
 #include "partial.hpp"
+#include "remesh.hpp"
 #include "svg.hpp"
 #ifdef BILATERAL_MAP_HAVE_SPECTRA
 #include "sihks.hpp"
@@ -50,6 +55,7 @@ namespace {
 const char* const usage =
     "usage: bilateral_eval [--data DIR] [--scape DIR] [--output DIR] [--features N] [--top F]\n"
     "                      [--study-every K] [--threads N] [--pairs N] [--sides S] [--across A]\n"
+    "                      [--remeshed]\n"
     "\n"
     "Runs the correspondence, theta x bins and retrieval experiments of the paper on a\n"
     "dataset laid out as ../shared/data/tosca5k (NAME.off, corres/NAME.vts, corres/NAME.sym.vts,\n"
@@ -64,6 +70,8 @@ const char* const usage =
     "  --study-every K  theta x bins study on every K-th test pair (default 8; 0: skip)\n"
     "  --pairs N        only the first N test pairs of each dataset (default: all)\n"
     "  --sides S --across A   the layout of the oriented rows (default 2 and 2: the preset)\n"
+    "  --remeshed       also the re-tessellated parts of bilateral_dense_eval --remeshed (a\n"
+    "                   third, a fifth, half in holes) of both datasets (needs meshoptimizer)\n"
     "  --threads N      worker threads (default 2)\n";
 
 using dataset::Shape;
@@ -139,14 +147,23 @@ struct Described {
     cli::Fields error_fields;  // edge-graph fields of the same features
   };
   std::vector<OnGraph> graphs;
-  std::vector<std::uint32_t> original;  // vertex of the described mesh -> vertex of the shape
+  std::vector<remesh::Point> original;  // vertex of the described mesh -> point of the shape
   std::vector<std::size_t> graph_of;    // per method: index into graphs
   std::vector<cli::Maps> maps;          // one per method
 };
 
-bool describe(const mesh_io::MeshData& data, std::vector<std::uint32_t> original,
+// The points of a part that keeps the shape's vertices: each at its vertex.
+std::vector<remesh::Point> at_vertices(const std::vector<std::uint32_t>& original_vertex) {
+  std::vector<remesh::Point> out;
+  out.reserve(original_vertex.size());
+  for (const std::uint32_t v : original_vertex) out.push_back({v, v, 0});
+  return out;
+}
+
+bool describe(const mesh_io::MeshData& data, std::vector<remesh::Point> original,
               std::size_t features, const std::vector<NamedMethod>& methods,
-              const bm::Execution& batch, Described& out, const std::string& name) {
+              const bm::Execution& batch, Described& out, const std::string& name,
+              const bm::BuildOptions& build = partial::build_options()) {
   auto fail = [&](const bm::Status& status) {
     std::fprintf(stderr, "bilateral_eval: %s: %s\n", name.c_str(), status.message().c_str());
     return false;
@@ -159,7 +176,7 @@ bool describe(const mesh_io::MeshData& data, std::vector<std::uint32_t> original
     std::size_t g = 0;
     while (g < out.graphs.size() && out.graphs[g].graph != m.graph) ++g;
     if (g == out.graphs.size()) {
-      bm::BuildOptions options = partial::build_options();
+      bm::BuildOptions options = build;
       options.graph = m.graph;
       auto mesh = cli::MeshD::build_strided(data.positions.data(), data.vertex_count(), 24,
                                             data.triangles.data(), data.triangles.size(), options);
@@ -208,7 +225,8 @@ struct ScoredMatch {
 // The top matches of A (described; nearest_a: its vertices' nearest ground-truth points) to B
 // (complete, described), scored. A match on a feature of B is measured with that feature's
 // edge-graph field; a match that consistent correspondence located off the features, with a
-// search from its vertex on B's edge graph.
+// search from its vertex on B's edge graph. A vertex of a remeshed part lies on an edge of the
+// shape: its distance is interpolated between the ground truth of the edge's two ends.
 std::vector<ScoredMatch> scored_matches(const std::vector<std::uint32_t>& nearest_a,
                                         const Described& da, const Shape& b, const Described& db,
                                         std::size_t method, const cli::Method& m, double top,
@@ -223,18 +241,24 @@ std::vector<ScoredMatch> scored_matches(const std::vector<std::uint32_t>& neares
   bm::GeodesicSolver<double, std::uint32_t> solver(b.mesh);  // the edge graph
   for (std::size_t k = 0; k < count; ++k) {
     const auto& match = (*matches)[k];
-    const std::uint32_t original = da.original.empty() ? match.a : da.original[match.a];
-    const std::uint32_t sample = nearest_a[original];
-    double d, ds;
+    const remesh::Point at =
+        da.original.empty() ? remesh::Point{match.a, match.a, 0} : da.original[match.a];
+    const std::uint32_t ends[2] = {nearest_a[at.from], nearest_a[at.to]};
+    const double* from_b = nullptr;
     if (match.b == on_b.fields.sources[match.feature_b]) {
-      const double* from_b = on_b.error_fields.distances(match.feature_b);
-      d = from_b[b.truth[sample]];
-      ds = from_b[b.symmetric[sample]];
-    } else {
-      if (!solver.run(match.b).ok()) return {};
-      d = solver.distance_id(b.mesh.canonical_vertex(b.truth[sample]));
-      ds = solver.distance_id(b.mesh.canonical_vertex(b.symmetric[sample]));
+      from_b = on_b.error_fields.distances(match.feature_b);
+    } else if (!solver.run(match.b).ok()) {
+      return {};
     }
+    auto distance = [&](const std::vector<std::uint32_t>& to) {  // to the point's truth on B
+      double d[2];
+      for (std::size_t e = 0; e < 2; ++e) {
+        const std::uint32_t v = to[ends[e]];
+        d[e] = from_b ? from_b[v] : solver.distance_id(b.mesh.canonical_vertex(v));
+      }
+      return (1 - at.t) * d[0] + at.t * d[1];
+    };
+    const double d = distance(b.truth), ds = distance(b.symmetric);
     out.push_back({match, d / b.sqrt_area, std::min(d, ds) / b.sqrt_area});
   }
   return out;
@@ -265,13 +289,29 @@ std::string percent(double x) {
 
 struct Variant {
   std::string name;
-  int kind;  // 0 complete, 1 plane cut, 2 holes
+  // 0 complete, 1 plane cut, 2 five holes; re-tessellated (remesh.hpp): 3 plane cut, 4 geodesic
+  // ball (kept fraction), 5 24 holes
+  int kind;
   double fraction;
 };
 
-partial::Partial make_variant(const Shape& shape, const Variant& v) {
-  if (v.kind == 1) return partial::cut_by_plane(shape.data, v.fraction);
-  return partial::punch_holes(shape.data, 5, v.fraction);
+// The remeshed sets of bilateral_dense_eval --remeshed: a third, a fifth, half in holes.
+const std::vector<Variant> remeshed_variants = {
+    {"part33", 3, 2.0 / 3.0}, {"ball20", 4, 0.2}, {"holes50", 5, 0.5}};
+
+// The variant of the shape, and where each of its vertices lies on the shape; false when
+// the part could not be re-tessellated.
+bool make_variant(const Shape& shape, const Variant& v, remesh::Part& out) {
+  const partial::Partial p = v.kind == 1 || v.kind == 3
+                                 ? partial::cut_by_plane(shape.data, v.fraction)
+                             : v.kind == 4 ? partial::keep_ball(shape.data, v.fraction)
+                             : v.kind == 2 ? partial::punch_holes(shape.data, 5, v.fraction)
+                                           : partial::punch_holes(shape.data, 24, v.fraction);
+  if (v.kind >= 3) return remesh::retessellate(p, out);
+  out.mesh = p.mesh;
+  out.original = at_vertices(p.original_vertex);
+  out.removed_area_fraction = p.removed_area_fraction;
+  return true;
 }
 
 using Errors = std::pair<std::vector<double>, std::vector<double>>;  // plain, flips accepted
@@ -303,10 +343,16 @@ bool figure_11(const dataset::Dataset& data, const std::vector<Variant>& variant
     double removed_sum = 0;
     for (const auto& [a, b] : data.pairs) {
       if (variant.kind == 0 || partials.count(a)) continue;
-      partial::Partial p = make_variant(data.shapes.at(a), variant);
+      remesh::Part p;
+      if (!make_variant(data.shapes.at(a), variant, p)) {
+        std::fprintf(stderr, "bilateral_eval: %s: %s cannot be re-tessellated\n", a.c_str(),
+                     variant.name.c_str());
+        return false;
+      }
       removed_sum += p.removed_area_fraction;
-      if (!describe(p.mesh, p.original_vertex, features, methods, batch, partials[a],
-                    a + "-" + variant.name))
+      if (!describe(p.mesh, p.original, features, methods, batch, partials[a],
+                    a + "-" + variant.name,
+                    variant.kind >= 3 ? remesh::build_options() : partial::build_options()))
         return false;
     }
     if (!partials.empty())
@@ -338,7 +384,8 @@ bool draw_figure_10(const dataset::Dataset& data, const std::vector<NamedMethod>
   const partial::Partial cut = partial::cut_by_plane(a.data, 0.4);
   Described da_complete, da_cut, db;
   if (!describe(a.data, {}, features, used, batch, da_complete, name_a) ||
-      !describe(cut.mesh, cut.original_vertex, features, used, batch, da_cut, name_a + "-cut40") ||
+      !describe(cut.mesh, at_vertices(cut.original_vertex), features, used, batch, da_cut,
+                name_a + "-cut40") ||
       !describe(b.data, {}, features, used, batch, db, name_b)) {
     return false;
   }
@@ -464,6 +511,7 @@ int main(int argc, char** argv) {
               output = "results";
   std::size_t features = 50, study_every = 8, max_pairs = 0;
   double top = 0.5;
+  bool remeshed = false;
   bm::Execution batch;
   batch.threads = 2;
   bm::MapOptions oriented_layout = bm::MapOptions::oriented();
@@ -486,6 +534,10 @@ int main(int argc, char** argv) {
     } else if (args.is("--study-every")) {
       if (!args.size_value(study_every))
         return args.usage_error("--study-every needs an integer >= 0");
+    } else if (args.is("--remeshed")) {
+      if (!remesh::available())
+        return args.usage_error("--remeshed needs meshoptimizer (Debian: libmeshoptimizer-dev)");
+      remeshed = true;
     } else if (args.is("--pairs")) {
       if (!args.size_value(max_pairs)) return args.usage_error("--pairs needs an integer");
     } else {
@@ -527,14 +579,19 @@ int main(int argc, char** argv) {
   // ---- 1. correspondence (Figure 11): (a), (b) on TOSCA, (c), (d) on SCAPE (complete shapes)
   const auto methods = methods_of_figure_11(oriented_layout);
   Figure11 figure_tosca, figure_scape;
-  const std::vector<Variant> variants = {{"complete", 0, 0},
-                                         {"cut20", 1, 0.2},
-                                         {"cut40", 1, 0.4},
-                                         {"cut60", 1, 0.6},
-                                         {"holes", 2, 0.2}};
+  std::vector<Variant> variants = {{"complete", 0, 0},
+                                   {"cut20", 1, 0.2},
+                                   {"cut40", 1, 0.4},
+                                   {"cut60", 1, 0.6},
+                                   {"holes", 2, 0.2}};
+  std::vector<Variant> scape_variants = {{"complete", 0, 0}};
+  if (remeshed) {
+    for (auto* list : {&variants, &scape_variants})
+      list->insert(list->end(), remeshed_variants.begin(), remeshed_variants.end());
+  }
   if (!figure_11(tosca, variants, methods, features, top, batch, start, figure_tosca)) return 1;
   if (!scape.pairs.empty() &&
-      !figure_11(scape, {{"complete", 0, 0}}, methods, features, top, batch, start, figure_scape))
+      !figure_11(scape, scape_variants, methods, features, top, batch, start, figure_scape))
     return 1;
   // Figure 10: the paper's and the oriented bilateral maps, the geodesic-map scale that did
   // best on TOSCA's 40% cuts (flips accepted) and SI-HKS.
@@ -575,8 +632,8 @@ int main(int argc, char** argv) {
     const std::vector<NamedMethod> one = {{"study", method}};
     std::map<std::string, Described> da, db;
     for (const auto& [a, b] : sample) {
-      if (!da.count(a) &&
-          !describe(cuts.at(a).mesh, cuts.at(a).original_vertex, features, one, batch, da[a], a))
+      if (!da.count(a) && !describe(cuts.at(a).mesh, at_vertices(cuts.at(a).original_vertex),
+                                    features, one, batch, da[a], a))
         return false;
       if (!db.count(b) && !describe(shapes.at(b).data, {}, features, one, batch, db[b], b))
         return false;
@@ -663,7 +720,8 @@ int main(int argc, char** argv) {
           const partial::Partial p = column == 1   ? partial::cut_by_plane(sa.data, 0.4)
                                      : column == 2 ? partial::punch_holes(sa.data, 5, 0.2)
                                                    : partial::Partial{sa.data, {}, 0};
-          if (!describe(p.mesh, p.original_vertex, features, one, batch, da[a], a)) return 1;
+          if (!describe(p.mesh, at_vertices(p.original_vertex), features, one, batch, da[a], a))
+            return 1;
           near[a] = nearest_samples(sa, data.every_vertex);
         }
         if (!db.count(b) && !describe(data.shapes.at(b).data, {}, features, one, batch, db[b], b))

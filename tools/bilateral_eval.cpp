@@ -2,7 +2,7 @@
 //
 //   bilateral_eval [--data ../shared/data/tosca5k] [--scape ../shared/data/scape]
 //                  [--output results] [--features 50] [--top 0.5] [--study-every 8]
-//                  [--threads 2] [--pairs N] [--sides 2 --across 2] [--remeshed]
+//                  [--threads 2] [--every K] [--pairs N] [--sides 2 --across 2] [--remeshed]
 //
 // 1. Correspondence error (Figure 11): every test pair (A, B). On TOSCA (a), (b): A complete,
 //    cut by a plane (20%, 40%, 60% of the area removed) or with holes; on SCAPE (c), (d):
@@ -54,8 +54,8 @@ namespace {
 
 const char* const usage =
     "usage: bilateral_eval [--data DIR] [--scape DIR] [--output DIR] [--features N] [--top F]\n"
-    "                      [--study-every K] [--threads N] [--pairs N] [--sides S] [--across A]\n"
-    "                      [--remeshed]\n"
+    "                      [--study-every K] [--threads N] [--every K] [--pairs N] [--sides S]\n"
+    "                      [--across A] [--remeshed]\n"
     "\n"
     "Runs the correspondence, theta x bins and retrieval experiments of the paper on a\n"
     "dataset laid out as ../shared/data/tosca5k (NAME.off, corres/NAME.vts, corres/NAME.sym.vts,\n"
@@ -68,7 +68,8 @@ const char* const usage =
     "  --features N     feature points per shape (default 50)\n"
     "  --top F          fraction of the matches evaluated, best first (default 0.5)\n"
     "  --study-every K  theta x bins study on every K-th test pair (default 8; 0: skip)\n"
-    "  --pairs N        only the first N test pairs of each dataset (default: all)\n"
+    "  --every K        only every K-th test pair of each dataset (default 1: all)\n"
+    "  --pairs N        only the first N test pairs (of those) of each dataset (default: all)\n"
     "  --sides S --across A   the layout of the oriented rows (default 2 and 2: the preset)\n"
     "  --remeshed       also the re-tessellated parts of bilateral_dense_eval --remeshed (a\n"
     "                   third, a fifth, half in holes) of both datasets (needs meshoptimizer)\n"
@@ -509,7 +510,7 @@ void figure_11_table(std::ostringstream& md, const Figure11& figure,
 int main(int argc, char** argv) {
   std::string data_dir = "../shared/data/tosca5k", scape_dir = "../shared/data/scape",
               output = "results";
-  std::size_t features = 50, study_every = 8, max_pairs = 0;
+  std::size_t features = 50, study_every = 8, max_pairs = 0, every = 1;
   double top = 0.5;
   bool remeshed = false;
   bm::Execution batch;
@@ -540,6 +541,9 @@ int main(int argc, char** argv) {
       remeshed = true;
     } else if (args.is("--pairs")) {
       if (!args.size_value(max_pairs)) return args.usage_error("--pairs needs an integer");
+    } else if (args.is("--every")) {
+      if (!args.size_value(every) || every == 0)
+        return args.usage_error("--every needs an integer >= 1");
     } else {
       return args.usage_error("unknown argument " + args.current());
     }
@@ -559,8 +563,11 @@ int main(int argc, char** argv) {
   if (scape_dir != "none" && !dataset::load(scape_dir, 1, batch.threads, "bilateral_eval", scape))
     return 1;
   for (dataset::Dataset* d : {&tosca, &scape}) {
-    if (max_pairs == 0 || d->pairs.size() <= max_pairs) continue;
-    d->pairs.resize(max_pairs);
+    std::vector<std::pair<std::string, std::string>> kept;
+    for (std::size_t k = 0; k < d->pairs.size(); k += every) kept.push_back(d->pairs[k]);
+    if (max_pairs > 0 && kept.size() > max_pairs) kept.resize(max_pairs);
+    if (kept.size() == d->pairs.size()) continue;
+    d->pairs = std::move(kept);
     std::set<std::string> used;
     for (const auto& [a, b] : d->pairs) used.insert({a, b});
     for (auto it = d->shapes.begin(); it != d->shapes.end();)

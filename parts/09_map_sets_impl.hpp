@@ -74,6 +74,91 @@ MapRecipe recipe_of(const Mesh<Scalar, Index>& mesh, MapKind kind, const MapOpti
   return recipe;
 }
 
+// How many of the fields' first points `known` has maps of, to be copied rather than made
+// again: the map of a pair depends on its two fields alone, so the maps of farthest-point
+// samples are those of any longer run's first samples (match's candidates). 0 unless known is
+// a whole set of bilateral maps on this mesh, of the same layout, whose points are the first
+// of the fields'. The caller vouches that it was made with the same options and property.
+template <class Scalar, class Index>
+std::size_t known_prefix(const Mesh<Scalar, Index>& mesh,
+                         const GeodesicFields<Scalar, Index>& fields, const MapRecipe& recipe,
+                         const MapSet<Scalar, Index>* known) {
+  if (!known || known->mesh_id != mesh.id() || known->recipe.kind != MapKind::bilateral ||
+      known->values_per_map() != recipe.values_per_map())
+    return 0;
+  const std::size_t m = known->points.size();
+  const bool whole = m >= 2 && m <= fields.size() && known->map_count() == m * (m - 1) &&
+                     known->bordered.size() == known->map_count() &&
+                     std::equal(known->points.begin(), known->points.end(), fields.sources.begin());
+  return whole ? m : 0;
+}
+
+// bilateral_maps, with the maps among the first points taken from `known` (known_prefix).
+template <class Scalar, class Index>
+Result<MapSet<Scalar, Index>> bilateral_maps_extending(
+    const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields,
+    const MapOptions& options, const non_deduced<std::vector<Scalar>>* face_property,
+    const Execution& execution, const MapSet<Scalar, Index>* known) {
+  Status status = check_mesh(mesh, "the mesh");
+  if (status) status = check_map_options(options);
+  if (status) status = check_orientable(mesh, options);
+  if (status) status = check_face_property(mesh, face_property);
+  if (status) status = check_fields(mesh, fields, "the fields");
+  if (!status) return status;
+  const std::size_t n = fields.size();
+  if (n < 2)
+    return failure(Error::invalid_argument, "bilateral maps need at least 2 points, got ", n);
+  auto made =
+      empty_map_set<Scalar>(mesh.id(), fields.sources, n * (n - 1),
+                            recipe_of(mesh, MapKind::bilateral, options, face_property != nullptr));
+  if (!made) return made.status();
+  MapSet<Scalar, Index>& maps = *made;
+  const std::size_t size = maps.values_per_map();
+  const std::vector<Scalar>& property = face_property ? *face_property : mesh.face_areas();
+  maps.bordered.assign(maps.map_count(), 0);
+  // The pairs among the first m points are copied; one unordered pair {i, j}, i < j, of the
+  // others per work item: both directions share one ROI.
+  const std::size_t m = known_prefix(mesh, fields, maps.recipe, known);
+  std::vector<std::pair<std::size_t, std::size_t>> unordered;
+  unordered.reserve(n * (n - 1) / 2);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      if (j >= m) {
+        unordered.push_back({i, j});
+        continue;
+      }
+      for (const auto& [p, q] : {std::pair{i, j}, std::pair{j, i}}) {
+        const std::size_t k = maps.pair_index(p, q), was = known->pair_index(p, q);
+        std::copy_n(known->map(was), size, maps.values.data() + k * size);
+        maps.states[k] = known->states[was];
+        maps.bordered[k] = known->bordered[was];
+      }
+    }
+  }
+  const std::size_t pairs = unordered.size();
+  std::vector<PairWorkspace<Scalar, Index>> work(worker_count(execution, pairs),
+                                                 PairWorkspace<Scalar, Index>(mesh));
+  const std::vector<Id> boundary = boundary_vertices(mesh);
+  const double reach = boundary_reach(options);
+  status = parallel_for(pairs, execution, [&](unsigned w, std::size_t item) {
+    const auto [i, j] = unordered[item];
+    const std::size_t ij = maps.pair_index(i, j), ji = maps.pair_index(j, i);
+    bilateral_histograms(mesh, fields, i, j, options, property, work[w],
+                         maps.values.data() + ij * size, maps.states[ij],
+                         maps.values.data() + ji * size, &maps.states[ji]);
+    maps.bordered[ij] = maps.bordered[ji] = reaches_boundary(fields, i, j, boundary, reach) ? 1 : 0;
+  });
+  if (!status) return status;
+  for (const auto& w : work) {
+    if (w.broken_tree != npos) {
+      return failure(Error::invalid_argument, "the fields: the predecessors of field ",
+                     w.broken_tree, " are not a tree (a walk back does not reach source ",
+                     w.broken_tree, ")");
+    }
+  }
+  return std::move(*made);
+}
+
 }  // namespace detail
 
 template <class Scalar, class Index>
@@ -81,53 +166,8 @@ Result<MapSet<Scalar, Index>> bilateral_maps(
     const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields,
     const MapOptions& options, const detail::non_deduced<std::vector<Scalar>>* face_property,
     const Execution& execution) {
-  Status status = detail::check_mesh(mesh, "the mesh");
-  if (status) status = detail::check_map_options(options);
-  if (status) status = detail::check_orientable(mesh, options);
-  if (status) status = detail::check_face_property(mesh, face_property);
-  if (status) status = detail::check_fields(mesh, fields, "the fields");
-  if (!status) return status;
-  const std::size_t n = fields.size();
-  if (n < 2)
-    return detail::failure(Error::invalid_argument, "bilateral maps need at least 2 points, got ",
-                           n);
-  auto made = detail::empty_map_set<Scalar>(
-      mesh.id(), fields.sources, n * (n - 1),
-      detail::recipe_of(mesh, MapKind::bilateral, options, face_property != nullptr));
-  if (!made) return made.status();
-  MapSet<Scalar, Index>& maps = *made;
-  const std::size_t size = maps.values_per_map();
-  const std::vector<Scalar>& property = face_property ? *face_property : mesh.face_areas();
-  // One unordered pair {i, j}, i < j, per work item: both directions share one ROI.
-  const std::size_t pairs = n * (n - 1) / 2;
-  std::vector<detail::PairWorkspace<Scalar, Index>> work(
-      detail::worker_count(execution, pairs), detail::PairWorkspace<Scalar, Index>(mesh));
-  const std::vector<Id> boundary = detail::boundary_vertices(mesh);
-  const double reach = detail::boundary_reach(options);
-  maps.bordered.assign(maps.map_count(), 0);
-  std::vector<std::pair<std::size_t, std::size_t>> unordered;
-  unordered.reserve(pairs);
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = i + 1; j < n; ++j) unordered.push_back({i, j});
-  }
-  status = detail::parallel_for(pairs, execution, [&](unsigned w, std::size_t item) {
-    const auto [i, j] = unordered[item];
-    const std::size_t ij = maps.pair_index(i, j), ji = maps.pair_index(j, i);
-    detail::bilateral_histograms(mesh, fields, i, j, options, property, work[w],
-                                 maps.values.data() + ij * size, maps.states[ij],
-                                 maps.values.data() + ji * size, &maps.states[ji]);
-    maps.bordered[ij] = maps.bordered[ji] =
-        detail::reaches_boundary(fields, i, j, boundary, reach) ? 1 : 0;
-  });
-  if (!status) return status;
-  for (const auto& w : work) {
-    if (w.broken_tree != npos) {
-      return detail::failure(Error::invalid_argument, "the fields: the predecessors of field ",
-                             w.broken_tree, " are not a tree (a walk back does not reach source ",
-                             w.broken_tree, ")");
-    }
-  }
-  return std::move(*made);
+  return detail::bilateral_maps_extending(mesh, fields, options, face_property, execution,
+                                          static_cast<const MapSet<Scalar, Index>*>(nullptr));
 }
 
 template <class Scalar, class Index>

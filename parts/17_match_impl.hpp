@@ -23,15 +23,20 @@ struct Described {
   MapSet<Scalar, Index> maps;
 };
 
+// With `previous` (the shape described for a candidate of fewer samples: farthest-point
+// samples, so the first of these), the maps among its samples are copied, not made again.
 template <class Scalar, class Index>
 Result<Described<Scalar, Index>> describe_shape(
     const Mesh<Scalar, Index>& mesh, std::size_t samples, const SamplingOptions& sampling,
-    const MatchOptions& options, const Execution& execution, std::size_t begin, const char* shape) {
+    const MatchOptions& options, const Execution& execution, std::size_t begin, const char* shape,
+    const Described<Scalar, Index>* previous) {
   auto fields = farthest_point_fields(mesh, samples, sampling,
                                       phase_of(execution, begin, begin + 500, match_total));
   if (!fields) return about(fields.status(), shape);
-  auto maps = bilateral_maps(mesh, *fields, options.maps, nullptr,
-                             phase_of(execution, begin + 500, begin + 2000, match_total));
+  auto maps = bilateral_maps_extending(mesh, *fields, options.maps,
+                                       static_cast<const std::vector<Scalar>*>(nullptr),
+                                       phase_of(execution, begin + 500, begin + 2000, match_total),
+                                       previous ? &previous->maps : nullptr);
   if (!maps) return about(maps.status(), shape);
   return Described<Scalar, Index>{std::move(*fields), std::move(*maps)};
 }
@@ -118,11 +123,17 @@ Result<std::vector<SpectralBasis<Scalar, Index>>> both_bases(const Mesh<Scalar, 
 // Both shapes' samples and maps: `samples` on each, or with MatchOptions::alike that many on
 // the smaller (by area) and the larger at its spacing, with at least `samples` (a more compact
 // shape could do with fewer) and at most max(samples, max_samples). A on [0, 2000) of the
-// scale, B on [2000, 4000).
+// scale, B on [2000, 4000). `previous`: both shapes described for a candidate of fewer samples
+// (describe_shape), or null.
 template <class Scalar, class Index>
-Result<std::pair<Described<Scalar, Index>, Described<Scalar, Index>>> describe_both(
-    const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b, std::size_t samples,
-    const MatchOptions& options, const Execution& execution) {
+using DescribedPair = std::pair<Described<Scalar, Index>, Described<Scalar, Index>>;
+
+template <class Scalar, class Index>
+Result<DescribedPair<Scalar, Index>> describe_both(const Mesh<Scalar, Index>& a,
+                                                   const Mesh<Scalar, Index>& b,
+                                                   std::size_t samples, const MatchOptions& options,
+                                                   const Execution& execution,
+                                                   const DescribedPair<Scalar, Index>* previous) {
   const bool a_first = !options.alike || !(b.total_area() < a.total_area());
   const Mesh<Scalar, Index>& first = a_first ? a : b;
   const Mesh<Scalar, Index>& second = a_first ? b : a;
@@ -132,7 +143,13 @@ Result<std::pair<Described<Scalar, Index>, Described<Scalar, Index>>> describe_b
   // instead of an error.
   SamplingOptions at_most = options.sampling;
   if (!(at_most.spacing > 0)) at_most.spacing = every_vertex_spacing;
-  auto one = describe_shape(first, samples, at_most, options, execution, begin[0], names[0]);
+  const Described<Scalar, Index>* known[2] = {nullptr, nullptr};
+  if (previous) {
+    known[0] = a_first ? &previous->first : &previous->second;
+    known[1] = a_first ? &previous->second : &previous->first;
+  }
+  auto one =
+      describe_shape(first, samples, at_most, options, execution, begin[0], names[0], known[0]);
   if (!one) return one.status();
   SamplingOptions sampling = at_most;
   std::size_t most = samples;
@@ -142,7 +159,8 @@ Result<std::pair<Described<Scalar, Index>, Described<Scalar, Index>>> describe_b
     sampling.min_samples = samples;
     most = std::max(samples, options.max_samples);
   }
-  auto two = describe_shape(second, most, sampling, options, execution, begin[1], names[1]);
+  auto two =
+      describe_shape(second, most, sampling, options, execution, begin[1], names[1], known[1]);
   if (!two) return two.status();
   if (a_first) return std::pair{std::move(*one), std::move(*two)};
   return std::pair{std::move(*two), std::move(*one)};
@@ -154,7 +172,7 @@ Result<std::pair<Described<Scalar, Index>, Described<Scalar, Index>>> describe_b
 template <class Scalar, class Index>
 struct Candidate {
   Matches<Scalar, Index> matches;
-  Described<Scalar, Index> described_a;
+  DescribedPair<Scalar, Index> described;  // A's samples and maps, and B's
   std::size_t samples_b = 0;
   DenseCorrespondence<Scalar, Index> dense;
   bool refined = false;
@@ -166,15 +184,17 @@ Result<Candidate<Scalar, Index>> candidate(const Mesh<Scalar, Index>& a,
                                            const Mesh<Scalar, Index>& b, std::size_t samples,
                                            const MatchOptions& options,
                                            const std::vector<SpectralBasis<Scalar, Index>>& bases,
-                                           const Execution& execution) {
+                                           const Execution& execution,
+                                           const DescribedPair<Scalar, Index>* previous) {
   Candidate<Scalar, Index> out;
-  auto both = describe_both(a, b, samples, options, execution);
+  auto both = describe_both(a, b, samples, options, execution, previous);
   if (!both) return both.status();
-  out.described_a = std::move(both->first);
-  const Described<Scalar, Index>& described_b = both->second;
+  out.described = std::move(*both);
+  const Described<Scalar, Index>& described_a = out.described.first;
+  const Described<Scalar, Index>& described_b = out.described.second;
   out.samples_b = described_b.fields.size();
-  auto matches = consistent_correspondence(out.described_a.maps, out.described_a.fields,
-                                           described_b.maps, described_b.fields, options.consistent,
+  auto matches = consistent_correspondence(described_a.maps, described_a.fields, described_b.maps,
+                                           described_b.fields, options.consistent,
                                            phase_of(execution, 4000, 5000, match_total));
   if (!matches) return matches.status();
   out.matches = std::move(*matches);
@@ -221,11 +241,16 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   const std::size_t count = bases->empty() ? 1 : options.candidates;
   const std::size_t begin = refine ? 1000 : 0, share = (end - begin) / count;
   Result<Candidate<Scalar, Index>> best = Status(Error::invalid_argument, "no candidate");
+  // The last candidate's samples and maps: the next one's first samples are the same
+  // (farthest-point order), and their maps are copied.
+  DescribedPair<Scalar, Index> last;
   for (std::size_t c = 0; c < count; ++c) {
     const Execution phase =
         phase_of(execution, begin + c * share, begin + (c + 1) * share, match_total);
-    auto next = candidate(a, b, candidate_samples(options.samples, c), options, *bases, phase);
+    auto next = candidate(a, b, candidate_samples(options.samples, c), options, *bases, phase,
+                          c == 0 ? nullptr : &last);
     if (!next && (c == 0 || next.status().code() == Error::cancelled)) return next.status();
+    if (next && c + 1 < count) last = next->described;
     if (next && (c == 0 || next->score < best->score)) best = std::move(next);
   }
   return best;
@@ -238,7 +263,7 @@ Correspondence<Scalar, Index> correspondence_of(const Candidate<Scalar, Index>& 
                                                 Matches<Scalar, Index> matches) {
   Correspondence<Scalar, Index> out;
   out.matches = std::move(matches);
-  out.samples = kept.described_a.fields.size();
+  out.samples = kept.described.first.fields.size();
   out.samples_b = kept.samples_b;
   out.refined = kept.refined;
   out.signature_distance = kept.score;
@@ -282,7 +307,7 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
     out.dense = std::move(best->dense);
     out.coverage = detail::dense_coverage(a, out.dense);
   } else {
-    out.coverage = detail::sparse_coverage(a, best->described_a.fields, out.matches);
+    out.coverage = detail::sparse_coverage(a, best->described.first.fields, out.matches);
   }
   return detail::finish_match(std::move(out), options);
 }
@@ -311,7 +336,8 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
   Correspondence<Scalar, Index> out = detail::correspondence_of(*best, std::move(*lifted));
   out.sides = coarse_options.maps.sides;
   if (!options.dense) {
-    out.coverage = detail::sparse_coverage(proxy_a.mesh, best->described_a.fields, best->matches);
+    out.coverage =
+        detail::sparse_coverage(proxy_a.mesh, best->described.first.fields, best->matches);
     return detail::finish_match(std::move(out), options);
   }
   // With the refined map, each match's image on B moves to that map's: the full map is placed

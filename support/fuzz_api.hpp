@@ -237,12 +237,29 @@ inline void run(const std::uint8_t* data, std::size_t size) {
       case 0: {  // bilateral maps, possibly with a bad layout or the wrong fields
         bm::Execution options = batch(d);
         guarded([&] {
-          auto made =
-              bm::bilateral_maps(mesh, d.coin() ? f : damaged(f, d), layout(d), nullptr, options);
+          const bm::MapOptions drawn = layout(d);
+          const bool intact = d.coin();
+          const Fields used = intact ? f : damaged(f, d);
+          auto made = bm::bilateral_maps(mesh, used, drawn, nullptr, options);
           require_error_or(made);
           if (made) {
             require(&f == &fields[a] || mesh.id() == fields_mesh[b]->id());
             check_maps(*made);
+            // The maps of the first points, copied from a set of them (match's candidates),
+            // are the maps made afresh (fields of the mesh: damaged ones are not remade).
+            const bool own = intact && (&f == &fields[a] || mesh.id() == fields_mesh[b]->id());
+            const std::vector<std::uint32_t> leading(
+                used.sources.begin(),
+                used.sources.begin() + static_cast<std::ptrdiff_t>(2 + d.below(used.size() - 1)));
+            auto prefix = bm::geodesic_fields(mesh, leading);
+            auto known = prefix ? bm::bilateral_maps(mesh, *prefix, drawn)
+                                : bm::Result<Maps>(prefix.status());
+            if (own && known) {
+              auto extended = bm::detail::bilateral_maps_extending(mesh, used, drawn, nullptr,
+                                                                   options, &*known);
+              require(extended.ok() && extended->values == made->values &&
+                      extended->states == made->states && extended->bordered == made->bordered);
+            }
             maps.push_back(std::move(*made));
           }
         });

@@ -225,6 +225,44 @@ TEST_CASE("batch results are bit-identical for every thread count") {
   }
 }
 
+TEST_CASE("the maps of a set's first points are copied from a set of those points") {
+  // match()'s candidates: farthest-point samples of a larger count begin with those of a
+  // smaller one, and the maps between them are the same.
+  const MeshD mesh = build_ok(shapes::jittered(shapes::grid(14, 10, 0.1), 0.01, 5));
+  auto fields = bm::farthest_point_fields(mesh, 11);
+  auto first = bm::farthest_point_fields(mesh, 7);
+  REQUIRE(fields);
+  REQUIRE(first);
+  REQUIRE(std::equal(first->sources.begin(), first->sources.end(), fields->sources.begin()));
+  for (const bm::MapOptions& options : {bm::MapOptions::paper(), bm::MapOptions::oriented()}) {
+    auto known = bm::bilateral_maps(mesh, *first, options);
+    auto whole = bm::bilateral_maps(mesh, *fields, options);
+    REQUIRE(known);
+    REQUIRE(whole);
+    CHECK(std::count(whole->bordered.begin(), whole->bordered.end(), 1) > 0);  // a boundary
+    auto extended =
+        bm::detail::bilateral_maps_extending(mesh, *fields, options, nullptr, {}, &*known);
+    REQUIRE(extended);
+    CHECK(extended->values == whole->values);
+    CHECK(extended->states == whole->states);
+    CHECK(extended->bordered == whole->bordered);
+    CHECK(bm::detail::known_prefix(mesh, *fields, whole->recipe, &*known) == 7);
+    // A set of other points, or of another mesh, is not a prefix: nothing is copied.
+    auto other = bm::geodesic_fields(
+        mesh, std::vector<std::uint32_t>{fields->sources[1], fields->sources[0]});
+    REQUIRE(other);
+    auto swapped = bm::bilateral_maps(mesh, *other, options);
+    REQUIRE(swapped);
+    CHECK(bm::detail::known_prefix(mesh, *fields, whole->recipe, &*swapped) == 0);
+    const MeshD moved = build_ok(shapes::jittered(shapes::grid(14, 10, 0.1), 0.02, 5));
+    CHECK(bm::detail::known_prefix(moved, *fields, whole->recipe, &*known) == 0);
+    auto again =
+        bm::detail::bilateral_maps_extending(mesh, *fields, options, nullptr, {}, &*swapped);
+    REQUIRE(again);
+    CHECK(again->values == whole->values);
+  }
+}
+
 TEST_CASE("progress is reported and can cancel") {
   const MeshD mesh = build_ok(test_blob());
   auto fields = bm::farthest_point_fields(mesh, 6);

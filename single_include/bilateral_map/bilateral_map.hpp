@@ -4314,6 +4314,91 @@ MapRecipe recipe_of(const Mesh<Scalar, Index>& mesh, MapKind kind, const MapOpti
   return recipe;
 }
 
+// How many of the fields' first points `known` has maps of, to be copied rather than made
+// again: the map of a pair depends on its two fields alone, so the maps of farthest-point
+// samples are those of any longer run's first samples (match's candidates). 0 unless known is
+// a whole set of bilateral maps on this mesh, of the same layout, whose points are the first
+// of the fields'. The caller vouches that it was made with the same options and property.
+template <class Scalar, class Index>
+std::size_t known_prefix(const Mesh<Scalar, Index>& mesh,
+                         const GeodesicFields<Scalar, Index>& fields, const MapRecipe& recipe,
+                         const MapSet<Scalar, Index>* known) {
+  if (!known || known->mesh_id != mesh.id() || known->recipe.kind != MapKind::bilateral ||
+      known->values_per_map() != recipe.values_per_map())
+    return 0;
+  const std::size_t m = known->points.size();
+  const bool whole = m >= 2 && m <= fields.size() && known->map_count() == m * (m - 1) &&
+                     known->bordered.size() == known->map_count() &&
+                     std::equal(known->points.begin(), known->points.end(), fields.sources.begin());
+  return whole ? m : 0;
+}
+
+// bilateral_maps, with the maps among the first points taken from `known` (known_prefix).
+template <class Scalar, class Index>
+Result<MapSet<Scalar, Index>> bilateral_maps_extending(
+    const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields,
+    const MapOptions& options, const non_deduced<std::vector<Scalar>>* face_property,
+    const Execution& execution, const MapSet<Scalar, Index>* known) {
+  Status status = check_mesh(mesh, "the mesh");
+  if (status) status = check_map_options(options);
+  if (status) status = check_orientable(mesh, options);
+  if (status) status = check_face_property(mesh, face_property);
+  if (status) status = check_fields(mesh, fields, "the fields");
+  if (!status) return status;
+  const std::size_t n = fields.size();
+  if (n < 2)
+    return failure(Error::invalid_argument, "bilateral maps need at least 2 points, got ", n);
+  auto made =
+      empty_map_set<Scalar>(mesh.id(), fields.sources, n * (n - 1),
+                            recipe_of(mesh, MapKind::bilateral, options, face_property != nullptr));
+  if (!made) return made.status();
+  MapSet<Scalar, Index>& maps = *made;
+  const std::size_t size = maps.values_per_map();
+  const std::vector<Scalar>& property = face_property ? *face_property : mesh.face_areas();
+  maps.bordered.assign(maps.map_count(), 0);
+  // The pairs among the first m points are copied; one unordered pair {i, j}, i < j, of the
+  // others per work item: both directions share one ROI.
+  const std::size_t m = known_prefix(mesh, fields, maps.recipe, known);
+  std::vector<std::pair<std::size_t, std::size_t>> unordered;
+  unordered.reserve(n * (n - 1) / 2);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      if (j >= m) {
+        unordered.push_back({i, j});
+        continue;
+      }
+      for (const auto& [p, q] : {std::pair{i, j}, std::pair{j, i}}) {
+        const std::size_t k = maps.pair_index(p, q), was = known->pair_index(p, q);
+        std::copy_n(known->map(was), size, maps.values.data() + k * size);
+        maps.states[k] = known->states[was];
+        maps.bordered[k] = known->bordered[was];
+      }
+    }
+  }
+  const std::size_t pairs = unordered.size();
+  std::vector<PairWorkspace<Scalar, Index>> work(worker_count(execution, pairs),
+                                                 PairWorkspace<Scalar, Index>(mesh));
+  const std::vector<Id> boundary = boundary_vertices(mesh);
+  const double reach = boundary_reach(options);
+  status = parallel_for(pairs, execution, [&](unsigned w, std::size_t item) {
+    const auto [i, j] = unordered[item];
+    const std::size_t ij = maps.pair_index(i, j), ji = maps.pair_index(j, i);
+    bilateral_histograms(mesh, fields, i, j, options, property, work[w],
+                         maps.values.data() + ij * size, maps.states[ij],
+                         maps.values.data() + ji * size, &maps.states[ji]);
+    maps.bordered[ij] = maps.bordered[ji] = reaches_boundary(fields, i, j, boundary, reach) ? 1 : 0;
+  });
+  if (!status) return status;
+  for (const auto& w : work) {
+    if (w.broken_tree != npos) {
+      return failure(Error::invalid_argument, "the fields: the predecessors of field ",
+                     w.broken_tree, " are not a tree (a walk back does not reach source ",
+                     w.broken_tree, ")");
+    }
+  }
+  return std::move(*made);
+}
+
 }  // namespace detail
 
 template <class Scalar, class Index>
@@ -4321,53 +4406,8 @@ Result<MapSet<Scalar, Index>> bilateral_maps(
     const Mesh<Scalar, Index>& mesh, const GeodesicFields<Scalar, Index>& fields,
     const MapOptions& options, const detail::non_deduced<std::vector<Scalar>>* face_property,
     const Execution& execution) {
-  Status status = detail::check_mesh(mesh, "the mesh");
-  if (status) status = detail::check_map_options(options);
-  if (status) status = detail::check_orientable(mesh, options);
-  if (status) status = detail::check_face_property(mesh, face_property);
-  if (status) status = detail::check_fields(mesh, fields, "the fields");
-  if (!status) return status;
-  const std::size_t n = fields.size();
-  if (n < 2)
-    return detail::failure(Error::invalid_argument, "bilateral maps need at least 2 points, got ",
-                           n);
-  auto made = detail::empty_map_set<Scalar>(
-      mesh.id(), fields.sources, n * (n - 1),
-      detail::recipe_of(mesh, MapKind::bilateral, options, face_property != nullptr));
-  if (!made) return made.status();
-  MapSet<Scalar, Index>& maps = *made;
-  const std::size_t size = maps.values_per_map();
-  const std::vector<Scalar>& property = face_property ? *face_property : mesh.face_areas();
-  // One unordered pair {i, j}, i < j, per work item: both directions share one ROI.
-  const std::size_t pairs = n * (n - 1) / 2;
-  std::vector<detail::PairWorkspace<Scalar, Index>> work(
-      detail::worker_count(execution, pairs), detail::PairWorkspace<Scalar, Index>(mesh));
-  const std::vector<Id> boundary = detail::boundary_vertices(mesh);
-  const double reach = detail::boundary_reach(options);
-  maps.bordered.assign(maps.map_count(), 0);
-  std::vector<std::pair<std::size_t, std::size_t>> unordered;
-  unordered.reserve(pairs);
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = i + 1; j < n; ++j) unordered.push_back({i, j});
-  }
-  status = detail::parallel_for(pairs, execution, [&](unsigned w, std::size_t item) {
-    const auto [i, j] = unordered[item];
-    const std::size_t ij = maps.pair_index(i, j), ji = maps.pair_index(j, i);
-    detail::bilateral_histograms(mesh, fields, i, j, options, property, work[w],
-                                 maps.values.data() + ij * size, maps.states[ij],
-                                 maps.values.data() + ji * size, &maps.states[ji]);
-    maps.bordered[ij] = maps.bordered[ji] =
-        detail::reaches_boundary(fields, i, j, boundary, reach) ? 1 : 0;
-  });
-  if (!status) return status;
-  for (const auto& w : work) {
-    if (w.broken_tree != npos) {
-      return detail::failure(Error::invalid_argument, "the fields: the predecessors of field ",
-                             w.broken_tree, " are not a tree (a walk back does not reach source ",
-                             w.broken_tree, ")");
-    }
-  }
-  return std::move(*made);
+  return detail::bilateral_maps_extending(mesh, fields, options, face_property, execution,
+                                          static_cast<const MapSet<Scalar, Index>*>(nullptr));
 }
 
 template <class Scalar, class Index>
@@ -8428,15 +8468,20 @@ struct Described {
   MapSet<Scalar, Index> maps;
 };
 
+// With `previous` (the shape described for a candidate of fewer samples: farthest-point
+// samples, so the first of these), the maps among its samples are copied, not made again.
 template <class Scalar, class Index>
 Result<Described<Scalar, Index>> describe_shape(
     const Mesh<Scalar, Index>& mesh, std::size_t samples, const SamplingOptions& sampling,
-    const MatchOptions& options, const Execution& execution, std::size_t begin, const char* shape) {
+    const MatchOptions& options, const Execution& execution, std::size_t begin, const char* shape,
+    const Described<Scalar, Index>* previous) {
   auto fields = farthest_point_fields(mesh, samples, sampling,
                                       phase_of(execution, begin, begin + 500, match_total));
   if (!fields) return about(fields.status(), shape);
-  auto maps = bilateral_maps(mesh, *fields, options.maps, nullptr,
-                             phase_of(execution, begin + 500, begin + 2000, match_total));
+  auto maps = bilateral_maps_extending(mesh, *fields, options.maps,
+                                       static_cast<const std::vector<Scalar>*>(nullptr),
+                                       phase_of(execution, begin + 500, begin + 2000, match_total),
+                                       previous ? &previous->maps : nullptr);
   if (!maps) return about(maps.status(), shape);
   return Described<Scalar, Index>{std::move(*fields), std::move(*maps)};
 }
@@ -8523,11 +8568,17 @@ Result<std::vector<SpectralBasis<Scalar, Index>>> both_bases(const Mesh<Scalar, 
 // Both shapes' samples and maps: `samples` on each, or with MatchOptions::alike that many on
 // the smaller (by area) and the larger at its spacing, with at least `samples` (a more compact
 // shape could do with fewer) and at most max(samples, max_samples). A on [0, 2000) of the
-// scale, B on [2000, 4000).
+// scale, B on [2000, 4000). `previous`: both shapes described for a candidate of fewer samples
+// (describe_shape), or null.
 template <class Scalar, class Index>
-Result<std::pair<Described<Scalar, Index>, Described<Scalar, Index>>> describe_both(
-    const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b, std::size_t samples,
-    const MatchOptions& options, const Execution& execution) {
+using DescribedPair = std::pair<Described<Scalar, Index>, Described<Scalar, Index>>;
+
+template <class Scalar, class Index>
+Result<DescribedPair<Scalar, Index>> describe_both(const Mesh<Scalar, Index>& a,
+                                                   const Mesh<Scalar, Index>& b,
+                                                   std::size_t samples, const MatchOptions& options,
+                                                   const Execution& execution,
+                                                   const DescribedPair<Scalar, Index>* previous) {
   const bool a_first = !options.alike || !(b.total_area() < a.total_area());
   const Mesh<Scalar, Index>& first = a_first ? a : b;
   const Mesh<Scalar, Index>& second = a_first ? b : a;
@@ -8537,7 +8588,13 @@ Result<std::pair<Described<Scalar, Index>, Described<Scalar, Index>>> describe_b
   // instead of an error.
   SamplingOptions at_most = options.sampling;
   if (!(at_most.spacing > 0)) at_most.spacing = every_vertex_spacing;
-  auto one = describe_shape(first, samples, at_most, options, execution, begin[0], names[0]);
+  const Described<Scalar, Index>* known[2] = {nullptr, nullptr};
+  if (previous) {
+    known[0] = a_first ? &previous->first : &previous->second;
+    known[1] = a_first ? &previous->second : &previous->first;
+  }
+  auto one =
+      describe_shape(first, samples, at_most, options, execution, begin[0], names[0], known[0]);
   if (!one) return one.status();
   SamplingOptions sampling = at_most;
   std::size_t most = samples;
@@ -8547,7 +8604,8 @@ Result<std::pair<Described<Scalar, Index>, Described<Scalar, Index>>> describe_b
     sampling.min_samples = samples;
     most = std::max(samples, options.max_samples);
   }
-  auto two = describe_shape(second, most, sampling, options, execution, begin[1], names[1]);
+  auto two =
+      describe_shape(second, most, sampling, options, execution, begin[1], names[1], known[1]);
   if (!two) return two.status();
   if (a_first) return std::pair{std::move(*one), std::move(*two)};
   return std::pair{std::move(*two), std::move(*one)};
@@ -8559,7 +8617,7 @@ Result<std::pair<Described<Scalar, Index>, Described<Scalar, Index>>> describe_b
 template <class Scalar, class Index>
 struct Candidate {
   Matches<Scalar, Index> matches;
-  Described<Scalar, Index> described_a;
+  DescribedPair<Scalar, Index> described;  // A's samples and maps, and B's
   std::size_t samples_b = 0;
   DenseCorrespondence<Scalar, Index> dense;
   bool refined = false;
@@ -8571,15 +8629,17 @@ Result<Candidate<Scalar, Index>> candidate(const Mesh<Scalar, Index>& a,
                                            const Mesh<Scalar, Index>& b, std::size_t samples,
                                            const MatchOptions& options,
                                            const std::vector<SpectralBasis<Scalar, Index>>& bases,
-                                           const Execution& execution) {
+                                           const Execution& execution,
+                                           const DescribedPair<Scalar, Index>* previous) {
   Candidate<Scalar, Index> out;
-  auto both = describe_both(a, b, samples, options, execution);
+  auto both = describe_both(a, b, samples, options, execution, previous);
   if (!both) return both.status();
-  out.described_a = std::move(both->first);
-  const Described<Scalar, Index>& described_b = both->second;
+  out.described = std::move(*both);
+  const Described<Scalar, Index>& described_a = out.described.first;
+  const Described<Scalar, Index>& described_b = out.described.second;
   out.samples_b = described_b.fields.size();
-  auto matches = consistent_correspondence(out.described_a.maps, out.described_a.fields,
-                                           described_b.maps, described_b.fields, options.consistent,
+  auto matches = consistent_correspondence(described_a.maps, described_a.fields, described_b.maps,
+                                           described_b.fields, options.consistent,
                                            phase_of(execution, 4000, 5000, match_total));
   if (!matches) return matches.status();
   out.matches = std::move(*matches);
@@ -8626,11 +8686,16 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   const std::size_t count = bases->empty() ? 1 : options.candidates;
   const std::size_t begin = refine ? 1000 : 0, share = (end - begin) / count;
   Result<Candidate<Scalar, Index>> best = Status(Error::invalid_argument, "no candidate");
+  // The last candidate's samples and maps: the next one's first samples are the same
+  // (farthest-point order), and their maps are copied.
+  DescribedPair<Scalar, Index> last;
   for (std::size_t c = 0; c < count; ++c) {
     const Execution phase =
         phase_of(execution, begin + c * share, begin + (c + 1) * share, match_total);
-    auto next = candidate(a, b, candidate_samples(options.samples, c), options, *bases, phase);
+    auto next = candidate(a, b, candidate_samples(options.samples, c), options, *bases, phase,
+                          c == 0 ? nullptr : &last);
     if (!next && (c == 0 || next.status().code() == Error::cancelled)) return next.status();
+    if (next && c + 1 < count) last = next->described;
     if (next && (c == 0 || next->score < best->score)) best = std::move(next);
   }
   return best;
@@ -8643,7 +8708,7 @@ Correspondence<Scalar, Index> correspondence_of(const Candidate<Scalar, Index>& 
                                                 Matches<Scalar, Index> matches) {
   Correspondence<Scalar, Index> out;
   out.matches = std::move(matches);
-  out.samples = kept.described_a.fields.size();
+  out.samples = kept.described.first.fields.size();
   out.samples_b = kept.samples_b;
   out.refined = kept.refined;
   out.signature_distance = kept.score;
@@ -8687,7 +8752,7 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
     out.dense = std::move(best->dense);
     out.coverage = detail::dense_coverage(a, out.dense);
   } else {
-    out.coverage = detail::sparse_coverage(a, best->described_a.fields, out.matches);
+    out.coverage = detail::sparse_coverage(a, best->described.first.fields, out.matches);
   }
   return detail::finish_match(std::move(out), options);
 }
@@ -8716,7 +8781,8 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
   Correspondence<Scalar, Index> out = detail::correspondence_of(*best, std::move(*lifted));
   out.sides = coarse_options.maps.sides;
   if (!options.dense) {
-    out.coverage = detail::sparse_coverage(proxy_a.mesh, best->described_a.fields, best->matches);
+    out.coverage =
+        detail::sparse_coverage(proxy_a.mesh, best->described.first.fields, best->matches);
     return detail::finish_match(std::move(out), options);
   }
   // With the refined map, each match's image on B moves to that map's: the full map is placed

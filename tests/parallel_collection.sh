@@ -5,11 +5,18 @@
 # the very file (byte for byte, so it ranks exactly alike) that one process builds with --save
 # from the same meshes in the same order.
 # usage: parallel_collection.sh TOOLS_DIR DATA_DIR WORK_DIR
-# 8-point signatures (56 maps) keep this to seconds; the recipe does not depend on them.
+# 8-point signatures (56 maps) of every 5th mesh (on watertight10: 40 shapes, 4 of each class)
+# keep this to seconds; the recipe depends on neither.
 set -euo pipefail
-bin="$1" data="$2" work="$3"
+bin="$1" all="$2" work="$3"
 rm -rf "$work"
-mkdir -p "$work/signatures"
+mkdir -p "$work/signatures" "$work/meshes"
+data="$work/meshes"
+k=0
+for mesh in "$all"/*.off; do
+  [ $((k % 5)) -eq 0 ] && ln -s "$(cd "$(dirname "$mesh")" && pwd)/$(basename "$mesh")" "$data/"
+  k=$((k + 1))
+done
 parallel --will-cite --halt now,fail=1 \
   "$bin/bilateral_retrieve" --threads 1 --points 8 --signature {} -o "$work/signatures/{/.}.bms" \
   ::: "$data"/*.off

@@ -5,6 +5,55 @@
 
 namespace detail {
 
+inline const char* graph_name(Graph graph) {
+  return graph == Graph::edges ? "edges" : graph == Graph::unfolded ? "unfolded" : "strips";
+}
+
+// The first way two recipes differ in what shapes a map, as "theta 0.3 and 0.5"; empty when
+// they agree. Options a map does not use (theta of the fuzzy region, tau of the path region,
+// the strip depth of other graphs) are not compared.
+inline std::string recipe_difference(const MapRecipe& a, const MapRecipe& b) {
+  auto both = [](const char* what, auto x, auto y) {
+    std::string out;
+    append_part(out, what);
+    append_part(out, " ");
+    append_part(out, x);
+    append_part(out, " and ");
+    append_part(out, y);
+    return out;
+  };
+  auto kind = [](MapKind k) { return k == MapKind::bilateral ? "bilateral" : "single-point"; };
+  if (a.kind != b.kind) return both("kinds", kind(a.kind), kind(b.kind));
+  const MapOptions &x = a.layout, &y = b.layout;
+  if (x.bins != y.bins || x.sides != y.sides || x.across != y.across) {
+    std::string out = "layouts ";
+    for (const MapOptions* o : {&x, &y}) {
+      out += (o == &x ? "" : " and ") + std::to_string(o->bins) + " x " + std::to_string(o->sides) +
+             " x " + std::to_string(o->across);
+    }
+    return out + " (bins along x sides x across)";
+  }
+  if (a.kind == MapKind::bilateral) {
+    auto region = [](Region r) { return r == Region::path ? "path" : "fuzzy"; };
+    if (x.region != y.region) return both("regions", region(x.region), region(y.region));
+    if (x.region == Region::path && x.theta != y.theta) return both("theta", x.theta, y.theta);
+    if (x.region == Region::fuzzy && x.tau != y.tau) return both("tau", x.tau, y.tau);
+  } else {
+    const GeodesicMapOptions &g = a.geodesic, &h = b.geodesic;
+    if (g.scale != h.scale) return both("scales", g.scale, h.scale);
+    if (g.radius_reference != h.radius_reference)
+      return both("radius references", g.radius_reference, h.radius_reference);
+  }
+  if (a.graph != b.graph) return both("graphs", graph_name(a.graph), graph_name(b.graph));
+  if (a.graph == Graph::strips && a.strip_depth != b.strip_depth)
+    return both("strip depths", a.strip_depth, b.strip_depth);
+  if (a.face_property != b.face_property) {
+    return std::string("properties ") + (a.face_property ? "a face property" : "area") + " and " +
+           (b.face_property ? "a face property" : "area");
+  }
+  return {};
+}
+
 // An empty map set of `maps` maps for the points, or too_large when its values would not fit.
 template <class Scalar, class Index>
 Result<MapSet<Scalar, Index>> empty_map_set(std::uint64_t mesh_id, const std::vector<Index>& points,
@@ -77,14 +126,13 @@ MapRecipe recipe_of(const Mesh<Scalar, Index>& mesh, MapKind kind, const MapOpti
 // How many of the fields' first points `known` has maps of, to be copied rather than made
 // again: the map of a pair depends on its two fields alone, so the maps of farthest-point
 // samples are those of any longer run's first samples (match's candidates). 0 unless known is
-// a whole set of bilateral maps on this mesh, of the same layout, whose points are the first
-// of the fields'. The caller vouches that it was made with the same options and property.
+// a whole set of bilateral maps on this mesh, of the same recipe, whose points are the first
+// of the fields'. The caller vouches that a face property it was made with is the same.
 template <class Scalar, class Index>
 std::size_t known_prefix(const Mesh<Scalar, Index>& mesh,
                          const GeodesicFields<Scalar, Index>& fields, const MapRecipe& recipe,
                          const MapSet<Scalar, Index>* known) {
-  if (!known || known->mesh_id != mesh.id() || known->recipe.kind != MapKind::bilateral ||
-      known->values_per_map() != recipe.values_per_map())
+  if (!known || known->mesh_id != mesh.id() || !recipe_difference(known->recipe, recipe).empty())
     return 0;
   const std::size_t m = known->points.size();
   const bool whole = m >= 2 && m <= fields.size() && known->map_count() == m * (m - 1) &&

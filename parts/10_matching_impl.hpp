@@ -5,55 +5,6 @@
 
 namespace detail {
 
-inline const char* graph_name(Graph graph) {
-  return graph == Graph::edges ? "edges" : graph == Graph::unfolded ? "unfolded" : "strips";
-}
-
-// The first way two recipes differ in what shapes a map, as "theta 0.3 and 0.5"; empty when
-// they agree. Options a map does not use (theta of the fuzzy region, tau of the path region,
-// the strip depth of other graphs) are not compared.
-inline std::string recipe_difference(const MapRecipe& a, const MapRecipe& b) {
-  auto both = [](const char* what, auto x, auto y) {
-    std::string out;
-    append_part(out, what);
-    append_part(out, " ");
-    append_part(out, x);
-    append_part(out, " and ");
-    append_part(out, y);
-    return out;
-  };
-  auto kind = [](MapKind k) { return k == MapKind::bilateral ? "bilateral" : "single-point"; };
-  if (a.kind != b.kind) return both("kinds", kind(a.kind), kind(b.kind));
-  const MapOptions &x = a.layout, &y = b.layout;
-  if (x.bins != y.bins || x.sides != y.sides || x.across != y.across) {
-    std::string out = "layouts ";
-    for (const MapOptions* o : {&x, &y}) {
-      out += (o == &x ? "" : " and ") + std::to_string(o->bins) + " x " + std::to_string(o->sides) +
-             " x " + std::to_string(o->across);
-    }
-    return out + " (bins along x sides x across)";
-  }
-  if (a.kind == MapKind::bilateral) {
-    auto region = [](Region r) { return r == Region::path ? "path" : "fuzzy"; };
-    if (x.region != y.region) return both("regions", region(x.region), region(y.region));
-    if (x.region == Region::path && x.theta != y.theta) return both("theta", x.theta, y.theta);
-    if (x.region == Region::fuzzy && x.tau != y.tau) return both("tau", x.tau, y.tau);
-  } else {
-    const GeodesicMapOptions &g = a.geodesic, &h = b.geodesic;
-    if (g.scale != h.scale) return both("scales", g.scale, h.scale);
-    if (g.radius_reference != h.radius_reference)
-      return both("radius references", g.radius_reference, h.radius_reference);
-  }
-  if (a.graph != b.graph) return both("graphs", graph_name(a.graph), graph_name(b.graph));
-  if (a.graph == Graph::strips && a.strip_depth != b.strip_depth)
-    return both("strip depths", a.strip_depth, b.strip_depth);
-  if (a.face_property != b.face_property) {
-    return std::string("properties ") + (a.face_property ? "a face property" : "area") + " and " +
-           (b.face_property ? "a face property" : "area");
-  }
-  return {};
-}
-
 // Two sets compare only when their recipes agree; `what` names them ("the map sets").
 inline Status same_recipe(const MapRecipe& a, const MapRecipe& b, const std::string& what) {
   const std::string difference = recipe_difference(a, b);

@@ -247,7 +247,13 @@ TEST_CASE("the maps of a set's first points are copied from a set of those point
     CHECK(extended->states == whole->states);
     CHECK(extended->bordered == whole->bordered);
     CHECK(bm::detail::known_prefix(mesh, *fields, whole->recipe, &*known) == 7);
-    // A set of other points, or of another mesh, is not a prefix: nothing is copied.
+    // A set of other points, of another mesh or of another recipe is not a prefix: nothing
+    // is copied.
+    bm::MapOptions wider = options;
+    wider.theta = options.theta + 0.1;
+    auto other_recipe = bm::bilateral_maps(mesh, *first, wider);
+    REQUIRE(other_recipe);
+    CHECK(bm::detail::known_prefix(mesh, *fields, whole->recipe, &*other_recipe) == 0);
     auto other = bm::geodesic_fields(
         mesh, std::vector<std::uint32_t>{fields->sources[1], fields->sources[0]});
     REQUIRE(other);

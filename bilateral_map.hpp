@@ -2016,6 +2016,7 @@ struct Mesh<Scalar, Index>::Builder {
     Id a, b;
     double length;
   };
+  double distance(Id a, Id b) const;  // straight, between two vertices (xyz's units)
   std::vector<Segment> strip_segments() const;
   std::vector<Segment> unfolded_segments() const;
   std::vector<std::vector<Id>> boundary_loops() const;
@@ -2591,13 +2592,23 @@ Status Mesh<Scalar, Index>::Builder::compute_geometry() {
   return {};
 }
 
+template <class Scalar, class Index>
+double Mesh<Scalar, Index>::Builder::distance(Id a, Id b) const {
+  double sum = 0;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const double d = xyz[3 * std::size_t{b} + k] - xyz[3 * std::size_t{a} + k];
+    sum += d * d;
+  }
+  return std::sqrt(sum);
+}
+
 // The boundary as loops of vertices, each in the order its half-edges run. Where loops touch
 // at a vertex the walk goes on along any unused half-edge from it: a loop is then two holes
 // as one, which only matters if it is small enough to bridge.
 template <class Scalar, class Index>
 std::vector<std::vector<Id>> Mesh<Scalar, Index>::Builder::boundary_loops() const {
   const Mesh& m = mesh;
-  auto head = [&](Id h) { return m.half_edge_origin_[h - h % 3 + (h % 3 + 1) % 3]; };
+  auto head = [&](Id h) { return m.half_edge_origin_[next(h)]; };
   std::vector<Id> order = boundary;  // by origin, so the half-edges from a vertex are adjacent
   std::sort(order.begin(), order.end(), [&](Id x, Id y) {
     return m.half_edge_origin_[x] < m.half_edge_origin_[y] ||
@@ -2643,11 +2654,6 @@ Mesh<Scalar, Index>::Builder::hole_bridges() {
   const double most =
       options.bridge_holes * std::sqrt(static_cast<double>(m.total_area_)) / m.unit_;
   auto at = [&](Id v, std::size_t k) { return xyz[3 * std::size_t{v} + k]; };
-  auto distance = [&](Id a, Id b) {
-    double sum = 0;
-    for (std::size_t k = 0; k < 3; ++k) sum += (at(b, k) - at(a, k)) * (at(b, k) - at(a, k));
-    return std::sqrt(sum);
-  };
   std::vector<Segment> out;
   for (const std::vector<Id>& loop : boundary_loops()) {
     const std::size_t n = loop.size();
@@ -2834,13 +2840,6 @@ Mesh<Scalar, Index>::Builder::strip_segments() const {
   using detail::Planar;
   const Mesh& m = mesh;
   const std::size_t depth = options.graph == Graph::unfolded ? 1 : options.strip_depth;
-  auto length = [&](Id a, Id b) {
-    double s = 0;
-    for (std::size_t k = 0; k < 3; ++k)
-      s += (xyz[3 * std::size_t{b} + k] - xyz[3 * std::size_t{a} + k]) *
-           (xyz[3 * std::size_t{b} + k] - xyz[3 * std::size_t{a} + k]);
-    return std::sqrt(s);
-  };
   auto third = [&](Id h) { return m.half_edge_origin_[next(next(h))]; };
   std::vector<Segment> found;
   struct Window {
@@ -2856,12 +2855,12 @@ Mesh<Scalar, Index>::Builder::strip_segments() const {
     // The first crossing, in the edge's own frame: a = origin, b on +x, c above, d below.
     const Id a = m.half_edge_origin_[h], b = m.half_edge_origin_[t], c = third(static_cast<Id>(h)),
              d = third(t);
-    const double ab = length(a, b);
+    const double ab = distance(a, b);
     const Planar pa = {0, 0}, pb = {ab, 0};
-    const Planar pd = detail::unfold_right(pa, pb, length(a, d), length(b, d));
+    const Planar pd = detail::unfold_right(pa, pb, distance(a, d), distance(b, d));
     const double cx =
-        (length(a, c) * length(a, c) - length(b, c) * length(b, c) + ab * ab) / (2 * ab);
-    const Planar pc = {cx, std::sqrt(std::max(0.0, length(a, c) * length(a, c) - cx * cx))};
+        (distance(a, c) * distance(a, c) - distance(b, c) * distance(b, c) + ab * ab) / (2 * ab);
+    const Planar pc = {cx, std::sqrt(std::max(0.0, distance(a, c) * distance(a, c) - cx * cx))};
     if (h < t && pc.y - pd.y > 0) {  // each edge once for its own diagonal
       const double cross_x = pc.x + (pd.x - pc.x) * pc.y / (pc.y - pd.y);
       if (cross_x > 0 && cross_x < ab)
@@ -2884,7 +2883,7 @@ Mesh<Scalar, Index>::Builder::strip_segments() const {
       if (across == no_id) continue;
       const Id from = m.half_edge_origin_[w.half_edge], to = m.half_edge_origin_[across],
                z = third(across);
-      const Planar pz = detail::unfold_right(w.from, w.to, length(from, z), length(to, z));
+      const Planar pz = detail::unfold_right(w.from, w.to, distance(from, z), distance(to, z));
       const Planar v = detail::minus(pz, pc);
       if (z != c && detail::cross2(r, v) > 0 && detail::cross2(v, l) > 0)
         found.push_back({c, z, std::hypot(v.x, v.y)});

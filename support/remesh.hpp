@@ -49,6 +49,31 @@ inline bilateral_map::BuildOptions build_options() {
   return repair.build_options();
 }
 
+// A part that keeps the shape's vertices and triangles, as it is: each vertex at its own
+// vertex of the shape.
+inline std::vector<Point> at_vertices(const std::vector<std::uint32_t>& original_vertex) {
+  std::vector<Point> out;
+  out.reserve(original_vertex.size());
+  for (const std::uint32_t v : original_vertex) out.push_back({v, v, 0});
+  return out;
+}
+
+inline Part as_is(const partial::Partial& part) {
+  return {part.mesh, at_vertices(part.original_vertex), part.removed_area_fraction};
+}
+
+// The remeshed sets of the evaluations (bilateral_dense_eval and bilateral_eval --remeshed):
+// a plane cut keeping a third of the area, a geodesic ball of a fifth, and 24 holes removing
+// half; set_part gives set s's part of a shape, before it is re-tessellated.
+inline constexpr std::size_t set_count = 3;
+inline constexpr const char* set_names[set_count] = {"part33", "ball20", "holes50"};
+
+inline partial::Partial set_part(const mesh_io::MeshData& shape, std::size_t s) {
+  if (s == 0) return partial::cut_by_plane(shape, 2.0 / 3.0);
+  if (s == 1) return partial::keep_ball(shape, 0.2);
+  return partial::punch_holes(shape, 24, 0.5);
+}
+
 inline bool available() {
 #ifdef BILATERAL_MAP_HAVE_MESHOPTIMIZER
   return true;

@@ -54,8 +54,8 @@ const char* const usage =
     "                            [--matching consistent|voting] [--nearest K] [--rounds R]\n"
     "                            [--refine N] [--top S] [--search local|exact] [--spectral K]\n"
     "                            [--match C] [--same-count] [--max-samples M]\n"
-    "                            [--consistent-candidates K]\n"
-    "                            [--alpha A] [--skip-bordered] [--bridge-holes S]\n"
+    "                            [--consistent-candidates K] [--alpha A] [--skip-bordered]\n"
+    "                            [--bridge-holes S]\n"
     "                            [--remeshed | --remeshed-only] [--per-pair]\n"
     "\n"
     "Dense correspondence on the test pairs of DIR (laid out as ../shared/data/tosca5k or as\n"
@@ -67,11 +67,11 @@ const char* const usage =
     "of K eigenfunctions (refine_dense, RefineOptions' defaults with last K; 0, the default:\n"
     "not refined); --match C makes each pair by bm::match instead (its samples, C candidates,\n"
     "refined with --spectral; all of it timed; --same-count: the same sample count on both\n"
-    "shapes, not alike; --max-samples M: MatchOptions' max_samples); --consistent-candidates K, "
-    "--alpha A and --skip-bordered set\n"
-    "ConsistentOptions' candidates, alpha and skip_bordered; --bridge-holes S builds every\n"
-    "shape with BuildOptions' bridge_holes S; --remeshed adds re-tessellated parts of a third\n"
-    "and a fifth of the area and with half of it in holes (needs meshoptimizer;\n"
+    "shapes, not alike; --max-samples M: MatchOptions' max_samples); --consistent-candidates\n"
+    "K, --alpha A and --skip-bordered set ConsistentOptions' candidates, alpha and\n"
+    "skip_bordered; --bridge-holes S builds every shape with BuildOptions' bridge_holes S;\n"
+    "--remeshed adds re-tessellated parts of a third and a fifth of the area and with half\n"
+    "of it in holes (needs meshoptimizer;\n"
     "--remeshed-only: those alone); --per-pair prints a line per pair (its mean errors,\n"
     "landmarks, share turned over, whether each of the first ten sparse matches is within\n"
     "0.10) to standard output.\n";
@@ -321,13 +321,9 @@ int main(int argc, char** argv) {
   const char* variant_names[] = {"complete", "cut40", "holes", "part33", "ball20", "holes50"};
   const int variant_count = remeshed ? 6 : 3;
   auto make_part = [](const mesh_io::MeshData& m, int variant) {
-    switch (variant) {
-      case 1: return partial::cut_by_plane(m, 0.4);
-      case 2: return partial::punch_holes(m, 5, 0.2);
-      case 3: return partial::cut_by_plane(m, 2.0 / 3.0);
-      case 4: return partial::keep_ball(m, 0.2);
-      default: return partial::punch_holes(m, 24, 0.5);
-    }
+    if (variant == 1) return partial::cut_by_plane(m, 0.4);
+    if (variant == 2) return partial::punch_holes(m, 5, 0.2);
+    return remesh::set_part(m, static_cast<std::size_t>(variant - 3));
   };
   // Per shape, its ground-truth point at each vertex (the first; -1: none).
   std::map<std::string, std::vector<std::uint32_t>> point_of_vertex;
@@ -351,8 +347,7 @@ int main(int argc, char** argv) {
         const partial::Partial p = make_part(s.data, variant);
         remesh::Part part;
         if (variant < 3) {
-          part.mesh = p.mesh;
-          for (const std::uint32_t v : p.original_vertex) part.original.push_back({v, v, 0});
+          part = remesh::as_is(p);
         } else if (!remesh::retessellate(p, part)) {
           failed = true;
           return;

@@ -153,14 +153,6 @@ struct Described {
   std::vector<cli::Maps> maps;          // one per method
 };
 
-// The points of a part that keeps the shape's vertices: each at its vertex.
-std::vector<remesh::Point> at_vertices(const std::vector<std::uint32_t>& original_vertex) {
-  std::vector<remesh::Point> out;
-  out.reserve(original_vertex.size());
-  for (const std::uint32_t v : original_vertex) out.push_back({v, v, 0});
-  return out;
-}
-
 bool describe(const mesh_io::MeshData& data, std::vector<remesh::Point> original,
               std::size_t features, const std::vector<NamedMethod>& methods,
               const bm::Execution& batch, Described& out, const std::string& name,
@@ -290,28 +282,25 @@ std::string percent(double x) {
 
 struct Variant {
   std::string name;
-  // 0 complete, 1 plane cut, 2 five holes; re-tessellated (remesh.hpp): 3 plane cut, 4 geodesic
-  // ball (kept fraction), 5 24 holes
-  int kind;
+  int kind;  // 0 complete, 1 plane cut, 2 five holes (removing `fraction`); 3 remeshed
   double fraction;
+  std::size_t set = 0;  // kind 3: remesh::set_part's set
 };
 
 // The remeshed sets of bilateral_dense_eval --remeshed: a third, a fifth, half in holes.
-const std::vector<Variant> remeshed_variants = {
-    {"part33", 3, 2.0 / 3.0}, {"ball20", 4, 0.2}, {"holes50", 5, 0.5}};
+std::vector<Variant> remeshed_variants() {
+  std::vector<Variant> out;
+  for (std::size_t s = 0; s < remesh::set_count; ++s)
+    out.push_back({remesh::set_names[s], 3, 0, s});
+  return out;
+}
 
 // The variant of the shape, and where each of its vertices lies on the shape; false when
 // the part could not be re-tessellated.
 bool make_variant(const Shape& shape, const Variant& v, remesh::Part& out) {
-  const partial::Partial p = v.kind == 1 || v.kind == 3
-                                 ? partial::cut_by_plane(shape.data, v.fraction)
-                             : v.kind == 4 ? partial::keep_ball(shape.data, v.fraction)
-                             : v.kind == 2 ? partial::punch_holes(shape.data, 5, v.fraction)
-                                           : partial::punch_holes(shape.data, 24, v.fraction);
-  if (v.kind >= 3) return remesh::retessellate(p, out);
-  out.mesh = p.mesh;
-  out.original = at_vertices(p.original_vertex);
-  out.removed_area_fraction = p.removed_area_fraction;
+  if (v.kind == 3) return remesh::retessellate(remesh::set_part(shape.data, v.set), out);
+  out = remesh::as_is(v.kind == 1 ? partial::cut_by_plane(shape.data, v.fraction)
+                                  : partial::punch_holes(shape.data, 5, v.fraction));
   return true;
 }
 
@@ -353,7 +342,7 @@ bool figure_11(const dataset::Dataset& data, const std::vector<Variant>& variant
       removed_sum += p.removed_area_fraction;
       if (!describe(p.mesh, p.original, features, methods, batch, partials[a],
                     a + "-" + variant.name,
-                    variant.kind >= 3 ? remesh::build_options() : partial::build_options()))
+                    variant.kind == 3 ? remesh::build_options() : partial::build_options()))
         return false;
     }
     if (!partials.empty())
@@ -385,7 +374,7 @@ bool draw_figure_10(const dataset::Dataset& data, const std::vector<NamedMethod>
   const partial::Partial cut = partial::cut_by_plane(a.data, 0.4);
   Described da_complete, da_cut, db;
   if (!describe(a.data, {}, features, used, batch, da_complete, name_a) ||
-      !describe(cut.mesh, at_vertices(cut.original_vertex), features, used, batch, da_cut,
+      !describe(cut.mesh, remesh::at_vertices(cut.original_vertex), features, used, batch, da_cut,
                 name_a + "-cut40") ||
       !describe(b.data, {}, features, used, batch, db, name_b)) {
     return false;
@@ -593,8 +582,9 @@ int main(int argc, char** argv) {
                                    {"holes", 2, 0.2}};
   std::vector<Variant> scape_variants = {{"complete", 0, 0}};
   if (remeshed) {
+    const std::vector<Variant> sets = remeshed_variants();
     for (auto* list : {&variants, &scape_variants})
-      list->insert(list->end(), remeshed_variants.begin(), remeshed_variants.end());
+      list->insert(list->end(), sets.begin(), sets.end());
   }
   if (!figure_11(tosca, variants, methods, features, top, batch, start, figure_tosca)) return 1;
   if (!scape.pairs.empty() &&
@@ -639,8 +629,9 @@ int main(int argc, char** argv) {
     const std::vector<NamedMethod> one = {{"study", method}};
     std::map<std::string, Described> da, db;
     for (const auto& [a, b] : sample) {
-      if (!da.count(a) && !describe(cuts.at(a).mesh, at_vertices(cuts.at(a).original_vertex),
-                                    features, one, batch, da[a], a))
+      if (!da.count(a) &&
+          !describe(cuts.at(a).mesh, remesh::at_vertices(cuts.at(a).original_vertex), features, one,
+                    batch, da[a], a))
         return false;
       if (!db.count(b) && !describe(shapes.at(b).data, {}, features, one, batch, db[b], b))
         return false;
@@ -727,7 +718,8 @@ int main(int argc, char** argv) {
           const partial::Partial p = column == 1   ? partial::cut_by_plane(sa.data, 0.4)
                                      : column == 2 ? partial::punch_holes(sa.data, 5, 0.2)
                                                    : partial::Partial{sa.data, {}, 0};
-          if (!describe(p.mesh, at_vertices(p.original_vertex), features, one, batch, da[a], a))
+          if (!describe(p.mesh, remesh::at_vertices(p.original_vertex), features, one, batch, da[a],
+                        a))
             return 1;
           near[a] = nearest_samples(sa, data.every_vertex);
         }

@@ -29,8 +29,8 @@ struct MatchOptions {
   // Refine the dense map as a whole (refine_dense, in bases of `spectral` on both shapes; on
   // the proxies when there are proxies). On every 4th TOSCA pair it takes the mean error from
   // 0.079 / 0.136 / 0.101 (complete / cut / holes) to 0.064 / 0.132 / 0.088, and with the
-  // second candidate to 0.062 / 0.105 / 0.089 (docs/evaluation.md); the bases cost about a
-  // second per 5K-vertex shape.
+  // second candidate to 0.062 / 0.105 / 0.089 (docs/evaluation.md); the bases cost about half
+  // a second per 5K-vertex shape on one core (docs/performance.md).
   bool refine = true;
   SpectralOptions spectral;
   RefineOptions refine_options;

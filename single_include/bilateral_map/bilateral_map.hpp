@@ -1674,8 +1674,8 @@ struct MatchOptions {
   // Refine the dense map as a whole (refine_dense, in bases of `spectral` on both shapes; on
   // the proxies when there are proxies). On every 4th TOSCA pair it takes the mean error from
   // 0.079 / 0.136 / 0.101 (complete / cut / holes) to 0.064 / 0.132 / 0.088, and with the
-  // second candidate to 0.062 / 0.105 / 0.089 (docs/evaluation.md); the bases cost about a
-  // second per 5K-vertex shape.
+  // second candidate to 0.062 / 0.105 / 0.089 (docs/evaluation.md); the bases cost about half
+  // a second per 5K-vertex shape on one core (docs/performance.md).
   bool refine = true;
   SpectralOptions spectral;
   RefineOptions refine_options;
@@ -7550,10 +7550,13 @@ inline void SparseCholesky::solve(double* b, std::size_t width) const {
 
 // Eigenvalues (ascending) and eigenvectors (columns of `vectors`, n x n row by row) of a dense
 // symmetric matrix `a` (n x n, row by row; overwritten): Householder reduction to tridiagonal
-// form, then the implicit QL method (tred2 and tql2 of EISPACK, as JAMA has them).
+// form, then the implicit QL method (tred2 and tql2 of EISPACK, as JAMA has them). JAMA walks
+// its matrix down the columns; here the matrix is kept by columns (v[j * n + i] is entry i, j:
+// for the symmetric input, the same array as by rows), so that those walks are contiguous and
+// the eigenvectors come out one after the other. The arithmetic is JAMA's, in its order.
 inline void householder_tridiagonal(std::size_t n, std::vector<double>& v, std::vector<double>& d,
                                     std::vector<double>& e) {
-  auto at = [&](std::size_t i, std::size_t j) -> double& { return v[i * n + j]; };
+  auto at = [&](std::size_t i, std::size_t j) -> double& { return v[j * n + i]; };
   for (std::size_t j = 0; j < n; ++j) d[j] = at(n - 1, j);
   for (std::size_t i = n - 1; i > 0; --i) {
     double scale = 0, h = 0;
@@ -7637,9 +7640,11 @@ inline void tridiagonal_ql(std::size_t n, std::vector<double>& v, std::vector<do
           e[i + 1] = s * r, s = e[i] / r, c = p / r;
           p = c * d[i] - s * g;
           d[i + 1] = h + s * (c * g + s * d[i]);
+          double* column1 = &v[(i + 1) * n];  // the rotation of columns i and i + 1
+          double* column = &v[i * n];
           for (std::size_t k = 0; k < n; ++k) {
-            double& vk1 = v[k * n + i + 1];
-            double& vk = v[k * n + i];
+            double& vk1 = column1[k];
+            double& vk = column[k];
             h = vk1;
             vk1 = s * vk + c * h;
             vk = c * vk - s * h;
@@ -7676,7 +7681,7 @@ inline void symmetric_eigen(std::size_t n, std::vector<double> a, std::vector<do
   std::vector<double> sorted(n);
   for (std::size_t k = 0; k < n; ++k) {
     sorted[k] = values[order[k]];
-    for (std::size_t i = 0; i < n; ++i) vectors[i * n + k] = a[i * n + order[k]];
+    for (std::size_t i = 0; i < n; ++i) vectors[i * n + k] = a[order[k] * n + i];
   }
   values = std::move(sorted);
 }
@@ -7753,8 +7758,10 @@ class BlockLanczos {
 
  private:
   using Block = std::vector<double>;  // n x block, row by row
-  // The block's column dot products in M: out[r * block + c] = <x_r, y_c>_M.
-  void block_dots(const double* q, const Block& w, double* out) const;
+  // Rows are taken in runs of this many, so that a run of the block (or of the Ritz vectors)
+  // stays in the first-level cache while every basis vector passes over it; each entry still
+  // gets its terms in the order of the basis vectors, so the sums are the same to the bit.
+  static constexpr std::size_t run_rows = 64, ritz_rows = 16;
   void project(Block& w, std::size_t first, std::size_t last, std::vector<double>& h) const;
   void orthogonalise(Block& w, std::vector<double>& diagonal) const;
   void next_block(Block& w, std::vector<double>& coupling);
@@ -7777,29 +7784,34 @@ class BlockLanczos {
   std::uint64_t seed_ = 0x9E3779B97F4A7C15ull;
 };
 
-// h[j * block + c] = <q_j, w_c>_M for every basis vector q_j.
-inline void BlockLanczos::block_dots(const double* q, const Block& w, double* out) const {
-  double sum[block] = {0, 0, 0, 0, 0, 0, 0, 0};
-  for (std::size_t i = 0; i < n_; ++i) {
-    const double t = q[i] * mass_[i];
-    const double* row = &w[i * block];
-    for (std::size_t c = 0; c < block; ++c) sum[c] += t * row[c];
-  }
-  for (std::size_t c = 0; c < block; ++c) out[c] = sum[c];
-}
-
-// Subtracts from w its components along basis vectors [first, last), putting them in h.
+// Subtracts from w its components along basis vectors [first, last), putting them in h:
+// h[(j - first) * block + c] = <q_j, w_c>_M.
 inline void BlockLanczos::project(Block& w, std::size_t first, std::size_t last,
                                   std::vector<double>& h) const {
   h.assign((last - first) * block, 0.0);
-  for (std::size_t j = first; j < last; ++j)
-    block_dots(&basis_[j * n_], w, &h[(j - first) * block]);
-  for (std::size_t j = first; j < last; ++j) {
-    const double* q = &basis_[j * n_];
-    const double* coefficient = &h[(j - first) * block];
-    for (std::size_t i = 0; i < n_; ++i) {
-      double* row = &w[i * block];
-      for (std::size_t c = 0; c < block; ++c) row[c] -= q[i] * coefficient[c];
+  for (std::size_t begin = 0; begin < n_; begin += run_rows) {
+    const std::size_t end = std::min(n_, begin + run_rows);
+    for (std::size_t j = first; j < last; ++j) {
+      const double* q = &basis_[j * n_];
+      double sum[block];
+      std::copy_n(&h[(j - first) * block], block, sum);
+      for (std::size_t i = begin; i < end; ++i) {
+        const double t = q[i] * mass_[i];
+        const double* row = &w[i * block];
+        for (std::size_t c = 0; c < block; ++c) sum[c] += t * row[c];
+      }
+      std::copy_n(sum, block, &h[(j - first) * block]);
+    }
+  }
+  for (std::size_t begin = 0; begin < n_; begin += run_rows) {
+    const std::size_t end = std::min(n_, begin + run_rows);
+    for (std::size_t j = first; j < last; ++j) {
+      const double* q = &basis_[j * n_];
+      const double* coefficient = &h[(j - first) * block];
+      for (std::size_t i = begin; i < end; ++i) {
+        double* row = &w[i * block];
+        for (std::size_t c = 0; c < block; ++c) row[c] -= q[i] * coefficient[c];
+      }
     }
   }
 }
@@ -7959,12 +7971,15 @@ inline Status BlockLanczos::run(std::size_t want, double tolerance, const Execut
   // The Ritz vectors in the original space: the basis times the coefficients.
   const std::size_t m = blocks * block;
   vectors.assign(n_ * want, 0.0);
-  for (std::size_t j = 0; j < m; ++j) {
-    const double* q = &basis_[j * n_];
-    const double* s = &ritz[j * want];
-    for (std::size_t i = 0; i < n_; ++i) {
-      double* out = &vectors[i * want];
-      for (std::size_t c = 0; c < want; ++c) out[c] += q[i] * s[c];
+  for (std::size_t begin = 0; begin < n_; begin += ritz_rows) {
+    const std::size_t end = std::min(n_, begin + ritz_rows);
+    for (std::size_t j = 0; j < m; ++j) {
+      const double* q = &basis_[j * n_];
+      const double* s = &ritz[j * want];
+      for (std::size_t i = begin; i < end; ++i) {
+        double* out = &vectors[i * want];
+        for (std::size_t c = 0; c < want; ++c) out[c] += q[i] * s[c];
+      }
     }
   }
   return {};

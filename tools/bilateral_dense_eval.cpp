@@ -73,8 +73,9 @@ const char* const usage =
     "--remeshed adds re-tessellated parts of a third and a fifth of the area and with half\n"
     "of it in holes (needs meshoptimizer;\n"
     "--remeshed-only: those alone); --per-pair prints a line per pair (its mean errors,\n"
-    "landmarks, share turned over, whether each of the first ten sparse matches is within\n"
-    "0.10) to standard output.\n";
+    "landmarks, share turned over, with --match the samples and signature_distance of the\n"
+    "kept candidate, whether each of the first ten sparse matches is within 0.10) to\n"
+    "standard output.\n";
 
 constexpr std::size_t scored_points = 500;  // ground-truth points scored per shape, about
 
@@ -371,6 +372,7 @@ int main(int argc, char** argv) {
     std::vector<Result> per_pair(pairs.size());
     std::vector<std::string> lines(pairs.size());
     std::vector<std::size_t> chosen(pairs.size(), features);  // --match: the samples kept
+    std::vector<double> score(pairs.size(), -1);              // and its signature_distance
     cli::parallel_each(pairs.size(), threads, [&](std::size_t k) {
       const dataset::Shape& a = data.shapes.at(pairs[k].first);
       const dataset::Shape& b_shape = data.shapes.at(pairs[k].second);
@@ -396,7 +398,8 @@ int main(int argc, char** argv) {
         auto found = bm::match(da.mesh, b.complete.mesh, options);
         map = found ? DenseResult(found->dense) : DenseResult(found.status());
         if (found) matches = found->matches;
-        if (found && per_pair_lines) chosen[k] = found->samples;
+        if (found && per_pair_lines)
+          chosen[k] = found->samples, score[k] = found->signature_distance;
       } else {
         auto sparse = voting ? bm::vote_correspondence(da.maps, b.complete.maps)
                              : bm::consistent_correspondence(da.maps, da.fields, b.complete.maps,
@@ -461,11 +464,11 @@ int main(int argc, char** argv) {
         std::snprintf(
             line, sizeof line,
             "%s %s %s mean %.3f flips %.3f sparse %.2f area %.2f landmarks %zu agreed %zu/%zu "
-            "turned %.3f rounds %zu samples %zu first %s%s\n",
+            "turned %.3f rounds %zu samples %zu score %.4f first %s%s\n",
             variant_names[variant], pairs[k].first.c_str(), pairs[k].second.c_str(),
             mean(per_pair[k].plain), mean(per_pair[k].flipped), share(per_pair[k].sparse, 0.10),
             da.kept_area, map->landmarks.size(), map->agreed, map->offered,
-            static_cast<double>(map->turned_over), map->rounds, chosen[k], first.c_str(),
+            static_cast<double>(map->turned_over), map->rounds, chosen[k], score[k], first.c_str(),
             map->low_confidence ? " low-confidence" : "");
         lines[k] = line;
       }

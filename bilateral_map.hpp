@@ -7942,7 +7942,8 @@ inline Status BlockLanczos::run(std::size_t want, double tolerance, const Execut
   // third block, and the space stops at 4 times (or all of it).
   const std::size_t most = std::min(n_ / block * block, std::max(4 * want, want + 12 * block));
   const std::size_t first_check = std::min(most, std::max(want * 5 / 2, want + 4 * block));
-  Block w(n_ * block), rhs;
+  Block w(n_ * block);
+  basis_.reserve((most + block) * n_);  // growing it would copy every vector made so far
   for (std::size_t c = 0; c < block; ++c) random_column(w, c);
   std::vector<double> coupling, ritz;
   next_block(w, coupling);

@@ -398,8 +398,10 @@ int main(int argc, char** argv) {
         auto found = bm::match(da.mesh, b.complete.mesh, options);
         map = found ? DenseResult(found->dense) : DenseResult(found.status());
         if (found) matches = found->matches;
-        if (found && per_pair_lines)
-          chosen[k] = found->samples, score[k] = found->signature_distance;
+        if (found && per_pair_lines) {
+          chosen[k] = found->samples;
+          score[k] = found->signature_distance;
+        }
       } else {
         auto sparse = voting ? bm::vote_correspondence(da.maps, b.complete.maps)
                              : bm::consistent_correspondence(da.maps, da.fields, b.complete.maps,

@@ -7762,6 +7762,11 @@ class BlockLanczos {
   // stays in the first-level cache while every basis vector passes over it; each entry still
   // gets its terms in the order of the basis vectors, so the sums are the same to the bit.
   static constexpr std::size_t run_rows = 64, ritz_rows = 16;
+  // f(begin, end) for each run [begin, end) of `rows` rows, in order.
+  template <class F>
+  void for_each_run(std::size_t rows, F&& f) const {
+    for (std::size_t begin = 0; begin < n_; begin += rows) f(begin, std::min(n_, begin + rows));
+  }
   void project(Block& w, std::size_t first, std::size_t last, std::vector<double>& h) const;
   void orthogonalise(Block& w, std::vector<double>& diagonal) const;
   void next_block(Block& w, std::vector<double>& coupling);
@@ -7789,11 +7794,10 @@ class BlockLanczos {
 inline void BlockLanczos::project(Block& w, std::size_t first, std::size_t last,
                                   std::vector<double>& h) const {
   h.assign((last - first) * block, 0.0);
-  for (std::size_t begin = 0; begin < n_; begin += run_rows) {
-    const std::size_t end = std::min(n_, begin + run_rows);
+  for_each_run(run_rows, [&](std::size_t begin, std::size_t end) {
     for (std::size_t j = first; j < last; ++j) {
       const double* q = &basis_[j * n_];
-      double sum[block];
+      double sum[block];  // a local copy, which the compiler keeps in registers
       std::copy_n(&h[(j - first) * block], block, sum);
       for (std::size_t i = begin; i < end; ++i) {
         const double t = q[i] * mass_[i];
@@ -7802,9 +7806,8 @@ inline void BlockLanczos::project(Block& w, std::size_t first, std::size_t last,
       }
       std::copy_n(sum, block, &h[(j - first) * block]);
     }
-  }
-  for (std::size_t begin = 0; begin < n_; begin += run_rows) {
-    const std::size_t end = std::min(n_, begin + run_rows);
+  });
+  for_each_run(run_rows, [&](std::size_t begin, std::size_t end) {
     for (std::size_t j = first; j < last; ++j) {
       const double* q = &basis_[j * n_];
       const double* coefficient = &h[(j - first) * block];
@@ -7813,7 +7816,7 @@ inline void BlockLanczos::project(Block& w, std::size_t first, std::size_t last,
         for (std::size_t c = 0; c < block; ++c) row[c] -= q[i] * coefficient[c];
       }
     }
-  }
+  });
 }
 
 // The three-term recurrence first (the components along the last two blocks, which are most
@@ -7972,8 +7975,7 @@ inline Status BlockLanczos::run(std::size_t want, double tolerance, const Execut
   // The Ritz vectors in the original space: the basis times the coefficients.
   const std::size_t m = blocks * block;
   vectors.assign(n_ * want, 0.0);
-  for (std::size_t begin = 0; begin < n_; begin += ritz_rows) {
-    const std::size_t end = std::min(n_, begin + ritz_rows);
+  for_each_run(ritz_rows, [&](std::size_t begin, std::size_t end) {
     for (std::size_t j = 0; j < m; ++j) {
       const double* q = &basis_[j * n_];
       const double* s = &ritz[j * want];
@@ -7982,7 +7984,7 @@ inline Status BlockLanczos::run(std::size_t want, double tolerance, const Execut
         for (std::size_t c = 0; c < want; ++c) out[c] += q[i] * s[c];
       }
     }
-  }
+  });
   return {};
 }
 

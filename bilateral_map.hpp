@@ -1674,8 +1674,9 @@ struct MatchOptions {
   // Refine the dense map as a whole (refine_dense, in bases of `spectral` on both shapes; on
   // the proxies when there are proxies). On every 4th TOSCA pair it takes the mean error from
   // 0.079 / 0.136 / 0.101 (complete / cut / holes) to 0.064 / 0.132 / 0.088, and with the
-  // second candidate to 0.062 / 0.105 / 0.089 (docs/evaluation.md); the bases cost about half
-  // a second per 5K-vertex shape on one core (docs/performance.md).
+  // second candidate to 0.062 / 0.105 / 0.089, the complete pairs with the rival (below) to
+  // 0.048 (docs/evaluation.md); the bases cost about half a second per 5K-vertex shape on one
+  // core (docs/performance.md).
   bool refine = true;
   SpectralOptions spectral;
   RefineOptions refine_options;
@@ -1685,6 +1686,14 @@ struct MatchOptions {
   // back, and one sample count may turn it half around where another does not
   // (docs/evaluation.md).
   std::size_t candidates = 2;
+  // And one more candidate, the rival of the best of them, when A and its image cover about
+  // as much surface (within 15%): a consistent matching kept away from that map's partners,
+  // which finds the matching a near-symmetry of the shapes makes (on a human body, the half
+  // turn, which keeps orientation), then again near its own map; it is kept when its refined
+  // map scores less and the call would not flag it unless it flags the other too
+  // (docs/matching.md). On every 4th complete TOSCA pair it turns 2 of the 5 half-turned pairs
+  // right and no right one wrong: the mean error 0.061 -> 0.048 (docs/evaluation.md).
+  bool rival = true;
   // Threads and progress for the whole call: one scale from 0 to a total that is the same in
   // every call; done never decreases, and the last call has done == total.
   Execution execution;
@@ -1706,6 +1715,8 @@ struct Correspondence {
   std::size_t sides = 0;
   // signature_distance of the kept map (the score it was chosen by); -1 when not refined.
   double signature_distance = -1;
+  // The kept map is the rival's (MatchOptions::rival), not one of the candidates'.
+  bool rival = false;
   // The share of A's area the correspondence covers: with the dense map, of the faces whose
   // three corners are mapped; without it, of the faces nearest (geodesically) to a matched
   // sample of A. A part of B in A leaves A's other parts uncovered.
@@ -4999,20 +5010,32 @@ bool mostly_bordered(const MapSet<Scalar, Index>& set) {
   return 10 * whole < defined;
 }
 
-// Step 1: per feature of A, the `count` features of B with most of its votes (ties: lower
-// index; none without votes), as (feature of A, feature of B) pairs, most voted first.
+// Which features of B each feature of A may take: any (no mask), or those of a mask of
+// na x nb, row by row. match()'s rival matching (MatchOptions::rival) is made under masks.
+struct Allowed {
+  std::vector<char> mask;
+  std::size_t nb = 0;
+  bool operator()(std::size_t p, std::size_t r) const { return mask.empty() || mask[p * nb + r]; }
+};
+
+// Step 1: per feature of A, the `count` allowed features of B with most of its votes (ties:
+// lower index; none without votes), as (feature of A, feature of B) pairs, most voted first.
 inline std::vector<std::pair<std::size_t, std::size_t>> vote_candidates(const Votes& votes,
-                                                                        std::size_t count) {
+                                                                        std::size_t count,
+                                                                        const Allowed& allowed) {
   std::vector<std::pair<std::size_t, std::size_t>> out;
-  std::vector<std::size_t> order(votes.nb);
-  const std::size_t kept = std::min(count, votes.nb);
+  std::vector<std::size_t> order;
   for (std::size_t i = 0; i < votes.na; ++i) {
-    std::iota(order.begin(), order.end(), std::size_t{0});
+    order.clear();
+    for (std::size_t r = 0; r < votes.nb; ++r) {
+      if (allowed(i, r) && votes(i, r) > 0) order.push_back(r);
+    }
+    const std::size_t kept = std::min(count, order.size());
     std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(kept), order.end(),
                       [&](std::size_t r, std::size_t t) {
                         return votes(i, r) != votes(i, t) ? votes(i, r) > votes(i, t) : r < t;
                       });
-    for (std::size_t k = 0; k < kept && votes(i, order[k]) > 0; ++k) out.push_back({i, order[k]});
+    for (std::size_t k = 0; k < kept; ++k) out.push_back({i, order[k]});
   }
   return out;
 }
@@ -5098,20 +5121,22 @@ Scalar support(const PairCost<Scalar, Index>& cost, const std::vector<std::size_
   return sum;
 }
 
-// Step 4, one round: every feature of A takes the feature of B with the largest support
-// (ties: lower index), all at once; then one-to-one by support (ties: lower feature of A),
+// Step 4, one round: every feature of A takes the allowed feature of B with the largest
+// support (ties: lower index), all at once; then one-to-one by support (ties: lower feature of A),
 // keeping those with `keep` of the best support. Returns the new matches; `supports` gets
 // theirs.
 template <class Scalar, class Index>
 Result<std::vector<std::size_t>> refine_once(const PairCost<Scalar, Index>& cost,
                                              const std::vector<std::size_t>& image, std::size_t nb,
-                                             double keep, const Execution& execution,
+                                             double keep, const Allowed& allowed,
+                                             const Execution& execution,
                                              std::vector<Scalar>& supports) {
   const std::size_t na = image.size();
   std::vector<std::size_t> best(na, npos);
   std::vector<Scalar> best_support(na, Scalar(0));
   Status status = parallel_for(na, execution, [&](unsigned, std::size_t p) {
     for (std::size_t r = 0; r < nb; ++r) {
+      if (!allowed(p, r)) continue;
       const Scalar s = support(cost, image, p, r);
       if (s > best_support[p]) best_support[p] = s, best[p] = r;
     }
@@ -5136,17 +5161,17 @@ Result<std::vector<std::size_t>> refine_once(const PairCost<Scalar, Index>& cost
   return next;
 }
 
-// The score of a match: the margin of its support over the next best feature of B, relative
-// to its own (1: no other feature of B fits nearly as well; 0: another fits as well). A
+// The score of a match: the margin of its support over the next best allowed feature of B,
+// relative to its own (1: no other feature of B fits nearly as well; 0: another fits as well). A
 // feature whose true image lies between two features of B, or near a symmetric twin, scores
 // low, so the best matches come first.
 template <class Scalar, class Index>
 Scalar support_margin(const PairCost<Scalar, Index>& cost, const std::vector<std::size_t>& image,
-                      std::size_t p, std::size_t nb, Scalar own) {
+                      std::size_t p, std::size_t nb, const Allowed& allowed, Scalar own) {
   if (!(own > 0)) return Scalar(0);
   Scalar second = 0;
   for (std::size_t t = 0; t < nb; ++t) {
-    if (t != image[p]) second = std::max(second, support(cost, image, p, t));
+    if (t != image[p] && allowed(p, t)) second = std::max(second, support(cost, image, p, t));
   }
   return std::max(Scalar(0), own - second) / own;
 }
@@ -5200,15 +5225,16 @@ Scalar feature_spacing(const GeodesicFields<Scalar, Index>& f) {
 // Progress: the rounds share [begin, end) of the job's scale.
 template <class Scalar, class Index>
 Status refine_rounds(const PairCost<Scalar, Index>& cost, std::size_t nb,
-                     const ConsistentOptions& options, std::vector<std::size_t>& image,
-                     std::vector<Scalar>& supports, const Execution& execution, std::size_t begin,
-                     std::size_t end, std::size_t total) {
+                     const ConsistentOptions& options, const Allowed& allowed,
+                     std::vector<std::size_t>& image, std::vector<Scalar>& supports,
+                     const Execution& execution, std::size_t begin, std::size_t end,
+                     std::size_t total) {
   const std::size_t rounds = options.rounds;
   for (std::size_t round = 0; round < rounds; ++round) {
     std::vector<Scalar> next_supports;
     const Execution phase = phase_of(execution, begin + (end - begin) * round / rounds,
                                      begin + (end - begin) * (round + 1) / rounds, total);
-    auto next = refine_once(cost, image, nb, options.keep, phase, next_supports);
+    auto next = refine_once(cost, image, nb, options.keep, allowed, phase, next_supports);
     if (!next) return next.status();
     const bool settled = *next == image;
     image = std::move(*next);
@@ -5224,7 +5250,7 @@ Result<Matches<Scalar, Index>> located_matches(
     const PairCost<Scalar, Index>& cost, const MapSet<Scalar, Index>& maps_a,
     const MapSet<Scalar, Index>& maps_b, const GeodesicFields<Scalar, Index>& fields_b,
     const Votes& votes, const std::vector<std::size_t>& image, const std::vector<Scalar>& supports,
-    const ConsistentOptions& options, const Execution& execution) {
+    const ConsistentOptions& options, const Allowed& allowed, const Execution& execution) {
   const std::size_t na = image.size(), nb = maps_b.points.size();
   std::vector<Index> located(na);
   std::vector<Scalar> scores(na, Scalar(0));
@@ -5236,7 +5262,7 @@ Result<Matches<Scalar, Index>> located_matches(
     located[p] = options.neighbours == 0
                      ? maps_b.points[r]
                      : locate(cost, fields_b, image, p, options.neighbours, radius, near);
-    scores[p] = support_margin(cost, image, p, nb, supports[p]);
+    scores[p] = support_margin(cost, image, p, nb, allowed, supports[p]);
   });
   if (!status) return status;
   Matches<Scalar, Index> matches({}, maps_a.mesh_id, maps_b.mesh_id);
@@ -5252,6 +5278,46 @@ Result<Matches<Scalar, Index>> located_matches(
   return matches;
 }
 
+// consistent_correspondence with the features of B each feature of A may take.
+template <class Scalar, class Index>
+Result<Matches<Scalar, Index>> consistent_matching(
+    const MapSet<Scalar, Index>& maps_a, const GeodesicFields<Scalar, Index>& fields_a,
+    const MapSet<Scalar, Index>& maps_b, const GeodesicFields<Scalar, Index>& fields_b,
+    const ConsistentOptions& options, const Allowed& allowed, const Execution& execution) {
+  Status status = check_consistent_options(options);
+  if (status) status = check_comparable(maps_a, maps_b, MapKind::bilateral);
+  if (status) status = check_maps_and_fields(maps_a, fields_a, "A");
+  if (status) status = check_maps_and_fields(maps_b, fields_b, "B");
+  if (!status) return status;
+  const std::size_t na = maps_a.points.size(), nb = maps_b.points.size();
+  // Progress, on a scale of 4000: the votes, the affinity, the rounds, the locations.
+  constexpr std::size_t total = 4000;
+  const bool skip_bordered =
+      options.skip_bordered && !mostly_bordered(maps_a) && !mostly_bordered(maps_b);
+  auto votes = cast_votes(maps_a, maps_b, phase_of(execution, 0, 1000, total), skip_bordered);
+  if (!votes) return votes.status();
+  const auto candidates = vote_candidates(*votes, options.candidates, allowed);
+  PairCost<Scalar, Index> cost(maps_a, fields_a, maps_b, fields_b, options.alpha, skip_bordered);
+  std::vector<std::size_t> top(na, npos);
+  for (const auto& [p, r] : candidates) {
+    if (top[p] == npos) top[p] = r;  // each feature's most voted comes first
+  }
+  cost.calibrate_dissimilarity(top);
+  auto image = spectral_matching(cost, candidates, na, nb, options.discretise,
+                                 phase_of(execution, 1000, 2000, total));
+  if (!image) return image.status();
+  cost.calibrate_geometry(*image);
+  std::vector<Scalar> supports(na, Scalar(0));
+  for (std::size_t p = 0; p < na; ++p) {
+    if ((*image)[p] != npos) supports[p] = support(cost, *image, p, (*image)[p]);
+  }
+  status =
+      refine_rounds(cost, nb, options, allowed, *image, supports, execution, 2000, 3000, total);
+  if (!status) return status;
+  return located_matches(cost, maps_a, maps_b, fields_b, *votes, *image, supports, options, allowed,
+                         phase_of(execution, 3000, total, total));
+}
+
 }  // namespace detail
 
 template <class Scalar, class Index>
@@ -5259,39 +5325,8 @@ Result<Matches<Scalar, Index>> consistent_correspondence(
     const MapSet<Scalar, Index>& maps_a, const GeodesicFields<Scalar, Index>& fields_a,
     const MapSet<Scalar, Index>& maps_b, const GeodesicFields<Scalar, Index>& fields_b,
     const ConsistentOptions& options, const Execution& execution) {
-  Status status = detail::check_consistent_options(options);
-  if (status) status = detail::check_comparable(maps_a, maps_b, MapKind::bilateral);
-  if (status) status = detail::check_maps_and_fields(maps_a, fields_a, "A");
-  if (status) status = detail::check_maps_and_fields(maps_b, fields_b, "B");
-  if (!status) return status;
-  const std::size_t na = maps_a.points.size(), nb = maps_b.points.size();
-  // Progress, on a scale of 4000: the votes, the affinity, the rounds, the locations.
-  constexpr std::size_t total = 4000;
-  const bool skip_bordered =
-      options.skip_bordered && !detail::mostly_bordered(maps_a) && !detail::mostly_bordered(maps_b);
-  auto votes = detail::cast_votes(maps_a, maps_b, detail::phase_of(execution, 0, 1000, total),
-                                  skip_bordered);
-  if (!votes) return votes.status();
-  const auto candidates = detail::vote_candidates(*votes, options.candidates);
-  detail::PairCost<Scalar, Index> cost(maps_a, fields_a, maps_b, fields_b, options.alpha,
-                                       skip_bordered);
-  std::vector<std::size_t> top(na, npos);
-  for (const auto& [p, r] : candidates) {
-    if (top[p] == npos) top[p] = r;  // each feature's most voted comes first
-  }
-  cost.calibrate_dissimilarity(top);
-  auto image = detail::spectral_matching(cost, candidates, na, nb, options.discretise,
-                                         detail::phase_of(execution, 1000, 2000, total));
-  if (!image) return image.status();
-  cost.calibrate_geometry(*image);
-  std::vector<Scalar> supports(na, Scalar(0));
-  for (std::size_t p = 0; p < na; ++p) {
-    if ((*image)[p] != npos) supports[p] = detail::support(cost, *image, p, (*image)[p]);
-  }
-  status = detail::refine_rounds(cost, nb, options, *image, supports, execution, 2000, 3000, total);
-  if (!status) return status;
-  return detail::located_matches(cost, maps_a, maps_b, fields_b, *votes, *image, supports, options,
-                                 detail::phase_of(execution, 3000, total, total));
+  return detail::consistent_matching(maps_a, fields_a, maps_b, fields_b, options, detail::Allowed{},
+                                     execution);
 }
 
 // --------------------------------------------------------------------------------------------
@@ -8637,8 +8672,32 @@ struct Candidate {
   std::size_t samples_b = 0;
   DenseCorrespondence<Scalar, Index> dense;
   bool refined = false;
-  double score = -1;  // signature_distance of the refined map
+  double score = -1;   // signature_distance of the refined map
+  bool rival = false;  // made by rival()
 };
+
+// The candidate's dense map from its matches, on [5000, 10000) of its scale, and with `bases`
+// refined and scored.
+template <class Scalar, class Index>
+Status map_candidate(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+                     const MatchOptions& options,
+                     const std::vector<SpectralBasis<Scalar, Index>>& bases,
+                     const Execution& execution, Candidate<Scalar, Index>& out) {
+  auto dense = dense_correspondence(a, b, out.matches, options.dense_options,
+                                    phase_of(execution, 5000, 8000, match_total));
+  if (!dense) return dense.status();
+  out.dense = std::move(*dense);
+  if (bases.empty()) return {};
+  auto refined = refine_dense(a, b, out.dense, bases[0], bases[1], options.refine_options,
+                              phase_of(execution, 8000, match_total, match_total));
+  if (!refined) return refined.status();
+  auto score = signature_distance(a, b, *refined, bases[0], bases[1]);
+  if (!score) return score.status();
+  out.dense = std::move(*refined);
+  out.refined = true;
+  out.score = *score;
+  return {};
+}
 
 template <class Scalar, class Index>
 Result<Candidate<Scalar, Index>> candidate(const Mesh<Scalar, Index>& a,
@@ -8660,19 +8719,62 @@ Result<Candidate<Scalar, Index>> candidate(const Mesh<Scalar, Index>& a,
   if (!matches) return matches.status();
   out.matches = std::move(*matches);
   if (!options.dense) return out;
-  auto dense = dense_correspondence(a, b, out.matches, options.dense_options,
-                                    phase_of(execution, 5000, 8000, match_total));
-  if (!dense) return dense.status();
-  out.dense = std::move(*dense);
-  if (bases.empty()) return out;
-  auto refined = refine_dense(a, b, out.dense, bases[0], bases[1], options.refine_options,
-                              phase_of(execution, 8000, match_total, match_total));
-  if (!refined) return refined.status();
-  auto score = signature_distance(a, b, *refined, bases[0], bases[1]);
-  if (!score) return score.status();
-  out.dense = std::move(*refined);
-  out.refined = true;
-  out.score = *score;
+  if (Status status = map_candidate(a, b, options, bases, execution, out); !status) return status;
+  return out;
+}
+
+// Which features of B each feature p of A may take, by where `map` takes p's point: those
+// within `radius` of its image (near = true) or those beyond it (near = false). A feature
+// whose point the map leaves unmatched may take any.
+template <class Scalar, class Index>
+Allowed allowed_by_map(const Described<Scalar, Index>& a, const Described<Scalar, Index>& b,
+                       const DenseCorrespondence<Scalar, Index>& map, Scalar radius, bool near) {
+  const std::size_t na = a.fields.size(), nb = b.fields.size();
+  Allowed allowed{std::vector<char>(na * nb, 1), nb};
+  for (std::size_t p = 0; p < na; ++p) {
+    const Index image = map.image[a.fields.sources[p]];
+    if (image == map.unmatched) continue;
+    for (std::size_t r = 0; r < nb; ++r)
+      allowed.mask[p * nb + r] = (b.fields.distances(r)[image] < radius) == near;
+  }
+  return allowed;
+}
+
+// The kept candidate's rival (MatchOptions::rival), on its samples and maps: the consistent
+// matching with every feature of A kept beyond 1.5 spacings of B's features from where the
+// kept map takes it, which finds the matching a symmetry of the shapes makes (on a human
+// body, the half turn); its dense map, refined; and the matching again, each feature now kept
+// within a spacing of where that map takes it, which puts back the features the first
+// matching had to leave out (those near the symmetry's axis, which it maps near themselves).
+// Its dense map, refined and scored, is the rival.
+template <class Scalar, class Index>
+Result<Candidate<Scalar, Index>> rival(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+                                       const Candidate<Scalar, Index>& kept,
+                                       const MatchOptions& options,
+                                       const std::vector<SpectralBasis<Scalar, Index>>& bases,
+                                       const Execution& execution) {
+  Candidate<Scalar, Index> out;
+  out.described = kept.described;
+  out.samples_b = kept.samples_b;
+  out.rival = true;
+  const Described<Scalar, Index>& da = out.described.first;
+  const Described<Scalar, Index>& db = out.described.second;
+  const Scalar spacing = feature_spacing(db.fields);
+  const DenseCorrespondence<Scalar, Index>* map = &kept.dense;
+  Candidate<Scalar, Index> away;  // the matching away from the kept map
+  const Scalar radius[2] = {Scalar(1.5) * spacing, spacing};
+  for (int round = 0; round < 2; ++round) {
+    Candidate<Scalar, Index>& next = round == 0 ? away : out;
+    const Execution phase = phase_of(execution, 5000 * static_cast<std::size_t>(round),
+                                     5000 * static_cast<std::size_t>(round + 1), match_total);
+    auto matches = consistent_matching(da.maps, da.fields, db.maps, db.fields, options.consistent,
+                                       allowed_by_map(da, db, *map, radius[round], round == 1),
+                                       phase_of(phase, 0, 5000, match_total));
+    if (!matches) return matches.status();
+    next.matches = std::move(*matches);
+    if (Status status = map_candidate(a, b, options, bases, phase, next); !status) return status;
+    map = &next.dense;
+  }
   return out;
 }
 
@@ -8683,11 +8785,43 @@ inline std::size_t candidate_samples(std::size_t samples, std::size_t c) {
       std::lround(static_cast<double>(samples) * std::pow(1.4, static_cast<double>(c))));
 }
 
+// The sparse half of Correspondence::low_confidence: fewer than min_matched_share of A's
+// `samples` found a match and, at once, the matches' maps disagree with their images by more
+// than max_match_distance on average.
+template <class Scalar, class Index>
+bool doubtful_matches(const Matches<Scalar, Index>& matches, std::size_t samples) {
+  double distance = 0;
+  for (const auto& m : matches) distance += static_cast<double>(m.distance);
+  const double matched = static_cast<double>(matches.size());
+  const bool few = matched < min_matched_share * static_cast<double>(samples);
+  return few && matched > 0 && distance / matched > max_match_distance;
+}
+
+// A candidate the call would flag: its matches are doubtful, or its dense map is flagged.
+template <class Scalar, class Index>
+bool flagged(const Candidate<Scalar, Index>& c) {
+  return doubtful_matches(c.matches, c.described.first.fields.size()) || c.dense.low_confidence;
+}
+
+// Whether A and its image cover about as much surface (r = s^2 area(A) / area(B), s the map's
+// scale, within [0.85, 1 / 0.85]): the pairs the rival is tried on. On a part, the wave kernel
+// signatures near its cut are the part's, not the whole's, and signature_distance follows the
+// partiality more than the map: on every 4th TOSCA pair cut by 40% the rival, where its map
+// scored less, was the worse map on 10 of 14 pairs (docs/evaluation.md).
+template <class Scalar, class Index>
+bool whole_pair(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+                const DenseCorrespondence<Scalar, Index>& map) {
+  const double scale = map.scale > 0 ? static_cast<double>(map.scale) : 1.0;
+  const double r =
+      scale * scale * static_cast<double>(a.total_area()) / static_cast<double>(b.total_area());
+  return r >= 0.85 && r <= 1 / 0.85;
+}
+
 // The sparse stage and the dense map on the meshes given, on [0, end) of match()'s scale: the
-// bases, then each candidate; the one whose refined map keeps the wave kernel signatures best
-// (the least signature_distance) is kept. Only the first candidate's errors are the call's
-// (and a cancel): a later one that cannot be made (more samples than the mesh has vertices)
-// is left out.
+// bases, then each candidate and the rival of the best of them; the one whose refined map
+// keeps the wave kernel signatures best (the least signature_distance) is kept. Only the first
+// candidate's errors are the call's (and a cancel): a later one that cannot be made (more
+// samples than the mesh has vertices, or a rival matching with too few matches) is left out.
 template <class Scalar, class Index>
 Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
                                                 const Mesh<Scalar, Index>& b,
@@ -8700,7 +8834,9 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   if (!bases) return bases.status();
   // Without a score there is nothing to choose by: one candidate.
   const std::size_t count = bases->empty() ? 1 : options.candidates;
-  const std::size_t begin = refine ? 1000 : 0, share = (end - begin) / count;
+  const bool with_rival = !bases->empty() && options.rival;
+  const std::size_t begin = refine ? 1000 : 0;
+  const std::size_t share = (end - begin) / (count + (with_rival ? 1 : 0));
   Result<Candidate<Scalar, Index>> best = Status(Error::invalid_argument, "no candidate");
   // The last candidate's samples and maps: the next one's first samples are the same
   // (farthest-point order), and their maps are copied.
@@ -8714,6 +8850,15 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
     if (next && c + 1 < count) last = next->described;
     if (next && (c == 0 || next->score < best->score)) best = std::move(next);
   }
+  if (!with_rival || !best || !whole_pair(a, b, best->dense)) return best;
+  const Execution phase =
+      phase_of(execution, begin + count * share, begin + (count + 1) * share, match_total);
+  auto other = rival(a, b, *best, options, *bases, phase);
+  if (!other && other.status().code() == Error::cancelled) return other.status();
+  // Where the score cannot tell (a shape with an exact symmetry), the rival, a matching made
+  // under constraints, must not trade a confident map for one the call would flag.
+  if (other && other->score < best->score && (!flagged(*other) || flagged(*best)))
+    best = std::move(other);
   return best;
 }
 
@@ -8728,6 +8873,7 @@ Correspondence<Scalar, Index> correspondence_of(const Candidate<Scalar, Index>& 
   out.samples_b = kept.samples_b;
   out.refined = kept.refined;
   out.signature_distance = kept.score;
+  out.rival = kept.rival;
   return out;
 }
 
@@ -8736,13 +8882,8 @@ Correspondence<Scalar, Index> correspondence_of(const Candidate<Scalar, Index>& 
 template <class Scalar, class Index>
 Result<Correspondence<Scalar, Index>> finish_match(Correspondence<Scalar, Index> out,
                                                    const MatchOptions& options) {
-  const std::size_t samples = out.samples;
-  double distance = 0;
-  for (const auto& m : out.matches) distance += static_cast<double>(m.distance);
-  const double matched = static_cast<double>(out.matches.size());
-  const bool few = matched < min_matched_share * static_cast<double>(samples);
-  const bool apart = matched > 0 && distance / matched > max_match_distance;
-  out.low_confidence = out.coverage < static_cast<Scalar>(low_coverage) || (few && apart) ||
+  out.low_confidence = out.coverage < static_cast<Scalar>(low_coverage) ||
+                       doubtful_matches(out.matches, out.samples) ||
                        (options.dense && out.dense.low_confidence);
   const Execution& execution = options.execution;
   if (execution.progress && !execution.progress(match_total, match_total)) return cancelled();

@@ -164,20 +164,32 @@ bool mostly_bordered(const MapSet<Scalar, Index>& set) {
   return 10 * whole < defined;
 }
 
-// Step 1: per feature of A, the `count` features of B with most of its votes (ties: lower
-// index; none without votes), as (feature of A, feature of B) pairs, most voted first.
+// Which features of B each feature of A may take: any (no mask), or those of a mask of
+// na x nb, row by row. match()'s rival matching (MatchOptions::rival) is made under masks.
+struct Allowed {
+  std::vector<char> mask;
+  std::size_t nb = 0;
+  bool operator()(std::size_t p, std::size_t r) const { return mask.empty() || mask[p * nb + r]; }
+};
+
+// Step 1: per feature of A, the `count` allowed features of B with most of its votes (ties:
+// lower index; none without votes), as (feature of A, feature of B) pairs, most voted first.
 inline std::vector<std::pair<std::size_t, std::size_t>> vote_candidates(const Votes& votes,
-                                                                        std::size_t count) {
+                                                                        std::size_t count,
+                                                                        const Allowed& allowed) {
   std::vector<std::pair<std::size_t, std::size_t>> out;
-  std::vector<std::size_t> order(votes.nb);
-  const std::size_t kept = std::min(count, votes.nb);
+  std::vector<std::size_t> order;
   for (std::size_t i = 0; i < votes.na; ++i) {
-    std::iota(order.begin(), order.end(), std::size_t{0});
+    order.clear();
+    for (std::size_t r = 0; r < votes.nb; ++r) {
+      if (allowed(i, r) && votes(i, r) > 0) order.push_back(r);
+    }
+    const std::size_t kept = std::min(count, order.size());
     std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(kept), order.end(),
                       [&](std::size_t r, std::size_t t) {
                         return votes(i, r) != votes(i, t) ? votes(i, r) > votes(i, t) : r < t;
                       });
-    for (std::size_t k = 0; k < kept && votes(i, order[k]) > 0; ++k) out.push_back({i, order[k]});
+    for (std::size_t k = 0; k < kept; ++k) out.push_back({i, order[k]});
   }
   return out;
 }
@@ -263,20 +275,22 @@ Scalar support(const PairCost<Scalar, Index>& cost, const std::vector<std::size_
   return sum;
 }
 
-// Step 4, one round: every feature of A takes the feature of B with the largest support
-// (ties: lower index), all at once; then one-to-one by support (ties: lower feature of A),
+// Step 4, one round: every feature of A takes the allowed feature of B with the largest
+// support (ties: lower index), all at once; then one-to-one by support (ties: lower feature of A),
 // keeping those with `keep` of the best support. Returns the new matches; `supports` gets
 // theirs.
 template <class Scalar, class Index>
 Result<std::vector<std::size_t>> refine_once(const PairCost<Scalar, Index>& cost,
                                              const std::vector<std::size_t>& image, std::size_t nb,
-                                             double keep, const Execution& execution,
+                                             double keep, const Allowed& allowed,
+                                             const Execution& execution,
                                              std::vector<Scalar>& supports) {
   const std::size_t na = image.size();
   std::vector<std::size_t> best(na, npos);
   std::vector<Scalar> best_support(na, Scalar(0));
   Status status = parallel_for(na, execution, [&](unsigned, std::size_t p) {
     for (std::size_t r = 0; r < nb; ++r) {
+      if (!allowed(p, r)) continue;
       const Scalar s = support(cost, image, p, r);
       if (s > best_support[p]) best_support[p] = s, best[p] = r;
     }
@@ -301,17 +315,17 @@ Result<std::vector<std::size_t>> refine_once(const PairCost<Scalar, Index>& cost
   return next;
 }
 
-// The score of a match: the margin of its support over the next best feature of B, relative
-// to its own (1: no other feature of B fits nearly as well; 0: another fits as well). A
+// The score of a match: the margin of its support over the next best allowed feature of B,
+// relative to its own (1: no other feature of B fits nearly as well; 0: another fits as well). A
 // feature whose true image lies between two features of B, or near a symmetric twin, scores
 // low, so the best matches come first.
 template <class Scalar, class Index>
 Scalar support_margin(const PairCost<Scalar, Index>& cost, const std::vector<std::size_t>& image,
-                      std::size_t p, std::size_t nb, Scalar own) {
+                      std::size_t p, std::size_t nb, const Allowed& allowed, Scalar own) {
   if (!(own > 0)) return Scalar(0);
   Scalar second = 0;
   for (std::size_t t = 0; t < nb; ++t) {
-    if (t != image[p]) second = std::max(second, support(cost, image, p, t));
+    if (t != image[p] && allowed(p, t)) second = std::max(second, support(cost, image, p, t));
   }
   return std::max(Scalar(0), own - second) / own;
 }
@@ -365,15 +379,16 @@ Scalar feature_spacing(const GeodesicFields<Scalar, Index>& f) {
 // Progress: the rounds share [begin, end) of the job's scale.
 template <class Scalar, class Index>
 Status refine_rounds(const PairCost<Scalar, Index>& cost, std::size_t nb,
-                     const ConsistentOptions& options, std::vector<std::size_t>& image,
-                     std::vector<Scalar>& supports, const Execution& execution, std::size_t begin,
-                     std::size_t end, std::size_t total) {
+                     const ConsistentOptions& options, const Allowed& allowed,
+                     std::vector<std::size_t>& image, std::vector<Scalar>& supports,
+                     const Execution& execution, std::size_t begin, std::size_t end,
+                     std::size_t total) {
   const std::size_t rounds = options.rounds;
   for (std::size_t round = 0; round < rounds; ++round) {
     std::vector<Scalar> next_supports;
     const Execution phase = phase_of(execution, begin + (end - begin) * round / rounds,
                                      begin + (end - begin) * (round + 1) / rounds, total);
-    auto next = refine_once(cost, image, nb, options.keep, phase, next_supports);
+    auto next = refine_once(cost, image, nb, options.keep, allowed, phase, next_supports);
     if (!next) return next.status();
     const bool settled = *next == image;
     image = std::move(*next);
@@ -389,7 +404,7 @@ Result<Matches<Scalar, Index>> located_matches(
     const PairCost<Scalar, Index>& cost, const MapSet<Scalar, Index>& maps_a,
     const MapSet<Scalar, Index>& maps_b, const GeodesicFields<Scalar, Index>& fields_b,
     const Votes& votes, const std::vector<std::size_t>& image, const std::vector<Scalar>& supports,
-    const ConsistentOptions& options, const Execution& execution) {
+    const ConsistentOptions& options, const Allowed& allowed, const Execution& execution) {
   const std::size_t na = image.size(), nb = maps_b.points.size();
   std::vector<Index> located(na);
   std::vector<Scalar> scores(na, Scalar(0));
@@ -401,7 +416,7 @@ Result<Matches<Scalar, Index>> located_matches(
     located[p] = options.neighbours == 0
                      ? maps_b.points[r]
                      : locate(cost, fields_b, image, p, options.neighbours, radius, near);
-    scores[p] = support_margin(cost, image, p, nb, supports[p]);
+    scores[p] = support_margin(cost, image, p, nb, allowed, supports[p]);
   });
   if (!status) return status;
   Matches<Scalar, Index> matches({}, maps_a.mesh_id, maps_b.mesh_id);
@@ -417,6 +432,46 @@ Result<Matches<Scalar, Index>> located_matches(
   return matches;
 }
 
+// consistent_correspondence with the features of B each feature of A may take.
+template <class Scalar, class Index>
+Result<Matches<Scalar, Index>> consistent_matching(
+    const MapSet<Scalar, Index>& maps_a, const GeodesicFields<Scalar, Index>& fields_a,
+    const MapSet<Scalar, Index>& maps_b, const GeodesicFields<Scalar, Index>& fields_b,
+    const ConsistentOptions& options, const Allowed& allowed, const Execution& execution) {
+  Status status = check_consistent_options(options);
+  if (status) status = check_comparable(maps_a, maps_b, MapKind::bilateral);
+  if (status) status = check_maps_and_fields(maps_a, fields_a, "A");
+  if (status) status = check_maps_and_fields(maps_b, fields_b, "B");
+  if (!status) return status;
+  const std::size_t na = maps_a.points.size(), nb = maps_b.points.size();
+  // Progress, on a scale of 4000: the votes, the affinity, the rounds, the locations.
+  constexpr std::size_t total = 4000;
+  const bool skip_bordered =
+      options.skip_bordered && !mostly_bordered(maps_a) && !mostly_bordered(maps_b);
+  auto votes = cast_votes(maps_a, maps_b, phase_of(execution, 0, 1000, total), skip_bordered);
+  if (!votes) return votes.status();
+  const auto candidates = vote_candidates(*votes, options.candidates, allowed);
+  PairCost<Scalar, Index> cost(maps_a, fields_a, maps_b, fields_b, options.alpha, skip_bordered);
+  std::vector<std::size_t> top(na, npos);
+  for (const auto& [p, r] : candidates) {
+    if (top[p] == npos) top[p] = r;  // each feature's most voted comes first
+  }
+  cost.calibrate_dissimilarity(top);
+  auto image = spectral_matching(cost, candidates, na, nb, options.discretise,
+                                 phase_of(execution, 1000, 2000, total));
+  if (!image) return image.status();
+  cost.calibrate_geometry(*image);
+  std::vector<Scalar> supports(na, Scalar(0));
+  for (std::size_t p = 0; p < na; ++p) {
+    if ((*image)[p] != npos) supports[p] = support(cost, *image, p, (*image)[p]);
+  }
+  status =
+      refine_rounds(cost, nb, options, allowed, *image, supports, execution, 2000, 3000, total);
+  if (!status) return status;
+  return located_matches(cost, maps_a, maps_b, fields_b, *votes, *image, supports, options, allowed,
+                         phase_of(execution, 3000, total, total));
+}
+
 }  // namespace detail
 
 template <class Scalar, class Index>
@@ -424,37 +479,6 @@ Result<Matches<Scalar, Index>> consistent_correspondence(
     const MapSet<Scalar, Index>& maps_a, const GeodesicFields<Scalar, Index>& fields_a,
     const MapSet<Scalar, Index>& maps_b, const GeodesicFields<Scalar, Index>& fields_b,
     const ConsistentOptions& options, const Execution& execution) {
-  Status status = detail::check_consistent_options(options);
-  if (status) status = detail::check_comparable(maps_a, maps_b, MapKind::bilateral);
-  if (status) status = detail::check_maps_and_fields(maps_a, fields_a, "A");
-  if (status) status = detail::check_maps_and_fields(maps_b, fields_b, "B");
-  if (!status) return status;
-  const std::size_t na = maps_a.points.size(), nb = maps_b.points.size();
-  // Progress, on a scale of 4000: the votes, the affinity, the rounds, the locations.
-  constexpr std::size_t total = 4000;
-  const bool skip_bordered =
-      options.skip_bordered && !detail::mostly_bordered(maps_a) && !detail::mostly_bordered(maps_b);
-  auto votes = detail::cast_votes(maps_a, maps_b, detail::phase_of(execution, 0, 1000, total),
-                                  skip_bordered);
-  if (!votes) return votes.status();
-  const auto candidates = detail::vote_candidates(*votes, options.candidates);
-  detail::PairCost<Scalar, Index> cost(maps_a, fields_a, maps_b, fields_b, options.alpha,
-                                       skip_bordered);
-  std::vector<std::size_t> top(na, npos);
-  for (const auto& [p, r] : candidates) {
-    if (top[p] == npos) top[p] = r;  // each feature's most voted comes first
-  }
-  cost.calibrate_dissimilarity(top);
-  auto image = detail::spectral_matching(cost, candidates, na, nb, options.discretise,
-                                         detail::phase_of(execution, 1000, 2000, total));
-  if (!image) return image.status();
-  cost.calibrate_geometry(*image);
-  std::vector<Scalar> supports(na, Scalar(0));
-  for (std::size_t p = 0; p < na; ++p) {
-    if ((*image)[p] != npos) supports[p] = detail::support(cost, *image, p, (*image)[p]);
-  }
-  status = detail::refine_rounds(cost, nb, options, *image, supports, execution, 2000, 3000, total);
-  if (!status) return status;
-  return detail::located_matches(cost, maps_a, maps_b, fields_b, *votes, *image, supports, options,
-                                 detail::phase_of(execution, 3000, total, total));
+  return detail::consistent_matching(maps_a, fields_a, maps_b, fields_b, options, detail::Allowed{},
+                                     execution);
 }

@@ -29,8 +29,9 @@ struct MatchOptions {
   // Refine the dense map as a whole (refine_dense, in bases of `spectral` on both shapes; on
   // the proxies when there are proxies). On every 4th TOSCA pair it takes the mean error from
   // 0.079 / 0.136 / 0.101 (complete / cut / holes) to 0.064 / 0.132 / 0.088, and with the
-  // second candidate to 0.062 / 0.105 / 0.089 (docs/evaluation.md); the bases cost about half
-  // a second per 5K-vertex shape on one core (docs/performance.md).
+  // second candidate to 0.062 / 0.105 / 0.089, the complete pairs with the rival (below) to
+  // 0.048 (docs/evaluation.md); the bases cost about half a second per 5K-vertex shape on one
+  // core (docs/performance.md).
   bool refine = true;
   SpectralOptions spectral;
   RefineOptions refine_options;
@@ -40,6 +41,14 @@ struct MatchOptions {
   // back, and one sample count may turn it half around where another does not
   // (docs/evaluation.md).
   std::size_t candidates = 2;
+  // And one more candidate, the rival of the best of them, when A and its image cover about
+  // as much surface (within 15%): a consistent matching kept away from that map's partners,
+  // which finds the matching a near-symmetry of the shapes makes (on a human body, the half
+  // turn, which keeps orientation), then again near its own map; it is kept when its refined
+  // map scores less and the call would not flag it unless it flags the other too
+  // (docs/matching.md). On every 4th complete TOSCA pair it turns 2 of the 5 half-turned pairs
+  // right and no right one wrong: the mean error 0.061 -> 0.048 (docs/evaluation.md).
+  bool rival = true;
   // Threads and progress for the whole call: one scale from 0 to a total that is the same in
   // every call; done never decreases, and the last call has done == total.
   Execution execution;
@@ -61,6 +70,8 @@ struct Correspondence {
   std::size_t sides = 0;
   // signature_distance of the kept map (the score it was chosen by); -1 when not refined.
   double signature_distance = -1;
+  // The kept map is the rival's (MatchOptions::rival), not one of the candidates'.
+  bool rival = false;
   // The share of A's area the correspondence covers: with the dense map, of the faces whose
   // three corners are mapped; without it, of the faces nearest (geodesically) to a matched
   // sample of A. A part of B in A leaves A's other parts uncovered.

@@ -176,8 +176,32 @@ struct Candidate {
   std::size_t samples_b = 0;
   DenseCorrespondence<Scalar, Index> dense;
   bool refined = false;
-  double score = -1;  // signature_distance of the refined map
+  double score = -1;   // signature_distance of the refined map
+  bool rival = false;  // made by rival()
 };
+
+// The candidate's dense map from its matches, on [5000, 10000) of its scale, and with `bases`
+// refined and scored.
+template <class Scalar, class Index>
+Status map_candidate(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+                     const MatchOptions& options,
+                     const std::vector<SpectralBasis<Scalar, Index>>& bases,
+                     const Execution& execution, Candidate<Scalar, Index>& out) {
+  auto dense = dense_correspondence(a, b, out.matches, options.dense_options,
+                                    phase_of(execution, 5000, 8000, match_total));
+  if (!dense) return dense.status();
+  out.dense = std::move(*dense);
+  if (bases.empty()) return {};
+  auto refined = refine_dense(a, b, out.dense, bases[0], bases[1], options.refine_options,
+                              phase_of(execution, 8000, match_total, match_total));
+  if (!refined) return refined.status();
+  auto score = signature_distance(a, b, *refined, bases[0], bases[1]);
+  if (!score) return score.status();
+  out.dense = std::move(*refined);
+  out.refined = true;
+  out.score = *score;
+  return {};
+}
 
 template <class Scalar, class Index>
 Result<Candidate<Scalar, Index>> candidate(const Mesh<Scalar, Index>& a,
@@ -199,19 +223,62 @@ Result<Candidate<Scalar, Index>> candidate(const Mesh<Scalar, Index>& a,
   if (!matches) return matches.status();
   out.matches = std::move(*matches);
   if (!options.dense) return out;
-  auto dense = dense_correspondence(a, b, out.matches, options.dense_options,
-                                    phase_of(execution, 5000, 8000, match_total));
-  if (!dense) return dense.status();
-  out.dense = std::move(*dense);
-  if (bases.empty()) return out;
-  auto refined = refine_dense(a, b, out.dense, bases[0], bases[1], options.refine_options,
-                              phase_of(execution, 8000, match_total, match_total));
-  if (!refined) return refined.status();
-  auto score = signature_distance(a, b, *refined, bases[0], bases[1]);
-  if (!score) return score.status();
-  out.dense = std::move(*refined);
-  out.refined = true;
-  out.score = *score;
+  if (Status status = map_candidate(a, b, options, bases, execution, out); !status) return status;
+  return out;
+}
+
+// Which features of B each feature p of A may take, by where `map` takes p's point: those
+// within `radius` of its image (near = true) or those beyond it (near = false). A feature
+// whose point the map leaves unmatched may take any.
+template <class Scalar, class Index>
+Allowed allowed_by_map(const Described<Scalar, Index>& a, const Described<Scalar, Index>& b,
+                       const DenseCorrespondence<Scalar, Index>& map, Scalar radius, bool near) {
+  const std::size_t na = a.fields.size(), nb = b.fields.size();
+  Allowed allowed{std::vector<char>(na * nb, 1), nb};
+  for (std::size_t p = 0; p < na; ++p) {
+    const Index image = map.image[a.fields.sources[p]];
+    if (image == map.unmatched) continue;
+    for (std::size_t r = 0; r < nb; ++r)
+      allowed.mask[p * nb + r] = (b.fields.distances(r)[image] < radius) == near;
+  }
+  return allowed;
+}
+
+// The kept candidate's rival (MatchOptions::rival), on its samples and maps: the consistent
+// matching with every feature of A kept beyond 1.5 spacings of B's features from where the
+// kept map takes it, which finds the matching a symmetry of the shapes makes (on a human
+// body, the half turn); its dense map, refined; and the matching again, each feature now kept
+// within a spacing of where that map takes it, which puts back the features the first
+// matching had to leave out (those near the symmetry's axis, which it maps near themselves).
+// Its dense map, refined and scored, is the rival.
+template <class Scalar, class Index>
+Result<Candidate<Scalar, Index>> rival(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+                                       const Candidate<Scalar, Index>& kept,
+                                       const MatchOptions& options,
+                                       const std::vector<SpectralBasis<Scalar, Index>>& bases,
+                                       const Execution& execution) {
+  Candidate<Scalar, Index> out;
+  out.described = kept.described;
+  out.samples_b = kept.samples_b;
+  out.rival = true;
+  const Described<Scalar, Index>& da = out.described.first;
+  const Described<Scalar, Index>& db = out.described.second;
+  const Scalar spacing = feature_spacing(db.fields);
+  const DenseCorrespondence<Scalar, Index>* map = &kept.dense;
+  Candidate<Scalar, Index> away;  // the matching away from the kept map
+  const Scalar radius[2] = {Scalar(1.5) * spacing, spacing};
+  for (int round = 0; round < 2; ++round) {
+    Candidate<Scalar, Index>& next = round == 0 ? away : out;
+    const Execution phase = phase_of(execution, 5000 * static_cast<std::size_t>(round),
+                                     5000 * static_cast<std::size_t>(round + 1), match_total);
+    auto matches = consistent_matching(da.maps, da.fields, db.maps, db.fields, options.consistent,
+                                       allowed_by_map(da, db, *map, radius[round], round == 1),
+                                       phase_of(phase, 0, 5000, match_total));
+    if (!matches) return matches.status();
+    next.matches = std::move(*matches);
+    if (Status status = map_candidate(a, b, options, bases, phase, next); !status) return status;
+    map = &next.dense;
+  }
   return out;
 }
 
@@ -222,11 +289,43 @@ inline std::size_t candidate_samples(std::size_t samples, std::size_t c) {
       std::lround(static_cast<double>(samples) * std::pow(1.4, static_cast<double>(c))));
 }
 
+// The sparse half of Correspondence::low_confidence: fewer than min_matched_share of A's
+// `samples` found a match and, at once, the matches' maps disagree with their images by more
+// than max_match_distance on average.
+template <class Scalar, class Index>
+bool doubtful_matches(const Matches<Scalar, Index>& matches, std::size_t samples) {
+  double distance = 0;
+  for (const auto& m : matches) distance += static_cast<double>(m.distance);
+  const double matched = static_cast<double>(matches.size());
+  const bool few = matched < min_matched_share * static_cast<double>(samples);
+  return few && matched > 0 && distance / matched > max_match_distance;
+}
+
+// A candidate the call would flag: its matches are doubtful, or its dense map is flagged.
+template <class Scalar, class Index>
+bool flagged(const Candidate<Scalar, Index>& c) {
+  return doubtful_matches(c.matches, c.described.first.fields.size()) || c.dense.low_confidence;
+}
+
+// Whether A and its image cover about as much surface (r = s^2 area(A) / area(B), s the map's
+// scale, within [0.85, 1 / 0.85]): the pairs the rival is tried on. On a part, the wave kernel
+// signatures near its cut are the part's, not the whole's, and signature_distance follows the
+// partiality more than the map: on every 4th TOSCA pair cut by 40% the rival, where its map
+// scored less, was the worse map on 10 of 14 pairs (docs/evaluation.md).
+template <class Scalar, class Index>
+bool whole_pair(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+                const DenseCorrespondence<Scalar, Index>& map) {
+  const double scale = map.scale > 0 ? static_cast<double>(map.scale) : 1.0;
+  const double r =
+      scale * scale * static_cast<double>(a.total_area()) / static_cast<double>(b.total_area());
+  return r >= 0.85 && r <= 1 / 0.85;
+}
+
 // The sparse stage and the dense map on the meshes given, on [0, end) of match()'s scale: the
-// bases, then each candidate; the one whose refined map keeps the wave kernel signatures best
-// (the least signature_distance) is kept. Only the first candidate's errors are the call's
-// (and a cancel): a later one that cannot be made (more samples than the mesh has vertices)
-// is left out.
+// bases, then each candidate and the rival of the best of them; the one whose refined map
+// keeps the wave kernel signatures best (the least signature_distance) is kept. Only the first
+// candidate's errors are the call's (and a cancel): a later one that cannot be made (more
+// samples than the mesh has vertices, or a rival matching with too few matches) is left out.
 template <class Scalar, class Index>
 Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
                                                 const Mesh<Scalar, Index>& b,
@@ -239,7 +338,9 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   if (!bases) return bases.status();
   // Without a score there is nothing to choose by: one candidate.
   const std::size_t count = bases->empty() ? 1 : options.candidates;
-  const std::size_t begin = refine ? 1000 : 0, share = (end - begin) / count;
+  const bool with_rival = !bases->empty() && options.rival;
+  const std::size_t begin = refine ? 1000 : 0;
+  const std::size_t share = (end - begin) / (count + (with_rival ? 1 : 0));
   Result<Candidate<Scalar, Index>> best = Status(Error::invalid_argument, "no candidate");
   // The last candidate's samples and maps: the next one's first samples are the same
   // (farthest-point order), and their maps are copied.
@@ -253,6 +354,15 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
     if (next && c + 1 < count) last = next->described;
     if (next && (c == 0 || next->score < best->score)) best = std::move(next);
   }
+  if (!with_rival || !best || !whole_pair(a, b, best->dense)) return best;
+  const Execution phase =
+      phase_of(execution, begin + count * share, begin + (count + 1) * share, match_total);
+  auto other = rival(a, b, *best, options, *bases, phase);
+  if (!other && other.status().code() == Error::cancelled) return other.status();
+  // Where the score cannot tell (a shape with an exact symmetry), the rival, a matching made
+  // under constraints, must not trade a confident map for one the call would flag.
+  if (other && other->score < best->score && (!flagged(*other) || flagged(*best)))
+    best = std::move(other);
   return best;
 }
 
@@ -267,6 +377,7 @@ Correspondence<Scalar, Index> correspondence_of(const Candidate<Scalar, Index>& 
   out.samples_b = kept.samples_b;
   out.refined = kept.refined;
   out.signature_distance = kept.score;
+  out.rival = kept.rival;
   return out;
 }
 
@@ -275,13 +386,8 @@ Correspondence<Scalar, Index> correspondence_of(const Candidate<Scalar, Index>& 
 template <class Scalar, class Index>
 Result<Correspondence<Scalar, Index>> finish_match(Correspondence<Scalar, Index> out,
                                                    const MatchOptions& options) {
-  const std::size_t samples = out.samples;
-  double distance = 0;
-  for (const auto& m : out.matches) distance += static_cast<double>(m.distance);
-  const double matched = static_cast<double>(out.matches.size());
-  const bool few = matched < min_matched_share * static_cast<double>(samples);
-  const bool apart = matched > 0 && distance / matched > max_match_distance;
-  out.low_confidence = out.coverage < static_cast<Scalar>(low_coverage) || (few && apart) ||
+  out.low_confidence = out.coverage < static_cast<Scalar>(low_coverage) ||
+                       doubtful_matches(out.matches, out.samples) ||
                        (options.dense && out.dense.low_confidence);
   const Execution& execution = options.execution;
   if (execution.progress && !execution.progress(match_total, match_total)) return cancelled();

@@ -487,6 +487,7 @@ inline void run(const std::uint8_t* data, std::size_t size) {
         options.refine_options.first = 1 + d.below(8);
         options.refine_options.last = d.below(24);
         options.candidates = d.below(4);
+        options.rival = d.coin();
         options.execution = batch(d);
         const Mesh& other = d.pick(meshes);
         guarded([&] {

@@ -122,6 +122,55 @@ TEST_CASE("a left-right symmetric shape and its re-posed copy: no match is flipp
   CHECK(sided >= 10);
 }
 
+TEST_CASE("kept away from the right map, a figure and its re-posed copy match by its half turn") {
+  // The figure lies in z = 0, so turning it half around the y axis, (x, y, z) -> (-x, y, -z),
+  // keeps it, and its orientation: the turn is no mirror. match()'s rival matching keeps each
+  // feature of A beyond 1.5 spacings of where a map takes it; away from the right map (vertex
+  // v of the posed copy is v of the rest) that leaves the half turn, whose images lie across
+  // the body, and the maps' sides rule out the mirror.
+  const mesh_io::MeshData rest = figure::make(0.09);
+  const Shape a = shape_of(rest), b = shape_of(posed(rest, 1.0));
+  auto turned = [&](std::uint32_t v) {
+    const auto p = a.mesh.position(v);
+    std::uint32_t best = v;
+    double nearest = 1e300;
+    for (std::uint32_t u = 0; u < a.mesh.vertex_count(); ++u) {
+      const auto q = a.mesh.position(u);
+      const double d = (q[0] + p[0]) * (q[0] + p[0]) + (q[1] - p[1]) * (q[1] - p[1]) +
+                       (q[2] + p[2]) * (q[2] + p[2]);
+      if (d < nearest) nearest = d, best = u;
+    }
+    return best;
+  };
+  const std::size_t na = a.fields.size(), nb = b.fields.size();
+  const double radius = 1.5 * bm::detail::feature_spacing(b.fields);
+  bm::detail::Allowed away{std::vector<char>(na * nb), nb};
+  for (std::size_t p = 0; p < na; ++p)
+    for (std::size_t r = 0; r < nb; ++r)
+      away.mask[p * nb + r] = !(b.fields.distances(r)[a.fields.sources[p]] < radius);
+  auto found = bm::detail::consistent_matching(a.maps, a.fields, b.maps, b.fields,
+                                               bm::ConsistentOptions{}, away, bm::Execution{});
+  REQUIRE_MESSAGE(found.ok(), found.status().message());
+  // Every feature far from its own half turn finds it; none takes a feature it may not.
+  std::size_t apart = 0, right = 0;
+  for (const auto& m : *found) {
+    CHECK(away(m.feature_a, m.feature_b));
+    if (error_on(b.mesh, m.a, turned(m.a)) < 0.25) continue;  // near the turn's axis
+    ++apart;
+    right += error_on(b.mesh, m.b, turned(m.a)) < 0.12;
+  }
+  CHECK(apart >= 15);
+  CHECK(right >= apart * 9 / 10);
+  // With no mask, the same as consistent_correspondence.
+  auto plain =
+      bm::detail::consistent_matching(a.maps, a.fields, b.maps, b.fields, bm::ConsistentOptions{},
+                                      bm::detail::Allowed{}, bm::Execution{});
+  REQUIRE(plain.ok());
+  const Matches direct = consistent(a, b);
+  REQUIRE(plain->size() == direct.size());
+  for (std::size_t k = 0; k < direct.size(); ++k) CHECK((*plain)[k].b == direct[k].b);
+}
+
 TEST_CASE("planted wrong candidates are rejected") {
   // Eight candidates per feature: most are wrong, and they are all offered to the spectral
   // step; what comes out is still right.

@@ -29,6 +29,7 @@ bm::MatchOptions small_options() {
   bm::MatchOptions options;
   options.samples = 30;
   options.candidates = 1;  // a second sparse matching has its own test
+  options.rival = false;   // and so has the rival
   return options;
 }
 
@@ -155,6 +156,31 @@ TEST_CASE("match keeps the candidate whose refined map keeps the signatures best
   const Correspondence plain = match_ok(a, b, options);
   CHECK(plain.samples == 30);
   CHECK(plain.signature_distance == -1);
+}
+
+TEST_CASE("match keeps its rival only when the rival's map keeps the signatures better") {
+  const mesh_io::MeshData rest = figure::make(0.12);
+  const MeshD a = build_ok(rest), b = build_ok(figure::pose(rest, {0.3, 0.2, 0.1, 0.1}));
+  bm::MatchOptions options = small_options();
+  const Correspondence without = match_ok(a, b, options);
+  options.rival = true;
+  const Correspondence with = match_ok(a, b, options);
+  // The rival is of the kept candidate's samples; the map kept scores least of the two.
+  CHECK(with.samples == without.samples);
+  CHECK(with.signature_distance <= without.signature_distance);
+  if (with.dense.image == without.dense.image) {
+    CHECK(with.signature_distance == without.signature_distance);
+  } else {
+    CHECK(with.signature_distance < without.signature_distance);
+  }
+  // Correspondence::rival says which it is.
+  CHECK(with.rival == (with.signature_distance < without.signature_distance));
+  CHECK_FALSE(without.rival);
+  // Without a score (unrefined) there is no rival: the first candidate alone.
+  options.refine = false;
+  const Correspondence plain = match_ok(a, b, options);
+  CHECK(plain.signature_distance == -1);
+  CHECK_FALSE(plain.rival);
 }
 
 TEST_CASE("match reports its progress on one scale, rising to the end, and cancels") {

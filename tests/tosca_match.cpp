@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   bm::MatchOptions options;
   options.execution.threads = 2;
   options.candidates = 1;  // one sparse matching, to compare with the step-by-step functions
+  options.rival = false;
   const MeshD cat0 = load(dir + "cat0.off"), cat1 = load(dir + "cat1.off");
   auto c = bm::match(cat0, cat1, options);
   if (!c) return std::fprintf(stderr, "%s\n", c.status().message().c_str()), 1;

@@ -3,7 +3,8 @@
 //   bilateral_dense_eval [--data ../shared/data/tosca5k] [--output results] [--every 1]
 //                        [--features 50] [--threads 2] [--matching consistent|voting]
 //                        [--nearest K] [--rounds R] [--refine N] [--top S]
-//                        [--search local|exact] [--spectral K] [--match C] [--same-count]
+//                        [--search local|exact] [--spectral K] [--match C] [--no-rival]
+//                        [--same-count]
 //                        [--max-samples M] [--consistent-candidates K] [--alpha A]
 //                        [--skip-bordered]
 //                        [--bridge-holes S]
@@ -53,7 +54,7 @@ const char* const usage =
     "N]\n"
     "                            [--matching consistent|voting] [--nearest K] [--rounds R]\n"
     "                            [--refine N] [--top S] [--search local|exact] [--spectral K]\n"
-    "                            [--match C] [--same-count] [--max-samples M]\n"
+    "                            [--match C] [--no-rival] [--same-count] [--max-samples M]\n"
     "                            [--consistent-candidates K] [--alpha A] [--skip-bordered]\n"
     "                            [--bridge-holes S]\n"
     "                            [--remeshed | --remeshed-only] [--per-pair]\n"
@@ -66,7 +67,8 @@ const char* const usage =
     "refine_points, top and search; --spectral K refines the map in Laplace-Beltrami bases\n"
     "of K eigenfunctions (refine_dense, RefineOptions' defaults with last K; 0, the default:\n"
     "not refined); --match C makes each pair by bm::match instead (its samples, C candidates,\n"
-    "refined with --spectral; all of it timed; --same-count: the same sample count on both\n"
+    "refined with --spectral, and the best one's rival; all of it timed; --no-rival: without\n"
+    "MatchOptions' rival; --same-count: the same sample count on both\n"
     "shapes, not alike; --max-samples M: MatchOptions' max_samples); --consistent-candidates\n"
     "K, --alpha A and --skip-bordered set ConsistentOptions' candidates, alpha and\n"
     "skip_bordered; --bridge-holes S builds every shape with BuildOptions' bridge_holes S;\n"
@@ -74,8 +76,8 @@ const char* const usage =
     "of it in holes (needs meshoptimizer;\n"
     "--remeshed-only: those alone); --per-pair prints a line per pair (its mean errors,\n"
     "landmarks, share turned over, with --match the samples and signature_distance of the\n"
-    "kept candidate, whether each of the first ten sparse matches is within 0.10) to\n"
-    "standard output.\n";
+    "kept map and whether it is the rival's, whether each of the first ten sparse matches is\n"
+    "within 0.10) to standard output.\n";
 
 constexpr std::size_t scored_points = 500;  // ground-truth points scored per shape, about
 
@@ -199,7 +201,7 @@ int main(int argc, char** argv) {
   std::size_t every = 1, features = 50, max_samples = bm::MatchOptions{}.max_samples;
   unsigned threads = 2;
   bool voting = false, per_pair_lines = false, remeshed = false, same_count = false,
-       only_remeshed = false;
+       only_remeshed = false, rival = bm::MatchOptions{}.rival;
   bm::DenseOptions dense_options;
   bm::ConsistentOptions consistent;
   cli::Arguments args(argc, argv, tool);
@@ -251,6 +253,8 @@ int main(int argc, char** argv) {
         return args.usage_error("--max-samples needs an integer >= 1");
     } else if (args.is("--same-count")) {
       same_count = true;
+    } else if (args.is("--no-rival")) {
+      rival = false;
     } else if (args.is("--remeshed") || args.is("--remeshed-only")) {
       if (!remesh::available())
         return args.usage_error("--remeshed needs meshoptimizer (Debian: libmeshoptimizer-dev)");
@@ -373,6 +377,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> lines(pairs.size());
     std::vector<std::size_t> chosen(pairs.size(), features);  // --match: the samples kept
     std::vector<double> score(pairs.size(), -1);              // and its signature_distance
+    std::vector<char> rival_kept(pairs.size(), 0);            // whether it is the rival
     cli::parallel_each(pairs.size(), threads, [&](std::size_t k) {
       const dataset::Shape& a = data.shapes.at(pairs[k].first);
       const dataset::Shape& b_shape = data.shapes.at(pairs[k].second);
@@ -392,6 +397,7 @@ int main(int argc, char** argv) {
         options.spectral.count = spectral > 0 ? spectral : 1;
         options.refine_options.last = spectral;
         options.candidates = candidates;
+        options.rival = rival;
         options.alike = !same_count;
         options.max_samples = max_samples;
         options.consistent = consistent;
@@ -401,6 +407,7 @@ int main(int argc, char** argv) {
         if (found && per_pair_lines) {
           chosen[k] = found->samples;
           score[k] = found->signature_distance;
+          rival_kept[k] = found->rival;
         }
       } else {
         auto sparse = voting ? bm::vote_correspondence(da.maps, b.complete.maps)
@@ -466,12 +473,12 @@ int main(int argc, char** argv) {
         std::snprintf(
             line, sizeof line,
             "%s %s %s mean %.3f flips %.3f sparse %.2f area %.2f landmarks %zu agreed %zu/%zu "
-            "turned %.3f rounds %zu samples %zu score %.4f first %s%s\n",
+            "turned %.3f rounds %zu samples %zu score %.4f rival %d first %s%s\n",
             variant_names[variant], pairs[k].first.c_str(), pairs[k].second.c_str(),
             mean(per_pair[k].plain), mean(per_pair[k].flipped), share(per_pair[k].sparse, 0.10),
             da.kept_area, map->landmarks.size(), map->agreed, map->offered,
-            static_cast<double>(map->turned_over), map->rounds, chosen[k], score[k], first.c_str(),
-            map->low_confidence ? " low-confidence" : "");
+            static_cast<double>(map->turned_over), map->rounds, chosen[k], score[k], rival_kept[k],
+            first.c_str(), map->low_confidence ? " low-confidence" : "");
         lines[k] = line;
       }
     });
@@ -506,7 +513,8 @@ int main(int argc, char** argv) {
      << "(nearest " << dense_options.nearest << ", " << dense_options.rounds << " rounds of "
      << dense_options.refine_points << " points, "
      << (dense_options.search == bm::Search::local ? "local" : "exact") << " search)"
-     << (candidates > 0 ? ", by `match` with " + std::to_string(candidates) + " candidates"
+     << (candidates > 0 ? ", by `match` with " + std::to_string(candidates) + " candidates" +
+                              (rival ? " and the rival" : "")
                         : std::string())
      << (spectral > 0 ? ", then `refine_dense` in bases of " + std::to_string(spectral) +
                             (candidates > 0 ? " eigenfunctions (all of it timed)"
@@ -520,7 +528,7 @@ int main(int argc, char** argv) {
      << " --threads " << threads << (voting ? " --matching voting" : "")
      << (spectral > 0 ? " --spectral " + std::to_string(spectral) : std::string())
      << (candidates > 0 ? " --match " + std::to_string(candidates) : std::string())
-     << (same_count ? " --same-count" : "")
+     << (candidates > 0 && !rival ? " --no-rival" : "") << (same_count ? " --same-count" : "")
      << (max_samples != bm::MatchOptions{}.max_samples
              ? " --max-samples " + std::to_string(max_samples)
              : std::string())

@@ -187,11 +187,12 @@ def match(
     dense: bool = True,
     refine: bool = True,
     candidates: int = 2,
+    rival: bool = True,
     surface_points: bool = False,
     threads: int = 1,
     progress: Progress = None,
 ) -> Dict[str, Any]:
-    """Two meshes to their correspondence A -> B in one call: matches ((k, 2) of a, b, best first), scores, dense (as dense_correspondence's dict, refined as a whole unless refine=False; or None), refined, samples and samples_b (on A and B: `samples` on the smaller shape, the larger at its spacing unless alike=False), signature_distance (of the candidate kept), coverage, low_confidence."""
+    """Two meshes to their correspondence A -> B in one call: matches ((k, 2) of a, b, best first), scores, dense (as dense_correspondence's dict, refined as a whole unless refine=False; or None), refined, samples and samples_b (on A and B: `samples` on the smaller shape, the larger at its spacing unless alike=False), signature_distance (of the candidate kept: one of `candidates` sample counts, or with rival=True the best one's rival), coverage, low_confidence."""
 
 def retrieval_signature(mesh: Mesh, points: int = 20, options: MapOptions = ..., threads: int = 1) -> MapSet:
     """The maps of `points` farthest-point samples (paper 4.2)."""

@@ -744,8 +744,8 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "match",
       [](const Mesh& a, const Mesh& b, std::size_t samples, bool alike, std::size_t max_samples,
-         bool oriented, bool dense, bool refine, std::size_t candidates, bool surface_points,
-         unsigned threads, const py::object& progress) {
+         bool oriented, bool dense, bool refine, std::size_t candidates, bool rival,
+         bool surface_points, unsigned threads, const py::object& progress) {
         Progress p{progress, nullptr};
         bm::MatchOptions options;
         options.samples = samples;
@@ -755,6 +755,7 @@ PYBIND11_MODULE(_core, m) {
         options.dense = dense;
         options.refine = refine;
         options.candidates = candidates;
+        options.rival = rival;
         options.dense_options.surface_points = surface_points;
         options.execution = batch_options(threads, p);
         auto found = without_gil([&] { return bm::match(a, b, options); });
@@ -779,7 +780,8 @@ PYBIND11_MODULE(_core, m) {
       py::arg("alike") = bm::MatchOptions{}.alike,
       py::arg("max_samples") = bm::MatchOptions{}.max_samples, py::arg("oriented") = true,
       py::arg("dense") = true, py::arg("refine") = true,
-      py::arg("candidates") = bm::MatchOptions{}.candidates, py::arg("surface_points") = false,
+      py::arg("candidates") = bm::MatchOptions{}.candidates,
+      py::arg("rival") = bm::MatchOptions{}.rival, py::arg("surface_points") = false,
       py::arg("threads") = 1, py::arg("progress") = py::none(),
       "Two meshes to their correspondence A -> B in one call (the library's match): a dict of "
       "matches ((k, 2) of a, b, best first), scores, dense (the dict of dense_correspondence, "

@@ -255,6 +255,9 @@ def test_match_is_the_pipeline_in_one_call():
     assert c["samples"] in (20, 28) and c["signature_distance"] >= 0
     # B has 2.25 times A's area: sampled alike, it has about as many more samples.
     assert 1.5 * c["samples"] < c["samples_b"] <= 160 and c["sides"] == 2
+    # The rival is kept only when its map scores less.
+    alone = bm.match(a, b, samples=20, rival=False)
+    assert c["signature_distance"] <= alone["signature_distance"]
     unrefined = bm.match(a, b, samples=20, refine=False, alike=False)
     assert not unrefined["refined"] and unrefined["samples"] == unrefined["samples_b"] == 20
     assert unrefined["signature_distance"] == -1

@@ -8365,6 +8365,16 @@ void refined_result(const Mesh<Scalar, Index>& mesh_b, const ZoomOutStep& step,
   }
 }
 
+// r = s^2 area(A) / area(B), s the map's scale (1 when unknown): the share of B's area that
+// A's image covers when A is a part of B (above 1 when B is a part of A).
+template <class Scalar, class Index>
+double scaled_area_ratio(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
+                         const DenseCorrespondence<Scalar, Index>& map) {
+  const double scale = map.scale > 0 ? static_cast<double>(map.scale) : 1.0;
+  return scale * scale * static_cast<double>(mesh_a.total_area()) /
+         static_cast<double>(mesh_b.total_area());
+}
+
 }  // namespace detail
 
 template <class Scalar, class Index>
@@ -8378,13 +8388,10 @@ Result<DenseCorrespondence<Scalar, Index>> refine_dense(
   if (status) status = detail::check_refine_options(options);
   if (status) status = detail::check_map_and_bases(mesh_a, mesh_b, map, basis_a, basis_b);
   if (!status) return status;
-  const double scale = map.scale > 0 ? static_cast<double>(map.scale) : 1.0;
   // Clamped: past a million to one, no basis of either shape resolves the other.
-  const double ratio =
-      std::clamp(options.area_ratio > 0 ? options.area_ratio
-                                        : scale * scale * static_cast<double>(mesh_a.total_area()) /
-                                              static_cast<double>(mesh_b.total_area()),
-                 1e-6, 1e6);
+  const double ratio = std::clamp(
+      options.area_ratio > 0 ? options.area_ratio : detail::scaled_area_ratio(mesh_a, mesh_b, map),
+      1e-6, 1e6);
   std::vector<Id> image(map.image.size(), no_id);
   for (std::size_t v = 0; v < image.size(); ++v) {
     if (map.image[v] != map.unmatched)
@@ -8760,21 +8767,20 @@ Result<Candidate<Scalar, Index>> rival(const Mesh<Scalar, Index>& a, const Mesh<
   const Described<Scalar, Index>& da = out.described.first;
   const Described<Scalar, Index>& db = out.described.second;
   const Scalar spacing = feature_spacing(db.fields);
-  const DenseCorrespondence<Scalar, Index>* map = &kept.dense;
-  Candidate<Scalar, Index> away;  // the matching away from the kept map
-  const Scalar radius[2] = {Scalar(1.5) * spacing, spacing};
-  for (int round = 0; round < 2; ++round) {
-    Candidate<Scalar, Index>& next = round == 0 ? away : out;
-    const Execution phase = phase_of(execution, 5000 * static_cast<std::size_t>(round),
-                                     5000 * static_cast<std::size_t>(round + 1), match_total);
+  // One round, on [begin, begin + 5000) of the scale: the matching under the mask, its map.
+  auto one_round = [&](const Allowed& allowed, std::size_t begin, Candidate<Scalar, Index>& into) {
+    const Execution phase = phase_of(execution, begin, begin + 5000, match_total);
     auto matches = consistent_matching(da.maps, da.fields, db.maps, db.fields, options.consistent,
-                                       allowed_by_map(da, db, *map, radius[round], round == 1),
-                                       phase_of(phase, 0, 5000, match_total));
+                                       allowed, phase_of(phase, 0, 5000, match_total));
     if (!matches) return matches.status();
-    next.matches = std::move(*matches);
-    if (Status status = map_candidate(a, b, options, bases, phase, next); !status) return status;
-    map = &next.dense;
-  }
+    into.matches = std::move(*matches);
+    return map_candidate(a, b, options, bases, phase, into);
+  };
+  Candidate<Scalar, Index> away;  // the matching away from the kept map
+  Status status =
+      one_round(allowed_by_map(da, db, kept.dense, Scalar(1.5) * spacing, false), 0, away);
+  if (status) status = one_round(allowed_by_map(da, db, away.dense, spacing, true), 5000, out);
+  if (!status) return status;
   return out;
 }
 
@@ -8803,17 +8809,15 @@ bool flagged(const Candidate<Scalar, Index>& c) {
   return doubtful_matches(c.matches, c.described.first.fields.size()) || c.dense.low_confidence;
 }
 
-// Whether A and its image cover about as much surface (r = s^2 area(A) / area(B), s the map's
-// scale, within [0.85, 1 / 0.85]): the pairs the rival is tried on. On a part, the wave kernel
+// Whether A and its image cover about as much surface (scaled_area_ratio within [0.85,
+// 1 / 0.85]): the pairs the rival is tried on. On a part, the wave kernel
 // signatures near its cut are the part's, not the whole's, and signature_distance follows the
 // partiality more than the map: on every 4th TOSCA pair cut by 40% the rival, where its map
 // scored less, was the worse map on 10 of 14 pairs (docs/evaluation.md).
 template <class Scalar, class Index>
 bool whole_pair(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
                 const DenseCorrespondence<Scalar, Index>& map) {
-  const double scale = map.scale > 0 ? static_cast<double>(map.scale) : 1.0;
-  const double r =
-      scale * scale * static_cast<double>(a.total_area()) / static_cast<double>(b.total_area());
+  const double r = scaled_area_ratio(a, b, map);
   return r >= 0.85 && r <= 1 / 0.85;
 }
 

@@ -255,6 +255,16 @@ void refined_result(const Mesh<Scalar, Index>& mesh_b, const ZoomOutStep& step,
   }
 }
 
+// r = s^2 area(A) / area(B), s the map's scale (1 when unknown): the share of B's area that
+// A's image covers when A is a part of B (above 1 when B is a part of A).
+template <class Scalar, class Index>
+double scaled_area_ratio(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
+                         const DenseCorrespondence<Scalar, Index>& map) {
+  const double scale = map.scale > 0 ? static_cast<double>(map.scale) : 1.0;
+  return scale * scale * static_cast<double>(mesh_a.total_area()) /
+         static_cast<double>(mesh_b.total_area());
+}
+
 }  // namespace detail
 
 template <class Scalar, class Index>
@@ -268,13 +278,10 @@ Result<DenseCorrespondence<Scalar, Index>> refine_dense(
   if (status) status = detail::check_refine_options(options);
   if (status) status = detail::check_map_and_bases(mesh_a, mesh_b, map, basis_a, basis_b);
   if (!status) return status;
-  const double scale = map.scale > 0 ? static_cast<double>(map.scale) : 1.0;
   // Clamped: past a million to one, no basis of either shape resolves the other.
-  const double ratio =
-      std::clamp(options.area_ratio > 0 ? options.area_ratio
-                                        : scale * scale * static_cast<double>(mesh_a.total_area()) /
-                                              static_cast<double>(mesh_b.total_area()),
-                 1e-6, 1e6);
+  const double ratio = std::clamp(
+      options.area_ratio > 0 ? options.area_ratio : detail::scaled_area_ratio(mesh_a, mesh_b, map),
+      1e-6, 1e6);
   std::vector<Id> image(map.image.size(), no_id);
   for (std::size_t v = 0; v < image.size(); ++v) {
     if (map.image[v] != map.unmatched)

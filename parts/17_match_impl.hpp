@@ -264,21 +264,20 @@ Result<Candidate<Scalar, Index>> rival(const Mesh<Scalar, Index>& a, const Mesh<
   const Described<Scalar, Index>& da = out.described.first;
   const Described<Scalar, Index>& db = out.described.second;
   const Scalar spacing = feature_spacing(db.fields);
-  const DenseCorrespondence<Scalar, Index>* map = &kept.dense;
-  Candidate<Scalar, Index> away;  // the matching away from the kept map
-  const Scalar radius[2] = {Scalar(1.5) * spacing, spacing};
-  for (int round = 0; round < 2; ++round) {
-    Candidate<Scalar, Index>& next = round == 0 ? away : out;
-    const Execution phase = phase_of(execution, 5000 * static_cast<std::size_t>(round),
-                                     5000 * static_cast<std::size_t>(round + 1), match_total);
+  // One round, on [begin, begin + 5000) of the scale: the matching under the mask, its map.
+  auto one_round = [&](const Allowed& allowed, std::size_t begin, Candidate<Scalar, Index>& into) {
+    const Execution phase = phase_of(execution, begin, begin + 5000, match_total);
     auto matches = consistent_matching(da.maps, da.fields, db.maps, db.fields, options.consistent,
-                                       allowed_by_map(da, db, *map, radius[round], round == 1),
-                                       phase_of(phase, 0, 5000, match_total));
+                                       allowed, phase_of(phase, 0, 5000, match_total));
     if (!matches) return matches.status();
-    next.matches = std::move(*matches);
-    if (Status status = map_candidate(a, b, options, bases, phase, next); !status) return status;
-    map = &next.dense;
-  }
+    into.matches = std::move(*matches);
+    return map_candidate(a, b, options, bases, phase, into);
+  };
+  Candidate<Scalar, Index> away;  // the matching away from the kept map
+  Status status =
+      one_round(allowed_by_map(da, db, kept.dense, Scalar(1.5) * spacing, false), 0, away);
+  if (status) status = one_round(allowed_by_map(da, db, away.dense, spacing, true), 5000, out);
+  if (!status) return status;
   return out;
 }
 
@@ -307,17 +306,15 @@ bool flagged(const Candidate<Scalar, Index>& c) {
   return doubtful_matches(c.matches, c.described.first.fields.size()) || c.dense.low_confidence;
 }
 
-// Whether A and its image cover about as much surface (r = s^2 area(A) / area(B), s the map's
-// scale, within [0.85, 1 / 0.85]): the pairs the rival is tried on. On a part, the wave kernel
+// Whether A and its image cover about as much surface (scaled_area_ratio within [0.85,
+// 1 / 0.85]): the pairs the rival is tried on. On a part, the wave kernel
 // signatures near its cut are the part's, not the whole's, and signature_distance follows the
 // partiality more than the map: on every 4th TOSCA pair cut by 40% the rival, where its map
 // scored less, was the worse map on 10 of 14 pairs (docs/evaluation.md).
 template <class Scalar, class Index>
 bool whole_pair(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
                 const DenseCorrespondence<Scalar, Index>& map) {
-  const double scale = map.scale > 0 ? static_cast<double>(map.scale) : 1.0;
-  const double r =
-      scale * scale * static_cast<double>(a.total_area()) / static_cast<double>(b.total_area());
+  const double r = scaled_area_ratio(a, b, map);
   return r >= 0.85 && r <= 1 / 0.85;
 }
 

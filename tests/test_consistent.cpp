@@ -43,6 +43,20 @@ double error_on(const MeshD& mesh, std::uint32_t from, std::uint32_t to) {
   return solver.distance_id(to) / std::sqrt(mesh.total_area());
 }
 
+// The vertex of `mesh` nearest to v's position with its coordinates multiplied by `signs`.
+std::uint32_t reflected(const MeshD& mesh, std::uint32_t v, std::array<double, 3> signs) {
+  const auto p = mesh.position(v);
+  std::uint32_t best = v;
+  double nearest = 1e300;
+  for (std::uint32_t u = 0; u < mesh.vertex_count(); ++u) {
+    const auto q = mesh.position(u);
+    double d = 0;
+    for (int k = 0; k < 3; ++k) d += (q[k] - signs[k] * p[k]) * (q[k] - signs[k] * p[k]);
+    if (d < nearest) nearest = d, best = u;
+  }
+  return best;
+}
+
 // The figure posed, rotated and scaled: vertex v is the same point of the body as v of rest.
 mesh_io::MeshData posed(const mesh_io::MeshData& rest, double scale) {
   mesh_io::MeshData m = figure::pose(rest, {-0.9, 0.6, 0.45, -0.35});
@@ -97,18 +111,7 @@ TEST_CASE("a left-right symmetric shape and its re-posed copy: no match is flipp
   // The figure is symmetric about x = 0: its mirror vertex is the one nearest to (-x, y, z).
   const mesh_io::MeshData rest = figure::make(0.09);
   const MeshD rest_mesh = build_ok(rest);
-  auto mirror = [&](std::uint32_t v) {
-    const auto p = rest_mesh.position(v);
-    std::uint32_t best = v;
-    double nearest = 1e300;
-    for (std::uint32_t u = 0; u < rest_mesh.vertex_count(); ++u) {
-      const auto q = rest_mesh.position(u);
-      const double d = (q[0] + p[0]) * (q[0] + p[0]) + (q[1] - p[1]) * (q[1] - p[1]) +
-                       (q[2] - p[2]) * (q[2] - p[2]);
-      if (d < nearest) nearest = d, best = u;
-    }
-    return best;
-  };
+  auto mirror = [&](std::uint32_t v) { return reflected(rest_mesh, v, {-1, 1, 1}); };
   const Shape a = shape_of(rest), b = shape_of(posed(rest, 1.0));
   const Matches matches = consistent(a, b);
   REQUIRE(matches.size() >= 28);
@@ -130,18 +133,7 @@ TEST_CASE("kept away from the right map, a figure and its re-posed copy match by
   // the body, and the maps' sides rule out the mirror.
   const mesh_io::MeshData rest = figure::make(0.09);
   const Shape a = shape_of(rest), b = shape_of(posed(rest, 1.0));
-  auto turned = [&](std::uint32_t v) {
-    const auto p = a.mesh.position(v);
-    std::uint32_t best = v;
-    double nearest = 1e300;
-    for (std::uint32_t u = 0; u < a.mesh.vertex_count(); ++u) {
-      const auto q = a.mesh.position(u);
-      const double d = (q[0] + p[0]) * (q[0] + p[0]) + (q[1] - p[1]) * (q[1] - p[1]) +
-                       (q[2] + p[2]) * (q[2] + p[2]);
-      if (d < nearest) nearest = d, best = u;
-    }
-    return best;
-  };
+  auto turned = [&](std::uint32_t v) { return reflected(a.mesh, v, {-1, 1, -1}); };
   const std::size_t na = a.fields.size(), nb = b.fields.size();
   const double radius = 1.5 * bm::detail::feature_spacing(b.fields);
   bm::detail::Allowed away{std::vector<char>(na * nb), nb};

@@ -51,7 +51,7 @@ std::uint32_t reflected(const MeshD& mesh, std::uint32_t v, std::array<double, 3
   for (std::uint32_t u = 0; u < mesh.vertex_count(); ++u) {
     const auto q = mesh.position(u);
     double d = 0;
-    for (int k = 0; k < 3; ++k) d += (q[k] - signs[k] * p[k]) * (q[k] - signs[k] * p[k]);
+    for (std::size_t k = 0; k < 3; ++k) d += (q[k] - signs[k] * p[k]) * (q[k] - signs[k] * p[k]);
     if (d < nearest) nearest = d, best = u;
   }
   return best;

@@ -174,6 +174,7 @@ struct Candidate {
   Matches<Scalar, Index> matches;
   DescribedPair<Scalar, Index> described;  // A's samples and maps, and B's
   std::size_t samples_b = 0;
+  Votes votes;  // the consistent matching's (consistent_votes), for the rival's matchings
   DenseCorrespondence<Scalar, Index> dense;
   bool refined = false;
   double score = -1;   // signature_distance of the refined map
@@ -217,11 +218,12 @@ Result<Candidate<Scalar, Index>> candidate(const Mesh<Scalar, Index>& a,
   const Described<Scalar, Index>& described_a = out.described.first;
   const Described<Scalar, Index>& described_b = out.described.second;
   out.samples_b = described_b.fields.size();
-  auto matches = consistent_correspondence(described_a.maps, described_a.fields, described_b.maps,
-                                           described_b.fields, options.consistent,
-                                           phase_of(execution, 4000, 5000, match_total));
-  if (!matches) return matches.status();
-  out.matches = std::move(*matches);
+  auto voted =
+      voted_matching(described_a.maps, described_a.fields, described_b.maps, described_b.fields,
+                     options.consistent, phase_of(execution, 4000, 5000, match_total));
+  if (!voted) return voted.status();
+  out.matches = std::move(voted->matches);
+  out.votes = std::move(voted->votes);
   if (!options.dense) return out;
   if (Status status = map_candidate(a, b, options, bases, execution, out); !status) return status;
   return out;
@@ -260,6 +262,7 @@ Result<Candidate<Scalar, Index>> rival(const Mesh<Scalar, Index>& a, const Mesh<
   Candidate<Scalar, Index> out;
   out.described = kept.described;
   out.samples_b = kept.samples_b;
+  out.votes = kept.votes;
   out.rival = true;
   const Described<Scalar, Index>& da = out.described.first;
   const Described<Scalar, Index>& db = out.described.second;
@@ -268,7 +271,7 @@ Result<Candidate<Scalar, Index>> rival(const Mesh<Scalar, Index>& a, const Mesh<
   auto one_round = [&](const Allowed& allowed, std::size_t begin, Candidate<Scalar, Index>& into) {
     const Execution phase = phase_of(execution, begin, begin + 5000, match_total);
     auto matches = consistent_matching(da.maps, da.fields, db.maps, db.fields, options.consistent,
-                                       allowed, phase_of(phase, 0, 5000, match_total));
+                                       allowed, kept.votes, phase_of(phase, 0, 5000, match_total));
     if (!matches) return matches.status();
     into.matches = std::move(*matches);
     return map_candidate(a, b, options, bases, phase, into);

@@ -5278,26 +5278,59 @@ Result<Matches<Scalar, Index>> located_matches(
   return matches;
 }
 
-// consistent_correspondence with the features of B each feature of A may take.
+// The options, both map sets and their fields, as consistent correspondence needs them.
 template <class Scalar, class Index>
-Result<Matches<Scalar, Index>> consistent_matching(
-    const MapSet<Scalar, Index>& maps_a, const GeodesicFields<Scalar, Index>& fields_a,
-    const MapSet<Scalar, Index>& maps_b, const GeodesicFields<Scalar, Index>& fields_b,
-    const ConsistentOptions& options, const Allowed& allowed, const Execution& execution) {
+Status check_consistent_inputs(const MapSet<Scalar, Index>& maps_a,
+                               const GeodesicFields<Scalar, Index>& fields_a,
+                               const MapSet<Scalar, Index>& maps_b,
+                               const GeodesicFields<Scalar, Index>& fields_b,
+                               const ConsistentOptions& options) {
   Status status = check_consistent_options(options);
   if (status) status = check_comparable(maps_a, maps_b, MapKind::bilateral);
   if (status) status = check_maps_and_fields(maps_a, fields_a, "A");
   if (status) status = check_maps_and_fields(maps_b, fields_b, "B");
+  return status;
+}
+
+// Whether the consistent matching of these sets leaves bordered maps out
+// (ConsistentOptions::skip_bordered): not when either set is mostly bordered.
+template <class Scalar, class Index>
+bool skips_bordered(const MapSet<Scalar, Index>& maps_a, const MapSet<Scalar, Index>& maps_b,
+                    const ConsistentOptions& options) {
+  return options.skip_bordered && !mostly_bordered(maps_a) && !mostly_bordered(maps_b);
+}
+
+// The votes consistent correspondence starts from (cast_votes, without the maps it leaves
+// out). They do not depend on which features may be taken, so match()'s rival matchings
+// reuse its candidate's.
+template <class Scalar, class Index>
+Result<Votes> consistent_votes(const MapSet<Scalar, Index>& maps_a,
+                               const MapSet<Scalar, Index>& maps_b,
+                               const ConsistentOptions& options, const Execution& execution) {
+  return cast_votes(maps_a, maps_b, execution, skips_bordered(maps_a, maps_b, options));
+}
+
+// consistent_correspondence from its votes (consistent_votes of the same sets and options),
+// with the features of B each feature of A may take; on [1000, 4000) of its scale of 4000
+// (the votes, [0, 1000)).
+template <class Scalar, class Index>
+Result<Matches<Scalar, Index>> consistent_matching(const MapSet<Scalar, Index>& maps_a,
+                                                   const GeodesicFields<Scalar, Index>& fields_a,
+                                                   const MapSet<Scalar, Index>& maps_b,
+                                                   const GeodesicFields<Scalar, Index>& fields_b,
+                                                   const ConsistentOptions& options,
+                                                   const Allowed& allowed, const Votes& votes,
+                                                   const Execution& execution) {
+  Status status = check_consistent_inputs(maps_a, fields_a, maps_b, fields_b, options);
   if (!status) return status;
   const std::size_t na = maps_a.points.size(), nb = maps_b.points.size();
-  // Progress, on a scale of 4000: the votes, the affinity, the rounds, the locations.
+  if (votes.na != na || votes.nb != nb || votes.count.size() != na * nb) {
+    return failure(Error::invalid_argument, "the votes are not those of the map sets' features");
+  }
   constexpr std::size_t total = 4000;
-  const bool skip_bordered =
-      options.skip_bordered && !mostly_bordered(maps_a) && !mostly_bordered(maps_b);
-  auto votes = cast_votes(maps_a, maps_b, phase_of(execution, 0, 1000, total), skip_bordered);
-  if (!votes) return votes.status();
-  const auto candidates = vote_candidates(*votes, options.candidates, allowed);
-  PairCost<Scalar, Index> cost(maps_a, fields_a, maps_b, fields_b, options.alpha, skip_bordered);
+  const auto candidates = vote_candidates(votes, options.candidates, allowed);
+  PairCost<Scalar, Index> cost(maps_a, fields_a, maps_b, fields_b, options.alpha,
+                               skips_bordered(maps_a, maps_b, options));
   std::vector<std::size_t> top(na, npos);
   for (const auto& [p, r] : candidates) {
     if (top[p] == npos) top[p] = r;  // each feature's most voted comes first
@@ -5314,8 +5347,32 @@ Result<Matches<Scalar, Index>> consistent_matching(
   status =
       refine_rounds(cost, nb, options, allowed, *image, supports, execution, 2000, 3000, total);
   if (!status) return status;
-  return located_matches(cost, maps_a, maps_b, fields_b, *votes, *image, supports, options, allowed,
+  return located_matches(cost, maps_a, maps_b, fields_b, votes, *image, supports, options, allowed,
                          phase_of(execution, 3000, total, total));
+}
+
+// consistent_correspondence, and the votes it started from.
+template <class Scalar, class Index>
+struct VotedMatches {
+  Matches<Scalar, Index> matches;
+  Votes votes;
+};
+
+template <class Scalar, class Index>
+Result<VotedMatches<Scalar, Index>> voted_matching(const MapSet<Scalar, Index>& maps_a,
+                                                   const GeodesicFields<Scalar, Index>& fields_a,
+                                                   const MapSet<Scalar, Index>& maps_b,
+                                                   const GeodesicFields<Scalar, Index>& fields_b,
+                                                   const ConsistentOptions& options,
+                                                   const Execution& execution) {
+  Status status = check_consistent_inputs(maps_a, fields_a, maps_b, fields_b, options);
+  if (!status) return status;
+  auto votes = consistent_votes(maps_a, maps_b, options, phase_of(execution, 0, 1000, 4000));
+  if (!votes) return votes.status();
+  auto matches = consistent_matching(maps_a, fields_a, maps_b, fields_b, options, Allowed{}, *votes,
+                                     execution);
+  if (!matches) return matches.status();
+  return VotedMatches<Scalar, Index>{std::move(*matches), std::move(*votes)};
 }
 
 }  // namespace detail
@@ -5325,8 +5382,9 @@ Result<Matches<Scalar, Index>> consistent_correspondence(
     const MapSet<Scalar, Index>& maps_a, const GeodesicFields<Scalar, Index>& fields_a,
     const MapSet<Scalar, Index>& maps_b, const GeodesicFields<Scalar, Index>& fields_b,
     const ConsistentOptions& options, const Execution& execution) {
-  return detail::consistent_matching(maps_a, fields_a, maps_b, fields_b, options, detail::Allowed{},
-                                     execution);
+  auto voted = detail::voted_matching(maps_a, fields_a, maps_b, fields_b, options, execution);
+  if (!voted) return voted.status();
+  return std::move(voted->matches);
 }
 
 // --------------------------------------------------------------------------------------------
@@ -8677,6 +8735,7 @@ struct Candidate {
   Matches<Scalar, Index> matches;
   DescribedPair<Scalar, Index> described;  // A's samples and maps, and B's
   std::size_t samples_b = 0;
+  Votes votes;  // the consistent matching's (consistent_votes), for the rival's matchings
   DenseCorrespondence<Scalar, Index> dense;
   bool refined = false;
   double score = -1;   // signature_distance of the refined map
@@ -8720,11 +8779,12 @@ Result<Candidate<Scalar, Index>> candidate(const Mesh<Scalar, Index>& a,
   const Described<Scalar, Index>& described_a = out.described.first;
   const Described<Scalar, Index>& described_b = out.described.second;
   out.samples_b = described_b.fields.size();
-  auto matches = consistent_correspondence(described_a.maps, described_a.fields, described_b.maps,
-                                           described_b.fields, options.consistent,
-                                           phase_of(execution, 4000, 5000, match_total));
-  if (!matches) return matches.status();
-  out.matches = std::move(*matches);
+  auto voted =
+      voted_matching(described_a.maps, described_a.fields, described_b.maps, described_b.fields,
+                     options.consistent, phase_of(execution, 4000, 5000, match_total));
+  if (!voted) return voted.status();
+  out.matches = std::move(voted->matches);
+  out.votes = std::move(voted->votes);
   if (!options.dense) return out;
   if (Status status = map_candidate(a, b, options, bases, execution, out); !status) return status;
   return out;
@@ -8763,6 +8823,7 @@ Result<Candidate<Scalar, Index>> rival(const Mesh<Scalar, Index>& a, const Mesh<
   Candidate<Scalar, Index> out;
   out.described = kept.described;
   out.samples_b = kept.samples_b;
+  out.votes = kept.votes;
   out.rival = true;
   const Described<Scalar, Index>& da = out.described.first;
   const Described<Scalar, Index>& db = out.described.second;
@@ -8771,7 +8832,7 @@ Result<Candidate<Scalar, Index>> rival(const Mesh<Scalar, Index>& a, const Mesh<
   auto one_round = [&](const Allowed& allowed, std::size_t begin, Candidate<Scalar, Index>& into) {
     const Execution phase = phase_of(execution, begin, begin + 5000, match_total);
     auto matches = consistent_matching(da.maps, da.fields, db.maps, db.fields, options.consistent,
-                                       allowed, phase_of(phase, 0, 5000, match_total));
+                                       allowed, kept.votes, phase_of(phase, 0, 5000, match_total));
     if (!matches) return matches.status();
     into.matches = std::move(*matches);
     return map_candidate(a, b, options, bases, phase, into);

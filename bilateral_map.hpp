@@ -1112,10 +1112,12 @@ struct Matches : std::vector<Match<Scalar, Index>> {
 };
 
 // The nearest descriptor of a set to a query under L1, exactly as a brute-force scan finds it
-// (smallest distance, then lowest index), but pruned by three lower bounds on the L1 distance
+// (smallest distance, then lowest index), but pruned by four lower bounds on the L1 distance
 // |x - y|_1: candidates are visited in order of a one-dimensional key whose gap bounds it; a
-// candidate whose block sums (8 runs of bins) differ by more than the best so far is skipped;
-// and each remaining distance stops accumulating once it passes the best.
+// candidate whose block sums (8 runs of bins) differ by more than the best so far is skipped,
+// and so is one whose sums of consecutive pairs of bins do (on TOSCA's maps the first test
+// lets about half of the candidates visited through, the second a sixth of those); and each
+// remaining distance stops accumulating once it passes the best.
 template <class Scalar>
 class NearestMap {
  public:
@@ -1133,9 +1135,12 @@ class NearestMap {
   Scalar key_of(const Scalar* descriptor) const;
   std::array<Scalar, blocks> block_sums(const Scalar* descriptor) const;
   std::size_t bins_ = 0;
+  std::size_t pairs_ = 0;       // (bins_ + 1) / 2
   std::vector<Scalar> values_;  // defined descriptors, sorted by key, contiguous
   std::vector<Scalar> keys_;
+  std::vector<Scalar> pair_sums(const Scalar* descriptor) const;
   std::vector<std::array<Scalar, blocks>> block_sums_;
+  std::vector<Scalar> pair_sums_;  // per row, pair_sums of its descriptor
   std::vector<std::size_t> ids_;
   std::vector<std::size_t> row_of_id_;  // per map index of the set: its row, or npos
   Scalar largest_mass_ = 0;             // the largest sum of |values| of a stored descriptor
@@ -4601,9 +4606,19 @@ std::array<Scalar, NearestMap<Scalar>::blocks> NearestMap<Scalar>::block_sums(
   return sums;
 }
 
+// The sums of bins 2k and 2k + 1 (the last alone when the count is odd): the sum of their
+// gaps is <= |x - y|_1, and closer to it than the block sums' (runs of 2 instead of bins / 8).
+template <class Scalar>
+std::vector<Scalar> NearestMap<Scalar>::pair_sums(const Scalar* descriptor) const {
+  std::vector<Scalar> sums(pairs_, Scalar(0));
+  for (std::size_t k = 0; k < bins_; ++k) sums[k / 2] += descriptor[k];
+  return sums;
+}
+
 template <class Scalar>
 template <class Index>
-NearestMap<Scalar>::NearestMap(const MapSet<Scalar, Index>& set) : bins_(set.values_per_map()) {
+NearestMap<Scalar>::NearestMap(const MapSet<Scalar, Index>& set)
+    : bins_(set.values_per_map()), pairs_((set.values_per_map() + 1) / 2) {
   // The defined maps whose values are all there and finite: the functions that build an index
   // check their sets first, and one built from a caller's set by hand leaves the rest out.
   auto usable = [&](std::size_t k) {
@@ -4625,6 +4640,8 @@ NearestMap<Scalar>::NearestMap(const MapSet<Scalar, Index>& set) : bins_(set.val
     for (std::size_t k = 0; k < bins_; ++k) mass += std::abs(set.map(keyed[r].second)[k]);
     largest_mass_ = std::max(largest_mass_, mass);
     block_sums_.push_back(block_sums(set.map(keyed[r].second)));
+    const std::vector<Scalar> sums = pair_sums(set.map(keyed[r].second));
+    pair_sums_.insert(pair_sums_.end(), sums.begin(), sums.end());
     std::copy(set.map(keyed[r].second), set.map(keyed[r].second) + bins_,
               values_.begin() + static_cast<std::ptrdiff_t>(r * bins_));
   }
@@ -4660,9 +4677,14 @@ std::pair<std::size_t, Scalar> NearestMap<Scalar>::nearest(const Scalar* query,
     return sum;
   };
   const auto query_blocks = block_sums(query);
+  const std::vector<Scalar> query_pairs = pair_sums(query);
   auto consider = [&](std::size_t r) {
     Scalar bound = 0;
     for (std::size_t b = 0; b < blocks; ++b) bound += std::abs(query_blocks[b] - block_sums_[r][b]);
+    if (bound > best + slack) return;
+    const Scalar* sums = pair_sums_.data() + r * pairs_;
+    bound = 0;
+    for (std::size_t b = 0; b < pairs_; ++b) bound += std::abs(query_pairs[b] - sums[b]);
     if (bound > best + slack) return;
     const Scalar d = distance_below(r, best);
     if (d < best || (d == best && ids_[r] < best_id)) {

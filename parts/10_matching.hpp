@@ -45,10 +45,12 @@ struct Matches : std::vector<Match<Scalar, Index>> {
 };
 
 // The nearest descriptor of a set to a query under L1, exactly as a brute-force scan finds it
-// (smallest distance, then lowest index), but pruned by three lower bounds on the L1 distance
+// (smallest distance, then lowest index), but pruned by four lower bounds on the L1 distance
 // |x - y|_1: candidates are visited in order of a one-dimensional key whose gap bounds it; a
-// candidate whose block sums (8 runs of bins) differ by more than the best so far is skipped;
-// and each remaining distance stops accumulating once it passes the best.
+// candidate whose block sums (8 runs of bins) differ by more than the best so far is skipped,
+// and so is one whose sums of consecutive pairs of bins do (on TOSCA's maps the first test
+// lets about half of the candidates visited through, the second a sixth of those); and each
+// remaining distance stops accumulating once it passes the best.
 template <class Scalar>
 class NearestMap {
  public:
@@ -66,9 +68,12 @@ class NearestMap {
   Scalar key_of(const Scalar* descriptor) const;
   std::array<Scalar, blocks> block_sums(const Scalar* descriptor) const;
   std::size_t bins_ = 0;
+  std::size_t pairs_ = 0;       // (bins_ + 1) / 2
   std::vector<Scalar> values_;  // defined descriptors, sorted by key, contiguous
   std::vector<Scalar> keys_;
+  std::vector<Scalar> pair_sums(const Scalar* descriptor) const;
   std::vector<std::array<Scalar, blocks>> block_sums_;
+  std::vector<Scalar> pair_sums_;  // per row, pair_sums of its descriptor
   std::vector<std::size_t> ids_;
   std::vector<std::size_t> row_of_id_;  // per map index of the set: its row, or npos
   Scalar largest_mass_ = 0;             // the largest sum of |values| of a stored descriptor

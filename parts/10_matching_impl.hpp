@@ -87,9 +87,19 @@ std::array<Scalar, NearestMap<Scalar>::blocks> NearestMap<Scalar>::block_sums(
   return sums;
 }
 
+// The sums of bins 2k and 2k + 1 (the last alone when the count is odd): the sum of their
+// gaps is <= |x - y|_1, and closer to it than the block sums' (runs of 2 instead of bins / 8).
+template <class Scalar>
+std::vector<Scalar> NearestMap<Scalar>::pair_sums(const Scalar* descriptor) const {
+  std::vector<Scalar> sums(pairs_, Scalar(0));
+  for (std::size_t k = 0; k < bins_; ++k) sums[k / 2] += descriptor[k];
+  return sums;
+}
+
 template <class Scalar>
 template <class Index>
-NearestMap<Scalar>::NearestMap(const MapSet<Scalar, Index>& set) : bins_(set.values_per_map()) {
+NearestMap<Scalar>::NearestMap(const MapSet<Scalar, Index>& set)
+    : bins_(set.values_per_map()), pairs_((set.values_per_map() + 1) / 2) {
   // The defined maps whose values are all there and finite: the functions that build an index
   // check their sets first, and one built from a caller's set by hand leaves the rest out.
   auto usable = [&](std::size_t k) {
@@ -111,6 +121,8 @@ NearestMap<Scalar>::NearestMap(const MapSet<Scalar, Index>& set) : bins_(set.val
     for (std::size_t k = 0; k < bins_; ++k) mass += std::abs(set.map(keyed[r].second)[k]);
     largest_mass_ = std::max(largest_mass_, mass);
     block_sums_.push_back(block_sums(set.map(keyed[r].second)));
+    const std::vector<Scalar> sums = pair_sums(set.map(keyed[r].second));
+    pair_sums_.insert(pair_sums_.end(), sums.begin(), sums.end());
     std::copy(set.map(keyed[r].second), set.map(keyed[r].second) + bins_,
               values_.begin() + static_cast<std::ptrdiff_t>(r * bins_));
   }
@@ -146,9 +158,14 @@ std::pair<std::size_t, Scalar> NearestMap<Scalar>::nearest(const Scalar* query,
     return sum;
   };
   const auto query_blocks = block_sums(query);
+  const std::vector<Scalar> query_pairs = pair_sums(query);
   auto consider = [&](std::size_t r) {
     Scalar bound = 0;
     for (std::size_t b = 0; b < blocks; ++b) bound += std::abs(query_blocks[b] - block_sums_[r][b]);
+    if (bound > best + slack) return;
+    const Scalar* sums = pair_sums_.data() + r * pairs_;
+    bound = 0;
+    for (std::size_t b = 0; b < pairs_; ++b) bound += std::abs(query_pairs[b] - sums[b]);
     if (bound > best + slack) return;
     const Scalar d = distance_below(r, best);
     if (d < best || (d == best && ids_[r] < best_id)) {

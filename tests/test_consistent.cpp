@@ -140,8 +140,11 @@ TEST_CASE("kept away from the right map, a figure and its re-posed copy match by
   for (std::size_t p = 0; p < na; ++p)
     for (std::size_t r = 0; r < nb; ++r)
       away.mask[p * nb + r] = !(b.fields.distances(r)[a.fields.sources[p]] < radius);
-  auto found = bm::detail::consistent_matching(a.maps, a.fields, b.maps, b.fields,
-                                               bm::ConsistentOptions{}, away, bm::Execution{});
+  const bm::ConsistentOptions options;
+  auto votes = bm::detail::consistent_votes(a.maps, b.maps, options, bm::Execution{});
+  REQUIRE(votes.ok());
+  auto found = bm::detail::consistent_matching(a.maps, a.fields, b.maps, b.fields, options, away,
+                                               *votes, bm::Execution{});
   REQUIRE_MESSAGE(found.ok(), found.status().message());
   // Every feature far from its own half turn finds it; none takes a feature it may not.
   std::size_t apart = 0, right = 0;
@@ -154,10 +157,15 @@ TEST_CASE("kept away from the right map, a figure and its re-posed copy match by
   CHECK(apart >= 15);
   CHECK(right >= apart * 9 / 10);
   // With no mask, the same as consistent_correspondence.
-  auto plain =
-      bm::detail::consistent_matching(a.maps, a.fields, b.maps, b.fields, bm::ConsistentOptions{},
-                                      bm::detail::Allowed{}, bm::Execution{});
+  auto plain = bm::detail::consistent_matching(a.maps, a.fields, b.maps, b.fields, options,
+                                               bm::detail::Allowed{}, *votes, bm::Execution{});
   REQUIRE(plain.ok());
+  // Votes of other features are refused, by name.
+  auto other =
+      bm::detail::consistent_matching(a.maps, a.fields, b.maps, b.fields, options,
+                                      bm::detail::Allowed{}, bm::detail::Votes{}, bm::Execution{});
+  REQUIRE_FALSE(other.ok());
+  CHECK(other.status().message().find("votes") != std::string::npos);
   const Matches direct = consistent(a, b);
   REQUIRE(plain->size() == direct.size());
   for (std::size_t k = 0; k < direct.size(); ++k) CHECK((*plain)[k].b == direct[k].b);

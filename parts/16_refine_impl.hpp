@@ -265,6 +265,15 @@ double scaled_area_ratio(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, I
          static_cast<double>(mesh_b.total_area());
 }
 
+// The ratio refine_dense and match()'s choice of a partial pair's rival work with: `given`
+// when above 0, else the map's scaled_area_ratio; clamped, since past a million to one no
+// basis of either shape resolves the other.
+template <class Scalar, class Index>
+double area_ratio_of(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
+                     const DenseCorrespondence<Scalar, Index>& map, double given) {
+  return std::clamp(given > 0 ? given : scaled_area_ratio(mesh_a, mesh_b, map), 1e-6, 1e6);
+}
+
 }  // namespace detail
 
 template <class Scalar, class Index>
@@ -278,10 +287,7 @@ Result<DenseCorrespondence<Scalar, Index>> refine_dense(
   if (status) status = detail::check_refine_options(options);
   if (status) status = detail::check_map_and_bases(mesh_a, mesh_b, map, basis_a, basis_b);
   if (!status) return status;
-  // Clamped: past a million to one, no basis of either shape resolves the other.
-  const double ratio = std::clamp(
-      options.area_ratio > 0 ? options.area_ratio : detail::scaled_area_ratio(mesh_a, mesh_b, map),
-      1e-6, 1e6);
+  const double ratio = detail::area_ratio_of(mesh_a, mesh_b, map, options.area_ratio);
   std::vector<Id> image(map.image.size(), no_id);
   for (std::size_t v = 0; v < image.size(); ++v) {
     if (map.image[v] != map.unmatched)
@@ -320,18 +326,20 @@ Result<DenseCorrespondence<Scalar, Index>> refine_dense(
 
 namespace detail {
 
-// Every vertex's wave kernel signature at `energies` log-spaced energies e_t from log lambda_2 to
-// log lambda_k (the first, 0, carries no shape), with the spread sigma = 7 (e_k - e_2) / E of
-// Aubry et al., each row normalised to sum 1 (vertex_count x energies, row by row).
+// Every vertex's wave kernel signature at `energies` log-spaced energies e_t from `low` to
+// `high` (logs of the eigenvalues times `scale`; the first eigenvalue, 0, carries no shape),
+// with the spread sigma = 7 (high - low) / E of Aubry et al., each row normalised to sum 1
+// (vertex_count x energies, row by row; a row stays 0 where the vertex has no signature).
 template <class Scalar, class Index>
 std::vector<double> wave_kernel_signatures(const SpectralBasis<Scalar, Index>& basis,
-                                           std::size_t energies) {
+                                           std::size_t energies, double scale, double low,
+                                           double high) {
   const std::size_t k = basis.count, n = basis.vertex_count;
   std::vector<double> out(n * energies, 0.0);
   if (k < 3) return out;
   std::vector<double> log_value(k, 0.0);
-  for (std::size_t i = 1; i < k; ++i) log_value[i] = std::log(std::max(basis.values[i], 1e-12));
-  const double low = log_value[1], high = std::max(log_value[k - 1], low + 1e-9);
+  for (std::size_t i = 1; i < k; ++i)
+    log_value[i] = std::log(std::max(basis.values[i] * scale, 1e-12));
   const double sigma = 7 * (high - low) / static_cast<double>(energies);
   // The filters g_t(lambda_i), each column normalised to sum 1 over i.
   std::vector<double> filter((k - 1) * energies);
@@ -343,7 +351,7 @@ std::vector<double> wave_kernel_signatures(const SpectralBasis<Scalar, Index>& b
       const double x = (e - log_value[i]) / sigma;
       sum += filter[(i - 1) * energies + t] = std::exp(-0.5 * x * x);
     }
-    for (std::size_t i = 1; i < k; ++i) filter[(i - 1) * energies + t] /= sum;
+    for (std::size_t i = 1; i < k && sum > 0; ++i) filter[(i - 1) * energies + t] /= sum;
   }
   for (std::size_t v = 0; v < n; ++v) {
     double* row = out.data() + v * energies;
@@ -357,6 +365,85 @@ std::vector<double> wave_kernel_signatures(const SpectralBasis<Scalar, Index>& b
     for (std::size_t t = 0; t < energies && total > 0; ++t) row[t] /= total;
   }
   return out;
+}
+
+// The signatures over the basis's own spectrum, log lambda_2 to log lambda_k.
+template <class Scalar, class Index>
+std::vector<double> wave_kernel_signatures(const SpectralBasis<Scalar, Index>& basis,
+                                           std::size_t energies) {
+  if (basis.count < 3) return std::vector<double>(basis.vertex_count * energies, 0.0);
+  const double low = std::log(std::max(basis.values[1], 1e-12));
+  const double high =
+      std::max(std::log(std::max(basis.values[basis.count - 1], 1e-12)), low + 1e-9);
+  return wave_kernel_signatures(basis, energies, 1.0, low, high);
+}
+
+// The mean over A's mapped vertices that `counted` keeps, weighted by their mass, of the L1
+// distance between signature rows (`energies` each) of a vertex and of its image; 2 with none.
+template <class Scalar, class Index>
+double signature_gap(const DenseCorrespondence<Scalar, Index>& map, const std::vector<double>& mass,
+                     const std::vector<double>& wa, const std::vector<double>& wb,
+                     std::size_t energies, const std::vector<char>* counted) {
+  double sum = 0, total = 0;
+  for (std::size_t v = 0; v < map.image.size(); ++v) {
+    if (map.image[v] == map.unmatched || (counted && !(*counted)[v])) continue;
+    const double* x = wa.data() + v * energies;
+    const double* y = wb.data() + std::size_t{map.image[v]} * energies;
+    double d = 0;
+    for (std::size_t t = 0; t < energies; ++t) d += std::abs(x[t] - y[t]);
+    sum += mass[v] * d;
+    total += mass[v];
+  }
+  return total > 0 ? sum / total : 2.0;
+}
+
+// Per vertex of A, whether it lies at least `rim` sqrt(area(A)) from A's boundary along the
+// edges; every vertex when none is that far, or when there is no boundary.
+template <class Scalar, class Index>
+std::vector<char> inner_vertices(const Mesh<Scalar, Index>& mesh, double rim) {
+  const std::vector<Id> boundary = boundary_vertices(mesh);
+  std::vector<char> inner(mesh.vertex_count(), 1);
+  if (boundary.empty()) return inner;
+  GeodesicSolver<Scalar, Index> solver(mesh);
+  solver.run_ids(boundary.data(), boundary.size(), infinity<Scalar>(), nullptr);
+  const double width = rim * std::sqrt(static_cast<double>(mesh.total_area()));
+  bool any = false;
+  for (std::size_t v = 0; v < inner.size(); ++v) {
+    const Id c = static_cast<Id>(mesh.canonical_vertex(static_cast<Index>(v)));
+    inner[v] = !solver.is_settled(c) || !(static_cast<double>(solver.distance_id(c)) < width);
+    any = any || inner[v];
+  }
+  if (!any) std::fill(inner.begin(), inner.end(), 1);
+  return inner;
+}
+
+// signature_distance for a part A of B (match() chooses a partial pair's rival by it; its
+// candidates and a whole pair's rival by signature_distance). Both bases are for area 1, so
+// a part's spectrum is the whole's stretched by r, A's share of B's area: A's eigenvalues are
+// divided by r to put them in B's units, and both signatures are taken at 100 energies over
+// the upper half of where the two spectra overlap (the finer, more local scales, which a
+// missing part changes least); A's vertices within 0.1 sqrt(area(A)) of its boundary, whose
+// signatures are the part's own, are left out. Maps of one pair compare at one r.
+// On every 4th TOSCA pair cut by 40% it chose between the best candidate and its rival
+// better than signature_distance (docs/evaluation.md).
+template <class Scalar, class Index>
+double part_signature_distance(const Mesh<Scalar, Index>& mesh_a,
+                               const DenseCorrespondence<Scalar, Index>& map,
+                               const SpectralBasis<Scalar, Index>& basis_a,
+                               const SpectralBasis<Scalar, Index>& basis_b, double r) {
+  if (basis_a.count < 3 || basis_b.count < 3) return 0.0;  // no signatures to compare
+  constexpr std::size_t energies = 100;
+  auto log_of = [](double value) { return std::log(std::max(value, 1e-12)); };
+  const double low_b = log_of(basis_b.values[1]), high_b = log_of(basis_b.values.back());
+  const double low = std::max(log_of(basis_a.values[1] / r), low_b);
+  const double high = std::min(log_of(basis_a.values.back() / r), high_b);
+  // Without an overlap (a basis too small to resolve the other shape), B's own range.
+  const double from = high > low ? 0.5 * (low + high) : low_b;
+  const double to = high > low ? high : std::max(high_b, low_b + 1e-9);
+  const std::vector<double> wa = wave_kernel_signatures(basis_a, energies, 1 / r, from, to);
+  const std::vector<double> wb = wave_kernel_signatures(basis_b, energies, 1.0, from, to);
+  const std::vector<char> inner = inner_vertices(mesh_a, 0.1);
+  return signature_gap(map, basis_a.mass, wa, wb, energies, &inner);
 }
 
 }  // namespace detail
@@ -378,15 +465,5 @@ Result<double> signature_distance(const Mesh<Scalar, Index>& mesh_a,
   if (!status) return status;
   const std::vector<double> wa = detail::wave_kernel_signatures(basis_a, energies);
   const std::vector<double> wb = detail::wave_kernel_signatures(basis_b, energies);
-  double sum = 0, mass = 0;
-  for (std::size_t v = 0; v < map.image.size(); ++v) {
-    if (map.image[v] == map.unmatched) continue;
-    const double* x = wa.data() + v * energies;
-    const double* y = wb.data() + std::size_t{map.image[v]} * energies;
-    double d = 0;
-    for (std::size_t t = 0; t < energies; ++t) d += std::abs(x[t] - y[t]);
-    sum += basis_a.mass[v] * d;
-    mass += basis_a.mass[v];
-  }
-  return mass > 0 ? sum / mass : 2.0;
+  return detail::signature_gap(map, basis_a.mass, wa, wb, energies, nullptr);
 }

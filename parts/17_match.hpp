@@ -41,13 +41,13 @@ struct MatchOptions {
   // back, and one sample count may turn it half around where another does not
   // (docs/evaluation.md).
   std::size_t candidates = 2;
-  // And one more candidate, the rival of the best of them, when A and its image cover about
-  // as much surface (within 15%): a consistent matching kept away from that map's partners,
-  // which finds the matching a near-symmetry of the shapes makes (on a human body, the half
-  // turn, which keeps orientation), then again near its own map; it is kept when its refined
-  // map scores less and the call would not flag it unless it flags the other too
-  // (docs/matching.md). On every 4th complete TOSCA pair it turns 2 of the 5 half-turned pairs
-  // right and no right one wrong: the mean error 0.061 -> 0.048 (docs/evaluation.md).
+  // And one more candidate, the rival of the best of them: a consistent matching kept away
+  // from that map's partners, which finds the matching a near-symmetry of the shapes makes (on
+  // a human body, the half turn, which keeps orientation), then again near its own map; it is
+  // kept when its refined map scores less (on a part, by a score for parts) and the call would
+  // not flag it unless it flags the other too (docs/matching.md). On every 4th TOSCA pair the
+  // mean error goes from 0.061 / 0.103 / 0.092 (complete / cut 40% / 5 holes) to
+  // 0.048 / 0.074 / 0.077 (docs/evaluation.md).
   bool rival = true;
   // Threads and progress for the whole call: one scale from 0 to a total that is the same in
   // every call; done never decreases, and the last call has done == total.

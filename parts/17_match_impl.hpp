@@ -310,15 +310,31 @@ bool flagged(const Candidate<Scalar, Index>& c) {
 }
 
 // Whether A and its image cover about as much surface (scaled_area_ratio within [0.85,
-// 1 / 0.85]): the pairs the rival is tried on. On a part, the wave kernel
-// signatures near its cut are the part's, not the whole's, and signature_distance follows the
-// partiality more than the map: on every 4th TOSCA pair cut by 40% the rival, where its map
-// scored less, was the worse map on 10 of 14 pairs (docs/evaluation.md).
+// 1 / 0.85]). On a part, the wave kernel signatures near its cut are the part's, not the
+// whole's, and signature_distance follows the partiality more than the map: on every 4th
+// TOSCA pair cut by 40% the rival, where its map scored less, was the worse map on 10 of 14
+// pairs. Other pairs choose their rival by part_signature_distance (docs/evaluation.md).
 template <class Scalar, class Index>
 bool whole_pair(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
                 const DenseCorrespondence<Scalar, Index>& map) {
   const double r = scaled_area_ratio(a, b, map);
   return r >= 0.85 && r <= 1 / 0.85;
+}
+
+// A's share of B's area for part_signature_distance: area(A) / area(B) with A scaled by the
+// map's scale when the shapes are at different scales, unscaled when they are at one. On a
+// part, the landmarks' paths run around its cuts and holes, and the scale comes out 0.87-1.19
+// on every 4th TOSCA pair (complete, cut or holed; its shapes are at one scale), which moves
+// the energies: scored at the scaled ratio, the rival was kept wrongly on 3 cut pairs and the
+// cut pairs' mean error was 0.094 against 0.073 unscaled (docs/evaluation.md). So a scale
+// within [0.8, 1.25] counts as 1.
+template <class Scalar, class Index>
+double part_ratio(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+                  const DenseCorrespondence<Scalar, Index>& map) {
+  const double scale = static_cast<double>(map.scale);
+  const bool one_scale = !(scale > 0) || (scale >= 0.8 && scale <= 1.25);
+  return one_scale ? area_ratio_of(a, b, map, static_cast<double>(a.total_area() / b.total_area()))
+                   : area_ratio_of(a, b, map, 0);
 }
 
 // The sparse stage and the dense map on the meshes given, on [0, end) of match()'s scale: the
@@ -354,15 +370,21 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
     if (next && c + 1 < count) last = next->described;
     if (next && (c == 0 || next->score < best->score)) best = std::move(next);
   }
-  if (!with_rival || !best || !whole_pair(a, b, best->dense)) return best;
+  if (!with_rival || !best) return best;
   const Execution phase =
       phase_of(execution, begin + count * share, begin + (count + 1) * share, match_total);
   auto other = rival(a, b, *best, options, *bases, phase);
   if (!other && other.status().code() == Error::cancelled) return other.status();
+  if (!other) return best;
+  bool less = other->score < best->score;
+  if (!whole_pair(a, b, best->dense)) {  // both maps at one ratio
+    const double r = part_ratio(a, b, best->dense);
+    less = part_signature_distance(a, other->dense, (*bases)[0], (*bases)[1], r) <
+           part_signature_distance(a, best->dense, (*bases)[0], (*bases)[1], r);
+  }
   // Where the score cannot tell (a shape with an exact symmetry), the rival, a matching made
   // under constraints, must not trade a confident map for one the call would flag.
-  if (other && other->score < best->score && (!flagged(*other) || flagged(*best)))
-    best = std::move(other);
+  if (less && (!flagged(*other) || flagged(*best))) best = std::move(other);
   return best;
 }
 

@@ -259,6 +259,35 @@ TEST_CASE("a Result read while it holds an error throws, in every build") {
 }
 #endif
 
+TEST_CASE("on a part, match keeps its rival only when its map scores less as a part's") {
+  const mesh_io::MeshData rest = figure::make(0.12);
+  const partial::Partial part =
+      partial::cut_by_plane(figure::pose(rest, {0.3, 0.2, 0.1, 0.1}), 0.4);
+  const MeshD a = build_ok(part.mesh, partial::build_options()), b = build_ok(rest);
+  bm::MatchOptions options = small_options();
+  const Correspondence without = match_ok(a, b, options);
+  options.rival = true;
+  const Correspondence with = match_ok(a, b, options);
+  const double share = bm::detail::scaled_area_ratio(a, b, without.dense);
+  INFO("scaled area ratio " << share);
+  REQUIRE(share < 0.85);  // a part: its rival is chosen by part_signature_distance
+  auto basis_a = bm::laplacian_basis(a, options.spectral);
+  auto basis_b = bm::laplacian_basis(b, options.spectral);
+  REQUIRE((basis_a.ok() && basis_b.ok()));
+  const double r = bm::detail::part_ratio(a, b, without.dense);
+  auto score = [&](const Correspondence& c) {
+    return bm::detail::part_signature_distance(a, c.dense, *basis_a, *basis_b, r);
+  };
+  CHECK(with.samples == without.samples);
+  if (with.dense.image == without.dense.image) {
+    CHECK_FALSE(with.rival);
+  } else {
+    CHECK(with.rival);
+    CHECK(score(with) < score(without));
+  }
+  CHECK(score(with) <= score(without));
+}
+
 TEST_CASE("a part and its whole are sampled alike, whichever is A") {
   const mesh_io::MeshData rest = figure::make(0.12);
   const partial::Partial part = partial::cut_by_plane(rest, 0.6);

@@ -230,6 +230,42 @@ TEST_CASE("refine_dense maps a part to its whole with a rectangular functional m
   CHECK(mean_error(b, *capped, part.original_vertex) == doctest::Approx(after));
 }
 
+TEST_CASE("part_signature_distance tells a part's right map from its mirror, away from the cut") {
+  const mesh_io::MeshData whole = shapes::jittered(shapes::blob(3), 0.004, 12);
+  const partial::Partial part = partial::cut_by_plane(whole, 0.4);
+  const MeshD a = build_ok(part.mesh, partial::build_options()), b = build_ok(whole);
+  const Basis basis_a = basis_of(a, 30), basis_b = basis_of(b, 50);
+  const Dense right = rough_map(b, part.original_vertex, 0);
+  Dense mirrored = right;  // through the plane x = 0, as in the test of signature_distance
+  for (std::size_t v = 0; v < a.vertex_count(); ++v) {
+    const auto p = a.position(static_cast<std::uint32_t>(v));
+    double best = 1e9;
+    for (std::size_t w = 0; w < b.vertex_count(); ++w) {
+      const auto q = b.position(static_cast<std::uint32_t>(w));
+      const double d = (p[0] + q[0]) * (p[0] + q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                       (p[2] - q[2]) * (p[2] - q[2]);
+      if (d < best) best = d, mirrored.image[v] = static_cast<std::uint32_t>(w);
+    }
+  }
+  const double r = a.total_area() / b.total_area();
+  const double good = bm::detail::part_signature_distance(a, right, basis_a, basis_b, r);
+  const double bad = bm::detail::part_signature_distance(a, mirrored, basis_a, basis_b, r);
+  INFO("right " << good << ", mirrored " << bad);
+  CHECK(good >= 0);
+  CHECK(good < bad);
+  // The vertices on the cut are left out: where they go changes nothing.
+  Dense rim_moved = right;
+  std::size_t moved = 0;
+  for (const auto v : bm::detail::boundary_vertices(a)) {
+    rim_moved.image[v] = mirrored.image[v];
+    ++moved;
+  }
+  REQUIRE(moved > 0);
+  CHECK(bm::detail::part_signature_distance(a, rim_moved, basis_a, basis_b, r) == good);
+  // Without signatures (fewer than 3 eigenpairs), no preference.
+  CHECK(bm::detail::part_signature_distance(a, right, basis_of(a, 2), basis_b, r) == 0.0);
+}
+
 TEST_CASE("spectral catalogue: refine_dense refuses bases, maps and options that do not belong") {
   const MeshD a = build_ok(test_blob());
   const MeshD b = build_ok(shapes::jittered(shapes::blob(3), 0.004, 12));

@@ -1691,13 +1691,13 @@ struct MatchOptions {
   // back, and one sample count may turn it half around where another does not
   // (docs/evaluation.md).
   std::size_t candidates = 2;
-  // And one more candidate, the rival of the best of them, when A and its image cover about
-  // as much surface (within 15%): a consistent matching kept away from that map's partners,
-  // which finds the matching a near-symmetry of the shapes makes (on a human body, the half
-  // turn, which keeps orientation), then again near its own map; it is kept when its refined
-  // map scores less and the call would not flag it unless it flags the other too
-  // (docs/matching.md). On every 4th complete TOSCA pair it turns 2 of the 5 half-turned pairs
-  // right and no right one wrong: the mean error 0.061 -> 0.048 (docs/evaluation.md).
+  // And one more candidate, the rival of the best of them: a consistent matching kept away
+  // from that map's partners, which finds the matching a near-symmetry of the shapes makes (on
+  // a human body, the half turn, which keeps orientation), then again near its own map; it is
+  // kept when its refined map scores less (on a part, by a score for parts) and the call would
+  // not flag it unless it flags the other too (docs/matching.md). On every 4th TOSCA pair the
+  // mean error goes from 0.061 / 0.103 / 0.092 (complete / cut 40% / 5 holes) to
+  // 0.048 / 0.074 / 0.077 (docs/evaluation.md).
   bool rival = true;
   // Threads and progress for the whole call: one scale from 0 to a total that is the same in
   // every call; done never decreases, and the last call has done == total.
@@ -8455,6 +8455,15 @@ double scaled_area_ratio(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, I
          static_cast<double>(mesh_b.total_area());
 }
 
+// The ratio refine_dense and match()'s choice of a partial pair's rival work with: `given`
+// when above 0, else the map's scaled_area_ratio; clamped, since past a million to one no
+// basis of either shape resolves the other.
+template <class Scalar, class Index>
+double area_ratio_of(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
+                     const DenseCorrespondence<Scalar, Index>& map, double given) {
+  return std::clamp(given > 0 ? given : scaled_area_ratio(mesh_a, mesh_b, map), 1e-6, 1e6);
+}
+
 }  // namespace detail
 
 template <class Scalar, class Index>
@@ -8468,10 +8477,7 @@ Result<DenseCorrespondence<Scalar, Index>> refine_dense(
   if (status) status = detail::check_refine_options(options);
   if (status) status = detail::check_map_and_bases(mesh_a, mesh_b, map, basis_a, basis_b);
   if (!status) return status;
-  // Clamped: past a million to one, no basis of either shape resolves the other.
-  const double ratio = std::clamp(
-      options.area_ratio > 0 ? options.area_ratio : detail::scaled_area_ratio(mesh_a, mesh_b, map),
-      1e-6, 1e6);
+  const double ratio = detail::area_ratio_of(mesh_a, mesh_b, map, options.area_ratio);
   std::vector<Id> image(map.image.size(), no_id);
   for (std::size_t v = 0; v < image.size(); ++v) {
     if (map.image[v] != map.unmatched)
@@ -8510,18 +8516,20 @@ Result<DenseCorrespondence<Scalar, Index>> refine_dense(
 
 namespace detail {
 
-// Every vertex's wave kernel signature at `energies` log-spaced energies e_t from log lambda_2 to
-// log lambda_k (the first, 0, carries no shape), with the spread sigma = 7 (e_k - e_2) / E of
-// Aubry et al., each row normalised to sum 1 (vertex_count x energies, row by row).
+// Every vertex's wave kernel signature at `energies` log-spaced energies e_t from `low` to
+// `high` (logs of the eigenvalues times `scale`; the first eigenvalue, 0, carries no shape),
+// with the spread sigma = 7 (high - low) / E of Aubry et al., each row normalised to sum 1
+// (vertex_count x energies, row by row; a row stays 0 where the vertex has no signature).
 template <class Scalar, class Index>
 std::vector<double> wave_kernel_signatures(const SpectralBasis<Scalar, Index>& basis,
-                                           std::size_t energies) {
+                                           std::size_t energies, double scale, double low,
+                                           double high) {
   const std::size_t k = basis.count, n = basis.vertex_count;
   std::vector<double> out(n * energies, 0.0);
   if (k < 3) return out;
   std::vector<double> log_value(k, 0.0);
-  for (std::size_t i = 1; i < k; ++i) log_value[i] = std::log(std::max(basis.values[i], 1e-12));
-  const double low = log_value[1], high = std::max(log_value[k - 1], low + 1e-9);
+  for (std::size_t i = 1; i < k; ++i)
+    log_value[i] = std::log(std::max(basis.values[i] * scale, 1e-12));
   const double sigma = 7 * (high - low) / static_cast<double>(energies);
   // The filters g_t(lambda_i), each column normalised to sum 1 over i.
   std::vector<double> filter((k - 1) * energies);
@@ -8533,7 +8541,7 @@ std::vector<double> wave_kernel_signatures(const SpectralBasis<Scalar, Index>& b
       const double x = (e - log_value[i]) / sigma;
       sum += filter[(i - 1) * energies + t] = std::exp(-0.5 * x * x);
     }
-    for (std::size_t i = 1; i < k; ++i) filter[(i - 1) * energies + t] /= sum;
+    for (std::size_t i = 1; i < k && sum > 0; ++i) filter[(i - 1) * energies + t] /= sum;
   }
   for (std::size_t v = 0; v < n; ++v) {
     double* row = out.data() + v * energies;
@@ -8547,6 +8555,85 @@ std::vector<double> wave_kernel_signatures(const SpectralBasis<Scalar, Index>& b
     for (std::size_t t = 0; t < energies && total > 0; ++t) row[t] /= total;
   }
   return out;
+}
+
+// The signatures over the basis's own spectrum, log lambda_2 to log lambda_k.
+template <class Scalar, class Index>
+std::vector<double> wave_kernel_signatures(const SpectralBasis<Scalar, Index>& basis,
+                                           std::size_t energies) {
+  if (basis.count < 3) return std::vector<double>(basis.vertex_count * energies, 0.0);
+  const double low = std::log(std::max(basis.values[1], 1e-12));
+  const double high =
+      std::max(std::log(std::max(basis.values[basis.count - 1], 1e-12)), low + 1e-9);
+  return wave_kernel_signatures(basis, energies, 1.0, low, high);
+}
+
+// The mean over A's mapped vertices that `counted` keeps, weighted by their mass, of the L1
+// distance between signature rows (`energies` each) of a vertex and of its image; 2 with none.
+template <class Scalar, class Index>
+double signature_gap(const DenseCorrespondence<Scalar, Index>& map, const std::vector<double>& mass,
+                     const std::vector<double>& wa, const std::vector<double>& wb,
+                     std::size_t energies, const std::vector<char>* counted) {
+  double sum = 0, total = 0;
+  for (std::size_t v = 0; v < map.image.size(); ++v) {
+    if (map.image[v] == map.unmatched || (counted && !(*counted)[v])) continue;
+    const double* x = wa.data() + v * energies;
+    const double* y = wb.data() + std::size_t{map.image[v]} * energies;
+    double d = 0;
+    for (std::size_t t = 0; t < energies; ++t) d += std::abs(x[t] - y[t]);
+    sum += mass[v] * d;
+    total += mass[v];
+  }
+  return total > 0 ? sum / total : 2.0;
+}
+
+// Per vertex of A, whether it lies at least `rim` sqrt(area(A)) from A's boundary along the
+// edges; every vertex when none is that far, or when there is no boundary.
+template <class Scalar, class Index>
+std::vector<char> inner_vertices(const Mesh<Scalar, Index>& mesh, double rim) {
+  const std::vector<Id> boundary = boundary_vertices(mesh);
+  std::vector<char> inner(mesh.vertex_count(), 1);
+  if (boundary.empty()) return inner;
+  GeodesicSolver<Scalar, Index> solver(mesh);
+  solver.run_ids(boundary.data(), boundary.size(), infinity<Scalar>(), nullptr);
+  const double width = rim * std::sqrt(static_cast<double>(mesh.total_area()));
+  bool any = false;
+  for (std::size_t v = 0; v < inner.size(); ++v) {
+    const Id c = static_cast<Id>(mesh.canonical_vertex(static_cast<Index>(v)));
+    inner[v] = !solver.is_settled(c) || !(static_cast<double>(solver.distance_id(c)) < width);
+    any = any || inner[v];
+  }
+  if (!any) std::fill(inner.begin(), inner.end(), 1);
+  return inner;
+}
+
+// signature_distance for a part A of B (match() chooses a partial pair's rival by it; its
+// candidates and a whole pair's rival by signature_distance). Both bases are for area 1, so
+// a part's spectrum is the whole's stretched by r, A's share of B's area: A's eigenvalues are
+// divided by r to put them in B's units, and both signatures are taken at 100 energies over
+// the upper half of where the two spectra overlap (the finer, more local scales, which a
+// missing part changes least); A's vertices within 0.1 sqrt(area(A)) of its boundary, whose
+// signatures are the part's own, are left out. Maps of one pair compare at one r.
+// On every 4th TOSCA pair cut by 40% it chose between the best candidate and its rival
+// better than signature_distance (docs/evaluation.md).
+template <class Scalar, class Index>
+double part_signature_distance(const Mesh<Scalar, Index>& mesh_a,
+                               const DenseCorrespondence<Scalar, Index>& map,
+                               const SpectralBasis<Scalar, Index>& basis_a,
+                               const SpectralBasis<Scalar, Index>& basis_b, double r) {
+  if (basis_a.count < 3 || basis_b.count < 3) return 0.0;  // no signatures to compare
+  constexpr std::size_t energies = 100;
+  auto log_of = [](double value) { return std::log(std::max(value, 1e-12)); };
+  const double low_b = log_of(basis_b.values[1]), high_b = log_of(basis_b.values.back());
+  const double low = std::max(log_of(basis_a.values[1] / r), low_b);
+  const double high = std::min(log_of(basis_a.values.back() / r), high_b);
+  // Without an overlap (a basis too small to resolve the other shape), B's own range.
+  const double from = high > low ? 0.5 * (low + high) : low_b;
+  const double to = high > low ? high : std::max(high_b, low_b + 1e-9);
+  const std::vector<double> wa = wave_kernel_signatures(basis_a, energies, 1 / r, from, to);
+  const std::vector<double> wb = wave_kernel_signatures(basis_b, energies, 1.0, from, to);
+  const std::vector<char> inner = inner_vertices(mesh_a, 0.1);
+  return signature_gap(map, basis_a.mass, wa, wb, energies, &inner);
 }
 
 }  // namespace detail
@@ -8568,17 +8655,7 @@ Result<double> signature_distance(const Mesh<Scalar, Index>& mesh_a,
   if (!status) return status;
   const std::vector<double> wa = detail::wave_kernel_signatures(basis_a, energies);
   const std::vector<double> wb = detail::wave_kernel_signatures(basis_b, energies);
-  double sum = 0, mass = 0;
-  for (std::size_t v = 0; v < map.image.size(); ++v) {
-    if (map.image[v] == map.unmatched) continue;
-    const double* x = wa.data() + v * energies;
-    const double* y = wb.data() + std::size_t{map.image[v]} * energies;
-    double d = 0;
-    for (std::size_t t = 0; t < energies; ++t) d += std::abs(x[t] - y[t]);
-    sum += basis_a.mass[v] * d;
-    mass += basis_a.mass[v];
-  }
-  return mass > 0 ? sum / mass : 2.0;
+  return detail::signature_gap(map, basis_a.mass, wa, wb, energies, nullptr);
 }
 
 // --------------------------------------------------------------------------------------------
@@ -8893,15 +8970,31 @@ bool flagged(const Candidate<Scalar, Index>& c) {
 }
 
 // Whether A and its image cover about as much surface (scaled_area_ratio within [0.85,
-// 1 / 0.85]): the pairs the rival is tried on. On a part, the wave kernel
-// signatures near its cut are the part's, not the whole's, and signature_distance follows the
-// partiality more than the map: on every 4th TOSCA pair cut by 40% the rival, where its map
-// scored less, was the worse map on 10 of 14 pairs (docs/evaluation.md).
+// 1 / 0.85]). On a part, the wave kernel signatures near its cut are the part's, not the
+// whole's, and signature_distance follows the partiality more than the map: on every 4th
+// TOSCA pair cut by 40% the rival, where its map scored less, was the worse map on 10 of 14
+// pairs. Other pairs choose their rival by part_signature_distance (docs/evaluation.md).
 template <class Scalar, class Index>
 bool whole_pair(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
                 const DenseCorrespondence<Scalar, Index>& map) {
   const double r = scaled_area_ratio(a, b, map);
   return r >= 0.85 && r <= 1 / 0.85;
+}
+
+// A's share of B's area for part_signature_distance: area(A) / area(B) with A scaled by the
+// map's scale when the shapes are at different scales, unscaled when they are at one. On a
+// part, the landmarks' paths run around its cuts and holes, and the scale comes out 0.87-1.19
+// on every 4th TOSCA pair (complete, cut or holed; its shapes are at one scale), which moves
+// the energies: scored at the scaled ratio, the rival was kept wrongly on 3 cut pairs and the
+// cut pairs' mean error was 0.094 against 0.073 unscaled (docs/evaluation.md). So a scale
+// within [0.8, 1.25] counts as 1.
+template <class Scalar, class Index>
+double part_ratio(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+                  const DenseCorrespondence<Scalar, Index>& map) {
+  const double scale = static_cast<double>(map.scale);
+  const bool one_scale = !(scale > 0) || (scale >= 0.8 && scale <= 1.25);
+  return one_scale ? area_ratio_of(a, b, map, static_cast<double>(a.total_area() / b.total_area()))
+                   : area_ratio_of(a, b, map, 0);
 }
 
 // The sparse stage and the dense map on the meshes given, on [0, end) of match()'s scale: the
@@ -8937,15 +9030,21 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
     if (next && c + 1 < count) last = next->described;
     if (next && (c == 0 || next->score < best->score)) best = std::move(next);
   }
-  if (!with_rival || !best || !whole_pair(a, b, best->dense)) return best;
+  if (!with_rival || !best) return best;
   const Execution phase =
       phase_of(execution, begin + count * share, begin + (count + 1) * share, match_total);
   auto other = rival(a, b, *best, options, *bases, phase);
   if (!other && other.status().code() == Error::cancelled) return other.status();
+  if (!other) return best;
+  bool less = other->score < best->score;
+  if (!whole_pair(a, b, best->dense)) {  // both maps at one ratio
+    const double r = part_ratio(a, b, best->dense);
+    less = part_signature_distance(a, other->dense, (*bases)[0], (*bases)[1], r) <
+           part_signature_distance(a, best->dense, (*bases)[0], (*bases)[1], r);
+  }
   // Where the score cannot tell (a shape with an exact symmetry), the rival, a matching made
   // under constraints, must not trade a confident map for one the call would flag.
-  if (other && other->score < best->score && (!flagged(*other) || flagged(*best)))
-    best = std::move(other);
+  if (less && (!flagged(*other) || flagged(*best))) best = std::move(other);
   return best;
 }
 

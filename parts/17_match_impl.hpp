@@ -378,9 +378,9 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   if (!other) return best;
   bool less = other->score < best->score;
   if (!whole_pair(a, b, best->dense)) {  // both maps at one ratio
-    const double r = part_ratio(a, b, best->dense);
-    less = part_signature_distance(a, other->dense, (*bases)[0], (*bases)[1], r) <
-           part_signature_distance(a, best->dense, (*bases)[0], (*bases)[1], r);
+    const PartSignatures<Scalar, Index> part(a, (*bases)[0], (*bases)[1],
+                                             part_ratio(a, b, best->dense));
+    less = part(other->dense) < part(best->dense);
   }
   // Where the score cannot tell (a shape with an exact symmetry), the rival, a matching made
   // under constraints, must not trade a confident map for one the call would flag.

@@ -160,6 +160,23 @@ double mean_error(const MeshD& b, const Dense& map, const std::vector<std::uint3
   return sum / static_cast<double>(n);
 }
 
+// `map` with each vertex of A sent to the vertex of B nearest its mirror image through the
+// plane x = 0.
+Dense mirrored(const MeshD& a, const MeshD& b, const Dense& map) {
+  Dense out = map;
+  for (std::size_t v = 0; v < a.vertex_count(); ++v) {
+    const auto p = a.position(static_cast<std::uint32_t>(v));
+    double best = 1e9;
+    for (std::size_t w = 0; w < b.vertex_count(); ++w) {
+      const auto q = b.position(static_cast<std::uint32_t>(w));
+      const double d = (p[0] + q[0]) * (p[0] + q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                       (p[2] - q[2]) * (p[2] - q[2]);
+      if (d < best) best = d, out.image[v] = static_cast<std::uint32_t>(w);
+    }
+  }
+  return out;
+}
+
 std::vector<std::uint32_t> identity(std::size_t n) {
   std::vector<std::uint32_t> out(n);
   for (std::size_t v = 0; v < n; ++v) out[v] = static_cast<std::uint32_t>(v);
@@ -236,20 +253,10 @@ TEST_CASE("part_signature_distance tells a part's right map from its mirror, awa
   const MeshD a = build_ok(part.mesh, partial::build_options()), b = build_ok(whole);
   const Basis basis_a = basis_of(a, 30), basis_b = basis_of(b, 50);
   const Dense right = rough_map(b, part.original_vertex, 0);
-  Dense mirrored = right;  // through the plane x = 0, as in the test of signature_distance
-  for (std::size_t v = 0; v < a.vertex_count(); ++v) {
-    const auto p = a.position(static_cast<std::uint32_t>(v));
-    double best = 1e9;
-    for (std::size_t w = 0; w < b.vertex_count(); ++w) {
-      const auto q = b.position(static_cast<std::uint32_t>(w));
-      const double d = (p[0] + q[0]) * (p[0] + q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
-                       (p[2] - q[2]) * (p[2] - q[2]);
-      if (d < best) best = d, mirrored.image[v] = static_cast<std::uint32_t>(w);
-    }
-  }
+  const Dense mirror = mirrored(a, b, right);
   const double r = a.total_area() / b.total_area();
   const double good = bm::detail::part_signature_distance(a, right, basis_a, basis_b, r);
-  const double bad = bm::detail::part_signature_distance(a, mirrored, basis_a, basis_b, r);
+  const double bad = bm::detail::part_signature_distance(a, mirror, basis_a, basis_b, r);
   INFO("right " << good << ", mirrored " << bad);
   CHECK(good >= 0);
   CHECK(good < bad);
@@ -257,7 +264,7 @@ TEST_CASE("part_signature_distance tells a part's right map from its mirror, awa
   Dense rim_moved = right;
   std::size_t moved = 0;
   for (const auto v : bm::detail::boundary_vertices(a)) {
-    rim_moved.image[v] = mirrored.image[v];
+    rim_moved.image[v] = mirror.image[v];
     ++moved;
   }
   REQUIRE(moved > 0);
@@ -329,17 +336,7 @@ TEST_CASE("signature_distance is small for the right map and larger for a wrong 
   const Basis basis_a = basis_of(a, 30), basis_b = basis_of(b, 30);
   const Dense right = rough_map(b, identity(a.vertex_count()), 0);
   // The map through the vertex farthest along x: right and left swapped, a wrong map.
-  Dense wrong = right;
-  for (std::size_t v = 0; v < a.vertex_count(); ++v) {
-    const auto p = a.position(static_cast<std::uint32_t>(v));
-    double best = 1e9;
-    for (std::size_t w = 0; w < b.vertex_count(); ++w) {
-      const auto q = b.position(static_cast<std::uint32_t>(w));
-      const double d = (p[0] + q[0]) * (p[0] + q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
-                       (p[2] - q[2]) * (p[2] - q[2]);
-      if (d < best) best = d, wrong.image[v] = static_cast<std::uint32_t>(w);
-    }
-  }
+  const Dense wrong = mirrored(a, b, right);
   auto good = bm::signature_distance(a, b, right, basis_a, basis_b);
   auto bad = bm::signature_distance(a, b, wrong, basis_a, basis_b);
   REQUIRE((good.ok() && bad.ok()));

@@ -8617,23 +8617,37 @@ std::vector<char> inner_vertices(const Mesh<Scalar, Index>& mesh, double rim) {
 // On every 4th TOSCA pair cut by 40% it chose between the best candidate and its rival
 // better than signature_distance (docs/evaluation.md).
 template <class Scalar, class Index>
+struct PartSignatures {
+  // Both sides at ratio r, computed once for every map of the pair it scores.
+  PartSignatures(const Mesh<Scalar, Index>& mesh_a, const SpectralBasis<Scalar, Index>& basis_a,
+                 const SpectralBasis<Scalar, Index>& basis_b, double r)
+      : mass(&basis_a.mass), inner(inner_vertices(mesh_a, 0.1)) {
+    if (basis_a.count < 3 || basis_b.count < 3) return;  // no signatures: every map scores 0
+    auto log_of = [](double value) { return std::log(std::max(value, 1e-12)); };
+    const double low_b = log_of(basis_b.values[1]), high_b = log_of(basis_b.values.back());
+    const double low = std::max(log_of(basis_a.values[1] / r), low_b);
+    const double high = std::min(log_of(basis_a.values.back() / r), high_b);
+    // Without an overlap (a basis too small to resolve the other shape), B's own range.
+    const double from = high > low ? 0.5 * (low + high) : low_b;
+    const double to = high > low ? high : std::max(high_b, low_b + 1e-9);
+    wa = wave_kernel_signatures(basis_a, energies, 1 / r, from, to);
+    wb = wave_kernel_signatures(basis_b, energies, 1.0, from, to);
+  }
+  double operator()(const DenseCorrespondence<Scalar, Index>& map) const {
+    return wa.empty() ? 0.0 : signature_gap(map, *mass, wa, wb, energies, &inner);
+  }
+  static constexpr std::size_t energies = 100;
+  const std::vector<double>* mass;  // basis_a's
+  std::vector<char> inner;          // inner_vertices of A
+  std::vector<double> wa, wb;
+};
+
+template <class Scalar, class Index>
 double part_signature_distance(const Mesh<Scalar, Index>& mesh_a,
                                const DenseCorrespondence<Scalar, Index>& map,
                                const SpectralBasis<Scalar, Index>& basis_a,
                                const SpectralBasis<Scalar, Index>& basis_b, double r) {
-  if (basis_a.count < 3 || basis_b.count < 3) return 0.0;  // no signatures to compare
-  constexpr std::size_t energies = 100;
-  auto log_of = [](double value) { return std::log(std::max(value, 1e-12)); };
-  const double low_b = log_of(basis_b.values[1]), high_b = log_of(basis_b.values.back());
-  const double low = std::max(log_of(basis_a.values[1] / r), low_b);
-  const double high = std::min(log_of(basis_a.values.back() / r), high_b);
-  // Without an overlap (a basis too small to resolve the other shape), B's own range.
-  const double from = high > low ? 0.5 * (low + high) : low_b;
-  const double to = high > low ? high : std::max(high_b, low_b + 1e-9);
-  const std::vector<double> wa = wave_kernel_signatures(basis_a, energies, 1 / r, from, to);
-  const std::vector<double> wb = wave_kernel_signatures(basis_b, energies, 1.0, from, to);
-  const std::vector<char> inner = inner_vertices(mesh_a, 0.1);
-  return signature_gap(map, basis_a.mass, wa, wb, energies, &inner);
+  return PartSignatures<Scalar, Index>(mesh_a, basis_a, basis_b, r)(map);
 }
 
 }  // namespace detail
@@ -9038,9 +9052,9 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   if (!other) return best;
   bool less = other->score < best->score;
   if (!whole_pair(a, b, best->dense)) {  // both maps at one ratio
-    const double r = part_ratio(a, b, best->dense);
-    less = part_signature_distance(a, other->dense, (*bases)[0], (*bases)[1], r) <
-           part_signature_distance(a, best->dense, (*bases)[0], (*bases)[1], r);
+    const PartSignatures<Scalar, Index> part(a, (*bases)[0], (*bases)[1],
+                                             part_ratio(a, b, best->dense));
+    less = part(other->dense) < part(best->dense);
   }
   // Where the score cannot tell (a shape with an exact symmetry), the rival, a matching made
   // under constraints, must not trade a confident map for one the call would flag.

@@ -1696,8 +1696,10 @@ struct MatchOptions {
   // a human body, the half turn, which keeps orientation), then again near its own map; it is
   // kept when its refined map scores less (on a part, by a score for parts) and the call would
   // not flag it unless it flags the other too (docs/matching.md). On every 4th TOSCA pair the
-  // mean error goes from 0.061 / 0.103 / 0.092 (complete / cut 40% / 5 holes) to
-  // 0.048 / 0.074 / 0.077 (docs/evaluation.md).
+  // mean error goes from 0.061 / 0.103 / 0.092 (complete / cut 40% / 5 holes) to 0.048 / 0.082
+  // / 0.077. A part of less than half of B's area gets no rival: that score cannot choose there
+  // (re-tessellated parts of 17-50%: 0.353 / 0.390 / 0.345 without it, 0.452 / 0.401 / 0.385
+  // with it; docs/evaluation.md).
   bool rival = true;
   // Threads and progress for the whole call: one scale from 0 to a total that is the same in
   // every call; done never decreases, and the last call has done == total.
@@ -9011,9 +9013,27 @@ double part_ratio(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
                    : area_ratio_of(a, b, map, 0);
 }
 
+// Whether A, not a whole_pair, is less than half of B's area. Unscaled: the map's scale is
+// least sure where this is asked, on a map that may be wrong (on the test figure's parts of
+// 10-30% wrong maps stretch to 1.3-2.4, and the half-turned map of a TOSCA body cut by 40%
+// shrinks below 0.8, where the scaled share is under 0.4); so a part in smaller units than its
+// whole counts as small, one in larger units as large. There the score for parts cannot choose
+// the rival: on the re-tessellated parts of 17-50% of every 8th TOSCA pair it kept the rival on
+// 44 of 108 pairs, the better map on 13 and the worse on 28, and the mean error was 0.452 /
+// 0.401 / 0.385 (a third, a fifth, half in holes) against 0.353 / 0.390 / 0.345 without it;
+// on the same pairs re-tessellated after a 40% cut or 5 holes (60% and 80% of the area) it
+// helped, 0.078 -> 0.075 and 0.082 -> 0.073 (docs/evaluation.md). A part that small keeps its
+// best candidate, and its rival is not made.
+template <class Scalar, class Index>
+bool small_part(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+                const DenseCorrespondence<Scalar, Index>& map) {
+  return !whole_pair(a, b, map) && a.total_area() < b.total_area() / 2;
+}
+
 // The sparse stage and the dense map on the meshes given, on [0, end) of match()'s scale: the
-// bases, then each candidate and the rival of the best of them; the one whose refined map
-// keeps the wave kernel signatures best (the least signature_distance) is kept. Only the first
+// bases, then each candidate and the rival of the best of them (not on a small_part); the one
+// whose refined map keeps the wave kernel signatures best (the least signature_distance) is
+// kept. Only the first
 // candidate's errors are the call's (and a cancel): a later one that cannot be made (more
 // samples than the mesh has vertices, or a rival matching with too few matches) is left out.
 template <class Scalar, class Index>
@@ -9044,7 +9064,7 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
     if (next && c + 1 < count) last = next->described;
     if (next && (c == 0 || next->score < best->score)) best = std::move(next);
   }
-  if (!with_rival || !best) return best;
+  if (!with_rival || !best || small_part(a, b, best->dense)) return best;
   const Execution phase =
       phase_of(execution, begin + count * share, begin + (count + 1) * share, match_total);
   auto other = rival(a, b, *best, options, *bases, phase);

@@ -337,9 +337,27 @@ double part_ratio(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
                    : area_ratio_of(a, b, map, 0);
 }
 
+// Whether A, not a whole_pair, is less than half of B's area. Unscaled: the map's scale is
+// least sure where this is asked, on a map that may be wrong (on the test figure's parts of
+// 10-30% wrong maps stretch to 1.3-2.4, and the half-turned map of a TOSCA body cut by 40%
+// shrinks below 0.8, where the scaled share is under 0.4); so a part in smaller units than its
+// whole counts as small, one in larger units as large. There the score for parts cannot choose
+// the rival: on the re-tessellated parts of 17-50% of every 8th TOSCA pair it kept the rival on
+// 44 of 108 pairs, the better map on 13 and the worse on 28, and the mean error was 0.452 /
+// 0.401 / 0.385 (a third, a fifth, half in holes) against 0.353 / 0.390 / 0.345 without it;
+// on the same pairs re-tessellated after a 40% cut or 5 holes (60% and 80% of the area) it
+// helped, 0.078 -> 0.075 and 0.082 -> 0.073 (docs/evaluation.md). A part that small keeps its
+// best candidate, and its rival is not made.
+template <class Scalar, class Index>
+bool small_part(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+                const DenseCorrespondence<Scalar, Index>& map) {
+  return !whole_pair(a, b, map) && a.total_area() < b.total_area() / 2;
+}
+
 // The sparse stage and the dense map on the meshes given, on [0, end) of match()'s scale: the
-// bases, then each candidate and the rival of the best of them; the one whose refined map
-// keeps the wave kernel signatures best (the least signature_distance) is kept. Only the first
+// bases, then each candidate and the rival of the best of them (not on a small_part); the one
+// whose refined map keeps the wave kernel signatures best (the least signature_distance) is
+// kept. Only the first
 // candidate's errors are the call's (and a cancel): a later one that cannot be made (more
 // samples than the mesh has vertices, or a rival matching with too few matches) is left out.
 template <class Scalar, class Index>
@@ -370,7 +388,7 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
     if (next && c + 1 < count) last = next->described;
     if (next && (c == 0 || next->score < best->score)) best = std::move(next);
   }
-  if (!with_rival || !best) return best;
+  if (!with_rival || !best || small_part(a, b, best->dense)) return best;
   const Execution phase =
       phase_of(execution, begin + count * share, begin + (count + 1) * share, match_total);
   auto other = rival(a, b, *best, options, *bases, phase);

@@ -259,6 +259,24 @@ TEST_CASE("a Result read while it holds an error throws, in every build") {
 }
 #endif
 
+TEST_CASE("on a part of less than half of the whole, match keeps its best candidate") {
+  // A pose and a cut where the rival's map scores less as a part's (it would be kept).
+  const mesh_io::MeshData rest = figure::make(0.12);
+  const partial::Partial part =
+      partial::cut_by_plane(figure::pose(rest, {0.1, 0.4, 0.2, 0.0}), 0.7);
+  const MeshD a = build_ok(part.mesh, partial::build_options()), b = build_ok(rest);
+  bm::MatchOptions options = small_options();
+  options.rival = false;
+  const Correspondence without = match_ok(a, b, options);
+  INFO("areas " << a.total_area() / b.total_area() << ", map scale " << without.dense.scale);
+  REQUIRE(bm::detail::small_part(a, b, without.dense));
+  options.rival = true;
+  const Correspondence with = match_ok(a, b, options);
+  CHECK_FALSE(with.rival);
+  CHECK(with.dense.image == without.dense.image);
+  CHECK(with.signature_distance == without.signature_distance);
+}
+
 TEST_CASE("on a part, match keeps its rival only when its map scores less as a part's") {
   const mesh_io::MeshData rest = figure::make(0.12);
   const partial::Partial part =

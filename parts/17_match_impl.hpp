@@ -357,9 +357,9 @@ bool small_part(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
 // The sparse stage and the dense map on the meshes given, on [0, end) of match()'s scale: the
 // bases, then each candidate and the rival of the best of them (not on a small_part); the one
 // whose refined map keeps the wave kernel signatures best (the least signature_distance) is
-// kept. Only the first
-// candidate's errors are the call's (and a cancel): a later one that cannot be made (more
-// samples than the mesh has vertices, or a rival matching with too few matches) is left out.
+// kept. Only the first candidate's errors are the call's (and a cancel): a later one that
+// cannot be made (more samples than the mesh has vertices, or a rival matching with too few
+// matches) is left out.
 template <class Scalar, class Index>
 Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
                                                 const Mesh<Scalar, Index>& b,

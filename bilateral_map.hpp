@@ -8609,12 +8609,12 @@ std::vector<char> inner_vertices(const Mesh<Scalar, Index>& mesh, double rim) {
   return inner;
 }
 
-// signature_distance for a part A of B (match() chooses a partial pair's rival by it; its
-// candidates and a whole pair's rival by signature_distance). Both bases are for area 1, so
-// a part's spectrum is the whole's stretched by r, A's share of B's area: A's eigenvalues are
-// divided by r to put them in B's units, and both signatures are taken at 100 energies over
-// the upper half of where the two spectra overlap (the finer, more local scales, which a
-// missing part changes least); A's vertices within 0.1 sqrt(area(A)) of its boundary, whose
+// signature_distance for a part A of B, for every map of one pair (match() chooses a partial pair's
+// rival by it; its candidates and a whole pair's rival by signature_distance). Both bases are for
+// area 1, so a part's spectrum is the whole's stretched by r, A's share of B's area: A's
+// eigenvalues are divided by r to put them in B's units, and both signatures are taken at 100
+// energies over the upper half of where the two spectra overlap (the finer, more local scales,
+// which a missing part changes least); A's vertices within 0.1 sqrt(area(A)) of its boundary, whose
 // signatures are the part's own, are left out. Maps of one pair compare at one r.
 // On every 4th TOSCA pair cut by 40% it chose between the best candidate and its rival
 // better than signature_distance (docs/evaluation.md).
@@ -8643,14 +8643,6 @@ struct PartSignatures {
   std::vector<char> inner;          // inner_vertices of A
   std::vector<double> wa, wb;
 };
-
-template <class Scalar, class Index>
-double part_signature_distance(const Mesh<Scalar, Index>& mesh_a,
-                               const DenseCorrespondence<Scalar, Index>& map,
-                               const SpectralBasis<Scalar, Index>& basis_a,
-                               const SpectralBasis<Scalar, Index>& basis_b, double r) {
-  return PartSignatures<Scalar, Index>(mesh_a, basis_a, basis_b, r)(map);
-}
 
 }  // namespace detail
 
@@ -8989,7 +8981,7 @@ bool flagged(const Candidate<Scalar, Index>& c) {
 // 1 / 0.85]). On a part, the wave kernel signatures near its cut are the part's, not the
 // whole's, and signature_distance follows the partiality more than the map: on every 4th
 // TOSCA pair cut by 40% the rival, where its map scored less, was the worse map on 10 of 14
-// pairs. Other pairs choose their rival by part_signature_distance (docs/evaluation.md).
+// pairs. Other pairs choose their rival by PartSignatures (docs/evaluation.md).
 template <class Scalar, class Index>
 bool whole_pair(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
                 const DenseCorrespondence<Scalar, Index>& map) {
@@ -8997,7 +8989,7 @@ bool whole_pair(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
   return r >= 0.85 && r <= 1 / 0.85;
 }
 
-// A's share of B's area for part_signature_distance: area(A) / area(B) with A scaled by the
+// A's share of B's area for PartSignatures: area(A) / area(B) with A scaled by the
 // map's scale when the shapes are at different scales, unscaled when they are at one. On a
 // part, the landmarks' paths run around its cuts and holes, and the scale comes out 0.87-1.19
 // on every 4th TOSCA pair (complete, cut or holed; its shapes are at one scale), which moves

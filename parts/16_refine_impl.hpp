@@ -417,12 +417,12 @@ std::vector<char> inner_vertices(const Mesh<Scalar, Index>& mesh, double rim) {
   return inner;
 }
 
-// signature_distance for a part A of B (match() chooses a partial pair's rival by it; its
-// candidates and a whole pair's rival by signature_distance). Both bases are for area 1, so
-// a part's spectrum is the whole's stretched by r, A's share of B's area: A's eigenvalues are
-// divided by r to put them in B's units, and both signatures are taken at 100 energies over
-// the upper half of where the two spectra overlap (the finer, more local scales, which a
-// missing part changes least); A's vertices within 0.1 sqrt(area(A)) of its boundary, whose
+// signature_distance for a part A of B, for every map of one pair (match() chooses a partial pair's
+// rival by it; its candidates and a whole pair's rival by signature_distance). Both bases are for
+// area 1, so a part's spectrum is the whole's stretched by r, A's share of B's area: A's
+// eigenvalues are divided by r to put them in B's units, and both signatures are taken at 100
+// energies over the upper half of where the two spectra overlap (the finer, more local scales,
+// which a missing part changes least); A's vertices within 0.1 sqrt(area(A)) of its boundary, whose
 // signatures are the part's own, are left out. Maps of one pair compare at one r.
 // On every 4th TOSCA pair cut by 40% it chose between the best candidate and its rival
 // better than signature_distance (docs/evaluation.md).
@@ -451,14 +451,6 @@ struct PartSignatures {
   std::vector<char> inner;          // inner_vertices of A
   std::vector<double> wa, wb;
 };
-
-template <class Scalar, class Index>
-double part_signature_distance(const Mesh<Scalar, Index>& mesh_a,
-                               const DenseCorrespondence<Scalar, Index>& map,
-                               const SpectralBasis<Scalar, Index>& basis_a,
-                               const SpectralBasis<Scalar, Index>& basis_b, double r) {
-  return PartSignatures<Scalar, Index>(mesh_a, basis_a, basis_b, r)(map);
-}
 
 }  // namespace detail
 

@@ -313,7 +313,7 @@ bool flagged(const Candidate<Scalar, Index>& c) {
 // 1 / 0.85]). On a part, the wave kernel signatures near its cut are the part's, not the
 // whole's, and signature_distance follows the partiality more than the map: on every 4th
 // TOSCA pair cut by 40% the rival, where its map scored less, was the worse map on 10 of 14
-// pairs. Other pairs choose their rival by part_signature_distance (docs/evaluation.md).
+// pairs. Other pairs choose their rival by PartSignatures (docs/evaluation.md).
 template <class Scalar, class Index>
 bool whole_pair(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
                 const DenseCorrespondence<Scalar, Index>& map) {
@@ -321,7 +321,7 @@ bool whole_pair(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
   return r >= 0.85 && r <= 1 / 0.85;
 }
 
-// A's share of B's area for part_signature_distance: area(A) / area(B) with A scaled by the
+// A's share of B's area for PartSignatures: area(A) / area(B) with A scaled by the
 // map's scale when the shapes are at different scales, unscaled when they are at one. On a
 // part, the landmarks' paths run around its cuts and holes, and the scale comes out 0.87-1.19
 // on every 4th TOSCA pair (complete, cut or holed; its shapes are at one scale), which moves

@@ -288,14 +288,13 @@ TEST_CASE("on a part, match keeps its rival only when its map scores less as a p
   const Correspondence with = match_ok(a, b, options);
   const double share = bm::detail::scaled_area_ratio(a, b, without.dense);
   INFO("scaled area ratio " << share);
-  REQUIRE(share < 0.85);  // a part: its rival is chosen by part_signature_distance
+  REQUIRE(share < 0.85);  // a part: its rival is chosen by PartSignatures
   auto basis_a = bm::laplacian_basis(a, options.spectral);
   auto basis_b = bm::laplacian_basis(b, options.spectral);
   REQUIRE((basis_a.ok() && basis_b.ok()));
   const double r = bm::detail::part_ratio(a, b, without.dense);
-  auto score = [&](const Correspondence& c) {
-    return bm::detail::part_signature_distance(a, c.dense, *basis_a, *basis_b, r);
-  };
+  const bm::detail::PartSignatures<double, std::uint32_t> scores(a, *basis_a, *basis_b, r);
+  auto score = [&](const Correspondence& c) { return scores(c.dense); };
   CHECK(with.samples == without.samples);
   if (with.dense.image == without.dense.image) {
     CHECK_FALSE(with.rival);

@@ -247,7 +247,7 @@ TEST_CASE("refine_dense maps a part to its whole with a rectangular functional m
   CHECK(mean_error(b, *capped, part.original_vertex) == doctest::Approx(after));
 }
 
-TEST_CASE("part_signature_distance tells a part's right map from its mirror, away from the cut") {
+TEST_CASE("PartSignatures tells a part's right map from its mirror, away from the cut") {
   const mesh_io::MeshData whole = shapes::jittered(shapes::blob(3), 0.004, 12);
   const partial::Partial part = partial::cut_by_plane(whole, 0.4);
   const MeshD a = build_ok(part.mesh, partial::build_options()), b = build_ok(whole);
@@ -255,8 +255,8 @@ TEST_CASE("part_signature_distance tells a part's right map from its mirror, awa
   const Dense right = rough_map(b, part.original_vertex, 0);
   const Dense mirror = mirrored(a, b, right);
   const double r = a.total_area() / b.total_area();
-  const double good = bm::detail::part_signature_distance(a, right, basis_a, basis_b, r);
-  const double bad = bm::detail::part_signature_distance(a, mirror, basis_a, basis_b, r);
+  const bm::detail::PartSignatures<double, std::uint32_t> scores(a, basis_a, basis_b, r);
+  const double good = scores(right), bad = scores(mirror);
   INFO("right " << good << ", mirrored " << bad);
   CHECK(good >= 0);
   CHECK(good < bad);
@@ -268,9 +268,10 @@ TEST_CASE("part_signature_distance tells a part's right map from its mirror, awa
     ++moved;
   }
   REQUIRE(moved > 0);
-  CHECK(bm::detail::part_signature_distance(a, rim_moved, basis_a, basis_b, r) == good);
+  CHECK(scores(rim_moved) == good);
   // Without signatures (fewer than 3 eigenpairs), no preference.
-  CHECK(bm::detail::part_signature_distance(a, right, basis_of(a, 2), basis_b, r) == 0.0);
+  CHECK(bm::detail::PartSignatures<double, std::uint32_t>(a, basis_of(a, 2), basis_b, r)(right) ==
+        0.0);
 }
 
 TEST_CASE("spectral catalogue: refine_dense refuses bases, maps and options that do not belong") {

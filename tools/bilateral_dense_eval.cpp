@@ -189,8 +189,10 @@ struct Result {
   std::vector<double> kept_area;       // A's share of the dataset shape's area, per pair
   std::vector<double> pair_mean;       // the mean plain error of each pair
   std::vector<double> seconds;         // dense step per pair
-  std::size_t low_confidence = 0;  // pairs whose map is flagged DenseCorrespondence::low_confidence
-  std::size_t refused = 0;         // pairs with no map (an error)
+  // Pairs flagged low_confidence: with --match the one call's (Correspondence::low_confidence,
+  // which adds coverage and the sparse matches' doubt), else the dense map's.
+  std::size_t low_confidence = 0;
+  std::size_t refused = 0;  // pairs with no map (an error)
 };
 
 }  // namespace
@@ -389,6 +391,7 @@ int main(int argc, char** argv) {
       using DenseResult = bm::Result<bm::DenseCorrespondence<double, std::uint32_t>>;
       DenseResult map = bm::Status(bm::Error::invalid_argument, "not made");
       bm::Matches<double, std::uint32_t> matches;
+      bool flagged = false;  // see Result::low_confidence
       if (candidates > 0) {  // the one call, samples to refined map (timed whole)
         bm::MatchOptions options;
         options.samples = features;
@@ -404,6 +407,7 @@ int main(int argc, char** argv) {
         auto found = bm::match(da.mesh, b.complete.mesh, options);
         map = found ? DenseResult(found->dense) : DenseResult(found.status());
         if (found) matches = found->matches;
+        flagged = found && found->low_confidence;
         if (found && per_pair_lines) {
           chosen[k] = found->samples;
           score[k] = found->signature_distance;
@@ -428,7 +432,8 @@ int main(int argc, char** argv) {
         refine.last = spectral;
         map = bm::refine_dense(da.mesh, b.complete.mesh, *map, da.basis, b.complete.basis, refine);
       }
-      if (map && map->low_confidence) ++per_pair[k].low_confidence;
+      if (candidates == 0) flagged = map && map->low_confidence;
+      if (flagged) ++per_pair[k].low_confidence;
       per_pair[k].seconds.push_back(cli::seconds_since(t0));
       per_pair[k].kept_area.push_back(da.kept_area);
       constexpr auto unmatched = bm::DenseCorrespondence<double, std::uint32_t>::unmatched;
@@ -478,7 +483,7 @@ int main(int argc, char** argv) {
             mean(per_pair[k].plain), mean(per_pair[k].flipped), share(per_pair[k].sparse, 0.10),
             da.kept_area, map->landmarks.size(), map->agreed, map->offered,
             static_cast<double>(map->turned_over), map->rounds, chosen[k], score[k], rival_kept[k],
-            first.c_str(), map->low_confidence ? " low-confidence" : "");
+            first.c_str(), flagged ? " low-confidence" : "");
         lines[k] = line;
       }
     });
@@ -522,8 +527,9 @@ int main(int argc, char** argv) {
                                               "outside the timed step)")
                       : std::string())
      << "; error of every " << truth_step << "th ground-truth point, geodesic on B / sqrt(area B). "
-     << "Means and shares count unmatched points as error 1; flagged: pairs whose map has "
-        "`low_confidence`; refused: pairs with no map.\n\n"
+     << "Means and shares count unmatched points as error 1; flagged: pairs flagged "
+     << (candidates > 0 ? "`Correspondence::low_confidence`" : "`low_confidence` on the dense map")
+     << "; refused: pairs with no map.\n\n"
      << "Regenerate: `bilateral_dense_eval --data " << data_dir << " --every " << every
      << " --threads " << threads << (voting ? " --matching voting" : "")
      << (spectral > 0 ? " --spectral " + std::to_string(spectral) : std::string())

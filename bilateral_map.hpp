@@ -1694,12 +1694,13 @@ struct MatchOptions {
   // And one more candidate, the rival of the best of them: a consistent matching kept away
   // from that map's partners, which finds the matching a near-symmetry of the shapes makes (on
   // a human body, the half turn, which keeps orientation), then again near its own map; it is
-  // kept when its refined map scores less (on a part, by a score for parts) and the call would
-  // not flag it unless it flags the other too (docs/matching.md). On every 4th TOSCA pair the
-  // mean error goes from 0.061 / 0.103 / 0.092 (complete / cut 40% / 5 holes) to 0.048 / 0.082
-  // / 0.077. A part of less than half of B's area gets no rival: that score cannot choose there
-  // (re-tessellated parts of 17-50%: 0.353 / 0.390 / 0.345 without it, 0.452 / 0.401 / 0.385
-  // with it; docs/evaluation.md).
+  // kept when its refined map scores less (on a part, by a score for parts, and only if it fits
+  // its own landmarks as well: detail::part_keeps_rival) and the call would not flag it unless
+  // it flags the other too (docs/matching.md). On every 4th TOSCA pair the mean error goes from
+  // 0.061 / 0.103 / 0.092 (complete / cut 40% / 5 holes) to 0.048 / 0.089 / 0.088, on every 4th
+  // SCAPE pair from 0.111 / 0.073 / 0.180 to 0.111 / 0.073 / 0.152. A part of less than half of
+  // B's area gets no rival: that score cannot choose there (re-tessellated parts of 17-50%:
+  // 0.353 / 0.390 / 0.345 without it, 0.452 / 0.401 / 0.385 with it; docs/evaluation.md).
   bool rival = true;
   // Threads and progress for the whole call: one scale from 0 to a total that is the same in
   // every call; done never decreases, and the last call has done == total.
@@ -9022,6 +9023,27 @@ bool small_part(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
   return !whole_pair(a, b, map) && a.total_area() < b.total_area() / 2;
 }
 
+// The share of a dense map's landmarks (the sparse matches offered) that it agreed with: how
+// well a matching fits the map made from it; 0 with none offered.
+template <class Scalar, class Index>
+double landmark_agreement(const DenseCorrespondence<Scalar, Index>& map) {
+  return map.offered > 0 ? static_cast<double>(map.agreed) / static_cast<double>(map.offered) : 0.0;
+}
+
+// Whether a part (not a whole_pair) trades its best map for the rival's: the rival's map
+// scores less by PartSignatures and agrees with no smaller share of its own landmarks. The
+// score alone is a coin toss on holed bodies: on every 4th SCAPE pair with 5 holes it kept 7
+// rivals, 3 right and 4 half-turned ones that scored 0.9-2.3% less, and on every 4th TOSCA and
+// SCAPE pair, cut or holed, 9 right and 6 wrong. A half-turned matching kept away from the
+// right one fits its own dense map worse: with both tests, 5 right and none wrong
+// (docs/evaluation.md).
+template <class Scalar, class Index>
+bool part_keeps_rival(const PartSignatures<Scalar, Index>& part,
+                      const DenseCorrespondence<Scalar, Index>& best,
+                      const DenseCorrespondence<Scalar, Index>& other) {
+  return part(other) < part(best) && landmark_agreement(other) >= landmark_agreement(best);
+}
+
 // The sparse stage and the dense map on the meshes given, on [0, end) of match()'s scale: the
 // bases, then each candidate and the rival of the best of them (not on a small_part); the one
 // whose refined map keeps the wave kernel signatures best (the least signature_distance) is
@@ -9066,7 +9088,7 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   if (!whole_pair(a, b, best->dense)) {  // both maps at one ratio
     const PartSignatures<Scalar, Index> part(a, (*bases)[0], (*bases)[1],
                                              part_ratio(a, b, best->dense));
-    less = part(other->dense) < part(best->dense);
+    less = part_keeps_rival(part, best->dense, other->dense);
   }
   // Where the score cannot tell (a shape with an exact symmetry), the rival, a matching made
   // under constraints, must not trade a confident map for one the call would flag.

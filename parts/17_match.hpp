@@ -44,12 +44,13 @@ struct MatchOptions {
   // And one more candidate, the rival of the best of them: a consistent matching kept away
   // from that map's partners, which finds the matching a near-symmetry of the shapes makes (on
   // a human body, the half turn, which keeps orientation), then again near its own map; it is
-  // kept when its refined map scores less (on a part, by a score for parts) and the call would
-  // not flag it unless it flags the other too (docs/matching.md). On every 4th TOSCA pair the
-  // mean error goes from 0.061 / 0.103 / 0.092 (complete / cut 40% / 5 holes) to 0.048 / 0.082
-  // / 0.077. A part of less than half of B's area gets no rival: that score cannot choose there
-  // (re-tessellated parts of 17-50%: 0.353 / 0.390 / 0.345 without it, 0.452 / 0.401 / 0.385
-  // with it; docs/evaluation.md).
+  // kept when its refined map scores less (on a part, by a score for parts, and only if it fits
+  // its own landmarks as well: detail::part_keeps_rival) and the call would not flag it unless
+  // it flags the other too (docs/matching.md). On every 4th TOSCA pair the mean error goes from
+  // 0.061 / 0.103 / 0.092 (complete / cut 40% / 5 holes) to 0.048 / 0.089 / 0.088, on every 4th
+  // SCAPE pair from 0.111 / 0.073 / 0.180 to 0.111 / 0.073 / 0.152. A part of less than half of
+  // B's area gets no rival: that score cannot choose there (re-tessellated parts of 17-50%:
+  // 0.353 / 0.390 / 0.345 without it, 0.452 / 0.401 / 0.385 with it; docs/evaluation.md).
   bool rival = true;
   // Threads and progress for the whole call: one scale from 0 to a total that is the same in
   // every call; done never decreases, and the last call has done == total.

@@ -354,6 +354,27 @@ bool small_part(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
   return !whole_pair(a, b, map) && a.total_area() < b.total_area() / 2;
 }
 
+// The share of a dense map's landmarks (the sparse matches offered) that it agreed with: how
+// well a matching fits the map made from it; 0 with none offered.
+template <class Scalar, class Index>
+double landmark_agreement(const DenseCorrespondence<Scalar, Index>& map) {
+  return map.offered > 0 ? static_cast<double>(map.agreed) / static_cast<double>(map.offered) : 0.0;
+}
+
+// Whether a part (not a whole_pair) trades its best map for the rival's: the rival's map
+// scores less by PartSignatures and agrees with no smaller share of its own landmarks. The
+// score alone is a coin toss on holed bodies: on every 4th SCAPE pair with 5 holes it kept 7
+// rivals, 3 right and 4 half-turned ones that scored 0.9-2.3% less, and on every 4th TOSCA and
+// SCAPE pair, cut or holed, 9 right and 6 wrong. A half-turned matching kept away from the
+// right one fits its own dense map worse: with both tests, 5 right and none wrong
+// (docs/evaluation.md).
+template <class Scalar, class Index>
+bool part_keeps_rival(const PartSignatures<Scalar, Index>& part,
+                      const DenseCorrespondence<Scalar, Index>& best,
+                      const DenseCorrespondence<Scalar, Index>& other) {
+  return part(other) < part(best) && landmark_agreement(other) >= landmark_agreement(best);
+}
+
 // The sparse stage and the dense map on the meshes given, on [0, end) of match()'s scale: the
 // bases, then each candidate and the rival of the best of them (not on a small_part); the one
 // whose refined map keeps the wave kernel signatures best (the least signature_distance) is
@@ -398,7 +419,7 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   if (!whole_pair(a, b, best->dense)) {  // both maps at one ratio
     const PartSignatures<Scalar, Index> part(a, (*bases)[0], (*bases)[1],
                                              part_ratio(a, b, best->dense));
-    less = part(other->dense) < part(best->dense);
+    less = part_keeps_rival(part, best->dense, other->dense);
   }
   // Where the score cannot tell (a shape with an exact symmetry), the rival, a matching made
   // under constraints, must not trade a confident map for one the call would flag.

@@ -277,7 +277,7 @@ TEST_CASE("on a part of less than half of the whole, match keeps its best candid
   CHECK(with.signature_distance == without.signature_distance);
 }
 
-TEST_CASE("on a part, match keeps its rival only when its map scores less as a part's") {
+TEST_CASE("on a part, match keeps its rival only when part_keeps_rival says so") {
   const mesh_io::MeshData rest = figure::make(0.12);
   const partial::Partial part =
       partial::cut_by_plane(figure::pose(rest, {0.3, 0.2, 0.1, 0.1}), 0.4);
@@ -301,6 +301,8 @@ TEST_CASE("on a part, match keeps its rival only when its map scores less as a p
   } else {
     CHECK(with.rival);
     CHECK(score(with) < score(without));
+    CHECK(bm::detail::landmark_agreement(with.dense) >=
+          bm::detail::landmark_agreement(without.dense));
   }
   CHECK(score(with) <= score(without));
 }

@@ -274,6 +274,29 @@ TEST_CASE("PartSignatures tells a part's right map from its mirror, away from th
         0.0);
 }
 
+TEST_CASE("a part keeps the rival only when its map scores less and fits its landmarks as well") {
+  const mesh_io::MeshData whole = shapes::jittered(shapes::blob(3), 0.004, 12);
+  const partial::Partial part = partial::cut_by_plane(whole, 0.4);
+  const MeshD a = build_ok(part.mesh, partial::build_options()), b = build_ok(whole);
+  const Basis basis_a = basis_of(a, 30), basis_b = basis_of(b, 50);  // scores keeps A's mass
+  const bm::detail::PartSignatures<double, std::uint32_t> scores(a, basis_a, basis_b,
+                                                                 a.total_area() / b.total_area());
+  Dense right = rough_map(b, part.original_vertex, 0);
+  Dense mirror = mirrored(a, b, right);
+  REQUIRE(scores(right) < scores(mirror));
+  right.offered = mirror.offered = 20;
+  right.agreed = mirror.agreed = 15;
+  // The right map as the rival of the mirrored one: kept at an equal share of its landmarks.
+  CHECK(bm::detail::part_keeps_rival(scores, mirror, right));
+  right.agreed = 14;  // fits its own landmarks worse: the score alone does not trade
+  CHECK_FALSE(bm::detail::part_keeps_rival(scores, mirror, right));
+  // The mirrored map as the rival scores more: never kept, however well it fits.
+  mirror.agreed = 20;
+  CHECK_FALSE(bm::detail::part_keeps_rival(scores, right, mirror));
+  // No landmarks offered is no agreement.
+  CHECK(bm::detail::landmark_agreement(Dense{}) == 0.0);
+}
+
 TEST_CASE("spectral catalogue: refine_dense refuses bases, maps and options that do not belong") {
   const MeshD a = build_ok(test_blob());
   const MeshD b = build_ok(shapes::jittered(shapes::blob(3), 0.004, 12));

@@ -278,9 +278,9 @@ TEST_CASE("a part keeps the rival only when its map scores less and fits its lan
   const mesh_io::MeshData whole = shapes::jittered(shapes::blob(3), 0.004, 12);
   const partial::Partial part = partial::cut_by_plane(whole, 0.4);
   const MeshD a = build_ok(part.mesh, partial::build_options()), b = build_ok(whole);
-  const Basis basis_a = basis_of(a, 30), basis_b = basis_of(b, 50);  // scores keeps A's mass
-  const bm::detail::PartSignatures<double, std::uint32_t> scores(a, basis_a, basis_b,
-                                                                 a.total_area() / b.total_area());
+  // The scores keep what they need of the bases: temporaries will do.
+  const bm::detail::PartSignatures<double, std::uint32_t> scores(
+      a, basis_of(a, 30), basis_of(b, 50), a.total_area() / b.total_area());
   Dense right = rough_map(b, part.original_vertex, 0);
   Dense mirror = mirrored(a, b, right);
   REQUIRE(scores(right) < scores(mirror));

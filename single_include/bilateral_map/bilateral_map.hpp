@@ -8624,7 +8624,7 @@ struct PartSignatures {
   // Both sides at ratio r, computed once for every map of the pair it scores.
   PartSignatures(const Mesh<Scalar, Index>& mesh_a, const SpectralBasis<Scalar, Index>& basis_a,
                  const SpectralBasis<Scalar, Index>& basis_b, double r)
-      : mass(&basis_a.mass), inner(inner_vertices(mesh_a, 0.1)) {
+      : mass(basis_a.mass), inner(inner_vertices(mesh_a, 0.1)) {
     if (basis_a.count < 3 || basis_b.count < 3) return;  // no signatures: every map scores 0
     auto log_of = [](double value) { return std::log(std::max(value, 1e-12)); };
     const double low_b = log_of(basis_b.values[1]), high_b = log_of(basis_b.values.back());
@@ -8637,11 +8637,11 @@ struct PartSignatures {
     wb = wave_kernel_signatures(basis_b, energies, 1.0, from, to);
   }
   double operator()(const DenseCorrespondence<Scalar, Index>& map) const {
-    return wa.empty() ? 0.0 : signature_gap(map, *mass, wa, wb, energies, &inner);
+    return wa.empty() ? 0.0 : signature_gap(map, mass, wa, wb, energies, &inner);
   }
   static constexpr std::size_t energies = 100;
-  const std::vector<double>* mass;  // basis_a's
-  std::vector<char> inner;          // inner_vertices of A
+  std::vector<double> mass;  // basis_a's (a copy: the scores outlive a caller's basis)
+  std::vector<char> inner;   // inner_vertices of A
   std::vector<double> wa, wb;
 };
 

@@ -415,15 +415,15 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   auto other = rival(a, b, *best, options, *bases, phase);
   if (!other && other.status().code() == Error::cancelled) return other.status();
   if (!other) return best;
-  bool less = other->score < best->score;
-  if (!whole_pair(a, b, best->dense)) {  // both maps at one ratio
+  bool better = other->score < best->score;  // a whole pair's test; a part's below
+  if (!whole_pair(a, b, best->dense)) {      // both maps at one ratio
     const PartSignatures<Scalar, Index> part(a, (*bases)[0], (*bases)[1],
                                              part_ratio(a, b, best->dense));
-    less = part_keeps_rival(part, best->dense, other->dense);
+    better = part_keeps_rival(part, best->dense, other->dense);
   }
   // Where the score cannot tell (a shape with an exact symmetry), the rival, a matching made
   // under constraints, must not trade a confident map for one the call would flag.
-  if (less && (!flagged(*other) || flagged(*best))) best = std::move(other);
+  if (better && (!flagged(*other) || flagged(*best))) best = std::move(other);
   return best;
 }
 

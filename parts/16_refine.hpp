@@ -56,3 +56,20 @@ Result<double> signature_distance(const Mesh<Scalar, Index>& mesh_a,
                                   const SpectralBasis<Scalar, Index>& basis_a,
                                   const SpectralBasis<Scalar, Index>& basis_b,
                                   std::size_t energies = 60);
+
+// How well a dense map keeps the shapes' signed mean curvature: the mean over A's mapped
+// vertices off its boundary, weighted by their mass, of |H_A(v) - H_B(T(v))|. Each H is the
+// mean curvature (positive where the surface bulges the way its faces face; outward once the
+// mesh is built), smoothed over about `radius` sqrt(area(B)) and in units of 1 / sqrt(area(B)),
+// A's lengths taken at `area_ratio` r = its area over its image's (0: s^2 area(A) / area(B), s
+// the map's scale, as refine_dense takes it). Where signature_distance cannot see it, this
+// can: a human body turned half around is an isometry of itself to within what the maps
+// resolve (the geodesic distortion of the half-turned maps of every 4th SCAPE pair is no
+// higher than the right ones'), but the face, the feet, the knees and the hands are not shaped
+// alike front and back. Comparable between maps of the same pair of shapes, not between pairs.
+// Costs O(n (radius / mean edge)^2) per shape; radius in (0, 0.1]. No mapped vertex: +inf.
+template <class Scalar, class Index>
+Result<double> curvature_distance(const Mesh<Scalar, Index>& mesh_a,
+                                  const Mesh<Scalar, Index>& mesh_b,
+                                  const DenseCorrespondence<Scalar, Index>& map,
+                                  double radius = 0.04, double area_ratio = 0);

@@ -378,15 +378,15 @@ std::vector<double> wave_kernel_signatures(const SpectralBasis<Scalar, Index>& b
   return wave_kernel_signatures(basis, energies, 1.0, low, high);
 }
 
-// The mean over A's mapped vertices that `counted` keeps, weighted by their mass, of the L1
-// distance between signature rows (`energies` each) of a vertex and of its image; 2 with none.
+// The mean over A's mapped vertices, weighted by their mass, of the L1 distance between
+// signature rows (`energies` each) of a vertex and of its image; 2 with none.
 template <class Scalar, class Index>
 double signature_gap(const DenseCorrespondence<Scalar, Index>& map, const std::vector<double>& mass,
                      const std::vector<double>& wa, const std::vector<double>& wb,
-                     std::size_t energies, const std::vector<char>* counted) {
+                     std::size_t energies) {
   double sum = 0, total = 0;
   for (std::size_t v = 0; v < map.image.size(); ++v) {
-    if (map.image[v] == map.unmatched || (counted && !(*counted)[v])) continue;
+    if (map.image[v] == map.unmatched) continue;
     const double* x = wa.data() + v * energies;
     const double* y = wb.data() + std::size_t{map.image[v]} * energies;
     double d = 0;
@@ -397,59 +397,103 @@ double signature_gap(const DenseCorrespondence<Scalar, Index>& map, const std::v
   return total > 0 ? sum / total : 2.0;
 }
 
-// Per vertex of A, whether it lies at least `rim` sqrt(area(A)) from A's boundary along the
-// edges; every vertex when none is that far, or when there is no boundary.
+// Every vertex's signed mean curvature H, in units of 1 / sqrt(area) (a sphere's is sqrt(4 pi)
+// at any size), times `factor`: H n = L x / (2 m), L the cotangent stiffness, m the lumped
+// mass (the basis's operator; Meyer et al. 2003 take Voronoi areas, which are closer at a vertex
+// of other than six neighbours: an icosphere's five-neighbour vertices come out 14% high) and
+// n the vertex normal, so H > 0 where the surface bulges the way its faces face. Clamped to
+// +-200: a sliver's estimate is noise. Then smoothed over about
+// `radius` sqrt(area): each pass moves every value halfway to the mass-weighted mean of its
+// neighbours', (radius / mean edge)^2 passes. `mass` gets the lumped mass (area 1), 0 for a
+// vertex in no face (whose H is 0) or on the boundary (whose H is the rim's, not the surface's).
 template <class Scalar, class Index>
-std::vector<char> inner_vertices(const Mesh<Scalar, Index>& mesh, double rim) {
-  const std::vector<Id> boundary = boundary_vertices(mesh);
-  std::vector<char> inner(mesh.vertex_count(), 1);
-  if (boundary.empty()) return inner;
-  GeodesicSolver<Scalar, Index> solver(mesh);
-  solver.run_ids(boundary.data(), boundary.size(), infinity<Scalar>(), nullptr);
-  const double width = rim * std::sqrt(static_cast<double>(mesh.total_area()));
-  bool any = false;
-  for (std::size_t v = 0; v < inner.size(); ++v) {
-    const Id c = static_cast<Id>(mesh.canonical_vertex(static_cast<Index>(v)));
-    inner[v] = !solver.is_settled(c) || !(static_cast<double>(solver.distance_id(c)) < width);
-    any = any || inner[v];
+std::vector<double> smoothed_mean_curvature(const Mesh<Scalar, Index>& mesh, double radius,
+                                            double factor, std::vector<double>& mass) {
+  const Operator op = cotangent_operator(mesh);
+  const std::size_t n = op.size();
+  const double unit = static_cast<double>(mesh.unit());
+  const double to_unit =
+      unit / std::sqrt(static_cast<double>(mesh.total_area()));  // frame -> area 1
+  std::vector<Vec3> x(n), lx(n, Vec3{0, 0, 0});
+  for (std::size_t r = 0; r < n; ++r) {
+    x[r] = frame_point(mesh, op.vertex_of_row[r]);
+    for (double& c : x[r]) c *= to_unit;
   }
-  if (!any) std::fill(inner.begin(), inner.end(), 1);
-  return inner;
+  for (std::size_t e = 0; e < op.at.size(); ++e) {
+    const auto [i, j] = op.at[e];
+    for (std::size_t c = 0; c < 3; ++c) {
+      lx[i][c] += op.value[e] * x[j][c];
+      if (i != j) lx[j][c] += op.value[e] * x[i][c];
+    }
+  }
+  std::vector<double> h(n, 0.0);
+  for (std::size_t r = 0; r < n; ++r) {
+    const auto normal = mesh.vertex_normal(static_cast<Index>(op.vertex_of_row[r]));
+    const Vec3 nv{static_cast<double>(normal[0]), static_cast<double>(normal[1]),
+                  static_cast<double>(normal[2])};
+    const double length = std::sqrt(nv[0] * nv[0] + nv[1] * nv[1] + nv[2] * nv[2]);
+    if (!(length > 0) || !(op.mass[r] > 0)) continue;
+    const double along = (lx[r][0] * nv[0] + lx[r][1] * nv[1] + lx[r][2] * nv[2]) / length;
+    h[r] = std::clamp(along / (2 * op.mass[r]), -200.0, 200.0);
+  }
+  std::vector<std::size_t> start;
+  std::vector<Id> neighbour;
+  row_graph(op, start, neighbour);
+  double edges = 0;
+  for (std::size_t r = 0; r < n; ++r) {
+    for (std::size_t k = start[r]; k < start[r + 1]; ++k) {
+      const Vec3& y = x[neighbour[k]];
+      edges += std::sqrt((x[r][0] - y[0]) * (x[r][0] - y[0]) + (x[r][1] - y[1]) * (x[r][1] - y[1]) +
+                         (x[r][2] - y[2]) * (x[r][2] - y[2]));
+    }
+  }
+  const double mean_edge = start[n] > 0 ? edges / static_cast<double>(start[n]) : 0;
+  const std::size_t passes =
+      mean_edge > 0 ? static_cast<std::size_t>(std::lround(std::pow(radius / mean_edge, 2))) : 0;
+  std::vector<double> next(n);
+  for (std::size_t pass = 0; pass < passes; ++pass) {
+    for (std::size_t r = 0; r < n; ++r) {
+      double sum = 0, weight = 0;
+      for (std::size_t k = start[r]; k < start[r + 1]; ++k)
+        sum += op.mass[neighbour[k]] * h[neighbour[k]], weight += op.mass[neighbour[k]];
+      next[r] = weight > 0 ? 0.5 * h[r] + 0.5 * sum / weight : h[r];
+    }
+    h.swap(next);
+  }
+  std::vector<double> out(mesh.vertex_count(), 0.0);
+  mass.assign(mesh.vertex_count(), 0.0);
+  for (std::size_t r = 0; r < n; ++r) {
+    out[op.vertex_of_row[r]] = factor * h[r];
+    mass[op.vertex_of_row[r]] = op.mass[r];
+  }
+  for (const Id v : boundary_vertices(mesh)) mass[v] = 0;
+  for (const auto& [vertex, canonical] : mesh.welded()) out[vertex] = out[canonical];
+  return out;
 }
 
-// signature_distance for a part A of B, for every map of one pair (match() chooses a partial pair's
-// rival by it; its candidates and a whole pair's rival by signature_distance). Both bases are for
-// area 1, so a part's spectrum is the whole's stretched by r, A's share of B's area: A's
-// eigenvalues are divided by r to put them in B's units, and both signatures are taken at 100
-// energies over the upper half of where the two spectra overlap (the finer, more local scales,
-// which a missing part changes least); A's vertices within 0.1 sqrt(area(A)) of its boundary, whose
-// signatures are the part's own, are left out. Maps of one pair compare at one r.
-// On every 4th TOSCA pair cut by 40% it chose between the best candidate and its rival
-// better than signature_distance (docs/evaluation.md).
+// curvature_distance for every map of one pair: both shapes' curvatures at A's share r of B's
+// area, computed once. A's curvature is in B's units (divided by sqrt(r)) and smoothed over
+// the same surface distance as B's (radius / sqrt(r) of A's own).
 template <class Scalar, class Index>
-struct PartSignatures {
-  // Both sides at ratio r, computed once for every map of the pair it scores.
-  PartSignatures(const Mesh<Scalar, Index>& mesh_a, const SpectralBasis<Scalar, Index>& basis_a,
-                 const SpectralBasis<Scalar, Index>& basis_b, double r)
-      : mass(basis_a.mass), inner(inner_vertices(mesh_a, 0.1)) {
-    if (basis_a.count < 3 || basis_b.count < 3) return;  // no signatures: every map scores 0
-    auto log_of = [](double value) { return std::log(std::max(value, 1e-12)); };
-    const double low_b = log_of(basis_b.values[1]), high_b = log_of(basis_b.values.back());
-    const double low = std::max(log_of(basis_a.values[1] / r), low_b);
-    const double high = std::min(log_of(basis_a.values.back() / r), high_b);
-    // Without an overlap (a basis too small to resolve the other shape), B's own range.
-    const double from = high > low ? 0.5 * (low + high) : low_b;
-    const double to = high > low ? high : std::max(high_b, low_b + 1e-9);
-    wa = wave_kernel_signatures(basis_a, energies, 1 / r, from, to);
-    wb = wave_kernel_signatures(basis_b, energies, 1.0, from, to);
+struct CurvatureScore {
+  CurvatureScore() = default;
+  CurvatureScore(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b, double r,
+                 double radius) {
+    std::vector<double> unused;
+    ha = smoothed_mean_curvature(mesh_a, radius / std::sqrt(r), 1 / std::sqrt(r), mass);
+    hb = smoothed_mean_curvature(mesh_b, radius, 1.0, unused);
   }
   double operator()(const DenseCorrespondence<Scalar, Index>& map) const {
-    return wa.empty() ? 0.0 : signature_gap(map, mass, wa, wb, energies, &inner);
+    double sum = 0, total = 0;
+    for (std::size_t v = 0; v < map.image.size(); ++v) {
+      if (map.image[v] == map.unmatched || !(mass[v] > 0)) continue;
+      sum += mass[v] * std::abs(ha[v] - hb[map.image[v]]);
+      total += mass[v];
+    }
+    return total > 0 ? sum / total : infinity<double>();
   }
-  static constexpr std::size_t energies = 100;
-  std::vector<double> mass;  // basis_a's (a copy: the scores outlive a caller's basis)
-  std::vector<char> inner;   // inner_vertices of A
-  std::vector<double> wa, wb;
+  std::vector<double> ha, hb;
+  std::vector<double> mass;  // A's, 0 where a vertex is not counted
 };
 
 }  // namespace detail
@@ -471,5 +515,22 @@ Result<double> signature_distance(const Mesh<Scalar, Index>& mesh_a,
   if (!status) return status;
   const std::vector<double> wa = detail::wave_kernel_signatures(basis_a, energies);
   const std::vector<double> wb = detail::wave_kernel_signatures(basis_b, energies);
-  return detail::signature_gap(map, basis_a.mass, wa, wb, energies, nullptr);
+  return detail::signature_gap(map, basis_a.mass, wa, wb, energies);
+}
+
+template <class Scalar, class Index>
+Result<double> curvature_distance(const Mesh<Scalar, Index>& mesh_a,
+                                  const Mesh<Scalar, Index>& mesh_b,
+                                  const DenseCorrespondence<Scalar, Index>& map, double radius,
+                                  double area_ratio) {
+  Status status = detail::check_mesh(mesh_a, "mesh A");
+  if (status) status = detail::check_mesh(mesh_b, "mesh B");
+  if (status) status = detail::check_dense_map(mesh_a, mesh_b, map);
+  if (status && !(radius > 0 && radius <= 0.1)) {
+    status = detail::failure(Error::invalid_argument, "radius must be in (0, 0.1], got ", radius);
+  }
+  if (status) status = detail::check_non_negative("area_ratio", area_ratio);
+  if (!status) return status;
+  const double r = detail::area_ratio_of(mesh_a, mesh_b, map, area_ratio);
+  return detail::CurvatureScore<Scalar, Index>(mesh_a, mesh_b, r, radius)(map);
 }

@@ -36,21 +36,21 @@ struct MatchOptions {
   SpectralOptions spectral;
   RefineOptions refine_options;
   // Sparse matchings tried when the map is refined: `samples`, then 1.4 times as many for each
-  // next one; each becomes a refined dense map, and the map that keeps the shapes' wave kernel
-  // signatures best (signature_distance) is kept. A human body is nearly symmetric front to
-  // back, and one sample count may turn it half around where another does not
-  // (docs/evaluation.md).
+  // next one; each becomes a refined dense map, and the map that keeps the shapes' mean
+  // curvature best (curvature_distance) is kept. A human body is nearly symmetric front to
+  // back, and one sample count may turn it half around where another does not; the half-turned
+  // map keeps the wave kernel signatures (signature_distance) about as well as the right one,
+  // its curvature not (docs/evaluation.md).
   std::size_t candidates = 2;
   // And one more candidate, the rival of the best of them: a consistent matching kept away
   // from that map's partners, which finds the matching a near-symmetry of the shapes makes (on
   // a human body, the half turn, which keeps orientation), then again near its own map; it is
-  // kept when its refined map scores less (on a part, by a score for parts, and only if it fits
-  // its own landmarks as well: detail::part_keeps_rival) and the call would not flag it unless
-  // it flags the other too (docs/matching.md). On every 4th TOSCA pair the mean error goes from
-  // 0.061 / 0.103 / 0.092 (complete / cut 40% / 5 holes) to 0.048 / 0.089 / 0.088, on every 4th
-  // SCAPE pair from 0.111 / 0.073 / 0.180 to 0.111 / 0.073 / 0.152. A part of less than half of
-  // B's area gets no rival: that score cannot choose there (re-tessellated parts of 17-50%:
-  // 0.353 / 0.390 / 0.345 without it, 0.452 / 0.401 / 0.385 with it; docs/evaluation.md).
+  // kept when its refined map keeps the curvature better and the call would not flag it unless
+  // it flags the other too (docs/matching.md). With both chosen by curvature_distance instead
+  // of signature_distance, the mean error on every 4th TOSCA pair goes from 0.048 / 0.090 /
+  // 0.088 (complete / cut 40% / 5 holes) to 0.046 / 0.085 / 0.061, on every 4th SCAPE pair
+  // from 0.111 / 0.076 / 0.153 to 0.028 / 0.105 / 0.079 (docs/evaluation.md). A part of less
+  // than half of B's area gets no rival: no score we have chooses it there (docs/evaluation.md).
   bool rival = true;
   // Threads and progress for the whole call: one scale from 0 to a total that is the same in
   // every call; done never decreases, and the last call has done == total.
@@ -71,8 +71,10 @@ struct Correspondence {
   // orientation seams (NonOrientablePolicy::seam): such a surface has no left and right, so
   // both shapes get one-sided maps rather than a refusal.
   std::size_t sides = 0;
-  // signature_distance of the kept map (the score it was chosen by); -1 when not refined.
+  // signature_distance and curvature_distance of the kept map (a whole pair's maps are chosen
+  // by the second, a part's by the first: MatchOptions::candidates); -1 when not refined.
   double signature_distance = -1;
+  double curvature_distance = -1;
   // The kept map is the rival's (MatchOptions::rival), not one of the candidates'.
   bool rival = false;
   // The share of A's area the correspondence covers: with the dense map, of the faces whose
@@ -82,7 +84,8 @@ struct Correspondence {
   // The correspondence is likely wrong, or covers too little of A: the best found, not a sure
   // one. Set when the coverage is below low_coverage; when fewer than min_matched_share of A's
   // samples found a match that fits with the others and, at once, the matches' maps disagree
-  // with their images by more than max_match_distance on average (Match::distance); or when
+  // with their images by more than max_match_distance on average (Match::distance), in the
+  // kept matching or in the first candidate's (at `samples`, where these were chosen); or when
   // the dense map is flagged (its landmarks mostly disagree, or its image turns over).
   bool low_confidence = false;
 };

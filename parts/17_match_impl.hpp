@@ -177,8 +177,10 @@ struct Candidate {
   Votes votes;  // the consistent matching's (consistent_votes), for the rival's matchings
   DenseCorrespondence<Scalar, Index> dense;
   bool refined = false;
-  double score = -1;   // signature_distance of the refined map
-  bool rival = false;  // made by rival()
+  double score = -1;      // signature_distance of the refined map
+  double curvature = -1;  // and its curvature_distance (best_candidate's, at one ratio)
+  bool rival = false;     // made by rival()
+  bool doubted = false;   // the sparse half of the call's flag (best_candidate)
 };
 
 // The candidate's dense map from its matches, on [5000, 10000) of its scale, and with `bases`
@@ -310,10 +312,7 @@ bool flagged(const Candidate<Scalar, Index>& c) {
 }
 
 // Whether A and its image cover about as much surface (scaled_area_ratio within [0.85,
-// 1 / 0.85]). On a part, the wave kernel signatures near its cut are the part's, not the
-// whole's, and signature_distance follows the partiality more than the map: on every 4th
-// TOSCA pair cut by 40% the rival, where its map scored less, was the worse map on 10 of 14
-// pairs. Other pairs choose their rival by PartSignatures (docs/evaluation.md).
+// 1 / 0.85]); a part that is not gets no rival if it is small (small_part).
 template <class Scalar, class Index>
 bool whole_pair(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
                 const DenseCorrespondence<Scalar, Index>& map) {
@@ -321,13 +320,13 @@ bool whole_pair(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
   return r >= 0.85 && r <= 1 / 0.85;
 }
 
-// A's share of B's area for PartSignatures: area(A) / area(B) with A scaled by the
-// map's scale when the shapes are at different scales, unscaled when they are at one. On a
-// part, the landmarks' paths run around its cuts and holes, and the scale comes out 0.87-1.19
-// on every 4th TOSCA pair (complete, cut or holed; its shapes are at one scale), which moves
-// the energies: scored at the scaled ratio, the rival was kept wrongly on 3 cut pairs and the
-// cut pairs' mean error was 0.094 against 0.073 unscaled (docs/evaluation.md). So a scale
-// within [0.8, 1.25] counts as 1.
+// A's share of B's area for curvature_distance: area(A) / area(B) with A scaled by the map's
+// scale when the shapes are at different scales, unscaled when they are at one. On a part, the
+// landmarks' paths run around its cuts and holes, and the scale comes out 0.87-1.19 on every
+// 4th TOSCA pair (complete, cut or holed; its shapes are at one scale), which would move a
+// part's curvature and its smoothing by up to a tenth (and moved the wave kernel signatures'
+// energies enough to keep wrong rivals when parts were scored by them; docs/evaluation.md). So
+// a scale within [0.8, 1.25] counts as 1.
 template <class Scalar, class Index>
 double part_ratio(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
                   const DenseCorrespondence<Scalar, Index>& map) {
@@ -341,46 +340,33 @@ double part_ratio(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
 // least sure where this is asked, on a map that may be wrong (on the test figure's parts of
 // 10-30% wrong maps stretch to 1.3-2.4, and the half-turned map of a TOSCA body cut by 40%
 // shrinks below 0.8, where the scaled share is under 0.4); so a part in smaller units than its
-// whole counts as small, one in larger units as large. There the score for parts cannot choose
-// the rival: on the re-tessellated parts of 17-50% of every 8th TOSCA pair it kept the rival on
-// 44 of 108 pairs, the better map on 13 and the worse on 28, and the mean error was 0.452 /
-// 0.401 / 0.385 (a third, a fifth, half in holes) against 0.353 / 0.390 / 0.345 without it;
-// on the same pairs re-tessellated after a 40% cut or 5 holes (60% and 80% of the area) it
-// helped, 0.078 -> 0.075 and 0.082 -> 0.073 (docs/evaluation.md). A part that small keeps its
-// best candidate, and its rival is not made.
+// whole counts as small, one in larger units as large. There no score we have chooses the
+// rival: on the re-tessellated parts of 17-50% of every 8th TOSCA pair, scored by wave kernel
+// signatures for parts, it was kept on 44 of 108 pairs, the better map on 13 and the worse on
+// 28 (docs/evaluation.md). A part that small keeps its best candidate, and its rival is not
+// made.
 template <class Scalar, class Index>
 bool small_part(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
                 const DenseCorrespondence<Scalar, Index>& map) {
   return !whole_pair(a, b, map) && a.total_area() < b.total_area() / 2;
 }
 
-// The share of a dense map's landmarks (the sparse matches offered) that it agreed with: how
-// well a matching fits the map made from it; 0 with none offered.
-template <class Scalar, class Index>
-double landmark_agreement(const DenseCorrespondence<Scalar, Index>& map) {
-  return map.offered > 0 ? static_cast<double>(map.agreed) / static_cast<double>(map.offered) : 0.0;
-}
-
-// Whether a part (not a whole_pair) trades its best map for the rival's: the rival's map
-// scores less by PartSignatures and agrees with no smaller share of its own landmarks. The
-// score alone is a coin toss on holed bodies: on every 4th SCAPE pair with 5 holes it kept 7
-// rivals, 3 right and 4 half-turned ones that scored 0.9-2.3% less, and on every 4th TOSCA and
-// SCAPE pair, cut or holed, 9 right and 6 wrong. A half-turned matching kept away from the
-// right one fits its own dense map worse: with both tests, 5 right and none wrong
-// (docs/evaluation.md).
-template <class Scalar, class Index>
-bool part_keeps_rival(const PartSignatures<Scalar, Index>& part,
-                      const DenseCorrespondence<Scalar, Index>& best,
-                      const DenseCorrespondence<Scalar, Index>& other) {
-  return part(other) < part(best) && landmark_agreement(other) >= landmark_agreement(best);
-}
+// The radius curvature_distance smooths over in match(), as a share of sqrt(area(B)): about
+// the error of a right refined map (median 0.028 on complete TOSCA pairs), so that what it
+// compares is placed alike by a right map and not by a wrong one. A scratch study scored the
+// two candidates and the rival of every 4th SCAPE pair (18, complete) and kept the least: the
+// mean error was 0.053 / 0.027 / 0.052 at 0.02 / 0.04 / 0.08, against 0.103 by
+// signature_distance; on TOSCA (71) 0.049 at all three, against 0.047 (docs/evaluation.md).
+inline constexpr double curvature_radius = 0.04;
 
 // The sparse stage and the dense map on the meshes given, on [0, end) of match()'s scale: the
 // bases, then each candidate and the rival of the best of them (not on a small_part); the one
-// whose refined map keeps the wave kernel signatures best (the least signature_distance) is
-// kept. Only the first candidate's errors are the call's (and a cancel): a later one that
-// cannot be made (more samples than the mesh has vertices, or a rival matching with too few
-// matches) is left out.
+// whose refined map keeps the shapes' mean curvature best (the least curvature_distance, at the
+// first candidate's part_ratio) is kept. A human body turned half around keeps its wave kernel
+// signatures (signature_distance) about as well as the right map does, and its curvature not
+// (docs/evaluation.md). Only the first candidate's errors are the call's (and a cancel): a
+// later one that cannot be made (more samples than the mesh has vertices, or a rival matching
+// with too few matches) is left out.
 template <class Scalar, class Index>
 Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
                                                 const Mesh<Scalar, Index>& b,
@@ -400,31 +386,46 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   // The last candidate's samples and maps: the next one's first samples are the same
   // (farthest-point order), and their maps are copied.
   DescribedPair<Scalar, Index> last;
+  // Every refined map's curvature_distance, at the first candidate's ratio.
+  const bool scored = !bases->empty();
+  CurvatureScore<Scalar, Index> curvature;
+  // The sparse half of Correspondence::low_confidence reads the first candidate's matching, at
+  // `samples`, where its thresholds were chosen, as well as the kept one's: a pair with no
+  // correspondence (TOSCA's horse0 -> michael0) can have a later candidate that passes them.
+  bool first_doubtful = false;
+  auto kept = [&](Result<Candidate<Scalar, Index>> c) {
+    if (c)
+      c->doubted = first_doubtful || doubtful_matches(c->matches, c->described.first.fields.size());
+    return c;
+  };
   for (std::size_t c = 0; c < count; ++c) {
     const Execution phase =
         phase_of(execution, begin + c * share, begin + (c + 1) * share, match_total);
     auto next = candidate(a, b, candidate_samples(options.samples, c), options, *bases, phase,
                           c == 0 ? nullptr : &last);
     if (!next && (c == 0 || next.status().code() == Error::cancelled)) return next.status();
-    if (next && c + 1 < count) last = next->described;
-    if (next && (c == 0 || next->score < best->score)) best = std::move(next);
+    if (!next) continue;
+    if (c + 1 < count) last = next->described;
+    if (c == 0)
+      first_doubtful = doubtful_matches(next->matches, next->described.first.fields.size());
+    if (scored && c == 0)
+      curvature =
+          CurvatureScore<Scalar, Index>(a, b, part_ratio(a, b, next->dense), curvature_radius);
+    if (scored) next->curvature = curvature(next->dense);
+    if (c == 0 || next->curvature < best->curvature) best = std::move(next);
   }
-  if (!with_rival || !best || small_part(a, b, best->dense)) return best;
+  if (!with_rival || !best || small_part(a, b, best->dense)) return kept(std::move(best));
   const Execution phase =
       phase_of(execution, begin + count * share, begin + (count + 1) * share, match_total);
   auto other = rival(a, b, *best, options, *bases, phase);
   if (!other && other.status().code() == Error::cancelled) return other.status();
-  if (!other) return best;
-  bool better = other->score < best->score;  // a whole pair's test; a part's below
-  if (!whole_pair(a, b, best->dense)) {      // both maps at one ratio
-    const PartSignatures<Scalar, Index> part(a, (*bases)[0], (*bases)[1],
-                                             part_ratio(a, b, best->dense));
-    better = part_keeps_rival(part, best->dense, other->dense);
-  }
+  if (!other) return kept(std::move(best));
+  other->curvature = curvature(other->dense);
   // Where the score cannot tell (a shape with an exact symmetry), the rival, a matching made
   // under constraints, must not trade a confident map for one the call would flag.
+  const bool better = other->curvature < best->curvature;
   if (better && (!flagged(*other) || flagged(*best))) best = std::move(other);
-  return best;
+  return kept(std::move(best));
 }
 
 // The correspondence of the kept candidate, with the sparse matches given (on the shapes:
@@ -438,17 +439,18 @@ Correspondence<Scalar, Index> correspondence_of(const Candidate<Scalar, Index>& 
   out.samples_b = kept.samples_b;
   out.refined = kept.refined;
   out.signature_distance = kept.score;
+  out.curvature_distance = kept.curvature;
   out.rival = kept.rival;
   return out;
 }
 
-// The correspondence from its parts: the flag (see Correspondence::low_confidence) from A's
-// samples, and the last progress report.
+// The correspondence from its parts: the flag (see Correspondence::low_confidence) from the
+// coverage, the kept candidate's doubt (Candidate::doubted) and the dense map's flag, and the
+// last progress report.
 template <class Scalar, class Index>
-Result<Correspondence<Scalar, Index>> finish_match(Correspondence<Scalar, Index> out,
+Result<Correspondence<Scalar, Index>> finish_match(Correspondence<Scalar, Index> out, bool doubted,
                                                    const MatchOptions& options) {
-  out.low_confidence = out.coverage < static_cast<Scalar>(low_coverage) ||
-                       doubtful_matches(out.matches, out.samples) ||
+  out.low_confidence = out.coverage < static_cast<Scalar>(low_coverage) || doubted ||
                        (options.dense && out.dense.low_confidence);
   const Execution& execution = options.execution;
   if (execution.progress && !execution.progress(match_total, match_total)) return cancelled();
@@ -476,7 +478,7 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
   } else {
     out.coverage = detail::sparse_coverage(a, best->described.first.fields, out.matches);
   }
-  return detail::finish_match(std::move(out), options);
+  return detail::finish_match(std::move(out), best->doubted, options);
 }
 
 template <class Scalar, class Index>
@@ -505,7 +507,7 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
   if (!options.dense) {
     out.coverage =
         detail::sparse_coverage(proxy_a.mesh, best->described.first.fields, best->matches);
-    return detail::finish_match(std::move(out), options);
+    return detail::finish_match(std::move(out), best->doubted, options);
   }
   // With the refined map, each match's image on B moves to that map's: the full map is placed
   // by landmarks the whole map agrees with.
@@ -520,5 +522,5 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
   if (!dense) return dense.status();
   out.dense = std::move(*dense);
   out.coverage = detail::dense_coverage(a, out.dense);
-  return detail::finish_match(std::move(out), options);
+  return detail::finish_match(std::move(out), best->doubted, options);
 }

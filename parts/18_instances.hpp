@@ -91,6 +91,8 @@
   PREFIX Result<double> signature_distance<S, I>(                                                  \
       const Mesh<S, I>&, const Mesh<S, I>&, const DenseCorrespondence<S, I>&,                      \
       const SpectralBasis<S, I>&, const SpectralBasis<S, I>&, std::size_t);                        \
+  PREFIX Result<double> curvature_distance<S, I>(                                                  \
+      const Mesh<S, I>&, const Mesh<S, I>&, const DenseCorrespondence<S, I>&, double, double);     \
   PREFIX Result<Correspondence<S, I>> match<S, I>(const Mesh<S, I>&, const Mesh<S, I>&,            \
                                                   const MatchOptions&);                            \
   PREFIX Result<Correspondence<S, I>> match<S, I>(const Mesh<S, I>&, const Mesh<S, I>&,            \

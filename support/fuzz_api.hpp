@@ -513,6 +513,7 @@ inline void run(const std::uint8_t* data, std::size_t size) {
           require(c->dense.image.size() == (options.dense ? mesh.vertex_count() : 0));
           require(!c->refined || (options.dense && options.refine));
           require(c->refined == (c->signature_distance >= 0));
+          require(c->refined == (c->curvature_distance >= 0));
           for (const auto& m : c->matches)
             require(mesh.contains(m.a) && other.contains(m.b) && m.score >= 0 && m.score <= 1);
         });
@@ -583,6 +584,12 @@ inline void run(const std::uint8_t* data, std::size_t size) {
                                               d.below(5) * 20);
           require_error_or(score);
           if (score) require(*score >= 0 && *score <= 2);
+          // Any radius, in range or not, and the ratio as refine_dense's.
+          auto curvature = bm::curvature_distance(mesh, meshes[c], *refined,
+                                                  0.03 * static_cast<double>(d.below(5)) - 0.01,
+                                                  options.area_ratio);
+          require_error_or(curvature);
+          if (curvature) require(*curvature >= 0);  // +inf with no vertex counted
           for (std::size_t v = 0; v < map.image.size(); ++v) {
             require((refined->image[v] == Dense::unmatched) == (map.image[v] == Dense::unmatched));
             require(refined->image[v] == Dense::unmatched ||

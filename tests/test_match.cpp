@@ -127,7 +127,7 @@ TEST_CASE("match is the step-by-step pipeline with the same options, in one call
   CHECK(s.coverage > 0.7);
 }
 
-TEST_CASE("match keeps the candidate whose refined map keeps the signatures best") {
+TEST_CASE("on a whole pair, match keeps the candidate whose refined map keeps curvature best") {
   const mesh_io::MeshData rest = figure::make(0.12);
   const MeshD a = build_ok(rest), b = build_ok(figure::pose(rest, {0.3, 0.2, 0.1, 0.1}));
   bm::MatchOptions options = small_options();
@@ -135,7 +135,8 @@ TEST_CASE("match keeps the candidate whose refined map keeps the signatures best
   const Correspondence c = match_ok(a, b, options);
   CHECK(c.refined);
   REQUIRE((c.samples == 30 || c.samples == 42));
-  // Each candidate alone, by its sample count: the kept one scores least, and is the same map.
+  // Each candidate alone, by its sample count: the kept one scores least, and is the same map
+  // (a pose of one figure: the scores are at one area ratio whichever map comes first).
   double least = 1e9;
   for (const std::size_t samples : {std::size_t{30}, std::size_t{42}}) {
     bm::MatchOptions one = options;
@@ -144,21 +145,25 @@ TEST_CASE("match keeps the candidate whose refined map keeps the signatures best
     const Correspondence alone = match_ok(a, b, one);
     CHECK(alone.samples == samples);
     CHECK(alone.signature_distance >= 0);
-    least = std::min(least, alone.signature_distance);
+    CHECK(alone.curvature_distance >= 0);
+    least = std::min(least, alone.curvature_distance);
     if (samples == c.samples) {
       CHECK(alone.dense.image == c.dense.image);
       CHECK(alone.signature_distance == c.signature_distance);
+      CHECK(alone.curvature_distance == c.curvature_distance);
     }
   }
-  CHECK(c.signature_distance == least);
+  CHECK(c.curvature_distance == least);
   // Unrefined, there is no score to choose by: the first candidate alone.
   options.refine = false;
   const Correspondence plain = match_ok(a, b, options);
   CHECK(plain.samples == 30);
   CHECK(plain.signature_distance == -1);
+  CHECK(plain.curvature_distance == -1);
 }
 
-TEST_CASE("match keeps its rival only when the rival's map keeps the signatures better") {
+TEST_CASE(
+    "on a whole pair, match keeps its rival only when the rival's map keeps curvature better") {
   const mesh_io::MeshData rest = figure::make(0.12);
   const MeshD a = build_ok(rest), b = build_ok(figure::pose(rest, {0.3, 0.2, 0.1, 0.1}));
   bm::MatchOptions options = small_options();
@@ -167,19 +172,19 @@ TEST_CASE("match keeps its rival only when the rival's map keeps the signatures 
   const Correspondence with = match_ok(a, b, options);
   // The rival is of the kept candidate's samples; the map kept scores least of the two.
   CHECK(with.samples == without.samples);
-  CHECK(with.signature_distance <= without.signature_distance);
+  CHECK(with.curvature_distance <= without.curvature_distance);
   if (with.dense.image == without.dense.image) {
-    CHECK(with.signature_distance == without.signature_distance);
+    CHECK(with.curvature_distance == without.curvature_distance);
   } else {
-    CHECK(with.signature_distance < without.signature_distance);
+    CHECK(with.curvature_distance < without.curvature_distance);
   }
   // Correspondence::rival says which it is.
-  CHECK(with.rival == (with.signature_distance < without.signature_distance));
+  CHECK(with.rival == (with.curvature_distance < without.curvature_distance));
   CHECK_FALSE(without.rival);
   // Without a score (unrefined) there is no rival: the first candidate alone.
   options.refine = false;
   const Correspondence plain = match_ok(a, b, options);
-  CHECK(plain.signature_distance == -1);
+  CHECK(plain.curvature_distance == -1);
   CHECK_FALSE(plain.rival);
 }
 
@@ -277,7 +282,7 @@ TEST_CASE("on a part of less than half of the whole, match keeps its best candid
   CHECK(with.signature_distance == without.signature_distance);
 }
 
-TEST_CASE("on a part, match keeps its rival only when part_keeps_rival says so") {
+TEST_CASE("on a part, too, match keeps its rival only when its map keeps curvature better") {
   const mesh_io::MeshData rest = figure::make(0.12);
   const partial::Partial part =
       partial::cut_by_plane(figure::pose(rest, {0.3, 0.2, 0.1, 0.1}), 0.4);
@@ -288,23 +293,16 @@ TEST_CASE("on a part, match keeps its rival only when part_keeps_rival says so")
   const Correspondence with = match_ok(a, b, options);
   const double share = bm::detail::scaled_area_ratio(a, b, without.dense);
   INFO("scaled area ratio " << share);
-  REQUIRE(share < 0.85);  // a part: its rival is chosen by PartSignatures
-  auto basis_a = bm::laplacian_basis(a, options.spectral);
-  auto basis_b = bm::laplacian_basis(b, options.spectral);
-  REQUIRE((basis_a.ok() && basis_b.ok()));
-  const double r = bm::detail::part_ratio(a, b, without.dense);
-  const bm::detail::PartSignatures<double, std::uint32_t> scores(a, *basis_a, *basis_b, r);
-  auto score = [&](const Correspondence& c) { return scores(c.dense); };
+  REQUIRE(share < 0.85);  // a part, of more than half the figure: it gets a rival
+  REQUIRE_FALSE(bm::detail::small_part(a, b, without.dense));
   CHECK(with.samples == without.samples);
   if (with.dense.image == without.dense.image) {
     CHECK_FALSE(with.rival);
   } else {
     CHECK(with.rival);
-    CHECK(score(with) < score(without));
-    CHECK(bm::detail::landmark_agreement(with.dense) >=
-          bm::detail::landmark_agreement(without.dense));
+    CHECK(with.curvature_distance < without.curvature_distance);
   }
-  CHECK(score(with) <= score(without));
+  CHECK(with.curvature_distance <= without.curvature_distance);
 }
 
 TEST_CASE("a part and its whole are sampled alike, whichever is A") {

@@ -247,20 +247,20 @@ TEST_CASE("refine_dense maps a part to its whole with a rectangular functional m
   CHECK(mean_error(b, *capped, part.original_vertex) == doctest::Approx(after));
 }
 
-TEST_CASE("PartSignatures tells a part's right map from its mirror, away from the cut") {
+TEST_CASE("curvature_distance tells a part's right map from its mirror, and leaves its rim out") {
   const mesh_io::MeshData whole = shapes::jittered(shapes::blob(3), 0.004, 12);
   const partial::Partial part = partial::cut_by_plane(whole, 0.4);
   const MeshD a = build_ok(part.mesh, partial::build_options()), b = build_ok(whole);
-  const Basis basis_a = basis_of(a, 30), basis_b = basis_of(b, 50);
   const Dense right = rough_map(b, part.original_vertex, 0);
   const Dense mirror = mirrored(a, b, right);
   const double r = a.total_area() / b.total_area();
-  const bm::detail::PartSignatures<double, std::uint32_t> scores(a, basis_a, basis_b, r);
-  const double good = scores(right), bad = scores(mirror);
+  auto score = [&](const Dense& map) { return *bm::curvature_distance(a, b, map, 0.04, r); };
+  const double good = score(right), bad = score(mirror);
   INFO("right " << good << ", mirrored " << bad);
   CHECK(good >= 0);
-  CHECK(good < bad);
-  // The vertices on the cut are left out: where they go changes nothing.
+  CHECK(good < 0.5 * bad);
+  // The vertices on the cut are left out (their curvature is the rim's): where they go
+  // changes nothing.
   Dense rim_moved = right;
   std::size_t moved = 0;
   for (const auto v : bm::detail::boundary_vertices(a)) {
@@ -268,33 +268,7 @@ TEST_CASE("PartSignatures tells a part's right map from its mirror, away from th
     ++moved;
   }
   REQUIRE(moved > 0);
-  CHECK(scores(rim_moved) == good);
-  // Without signatures (fewer than 3 eigenpairs), no preference.
-  CHECK(bm::detail::PartSignatures<double, std::uint32_t>(a, basis_of(a, 2), basis_b, r)(right) ==
-        0.0);
-}
-
-TEST_CASE("a part keeps the rival only when its map scores less and fits its landmarks as well") {
-  const mesh_io::MeshData whole = shapes::jittered(shapes::blob(3), 0.004, 12);
-  const partial::Partial part = partial::cut_by_plane(whole, 0.4);
-  const MeshD a = build_ok(part.mesh, partial::build_options()), b = build_ok(whole);
-  // The scores keep what they need of the bases: temporaries will do.
-  const bm::detail::PartSignatures<double, std::uint32_t> scores(
-      a, basis_of(a, 30), basis_of(b, 50), a.total_area() / b.total_area());
-  Dense right = rough_map(b, part.original_vertex, 0);
-  Dense mirror = mirrored(a, b, right);
-  REQUIRE(scores(right) < scores(mirror));
-  right.offered = mirror.offered = 20;
-  right.agreed = mirror.agreed = 15;
-  // The right map as the rival of the mirrored one: kept at an equal share of its landmarks.
-  CHECK(bm::detail::part_keeps_rival(scores, mirror, right));
-  right.agreed = 14;  // fits its own landmarks worse: the score alone does not trade
-  CHECK_FALSE(bm::detail::part_keeps_rival(scores, mirror, right));
-  // The mirrored map as the rival scores more: never kept, however well it fits.
-  mirror.agreed = 20;
-  CHECK_FALSE(bm::detail::part_keeps_rival(scores, right, mirror));
-  // No landmarks offered is no agreement.
-  CHECK(bm::detail::landmark_agreement(Dense{}) == 0.0);
+  CHECK(score(rim_moved) == good);
 }
 
 TEST_CASE("spectral catalogue: refine_dense refuses bases, maps and options that do not belong") {
@@ -376,4 +350,117 @@ TEST_CASE("signature_distance is small for the right map and larger for a wrong 
             .status()
             .message()
             .rfind("the basis of A was computed on another mesh", 0) == 0);
+}
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+// The mean curvature of every vertex, unsmoothed, with its mass (0: not counted).
+std::vector<double> curvature_of(const MeshD& mesh, std::vector<double>& mass) {
+  return bm::detail::smoothed_mean_curvature(mesh, 1e-9, 1.0, mass);
+}
+
+// A unit square sheet, flat for x < 0.5 and rolled up on a cylinder of radius `r` beyond:
+// the same surface to within its chords, so no intrinsic signature tells its two halves apart.
+mesh_io::MeshData half_rolled_sheet(int n, double r) {
+  mesh_io::MeshData sheet = shapes::grid(n, n, 1.0 / n);
+  for (std::size_t v = 0; v < sheet.vertex_count(); ++v) {
+    double* x = sheet.positions.data() + 3 * v;
+    if (x[0] <= 0.5) continue;
+    const double t = (x[0] - 0.5) / r;
+    x[2] = r * (1 - std::cos(t));
+    x[0] = 0.5 + r * std::sin(t);
+  }
+  return sheet;
+}
+
+}  // namespace
+
+TEST_CASE("mean curvature is a sphere's sqrt(4 pi) at area 1 whatever its size and faces' order") {
+  for (const double radius : {0.01, 1.0, 300.0}) {
+    mesh_io::MeshData sphere = shapes::icosphere(3, radius);
+    for (const bool reversed : {false, true}) {
+      if (reversed) {
+        for (std::size_t f = 0; f < sphere.triangles.size(); f += 3)
+          std::swap(sphere.triangles[f + 1], sphere.triangles[f + 2]);
+      }
+      std::vector<double> mass;
+      const std::vector<double> h = curvature_of(build_ok(sphere), mass);
+      double lowest = 1e9, highest = -1e9, sum = 0, total = 0;
+      for (std::size_t v = 0; v < h.size(); ++v) {
+        lowest = std::min(lowest, h[v]), highest = std::max(highest, h[v]);
+        sum += mass[v] * h[v], total += mass[v];
+      }
+      INFO("radius " << radius << ", reversed " << reversed);
+      CHECK(std::abs(sum / total - std::sqrt(4 * pi)) < 0.01 * std::sqrt(4 * pi));
+      // Outward (the builder turns it out); the lumped mass is off by up to 14% at the twelve
+      // vertices of five neighbours.
+      CHECK(lowest > 0.97 * std::sqrt(4 * pi));
+      CHECK(highest < 1.15 * std::sqrt(4 * pi));
+    }
+  }
+}
+
+TEST_CASE("mean curvature is a cylinder's 1 / 2R inside its rims, which are not counted") {
+  const double radius = 1, height = 0.2;
+  const int rings = 15;
+  const MeshD cylinder = build_ok(shapes::cylinder(48, rings, radius, height));
+  std::vector<double> mass;
+  const std::vector<double> h = curvature_of(cylinder, mass);
+  const double expected = std::sqrt(2 * pi * radius * rings * height) / (2 * radius);
+  std::size_t counted = 0;
+  for (std::size_t v = 0; v < h.size(); ++v) {
+    const double z = cylinder.position(static_cast<std::uint32_t>(v))[2];
+    const bool rim = z < 1e-9 || z > rings * height - 1e-9;
+    CHECK((mass[v] > 0) == !rim);
+    if (rim) continue;
+    ++counted;
+    CHECK(std::abs(std::abs(h[v]) - expected) < 0.02 * expected);
+  }
+  CHECK(counted == 48 * (rings - 1));
+}
+
+TEST_CASE("curvature_distance sees a half turn that keeps the surface's metric") {
+  // A sheet rolled up on one half, mapped to itself and turned half around: the flat half onto
+  // the rolled one, an isometry of the flat sheet it is made of.
+  const int n = 24;
+  const MeshD sheet = build_ok(half_rolled_sheet(n, 0.2));
+  Dense right = rough_map(sheet, identity(sheet.vertex_count()), 0);
+  Dense turned = right;
+  for (int i = 0; i <= n; ++i) {
+    for (int j = 0; j <= n; ++j)
+      turned.image[shapes::grid_vertex(n, i, j)] = shapes::grid_vertex(n, n - i, n - j);
+  }
+  auto zero = bm::curvature_distance(sheet, sheet, right);
+  auto half = bm::curvature_distance(sheet, sheet, turned);
+  REQUIRE((zero.ok() && half.ok()));
+  CHECK(*zero == 0);
+  // The rolled half's mean curvature is 1 / (2 r) = 2.5 (the sheet's area is about 1), and
+  // every vertex goes from one half to the other: about 2.5, less where smoothing crosses the
+  // fold.
+  INFO("turned " << *half);
+  CHECK(*half > 2.0);
+  CHECK(*half < 2.6);
+  Dense none = right;
+  none.image.assign(none.image.size(), none.unmatched);
+  CHECK(*bm::curvature_distance(sheet, sheet, none) == std::numeric_limits<double>::infinity());
+}
+
+TEST_CASE("spectral catalogue: curvature_distance refuses a bad radius, ratio or map") {
+  const MeshD a = build_ok(shapes::blob(2));
+  const Dense map = rough_map(a, identity(a.vertex_count()), 0);
+  auto message = [&](const Dense& m, double radius, double ratio) {
+    return bm::curvature_distance(a, a, m, radius, ratio).status().message();
+  };
+  CHECK(message(map, 0, 0) == "radius must be in (0, 0.1], got 0");
+  CHECK(message(map, 0.5, 0) == "radius must be in (0, 0.1], got 0.5");
+  CHECK(message(map, std::nan(""), 0) == "radius must be in (0, 0.1], got nan");
+  CHECK(message(map, 0.04, -1) == "area_ratio must be finite and >= 0, got -1");
+  Dense short_map = map;
+  short_map.image.pop_back();
+  CHECK(message(short_map, 0.04, 0) == "the dense map has " + std::to_string(a.vertex_count() - 1) +
+                                           " images for the " + std::to_string(a.vertex_count()) +
+                                           " vertices of A");
+  CHECK(bm::curvature_distance(MeshD{}, a, map).status().code() == bm::Error::empty_mesh);
 }

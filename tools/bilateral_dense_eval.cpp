@@ -75,9 +75,9 @@ const char* const usage =
     "--remeshed adds re-tessellated parts of a third and a fifth of the area and with half\n"
     "of it in holes (needs meshoptimizer;\n"
     "--remeshed-only: those alone); --per-pair prints a line per pair (its mean errors,\n"
-    "landmarks, share turned over, with --match the samples and signature_distance of the\n"
-    "kept map and whether it is the rival's, whether each of the first ten sparse matches is\n"
-    "within 0.10) to standard output.\n";
+    "landmarks, share turned over, with --match the samples, signature_distance and\n"
+    "curvature_distance of the kept map and whether it is the rival's, whether each of the\n"
+    "first ten sparse matches is within 0.10) to standard output.\n";
 
 constexpr std::size_t scored_points = 500;  // ground-truth points scored per shape, about
 
@@ -379,6 +379,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> lines(pairs.size());
     std::vector<std::size_t> chosen(pairs.size(), features);  // --match: the samples kept
     std::vector<double> score(pairs.size(), -1);              // and its signature_distance
+    std::vector<double> curvature(pairs.size(), -1);          // and curvature_distance
     std::vector<char> rival_kept(pairs.size(), 0);            // whether it is the rival
     cli::parallel_each(pairs.size(), threads, [&](std::size_t k) {
       const dataset::Shape& a = data.shapes.at(pairs[k].first);
@@ -411,6 +412,7 @@ int main(int argc, char** argv) {
         if (found && per_pair_lines) {
           chosen[k] = found->samples;
           score[k] = found->signature_distance;
+          curvature[k] = found->curvature_distance;
           rival_kept[k] = found->rival;
         }
       } else {
@@ -474,16 +476,16 @@ int main(int argc, char** argv) {
         std::string first;  // the first ten matches (best first): 1 within 0.10, 0 not
         for (std::size_t i = 0; i < std::min<std::size_t>(10, per_pair[k].sparse.size()); ++i)
           first += per_pair[k].sparse[i] <= 0.10 ? '1' : '0';
-        char line[360];
+        char line[480];
         std::snprintf(
             line, sizeof line,
             "%s %s %s mean %.3f flips %.3f sparse %.2f area %.2f landmarks %zu agreed %zu/%zu "
-            "turned %.3f rounds %zu samples %zu score %.4f rival %d first %s%s\n",
+            "turned %.3f rounds %zu samples %zu score %.4f curvature %.4f rival %d first %s%s\n",
             variant_names[variant], pairs[k].first.c_str(), pairs[k].second.c_str(),
             mean(per_pair[k].plain), mean(per_pair[k].flipped), share(per_pair[k].sparse, 0.10),
             da.kept_area, map->landmarks.size(), map->agreed, map->offered,
-            static_cast<double>(map->turned_over), map->rounds, chosen[k], score[k], rival_kept[k],
-            first.c_str(), flagged ? " low-confidence" : "");
+            static_cast<double>(map->turned_over), map->rounds, chosen[k], score[k], curvature[k],
+            rival_kept[k], first.c_str(), flagged ? " low-confidence" : "");
         lines[k] = line;
       }
     });

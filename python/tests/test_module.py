@@ -252,15 +252,15 @@ def test_match_is_the_pipeline_in_one_call():
     image = c["dense"]["image"]
     assert image.shape == (len(v),) and np.mean(image == np.arange(len(v))) > 0.9
     assert c["coverage"] > 0.9 and not c["low_confidence"] and c["refined"]
-    assert c["samples"] in (20, 28) and c["signature_distance"] >= 0
+    assert c["samples"] in (20, 28) and c["signature_distance"] >= 0 and c["curvature_distance"] >= 0
     # B has 2.25 times A's area: sampled alike, it has about as many more samples.
     assert 1.5 * c["samples"] < c["samples_b"] <= 160 and c["sides"] == 2
-    # The rival is kept only when its map scores less.
+    # The rival is kept only when its map scores less (a whole pair: by curvature_distance).
     alone = bm.match(a, b, samples=20, rival=False)
-    assert c["signature_distance"] <= alone["signature_distance"]
+    assert c["curvature_distance"] <= alone["curvature_distance"]
     unrefined = bm.match(a, b, samples=20, refine=False, alike=False)
     assert not unrefined["refined"] and unrefined["samples"] == unrefined["samples_b"] == 20
-    assert unrefined["signature_distance"] == -1
+    assert unrefined["signature_distance"] == unrefined["curvature_distance"] == -1
     done = [d for d, _ in calls]
     assert done == sorted(done) and len({t for _, t in calls}) == 1 and calls[-1][0] == calls[-1][1]
     sparse = bm.match(a, b, samples=20, dense=False)

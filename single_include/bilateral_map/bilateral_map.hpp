@@ -1648,6 +1648,23 @@ Result<double> signature_distance(const Mesh<Scalar, Index>& mesh_a,
                                   const SpectralBasis<Scalar, Index>& basis_b,
                                   std::size_t energies = 60);
 
+// How well a dense map keeps the shapes' signed mean curvature: the mean over A's mapped
+// vertices off its boundary, weighted by their mass, of |H_A(v) - H_B(T(v))|. Each H is the
+// mean curvature (positive where the surface bulges the way its faces face; outward once the
+// mesh is built), smoothed over about `radius` sqrt(area(B)) and in units of 1 / sqrt(area(B)),
+// A's lengths taken at `area_ratio` r = its area over its image's (0: s^2 area(A) / area(B), s
+// the map's scale, as refine_dense takes it). Where signature_distance cannot see it, this
+// can: a human body turned half around is an isometry of itself to within what the maps
+// resolve (the geodesic distortion of the half-turned maps of every 4th SCAPE pair is no
+// higher than the right ones'), but the face, the feet, the knees and the hands are not shaped
+// alike front and back. Comparable between maps of the same pair of shapes, not between pairs.
+// Costs O(n (radius / mean edge)^2) per shape; radius in (0, 0.1]. No mapped vertex: +inf.
+template <class Scalar, class Index>
+Result<double> curvature_distance(const Mesh<Scalar, Index>& mesh_a,
+                                  const Mesh<Scalar, Index>& mesh_b,
+                                  const DenseCorrespondence<Scalar, Index>& map,
+                                  double radius = 0.04, double area_ratio = 0);
+
 // ============================================================================================
 // 17. One call: from two meshes to a correspondence
 // ============================================================================================
@@ -1686,21 +1703,21 @@ struct MatchOptions {
   SpectralOptions spectral;
   RefineOptions refine_options;
   // Sparse matchings tried when the map is refined: `samples`, then 1.4 times as many for each
-  // next one; each becomes a refined dense map, and the map that keeps the shapes' wave kernel
-  // signatures best (signature_distance) is kept. A human body is nearly symmetric front to
-  // back, and one sample count may turn it half around where another does not
-  // (docs/evaluation.md).
+  // next one; each becomes a refined dense map, and the map that keeps the shapes' mean
+  // curvature best (curvature_distance) is kept. A human body is nearly symmetric front to
+  // back, and one sample count may turn it half around where another does not; the half-turned
+  // map keeps the wave kernel signatures (signature_distance) about as well as the right one,
+  // its curvature not (docs/evaluation.md).
   std::size_t candidates = 2;
   // And one more candidate, the rival of the best of them: a consistent matching kept away
   // from that map's partners, which finds the matching a near-symmetry of the shapes makes (on
   // a human body, the half turn, which keeps orientation), then again near its own map; it is
-  // kept when its refined map scores less (on a part, by a score for parts, and only if it fits
-  // its own landmarks as well: detail::part_keeps_rival) and the call would not flag it unless
-  // it flags the other too (docs/matching.md). On every 4th TOSCA pair the mean error goes from
-  // 0.061 / 0.103 / 0.092 (complete / cut 40% / 5 holes) to 0.048 / 0.089 / 0.088, on every 4th
-  // SCAPE pair from 0.111 / 0.073 / 0.180 to 0.111 / 0.073 / 0.152. A part of less than half of
-  // B's area gets no rival: that score cannot choose there (re-tessellated parts of 17-50%:
-  // 0.353 / 0.390 / 0.345 without it, 0.452 / 0.401 / 0.385 with it; docs/evaluation.md).
+  // kept when its refined map keeps the curvature better and the call would not flag it unless
+  // it flags the other too (docs/matching.md). With both chosen by curvature_distance instead
+  // of signature_distance, the mean error on every 4th TOSCA pair goes from 0.048 / 0.090 /
+  // 0.088 (complete / cut 40% / 5 holes) to 0.046 / 0.085 / 0.061, on every 4th SCAPE pair
+  // from 0.111 / 0.076 / 0.153 to 0.028 / 0.105 / 0.079 (docs/evaluation.md). A part of less
+  // than half of B's area gets no rival: no score we have chooses it there (docs/evaluation.md).
   bool rival = true;
   // Threads and progress for the whole call: one scale from 0 to a total that is the same in
   // every call; done never decreases, and the last call has done == total.
@@ -1721,8 +1738,10 @@ struct Correspondence {
   // orientation seams (NonOrientablePolicy::seam): such a surface has no left and right, so
   // both shapes get one-sided maps rather than a refusal.
   std::size_t sides = 0;
-  // signature_distance of the kept map (the score it was chosen by); -1 when not refined.
+  // signature_distance and curvature_distance of the kept map (a whole pair's maps are chosen
+  // by the second, a part's by the first: MatchOptions::candidates); -1 when not refined.
   double signature_distance = -1;
+  double curvature_distance = -1;
   // The kept map is the rival's (MatchOptions::rival), not one of the candidates'.
   bool rival = false;
   // The share of A's area the correspondence covers: with the dense map, of the faces whose
@@ -1732,7 +1751,8 @@ struct Correspondence {
   // The correspondence is likely wrong, or covers too little of A: the best found, not a sure
   // one. Set when the coverage is below low_coverage; when fewer than min_matched_share of A's
   // samples found a match that fits with the others and, at once, the matches' maps disagree
-  // with their images by more than max_match_distance on average (Match::distance); or when
+  // with their images by more than max_match_distance on average (Match::distance), in the
+  // kept matching or in the first candidate's (at `samples`, where these were chosen); or when
   // the dense map is flagged (its landmarks mostly disagree, or its image turns over).
   bool low_confidence = false;
 };
@@ -1858,6 +1878,8 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
   PREFIX Result<double> signature_distance<S, I>(                                                  \
       const Mesh<S, I>&, const Mesh<S, I>&, const DenseCorrespondence<S, I>&,                      \
       const SpectralBasis<S, I>&, const SpectralBasis<S, I>&, std::size_t);                        \
+  PREFIX Result<double> curvature_distance<S, I>(                                                  \
+      const Mesh<S, I>&, const Mesh<S, I>&, const DenseCorrespondence<S, I>&, double, double);     \
   PREFIX Result<Correspondence<S, I>> match<S, I>(const Mesh<S, I>&, const Mesh<S, I>&,            \
                                                   const MatchOptions&);                            \
   PREFIX Result<Correspondence<S, I>> match<S, I>(const Mesh<S, I>&, const Mesh<S, I>&,            \
@@ -8571,15 +8593,15 @@ std::vector<double> wave_kernel_signatures(const SpectralBasis<Scalar, Index>& b
   return wave_kernel_signatures(basis, energies, 1.0, low, high);
 }
 
-// The mean over A's mapped vertices that `counted` keeps, weighted by their mass, of the L1
-// distance between signature rows (`energies` each) of a vertex and of its image; 2 with none.
+// The mean over A's mapped vertices, weighted by their mass, of the L1 distance between
+// signature rows (`energies` each) of a vertex and of its image; 2 with none.
 template <class Scalar, class Index>
 double signature_gap(const DenseCorrespondence<Scalar, Index>& map, const std::vector<double>& mass,
                      const std::vector<double>& wa, const std::vector<double>& wb,
-                     std::size_t energies, const std::vector<char>* counted) {
+                     std::size_t energies) {
   double sum = 0, total = 0;
   for (std::size_t v = 0; v < map.image.size(); ++v) {
-    if (map.image[v] == map.unmatched || (counted && !(*counted)[v])) continue;
+    if (map.image[v] == map.unmatched) continue;
     const double* x = wa.data() + v * energies;
     const double* y = wb.data() + std::size_t{map.image[v]} * energies;
     double d = 0;
@@ -8590,59 +8612,103 @@ double signature_gap(const DenseCorrespondence<Scalar, Index>& map, const std::v
   return total > 0 ? sum / total : 2.0;
 }
 
-// Per vertex of A, whether it lies at least `rim` sqrt(area(A)) from A's boundary along the
-// edges; every vertex when none is that far, or when there is no boundary.
+// Every vertex's signed mean curvature H, in units of 1 / sqrt(area) (a sphere's is sqrt(4 pi)
+// at any size), times `factor`: H n = L x / (2 m), L the cotangent stiffness, m the lumped
+// mass (the basis's operator; Meyer et al. 2003 take Voronoi areas, which are closer at a vertex
+// of other than six neighbours: an icosphere's five-neighbour vertices come out 14% high) and
+// n the vertex normal, so H > 0 where the surface bulges the way its faces face. Clamped to
+// +-200: a sliver's estimate is noise. Then smoothed over about
+// `radius` sqrt(area): each pass moves every value halfway to the mass-weighted mean of its
+// neighbours', (radius / mean edge)^2 passes. `mass` gets the lumped mass (area 1), 0 for a
+// vertex in no face (whose H is 0) or on the boundary (whose H is the rim's, not the surface's).
 template <class Scalar, class Index>
-std::vector<char> inner_vertices(const Mesh<Scalar, Index>& mesh, double rim) {
-  const std::vector<Id> boundary = boundary_vertices(mesh);
-  std::vector<char> inner(mesh.vertex_count(), 1);
-  if (boundary.empty()) return inner;
-  GeodesicSolver<Scalar, Index> solver(mesh);
-  solver.run_ids(boundary.data(), boundary.size(), infinity<Scalar>(), nullptr);
-  const double width = rim * std::sqrt(static_cast<double>(mesh.total_area()));
-  bool any = false;
-  for (std::size_t v = 0; v < inner.size(); ++v) {
-    const Id c = static_cast<Id>(mesh.canonical_vertex(static_cast<Index>(v)));
-    inner[v] = !solver.is_settled(c) || !(static_cast<double>(solver.distance_id(c)) < width);
-    any = any || inner[v];
+std::vector<double> smoothed_mean_curvature(const Mesh<Scalar, Index>& mesh, double radius,
+                                            double factor, std::vector<double>& mass) {
+  const Operator op = cotangent_operator(mesh);
+  const std::size_t n = op.size();
+  const double unit = static_cast<double>(mesh.unit());
+  const double to_unit =
+      unit / std::sqrt(static_cast<double>(mesh.total_area()));  // frame -> area 1
+  std::vector<Vec3> x(n), lx(n, Vec3{0, 0, 0});
+  for (std::size_t r = 0; r < n; ++r) {
+    x[r] = frame_point(mesh, op.vertex_of_row[r]);
+    for (double& c : x[r]) c *= to_unit;
   }
-  if (!any) std::fill(inner.begin(), inner.end(), 1);
-  return inner;
+  for (std::size_t e = 0; e < op.at.size(); ++e) {
+    const auto [i, j] = op.at[e];
+    for (std::size_t c = 0; c < 3; ++c) {
+      lx[i][c] += op.value[e] * x[j][c];
+      if (i != j) lx[j][c] += op.value[e] * x[i][c];
+    }
+  }
+  std::vector<double> h(n, 0.0);
+  for (std::size_t r = 0; r < n; ++r) {
+    const auto normal = mesh.vertex_normal(static_cast<Index>(op.vertex_of_row[r]));
+    const Vec3 nv{static_cast<double>(normal[0]), static_cast<double>(normal[1]),
+                  static_cast<double>(normal[2])};
+    const double length = std::sqrt(nv[0] * nv[0] + nv[1] * nv[1] + nv[2] * nv[2]);
+    if (!(length > 0) || !(op.mass[r] > 0)) continue;
+    const double along = (lx[r][0] * nv[0] + lx[r][1] * nv[1] + lx[r][2] * nv[2]) / length;
+    h[r] = std::clamp(along / (2 * op.mass[r]), -200.0, 200.0);
+  }
+  std::vector<std::size_t> start;
+  std::vector<Id> neighbour;
+  row_graph(op, start, neighbour);
+  double edges = 0;
+  for (std::size_t r = 0; r < n; ++r) {
+    for (std::size_t k = start[r]; k < start[r + 1]; ++k) {
+      const Vec3& y = x[neighbour[k]];
+      edges += std::sqrt((x[r][0] - y[0]) * (x[r][0] - y[0]) + (x[r][1] - y[1]) * (x[r][1] - y[1]) +
+                         (x[r][2] - y[2]) * (x[r][2] - y[2]));
+    }
+  }
+  const double mean_edge = start[n] > 0 ? edges / static_cast<double>(start[n]) : 0;
+  const std::size_t passes =
+      mean_edge > 0 ? static_cast<std::size_t>(std::lround(std::pow(radius / mean_edge, 2))) : 0;
+  std::vector<double> next(n);
+  for (std::size_t pass = 0; pass < passes; ++pass) {
+    for (std::size_t r = 0; r < n; ++r) {
+      double sum = 0, weight = 0;
+      for (std::size_t k = start[r]; k < start[r + 1]; ++k)
+        sum += op.mass[neighbour[k]] * h[neighbour[k]], weight += op.mass[neighbour[k]];
+      next[r] = weight > 0 ? 0.5 * h[r] + 0.5 * sum / weight : h[r];
+    }
+    h.swap(next);
+  }
+  std::vector<double> out(mesh.vertex_count(), 0.0);
+  mass.assign(mesh.vertex_count(), 0.0);
+  for (std::size_t r = 0; r < n; ++r) {
+    out[op.vertex_of_row[r]] = factor * h[r];
+    mass[op.vertex_of_row[r]] = op.mass[r];
+  }
+  for (const Id v : boundary_vertices(mesh)) mass[v] = 0;
+  for (const auto& [vertex, canonical] : mesh.welded()) out[vertex] = out[canonical];
+  return out;
 }
 
-// signature_distance for a part A of B, for every map of one pair (match() chooses a partial pair's
-// rival by it; its candidates and a whole pair's rival by signature_distance). Both bases are for
-// area 1, so a part's spectrum is the whole's stretched by r, A's share of B's area: A's
-// eigenvalues are divided by r to put them in B's units, and both signatures are taken at 100
-// energies over the upper half of where the two spectra overlap (the finer, more local scales,
-// which a missing part changes least); A's vertices within 0.1 sqrt(area(A)) of its boundary, whose
-// signatures are the part's own, are left out. Maps of one pair compare at one r.
-// On every 4th TOSCA pair cut by 40% it chose between the best candidate and its rival
-// better than signature_distance (docs/evaluation.md).
+// curvature_distance for every map of one pair: both shapes' curvatures at A's share r of B's
+// area, computed once. A's curvature is in B's units (divided by sqrt(r)) and smoothed over
+// the same surface distance as B's (radius / sqrt(r) of A's own).
 template <class Scalar, class Index>
-struct PartSignatures {
-  // Both sides at ratio r, computed once for every map of the pair it scores.
-  PartSignatures(const Mesh<Scalar, Index>& mesh_a, const SpectralBasis<Scalar, Index>& basis_a,
-                 const SpectralBasis<Scalar, Index>& basis_b, double r)
-      : mass(basis_a.mass), inner(inner_vertices(mesh_a, 0.1)) {
-    if (basis_a.count < 3 || basis_b.count < 3) return;  // no signatures: every map scores 0
-    auto log_of = [](double value) { return std::log(std::max(value, 1e-12)); };
-    const double low_b = log_of(basis_b.values[1]), high_b = log_of(basis_b.values.back());
-    const double low = std::max(log_of(basis_a.values[1] / r), low_b);
-    const double high = std::min(log_of(basis_a.values.back() / r), high_b);
-    // Without an overlap (a basis too small to resolve the other shape), B's own range.
-    const double from = high > low ? 0.5 * (low + high) : low_b;
-    const double to = high > low ? high : std::max(high_b, low_b + 1e-9);
-    wa = wave_kernel_signatures(basis_a, energies, 1 / r, from, to);
-    wb = wave_kernel_signatures(basis_b, energies, 1.0, from, to);
+struct CurvatureScore {
+  CurvatureScore() = default;
+  CurvatureScore(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b, double r,
+                 double radius) {
+    std::vector<double> unused;
+    ha = smoothed_mean_curvature(mesh_a, radius / std::sqrt(r), 1 / std::sqrt(r), mass);
+    hb = smoothed_mean_curvature(mesh_b, radius, 1.0, unused);
   }
   double operator()(const DenseCorrespondence<Scalar, Index>& map) const {
-    return wa.empty() ? 0.0 : signature_gap(map, mass, wa, wb, energies, &inner);
+    double sum = 0, total = 0;
+    for (std::size_t v = 0; v < map.image.size(); ++v) {
+      if (map.image[v] == map.unmatched || !(mass[v] > 0)) continue;
+      sum += mass[v] * std::abs(ha[v] - hb[map.image[v]]);
+      total += mass[v];
+    }
+    return total > 0 ? sum / total : infinity<double>();
   }
-  static constexpr std::size_t energies = 100;
-  std::vector<double> mass;  // basis_a's (a copy: the scores outlive a caller's basis)
-  std::vector<char> inner;   // inner_vertices of A
-  std::vector<double> wa, wb;
+  std::vector<double> ha, hb;
+  std::vector<double> mass;  // A's, 0 where a vertex is not counted
 };
 
 }  // namespace detail
@@ -8664,7 +8730,24 @@ Result<double> signature_distance(const Mesh<Scalar, Index>& mesh_a,
   if (!status) return status;
   const std::vector<double> wa = detail::wave_kernel_signatures(basis_a, energies);
   const std::vector<double> wb = detail::wave_kernel_signatures(basis_b, energies);
-  return detail::signature_gap(map, basis_a.mass, wa, wb, energies, nullptr);
+  return detail::signature_gap(map, basis_a.mass, wa, wb, energies);
+}
+
+template <class Scalar, class Index>
+Result<double> curvature_distance(const Mesh<Scalar, Index>& mesh_a,
+                                  const Mesh<Scalar, Index>& mesh_b,
+                                  const DenseCorrespondence<Scalar, Index>& map, double radius,
+                                  double area_ratio) {
+  Status status = detail::check_mesh(mesh_a, "mesh A");
+  if (status) status = detail::check_mesh(mesh_b, "mesh B");
+  if (status) status = detail::check_dense_map(mesh_a, mesh_b, map);
+  if (status && !(radius > 0 && radius <= 0.1)) {
+    status = detail::failure(Error::invalid_argument, "radius must be in (0, 0.1], got ", radius);
+  }
+  if (status) status = detail::check_non_negative("area_ratio", area_ratio);
+  if (!status) return status;
+  const double r = detail::area_ratio_of(mesh_a, mesh_b, map, area_ratio);
+  return detail::CurvatureScore<Scalar, Index>(mesh_a, mesh_b, r, radius)(map);
 }
 
 // --------------------------------------------------------------------------------------------
@@ -8846,8 +8929,10 @@ struct Candidate {
   Votes votes;  // the consistent matching's (consistent_votes), for the rival's matchings
   DenseCorrespondence<Scalar, Index> dense;
   bool refined = false;
-  double score = -1;   // signature_distance of the refined map
-  bool rival = false;  // made by rival()
+  double score = -1;      // signature_distance of the refined map
+  double curvature = -1;  // and its curvature_distance (best_candidate's, at one ratio)
+  bool rival = false;     // made by rival()
+  bool doubted = false;   // the sparse half of the call's flag (best_candidate)
 };
 
 // The candidate's dense map from its matches, on [5000, 10000) of its scale, and with `bases`
@@ -8979,10 +9064,7 @@ bool flagged(const Candidate<Scalar, Index>& c) {
 }
 
 // Whether A and its image cover about as much surface (scaled_area_ratio within [0.85,
-// 1 / 0.85]). On a part, the wave kernel signatures near its cut are the part's, not the
-// whole's, and signature_distance follows the partiality more than the map: on every 4th
-// TOSCA pair cut by 40% the rival, where its map scored less, was the worse map on 10 of 14
-// pairs. Other pairs choose their rival by PartSignatures (docs/evaluation.md).
+// 1 / 0.85]); a part that is not gets no rival if it is small (small_part).
 template <class Scalar, class Index>
 bool whole_pair(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
                 const DenseCorrespondence<Scalar, Index>& map) {
@@ -8990,13 +9072,13 @@ bool whole_pair(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
   return r >= 0.85 && r <= 1 / 0.85;
 }
 
-// A's share of B's area for PartSignatures: area(A) / area(B) with A scaled by the
-// map's scale when the shapes are at different scales, unscaled when they are at one. On a
-// part, the landmarks' paths run around its cuts and holes, and the scale comes out 0.87-1.19
-// on every 4th TOSCA pair (complete, cut or holed; its shapes are at one scale), which moves
-// the energies: scored at the scaled ratio, the rival was kept wrongly on 3 cut pairs and the
-// cut pairs' mean error was 0.094 against 0.073 unscaled (docs/evaluation.md). So a scale
-// within [0.8, 1.25] counts as 1.
+// A's share of B's area for curvature_distance: area(A) / area(B) with A scaled by the map's
+// scale when the shapes are at different scales, unscaled when they are at one. On a part, the
+// landmarks' paths run around its cuts and holes, and the scale comes out 0.87-1.19 on every
+// 4th TOSCA pair (complete, cut or holed; its shapes are at one scale), which would move a
+// part's curvature and its smoothing by up to a tenth (and moved the wave kernel signatures'
+// energies enough to keep wrong rivals when parts were scored by them; docs/evaluation.md). So
+// a scale within [0.8, 1.25] counts as 1.
 template <class Scalar, class Index>
 double part_ratio(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
                   const DenseCorrespondence<Scalar, Index>& map) {
@@ -9010,46 +9092,33 @@ double part_ratio(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
 // least sure where this is asked, on a map that may be wrong (on the test figure's parts of
 // 10-30% wrong maps stretch to 1.3-2.4, and the half-turned map of a TOSCA body cut by 40%
 // shrinks below 0.8, where the scaled share is under 0.4); so a part in smaller units than its
-// whole counts as small, one in larger units as large. There the score for parts cannot choose
-// the rival: on the re-tessellated parts of 17-50% of every 8th TOSCA pair it kept the rival on
-// 44 of 108 pairs, the better map on 13 and the worse on 28, and the mean error was 0.452 /
-// 0.401 / 0.385 (a third, a fifth, half in holes) against 0.353 / 0.390 / 0.345 without it;
-// on the same pairs re-tessellated after a 40% cut or 5 holes (60% and 80% of the area) it
-// helped, 0.078 -> 0.075 and 0.082 -> 0.073 (docs/evaluation.md). A part that small keeps its
-// best candidate, and its rival is not made.
+// whole counts as small, one in larger units as large. There no score we have chooses the
+// rival: on the re-tessellated parts of 17-50% of every 8th TOSCA pair, scored by wave kernel
+// signatures for parts, it was kept on 44 of 108 pairs, the better map on 13 and the worse on
+// 28 (docs/evaluation.md). A part that small keeps its best candidate, and its rival is not
+// made.
 template <class Scalar, class Index>
 bool small_part(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
                 const DenseCorrespondence<Scalar, Index>& map) {
   return !whole_pair(a, b, map) && a.total_area() < b.total_area() / 2;
 }
 
-// The share of a dense map's landmarks (the sparse matches offered) that it agreed with: how
-// well a matching fits the map made from it; 0 with none offered.
-template <class Scalar, class Index>
-double landmark_agreement(const DenseCorrespondence<Scalar, Index>& map) {
-  return map.offered > 0 ? static_cast<double>(map.agreed) / static_cast<double>(map.offered) : 0.0;
-}
-
-// Whether a part (not a whole_pair) trades its best map for the rival's: the rival's map
-// scores less by PartSignatures and agrees with no smaller share of its own landmarks. The
-// score alone is a coin toss on holed bodies: on every 4th SCAPE pair with 5 holes it kept 7
-// rivals, 3 right and 4 half-turned ones that scored 0.9-2.3% less, and on every 4th TOSCA and
-// SCAPE pair, cut or holed, 9 right and 6 wrong. A half-turned matching kept away from the
-// right one fits its own dense map worse: with both tests, 5 right and none wrong
-// (docs/evaluation.md).
-template <class Scalar, class Index>
-bool part_keeps_rival(const PartSignatures<Scalar, Index>& part,
-                      const DenseCorrespondence<Scalar, Index>& best,
-                      const DenseCorrespondence<Scalar, Index>& other) {
-  return part(other) < part(best) && landmark_agreement(other) >= landmark_agreement(best);
-}
+// The radius curvature_distance smooths over in match(), as a share of sqrt(area(B)): about
+// the error of a right refined map (median 0.028 on complete TOSCA pairs), so that what it
+// compares is placed alike by a right map and not by a wrong one. A scratch study scored the
+// two candidates and the rival of every 4th SCAPE pair (18, complete) and kept the least: the
+// mean error was 0.053 / 0.027 / 0.052 at 0.02 / 0.04 / 0.08, against 0.103 by
+// signature_distance; on TOSCA (71) 0.049 at all three, against 0.047 (docs/evaluation.md).
+inline constexpr double curvature_radius = 0.04;
 
 // The sparse stage and the dense map on the meshes given, on [0, end) of match()'s scale: the
 // bases, then each candidate and the rival of the best of them (not on a small_part); the one
-// whose refined map keeps the wave kernel signatures best (the least signature_distance) is
-// kept. Only the first candidate's errors are the call's (and a cancel): a later one that
-// cannot be made (more samples than the mesh has vertices, or a rival matching with too few
-// matches) is left out.
+// whose refined map keeps the shapes' mean curvature best (the least curvature_distance, at the
+// first candidate's part_ratio) is kept. A human body turned half around keeps its wave kernel
+// signatures (signature_distance) about as well as the right map does, and its curvature not
+// (docs/evaluation.md). Only the first candidate's errors are the call's (and a cancel): a
+// later one that cannot be made (more samples than the mesh has vertices, or a rival matching
+// with too few matches) is left out.
 template <class Scalar, class Index>
 Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
                                                 const Mesh<Scalar, Index>& b,
@@ -9069,31 +9138,46 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   // The last candidate's samples and maps: the next one's first samples are the same
   // (farthest-point order), and their maps are copied.
   DescribedPair<Scalar, Index> last;
+  // Every refined map's curvature_distance, at the first candidate's ratio.
+  const bool scored = !bases->empty();
+  CurvatureScore<Scalar, Index> curvature;
+  // The sparse half of Correspondence::low_confidence reads the first candidate's matching, at
+  // `samples`, where its thresholds were chosen, as well as the kept one's: a pair with no
+  // correspondence (TOSCA's horse0 -> michael0) can have a later candidate that passes them.
+  bool first_doubtful = false;
+  auto kept = [&](Result<Candidate<Scalar, Index>> c) {
+    if (c)
+      c->doubted = first_doubtful || doubtful_matches(c->matches, c->described.first.fields.size());
+    return c;
+  };
   for (std::size_t c = 0; c < count; ++c) {
     const Execution phase =
         phase_of(execution, begin + c * share, begin + (c + 1) * share, match_total);
     auto next = candidate(a, b, candidate_samples(options.samples, c), options, *bases, phase,
                           c == 0 ? nullptr : &last);
     if (!next && (c == 0 || next.status().code() == Error::cancelled)) return next.status();
-    if (next && c + 1 < count) last = next->described;
-    if (next && (c == 0 || next->score < best->score)) best = std::move(next);
+    if (!next) continue;
+    if (c + 1 < count) last = next->described;
+    if (c == 0)
+      first_doubtful = doubtful_matches(next->matches, next->described.first.fields.size());
+    if (scored && c == 0)
+      curvature =
+          CurvatureScore<Scalar, Index>(a, b, part_ratio(a, b, next->dense), curvature_radius);
+    if (scored) next->curvature = curvature(next->dense);
+    if (c == 0 || next->curvature < best->curvature) best = std::move(next);
   }
-  if (!with_rival || !best || small_part(a, b, best->dense)) return best;
+  if (!with_rival || !best || small_part(a, b, best->dense)) return kept(std::move(best));
   const Execution phase =
       phase_of(execution, begin + count * share, begin + (count + 1) * share, match_total);
   auto other = rival(a, b, *best, options, *bases, phase);
   if (!other && other.status().code() == Error::cancelled) return other.status();
-  if (!other) return best;
-  bool better = other->score < best->score;  // a whole pair's test; a part's below
-  if (!whole_pair(a, b, best->dense)) {      // both maps at one ratio
-    const PartSignatures<Scalar, Index> part(a, (*bases)[0], (*bases)[1],
-                                             part_ratio(a, b, best->dense));
-    better = part_keeps_rival(part, best->dense, other->dense);
-  }
+  if (!other) return kept(std::move(best));
+  other->curvature = curvature(other->dense);
   // Where the score cannot tell (a shape with an exact symmetry), the rival, a matching made
   // under constraints, must not trade a confident map for one the call would flag.
+  const bool better = other->curvature < best->curvature;
   if (better && (!flagged(*other) || flagged(*best))) best = std::move(other);
-  return best;
+  return kept(std::move(best));
 }
 
 // The correspondence of the kept candidate, with the sparse matches given (on the shapes:
@@ -9107,17 +9191,18 @@ Correspondence<Scalar, Index> correspondence_of(const Candidate<Scalar, Index>& 
   out.samples_b = kept.samples_b;
   out.refined = kept.refined;
   out.signature_distance = kept.score;
+  out.curvature_distance = kept.curvature;
   out.rival = kept.rival;
   return out;
 }
 
-// The correspondence from its parts: the flag (see Correspondence::low_confidence) from A's
-// samples, and the last progress report.
+// The correspondence from its parts: the flag (see Correspondence::low_confidence) from the
+// coverage, the kept candidate's doubt (Candidate::doubted) and the dense map's flag, and the
+// last progress report.
 template <class Scalar, class Index>
-Result<Correspondence<Scalar, Index>> finish_match(Correspondence<Scalar, Index> out,
+Result<Correspondence<Scalar, Index>> finish_match(Correspondence<Scalar, Index> out, bool doubted,
                                                    const MatchOptions& options) {
-  out.low_confidence = out.coverage < static_cast<Scalar>(low_coverage) ||
-                       doubtful_matches(out.matches, out.samples) ||
+  out.low_confidence = out.coverage < static_cast<Scalar>(low_coverage) || doubted ||
                        (options.dense && out.dense.low_confidence);
   const Execution& execution = options.execution;
   if (execution.progress && !execution.progress(match_total, match_total)) return cancelled();
@@ -9145,7 +9230,7 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
   } else {
     out.coverage = detail::sparse_coverage(a, best->described.first.fields, out.matches);
   }
-  return detail::finish_match(std::move(out), options);
+  return detail::finish_match(std::move(out), best->doubted, options);
 }
 
 template <class Scalar, class Index>
@@ -9174,7 +9259,7 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
   if (!options.dense) {
     out.coverage =
         detail::sparse_coverage(proxy_a.mesh, best->described.first.fields, best->matches);
-    return detail::finish_match(std::move(out), options);
+    return detail::finish_match(std::move(out), best->doubted, options);
   }
   // With the refined map, each match's image on B moves to that map's: the full map is placed
   // by landmarks the whole map agrees with.
@@ -9189,7 +9274,7 @@ Result<Correspondence<Scalar, Index>> match(const Mesh<Scalar, Index>& a,
   if (!dense) return dense.status();
   out.dense = std::move(*dense);
   out.coverage = detail::dense_coverage(a, out.dense);
-  return detail::finish_match(std::move(out), options);
+  return detail::finish_match(std::move(out), best->doubted, options);
 }
 
 // --------------------------------------------------------------------------------------------

@@ -67,7 +67,8 @@ Result<double> signature_distance(const Mesh<Scalar, Index>& mesh_a,
 // resolve (the geodesic distortion of the half-turned maps of every 4th SCAPE pair is no
 // higher than the right ones'), but the face, the feet, the knees and the hands are not shaped
 // alike front and back. Comparable between maps of the same pair of shapes, not between pairs.
-// Costs O(n (radius / mean edge)^2) per shape; radius in (0, 0.1]. No mapped vertex: +inf.
+// Costs O(n min(4096, (radius / mean edge)^2)) per shape; radius in (0, 0.1]. No mapped vertex:
+// +inf.
 template <class Scalar, class Index>
 Result<double> curvature_distance(const Mesh<Scalar, Index>& mesh_a,
                                   const Mesh<Scalar, Index>& mesh_b,

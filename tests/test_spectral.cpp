@@ -463,4 +463,15 @@ TEST_CASE("spectral catalogue: curvature_distance refuses a bad radius, ratio or
                                            " images for the " + std::to_string(a.vertex_count()) +
                                            " vertices of A");
   CHECK(bm::curvature_distance(MeshD{}, a, map).status().code() == bm::Error::empty_mesh);
+  // A fine grid beside one large triangle: its mean edge is 1e-5 of sqrt(area), which would
+  // ask for millions of smoothing passes; they are capped, and the score comes back.
+  mesh_io::MeshData fine = shapes::grid(40, 40, 1e-4);
+  const auto first = static_cast<std::uint32_t>(fine.vertex_count());
+  fine.positions.insert(fine.positions.end(), {1, 0, 0, 11, 0, 0, 1, 10, 0});
+  fine.triangles.insert(fine.triangles.end(), {first, first + 1, first + 2});
+  const MeshD slivers = build_ok(fine);
+  auto finished = bm::curvature_distance(
+      slivers, slivers, rough_map(slivers, identity(slivers.vertex_count()), 0), 0.1);
+  REQUIRE(finished.ok());
+  CHECK(*finished == 0);
 }

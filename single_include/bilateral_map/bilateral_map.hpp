@@ -1658,7 +1658,8 @@ Result<double> signature_distance(const Mesh<Scalar, Index>& mesh_a,
 // resolve (the geodesic distortion of the half-turned maps of every 4th SCAPE pair is no
 // higher than the right ones'), but the face, the feet, the knees and the hands are not shaped
 // alike front and back. Comparable between maps of the same pair of shapes, not between pairs.
-// Costs O(n (radius / mean edge)^2) per shape; radius in (0, 0.1]. No mapped vertex: +inf.
+// Costs O(n min(4096, (radius / mean edge)^2)) per shape; radius in (0, 0.1]. No mapped vertex:
+// +inf.
 template <class Scalar, class Index>
 Result<double> curvature_distance(const Mesh<Scalar, Index>& mesh_a,
                                   const Mesh<Scalar, Index>& mesh_b,
@@ -8619,8 +8620,10 @@ double signature_gap(const DenseCorrespondence<Scalar, Index>& map, const std::v
 // n the vertex normal, so H > 0 where the surface bulges the way its faces face. Clamped to
 // +-200: a sliver's estimate is noise. Then smoothed over about
 // `radius` sqrt(area): each pass moves every value halfway to the mass-weighted mean of its
-// neighbours', (radius / mean edge)^2 passes. `mass` gets the lumped mass (area 1), 0 for a
-// vertex in no face (whose H is 0) or on the boundary (whose H is the rim's, not the surface's).
+// neighbours', (radius / mean edge)^2 passes, at most 4,096 (a radius of about 0.1 at a million
+// vertices; edges finer than that are smoothed over less, and no mesh makes the work unbounded).
+// `mass` gets the lumped mass (area 1), 0 for a vertex in no face (whose H is 0) or on the
+// boundary (whose H is the rim's, not the surface's).
 template <class Scalar, class Index>
 std::vector<double> smoothed_mean_curvature(const Mesh<Scalar, Index>& mesh, double radius,
                                             double factor, std::vector<double>& mass) {
@@ -8663,8 +8666,8 @@ std::vector<double> smoothed_mean_curvature(const Mesh<Scalar, Index>& mesh, dou
     }
   }
   const double mean_edge = start[n] > 0 ? edges / static_cast<double>(start[n]) : 0;
-  const std::size_t passes =
-      mean_edge > 0 ? static_cast<std::size_t>(std::lround(std::pow(radius / mean_edge, 2))) : 0;
+  const double wanted = mean_edge > 0 ? std::pow(radius / mean_edge, 2) : 0;
+  const auto passes = static_cast<std::size_t>(std::lround(std::min(wanted, 4096.0)));
   std::vector<double> next(n);
   for (std::size_t pass = 0; pass < passes; ++pass) {
     for (std::size_t r = 0; r < n; ++r) {

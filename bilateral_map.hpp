@@ -1739,8 +1739,8 @@ struct Correspondence {
   // orientation seams (NonOrientablePolicy::seam): such a surface has no left and right, so
   // both shapes get one-sided maps rather than a refusal.
   std::size_t sides = 0;
-  // signature_distance and curvature_distance of the kept map (a whole pair's maps are chosen
-  // by the second, a part's by the first: MatchOptions::candidates); -1 when not refined.
+  // signature_distance and curvature_distance of the kept map (the maps are chosen by the
+  // second: MatchOptions::candidates); -1 when not refined.
   double signature_distance = -1;
   double curvature_distance = -1;
   // The kept map is the rival's (MatchOptions::rival), not one of the candidates'.
@@ -8542,20 +8542,19 @@ Result<DenseCorrespondence<Scalar, Index>> refine_dense(
 
 namespace detail {
 
-// Every vertex's wave kernel signature at `energies` log-spaced energies e_t from `low` to
-// `high` (logs of the eigenvalues times `scale`; the first eigenvalue, 0, carries no shape),
-// with the spread sigma = 7 (high - low) / E of Aubry et al., each row normalised to sum 1
+// Every vertex's wave kernel signature at `energies` log-spaced energies e_t over the basis's
+// own spectrum, log lambda_2 to log lambda_k (the first eigenvalue, 0, carries no shape), with
+// the spread sigma = 7 (high - low) / E of Aubry et al., each row normalised to sum 1
 // (vertex_count x energies, row by row; a row stays 0 where the vertex has no signature).
 template <class Scalar, class Index>
 std::vector<double> wave_kernel_signatures(const SpectralBasis<Scalar, Index>& basis,
-                                           std::size_t energies, double scale, double low,
-                                           double high) {
+                                           std::size_t energies) {
   const std::size_t k = basis.count, n = basis.vertex_count;
   std::vector<double> out(n * energies, 0.0);
   if (k < 3) return out;
   std::vector<double> log_value(k, 0.0);
-  for (std::size_t i = 1; i < k; ++i)
-    log_value[i] = std::log(std::max(basis.values[i] * scale, 1e-12));
+  for (std::size_t i = 1; i < k; ++i) log_value[i] = std::log(std::max(basis.values[i], 1e-12));
+  const double low = log_value[1], high = std::max(log_value[k - 1], low + 1e-9);
   const double sigma = 7 * (high - low) / static_cast<double>(energies);
   // The filters g_t(lambda_i), each column normalised to sum 1 over i.
   std::vector<double> filter((k - 1) * energies);
@@ -8583,17 +8582,6 @@ std::vector<double> wave_kernel_signatures(const SpectralBasis<Scalar, Index>& b
   return out;
 }
 
-// The signatures over the basis's own spectrum, log lambda_2 to log lambda_k.
-template <class Scalar, class Index>
-std::vector<double> wave_kernel_signatures(const SpectralBasis<Scalar, Index>& basis,
-                                           std::size_t energies) {
-  if (basis.count < 3) return std::vector<double>(basis.vertex_count * energies, 0.0);
-  const double low = std::log(std::max(basis.values[1], 1e-12));
-  const double high =
-      std::max(std::log(std::max(basis.values[basis.count - 1], 1e-12)), low + 1e-9);
-  return wave_kernel_signatures(basis, energies, 1.0, low, high);
-}
-
 // The mean over A's mapped vertices, weighted by their mass, of the L1 distance between
 // signature rows (`energies` each) of a vertex and of its image; 2 with none.
 template <class Scalar, class Index>
@@ -8613,8 +8601,13 @@ double signature_gap(const DenseCorrespondence<Scalar, Index>& map, const std::v
   return total > 0 ? sum / total : 2.0;
 }
 
+// A vertex field and the mass each vertex counts with.
+struct VertexField {
+  std::vector<double> value, mass;
+};
+
 // Every vertex's signed mean curvature H, in units of 1 / sqrt(area) (a sphere's is sqrt(4 pi)
-// at any size), times `factor`: H n = L x / (2 m), L the cotangent stiffness, m the lumped
+// at any size): H n = L x / (2 m), L the cotangent stiffness, m the lumped
 // mass (the basis's operator; Meyer et al. 2003 take Voronoi areas, which are closer at a vertex
 // of other than six neighbours: an icosphere's five-neighbour vertices come out 14% high) and
 // n the vertex normal, so H > 0 where the surface bulges the way its faces face. Clamped to
@@ -8622,11 +8615,10 @@ double signature_gap(const DenseCorrespondence<Scalar, Index>& map, const std::v
 // `radius` sqrt(area): each pass moves every value halfway to the mass-weighted mean of its
 // neighbours', (radius / mean edge)^2 passes, at most 4,096 (a radius of about 0.1 at a million
 // vertices; edges finer than that are smoothed over less, and no mesh makes the work unbounded).
-// `mass` gets the lumped mass (area 1), 0 for a vertex in no face (whose H is 0) or on the
+// The mass is the lumped mass (area 1), 0 for a vertex in no face (whose H is 0) or on the
 // boundary (whose H is the rim's, not the surface's).
 template <class Scalar, class Index>
-std::vector<double> smoothed_mean_curvature(const Mesh<Scalar, Index>& mesh, double radius,
-                                            double factor, std::vector<double>& mass) {
+VertexField smoothed_mean_curvature(const Mesh<Scalar, Index>& mesh, double radius) {
   const Operator op = cotangent_operator(mesh);
   const std::size_t n = op.size();
   const double unit = static_cast<double>(mesh.unit());
@@ -8646,12 +8638,9 @@ std::vector<double> smoothed_mean_curvature(const Mesh<Scalar, Index>& mesh, dou
   }
   std::vector<double> h(n, 0.0);
   for (std::size_t r = 0; r < n; ++r) {
-    const auto normal = mesh.vertex_normal(static_cast<Index>(op.vertex_of_row[r]));
-    const Vec3 nv{static_cast<double>(normal[0]), static_cast<double>(normal[1]),
-                  static_cast<double>(normal[2])};
-    const double length = std::sqrt(nv[0] * nv[0] + nv[1] * nv[1] + nv[2] * nv[2]);
-    if (!(length > 0) || !(op.mass[r] > 0)) continue;
-    const double along = (lx[r][0] * nv[0] + lx[r][1] * nv[1] + lx[r][2] * nv[2]) / length;
+    if (!(op.mass[r] > 0)) continue;
+    const Vec3 normal = unit_normal(mesh, op.vertex_of_row[r]);  // 0 where there is none
+    const double along = lx[r][0] * normal[0] + lx[r][1] * normal[1] + lx[r][2] * normal[2];
     h[r] = std::clamp(along / (2 * op.mass[r]), -200.0, 200.0);
   }
   std::vector<std::size_t> start;
@@ -8678,14 +8667,14 @@ std::vector<double> smoothed_mean_curvature(const Mesh<Scalar, Index>& mesh, dou
     }
     h.swap(next);
   }
-  std::vector<double> out(mesh.vertex_count(), 0.0);
-  mass.assign(mesh.vertex_count(), 0.0);
+  VertexField out{std::vector<double>(mesh.vertex_count(), 0.0),
+                  std::vector<double>(mesh.vertex_count(), 0.0)};
   for (std::size_t r = 0; r < n; ++r) {
-    out[op.vertex_of_row[r]] = factor * h[r];
-    mass[op.vertex_of_row[r]] = op.mass[r];
+    out.value[op.vertex_of_row[r]] = h[r];
+    out.mass[op.vertex_of_row[r]] = op.mass[r];
   }
-  for (const Id v : boundary_vertices(mesh)) mass[v] = 0;
-  for (const auto& [vertex, canonical] : mesh.welded()) out[vertex] = out[canonical];
+  for (const Id v : boundary_vertices(mesh)) out.mass[v] = 0;
+  for (const auto& [vertex, canonical] : mesh.welded()) out.value[vertex] = out.value[canonical];
   return out;
 }
 
@@ -8696,22 +8685,23 @@ template <class Scalar, class Index>
 struct CurvatureScore {
   CurvatureScore() = default;
   CurvatureScore(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b, double r,
-                 double radius) {
-    std::vector<double> unused;
-    ha = smoothed_mean_curvature(mesh_a, radius / std::sqrt(r), 1 / std::sqrt(r), mass);
-    hb = smoothed_mean_curvature(mesh_b, radius, 1.0, unused);
+                 double radius)
+      : a(smoothed_mean_curvature(mesh_a, radius / std::sqrt(r))),
+        hb(smoothed_mean_curvature(mesh_b, radius).value) {
+    const double to_b = 1 / std::sqrt(r);
+    for (double& h : a.value) h *= to_b;
   }
   double operator()(const DenseCorrespondence<Scalar, Index>& map) const {
     double sum = 0, total = 0;
     for (std::size_t v = 0; v < map.image.size(); ++v) {
-      if (map.image[v] == map.unmatched || !(mass[v] > 0)) continue;
-      sum += mass[v] * std::abs(ha[v] - hb[map.image[v]]);
-      total += mass[v];
+      if (map.image[v] == map.unmatched || !(a.mass[v] > 0)) continue;
+      sum += a.mass[v] * std::abs(a.value[v] - hb[map.image[v]]);
+      total += a.mass[v];
     }
     return total > 0 ? sum / total : infinity<double>();
   }
-  std::vector<double> ha, hb;
-  std::vector<double> mass;  // A's, 0 where a vertex is not counted
+  VertexField a;           // A's curvature in B's units, and its mass (0: not counted)
+  std::vector<double> hb;  // B's curvature
 };
 
 }  // namespace detail
@@ -9161,11 +9151,10 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
     if (!next && (c == 0 || next.status().code() == Error::cancelled)) return next.status();
     if (!next) continue;
     if (c + 1 < count) last = next->described;
-    if (c == 0)
+    if (c == 0) {
       first_doubtful = doubtful_matches(next->matches, next->described.first.fields.size());
-    if (scored && c == 0)
-      curvature =
-          CurvatureScore<Scalar, Index>(a, b, part_ratio(a, b, next->dense), curvature_radius);
+      if (scored) curvature = {a, b, part_ratio(a, b, next->dense), curvature_radius};
+    }
     if (scored) next->curvature = curvature(next->dense);
     if (c == 0 || next->curvature < best->curvature) best = std::move(next);
   }

@@ -71,8 +71,8 @@ struct Correspondence {
   // orientation seams (NonOrientablePolicy::seam): such a surface has no left and right, so
   // both shapes get one-sided maps rather than a refusal.
   std::size_t sides = 0;
-  // signature_distance and curvature_distance of the kept map (a whole pair's maps are chosen
-  // by the second, a part's by the first: MatchOptions::candidates); -1 when not refined.
+  // signature_distance and curvature_distance of the kept map (the maps are chosen by the
+  // second: MatchOptions::candidates); -1 when not refined.
   double signature_distance = -1;
   double curvature_distance = -1;
   // The kept map is the rival's (MatchOptions::rival), not one of the candidates'.

@@ -406,11 +406,10 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
     if (!next && (c == 0 || next.status().code() == Error::cancelled)) return next.status();
     if (!next) continue;
     if (c + 1 < count) last = next->described;
-    if (c == 0)
+    if (c == 0) {
       first_doubtful = doubtful_matches(next->matches, next->described.first.fields.size());
-    if (scored && c == 0)
-      curvature =
-          CurvatureScore<Scalar, Index>(a, b, part_ratio(a, b, next->dense), curvature_radius);
+      if (scored) curvature = {a, b, part_ratio(a, b, next->dense), curvature_radius};
+    }
     if (scored) next->curvature = curvature(next->dense);
     if (c == 0 || next->curvature < best->curvature) best = std::move(next);
   }

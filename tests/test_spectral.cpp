@@ -358,7 +358,9 @@ constexpr double pi = 3.14159265358979323846;
 
 // The mean curvature of every vertex, unsmoothed, with its mass (0: not counted).
 std::vector<double> curvature_of(const MeshD& mesh, std::vector<double>& mass) {
-  return bm::detail::smoothed_mean_curvature(mesh, 1e-9, 1.0, mass);
+  auto field = bm::detail::smoothed_mean_curvature(mesh, 1e-9);
+  mass = field.mass;
+  return field.value;
 }
 
 // A unit square sheet, flat for x < 0.5 and rolled up on a cylinder of radius `r` beyond:

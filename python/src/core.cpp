@@ -789,9 +789,8 @@ PYBIND11_MODULE(_core, m) {
       "refined as a whole unless refine=False; None with dense=False), refined, samples and "
       "samples_b (on A and B: `samples` on the smaller shape, the larger at its spacing unless "
       "alike=False), sides (2 with oriented=True, 1 when a shape has orientation seams), "
-      "signature_distance and curvature_distance (of the candidate kept: a whole pair's "
-      "candidates are chosen by the second, a part's by the first), coverage (the share of A's "
-      "area mapped) and low_confidence.");
+      "signature_distance and curvature_distance (of the candidate kept, which is chosen by the "
+      "second), coverage (the share of A's area mapped) and low_confidence.");
   m.def(
       "retrieval_signature",
       [](const Mesh& mesh, std::size_t points, const bm::MapOptions& options, unsigned threads) {

@@ -8996,10 +8996,12 @@ Allowed allowed_by_map(const Described<Scalar, Index>& a, const Described<Scalar
 // The kept candidate's rival (MatchOptions::rival), on its samples and maps: the consistent
 // matching with every feature of A kept beyond 1.5 spacings of B's features from where the
 // kept map takes it, which finds the matching a symmetry of the shapes makes (on a human
-// body, the half turn); its dense map, refined; and the matching again, each feature now kept
-// within a spacing of where that map takes it, which puts back the features the first
+// body, the half turn); its dense map, unrefined; and the matching again, each feature now
+// kept within a spacing of where that map takes it, which puts back the features the first
 // matching had to leave out (those near the symmetry's axis, which it maps near themselves).
-// Its dense map, refined and scored, is the rival.
+// Its dense map, refined and scored, is the rival. The first map is not refined: it only
+// places a mask a spacing wide; refined, it cost 0.25 s of a 5.5 s call at 12,500 vertices,
+// and every 4th TOSCA pair's cut mean was 0.084 against 0.077 unrefined (docs/evaluation.md).
 template <class Scalar, class Index>
 Result<Candidate<Scalar, Index>> rival(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
                                        const Candidate<Scalar, Index>& kept,
@@ -9014,19 +9016,23 @@ Result<Candidate<Scalar, Index>> rival(const Mesh<Scalar, Index>& a, const Mesh<
   const Described<Scalar, Index>& da = out.described.first;
   const Described<Scalar, Index>& db = out.described.second;
   const Scalar spacing = feature_spacing(db.fields);
-  // One round, on [begin, begin + 5000) of the scale: the matching under the mask, its map.
-  auto one_round = [&](const Allowed& allowed, std::size_t begin, Candidate<Scalar, Index>& into) {
+  // One round, on [begin, begin + 5000) of the scale: the matching under the mask, its map,
+  // refined in `refined_in` (empty: not refined).
+  auto one_round = [&](const Allowed& allowed, std::size_t begin,
+                       const std::vector<SpectralBasis<Scalar, Index>>& refined_in,
+                       Candidate<Scalar, Index>& into) {
     const Execution phase = phase_of(execution, begin, begin + 5000, match_total);
     auto matches = consistent_matching(da.maps, da.fields, db.maps, db.fields, options.consistent,
                                        allowed, kept.votes, phase_of(phase, 0, 5000, match_total));
     if (!matches) return matches.status();
     into.matches = std::move(*matches);
-    return map_candidate(a, b, options, bases, phase, into);
+    return map_candidate(a, b, options, refined_in, phase, into);
   };
   Candidate<Scalar, Index> away;  // the matching away from the kept map
   Status status =
-      one_round(allowed_by_map(da, db, kept.dense, Scalar(1.5) * spacing, false), 0, away);
-  if (status) status = one_round(allowed_by_map(da, db, away.dense, spacing, true), 5000, out);
+      one_round(allowed_by_map(da, db, kept.dense, Scalar(1.5) * spacing, false), 0, {}, away);
+  if (status)
+    status = one_round(allowed_by_map(da, db, away.dense, spacing, true), 5000, bases, out);
   if (!status) return status;
   return out;
 }

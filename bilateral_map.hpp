@@ -1032,6 +1032,12 @@ struct MapSet {
   // ConsistentOptions::skip_bordered leaves such maps out. bilateral_maps fills it; empty: not
   // known (a caller's set, a file), every map taken as whole.
   std::vector<std::uint8_t> bordered;
+  // Per map and bin along the path (map_count() x layout.bins, row by row), 1 where such a
+  // boundary vertex lies at that bin's distance from p: the bins that may have lost surface
+  // (a map is bordered exactly when one of its bins is open). The partial ranking compares a
+  // query's maps on their other bins (Ranking::partial, partial_distance). bilateral_maps
+  // fills it; empty: not known, no bin open.
+  std::vector<std::uint8_t> open_bins;
 
   bool pairwise() const noexcept { return recipe.kind == MapKind::bilateral; }
   std::size_t values_per_map() const noexcept { return recipe.values_per_map(); }
@@ -1237,8 +1243,12 @@ Result<Scalar> set_distance(const MapSet<Scalar, Index>& f1, const MapSet<Scalar
 // The directed half of eq. (5), for partial queries: the mean over the query's defined maps of
 // the distance to the nearest defined map of the shape. A part of a shape finds its maps in the
 // whole, while the whole's maps that the part lacks, which the other half of eq. (5) adds,
-// count for nothing; the mean (not the sum) lets queries of different sizes compare. +inf when
-// either set has no defined map.
+// count for nothing; the mean (not the sum) lets queries of different sizes compare. A query
+// map with open bins (MapSet::open_bins: where its region may meet the part's boundary, and
+// have lost surface) is compared on its other bins, both maps renormalised there, and takes no
+// part when they hold less than a quarter of it; a query left with none is compared on all its
+// bins. On watertight10's queries with 5 holes this lifted top-3 from 0.790 to 0.935
+// (docs/evaluation.md). +inf when either set has no defined map.
 template <class Scalar, class Index>
 Result<Scalar> partial_distance(const MapSet<Scalar, Index>& query,
                                 const MapSet<Scalar, Index>& shape);
@@ -1253,9 +1263,9 @@ enum class Ranking : std::uint8_t {
   csls,           // D(q, x) - (r_k(q) + r_k(x)) / 2  (Conneau et al. 2018)
   // For queries that are parts of shapes: partial_distance(q, x), plus a quarter of the mean
   // distance from the better half of x's maps to their nearest in q (the part of x that q
-  // has). Radii of the directed distance (the k nearest members, towards or from a shape)
-  // made it worse on every collection tried (docs/evaluation.md), so it has none: adding a
-  // shape costs nothing.
+  // has), both on the query maps' closed bins. Radii of the directed distance (the k nearest
+  // members, towards or from a shape) made it worse on every collection tried (docs/evaluation.md),
+  // so it has none: adding a shape costs nothing.
   partial,
 };
 
@@ -4370,20 +4380,49 @@ std::vector<Id> boundary_vertices(const Mesh<Scalar, Index>& mesh) {
   return out;
 }
 
-// Whether the region of the pair (i, j) may reach the boundary (MapSet::bordered): a boundary
-// vertex between the two points within the ellipse d_i + d_j <= reach * delta.
+// The mesh's boundary (and seam) edges: the ends of each half-edge without a twin.
 template <class Scalar, class Index>
-bool reaches_boundary(const GeodesicFields<Scalar, Index>& fields, std::size_t i, std::size_t j,
-                      const std::vector<Id>& boundary, double reach) {
+std::vector<std::pair<Id, Id>> boundary_edges(const Mesh<Scalar, Index>& mesh) {
+  std::vector<std::pair<Id, Id>> out;
+  for (Id h = 0; h < 3 * mesh.face_count(); ++h) {
+    if (mesh.twin(h) == no_id)
+      out.push_back({mesh.origin(h), mesh.origin(Mesh<Scalar, Index>::next(h))});
+  }
+  return out;
+}
+
+// The bins of the pair (i, j) and of (j, i) that may meet the boundary (MapSet::open_bins),
+// `bins` each: those of the boundary vertices between the two points within the ellipse
+// d_i + d_j <= reach * delta, by d_i for (i, j) and by d_j for (j, i), as the maps bin faces
+// (bin_of), and those between the two ends of a boundary edge that are both there (an edge
+// can span bins). Whether there is any such vertex (MapSet::bordered).
+template <class Scalar, class Index>
+bool open_bins_of(const GeodesicFields<Scalar, Index>& fields, std::size_t i, std::size_t j,
+                  const std::vector<std::pair<Id, Id>>& boundary, double reach, std::size_t bins,
+                  std::uint8_t* open_ij, std::uint8_t* open_ji) {
   const Scalar* di = fields.distances(i);
   const Scalar* dj = fields.distances(j);
   const Scalar delta = di[static_cast<std::size_t>(fields.sources[j])];
   if (!(delta > 0) || !(delta < infinity<Scalar>())) return false;
   const Scalar bound = static_cast<Scalar>(reach) * delta;
-  for (const Id b : boundary) {
-    if (di[b] <= delta && dj[b] <= delta && di[b] + dj[b] <= bound) return true;
+  const auto between = [&](Id v) {
+    return di[v] <= delta && dj[v] <= delta && di[v] + dj[v] <= bound;
+  };
+  const auto mark = [&](const Scalar* d, Id u, Id v, std::uint8_t* open) {
+    const std::size_t from = bin_of(std::min(d[u], d[v]), delta, bins);
+    const std::size_t to = bin_of(std::max(d[u], d[v]), delta, bins);
+    std::fill(open + from, open + to + 1, std::uint8_t(1));
+  };
+  bool any = false;
+  for (const auto& [u, v] : boundary) {
+    const bool at_u = between(u), at_v = between(v);
+    if (!at_u && !at_v) continue;
+    any = true;
+    const Id first = at_u ? u : v, second = at_u && at_v ? v : first;
+    mark(di, first, second, open_ij);
+    mark(dj, first, second, open_ji);
   }
-  return false;
+  return any;
 }
 
 // The ellipse of MapSet::bordered, over delta.
@@ -4418,6 +4457,7 @@ std::size_t known_prefix(const Mesh<Scalar, Index>& mesh,
   const std::size_t m = known->points.size();
   const bool whole = m >= 2 && m <= fields.size() && known->map_count() == m * (m - 1) &&
                      known->bordered.size() == known->map_count() &&
+                     known->open_bins.size() == known->map_count() * recipe.layout.bins &&
                      std::equal(known->points.begin(), known->points.end(), fields.sources.begin());
   return whole ? m : 0;
 }
@@ -4445,6 +4485,8 @@ Result<MapSet<Scalar, Index>> bilateral_maps_extending(
   const std::size_t size = maps.values_per_map();
   const std::vector<Scalar>& property = face_property ? *face_property : mesh.face_areas();
   maps.bordered.assign(maps.map_count(), 0);
+  const std::size_t bins = options.bins;
+  maps.open_bins.assign(maps.map_count() * bins, 0);
   // The pairs among the first m points are copied; one unordered pair {i, j}, i < j, of the
   // others per work item: both directions share one ROI.
   const std::size_t m = known_prefix(mesh, fields, maps.recipe, known);
@@ -4461,13 +4503,14 @@ Result<MapSet<Scalar, Index>> bilateral_maps_extending(
         std::copy_n(known->map(was), size, maps.values.data() + k * size);
         maps.states[k] = known->states[was];
         maps.bordered[k] = known->bordered[was];
+        std::copy_n(known->open_bins.data() + was * bins, bins, maps.open_bins.data() + k * bins);
       }
     }
   }
   const std::size_t pairs = unordered.size();
   std::vector<PairWorkspace<Scalar, Index>> work(worker_count(execution, pairs),
                                                  PairWorkspace<Scalar, Index>(mesh));
-  const std::vector<Id> boundary = boundary_vertices(mesh);
+  const std::vector<std::pair<Id, Id>> boundary = boundary_edges(mesh);
   const double reach = boundary_reach(options);
   status = parallel_for(pairs, execution, [&](unsigned w, std::size_t item) {
     const auto [i, j] = unordered[item];
@@ -4475,7 +4518,10 @@ Result<MapSet<Scalar, Index>> bilateral_maps_extending(
     bilateral_histograms(mesh, fields, i, j, options, property, work[w],
                          maps.values.data() + ij * size, maps.states[ij],
                          maps.values.data() + ji * size, &maps.states[ji]);
-    maps.bordered[ij] = maps.bordered[ji] = reaches_boundary(fields, i, j, boundary, reach) ? 1 : 0;
+    const bool open =
+        open_bins_of(fields, i, j, boundary, reach, bins, maps.open_bins.data() + ij * bins,
+                     maps.open_bins.data() + ji * bins);
+    maps.bordered[ij] = maps.bordered[ji] = open ? 1 : 0;
   });
   if (!status) return status;
   for (const auto& w : work) {
@@ -4581,6 +4627,11 @@ Status check_map_set(const MapSet<Scalar, Index>& set, const char* what) {
   if (!set.bordered.empty() && set.bordered.size() != maps) {
     return failure(Error::invalid_argument, what, " have ", set.bordered.size(),
                    " entries of bordered for ", maps, " maps; none or one each");
+  }
+  if (!set.open_bins.empty() && set.open_bins.size() != maps * r.layout.bins) {
+    return failure(Error::invalid_argument, what, " have ", set.open_bins.size(),
+                   " entries of open_bins for ", maps, " maps of ", r.layout.bins,
+                   " bins; none or one per bin");
   }
   for (std::size_t k = 0; k < maps; ++k) {
     if (static_cast<unsigned>(set.states[k]) > static_cast<unsigned>(MapState::empty_region)) {
@@ -5468,9 +5519,60 @@ struct NearestMaps {
   std::vector<Scalar> columns;   // with Columns: the column minima, in f2's map order
 };
 
+// A query map takes part in the partial ranking on its closed bins (MapSet::open_bins) only
+// if they hold at least this share of its region's surface: less is mostly rim.
+inline constexpr double least_closed_share = 0.25;
+
+// A query map on its closed bins (MapSet::open_bins): the values there, renormalised to sum
+// 1, and their indices. A part's map has lost surface in its open bins, which also leaves the
+// rest too large by that share: compared renormalised on the rest, it meets its counterpart
+// on the whole, whose own open bins are full.
+template <class Scalar>
+struct ClosedMap {
+  std::vector<std::size_t> at;  // the values on closed bins
+  std::vector<Scalar> value;    // x there / their sum
+  Scalar share = 0;             // their sum: the share of the region's surface there
+};
+
+template <class Scalar>
+void close_map(const Scalar* x, const std::uint8_t* open, std::size_t values, std::size_t per_bin,
+               ClosedMap<Scalar>& out) {
+  out.at.clear();
+  out.value.clear();
+  out.share = 0;
+  for (std::size_t v = 0; v < values; ++v) {
+    if (open[v / per_bin]) continue;
+    out.at.push_back(v);
+    out.value.push_back(x[v]);
+    out.share += x[v];
+  }
+  if (out.share > 0) {
+    for (Scalar& value : out.value) value /= out.share;
+  }
+}
+
+// The L1 distance of a closed query map and y on the query's closed bins, y renormalised
+// there too; 2, the largest, where y has nothing there.
+template <class Scalar>
+Scalar closed_distance(const ClosedMap<Scalar>& x, const Scalar* y) {
+  Scalar y_share = 0;
+  for (const std::size_t v : x.at) y_share += y[v];
+  if (!(y_share > 0)) return Scalar(2);
+  const Scalar scale = 1 / y_share;
+  Scalar d = 0;
+  for (std::size_t i = 0; i < x.at.size(); ++i) d += std::abs(x.value[i] - y[x.at[i]] * scale);
+  return d;
+}
+
+// With `masked` (the partial ranking), f1's maps with open bins (MapSet::open_bins) are
+// compared on their closed bins (closed_distance), and left out when those hold less than
+// least_closed_share.
 template <bool Columns, class Scalar, class Index>
-NearestMaps<Scalar> nearest_maps(const MapSet<Scalar, Index>& f1, const MapSet<Scalar, Index>& f2) {
+NearestMaps<Scalar> nearest_maps(const MapSet<Scalar, Index>& f1, const MapSet<Scalar, Index>& f2,
+                                 bool masked = false) {
   const std::size_t bins = f1.values_per_map();
+  const std::size_t along = f1.recipe.layout.bins, per_bin = bins / along;
+  masked = masked && f1.open_bins.size() == f1.map_count() * along;
   std::vector<const Scalar*> columns;
   for (std::size_t k = 0; k < f2.map_count(); ++k) {
     if (f2.states[k] == MapState::defined) columns.push_back(f2.map(k));
@@ -5478,20 +5580,45 @@ NearestMaps<Scalar> nearest_maps(const MapSet<Scalar, Index>& f1, const MapSet<S
   NearestMaps<Scalar> out;
   out.column_count = columns.size();
   if constexpr (Columns) out.columns.assign(columns.size(), infinity<Scalar>());
+  ClosedMap<Scalar> closed;
   for (std::size_t k = 0; k < f1.map_count(); ++k) {
     if (f1.states[k] != MapState::defined) continue;
-    ++out.row_count;
     const Scalar* x = f1.map(k);
+    const std::uint8_t* open = masked ? f1.open_bins.data() + k * along : nullptr;
+    if (open && std::find(open, open + along, 1) == open + along) open = nullptr;
+    if (open) {
+      close_map(x, open, bins, per_bin, closed);
+      if (closed.share < static_cast<Scalar>(least_closed_share)) continue;
+    }
+    ++out.row_count;
+    // One loop per distance: a test inside the plain one slowed it by a fifth.
     Scalar nearest = infinity<Scalar>();
-    for (std::size_t c = 0; c < columns.size(); ++c) {
-      Scalar d = 0;
-      for (std::size_t b = 0; b < bins; ++b) d += std::abs(x[b] - columns[c][b]);
-      nearest = std::min(nearest, d);
-      if constexpr (Columns) out.columns[c] = std::min(out.columns[c], d);
+    if (open) {
+      for (std::size_t c = 0; c < columns.size(); ++c) {
+        const Scalar d = closed_distance(closed, columns[c]);
+        nearest = std::min(nearest, d);
+        if constexpr (Columns) out.columns[c] = std::min(out.columns[c], d);
+      }
+    } else {
+      for (std::size_t c = 0; c < columns.size(); ++c) {
+        Scalar d = 0;
+        for (std::size_t b = 0; b < bins; ++b) d += std::abs(x[b] - columns[c][b]);
+        nearest = std::min(nearest, d);
+        if constexpr (Columns) out.columns[c] = std::min(out.columns[c], d);
+      }
     }
     out.rows += nearest;
   }
   return out;
+}
+
+// The partial ranking's nearest maps: the query's masked (nearest_maps), or all of them as
+// they are when the mask leaves none (a query that is all rim).
+template <bool Columns, class Scalar, class Index>
+NearestMaps<Scalar> partial_nearest_maps(const MapSet<Scalar, Index>& query,
+                                         const MapSet<Scalar, Index>& shape) {
+  NearestMaps<Scalar> m = nearest_maps<Columns>(query, shape, true);
+  return m.row_count > 0 ? m : nearest_maps<Columns>(query, shape);
 }
 
 // Eq. (5): both sums (+inf when a side has no defined map).
@@ -5507,7 +5634,7 @@ Scalar eq5_distance(const MapSet<Scalar, Index>& f1, const MapSet<Scalar, Index>
 // Its directed half as a mean over the query's maps (partial_distance).
 template <class Scalar, class Index>
 Scalar directed_distance(const MapSet<Scalar, Index>& query, const MapSet<Scalar, Index>& shape) {
-  const NearestMaps<Scalar> m = nearest_maps<false>(query, shape);
+  const NearestMaps<Scalar> m = partial_nearest_maps<false>(query, shape);
   if (m.row_count == 0 || m.column_count == 0) return infinity<Scalar>();
   return m.rows / static_cast<Scalar>(m.row_count);
 }
@@ -5525,7 +5652,7 @@ inline constexpr double partial_reverse_weight = 0.25, partial_reverse_share = 0
 template <class Scalar, class Index>
 std::pair<Scalar, Scalar> partial_distance_and_score(const MapSet<Scalar, Index>& query,
                                                      const MapSet<Scalar, Index>& shape) {
-  NearestMaps<Scalar> m = nearest_maps<true>(query, shape);
+  NearestMaps<Scalar> m = partial_nearest_maps<true>(query, shape);
   if (m.row_count == 0 || m.column_count == 0) return {infinity<Scalar>(), infinity<Scalar>()};
   const Scalar directed = m.rows / static_cast<Scalar>(m.row_count);
   const std::size_t kept = std::max<std::size_t>(

@@ -41,6 +41,12 @@ struct MapSet {
   // ConsistentOptions::skip_bordered leaves such maps out. bilateral_maps fills it; empty: not
   // known (a caller's set, a file), every map taken as whole.
   std::vector<std::uint8_t> bordered;
+  // Per map and bin along the path (map_count() x layout.bins, row by row), 1 where such a
+  // boundary vertex lies at that bin's distance from p: the bins that may have lost surface
+  // (a map is bordered exactly when one of its bins is open). The partial ranking compares a
+  // query's maps on their other bins (Ranking::partial, partial_distance). bilateral_maps
+  // fills it; empty: not known, no bin open.
+  std::vector<std::uint8_t> open_bins;
 
   bool pairwise() const noexcept { return recipe.kind == MapKind::bilateral; }
   std::size_t values_per_map() const noexcept { return recipe.values_per_map(); }

@@ -89,20 +89,49 @@ std::vector<Id> boundary_vertices(const Mesh<Scalar, Index>& mesh) {
   return out;
 }
 
-// Whether the region of the pair (i, j) may reach the boundary (MapSet::bordered): a boundary
-// vertex between the two points within the ellipse d_i + d_j <= reach * delta.
+// The mesh's boundary (and seam) edges: the ends of each half-edge without a twin.
 template <class Scalar, class Index>
-bool reaches_boundary(const GeodesicFields<Scalar, Index>& fields, std::size_t i, std::size_t j,
-                      const std::vector<Id>& boundary, double reach) {
+std::vector<std::pair<Id, Id>> boundary_edges(const Mesh<Scalar, Index>& mesh) {
+  std::vector<std::pair<Id, Id>> out;
+  for (Id h = 0; h < 3 * mesh.face_count(); ++h) {
+    if (mesh.twin(h) == no_id)
+      out.push_back({mesh.origin(h), mesh.origin(Mesh<Scalar, Index>::next(h))});
+  }
+  return out;
+}
+
+// The bins of the pair (i, j) and of (j, i) that may meet the boundary (MapSet::open_bins),
+// `bins` each: those of the boundary vertices between the two points within the ellipse
+// d_i + d_j <= reach * delta, by d_i for (i, j) and by d_j for (j, i), as the maps bin faces
+// (bin_of), and those between the two ends of a boundary edge that are both there (an edge
+// can span bins). Whether there is any such vertex (MapSet::bordered).
+template <class Scalar, class Index>
+bool open_bins_of(const GeodesicFields<Scalar, Index>& fields, std::size_t i, std::size_t j,
+                  const std::vector<std::pair<Id, Id>>& boundary, double reach, std::size_t bins,
+                  std::uint8_t* open_ij, std::uint8_t* open_ji) {
   const Scalar* di = fields.distances(i);
   const Scalar* dj = fields.distances(j);
   const Scalar delta = di[static_cast<std::size_t>(fields.sources[j])];
   if (!(delta > 0) || !(delta < infinity<Scalar>())) return false;
   const Scalar bound = static_cast<Scalar>(reach) * delta;
-  for (const Id b : boundary) {
-    if (di[b] <= delta && dj[b] <= delta && di[b] + dj[b] <= bound) return true;
+  const auto between = [&](Id v) {
+    return di[v] <= delta && dj[v] <= delta && di[v] + dj[v] <= bound;
+  };
+  const auto mark = [&](const Scalar* d, Id u, Id v, std::uint8_t* open) {
+    const std::size_t from = bin_of(std::min(d[u], d[v]), delta, bins);
+    const std::size_t to = bin_of(std::max(d[u], d[v]), delta, bins);
+    std::fill(open + from, open + to + 1, std::uint8_t(1));
+  };
+  bool any = false;
+  for (const auto& [u, v] : boundary) {
+    const bool at_u = between(u), at_v = between(v);
+    if (!at_u && !at_v) continue;
+    any = true;
+    const Id first = at_u ? u : v, second = at_u && at_v ? v : first;
+    mark(di, first, second, open_ij);
+    mark(dj, first, second, open_ji);
   }
-  return false;
+  return any;
 }
 
 // The ellipse of MapSet::bordered, over delta.
@@ -137,6 +166,7 @@ std::size_t known_prefix(const Mesh<Scalar, Index>& mesh,
   const std::size_t m = known->points.size();
   const bool whole = m >= 2 && m <= fields.size() && known->map_count() == m * (m - 1) &&
                      known->bordered.size() == known->map_count() &&
+                     known->open_bins.size() == known->map_count() * recipe.layout.bins &&
                      std::equal(known->points.begin(), known->points.end(), fields.sources.begin());
   return whole ? m : 0;
 }
@@ -164,6 +194,8 @@ Result<MapSet<Scalar, Index>> bilateral_maps_extending(
   const std::size_t size = maps.values_per_map();
   const std::vector<Scalar>& property = face_property ? *face_property : mesh.face_areas();
   maps.bordered.assign(maps.map_count(), 0);
+  const std::size_t bins = options.bins;
+  maps.open_bins.assign(maps.map_count() * bins, 0);
   // The pairs among the first m points are copied; one unordered pair {i, j}, i < j, of the
   // others per work item: both directions share one ROI.
   const std::size_t m = known_prefix(mesh, fields, maps.recipe, known);
@@ -180,13 +212,14 @@ Result<MapSet<Scalar, Index>> bilateral_maps_extending(
         std::copy_n(known->map(was), size, maps.values.data() + k * size);
         maps.states[k] = known->states[was];
         maps.bordered[k] = known->bordered[was];
+        std::copy_n(known->open_bins.data() + was * bins, bins, maps.open_bins.data() + k * bins);
       }
     }
   }
   const std::size_t pairs = unordered.size();
   std::vector<PairWorkspace<Scalar, Index>> work(worker_count(execution, pairs),
                                                  PairWorkspace<Scalar, Index>(mesh));
-  const std::vector<Id> boundary = boundary_vertices(mesh);
+  const std::vector<std::pair<Id, Id>> boundary = boundary_edges(mesh);
   const double reach = boundary_reach(options);
   status = parallel_for(pairs, execution, [&](unsigned w, std::size_t item) {
     const auto [i, j] = unordered[item];
@@ -194,7 +227,10 @@ Result<MapSet<Scalar, Index>> bilateral_maps_extending(
     bilateral_histograms(mesh, fields, i, j, options, property, work[w],
                          maps.values.data() + ij * size, maps.states[ij],
                          maps.values.data() + ji * size, &maps.states[ji]);
-    maps.bordered[ij] = maps.bordered[ji] = reaches_boundary(fields, i, j, boundary, reach) ? 1 : 0;
+    const bool open =
+        open_bins_of(fields, i, j, boundary, reach, bins, maps.open_bins.data() + ij * bins,
+                     maps.open_bins.data() + ji * bins);
+    maps.bordered[ij] = maps.bordered[ji] = open ? 1 : 0;
   });
   if (!status) return status;
   for (const auto& w : work) {

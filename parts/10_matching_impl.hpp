@@ -37,6 +37,11 @@ Status check_map_set(const MapSet<Scalar, Index>& set, const char* what) {
     return failure(Error::invalid_argument, what, " have ", set.bordered.size(),
                    " entries of bordered for ", maps, " maps; none or one each");
   }
+  if (!set.open_bins.empty() && set.open_bins.size() != maps * r.layout.bins) {
+    return failure(Error::invalid_argument, what, " have ", set.open_bins.size(),
+                   " entries of open_bins for ", maps, " maps of ", r.layout.bins,
+                   " bins; none or one per bin");
+  }
   for (std::size_t k = 0; k < maps; ++k) {
     if (static_cast<unsigned>(set.states[k]) > static_cast<unsigned>(MapState::empty_region)) {
       return failure(Error::invalid_argument, what, ": map ", k, " has state ",

@@ -16,8 +16,12 @@ Result<Scalar> set_distance(const MapSet<Scalar, Index>& f1, const MapSet<Scalar
 // The directed half of eq. (5), for partial queries: the mean over the query's defined maps of
 // the distance to the nearest defined map of the shape. A part of a shape finds its maps in the
 // whole, while the whole's maps that the part lacks, which the other half of eq. (5) adds,
-// count for nothing; the mean (not the sum) lets queries of different sizes compare. +inf when
-// either set has no defined map.
+// count for nothing; the mean (not the sum) lets queries of different sizes compare. A query
+// map with open bins (MapSet::open_bins: where its region may meet the part's boundary, and
+// have lost surface) is compared on its other bins, both maps renormalised there, and takes no
+// part when they hold less than a quarter of it; a query left with none is compared on all its
+// bins. On watertight10's queries with 5 holes this lifted top-3 from 0.790 to 0.935
+// (docs/evaluation.md). +inf when either set has no defined map.
 template <class Scalar, class Index>
 Result<Scalar> partial_distance(const MapSet<Scalar, Index>& query,
                                 const MapSet<Scalar, Index>& shape);
@@ -32,9 +36,9 @@ enum class Ranking : std::uint8_t {
   csls,           // D(q, x) - (r_k(q) + r_k(x)) / 2  (Conneau et al. 2018)
   // For queries that are parts of shapes: partial_distance(q, x), plus a quarter of the mean
   // distance from the better half of x's maps to their nearest in q (the part of x that q
-  // has). Radii of the directed distance (the k nearest members, towards or from a shape)
-  // made it worse on every collection tried (docs/evaluation.md), so it has none: adding a
-  // shape costs nothing.
+  // has), both on the query maps' closed bins. Radii of the directed distance (the k nearest
+  // members, towards or from a shape) made it worse on every collection tried (docs/evaluation.md),
+  // so it has none: adding a shape costs nothing.
   partial,
 };
 

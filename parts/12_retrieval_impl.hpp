@@ -31,9 +31,60 @@ struct NearestMaps {
   std::vector<Scalar> columns;   // with Columns: the column minima, in f2's map order
 };
 
+// A query map takes part in the partial ranking on its closed bins (MapSet::open_bins) only
+// if they hold at least this share of its region's surface: less is mostly rim.
+inline constexpr double least_closed_share = 0.25;
+
+// A query map on its closed bins (MapSet::open_bins): the values there, renormalised to sum
+// 1, and their indices. A part's map has lost surface in its open bins, which also leaves the
+// rest too large by that share: compared renormalised on the rest, it meets its counterpart
+// on the whole, whose own open bins are full.
+template <class Scalar>
+struct ClosedMap {
+  std::vector<std::size_t> at;  // the values on closed bins
+  std::vector<Scalar> value;    // x there / their sum
+  Scalar share = 0;             // their sum: the share of the region's surface there
+};
+
+template <class Scalar>
+void close_map(const Scalar* x, const std::uint8_t* open, std::size_t values, std::size_t per_bin,
+               ClosedMap<Scalar>& out) {
+  out.at.clear();
+  out.value.clear();
+  out.share = 0;
+  for (std::size_t v = 0; v < values; ++v) {
+    if (open[v / per_bin]) continue;
+    out.at.push_back(v);
+    out.value.push_back(x[v]);
+    out.share += x[v];
+  }
+  if (out.share > 0) {
+    for (Scalar& value : out.value) value /= out.share;
+  }
+}
+
+// The L1 distance of a closed query map and y on the query's closed bins, y renormalised
+// there too; 2, the largest, where y has nothing there.
+template <class Scalar>
+Scalar closed_distance(const ClosedMap<Scalar>& x, const Scalar* y) {
+  Scalar y_share = 0;
+  for (const std::size_t v : x.at) y_share += y[v];
+  if (!(y_share > 0)) return Scalar(2);
+  const Scalar scale = 1 / y_share;
+  Scalar d = 0;
+  for (std::size_t i = 0; i < x.at.size(); ++i) d += std::abs(x.value[i] - y[x.at[i]] * scale);
+  return d;
+}
+
+// With `masked` (the partial ranking), f1's maps with open bins (MapSet::open_bins) are
+// compared on their closed bins (closed_distance), and left out when those hold less than
+// least_closed_share.
 template <bool Columns, class Scalar, class Index>
-NearestMaps<Scalar> nearest_maps(const MapSet<Scalar, Index>& f1, const MapSet<Scalar, Index>& f2) {
+NearestMaps<Scalar> nearest_maps(const MapSet<Scalar, Index>& f1, const MapSet<Scalar, Index>& f2,
+                                 bool masked = false) {
   const std::size_t bins = f1.values_per_map();
+  const std::size_t along = f1.recipe.layout.bins, per_bin = bins / along;
+  masked = masked && f1.open_bins.size() == f1.map_count() * along;
   std::vector<const Scalar*> columns;
   for (std::size_t k = 0; k < f2.map_count(); ++k) {
     if (f2.states[k] == MapState::defined) columns.push_back(f2.map(k));
@@ -41,20 +92,45 @@ NearestMaps<Scalar> nearest_maps(const MapSet<Scalar, Index>& f1, const MapSet<S
   NearestMaps<Scalar> out;
   out.column_count = columns.size();
   if constexpr (Columns) out.columns.assign(columns.size(), infinity<Scalar>());
+  ClosedMap<Scalar> closed;
   for (std::size_t k = 0; k < f1.map_count(); ++k) {
     if (f1.states[k] != MapState::defined) continue;
-    ++out.row_count;
     const Scalar* x = f1.map(k);
+    const std::uint8_t* open = masked ? f1.open_bins.data() + k * along : nullptr;
+    if (open && std::find(open, open + along, 1) == open + along) open = nullptr;
+    if (open) {
+      close_map(x, open, bins, per_bin, closed);
+      if (closed.share < static_cast<Scalar>(least_closed_share)) continue;
+    }
+    ++out.row_count;
+    // One loop per distance: a test inside the plain one slowed it by a fifth.
     Scalar nearest = infinity<Scalar>();
-    for (std::size_t c = 0; c < columns.size(); ++c) {
-      Scalar d = 0;
-      for (std::size_t b = 0; b < bins; ++b) d += std::abs(x[b] - columns[c][b]);
-      nearest = std::min(nearest, d);
-      if constexpr (Columns) out.columns[c] = std::min(out.columns[c], d);
+    if (open) {
+      for (std::size_t c = 0; c < columns.size(); ++c) {
+        const Scalar d = closed_distance(closed, columns[c]);
+        nearest = std::min(nearest, d);
+        if constexpr (Columns) out.columns[c] = std::min(out.columns[c], d);
+      }
+    } else {
+      for (std::size_t c = 0; c < columns.size(); ++c) {
+        Scalar d = 0;
+        for (std::size_t b = 0; b < bins; ++b) d += std::abs(x[b] - columns[c][b]);
+        nearest = std::min(nearest, d);
+        if constexpr (Columns) out.columns[c] = std::min(out.columns[c], d);
+      }
     }
     out.rows += nearest;
   }
   return out;
+}
+
+// The partial ranking's nearest maps: the query's masked (nearest_maps), or all of them as
+// they are when the mask leaves none (a query that is all rim).
+template <bool Columns, class Scalar, class Index>
+NearestMaps<Scalar> partial_nearest_maps(const MapSet<Scalar, Index>& query,
+                                         const MapSet<Scalar, Index>& shape) {
+  NearestMaps<Scalar> m = nearest_maps<Columns>(query, shape, true);
+  return m.row_count > 0 ? m : nearest_maps<Columns>(query, shape);
 }
 
 // Eq. (5): both sums (+inf when a side has no defined map).
@@ -70,7 +146,7 @@ Scalar eq5_distance(const MapSet<Scalar, Index>& f1, const MapSet<Scalar, Index>
 // Its directed half as a mean over the query's maps (partial_distance).
 template <class Scalar, class Index>
 Scalar directed_distance(const MapSet<Scalar, Index>& query, const MapSet<Scalar, Index>& shape) {
-  const NearestMaps<Scalar> m = nearest_maps<false>(query, shape);
+  const NearestMaps<Scalar> m = partial_nearest_maps<false>(query, shape);
   if (m.row_count == 0 || m.column_count == 0) return infinity<Scalar>();
   return m.rows / static_cast<Scalar>(m.row_count);
 }
@@ -88,7 +164,7 @@ inline constexpr double partial_reverse_weight = 0.25, partial_reverse_share = 0
 template <class Scalar, class Index>
 std::pair<Scalar, Scalar> partial_distance_and_score(const MapSet<Scalar, Index>& query,
                                                      const MapSet<Scalar, Index>& shape) {
-  NearestMaps<Scalar> m = nearest_maps<true>(query, shape);
+  NearestMaps<Scalar> m = partial_nearest_maps<true>(query, shape);
   if (m.row_count == 0 || m.column_count == 0) return {infinity<Scalar>(), infinity<Scalar>()};
   const Scalar directed = m.rows / static_cast<Scalar>(m.row_count);
   const std::size_t kept = std::max<std::size_t>(

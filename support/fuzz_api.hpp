@@ -179,10 +179,11 @@ inline Fields damaged(const Fields& f, Draw& d) {
 
 inline Maps damaged(const Maps& m, Draw& d) {
   Maps out = m;
-  switch (d.below(5)) {
+  switch (d.below(6)) {
     case 0:
       if (!out.values.empty()) out.values.pop_back();
       break;
+    case 4: out.open_bins.push_back(1); break;  // one entry too many
     case 1:
       if (!out.values.empty()) out.values[d.below(out.values.size())] = std::nan("");
       break;
@@ -296,7 +297,12 @@ inline void run(const std::uint8_t* data, std::size_t size) {
       case 3: {  // eq. (5), or its directed half
         if (maps.empty()) break;
         const bool partial = d.coin();
-        const auto& query = d.pick(maps);
+        Maps query = d.pick(maps);
+        // The partial ranking's mask (MapSet::open_bins), as made, all open (no map left: the
+        // query as it is) or every other bin open.
+        const std::size_t mask = d.below(3);
+        for (std::size_t k = 0; mask > 0 && k < query.open_bins.size(); ++k)
+          query.open_bins[k] = mask == 1 || k % 2 == 0 ? 1 : 0;
         const auto shape = d.coin() ? d.pick(maps) : damaged(d.pick(maps), d);
         auto s = partial ? bm::partial_distance(query, shape) : bm::set_distance(query, shape);
         require_error_or(s);

@@ -763,6 +763,12 @@ TEST_CASE("contract catalogue: arguments that do not belong together are refused
     short_bordered.bordered.resize(3);
     CHECK(bm::vote_correspondence(short_bordered, path).status().message() ==
           "the maps of A have 3 entries of bordered for 30 maps; none or one each");
+    auto long_open = path;
+    long_open.open_bins.push_back(1);
+    CHECK(bm::partial_distance(path, long_open).status().message() ==
+          "the shape have " + std::to_string(long_open.open_bins.size()) +
+              " entries of open_bins for 30 maps of " + std::to_string(path.recipe.layout.bins) +
+              " bins; none or one per bin");
   }
   SUBCASE("checked accessors: paths, face values") {
     bm::GeodesicSolver<double, std::uint32_t> solver(mesh);

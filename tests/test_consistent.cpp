@@ -222,6 +222,28 @@ TEST_CASE("maps whose region may reach the boundary are marked, and can be left 
   CHECK_FALSE(maps->bordered[maps->pair_index(1, 0)]);
   CHECK(maps->bordered[maps->pair_index(2, 3)]);  // along the rim
   CHECK(maps->bordered[maps->pair_index(3, 2)]);
+  // Its bins: none open across the middle, all along the rim (MapSet::open_bins).
+  const std::size_t bins = maps->recipe.layout.bins;
+  REQUIRE(maps->open_bins.size() == maps->map_count() * bins);
+  const auto open = [&](std::size_t i, std::size_t j, std::size_t bin) {
+    return maps->open_bins[maps->pair_index(i, j) * bins + bin] == 1;
+  };
+  for (std::size_t bin = 0; bin < bins; ++bin) {
+    CHECK_FALSE(open(0, 1, bin));
+    CHECK(open(2, 3, bin));
+    CHECK(open(3, 2, bin));
+  }
+  // From the rim inwards, the bin at p is open and the one at q is not, and the other way
+  // round for the pair reversed.
+  auto inward =
+      bm::geodesic_fields(grid, std::vector<std::uint32_t>{vertex(10, 0), vertex(10, 12)});
+  REQUIRE(inward.ok());
+  auto from_rim = bm::bilateral_maps(grid, *inward, bm::MapOptions::oriented());
+  REQUIRE(from_rim.ok());
+  CHECK(from_rim->open_bins[from_rim->pair_index(0, 1) * bins] == 1);
+  CHECK(from_rim->open_bins[from_rim->pair_index(0, 1) * bins + bins - 1] == 0);
+  CHECK(from_rim->open_bins[from_rim->pair_index(1, 0) * bins] == 0);
+  CHECK(from_rim->open_bins[from_rim->pair_index(1, 0) * bins + bins - 1] == 1);
   // A closed surface has none; matching it with skip_bordered is matching it without.
   const mesh_io::MeshData rest = figure::make(0.12);
   const Shape a = shape_of(rest), b = shape_of(posed(rest, 1.0));

@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "helpers.hpp"
+#include "partial.hpp"
 
 namespace {
 
@@ -322,12 +323,85 @@ TEST_CASE("the partial distance finds a part's maps in the whole, and ranks by t
   CHECK(mixed.status().message().find("the query and the shape") != std::string::npos);
 }
 
+// A set of two points (two maps) of `bins` paper-layout bins, with the values given.
+Maps two_maps(std::size_t bins, const std::vector<double>& values) {
+  Maps set;
+  set.recipe.layout.bins = bins;
+  set.points = {0, 1};
+  set.values = values;
+  set.states.assign(2, bm::MapState::defined);
+  return set;
+}
+
+TEST_CASE("the partial ranking compares a query's maps on the bins away from its boundary") {
+  // The query's first map lost the surface of its last two bins: the rest, renormalised, is
+  // its counterpart's (distance 0 where all bins give 1). Its second map keeps 0.1 of its
+  // surface on closed bins, under least_closed_share, and takes no part.
+  Maps query = two_maps(4, {0.5, 0.5, 0, 0, 0.1, 0, 0.45, 0.45});
+  query.open_bins = {0, 0, 1, 1, 0, 0, 1, 1};
+  const Maps whole = two_maps(4, {0.25, 0.25, 0.25, 0.25, 1, 0, 0, 0});
+  Maps plain = query;
+  plain.open_bins.clear();  // not known: every bin compared
+  CHECK(*bm::partial_distance(plain, whole) == doctest::Approx((1.0 + 0.8) / 2));
+  CHECK(*bm::partial_distance(query, whole) == doctest::Approx(0.0));
+  // A shape with nothing on the closed bins is as far as maps can be (2).
+  const Maps far = two_maps(4, {0, 0, 0.5, 0.5, 0, 0, 0.5, 0.5});
+  CHECK(*bm::partial_distance(query, far) == doctest::Approx(2.0));
+  // Where no map is left, the query is compared as it is, not refused.
+  Maps rim = query;
+  rim.open_bins.assign(8, 1);
+  CHECK(*bm::partial_distance(rim, whole) == *bm::partial_distance(plain, whole));
+  // A list of the wrong length is refused by name.
+  Maps short_list = query;
+  short_list.open_bins.resize(3);
+  auto refused = bm::partial_distance(short_list, whole);
+  REQUIRE_FALSE(refused.ok());
+  CHECK(refused.status().message() ==
+        "the query have 3 entries of open_bins for 2 maps of 4 bins; none or one per bin");
+}
+
+TEST_CASE("a cut query is nearer its whole on its closed bins, and still ranks it first") {
+  // The blob cut by 40%: its maps that meet the cut have open bins, the others none, and a
+  // map is bordered exactly when a bin of it is open.
+  const mesh_io::MeshData blob = shapes::jittered(shapes::blob(3), 0.004, 1);
+  const partial::Partial cut = partial::cut_by_plane(blob, 0.4);
+  auto query = bm::retrieval_signature(build_ok(cut.mesh, partial::build_options()), 10);
+  REQUIRE(query.ok());
+  const std::size_t bins = query->recipe.layout.bins;
+  REQUIRE(query->open_bins.size() == query->map_count() * bins);
+  std::size_t open_maps = 0;
+  for (std::size_t k = 0; k < query->map_count(); ++k) {
+    const auto row = query->open_bins.begin() + static_cast<std::ptrdiff_t>(k * bins);
+    const bool open = std::find(row, row + static_cast<std::ptrdiff_t>(bins), 1) !=
+                      row + static_cast<std::ptrdiff_t>(bins);
+    CHECK(open == (query->bordered[k] == 1));
+    open_maps += open;
+  }
+  CHECK(open_maps > 0);
+  CHECK(open_maps < query->map_count());
+  std::vector<Maps> members;
+  for (const auto& m : {shapes::jittered(shapes::icosphere(3), 0.004, 3), blob})
+    members.push_back(*bm::retrieval_signature(build_ok(m), 15));
+  Maps plain = *query;
+  plain.open_bins.clear();
+  const double masked = *bm::partial_distance(*query, members[1]);
+  const double as_is = *bm::partial_distance(plain, members[1]);
+  INFO("to its whole: " << masked << " on closed bins, " << as_is << " on all");
+  CHECK(masked < as_is);
+  bm::RankingOptions by_part;
+  by_part.ranking = bm::Ranking::partial;
+  auto ranked = bm::rank_collection(*query, members, by_part);
+  REQUIRE(ranked.ok());
+  CHECK((*ranked)[0].shape == 1);
+}
+
 TEST_CASE("collections refuse what they cannot rank") {
   const std::vector<Maps> sigs = signatures();
   Collection held(recipe_of(8), bm::RankingOptions::hub_aware());
   Maps other = sigs[0];
   other.recipe.layout.bins = 10;
   other.values.resize(other.map_count() * 10);
+  other.open_bins.resize(other.map_count() * 10);
   auto status = held.add(other, "odd");
   CHECK(status.code() == bm::Error::invalid_argument);
   CHECK(status.message() ==

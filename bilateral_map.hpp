@@ -4365,21 +4365,6 @@ Result<MapSet<Scalar, Index>> empty_map_set(std::uint64_t mesh_id, const std::ve
   return set;
 }
 
-// The vertices on the mesh's boundary (or a seam): the ends of half-edges without a twin.
-template <class Scalar, class Index>
-std::vector<Id> boundary_vertices(const Mesh<Scalar, Index>& mesh) {
-  std::vector<char> on(mesh.vertex_count(), 0);
-  for (Id h = 0; h < 3 * mesh.face_count(); ++h) {
-    if (mesh.twin(h) == no_id)
-      on[mesh.origin(h)] = on[mesh.origin(Mesh<Scalar, Index>::next(h))] = 1;
-  }
-  std::vector<Id> out;
-  for (Id v = 0; v < on.size(); ++v) {
-    if (on[v]) out.push_back(v);
-  }
-  return out;
-}
-
 // The mesh's boundary (and seam) edges: the ends of each half-edge without a twin.
 template <class Scalar, class Index>
 std::vector<std::pair<Id, Id>> boundary_edges(const Mesh<Scalar, Index>& mesh) {
@@ -4387,6 +4372,18 @@ std::vector<std::pair<Id, Id>> boundary_edges(const Mesh<Scalar, Index>& mesh) {
   for (Id h = 0; h < 3 * mesh.face_count(); ++h) {
     if (mesh.twin(h) == no_id)
       out.push_back({mesh.origin(h), mesh.origin(Mesh<Scalar, Index>::next(h))});
+  }
+  return out;
+}
+
+// The vertices on the mesh's boundary (or a seam): the ends of its boundary edges.
+template <class Scalar, class Index>
+std::vector<Id> boundary_vertices(const Mesh<Scalar, Index>& mesh) {
+  std::vector<char> on(mesh.vertex_count(), 0);
+  for (const auto& [u, v] : boundary_edges(mesh)) on[u] = on[v] = 1;
+  std::vector<Id> out;
+  for (Id v = 0; v < on.size(); ++v) {
+    if (on[v]) out.push_back(v);
   }
   return out;
 }

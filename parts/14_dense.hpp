@@ -40,6 +40,14 @@ struct DenseOptions {
   // A vertex whose residual (L1 distance of the two vectors over the sum of its own) is above
   // this is left unmatched: it has no counterpart on B (a part A has and B lacks).
   double unmatched = 0.25;
+  // Unless A is a part of B or as large as B (A's area at most 1 / 0.85 of B's, scaled by the
+  // map's scale where the shapes are at different scales): then every vertex of A has a
+  // counterpart, and one whose residual is above `unmatched` is one the landmarks place badly,
+  // not one B lacks. It keeps its best image, with confidence 0. On all 284 TOSCA pairs, with
+  // match()'s defaults, this took the mean error (unmatched points counted as 1) from 0.051 /
+  // 0.058 / 0.052 to 0.047 / 0.054 / 0.044 (complete / cut by 40% / holes; docs/evaluation.md).
+  // False: a vertex above `unmatched` is left unmatched whatever the areas.
+  bool fill_part = true;
   // Allow a map that turns the surface over (a left shoe onto a right one). Off, a landmark
   // whose neighbourhood maps mirrored is dropped.
   bool mirror = false;
@@ -53,9 +61,9 @@ template <class Scalar, class Index>
 struct DenseCorrespondence {
   static constexpr Index unmatched = no_vertex<Index>;  // the build keeps it from every vertex
   static constexpr std::size_t no_face = npos;
-  std::vector<Index> image;  // per vertex of A: its vertex of B, or `unmatched`
-  std::vector<Scalar>
-      confidence;  // per vertex of A: 1 - residual / DenseOptions::unmatched, in [0, 1]
+  std::vector<Index> image;        // per vertex of A: its vertex of B, or `unmatched`
+  std::vector<Scalar> confidence;  // per vertex of A: 1 - residual / DenseOptions::unmatched, in
+                                   // [0, 1] (0 where fill_part kept a vertex above `unmatched`)
   // With DenseOptions::surface_points (else empty), per vertex of A: a triangle of B, as its
   // index in the caller's index buffer of B (no_face when unmatched), and the weights of its
   // three corners in the caller's order (indices[3 face], [3 face + 1], [3 face + 2]),

@@ -287,7 +287,7 @@ std::vector<std::size_t> one_orientation(const Mesh<Scalar, Index>& mesh_a,
 struct VertexMap {
   std::vector<Id> image;
   std::vector<double> residual;
-  // Per vertex, its surface point on B (locate_on_faces): a face (no_id: unmatched) and the
+  // Per vertex, its surface point on B (locate_on_faces): a face (no_id: no image) and the
   // weights of its corners.
   std::vector<Id> face;
   std::vector<std::array<double, 3>> weights;
@@ -470,7 +470,7 @@ class VertexPlacer {
   void finish(std::size_t v, Id at, double best, double mass, Scratch& s) const {
     out_.image[v] = at;
     out_.residual[v] = at == no_id ? infinity<double>() : best / mass;
-    if (out_.residual[v] <= options_.unmatched)
+    if (at != no_id)
       locate_on_faces(mesh_b_, marks_, s.columns, s.x, at, s.y, out_.face[v], out_.weights[v]);
   }
   const Mesh<Scalar, Index>& mesh_b_;
@@ -555,8 +555,8 @@ Result<VertexMap> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Sca
 // share of area whose image turns over on B: the triangle of a face's three surface points,
 // against B's normals at its corners' images. Surface points, not vertices: a vertex rounded
 // to a neighbour of its true image turns a small face over without anything being mirrored.
-// Faces with an unmatched corner count in neither, nor do faces whose image is degenerate
-// (smaller than a tenth of the face's area times the scale squared).
+// Faces with a corner whose residual is above `unmatched` count in neither, nor do faces whose
+// image is degenerate (smaller than a tenth of the face's area times the scale squared).
 struct Turned {
   double share = 0;
   std::vector<double> cell_share, cell_area;
@@ -574,14 +574,15 @@ Vec3 surface_point(const Mesh<Scalar, Index>& mesh_b, const VertexMap& map, Id v
 
 template <class Scalar, class Index>
 Turned turned_over(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
-                   const Landmarks& marks, const VertexMap& map, double scale) {
+                   const Landmarks& marks, const VertexMap& map, double scale, double unmatched) {
   Turned out;
+  auto placed = [&](Id v) { return map.face[v] != no_id && map.residual[v] <= unmatched; };
   out.cell_share.assign(marks.size(), 0);
   out.cell_area.assign(marks.size(), 0);
   double turned = 0, total = 0;
   for (std::size_t f = 0; f < mesh_a.face_count(); ++f) {
     const Id c[3] = {mesh_a.corner(f, 0), mesh_a.corner(f, 1), mesh_a.corner(f, 2)};
-    if (map.face[c[0]] == no_id || map.face[c[1]] == no_id || map.face[c[2]] == no_id) continue;
+    if (!placed(c[0]) || !placed(c[1]) || !placed(c[2])) continue;
     Vec3 p[3], normal{0, 0, 0};
     for (int k = 0; k < 3; ++k) {
       p[k] = surface_point(mesh_b, map, c[k]);
@@ -705,7 +706,7 @@ Result<VertexMap> placed_map(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scala
                              const Execution& execution, Turned& turned) {
   auto map = map_vertices(mesh_a, mesh_b, marks, scale, options, execution);
   if (!map) return map.status();
-  turned = turned_over(mesh_a, mesh_b, marks, *map, scale);
+  turned = turned_over(mesh_a, mesh_b, marks, *map, scale, options.unmatched);
   return map;
 }
 
@@ -854,8 +855,21 @@ Result<std::size_t> landmark_rounds(const Mesh<Scalar, Index>& mesh_a,
   return rounds;
 }
 
-// The caller's view of a pass: vertices of A with a confidence >= 0 mapped, the others
-// unmatched; the surface points when asked for; how far to trust the map.
+// A's share of B's area: area(A) / area(B), times s^2 (s the map's scale, d_B / d_A) only where
+// the shapes are at different scales (s outside [0.8, 1.25]): on a part, the landmarks' paths
+// run around its cuts and holes, and s comes out 0.87-1.19 on every 4th TOSCA pair (complete,
+// cut or holed), whose shapes are at one scale.
+template <class Scalar, class Index>
+double share_of_b(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b, double scale) {
+  const bool one_scale = !(scale > 0) || (scale >= 0.8 && scale <= 1.25);
+  return one_scale ? static_cast<double>(a.total_area() / b.total_area())
+                   : scale * scale * static_cast<double>(a.total_area()) /
+                         static_cast<double>(b.total_area());
+}
+
+// The caller's view of a pass: vertices of A with a confidence >= 0 mapped, and with
+// DenseOptions::fill_part on a part of B the others that have an image too (confidence 0);
+// the rest unmatched; the surface points when asked for; how far to trust the map.
 template <class Scalar, class Index>
 DenseCorrespondence<Scalar, Index> dense_result(const Mesh<Scalar, Index>& mesh_a,
                                                 const Mesh<Scalar, Index>& mesh_b,
@@ -869,11 +883,15 @@ DenseCorrespondence<Scalar, Index> dense_result(const Mesh<Scalar, Index>& mesh_
   out.confidence.assign(na, Scalar(0));
   out.face.assign(options.surface_points ? na : 0, Out::no_face);
   out.barycentric.assign(options.surface_points ? na : 0, {0, 0, 0});
+  out.scale = static_cast<Scalar>(pass.scale * mesh_b.unit() / mesh_a.unit());  // the frames'
+                                                                                // ratio out
+  const bool fill =
+      options.fill_part && share_of_b(mesh_a, mesh_b, static_cast<double>(out.scale)) <= 1 / 0.85;
   for (std::size_t v = 0; v < na; ++v) {
     const double share = 1 - map.residual[v] / options.unmatched;
-    if (map.image[v] == no_id || !(share >= 0)) continue;
+    if (map.image[v] == no_id || !(share >= 0 || fill)) continue;
     out.image[v] = static_cast<Index>(map.image[v]);
-    out.confidence[v] = static_cast<Scalar>(share);
+    out.confidence[v] = static_cast<Scalar>(std::max(share, 0.0));
     if (options.surface_points && map.face[v] != no_id) {
       // The caller's triangle, its corners in the caller's order: a face the build turned
       // over has its corners 1 and 2 swapped.
@@ -888,8 +906,6 @@ DenseCorrespondence<Scalar, Index> dense_result(const Mesh<Scalar, Index>& mesh_
   for (std::size_t i = 0; i < pass.marks.size(); ++i)
     out.landmarks.push_back(
         {static_cast<Index>(pass.marks.a[i]), static_cast<Index>(pass.marks.b[i])});
-  out.scale = static_cast<Scalar>(pass.scale * mesh_b.unit() / mesh_a.unit());  // the frames'
-                                                                                // ratio out
   out.rounds = rounds;
   out.offered = offered;
   out.agreed = pass.enough ? pass.agreed : 0;

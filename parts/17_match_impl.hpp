@@ -326,20 +326,14 @@ bool whole_pair(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
   return r >= 0.85 && r <= 1 / 0.85;
 }
 
-// A's share of B's area for curvature_distance: area(A) / area(B) with A scaled by the map's
-// scale when the shapes are at different scales, unscaled when they are at one. On a part, the
-// landmarks' paths run around its cuts and holes, and the scale comes out 0.87-1.19 on every
-// 4th TOSCA pair (complete, cut or holed; its shapes are at one scale), which would move a
-// part's curvature and its smoothing by up to a tenth (and moved the wave kernel signatures'
-// energies enough to keep wrong rivals when parts were scored by them; docs/evaluation.md). So
-// a scale within [0.8, 1.25] counts as 1.
+// A's share of B's area for curvature_distance: share_of_b, unscaled where the shapes are at one
+// scale. Scaled by a part's map, it would move the part's curvature and its smoothing by up to
+// a tenth (and moved the wave kernel signatures' energies enough to keep wrong rivals when
+// parts were scored by them; docs/evaluation.md).
 template <class Scalar, class Index>
 double part_ratio(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
                   const DenseCorrespondence<Scalar, Index>& map) {
-  const double scale = static_cast<double>(map.scale);
-  const bool one_scale = !(scale > 0) || (scale >= 0.8 && scale <= 1.25);
-  return one_scale ? area_ratio_of(a, b, map, static_cast<double>(a.total_area() / b.total_area()))
-                   : area_ratio_of(a, b, map, 0);
+  return std::clamp(share_of_b(a, b, static_cast<double>(map.scale)), 1e-6, 1e6);
 }
 
 // Whether A, not a whole_pair, is less than half of B's area. Unscaled: the map's scale is

@@ -367,6 +367,7 @@ inline void run(const std::uint8_t* data, std::size_t size) {
         options.tolerance = d.coin() ? 0.3 : 0.25 * static_cast<double>(d.below(5)) - 0.25;
         options.agreement = d.coin() ? 0.8 : 0.5 * static_cast<double>(d.below(4)) - 0.5;
         options.unmatched = d.coin() ? 0.25 : 0.5 * static_cast<double>(d.below(4)) - 0.5;
+        options.fill_part = d.coin();
         const bm::Execution execution = batch(d);
         guarded([&] {
           auto map = bm::dense_correspondence(mesh, meshes[c], d.pick(matches), options, execution);

@@ -148,6 +148,51 @@ TEST_CASE("dense correspondence maps a partial copy onto the whole") {
   CHECK(error < 0.05);
 }
 
+// DenseOptions::fill_part: a part of B has a counterpart everywhere, so a vertex the landmarks
+// place badly keeps its image (confidence 0); the whole mapped onto a part leaves the surface
+// the part lacks unmatched.
+TEST_CASE(
+    "on a part of B every vertex is mapped; the whole onto a part leaves the rest unmatched") {
+  const mesh_io::MeshData rest = figure::make(0.09);
+  const partial::Partial cut = partial::cut_by_plane(rest, 0.3);
+  const Described part = describe(cut.mesh), whole = describe(rest);
+  bm::DenseOptions strict;
+  strict.unmatched = 0.02;  // most vertices above it
+  const Dense filled = dense(part, whole, strict);
+  strict.fill_part = false;
+  const Dense left = dense(part, whole, strict);
+  std::size_t zero = 0;
+  for (std::size_t v = 0; v < filled.image.size(); ++v) {
+    REQUIRE(filled.image[v] != Dense::unmatched);
+    if (left.image[v] != Dense::unmatched) {
+      CHECK(filled.image[v] == left.image[v]);
+      CHECK(filled.confidence[v] == left.confidence[v]);
+    } else {
+      CHECK(filled.confidence[v] == 0);
+      ++zero;
+    }
+  }
+  INFO(zero << " of " << filled.image.size() << " vertices above `unmatched`");
+  CHECK(zero > filled.image.size() / 10);
+  const double error =
+      mean_error(filled, whole.mesh, [&](std::size_t v) { return cut.original_vertex[v]; });
+  CHECK(error < 0.08);
+  // The whole onto the part: A is the larger, so a vertex above `unmatched` may be one the part
+  // lacks, and is left unmatched as without the option (52 of the 473 vertices the cut removed,
+  // none of the rest, when this was written).
+  const Dense onto_part = dense(whole, part);
+  bm::DenseOptions unfilled;
+  unfilled.fill_part = false;
+  const Dense onto_part_unfilled = dense(whole, part, unfilled);
+  CHECK(onto_part.image == onto_part_unfilled.image);
+  std::vector<char> kept(rest.vertex_count(), 0);
+  for (const auto v : cut.original_vertex) kept[v] = 1;
+  std::size_t removed_unmatched = 0;
+  for (std::size_t v = 0; v < onto_part.image.size(); ++v)
+    removed_unmatched += !kept[v] && onto_part.image[v] == Dense::unmatched;
+  CHECK(removed_unmatched > 0);
+}
+
 TEST_CASE("matches of coarse proxies, lifted, give the dense map of the full meshes") {
   // The full meshes are the figure and a re-posed copy, each subdivided once (every triangle
   // into four; the original vertices first, so proxy vertex v stands for full vertex v, and

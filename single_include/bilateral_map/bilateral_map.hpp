@@ -1468,6 +1468,14 @@ struct DenseOptions {
   // A vertex whose residual (L1 distance of the two vectors over the sum of its own) is above
   // this is left unmatched: it has no counterpart on B (a part A has and B lacks).
   double unmatched = 0.25;
+  // Unless A is a part of B or as large as B (A's area at most 1 / 0.85 of B's, scaled by the
+  // map's scale where the shapes are at different scales): then every vertex of A has a
+  // counterpart, and one whose residual is above `unmatched` is one the landmarks place badly,
+  // not one B lacks. It keeps its best image, with confidence 0. On all 284 TOSCA pairs, with
+  // match()'s defaults, this took the mean error (unmatched points counted as 1) from 0.051 /
+  // 0.058 / 0.052 to 0.047 / 0.054 / 0.044 (complete / cut by 40% / holes; docs/evaluation.md).
+  // False: a vertex above `unmatched` is left unmatched whatever the areas.
+  bool fill_part = true;
   // Allow a map that turns the surface over (a left shoe onto a right one). Off, a landmark
   // whose neighbourhood maps mirrored is dropped.
   bool mirror = false;
@@ -1481,9 +1489,9 @@ template <class Scalar, class Index>
 struct DenseCorrespondence {
   static constexpr Index unmatched = no_vertex<Index>;  // the build keeps it from every vertex
   static constexpr std::size_t no_face = npos;
-  std::vector<Index> image;  // per vertex of A: its vertex of B, or `unmatched`
-  std::vector<Scalar>
-      confidence;  // per vertex of A: 1 - residual / DenseOptions::unmatched, in [0, 1]
+  std::vector<Index> image;        // per vertex of A: its vertex of B, or `unmatched`
+  std::vector<Scalar> confidence;  // per vertex of A: 1 - residual / DenseOptions::unmatched, in
+                                   // [0, 1] (0 where fill_part kept a vertex above `unmatched`)
   // With DenseOptions::surface_points (else empty), per vertex of A: a triangle of B, as its
   // index in the caller's index buffer of B (no_face when unmatched), and the weights of its
   // three corners in the caller's order (indices[3 face], [3 face + 1], [3 face + 2]),
@@ -6801,7 +6809,7 @@ std::vector<std::size_t> one_orientation(const Mesh<Scalar, Index>& mesh_a,
 struct VertexMap {
   std::vector<Id> image;
   std::vector<double> residual;
-  // Per vertex, its surface point on B (locate_on_faces): a face (no_id: unmatched) and the
+  // Per vertex, its surface point on B (locate_on_faces): a face (no_id: no image) and the
   // weights of its corners.
   std::vector<Id> face;
   std::vector<std::array<double, 3>> weights;
@@ -6984,7 +6992,7 @@ class VertexPlacer {
   void finish(std::size_t v, Id at, double best, double mass, Scratch& s) const {
     out_.image[v] = at;
     out_.residual[v] = at == no_id ? infinity<double>() : best / mass;
-    if (out_.residual[v] <= options_.unmatched)
+    if (at != no_id)
       locate_on_faces(mesh_b_, marks_, s.columns, s.x, at, s.y, out_.face[v], out_.weights[v]);
   }
   const Mesh<Scalar, Index>& mesh_b_;
@@ -7069,8 +7077,8 @@ Result<VertexMap> map_vertices(const Mesh<Scalar, Index>& mesh_a, const Mesh<Sca
 // share of area whose image turns over on B: the triangle of a face's three surface points,
 // against B's normals at its corners' images. Surface points, not vertices: a vertex rounded
 // to a neighbour of its true image turns a small face over without anything being mirrored.
-// Faces with an unmatched corner count in neither, nor do faces whose image is degenerate
-// (smaller than a tenth of the face's area times the scale squared).
+// Faces with a corner whose residual is above `unmatched` count in neither, nor do faces whose
+// image is degenerate (smaller than a tenth of the face's area times the scale squared).
 struct Turned {
   double share = 0;
   std::vector<double> cell_share, cell_area;
@@ -7088,14 +7096,15 @@ Vec3 surface_point(const Mesh<Scalar, Index>& mesh_b, const VertexMap& map, Id v
 
 template <class Scalar, class Index>
 Turned turned_over(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
-                   const Landmarks& marks, const VertexMap& map, double scale) {
+                   const Landmarks& marks, const VertexMap& map, double scale, double unmatched) {
   Turned out;
+  auto placed = [&](Id v) { return map.face[v] != no_id && map.residual[v] <= unmatched; };
   out.cell_share.assign(marks.size(), 0);
   out.cell_area.assign(marks.size(), 0);
   double turned = 0, total = 0;
   for (std::size_t f = 0; f < mesh_a.face_count(); ++f) {
     const Id c[3] = {mesh_a.corner(f, 0), mesh_a.corner(f, 1), mesh_a.corner(f, 2)};
-    if (map.face[c[0]] == no_id || map.face[c[1]] == no_id || map.face[c[2]] == no_id) continue;
+    if (!placed(c[0]) || !placed(c[1]) || !placed(c[2])) continue;
     Vec3 p[3], normal{0, 0, 0};
     for (int k = 0; k < 3; ++k) {
       p[k] = surface_point(mesh_b, map, c[k]);
@@ -7219,7 +7228,7 @@ Result<VertexMap> placed_map(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scala
                              const Execution& execution, Turned& turned) {
   auto map = map_vertices(mesh_a, mesh_b, marks, scale, options, execution);
   if (!map) return map.status();
-  turned = turned_over(mesh_a, mesh_b, marks, *map, scale);
+  turned = turned_over(mesh_a, mesh_b, marks, *map, scale, options.unmatched);
   return map;
 }
 
@@ -7368,8 +7377,21 @@ Result<std::size_t> landmark_rounds(const Mesh<Scalar, Index>& mesh_a,
   return rounds;
 }
 
-// The caller's view of a pass: vertices of A with a confidence >= 0 mapped, the others
-// unmatched; the surface points when asked for; how far to trust the map.
+// A's share of B's area: area(A) / area(B), times s^2 (s the map's scale, d_B / d_A) only where
+// the shapes are at different scales (s outside [0.8, 1.25]): on a part, the landmarks' paths
+// run around its cuts and holes, and s comes out 0.87-1.19 on every 4th TOSCA pair (complete,
+// cut or holed), whose shapes are at one scale.
+template <class Scalar, class Index>
+double share_of_b(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b, double scale) {
+  const bool one_scale = !(scale > 0) || (scale >= 0.8 && scale <= 1.25);
+  return one_scale ? static_cast<double>(a.total_area() / b.total_area())
+                   : scale * scale * static_cast<double>(a.total_area()) /
+                         static_cast<double>(b.total_area());
+}
+
+// The caller's view of a pass: vertices of A with a confidence >= 0 mapped, and with
+// DenseOptions::fill_part on a part of B the others that have an image too (confidence 0);
+// the rest unmatched; the surface points when asked for; how far to trust the map.
 template <class Scalar, class Index>
 DenseCorrespondence<Scalar, Index> dense_result(const Mesh<Scalar, Index>& mesh_a,
                                                 const Mesh<Scalar, Index>& mesh_b,
@@ -7383,11 +7405,15 @@ DenseCorrespondence<Scalar, Index> dense_result(const Mesh<Scalar, Index>& mesh_
   out.confidence.assign(na, Scalar(0));
   out.face.assign(options.surface_points ? na : 0, Out::no_face);
   out.barycentric.assign(options.surface_points ? na : 0, {0, 0, 0});
+  out.scale = static_cast<Scalar>(pass.scale * mesh_b.unit() / mesh_a.unit());  // the frames'
+                                                                                // ratio out
+  const bool fill =
+      options.fill_part && share_of_b(mesh_a, mesh_b, static_cast<double>(out.scale)) <= 1 / 0.85;
   for (std::size_t v = 0; v < na; ++v) {
     const double share = 1 - map.residual[v] / options.unmatched;
-    if (map.image[v] == no_id || !(share >= 0)) continue;
+    if (map.image[v] == no_id || !(share >= 0 || fill)) continue;
     out.image[v] = static_cast<Index>(map.image[v]);
-    out.confidence[v] = static_cast<Scalar>(share);
+    out.confidence[v] = static_cast<Scalar>(std::max(share, 0.0));
     if (options.surface_points && map.face[v] != no_id) {
       // The caller's triangle, its corners in the caller's order: a face the build turned
       // over has its corners 1 and 2 swapped.
@@ -7402,8 +7428,6 @@ DenseCorrespondence<Scalar, Index> dense_result(const Mesh<Scalar, Index>& mesh_
   for (std::size_t i = 0; i < pass.marks.size(); ++i)
     out.landmarks.push_back(
         {static_cast<Index>(pass.marks.a[i]), static_cast<Index>(pass.marks.b[i])});
-  out.scale = static_cast<Scalar>(pass.scale * mesh_b.unit() / mesh_a.unit());  // the frames'
-                                                                                // ratio out
   out.rounds = rounds;
   out.offered = offered;
   out.agreed = pass.enough ? pass.agreed : 0;
@@ -9195,20 +9219,14 @@ bool whole_pair(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
   return r >= 0.85 && r <= 1 / 0.85;
 }
 
-// A's share of B's area for curvature_distance: area(A) / area(B) with A scaled by the map's
-// scale when the shapes are at different scales, unscaled when they are at one. On a part, the
-// landmarks' paths run around its cuts and holes, and the scale comes out 0.87-1.19 on every
-// 4th TOSCA pair (complete, cut or holed; its shapes are at one scale), which would move a
-// part's curvature and its smoothing by up to a tenth (and moved the wave kernel signatures'
-// energies enough to keep wrong rivals when parts were scored by them; docs/evaluation.md). So
-// a scale within [0.8, 1.25] counts as 1.
+// A's share of B's area for curvature_distance: share_of_b, unscaled where the shapes are at one
+// scale. Scaled by a part's map, it would move the part's curvature and its smoothing by up to
+// a tenth (and moved the wave kernel signatures' energies enough to keep wrong rivals when
+// parts were scored by them; docs/evaluation.md).
 template <class Scalar, class Index>
 double part_ratio(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
                   const DenseCorrespondence<Scalar, Index>& map) {
-  const double scale = static_cast<double>(map.scale);
-  const bool one_scale = !(scale > 0) || (scale >= 0.8 && scale <= 1.25);
-  return one_scale ? area_ratio_of(a, b, map, static_cast<double>(a.total_area() / b.total_area()))
-                   : area_ratio_of(a, b, map, 0);
+  return std::clamp(share_of_b(a, b, static_cast<double>(map.scale)), 1e-6, 1e6);
 }
 
 // Whether A, not a whole_pair, is less than half of B's area. Unscaled: the map's scale is

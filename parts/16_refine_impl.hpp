@@ -255,14 +255,11 @@ void refined_result(const Mesh<Scalar, Index>& mesh_b, const ZoomOutStep& step,
   }
 }
 
-// r = s^2 area(A) / area(B), s the map's scale (1 when unknown): the share of B's area that
-// A's image covers when A is a part of B (above 1 when B is a part of A).
+// r = scaled_share at the map's scale.
 template <class Scalar, class Index>
 double scaled_area_ratio(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
                          const DenseCorrespondence<Scalar, Index>& map) {
-  const double scale = map.scale > 0 ? static_cast<double>(map.scale) : 1.0;
-  return scale * scale * static_cast<double>(mesh_a.total_area()) /
-         static_cast<double>(mesh_b.total_area());
+  return scaled_share(mesh_a, mesh_b, static_cast<double>(map.scale));
 }
 
 // The ratio refine_dense and match()'s choice of a partial pair's rival work with: `given`

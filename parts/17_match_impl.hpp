@@ -317,13 +317,14 @@ bool flagged(const Candidate<Scalar, Index>& c) {
   return doubtful_matches(c.matches, c.described.first.fields.size()) || c.dense.low_confidence;
 }
 
-// Whether A and its image cover about as much surface (scaled_area_ratio within [0.85,
-// 1 / 0.85]); a part that is not gets no rival if it is small (small_part).
+// Whether A and its image cover about as much surface (scaled_area_ratio within
+// [whole_share, 1 / whole_share]); a part that is not gets no rival if it is small
+// (small_part).
 template <class Scalar, class Index>
 bool whole_pair(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
                 const DenseCorrespondence<Scalar, Index>& map) {
   const double r = scaled_area_ratio(a, b, map);
-  return r >= 0.85 && r <= 1 / 0.85;
+  return r >= whole_share && r <= 1 / whole_share;
 }
 
 // A's share of B's area for curvature_distance: share_of_b, unscaled where the shapes are at one

@@ -6992,7 +6992,8 @@ class VertexPlacer {
   void finish(std::size_t v, Id at, double best, double mass, Scratch& s) const {
     out_.image[v] = at;
     out_.residual[v] = at == no_id ? infinity<double>() : best / mass;
-    if (at != no_id)
+    // A vertex above `unmatched` needs its surface point only if fill_part may keep it.
+    if (at != no_id && (options_.fill_part || out_.residual[v] <= options_.unmatched))
       locate_on_faces(mesh_b_, marks_, s.columns, s.x, at, s.y, out_.face[v], out_.weights[v]);
   }
   const Mesh<Scalar, Index>& mesh_b_;
@@ -7377,16 +7378,27 @@ Result<std::size_t> landmark_rounds(const Mesh<Scalar, Index>& mesh_a,
   return rounds;
 }
 
-// A's share of B's area: area(A) / area(B), times s^2 (s the map's scale, d_B / d_A) only where
-// the shapes are at different scales (s outside [0.8, 1.25]): on a part, the landmarks' paths
-// run around its cuts and holes, and s comes out 0.87-1.19 on every 4th TOSCA pair (complete,
-// cut or holed), whose shapes are at one scale.
+// A and B cover about as much surface when A's share of B's area is within [whole_share,
+// 1 / whole_share].
+inline constexpr double whole_share = 0.85;
+
+// s^2 area(A) / area(B), s the map's scale, d_B / d_A (1 when unknown): the share of B's area
+// that A's image covers when A is a part of B (above 1 when B is a part of A).
+template <class Scalar, class Index>
+double scaled_share(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b, double scale) {
+  const double s = scale > 0 ? scale : 1.0;
+  return s * s * static_cast<double>(a.total_area()) / static_cast<double>(b.total_area());
+}
+
+// A's share of B's area: scaled_share only where the shapes are at different scales (s outside
+// [0.8, 1.25]), area(A) / area(B) otherwise: on a part, the landmarks' paths run around its cuts
+// and holes, and s comes out 0.87-1.19 on every 4th TOSCA pair (complete, cut or holed), whose
+// shapes are at one scale.
 template <class Scalar, class Index>
 double share_of_b(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b, double scale) {
   const bool one_scale = !(scale > 0) || (scale >= 0.8 && scale <= 1.25);
   return one_scale ? static_cast<double>(a.total_area() / b.total_area())
-                   : scale * scale * static_cast<double>(a.total_area()) /
-                         static_cast<double>(b.total_area());
+                   : scaled_share(a, b, scale);
 }
 
 // The caller's view of a pass: vertices of A with a confidence >= 0 mapped, and with
@@ -7407,8 +7419,8 @@ DenseCorrespondence<Scalar, Index> dense_result(const Mesh<Scalar, Index>& mesh_
   out.barycentric.assign(options.surface_points ? na : 0, {0, 0, 0});
   out.scale = static_cast<Scalar>(pass.scale * mesh_b.unit() / mesh_a.unit());  // the frames'
                                                                                 // ratio out
-  const bool fill =
-      options.fill_part && share_of_b(mesh_a, mesh_b, static_cast<double>(out.scale)) <= 1 / 0.85;
+  const bool fill = options.fill_part &&
+                    share_of_b(mesh_a, mesh_b, static_cast<double>(out.scale)) <= 1 / whole_share;
   for (std::size_t v = 0; v < na; ++v) {
     const double share = 1 - map.residual[v] / options.unmatched;
     if (map.image[v] == no_id || !(share >= 0 || fill)) continue;
@@ -8619,14 +8631,11 @@ void refined_result(const Mesh<Scalar, Index>& mesh_b, const ZoomOutStep& step,
   }
 }
 
-// r = s^2 area(A) / area(B), s the map's scale (1 when unknown): the share of B's area that
-// A's image covers when A is a part of B (above 1 when B is a part of A).
+// r = scaled_share at the map's scale.
 template <class Scalar, class Index>
 double scaled_area_ratio(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
                          const DenseCorrespondence<Scalar, Index>& map) {
-  const double scale = map.scale > 0 ? static_cast<double>(map.scale) : 1.0;
-  return scale * scale * static_cast<double>(mesh_a.total_area()) /
-         static_cast<double>(mesh_b.total_area());
+  return scaled_share(mesh_a, mesh_b, static_cast<double>(map.scale));
 }
 
 // The ratio refine_dense and match()'s choice of a partial pair's rival work with: `given`
@@ -9210,13 +9219,14 @@ bool flagged(const Candidate<Scalar, Index>& c) {
   return doubtful_matches(c.matches, c.described.first.fields.size()) || c.dense.low_confidence;
 }
 
-// Whether A and its image cover about as much surface (scaled_area_ratio within [0.85,
-// 1 / 0.85]); a part that is not gets no rival if it is small (small_part).
+// Whether A and its image cover about as much surface (scaled_area_ratio within
+// [whole_share, 1 / whole_share]); a part that is not gets no rival if it is small
+// (small_part).
 template <class Scalar, class Index>
 bool whole_pair(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
                 const DenseCorrespondence<Scalar, Index>& map) {
   const double r = scaled_area_ratio(a, b, map);
-  return r >= 0.85 && r <= 1 / 0.85;
+  return r >= whole_share && r <= 1 / whole_share;
 }
 
 // A's share of B's area for curvature_distance: share_of_b, unscaled where the shapes are at one

@@ -52,6 +52,17 @@ struct MatchOptions {
   // from 0.111 / 0.076 / 0.153 to 0.028 / 0.105 / 0.079 (docs/evaluation.md). A part of less
   // than half of B's area gets no rival: no score we have chooses it there (docs/evaluation.md).
   bool rival = true;
+  // And, when the map kept so far turns over on a fifth or more of A (detail::turned_region:
+  // faces whose images face against B's normals, smoothed over A), its regional rival: the
+  // consistent matching with the features where it turns over kept away from their images and
+  // the others near theirs, then again near its own map, refined and kept by the rival's rule.
+  // A human body matched half right and half turned around comes out right this way where no
+  // whole candidate is: on all 284 TOSCA pairs the mean error goes from 0.047 / 0.054 / 0.044
+  // (complete / cut 40% / holes) to 0.042 / 0.054 / 0.043, and the complete pairs wrong by a
+  // symmetry from 16 to 10. Mending the map from its right part alone does not work: a region
+  // with no right landmark is placed by distances to landmarks elsewhere, nearly the same on
+  // either side of a body (docs/evaluation.md).
+  bool regional_rival = true;
   // Threads and progress for the whole call: one scale from 0 to a total that is the same in
   // every call; done never decreases, and the last call has done == total.
   Execution execution;
@@ -75,8 +86,10 @@ struct Correspondence {
   // second: MatchOptions::candidates); -1 when not refined.
   double signature_distance = -1;
   double curvature_distance = -1;
-  // The kept map is the rival's (MatchOptions::rival), not one of the candidates'.
+  // The kept map is the rival's (MatchOptions::rival), not one of the candidates'; and it is
+  // the regional rival's (MatchOptions::regional_rival).
   bool rival = false;
+  bool regional_rival = false;
   // The share of A's area the correspondence covers: with the dense map, of the faces whose
   // three corners are mapped; without it, of the faces nearest (geodesically) to a matched
   // sample of A. A part of B in A leaves A's other parts uncovered.

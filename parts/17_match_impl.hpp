@@ -180,6 +180,7 @@ struct Candidate {
   double score = -1;      // signature_distance of the refined map
   double curvature = -1;  // and its curvature_distance (best_candidate's, at one ratio)
   bool rival = false;     // made by rival()
+  bool regional = false;  // by rival() with some features kept near (the regional rival)
   bool doubted = false;   // the sparse half of the call's flag (best_candidate)
 };
 
@@ -231,19 +232,24 @@ Result<Candidate<Scalar, Index>> candidate(const Mesh<Scalar, Index>& a,
   return out;
 }
 
-// Which features of B each feature p of A may take, by where `map` takes p's point: those
-// within `radius` of its image (near = true) or those beyond it (near = false). A feature
-// whose point the map leaves unmatched may take any.
+// Which features of B each feature p of A may take, by where `map` takes p's point: with
+// away[p], those beyond 1.5 `spacing` of its image; else those within `spacing` of it (every
+// feature is away when `away` is empty). A feature whose point the map leaves unmatched may
+// take any.
 template <class Scalar, class Index>
 Allowed allowed_by_map(const Described<Scalar, Index>& a, const Described<Scalar, Index>& b,
-                       const DenseCorrespondence<Scalar, Index>& map, Scalar radius, bool near) {
+                       const DenseCorrespondence<Scalar, Index>& map, Scalar spacing,
+                       const std::vector<char>& away) {
   const std::size_t na = a.fields.size(), nb = b.fields.size();
   Allowed allowed{std::vector<char>(na * nb, 1), nb};
   for (std::size_t p = 0; p < na; ++p) {
     const Index image = map.image[a.fields.sources[p]];
     if (image == map.unmatched) continue;
-    for (std::size_t r = 0; r < nb; ++r)
-      allowed.mask[p * nb + r] = (b.fields.distances(r)[image] < radius) == near;
+    const bool far = away.empty() || away[p];
+    for (std::size_t r = 0; r < nb; ++r) {
+      const Scalar d = b.fields.distances(r)[image];
+      allowed.mask[p * nb + r] = far ? !(d < Scalar(1.5) * spacing) : d < spacing;
+    }
   }
   return allowed;
 }
@@ -257,17 +263,22 @@ Allowed allowed_by_map(const Described<Scalar, Index>& a, const Described<Scalar
 // Its dense map, refined and scored, is the rival. The first map is not refined: it only
 // places a mask a spacing wide; refined, it cost 0.25 s of a 5.5 s call at 12,500 vertices,
 // and every 4th TOSCA pair's cut mean was 0.084 against 0.077 unrefined (docs/evaluation.md).
+// With `away` (one flag per feature of A), only the features flagged are kept away and the
+// others are kept within a spacing of where the kept map takes them: the regional rival
+// (MatchOptions::regional_rival).
 template <class Scalar, class Index>
 Result<Candidate<Scalar, Index>> rival(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
                                        const Candidate<Scalar, Index>& kept,
                                        const MatchOptions& options,
                                        const std::vector<SpectralBasis<Scalar, Index>>& bases,
-                                       const Execution& execution) {
+                                       const Execution& execution,
+                                       const std::vector<char>& away = {}) {
   Candidate<Scalar, Index> out;
   out.described = kept.described;
   out.samples_b = kept.samples_b;
   out.votes = kept.votes;
   out.rival = true;
+  out.regional = !away.empty();
   const Described<Scalar, Index>& da = out.described.first;
   const Described<Scalar, Index>& db = out.described.second;
   const Scalar spacing = feature_spacing(db.fields);
@@ -283,13 +294,93 @@ Result<Candidate<Scalar, Index>> rival(const Mesh<Scalar, Index>& a, const Mesh<
     into.matches = std::move(*matches);
     return map_candidate(a, b, options, refined_in, phase, into);
   };
-  Candidate<Scalar, Index> away;  // the matching away from the kept map
-  Status status =
-      one_round(allowed_by_map(da, db, kept.dense, Scalar(1.5) * spacing, false), 0, {}, away);
-  if (status)
-    status = one_round(allowed_by_map(da, db, away.dense, spacing, true), 5000, bases, out);
+  Candidate<Scalar, Index> first;  // the matching away from the kept map
+  Status status = one_round(allowed_by_map(da, db, kept.dense, spacing, away), 0, {}, first);
+  if (status) {
+    const std::vector<char> near(da.fields.size(), 0);
+    status = one_round(allowed_by_map(da, db, first.dense, spacing, near), 5000, bases, out);
+  }
   if (!status) return status;
   return out;
+}
+
+// Where a dense map turns over, vertex by vertex: the share of the area of a vertex's faces
+// whose image on B (the triangle of its corners' images) faces against B's normals there,
+// smoothed by keeping the first `smoothing` eigenfunctions of A's basis (a share of a face
+// turned here and there is the noise of a right map: 0.11-0.26 on average over the right
+// vertices of complete TOSCA humans; a region mapped the wrong way round mostly 0.4-0.7,
+// docs/evaluation.md). A vertex with no face counted (unmatched, or its images degenerate)
+// counts as upright.
+template <class Scalar, class Index>
+std::vector<double> turned_region(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+                                  const DenseCorrespondence<Scalar, Index>& map,
+                                  const SpectralBasis<Scalar, Index>& basis_a,
+                                  std::size_t smoothing) {
+  const std::size_t n = a.vertex_count();
+  std::vector<double> turned(n, 0), area(n, 0);
+  for (std::size_t f = 0; f < a.face_count(); ++f) {
+    Id corner[3], image[3];
+    bool mapped = true;
+    for (int k = 0; k < 3; ++k) {
+      corner[k] = a.corner(f, k);
+      mapped = mapped && map.image[corner[k]] != map.unmatched;
+      if (mapped) image[k] = b.canonical_vertex(map.image[corner[k]]);
+    }
+    if (!mapped) continue;
+    const Vec3 p[3] = {frame_point(b, image[0]), frame_point(b, image[1]),
+                       frame_point(b, image[2])};
+    Vec3 normal{0, 0, 0};
+    for (const Id v : image) {
+      const auto nv = b.vertex_normal(static_cast<Index>(v));
+      for (std::size_t axis = 0; axis < 3; ++axis) normal[axis] += double(nv[axis]);
+    }
+    const Vec3 e = cross({p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]},
+                         {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]});
+    if (e[0] == 0 && e[1] == 0 && e[2] == 0) continue;
+    const bool against = e[0] * normal[0] + e[1] * normal[1] + e[2] * normal[2] < 0;
+    const double face_area = static_cast<double>(a.face_area(f));
+    for (const Id v : corner) {
+      area[v] += face_area;
+      if (against) turned[v] += face_area;
+    }
+  }
+  for (std::size_t v = 0; v < n; ++v) turned[v] = area[v] > 0 ? turned[v] / area[v] : 0;
+  const std::size_t k = std::min(smoothing, basis_a.count);
+  std::vector<double> coefficient(k, 0), out(n, 0);
+  for (std::size_t v = 0; v < n; ++v) {
+    const double* phi = basis_a.row(v);
+    for (std::size_t i = 0; i < k; ++i) coefficient[i] += basis_a.mass[v] * phi[i] * turned[v];
+  }
+  for (std::size_t v = 0; v < n; ++v) {
+    const double* phi = basis_a.row(v);
+    for (std::size_t i = 0; i < k; ++i) out[v] += coefficient[i] * phi[i];
+  }
+  return out;
+}
+
+// The regional rival's features (MatchOptions::regional_rival): those of A whose point lies
+// where the kept map turns over (turned_region above turned_share), when such points make up
+// at least regional_share of A's mapped area by the basis's mass; else none (empty).
+inline constexpr std::size_t turned_smoothing = 20;
+inline constexpr double turned_share = 0.35;
+inline constexpr double regional_share = 0.2;
+
+template <class Scalar, class Index>
+std::vector<char> turned_features(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+                                  const Candidate<Scalar, Index>& kept,
+                                  const SpectralBasis<Scalar, Index>& basis_a) {
+  const std::vector<double> turned = turned_region(a, b, kept.dense, basis_a, turned_smoothing);
+  double inside = 0, mapped = 0;
+  for (std::size_t v = 0; v < turned.size(); ++v) {
+    if (kept.dense.image[v] == kept.dense.unmatched) continue;
+    mapped += basis_a.mass[v];
+    if (turned[v] > turned_share) inside += basis_a.mass[v];
+  }
+  if (!(inside >= regional_share * mapped) || !(mapped > 0)) return {};
+  const auto& sources = kept.described.first.fields.sources;
+  std::vector<char> away(sources.size(), 0);
+  for (std::size_t p = 0; p < sources.size(); ++p) away[p] = turned[sources[p]] > turned_share;
+  return away;
 }
 
 // The candidates' sample counts: samples, then 1.4 times as many for each next one (the
@@ -361,9 +452,10 @@ bool small_part(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
 inline constexpr double curvature_radius = 0.04;
 
 // The sparse stage and the dense map on the meshes given, on [0, end) of match()'s scale: the
-// bases, then each candidate and the rival of the best of them (not on a small_part); the one
-// whose refined map keeps the shapes' mean curvature best (the least curvature_distance, at the
-// first candidate's part_ratio) is kept. A human body turned half around keeps its wave kernel
+// bases, then each candidate, the rival of the best of them and, where the map kept so far
+// turns over a fifth of A, its regional rival (neither on a small_part); the one whose refined
+// map keeps the shapes' mean curvature best (the least curvature_distance, at the first
+// candidate's part_ratio) is kept. A human body turned half around keeps its wave kernel
 // signatures (signature_distance) about as well as the right map does, and its curvature not
 // (docs/evaluation.md). Only the first candidate's errors are the call's (and a cancel): a
 // later one that cannot be made (more samples than the mesh has vertices, or a rival matching
@@ -382,7 +474,8 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   const std::size_t count = bases->empty() ? 1 : options.candidates;
   const bool with_rival = !bases->empty() && options.rival;
   const std::size_t begin = refine ? 1000 : 0;
-  const std::size_t share = (end - begin) / (count + (with_rival ? 1 : 0));
+  const std::size_t share = (end - begin) / (count + (with_rival ? 1 : 0) +
+                                             (with_rival && options.regional_rival ? 1 : 0));
   Result<Candidate<Scalar, Index>> best = Status(Error::invalid_argument, "no candidate");
   // The last candidate's samples and maps: the next one's first samples are the same
   // (farthest-point order), and their maps are copied.
@@ -415,16 +508,33 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
     if (c == 0 || next->curvature < best->curvature) best = std::move(next);
   }
   if (!with_rival || !best || small_part(a, b, best->dense)) return kept(std::move(best));
-  const Execution phase =
-      phase_of(execution, begin + count * share, begin + (count + 1) * share, match_total);
-  auto other = rival(a, b, *best, options, *bases, phase);
-  if (!other && other.status().code() == Error::cancelled) return other.status();
-  if (!other) return kept(std::move(best));
-  other->curvature = curvature(other->dense);
-  // Where the score cannot tell (a shape with an exact symmetry), the rival, a matching made
-  // under constraints, must not trade a confident map for one the call would flag.
-  const bool better = other->curvature < best->curvature;
-  if (better && (!flagged(*other) || flagged(*best))) best = std::move(other);
+  // A rival is kept when its refined map keeps the curvature better and the call would not flag
+  // it unless it flags the other too: where the score cannot tell (a shape with an exact
+  // symmetry), a matching made under constraints must not trade a confident map for one the
+  // call would flag.
+  auto challenge = [&](Result<Candidate<Scalar, Index>> other) -> Status {
+    if (!other) return other.status().code() == Error::cancelled ? other.status() : Status{};
+    other->curvature = curvature(other->dense);
+    const bool better = other->curvature < best->curvature;
+    if (better && (!flagged(*other) || flagged(*best))) best = std::move(other);
+    return {};
+  };
+  const std::size_t rivals = count + 1;
+  if (Status status = challenge(
+          rival(a, b, *best, options, *bases,
+                phase_of(execution, begin + count * share, begin + rivals * share, match_total)));
+      !status)
+    return status;
+  // A map allowed to mirror (DenseOptions::mirror) turns over by design: nothing to mend.
+  if (!options.regional_rival || options.dense_options.mirror) return kept(std::move(best));
+  const std::vector<char> away = turned_features(a, b, *best, (*bases)[0]);
+  if (away.empty()) return kept(std::move(best));
+  if (Status status = challenge(rival(
+          a, b, *best, options, *bases,
+          phase_of(execution, begin + rivals * share, begin + (rivals + 1) * share, match_total),
+          away));
+      !status)
+    return status;
   return kept(std::move(best));
 }
 
@@ -441,6 +551,7 @@ Correspondence<Scalar, Index> correspondence_of(const Candidate<Scalar, Index>& 
   out.signature_distance = kept.score;
   out.curvature_distance = kept.curvature;
   out.rival = kept.rival;
+  out.regional_rival = kept.regional;
   return out;
 }
 

@@ -495,6 +495,7 @@ inline void run(const std::uint8_t* data, std::size_t size) {
         options.refine_options.last = d.below(24);
         options.candidates = d.below(4);
         options.rival = d.coin();
+        options.regional_rival = d.coin();
         options.execution = batch(d);
         const Mesh& other = d.pick(meshes);
         guarded([&] {

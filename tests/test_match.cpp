@@ -188,6 +188,30 @@ TEST_CASE(
   CHECK_FALSE(plain.rival);
 }
 
+TEST_CASE("match keeps the regional rival only when its map keeps curvature better") {
+  const mesh_io::MeshData rest = figure::make(0.12);
+  const MeshD a = build_ok(rest), b = build_ok(figure::pose(rest, {0.3, 0.2, 0.1, 0.1}));
+  bm::MatchOptions options = small_options();
+  options.rival = true;
+  options.regional_rival = false;
+  const Correspondence without = match_ok(a, b, options);
+  options.regional_rival = true;
+  const Correspondence with = match_ok(a, b, options);
+  CHECK(with.curvature_distance <= without.curvature_distance);
+  if (with.dense.image == without.dense.image) {
+    CHECK(with.curvature_distance == without.curvature_distance);
+    CHECK_FALSE(with.regional_rival);
+  } else {
+    CHECK(with.curvature_distance < without.curvature_distance);
+    CHECK(with.regional_rival);
+  }
+  CHECK((with.rival || !with.regional_rival));
+  CHECK_FALSE(without.regional_rival);
+  // It is a rival: without the rival there is none.
+  options.rival = false;
+  CHECK_FALSE(match_ok(a, b, options).regional_rival);
+}
+
 TEST_CASE("match reports its progress on one scale, rising to the end, and cancels") {
   const mesh_io::MeshData rest = figure::make(0.12);
   const MeshD a = build_ok(rest), b = build_ok(figure::pose(rest, {0.3, 0.2, 0.1, 0.1}));

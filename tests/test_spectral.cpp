@@ -271,6 +271,45 @@ TEST_CASE("curvature_distance tells a part's right map from its mirror, and leav
   CHECK(score(rim_moved) == good);
 }
 
+TEST_CASE("turned_region marks where a map turns over, and nowhere on a right map") {
+  // A blob onto itself: the identity, and the identity with the half x < 0 mirrored onto the
+  // other half (a reflection turns every face of it over).
+  const MeshD a = build_ok(test_blob());
+  const Dense right = rough_map(a, identity(a.vertex_count()), 0);
+  const Dense mirror = mirrored(a, a, right);
+  Dense half = right;
+  double lowest = 1e300, highest = -1e300;
+  for (std::size_t v = 0; v < a.vertex_count(); ++v) {
+    const double x = a.position(static_cast<std::uint32_t>(v))[0];
+    lowest = std::min(lowest, x), highest = std::max(highest, x);
+    if (x < 0) half.image[v] = mirror.image[v];
+  }
+  const Basis basis = basis_of(a, 24);
+  const std::vector<double> none = bm::detail::turned_region(a, a, right, basis, 20);
+  CHECK(*std::max_element(none.begin(), none.end()) < 1e-9);
+  const std::vector<double> turned = bm::detail::turned_region(a, a, half, basis, 20);
+  // Away from the seam (a tenth of the width on either side), the mirrored half reads turned
+  // and the other half upright, by the mass of their vertices.
+  const double margin = 0.1 * (highest - lowest);
+  double left = 0, left_turned = 0, kept = 0, kept_turned = 0;
+  for (std::size_t v = 0; v < a.vertex_count(); ++v) {
+    const double x = a.position(static_cast<std::uint32_t>(v))[0];
+    const bool over = turned[v] > bm::detail::turned_share;
+    if (x < -margin) left += basis.mass[v], left_turned += over ? basis.mass[v] : 0;
+    if (x > margin) kept += basis.mass[v], kept_turned += over ? basis.mass[v] : 0;
+  }
+  INFO("mirrored half turned " << left_turned / left << ", the other " << kept_turned / kept);
+  CHECK(left_turned > 0.8 * left);
+  CHECK(kept_turned < 0.1 * kept);
+  // Unmatched vertices count as upright.
+  Dense unmatched = half;
+  for (std::size_t v = 0; v < a.vertex_count(); ++v) {
+    if (a.position(static_cast<std::uint32_t>(v))[0] < 0) unmatched.image[v] = unmatched.unmatched;
+  }
+  const std::vector<double> gone = bm::detail::turned_region(a, a, unmatched, basis, 20);
+  CHECK(*std::max_element(gone.begin(), gone.end()) < bm::detail::turned_share);
+}
+
 TEST_CASE("spectral catalogue: refine_dense refuses bases, maps and options that do not belong") {
   const MeshD a = build_ok(test_blob());
   const MeshD b = build_ok(shapes::jittered(shapes::blob(3), 0.004, 12));

@@ -4,6 +4,7 @@
 //                        [--features 50] [--threads 2] [--matching consistent|voting]
 //                        [--nearest K] [--rounds R] [--refine N] [--top S]
 //                        [--search local|exact] [--spectral K] [--match C] [--no-rival]
+//                        [--no-regional-rival]
 //                        [--same-count]
 //                        [--max-samples M] [--consistent-candidates K] [--alpha A]
 //                        [--skip-bordered]
@@ -54,7 +55,8 @@ const char* const usage =
     "N]\n"
     "                            [--matching consistent|voting] [--nearest K] [--rounds R]\n"
     "                            [--refine N] [--top S] [--search local|exact] [--spectral K]\n"
-    "                            [--match C] [--no-rival] [--same-count] [--max-samples M]\n"
+    "                            [--match C] [--no-rival] [--no-regional-rival] [--same-count]\n"
+    "                            [--max-samples M]\n"
     "                            [--consistent-candidates K] [--alpha A] [--skip-bordered]\n"
     "                            [--bridge-holes S]\n"
     "                            [--remeshed | --remeshed-only] [--per-pair]\n"
@@ -68,7 +70,8 @@ const char* const usage =
     "of K eigenfunctions (refine_dense, RefineOptions' defaults with last K; 0, the default:\n"
     "not refined); --match C makes each pair by bm::match instead (its samples, C candidates,\n"
     "refined with --spectral, and the best one's rival; all of it timed; --no-rival: without\n"
-    "MatchOptions' rival; --same-count: the same sample count on both\n"
+    "MatchOptions' rival; --no-regional-rival: without its regional_rival; --same-count: the\n"
+    "same sample count on both\n"
     "shapes, not alike; --max-samples M: MatchOptions' max_samples); --consistent-candidates\n"
     "K, --alpha A and --skip-bordered set ConsistentOptions' candidates, alpha and\n"
     "skip_bordered; --bridge-holes S builds every shape with BuildOptions' bridge_holes S;\n"
@@ -76,7 +79,8 @@ const char* const usage =
     "of it in holes (needs meshoptimizer;\n"
     "--remeshed-only: those alone); --per-pair prints a line per pair (its mean errors,\n"
     "landmarks, share turned over, with --match the samples, signature_distance and\n"
-    "curvature_distance of the kept map and whether it is the rival's, whether each of the\n"
+    "curvature_distance of the kept map and whether it is the rival's (1) or the regional\n"
+    "rival's (2), whether each of the\n"
     "first ten sparse matches is within 0.10) to standard output.\n";
 
 constexpr std::size_t scored_points = 500;  // ground-truth points scored per shape, about
@@ -203,7 +207,8 @@ int main(int argc, char** argv) {
   std::size_t every = 1, features = 50, max_samples = bm::MatchOptions{}.max_samples;
   unsigned threads = 2;
   bool voting = false, per_pair_lines = false, remeshed = false, same_count = false,
-       only_remeshed = false, rival = bm::MatchOptions{}.rival;
+       only_remeshed = false, rival = bm::MatchOptions{}.rival,
+       regional_rival = bm::MatchOptions{}.regional_rival;
   bm::DenseOptions dense_options;
   bm::ConsistentOptions consistent;
   cli::Arguments args(argc, argv, tool);
@@ -257,6 +262,8 @@ int main(int argc, char** argv) {
       same_count = true;
     } else if (args.is("--no-rival")) {
       rival = false;
+    } else if (args.is("--no-regional-rival")) {
+      regional_rival = false;
     } else if (args.is("--remeshed") || args.is("--remeshed-only")) {
       if (!remesh::available())
         return args.usage_error("--remeshed needs meshoptimizer (Debian: libmeshoptimizer-dev)");
@@ -402,6 +409,7 @@ int main(int argc, char** argv) {
         options.refine_options.last = spectral;
         options.candidates = candidates;
         options.rival = rival;
+        options.regional_rival = regional_rival;
         options.alike = !same_count;
         options.max_samples = max_samples;
         options.consistent = consistent;
@@ -413,7 +421,7 @@ int main(int argc, char** argv) {
           chosen[k] = found->samples;
           score[k] = found->signature_distance;
           curvature[k] = found->curvature_distance;
-          rival_kept[k] = found->rival;
+          rival_kept[k] = found->regional_rival ? 2 : found->rival;
         }
       } else {
         auto sparse = voting ? bm::vote_correspondence(da.maps, b.complete.maps)
@@ -521,7 +529,8 @@ int main(int argc, char** argv) {
      << dense_options.refine_points << " points, "
      << (dense_options.search == bm::Search::local ? "local" : "exact") << " search)"
      << (candidates > 0 ? ", by `match` with " + std::to_string(candidates) + " candidates" +
-                              (rival ? " and the rival" : "")
+                              (rival ? " and the rival" : "") +
+                              (rival && regional_rival ? " and the regional rival" : "")
                         : std::string())
      << (spectral > 0 ? ", then `refine_dense` in bases of " + std::to_string(spectral) +
                             (candidates > 0 ? " eigenfunctions (all of it timed)"
@@ -536,7 +545,9 @@ int main(int argc, char** argv) {
      << " --threads " << threads << (voting ? " --matching voting" : "")
      << (spectral > 0 ? " --spectral " + std::to_string(spectral) : std::string())
      << (candidates > 0 ? " --match " + std::to_string(candidates) : std::string())
-     << (candidates > 0 && !rival ? " --no-rival" : "") << (same_count ? " --same-count" : "")
+     << (candidates > 0 && !rival ? " --no-rival" : "")
+     << (candidates > 0 && rival && !regional_rival ? " --no-regional-rival" : "")
+     << (same_count ? " --same-count" : "")
      << (max_samples != bm::MatchOptions{}.max_samples
              ? " --max-samples " + std::to_string(max_samples)
              : std::string())

@@ -745,7 +745,7 @@ PYBIND11_MODULE(_core, m) {
       "match",
       [](const Mesh& a, const Mesh& b, std::size_t samples, bool alike, std::size_t max_samples,
          bool oriented, bool dense, bool refine, std::size_t candidates, bool rival,
-         bool surface_points, unsigned threads, const py::object& progress) {
+         bool regional_rival, bool surface_points, unsigned threads, const py::object& progress) {
         Progress p{progress, nullptr};
         bm::MatchOptions options;
         options.samples = samples;
@@ -756,6 +756,7 @@ PYBIND11_MODULE(_core, m) {
         options.refine = refine;
         options.candidates = candidates;
         options.rival = rival;
+        options.regional_rival = regional_rival;
         options.dense_options.surface_points = surface_points;
         options.execution = batch_options(threads, p);
         auto found = without_gil([&] { return bm::match(a, b, options); });
@@ -773,6 +774,8 @@ PYBIND11_MODULE(_core, m) {
         out["sides"] = c.sides;
         out["signature_distance"] = c.signature_distance;
         out["curvature_distance"] = c.curvature_distance;
+        out["rival"] = c.rival;
+        out["regional_rival"] = c.regional_rival;
         out["coverage"] = c.coverage;
         out["low_confidence"] = c.low_confidence;
         return out;
@@ -782,15 +785,18 @@ PYBIND11_MODULE(_core, m) {
       py::arg("max_samples") = bm::MatchOptions{}.max_samples, py::arg("oriented") = true,
       py::arg("dense") = true, py::arg("refine") = true,
       py::arg("candidates") = bm::MatchOptions{}.candidates,
-      py::arg("rival") = bm::MatchOptions{}.rival, py::arg("surface_points") = false,
-      py::arg("threads") = 1, py::arg("progress") = py::none(),
+      py::arg("rival") = bm::MatchOptions{}.rival,
+      py::arg("regional_rival") = bm::MatchOptions{}.regional_rival,
+      py::arg("surface_points") = false, py::arg("threads") = 1, py::arg("progress") = py::none(),
       "Two meshes to their correspondence A -> B in one call (the library's match): a dict of "
       "matches ((k, 2) of a, b, best first), scores, dense (the dict of dense_correspondence, "
       "refined as a whole unless refine=False; None with dense=False), refined, samples and "
       "samples_b (on A and B: `samples` on the smaller shape, the larger at its spacing unless "
       "alike=False), sides (2 with oriented=True, 1 when a shape has orientation seams), "
       "signature_distance and curvature_distance (of the candidate kept, which is chosen by the "
-      "second), coverage (the share of A's area mapped) and low_confidence.");
+      "second), rival and regional_rival (the kept map is the rival's, and the regional "
+      "rival's: MatchOptions::regional_rival), coverage (the share of A's area mapped) and "
+      "low_confidence.");
   m.def(
       "retrieval_signature",
       [](const Mesh& mesh, std::size_t points, const bm::MapOptions& options, unsigned threads) {

@@ -258,6 +258,8 @@ def test_match_is_the_pipeline_in_one_call():
     # The rival is kept only when its map scores less (a whole pair: by curvature_distance).
     alone = bm.match(a, b, samples=20, rival=False)
     assert c["curvature_distance"] <= alone["curvature_distance"]
+    assert not alone["rival"] and not alone["regional_rival"]
+    assert c["rival"] or not c["regional_rival"]  # the regional rival is a rival
     unrefined = bm.match(a, b, samples=20, refine=False, alike=False)
     assert not unrefined["refined"] and unrefined["samples"] == unrefined["samples_b"] == 20
     assert unrefined["signature_distance"] == unrefined["curvature_distance"] == -1

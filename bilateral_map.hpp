@@ -7108,6 +7108,30 @@ Vec3 surface_point(const Mesh<Scalar, Index>& mesh_b, const VertexMap& map, Id v
   return p;
 }
 
+// A face's image on B, the triangle p (points of B, in its frame) whose corners lie on or near
+// B's vertices `images`: its normal (the cross product of its edges, twice its area long) and
+// that normal against the sum of B's vertex normals there, negative where the image turns over.
+struct ImageFacing {
+  Vec3 normal;
+  double det = 0;
+};
+
+template <class Scalar, class Index>
+ImageFacing image_facing(const Mesh<Scalar, Index>& mesh_b, const Vec3 (&p)[3],
+                         const Id (&images)[3]) {
+  Vec3 normal{0, 0, 0};
+  for (const Id v : images) {
+    const auto n = mesh_b.vertex_normal(static_cast<Index>(v));
+    for (std::size_t axis = 0; axis < 3; ++axis) normal[axis] += double(n[axis]);
+  }
+  ImageFacing out;
+  out.normal = cross({p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]},
+                     {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]});
+  const Vec3& e = out.normal;
+  out.det = e[0] * normal[0] + e[1] * normal[1] + e[2] * normal[2];
+  return out;
+}
+
 template <class Scalar, class Index>
 Turned turned_over(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
                    const Landmarks& marks, const VertexMap& map, double scale, double unmatched) {
@@ -7119,19 +7143,16 @@ Turned turned_over(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>&
   for (std::size_t f = 0; f < mesh_a.face_count(); ++f) {
     const Id c[3] = {mesh_a.corner(f, 0), mesh_a.corner(f, 1), mesh_a.corner(f, 2)};
     if (!placed(c[0]) || !placed(c[1]) || !placed(c[2])) continue;
-    Vec3 p[3], normal{0, 0, 0};
-    for (int k = 0; k < 3; ++k) {
-      p[k] = surface_point(mesh_b, map, c[k]);
-      const auto n = mesh_b.vertex_normal(static_cast<Index>(map.image[c[k]]));
-      for (std::size_t axis = 0; axis < 3; ++axis) normal[axis] += double(n[axis]);
-    }
-    const Vec3 e = cross({p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]},
-                         {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]});
+    const Vec3 p[3] = {surface_point(mesh_b, map, c[0]), surface_point(mesh_b, map, c[1]),
+                       surface_point(mesh_b, map, c[2])};
+    const Id images[3] = {map.image[c[0]], map.image[c[1]], map.image[c[2]]};
+    const ImageFacing facing = image_facing(mesh_b, p, images);
+    const Vec3& e = facing.normal;
     // In the frames, as the landmark fields' scale is: A's area over its unit squared.
     const double area = static_cast<double>(mesh_a.face_area(f)) / (mesh_a.unit() * mesh_a.unit());
     if (0.5 * std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]) < 0.1 * scale * scale * area)
       continue;
-    const double det = e[0] * normal[0] + e[1] * normal[1] + e[2] * normal[2];
+    const double det = facing.det;
     const float* row = marks.on_a.row(c[0]);
     const std::size_t cell =
         static_cast<std::size_t>(std::min_element(row, row + marks.size()) - row);
@@ -9244,15 +9265,10 @@ std::vector<double> turned_region(const Mesh<Scalar, Index>& a, const Mesh<Scala
     if (!mapped) continue;
     const Vec3 p[3] = {frame_point(b, image[0]), frame_point(b, image[1]),
                        frame_point(b, image[2])};
-    Vec3 normal{0, 0, 0};
-    for (const Id v : image) {
-      const auto nv = b.vertex_normal(static_cast<Index>(v));
-      for (std::size_t axis = 0; axis < 3; ++axis) normal[axis] += double(nv[axis]);
-    }
-    const Vec3 e = cross({p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]},
-                         {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]});
+    const ImageFacing facing = image_facing(b, p, image);
+    const Vec3& e = facing.normal;
     if (e[0] == 0 && e[1] == 0 && e[2] == 0) continue;
-    const bool against = e[0] * normal[0] + e[1] * normal[1] + e[2] * normal[2] < 0;
+    const bool against = facing.det < 0;
     const double face_area = static_cast<double>(a.face_area(f));
     for (const Id v : corner) {
       area[v] += face_area;
@@ -9389,8 +9405,14 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   const std::size_t count = bases->empty() ? 1 : options.candidates;
   const bool with_rival = !bases->empty() && options.rival;
   const std::size_t begin = refine ? 1000 : 0;
-  const std::size_t share = (end - begin) / (count + (with_rival ? 1 : 0) +
-                                             (with_rival && options.regional_rival ? 1 : 0));
+  // A map allowed to mirror (DenseOptions::mirror) turns over by design: nothing to mend.
+  const bool with_regional = with_rival && options.regional_rival && !options.dense_options.mirror;
+  const std::size_t share =
+      (end - begin) / (count + (with_rival ? 1 : 0) + (with_regional ? 1 : 0));
+  // The progress of the i-th map made: candidates, then the rival, then the regional rival.
+  auto slot = [&](std::size_t i) {
+    return phase_of(execution, begin + i * share, begin + (i + 1) * share, match_total);
+  };
   Result<Candidate<Scalar, Index>> best = Status(Error::invalid_argument, "no candidate");
   // The last candidate's samples and maps: the next one's first samples are the same
   // (farthest-point order), and their maps are copied.
@@ -9408,9 +9430,7 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
     return c;
   };
   for (std::size_t c = 0; c < count; ++c) {
-    const Execution phase =
-        phase_of(execution, begin + c * share, begin + (c + 1) * share, match_total);
-    auto next = candidate(a, b, candidate_samples(options.samples, c), options, *bases, phase,
+    auto next = candidate(a, b, candidate_samples(options.samples, c), options, *bases, slot(c),
                           c == 0 ? nullptr : &last);
     if (!next && (c == 0 || next.status().code() == Error::cancelled)) return next.status();
     if (!next) continue;
@@ -9434,20 +9454,12 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
     if (better && (!flagged(*other) || flagged(*best))) best = std::move(other);
     return {};
   };
-  const std::size_t rivals = count + 1;
-  if (Status status = challenge(
-          rival(a, b, *best, options, *bases,
-                phase_of(execution, begin + count * share, begin + rivals * share, match_total)));
-      !status)
+  if (Status status = challenge(rival(a, b, *best, options, *bases, slot(count))); !status)
     return status;
-  // A map allowed to mirror (DenseOptions::mirror) turns over by design: nothing to mend.
-  if (!options.regional_rival || options.dense_options.mirror) return kept(std::move(best));
-  const std::vector<char> away = turned_features(a, b, *best, (*bases)[0]);
+  const std::vector<char> away =
+      with_regional ? turned_features(a, b, *best, (*bases)[0]) : std::vector<char>{};
   if (away.empty()) return kept(std::move(best));
-  if (Status status = challenge(rival(
-          a, b, *best, options, *bases,
-          phase_of(execution, begin + rivals * share, begin + (rivals + 1) * share, match_total),
-          away));
+  if (Status status = challenge(rival(a, b, *best, options, *bases, slot(count + 1), away));
       !status)
     return status;
   return kept(std::move(best));

@@ -573,6 +573,30 @@ Vec3 surface_point(const Mesh<Scalar, Index>& mesh_b, const VertexMap& map, Id v
   return p;
 }
 
+// A face's image on B, the triangle p (points of B, in its frame) whose corners lie on or near
+// B's vertices `images`: its normal (the cross product of its edges, twice its area long) and
+// that normal against the sum of B's vertex normals there, negative where the image turns over.
+struct ImageFacing {
+  Vec3 normal;
+  double det = 0;
+};
+
+template <class Scalar, class Index>
+ImageFacing image_facing(const Mesh<Scalar, Index>& mesh_b, const Vec3 (&p)[3],
+                         const Id (&images)[3]) {
+  Vec3 normal{0, 0, 0};
+  for (const Id v : images) {
+    const auto n = mesh_b.vertex_normal(static_cast<Index>(v));
+    for (std::size_t axis = 0; axis < 3; ++axis) normal[axis] += double(n[axis]);
+  }
+  ImageFacing out;
+  out.normal = cross({p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]},
+                     {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]});
+  const Vec3& e = out.normal;
+  out.det = e[0] * normal[0] + e[1] * normal[1] + e[2] * normal[2];
+  return out;
+}
+
 template <class Scalar, class Index>
 Turned turned_over(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
                    const Landmarks& marks, const VertexMap& map, double scale, double unmatched) {
@@ -584,19 +608,16 @@ Turned turned_over(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>&
   for (std::size_t f = 0; f < mesh_a.face_count(); ++f) {
     const Id c[3] = {mesh_a.corner(f, 0), mesh_a.corner(f, 1), mesh_a.corner(f, 2)};
     if (!placed(c[0]) || !placed(c[1]) || !placed(c[2])) continue;
-    Vec3 p[3], normal{0, 0, 0};
-    for (int k = 0; k < 3; ++k) {
-      p[k] = surface_point(mesh_b, map, c[k]);
-      const auto n = mesh_b.vertex_normal(static_cast<Index>(map.image[c[k]]));
-      for (std::size_t axis = 0; axis < 3; ++axis) normal[axis] += double(n[axis]);
-    }
-    const Vec3 e = cross({p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]},
-                         {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]});
+    const Vec3 p[3] = {surface_point(mesh_b, map, c[0]), surface_point(mesh_b, map, c[1]),
+                       surface_point(mesh_b, map, c[2])};
+    const Id images[3] = {map.image[c[0]], map.image[c[1]], map.image[c[2]]};
+    const ImageFacing facing = image_facing(mesh_b, p, images);
+    const Vec3& e = facing.normal;
     // In the frames, as the landmark fields' scale is: A's area over its unit squared.
     const double area = static_cast<double>(mesh_a.face_area(f)) / (mesh_a.unit() * mesh_a.unit());
     if (0.5 * std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]) < 0.1 * scale * scale * area)
       continue;
-    const double det = e[0] * normal[0] + e[1] * normal[1] + e[2] * normal[2];
+    const double det = facing.det;
     const float* row = marks.on_a.row(c[0]);
     const std::size_t cell =
         static_cast<std::size_t>(std::min_element(row, row + marks.size()) - row);

@@ -329,15 +329,10 @@ std::vector<double> turned_region(const Mesh<Scalar, Index>& a, const Mesh<Scala
     if (!mapped) continue;
     const Vec3 p[3] = {frame_point(b, image[0]), frame_point(b, image[1]),
                        frame_point(b, image[2])};
-    Vec3 normal{0, 0, 0};
-    for (const Id v : image) {
-      const auto nv = b.vertex_normal(static_cast<Index>(v));
-      for (std::size_t axis = 0; axis < 3; ++axis) normal[axis] += double(nv[axis]);
-    }
-    const Vec3 e = cross({p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]},
-                         {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]});
+    const ImageFacing facing = image_facing(b, p, image);
+    const Vec3& e = facing.normal;
     if (e[0] == 0 && e[1] == 0 && e[2] == 0) continue;
-    const bool against = e[0] * normal[0] + e[1] * normal[1] + e[2] * normal[2] < 0;
+    const bool against = facing.det < 0;
     const double face_area = static_cast<double>(a.face_area(f));
     for (const Id v : corner) {
       area[v] += face_area;
@@ -474,8 +469,14 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   const std::size_t count = bases->empty() ? 1 : options.candidates;
   const bool with_rival = !bases->empty() && options.rival;
   const std::size_t begin = refine ? 1000 : 0;
-  const std::size_t share = (end - begin) / (count + (with_rival ? 1 : 0) +
-                                             (with_rival && options.regional_rival ? 1 : 0));
+  // A map allowed to mirror (DenseOptions::mirror) turns over by design: nothing to mend.
+  const bool with_regional = with_rival && options.regional_rival && !options.dense_options.mirror;
+  const std::size_t share =
+      (end - begin) / (count + (with_rival ? 1 : 0) + (with_regional ? 1 : 0));
+  // The progress of the i-th map made: candidates, then the rival, then the regional rival.
+  auto slot = [&](std::size_t i) {
+    return phase_of(execution, begin + i * share, begin + (i + 1) * share, match_total);
+  };
   Result<Candidate<Scalar, Index>> best = Status(Error::invalid_argument, "no candidate");
   // The last candidate's samples and maps: the next one's first samples are the same
   // (farthest-point order), and their maps are copied.
@@ -493,9 +494,7 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
     return c;
   };
   for (std::size_t c = 0; c < count; ++c) {
-    const Execution phase =
-        phase_of(execution, begin + c * share, begin + (c + 1) * share, match_total);
-    auto next = candidate(a, b, candidate_samples(options.samples, c), options, *bases, phase,
+    auto next = candidate(a, b, candidate_samples(options.samples, c), options, *bases, slot(c),
                           c == 0 ? nullptr : &last);
     if (!next && (c == 0 || next.status().code() == Error::cancelled)) return next.status();
     if (!next) continue;
@@ -519,20 +518,12 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
     if (better && (!flagged(*other) || flagged(*best))) best = std::move(other);
     return {};
   };
-  const std::size_t rivals = count + 1;
-  if (Status status = challenge(
-          rival(a, b, *best, options, *bases,
-                phase_of(execution, begin + count * share, begin + rivals * share, match_total)));
-      !status)
+  if (Status status = challenge(rival(a, b, *best, options, *bases, slot(count))); !status)
     return status;
-  // A map allowed to mirror (DenseOptions::mirror) turns over by design: nothing to mend.
-  if (!options.regional_rival || options.dense_options.mirror) return kept(std::move(best));
-  const std::vector<char> away = turned_features(a, b, *best, (*bases)[0]);
+  const std::vector<char> away =
+      with_regional ? turned_features(a, b, *best, (*bases)[0]) : std::vector<char>{};
   if (away.empty()) return kept(std::move(best));
-  if (Status status = challenge(rival(
-          a, b, *best, options, *bases,
-          phase_of(execution, begin + rivals * share, begin + (rivals + 1) * share, match_total),
-          away));
+  if (Status status = challenge(rival(a, b, *best, options, *bases, slot(count + 1), away));
       !status)
     return status;
   return kept(std::move(best));

@@ -9245,8 +9245,11 @@ Result<Candidate<Scalar, Index>> rival(const Mesh<Scalar, Index>& a, const Mesh<
 // smoothed by keeping the first `smoothing` eigenfunctions of A's basis (a share of a face
 // turned here and there is the noise of a right map: 0.11-0.26 on average over the right
 // vertices of complete TOSCA humans; a region mapped the wrong way round mostly 0.4-0.7,
-// docs/evaluation.md). A vertex with no face counted (unmatched, or its images degenerate)
-// counts as upright.
+// docs/evaluation.md). An unmatched vertex counts as upright. A vertex whose mapped faces'
+// images all degenerate (the map crushes it onto an edge or a point) has no orientation to
+// read: it counts as half turned, neither evidence for nor against, so that a region the map
+// crushes while turning it (victoria1 -> victoria7: 287 of 5000 vertices) is not read as
+// upright.
 template <class Scalar, class Index>
 std::vector<double> turned_region(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
                                   const DenseCorrespondence<Scalar, Index>& map,
@@ -9254,6 +9257,7 @@ std::vector<double> turned_region(const Mesh<Scalar, Index>& a, const Mesh<Scala
                                   std::size_t smoothing) {
   const std::size_t n = a.vertex_count();
   std::vector<double> turned(n, 0), area(n, 0);
+  std::vector<char> crushed(n, 0);  // has a mapped face whose image degenerates
   for (std::size_t f = 0; f < a.face_count(); ++f) {
     Id corner[3], image[3];
     bool mapped = true;
@@ -9267,7 +9271,10 @@ std::vector<double> turned_region(const Mesh<Scalar, Index>& a, const Mesh<Scala
                        frame_point(b, image[2])};
     const ImageFacing facing = image_facing(b, p, image);
     const Vec3& e = facing.normal;
-    if (e[0] == 0 && e[1] == 0 && e[2] == 0) continue;
+    if (e[0] == 0 && e[1] == 0 && e[2] == 0) {
+      for (const Id v : corner) crushed[v] = 1;
+      continue;
+    }
     const bool against = facing.det < 0;
     const double face_area = static_cast<double>(a.face_area(f));
     for (const Id v : corner) {
@@ -9275,7 +9282,8 @@ std::vector<double> turned_region(const Mesh<Scalar, Index>& a, const Mesh<Scala
       if (against) turned[v] += face_area;
     }
   }
-  for (std::size_t v = 0; v < n; ++v) turned[v] = area[v] > 0 ? turned[v] / area[v] : 0;
+  for (std::size_t v = 0; v < n; ++v)
+    turned[v] = area[v] > 0 ? turned[v] / area[v] : crushed[v] ? 0.5 : 0;
   const std::size_t k = std::min(smoothing, basis_a.count);
   std::vector<double> coefficient(k, 0), out(n, 0);
   for (std::size_t v = 0; v < n; ++v) {

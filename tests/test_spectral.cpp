@@ -308,6 +308,23 @@ TEST_CASE("turned_region marks where a map turns over, and nowhere on a right ma
   }
   const std::vector<double> gone = bm::detail::turned_region(a, a, unmatched, basis, 20);
   CHECK(*std::max_element(gone.begin(), gone.end()) < bm::detail::turned_share);
+  // Crushed vertices (every face's image a point) have no orientation: they read half turned,
+  // above turned_share, while the half mapped right stays upright.
+  Dense crushed = right;
+  for (std::size_t v = 0; v < a.vertex_count(); ++v) {
+    if (a.position(static_cast<std::uint32_t>(v))[0] < 0) crushed.image[v] = 0;
+  }
+  const std::vector<double> half_read = bm::detail::turned_region(a, a, crushed, basis, 20);
+  double in = 0, in_half = 0, out = 0, out_turned = 0;
+  for (std::size_t v = 0; v < a.vertex_count(); ++v) {
+    const double x = a.position(static_cast<std::uint32_t>(v))[0];
+    const bool halfway = half_read[v] > bm::detail::turned_share && half_read[v] < 0.65;
+    if (x < -margin) in += basis.mass[v], in_half += halfway ? basis.mass[v] : 0;
+    if (x > margin) out += basis.mass[v], out_turned += half_read[v] > 0.1 ? basis.mass[v] : 0;
+  }
+  INFO("crushed half read halfway " << in_half / in << ", the other turned " << out_turned / out);
+  CHECK(in_half > 0.8 * in);
+  CHECK(out_turned < 0.1 * out);
 }
 
 TEST_CASE("spectral catalogue: refine_dense refuses bases, maps and options that do not belong") {

@@ -58,8 +58,8 @@ struct MatchOptions {
   // the others near theirs, then again near its own map, refined and kept by the rival's rule.
   // A human body matched half right and half turned around comes out right this way where no
   // whole candidate is: on all 284 TOSCA pairs the mean error goes from 0.047 / 0.054 / 0.044
-  // (complete / cut 40% / holes) to 0.042 / 0.054 / 0.043, and the complete pairs wrong by a
-  // symmetry from 16 to 10. Mending the map from its right part alone does not work: a region
+  // (complete / cut 40% / holes) to 0.040 / 0.053 / 0.044, and the complete pairs wrong by a
+  // symmetry from 16 to 7. Mending the map from its right part alone does not work: a region
   // with no right landmark is placed by distances to landmarks elsewhere, nearly the same on
   // either side of a body (docs/evaluation.md).
   bool regional_rival = true;

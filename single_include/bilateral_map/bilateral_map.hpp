@@ -9169,9 +9169,8 @@ Result<Candidate<Scalar, Index>> candidate(const Mesh<Scalar, Index>& a,
 }
 
 // Which features of B each feature p of A may take, by where `map` takes p's point: with
-// away[p], those beyond 1.5 `spacing` of its image; else those within `spacing` of it (every
-// feature is away when `away` is empty). A feature whose point the map leaves unmatched may
-// take any.
+// away[p], those beyond 1.5 `spacing` of its image; else those within `spacing` of it. A
+// feature whose point the map leaves unmatched may take any.
 template <class Scalar, class Index>
 Allowed allowed_by_map(const Described<Scalar, Index>& a, const Described<Scalar, Index>& b,
                        const DenseCorrespondence<Scalar, Index>& map, Scalar spacing,
@@ -9181,10 +9180,9 @@ Allowed allowed_by_map(const Described<Scalar, Index>& a, const Described<Scalar
   for (std::size_t p = 0; p < na; ++p) {
     const Index image = map.image[a.fields.sources[p]];
     if (image == map.unmatched) continue;
-    const bool far = away.empty() || away[p];
     for (std::size_t r = 0; r < nb; ++r) {
       const Scalar d = b.fields.distances(r)[image];
-      allowed.mask[p * nb + r] = far ? !(d < Scalar(1.5) * spacing) : d < spacing;
+      allowed.mask[p * nb + r] = away[p] ? !(d < Scalar(1.5) * spacing) : d < spacing;
     }
   }
   return allowed;
@@ -9199,9 +9197,9 @@ Allowed allowed_by_map(const Described<Scalar, Index>& a, const Described<Scalar
 // Its dense map, refined and scored, is the rival. The first map is not refined: it only
 // places a mask a spacing wide; refined, it cost 0.25 s of a 5.5 s call at 12,500 vertices,
 // and every 4th TOSCA pair's cut mean was 0.084 against 0.077 unrefined (docs/evaluation.md).
-// With `away` (one flag per feature of A), only the features flagged are kept away and the
-// others are kept within a spacing of where the kept map takes them: the regional rival
-// (MatchOptions::regional_rival).
+// With `away` (one flag per feature of A; empty: every feature), only the features flagged
+// are kept away and the others are kept within a spacing of where the kept map takes them:
+// the regional rival (MatchOptions::regional_rival).
 template <class Scalar, class Index>
 Result<Candidate<Scalar, Index>> rival(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
                                        const Candidate<Scalar, Index>& kept,
@@ -9230,13 +9228,31 @@ Result<Candidate<Scalar, Index>> rival(const Mesh<Scalar, Index>& a, const Mesh<
     into.matches = std::move(*matches);
     return map_candidate(a, b, options, refined_in, phase, into);
   };
+  const std::vector<char> every(da.fields.size(), 1), none(da.fields.size(), 0);
   Candidate<Scalar, Index> first;  // the matching away from the kept map
-  Status status = one_round(allowed_by_map(da, db, kept.dense, spacing, away), 0, {}, first);
-  if (status) {
-    const std::vector<char> near(da.fields.size(), 0);
-    status = one_round(allowed_by_map(da, db, first.dense, spacing, near), 5000, bases, out);
-  }
+  Status status = one_round(
+      allowed_by_map(da, db, kept.dense, spacing, away.empty() ? every : away), 0, {}, first);
+  if (status)
+    status = one_round(allowed_by_map(da, db, first.dense, spacing, none), 5000, bases, out);
   if (!status) return status;
+  return out;
+}
+
+// A function on A's vertices low-passed: its projection (by A's mass) on the first `k`
+// eigenfunctions of the basis, read back on every vertex.
+template <class Scalar, class Index>
+std::vector<double> low_pass(const SpectralBasis<Scalar, Index>& basis,
+                             const std::vector<double>& values, std::size_t k) {
+  k = std::min(k, basis.count);
+  std::vector<double> coefficient(k, 0), out(values.size(), 0);
+  for (std::size_t v = 0; v < values.size(); ++v) {
+    const double* phi = basis.row(v);
+    for (std::size_t i = 0; i < k; ++i) coefficient[i] += basis.mass[v] * phi[i] * values[v];
+  }
+  for (std::size_t v = 0; v < values.size(); ++v) {
+    const double* phi = basis.row(v);
+    for (std::size_t i = 0; i < k; ++i) out[v] += coefficient[i] * phi[i];
+  }
   return out;
 }
 
@@ -9284,17 +9300,7 @@ std::vector<double> turned_region(const Mesh<Scalar, Index>& a, const Mesh<Scala
   }
   for (std::size_t v = 0; v < n; ++v)
     turned[v] = area[v] > 0 ? turned[v] / area[v] : crushed[v] ? 0.5 : 0;
-  const std::size_t k = std::min(smoothing, basis_a.count);
-  std::vector<double> coefficient(k, 0), out(n, 0);
-  for (std::size_t v = 0; v < n; ++v) {
-    const double* phi = basis_a.row(v);
-    for (std::size_t i = 0; i < k; ++i) coefficient[i] += basis_a.mass[v] * phi[i] * turned[v];
-  }
-  for (std::size_t v = 0; v < n; ++v) {
-    const double* phi = basis_a.row(v);
-    for (std::size_t i = 0; i < k; ++i) out[v] += coefficient[i] * phi[i];
-  }
-  return out;
+  return low_pass(basis_a, turned, smoothing);
 }
 
 // The regional rival's features (MatchOptions::regional_rival): those of A whose point lies
@@ -9315,7 +9321,7 @@ std::vector<char> turned_features(const Mesh<Scalar, Index>& a, const Mesh<Scala
     mapped += basis_a.mass[v];
     if (turned[v] > turned_share) inside += basis_a.mass[v];
   }
-  if (!(inside >= regional_share * mapped) || !(mapped > 0)) return {};
+  if (mapped <= 0 || inside < regional_share * mapped) return {};
   const auto& sources = kept.described.first.fields.sources;
   std::vector<char> away(sources.size(), 0);
   for (std::size_t p = 0; p < sources.size(); ++p) away[p] = turned[sources[p]] > turned_share;

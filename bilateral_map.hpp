@@ -1738,14 +1738,16 @@ struct MatchOptions {
   // from 0.111 / 0.076 / 0.153 to 0.028 / 0.105 / 0.079 (docs/evaluation.md). A part of less
   // than half of B's area gets no rival: no score we have chooses it there (docs/evaluation.md).
   bool rival = true;
-  // And, when the map kept so far turns over on a fifth or more of A (detail::turned_region:
+  // And, when the map kept so far turns over on a tenth or more of A (detail::turned_region:
   // faces whose images face against B's normals, smoothed over A), its regional rival: the
   // consistent matching with the features where it turns over kept away from their images and
-  // the others near theirs, then again near its own map, refined and kept by the rival's rule.
+  // the others near theirs, then again near its own map, refined and kept by the rival's rule
+  // with its curvature_distance weighed by how much the map tears A apart (the seam between a
+  // right and a turned region, detail::regional_better).
   // A human body matched half right and half turned around comes out right this way where no
   // whole candidate is: on all 284 TOSCA pairs the mean error goes from 0.047 / 0.054 / 0.044
-  // (complete / cut 40% / holes) to 0.040 / 0.053 / 0.044, and the complete pairs wrong by a
-  // symmetry from 16 to 7. Mending the map from its right part alone does not work: a region
+  // (complete / cut 40% / holes) to 0.038 / 0.052 / 0.041, and the complete pairs wrong by a
+  // symmetry from 16 to 5. Mending the map from its right part alone does not work: a region
   // with no right landmark is placed by distances to landmarks elsewhere, nearly the same on
   // either side of a body (docs/evaluation.md).
   bool regional_rival = true;
@@ -9305,10 +9307,15 @@ std::vector<double> turned_region(const Mesh<Scalar, Index>& a, const Mesh<Scala
 
 // The regional rival's features (MatchOptions::regional_rival): those of A whose point lies
 // where the kept map turns over (turned_region above turned_share), when such points make up
-// at least regional_share of A's mapped area by the basis's mass; else none (empty).
+// at least regional_share of A's mapped area by the basis's mass; else none (empty). A tenth:
+// a right map's turned share is 0.1-0.25 here and there, so the regional rival is made on
+// most whole pairs (255 of TOSCA's 284 complete ones, 46 of SCAPE's 71), and kept by
+// regional_better where it mends; at a fifth it was made on 66 and 10, and the mean error of
+// the complete pairs was 0.0012 higher on TOSCA and 0.0046 on SCAPE (study14,
+// docs/evaluation.md).
 inline constexpr std::size_t turned_smoothing = 20;
 inline constexpr double turned_share = 0.35;
-inline constexpr double regional_share = 0.2;
+inline constexpr double regional_share = 0.1;
 
 template <class Scalar, class Index>
 std::vector<char> turned_features(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
@@ -9326,6 +9333,56 @@ std::vector<char> turned_features(const Mesh<Scalar, Index>& a, const Mesh<Scala
   std::vector<char> away(sources.size(), 0);
   for (std::size_t p = 0; p < sources.size(); ++p) away[p] = turned[sources[p]] > turned_share;
   return away;
+}
+
+// How much of A a dense map tears apart: a map right on one region of A and turned on another
+// must tear along the seam between them, where neighbours on A land far apart on B. Each edge
+// of a face of A whose corners are all matched is stretched by the map: the length of the
+// segment between its ends' images in B's frame over its own length in A's. The tear share is
+// the share of A's area (a third of each face's to each of its edges) at edges stretched more
+// than tear_stretch times the median of the stretches that are not zero (an edge the map
+// crushes onto a vertex has none; on a map from a denser A they may be most); 0 when no face is
+// mapped or none moves. It is the regional rival's second test (regional_better): the median
+// over TOSCA's refined maps within 0.06 of the truth is 0.002, over those above 0.15 0.012
+// (study14 in docs/evaluation.md).
+inline constexpr double tear_stretch = 6;
+
+template <class Scalar, class Index>
+double tear_share(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+                  const DenseCorrespondence<Scalar, Index>& map) {
+  auto gap = [](const Vec3& p, const Vec3& q) {
+    return std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                     (p[2] - q[2]) * (p[2] - q[2]));
+  };
+  std::vector<double> stretch, weight;  // per edge of a mapped face
+  for (std::size_t f = 0; f < a.face_count(); ++f) {
+    Id corner[3], image[3];
+    bool mapped = true;
+    for (int k = 0; k < 3; ++k) {
+      corner[k] = a.corner(f, k);
+      mapped = mapped && map.image[corner[k]] != map.unmatched;
+      if (mapped) image[k] = b.canonical_vertex(map.image[corner[k]]);
+    }
+    if (!mapped) continue;
+    for (int k = 0; k < 3; ++k) {
+      const double own = gap(frame_point(a, corner[k]), frame_point(a, corner[(k + 1) % 3]));
+      if (!(own > 0)) continue;
+      stretch.push_back(gap(frame_point(b, image[k]), frame_point(b, image[(k + 1) % 3])) / own);
+      weight.push_back(static_cast<double>(a.face_area(f)));
+    }
+  }
+  std::vector<double> moved;
+  for (const double s : stretch)
+    if (s > 0) moved.push_back(s);
+  if (moved.empty()) return 0;
+  std::nth_element(moved.begin(), moved.begin() + moved.size() / 2, moved.end());
+  const double limit = tear_stretch * moved[moved.size() / 2];
+  double torn = 0, total = 0;
+  for (std::size_t e = 0; e < stretch.size(); ++e) {
+    total += weight[e];
+    if (stretch[e] > limit) torn += weight[e];
+  }
+  return total > 0 ? torn / total : 0;
 }
 
 // The candidates' sample counts: samples, then 1.4 times as many for each next one (the
@@ -9388,6 +9445,20 @@ bool small_part(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
   return !whole_pair(a, b, map) && a.total_area() < b.total_area() / 2;
 }
 
+// Whether the regional rival's map is better than the map kept: the lower product of
+// curvature_distance and tear_share, so that each map's ratio to the other's on the one
+// counts as much as on the other (a regional rival mends a seam the curvature may not see:
+// study13 in docs/evaluation.md); with equal products (neither map tears) or a score that is
+// not finite, the lower curvature_distance.
+template <class Scalar, class Index>
+bool regional_better(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+                     const Candidate<Scalar, Index>& other, const Candidate<Scalar, Index>& kept) {
+  const double mine = other.curvature * tear_share(a, b, other.dense);
+  const double theirs = kept.curvature * tear_share(a, b, kept.dense);
+  if (std::isfinite(mine) && std::isfinite(theirs) && mine != theirs) return mine < theirs;
+  return other.curvature < kept.curvature;
+}
+
 // The radius curvature_distance smooths over in match(), as a share of sqrt(area(B)): about
 // the error of a right refined map (median 0.028 on complete TOSCA pairs), so that what it
 // compares is placed alike by a right map and not by a wrong one. A scratch study scored the
@@ -9398,9 +9469,10 @@ inline constexpr double curvature_radius = 0.04;
 
 // The sparse stage and the dense map on the meshes given, on [0, end) of match()'s scale: the
 // bases, then each candidate, the rival of the best of them and, where the map kept so far
-// turns over a fifth of A, its regional rival (neither on a small_part); the one whose refined
+// turns over a tenth of A, its regional rival (neither on a small_part); the one whose refined
 // map keeps the shapes' mean curvature best (the least curvature_distance, at the first
-// candidate's part_ratio) is kept. A human body turned half around keeps its wave kernel
+// candidate's part_ratio) is kept, the regional rival by regional_better. A human body turned
+// half around keeps its wave kernel
 // signatures (signature_distance) about as well as the right map does, and its curvature not
 // (docs/evaluation.md). Only the first candidate's errors are the call's (and a cancel): a
 // later one that cannot be made (more samples than the mesh has vertices, or a rival matching
@@ -9457,23 +9529,24 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
     if (c == 0 || next->curvature < best->curvature) best = std::move(next);
   }
   if (!with_rival || !best || small_part(a, b, best->dense)) return kept(std::move(best));
-  // A rival is kept when its refined map keeps the curvature better and the call would not flag
-  // it unless it flags the other too: where the score cannot tell (a shape with an exact
-  // symmetry), a matching made under constraints must not trade a confident map for one the
-  // call would flag.
-  auto challenge = [&](Result<Candidate<Scalar, Index>> other) -> Status {
+  // A rival is kept when its refined map keeps the curvature better (the regional rival: when
+  // regional_better) and the call would not flag it unless it flags the other too: where the score
+  // cannot tell (a shape with an exact symmetry), a matching made under constraints must not trade
+  // a confident map for one the call would flag.
+  auto challenge = [&](Result<Candidate<Scalar, Index>> other, bool regional) -> Status {
     if (!other) return other.status().code() == Error::cancelled ? other.status() : Status{};
     other->curvature = curvature(other->dense);
-    const bool better = other->curvature < best->curvature;
+    const bool better =
+        regional ? regional_better(a, b, *other, *best) : other->curvature < best->curvature;
     if (better && (!flagged(*other) || flagged(*best))) best = std::move(other);
     return {};
   };
-  if (Status status = challenge(rival(a, b, *best, options, *bases, slot(count))); !status)
+  if (Status status = challenge(rival(a, b, *best, options, *bases, slot(count)), false); !status)
     return status;
   const std::vector<char> away =
       with_regional ? turned_features(a, b, *best, (*bases)[0]) : std::vector<char>{};
   if (away.empty()) return kept(std::move(best));
-  if (Status status = challenge(rival(a, b, *best, options, *bases, slot(count + 1), away));
+  if (Status status = challenge(rival(a, b, *best, options, *bases, slot(count + 1), away), true);
       !status)
     return status;
   return kept(std::move(best));

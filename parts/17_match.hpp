@@ -52,14 +52,16 @@ struct MatchOptions {
   // from 0.111 / 0.076 / 0.153 to 0.028 / 0.105 / 0.079 (docs/evaluation.md). A part of less
   // than half of B's area gets no rival: no score we have chooses it there (docs/evaluation.md).
   bool rival = true;
-  // And, when the map kept so far turns over on a fifth or more of A (detail::turned_region:
+  // And, when the map kept so far turns over on a tenth or more of A (detail::turned_region:
   // faces whose images face against B's normals, smoothed over A), its regional rival: the
   // consistent matching with the features where it turns over kept away from their images and
-  // the others near theirs, then again near its own map, refined and kept by the rival's rule.
+  // the others near theirs, then again near its own map, refined and kept by the rival's rule
+  // with its curvature_distance weighed by how much the map tears A apart (the seam between a
+  // right and a turned region, detail::regional_better).
   // A human body matched half right and half turned around comes out right this way where no
   // whole candidate is: on all 284 TOSCA pairs the mean error goes from 0.047 / 0.054 / 0.044
-  // (complete / cut 40% / holes) to 0.040 / 0.053 / 0.044, and the complete pairs wrong by a
-  // symmetry from 16 to 7. Mending the map from its right part alone does not work: a region
+  // (complete / cut 40% / holes) to 0.038 / 0.052 / 0.041, and the complete pairs wrong by a
+  // symmetry from 16 to 5. Mending the map from its right part alone does not work: a region
   // with no right landmark is placed by distances to landmarks elsewhere, nearly the same on
   // either side of a body (docs/evaluation.md).
   bool regional_rival = true;

@@ -327,6 +327,32 @@ TEST_CASE("turned_region marks where a map turns over, and nowhere on a right ma
   CHECK(out_turned < 0.1 * out);
 }
 
+TEST_CASE("tear_share reads where a map tears neighbours apart, and nowhere on a right map") {
+  // A grid of 20 x 10 squares onto itself: the identity, and the columns shifted by 11 around
+  // (i -> i + 11 mod 21), which keeps every edge's length but those of the squares between
+  // columns 9 and 10, whose ends land 20 columns apart: two of each such triangle's three
+  // edges, over a tenth of the width, tear (2 / 60 of the area).
+  const int columns = 20, rows = 10;
+  const MeshD a = build_ok(shapes::grid(columns, rows));
+  const Dense right = rough_map(a, identity(a.vertex_count()), 0);
+  CHECK(bm::detail::tear_share(a, a, right) == 0);
+  Dense shifted = right;
+  for (int j = 0; j <= rows; ++j)
+    for (int i = 0; i <= columns; ++i)
+      shifted.image[shapes::grid_vertex(columns, i, j)] =
+          shapes::grid_vertex(columns, (i + 11) % (columns + 1), j);
+  CHECK(bm::detail::tear_share(a, a, shifted) == doctest::Approx(2.0 / 60).epsilon(1e-9));
+  // Faces with an unmatched corner are not read: with the torn column's left side unmatched,
+  // nothing tears.
+  Dense cut = shifted;
+  for (int j = 0; j <= rows; ++j) cut.image[shapes::grid_vertex(columns, 9, j)] = cut.unmatched;
+  CHECK(bm::detail::tear_share(a, a, cut) == 0);
+  // A map that crushes everything onto one vertex has no stretch to compare: 0, not a tear.
+  Dense crushed = right;
+  for (auto& image : crushed.image) image = 0;
+  CHECK(bm::detail::tear_share(a, a, crushed) == 0);
+}
+
 TEST_CASE("spectral catalogue: refine_dense refuses bases, maps and options that do not belong") {
   const MeshD a = build_ok(test_blob());
   const MeshD b = build_ok(shapes::jittered(shapes::blob(3), 0.004, 12));

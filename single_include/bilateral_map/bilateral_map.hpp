@@ -9258,6 +9258,20 @@ std::vector<double> low_pass(const SpectralBasis<Scalar, Index>& basis,
   return out;
 }
 
+// Face f of A's corners and, when the map matches all three, their images on B (canonical
+// vertices): whether it does.
+template <class Scalar, class Index>
+bool mapped_face(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+                 const DenseCorrespondence<Scalar, Index>& map, std::size_t f, Id (&corner)[3],
+                 Id (&image)[3]) {
+  for (int k = 0; k < 3; ++k) {
+    corner[k] = a.corner(f, k);
+    if (map.image[corner[k]] == map.unmatched) return false;
+    image[k] = b.canonical_vertex(map.image[corner[k]]);
+  }
+  return true;
+}
+
 // Where a dense map turns over, vertex by vertex: the share of the area of a vertex's faces
 // whose image on B (the triangle of its corners' images) faces against B's normals there,
 // smoothed by keeping the first `smoothing` eigenfunctions of A's basis (a share of a face
@@ -9278,13 +9292,7 @@ std::vector<double> turned_region(const Mesh<Scalar, Index>& a, const Mesh<Scala
   std::vector<char> crushed(n, 0);  // has a mapped face whose image degenerates
   for (std::size_t f = 0; f < a.face_count(); ++f) {
     Id corner[3], image[3];
-    bool mapped = true;
-    for (int k = 0; k < 3; ++k) {
-      corner[k] = a.corner(f, k);
-      mapped = mapped && map.image[corner[k]] != map.unmatched;
-      if (mapped) image[k] = b.canonical_vertex(map.image[corner[k]]);
-    }
-    if (!mapped) continue;
+    if (!mapped_face(a, b, map, f, corner, image)) continue;
     const Vec3 p[3] = {frame_point(b, image[0]), frame_point(b, image[1]),
                        frame_point(b, image[2])};
     const ImageFacing facing = image_facing(b, p, image);
@@ -9357,13 +9365,7 @@ double tear_share(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
   std::vector<double> stretch, weight;  // per edge of a mapped face
   for (std::size_t f = 0; f < a.face_count(); ++f) {
     Id corner[3], image[3];
-    bool mapped = true;
-    for (int k = 0; k < 3; ++k) {
-      corner[k] = a.corner(f, k);
-      mapped = mapped && map.image[corner[k]] != map.unmatched;
-      if (mapped) image[k] = b.canonical_vertex(map.image[corner[k]]);
-    }
-    if (!mapped) continue;
+    if (!mapped_face(a, b, map, f, corner, image)) continue;
     for (int k = 0; k < 3; ++k) {
       const double own = gap(frame_point(a, corner[k]), frame_point(a, corner[(k + 1) % 3]));
       if (!(own > 0)) continue;

@@ -9377,8 +9377,7 @@ double tear_share(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
   for (const double s : stretch)
     if (s > 0) moved.push_back(s);
   if (moved.empty()) return 0;
-  std::nth_element(moved.begin(), moved.begin() + moved.size() / 2, moved.end());
-  const double limit = tear_stretch * moved[moved.size() / 2];
+  const double limit = tear_stretch * median_of(std::move(moved), 0.0);
   double torn = 0, total = 0;
   for (std::size_t e = 0; e < stretch.size(); ++e) {
     total += weight[e];

@@ -145,14 +145,15 @@ suite gcc g++ "${optimised[@]}"
 # without threads, cost 85 s of the run; what it alone tested was clang's optimiser at -O2,
 # whose surprises come from undefined behaviour, which the sanitized suite reports.
 # The TOSCA reference check compares every map with an independent implementation: 12
-# features per mesh in the gcc suite, 6 under the sanitizers (memory errors on real meshes), 4
-# where the build differs only in threads and exceptions.
+# features per mesh in the gcc suite, 4 under the sanitizers (memory errors on real meshes: the
+# same code as at 6, where its oriented run took 27 s of one core instead of 10) and where the
+# build differs only in threads and exceptions.
 # -O1 as the sanitizers' authors advise (a third less to compile than -O2), and line tables,
 # all their reports need (file and line of every frame).
 sanitize="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 suite sanitizers clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
       -DCMAKE_CXX_FLAGS="$sanitize" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
-      -DBILATERAL_MAP_BUILD_EVALUATION=OFF -DBILATERAL_MAP_WITH_SPECTRA=OFF -DBILATERAL_MAP_REFERENCE_FEATURES=6
+      -DBILATERAL_MAP_BUILD_EVALUATION=OFF -DBILATERAL_MAP_WITH_SPECTRA=OFF -DBILATERAL_MAP_REFERENCE_FEATURES=4
 # -O1: what this suite tests is the build without exceptions, RTTI and threads; g++ at -O2 is
 # the gcc suite's, and -O1 compiles in 30% less time (the larger test unit: 14.9 s against 21.3 s).
 suite no-exceptions g++ -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -DNDEBUG" \

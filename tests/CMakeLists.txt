@@ -46,14 +46,18 @@ foreach(flavour strict no_exceptions)
 endforeach()
 target_compile_options(header_alone_no_exceptions PRIVATE -fno-exceptions -fno-rtti)
 
-# Consumers: through add_subdirectory, and through install + find_package.
-add_test(NAME consumer_add_subdirectory
-  COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumers
-          -DMODE=add_subdirectory -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
-add_test(NAME consumer_find_package
-  COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumers
-          -DMODE=find_package -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
-set_tests_properties(consumer_add_subdirectory consumer_find_package PROPERTIES COST 50)
+# Consumers: through add_subdirectory, and through install + find_package. They take the
+# build's compiler and none of its flags, so the build without exceptions (on g++, as the
+# default build is) leaves them out: it would build the same consumers again.
+if(NOT BILATERAL_MAP_NO_EXCEPTIONS)
+  add_test(NAME consumer_add_subdirectory
+    COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumers
+            -DMODE=add_subdirectory -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
+  add_test(NAME consumer_find_package
+    COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumers
+            -DMODE=find_package -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
+  set_tests_properties(consumer_add_subdirectory consumer_find_package PROPERTIES COST 50)
+endif()
 find_package(Python3 COMPONENTS Interpreter QUIET)
 if(Python3_Interpreter_FOUND)
   add_test(NAME header_assembled_from_parts COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/assemble.py --check)

@@ -8,6 +8,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -211,6 +213,23 @@ class Arguments {
   int at_ = 0;
 };
 
+// How many vertices sit at exactly the point of an earlier one: a mesh saved as separate
+// triangles (STL, a triangle soup) has most of them, and without welding each triangle is a
+// piece of its own, which no map crosses.
+inline std::size_t coincident_vertices(const mesh_io::MeshData& data) {
+  std::vector<std::size_t> order(data.vertex_count());
+  for (std::size_t v = 0; v < order.size(); ++v) order[v] = v;
+  auto at = [&](std::size_t v) {
+    const double* p = data.positions.data() + 3 * v;
+    return std::array<double, 3>{p[0], p[1], p[2]};
+  };
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t x, std::size_t y) { return at(x) < at(y); });
+  std::size_t count = 0;
+  for (std::size_t k = 1; k < order.size(); ++k) count += at(order[k]) == at(order[k - 1]);
+  return count;
+}
+
 // Reads a mesh file (or makes the built-in shape when path is empty) and builds it as `how`
 // says; what the build changed goes to stderr.
 inline bool load_mesh(const std::string& path, const Loading& how, const char* tool, MeshD& mesh,
@@ -256,6 +275,15 @@ inline bool load_mesh(const std::string& path, const Loading& how, const char* t
   note(r.orientation_seams,
        "edges are orientation seams: the surface is not orientable (--repair); bilateral_match "
        "gives both shapes one-sided maps, other tools refuse oriented maps");
+  if (!how.repair && r.components > 1) {
+    const std::size_t coincident = coincident_vertices(data);
+    if (coincident > 0) {
+      std::fprintf(stderr,
+                   "%s: %s: %zu pieces, and %zu vertices at the point of another, which join no "
+                   "piece to another (--repair welds them)\n",
+                   tool, name.c_str(), r.components, coincident);
+    }
+  }
   mesh = std::move(*built);
   if (data_out) *data_out = std::move(data);
   return true;

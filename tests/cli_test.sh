@@ -254,6 +254,18 @@ check "bilateral_match: a mesh of fewer vertices than --features gets them all" 
 check "... and its dense map has a line per vertex" test "$(wc -l < "$tmp/out")" -eq 25
 "$bin/bilateral_match" "$tmp/grid.off" "$tmp/grid.off" --method bilateral > /dev/null 2> "$tmp/err"
 check "... with voting too" test $? -eq 0
+# The grid as a triangle soup (each triangle its own three vertices, as STL files are): a hint
+# to weld, and the one call's low confidence said on stderr; welded, the grid's own map.
+awk 'NR==2{nv=$1; nf=$2} NR>2 && NR<=2+nv{p[NR-3]=$0} NR>2+nv{t[NR-3-nv]=$2" "$3" "$4}
+     END{print "OFF"; print 3*nf, nf, 0
+         for (f=0; f<nf; f++) {split(t[f], c, " "); for (k=1; k<=3; k++) print p[c[k]]}
+         for (f=0; f<nf; f++) print 3, 3*f, 3*f+1, 3*f+2}' "$tmp/grid.off" > "$tmp/soup.off"
+"$bin/bilateral_match" "$tmp/soup.off" "$tmp/grid.off" --dense > "$tmp/out" 2> "$tmp/err"
+check "bilateral_match on a triangle soup answers" test $? -eq 0
+check "... with a hint to weld" grep -q "32 pieces, and 71 vertices at the point of another.*(--repair welds them)" "$tmp/err"
+check "... and says the answer is of low confidence" grep -q "low confidence: .*covers little of A" "$tmp/err"
+"$bin/bilateral_match" "$tmp/soup.off" "$tmp/grid.off" --dense --repair > "$tmp/out" 2> "$tmp/err"
+check "welded (--repair), it is not flagged" test "$(grep -c -e "low confidence" -e "pieces" "$tmp/err")" -eq 0
 "$bin/bilateral_retrieve" --bridge-holes 2 "$tmp/grid.off" > /dev/null 2> "$tmp/err"
 check "retrieve refuses --bridge-holes (not in signature recipes)" test $? -eq 2
 exit $fail

@@ -265,6 +265,12 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "bilateral_match: %s\n", found.status().message().c_str());
       return 1;
     }
+    if (found->low_confidence) {
+      std::fprintf(stderr,
+                   "bilateral_match: low confidence: the correspondence found is likely wrong or "
+                   "covers little of A (%.2f of its area)\n",
+                   static_cast<double>(found->coverage));
+    }
     matches = std::move(found->matches);
     map = std::move(found->dense);
   } else {
@@ -312,6 +318,12 @@ int main(int argc, char** argv) {
   if (dense && !map) {
     std::fprintf(stderr, "bilateral_match: %s\n", map.status().message().c_str());
     return 1;
+  }
+  if (dense && !method.consistent && map->low_confidence) {
+    std::fprintf(
+        stderr,
+        "bilateral_match: low confidence: fewer than 3 of the dense map's landmarks agree, or "
+        "most of its image turns over\n");
   }
   if (dense && (!picture.empty() || !ply.empty()) &&
       !draw_dense(data[0], data[1], *map, picture, ply))

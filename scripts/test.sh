@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs what the tests need (Debian) and runs every test; CI runs exactly this.
-#   scripts/test.sh           everything (about 8 minutes on 2 cores):
+#   scripts/test.sh           everything (8 to 11 minutes on 2 cores):
 #     0.   the header and single_include/ are parts/ assembled (no part over 1,200 lines, no
 #          function over 80), and every C++ file formatted (.clang-format)
 #     1.   the suite with g++ (doctest, no-exception TU, header-alone builds, CMake consumers,

@@ -58,8 +58,9 @@ Result<double> signature_distance(const Mesh<Scalar, Index>& mesh_a,
                                   std::size_t energies = 60);
 
 // How well a dense map keeps the shapes' signed mean curvature: the mean over A's mapped
-// vertices off its boundary, weighted by their mass, of |H_A(v) - H_B(T(v))|. Each H is the
-// mean curvature (positive where the surface bulges the way its faces face; outward once the
+// vertices away from its boundary (more than a smoothing radius, unless that leaves less than
+// a quarter of A: then those off it), weighted by their mass, of |H_A(v) - H_B(T(v))|. Each H
+// is the mean curvature (positive where the surface bulges the way its faces face; outward once the
 // mesh is built), smoothed over about `radius` sqrt(area(B)) and in units of 1 / sqrt(area(B)),
 // A's lengths taken at `area_ratio` r = its area over its image's (0: s^2 area(A) / area(B), s
 // the map's scale, as refine_dense takes it). Where signature_distance cannot see it, this

@@ -459,9 +459,34 @@ VertexField smoothed_mean_curvature(const Mesh<Scalar, Index>& mesh, double radi
   return out;
 }
 
+// Near a part's boundary its curvature is not the whole's: the smoothing there averages over
+// one side only (the surface beyond the rim is missing), so H_A differs from H_B under the
+// right map, by enough to favour a wrong one (a cut SCAPE body kept half turned, 0.735 ->
+// 0.147: study 18 of docs/evaluation.md, where one radius did as well as two on SCAPE and
+// better on TOSCA). curvature_distance leaves out A's vertices within rim_margin smoothing
+// radii of its boundary, by the edge graph's distance, unless that leaves less than rim_keep
+// of A's mass (a narrow part: a strip, a small cap), where it keeps them.
+inline constexpr double rim_margin = 1;
+inline constexpr double rim_keep = 0.25;
+
+// Sets to 0 the mass of A's vertices within `reach` (in the mesh's lengths) of its boundary,
+// as above.
+template <class Scalar, class Index>
+void leave_out_rim(const Mesh<Scalar, Index>& mesh, double reach, VertexField& field) {
+  const std::vector<Id> rim = boundary_vertices(mesh);
+  if (rim.empty()) return;
+  GeodesicSolver<Scalar, Index> solver(mesh);
+  solver.run_ids(rim.data(), rim.size(), static_cast<Scalar>(reach));
+  double all = 0, near = 0;
+  for (const double m : field.mass) all += m;
+  for (const Id v : solver.settled()) near += field.mass[v];
+  if (all - near < rim_keep * all) return;
+  for (const Id v : solver.settled()) field.mass[v] = 0;
+}
+
 // curvature_distance for every map of one pair: both shapes' curvatures at A's share r of B's
 // area, computed once. A's curvature is in B's units (divided by sqrt(r)) and smoothed over
-// the same surface distance as B's (radius / sqrt(r) of A's own).
+// the same surface distance as B's (radius / sqrt(r) of A's own); its rim is left out.
 template <class Scalar, class Index>
 struct CurvatureScore {
   CurvatureScore() = default;
@@ -471,6 +496,8 @@ struct CurvatureScore {
         hb(smoothed_mean_curvature(mesh_b, radius).value) {
     const double to_b = 1 / std::sqrt(r);
     for (double& h : a.value) h *= to_b;
+    const double smoothing = radius * std::sqrt(static_cast<double>(mesh_a.total_area()) / r);
+    leave_out_rim(mesh_a, rim_margin * smoothing, a);
   }
   double operator()(const DenseCorrespondence<Scalar, Index>& map) const {
     double sum = 0, total = 0;

@@ -269,6 +269,56 @@ TEST_CASE("curvature_distance tells a part's right map from its mirror, and leav
   }
   REQUIRE(moved > 0);
   CHECK(score(rim_moved) == good);
+  // So are those within a smoothing radius of it (0.04 sqrt(area(B))), where the part's
+  // smoothed curvature is not the whole's; beyond it, where a vertex goes counts.
+  const double reach = 0.04 * std::sqrt(b.total_area());
+  const auto from_rim = bm::geodesic_distances(a, bm::detail::boundary_vertices(a));
+  REQUIRE(from_rim.ok());
+  Dense near_moved = right, far_moved = right;
+  std::size_t near = 0, far = 0;
+  for (std::size_t v = 0; v < a.vertex_count(); ++v) {
+    if ((*from_rim)[v] < 0.95 * reach) near_moved.image[v] = mirror.image[v], ++near;
+    if ((*from_rim)[v] > 1.05 * reach) far_moved.image[v] = mirror.image[v], ++far;
+  }
+  REQUIRE(near > moved);
+  REQUIRE(far > 0);
+  CHECK(score(near_moved) == good);
+  CHECK(score(far_moved) > good);
+}
+
+TEST_CASE("curvature_distance keeps a narrow part's rim rather than leave too little to score") {
+  // A band around the blob, narrower than a smoothing radius: then the score counts every
+  // vertex off the rim, and where each goes changes it.
+  const mesh_io::MeshData whole = shapes::jittered(shapes::blob(4), 0.004, 12);
+  const MeshD b = build_ok(whole);
+  const double reach = 0.04 * std::sqrt(b.total_area());
+  std::vector<char> band(whole.triangles.size() / 3);
+  for (std::size_t f = 0; f < band.size(); ++f)
+    band[f] = std::abs(partial::detail::face_centroid(whole, f)[0]) < 0.4 * reach;
+  const partial::Partial part = partial::keep_faces(whole, band);
+  const MeshD a = build_ok(part.mesh, partial::build_options());
+  const Dense right = rough_map(b, part.original_vertex, 0);
+  const double r = a.total_area() / b.total_area();
+  auto score = [&](const Dense& map) { return *bm::curvature_distance(a, b, map, 0.04, r); };
+  const double good = score(right);
+  CHECK(good >= 0);
+  CHECK(good < std::numeric_limits<double>::infinity());
+  // Moved to the blob's far tip (its largest x), curved unlike the band.
+  std::uint32_t tip = 0;
+  for (std::uint32_t v = 0; v < b.vertex_count(); ++v)
+    if (b.position(v)[0] > b.position(tip)[0]) tip = v;
+  const auto from_rim = bm::geodesic_distances(a, bm::detail::boundary_vertices(a));
+  REQUIRE(from_rim.ok());
+  Dense near_moved = right;
+  double near = 0, off = 0;  // vertices off the rim, and those of them within a radius
+  for (std::size_t v = 0; v < a.vertex_count(); ++v) {
+    if (!((*from_rim)[v] > 0)) continue;
+    off += 1;
+    if ((*from_rim)[v] < 0.95 * reach) near_moved.image[v] = tip, near += 1;
+  }
+  INFO(near << " of the " << off << " vertices off the rim lie within a radius of it");
+  REQUIRE(near > 0.75 * off);
+  CHECK(score(near_moved) != good);
 }
 
 TEST_CASE("turned_region marks where a map turns over, and nowhere on a right map") {

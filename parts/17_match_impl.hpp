@@ -457,14 +457,16 @@ inline std::size_t candidate_samples(std::size_t samples, std::size_t c) {
 
 // The sparse half of Correspondence::low_confidence: fewer than min_matched_share of A's
 // `samples` found a match and, at once, the matches' maps disagree with their images by more
-// than max_match_distance on average.
+// than max_match_distance on average; or they disagree by more than unrelated_match_distance.
 template <class Scalar, class Index>
 bool doubtful_matches(const Matches<Scalar, Index>& matches, std::size_t samples) {
   double distance = 0;
   for (const auto& m : matches) distance += static_cast<double>(m.distance);
   const double matched = static_cast<double>(matches.size());
+  if (!(matched > 0)) return false;
+  const double mean = distance / matched;
   const bool few = matched < min_matched_share * static_cast<double>(samples);
-  return few && matched > 0 && distance / matched > max_match_distance;
+  return (few && mean > max_match_distance) || mean > unrelated_match_distance;
 }
 
 // A candidate the call would flag: its matches are doubtful, or its dense map is flagged.

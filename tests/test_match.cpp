@@ -443,6 +443,31 @@ TEST_CASE("a shape with fewer vertices than samples gets them all from match, no
   CHECK(all->size() == 25);
 }
 
+TEST_CASE("a shape unlike the other is flagged, even when most of its samples match") {
+  // A tetrahedron has four samples, and the consistent matching finds most of them a place on
+  // the figure; their maps are nothing like their images' (Match::distance near its largest,
+  // 2), which says no correspondence was found.
+  mesh_io::MeshData tetrahedron;
+  tetrahedron.positions = {0, 0, 0, 0.1, 0, 0, 0, 0.1, 0, 0, 0, 0.1};
+  tetrahedron.triangles = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+  const MeshD tet = build_ok(tetrahedron);
+  const MeshD rest = build_ok(figure::make(0.2));
+  bm::MatchOptions options = small_options();
+  for (const bool dense : {true, false}) {
+    options.dense = dense;
+    const Correspondence c = match_ok(tet, rest, options);
+    // Enough matched that the share alone would not flag it.
+    REQUIRE(c.matches.size() >= bm::min_matched_share * static_cast<double>(c.samples));
+    double distance = 0;
+    for (const auto& m : c.matches) distance += m.distance;
+    CHECK(distance / static_cast<double>(c.matches.size()) > bm::unrelated_match_distance);
+    CHECK(c.low_confidence);
+  }
+  // A pair that has a correspondence stays unflagged (the figure and a re-posed copy).
+  const MeshD posed = build_ok(figure::pose(figure::make(0.2), {-0.9, 0.6, 0.45, -0.35}));
+  CHECK_FALSE(match_ok(rest, posed, small_options()).low_confidence);
+}
+
 TEST_CASE("every piece of a part in two pieces is sampled and mapped") {
   // A band across the figure's middle cut away: the head and arms above, the legs below.
   const mesh_io::MeshData rest = figure::make(0.12);

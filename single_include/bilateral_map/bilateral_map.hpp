@@ -1786,9 +1786,10 @@ struct Correspondence {
   // The correspondence is likely wrong, or covers too little of A: the best found, not a sure
   // one. Set when the coverage is below low_coverage; when fewer than min_matched_share of A's
   // samples found a match that fits with the others and, at once, the matches' maps disagree
-  // with their images by more than max_match_distance on average (Match::distance), in the
-  // kept matching or in the first candidate's (at `samples`, where these were chosen); or when
-  // the dense map is flagged (its landmarks mostly disagree, or its image turns over).
+  // with their images by more than max_match_distance on average (Match::distance), or they
+  // disagree by more than unrelated_match_distance however many matched, in the kept matching
+  // or in the first candidate's (at `samples`, where these were chosen); or when the dense map
+  // is flagged (its landmarks mostly disagree, or its image turns over).
   bool low_confidence = false;
 };
 
@@ -1799,6 +1800,12 @@ struct Correspondence {
 inline constexpr double low_coverage = 1.0 / 3.0;
 inline constexpr double min_matched_share = 0.64;
 inline constexpr double max_match_distance = 0.44;
+// Half the largest L1 distance between two maps (2): matches whose maps differ from their
+// images' by more than this on average are not a correspondence, whatever their share. The
+// most any pair with one reached on TOSCA is 0.46 complete and 0.56 cut by 40% or holed (every
+// 4th pair), pairs of a human and an animal 0.56, re-tessellated parts of a fifth to a half 0.83; a
+// tetrahedron matched to cat0, all four of its samples matched, reads 1.9 (docs/evaluation.md).
+inline constexpr double unrelated_match_distance = 1.0;
 
 // Two meshes to their correspondence A -> B.
 template <class Scalar, class Index>
@@ -9423,14 +9430,16 @@ inline std::size_t candidate_samples(std::size_t samples, std::size_t c) {
 
 // The sparse half of Correspondence::low_confidence: fewer than min_matched_share of A's
 // `samples` found a match and, at once, the matches' maps disagree with their images by more
-// than max_match_distance on average.
+// than max_match_distance on average; or they disagree by more than unrelated_match_distance.
 template <class Scalar, class Index>
 bool doubtful_matches(const Matches<Scalar, Index>& matches, std::size_t samples) {
   double distance = 0;
   for (const auto& m : matches) distance += static_cast<double>(m.distance);
   const double matched = static_cast<double>(matches.size());
+  if (!(matched > 0)) return false;
+  const double mean = distance / matched;
   const bool few = matched < min_matched_share * static_cast<double>(samples);
-  return few && matched > 0 && distance / matched > max_match_distance;
+  return (few && mean > max_match_distance) || mean > unrelated_match_distance;
 }
 
 // A candidate the call would flag: its matches are doubtful, or its dense map is flagged.

@@ -1744,7 +1744,9 @@ struct MatchOptions {
   // consistent matching with the features where it turns over kept away from their images and
   // the others near theirs, then again near its own map, refined and kept by the rival's rule
   // with its curvature_distance weighed by how much the map tears A apart (the seam between a
-  // right and a turned region, detail::regional_better).
+  // right and a turned region, detail::regional_better). When the rival has beaten the best
+  // candidate, that candidate gets its regional rival too (where it turns over a tenth of A),
+  // kept by the rival's rule: the rival may have mended the wrong region.
   // A human body matched half right and half turned around comes out right this way where no
   // whole candidate is: on all 284 TOSCA pairs the mean error goes from 0.047 / 0.054 / 0.044
   // (complete / cut 40% / holes) to 0.038 / 0.052 / 0.041, and the complete pairs wrong by a
@@ -9505,11 +9507,62 @@ bool regional_better(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
 // signature_distance; on TOSCA (71) 0.049 at all three, against 0.047 (docs/evaluation.md).
 inline constexpr double curvature_radius = 0.04;
 
+// The rival of `best` and, with `regional`, the regional rivals (best_candidate), the i-th made
+// on the progress of slot(first + i); each that wins replaces `best`. A rival is kept when its
+// refined map keeps the curvature better (the regional rival of the map kept so far: when
+// regional_better) and the call would not flag it unless it flags the other too: where the
+// score cannot tell (a shape with an exact symmetry), a matching made under constraints must not
+// trade a confident map for one the call would flag.
+// The regional rivals are of the map kept so far and of the candidate the rival beat, whose
+// turned region may be the one to mend (SCAPE mesh014 -> mesh068: the 70-sample candidate,
+// 0.233, lost to its rival, 0.302, whose regional rival stays at 0.304, while the candidate's
+// own is right, 0.049, and keeps the curvature best of all; docs/evaluation.md). Each is made
+// where its map turns over on a tenth of A (turned_features). The second is kept by the rival's
+// rule, the curvature alone: regional_better weighs how much a regional rival mends its own
+// map's seam, and the map kept is not its own (on mesh032 -> mesh046 the candidate's regional
+// rival tears less than the right map kept, 0.031, and is as wrong as the candidate, 0.52).
+template <class Scalar, class Index, class Slot>
+Status challenge_rivals(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+                        const MatchOptions& options,
+                        const std::vector<SpectralBasis<Scalar, Index>>& bases,
+                        const CurvatureScore<Scalar, Index>& curvature, bool regional, Slot&& slot,
+                        std::size_t first, Candidate<Scalar, Index>& best) {
+  Candidate<Scalar, Index> beaten;
+  bool was_beaten = false;
+  auto challenge = [&](Result<Candidate<Scalar, Index>> other, bool by_tear,
+                       bool keep_loser) -> Status {
+    if (!other) return other.status().code() == Error::cancelled ? other.status() : Status{};
+    other->curvature = curvature(other->dense);
+    const bool better =
+        by_tear ? regional_better(a, b, *other, best) : other->curvature < best.curvature;
+    if (better && (!flagged(*other) || flagged(best))) {
+      if (keep_loser) beaten = std::move(best), was_beaten = true;
+      best = std::move(*other);
+    }
+    return {};
+  };
+  if (Status status = challenge(rival(a, b, best, options, bases, slot(first)), false, true);
+      !status)
+    return status;
+  if (!regional) return {};
+  const Candidate<Scalar, Index>* of[2] = {&best, was_beaten ? &beaten : nullptr};
+  std::vector<char> away[2];
+  for (std::size_t k = 0; k < 2; ++k)
+    if (of[k]) away[k] = turned_features(a, b, *of[k], bases[0]);
+  for (std::size_t k = 0; k < 2; ++k) {
+    if (away[k].empty()) continue;
+    auto other = rival(a, b, *of[k], options, bases, slot(first + 1 + k), away[k]);
+    if (Status status = challenge(std::move(other), k == 0, false); !status) return status;
+  }
+  return {};
+}
+
 // The sparse stage and the dense map on the meshes given, on [0, end) of match()'s scale: the
 // bases, then each candidate, the rival of the best of them and, where the map kept so far
-// turns over a tenth of A, its regional rival (neither on a small_part); the one whose refined
-// map keeps the shapes' mean curvature best (the least curvature_distance, at the first
-// candidate's part_ratio) is kept, the regional rival by regional_better. A human body turned
+// turns over a tenth of A, its regional rival, and where the candidate the rival beat does, that
+// one's too (none on a small_part); the one whose refined map keeps the shapes' mean curvature
+// best (the least curvature_distance, at the first candidate's part_ratio) is kept, the
+// regional rival of the map kept so far by regional_better. A human body turned
 // half around keeps its wave kernel
 // signatures (signature_distance) about as well as the right map does, and its curvature not
 // (docs/evaluation.md). Only the first candidate's errors are the call's (and a cancel): a
@@ -9532,8 +9585,8 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   // A map allowed to mirror (DenseOptions::mirror) turns over by design: nothing to mend.
   const bool with_regional = with_rival && options.regional_rival && !options.dense_options.mirror;
   const std::size_t share =
-      (end - begin) / (count + (with_rival ? 1 : 0) + (with_regional ? 1 : 0));
-  // The progress of the i-th map made: candidates, then the rival, then the regional rival.
+      (end - begin) / (count + (with_rival ? 1 : 0) + (with_regional ? 2 : 0));
+  // The progress of the i-th map made: candidates, then the rival, then the regional rivals.
   auto slot = [&](std::size_t i) {
     return phase_of(execution, begin + i * share, begin + (i + 1) * share, match_total);
   };
@@ -9567,24 +9620,8 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
     if (c == 0 || next->curvature < best->curvature) best = std::move(next);
   }
   if (!with_rival || !best || small_part(a, b, best->dense)) return kept(std::move(best));
-  // A rival is kept when its refined map keeps the curvature better (the regional rival: when
-  // regional_better) and the call would not flag it unless it flags the other too: where the score
-  // cannot tell (a shape with an exact symmetry), a matching made under constraints must not trade
-  // a confident map for one the call would flag.
-  auto challenge = [&](Result<Candidate<Scalar, Index>> other, bool regional) -> Status {
-    if (!other) return other.status().code() == Error::cancelled ? other.status() : Status{};
-    other->curvature = curvature(other->dense);
-    const bool better =
-        regional ? regional_better(a, b, *other, *best) : other->curvature < best->curvature;
-    if (better && (!flagged(*other) || flagged(*best))) best = std::move(other);
-    return {};
-  };
-  if (Status status = challenge(rival(a, b, *best, options, *bases, slot(count)), false); !status)
-    return status;
-  const std::vector<char> away =
-      with_regional ? turned_features(a, b, *best, (*bases)[0]) : std::vector<char>{};
-  if (away.empty()) return kept(std::move(best));
-  if (Status status = challenge(rival(a, b, *best, options, *bases, slot(count + 1), away), true);
+  if (Status status =
+          challenge_rivals(a, b, options, *bases, curvature, with_regional, slot, count, *best);
       !status)
     return status;
   return kept(std::move(best));

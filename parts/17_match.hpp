@@ -57,7 +57,9 @@ struct MatchOptions {
   // consistent matching with the features where it turns over kept away from their images and
   // the others near theirs, then again near its own map, refined and kept by the rival's rule
   // with its curvature_distance weighed by how much the map tears A apart (the seam between a
-  // right and a turned region, detail::regional_better).
+  // right and a turned region, detail::regional_better). When the rival has beaten the best
+  // candidate, that candidate gets its regional rival too (where it turns over a tenth of A),
+  // kept by the rival's rule: the rival may have mended the wrong region.
   // A human body matched half right and half turned around comes out right this way where no
   // whole candidate is: on all 284 TOSCA pairs the mean error goes from 0.047 / 0.054 / 0.044
   // (complete / cut 40% / holes) to 0.038 / 0.052 / 0.041, and the complete pairs wrong by a

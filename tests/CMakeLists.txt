@@ -87,6 +87,14 @@ if(EXISTS "${_bm_tosca}/cat0.off")
     add_test(NAME tosca_match COMMAND tosca_match ${_bm_tosca})
     set_tests_properties(tosca_match PROPERTIES COST 90)
   endif()
+  # A SCAPE pair once mapped half turned (its dataset beside the checkout too).
+  set(_bm_scape "${PROJECT_SOURCE_DIR}/../shared/data/scape")
+  if(BILATERAL_MAP_BUILD_EVALUATION AND EXISTS "${_bm_scape}/mesh014.off")
+    add_executable(scape_match scape_match.cpp)
+    target_link_libraries(scape_match PRIVATE bilateral_map_support bilateral_map_warnings)
+    add_test(NAME scape_match COMMAND scape_match ${_bm_scape})
+    set_tests_properties(scape_match PROPERTIES COST 80)
+  endif()
   # A fresh build has no test timings, and ctest would start the tests in the order written,
   # this longest one (14 s in the gcc suite, 21 s under the sanitizers) among the last, with one
   # core idle meanwhile: a cost makes it start first. Likewise the consumers (5 s each).

@@ -10,26 +10,16 @@
 #include <cstdio>
 #include <string>
 
-#include "mesh_io.hpp"
+#include "cli.hpp"
 
 #ifdef BILATERAL_MAP_USE_INSTANCES
 #include "instances.hpp"
 #endif
 
 namespace bm = bilateral_map;
-using MeshD = bm::Mesh<double, std::uint32_t>;
+using MeshD = cli::MeshD;
 
 namespace {
-
-MeshD load(const std::string& path) {
-  const mesh_io::ReadResult read = mesh_io::read_mesh(path);
-  if (!read.ok) std::fprintf(stderr, "%s\n", read.error.c_str()), std::exit(2);
-  auto mesh = MeshD::build_strided(read.mesh.positions.data(), read.mesh.vertex_count(), 24,
-                                   read.mesh.triangles.data(), read.mesh.triangles.size());
-  if (!mesh)
-    std::fprintf(stderr, "%s: %s\n", path.c_str(), mesh.status().message().c_str()), std::exit(2);
-  return std::move(*mesh);
-}
 
 // The mean normalised geodesic error at every 50th vertex of A (SCAPE's vertex v is the same
 // point on every pose; unmatched counts 1), by the edge graph's distances on B.
@@ -54,7 +44,10 @@ double mean_error(const MeshD& b, const bm::DenseCorrespondence<double, std::uin
 int main(int argc, char** argv) {
   if (argc != 2) return std::fprintf(stderr, "usage: scape_match DIR\n"), 2;
   const std::string dir = std::string(argv[1]) + "/";
-  const MeshD a = load(dir + "mesh014.off"), b = load(dir + "mesh068.off");
+  MeshD a, b;
+  if (!cli::load_mesh(dir + "mesh014.off", cli::Loading{}, "scape_match", a) ||
+      !cli::load_mesh(dir + "mesh068.off", cli::Loading{}, "scape_match", b))
+    return 2;
   bm::MatchOptions options;  // the defaults, as the tool runs them
   options.execution.threads = 2;
   auto c = bm::match(a, b, options);

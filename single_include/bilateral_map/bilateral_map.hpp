@@ -9527,8 +9527,7 @@ Status challenge_rivals(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>&
                         const std::vector<SpectralBasis<Scalar, Index>>& bases,
                         const CurvatureScore<Scalar, Index>& curvature, bool regional, Slot&& slot,
                         std::size_t first, Candidate<Scalar, Index>& best) {
-  Candidate<Scalar, Index> beaten;
-  bool was_beaten = false;
+  Result<Candidate<Scalar, Index>> beaten = Status(Error::invalid_argument, "not beaten");
   auto challenge = [&](Result<Candidate<Scalar, Index>> other, bool by_tear,
                        bool keep_loser) -> Status {
     if (!other) return other.status().code() == Error::cancelled ? other.status() : Status{};
@@ -9536,7 +9535,7 @@ Status challenge_rivals(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>&
     const bool better =
         by_tear ? regional_better(a, b, *other, best) : other->curvature < best.curvature;
     if (better && (!flagged(*other) || flagged(best))) {
-      if (keep_loser) beaten = std::move(best), was_beaten = true;
+      if (keep_loser) beaten = std::move(best);
       best = std::move(*other);
     }
     return {};
@@ -9545,13 +9544,12 @@ Status challenge_rivals(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>&
       !status)
     return status;
   if (!regional) return {};
-  const Candidate<Scalar, Index>* of[2] = {&best, was_beaten ? &beaten : nullptr};
-  std::vector<char> away[2];
-  for (std::size_t k = 0; k < 2; ++k)
-    if (of[k]) away[k] = turned_features(a, b, *of[k], bases[0]);
-  for (std::size_t k = 0; k < 2; ++k) {
-    if (away[k].empty()) continue;
-    auto other = rival(a, b, *of[k], options, bases, slot(first + 1 + k), away[k]);
+  // The map kept so far first: its regional rival is made before any challenge moves `best`.
+  const Candidate<Scalar, Index>* of[2] = {&best, beaten ? &*beaten : nullptr};
+  for (std::size_t k = 0; k < 2 && of[k]; ++k) {
+    const std::vector<char> away = turned_features(a, b, *of[k], bases[0]);
+    if (away.empty()) continue;
+    auto other = rival(a, b, *of[k], options, bases, slot(first + 1 + k), away);
     if (Status status = challenge(std::move(other), k == 0, false); !status) return status;
   }
   return {};

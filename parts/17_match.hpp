@@ -42,15 +42,15 @@ struct MatchOptions {
   // map keeps the wave kernel signatures (signature_distance) about as well as the right one,
   // its curvature not (docs/evaluation.md).
   std::size_t candidates = 2;
-  // And one more candidate, the rival of the best of them: a consistent matching kept away
-  // from that map's partners, which finds the matching a near-symmetry of the shapes makes (on
-  // a human body, the half turn, which keeps orientation), then again near its own map; it is
-  // kept when its refined map keeps the curvature better and the call would not flag it unless
-  // it flags the other too (docs/matching.md). With both chosen by curvature_distance instead
-  // of signature_distance, the mean error on every 4th TOSCA pair goes from 0.048 / 0.090 /
-  // 0.088 (complete / cut 40% / 5 holes) to 0.046 / 0.085 / 0.061, on every 4th SCAPE pair
-  // from 0.111 / 0.076 / 0.153 to 0.028 / 0.105 / 0.079 (docs/evaluation.md). A part of less
-  // than half of B's area gets no rival: no score we have chooses it there (docs/evaluation.md).
+  // And for each candidate, its rival: a consistent matching kept away from that map's partners,
+  // which finds the matching a near-symmetry of the shapes makes (on a human body, the half turn,
+  // which keeps orientation), then again near its own map; it is kept when its refined map keeps
+  // the curvature better and the call would not flag it unless it flags the other too
+  // (docs/matching.md). With both chosen by curvature_distance instead of signature_distance, the
+  // mean error on every 4th TOSCA pair goes from 0.048 / 0.090 / 0.088 (complete / cut 40% / 5
+  // holes) to 0.046 / 0.085 / 0.061, on every 4th SCAPE pair from 0.111 / 0.076 / 0.153 to 0.028 /
+  // 0.105 / 0.079 (docs/evaluation.md). A part of less than half of B's area gets no rival: no
+  // score we have chooses it there (docs/evaluation.md).
   bool rival = true;
   // And, when the map kept so far turns over on a tenth or more of A (detail::turned_region:
   // faces whose images face against B's normals, smoothed over A), its regional rival: the
@@ -67,6 +67,16 @@ struct MatchOptions {
   // with no right landmark is placed by distances to landmarks elsewhere, nearly the same on
   // either side of a body (docs/evaluation.md).
   bool regional_rival = true;
+  // The rivals above for each candidate, not only for the one whose own map keeps the curvature
+  // best; of the candidates so challenged, that one's map is kept unless another's keeps the
+  // curvature better by more than a twentieth (detail::challenged_better). On TOSCA's human
+  // bodies one sample count's candidate may lose while its rival is right: over all 284 TOSCA
+  // complete pairs the half-turned ones go from 5 to 3 (mean error 0.0375 -> 0.0356), the holed
+  // pairs of every 4th from 0.052 to 0.045; SCAPE's 71 complete pairs from 0.0388 to 0.0386,
+  // and one holed pair of every 4th gets worse (0.197 -> 0.543). It costs a fifth to two fifths
+  // more time (3.7 -> 4.6 s on a 5K TOSCA pair; false: the call as before; docs/evaluation.md,
+  // study 21).
+  bool rival_each_candidate = true;
   // Threads and progress for the whole call: one scale from 0 to a total that is the same in
   // every call; done never decreases, and the last call has done == total.
   Execution execution;

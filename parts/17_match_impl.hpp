@@ -532,9 +532,9 @@ bool regional_better(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
 // signature_distance; on TOSCA (71) 0.049 at all three, against 0.047 (docs/evaluation.md).
 inline constexpr double curvature_radius = 0.04;
 
-// The rival of `best` and, with `regional`, the regional rivals (best_candidate), the i-th made
-// on the progress of slot(first + i); each that wins replaces `best`. A rival is kept when its
-// refined map keeps the curvature better (the regional rival of the map kept so far: when
+// The rival of a candidate, `best`, and with `regional` its regional rivals (best_candidate), the
+// i-th made on the progress of slot(first + i); each that wins replaces `best`. A rival is kept
+// when its refined map keeps the curvature better (the regional rival of the map kept so far: when
 // regional_better) and the call would not flag it unless it flags the other too: where the
 // score cannot tell (a shape with an exact symmetry), a matching made under constraints must not
 // trade a confident map for one the call would flag.
@@ -580,15 +580,36 @@ Status challenge_rivals(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>&
   return {};
 }
 
+// Whether a candidate challenged by its rivals (challenge_rivals), now `next`, is kept over the
+// one kept so far, `best`, when their own candidate maps kept the curvature `own` and
+// `best_own`: the challengers of the candidate whose own map keeps the curvature best are kept,
+// unless the other's keep it better by more than candidate_margin (a share of theirs). The
+// curvature_distance of two right maps of one pair differs by about that much (the median
+// spread among the right maps made for a pair: 0.068 on TOSCA, 0.040 on SCAPE), and a half-turned
+// map made from a wrong candidate may come within it of a right one (SCAPE mesh021 -> mesh045:
+// 3.408 against 3.438). Over the 355 complete TOSCA and SCAPE pairs every margin from 0.02 to
+// 0.10 kept the same half-turned pairs (study 21, docs/evaluation.md).
+inline constexpr double candidate_margin = 0.05;
+
+template <class Scalar, class Index>
+bool challenged_better(const Candidate<Scalar, Index>& next, double own,
+                       const Candidate<Scalar, Index>& best, double best_own) {
+  if (own < best_own) return !(best.curvature < (1 - candidate_margin) * next.curvature);
+  return next.curvature < (1 - candidate_margin) * best.curvature;
+}
+
 // The sparse stage and the dense map on the meshes given, on [0, end) of match()'s scale: the
-// bases, then each candidate, the rival of the best of them and, where the map kept so far
-// turns over a tenth of A, its regional rival, and where the candidate the rival beat does, that
-// one's too (none on a small_part); the one whose refined map keeps the shapes' mean curvature
-// best (the least curvature_distance, at the first candidate's part_ratio) is kept, the
-// regional rival of the map kept so far by regional_better. A human body turned
-// half around keeps its wave kernel
-// signatures (signature_distance) about as well as the right map does, and its curvature not
-// (docs/evaluation.md). Only the first candidate's errors are the call's (and a cancel): a
+// bases, then each candidate with its own challengers (challenge_rivals: its rival and, where the
+// map kept so far turns over a tenth of A, its regional rival, and where the candidate the rival
+// beat does, that one's too; none on a small_part); of the candidates so challenged, the one
+// whose refined map keeps the shapes' mean curvature best (the least curvature_distance, at the
+// first candidate's part_ratio) is kept (without MatchOptions::rival_each_candidate, the best
+// candidate alone is challenged, after the last). Each candidate is challenged: on
+// TOSCA's victoria21 -> victoria4 the 70-sample candidate (error 0.31) loses to the 50-sample
+// one (0.27), both half-turned, and its rival is right (0.05) and keeps the curvature best of
+// every map made (docs/evaluation.md, study 21). A human body turned half around keeps its wave
+// kernel signatures (signature_distance) about as well as the right map does, and its curvature
+// not (docs/evaluation.md). Only the first candidate's errors are the call's (and a cancel): a
 // later one that cannot be made (more samples than the mesh has vertices, or a rival matching
 // with too few matches) is left out.
 template <class Scalar, class Index>
@@ -607,9 +628,12 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   const std::size_t begin = refine ? 1000 : 0;
   // A map allowed to mirror (DenseOptions::mirror) turns over by design: nothing to mend.
   const bool with_regional = with_rival && options.regional_rival && !options.dense_options.mirror;
-  const std::size_t share =
-      (end - begin) / (count + (with_rival ? 1 : 0) + (with_regional ? 2 : 0));
-  // The progress of the i-th map made: candidates, then the rival, then the regional rivals.
+  // The progress slots: each candidate, then its rival and regional rivals (after the last
+  // candidate, once, when only the best is challenged).
+  const bool each = with_rival && options.rival_each_candidate;
+  const std::size_t rivals = (with_rival ? 1 : 0) + (with_regional ? 2 : 0);
+  const std::size_t per_candidate = 1 + (each ? rivals : 0);
+  const std::size_t share = (end - begin) / (count * per_candidate + (each ? 0 : rivals));
   auto slot = [&](std::size_t i) {
     return phase_of(execution, begin + i * share, begin + (i + 1) * share, match_total);
   };
@@ -624,13 +648,10 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   // `samples`, where its thresholds were chosen, as well as the kept one's: a pair with no
   // correspondence (TOSCA's horse0 -> michael0) can have a later candidate that passes them.
   bool first_doubtful = false;
-  auto kept = [&](Result<Candidate<Scalar, Index>> c) {
-    if (c)
-      c->doubted = first_doubtful || doubtful_matches(c->matches, c->described.first.fields.size());
-    return c;
-  };
+  double best_own = 0;  // the curvature_distance of the candidate `best` was challenged from
   for (std::size_t c = 0; c < count; ++c) {
-    auto next = candidate(a, b, candidate_samples(options.samples, c), options, *bases, slot(c),
+    const std::size_t first = c * per_candidate;
+    auto next = candidate(a, b, candidate_samples(options.samples, c), options, *bases, slot(first),
                           c == 0 ? nullptr : &last);
     if (!next && (c == 0 || next.status().code() == Error::cancelled)) return next.status();
     if (!next) continue;
@@ -640,14 +661,28 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
       if (scored) curvature = {a, b, part_ratio(a, b, next->dense), curvature_radius};
     }
     if (scored) next->curvature = curvature(next->dense);
-    if (c == 0 || next->curvature < best->curvature) best = std::move(next);
+    const double own = next->curvature;
+    if (each && !small_part(a, b, next->dense)) {
+      if (Status status = challenge_rivals(a, b, options, *bases, curvature, with_regional, slot,
+                                           first + 1, *next);
+          !status)
+        return status;
+    }
+    if (c == 0 || challenged_better(*next, own, *best, best_own)) {
+      best = std::move(next);
+      best_own = own;
+    }
   }
-  if (!with_rival || !best || small_part(a, b, best->dense)) return kept(std::move(best));
-  if (Status status =
-          challenge_rivals(a, b, options, *bases, curvature, with_regional, slot, count, *best);
-      !status)
-    return status;
-  return kept(std::move(best));
+  if (with_rival && !each && best && !small_part(a, b, best->dense)) {
+    if (Status status =
+            challenge_rivals(a, b, options, *bases, curvature, with_regional, slot, count, *best);
+        !status)
+      return status;
+  }
+  if (best)
+    best->doubted =
+        first_doubtful || doubtful_matches(best->matches, best->described.first.fields.size());
+  return best;
 }
 
 // The correspondence of the kept candidate, with the sparse matches given (on the shapes:

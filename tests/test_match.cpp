@@ -188,6 +188,28 @@ TEST_CASE(
   CHECK_FALSE(plain.rival);
 }
 
+// On the test figure the rivals never win (each candidate's challenged map is its own), so the
+// rule is checked on its own here and in tosca_match beside the data (victoria21 -> victoria4).
+TEST_CASE("the other candidate's challenged map is kept only when it wins by the margin") {
+  using Candidate = bm::detail::Candidate<double, std::uint32_t>;
+  const double margin = bm::detail::candidate_margin;
+  REQUIRE(margin > 0);
+  REQUIRE(margin < 0.5);
+  Candidate kept, next;
+  kept.curvature = 4.0;  // challenged from a candidate of its own 4.2
+  // The next candidate's own map keeps the curvature worse (4.5): its challengers must win by
+  // the margin.
+  next.curvature = 4.0 * (1 - margin / 2);
+  CHECK_FALSE(bm::detail::challenged_better(next, 4.5, kept, 4.2));
+  next.curvature = 4.0 * (1 - 2 * margin);
+  CHECK(bm::detail::challenged_better(next, 4.5, kept, 4.2));
+  // Its own map keeps it better (4.1): its challengers are kept unless the other's win by it.
+  next.curvature = 4.0 * (1 + margin / 2);
+  CHECK(bm::detail::challenged_better(next, 4.1, kept, 4.2));
+  next.curvature = 4.0 / (1 - 2 * margin);
+  CHECK_FALSE(bm::detail::challenged_better(next, 4.1, kept, 4.2));
+}
+
 TEST_CASE("match keeps the regional rival only when its map keeps curvature better") {
   const mesh_io::MeshData rest = figure::make(0.12);
   const MeshD a = build_ok(rest), b = build_ok(figure::pose(rest, {0.3, 0.2, 0.1, 0.1}));

@@ -1,11 +1,17 @@
 // On TOSCA shapes (when the dataset sits beside the checkout): match() gives the matches of the
-// step-by-step functions with the same options, and low_confidence tells pairs of the same
-// class from pairs with no correspondence (a cat and a man, a horse and a man). Exits 1 on a
-// failed check, naming it.
+// step-by-step functions with the same options, low_confidence tells pairs of the same class
+// from pairs with no correspondence (a cat and a man, a horse and a man), and a pair once
+// mapped half turned around comes out right: victoria21 -> victoria4, whose 70-sample candidate
+// (0.31) loses to the 50-sample one (0.27) while its rival is right (0.05; docs/evaluation.md,
+// study 21). Exits 1 on a failed check, naming it.
 //   tosca_match DIR
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <string>
+#include <vector>
 
 #include "mesh_io.hpp"
 
@@ -26,6 +32,35 @@ MeshD load(const std::string& path) {
   if (!mesh)
     std::fprintf(stderr, "%s: %s\n", path.c_str(), mesh.status().message().c_str()), std::exit(2);
   return std::move(*mesh);
+}
+
+// The ground truth: line i of corres/NAME.vts is the 1-based vertex at common point i.
+std::vector<std::uint32_t> truth(const std::string& dir, const std::string& name) {
+  std::ifstream in(dir + "corres/" + name + ".vts");
+  std::vector<std::uint32_t> out;
+  for (long long v = 0; in >> v;) out.push_back(static_cast<std::uint32_t>(v - 1));
+  if (out.empty()) std::fprintf(stderr, "%s: no ground truth\n", name.c_str()), std::exit(2);
+  return out;
+}
+
+// The mean normalised geodesic error at every 25th common point (unmatched counts 1), by the
+// edge graph's distances on B.
+double mean_error(const std::string& dir, const std::string& a_name, const std::string& b_name,
+                  const MeshD& b, const bm::DenseCorrespondence<double, std::uint32_t>& map) {
+  const std::vector<std::uint32_t> ta = truth(dir, a_name), tb = truth(dir, b_name);
+  const double unit = std::sqrt(static_cast<double>(b.total_area()));
+  double sum = 0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < std::min(ta.size(), tb.size()); i += 25, ++count) {
+    if (ta[i] >= map.image.size() || map.image[ta[i]] == map.unmatched) {
+      sum += 1;
+      continue;
+    }
+    auto d = bm::geodesic_distances(b, std::vector<std::uint32_t>{tb[i]});
+    if (!d) std::fprintf(stderr, "%s\n", d.status().message().c_str()), std::exit(2);
+    sum += std::min(1.0, static_cast<double>((*d)[map.image[ta[i]]]) / unit);
+  }
+  return sum / static_cast<double>(count);
 }
 
 int failures = 0;
@@ -92,5 +127,12 @@ int main(int argc, char** argv) {
     check(found && found->low_confidence == p.low,
           std::string(p.a) + " -> " + p.b + (p.low ? " is flagged" : " is not flagged"));
   }
+  const MeshD victoria21 = load(dir + "victoria21.off"), victoria4 = load(dir + "victoria4.off");
+  auto turned = bm::match(victoria21, victoria4, defaults);
+  const double error =
+      turned ? mean_error(dir, "victoria21", "victoria4", victoria4, turned->dense) : 1.0;
+  std::printf("victoria21 -> victoria4: mean error %.3f\n", error);
+  check(turned && error < 0.1 && !turned->low_confidence,
+        "victoria21 -> victoria4 is mapped right (not half turned), unflagged");
   return failures ? 1 : 0;
 }

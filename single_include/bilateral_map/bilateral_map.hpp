@@ -1729,15 +1729,15 @@ struct MatchOptions {
   // map keeps the wave kernel signatures (signature_distance) about as well as the right one,
   // its curvature not (docs/evaluation.md).
   std::size_t candidates = 2;
-  // And one more candidate, the rival of the best of them: a consistent matching kept away
-  // from that map's partners, which finds the matching a near-symmetry of the shapes makes (on
-  // a human body, the half turn, which keeps orientation), then again near its own map; it is
-  // kept when its refined map keeps the curvature better and the call would not flag it unless
-  // it flags the other too (docs/matching.md). With both chosen by curvature_distance instead
-  // of signature_distance, the mean error on every 4th TOSCA pair goes from 0.048 / 0.090 /
-  // 0.088 (complete / cut 40% / 5 holes) to 0.046 / 0.085 / 0.061, on every 4th SCAPE pair
-  // from 0.111 / 0.076 / 0.153 to 0.028 / 0.105 / 0.079 (docs/evaluation.md). A part of less
-  // than half of B's area gets no rival: no score we have chooses it there (docs/evaluation.md).
+  // And for each candidate, its rival: a consistent matching kept away from that map's partners,
+  // which finds the matching a near-symmetry of the shapes makes (on a human body, the half turn,
+  // which keeps orientation), then again near its own map; it is kept when its refined map keeps
+  // the curvature better and the call would not flag it unless it flags the other too
+  // (docs/matching.md). With both chosen by curvature_distance instead of signature_distance, the
+  // mean error on every 4th TOSCA pair goes from 0.048 / 0.090 / 0.088 (complete / cut 40% / 5
+  // holes) to 0.046 / 0.085 / 0.061, on every 4th SCAPE pair from 0.111 / 0.076 / 0.153 to 0.028 /
+  // 0.105 / 0.079 (docs/evaluation.md). A part of less than half of B's area gets no rival: no
+  // score we have chooses it there (docs/evaluation.md).
   bool rival = true;
   // And, when the map kept so far turns over on a tenth or more of A (detail::turned_region:
   // faces whose images face against B's normals, smoothed over A), its regional rival: the
@@ -1754,6 +1754,16 @@ struct MatchOptions {
   // with no right landmark is placed by distances to landmarks elsewhere, nearly the same on
   // either side of a body (docs/evaluation.md).
   bool regional_rival = true;
+  // The rivals above for each candidate, not only for the one whose own map keeps the curvature
+  // best; of the candidates so challenged, that one's map is kept unless another's keeps the
+  // curvature better by more than a twentieth (detail::challenged_better). On TOSCA's human
+  // bodies one sample count's candidate may lose while its rival is right: over all 284 TOSCA
+  // complete pairs the half-turned ones go from 5 to 3 (mean error 0.0375 -> 0.0356), the holed
+  // pairs of every 4th from 0.052 to 0.045; SCAPE's 71 complete pairs from 0.0388 to 0.0386,
+  // and one holed pair of every 4th gets worse (0.197 -> 0.543). It costs a fifth to two fifths
+  // more time (3.7 -> 4.6 s on a 5K TOSCA pair; false: the call as before; docs/evaluation.md,
+  // study 21).
+  bool rival_each_candidate = true;
   // Threads and progress for the whole call: one scale from 0 to a total that is the same in
   // every call; done never decreases, and the last call has done == total.
   Execution execution;
@@ -9507,9 +9517,9 @@ bool regional_better(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
 // signature_distance; on TOSCA (71) 0.049 at all three, against 0.047 (docs/evaluation.md).
 inline constexpr double curvature_radius = 0.04;
 
-// The rival of `best` and, with `regional`, the regional rivals (best_candidate), the i-th made
-// on the progress of slot(first + i); each that wins replaces `best`. A rival is kept when its
-// refined map keeps the curvature better (the regional rival of the map kept so far: when
+// The rival of a candidate, `best`, and with `regional` its regional rivals (best_candidate), the
+// i-th made on the progress of slot(first + i); each that wins replaces `best`. A rival is kept
+// when its refined map keeps the curvature better (the regional rival of the map kept so far: when
 // regional_better) and the call would not flag it unless it flags the other too: where the
 // score cannot tell (a shape with an exact symmetry), a matching made under constraints must not
 // trade a confident map for one the call would flag.
@@ -9555,15 +9565,36 @@ Status challenge_rivals(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>&
   return {};
 }
 
+// Whether a candidate challenged by its rivals (challenge_rivals), now `next`, is kept over the
+// one kept so far, `best`, when their own candidate maps kept the curvature `own` and
+// `best_own`: the challengers of the candidate whose own map keeps the curvature best are kept,
+// unless the other's keep it better by more than candidate_margin (a share of theirs). The
+// curvature_distance of two right maps of one pair differs by about that much (the median
+// spread among the right maps made for a pair: 0.068 on TOSCA, 0.040 on SCAPE), and a half-turned
+// map made from a wrong candidate may come within it of a right one (SCAPE mesh021 -> mesh045:
+// 3.408 against 3.438). Over the 355 complete TOSCA and SCAPE pairs every margin from 0.02 to
+// 0.10 kept the same half-turned pairs (study 21, docs/evaluation.md).
+inline constexpr double candidate_margin = 0.05;
+
+template <class Scalar, class Index>
+bool challenged_better(const Candidate<Scalar, Index>& next, double own,
+                       const Candidate<Scalar, Index>& best, double best_own) {
+  if (own < best_own) return !(best.curvature < (1 - candidate_margin) * next.curvature);
+  return next.curvature < (1 - candidate_margin) * best.curvature;
+}
+
 // The sparse stage and the dense map on the meshes given, on [0, end) of match()'s scale: the
-// bases, then each candidate, the rival of the best of them and, where the map kept so far
-// turns over a tenth of A, its regional rival, and where the candidate the rival beat does, that
-// one's too (none on a small_part); the one whose refined map keeps the shapes' mean curvature
-// best (the least curvature_distance, at the first candidate's part_ratio) is kept, the
-// regional rival of the map kept so far by regional_better. A human body turned
-// half around keeps its wave kernel
-// signatures (signature_distance) about as well as the right map does, and its curvature not
-// (docs/evaluation.md). Only the first candidate's errors are the call's (and a cancel): a
+// bases, then each candidate with its own challengers (challenge_rivals: its rival and, where the
+// map kept so far turns over a tenth of A, its regional rival, and where the candidate the rival
+// beat does, that one's too; none on a small_part); of the candidates so challenged, the one
+// whose refined map keeps the shapes' mean curvature best (the least curvature_distance, at the
+// first candidate's part_ratio) is kept (without MatchOptions::rival_each_candidate, the best
+// candidate alone is challenged, after the last). Each candidate is challenged: on
+// TOSCA's victoria21 -> victoria4 the 70-sample candidate (error 0.31) loses to the 50-sample
+// one (0.27), both half-turned, and its rival is right (0.05) and keeps the curvature best of
+// every map made (docs/evaluation.md, study 21). A human body turned half around keeps its wave
+// kernel signatures (signature_distance) about as well as the right map does, and its curvature
+// not (docs/evaluation.md). Only the first candidate's errors are the call's (and a cancel): a
 // later one that cannot be made (more samples than the mesh has vertices, or a rival matching
 // with too few matches) is left out.
 template <class Scalar, class Index>
@@ -9582,9 +9613,12 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   const std::size_t begin = refine ? 1000 : 0;
   // A map allowed to mirror (DenseOptions::mirror) turns over by design: nothing to mend.
   const bool with_regional = with_rival && options.regional_rival && !options.dense_options.mirror;
-  const std::size_t share =
-      (end - begin) / (count + (with_rival ? 1 : 0) + (with_regional ? 2 : 0));
-  // The progress of the i-th map made: candidates, then the rival, then the regional rivals.
+  // The progress slots: each candidate, then its rival and regional rivals (after the last
+  // candidate, once, when only the best is challenged).
+  const bool each = with_rival && options.rival_each_candidate;
+  const std::size_t rivals = (with_rival ? 1 : 0) + (with_regional ? 2 : 0);
+  const std::size_t per_candidate = 1 + (each ? rivals : 0);
+  const std::size_t share = (end - begin) / (count * per_candidate + (each ? 0 : rivals));
   auto slot = [&](std::size_t i) {
     return phase_of(execution, begin + i * share, begin + (i + 1) * share, match_total);
   };
@@ -9599,13 +9633,10 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   // `samples`, where its thresholds were chosen, as well as the kept one's: a pair with no
   // correspondence (TOSCA's horse0 -> michael0) can have a later candidate that passes them.
   bool first_doubtful = false;
-  auto kept = [&](Result<Candidate<Scalar, Index>> c) {
-    if (c)
-      c->doubted = first_doubtful || doubtful_matches(c->matches, c->described.first.fields.size());
-    return c;
-  };
+  double best_own = 0;  // the curvature_distance of the candidate `best` was challenged from
   for (std::size_t c = 0; c < count; ++c) {
-    auto next = candidate(a, b, candidate_samples(options.samples, c), options, *bases, slot(c),
+    const std::size_t first = c * per_candidate;
+    auto next = candidate(a, b, candidate_samples(options.samples, c), options, *bases, slot(first),
                           c == 0 ? nullptr : &last);
     if (!next && (c == 0 || next.status().code() == Error::cancelled)) return next.status();
     if (!next) continue;
@@ -9615,14 +9646,28 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
       if (scored) curvature = {a, b, part_ratio(a, b, next->dense), curvature_radius};
     }
     if (scored) next->curvature = curvature(next->dense);
-    if (c == 0 || next->curvature < best->curvature) best = std::move(next);
+    const double own = next->curvature;
+    if (each && !small_part(a, b, next->dense)) {
+      if (Status status = challenge_rivals(a, b, options, *bases, curvature, with_regional, slot,
+                                           first + 1, *next);
+          !status)
+        return status;
+    }
+    if (c == 0 || challenged_better(*next, own, *best, best_own)) {
+      best = std::move(next);
+      best_own = own;
+    }
   }
-  if (!with_rival || !best || small_part(a, b, best->dense)) return kept(std::move(best));
-  if (Status status =
-          challenge_rivals(a, b, options, *bases, curvature, with_regional, slot, count, *best);
-      !status)
-    return status;
-  return kept(std::move(best));
+  if (with_rival && !each && best && !small_part(a, b, best->dense)) {
+    if (Status status =
+            challenge_rivals(a, b, options, *bases, curvature, with_regional, slot, count, *best);
+        !status)
+      return status;
+  }
+  if (best)
+    best->doubted =
+        first_doubtful || doubtful_matches(best->matches, best->described.first.fields.size());
+  return best;
 }
 
 // The correspondence of the kept candidate, with the sparse matches given (on the shapes:

@@ -5,12 +5,13 @@
 // on a failed check, naming it.
 //   scape_match DIR
 
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
+#include <numeric>
 #include <string>
+#include <vector>
 
 #include "cli.hpp"
+#include "pair_error.hpp"
 
 #ifdef BILATERAL_MAP_USE_INSTANCES
 #include "instances.hpp"
@@ -18,28 +19,6 @@
 
 namespace bm = bilateral_map;
 using MeshD = cli::MeshD;
-
-namespace {
-
-// The mean normalised geodesic error at every 50th vertex of A (SCAPE's vertex v is the same
-// point on every pose; unmatched counts 1), by the edge graph's distances on B.
-double mean_error(const MeshD& b, const bm::DenseCorrespondence<double, std::uint32_t>& map) {
-  const double unit = std::sqrt(static_cast<double>(b.total_area()));
-  double sum = 0;
-  std::size_t count = 0;
-  for (std::uint32_t v = 0; v < map.image.size(); v += 50, ++count) {
-    if (map.image[v] == map.unmatched) {
-      sum += 1;
-      continue;
-    }
-    auto d = bm::geodesic_distances(b, std::vector<std::uint32_t>{v});
-    if (!d) std::fprintf(stderr, "%s\n", d.status().message().c_str()), std::exit(2);
-    sum += std::min(1.0, static_cast<double>((*d)[map.image[v]]) / unit);
-  }
-  return sum / static_cast<double>(count);
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   if (argc != 2) return std::fprintf(stderr, "usage: scape_match DIR\n"), 2;
@@ -52,7 +31,10 @@ int main(int argc, char** argv) {
   options.execution.threads = 2;
   auto c = bm::match(a, b, options);
   if (!c) return std::fprintf(stderr, "%s\n", c.status().message().c_str()), 1;
-  const double error = mean_error(b, c->dense);
+  // SCAPE's vertex v is the same point on every pose.
+  std::vector<std::uint32_t> same(a.vertex_count());
+  std::iota(same.begin(), same.end(), std::uint32_t{0});
+  const double error = pair_error(b, c->dense, same, same, 50);
   std::printf("mesh014 -> mesh068: mean error %.3f, rival %d, regional rival %d\n", error, c->rival,
               c->regional_rival);
   const bool ok = error < 0.1 && c->regional_rival && !c->low_confidence;

@@ -6,14 +6,13 @@
 // study 21). Exits 1 on a failed check, naming it.
 //   tosca_match DIR
 
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <string>
 #include <vector>
 
+#include "dataset.hpp"
 #include "mesh_io.hpp"
+#include "pair_error.hpp"
 
 #ifdef BILATERAL_MAP_USE_INSTANCES
 #include "instances.hpp"
@@ -34,33 +33,13 @@ MeshD load(const std::string& path) {
   return std::move(*mesh);
 }
 
-// The ground truth: line i of corres/NAME.vts is the 1-based vertex at common point i.
-std::vector<std::uint32_t> truth(const std::string& dir, const std::string& name) {
-  std::ifstream in(dir + "corres/" + name + ".vts");
+// The ground truth: line i of corres/NAME.vts is the 1-based vertex of NAME at common point i.
+std::vector<std::uint32_t> truth(const std::string& dir, const std::string& name,
+                                 const MeshD& mesh) {
   std::vector<std::uint32_t> out;
-  for (long long v = 0; in >> v;) out.push_back(static_cast<std::uint32_t>(v - 1));
-  if (out.empty()) std::fprintf(stderr, "%s: no ground truth\n", name.c_str()), std::exit(2);
+  if (!dataset::detail::read_indices(dir + "corres/" + name + ".vts", out, mesh.vertex_count()))
+    std::fprintf(stderr, "%s: missing or bad ground truth\n", name.c_str()), std::exit(2);
   return out;
-}
-
-// The mean normalised geodesic error at every 25th common point (unmatched counts 1), by the
-// edge graph's distances on B.
-double mean_error(const std::string& dir, const std::string& a_name, const std::string& b_name,
-                  const MeshD& b, const bm::DenseCorrespondence<double, std::uint32_t>& map) {
-  const std::vector<std::uint32_t> ta = truth(dir, a_name), tb = truth(dir, b_name);
-  const double unit = std::sqrt(static_cast<double>(b.total_area()));
-  double sum = 0;
-  std::size_t count = 0;
-  for (std::size_t i = 0; i < std::min(ta.size(), tb.size()); i += 25, ++count) {
-    if (ta[i] >= map.image.size() || map.image[ta[i]] == map.unmatched) {
-      sum += 1;
-      continue;
-    }
-    auto d = bm::geodesic_distances(b, std::vector<std::uint32_t>{tb[i]});
-    if (!d) std::fprintf(stderr, "%s\n", d.status().message().c_str()), std::exit(2);
-    sum += std::min(1.0, static_cast<double>((*d)[map.image[ta[i]]]) / unit);
-  }
-  return sum / static_cast<double>(count);
 }
 
 int failures = 0;
@@ -130,7 +109,9 @@ int main(int argc, char** argv) {
   const MeshD victoria21 = load(dir + "victoria21.off"), victoria4 = load(dir + "victoria4.off");
   auto turned = bm::match(victoria21, victoria4, defaults);
   const double error =
-      turned ? mean_error(dir, "victoria21", "victoria4", victoria4, turned->dense) : 1.0;
+      turned ? pair_error(victoria4, turned->dense, truth(dir, "victoria21", victoria21),
+                          truth(dir, "victoria4", victoria4), 25)
+             : 1.0;
   std::printf("victoria21 -> victoria4: mean error %.3f\n", error);
   check(turned && error < 0.1 && !turned->low_confidence,
         "victoria21 -> victoria4 is mapped right (not half turned), unflagged");

@@ -9634,6 +9634,11 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   // correspondence (TOSCA's horse0 -> michael0) can have a later candidate that passes them.
   bool first_doubtful = false;
   double best_own = 0;  // the curvature_distance of the candidate `best` was challenged from
+  // A candidate's rivals, from progress slot `first` on (none on a small part).
+  auto challenge = [&](Candidate<Scalar, Index>& c, std::size_t first) -> Status {
+    if (small_part(a, b, c.dense)) return {};
+    return challenge_rivals(a, b, options, *bases, curvature, with_regional, slot, first, c);
+  };
   for (std::size_t c = 0; c < count; ++c) {
     const std::size_t first = c * per_candidate;
     auto next = candidate(a, b, candidate_samples(options.samples, c), options, *bases, slot(first),
@@ -9647,23 +9652,15 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
     }
     if (scored) next->curvature = curvature(next->dense);
     const double own = next->curvature;
-    if (each && !small_part(a, b, next->dense)) {
-      if (Status status = challenge_rivals(a, b, options, *bases, curvature, with_regional, slot,
-                                           first + 1, *next);
-          !status)
-        return status;
-    }
+    if (each)
+      if (Status status = challenge(*next, first + 1); !status) return status;
     if (c == 0 || challenged_better(*next, own, *best, best_own)) {
       best = std::move(next);
       best_own = own;
     }
   }
-  if (with_rival && !each && best && !small_part(a, b, best->dense)) {
-    if (Status status =
-            challenge_rivals(a, b, options, *bases, curvature, with_regional, slot, count, *best);
-        !status)
-      return status;
-  }
+  if (with_rival && !each && best)
+    if (Status status = challenge(*best, count); !status) return status;
   if (best)
     best->doubted =
         first_doubtful || doubtful_matches(best->matches, best->described.first.fields.size());

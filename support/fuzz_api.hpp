@@ -496,6 +496,7 @@ inline void run(const std::uint8_t* data, std::size_t size) {
         options.candidates = d.below(4);
         options.rival = d.coin();
         options.regional_rival = d.coin();
+        options.rival_each_candidate = d.coin();
         options.execution = batch(d);
         const Mesh& other = d.pick(meshes);
         guarded([&] {

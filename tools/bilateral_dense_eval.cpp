@@ -4,7 +4,7 @@
 //                        [--features 50] [--threads 2] [--matching consistent|voting]
 //                        [--nearest K] [--rounds R] [--refine N] [--top S]
 //                        [--search local|exact] [--spectral K] [--match C] [--no-rival]
-//                        [--no-regional-rival]
+//                        [--no-regional-rival] [--best-candidate-rivals]
 //                        [--same-count]
 //                        [--max-samples M] [--consistent-candidates K] [--alpha A]
 //                        [--skip-bordered]
@@ -55,7 +55,8 @@ const char* const usage =
     "N]\n"
     "                            [--matching consistent|voting] [--nearest K] [--rounds R]\n"
     "                            [--refine N] [--top S] [--search local|exact] [--spectral K]\n"
-    "                            [--match C] [--no-rival] [--no-regional-rival] [--same-count]\n"
+    "                            [--match C] [--no-rival] [--no-regional-rival]\n"
+    "                            [--best-candidate-rivals] [--same-count]\n"
     "                            [--max-samples M]\n"
     "                            [--consistent-candidates K] [--alpha A] [--skip-bordered]\n"
     "                            [--bridge-holes S]\n"
@@ -69,8 +70,10 @@ const char* const usage =
     "refine_points, top and search; --spectral K refines the map in Laplace-Beltrami bases\n"
     "of K eigenfunctions (refine_dense, RefineOptions' defaults with last K; 0, the default:\n"
     "not refined); --match C makes each pair by bm::match instead (its samples, C candidates,\n"
-    "refined with --spectral, and the best one's rival; all of it timed; --no-rival: without\n"
-    "MatchOptions' rival; --no-regional-rival: without its regional_rival; --same-count: the\n"
+    "refined with --spectral, and each one's rivals; all of it timed; --no-rival: without\n"
+    "MatchOptions' rival; --no-regional-rival: without its regional_rival;\n"
+    "--best-candidate-rivals: the rivals of the best candidate alone, not of each\n"
+    "(MatchOptions' rival_each_candidate false); --same-count: the\n"
     "same sample count on both\n"
     "shapes, not alike; --max-samples M: MatchOptions' max_samples); --consistent-candidates\n"
     "K, --alpha A and --skip-bordered set ConsistentOptions' candidates, alpha and\n"
@@ -208,7 +211,8 @@ int main(int argc, char** argv) {
   unsigned threads = 2;
   bool voting = false, per_pair_lines = false, remeshed = false, same_count = false,
        only_remeshed = false, rival = bm::MatchOptions{}.rival,
-       regional_rival = bm::MatchOptions{}.regional_rival;
+       regional_rival = bm::MatchOptions{}.regional_rival,
+       rival_each_candidate = bm::MatchOptions{}.rival_each_candidate;
   bm::DenseOptions dense_options;
   bm::ConsistentOptions consistent;
   cli::Arguments args(argc, argv, tool);
@@ -264,6 +268,8 @@ int main(int argc, char** argv) {
       rival = false;
     } else if (args.is("--no-regional-rival")) {
       regional_rival = false;
+    } else if (args.is("--best-candidate-rivals")) {
+      rival_each_candidate = false;
     } else if (args.is("--remeshed") || args.is("--remeshed-only")) {
       if (!remesh::available())
         return args.usage_error("--remeshed needs meshoptimizer (Debian: libmeshoptimizer-dev)");
@@ -410,6 +416,7 @@ int main(int argc, char** argv) {
         options.candidates = candidates;
         options.rival = rival;
         options.regional_rival = regional_rival;
+        options.rival_each_candidate = rival_each_candidate;
         options.alike = !same_count;
         options.max_samples = max_samples;
         options.consistent = consistent;
@@ -528,10 +535,13 @@ int main(int argc, char** argv) {
      << "(nearest " << dense_options.nearest << ", " << dense_options.rounds << " rounds of "
      << dense_options.refine_points << " points, "
      << (dense_options.search == bm::Search::local ? "local" : "exact") << " search)"
-     << (candidates > 0 ? ", by `match` with " + std::to_string(candidates) + " candidates" +
-                              (rival ? " and the rival" : "") +
-                              (rival && regional_rival ? " and the regional rival" : "")
-                        : std::string())
+     << (candidates > 0
+             ? ", by `match` with " + std::to_string(candidates) + " candidates" +
+                   (rival ? " and the rival" : "") +
+                   (rival && regional_rival ? " and the regional rival" : "") +
+                   (rival ? (rival_each_candidate ? " of each candidate" : " of the best candidate")
+                          : "")
+             : std::string())
      << (spectral > 0 ? ", then `refine_dense` in bases of " + std::to_string(spectral) +
                             (candidates > 0 ? " eigenfunctions (all of it timed)"
                                             : " eigenfunctions (computed once per shape, "
@@ -547,6 +557,7 @@ int main(int argc, char** argv) {
      << (candidates > 0 ? " --match " + std::to_string(candidates) : std::string())
      << (candidates > 0 && !rival ? " --no-rival" : "")
      << (candidates > 0 && rival && !regional_rival ? " --no-regional-rival" : "")
+     << (candidates > 0 && rival && !rival_each_candidate ? " --best-candidate-rivals" : "")
      << (same_count ? " --same-count" : "")
      << (max_samples != bm::MatchOptions{}.max_samples
              ? " --max-samples " + std::to_string(max_samples)

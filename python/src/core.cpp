@@ -745,7 +745,8 @@ PYBIND11_MODULE(_core, m) {
       "match",
       [](const Mesh& a, const Mesh& b, std::size_t samples, bool alike, std::size_t max_samples,
          bool oriented, bool dense, bool refine, std::size_t candidates, bool rival,
-         bool regional_rival, bool surface_points, unsigned threads, const py::object& progress) {
+         bool regional_rival, bool rival_each_candidate, bool surface_points, unsigned threads,
+         const py::object& progress) {
         Progress p{progress, nullptr};
         bm::MatchOptions options;
         options.samples = samples;
@@ -757,6 +758,7 @@ PYBIND11_MODULE(_core, m) {
         options.candidates = candidates;
         options.rival = rival;
         options.regional_rival = regional_rival;
+        options.rival_each_candidate = rival_each_candidate;
         options.dense_options.surface_points = surface_points;
         options.execution = batch_options(threads, p);
         auto found = without_gil([&] { return bm::match(a, b, options); });
@@ -787,6 +789,7 @@ PYBIND11_MODULE(_core, m) {
       py::arg("candidates") = bm::MatchOptions{}.candidates,
       py::arg("rival") = bm::MatchOptions{}.rival,
       py::arg("regional_rival") = bm::MatchOptions{}.regional_rival,
+      py::arg("rival_each_candidate") = bm::MatchOptions{}.rival_each_candidate,
       py::arg("surface_points") = false, py::arg("threads") = 1, py::arg("progress") = py::none(),
       "Two meshes to their correspondence A -> B in one call (the library's match): a dict of "
       "matches ((k, 2) of a, b, best first), scores, dense (the dict of dense_correspondence, "
@@ -795,7 +798,9 @@ PYBIND11_MODULE(_core, m) {
       "alike=False), sides (2 with oriented=True, 1 when a shape has orientation seams), "
       "signature_distance and curvature_distance (of the candidate kept, which is chosen by the "
       "second), rival and regional_rival (the kept map is the rival's, and the regional "
-      "rival's: MatchOptions::regional_rival), coverage (the share of A's area mapped) and "
+      "rival's: MatchOptions::regional_rival; each candidate's rivals are made unless "
+      "rival_each_candidate=False, then the best one's alone), coverage (the share of A's area "
+      "mapped) and "
       "low_confidence.");
   m.def(
       "retrieval_signature",

@@ -260,6 +260,12 @@ def test_match_is_the_pipeline_in_one_call():
     assert c["curvature_distance"] <= alone["curvature_distance"]
     assert not alone["rival"] and not alone["regional_rival"]
     assert c["rival"] or not c["regional_rival"]  # the regional rival is a rival
+    # With one candidate, challenging each candidate or the best one alone is the same call.
+    each = bm.match(a, b, samples=20, candidates=1)
+    best_only = bm.match(a, b, samples=20, candidates=1, rival_each_candidate=False)
+    assert np.array_equal(each["dense"]["image"], best_only["dense"]["image"])
+    assert each["curvature_distance"] == best_only["curvature_distance"]
+    assert each["rival"] == best_only["rival"]
     unrefined = bm.match(a, b, samples=20, refine=False, alike=False)
     assert not unrefined["refined"] and unrefined["samples"] == unrefined["samples_b"] == 20
     assert unrefined["signature_distance"] == unrefined["curvature_distance"] == -1

@@ -800,8 +800,7 @@ PYBIND11_MODULE(_core, m) {
       "second), rival and regional_rival (the kept map is the rival's, and the regional "
       "rival's: MatchOptions::regional_rival; each candidate's rivals are made unless "
       "rival_each_candidate=False, then the best one's alone), coverage (the share of A's area "
-      "mapped) and "
-      "low_confidence.");
+      "mapped) and low_confidence.");
   m.def(
       "retrieval_signature",
       [](const Mesh& mesh, std::size_t points, const bm::MapOptions& options, unsigned threads) {

@@ -27,7 +27,8 @@ struct RefineOptions {
   double area_ratio = 0;
   // The refined images stay within this geodesic distance, as a share of sqrt(area(B)), of
   // the input's images: where A covers a part of B, the rows of Phi_B C^T outside that part
-  // mean nothing, and without a bound the images of a part drift out to them.
+  // mean nothing, and without a bound the images of a part drift out to them. +inf: no bound
+  // (the images stay on the components of B the input's reach).
   double reach = 0.05;
   Search search = Search::local;
 };

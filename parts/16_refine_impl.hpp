@@ -11,7 +11,9 @@ inline Status check_refine_options(const RefineOptions& o) {
                    "and step >= 1, got first ", o.first, ", last ", o.last, ", step ", o.step);
   }
   if (Status status = check_non_negative("area_ratio", o.area_ratio); !status) return status;
-  if (Status status = check_non_negative("reach", o.reach); !status) return status;
+  if (!(o.reach >= 0)) {  // +inf is allowed: no bound
+    return failure(Error::invalid_argument, "reach must be >= 0 (or +inf), got ", o.reach);
+  }
   if (static_cast<unsigned>(o.search) > 1) {
     return failure(Error::invalid_argument, "search is ", static_cast<unsigned>(o.search),
                    ", which is neither local nor exact");
@@ -174,7 +176,8 @@ inline Status ZoomOutStep::compute(const std::vector<Id>& image, SpectralSizes k
   });
 }
 
-// The vertices of B within `reach` (a share of sqrt(area(B))) of the map's images.
+// The vertices of B within `reach` (a share of sqrt(area(B)); +inf: on the components of B the
+// images reach) of the map's images.
 template <class Scalar, class Index>
 Result<std::vector<char>> within_reach(const Mesh<Scalar, Index>& mesh_b,
                                        const std::vector<Id>& image, double reach) {
@@ -187,7 +190,8 @@ Result<std::vector<char>> within_reach(const Mesh<Scalar, Index>& mesh_b,
       static_cast<Scalar>(reach * std::sqrt(static_cast<double>(mesh_b.total_area())));
   auto distance = geodesic_distances(mesh_b, sources, bound);
   if (!distance) return distance.status();
-  for (std::size_t j = 0; j < hit.size(); ++j) hit[j] = (*distance)[j] <= bound;
+  for (std::size_t j = 0; j < hit.size(); ++j)
+    hit[j] = (*distance)[j] <= bound && std::isfinite((*distance)[j]);
   return hit;
 }
 

@@ -77,6 +77,16 @@ struct MatchOptions {
   // more time (3.7 -> 4.6 s on a 5K TOSCA pair; false: the call as before; docs/evaluation.md,
   // study 21).
   bool rival_each_candidate = true;
+  // Then, when A and the kept map's image cover about as much surface (a whole pair: their
+  // scaled area ratio within [0.85, 1 / 0.85]), that map refined once more with its images
+  // free to go anywhere on B (RefineOptions::reach = +inf). The reach keeps a part's images on
+  // the part of B it covers; on a whole pair there is no such part, and the bound only keeps
+  // the first refinement off where the dense map left B bare (a region crushed onto a few
+  // vertices of B). The choice among the candidates is made with the reach, as before: without
+  // it the choice got worse (TOSCA's complete pairs half-turned 3 -> 7). On every 4th pair the
+  // complete mean error goes from 0.0373 to 0.0362 on TOSCA and from 0.0281 to 0.0256 on SCAPE,
+  // for one more refinement (about 0.9 s at 5K vertices on one core; docs/evaluation.md).
+  bool polish = true;
   // Threads and progress for the whole call: one scale from 0 to a total that is the same in
   // every call; done never decreases, and the last call has done == total.
   Execution execution;

@@ -598,6 +598,25 @@ bool challenged_better(const Candidate<Scalar, Index>& next, double own,
   return next.curvature < (1 - candidate_margin) * best.curvature;
 }
 
+// The kept map of a whole pair refined once more without the reach bound (MatchOptions::polish),
+// and its scores read again.
+template <class Scalar, class Index>
+Status polish(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+              const MatchOptions& options, const std::vector<SpectralBasis<Scalar, Index>>& bases,
+              const CurvatureScore<Scalar, Index>& curvature, const Execution& execution,
+              Candidate<Scalar, Index>& kept) {
+  RefineOptions free = options.refine_options;
+  free.reach = std::numeric_limits<double>::infinity();
+  auto refined = refine_dense(a, b, kept.dense, bases[0], bases[1], free, execution);
+  if (!refined) return refined.status();
+  auto score = signature_distance(a, b, *refined, bases[0], bases[1]);
+  if (!score) return score.status();
+  kept.dense = std::move(*refined);
+  kept.score = *score;
+  kept.curvature = curvature(kept.dense);
+  return {};
+}
+
 // The sparse stage and the dense map on the meshes given, on [0, end) of match()'s scale: the
 // bases, then each candidate with its own challengers (challenge_rivals: its rival and, where the
 // map kept so far turns over a tenth of A, its regional rival, and where the candidate the rival
@@ -609,7 +628,8 @@ bool challenged_better(const Candidate<Scalar, Index>& next, double own,
 // one (0.27), both half-turned, and its rival is right (0.05) and keeps the curvature best of
 // every map made (docs/evaluation.md, study 21). A human body turned half around keeps its wave
 // kernel signatures (signature_distance) about as well as the right map does, and its curvature
-// not (docs/evaluation.md). Only the first candidate's errors are the call's (and a cancel): a
+// not (docs/evaluation.md). On a whole pair the map kept is then polished (MatchOptions::polish).
+// Only the first candidate's errors are the call's (and a cancel): a
 // later one that cannot be made (more samples than the mesh has vertices, or a rival matching
 // with too few matches) is left out.
 template <class Scalar, class Index>
@@ -629,11 +649,13 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   // A map allowed to mirror (DenseOptions::mirror) turns over by design: nothing to mend.
   const bool with_regional = with_rival && options.regional_rival && !options.dense_options.mirror;
   // The progress slots: each candidate, then its rival and regional rivals (after the last
-  // candidate, once, when only the best is challenged).
+  // candidate, once, when only the best is challenged), then the polish.
   const bool each = with_rival && options.rival_each_candidate;
   const std::size_t rivals = (with_rival ? 1 : 0) + (with_regional ? 2 : 0);
   const std::size_t per_candidate = 1 + (each ? rivals : 0);
-  const std::size_t share = (end - begin) / (count * per_candidate + (each ? 0 : rivals));
+  const std::size_t polish_slot = count * per_candidate + (each ? 0 : rivals);
+  const bool with_polish = !bases->empty() && options.polish;
+  const std::size_t share = (end - begin) / (polish_slot + (with_polish ? 1 : 0));
   auto slot = [&](std::size_t i) {
     return phase_of(execution, begin + i * share, begin + (i + 1) * share, match_total);
   };
@@ -676,6 +698,9 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   }
   if (with_rival && !each && best)
     if (Status status = challenge(*best, count); !status) return status;
+  if (with_polish && best && whole_pair(a, b, best->dense))
+    if (Status status = polish(a, b, options, *bases, curvature, slot(polish_slot), *best); !status)
+      return status;
   if (best)
     best->doubted =
         first_doubtful || doubtful_matches(best->matches, best->described.first.fields.size());

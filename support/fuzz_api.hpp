@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -497,6 +498,7 @@ inline void run(const std::uint8_t* data, std::size_t size) {
         options.rival = d.coin();
         options.regional_rival = d.coin();
         options.rival_each_candidate = d.coin();
+        options.polish = d.coin();
         options.execution = batch(d);
         const Mesh& other = d.pick(meshes);
         guarded([&] {
@@ -580,7 +582,10 @@ inline void run(const std::uint8_t* data, std::size_t size) {
         options.last = d.below(40);
         options.step = d.below(6);
         options.area_ratio = d.coin() ? 0 : 0.5 * static_cast<double>(d.below(5)) - 0.5;
-        options.reach = d.coin() ? 0.05 : 0.25 * static_cast<double>(d.below(5)) - 0.25;
+        const double reaches[] = {0.05, std::numeric_limits<double>::infinity(),
+                                  std::numeric_limits<double>::quiet_NaN()};
+        options.reach =
+            d.coin() ? reaches[d.below(3)] : 0.25 * static_cast<double>(d.below(5)) - 0.25;
         options.search = d.coin() ? bm::Search::local : bm::Search::exact;
         const bm::Execution execution = batch(d);
         guarded([&] {

@@ -2,6 +2,7 @@
 // a part in two pieces, scale and distance from the origin, the caller's face numbers,
 // provenance of matches, progress on one scale.
 
+#include <limits>
 #include <stdexcept>
 
 #include "figure.hpp"
@@ -107,9 +108,17 @@ TEST_CASE("match is the step-by-step pipeline with the same options, in one call
   REQUIRE((basis_a.ok() && basis_b.ok()));
   auto refined = bm::refine_dense(a, b, *dense, *basis_a, *basis_b, options.refine_options);
   REQUIRE(refined.ok());
+  // A whole pair's map is polished (MatchOptions::polish): refined again without the reach.
+  bm::RefineOptions free = options.refine_options;
+  free.reach = std::numeric_limits<double>::infinity();
+  auto polished = bm::refine_dense(a, b, *refined, *basis_a, *basis_b, free);
+  REQUIRE(polished.ok());
   CHECK(c.refined);
-  CHECK(c.dense.image == refined->image);
-  CHECK(c.dense.confidence == refined->confidence);
+  CHECK(c.dense.image == polished->image);
+  CHECK(c.dense.confidence == polished->confidence);
+  bm::MatchOptions unpolished = options;
+  unpolished.polish = false;
+  CHECK(match_ok(a, b, unpolished).dense.image == refined->image);
   // Unrefined: dense_correspondence's map.
   bm::MatchOptions plain = options;
   plain.refine = false;

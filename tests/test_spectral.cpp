@@ -247,6 +247,53 @@ TEST_CASE("refine_dense maps a part to its whole with a rectangular functional m
   CHECK(mean_error(b, *capped, part.original_vertex) == doctest::Approx(after));
 }
 
+TEST_CASE("refine_dense without a reach mends a region the map crushed; the reach bounds it") {
+  // Two jitters of one blob, the truth the identity, except that every vertex within 0.15
+  // sqrt(area) of vertex 0 is crushed onto vertex 0: no input image lies in the ring 0.06-0.09
+  // out from it, farther than the reach (0.05) from every input image.
+  const MeshD a = build_ok(shapes::jittered(shapes::blob(4), 0.004, 11));
+  const MeshD b = build_ok(shapes::jittered(shapes::blob(4), 0.004, 12));
+  const Basis basis_a = basis_of(a, 40), basis_b = basis_of(b, 40);
+  const auto truth = identity(a.vertex_count());
+  const double unit = std::sqrt(b.total_area());
+  const auto from_centre = *bm::geodesic_distances(b, std::vector<std::uint32_t>{0});
+  Dense crushed;
+  crushed.image = truth;
+  crushed.confidence.assign(truth.size(), 1.0);
+  std::vector<std::uint32_t> ball;
+  for (std::uint32_t v = 0; v < truth.size(); ++v) {
+    if (from_centre[v] < 0.15 * unit) crushed.image[v] = 0, ball.push_back(v);
+  }
+  REQUIRE(ball.size() > 20);
+  auto in_ring = [&](const Dense& map) {
+    std::size_t n = 0;
+    for (const std::uint32_t v : ball)
+      n += from_centre[map.image[v]] > 0.06 * unit && from_centre[map.image[v]] < 0.09 * unit;
+    return n;
+  };
+  REQUIRE(in_ring(crushed) == 0);
+  auto error = [&](const Dense& map) {  // in space, from each image to the true one
+    double sum = 0;
+    for (const std::uint32_t v : ball) {
+      const auto p = b.position(map.image[v]), q = b.position(v);
+      sum += std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                       (p[2] - q[2]) * (p[2] - q[2]));
+    }
+    return sum / static_cast<double>(ball.size());
+  };
+  bm::RefineOptions options = small_refine();
+  auto bounded = bm::refine_dense(a, b, crushed, basis_a, basis_b, options);
+  options.reach = std::numeric_limits<double>::infinity();
+  auto free = bm::refine_dense(a, b, crushed, basis_a, basis_b, options);
+  REQUIRE_MESSAGE(free.ok(), free.status().message());
+  REQUIRE(bounded.ok());
+  INFO("crushed ball: " << ball.size() << " vertices; their error " << error(crushed) << " -> "
+                        << error(*free) << " (bounded: " << error(*bounded) << ")");
+  CHECK(in_ring(*bounded) == 0);
+  CHECK(in_ring(*free) > 0);
+  CHECK(error(*free) < 0.5 * error(*bounded));
+}
+
 TEST_CASE("curvature_distance tells a part's right map from its mirror, and leaves its rim out") {
   const mesh_io::MeshData whole = shapes::jittered(shapes::blob(3), 0.004, 12);
   const partial::Partial part = partial::cut_by_plane(whole, 0.4);
@@ -452,7 +499,9 @@ TEST_CASE("spectral catalogue: refine_dense refuses bases, maps and options that
   CHECK(message(map, basis_a, basis_b, o) == "area_ratio must be finite and >= 0, got -1");
   o = {};
   o.reach = std::nan("");
-  CHECK(message(map, basis_a, basis_b, o) == "reach must be finite and >= 0, got nan");
+  CHECK(message(map, basis_a, basis_b, o) == "reach must be >= 0 (or +inf), got nan");
+  o.reach = -0.5;
+  CHECK(message(map, basis_a, basis_b, o) == "reach must be >= 0 (or +inf), got -0.5");
   o = {};
   o.search = static_cast<bm::Search>(7);
   CHECK(message(map, basis_a, basis_b, o) == "search is 7, which is neither local nor exact");

@@ -7,6 +7,7 @@
 //   tosca_match DIR
 
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -92,8 +93,13 @@ int main(int argc, char** argv) {
                                         options.refine_options, options.execution)
                      : bm::Result<bm::DenseCorrespondence<double, std::uint32_t>>(
                            bm::Status(bm::Error::invalid_argument, "no dense map or basis"));
-  check(c->refined && refined && refined->image == c->dense.image,
-        "and the same dense map, refined");
+  bm::RefineOptions free = options.refine_options;  // a whole pair's map is polished
+  free.reach = std::numeric_limits<double>::infinity();
+  auto polished =
+      refined ? bm::refine_dense(cat0, cat1, *refined, *basis_a, *basis_b, free, options.execution)
+              : refined;
+  check(c->refined && polished && polished->image == c->dense.image,
+        "and the same dense map, refined, then polished (MatchOptions::polish)");
   check(!c->low_confidence, "cat0 -> cat1 is not flagged");
   const struct {
     const char *a, *b;

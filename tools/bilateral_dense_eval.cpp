@@ -4,7 +4,7 @@
 //                        [--features 50] [--threads 2] [--matching consistent|voting]
 //                        [--nearest K] [--rounds R] [--refine N] [--top S]
 //                        [--search local|exact] [--spectral K] [--match C] [--no-rival]
-//                        [--no-regional-rival] [--best-candidate-rivals]
+//                        [--no-regional-rival] [--best-candidate-rivals] [--no-polish]
 //                        [--same-count]
 //                        [--max-samples M] [--consistent-candidates K] [--alpha A]
 //                        [--skip-bordered]
@@ -56,7 +56,7 @@ const char* const usage =
     "                            [--matching consistent|voting] [--nearest K] [--rounds R]\n"
     "                            [--refine N] [--top S] [--search local|exact] [--spectral K]\n"
     "                            [--match C] [--no-rival] [--no-regional-rival]\n"
-    "                            [--best-candidate-rivals] [--same-count]\n"
+    "                            [--best-candidate-rivals] [--no-polish] [--same-count]\n"
     "                            [--max-samples M]\n"
     "                            [--consistent-candidates K] [--alpha A] [--skip-bordered]\n"
     "                            [--bridge-holes S]\n"
@@ -73,9 +73,10 @@ const char* const usage =
     "refined with --spectral, and each one's rivals; all of it timed; --no-rival: without\n"
     "MatchOptions' rival; --no-regional-rival: without its regional_rival;\n"
     "--best-candidate-rivals: the rivals of the best candidate alone, not of each\n"
-    "(MatchOptions' rival_each_candidate false); --same-count: the\n"
-    "same sample count on both\n"
-    "shapes, not alike; --max-samples M: MatchOptions' max_samples); --consistent-candidates\n"
+    "(MatchOptions' rival_each_candidate false); --no-polish: a whole pair's map is not\n"
+    "refined again without the reach (MatchOptions' polish false); --same-count: the same\n"
+    "sample count on both shapes, not alike; --max-samples M: MatchOptions' max_samples); "
+    "--consistent-candidates\n"
     "K, --alpha A and --skip-bordered set ConsistentOptions' candidates, alpha and\n"
     "skip_bordered; --bridge-holes S builds every shape with BuildOptions' bridge_holes S;\n"
     "--remeshed adds re-tessellated parts of a third and a fifth of the area and with half\n"
@@ -212,7 +213,8 @@ int main(int argc, char** argv) {
   bool voting = false, per_pair_lines = false, remeshed = false, same_count = false,
        only_remeshed = false, rival = bm::MatchOptions{}.rival,
        regional_rival = bm::MatchOptions{}.regional_rival,
-       rival_each_candidate = bm::MatchOptions{}.rival_each_candidate;
+       rival_each_candidate = bm::MatchOptions{}.rival_each_candidate,
+       polish = bm::MatchOptions{}.polish;
   bm::DenseOptions dense_options;
   bm::ConsistentOptions consistent;
   cli::Arguments args(argc, argv, tool);
@@ -270,6 +272,8 @@ int main(int argc, char** argv) {
       regional_rival = false;
     } else if (args.is("--best-candidate-rivals")) {
       rival_each_candidate = false;
+    } else if (args.is("--no-polish")) {
+      polish = false;
     } else if (args.is("--remeshed") || args.is("--remeshed-only")) {
       if (!remesh::available())
         return args.usage_error("--remeshed needs meshoptimizer (Debian: libmeshoptimizer-dev)");
@@ -417,6 +421,7 @@ int main(int argc, char** argv) {
         options.rival = rival;
         options.regional_rival = regional_rival;
         options.rival_each_candidate = rival_each_candidate;
+        options.polish = polish;
         options.alike = !same_count;
         options.max_samples = max_samples;
         options.consistent = consistent;
@@ -540,7 +545,8 @@ int main(int argc, char** argv) {
                    (rival ? " and the rival" : "") +
                    (rival && regional_rival ? " and the regional rival" : "") +
                    (rival ? (rival_each_candidate ? " of each candidate" : " of the best candidate")
-                          : "")
+                          : "") +
+                   (spectral > 0 && polish ? ", the whole pairs' maps polished" : "")
              : std::string())
      << (spectral > 0 ? ", then `refine_dense` in bases of " + std::to_string(spectral) +
                             (candidates > 0 ? " eigenfunctions (all of it timed)"
@@ -558,6 +564,7 @@ int main(int argc, char** argv) {
      << (candidates > 0 && !rival ? " --no-rival" : "")
      << (candidates > 0 && rival && !regional_rival ? " --no-regional-rival" : "")
      << (candidates > 0 && rival && !rival_each_candidate ? " --best-candidate-rivals" : "")
+     << (candidates > 0 && spectral > 0 && !polish ? " --no-polish" : "")
      << (same_count ? " --same-count" : "")
      << (max_samples != bm::MatchOptions{}.max_samples
              ? " --max-samples " + std::to_string(max_samples)

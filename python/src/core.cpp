@@ -745,8 +745,8 @@ PYBIND11_MODULE(_core, m) {
       "match",
       [](const Mesh& a, const Mesh& b, std::size_t samples, bool alike, std::size_t max_samples,
          bool oriented, bool dense, bool refine, std::size_t candidates, bool rival,
-         bool regional_rival, bool rival_each_candidate, bool surface_points, unsigned threads,
-         const py::object& progress) {
+         bool regional_rival, bool rival_each_candidate, bool polish, bool surface_points,
+         unsigned threads, const py::object& progress) {
         Progress p{progress, nullptr};
         bm::MatchOptions options;
         options.samples = samples;
@@ -759,6 +759,7 @@ PYBIND11_MODULE(_core, m) {
         options.rival = rival;
         options.regional_rival = regional_rival;
         options.rival_each_candidate = rival_each_candidate;
+        options.polish = polish;
         options.dense_options.surface_points = surface_points;
         options.execution = batch_options(threads, p);
         auto found = without_gil([&] { return bm::match(a, b, options); });
@@ -790,7 +791,8 @@ PYBIND11_MODULE(_core, m) {
       py::arg("rival") = bm::MatchOptions{}.rival,
       py::arg("regional_rival") = bm::MatchOptions{}.regional_rival,
       py::arg("rival_each_candidate") = bm::MatchOptions{}.rival_each_candidate,
-      py::arg("surface_points") = false, py::arg("threads") = 1, py::arg("progress") = py::none(),
+      py::arg("polish") = bm::MatchOptions{}.polish, py::arg("surface_points") = false,
+      py::arg("threads") = 1, py::arg("progress") = py::none(),
       "Two meshes to their correspondence A -> B in one call (the library's match): a dict of "
       "matches ((k, 2) of a, b, best first), scores, dense (the dict of dense_correspondence, "
       "refined as a whole unless refine=False; None with dense=False), refined, samples and "
@@ -799,7 +801,8 @@ PYBIND11_MODULE(_core, m) {
       "signature_distance and curvature_distance (of the candidate kept, which is chosen by the "
       "second), rival and regional_rival (the kept map is the rival's, and the regional "
       "rival's: MatchOptions::regional_rival; each candidate's rivals are made unless "
-      "rival_each_candidate=False, then the best one's alone), coverage (the share of A's area "
+      "rival_each_candidate=False, then the best one's alone; a whole pair's kept map is refined "
+      "once more without the reach bound unless polish=False), coverage (the share of A's area "
       "mapped) and low_confidence.");
   m.def(
       "retrieval_signature",

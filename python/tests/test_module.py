@@ -266,6 +266,10 @@ def test_match_is_the_pipeline_in_one_call():
     assert np.array_equal(each["dense"]["image"], best_only["dense"]["image"])
     assert each["curvature_distance"] == best_only["curvature_distance"]
     assert each["rival"] == best_only["rival"]
+    # The polish refines the kept map again: the same matching, its own map.
+    unpolished = bm.match(a, b, samples=20, candidates=1, polish=False)
+    assert np.array_equal(unpolished["matches"], each["matches"])
+    assert unpolished["dense"]["image"].shape == each["dense"]["image"].shape
     unrefined = bm.match(a, b, samples=20, refine=False, alike=False)
     assert not unrefined["refined"] and unrefined["samples"] == unrefined["samples_b"] == 20
     assert unrefined["signature_distance"] == unrefined["curvature_distance"] == -1

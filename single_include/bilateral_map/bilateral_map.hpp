@@ -1636,7 +1636,8 @@ struct RefineOptions {
   double area_ratio = 0;
   // The refined images stay within this geodesic distance, as a share of sqrt(area(B)), of
   // the input's images: where A covers a part of B, the rows of Phi_B C^T outside that part
-  // mean nothing, and without a bound the images of a part drift out to them.
+  // mean nothing, and without a bound the images of a part drift out to them. +inf: no bound
+  // (the images stay on the components of B the input's reach).
   double reach = 0.05;
   Search search = Search::local;
 };
@@ -1764,6 +1765,16 @@ struct MatchOptions {
   // more time (3.7 -> 4.6 s on a 5K TOSCA pair; false: the call as before; docs/evaluation.md,
   // study 21).
   bool rival_each_candidate = true;
+  // Then, when A and the kept map's image cover about as much surface (a whole pair: their
+  // scaled area ratio within [0.85, 1 / 0.85]), that map refined once more with its images
+  // free to go anywhere on B (RefineOptions::reach = +inf). The reach keeps a part's images on
+  // the part of B it covers; on a whole pair there is no such part, and the bound only keeps
+  // the first refinement off where the dense map left B bare (a region crushed onto a few
+  // vertices of B). The choice among the candidates is made with the reach, as before: without
+  // it the choice got worse (TOSCA's complete pairs half-turned 3 -> 7). On every 4th pair the
+  // complete mean error goes from 0.0373 to 0.0362 on TOSCA and from 0.0281 to 0.0256 on SCAPE,
+  // for one more refinement (about 0.9 s at 5K vertices on one core; docs/evaluation.md).
+  bool polish = true;
   // Threads and progress for the whole call: one scale from 0 to a total that is the same in
   // every call; done never decreases, and the last call has done == total.
   Execution execution;
@@ -8443,7 +8454,9 @@ inline Status check_refine_options(const RefineOptions& o) {
                    "and step >= 1, got first ", o.first, ", last ", o.last, ", step ", o.step);
   }
   if (Status status = check_non_negative("area_ratio", o.area_ratio); !status) return status;
-  if (Status status = check_non_negative("reach", o.reach); !status) return status;
+  if (!(o.reach >= 0)) {  // +inf is allowed: no bound
+    return failure(Error::invalid_argument, "reach must be >= 0 (or +inf), got ", o.reach);
+  }
   if (static_cast<unsigned>(o.search) > 1) {
     return failure(Error::invalid_argument, "search is ", static_cast<unsigned>(o.search),
                    ", which is neither local nor exact");
@@ -8606,7 +8619,8 @@ inline Status ZoomOutStep::compute(const std::vector<Id>& image, SpectralSizes k
   });
 }
 
-// The vertices of B within `reach` (a share of sqrt(area(B))) of the map's images.
+// The vertices of B within `reach` (a share of sqrt(area(B)); +inf: on the components of B the
+// images reach) of the map's images.
 template <class Scalar, class Index>
 Result<std::vector<char>> within_reach(const Mesh<Scalar, Index>& mesh_b,
                                        const std::vector<Id>& image, double reach) {
@@ -8619,7 +8633,8 @@ Result<std::vector<char>> within_reach(const Mesh<Scalar, Index>& mesh_b,
       static_cast<Scalar>(reach * std::sqrt(static_cast<double>(mesh_b.total_area())));
   auto distance = geodesic_distances(mesh_b, sources, bound);
   if (!distance) return distance.status();
-  for (std::size_t j = 0; j < hit.size(); ++j) hit[j] = (*distance)[j] <= bound;
+  for (std::size_t j = 0; j < hit.size(); ++j)
+    hit[j] = (*distance)[j] <= bound && std::isfinite((*distance)[j]);
   return hit;
 }
 
@@ -9583,6 +9598,25 @@ bool challenged_better(const Candidate<Scalar, Index>& next, double own,
   return next.curvature < (1 - candidate_margin) * best.curvature;
 }
 
+// The kept map of a whole pair refined once more without the reach bound (MatchOptions::polish),
+// and its scores read again.
+template <class Scalar, class Index>
+Status polish(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+              const MatchOptions& options, const std::vector<SpectralBasis<Scalar, Index>>& bases,
+              const CurvatureScore<Scalar, Index>& curvature, const Execution& execution,
+              Candidate<Scalar, Index>& kept) {
+  RefineOptions free = options.refine_options;
+  free.reach = std::numeric_limits<double>::infinity();
+  auto refined = refine_dense(a, b, kept.dense, bases[0], bases[1], free, execution);
+  if (!refined) return refined.status();
+  auto score = signature_distance(a, b, *refined, bases[0], bases[1]);
+  if (!score) return score.status();
+  kept.dense = std::move(*refined);
+  kept.score = *score;
+  kept.curvature = curvature(kept.dense);
+  return {};
+}
+
 // The sparse stage and the dense map on the meshes given, on [0, end) of match()'s scale: the
 // bases, then each candidate with its own challengers (challenge_rivals: its rival and, where the
 // map kept so far turns over a tenth of A, its regional rival, and where the candidate the rival
@@ -9594,7 +9628,8 @@ bool challenged_better(const Candidate<Scalar, Index>& next, double own,
 // one (0.27), both half-turned, and its rival is right (0.05) and keeps the curvature best of
 // every map made (docs/evaluation.md, study 21). A human body turned half around keeps its wave
 // kernel signatures (signature_distance) about as well as the right map does, and its curvature
-// not (docs/evaluation.md). Only the first candidate's errors are the call's (and a cancel): a
+// not (docs/evaluation.md). On a whole pair the map kept is then polished (MatchOptions::polish).
+// Only the first candidate's errors are the call's (and a cancel): a
 // later one that cannot be made (more samples than the mesh has vertices, or a rival matching
 // with too few matches) is left out.
 template <class Scalar, class Index>
@@ -9614,11 +9649,13 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   // A map allowed to mirror (DenseOptions::mirror) turns over by design: nothing to mend.
   const bool with_regional = with_rival && options.regional_rival && !options.dense_options.mirror;
   // The progress slots: each candidate, then its rival and regional rivals (after the last
-  // candidate, once, when only the best is challenged).
+  // candidate, once, when only the best is challenged), then the polish.
   const bool each = with_rival && options.rival_each_candidate;
   const std::size_t rivals = (with_rival ? 1 : 0) + (with_regional ? 2 : 0);
   const std::size_t per_candidate = 1 + (each ? rivals : 0);
-  const std::size_t share = (end - begin) / (count * per_candidate + (each ? 0 : rivals));
+  const std::size_t polish_slot = count * per_candidate + (each ? 0 : rivals);
+  const bool with_polish = !bases->empty() && options.polish;
+  const std::size_t share = (end - begin) / (polish_slot + (with_polish ? 1 : 0));
   auto slot = [&](std::size_t i) {
     return phase_of(execution, begin + i * share, begin + (i + 1) * share, match_total);
   };
@@ -9661,6 +9698,9 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   }
   if (with_rival && !each && best)
     if (Status status = challenge(*best, count); !status) return status;
+  if (with_polish && best && whole_pair(a, b, best->dense))
+    if (Status status = polish(a, b, options, *bases, curvature, slot(polish_slot), *best); !status)
+      return status;
   if (best)
     best->doubted =
         first_doubtful || doubtful_matches(best->matches, best->described.first.fields.size());

@@ -9,7 +9,7 @@
 //                        [--max-samples M] [--consistent-candidates K] [--alpha A]
 //                        [--skip-bordered]
 //                        [--bridge-holes S]
-//                        [--remeshed | --remeshed-only]
+//                        [--remeshed | --remeshed-only] [--variants LIST]
 //                        [--per-pair]
 //
 // For every test pair (A, B) (every k-th with --every k): A complete, cut by a plane (40% of
@@ -60,7 +60,8 @@ const char* const usage =
     "                            [--max-samples M]\n"
     "                            [--consistent-candidates K] [--alpha A] [--skip-bordered]\n"
     "                            [--bridge-holes S]\n"
-    "                            [--remeshed | --remeshed-only] [--per-pair]\n"
+    "                            [--remeshed | --remeshed-only] [--variants LIST]\n"
+    "                            [--per-pair]\n"
     "\n"
     "Dense correspondence on the test pairs of DIR (laid out as ../shared/data/tosca5k or as\n"
     "../shared/data/scape): A complete, cut by 40% or with holes, against B complete; writes\n"
@@ -81,13 +82,46 @@ const char* const usage =
     "skip_bordered; --bridge-holes S builds every shape with BuildOptions' bridge_holes S;\n"
     "--remeshed adds re-tessellated parts of a third and a fifth of the area and with half\n"
     "of it in holes (needs meshoptimizer;\n"
-    "--remeshed-only: those alone); --per-pair prints a line per pair (its mean errors,\n"
+    "--remeshed-only: those alone); --variants LIST runs the sets named, of complete, cut40,\n"
+    "holes, part33, ball20 and holes50, comma-separated (--remeshed-only is\n"
+    "part33,ball20,holes50); --per-pair prints a line per pair (its mean errors,\n"
     "landmarks, share turned over, with --match the samples, signature_distance and\n"
     "curvature_distance of the kept map and whether it is the rival's (1) or the regional\n"
     "rival's (2), whether each of the\n"
     "first ten sparse matches is within 0.10) to standard output.\n";
 
 constexpr std::size_t scored_points = 500;  // ground-truth points scored per shape, about
+
+// The sets of A (see main): complete; cut by 40% or with five holes (the original tessellation);
+// re-tessellated parts (remesh.hpp): a plane cut keeping a third of the area, a geodesic ball
+// of a fifth, and 24 holes removing half.
+constexpr const char* variant_names[] = {"complete", "cut40",  "holes",
+                                         "part33",   "ball20", "holes50"};
+constexpr int variant_count = 6;
+
+// The sets run, comma-separated.
+std::string variant_list(const std::vector<char>& run) {
+  std::string out;
+  for (int v = 0; v < variant_count; ++v)
+    if (run[static_cast<std::size_t>(v)])
+      out += (out.empty() ? "" : ",") + std::string(variant_names[v]);
+  return out;
+}
+
+// Which sets a comma-separated list names; false on a name that is none of them.
+bool parse_variants(const std::string& list, std::vector<char>& run) {
+  run.assign(variant_count, 0);
+  std::size_t begin = 0;
+  while (begin <= list.size()) {
+    const std::size_t end = std::min(list.find(',', begin), list.size());
+    const std::string name = list.substr(begin, end - begin);
+    const auto* found = std::find(std::begin(variant_names), std::end(variant_names), name);
+    if (found == std::end(variant_names)) return false;
+    run[static_cast<std::size_t>(found - std::begin(variant_names))] = 1;
+    begin = end + 1;
+  }
+  return true;
+}
 
 struct Described {
   cli::MeshD mesh;
@@ -210,8 +244,8 @@ int main(int argc, char** argv) {
   std::string data_dir = "../shared/data/tosca5k", output = "results";
   std::size_t every = 1, features = 50, max_samples = bm::MatchOptions{}.max_samples;
   unsigned threads = 2;
-  bool voting = false, per_pair_lines = false, remeshed = false, same_count = false,
-       only_remeshed = false, rival = bm::MatchOptions{}.rival,
+  std::vector<char> run = {1, 1, 1, 0, 0, 0};  // the sets of A (variant_names) to run
+  bool voting = false, per_pair_lines = false, same_count = false, rival = bm::MatchOptions{}.rival,
        regional_rival = bm::MatchOptions{}.regional_rival,
        rival_each_candidate = bm::MatchOptions{}.rival_each_candidate,
        polish = bm::MatchOptions{}.polish;
@@ -275,10 +309,14 @@ int main(int argc, char** argv) {
     } else if (args.is("--no-polish")) {
       polish = false;
     } else if (args.is("--remeshed") || args.is("--remeshed-only")) {
-      if (!remesh::available())
-        return args.usage_error("--remeshed needs meshoptimizer (Debian: libmeshoptimizer-dev)");
-      remeshed = true;
-      only_remeshed = args.is("--remeshed-only");
+      for (int v = 3; v < variant_count; ++v) run[static_cast<std::size_t>(v)] = 1;
+      if (args.is("--remeshed-only")) std::fill(run.begin(), run.begin() + 3, 0);
+    } else if (args.is("--variants")) {
+      std::string list;
+      if (!args.value(list) || !parse_variants(list, run))
+        return args.usage_error(
+            "--variants needs a comma-separated list of complete, cut40, "
+            "holes, part33, ball20 and holes50");
     } else if (args.is("--per-pair")) {
       per_pair_lines = true;
     } else if (args.is("--top")) {
@@ -298,6 +336,10 @@ int main(int argc, char** argv) {
       return args.usage_error("unknown argument " + args.current());
     }
   }
+  if ((run[3] || run[4] || run[5]) && !remesh::available())
+    return args.usage_error(
+        "the re-tessellated parts need meshoptimizer (Debian: "
+        "libmeshoptimizer-dev)");
   const auto start = std::chrono::steady_clock::now();
   dataset::Dataset data;
   if (!dataset::load(data_dir, every, threads, tool, data)) return 1;
@@ -339,11 +381,7 @@ int main(int argc, char** argv) {
     for (double x : e) n += x <= t;
     return e.empty() ? 0.0 : static_cast<double>(n) / static_cast<double>(e.size());
   };
-  // The shapes of each variant of A: complete; cut by 40% or with five holes (the original
-  // tessellation); and with --remeshed, re-tessellated parts (remesh.hpp): a plane cut keeping
-  // a third of the area, a geodesic ball of a fifth, and 24 holes removing half.
-  const char* variant_names[] = {"complete", "cut40", "holes", "part33", "ball20", "holes50"};
-  const int variant_count = remeshed ? 6 : 3;
+  // The shapes of each variant of A (variant_names).
   auto make_part = [](const mesh_io::MeshData& m, int variant) {
     if (variant == 1) return partial::cut_by_plane(m, 0.4);
     if (variant == 2) return partial::punch_holes(m, 5, 0.2);
@@ -358,7 +396,8 @@ int main(int argc, char** argv) {
       of[shape.truth[g]] = static_cast<std::uint32_t>(g);
   }
   std::vector<Result> results(static_cast<std::size_t>(variant_count));
-  for (int variant = only_remeshed ? 3 : 0; variant < variant_count; ++variant) {
+  for (int variant = 0; variant < variant_count; ++variant) {
+    if (!run[static_cast<std::size_t>(variant)]) continue;
     // The A side of each pair: the complete shape or its partial copy.
     std::map<std::string, Described> partials;
     if (variant > 0) {
@@ -575,9 +614,8 @@ int main(int argc, char** argv) {
      << (consistent.candidates != bm::ConsistentOptions{}.candidates
              ? " --consistent-candidates " + std::to_string(consistent.candidates)
              : std::string())
-     << (only_remeshed ? " --remeshed-only"
-         : remeshed    ? " --remeshed"
-                       : "")
+     << (run != std::vector<char>{1, 1, 1, 0, 0, 0} ? " --variants " + variant_list(run)
+                                                    : std::string())
      << "`\n\n"
      << "| A | points | mean | mean, flips | <= 0.05 | <= 0.10 | <= 0.25 | <= 0.10, flips | "
         "unmatched | flagged | refused | dense step per pair (median s) | A's area | sparse <= "
@@ -586,7 +624,7 @@ int main(int argc, char** argv) {
   csv << "variant,threshold,plain,flips\n";
   for (std::size_t v = 0; v < results.size(); ++v) {
     const Result& r = results[v];
-    if (r.kept_area.empty()) continue;  // a set not run (--remeshed-only)
+    if (r.kept_area.empty()) continue;  // a set not run (--variants)
     const auto [least, most] = std::minmax_element(r.kept_area.begin(), r.kept_area.end());
     std::size_t good = 0;
     for (double m : r.pair_mean) good += m <= 0.10;

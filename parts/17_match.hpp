@@ -49,8 +49,9 @@ struct MatchOptions {
   // (docs/matching.md). With both chosen by curvature_distance instead of signature_distance, the
   // mean error on every 4th TOSCA pair goes from 0.048 / 0.090 / 0.088 (complete / cut 40% / 5
   // holes) to 0.046 / 0.085 / 0.061, on every 4th SCAPE pair from 0.111 / 0.076 / 0.153 to 0.028 /
-  // 0.105 / 0.079 (docs/evaluation.md). A part of less than half of B's area gets no rival: no
-  // score we have chooses it there (docs/evaluation.md).
+  // 0.105 / 0.079 (docs/evaluation.md). A part of less than half of B's area gets its rival only
+  // when the call would flag the candidate's map, and keeps it only when it would not flag the
+  // rival's: no score we have chooses between two maps it trusts there (docs/evaluation.md).
   bool rival = true;
   // And, when the map kept so far turns over on a tenth or more of A (detail::turned_region:
   // faces whose images face against B's normals, smoothed over A), its regional rival: the
@@ -83,9 +84,9 @@ struct MatchOptions {
   // the part of B it covers; on a whole pair there is no such part, and the bound only keeps
   // the first refinement off where the dense map left B bare (a region crushed onto a few
   // vertices of B). The choice among the candidates is made with the reach, as before: without
-  // it the choice got worse (TOSCA's complete pairs half-turned 3 -> 7). On every 4th pair the
-  // complete mean error goes from 0.0373 to 0.0362 on TOSCA and from 0.0281 to 0.0256 on SCAPE,
-  // for one more refinement (about 0.9 s at 5K vertices on one core; docs/evaluation.md).
+  // it the choice got worse (TOSCA's complete pairs half-turned 3 -> 7). Over all complete pairs
+  // the mean error goes from 0.0355 to 0.0346 on TOSCA (284) and from 0.0400 to 0.0367 on SCAPE
+  // (71), for one more refinement (cat0 -> cat1 on 2 threads: 4.8 -> 5.1 s; docs/evaluation.md).
   bool polish = true;
   // Threads and progress for the whole call: one scale from 0 to a total that is the same in
   // every call; done never decreases, and the last call has done == total.

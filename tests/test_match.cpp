@@ -319,7 +319,7 @@ TEST_CASE("a Result read while it holds an error throws, in every build") {
 }
 #endif
 
-TEST_CASE("on a part of less than half of the whole, match keeps its best candidate") {
+TEST_CASE("on a part of less than half of the whole, a rival only replaces a flagged map") {
   // A pose and a cut where the rival's map scores less as a part's (it would be kept).
   const mesh_io::MeshData rest = figure::make(0.12);
   const partial::Partial part =
@@ -330,11 +330,22 @@ TEST_CASE("on a part of less than half of the whole, match keeps its best candid
   const Correspondence without = match_ok(a, b, options);
   INFO("areas " << a.total_area() / b.total_area() << ", map scale " << without.dense.scale);
   REQUIRE(bm::detail::small_part(a, b, without.dense));
+  // What the call would flag of a map (detail::flagged), read from the correspondence.
+  auto flagged = [](const Correspondence& c) {
+    return bm::detail::doubtful_matches(c.matches, c.samples) || c.dense.low_confidence;
+  };
   options.rival = true;
   const Correspondence with = match_ok(a, b, options);
-  CHECK_FALSE(with.rival);
-  CHECK(with.dense.image == without.dense.image);
-  CHECK(with.signature_distance == without.signature_distance);
+  INFO("flagged without the rival " << flagged(without) << ", with " << flagged(with));
+  CHECK_FALSE(with.regional_rival);
+  if (!flagged(without)) CHECK_FALSE(with.rival);
+  if (with.rival) {
+    CHECK_FALSE(flagged(with));
+    CHECK(with.curvature_distance < without.curvature_distance);
+  } else {
+    CHECK(with.dense.image == without.dense.image);
+    CHECK(with.signature_distance == without.signature_distance);
+  }
 }
 
 TEST_CASE("on a part, too, match keeps its rival only when its map keeps curvature better") {

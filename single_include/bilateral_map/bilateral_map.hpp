@@ -1737,8 +1737,9 @@ struct MatchOptions {
   // (docs/matching.md). With both chosen by curvature_distance instead of signature_distance, the
   // mean error on every 4th TOSCA pair goes from 0.048 / 0.090 / 0.088 (complete / cut 40% / 5
   // holes) to 0.046 / 0.085 / 0.061, on every 4th SCAPE pair from 0.111 / 0.076 / 0.153 to 0.028 /
-  // 0.105 / 0.079 (docs/evaluation.md). A part of less than half of B's area gets no rival: no
-  // score we have chooses it there (docs/evaluation.md).
+  // 0.105 / 0.079 (docs/evaluation.md). A part of less than half of B's area gets its rival only
+  // when the call would flag the candidate's map, and keeps it only when it would not flag the
+  // rival's: no score we have chooses between two maps it trusts there (docs/evaluation.md).
   bool rival = true;
   // And, when the map kept so far turns over on a tenth or more of A (detail::turned_region:
   // faces whose images face against B's normals, smoothed over A), its regional rival: the
@@ -1771,9 +1772,9 @@ struct MatchOptions {
   // the part of B it covers; on a whole pair there is no such part, and the bound only keeps
   // the first refinement off where the dense map left B bare (a region crushed onto a few
   // vertices of B). The choice among the candidates is made with the reach, as before: without
-  // it the choice got worse (TOSCA's complete pairs half-turned 3 -> 7). On every 4th pair the
-  // complete mean error goes from 0.0373 to 0.0362 on TOSCA and from 0.0281 to 0.0256 on SCAPE,
-  // for one more refinement (about 0.9 s at 5K vertices on one core; docs/evaluation.md).
+  // it the choice got worse (TOSCA's complete pairs half-turned 3 -> 7). Over all complete pairs
+  // the mean error goes from 0.0355 to 0.0346 on TOSCA (284) and from 0.0400 to 0.0367 on SCAPE
+  // (71), for one more refinement (cat0 -> cat1 on 2 threads: 4.8 -> 5.1 s; docs/evaluation.md).
   bool polish = true;
   // Threads and progress for the whole call: one scale from 0 to a total that is the same in
   // every call; done never decreases, and the last call has done == total.
@@ -9500,10 +9501,10 @@ double part_ratio(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
 // 10-30% wrong maps stretch to 1.3-2.4, and the half-turned map of a TOSCA body cut by 40%
 // shrinks below 0.8, where the scaled share is under 0.4); so a part in smaller units than its
 // whole counts as small, one in larger units as large. There no score we have chooses the
-// rival: on the re-tessellated parts of 17-50% of every 8th TOSCA pair, scored by wave kernel
-// signatures for parts, it was kept on 44 of 108 pairs, the better map on 13 and the worse on
-// 28 (docs/evaluation.md). A part that small keeps its best candidate, and its rival is not
-// made.
+// rival over a map the call trusts: on the re-tessellated parts of 17-50% of every 8th TOSCA
+// pair, scored by wave kernel signatures for parts, it was kept on 44 of 108 pairs, the better
+// map on 13 and the worse on 28 (docs/evaluation.md). A part that small keeps its candidate
+// unless the call would flag that map (challenge_rivals).
 template <class Scalar, class Index>
 bool small_part(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
                 const DenseCorrespondence<Scalar, Index>& map) {
@@ -9537,7 +9538,12 @@ inline constexpr double curvature_radius = 0.04;
 // when its refined map keeps the curvature better (the regional rival of the map kept so far: when
 // regional_better) and the call would not flag it unless it flags the other too: where the
 // score cannot tell (a shape with an exact symmetry), a matching made under constraints must not
-// trade a confident map for one the call would flag.
+// trade a confident map for one the call would flag. A small_part's candidate is challenged
+// only when the call would flag it, by its rival alone, which is kept only when the call would
+// not flag it (and it keeps the curvature better): TOSCA's michael15 -> michael8 and michael11
+// -> michael15 cut by 40% (half and 0.43 of B's area) have both candidates flagged and turned
+// half around (0.59, 0.40) and their rivals right and unflagged (0.05-0.08); over small parts
+// at large a rival kept was more often the worse map (small_part; docs/evaluation.md, study 25).
 // The regional rivals are of the map kept so far and of the candidate the rival beat, whose
 // turned region may be the one to mend (SCAPE mesh014 -> mesh068: the 70-sample candidate,
 // 0.233, lost to its rival, 0.302, whose regional rival stays at 0.304, while the candidate's
@@ -9552,6 +9558,8 @@ Status challenge_rivals(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>&
                         const std::vector<SpectralBasis<Scalar, Index>>& bases,
                         const CurvatureScore<Scalar, Index>& curvature, bool regional, Slot&& slot,
                         std::size_t first, Candidate<Scalar, Index>& best) {
+  const bool small = small_part(a, b, best.dense);
+  if (small && !flagged(best)) return {};
   Result<Candidate<Scalar, Index>> beaten = Status(Error::invalid_argument, "not beaten");
   auto challenge = [&](Result<Candidate<Scalar, Index>> other, bool by_tear,
                        bool keep_loser) -> Status {
@@ -9559,7 +9567,7 @@ Status challenge_rivals(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>&
     other->curvature = curvature(other->dense);
     const bool better =
         by_tear ? regional_better(a, b, *other, best) : other->curvature < best.curvature;
-    if (better && (!flagged(*other) || flagged(best))) {
+    if (better && (!flagged(*other) || (flagged(best) && !small))) {
       if (keep_loser) beaten = std::move(best);
       best = std::move(*other);
     }
@@ -9568,7 +9576,7 @@ Status challenge_rivals(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>&
   if (Status status = challenge(rival(a, b, best, options, bases, slot(first)), false, true);
       !status)
     return status;
-  if (!regional) return {};
+  if (!regional || small) return {};
   // The map kept so far first: its regional rival is made before any challenge moves `best`.
   const Candidate<Scalar, Index>* of[2] = {&best, beaten ? &*beaten : nullptr};
   for (std::size_t k = 0; k < 2 && of[k]; ++k) {
@@ -9671,9 +9679,8 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   // correspondence (TOSCA's horse0 -> michael0) can have a later candidate that passes them.
   bool first_doubtful = false;
   double best_own = 0;  // the curvature_distance of the candidate `best` was challenged from
-  // A candidate's rivals, from progress slot `first` on (none on a small part).
+  // A candidate's rivals, from progress slot `first` on.
   auto challenge = [&](Candidate<Scalar, Index>& c, std::size_t first) -> Status {
-    if (small_part(a, b, c.dense)) return {};
     return challenge_rivals(a, b, options, *bases, curvature, with_regional, slot, first, c);
   };
   for (std::size_t c = 0; c < count; ++c) {

@@ -14,6 +14,7 @@
 #include "dataset.hpp"
 #include "mesh_io.hpp"
 #include "pair_error.hpp"
+#include "partial.hpp"
 
 #ifdef BILATERAL_MAP_USE_INSTANCES
 #include "instances.hpp"
@@ -121,5 +122,32 @@ int main(int argc, char** argv) {
   std::printf("victoria21 -> victoria4: mean error %.3f\n", error);
   check(turned && error < 0.1 && !turned->low_confidence,
         "victoria21 -> victoria4 is mapped right (not half turned), unflagged");
+  // A part of half of B's area whose candidates are both flagged and half turned, and whose
+  // rival is right (MatchOptions::rival on a small part; docs/evaluation.md, study 25).
+  const mesh_io::ReadResult michael15 = mesh_io::read_mesh(dir + "michael15.off");
+  if (!michael15.ok) return std::fprintf(stderr, "%s\n", michael15.error.c_str()), 2;
+  const partial::Partial cut = partial::cut_by_plane(michael15.mesh, 0.4);
+  auto part = MeshD::build_strided(cut.mesh.positions.data(), cut.mesh.vertex_count(), 24,
+                                   cut.mesh.triangles.data(), cut.mesh.triangles.size(),
+                                   partial::build_options());
+  if (!part) return std::fprintf(stderr, "%s\n", part.status().message().c_str()), 2;
+  const MeshD michael8 = load(dir + "michael8.off");
+  const std::vector<std::uint32_t> whole_a = truth(dir, "michael15", load(dir + "michael15.off"));
+  const std::vector<std::uint32_t> whole_b = truth(dir, "michael8", michael8);
+  std::vector<std::uint32_t> of_original(michael15.mesh.vertex_count(), 0xffffffffu);
+  for (std::size_t v = 0; v < cut.original_vertex.size(); ++v)
+    of_original[cut.original_vertex[v]] = static_cast<std::uint32_t>(v);
+  std::vector<std::uint32_t> on_a, on_b;  // the common points the part keeps
+  for (std::size_t i = 0; i < std::min(whole_a.size(), whole_b.size()); ++i) {
+    if (of_original[whole_a[i]] == 0xffffffffu) continue;
+    on_a.push_back(of_original[whole_a[i]]);
+    on_b.push_back(whole_b[i]);
+  }
+  auto small = bm::match(*part, michael8, defaults);
+  const double small_error = small ? pair_error(michael8, small->dense, on_a, on_b, 10) : 1.0;
+  std::printf("michael15 cut by 40%% -> michael8: mean error %.3f, rival %d\n", small_error,
+              small && small->rival);
+  check(small && small_error < 0.1 && small->rival,
+        "michael15 cut by 40% -> michael8 is mapped right, by the rival of a flagged candidate");
   return failures ? 1 : 0;
 }

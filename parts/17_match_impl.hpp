@@ -541,8 +541,9 @@ inline constexpr double curvature_radius = 0.04;
 // only when the call would flag it, by its rival alone, which is kept only when the call would
 // not flag it (and it keeps the curvature better): TOSCA's michael15 -> michael8 and michael11
 // -> michael15 cut by 40% (half and 0.43 of B's area) have both candidates flagged and turned
-// half around (0.59, 0.40) and their rivals right and unflagged (0.05-0.08); over small parts
-// at large a rival kept was more often the worse map (small_part; docs/evaluation.md, study 25).
+// half around (0.59, 0.40) and their rivals right and unflagged (0.05-0.08); a rival kept
+// whenever it scored better was more often the worse map on small parts (small_part). With
+// this rule 9 TOSCA parts got better by more than 0.02 and 4 worse (docs/evaluation.md, study 25).
 // The regional rivals are of the map kept so far and of the candidate the rival beat, whose
 // turned region may be the one to mend (SCAPE mesh014 -> mesh068: the 70-sample candidate,
 // 0.233, lost to its rival, 0.302, whose regional rival stays at 0.304, while the candidate's

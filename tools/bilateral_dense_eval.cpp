@@ -98,6 +98,7 @@ constexpr std::size_t scored_points = 500;  // ground-truth points scored per sh
 constexpr const char* variant_names[] = {"complete", "cut40",  "holes",
                                          "part33",   "ball20", "holes50"};
 constexpr int variant_count = 6;
+const std::vector<char> default_variants = {1, 1, 1, 0, 0, 0};  // without --variants
 
 // The sets run, comma-separated.
 std::string variant_list(const std::vector<char>& run) {
@@ -244,7 +245,7 @@ int main(int argc, char** argv) {
   std::string data_dir = "../shared/data/tosca5k", output = "results";
   std::size_t every = 1, features = 50, max_samples = bm::MatchOptions{}.max_samples;
   unsigned threads = 2;
-  std::vector<char> run = {1, 1, 1, 0, 0, 0};  // the sets of A (variant_names) to run
+  std::vector<char> run = default_variants;  // the sets of A (variant_names) to run
   bool voting = false, per_pair_lines = false, same_count = false, rival = bm::MatchOptions{}.rival,
        regional_rival = bm::MatchOptions{}.regional_rival,
        rival_each_candidate = bm::MatchOptions{}.rival_each_candidate,
@@ -315,8 +316,8 @@ int main(int argc, char** argv) {
       std::string list;
       if (!args.value(list) || !parse_variants(list, run))
         return args.usage_error(
-            "--variants needs a comma-separated list of complete, cut40, "
-            "holes, part33, ball20 and holes50");
+            "--variants needs a comma-separated list of complete, cut40, holes, part33, ball20 "
+            "and holes50");
     } else if (args.is("--per-pair")) {
       per_pair_lines = true;
     } else if (args.is("--top")) {
@@ -338,8 +339,7 @@ int main(int argc, char** argv) {
   }
   if ((run[3] || run[4] || run[5]) && !remesh::available())
     return args.usage_error(
-        "the re-tessellated parts need meshoptimizer (Debian: "
-        "libmeshoptimizer-dev)");
+        "the re-tessellated parts need meshoptimizer (Debian: libmeshoptimizer-dev)");
   const auto start = std::chrono::steady_clock::now();
   dataset::Dataset data;
   if (!dataset::load(data_dir, every, threads, tool, data)) return 1;
@@ -614,9 +614,7 @@ int main(int argc, char** argv) {
      << (consistent.candidates != bm::ConsistentOptions{}.candidates
              ? " --consistent-candidates " + std::to_string(consistent.candidates)
              : std::string())
-     << (run != std::vector<char>{1, 1, 1, 0, 0, 0} ? " --variants " + variant_list(run)
-                                                    : std::string())
-     << "`\n\n"
+     << (run != default_variants ? " --variants " + variant_list(run) : std::string()) << "`\n\n"
      << "| A | points | mean | mean, flips | <= 0.05 | <= 0.10 | <= 0.25 | <= 0.10, flips | "
         "unmatched | flagged | refused | dense step per pair (median s) | A's area | sparse <= "
         "0.10 | pairs with mean <= 0.10 |\n"

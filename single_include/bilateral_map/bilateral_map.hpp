@@ -9185,6 +9185,22 @@ struct Candidate {
   bool doubted = false;   // the sparse half of the call's flag (best_candidate)
 };
 
+// The candidate's dense map refined in `bases` under `refine` and scored (signature_distance).
+template <class Scalar, class Index>
+Status refine_candidate(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+                        const std::vector<SpectralBasis<Scalar, Index>>& bases,
+                        const RefineOptions& refine, const Execution& execution,
+                        Candidate<Scalar, Index>& out) {
+  auto refined = refine_dense(a, b, out.dense, bases[0], bases[1], refine, execution);
+  if (!refined) return refined.status();
+  auto score = signature_distance(a, b, *refined, bases[0], bases[1]);
+  if (!score) return score.status();
+  out.dense = std::move(*refined);
+  out.refined = true;
+  out.score = *score;
+  return {};
+}
+
 // The candidate's dense map from its matches, on [5000, 10000) of its scale, and with `bases`
 // refined and scored.
 template <class Scalar, class Index>
@@ -9197,15 +9213,8 @@ Status map_candidate(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
   if (!dense) return dense.status();
   out.dense = std::move(*dense);
   if (bases.empty()) return {};
-  auto refined = refine_dense(a, b, out.dense, bases[0], bases[1], options.refine_options,
-                              phase_of(execution, 8000, match_total, match_total));
-  if (!refined) return refined.status();
-  auto score = signature_distance(a, b, *refined, bases[0], bases[1]);
-  if (!score) return score.status();
-  out.dense = std::move(*refined);
-  out.refined = true;
-  out.score = *score;
-  return {};
+  return refine_candidate(a, b, bases, options.refine_options,
+                          phase_of(execution, 8000, match_total, match_total), out);
 }
 
 template <class Scalar, class Index>
@@ -9616,12 +9625,7 @@ Status polish(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
               Candidate<Scalar, Index>& kept) {
   RefineOptions free = options.refine_options;
   free.reach = std::numeric_limits<double>::infinity();
-  auto refined = refine_dense(a, b, kept.dense, bases[0], bases[1], free, execution);
-  if (!refined) return refined.status();
-  auto score = signature_distance(a, b, *refined, bases[0], bases[1]);
-  if (!score) return score.status();
-  kept.dense = std::move(*refined);
-  kept.score = *score;
+  if (Status status = refine_candidate(a, b, bases, free, execution, kept); !status) return status;
   kept.curvature = curvature(kept.dense);
   return {};
 }

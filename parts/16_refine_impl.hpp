@@ -98,7 +98,8 @@ inline std::size_t first_size(std::size_t first, double ratio) {
 }
 
 // One spectral step of ZoomOut for the map `image` (internal ids, no_id: unmatched): C by
-// least squares over the mapped vertices, then G = Phi_B C^T, row by row (n_B x k_A).
+// least squares over the mapped vertices, then G = Phi_B C^T, row by row (n_B x k_A). With
+// `flip` < k_B, B's eigenfunction `flip` counts with its sign turned (flipped_map).
 class ZoomOutStep {
  public:
   template <class Scalar, class Index>
@@ -111,7 +112,8 @@ class ZoomOutStep {
         na_(a.vertex_count),
         nb_(b.vertex_count) {}
 
-  Status compute(const std::vector<Id>& image, SpectralSizes k, const Execution& execution);
+  Status compute(const std::vector<Id>& image, SpectralSizes k, const Execution& execution,
+                 std::size_t flip = npos);
   // |Phi_A[i] - G[j]|^2 over the first k_A coefficients.
   double cost(std::size_t i, std::size_t j) const {
     const double* x = phi_a_ + i * count_a_;
@@ -138,7 +140,7 @@ class ZoomOutStep {
 };
 
 inline Status ZoomOutStep::compute(const std::vector<Id>& image, SpectralSizes k,
-                                   const Execution& execution) {
+                                   const Execution& execution, std::size_t flip) {
   k_ = k;
   // C in chunks of 1024 vertices, summed in chunk order: the same bits for any thread count.
   const std::size_t chunks = (na_ + 1023) / 1024, size = k.a * k.b;
@@ -162,6 +164,8 @@ inline Status ZoomOutStep::compute(const std::vector<Id>& image, SpectralSizes k
   for (std::size_t chunk = 0; chunk < chunks; ++chunk)
     for (std::size_t r = 0; r < k.a; ++r)
       for (std::size_t s = 0; s < k.b; ++s) c_[s * k.a + r] += partial[chunk * size + r * k.b + s];
+  if (flip < k.b)
+    for (std::size_t r = 0; r < k.a; ++r) c_[flip * k.a + r] = -c_[flip * k.a + r];
   g_.assign(nb_ * k.a, 0.0);
   return parallel_for((nb_ + 1023) / 1024, quiet(execution), [&](unsigned, std::size_t chunk) {
     for (std::size_t j = 1024 * chunk; j < std::min(nb_, 1024 * chunk + 1024); ++j) {
@@ -174,6 +178,18 @@ inline Status ZoomOutStep::compute(const std::vector<Id>& image, SpectralSizes k
       }
     }
   });
+}
+
+// A map's images as B's internal (canonical) vertices, no_id where unmatched.
+template <class Scalar, class Index>
+std::vector<Id> internal_images(const Mesh<Scalar, Index>& mesh_b,
+                                const DenseCorrespondence<Scalar, Index>& map) {
+  std::vector<Id> image(map.image.size(), no_id);
+  for (std::size_t v = 0; v < image.size(); ++v) {
+    if (map.image[v] != map.unmatched)
+      image[v] = static_cast<Id>(mesh_b.canonical_vertex(map.image[v]));
+  }
+  return image;
 }
 
 // The vertices of B within `reach` (a share of sqrt(area(B)); +inf: on the components of B the
@@ -259,6 +275,52 @@ void refined_result(const Mesh<Scalar, Index>& mesh_b, const ZoomOutStep& step,
   }
 }
 
+// The map turned by a sign of B's spectrum (MatchOptions::spectral_flips): its C at `size`
+// eigenfunctions on both shapes with B's eigenfunction `flip` negated, and every mapped vertex of A
+// moved to its nearest row of Phi_B C^T on the components of B the map reaches, first among every
+// flip_stride-th of those vertices, then downhill from there: the turned images lie across the
+// body from the current ones, and a walk from those stops in the first valley. Images only (the
+// refinement that follows places the surface points). A body turned half around keeps every
+// eigenfunction of the lowest few but one, whose sign it turns (on SCAPE's two half-turned pairs
+// the fourth, docs/evaluation.md, study 28).
+inline constexpr std::size_t flip_stride = 8;
+
+template <class Scalar, class Index>
+Result<DenseCorrespondence<Scalar, Index>> flipped_map(
+    const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
+    const DenseCorrespondence<Scalar, Index>& map, const SpectralBasis<Scalar, Index>& basis_a,
+    const SpectralBasis<Scalar, Index>& basis_b, std::size_t size, std::size_t flip,
+    const Execution& execution) {
+  std::vector<Id> image = internal_images(mesh_b, map);
+  auto allowed = within_reach(mesh_b, image, infinity<double>());
+  if (!allowed) return allowed.status();
+  ZoomOutStep step(basis_a, basis_b);
+  Status status = step.compute(image, {size, size}, execution, flip);
+  if (!status) return status;
+  const std::size_t nb = mesh_b.vertex_count();
+  status =
+      parallel_for((image.size() + 255) / 256, quiet(execution), [&](unsigned, std::size_t block) {
+        for (std::size_t i = 256 * block; i < std::min(image.size(), 256 * block + 256); ++i) {
+          if (image[i] == no_id) continue;
+          auto cost = [&](std::size_t j) {
+            return (*allowed)[j] ? step.cost(i, j) : infinity<double>();
+          };
+          double best = infinity<double>();
+          for (std::size_t j = 0; j < nb; j += flip_stride) {
+            const double c = cost(j);
+            if (c < best) best = c, image[i] = static_cast<Id>(j);
+          }
+          image[i] = descend(mesh_b, image[i], cost, best);
+        }
+      });
+  if (!status) return status;
+  DenseCorrespondence<Scalar, Index> out = map;
+  for (std::size_t v = 0; v < image.size(); ++v)
+    if (image[v] != no_id) out.image[v] = static_cast<Index>(image[v]);
+  for (const auto& [vertex, canonical] : mesh_a.welded()) out.image[vertex] = out.image[canonical];
+  return out;
+}
+
 // r = scaled_share at the map's scale.
 template <class Scalar, class Index>
 double scaled_area_ratio(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
@@ -289,11 +351,7 @@ Result<DenseCorrespondence<Scalar, Index>> refine_dense(
   if (status) status = detail::check_map_and_bases(mesh_a, mesh_b, map, basis_a, basis_b);
   if (!status) return status;
   const double ratio = detail::area_ratio_of(mesh_a, mesh_b, map, options.area_ratio);
-  std::vector<Id> image(map.image.size(), no_id);
-  for (std::size_t v = 0; v < image.size(); ++v) {
-    if (map.image[v] != map.unmatched)
-      image[v] = static_cast<Id>(mesh_b.canonical_vertex(map.image[v]));
-  }
+  std::vector<Id> image = detail::internal_images(mesh_b, map);
   auto allowed = detail::within_reach(mesh_b, image, options.reach);
   if (!allowed) return allowed.status();
   detail::ZoomOutStep step(basis_a, basis_b);

@@ -181,6 +181,7 @@ struct Candidate {
   double curvature = -1;  // and its curvature_distance (best_candidate's, at one ratio)
   bool rival = false;     // made by rival()
   bool regional = false;  // by rival() with some features kept near (the regional rival)
+  std::size_t flip = 0;   // B's eigenfunction whose sign challenge_flips turned (0: none)
   bool doubted = false;   // the sparse half of the call's flag (best_candidate)
 };
 
@@ -629,6 +630,105 @@ Status polish(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
   return {};
 }
 
+// The mean over A's mapped vertices, by the basis's mass, of where a map turns over
+// (turned_region); 0 with none mapped.
+template <class Scalar, class Index>
+double turned_mean(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+                   const DenseCorrespondence<Scalar, Index>& map,
+                   const SpectralBasis<Scalar, Index>& basis_a) {
+  const std::vector<double> turned = turned_region(a, b, map, basis_a, turned_smoothing);
+  double sum = 0, mass = 0;
+  for (std::size_t v = 0; v < turned.size(); ++v) {
+    if (map.image[v] == map.unmatched) continue;
+    sum += basis_a.mass[v] * turned[v];
+    mass += basis_a.mass[v];
+  }
+  return mass > 0 ? sum / mass : 0;
+}
+
+// The flips (MatchOptions::spectral_flips) are read at flip_size eigenfunctions (the constant and
+// the next five), screened by a refinement from there to flip_screen (or as many as the bases
+// have) in steps of 2, and one may turn over at most flip_turned of A (turned_mean: 0.09-0.27
+// for the maps match() kept on four SCAPE pairs, 0.06-0.10 for the right flips of two of them,
+// 0.5-0.93 for flips that mirror; study 28 in docs/evaluation.md).
+inline constexpr std::size_t flip_size = 6;
+inline constexpr std::size_t flip_screen = 30;
+inline constexpr double flip_turned = 0.3;
+
+// The flip of the kept map whose screened map keeps the curvature best, when it keeps it better
+// than the kept map and turns over less than flip_turned; or an empty map.
+template <class Scalar, class Index>
+Result<DenseCorrespondence<Scalar, Index>> best_flip(
+    const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b, const MatchOptions& options,
+    const std::vector<SpectralBasis<Scalar, Index>>& bases,
+    const CurvatureScore<Scalar, Index>& curvature, const Execution& execution,
+    const Candidate<Scalar, Index>& kept, std::size_t& flip) {
+  RefineOptions screen = options.refine_options;
+  screen.first = flip_size;
+  screen.last = flip_screen;
+  screen.step = 2;
+  screen.reach = std::numeric_limits<double>::infinity();
+  DenseCorrespondence<Scalar, Index> best;
+  double lowest = kept.curvature;
+  for (std::size_t j = 1; j < flip_size; ++j) {
+    const Execution phase = phase_of(execution, j - 1, j, flip_size - 1);
+    auto turned = flipped_map(a, b, kept.dense, bases[0], bases[1], flip_size, j, phase);
+    if (turned) turned = refine_dense(a, b, *turned, bases[0], bases[1], screen, phase);
+    if (!turned) return turned.status();
+    const double score = curvature(*turned);
+    if (score < lowest && turned_mean(a, b, *turned, bases[0]) <= flip_turned) {
+      lowest = score;
+      best = std::move(*turned);
+      flip = j;
+    }
+  }
+  return best;
+}
+
+// The kept map of a whole pair against its flips (MatchOptions::spectral_flips): the best screened
+// flip (best_flip), refined as the polish refines, replaces the kept map when it keeps the
+// curvature better by candidate_margin and still turns over less than flip_turned; its sparse
+// matches are then the consistent matching with each feature of A kept within a spacing of where
+// the new map takes it (the rival's second round), so that matches and map agree. On SCAPE's two
+// complete pairs that every candidate and rival turned half around (mesh033 -> mesh064, mesh042 ->
+// mesh028: 0.242, 0.298) the fourth eigenfunction's flip is right (0.028, 0.025) and keeps the
+// curvature best; no other sign of the lowest six has a map the call would keep (study 28).
+template <class Scalar, class Index>
+Status challenge_flips(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+                       const MatchOptions& options,
+                       const std::vector<SpectralBasis<Scalar, Index>>& bases,
+                       const CurvatureScore<Scalar, Index>& curvature, const Execution& execution,
+                       Candidate<Scalar, Index>& kept) {
+  if (bases[0].count < flip_size || bases[1].count < flip_size) return {};  // nothing to flip
+  std::size_t flip = 0;
+  auto turned =
+      best_flip(a, b, options, bases, curvature, phase_of(execution, 0, 6, 10), kept, flip);
+  if (!turned) return turned.status();
+  if (flip == 0) return {};
+  Candidate<Scalar, Index> other;
+  other.dense = std::move(*turned);
+  if (Status status = polish(a, b, options, bases, curvature, phase_of(execution, 6, 9, 10), other);
+      !status)
+    return status;
+  if (!(other.curvature < (1 - candidate_margin) * kept.curvature) ||
+      turned_mean(a, b, other.dense, bases[0]) > flip_turned)
+    return {};
+  const Described<Scalar, Index>& da = kept.described.first;
+  const Described<Scalar, Index>& db = kept.described.second;
+  const std::vector<char> none(da.fields.size(), 0);
+  auto matches =
+      consistent_matching(da.maps, da.fields, db.maps, db.fields, options.consistent,
+                          allowed_by_map(da, db, other.dense, feature_spacing(db.fields), none),
+                          kept.votes, phase_of(execution, 9, 10, 10));
+  if (!matches) return matches.status().code() == Error::cancelled ? matches.status() : Status{};
+  kept.matches = std::move(*matches);
+  kept.dense = std::move(other.dense);
+  kept.score = other.score;
+  kept.curvature = other.curvature;
+  kept.flip = flip;
+  return {};
+}
+
 // The sparse stage and the dense map on the meshes given, on [0, end) of match()'s scale: the
 // bases, then each candidate with its own challengers (challenge_rivals: its rival and, where the
 // map kept so far turns over a tenth of A, its regional rival, and where the candidate the rival
@@ -640,7 +740,8 @@ Status polish(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
 // one (0.27), both half-turned, and its rival is right (0.05) and keeps the curvature best of
 // every map made (docs/evaluation.md, study 21). A human body turned half around keeps its wave
 // kernel signatures (signature_distance) about as well as the right map does, and its curvature
-// not (docs/evaluation.md). On a whole pair the map kept is then polished (MatchOptions::polish).
+// not (docs/evaluation.md). On a whole pair the map kept is then polished (MatchOptions::polish)
+// and challenged by its flips (MatchOptions::spectral_flips).
 // Only the first candidate's errors are the call's (and a cancel): a
 // later one that cannot be made (more samples than the mesh has vertices, or a rival matching
 // with too few matches) is left out.
@@ -667,7 +768,11 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   const std::size_t per_candidate = 1 + (each ? rivals : 0);
   const std::size_t polish_slot = count * per_candidate + (each ? 0 : rivals);
   const bool with_polish = !bases->empty() && options.polish;
-  const std::size_t share = (end - begin) / (polish_slot + (with_polish ? 1 : 0));
+  // A map allowed to mirror has no turned share to keep a flip's by.
+  const bool with_flips =
+      !bases->empty() && options.spectral_flips && !options.dense_options.mirror;
+  const std::size_t flip_slot = polish_slot + (with_polish ? 1 : 0);
+  const std::size_t share = (end - begin) / (flip_slot + (with_flips ? 1 : 0));
   auto slot = [&](std::size_t i) {
     return phase_of(execution, begin + i * share, begin + (i + 1) * share, match_total);
   };
@@ -709,9 +814,13 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   }
   if (with_rival && !each && best)
     if (Status status = challenge(*best, count); !status) return status;
-  if (with_polish && best && whole_pair(a, b, best->dense))
-    if (Status status = polish(a, b, options, *bases, curvature, slot(polish_slot), *best); !status)
-      return status;
+  if (best && whole_pair(a, b, best->dense)) {
+    Status status;
+    if (with_polish) status = polish(a, b, options, *bases, curvature, slot(polish_slot), *best);
+    if (status && with_flips)
+      status = challenge_flips(a, b, options, *bases, curvature, slot(flip_slot), *best);
+    if (!status) return status;
+  }
   if (best)
     best->doubted =
         first_doubtful || doubtful_matches(best->matches, best->described.first.fields.size());
@@ -732,6 +841,7 @@ Correspondence<Scalar, Index> correspondence_of(const Candidate<Scalar, Index>& 
   out.curvature_distance = kept.curvature;
   out.rival = kept.rival;
   out.regional_rival = kept.regional;
+  out.spectral_flip = kept.flip;
   return out;
 }
 

@@ -499,6 +499,7 @@ inline void run(const std::uint8_t* data, std::size_t size) {
         options.regional_rival = d.coin();
         options.rival_each_candidate = d.coin();
         options.polish = d.coin();
+        options.spectral_flips = d.coin();
         options.execution = batch(d);
         const Mesh& other = d.pick(meshes);
         guarded([&] {

@@ -114,6 +114,8 @@ TEST_CASE("match is the step-by-step pipeline with the same options, in one call
   auto polished = bm::refine_dense(a, b, *refined, *basis_a, *basis_b, free);
   REQUIRE(polished.ok());
   CHECK(c.refined);
+  // No flip of the right map's spectrum keeps the curvature better (MatchOptions::spectral_flips).
+  CHECK(c.spectral_flip == 0);
   CHECK(c.dense.image == polished->image);
   CHECK(c.dense.confidence == polished->confidence);
   bm::MatchOptions unpolished = options;

@@ -424,6 +424,39 @@ TEST_CASE("turned_region marks where a map turns over, and nowhere on a right ma
   CHECK(out_turned < 0.1 * out);
 }
 
+TEST_CASE("flipped_map turns a map by one eigenfunction's sign: the identity into a mirror") {
+  // An ellipsoid of axes 2, 1.3 and 1, symmetric through x = 0: its first eigenfunction after
+  // the constant runs along x and is odd through that plane, as are none of the next two, so
+  // the identity read in those four with that sign turned is the mirror through it
+  // (MatchOptions::spectral_flips). Read in six it was 0.72 from the mirror on average: a
+  // symmetry turns the sign of every eigenfunction odd through its plane, and one flip is a
+  // symmetry only where the others among those read are even.
+  mesh_io::MeshData data = shapes::icosphere(3);
+  for (std::size_t v = 0; v < data.vertex_count(); ++v)
+    data.positions[3 * v] *= 2, data.positions[3 * v + 1] *= 1.3;
+  const MeshD a = build_ok(data);
+  const Dense right = rough_map(a, identity(a.vertex_count()), 0);
+  const Dense mirror = mirrored(a, a, right);
+  const Basis basis = basis_of(a, 24);
+  auto turned = bm::detail::flipped_map(a, a, right, basis, basis, 4, 1, {});
+  REQUIRE(turned.ok());
+  INFO("from the mirror " << mean_error(a, *turned, mirror.image) << ", the identity's "
+                          << mean_error(a, right, mirror.image));
+  CHECK(mean_error(a, *turned, mirror.image) < 0.1);
+  CHECK(mean_error(a, right, mirror.image) > 1.0);
+  // The eigenfunction along z is even through x = 0: its flip is the mirror through z = 0,
+  // not the one through x = 0.
+  auto other = bm::detail::flipped_map(a, a, right, basis, basis, 4, 3, {});
+  REQUIRE(other.ok());
+  CHECK(mean_error(a, *other, mirror.image) > 0.5);
+  // Unmatched vertices stay unmatched.
+  Dense part = right;
+  part.image[0] = part.unmatched;
+  auto some = bm::detail::flipped_map(a, a, part, basis, basis, 4, 1, {});
+  REQUIRE(some.ok());
+  CHECK(some->image[0] == part.unmatched);
+}
+
 TEST_CASE("tear_share reads where a map tears neighbours apart, and nowhere on a right map") {
   // A grid of 20 x 10 squares onto itself: the identity, and the columns shifted by 11 around
   // (i -> i + 11 mod 21), which keeps every edge's length but those of the squares between

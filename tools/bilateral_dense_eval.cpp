@@ -5,7 +5,7 @@
 //                        [--nearest K] [--rounds R] [--refine N] [--top S]
 //                        [--search local|exact] [--spectral K] [--match C] [--no-rival]
 //                        [--no-regional-rival] [--best-candidate-rivals] [--no-polish]
-//                        [--same-count]
+//                        [--no-spectral-flips] [--same-count]
 //                        [--max-samples M] [--consistent-candidates K] [--alpha A]
 //                        [--skip-bordered]
 //                        [--bridge-holes S]
@@ -56,7 +56,8 @@ const char* const usage =
     "                            [--matching consistent|voting] [--nearest K] [--rounds R]\n"
     "                            [--refine N] [--top S] [--search local|exact] [--spectral K]\n"
     "                            [--match C] [--no-rival] [--no-regional-rival]\n"
-    "                            [--best-candidate-rivals] [--no-polish] [--same-count]\n"
+    "                            [--best-candidate-rivals] [--no-polish] [--no-spectral-flips]\n"
+    "                            [--same-count]\n"
     "                            [--max-samples M]\n"
     "                            [--consistent-candidates K] [--alpha A] [--skip-bordered]\n"
     "                            [--bridge-holes S]\n"
@@ -75,7 +76,9 @@ const char* const usage =
     "MatchOptions' rival; --no-regional-rival: without its regional_rival;\n"
     "--best-candidate-rivals: the rivals of the best candidate alone, not of each\n"
     "(MatchOptions' rival_each_candidate false); --no-polish: a whole pair's map is not\n"
-    "refined again without the reach (MatchOptions' polish false); --same-count: the same\n"
+    "refined again without the reach (MatchOptions' polish false); --no-spectral-flips: nor\n"
+    "challenged by its spectral flips (MatchOptions' spectral_flips false); --same-count: the "
+    "same\n"
     "sample count on both shapes, not alike; --max-samples M: MatchOptions' max_samples); "
     "--consistent-candidates\n"
     "K, --alpha A and --skip-bordered set ConsistentOptions' candidates, alpha and\n"
@@ -249,7 +252,7 @@ int main(int argc, char** argv) {
   bool voting = false, per_pair_lines = false, same_count = false, rival = bm::MatchOptions{}.rival,
        regional_rival = bm::MatchOptions{}.regional_rival,
        rival_each_candidate = bm::MatchOptions{}.rival_each_candidate,
-       polish = bm::MatchOptions{}.polish;
+       polish = bm::MatchOptions{}.polish, spectral_flips = bm::MatchOptions{}.spectral_flips;
   bm::DenseOptions dense_options;
   bm::ConsistentOptions consistent;
   cli::Arguments args(argc, argv, tool);
@@ -309,6 +312,8 @@ int main(int argc, char** argv) {
       rival_each_candidate = false;
     } else if (args.is("--no-polish")) {
       polish = false;
+    } else if (args.is("--no-spectral-flips")) {
+      spectral_flips = false;
     } else if (args.is("--remeshed") || args.is("--remeshed-only")) {
       for (int v = 3; v < variant_count; ++v) run[static_cast<std::size_t>(v)] = 1;
       if (args.is("--remeshed-only")) std::fill(run.begin(), run.begin() + 3, 0);
@@ -437,6 +442,7 @@ int main(int argc, char** argv) {
     std::vector<double> score(pairs.size(), -1);              // and its signature_distance
     std::vector<double> curvature(pairs.size(), -1);          // and curvature_distance
     std::vector<char> rival_kept(pairs.size(), 0);            // whether it is the rival
+    std::vector<std::size_t> flip_kept(pairs.size(), 0);      // its spectral_flip
     cli::parallel_each(pairs.size(), threads, [&](std::size_t k) {
       const dataset::Shape& a = data.shapes.at(pairs[k].first);
       const dataset::Shape& b_shape = data.shapes.at(pairs[k].second);
@@ -461,6 +467,7 @@ int main(int argc, char** argv) {
         options.regional_rival = regional_rival;
         options.rival_each_candidate = rival_each_candidate;
         options.polish = polish;
+        options.spectral_flips = spectral_flips;
         options.alike = !same_count;
         options.max_samples = max_samples;
         options.consistent = consistent;
@@ -473,6 +480,7 @@ int main(int argc, char** argv) {
           score[k] = found->signature_distance;
           curvature[k] = found->curvature_distance;
           rival_kept[k] = found->regional_rival ? 2 : found->rival;
+          flip_kept[k] = found->spectral_flip;
         }
       } else {
         auto sparse = voting ? bm::vote_correspondence(da.maps, b.complete.maps)
@@ -539,12 +547,14 @@ int main(int argc, char** argv) {
         std::snprintf(
             line, sizeof line,
             "%s %s %s mean %.3f flips %.3f sparse %.2f area %.2f landmarks %zu agreed %zu/%zu "
-            "turned %.3f rounds %zu samples %zu score %.4f curvature %.4f rival %d first %s%s\n",
+            "turned %.3f rounds %zu samples %zu score %.4f curvature %.4f rival %d spectral-flip "
+            "%zu "
+            "first %s%s\n",
             variant_names[variant], pairs[k].first.c_str(), pairs[k].second.c_str(),
             mean(per_pair[k].plain), mean(per_pair[k].flipped), share(per_pair[k].sparse, 0.10),
             da.kept_area, map->landmarks.size(), map->agreed, map->offered,
             static_cast<double>(map->turned_over), map->rounds, chosen[k], score[k], curvature[k],
-            rival_kept[k], first.c_str(), flagged ? " low-confidence" : "");
+            rival_kept[k], flip_kept[k], first.c_str(), flagged ? " low-confidence" : "");
         lines[k] = line;
       }
     });
@@ -585,7 +595,10 @@ int main(int argc, char** argv) {
                    (rival && regional_rival ? " and the regional rival" : "") +
                    (rival ? (rival_each_candidate ? " of each candidate" : " of the best candidate")
                           : "") +
-                   (spectral > 0 && polish ? ", the whole pairs' maps polished" : "")
+                   (spectral > 0 && polish ? ", the whole pairs' maps polished" : "") +
+                   (spectral > 0 && spectral_flips
+                        ? ", the whole pairs' maps challenged by their spectral flips"
+                        : "")
              : std::string())
      << (spectral > 0 ? ", then `refine_dense` in bases of " + std::to_string(spectral) +
                             (candidates > 0 ? " eigenfunctions (all of it timed)"
@@ -604,6 +617,7 @@ int main(int argc, char** argv) {
      << (candidates > 0 && rival && !regional_rival ? " --no-regional-rival" : "")
      << (candidates > 0 && rival && !rival_each_candidate ? " --best-candidate-rivals" : "")
      << (candidates > 0 && spectral > 0 && !polish ? " --no-polish" : "")
+     << (candidates > 0 && spectral > 0 && !spectral_flips ? " --no-spectral-flips" : "")
      << (same_count ? " --same-count" : "")
      << (max_samples != bm::MatchOptions{}.max_samples
              ? " --max-samples " + std::to_string(max_samples)

@@ -191,11 +191,12 @@ def match(
     regional_rival: bool = True,
     rival_each_candidate: bool = True,
     polish: bool = True,
+    spectral_flips: bool = True,
     surface_points: bool = False,
     threads: int = 1,
     progress: Progress = None,
 ) -> Dict[str, Any]:
-    """Two meshes to their correspondence A -> B in one call: matches ((k, 2) of a, b, best first), scores, dense (as dense_correspondence's dict, refined as a whole unless refine=False; or None), refined, samples and samples_b (on A and B: `samples` on the smaller shape, the larger at its spacing unless alike=False), sides, signature_distance and curvature_distance (of the map kept: one of `candidates` sample counts, chosen by the second, or with rival=True a candidate's rival; each candidate's unless rival_each_candidate=False, then the best one's; a whole pair's map refined once more without the reach bound unless polish=False), rival and regional_rival (the kept map is a rival's, and a regional rival's), coverage, low_confidence."""
+    """Two meshes to their correspondence A -> B in one call: matches ((k, 2) of a, b, best first), scores, dense (as dense_correspondence's dict, refined as a whole unless refine=False; or None), refined, samples and samples_b (on A and B: `samples` on the smaller shape, the larger at its spacing unless alike=False), sides, signature_distance and curvature_distance (of the map kept: one of `candidates` sample counts, chosen by the second, or with rival=True a candidate's rival; each candidate's unless rival_each_candidate=False, then the best one's; a whole pair's map refined once more without the reach bound unless polish=False), rival and regional_rival (the kept map is a rival's, and a regional rival's), spectral_flip (B's eigenfunction whose sign the kept map's flip turned, 0: none, unless spectral_flips=False), coverage, low_confidence."""
 
 def retrieval_signature(mesh: Mesh, points: int = 20, options: MapOptions = ..., threads: int = 1) -> MapSet:
     """The maps of `points` farthest-point samples (paper 4.2)."""

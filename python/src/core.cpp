@@ -745,8 +745,8 @@ PYBIND11_MODULE(_core, m) {
       "match",
       [](const Mesh& a, const Mesh& b, std::size_t samples, bool alike, std::size_t max_samples,
          bool oriented, bool dense, bool refine, std::size_t candidates, bool rival,
-         bool regional_rival, bool rival_each_candidate, bool polish, bool surface_points,
-         unsigned threads, const py::object& progress) {
+         bool regional_rival, bool rival_each_candidate, bool polish, bool spectral_flips,
+         bool surface_points, unsigned threads, const py::object& progress) {
         Progress p{progress, nullptr};
         bm::MatchOptions options;
         options.samples = samples;
@@ -760,6 +760,7 @@ PYBIND11_MODULE(_core, m) {
         options.regional_rival = regional_rival;
         options.rival_each_candidate = rival_each_candidate;
         options.polish = polish;
+        options.spectral_flips = spectral_flips;
         options.dense_options.surface_points = surface_points;
         options.execution = batch_options(threads, p);
         auto found = without_gil([&] { return bm::match(a, b, options); });
@@ -779,6 +780,7 @@ PYBIND11_MODULE(_core, m) {
         out["curvature_distance"] = c.curvature_distance;
         out["rival"] = c.rival;
         out["regional_rival"] = c.regional_rival;
+        out["spectral_flip"] = c.spectral_flip;
         out["coverage"] = c.coverage;
         out["low_confidence"] = c.low_confidence;
         return out;
@@ -791,8 +793,9 @@ PYBIND11_MODULE(_core, m) {
       py::arg("rival") = bm::MatchOptions{}.rival,
       py::arg("regional_rival") = bm::MatchOptions{}.regional_rival,
       py::arg("rival_each_candidate") = bm::MatchOptions{}.rival_each_candidate,
-      py::arg("polish") = bm::MatchOptions{}.polish, py::arg("surface_points") = false,
-      py::arg("threads") = 1, py::arg("progress") = py::none(),
+      py::arg("polish") = bm::MatchOptions{}.polish,
+      py::arg("spectral_flips") = bm::MatchOptions{}.spectral_flips,
+      py::arg("surface_points") = false, py::arg("threads") = 1, py::arg("progress") = py::none(),
       "Two meshes to their correspondence A -> B in one call (the library's match): a dict of "
       "matches ((k, 2) of a, b, best first), scores, dense (the dict of dense_correspondence, "
       "refined as a whole unless refine=False; None with dense=False), refined, samples and "
@@ -802,8 +805,9 @@ PYBIND11_MODULE(_core, m) {
       "second), rival and regional_rival (the kept map is the rival's, and the regional "
       "rival's: MatchOptions::regional_rival; each candidate's rivals are made unless "
       "rival_each_candidate=False, then the best one's alone; a whole pair's kept map is refined "
-      "once more without the reach bound unless polish=False), coverage (the share of A's area "
-      "mapped) and low_confidence.");
+      "once more without the reach bound unless polish=False), spectral_flip (B's eigenfunction "
+      "whose sign the kept map's flip turned, 0: none; MatchOptions::spectral_flips, unless "
+      "spectral_flips=False), coverage (the share of A's area mapped) and low_confidence.");
   m.def(
       "retrieval_signature",
       [](const Mesh& mesh, std::size_t points, const bm::MapOptions& options, unsigned threads) {

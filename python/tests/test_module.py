@@ -270,6 +270,11 @@ def test_match_is_the_pipeline_in_one_call():
     unpolished = bm.match(a, b, samples=20, candidates=1, polish=False)
     assert np.array_equal(unpolished["matches"], each["matches"])
     assert unpolished["dense"]["image"].shape == each["dense"]["image"].shape
+    # No flip of the right map's spectrum keeps the curvature better; without the flips, none is tried.
+    assert c["spectral_flip"] == 0
+    unflipped = bm.match(a, b, samples=20, candidates=1, spectral_flips=False)
+    assert unflipped["spectral_flip"] == 0
+    assert np.array_equal(unflipped["dense"]["image"], each["dense"]["image"])
     unrefined = bm.match(a, b, samples=20, refine=False, alike=False)
     assert not unrefined["refined"] and unrefined["samples"] == unrefined["samples_b"] == 20
     assert unrefined["signature_distance"] == unrefined["curvature_distance"] == -1

@@ -1776,6 +1776,18 @@ struct MatchOptions {
   // the mean error goes from 0.0355 to 0.0346 on TOSCA (284) and from 0.0400 to 0.0367 on SCAPE
   // (71), for one more refinement (cat0 -> cat1 on 2 threads: 4.8 -> 5.1 s; docs/evaluation.md).
   bool polish = true;
+  // Then, on a whole pair and without DenseOptions::mirror, the kept map against its flips: the
+  // map with the sign of one of B's eigenfunctions 1 to 5 turned (the lowest, in the bases of
+  // `spectral`), refined, kept when it keeps the curvature better by a twentieth and turns over
+  // on less than 0.3 of A (detail::challenge_flips). A human body turned half around keeps
+  // every one of the lowest eigenfunctions but one, whose sign it turns: on SCAPE's two complete
+  // pairs that every candidate and rival turned half around, the flip of the fourth is right
+  // (0.242 -> 0.030, 0.301 -> 0.026). Over all complete pairs the mean error goes from 0.0367 to
+  // 0.0324 on SCAPE (71; half-turned 2 -> 1) and from 0.0346 to 0.0348 on TOSCA (284): a flip
+  // kept on one right SCAPE map and three cat pairs is nearer their mirror (docs/evaluation.md,
+  // study 28). It costs five short refinements and, when one passes, a full one (SCAPE mesh000
+  // -> mesh004 on 2 threads 11.3 -> 12.0 s, no flip kept).
+  bool spectral_flips = true;
   // Threads and progress for the whole call: one scale from 0 to a total that is the same in
   // every call; done never decreases, and the last call has done == total.
   Execution execution;
@@ -1803,6 +1815,9 @@ struct Correspondence {
   // the regional rival's (MatchOptions::regional_rival).
   bool rival = false;
   bool regional_rival = false;
+  // B's eigenfunction whose sign the kept map's flip turned (MatchOptions::spectral_flips); 0:
+  // none.
+  std::size_t spectral_flip = 0;
   // The share of A's area the correspondence covers: with the dense map, of the faces whose
   // three corners are mapped; without it, of the faces nearest (geodesically) to a matched
   // sample of A. A part of B in A leaves A's other parts uncovered.
@@ -8542,7 +8557,8 @@ inline std::size_t first_size(std::size_t first, double ratio) {
 }
 
 // One spectral step of ZoomOut for the map `image` (internal ids, no_id: unmatched): C by
-// least squares over the mapped vertices, then G = Phi_B C^T, row by row (n_B x k_A).
+// least squares over the mapped vertices, then G = Phi_B C^T, row by row (n_B x k_A). With
+// `flip` < k_B, B's eigenfunction `flip` counts with its sign turned (flipped_map).
 class ZoomOutStep {
  public:
   template <class Scalar, class Index>
@@ -8555,7 +8571,8 @@ class ZoomOutStep {
         na_(a.vertex_count),
         nb_(b.vertex_count) {}
 
-  Status compute(const std::vector<Id>& image, SpectralSizes k, const Execution& execution);
+  Status compute(const std::vector<Id>& image, SpectralSizes k, const Execution& execution,
+                 std::size_t flip = npos);
   // |Phi_A[i] - G[j]|^2 over the first k_A coefficients.
   double cost(std::size_t i, std::size_t j) const {
     const double* x = phi_a_ + i * count_a_;
@@ -8582,7 +8599,7 @@ class ZoomOutStep {
 };
 
 inline Status ZoomOutStep::compute(const std::vector<Id>& image, SpectralSizes k,
-                                   const Execution& execution) {
+                                   const Execution& execution, std::size_t flip) {
   k_ = k;
   // C in chunks of 1024 vertices, summed in chunk order: the same bits for any thread count.
   const std::size_t chunks = (na_ + 1023) / 1024, size = k.a * k.b;
@@ -8606,6 +8623,8 @@ inline Status ZoomOutStep::compute(const std::vector<Id>& image, SpectralSizes k
   for (std::size_t chunk = 0; chunk < chunks; ++chunk)
     for (std::size_t r = 0; r < k.a; ++r)
       for (std::size_t s = 0; s < k.b; ++s) c_[s * k.a + r] += partial[chunk * size + r * k.b + s];
+  if (flip < k.b)
+    for (std::size_t r = 0; r < k.a; ++r) c_[flip * k.a + r] = -c_[flip * k.a + r];
   g_.assign(nb_ * k.a, 0.0);
   return parallel_for((nb_ + 1023) / 1024, quiet(execution), [&](unsigned, std::size_t chunk) {
     for (std::size_t j = 1024 * chunk; j < std::min(nb_, 1024 * chunk + 1024); ++j) {
@@ -8618,6 +8637,18 @@ inline Status ZoomOutStep::compute(const std::vector<Id>& image, SpectralSizes k
       }
     }
   });
+}
+
+// A map's images as B's internal (canonical) vertices, no_id where unmatched.
+template <class Scalar, class Index>
+std::vector<Id> internal_images(const Mesh<Scalar, Index>& mesh_b,
+                                const DenseCorrespondence<Scalar, Index>& map) {
+  std::vector<Id> image(map.image.size(), no_id);
+  for (std::size_t v = 0; v < image.size(); ++v) {
+    if (map.image[v] != map.unmatched)
+      image[v] = static_cast<Id>(mesh_b.canonical_vertex(map.image[v]));
+  }
+  return image;
 }
 
 // The vertices of B within `reach` (a share of sqrt(area(B)); +inf: on the components of B the
@@ -8703,6 +8734,52 @@ void refined_result(const Mesh<Scalar, Index>& mesh_b, const ZoomOutStep& step,
   }
 }
 
+// The map turned by a sign of B's spectrum (MatchOptions::spectral_flips): its C at `size`
+// eigenfunctions on both shapes with B's eigenfunction `flip` negated, and every mapped vertex of A
+// moved to its nearest row of Phi_B C^T on the components of B the map reaches, first among every
+// flip_stride-th of those vertices, then downhill from there: the turned images lie across the
+// body from the current ones, and a walk from those stops in the first valley. Images only (the
+// refinement that follows places the surface points). A body turned half around keeps every
+// eigenfunction of the lowest few but one, whose sign it turns (on SCAPE's two half-turned pairs
+// the fourth, docs/evaluation.md, study 28).
+inline constexpr std::size_t flip_stride = 8;
+
+template <class Scalar, class Index>
+Result<DenseCorrespondence<Scalar, Index>> flipped_map(
+    const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
+    const DenseCorrespondence<Scalar, Index>& map, const SpectralBasis<Scalar, Index>& basis_a,
+    const SpectralBasis<Scalar, Index>& basis_b, std::size_t size, std::size_t flip,
+    const Execution& execution) {
+  std::vector<Id> image = internal_images(mesh_b, map);
+  auto allowed = within_reach(mesh_b, image, infinity<double>());
+  if (!allowed) return allowed.status();
+  ZoomOutStep step(basis_a, basis_b);
+  Status status = step.compute(image, {size, size}, execution, flip);
+  if (!status) return status;
+  const std::size_t nb = mesh_b.vertex_count();
+  status =
+      parallel_for((image.size() + 255) / 256, quiet(execution), [&](unsigned, std::size_t block) {
+        for (std::size_t i = 256 * block; i < std::min(image.size(), 256 * block + 256); ++i) {
+          if (image[i] == no_id) continue;
+          auto cost = [&](std::size_t j) {
+            return (*allowed)[j] ? step.cost(i, j) : infinity<double>();
+          };
+          double best = infinity<double>();
+          for (std::size_t j = 0; j < nb; j += flip_stride) {
+            const double c = cost(j);
+            if (c < best) best = c, image[i] = static_cast<Id>(j);
+          }
+          image[i] = descend(mesh_b, image[i], cost, best);
+        }
+      });
+  if (!status) return status;
+  DenseCorrespondence<Scalar, Index> out = map;
+  for (std::size_t v = 0; v < image.size(); ++v)
+    if (image[v] != no_id) out.image[v] = static_cast<Index>(image[v]);
+  for (const auto& [vertex, canonical] : mesh_a.welded()) out.image[vertex] = out.image[canonical];
+  return out;
+}
+
 // r = scaled_share at the map's scale.
 template <class Scalar, class Index>
 double scaled_area_ratio(const Mesh<Scalar, Index>& mesh_a, const Mesh<Scalar, Index>& mesh_b,
@@ -8733,11 +8810,7 @@ Result<DenseCorrespondence<Scalar, Index>> refine_dense(
   if (status) status = detail::check_map_and_bases(mesh_a, mesh_b, map, basis_a, basis_b);
   if (!status) return status;
   const double ratio = detail::area_ratio_of(mesh_a, mesh_b, map, options.area_ratio);
-  std::vector<Id> image(map.image.size(), no_id);
-  for (std::size_t v = 0; v < image.size(); ++v) {
-    if (map.image[v] != map.unmatched)
-      image[v] = static_cast<Id>(mesh_b.canonical_vertex(map.image[v]));
-  }
+  std::vector<Id> image = detail::internal_images(mesh_b, map);
   auto allowed = detail::within_reach(mesh_b, image, options.reach);
   if (!allowed) return allowed.status();
   detail::ZoomOutStep step(basis_a, basis_b);
@@ -9182,6 +9255,7 @@ struct Candidate {
   double curvature = -1;  // and its curvature_distance (best_candidate's, at one ratio)
   bool rival = false;     // made by rival()
   bool regional = false;  // by rival() with some features kept near (the regional rival)
+  std::size_t flip = 0;   // B's eigenfunction whose sign challenge_flips turned (0: none)
   bool doubted = false;   // the sparse half of the call's flag (best_candidate)
 };
 
@@ -9630,6 +9704,105 @@ Status polish(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
   return {};
 }
 
+// The mean over A's mapped vertices, by the basis's mass, of where a map turns over
+// (turned_region); 0 with none mapped.
+template <class Scalar, class Index>
+double turned_mean(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+                   const DenseCorrespondence<Scalar, Index>& map,
+                   const SpectralBasis<Scalar, Index>& basis_a) {
+  const std::vector<double> turned = turned_region(a, b, map, basis_a, turned_smoothing);
+  double sum = 0, mass = 0;
+  for (std::size_t v = 0; v < turned.size(); ++v) {
+    if (map.image[v] == map.unmatched) continue;
+    sum += basis_a.mass[v] * turned[v];
+    mass += basis_a.mass[v];
+  }
+  return mass > 0 ? sum / mass : 0;
+}
+
+// The flips (MatchOptions::spectral_flips) are read at flip_size eigenfunctions (the constant and
+// the next five), screened by a refinement from there to flip_screen (or as many as the bases
+// have) in steps of 2, and one may turn over at most flip_turned of A (turned_mean: 0.09-0.27
+// for the maps match() kept on four SCAPE pairs, 0.06-0.10 for the right flips of two of them,
+// 0.5-0.93 for flips that mirror; study 28 in docs/evaluation.md).
+inline constexpr std::size_t flip_size = 6;
+inline constexpr std::size_t flip_screen = 30;
+inline constexpr double flip_turned = 0.3;
+
+// The flip of the kept map whose screened map keeps the curvature best, when it keeps it better
+// than the kept map and turns over less than flip_turned; or an empty map.
+template <class Scalar, class Index>
+Result<DenseCorrespondence<Scalar, Index>> best_flip(
+    const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b, const MatchOptions& options,
+    const std::vector<SpectralBasis<Scalar, Index>>& bases,
+    const CurvatureScore<Scalar, Index>& curvature, const Execution& execution,
+    const Candidate<Scalar, Index>& kept, std::size_t& flip) {
+  RefineOptions screen = options.refine_options;
+  screen.first = flip_size;
+  screen.last = flip_screen;
+  screen.step = 2;
+  screen.reach = std::numeric_limits<double>::infinity();
+  DenseCorrespondence<Scalar, Index> best;
+  double lowest = kept.curvature;
+  for (std::size_t j = 1; j < flip_size; ++j) {
+    const Execution phase = phase_of(execution, j - 1, j, flip_size - 1);
+    auto turned = flipped_map(a, b, kept.dense, bases[0], bases[1], flip_size, j, phase);
+    if (turned) turned = refine_dense(a, b, *turned, bases[0], bases[1], screen, phase);
+    if (!turned) return turned.status();
+    const double score = curvature(*turned);
+    if (score < lowest && turned_mean(a, b, *turned, bases[0]) <= flip_turned) {
+      lowest = score;
+      best = std::move(*turned);
+      flip = j;
+    }
+  }
+  return best;
+}
+
+// The kept map of a whole pair against its flips (MatchOptions::spectral_flips): the best screened
+// flip (best_flip), refined as the polish refines, replaces the kept map when it keeps the
+// curvature better by candidate_margin and still turns over less than flip_turned; its sparse
+// matches are then the consistent matching with each feature of A kept within a spacing of where
+// the new map takes it (the rival's second round), so that matches and map agree. On SCAPE's two
+// complete pairs that every candidate and rival turned half around (mesh033 -> mesh064, mesh042 ->
+// mesh028: 0.242, 0.298) the fourth eigenfunction's flip is right (0.028, 0.025) and keeps the
+// curvature best; no other sign of the lowest six has a map the call would keep (study 28).
+template <class Scalar, class Index>
+Status challenge_flips(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+                       const MatchOptions& options,
+                       const std::vector<SpectralBasis<Scalar, Index>>& bases,
+                       const CurvatureScore<Scalar, Index>& curvature, const Execution& execution,
+                       Candidate<Scalar, Index>& kept) {
+  if (bases[0].count < flip_size || bases[1].count < flip_size) return {};  // nothing to flip
+  std::size_t flip = 0;
+  auto turned =
+      best_flip(a, b, options, bases, curvature, phase_of(execution, 0, 6, 10), kept, flip);
+  if (!turned) return turned.status();
+  if (flip == 0) return {};
+  Candidate<Scalar, Index> other;
+  other.dense = std::move(*turned);
+  if (Status status = polish(a, b, options, bases, curvature, phase_of(execution, 6, 9, 10), other);
+      !status)
+    return status;
+  if (!(other.curvature < (1 - candidate_margin) * kept.curvature) ||
+      turned_mean(a, b, other.dense, bases[0]) > flip_turned)
+    return {};
+  const Described<Scalar, Index>& da = kept.described.first;
+  const Described<Scalar, Index>& db = kept.described.second;
+  const std::vector<char> none(da.fields.size(), 0);
+  auto matches =
+      consistent_matching(da.maps, da.fields, db.maps, db.fields, options.consistent,
+                          allowed_by_map(da, db, other.dense, feature_spacing(db.fields), none),
+                          kept.votes, phase_of(execution, 9, 10, 10));
+  if (!matches) return matches.status().code() == Error::cancelled ? matches.status() : Status{};
+  kept.matches = std::move(*matches);
+  kept.dense = std::move(other.dense);
+  kept.score = other.score;
+  kept.curvature = other.curvature;
+  kept.flip = flip;
+  return {};
+}
+
 // The sparse stage and the dense map on the meshes given, on [0, end) of match()'s scale: the
 // bases, then each candidate with its own challengers (challenge_rivals: its rival and, where the
 // map kept so far turns over a tenth of A, its regional rival, and where the candidate the rival
@@ -9641,7 +9814,8 @@ Status polish(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
 // one (0.27), both half-turned, and its rival is right (0.05) and keeps the curvature best of
 // every map made (docs/evaluation.md, study 21). A human body turned half around keeps its wave
 // kernel signatures (signature_distance) about as well as the right map does, and its curvature
-// not (docs/evaluation.md). On a whole pair the map kept is then polished (MatchOptions::polish).
+// not (docs/evaluation.md). On a whole pair the map kept is then polished (MatchOptions::polish)
+// and challenged by its flips (MatchOptions::spectral_flips).
 // Only the first candidate's errors are the call's (and a cancel): a
 // later one that cannot be made (more samples than the mesh has vertices, or a rival matching
 // with too few matches) is left out.
@@ -9668,7 +9842,11 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   const std::size_t per_candidate = 1 + (each ? rivals : 0);
   const std::size_t polish_slot = count * per_candidate + (each ? 0 : rivals);
   const bool with_polish = !bases->empty() && options.polish;
-  const std::size_t share = (end - begin) / (polish_slot + (with_polish ? 1 : 0));
+  // A map allowed to mirror has no turned share to keep a flip's by.
+  const bool with_flips =
+      !bases->empty() && options.spectral_flips && !options.dense_options.mirror;
+  const std::size_t flip_slot = polish_slot + (with_polish ? 1 : 0);
+  const std::size_t share = (end - begin) / (flip_slot + (with_flips ? 1 : 0));
   auto slot = [&](std::size_t i) {
     return phase_of(execution, begin + i * share, begin + (i + 1) * share, match_total);
   };
@@ -9710,9 +9888,13 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   }
   if (with_rival && !each && best)
     if (Status status = challenge(*best, count); !status) return status;
-  if (with_polish && best && whole_pair(a, b, best->dense))
-    if (Status status = polish(a, b, options, *bases, curvature, slot(polish_slot), *best); !status)
-      return status;
+  if (best && whole_pair(a, b, best->dense)) {
+    Status status;
+    if (with_polish) status = polish(a, b, options, *bases, curvature, slot(polish_slot), *best);
+    if (status && with_flips)
+      status = challenge_flips(a, b, options, *bases, curvature, slot(flip_slot), *best);
+    if (!status) return status;
+  }
   if (best)
     best->doubted =
         first_doubtful || doubtful_matches(best->matches, best->described.first.fields.size());
@@ -9733,6 +9915,7 @@ Correspondence<Scalar, Index> correspondence_of(const Candidate<Scalar, Index>& 
   out.curvature_distance = kept.curvature;
   out.rival = kept.rival;
   out.regional_rival = kept.regional;
+  out.spectral_flip = kept.flip;
   return out;
 }
 

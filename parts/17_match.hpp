@@ -90,15 +90,16 @@ struct MatchOptions {
   bool polish = true;
   // Then, on a whole pair and without DenseOptions::mirror, the kept map against its flips: the
   // map with the sign of one of B's eigenfunctions 1 to 5 turned (the lowest, in the bases of
-  // `spectral`), refined, kept when it keeps the curvature better by a twentieth and turns over
-  // on less than 0.3 of A (detail::challenge_flips). A human body turned half around keeps
-  // every one of the lowest eigenfunctions but one, whose sign it turns: on SCAPE's two complete
-  // pairs that every candidate and rival turned half around, the flip of the fourth is right
-  // (0.242 -> 0.030, 0.301 -> 0.026). Over all complete pairs the mean error goes from 0.0367 to
-  // 0.0324 on SCAPE (71; half-turned 2 -> 1) and from 0.0346 to 0.0348 on TOSCA (284): a flip
-  // kept on one right SCAPE map and three cat pairs is nearer their mirror (docs/evaluation.md,
-  // study 28). It costs five short refinements and, when one passes, a full one (SCAPE mesh000
-  // -> mesh004 on 2 threads 11.3 -> 12.0 s, no flip kept).
+  // `spectral`), refined, kept when it keeps the curvature better by a twentieth, turns over on
+  // less than 0.3 of A, and the bilateral maps agree with it better than with the kept map (the
+  // mean Match::distance of a consistent matching made near each; detail::challenge_flips). A
+  // human body turned half around keeps every one of the lowest eigenfunctions but one, whose
+  // sign it turns: on SCAPE's two complete pairs that every candidate and rival turned half
+  // around, the flip of the fourth is right (0.242 -> 0.030, 0.301 -> 0.026). Over all complete
+  // pairs the mean error goes from 0.0367 to 0.0299 on SCAPE (71; half-turned 2 -> 0); TOSCA's
+  // 284 keep their maps (docs/evaluation.md, study 28). It costs five short refinements and,
+  // when one passes, a full one and two consistent matchings (SCAPE mesh000 -> mesh004 on 2
+  // threads 11.3 -> 12.0 s, no flip kept).
   bool spectral_flips = true;
   // Threads and progress for the whole call: one scale from 0 to a total that is the same in
   // every call; done never decreases, and the last call has done == total.

@@ -3,8 +3,10 @@
 // rival (0.302), a half-turned body whose regional rival stays at 0.304, while the candidate's
 // own regional rival is right (0.049): match() makes that one too (docs/evaluation.md). And
 // mesh042 -> mesh028, which every candidate and rival turns half around (0.298), comes out right
-// by the flip of B's fourth eigenfunction (MatchOptions::spectral_flips: 0.026). Exits 1 on a
-// failed check, naming it.
+// by the flip of B's fourth eigenfunction (MatchOptions::spectral_flips: 0.026), while mesh050 ->
+// mesh055, whose flip keeps the curvature better and is nearer the mirror (0.228), keeps its
+// right map (0.051): the bilateral maps agree with it better. Exits 1 on a failed check, naming
+// it.
 //   scape_match DIR
 
 #include <cstdio>
@@ -63,5 +65,9 @@ int main(int argc, char** argv) {
       "%s: mesh042 -> mesh028 is mapped right, by the flip of B's fourth eigenfunction, "
       "unflagged\n",
       flipped ? "ok" : "FAILED");
-  return regional && flipped ? 0 : 1;
+  if (!matched(dir, "mesh050", "mesh055", c, error)) return 1;
+  const bool unflipped = error < 0.1 && c.spectral_flip == 0;
+  std::printf("%s: mesh050 -> mesh055 keeps its right map, not its flip\n",
+              unflipped ? "ok" : "FAILED");
+  return regional && flipped && unflipped ? 0 : 1;
 }

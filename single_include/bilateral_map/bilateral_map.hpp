@@ -1778,15 +1778,16 @@ struct MatchOptions {
   bool polish = true;
   // Then, on a whole pair and without DenseOptions::mirror, the kept map against its flips: the
   // map with the sign of one of B's eigenfunctions 1 to 5 turned (the lowest, in the bases of
-  // `spectral`), refined, kept when it keeps the curvature better by a twentieth and turns over
-  // on less than 0.3 of A (detail::challenge_flips). A human body turned half around keeps
-  // every one of the lowest eigenfunctions but one, whose sign it turns: on SCAPE's two complete
-  // pairs that every candidate and rival turned half around, the flip of the fourth is right
-  // (0.242 -> 0.030, 0.301 -> 0.026). Over all complete pairs the mean error goes from 0.0367 to
-  // 0.0324 on SCAPE (71; half-turned 2 -> 1) and from 0.0346 to 0.0348 on TOSCA (284): a flip
-  // kept on one right SCAPE map and three cat pairs is nearer their mirror (docs/evaluation.md,
-  // study 28). It costs five short refinements and, when one passes, a full one (SCAPE mesh000
-  // -> mesh004 on 2 threads 11.3 -> 12.0 s, no flip kept).
+  // `spectral`), refined, kept when it keeps the curvature better by a twentieth, turns over on
+  // less than 0.3 of A, and the bilateral maps agree with it better than with the kept map (the
+  // mean Match::distance of a consistent matching made near each; detail::challenge_flips). A
+  // human body turned half around keeps every one of the lowest eigenfunctions but one, whose
+  // sign it turns: on SCAPE's two complete pairs that every candidate and rival turned half
+  // around, the flip of the fourth is right (0.242 -> 0.030, 0.301 -> 0.026). Over all complete
+  // pairs the mean error goes from 0.0367 to 0.0299 on SCAPE (71; half-turned 2 -> 0); TOSCA's
+  // 284 keep their maps (docs/evaluation.md, study 28). It costs five short refinements and,
+  // when one passes, a full one and two consistent matchings (SCAPE mesh000 -> mesh004 on 2
+  // threads 11.3 -> 12.0 s, no flip kept).
   bool spectral_flips = true;
   // Threads and progress for the whole call: one scale from 0 to a total that is the same in
   // every call; done never decreases, and the last call has done == total.
@@ -9720,6 +9721,30 @@ double turned_mean(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
   return mass > 0 ? sum / mass : 0;
 }
 
+// The consistent matching of the kept candidate's features with each feature of A kept within a
+// spacing of where `map` takes it (the rival's second round).
+template <class Scalar, class Index>
+Result<Matches<Scalar, Index>> matching_near(const MatchOptions& options,
+                                             const Candidate<Scalar, Index>& kept,
+                                             const DenseCorrespondence<Scalar, Index>& map,
+                                             const Execution& execution) {
+  const Described<Scalar, Index>& da = kept.described.first;
+  const Described<Scalar, Index>& db = kept.described.second;
+  const std::vector<char> none(da.fields.size(), 0);
+  return consistent_matching(da.maps, da.fields, db.maps, db.fields, options.consistent,
+                             allowed_by_map(da, db, map, feature_spacing(db.fields), none),
+                             kept.votes, execution);
+}
+
+// The mean of the matches' Match::distance (eq. 3's disagreement of their maps); +inf for none.
+template <class Scalar, class Index>
+double mean_distance(const Matches<Scalar, Index>& matches) {
+  if (matches.empty()) return infinity<double>();
+  double sum = 0;
+  for (const auto& m : matches) sum += static_cast<double>(m.distance);
+  return sum / static_cast<double>(matches.size());
+}
+
 // The flips (MatchOptions::spectral_flips) are read at flip_size eigenfunctions (the constant and
 // the next five), screened by a refinement from there to flip_screen (or as many as the bases
 // have) in steps of 2, and one may turn over at most flip_turned of A (turned_mean: 0.09-0.27
@@ -9761,12 +9786,16 @@ Result<DenseCorrespondence<Scalar, Index>> best_flip(
 
 // The kept map of a whole pair against its flips (MatchOptions::spectral_flips): the best screened
 // flip (best_flip), refined as the polish refines, replaces the kept map when it keeps the
-// curvature better by candidate_margin and still turns over less than flip_turned; its sparse
-// matches are then the consistent matching with each feature of A kept within a spacing of where
-// the new map takes it (the rival's second round), so that matches and map agree. On SCAPE's two
+// curvature better by candidate_margin, still turns over less than flip_turned, and the bilateral
+// maps agree with it better than with the kept map: the consistent matching made near it
+// (matching_near) has a lower mean Match::distance (eq. 3) than the one made near the kept map.
+// Its sparse matches are then that matching, so that matches and map agree. On SCAPE's two
 // complete pairs that every candidate and rival turned half around (mesh033 -> mesh064, mesh042 ->
-// mesh028: 0.242, 0.298) the fourth eigenfunction's flip is right (0.028, 0.025) and keeps the
-// curvature best; no other sign of the lowest six has a map the call would keep (study 28).
+// mesh028: 0.242, 0.298) the fourth eigenfunction's flip is right (0.028, 0.025), keeps the
+// curvature best and the maps agree with it better (0.380 against 0.381, 0.398 against 0.405);
+// on four pairs whose flip kept the curvature better and was nearer their mirror (SCAPE mesh050
+// -> mesh055, TOSCA cat0 -> cat9, cat1 -> cat6, cat5 -> cat9) the maps agree with it worse
+// (0.353 against 0.319, 0.389 / 0.369, 0.466 / 0.449, 0.413 / 0.396; study 28).
 template <class Scalar, class Index>
 Status challenge_flips(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
                        const MatchOptions& options,
@@ -9787,14 +9816,13 @@ Status challenge_flips(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& 
   if (!(other.curvature < (1 - candidate_margin) * kept.curvature) ||
       turned_mean(a, b, other.dense, bases[0]) > flip_turned)
     return {};
-  const Described<Scalar, Index>& da = kept.described.first;
-  const Described<Scalar, Index>& db = kept.described.second;
-  const std::vector<char> none(da.fields.size(), 0);
-  auto matches =
-      consistent_matching(da.maps, da.fields, db.maps, db.fields, options.consistent,
-                          allowed_by_map(da, db, other.dense, feature_spacing(db.fields), none),
-                          kept.votes, phase_of(execution, 9, 10, 10));
-  if (!matches) return matches.status().code() == Error::cancelled ? matches.status() : Status{};
+  const Execution last = phase_of(execution, 9, 10, 10);
+  auto matches = matching_near(options, kept, other.dense, phase_of(last, 0, 1, 2));
+  auto own = matching_near(options, kept, kept.dense, phase_of(last, 1, 2, 2));
+  for (const auto* made : {&matches, &own})
+    if (!*made && made->status().code() == Error::cancelled) return made->status();
+  if (!matches || !(mean_distance(*matches) < (own ? mean_distance(*own) : infinity<double>())))
+    return {};
   kept.matches = std::move(*matches);
   kept.dense = std::move(other.dense);
   kept.score = other.score;

@@ -262,6 +262,22 @@ Allowed allowed_by_map(const Described<Scalar, Index>& a, const Described<Scalar
   return allowed;
 }
 
+// The consistent matching of a candidate's features (its samples, maps and votes) with each
+// feature of A kept by where `map` takes it (allowed_by_map: with away[p], beyond 1.5 spacings of
+// its image; else within a spacing).
+template <class Scalar, class Index>
+Result<Matches<Scalar, Index>> matching_by_map(const MatchOptions& options,
+                                               const Candidate<Scalar, Index>& of,
+                                               const DenseCorrespondence<Scalar, Index>& map,
+                                               const std::vector<char>& away,
+                                               const Execution& execution) {
+  const Described<Scalar, Index>& da = of.described.first;
+  const Described<Scalar, Index>& db = of.described.second;
+  return consistent_matching(da.maps, da.fields, db.maps, db.fields, options.consistent,
+                             allowed_by_map(da, db, map, feature_spacing(db.fields), away),
+                             of.votes, execution);
+}
+
 // The kept candidate's rival (MatchOptions::rival), on its samples and maps: the consistent
 // matching with every feature of A kept beyond 1.5 spacings of B's features from where the
 // kept map takes it, which finds the matching a symmetry of the shapes makes (on a human
@@ -287,27 +303,23 @@ Result<Candidate<Scalar, Index>> rival(const Mesh<Scalar, Index>& a, const Mesh<
   out.votes = kept.votes;
   out.rival = true;
   out.regional = !away.empty();
-  const Described<Scalar, Index>& da = out.described.first;
-  const Described<Scalar, Index>& db = out.described.second;
-  const Scalar spacing = feature_spacing(db.fields);
-  // One round, on [begin, begin + 5000) of the scale: the matching under the mask, its map,
-  // refined in `refined_in` (empty: not refined).
-  auto one_round = [&](const Allowed& allowed, std::size_t begin,
+  // One round, on [begin, begin + 5000) of the scale: the matching kept by `map`
+  // (matching_by_map), its map, refined in `refined_in` (empty: not refined).
+  auto one_round = [&](const DenseCorrespondence<Scalar, Index>& map,
+                       const std::vector<char>& flags, std::size_t begin,
                        const std::vector<SpectralBasis<Scalar, Index>>& refined_in,
                        Candidate<Scalar, Index>& into) {
     const Execution phase = phase_of(execution, begin, begin + 5000, match_total);
-    auto matches = consistent_matching(da.maps, da.fields, db.maps, db.fields, options.consistent,
-                                       allowed, kept.votes, phase_of(phase, 0, 5000, match_total));
+    auto matches = matching_by_map(options, out, map, flags, phase_of(phase, 0, 5000, match_total));
     if (!matches) return matches.status();
     into.matches = std::move(*matches);
     return map_candidate(a, b, options, refined_in, phase, into);
   };
-  const std::vector<char> every(da.fields.size(), 1), none(da.fields.size(), 0);
+  const std::size_t features = out.described.first.fields.size();
+  const std::vector<char> every(features, 1), none(features, 0);
   Candidate<Scalar, Index> first;  // the matching away from the kept map
-  Status status = one_round(
-      allowed_by_map(da, db, kept.dense, spacing, away.empty() ? every : away), 0, {}, first);
-  if (status)
-    status = one_round(allowed_by_map(da, db, first.dense, spacing, none), 5000, bases, out);
+  Status status = one_round(kept.dense, away.empty() ? every : away, 0, {}, first);
+  if (status) status = one_round(first.dense, none, 5000, bases, out);
   if (!status) return status;
   return out;
 }
@@ -646,21 +658,6 @@ double turned_mean(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
   return mass > 0 ? sum / mass : 0;
 }
 
-// The consistent matching of the kept candidate's features with each feature of A kept within a
-// spacing of where `map` takes it (the rival's second round).
-template <class Scalar, class Index>
-Result<Matches<Scalar, Index>> matching_near(const MatchOptions& options,
-                                             const Candidate<Scalar, Index>& kept,
-                                             const DenseCorrespondence<Scalar, Index>& map,
-                                             const Execution& execution) {
-  const Described<Scalar, Index>& da = kept.described.first;
-  const Described<Scalar, Index>& db = kept.described.second;
-  const std::vector<char> none(da.fields.size(), 0);
-  return consistent_matching(da.maps, da.fields, db.maps, db.fields, options.consistent,
-                             allowed_by_map(da, db, map, feature_spacing(db.fields), none),
-                             kept.votes, execution);
-}
-
 // The mean of the matches' Match::distance (eq. 3's disagreement of their maps); +inf for none.
 template <class Scalar, class Index>
 double mean_distance(const Matches<Scalar, Index>& matches) {
@@ -713,7 +710,7 @@ Result<DenseCorrespondence<Scalar, Index>> best_flip(
 // flip (best_flip), refined as the polish refines, replaces the kept map when it keeps the
 // curvature better by candidate_margin, still turns over less than flip_turned, and the bilateral
 // maps agree with it better than with the kept map: the consistent matching made near it
-// (matching_near) has a lower mean Match::distance (eq. 3) than the one made near the kept map.
+// (matching_by_map) has a lower mean Match::distance (eq. 3) than the one made near the kept map.
 // Its sparse matches are then that matching, so that matches and map agree. On SCAPE's two
 // complete pairs that every candidate and rival turned half around (mesh033 -> mesh064, mesh042 ->
 // mesh028: 0.242, 0.298) the fourth eigenfunction's flip is right (0.028, 0.025), keeps the
@@ -741,13 +738,14 @@ Status challenge_flips(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& 
   if (!(other.curvature < (1 - candidate_margin) * kept.curvature) ||
       turned_mean(a, b, other.dense, bases[0]) > flip_turned)
     return {};
+  // Each feature within a spacing of its image (the rival's second round), under either map.
+  const std::vector<char> none(kept.described.first.fields.size(), 0);
   const Execution last = phase_of(execution, 9, 10, 10);
-  auto matches = matching_near(options, kept, other.dense, phase_of(last, 0, 1, 2));
-  auto own = matching_near(options, kept, kept.dense, phase_of(last, 1, 2, 2));
-  for (const auto* made : {&matches, &own})
-    if (!*made && made->status().code() == Error::cancelled) return made->status();
-  if (!matches || !(mean_distance(*matches) < (own ? mean_distance(*own) : infinity<double>())))
-    return {};
+  auto matches = matching_by_map(options, kept, other.dense, none, phase_of(last, 0, 1, 2));
+  if (!matches) return matches.status().code() == Error::cancelled ? matches.status() : Status{};
+  auto own = matching_by_map(options, kept, kept.dense, none, phase_of(last, 1, 2, 2));
+  if (!own && own.status().code() == Error::cancelled) return own.status();
+  if (!(mean_distance(*matches) < (own ? mean_distance(*own) : infinity<double>()))) return {};
   kept.matches = std::move(*matches);
   kept.dense = std::move(other.dense);
   kept.score = other.score;

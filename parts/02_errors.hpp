@@ -162,4 +162,10 @@ inline Status cancelled() {
   return failure(Error::cancelled, "cancelled by the progress callback");
 }
 
+// What a challenger's failure leaves to the call (a rival, a flip): a cancel stops the call; any
+// other failure sets the challenger aside and the map kept so far stands.
+inline Status only_cancel(const Status& status) {
+  return status.code() == Error::cancelled ? status : Status{};
+}
+
 }  // namespace detail

@@ -283,6 +283,12 @@ inline Status cancelled() {
   return failure(Error::cancelled, "cancelled by the progress callback");
 }
 
+// What a challenger's failure leaves to the call (a rival, a flip): a cancel stops the call; any
+// other failure sets the challenger aside and the map kept so far stands.
+inline Status only_cancel(const Status& status) {
+  return status.code() == Error::cancelled ? status : Status{};
+}
+
 }  // namespace detail
 
 // ============================================================================================
@@ -9660,7 +9666,7 @@ Status challenge_rivals(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>&
   Result<Candidate<Scalar, Index>> beaten = Status(Error::invalid_argument, "not beaten");
   auto challenge = [&](Result<Candidate<Scalar, Index>> other, bool by_tear,
                        bool keep_loser) -> Status {
-    if (!other) return other.status().code() == Error::cancelled ? other.status() : Status{};
+    if (!other) return only_cancel(other.status());
     other->curvature = curvature(other->dense);
     const bool better =
         by_tear ? regional_better(a, b, *other, best) : other->curvature < best.curvature;
@@ -9752,7 +9758,8 @@ inline constexpr std::size_t flip_screen = 30;
 inline constexpr double flip_turned = 0.3;
 
 // The flip of the kept map whose screened map keeps the curvature best, when it keeps it better
-// than the kept map and turns over less than flip_turned; or an empty map.
+// than the kept map and turns over less than flip_turned; or an empty map. A flip whose map
+// cannot be made is set aside (only_cancel), as a failed rival is.
 template <class Scalar, class Index>
 Result<DenseCorrespondence<Scalar, Index>> best_flip(
     const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b, const MatchOptions& options,
@@ -9770,7 +9777,10 @@ Result<DenseCorrespondence<Scalar, Index>> best_flip(
     const Execution phase = phase_of(execution, j - 1, j, flip_size - 1);
     auto turned = flipped_map(a, b, kept.dense, bases[0], bases[1], flip_size, j, phase);
     if (turned) turned = refine_dense(a, b, *turned, bases[0], bases[1], screen, phase);
-    if (!turned) return turned.status();
+    if (!turned) {
+      if (Status status = only_cancel(turned.status()); !status) return status;
+      continue;  // this flip set aside
+    }
     const double score = curvature(*turned);
     if (score < lowest && turned_mean(a, b, *turned, bases[0]) <= flip_turned) {
       lowest = score;
@@ -9803,13 +9813,13 @@ Status challenge_flips(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& 
   std::size_t flip = 0;
   auto turned =
       best_flip(a, b, options, bases, curvature, phase_of(execution, 0, 6, 10), kept, flip);
-  if (!turned) return turned.status();
+  if (!turned) return turned.status();  // a cancel (best_flip sets failed flips aside)
   if (flip == 0) return {};
   Candidate<Scalar, Index> other;
   other.dense = std::move(*turned);
   if (Status status = polish(a, b, options, bases, curvature, phase_of(execution, 6, 9, 10), other);
       !status)
-    return status;
+    return only_cancel(status);
   if (!(other.curvature < (1 - candidate_margin) * kept.curvature) ||
       turned_mean(a, b, other.dense, bases[0]) > flip_turned)
     return {};
@@ -9817,9 +9827,9 @@ Status challenge_flips(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& 
   const std::vector<char> none(kept.described.first.fields.size(), 0);
   const Execution last = phase_of(execution, 9, 10, 10);
   auto matches = matching_by_map(options, kept, other.dense, none, phase_of(last, 0, 1, 2));
-  if (!matches) return matches.status().code() == Error::cancelled ? matches.status() : Status{};
+  if (!matches) return only_cancel(matches.status());
   auto own = matching_by_map(options, kept, kept.dense, none, phase_of(last, 1, 2, 2));
-  if (!own && own.status().code() == Error::cancelled) return own.status();
+  if (!own) return only_cancel(own.status());
   if (!(mean_distance(*matches) < (own ? mean_distance(*own) : infinity<double>()))) return {};
   kept.matches = std::move(*matches);
   kept.dense = std::move(other.dense);
@@ -9844,7 +9854,7 @@ Status challenge_flips(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& 
 // and challenged by its flips (MatchOptions::spectral_flips).
 // Only the first candidate's errors are the call's (and a cancel): a
 // later one that cannot be made (more samples than the mesh has vertices, or a rival matching
-// with too few matches) is left out.
+// with too few matches) is left out, and so is a flip that cannot be made.
 template <class Scalar, class Index>
 Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
                                                 const Mesh<Scalar, Index>& b,

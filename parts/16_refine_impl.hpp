@@ -212,18 +212,24 @@ Result<std::vector<char>> within_reach(const Mesh<Scalar, Index>& mesh_b,
 }
 
 // Every mapped vertex of A to its nearest row of G among the vertices of B `allowed`: by
-// walks from its current image, or by all of them.
+// walks from its current image, or by all of them. With `seed_stride` > 0 a walk starts instead
+// from the nearest among every seed_stride-th vertex of B (flipped_map: its images lie across the
+// body from the current ones, and a walk from those stops in the first valley).
 template <class Scalar, class Index>
 Status nearest_rows(const Mesh<Scalar, Index>& mesh_b, const ZoomOutStep& step, Search search,
                     const std::vector<char>& allowed, std::vector<Id>& image,
-                    const Execution& execution) {
+                    const Execution& execution, std::size_t seed_stride = 0) {
   const std::size_t na = image.size(), nb = mesh_b.vertex_count();
   return parallel_for((na + 255) / 256, quiet(execution), [&](unsigned, std::size_t block) {
     for (std::size_t i = 256 * block; i < std::min(na, 256 * block + 256); ++i) {
       if (image[i] == no_id) continue;
       auto cost = [&](std::size_t j) { return allowed[j] ? step.cost(i, j) : infinity<double>(); };
       if (search == Search::local) {
-        double best = 0;
+        double best = infinity<double>();
+        for (std::size_t j = 0; seed_stride > 0 && j < nb; j += seed_stride) {
+          const double c = cost(j);
+          if (c < best) best = c, image[i] = static_cast<Id>(j);
+        }
         image[i] = descend(mesh_b, image[i], cost, best);
         continue;
       }
@@ -277,9 +283,8 @@ void refined_result(const Mesh<Scalar, Index>& mesh_b, const ZoomOutStep& step,
 
 // The map turned by a sign of B's spectrum (MatchOptions::spectral_flips): its C at `size`
 // eigenfunctions on both shapes with B's eigenfunction `flip` negated, and every mapped vertex of A
-// moved to its nearest row of Phi_B C^T on the components of B the map reaches, first among every
-// flip_stride-th of those vertices, then downhill from there: the turned images lie across the
-// body from the current ones, and a walk from those stops in the first valley. Images only (the
+// moved to its nearest row of Phi_B C^T on the components of B the map reaches, by a walk from
+// the nearest among every flip_stride-th of those vertices (nearest_rows). Images only (the
 // refinement that follows places the surface points). A body turned half around keeps every
 // eigenfunction of the lowest few but one, whose sign it turns (on SCAPE's two half-turned pairs
 // the fourth, docs/evaluation.md, study 28).
@@ -296,23 +301,8 @@ Result<DenseCorrespondence<Scalar, Index>> flipped_map(
   if (!allowed) return allowed.status();
   ZoomOutStep step(basis_a, basis_b);
   Status status = step.compute(image, {size, size}, execution, flip);
-  if (!status) return status;
-  const std::size_t nb = mesh_b.vertex_count();
-  status =
-      parallel_for((image.size() + 255) / 256, quiet(execution), [&](unsigned, std::size_t block) {
-        for (std::size_t i = 256 * block; i < std::min(image.size(), 256 * block + 256); ++i) {
-          if (image[i] == no_id) continue;
-          auto cost = [&](std::size_t j) {
-            return (*allowed)[j] ? step.cost(i, j) : infinity<double>();
-          };
-          double best = infinity<double>();
-          for (std::size_t j = 0; j < nb; j += flip_stride) {
-            const double c = cost(j);
-            if (c < best) best = c, image[i] = static_cast<Id>(j);
-          }
-          image[i] = descend(mesh_b, image[i], cost, best);
-        }
-      });
+  if (status)
+    status = nearest_rows(mesh_b, step, Search::local, *allowed, image, execution, flip_stride);
   if (!status) return status;
   DenseCorrespondence<Scalar, Index> out = map;
   for (std::size_t v = 0; v < image.size(); ++v)

@@ -749,7 +749,7 @@ Status challenge_flips(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& 
   if (!matches) return only_cancel(matches.status());
   auto own = matching_by_map(options, kept, kept.dense, none, phase_of(last, 1, 2, 2));
   if (!own) return only_cancel(own.status());
-  if (!(mean_distance(*matches) < (own ? mean_distance(*own) : infinity<double>()))) return {};
+  if (!(mean_distance(*matches) < mean_distance(*own))) return {};
   kept.matches = std::move(*matches);
   kept.dense = std::move(other.dense);
   kept.score = other.score;

@@ -77,9 +77,8 @@ const char* const usage =
     "--best-candidate-rivals: the rivals of the best candidate alone, not of each\n"
     "(MatchOptions' rival_each_candidate false); --no-polish: a whole pair's map is not\n"
     "refined again without the reach (MatchOptions' polish false); --no-spectral-flips: nor\n"
-    "challenged by its spectral flips (MatchOptions' spectral_flips false); --same-count: the "
-    "same\n"
-    "sample count on both shapes, not alike; --max-samples M: MatchOptions' max_samples); "
+    "challenged by its spectral flips (MatchOptions' spectral_flips false); --same-count: the\n"
+    "same sample count on both shapes, not alike; --max-samples M: MatchOptions' max_samples); "
     "--consistent-candidates\n"
     "K, --alpha A and --skip-bordered set ConsistentOptions' candidates, alpha and\n"
     "skip_bordered; --bridge-holes S builds every shape with BuildOptions' bridge_holes S;\n"
@@ -547,9 +546,8 @@ int main(int argc, char** argv) {
         std::snprintf(
             line, sizeof line,
             "%s %s %s mean %.3f flips %.3f sparse %.2f area %.2f landmarks %zu agreed %zu/%zu "
-            "turned %.3f rounds %zu samples %zu score %.4f curvature %.4f rival %d spectral-flip "
-            "%zu "
-            "first %s%s\n",
+            "turned %.3f rounds %zu samples %zu score %.4f curvature %.4f rival %d "
+            "spectral-flip %zu first %s%s\n",
             variant_names[variant], pairs[k].first.c_str(), pairs[k].second.c_str(),
             mean(per_pair[k].plain), mean(per_pair[k].flipped), share(per_pair[k].sparse, 0.10),
             da.kept_area, map->landmarks.size(), map->agreed, map->offered,

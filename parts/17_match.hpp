@@ -101,6 +101,16 @@ struct MatchOptions {
   // when one passes, a full one and two consistent matchings (SCAPE mesh000 -> mesh004 on 2
   // threads 11.3 -> 12.0 s, no flip kept).
   bool spectral_flips = true;
+  // Then, on a part of less than half of B's area (detail::small_part), the kept map against
+  // its mirror image: the map followed by B's own mirror (found on B alone among the maps its
+  // sign flips make: detail::own_mirror), the consistent matching made within three spacings of
+  // that, and its dense map, refined; kept when it keeps the mean curvature, smoothed over 0.08
+  // of sqrt(area), better by a tenth (detail::challenge_mirror). A third of a human body is
+  // often matched half turned (left to right and front to back); on the re-tessellated parts
+  // of every 8th TOSCA pair, scored at about 150 points each, a third goes from 0.295 to 0.273,
+  // a fifth from 0.365 to 0.354, half in holes from 0.309 to 0.300 (docs/evaluation.md, study
+  // 34). It costs five self-maps of B, a consistent matching and a refined dense map.
+  bool part_mirror = true;
   // Threads and progress for the whole call: one scale from 0 to a total that is the same in
   // every call; done never decreases, and the last call has done == total.
   Execution execution;
@@ -131,6 +141,8 @@ struct Correspondence {
   // B's eigenfunction whose sign the kept map's flip turned (MatchOptions::spectral_flips); 0:
   // none.
   std::size_t spectral_flip = 0;
+  // The kept map is its mirror image's (MatchOptions::part_mirror).
+  bool part_mirror = false;
   // The share of A's area the correspondence covers: with the dense map, of the faces whose
   // three corners are mapped; without it, of the faces nearest (geodesically) to a matched
   // sample of A. A part of B in A leaves A's other parts uncovered.

@@ -182,6 +182,7 @@ struct Candidate {
   bool rival = false;     // made by rival()
   bool regional = false;  // by rival() with some features kept near (the regional rival)
   std::size_t flip = 0;   // B's eigenfunction whose sign challenge_flips turned (0: none)
+  bool mirrored = false;  // made by challenge_mirror
   bool doubted = false;   // the sparse half of the call's flag (best_candidate)
 };
 
@@ -264,18 +265,18 @@ Allowed allowed_by_map(const Described<Scalar, Index>& a, const Described<Scalar
 
 // The consistent matching of a candidate's features (its samples, maps and votes) with each
 // feature of A kept by where `map` takes it (allowed_by_map: with away[p], beyond 1.5 spacings of
-// its image; else within a spacing).
+// its image; else within a spacing, or `spacings` of them).
 template <class Scalar, class Index>
 Result<Matches<Scalar, Index>> matching_by_map(const MatchOptions& options,
                                                const Candidate<Scalar, Index>& of,
                                                const DenseCorrespondence<Scalar, Index>& map,
                                                const std::vector<char>& away,
-                                               const Execution& execution) {
+                                               const Execution& execution, double spacings = 1) {
   const Described<Scalar, Index>& da = of.described.first;
   const Described<Scalar, Index>& db = of.described.second;
+  const auto spacing = static_cast<Scalar>(spacings) * feature_spacing(db.fields);
   return consistent_matching(da.maps, da.fields, db.maps, db.fields, options.consistent,
-                             allowed_by_map(da, db, map, feature_spacing(db.fields), away),
-                             of.votes, execution);
+                             allowed_by_map(da, db, map, spacing, away), of.votes, execution);
 }
 
 // The kept candidate's rival (MatchOptions::rival), on its samples and maps: the consistent
@@ -758,6 +759,128 @@ Status challenge_flips(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& 
   return {};
 }
 
+// B's own mirror, for MatchOptions::part_mirror: the maps of B onto itself from the identity
+// with the sign of one of its eigenfunctions 1 to 5 turned (flipped_map), each refined as a
+// flip is screened and then as the polish refines; of those that turn B over on more than
+// flip_turned of it (turned_mean: a mirror reverses orientation, a flip that goes back to the
+// identity does not), the one that keeps B's mean curvature best (a symmetry keeps it; a flip
+// that no symmetry makes folds B and does not). On TOSCA the mirrors read turned over on
+// 0.47-0.90 of B and keep the curvature at 1.6-3.1; the flips that go back to the identity
+// 0.04-0.10; the folds keep it at 8-9, and on the animals they move B farther than the mirror
+// does (study 34, docs/evaluation.md). Empty when none turns B over or the basis has fewer than
+// flip_size eigenfunctions; a flip whose map cannot be made is set aside (only_cancel).
+template <class Scalar, class Index>
+Result<DenseCorrespondence<Scalar, Index>> own_mirror(const Mesh<Scalar, Index>& b,
+                                                      const SpectralBasis<Scalar, Index>& basis,
+                                                      const MatchOptions& options,
+                                                      const Execution& execution) {
+  if (basis.count < flip_size) return DenseCorrespondence<Scalar, Index>{};  // nothing to flip
+  DenseCorrespondence<Scalar, Index> identity;
+  identity.image.resize(b.vertex_count());
+  for (std::size_t v = 0; v < identity.image.size(); ++v) identity.image[v] = static_cast<Index>(v);
+  identity.confidence.assign(identity.image.size(), Scalar(1));
+  identity.scale = Scalar(1);
+  RefineOptions screen = options.refine_options, whole = options.refine_options;
+  screen.first = flip_size;
+  screen.last = flip_screen;
+  screen.step = 2;
+  screen.reach = whole.reach = infinity<double>();
+  screen.area_ratio = whole.area_ratio = 1;
+  const CurvatureScore<Scalar, Index> curvature(b, b, 1, curvature_radius);
+  DenseCorrespondence<Scalar, Index> best;
+  double lowest = infinity<double>();
+  for (std::size_t j = 1; j < flip_size; ++j) {
+    const Execution phase = phase_of(execution, j - 1, j, flip_size - 1);
+    auto turned = flipped_map(b, b, identity, basis, basis, flip_size, j, phase_of(phase, 0, 1, 3));
+    if (turned)
+      turned = refine_dense(b, b, *turned, basis, basis, screen, phase_of(phase, 1, 2, 3));
+    if (turned) turned = refine_dense(b, b, *turned, basis, basis, whole, phase_of(phase, 2, 3, 3));
+    if (!turned) {
+      if (Status status = only_cancel(turned.status()); !status) return status;
+      continue;  // this flip set aside
+    }
+    const double score = curvature(*turned);
+    if (score < lowest && turned_mean(b, b, *turned, basis) > flip_turned)
+      lowest = score, best = std::move(*turned);
+  }
+  return best;
+}
+
+// The kept map of a small part against its mirror image (MatchOptions::part_mirror): the kept
+// map followed by B's own mirror (own_mirror), the consistent matching with each feature of A
+// kept within mirror_spacings of where that takes it (matching_by_map), and its dense map,
+// refined; kept when it keeps B's mean curvature, smoothed over mirror_radius, better than the
+// kept map by mirror_margin (a share of the kept map's). A third of a human body matched by its
+// half turn (left to right and front to back, which keeps orientation) is, followed by the
+// mirror, its front-to-back reflection: a body's thickness from the truth, too far for the one
+// spacing of the rival's second round to come back, and within three (study 33,
+// docs/evaluation.md). The curvature smoothed over 0.04 (curvature_radius) tells that map from
+// the half turn on a part no better than chance; over 0.08 it keeps the right one more often
+// than not: with a margin of a tenth, of the 103 small parts challenged, 19 maps came out
+// better by more than 0.02 and 3 worse (study 34). Its sparse matches are then that matching.
+inline constexpr double mirror_spacings = 3;
+inline constexpr double mirror_radius = 0.08;
+inline constexpr double mirror_margin = 0.1;
+
+template <class Scalar, class Index>
+Status challenge_mirror(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+                        const MatchOptions& options,
+                        const std::vector<SpectralBasis<Scalar, Index>>& bases,
+                        const CurvatureScore<Scalar, Index>& curvature, const Execution& execution,
+                        Candidate<Scalar, Index>& kept) {
+  auto mirror = own_mirror(b, bases[1], options, phase_of(execution, 0, 6, 10));
+  if (!mirror) return mirror.status();  // a cancel (own_mirror sets failed flips aside)
+  if (mirror->image.empty()) return {};
+  DenseCorrespondence<Scalar, Index> composed = kept.dense;
+  composed.face.clear();
+  composed.barycentric.clear();
+  for (Index& image : composed.image)
+    if (image != composed.unmatched) image = mirror->image[image];
+  const std::vector<char> none(kept.described.first.fields.size(), 0);
+  const Execution round = phase_of(execution, 6, 10, 10);
+  auto matches = matching_by_map(options, kept, composed, none,
+                                 phase_of(round, 0, 5000, match_total), mirror_spacings);
+  if (!matches) return only_cancel(matches.status());
+  Candidate<Scalar, Index> other;
+  other.matches = std::move(*matches);
+  if (Status status = map_candidate(a, b, options, bases, round, other); !status)
+    return only_cancel(status);
+  const CurvatureScore<Scalar, Index> coarse(a, b, part_ratio(a, b, kept.dense), mirror_radius);
+  if (!(coarse(other.dense) < (1 - mirror_margin) * coarse(kept.dense))) return {};
+  kept.matches = std::move(other.matches);
+  kept.dense = std::move(other.dense);
+  kept.score = other.score;
+  kept.curvature = curvature(kept.dense);
+  kept.mirrored = true;
+  return {};
+}
+
+// The kept map's last challenges: a whole pair's polish and flips (MatchOptions::polish,
+// spectral_flips) on the progress of `polish_phase` and `last_phase`, or a small part's mirror
+// image (MatchOptions::part_mirror) on that of `last_phase`.
+struct LastChallenges {
+  bool polish = false, flips = false, mirror = false;
+};
+
+template <class Scalar, class Index>
+Status challenge_kept(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+                      const MatchOptions& options,
+                      const std::vector<SpectralBasis<Scalar, Index>>& bases,
+                      const CurvatureScore<Scalar, Index>& curvature, const LastChallenges& with,
+                      const Execution& polish_phase, const Execution& last_phase,
+                      Candidate<Scalar, Index>& kept) {
+  if (whole_pair(a, b, kept.dense)) {
+    Status status;
+    if (with.polish) status = polish(a, b, options, bases, curvature, polish_phase, kept);
+    if (status && with.flips)
+      status = challenge_flips(a, b, options, bases, curvature, last_phase, kept);
+    return status;
+  }
+  if (with.mirror && small_part(a, b, kept.dense))
+    return challenge_mirror(a, b, options, bases, curvature, last_phase, kept);
+  return {};
+}
+
 // The sparse stage and the dense map on the meshes given, on [0, end) of match()'s scale: the
 // bases, then each candidate with its own challengers (challenge_rivals: its rival and, where the
 // map kept so far turns over a tenth of A, its regional rival, and where the candidate the rival
@@ -770,7 +893,8 @@ Status challenge_flips(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& 
 // every map made (docs/evaluation.md, study 21). A human body turned half around keeps its wave
 // kernel signatures (signature_distance) about as well as the right map does, and its curvature
 // not (docs/evaluation.md). On a whole pair the map kept is then polished (MatchOptions::polish)
-// and challenged by its flips (MatchOptions::spectral_flips).
+// and challenged by its flips (MatchOptions::spectral_flips), on a small part by its mirror
+// image (MatchOptions::part_mirror).
 // Only the first candidate's errors are the call's (and a cancel): a
 // later one that cannot be made (more samples than the mesh has vertices, or a rival matching
 // with too few matches) is left out, and so is a flip that cannot be made.
@@ -796,12 +920,14 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   const std::size_t rivals = (with_rival ? 1 : 0) + (with_regional ? 2 : 0);
   const std::size_t per_candidate = 1 + (each ? rivals : 0);
   const std::size_t polish_slot = count * per_candidate + (each ? 0 : rivals);
-  const bool with_polish = !bases->empty() && options.polish;
   // A map allowed to mirror has no turned share to keep a flip's by.
-  const bool with_flips =
-      !bases->empty() && options.spectral_flips && !options.dense_options.mirror;
-  const std::size_t flip_slot = polish_slot + (with_polish ? 1 : 0);
-  const std::size_t share = (end - begin) / (flip_slot + (with_flips ? 1 : 0));
+  const LastChallenges last_challenges{
+      !bases->empty() && options.polish,
+      !bases->empty() && options.spectral_flips && !options.dense_options.mirror,
+      !bases->empty() && options.part_mirror};
+  const std::size_t flip_slot = polish_slot + (last_challenges.polish ? 1 : 0);
+  const std::size_t share =
+      (end - begin) / (flip_slot + (last_challenges.flips || last_challenges.mirror ? 1 : 0));
   auto slot = [&](std::size_t i) {
     return phase_of(execution, begin + i * share, begin + (i + 1) * share, match_total);
   };
@@ -843,13 +969,11 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   }
   if (with_rival && !each && best)
     if (Status status = challenge(*best, count); !status) return status;
-  if (best && whole_pair(a, b, best->dense)) {
-    Status status;
-    if (with_polish) status = polish(a, b, options, *bases, curvature, slot(polish_slot), *best);
-    if (status && with_flips)
-      status = challenge_flips(a, b, options, *bases, curvature, slot(flip_slot), *best);
-    if (!status) return status;
-  }
+  if (best)
+    if (Status status = challenge_kept(a, b, options, *bases, curvature, last_challenges,
+                                       slot(polish_slot), slot(flip_slot), *best);
+        !status)
+      return status;
   if (best)
     best->doubted =
         first_doubtful || doubtful_matches(best->matches, best->described.first.fields.size());
@@ -871,6 +995,7 @@ Correspondence<Scalar, Index> correspondence_of(const Candidate<Scalar, Index>& 
   out.rival = kept.rival;
   out.regional_rival = kept.regional;
   out.spectral_flip = kept.flip;
+  out.part_mirror = kept.mirrored;
   return out;
 }
 

@@ -500,6 +500,7 @@ inline void run(const std::uint8_t* data, std::size_t size) {
         options.rival_each_candidate = d.coin();
         options.polish = d.coin();
         options.spectral_flips = d.coin();
+        options.part_mirror = d.coin();
         options.execution = batch(d);
         const Mesh& other = d.pick(meshes);
         guarded([&] {

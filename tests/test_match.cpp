@@ -116,6 +116,7 @@ TEST_CASE("match is the step-by-step pipeline with the same options, in one call
   CHECK(c.refined);
   // No flip of the right map's spectrum keeps the curvature better (MatchOptions::spectral_flips).
   CHECK(c.spectral_flip == 0);
+  CHECK_FALSE(c.part_mirror);  // a whole pair is not challenged by its mirror image
   CHECK(c.dense.image == polished->image);
   CHECK(c.dense.confidence == polished->confidence);
   bm::MatchOptions unpolished = options;
@@ -348,6 +349,34 @@ TEST_CASE("on a part of less than half of the whole, a rival only replaces a fla
     CHECK(with.dense.image == without.dense.image);
     CHECK(with.signature_distance == without.signature_distance);
   }
+}
+
+TEST_CASE("on a small part, match keeps the map's mirror image only when its curvature wins") {
+  // A pose and a cut of 30% where the mirror image wins (with g++ 12; the checks hold either way).
+  const mesh_io::MeshData rest = figure::make(0.12);
+  const partial::Partial part =
+      partial::cut_by_plane(figure::pose(rest, {0.3, 0.2, 0.1, 0.1}), 0.7);
+  const MeshD a = build_ok(part.mesh, partial::build_options()), b = build_ok(rest);
+  bm::MatchOptions options = small_options();
+  options.part_mirror = false;
+  const Correspondence without = match_ok(a, b, options);
+  REQUIRE(bm::detail::small_part(a, b, without.dense));
+  CHECK_FALSE(without.part_mirror);
+  options.part_mirror = true;
+  const Correspondence with = match_ok(a, b, options);
+  // Both maps' curvature smoothed as the challenge smooths it (detail::challenge_mirror).
+  const bm::detail::CurvatureScore<double, std::uint32_t> coarse(
+      a, b, bm::detail::part_ratio(a, b, without.dense), bm::detail::mirror_radius);
+  INFO("mirror kept " << with.part_mirror << ", coarse curvature " << coarse(with.dense)
+                      << " against " << coarse(without.dense));
+  if (with.part_mirror) {
+    CHECK(coarse(with.dense) < (1 - bm::detail::mirror_margin) * coarse(without.dense));
+    CHECK(with.matches.size() > 0);
+  } else {
+    CHECK(with.dense.image == without.dense.image);
+    CHECK(with.matches.size() == without.matches.size());
+  }
+  CHECK(with.spectral_flip == 0);  // a part has no flips
 }
 
 TEST_CASE("on a part, too, match keeps its rival only when its map keeps curvature better") {

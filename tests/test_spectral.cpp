@@ -457,6 +457,45 @@ TEST_CASE("flipped_map turns a map by one eigenfunction's sign: the identity int
   CHECK(some->image[0] == part.unmatched);
 }
 
+TEST_CASE("own_mirror finds a shape's mirror on the shape alone, and no fold of it") {
+  // The ellipsoid of axes 2, 1.3 and 1 has three mirrors, through x = 0, y = 0 and z = 0. Of
+  // its five flips read in six eigenfunctions and refined, some fold it (the flip of the one
+  // along x: the others odd through x = 0 keep their sign), and that fold moves it farthest;
+  // own_mirror takes a flip that turns it over and keeps its curvature (MatchOptions::part_mirror).
+  mesh_io::MeshData data = shapes::icosphere(3);
+  for (std::size_t v = 0; v < data.vertex_count(); ++v)
+    data.positions[3 * v] *= 2, data.positions[3 * v + 1] *= 1.3;
+  const MeshD a = build_ok(data);
+  const Basis basis = basis_of(a, 40);
+  bm::MatchOptions options;
+  options.refine_options.last = 40;
+  auto found = bm::detail::own_mirror(a, basis, options, {});
+  REQUIRE(found.ok());
+  REQUIRE(found->image.size() == a.vertex_count());
+  // The mean distance from each image to the vertex's reflection through the nearest of the
+  // three planes.
+  double nearest = 1e9;
+  for (int axis = 0; axis < 3; ++axis) {
+    double sum = 0;
+    for (std::size_t v = 0; v < a.vertex_count(); ++v) {
+      auto p = a.position(static_cast<std::uint32_t>(v));
+      p[static_cast<std::size_t>(axis)] = -p[static_cast<std::size_t>(axis)];
+      const auto q = a.position(found->image[v]);
+      sum += std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                       (p[2] - q[2]) * (p[2] - q[2]));
+    }
+    nearest = std::min(nearest, sum / static_cast<double>(a.vertex_count()));
+  }
+  INFO("from the nearest mirror: " << nearest);
+  CHECK(nearest < 0.05);
+  CHECK(bm::detail::turned_mean(a, a, *found, basis) > 0.9);
+  // A shape with fewer eigenfunctions than the flips read has no mirror to find.
+  const Basis few = basis_of(a, 4);
+  auto none = bm::detail::own_mirror(a, few, options, {});
+  REQUIRE(none.ok());
+  CHECK(none->image.empty());
+}
+
 TEST_CASE("tear_share reads where a map tears neighbours apart, and nowhere on a right map") {
   // A grid of 20 x 10 squares onto itself: the identity, and the columns shifted by 11 around
   // (i -> i + 11 mod 21), which keeps every edge's length but those of the squares between

@@ -5,7 +5,7 @@
 //                        [--nearest K] [--rounds R] [--refine N] [--top S]
 //                        [--search local|exact] [--spectral K] [--match C] [--no-rival]
 //                        [--no-regional-rival] [--best-candidate-rivals] [--no-polish]
-//                        [--no-spectral-flips] [--same-count]
+//                        [--no-spectral-flips] [--no-part-mirror] [--same-count]
 //                        [--max-samples M] [--consistent-candidates K] [--alpha A]
 //                        [--skip-bordered]
 //                        [--bridge-holes S]
@@ -57,7 +57,7 @@ const char* const usage =
     "                            [--refine N] [--top S] [--search local|exact] [--spectral K]\n"
     "                            [--match C] [--no-rival] [--no-regional-rival]\n"
     "                            [--best-candidate-rivals] [--no-polish] [--no-spectral-flips]\n"
-    "                            [--same-count]\n"
+    "                            [--no-part-mirror] [--same-count]\n"
     "                            [--max-samples M]\n"
     "                            [--consistent-candidates K] [--alpha A] [--skip-bordered]\n"
     "                            [--bridge-holes S]\n"
@@ -77,7 +77,9 @@ const char* const usage =
     "--best-candidate-rivals: the rivals of the best candidate alone, not of each\n"
     "(MatchOptions' rival_each_candidate false); --no-polish: a whole pair's map is not\n"
     "refined again without the reach (MatchOptions' polish false); --no-spectral-flips: nor\n"
-    "challenged by its spectral flips (MatchOptions' spectral_flips false); --same-count: the\n"
+    "challenged by its spectral flips (MatchOptions' spectral_flips false); --no-part-mirror: a\n"
+    "small part's map is not challenged by its mirror image (MatchOptions' part_mirror false);\n"
+    "--same-count: the\n"
     "same sample count on both shapes, not alike; --max-samples M: MatchOptions' max_samples); "
     "--consistent-candidates\n"
     "K, --alpha A and --skip-bordered set ConsistentOptions' candidates, alpha and\n"
@@ -251,7 +253,8 @@ int main(int argc, char** argv) {
   bool voting = false, per_pair_lines = false, same_count = false, rival = bm::MatchOptions{}.rival,
        regional_rival = bm::MatchOptions{}.regional_rival,
        rival_each_candidate = bm::MatchOptions{}.rival_each_candidate,
-       polish = bm::MatchOptions{}.polish, spectral_flips = bm::MatchOptions{}.spectral_flips;
+       polish = bm::MatchOptions{}.polish, spectral_flips = bm::MatchOptions{}.spectral_flips,
+       part_mirror = bm::MatchOptions{}.part_mirror;
   bm::DenseOptions dense_options;
   bm::ConsistentOptions consistent;
   cli::Arguments args(argc, argv, tool);
@@ -313,6 +316,8 @@ int main(int argc, char** argv) {
       polish = false;
     } else if (args.is("--no-spectral-flips")) {
       spectral_flips = false;
+    } else if (args.is("--no-part-mirror")) {
+      part_mirror = false;
     } else if (args.is("--remeshed") || args.is("--remeshed-only")) {
       for (int v = 3; v < variant_count; ++v) run[static_cast<std::size_t>(v)] = 1;
       if (args.is("--remeshed-only")) std::fill(run.begin(), run.begin() + 3, 0);
@@ -442,6 +447,7 @@ int main(int argc, char** argv) {
     std::vector<double> curvature(pairs.size(), -1);          // and curvature_distance
     std::vector<char> rival_kept(pairs.size(), 0);            // whether it is the rival
     std::vector<std::size_t> flip_kept(pairs.size(), 0);      // its spectral_flip
+    std::vector<char> mirror_kept(pairs.size(), 0);           // and part_mirror
     cli::parallel_each(pairs.size(), threads, [&](std::size_t k) {
       const dataset::Shape& a = data.shapes.at(pairs[k].first);
       const dataset::Shape& b_shape = data.shapes.at(pairs[k].second);
@@ -467,6 +473,7 @@ int main(int argc, char** argv) {
         options.rival_each_candidate = rival_each_candidate;
         options.polish = polish;
         options.spectral_flips = spectral_flips;
+        options.part_mirror = part_mirror;
         options.alike = !same_count;
         options.max_samples = max_samples;
         options.consistent = consistent;
@@ -480,6 +487,7 @@ int main(int argc, char** argv) {
           curvature[k] = found->curvature_distance;
           rival_kept[k] = found->regional_rival ? 2 : found->rival;
           flip_kept[k] = found->spectral_flip;
+          mirror_kept[k] = found->part_mirror;
         }
       } else {
         auto sparse = voting ? bm::vote_correspondence(da.maps, b.complete.maps)
@@ -547,12 +555,13 @@ int main(int argc, char** argv) {
             line, sizeof line,
             "%s %s %s mean %.3f flips %.3f sparse %.2f area %.2f landmarks %zu agreed %zu/%zu "
             "turned %.3f rounds %zu samples %zu score %.4f curvature %.4f rival %d "
-            "spectral-flip %zu first %s%s\n",
+            "spectral-flip %zu part-mirror %d first %s%s\n",
             variant_names[variant], pairs[k].first.c_str(), pairs[k].second.c_str(),
             mean(per_pair[k].plain), mean(per_pair[k].flipped), share(per_pair[k].sparse, 0.10),
             da.kept_area, map->landmarks.size(), map->agreed, map->offered,
             static_cast<double>(map->turned_over), map->rounds, chosen[k], score[k], curvature[k],
-            rival_kept[k], flip_kept[k], first.c_str(), flagged ? " low-confidence" : "");
+            rival_kept[k], flip_kept[k], mirror_kept[k], first.c_str(),
+            flagged ? " low-confidence" : "");
         lines[k] = line;
       }
     });
@@ -596,6 +605,9 @@ int main(int argc, char** argv) {
                    (spectral > 0 && polish ? ", the whole pairs' maps polished" : "") +
                    (spectral > 0 && spectral_flips
                         ? ", the whole pairs' maps challenged by their spectral flips"
+                        : "") +
+                   (spectral > 0 && part_mirror
+                        ? ", the small parts' maps challenged by their mirror images"
                         : "")
              : std::string())
      << (spectral > 0 ? ", then `refine_dense` in bases of " + std::to_string(spectral) +
@@ -616,6 +628,7 @@ int main(int argc, char** argv) {
      << (candidates > 0 && rival && !rival_each_candidate ? " --best-candidate-rivals" : "")
      << (candidates > 0 && spectral > 0 && !polish ? " --no-polish" : "")
      << (candidates > 0 && spectral > 0 && !spectral_flips ? " --no-spectral-flips" : "")
+     << (candidates > 0 && spectral > 0 && !part_mirror ? " --no-part-mirror" : "")
      << (same_count ? " --same-count" : "")
      << (max_samples != bm::MatchOptions{}.max_samples
              ? " --max-samples " + std::to_string(max_samples)

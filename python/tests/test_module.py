@@ -275,6 +275,10 @@ def test_match_is_the_pipeline_in_one_call():
     unflipped = bm.match(a, b, samples=20, candidates=1, spectral_flips=False)
     assert unflipped["spectral_flip"] == 0
     assert np.array_equal(unflipped["dense"]["image"], each["dense"]["image"])
+    # A whole pair is not challenged by its mirror image (that is for small parts).
+    assert c["part_mirror"] is False
+    unmirrored = bm.match(a, b, samples=20, candidates=1, part_mirror=False)
+    assert np.array_equal(unmirrored["dense"]["image"], each["dense"]["image"])
     unrefined = bm.match(a, b, samples=20, refine=False, alike=False)
     assert not unrefined["refined"] and unrefined["samples"] == unrefined["samples_b"] == 20
     assert unrefined["signature_distance"] == unrefined["curvature_distance"] == -1

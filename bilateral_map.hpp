@@ -1803,7 +1803,8 @@ struct MatchOptions {
   // often matched half turned (left to right and front to back); on the re-tessellated parts
   // of every 8th TOSCA pair, scored at about 150 points each, a third goes from 0.295 to 0.273,
   // a fifth from 0.365 to 0.354, half in holes from 0.309 to 0.300 (docs/evaluation.md, study
-  // 34). It costs five self-maps of B, a consistent matching and a refined dense map.
+  // 34). It costs five self-maps of B, a consistent matching and a refined dense map: about 2 s
+  // of 8-9 against a 5,000-vertex whole on 2 threads (docs/matching.md).
   bool part_mirror = true;
   // Threads and progress for the whole call: one scale from 0 to a total that is the same in
   // every call; done never decreases, and the last call has done == total.

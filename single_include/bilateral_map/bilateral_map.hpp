@@ -9713,6 +9713,12 @@ bool challenged_better(const Candidate<Scalar, Index>& next, double own,
   return next.curvature < (1 - candidate_margin) * best.curvature;
 }
 
+// A refinement whose images may go anywhere on B (RefineOptions::reach = +inf).
+inline RefineOptions unbounded(RefineOptions refine) {
+  refine.reach = infinity<double>();
+  return refine;
+}
+
 // The kept map of a whole pair refined once more without the reach bound (MatchOptions::polish),
 // and its scores read again.
 template <class Scalar, class Index>
@@ -9720,8 +9726,7 @@ Status polish(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
               const MatchOptions& options, const std::vector<SpectralBasis<Scalar, Index>>& bases,
               const CurvatureScore<Scalar, Index>& curvature, const Execution& execution,
               Candidate<Scalar, Index>& kept) {
-  RefineOptions free = options.refine_options;
-  free.reach = std::numeric_limits<double>::infinity();
+  const RefineOptions free = unbounded(options.refine_options);
   if (Status status = refine_candidate(a, b, bases, free, execution, kept); !status) return status;
   kept.curvature = curvature(kept.dense);
   return {};
@@ -9761,32 +9766,50 @@ inline constexpr std::size_t flip_size = 6;
 inline constexpr std::size_t flip_screen = 30;
 inline constexpr double flip_turned = 0.3;
 
-// The flip of the kept map whose screened map keeps the curvature best, when it keeps it better
-// than the kept map and turns over less than flip_turned; or an empty map. A flip whose map
-// cannot be made is set aside (only_cancel), as a failed rival is.
-template <class Scalar, class Index>
-Result<DenseCorrespondence<Scalar, Index>> best_flip(
-    const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b, const MatchOptions& options,
-    const std::vector<SpectralBasis<Scalar, Index>>& bases,
-    const CurvatureScore<Scalar, Index>& curvature, const Execution& execution,
-    const Candidate<Scalar, Index>& kept, std::size_t& flip) {
-  RefineOptions screen = options.refine_options;
+// How least_curvature_flip searches: each flip's map refined under `screen` (flip_screen_options)
+// and, when `again`, then under `then`; a flip is kept when its curvature is below `below` and
+// it turns over more than flip_turned of A if `turned` (a mirror), at most that if not.
+struct FlipSearch {
+  RefineOptions screen, then;
+  bool again = false;
+  double below = infinity<double>();
+  bool turned = false;
+};
+
+// A flip's screen: from flip_size to flip_screen eigenfunctions in steps of 2, unbounded.
+inline RefineOptions flip_screen_options(const RefineOptions& refine) {
+  RefineOptions screen = unbounded(refine);
   screen.first = flip_size;
   screen.last = flip_screen;
   screen.step = 2;
-  screen.reach = std::numeric_limits<double>::infinity();
+  return screen;
+}
+
+// Of the flips of `map` (flipped_map: B's eigenfunction j, 1 to 5, sign-turned), refined as
+// `search` says, the one that keeps the curvature best among those it keeps, and in `flip` its
+// j; or an empty map (flip untouched). A flip whose map cannot be made is set aside
+// (only_cancel), as a failed rival is.
+template <class Scalar, class Index>
+Result<DenseCorrespondence<Scalar, Index>> least_curvature_flip(
+    const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+    const DenseCorrespondence<Scalar, Index>& map, const SpectralBasis<Scalar, Index>& basis_a,
+    const SpectralBasis<Scalar, Index>& basis_b, const FlipSearch& search,
+    const CurvatureScore<Scalar, Index>& curvature, const Execution& execution, std::size_t& flip) {
   DenseCorrespondence<Scalar, Index> best;
-  double lowest = kept.curvature;
+  double lowest = search.below;
   for (std::size_t j = 1; j < flip_size; ++j) {
     const Execution phase = phase_of(execution, j - 1, j, flip_size - 1);
-    auto turned = flipped_map(a, b, kept.dense, bases[0], bases[1], flip_size, j, phase);
-    if (turned) turned = refine_dense(a, b, *turned, bases[0], bases[1], screen, phase);
+    const Execution first = search.again ? phase_of(phase, 0, 1, 2) : phase;
+    auto turned = flipped_map(a, b, map, basis_a, basis_b, flip_size, j, first);
+    if (turned) turned = refine_dense(a, b, *turned, basis_a, basis_b, search.screen, first);
+    if (turned && search.again)
+      turned = refine_dense(a, b, *turned, basis_a, basis_b, search.then, phase_of(phase, 1, 2, 2));
     if (!turned) {
       if (Status status = only_cancel(turned.status()); !status) return status;
       continue;  // this flip set aside
     }
     const double score = curvature(*turned);
-    if (score < lowest && turned_mean(a, b, *turned, bases[0]) <= flip_turned) {
+    if (score < lowest && (turned_mean(a, b, *turned, basis_a) > flip_turned) == search.turned) {
       lowest = score;
       best = std::move(*turned);
       flip = j;
@@ -9795,8 +9818,20 @@ Result<DenseCorrespondence<Scalar, Index>> best_flip(
   return best;
 }
 
+// The kept candidate replaced by a challenger: its refined, scored map `other` and the matching
+// made near it, so that matches and map agree.
+template <class Scalar, class Index>
+void replace_kept(Matches<Scalar, Index>&& matches, Candidate<Scalar, Index>&& other,
+                  Candidate<Scalar, Index>& kept) {
+  kept.matches = std::move(matches);
+  kept.dense = std::move(other.dense);
+  kept.score = other.score;
+  kept.curvature = other.curvature;
+}
+
 // The kept map of a whole pair against its flips (MatchOptions::spectral_flips): the best screened
-// flip (best_flip), refined as the polish refines, replaces the kept map when it keeps the
+// flip that turns over at most flip_turned of A and keeps the curvature better than the kept map
+// (least_curvature_flip), refined as the polish refines, replaces the kept map when it keeps the
 // curvature better by candidate_margin, still turns over less than flip_turned, and the bilateral
 // maps agree with it better than with the kept map: the consistent matching made near it
 // (matching_by_map) has a lower mean Match::distance (eq. 3) than the one made near the kept map.
@@ -9814,10 +9849,13 @@ Status challenge_flips(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& 
                        const CurvatureScore<Scalar, Index>& curvature, const Execution& execution,
                        Candidate<Scalar, Index>& kept) {
   if (bases[0].count < flip_size || bases[1].count < flip_size) return {};  // nothing to flip
+  FlipSearch search;
+  search.screen = flip_screen_options(options.refine_options);
+  search.below = kept.curvature;
   std::size_t flip = 0;
-  auto turned =
-      best_flip(a, b, options, bases, curvature, phase_of(execution, 0, 6, 10), kept, flip);
-  if (!turned) return turned.status();  // a cancel (best_flip sets failed flips aside)
+  auto turned = least_curvature_flip(a, b, kept.dense, bases[0], bases[1], search, curvature,
+                                     phase_of(execution, 0, 6, 10), flip);
+  if (!turned) return turned.status();  // a cancel (failed flips are set aside)
   if (flip == 0) return {};
   Candidate<Scalar, Index> other;
   other.dense = std::move(*turned);
@@ -9835,10 +9873,7 @@ Status challenge_flips(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& 
   auto own = matching_by_map(options, kept, kept.dense, none, phase_of(last, 1, 2, 2));
   if (!own) return only_cancel(own.status());
   if (!(mean_distance(*matches) < mean_distance(*own))) return {};
-  kept.matches = std::move(*matches);
-  kept.dense = std::move(other.dense);
-  kept.score = other.score;
-  kept.curvature = other.curvature;
+  replace_kept(std::move(*matches), std::move(other), kept);
   kept.flip = flip;
   return {};
 }
@@ -9864,30 +9899,16 @@ Result<DenseCorrespondence<Scalar, Index>> own_mirror(const Mesh<Scalar, Index>&
   for (std::size_t v = 0; v < identity.image.size(); ++v) identity.image[v] = static_cast<Index>(v);
   identity.confidence.assign(identity.image.size(), Scalar(1));
   identity.scale = Scalar(1);
-  RefineOptions screen = options.refine_options, whole = options.refine_options;
-  screen.first = flip_size;
-  screen.last = flip_screen;
-  screen.step = 2;
-  screen.reach = whole.reach = infinity<double>();
-  screen.area_ratio = whole.area_ratio = 1;
-  const CurvatureScore<Scalar, Index> curvature(b, b, 1, curvature_radius);
-  DenseCorrespondence<Scalar, Index> best;
-  double lowest = infinity<double>();
-  for (std::size_t j = 1; j < flip_size; ++j) {
-    const Execution phase = phase_of(execution, j - 1, j, flip_size - 1);
-    auto turned = flipped_map(b, b, identity, basis, basis, flip_size, j, phase_of(phase, 0, 1, 3));
-    if (turned)
-      turned = refine_dense(b, b, *turned, basis, basis, screen, phase_of(phase, 1, 2, 3));
-    if (turned) turned = refine_dense(b, b, *turned, basis, basis, whole, phase_of(phase, 2, 3, 3));
-    if (!turned) {
-      if (Status status = only_cancel(turned.status()); !status) return status;
-      continue;  // this flip set aside
-    }
-    const double score = curvature(*turned);
-    if (score < lowest && turned_mean(b, b, *turned, basis) > flip_turned)
-      lowest = score, best = std::move(*turned);
-  }
-  return best;
+  FlipSearch search;
+  search.screen = flip_screen_options(options.refine_options);
+  search.then = unbounded(options.refine_options);
+  search.screen.area_ratio = search.then.area_ratio = 1;
+  search.again = true;
+  search.turned = true;
+  std::size_t flip = 0;
+  return least_curvature_flip(b, b, identity, basis, basis, search,
+                              CurvatureScore<Scalar, Index>(b, b, 1, curvature_radius), execution,
+                              flip);
 }
 
 // The kept map of a small part against its mirror image (MatchOptions::part_mirror): the kept
@@ -9931,10 +9952,8 @@ Status challenge_mirror(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>&
     return only_cancel(status);
   const CurvatureScore<Scalar, Index> coarse(a, b, part_ratio(a, b, kept.dense), mirror_radius);
   if (!(coarse(other.dense) < (1 - mirror_margin) * coarse(kept.dense))) return {};
-  kept.matches = std::move(other.matches);
-  kept.dense = std::move(other.dense);
-  kept.score = other.score;
-  kept.curvature = curvature(kept.dense);
+  other.curvature = curvature(other.dense);
+  replace_kept(std::move(other.matches), std::move(other), kept);
   kept.mirrored = true;
   return {};
 }

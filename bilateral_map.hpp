@@ -1806,6 +1806,15 @@ struct MatchOptions {
   // 34). It costs five self-maps of B, a consistent matching and a refined dense map: about 2 s
   // of 8-9 against a 5,000-vertex whole on 2 threads (docs/matching.md).
   bool part_mirror = true;
+  // And before all of these, on a part under 0.4 of B's area (unscaled), every consistent
+  // matching weighs each match by how well its two features' mean curvatures agree, smoothed
+  // over 0.04 and 0.08 of sqrt(area), each feature within half a sample spacing of the other
+  // (detail::curvature_prior; a feature on A's rim fits every one). The bilateral maps sum
+  // areas, and a third of a body finds its front and back, or its legs, about alike. On the
+  // re-tessellated parts of every 8th TOSCA pair the mean error goes from 0.293 to 0.246 on a
+  // third, 0.367 to 0.366 on a fifth, 0.304 to 0.309 on half in holes; larger parts and whole
+  // pairs are unchanged (docs/evaluation.md, study 35).
+  bool part_curvature = true;
   // Threads and progress for the whole call: one scale from 0 to a total that is the same in
   // every call; done never decreases, and the last call has done == total.
   Execution execution;
@@ -5082,20 +5091,35 @@ Scalar median_of(std::vector<Scalar> values, Scalar otherwise) {
   return *middle;
 }
 
+// How well each feature of A fits each feature of B by itself, in [0, 1], na x nb row by row
+// (empty: 1 for all). The affinity of two matches p -> r, q -> t is multiplied by the fit of
+// both, so it weighs the candidates, the spectral matching and every support alike. match()
+// gives a small part one from curvature (detail::curvature_prior); the paper's objective
+// has none.
+struct FeaturePrior {
+  std::vector<double> fit;
+  std::size_t nb = 0;
+  double operator()(std::size_t p, std::size_t r) const {
+    return fit.empty() ? 1 : fit[p * nb + r];
+  }
+};
+
 // The two terms of eq. (2)-(3) between two matches p -> r and q -> t of A's features to B's,
-// each over its typical value on right pairs, and their affinity (see ConsistentOptions).
+// each over its typical value on right pairs, and their affinity (see ConsistentOptions),
+// times the prior's fit of both matches.
 template <class Scalar, class Index>
 class PairCost {
  public:
   PairCost(const MapSet<Scalar, Index>& a, const GeodesicFields<Scalar, Index>& fa,
            const MapSet<Scalar, Index>& b, const GeodesicFields<Scalar, Index>& fb, double alpha,
-           bool skip_bordered)
+           bool skip_bordered, const FeaturePrior& prior)
       : a_(a),
         fa_(fa),
         b_(b),
         fb_(fb),
         alpha_(static_cast<Scalar>(alpha)),
-        skip_bordered_(skip_bordered) {}
+        skip_bordered_(skip_bordered),
+        prior_(prior) {}
 
   Scalar distance_a(std::size_t p, std::size_t q) const { return distance(fa_, p, q); }
   Scalar distance_b(std::size_t r, std::size_t t) const { return distance(fb_, r, t); }
@@ -5109,7 +5133,7 @@ class PairCost {
     return std::abs(scale_ * distance_a(p, q) - distance_b(r, t));
   }
   // exp(-(delta / sigma_delta)^2 - alpha (gamma / sigma_gamma)^2), the geodesic term once
-  // calibrate_geometry() has set its scales.
+  // calibrate_geometry() has set its scales, times the prior's fit of p -> r and of q -> t.
   Scalar affinity(std::size_t p, std::size_t q, std::size_t r, std::size_t t) const {
     if (left_out(p, q, r, t)) return Scalar(0);
     const Scalar d = dissimilarity(p, q, r, t) / sigma_delta_;
@@ -5118,7 +5142,8 @@ class PairCost {
       const Scalar g = inconsistency(p, q, r, t) / sigma_gamma_;
       exponent += alpha_ * g * g;
     }
-    return std::isfinite(exponent) ? std::exp(-exponent) : Scalar(0);
+    if (!std::isfinite(exponent)) return Scalar(0);
+    return std::exp(-exponent) * static_cast<Scalar>(prior_(p, r) * prior_(q, t));
   }
   // sigma_delta: the median delta over the pairs of a matching (per feature of A, a feature
   // of B or npos) that is mostly right: the most-voted one.
@@ -5178,6 +5203,7 @@ class PairCost {
   const GeodesicFields<Scalar, Index>& fb_;
   Scalar alpha_;
   bool skip_bordered_;
+  const FeaturePrior& prior_;
   Scalar scale_ = 1, sigma_delta_ = 1, sigma_gamma_ = 1;
   bool geometry_ = false;
 };
@@ -5497,26 +5523,27 @@ Result<Votes> consistent_votes(const MapSet<Scalar, Index>& maps_a,
 }
 
 // consistent_correspondence from its votes (consistent_votes of the same sets and options),
-// with the features of B each feature of A may take; on [1000, 4000) of its scale of 4000
-// (the votes, [0, 1000)).
+// with the features of B each feature of A may take and how well each fits by itself; on
+// [1000, 4000) of its scale of 4000 (the votes, [0, 1000)).
 template <class Scalar, class Index>
-Result<Matches<Scalar, Index>> consistent_matching(const MapSet<Scalar, Index>& maps_a,
-                                                   const GeodesicFields<Scalar, Index>& fields_a,
-                                                   const MapSet<Scalar, Index>& maps_b,
-                                                   const GeodesicFields<Scalar, Index>& fields_b,
-                                                   const ConsistentOptions& options,
-                                                   const Allowed& allowed, const Votes& votes,
-                                                   const Execution& execution) {
+Result<Matches<Scalar, Index>> consistent_matching(
+    const MapSet<Scalar, Index>& maps_a, const GeodesicFields<Scalar, Index>& fields_a,
+    const MapSet<Scalar, Index>& maps_b, const GeodesicFields<Scalar, Index>& fields_b,
+    const ConsistentOptions& options, const Allowed& allowed, const Votes& votes,
+    const Execution& execution, const FeaturePrior& prior = {}) {
   Status status = check_consistent_inputs(maps_a, fields_a, maps_b, fields_b, options);
   if (!status) return status;
   const std::size_t na = maps_a.points.size(), nb = maps_b.points.size();
   if (votes.na != na || votes.nb != nb || votes.count.size() != na * nb) {
     return failure(Error::invalid_argument, "the votes are not those of the map sets' features");
   }
+  if (!prior.fit.empty() && (prior.nb != nb || prior.fit.size() != na * nb)) {
+    return failure(Error::invalid_argument, "the prior is not of the map sets' features");
+  }
   constexpr std::size_t total = 4000;
   const auto candidates = vote_candidates(votes, options.candidates, allowed);
   PairCost<Scalar, Index> cost(maps_a, fields_a, maps_b, fields_b, options.alpha,
-                               skips_bordered(maps_a, maps_b, options));
+                               skips_bordered(maps_a, maps_b, options), prior);
   std::vector<std::size_t> top(na, npos);
   for (const auto& [p, r] : candidates) {
     if (top[p] == npos) top[p] = r;  // each feature's most voted comes first
@@ -5545,18 +5572,16 @@ struct VotedMatches {
 };
 
 template <class Scalar, class Index>
-Result<VotedMatches<Scalar, Index>> voted_matching(const MapSet<Scalar, Index>& maps_a,
-                                                   const GeodesicFields<Scalar, Index>& fields_a,
-                                                   const MapSet<Scalar, Index>& maps_b,
-                                                   const GeodesicFields<Scalar, Index>& fields_b,
-                                                   const ConsistentOptions& options,
-                                                   const Execution& execution) {
+Result<VotedMatches<Scalar, Index>> voted_matching(
+    const MapSet<Scalar, Index>& maps_a, const GeodesicFields<Scalar, Index>& fields_a,
+    const MapSet<Scalar, Index>& maps_b, const GeodesicFields<Scalar, Index>& fields_b,
+    const ConsistentOptions& options, const Execution& execution, const FeaturePrior& prior = {}) {
   Status status = check_consistent_inputs(maps_a, fields_a, maps_b, fields_b, options);
   if (!status) return status;
   auto votes = consistent_votes(maps_a, maps_b, options, phase_of(execution, 0, 1000, 4000));
   if (!votes) return votes.status();
   auto matches = consistent_matching(maps_a, fields_a, maps_b, fields_b, options, Allowed{}, *votes,
-                                     execution);
+                                     execution, prior);
   if (!matches) return matches.status();
   return VotedMatches<Scalar, Index>{std::move(*matches), std::move(*votes)};
 }
@@ -9250,6 +9275,108 @@ Result<DescribedPair<Scalar, Index>> describe_both(const Mesh<Scalar, Index>& a,
   return std::pair{std::move(*two), std::move(*one)};
 }
 
+// The radius curvature_distance smooths over in match(), as a share of sqrt(area(B)): about
+// the error of a right refined map (median 0.028 on complete TOSCA pairs), so that what it
+// compares is placed alike by a right map and not by a wrong one. A scratch study scored the
+// two candidates and the rival of every 4th SCAPE pair (18, complete) and kept the least: the
+// mean error was 0.053 / 0.027 / 0.052 at 0.02 / 0.04 / 0.08, against 0.103 by
+// signature_distance; on TOSCA (71) 0.049 at all three, against 0.047 (docs/evaluation.md).
+inline constexpr double curvature_radius = 0.04;
+
+// A small part's features matched by their curvature too (MatchOptions::part_curvature, issue
+// 34). On a third of a body the bilateral maps find a consistent configuration in the wrong
+// place as often as the right one (the half turn, another limb): they sum areas, and a body's
+// front and back, or two legs, have about the same. Their mean curvature differs. Each feature
+// p of A fits a feature r of B by exp(-c), c the mean over the radii of the squared difference
+// of their smoothed mean curvatures (CurvatureScore: A's in B's units, at A's share of B's
+// area), each over the spread of B's (the median absolute deviation), taken at the vertex of B
+// within half a feature spacing of r that fits best, since samples of two meshes lie up to
+// about that far apart. A feature whose curvature is its rim's (within rim_margin smoothing
+// radii of A's boundary at every radius) fits every feature (1). On the re-tessellated thirds of
+// every 8th TOSCA pair, the first candidate's unrefined map went from 0.315 to 0.245 (study 35,
+// docs/evaluation.md).
+inline constexpr double prior_radii[2] = {curvature_radius, 2 * curvature_radius};
+
+// The curvatures the prior compares, once per call: per radius, both, and B's spread.
+template <class Scalar, class Index>
+struct PriorCurvature {
+  std::vector<CurvatureScore<Scalar, Index>> at;
+  std::vector<double> spread;
+};
+
+template <class Scalar, class Index>
+PriorCurvature<Scalar, Index> prior_curvature(const Mesh<Scalar, Index>& a,
+                                              const Mesh<Scalar, Index>& b) {
+  PriorCurvature<Scalar, Index> out;
+  const double r = std::clamp(share_of_b(a, b, 1.0), 1e-6, 1e6);
+  for (const double radius : prior_radii) {
+    out.at.emplace_back(a, b, r, radius);
+    std::vector<double> h = out.at.back().hb;
+    const double middle = median_of(h, 0.0);
+    for (double& x : h) x = std::abs(x - middle);
+    out.spread.push_back(std::max(median_of(h, 0.0), 1e-9));
+  }
+  return out;
+}
+
+// The largest share of B's area (unscaled, as small_part) whose parts get the prior. Above it
+// the bilateral maps mostly match a part right, and the prior moved as many maps either way:
+// on the re-tessellated parts of 40-50% of every 8th TOSCA pair, 8 better by more than 0.02
+// and 10 worse (26 pairs; under 40%: 23 better and 10 worse of 77), and TOSCA's cut pairs at
+// 42-50% of B got worse (michael15 -> michael8, 0.050 -> 0.604; study 35, docs/evaluation.md).
+inline constexpr double prior_share = 0.4;
+
+// The curvatures of the prior for a part under prior_share of B's area with
+// MatchOptions::part_curvature; else none (no radii).
+template <class Scalar, class Index>
+PriorCurvature<Scalar, Index> prior_for(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+                                        const MatchOptions& options) {
+  if (!options.part_curvature || !(a.total_area() < prior_share * b.total_area())) return {};
+  return prior_curvature(a, b);
+}
+
+// The mean squared curvature difference, over the radii where A's feature vertex `v` is
+// counted, of v and B's vertex w; -1 when v is counted at none.
+template <class Scalar, class Index>
+double curvature_misfit(const PriorCurvature<Scalar, Index>& curvature, Id v, Id w) {
+  double sum = 0;
+  std::size_t counted = 0;
+  for (std::size_t k = 0; k < curvature.at.size(); ++k) {
+    const CurvatureScore<Scalar, Index>& at = curvature.at[k];
+    if (!(at.a.mass[v] > 0)) continue;
+    const double x = (at.a.value[v] - at.hb[w]) / curvature.spread[k];
+    sum += x * x;
+    ++counted;
+  }
+  return counted ? sum / static_cast<double>(counted) : -1;
+}
+
+template <class Scalar, class Index>
+FeaturePrior curvature_prior(const PriorCurvature<Scalar, Index>& curvature,
+                             const Described<Scalar, Index>& a, const Described<Scalar, Index>& b) {
+  const std::size_t na = a.fields.size(), nb = b.fields.size();
+  FeaturePrior prior{std::vector<double>(na * nb, 1.0), nb};
+  const Scalar reach = feature_spacing(b.fields) / 2;
+  std::vector<Id> near;
+  for (std::size_t r = 0; r < nb; ++r) {
+    near.clear();
+    const Scalar* from_r = b.fields.distances(r);
+    for (std::size_t w = 0; w < b.fields.vertex_count; ++w)
+      if (from_r[w] <= reach) near.push_back(static_cast<Id>(w));
+    for (std::size_t p = 0; p < na; ++p) {
+      const auto v = static_cast<Id>(a.fields.sources[p]);
+      double best = infinity<double>();
+      for (const Id w : near) {
+        const double misfit = curvature_misfit(curvature, v, w);
+        if (misfit < 0) break;  // v's curvature is its rim's: it fits every feature
+        best = std::min(best, misfit);
+      }
+      if (std::isfinite(best)) prior.fit[p * nb + r] = std::exp(-best);
+    }
+  }
+  return prior;
+}
+
 // One sparse matching of `samples` samples on the smaller of the meshes given (describe_both;
 // the shapes or their proxies), and with `dense` its dense map, refined and scored in `bases`
 // when there are any.
@@ -9258,7 +9385,8 @@ struct Candidate {
   Matches<Scalar, Index> matches;
   DescribedPair<Scalar, Index> described;  // A's samples and maps, and B's
   std::size_t samples_b = 0;
-  Votes votes;  // the consistent matching's (consistent_votes), for the rival's matchings
+  Votes votes;         // the consistent matching's (consistent_votes), for the rival's matchings
+  FeaturePrior prior;  // how A's features fit B's by themselves (curvature_prior; empty: none)
   DenseCorrespondence<Scalar, Index> dense;
   bool refined = false;
   double score = -1;      // signature_distance of the refined map
@@ -9308,7 +9436,8 @@ Result<Candidate<Scalar, Index>> candidate(const Mesh<Scalar, Index>& a,
                                            const MatchOptions& options,
                                            const std::vector<SpectralBasis<Scalar, Index>>& bases,
                                            const Execution& execution,
-                                           const DescribedPair<Scalar, Index>* previous) {
+                                           const DescribedPair<Scalar, Index>* previous,
+                                           const PriorCurvature<Scalar, Index>* curvature) {
   Candidate<Scalar, Index> out;
   auto both = describe_both(a, b, samples, options, execution, previous);
   if (!both) return both.status();
@@ -9316,9 +9445,10 @@ Result<Candidate<Scalar, Index>> candidate(const Mesh<Scalar, Index>& a,
   const Described<Scalar, Index>& described_a = out.described.first;
   const Described<Scalar, Index>& described_b = out.described.second;
   out.samples_b = described_b.fields.size();
+  if (curvature) out.prior = curvature_prior(*curvature, described_a, described_b);
   auto voted =
       voted_matching(described_a.maps, described_a.fields, described_b.maps, described_b.fields,
-                     options.consistent, phase_of(execution, 4000, 5000, match_total));
+                     options.consistent, phase_of(execution, 4000, 5000, match_total), out.prior);
   if (!voted) return voted.status();
   out.matches = std::move(voted->matches);
   out.votes = std::move(voted->votes);
@@ -9360,7 +9490,8 @@ Result<Matches<Scalar, Index>> matching_by_map(const MatchOptions& options,
   const Described<Scalar, Index>& db = of.described.second;
   const auto spacing = static_cast<Scalar>(spacings) * feature_spacing(db.fields);
   return consistent_matching(da.maps, da.fields, db.maps, db.fields, options.consistent,
-                             allowed_by_map(da, db, map, spacing, away), of.votes, execution);
+                             allowed_by_map(da, db, map, spacing, away), of.votes, execution,
+                             of.prior);
 }
 
 // The kept candidate's rival (MatchOptions::rival), on its samples and maps: the consistent
@@ -9386,6 +9517,7 @@ Result<Candidate<Scalar, Index>> rival(const Mesh<Scalar, Index>& a, const Mesh<
   out.described = kept.described;
   out.samples_b = kept.samples_b;
   out.votes = kept.votes;
+  out.prior = kept.prior;
   out.rival = true;
   out.regional = !away.empty();
   // One round, on [begin, begin + 5000) of the scale: the matching kept by `map`
@@ -9630,14 +9762,6 @@ bool regional_better(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
   if (std::isfinite(mine) && std::isfinite(theirs) && mine != theirs) return mine < theirs;
   return other.curvature < kept.curvature;
 }
-
-// The radius curvature_distance smooths over in match(), as a share of sqrt(area(B)): about
-// the error of a right refined map (median 0.028 on complete TOSCA pairs), so that what it
-// compares is placed alike by a right map and not by a wrong one. A scratch study scored the
-// two candidates and the rival of every 4th SCAPE pair (18, complete) and kept the least: the
-// mean error was 0.053 / 0.027 / 0.052 at 0.02 / 0.04 / 0.08, against 0.103 by
-// signature_distance; on TOSCA (71) 0.049 at all three, against 0.047 (docs/evaluation.md).
-inline constexpr double curvature_radius = 0.04;
 
 // The rival of a candidate, `best`, and with `regional` its regional rivals (best_candidate), the
 // i-th made on the progress of slot(first + i); each that wins replaces `best`. A rival is kept
@@ -10046,6 +10170,7 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   // correspondence (TOSCA's horse0 -> michael0) can have a later candidate that passes them.
   bool first_doubtful = false;
   double best_own = 0;  // the curvature_distance of the candidate `best` was challenged from
+  const auto prior = prior_for(a, b, options);  // a small part's (MatchOptions::part_curvature)
   // A candidate's rivals, from progress slot `first` on.
   auto challenge = [&](Candidate<Scalar, Index>& c, std::size_t first) -> Status {
     return challenge_rivals(a, b, options, *bases, curvature, with_regional, slot, first, c);
@@ -10053,7 +10178,7 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   for (std::size_t c = 0; c < count; ++c) {
     const std::size_t first = c * per_candidate;
     auto next = candidate(a, b, candidate_samples(options.samples, c), options, *bases, slot(first),
-                          c == 0 ? nullptr : &last);
+                          c == 0 ? nullptr : &last, prior.at.empty() ? nullptr : &prior);
     if (!next && (c == 0 || next.status().code() == Error::cancelled)) return next.status();
     if (!next) continue;
     if (c + 1 < count) last = next->described;

@@ -50,20 +50,35 @@ Scalar median_of(std::vector<Scalar> values, Scalar otherwise) {
   return *middle;
 }
 
+// How well each feature of A fits each feature of B by itself, in [0, 1], na x nb row by row
+// (empty: 1 for all). The affinity of two matches p -> r, q -> t is multiplied by the fit of
+// both, so it weighs the candidates, the spectral matching and every support alike. match()
+// gives a small part one from curvature (detail::curvature_prior); the paper's objective
+// has none.
+struct FeaturePrior {
+  std::vector<double> fit;
+  std::size_t nb = 0;
+  double operator()(std::size_t p, std::size_t r) const {
+    return fit.empty() ? 1 : fit[p * nb + r];
+  }
+};
+
 // The two terms of eq. (2)-(3) between two matches p -> r and q -> t of A's features to B's,
-// each over its typical value on right pairs, and their affinity (see ConsistentOptions).
+// each over its typical value on right pairs, and their affinity (see ConsistentOptions),
+// times the prior's fit of both matches.
 template <class Scalar, class Index>
 class PairCost {
  public:
   PairCost(const MapSet<Scalar, Index>& a, const GeodesicFields<Scalar, Index>& fa,
            const MapSet<Scalar, Index>& b, const GeodesicFields<Scalar, Index>& fb, double alpha,
-           bool skip_bordered)
+           bool skip_bordered, const FeaturePrior& prior)
       : a_(a),
         fa_(fa),
         b_(b),
         fb_(fb),
         alpha_(static_cast<Scalar>(alpha)),
-        skip_bordered_(skip_bordered) {}
+        skip_bordered_(skip_bordered),
+        prior_(prior) {}
 
   Scalar distance_a(std::size_t p, std::size_t q) const { return distance(fa_, p, q); }
   Scalar distance_b(std::size_t r, std::size_t t) const { return distance(fb_, r, t); }
@@ -77,7 +92,7 @@ class PairCost {
     return std::abs(scale_ * distance_a(p, q) - distance_b(r, t));
   }
   // exp(-(delta / sigma_delta)^2 - alpha (gamma / sigma_gamma)^2), the geodesic term once
-  // calibrate_geometry() has set its scales.
+  // calibrate_geometry() has set its scales, times the prior's fit of p -> r and of q -> t.
   Scalar affinity(std::size_t p, std::size_t q, std::size_t r, std::size_t t) const {
     if (left_out(p, q, r, t)) return Scalar(0);
     const Scalar d = dissimilarity(p, q, r, t) / sigma_delta_;
@@ -86,7 +101,8 @@ class PairCost {
       const Scalar g = inconsistency(p, q, r, t) / sigma_gamma_;
       exponent += alpha_ * g * g;
     }
-    return std::isfinite(exponent) ? std::exp(-exponent) : Scalar(0);
+    if (!std::isfinite(exponent)) return Scalar(0);
+    return std::exp(-exponent) * static_cast<Scalar>(prior_(p, r) * prior_(q, t));
   }
   // sigma_delta: the median delta over the pairs of a matching (per feature of A, a feature
   // of B or npos) that is mostly right: the most-voted one.
@@ -146,6 +162,7 @@ class PairCost {
   const GeodesicFields<Scalar, Index>& fb_;
   Scalar alpha_;
   bool skip_bordered_;
+  const FeaturePrior& prior_;
   Scalar scale_ = 1, sigma_delta_ = 1, sigma_gamma_ = 1;
   bool geometry_ = false;
 };
@@ -465,26 +482,27 @@ Result<Votes> consistent_votes(const MapSet<Scalar, Index>& maps_a,
 }
 
 // consistent_correspondence from its votes (consistent_votes of the same sets and options),
-// with the features of B each feature of A may take; on [1000, 4000) of its scale of 4000
-// (the votes, [0, 1000)).
+// with the features of B each feature of A may take and how well each fits by itself; on
+// [1000, 4000) of its scale of 4000 (the votes, [0, 1000)).
 template <class Scalar, class Index>
-Result<Matches<Scalar, Index>> consistent_matching(const MapSet<Scalar, Index>& maps_a,
-                                                   const GeodesicFields<Scalar, Index>& fields_a,
-                                                   const MapSet<Scalar, Index>& maps_b,
-                                                   const GeodesicFields<Scalar, Index>& fields_b,
-                                                   const ConsistentOptions& options,
-                                                   const Allowed& allowed, const Votes& votes,
-                                                   const Execution& execution) {
+Result<Matches<Scalar, Index>> consistent_matching(
+    const MapSet<Scalar, Index>& maps_a, const GeodesicFields<Scalar, Index>& fields_a,
+    const MapSet<Scalar, Index>& maps_b, const GeodesicFields<Scalar, Index>& fields_b,
+    const ConsistentOptions& options, const Allowed& allowed, const Votes& votes,
+    const Execution& execution, const FeaturePrior& prior = {}) {
   Status status = check_consistent_inputs(maps_a, fields_a, maps_b, fields_b, options);
   if (!status) return status;
   const std::size_t na = maps_a.points.size(), nb = maps_b.points.size();
   if (votes.na != na || votes.nb != nb || votes.count.size() != na * nb) {
     return failure(Error::invalid_argument, "the votes are not those of the map sets' features");
   }
+  if (!prior.fit.empty() && (prior.nb != nb || prior.fit.size() != na * nb)) {
+    return failure(Error::invalid_argument, "the prior is not of the map sets' features");
+  }
   constexpr std::size_t total = 4000;
   const auto candidates = vote_candidates(votes, options.candidates, allowed);
   PairCost<Scalar, Index> cost(maps_a, fields_a, maps_b, fields_b, options.alpha,
-                               skips_bordered(maps_a, maps_b, options));
+                               skips_bordered(maps_a, maps_b, options), prior);
   std::vector<std::size_t> top(na, npos);
   for (const auto& [p, r] : candidates) {
     if (top[p] == npos) top[p] = r;  // each feature's most voted comes first
@@ -513,18 +531,16 @@ struct VotedMatches {
 };
 
 template <class Scalar, class Index>
-Result<VotedMatches<Scalar, Index>> voted_matching(const MapSet<Scalar, Index>& maps_a,
-                                                   const GeodesicFields<Scalar, Index>& fields_a,
-                                                   const MapSet<Scalar, Index>& maps_b,
-                                                   const GeodesicFields<Scalar, Index>& fields_b,
-                                                   const ConsistentOptions& options,
-                                                   const Execution& execution) {
+Result<VotedMatches<Scalar, Index>> voted_matching(
+    const MapSet<Scalar, Index>& maps_a, const GeodesicFields<Scalar, Index>& fields_a,
+    const MapSet<Scalar, Index>& maps_b, const GeodesicFields<Scalar, Index>& fields_b,
+    const ConsistentOptions& options, const Execution& execution, const FeaturePrior& prior = {}) {
   Status status = check_consistent_inputs(maps_a, fields_a, maps_b, fields_b, options);
   if (!status) return status;
   auto votes = consistent_votes(maps_a, maps_b, options, phase_of(execution, 0, 1000, 4000));
   if (!votes) return votes.status();
   auto matches = consistent_matching(maps_a, fields_a, maps_b, fields_b, options, Allowed{}, *votes,
-                                     execution);
+                                     execution, prior);
   if (!matches) return matches.status();
   return VotedMatches<Scalar, Index>{std::move(*matches), std::move(*votes)};
 }

@@ -112,6 +112,15 @@ struct MatchOptions {
   // 34). It costs five self-maps of B, a consistent matching and a refined dense map: about 2 s
   // of 8-9 against a 5,000-vertex whole on 2 threads (docs/matching.md).
   bool part_mirror = true;
+  // And before all of these, on a part under 0.4 of B's area (unscaled), every consistent
+  // matching weighs each match by how well its two features' mean curvatures agree, smoothed
+  // over 0.04 and 0.08 of sqrt(area), each feature within half a sample spacing of the other
+  // (detail::curvature_prior; a feature on A's rim fits every one). The bilateral maps sum
+  // areas, and a third of a body finds its front and back, or its legs, about alike. On the
+  // re-tessellated parts of every 8th TOSCA pair the mean error goes from 0.293 to 0.246 on a
+  // third, 0.367 to 0.366 on a fifth, 0.304 to 0.309 on half in holes; larger parts and whole
+  // pairs are unchanged (docs/evaluation.md, study 35).
+  bool part_curvature = true;
   // Threads and progress for the whole call: one scale from 0 to a total that is the same in
   // every call; done never decreases, and the last call has done == total.
   Execution execution;

@@ -166,6 +166,108 @@ Result<DescribedPair<Scalar, Index>> describe_both(const Mesh<Scalar, Index>& a,
   return std::pair{std::move(*two), std::move(*one)};
 }
 
+// The radius curvature_distance smooths over in match(), as a share of sqrt(area(B)): about
+// the error of a right refined map (median 0.028 on complete TOSCA pairs), so that what it
+// compares is placed alike by a right map and not by a wrong one. A scratch study scored the
+// two candidates and the rival of every 4th SCAPE pair (18, complete) and kept the least: the
+// mean error was 0.053 / 0.027 / 0.052 at 0.02 / 0.04 / 0.08, against 0.103 by
+// signature_distance; on TOSCA (71) 0.049 at all three, against 0.047 (docs/evaluation.md).
+inline constexpr double curvature_radius = 0.04;
+
+// A small part's features matched by their curvature too (MatchOptions::part_curvature, issue
+// 34). On a third of a body the bilateral maps find a consistent configuration in the wrong
+// place as often as the right one (the half turn, another limb): they sum areas, and a body's
+// front and back, or two legs, have about the same. Their mean curvature differs. Each feature
+// p of A fits a feature r of B by exp(-c), c the mean over the radii of the squared difference
+// of their smoothed mean curvatures (CurvatureScore: A's in B's units, at A's share of B's
+// area), each over the spread of B's (the median absolute deviation), taken at the vertex of B
+// within half a feature spacing of r that fits best, since samples of two meshes lie up to
+// about that far apart. A feature whose curvature is its rim's (within rim_margin smoothing
+// radii of A's boundary at every radius) fits every feature (1). On the re-tessellated thirds of
+// every 8th TOSCA pair, the first candidate's unrefined map went from 0.315 to 0.245 (study 35,
+// docs/evaluation.md).
+inline constexpr double prior_radii[2] = {curvature_radius, 2 * curvature_radius};
+
+// The curvatures the prior compares, once per call: per radius, both, and B's spread.
+template <class Scalar, class Index>
+struct PriorCurvature {
+  std::vector<CurvatureScore<Scalar, Index>> at;
+  std::vector<double> spread;
+};
+
+template <class Scalar, class Index>
+PriorCurvature<Scalar, Index> prior_curvature(const Mesh<Scalar, Index>& a,
+                                              const Mesh<Scalar, Index>& b) {
+  PriorCurvature<Scalar, Index> out;
+  const double r = std::clamp(share_of_b(a, b, 1.0), 1e-6, 1e6);
+  for (const double radius : prior_radii) {
+    out.at.emplace_back(a, b, r, radius);
+    std::vector<double> h = out.at.back().hb;
+    const double middle = median_of(h, 0.0);
+    for (double& x : h) x = std::abs(x - middle);
+    out.spread.push_back(std::max(median_of(h, 0.0), 1e-9));
+  }
+  return out;
+}
+
+// The largest share of B's area (unscaled, as small_part) whose parts get the prior. Above it
+// the bilateral maps mostly match a part right, and the prior moved as many maps either way:
+// on the re-tessellated parts of 40-50% of every 8th TOSCA pair, 8 better by more than 0.02
+// and 10 worse (26 pairs; under 40%: 23 better and 10 worse of 77), and TOSCA's cut pairs at
+// 42-50% of B got worse (michael15 -> michael8, 0.050 -> 0.604; study 35, docs/evaluation.md).
+inline constexpr double prior_share = 0.4;
+
+// The curvatures of the prior for a part under prior_share of B's area with
+// MatchOptions::part_curvature; else none (no radii).
+template <class Scalar, class Index>
+PriorCurvature<Scalar, Index> prior_for(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
+                                        const MatchOptions& options) {
+  if (!options.part_curvature || !(a.total_area() < prior_share * b.total_area())) return {};
+  return prior_curvature(a, b);
+}
+
+// The mean squared curvature difference, over the radii where A's feature vertex `v` is
+// counted, of v and B's vertex w; -1 when v is counted at none.
+template <class Scalar, class Index>
+double curvature_misfit(const PriorCurvature<Scalar, Index>& curvature, Id v, Id w) {
+  double sum = 0;
+  std::size_t counted = 0;
+  for (std::size_t k = 0; k < curvature.at.size(); ++k) {
+    const CurvatureScore<Scalar, Index>& at = curvature.at[k];
+    if (!(at.a.mass[v] > 0)) continue;
+    const double x = (at.a.value[v] - at.hb[w]) / curvature.spread[k];
+    sum += x * x;
+    ++counted;
+  }
+  return counted ? sum / static_cast<double>(counted) : -1;
+}
+
+template <class Scalar, class Index>
+FeaturePrior curvature_prior(const PriorCurvature<Scalar, Index>& curvature,
+                             const Described<Scalar, Index>& a, const Described<Scalar, Index>& b) {
+  const std::size_t na = a.fields.size(), nb = b.fields.size();
+  FeaturePrior prior{std::vector<double>(na * nb, 1.0), nb};
+  const Scalar reach = feature_spacing(b.fields) / 2;
+  std::vector<Id> near;
+  for (std::size_t r = 0; r < nb; ++r) {
+    near.clear();
+    const Scalar* from_r = b.fields.distances(r);
+    for (std::size_t w = 0; w < b.fields.vertex_count; ++w)
+      if (from_r[w] <= reach) near.push_back(static_cast<Id>(w));
+    for (std::size_t p = 0; p < na; ++p) {
+      const auto v = static_cast<Id>(a.fields.sources[p]);
+      double best = infinity<double>();
+      for (const Id w : near) {
+        const double misfit = curvature_misfit(curvature, v, w);
+        if (misfit < 0) break;  // v's curvature is its rim's: it fits every feature
+        best = std::min(best, misfit);
+      }
+      if (std::isfinite(best)) prior.fit[p * nb + r] = std::exp(-best);
+    }
+  }
+  return prior;
+}
+
 // One sparse matching of `samples` samples on the smaller of the meshes given (describe_both;
 // the shapes or their proxies), and with `dense` its dense map, refined and scored in `bases`
 // when there are any.
@@ -174,7 +276,8 @@ struct Candidate {
   Matches<Scalar, Index> matches;
   DescribedPair<Scalar, Index> described;  // A's samples and maps, and B's
   std::size_t samples_b = 0;
-  Votes votes;  // the consistent matching's (consistent_votes), for the rival's matchings
+  Votes votes;         // the consistent matching's (consistent_votes), for the rival's matchings
+  FeaturePrior prior;  // how A's features fit B's by themselves (curvature_prior; empty: none)
   DenseCorrespondence<Scalar, Index> dense;
   bool refined = false;
   double score = -1;      // signature_distance of the refined map
@@ -224,7 +327,8 @@ Result<Candidate<Scalar, Index>> candidate(const Mesh<Scalar, Index>& a,
                                            const MatchOptions& options,
                                            const std::vector<SpectralBasis<Scalar, Index>>& bases,
                                            const Execution& execution,
-                                           const DescribedPair<Scalar, Index>* previous) {
+                                           const DescribedPair<Scalar, Index>* previous,
+                                           const PriorCurvature<Scalar, Index>* curvature) {
   Candidate<Scalar, Index> out;
   auto both = describe_both(a, b, samples, options, execution, previous);
   if (!both) return both.status();
@@ -232,9 +336,10 @@ Result<Candidate<Scalar, Index>> candidate(const Mesh<Scalar, Index>& a,
   const Described<Scalar, Index>& described_a = out.described.first;
   const Described<Scalar, Index>& described_b = out.described.second;
   out.samples_b = described_b.fields.size();
+  if (curvature) out.prior = curvature_prior(*curvature, described_a, described_b);
   auto voted =
       voted_matching(described_a.maps, described_a.fields, described_b.maps, described_b.fields,
-                     options.consistent, phase_of(execution, 4000, 5000, match_total));
+                     options.consistent, phase_of(execution, 4000, 5000, match_total), out.prior);
   if (!voted) return voted.status();
   out.matches = std::move(voted->matches);
   out.votes = std::move(voted->votes);
@@ -276,7 +381,8 @@ Result<Matches<Scalar, Index>> matching_by_map(const MatchOptions& options,
   const Described<Scalar, Index>& db = of.described.second;
   const auto spacing = static_cast<Scalar>(spacings) * feature_spacing(db.fields);
   return consistent_matching(da.maps, da.fields, db.maps, db.fields, options.consistent,
-                             allowed_by_map(da, db, map, spacing, away), of.votes, execution);
+                             allowed_by_map(da, db, map, spacing, away), of.votes, execution,
+                             of.prior);
 }
 
 // The kept candidate's rival (MatchOptions::rival), on its samples and maps: the consistent
@@ -302,6 +408,7 @@ Result<Candidate<Scalar, Index>> rival(const Mesh<Scalar, Index>& a, const Mesh<
   out.described = kept.described;
   out.samples_b = kept.samples_b;
   out.votes = kept.votes;
+  out.prior = kept.prior;
   out.rival = true;
   out.regional = !away.empty();
   // One round, on [begin, begin + 5000) of the scale: the matching kept by `map`
@@ -546,14 +653,6 @@ bool regional_better(const Mesh<Scalar, Index>& a, const Mesh<Scalar, Index>& b,
   if (std::isfinite(mine) && std::isfinite(theirs) && mine != theirs) return mine < theirs;
   return other.curvature < kept.curvature;
 }
-
-// The radius curvature_distance smooths over in match(), as a share of sqrt(area(B)): about
-// the error of a right refined map (median 0.028 on complete TOSCA pairs), so that what it
-// compares is placed alike by a right map and not by a wrong one. A scratch study scored the
-// two candidates and the rival of every 4th SCAPE pair (18, complete) and kept the least: the
-// mean error was 0.053 / 0.027 / 0.052 at 0.02 / 0.04 / 0.08, against 0.103 by
-// signature_distance; on TOSCA (71) 0.049 at all three, against 0.047 (docs/evaluation.md).
-inline constexpr double curvature_radius = 0.04;
 
 // The rival of a candidate, `best`, and with `regional` its regional rivals (best_candidate), the
 // i-th made on the progress of slot(first + i); each that wins replaces `best`. A rival is kept
@@ -962,6 +1061,7 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   // correspondence (TOSCA's horse0 -> michael0) can have a later candidate that passes them.
   bool first_doubtful = false;
   double best_own = 0;  // the curvature_distance of the candidate `best` was challenged from
+  const auto prior = prior_for(a, b, options);  // a small part's (MatchOptions::part_curvature)
   // A candidate's rivals, from progress slot `first` on.
   auto challenge = [&](Candidate<Scalar, Index>& c, std::size_t first) -> Status {
     return challenge_rivals(a, b, options, *bases, curvature, with_regional, slot, first, c);
@@ -969,7 +1069,7 @@ Result<Candidate<Scalar, Index>> best_candidate(const Mesh<Scalar, Index>& a,
   for (std::size_t c = 0; c < count; ++c) {
     const std::size_t first = c * per_candidate;
     auto next = candidate(a, b, candidate_samples(options.samples, c), options, *bases, slot(first),
-                          c == 0 ? nullptr : &last);
+                          c == 0 ? nullptr : &last, prior.at.empty() ? nullptr : &prior);
     if (!next && (c == 0 || next.status().code() == Error::cancelled)) return next.status();
     if (!next) continue;
     if (c + 1 < count) last = next->described;

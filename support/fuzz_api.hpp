@@ -501,6 +501,7 @@ inline void run(const std::uint8_t* data, std::size_t size) {
         options.polish = d.coin();
         options.spectral_flips = d.coin();
         options.part_mirror = d.coin();
+        options.part_curvature = d.coin();
         options.execution = batch(d);
         const Mesh& other = d.pick(meshes);
         guarded([&] {

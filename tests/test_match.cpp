@@ -351,6 +351,60 @@ TEST_CASE("on a part of less than half of the whole, a rival only replaces a fla
   }
 }
 
+TEST_CASE("a small part's features fit their own places on the whole best by curvature") {
+  // A cut keeping 30% of the figure keeps the figure's vertices, so each feature of the part
+  // has a known place on the whole. The prior (MatchOptions::part_curvature) is made for parts
+  // under half of B's area only.
+  const mesh_io::MeshData rest = figure::make(0.12);
+  const partial::Partial part = partial::cut_by_plane(rest, 0.7);
+  const MeshD a = build_ok(part.mesh, partial::build_options()), b = build_ok(rest);
+  REQUIRE(a.total_area() < b.total_area() / 2);
+  bm::MatchOptions options;
+  const auto curvature = bm::detail::prior_for(a, b, options);
+  REQUIRE(curvature.at.size() == 2);
+  CHECK(bm::detail::prior_for(b, b, options).at.empty());  // a whole pair
+  options.part_curvature = false;
+  CHECK(bm::detail::prior_for(a, b, options).at.empty());
+  using Described = bm::detail::Described<double, std::uint32_t>;
+  auto fields_a = bm::farthest_point_fields(a, 30), fields_b = bm::farthest_point_fields(b, 90);
+  REQUIRE(fields_a.ok());
+  REQUIRE(fields_b.ok());
+  const Described da{std::move(*fields_a), {}}, db{std::move(*fields_b), {}};
+  const bm::detail::FeaturePrior prior = bm::detail::curvature_prior(curvature, da, db);
+  const std::size_t na = da.fields.size(), nb = db.fields.size();
+  REQUIRE(prior.fit.size() == na * nb);
+  REQUIRE(prior.nb == nb);
+  std::size_t rim = 0, interior = 0, near_top = 0;
+  for (std::size_t p = 0; p < na; ++p) {
+    const std::uint32_t v = da.fields.sources[p];
+    const std::uint32_t at = part.original_vertex[v];  // the same point on B
+    std::size_t own = 0;
+    for (std::size_t r = 1; r < nb; ++r)
+      if (db.fields.distances(r)[at] < db.fields.distances(own)[at]) own = r;
+    bool everywhere = true;
+    std::size_t fit_better = 0;
+    for (std::size_t r = 0; r < nb; ++r) {
+      const double fit = prior(p, r);
+      CHECK(fit >= 0);
+      CHECK(fit <= 1);
+      everywhere = everywhere && fit == 1;
+      fit_better += fit > prior(p, own);
+    }
+    bool on_rim = true;  // counted at no radius: its curvature is its rim's
+    for (const auto& score : curvature.at) on_rim = on_rim && !(score.a.mass[v] > 0);
+    CHECK(everywhere == on_rim);
+    if (on_rim) {
+      ++rim;
+      continue;
+    }
+    ++interior;
+    near_top += 4 * fit_better < nb;  // its own place is among the quarter that fit it best
+  }
+  INFO(rim << " features on the rim, " << near_top << " of " << interior << " near the top");
+  CHECK(interior >= na / 2);
+  CHECK(4 * near_top >= 3 * interior);
+}
+
 TEST_CASE("on a small part, match keeps the map's mirror image only when its curvature wins") {
   // A pose and a cut of 30% where the mirror image wins (with g++ 12; the checks hold either way).
   const mesh_io::MeshData rest = figure::make(0.12);
@@ -526,6 +580,9 @@ TEST_CASE("a shape unlike the other is flagged, even when most of its samples ma
   const MeshD tet = build_ok(tetrahedron);
   const MeshD rest = build_ok(figure::make(0.2));
   bm::MatchOptions options = small_options();
+  // Without the curvature prior of a small part: with it, the tetrahedron's corners fit no
+  // place on the figure, most are left unmatched, and the share alone flags it (below).
+  options.part_curvature = false;
   for (const bool dense : {true, false}) {
     options.dense = dense;
     const Correspondence c = match_ok(tet, rest, options);
@@ -536,6 +593,7 @@ TEST_CASE("a shape unlike the other is flagged, even when most of its samples ma
     CHECK(distance / static_cast<double>(c.matches.size()) > bm::unrelated_match_distance);
     CHECK(c.low_confidence);
   }
+  CHECK(match_ok(tet, rest, small_options()).low_confidence);
   // A pair that has a correspondence stays unflagged (the figure and a re-posed copy).
   const MeshD posed = build_ok(figure::pose(figure::make(0.2), {-0.9, 0.6, 0.45, -0.35}));
   CHECK_FALSE(match_ok(rest, posed, small_options()).low_confidence);

@@ -5,7 +5,8 @@
 //                        [--nearest K] [--rounds R] [--refine N] [--top S]
 //                        [--search local|exact] [--spectral K] [--match C] [--no-rival]
 //                        [--no-regional-rival] [--best-candidate-rivals] [--no-polish]
-//                        [--no-spectral-flips] [--no-part-mirror] [--same-count]
+//                        [--no-spectral-flips] [--no-part-mirror] [--no-part-curvature]
+//                        [--same-count]
 //                        [--max-samples M] [--consistent-candidates K] [--alpha A]
 //                        [--skip-bordered]
 //                        [--bridge-holes S]
@@ -57,7 +58,7 @@ const char* const usage =
     "                            [--refine N] [--top S] [--search local|exact] [--spectral K]\n"
     "                            [--match C] [--no-rival] [--no-regional-rival]\n"
     "                            [--best-candidate-rivals] [--no-polish] [--no-spectral-flips]\n"
-    "                            [--no-part-mirror] [--same-count]\n"
+    "                            [--no-part-mirror] [--no-part-curvature] [--same-count]\n"
     "                            [--max-samples M]\n"
     "                            [--consistent-candidates K] [--alpha A] [--skip-bordered]\n"
     "                            [--bridge-holes S]\n"
@@ -79,7 +80,8 @@ const char* const usage =
     "refined again without the reach (MatchOptions' polish false); --no-spectral-flips: nor\n"
     "challenged by its spectral flips (MatchOptions' spectral_flips false); --no-part-mirror: a\n"
     "small part's map is not challenged by its mirror image (MatchOptions' part_mirror false);\n"
-    "--same-count: the\n"
+    "--no-part-curvature: nor its sparse matching weighed by curvature (MatchOptions'\n"
+    "part_curvature false); --same-count: the\n"
     "same sample count on both shapes, not alike; --max-samples M: MatchOptions' max_samples); "
     "--consistent-candidates\n"
     "K, --alpha A and --skip-bordered set ConsistentOptions' candidates, alpha and\n"
@@ -254,7 +256,8 @@ int main(int argc, char** argv) {
        regional_rival = bm::MatchOptions{}.regional_rival,
        rival_each_candidate = bm::MatchOptions{}.rival_each_candidate,
        polish = bm::MatchOptions{}.polish, spectral_flips = bm::MatchOptions{}.spectral_flips,
-       part_mirror = bm::MatchOptions{}.part_mirror;
+       part_mirror = bm::MatchOptions{}.part_mirror,
+       part_curvature = bm::MatchOptions{}.part_curvature;
   bm::DenseOptions dense_options;
   bm::ConsistentOptions consistent;
   cli::Arguments args(argc, argv, tool);
@@ -318,6 +321,8 @@ int main(int argc, char** argv) {
       spectral_flips = false;
     } else if (args.is("--no-part-mirror")) {
       part_mirror = false;
+    } else if (args.is("--no-part-curvature")) {
+      part_curvature = false;
     } else if (args.is("--remeshed") || args.is("--remeshed-only")) {
       for (int v = 3; v < variant_count; ++v) run[static_cast<std::size_t>(v)] = 1;
       if (args.is("--remeshed-only")) std::fill(run.begin(), run.begin() + 3, 0);
@@ -474,6 +479,7 @@ int main(int argc, char** argv) {
         options.polish = polish;
         options.spectral_flips = spectral_flips;
         options.part_mirror = part_mirror;
+        options.part_curvature = part_curvature;
         options.alike = !same_count;
         options.max_samples = max_samples;
         options.consistent = consistent;
@@ -608,7 +614,8 @@ int main(int argc, char** argv) {
                         : "") +
                    (spectral > 0 && part_mirror
                         ? ", the small parts' maps challenged by their mirror images"
-                        : "")
+                        : "") +
+                   (part_curvature ? ", the small parts' matchings weighed by curvature" : "")
              : std::string())
      << (spectral > 0 ? ", then `refine_dense` in bases of " + std::to_string(spectral) +
                             (candidates > 0 ? " eigenfunctions (all of it timed)"
@@ -629,6 +636,7 @@ int main(int argc, char** argv) {
      << (candidates > 0 && spectral > 0 && !polish ? " --no-polish" : "")
      << (candidates > 0 && spectral > 0 && !spectral_flips ? " --no-spectral-flips" : "")
      << (candidates > 0 && spectral > 0 && !part_mirror ? " --no-part-mirror" : "")
+     << (candidates > 0 && !part_curvature ? " --no-part-curvature" : "")
      << (same_count ? " --same-count" : "")
      << (max_samples != bm::MatchOptions{}.max_samples
              ? " --max-samples " + std::to_string(max_samples)

@@ -746,7 +746,8 @@ PYBIND11_MODULE(_core, m) {
       [](const Mesh& a, const Mesh& b, std::size_t samples, bool alike, std::size_t max_samples,
          bool oriented, bool dense, bool refine, std::size_t candidates, bool rival,
          bool regional_rival, bool rival_each_candidate, bool polish, bool spectral_flips,
-         bool part_mirror, bool surface_points, unsigned threads, const py::object& progress) {
+         bool part_mirror, bool part_curvature, bool surface_points, unsigned threads,
+         const py::object& progress) {
         Progress p{progress, nullptr};
         bm::MatchOptions options;
         options.samples = samples;
@@ -762,6 +763,7 @@ PYBIND11_MODULE(_core, m) {
         options.polish = polish;
         options.spectral_flips = spectral_flips;
         options.part_mirror = part_mirror;
+        options.part_curvature = part_curvature;
         options.dense_options.surface_points = surface_points;
         options.execution = batch_options(threads, p);
         auto found = without_gil([&] { return bm::match(a, b, options); });
@@ -797,8 +799,9 @@ PYBIND11_MODULE(_core, m) {
       py::arg("rival_each_candidate") = bm::MatchOptions{}.rival_each_candidate,
       py::arg("polish") = bm::MatchOptions{}.polish,
       py::arg("spectral_flips") = bm::MatchOptions{}.spectral_flips,
-      py::arg("part_mirror") = bm::MatchOptions{}.part_mirror, py::arg("surface_points") = false,
-      py::arg("threads") = 1, py::arg("progress") = py::none(),
+      py::arg("part_mirror") = bm::MatchOptions{}.part_mirror,
+      py::arg("part_curvature") = bm::MatchOptions{}.part_curvature,
+      py::arg("surface_points") = false, py::arg("threads") = 1, py::arg("progress") = py::none(),
       "Two meshes to their correspondence A -> B in one call (the library's match): a dict of "
       "matches ((k, 2) of a, b, best first), scores, dense (the dict of dense_correspondence, "
       "refined as a whole unless refine=False; None with dense=False), refined, samples and "
@@ -811,8 +814,9 @@ PYBIND11_MODULE(_core, m) {
       "once more without the reach bound unless polish=False), spectral_flip (B's eigenfunction "
       "whose sign the kept map's flip turned, 0: none; MatchOptions::spectral_flips, unless "
       "spectral_flips=False), part_mirror (a small part's kept map is its mirror image's: "
-      "MatchOptions::part_mirror, unless part_mirror=False), coverage (the share of A's area "
-      "mapped) and low_confidence.");
+      "MatchOptions::part_mirror, unless part_mirror=False; a small part's sparse matching is "
+      "weighed by curvature unless part_curvature=False: MatchOptions::part_curvature), "
+      "coverage (the share of A's area mapped) and low_confidence.");
   m.def(
       "retrieval_signature",
       [](const Mesh& mesh, std::size_t points, const bm::MapOptions& options, unsigned threads) {

@@ -279,6 +279,9 @@ def test_match_is_the_pipeline_in_one_call():
     assert c["part_mirror"] is False
     unmirrored = bm.match(a, b, samples=20, candidates=1, part_mirror=False)
     assert np.array_equal(unmirrored["dense"]["image"], each["dense"]["image"])
+    # Nor is its sparse matching weighed by curvature.
+    unweighed = bm.match(a, b, samples=20, candidates=1, part_curvature=False)
+    assert np.array_equal(unweighed["matches"], each["matches"])
     unrefined = bm.match(a, b, samples=20, refine=False, alike=False)
     assert not unrefined["refined"] and unrefined["samples"] == unrefined["samples_b"] == 20
     assert unrefined["signature_distance"] == unrefined["curvature_distance"] == -1

@@ -174,18 +174,12 @@ Result<DescribedPair<Scalar, Index>> describe_both(const Mesh<Scalar, Index>& a,
 // signature_distance; on TOSCA (71) 0.049 at all three, against 0.047 (docs/evaluation.md).
 inline constexpr double curvature_radius = 0.04;
 
-// A small part's features matched by their curvature too (MatchOptions::part_curvature, issue
-// 34). On a third of a body the bilateral maps find a consistent configuration in the wrong
-// place as often as the right one (the half turn, another limb): they sum areas, and a body's
-// front and back, or two legs, have about the same. Their mean curvature differs. Each feature
-// p of A fits a feature r of B by exp(-c), c the mean over the radii of the squared difference
-// of their smoothed mean curvatures (CurvatureScore: A's in B's units, at A's share of B's
-// area), each over the spread of B's (the median absolute deviation), taken at the vertex of B
-// within half a feature spacing of r that fits best, since samples of two meshes lie up to
-// about that far apart. A feature whose curvature is its rim's (within rim_margin smoothing
-// radii of A's boundary at every radius) fits every feature (1). On the re-tessellated thirds of
-// every 8th TOSCA pair, the first candidate's unrefined map went from 0.315 to 0.245 (study 35,
-// docs/evaluation.md).
+// A small part's features matched by their curvature too (MatchOptions::part_curvature): the
+// bilateral maps sum areas, and a body's front and back, or two legs, have about the same; their
+// mean curvature differs. Feature p of A fits r of B by exp(-c), c the mean over the radii of
+// the squared difference of their smoothed curvatures (CurvatureScore's) over the spread of B's,
+// at the vertex of B within half a feature spacing of r that fits best (two meshes' samples lie
+// up to that far apart); a feature whose curvature is its rim's at every radius fits every one.
 inline constexpr double prior_radii[2] = {curvature_radius, 2 * curvature_radius};
 
 // The curvatures the prior compares, once per call: per radius, both, and B's spread.
@@ -337,9 +331,15 @@ Result<Candidate<Scalar, Index>> candidate(const Mesh<Scalar, Index>& a,
   const Described<Scalar, Index>& described_b = out.described.second;
   out.samples_b = described_b.fields.size();
   if (curvature) out.prior = curvature_prior(*curvature, described_a, described_b);
-  auto voted =
-      voted_matching(described_a.maps, described_a.fields, described_b.maps, described_b.fields,
-                     options.consistent, phase_of(execution, 4000, 5000, match_total), out.prior);
+  const Execution voting = phase_of(execution, 4000, 5000, match_total);
+  auto voted = voted_matching(described_a.maps, described_a.fields, described_b.maps,
+                              described_b.fields, options.consistent, voting, out.prior);
+  // Where no match fits by curvature (a shape unlike the other), match as without the prior.
+  if (voted && voted->matches.empty() && !out.prior.fit.empty()) {
+    out.prior = {};
+    voted = voted_matching(described_a.maps, described_a.fields, described_b.maps,
+                           described_b.fields, options.consistent, voting, out.prior);
+  }
   if (!voted) return voted.status();
   out.matches = std::move(voted->matches);
   out.votes = std::move(voted->votes);

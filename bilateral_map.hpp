@@ -9313,11 +9313,9 @@ PriorCurvature<Scalar, Index> prior_curvature(const Mesh<Scalar, Index>& a,
   return out;
 }
 
-// The largest share of B's area (unscaled, as small_part) whose parts get the prior. Above it
-// the bilateral maps mostly match a part right, and the prior moved as many maps either way:
-// on the re-tessellated parts of 40-50% of every 8th TOSCA pair, 8 better by more than 0.02
-// and 10 worse (26 pairs; under 40%: 23 better and 10 worse of 77), and TOSCA's cut pairs at
-// 42-50% of B got worse (michael15 -> michael8, 0.050 -> 0.604; study 35, docs/evaluation.md).
+// The largest share of B's area (unscaled, as small_part) whose parts get the prior: at 40-50%
+// of B it moved as many re-tessellated parts either way (8 better, 10 worse of 26; under 40%, 23
+// and 10 of 77) and spoiled TOSCA's cut michael15 -> michael8 (0.050 -> 0.604; study 35).
 inline constexpr double prior_share = 0.4;
 
 // The curvatures of the prior for a part under prior_share of B's area with
@@ -9443,13 +9441,15 @@ Result<Candidate<Scalar, Index>> candidate(const Mesh<Scalar, Index>& a,
   const Execution voting = phase_of(execution, 4000, 5000, match_total);
   auto voted = voted_matching(described_a.maps, described_a.fields, described_b.maps,
                               described_b.fields, options.consistent, voting, out.prior);
-  // Where no match fits by curvature (a shape unlike the other), match as without the prior.
-  if (voted && voted->matches.empty() && !out.prior.fit.empty()) {
-    out.prior = {};
-    voted = voted_matching(described_a.maps, described_a.fields, described_b.maps,
-                           described_b.fields, options.consistent, voting, out.prior);
-  }
   if (!voted) return voted.status();
+  if (voted->matches.empty() && !out.prior.fit.empty()) {  // none fits: match without it
+    out.prior = {};
+    auto plain = consistent_matching(described_a.maps, described_a.fields, described_b.maps,
+                                     described_b.fields, options.consistent, Allowed{},
+                                     voted->votes, quiet(voting));  // its phase is reported
+    if (!plain) return plain.status();
+    voted->matches = std::move(*plain);
+  }
   out.matches = std::move(voted->matches);
   out.votes = std::move(voted->votes);
   if (!options.dense) return out;
